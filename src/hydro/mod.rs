@@ -1,0 +1,17 @@
+//! Granular hydrostatics (paper Section II): ∇·[F(Z)∇Z] = ΛQ(Z).
+//!
+//! | module | what |
+//! |---|---|
+//! | [`constitutive`] | G, F1, F2, F, Q, dQ/dZ; p, κ, I in physical units (no solver) |
+//! | [`annular`] | the annular state by a Cauchy problem from the elastic wall; f ↔ z_Ω |
+//! | [`spinodal`] | P(f), the spinodal borders (∂P/∂f = 0) |
+//! | [`stability`] | marginal stability: k(f), (f_min, f_max) for integer k, k_max |
+//! | [`critical`] | the critical point (Λ_c, f_c, P_c) at fixed Ω |
+pub mod annular;
+pub mod constitutive;
+pub mod critical;
+mod error;
+pub mod spinodal;
+pub mod stability;
+
+pub use error::HydroError;

@@ -1,0 +1,1 @@
+//! Marginal stability of the annular state (placeholder).

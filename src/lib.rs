@@ -1,0 +1,38 @@
+//! # granular-annulus
+//!
+//! A reproducible validation and regression suite for a driven granular gas
+//! of inelastic hard disks in a two-dimensional annulus, after
+//! M. Díez-Minguito and B. Meerson, "Phase separation of a driven granular
+//! gas in annular geometry" (the paper; `shared/paper/annular-granular-gas.tex`).
+//!
+//! | module | what lives there |
+//! |---|---|
+//! | [`hydro`] | granular hydrostatics: constitutive relations, annular state, pressure, spinodal, marginal stability, critical point |
+//! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box) |
+//! | [`stats`] | block averaging, standard errors, effective sample counts |
+//! | [`reference`] | literature references: hard-disk equations of state, virial series |
+//! | [`harness`] | scenes, checks, verdicts, golden data, the markdown report |
+//! | [`scenes`] | the registry of named validation scenes |
+//! | [`cli`] | the `validate` command line: arguments -> validated settings -> library call |
+//! | [`error`] | typed errors shared by the layers, exit-code mapping |
+//! | [`tol`] | the named tolerance policy |
+//! | [`rng`] | seed -> named ChaCha streams |
+//!
+//! Units throughout: disk diameter d = 1, mass m = 1, wall temperature
+//! T_0 = 1; time unit d (m/T_0)^½. Hydrostatic lengths are in units of
+//! R_int (so the annulus is 1 ≤ r ≤ Ω). `f` is the paper's mean density over
+//! close packing, `nu` the covered area fraction ν = (π/(2√3)) f.
+#![warn(missing_docs)]
+
+pub mod cli;
+pub mod error;
+pub mod harness;
+pub mod hydro;
+pub mod md;
+pub mod reference;
+pub mod rng;
+pub mod scenes;
+pub mod stats;
+pub mod tol;
+
+pub use error::{Error, InvalidParameter};

@@ -1,0 +1,1 @@
+//! MD observables (placeholder).

@@ -1,0 +1,1 @@
+//! Literature references: hard-disk equations of state (placeholder).

@@ -1,0 +1,1 @@
+//! The registry of named validation scenes (placeholder).

@@ -1,0 +1,1 @@
+//! Block averaging and standard errors (placeholder).

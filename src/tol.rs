@@ -1,0 +1,78 @@
+//! The tolerance policy: every named closeness criterion of the crate.
+//!
+//! In the spirit of `statrs::prec`, each kind of closeness has one named
+//! constant and a note on when it applies. A check that needs a tolerance
+//! not listed here must add it here, with its reason, rather than write a
+//! bare number at the call site.
+//!
+//! Kinds:
+//! * **Round-off** (`ROUNDOFF_*`): pure arithmetic identities that hold
+//!   exactly in real numbers (e.g. `1 + 2G = Henderson`). Measured in
+//!   relative terms, a small multiple of `f64::EPSILON` per operation.
+//! * **Solver** (`SOLVER_*`): outputs of an adaptive ODE integrator or a
+//!   root finder run at relative tolerance `rtol`. A deterministic output is
+//!   compared with a reference of the same code at `SOLVER_SAFETY * rtol`
+//!   relative (global error of an error-controlled integrator is a modest
+//!   multiple of the local tolerance).
+//! * **Statistical** (`SIGMA_*`): stochastic MD results, compared in units of
+//!   the combined standard error `sqrt(e1² + e2²)` from block averages.
+
+/// Relative closeness for identities evaluated in a few dozen flops.
+pub const ROUNDOFF_REL: f64 = 64.0 * f64::EPSILON;
+
+/// Default relative tolerance of the hydrostatic solvers.
+pub const SOLVER_RTOL_DEFAULT: f64 = 1e-10;
+
+/// A deterministic solver output at tolerance `rtol` is trusted to
+/// `SOLVER_SAFETY * rtol` relative: an error-controlled integrator's global
+/// error is a modest multiple of its local tolerance; the work-precision
+/// study (golden/hydro_work_precision.csv) measures the actual factor.
+pub const SOLVER_SAFETY: f64 = 100.0;
+
+/// Relative tolerance for comparing a deterministic solver output at `rtol`.
+pub fn solver_rel(rtol: f64) -> f64 {
+    SOLVER_SAFETY * rtol
+}
+
+/// Stochastic checks pass within this many combined standard errors.
+///
+/// 3σ: for a Gaussian estimator a single correct check fails with
+/// probability 0.27 %; the suites are seeded, so a given seed either passes
+/// or fails reproducibly.
+pub const SIGMA_PASS: f64 = 3.0;
+
+/// A seeded MD statistic regresses from its golden value beyond this many
+/// combined standard errors (golden and new run are independent estimates
+/// only when the seed changes; with the same seed they agree exactly unless
+/// the code changed).
+pub const SIGMA_REGRESSION: f64 = 4.0;
+
+/// Significance level of distribution tests (Kolmogorov–Smirnov, χ²).
+pub const SIGNIFICANCE: f64 = 1e-3;
+
+/// Relative closeness of two floats, `|a - b| <= rel * max(|a|, |b|)`.
+pub fn close_rel(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * a.abs().max(b.abs())
+}
+
+/// Deviation of `a ± ea` from `b ± eb` in combined standard errors.
+pub fn sigma_deviation(a: f64, ea: f64, b: f64, eb: f64) -> f64 {
+    (a - b).abs() / (ea * ea + eb * eb).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn close_rel_is_symmetric_and_strict() {
+        assert!(close_rel(1.0, 1.0 + 1e-12, 1e-11));
+        assert!(!close_rel(1.0, 1.0 + 1e-10, 1e-11));
+        assert_eq!(close_rel(2.0, 3.0, 0.4), close_rel(3.0, 2.0, 0.4));
+    }
+
+    #[test]
+    fn sigma_deviation_combines_in_quadrature() {
+        assert!((sigma_deviation(5.0, 3.0, 0.0, 4.0) - 1.0).abs() < 1e-15);
+    }
+}

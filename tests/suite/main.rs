@@ -1,0 +1,6 @@
+//! The one integration-test binary; one module per area.
+mod harness;
+mod hydro;
+mod md_engine;
+mod md_observables;
+mod stability;
