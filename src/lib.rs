@@ -29,6 +29,7 @@ pub mod error;
 pub mod harness;
 pub mod hydro;
 pub mod md;
+pub mod perturb;
 pub mod reference;
 pub mod rng;
 pub mod scenes;
