@@ -1,1 +1,341 @@
-//! (placeholder: see hydro/mod.rs)
+//! Constitutive relations of granular hydrostatics (paper eqs. (JR), (CS), (funct)).
+//!
+//! Pure functions of the rescaled inverse density `Z = n_c / n`
+//! (hexagonal close packing `Z = 1`, Carnahan–Starling/Henderson
+//! singularity `Z* = π/(2√3) ≈ 0.9069`, where the covered area fraction
+//! `ν = Z*/Z` reaches 1). No solver lives here: the 1-D annular solvers and
+//! the later 2-D solver both build on this layer.
+//!
+//! ```text
+//! G(Z)  = Z* (Z − c Z*) / (Z − Z*)²,           c = 7/16   (= G̃(ν) at ν = Z*/Z)
+//! F1(Z) = G [1 + (9π/16)(1 + 2/(3G))²] / (Z^½ (1 + 2G)^{5/2})
+//! F2(Z) = 1 + 2G − 2Z G'(Z)                     (= 1 + 2G + (π/√3) Z (Z + π/(16√3)) / (Z − Z*)³)
+//! F(Z)  = F1 F2
+//! Q(Z)  = (6/π) Z^½ G / (1 + 2G)^{3/2}
+//! ```
+//!
+//! `F2` is written as `1 + 2G − 2Z G'`, which is what the paper's closed
+//! form is (it comes from `T ∝ Z/(1 + 2G)` at constant pressure), so that a
+//! change of `c` (the test-only perturbation) acts consistently everywhere.
+//!
+//! Every function is generic over [`num_dual::DualNum`] (suffix `_d`), so
+//! that exact first and second derivatives are available to the
+//! variational equations; the plain `f64` functions are thin wrappers.
+//!
+//! # References
+//! * J. T. Jenkins and M. W. Richman, Phys. Fluids 28, 3485 (1985) — κ, I.
+//! * D. Henderson, Mol. Phys. 30, 971 (1975) — the hard-disk equation of
+//!   state `(1 + ν²/8)/(1 − ν)²` that the paper calls Carnahan–Starling.
+//! * The paper, Section II, eqs. (JR), (CS), (funct).
+use num_dual::{DualNum, second_derivative};
+use std::f64::consts::PI;
+
+/// The Carnahan–Starling (Henderson) singularity `Z* = π/(2√3)` (ν = 1).
+pub const Z_STAR: f64 = PI / (2.0 * 1.732_050_807_568_877_2);
+
+/// Close-packing number density `n_c = 2/(√3 d²)` with `d = 1`.
+pub const N_CLOSE: f64 = 2.0 / 1.732_050_807_568_877_2;
+
+/// A dual number type usable by the generic constitutive functions.
+pub trait Real: DualNum<Primitive = f64> + Copy {}
+impl<T: DualNum<Primitive = f64> + Copy> Real for T {}
+
+/// The coefficient `c = 7/16` of `G̃(ν) = ν(1 − cν)/(1 − ν)²`.
+///
+/// The single place where the test-only perturbation
+/// [`crate::perturb::Perturbation::ConstitutiveG`] acts (`c → c (1 + 1e-3)`).
+pub fn cs_coefficient() -> f64 {
+    let c = 7.0 / 16.0;
+    match crate::perturb::active() {
+        crate::perturb::Perturbation::ConstitutiveG => c * (1.0 + 1e-3),
+        _ => c,
+    }
+}
+
+/// Covered area fraction `ν = Z*/Z` of the inverse density `Z`.
+pub fn nu_of_z(z: f64) -> f64 {
+    Z_STAR / z
+}
+
+/// `G̃(ν) = ν (1 − cν)/(1 − ν)²` (paper, below eq. (CS)), `c = 7/16`.
+pub fn g_tilde(nu: f64) -> f64 {
+    let c = cs_coefficient();
+    nu * (1.0 - c * nu) / ((1.0 - nu) * (1.0 - nu))
+}
+
+/// Henderson's hard-disk compressibility `(1 + ν²/8)/(1 − ν)²`,
+/// which equals `1 + 2G̃(ν)` identically (Henderson 1975).
+pub fn henderson_z(nu: f64) -> f64 {
+    (1.0 + nu * nu / 8.0) / ((1.0 - nu) * (1.0 - nu))
+}
+
+/// `G(Z) = Z* (Z − c Z*)/(Z − Z*)²`, generic (see module docs).
+pub fn g_d<D: Real>(z: D) -> D {
+    let c = cs_coefficient();
+    let dz = z - Z_STAR;
+    (z - c * Z_STAR) * Z_STAR / (dz * dz)
+}
+
+/// `dG/dZ = Z* (2cZ* − Z − Z*)/(Z − Z*)³`, generic.
+pub fn dg_dz_d<D: Real>(z: D) -> D {
+    let c = cs_coefficient();
+    let dz = z - Z_STAR;
+    (-z + (2.0 * c - 1.0) * Z_STAR) * Z_STAR / (dz * dz * dz)
+}
+
+/// `F1(Z)`, generic.
+pub fn f1_d<D: Real>(z: D) -> D {
+    let g = g_d(z);
+    let one_2g = g * 2.0 + 1.0;
+    let b = (g * 1.5).recip() + 1.0;
+    g * (b * b * (9.0 * PI / 16.0) + 1.0) / (z.sqrt() * one_2g.powi(2) * one_2g.sqrt())
+}
+
+/// `F2(Z) = 1 + 2G − 2Z G'`, generic.
+pub fn f2_d<D: Real>(z: D) -> D {
+    g_d(z) * 2.0 + 1.0 - z * dg_dz_d(z) * 2.0
+}
+
+/// `F(Z) = F1(Z) F2(Z)`, generic.
+pub fn f_total_d<D: Real>(z: D) -> D {
+    f1_d(z) * f2_d(z)
+}
+
+/// `Q(Z) = (6/π) Z^½ G/(1 + 2G)^{3/2}`, generic.
+pub fn q_d<D: Real>(z: D) -> D {
+    let g = g_d(z);
+    let one_2g = g * 2.0 + 1.0;
+    z.sqrt() * g * (6.0 / PI) / (one_2g * one_2g.sqrt())
+}
+
+/// `G(Z)`; see [`g_d`].
+pub fn g(z: f64) -> f64 {
+    g_d(z)
+}
+
+/// `dG/dZ`; see [`dg_dz_d`].
+pub fn dg_dz(z: f64) -> f64 {
+    dg_dz_d(z)
+}
+
+/// `F1(Z)`; see [`f1_d`].
+pub fn f1(z: f64) -> f64 {
+    f1_d(z)
+}
+
+/// `F2(Z)`; see [`f2_d`].
+pub fn f2(z: f64) -> f64 {
+    f2_d(z)
+}
+
+/// `F(Z) = F1 F2`.
+pub fn f_total(z: f64) -> f64 {
+    f_total_d(z)
+}
+
+/// `dF/dZ`, exact (dual numbers).
+pub fn df_dz(z: f64) -> f64 {
+    second_derivative(f_total_d, z).1
+}
+
+/// `Q(Z)`; see [`q_d`].
+pub fn q(z: f64) -> f64 {
+    q_d(z)
+}
+
+/// `dQ/dZ`, analytic (logarithmic derivative of `Q`):
+///
+/// ```text
+/// dQ/dZ = Q [ 1/(2Z) + G'/G − 3G'/(1 + 2G) ]
+/// ```
+pub fn dq_dz(z: f64) -> f64 {
+    let g = g(z);
+    let gp = dg_dz(z);
+    q(z) * (0.5 / z + gp / g - 3.0 * gp / (1.0 + 2.0 * g))
+}
+
+/// `(F, F', F'')` at `Z`, exact (dual numbers).
+pub fn f_jet(z: f64) -> (f64, f64, f64) {
+    second_derivative(f_total_d, z)
+}
+
+/// `(Q, Q', Q'')` at `Z`, exact (dual numbers).
+pub fn q_jet(z: f64) -> (f64, f64, f64) {
+    second_derivative(q_d, z)
+}
+
+/// Rescaled pressure of a gas at inverse density `Z` and temperature
+/// `T/T_0`: `P = p/(n_c T_0) = T (1 + 2G(Z))/Z`.
+pub fn pressure_scaled(z: f64, t: f64) -> f64 {
+    t * (1.0 + 2.0 * g(z)) / z
+}
+
+/// Equation of state in physical units (eq. (CS), `d = 1`):
+/// `p = n T (1 + 2G̃(ν))`, `ν = π n/4`.
+pub fn pressure(n: f64, t: f64) -> f64 {
+    n * t * (1.0 + 2.0 * g_tilde(PI * n / 4.0))
+}
+
+/// Jenkins–Richman heat conductivity (eq. (JR), `d = m = 1`):
+/// `κ = (2 n T^½ G̃/√π) [1 + (9π/16)(1 + 2/(3G̃))²]`.
+pub fn conductivity(n: f64, t: f64) -> f64 {
+    let gt = g_tilde(PI * n / 4.0);
+    let b = 1.0 + 2.0 / (3.0 * gt);
+    2.0 * n * t.sqrt() * gt / PI.sqrt() * (1.0 + 9.0 * PI / 16.0 * b * b)
+}
+
+/// Jenkins–Richman collisional loss rate per unit area (eq. (JR), `d = 1`):
+/// `I = 8 (1 − μ) n T^{3/2} G̃/√π`.
+pub fn loss_rate(n: f64, t: f64, mu: f64) -> f64 {
+    let gt = g_tilde(PI * n / 4.0);
+    8.0 * (1.0 - mu) * n * t.powf(1.5) * gt / PI.sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tol::{ROUNDOFF_REL, close_rel};
+
+    #[test]
+    fn z_star_and_n_close_match_their_definitions() {
+        assert!(close_rel(
+            Z_STAR,
+            PI / (2.0 * 3f64.sqrt()),
+            4.0 * f64::EPSILON
+        ));
+        assert!(close_rel(N_CLOSE, 2.0 / 3f64.sqrt(), 4.0 * f64::EPSILON));
+        // ν at close packing Z = 1 is the hexagonal packing fraction π/(2√3).
+        assert!(close_rel(nu_of_z(1.0), 0.906_899_682_117_108_9, 1e-15));
+    }
+
+    #[test]
+    fn one_plus_two_g_is_henderson_to_roundoff() {
+        for i in 1..200 {
+            let nu = 0.99 * i as f64 / 200.0;
+            let lhs = 1.0 + 2.0 * g_tilde(nu);
+            assert!(
+                close_rel(lhs, henderson_z(nu), ROUNDOFF_REL),
+                "ν={nu}: {lhs} vs {}",
+                henderson_z(nu)
+            );
+            // The Z form agrees with the ν form.
+            let z = Z_STAR / nu;
+            assert!(
+                close_rel(1.0 + 2.0 * g(z), henderson_z(nu), ROUNDOFF_REL),
+                "Z={z}"
+            );
+        }
+    }
+
+    #[test]
+    fn f2_equals_the_papers_closed_form() {
+        let s3 = 3f64.sqrt();
+        for i in 0..100 {
+            let z = Z_STAR * (1.0 + 1e-3) * 1.1f64.powi(i);
+            let paper =
+                1.0 + 2.0 * g(z) + PI / s3 * z * (z + PI / (16.0 * s3)) / (z - Z_STAR).powi(3);
+            assert!(
+                close_rel(f2(z), paper, 1e-13),
+                "Z={z}: {} vs {paper}",
+                f2(z)
+            );
+        }
+    }
+
+    /// 8th-order central difference, used only as an independent check.
+    fn fd8(f: impl Fn(f64) -> f64, x: f64, h: f64) -> f64 {
+        let c = [4.0 / 5.0, -1.0 / 5.0, 4.0 / 105.0, -1.0 / 280.0];
+        (1..=4)
+            .map(|k| c[k - 1] * (f(x + k as f64 * h) - f(x - k as f64 * h)))
+            .sum::<f64>()
+            / h
+    }
+
+    #[test]
+    fn dq_dz_matches_high_order_finite_difference() {
+        for i in 0..60 {
+            let z = Z_STAR * (1.0 + 0.02) * 1.2f64.powi(i);
+            let h = 1e-3 * (z - Z_STAR);
+            let fd = fd8(q, z, h);
+            let an = dq_dz(z);
+            assert!(
+                (an - fd).abs() <= 1e-9 * an.abs().max(q(z) / z),
+                "Z={z}: {an} vs {fd}"
+            );
+            // the dual-number derivative agrees with the hand formula
+            assert!(close_rel(q_jet(z).1, an, 1e-12) || (q_jet(z).1 - an).abs() < 1e-14 * q(z) / z);
+        }
+    }
+
+    #[test]
+    fn df_dz_and_second_derivatives_match_finite_differences() {
+        for i in 0..40 {
+            let z = Z_STAR * 1.05 * 1.3f64.powi(i);
+            let h = 1e-3 * (z - Z_STAR);
+            let (f, fp, fpp) = f_jet(z);
+            assert!(close_rel(f, f_total(z), 1e-15));
+            assert!(
+                (fp - fd8(f_total, z, h)).abs() <= 1e-8 * fp.abs().max(f / z),
+                "F' at {z}"
+            );
+            assert!(
+                (fpp - fd8(df_dz, z, h)).abs() <= 1e-7 * fpp.abs().max(f / (z * z)),
+                "F'' at {z}"
+            );
+            let (_, _, qpp) = q_jet(z);
+            assert!(
+                (qpp - fd8(dq_dz, z, h)).abs() <= 1e-7 * qpp.abs().max(q(z) / (z * z)),
+                "Q'' at {z}"
+            );
+        }
+    }
+
+    #[test]
+    fn dilute_limits() {
+        // Z → ∞ : G → Z*/Z, F2 → 1, F1 → (π/4)/(G Z^½) → (π/4) Z^½/Z*, Q → (6/π) Z* Z^{-1/2}.
+        let z = 1e8;
+        assert!(close_rel(g(z), Z_STAR / z, 2e-8));
+        assert!(close_rel(f2(z), 1.0, 1e-7));
+        assert!(close_rel(f1(z), PI / 4.0 * z.sqrt() / Z_STAR, 1e-7));
+        assert!(close_rel(q(z), 6.0 / PI * Z_STAR / z.sqrt(), 1e-7));
+        // Q has a single maximum: Q' > 0 near Z*, Q' < 0 dilute.
+        assert!(dq_dz(Z_STAR * 1.01) > 0.0 && dq_dz(100.0) < 0.0);
+    }
+
+    #[test]
+    fn dense_limits() {
+        // Z → Z*: F = F1 F2 stays finite, Q → 0 linearly in (Z − Z*).
+        let e = 1e-6;
+        let z = Z_STAR * (1.0 + e);
+        let z2 = Z_STAR * (1.0 + e / 2.0);
+        assert!(close_rel(f_total(z), f_total(z2), 1e-5));
+        assert!(close_rel(q(z) / q(z2), 2.0, 1e-5));
+    }
+
+    /// The reduction of (JR), (CS) to (funct): at constant pressure P (scaled),
+    /// `T = P Z/(1+2G)`, `κ dT/dZ = (2 n_c P^{3/2}/√π) F(Z)` and
+    /// `I = (8(1−μ) n_c P^{3/2}/√π)(π/6) Q(Z)`, whence `Λ = (2π/3)(1−μ)R_int²`.
+    #[test]
+    fn physical_units_reduce_to_the_scaled_functions() {
+        let (p, mu) = (0.37, 0.92);
+        for i in 0..30 {
+            let z = Z_STAR * 1.01 * 1.25f64.powi(i);
+            let n = N_CLOSE / z;
+            let t = p * z / (1.0 + 2.0 * g(z));
+            assert!(close_rel(pressure(n, t) / N_CLOSE, p, 1e-14));
+            assert!(close_rel(pressure_scaled(z, t), p, 1e-14));
+            let dt_dz = p * f2(z) / (1.0 + 2.0 * g(z)).powi(2);
+            let scale = 2.0 * N_CLOSE * p.powf(1.5) / PI.sqrt();
+            assert!(
+                close_rel(conductivity(n, t) * dt_dz / scale, f_total(z), 1e-13),
+                "κ at Z={z}"
+            );
+            let iscale = 8.0 * (1.0 - mu) * N_CLOSE * p.powf(1.5) / PI.sqrt() * PI / 6.0;
+            assert!(
+                close_rel(loss_rate(n, t, mu) / iscale, q(z), 1e-13),
+                "I at Z={z}"
+            );
+        }
+        assert_eq!(loss_rate(0.3, 1.0, 1.0), 0.0);
+    }
+}
