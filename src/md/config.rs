@@ -1,0 +1,447 @@
+//! Run configuration of the event-driven MD engine, and its validation.
+//!
+//! Geometric convention (paper Sec. III): the walls are the circles
+//! r = R_int and r = R_ext = Ω R_int (lengths in disk diameters, d = 1), so
+//! disk centres move in R_int + ½ ≤ r ≤ R_ext − ½. Origin at the centre.
+//! The periodic box has side L and positions in [0, L)².
+//!
+//! Density variables, never mixed:
+//! ```text
+//! f  = N / (π n_c R_int² (Ω² − 1)),   n_c = 2/√3   (paper's f, number density over close packing)
+//! ν  = (π/(2√3)) f = N (π/4) / (π (R_ext² − R_int²))   (covered area fraction)
+//! ```
+//! Both are measured over the wall-to-wall area π (R_ext² − R_int²).
+//! In the periodic box ν = N (π/4) / L².
+use crate::InvalidParameter;
+use crate::md::MdError;
+use serde::{Deserialize, Serialize};
+
+/// Close-packing number density of hard disks, n_c = 2/(√3 d²).
+pub const N_CLOSE_PACKING: f64 = 1.154_700_538_379_251_5;
+
+/// Smallest allowed inner radius R_int (in d).
+///
+/// Below a few diameters the inner wall is no longer a wall but a post of
+/// the size of a disk: the wall curvature radius R_int + ½ would be
+/// comparable to the disk radius, and the hydrostatic description that the
+/// runs are compared with (curvature ≪ 1/d) is meaningless. The engine's
+/// geometry itself is exact for any radius; this is a modelling bound.
+pub const R_INT_MIN: f64 = 2.0;
+
+/// Smallest periodic box side L (in d): the cell grid needs at least
+/// 5 cells of side ≥ 1 per dimension so that the minimum image of two
+/// disks in adjacent cells is unambiguous (|Δx| < 2 s < L/2).
+pub const BOX_SIDE_MIN: f64 = 5.0;
+
+/// Largest covered area fraction ν the initial-state builder attempts.
+///
+/// Hexagonal close packing is ν = π/(2√3) ≈ 0.9069; a hexagonal lattice
+/// start clipped by the curved walls and then melted in works well up to
+/// about 0.80 in our geometries, above which placing N disks is not
+/// guaranteed and we refuse rather than fail later.
+pub const NU_MAX_PLACEABLE: f64 = 0.80;
+
+/// Default TC-model duration t_c (time units d (m/T_0)^½).
+///
+/// Luding & McNamara (1998) require t_c far below the mean free time.
+/// Here the mean free time of a disk is t_mf ≈ 1/(2 √π n √T g₂) with
+/// g₂ the Enskog contact value: at the paper's densest clusters
+/// (ν ≈ 0.8, n ≈ 1.0, g₂ ≈ 17) and a cold cluster temperature T ≈ 1e-3
+/// it is t_mf ≈ 0.5, and in the hot dilute gas near the thermal wall
+/// (n ≈ 0.1, T ≈ 1) t_mf ≈ 3. t_c = 1e-5 is ≥ 4 orders of magnitude
+/// below both, so it only acts inside an incipient inelastic collapse,
+/// where the interval between collisions shrinks geometrically to zero.
+pub const TC_DEFAULT: f64 = 1e-5;
+
+/// What a wall does to a disk that hits it. Closed set.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum WallKind {
+    /// Thermal wall at temperature T_w: the disk forgets its velocity and is
+    /// re-emitted with the flux-weighted Maxwellian (normal component
+    /// Rayleigh, tangential Gaussian of variance T_w; m = 1).
+    Thermal {
+        /// Wall temperature T_w (> 0).
+        temperature: f64,
+    },
+    /// Specular reflection.
+    Elastic,
+    /// Normal component reversed and multiplied by μ_w.
+    Inelastic {
+        /// Wall restitution μ_w in (0, 1].
+        mu_wall: f64,
+    },
+}
+
+/// The simulation domain.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Domain {
+    /// Annulus between circles of radii R_int and R_ext = Ω R_int.
+    Annulus {
+        /// Inner wall radius R_int (in d).
+        r_int: f64,
+        /// Aspect ratio Ω = R_ext / R_int (> 1).
+        omega: f64,
+        /// Inner wall behaviour.
+        inner: WallKind,
+        /// Outer wall behaviour.
+        outer: WallKind,
+    },
+    /// Periodic square box of side L, no walls.
+    PeriodicBox {
+        /// Box side L (in d).
+        side: f64,
+    },
+}
+
+impl Domain {
+    /// The paper's main setting: thermal inner wall at T_w, outer wall
+    /// elastic (`mu_wall = None`) or inelastic with restitution μ_w.
+    pub fn main_setting(r_int: f64, omega: f64, t_wall: f64, mu_wall: Option<f64>) -> Self {
+        Domain::Annulus {
+            r_int,
+            omega,
+            inner: WallKind::Thermal {
+                temperature: t_wall,
+            },
+            outer: outer_or_elastic(mu_wall),
+        }
+    }
+
+    /// The swapped setting (paper Sec. IV): elastic (or inelastic) inner
+    /// wall, thermal outer wall at T_w.
+    pub fn swapped_setting(r_int: f64, omega: f64, t_wall: f64, mu_wall: Option<f64>) -> Self {
+        Domain::Annulus {
+            r_int,
+            omega,
+            inner: outer_or_elastic(mu_wall),
+            outer: WallKind::Thermal {
+                temperature: t_wall,
+            },
+        }
+    }
+
+    /// Area available to the disks, measured wall to wall:
+    /// π (R_ext² − R_int²) for the annulus, L² for the box.
+    pub fn area(&self) -> f64 {
+        match *self {
+            Domain::Annulus { r_int, omega, .. } => {
+                std::f64::consts::PI * r_int * r_int * (omega * omega - 1.0)
+            }
+            Domain::PeriodicBox { side } => side * side,
+        }
+    }
+}
+
+fn outer_or_elastic(mu_wall: Option<f64>) -> WallKind {
+    match mu_wall {
+        None => WallKind::Elastic,
+        Some(m) if m == 1.0 => WallKind::Elastic,
+        Some(mu_wall) => WallKind::Inelastic { mu_wall },
+    }
+}
+
+/// Equal-width radial bins r_lo ≤ r < r_hi (in d, from the annulus centre),
+/// used for the per-bin collisional virial.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RadialGrid {
+    /// Inner edge of the first bin.
+    pub r_lo: f64,
+    /// Outer edge of the last bin.
+    pub r_hi: f64,
+    /// Number of bins (≥ 1).
+    pub bins: usize,
+}
+
+impl RadialGrid {
+    /// `bins` equal bins spanning the wall-to-wall annulus R_int ≤ r ≤ R_ext.
+    pub fn wall_to_wall(r_int: f64, omega: f64, bins: usize) -> Self {
+        Self {
+            r_lo: r_int,
+            r_hi: omega * r_int,
+            bins,
+        }
+    }
+
+    /// Bin edges, `bins + 1` values.
+    pub fn edges(&self) -> Vec<f64> {
+        let w = (self.r_hi - self.r_lo) / self.bins as f64;
+        (0..=self.bins).map(|k| self.r_lo + w * k as f64).collect()
+    }
+
+    /// Bin index of radius `r`, `None` outside [r_lo, r_hi).
+    pub fn bin_of(&self, r: f64) -> Option<usize> {
+        if !(r >= self.r_lo && r < self.r_hi) {
+            return None;
+        }
+        let k = ((r - self.r_lo) / (self.r_hi - self.r_lo) * self.bins as f64) as usize;
+        Some(k.min(self.bins - 1))
+    }
+}
+
+/// Full configuration of one MD run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MdConfig {
+    /// Geometry and walls.
+    pub domain: Domain,
+    /// Number of disks N (≥ 1).
+    pub n: usize,
+    /// Disk–disk restitution μ in (0, 1] (paper eq. velocs).
+    pub mu: f64,
+    /// TC-model duration t_c ≥ 0 (0 switches the model off); see [`TC_DEFAULT`].
+    pub tc: f64,
+    /// Scene seed for all named random streams.
+    pub seed: u64,
+    /// Temperature of the initial Maxwellian (paper: T_0 = 1).
+    pub initial_temperature: f64,
+    /// Audit mode: overlap checks after every event and an energy ledger.
+    pub audit: bool,
+    /// Radial grid for the per-bin collisional virial (annulus only).
+    pub virial_grid: Option<RadialGrid>,
+    /// Show a progress bar on stderr (only ever when stderr is a terminal).
+    pub progress: bool,
+}
+
+impl MdConfig {
+    /// A configuration with the documented defaults: t_c = [`TC_DEFAULT`],
+    /// T_0 = 1, audit off, no virial grid, progress bar on (terminal only).
+    pub fn new(domain: Domain, n: usize, mu: f64, seed: u64) -> Self {
+        Self {
+            domain,
+            n,
+            mu,
+            tc: TC_DEFAULT,
+            seed,
+            initial_temperature: 1.0,
+            audit: false,
+            virial_grid: None,
+            progress: true,
+        }
+    }
+
+    /// Covered area fraction ν = N (π/4) / area.
+    pub fn nu(&self) -> f64 {
+        self.n as f64 * std::f64::consts::FRAC_PI_4 / self.domain.area()
+    }
+
+    /// Check every parameter.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] naming the CLI flag (`--omega`, `--r-int`,
+    /// `--mu`, `--mu-wall`, `--t-wall`, `--n`, `--tc`, `--box`, `--seed`
+    /// never fails) and its allowed range, for: Ω ≤ 1; R_int < [`R_INT_MIN`];
+    /// a radial gap (Ω − 1) R_int < 1 (no disk fits); μ or μ_w outside
+    /// (0, 1]; T_w or T_0 not > 0; N < 1; ν > [`NU_MAX_PLACEABLE`];
+    /// t_c < 0; box side < [`BOX_SIDE_MIN`]; a virial grid that is empty
+    /// or given for the box; any non-finite value.
+    pub fn validate(&self) -> Result<(), MdError> {
+        match &self.domain {
+            Domain::Annulus {
+                r_int,
+                omega,
+                inner,
+                outer,
+            } => {
+                InvalidParameter::check_gt("--omega", *omega, 1.0, "Ω > 1 (finite)")?;
+                if !(r_int.is_finite() && *r_int >= R_INT_MIN) {
+                    return Err(InvalidParameter::new(
+                        "--r-int",
+                        r_int,
+                        format!("R_int ≥ {R_INT_MIN} disk diameters (finite)"),
+                    )
+                    .into());
+                }
+                if (omega - 1.0) * r_int < 1.0 {
+                    return Err(InvalidParameter::new(
+                        "--omega",
+                        omega,
+                        format!(
+                            "(Ω − 1) R_int ≥ 1 so a disk fits between the walls, i.e. Ω ≥ {}",
+                            1.0 + 1.0 / r_int
+                        ),
+                    )
+                    .into());
+                }
+                check_wall(inner)?;
+                check_wall(outer)?;
+                if let Some(g) = &self.virial_grid {
+                    let ok =
+                        g.bins >= 1 && g.r_lo.is_finite() && g.r_hi.is_finite() && g.r_hi > g.r_lo;
+                    if !ok {
+                        return Err(InvalidParameter::new(
+                            "virial_grid",
+                            format!("[{}, {}) in {} bins", g.r_lo, g.r_hi, g.bins),
+                            "≥ 1 bins over a finite interval r_lo < r_hi",
+                        )
+                        .into());
+                    }
+                }
+            }
+            Domain::PeriodicBox { side } => {
+                if !(side.is_finite() && *side >= BOX_SIDE_MIN) {
+                    return Err(InvalidParameter::new(
+                        "--box",
+                        side,
+                        format!("box side L ≥ {BOX_SIDE_MIN} (finite)"),
+                    )
+                    .into());
+                }
+                if self.virial_grid.is_some() {
+                    return Err(InvalidParameter::new(
+                        "virial_grid",
+                        "given",
+                        "none in the periodic box (radial bins need an annulus)",
+                    )
+                    .into());
+                }
+            }
+        }
+        if !(self.mu.is_finite() && self.mu > 0.0 && self.mu <= 1.0) {
+            return Err(InvalidParameter::new("--mu", self.mu, "0 < μ ≤ 1").into());
+        }
+        if !(self.tc.is_finite() && self.tc >= 0.0) {
+            return Err(InvalidParameter::new(
+                "--tc",
+                self.tc,
+                "t_c ≥ 0 (finite; 0 switches the TC model off)",
+            )
+            .into());
+        }
+        InvalidParameter::check_gt("--t0", self.initial_temperature, 0.0, "T_0 > 0 (finite)")?;
+        if self.n < 1 {
+            return Err(InvalidParameter::new("--n", self.n, "N ≥ 1").into());
+        }
+        let nu = self.nu();
+        if nu > NU_MAX_PLACEABLE {
+            let n_max =
+                (NU_MAX_PLACEABLE * self.domain.area() / std::f64::consts::FRAC_PI_4).floor();
+            return Err(InvalidParameter::new(
+                "--n",
+                self.n,
+                format!(
+                    "N ≤ {n_max} here (covered fraction ν = {nu:.4} exceeds the placeable maximum {NU_MAX_PLACEABLE})"
+                ),
+            )
+            .into());
+        }
+        Ok(())
+    }
+}
+
+fn check_wall(w: &WallKind) -> Result<(), MdError> {
+    match *w {
+        WallKind::Thermal { temperature } => {
+            InvalidParameter::check_gt("--t-wall", temperature, 0.0, "T_w > 0 (finite)")?;
+        }
+        WallKind::Elastic => {}
+        WallKind::Inelastic { mu_wall } => {
+            if !(mu_wall.is_finite() && mu_wall > 0.0 && mu_wall <= 1.0) {
+                return Err(InvalidParameter::new("--mu-wall", mu_wall, "0 < μ_w ≤ 1").into());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The paper's f from N:
+/// ```text
+/// f = N / (π n_c R_int² (Ω² − 1)),  n_c = 2/√3
+/// ```
+pub fn f_from_n(n: usize, r_int: f64, omega: f64) -> f64 {
+    n as f64 / (std::f64::consts::PI * N_CLOSE_PACKING * r_int * r_int * (omega * omega - 1.0))
+}
+
+/// N from the paper's f, rounded to the nearest integer (inverse of [`f_from_n`]).
+///
+/// # Errors
+/// [`MdError::Invalid`] (`--f`) if f is not finite and > 0, or the rounded N is 0.
+pub fn n_from_f(f: f64, r_int: f64, omega: f64) -> Result<usize, MdError> {
+    InvalidParameter::check_gt("--f", f, 0.0, "f > 0 (finite)")?;
+    let n = (f * std::f64::consts::PI * N_CLOSE_PACKING * r_int * r_int * (omega * omega - 1.0))
+        .round();
+    if !(n >= 1.0 && n < 1e12) {
+        return Err(InvalidParameter::new("--f", f, "f giving 1 ≤ N < 1e12 disks").into());
+    }
+    Ok(n as usize)
+}
+
+/// Covered area fraction from the paper's f: ν = (π/(2√3)) f.
+pub fn nu_from_f(f: f64) -> f64 {
+    f * std::f64::consts::PI / (2.0 * 3f64.sqrt())
+}
+
+/// The paper's f from the covered area fraction: f = (2√3/π) ν.
+pub fn f_from_nu(nu: f64) -> f64 {
+    nu * 2.0 * 3f64.sqrt() / std::f64::consts::PI
+}
+
+/// N for a covered fraction ν in an annulus (rounded):
+/// N = ν π (R_ext² − R_int²) / (π/4).
+///
+/// # Errors
+/// [`MdError::Invalid`] (`--nu`) if ν is not in (0, 1) or N rounds to 0.
+pub fn n_from_nu_annulus(nu: f64, r_int: f64, omega: f64) -> Result<usize, MdError> {
+    if !(nu.is_finite() && nu > 0.0 && nu < 1.0) {
+        return Err(InvalidParameter::new("--nu", nu, "0 < ν < 1").into());
+    }
+    n_from_f(f_from_nu(nu), r_int, omega)
+        .map_err(|_| InvalidParameter::new("--nu", nu, "ν giving N ≥ 1").into())
+}
+
+/// Periodic box side L for N disks at covered fraction ν: L = sqrt(N π / (4 ν)).
+///
+/// # Errors
+/// [`MdError::Invalid`] (`--nu`) if ν is not in (0, 1).
+pub fn box_side_for_nu(n: usize, nu: f64) -> Result<f64, MdError> {
+    if !(nu.is_finite() && nu > 0.0 && nu < 1.0) {
+        return Err(InvalidParameter::new("--nu", nu, "0 < ν < 1").into());
+    }
+    Ok((n as f64 * std::f64::consts::FRAC_PI_4 / nu).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper(n: usize) -> MdConfig {
+        MdConfig::new(Domain::main_setting(22.0, 4.0, 1.0, None), n, 0.92, 1)
+    }
+
+    #[test]
+    fn f_and_nu_round_trip_and_differ() {
+        let f = f_from_n(5267, 22.0, 4.0);
+        assert_eq!(n_from_f(f, 22.0, 4.0).unwrap(), 5267);
+        let nu = nu_from_f(f);
+        assert!((paper(5267).nu() - nu).abs() < 1e-12);
+        assert!((f_from_nu(nu) - f).abs() < 1e-12);
+        assert!(nu < f);
+    }
+
+    #[test]
+    fn bad_inputs_name_their_flag() {
+        let name = |c: MdConfig| match c.validate() {
+            Err(MdError::Invalid(p)) => p.name,
+            other => panic!("expected invalid, got {other:?}"),
+        };
+        let mut c = paper(100);
+        c.domain = Domain::main_setting(22.0, 1.0, 1.0, None);
+        assert_eq!(name(c), "--omega");
+        let mut c = paper(100);
+        c.domain = Domain::main_setting(1.0, 4.0, 1.0, None);
+        assert_eq!(name(c), "--r-int");
+        let mut c = paper(100);
+        c.mu = 0.0;
+        assert_eq!(name(c), "--mu");
+        let mut c = paper(100);
+        c.mu = f64::NAN;
+        assert_eq!(name(c), "--mu");
+        let mut c = paper(100);
+        c.domain = Domain::main_setting(22.0, 4.0, 1.0, Some(1.5));
+        assert_eq!(name(c), "--mu-wall");
+        assert_eq!(name(paper(0)), "--n");
+        assert_eq!(name(paper(100_000)), "--n");
+        let mut c = paper(100);
+        c.tc = -1.0;
+        assert_eq!(name(c), "--tc");
+        assert!(paper(5267).validate().is_ok());
+    }
+}
