@@ -1,25 +1,305 @@
-//! `validate report`, `validate scenes`, `validate bless` (owned by the harness work; placeholder until it lands).
+//! `validate report`, `validate scenes`, `validate bless`.
+//!
+//! * `report [--suite quick|full] [--scene NAME…] [--out FILE.md] [--json FILE] [--gate]`:
+//!   runs the scenes (in parallel), compares with golden data, writes the
+//!   markdown verdict to FILE.md (plots as SVG in `FILE_plots/` beside it)
+//!   or to stdout (no plots). Exit 0 when all checks pass; with `--gate`,
+//!   1 on any FAIL/REGRESSION/ERROR (without `--gate`, 0 unless the harness
+//!   itself fails); 2 on bad input (unknown scene or suite).
+//! * `scenes [--suite S] [--json]`: the registry, with suite and expected cost.
+//! * `bless [SCENE…]`: regenerate golden data (the only writer of golden/)
+//!   and print a diff summary against the old data.
 use crate::Error;
+use crate::harness::{
+    HarnessError, Outcome, Report, SceneContext, Suite, golden, provenance::Provenance,
+    report as md, runner,
+};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// Arguments of `validate report`.
 #[derive(Debug, clap::Args)]
-pub struct ReportArgs {}
+pub struct ReportArgs {
+    /// The suite to run (ignored when --scene is given).
+    #[arg(long, value_enum, default_value = "quick")]
+    pub suite: Suite,
+    /// Run only these scenes (repeatable, or several after one flag).
+    #[arg(long, num_args = 1..)]
+    pub scene: Vec<String>,
+    /// Write the markdown here (plots go to `<stem>_plots/` beside it);
+    /// default: stdout, without plots.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Also write the full results as JSON.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Exit 1 unless every check passes (the CI gate).
+    #[arg(long)]
+    pub gate: bool,
+    /// Golden-data folder (default: golden/ in the crate root).
+    #[arg(long)]
+    pub golden_dir: Option<PathBuf>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Test only: deliberately perturb one physics rule to prove the gate.
+    #[arg(long, value_enum, hide = true, default_value = "none")]
+    pub test_perturb: crate::perturb::Perturbation,
+}
+
 /// Arguments of `validate scenes`.
 #[derive(Debug, clap::Args)]
-pub struct ScenesArgs {}
+pub struct ScenesArgs {
+    /// Only the scenes of this suite.
+    #[arg(long, value_enum)]
+    pub suite: Option<Suite>,
+    /// JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
 /// Arguments of `validate bless`.
 #[derive(Debug, clap::Args)]
-pub struct BlessArgs {}
+pub struct BlessArgs {
+    /// Scenes to bless (default: every scene).
+    pub scenes: Vec<String>,
+    /// Golden-data folder (default: golden/ in the crate root).
+    #[arg(long)]
+    pub golden_dir: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+fn with_pool<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T, Error> {
+    match threads {
+        None => Ok(f()),
+        Some(n) => {
+            let n = crate::InvalidParameter::check_in(
+                "--threads",
+                n as f64,
+                1.0,
+                1024.0,
+                "1 ≤ threads ≤ 1024",
+            )? as usize;
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| HarnessError::Io {
+                    path: "thread pool".into(),
+                    message: e.to_string(),
+                })?;
+            Ok(pool.install(f))
+        }
+    }
+}
+
+fn write_file(path: &Path, text: &str) -> Result<(), Error> {
+    if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(d).map_err(|e| HarnessError::io(d, e))?;
+    }
+    std::fs::write(path, text).map_err(|e| HarnessError::io(path, e).into())
+}
+
+/// Run the selected scenes and build the report (library entry of `validate report`).
+///
+/// # Errors
+/// Unknown scene (invalid input); thread-pool failure.
+pub fn build_report(
+    suite: Suite,
+    names: &[String],
+    golden_dir: &Path,
+    threads: Option<usize>,
+    perturbation: crate::perturb::Perturbation,
+) -> Result<Report, Error> {
+    let all = crate::scenes::registry();
+    let selected = crate::scenes::select(&all, suite, names)?;
+    let ctx = SceneContext { perturbation };
+    let t0 = Instant::now();
+    let runs = with_pool(threads, || {
+        runner::run_all(&selected, &ctx, Some(golden_dir), true)
+    })?;
+    let total = t0.elapsed().as_secs_f64();
+    let mut r = Report::new(
+        if names.is_empty() { Some(suite) } else { None },
+        perturbation,
+        runs,
+        total,
+    );
+    if let Some(n) = threads {
+        r.environment.threads = n;
+    }
+    Ok(r)
+}
 
 /// Run `validate report`.
-pub fn run_report(_a: ReportArgs) -> Result<u8, Error> {
-    Err(crate::InvalidParameter::new("report", "", "not yet implemented").into())
+///
+/// # Errors
+/// Bad input (exit 2) or a harness failure (exit 1).
+pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
+    crate::perturb::set(a.test_perturb);
+    let gdir = a.golden_dir.clone().unwrap_or_else(golden::default_dir);
+    let report = build_report(a.suite, &a.scene, &gdir, a.threads, a.test_perturb)?;
+    match &a.out {
+        Some(out) => {
+            let stem = out
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "report".into());
+            let plots_name = format!("{stem}_plots");
+            let plots_dir = out
+                .parent()
+                .map_or_else(|| PathBuf::from(&plots_name), |p| p.join(&plots_name));
+            md::write_plots(&report, &plots_dir)?;
+            write_file(out, &md::render_markdown(&report, Some(&plots_name)))?;
+        }
+        None => print!("{}", md::render_markdown(&report, None)),
+    }
+    if let Some(j) = &a.json {
+        let text =
+            serde_json::to_string_pretty(&report).map_err(|e| HarnessError::io(j, e))? + "\n";
+        write_file(j, &text)?;
+    }
+    let s = report.summary;
+    eprintln!(
+        "[harness] PASS {}/{} · FAIL {} · REGRESSION {} · ERROR {}",
+        s.pass,
+        s.total(),
+        s.fail,
+        s.regression,
+        s.error
+    );
+    Ok(if a.gate && !s.all_pass() { 1 } else { 0 })
 }
+
 /// Run `validate scenes`.
-pub fn run_scenes(_a: ScenesArgs) -> Result<u8, Error> {
-    Err(crate::InvalidParameter::new("scenes", "", "not yet implemented").into())
+///
+/// # Errors
+/// None in practice (serialisation of the listing).
+pub fn run_scenes(a: ScenesArgs) -> Result<u8, Error> {
+    let all = crate::scenes::registry();
+    let infos: Vec<runner::SceneInfo> = all
+        .iter()
+        .filter(|s| a.suite.is_none_or(|x| s.suites().contains(&x)))
+        .map(|s| runner::SceneInfo::of(s.as_ref()))
+        .collect();
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&infos).map_err(|e| HarnessError::Io {
+                path: "stdout".into(),
+                message: e.to_string()
+            })?
+        );
+        return Ok(0);
+    }
+    println!("| scene | suites | expected cost | description |");
+    println!("|---|---|---|---|");
+    for i in &infos {
+        let suites: Vec<&str> = i.suites.iter().map(|s| s.label()).collect();
+        println!(
+            "| {} | {} | {:.1} s | {} |",
+            i.name,
+            suites.join("+"),
+            i.expected_seconds,
+            i.description
+        );
+    }
+    let quick: f64 = infos
+        .iter()
+        .filter(|i| i.suites.contains(&Suite::Quick))
+        .map(|i| i.expected_seconds)
+        .sum();
+    let full: f64 = infos
+        .iter()
+        .filter(|i| i.suites.contains(&Suite::Full))
+        .map(|i| i.expected_seconds)
+        .sum();
+    println!("\nexpected single-core cost: quick {quick:.0} s, full {full:.0} s");
+    Ok(0)
 }
+
 /// Run `validate bless`.
-pub fn run_bless(_a: BlessArgs) -> Result<u8, Error> {
-    Err(crate::InvalidParameter::new("bless", "", "not yet implemented").into())
+///
+/// # Errors
+/// Unknown scene (exit 2); file-system failure (exit 1).
+pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
+    let gdir = a.golden_dir.clone().unwrap_or_else(golden::default_dir);
+    let all = crate::scenes::registry();
+    let names = a.scenes.clone();
+    let selected: Vec<_> = if names.is_empty() {
+        all.iter().map(|s| s.as_ref()).collect()
+    } else {
+        crate::scenes::select(&all, Suite::Full, &names)?
+    };
+    let ctx = SceneContext {
+        perturbation: crate::perturb::Perturbation::None,
+    };
+    crate::perturb::set(crate::perturb::Perturbation::None);
+    let runs = with_pool(a.threads, || runner::run_all(&selected, &ctx, None, true))?;
+    let command = std::iter::once("validate".to_string())
+        .chain(std::env::args().skip(1))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let (commit, rustc, date) = (
+        crate::harness::provenance::commit(),
+        crate::harness::provenance::rustc_version(),
+        crate::harness::provenance::utc_now(),
+    );
+    let mut not_passing = 0;
+    for run in &runs {
+        let bad: Vec<&str> = run
+            .output
+            .checks
+            .iter()
+            .filter(|c| c.outcome != Outcome::Pass)
+            .map(|c| c.name.as_str())
+            .collect();
+        if !bad.is_empty() {
+            not_passing += bad.len();
+            println!(
+                "warning: {}: physics checks not passing at bless time: {}",
+                run.info.name,
+                bad.join("; ")
+            );
+        }
+        if run.output.golden.is_empty() {
+            continue;
+        }
+        let diff = golden::compare(&gdir, &run.info.name, &run.output.golden);
+        for c in &diff {
+            let state = match c.outcome {
+                Outcome::Pass => "unchanged within tolerance".to_string(),
+                Outcome::Error => "new (no previous golden value)".to_string(),
+                _ => format!("CHANGED beyond tolerance ({})", c.rule.label()),
+            };
+            let dev = match c.deviation {
+                Some(crate::harness::Deviation::Sigma(s)) => format!(", {s:.2}σ"),
+                Some(crate::harness::Deviation::Relative(r)) => format!(", {r:.1e} rel"),
+                _ => String::new(),
+            };
+            println!(
+                "{}: {}: {state}{dev}",
+                run.info.name,
+                c.name.trim_start_matches("golden ")
+            );
+        }
+        let prov = Provenance {
+            scene: run.info.name.clone(),
+            parameters: run.info.parameters.clone(),
+            seed: run.info.seed,
+            command: command.clone(),
+            commit: commit.clone(),
+            rustc: rustc.clone(),
+            date: date.clone(),
+        };
+        for f in golden::write(&gdir, &prov, &run.output.golden)? {
+            println!("wrote {}", f.display());
+        }
+    }
+    println!(
+        "blessed {} scenes; {not_passing} physics checks not passing",
+        runs.len()
+    );
+    Ok(0)
 }

@@ -1,17 +1,58 @@
 //! Errors of the harness.
 use crate::InvalidParameter;
 
-/// Why the harness failed.
+/// Why the harness failed (as opposed to a check failing, which is a verdict).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HarnessError {
     /// An input outside its allowed range.
     #[error(transparent)]
     Invalid(#[from] InvalidParameter),
+    /// A scene name that is not in the registry.
+    #[error("unknown scene {name:?}: run `validate scenes` for the list")]
+    UnknownScene {
+        /// The name given.
+        name: String,
+    },
+    /// A file could not be read or written.
+    #[error("i/o error on {path}: {message}")]
+    Io {
+        /// The file involved.
+        path: String,
+        /// The underlying error's message.
+        message: String,
+    },
+    /// A golden file exists but cannot be parsed.
+    #[error("corrupt golden file {path}: {message}")]
+    CorruptGolden {
+        /// The file involved.
+        path: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A plot could not be drawn.
+    #[error("plot {path}: {message}")]
+    Plot {
+        /// The SVG file.
+        path: String,
+        /// The backend's message.
+        message: String,
+    },
 }
 
 impl HarnessError {
     /// True when the error is the caller's input (exit code 2).
     pub fn is_invalid_input(&self) -> bool {
-        matches!(self, HarnessError::Invalid(_))
+        matches!(
+            self,
+            HarnessError::Invalid(_) | HarnessError::UnknownScene { .. }
+        )
+    }
+
+    /// An I/O error on `path`.
+    pub fn io(path: &std::path::Path, e: impl std::fmt::Display) -> Self {
+        HarnessError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        }
     }
 }

@@ -1,4 +1,28 @@
 //! The validation harness: scenes, checks, verdicts, golden data, report.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`scene`] | the [`Scene`] trait (extension point), suites, families, what a scene returns |
+//! | [`check`] | [`Check`]: measured ± error vs reference ± error from a [`Source`], under a [`Rule`], with an [`Outcome`] |
+//! | [`golden`] | golden files with provenance: write (bless only), read, compare |
+//! | [`runner`] | parallel, order-preserving execution with timing and golden comparison |
+//! | [`report`] | markdown verdict, JSON, volatile-part stripping |
+//! | [`plot`] | SVG plots (plotters) |
+//! | [`provenance`] | commit, rustc, CPU, date |
+pub mod check;
 mod error;
+pub mod golden;
+pub mod plot;
+pub mod provenance;
+pub mod report;
+pub mod runner;
+pub mod scene;
 
+pub use check::{Check, Deviation, Measured, Outcome, Reference, Rule, Source, Value};
 pub use error::HarnessError;
+pub use report::Report;
+pub use runner::{SceneInfo, SceneRun};
+pub use scene::{
+    Column, Family, GoldenItem, GoldenRule, Plot, Scene, SceneContext, SceneOutput, Series, Suite,
+    WorkPoint,
+};

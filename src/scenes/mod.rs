@@ -1,1 +1,83 @@
-//! The registry of named validation scenes (placeholder).
+//! The registry of named validation scenes, one file per scene family.
+//!
+//! | file | scenes |
+//! |---|---|
+//! | `ref_eos.rs` | hard-disk EOS references cross-checked (no engine) |
+//!
+//! The registry is sorted by name; that order is the report's order.
+use crate::harness::{HarnessError, Scene, Suite};
+
+mod ref_eos;
+
+/// Every scene, sorted by name.
+pub fn registry() -> Vec<Box<dyn Scene>> {
+    let mut v: Vec<Box<dyn Scene>> = Vec::new();
+    v.extend(ref_eos::scenes());
+    v.sort_by(|a, b| a.name().cmp(b.name()));
+    v
+}
+
+/// The scenes selected by explicit names (in registry order, duplicates
+/// dropped) or, when `names` is empty, by suite.
+///
+/// # Errors
+/// [`HarnessError::UnknownScene`] for a name not in the registry.
+pub fn select<'a>(
+    all: &'a [Box<dyn Scene>],
+    suite: Suite,
+    names: &[String],
+) -> Result<Vec<&'a dyn Scene>, HarnessError> {
+    for n in names {
+        if !all.iter().any(|s| s.name() == n) {
+            return Err(HarnessError::UnknownScene { name: n.clone() });
+        }
+    }
+    Ok(all
+        .iter()
+        .filter(|s| {
+            if names.is_empty() {
+                s.suites().contains(&suite)
+            } else {
+                names.iter().any(|n| n == s.name())
+            }
+        })
+        .map(|s| s.as_ref())
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_sorted_and_file_safe() {
+        let r = registry();
+        for w in r.windows(2) {
+            assert!(
+                w[0].name() < w[1].name(),
+                "{} !< {}",
+                w[0].name(),
+                w[1].name()
+            );
+        }
+        for s in &r {
+            assert!(
+                s.name()
+                    .chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_'),
+                "{}",
+                s.name()
+            );
+            assert!(!s.suites().is_empty());
+        }
+    }
+
+    #[test]
+    fn unknown_scene_is_invalid_input() {
+        let r = registry();
+        let e = select(&r, Suite::Quick, &["no_such_scene".into()])
+            .err()
+            .unwrap();
+        assert!(e.is_invalid_input());
+    }
+}

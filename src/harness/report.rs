@@ -1,0 +1,386 @@
+//! The markdown verdict (and its JSON twin).
+//!
+//! Byte stability: for the same inputs the markdown is identical apart from
+//! the volatile parts, which are marked so that [`strip_volatile`] removes
+//! them: every wall-clock time is written inside `<sub>…</sub>` (the last
+//! column of the checks table, the total, the error-against-run-time
+//! tables), and the environment section follows the line
+//! [`VOLATILE_MARKER`]. Floats use fixed formats; scenes and checks are in
+//! registry order.
+use super::HarnessError;
+use super::check::{Check, Deviation, Measured, Outcome};
+use super::plot;
+use super::provenance::Environment;
+use super::runner::SceneRun;
+use super::scene::{Family, Plot, Series, Suite};
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The line after which everything is environment (volatile).
+pub const VOLATILE_MARKER: &str = "<!-- volatile: environment below -->";
+
+/// Counts of each outcome.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Checks passed.
+    pub pass: usize,
+    /// Checks failed.
+    pub fail: usize,
+    /// Checks regressed from golden.
+    pub regression: usize,
+    /// Checks that could not be computed.
+    pub error: usize,
+}
+
+impl Summary {
+    /// Total number of checks.
+    pub fn total(&self) -> usize {
+        self.pass + self.fail + self.regression + self.error
+    }
+    /// True when every check passed (and there is at least one).
+    pub fn all_pass(&self) -> bool {
+        self.total() > 0 && self.pass == self.total()
+    }
+}
+
+/// A full report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    /// The suite run, if selected by suite.
+    pub suite: Option<Suite>,
+    /// The active perturbation ("none" normally).
+    pub perturbation: String,
+    /// Scene results in registry order.
+    pub scenes: Vec<SceneRun>,
+    /// Outcome counts.
+    pub summary: Summary,
+    /// Total wall-clock seconds.
+    pub total_seconds: f64,
+    /// Machine.
+    pub environment: Environment,
+}
+
+impl Report {
+    /// Assemble from scene results.
+    pub fn new(
+        suite: Option<Suite>,
+        perturbation: crate::perturb::Perturbation,
+        scenes: Vec<SceneRun>,
+        total_seconds: f64,
+    ) -> Self {
+        let mut s = Summary::default();
+        for c in scenes.iter().flat_map(|r| &r.output.checks) {
+            match c.outcome {
+                Outcome::Pass => s.pass += 1,
+                Outcome::Fail => s.fail += 1,
+                Outcome::Regression => s.regression += 1,
+                Outcome::Error => s.error += 1,
+            }
+        }
+        Self {
+            suite,
+            perturbation: perturbation_label(perturbation).into(),
+            scenes,
+            summary: s,
+            total_seconds,
+            environment: Environment::capture(),
+        }
+    }
+}
+
+/// Name of a perturbation as given on the command line.
+pub fn perturbation_label(p: crate::perturb::Perturbation) -> &'static str {
+    use crate::perturb::Perturbation as P;
+    match p {
+        P::None => "none",
+        P::ConstitutiveG => "constitutive-g",
+        P::Restitution => "restitution",
+    }
+}
+
+/// A wall-clock time, marked volatile.
+pub fn fmt_secs(s: f64) -> String {
+    format!("<sub>{s:.3} s</sub>")
+}
+
+/// A float in a fixed format: `{:.6}` for 0.01 ≤ |x| < 1e4, else `{:.4e}`.
+pub fn fmt_num(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if !x.is_finite() {
+        format!("{x}")
+    } else if (0.01..1e4).contains(&x.abs()) {
+        format!("{x:.6}")
+    } else {
+        format!("{x:.4e}")
+    }
+}
+
+fn fmt_val(v: f64, e: f64) -> String {
+    if e > 0.0 {
+        format!("{} ± {:.2e}", fmt_num(v), e)
+    } else {
+        fmt_num(v)
+    }
+}
+
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|").replace('\n', " ")
+}
+
+fn measured_cell(c: &Check) -> String {
+    match &c.measured {
+        None => "—".into(),
+        Some(Measured::Number(v)) => fmt_val(v.value, v.error),
+        Some(Measured::Text(t)) => format!("`{t}`"),
+    }
+}
+
+fn reference_cell(c: &Check) -> String {
+    let Some(r) = &c.reference else {
+        return "—".into();
+    };
+    let v = match &c.reference_text {
+        Some(t) => format!("`{t}`"),
+        None => fmt_val(r.value.value, r.value.error),
+    };
+    format!("{v} ({})", r.source.label())
+}
+
+fn deviation_cell(c: &Check) -> String {
+    match c.deviation {
+        None => "—".into(),
+        Some(Deviation::Sigma(s)) => format!("{s:.2}σ"),
+        Some(Deviation::Relative(r)) => format!("{r:.1e} rel"),
+        Some(Deviation::Margin(m)) => format!("margin {m:+.3e}"),
+        Some(Deviation::Absolute(a)) => format!("{a:.1e} abs"),
+        Some(Deviation::PValue(p)) => format!("p = {p:.4}"),
+    }
+}
+
+fn plot_file(scene: &str, plot: &str) -> String {
+    format!("{scene}__{plot}.svg")
+}
+
+/// Render the markdown; plots are linked under `plots_rel` (a path relative
+/// to the markdown file), or not linked when None.
+pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
+    let mut m = String::new();
+    let s = r.summary;
+    let verdict = if s.all_pass() { "PASS" } else { "NOT PASSING" };
+    let _ = writeln!(m, "# Validation report\n");
+    let _ = writeln!(
+        m,
+        "**{verdict}: PASS {}/{} · FAIL {} · REGRESSION {} · ERROR {}** · total run time {}\n",
+        s.pass,
+        s.total(),
+        s.fail,
+        s.regression,
+        s.error,
+        fmt_secs(r.total_seconds)
+    );
+    let suite = r.suite.map_or("selected scenes".to_string(), |x| {
+        format!("suite `{}`", x.label())
+    });
+    let _ = writeln!(m, "{suite}, {} scenes.", r.scenes.len());
+    if r.perturbation != "none" {
+        let _ = writeln!(
+            m,
+            "\n> **TEST PERTURBATION ACTIVE: `{}`.** Physics has been deliberately altered to prove the gate; these results are not valid.",
+            r.perturbation
+        );
+    }
+    let _ = writeln!(m, "\n## Checks\n");
+    let _ = writeln!(
+        m,
+        "Run times (last column, `<sub>`) are wall-clock and not byte-stable; everything else is.\n"
+    );
+    let _ = writeln!(
+        m,
+        "| scene | check | measured ± error | reference ± error (source) | tolerance rule | deviation | verdict | run time |"
+    );
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|");
+    for run in &r.scenes {
+        for c in &run.output.checks {
+            let _ = writeln!(
+                m,
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                run.info.name,
+                cell(&c.name),
+                cell(&measured_cell(c)),
+                cell(&reference_cell(c)),
+                cell(&c.rule.label()),
+                cell(&deviation_cell(c)),
+                if c.outcome == Outcome::Pass {
+                    "PASS".to_string()
+                } else {
+                    format!("**{}**", c.outcome.label())
+                },
+                fmt_secs(c.seconds)
+            );
+        }
+    }
+    let _ = writeln!(m, "\n## Scenes\n");
+    for run in &r.scenes {
+        let i = &run.info;
+        let _ = writeln!(m, "### {}\n", i.name);
+        let _ = writeln!(m, "{}\n", i.description);
+        let suites: Vec<&str> = i.suites.iter().map(|s| s.label()).collect();
+        let _ = writeln!(
+            m,
+            "Family `{}`, suites {}, seed {}, run time {}.\n",
+            i.family.label(),
+            suites.join("+"),
+            i.seed.map_or("none".into(), |x| x.to_string()),
+            fmt_secs(run.seconds)
+        );
+        let _ = writeln!(m, "Parameters: `{}`\n", i.parameters);
+        for c in &run.output.checks {
+            if let Some(msg) = &c.message {
+                let _ = writeln!(
+                    m,
+                    "- *{}* ({}): {}",
+                    c.name,
+                    c.outcome.label(),
+                    msg.replace('\n', " ")
+                );
+            }
+        }
+        for n in &run.output.notes {
+            let _ = writeln!(m, "- {n}");
+        }
+        if run.output.checks.iter().any(|c| c.message.is_some()) || !run.output.notes.is_empty() {
+            let _ = writeln!(m);
+        }
+        if let Some(rel) = plots_rel {
+            for p in &run.output.plots {
+                let _ = writeln!(m, "![{}]({rel}/{})\n", p.title, plot_file(&i.name, &p.name));
+            }
+        }
+        if !run.output.work.is_empty() {
+            let _ = writeln!(m, "Error against run time:\n");
+            let _ = writeln!(m, "| output | knob | error | run time |");
+            let _ = writeln!(m, "|---|---|---|---|");
+            for w in &run.output.work {
+                let _ = writeln!(
+                    m,
+                    "| {} | {} | {:.3e} | {} |",
+                    cell(&w.series),
+                    cell(&w.knob),
+                    w.error,
+                    fmt_secs(w.seconds)
+                );
+            }
+            let _ = writeln!(m);
+        }
+    }
+    let families = families_with_work(r);
+    if !families.is_empty() {
+        let _ = writeln!(m, "## Error against run time\n");
+        let _ = writeln!(
+            m,
+            "One plot per family (log₁₀ error against log₁₀ wall-clock seconds; the plots are not byte-stable).\n"
+        );
+        if let Some(rel) = plots_rel {
+            for f in families {
+                let _ = writeln!(m, "![{}]({rel}/work_{}.svg)\n", f.label(), f.label());
+            }
+        }
+    }
+    let _ = writeln!(m, "{VOLATILE_MARKER}");
+    let e = &r.environment;
+    let _ = writeln!(m, "## Environment\n");
+    let _ = writeln!(m, "- commit: `{}`", e.commit);
+    let _ = writeln!(m, "- rustc: `{}`", e.rustc);
+    let _ = writeln!(m, "- CPU: {}", e.cpu);
+    let _ = writeln!(m, "- threads: {}", e.threads);
+    let _ = writeln!(m, "- build profile: {}", e.profile);
+    m
+}
+
+fn families_with_work(r: &Report) -> Vec<Family> {
+    let mut f: Vec<Family> = r
+        .scenes
+        .iter()
+        .filter(|s| !s.output.work.is_empty())
+        .map(|s| s.info.family)
+        .collect();
+    f.sort();
+    f.dedup();
+    f
+}
+
+/// Remove the volatile parts of a rendered report: every `<sub>…</sub>`
+/// span becomes `<sub>-</sub>` and everything from [`VOLATILE_MARKER`] on
+/// is dropped. Two runs on the same inputs give identical stripped text.
+pub fn strip_volatile(md: &str) -> String {
+    let body = md.split(VOLATILE_MARKER).next().unwrap_or(md);
+    let mut out = String::with_capacity(body.len());
+    let mut rest = body;
+    while let Some(i) = rest.find("<sub>") {
+        out += &rest[..i];
+        match rest[i..].find("</sub>") {
+            Some(j) => {
+                out += "<sub>-</sub>";
+                rest = &rest[i + j + "</sub>".len()..];
+            }
+            None => {
+                out += &rest[i..];
+                rest = "";
+            }
+        }
+    }
+    out += rest;
+    out
+}
+
+/// Write every plot of the report (scene plots and one error-against-run-time
+/// plot per family) into `dir`. Returns the files written, sorted.
+///
+/// # Errors
+/// `Io`/`Plot` on failure.
+pub fn write_plots(r: &Report, dir: &Path) -> Result<Vec<PathBuf>, HarnessError> {
+    std::fs::create_dir_all(dir).map_err(|e| HarnessError::io(dir, e))?;
+    let mut files = Vec::new();
+    for run in &r.scenes {
+        for p in &run.output.plots {
+            let path = dir.join(plot_file(&run.info.name, &p.name));
+            plot::write_svg(p, &path)?;
+            files.push(path);
+        }
+    }
+    for f in families_with_work(r) {
+        let mut series: Vec<Series> = Vec::new();
+        for run in r.scenes.iter().filter(|s| s.info.family == f) {
+            let mut names: Vec<&str> = run.output.work.iter().map(|w| w.series.as_str()).collect();
+            names.dedup();
+            names.sort();
+            names.dedup();
+            for n in names {
+                let pts: Vec<_> = run.output.work.iter().filter(|w| w.series == n).collect();
+                series.push(Series {
+                    label: format!("{}: {n}", run.info.name),
+                    x: pts.iter().map(|w| w.seconds).collect(),
+                    y: pts.iter().map(|w| w.error).collect(),
+                    err: None,
+                    points: true,
+                });
+            }
+        }
+        let p = Plot {
+            name: format!("work_{}", f.label()),
+            title: format!("error against run time: {}", f.label()),
+            x_label: "run time [s]".into(),
+            y_label: "error".into(),
+            log_x: true,
+            log_y: true,
+            series,
+        };
+        let path = dir.join(format!("work_{}.svg", f.label()));
+        plot::write_svg(&p, &path)?;
+        files.push(path);
+    }
+    files.sort();
+    Ok(files)
+}

@@ -1,0 +1,198 @@
+//! The [`Scene`] trait (the harness's extension point) and what a scene returns.
+use super::check::Check;
+use serde::{Deserialize, Serialize};
+
+/// A suite of scenes.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize, clap::ValueEnum,
+)]
+pub enum Suite {
+    /// Under 3 minutes on 2 cores; what CI gates on.
+    Quick,
+    /// Everything, including long MD runs; under 60 minutes on 2 cores.
+    Full,
+}
+
+impl Suite {
+    /// Lower-case name.
+    pub fn label(self) -> &'static str {
+        match self {
+            Suite::Quick => "quick",
+            Suite::Full => "full",
+        }
+    }
+}
+
+/// The family of a scene: groups its error-against-run-time plot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum Family {
+    /// Literature references cross-checked against each other.
+    Reference,
+    /// Deterministic hydrostatic solvers.
+    Hydro,
+    /// Event-driven MD.
+    Md,
+}
+
+impl Family {
+    /// Lower-case name.
+    pub fn label(self) -> &'static str {
+        match self {
+            Family::Reference => "reference",
+            Family::Hydro => "hydro",
+            Family::Md => "md",
+        }
+    }
+}
+
+/// What a running scene may read. Scenes get no shared mutable state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SceneContext {
+    /// The active test perturbation (normally `None`).
+    pub perturbation: crate::perturb::Perturbation,
+}
+
+/// A named, documented validation case.
+///
+/// `run` computes only what the scene needs (a hydrostatics scene starts no
+/// MD; an MD scene asks only for its observables) and must be a pure
+/// function of the scene's parameters and seed: the harness runs scenes in
+/// parallel and every result must be identical whatever the thread count.
+pub trait Scene: Send + Sync {
+    /// Unique name (registry key, golden file stem): `[a-z0-9_]+`.
+    fn name(&self) -> &'static str;
+    /// One-line description.
+    fn description(&self) -> &'static str;
+    /// The suites the scene belongs to.
+    fn suites(&self) -> &'static [Suite];
+    /// Expected cost on one core of this machine, in seconds (release build).
+    fn expected_seconds(&self) -> f64;
+    /// The family (for the error-against-run-time plots).
+    fn family(&self) -> Family;
+    /// The seed of a stochastic scene (None if deterministic).
+    fn seed(&self) -> Option<u64> {
+        None
+    }
+    /// The parameters, for provenance (golden files, report).
+    fn parameters(&self) -> serde_json::Value;
+    /// Compute and compare.
+    fn run(&self, ctx: &SceneContext) -> SceneOutput;
+}
+
+/// One curve of a plot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// Abscissae.
+    pub x: Vec<f64>,
+    /// Ordinates.
+    pub y: Vec<f64>,
+    /// Standard errors of `y` (error bars), if any.
+    pub err: Option<Vec<f64>>,
+    /// Draw as points (true) or a line (false).
+    pub points: bool,
+}
+
+/// A plot of a scene, written as SVG beside the report.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plot {
+    /// File-name part and identifier, `[a-z0-9_]+`.
+    pub name: String,
+    /// Caption.
+    pub title: String,
+    /// Axis labels.
+    pub x_label: String,
+    /// Axis labels.
+    pub y_label: String,
+    /// Logarithmic axes.
+    pub log_x: bool,
+    /// Logarithmic axes.
+    pub log_y: bool,
+    /// The curves.
+    pub series: Vec<Series>,
+}
+
+/// How a golden quantity is compared on the next run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum GoldenRule {
+    /// Deterministic solver output at `rtol`: within `tol::solver_rel(rtol)` relative.
+    Deterministic {
+        /// Solver tolerance.
+        rtol: f64,
+    },
+    /// MD statistic: within `tol::SIGMA_REGRESSION` combined standard errors.
+    Statistical,
+    /// Stored for information (e.g. run times); never compared.
+    RecordOnly,
+}
+
+/// A table column kept in golden data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Column {
+    /// Header.
+    pub name: String,
+    /// Values, one per row.
+    pub values: Vec<f64>,
+    /// Comparison rule.
+    pub rule: GoldenRule,
+    /// For `Statistical`: the index of the column holding the standard errors.
+    pub error_column: Option<usize>,
+}
+
+/// A quantity a scene produces and golden data pins.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum GoldenItem {
+    /// A scalar, stored in `golden/<scene>.json`.
+    Scalar {
+        /// Key.
+        name: String,
+        /// Value ± standard error.
+        value: super::check::Value,
+        /// Comparison rule.
+        rule: GoldenRule,
+    },
+    /// A text compared exactly (event hash), stored in `golden/<scene>.json`.
+    Text {
+        /// Key.
+        name: String,
+        /// The text.
+        value: String,
+    },
+    /// A table (curve/profile), stored in `golden/<scene>__<name>.csv`, or
+    /// `golden/<scene>.csv` when `name` is empty.
+    Table {
+        /// File-name part.
+        name: String,
+        /// The columns (equal lengths).
+        columns: Vec<Column>,
+    },
+}
+
+/// One point of an error-against-run-time study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WorkPoint {
+    /// Which output (e.g. "pressure", "f(z_Ω)").
+    pub series: String,
+    /// The knob (e.g. "rtol=1e-6", "1/4 of run").
+    pub knob: String,
+    /// The error (vs a tight reference, or the standard error).
+    pub error: f64,
+    /// Wall-clock seconds to reach it.
+    pub seconds: f64,
+}
+
+/// What a scene returns.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SceneOutput {
+    /// The checks, in a fixed order.
+    pub checks: Vec<Check>,
+    /// Plots.
+    pub plots: Vec<Plot>,
+    /// Quantities pinned by golden data.
+    pub golden: Vec<GoldenItem>,
+    /// Error against run time.
+    pub work: Vec<WorkPoint>,
+    /// Notes shown in the scene's section (deterministic text only).
+    pub notes: Vec<String>,
+}
