@@ -1,1 +1,744 @@
-//! MD observables (placeholder).
+//! MD observables: opt-in [`Observer`]s fed by the engine's samples, each
+//! producing its own serialisable result with block-averaged errors.
+//!
+//! | name (`--observe`) | module | result |
+//! |---|---|---|
+//! | `energy` | [`energy`] | kinetic-energy and collisions-per-particle series, ⟨E⟩ ± error |
+//! | `profile` | [`profile`] | radial density n(r)/n_c per bin |
+//! | `temperature` | [`temperature`] | T(r) per bin, global T, equipartition, velocity subsample |
+//! | `pressure` | [`pressure`] | collisional-virial pressure (box or per bin), wall momentum fluxes, βP/n |
+//! | `spectrum` | [`spectrum`] | ⟨A_k²⟩/a_0² for k = 1..K |
+//! | `p1` | [`p1`] | histogram P_1 of A_1²/a_0², its maximum and width |
+//! | `com` | [`com`] | centre-of-mass trajectory |
+//! | `snapshots` | [`snapshots`] | extended-XYZ frames in a file |
+//!
+//! A run computes only the observables it is asked for ([`RunPlan::observe`]).
+//! Every averaged number is a [`Scalar`] (mean, standard error, effective
+//! sample count, integrated autocorrelation time, reliability flag) from
+//! [`crate::stats`]. A run that leaves fewer than 2 samples is an error,
+//! never a number without an error bar.
+//!
+//! # Radial bins
+//! All radial observables share one grid ([`RadialBins`]): `bins` equal
+//! bins in r spanning the centre-accessible region
+//! R_int + ½ ≤ r ≤ R_ext − ½ (d = 1). `r` fields are bin centres in disk
+//! diameters (origin at the annulus centre); `r_scaled` fields are the same
+//! centres in units of R_int (the hydrostatic coordinate, 1 ≤ r ≤ Ω); the
+//! hydrostatic comparison must remember that centres cannot reach the walls.
+//! The engine's per-bin virial uses the same grid (contact points lie
+//! between two centres, hence inside it).
+use crate::InvalidParameter;
+use crate::md::config::RadialGrid;
+use crate::md::sample::{Observer, SampleView};
+use crate::md::{Domain, MdConfig, MdError};
+use crate::stats::{Estimate, StatsError};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
+
+pub mod com;
+pub mod energy;
+pub mod p1;
+pub mod pressure;
+pub mod profile;
+pub mod snapshots;
+pub mod spectrum;
+pub mod temperature;
+
+/// Close-packing density n_c = 2/√3 (d = 1).
+pub const N_C: f64 = crate::md::config::N_CLOSE_PACKING;
+
+/// Why a run with observables failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// An input outside its allowed range (exit code 2).
+    #[error(transparent)]
+    Invalid(#[from] InvalidParameter),
+    /// The engine failed.
+    #[error(transparent)]
+    Md(#[from] MdError),
+    /// An observable cannot be estimated (e.g. fewer than 2 samples).
+    #[error(
+        "observable {observable}: {source}; run longer or sample more often (--cpp, --sample-every-cpp)"
+    )]
+    Statistics {
+        /// The observable's name.
+        observable: &'static str,
+        /// The underlying statistics error.
+        #[source]
+        source: StatsError,
+    },
+    /// The engine did not deliver what an observer needs (a bug, not input).
+    #[error("engine-observer contract violated: {0}")]
+    Contract(String),
+    /// Writing an output file failed.
+    #[error("i/o error on {path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl RunError {
+    /// True for bad input (exit code 2): an invalid parameter, or an engine
+    /// error that is the caller's input.
+    pub fn is_invalid_input(&self) -> bool {
+        match self {
+            RunError::Invalid(_) => true,
+            RunError::Md(e) => e.is_invalid_input(),
+            _ => false,
+        }
+    }
+}
+
+/// Attach an observable name to a statistics error.
+pub(crate) fn stat<T>(observable: &'static str, r: Result<T, StatsError>) -> Result<T, RunError> {
+    r.map_err(|source| RunError::Statistics { observable, source })
+}
+
+/// The observables, by their `--observe` names. Closed set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObservableKind {
+    /// `energy`.
+    Energy,
+    /// `profile`.
+    Profile,
+    /// `temperature`.
+    Temperature,
+    /// `pressure`.
+    Pressure,
+    /// `spectrum`.
+    Spectrum,
+    /// `p1`.
+    P1,
+    /// `com`.
+    Com,
+    /// `snapshots`.
+    Snapshots,
+}
+
+impl ObservableKind {
+    /// All kinds, in output order.
+    pub const ALL: [ObservableKind; 8] = [
+        ObservableKind::Energy,
+        ObservableKind::Profile,
+        ObservableKind::Temperature,
+        ObservableKind::Pressure,
+        ObservableKind::Spectrum,
+        ObservableKind::P1,
+        ObservableKind::Com,
+        ObservableKind::Snapshots,
+    ];
+
+    /// The `--observe` name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ObservableKind::Energy => "energy",
+            ObservableKind::Profile => "profile",
+            ObservableKind::Temperature => "temperature",
+            ObservableKind::Pressure => "pressure",
+            ObservableKind::Spectrum => "spectrum",
+            ObservableKind::P1 => "p1",
+            ObservableKind::Com => "com",
+            ObservableKind::Snapshots => "snapshots",
+        }
+    }
+
+    /// Parse a comma-separated list (`energy,profile`); empty items are
+    /// ignored, duplicates merged.
+    ///
+    /// # Errors
+    /// [`InvalidParameter`] `--observe` for an unknown name.
+    pub fn parse_list(list: &str) -> Result<BTreeSet<ObservableKind>, InvalidParameter> {
+        let mut out = BTreeSet::new();
+        for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            match Self::ALL.iter().find(|k| k.name() == item) {
+                Some(k) => {
+                    out.insert(*k);
+                }
+                None => {
+                    return Err(InvalidParameter::new(
+                        "--observe",
+                        item,
+                        "comma-separated names from energy, profile, temperature, pressure, spectrum, p1, com, snapshots",
+                    ));
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// Whether this observable needs an annulus (angles or radii about a
+    /// fixed centre are meaningless in a periodic box).
+    pub fn needs_annulus(self) -> bool {
+        matches!(
+            self,
+            ObservableKind::Profile
+                | ObservableKind::Spectrum
+                | ObservableKind::P1
+                | ObservableKind::Com
+        )
+    }
+}
+
+/// An averaged number: `{"value": x, "error": e, ...}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scalar {
+    /// The mean.
+    pub value: f64,
+    /// Its block-averaged standard error.
+    pub error: f64,
+    /// Effective number of independent samples.
+    pub n_eff: f64,
+    /// Integrated autocorrelation time, in samples.
+    pub tau_int: f64,
+    /// False when the blocking found no plateau with ≥ 16 blocks.
+    pub reliable: bool,
+}
+
+impl Scalar {
+    /// From a statistics estimate.
+    pub fn from_estimate(e: &Estimate) -> Self {
+        Self {
+            value: e.mean,
+            error: e.error,
+            n_eff: e.n_eff,
+            tau_int: e.tau_int,
+            reliable: e.reliable,
+        }
+    }
+
+    /// `scale · estimate` (value and error scaled; counts unchanged).
+    pub fn scaled(e: &Estimate, scale: f64) -> Self {
+        Self {
+            value: e.mean * scale,
+            error: e.error * scale.abs(),
+            ..Self::from_estimate(e)
+        }
+    }
+
+    /// Block average of a series.
+    ///
+    /// # Errors
+    /// [`RunError::Statistics`] for fewer than 2 samples.
+    pub fn of_series(observable: &'static str, x: &[f64]) -> Result<Self, RunError> {
+        Ok(Self::from_estimate(&stat(
+            observable,
+            crate::stats::block_average(x),
+        )?))
+    }
+}
+
+/// A radial profile: `{"r": [...], "value": [...], "error": [...]}` plus
+/// `r_scaled` (= r / R_int), `r_edges` (bin edges in d) and `reliable`.
+/// `value`/`error` are `null` in bins that no disk ever visited when the
+/// quantity is a per-disk average (temperature, reduced pressure).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RadialProfile {
+    /// Bin centres in disk diameters.
+    pub r: Vec<f64>,
+    /// Bin centres in units of R_int (the hydrostatic coordinate).
+    pub r_scaled: Vec<f64>,
+    /// Bin edges in disk diameters (`r.len() + 1` values).
+    pub r_edges: Vec<f64>,
+    /// Mean per bin.
+    pub value: Vec<Option<f64>>,
+    /// Standard error per bin.
+    pub error: Vec<Option<f64>>,
+    /// Per-bin reliability flag of the error.
+    pub reliable: Vec<bool>,
+}
+
+impl RadialProfile {
+    /// Assemble from per-bin estimates (`None` for an undefined bin).
+    pub fn from_estimates(bins: &RadialBins, est: &[Option<Estimate>], scale: f64) -> Self {
+        Self {
+            r: bins.centres(),
+            r_scaled: bins.centres().iter().map(|r| r / bins.r_int).collect(),
+            r_edges: bins.grid.edges(),
+            value: est
+                .iter()
+                .map(|e| e.as_ref().map(|e| e.mean * scale))
+                .collect(),
+            error: est
+                .iter()
+                .map(|e| e.as_ref().map(|e| e.error * scale.abs()))
+                .collect(),
+            reliable: est
+                .iter()
+                .map(|e| e.as_ref().is_some_and(|e| e.reliable))
+                .collect(),
+        }
+    }
+}
+
+/// The geometry an observer needs, from the engine's [`Domain`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Region {
+    /// Annulus R_int ≤ r ≤ R_ext about the origin.
+    Annulus {
+        /// Inner wall radius.
+        r_int: f64,
+        /// Outer wall radius.
+        r_ext: f64,
+    },
+    /// Periodic square box [0, L)².
+    PeriodicBox {
+        /// Side L.
+        side: f64,
+    },
+}
+
+impl Region {
+    /// From the engine's domain.
+    pub fn of(domain: &Domain) -> Self {
+        match *domain {
+            Domain::Annulus { r_int, omega, .. } => Region::Annulus {
+                r_int,
+                r_ext: r_int * omega,
+            },
+            Domain::PeriodicBox { side } => Region::PeriodicBox { side },
+        }
+    }
+}
+
+/// Equal-width radial bins over the centre-accessible region
+/// R_int + ½ ≤ r ≤ R_ext − ½ (see the module doc).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RadialBins {
+    /// The grid (shared with the engine's per-bin virial).
+    pub grid: RadialGrid,
+    /// Inner wall radius R_int (for `r_scaled`).
+    pub r_int: f64,
+}
+
+/// Centres that fall outside the accessible region by less than this
+/// (round-off of a disk touching a wall) are counted in the edge bin.
+const EDGE_SLACK: f64 = 1e-9;
+
+impl RadialBins {
+    /// `bins` bins for walls at `r_int`, `r_ext`.
+    ///
+    /// # Errors
+    /// [`InvalidParameter`] `--bins` if `bins` is 0, or the walls leave no
+    /// accessible region.
+    pub fn new(r_int: f64, r_ext: f64, bins: usize) -> Result<Self, InvalidParameter> {
+        if bins == 0 || bins > 100_000 {
+            return Err(InvalidParameter::new("--bins", bins, "1 ≤ bins ≤ 100000"));
+        }
+        let (lo, hi) = (r_int + 0.5, r_ext - 0.5);
+        if !(lo.is_finite() && hi.is_finite() && hi > lo) {
+            return Err(InvalidParameter::new(
+                "--omega",
+                r_ext / r_int,
+                "walls at least one diameter apart",
+            ));
+        }
+        Ok(Self {
+            grid: RadialGrid {
+                r_lo: lo,
+                r_hi: hi,
+                bins,
+            },
+            r_int,
+        })
+    }
+
+    /// Number of bins.
+    pub fn len(&self) -> usize {
+        self.grid.bins
+    }
+
+    /// Always false (a grid has at least one bin).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Bin centres (arithmetic midpoints) in d.
+    pub fn centres(&self) -> Vec<f64> {
+        self.grid
+            .edges()
+            .windows(2)
+            .map(|w| 0.5 * (w[0] + w[1]))
+            .collect()
+    }
+
+    /// Bin areas π (r_{k+1}² − r_k²).
+    pub fn areas(&self) -> Vec<f64> {
+        self.grid
+            .edges()
+            .windows(2)
+            .map(|w| std::f64::consts::PI * (w[1] * w[1] - w[0] * w[0]))
+            .collect()
+    }
+
+    /// Bin of radius `r`; the upper edge belongs to the last bin and
+    /// centres within [`EDGE_SLACK`] outside go to the edge bins. `None`
+    /// for a centre truly outside (an engine bug the observer reports).
+    pub fn bin_of(&self, r: f64) -> Option<usize> {
+        let g = &self.grid;
+        if r >= g.r_lo - EDGE_SLACK && r < g.r_lo {
+            return Some(0);
+        }
+        if r >= g.r_hi && r <= g.r_hi + EDGE_SLACK {
+            return Some(g.bins - 1);
+        }
+        g.bin_of(r)
+    }
+}
+
+/// A sample view's per-sample increments, shared by observers that need
+/// differences of the cumulative accumulators.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Previous {
+    /// Time of the previous sample.
+    pub time: f64,
+    /// Accumulators at the previous sample.
+    pub acc: crate::md::sample::Accumulators,
+}
+
+/// What a run should do and observe (everything but the engine config).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunPlan {
+    /// Warm-up length in collisions per particle (no samples before it).
+    pub warmup_cpp: f64,
+    /// Measured length after the warm-up, in collisions per particle.
+    pub cpp: f64,
+    /// Sampling interval in collisions per particle (paper: 150).
+    pub sample_every_cpp: f64,
+    /// Observables to compute.
+    pub observe: BTreeSet<ObservableKind>,
+    /// Number of radial bins (profile, temperature, pressure).
+    pub bins: usize,
+    /// Largest azimuthal mode K of the spectrum.
+    pub kmax: usize,
+    /// Bin width of the P_1 histogram in A_1²/a_0².
+    pub p1_bin_width: f64,
+    /// File for the extended-XYZ frames (needed by `snapshots`).
+    pub snapshots: Option<std::path::PathBuf>,
+    /// Write a frame every this many samples (≥ 1).
+    pub snapshot_every: usize,
+    /// Bound on the number of stored velocity components for the KS test.
+    pub max_velocity_samples: usize,
+}
+
+impl Default for RunPlan {
+    /// Warm-up 1000 cpp, 3000 cpp measured, a sample every 150 cpp (paper),
+    /// observe energy only, 20 bins, K = 5, P_1 bin width 0.02, a snapshot
+    /// every sample, at most 20 000 velocity samples.
+    fn default() -> Self {
+        Self {
+            warmup_cpp: 1000.0,
+            cpp: 3000.0,
+            sample_every_cpp: 150.0,
+            observe: [ObservableKind::Energy].into_iter().collect(),
+            bins: 20,
+            kmax: 5,
+            p1_bin_width: 0.02,
+            snapshots: None,
+            snapshot_every: 1,
+            max_velocity_samples: 20_000,
+        }
+    }
+}
+
+impl RunPlan {
+    /// Check the plan against the domain.
+    ///
+    /// # Errors
+    /// [`InvalidParameter`] naming the flag: `--warmup-cpp` < 0, `--cpp` ≤ 0,
+    /// `--sample-every-cpp` ≤ 0 or > `--cpp`, `--bins`, `--kmax` outside
+    /// 1..=1000, `--p1-bin-width` outside (0, 4], `--snapshot-every` 0,
+    /// `snapshots` without a file, or an annulus-only observable in the box.
+    pub fn validate(&self, domain: &Domain) -> Result<(), InvalidParameter> {
+        if !(self.warmup_cpp.is_finite() && self.warmup_cpp >= 0.0) {
+            return Err(InvalidParameter::new(
+                "--warmup-cpp",
+                self.warmup_cpp,
+                "≥ 0 (finite)",
+            ));
+        }
+        InvalidParameter::check_gt("--cpp", self.cpp, 0.0, "> 0 (finite)")?;
+        if !(self.sample_every_cpp.is_finite()
+            && self.sample_every_cpp > 0.0
+            && self.sample_every_cpp <= self.cpp)
+        {
+            return Err(InvalidParameter::new(
+                "--sample-every-cpp",
+                self.sample_every_cpp,
+                format!("0 < interval ≤ --cpp = {}", self.cpp),
+            ));
+        }
+        if self.bins == 0 || self.bins > 100_000 {
+            return Err(InvalidParameter::new(
+                "--bins",
+                self.bins,
+                "1 ≤ bins ≤ 100000",
+            ));
+        }
+        if self.kmax == 0 || self.kmax > 1000 {
+            return Err(InvalidParameter::new("--kmax", self.kmax, "1 ≤ K ≤ 1000"));
+        }
+        if !(self.p1_bin_width.is_finite() && self.p1_bin_width > 0.0 && self.p1_bin_width <= 4.0) {
+            return Err(InvalidParameter::new(
+                "--p1-bin-width",
+                self.p1_bin_width,
+                "0 < width ≤ 4 (A_1²/a_0² ∈ [0, 4])",
+            ));
+        }
+        if self.snapshot_every == 0 {
+            return Err(InvalidParameter::new("--snapshot-every", 0, "≥ 1"));
+        }
+        if self.observe.contains(&ObservableKind::Snapshots) && self.snapshots.is_none() {
+            return Err(InvalidParameter::new(
+                "--snapshots",
+                "missing",
+                "a file name when --observe has snapshots",
+            ));
+        }
+        if let Domain::PeriodicBox { .. } = domain {
+            if let Some(k) = self.observe.iter().find(|k| k.needs_annulus()) {
+                return Err(InvalidParameter::new(
+                    "--observe",
+                    k.name(),
+                    "energy, temperature, pressure or snapshots in the periodic box (radii and angles need the annulus)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The engine configuration this plan needs: `cfg` with the per-bin
+    /// virial grid switched on when pressure is observed in the annulus.
+    ///
+    /// # Errors
+    /// `--bins` or geometry errors of [`RadialBins::new`].
+    pub fn engine_config(&self, cfg: &MdConfig) -> Result<MdConfig, InvalidParameter> {
+        let mut c = cfg.clone();
+        if let Region::Annulus { r_int, r_ext } = Region::of(&cfg.domain) {
+            if self.observe.contains(&ObservableKind::Pressure) {
+                c.virial_grid = Some(RadialBins::new(r_int, r_ext, self.bins)?.grid);
+            }
+        }
+        Ok(c)
+    }
+}
+
+/// The results of the requested observables (absent ones are omitted).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Observables {
+    /// `energy`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub energy: Option<energy::EnergyResult>,
+    /// `profile`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub profile: Option<profile::ProfileResult>,
+    /// `temperature`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub temperature: Option<temperature::TemperatureResult>,
+    /// `pressure`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pressure: Option<pressure::PressureResult>,
+    /// `spectrum`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spectrum: Option<spectrum::SpectrumResult>,
+    /// `p1`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p1: Option<p1::P1Result>,
+    /// `com`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub com: Option<com::ComResult>,
+    /// `snapshots`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub snapshots: Option<snapshots::SnapshotsResult>,
+}
+
+/// The set of live observers of one run, in [`ObservableKind::ALL`] order.
+/// Serialisable, so that a checkpoint carries the pending samples.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ObserverSet {
+    /// Number of samples seen.
+    pub samples: u64,
+    energy: Option<energy::EnergyObserver>,
+    profile: Option<profile::ProfileObserver>,
+    temperature: Option<temperature::TemperatureObserver>,
+    pressure: Option<pressure::PressureObserver>,
+    spectrum: Option<spectrum::SpectrumObserver>,
+    p1: Option<p1::P1Observer>,
+    com: Option<com::ComObserver>,
+    snapshots: Option<snapshots::SnapshotsObserver>,
+}
+
+impl ObserverSet {
+    /// Observers for `plan` in `domain`.
+    ///
+    /// # Errors
+    /// As [`RunPlan::validate`]; [`RunError::Io`] if the snapshot file
+    /// cannot be created.
+    pub fn new(plan: &RunPlan, domain: &Domain) -> Result<Self, RunError> {
+        plan.validate(domain)?;
+        let region = Region::of(domain);
+        let bins = match region {
+            Region::Annulus { r_int, r_ext } => Some(RadialBins::new(r_int, r_ext, plan.bins)?),
+            Region::PeriodicBox { .. } => None,
+        };
+        let want = |k: ObservableKind| plan.observe.contains(&k);
+        let need_bins = || {
+            bins.clone()
+                .expect("annulus-only observables were refused in the box")
+        };
+        Ok(Self {
+            samples: 0,
+            energy: want(ObservableKind::Energy).then(energy::EnergyObserver::new),
+            profile: want(ObservableKind::Profile)
+                .then(|| profile::ProfileObserver::new(need_bins())),
+            temperature: want(ObservableKind::Temperature).then(|| {
+                temperature::TemperatureObserver::new(
+                    region,
+                    bins.clone(),
+                    plan.max_velocity_samples,
+                )
+            }),
+            pressure: want(ObservableKind::Pressure)
+                .then(|| pressure::PressureObserver::new(region, bins.clone())),
+            spectrum: want(ObservableKind::Spectrum)
+                .then(|| spectrum::SpectrumObserver::new(plan.kmax)),
+            p1: want(ObservableKind::P1).then(|| p1::P1Observer::new(plan.p1_bin_width)),
+            com: want(ObservableKind::Com).then(com::ComObserver::new),
+            snapshots: match (want(ObservableKind::Snapshots), &plan.snapshots) {
+                (true, Some(path)) => Some(snapshots::SnapshotsObserver::new(
+                    region,
+                    path,
+                    plan.snapshot_every,
+                )?),
+                _ => None,
+            },
+        })
+    }
+
+    /// Finish every observer and collect the results.
+    ///
+    /// # Errors
+    /// [`RunError::Statistics`] when an observable has too few samples;
+    /// [`RunError::Io`] from the snapshot writer.
+    pub fn finish(&mut self) -> Result<Observables, RunError> {
+        Ok(Observables {
+            energy: self.energy.as_ref().map(|o| o.finish()).transpose()?,
+            profile: self.profile.as_ref().map(|o| o.finish()).transpose()?,
+            temperature: self.temperature.as_ref().map(|o| o.finish()).transpose()?,
+            pressure: self.pressure.as_ref().map(|o| o.finish()).transpose()?,
+            spectrum: self.spectrum.as_ref().map(|o| o.finish()).transpose()?,
+            p1: self.p1.as_ref().map(|o| o.finish()).transpose()?,
+            com: self.com.as_ref().map(|o| o.finish()).transpose()?,
+            snapshots: self.snapshots.as_mut().map(|o| o.finish()).transpose()?,
+        })
+    }
+}
+
+impl Observer for ObserverSet {
+    fn on_sample(&mut self, view: &SampleView<'_>) {
+        self.samples += 1;
+        if let Some(o) = &mut self.energy {
+            o.on_sample(view);
+        }
+        if let Some(o) = &mut self.profile {
+            o.on_sample(view);
+        }
+        if let Some(o) = &mut self.temperature {
+            o.on_sample(view);
+        }
+        if let Some(o) = &mut self.pressure {
+            o.on_sample(view);
+        }
+        if let Some(o) = &mut self.spectrum {
+            o.on_sample(view);
+        }
+        if let Some(o) = &mut self.p1 {
+            o.on_sample(view);
+        }
+        if let Some(o) = &mut self.com {
+            o.on_sample(view);
+        }
+        if let Some(o) = &mut self.snapshots {
+            o.on_sample(view);
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod testing {
+    //! Synthetic sample views for the observers' unit tests.
+    use crate::md::sample::{Accumulators, SampleView};
+
+    /// A view of `pos`/`vel` at `time`.
+    pub fn view<'a>(
+        time: f64,
+        pos: &'a [[f64; 2]],
+        vel: &'a [[f64; 2]],
+        acc: &'a Accumulators,
+    ) -> SampleView<'a> {
+        SampleView {
+            time,
+            collisions: (time * 100.0) as u64,
+            events: (time * 300.0) as u64,
+            tc_elastic_collisions: 0,
+            n: pos.len(),
+            positions: pos,
+            velocities: vel,
+            acc,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn observe_list_parses_and_rejects() {
+        let s = ObservableKind::parse_list("energy, p1,energy,,spectrum").unwrap();
+        assert_eq!(
+            s.into_iter().collect::<Vec<_>>(),
+            vec![
+                ObservableKind::Energy,
+                ObservableKind::Spectrum,
+                ObservableKind::P1
+            ]
+        );
+        let e = ObservableKind::parse_list("energy,entropy").unwrap_err();
+        assert_eq!(e.name, "--observe");
+        assert_eq!(e.value, "entropy");
+    }
+
+    #[test]
+    fn bins_cover_the_accessible_region() {
+        let b = RadialBins::new(22.0, 88.0, 4).unwrap();
+        let e = b.grid.edges();
+        assert_eq!(e[0], 22.5);
+        assert_eq!(e[4], 87.5);
+        assert_eq!(b.bin_of(22.5), Some(0));
+        assert_eq!(b.bin_of(87.5), Some(3));
+        assert_eq!(b.bin_of(22.5 - 1e-12), Some(0));
+        assert_eq!(b.bin_of(22.0), None);
+        let total: f64 = b.areas().iter().sum();
+        assert!((total - std::f64::consts::PI * (87.5f64.powi(2) - 22.5f64.powi(2))).abs() < 1e-9);
+    }
+
+    #[test]
+    fn plan_refuses_annulus_observables_in_the_box() {
+        let mut p = RunPlan::default();
+        p.observe = ObservableKind::parse_list("energy,spectrum").unwrap();
+        let e = p.validate(&Domain::PeriodicBox { side: 30.0 }).unwrap_err();
+        assert_eq!(e.name, "--observe");
+        p.observe = ObservableKind::parse_list("snapshots").unwrap();
+        assert_eq!(
+            p.validate(&Domain::PeriodicBox { side: 30.0 })
+                .unwrap_err()
+                .name,
+            "--snapshots"
+        );
+    }
+}
