@@ -194,7 +194,7 @@ pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
     let _ = writeln!(m, "\n## Checks\n");
     let _ = writeln!(
         m,
-        "Run times (last column, `<sub>`) are wall-clock and not byte-stable; everything else is.\n"
+        "Run times (last column, in small print) are wall-clock and not byte-stable; everything else is.\n"
     );
     let _ = writeln!(
         m,

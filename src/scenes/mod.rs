@@ -3,18 +3,30 @@
 //! | file | scenes |
 //! |---|---|
 //! | `ref_eos.rs` | hard-disk EOS references cross-checked (no engine) |
+//! | `hydro_constitutive.rs` | constitutive relations against Henderson; golden table |
 //!
 //! The registry is sorted by name; that order is the report's order.
 use crate::harness::{HarnessError, Scene, Suite};
 
+mod hydro_constitutive;
 mod ref_eos;
 
 /// Every scene, sorted by name.
 pub fn registry() -> Vec<Box<dyn Scene>> {
     let mut v: Vec<Box<dyn Scene>> = Vec::new();
     v.extend(ref_eos::scenes());
+    v.extend(hydro_constitutive::scenes());
     v.sort_by(|a, b| a.name().cmp(b.name()));
     v
+}
+
+/// Names of a small, cheap selection of scenes (deterministic and seeded
+/// ones) used by the thread-count-independence test.
+pub fn determinism_selection() -> Vec<String> {
+    ["hydro_constitutive", "ref_eos_hard_disks"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
 }
 
 /// The scenes selected by explicit names (in registry order, duplicates

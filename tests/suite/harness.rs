@@ -1,1 +1,255 @@
-//! Integration tests: harness.
+//! Integration tests: harness (scenes, report, golden data, the CI gate).
+use granular_annulus::harness::{
+    Check, Column, GoldenItem, GoldenRule, Outcome, Reference, Rule, Source, Suite, Value, golden,
+    provenance::Provenance, report,
+};
+use std::path::PathBuf;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_validate");
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("granular-harness-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Cheap scenes (no long MD) used by the tests below.
+const CHEAP: &[&str] = &["hydro_constitutive", "ref_eos_hard_disks"];
+
+fn cheap() -> Vec<String> {
+    CHEAP.iter().map(|s| s.to_string()).collect()
+}
+
+/// Guards: the gate must fail (exit 1, REGRESSION) when a constitutive
+/// coefficient is perturbed by 1e-3, and pass on the committed golden data
+/// without the perturbation.
+#[test]
+fn gate_reports_regression_and_exits_1_on_perturbed_constitutive_g() {
+    let dir = temp_dir("perturb");
+    let out = dir.join("r.md");
+    let run = |perturb: &str| {
+        Command::new(BIN)
+            .args(["report", "--gate", "--out"])
+            .arg(&out)
+            .args(["--test-perturb", perturb, "--scene"])
+            .args(CHEAP)
+            .output()
+            .unwrap()
+    };
+    let clean = run("none");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(
+        clean.status.code(),
+        Some(0),
+        "clean gate must pass on committed golden data:\n{text}"
+    );
+    assert!(!text.contains("TEST PERTURBATION ACTIVE"));
+    let bad = run("constitutive-g");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(bad.status.code(), Some(1), "{text}");
+    assert!(text.contains("| **REGRESSION** |"), "{text}");
+    assert!(text.contains("TEST PERTURBATION ACTIVE: `constitutive-g`"));
+    let summary = text
+        .lines()
+        .find(|l| l.starts_with("**NOT PASSING"))
+        .unwrap();
+    assert!(!summary.contains("REGRESSION 0"), "{summary}");
+}
+
+#[test]
+fn bad_input_exits_2() {
+    let o = Command::new(BIN)
+        .args(["report", "--scene", "no_such_scene"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("unknown scene"));
+    let o = Command::new(BIN)
+        .args(["report", "--suite", "medium"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn scenes_lists_every_registered_scene_with_suite_and_cost() {
+    let o = Command::new(BIN)
+        .args(["scenes", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let names: Vec<&str> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    let reg = granular_annulus::scenes::registry();
+    assert_eq!(names, reg.iter().map(|s| s.name()).collect::<Vec<_>>());
+    for s in v.as_array().unwrap() {
+        assert!(s["expected_seconds"].as_f64().unwrap() > 0.0);
+        assert!(!s["suites"].as_array().unwrap().is_empty());
+    }
+}
+
+/// Results identical whatever the thread count: 1-thread and 2-thread pools
+/// give byte-identical reports once the volatile parts are stripped.
+#[test]
+fn report_is_identical_for_one_and_two_threads() {
+    let g = golden::default_dir();
+    let names = granular_annulus::scenes::determinism_selection();
+    let p = granular_annulus::perturb::Perturbation::None;
+    let r1 =
+        granular_annulus::cli::report::build_report(Suite::Quick, &names, &g, Some(1), p).unwrap();
+    let r2 =
+        granular_annulus::cli::report::build_report(Suite::Quick, &names, &g, Some(2), p).unwrap();
+    let m1 = report::render_markdown(&r1, Some("plots"));
+    let m2 = report::render_markdown(&r2, Some("plots"));
+    assert_ne!(
+        m1,
+        report::strip_volatile(&m1),
+        "volatile parts must be marked"
+    );
+    assert_eq!(report::strip_volatile(&m1), report::strip_volatile(&m2));
+    // The stripped text keeps every check row.
+    let rows = r1
+        .scenes
+        .iter()
+        .map(|s| s.output.checks.len())
+        .sum::<usize>();
+    let stripped = report::strip_volatile(&m1);
+    assert_eq!(
+        stripped
+            .lines()
+            .filter(|l| l.ends_with("| <sub>-</sub> |"))
+            .count(),
+        rows
+    );
+    assert!(!stripped.contains("## Environment"));
+}
+
+/// The report's layout on a tiny deterministic scene (volatile parts stripped).
+#[test]
+fn report_layout_snapshot() {
+    let g = golden::default_dir();
+    let r = granular_annulus::cli::report::build_report(
+        Suite::Quick,
+        &["ref_eos_hard_disks".into()],
+        &g,
+        Some(1),
+        granular_annulus::perturb::Perturbation::None,
+    )
+    .unwrap();
+    let m = report::strip_volatile(&report::render_markdown(&r, Some("plots")));
+    insta::with_settings!({ prepend_module_to_snapshot => false }, {
+        insta::assert_snapshot!("harness_report_layout", m);
+    });
+}
+
+fn prov(scene: &str) -> Provenance {
+    Provenance {
+        scene: scene.into(),
+        parameters: serde_json::json!({"a": 1}),
+        seed: Some(7),
+        command: "test".into(),
+        commit: "c".into(),
+        rustc: "r".into(),
+        date: "d".into(),
+    }
+}
+
+/// Golden files round-trip bit-exactly; a change beyond the rule's tolerance
+/// is a REGRESSION, within it a PASS; a missing golden file is an ERROR.
+#[test]
+fn golden_round_trip_and_regression_detection() {
+    let dir = temp_dir("golden");
+    let x = [0.1, 1.0 / 3.0, 2.0_f64.sqrt()];
+    let items = |shift: f64, stat_shift: f64| {
+        vec![
+            GoldenItem::Scalar {
+                name: "p".into(),
+                value: Value::exact(1.0 / 7.0 + shift),
+                rule: GoldenRule::Deterministic { rtol: 1e-8 },
+            },
+            GoldenItem::Scalar {
+                name: "t".into(),
+                value: Value::new(1.0 + stat_shift, 0.01),
+                rule: GoldenRule::Statistical,
+            },
+            GoldenItem::Text {
+                name: "hash".into(),
+                value: "abc".into(),
+            },
+            GoldenItem::Table {
+                name: "curve".into(),
+                columns: vec![
+                    Column {
+                        name: "x".into(),
+                        values: x.to_vec(),
+                        rule: GoldenRule::RecordOnly,
+                        error_column: None,
+                    },
+                    Column {
+                        name: "y".into(),
+                        values: x.iter().map(|v| v * v + shift).collect(),
+                        rule: GoldenRule::Deterministic { rtol: 1e-8 },
+                        error_column: None,
+                    },
+                ],
+            },
+        ]
+    };
+    let missing = golden::compare(&dir, "s", &items(0.0, 0.0));
+    assert!(missing.iter().all(|c| c.outcome == Outcome::Error));
+    golden::write(&dir, &prov("s"), &items(0.0, 0.0)).unwrap();
+    let t = golden::read_table(&golden::table_path(&dir, "s", "curve")).unwrap();
+    assert_eq!(
+        t.columns[1],
+        x.iter().map(|v| v * v).collect::<Vec<_>>(),
+        "bit-exact round trip"
+    );
+    let same = golden::compare(&dir, "s", &items(0.0, 0.0));
+    assert_eq!(same.len(), 4);
+    assert!(same.iter().all(|c| c.outcome == Outcome::Pass), "{same:?}");
+    // 1e-7 relative is beyond solver_rel(1e-8) = 1e-6? No: within. 1e-4 is beyond.
+    let small = golden::compare(&dir, "s", &items(1e-9, 0.03));
+    assert!(
+        small.iter().all(|c| c.outcome == Outcome::Pass),
+        "{small:?}"
+    );
+    let big = golden::compare(&dir, "s", &items(1e-4, 0.1));
+    let regressed: Vec<&str> = big
+        .iter()
+        .filter(|c| c.outcome == Outcome::Regression)
+        .map(|c| c.name.as_str())
+        .collect();
+    assert_eq!(regressed, ["golden p", "golden t", "golden curve.y"]);
+    // Rewriting removes stale files of the scene.
+    golden::write(&dir, &prov("s"), &items(0.0, 0.0)[..1]).unwrap();
+    assert_eq!(
+        golden::scene_files(&dir, "s").unwrap(),
+        vec![golden::scalar_path(&dir, "s")]
+    );
+}
+
+#[test]
+fn a_non_finite_measurement_is_an_error_not_a_pass() {
+    let r = Reference {
+        value: Value::exact(1.0),
+        source: Source::Analytic("one".into()),
+    };
+    for rule in [
+        Rule::Sigma { k: 3.0 },
+        Rule::SolverRel { rtol: 1e-8 },
+        Rule::Roundoff,
+        Rule::Above,
+    ] {
+        assert_eq!(
+            Check::compare("x", Value::exact(f64::NAN), r.clone(), rule).outcome,
+            Outcome::Error
+        );
+    }
+}

@@ -1,0 +1,91 @@
+//! Scenes of the constitutive layer (`crate::hydro::constitutive`): closed
+//! forms, no solver.
+use crate::harness::{
+    Check, Column, Family, GoldenItem, GoldenRule, Reference, Rule, Scene, SceneContext,
+    SceneOutput, Source, Suite, Value,
+};
+use crate::hydro::constitutive as cst;
+
+/// Closed forms are compared at this "solver" tolerance (round-off only).
+const CLOSED_FORM_RTOL: f64 = 1e-13;
+
+pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
+    vec![Box::new(Constitutive)]
+}
+
+/// Inverse densities Z of the golden table: near the singularity to dilute.
+const Z_GRID: [f64; 8] = [0.95, 1.0, 1.1, 1.3, 1.6, 2.351, 5.0, 100.0];
+
+struct Constitutive;
+
+impl Scene for Constitutive {
+    fn name(&self) -> &'static str {
+        "hydro_constitutive"
+    }
+    fn description(&self) -> &'static str {
+        "Constitutive relations: 1 + 2G̃(ν) against Henderson's hard-disk EOS (reference module) to round-off; G(Z) = G̃(Z*/Z); golden table of G, F1, F2, F, Q, dQ/dZ"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Quick, Suite::Full]
+    }
+    fn expected_seconds(&self) -> f64 {
+        0.01
+    }
+    fn family(&self) -> Family {
+        Family::Hydro
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({ "z": Z_GRID, "nu": super::ref_eos::NU_GRID })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        for &nu in super::ref_eos::NU_GRID.iter() {
+            let name = format!("1 + 2G̃ = Henderson at ν = {nu}");
+            match crate::reference::eos::henderson(nu) {
+                Ok(h) => out.checks.push(Check::compare(
+                    name,
+                    Value::exact(1.0 + 2.0 * cst::g_tilde(nu)),
+                    Reference {
+                        value: Value::exact(h),
+                        source: Source::Literature("Henderson, Mol. Phys. 30, 971 (1975)".into()),
+                    },
+                    Rule::Roundoff,
+                )),
+                Err(e) => out.checks.push(Check::error(name, &e, Rule::Roundoff)),
+            }
+        }
+        for &z in &[1.0, 2.351] {
+            out.checks.push(Check::compare(
+                format!("G(Z) = G̃(Z*/Z) at Z = {z}"),
+                Value::exact(cst::g(z)),
+                Reference {
+                    value: Value::exact(cst::g_tilde(cst::nu_of_z(z))),
+                    source: Source::Analytic("G̃(ν), ν = Z*/Z".into()),
+                },
+                Rule::Roundoff,
+            ));
+        }
+        let det = GoldenRule::Deterministic {
+            rtol: CLOSED_FORM_RTOL,
+        };
+        let col = |name: &str, f: &dyn Fn(f64) -> f64, rule| Column {
+            name: name.into(),
+            values: Z_GRID.iter().map(|&z| f(z)).collect(),
+            rule,
+            error_column: None,
+        };
+        out.golden.push(GoldenItem::Table {
+            name: "functions".into(),
+            columns: vec![
+                col("z", &|z| z, GoldenRule::RecordOnly),
+                col("g", &cst::g, det),
+                col("f1", &cst::f1, det),
+                col("f2", &cst::f2, det),
+                col("f", &cst::f_total, det),
+                col("q", &cst::q, det),
+                col("dq_dz", &cst::dq_dz, det),
+            ],
+        });
+        out
+    }
+}
