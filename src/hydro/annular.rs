@@ -1,1 +1,734 @@
-//! (placeholder: see hydro/mod.rs)
+//! The annular (azimuthally symmetric) state, paper eq. (annular).
+//!
+//! ```text
+//! [r F(z) z']' = r Λ Q(z)          on the annulus 1 ≤ r ≤ Ω
+//! z' = 0, z = z_el                 at the elastic wall (r = Ω main, r = 1 swapped)
+//! ∫₁^Ω z⁻¹ r dr = (Ω² − 1) f / 2   normalisation
+//! P = (1 + 2G(z_t))/z_t            pressure, z_t = z at the thermal wall
+//! ```
+//!
+//! The Cauchy problem from the elastic wall is integrated to the thermal
+//! wall as the first-order system `y = [z, w = r F(z) z', m = ∫ r/z dr]`,
+//! optionally extended by its first and second variational equations with
+//! respect to `z_el` (used for ∂P/∂f and for the critical point):
+//!
+//! ```text
+//! z' = w/(rF)        w' = rΛQ        m' = r/z
+//! v' = s/(rF) − wF'v/(rF²)           s' = rΛQ'v        m_v' = −r v/z²
+//! u' = σ/(rF) − wF'u/(rF²) − 2F'vs/(rF²) − w(F''/F² − 2F'²/F³) v²/r
+//! σ' = rΛ(Q'u + Q''v²)               m_u' = r(2v²/z³ − u/z²)
+//! ```
+//! with `v = ∂z/∂z_el`, `u = ∂²z/∂z_el²` (and likewise for `w`, `m`).
+//!
+//! Integrator: `ode_solvers::Dop853` (Dormand–Prince 8(5,3), error
+//! control on every component). Its own dense output only samples a fixed
+//! grid `dx`, so the continuous extension is our quintic Hermite
+//! interpolant through `(z, z', z'')` at the accepted steps, with `z''`
+//! from the ODE itself: local error O(h⁶) in `z`, O(h⁵) in `z'`.
+//!
+//! # References
+//! The paper, Section II, eq. (annular) and the paragraph below it;
+//! E. Hairer, S. P. Nørsett, G. Wanner, *Solving ODEs I*, II.5 (DOP853).
+use super::HydroError;
+use super::constitutive::{Z_STAR, f_jet, g, q_jet};
+use super::roots::brent_known;
+use crate::InvalidParameter;
+use nalgebra::SVector;
+use ode_solvers::{Dop853, OutputType, System};
+use std::cell::Cell;
+
+/// Which wall is driving (thermal) and which is elastic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum WallSetting {
+    /// Paper's main setting: thermal wall at r = 1, elastic wall at r = Ω.
+    Main,
+    /// Section IV: thermal wall at r = Ω, elastic wall at r = 1.
+    Swapped,
+}
+
+impl WallSetting {
+    /// Radius of the elastic wall.
+    pub fn elastic_r(self, omega: f64) -> f64 {
+        match self {
+            WallSetting::Main => omega,
+            WallSetting::Swapped => 1.0,
+        }
+    }
+    /// Radius of the thermal wall.
+    pub fn thermal_r(self, omega: f64) -> f64 {
+        match self {
+            WallSetting::Main => 1.0,
+            WallSetting::Swapped => omega,
+        }
+    }
+    /// `"main"` or `"swapped"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            WallSetting::Main => "main",
+            WallSetting::Swapped => "swapped",
+        }
+    }
+}
+
+/// The dimensionless parameters of the hydrostatic problem (besides f).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HydroParams {
+    /// Aspect ratio Ω = R_ext/R_int > 1.
+    pub omega: f64,
+    /// Inelastic loss parameter Λ = (2π/3)(1 − μ)(R_int/d)² > 0.
+    pub lambda: f64,
+    /// Which wall drives.
+    pub setting: WallSetting,
+}
+
+impl HydroParams {
+    /// Validated parameters.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] unless Ω > 1 and Λ > 0, both finite.
+    pub fn new(omega: f64, lambda: f64, setting: WallSetting) -> Result<Self, HydroError> {
+        InvalidParameter::check_gt("--omega", omega, 1.0, "Ω > 1 (finite)")?;
+        InvalidParameter::check_gt("--lambda", lambda, 0.0, "Λ > 0 (finite)")?;
+        Ok(Self {
+            omega,
+            lambda,
+            setting,
+        })
+    }
+}
+
+/// Smallest accepted relative tolerance.
+pub const RTOL_MIN: f64 = 1e-14;
+/// Largest accepted relative tolerance.
+pub const RTOL_MAX: f64 = 1e-2;
+
+/// The z_el interval searched by [`solve_from_f`] and [`f_range`]:
+/// from `Z*(1 + 1e-6)` (near the Carnahan–Starling singularity, f close
+/// to its supremum 1/Z* = 2√3/π) to 1e4 (very dilute).
+pub const Z_ELASTIC_SEARCH: (f64, f64) = (Z_STAR * (1.0 + 1e-6), 1e4);
+
+/// Any state component beyond this magnitude is treated as a blow-up.
+const BLOWUP: f64 = 1e100;
+
+pub(crate) fn check_rtol(rtol: f64) -> Result<f64, HydroError> {
+    Ok(InvalidParameter::check_in(
+        "rtol",
+        rtol,
+        RTOL_MIN,
+        RTOL_MAX,
+        "1e-14 ≤ rtol ≤ 1e-2",
+    )?)
+}
+
+fn check_z_elastic(z_elastic: f64) -> Result<f64, HydroError> {
+    Ok(InvalidParameter::check_gt(
+        "--z-omega",
+        z_elastic,
+        Z_STAR,
+        "z_Ω > π/(2√3) ≈ 0.906900 (finite)",
+    )?)
+}
+
+/// Integrator statistics of one Cauchy solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct SolverStats {
+    /// Right-hand-side evaluations.
+    pub evaluations: u32,
+    /// Accepted steps.
+    pub accepted: u32,
+    /// Rejected steps.
+    pub rejected: u32,
+}
+
+/// Quantities at the thermal wall and their sensitivities to z_el.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensitivities {
+    /// z at the elastic wall.
+    pub z_elastic: f64,
+    /// z at the thermal wall.
+    pub z_thermal: f64,
+    /// The normalisation f.
+    pub f: f64,
+    /// ∂z_t/∂z_el.
+    pub dzt: f64,
+    /// ∂f/∂z_el.
+    pub df: f64,
+    /// ∂²z_t/∂z_el² (NaN unless second order was requested).
+    pub d2zt: f64,
+    /// ∂²f/∂z_el² (NaN unless second order was requested).
+    pub d2f: f64,
+    /// Integrator statistics.
+    pub stats: SolverStats,
+}
+
+/// Flags shared between the right-hand side and the step callback.
+#[derive(Default)]
+struct Watch {
+    left_domain: Cell<bool>,
+    blowup: Cell<Option<(f64, f64)>>,
+}
+
+/// The Cauchy system `[z, w, m, r]` (`N = 4`), + first variations
+/// `[v, s, m_v]` (`N = 7`), + second variations `[u, σ, m_u]` (`N = 10`).
+struct Cauchy<'a, const N: usize> {
+    lambda: f64,
+    watch: &'a Watch,
+}
+
+impl<const N: usize> System<f64, SVector<f64, N>> for Cauchy<'_, N> {
+    fn system(&self, _r: f64, y: &SVector<f64, N>, dy: &mut SVector<f64, N>) {
+        let z = y[0];
+        if !(z > Z_STAR && z < BLOWUP) {
+            // Outside the physical domain: return a huge (finite) slope so
+            // that the error estimate rejects the step and the step shrinks.
+            self.watch.left_domain.set(true);
+            dy.fill(1e150);
+            return;
+        }
+        // The radius is carried as a state component (autonomous form):
+        // ode_solvers 0.6.2's DOP853 tableau has c12 = 0 instead of 1, which
+        // makes it only first-order accurate in an explicit x-dependence.
+        let (w, r) = (y[1], y[3]);
+        let (f, fp, fpp) = f_jet(z);
+        let (q, qp, qpp) = q_jet(z);
+        let rf = r * f;
+        dy[0] = w / rf;
+        dy[1] = r * self.lambda * q;
+        dy[2] = r / z;
+        dy[3] = 1.0;
+        if N >= 7 {
+            let (v, s) = (y[4], y[5]);
+            dy[4] = s / rf - w * fp * v / (rf * f);
+            dy[5] = r * self.lambda * qp * v;
+            dy[6] = -r * v / (z * z);
+            if N >= 10 {
+                let (u, sg) = (y[7], y[8]);
+                dy[7] = sg / rf
+                    - w * fp * u / (rf * f)
+                    - 2.0 * fp * v * s / (rf * f)
+                    - w * (fpp / (f * f) - 2.0 * fp * fp / (f * f * f)) * v * v / r;
+                dy[8] = r * self.lambda * (qp * u + qpp * v * v);
+                dy[9] = r * (2.0 * v * v / (z * z * z) - u / (z * z));
+            }
+        }
+    }
+
+    fn solout(&mut self, r: f64, y: &SVector<f64, N>, _dy: &SVector<f64, N>) -> bool {
+        if let Some(bad) = y.iter().find(|v| !(v.abs() < BLOWUP)) {
+            self.watch.blowup.set(Some((r, *bad)));
+            return true;
+        }
+        false
+    }
+}
+
+/// Raw result of one Cauchy integration.
+struct Trajectory<const N: usize> {
+    r: Vec<f64>,
+    y: Vec<SVector<f64, N>>,
+    stats: SolverStats,
+}
+
+fn integrate<const N: usize>(
+    p: &HydroParams,
+    z_el: f64,
+    rtol: f64,
+) -> Result<Trajectory<N>, HydroError> {
+    let r0 = p.setting.elastic_r(p.omega);
+    let r1 = p.setting.thermal_r(p.omega);
+    let mut y0 = SVector::<f64, N>::zeros();
+    y0[0] = z_el;
+    y0[3] = r0;
+    if N >= 7 {
+        y0[4] = 1.0;
+    }
+    let watch = Watch::default();
+    let sys = Cauchy::<N> {
+        lambda: p.lambda,
+        watch: &watch,
+    };
+    // Absolute tolerance: the components start at 0 (w, m, variations);
+    // a small multiple of rtol relative to their natural O(1)-or-larger scale.
+    let atol = rtol * 1e-3;
+    let h_max = (p.omega - 1.0) / 8.0;
+    let mut solver = Dop853::from_param(
+        sys,
+        r0,
+        r1,
+        0.0,
+        y0,
+        rtol,
+        atol,
+        0.9,
+        0.0,
+        0.333,
+        6.0,
+        h_max,
+        0.0,
+        200_000,
+        1000,
+        OutputType::Sparse,
+    );
+    let res = solver.integrate();
+    let what = "annular Cauchy problem";
+    let stats = match res {
+        Ok(s) => SolverStats {
+            evaluations: s.num_eval,
+            accepted: s.accepted_steps,
+            rejected: s.rejected_steps,
+        },
+        Err(e) => {
+            let r = solver.x_out().last().copied().unwrap_or(r0);
+            return Err(HydroError::Integration {
+                what: what.to_string(),
+                r,
+                reason: format!(
+                    "{e} (Λ = {}, Ω = {}, z_el = {z_el}, rtol = {rtol:e})",
+                    p.lambda, p.omega
+                ),
+            });
+        }
+    };
+    if let Some((r, value)) = watch.blowup.get() {
+        return Err(HydroError::BlowUp {
+            what: format!(
+                "annular state (Λ = {}, Ω = {}, z_el = {z_el})",
+                p.lambda, p.omega
+            ),
+            r,
+            value,
+        });
+    }
+    let r = solver.x_out().clone();
+    let y = solver.y_out().clone();
+    let last = *r.last().unwrap_or(&r0);
+    if (last - r1).abs() > 1e-12 * p.omega || y.iter().any(|v| v.iter().any(|c| !c.is_finite())) {
+        return Err(HydroError::Integration {
+            what: what.to_string(),
+            r: last,
+            reason: "did not reach the thermal wall with a finite solution".to_string(),
+        });
+    }
+    Ok(Trajectory { r, y, stats })
+}
+
+/// One node of the dense output: `z`, `z'`, `z''` at radius `r`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Node {
+    r: f64,
+    z: f64,
+    dz: f64,
+    d2z: f64,
+}
+
+/// The annular state: z(r) on [1, Ω] with dense output.
+#[derive(Debug, Clone)]
+pub struct AnnularState {
+    params: HydroParams,
+    /// Nodes sorted by increasing r.
+    nodes: Vec<Node>,
+    z_elastic: f64,
+    z_thermal: f64,
+    f: f64,
+    stats: SolverStats,
+}
+
+impl AnnularState {
+    /// `z(r)` by quintic Hermite interpolation, `r` clamped to `[1, Ω]`
+    /// (callers pass radii inside the annulus; see [`Self::try_z`]).
+    pub fn z(&self, r: f64) -> f64 {
+        self.hermite(r).0
+    }
+
+    /// `z'(r)`, as [`Self::z`].
+    pub fn dz(&self, r: f64) -> f64 {
+        self.hermite(r).1
+    }
+
+    /// `z(r)`, or an error naming the range if `r ∉ [1, Ω]`.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] for `r` outside the annulus.
+    pub fn try_z(&self, r: f64) -> Result<f64, HydroError> {
+        InvalidParameter::check_in("r", r, 1.0, self.params.omega, "1 ≤ r ≤ Ω")?;
+        Ok(self.z(r))
+    }
+
+    /// `z` at the elastic wall (the CLI's `z_omega`).
+    pub fn z_elastic(&self) -> f64 {
+        self.z_elastic
+    }
+
+    /// `z` at the thermal wall.
+    pub fn z_thermal(&self) -> f64 {
+        self.z_thermal
+    }
+
+    /// The area fraction over close packing, from the normalisation.
+    pub fn f(&self) -> f64 {
+        self.f
+    }
+
+    /// `P = (1 + 2G(z_t))/z_t`.
+    pub fn pressure(&self) -> f64 {
+        pressure_of_z_thermal(self.z_thermal)
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &HydroParams {
+        &self.params
+    }
+
+    /// Integrator statistics of the solve.
+    pub fn stats(&self) -> SolverStats {
+        self.stats
+    }
+
+    /// The radii of the accepted integration steps (increasing).
+    pub fn step_radii(&self) -> Vec<f64> {
+        self.nodes.iter().map(|n| n.r).collect()
+    }
+
+    fn hermite(&self, r: f64) -> (f64, f64) {
+        let n = &self.nodes;
+        let r = r.clamp(n[0].r, n[n.len() - 1].r);
+        let i = match n.binary_search_by(|x| x.r.total_cmp(&r)) {
+            Ok(i) => return (n[i].z, n[i].dz),
+            Err(i) => i.clamp(1, n.len() - 1),
+        };
+        let (a, b) = (n[i - 1], n[i]);
+        let h = b.r - a.r;
+        let t = (r - a.r) / h;
+        let (t2, t3) = (t * t, t * t * t);
+        let (t4, t5) = (t3 * t, t3 * t2);
+        let h0 = 1.0 - 10.0 * t3 + 15.0 * t4 - 6.0 * t5;
+        let h1 = t - 6.0 * t3 + 8.0 * t4 - 3.0 * t5;
+        let h2 = 0.5 * (t2 - 3.0 * t3 + 3.0 * t4 - t5);
+        let h3 = 10.0 * t3 - 15.0 * t4 + 6.0 * t5;
+        let h4 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5;
+        let h5 = 0.5 * (t3 - 2.0 * t4 + t5);
+        let z = a.z * h0
+            + h * a.dz * h1
+            + h * h * a.d2z * h2
+            + b.z * h3
+            + h * b.dz * h4
+            + h * h * b.d2z * h5;
+        let d0 = -30.0 * t2 + 60.0 * t3 - 30.0 * t4;
+        let d1 = 1.0 - 18.0 * t2 + 32.0 * t3 - 15.0 * t4;
+        let d2 = 0.5 * (2.0 * t - 9.0 * t2 + 12.0 * t3 - 5.0 * t4);
+        let d4 = -12.0 * t2 + 28.0 * t3 - 15.0 * t4;
+        let d5 = 0.5 * (3.0 * t2 - 8.0 * t3 + 5.0 * t4);
+        let dz = (a.z * d0 + h * a.dz * d1 + h * h * a.d2z * d2 - b.z * d0
+            + h * b.dz * d4
+            + h * h * b.d2z * d5)
+            / h;
+        (z, dz)
+    }
+}
+
+/// `P = (1 + 2G(z_t))/z_t`, the rescaled pressure `p/(n_c T_0)` of a state
+/// whose thermal-wall inverse density is `z_t`.
+pub fn pressure_of_z_thermal(z_t: f64) -> f64 {
+    (1.0 + 2.0 * g(z_t)) / z_t
+}
+
+/// `dP/dz_t`.
+pub fn dpressure_dz_thermal(z_t: f64) -> f64 {
+    let gp = super::constitutive::dg_dz(z_t);
+    (2.0 * gp * z_t - (1.0 + 2.0 * g(z_t))) / (z_t * z_t)
+}
+
+fn f_of_m(p: &HydroParams, m: f64) -> f64 {
+    let sign = (p.setting.thermal_r(p.omega) - p.setting.elastic_r(p.omega)).signum();
+    2.0 * sign * m / (p.omega * p.omega - 1.0)
+}
+
+/// The annular state with inverse density `z_elastic` at the elastic wall.
+///
+/// # Errors
+/// [`HydroError::Invalid`] for `z_elastic ≤ π/(2√3)` or rtol outside
+/// `[1e-14, 1e-2]`; [`HydroError::Integration`] or [`HydroError::BlowUp`]
+/// if the Cauchy problem cannot be integrated to the thermal wall.
+pub fn solve_from_z_elastic(
+    p: &HydroParams,
+    z_elastic: f64,
+    rtol: f64,
+) -> Result<AnnularState, HydroError> {
+    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    check_z_elastic(z_elastic)?;
+    check_rtol(rtol)?;
+    // The quintic Hermite interpolant's error scales as (h/L)⁶, DOP853's
+    // local error as (h/L)⁸: integrating at rtol^{4/3} makes the dense
+    // output as accurate as the end values (up to the 1e-14 floor).
+    let tr = integrate::<4>(&p, z_elastic, rtol.powf(4.0 / 3.0).max(RTOL_MIN))?;
+    let mut nodes: Vec<Node> =
+        tr.r.iter()
+            .zip(&tr.y)
+            .map(|(&r, y)| {
+                let (z, w) = (y[0], y[1]);
+                let (f, fp, _) = f_jet(z);
+                let (q, _, _) = q_jet(z);
+                let dz = w / (r * f);
+                let d2z = (r * p.lambda * q - (f + r * fp * dz) * dz) / (r * f);
+                Node { r, z, dz, d2z }
+            })
+            .collect();
+    // Dop853 may record a repeated initial point; keep r strictly increasing.
+    nodes.sort_by(|a, b| a.r.total_cmp(&b.r));
+    nodes.dedup_by(|a, b| a.r == b.r);
+    let last = tr.y.last().expect("at least the initial point");
+    Ok(AnnularState {
+        params: p,
+        nodes,
+        z_elastic,
+        z_thermal: last[0],
+        f: f_of_m(&p, last[2]),
+        stats: tr.stats,
+    })
+}
+
+/// z_t, f and their first (and, if `second`, second) derivatives with
+/// respect to z_el, from the variational equations.
+///
+/// # Errors
+/// As [`solve_from_z_elastic`].
+pub fn sensitivities(
+    p: &HydroParams,
+    z_elastic: f64,
+    rtol: f64,
+    second: bool,
+) -> Result<Sensitivities, HydroError> {
+    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    check_z_elastic(z_elastic)?;
+    check_rtol(rtol)?;
+    let sign = f_of_m(&p, 1.0);
+    if second {
+        let tr = integrate::<10>(&p, z_elastic, rtol)?;
+        let y = tr.y.last().expect("initial point");
+        Ok(Sensitivities {
+            z_elastic,
+            z_thermal: y[0],
+            f: sign * y[2],
+            dzt: y[4],
+            df: sign * y[6],
+            d2zt: y[7],
+            d2f: sign * y[9],
+            stats: tr.stats,
+        })
+    } else {
+        let tr = integrate::<7>(&p, z_elastic, rtol)?;
+        let y = tr.y.last().expect("initial point");
+        Ok(Sensitivities {
+            z_elastic,
+            z_thermal: y[0],
+            f: sign * y[2],
+            dzt: y[4],
+            df: sign * y[6],
+            d2zt: f64::NAN,
+            d2f: f64::NAN,
+            stats: tr.stats,
+        })
+    }
+}
+
+/// f of the state with `z_elastic`, without storing the profile.
+///
+/// # Errors
+/// As [`solve_from_z_elastic`].
+pub fn f_of_z_elastic(p: &HydroParams, z_elastic: f64, rtol: f64) -> Result<f64, HydroError> {
+    check_z_elastic(z_elastic)?;
+    check_rtol(rtol)?;
+    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    let tr = integrate::<4>(&p, z_elastic, rtol)?;
+    Ok(f_of_m(&p, tr.y.last().expect("initial point")[2]))
+}
+
+/// The achievable interval `(f_min, f_max)` = `(f(1e4), f(Z*(1 + 1e-6)))`
+/// over [`Z_ELASTIC_SEARCH`] (f decreases with z_el).
+///
+/// # Errors
+/// As [`solve_from_z_elastic`].
+pub fn f_range(p: &HydroParams, rtol: f64) -> Result<(f64, f64), HydroError> {
+    let (lo, hi) = Z_ELASTIC_SEARCH;
+    Ok((f_of_z_elastic(p, hi, rtol)?, f_of_z_elastic(p, lo, rtol)?))
+}
+
+/// The z_el whose state has area fraction `f`: Brent's method on
+/// `x = ln(z_el − Z*)` over [`Z_ELASTIC_SEARCH`], to relative accuracy
+/// `rtol` in `z_el − Z*`.
+///
+/// # Errors
+/// [`HydroError::Invalid`] (parameter `--f`, with the achievable range) if
+/// `f` is outside [`f_range`]; solver errors as [`solve_from_z_elastic`].
+pub fn z_elastic_of_f(p: &HydroParams, f: f64, rtol: f64) -> Result<f64, HydroError> {
+    check_rtol(rtol)?;
+    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    let (zlo, zhi) = Z_ELASTIC_SEARCH;
+    // Tighter integration than the root tolerance, so the root is not noise-limited.
+    let irtol = (rtol * 0.1).max(RTOL_MIN);
+    let (fmin, fmax) = (
+        f_of_z_elastic(&p, zhi, irtol)?,
+        f_of_z_elastic(&p, zlo, irtol)?,
+    );
+    if !(f.is_finite() && f >= fmin && f <= fmax) {
+        return Err(InvalidParameter::new(
+            "--f",
+            f,
+            format!(
+                "{fmin:.10} ≤ f ≤ {fmax:.10} (achievable at Ω = {}, Λ = {}, {} setting, z_Ω in [{zlo:.7}, {zhi:e}])",
+                p.omega,
+                p.lambda,
+                p.setting.name()
+            ),
+        )
+        .into());
+    }
+    let x = |z: f64| (z - Z_STAR).ln();
+    let xr = brent_known(
+        "z_Ω(f)",
+        |x: f64| Ok(f_of_z_elastic(&p, Z_STAR + x.exp(), irtol)? - f),
+        x(zlo),
+        fmax - f,
+        x(zhi),
+        fmin - f,
+        rtol,
+    )?;
+    Ok(Z_STAR + xr.exp())
+}
+
+/// The annular state with area fraction `f` ([`z_elastic_of_f`], then
+/// [`solve_from_z_elastic`]).
+///
+/// # Errors
+/// As [`z_elastic_of_f`].
+pub fn solve_from_f(p: &HydroParams, f: f64, rtol: f64) -> Result<AnnularState, HydroError> {
+    let z = z_elastic_of_f(p, f, rtol)?;
+    solve_from_z_elastic(p, z, rtol)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hydro::constitutive::{f_total, q};
+    use crate::tol::close_rel;
+
+    fn params(omega: f64, lambda: f64, setting: WallSetting) -> HydroParams {
+        HydroParams::new(omega, lambda, setting).unwrap()
+    }
+
+    /// Small Λ: z = z_el + (ΛQ/F)[(r² − r_e²)/4 − (r_e²/2) ln(r/r_e)] + O(Λ²),
+    /// r_e the elastic radius; f = 1/z_el at Λ → 0.
+    #[test]
+    fn small_lambda_matches_first_order_perturbation_theory() {
+        for setting in [WallSetting::Main, WallSetting::Swapped] {
+            let (omega, lambda, z_el) = (2.0, 1e-5, 1.7);
+            let p = params(omega, lambda, setting);
+            let s = solve_from_z_elastic(&p, z_el, 1e-12).unwrap();
+            let (re, rt) = (setting.elastic_r(omega), setting.thermal_r(omega));
+            let phi = (rt * rt - re * re) / 4.0 - re * re / 2.0 * (rt / re).ln();
+            let predicted = z_el + lambda * q(z_el) / f_total(z_el) * phi;
+            let first_order = predicted - z_el;
+            assert!(
+                (s.z_thermal() - predicted).abs() < 1e-3 * first_order.abs(),
+                "{setting:?}"
+            );
+            assert!(close_rel(s.f(), 1.0 / z_el, 1e-4));
+        }
+    }
+
+    /// The equation is invariant under r → c r, Λ → Λ/c², so z(r_mid) of
+    /// the (Ω, Λ) main state is z_t of the (Ω/r_mid, Λ r_mid²) main state:
+    /// an independent check of the dense output.
+    #[test]
+    fn dense_output_agrees_with_rescaled_direct_solves() {
+        let (omega, lambda, z_el) = (1.5, 1e4, 1.3);
+        let p = params(omega, lambda, WallSetting::Main);
+        let rtol = 1e-10;
+        let s = solve_from_z_elastic(&p, z_el, rtol).unwrap();
+        let radii = s.step_radii();
+        // mid-points of steps: the worst place for an interpolant
+        for i in (1..radii.len()).step_by(3) {
+            let rm = 0.5 * (radii[i - 1] + radii[i]);
+            let q = params(omega / rm, lambda * rm * rm, WallSetting::Main);
+            let direct = solve_from_z_elastic(&q, z_el, 1e-12).unwrap();
+            assert!(
+                close_rel(s.z(rm), direct.z_thermal(), 1e-8),
+                "r={rm}: {} vs {}",
+                s.z(rm),
+                direct.z_thermal()
+            );
+            // z' scales as 1/c: dz/dr at rm equals dz'/dr' at r' = 1 divided by rm
+            assert!(
+                (s.dz(rm) - direct.dz(1.0) / rm).abs() < 100.0 * rtol * direct.dz(1.0).abs().max(1.0),
+                "z' at r={rm}"
+            );
+        }
+        assert_eq!(s.z(omega), z_el);
+        assert!(s.dz(omega).abs() < 1e-14);
+    }
+
+    #[test]
+    fn variational_derivatives_match_finite_differences() {
+        for setting in [WallSetting::Main, WallSetting::Swapped] {
+            let p = params(1.5, 1e4, setting);
+            for z_el in [1.05, 2.0, 10.0] {
+                let s = sensitivities(&p, z_el, 1e-12, true).unwrap();
+                let h = 1e-4 * z_el;
+                let sp = sensitivities(&p, z_el + h, 1e-12, true).unwrap();
+                let sm = sensitivities(&p, z_el - h, 1e-12, true).unwrap();
+                let fd = |a: f64, b: f64| (a - b) / (2.0 * h);
+                let tol = |x: f64, y: f64| 1e-6 * x.abs().max(y.abs());
+                assert!(
+                    (s.dzt - fd(sp.z_thermal, sm.z_thermal)).abs() < tol(s.dzt, 1.0),
+                    "dzt {setting:?} {z_el}"
+                );
+                assert!(
+                    (s.df - fd(sp.f, sm.f)).abs() < tol(s.df, s.f / z_el),
+                    "df {setting:?} {z_el}"
+                );
+                assert!(
+                    (s.d2zt - fd(sp.dzt, sm.dzt)).abs() < tol(s.d2zt, s.dzt / z_el),
+                    "d2zt {setting:?} {z_el}"
+                );
+                assert!(
+                    (s.d2f - fd(sp.df, sm.df)).abs() < tol(s.d2f, s.df / z_el),
+                    "d2f {setting:?} {z_el}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn f_inverse_round_trips() {
+        for setting in [WallSetting::Main, WallSetting::Swapped] {
+            let p = params(2.0, 81.09, setting);
+            for z_el in [0.95, 2.351, 40.0] {
+                let f = f_of_z_elastic(&p, z_el, 1e-12).unwrap();
+                let z = z_elastic_of_f(&p, f, 1e-11).unwrap();
+                assert!(close_rel(z - Z_STAR, z_el - Z_STAR, 1e-8), "{z} vs {z_el}");
+                let s = solve_from_f(&p, f, 1e-11).unwrap();
+                assert!(close_rel(s.f(), f, 1e-9));
+            }
+        }
+    }
+
+    #[test]
+    fn bad_inputs_are_typed_errors_naming_the_parameter() {
+        let e = HydroParams::new(1.0, 1.0, WallSetting::Main).unwrap_err();
+        assert!(e.is_invalid_input() && e.to_string().contains("--omega"));
+        for l in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let e = HydroParams::new(2.0, l, WallSetting::Main).unwrap_err();
+            assert!(e.is_invalid_input() && e.to_string().contains("--lambda"));
+        }
+        let p = params(2.0, 10.0, WallSetting::Main);
+        let e = solve_from_z_elastic(&p, Z_STAR, 1e-8).unwrap_err();
+        assert!(e.is_invalid_input() && e.to_string().contains("--z-omega"));
+        let e = solve_from_z_elastic(&p, 2.0, 0.5).unwrap_err();
+        assert!(e.is_invalid_input() && e.to_string().contains("rtol"));
+        let (fmin, fmax) = f_range(&p, 1e-10).unwrap();
+        for f in [fmax * 1.01, fmin * 0.99, f64::NAN] {
+            let e = solve_from_f(&p, f, 1e-10).unwrap_err();
+            assert!(e.is_invalid_input() && e.to_string().contains("--f"), "{e}");
+        }
+    }
+}

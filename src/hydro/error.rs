@@ -4,9 +4,53 @@ use crate::InvalidParameter;
 /// Why a hydrostatic computation failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HydroError {
-    /// An input outside its allowed range.
+    /// An input outside its allowed range (exit code 2).
     #[error(transparent)]
     Invalid(#[from] InvalidParameter),
+    /// The ODE integrator gave up (step-size underflow, too many steps,
+    /// stiffness detected) before reaching the end of the interval.
+    #[error("ODE integration of {what} failed at r = {r}: {reason}")]
+    Integration {
+        /// Which problem was being integrated.
+        what: String,
+        /// Where it stopped.
+        r: f64,
+        /// The integrator's reason.
+        reason: String,
+    },
+    /// The solution left the representable range (overflow of z or of a
+    /// variational quantity) before the end of the interval.
+    #[error(
+        "{what} blew up at r = {r} (value {value:e}): the Cauchy problem has no finite solution on the annulus at this accuracy"
+    )]
+    BlowUp {
+        /// Which quantity.
+        what: String,
+        /// Where.
+        r: f64,
+        /// Its last value.
+        value: f64,
+    },
+    /// A bracketed root search found no sign change in the interval.
+    #[error("no bracket for {what} in [{lo}, {hi}]")]
+    NoBracket {
+        /// What was sought.
+        what: String,
+        /// Lower end of the searched interval.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+    },
+    /// An iteration did not reach the requested accuracy.
+    #[error("{what} did not converge to rtol {rtol:e}: {reason}")]
+    NoConvergence {
+        /// What was sought.
+        what: String,
+        /// Requested relative accuracy.
+        rtol: f64,
+        /// Why.
+        reason: String,
+    },
 }
 
 impl HydroError {

@@ -7,11 +7,14 @@
 //! | [`spinodal`] | P(f), the spinodal borders (∂P/∂f = 0) |
 //! | [`stability`] | marginal stability: k(f), (f_min, f_max) for integer k, k_max |
 //! | [`critical`] | the critical point (Λ_c, f_c, P_c) at fixed Ω |
+//! | [`roots`] | bracketed root finding (Brent) |
 pub mod annular;
 pub mod constitutive;
 pub mod critical;
 mod error;
+pub mod roots;
 pub mod spinodal;
 pub mod stability;
 
+pub use annular::{AnnularState, HydroParams, WallSetting};
 pub use error::HydroError;
