@@ -102,9 +102,21 @@ pub const RTOL_MIN: f64 = 1e-14;
 /// Largest accepted relative tolerance.
 pub const RTOL_MAX: f64 = 1e-2;
 
-/// The z_el interval searched by [`solve_from_f`] and [`f_range`]:
-/// from `Z*(1 + 1e-6)` (near the Carnahan–Starling singularity, f close
-/// to its supremum 1/Z* = 2√3/π) to 1e4 (very dilute).
+/// The z_el interval searched by [`solve_from_f`], [`f_range`] and the
+/// spinodal scan: from `Z*(1 + 1e-6)` (near the Carnahan–Starling
+/// singularity, f close to its supremum 1/Z* = 2√3/π) to
+/// `max(1e4, 100 Ω √Λ)` (very dilute: there the loss changes z by a
+/// relative O(ΛΩ²/z_el²) only, so the state is nearly uniform).
+pub fn z_elastic_search(p: &HydroParams) -> (f64, f64) {
+    (
+        Z_ELASTIC_SEARCH.0,
+        (100.0 * p.omega * p.lambda.sqrt()).max(Z_ELASTIC_SEARCH.1),
+    )
+}
+
+/// The base z_el search interval `(Z*(1 + 1e-6), 1e4)`; it equals
+/// [`z_elastic_search`] whenever `100 Ω √Λ ≤ 1e4`, which extends the upper
+/// end otherwise.
 pub const Z_ELASTIC_SEARCH: (f64, f64) = (Z_STAR * (1.0 + 1e-6), 1e4);
 
 /// Any state component beyond this magnitude is treated as a blow-up.
@@ -543,18 +555,18 @@ pub fn f_of_z_elastic(p: &HydroParams, z_elastic: f64, rtol: f64) -> Result<f64,
     Ok(f_of_m(&p, tr.y.last().expect("initial point")[2]))
 }
 
-/// The achievable interval `(f_min, f_max)` = `(f(1e4), f(Z*(1 + 1e-6)))`
-/// over [`Z_ELASTIC_SEARCH`] (f decreases with z_el).
+/// The achievable interval `(f_min, f_max)` = `(f(z_hi), f(z_lo))` over
+/// [`z_elastic_search`] (f decreases with z_el).
 ///
 /// # Errors
 /// As [`solve_from_z_elastic`].
 pub fn f_range(p: &HydroParams, rtol: f64) -> Result<(f64, f64), HydroError> {
-    let (lo, hi) = Z_ELASTIC_SEARCH;
+    let (lo, hi) = z_elastic_search(p);
     Ok((f_of_z_elastic(p, hi, rtol)?, f_of_z_elastic(p, lo, rtol)?))
 }
 
 /// The z_el whose state has area fraction `f`: Brent's method on
-/// `x = ln(z_el − Z*)` over [`Z_ELASTIC_SEARCH`], to relative accuracy
+/// `x = ln(z_el − Z*)` over [`z_elastic_search`], to relative accuracy
 /// `rtol` in `z_el − Z*`.
 ///
 /// # Errors
@@ -563,7 +575,7 @@ pub fn f_range(p: &HydroParams, rtol: f64) -> Result<(f64, f64), HydroError> {
 pub fn z_elastic_of_f(p: &HydroParams, f: f64, rtol: f64) -> Result<f64, HydroError> {
     check_rtol(rtol)?;
     let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
-    let (zlo, zhi) = Z_ELASTIC_SEARCH;
+    let (zlo, zhi) = z_elastic_search(&p);
     // Tighter integration than the root tolerance, so the root is not noise-limited.
     let irtol = (rtol * 0.1).max(RTOL_MIN);
     let (fmin, fmax) = (
@@ -659,7 +671,8 @@ mod tests {
             );
             // z' scales as 1/c: dz/dr at rm equals dz'/dr' at r' = 1 divided by rm
             assert!(
-                (s.dz(rm) - direct.dz(1.0) / rm).abs() < 100.0 * rtol * direct.dz(1.0).abs().max(1.0),
+                (s.dz(rm) - direct.dz(1.0) / rm).abs()
+                    < 100.0 * rtol * direct.dz(1.0).abs().max(1.0),
                 "z' at r={rm}"
             );
         }
