@@ -76,3 +76,15 @@ mod tests {
         assert!((sigma_deviation(5.0, 3.0, 0.0, 4.0) - 1.0).abs() < 1e-15);
     }
 }
+
+/// MD audit: largest tolerated overlap of two disks (or of a disk and a
+/// wall), in disk diameters. Positions carry round-off of a few ULP of the
+/// largest coordinate (|x| ≲ 200 d → ~1e-13); a genuinely missed collision
+/// grows an overlap of order v·Δt ≫ 1e-9 before the next check.
+pub const AUDIT_OVERLAP: f64 = 1e-9;
+
+/// MD audit: relative closure of the energy ledger
+/// KE(t) − KE(0) − (injected − dissipated), relative to the sum of the
+/// magnitudes involved. Round-off per event is ~1e-16 relative and
+/// accumulates like a random walk, so 1e-9 holds for ≫ 1e7 events.
+pub const ENERGY_LEDGER_REL: f64 = 1e-9;
