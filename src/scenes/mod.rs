@@ -9,6 +9,11 @@
 use crate::harness::{HarnessError, Scene, Suite};
 
 mod hydro_constitutive;
+mod md_common;
+#[allow(dead_code)]
+mod md_equilibrium;
+#[allow(dead_code)]
+mod md_pressure;
 mod ref_eos;
 
 /// Every scene, sorted by name.

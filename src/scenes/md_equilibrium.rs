@@ -1,0 +1,459 @@
+//! Check 1: elastic-limit equilibration. μ = 1, thermal wall at T_0 = 1,
+//! the other wall elastic, both settings: the gas must reach equilibrium
+//! at T_0 (canonical ensemble), so T(r) = 1, the density is uniform away
+//! from the walls' contact layers, velocities are Maxwellian and
+//! equipartition holds. Also the equilibration time from a cold start.
+use super::md_common::{self, p_check};
+use crate::harness::{
+    Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
+    SceneOutput, Series, Source, Suite, Value,
+};
+use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::{Domain, MdConfig};
+
+/// Main or swapped wall setting.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Setting {
+    /// Thermal inner wall, elastic outer.
+    Main,
+    /// Elastic inner wall, thermal outer.
+    Swapped,
+}
+
+pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
+    let mk = |name, setting, warmup_cpp, cpp, suites: &'static [Suite], expected, seed| {
+        Box::new(Equilibrium {
+            name,
+            setting,
+            r_int: 10.0,
+            omega: 2.5,
+            nu: 0.1,
+            warmup_cpp,
+            cpp,
+            suites,
+            expected,
+            seed,
+        }) as Box<dyn Scene>
+    };
+    vec![
+        mk(
+            "md_equilibrium_main_quick",
+            Setting::Main,
+            200.0,
+            3000.0,
+            &[Suite::Quick],
+            4.0,
+            101,
+        ),
+        mk(
+            "md_equilibrium_swapped_quick",
+            Setting::Swapped,
+            200.0,
+            3000.0,
+            &[Suite::Quick],
+            4.0,
+            102,
+        ),
+        mk(
+            "md_equilibrium_main_full",
+            Setting::Main,
+            500.0,
+            30000.0,
+            &[Suite::Full],
+            40.0,
+            111,
+        ),
+        mk(
+            "md_equilibrium_swapped_full",
+            Setting::Swapped,
+            500.0,
+            30000.0,
+            &[Suite::Full],
+            40.0,
+            112,
+        ),
+    ]
+}
+
+struct Equilibrium {
+    name: &'static str,
+    setting: Setting,
+    r_int: f64,
+    omega: f64,
+    nu: f64,
+    warmup_cpp: f64,
+    cpp: f64,
+    suites: &'static [Suite],
+    expected: f64,
+    seed: u64,
+}
+
+/// Bins of 1 d across the centre-accessible width; the first and last
+/// `CONTACT_BINS` bins hold the walls' contact layers.
+const CONTACT_BINS: usize = 2;
+
+const EQUILIBRIUM: &str = "equilibrium at T_0 = 1 (canonical ensemble: elastic gas + thermal wall)";
+
+impl Equilibrium {
+    fn domain(&self) -> Domain {
+        match self.setting {
+            Setting::Main => Domain::main_setting(self.r_int, self.omega, 1.0, None),
+            Setting::Swapped => Domain::swapped_setting(self.r_int, self.omega, 1.0, None),
+        }
+    }
+    fn bins(&self) -> usize {
+        ((self.omega - 1.0) * self.r_int - 1.0).floor() as usize
+    }
+    fn n(&self) -> usize {
+        crate::md::config::n_from_nu_annulus(self.nu, self.r_int, self.omega).unwrap_or(1)
+    }
+}
+
+impl Scene for Equilibrium {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+    fn description(&self) -> &'static str {
+        match self.setting {
+            Setting::Main => {
+                "Elastic limit (μ = 1), thermal inner wall T_0 = 1, elastic outer: T(r) = 1, uniform bulk density, Maxwellian velocities (χ²), equipartition, bulk pressure vs hard-disk EOS, equilibration time"
+            }
+            Setting::Swapped => {
+                "Elastic limit (μ = 1), elastic inner wall, thermal outer wall T_0 = 1: T(r) = 1, uniform bulk density, Maxwellian velocities (χ²), equipartition, bulk pressure vs hard-disk EOS, equilibration time"
+            }
+        }
+    }
+    fn suites(&self) -> &'static [Suite] {
+        self.suites
+    }
+    fn expected_seconds(&self) -> f64 {
+        self.expected
+    }
+    fn family(&self) -> Family {
+        Family::Md
+    }
+    fn seed(&self) -> Option<u64> {
+        Some(self.seed)
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({
+            "setting": self.setting, "r_int": self.r_int, "omega": self.omega, "nu": self.nu, "n": self.n(),
+            "mu": 1.0, "t_wall": 1.0, "warmup_cpp": self.warmup_cpp, "cpp": self.cpp, "sample_every_cpp": 10.0,
+            "bins": self.bins(), "contact_bins_excluded": CONTACT_BINS, "cold_start_t0": 0.1
+        })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let mut cfg = MdConfig::new(self.domain(), self.n(), 1.0, self.seed);
+        cfg.progress = false;
+        let bins = self.bins();
+        let plan = RunPlan {
+            warmup_cpp: self.warmup_cpp,
+            cpp: self.cpp,
+            sample_every_cpp: 10.0,
+            observe: [
+                ObservableKind::Energy,
+                ObservableKind::Profile,
+                ObservableKind::Temperature,
+                ObservableKind::Pressure,
+            ]
+            .into_iter()
+            .collect(),
+            bins,
+            ..RunPlan::default()
+        };
+        let run = match md_common::run(&cfg, &plan) {
+            Ok(r) => r,
+            Err(e) => {
+                out.checks.push(Check::error(
+                    "MD run",
+                    &e,
+                    Rule::Sigma {
+                        k: crate::tol::SIGMA_PASS,
+                    },
+                ));
+                return out;
+            }
+        };
+        let secs = run.seconds;
+        let eq = || Source::Analytic(EQUILIBRIUM.into());
+        let sig = Rule::Sigma {
+            k: crate::tol::SIGMA_PASS,
+        };
+        let (Some(temp), Some(prof), Some(press), Some(energy)) = (
+            &run.obs.temperature,
+            &run.obs.profile,
+            &run.obs.pressure,
+            &run.obs.energy,
+        ) else {
+            out.checks.push(Check::error(
+                "observables",
+                &"engine returned without a requested observable",
+                sig,
+            ));
+            return out;
+        };
+        // Temperature: global and profile.
+        out.checks.push(
+            Check::compare(
+                "global T = T_0",
+                Value::new(temp.global.value, temp.global.error),
+                Reference {
+                    value: Value::exact(1.0),
+                    source: eq(),
+                },
+                sig.clone(),
+            )
+            .timed(secs),
+        );
+        if let Some(tp) = &temp.profile {
+            match md_common::profile_chi2(tp, &|_| true, &|_| 1.0, 0) {
+                Some((chi2, dof, p, l2, max)) => out.checks.push(
+                    p_check(
+                        "T(r) = 1 in every bin (χ²)",
+                        p,
+                        &format!("χ² = {chi2:.2} for {dof} dof; L2 = {l2:.2}σ, max = {max:.2}σ"),
+                        eq(),
+                    )
+                    .timed(secs),
+                ),
+                None => out.checks.push(Check::error(
+                    "T(r) = 1 (χ²)",
+                    &"profile without usable error bars",
+                    Rule::Significance {
+                        alpha: crate::tol::SIGNIFICANCE,
+                    },
+                )),
+            }
+        }
+        // Density: uniform away from the contact layers (one fitted mean).
+        let pr = &prof.profile;
+        let keep = |i: usize| i >= CONTACT_BINS && i + CONTACT_BINS < pr.r.len();
+        let (mut sw, mut swx) = (0.0, 0.0);
+        for i in (0..pr.r.len()).filter(|&i| keep(i)) {
+            if let (Some(v), Some(e)) = (pr.value[i], pr.error[i]) {
+                if e > 0.0 {
+                    sw += 1.0 / (e * e);
+                    swx += v / (e * e);
+                }
+            }
+        }
+        let mean = if sw > 0.0 { swx / sw } else { f64::NAN };
+        match md_common::profile_chi2(pr, &keep, &|_| mean, 1) {
+            Some((chi2, dof, p, l2, max)) => out.checks.push(
+                p_check(
+                    "bulk density uniform (χ² vs weighted mean)",
+                    p,
+                    &format!("bulk n/n_c = {mean:.5}; χ² = {chi2:.2} for {dof} dof; L2 = {l2:.2}σ, max = {max:.2}σ; {CONTACT_BINS} bins (1 d each) at each wall excluded"),
+                    Source::Analytic("equilibrium fluid: no external field, uniform bulk".into()),
+                )
+                .timed(secs),
+            ),
+            None => out.checks.push(Check::error("bulk density uniform", &"profile without usable error bars", Rule::Significance { alpha: crate::tol::SIGNIFICANCE })),
+        }
+        // Velocities: Maxwellian at T_0 (χ² on 20 equiprobable bins) and equipartition.
+        let comps: Vec<f64> = temp
+            .velocity_samples
+            .iter()
+            .flat_map(|v| [v[0], v[1]])
+            .collect();
+        match md_common::normal_chi2(&comps, 20) {
+            Some((chi2, dof, p)) => out.checks.push(
+                p_check(
+                    "velocity components ~ N(0, T_0) (χ², 20 bins)",
+                    p,
+                    &format!(
+                        "χ² = {chi2:.2} for {dof} dof over {} components",
+                        comps.len()
+                    ),
+                    Source::Analytic("Maxwell–Boltzmann at T_0 = 1".into()),
+                )
+                .timed(secs),
+            ),
+            None => out.checks.push(Check::error(
+                "velocity distribution",
+                &format!("only {} velocity samples", comps.len()),
+                Rule::Significance {
+                    alpha: crate::tol::SIGNIFICANCE,
+                },
+            )),
+        }
+        let ep = |s: &crate::md::observables::Scalar| Value::new(s.value, s.error);
+        out.checks.push(
+            Check::compare(
+                "equipartition ⟨v_x²⟩ = ⟨v_y²⟩",
+                ep(&temp.mean_vx2),
+                Reference {
+                    value: ep(&temp.mean_vy2),
+                    source: Source::Analytic("equipartition".into()),
+                },
+                sig.clone(),
+            )
+            .timed(secs),
+        );
+        if let (Some(vr), Some(vt)) = (&temp.mean_vr2, &temp.mean_vt2) {
+            out.checks.push(
+                Check::compare(
+                    "equipartition ⟨v_r²⟩ = ⟨v_θ²⟩",
+                    ep(vr),
+                    Reference {
+                        value: ep(vt),
+                        source: Source::Analytic("equipartition".into()),
+                    },
+                    sig.clone(),
+                )
+                .timed(secs),
+            );
+        }
+        // Bulk pressure: local P/(nT) against the accurate hard-disk EOS at the bulk density.
+        if let Some(rp) = &press.reduced_profile {
+            let nu_bulk = mean * crate::md::config::N_CLOSE_PACKING * std::f64::consts::FRAC_PI_4;
+            let (mut w, mut wx) = (0.0, 0.0);
+            for i in (0..rp.r.len()).filter(|&i| keep(i)) {
+                if let (Some(v), Some(e)) = (rp.value[i], rp.error[i]) {
+                    if e > 0.0 {
+                        w += 1.0 / (e * e);
+                        wx += v / (e * e);
+                    }
+                }
+            }
+            match crate::reference::eos::accurate(nu_bulk) {
+                Ok((z, ez)) if w > 0.0 => out.checks.push(
+                    Check::compare(
+                        format!("bulk P/(nT) = Z_hd(ν = {nu_bulk:.4})"),
+                        Value::new(wx / w, 1.0 / w.sqrt()),
+                        Reference {
+                            value: Value::new(z, ez),
+                            source: Source::Literature("Clisby & McCoy B2..B10, Padé [4/5]".into()),
+                        },
+                        sig.clone(),
+                    )
+                    .timed(secs),
+                ),
+                Ok(_) => {}
+                Err(e) => out
+                    .checks
+                    .push(Check::error("bulk P/(nT)", &e, sig.clone())),
+            }
+        }
+        // Equilibration from a cold start (T = 0.1): collisions per particle
+        // until E/N first reaches T_0 − σ, σ the stationary per-sample spread.
+        let mut cold = cfg.clone();
+        cold.initial_temperature = 0.1;
+        let cold_plan = RunPlan {
+            warmup_cpp: 0.0,
+            cpp: 200.0,
+            sample_every_cpp: 0.5,
+            observe: [ObservableKind::Energy].into_iter().collect(),
+            bins,
+            ..RunPlan::default()
+        };
+        match md_common::run(&cold, &cold_plan) {
+            Ok(c) => {
+                if let Some(e) = &c.obs.energy {
+                    let n = cfg.n as f64;
+                    let per: Vec<f64> = e.kinetic_energy.iter().map(|k| k / n).collect();
+                    let tail = &per[per.len() / 2..];
+                    let m = tail.iter().sum::<f64>() / tail.len() as f64;
+                    let s = (tail.iter().map(|x| (x - m).powi(2)).sum::<f64>() / tail.len() as f64)
+                        .sqrt();
+                    let hit = per.iter().position(|&x| x >= 1.0 - s);
+                    let detail = match hit {
+                        Some(i) => format!("cold start T = 0.1 → E/N ≥ T_0 − σ ({:.4}) after {:.1} collisions per particle", 1.0 - s, e.cpp[i]),
+                        None => "cold start T = 0.1 did not reach T_0 − σ within 200 collisions per particle".into(),
+                    };
+                    out.notes.push(format!("equilibration: {detail}"));
+                    out.checks.push(
+                        Check::statement(
+                            "equilibrates from a cold start within 200 cpp",
+                            hit.is_some(),
+                            detail,
+                            eq(),
+                        )
+                        .timed(c.seconds),
+                    );
+                }
+            }
+            Err(e) => out
+                .checks
+                .push(Check::error("cold-start equilibration", &e, Rule::Exact)),
+        }
+        // Error against run time on the kinetic energy per disk.
+        let per: Vec<f64> = energy
+            .kinetic_energy
+            .iter()
+            .map(|k| k / cfg.n as f64)
+            .collect();
+        let (w, note) = md_common::work_rows("E/N", &per, secs, self.warmup_cpp, self.cpp);
+        out.work = w;
+        out.notes.push(note);
+        out.notes.push(format!(
+            "{} collisions, {:.0} collisions/s, TC-model elastic collisions: {}",
+            run.collisions,
+            run.collisions as f64 / secs.max(1e-9),
+            run.tc_elastic
+        ));
+        // Golden: global T, equipartition, profiles (statistical).
+        let stat = GoldenRule::Statistical;
+        out.golden.push(GoldenItem::Scalar {
+            name: "t_global".into(),
+            value: Value::new(temp.global.value, temp.global.error),
+            rule: stat,
+        });
+        out.golden.push(GoldenItem::Scalar {
+            name: "mean_vx2".into(),
+            value: ep(&temp.mean_vx2),
+            rule: stat,
+        });
+        let col = |name: &str, v: Vec<f64>, rule, error_column| Column {
+            name: name.into(),
+            values: v,
+            rule,
+            error_column,
+        };
+        let opt = |v: &[Option<f64>]| {
+            v.iter()
+                .map(|x| x.unwrap_or(f64::NAN))
+                .collect::<Vec<f64>>()
+        };
+        let mut cols = vec![
+            col("r", pr.r.clone(), GoldenRule::RecordOnly, None),
+            col("density", opt(&pr.value), stat, Some(2)),
+            col("density_err", opt(&pr.error), GoldenRule::RecordOnly, None),
+        ];
+        if let Some(tp) = &temp.profile {
+            cols.push(col("temperature", opt(&tp.value), stat, Some(4)));
+            cols.push(col(
+                "temperature_err",
+                opt(&tp.error),
+                GoldenRule::RecordOnly,
+                None,
+            ));
+        }
+        out.golden.push(GoldenItem::Table {
+            name: "profiles".into(),
+            columns: cols,
+        });
+        let pts = |label: &str, p: &crate::md::observables::RadialProfile| Series {
+            label: label.into(),
+            x: p.r.clone(),
+            y: opt(&p.value),
+            err: Some(opt(&p.error)),
+            points: true,
+        };
+        let mut series = vec![pts("n(r)/n_c", pr)];
+        if let Some(tp) = &temp.profile {
+            series.push(pts("T(r)/T_0", tp));
+        }
+        out.plots.push(Plot {
+            name: "profiles".into(),
+            title: "equilibrium profiles (density scaled, temperature)".into(),
+            x_label: "r [d]".into(),
+            y_label: "value".into(),
+            log_x: false,
+            log_y: false,
+            series,
+        });
+        out
+    }
+}

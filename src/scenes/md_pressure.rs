@@ -1,0 +1,302 @@
+//! Check 2: the hard-disk equation of state. The MD collisional-virial
+//! pressure Z = βP/n of elastic disks in the periodic box against the
+//! accurate reference (virial series B2…B10 of Clisby & McCoy, Padé [4/5])
+//! within k standard errors; Henderson's deviation reported beside it.
+use super::md_common;
+use crate::harness::{
+    Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
+    SceneOutput, Series, Source, Suite, Value, WorkPoint,
+};
+use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::{Domain, MdConfig};
+use crate::reference::eos;
+
+pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
+    vec![
+        Box::new(BoxPressure {
+            name: "md_eos_box_quick",
+            n: 400,
+            nus: &[0.05, 0.35, 0.65],
+            warmup_cpp: 100.0,
+            cpp: 1500.0,
+            suites: &[Suite::Quick],
+            expected: 6.0,
+            seed: 201,
+        }),
+        Box::new(BoxPressure {
+            name: "md_eos_box_full",
+            n: 1024,
+            nus: &super::ref_eos::NU_GRID,
+            warmup_cpp: 200.0,
+            cpp: 12000.0,
+            suites: &[Suite::Full],
+            expected: 150.0,
+            seed: 211,
+        }),
+    ]
+}
+
+struct BoxPressure {
+    name: &'static str,
+    n: usize,
+    nus: &'static [f64],
+    warmup_cpp: f64,
+    cpp: f64,
+    suites: &'static [Suite],
+    expected: f64,
+    seed: u64,
+}
+
+impl BoxPressure {
+    fn cfg(&self, nu: f64, i: usize) -> Result<MdConfig, String> {
+        let side = crate::md::config::box_side_for_nu(self.n, nu).map_err(|e| e.to_string())?;
+        let mut c = MdConfig::new(
+            Domain::PeriodicBox { side },
+            self.n,
+            1.0,
+            crate::rng::replica_seed(self.seed, i as u32),
+        );
+        c.progress = false;
+        Ok(c)
+    }
+    fn plan(&self, cpp: f64) -> RunPlan {
+        RunPlan {
+            warmup_cpp: self.warmup_cpp,
+            cpp,
+            sample_every_cpp: 5.0,
+            observe: [ObservableKind::Pressure].into_iter().collect(),
+            ..RunPlan::default()
+        }
+    }
+}
+
+impl Scene for BoxPressure {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+    fn description(&self) -> &'static str {
+        "Periodic box, elastic hard disks: MD virial Z = βP/n against the Padé-resummed virial series (Clisby & McCoy) within 3σ; Henderson's deviation reported"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        self.suites
+    }
+    fn expected_seconds(&self) -> f64 {
+        self.expected
+    }
+    fn family(&self) -> Family {
+        Family::Md
+    }
+    fn seed(&self) -> Option<u64> {
+        Some(self.seed)
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({ "n": self.n, "nu": self.nus, "mu": 1.0, "warmup_cpp": self.warmup_cpp, "cpp": self.cpp,
+            "sample_every_cpp": 5.0, "replica_seeds": "rng::replica_seed(seed, index of ν)" })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        use rayon::prelude::*;
+        let mut out = SceneOutput::default();
+        let sig = Rule::Sigma {
+            k: crate::tol::SIGMA_PASS,
+        };
+        // Independent densities (independent seeds) in parallel, collected in order.
+        let runs: Vec<_> = self
+            .nus
+            .par_iter()
+            .enumerate()
+            .map(|(i, &nu)| {
+                self.cfg(nu, i)
+                    .and_then(|c| md_common::run(&c, &self.plan(self.cpp)))
+            })
+            .collect();
+        let mut cols: [Vec<f64>; 3] = Default::default();
+        let mut md_pts = (Vec::new(), Vec::new(), Vec::new());
+        for (&nu, r) in self.nus.iter().zip(&runs) {
+            let name = format!("Z(ν = {nu:.2}) = Z_hd");
+            let run = match r {
+                Ok(r) => r,
+                Err(e) => {
+                    out.checks.push(Check::error(name, e, sig.clone()));
+                    continue;
+                }
+            };
+            let Some(z) = run.obs.pressure.as_ref().and_then(|p| p.reduced.clone()) else {
+                out.checks.push(Check::error(
+                    name,
+                    &"no reduced pressure in the box result",
+                    sig.clone(),
+                ));
+                continue;
+            };
+            let (zref, eref) = match eos::accurate(nu) {
+                Ok(a) => a,
+                Err(e) => {
+                    out.checks.push(Check::error(name, &e, sig.clone()));
+                    continue;
+                }
+            };
+            let h = eos::henderson(nu).unwrap_or(f64::NAN);
+            let mut c = Check::compare(
+                name,
+                Value::new(z.value, z.error),
+                Reference {
+                    value: Value::new(zref, eref),
+                    source: Source::Literature("Clisby & McCoy 2006 B2..B10, Padé [4/5]".into()),
+                },
+                sig.clone(),
+            )
+            .timed(run.seconds);
+            if !z.reliable {
+                c.message = Some(format!(
+                    "error bar not reliable (τ_int = {:.1} samples)",
+                    z.tau_int
+                ));
+            }
+            out.checks.push(c);
+            out.notes.push(format!(
+                "ν = {nu:.2}: MD Z = {:.5} ± {:.1e} (n_eff {:.0}); Padé {zref:.5} ± {eref:.1e}; Henderson {h:.5}: Henderson − MD = {:+.2e} = {:+.1}σ, Padé − MD = {:+.1}σ",
+                z.value,
+                z.error,
+                z.n_eff,
+                h - z.value,
+                (h - z.value) / z.error,
+                (zref - z.value) / (z.error * z.error + eref * eref).sqrt()
+            ));
+            for (c, v) in cols.iter_mut().zip([nu, z.value, z.error]) {
+                c.push(v);
+            }
+            md_pts.0.push(nu);
+            md_pts.1.push(z.value);
+            md_pts.2.push(z.error);
+        }
+        // Error against run time: the middle density at ¼, ½ and all of the run
+        // (separate runs with the same seed: the shorter are prefixes of the longer).
+        let mid = self.nus.len() / 2;
+        let nu = self.nus[mid];
+        for frac in [0.25, 0.5] {
+            match self
+                .cfg(nu, mid)
+                .and_then(|c| md_common::run(&c, &self.plan(self.cpp * frac)))
+            {
+                Ok(r) => {
+                    if let Some(z) = r.obs.pressure.as_ref().and_then(|p| p.reduced.clone()) {
+                        out.work.push(WorkPoint {
+                            series: format!("Z(ν = {nu:.2})"),
+                            knob: format!("{frac} of run"),
+                            error: z.error,
+                            seconds: r.seconds,
+                        });
+                    }
+                }
+                Err(e) => out.notes.push(format!("prefix run failed: {e}")),
+            }
+        }
+        if let Ok(r) = &runs[mid] {
+            if let Some(z) = r.obs.pressure.as_ref().and_then(|p| p.reduced.clone()) {
+                out.work.push(WorkPoint {
+                    series: format!("Z(ν = {nu:.2})"),
+                    knob: "all of run".into(),
+                    error: z.error,
+                    seconds: r.seconds,
+                });
+            }
+        }
+        if out.work.len() == 3 {
+            let (q, h) = (
+                out.work[0].error / out.work[2].error,
+                out.work[1].error / out.work[2].error,
+            );
+            out.notes.push(format!("error against run time at ν = {nu:.2}: err(¼)/err(all) = {q:.2} (1/√t: 2), err(½)/err(all) = {h:.2} (1/√t: 1.41)"));
+        }
+        out.golden.push(GoldenItem::Table {
+            name: "z".into(),
+            columns: vec![
+                Column {
+                    name: "nu".into(),
+                    values: cols[0].clone(),
+                    rule: GoldenRule::RecordOnly,
+                    error_column: None,
+                },
+                Column {
+                    name: "z_md".into(),
+                    values: cols[1].clone(),
+                    rule: GoldenRule::Statistical,
+                    error_column: Some(2),
+                },
+                Column {
+                    name: "z_md_err".into(),
+                    values: cols[2].clone(),
+                    rule: GoldenRule::RecordOnly,
+                    error_column: None,
+                },
+            ],
+        });
+        let fine: Vec<f64> = (1..=68).map(|i| i as f64 * 0.01).collect();
+        let line = |label: &str, f: &dyn Fn(f64) -> Option<f64>| {
+            let (x, y): (Vec<f64>, Vec<f64>) =
+                fine.iter().filter_map(|&x| f(x).map(|y| (x, y))).unzip();
+            Series {
+                label: label.into(),
+                x,
+                y,
+                err: None,
+                points: false,
+            }
+        };
+        let dev = |f: &dyn Fn(f64) -> Option<f64>| -> Vec<f64> {
+            md_pts
+                .0
+                .iter()
+                .zip(&md_pts.1)
+                .map(|(&x, &y)| f(x).map_or(f64::NAN, |r| (y - r) / r))
+                .collect()
+        };
+        let pade = |x: f64| eos::accurate(x).ok().map(|a| a.0);
+        let hend = |x: f64| eos::henderson(x).ok();
+        out.plots.push(Plot {
+            name: "z".into(),
+            title: "hard-disk Z = βP/n: MD (box) against references".into(),
+            x_label: "ν".into(),
+            y_label: "Z".into(),
+            log_x: false,
+            log_y: true,
+            series: vec![
+                line("Henderson", &hend),
+                line("Padé [4/5]", &pade),
+                Series {
+                    label: "MD".into(),
+                    x: md_pts.0.clone(),
+                    y: md_pts.1.clone(),
+                    err: Some(md_pts.2.clone()),
+                    points: true,
+                },
+            ],
+        });
+        let rel_err: Vec<f64> = md_pts.1.iter().zip(&md_pts.2).map(|(y, e)| e / y).collect();
+        out.plots.push(Plot {
+            name: "z_rel".into(),
+            title: "MD Z relative to the references".into(),
+            x_label: "ν".into(),
+            y_label: "(Z_MD − Z_ref)/Z_ref".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                Series {
+                    label: "MD vs Padé [4/5]".into(),
+                    x: md_pts.0.clone(),
+                    y: dev(&pade),
+                    err: Some(rel_err.clone()),
+                    points: true,
+                },
+                Series {
+                    label: "MD vs Henderson".into(),
+                    x: md_pts.0.clone(),
+                    y: dev(&hend),
+                    err: Some(rel_err),
+                    points: true,
+                },
+            ],
+        });
+        out
+    }
+}
