@@ -8,10 +8,19 @@
 //! | [`engine`] | the cell-list event-driven engine, checkpoints, audit |
 //! | [`reference`] | slow all-pairs oracle scheduler |
 //! | [`bench`] | speed benchmark |
+pub mod checkpoint;
+pub mod collide;
 pub mod config;
+pub mod engine;
 mod error;
+pub mod geometry;
+pub mod init;
 pub mod observables;
+pub mod reference;
 pub mod sample;
+mod state;
 
+pub use checkpoint::Checkpoint;
 pub use config::{Domain, MdConfig, RadialGrid, WallKind};
+pub use engine::{Engine, RunSummary, SampleSchedule, Stop};
 pub use error::MdError;

@@ -1,0 +1,913 @@
+//! The event-driven engine: cell list, per-disk next event, event calendar.
+//!
+//! * **Cells.** A square grid of side s ≥ 1 (+10⁻⁶ margin for round-off in
+//!   the integer-tracked cell membership), so two disks that can touch are
+//!   always in the same or adjacent cells. The annulus uses the bounding
+//!   square [−R_ext, R_ext]² (cells outside the annulus stay empty); the
+//!   periodic box uses L/s cells per side (≥ 5, so the minimum image of
+//!   neighbours is unambiguous). Membership is a doubly linked list per cell.
+//! * **Per-disk next event.** Each disk keeps its earliest predicted
+//!   collision-like event (partner disk or wall), the partner's event
+//!   counter at prediction time (a stale event — the partner changed
+//!   velocity since — is discarded in O(1) when it reaches the top and the
+//!   disk re-predicts), and separately its next cell crossing. A crossing
+//!   scans only the three newly adjacent cells and keeps the previous best.
+//! * **Calendar.** A complete binary tournament tree over the disks (each
+//!   leaf the disk's earliest event; O(log N) per update, no allocation
+//!   after construction, 8 bytes per disk). The ordering is total: time,
+//!   then kind (pair < inner wall < outer wall < crossing < sample), then ids.
+//! * **Lazy updates.** Disks are moved only when their velocity changes
+//!   (and, in the periodic box, when they cross a cell edge, where they are
+//!   also wrapped into [0, L)).
+//! * **Samples** are scheduled events (by time or by collisions per
+//!   particle) that read a synchronised copy of the state and change nothing.
+//!
+//! Collisions per particle (cpp) are C/N with C the number of disk–disk
+//! collisions, each counted once.
+use crate::md::checkpoint::{Checkpoint, SampleState};
+use crate::md::config::MdConfig;
+use crate::md::init;
+use crate::md::sample::{Observer, SampleView};
+use crate::md::state::{
+    self, Geom, KIND_CROSS, KIND_INNER, KIND_OUTER, KIND_PAIR, State, before, tie,
+};
+use crate::md::{MdError, geometry};
+use serde::{Deserialize, Serialize};
+
+const NONE: u32 = u32::MAX;
+
+/// When a run stops. Counts are cumulative over the engine's life (a
+/// resumed run continues to the same absolute target).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Stop {
+    /// Stop once C/N reaches this value (C disk–disk collisions).
+    CollisionsPerParticle(f64),
+    /// Stop once this many events have been processed.
+    Events(u64),
+    /// Stop at this simulation time (the state is then at exactly this time).
+    Time(f64),
+}
+
+/// When to sample. After the warm-up of `warmup_cpp` collisions per
+/// particle a first sample is taken, then one every `every_cpp` collisions
+/// per particle and/or every `every_time` time units after the warm-up end.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SampleSchedule {
+    /// Collisions per particle before the first sample.
+    pub warmup_cpp: f64,
+    /// Sample spacing in collisions per particle.
+    pub every_cpp: Option<f64>,
+    /// Sample spacing in time.
+    pub every_time: Option<f64>,
+}
+
+impl SampleSchedule {
+    /// No samples at all.
+    pub fn none() -> Self {
+        Self {
+            warmup_cpp: f64::INFINITY,
+            every_cpp: None,
+            every_time: None,
+        }
+    }
+
+    fn validate(&self) -> Result<(), MdError> {
+        if !(self.warmup_cpp >= 0.0) {
+            return Err(
+                crate::InvalidParameter::new("--warmup-cpp", self.warmup_cpp, "≥ 0").into(),
+            );
+        }
+        if let Some(e) = self.every_cpp {
+            crate::InvalidParameter::check_gt("--sample-every-cpp", e, 0.0, "> 0 (finite)")?;
+        }
+        if let Some(e) = self.every_time {
+            crate::InvalidParameter::check_gt("--sample-every-time", e, 0.0, "> 0 (finite)")?;
+        }
+        Ok(())
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Disk–disk collisions since the engine started.
+    pub collisions: u64,
+    /// Events (collisions, wall hits, cell crossings, samples) since start.
+    pub events: u64,
+    /// Wall hits since start.
+    pub wall_collisions: u64,
+    /// Disk–disk collisions made elastic by the TC model since start.
+    pub tc_elastic_collisions: u64,
+    /// Samples taken since start.
+    pub samples: u64,
+    /// Simulation time at the end.
+    pub time: f64,
+    /// Disk–disk collisions in this call.
+    pub collisions_this_run: u64,
+    /// Wall-clock seconds of this call (reporting only; never affects results).
+    pub seconds: f64,
+    /// `collisions_this_run / seconds`.
+    pub collisions_per_second: f64,
+    /// True if the run ended because no event was left (e.g. all disks at rest).
+    pub exhausted: bool,
+}
+
+/// The event-driven MD engine.
+#[derive(Debug, Clone)]
+pub struct Engine {
+    pub(crate) cfg: MdConfig,
+    pub(crate) st: State,
+    // cells
+    m: i32,
+    s: f64,
+    origin: f64,
+    periodic: bool,
+    head: Vec<u32>,
+    next: Vec<u32>,
+    prev: Vec<u32>,
+    pub(crate) cx: Vec<i32>,
+    pub(crate) cy: Vec<i32>,
+    // per-disk events
+    pub(crate) ev_t: Vec<f64>,
+    pub(crate) ev_tie: Vec<u64>,
+    pub(crate) ev_pc: Vec<u32>,
+    pub(crate) cr_t: Vec<f64>,
+    pub(crate) cr_tie: Vec<u64>,
+    // calendar: tree over keys, leaf_base power of two; key arrays have a sentinel at n
+    key_t: Vec<f64>,
+    key_tie: Vec<u64>,
+    leaf_base: usize,
+    tree: Vec<u32>,
+    pub(crate) sched: Option<SampleState>,
+    pub(crate) ke0: f64,
+    pos_buf: Vec<[f64; 2]>,
+    vel_buf: Vec<[f64; 2]>,
+}
+
+impl Engine {
+    /// A validated configuration → initial state (random sequential
+    /// addition, or a melted lattice start at high density; Maxwellian
+    /// velocities at T_0 from stream `InitialVelocities`) → engine at t = 0.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] for a bad configuration; [`MdError::Placement`]
+    /// when N disks cannot be placed.
+    pub fn new(cfg: &MdConfig) -> Result<Engine, MdError> {
+        cfg.validate()?;
+        let pos = init::positions(cfg)?;
+        let vel = init::maxwellian(cfg);
+        Ok(Self::from_state(cfg, &pos, &vel))
+    }
+
+    /// An engine at t = 0 from given non-overlapping positions and velocities
+    /// (the configuration must already be validated; `pos.len()` disks).
+    pub(crate) fn from_state(cfg: &MdConfig, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> Engine {
+        let st = State::new(cfg, pos, vel);
+        let mut e = Self::skeleton(cfg.clone(), st);
+        for i in 0..e.st.n {
+            let (cx, cy) = e.cell_of(e.st.x[i], e.st.y[i]);
+            e.cx[i] = cx;
+            e.cy[i] = cy;
+            e.link(i);
+        }
+        for i in 0..e.st.n {
+            e.predict_full(i);
+        }
+        e.build_tree();
+        e.ke0 = e.st.kinetic_energy();
+        e
+    }
+
+    /// Engine with grid and buffers but no disks linked and no events.
+    pub(crate) fn skeleton(cfg: MdConfig, st: State) -> Engine {
+        let n = st.n;
+        let (m, s, origin, periodic) = match st.geom {
+            Geom::Annulus { r_ext, .. } => {
+                let m = ((2.0 * r_ext) / (1.0 + 1e-6)).floor().max(1.0);
+                (m as i32, 2.0 * r_ext / m, -r_ext, false)
+            }
+            Geom::Box { side } => {
+                let m = (side / (1.0 + 1e-6)).floor().max(1.0);
+                (m as i32, side / m, 0.0, true)
+            }
+        };
+        let leaf_base = n.next_power_of_two().max(1);
+        Engine {
+            cfg,
+            st,
+            m,
+            s,
+            origin,
+            periodic,
+            head: vec![NONE; (m as usize) * (m as usize)],
+            next: vec![NONE; n],
+            prev: vec![NONE; n],
+            cx: vec![0; n],
+            cy: vec![0; n],
+            ev_t: vec![f64::INFINITY; n],
+            ev_tie: vec![u64::MAX; n],
+            ev_pc: vec![0; n],
+            cr_t: vec![f64::INFINITY; n],
+            cr_tie: vec![u64::MAX; n],
+            key_t: vec![f64::INFINITY; n + 1],
+            key_tie: vec![u64::MAX; n + 1],
+            leaf_base,
+            tree: vec![n as u32; 2 * leaf_base],
+            sched: None,
+            ke0: 0.0,
+            pos_buf: vec![[0.0; 2]; n],
+            vel_buf: vec![[0.0; 2]; n],
+        }
+    }
+
+    /// The configuration this engine runs.
+    pub fn config(&self) -> &MdConfig {
+        &self.cfg
+    }
+
+    /// Current simulation time.
+    pub fn time(&self) -> f64 {
+        self.st.time
+    }
+
+    /// Disk–disk collisions so far.
+    pub fn collisions(&self) -> u64 {
+        self.st.collisions
+    }
+
+    /// Events so far.
+    pub fn events(&self) -> u64 {
+        self.st.events
+    }
+
+    /// Collisions per particle so far, C/N.
+    pub fn collisions_per_particle(&self) -> f64 {
+        self.st.collisions as f64 / self.st.n as f64
+    }
+
+    /// Running hash of the physical event sequence: for every disk–disk
+    /// collision and wall hit, its time bits, kind and ids are mixed in
+    /// (splitmix64). Cell crossings and samples are not included, so the
+    /// all-pairs oracle produces the same hash.
+    pub fn event_hash(&self) -> u64 {
+        self.st.hash
+    }
+
+    /// Total kinetic energy ½ Σ v² (m = 1).
+    pub fn kinetic_energy(&self) -> f64 {
+        self.st.kinetic_energy()
+    }
+
+    /// Kinetic energy at t = 0 (reference of the energy ledger).
+    pub fn initial_kinetic_energy(&self) -> f64 {
+        self.ke0
+    }
+
+    /// Energy-ledger residual KE(t) − KE(0) − (injected − dissipated); zero
+    /// up to round-off.
+    pub fn energy_ledger_residual(&self) -> f64 {
+        self.st.kinetic_energy()
+            - self.ke0
+            - (self.st.acc.energy_injected - self.st.acc.energy_dissipated)
+    }
+
+    /// The state synchronised to the current time.
+    pub fn view(&mut self) -> SampleView<'_> {
+        self.sync_buffers();
+        SampleView {
+            time: self.st.time,
+            collisions: self.st.collisions,
+            events: self.st.events,
+            tc_elastic_collisions: self.st.tc_elastic,
+            n: self.st.n,
+            positions: &self.pos_buf,
+            velocities: &self.vel_buf,
+            acc: &self.st.acc,
+        }
+    }
+
+    fn sync_buffers(&mut self) {
+        let tau = self.st.time;
+        for i in 0..self.st.n {
+            self.pos_buf[i] = self.st.position_at(i, tau);
+            self.vel_buf[i] = [self.st.vx[i], self.st.vy[i]];
+        }
+    }
+
+    // ---------------------------------------------------------------- cells
+
+    fn cell_of(&self, x: f64, y: f64) -> (i32, i32) {
+        let f = |c: f64| {
+            (((c - self.origin) / self.s).floor() as i64).clamp(0, self.m as i64 - 1) as i32
+        };
+        (f(x), f(y))
+    }
+
+    #[inline]
+    fn cell_index(&self, cx: i32, cy: i32) -> Option<usize> {
+        if self.periodic {
+            let (a, b) = (cx.rem_euclid(self.m), cy.rem_euclid(self.m));
+            Some((b * self.m + a) as usize)
+        } else if cx < 0 || cy < 0 || cx >= self.m || cy >= self.m {
+            None
+        } else {
+            Some((cy * self.m + cx) as usize)
+        }
+    }
+
+    fn link(&mut self, i: usize) {
+        let c = self
+            .cell_index(self.cx[i], self.cy[i])
+            .expect("disk inside the grid");
+        let h = self.head[c];
+        self.next[i] = h;
+        self.prev[i] = NONE;
+        if h != NONE {
+            self.prev[h as usize] = i as u32;
+        }
+        self.head[c] = i as u32;
+    }
+
+    fn unlink(&mut self, i: usize) {
+        let c = self
+            .cell_index(self.cx[i], self.cy[i])
+            .expect("disk inside the grid");
+        let (p, q) = (self.prev[i], self.next[i]);
+        if p != NONE {
+            self.next[p as usize] = q;
+        } else {
+            self.head[c] = q;
+        }
+        if q != NONE {
+            self.prev[q as usize] = p;
+        }
+    }
+
+    // ---------------------------------------------------------- prediction
+
+    /// Scan one cell for a better partner of disk i than (bt, bk).
+    #[inline]
+    fn scan_cell(&self, i: usize, cell: usize, bt: &mut f64, bk: &mut u64, bpc: &mut u32) {
+        let mut k = self.head[cell];
+        while k != NONE {
+            let j = k as usize;
+            if j != i {
+                let t = self.st.pair_time(i, j);
+                if t <= *bt {
+                    let kk = if i < j {
+                        tie(KIND_PAIR, i, j)
+                    } else {
+                        tie(KIND_PAIR, j, i)
+                    };
+                    if before(t, kk, *bt, *bk) {
+                        *bt = t;
+                        *bk = kk;
+                        *bpc = self.st.count[j];
+                    }
+                }
+            }
+            k = self.next[j];
+        }
+    }
+
+    /// Next cell crossing of disk i from its stored state.
+    fn predict_cross(&mut self, i: usize) {
+        let (cx, cy) = (self.cx[i], self.cy[i]);
+        let lox = self.origin + cx as f64 * self.s;
+        let loy = self.origin + cy as f64 * self.s;
+        let (tx, upx) = geometry::cell_exit(self.st.x[i], self.st.vx[i], lox, lox + self.s);
+        let (ty, upy) = geometry::cell_exit(self.st.y[i], self.st.vy[i], loy, loy + self.s);
+        let (dt, dir) = if tx <= ty {
+            (tx, if upx { 0 } else { 1 })
+        } else {
+            (ty, if upy { 2 } else { 3 })
+        };
+        let (nx, ny) = match dir {
+            0 => (cx + 1, cy),
+            1 => (cx - 1, cy),
+            2 => (cx, cy + 1),
+            _ => (cx, cy - 1),
+        };
+        if self.cell_index(nx, ny).is_none() || !dt.is_finite() {
+            self.cr_t[i] = f64::INFINITY;
+            self.cr_tie[i] = u64::MAX;
+        } else {
+            self.cr_t[i] = self.st.t[i] + dt;
+            self.cr_tie[i] = tie(KIND_CROSS, i, dir);
+        }
+    }
+
+    /// Full re-prediction of disk i: walls, all pairs in the 3×3 cells, crossing.
+    fn predict_full(&mut self, i: usize) {
+        let (mut bt, mut bk) = self.st.wall_event(i);
+        let mut bpc = 0u32;
+        let (cx, cy) = (self.cx[i], self.cy[i]);
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                if let Some(c) = self.cell_index(cx + dx, cy + dy) {
+                    self.scan_cell(i, c, &mut bt, &mut bk, &mut bpc);
+                }
+            }
+        }
+        self.ev_t[i] = bt;
+        self.ev_tie[i] = bk;
+        self.ev_pc[i] = bpc;
+        self.predict_cross(i);
+        self.set_key(i);
+    }
+
+    #[inline]
+    fn is_stale(&self, i: usize) -> bool {
+        let k = self.ev_tie[i];
+        if state::tie_kind(k) != KIND_PAIR || k == u64::MAX {
+            return false;
+        }
+        let (a, b) = state::tie_ids(k);
+        let j = if a == i { b } else { a };
+        self.st.count[j] != self.ev_pc[i]
+    }
+
+    #[inline]
+    fn set_key(&mut self, i: usize) {
+        let (t, k) = if before(self.cr_t[i], self.cr_tie[i], self.ev_t[i], self.ev_tie[i]) {
+            (self.cr_t[i], self.cr_tie[i])
+        } else {
+            (self.ev_t[i], self.ev_tie[i])
+        };
+        self.key_t[i] = t;
+        self.key_tie[i] = k;
+        self.update_tree(i);
+    }
+
+    // ------------------------------------------------------------- calendar
+
+    #[inline]
+    fn better(&self, a: u32, b: u32) -> u32 {
+        let (a_, b_) = (a as usize, b as usize);
+        if before(
+            self.key_t[b_],
+            self.key_tie[b_],
+            self.key_t[a_],
+            self.key_tie[a_],
+        ) {
+            b
+        } else {
+            a
+        }
+    }
+
+    pub(crate) fn build_tree(&mut self) {
+        let n = self.st.n;
+        for l in 0..self.leaf_base {
+            self.tree[self.leaf_base + l] = if l < n { l as u32 } else { n as u32 };
+        }
+        for p in (1..self.leaf_base).rev() {
+            self.tree[p] = self.better(self.tree[2 * p], self.tree[2 * p + 1]);
+        }
+    }
+
+    #[inline]
+    fn update_tree(&mut self, i: usize) {
+        let mut p = (self.leaf_base + i) >> 1;
+        while p >= 1 {
+            let w = self.better(self.tree[2 * p], self.tree[2 * p + 1]);
+            self.tree[p] = w;
+            p >>= 1;
+        }
+    }
+
+    // ------------------------------------------------------------ processing
+
+    /// Rebuild cell lists and keys from the stored per-disk events (restart).
+    pub(crate) fn relink_and_key(&mut self) {
+        for i in 0..self.st.n {
+            self.link(i);
+        }
+        for i in 0..self.st.n {
+            let (t, k) = if before(self.cr_t[i], self.cr_tie[i], self.ev_t[i], self.ev_tie[i]) {
+                (self.cr_t[i], self.cr_tie[i])
+            } else {
+                (self.ev_t[i], self.ev_tie[i])
+            };
+            self.key_t[i] = t;
+            self.key_tie[i] = k;
+        }
+        self.build_tree();
+    }
+
+    fn process_cross(&mut self, i: usize, dir: usize, now: f64) {
+        self.unlink(i);
+        if self.periodic {
+            self.st.advance(i, now);
+        }
+        match dir {
+            0 => self.cx[i] += 1,
+            1 => self.cx[i] -= 1,
+            2 => self.cy[i] += 1,
+            _ => self.cy[i] -= 1,
+        }
+        if self.periodic {
+            if let Geom::Box { side } = self.st.geom {
+                if self.cx[i] >= self.m {
+                    self.cx[i] -= self.m;
+                    self.st.x[i] -= side;
+                } else if self.cx[i] < 0 {
+                    self.cx[i] += self.m;
+                    self.st.x[i] += side;
+                }
+                if self.cy[i] >= self.m {
+                    self.cy[i] -= self.m;
+                    self.st.y[i] -= side;
+                } else if self.cy[i] < 0 {
+                    self.cy[i] += self.m;
+                    self.st.y[i] += side;
+                }
+            }
+        }
+        self.link(i);
+        if self.is_stale(i) {
+            self.predict_full(i);
+            return;
+        }
+        let (mut bt, mut bk, mut bpc) = (self.ev_t[i], self.ev_tie[i], self.ev_pc[i]);
+        let (cx, cy) = (self.cx[i], self.cy[i]);
+        for k in -1..=1 {
+            let (ncx, ncy) = match dir {
+                0 => (cx + 1, cy + k),
+                1 => (cx - 1, cy + k),
+                2 => (cx + k, cy + 1),
+                _ => (cx + k, cy - 1),
+            };
+            if let Some(c) = self.cell_index(ncx, ncy) {
+                self.scan_cell(i, c, &mut bt, &mut bk, &mut bpc);
+            }
+        }
+        self.ev_t[i] = bt;
+        self.ev_tie[i] = bk;
+        self.ev_pc[i] = bpc;
+        self.predict_cross(i);
+        self.set_key(i);
+    }
+
+    /// Process the next calendar entry that is due before `t_limit`
+    /// (exclusive of samples). Returns the kind processed, `None` if the top
+    /// event is later than `t_limit` or there is none.
+    #[inline]
+    fn step(&mut self, t_limit: f64) -> Option<(u64, usize, usize)> {
+        let w = self.tree[1] as usize;
+        let te = self.key_t[w];
+        if !(te <= t_limit) || w >= self.st.n {
+            return None;
+        }
+        let k = self.key_tie[w];
+        let kind = state::tie_kind(k);
+        let now = te.max(self.st.time);
+        self.st.time = now;
+        match kind {
+            KIND_PAIR => {
+                if self.is_stale(w) {
+                    self.predict_full(w);
+                    return Some((u64::MAX, w, w));
+                }
+                let (a, b) = state::tie_ids(k);
+                self.st.collide_pair(a, b, now);
+                self.predict_full(a);
+                self.predict_full(b);
+                self.st.events += 1;
+                Some((kind, a, b))
+            }
+            KIND_INNER | KIND_OUTER => {
+                self.st.collide_wall(w, kind, now);
+                self.predict_full(w);
+                self.st.events += 1;
+                Some((kind, w, w))
+            }
+            _ => {
+                let (_, dir) = state::tie_ids(k);
+                self.process_cross(w, dir, now);
+                self.st.events += 1;
+                Some((kind, w, w))
+            }
+        }
+    }
+
+    /// Time of the next calendar entry (∞ if none).
+    pub fn next_event_time(&self) -> f64 {
+        self.key_t[self.tree[1] as usize]
+    }
+
+    // ------------------------------------------------------------ sampling
+
+    fn take_sample(&mut self, observers: &mut [&mut dyn Observer]) {
+        self.st.events += 1;
+        if let Some(s) = self.sched.as_mut() {
+            s.samples += 1;
+        }
+        let view = self.view();
+        for o in observers.iter_mut() {
+            o.on_sample(&view);
+        }
+    }
+
+    /// Warm-up bookkeeping: start the schedule once the warm-up is over.
+    fn maybe_start_sampling(&mut self, observers: &mut [&mut dyn Observer]) {
+        let n = self.st.n as f64;
+        let Some(s) = self.sched.as_mut() else { return };
+        if s.started || !(self.st.collisions as f64 >= s.schedule.warmup_cpp * n) {
+            return;
+        }
+        s.started = true;
+        s.t_warm = self.st.time;
+        s.warm_collisions = self.st.collisions;
+        s.k_cpp = 1;
+        s.k_time = 1;
+        self.take_sample(observers);
+    }
+
+    fn next_cpp_threshold(&self) -> u64 {
+        match &self.sched {
+            Some(s) if s.started => match s.schedule.every_cpp {
+                Some(e) => {
+                    s.warm_collisions + (e * self.st.n as f64 * s.k_cpp as f64).ceil() as u64
+                }
+                None => u64::MAX,
+            },
+            _ => u64::MAX,
+        }
+    }
+
+    fn next_sample_time(&self) -> f64 {
+        match &self.sched {
+            Some(s) if s.started => match s.schedule.every_time {
+                Some(dt) => s.t_warm + dt * s.k_time as f64,
+                None => f64::INFINITY,
+            },
+            _ => f64::INFINITY,
+        }
+    }
+
+    // ---------------------------------------------------------------- run
+
+    /// Run until `stop`, sampling on `schedule` and handing each sample to
+    /// every observer.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] for a bad stop or schedule; [`MdError::Audit`]
+    /// in audit mode when an overlap beyond [`crate::tol::AUDIT_OVERLAP`]
+    /// or an energy-ledger residual beyond [`crate::tol::ENERGY_LEDGER_REL`]
+    /// is found.
+    pub fn run(
+        &mut self,
+        stop: Stop,
+        schedule: SampleSchedule,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<RunSummary, MdError> {
+        match stop {
+            Stop::CollisionsPerParticle(c) if !(c >= 0.0 && c.is_finite()) => {
+                return Err(crate::InvalidParameter::new("--cpp", c, "≥ 0 (finite)").into());
+            }
+            Stop::Time(t) if !(t.is_finite()) => {
+                return Err(crate::InvalidParameter::new("stop time", t, "finite").into());
+            }
+            _ => {}
+        }
+        schedule.validate()?;
+        if self.sched.as_ref().map(|s| &s.schedule) != Some(&schedule) {
+            self.sched = Some(SampleState::new(schedule));
+        }
+        let clock = std::time::Instant::now();
+        let c0 = self.st.collisions;
+        let n = self.st.n as f64;
+        let (stop_coll, stop_events, stop_time) = match stop {
+            Stop::CollisionsPerParticle(c) => ((c * n).ceil() as u64, u64::MAX, f64::INFINITY),
+            Stop::Events(e) => (u64::MAX, e, f64::INFINITY),
+            Stop::Time(t) => (u64::MAX, u64::MAX, t),
+        };
+        let bar = progress_bar(&self.cfg, stop, self);
+        let audit = self.cfg.audit;
+        let sweep_every = (self.st.n as u64).max(1000);
+        let mut since_sweep = 0u64;
+        let mut exhausted = false;
+        self.maybe_start_sampling(observers);
+        let mut next_cpp = self.next_cpp_threshold();
+        let mut next_ts = self.next_sample_time();
+        loop {
+            if self.st.collisions >= stop_coll || self.st.events >= stop_events {
+                break;
+            }
+            let te = self.next_event_time();
+            if next_ts < te && next_ts <= stop_time {
+                self.st.time = next_ts.max(self.st.time);
+                self.take_sample(observers);
+                if let Some(s) = self.sched.as_mut() {
+                    s.k_time += 1;
+                }
+                next_ts = self.next_sample_time();
+                continue;
+            }
+            let c_before = self.st.collisions;
+            let Some((kind, a, b)) = self.step(stop_time) else {
+                if te.is_infinite() {
+                    exhausted = true;
+                }
+                if stop_time.is_finite() {
+                    self.st.time = self.st.time.max(stop_time);
+                }
+                break;
+            };
+            if audit && kind != u64::MAX && kind != KIND_CROSS {
+                self.audit_disk(a)?;
+                self.audit_disk(b)?;
+                since_sweep += 1;
+                if since_sweep >= sweep_every {
+                    since_sweep = 0;
+                    self.audit_full()?;
+                }
+            }
+            if self.st.collisions != c_before {
+                if self.sched.as_ref().is_some_and(|s| !s.started) {
+                    self.maybe_start_sampling(observers);
+                    next_cpp = self.next_cpp_threshold();
+                    next_ts = self.next_sample_time();
+                } else if self.st.collisions >= next_cpp {
+                    self.take_sample(observers);
+                    if let Some(s) = self.sched.as_mut() {
+                        s.k_cpp += 1;
+                    }
+                    next_cpp = self.next_cpp_threshold();
+                }
+            }
+            if let Some(b) = &bar {
+                if self.st.events & 0xffff == 0 {
+                    b.set_position(match stop {
+                        Stop::CollisionsPerParticle(_) => self.st.collisions,
+                        Stop::Events(_) => self.st.events,
+                        Stop::Time(_) => self.st.time as u64,
+                    });
+                }
+            }
+        }
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        if audit {
+            self.audit_full()?;
+        }
+        let seconds = clock.elapsed().as_secs_f64();
+        let dc = self.st.collisions - c0;
+        Ok(RunSummary {
+            collisions: self.st.collisions,
+            events: self.st.events,
+            wall_collisions: self.st.wall_hits,
+            tc_elastic_collisions: self.st.tc_elastic,
+            samples: self.sched.as_ref().map_or(0, |s| s.samples),
+            time: self.st.time,
+            collisions_this_run: dc,
+            seconds,
+            collisions_per_second: if seconds > 0.0 {
+                dc as f64 / seconds
+            } else {
+                0.0
+            },
+            exhausted,
+        })
+    }
+
+    // --------------------------------------------------------------- audit
+
+    fn overlap_error(&self, i: usize, j: usize, d: f64) -> MdError {
+        MdError::Audit {
+            event: self.st.events,
+            what: format!(
+                "disks {i} and {j} overlap: distance {d:.17} < 1 − {}",
+                crate::tol::AUDIT_OVERLAP
+            ),
+        }
+    }
+
+    fn audit_disk(&self, i: usize) -> Result<(), MdError> {
+        let now = self.st.time;
+        if let Geom::Annulus { rc_in, rc_out, .. } = self.st.geom {
+            let p = self.st.position_at(i, now);
+            let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+            let tol = crate::tol::AUDIT_OVERLAP;
+            if r < rc_in - tol || r > rc_out + tol {
+                return Err(MdError::Audit {
+                    event: self.st.events,
+                    what: format!("disk {i} at r = {r:.17} outside [{rc_in}, {rc_out}]"),
+                });
+            }
+        }
+        let (cx, cy) = (self.cx[i], self.cy[i]);
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                if let Some(c) = self.cell_index(cx + dx, cy + dy) {
+                    let mut k = self.head[c];
+                    while k != NONE {
+                        let j = k as usize;
+                        if j != i {
+                            let d = self.st.distance_at(i, j, now);
+                            if d < 1.0 - crate::tol::AUDIT_OVERLAP {
+                                return Err(self.overlap_error(i, j, d));
+                            }
+                        }
+                        k = self.next[j];
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Full audit: every disk against its neighbours and the walls, the
+    /// energy ledger, and the cell membership.
+    ///
+    /// # Errors
+    /// [`MdError::Audit`] with the violated invariant.
+    pub fn audit_full(&self) -> Result<(), MdError> {
+        for i in 0..self.st.n {
+            self.audit_disk(i)?;
+        }
+        let res = self.energy_ledger_residual();
+        let scale = self.ke0
+            + self.st.kinetic_energy()
+            + self.st.acc.energy_injected.abs()
+            + self.st.acc.energy_dissipated;
+        if !(res.abs() <= crate::tol::ENERGY_LEDGER_REL * scale) {
+            return Err(MdError::Audit {
+                event: self.st.events,
+                what: format!(
+                    "energy ledger residual {res:e} exceeds {} × {scale:e}",
+                    crate::tol::ENERGY_LEDGER_REL
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    // ---------------------------------------------------------- checkpoint
+
+    /// Snapshot of the full state (see [`Checkpoint`]).
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint::capture(self)
+    }
+
+    /// Continue from a checkpoint; `cfg` must be the configuration it was
+    /// taken with.
+    ///
+    /// # Errors
+    /// [`MdError::Checkpoint`] if the checkpoint is corrupt or was taken with
+    /// another configuration; [`MdError::Invalid`] if `cfg` is invalid.
+    pub fn from_checkpoint(c: Checkpoint, cfg: &MdConfig) -> Result<Engine, MdError> {
+        cfg.validate()?;
+        c.restore(cfg)
+    }
+
+    /// Physical events (disk–disk collisions + wall hits) so far.
+    pub fn physical_events(&self) -> u64 {
+        self.st.collisions + self.st.wall_hits
+    }
+
+    /// Run, without samples or audit, until `n` physical events have been
+    /// processed in total (for comparison with [`crate::md::reference`]).
+    pub fn run_physical_events(&mut self, n: u64) {
+        while self.physical_events() < n {
+            if self.step(f64::INFINITY).is_none() {
+                break;
+            }
+        }
+    }
+
+    /// Bytes held per disk by the engine (state, events, calendar, cell
+    /// links, sample buffers), and bytes of the cell grid.
+    pub fn memory_bytes(&self) -> (f64, usize) {
+        let per_disk = 8 * (5 + 1 + 2 + 1) // x y vx vy t, t_last, ev_t cr_t, key_t
+            + 4 * 2 // count, ev_pc
+            + 8 * 3 // ev_tie, cr_tie, key_tie
+            + 4 * 4 // next prev cx cy
+            + 16 * 2; // view buffers
+        let tree = 2 * self.leaf_base * 4;
+        (
+            (per_disk * self.st.n + tree) as f64 / self.st.n as f64,
+            self.head.len() * 4,
+        )
+    }
+}
+
+fn progress_bar(cfg: &MdConfig, stop: Stop, e: &Engine) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !cfg.progress || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let len = match stop {
+        Stop::CollisionsPerParticle(c) => (c * e.st.n as f64) as u64,
+        Stop::Events(n) => n,
+        Stop::Time(t) => t as u64,
+    };
+    let b = indicatif::ProgressBar::new(len);
+    b.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {percent}% {per_sec} ETA {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    Some(b)
+}
