@@ -64,7 +64,7 @@
 //! * R. P. Brent, *Algorithms for Minimization without Derivatives*
 //!   (Prentice-Hall, 1973), ch. 5 — `localmin`.
 use super::HydroError;
-use super::annular::{self, AnnularState, HydroParams, WallSetting, Z_ELASTIC_SEARCH};
+use super::annular::{self, AnnularState, HydroParams, WallSetting, z_elastic_search};
 use super::constitutive::{Z_STAR, dq_dz, f_total};
 use super::roots::brent_known;
 use crate::InvalidParameter;
@@ -189,22 +189,36 @@ pub struct ModeProblem<W> {
     length: f64,
     scale: f64,
     x_match: f64,
-    w_min: f64,
-    w_max: f64,
+    /// Presumed lower bound of `λ0` (`min W + k0²`).
+    lower: f64,
+    /// Presumed upper bound of `λ0` (Rayleigh quotient).
+    upper: f64,
+    /// Range of `W` (or `k0²`, or 1): the scale of bracket margins.
+    spread: f64,
 }
 
 impl<W: Fn(f64) -> f64> ModeProblem<W> {
     /// Set up the problem; samples `W` to choose the Prüfer scale
-    /// `σ = √max(1, max|W|)` and the matching point `x_m = argmin W`.
+    /// `σ = √max(1, max|W|)`, the matching point `x_m = argmin W` and the
+    /// starting bracket of `λ0`:
+    ///
+    /// ```text
+    /// min W + k0² ≤ λ0 ≤ k0² + ∫W sin²(k0 x) dx / ∫sin²(k0 x) dx,   k0 = π/(2L)
+    /// ```
+    /// (comparison with constant `W = min W`; Rayleigh quotient of the
+    /// constant-`W` eigenfunction — both up to sampling error, hence
+    /// verified and widened lazily).
     ///
     /// # Errors
     /// [`HydroError::Invalid`] if `length` is not finite and positive or `W`
     /// is not finite on `[0, L]`.
     pub fn new(coef: W, length: f64) -> Result<Self, HydroError> {
         InvalidParameter::check_gt("length", length, 0.0, "L > 0 (finite)")?;
+        let k0 = FRAC_PI_2 / length;
         let mut w_min = f64::INFINITY;
         let mut w_max = f64::NEG_INFINITY;
         let mut x_match = 0.0;
+        let (mut num, mut den) = (0.0, 0.0);
         for i in 0..SAMPLE_POINTS {
             let x = length * i as f64 / (SAMPLE_POINTS - 1) as f64;
             let w = coef(x);
@@ -221,6 +235,14 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
                 x_match = x;
             }
             w_max = w_max.max(w);
+            let weight = if i == 0 || i == SAMPLE_POINTS - 1 {
+                0.5
+            } else {
+                1.0
+            };
+            let s2 = (k0 * x).sin().powi(2) * weight;
+            num += w * s2;
+            den += s2;
         }
         let scale = w_min.abs().max(w_max.abs()).max(1.0).sqrt();
         Ok(Self {
@@ -228,8 +250,9 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
             length,
             scale,
             x_match,
-            w_min,
-            w_max,
+            lower: w_min + k0 * k0,
+            upper: k0 * k0 + num / den,
+            spread: (w_max - w_min).max(k0 * k0).max(LAMBDA_FLOOR),
         })
     }
 
@@ -238,9 +261,9 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         self.length
     }
 
-    /// Smallest sampled value of `W` (nearly a lower bound of `λ0`).
-    pub fn w_min(&self) -> f64 {
-        self.w_min
+    /// The starting bracket of `λ0` (see [`Self::new`]).
+    pub fn bounds(&self) -> (f64, f64) {
+        (self.lower, self.upper)
     }
 
     /// Integrate the Prüfer system from `from` (angle `phi0`) to `to`.
@@ -374,16 +397,15 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         tuned: &mut bool,
         integrations: &mut u32,
     ) -> Result<f64, HydroError> {
-        // Presumed bounds: λ0 > min W and, by the Rayleigh quotient of
-        // sin(πx/2L), λ0 ≤ (π/2L)² + max W. Verified (and widened) lazily.
-        let k0 = FRAC_PI_2 / self.length;
-        let span = (self.w_max - self.w_min).max(k0 * k0).max(LAMBDA_FLOOR);
-        let (mut lo, mut hi) = (self.w_min - 1e-3 * span, self.w_max + k0 * k0 + 1e-3 * span);
+        // Presumed bounds (see `new`), verified and widened lazily.
+        let margin = 1e-3 * self.spread;
+        let (mut lo, mut hi) = (self.lower - margin, self.upper + margin);
         let (mut lo_ok, mut hi_ok) = (false, false);
+        // From above, where Δ is nearly linear, unless a guess is given.
         let mut lambda = if start.is_finite() && start > lo && start < hi {
             start
         } else {
-            0.5 * (lo + hi)
+            hi
         };
         for _ in 0..MAX_NEWTON {
             let m = self.mismatch(lambda, *ode_tol)?;
@@ -398,13 +420,13 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
                 lo = lambda;
                 lo_ok = true;
                 if !hi_ok && lambda >= hi {
-                    hi = lambda + 2.0 * (hi - self.w_min).max(LAMBDA_FLOOR);
+                    hi = lambda + 2.0 * (hi - lo).max(self.spread);
                 }
             } else {
                 hi = lambda;
                 hi_ok = true;
                 if !lo_ok && lambda <= lo {
-                    lo = lambda - 2.0 * (self.w_max - lo).max(LAMBDA_FLOOR);
+                    lo = lambda - 2.0 * (hi - lo).max(self.spread);
                 }
             }
             if m.delta == 0.0 {
@@ -537,9 +559,9 @@ fn z_of_u(u: f64) -> f64 {
     Z_STAR + u.exp()
 }
 
-/// The search range of `u` ([`Z_ELASTIC_SEARCH`]).
-fn u_range() -> (f64, f64) {
-    let (lo, hi) = Z_ELASTIC_SEARCH;
+/// The search range of `u` ([`z_elastic_search`], as `f_range` uses).
+fn u_range(p: &HydroParams) -> (f64, f64) {
+    let (lo, hi) = z_elastic_search(p);
     ((lo - Z_STAR).ln(), (hi - Z_STAR).ln())
 }
 
@@ -563,7 +585,8 @@ fn curve_point(
 }
 
 /// `λ0` on `n ≥ 2` states equally spaced in `u = ln(z_Ω − Z*)` over the
-/// search range `z_Ω ∈ [Z*(1 + 10⁻⁶), 10⁴]` (f decreasing along the list).
+/// search range of [`z_elastic_search`] (`z_Ω` from `Z*(1 + 10⁻⁶)` to
+/// `max(10⁴, 100 Ω √Λ)`; f decreasing along the list).
 ///
 /// # Errors
 /// [`HydroError::Invalid`] for bad parameters or `n < 2`; solver errors of
@@ -574,7 +597,7 @@ pub fn lambda0_scan(p: &HydroParams, n: usize, rtol: f64) -> Result<Vec<CurvePoi
     if n < 2 {
         return Err(InvalidParameter::new("points", n, "n ≥ 2").into());
     }
-    let (u0, u1) = u_range();
+    let (u0, u1) = u_range(&p);
     let mut out: Vec<CurvePoint> = Vec::with_capacity(n);
     for i in 0..n {
         let u = u0 + (u1 - u0) * i as f64 / (n - 1) as f64;
@@ -595,49 +618,104 @@ pub struct KMax {
     pub f: f64,
 }
 
+/// One state of the coarse scan: the sign of `λ0` always, its value where
+/// negative (or where the fallback scan computed it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ScanPoint {
+    u: f64,
+    f: f64,
+    /// `λ0` if computed; `None` for states known to have `λ0 > 0` only.
+    lambda0: Option<f64>,
+}
+
+impl ScanPoint {
+    /// Is mode `k` (`λ = −k²`) stable here?
+    fn stable_for(&self, k: f64) -> bool {
+        self.lambda0.is_none_or(|l| l > -k * k)
+    }
+}
+
 /// The refined minimum of `λ0(u)` and the scan it was bracketed on.
 #[derive(Debug, Clone)]
 struct CurveMinimum {
-    scan: Vec<CurvePoint>,
+    scan: Vec<ScanPoint>,
     best: CurvePoint,
 }
 
-/// Scan `λ0(u)`, then refine its minimum by Brent's `localmin`.
+/// ODE tolerance of a sign-only test of `Δ` (the sign is re-verified where it matters).
+fn sign_tol(rtol: f64) -> f64 {
+    (0.1 * rtol).clamp(1e-10, 1e-6)
+}
+
+/// Scan the states, then refine the minimum of `λ0(u)` by Brent's `localmin`.
+///
+/// Phase 1: on [`SCAN_POINTS`] states equally spaced in `u`, the sign of
+/// `Δ(0)` says whether `λ0 < 0` (one integration each); `λ0` is computed
+/// only where negative. If no state is unstable, the smooth `λ0(u)` is
+/// computed everywhere instead, so that a narrow instability between scan
+/// points (near the critical point) is still found by the minimisation.
 fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError> {
-    let scan = lambda0_scan(p, SCAN_POINTS, rtol)?;
-    let i = (0..scan.len())
-        .min_by(|&a, &b| scan[a].lambda0.total_cmp(&scan[b].lambda0))
-        .expect("n ≥ 2");
-    if i == 0 || i == scan.len() - 1 {
-        // λ0 smallest at an end of the search range: the extremum is not
-        // bracketed (k(f) would still grow beyond the achievable f).
-        if scan[i].lambda0 < 0.0 {
-            return Err(HydroError::NoBracket {
-                what: format!(
-                    "maximum of k(f) (λ0 smallest at the end z_Ω = {:e} of the search range)",
-                    scan[i].z_elastic
-                ),
-                lo: scan[0].f.min(scan[scan.len() - 1].f),
-                hi: scan[0].f.max(scan[scan.len() - 1].f),
-            });
-        }
-        return Ok(CurveMinimum {
-            best: scan[i],
-            scan,
+    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    annular::check_rtol(rtol)?;
+    let (u0, u1) = u_range(&p);
+    let h = (u1 - u0) / (SCAN_POINTS - 1) as f64;
+    let mut scan: Vec<ScanPoint> = Vec::with_capacity(SCAN_POINTS);
+    let mut guess: Option<f64> = None;
+    for i in 0..SCAN_POINTS {
+        let u = u0 + h * i as f64;
+        let state = annular::solve_from_z_elastic(&p, z_of_u(u), state_rtol(rtol))?;
+        let mp = mode_problem(&state)?;
+        let lambda0 = if mp.bounds().0 > 0.0 || mp.mismatch(0.0, sign_tol(rtol))?.delta < 0.0 {
+            None
+        } else {
+            let gs = mp.ground_state(rtol, guess)?;
+            guess = Some(gs.lambda);
+            Some(gs.lambda)
+        };
+        scan.push(ScanPoint {
+            u,
+            f: state.f(),
+            lambda0,
         });
     }
-    let (a, m, b) = (scan[i - 1], scan[i], scan[i + 1]);
-    // Resolution in u giving λ0 to 0.1 rtol max(|λ0|,1), from the scan's curvature.
-    let h = m.u - a.u;
-    let curvature = ((a.lambda0 - 2.0 * m.lambda0 + b.lambda0) / (h * h)).abs();
-    let u_tol = if curvature > 0.0 {
-        (0.2 * rtol * m.lambda0.abs().max(LAMBDA_FLOOR) / curvature).sqrt()
-    } else {
-        1e-4 * h
+    if scan.iter().all(|c| c.lambda0.is_none()) {
+        scan = lambda0_scan(&p, SCAN_POINTS, rtol)?
+            .into_iter()
+            .map(|c| ScanPoint {
+                u: c.u,
+                f: c.f,
+                lambda0: Some(c.lambda0),
+            })
+            .collect();
     }
-    .max(1e-7 * h);
-    let p = *p;
-    let mut best = m;
+    let value = |c: &ScanPoint| c.lambda0.unwrap_or(f64::INFINITY);
+    let i = (0..scan.len())
+        .min_by(|&a, &b| value(&scan[a]).total_cmp(&value(&scan[b])))
+        .expect("n ≥ 2");
+    let m = scan[i];
+    let m_lambda = value(&m);
+    let edge = i == 0 || i == scan.len() - 1;
+    if edge && m_lambda < 0.0 {
+        // λ0 smallest at an end of the search range: the extremum is not
+        // bracketed (k(f) would still grow beyond the searched f).
+        return Err(HydroError::NoBracket {
+            what: format!(
+                "maximum of k(f) (λ0 smallest at the end z_Ω = {:e} of the search range)",
+                z_of_u(m.u)
+            ),
+            lo: scan[scan.len() - 1].f,
+            hi: scan[0].f,
+        });
+    }
+    let start = curve_point(&p, m.u, rtol, Some(m_lambda))?;
+    if edge {
+        // Stable everywhere, least stable at an end: nothing to refine.
+        return Ok(CurveMinimum { scan, best: start });
+    }
+    // λ0 varies by O(|λ0|) over one scan spacing h, so λ0'' ~ |λ0|/h² and
+    // ½ λ0'' δu² ≤ 0.1 rtol |λ0| needs δu ≲ h √(0.1 rtol).
+    let u_tol = h * (0.1 * rtol).sqrt();
+    let mut best = start;
     let mut eval = |u: f64| -> Result<f64, HydroError> {
         let c = curve_point(&p, u, rtol, Some(best.lambda0))?;
         if c.lambda0 < best.lambda0 {
@@ -645,20 +723,30 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
         }
         Ok(c.lambda0)
     };
-    brent_localmin(&mut eval, a.u, b.u, m.u, m.lambda0, u_tol)?;
+    brent_localmin(
+        &mut eval,
+        scan[i - 1].u,
+        scan[i + 1].u,
+        start.u,
+        start.lambda0,
+        u_tol,
+    )?;
     Ok(CurveMinimum { scan, best })
 }
 
 /// `k_max = max_f k(f)` of the fundamental radial mode and the f where it is
 /// reached (`k = 0` if no mode is ever unstable).
 ///
-/// A scan of `λ0` over 25 states equally spaced in `ln(z_Ω − Z*)` brackets
-/// the minimum, refined by Brent's minimisation; `k_max` is accurate to
-/// relative `rtol` (the f of the maximum to about `√rtol`).
+/// A scan of 25 states equally spaced in `ln(z_Ω − Z*)` brackets the
+/// minimum of `λ0`, refined by Brent's minimisation; `k_max` is accurate to
+/// relative `rtol` (the f of the maximum only to about `√rtol`).
 ///
 /// # Errors
 /// [`HydroError::Invalid`] for bad parameters; [`HydroError::NoBracket`] if
 /// `k(f)` is largest at an end of the search range; solver errors.
+///
+/// # References
+/// The paper, Fig. 2 and its inset.
 pub fn kmax(p: &HydroParams, rtol: f64) -> Result<KMax, HydroError> {
     let m = curve_minimum(p, rtol)?;
     Ok(kmax_of(&m))
@@ -696,12 +784,24 @@ fn interval_of(
         return Ok(None);
     }
     let scan = &m.scan;
+    // Several separate unstable intervals are not one (f_min, f_max).
+    let crossings = scan
+        .windows(2)
+        .filter(|w| w[0].stable_for(k) != w[1].stable_for(k))
+        .count();
+    if crossings > 2 {
+        return Err(not_converged(
+            &format!("instability interval of mode k = {k}"),
+            rtol,
+            format!("λ0(f) crosses −k² {crossings} times: the unstable set is not one interval"),
+        ));
+    }
     // Stable scan points on each side of the minimum.
     let left = scan
         .iter()
         .rev()
-        .find(|c| c.u < m.best.u && c.lambda0 > target);
-    let right = scan.iter().find(|c| c.u > m.best.u && c.lambda0 > target);
+        .find(|c| c.u < m.best.u && c.stable_for(k));
+    let right = scan.iter().find(|c| c.u > m.best.u && c.stable_for(k));
     let (Some(left), Some(right)) = (left, right) else {
         return Err(HydroError::NoBracket {
             what: format!(
@@ -711,38 +811,38 @@ fn interval_of(
             hi: scan[0].f,
         });
     };
-    // Several separate unstable intervals are not one (f_min, f_max).
-    let crossings = scan
-        .windows(2)
-        .filter(|w| (w[0].lambda0 < target) != (w[1].lambda0 < target))
-        .count();
-    if crossings > 2 {
-        return Err(not_converged(
-            &format!("instability interval of mode k = {k}"),
-            rtol,
-            format!("λ0(f) crosses −k² {crossings} times: the unstable set is not one interval"),
-        ));
-    }
+    // δλ ≲ 0.1 rtol max(k², 1): the eigenvalue iteration's tolerance at the
+    // minimum, rescaled from |λ0| to k².
     let ode_tol = (m.best.ode_tol * target.abs().max(LAMBDA_FLOOR)
         / m.best.lambda0.abs().max(LAMBDA_FLOOR))
     .clamp(MIN_ODE_TOL, MAX_ODE_TOL);
     let p = *p;
-    let border = |a: &CurvePoint| -> Result<f64, HydroError> {
+    let distance = |u: f64| instability_distance(&p, u, k, rtol, ode_tol);
+    let inner = distance(m.best.u)?;
+    let border = |outer: &ScanPoint| -> Result<f64, HydroError> {
+        let what = format!("border of the instability interval of mode k = {k}");
+        let d_outer = distance(outer.u)?;
+        if !(d_outer < 0.0 && inner > 0.0) {
+            return Err(HydroError::NoBracket {
+                what: format!("{what} (signs not confirmed at full accuracy)"),
+                lo: outer.f.min(m.best.f),
+                hi: outer.f.max(m.best.f),
+            });
+        }
         let u = brent_known(
-            &format!("border of the instability interval of mode k = {k}"),
-            |u: f64| instability_distance(&p, u, k, rtol, ode_tol),
-            a.u,
-            target - a.lambda0,
+            &what,
+            distance,
+            outer.u,
+            d_outer,
             m.best.u,
-            target - m.best.lambda0,
+            inner,
             0.1 * rtol,
         )?;
-        // Brent's last evaluation need not be at the returned point.
         Ok(annular::solve_from_z_elastic(&p, z_of_u(u), state_rtol(rtol))?.f())
     };
-    let f_low_z = border(left)?; // small z_Ω: dense side, large f
-    let f_high_z = border(right)?;
-    Ok(Some((f_high_z.min(f_low_z), f_high_z.max(f_low_z))))
+    let f_dense = border(left)?; // small z_Ω: dense side, large f
+    let f_dilute = border(right)?;
+    Ok(Some((f_dilute.min(f_dense), f_dilute.max(f_dense))))
 }
 
 /// The interval `(f_min, f_max)` where mode `k` (any `k > 0`; the paper's
