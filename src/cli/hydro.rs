@@ -1,16 +1,500 @@
-//! `validate hydro ...` (owned by the hydrostatics work; placeholder until it lands).
+//! `validate hydro ...` and `validate bench hydro`.
+//!
+//! | subcommand | output (`--json`: one JSON object on stdout) |
+//! |---|---|
+//! | `annular --omega W --lambda L (--z-omega Z \| --f F) [--swapped] [--profile-csv FILE]` | `f`, `z_omega`, `z_thermal`, `pressure`, `seconds` |
+//! | `borders --omega W --lambda L [--swapped] [--k K]` | `spinodal_f` ([f1, f2] or []), `marginal_f` ([f_min, f_max] or []), `kmax`, `seconds` |
+//! | `critical --omega W [--swapped]` | `lambda_c`, `f_c`, `p_c`, `seconds` |
+//! | `curves --omega W --lambda L [--swapped] --csv FILE` | CSV `z_omega,f,pressure,k` (`k` empty where the state is stable for every k) |
+//! | `work-precision --csv FILE` | CSV of [`crate::hydro::workprecision::WorkPrecisionRow`] |
+//!
+//! `seconds` is the wall time of the computation (not of parsing or
+//! printing). Bad input exits with code 2 and one line naming the
+//! parameter and its allowed range; a result that cannot be computed to
+//! the requested accuracy exits with code 1.
 use crate::Error;
+use crate::InvalidParameter;
+use crate::hydro::annular::{self, AnnularState, HydroParams, WallSetting};
+use crate::hydro::critical::critical_point;
+use crate::hydro::spinodal::{pressure_curve, spinodal};
+use crate::hydro::workprecision::{WorkPrecisionOptions, table};
+use crate::hydro::{HydroError, stability};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// Arguments of `validate hydro`.
 #[derive(Debug, clap::Args)]
-pub struct HydroArgs {}
-
-/// Run `validate hydro`.
-pub fn run(_a: HydroArgs) -> Result<u8, Error> {
-    Err(crate::InvalidParameter::new("hydro", "", "not yet implemented").into())
+pub struct HydroArgs {
+    /// What to compute.
+    #[command(subcommand)]
+    pub command: HydroCommand,
 }
 
-/// `validate bench hydro`: writes `bench-hydro.json` into `out_dir` if given.
-pub fn bench(_out_dir: Option<&std::path::Path>) -> Result<u8, Error> {
-    Err(crate::InvalidParameter::new("bench hydro", "", "not yet implemented").into())
+/// `validate hydro` subcommands.
+#[derive(Debug, clap::Subcommand)]
+pub enum HydroCommand {
+    /// One annular state from z_Ω or f.
+    Annular(AnnularArgs),
+    /// Spinodal and marginal-stability borders, k_max.
+    Borders(BordersArgs),
+    /// The critical point (Λ_c, f_c, P_c) at fixed Ω.
+    Critical(CriticalArgs),
+    /// P(f) and k(f) along the family of annular states, as CSV.
+    Curves(CurvesArgs),
+    /// Work-precision table of all solver outputs, as CSV.
+    WorkPrecision(WorkPrecisionArgs),
+}
+
+/// Flags shared by the state-level subcommands.
+#[derive(Debug, Clone, clap::Args)]
+pub struct StateFlags {
+    /// Aspect ratio Ω = R_ext/R_int (> 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega: f64,
+    /// Inelastic loss parameter Λ = (2π/3)(1 − μ)(R_int/d)² (> 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub lambda: f64,
+    /// Swapped setting: thermal wall at r = Ω, elastic wall at r = 1.
+    #[arg(long)]
+    pub swapped: bool,
+    /// Relative tolerance of the solvers (1e-14 … 1e-2).
+    #[arg(long, default_value_t = crate::tol::SOLVER_RTOL_DEFAULT)]
+    pub rtol: f64,
+    /// Print one JSON object on stdout instead of a human-readable line.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl StateFlags {
+    fn params(&self) -> Result<HydroParams, HydroError> {
+        HydroParams::new(self.omega, self.lambda, setting(self.swapped))
+    }
+}
+
+fn setting(swapped: bool) -> WallSetting {
+    if swapped {
+        WallSetting::Swapped
+    } else {
+        WallSetting::Main
+    }
+}
+
+/// `validate hydro annular`.
+#[derive(Debug, Clone, clap::Args)]
+#[command(group(clap::ArgGroup::new("density").required(true).args(["z_omega", "f"])))]
+pub struct AnnularArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub state: StateFlags,
+    /// Inverse density at the elastic wall, z_Ω > π/(2√3).
+    #[arg(long, allow_negative_numbers = true)]
+    pub z_omega: Option<f64>,
+    /// Area fraction over close packing, f = N/(π n_c R_int²(Ω²−1)).
+    #[arg(long, allow_negative_numbers = true)]
+    pub f: Option<f64>,
+    /// Write the profile `r,z,dz_dr,density` (density = n/n_c = 1/z) here.
+    #[arg(long)]
+    pub profile_csv: Option<PathBuf>,
+    /// Number of profile points.
+    #[arg(long, default_value_t = 201)]
+    pub profile_points: usize,
+}
+
+/// `validate hydro borders`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct BordersArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub state: StateFlags,
+    /// Azimuthal mode number of the marginal interval (> 0).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub k: f64,
+}
+
+/// `validate hydro critical`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CriticalArgs {
+    /// Aspect ratio Ω (> 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega: f64,
+    /// Swapped setting.
+    #[arg(long)]
+    pub swapped: bool,
+    /// Relative tolerance (1e-14 … 1e-2).
+    #[arg(long, default_value_t = 1e-9)]
+    pub rtol: f64,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `validate hydro curves`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CurvesArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub state: StateFlags,
+    /// Output CSV file.
+    #[arg(long)]
+    pub csv: PathBuf,
+    /// Number of states (uniform in ln(z_Ω − Z*)).
+    #[arg(long, default_value_t = 64)]
+    pub points: usize,
+}
+
+/// `validate hydro work-precision`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct WorkPrecisionArgs {
+    /// Output CSV file.
+    #[arg(long)]
+    pub csv: PathBuf,
+    /// Tightest tolerance measured (decades from 1e-3 down to this).
+    #[arg(long, default_value_t = 1e-12)]
+    pub rtol_min: f64,
+    /// Skip the marginal-stability quantities.
+    #[arg(long)]
+    pub no_stability: bool,
+    /// Skip the critical point.
+    #[arg(long)]
+    pub no_critical: bool,
+}
+
+/// Run `validate hydro`.
+///
+/// # Errors
+/// Bad input ([`Error::exit_code`] 2), solver failure or i/o (1).
+pub fn run(a: HydroArgs) -> Result<u8, Error> {
+    match a.command {
+        HydroCommand::Annular(a) => run_annular(&a),
+        HydroCommand::Borders(a) => run_borders(&a),
+        HydroCommand::Critical(a) => run_critical(&a),
+        HydroCommand::Curves(a) => run_curves(&a),
+        HydroCommand::WorkPrecision(a) => run_work_precision(&a),
+    }
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+    move |source| Error::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+fn csv_err(path: &Path, e: csv::Error) -> Error {
+    Error::Io {
+        path: path.display().to_string(),
+        source: std::io::Error::other(e.to_string()),
+    }
+}
+
+fn print_json(v: serde_json::Value) {
+    println!("{v}");
+}
+
+/// Solve the annular state requested by the flags.
+///
+/// # Errors
+/// As [`annular::solve_from_z_elastic`], [`annular::solve_from_f`].
+pub fn annular_state(a: &AnnularArgs) -> Result<AnnularState, HydroError> {
+    let p = a.state.params()?;
+    match (a.z_omega, a.f) {
+        (Some(z), None) => annular::solve_from_z_elastic(&p, z, a.state.rtol),
+        (None, Some(f)) => annular::solve_from_f(&p, f, a.state.rtol),
+        _ => Err(InvalidParameter::new(
+            "--z-omega/--f",
+            "both or neither",
+            "exactly one of --z-omega, --f",
+        )
+        .into()),
+    }
+}
+
+fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
+    let t = Instant::now();
+    let s = annular_state(a)?;
+    let seconds = t.elapsed().as_secs_f64();
+    if let Some(path) = &a.profile_csv {
+        if a.profile_points < 2 {
+            return Err(InvalidParameter::new("--profile-points", a.profile_points, "≥ 2").into());
+        }
+        let mut w = csv::Writer::from_path(path).map_err(|e| csv_err(path, e))?;
+        w.write_record(["r", "z", "dz_dr", "density"])
+            .map_err(|e| csv_err(path, e))?;
+        let om = s.params().omega;
+        for i in 0..a.profile_points {
+            let r = 1.0 + (om - 1.0) * i as f64 / (a.profile_points - 1) as f64;
+            let z = s.z(r);
+            w.write_record([r, z, s.dz(r), 1.0 / z].map(|x| format!("{x:.15e}")))
+                .map_err(|e| csv_err(path, e))?;
+        }
+        w.flush().map_err(io_err(path))?;
+    }
+    if a.state.json {
+        print_json(serde_json::json!({
+            "omega": s.params().omega, "lambda": s.params().lambda, "setting": s.params().setting.name(),
+            "f": s.f(), "z_omega": s.z_elastic(), "z_thermal": s.z_thermal(), "pressure": s.pressure(),
+            "rtol": a.state.rtol, "seconds": seconds,
+        }));
+    } else {
+        println!(
+            "annular state ({} setting, Ω = {}, Λ = {}): f = {:.12}, z_Ω = {:.12}, z_thermal = {:.12}, P = {:.12e} ({:.3} ms)",
+            s.params().setting.name(),
+            s.params().omega,
+            s.params().lambda,
+            s.f(),
+            s.z_elastic(),
+            s.z_thermal(),
+            s.pressure(),
+            seconds * 1e3
+        );
+    }
+    Ok(0)
+}
+
+/// The result of `borders`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Borders {
+    /// `(f1, f2)` or `None`.
+    pub spinodal_f: Option<(f64, f64)>,
+    /// `(f_min, f_max)` of mode k or `None`.
+    pub marginal_f: Option<(f64, f64)>,
+    /// k_max over f.
+    pub kmax: f64,
+    /// f at k_max.
+    pub kmax_f: f64,
+}
+
+/// Spinodal borders, marginal interval of mode `k` and k_max.
+///
+/// # Errors
+/// As [`spinodal`] and [`stability::stability_borders`].
+pub fn borders(p: &HydroParams, k: f64, rtol: f64) -> Result<Borders, HydroError> {
+    InvalidParameter::check_gt("--k", k, 0.0, "K > 0 (finite)")?;
+    let sp = spinodal(p, rtol)?;
+    let st = stability::stability_borders(p, k, rtol)?;
+    Ok(Borders {
+        spinodal_f: sp,
+        marginal_f: st.interval,
+        kmax: st.kmax.k,
+        kmax_f: st.kmax.f,
+    })
+}
+
+fn pair(x: Option<(f64, f64)>) -> serde_json::Value {
+    match x {
+        Some((a, b)) => serde_json::json!([a, b]),
+        None => serde_json::json!([]),
+    }
+}
+
+fn run_borders(a: &BordersArgs) -> Result<u8, Error> {
+    let p = a.state.params()?;
+    let t = Instant::now();
+    let b = borders(&p, a.k, a.state.rtol)?;
+    let seconds = t.elapsed().as_secs_f64();
+    if a.state.json {
+        print_json(serde_json::json!({
+            "omega": p.omega, "lambda": p.lambda, "setting": p.setting.name(), "k": a.k,
+            "spinodal_f": pair(b.spinodal_f), "marginal_f": pair(b.marginal_f),
+            "kmax": b.kmax, "kmax_f": b.kmax_f, "rtol": a.state.rtol, "seconds": seconds,
+        }));
+    } else {
+        let show = |x: Option<(f64, f64)>| match x {
+            Some((a, b)) => format!("({a:.10}, {b:.10})"),
+            None => "none".to_string(),
+        };
+        println!(
+            "borders ({} setting, Ω = {}, Λ = {}): spinodal f ∈ {}, marginal (k = {}) f ∈ {}, k_max = {:.6} at f ≈ {:.6} ({:.3} ms)",
+            p.setting.name(),
+            p.omega,
+            p.lambda,
+            show(b.spinodal_f),
+            a.k,
+            show(b.marginal_f),
+            b.kmax,
+            b.kmax_f,
+            seconds * 1e3
+        );
+    }
+    Ok(0)
+}
+
+fn run_critical(a: &CriticalArgs) -> Result<u8, Error> {
+    let t = Instant::now();
+    let c = critical_point(a.omega, setting(a.swapped), a.rtol)?;
+    let seconds = t.elapsed().as_secs_f64();
+    if a.json {
+        print_json(serde_json::json!({
+            "omega": c.omega, "setting": setting(a.swapped).name(), "lambda_c": c.lambda_c, "f_c": c.f_c,
+            "p_c": c.p_c, "z_omega_c": c.z_elastic_c, "rtol": a.rtol, "seconds": seconds,
+        }));
+    } else {
+        println!(
+            "critical point ({} setting, Ω = {}): Λ_c = {:.10}, f_c = {:.10}, P_c = {:.10e}, z_Ω,c = {:.8} ({:.1} ms)",
+            setting(a.swapped).name(),
+            c.omega,
+            c.lambda_c,
+            c.f_c,
+            c.p_c,
+            c.z_elastic_c,
+            seconds * 1e3
+        );
+    }
+    Ok(0)
+}
+
+fn run_curves(a: &CurvesArgs) -> Result<u8, Error> {
+    let p = a.state.params()?;
+    let rtol = a.state.rtol;
+    let t = Instant::now();
+    let curve = pressure_curve(&p, a.points, rtol)?;
+    let mut ks = Vec::with_capacity(curve.len());
+    for c in &curve {
+        let s = annular::solve_from_z_elastic(&p, c.z_elastic, rtol)?;
+        ks.push(stability::marginal_k(&s, rtol)?);
+    }
+    let seconds = t.elapsed().as_secs_f64();
+    let path = &a.csv;
+    let mut w = csv::Writer::from_path(path).map_err(|e| csv_err(path, e))?;
+    w.write_record(["z_omega", "f", "pressure", "k"])
+        .map_err(|e| csv_err(path, e))?;
+    for (c, k) in curve.iter().zip(&ks) {
+        let k = k.map(|k| format!("{k:.15e}")).unwrap_or_default();
+        w.write_record([
+            format!("{:.15e}", c.z_elastic),
+            format!("{:.15e}", c.f),
+            format!("{:.15e}", c.pressure),
+            k,
+        ])
+        .map_err(|e| csv_err(path, e))?;
+    }
+    w.flush().map_err(io_err(path))?;
+    if a.state.json {
+        print_json(
+            serde_json::json!({"csv": path.display().to_string(), "points": curve.len(), "seconds": seconds}),
+        );
+    } else {
+        println!(
+            "wrote {} states to {} ({:.3} s)",
+            curve.len(),
+            path.display(),
+            seconds
+        );
+    }
+    Ok(0)
+}
+
+fn run_work_precision(a: &WorkPrecisionArgs) -> Result<u8, Error> {
+    InvalidParameter::check_in(
+        "--rtol-min",
+        a.rtol_min,
+        1e-13,
+        1e-3,
+        "1e-13 ≤ rtol-min ≤ 1e-3",
+    )?;
+    let mut opts = WorkPrecisionOptions {
+        stability: !a.no_stability,
+        critical: !a.no_critical,
+        ..Default::default()
+    };
+    opts.rtols.retain(|&r| r >= a.rtol_min * (1.0 - 1e-9));
+    let rows = table(&opts)?;
+    let path = &a.csv;
+    let mut w = csv::Writer::from_path(path).map_err(|e| csv_err(path, e))?;
+    for r in &rows {
+        w.serialize(r).map_err(|e| csv_err(path, e))?;
+    }
+    w.flush().map_err(io_err(path))?;
+    println!(
+        "{:<26} {:>8} {:>22} {:>10} {:>10} note",
+        "quantity", "rtol", "value", "rel_error", "seconds"
+    );
+    for r in &rows {
+        println!(
+            "{:<26} {:>8.0e} {:>22.15e} {:>10.2e} {:>10.4} {}",
+            r.quantity, r.rtol, r.value, r.rel_error, r.seconds, r.note
+        );
+    }
+    Ok(0)
+}
+
+/// Best-of-`n` wall time of `f`, seconds.
+fn best_of<T>(
+    n: usize,
+    mut f: impl FnMut() -> Result<T, HydroError>,
+) -> Result<(f64, T), HydroError> {
+    let mut best = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..n {
+        let t = Instant::now();
+        let v = f()?;
+        best = best.min(t.elapsed().as_secs_f64());
+        out = Some(v);
+    }
+    Ok((best, out.expect("n ≥ 1")))
+}
+
+/// `validate bench hydro`: one annular solve, one `borders` call and one
+/// `critical` call at Λ = 1e4, Ω = 1.5 (main), relative accuracy 1e-8,
+/// best of several repetitions; writes `bench-hydro.json` into `out_dir`.
+///
+/// # Errors
+/// Solver failure or i/o.
+pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
+    let p = HydroParams::new(1.5, 1e4, WallSetting::Main)?;
+    let rtol = 1e-8;
+    let (t_annular, s) = best_of(20, || annular::solve_from_z_elastic(&p, 2.0, rtol))?;
+    let (t_borders, b) = best_of(5, || borders(&p, 1.0, rtol))?;
+    let (t_critical, c) = best_of(3, || critical_point(1.5, WallSetting::Main, rtol))?;
+    let rows = [
+        ("annular", t_annular, f64::NAN),
+        ("borders", t_borders, 0.050),
+        ("critical", t_critical, 0.500),
+    ];
+    println!(
+        "bench hydro (release build expected; Λ = 1e4, Ω = 1.5, main, rtol = 1e-8, best of n)"
+    );
+    println!(
+        "{:<10} {:>12} {:>12} {:>6}",
+        "call", "ms", "target ms", "met"
+    );
+    for (name, t, target) in rows {
+        let (tg, met) = if target.is_nan() {
+            ("-".to_string(), "-")
+        } else {
+            (
+                format!("{:.0}", target * 1e3),
+                if t < target { "yes" } else { "NO" },
+            )
+        };
+        println!("{:<10} {:>12.3} {:>12} {:>6}", name, t * 1e3, tg, met);
+    }
+    println!(
+        "annular f = {:.10}; spinodal {:?}; marginal {:?}; k_max = {:.6}; Λ_c = {:.8}, f_c = {:.8}",
+        s.f(),
+        b.spinodal_f,
+        b.marginal_f,
+        b.kmax,
+        c.lambda_c,
+        c.f_c
+    );
+    if let Some(dir) = out_dir {
+        std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+        let path = dir.join("bench-hydro.json");
+        let v = serde_json::json!({
+            "case": {"omega": 1.5, "lambda": 1e4, "setting": "main", "rtol": rtol},
+            "release": !cfg!(debug_assertions),
+            "annular_seconds": t_annular,
+            "borders_seconds": t_borders, "borders_target_seconds": 0.050,
+            "critical_seconds": t_critical, "critical_target_seconds": 0.500,
+            "results": {"f": s.f(), "spinodal_f": pair(b.spinodal_f), "marginal_f": pair(b.marginal_f),
+                         "kmax": b.kmax, "lambda_c": c.lambda_c, "f_c": c.f_c, "p_c": c.p_c},
+        });
+        std::fs::write(
+            &path,
+            serde_json::to_string_pretty(&v).expect("json") + "\n",
+        )
+        .map_err(io_err(&path))?;
+    }
+    Ok(0)
 }

@@ -8,6 +8,7 @@
 //! | [`stability`] | marginal stability: k(f), (f_min, f_max) for integer k, k_max |
 //! | [`critical`] | the critical point (Λ_c, f_c, P_c) at fixed Ω |
 //! | [`roots`] | bracketed root finding (Brent) |
+//! | [`workprecision`] | error against tolerance and run time of every solver output |
 pub mod annular;
 pub mod constitutive;
 pub mod critical;
@@ -15,6 +16,7 @@ mod error;
 pub mod roots;
 pub mod spinodal;
 pub mod stability;
+pub mod workprecision;
 
 pub use annular::{AnnularState, HydroParams, WallSetting};
 pub use error::HydroError;
