@@ -201,3 +201,269 @@ fn bad_inputs_are_typed_errors() {
         assert!(e.is_invalid_input(), "{e}");
     }
 }
+
+// ---------------------------------------------------------------------------
+// The annular state
+// ---------------------------------------------------------------------------
+
+use granular_annulus::hydro::annular::{self, HydroParams, WallSetting};
+use granular_annulus::hydro::stability::{self, mode_coefficient};
+use granular_annulus::hydro::{HydroError, spinodal};
+
+/// Lowest eigenvalue of the second-order finite-difference matrix of
+/// `−Γ'' + WΓ` on `N` intervals (`Γ_0 = 0`, ghost-point Neumann `Γ_{N+1} =
+/// Γ_{N−1}`), by bisection on the Sturm count of the symmetrised
+/// tridiagonal matrix — no ODE integrator, no Prüfer angle.
+fn fd_lowest_eigenvalue(w: &dyn Fn(f64) -> f64, len: f64, n: usize, lo: f64, hi: f64) -> f64 {
+    let h = len / n as f64;
+    let diag: Vec<f64> = (1..=n).map(|i| 2.0 / (h * h) + w(i as f64 * h)).collect();
+    // Off-diagonal squares: 1/h⁴ except the last pair, (1/h²)(2/h²).
+    let off2 = |i: usize| {
+        if i == n - 1 {
+            2.0 / h.powi(4)
+        } else {
+            1.0 / h.powi(4)
+        }
+    };
+    let count_below = |lambda: f64| {
+        let mut count = 0;
+        let mut d = diag[0] - lambda;
+        if d < 0.0 {
+            count += 1;
+        }
+        for i in 1..n {
+            let prev = if d == 0.0 { 1e-300 } else { d };
+            d = diag[i] - lambda - off2(i) / prev;
+            if d < 0.0 {
+                count += 1;
+            }
+        }
+        count
+    };
+    let (mut a, mut b) = (lo, hi);
+    assert!(count_below(a) == 0 && count_below(b) >= 1, "bad FD bracket");
+    for _ in 0..100 {
+        let m = 0.5 * (a + b);
+        if count_below(m) >= 1 { b = m } else { a = m }
+    }
+    0.5 * (a + b)
+}
+
+/// The Prüfer eigenvalue of a real annular state (Ω = 1.5, Λ = 1e4, an
+/// unstable and a stable state, both settings) agrees with an independent
+/// finite-difference/Sturm-bisection eigenvalue, Richardson-extrapolated.
+#[test]
+fn prufer_eigenvalue_matches_finite_differences_on_annular_states() {
+    for setting in [WallSetting::Main, WallSetting::Swapped] {
+        let p = HydroParams::new(1.5, 1e4, setting).unwrap();
+        for &z_el in &[5.0, 1.2] {
+            let state = annular::solve_from_z_elastic(&p, z_el, 1e-11).unwrap();
+            let gs = stability::ground_state(&state, 1e-10, None).unwrap();
+            let w = mode_coefficient(&state);
+            let len = 1.5f64.ln();
+            let (lo, hi) = (gs.lambda - 50.0, gs.lambda + 50.0);
+            let l1 = fd_lowest_eigenvalue(&w, len, 4000, lo, hi);
+            let l2 = fd_lowest_eigenvalue(&w, len, 8000, lo, hi);
+            let richardson = (4.0 * l2 - l1) / 3.0;
+            assert!(
+                (gs.lambda - richardson).abs() <= 1e-5 * gs.lambda.abs().max(1.0),
+                "{setting:?} z_el={z_el}: Prüfer {} vs FD {richardson} (N=4000: {l1}, 8000: {l2})",
+                gs.lambda
+            );
+            // The FD error really is second order: the extrapolation moved it.
+            assert!((l2 - richardson).abs() < (l1 - richardson).abs());
+        }
+    }
+}
+
+/// Paper Fig. 3 inset and Section II: the negative-compressibility
+/// (spinodal) interval contains the marginal-stability interval of k = 1,
+/// f1 < f_min < f_max < f2, on a grid of (Λ, Ω), both settings. The
+/// spinodal is an independent computation (roots of ∂z_t/∂z_Ω from the
+/// variational equations of the annular state).
+#[test]
+fn spinodal_contains_marginal_interval() {
+    for setting in [WallSetting::Main, WallSetting::Swapped] {
+        for &(omega, lambda) in &[(1.5, 1e4), (1.5, 1e5), (3.0, 1e4), (1.2, 3e4)] {
+            let p = HydroParams::new(omega, lambda, setting).unwrap();
+            let (f1, f2) = spinodal::spinodal(&p, 1e-9)
+                .unwrap()
+                .expect("spinodal exists");
+            let (fmin, fmax) = stability::marginal_interval(&p, 1.0, 1e-9)
+                .unwrap()
+                .expect("k = 1 is unstable somewhere");
+            assert!(
+                f1 < fmin && fmin < fmax && fmax < f2,
+                "{setting:?} Ω={omega} Λ={lambda}: spinodal ({f1}, {f2}), marginal ({fmin}, {fmax})"
+            );
+        }
+    }
+}
+
+/// As k → 0 the marginal condition becomes ∂z_t/∂z_Ω = 0, i.e. ∂P/∂f = 0:
+/// the marginal borders converge to the spinodal borders, quadratically in k.
+#[test]
+fn marginal_borders_tend_to_spinodal_as_k_vanishes() {
+    for setting in [WallSetting::Main, WallSetting::Swapped] {
+        let p = HydroParams::new(1.5, 1e4, setting).unwrap();
+        let (f1, f2) = spinodal::spinodal(&p, 1e-11).unwrap().unwrap();
+        let gap = |k: f64| {
+            let (a, b) = stability::marginal_interval(&p, k, 1e-11).unwrap().unwrap();
+            ((a - f1) / f1).abs().max(((b - f2) / f2).abs())
+        };
+        let (g2, g3) = (gap(1e-2), gap(1e-3));
+        assert!(
+            g3 < 1e-6,
+            "{setting:?}: borders at k = 1e-3 off the spinodal by {g3:e}"
+        );
+        // quadratic: 10× smaller k, ~100× smaller gap
+        assert!(
+            g3 < 0.03 * g2,
+            "{setting:?}: gap {g2:e} (k=1e-2) → {g3:e} (k=1e-3)"
+        );
+    }
+}
+
+/// Paper Section IV, Fig. 9: the swapped setting's k = 1 instability
+/// interval is narrower than the main setting's at the same (Λ, Ω).
+#[test]
+fn swapped_setting_interval_is_narrower() {
+    for &(omega, lambda) in &[(1.5, 1e4), (3.0, 1e4), (1.5, 1e5)] {
+        let width = |s| {
+            let p = HydroParams::new(omega, lambda, s).unwrap();
+            let (a, b) = stability::marginal_interval(&p, 1.0, 1e-8)
+                .unwrap()
+                .unwrap();
+            b - a
+        };
+        let (main, swapped) = (width(WallSetting::Main), width(WallSetting::Swapped));
+        assert!(
+            swapped < main,
+            "Ω={omega} Λ={lambda}: main {main}, swapped {swapped}"
+        );
+    }
+}
+
+/// Paper Fig. 2: the instability interval is largest for k = 1 and the
+/// intervals of k = 1, 2, ... are nested, empty beyond k_max; the interval of
+/// a k just below k_max surrounds the f of the maximum (k_max by Brent
+/// minimisation, the interval by root finding: two different algorithms).
+#[test]
+fn intervals_are_nested_and_close_at_kmax() {
+    let p = HydroParams::new(1.5, 1e4, WallSetting::Main).unwrap();
+    let km = stability::kmax(&p, 1e-9).unwrap();
+    let mut previous = (0.0, f64::INFINITY);
+    let mut k = 1.0;
+    while k < km.k {
+        let (a, b) = stability::marginal_interval(&p, k, 1e-9).unwrap().unwrap();
+        assert!(
+            a > previous.0 && b < previous.1,
+            "k={k}: ({a}, {b}) not inside {previous:?}"
+        );
+        previous = (a, b);
+        k += 1.0;
+    }
+    assert!(
+        stability::marginal_interval(&p, k, 1e-9).unwrap().is_none(),
+        "k={k} > k_max"
+    );
+    let (a, b) = stability::marginal_interval(&p, km.k * (1.0 - 1e-4), 1e-10)
+        .unwrap()
+        .unwrap();
+    assert!(
+        a < km.f && km.f < b && (b - a) < 0.05 * km.f,
+        "({a}, {b}) around {}",
+        km.f
+    );
+    assert!(
+        stability::marginal_interval(&p, km.k * (1.0 + 1e-6), 1e-10)
+            .unwrap()
+            .is_none()
+    );
+}
+
+/// Paper Fig. 2 inset: k_max ∝ Λ^½ at large Λ (Ω = 1.5): the local log-log
+/// slopes approach ½ monotonically and k_max/√Λ settles.
+#[test]
+fn kmax_scales_as_sqrt_lambda() {
+    let lambdas = [1e4, 5e4, 1e5, 1e6];
+    let fit = stability::kmax_scaling(1.5, WallSetting::Main, &lambdas, 1e-8).unwrap();
+    let dev: Vec<f64> = fit.local_slopes.iter().map(|s| (s - 0.5).abs()).collect();
+    assert!(
+        dev.windows(2).all(|w| w[1] < w[0]),
+        "slopes {:?}",
+        fit.local_slopes
+    );
+    assert!(dev[dev.len() - 1] < 0.01, "slopes {:?}", fit.local_slopes);
+    let ratio: Vec<f64> = fit.points.iter().map(|(l, k, _)| k / l.sqrt()).collect();
+    assert!(
+        (ratio[3] / ratio[2] - 1.0).abs() < 0.02,
+        "k_max/√Λ = {ratio:?}"
+    );
+    // The straight-line fit reproduces the points to within 1 mode.
+    for &(l, k, _) in &fit.points {
+        assert!((fit.a + fit.b * l.sqrt() - k).abs() < 1.0, "fit {fit:?}");
+    }
+}
+
+/// At Λ = 1e6 (|W| ~ 1e7) k(f) converges as the tolerances are tightened:
+/// each result is within its requested accuracy of the tightest one.
+#[test]
+fn marginal_k_converges_at_lambda_1e6() {
+    let p = HydroParams::new(1.5, 1e6, WallSetting::Main).unwrap();
+    let k_at = |rtol: f64| {
+        let state = annular::solve_from_z_elastic(&p, 5.0, (0.1 * rtol).max(1e-14)).unwrap();
+        stability::marginal_k(&state, rtol)
+            .unwrap()
+            .expect("unstable state")
+    };
+    let reference = k_at(1e-12);
+    for &rtol in &[1e-4, 1e-6, 1e-8, 1e-10] {
+        let k = k_at(rtol);
+        assert!(
+            (k - reference).abs() <= rtol * reference,
+            "rtol={rtol}: {k} vs {reference}"
+        );
+    }
+}
+
+/// A state with no negative-compressibility (the paper's MD example Ω = 2,
+/// Λ = 81.09, f = 0.356) is stable for every k.
+#[test]
+fn papers_md_example_is_stable() {
+    let p = HydroParams::new(2.0, 81.09, WallSetting::Main).unwrap();
+    let state = annular::solve_from_f(&p, 0.356, 1e-10).unwrap();
+    assert_eq!(stability::marginal_k(&state, 1e-10).unwrap(), None);
+    assert_eq!(stability::marginal_interval(&p, 1.0, 1e-8).unwrap(), None);
+    assert_eq!(stability::kmax(&p, 1e-8).unwrap().k, 0.0);
+}
+
+#[test]
+fn physical_bad_inputs_are_typed_errors() {
+    let p = HydroParams::new(1.5, 1e4, WallSetting::Main).unwrap();
+    for k in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = stability::marginal_interval(&p, k, 1e-8).unwrap_err();
+        assert!(e.is_invalid_input() && e.to_string().contains("--k"), "{e}");
+    }
+    for rtol in [0.0, 1e-20, 0.5, f64::NAN] {
+        assert!(stability::kmax(&p, rtol).unwrap_err().is_invalid_input());
+    }
+    let e = stability::kmax_scaling(1.5, WallSetting::Main, &[1e4, 1e4], 1e-6).unwrap_err();
+    assert!(e.is_invalid_input(), "{e}");
+    let e = stability::kmax_scaling(1.5, WallSetting::Main, &[1e4, -3.0], 1e-6).unwrap_err();
+    assert!(
+        e.is_invalid_input() && e.to_string().contains("--lambda"),
+        "{e}"
+    );
+}
+
+/// An accuracy the eigenvalue cannot reach is a typed error, not a number.
+#[test]
+fn unreachable_accuracy_is_a_typed_error() {
+    let p = HydroParams::new(1.5, 1e6, WallSetting::Main).unwrap();
+    let state = annular::solve_from_z_elastic(&p, 5.0, 1e-14).unwrap();
+    match stability::marginal_k(&state, 1e-14) {
+        Err(HydroError::NoConvergence { .. }) => {}
+        other => panic!("expected NoConvergence, got {other:?}"),
+    }
+}
