@@ -1,16 +1,330 @@
-//! `validate md ...` (owned by the mdstatics work; placeholder until it lands).
+//! `validate md run` and `validate bench md`.
+//!
+//! Raw flags become a validated [`MdConfig`] + [`RunPlan`], then the library
+//! call [`run_md_resumable`]; the JSON result goes to `--json FILE` (written
+//! atomically: temp file + rename, so an existing output is never lost or
+//! half-written) or to stdout.
+//!
+//! Geometry and walls:
+//! * main setting (default): thermal inner wall at T_w, outer wall elastic,
+//!   or inelastic with `--mu-wall`;
+//! * `--swapped`: thermal **outer** wall, and the other (inner) wall elastic,
+//!   or inelastic with `--mu-wall` — `--mu-wall` always applies to the
+//!   non-thermal wall;
+//! * `--box`: periodic square box, side from `--n` and `--nu`
+//!   (L = √(N π / (4 ν))).
+//!
+//! Density: exactly one of `--n` (number of disks), `--f` (the paper's
+//! f = N/(π n_c R_int² (Ω² − 1)), n_c = 2/√3) or `--nu` (covered area
+//! fraction ν = (π/(2√3)) f); in the box `--n` and `--nu` both.
+//!
+//! Run length: `--warmup-cpp` (default 1000 collisions per particle, no
+//! samples), then `--cpp` measured (default 3000) with a sample every
+//! `--sample-every-cpp` (default 150, as in the paper).
+//!
+//! `--checkpoint FILE` writes the full state (engine, observers, plan) at
+//! the end; `--resume FILE` continues such a state up to the (possibly
+//! larger) `--cpp`; the geometry flags must match the checkpoint's.
+//!
+//! Exit codes: 0 ok; 2 bad input (one line naming the flag and range);
+//! 1 anything else (engine failure, too few samples, i/o).
 use crate::Error;
+use crate::InvalidParameter;
+use crate::md::config::{self, TC_DEFAULT};
+use crate::md::observables::snapshots::write_atomic;
+use crate::md::observables::{ObservableKind, RunError, RunPlan, RunState, run_md_resumable};
+use crate::md::{Domain, MdConfig};
+use std::path::{Path, PathBuf};
 
 /// Arguments of `validate md`.
 #[derive(Debug, clap::Args)]
-pub struct MdArgs {}
-
-/// Run `validate md`.
-pub fn run(_a: MdArgs) -> Result<u8, Error> {
-    Err(crate::InvalidParameter::new("md", "", "not yet implemented").into())
+pub struct MdArgs {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: MdCommand,
 }
 
-/// `validate bench md`: writes `bench-md.json` into `out_dir` if given.
-pub fn bench(_out_dir: Option<&std::path::Path>) -> Result<u8, Error> {
-    Err(crate::InvalidParameter::new("bench md", "", "not yet implemented").into())
+/// `validate md` subcommands.
+#[derive(Debug, clap::Subcommand)]
+pub enum MdCommand {
+    /// One event-driven MD run with the requested observables.
+    Run(Box<RunArgs>),
+}
+
+/// Flags of `validate md run`. Negative numbers are accepted as values so
+/// that they reach the range checks (one-line error naming the flag).
+#[derive(Debug, Clone, clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct RunArgs {
+    /// Aspect ratio Ω = R_ext / R_int (> 1).
+    #[arg(long, default_value_t = 4.0)]
+    pub omega: f64,
+    /// Inner wall radius R_int in disk diameters.
+    #[arg(long = "r-int", default_value_t = 22.0)]
+    pub r_int: f64,
+    /// Number of disks N.
+    #[arg(long)]
+    pub n: Option<usize>,
+    /// The paper's f (mean density over close packing); converted to N.
+    #[arg(long)]
+    pub f: Option<f64>,
+    /// Covered area fraction ν = (π/(2√3)) f; converted to N (annulus) or
+    /// the box side (with --box).
+    #[arg(long)]
+    pub nu: Option<f64>,
+    /// Disk–disk restitution μ in (0, 1].
+    #[arg(long, default_value_t = 0.92)]
+    pub mu: f64,
+    /// Restitution μ_w of the non-thermal wall (outer; inner with
+    /// --swapped); omitted: elastic.
+    #[arg(long = "mu-wall")]
+    pub mu_wall: Option<f64>,
+    /// Swapped setting: thermal outer wall, elastic (or --mu-wall) inner wall.
+    #[arg(long)]
+    pub swapped: bool,
+    /// Periodic square box instead of the annulus (needs --n and --nu).
+    #[arg(long = "box")]
+    pub periodic_box: bool,
+    /// Thermal wall temperature T_w.
+    #[arg(long = "t-wall", default_value_t = 1.0)]
+    pub t_wall: f64,
+    /// Seed of all random streams.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Warm-up in collisions per particle (no samples).
+    #[arg(long = "warmup-cpp", default_value_t = 1000.0)]
+    pub warmup_cpp: f64,
+    /// Measured run length after the warm-up, collisions per particle.
+    #[arg(long, default_value_t = 3000.0)]
+    pub cpp: f64,
+    /// Sampling interval in collisions per particle (paper: 150).
+    #[arg(long = "sample-every-cpp", default_value_t = 150.0)]
+    pub sample_every_cpp: f64,
+    /// Comma-separated observables: energy, profile, temperature, pressure,
+    /// spectrum, p1, com, snapshots.
+    #[arg(long, default_value = "energy")]
+    pub observe: String,
+    /// TC-model duration t_c (0 switches it off).
+    #[arg(long, default_value_t = TC_DEFAULT)]
+    pub tc: f64,
+    /// Write the final state here (engine, observers, plan).
+    #[arg(long)]
+    pub checkpoint: Option<PathBuf>,
+    /// Continue the state in this checkpoint.
+    #[arg(long)]
+    pub resume: Option<PathBuf>,
+    /// Write the JSON result here (atomically) instead of stdout.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Extended-XYZ file for the `snapshots` observable.
+    #[arg(long)]
+    pub snapshots: Option<PathBuf>,
+    /// Write a snapshot frame every this many samples.
+    #[arg(long = "snapshot-every", default_value_t = 1)]
+    pub snapshot_every: usize,
+    /// Radial bins of profile, temperature and pressure.
+    #[arg(long, default_value_t = 20)]
+    pub bins: usize,
+    /// Largest azimuthal mode K of the spectrum.
+    #[arg(long, default_value_t = 5)]
+    pub kmax: usize,
+    /// Bin width of the P_1 histogram in A_1²/a_0².
+    #[arg(long = "p1-bin-width", default_value_t = 0.02)]
+    pub p1_bin_width: f64,
+    /// Audit mode (overlap checks and energy ledger after every event; slow).
+    #[arg(long)]
+    pub audit: bool,
+}
+
+/// Run `validate md`.
+///
+/// # Errors
+/// [`Error::Invalid`] / [`Error::Md`] for bad input (exit 2); other
+/// failures are printed as one `error:` line and give exit code 1.
+pub fn run(a: MdArgs) -> Result<u8, Error> {
+    match a.command {
+        MdCommand::Run(r) => run_one(&r),
+    }
+}
+
+fn run_one(a: &RunArgs) -> Result<u8, Error> {
+    let (cfg, plan) = settings(a)?;
+    let resume = match &a.resume {
+        Some(path) => Some(read_checkpoint(path, &cfg)?),
+        None => None,
+    };
+    let (result, state) = match run_md_resumable(&cfg, &plan, resume) {
+        Ok(x) => x,
+        Err(e) => return fail(e),
+    };
+    let json = match serde_json::to_string_pretty(&result) {
+        Ok(s) => s,
+        Err(e) => return fail(RunError::Contract(format!("result not serialisable: {e}"))),
+    };
+    // Outputs only after success; each atomically.
+    if let Some(path) = &a.checkpoint {
+        let text = match serde_json::to_vec(&state) {
+            Ok(t) => t,
+            Err(e) => {
+                return fail(RunError::Contract(format!(
+                    "checkpoint not serialisable: {e}"
+                )));
+            }
+        };
+        if let Err(e) = write_atomic(path, &text) {
+            return fail(e);
+        }
+    }
+    match &a.json {
+        Some(path) => {
+            if let Err(e) = write_atomic(path, json.as_bytes()) {
+                return fail(e);
+            }
+        }
+        None => println!("{json}"),
+    }
+    eprintln!(
+        "md run: {} collisions in {:.2} s ({:.3e} /s), {} samples, t_c elastic {}",
+        result.collisions,
+        result.seconds,
+        result.collisions_per_second,
+        result.samples,
+        result.tc_elastic_collisions
+    );
+    Ok(0)
+}
+
+/// Map a run error: bad input is returned (exit 2 via the crate error),
+/// anything else is printed here and gives exit code 1.
+fn fail(e: RunError) -> Result<u8, Error> {
+    match e {
+        RunError::Invalid(p) => Err(p.into()),
+        RunError::Md(m) if m.is_invalid_input() => Err(m.into()),
+        RunError::Md(m) => Err(m.into()),
+        other => {
+            eprintln!("error: {other}");
+            Ok(1)
+        }
+    }
+}
+
+/// Validated engine configuration and run plan from the flags.
+///
+/// # Errors
+/// [`Error::Invalid`] / [`Error::Md`] naming the flag and range.
+pub fn settings(a: &RunArgs) -> Result<(MdConfig, RunPlan), Error> {
+    let observe = ObservableKind::parse_list(&a.observe)?;
+    let domain = if a.periodic_box {
+        if a.swapped || a.mu_wall.is_some() || a.f.is_some() {
+            return Err(InvalidParameter::new(
+                "--box",
+                "with --swapped/--mu-wall/--f",
+                "--box takes --n and --nu only",
+            )
+            .into());
+        }
+        let (Some(n), Some(nu)) = (a.n, a.nu) else {
+            return Err(InvalidParameter::new(
+                "--box",
+                "without --n and --nu",
+                "--box needs both --n and --nu",
+            )
+            .into());
+        };
+        if n < 1 {
+            return Err(InvalidParameter::new("--n", n, "N ≥ 1").into());
+        }
+        Domain::PeriodicBox {
+            side: config::box_side_for_nu(n, nu)?,
+        }
+    } else if a.swapped {
+        Domain::swapped_setting(a.r_int, a.omega, a.t_wall, a.mu_wall)
+    } else {
+        Domain::main_setting(a.r_int, a.omega, a.t_wall, a.mu_wall)
+    };
+    if let Some(mw) = a.mu_wall {
+        // mu_wall = 1 is mapped to an elastic wall; check the range here so
+        // that values outside (0, 1] never pass silently.
+        if !(mw.is_finite() && mw > 0.0 && mw <= 1.0) {
+            return Err(InvalidParameter::new("--mu-wall", mw, "0 < μ_w ≤ 1").into());
+        }
+    }
+    let n = if a.periodic_box {
+        a.n.unwrap_or(0)
+    } else {
+        let given = [a.n.is_some(), a.f.is_some(), a.nu.is_some()]
+            .iter()
+            .filter(|b| **b)
+            .count();
+        if given != 1 {
+            return Err(InvalidParameter::new(
+                "--n/--f/--nu",
+                format!("{given} given"),
+                "exactly one of --n (disks), --f (paper's f) or --nu (area fraction)",
+            )
+            .into());
+        }
+        // Check the geometry before converting densities with it.
+        InvalidParameter::check_gt("--omega", a.omega, 1.0, "Ω > 1 (finite)")?;
+        if !(a.r_int.is_finite() && a.r_int >= config::R_INT_MIN) {
+            return Err(InvalidParameter::new(
+                "--r-int",
+                a.r_int,
+                format!("R_int ≥ {} disk diameters (finite)", config::R_INT_MIN),
+            )
+            .into());
+        }
+        match (a.n, a.f, a.nu) {
+            (Some(n), _, _) => n,
+            (_, Some(f), _) => config::n_from_f(f, a.r_int, a.omega)?,
+            (_, _, Some(nu)) => config::n_from_nu_annulus(nu, a.r_int, a.omega)?,
+            _ => unreachable!("exactly one density flag was checked above"),
+        }
+    };
+    let mut cfg = MdConfig::new(domain, n, a.mu, a.seed);
+    cfg.tc = a.tc;
+    cfg.audit = a.audit;
+    cfg.validate()?;
+    let plan = RunPlan {
+        warmup_cpp: a.warmup_cpp,
+        cpp: a.cpp,
+        sample_every_cpp: a.sample_every_cpp,
+        observe,
+        bins: a.bins,
+        kmax: a.kmax,
+        p1_bin_width: a.p1_bin_width,
+        snapshots: a.snapshots.clone(),
+        snapshot_every: a.snapshot_every,
+        max_velocity_samples: RunPlan::default().max_velocity_samples,
+    };
+    plan.validate(&cfg.domain)?;
+    Ok((cfg, plan))
+}
+
+/// Read and check a checkpoint against the configuration from the flags.
+fn read_checkpoint(path: &Path, cfg: &MdConfig) -> Result<RunState, Error> {
+    let bad =
+        |why: String| -> Error { InvalidParameter::new("--resume", path.display(), why).into() };
+    let text = std::fs::read(path).map_err(|e| bad(format!("a readable checkpoint file ({e})")))?;
+    let state: RunState = serde_json::from_slice(&text).map_err(|e| {
+        bad(format!(
+            "a checkpoint written by --checkpoint (corrupt: {e})"
+        ))
+    })?;
+    if let Some(why) = state.mismatch(cfg) {
+        return Err(bad(format!(
+            "a checkpoint of the same configuration ({why})"
+        )));
+    }
+    Ok(state)
+}
+
+/// `validate bench md`: the engine benchmark as a table with its targets;
+/// writes `bench-md.json` into `out_dir` if given.
+///
+/// # Errors
+/// Engine errors; [`Error::Io`] writing the JSON.
+pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
+    let _ = out_dir;
+    Err(InvalidParameter::new("bench md", "", "engine benchmark not yet available").into())
 }

@@ -499,8 +499,10 @@ impl RunPlan {
                 "a file name when --observe has snapshots",
             ));
         }
-        if let Domain::PeriodicBox { .. } = domain {
-            if let Some(k) = self.observe.iter().find(|k| k.needs_annulus()) {
+        if let Domain::PeriodicBox { .. } = domain
+            && let Some(k) = self.observe.iter().find(|k| k.needs_annulus())
+        {
+            {
                 return Err(InvalidParameter::new(
                     "--observe",
                     k.name(),
@@ -518,8 +520,10 @@ impl RunPlan {
     /// `--bins` or geometry errors of [`RadialBins::new`].
     pub fn engine_config(&self, cfg: &MdConfig) -> Result<MdConfig, InvalidParameter> {
         let mut c = cfg.clone();
-        if let Region::Annulus { r_int, r_ext } = Region::of(&cfg.domain) {
-            if self.observe.contains(&ObservableKind::Pressure) {
+        if let Region::Annulus { r_int, r_ext } = Region::of(&cfg.domain)
+            && self.observe.contains(&ObservableKind::Pressure)
+        {
+            {
                 c.virial_grid = Some(RadialBins::new(r_int, r_ext, self.bins)?.grid);
             }
         }
@@ -617,6 +621,22 @@ impl ObserverSet {
                 _ => None,
             },
         })
+    }
+
+    /// After a resume: the snapshot writer starts a fresh file (it holds
+    /// the frames of the continued part only).
+    ///
+    /// # Errors
+    /// As [`ObserverSet::new`].
+    pub fn restart_snapshots(&mut self, plan: &RunPlan) -> Result<(), RunError> {
+        if let (Some(o), Some(path)) = (&self.snapshots, &plan.snapshots) {
+            self.snapshots = Some(snapshots::SnapshotsObserver::new(
+                o.region(),
+                path,
+                plan.snapshot_every,
+            )?);
+        }
+        Ok(())
     }
 
     /// Finish every observer and collect the results.
@@ -729,8 +749,10 @@ mod tests {
 
     #[test]
     fn plan_refuses_annulus_observables_in_the_box() {
-        let mut p = RunPlan::default();
-        p.observe = ObservableKind::parse_list("energy,spectrum").unwrap();
+        let mut p = RunPlan {
+            observe: ObservableKind::parse_list("energy,spectrum").unwrap(),
+            ..RunPlan::default()
+        };
         let e = p.validate(&Domain::PeriodicBox { side: 30.0 }).unwrap_err();
         assert_eq!(e.name, "--observe");
         p.observe = ObservableKind::parse_list("snapshots").unwrap();
@@ -741,4 +763,215 @@ mod tests {
             "--snapshots"
         );
     }
+}
+
+// ------------------------------------------------------------------ runs
+
+/// Parameters of a run as recorded in its JSON.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Parameters {
+    /// The engine configuration (as run, including the virial grid).
+    pub config: MdConfig,
+    /// The plan.
+    pub plan: RunPlan,
+    /// Number of disks N.
+    pub n: usize,
+    /// Covered area fraction ν = N (π/4)/A (A wall to wall, or L²).
+    pub nu: f64,
+    /// The paper's f = N/(π n_c R_int² (Ω² − 1)) (annulus only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub f: Option<f64>,
+    /// `"main"`, `"swapped"` or `"box"`.
+    pub setting: String,
+}
+
+impl Parameters {
+    fn of(cfg: &MdConfig, plan: &RunPlan) -> Self {
+        let (f, setting) = match &cfg.domain {
+            Domain::Annulus {
+                r_int,
+                omega,
+                inner,
+                ..
+            } => (
+                Some(crate::md::config::f_from_n(cfg.n, *r_int, *omega)),
+                if matches!(inner, crate::md::WallKind::Thermal { .. }) {
+                    "main"
+                } else {
+                    "swapped"
+                },
+            ),
+            Domain::PeriodicBox { .. } => (None, "box"),
+        };
+        Self {
+            config: cfg.clone(),
+            plan: plan.clone(),
+            n: cfg.n,
+            nu: cfg.nu(),
+            f,
+            setting: setting.to_string(),
+        }
+    }
+}
+
+/// The result of [`run_md`]: the JSON of `validate md run`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MdResult {
+    /// What was run.
+    pub parameters: Parameters,
+    /// Disk–disk collisions since the start (warm-up included).
+    pub collisions: u64,
+    /// All events since the start.
+    pub events: u64,
+    /// Wall-clock seconds of this call (the only non-deterministic field
+    /// with `collisions_per_second`).
+    pub seconds: f64,
+    /// Collisions of this call per wall-clock second.
+    pub collisions_per_second: f64,
+    /// Collisions made elastic by the TC model since the start.
+    pub tc_elastic_collisions: u64,
+    /// Samples taken (after the warm-up).
+    pub samples: u64,
+    /// Simulation time at the end.
+    pub time: f64,
+    /// The requested observables.
+    pub observables: Observables,
+}
+
+/// Everything needed to continue a run: engine checkpoint, observers with
+/// their pending samples, and what was asked. Serialisable (the CLI's
+/// `--checkpoint` file).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RunState {
+    /// The engine configuration the run used (virial grid included).
+    pub config: MdConfig,
+    /// The plan of the run that wrote this state.
+    pub plan: RunPlan,
+    /// The engine's full state.
+    pub engine: crate::md::checkpoint::Checkpoint,
+    /// The observers' accumulated samples.
+    pub observers: ObserverSet,
+}
+
+impl RunState {
+    /// Why this state cannot continue a run of `cfg` (`None` if it can).
+    /// The progress flag and audit mode may differ; everything physical
+    /// must be equal.
+    pub fn mismatch(&self, cfg: &MdConfig) -> Option<String> {
+        let a = &self.config;
+        if a.domain != cfg.domain {
+            return Some(format!("domain {:?} ≠ {:?}", a.domain, cfg.domain));
+        }
+        if a.n != cfg.n {
+            return Some(format!("N {} ≠ {}", a.n, cfg.n));
+        }
+        if a.mu != cfg.mu || a.tc != cfg.tc || a.initial_temperature != cfg.initial_temperature {
+            return Some(format!(
+                "μ, t_c or T_0 ({}, {}, {}) ≠ ({}, {}, {})",
+                a.mu, a.tc, a.initial_temperature, cfg.mu, cfg.tc, cfg.initial_temperature
+            ));
+        }
+        if a.seed != cfg.seed {
+            return Some(format!("seed {} ≠ {}", a.seed, cfg.seed));
+        }
+        None
+    }
+
+    /// Why this state cannot be continued with `plan` (`None` if it can):
+    /// everything but `cpp` (which may grow), the snapshot file and the
+    /// snapshot spacing must match.
+    pub fn plan_mismatch(&self, plan: &RunPlan) -> Option<String> {
+        let a = &self.plan;
+        let same = a.warmup_cpp == plan.warmup_cpp
+            && a.sample_every_cpp == plan.sample_every_cpp
+            && a.observe == plan.observe
+            && a.bins == plan.bins
+            && a.kmax == plan.kmax
+            && a.p1_bin_width == plan.p1_bin_width
+            && a.max_velocity_samples == plan.max_velocity_samples;
+        if !same {
+            return Some(
+                "warm-up, sampling interval, observables, bins, kmax or p1 bin width differ".into(),
+            );
+        }
+        if plan.cpp < a.cpp {
+            return Some(format!(
+                "--cpp {} is below the checkpoint's {}",
+                plan.cpp, a.cpp
+            ));
+        }
+        None
+    }
+}
+
+/// Run the MD engine with the observables of `plan` and collect their
+/// estimates. Deterministic for a given `cfg` (seed included) and `plan`,
+/// except the wall-clock fields `seconds` and `collisions_per_second`.
+///
+/// # Errors
+/// [`RunError::Invalid`] / [`RunError::Md`] for bad input or an engine
+/// failure; [`RunError::Statistics`] when the run leaves too few samples
+/// (fewer than 2; 3 for pressure); [`RunError::Io`] from snapshots.
+pub fn run_md(cfg: &MdConfig, plan: &RunPlan) -> Result<MdResult, RunError> {
+    run_md_resumable(cfg, plan, None).map(|(r, _)| r)
+}
+
+/// [`run_md`], optionally continuing `resume` (to the absolute length
+/// `plan.warmup_cpp + plan.cpp`), returning also the final state for a
+/// later continuation. A continued run gives the same result as an
+/// uninterrupted one of the same total length.
+///
+/// # Errors
+/// As [`run_md`]; [`RunError::Md`] (`MdError::Checkpoint`) if `resume`
+/// does not match `cfg` or `plan`.
+pub fn run_md_resumable(
+    cfg: &MdConfig,
+    plan: &RunPlan,
+    resume: Option<RunState>,
+) -> Result<(MdResult, RunState), RunError> {
+    use crate::md::engine::{Engine, SampleSchedule, Stop};
+    plan.validate(&cfg.domain)?;
+    let ecfg = plan.engine_config(cfg)?;
+    ecfg.validate()?;
+    let (mut engine, mut observers) = match resume {
+        None => (Engine::new(&ecfg)?, ObserverSet::new(plan, &cfg.domain)?),
+        Some(state) => {
+            if let Some(why) = state.mismatch(&ecfg).or_else(|| state.plan_mismatch(plan)) {
+                return Err(MdError::Checkpoint(format!("does not match this run: {why}")).into());
+            }
+            let engine = Engine::from_checkpoint(state.engine, &ecfg)?;
+            let mut observers = state.observers;
+            observers.restart_snapshots(plan)?;
+            (engine, observers)
+        }
+    };
+    let schedule = SampleSchedule {
+        warmup_cpp: plan.warmup_cpp,
+        every_cpp: Some(plan.sample_every_cpp),
+        every_time: None,
+    };
+    let summary = engine.run(
+        Stop::CollisionsPerParticle(plan.warmup_cpp + plan.cpp),
+        schedule,
+        &mut [&mut observers],
+    )?;
+    let state = RunState {
+        config: ecfg.clone(),
+        plan: plan.clone(),
+        engine: engine.checkpoint(),
+        observers: observers.clone(),
+    };
+    let observables = observers.finish()?;
+    let result = MdResult {
+        parameters: Parameters::of(&ecfg, plan),
+        collisions: summary.collisions,
+        events: summary.events,
+        seconds: summary.seconds,
+        collisions_per_second: summary.collisions_per_second,
+        tc_elastic_collisions: summary.tc_elastic_collisions,
+        samples: observers.samples,
+        time: summary.time,
+        observables,
+    };
+    Ok((result, state))
 }

@@ -188,7 +188,7 @@ impl Observer for PressureObserver {
             return;
         };
         let dt = v.time - prev.time;
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             // Two samples at one instant carry no interval; skip it.
             return;
         }

@@ -142,6 +142,11 @@ impl SnapshotsObserver {
         })
     }
 
+    /// The region the frames describe.
+    pub fn region(&self) -> Region {
+        self.region
+    }
+
     /// Flush and rename the temporary file over the target.
     ///
     /// # Errors
@@ -187,7 +192,7 @@ impl SnapshotsObserver {
 
 impl Observer for SnapshotsObserver {
     fn on_sample(&mut self, v: &SampleView<'_>) {
-        let take = self.seen % self.every as u64 == 0;
+        let take = self.seen.is_multiple_of(self.every as u64);
         self.seen += 1;
         if !take || self.error.is_some() {
             return;

@@ -147,7 +147,7 @@ impl TemperatureObserver {
     fn subsample(&mut self, v: &SampleView<'_>) {
         let s = self.sample_index;
         self.sample_index += 1;
-        if v.n == 0 || s % self.stride != 0 {
+        if v.n == 0 || !s.is_multiple_of(self.stride) {
             return;
         }
         for j in 0..DISKS_PER_SAMPLE.min(v.n) {
