@@ -428,7 +428,9 @@ fn compare_column(
         if score > worst_score || worst.is_none() {
             worst_score = score;
             let mut c = c;
-            c.message = Some(format!("worst of {} rows: row {i}", old.len()));
+            if c.outcome != super::check::Outcome::Pass {
+                c.message = Some(format!("worst of {} rows: row {i}", old.len()));
+            }
             worst = Some(c);
         }
         if score.is_infinite() {

@@ -4,10 +4,15 @@
 //! |---|---|
 //! | `ref_eos.rs` | hard-disk EOS references cross-checked (no engine) |
 //! | `hydro_constitutive.rs` | constitutive relations against Henderson; golden table |
+//! | `hydro_annular.rs` | annular state: Fig. 1 consistency, stiff/extreme cases |
+//! | `hydro_borders.rs` | spinodal ⊃ marginal (check 4), swapped narrower (check 5), k_max scaling, critical point |
+//! | `md_equilibrium.rs`, `md_pressure.rs` | MD checks 1 and 2 (registered when the engine entry point lands) |
 //!
 //! The registry is sorted by name; that order is the report's order.
 use crate::harness::{HarnessError, Scene, Suite};
 
+mod hydro_annular;
+mod hydro_borders;
 mod hydro_constitutive;
 mod md_common;
 #[allow(dead_code)]
@@ -21,6 +26,8 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     let mut v: Vec<Box<dyn Scene>> = Vec::new();
     v.extend(ref_eos::scenes());
     v.extend(hydro_constitutive::scenes());
+    v.extend(hydro_annular::scenes());
+    v.extend(hydro_borders::scenes());
     v.sort_by(|a, b| a.name().cmp(b.name()));
     v
 }

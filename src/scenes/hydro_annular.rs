@@ -1,0 +1,310 @@
+//! Scenes of the annular state (`crate::hydro::annular`): the paper's
+//! Fig. 1 parameters and the stiff/extreme cases.
+use crate::harness::{
+    Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
+    SceneOutput, Series, Source, Suite, Value,
+};
+use crate::hydro::annular::{self, HydroParams, WallSetting};
+
+/// Solver tolerance of the golden values.
+pub const RTOL: f64 = 1e-10;
+/// The looser tolerance a convergence check compares against.
+pub const RTOL_LOOSE: f64 = 1e-7;
+
+pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
+    vec![Box::new(Fig1), Box::new(Stiff)]
+}
+
+/// Λ = (2π/3)(1 − μ)(R_int/d)² for the paper's μ = 0.92, R_int = 22.
+pub fn lambda_paper() -> f64 {
+    2.0 * std::f64::consts::PI / 3.0 * (1.0 - 0.92) * 22.0 * 22.0
+}
+
+/// Converged-as-tolerance-tightens check of a deterministic output.
+pub fn convergence(name: &str, loose: Result<f64, String>, tight: Result<f64, String>) -> Check {
+    match (loose, tight) {
+        (Ok(a), Ok(b)) => Check::compare(
+            format!("{name}: rtol {RTOL_LOOSE:.0e} → {RTOL:.0e}"),
+            Value::exact(a),
+            Reference {
+                value: Value::exact(b),
+                source: Source::Engine(format!("same solver at rtol {RTOL:.0e}")),
+            },
+            Rule::SolverRel { rtol: RTOL_LOOSE },
+        ),
+        (Err(e), _) | (_, Err(e)) => Check::error(name, &e, Rule::SolverRel { rtol: RTOL_LOOSE }),
+    }
+}
+
+struct Fig1;
+
+impl Scene for Fig1 {
+    fn name(&self) -> &'static str {
+        "hydro_annular_fig1"
+    }
+    fn description(&self) -> &'static str {
+        "Annular state at the paper's Fig. 1 parameters (Ω = 2, Λ = 81.09, z_Ω = 2.351): consistency of the caption's f, N, z_Ω; convergence; golden profile z(r)"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Quick, Suite::Full]
+    }
+    fn expected_seconds(&self) -> f64 {
+        0.05
+    }
+    fn family(&self) -> Family {
+        Family::Hydro
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({ "omega": 2.0, "lambda": lambda_paper(), "z_omega": 2.351, "n": 1250, "r_int": 22.0, "mu": 0.92, "rtol": RTOL })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let lam = lambda_paper();
+        let p = match HydroParams::new(2.0, lam, WallSetting::Main) {
+            Ok(p) => p,
+            Err(e) => {
+                out.checks.push(Check::error("parameters", &e, Rule::Exact));
+                return out;
+            }
+        };
+        out.checks.push(Check::compare(
+            "Λ = (2π/3)(1 − μ)(R_int/d)² = 81.09",
+            Value::exact(lam),
+            Reference {
+                value: Value::exact(81.09),
+                source: Source::Literature("paper, Fig. 1 caption".into()),
+            },
+            Rule::Truncation {
+                bound: 0.005,
+                reason: "printed to 2 decimals".into(),
+            },
+        ));
+        let f_n = crate::md::config::f_from_n(1250, 22.0, 2.0);
+        let f_tight = annular::f_of_z_elastic(&p, 2.351, RTOL).map_err(|e| e.to_string());
+        out.checks.push(convergence(
+            "f(z_Ω = 2.351)",
+            annular::f_of_z_elastic(&p, 2.351, RTOL_LOOSE).map_err(|e| e.to_string()),
+            f_tight.clone(),
+        ));
+        match annular::solve_from_z_elastic(&p, 2.351, RTOL) {
+            Ok(s) => {
+                // f from the hydrostatics against f from N = 1250: the caption's z_Ω is
+                // printed to 4 digits, so f is known to |df/dz_Ω| · 5e-4.
+                let dfdz = match (
+                    annular::f_of_z_elastic(&p, 2.3515, RTOL),
+                    annular::f_of_z_elastic(&p, 2.3505, RTOL),
+                ) {
+                    (Ok(a), Ok(b)) => (a - b) / 1e-3,
+                    _ => f64::NAN,
+                };
+                out.checks.push(Check::compare(
+                    "f(z_Ω = 2.351) = N/(π n_c R_int²(Ω²−1)) with N = 1250",
+                    Value::exact(s.f()),
+                    Reference {
+                        value: Value::exact(f_n),
+                        source: Source::Literature("paper, Fig. 1 caption (N, R_int, Ω)".into()),
+                    },
+                    Rule::Truncation {
+                        bound: dfdz.abs() * 5e-4,
+                        reason: "z_Ω printed to 4 digits: |df/dz_Ω| · 5e-4".into(),
+                    },
+                ));
+                let f_scaled = s.f() * (2.0f64 * 2.0 - 1.0) / 2.0;
+                out.notes.push(format!(
+                    "Fig. 1 caption: z_Ω = 2.351 gives f = {:.5} (N = 1250 gives f = {f_n:.5}, consistent); the caption's \"f = 0.356\" is not f but f(Ω²−1)/2 = {f_scaled:.4}, the ordinate of the paper's Fig. 3. z at the thermal wall {:.4}, P = {:.6}.",
+                    s.f(),
+                    s.z_thermal(),
+                    s.pressure()
+                ));
+                let st = s.stats();
+                out.notes.push(format!("solver statistics at rtol {RTOL:.0e}: {} evaluations, {} accepted, {} rejected steps", st.evaluations, st.accepted, st.rejected));
+                let det = GoldenRule::Deterministic { rtol: RTOL };
+                out.golden.push(GoldenItem::Scalar {
+                    name: "f".into(),
+                    value: Value::exact(s.f()),
+                    rule: det,
+                });
+                out.golden.push(GoldenItem::Scalar {
+                    name: "z_thermal".into(),
+                    value: Value::exact(s.z_thermal()),
+                    rule: det,
+                });
+                out.golden.push(GoldenItem::Scalar {
+                    name: "pressure".into(),
+                    value: Value::exact(s.pressure()),
+                    rule: det,
+                });
+                let r: Vec<f64> = (0..=40).map(|i| 1.0 + i as f64 / 40.0).collect();
+                let z: Vec<f64> = r.iter().map(|&x| s.z(x)).collect();
+                out.golden.push(GoldenItem::Table {
+                    name: "profile".into(),
+                    columns: vec![
+                        Column {
+                            name: "r".into(),
+                            values: r.clone(),
+                            rule: GoldenRule::RecordOnly,
+                            error_column: None,
+                        },
+                        Column {
+                            name: "z".into(),
+                            values: z.clone(),
+                            rule: det,
+                            error_column: None,
+                        },
+                    ],
+                });
+                out.plots.push(Plot {
+                    name: "density".into(),
+                    title: "annular state n/n_c = 1/z(r), Fig. 1 parameters".into(),
+                    x_label: "r / R_int".into(),
+                    y_label: "n / n_c".into(),
+                    log_x: false,
+                    log_y: false,
+                    series: vec![Series {
+                        label: "hydrostatics".into(),
+                        x: r,
+                        y: z.iter().map(|v| 1.0 / v).collect(),
+                        err: None,
+                        points: false,
+                    }],
+                });
+            }
+            Err(e) => out.checks.push(Check::error(
+                "annular state",
+                &e,
+                Rule::SolverRel { rtol: RTOL },
+            )),
+        }
+        out
+    }
+}
+
+/// Stiff and extreme parameters (issue 2): each passes when its output
+/// converges as the tolerance tightens, or when a typed error says why it
+/// cannot be computed.
+struct Stiff;
+
+/// (label, Ω, Λ, z_Ω).
+const STIFF_CASES: [(&str, f64, f64, f64); 7] = [
+    ("Λ = 1e6, Ω = 1.5", 1.5, 1e6, 3.0),
+    ("Λ = 1, Ω = 1.5", 1.5, 1.0, 3.0),
+    ("Ω = 1.01", 1.01, 100.0, 2.0),
+    ("Ω = 20", 20.0, 81.09, 50.0),
+    ("z_Ω near close packing", 2.0, 81.09, 0.9069 * (1.0 + 1e-4)),
+    ("z_Ω = 1e4 (dilute)", 2.0, 81.09, 1e4),
+    ("Λ = 1e6, Ω = 20", 20.0, 1e6, 1e4),
+];
+
+impl Scene for Stiff {
+    fn name(&self) -> &'static str {
+        "hydro_stiff_cases"
+    }
+    fn description(&self) -> &'static str {
+        "Stiff and extreme hydrostatic parameters (Λ 1…1e6, Ω 1.01…20, z_Ω near close packing to 1e4), both settings: f converges as rtol tightens, or a typed error says why not"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Quick, Suite::Full]
+    }
+    fn expected_seconds(&self) -> f64 {
+        0.5
+    }
+    fn family(&self) -> Family {
+        Family::Hydro
+    }
+    fn parameters(&self) -> serde_json::Value {
+        let cases: Vec<_> = STIFF_CASES
+            .iter()
+            .map(|c| serde_json::json!({"case": c.0, "omega": c.1, "lambda": c.2, "z_omega": c.3}))
+            .collect();
+        serde_json::json!({ "cases": cases, "settings": ["main", "swapped"], "rtol": [RTOL_LOOSE, RTOL] })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let mut golden_names = Vec::new();
+        let mut golden_values = Vec::new();
+        for setting in [WallSetting::Main, WallSetting::Swapped] {
+            for (i, &(label, omega, lambda, z)) in STIFF_CASES.iter().enumerate() {
+                let name = format!("{} {label}", setting.name());
+                let t0 = std::time::Instant::now();
+                let p = match HydroParams::new(omega, lambda, setting) {
+                    Ok(p) => p,
+                    Err(e) => {
+                        out.checks.push(Check::error(name, &e, Rule::Exact));
+                        continue;
+                    }
+                };
+                let loose = annular::f_of_z_elastic(&p, z, RTOL_LOOSE);
+                let tight = annular::f_of_z_elastic(&p, z, RTOL);
+                let secs = t0.elapsed().as_secs_f64();
+                match (loose, tight) {
+                    (Ok(a), Ok(b)) => {
+                        out.checks
+                            .push(convergence(&format!("{name}: f"), Ok(a), Ok(b)).timed(secs));
+                        golden_names.push(
+                            i as f64
+                                + if setting == WallSetting::Swapped {
+                                    100.0
+                                } else {
+                                    0.0
+                                },
+                        );
+                        golden_values.push(b);
+                    }
+                    // A typed error saying why is an acceptable answer; it is shown.
+                    (Err(e), _) | (_, Err(e)) => {
+                        let typed = !matches!(e, crate::hydro::HydroError::Invalid(_));
+                        out.checks.push(
+                            Check::statement(
+                                format!("{name}: typed error"),
+                                typed,
+                                e.to_string(),
+                                Source::Engine("hydrostatics".into()),
+                            )
+                            .timed(secs),
+                        );
+                    }
+                }
+            }
+        }
+        // k(f) at Λ = 1e6 (issue 2: the eigenvalue shooting must stay well
+        // conditioned there) converges as the tolerance tightens.
+        let k_at = |rtol: f64| -> Result<f64, String> {
+            let p = HydroParams::new(1.5, 1e6, WallSetting::Main).map_err(|e| e.to_string())?;
+            let s = annular::solve_from_z_elastic(&p, 3.0, rtol).map_err(|e| e.to_string())?;
+            crate::hydro::stability::marginal_k(&s, rtol)
+                .map_err(|e| e.to_string())?
+                .ok_or_else(|| "stable: no marginal k".to_string())
+        };
+        let t0 = std::time::Instant::now();
+        let (kl, kt) = (k_at(RTOL_LOOSE), k_at(RTOL));
+        out.checks.push(
+            convergence("main Λ = 1e6, Ω = 1.5, z_Ω = 3: marginal k", kl, kt.clone())
+                .timed(t0.elapsed().as_secs_f64()),
+        );
+        if let Ok(k) = kt {
+            out.golden.push(GoldenItem::Scalar {
+                name: "k_lambda_1e6".into(),
+                value: Value::exact(k),
+                rule: GoldenRule::Deterministic { rtol: RTOL },
+            });
+        }
+        out.golden.push(GoldenItem::Table {
+            name: "f".into(),
+            columns: vec![
+                Column {
+                    name: "case".into(),
+                    values: golden_names,
+                    rule: GoldenRule::RecordOnly,
+                    error_column: None,
+                },
+                Column {
+                    name: "f".into(),
+                    values: golden_values,
+                    rule: GoldenRule::Deterministic { rtol: RTOL },
+                    error_column: None,
+                },
+            ],
+        });
+        out
+    }
+}
