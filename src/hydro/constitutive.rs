@@ -96,16 +96,42 @@ pub fn f2_d<D: Real>(z: D) -> D {
     g_d(z) * 2.0 + 1.0 - z * dg_dz_d(z) * 2.0
 }
 
-/// `F(Z) = F1(Z) F2(Z)`, generic.
+/// `F(Z) = F1(Z) F2(Z)`, generic, in a form free of cancellation near Z*.
+///
+/// With `δ = Z − Z*`, `γ = δ² G = Z*(Z − cZ*)` and `γ' = δ³ G' = Z*((2c − 1)Z* − Z)`
+/// (both smooth), the factors `δ^{±3}` of F1 and F2 cancel analytically:
+///
+/// ```text
+/// F = γ H (δ³ + 2γδ − 2Zγ') / (Z^½ (δ² + 2γ)^{5/2}),   H = 1 + (9π/16)(1 + 2δ²/(3γ))²
+/// ```
+///
+/// Computing `F1 · F2` instead loses `|log10 δ|` digits in F and twice as
+/// many in F', F'' (dual numbers), which stalls a tight-tolerance
+/// integrator near close packing.
 pub fn f_total_d<D: Real>(z: D) -> D {
-    f1_d(z) * f2_d(z)
+    let (d, gam, gamp) = reduced(z);
+    let d2 = d * d;
+    let b = d2 / (gam * 1.5) + 1.0;
+    let h = b * b * (9.0 * PI / 16.0) + 1.0;
+    let den = d2 + gam * 2.0;
+    gam * h * (d2 * d + gam * d * 2.0 - z * gamp * 2.0) / (z.sqrt() * den * den * den.sqrt())
 }
 
-/// `Q(Z) = (6/π) Z^½ G/(1 + 2G)^{3/2}`, generic.
+/// `(δ, γ, γ') = (Z − Z*, δ²G, δ³G')`, see [`f_total_d`].
+fn reduced<D: Real>(z: D) -> (D, D, D) {
+    let c = cs_coefficient();
+    let d = z - Z_STAR;
+    let gam = (z - c * Z_STAR) * Z_STAR;
+    let gamp = (-z + (2.0 * c - 1.0) * Z_STAR) * Z_STAR;
+    (d, gam, gamp)
+}
+
+/// `Q(Z) = (6/π) Z^½ G/(1 + 2G)^{3/2} = (6/π) Z^½ γ δ/(δ² + 2γ)^{3/2}`,
+/// generic (the second form, free of cancellation near Z*).
 pub fn q_d<D: Real>(z: D) -> D {
-    let g = g_d(z);
-    let one_2g = g * 2.0 + 1.0;
-    z.sqrt() * g * (6.0 / PI) / (one_2g * one_2g.sqrt())
+    let (d, gam, _) = reduced(z);
+    let den = d * d + gam * 2.0;
+    z.sqrt() * gam * d * (6.0 / PI) / (den * den.sqrt())
 }
 
 /// `G(Z)`; see [`g_d`].
@@ -147,11 +173,12 @@ pub fn q(z: f64) -> f64 {
 ///
 /// ```text
 /// dQ/dZ = Q [ 1/(2Z) + G'/G − 3G'/(1 + 2G) ]
+///       = Q [ 1/(2Z) + γ'(δ² − γ)/(δ γ (δ² + 2γ)) ]     (δ, γ, γ' as in f_total_d)
 /// ```
 pub fn dq_dz(z: f64) -> f64 {
-    let g = g(z);
-    let gp = dg_dz(z);
-    q(z) * (0.5 / z + gp / g - 3.0 * gp / (1.0 + 2.0 * g))
+    let (d, gam, gamp) = reduced(z);
+    let d2 = d * d;
+    q(z) * (0.5 / z + gamp * (d2 - gam) / (d * gam * (d2 + 2.0 * gam)))
 }
 
 /// `(F, F', F'')` at `Z`, exact (dual numbers).
@@ -288,6 +315,38 @@ mod tests {
                 "Q'' at {z}"
             );
         }
+    }
+
+    /// Near close packing F and Q are smooth; their dual-number derivatives
+    /// must not be swamped by cancellation (F1 ∝ δ³, F2 ∝ δ⁻³).
+    #[test]
+    fn derivatives_stay_accurate_next_to_the_singularity() {
+        for e in [1e-3, 1e-5, 1e-7] {
+            let z = Z_STAR * (1.0 + e);
+            let h = 0.1 * (z - Z_STAR);
+            let (f, fp, fpp) = f_jet(z);
+            assert!(close_rel(f, f1(z) * f2(z), 1e-6), "F at δ = {e}");
+            assert!(
+                (fp - fd8(f_total, z, h)).abs() < 1e-6 * f,
+                "F' at δ = {e}: {fp}"
+            );
+            assert!(
+                (fpp - fd8(df_dz, z, h)).abs() < 1e-5 * f,
+                "F'' at δ = {e}: {fpp}"
+            );
+            let (_, qp, qpp) = q_jet(z);
+            assert!((qp - dq_dz(z)).abs() < 1e-12 * qp.abs(), "Q' at δ = {e}");
+            assert!(
+                (qpp - fd8(dq_dz, z, h)).abs() < 1e-5 * qp.abs(),
+                "Q'' at δ = {e}"
+            );
+        }
+        // Closer in, differences are round-off limited; F, F', F'', Q' are
+        // smooth, so they barely change between δ = 1e-10 and 1e-8.
+        let (a, b) = (f_jet(Z_STAR * (1.0 + 1e-10)), f_jet(Z_STAR * (1.0 + 1e-8)));
+        assert!((a.0 - b.0).abs() < 1e-6 && (a.1 - b.1).abs() < 1e-6 && (a.2 - b.2).abs() < 1e-5);
+        let (a, b) = (q_jet(Z_STAR * (1.0 + 1e-10)), q_jet(Z_STAR * (1.0 + 1e-8)));
+        assert!((a.1 - b.1).abs() < 1e-6 && (a.2 - b.2).abs() < 1e-5);
     }
 
     #[test]

@@ -5,8 +5,10 @@
 //! reference and the wall time of that one computation:
 //!
 //! * `tight`: the same code at [`WorkPrecisionOptions::reference_rtol`];
-//! * `analytic`: the first-order small-Λ solution (error O(Λ²) ≈ 1e-24 at
-//!   Λ = 1e-12), for `z_t` and `f`:
+//! * `analytic`: the first-order small-Λ solution, for `z_t` and `f`, at
+//!   Λ = 1e-6 where the O(Λ) correction is 5e-7 relative and the
+//!   neglected O(Λ²) term about 1e-13 relative (so rel_error below ~1e-12
+//!   is not resolved by this reference):
 //!
 //! ```text
 //! z(r) = z_el + (ΛQ(z_el)/F(z_el)) φ(r),   φ = (r² − r_e²)/4 − (r_e²/2) ln(r/r_e)
@@ -15,7 +17,7 @@
 //!
 //! Cases: Ω = 1.5, Λ = 1e4, main setting, z_Ω = 2 for the annular map;
 //! the spinodal and marginal (k = 1) borders and k_max at the same (Λ, Ω);
-//! the critical point at Ω = 1.5 (main); the analytic case Ω = 2, Λ = 1e-12,
+//! the critical point at Ω = 1.5 (main); the analytic case Ω = 2, Λ = 1e-6,
 //! z_Ω = 2.
 use super::HydroError;
 use super::annular::{
@@ -156,19 +158,32 @@ pub fn table(opts: &WorkPrecisionOptions) -> Result<Vec<WorkPrecisionRow>, Hydro
     }
     let mut rows = Vec::new();
     for (names, m) in &groups {
-        let (reference, ref_seconds) = timed(m, opts.reference_rtol);
-        let reference = reference?;
+        // The tightest reference that works: reference_rtol, or up to 10× looser.
+        let mut attempt = Err(HydroError::NoConvergence {
+            what: "reference".into(),
+            rtol: opts.reference_rtol,
+            reason: "not tried".into(),
+        });
+        for factor in [1.0, 3.0, 10.0] {
+            let ref_rtol = opts.reference_rtol * factor;
+            attempt = timed(m, ref_rtol).0.map(|v| (v, ref_rtol));
+            if attempt.is_ok() {
+                break;
+            }
+        }
+        let (reference, ref_rtol) = attempt?;
+        let (_, ref_seconds) = timed(m, ref_rtol);
         for (i, name) in names.iter().enumerate() {
             rows.push(row(
                 name,
-                opts.reference_rtol,
+                ref_rtol,
                 Ok(reference[i]),
                 reference[i],
                 "tight",
                 ref_seconds,
             ));
         }
-        for &rtol in &opts.rtols {
+        for &rtol in opts.rtols.iter().filter(|&&r| r > ref_rtol * (1.0 + 1e-9)) {
             let (v, secs) = timed(m, rtol);
             for (i, name) in names.iter().enumerate() {
                 let vi = v.as_ref().map(|v| v[i]).map_err(|e| e.to_string());
@@ -177,7 +192,7 @@ pub fn table(opts: &WorkPrecisionOptions) -> Result<Vec<WorkPrecisionRow>, Hydro
         }
     }
     // analytic small-Λ references
-    let (omega, lambda, z0) = (2.0, 1e-12, 2.0);
+    let (omega, lambda, z0) = (2.0, 1e-6, 2.0);
     let pa = HydroParams::new(omega, lambda, WallSetting::Main)?;
     let (zt_a, f_a) = small_lambda_reference(omega, lambda, z0);
     for &rtol in std::iter::once(&opts.reference_rtol).chain(&opts.rtols) {
