@@ -194,12 +194,14 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     Ok(0)
 }
 
-/// Map a run error: bad input is returned (exit 2 via the crate error),
-/// anything else is printed here and gives exit code 1.
+/// Map a run error: parameter and engine errors are returned as crate
+/// errors (exit 2 for input, 1 otherwise); statistics, contract and i/o
+/// errors (which the crate error has no variant for) are printed here as
+/// one `error:` line and give exit code 1.
 fn fail(e: RunError) -> Result<u8, Error> {
     match e {
         RunError::Invalid(p) => Err(p.into()),
-        RunError::Md(m) if m.is_invalid_input() => Err(m.into()),
+        // The crate error maps these to 2 (input) or 1 (engine failure).
         RunError::Md(m) => Err(m.into()),
         other => {
             eprintln!("error: {other}");

@@ -250,6 +250,8 @@ pub struct RadialProfile {
     pub error: Vec<Option<f64>>,
     /// Per-bin reliability flag of the error.
     pub reliable: Vec<bool>,
+    /// Per-bin effective number of independent samples.
+    pub n_eff: Vec<Option<f64>>,
 }
 
 impl RadialProfile {
@@ -271,6 +273,7 @@ impl RadialProfile {
                 .iter()
                 .map(|e| e.as_ref().is_some_and(|e| e.reliable))
                 .collect(),
+            n_eff: est.iter().map(|e| e.as_ref().map(|e| e.n_eff)).collect(),
         }
     }
 }
@@ -590,15 +593,15 @@ impl ObserverSet {
             Region::PeriodicBox { .. } => None,
         };
         let want = |k: ObservableKind| plan.observe.contains(&k);
-        let need_bins = || {
-            bins.clone()
-                .expect("annulus-only observables were refused in the box")
+        // Annulus-only observables were refused in the box by `validate`.
+        let profile = match (&bins, want(ObservableKind::Profile)) {
+            (Some(b), true) => Some(profile::ProfileObserver::new(b.clone())),
+            _ => None,
         };
         Ok(Self {
             samples: 0,
             energy: want(ObservableKind::Energy).then(energy::EnergyObserver::new),
-            profile: want(ObservableKind::Profile)
-                .then(|| profile::ProfileObserver::new(need_bins())),
+            profile,
             temperature: want(ObservableKind::Temperature).then(|| {
                 temperature::TemperatureObserver::new(
                     region,
@@ -834,6 +837,10 @@ pub struct MdResult {
     pub samples: u64,
     /// Simulation time at the end.
     pub time: f64,
+    /// True if the engine ran out of events before the requested length
+    /// (e.g. a box of inelastic disks that came to rest): the observables
+    /// then cover a shorter run than asked.
+    pub exhausted: bool,
     /// The requested observables.
     pub observables: Observables,
 }
@@ -971,6 +978,7 @@ pub fn run_md_resumable(
         tc_elastic_collisions: summary.tc_elastic_collisions,
         samples: observers.samples,
         time: summary.time,
+        exhausted: summary.exhausted,
         observables,
     };
     Ok((result, state))
