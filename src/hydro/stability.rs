@@ -49,10 +49,14 @@
 //!
 //! Over the family of annular states the search variable is
 //! `u = ln(z_Ω − Z*)` (as in [`super::annular::z_elastic_of_f`]), f being
-//! monotone in z_Ω: a scan of `λ0(u)` brackets its minimum (→ `k_max`,
-//! refined by Brent's minimisation) and the crossings `λ0 = −k²` (→ the
-//! instability interval, refined by Brent's root finder on `Δ(−k²)/∂Δ/∂λ`,
-//! one Prüfer integration per state).
+//! monotone in z_Ω. A scan of 25 states tests the sign of `Δ(0)` (is any
+//! mode unstable?) and computes `λ0` only where it is negative (if none is,
+//! `λ0` everywhere, so that a narrow instability near the critical point is
+//! still found). The scan brackets the minimum of `λ0` (→ `k_max`, refined
+//! by Brent's minimisation) and the crossings `λ0 = −k²` (→ the instability
+//! interval, refined by Brent's root finder on `Δ(−k²)/∂Δ/∂λ`: one annular
+//! solve and one Prüfer integration per iterate, the bracket re-verified at
+//! full accuracy).
 //!
 //! # References
 //! * The paper, Section II, eqs. (MSA), (MSA_BC), Figs. 2, 3, 9.
@@ -665,7 +669,7 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
         let u = u0 + h * i as f64;
         let state = annular::solve_from_z_elastic(&p, z_of_u(u), state_rtol(rtol))?;
         let mp = mode_problem(&state)?;
-        let lambda0 = if mp.bounds().0 > 0.0 || mp.mismatch(0.0, sign_tol(rtol))?.delta < 0.0 {
+        let lambda0 = if mp.mismatch(0.0, sign_tol(rtol))?.delta < 0.0 {
             None
         } else {
             let gs = mp.ground_state(rtol, guess)?;

@@ -467,3 +467,40 @@ fn unreachable_accuracy_is_a_typed_error() {
         other => panic!("expected NoConvergence, got {other:?}"),
     }
 }
+
+/// Near the critical point (an independent computation of the `hydro`
+/// layer: where the spinodal interval shrinks to a point) the instability
+/// interval of k → 0 is far narrower than the scan spacing; k_max must still
+/// be found just above Λ_c, grow like (Λ − Λ_c)^½ (k² ∝ −λ0 is linear in the
+/// distance from the critical point) and vanish just below Λ_c.
+#[test]
+fn kmax_switches_on_at_the_critical_point() {
+    use granular_annulus::hydro::critical;
+    for setting in [WallSetting::Main, WallSetting::Swapped] {
+        let c = critical::critical_point(1.5, setting, 1e-10).unwrap();
+        let at = |factor: f64| {
+            let p = HydroParams::new(1.5, c.lambda_c * factor, setting).unwrap();
+            stability::kmax(&p, 1e-9).unwrap()
+        };
+        let (k3, k2, below) = (at(1.001), at(1.01), at(0.99));
+        assert!(k3.k > 0.0 && k2.k < 1.0, "{setting:?}: {k3:?} {k2:?}");
+        assert!(
+            (k3.f - c.f_c).abs() < 0.01 * c.f_c,
+            "{setting:?}: {k3:?} vs f_c = {}",
+            c.f_c
+        );
+        let ratio = k2.k / k3.k;
+        assert!(
+            (ratio / 10f64.sqrt() - 1.0).abs() < 0.05,
+            "{setting:?}: k ratio {ratio}"
+        );
+        assert_eq!(below.k, 0.0, "{setting:?} below Λ_c: {below:?}");
+        // There is no room for k = 1 so close to the critical point.
+        let p = HydroParams::new(1.5, c.lambda_c * 1.01, setting).unwrap();
+        assert!(
+            stability::marginal_interval(&p, 1.0, 1e-8)
+                .unwrap()
+                .is_none()
+        );
+    }
+}
