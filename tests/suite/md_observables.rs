@@ -392,8 +392,10 @@ mod library {
             run_md(&cfg, &plan("energy,profile,spectrum", 300.0, 3000.0, 10.0)).unwrap()
         };
         let base = run(1e-5);
+        let mut fired = vec![base.tc_elastic_collisions];
         for tc in [1e-6, 1e-4] {
             let other = run(tc);
+            fired.push(other.tc_elastic_collisions);
             let (a, b) = (&base.observables, &other.observables);
             let (ea, eb) = (a.energy.as_ref().unwrap(), b.energy.as_ref().unwrap());
             let d = sigma_deviation(ea.mean.value, ea.mean.error, eb.mean.value, eb.mean.error);
@@ -416,5 +418,12 @@ mod library {
             let d = sigma_deviation(sa.value[0], sa.error[0], sb.value[0], sb.error[0]);
             assert!(d < SIGMA_PASS, "A_1² moved by {d} σ at t_c = {tc}");
         }
+        // The guard is actually at work, more often for a longer t_c
+        // (t_c = 1e-5, 1e-6, 1e-4 in that order).
+        eprintln!("TC-elastic collisions for t_c = 1e-5, 1e-6, 1e-4: {fired:?}");
+        assert!(
+            fired[2] > fired[0] && fired[0] >= fired[1] && fired[2] > 0,
+            "{fired:?}"
+        );
     }
 }
