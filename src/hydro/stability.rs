@@ -372,6 +372,16 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
                     ode_tol,
                 });
             }
+            if !achieved.is_finite() {
+                return Err(not_converged(
+                    "lowest eigenvalue λ0 of the mode problem",
+                    rtol,
+                    format!(
+                        "non-finite error estimate (Δ = {}, ∂Δ/∂λ = {})",
+                        m.delta, m.slope
+                    ),
+                ));
+            }
             if ode_tol <= MIN_ODE_TOL {
                 return Err(not_converged(
                     "lowest eigenvalue λ0 of the mode problem",
@@ -381,7 +391,9 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
                     ),
                 ));
             }
-            ode_tol = (ode_tol * 0.1 * rtol / achieved).clamp(MIN_ODE_TOL, 0.1 * ode_tol);
+            ode_tol = (ode_tol * 0.1 * rtol / achieved)
+                .min(0.1 * ode_tol)
+                .max(MIN_ODE_TOL);
             lambda = corrected;
         }
         Err(not_converged(

@@ -504,3 +504,27 @@ fn kmax_switches_on_at_the_critical_point() {
         );
     }
 }
+
+/// Near the round-off floor every request ends in a value within its
+/// accuracy or a typed NoConvergence — never a panic or a silent number.
+#[test]
+fn tolerances_near_roundoff_give_value_or_typed_error() {
+    let len = 1.5f64.ln();
+    for &(k, c) in &[(7.0, -3.0), (2.5, -30.0), (300.0, 120.0), (900.0, -400.0)] {
+        let w = manufactured(k, c, len);
+        let p = ModeProblem::new(&w, len).unwrap();
+        for &rtol in &[1e-12, 3e-13, 1e-13, 1e-14] {
+            match p.ground_state(rtol, None) {
+                Ok(gs) => {
+                    let got = gs.marginal_k().unwrap();
+                    assert!(
+                        (got - k).abs() <= 10.0 * rtol * k,
+                        "k={k} c={c} rtol={rtol}: {got}"
+                    );
+                }
+                Err(HydroError::NoConvergence { .. }) => {}
+                Err(e) => panic!("k={k} c={c} rtol={rtol}: unexpected {e}"),
+            }
+        }
+    }
+}
