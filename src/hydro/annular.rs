@@ -295,7 +295,7 @@ fn integrate<const N: usize>(
                 what: what.to_string(),
                 r,
                 reason: format!(
-                    "{e} (Λ = {}, Ω = {}, z_el = {z_el}, rtol = {rtol:e})",
+                    "{e} (Λ = {:e}, Ω = {}, z_el = {z_el}, rtol = {rtol:e})",
                     p.lambda, p.omega
                 ),
             });
@@ -304,7 +304,7 @@ fn integrate<const N: usize>(
     if let Some((r, value)) = watch.blowup.get() {
         return Err(HydroError::BlowUp {
             what: format!(
-                "annular state (Λ = {}, Ω = {}, z_el = {z_el})",
+                "annular state (Λ = {:e}, Ω = {}, z_el = {z_el})",
                 p.lambda, p.omega
             ),
             r,
@@ -346,14 +346,27 @@ pub struct AnnularState {
 }
 
 impl AnnularState {
-    /// `z(r)` by quintic Hermite interpolation, `r` clamped to `[1, Ω]`
-    /// (callers pass radii inside the annulus; see [`Self::try_z`]).
+    /// `z(r)` by quintic Hermite interpolation through the accepted steps.
+    ///
+    /// Contract: `1 ≤ r ≤ Ω` (up to round-off, which is clamped); a radius
+    /// outside is a caller bug, caught by a debug assertion. Use
+    /// [`Self::try_z`] for untrusted radii.
     pub fn z(&self, r: f64) -> f64 {
+        self.debug_check_r(r);
         self.hermite(r).0
+    }
+
+    fn debug_check_r(&self, r: f64) {
+        let om = self.params.omega;
+        debug_assert!(
+            r >= 1.0 - 1e-12 * om && r <= om * (1.0 + 1e-12),
+            "AnnularState::z: r = {r} outside [1, Ω = {om}]"
+        );
     }
 
     /// `z'(r)`, as [`Self::z`].
     pub fn dz(&self, r: f64) -> f64 {
+        self.debug_check_r(r);
         self.hermite(r).1
     }
 
@@ -587,7 +600,7 @@ pub fn z_elastic_of_f(p: &HydroParams, f: f64, rtol: f64) -> Result<f64, HydroEr
             "--f",
             f,
             format!(
-                "{fmin:.10} ≤ f ≤ {fmax:.10} (achievable at Ω = {}, Λ = {}, {} setting, z_Ω in [{zlo:.7}, {zhi:e}])",
+                "{fmin:.10} ≤ f ≤ {fmax:.10} (achievable at Ω = {}, Λ = {:e}, {} setting, z_Ω in [{zlo:.7}, {zhi:e}])",
                 p.omega,
                 p.lambda,
                 p.setting.name()
@@ -721,6 +734,29 @@ mod tests {
                 assert!(close_rel(z - Z_STAR, z_el - Z_STAR, 1e-8), "{z} vs {z_el}");
                 let s = solve_from_f(&p, f, 1e-11).unwrap();
                 assert!(close_rel(s.f(), f, 1e-9));
+            }
+        }
+    }
+
+    /// Far outside the supported Λ ≤ 1e6 the Cauchy problem cannot be
+    /// integrated to the requested accuracy: a typed solver error (exit 1),
+    /// never a NaN or an invalid-input error.
+    #[test]
+    fn absurd_lambda_is_a_typed_solver_error() {
+        for lambda in [1e30, 1e300] {
+            for setting in [WallSetting::Main, WallSetting::Swapped] {
+                let p = params(20.0, lambda, setting);
+                match solve_from_z_elastic(&p, 2.0, 1e-10) {
+                    Ok(s) => panic!("Λ = {lambda:e}: unexpected state f = {}", s.f()),
+                    Err(e) => assert!(
+                        !e.is_invalid_input()
+                            && matches!(
+                                e,
+                                HydroError::Integration { .. } | HydroError::BlowUp { .. }
+                            ),
+                        "{e}"
+                    ),
+                }
             }
         }
     }

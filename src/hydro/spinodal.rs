@@ -214,7 +214,7 @@ pub fn spinodal_borders(p: &HydroParams, rtol: f64) -> Result<Option<SpinodalBor
             what: "spinodal borders".into(),
             rtol,
             reason: format!(
-                "∂P/∂f ≤ 0 at an end of the z_Ω search range [{lo}, {hi}] (Λ = {}, Ω = {})",
+                "∂P/∂f ≤ 0 at an end of the z_Ω search range [{lo}, {hi:e}] (Λ = {:e}, Ω = {})",
                 p.lambda, p.omega
             ),
         });
