@@ -199,6 +199,46 @@ pub struct ModeProblem<W> {
     upper: f64,
     /// Range of `W` (or `k0²`, or 1): the scale of bracket margins.
     spread: f64,
+    /// `W` on the sample grid (for the finite-difference starting value).
+    samples: Vec<f64>,
+}
+
+/// Lowest eigenvalue of the second-order finite-difference matrix of
+/// `−Γ'' + WΓ` on the equispaced samples `w[0..n]` of `[0, L]` (`Γ_0 = 0`,
+/// ghost-point Neumann at the end), by bisection on the Sturm count of the
+/// symmetrised tridiagonal matrix in `[lo, hi]`; a starting value only.
+fn fd_ground_state(w: &[f64], length: f64, lo: f64, hi: f64) -> f64 {
+    let n = w.len() - 1; // unknowns Γ_1..Γ_n
+    let h2 = (length / n as f64).powi(2);
+    let diag: Vec<f64> = w[1..].iter().map(|wi| 2.0 / h2 + wi).collect();
+    let (off, off_last) = (1.0 / (h2 * h2), 2.0 / (h2 * h2));
+    let has_eigenvalue_below = |lambda: f64| {
+        let mut d = diag[0] - lambda;
+        if d < 0.0 {
+            return true;
+        }
+        for (i, di) in diag.iter().enumerate().skip(1) {
+            let o = if i == n - 1 { off_last } else { off };
+            d = di - lambda - o / d.max(f64::MIN_POSITIVE);
+            if d < 0.0 {
+                return true;
+            }
+        }
+        false
+    };
+    let (mut a, mut b) = (lo, hi);
+    if has_eigenvalue_below(a) || !has_eigenvalue_below(b) {
+        return f64::NAN;
+    }
+    while b - a > 1e-6 * a.abs().max(b.abs()).max(LAMBDA_FLOOR) {
+        let m = 0.5 * (a + b);
+        if has_eigenvalue_below(m) {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    0.5 * (a + b)
 }
 
 impl<W: Fn(f64) -> f64> ModeProblem<W> {
@@ -223,6 +263,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         let mut w_max = f64::NEG_INFINITY;
         let mut x_match = 0.0;
         let (mut num, mut den) = (0.0, 0.0);
+        let mut samples = Vec::with_capacity(SAMPLE_POINTS);
         for i in 0..SAMPLE_POINTS {
             let x = length * i as f64 / (SAMPLE_POINTS - 1) as f64;
             let w = coef(x);
@@ -239,6 +280,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
                 x_match = x;
             }
             w_max = w_max.max(w);
+            samples.push(w);
             let weight = if i == 0 || i == SAMPLE_POINTS - 1 {
                 0.5
             } else {
@@ -257,6 +299,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
             lower: w_min + k0 * k0,
             upper: k0 * k0 + num / den,
             spread: (w_max - w_min).max(k0 * k0).max(LAMBDA_FLOOR),
+            samples,
         })
     }
 
@@ -341,8 +384,9 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
 
     /// The lowest eigenvalue `λ0`, to `|δλ| ≤ rtol · max(|λ0|, 1)`.
     ///
-    /// `guess` (e.g. the eigenvalue of a neighbouring state) only speeds up
-    /// the Newton iteration; any value is safe.
+    /// `guess` (e.g. the eigenvalue of a nearby state) only speeds up the
+    /// Newton iteration; any value is safe. Without one, the iteration starts
+    /// from the finite-difference eigenvalue of the sampled `W`.
     ///
     /// # Errors
     /// [`HydroError::Invalid`] for `rtol` outside `[1e-14, 1e-2]`;
@@ -354,7 +398,15 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         let mut integrations = 0u32;
         let mut ode_tol = (0.1 * rtol).clamp(MIN_ODE_TOL, MAX_ODE_TOL);
         let mut tuned = false;
-        let mut lambda = guess.unwrap_or(f64::NAN);
+        let mut lambda = guess.unwrap_or_else(|| {
+            let margin = 1e-3 * self.spread;
+            fd_ground_state(
+                &self.samples,
+                self.length,
+                self.lower - margin,
+                self.upper + margin,
+            )
+        });
         // A few rounds: Newton at `ode_tol`, then the check; tighten on failure.
         for _round in 0..4 {
             lambda = self.newton(lambda, rtol, &mut ode_tol, &mut tuned, &mut integrations)?;
@@ -617,8 +669,7 @@ pub fn lambda0_scan(p: &HydroParams, n: usize, rtol: f64) -> Result<Vec<CurvePoi
     let mut out: Vec<CurvePoint> = Vec::with_capacity(n);
     for i in 0..n {
         let u = u0 + (u1 - u0) * i as f64 / (n - 1) as f64;
-        let guess = out.last().map(|c| c.lambda0);
-        out.push(curve_point(&p, u, rtol, guess)?);
+        out.push(curve_point(&p, u, rtol, None)?);
     }
     Ok(out)
 }
@@ -676,7 +727,6 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
     let (u0, u1) = u_range(&p);
     let h = (u1 - u0) / (SCAN_POINTS - 1) as f64;
     let mut scan: Vec<ScanPoint> = Vec::with_capacity(SCAN_POINTS);
-    let mut guess: Option<f64> = None;
     for i in 0..SCAN_POINTS {
         let u = u0 + h * i as f64;
         let state = annular::solve_from_z_elastic(&p, z_of_u(u), state_rtol(rtol))?;
@@ -684,9 +734,7 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
         let lambda0 = if mp.mismatch(0.0, sign_tol(rtol))?.delta < 0.0 {
             None
         } else {
-            let gs = mp.ground_state(rtol, guess)?;
-            guess = Some(gs.lambda);
-            Some(gs.lambda)
+            Some(mp.ground_state(rtol, None)?.lambda)
         };
         scan.push(ScanPoint {
             u,
