@@ -457,14 +457,29 @@ fn physical_bad_inputs_are_typed_errors() {
     );
 }
 
-/// An accuracy the eigenvalue cannot reach is a typed error, not a number.
+/// An accuracy the eigenvalue cannot reach is a typed error, not a number:
+/// the manufactured well piled against the Dirichlet end (k = 2.5, c = −30)
+/// has an error estimate ~1e-11 at the smallest ODE tolerance, so 1e-13 is
+/// out of reach; at Λ = 1e6 a request at the round-off floor gives either
+/// the right value or the typed error.
 #[test]
 fn unreachable_accuracy_is_a_typed_error() {
-    let p = HydroParams::new(1.5, 1e6, WallSetting::Main).unwrap();
-    let state = annular::solve_from_z_elastic(&p, 5.0, 1e-14).unwrap();
-    match stability::marginal_k(&state, 1e-14) {
+    let len = 1.5f64.ln();
+    let w = manufactured(2.5, -30.0, len);
+    match ModeProblem::new(&w, len).unwrap().ground_state(1e-13, None) {
         Err(HydroError::NoConvergence { .. }) => {}
         other => panic!("expected NoConvergence, got {other:?}"),
+    }
+    let p = HydroParams::new(1.5, 1e6, WallSetting::Main).unwrap();
+    let state = annular::solve_from_z_elastic(&p, 5.0, 1e-14).unwrap();
+    let reference = stability::marginal_k(&state, 1e-11).unwrap().unwrap();
+    match stability::marginal_k(&state, 1e-14) {
+        Ok(Some(k)) => assert!(
+            (k - reference).abs() <= 1e-11 * reference,
+            "{k} vs {reference}"
+        ),
+        Err(HydroError::NoConvergence { .. }) => {}
+        other => panic!("expected a value or NoConvergence, got {other:?}"),
     }
 }
 
