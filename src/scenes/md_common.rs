@@ -23,9 +23,13 @@ pub struct MdRun {
 /// # Errors
 /// The engine's typed error, as text for the report.
 pub fn run(cfg: &MdConfig, plan: &RunPlan) -> Result<MdRun, String> {
-    let t0 = std::time::Instant::now();
-    let _ = (cfg, plan, t0);
-    Err("the MD library entry point run_md has not landed in this build".into())
+    let r = crate::md::observables::run_md(cfg, plan).map_err(|e| e.to_string())?;
+    Ok(MdRun {
+        obs: r.observables,
+        collisions: r.collisions,
+        tc_elastic: r.tc_elastic_collisions,
+        seconds: r.seconds,
+    })
 }
 
 /// χ² goodness of fit of `samples` (already divided by √T) to the standard

@@ -6,7 +6,10 @@
 //! | `hydro_constitutive.rs` | constitutive relations against Henderson; golden table |
 //! | `hydro_annular.rs` | annular state: Fig. 1 consistency, stiff/extreme cases |
 //! | `hydro_borders.rs` | spinodal ⊃ marginal (check 4), swapped narrower (check 5), k_max scaling, critical point |
-//! | `md_equilibrium.rs`, `md_pressure.rs` | MD checks 1 and 2 (registered when the engine entry point lands) |
+//! | `hydro_work_precision.rs` | error against run time of the solvers (golden/hydro_work_precision.csv) |
+//! | `md_equilibrium.rs`, `md_pressure.rs`, `md_profile.rs` | MD checks 1, 2 and 3 |
+//! | `md_p1.rs` | MD halves of checks 5 and 6 (P_1 maximum) |
+//! | `md_events.rs` | exact event hashes of short seeded trajectories |
 //!
 //! The registry is sorted by name; that order is the report's order.
 use crate::harness::{HarnessError, Scene, Suite};
@@ -14,11 +17,13 @@ use crate::harness::{HarnessError, Scene, Suite};
 mod hydro_annular;
 mod hydro_borders;
 mod hydro_constitutive;
+mod hydro_work_precision;
 mod md_common;
-#[allow(dead_code)]
 mod md_equilibrium;
-#[allow(dead_code)]
+mod md_events;
+mod md_p1;
 mod md_pressure;
+mod md_profile;
 mod ref_eos;
 
 /// Every scene, sorted by name.
@@ -28,6 +33,12 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(hydro_constitutive::scenes());
     v.extend(hydro_annular::scenes());
     v.extend(hydro_borders::scenes());
+    v.extend(hydro_work_precision::scenes());
+    v.extend(md_equilibrium::scenes());
+    v.extend(md_pressure::scenes());
+    v.extend(md_profile::scenes());
+    v.extend(md_p1::scenes());
+    v.extend(md_events::scenes());
     v.sort_by(|a, b| a.name().cmp(b.name()));
     v
 }

@@ -58,6 +58,56 @@ fn gate_reports_regression_and_exits_1_on_perturbed_constitutive_g() {
     assert!(!summary.contains("REGRESSION 0"), "{summary}");
 }
 
+/// Guards: the gate must fail (exit 1, REGRESSION) when the MD restitution
+/// rule is perturbed (μ → μ − 0.02): the seeded event hashes change.
+#[test]
+fn gate_reports_regression_and_exits_1_on_perturbed_restitution() {
+    let dir = temp_dir("restitution");
+    let out = dir.join("r.md");
+    let o = Command::new(BIN)
+        .args([
+            "report",
+            "--gate",
+            "--scene",
+            "md_event_hashes",
+            "--test-perturb",
+            "restitution",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(text.contains("| **REGRESSION** |"), "{text}");
+    assert!(text.contains("TEST PERTURBATION ACTIVE: `restitution`"));
+}
+
+/// Solver statistics and the event-count summary of tiny seeded runs are
+/// stable (they change only when the numerics or the event sequence do).
+#[test]
+fn solver_statistics_and_event_counts_snapshot() {
+    let g = golden::default_dir();
+    let r = granular_annulus::cli::report::build_report(
+        Suite::Quick,
+        &["hydro_annular_fig1".into(), "md_event_hashes".into()],
+        &g,
+        Some(1),
+        granular_annulus::perturb::Perturbation::None,
+    )
+    .unwrap();
+    let notes: Vec<&String> = r
+        .scenes
+        .iter()
+        .flat_map(|s| &s.output.notes)
+        .filter(|n| n.contains("solver statistics") || n.contains("collisions,"))
+        .collect();
+    assert_eq!(notes.len(), 5, "{notes:?}");
+    insta::with_settings!({ prepend_module_to_snapshot => false }, {
+        insta::assert_json_snapshot!("harness_solver_stats_and_event_counts", notes);
+    });
+}
+
 #[test]
 fn bad_input_exits_2() {
     let o = Command::new(BIN)

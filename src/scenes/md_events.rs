@@ -1,0 +1,132 @@
+//! Seeded short trajectories pinned exactly by their event hash, and the
+//! event-count summary of tiny seeded runs.
+//!
+//! Platform note (VALIDATION.md, "Event hashes"): event prediction and the
+//! elastic and inelastic collision rules use only +, −, ×, ÷ and sqrt,
+//! which IEEE 754 rounds correctly on every platform, so a trajectory of a
+//! closed system (elastic walls, no thermal wall) is bitwise reproducible
+//! everywhere once its initial state is. Initial Maxwellian velocities and
+//! thermal-wall re-emission go through libm (ln, and cos/sin or similar):
+//! libm results may differ in the last bit between platforms. The golden
+//! hash therefore records the platform (`arch-os`) it was produced on and
+//! is compared exactly only on the same platform; elsewhere the check is
+//! replaced by a note and the statistical golden checks still apply.
+use crate::harness::{
+    Check, Family, GoldenItem, Rule, Scene, SceneContext, SceneOutput, Source, Suite,
+};
+use crate::md::{Domain, MdConfig};
+
+pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
+    vec![Box::new(Hashes)]
+}
+
+/// The platform string stored beside a golden hash.
+pub fn platform() -> String {
+    format!("{}-{}", std::env::consts::ARCH, std::env::consts::OS)
+}
+
+/// (label, domain, N, μ).
+fn cases() -> Vec<(&'static str, Domain, usize, f64)> {
+    use crate::md::WallKind;
+    vec![
+        (
+            "closed elastic annulus",
+            Domain::Annulus {
+                r_int: 10.0,
+                omega: 2.0,
+                inner: WallKind::Elastic,
+                outer: WallKind::Elastic,
+            },
+            200,
+            1.0,
+        ),
+        (
+            "periodic box ν = 0.45",
+            Domain::PeriodicBox {
+                side: (300.0 * std::f64::consts::FRAC_PI_4 / 0.45f64).sqrt(),
+            },
+            300,
+            1.0,
+        ),
+        (
+            "main setting μ = 0.92",
+            Domain::main_setting(10.0, 2.0, 1.0, None),
+            200,
+            0.92,
+        ),
+        (
+            "swapped setting, inelastic inner μ_w = 0.99",
+            Domain::swapped_setting(10.0, 2.0, 1.0, Some(0.99)),
+            200,
+            0.92,
+        ),
+    ]
+}
+
+/// Physical events of each short trajectory.
+pub const EVENTS: u64 = 20_000;
+
+/// One tiny seeded run: (event hash, collisions, all events, TC-elastic count).
+pub fn tiny_run(
+    domain: Domain,
+    n: usize,
+    mu: f64,
+    seed: u64,
+) -> Result<(u64, u64, u64, u64), String> {
+    let mut cfg = MdConfig::new(domain, n, mu, seed);
+    cfg.progress = false;
+    let mut e = crate::md::engine::Engine::new(&cfg).map_err(|e| e.to_string())?;
+    e.run_physical_events(EVENTS);
+    let tc = e.view().tc_elastic_collisions;
+    Ok((e.event_hash(), e.collisions(), e.events(), tc))
+}
+
+struct Hashes;
+
+impl Scene for Hashes {
+    fn name(&self) -> &'static str {
+        "md_event_hashes"
+    }
+    fn description(&self) -> &'static str {
+        "Seeded short MD trajectories (20 000 physical events; closed elastic annulus, box, main and swapped settings) pinned exactly by their event hash (same platform) and their event counts"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Quick, Suite::Full]
+    }
+    fn expected_seconds(&self) -> f64 {
+        0.2
+    }
+    fn family(&self) -> Family {
+        Family::Md
+    }
+    fn seed(&self) -> Option<u64> {
+        Some(401)
+    }
+    fn parameters(&self) -> serde_json::Value {
+        let c: Vec<_> = cases()
+            .into_iter()
+            .map(|(l, d, n, mu)| serde_json::json!({"case": l, "domain": d, "n": n, "mu": mu}))
+            .collect();
+        serde_json::json!({ "cases": c, "physical_events": EVENTS, "platform": platform() })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        for (i, (label, domain, n, mu)) in cases().into_iter().enumerate() {
+            let key = format!("case{i}");
+            match tiny_run(domain, n, mu, crate::rng::replica_seed(401, i as u32)) {
+                Ok((hash, coll, events, tc)) => {
+                    out.golden.push(GoldenItem::Text {
+                        name: format!("{key}@{}", platform()),
+                        value: format!(
+                            "hash {hash:016x}, {coll} collisions, {events} events, {tc} TC-elastic"
+                        ),
+                    });
+                    out.notes.push(format!("{label}: hash {hash:016x}, {coll} collisions, {events} events, {tc} TC-elastic"));
+                }
+                Err(e) => out.checks.push(Check::error(label, &e, Rule::Exact)),
+            }
+        }
+        let _ = Source::Analytic(String::new());
+        out
+    }
+}

@@ -1,0 +1,279 @@
+//! Checks 5 (MD half) and 6: the P_1 diagnostic of phase separation.
+//! P_1 is the distribution of A_1²/a_0² (paper Sec. III); its maximum away
+//! from zero marks a phase-separated state, at zero an annular state.
+//! * swapped setting, inside the swapped k = 1 instability: dense states at
+//!   the elastic inner wall, maximum away from zero;
+//! * inelastic outer wall μ_w = 0.99 (Fig. 10): inside the main instability
+//!   region the maximum stays away from zero; well outside it is at zero.
+//! Each case first confirms from hydrostatics that it lies where claimed.
+use super::md_common;
+use crate::harness::{
+    Check, Column, Family, GoldenItem, GoldenRule, Plot, Rule, Scene, SceneContext, SceneOutput,
+    Series, Source, Suite, Value,
+};
+use crate::hydro::annular::{HydroParams, WallSetting};
+use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::{Domain, MdConfig};
+
+pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
+    vec![
+        Box::new(P1Case {
+            name: "md_p1_swapped_inside_full",
+            desc: "Check 5 (MD): swapped setting (μ = 0.8, R_int = 30, Ω = 3, N = 1254, f = 0.048 inside the swapped k = 1 instability (0.0428, 0.0539)): P_1 maximum away from zero, dense at the inner elastic wall",
+            setting: WallSetting::Swapped,
+            mu: 0.8,
+            r_int: 30.0,
+            omega: 3.0,
+            n: 1254,
+            mu_wall: None,
+            separated: true,
+            seed: 501,
+        }),
+        Box::new(P1Case {
+            name: "md_p1_inelastic_wall_inside_full",
+            desc: "Check 6: inelastic outer wall μ_w = 0.99, main setting (μ = 0.92, R_int = 22, Ω = 3, N = 1500, f = 0.107 inside the k = 1 instability (0.0993, 0.1145)): P_1 maximum away from zero",
+            setting: WallSetting::Main,
+            mu: 0.92,
+            r_int: 22.0,
+            omega: 3.0,
+            n: 1500,
+            mu_wall: Some(0.99),
+            separated: true,
+            seed: 601,
+        }),
+        Box::new(P1Case {
+            name: "md_p1_inelastic_wall_outside_full",
+            desc: "Check 6: inelastic outer wall μ_w = 0.99, main setting (μ = 0.92, R_int = 22, Ω = 3, N = 421, f = 0.030, well below the k = 1 instability and the spinodal (0.0738, 0.1330)): P_1 maximum at zero",
+            setting: WallSetting::Main,
+            mu: 0.92,
+            r_int: 22.0,
+            omega: 3.0,
+            n: 421,
+            mu_wall: Some(0.99),
+            separated: false,
+            seed: 602,
+        }),
+    ]
+}
+
+struct P1Case {
+    name: &'static str,
+    desc: &'static str,
+    setting: WallSetting,
+    mu: f64,
+    r_int: f64,
+    omega: f64,
+    n: usize,
+    mu_wall: Option<f64>,
+    separated: bool,
+    seed: u64,
+}
+
+const WARMUP_CPP: f64 = 2000.0;
+const CPP: f64 = 12000.0;
+const SAMPLE_EVERY_CPP: f64 = 20.0;
+
+impl P1Case {
+    fn lambda(&self) -> f64 {
+        2.0 * std::f64::consts::PI / 3.0 * (1.0 - self.mu) * self.r_int * self.r_int
+    }
+}
+
+impl Scene for P1Case {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+    fn description(&self) -> &'static str {
+        self.desc
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Full]
+    }
+    fn expected_seconds(&self) -> f64 {
+        self.n as f64 * (WARMUP_CPP + CPP) / 3e5
+    }
+    fn family(&self) -> Family {
+        Family::Md
+    }
+    fn seed(&self) -> Option<u64> {
+        Some(self.seed)
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({ "setting": self.setting.name(), "mu": self.mu, "mu_wall": self.mu_wall, "r_int": self.r_int, "omega": self.omega,
+            "n": self.n, "lambda": self.lambda(), "warmup_cpp": WARMUP_CPP, "cpp": CPP, "sample_every_cpp": SAMPLE_EVERY_CPP,
+            "expect_phase_separated": self.separated })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let f = crate::md::config::f_from_n(self.n, self.r_int, self.omega);
+        // Where the case lies according to hydrostatics (elastic-wall theory).
+        let hydro = HydroParams::new(self.omega, self.lambda(), self.setting)
+            .and_then(|p| crate::hydro::stability::marginal_interval(&p, 1.0, 1e-8));
+        let hsrc = Source::Engine("hydrostatics: k = 1 marginal interval".into());
+        match hydro {
+            Ok(iv) => {
+                let inside = iv.is_some_and(|(a, b)| a < f && f < b);
+                out.checks.push(Check::statement(
+                    if self.separated {
+                        "case inside the hydrostatic k = 1 instability"
+                    } else {
+                        "case outside the hydrostatic k = 1 instability"
+                    },
+                    inside == self.separated,
+                    format!("f = {f:.5}, interval {iv:?}"),
+                    hsrc,
+                ));
+            }
+            Err(e) => out
+                .checks
+                .push(Check::error("hydrostatic interval", &e, Rule::Exact)),
+        }
+        let domain = match self.setting {
+            WallSetting::Main => Domain::main_setting(self.r_int, self.omega, 1.0, self.mu_wall),
+            WallSetting::Swapped => {
+                Domain::swapped_setting(self.r_int, self.omega, 1.0, self.mu_wall)
+            }
+        };
+        let mut cfg = MdConfig::new(domain, self.n, self.mu, self.seed);
+        cfg.progress = false;
+        let bins = ((self.omega - 1.0) * self.r_int / 2.0).floor().max(2.0) as usize;
+        let plan = RunPlan {
+            warmup_cpp: WARMUP_CPP,
+            cpp: CPP,
+            sample_every_cpp: SAMPLE_EVERY_CPP,
+            observe: [ObservableKind::P1, ObservableKind::Profile]
+                .into_iter()
+                .collect(),
+            bins,
+            p1_bin_width: 0.02,
+            ..RunPlan::default()
+        };
+        let run = match md_common::run(&cfg, &plan) {
+            Ok(r) => r,
+            Err(e) => {
+                out.checks.push(Check::error("MD run", &e, Rule::Exact));
+                return out;
+            }
+        };
+        let Some(p1) = &run.obs.p1 else {
+            out.checks
+                .push(Check::error("P_1", &"no p1 in the result", Rule::Exact));
+            return out;
+        };
+        let src = Source::Literature(
+            "paper Sec. III: P_1 maximum away from zero ⇔ phase separated".into(),
+        );
+        let detail = format!(
+            "maximum at A_1²/a_0² = {:.3} ({}), width at half maximum {:.3}, ⟨A_1²/a_0²⟩ = {:.4} ± {:.1e} (uniform baseline 4/N = {:.4}), {} samples; bin width resolves the annular state: {}",
+            p1.max_location,
+            p1.classification,
+            p1.width_half_max,
+            p1.mean.value,
+            p1.mean.error,
+            p1.uniform_baseline,
+            p1.samples,
+            p1.bin_width_resolves_annular
+        );
+        let claim = if self.separated {
+            "P_1 maximum away from zero"
+        } else {
+            "P_1 maximum at zero"
+        };
+        out.checks.push(
+            Check::statement(claim, p1.max_at_zero != self.separated, detail.clone(), src)
+                .timed(run.seconds),
+        );
+        if let Some(pr) = &run.obs.profile {
+            let v: Vec<f64> = pr
+                .profile
+                .value
+                .iter()
+                .map(|x| x.unwrap_or(f64::NAN))
+                .collect();
+            let (first, last) = (v[0], v[v.len() - 1]);
+            // The dense phase sits at the elastic wall: inner in the swapped setting.
+            let dense_at_elastic = match self.setting {
+                WallSetting::Main => last > first,
+                WallSetting::Swapped => first > last,
+            };
+            out.checks.push(Check::statement(
+                "dense states at the elastic wall",
+                dense_at_elastic,
+                format!("n/n_c at the inner bin {first:.4}, outer bin {last:.4}"),
+                Source::Literature("paper Sec. IV".into()),
+            ));
+            out.plots.push(Plot {
+                name: "profile".into(),
+                title: "radial density n(r)/n_c".into(),
+                x_label: "r [d]".into(),
+                y_label: "n / n_c".into(),
+                log_x: false,
+                log_y: false,
+                series: vec![Series {
+                    label: "MD".into(),
+                    x: pr.profile.r.clone(),
+                    y: v,
+                    err: Some(
+                        pr.profile
+                            .error
+                            .iter()
+                            .map(|x| x.unwrap_or(f64::NAN))
+                            .collect(),
+                    ),
+                    points: true,
+                }],
+            });
+        }
+        out.notes.push(detail);
+        out.notes.push(format!(
+            "{} collisions, {:.0} collisions/s, TC-model elastic collisions: {}",
+            run.collisions,
+            run.collisions as f64 / run.seconds.max(1e-9),
+            run.tc_elastic
+        ));
+        out.golden.push(GoldenItem::Scalar {
+            name: "mean_a1_sq".into(),
+            value: Value::new(p1.mean.value, p1.mean.error),
+            rule: GoldenRule::Statistical,
+        });
+        out.golden.push(GoldenItem::Table {
+            name: "p1".into(),
+            columns: vec![
+                Column {
+                    name: "bin".into(),
+                    values: p1.bins.clone(),
+                    rule: GoldenRule::RecordOnly,
+                    error_column: None,
+                },
+                Column {
+                    name: "density".into(),
+                    values: p1.density.clone(),
+                    rule: GoldenRule::RecordOnly,
+                    error_column: None,
+                },
+                Column {
+                    name: "error".into(),
+                    values: p1.error.clone(),
+                    rule: GoldenRule::RecordOnly,
+                    error_column: None,
+                },
+            ],
+        });
+        out.plots.push(Plot {
+            name: "p1".into(),
+            title: format!("P_1(A_1²/a_0²), N = {}", self.n),
+            x_label: "A_1²/a_0²".into(),
+            y_label: "P_1".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![Series {
+                label: "MD".into(),
+                x: p1.bins.clone(),
+                y: p1.density.clone(),
+                err: Some(p1.error.clone()),
+                points: true,
+            }],
+        });
+        out
+    }
+}

@@ -1,0 +1,378 @@
+//! Check 3: hydrostatic profile agreement. The MD radial density against
+//! the hydrostatic annular state, at the paper's Fig. 1 parameters and at
+//! two more cases away from the instability (one swapped).
+//!
+//! Mapping (why): hydrostatics is a continuum theory whose walls are where
+//! the boundary conditions act. In the MD, a disk centre cannot come closer
+//! than d/2 to a wall, and every wall collision happens with the centre at
+//! R_int + ½ or R_ext − ½: that is where heat is injected and where the
+//! no-flux condition acts. So the hydrostatic domain is mapped onto the
+//! centre-accessible annulus:
+//!
+//! ```text
+//! R' = R_int + ½,  Ω' = (R_ext − ½)/(R_int + ½),  Λ' = (2π/3)(1 − μ) R'²,
+//! f' = N / (π n_c R'² (Ω'² − 1)),  r' = r / R'
+//! ```
+//!
+//! which conserves N over the same region the MD profile integrates over.
+//! The nominal wall-to-wall mapping (R_int, Ω, Λ, f of the paper) is
+//! reported beside it. The first and last 1-d bins (the walls' contact
+//! layers, where hard disks layer and hydrostatics has no wall physics)
+//! are left out of the comparison.
+use super::md_common;
+use crate::harness::{
+    Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
+    SceneOutput, Series, Source, Suite, Value,
+};
+use crate::hydro::annular::{self, HydroParams, WallSetting};
+use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::{Domain, MdConfig};
+
+const RTOL: f64 = 1e-9;
+
+pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
+    let fig1 = |name, warmup_cpp, cpp, suites, expected, seed, strict| Profile {
+        name,
+        desc: "Check 3: MD radial density against the hydrostatic annular state at the paper's Fig. 1 parameters (Ω = 2, N = 1250, μ = 0.92, R_int = 22, main setting)",
+        setting: WallSetting::Main,
+        omega: 2.0,
+        n: 1250,
+        warmup_cpp,
+        cpp,
+        suites,
+        expected,
+        seed,
+        strict,
+    };
+    vec![
+        Box::new(fig1(
+            "md_profile_fig1_quick",
+            500.0,
+            2500.0,
+            &[Suite::Quick],
+            15.0,
+            301,
+            false,
+        )) as Box<dyn Scene>,
+        Box::new(fig1(
+            "md_profile_fig1_full",
+            1000.0,
+            20000.0,
+            &[Suite::Full],
+            100.0,
+            311,
+            true,
+        )),
+        Box::new(Profile {
+            name: "md_profile_main_dilute_full",
+            desc: "Check 3: MD radial density against hydrostatics, main setting, Ω = 3, N = 562 (f = 0.04, far below the k = 1 instability (0.099, 0.115))",
+            setting: WallSetting::Main,
+            omega: 3.0,
+            n: 562,
+            warmup_cpp: 1000.0,
+            cpp: 20000.0,
+            suites: &[Suite::Full],
+            expected: 60.0,
+            seed: 321,
+            strict: true,
+        }),
+        Box::new(Profile {
+            name: "md_profile_swapped_full",
+            desc: "Check 3: MD radial density against hydrostatics, swapped setting, Ω = 2, N = 1250 (no spinodal at Λ = 81.09)",
+            setting: WallSetting::Swapped,
+            omega: 2.0,
+            n: 1250,
+            warmup_cpp: 1000.0,
+            cpp: 20000.0,
+            suites: &[Suite::Full],
+            expected: 100.0,
+            seed: 331,
+            strict: true,
+        }),
+    ]
+}
+
+struct Profile {
+    name: &'static str,
+    desc: &'static str,
+    setting: WallSetting,
+    omega: f64,
+    n: usize,
+    warmup_cpp: f64,
+    cpp: f64,
+    suites: &'static [Suite],
+    expected: f64,
+    seed: u64,
+    /// Gate on the χ² agreement (full suite) or only report it and pin the
+    /// profiles by golden data (quick suite): see VALIDATION.md, check 3.
+    strict: bool,
+}
+
+const R_INT: f64 = 22.0;
+const MU: f64 = 0.92;
+
+fn lambda_of(r: f64) -> f64 {
+    2.0 * std::f64::consts::PI / 3.0 * (1.0 - MU) * r * r
+}
+
+impl Profile {
+    fn bins(&self) -> usize {
+        ((self.omega - 1.0) * R_INT - 1.0).floor() as usize
+    }
+}
+
+impl Scene for Profile {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+    fn description(&self) -> &'static str {
+        self.desc
+    }
+    fn suites(&self) -> &'static [Suite] {
+        self.suites
+    }
+    fn expected_seconds(&self) -> f64 {
+        self.expected
+    }
+    fn family(&self) -> Family {
+        Family::Md
+    }
+    fn seed(&self) -> Option<u64> {
+        Some(self.seed)
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({ "setting": self.setting.name(), "omega": self.omega, "n": self.n, "mu": MU, "r_int": R_INT,
+            "warmup_cpp": self.warmup_cpp, "cpp": self.cpp, "sample_every_cpp": 10.0, "bins": self.bins(),
+            "mapping": "centre-accessible annulus R' = R_int + 1/2, Omega' = (R_ext - 1/2)/R'", "contact_bins_excluded": 1, "rtol": RTOL })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let r_ext = self.omega * R_INT;
+        let domain = match self.setting {
+            WallSetting::Main => Domain::main_setting(R_INT, self.omega, 1.0, None),
+            WallSetting::Swapped => Domain::swapped_setting(R_INT, self.omega, 1.0, None),
+        };
+        // Hydrostatics first (cheap): both mappings.
+        let rp = R_INT + 0.5;
+        let op = (r_ext - 0.5) / rp;
+        let nc = crate::md::config::N_CLOSE_PACKING;
+        let fp = self.n as f64 / (std::f64::consts::PI * nc * rp * rp * (op * op - 1.0));
+        let f_nom = crate::md::config::f_from_n(self.n, R_INT, self.omega);
+        let hydro = |omega: f64, lambda: f64, f: f64| {
+            HydroParams::new(omega, lambda, self.setting)
+                .and_then(|p| annular::solve_from_f(&p, f, RTOL))
+        };
+        let (mapped, nominal) = match (
+            hydro(op, lambda_of(rp), fp),
+            hydro(self.omega, lambda_of(R_INT), f_nom),
+        ) {
+            (Ok(a), Ok(b)) => (a, b),
+            (Err(e), _) | (_, Err(e)) => {
+                out.checks
+                    .push(Check::error("hydrostatic annular state", &e, Rule::Exact));
+                return out;
+            }
+        };
+        out.notes.push(format!(
+            "hydrostatics, mapped (R' = {rp}, Ω' = {op:.5}, Λ' = {:.3}, f' = {fp:.5}): z_Ω = {:.4}, z_thermal = {:.4}; nominal (Ω = {}, Λ = {:.3}, f = {f_nom:.5}): z_Ω = {:.4}",
+            lambda_of(rp),
+            mapped.z_elastic(),
+            mapped.z_thermal(),
+            self.omega,
+            lambda_of(R_INT),
+            nominal.z_elastic()
+        ));
+        let mut cfg = MdConfig::new(domain, self.n, MU, self.seed);
+        cfg.progress = false;
+        let plan = RunPlan {
+            warmup_cpp: self.warmup_cpp,
+            cpp: self.cpp,
+            sample_every_cpp: 10.0,
+            observe: [ObservableKind::Profile, ObservableKind::Energy]
+                .into_iter()
+                .collect(),
+            bins: self.bins(),
+            ..RunPlan::default()
+        };
+        let run = match md_common::run(&cfg, &plan) {
+            Ok(r) => r,
+            Err(e) => {
+                out.checks.push(Check::error(
+                    "MD run",
+                    &e,
+                    Rule::Sigma {
+                        k: crate::tol::SIGMA_PASS,
+                    },
+                ));
+                return out;
+            }
+        };
+        let Some(prof) = run.obs.profile.as_ref().map(|p| p.profile.clone()) else {
+            out.checks.push(Check::error(
+                "MD profile",
+                &"no profile in the result",
+                Rule::Exact,
+            ));
+            return out;
+        };
+        let nb = prof.r.len();
+        let keep = |i: usize| i >= 1 && i + 1 < nb;
+        let h_mapped = |i: usize| 1.0 / mapped.z((prof.r[i] / rp).clamp(1.0, op));
+        let h_nominal = |i: usize| 1.0 / nominal.z((prof.r[i] / R_INT).clamp(1.0, self.omega));
+        let src = Source::Engine("hydrostatics (annular state, centre-accessible mapping)".into());
+        match (
+            md_common::profile_chi2(&prof, &keep, &h_mapped, 0),
+            md_common::profile_chi2(&prof, &keep, &h_nominal, 0),
+        ) {
+            (Some((chi2, dof, p, l2, max)), Some((_, _, pn, l2n, maxn))) => {
+                let detail = format!(
+                    "mapped: χ² = {chi2:.1} for {dof} dof, L2 = {l2:.2}σ, max = {max:.2}σ; nominal wall-to-wall mapping: L2 = {l2n:.2}σ, max = {maxn:.2}σ (p = {pn:.2e})"
+                );
+                out.notes.push(format!("profile agreement: {detail}"));
+                if !self.strict {
+                    out.notes.push("quick variant: agreement reported, not gated (hydrostatics is an approximate theory; the full-suite variants gate on it); the MD and hydrostatic profiles are pinned by golden data".into());
+                    return self.finish(out, &run, &prof, &h_mapped, &h_nominal, cfg.n);
+                }
+                out.checks.push(
+                    md_common::p_check(
+                        "MD n(r)/n_c = 1/z(r') (χ², contact bins excluded)",
+                        p,
+                        &detail,
+                        src.clone(),
+                    )
+                    .timed(run.seconds),
+                );
+                out.checks.push(
+                    Check::compare(
+                        "L2 deviation in MD error bars (mapped)",
+                        Value::exact(l2),
+                        Reference {
+                            value: Value::exact(1.0),
+                            source: src,
+                        },
+                        Rule::Truncation {
+                            bound: 3.0 * (2.0 / dof).sqrt(),
+                            reason: "√(χ²/k) of a correct model is 1 ± √(2/k); 3 of those".into(),
+                        },
+                    )
+                    .timed(run.seconds),
+                );
+            }
+            _ => out.checks.push(Check::error(
+                "profile χ²",
+                &"profile without usable error bars",
+                Rule::Significance {
+                    alpha: crate::tol::SIGNIFICANCE,
+                },
+            )),
+        }
+        self.finish(out, &run, &prof, &h_mapped, &h_nominal, cfg.n)
+    }
+}
+
+impl Profile {
+    fn finish(
+        &self,
+        mut out: SceneOutput,
+        run: &md_common::MdRun,
+        prof: &crate::md::observables::RadialProfile,
+        h_mapped: &dyn Fn(usize) -> f64,
+        h_nominal: &dyn Fn(usize) -> f64,
+        n: usize,
+    ) -> SceneOutput {
+        let nb = prof.r.len();
+        let cfg_n = n;
+        if let Some(e) = &run.obs.energy {
+            let per: Vec<f64> = e.kinetic_energy.iter().map(|k| k / cfg_n as f64).collect();
+            let (w, note) =
+                md_common::work_rows("E/N", &per, run.seconds, self.warmup_cpp, self.cpp);
+            out.work = w;
+            out.notes.push(note);
+        }
+        out.notes.push(format!(
+            "{} collisions, {:.0} collisions/s, TC-model elastic collisions: {}",
+            run.collisions,
+            run.collisions as f64 / run.seconds.max(1e-9),
+            run.tc_elastic
+        ));
+        let opt = |v: &[Option<f64>]| {
+            v.iter()
+                .map(|x| x.unwrap_or(f64::NAN))
+                .collect::<Vec<f64>>()
+        };
+        let hm: Vec<f64> = (0..nb).map(h_mapped).collect();
+        let hn: Vec<f64> = (0..nb).map(h_nominal).collect();
+        out.golden.push(GoldenItem::Table {
+            name: "profile".into(),
+            columns: vec![
+                Column {
+                    name: "r".into(),
+                    values: prof.r.clone(),
+                    rule: GoldenRule::RecordOnly,
+                    error_column: None,
+                },
+                Column {
+                    name: "density_md".into(),
+                    values: opt(&prof.value),
+                    rule: GoldenRule::Statistical,
+                    error_column: Some(2),
+                },
+                Column {
+                    name: "density_md_err".into(),
+                    values: opt(&prof.error),
+                    rule: GoldenRule::RecordOnly,
+                    error_column: None,
+                },
+                Column {
+                    name: "density_hydro_mapped".into(),
+                    values: hm.clone(),
+                    rule: GoldenRule::Deterministic { rtol: RTOL },
+                    error_column: None,
+                },
+                Column {
+                    name: "density_hydro_nominal".into(),
+                    values: hn.clone(),
+                    rule: GoldenRule::Deterministic { rtol: RTOL },
+                    error_column: None,
+                },
+            ],
+        });
+        out.plots.push(Plot {
+            name: "profile".into(),
+            title: format!(
+                "n(r)/n_c: MD against hydrostatics ({}, Ω = {}, N = {})",
+                self.setting.name(),
+                self.omega,
+                self.n
+            ),
+            x_label: "r [d]".into(),
+            y_label: "n / n_c".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                Series {
+                    label: "MD".into(),
+                    x: prof.r.clone(),
+                    y: opt(&prof.value),
+                    err: Some(opt(&prof.error)),
+                    points: true,
+                },
+                Series {
+                    label: "hydrostatics, centre-accessible mapping".into(),
+                    x: prof.r.clone(),
+                    y: hm,
+                    err: None,
+                    points: false,
+                },
+                Series {
+                    label: "hydrostatics, nominal wall-to-wall".into(),
+                    x: prof.r.clone(),
+                    y: hn,
+                    err: None,
+                    points: false,
+                },
+            ],
+        });
+        out
+    }
+}
