@@ -61,8 +61,11 @@ pub struct ScenesArgs {
 /// Arguments of `validate bless`.
 #[derive(Debug, clap::Args)]
 pub struct BlessArgs {
-    /// Scenes to bless (default: every scene).
+    /// Scenes to bless (default: every scene, or those of --suite).
     pub scenes: Vec<String>,
+    /// Bless the scenes of this suite (ignored when scenes are named).
+    #[arg(long, value_enum)]
+    pub suite: Option<Suite>,
     /// Golden-data folder (default: golden/ in the crate root).
     #[arg(long)]
     pub golden_dir: Option<PathBuf>,
@@ -227,10 +230,10 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
     let gdir = a.golden_dir.clone().unwrap_or_else(golden::default_dir);
     let all = crate::scenes::registry();
     let names = a.scenes.clone();
-    let selected: Vec<_> = if names.is_empty() {
-        all.iter().map(|s| s.as_ref()).collect()
-    } else {
-        crate::scenes::select(&all, Suite::Full, &names)?
+    let selected: Vec<_> = match (names.is_empty(), a.suite) {
+        (true, None) => all.iter().map(|s| s.as_ref()).collect(),
+        (true, Some(s)) => crate::scenes::select(&all, s, &[])?,
+        (false, _) => crate::scenes::select(&all, Suite::Full, &names)?,
     };
     let ctx = SceneContext {
         perturbation: crate::perturb::Perturbation::None,
