@@ -543,3 +543,33 @@ fn tolerances_near_roundoff_give_value_or_typed_error() {
         }
     }
 }
+
+/// Work-precision: the borders and k_max at a requested rtol agree with a
+/// tight reference of the same code (rtol = 1e-11) to within rtol, both
+/// settings, a small and a large Λ.
+#[test]
+fn borders_meet_their_requested_accuracy() {
+    for &(omega, lambda, setting) in &[
+        (1.5, 1e4, WallSetting::Main),
+        (3.0, 1e5, WallSetting::Swapped),
+    ] {
+        let p = HydroParams::new(omega, lambda, setting).unwrap();
+        let reference = stability::stability_borders(&p, 1.0, 1e-11).unwrap();
+        let (a0, b0) = reference.interval.unwrap();
+        for &rtol in &[1e-4, 1e-6, 1e-8] {
+            let got = stability::stability_borders(&p, 1.0, rtol).unwrap();
+            let (a, b) = got.interval.unwrap();
+            let label = format!("{setting:?} Ω={omega} Λ={lambda} rtol={rtol}");
+            assert!((a - a0).abs() <= rtol * a0, "{label}: f_min {a} vs {a0}");
+            assert!((b - b0).abs() <= rtol * b0, "{label}: f_max {b} vs {b0}");
+            let (k, k0) = (got.kmax.k, reference.kmax.k);
+            assert!((k - k0).abs() <= rtol * k0, "{label}: k_max {k} vs {k0}");
+            // The f of the maximum is only known to ~√rtol (k is stationary there).
+            let (f, f0) = (got.kmax.f, reference.kmax.f);
+            assert!(
+                (f - f0).abs() <= 10.0 * rtol.sqrt() * f0,
+                "{label}: f(k_max) {f} vs {f0}"
+            );
+        }
+    }
+}
