@@ -226,7 +226,7 @@ impl<const N: usize> System<f64, SVector<f64, N>> for Cauchy<'_, N> {
     }
 
     fn solout(&mut self, r: f64, y: &SVector<f64, N>, _dy: &SVector<f64, N>) -> bool {
-        if let Some(bad) = y.iter().find(|v| !(v.abs() < BLOWUP)) {
+        if let Some(bad) = y.iter().find(|v| v.is_nan() || v.abs() >= BLOWUP) {
             self.watch.blowup.set(Some((r, *bad)));
             return true;
         }

@@ -115,7 +115,7 @@ pub fn critical_point(
             Err(HydroError::NoBracket { .. }) => match global_min(&p, irtol)? {
                 Some(m) => m,
                 // φ monotone: ψ is its smallest end value, which is positive
-                None => return Ok(positive_end(&p, irtol)?),
+                None => return positive_end(&p, irtol),
             },
             Err(e) => return Err(e),
         };
