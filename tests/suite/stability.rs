@@ -573,3 +573,49 @@ fn borders_meet_their_requested_accuracy() {
         }
     }
 }
+
+/// Extreme states: in the very dilute limit (z_Ω = 1e4, Λ = 1) W is tiny,
+/// so λ0 = k0² + ⟨W⟩ to first order (k0 = π/(2 ln Ω), ⟨W⟩ the average of W
+/// over sin²(k0 x), computed here by Simpson's rule; the second-order term
+/// is below |W|²/(λ1 − λ0) ~ 1e-12); near close packing (z_Ω = Z*(1 + 1e-6))
+/// and at Λ = 1e6 the eigenvalue is still computed, and agrees between two
+/// tolerances. Ω = 1.01 and 20, both settings.
+#[test]
+fn extreme_states_are_computed() {
+    use granular_annulus::hydro::constitutive::Z_STAR;
+    for setting in [WallSetting::Main, WallSetting::Swapped] {
+        for &omega in &[1.01, 20.0] {
+            let len = f64::ln(omega);
+            let k0 = FRAC_PI_2 / len;
+            let p = HydroParams::new(omega, 1.0, setting).unwrap();
+            let state = annular::solve_from_z_elastic(&p, 1e4, 1e-12).unwrap();
+            let w = mode_coefficient(&state);
+            let weight = |x: f64| (k0 * x).sin().powi(2);
+            let mean_w =
+                simpson(|x| w(x) * weight(x), 0.0, len, 2000) / simpson(weight, 0.0, len, 2000);
+            let first_order = k0 * k0 + mean_w;
+            let gs = stability::ground_state(&state, 1e-10, None).unwrap();
+            assert!(
+                (gs.lambda - first_order).abs() <= 1e-9 * first_order,
+                "{setting:?} Ω={omega}: λ0 = {} vs k0² + ⟨W⟩ = {first_order} (⟨W⟩ = {mean_w:e})",
+                gs.lambda
+            );
+            for &(lambda, z_el) in &[
+                (1e6, Z_STAR * (1.0 + 1e-6)),
+                (1e6, 1e4),
+                (1.0, Z_STAR * (1.0 + 1e-6)),
+            ] {
+                let p = HydroParams::new(omega, lambda, setting).unwrap();
+                let at = |rtol: f64| {
+                    let s = annular::solve_from_z_elastic(&p, z_el, 0.1 * rtol).unwrap();
+                    stability::ground_state(&s, rtol, None).unwrap().lambda
+                };
+                let (l6, l10) = (at(1e-6), at(1e-10));
+                assert!(
+                    l10.is_finite() && (l6 - l10).abs() <= 1e-6 * l10.abs().max(1.0),
+                    "{setting:?} Ω={omega} Λ={lambda} z_el={z_el}: {l6} vs {l10}"
+                );
+            }
+        }
+    }
+}
