@@ -46,10 +46,16 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
 /// Names of a small, cheap selection of scenes (deterministic and seeded
 /// ones) used by the thread-count-independence test.
 pub fn determinism_selection() -> Vec<String> {
-    ["hydro_constitutive", "ref_eos_hard_disks"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect()
+    [
+        "hydro_annular_fig1",
+        "hydro_constitutive",
+        "md_eos_box_quick",
+        "md_event_hashes",
+        "ref_eos_hard_disks",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect()
 }
 
 /// The scenes selected by explicit names (in registry order, duplicates

@@ -156,6 +156,8 @@ fn report_is_identical_for_one_and_two_threads() {
         granular_annulus::cli::report::build_report(Suite::Quick, &names, &g, Some(1), p).unwrap();
     let r2 =
         granular_annulus::cli::report::build_report(Suite::Quick, &names, &g, Some(2), p).unwrap();
+    assert!(r1.summary.all_pass(), "{:?}", r1.summary);
+    assert_eq!(r1.scenes.len(), names.len());
     let m1 = report::render_markdown(&r1, Some("plots"));
     let m2 = report::render_markdown(&r2, Some("plots"));
     assert_ne!(
@@ -174,7 +176,10 @@ fn report_is_identical_for_one_and_two_threads() {
     assert_eq!(
         stripped
             .lines()
-            .filter(|l| l.ends_with("| <sub>-</sub> |"))
+            .filter(
+                |l| names.iter().any(|n| l.starts_with(&format!("| {n} | ")))
+                    && l.ends_with("| <sub>-</sub> |")
+            )
             .count(),
         rows
     );
