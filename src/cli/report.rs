@@ -72,6 +72,10 @@ pub struct BlessArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Also write the markdown report of the blessing run (physics checks
+    /// only: there is nothing to compare with) to this file.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
 }
 
 fn with_pool<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T, Error> {
@@ -239,7 +243,26 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         perturbation: crate::perturb::Perturbation::None,
     };
     crate::perturb::set(crate::perturb::Perturbation::None);
+    let t0 = Instant::now();
     let runs = with_pool(a.threads, || runner::run_all(&selected, &ctx, None, true))?;
+    if let Some(path) = &a.report {
+        let r = Report::new(
+            a.suite,
+            crate::perturb::Perturbation::None,
+            runs.clone(),
+            t0.elapsed().as_secs_f64(),
+        );
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "bless".into());
+        let plots_name = format!("{stem}_plots");
+        let plots_dir = path
+            .parent()
+            .map_or_else(|| PathBuf::from(&plots_name), |p| p.join(&plots_name));
+        md::write_plots(&r, &plots_dir)?;
+        write_file(path, &md::render_markdown(&r, Some(&plots_name)))?;
+    }
     let command = std::iter::once("validate".to_string())
         .chain(std::env::args().skip(1))
         .collect::<Vec<_>>()
