@@ -619,3 +619,25 @@ fn extreme_states_are_computed() {
         }
     }
 }
+
+/// Wells far deeper than any annular state's (|W| ~ 2e8, width ~ 1/45 of
+/// the interval, the eigenfunction piled against either end): k to 1e-6,
+/// including a small k = 5 on top of the deep well.
+#[test]
+fn manufactured_extreme_wells() {
+    let len = 1.5f64.ln();
+    for &(k, c) in &[
+        (3000.0, -2000.0),
+        (3000.0, 2000.0),
+        (5.0, -2000.0),
+        (5.0, 3000.0),
+    ] {
+        let w = manufactured(k, c, len);
+        let gs = ModeProblem::new(&w, len)
+            .unwrap()
+            .ground_state(1e-6, None)
+            .unwrap();
+        let got = gs.marginal_k().unwrap();
+        assert!((got - k).abs() <= 1e-6 * k, "k={k} c={c}: {got}");
+    }
+}
