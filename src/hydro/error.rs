@@ -41,6 +41,15 @@ pub enum HydroError {
         /// Upper end.
         hi: f64,
     },
+    /// The quantity is not defined within the searched domain (e.g. a
+    /// spinodal that extends beyond the densest or most dilute state).
+    #[error("{what} cannot be computed: {reason}")]
+    Unresolvable {
+        /// What was sought.
+        what: String,
+        /// Why.
+        reason: String,
+    },
     /// An iteration did not reach the requested accuracy.
     #[error("{what} did not converge to rtol {rtol:e}: {reason}")]
     NoConvergence {

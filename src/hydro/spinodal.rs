@@ -201,7 +201,7 @@ pub fn phi_minimum_in(
 /// The spinodal borders, or `None` when P(f) is monotone.
 ///
 /// # Errors
-/// Solver errors; [`HydroError::NoConvergence`] if `φ` changes sign other
+/// Solver errors; [`HydroError::Unresolvable`] if `φ` changes sign other
 /// than exactly twice, or is negative at an end of the search range (the
 /// spinodal would extend beyond it).
 pub fn spinodal_borders(p: &HydroParams, rtol: f64) -> Result<Option<SpinodalBorders>, HydroError> {
@@ -210,12 +210,18 @@ pub fn spinodal_borders(p: &HydroParams, rtol: f64) -> Result<Option<SpinodalBor
     let s = scan(p, rtol, x_of(lo), x_of(hi), SCAN_POINTS)?;
     let n = s.x.len();
     if s.phi[0] <= 0.0 || s.phi[n - 1] <= 0.0 {
-        return Err(HydroError::NoConvergence {
+        let end = if s.phi[0] <= 0.0 {
+            format!("dense end z_Ω = {lo:.7}")
+        } else {
+            format!("dilute end z_Ω = {hi:e}")
+        };
+        return Err(HydroError::Unresolvable {
             what: "spinodal borders".into(),
-            rtol,
             reason: format!(
-                "∂P/∂f ≤ 0 at an end of the z_Ω search range [{lo}, {hi:e}] (Λ = {:e}, Ω = {})",
-                p.lambda, p.omega
+                "∂P/∂f ≤ 0 at the {end} of the search range (Λ = {:e}, Ω = {}, {} setting): the spinodal extends beyond it",
+                p.lambda,
+                p.omega,
+                p.setting.name()
             ),
         });
     }
@@ -255,9 +261,8 @@ pub fn spinodal_borders(p: &HydroParams, rtol: f64) -> Result<Option<SpinodalBor
                 p2: pressure_of_z_thermal(s2.z_thermal),
             }))
         }
-        k => Err(HydroError::NoConvergence {
+        k => Err(HydroError::Unresolvable {
             what: "spinodal borders".into(),
-            rtol,
             reason: format!("∂P/∂f changes sign {k} times (expected 0 or 2)"),
         }),
     }

@@ -141,7 +141,7 @@ fn spinodal_borders_converge_or_fail_typed() {
     assert!(dp_df(&p, Z_STAR * (1.0 + 1e-6), 1e-10).unwrap() < 0.0);
     assert!(matches!(
         spinodal(&p, 1e-8),
-        Err(HydroError::NoConvergence { .. })
+        Err(HydroError::Unresolvable { .. })
     ));
 }
 
