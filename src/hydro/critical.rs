@@ -41,8 +41,13 @@ pub struct CriticalPoint {
     pub z_elastic_c: f64,
 }
 
-/// Range of Λ searched for the critical point.
-pub const LAMBDA_SEARCH: (f64, f64) = (1e-6, 1e9);
+/// Range of Λ searched for the critical point at Ω:
+/// `[1e-8, 1e9 max(1, (Ω − 1)⁻²)]` (in the slab limit Ω → 1,
+/// Λ_c ≈ 344/(Ω − 1)²).
+pub fn lambda_search(omega: f64) -> (f64, f64) {
+    let slab = 1.0 / ((omega - 1.0) * (omega - 1.0));
+    (1e-8, 1e9 * slab.max(1.0))
+}
 
 fn global_min(p: &HydroParams, rtol: f64) -> Result<Option<PhiMinimum>, HydroError> {
     Ok(phi_minima(p, rtol)?
@@ -54,7 +59,7 @@ fn global_min(p: &HydroParams, rtol: f64) -> Result<Option<PhiMinimum>, HydroErr
 ///
 /// # Errors
 /// [`HydroError::Invalid`] for Ω ≤ 1 or bad rtol; [`HydroError::NoBracket`]
-/// if ψ does not change sign in [`LAMBDA_SEARCH`]; solver errors.
+/// if ψ does not change sign in [`lambda_search`]; solver errors.
 pub fn critical_point(
     omega: f64,
     setting: WallSetting,
@@ -67,8 +72,12 @@ pub fn critical_point(
     let psi_full = |lambda: f64| -> Result<Option<PhiMinimum>, HydroError> {
         global_min(&params(lambda)?, irtol)
     };
-    // Doubling search for a sign change of ψ, starting at Λ = 1e3.
-    let (mut lo, mut hi): (f64, f64) = (1e3, 1e3);
+    // Doubling search for a sign change of ψ, starting near the slab
+    // estimate 300/(Ω − 1)².
+    HydroParams::new(omega, 1.0, setting)?;
+    let (lmin, lmax) = lambda_search(omega);
+    let start = (300.0 / ((omega - 1.0) * (omega - 1.0))).clamp(1e-3, 1e12);
+    let (mut lo, mut hi): (f64, f64) = (start, start);
     let mut m = psi_full(lo)?;
     let below = |m: &Option<PhiMinimum>| m.is_some_and(|m| m.phi < 0.0);
     let (mut m_lo, mut m_hi);
@@ -76,7 +85,7 @@ pub fn critical_point(
         m_hi = m;
         loop {
             lo /= 2.0;
-            if lo < LAMBDA_SEARCH.0 {
+            if lo < lmin {
                 return Err(no_bracket(omega));
             }
             m = psi_full(lo)?;
@@ -91,7 +100,7 @@ pub fn critical_point(
         m_lo = m;
         loop {
             hi *= 2.0;
-            if hi > LAMBDA_SEARCH.1 {
+            if hi > lmax {
                 return Err(no_bracket(omega));
             }
             m = psi_full(hi)?;
@@ -158,10 +167,11 @@ fn positive_end(p: &HydroParams, rtol: f64) -> Result<f64, HydroError> {
 }
 
 fn no_bracket(omega: f64) -> HydroError {
+    let (lo, hi) = lambda_search(omega);
     HydroError::NoBracket {
         what: format!("critical Λ at Ω = {omega} (min over z_Ω of ∂z_t/∂z_Ω changes sign)"),
-        lo: LAMBDA_SEARCH.0,
-        hi: LAMBDA_SEARCH.1,
+        lo,
+        hi,
     }
 }
 
@@ -169,6 +179,39 @@ fn no_bracket(omega: f64) -> HydroError {
 mod tests {
     use super::*;
     use crate::hydro::spinodal::spinodal;
+
+    /// As Ω → 1 the annulus becomes a slab and both settings tend to the same
+    /// critical point, Λ_c (Ω − 1)² → const, with an O(Ω − 1) difference.
+    #[test]
+    fn both_settings_tend_to_the_same_slab_limit() {
+        let scaled = |omega: f64, s| {
+            let c = critical_point(omega, s, 1e-9).unwrap();
+            (c.lambda_c * (omega - 1.0) * (omega - 1.0), c.f_c)
+        };
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+        let (m1, s1) = (
+            scaled(1.01, WallSetting::Main),
+            scaled(1.01, WallSetting::Swapped),
+        );
+        let (m2, s2) = (
+            scaled(1.001, WallSetting::Main),
+            scaled(1.001, WallSetting::Swapped),
+        );
+        for (a, b, c, d) in [(m1.0, s1.0, m2.0, s2.0), (m1.1, s1.1, m2.1, s2.1)] {
+            let (d1, d2) = (rel(a, b), rel(c, d));
+            assert!(
+                d1 < 0.05 && d2 < 0.2 * d1,
+                "main vs swapped: {d1} at Ω = 1.01, {d2} at 1.001"
+            );
+            assert!(rel(c, a) < 0.02, "Ω = 1.001 vs 1.01: {c} vs {a}");
+        }
+        // the slab limit (Λ_c (Ω−1)² ≈ 344, f_c ≈ 0.0950) also at Ω = 1.0001
+        let m3 = scaled(1.0001, WallSetting::Main);
+        assert!(
+            rel(m3.0, m2.0) < 2e-3 && rel(m3.1, m2.1) < 2e-3,
+            "{m3:?} vs {m2:?}"
+        );
+    }
 
     #[test]
     fn spinodal_exists_just_above_and_not_just_below_lambda_c() {
