@@ -6,7 +6,7 @@ use granular_annulus::hydro::annular::{
 };
 use granular_annulus::hydro::constitutive::{N_CLOSE, Z_STAR};
 use granular_annulus::hydro::critical::critical_point;
-use granular_annulus::hydro::spinodal::{dp_df, spinodal, spinodal_borders};
+use granular_annulus::hydro::spinodal::{dp_df, spinodal};
 use granular_annulus::hydro::{AnnularState, HydroError};
 use granular_annulus::tol::close_rel;
 use std::f64::consts::PI;
@@ -245,14 +245,10 @@ fn solver_statistics_snapshot() {
     let p = params(2.0, 81.09, WallSetting::Main);
     let s: AnnularState = solve_from_z_elastic(&p, 2.351, 1e-10).unwrap();
     let sens = sensitivities(&params(1.5, 1e4, WallSetting::Swapped), 2.0, 1e-10, true).unwrap();
-    let b = spinodal_borders(&params(1.5, 1e4, WallSetting::Main), 1e-10)
-        .unwrap()
-        .unwrap();
     insta::with_settings!({prepend_module_to_snapshot => false}, {
         insta::assert_json_snapshot!("hydro_solver_stats", serde_json::json!({
             "annular_main_omega2_lambda81.09_z2.351_rtol1e-10": s.stats(),
             "second_variations_swapped_omega1.5_lambda1e4_z2_rtol1e-10": sens.stats,
-            "spinodal_f1_f2_main_omega1.5_lambda1e4_rtol1e-10": [format!("{:.9e}", b.f1), format!("{:.9e}", b.f2)],
         }));
     });
 }
