@@ -12,6 +12,9 @@ fn tr(v: f64, log: bool) -> Option<f64> {
     }
 }
 
+/// One plotted point: (x, y, optional error-bar ends), already transformed.
+type Point = (f64, f64, Option<(f64, f64)>);
+
 /// Write `plot` as an SVG file at `path`. Log axes plot log₁₀ of the data
 /// (the axis label says so); non-positive values on a log axis and
 /// non-finite values are left out.
@@ -23,7 +26,7 @@ pub fn write_svg(plot: &Plot, path: &Path) -> Result<(), HarnessError> {
         path: path.display().to_string(),
         message: e.to_string(),
     };
-    let data: Vec<Vec<(f64, f64, Option<(f64, f64)>)>> = plot
+    let data: Vec<Vec<Point>> = plot
         .series
         .iter()
         .map(|s| {

@@ -231,11 +231,11 @@ impl Scene for Equilibrium {
         let keep = |i: usize| i >= CONTACT_BINS && i + CONTACT_BINS < pr.r.len();
         let (mut sw, mut swx) = (0.0, 0.0);
         for i in (0..pr.r.len()).filter(|&i| keep(i)) {
-            if let (Some(v), Some(e)) = (pr.value[i], pr.error[i]) {
-                if e > 0.0 {
-                    sw += 1.0 / (e * e);
-                    swx += v / (e * e);
-                }
+            if let (Some(v), Some(e)) = (pr.value[i], pr.error[i])
+                && e > 0.0
+            {
+                sw += 1.0 / (e * e);
+                swx += v / (e * e);
             }
         }
         let mean = if sw > 0.0 { swx / sw } else { f64::NAN };
@@ -310,11 +310,11 @@ impl Scene for Equilibrium {
             let nu_bulk = mean * crate::md::config::N_CLOSE_PACKING * std::f64::consts::FRAC_PI_4;
             let (mut w, mut wx) = (0.0, 0.0);
             for i in (0..rp.r.len()).filter(|&i| keep(i)) {
-                if let (Some(v), Some(e)) = (rp.value[i], rp.error[i]) {
-                    if e > 0.0 {
-                        w += 1.0 / (e * e);
-                        wx += v / (e * e);
-                    }
+                if let (Some(v), Some(e)) = (rp.value[i], rp.error[i])
+                    && e > 0.0
+                {
+                    w += 1.0 / (e * e);
+                    wx += v / (e * e);
                 }
             }
             match crate::reference::eos::accurate(nu_bulk) {

@@ -5,6 +5,7 @@
 //!   the elastic inner wall, maximum away from zero;
 //! * inelastic outer wall μ_w = 0.99 (Fig. 10): inside the main instability
 //!   region the maximum stays away from zero; well outside it is at zero.
+//!
 //! Each case first confirms from hydrostatics that it lies where claimed.
 use super::md_common;
 use crate::harness::{

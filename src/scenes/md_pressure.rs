@@ -191,15 +191,15 @@ impl Scene for BoxPressure {
                 Err(e) => out.notes.push(format!("prefix run failed: {e}")),
             }
         }
-        if let Ok(r) = &runs[mid] {
-            if let Some(z) = r.obs.pressure.as_ref().and_then(|p| p.reduced.clone()) {
-                out.work.push(WorkPoint {
-                    series: format!("Z(ν = {nu:.2})"),
-                    knob: "all of run".into(),
-                    error: z.error,
-                    seconds: r.seconds,
-                });
-            }
+        if let Ok(r) = &runs[mid]
+            && let Some(z) = r.obs.pressure.as_ref().and_then(|p| p.reduced.clone())
+        {
+            out.work.push(WorkPoint {
+                series: format!("Z(ν = {nu:.2})"),
+                knob: "all of run".into(),
+                error: z.error,
+                seconds: r.seconds,
+            });
         }
         if out.work.len() == 3 {
             let (q, h) = (

@@ -18,10 +18,6 @@ fn temp_dir(tag: &str) -> PathBuf {
 /// Cheap scenes (no long MD) used by the tests below.
 const CHEAP: &[&str] = &["hydro_constitutive", "ref_eos_hard_disks"];
 
-fn cheap() -> Vec<String> {
-    CHEAP.iter().map(|s| s.to_string()).collect()
-}
-
 /// Guards: the gate must fail (exit 1, REGRESSION) when a constitutive
 /// coefficient is perturbed by 1e-3, and pass on the committed golden data
 /// without the perturbation.
