@@ -8,7 +8,9 @@
 //! | module | what lives there |
 //! |---|---|
 //! | [`hydro`] | granular hydrostatics: constitutive relations, annular state, pressure, spinodal, marginal stability, critical point |
-//! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box) |
+//! | [`hydro2d`] | 2-D steady states of the density equation, branches, the hydrostatic binodal |
+| [`sweep`] | parameter sweeps: shards, resume, merge |
+| [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box) |
 //! | [`stats`] | block averaging, standard errors, effective sample counts |
 //! | [`reference`] | literature references: hard-disk equations of state, virial series |
 //! | [`harness`] | scenes, checks, verdicts, golden data, the markdown report |
@@ -28,12 +30,14 @@ pub mod cli;
 pub mod error;
 pub mod harness;
 pub mod hydro;
+pub mod hydro2d;
 pub mod md;
 pub mod perturb;
 pub mod reference;
 pub mod rng;
 pub mod scenes;
 pub mod stats;
+pub mod sweep;
 pub mod tol;
 
 pub use error::{Error, InvalidParameter};

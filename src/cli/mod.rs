@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 pub mod hydro;
 pub mod md;
 pub mod report;
+pub mod sweep;
 
 /// Top-level arguments.
 #[derive(Debug, Parser)]
@@ -33,6 +34,10 @@ pub enum Command {
     Bless(report::BlessArgs),
     /// Benchmarks (speed targets stated as ratios measured in the same run).
     Bench(BenchArgs),
+    /// Run a parameter sweep described by a TOML/JSON spec (optionally one shard of it).
+    Sweep(sweep::SweepArgs),
+    /// Merge shard result files into the single-machine output, byte for byte.
+    Merge(sweep::MergeArgs),
 }
 
 /// `validate bench TARGET`.
@@ -66,6 +71,8 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
         Command::Report(a) => report::run_report(a),
         Command::Scenes(a) => report::run_scenes(a),
         Command::Bless(a) => report::run_bless(a),
+        Command::Sweep(a) => sweep::run_sweep(a),
+        Command::Merge(a) => sweep::run_merge(a),
         Command::Bench(a) => {
             let mut code = 0;
             if matches!(a.target, BenchTarget::Hydro | BenchTarget::All) {

@@ -1,6 +1,8 @@
 //! The one integration-test binary; one module per area.
 mod harness;
 mod hydro;
+mod hydro2d;
 mod md_engine;
 mod md_observables;
 mod stability;
+mod sweep;

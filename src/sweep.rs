@@ -1,0 +1,1 @@
+//! Parameter sweeps: deterministic shards, resume, merge (issue 5; placeholder).

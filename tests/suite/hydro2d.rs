@@ -1,0 +1,1 @@
+//! Integration tests: hydro2d.
