@@ -7,6 +7,7 @@
 //! global, box:      T_s = Σ_i |v_i − V|² / (2(N − 1))        (V = centre-of-mass velocity, conserved)
 //! per bin k:        T_k = Σ_s K_{k,s} / Σ_s c_{k,s} − ½ |ū_k|²,
 //!                   K_{k,s} = ½ Σ_{i∈k} (v_r² + v_θ²),  ū_k = (Σ v_r, Σ v_θ)/Σ c
+//! components:       T_{r,k} = Σ_s Σ_{i∈k} v_r² / Σ_s c_{k,s} − ū_r²,  T_{θ,k} likewise
 //! ```
 //! (c = number of centres in the bin; a density-weighted average, so bins
 //! with few disks are not biased by per-sample division). The per-bin error
@@ -35,8 +36,10 @@ pub const DISKS_PER_SAMPLE: usize = 8;
 pub struct TemperatureObserver {
     region: Region,
     bins: Option<RadialBins>,
-    /// `kin[k][s]`: ½ Σ_{i∈k} |v|² at sample s.
-    kin: Vec<Vec<f64>>,
+    /// `kin_r[k][s]`: Σ_{i∈k} v_r² at sample s.
+    kin_r: Vec<Vec<f64>>,
+    /// `kin_t[k][s]`: Σ_{i∈k} v_θ² at sample s.
+    kin_t: Vec<Vec<f64>>,
     /// `count[k][s]`.
     count: Vec<Vec<f64>>,
     /// Σ_s Σ_{i∈k} v_r and v_θ.
@@ -58,9 +61,17 @@ pub struct TemperatureResult {
     /// Global temperature.
     #[serde(flatten)]
     pub global: Scalar,
-    /// T(r) per bin (annulus only).
+    /// T(r) = ½ (T_r + T_θ) per bin (annulus only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub profile: Option<RadialProfile>,
+    /// T_r(r) = ⟨v_r²⟩ − ū_r² per bin (annulus only): the radial-normal
+    /// kinetic temperature (anisotropic next to a thermal wall, whose
+    /// re-emitted normal speeds have ⟨v_n²⟩ = 2 T_w).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radial_profile: Option<RadialProfile>,
+    /// T_θ(r) = ⟨v_θ²⟩ − ū_θ² per bin (annulus only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub azimuthal_profile: Option<RadialProfile>,
     /// ⟨v_x²⟩.
     pub mean_vx2: Scalar,
     /// ⟨v_y²⟩.
@@ -82,7 +93,8 @@ impl TemperatureObserver {
         Self {
             region,
             bins,
-            kin: vec![Vec::new(); k],
+            kin_r: vec![Vec::new(); k],
+            kin_t: vec![Vec::new(); k],
             count: vec![Vec::new(); k],
             flow: vec![[0.0; 2]; k],
             global: Vec::new(),
@@ -103,31 +115,53 @@ impl TemperatureObserver {
     /// [`RunError::Statistics`] with fewer than 2 samples.
     pub fn finish(&self) -> Result<TemperatureResult, RunError> {
         const NAME: &str = "temperature";
-        let profile = match &self.bins {
-            None => None,
-            Some(bins) => {
-                let mut est = Vec::with_capacity(bins.len());
-                for k in 0..bins.len() {
-                    let total: f64 = self.count[k].iter().sum();
-                    if total == 0.0 {
-                        est.push(None);
-                        continue;
-                    }
-                    let mut e = super::stat(
-                        NAME,
-                        crate::stats::ratio_estimate(&self.kin[k], &self.count[k]),
-                    )?;
-                    let u = [self.flow[k][0] / total, self.flow[k][1] / total];
-                    e.mean -= 0.5 * (u[0] * u[0] + u[1] * u[1]);
-                    est.push(Some(e));
+        // ⟨Σ x⟩/⟨c⟩ − u² per bin (None for a bin never visited).
+        let per_bin = |sums: &dyn Fn(usize) -> Vec<f64>,
+                       u2: &dyn Fn([f64; 2]) -> f64|
+         -> Result<Vec<Option<crate::stats::Estimate>>, RunError> {
+            let nb = self.count.len();
+            let mut est = Vec::with_capacity(nb);
+            for k in 0..nb {
+                let total: f64 = self.count[k].iter().sum();
+                if total == 0.0 {
+                    est.push(None);
+                    continue;
                 }
-                Some(RadialProfile::from_estimates(bins, &est, 1.0))
+                let mut e =
+                    super::stat(NAME, crate::stats::ratio_estimate(&sums(k), &self.count[k]))?;
+                e.mean -= u2([self.flow[k][0] / total, self.flow[k][1] / total]);
+                est.push(Some(e));
+            }
+            Ok(est)
+        };
+        let (profile, radial_profile, azimuthal_profile) = match &self.bins {
+            None => (None, None, None),
+            Some(bins) => {
+                let t = per_bin(
+                    &|k| {
+                        self.kin_r[k]
+                            .iter()
+                            .zip(&self.kin_t[k])
+                            .map(|(a, b)| 0.5 * (a + b))
+                            .collect()
+                    },
+                    &|u| 0.5 * (u[0] * u[0] + u[1] * u[1]),
+                )?;
+                let tr = per_bin(&|k| self.kin_r[k].clone(), &|u| u[0] * u[0])?;
+                let tt = per_bin(&|k| self.kin_t[k].clone(), &|u| u[1] * u[1])?;
+                (
+                    Some(RadialProfile::from_estimates(bins, &t, 1.0)),
+                    Some(RadialProfile::from_estimates(bins, &tr, 1.0)),
+                    Some(RadialProfile::from_estimates(bins, &tt, 1.0)),
+                )
             }
         };
         let annulus = matches!(self.region, Region::Annulus { .. });
         Ok(TemperatureResult {
             global: Scalar::of_series(NAME, &self.global)?,
             profile,
+            radial_profile,
+            azimuthal_profile,
             mean_vx2: Scalar::of_series(NAME, &self.vx2)?,
             mean_vy2: Scalar::of_series(NAME, &self.vy2)?,
             mean_vr2: if annulus {
@@ -171,8 +205,10 @@ impl Observer for TemperatureObserver {
     fn on_sample(&mut self, v: &SampleView<'_>) {
         let n = v.n.max(1) as f64;
         let (mut sx, mut sy, mut sr, mut st) = (0.0, 0.0, 0.0, 0.0);
-        let mut kin = vec![0.0; self.kin.len()];
-        let mut cnt = vec![0.0; self.kin.len()];
+        let nb = self.count.len();
+        let mut kr = vec![0.0; nb];
+        let mut kt = vec![0.0; nb];
+        let mut cnt = vec![0.0; nb];
         for (p, u) in v.positions.iter().zip(v.velocities) {
             sx += u[0] * u[0];
             sy += u[1] * u[1];
@@ -188,7 +224,8 @@ impl Observer for TemperatureObserver {
                 sr += vr * vr;
                 st += vt * vt;
                 if let Some(k) = self.bins.as_ref().and_then(|b| b.bin_of(r)) {
-                    kin[k] += 0.5 * (vr * vr + vt * vt);
+                    kr[k] += vr * vr;
+                    kt[k] += vt * vt;
                     cnt[k] += 1.0;
                     self.flow[k][0] += vr;
                     self.flow[k][1] += vt;
@@ -209,8 +246,9 @@ impl Observer for TemperatureObserver {
         self.vy2.push(sy / n);
         self.vr2.push(sr / n);
         self.vt2.push(st / n);
-        for k in 0..kin.len() {
-            self.kin[k].push(kin[k]);
+        for k in 0..nb {
+            self.kin_r[k].push(kr[k]);
+            self.kin_t[k].push(kt[k]);
             self.count[k].push(cnt[k]);
         }
         self.subsample(v);
@@ -264,6 +302,14 @@ mod tests {
         assert!(dev(&r.mean_vy2, 2.0) < 4.0);
         assert!(dev(r.mean_vr2.as_ref().unwrap(), 2.0) < 4.0);
         assert!(dev(r.mean_vt2.as_ref().unwrap(), 2.0) < 4.0);
+        for q in [
+            r.radial_profile.as_ref().unwrap(),
+            r.azimuthal_profile.as_ref().unwrap(),
+        ] {
+            for (v, e) in q.value.iter().zip(&q.error) {
+                assert!((v.unwrap() - 2.0).abs() < 4.0 * e.unwrap(), "{v:?} ± {e:?}");
+            }
+        }
         let p = r.profile.unwrap();
         for (v, e) in p.value.iter().zip(&p.error) {
             assert!((v.unwrap() - 2.0).abs() < 4.0 * e.unwrap(), "{v:?} ± {e:?}");
