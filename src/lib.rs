@@ -9,8 +9,8 @@
 //! |---|---|
 //! | [`hydro`] | granular hydrostatics: constitutive relations, annular state, pressure, spinodal, marginal stability, critical point |
 //! | [`hydro2d`] | 2-D steady states of the density equation, branches, the hydrostatic binodal |
-| [`sweep`] | parameter sweeps: shards, resume, merge |
-| [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box) |
+//! | [`sweep`] | parameter sweeps: shards, resume, merge |
+//! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box) |
 //! | [`stats`] | block averaging, standard errors, effective sample counts |
 //! | [`reference`] | literature references: hard-disk equations of state, virial series |
 //! | [`harness`] | scenes, checks, verdicts, golden data, the markdown report |
