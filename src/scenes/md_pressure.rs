@@ -22,6 +22,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
             suites: &[Suite::Quick],
             expected: 6.0,
             seed: 201,
+            small_n: None,
         }),
         Box::new(BoxPressure {
             name: "md_eos_box_full",
@@ -32,6 +33,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
             suites: &[Suite::Full],
             expected: 150.0,
             seed: 211,
+            small_n: Some(256),
         }),
     ]
 }
@@ -45,14 +47,21 @@ struct BoxPressure {
     suites: &'static [Suite],
     expected: f64,
     seed: u64,
+    /// A smaller system for the extrapolation N → ∞ (full suite):
+    /// Z_∞ = (N Z_N − n Z_n)/(N − n), assuming the leading O(1/N)
+    /// finite-size correction of a fixed-N, fixed-momentum periodic system.
+    small_n: Option<usize>,
 }
 
 impl BoxPressure {
     fn cfg(&self, nu: f64, i: usize) -> Result<MdConfig, String> {
-        let side = crate::md::config::box_side_for_nu(self.n, nu).map_err(|e| e.to_string())?;
+        self.cfg_n(nu, i, self.n)
+    }
+    fn cfg_n(&self, nu: f64, i: usize, n: usize) -> Result<MdConfig, String> {
+        let side = crate::md::config::box_side_for_nu(n, nu).map_err(|e| e.to_string())?;
         let mut c = MdConfig::new(
             Domain::PeriodicBox { side },
-            self.n,
+            n,
             1.0,
             crate::rng::replica_seed(self.seed, i as u32),
         );
@@ -75,7 +84,7 @@ impl Scene for BoxPressure {
         self.name
     }
     fn description(&self) -> &'static str {
-        "Periodic box, elastic hard disks: MD virial Z = βP/n against the Padé-resummed virial series (Clisby & McCoy) within 3σ; Henderson's deviation reported"
+        "Periodic box, elastic hard disks: MD virial Z = βP/n (full suite: extrapolated to N → ∞ from two sizes) against the Padé-resummed virial series (Clisby & McCoy) within 3σ; Henderson's deviation reported"
     }
     fn suites(&self) -> &'static [Suite] {
         self.suites
@@ -91,7 +100,7 @@ impl Scene for BoxPressure {
     }
     fn parameters(&self) -> serde_json::Value {
         serde_json::json!({ "n": self.n, "nu": self.nus, "mu": 1.0, "warmup_cpp": self.warmup_cpp, "cpp": self.cpp,
-            "sample_every_cpp": 5.0, "replica_seeds": "rng::replica_seed(seed, index of ν)" })
+            "sample_every_cpp": 5.0, "replica_seeds": "rng::replica_seed(seed, index of ν; + 1000 for the small system)", "small_n": self.small_n })
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         use rayon::prelude::*;
@@ -109,10 +118,28 @@ impl Scene for BoxPressure {
                     .and_then(|c| md_common::run(&c, &self.plan(self.cpp)))
             })
             .collect();
+        // The smaller system for N → ∞ (seeds offset by 1000: independent).
+        let small: Vec<Option<Result<md_common::MdRun, String>>> = self
+            .nus
+            .par_iter()
+            .enumerate()
+            .map(|(i, &nu)| {
+                self.small_n.map(|n| {
+                    self.cfg_n(nu, i + 1000, n)
+                        .and_then(|c| md_common::run(&c, &self.plan(self.cpp)))
+                })
+            })
+            .collect();
         let mut cols: [Vec<f64>; 3] = Default::default();
         let mut md_pts = (Vec::new(), Vec::new(), Vec::new());
-        for (&nu, r) in self.nus.iter().zip(&runs) {
-            let name = format!("Z(ν = {nu:.2}) = Z_hd");
+        for ((&nu, r), sm) in self.nus.iter().zip(&runs).zip(&small) {
+            let name = match self.small_n {
+                None => format!("Z(ν = {nu:.2}) = Z_hd"),
+                Some(n) => format!(
+                    "Z(ν = {nu:.2}) extrapolated from N = {n}, {} to N → ∞ = Z_hd",
+                    self.n
+                ),
+            };
             let run = match r {
                 Ok(r) => r,
                 Err(e) => {
@@ -136,9 +163,51 @@ impl Scene for BoxPressure {
                 }
             };
             let h = eos::henderson(nu).unwrap_or(f64::NAN);
+            // The compared value: Z_N itself, or the N → ∞ extrapolation.
+            let measured = match (self.small_n, sm) {
+                (None, _) => Value::new(z.value, z.error),
+                (Some(n), Some(Ok(rs))) => {
+                    match rs.obs.pressure.as_ref().and_then(|p| p.reduced.clone()) {
+                        Some(zs) => {
+                            let (bn, sn) = (self.n as f64, n as f64);
+                            let zi = (bn * z.value - sn * zs.value) / (bn - sn);
+                            let ei = ((bn * z.error).powi(2) + (sn * zs.error).powi(2)).sqrt()
+                                / (bn - sn);
+                            out.notes.push(format!(
+                            "ν = {nu:.2}: Z_{n} = {:.5} ± {:.1e}, Z_{} = {:.5} ± {:.1e} → Z_∞ = {zi:.5} ± {ei:.1e}; Padé − Z_∞ = {:+.1}σ; finite-size slope N (Z_N − Z_∞) = {:+.3}",
+                            zs.value,
+                            zs.error,
+                            self.n,
+                            z.value,
+                            z.error,
+                            (zref - zi) / (ei * ei + eref * eref).sqrt(),
+                            bn * (z.value - zi)
+                        ));
+                            Value::new(zi, ei)
+                        }
+                        None => {
+                            out.checks.push(Check::error(
+                                name,
+                                &"no reduced pressure in the small-N result",
+                                sig.clone(),
+                            ));
+                            continue;
+                        }
+                    }
+                }
+                (Some(_), Some(Err(e))) => {
+                    out.checks.push(Check::error(name, e, sig.clone()));
+                    continue;
+                }
+                (Some(_), None) => {
+                    out.checks
+                        .push(Check::error(name, &"small-N run missing", sig.clone()));
+                    continue;
+                }
+            };
             let mut c = Check::compare(
                 name,
-                Value::new(z.value, z.error),
+                measured,
                 Reference {
                     value: Value::new(zref, eref),
                     source: Source::Literature("Clisby & McCoy 2006 B2..B10, Padé [4/5]".into()),
