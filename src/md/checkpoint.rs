@@ -100,6 +100,7 @@ pub struct CheckpointState {
     wall_hits: u64,
     events: u64,
     tc_elastic: u64,
+    graze_fixes: u64,
     hash: u64,
     ke0: u64,
     acc: AccBits,
@@ -165,6 +166,7 @@ impl Checkpoint {
             wall_hits: st.wall_hits,
             events: st.events,
             tc_elastic: st.tc_elastic,
+            graze_fixes: st.graze_fixes,
             hash: st.hash,
             ke0: e.ke0.to_bits(),
             acc: AccBits {
@@ -262,6 +264,7 @@ impl Checkpoint {
         st.wall_hits = s.wall_hits;
         st.events = s.events;
         st.tc_elastic = s.tc_elastic;
+        st.graze_fixes = s.graze_fixes;
         st.hash = s.hash;
         let finite =
             st.x.iter()

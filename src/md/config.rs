@@ -29,9 +29,9 @@ pub const N_CLOSE_PACKING: f64 = 1.154_700_538_379_251_5;
 pub const R_INT_MIN: f64 = 2.0;
 
 /// Smallest periodic box side L (in d): the cell grid needs at least
-/// 5 cells of side ≥ 1 per dimension so that the minimum image of two
+/// 5 cells of side ≥ 1 (+1e-6) per dimension so that the minimum image of two
 /// disks in adjacent cells is unambiguous (|Δx| < 2 s < L/2).
-pub const BOX_SIDE_MIN: f64 = 5.0;
+pub const BOX_SIDE_MIN: f64 = 6.0;
 
 /// Largest covered area fraction ν the initial-state builder attempts.
 ///

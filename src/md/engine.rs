@@ -110,6 +110,10 @@ pub struct RunSummary {
     pub collisions_per_second: f64,
     /// True if the run ended because no event was left (e.g. all disks at rest).
     pub exhausted: bool,
+    /// Times the grazing guard acted since start (a contact whose
+    /// post-collision normal velocity was below round-off, or a disk leaving
+    /// the outer wall at an angle below 1e-6 rad; see `state.rs`).
+    pub graze_guard_fixes: u64,
 }
 
 /// The event-driven MD engine.
@@ -770,6 +774,7 @@ impl Engine {
                 0.0
             },
             exhausted,
+            graze_guard_fixes: self.st.graze_fixes,
         })
     }
 

@@ -8,6 +8,7 @@
 //! | [`engine`] | the cell-list event-driven engine, checkpoints, audit |
 //! | [`reference`] | slow all-pairs oracle scheduler |
 //! | [`bench`] | speed benchmark |
+pub mod bench;
 pub mod checkpoint;
 pub mod collide;
 pub mod config;

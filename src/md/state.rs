@@ -123,7 +123,17 @@ pub(crate) struct State {
     pub mu_pair: f64,
     pub tc: f64,
     pub virial_grid: Option<RadialGrid>,
+    /// Times the grazing guard acted (diagnostic).
+    pub graze_fixes: u64,
 }
+
+/// Relative normal speed given to a grazing contact whose post-collision
+/// normal velocity is below round-off (see `collide_pair`).
+pub(crate) const GRAZE_REL: f64 = 1e-12;
+
+/// Smallest inward angle (rad) of a disk leaving the concave outer wall
+/// (see `wall_graze_guard`).
+pub(crate) const GRAZE_WALL: f64 = 1e-6;
 
 #[inline]
 fn mix(h: u64, w: u64) -> u64 {
@@ -179,6 +189,7 @@ impl State {
             mu_pair,
             tc: cfg.tc,
             virial_grid: cfg.virial_grid.clone(),
+            graze_fixes: 0,
         }
     }
 
@@ -266,6 +277,22 @@ impl State {
                 self.acc.virial_by_bin[k] += o.virial;
             }
         }
+        // Grazing guard: the predictor must see the pair receding
+        // (b' = r·v' > 0), else round-off in a grazing contact (|v_n| below
+        // ~1e-15 |v|) could schedule the same contact again at once, for
+        // ever. Add the smallest equal-and-opposite normal push that makes
+        // b' = GRAZE_REL |v'| |r| (momentum kept; energy change ~1e-24 |v|²).
+        let (rvx, rvy) = (self.vx[a] - self.vx[b], self.vy[a] - self.vy[b]);
+        let bp = dx * rvx + dy * rvy;
+        if bp <= 0.0 {
+            let d2 = dx * dx + dy * dy;
+            let k = (-bp + GRAZE_REL * (rvx * rvx + rvy * rvy).sqrt() * d2.sqrt()) / d2;
+            self.vx[a] += 0.5 * k * dx;
+            self.vy[a] += 0.5 * k * dy;
+            self.vx[b] -= 0.5 * k * dx;
+            self.vy[b] -= 0.5 * k * dy;
+            self.graze_fixes += 1;
+        }
         self.count[a] = self.count[a].wrapping_add(1);
         self.count[b] = self.count[b].wrapping_add(1);
         self.t_last[a] = now;
@@ -310,6 +337,7 @@ impl State {
                 v2
             }
         };
+        let v2 = self.wall_graze_guard(i, v2, inner_side);
         let dpn = (v2[0] * n[0] + v2[1] * n[1] - vn).abs();
         if inner_side {
             self.acc.wall_impulse_inner += dpn;
@@ -322,6 +350,47 @@ impl State {
         self.t_last[i] = now;
         self.wall_hits += 1;
         self.record(now, tie(kind, i, 0));
+    }
+
+    /// Wall counterpart of the pair grazing guard.
+    ///
+    /// Inner (convex) wall: the predictor must see the disk leaving,
+    /// b' = r·v' > 0; a round-off violation gets a normal component
+    /// GRAZE_REL |v'| outwards. Outer (concave) wall: a disk leaving at
+    /// grazing angle δ = |v'_n|/|v'| slides along the wall with a hit every
+    /// 2 R δ / |v'| (the whispering-gallery orbit), which stalls the clock as
+    /// δ → 0; this happens when a cold cluster presses a disk against the
+    /// outer wall. There the post-collision velocity is rotated (speed kept,
+    /// so energy is unchanged) to make the inward angle at least
+    /// GRAZE_WALL = 1e-6 rad. Each intervention is counted (`graze_fixes`).
+    fn wall_graze_guard(&mut self, i: usize, v2: [f64; 2], inner_side: bool) -> [f64; 2] {
+        let (x, y) = (self.x[i], self.y[i]);
+        let bp = x * v2[0] + y * v2[1];
+        let r2 = x * x + y * y;
+        let r = r2.sqrt();
+        let speed = (v2[0] * v2[0] + v2[1] * v2[1]).sqrt();
+        if inner_side {
+            if bp > 0.0 {
+                return v2;
+            }
+            let k = (GRAZE_REL * speed * r - bp) / r2;
+            self.graze_fixes += 1;
+            return [v2[0] + k * x, v2[1] + k * y];
+        }
+        if bp <= -GRAZE_WALL * speed * r {
+            return v2;
+        }
+        let n = [x / r, y / r];
+        let vn = v2[0] * n[0] + v2[1] * n[1];
+        let vt = [v2[0] - vn * n[0], v2[1] - vn * n[1]];
+        let vt_len = (vt[0] * vt[0] + vt[1] * vt[1]).sqrt();
+        let vn_new = -GRAZE_WALL * speed;
+        self.graze_fixes += 1;
+        if vt_len == 0.0 {
+            return [vn_new * n[0], vn_new * n[1]];
+        }
+        let scale = (speed * speed - vn_new * vn_new).sqrt() / vt_len;
+        [vt[0] * scale + vn_new * n[0], vt[1] * scale + vn_new * n[1]]
     }
 
     /// Total kinetic energy ½ Σ v².
