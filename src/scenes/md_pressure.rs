@@ -15,14 +15,14 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![
         Box::new(BoxPressure {
             name: "md_eos_box_quick",
-            n: 400,
+            n: 512,
             nus: &[0.05, 0.35, 0.65],
             warmup_cpp: 100.0,
             cpp: 1500.0,
             suites: &[Suite::Quick],
-            expected: 6.0,
+            expected: 10.0,
             seed: 201,
-            small_n: None,
+            small_n: Some(128),
         }),
         Box::new(BoxPressure {
             name: "md_eos_box_full",
