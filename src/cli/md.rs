@@ -321,13 +321,141 @@ fn read_checkpoint(path: &Path, cfg: &MdConfig) -> Result<RunState, Error> {
     Ok(state)
 }
 
-/// `validate bench md`: waits for the engine's benchmark module
-/// (`crate::md::bench`), which has not landed yet.
+/// Warm-up of each benchmark case, collisions per particle (not timed).
+pub const BENCH_WARMUP_CPP: f64 = 20.0;
+/// Timed length of each benchmark case, collisions per particle.
+pub const BENCH_TIMED_CPP: f64 = 300.0;
+/// Target: collisions per second in the periodic box N = 4096, ν = 0.45.
+pub const TARGET_BOX_RATE: f64 = 3.0e6;
+/// Target: cost per collision at N = 50 000 over that at N = 500.
+pub const TARGET_COST_RATIO: f64 = 1.5;
+/// Target: engine bytes per disk (cell grid excluded).
+pub const TARGET_BYTES_PER_DISK: f64 = 200.0;
+
+/// A benchmark target and whether it was met.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct BenchTarget {
+    /// What is measured.
+    pub name: String,
+    /// Measured value.
+    pub value: f64,
+    /// `"≥"` or `"≤"` / `"<"`.
+    pub relation: String,
+    /// Target value.
+    pub target: f64,
+    /// Whether it was met.
+    pub met: bool,
+}
+
+/// The three targets of issue 3 from the benchmark rows (matched by N and
+/// geometry: the 4096-disk box, the 500- and 50 000-disk boxes, all rows
+/// for memory). A missing row gives an unmet target with value 0.
+pub fn bench_targets(rows: &[crate::md::bench::BenchRow]) -> Vec<BenchTarget> {
+    let boxed = |n: usize| rows.iter().find(|r| r.n == n && r.case.starts_with("box"));
+    let rate = boxed(4096).map_or(0.0, |r| r.collisions_per_second);
+    let ratio = match (boxed(500), boxed(50_000)) {
+        (Some(a), Some(b)) if a.ns_per_collision > 0.0 => b.ns_per_collision / a.ns_per_collision,
+        _ => f64::INFINITY,
+    };
+    let bytes = rows.iter().map(|r| r.bytes_per_disk).fold(0.0, f64::max);
+    vec![
+        BenchTarget {
+            name: "collisions/s, box N=4096 nu=0.45".into(),
+            value: rate,
+            relation: "≥".into(),
+            target: TARGET_BOX_RATE,
+            met: rate >= TARGET_BOX_RATE,
+        },
+        BenchTarget {
+            name: "cost per collision N=50000 / N=500".into(),
+            value: if ratio.is_finite() { ratio } else { 0.0 },
+            relation: "≤".into(),
+            target: TARGET_COST_RATIO,
+            met: ratio <= TARGET_COST_RATIO,
+        },
+        BenchTarget {
+            name: "bytes per disk (max over cases, grid excluded)".into(),
+            value: bytes,
+            relation: "<".into(),
+            target: TARGET_BYTES_PER_DISK,
+            met: bytes > 0.0 && bytes < TARGET_BYTES_PER_DISK,
+        },
+    ]
+}
+
+/// `validate bench md`: [`crate::md::bench::run_bench`] (warm-up
+/// [`BENCH_WARMUP_CPP`], timed [`BENCH_TIMED_CPP`] collisions per particle,
+/// one core) as a table with the targets of issue 3; writes
+/// `bench-md.json` (rows, targets, build profile) into `out_dir` if given,
+/// atomically. A benchmark, not a test: exit code 0 whether or not the
+/// targets are met (the table and JSON say which).
 ///
 /// # Errors
-/// Always, saying so (never a fake number).
-pub fn bench(_out_dir: Option<&Path>) -> Result<u8, Error> {
-    Err(InvalidParameter::new("bench md", "", "the MD benchmark once crate::md::bench lands").into())
+/// Engine errors; [`Error::Io`] writing the JSON.
+pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
+    let rows = crate::md::bench::run_bench(BENCH_WARMUP_CPP, BENCH_TIMED_CPP)?;
+    let release = !cfg!(debug_assertions);
+    println!(
+        "bench md ({} build; warm-up {BENCH_WARMUP_CPP} cpp, timed {BENCH_TIMED_CPP} cpp, one core)",
+        if release {
+            "release"
+        } else {
+            "debug (use --release for real numbers)"
+        }
+    );
+    println!(
+        "{:<48} {:>7} {:>6} {:>12} {:>10} {:>9} {:>11} {:>6}",
+        "case", "N", "nu", "coll/s", "ns/coll", "B/disk", "grid B", "tc"
+    );
+    for r in &rows {
+        println!(
+            "{:<48} {:>7} {:>6.3} {:>12.4e} {:>10.1} {:>9.1} {:>11} {:>6}",
+            r.case,
+            r.n,
+            r.nu,
+            r.collisions_per_second,
+            r.ns_per_collision,
+            r.bytes_per_disk,
+            r.grid_bytes,
+            r.tc_elastic_collisions
+        );
+    }
+    let targets = bench_targets(&rows);
+    println!(
+        "{:<48} {:>12} {:>12} {:>5}",
+        "target", "measured", "target", "met"
+    );
+    for t in &targets {
+        println!(
+            "{:<48} {:>12.4e} {:>2}{:>10.4e} {:>5}",
+            t.name,
+            t.value,
+            t.relation,
+            t.target,
+            if t.met { "yes" } else { "NO" }
+        );
+    }
+    if let Some(dir) = out_dir {
+        let io = |source| Error::Io {
+            path: dir.display().to_string(),
+            source,
+        };
+        std::fs::create_dir_all(dir).map_err(io)?;
+        let v = serde_json::json!({
+            "release": release,
+            "warmup_cpp": BENCH_WARMUP_CPP,
+            "timed_cpp": BENCH_TIMED_CPP,
+            "rows": rows,
+            "targets": targets,
+        });
+        let text =
+            serde_json::to_string_pretty(&v).map_err(|e| io(std::io::Error::other(e)))? + "\n";
+        write_atomic(&dir.join("bench-md.json"), text.as_bytes()).map_err(|e| match e {
+            RunError::Io { path, source } => Error::Io { path, source },
+            other => io(std::io::Error::other(other.to_string())),
+        })?;
+    }
+    Ok(0)
 }
 
 #[cfg(test)]
