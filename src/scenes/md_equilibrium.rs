@@ -176,7 +176,6 @@ impl Scene for Equilibrium {
             }
         };
         let secs = run.seconds;
-        let eq = || Source::Analytic(EQUILIBRIUM.into());
         let sig = Rule::Sigma {
             k: crate::tol::SIGMA_PASS,
         };
@@ -193,13 +192,28 @@ impl Scene for Equilibrium {
             ));
             return out;
         };
-        // Temperature: global and profile.
+        // Samples are taken when the disk–disk collision counter crosses a
+        // multiple of the interval, so a state is sampled in proportion to its
+        // collision rate, which is ∝ √K at fixed positions (scaling every
+        // velocity by λ scales the rate by λ). In the canonical ensemble
+        // K ~ Gamma(N, T_0) (2N quadratic degrees of freedom, no momentum
+        // conservation with walls), hence
+        //   ⟨K/N⟩_sampled = ⟨K^{3/2}⟩/(N⟨K^{1/2}⟩) = T_0 (N + ½)/N.
+        let t_ref = 1.0 + 0.5 / cfg.n as f64;
+        out.notes.push(format!(
+            "temperature reference T_0 (1 + 1/(2N)) = {t_ref:.6}: sampling at fixed collision counts weights states by their collision rate ∝ √K"
+        ));
+        let eq = || {
+            Source::Analytic(format!(
+                "{EQUILIBRIUM}, sampled at fixed collision counts: T_0 (1 + 1/(2N))"
+            ))
+        };
         out.checks.push(
             Check::compare(
-                "global T = T_0",
+                "global T = T_0 (1 + 1/(2N))",
                 Value::new(temp.global.value, temp.global.error),
                 Reference {
-                    value: Value::exact(1.0),
+                    value: Value::exact(t_ref),
                     source: eq(),
                 },
                 sig.clone(),
@@ -207,10 +221,10 @@ impl Scene for Equilibrium {
             .timed(secs),
         );
         if let Some(tp) = &temp.profile {
-            match md_common::profile_chi2(tp, &|_| true, &|_| 1.0, 0) {
+            match md_common::profile_chi2(tp, &|_| true, &|_| t_ref, 0) {
                 Some((chi2, dof, p, l2, max)) => out.checks.push(
                     p_check(
-                        "T(r) = 1 in every bin (χ²)",
+                        "T(r) = T_0 (1 + 1/(2N)) in every bin (χ²)",
                         p,
                         &format!("χ² = {chi2:.2} for {dof} dof; L2 = {l2:.2}σ, max = {max:.2}σ"),
                         eq(),
@@ -317,14 +331,19 @@ impl Scene for Equilibrium {
                     wx += v / (e * e);
                 }
             }
+            // The estimator is ⟨K_k + W_k⟩/⟨K_k⟩ with K_k sampled (biased by
+            // 1 + 1/(2N), see above) and the virial W_k a time average: the
+            // expected value is 1 + (Z − 1)/(1 + 1/(2N)).
             match crate::reference::eos::accurate(nu_bulk) {
                 Ok((z, ez)) if w > 0.0 => out.checks.push(
                     Check::compare(
-                        format!("bulk P/(nT) = Z_hd(ν = {nu_bulk:.4})"),
+                        format!("bulk P/(nT) = 1 + (Z_hd(ν = {nu_bulk:.4}) − 1)/(1 + 1/(2N))"),
                         Value::new(wx / w, 1.0 / w.sqrt()),
                         Reference {
-                            value: Value::new(z, ez),
-                            source: Source::Literature("Clisby & McCoy B2..B10, Padé [4/5]".into()),
+                            value: Value::new(1.0 + (z - 1.0) / t_ref, ez),
+                            source: Source::Literature(
+                                "Clisby & McCoy B2..B10, Padé [4/5]; sampling correction".into(),
+                            ),
                         },
                         sig.clone(),
                     )
