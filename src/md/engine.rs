@@ -36,6 +36,16 @@ use serde::{Deserialize, Serialize};
 
 const NONE: u32 = u32::MAX;
 
+/// A calendar node: the earliest event below it (time, tie word, disk).
+/// Keys are stored in the nodes themselves so that an update reads two
+/// adjacent siblings per level, not two random per-disk entries.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    t: f64,
+    k: u64,
+    i: u32,
+}
+
 /// When a run stops. Counts are cumulative over the engine's life (a
 /// resumed run continues to the same absolute target).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -138,10 +148,8 @@ pub struct Engine {
     pub(crate) cr_t: Vec<f64>,
     pub(crate) cr_tie: Vec<u64>,
     // calendar: tree over keys, leaf_base power of two; key arrays have a sentinel at n
-    key_t: Vec<f64>,
-    key_tie: Vec<u64>,
     leaf_base: usize,
-    tree: Vec<u32>,
+    nodes: Vec<Node>,
     pub(crate) sched: Option<SampleState>,
     pub(crate) ke0: f64,
     pos_buf: Vec<[f64; 2]>,
@@ -213,10 +221,15 @@ impl Engine {
             ev_pc: vec![0; n],
             cr_t: vec![f64::INFINITY; n],
             cr_tie: vec![u64::MAX; n],
-            key_t: vec![f64::INFINITY; n + 1],
-            key_tie: vec![u64::MAX; n + 1],
             leaf_base,
-            tree: vec![n as u32; 2 * leaf_base],
+            nodes: vec![
+                Node {
+                    t: f64::INFINITY,
+                    k: u64::MAX,
+                    i: n as u32
+                };
+                2 * leaf_base
+            ],
             sched: None,
             ke0: 0.0,
             pos_buf: vec![[0.0; 2]; n],
@@ -438,44 +451,28 @@ impl Engine {
         } else {
             (self.ev_t[i], self.ev_tie[i])
         };
-        self.key_t[i] = t;
-        self.key_tie[i] = k;
+        self.nodes[self.leaf_base + i] = Node { t, k, i: i as u32 };
         self.update_tree(i);
     }
 
     // ------------------------------------------------------------- calendar
 
-    #[inline]
-    fn better(&self, a: u32, b: u32) -> u32 {
-        let (a_, b_) = (a as usize, b as usize);
-        if before(
-            self.key_t[b_],
-            self.key_tie[b_],
-            self.key_t[a_],
-            self.key_tie[a_],
-        ) {
-            b
-        } else {
-            a
+    pub(crate) fn build_tree(&mut self) {
+        for p in (1..self.leaf_base).rev() {
+            self.nodes[p] = Self::winner(&self.nodes[2 * p], &self.nodes[2 * p + 1]);
         }
     }
 
-    pub(crate) fn build_tree(&mut self) {
-        let n = self.st.n;
-        for l in 0..self.leaf_base {
-            self.tree[self.leaf_base + l] = if l < n { l as u32 } else { n as u32 };
-        }
-        for p in (1..self.leaf_base).rev() {
-            self.tree[p] = self.better(self.tree[2 * p], self.tree[2 * p + 1]);
-        }
+    #[inline]
+    fn winner(l: &Node, r: &Node) -> Node {
+        if before(r.t, r.k, l.t, l.k) { *r } else { *l }
     }
 
     #[inline]
     fn update_tree(&mut self, i: usize) {
         let mut p = (self.leaf_base + i) >> 1;
         while p >= 1 {
-            let w = self.better(self.tree[2 * p], self.tree[2 * p + 1]);
-            self.tree[p] = w;
+            self.nodes[p] = Self::winner(&self.nodes[2 * p], &self.nodes[2 * p + 1]);
             p >>= 1;
         }
     }
@@ -493,8 +490,7 @@ impl Engine {
             } else {
                 (self.ev_t[i], self.ev_tie[i])
             };
-            self.key_t[i] = t;
-            self.key_tie[i] = k;
+            self.nodes[self.leaf_base + i] = Node { t, k, i: i as u32 };
         }
         self.build_tree();
     }
@@ -558,12 +554,13 @@ impl Engine {
     /// event is later than `t_limit` or there is none.
     #[inline]
     fn step(&mut self, t_limit: f64) -> Option<(u64, usize, usize)> {
-        let w = self.tree[1] as usize;
-        let te = self.key_t[w];
+        let top = self.nodes[1];
+        let w = top.i as usize;
+        let te = top.t;
         if !(te <= t_limit) || w >= self.st.n {
             return None;
         }
-        let k = self.key_tie[w];
+        let k = top.k;
         let kind = state::tie_kind(k);
         let now = te.max(self.st.time);
         self.st.time = now;
@@ -597,7 +594,7 @@ impl Engine {
 
     /// Time of the next calendar entry (∞ if none).
     pub fn next_event_time(&self) -> f64 {
-        self.key_t[self.tree[1] as usize]
+        self.nodes[1].t
     }
 
     // ------------------------------------------------------------ sampling
@@ -886,12 +883,12 @@ impl Engine {
     /// Bytes held per disk by the engine (state, events, calendar, cell
     /// links, sample buffers), and bytes of the cell grid.
     pub fn memory_bytes(&self) -> (f64, usize) {
-        let per_disk = 8 * (5 + 1 + 2 + 1) // x y vx vy t, t_last, ev_t cr_t, key_t
+        let per_disk = 8 * (5 + 1 + 2) // x y vx vy t, t_last, ev_t cr_t
             + 4 * 2 // count, ev_pc
-            + 8 * 3 // ev_tie, cr_tie, key_tie
+            + 8 * 2 // ev_tie, cr_tie
             + 4 * 4 // next prev cx cy
             + 16 * 2; // view buffers
-        let tree = 2 * self.leaf_base * 4;
+        let tree = 2 * self.leaf_base * std::mem::size_of::<Node>();
         (
             (per_disk * self.st.n + tree) as f64 / self.st.n as f64,
             self.head.len() * 4,

@@ -197,7 +197,18 @@ impl State {
     #[inline]
     fn wrap_d(&self, d: f64) -> f64 {
         match self.geom {
-            Geom::Box { side } => d - side * (d / side).round(),
+            // stored box coordinates stay within [0, L) up to one cell of
+            // lazy drift, so |d| < 3L/2 and one conditional shift suffices
+            // (and avoids a libm `round` call per pair)
+            Geom::Box { side } => {
+                if d > 0.5 * side {
+                    d - side
+                } else if d < -0.5 * side {
+                    d + side
+                } else {
+                    d
+                }
+            }
             Geom::Annulus { .. } => d,
         }
     }
