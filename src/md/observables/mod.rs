@@ -318,7 +318,7 @@ pub struct RadialBins {
     pub r_int: f64,
 }
 
-/// Centres that fall outside the accessible region by less than this
+/// Centres that fall outside the accessible region by less than this (1e-9 d)
 /// (round-off of a disk touching a wall) are counted in the edge bin.
 const EDGE_SLACK: f64 = 1e-9;
 
@@ -379,7 +379,7 @@ impl RadialBins {
     }
 
     /// Bin of radius `r`; the upper edge belongs to the last bin and
-    /// centres within [`EDGE_SLACK`] outside go to the edge bins. `None`
+    /// centres within 1e-9 d outside go to the edge bins. `None`
     /// for a centre truly outside (an engine bug the observer reports).
     pub fn bin_of(&self, r: f64) -> Option<usize> {
         let g = &self.grid;
