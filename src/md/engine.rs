@@ -323,8 +323,17 @@ impl Engine {
     #[inline]
     fn cell_index(&self, cx: i32, cy: i32) -> Option<usize> {
         if self.periodic {
-            let (a, b) = (cx.rem_euclid(self.m), cy.rem_euclid(self.m));
-            Some((b * self.m + a) as usize)
+            // neighbours are at most one cell outside [0, m): a shift, not a division
+            let w = |c: i32| {
+                if c < 0 {
+                    c + self.m
+                } else if c >= self.m {
+                    c - self.m
+                } else {
+                    c
+                }
+            };
+            Some((w(cy) * self.m + w(cx)) as usize)
         } else if cx < 0 || cy < 0 || cx >= self.m || cy >= self.m {
             None
         } else {
@@ -470,9 +479,16 @@ impl Engine {
 
     #[inline]
     fn update_tree(&mut self, i: usize) {
+        // Early exit: once a node's content is unchanged, so is every
+        // ancestor (a node depends only on its two children).
         let mut p = (self.leaf_base + i) >> 1;
         while p >= 1 {
-            self.nodes[p] = Self::winner(&self.nodes[2 * p], &self.nodes[2 * p + 1]);
+            let w = Self::winner(&self.nodes[2 * p], &self.nodes[2 * p + 1]);
+            let old = &self.nodes[p];
+            if old.i == w.i && old.k == w.k && old.t.to_bits() == w.t.to_bits() {
+                break;
+            }
+            self.nodes[p] = w;
             p >>= 1;
         }
     }

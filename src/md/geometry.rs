@@ -31,7 +31,7 @@
 /// b = r·v < 0 required (approaching); c = r² − 1 ≤ 0 → 0 (touching now);
 /// D = b² − v² c ≤ 0 → none (miss or graze); else t = c / (−b + √D)
 /// ```
-#[inline]
+#[inline(always)]
 pub fn disk_disk(dx: f64, dy: f64, dvx: f64, dvy: f64) -> f64 {
     let b = dx * dvx + dy * dvy;
     if b >= 0.0 {

@@ -194,7 +194,7 @@ impl State {
     }
 
     /// Minimum-image correction of a separation component (box only).
-    #[inline]
+    #[inline(always)]
     fn wrap_d(&self, d: f64) -> f64 {
         match self.geom {
             // stored box coordinates stay within [0, L) up to one cell of
@@ -215,7 +215,7 @@ impl State {
 
     /// Absolute time of the next contact of disks i and j (∞ if none).
     /// Symmetric bitwise in (i, j).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn pair_time(&self, i: usize, j: usize) -> f64 {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
         let tr = self.t[a].max(self.t[b]);
