@@ -425,3 +425,47 @@ fn bad_configs_are_rejected_by_the_engine() {
     c.n = 4;
     assert_eq!(flag(c), "--box");
 }
+
+/// TC sensitivity (issue 3): in the paper's case (N = 5267, Ω = 4,
+/// R_int = 22, μ = 0.92) the time-averaged kinetic energy does not move
+/// beyond its error bars when t_c changes 10× either way around the
+/// default. Slow (~30 s in release): ignored in the suite.
+#[test]
+#[ignore]
+fn tc_default_is_harmless_in_the_paper_case() {
+    let mut means = Vec::new();
+    for tc in [
+        config::TC_DEFAULT / 10.0,
+        config::TC_DEFAULT,
+        config::TC_DEFAULT * 10.0,
+    ] {
+        let mut c = cfg(Domain::main_setting(22.0, 4.0, 1.0, None), 5267, 0.92, 7);
+        c.tc = tc;
+        c.audit = false;
+        let mut e = Engine::new(&c).unwrap();
+        let mut obs = Recorder::default();
+        let sched = SampleSchedule {
+            warmup_cpp: 100.0,
+            every_cpp: Some(2.0),
+            every_time: None,
+        };
+        let s = e
+            .run(Stop::CollisionsPerParticle(700.0), sched, &mut [&mut obs])
+            .unwrap();
+        let ke: Vec<f64> = obs
+            .samples
+            .iter()
+            .map(|s| 0.5 * f64::from_bits(s.2))
+            .collect();
+        let (m, err) = block_mean(&ke, 10);
+        eprintln!(
+            "t_c = {tc:e}: <KE> = {m} ± {err}, TC fired {} times",
+            s.tc_elastic_collisions
+        );
+        means.push((m, err));
+    }
+    for &(m, e) in &[means[0], means[2]] {
+        let dev = tol::sigma_deviation(m, e, means[1].0, means[1].1);
+        assert!(dev < tol::SIGMA_PASS, "<KE> moved by {dev:.2} σ: {means:?}");
+    }
+}
