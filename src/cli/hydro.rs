@@ -7,6 +7,7 @@
 //! | `critical --omega W [--swapped]` | `lambda_c`, `f_c`, `p_c`, `seconds` |
 //! | `curves --omega W --lambda L [--swapped] --csv FILE` | CSV `z_omega,f,pressure,k` (`k` empty where the state is stable for every k) |
 //! | `work-precision --csv FILE` | CSV of [`crate::hydro::workprecision::WorkPrecisionRow`] |
+//! | `branch --omega W --lambda L [--swapped] --border low\|high [--csv FILE]` | see [`crate::hydro2d::cli`] |
 //!
 //! `seconds` is the wall time of the computation (not of parsing or
 //! printing). Bad input exits with code 2 and one line naming the
@@ -43,6 +44,8 @@ pub enum HydroCommand {
     Curves(CurvesArgs),
     /// Work-precision table of all solver outputs, as CSV.
     WorkPrecision(WorkPrecisionArgs),
+    /// The bifurcating k = 1 branch of 2-D steady states from a marginal point.
+    Branch(crate::hydro2d::cli::BranchArgs),
 }
 
 /// Flags shared by the state-level subcommands.
@@ -170,6 +173,7 @@ pub fn run(a: HydroArgs) -> Result<u8, Error> {
         HydroCommand::Critical(a) => run_critical(&a),
         HydroCommand::Curves(a) => run_curves(&a),
         HydroCommand::WorkPrecision(a) => run_work_precision(&a),
+        HydroCommand::Branch(a) => crate::hydro2d::cli::run_branch(&a),
     }
 }
 

@@ -1,2 +1,30 @@
-//! Two-dimensional steady states of the density equation, bifurcating
-//! branches and the hydrostatic binodal (issue 6; placeholder).
+//! Two-dimensional steady states of the density equation and the
+//! bifurcating k = 1 branches (issue 6).
+//!
+//! ```text
+//! ∇·[F(Z)∇Z] = ΛQ(Z)   in 1 ≤ r ≤ Ω, mirror-symmetric Z(r, θ) = Z(r, −θ)
+//! Z = z_t (free) on the thermal wall, ∂Z/∂n = 0 on the elastic wall,
+//! ∫∫ Z⁻¹ r dr dθ = π f (Ω² − 1)
+//! ```
+//!
+//! | module | what |
+//! |---|---|
+//! | [`grid`] | polar grid, conservative finite-volume residual, analytic Jacobian, f, A₁²/a₀², checks |
+//! | [`sparse`] | faer sparse LU (why faer: see there) |
+//! | [`steady`] | Newton at given f; θ-independent states at given z_t; the k = 1 matrix |
+//! | [`cli`] | `validate hydro branch` |
+//! | [`branch`] | bifurcation point, branch switching, pseudo-arclength, folds, criticality |
+//!
+//! The 1-D layer ([`crate::hydro`]) supplies the constitutive functions,
+//! the continuous annular state (starting guesses, reference) and the
+//! continuous marginal borders (starting brackets, reference).
+pub mod branch;
+pub mod cli;
+pub mod grid;
+pub mod sparse;
+pub mod steady;
+
+pub use branch::{
+    Border, Branch, BranchEnd, BranchOptions, BranchPoint, Criticality, Fold, follow_branch,
+};
+pub use grid::Grid;

@@ -1,1 +1,297 @@
-//! Integration tests: hydro2d.
+//! Integration tests: hydro2d (2-D steady states, the k = 1 branch, CLI).
+use granular_annulus::hydro::annular::{HydroParams, WallSetting, solve_from_f};
+use granular_annulus::hydro::stability::marginal_interval;
+use granular_annulus::hydro2d::steady::{sample_annular, solve_at_f};
+use granular_annulus::hydro2d::{Border, BranchOptions, Grid, follow_branch};
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_validate");
+const SETTINGS: [WallSetting; 2] = [WallSetting::Main, WallSetting::Swapped];
+/// The paper's Λ (Fig. 8).
+const LAMBDA: f64 = 81.09;
+
+fn params(omega: f64, lambda: f64, s: WallSetting) -> HydroParams {
+    HydroParams::new(omega, lambda, s).unwrap()
+}
+
+/// A non-symmetric test field: the annular state times a smooth
+/// r- and θ-dependent factor.
+fn skewed(grid: &Grid, f: f64) -> Vec<f64> {
+    let s = solve_from_f(grid.params(), f, 1e-10).unwrap();
+    let om = grid.params().omega;
+    grid.sample(
+        |r, th| {
+            s.z(r)
+                * (1.0
+                    + 0.1 * (r - 1.0) / (om - 1.0) * th.cos()
+                    + 0.05 * ((r - 1.0) / (om - 1.0)).powi(2) * (2.0 * th).cos())
+        },
+        s.z_thermal(),
+    )
+}
+
+/// The analytic Jacobian agrees with central differences of the residual
+/// (every column, both settings) to the difference's truncation error.
+#[test]
+fn jacobian_matches_finite_differences_of_the_residual() {
+    for s in SETTINGS {
+        let g = Grid::new(&params(2.0, LAMBDA, s), 6, 5).unwrap();
+        let x = skewed(&g, 0.3);
+        let mut trip = Vec::new();
+        g.jacobian(&x, &mut trip);
+        let (m, n) = (g.node_unknowns(), g.unknowns());
+        let mut dense = vec![vec![0.0; n]; m];
+        for (r, c, v) in trip {
+            dense[r][c] += v;
+        }
+        let scale = dense.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+        for c in 0..n {
+            let h = 1e-6 * x[c];
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[c] += h;
+            xm[c] -= h;
+            let (rp, rm) = (g.residual(&xp), g.residual(&xm));
+            for r in 0..m {
+                let fd = (rp[r] - rm[r]) / (2.0 * h);
+                assert!(
+                    (dense[r][c] - fd).abs() < 1e-7 * scale,
+                    "{s:?} ∂R{r}/∂x{c}: {} vs {fd}",
+                    dense[r][c]
+                );
+            }
+        }
+        // and ∂f/∂x against differences of f(x)
+        let grad = g.f_gradient(&x);
+        for (c, gc) in grad.iter().enumerate() {
+            let h = 1e-6 * x[c];
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[c] += h;
+            xm[c] -= h;
+            let fd = (g.f_of(&xp) - g.f_of(&xm)) / (2.0 * h);
+            assert!((gc - fd).abs() < 1e-8 * grad.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+        }
+    }
+}
+
+/// The normalisation quadrature integrates 1/Z = const exactly and the
+/// solved state satisfies its f to round-off.
+#[test]
+fn normalisation_holds_to_roundoff() {
+    for s in SETTINGS {
+        let p = params(3.0, LAMBDA, s);
+        let g = Grid::new(&p, 16, 8).unwrap();
+        let uniform = g.sample(|_, _| 2.5, 2.5);
+        assert!((g.f_of(&uniform) - 0.4).abs() < 1e-15);
+        let f = 0.2;
+        let st = solve_at_f(
+            &g,
+            f,
+            &sample_annular(&g, &solve_from_f(&p, f, 1e-10).unwrap()),
+        )
+        .unwrap();
+        assert!((g.f_of(&st.x) - f).abs() < 4.0 * f64::EPSILON, "{s:?}");
+        assert!(st.residual < 1e-9 * g.residual_scale(&st.x), "{s:?}");
+    }
+}
+
+/// The θ-independent 2-D solution reproduces the (continuous, 1e-11
+/// accurate) annular state at second order: the node error falls by ≈ 4
+/// per halving of h and Δθ; it is θ-independent to round-off; its
+/// full-circle residual (no symmetry) vanishes with the half-domain one;
+/// the residual of the solution interpolated on a grid twice as fine is
+/// small and itself second order.
+#[test]
+fn annular_state_is_reproduced_at_second_order() {
+    for s in SETTINGS {
+        let p = params(2.0, LAMBDA, s);
+        let f = 0.25;
+        let cont = solve_from_f(&p, f, 1e-11).unwrap();
+        let mut errs = Vec::new();
+        let mut fine_res = Vec::new();
+        for n in [10usize, 20, 40] {
+            let g = Grid::new(&p, n, 8).unwrap();
+            let st = solve_at_f(&g, f, &sample_annular(&g, &cont)).unwrap();
+            let z = g.nodes(&st.x);
+            let mut e: f64 = 0.0;
+            for i in 0..=n {
+                for j in 0..=g.nt() {
+                    let v = z[i * (g.nt() + 1) + j];
+                    e = e.max((v - cont.z(g.radius(i))).abs());
+                    assert!((v - z[i * (g.nt() + 1)]).abs() < 1e-11 * v, "θ-dependence");
+                }
+            }
+            errs.push(e);
+            let scale = g.residual_scale(&st.x);
+            assert!(
+                g.full_circle_residual(&st.x) < 1e-9 * scale,
+                "{s:?} full circle"
+            );
+            let g2 = Grid::new(&p, 2 * n, 16).unwrap();
+            let x2 = g.interpolate_to(&g2, &st.x).unwrap();
+            let r2 = g2.residual(&x2);
+            let rmax = r2.iter().fold(0.0f64, |a, v| a.max(v.abs())) / scale;
+            // area-weighted L1 norm (the integrated flux imbalance): the
+            // O(h) truncation error of the half cells at the Neumann wall
+            // covers an O(h) area, so this norm is second order
+            let w = g2.l2_weights();
+            let r1: f64 = r2.iter().zip(&w).map(|(r, w)| r.abs() * w).sum::<f64>() / scale;
+            assert!(rmax < 3e-2, "{s:?}: fine-grid max residual {rmax}");
+            fine_res.push(r1);
+        }
+        for w in errs.windows(2) {
+            let ratio = w[0] / w[1];
+            assert!((3.3..4.8).contains(&ratio), "{s:?}: errors {errs:?}");
+        }
+        assert!(errs[2] < 1e-3, "{s:?}: {errs:?}");
+        assert!(
+            fine_res[2] < 2e-2,
+            "{s:?}: fine-grid residuals {fine_res:?}"
+        );
+        assert!(
+            fine_res[1] / fine_res[2] > 3.0,
+            "{s:?}: fine-grid residuals {fine_res:?}"
+        );
+    }
+}
+
+/// A non-symmetric state (from the branch) satisfies the equation on the
+/// full circle without the mirror symmetry.
+#[test]
+fn branch_state_satisfies_the_full_circle_equation() {
+    let p = params(3.0, LAMBDA, WallSetting::Main);
+    let opt = BranchOptions {
+        nr: 16,
+        nt: 12,
+        max_steps: 8,
+        ..BranchOptions::default()
+    };
+    let b = follow_branch(&p, Border::Low, &opt).unwrap();
+    let g = Grid::new(&p, 16, 12).unwrap();
+    assert!(g.a1sq(&b.last_x) > 1e-6);
+    let scale = g.residual_scale(&b.last_x);
+    assert!(g.full_circle_residual(&b.last_x) < 1e-9 * scale);
+    let res = g
+        .residual(&b.last_x)
+        .iter()
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    assert!(res < 1e-9 * scale);
+}
+
+/// Issue 6: the A → 0 end of a branch reproduces the marginal f of the
+/// hydrostatics layer to discretisation error: the discrete bifurcation
+/// f converges to the continuous border at second order, and the branch's
+/// f(A₁²/a₀²) extrapolates to the discrete bifurcation f.
+#[test]
+fn branch_start_reproduces_the_marginal_border() {
+    let p = params(3.0, LAMBDA, WallSetting::Main);
+    let (f_lo, _) = marginal_interval(&p, 1.0, 1e-10).unwrap().unwrap();
+    let mut errs = Vec::new();
+    for (nr, nt) in [(12usize, 8usize), (24, 16), (48, 32)] {
+        let opt = BranchOptions {
+            nr,
+            nt,
+            max_steps: 4,
+            ds0: 0.005,
+            ds_max: 0.005,
+            ..BranchOptions::default()
+        };
+        let b = follow_branch(&p, Border::Low, &opt).unwrap();
+        errs.push((b.bifurcation.f - f_lo).abs());
+        // f − f_b ∝ A² near a pitchfork: a linear fit in a1sq through the
+        // first states extrapolates to f_b.
+        let (p1, p2) = (b.points[1], b.points[2]);
+        let slope = (p2.f - p1.f) / (p2.a1sq - p1.a1sq);
+        let f0 = p1.f - slope * p1.a1sq;
+        assert!(
+            (f0 - b.bifurcation.f).abs() < 1e-2 * (p2.f - b.bifurcation.f).abs(),
+            "extrapolated {f0} vs {}",
+            b.bifurcation.f
+        );
+        assert!(b.points[0].a1sq < 1e-20);
+    }
+    for w in errs.windows(2) {
+        assert!((3.0..5.0).contains(&(w[0] / w[1])), "errors {errs:?}");
+    }
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let o = Command::new(BIN).args(args).output().unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn cli_branch_fields_and_exit_codes() {
+    let (code, out, err) = run(&[
+        "hydro",
+        "branch",
+        "--omega",
+        "3",
+        "--lambda",
+        "81.09",
+        "--border",
+        "low",
+        "--nr",
+        "12",
+        "--ntheta",
+        "8",
+        "--max-steps",
+        "5",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    for k in [
+        "bifurcation_f",
+        "criticality",
+        "fold_f",
+        "fold_a1sq",
+        "end",
+        "branch",
+        "seconds",
+    ] {
+        assert!(v.get(k).is_some(), "missing {k}: {out}");
+    }
+    let crit = v["criticality"].as_str().unwrap();
+    assert!(crit == "subcritical" || crit == "supercritical");
+    let br = v["branch"].as_array().unwrap();
+    assert_eq!(br.len(), 6);
+    for q in br {
+        assert!(q["f"].is_f64() && q["a1sq"].is_f64() && q["z_thermal"].is_f64());
+    }
+    for (bad, name) in [
+        (
+            vec!["--omega", "1", "--lambda", "81.09", "--border", "low"],
+            "--omega",
+        ),
+        (
+            vec!["--omega", "3", "--lambda", "-1", "--border", "low"],
+            "--lambda",
+        ),
+        (
+            vec![
+                "--omega", "3", "--lambda", "81.09", "--border", "low", "--nr", "2",
+            ],
+            "--nr",
+        ),
+        (
+            vec![
+                "--omega", "3", "--lambda", "81.09", "--border", "low", "--ntheta", "100000",
+            ],
+            "--ntheta",
+        ),
+        (
+            vec!["--omega", "3", "--lambda", "81.09", "--border", "middle"],
+            "--border",
+        ),
+    ] {
+        let mut args = vec!["hydro", "branch"];
+        args.extend(bad);
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(name), "{args:?}: {err}");
+    }
+}

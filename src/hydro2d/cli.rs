@@ -1,0 +1,160 @@
+//! `validate hydro branch` (and its arguments): the k = 1 branch from a
+//! marginal point, as JSON, a line of text, and optionally CSV.
+//!
+//! | flags | JSON fields |
+//! |---|---|
+//! | `--omega W --lambda L [--swapped] --border low\|high [--nr N] [--ntheta M] [--csv FILE]` | `bifurcation_f`, `criticality`, `fold_f` (null if none), `fold_a1sq`, `end`, `branch` (`[{f, a1sq, z_thermal}]`), `seconds` |
+//!
+//! Bad input exits with code 2 and one line naming the parameter and its
+//! range; a branch that cannot be computed exits with code 1.
+use super::branch::{Border, Branch, BranchOptions, follow_branch};
+use crate::Error;
+use crate::hydro::{HydroParams, WallSetting};
+use std::path::PathBuf;
+
+/// `--border`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BorderArg {
+    /// The lower marginal point f_min.
+    Low,
+    /// The upper marginal point f_max.
+    High,
+}
+
+/// Arguments of `validate hydro branch`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct BranchArgs {
+    /// Aspect ratio Ω = R_ext/R_int (> 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega: f64,
+    /// Inelastic loss parameter Λ (> 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub lambda: f64,
+    /// Swapped setting: thermal wall at r = Ω, elastic wall at r = 1.
+    #[arg(long)]
+    pub swapped: bool,
+    /// Which k = 1 marginal point to start from.
+    #[arg(long, value_enum)]
+    pub border: BorderArg,
+    /// Radial intervals (4 … 2048).
+    #[arg(long, default_value_t = 40)]
+    pub nr: usize,
+    /// Angular intervals on [0, π] (4 … 2048).
+    #[arg(long, default_value_t = 32)]
+    pub ntheta: usize,
+    /// Largest number of continuation steps.
+    #[arg(long, default_value_t = 300)]
+    pub max_steps: usize,
+    /// Stop when A1²/a0² exceeds this (1e-8 … 4).
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    pub a1sq_max: f64,
+    /// Largest arclength step (RMS change of Z).
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    pub ds_max: f64,
+    /// Stop after the first fold.
+    #[arg(long)]
+    pub stop_at_fold: bool,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the branch `f,a1sq,z_thermal,z_min,s` here.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+}
+
+impl BranchArgs {
+    /// The parameters and options.
+    ///
+    /// # Errors
+    /// Bad input ([`Error::exit_code`] 2).
+    pub fn setup(&self) -> Result<(HydroParams, Border, BranchOptions), Error> {
+        let setting = if self.swapped {
+            WallSetting::Swapped
+        } else {
+            WallSetting::Main
+        };
+        let p = HydroParams::new(self.omega, self.lambda, setting)?;
+        let border = match self.border {
+            BorderArg::Low => Border::Low,
+            BorderArg::High => Border::High,
+        };
+        let opt = BranchOptions {
+            nr: self.nr,
+            nt: self.ntheta,
+            max_steps: self.max_steps,
+            a1sq_max: self.a1sq_max,
+            ds_max: self.ds_max,
+            stop_at_fold: self.stop_at_fold,
+            ..BranchOptions::default()
+        };
+        opt.check()?;
+        crate::hydro2d::Grid::new(&p, opt.nr, opt.nt)?;
+        Ok((p, border, opt))
+    }
+}
+
+/// The JSON object of a branch (fields as in the module docs, plus context).
+pub fn branch_json(p: &HydroParams, b: &Branch, opt: &BranchOptions) -> serde_json::Value {
+    let fold = b.folds.first();
+    serde_json::json!({
+        "omega": p.omega, "lambda": p.lambda, "setting": p.setting.name(),
+        "border": b.bifurcation.border.name(), "nr": opt.nr, "ntheta": opt.nt,
+        "bifurcation_f": b.bifurcation.f,
+        "marginal_f_continuous": b.bifurcation.f_continuous,
+        "criticality": b.criticality.name(),
+        "fold_f": fold.map(|f| f.f),
+        "fold_a1sq": fold.map(|f| f.a1sq),
+        "folds": b.folds,
+        "end": b.end.describe(),
+        "branch": b.points.iter().map(|q| serde_json::json!({"f": q.f, "a1sq": q.a1sq, "z_thermal": q.z_thermal})).collect::<Vec<_>>(),
+        "seconds": b.seconds,
+    })
+}
+
+/// Run `validate hydro branch`.
+///
+/// # Errors
+/// Bad input (exit 2), solver failure or i/o (exit 1).
+pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
+    let (p, border, opt) = a.setup()?;
+    let b = follow_branch(&p, border, &opt)?;
+    if let Some(path) = &a.csv {
+        let io = |e: std::io::Error| Error::Io {
+            path: path.display().to_string(),
+            source: e,
+        };
+        let mut text = String::from("f,a1sq,z_thermal,z_min,s\n");
+        for q in &b.points {
+            text.push_str(&format!(
+                "{:.15e},{:.15e},{:.15e},{:.15e},{:.15e}\n",
+                q.f, q.a1sq, q.z_thermal, q.z_min, q.s
+            ));
+        }
+        std::fs::write(path, text).map_err(io)?;
+    }
+    if a.json {
+        println!("{}", branch_json(&p, &b, &opt));
+    } else {
+        let fold = match b.folds.first() {
+            Some(f) => format!("fold at f = {:.8} (A1²/a0² = {:.5})", f.f, f.a1sq),
+            None => "no fold".to_string(),
+        };
+        println!(
+            "k = 1 branch ({} setting, Ω = {}, Λ = {}, {} border, {}×{} grid): bifurcation f = {:.8} (continuous {:.8}), {}, {}; {} states, end: {} ({:.3} s)",
+            p.setting.name(),
+            p.omega,
+            p.lambda,
+            border.name(),
+            opt.nr,
+            opt.nt,
+            b.bifurcation.f,
+            b.bifurcation.f_continuous,
+            b.criticality.name(),
+            fold,
+            b.points.len(),
+            b.end.describe(),
+            b.seconds
+        );
+    }
+    Ok(0)
+}
