@@ -1,18 +1,238 @@
-//! `validate sweep`, `validate merge` (issue 5; placeholder until it lands).
+//! `validate sweep` and `validate merge` (issue 5).
+//!
+//! ```text
+//! validate sweep SPEC [--shard I/N] [--out DIR] [--threads T] [--retry-failed]
+//! validate sweep --figures DIR                    # the paper's hydrostatic Figs. 2, 3, 4, 9
+//! validate merge DIR... --out FILE [--phase-diagram DIR]
+//! ```
+//!
+//! `validate sweep` runs the points of SPEC (TOML, or JSON if it ends in
+//! `.json`; format in [`crate::sweep::spec`]) owned by shard `I/N`
+//! (0-based I: points with index ≡ I mod N; default `0/1`, everything)
+//! into DIR (default `sweep-<name>`), on T threads (default: every core).
+//! Each finished point is written at once as `DIR/points/pNNNNNN.json`
+//! (atomically); running the same command again resumes: finished points
+//! are skipped (failed ones too, unless `--retry-failed`). When DIR holds
+//! every point, it also writes `DIR/results.jsonl`, `DIR/timing.csv` and
+//! (with p1) `DIR/classification.csv`.
+//!
+//! `validate merge` gathers the shard directories of one sweep and writes
+//! FILE (byte-identical to a single run's `results.jsonl`) with
+//! `timing.csv` and `classification.csv` beside it; `--phase-diagram DIR`
+//! also draws the Ω–f diagram with the hydrostatic k = 1 borders at the
+//! spec's Λ (computed on the spec's Ω values and midpoints between them).
+//!
+//! Exit codes: 0 all done; 1 some point failed, points missing, or an
+//! i/o/solver failure; 2 bad input (the message names the spec field or flag).
 use crate::Error;
+use crate::hydro::annular::WallSetting;
+use crate::sweep::{self, Setting, Shard, SweepError, SweepSpec};
+use std::path::PathBuf;
 
 /// Arguments of `validate sweep`.
 #[derive(Debug, clap::Args)]
-pub struct SweepArgs {}
+pub struct SweepArgs {
+    /// The sweep spec (TOML, or JSON if it ends in `.json`).
+    #[arg(required_unless_present = "figures", conflicts_with = "figures")]
+    pub spec: Option<PathBuf>,
+    /// Run only shard I of N (0-based I: points with index ≡ I mod N).
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Output directory (default `sweep-<name>`); reused to resume.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: every core). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Recompute points whose recorded result is an error.
+    #[arg(long)]
+    pub retry_failed: bool,
+    /// Instead of a sweep: write the paper's hydrostatic figures (2, 3, 4,
+    /// 9) as SVG + CSV into this directory.
+    #[arg(long)]
+    pub figures: Option<PathBuf>,
+}
+
 /// Arguments of `validate merge`.
 #[derive(Debug, clap::Args)]
-pub struct MergeArgs {}
+pub struct MergeArgs {
+    /// Shard output directories of one sweep.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// The merged results file (JSON lines; timing.csv and
+    /// classification.csv are written beside it).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Also draw the Ω–f phase diagram (SVG + CSV) into this directory.
+    #[arg(long)]
+    pub phase_diagram: Option<PathBuf>,
+}
+
+fn finish(e: SweepError) -> Result<u8, Error> {
+    if e.is_invalid_input() || matches!(e, SweepError::Io { .. }) {
+        return Err(e.into());
+    }
+    eprintln!("error: {e}");
+    Ok(1)
+}
 
 /// Run `validate sweep`.
-pub fn run_sweep(_a: SweepArgs) -> Result<u8, Error> {
-    Err(crate::InvalidParameter::new("sweep", "", "not yet implemented").into())
+///
+/// # Errors
+/// [`Error::Invalid`] for bad input (exit 2), [`Error::Io`].
+pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
+    if let Some(dir) = &a.figures {
+        return match sweep::figures::write_all(dir) {
+            Ok(summary) => {
+                println!("{summary}");
+                Ok(0)
+            }
+            Err(e) => finish(e),
+        };
+    }
+    let Some(spec_path) = &a.spec else {
+        return Err(crate::InvalidParameter::new(
+            "SPEC",
+            "missing",
+            "a sweep spec file or --figures DIR",
+        )
+        .into());
+    };
+    let spec = SweepSpec::read(spec_path)?;
+    let shard = match &a.shard {
+        Some(s) => Shard::parse(s)?,
+        None => Shard::ALL,
+    };
+    let dir = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("sweep-{}", spec.name)));
+    let threads = match a.threads {
+        Some(0) => return Err(crate::InvalidParameter::new("--threads", 0, "T ≥ 1").into()),
+        Some(t) => t,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| {
+            crate::InvalidParameter::new(
+                "--threads",
+                threads,
+                format!("a thread count the system grants ({e})"),
+            )
+        })?;
+    let progress = |pf: &sweep::PointFile, k: usize, todo: usize| {
+        let r = &pf.record;
+        let what = match &r.error {
+            None => "ok".to_string(),
+            Some(e) => format!("ERROR ({}): {}", e.kind, e.message),
+        };
+        eprintln!(
+            "sweep {}: point {} (Ω = {}, N = {}, f = {:.4}, seed {}) {what} in {:.1} s [{k}/{todo}]",
+            spec.name, r.index, r.omega, r.n, r.f, r.seed, pf.seconds
+        );
+    };
+    let summary =
+        match pool.install(|| sweep::run_shard(&spec, shard, &dir, a.retry_failed, &progress)) {
+            Ok(s) => s,
+            Err(e) => return finish(e),
+        };
+    eprintln!(
+        "sweep {}: shard {}/{}: {} of {} points owned, {} already finished (skipped), {} run, {} failed; {}",
+        spec.name,
+        shard.index,
+        shard.count,
+        summary.owned,
+        summary.total,
+        summary.skipped,
+        summary.ran,
+        summary.failed,
+        if summary.complete {
+            "directory complete"
+        } else {
+            "other shards pending"
+        }
+    );
+    if summary.complete {
+        let merged = match sweep::gather(&[dir.as_path()]) {
+            Ok(m) => m,
+            Err(e) => return finish(e),
+        };
+        if let Err(e) = sweep::write_merged(&merged, &dir.join("results.jsonl")) {
+            return finish(e);
+        }
+        eprintln!(
+            "sweep {}: wrote {}",
+            spec.name,
+            dir.join("results.jsonl").display()
+        );
+    }
+    Ok(if summary.failed > 0 { 1 } else { 0 })
 }
+
 /// Run `validate merge`.
-pub fn run_merge(_a: MergeArgs) -> Result<u8, Error> {
-    Err(crate::InvalidParameter::new("merge", "", "not yet implemented").into())
+///
+/// # Errors
+/// [`Error::Invalid`] for bad input (exit 2), [`Error::Io`].
+pub fn run_merge(a: MergeArgs) -> Result<u8, Error> {
+    let dirs: Vec<&std::path::Path> = a.dirs.iter().map(|d| d.as_path()).collect();
+    let merged = match sweep::gather(&dirs) {
+        Ok(m) => m,
+        Err(e) => return finish(e),
+    };
+    let rows = match sweep::write_merged(&merged, &a.out) {
+        Ok(r) => r,
+        Err(e) => return finish(e),
+    };
+    eprintln!(
+        "merge: {} points -> {}",
+        merged.points.len(),
+        a.out.display()
+    );
+    if let Some(pd) = &a.phase_diagram {
+        if rows.is_empty() {
+            return Err(crate::InvalidParameter::new(
+                "--phase-diagram",
+                pd.display(),
+                "a sweep that observes p1 (the classification needs it)",
+            )
+            .into());
+        }
+        let spec = &merged.header.spec;
+        let setting = match spec.setting {
+            Setting::Main => WallSetting::Main,
+            Setting::Swapped => WallSetting::Swapped,
+        };
+        let omegas = border_omegas(&spec.axes.omega);
+        match sweep::phase::write_phase_diagram(pd, &rows, spec.lambda(), setting, &omegas) {
+            Ok(s) => println!("{s}"),
+            Err(e) => return finish(e),
+        }
+    }
+    let failed = merged
+        .points
+        .iter()
+        .filter(|p| p.record.status != "ok")
+        .count();
+    if failed > 0 {
+        eprintln!("merge: {failed} point(s) recorded an error");
+        return Ok(1);
+    }
+    Ok(0)
+}
+
+/// The spec's Ω values and the midpoints between consecutive ones (sorted).
+pub fn border_omegas(axis: &[f64]) -> Vec<f64> {
+    let mut o: Vec<f64> = axis.to_vec();
+    o.sort_by(f64::total_cmp);
+    let mut out = Vec::with_capacity(2 * o.len());
+    for w in o.windows(2) {
+        out.push(w[0]);
+        out.push(0.5 * (w[0] + w[1]));
+    }
+    if let Some(&last) = o.last() {
+        out.push(last);
+    }
+    out
 }

@@ -1,1 +1,275 @@
-//! Integration tests: sweep.
+//! Integration tests: sweep (shards, resume, merge byte for byte, bad input).
+use granular_annulus::sweep::{self, Shard, SweepSpec, merge, run};
+use std::path::{Path, PathBuf};
+
+/// A tiny MD sweep: 2 Ω × 2 N × 2 seeds = 8 points of ≤ 60 disks, short runs.
+const TINY: &str = r#"
+name = "tiny"
+mu = 0.9
+r_int = 5.0
+warmup_cpp = 20.0
+cpp = 100.0
+sample_every_cpp = 5.0
+p1_bin_width = 0.1
+observables = ["p1", "spectrum"]
+seeds = [11, 12]
+[axes]
+omega = [2.0, 2.5]
+n = [30, 60]
+"#;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ga-sweep-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn none(_: &run::PointFile, _: usize, _: usize) {}
+
+fn pool(t: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(t)
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn shards_merge_to_the_single_run_byte_for_byte_and_resume_skips_finished_points() {
+    let spec = SweepSpec::parse(TINY, false).unwrap();
+    let total = spec.points().unwrap().len();
+    assert_eq!(total, 8);
+
+    // Single machine, two threads.
+    let single = tmp("single");
+    let s = pool(2)
+        .install(|| sweep::run_shard(&spec, Shard::ALL, &single, false, &none))
+        .unwrap();
+    assert_eq!(
+        (s.owned, s.ran, s.skipped, s.failed, s.complete),
+        (8, 8, 0, 0, true)
+    );
+    let m = sweep::gather(&[single.as_path()]).unwrap();
+    sweep::write_merged(&m, &single.join("results.jsonl")).unwrap();
+    let single_bytes = std::fs::read(single.join("results.jsonl")).unwrap();
+    assert_eq!(single_bytes.iter().filter(|&&b| b == b'\n').count(), 8);
+
+    // Two shards, one thread each, in separate directories.
+    let (a, b) = (tmp("shard0"), tmp("shard1"));
+    let sa = pool(1)
+        .install(|| sweep::run_shard(&spec, Shard::parse("0/2").unwrap(), &a, false, &none))
+        .unwrap();
+    assert_eq!((sa.owned, sa.ran, sa.complete), (4, 4, false));
+    // A merge of one shard alone is refused: points are missing.
+    let e = sweep::gather(&[a.as_path()]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            sweep::SweepError::Incomplete {
+                missing: 4,
+                total: 8,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    pool(1)
+        .install(|| sweep::run_shard(&spec, Shard::parse("1/2").unwrap(), &b, false, &none))
+        .unwrap();
+    let out = tmp("merged").join("results.jsonl");
+    let mm = sweep::gather(&[b.as_path(), a.as_path()]).unwrap();
+    sweep::write_merged(&mm, &out).unwrap();
+    let merged_bytes = std::fs::read(&out).unwrap();
+    assert!(
+        merged_bytes == single_bytes,
+        "merge(0/2, 1/2) differs from the single run"
+    );
+    assert_eq!(
+        std::fs::read(out.with_file_name("classification.csv")).unwrap(),
+        std::fs::read(single.join("classification.csv")).unwrap()
+    );
+
+    // Resume: delete two point files of shard 0, rerun: exactly those two
+    // are recomputed, the others are not touched (mtime and bytes kept).
+    let keep = run::point_path(&a, 4);
+    let before = std::fs::metadata(&keep).unwrap().modified().unwrap();
+    let keep_bytes = std::fs::read(&keep).unwrap();
+    std::fs::remove_file(run::point_path(&a, 0)).unwrap();
+    std::fs::remove_file(run::point_path(&a, 2)).unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    let r = pool(2)
+        .install(|| sweep::run_shard(&spec, Shard::parse("0/2").unwrap(), &a, false, &none))
+        .unwrap();
+    assert_eq!((r.owned, r.skipped, r.ran), (4, 2, 2));
+    assert_eq!(
+        std::fs::metadata(&keep).unwrap().modified().unwrap(),
+        before
+    );
+    assert_eq!(std::fs::read(&keep).unwrap(), keep_bytes);
+    // And the recomputed points are the same records as before.
+    let again = sweep::gather(&[a.as_path(), b.as_path()]).unwrap();
+    assert!(again.results_jsonl() == single_bytes);
+
+    // A directory of another sweep is refused, naming --out.
+    let other = SweepSpec::parse(&TINY.replace("seeds = [11, 12]", "seeds = [13]"), false).unwrap();
+    let e = sweep::run_shard(&other, Shard::ALL, &a, false, &none).unwrap_err();
+    match e {
+        sweep::SweepError::Invalid(p) => assert_eq!(p.name, "--out"),
+        other => panic!("{other}"),
+    }
+    // Merging directories of two different sweeps is refused.
+    let c = tmp("other");
+    sweep::run_shard(&other, Shard::parse("0/100").unwrap(), &c, false, &none).unwrap();
+    assert!(
+        sweep::gather(&[a.as_path(), c.as_path()])
+            .unwrap_err()
+            .is_invalid_input()
+    );
+
+    for d in [&single, &a, &b, &c] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+    let _ = std::fs::remove_dir_all(out.parent().unwrap());
+}
+
+#[test]
+fn a_failed_point_is_recorded_and_the_sweep_goes_on() {
+    // The pressure needs ≥ 3 samples; cpp = sample interval gives at most
+    // 2: a typed statistics error for every point, recorded, not aborting.
+    let text = TINY
+        .replace("cpp = 100.0", "cpp = 5.0")
+        .replace("observables = [\"p1\", \"spectrum\"]", "observables = [\"pressure\"]")
+        .replace("n = [30, 60]", "n = [30]")
+        .replace("omega = [2.0, 2.5]", "omega = [2.0]");
+    let spec = SweepSpec::parse(&text, false).unwrap();
+    let d = tmp("failed");
+    let s = sweep::run_shard(&spec, Shard::ALL, &d, false, &none).unwrap();
+    assert_eq!((s.ran, s.failed, s.complete), (2, 2, true));
+    let m = sweep::gather(&[d.as_path()]).unwrap();
+    for r in m.records() {
+        assert_eq!(r.status, "error");
+        let e = r.error.as_ref().unwrap();
+        assert_eq!(e.kind, "statistics", "{}", e.message);
+        assert!(!e.invalid_input);
+    }
+    // Classification of a point without any P_1: failed.
+    let rows = merge::classify(&m.records());
+    assert_eq!(rows.len(), 1);
+    assert_eq!((rows[0].class, rows[0].failed, rows[0].seeds), (sweep::Class::Failed, 2, 2));
+    // Resume does not rerun failed points unless asked.
+    let s = sweep::run_shard(&spec, Shard::ALL, &d, false, &none).unwrap();
+    assert_eq!((s.ran, s.skipped, s.failed), (0, 2, 2));
+    let s = sweep::run_shard(&spec, Shard::ALL, &d, true, &none).unwrap();
+    assert_eq!(s.ran, 2);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+fn validate_bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_validate"))
+}
+
+fn exit_code(args: &[&str]) -> (i32, String) {
+    let o = std::process::Command::new(validate_bin())
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_field() {
+    let d = tmp("badinput");
+    std::fs::create_dir_all(&d).unwrap();
+    let write = |name: &str, text: &str| -> String {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.display().to_string()
+    };
+    let good = write("good.toml", TINY);
+    let out = d.join("out").display().to_string();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                good.clone(),
+                "--shard".into(),
+                "2/2".into(),
+                "--out".into(),
+                out.clone(),
+            ],
+            "--shard",
+        ),
+        (
+            vec![
+                good.clone(),
+                "--shard".into(),
+                "x".into(),
+                "--out".into(),
+                out.clone(),
+            ],
+            "--shard",
+        ),
+        (
+            vec![
+                write("obs.toml", &TINY.replace("\"spectrum\"", "\"entropy\"")),
+                "--out".into(),
+                out.clone(),
+            ],
+            "spec.observables",
+        ),
+        (
+            vec![
+                write("mal.toml", "name = [unclosed"),
+                "--out".into(),
+                out.clone(),
+            ],
+            "SPEC",
+        ),
+        (
+            vec![
+                write(
+                    "typo.toml",
+                    &TINY.replace("cpp = 100.0", "cpp = 100.0\ncpp_typo = 1"),
+                ),
+                "--out".into(),
+                out.clone(),
+            ],
+            "cpp_typo",
+        ),
+        (
+            vec![
+                write("mu.toml", &TINY.replace("mu = 0.9", "mu = 0")),
+                "--out".into(),
+                out.clone(),
+            ],
+            "spec.mu",
+        ),
+        (
+            vec![
+                write("s.json", "{\"name\": \"x\"}"),
+                "--out".into(),
+                out.clone(),
+            ],
+            "SPEC",
+        ),
+    ];
+    for (args, name) in cases {
+        let mut a = vec!["sweep"];
+        a.extend(args.iter().map(String::as_str));
+        let (code, err) = exit_code(&a);
+        assert_eq!(code, 2, "{a:?}: {err}");
+        assert!(err.contains(name), "{a:?}: {err} does not name {name}");
+    }
+    // Nothing was run by any of them.
+    assert!(
+        !Path::new(&out).join("points").exists()
+            || std::fs::read_dir(Path::new(&out).join("points"))
+                .unwrap()
+                .next()
+                .is_none()
+    );
+    let (code, err) = exit_code(&["merge", d.join("nowhere").to_str().unwrap(), "--out", &out]);
+    assert_ne!(code, 0, "{err}");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -1,1 +1,0 @@
-//! Parameter sweeps: deterministic shards, resume, merge (issue 5; placeholder).

@@ -1,0 +1,153 @@
+//! Parameter sweeps of MD runs: a TOML/JSON spec, deterministic shards,
+//! resume, and a merge that reproduces the single-machine output byte for
+//! byte (issue 5).
+//!
+//! | module | what |
+//! |---|---|
+//! | [`spec`] | the spec file, its validation, the enumeration of points, shards |
+//! | [`run`] | running a shard into a directory, one atomic file per point, resume |
+//! | [`merge`] | gathering shard directories, `results.jsonl`, P_1 classification |
+//! | [`phase`] | the Ω–f phase-diagram SVG with the hydrostatic instability borders |
+//! | [`figures`] | the paper's hydrostatic figures 2, 3, 4, 9 as SVG + CSV |
+//!
+//! Byte-identity contract: `results.jsonl` (and `classification.csv`)
+//! depend only on the spec; run times are kept apart in `timing.csv`.
+pub mod figures;
+pub mod merge;
+pub mod phase;
+pub mod run;
+pub mod spec;
+
+pub use merge::{Class, Classified, Merged, classify, gather};
+pub use run::{PointFile, PointRecord, ShardSummary, run_shard};
+pub use spec::{Point, Setting, Shard, SweepSpec};
+
+use std::path::Path;
+
+/// Why a sweep, merge or figure failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// Bad input (exit code 2).
+    #[error(transparent)]
+    Invalid(#[from] crate::InvalidParameter),
+    /// File-system error.
+    #[error("i/o error on {path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A directory that is not a sweep output.
+    #[error("{dir} is not a sweep output directory: {why}")]
+    NotASweep {
+        /// The directory.
+        dir: String,
+        /// What is wrong.
+        why: String,
+    },
+    /// Two directories hold different records for one point.
+    #[error(
+        "point {index}: {dir} holds a record different from an earlier directory's (same spec, different result: not reproducible?)"
+    )]
+    Conflict {
+        /// Point index.
+        index: usize,
+        /// The second directory.
+        dir: String,
+    },
+    /// Points missing from every directory.
+    #[error(
+        "{missing} of {total} points are missing (first: {first}); run the remaining shards or resume"
+    )]
+    Incomplete {
+        /// How many.
+        missing: usize,
+        /// Of how many.
+        total: usize,
+        /// The first few indices.
+        first: String,
+    },
+    /// A hydrostatic computation of a figure failed.
+    #[error(transparent)]
+    Hydro(#[from] crate::hydro::HydroError),
+    /// Drawing an SVG failed.
+    #[error("plot {path}: {message}")]
+    Plot {
+        /// The file.
+        path: String,
+        /// The backend's message.
+        message: String,
+    },
+}
+
+impl SweepError {
+    /// True for bad input (exit code 2).
+    pub fn is_invalid_input(&self) -> bool {
+        match self {
+            SweepError::Invalid(_) => true,
+            SweepError::Hydro(e) => e.is_invalid_input(),
+            _ => false,
+        }
+    }
+}
+
+impl From<SweepError> for crate::Error {
+    fn from(e: SweepError) -> Self {
+        match e {
+            SweepError::Invalid(p) => crate::Error::Invalid(p),
+            SweepError::Io { path, source } => crate::Error::Io { path, source },
+            SweepError::Hydro(h) => crate::Error::Hydro(h),
+            other => crate::Error::Io {
+                path: String::new(),
+                source: std::io::Error::other(other.to_string()),
+            },
+        }
+    }
+}
+
+/// Write `data` to `path` atomically (temp + rename).
+///
+/// # Errors
+/// [`SweepError::Io`].
+pub fn write_file(path: &Path, data: &[u8]) -> Result<(), SweepError> {
+    use crate::md::observables::{RunError, snapshots::write_atomic};
+    write_atomic(path, data).map_err(|e| match e {
+        RunError::Io { path, source } => SweepError::Io { path, source },
+        other => SweepError::Io {
+            path: path.display().to_string(),
+            source: std::io::Error::other(other.to_string()),
+        },
+    })
+}
+
+/// Write the merged outputs of a complete sweep: `out` (results.jsonl
+/// bytes), `timing.csv` and, if the spec observes `p1`,
+/// `classification.csv`, the last two beside `out`. Returns the
+/// classification (empty without `p1`).
+///
+/// # Errors
+/// [`SweepError::Io`].
+pub fn write_merged(m: &Merged, out: &Path) -> Result<Vec<Classified>, SweepError> {
+    let dir = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|source| SweepError::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    write_file(out, &m.results_jsonl())?;
+    write_file(&dir.join("timing.csv"), &m.timing_csv())?;
+    let has_p1 = m.header.spec.observables.iter().any(|o| o == "p1");
+    if !has_p1 {
+        return Ok(Vec::new());
+    }
+    let rows = classify(&m.records());
+    write_file(
+        &dir.join("classification.csv"),
+        &merge::classification_csv(&rows),
+    )?;
+    Ok(rows)
+}

@@ -1,0 +1,594 @@
+//! The sweep specification (TOML or JSON) and its deterministic points.
+//!
+//! ```toml
+//! name = "fig8"                 # [A-Za-z0-9_-]+
+//! setting = "main"              # "main" (thermal inner wall) or "swapped"
+//! mu = 0.92                     # disk–disk restitution
+//! r_int = 22.0                  # inner radius R_int in d
+//! t_wall = 1.0                  # optional, thermal wall temperature (default 1)
+//! mu_wall = 0.99                # optional, restitution of the non-thermal wall (default elastic)
+//! tc = 1e-5                     # optional, TC-model duration (default md::config::TC_DEFAULT)
+//! warmup_cpp = 1000.0           # collisions per particle before sampling
+//! cpp = 3000.0                  # measured collisions per particle
+//! sample_every_cpp = 150.0      # optional (default 150, the paper's)
+//! p1_bin_width = 0.02           # optional (default 0.02)
+//! kmax = 5                      # optional, spectrum modes (default 5)
+//! bins = 20                     # optional, radial bins (default 20)
+//! observables = ["p1", "spectrum"]
+//! seeds = [1, 2, 3]
+//! n_range = [527, 7800]         # optional: drop grid points with N outside
+//!
+//! [axes]
+//! omega = [1.5, 2.0, 3.0]
+//! f = [0.05, 0.1]               # exactly one of f (the paper's f, converted to N) or n
+//! ```
+//!
+//! # Points
+//! The grid is the product Ω × density × seed, enumerated in this fixed
+//! order (Ω outermost, seed innermost, each axis in the order given),
+//! after dropping densities whose N falls outside `n_range`. Point
+//! `index` is its position in that list (0-based). Shard `I/N` (0 ≤ I < N)
+//! takes the points with `index % N == I` (round-robin, so that shards
+//! get a similar mix of cheap small-N and expensive large-N points).
+//!
+//! Every field is checked before anything runs: unknown keys, wrong types,
+//! values out of range and grid points the engine would refuse are
+//! [`InvalidParameter`]s naming the field (exit code 2).
+use crate::InvalidParameter;
+use crate::md::config::{self, TC_DEFAULT};
+use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::{Domain, MdConfig};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// Which wall is thermal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Setting {
+    /// Thermal inner wall, elastic (or `mu_wall`) outer wall.
+    Main,
+    /// Thermal outer wall, elastic (or `mu_wall`) inner wall.
+    Swapped,
+}
+
+/// The axes of the grid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axes {
+    /// Aspect ratios Ω.
+    pub omega: Vec<f64>,
+    /// Numbers of disks N (exclusive with `f`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub n: Option<Vec<usize>>,
+    /// The paper's f = N/(π n_c R_int² (Ω² − 1)), rounded to the nearest N
+    /// (exclusive with `n`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub f: Option<Vec<f64>>,
+}
+
+fn default_t_wall() -> f64 {
+    1.0
+}
+fn default_tc() -> f64 {
+    TC_DEFAULT
+}
+fn default_sample() -> f64 {
+    150.0
+}
+fn default_p1_width() -> f64 {
+    0.02
+}
+fn default_kmax() -> usize {
+    5
+}
+fn default_bins() -> usize {
+    20
+}
+fn default_setting() -> Setting {
+    Setting::Main
+}
+
+/// A sweep specification (see the module doc for the file format).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Name of the sweep.
+    pub name: String,
+    /// Wall setting.
+    #[serde(default = "default_setting")]
+    pub setting: Setting,
+    /// Disk–disk restitution μ.
+    pub mu: f64,
+    /// Inner wall radius R_int in d.
+    pub r_int: f64,
+    /// Thermal wall temperature T_w.
+    #[serde(default = "default_t_wall")]
+    pub t_wall: f64,
+    /// Restitution of the non-thermal wall (absent: elastic).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu_wall: Option<f64>,
+    /// TC-model duration t_c.
+    #[serde(default = "default_tc")]
+    pub tc: f64,
+    /// Warm-up, collisions per particle.
+    pub warmup_cpp: f64,
+    /// Measured length, collisions per particle.
+    pub cpp: f64,
+    /// Sampling interval, collisions per particle.
+    #[serde(default = "default_sample")]
+    pub sample_every_cpp: f64,
+    /// P_1 histogram bin width.
+    #[serde(default = "default_p1_width")]
+    pub p1_bin_width: f64,
+    /// Largest spectrum mode K.
+    #[serde(default = "default_kmax")]
+    pub kmax: usize,
+    /// Radial bins (profile, temperature, pressure).
+    #[serde(default = "default_bins")]
+    pub bins: usize,
+    /// Observable names (`validate md run --observe` names but `snapshots`).
+    pub observables: Vec<String>,
+    /// Seeds; each grid point is run once per seed.
+    pub seeds: Vec<u64>,
+    /// Keep only grid points with `n_range[0] ≤ N ≤ n_range[1]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub n_range: Option<[usize; 2]>,
+    /// The grid.
+    pub axes: Axes,
+}
+
+/// One point of the sweep: a single MD run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    /// Position in the enumeration (0-based).
+    pub index: usize,
+    /// Ω.
+    pub omega: f64,
+    /// N.
+    pub n: usize,
+    /// The paper's f of this N.
+    pub f: f64,
+    /// The seed.
+    pub seed: u64,
+    /// The engine configuration.
+    pub config: MdConfig,
+}
+
+/// A shard `I/N`: points with `index % count == index_of_shard`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// I, 0-based.
+    pub index: usize,
+    /// N ≥ 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep (`0/1`).
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Parse `I/N` with 0 ≤ I < N.
+    ///
+    /// # Errors
+    /// [`InvalidParameter`] `--shard` for anything else.
+    pub fn parse(s: &str) -> Result<Self, InvalidParameter> {
+        let bad = || InvalidParameter::new("--shard", s, "I/N with integers 0 ≤ I < N (0-based I)");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: usize = i.trim().parse().map_err(|_| bad())?;
+        let count: usize = n.trim().parse().map_err(|_| bad())?;
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Self { index, count })
+    }
+
+    /// Does this shard own point `index`?
+    pub fn owns(&self, index: usize) -> bool {
+        index % self.count == self.index
+    }
+}
+
+fn field(
+    name: &str,
+    value: impl std::fmt::Display,
+    allowed: impl Into<String>,
+) -> InvalidParameter {
+    InvalidParameter::new(format!("spec.{name}"), value, allowed)
+}
+
+impl SweepSpec {
+    /// Read a spec file: JSON if the name ends in `.json`, TOML otherwise.
+    ///
+    /// # Errors
+    /// [`InvalidParameter`] `SPEC` for an unreadable or malformed file (the
+    /// parser's message names the key), or any error of [`SweepSpec::validate`].
+    pub fn read(path: &Path) -> Result<Self, InvalidParameter> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            InvalidParameter::new(
+                "SPEC",
+                path.display(),
+                format!("a readable spec file ({e})"),
+            )
+        })?;
+        let json = path.extension().is_some_and(|e| e == "json");
+        Self::parse(&text, json).map_err(|mut e| {
+            if e.name == "SPEC" {
+                e.value = path.display().to_string();
+            }
+            e
+        })
+    }
+
+    /// Parse spec text (TOML, or JSON when `json`), then validate.
+    ///
+    /// # Errors
+    /// As [`SweepSpec::read`].
+    pub fn parse(text: &str, json: bool) -> Result<Self, InvalidParameter> {
+        let spec: SweepSpec = if json {
+            serde_json::from_str(text).map_err(|e| {
+                InvalidParameter::new("SPEC", "(json)", format!("a sweep spec: {e}"))
+            })?
+        } else {
+            toml::from_str(text).map_err(|e| {
+                InvalidParameter::new(
+                    "SPEC",
+                    "(toml)",
+                    format!("a sweep spec: {}", e.to_string().trim()),
+                )
+            })?
+        };
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    /// The observables as a set.
+    ///
+    /// # Errors
+    /// [`InvalidParameter`] `spec.observables` for an unknown name,
+    /// `snapshots`, or an empty list.
+    pub fn observable_set(&self) -> Result<BTreeSet<ObservableKind>, InvalidParameter> {
+        const ALLOWED: &str = "a non-empty list from energy, profile, temperature, pressure, spectrum, p1, com (snapshots are not available in sweeps)";
+        let mut set = BTreeSet::new();
+        for o in &self.observables {
+            let k = ObservableKind::parse_list(o).map_err(|_| field("observables", o, ALLOWED))?;
+            if k.len() != 1 || k.contains(&ObservableKind::Snapshots) {
+                return Err(field("observables", o, ALLOWED));
+            }
+            set.extend(k);
+        }
+        if set.is_empty() {
+            return Err(field("observables", "[]", ALLOWED));
+        }
+        Ok(set)
+    }
+
+    /// The run plan shared by every point.
+    ///
+    /// # Errors
+    /// As [`SweepSpec::observable_set`].
+    pub fn plan(&self) -> Result<RunPlan, InvalidParameter> {
+        Ok(RunPlan {
+            warmup_cpp: self.warmup_cpp,
+            cpp: self.cpp,
+            sample_every_cpp: self.sample_every_cpp,
+            observe: self.observable_set()?,
+            bins: self.bins,
+            kmax: self.kmax,
+            p1_bin_width: self.p1_bin_width,
+            snapshots: None,
+            snapshot_every: 1,
+            max_velocity_samples: RunPlan::default().max_velocity_samples,
+        })
+    }
+
+    fn domain(&self, omega: f64) -> Domain {
+        match self.setting {
+            Setting::Main => Domain::main_setting(self.r_int, omega, self.t_wall, self.mu_wall),
+            Setting::Swapped => {
+                Domain::swapped_setting(self.r_int, omega, self.t_wall, self.mu_wall)
+            }
+        }
+    }
+
+    /// The hydrostatic loss parameter Λ = (2π/3)(1 − μ)(R_int/d)² (paper Sec. II).
+    pub fn lambda(&self) -> f64 {
+        2.0 * std::f64::consts::PI / 3.0 * (1.0 - self.mu) * self.r_int * self.r_int
+    }
+
+    /// Check every field and every grid point.
+    ///
+    /// # Errors
+    /// [`InvalidParameter`] naming the field (`spec.name`, `spec.mu`,
+    /// `spec.axes.omega`, ...) and its allowed range.
+    pub fn validate(&self) -> Result<(), InvalidParameter> {
+        if self.name.is_empty()
+            || !self
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
+            return Err(field("name", &self.name, "a non-empty [A-Za-z0-9_-]+ name"));
+        }
+        let in01 = |name: &str, x: f64| {
+            if x.is_finite() && x > 0.0 && x <= 1.0 {
+                Ok(())
+            } else {
+                Err(field(name, x, "0 < value ≤ 1"))
+            }
+        };
+        in01("mu", self.mu)?;
+        if let Some(m) = self.mu_wall {
+            in01("mu_wall", m)?;
+        }
+        if !(self.r_int.is_finite() && self.r_int >= config::R_INT_MIN) {
+            return Err(field(
+                "r_int",
+                self.r_int,
+                format!("R_int ≥ {} (finite)", config::R_INT_MIN),
+            ));
+        }
+        if !(self.t_wall.is_finite() && self.t_wall > 0.0) {
+            return Err(field("t_wall", self.t_wall, "T_w > 0 (finite)"));
+        }
+        if self.seeds.is_empty() {
+            return Err(field("seeds", "[]", "a non-empty list of distinct seeds"));
+        }
+        let distinct: BTreeSet<u64> = self.seeds.iter().copied().collect();
+        if distinct.len() != self.seeds.len() {
+            return Err(field(
+                "seeds",
+                format!("{:?}", self.seeds),
+                "distinct seeds",
+            ));
+        }
+        if self.axes.omega.is_empty() {
+            return Err(field("axes.omega", "[]", "a non-empty list of Ω > 1"));
+        }
+        for &o in &self.axes.omega {
+            if !(o.is_finite() && o > 1.0) {
+                return Err(field("axes.omega", o, "Ω > 1 (finite)"));
+            }
+        }
+        if has_duplicates(&self.axes.omega) {
+            return Err(field(
+                "axes.omega",
+                format!("{:?}", self.axes.omega),
+                "distinct values",
+            ));
+        }
+        match (&self.axes.n, &self.axes.f) {
+            (Some(n), None) => {
+                if n.is_empty() || n.contains(&0) {
+                    return Err(field(
+                        "axes.n",
+                        format!("{n:?}"),
+                        "a non-empty list of N ≥ 1",
+                    ));
+                }
+                let d: BTreeSet<usize> = n.iter().copied().collect();
+                if d.len() != n.len() {
+                    return Err(field("axes.n", format!("{n:?}"), "distinct values"));
+                }
+            }
+            (None, Some(f)) => {
+                if f.is_empty() {
+                    return Err(field("axes.f", "[]", "a non-empty list of f > 0"));
+                }
+                for &x in f {
+                    if !(x.is_finite() && x > 0.0) {
+                        return Err(field("axes.f", x, "f > 0 (finite)"));
+                    }
+                }
+                if has_duplicates(f) {
+                    return Err(field("axes.f", format!("{f:?}"), "distinct values"));
+                }
+            }
+            _ => {
+                return Err(field(
+                    "axes",
+                    "n and f both or neither",
+                    "exactly one density axis: axes.n (disks) or axes.f (the paper's f)",
+                ));
+            }
+        }
+        if let Some([lo, hi]) = self.n_range
+            && lo > hi
+        {
+            return Err(field(
+                "n_range",
+                format!("[{lo}, {hi}]"),
+                "[N_min, N_max] with N_min ≤ N_max",
+            ));
+        }
+        // The plan and every point's configuration, as the engine checks them.
+        let plan = self.plan()?;
+        let points = self.points()?;
+        if points.is_empty() {
+            return Err(field(
+                "n_range",
+                format!("{:?}", self.n_range),
+                "a range keeping at least one grid point",
+            ));
+        }
+        plan.validate(&points[0].config.domain)
+            .map_err(|e| field(plan_field(&e.name), e.value, e.allowed))?;
+        Ok(())
+    }
+
+    /// Every point, in enumeration order (see the module doc).
+    ///
+    /// # Errors
+    /// [`InvalidParameter`] `spec.axes` naming the grid point whose
+    /// configuration the engine refuses (e.g. ν above the placeable limit).
+    pub fn points(&self) -> Result<Vec<Point>, InvalidParameter> {
+        let mut out = Vec::new();
+        for &omega in &self.axes.omega {
+            let ns: Vec<usize> = match (&self.axes.n, &self.axes.f) {
+                (Some(n), _) => n.clone(),
+                (_, Some(f)) => f
+                    .iter()
+                    .map(|&x| {
+                        config::n_from_f(x, self.r_int, omega).map_err(|e| {
+                            field(
+                                "axes.f",
+                                x,
+                                format!("a density giving a valid N at Ω = {omega} ({e})"),
+                            )
+                        })
+                    })
+                    .collect::<Result<_, _>>()?,
+                _ => Vec::new(),
+            };
+            for n in ns {
+                if let Some([lo, hi]) = self.n_range
+                    && !(lo..=hi).contains(&n)
+                {
+                    continue;
+                }
+                for &seed in &self.seeds {
+                    let mut cfg = MdConfig::new(self.domain(omega), n, self.mu, seed);
+                    cfg.tc = self.tc;
+                    cfg.progress = false;
+                    cfg.validate().map_err(|e| {
+                        field(
+                            "axes",
+                            format!("(Ω = {omega}, N = {n})"),
+                            format!("grid points the engine accepts: {e}"),
+                        )
+                    })?;
+                    out.push(Point {
+                        index: out.len(),
+                        omega,
+                        n,
+                        f: config::f_from_n(n, self.r_int, omega),
+                        seed,
+                        config: cfg,
+                    });
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The canonical JSON of the spec (defaults filled in, fixed key order).
+    pub fn canonical_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a spec is serialisable") + "\n"
+    }
+
+    /// SHA-256 of [`SweepSpec::canonical_json`], hex: identifies the sweep
+    /// in every point file so that points of different sweeps never mix.
+    pub fn digest(&self) -> String {
+        use sha2::{Digest, Sha256};
+        Sha256::digest(self.canonical_json().as_bytes())
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+}
+
+/// The spec field of a `validate md run` flag reported by the plan check.
+fn plan_field(flag: &str) -> &str {
+    match flag {
+        "--warmup-cpp" => "warmup_cpp",
+        "--cpp" => "cpp",
+        "--sample-every-cpp" => "sample_every_cpp",
+        "--bins" => "bins",
+        "--kmax" => "kmax",
+        "--p1-bin-width" => "p1_bin_width",
+        "--observe" => "observables",
+        other => other,
+    }
+}
+
+fn has_duplicates(x: &[f64]) -> bool {
+    let mut v: Vec<f64> = x.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.windows(2).any(|w| w[0] == w[1])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TINY: &str = r#"
+name = "tiny"
+mu = 0.9
+r_int = 5.0
+warmup_cpp = 10.0
+cpp = 40.0
+sample_every_cpp = 5.0
+observables = ["p1"]
+seeds = [1, 2]
+[axes]
+omega = [2.0, 3.0]
+n = [20, 30, 40]
+"#;
+
+    #[test]
+    fn points_are_enumerated_omega_density_seed() {
+        let s = SweepSpec::parse(TINY, false).unwrap();
+        let p = s.points().unwrap();
+        assert_eq!(p.len(), 12);
+        assert_eq!((p[0].omega, p[0].n, p[0].seed), (2.0, 20, 1));
+        assert_eq!((p[1].omega, p[1].n, p[1].seed), (2.0, 20, 2));
+        assert_eq!((p[2].omega, p[2].n, p[2].seed), (2.0, 30, 1));
+        assert_eq!((p[6].omega, p[6].n, p[6].seed), (3.0, 20, 1));
+        assert!(p.iter().enumerate().all(|(i, q)| q.index == i));
+    }
+
+    #[test]
+    fn shards_partition_the_points() {
+        let sh: Vec<Shard> = (0..3)
+            .map(|i| Shard::parse(&format!("{i}/3")).unwrap())
+            .collect();
+        for idx in 0..50 {
+            assert_eq!(sh.iter().filter(|s| s.owns(idx)).count(), 1);
+        }
+        for bad in ["3/3", "1/0", "a/2", "2", "-1/2"] {
+            assert_eq!(Shard::parse(bad).unwrap_err().name, "--shard", "{bad}");
+        }
+    }
+
+    #[test]
+    fn bad_fields_are_named() {
+        let cases = [
+            ("mu = 0.9", "mu = 1.5", "spec.mu"),
+            (
+                "observables = [\"p1\"]",
+                "observables = [\"entropy\"]",
+                "spec.observables",
+            ),
+            (
+                "observables = [\"p1\"]",
+                "observables = [\"snapshots\"]",
+                "spec.observables",
+            ),
+            ("seeds = [1, 2]", "seeds = [1, 1]", "spec.seeds"),
+            ("omega = [2.0, 3.0]", "omega = [0.5]", "spec.axes.omega"),
+            ("cpp = 40.0", "cpp = -1.0", "spec.cpp"),
+            ("n = [20, 30, 40]", "n = [20]\nf = [0.1]", "spec.axes"),
+            ("n = [20, 30, 40]", "n = [20000]", "spec.axes"),
+            ("mu = 0.9", "mu = 0.9\nmu_typo = 1", "SPEC"),
+            ("mu = 0.9", "mu = \"high\"", "SPEC"),
+        ];
+        for (from, to, name) in cases {
+            let text = TINY.replace(from, to);
+            let e = SweepSpec::parse(&text, false).unwrap_err();
+            assert_eq!(e.name, name, "{to}: {e}");
+        }
+    }
+
+    #[test]
+    fn f_axis_and_n_range() {
+        let text = TINY
+            .replace("n = [20, 30, 40]", "f = [0.1, 0.2]")
+            .replace("seeds = [1, 2]", "seeds = [7]\nn_range = [0, 60]");
+        let s = SweepSpec::parse(&text, false).unwrap();
+        let p = s.points().unwrap();
+        // Ω = 2: N = 0.1·π n_c 25·3 = 27.2 → 27, 54; Ω = 3: 73, 145 (dropped).
+        let ns: Vec<usize> = p.iter().map(|q| q.n).collect();
+        assert_eq!(ns, vec![27, 54]);
+        assert!((p[0].f - 0.1).abs() < 0.01);
+    }
+}
