@@ -29,7 +29,7 @@
 //! *Introduction to Numerical Continuation Methods* (SIAM, 2003), ch. 8;
 //! the paper, Section II (marginal stability) and eq. (spectral).
 use super::grid::Grid;
-use super::sparse::{Factored, factor};
+use super::sparse::{Factored, factor_with_dense_rows};
 use super::steady::{NEWTON_STEP_TOL, k1_determinant, k1_null_vector, radial_state};
 use crate::InvalidParameter;
 use crate::hydro::annular::solve_from_f;
@@ -176,8 +176,9 @@ impl Criticality {
 /// How the continuation ended.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub enum BranchEnd {
-    /// A₁²/a₀² fell back below its first value: the branch rejoined the
-    /// annular state (near this f).
+    /// `a_1/a_0` changed sign: the branch rejoined the annular state (at
+    /// this f, by linear interpolation in `a_1`), and continues as the
+    /// mirror image of itself.
     Reconnected {
         /// f where the branch rejoined.
         f: f64,
@@ -357,14 +358,15 @@ impl<'a> Extended<'a> {
         let x = &y[..n - 1];
         let mut t = Vec::with_capacity(8 * n);
         g.jacobian(x, &mut t);
-        for (c, v) in g.f_gradient(x).into_iter().enumerate() {
-            t.push((m, c, v));
-        }
         t.push((m, n - 1, -1.0));
-        for c in 0..n {
-            t.push((m + 1, c, self.w[c] * tau[c]));
-        }
-        factor(n, &t, "pseudo-arclength corrector")
+        let grad = g.f_gradient(x);
+        let arc: Vec<f64> = (0..n).map(|c| self.w[c] * tau[c]).collect();
+        factor_with_dense_rows(
+            n,
+            &t,
+            &[(m, &grad), (m + 1, &arc)],
+            "pseudo-arclength corrector",
+        )
     }
 
     /// Newton on the arclength system from `y0` along `tau0`, step `ds`;
@@ -458,7 +460,7 @@ pub fn follow_branch(
     let mut s = 0.0;
     let mut end = BranchEnd::MaxSteps;
     let mut widest = (0.0, y.clone());
-    let mut first_a1sq = None;
+    let mut a1_prev = 0.0;
     let mut steps = 0;
     while steps < opt.max_steps {
         let next = match ext.correct(&y, &tau, ds) {
@@ -484,7 +486,12 @@ pub fn follow_branch(
                 folds.push(fold);
             }
         }
-        let a1sq_first = *first_a1sq.get_or_insert(bp.a1sq);
+        let a1 = grid.a1_over_a0(&next.y[..n - 1]);
+        let crossed = steps > 1 && a1 * a1_prev < 0.0;
+        let f_cross = points.last().map_or(bp.f, |q: &BranchPoint| {
+            q.f + (bp.f - q.f) * a1_prev / (a1_prev - a1)
+        });
+        a1_prev = a1;
         if bp.a1sq > widest.0 {
             widest = (bp.a1sq, next.y.clone());
         }
@@ -499,8 +506,8 @@ pub fn follow_branch(
             end = BranchEnd::MaxAmplitude;
             break;
         }
-        if widest.0 > 4.0 * a1sq_first && bp.a1sq < a1sq_first {
-            end = BranchEnd::Reconnected { f: bp.f };
+        if crossed {
+            end = BranchEnd::Reconnected { f: f_cross };
             break;
         }
         if opt.stop_at_fold && !folds.is_empty() {

@@ -345,13 +345,19 @@ impl Grid {
     /// a_0 = (1/π) ∫₀^π ν̂ dθ,     a_1 = (2/π) ∫₀^π ν̂ cos θ dθ
     /// ```
     pub fn a1sq(&self, x: &[f64]) -> f64 {
+        self.a1_over_a0(x).powi(2)
+    }
+
+    /// The signed `a_1/a_0` (see [`Self::a1sq`]): its sign tells the two
+    /// mirror images of a pitchfork branch apart.
+    pub fn a1_over_a0(&self, x: &[f64]) -> f64 {
         let nu = self.nu_hat(x);
         let (mut a0, mut a1) = (0.0, 0.0);
         for (j, v) in nu.iter().enumerate() {
             a0 += self.wt[j] * v / PI;
             a1 += 2.0 * self.wt[j] * v * self.angle(j).cos() / PI;
         }
-        (a1 / a0).powi(2)
+        a1 / a0
     }
 
     /// The residual of the same discretisation on the full circle

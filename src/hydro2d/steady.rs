@@ -12,7 +12,7 @@
 //! The paper, Section II; C. T. Kelley, *Solving Nonlinear Equations with
 //! Newton's Method* (SIAM, 2003), ch. 1 (damped Newton).
 use super::grid::{Grid, RadialSystem};
-use super::sparse::factor;
+use super::sparse::factor_with_dense_rows;
 use crate::InvalidParameter;
 use crate::hydro::constitutive::Z_STAR;
 use crate::hydro::{AnnularState, HydroError};
@@ -76,10 +76,9 @@ pub fn solve_at_f(grid: &Grid, f: f64, x0: &[f64]) -> Result<SteadyState, HydroE
         rhs.iter_mut().for_each(|v| *v = -*v);
         trip.clear();
         grid.jacobian(&x, &mut trip);
-        for (c, g) in grid.f_gradient(&x).into_iter().enumerate() {
-            trip.push((m, c, g));
-        }
-        let dx = factor(n, &trip, "2-D steady state (Newton)")?.solve(&rhs)?;
+        let grad = grid.f_gradient(&x);
+        let dx = factor_with_dense_rows(n, &trip, &[(m, &grad)], "2-D steady state (Newton)")?
+            .solve(&rhs)?;
         let t = damping(&x, &dx);
         x.iter_mut().zip(&dx).for_each(|(xi, d)| *xi += t * d);
         if t == 1.0 && max_abs(&dx) <= NEWTON_STEP_TOL * max_abs(&x) {

@@ -295,3 +295,56 @@ fn cli_branch_fields_and_exit_codes() {
         assert!(err.contains(name), "{args:?}: {err}");
     }
 }
+
+/// Timing probe (not a test): `cargo test --test suite hydro2d_timing -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn hydro2d_timing_probe() {
+    use granular_annulus::hydro2d::sparse::{factor, factor_with_dense_rows};
+    use std::time::Instant;
+    let p = params(3.0, LAMBDA, WallSetting::Main);
+    for (nr, nt) in [(40usize, 32usize), (80, 64)] {
+        let g = Grid::new(&p, nr, nt).unwrap();
+        let x = skewed(&g, 0.1);
+        let (m, n) = (g.node_unknowns(), g.unknowns());
+        let t = Instant::now();
+        let mut trip = Vec::new();
+        g.jacobian(&x, &mut trip);
+        let t_asm = t.elapsed().as_secs_f64();
+        // square fixed-z_t part plus the identity row for z_t
+        let mut sq = trip.clone();
+        sq.push((m, m, 1.0));
+        let t = Instant::now();
+        let lu = factor(n, &sq, "probe").unwrap();
+        let t_sparse = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let _ = lu.solve(&vec![1.0; n]).unwrap();
+        let t_solve = t.elapsed().as_secs_f64();
+        let mut dense = trip.clone();
+        for (c, v) in g.f_gradient(&x).into_iter().enumerate() {
+            dense.push((m, c, v));
+        }
+        let t = Instant::now();
+        let _ = factor(n, &dense, "probe").unwrap();
+        let t_dense = t.elapsed().as_secs_f64();
+        let grad = g.f_gradient(&x);
+        let t = Instant::now();
+        let lu = factor_with_dense_rows(n, &trip, &[(m, &grad)], "probe").unwrap();
+        let t_chain = t.elapsed().as_secs_f64();
+        // the augmented factorisation solves the dense-row system exactly
+        let b: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+        let y = lu.solve(&b).unwrap();
+        let mut ay = vec![0.0; n];
+        for &(r, c, v) in &dense {
+            ay[r] += v * y[c];
+        }
+        let err = ay
+            .iter()
+            .zip(&b)
+            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        println!("  chain LU {t_chain:.4}s, |Ay - b| = {err:e}");
+        println!(
+            "{nr}x{nt}: assemble {t_asm:.4}s, LU sparse {t_sparse:.4}s, solve {t_solve:.5}s, LU with dense row {t_dense:.4}s"
+        );
+    }
+}
