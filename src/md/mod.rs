@@ -6,8 +6,10 @@
 //! | [`geometry`] | pure collision times (disk–disk, circular walls, cells) |
 //! | [`collide`] | collision rules (disks, walls, thermal re-emission) |
 //! | [`engine`] | the cell-list event-driven engine, checkpoints, audit |
-//! | [`reference`] | slow all-pairs oracle scheduler |
-//! | [`bench`] | speed benchmark |
+//! | [`init`] | initial state: RSA, melted lattice, Maxwellian velocities |
+//! | [`checkpoint`] | bitwise checkpoint / restart |
+//! | [`reference`](crate::md::reference) | slow all-pairs oracle scheduler |
+//! | [`bench`](crate::md::bench) | speed benchmark |
 pub mod bench;
 pub mod checkpoint;
 pub mod collide;

@@ -1,7 +1,7 @@
 //! The slow exact reference scheduler: all pairs, no cells, no calendar.
 //!
 //! The oracle for the fast engine. It shares the particle state and the
-//! collision execution with the engine ([`crate::md::state`]), so for the
+//! collision execution with the engine (the private `md::state`), so for the
 //! same seed both must produce the same physical event sequence (the same
 //! [`Reference::event_hash`] as [`crate::md::Engine::event_hash`]) if and
 //! only if the engine's cell list, stale-event logic and calendar never
