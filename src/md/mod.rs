@@ -8,8 +8,8 @@
 //! | [`engine`] | the cell-list event-driven engine, checkpoints, audit |
 //! | [`init`] | initial state: RSA, melted lattice, Maxwellian velocities |
 //! | [`checkpoint`] | bitwise checkpoint / restart |
-//! | [`reference`](crate::md::reference) | slow all-pairs oracle scheduler |
-//! | [`bench`](crate::md::bench) | speed benchmark |
+//! | `reference` | slow all-pairs oracle scheduler |
+//! | `bench` | speed benchmark |
 pub mod bench;
 pub mod checkpoint;
 pub mod collide;
