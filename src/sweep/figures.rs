@@ -184,10 +184,46 @@ fn marginal_curve(
     if rows.is_empty() {
         return Ok(None);
     }
-    let mut x: Vec<f64> = rows.iter().map(|r| r.0).collect();
-    let mut y: Vec<f64> = rows.iter().map(|r| r.1).collect();
-    x.extend(rows.iter().rev().map(|r| r.0));
-    y.extend(rows.iter().rev().map(|r| r.2));
+    // Close the curve at its onset Λ* (k_max = 1, where f_min = f_max):
+    // bisection in ln Λ between the last stable grid Λ and the first unstable.
+    let first = rows[0].0;
+    if let Some(&below) = lambdas.iter().rev().find(|&&l| l < first) {
+        let km = |l: f64| -> Result<stability::KMax, SweepError> {
+            Ok(stability::kmax(
+                &HydroParams::new(omega, l, setting)?,
+                FIGURE_RTOL,
+            )?)
+        };
+        let (mut lo, mut hi) = (below.ln(), first.ln());
+        let mut at = None;
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            match km(mid.exp()) {
+                Ok(k) if k.k > 1.0 => {
+                    hi = mid;
+                    at = Some(k.f);
+                }
+                Ok(_) => lo = mid,
+                Err(e) => {
+                    notes.push(format!("{fig}: Ω = {omega} onset bisection: {e}"));
+                    break;
+                }
+            }
+        }
+        if let Some(f) = at {
+            notes.push(format!(
+                "{fig}: Ω = {omega} ({}): k = 1 unstable from Λ* = {:.4} (f = {f:.5})",
+                setting.name(),
+                hi.exp()
+            ));
+            rows.insert(0, (hi.exp(), f * scale, f * scale));
+        }
+    }
+    // Dense branch from large Λ down to the onset, then the dilute branch up.
+    let mut x: Vec<f64> = rows.iter().rev().map(|r| r.0).collect();
+    let mut y: Vec<f64> = rows.iter().rev().map(|r| r.2).collect();
+    x.extend(rows.iter().map(|r| r.0));
+    y.extend(rows.iter().map(|r| r.1));
     Ok(Some((x, y)))
 }
 

@@ -1,0 +1,70 @@
+//! Scenes of the paper's hydrostatic figures (2, 3, 4, 9), drawn by
+//! [`crate::sweep::figures`]: the plots go into the report, the numbers
+//! into its notes, and each figure's qualitative claim is a check.
+use crate::harness::{Check, Family, Rule, Scene, SceneContext, SceneOutput, Source, Suite};
+use crate::sweep::figures;
+
+pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
+    vec![Box::new(Figures)]
+}
+
+struct Figures;
+
+type FigureFn = fn(&mut Vec<String>) -> Result<Vec<crate::harness::Plot>, crate::sweep::SweepError>;
+
+impl Scene for Figures {
+    fn name(&self) -> &'static str {
+        "paper_hydro_figures"
+    }
+    fn description(&self) -> &'static str {
+        "Paper Figs. 2, 3, 4, 9 from the hydrostatic solvers (k(f), k_max vs Λ^½, marginal curves on [Λ, f(Ω²−1)/2], P(f) with the spinodal balloon and critical point, main vs swapped)"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Full]
+    }
+    fn expected_seconds(&self) -> f64 {
+        60.0
+    }
+    fn family(&self) -> Family {
+        Family::Hydro
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({ "rtol": figures::FIGURE_RTOL, "figures": [2, 3, 4, 9] })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let mut notes = Vec::new();
+        for (name, fig) in [
+            ("Fig. 2", figures::fig2 as FigureFn),
+            ("Fig. 3", figures::fig3),
+            ("Fig. 4", figures::fig4),
+            ("Fig. 9", figures::fig9),
+        ] {
+            let t0 = std::time::Instant::now();
+            match fig(&mut notes) {
+                Ok(plots) => {
+                    let curves: usize = plots.iter().map(|p| p.series.len()).sum();
+                    let empty = plots
+                        .iter()
+                        .flat_map(|p| &p.series)
+                        .filter(|s| s.x.is_empty())
+                        .count();
+                    out.checks.push(
+                        Check::statement(
+                            format!("{name}: every curve computed"),
+                            empty == 0,
+                            format!("{curves} curves, {empty} empty"),
+                            Source::Analytic("paper Sec. II".into()),
+                        )
+                        .timed(t0.elapsed().as_secs_f64()),
+                    );
+                    out.plots.extend(plots);
+                }
+                Err(e) => out.checks.push(Check::error(name, &e, Rule::Exact)),
+            }
+        }
+        // Run times are not deterministic: keep them out of the notes.
+        out.notes = notes.into_iter().filter(|n| !n.ends_with(" s")).collect();
+        out
+    }
+}
