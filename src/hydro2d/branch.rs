@@ -9,8 +9,8 @@
 //! ⟨u, v⟩_W = Σ a_ij u_ij v_ij / Σ a_ij + u_f v_f      (area-weighted L²)
 //! ```
 //! The bifurcation point is located on the grid itself: the θ-independent
-//! discrete state (parameter `z_t`) at which the k = 1 matrix `M` of
-//! [`super::steady::k1_determinant`] is singular (Brent on `z_t`, started
+//! discrete state (parameter f) at which the k = 1 matrix `M` of
+//! [`super::steady::k1_determinant`] is singular (Brent on f, started
 //! from the continuous marginal border of [`crate::hydro::stability`]).
 //! Branch switching: the first point solves the arclength system from the
 //! bifurcation point along `τ₀ = ξ(r) cos θ` (the discrete null vector;
@@ -30,7 +30,7 @@
 //! the paper, Section II (marginal stability) and eq. (spectral).
 use super::grid::Grid;
 use super::sparse::{Factored, factor_with_dense_rows};
-use super::steady::{NEWTON_STEP_TOL, k1_determinant, k1_null_vector, radial_state};
+use super::steady::{NEWTON_STEP_TOL, k1_determinant, k1_null_vector, radial_state_at_f};
 use crate::InvalidParameter;
 use crate::hydro::annular::solve_from_f;
 use crate::hydro::roots::brent;
@@ -103,25 +103,22 @@ pub fn bifurcation_point(grid: &Grid, border: Border) -> Result<Bifurcation, Hyd
     };
     let state = solve_from_f(&p, f_c, 1e-10)?;
     let guess: Vec<f64> = (0..=grid.nr()).map(|i| state.z(grid.radius(i))).collect();
-    let zt_c = state.z_thermal();
-    let det_at = |zt: f64, guess: &[f64]| -> Result<(f64, Vec<f64>), HydroError> {
-        let rows = radial_state(grid, zt, guess)?;
-        Ok((k1_determinant(grid, &rows), rows))
+    let det_at = |f: f64| -> Result<f64, HydroError> {
+        let rows = radial_state_at_f(grid, f, &guess)?;
+        Ok(k1_determinant(grid, &rows))
     };
-    let (d0, _) = det_at(zt_c, &guess)?;
+    let d0 = det_at(f_c)?;
     let mut delta = 1e-3;
     let mut bracket = None;
-    while delta < 0.3 {
-        let a = zt_c * (1.0 - delta);
-        let b = zt_c * (1.0 + delta);
-        let (da, _) = det_at(a, &guess)?;
-        let (db, _) = det_at(b, &guess)?;
-        if da * d0 <= 0.0 {
-            bracket = Some((a, zt_c));
+    while delta < 0.2 {
+        let a = f_c * (1.0 - delta);
+        let b = f_c * (1.0 + delta);
+        if det_at(a)? * d0 <= 0.0 {
+            bracket = Some((a, f_c));
             break;
         }
-        if db * d0 <= 0.0 {
-            bracket = Some((zt_c, b));
+        if det_at(b)? * d0 <= 0.0 {
+            bracket = Some((f_c, b));
             break;
         }
         delta *= 2.0;
@@ -129,18 +126,13 @@ pub fn bifurcation_point(grid: &Grid, border: Border) -> Result<Bifurcation, Hyd
     let Some((a, b)) = bracket else {
         return Err(HydroError::NoBracket {
             what: format!("discrete k = 1 bifurcation ({} border)", border.name()),
-            lo: zt_c * 0.7,
-            hi: zt_c * 1.3,
+            lo: f_c * 0.8,
+            hi: f_c * 1.2,
         });
     };
-    let zt = brent(
-        "discrete k = 1 bifurcation",
-        |zt| Ok(det_at(zt, &guess)?.0),
-        a,
-        b,
-        1e-13 * zt_c,
-    )?;
-    let rows = radial_state(grid, zt, &guess)?;
+    let f_b = brent("discrete k = 1 bifurcation", det_at, a, b, 1e-13 * f_c)?;
+    let rows = radial_state_at_f(grid, f_b, &guess)?;
+    let zt = rows[grid.thermal_row()];
     let xi = k1_null_vector(grid, &rows)?;
     Ok(Bifurcation {
         grid: grid.clone(),

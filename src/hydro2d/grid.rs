@@ -52,6 +52,8 @@ pub struct RadialSystem {
     pub diag: Vec<f64>,
     /// Super-diagonal (`upper[n−1]` unused).
     pub upper: Vec<f64>,
+    /// `∂R/∂z_t` of the row next to the thermal wall (its index in the rows, value).
+    pub thermal_coupling: (usize, f64),
 }
 
 /// A polar grid on the half annulus with its discretisation coefficients.
@@ -454,6 +456,7 @@ impl Grid {
             lower: vec![0.0; n],
             diag: vec![0.0; n],
             upper: vec![0.0; n],
+            thermal_coupling: (0, 0.0),
         };
         for (a, &i) in rows.iter().enumerate() {
             let ar = self.area_r[i];
@@ -485,7 +488,8 @@ impl Grid {
                 diag += c * (0.5 * fpk * (zn - zk) - fbar);
                 let off = c * (0.5 * fpn * (zn - zk) + fbar);
                 if nb == self.thermal_row() {
-                    continue; // fixed z_t: no unknown
+                    s.thermal_coupling = (a, off);
+                    continue; // fixed z_t: not an unknown of M
                 }
                 if nb < i {
                     s.lower[a] = off;
@@ -497,6 +501,13 @@ impl Grid {
             s.diag[a] = diag;
         }
         s
+    }
+
+    /// `∂f/∂Z_i` of a θ-independent state (all `nr + 1` rows).
+    pub fn radial_f_gradient(&self, z_rows: &[f64]) -> Vec<f64> {
+        (0..=self.nr)
+            .map(|i| -self.area_r[i] * PI / (self.total_area * z_rows[i] * z_rows[i]))
+            .collect()
     }
 
     /// `f` of a θ-independent state with row values `z_rows`.

@@ -158,6 +158,55 @@ pub fn radial_state(grid: &Grid, zt: f64, guess: &[f64]) -> Result<Vec<f64>, Hyd
     })
 }
 
+/// The θ-independent discrete state with area fraction `f`: Newton on the
+/// radial problem with `z_t` free and the normalisation (a bordered
+/// tridiagonal system, solved by the sparse LU), from the row values `guess`.
+///
+/// # Errors
+/// [`HydroError::NoConvergence`] if Newton fails.
+pub fn radial_state_at_f(grid: &Grid, f: f64, guess: &[f64]) -> Result<Vec<f64>, HydroError> {
+    let rows = grid.radial_rows();
+    let it = grid.thermal_row();
+    let n = rows.len() + 1; // rows, then z_t
+    let mut z = guess.to_vec();
+    for _ in 0..NEWTON_MAX_ITER {
+        let s = grid.radial_system(&z, 0.0);
+        let mut t = Vec::with_capacity(3 * n + 1);
+        for a in 0..rows.len() {
+            t.push((a, a, s.diag[a]));
+            if a > 0 {
+                t.push((a, a - 1, s.lower[a]));
+            }
+            if a + 1 < rows.len() {
+                t.push((a, a + 1, s.upper[a]));
+            }
+        }
+        t.push((s.thermal_coupling.0, n - 1, s.thermal_coupling.1));
+        let g = grid.radial_f_gradient(&z);
+        let mut grad: Vec<f64> = rows.iter().map(|&i| g[i]).collect();
+        grad.push(g[it]);
+        let mut b: Vec<f64> = s.residual.iter().map(|v| -v).collect();
+        b.push(f - grid.radial_f(&z));
+        let dz = factor_with_dense_rows(n, &t, &[(n - 1, &grad)], "discrete annular state at f")?
+            .solve(&b)?;
+        let mut cur: Vec<f64> = rows.iter().map(|&i| z[i]).collect();
+        cur.push(z[it]);
+        let tdamp = damping(&cur, &dz);
+        for (a, &i) in rows.iter().enumerate() {
+            z[i] += tdamp * dz[a];
+        }
+        z[it] += tdamp * dz[n - 1];
+        if tdamp == 1.0 && max_abs(&dz) <= NEWTON_STEP_TOL * max_abs(&z) {
+            return Ok(z);
+        }
+    }
+    Err(HydroError::NoConvergence {
+        what: format!("discrete annular state at f = {f}"),
+        rtol: NEWTON_STEP_TOL,
+        reason: "radial Newton did not converge".to_string(),
+    })
+}
+
 /// The determinant of the k = 1 matrix `M` of a θ-independent state,
 /// divided by `Π |M_ii|` (same sign and zeros as `det M`, continuous, no
 /// overflow): zero exactly at a discrete bifurcation point of mode k = 1.
