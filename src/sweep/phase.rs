@@ -191,7 +191,8 @@ pub fn draw_phase_diagram(
         .margin(12)
         .x_label_area_size(44)
         .y_label_area_size(56)
-        .build_cartesian_2d(0.0..(fmax + fpad), (omin - opad)..(omax + opad))
+        // Headroom above the data for the legend.
+        .build_cartesian_2d(0.0..(fmax + fpad), (omin - opad)..(omax + 6.0 * opad))
         .map_err(|e| perr(&e))?;
     chart
         .configure_mesh()
@@ -212,22 +213,25 @@ pub fn draw_phase_diagram(
             }
         }
     }
+    // Each border as its own line (joining them at the ends of the Ω grid
+    // would draw borders that were not computed).
     let mut labelled = false;
     for run in runs.iter().filter(|r| !r.is_empty()) {
-        let mut pts: Vec<(f64, f64)> = run.iter().map(|&(o, lo, _)| (lo, o)).collect();
-        pts.extend(run.iter().rev().map(|&(o, _, hi)| (hi, o)));
-        if run.len() > 1 {
-            pts.push(pts[0]);
-        }
-        let s = chart
-            .draw_series(LineSeries::new(pts, BLACK.stroke_width(2)))
-            .map_err(|e| perr(&e))?;
-        if !labelled {
-            s.label("hydrostatic k = 1 instability borders")
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], BLACK.stroke_width(2))
-                });
-            labelled = true;
+        for side in [0, 1] {
+            let pts: Vec<(f64, f64)> = run
+                .iter()
+                .map(|&(o, lo, hi)| (if side == 0 { lo } else { hi }, o))
+                .collect();
+            let s = chart
+                .draw_series(LineSeries::new(pts, BLACK.stroke_width(2)))
+                .map_err(|e| perr(&e))?;
+            if !labelled {
+                s.label("hydrostatic k = 1 instability borders f_min(Ω), f_max(Ω)")
+                    .legend(|(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 16, y)], BLACK.stroke_width(2))
+                    });
+                labelled = true;
+            }
         }
     }
     // Binodal estimate, dashed.
@@ -351,4 +355,71 @@ pub fn write_phase_diagram(
         }
     }
     Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(omega: f64, f: f64, class: Class) -> Classified {
+        Classified {
+            omega,
+            n: (f * 1e4) as usize,
+            f,
+            seeds: 1,
+            annular: 0,
+            phase_separated: 0,
+            failed: 0,
+            class,
+            max_location: 0.0,
+            width_half_max: 0.0,
+            a1_mean: 0.0,
+            resolved: true,
+        }
+    }
+
+    #[test]
+    fn binodal_midpoints_and_inclusion_check() {
+        use Class::*;
+        let rows = vec![
+            row(3.0, 0.05, Annular),
+            row(3.0, 0.09, PhaseSeparated),
+            row(3.0, 0.11, Uncertain),
+            row(3.0, 0.15, Annular),
+            row(4.0, 0.10, Annular),
+            row(4.0, 0.12, Annular),
+        ];
+        let b = estimate_binodal(&rows);
+        assert_eq!(b.len(), 1);
+        assert_eq!(b[0].omega, 3.0);
+        assert!((b[0].low.unwrap() - 0.07).abs() < 1e-12);
+        assert!((b[0].high.unwrap() - 0.13).abs() < 1e-12);
+        let borders = [
+            Border {
+                omega: 3.0,
+                interval: Some((0.08, 0.12)),
+            },
+            Border {
+                omega: 5.0,
+                interval: Some((0.06, 0.14)),
+            },
+        ];
+        // Ω = 4: interval interpolated to (0.07, 0.13): both annular points inside.
+        let bad = annular_inside_instability(&rows, &borders);
+        assert_eq!(
+            bad.iter().map(|b| b.2).collect::<Vec<_>>(),
+            vec![0.10, 0.12]
+        );
+        let stable_gap = [
+            Border {
+                omega: 3.0,
+                interval: Some((0.08, 0.12)),
+            },
+            Border {
+                omega: 5.0,
+                interval: None,
+            },
+        ];
+        assert!(annular_inside_instability(&rows, &stable_gap).is_empty());
+    }
 }
