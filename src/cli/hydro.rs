@@ -8,6 +8,7 @@
 //! | `curves --omega W --lambda L [--swapped] --csv FILE` | CSV `z_omega,f,pressure,k` (`k` empty where the state is stable for every k) |
 //! | `work-precision --csv FILE` | CSV of [`crate::hydro::workprecision::WorkPrecisionRow`] |
 //! | `branch --omega W --lambda L [--swapped] --border low\|high [--csv FILE]` | see [`crate::hydro2d::cli`] |
+//! | `binodal --lambda L --omega-from A --omega-to B --points N [--csv FILE]` | see [`crate::hydro2d::cli::run_binodal`] |
 //!
 //! `seconds` is the wall time of the computation (not of parsing or
 //! printing). Bad input exits with code 2 and one line naming the
@@ -46,6 +47,8 @@ pub enum HydroCommand {
     WorkPrecision(WorkPrecisionArgs),
     /// The bifurcating k = 1 branch of 2-D steady states from a marginal point.
     Branch(crate::hydro2d::cli::BranchArgs),
+    /// Marginal, spinodal and hydrostatic binodal borders over Ω.
+    Binodal(crate::hydro2d::cli::BinodalArgs),
 }
 
 /// Flags shared by the state-level subcommands.
@@ -174,6 +177,7 @@ pub fn run(a: HydroArgs) -> Result<u8, Error> {
         HydroCommand::Curves(a) => run_curves(&a),
         HydroCommand::WorkPrecision(a) => run_work_precision(&a),
         HydroCommand::Branch(a) => crate::hydro2d::cli::run_branch(&a),
+        HydroCommand::Binodal(a) => crate::hydro2d::cli::run_binodal(&a),
     }
 }
 

@@ -158,3 +158,139 @@ pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
     }
     Ok(0)
 }
+
+/// Arguments of `validate hydro binodal`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct BinodalArgs {
+    /// Inelastic loss parameter Λ (> 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub lambda: f64,
+    /// First Ω (> 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega_from: f64,
+    /// Last Ω (≥ first).
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega_to: f64,
+    /// Number of Ω values (1 … 1000, uniform).
+    #[arg(long, default_value_t = 5)]
+    pub points: usize,
+    /// Swapped setting.
+    #[arg(long)]
+    pub swapped: bool,
+    /// Radial intervals.
+    #[arg(long, default_value_t = 40)]
+    pub nr: usize,
+    /// Angular intervals on [0, π].
+    #[arg(long, default_value_t = 32)]
+    pub ntheta: usize,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Write `omega,marginal_low,marginal_high,spinodal_low,spinodal_high,binodal_low,binodal_high,criticality_low,criticality_high` here.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+}
+
+/// Run `validate hydro binodal`: per Ω the marginal (k = 1), spinodal and
+/// binodal borders (the fold where subcritical, the marginal point where
+/// supercritical); empty where mode k = 1 is stable.
+///
+/// # Errors
+/// Bad input (exit 2), solver failure or i/o (exit 1).
+pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
+    use crate::InvalidParameter;
+    let setting = if a.swapped {
+        WallSetting::Swapped
+    } else {
+        WallSetting::Main
+    };
+    HydroParams::new(a.omega_from, a.lambda, setting)?;
+    InvalidParameter::check_in(
+        "--omega-to",
+        a.omega_to,
+        a.omega_from,
+        1e6,
+        "omega_from ≤ omega_to",
+    )?;
+    if !(1..=1000).contains(&a.points) {
+        return Err(InvalidParameter::new("--points", a.points, "1 ≤ N ≤ 1000").into());
+    }
+    let opt = BranchOptions {
+        nr: a.nr,
+        nt: a.ntheta,
+        ..BranchOptions::default()
+    };
+    opt.check()?;
+    let t = std::time::Instant::now();
+    let mut rows = Vec::new();
+    for k in 0..a.points {
+        let om = if a.points == 1 {
+            a.omega_from
+        } else {
+            a.omega_from + (a.omega_to - a.omega_from) * k as f64 / (a.points - 1) as f64
+        };
+        let p = HydroParams::new(om, a.lambda, setting)?;
+        crate::hydro2d::Grid::new(&p, opt.nr, opt.nt)?;
+        rows.push(super::branch::binodal_point(&p, &opt)?);
+    }
+    let seconds = t.elapsed().as_secs_f64();
+    let pair =
+        |x: Option<(f64, f64)>| x.map_or(serde_json::json!([]), |(u, v)| serde_json::json!([u, v]));
+    let border = |s: &Option<super::branch::BinodalSide>| s.as_ref().and_then(|s| s.border_f);
+    let crit =
+        |s: &Option<super::branch::BinodalSide>| s.as_ref().map_or("", |s| s.criticality.name());
+    if let Some(path) = &a.csv {
+        let mut text = String::from(
+            "omega,marginal_low,marginal_high,spinodal_low,spinodal_high,binodal_low,binodal_high,criticality_low,criticality_high\n",
+        );
+        let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.12e}"));
+        for r in &rows {
+            text.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{}\n",
+                r.omega,
+                o(r.marginal_f.map(|m| m.0)),
+                o(r.marginal_f.map(|m| m.1)),
+                o(r.spinodal_f.map(|m| m.0)),
+                o(r.spinodal_f.map(|m| m.1)),
+                o(border(&r.low)),
+                o(border(&r.high)),
+                crit(&r.low),
+                crit(&r.high)
+            ));
+        }
+        std::fs::write(path, text).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            source: e,
+        })?;
+    }
+    if a.json {
+        let list: Vec<_> = rows
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "omega": r.omega, "marginal_f": pair(r.marginal_f), "spinodal_f": pair(r.spinodal_f),
+                    "binodal_f": [border(&r.low), border(&r.high)], "low": r.low, "high": r.high,
+                })
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::json!({"lambda": a.lambda, "setting": setting.name(), "nr": opt.nr, "ntheta": opt.nt, "points": list, "seconds": seconds})
+        );
+    } else {
+        for r in &rows {
+            println!(
+                "Ω = {:.4}: marginal {}, spinodal {}, binodal [{:?} ({}), {:?} ({})]",
+                r.omega,
+                pair(r.marginal_f),
+                pair(r.spinodal_f),
+                border(&r.low),
+                crit(&r.low),
+                border(&r.high),
+                crit(&r.high)
+            );
+        }
+        println!("({seconds:.3} s)");
+    }
+    Ok(0)
+}

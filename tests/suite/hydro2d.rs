@@ -294,6 +294,46 @@ fn cli_branch_fields_and_exit_codes() {
         assert_eq!(code, 2, "{args:?}: {err}");
         assert!(err.contains(name), "{args:?}: {err}");
     }
+    for (bad, name) in [
+        (
+            vec!["--lambda", "0", "--omega-from", "2", "--omega-to", "3"],
+            "--lambda",
+        ),
+        (
+            vec![
+                "--lambda",
+                "81.09",
+                "--omega-from",
+                "0.5",
+                "--omega-to",
+                "3",
+            ],
+            "--omega",
+        ),
+        (
+            vec!["--lambda", "81.09", "--omega-from", "3", "--omega-to", "2"],
+            "--omega-to",
+        ),
+        (
+            vec![
+                "--lambda",
+                "81.09",
+                "--omega-from",
+                "2",
+                "--omega-to",
+                "3",
+                "--points",
+                "0",
+            ],
+            "--points",
+        ),
+    ] {
+        let mut args = vec!["hydro", "binodal"];
+        args.extend(bad);
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(name), "{args:?}: {err}");
+    }
 }
 
 /// Timing probe (not a test): `cargo test --test suite hydro2d_timing -- --ignored --nocapture`.
