@@ -10,6 +10,7 @@
 //! | `md_equilibrium.rs`, `md_pressure.rs`, `md_profile.rs` | MD checks 1, 2 and 3 |
 //! | `md_p1.rs` | MD halves of checks 5 and 6 (P_1 maximum) |
 //! | `md_events.rs` | exact event hashes of short seeded trajectories |
+//! | `paper_hydro.rs` | the paper's hydrostatic figures 2, 3, 4, 9 (written by the paper-reproduction work) |
 //!
 //! The registry is sorted by name; that order is the report's order.
 use crate::harness::{HarnessError, Scene, Suite};
@@ -24,6 +25,7 @@ mod md_events;
 mod md_p1;
 mod md_pressure;
 mod md_profile;
+mod paper_hydro;
 mod ref_eos;
 
 /// Every scene, sorted by name.
@@ -39,6 +41,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(md_profile::scenes());
     v.extend(md_p1::scenes());
     v.extend(md_events::scenes());
+    v.extend(paper_hydro::scenes());
     v.sort_by(|a, b| a.name().cmp(b.name()));
     v
 }
