@@ -388,3 +388,50 @@ fn hydro2d_timing_probe() {
         );
     }
 }
+
+/// Issue 6: a fold's f converges at second order under grid refinement
+/// (h and Δθ halved together), and the fold met from the other end of the
+/// same branch (Ω = 4: the low border's supercritical branch runs to the
+/// high border's subcritical fold) is the same state.
+#[test]
+fn fold_converges_at_second_order_and_is_met_from_both_ends() {
+    let p = params(4.0, LAMBDA, WallSetting::Main);
+    let mut folds = Vec::new();
+    for (nr, nt) in [(12usize, 8usize), (24, 16), (48, 32)] {
+        let opt = BranchOptions {
+            nr,
+            nt,
+            stop_at_fold: true,
+            ..BranchOptions::default()
+        };
+        let b = follow_branch(&p, Border::High, &opt).unwrap();
+        assert_eq!(b.criticality.name(), "subcritical");
+        let fold = b.folds[0];
+        assert!(fold.df_ds.abs() < 1e-6, "df/ds at the fold: {}", fold.df_ds);
+        assert!(fold.f > b.bifurcation.f);
+        folds.push(fold.f);
+        if nr == 24 {
+            let low = follow_branch(
+                &p,
+                Border::Low,
+                &BranchOptions {
+                    stop_at_fold: true,
+                    ..opt
+                },
+            )
+            .unwrap();
+            assert_eq!(low.criticality.name(), "supercritical");
+            assert!(
+                (low.folds[0].f - fold.f).abs() < 1e-8,
+                "{} vs {}",
+                low.folds[0].f,
+                fold.f
+            );
+        }
+    }
+    let ratio = (folds[0] - folds[1]) / (folds[1] - folds[2]);
+    assert!(
+        (3.2..5.0).contains(&ratio),
+        "fold f {folds:?}: ratio {ratio}"
+    );
+}
