@@ -8,6 +8,7 @@
 //! | `curves --omega W --lambda L [--swapped] --csv FILE` | CSV `z_omega,f,pressure,k` (`k` empty where the state is stable for every k) |
 //! | `work-precision --csv FILE` | CSV of [`crate::hydro::workprecision::WorkPrecisionRow`] |
 //! | `branch --omega W --lambda L [--swapped] --border low\|high [--csv FILE]` | see [`crate::hydro2d::cli`] |
+//! | `field <branch flags> --svg FILE` | SVG of the branch's most asymmetric state ([`crate::hydro2d::cli::run_field`]) |
 //! | `binodal --lambda L --omega-from A --omega-to B --points N [--csv FILE]` | see [`crate::hydro2d::cli::run_binodal`] |
 //!
 //! `seconds` is the wall time of the computation (not of parsing or
@@ -49,6 +50,8 @@ pub enum HydroCommand {
     Branch(crate::hydro2d::cli::BranchArgs),
     /// Marginal, spinodal and hydrostatic binodal borders over Ω.
     Binodal(crate::hydro2d::cli::BinodalArgs),
+    /// SVG picture of the most asymmetric state of a k = 1 branch.
+    Field(crate::hydro2d::cli::FieldArgs),
 }
 
 /// Flags shared by the state-level subcommands.
@@ -178,6 +181,7 @@ pub fn run(a: HydroArgs) -> Result<u8, Error> {
         HydroCommand::WorkPrecision(a) => run_work_precision(&a),
         HydroCommand::Branch(a) => crate::hydro2d::cli::run_branch(&a),
         HydroCommand::Binodal(a) => crate::hydro2d::cli::run_binodal(&a),
+        HydroCommand::Field(a) => crate::hydro2d::cli::run_field(&a),
     }
 }
 

@@ -294,3 +294,85 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
     }
     Ok(0)
 }
+
+/// Arguments of `validate hydro field`: the branch as `branch`, then a
+/// picture of its most asymmetric state.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FieldArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub branch: BranchArgs,
+    /// Output SVG file.
+    #[arg(long)]
+    pub svg: PathBuf,
+}
+
+/// Run `validate hydro field`: the density `ν = 1/Z` of the branch's state
+/// of largest A₁²/a₀² on the full annulus (mirror image for θ < 0), grey
+/// scale from white (dilute) to black (densest), as SVG.
+///
+/// # Errors
+/// Bad input (exit 2), solver failure or i/o (exit 1).
+pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
+    use plotters::prelude::*;
+    let (p, border, opt) = a.branch.setup()?;
+    let b = follow_branch(&p, border, &opt)?;
+    let grid = crate::hydro2d::Grid::new(&p, opt.nr, opt.nt)?;
+    let z = grid.nodes(&b.widest_x);
+    let w = grid.nt() + 1;
+    let (lo, hi) = z.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &v| {
+        (l.min(1.0 / v), h.max(1.0 / v))
+    });
+    let draw_err = |e: String| Error::Io {
+        path: a.svg.display().to_string(),
+        source: std::io::Error::other(e),
+    };
+    let root = SVGBackend::new(&a.svg, (640, 640)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| draw_err(e.to_string()))?;
+    let om = p.omega * 1.02;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!(
+                "ν = 1/Z, Ω = {}, Λ = {}, {} setting, f = {:.5}, A1²/a0² = {:.4}",
+                p.omega,
+                p.lambda,
+                p.setting.name(),
+                grid.f_of(&b.widest_x),
+                grid.a1sq(&b.widest_x)
+            ),
+            ("sans-serif", 16),
+        )
+        .build_cartesian_2d(-om..om, -om..om)
+        .map_err(|e| draw_err(e.to_string()))?;
+    let h = (p.omega - 1.0) / grid.nr() as f64;
+    let dth = std::f64::consts::PI / grid.nt() as f64;
+    let mut cells = Vec::new();
+    for i in 0..=grid.nr() {
+        let r0 = (grid.radius(i) - 0.5 * h).max(1.0);
+        let r1 = (grid.radius(i) + 0.5 * h).min(p.omega);
+        for j in 0..=grid.nt() {
+            let nu = 1.0 / z[i * w + j];
+            let shade = 1.0 - (nu - lo) / (hi - lo).max(1e-300);
+            let g = (255.0 * shade).round() as u8;
+            for sign in [1.0, -1.0] {
+                let t0 = (grid.angle(j) - 0.5 * dth).max(0.0);
+                let t1 = (grid.angle(j) + 0.5 * dth).min(std::f64::consts::PI);
+                let pt = |r: f64, t: f64| (r * t.cos(), sign * r * t.sin());
+                cells.push(Polygon::new(
+                    vec![pt(r0, t0), pt(r1, t0), pt(r1, t1), pt(r0, t1)],
+                    RGBColor(g, g, g).filled(),
+                ));
+            }
+        }
+    }
+    chart
+        .draw_series(cells)
+        .map_err(|e| draw_err(e.to_string()))?;
+    root.present().map_err(|e| draw_err(e.to_string()))?;
+    println!(
+        "wrote {} (state of largest A1²/a0² on the {} border branch)",
+        a.svg.display(),
+        border.name()
+    );
+    Ok(0)
+}
