@@ -40,7 +40,11 @@ impl fmt::Display for InvalidParameter {
 
 impl InvalidParameter {
     /// Build from anything printable.
-    pub fn new(name: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
+    pub fn new(
+        name: impl Into<String>,
+        value: impl fmt::Display,
+        allowed: impl Into<String>,
+    ) -> Self {
         Self {
             name: name.into(),
             value: value.to_string(),

@@ -106,9 +106,24 @@ mod tests {
 
     #[test]
     fn streams_are_distinct_and_reproducible() {
-        let a: Vec<u64> = (0..4).map({ let mut r = stream(7, Purpose::InitialPositions); move |_| r.next_u64() }).collect();
-        let b: Vec<u64> = (0..4).map({ let mut r = stream(7, Purpose::InitialPositions); move |_| r.next_u64() }).collect();
-        let c: Vec<u64> = (0..4).map({ let mut r = stream(7, Purpose::InitialVelocities); move |_| r.next_u64() }).collect();
+        let a: Vec<u64> = (0..4)
+            .map({
+                let mut r = stream(7, Purpose::InitialPositions);
+                move |_| r.next_u64()
+            })
+            .collect();
+        let b: Vec<u64> = (0..4)
+            .map({
+                let mut r = stream(7, Purpose::InitialPositions);
+                move |_| r.next_u64()
+            })
+            .collect();
+        let c: Vec<u64> = (0..4)
+            .map({
+                let mut r = stream(7, Purpose::InitialVelocities);
+                move |_| r.next_u64()
+            })
+            .collect();
         assert_eq!(a, b);
         assert_ne!(a, c);
     }

@@ -12,7 +12,11 @@ pub mod sweep;
 
 /// Top-level arguments.
 #[derive(Debug, Parser)]
-#[command(name = "validate", version, about = "Validation and regression suite for a driven granular gas in an annulus")]
+#[command(
+    name = "validate",
+    version,
+    about = "Validation and regression suite for a driven granular gas in an annulus"
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]

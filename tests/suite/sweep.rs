@@ -137,7 +137,10 @@ fn a_failed_point_is_recorded_and_the_sweep_goes_on() {
     // 2: a typed statistics error for every point, recorded, not aborting.
     let text = TINY
         .replace("cpp = 100.0", "cpp = 5.0")
-        .replace("observables = [\"p1\", \"spectrum\"]", "observables = [\"pressure\"]")
+        .replace(
+            "observables = [\"p1\", \"spectrum\"]",
+            "observables = [\"pressure\"]",
+        )
         .replace("n = [30, 60]", "n = [30]")
         .replace("omega = [2.0, 2.5]", "omega = [2.0]");
     let spec = SweepSpec::parse(&text, false).unwrap();
@@ -154,7 +157,10 @@ fn a_failed_point_is_recorded_and_the_sweep_goes_on() {
     // Classification of a point without any P_1: failed.
     let rows = merge::classify(&m.records());
     assert_eq!(rows.len(), 1);
-    assert_eq!((rows[0].class, rows[0].failed, rows[0].seeds), (sweep::Class::Failed, 2, 2));
+    assert_eq!(
+        (rows[0].class, rows[0].failed, rows[0].seeds),
+        (sweep::Class::Failed, 2, 2)
+    );
     // Resume does not rerun failed points unless asked.
     let s = sweep::run_shard(&spec, Shard::ALL, &d, false, &none).unwrap();
     assert_eq!((s.ran, s.skipped, s.failed), (0, 2, 2));
