@@ -10,11 +10,13 @@
 //! | `md_equilibrium.rs`, `md_pressure.rs`, `md_profile.rs` | MD checks 1, 2 and 3 |
 //! | `md_p1.rs` | MD halves of checks 5 and 6 (P_1 maximum) |
 //! | `md_events.rs` | exact event hashes of short seeded trajectories |
+//! | `hydro2d_branch.rs` | the 2-D k = 1 branch: bifurcation → marginal border, fold convergence (issue 6) |
 //! | `paper_hydro.rs` | the paper's hydrostatic figures 2, 3, 4, 9 (written by the paper-reproduction work) |
 //!
 //! The registry is sorted by name; that order is the report's order.
 use crate::harness::{HarnessError, Scene, Suite};
 
+mod hydro2d_branch;
 mod hydro_annular;
 mod hydro_borders;
 mod hydro_constitutive;
@@ -42,6 +44,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(md_p1::scenes());
     v.extend(md_events::scenes());
     v.extend(paper_hydro::scenes());
+    v.extend(hydro2d_branch::scenes());
     v.sort_by(|a, b| a.name().cmp(b.name()));
     v
 }
