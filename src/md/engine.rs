@@ -423,6 +423,17 @@ impl Engine {
         }
     }
 
+    /// Store disk i's best disk/wall event (time, tie key, partner counter),
+    /// predict its next cell crossing, and update its calendar key.
+    #[inline]
+    fn store_prediction(&mut self, i: usize, t: f64, tie_key: u64, partner_count: u32) {
+        self.ev_t[i] = t;
+        self.ev_tie[i] = tie_key;
+        self.ev_pc[i] = partner_count;
+        self.predict_cross(i);
+        self.set_key(i);
+    }
+
     /// Full re-prediction of disk i: walls, all pairs in the 3×3 cells, crossing.
     fn predict_full(&mut self, i: usize) {
         let (mut bt, mut bk) = self.st.wall_event(i);
@@ -435,11 +446,7 @@ impl Engine {
                 }
             }
         }
-        self.ev_t[i] = bt;
-        self.ev_tie[i] = bk;
-        self.ev_pc[i] = bpc;
-        self.predict_cross(i);
-        self.set_key(i);
+        self.store_prediction(i, bt, bk, bpc);
     }
 
     #[inline]
@@ -558,11 +565,7 @@ impl Engine {
                 self.scan_cell(i, c, &mut bt, &mut bk, &mut bpc);
             }
         }
-        self.ev_t[i] = bt;
-        self.ev_tie[i] = bk;
-        self.ev_pc[i] = bpc;
-        self.predict_cross(i);
-        self.set_key(i);
+        self.store_prediction(i, bt, bk, bpc);
     }
 
     /// Process the next calendar entry that is due before `t_limit`
