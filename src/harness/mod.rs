@@ -7,9 +7,11 @@
 //! | [`golden`] | golden files with provenance: write (bless only), read, compare |
 //! | [`runner`] | parallel, order-preserving execution with timing and golden comparison |
 //! | [`report`] | markdown verdict, JSON, volatile-part stripping |
-//! | [`plot`] | SVG plots (plotters) |
+//! | [`plot`] | SVG plots (plotters) and their CSV data |
+//! | [`disk_picture`] | SVG pictures of disk snapshots |
 //! | [`provenance`] | commit, rustc, CPU, date |
 pub mod check;
+pub mod disk_picture;
 mod error;
 pub mod golden;
 pub mod plot;
@@ -23,6 +25,6 @@ pub use error::HarnessError;
 pub use report::Report;
 pub use runner::{SceneInfo, SceneRun};
 pub use scene::{
-    Column, Family, GoldenItem, GoldenRule, Plot, Scene, SceneContext, SceneOutput, Series, Suite,
-    WorkPoint,
+    Artifact, ArtifactKind, Column, Family, GoldenItem, GoldenRule, Plot, Scene, SceneContext,
+    SceneOutput, Series, Suite, WorkPoint,
 };

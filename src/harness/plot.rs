@@ -2,6 +2,7 @@
 use super::HarnessError;
 use super::scene::Plot;
 use plotters::prelude::*;
+use std::fmt::Write as _;
 use std::path::Path;
 
 fn tr(v: f64, log: bool) -> Option<f64> {
@@ -133,4 +134,30 @@ pub fn write_svg(plot: &Plot, path: &Path) -> Result<(), HarnessError> {
         root.present().map_err(|e| perr(&e))?;
     }
     Ok(())
+}
+
+/// The data of a plot as long-format CSV, one row per point:
+/// `series,<x label>,<y label>,error` (error empty where a series has none).
+/// Written beside every SVG so that a reader can re-plot it.
+pub fn plot_csv(p: &Plot) -> Vec<u8> {
+    let mut s = format!(
+        "series,{},{},error\n",
+        csv_field(&p.x_label),
+        csv_field(&p.y_label)
+    );
+    for c in &p.series {
+        for (i, (x, y)) in c.x.iter().zip(&c.y).enumerate() {
+            let e = c.err.as_ref().map_or(String::new(), |e| e[i].to_string());
+            let _ = writeln!(s, "{},{x},{y},{e}", csv_field(&c.label));
+        }
+    }
+    s.into_bytes()
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
 }

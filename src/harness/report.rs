@@ -12,7 +12,7 @@ use super::check::{Check, Deviation, Measured, Outcome};
 use super::plot;
 use super::provenance::Environment;
 use super::runner::SceneRun;
-use super::scene::{Family, Plot, Series, Suite};
+use super::scene::{Artifact, ArtifactKind, Family, Plot, Series, Suite};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -163,6 +163,14 @@ fn plot_file(scene: &str, plot: &str) -> String {
     format!("{scene}__{plot}.svg")
 }
 
+fn plot_data_file(scene: &str, plot: &str) -> String {
+    format!("{scene}__{plot}.csv")
+}
+
+fn artifact_file(scene: &str, a: &Artifact) -> String {
+    format!("{scene}__{}.{}", a.name, a.kind.extension())
+}
+
 /// Render the markdown; plots are linked under `plots_rel` (a path relative
 /// to the markdown file), or not linked when None.
 pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
@@ -255,7 +263,29 @@ pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
         }
         if let Some(rel) = plots_rel {
             for p in &run.output.plots {
-                let _ = writeln!(m, "![{}]({rel}/{})\n", p.title, plot_file(&i.name, &p.name));
+                let _ = writeln!(
+                    m,
+                    "![{}]({rel}/{})\n\n[data (CSV)]({rel}/{})\n",
+                    p.title,
+                    plot_file(&i.name, &p.name),
+                    plot_data_file(&i.name, &p.name)
+                );
+            }
+            for a in &run.output.artifacts {
+                let file = artifact_file(&i.name, a);
+                if a.kind == ArtifactKind::Svg {
+                    let _ = writeln!(m, "![{}]({rel}/{file})\n", a.title);
+                } else {
+                    let _ = writeln!(m, "- [{}]({rel}/{file})", a.title);
+                }
+            }
+            if run
+                .output
+                .artifacts
+                .iter()
+                .any(|a| a.kind != ArtifactKind::Svg)
+            {
+                let _ = writeln!(m);
             }
         }
         if !run.output.work.is_empty() {
@@ -347,6 +377,14 @@ pub fn write_plots(r: &Report, dir: &Path) -> Result<Vec<PathBuf>, HarnessError>
         for p in &run.output.plots {
             let path = dir.join(plot_file(&run.info.name, &p.name));
             plot::write_svg(p, &path)?;
+            files.push(path);
+            let data = dir.join(plot_data_file(&run.info.name, &p.name));
+            std::fs::write(&data, plot::plot_csv(p)).map_err(|e| HarnessError::io(&data, e))?;
+            files.push(data);
+        }
+        for a in &run.output.artifacts {
+            let path = dir.join(artifact_file(&run.info.name, a));
+            std::fs::write(&path, &a.content).map_err(|e| HarnessError::io(&path, e))?;
             files.push(path);
         }
     }

@@ -195,4 +195,44 @@ pub struct SceneOutput {
     pub work: Vec<WorkPoint>,
     /// Notes shown in the scene's section (deterministic text only).
     pub notes: Vec<String>,
+    /// Files other than curve plots (disk pictures, XYZ snapshots, tables),
+    /// written beside the plots as `{scene}__{name}` and linked from the report.
+    #[serde(default)]
+    pub artifacts: Vec<Artifact>,
+}
+
+/// What an [`Artifact`] holds; decides its file extension and how the
+/// report links it (an SVG is shown as an image, the others as links).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ArtifactKind {
+    /// An SVG picture (`.svg`), shown inline.
+    Svg,
+    /// Extended XYZ (`.xyz`), readable by OVITO and ASE.
+    Xyz,
+    /// Comma-separated data (`.csv`).
+    Csv,
+}
+
+impl ArtifactKind {
+    /// The file extension, without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            ArtifactKind::Svg => "svg",
+            ArtifactKind::Xyz => "xyz",
+            ArtifactKind::Csv => "csv",
+        }
+    }
+}
+
+/// A ready-made file a scene produces (its full text content).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Artifact {
+    /// File-safe name, without extension (unique within the scene).
+    pub name: String,
+    /// Caption in the report.
+    pub title: String,
+    /// What it is.
+    pub kind: ArtifactKind,
+    /// The file's text.
+    pub content: String,
 }

@@ -11,11 +11,15 @@
 //! | `md_p1.rs` | MD halves of checks 5 and 6 (P_1 maximum) |
 //! | `md_events.rs` | exact event hashes of short seeded trajectories |
 //! | `hydro2d_branch.rs` | the 2-D k = 1 branch: bifurcation → marginal border, fold convergence (issue 6) |
+//! | `hydro2d_binodal.rs` | the hydrostatic binodal over Ω, grid convergence, branch diagrams of both settings (issue 6) |
+//! | `paper_md.rs` (+ `paper_md/`) | the paper's MD figures 1, 5, 6, 7, 10, Table I, swapped MD (issue 5) |
+//! | `paper_fig8.rs` | the Ω–f phase diagram: MD sweep + hydrostatic marginal, spinodal, binodal (issues 5, 6) |
 //! | `paper_hydro.rs` | the paper's hydrostatic figures 2, 3, 4, 9 (written by the paper-reproduction work) |
 //!
 //! The registry is sorted by name; that order is the report's order.
 use crate::harness::{HarnessError, Scene, Suite};
 
+mod hydro2d_binodal;
 mod hydro2d_branch;
 mod hydro_annular;
 mod hydro_borders;
@@ -27,7 +31,9 @@ mod md_events;
 mod md_p1;
 mod md_pressure;
 mod md_profile;
+mod paper_fig8;
 mod paper_hydro;
+mod paper_md;
 mod ref_eos;
 
 /// Every scene, sorted by name.
@@ -45,6 +51,9 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(md_events::scenes());
     v.extend(paper_hydro::scenes());
     v.extend(hydro2d_branch::scenes());
+    v.extend(hydro2d_binodal::scenes());
+    v.extend(paper_md::scenes());
+    v.extend(paper_fig8::scenes());
     v.sort_by(|a, b| a.name().cmp(b.name()));
     v
 }

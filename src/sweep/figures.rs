@@ -2,7 +2,7 @@
 //!
 //! Each figure is computed into [`Plot`]s (the harness's plot type, drawn
 //! by [`crate::harness::plot::write_svg`]) and written as `figN.svg` with
-//! `figN.csv` beside it (long format `series,x,y`: one row per point of
+//! `figN.csv` beside it (long format `series,x,y,error`: one row per point of
 //! every curve, so that a reader can re-plot it).
 //!
 //! | figure | content |
@@ -21,7 +21,6 @@ use super::SweepError;
 use crate::harness::{Plot, Series};
 use crate::hydro::annular::{self, HydroParams, WallSetting};
 use crate::hydro::{critical, spinodal, stability};
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// Solver accuracy of every figure (relative).
@@ -54,29 +53,6 @@ fn plot(
         log_x,
         log_y,
         series: s,
-    }
-}
-
-/// `series,x,y` CSV of a plot.
-pub fn plot_csv(p: &Plot) -> Vec<u8> {
-    let mut s = format!(
-        "series,{},{}\n",
-        csv_field(&p.x_label),
-        csv_field(&p.y_label)
-    );
-    for c in &p.series {
-        for (x, y) in c.x.iter().zip(&c.y) {
-            let _ = writeln!(s, "{},{x},{y}", csv_field(&c.label));
-        }
-    }
-    s.into_bytes()
-}
-
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
     }
 }
 
@@ -407,7 +383,10 @@ pub fn write_plot(dir: &Path, p: &Plot) -> Result<(), SweepError> {
             message: e.to_string(),
         }
     })?;
-    super::write_file(&dir.join(format!("{}.csv", p.name)), &plot_csv(p))
+    super::write_file(
+        &dir.join(format!("{}.csv", p.name)),
+        &crate::harness::plot::plot_csv(p),
+    )
 }
 
 /// Compute and write Figs. 2, 3, 4, 9 into `dir`; returns the notes

@@ -1,0 +1,1 @@
+//! SVG pictures of disk configurations (snapshots), drawn to scale.
