@@ -1,1 +1,177 @@
 //! SVG pictures of disk configurations (snapshots), drawn to scale.
+//!
+//! A pure function of its inputs: the same positions give the same bytes
+//! (coordinates are written with a fixed number of decimals, no clock, no
+//! random ids). The picture is in the disks' own length unit: the SVG
+//! `viewBox` spans the annulus (plus a margin and a title band), so one
+//! user unit is one disk diameter d when `diameter` = 1.
+//!
+//! ```text
+//! disk i:      circle at (x_i, −y_i), radius diameter/2     (y up, as in the paper)
+//! inner wall:  circle of radius R_int about the origin       (thermal in the main setting)
+//! outer wall:  circle of radius R_ext about the origin
+//! ```
+//! Walls are drawn as circles of the wall radius: the disk centres stay in
+//! R_int + d/2 ≤ r ≤ R_ext − d/2, so disks touch the wall lines.
+use crate::InvalidParameter;
+use std::fmt::Write as _;
+
+/// Decimals of every coordinate written (1e-3 d: far below a pixel).
+const DECIMALS: usize = 3;
+
+/// Which wall is drawn as the driving (thermal) wall: it is drawn red, the
+/// other wall black.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ThermalWall {
+    /// The inner wall r = R_int (the paper's main setting).
+    Inner,
+    /// The outer wall r = R_ext (the swapped setting, paper Sec. IV).
+    Outer,
+    /// Neither (e.g. an elastic test system).
+    None,
+}
+
+/// An SVG picture of disks of diameter `diameter` at `positions` (origin at
+/// the annulus centre) between the walls `r_int` and `r_ext`, with `title`
+/// above it. The thermal wall (main setting: the inner one) is red.
+///
+/// # Errors
+/// [`InvalidParameter`] naming the argument: `diameter` not finite and
+/// > 0, `r_int` not finite and ≥ 0, `r_ext` not finite and > `r_int`, or a
+/// non-finite position.
+///
+/// # References
+/// The paper's Fig. 5 (snapshots of the annulus, drawn to scale).
+pub fn disk_picture_svg(
+    positions: &[[f64; 2]],
+    diameter: f64,
+    r_int: f64,
+    r_ext: f64,
+    thermal: ThermalWall,
+    title: &str,
+) -> Result<String, InvalidParameter> {
+    if !(diameter.is_finite() && diameter > 0.0) {
+        return Err(InvalidParameter::new(
+            "diameter",
+            diameter,
+            "finite and > 0",
+        ));
+    }
+    if !(r_int.is_finite() && r_int >= 0.0) {
+        return Err(InvalidParameter::new("r_int", r_int, "finite and ≥ 0"));
+    }
+    if !(r_ext.is_finite() && r_ext > r_int) {
+        return Err(InvalidParameter::new(
+            "r_ext",
+            r_ext,
+            format!("finite and > r_int = {r_int}"),
+        ));
+    }
+    if let Some(i) = positions
+        .iter()
+        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+    {
+        return Err(InvalidParameter::new(
+            "positions",
+            format!("disk {i} at {:?}", positions[i]),
+            "finite coordinates",
+        ));
+    }
+    let margin = 0.04 * r_ext + diameter;
+    let title_band = 0.12 * r_ext + 2.0 * diameter;
+    let font = 0.06 * r_ext + diameter;
+    let side = 2.0 * (r_ext + margin);
+    let (x0, y0) = (-(r_ext + margin), -(r_ext + margin) - title_band);
+    let height = side + title_band;
+    let px = 640.0;
+    let stroke = (0.004 * r_ext).max(0.1 * diameter);
+    let n = |x: f64| fmt_num(x);
+    let (inner_colour, outer_colour) = match thermal {
+        ThermalWall::Inner => ("#c0392b", "#000000"),
+        ThermalWall::Outer => ("#000000", "#c0392b"),
+        ThermalWall::None => ("#000000", "#000000"),
+    };
+    let mut s = String::with_capacity(48 * positions.len() + 1024);
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" viewBox="{} {} {} {}">"#,
+        n(px),
+        n(px * height / side),
+        n(x0),
+        n(y0),
+        n(side),
+        n(height)
+    );
+    let _ = writeln!(
+        s,
+        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="white"/>"#,
+        n(x0),
+        n(y0),
+        n(side),
+        n(height)
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="0" y="{}" font-family="sans-serif" font-size="{}" text-anchor="middle">{}</text>"#,
+        n(-(r_ext + margin) - 0.35 * title_band),
+        n(font),
+        xml_escape(title)
+    );
+    let _ = writeln!(
+        s,
+        r##"<g fill="#2e5fa3" fill-opacity="0.85" stroke="none">"##
+    );
+    let radius = n(0.5 * diameter);
+    for p in positions {
+        let _ = writeln!(
+            s,
+            r#"<circle cx="{}" cy="{}" r="{radius}"/>"#,
+            n(p[0]),
+            n(-p[1])
+        );
+    }
+    let _ = writeln!(s, "</g>");
+    for (class, r, colour) in [
+        ("inner-wall", r_int, inner_colour),
+        ("outer-wall", r_ext, outer_colour),
+    ] {
+        if r > 0.0 {
+            let _ = writeln!(
+                s,
+                r#"<circle class="{class}" cx="0" cy="0" r="{}" fill="none" stroke="{colour}" stroke-width="{}"/>"#,
+                n(r),
+                n(stroke)
+            );
+        }
+    }
+    let _ = writeln!(s, "</svg>");
+    Ok(s)
+}
+
+/// A coordinate with [`DECIMALS`] decimals, without a negative zero.
+fn fmt_num(x: f64) -> String {
+    let t = format!("{x:.DECIMALS$}");
+    if t.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        t.trim_start_matches('-').to_string()
+    } else {
+        t
+    }
+}
+
+/// Escape `&`, `<`, `>`, `"` for SVG text.
+fn xml_escape(t: &str) -> String {
+    let mut o = String::with_capacity(t.len());
+    for c in t.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            _ => o.push(c),
+        }
+    }
+    o
+}

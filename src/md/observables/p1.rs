@@ -62,6 +62,12 @@ pub struct P1Result {
     pub bin_width_resolves_annular: bool,
     /// Number of samples S.
     pub samples: usize,
+    /// The sampled A_1²/a_0², one per sample in time order (for time-series
+    /// plots and error-against-run-time studies). Not serialised: the JSON
+    /// of `validate md run` holds the histogram only, and a deserialised
+    /// result has an empty series.
+    #[serde(skip)]
+    pub series: Vec<f64>,
 }
 
 impl P1Observer {
@@ -138,6 +144,7 @@ impl P1Observer {
             uniform_baseline: baseline,
             bin_width_resolves_annular: w >= 2.0 * baseline,
             samples: self.values.len(),
+            series: self.values.clone(),
         })
     }
 }

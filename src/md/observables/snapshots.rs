@@ -112,6 +112,78 @@ pub fn frame(region: Region, time: f64, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> S
     s
 }
 
+/// One frame read back from an extended-XYZ text written by [`frame`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// The frame's own text (count line, comment line, one line per disk),
+    /// a complete single-frame extended-XYZ file.
+    pub text: String,
+    /// The `Time=` of the comment line.
+    pub time: f64,
+    /// Disk centres (x, y).
+    pub positions: Vec<[f64; 2]>,
+}
+
+/// The last complete frame of an extended-XYZ text written by [`frame`]
+/// (frames one after another, as the observer writes them).
+///
+/// # Errors
+/// A message naming the line that is not a frame of that format (a count
+/// line, a comment line with `Time=`, then `X x y z vx vy vz` lines), or
+/// "no frame" for an empty text.
+pub fn last_frame(text: &str) -> Result<Frame, String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut at = 0usize;
+    let mut last = None;
+    while at < lines.len() {
+        let count: usize = lines[at].trim().parse().map_err(|_| {
+            format!(
+                "line {}: expected a disk count, found {:?}",
+                at + 1,
+                lines[at]
+            )
+        })?;
+        let end = at + 2 + count;
+        if end > lines.len() {
+            return Err(format!(
+                "line {}: frame of {count} disks is truncated ({} lines left)",
+                at + 1,
+                lines.len() - at
+            ));
+        }
+        last = Some((at, count));
+        at = end;
+    }
+    let (start, count) = last.ok_or_else(|| "no frame".to_string())?;
+    let comment = lines[start + 1];
+    let time = comment
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("Time="))
+        .and_then(|t| t.parse::<f64>().ok())
+        .ok_or_else(|| format!("line {}: no Time= in the comment line", start + 2))?;
+    let mut positions = Vec::with_capacity(count);
+    for (k, line) in lines[start + 2..start + 2 + count].iter().enumerate() {
+        let mut w = line.split_whitespace().skip(1);
+        let mut coord = || w.next().and_then(|x| x.parse::<f64>().ok());
+        match (coord(), coord()) {
+            (Some(x), Some(y)) => positions.push([x, y]),
+            _ => {
+                return Err(format!(
+                    "line {}: expected `X x y ...`, found {line:?}",
+                    start + 3 + k
+                ));
+            }
+        }
+    }
+    let mut own = lines[start..start + 2 + count].join("\n");
+    own.push('\n');
+    Ok(Frame {
+        text: own,
+        time,
+        positions,
+    })
+}
+
 impl SnapshotsObserver {
     /// Frames of every `every`-th sample into `path` (created at finish).
     ///

@@ -1,0 +1,254 @@
+//! Figure pieces built from finished [`CaseRun`]s: snapshot pictures and
+//! XYZ files, P_1 plots, the P_1-maximum classification check, the
+//! centre-of-mass and A_1²/a_0² time-series plots (Fig. 6), and the
+//! error-against-run-time rows of ⟨A_1²/a_0²⟩.
+use super::cases::{CaseRun, Lengths};
+use crate::harness::disk_picture::{ThermalWall, disk_picture_svg};
+use crate::harness::{
+    Artifact, ArtifactKind, Check, GoldenItem, GoldenRule, Plot, Series, Source, Value, WorkPoint,
+};
+use crate::hydro::annular::WallSetting;
+
+/// The paper's sampling interval of the Fig. 6 time series, in collisions
+/// per particle.
+pub const FIG6_EVERY_CPP: f64 = 150.0;
+
+/// The state of a case by the paper's criterion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum State {
+    /// Maximum of P_1 at zero.
+    Annular,
+    /// Maximum of P_1 away from zero.
+    Separated,
+}
+
+impl State {
+    /// "annular" / "phase separated".
+    pub fn label(self) -> &'static str {
+        match self {
+            State::Annular => "annular",
+            State::Separated => "phase separated",
+        }
+    }
+
+    /// The state a run's P_1 shows.
+    pub fn of(run: &CaseRun) -> Self {
+        if run.p1.max_at_zero {
+            State::Annular
+        } else {
+            State::Separated
+        }
+    }
+}
+
+/// A one-line summary of a run's P_1: maximum, width at half maximum,
+/// ⟨A_1²/a_0²⟩ and its sample count.
+pub fn p1_summary(run: &CaseRun) -> String {
+    let p = &run.p1;
+    format!(
+        "{}: P_1 maximum at {:.3} ({}), width at half maximum {:.3} (± bin width {}), ⟨A_1²/a_0²⟩ = {:.4} ± {:.4} (τ_int = {:.1} samples, uniform baseline 4/N = {:.4}), {} samples; {}",
+        run.case.label(),
+        p.max_location,
+        State::of(run).label(),
+        p.width_half_max,
+        p.bin_width,
+        p.mean.value,
+        p.mean.error,
+        p.mean.tau_int,
+        p.uniform_baseline,
+        p.samples,
+        run.case.hydro_position()
+    )
+}
+
+/// The check "the P_1 maximum says `expected`", sourced to `source` (the
+/// paper's statement this reproduces).
+pub fn classification_check(name: &str, run: &CaseRun, expected: State, source: &str) -> Check {
+    let claim = match expected {
+        State::Annular => "maximum of P_1 at zero (annular)",
+        State::Separated => "maximum of P_1 away from zero (phase separated)",
+    };
+    Check::statement(
+        format!("{name}: {claim}"),
+        State::of(run) == expected,
+        p1_summary(run),
+        Source::Literature(source.to_string()),
+    )
+    .timed(run.seconds)
+}
+
+/// The P_1 histogram of a run as a plot series (points with error bars).
+pub fn p1_series(run: &CaseRun) -> Series {
+    Series {
+        label: run.case.label(),
+        x: run.p1.bins.clone(),
+        y: run.p1.density.clone(),
+        err: Some(run.p1.error.clone()),
+        points: true,
+    }
+}
+
+/// A P_1 plot of several runs.
+pub fn p1_plot(name: &str, title: &str, runs: &[&CaseRun]) -> Plot {
+    Plot {
+        name: name.into(),
+        title: title.into(),
+        x_label: "A_1²/a_0²".into(),
+        y_label: "P_1(A_1²/a_0²)".into(),
+        log_x: false,
+        log_y: false,
+        series: runs.iter().map(|r| p1_series(r)).collect(),
+    }
+}
+
+/// The snapshot of a run as a to-scale SVG picture and an extended-XYZ
+/// frame (artifacts `{name}_picture.svg`, `{name}_frame.xyz`).
+///
+/// # Errors
+/// Text for the report when the run has no frame or the picture's inputs
+/// are invalid.
+pub fn snapshot_artifacts(run: &CaseRun, name: &str, title: &str) -> Result<Vec<Artifact>, String> {
+    let frame = run
+        .frame
+        .as_ref()
+        .ok_or_else(|| format!("{}: the run kept no snapshot", run.case.key))?;
+    let c = &run.case;
+    let thermal = match c.setting {
+        WallSetting::Main => ThermalWall::Inner,
+        WallSetting::Swapped => ThermalWall::Outer,
+    };
+    let caption = format!("{title} (t = {:.1})", frame.time);
+    let svg = disk_picture_svg(
+        &frame.positions,
+        1.0,
+        c.r_int,
+        c.r_int * c.omega,
+        thermal,
+        &caption,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(vec![
+        Artifact {
+            name: format!("{name}_picture"),
+            title: format!("{caption}: disks to scale, thermal wall red"),
+            kind: ArtifactKind::Svg,
+            content: svg,
+        },
+        Artifact {
+            name: format!("{name}_frame"),
+            title: format!("{caption}: extended XYZ (OVITO, ASE)"),
+            kind: ArtifactKind::Xyz,
+            content: frame.text.clone(),
+        },
+    ])
+}
+
+/// The check that a snapshot frame holds N disks, each inside the
+/// centre-accessible annulus R_int + ½ ≤ r ≤ R_ext − ½ (to 1e-9 d).
+pub fn snapshot_check(run: &CaseRun) -> Check {
+    let c = &run.case;
+    let (lo, hi) = (c.r_int + 0.5 - 1e-9, c.r_int * c.omega - 0.5 + 1e-9);
+    let (count, outside) = match &run.frame {
+        Some(f) => (
+            f.positions.len(),
+            f.positions
+                .iter()
+                .filter(|p| {
+                    let r = p[0].hypot(p[1]);
+                    !(lo..=hi).contains(&r)
+                })
+                .count(),
+        ),
+        None => (0, 0),
+    };
+    Check::statement(
+        format!("{}: snapshot holds N disks inside the walls", c.label()),
+        count == c.n && outside == 0,
+        format!(
+            "{count} disks in the frame (N = {}), {outside} centres outside [{lo:.3}, {hi:.3}]",
+            c.n
+        ),
+        Source::Analytic("hard disks between the walls".into()),
+    )
+}
+
+/// The A_1²/a_0² series of a run thinned to one sample every
+/// [`FIG6_EVERY_CPP`] (the paper's interval; `len.sample_every_cpp` must
+/// divide it, else every sample is kept), against collisions per particle
+/// since the warm-up.
+pub fn a1_time_series(run: &CaseRun, len: &Lengths) -> Series {
+    let ratio = FIG6_EVERY_CPP / len.sample_every_cpp;
+    let stride = if (ratio - ratio.round()).abs() < 1e-9 && ratio >= 1.0 {
+        ratio.round() as usize
+    } else {
+        1
+    };
+    let (x, y): (Vec<f64>, Vec<f64>) = run
+        .p1
+        .series
+        .iter()
+        .enumerate()
+        .step_by(stride)
+        .map(|(i, &a)| (i as f64 * len.sample_every_cpp, a))
+        .unzip();
+    Series {
+        label: run.case.label(),
+        x,
+        y,
+        err: None,
+        points: false,
+    }
+}
+
+/// The centre-of-mass trajectory (x_com, y_com) of a run, thinned like
+/// [`a1_time_series`].
+pub fn com_series(run: &CaseRun, len: &Lengths) -> Option<Series> {
+    let com = run.com.as_ref()?;
+    let ratio = FIG6_EVERY_CPP / len.sample_every_cpp;
+    let stride = if (ratio - ratio.round()).abs() < 1e-9 && ratio >= 1.0 {
+        ratio.round() as usize
+    } else {
+        1
+    };
+    Some(Series {
+        label: run.case.label(),
+        x: com.x.iter().copied().step_by(stride).collect(),
+        y: com.y.iter().copied().step_by(stride).collect(),
+        err: None,
+        points: false,
+    })
+}
+
+/// Error against run time of ⟨A_1²/a_0²⟩ of a run (¼, ½, all of the
+/// series) and the note on whether 1/√t holds.
+pub fn work_points(run: &CaseRun, len: &Lengths) -> (Vec<WorkPoint>, String) {
+    super::super::md_common::work_rows(
+        &format!("⟨A_1²/a_0²⟩ {}", run.case.label()),
+        &run.p1.series,
+        run.seconds,
+        len.warmup_cpp,
+        len.cpp,
+    )
+}
+
+/// Golden pin of a run's ⟨A_1²/a_0²⟩ (statistical rule).
+pub fn golden_mean(run: &CaseRun) -> GoldenItem {
+    GoldenItem::Scalar {
+        name: format!("{}_mean_a1_sq", run.case.key),
+        value: Value::new(run.p1.mean.value, run.p1.mean.error),
+        rule: GoldenRule::Statistical,
+    }
+}
+
+/// "collisions, rate, TC" note of a run.
+pub fn cost_note(run: &CaseRun) -> String {
+    format!(
+        "{} (seed {}): {} collisions in {:.1} s ({:.0} collisions/s), TC-model elastic collisions: {}",
+        run.case.label(),
+        run.seed,
+        run.collisions,
+        run.seconds,
+        run.collisions as f64 / run.seconds.max(1e-9),
+        run.tc_elastic
+    )
+}

@@ -1,0 +1,126 @@
+//! The cheap variant of the paper's MD figures (quick suite): two short
+//! runs at Ω = 5, Λ = 81.09 through the same pipeline as the full scenes
+//! (P_1 classification, snapshot picture + XYZ, COM and A_1²/a_0² series):
+//! N = 527 (f = 0.0125, far below the k = 1 instability (0.041, 0.098):
+//! annular) and N = 3000 (f = 0.071, deep inside it: phase separated).
+use super::cases::{Case, CaseRun, Lengths, Wants, run_cases};
+use super::figures::{self, State};
+use crate::harness::{
+    Check, Family, Plot, Reference, Rule, Scene, SceneContext, SceneOutput, Source, Suite, Value,
+};
+
+const WANTS: Wants = Wants {
+    spectrum: false,
+    com: true,
+    snapshot: true,
+};
+
+const CASES: [(Case, Wants); 2] = [
+    (Case::paper("o5_n527", 5.0, 527), WANTS),
+    (Case::paper("o5_n3000", 5.0, 3000), WANTS),
+];
+
+const LEN: Lengths = Lengths {
+    warmup_cpp: 500.0,
+    cpp: 1000.0,
+    sample_every_cpp: 10.0,
+    p1_bin_width: 0.02,
+};
+
+/// The quick scene.
+pub struct Quick;
+
+impl Scene for Quick {
+    fn name(&self) -> &'static str {
+        "paper_md_quick"
+    }
+    fn description(&self) -> &'static str {
+        "Paper MD figure pipeline, cheap: Ω = 5, N = 527 (annular) and N = 3000 (phase separated) at Λ = 81.09, 1000 cpp: P_1 maximum classification, snapshot picture + XYZ, COM and A_1²/a_0² series"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Quick]
+    }
+    fn expected_seconds(&self) -> f64 {
+        CASES.iter().map(|(c, _)| c.n as f64).sum::<f64>() * (LEN.warmup_cpp + LEN.cpp) / 1e6
+    }
+    fn family(&self) -> Family {
+        Family::Md
+    }
+    fn seed(&self) -> Option<u64> {
+        Some(5300)
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({ "lengths": LEN.json(), "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let mut runs: Vec<CaseRun> = Vec::new();
+        for r in run_cases(self.name(), 5300, &CASES, &LEN) {
+            match r {
+                Ok(run) => runs.push(run),
+                Err(e) => out.checks.push(Check::error("MD run", &e, Rule::Exact)),
+            }
+        }
+        let src =
+            "paper Sec. III: annular far below the instability, phase separated deep inside it";
+        let mut com = Vec::new();
+        let mut a1 = Vec::new();
+        for (run, state) in runs.iter().zip([State::Annular, State::Separated]) {
+            out.checks.push(figures::classification_check(
+                &run.case.label(),
+                run,
+                state,
+                src,
+            ));
+            out.checks.push(figures::snapshot_check(run));
+            match figures::snapshot_artifacts(run, run.case.key, &run.case.label()) {
+                Ok(a) => out.artifacts.extend(a),
+                Err(e) => out.checks.push(Check::error("snapshot", &e, Rule::Exact)),
+            }
+            com.extend(figures::com_series(run, &LEN));
+            a1.push(figures::a1_time_series(run, &LEN));
+            out.notes.push(figures::p1_summary(run));
+            let (w, note) = figures::work_points(run, &LEN);
+            out.work.extend(w);
+            out.notes.push(note);
+            out.notes.push(figures::cost_note(run));
+            out.golden.push(figures::golden_mean(run));
+        }
+        if let [dilute, dense] = &runs[..] {
+            out.checks.push(Check::compare(
+                "⟨A_1²/a_0²⟩ of the separated state above the annular one",
+                Value::new(dense.p1.mean.value, dense.p1.mean.error),
+                Reference {
+                    value: Value::new(dilute.p1.mean.value, dilute.p1.mean.error),
+                    source: Source::Literature("paper Sec. III (Fig. 6)".into()),
+                },
+                Rule::Above,
+            ));
+        }
+        let refs: Vec<&CaseRun> = runs.iter().collect();
+        out.plots.push(figures::p1_plot(
+            "p1",
+            "P_1(A_1²/a_0²) at Ω = 5 (quick)",
+            &refs,
+        ));
+        out.plots.push(Plot {
+            name: "com".into(),
+            title: "centre of mass every 150 cpp (quick)".into(),
+            x_label: "x_com [d]".into(),
+            y_label: "y_com [d]".into(),
+            log_x: false,
+            log_y: false,
+            series: com,
+        });
+        out.plots.push(Plot {
+            name: "a1".into(),
+            title: "A_1²/a_0² every 150 cpp (quick)".into(),
+            x_label: "collisions per particle after the warm-up".into(),
+            y_label: "A_1²/a_0²".into(),
+            log_x: false,
+            log_y: false,
+            series: a1,
+        });
+        out
+    }
+}
