@@ -86,6 +86,9 @@ pub enum Error {
     /// Validation harness.
     #[error(transparent)]
     Harness(#[from] crate::harness::HarnessError),
+    /// An MD run with observables (input errors exit 2).
+    #[error(transparent)]
+    Run(#[from] crate::md::observables::RunError),
     /// File-system or other I/O.
     #[error("i/o error on {path}: {source}")]
     Io {
@@ -105,6 +108,7 @@ impl Error {
             Error::Hydro(e) if e.is_invalid_input() => 2,
             Error::Md(e) if e.is_invalid_input() => 2,
             Error::Harness(e) if e.is_invalid_input() => 2,
+            Error::Run(e) if e.is_invalid_input() => 2,
             _ => 1,
         }
     }

@@ -24,7 +24,9 @@
 //!
 //! `--checkpoint FILE` writes the full state (engine, observers, plan) at
 //! the end; `--resume FILE` continues such a state up to the (possibly
-//! larger) `--cpp`; the geometry flags must match the checkpoint's.
+//! larger) `--cpp`. Without configuration flags the checkpoint's own
+//! configuration and plan are used; configuration flags that are given
+//! must all match the checkpoint (else exit 2).
 //!
 //! Exit codes: 0 ok; 2 bad input (one line naming the flag and range);
 //! 1 anything else (engine failure, too few samples, i/o).
@@ -56,12 +58,12 @@ pub enum MdCommand {
 #[derive(Debug, Clone, clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct RunArgs {
-    /// Aspect ratio Ω = R_ext / R_int (> 1).
-    #[arg(long, default_value_t = 4.0)]
-    pub omega: f64,
-    /// Inner wall radius R_int in disk diameters.
-    #[arg(long = "r-int", default_value_t = 22.0)]
-    pub r_int: f64,
+    /// Aspect ratio Ω = R_ext / R_int (> 1) [default: 4].
+    #[arg(long)]
+    pub omega: Option<f64>,
+    /// Inner wall radius R_int in disk diameters [default: 22].
+    #[arg(long = "r-int")]
+    pub r_int: Option<f64>,
     /// Number of disks N.
     #[arg(long)]
     pub n: Option<usize>,
@@ -72,9 +74,9 @@ pub struct RunArgs {
     /// the box side (with --box).
     #[arg(long)]
     pub nu: Option<f64>,
-    /// Disk–disk restitution μ in (0, 1].
-    #[arg(long, default_value_t = 0.92)]
-    pub mu: f64,
+    /// Disk–disk restitution μ in (0, 1] [default: 0.92].
+    #[arg(long)]
+    pub mu: Option<f64>,
     /// Restitution μ_w of the non-thermal wall (outer; inner with
     /// --swapped); omitted: elastic.
     #[arg(long = "mu-wall")]
@@ -85,32 +87,36 @@ pub struct RunArgs {
     /// Periodic square box instead of the annulus (needs --n and --nu).
     #[arg(long = "box")]
     pub periodic_box: bool,
-    /// Thermal wall temperature T_w.
-    #[arg(long = "t-wall", default_value_t = 1.0)]
-    pub t_wall: f64,
-    /// Seed of all random streams.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Warm-up in collisions per particle (no samples).
-    #[arg(long = "warmup-cpp", default_value_t = 1000.0)]
-    pub warmup_cpp: f64,
-    /// Measured run length after the warm-up, collisions per particle.
-    #[arg(long, default_value_t = 3000.0)]
-    pub cpp: f64,
-    /// Sampling interval in collisions per particle (paper: 150).
-    #[arg(long = "sample-every-cpp", default_value_t = 150.0)]
-    pub sample_every_cpp: f64,
+    /// Thermal wall temperature T_w [default: 1].
+    #[arg(long = "t-wall")]
+    pub t_wall: Option<f64>,
+    /// Seed of all random streams [default: 1].
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Warm-up in collisions per particle (no samples) [default: 1000].
+    #[arg(long = "warmup-cpp")]
+    pub warmup_cpp: Option<f64>,
+    /// Measured run length after the warm-up, collisions per particle
+    /// [default: 3000; with --resume: the checkpoint's, i.e. no new samples].
+    #[arg(long)]
+    pub cpp: Option<f64>,
+    /// Sampling interval in collisions per particle (paper: 150) [default: 150].
+    #[arg(long = "sample-every-cpp")]
+    pub sample_every_cpp: Option<f64>,
     /// Comma-separated observables: energy, profile, temperature, pressure,
-    /// spectrum, p1, com, snapshots.
-    #[arg(long, default_value = "energy")]
-    pub observe: String,
-    /// TC-model duration t_c (0 switches it off).
-    #[arg(long, default_value_t = TC_DEFAULT)]
-    pub tc: f64,
+    /// spectrum, p1, com, snapshots [default: energy].
+    #[arg(long)]
+    pub observe: Option<String>,
+    /// TC-model duration t_c (0 switches it off) [default: 1e-5].
+    #[arg(long)]
+    pub tc: Option<f64>,
     /// Write the final state here (engine, observers, plan).
     #[arg(long)]
     pub checkpoint: Option<PathBuf>,
-    /// Continue the state in this checkpoint.
+    /// Continue the state in this checkpoint. Without configuration flags
+    /// the run continues with the checkpoint's own configuration and plan
+    /// (only `--cpp`, outputs, `--snapshots`/`--snapshot-every` and `--audit`
+    /// apply); configuration flags that are given must match it.
     #[arg(long)]
     pub resume: Option<PathBuf>,
     /// Write the JSON result here (atomically) instead of stdout.
@@ -122,15 +128,15 @@ pub struct RunArgs {
     /// Write a snapshot frame every this many samples.
     #[arg(long = "snapshot-every", default_value_t = 1)]
     pub snapshot_every: usize,
-    /// Radial bins of profile, temperature and pressure.
-    #[arg(long, default_value_t = 20)]
-    pub bins: usize,
-    /// Largest azimuthal mode K of the spectrum.
-    #[arg(long, default_value_t = 5)]
-    pub kmax: usize,
-    /// Bin width of the P_1 histogram in A_1²/a_0².
-    #[arg(long = "p1-bin-width", default_value_t = 0.02)]
-    pub p1_bin_width: f64,
+    /// Radial bins of profile, temperature and pressure [default: 20].
+    #[arg(long)]
+    pub bins: Option<usize>,
+    /// Largest azimuthal mode K of the spectrum [default: 5].
+    #[arg(long)]
+    pub kmax: Option<usize>,
+    /// Bin width of the P_1 histogram in A_1²/a_0² [default: 0.02].
+    #[arg(long = "p1-bin-width")]
+    pub p1_bin_width: Option<f64>,
     /// Audit mode (overlap checks and energy ledger after every event; slow).
     #[arg(long)]
     pub audit: bool,
@@ -148,39 +154,54 @@ pub fn run(a: MdArgs) -> Result<u8, Error> {
 }
 
 fn run_one(a: &RunArgs) -> Result<u8, Error> {
-    let (cfg, plan) = settings(a)?;
-    let resume = match &a.resume {
-        Some(path) => Some(read_checkpoint(path, &cfg)?),
-        None => None,
+    let (cfg, plan, resume) = match &a.resume {
+        None => {
+            let (cfg, plan) = settings(a)?;
+            (cfg, plan, None)
+        }
+        Some(path) => {
+            let state = read_checkpoint(path)?;
+            let (cfg, plan) = if names_configuration(a) {
+                let (cfg, plan) = settings(a).map_err(|e| {
+                    InvalidParameter::new(
+                        "--resume",
+                        path.display(),
+                        format!(
+                            "configuration flags that repeat the checkpoint's whole \
+                             configuration, or none (omit them to continue the \
+                             checkpoint's own); the flags given: {e}"
+                        ),
+                    )
+                })?;
+                if let Some(why) = state.mismatch(&cfg) {
+                    return Err(InvalidParameter::new(
+                        "--resume",
+                        path.display(),
+                        format!(
+                            "a checkpoint of the same configuration ({why}; omit the \
+                             configuration flags to continue the checkpoint's own)"
+                        ),
+                    )
+                    .into());
+                }
+                (cfg, plan)
+            } else {
+                resumed_settings(a, &state)?
+            };
+            (cfg, plan, Some(state))
+        }
     };
-    let (result, state) = match run_md_resumable(&cfg, &plan, resume) {
-        Ok(x) => x,
-        Err(e) => return fail(e),
-    };
-    let json = match serde_json::to_string_pretty(&result) {
-        Ok(s) => s,
-        Err(e) => return fail(RunError::Contract(format!("result not serialisable: {e}"))),
-    };
+    let (result, state) = run_md_resumable(&cfg, &plan, resume)?;
+    let json = serde_json::to_string_pretty(&result)
+        .map_err(|e| RunError::Contract(format!("result not serialisable: {e}")))?;
     // Outputs only after success; each atomically.
     if let Some(path) = &a.checkpoint {
-        let text = match serde_json::to_vec(&state) {
-            Ok(t) => t,
-            Err(e) => {
-                return fail(RunError::Contract(format!(
-                    "checkpoint not serialisable: {e}"
-                )));
-            }
-        };
-        if let Err(e) = write_atomic(path, &text) {
-            return fail(e);
-        }
+        let text = serde_json::to_vec(&state)
+            .map_err(|e| RunError::Contract(format!("checkpoint not serialisable: {e}")))?;
+        write_atomic(path, &text)?;
     }
     match &a.json {
-        Some(path) => {
-            if let Err(e) = write_atomic(path, json.as_bytes()) {
-                return fail(e);
-            }
-        }
+        Some(path) => write_atomic(path, json.as_bytes())?,
         None => println!("{json}"),
     }
     eprintln!(
@@ -194,20 +215,71 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     Ok(0)
 }
 
-/// Map a run error: parameter and engine errors are returned as crate
-/// errors (exit 2 for input, 1 otherwise); statistics, contract and i/o
-/// errors (which the crate error has no variant for) are printed here as
-/// one `error:` line and give exit code 1.
-fn fail(e: RunError) -> Result<u8, Error> {
-    match e {
-        RunError::Invalid(p) => Err(p.into()),
-        // The crate error maps these to 2 (input) or 1 (engine failure).
-        RunError::Md(m) => Err(m.into()),
-        other => {
-            eprintln!("error: {other}");
-            Ok(1)
-        }
+/// Default of `--omega`.
+pub const DEFAULT_OMEGA: f64 = 4.0;
+/// Default of `--r-int` (the paper's R_int = 22 d).
+pub const DEFAULT_R_INT: f64 = 22.0;
+/// Default of `--mu` (the paper's μ = 0.92).
+pub const DEFAULT_MU: f64 = 0.92;
+/// Default of `--t-wall`.
+pub const DEFAULT_T_WALL: f64 = 1.0;
+/// Default of `--seed`.
+pub const DEFAULT_SEED: u64 = 1;
+/// Default of `--warmup-cpp`.
+pub const DEFAULT_WARMUP_CPP: f64 = 1000.0;
+/// Default of `--cpp`.
+pub const DEFAULT_CPP: f64 = 3000.0;
+/// Default of `--sample-every-cpp` (the paper's 150).
+pub const DEFAULT_SAMPLE_EVERY_CPP: f64 = 150.0;
+/// Default of `--observe`.
+pub const DEFAULT_OBSERVE: &str = "energy";
+/// Default of `--bins`.
+pub const DEFAULT_BINS: usize = 20;
+/// Default of `--kmax`.
+pub const DEFAULT_KMAX: usize = 5;
+/// Default of `--p1-bin-width`.
+pub const DEFAULT_P1_BIN_WIDTH: f64 = 0.02;
+
+/// True when any flag that defines the configuration or the sampling plan
+/// is given (then a resumed checkpoint must match them all).
+fn names_configuration(a: &RunArgs) -> bool {
+    a.omega.is_some()
+        || a.r_int.is_some()
+        || a.n.is_some()
+        || a.f.is_some()
+        || a.nu.is_some()
+        || a.mu.is_some()
+        || a.mu_wall.is_some()
+        || a.swapped
+        || a.periodic_box
+        || a.t_wall.is_some()
+        || a.seed.is_some()
+        || a.warmup_cpp.is_some()
+        || a.sample_every_cpp.is_some()
+        || a.observe.is_some()
+        || a.tc.is_some()
+        || a.bins.is_some()
+        || a.kmax.is_some()
+        || a.p1_bin_width.is_some()
+}
+
+/// The configuration and plan of a checkpoint, continued: only the run
+/// length (`--cpp`, default the checkpoint's), the snapshot output and
+/// audit mode come from the flags.
+///
+/// # Errors
+/// [`Error::Invalid`] from the plan's validation.
+fn resumed_settings(a: &RunArgs, state: &RunState) -> Result<(MdConfig, RunPlan), Error> {
+    let mut cfg = state.config.clone();
+    cfg.audit = a.audit;
+    let mut plan = state.plan.clone();
+    if let Some(cpp) = a.cpp {
+        plan.cpp = cpp;
     }
+    plan.snapshots = a.snapshots.clone();
+    plan.snapshot_every = a.snapshot_every;
+    plan.validate(&cfg.domain)?;
+    Ok((cfg, plan))
 }
 
 /// Validated engine configuration and run plan from the flags.
@@ -215,7 +287,10 @@ fn fail(e: RunError) -> Result<u8, Error> {
 /// # Errors
 /// [`Error::Invalid`] / [`Error::Md`] naming the flag and range.
 pub fn settings(a: &RunArgs) -> Result<(MdConfig, RunPlan), Error> {
-    let observe = ObservableKind::parse_list(&a.observe)?;
+    let observe = ObservableKind::parse_list(a.observe.as_deref().unwrap_or(DEFAULT_OBSERVE))?;
+    let omega = a.omega.unwrap_or(DEFAULT_OMEGA);
+    let r_int = a.r_int.unwrap_or(DEFAULT_R_INT);
+    let t_wall = a.t_wall.unwrap_or(DEFAULT_T_WALL);
     let domain = if a.periodic_box {
         if a.swapped || a.mu_wall.is_some() || a.f.is_some() {
             return Err(InvalidParameter::new(
@@ -240,9 +315,9 @@ pub fn settings(a: &RunArgs) -> Result<(MdConfig, RunPlan), Error> {
             side: config::box_side_for_nu(n, nu)?,
         }
     } else if a.swapped {
-        Domain::swapped_setting(a.r_int, a.omega, a.t_wall, a.mu_wall)
+        Domain::swapped_setting(r_int, omega, t_wall, a.mu_wall)
     } else {
-        Domain::main_setting(a.r_int, a.omega, a.t_wall, a.mu_wall)
+        Domain::main_setting(r_int, omega, t_wall, a.mu_wall)
     };
     if let Some(mw) = a.mu_wall {
         // mu_wall = 1 is mapped to an elastic wall; check the range here so
@@ -267,34 +342,39 @@ pub fn settings(a: &RunArgs) -> Result<(MdConfig, RunPlan), Error> {
             .into());
         }
         // Check the geometry before converting densities with it.
-        InvalidParameter::check_gt("--omega", a.omega, 1.0, "Ω > 1 (finite)")?;
-        if !(a.r_int.is_finite() && a.r_int >= config::R_INT_MIN) {
+        InvalidParameter::check_gt("--omega", omega, 1.0, "Ω > 1 (finite)")?;
+        if !(r_int.is_finite() && r_int >= config::R_INT_MIN) {
             return Err(InvalidParameter::new(
                 "--r-int",
-                a.r_int,
+                r_int,
                 format!("R_int ≥ {} disk diameters (finite)", config::R_INT_MIN),
             )
             .into());
         }
         match (a.n, a.f, a.nu) {
             (Some(n), _, _) => n,
-            (_, Some(f), _) => config::n_from_f(f, a.r_int, a.omega)?,
-            (_, _, Some(nu)) => config::n_from_nu_annulus(nu, a.r_int, a.omega)?,
+            (_, Some(f), _) => config::n_from_f(f, r_int, omega)?,
+            (_, _, Some(nu)) => config::n_from_nu_annulus(nu, r_int, omega)?,
             _ => unreachable!("exactly one density flag was checked above"),
         }
     };
-    let mut cfg = MdConfig::new(domain, n, a.mu, a.seed);
-    cfg.tc = a.tc;
+    let mut cfg = MdConfig::new(
+        domain,
+        n,
+        a.mu.unwrap_or(DEFAULT_MU),
+        a.seed.unwrap_or(DEFAULT_SEED),
+    );
+    cfg.tc = a.tc.unwrap_or(TC_DEFAULT);
     cfg.audit = a.audit;
     cfg.validate()?;
     let plan = RunPlan {
-        warmup_cpp: a.warmup_cpp,
-        cpp: a.cpp,
-        sample_every_cpp: a.sample_every_cpp,
+        warmup_cpp: a.warmup_cpp.unwrap_or(DEFAULT_WARMUP_CPP),
+        cpp: a.cpp.unwrap_or(DEFAULT_CPP),
+        sample_every_cpp: a.sample_every_cpp.unwrap_or(DEFAULT_SAMPLE_EVERY_CPP),
         observe,
-        bins: a.bins,
-        kmax: a.kmax,
-        p1_bin_width: a.p1_bin_width,
+        bins: a.bins.unwrap_or(DEFAULT_BINS),
+        kmax: a.kmax.unwrap_or(DEFAULT_KMAX),
+        p1_bin_width: a.p1_bin_width.unwrap_or(DEFAULT_P1_BIN_WIDTH),
         snapshots: a.snapshots.clone(),
         snapshot_every: a.snapshot_every,
         max_velocity_samples: RunPlan::default().max_velocity_samples,
@@ -303,22 +383,19 @@ pub fn settings(a: &RunArgs) -> Result<(MdConfig, RunPlan), Error> {
     Ok((cfg, plan))
 }
 
-/// Read and check a checkpoint against the configuration from the flags.
-fn read_checkpoint(path: &Path, cfg: &MdConfig) -> Result<RunState, Error> {
+/// Read a checkpoint written by `--checkpoint`.
+///
+/// # Errors
+/// [`Error::Invalid`] naming `--resume` for a missing or corrupt file.
+fn read_checkpoint(path: &Path) -> Result<RunState, Error> {
     let bad =
         |why: String| -> Error { InvalidParameter::new("--resume", path.display(), why).into() };
     let text = std::fs::read(path).map_err(|e| bad(format!("a readable checkpoint file ({e})")))?;
-    let state: RunState = serde_json::from_slice(&text).map_err(|e| {
+    serde_json::from_slice(&text).map_err(|e| {
         bad(format!(
             "a checkpoint written by --checkpoint (corrupt: {e})"
         ))
-    })?;
-    if let Some(why) = state.mismatch(cfg) {
-        return Err(bad(format!(
-            "a checkpoint of the same configuration ({why})"
-        )));
-    }
-    Ok(state)
+    })
 }
 
 /// Warm-up of each benchmark case, collisions per particle (not timed).
@@ -450,10 +527,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
         });
         let text =
             serde_json::to_string_pretty(&v).map_err(|e| io(std::io::Error::other(e)))? + "\n";
-        write_atomic(&dir.join("bench-md.json"), text.as_bytes()).map_err(|e| match e {
-            RunError::Io { path, source } => Error::Io { path, source },
-            other => io(std::io::Error::other(other.to_string())),
-        })?;
+        write_atomic(&dir.join("bench-md.json"), text.as_bytes())?;
     }
     Ok(0)
 }

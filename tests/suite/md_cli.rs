@@ -1,0 +1,102 @@
+//! Integration tests: `validate md run --resume` without repeating the run's flags.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn validate(args: &[String]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_validate"))
+        .args(args)
+        .output()
+        .expect("the validate binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ga-mdcli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `validate md run` with a small annulus (N = 60, R_int = 5, Ω = 2.5) and
+/// the given extra flags; asserts exit code `code`.
+fn md_run(extra: &[&str], configured: bool, code: i32) -> Output {
+    let mut a: Vec<String> = vec!["md".into(), "run".into()];
+    if configured {
+        let cfg = [
+            "--r-int",
+            "5",
+            "--omega",
+            "2.5",
+            "--n",
+            "60",
+            "--mu",
+            "0.9",
+            "--seed",
+            "11",
+            "--warmup-cpp",
+            "20",
+            "--sample-every-cpp",
+            "5",
+            "--observe",
+            "energy,spectrum",
+        ];
+        a.extend(cfg.iter().map(|s| s.to_string()));
+    }
+    a.extend(extra.iter().map(|s| s.to_string()));
+    let o = validate(&a);
+    assert_eq!(
+        o.status.code(),
+        Some(code),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn observables(path: &Path) -> serde_json::Value {
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    serde_json::json!([
+        v["observables"],
+        v["collisions"],
+        v["events"],
+        v["parameters"]
+    ])
+}
+
+#[test]
+fn resume_without_flags_continues_the_checkpoints_own_run() {
+    let d = scratch("standalone");
+    let s = |p: &Path| p.to_str().unwrap().to_string();
+    let (full, part, rest, ck) = (
+        d.join("full.json"),
+        d.join("part.json"),
+        d.join("rest.json"),
+        d.join("ck.json"),
+    );
+    md_run(&["--cpp", "200", "--json", &s(&full)], true, 0);
+    md_run(
+        &["--cpp", "100", "--json", &s(&part), "--checkpoint", &s(&ck)],
+        true,
+        0,
+    );
+    // Only the run length and the output: configuration from the checkpoint.
+    md_run(
+        &["--resume", &s(&ck), "--cpp", "200", "--json", &s(&rest)],
+        false,
+        0,
+    );
+    assert_eq!(observables(&full), observables(&rest));
+    // A configuration flag that contradicts the checkpoint is refused with
+    // exit 2, naming --resume and saying how to continue it instead; the
+    // existing output is kept.
+    let o = md_run(
+        &["--resume", &s(&ck), "--seed", "12", "--json", &s(&rest)],
+        false,
+        2,
+    );
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("--resume") && e.contains("omit"), "{e}");
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert_eq!(observables(&full), observables(&rest));
+    std::fs::remove_dir_all(&d).unwrap();
+}
