@@ -427,3 +427,188 @@ mod library {
         );
     }
 }
+
+/// The paper-figure helpers: disk pictures, frames read back, the P_1 series.
+mod paper_figures {
+    use granular_annulus::harness::disk_picture::{ThermalWall, disk_picture_svg};
+    use granular_annulus::md::observables::snapshots::{frame, last_frame};
+    use granular_annulus::md::observables::{ObservableKind, Region, RunPlan, run_md};
+    use granular_annulus::md::{Domain, MdConfig};
+
+    /// The value of attribute `name` in an SVG element line.
+    fn attr(line: &str, name: &str) -> f64 {
+        let key = format!(" {name}=\"");
+        let start = line
+            .find(&key)
+            .unwrap_or_else(|| panic!("{name} in {line}"))
+            + key.len();
+        let end = start + line[start..].find('"').unwrap();
+        line[start..end].parse().unwrap()
+    }
+
+    #[test]
+    fn picture_draws_every_disk_to_scale_with_y_up() {
+        let pos = [[10.0, 0.0], [0.0, 12.25], [-8.5, -9.0], [11.0, -3.0]];
+        let svg =
+            disk_picture_svg(&pos, 1.0, 5.0, 15.0, ThermalWall::Inner, "N = 4 <a&b>").unwrap();
+        assert_eq!(
+            svg,
+            disk_picture_svg(&pos, 1.0, 5.0, 15.0, ThermalWall::Inner, "N = 4 <a&b>").unwrap()
+        );
+        assert!(svg.starts_with("<svg ") && svg.trim_end().ends_with("</svg>"));
+        assert!(svg.contains("N = 4 &lt;a&amp;b&gt;"));
+        let disks: Vec<&str> = svg
+            .lines()
+            .filter(|l| l.starts_with("<circle cx="))
+            .collect();
+        assert_eq!(disks.len(), pos.len());
+        for (l, p) in disks.iter().zip(&pos) {
+            assert!((attr(l, "cx") - p[0]).abs() <= 5e-4, "{l}");
+            assert!((attr(l, "cy") + p[1]).abs() <= 5e-4, "{l}");
+            assert_eq!(attr(l, "r"), 0.5);
+        }
+        let inner = svg.lines().find(|l| l.contains("inner-wall")).unwrap();
+        let outer = svg.lines().find(|l| l.contains("outer-wall")).unwrap();
+        assert_eq!(attr(inner, "r"), 5.0);
+        assert_eq!(attr(outer, "r"), 15.0);
+        assert!(inner.contains("#c0392b") && !outer.contains("#c0392b"));
+        // The view box holds the whole exterior wall.
+        let vb: Vec<f64> = svg
+            .split("viewBox=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .split(' ')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert!(vb[0] < -15.0 && vb[1] < -15.0 && vb[0] + vb[2] > 15.0 && vb[1] + vb[3] > 15.0);
+        let swapped = disk_picture_svg(&pos, 1.0, 5.0, 15.0, ThermalWall::Outer, "").unwrap();
+        assert!(
+            swapped
+                .lines()
+                .find(|l| l.contains("outer-wall"))
+                .unwrap()
+                .contains("#c0392b")
+        );
+    }
+
+    #[test]
+    fn picture_refuses_bad_geometry_naming_it() {
+        let ok = [[6.0, 0.0]];
+        let name = |r: Result<String, granular_annulus::InvalidParameter>| r.unwrap_err().name;
+        assert_eq!(
+            name(disk_picture_svg(
+                &ok,
+                0.0,
+                5.0,
+                15.0,
+                ThermalWall::Inner,
+                ""
+            )),
+            "diameter"
+        );
+        assert_eq!(
+            name(disk_picture_svg(
+                &ok,
+                f64::NAN,
+                5.0,
+                15.0,
+                ThermalWall::Inner,
+                ""
+            )),
+            "diameter"
+        );
+        assert_eq!(
+            name(disk_picture_svg(
+                &ok,
+                1.0,
+                -1.0,
+                15.0,
+                ThermalWall::Inner,
+                ""
+            )),
+            "r_int"
+        );
+        assert_eq!(
+            name(disk_picture_svg(&ok, 1.0, 5.0, 5.0, ThermalWall::Inner, "")),
+            "r_ext"
+        );
+        assert_eq!(
+            name(disk_picture_svg(
+                &[[f64::INFINITY, 0.0]],
+                1.0,
+                5.0,
+                15.0,
+                ThermalWall::Inner,
+                ""
+            )),
+            "positions"
+        );
+    }
+
+    #[test]
+    fn last_frame_reads_back_the_last_of_several_frames_exactly() {
+        let region = Region::Annulus {
+            r_int: 5.0,
+            r_ext: 12.5,
+        };
+        let a = [[6.0, 0.1], [-7.0, 2.0]];
+        let b = [[0.1 + 0.2, 9.876543210987654], [-1e-17, -6.5], [8.0, 1.0]];
+        let vel = [[0.3, -0.1]; 3];
+        let text = frame(region, 1.5, &a, &vel[..2]) + &frame(region, 2.25, &b, &vel);
+        let f = last_frame(&text).unwrap();
+        assert_eq!(f.time, 2.25);
+        assert_eq!(f.positions, b.to_vec());
+        assert_eq!(f.text, frame(region, 2.25, &b, &vel));
+        assert!(last_frame("").is_err());
+        let cut: String = text.lines().take(6).collect::<Vec<_>>().join("\n");
+        assert!(last_frame(&cut).unwrap_err().contains("truncated"));
+        assert!(last_frame("two\nx\n").is_err());
+    }
+
+    /// P_1's A_1²/a_0² series is the spectrum's k = 1 quantity sample by
+    /// sample (two code paths), so its mean is the spectrum's ⟨A_1²⟩/a_0²;
+    /// the snapshot frame of the same run holds N disks between the walls.
+    #[test]
+    fn p1_series_matches_the_spectrum_and_frames_parse() {
+        let dir = std::env::temp_dir().join(format!("ga-paperfig-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let xyz = dir.join("run.xyz");
+        let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 60, 0.9, 3);
+        cfg.progress = false;
+        let plan = RunPlan {
+            warmup_cpp: 20.0,
+            cpp: 200.0,
+            sample_every_cpp: 5.0,
+            observe: ObservableKind::parse_list("p1,spectrum,snapshots").unwrap(),
+            kmax: 1,
+            snapshots: Some(xyz.clone()),
+            snapshot_every: 7,
+            ..RunPlan::default()
+        };
+        let r = run_md(&cfg, &plan).unwrap();
+        let p1 = r.observables.p1.unwrap();
+        let sp = r.observables.spectrum.unwrap();
+        assert_eq!(p1.series.len(), p1.samples);
+        assert_eq!(p1.samples as u64, r.samples);
+        let mean = p1.series.iter().sum::<f64>() / p1.series.len() as f64;
+        assert!(
+            (mean - sp.value[0]).abs() <= 1e-12 * sp.value[0].abs().max(1.0),
+            "{mean} vs {}",
+            sp.value[0]
+        );
+        assert!((mean - p1.mean.value).abs() <= 1e-12);
+        assert!(p1.series.iter().all(|&a| (0.0..=4.0).contains(&a)));
+        let text = std::fs::read_to_string(&xyz).unwrap();
+        let f = last_frame(&text).unwrap();
+        assert_eq!(f.positions.len(), 60);
+        assert!(f.positions.iter().all(|p| {
+            let rr = p[0].hypot(p[1]);
+            (5.5 - 1e-9..=12.0 + 1e-9).contains(&rr)
+        }));
+        assert!(f.time <= r.time);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
