@@ -240,15 +240,24 @@ pub fn golden_mean(run: &CaseRun) -> GoldenItem {
     }
 }
 
-/// "collisions, rate, TC" note of a run.
+/// "collisions, TC" note of a run (no wall-clock numbers: notes are
+/// byte-stable; the run times are in the work table).
 pub fn cost_note(run: &CaseRun) -> String {
     format!(
-        "{} (seed {}): {} collisions in {:.1} s ({:.0} collisions/s), TC-model elastic collisions: {}",
+        "{} (seed {}): {} collisions, TC-model elastic collisions: {}",
         run.case.label(),
         run.seed,
         run.collisions,
-        run.seconds,
-        run.collisions as f64 / run.seconds.max(1e-9),
         run.tc_elastic
     )
+}
+
+/// Golden pin of a run's classification by the P_1 maximum (exact text):
+/// robust to a changed event sequence, unlike a mean with a short run's
+/// unreliable error bar.
+pub fn golden_state(run: &CaseRun) -> GoldenItem {
+    GoldenItem::Text {
+        name: format!("{}_state", run.case.key),
+        value: run.p1.classification.clone(),
+    }
 }

@@ -84,7 +84,12 @@ impl Scene for Quick {
             out.work.extend(w);
             out.notes.push(note);
             out.notes.push(figures::cost_note(run));
-            out.golden.push(figures::golden_mean(run));
+            out.golden.push(figures::golden_state(run));
+            if state == State::Annular {
+                // The dilute annular run decorrelates within a few samples
+                // (reliable error); the cluster's mean does not in 1000 cpp.
+                out.golden.push(figures::golden_mean(run));
+            }
         }
         if let [dilute, dense] = &runs[..] {
             out.checks.push(Check::compare(
