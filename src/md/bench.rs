@@ -6,7 +6,12 @@
 //! (thermal inner, elastic outer); the periodic box at ν = 0.45 with
 //! N = 500, 5 000 and 50 000. Each case is initialised, warmed up for
 //! `warmup_cpp` collisions per particle (not timed), then timed over
-//! `timed_cpp`. Wall-clock numbers are reported, never used in results.
+//! `timed_cpp`, twice in a row (the machine may be shared: both
+//! repetitions are reported, the faster one is the row's rate). Time is
+//! the CPU time of the running thread (`/proc/thread-self/schedstat`, ns;
+//! wall clock only where that file is unreadable, flagged in the row), so
+//! other processes on the machine do not inflate it. Timings are reported,
+//! never used in results.
 use crate::md::MdError;
 use crate::md::config::{self, Domain, MdConfig, WallKind};
 use crate::md::engine::{Engine, SampleSchedule, Stop};
@@ -23,10 +28,19 @@ pub struct BenchRow {
     pub nu: f64,
     /// Timed disk–disk collisions.
     pub collisions: u64,
-    /// Timed wall-clock seconds.
+    /// Timed seconds of the faster repetition (thread CPU time).
     pub seconds: f64,
-    /// Collisions per second.
+    /// Collisions per second of the faster repetition.
     pub collisions_per_second: f64,
+    /// Collisions per second of each repetition, in run order.
+    pub collisions_per_second_runs: Vec<f64>,
+    /// True if `seconds` is thread CPU time (false: wall clock fallback).
+    pub cpu_time: bool,
+    /// Calendar events per disk–disk collision over both repetitions:
+    /// (collisions + wall hits + cell crossings + stale entries) / collisions.
+    pub events_per_collision: f64,
+    /// Stale calendar entries per collision (part of the above).
+    pub stale_per_collision: f64,
     /// Nanoseconds per collision.
     pub ns_per_collision: f64,
     /// Engine bytes per disk (excluding the cell grid).
@@ -69,8 +83,28 @@ pub fn cases() -> Result<Vec<(String, MdConfig)>, MdError> {
     ])
 }
 
+/// CPU time of the calling thread in seconds, from the first field of
+/// `/proc/thread-self/schedstat` (ns on the CPU); `None` if unavailable.
+fn thread_cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 * 1e-9)
+}
+
+/// Seconds of `f` on this thread (CPU time; wall clock as fallback) and
+/// whether it was CPU time.
+fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, bool) {
+    let wall = std::time::Instant::now();
+    let c0 = thread_cpu_seconds();
+    let out = f();
+    match (c0, thread_cpu_seconds()) {
+        (Some(a), Some(b)) => (out, b - a, true),
+        _ => (out, wall.elapsed().as_secs_f64(), false),
+    }
+}
+
 /// Run every case: warm-up `warmup_cpp`, then `timed_cpp` collisions per
-/// particle timed.
+/// particle timed, twice.
 ///
 /// # Errors
 /// [`MdError::Invalid`] if `timed_cpp` is not > 0 or `warmup_cpp` < 0.
@@ -81,36 +115,92 @@ pub fn run_bench(warmup_cpp: f64, timed_cpp: f64) -> Result<Vec<BenchRow>, MdErr
     for (name, mut cfg) in cases()? {
         cfg.progress = false;
         let mut e = Engine::new(&cfg)?;
-        e.run(
+        let warm = e.run(
             Stop::CollisionsPerParticle(warmup_cpp),
             SampleSchedule::none(),
             &mut [],
         )?;
-        let tc0 = e
-            .run(
-                Stop::CollisionsPerParticle(warmup_cpp),
-                SampleSchedule::none(),
-                &mut [],
-            )?
-            .tc_elastic_collisions;
-        let s = e.run(
-            Stop::CollisionsPerParticle(warmup_cpp + timed_cpp),
-            SampleSchedule::none(),
-            &mut [],
-        )?;
+        let (c0, ev0, st0, tc0) = (
+            warm.collisions,
+            warm.events,
+            e.stale_events,
+            warm.tc_elastic_collisions,
+        );
+        let mut runs = Vec::new();
+        let mut cpu_time = true;
+        let mut last = warm;
+        for rep in 1..=2 {
+            let target = warmup_cpp + rep as f64 * timed_cpp;
+            let (s, secs, cpu) = timed(|| {
+                e.run(
+                    Stop::CollisionsPerParticle(target),
+                    SampleSchedule::none(),
+                    &mut [],
+                )
+            });
+            let s = s?;
+            cpu_time &= cpu;
+            runs.push((s.collisions_this_run, secs));
+            last = s;
+        }
+        let (best_c, best_s) = runs
+            .iter()
+            .copied()
+            .max_by(|a, b| (a.0 as f64 / a.1).total_cmp(&(b.0 as f64 / b.1)))
+            .unwrap_or((0, 0.0));
+        let dc = (last.collisions - c0).max(1) as f64;
         let (bpd, grid) = e.memory_bytes();
         rows.push(BenchRow {
             case: name,
             n: cfg.n,
             nu: cfg.nu(),
-            collisions: s.collisions_this_run,
-            seconds: s.seconds,
-            collisions_per_second: s.collisions_per_second,
-            ns_per_collision: 1e9 * s.seconds / s.collisions_this_run.max(1) as f64,
+            collisions: best_c,
+            seconds: best_s,
+            collisions_per_second: best_c as f64 / best_s,
+            collisions_per_second_runs: runs.iter().map(|r| r.0 as f64 / r.1).collect(),
+            cpu_time,
+            events_per_collision: ((last.events - ev0) + (e.stale_events - st0)) as f64 / dc,
+            stale_per_collision: (e.stale_events - st0) as f64 / dc,
+            ns_per_collision: 1e9 * best_s / best_c.max(1) as f64,
             bytes_per_disk: bpd,
             grid_bytes: grid,
-            tc_elastic_collisions: s.tc_elastic_collisions - tc0,
+            tc_elastic_collisions: last.tc_elastic_collisions - tc0,
         });
     }
     Ok(rows)
+}
+
+/// The rows as a fixed-width table: both repetitions, events and stale
+/// entries per collision, memory.
+pub fn table(rows: &[BenchRow]) -> String {
+    let mut out = format!(
+        "{:<46} {:>6} {:>5} {:>10} {:>10} {:>8} {:>7} {:>7} {:>7} {:>9}\n",
+        "case",
+        "N",
+        "nu",
+        "coll/s #1",
+        "coll/s #2",
+        "ns/coll",
+        "ev/coll",
+        "stale",
+        "B/disk",
+        "grid B"
+    );
+    for r in rows {
+        let rate = |k: usize| r.collisions_per_second_runs.get(k).copied().unwrap_or(0.0);
+        out += &format!(
+            "{:<46} {:>6} {:>5.3} {:>10.3e} {:>10.3e} {:>8.1} {:>7.3} {:>7.3} {:>7.1} {:>9}\n",
+            r.case,
+            r.n,
+            r.nu,
+            rate(0),
+            rate(1),
+            r.ns_per_collision,
+            r.events_per_collision,
+            r.stale_per_collision,
+            r.bytes_per_disk,
+            r.grid_bytes
+        );
+    }
+    out
 }

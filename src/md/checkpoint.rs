@@ -12,7 +12,7 @@ use crate::md::MdError;
 use crate::md::config::MdConfig;
 use crate::md::engine::{Engine, SampleSchedule};
 use crate::md::sample::Accumulators;
-use crate::md::state::{Geom, State};
+use crate::md::state::{Disk, Geom, State};
 use crate::rng::StreamState;
 use serde::{Deserialize, Serialize};
 
@@ -147,13 +147,13 @@ impl Checkpoint {
         let a = &st.acc;
         let state = CheckpointState {
             n: st.n,
-            x: bits(&st.x),
-            y: bits(&st.y),
-            vx: bits(&st.vx),
-            vy: bits(&st.vy),
-            t: bits(&st.t),
-            count: st.count.clone(),
-            t_last: bits(&st.t_last),
+            x: st.d.iter().map(|d| d.x.to_bits()).collect(),
+            y: st.d.iter().map(|d| d.y.to_bits()).collect(),
+            vx: st.d.iter().map(|d| d.vx.to_bits()).collect(),
+            vy: st.d.iter().map(|d| d.vy.to_bits()).collect(),
+            t: st.d.iter().map(|d| d.t.to_bits()).collect(),
+            count: st.d.iter().map(|d| d.count).collect(),
+            t_last: st.d.iter().map(|d| d.t_last.to_bits()).collect(),
             cx: e.cx.clone(),
             cy: e.cy.clone(),
             ev_t: bits(&e.ev_t),
@@ -252,13 +252,17 @@ impl Checkpoint {
             return bad("per-disk arrays of the wrong length");
         }
         let mut st = State::new(cfg, &vec![[0.0; 2]; n], &vec![[0.0; 2]; n]);
-        st.x = unbits(&s.x);
-        st.y = unbits(&s.y);
-        st.vx = unbits(&s.vx);
-        st.vy = unbits(&s.vy);
-        st.t = unbits(&s.t);
-        st.count = s.count;
-        st.t_last = unbits(&s.t_last);
+        for (i, d) in st.d.iter_mut().enumerate() {
+            *d = Disk {
+                x: f64::from_bits(s.x[i]),
+                y: f64::from_bits(s.y[i]),
+                vx: f64::from_bits(s.vx[i]),
+                vy: f64::from_bits(s.vy[i]),
+                t: f64::from_bits(s.t[i]),
+                t_last: f64::from_bits(s.t_last[i]),
+                count: s.count[i],
+            };
+        }
         st.time = f64::from_bits(s.time);
         st.collisions = s.collisions;
         st.wall_hits = s.wall_hits;
@@ -267,12 +271,8 @@ impl Checkpoint {
         st.graze_fixes = s.graze_fixes;
         st.hash = s.hash;
         let finite =
-            st.x.iter()
-                .chain(&st.y)
-                .chain(&st.vx)
-                .chain(&st.vy)
-                .chain(&st.t)
-                .all(|v| v.is_finite());
+            st.d.iter()
+                .all(|d| [d.x, d.y, d.vx, d.vy, d.t].iter().all(|v| v.is_finite()));
         if !finite || !st.time.is_finite() {
             return bad("non-finite disk state");
         }
@@ -333,7 +333,9 @@ impl Checkpoint {
             k_time: b.k_time,
             samples: b.samples,
         });
-        e.relink_and_key();
+        if let Err(w) = e.relink_and_key() {
+            return bad(w);
+        }
         Ok(e)
     }
 }

@@ -34,16 +34,59 @@ use crate::md::state::{
 use crate::md::{MdError, geometry};
 use serde::{Deserialize, Serialize};
 
-const NONE: u32 = u32::MAX;
+/// Calendar key of a disk's earliest event: one `u128` whose integer order
+/// is the total event order (time, kind, lower id, higher id, owner).
+///
+/// ```text
+/// bits 127..64  t.to_bits()     (t ≥ 0 or +∞: IEEE order = integer order)
+/// bits 63..62   kind            (pair < inner < outer < crossing)
+/// bits 61..32   lower id a      (or the disk of a wall hit / crossing)
+/// bits 31..2    higher id b     (or the crossing direction, 0 for walls)
+/// bit  0        owner           (1: the leaf is disk b of pair (a, b))
+/// ```
+/// The owner bit replaces the leaf index of the old 24-byte node: two
+/// leaves can only hold equal (t, kind, a, b) for the two disks of one pair,
+/// and the lower id a wins in both encodings. "No event" is
+/// (+∞, u64::MAX); empty padding leaves are `u128::MAX`.
+#[inline(always)]
+fn calendar_key(t: f64, tie_word: u64, owner: usize) -> u128 {
+    let low = if tie_word == u64::MAX {
+        u64::MAX
+    } else {
+        let kind = state::tie_kind(tie_word);
+        let (a, b) = state::tie_ids(tie_word);
+        (kind << 62)
+            | ((a as u64) << 32)
+            | ((b as u64) << 2)
+            | u64::from(kind == KIND_PAIR && owner == b)
+    };
+    ((t.to_bits() as u128) << 64) | low as u128
+}
 
-/// A calendar node: the earliest event below it (time, tie word, disk).
-/// Keys are stored in the nodes themselves so that an update reads two
-/// adjacent siblings per level, not two random per-disk entries.
-#[derive(Debug, Clone, Copy)]
-struct Node {
-    t: f64,
-    k: u64,
-    i: u32,
+/// Inverse of [`calendar_key`]: (time, kind, a, b, owning disk).
+#[inline(always)]
+fn decode_key(key: u128) -> (f64, u64, usize, usize, usize) {
+    let t = f64::from_bits((key >> 64) as u64);
+    let low = key as u64;
+    let kind = low >> 62;
+    let a = ((low >> 32) & 0x3fff_ffff) as usize;
+    let b = ((low >> 2) & 0x3fff_ffff) as usize;
+    let owner = if low & 1 == 1 { b } else { a };
+    (t, kind, a, b, owner)
+}
+
+/// Upper bound on the number of disk centres in one cell of side `s`:
+/// Oler's inequality for points at mutual distance ≥ 1 in a convex region
+/// K, n ≤ (2/√3) A(K) + P(K)/2 + 1, applied to the cell widened by a
+/// round-off margin (centres may sit 1e-9 outside their tracked cell and
+/// touching disks 1e-9 closer than 1).
+///
+/// # References
+/// N. Oler, "An inequality in the geometry of numbers", Acta Math. 105,
+/// 19 (1961).
+fn cell_capacity(s: f64) -> usize {
+    let w = (s + 1e-6) / (1.0 - 1e-6);
+    ((2.0 / 3f64.sqrt()) * w * w + 2.0 * w + 1.0).floor() as usize
 }
 
 /// When a run stops. Counts are cumulative over the engine's life (a
@@ -136,9 +179,12 @@ pub struct Engine {
     s: f64,
     origin: f64,
     periodic: bool,
-    head: Vec<u32>,
-    next: Vec<u32>,
-    prev: Vec<u32>,
+    /// Slots per cell record: `[count, member₀, …, member_{cap−1}]`.
+    stride: usize,
+    /// Cell records, `stride` u32 each (one cache line for s < 2).
+    cells: Vec<u32>,
+    /// Position of each disk within its cell record.
+    slot: Vec<u8>,
     pub(crate) cx: Vec<i32>,
     pub(crate) cy: Vec<i32>,
     // per-disk events
@@ -147,11 +193,14 @@ pub struct Engine {
     pub(crate) ev_pc: Vec<u32>,
     pub(crate) cr_t: Vec<f64>,
     pub(crate) cr_tie: Vec<u64>,
-    // calendar: tree over keys, leaf_base power of two; key arrays have a sentinel at n
+    // calendar: tournament tree of calendar keys, leaves at leaf_base + i
     leaf_base: usize,
-    nodes: Vec<Node>,
+    nodes: Vec<u128>,
     pub(crate) sched: Option<SampleState>,
     pub(crate) ke0: f64,
+    /// Stale calendar entries discarded (diagnostic for the benchmark; not
+    /// checkpointed, never part of a result).
+    pub(crate) stale_events: u64,
     pos_buf: Vec<[f64; 2]>,
     vel_buf: Vec<[f64; 2]>,
 }
@@ -177,10 +226,11 @@ impl Engine {
         let st = State::new(cfg, pos, vel);
         let mut e = Self::skeleton(cfg.clone(), st);
         for i in 0..e.st.n {
-            let (cx, cy) = e.cell_of(e.st.x[i], e.st.y[i]);
+            let (cx, cy) = e.cell_of(e.st.d[i].x, e.st.d[i].y);
             e.cx[i] = cx;
             e.cy[i] = cy;
-            e.link(i);
+            e.link(i)
+                .expect("non-overlapping disks fit their cells (Oler bound)");
         }
         for i in 0..e.st.n {
             e.predict_full(i);
@@ -204,6 +254,7 @@ impl Engine {
             }
         };
         let leaf_base = n.next_power_of_two().max(1);
+        let stride = cell_capacity(s) + 1;
         Engine {
             cfg,
             st,
@@ -211,9 +262,9 @@ impl Engine {
             s,
             origin,
             periodic,
-            head: vec![NONE; (m as usize) * (m as usize)],
-            next: vec![NONE; n],
-            prev: vec![NONE; n],
+            stride,
+            cells: vec![0; (m as usize) * (m as usize) * stride],
+            slot: vec![0; n],
             cx: vec![0; n],
             cy: vec![0; n],
             ev_t: vec![f64::INFINITY; n],
@@ -222,16 +273,10 @@ impl Engine {
             cr_t: vec![f64::INFINITY; n],
             cr_tie: vec![u64::MAX; n],
             leaf_base,
-            nodes: vec![
-                Node {
-                    t: f64::INFINITY,
-                    k: u64::MAX,
-                    i: n as u32
-                };
-                2 * leaf_base
-            ],
+            nodes: vec![u128::MAX; 2 * leaf_base],
             sched: None,
             ke0: 0.0,
+            stale_events: 0,
             pos_buf: vec![[0.0; 2]; n],
             vel_buf: vec![[0.0; 2]; n],
         }
@@ -307,7 +352,7 @@ impl Engine {
         let tau = self.st.time;
         for i in 0..self.st.n {
             self.pos_buf[i] = self.st.position_at(i, tau);
-            self.vel_buf[i] = [self.st.vx[i], self.st.vy[i]];
+            self.vel_buf[i] = [self.st.d[i].vx, self.st.d[i].vy];
         }
     }
 
@@ -341,41 +386,56 @@ impl Engine {
         }
     }
 
-    fn link(&mut self, i: usize) {
-        let c = self
-            .cell_index(self.cx[i], self.cy[i])
-            .expect("disk inside the grid");
-        let h = self.head[c];
-        self.next[i] = h;
-        self.prev[i] = NONE;
-        if h != NONE {
-            self.prev[h as usize] = i as u32;
-        }
-        self.head[c] = i as u32;
+    /// Members of cell `c`.
+    #[inline(always)]
+    fn members(&self, c: usize) -> &[u32] {
+        let base = c * self.stride;
+        let count = self.cells[base] as usize;
+        &self.cells[base + 1..base + 1 + count]
     }
 
+    /// Add disk i to the record of its cell (cx, cy). Fails only if the
+    /// cell is full, which [`cell_capacity`] rules out for disks that do
+    /// not overlap (a corrupt checkpoint can violate it).
+    #[inline]
+    fn link(&mut self, i: usize) -> Result<(), &'static str> {
+        let c = self
+            .cell_index(self.cx[i], self.cy[i])
+            .ok_or("disk outside the cell grid")?;
+        let base = c * self.stride;
+        let count = self.cells[base] as usize;
+        if count + 1 >= self.stride {
+            return Err("more disks in one cell than can fit without overlap");
+        }
+        self.cells[base + 1 + count] = i as u32;
+        self.cells[base] = (count + 1) as u32;
+        self.slot[i] = count as u8;
+        Ok(())
+    }
+
+    /// Remove disk i from its cell record (the last member takes its slot).
+    #[inline]
     fn unlink(&mut self, i: usize) {
         let c = self
             .cell_index(self.cx[i], self.cy[i])
             .expect("disk inside the grid");
-        let (p, q) = (self.prev[i], self.next[i]);
-        if p != NONE {
-            self.next[p as usize] = q;
-        } else {
-            self.head[c] = q;
-        }
-        if q != NONE {
-            self.prev[q as usize] = p;
-        }
+        let base = c * self.stride;
+        let last = self.cells[base] as usize - 1;
+        let moved = self.cells[base + 1 + last];
+        let k = self.slot[i] as usize;
+        self.cells[base + 1 + k] = moved;
+        self.slot[moved as usize] = k as u8;
+        self.cells[base] = last as u32;
     }
 
     // ---------------------------------------------------------- prediction
 
-    /// Scan one cell for a better partner of disk i than (bt, bk).
+    /// Scan one cell for a better partner of disk i than (bt, bk). The
+    /// result is the minimum in the total order (t, tie word), so it does
+    /// not depend on the order of the cell's members.
     #[inline]
     fn scan_cell(&self, i: usize, cell: usize, bt: &mut f64, bk: &mut u64, bpc: &mut u32) {
-        let mut k = self.head[cell];
-        while k != NONE {
+        for &k in self.members(cell) {
             let j = k as usize;
             if j != i {
                 let t = self.st.pair_time(i, j);
@@ -388,11 +448,10 @@ impl Engine {
                     if before(t, kk, *bt, *bk) {
                         *bt = t;
                         *bk = kk;
-                        *bpc = self.st.count[j];
+                        *bpc = self.st.d[j].count;
                     }
                 }
             }
-            k = self.next[j];
         }
     }
 
@@ -401,8 +460,8 @@ impl Engine {
         let (cx, cy) = (self.cx[i], self.cy[i]);
         let lox = self.origin + cx as f64 * self.s;
         let loy = self.origin + cy as f64 * self.s;
-        let (tx, upx) = geometry::cell_exit(self.st.x[i], self.st.vx[i], lox, lox + self.s);
-        let (ty, upy) = geometry::cell_exit(self.st.y[i], self.st.vy[i], loy, loy + self.s);
+        let (tx, upx) = geometry::cell_exit(self.st.d[i].x, self.st.d[i].vx, lox, lox + self.s);
+        let (ty, upy) = geometry::cell_exit(self.st.d[i].y, self.st.d[i].vy, loy, loy + self.s);
         let (dt, dir) = if tx <= ty {
             (tx, if upx { 0 } else { 1 })
         } else {
@@ -418,7 +477,7 @@ impl Engine {
             self.cr_t[i] = f64::INFINITY;
             self.cr_tie[i] = u64::MAX;
         } else {
-            self.cr_t[i] = self.st.t[i] + dt;
+            self.cr_t[i] = self.st.d[i].t + dt;
             self.cr_tie[i] = tie(KIND_CROSS, i, dir);
         }
     }
@@ -457,17 +516,23 @@ impl Engine {
         }
         let (a, b) = state::tie_ids(k);
         let j = if a == i { b } else { a };
-        self.st.count[j] != self.ev_pc[i]
+        self.st.d[j].count != self.ev_pc[i]
+    }
+
+    /// Calendar key of disk i: the earlier of its crossing and its
+    /// disk/wall event.
+    #[inline]
+    fn leaf_key(&self, i: usize) -> u128 {
+        if before(self.cr_t[i], self.cr_tie[i], self.ev_t[i], self.ev_tie[i]) {
+            calendar_key(self.cr_t[i], self.cr_tie[i], i)
+        } else {
+            calendar_key(self.ev_t[i], self.ev_tie[i], i)
+        }
     }
 
     #[inline]
     fn set_key(&mut self, i: usize) {
-        let (t, k) = if before(self.cr_t[i], self.cr_tie[i], self.ev_t[i], self.ev_tie[i]) {
-            (self.cr_t[i], self.cr_tie[i])
-        } else {
-            (self.ev_t[i], self.ev_tie[i])
-        };
-        self.nodes[self.leaf_base + i] = Node { t, k, i: i as u32 };
+        self.nodes[self.leaf_base + i] = self.leaf_key(i);
         self.update_tree(i);
     }
 
@@ -475,24 +540,19 @@ impl Engine {
 
     pub(crate) fn build_tree(&mut self) {
         for p in (1..self.leaf_base).rev() {
-            self.nodes[p] = Self::winner(&self.nodes[2 * p], &self.nodes[2 * p + 1]);
+            self.nodes[p] = self.nodes[2 * p].min(self.nodes[2 * p + 1]);
         }
     }
 
-    #[inline]
-    fn winner(l: &Node, r: &Node) -> Node {
-        if before(r.t, r.k, l.t, l.k) { *r } else { *l }
-    }
-
+    /// Replay the matches above leaf i. Branch-light: a node is the `min`
+    /// of its two children (one u128 compare, a conditional move); the
+    /// walk stops once a node is unchanged (its ancestors then are too).
     #[inline]
     fn update_tree(&mut self, i: usize) {
-        // Early exit: once a node's content is unchanged, so is every
-        // ancestor (a node depends only on its two children).
         let mut p = (self.leaf_base + i) >> 1;
         while p >= 1 {
-            let w = Self::winner(&self.nodes[2 * p], &self.nodes[2 * p + 1]);
-            let old = &self.nodes[p];
-            if old.i == w.i && old.k == w.k && old.t.to_bits() == w.t.to_bits() {
+            let w = self.nodes[2 * p].min(self.nodes[2 * p + 1]);
+            if self.nodes[p] == w {
                 break;
             }
             self.nodes[p] = w;
@@ -502,20 +562,21 @@ impl Engine {
 
     // ------------------------------------------------------------ processing
 
-    /// Rebuild cell lists and keys from the stored per-disk events (restart).
-    pub(crate) fn relink_and_key(&mut self) {
+    /// Rebuild cell records and keys from the stored per-disk events
+    /// (restart).
+    ///
+    /// # Errors
+    /// A message if a disk lies outside the grid or a cell is overfull
+    /// (only possible for a corrupt checkpoint).
+    pub(crate) fn relink_and_key(&mut self) -> Result<(), &'static str> {
         for i in 0..self.st.n {
-            self.link(i);
+            self.link(i)?;
         }
         for i in 0..self.st.n {
-            let (t, k) = if before(self.cr_t[i], self.cr_tie[i], self.ev_t[i], self.ev_tie[i]) {
-                (self.cr_t[i], self.cr_tie[i])
-            } else {
-                (self.ev_t[i], self.ev_tie[i])
-            };
-            self.nodes[self.leaf_base + i] = Node { t, k, i: i as u32 };
+            self.nodes[self.leaf_base + i] = self.leaf_key(i);
         }
         self.build_tree();
+        Ok(())
     }
 
     fn process_cross(&mut self, i: usize, dir: usize, now: f64) {
@@ -533,21 +594,22 @@ impl Engine {
             if let Geom::Box { side } = self.st.geom {
                 if self.cx[i] >= self.m {
                     self.cx[i] -= self.m;
-                    self.st.x[i] -= side;
+                    self.st.d[i].x -= side;
                 } else if self.cx[i] < 0 {
                     self.cx[i] += self.m;
-                    self.st.x[i] += side;
+                    self.st.d[i].x += side;
                 }
                 if self.cy[i] >= self.m {
                     self.cy[i] -= self.m;
-                    self.st.y[i] -= side;
+                    self.st.d[i].y -= side;
                 } else if self.cy[i] < 0 {
                     self.cy[i] += self.m;
-                    self.st.y[i] += side;
+                    self.st.d[i].y += side;
                 }
             }
         }
-        self.link(i);
+        self.link(i)
+            .expect("non-overlapping disks fit their cells (Oler bound)");
         if self.is_stale(i) {
             self.predict_full(i);
             return;
@@ -573,23 +635,19 @@ impl Engine {
     /// event is later than `t_limit` or there is none.
     #[inline]
     fn step(&mut self, t_limit: f64) -> Option<(u64, usize, usize)> {
-        let top = self.nodes[1];
-        let w = top.i as usize;
-        let te = top.t;
-        if !(te <= t_limit) || w >= self.st.n {
+        let (te, kind, a, b, w) = decode_key(self.nodes[1]);
+        if !(te <= t_limit) || te == f64::INFINITY {
             return None;
         }
-        let k = top.k;
-        let kind = state::tie_kind(k);
         let now = te.max(self.st.time);
         self.st.time = now;
         match kind {
             KIND_PAIR => {
                 if self.is_stale(w) {
+                    self.stale_events += 1;
                     self.predict_full(w);
                     return Some((u64::MAX, w, w));
                 }
-                let (a, b) = state::tie_ids(k);
                 self.st.collide_pair(a, b, now);
                 self.predict_full(a);
                 self.predict_full(b);
@@ -603,8 +661,7 @@ impl Engine {
                 Some((kind, w, w))
             }
             _ => {
-                let (_, dir) = state::tie_ids(k);
-                self.process_cross(w, dir, now);
+                self.process_cross(w, b, now);
                 self.st.events += 1;
                 Some((kind, w, w))
             }
@@ -613,7 +670,7 @@ impl Engine {
 
     /// Time of the next calendar entry (∞ if none).
     pub fn next_event_time(&self) -> f64 {
-        self.nodes[1].t
+        decode_key(self.nodes[1]).0
     }
 
     // ------------------------------------------------------------ sampling
@@ -823,8 +880,7 @@ impl Engine {
         for dy in -1..=1 {
             for dx in -1..=1 {
                 if let Some(c) = self.cell_index(cx + dx, cy + dy) {
-                    let mut k = self.head[c];
-                    while k != NONE {
+                    for &k in self.members(c) {
                         let j = k as usize;
                         if j != i {
                             let d = self.st.distance_at(i, j, now);
@@ -832,7 +888,6 @@ impl Engine {
                                 return Err(self.overlap_error(i, j, d));
                             }
                         }
-                        k = self.next[j];
                     }
                 }
             }
@@ -902,15 +957,16 @@ impl Engine {
     /// Bytes held per disk by the engine (state, events, calendar, cell
     /// links, sample buffers), and bytes of the cell grid.
     pub fn memory_bytes(&self) -> (f64, usize) {
-        let per_disk = 8 * (5 + 1 + 2) // x y vx vy t, t_last, ev_t cr_t
-            + 4 * 2 // count, ev_pc
+        let per_disk = std::mem::size_of::<state::Disk>() // x y vx vy t t_last count
+            + 8 * 2 // ev_t cr_t
+            + 4 // ev_pc
             + 8 * 2 // ev_tie, cr_tie
-            + 4 * 4 // next prev cx cy
+            + 4 * 2 + 1 // cx cy, slot
             + 16 * 2; // view buffers
-        let tree = 2 * self.leaf_base * std::mem::size_of::<Node>();
+        let tree = 2 * self.leaf_base * std::mem::size_of::<u128>();
         (
             (per_disk * self.st.n + tree) as f64 / self.st.n as f64,
-            self.head.len() * 4,
+            self.cells.len() * 4,
         )
     }
 }

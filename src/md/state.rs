@@ -94,20 +94,34 @@ impl Geom {
     }
 }
 
-/// All dynamical state (struct of arrays).
+/// One disk's dynamical record: everything the pair-time kernel and the
+/// collision rule read, in one 64-byte cache line (array of structs, so a
+/// neighbour costs one line, not six).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+pub(crate) struct Disk {
+    /// Position at the disk's own last-update time `t`.
+    pub x: f64,
+    /// Position at the disk's own last-update time `t`.
+    pub y: f64,
+    /// Velocity.
+    pub vx: f64,
+    /// Velocity.
+    pub vy: f64,
+    /// Own last-update time of the disk.
+    pub t: f64,
+    /// Time of the disk's last collision (TC model); −∞ if none.
+    pub t_last: f64,
+    /// Event counter (bumped at every velocity change).
+    pub count: u32,
+}
+
+/// All dynamical state.
 #[derive(Debug, Clone)]
 pub(crate) struct State {
     pub n: usize,
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
-    pub vx: Vec<f64>,
-    pub vy: Vec<f64>,
-    /// Own last-update time of each disk.
-    pub t: Vec<f64>,
-    /// Event counter of each disk (bumped at every velocity change).
-    pub count: Vec<u32>,
-    /// Time of each disk's last collision (TC model); −∞ if none.
-    pub t_last: Vec<f64>,
+    /// Per-disk dynamical record, one cache line each.
+    pub d: Vec<Disk>,
     pub time: f64,
     pub collisions: u64,
     pub wall_hits: u64,
@@ -166,13 +180,19 @@ impl State {
         let nb = cfg.virial_grid.as_ref().map_or(0, |g| g.bins);
         Self {
             n,
-            x: pos.iter().map(|p| p[0]).collect(),
-            y: pos.iter().map(|p| p[1]).collect(),
-            vx: vel.iter().map(|v| v[0]).collect(),
-            vy: vel.iter().map(|v| v[1]).collect(),
-            t: vec![0.0; n],
-            count: vec![0; n],
-            t_last: vec![f64::NEG_INFINITY; n],
+            d: pos
+                .iter()
+                .zip(vel)
+                .map(|(p, v)| Disk {
+                    x: p[0],
+                    y: p[1],
+                    vx: v[0],
+                    vy: v[1],
+                    t: 0.0,
+                    t_last: f64::NEG_INFINITY,
+                    count: 0,
+                })
+                .collect(),
             time: 0.0,
             collisions: 0,
             wall_hits: 0,
@@ -218,11 +238,16 @@ impl State {
     #[inline(always)]
     pub(crate) fn pair_time(&self, i: usize, j: usize) -> f64 {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
-        let tr = self.t[a].max(self.t[b]);
-        let (da, db) = (tr - self.t[a], tr - self.t[b]);
-        let dx = self.wrap_d((self.x[a] + self.vx[a] * da) - (self.x[b] + self.vx[b] * db));
-        let dy = self.wrap_d((self.y[a] + self.vy[a] * da) - (self.y[b] + self.vy[b] * db));
-        tr + geometry::disk_disk(dx, dy, self.vx[a] - self.vx[b], self.vy[a] - self.vy[b])
+        let tr = self.d[a].t.max(self.d[b].t);
+        let (da, db) = (tr - self.d[a].t, tr - self.d[b].t);
+        let dx = self.wrap_d((self.d[a].x + self.d[a].vx * da) - (self.d[b].x + self.d[b].vx * db));
+        let dy = self.wrap_d((self.d[a].y + self.d[a].vy * da) - (self.d[b].y + self.d[b].vy * db));
+        tr + geometry::disk_disk(
+            dx,
+            dy,
+            self.d[a].vx - self.d[b].vx,
+            self.d[a].vy - self.d[b].vy,
+        )
     }
 
     /// Next wall event of disk i: (absolute time, tie word). ∞ in the box.
@@ -230,9 +255,9 @@ impl State {
     pub(crate) fn wall_event(&self, i: usize) -> (f64, u64) {
         match self.geom {
             Geom::Annulus { rc_in, rc_out, .. } => {
-                let (x, y, vx, vy) = (self.x[i], self.y[i], self.vx[i], self.vy[i]);
-                let ti = self.t[i] + geometry::circle_from_outside(x, y, vx, vy, rc_in);
-                let to = self.t[i] + geometry::circle_from_inside(x, y, vx, vy, rc_out);
+                let (x, y, vx, vy) = (self.d[i].x, self.d[i].y, self.d[i].vx, self.d[i].vy);
+                let ti = self.d[i].t + geometry::circle_from_outside(x, y, vx, vy, rc_in);
+                let to = self.d[i].t + geometry::circle_from_inside(x, y, vx, vy, rc_out);
                 if ti <= to {
                     (ti, tie(KIND_INNER, i, 0))
                 } else {
@@ -246,10 +271,10 @@ impl State {
     /// Move disk i to time `now`.
     #[inline]
     pub(crate) fn advance(&mut self, i: usize, now: f64) {
-        let dt = now - self.t[i];
-        self.x[i] += self.vx[i] * dt;
-        self.y[i] += self.vy[i] * dt;
-        self.t[i] = now;
+        let dt = now - self.d[i].t;
+        self.d[i].x += self.d[i].vx * dt;
+        self.d[i].y += self.d[i].vy * dt;
+        self.d[i].t = now;
     }
 
     #[inline]
@@ -262,28 +287,28 @@ impl State {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
         self.advance(a, now);
         self.advance(b, now);
-        let dx = self.wrap_d(self.x[a] - self.x[b]);
-        let dy = self.wrap_d(self.y[a] - self.y[b]);
+        let dx = self.wrap_d(self.d[a].x - self.d[b].x);
+        let dy = self.wrap_d(self.d[a].y - self.d[b].y);
         let tc_fires =
-            self.tc > 0.0 && (now - self.t_last[a] < self.tc || now - self.t_last[b] < self.tc);
+            self.tc > 0.0 && (now - self.d[a].t_last < self.tc || now - self.d[b].t_last < self.tc);
         let mu = if tc_fires { 1.0 } else { self.mu_pair };
         let o = collide::pair(
             [dx, dy],
-            [self.vx[a] - self.vx[b], self.vy[a] - self.vy[b]],
+            [self.d[a].vx - self.d[b].vx, self.d[a].vy - self.d[b].vy],
             mu,
         );
         if tc_fires && self.mu_pair < 1.0 {
             self.tc_elastic += 1;
         }
-        self.vx[a] += o.dv[0];
-        self.vy[a] += o.dv[1];
-        self.vx[b] -= o.dv[0];
-        self.vy[b] -= o.dv[1];
+        self.d[a].vx += o.dv[0];
+        self.d[a].vy += o.dv[1];
+        self.d[b].vx -= o.dv[0];
+        self.d[b].vy -= o.dv[1];
         self.acc.energy_dissipated += o.energy_lost;
         self.acc.virial += o.virial;
         if let Some(g) = &self.virial_grid {
-            let cx = self.x[b] + 0.5 * dx;
-            let cy = self.y[b] + 0.5 * dy;
+            let cx = self.d[b].x + 0.5 * dx;
+            let cy = self.d[b].y + 0.5 * dy;
             if let Some(k) = g.bin_of((cx * cx + cy * cy).sqrt()) {
                 self.acc.virial_by_bin[k] += o.virial;
             }
@@ -293,21 +318,21 @@ impl State {
         // ~1e-15 |v|) could schedule the same contact again at once, for
         // ever. Add the smallest equal-and-opposite normal push that makes
         // b' = GRAZE_REL |v'| |r| (momentum kept; energy change ~1e-24 |v|²).
-        let (rvx, rvy) = (self.vx[a] - self.vx[b], self.vy[a] - self.vy[b]);
+        let (rvx, rvy) = (self.d[a].vx - self.d[b].vx, self.d[a].vy - self.d[b].vy);
         let bp = dx * rvx + dy * rvy;
         if bp <= 0.0 {
             let d2 = dx * dx + dy * dy;
             let k = (-bp + GRAZE_REL * (rvx * rvx + rvy * rvy).sqrt() * d2.sqrt()) / d2;
-            self.vx[a] += 0.5 * k * dx;
-            self.vy[a] += 0.5 * k * dy;
-            self.vx[b] -= 0.5 * k * dx;
-            self.vy[b] -= 0.5 * k * dy;
+            self.d[a].vx += 0.5 * k * dx;
+            self.d[a].vy += 0.5 * k * dy;
+            self.d[b].vx -= 0.5 * k * dx;
+            self.d[b].vy -= 0.5 * k * dy;
             self.graze_fixes += 1;
         }
-        self.count[a] = self.count[a].wrapping_add(1);
-        self.count[b] = self.count[b].wrapping_add(1);
-        self.t_last[a] = now;
-        self.t_last[b] = now;
+        self.d[a].count = self.d[a].count.wrapping_add(1);
+        self.d[b].count = self.d[b].count.wrapping_add(1);
+        self.d[a].t_last = now;
+        self.d[b].t_last = now;
         self.collisions += 1;
         self.record(now, tie(KIND_PAIR, a, b));
     }
@@ -318,9 +343,9 @@ impl State {
         let Geom::Annulus { inner, outer, .. } = self.geom else {
             return;
         };
-        let r = (self.x[i] * self.x[i] + self.y[i] * self.y[i]).sqrt();
-        let n = [self.x[i] / r, self.y[i] / r];
-        let v = [self.vx[i], self.vy[i]];
+        let r = (self.d[i].x * self.d[i].x + self.d[i].y * self.d[i].y).sqrt();
+        let n = [self.d[i].x / r, self.d[i].y / r];
+        let v = [self.d[i].vx, self.d[i].vy];
         let vn = v[0] * n[0] + v[1] * n[1];
         let (wall, inner_side) = if kind == KIND_INNER {
             (inner, true)
@@ -355,10 +380,10 @@ impl State {
         } else {
             self.acc.wall_impulse_outer += dpn;
         }
-        self.vx[i] = v2[0];
-        self.vy[i] = v2[1];
-        self.count[i] = self.count[i].wrapping_add(1);
-        self.t_last[i] = now;
+        self.d[i].vx = v2[0];
+        self.d[i].vy = v2[1];
+        self.d[i].count = self.d[i].count.wrapping_add(1);
+        self.d[i].t_last = now;
         self.wall_hits += 1;
         self.record(now, tie(kind, i, 0));
     }
@@ -375,7 +400,7 @@ impl State {
     /// so energy is unchanged) to make the inward angle at least
     /// GRAZE_WALL = 1e-6 rad. Each intervention is counted (`graze_fixes`).
     fn wall_graze_guard(&mut self, i: usize, v2: [f64; 2], inner_side: bool) -> [f64; 2] {
-        let (x, y) = (self.x[i], self.y[i]);
+        let (x, y) = (self.d[i].x, self.d[i].y);
         let bp = x * v2[0] + y * v2[1];
         let r2 = x * x + y * y;
         let r = r2.sqrt();
@@ -407,18 +432,20 @@ impl State {
     /// Total kinetic energy ½ Σ v².
     pub(crate) fn kinetic_energy(&self) -> f64 {
         0.5 * self
-            .vx
+            .d
             .iter()
-            .zip(&self.vy)
-            .map(|(a, b)| a * a + b * b)
+            .map(|d| d.vx * d.vx + d.vy * d.vy)
             .sum::<f64>()
     }
 
     /// Position of disk i at time τ (box: wrapped into [0, L)).
     #[inline]
     pub(crate) fn position_at(&self, i: usize, tau: f64) -> [f64; 2] {
-        let dt = tau - self.t[i];
-        let (x, y) = (self.x[i] + self.vx[i] * dt, self.y[i] + self.vy[i] * dt);
+        let dt = tau - self.d[i].t;
+        let (x, y) = (
+            self.d[i].x + self.d[i].vx * dt,
+            self.d[i].y + self.d[i].vy * dt,
+        );
         match self.geom {
             Geom::Box { side } => [x.rem_euclid(side) % side, y.rem_euclid(side) % side],
             Geom::Annulus { .. } => [x, y],
@@ -428,9 +455,9 @@ impl State {
     /// Separation of disks i, j at time τ (minimum image in the box).
     #[inline]
     pub(crate) fn distance_at(&self, i: usize, j: usize, tau: f64) -> f64 {
-        let (di, dj) = (tau - self.t[i], tau - self.t[j]);
-        let dx = self.wrap_d((self.x[i] + self.vx[i] * di) - (self.x[j] + self.vx[j] * dj));
-        let dy = self.wrap_d((self.y[i] + self.vy[i] * di) - (self.y[j] + self.vy[j] * dj));
+        let (di, dj) = (tau - self.d[i].t, tau - self.d[j].t);
+        let dx = self.wrap_d((self.d[i].x + self.d[i].vx * di) - (self.d[j].x + self.d[j].vx * dj));
+        let dy = self.wrap_d((self.d[i].y + self.d[i].vy * di) - (self.d[j].y + self.d[j].vy * dj));
         (dx * dx + dy * dy).sqrt()
     }
 }
