@@ -1,7 +1,947 @@
 //! The Ω–f phase diagram (paper Fig. 8): an MD sweep classified by the P_1 maximum, with the hydrostatic marginal, spinodal and binodal lines (issues 5 and 6).
-use crate::harness::Scene;
+//!
+//! Λ = (2π/3)(1 − μ)(R_int/d)² = 81.09 (μ = 0.92, R_int = 22), main setting.
+//!
+//! * **MD.** A coarse sweep over (Ω, N) in the paper's range
+//!   (1.5 ≤ Ω ≤ 6, 527 ≤ N ≤ 7800), run point by point through the sweep
+//!   machinery (`sweep::run::run_point`, one [`SweepSpec`] per Ω) and
+//!   classified by `sweep::merge::classify`: P_1 maximum at zero → annular,
+//!   away from zero → phase separated, seeds disagreeing → uncertain.
+//! * **Hydrostatics** at the same Λ on a finer Ω grid: the k = 1 marginal
+//!   interval (f_min, f_max), the spinodal (f₁, f₂) and the 2-D hydrostatic
+//!   binodal (`hydro2d::branch::binodal_point`: the fold of the
+//!   non-symmetric branch where the bifurcation is subcritical, the marginal
+//!   point where it is supercritical), plus the onsets Ω* where the k = 1
+//!   interval and the spinodal shrink to a point (bisection).
+//!
+//! Checks:
+//! 1. every MD point inside the k = 1 interval is phase separated or
+//!    uncertain, with at least one MD point inside at every unstable MD Ω
+//!    (the paper's claim "the instability region lies within the phase
+//!    separation region");
+//! 2. the hydrostatic binodal contains the k = 1 interval (within the
+//!    measured discretisation error of the 2-D bifurcation point);
+//! 3. the spinodal contains the k = 1 interval;
+//!
+//! and, per Ω, a note with numbers on where the MD phase-separation region
+//! lies relative to the hydrostatic binodal.
+//!
+//! # References
+//! The paper, Sec. II (spinodal, marginal stability), Sec. III (P_1
+//! criterion, Fig. 8); issue 6 (hydrostatic binodal).
+use crate::harness::{
+    Artifact, ArtifactKind, Check, Family, GoldenItem, GoldenRule, Rule, Scene, SceneContext,
+    SceneOutput, Source, Suite, Value, WorkPoint,
+};
+use crate::hydro::HydroError;
+use crate::hydro::annular::{HydroParams, WallSetting};
+use crate::hydro::{spinodal, stability};
+use crate::hydro2d::branch::{BinodalPoint, BranchOptions, binodal_point};
+use crate::sweep::merge::{Class, Classified, classification_csv, classify};
+use crate::sweep::phase::{self, Border, HydroLine, LineKind};
+use crate::sweep::run::{PointFile, PointRecord, run_point};
+use crate::sweep::spec::{Axes, Point, Setting, SweepSpec};
+use rayon::prelude::*;
+use std::fmt::Write as _;
 
-/// The scenes of this file.
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
-    Vec::new()
+    vec![Box::new(Fig8)]
+}
+
+/// Disk–disk restitution (paper Sec. III).
+const MU: f64 = 0.92;
+/// Inner radius in d (paper Sec. III).
+const R_INT: f64 = 22.0;
+/// Warm-up before sampling, collisions per particle.
+const WARMUP_CPP: f64 = 1000.0;
+/// Measured length, collisions per particle.
+const CPP: f64 = 3000.0;
+/// Sampling interval, collisions per particle (150 samples per run).
+const SAMPLE_EVERY_CPP: f64 = 20.0;
+/// P_1 bin width: resolves an annular state (w ≥ 8/N) for N ≥ 400.
+const P1_BIN_WIDTH: f64 = 0.02;
+/// Seeds of every grid point.
+const SEEDS: [u64; 2] = [1, 2];
+/// The MD grid: (Ω, spec-name tag, N). At each unstable Ω the N put one or
+/// more points inside the k = 1 interval, one between it and the
+/// hydrostatic binodal or spinodal where there is room, and points beyond
+/// on both sides.
+const GRID: [(f64, &str, &[usize]); 6] = [
+    (1.5, "1p5", &[527]),
+    (2.0, "2", &[527, 1000]),
+    (3.0, "3", &[700, 1150, 1500, 1800, 2400]),
+    (4.0, "4", &[800, 1200, 2000, 2800, 3200, 4200]),
+    (5.0, "5", &[1100, 1500, 2800, 4500, 5600]),
+    (6.0, "6", &[1300, 1800, 3400, 6300, 7800]),
+];
+/// Ω grid of the hydrostatic lines.
+const HYDRO_OMEGAS: [f64; 10] = [1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0];
+/// Tolerance of the 1-D hydrostatic borders (marginal, spinodal).
+const HYDRO_RTOL: f64 = 1e-9;
+/// Bisection steps for the onsets Ω* (bracket 0.5 → 0.5/2^20 ≈ 5e-7).
+const ONSET_STEPS: usize = 20;
+/// Run-length study: grid points re-run (first seed) with these fractions
+/// of the measured length, same warm-up.
+const STUDY: [(f64, usize); 2] = [(4.0, 1200), (5.0, 1500)];
+/// The fractions of [`CPP`] of the study.
+const STUDY_FRACTIONS: [f64; 2] = [0.25, 0.5];
+
+struct Fig8;
+
+/// Λ of the MD parameters.
+fn lambda() -> f64 {
+    2.0 * std::f64::consts::PI / 3.0 * (1.0 - MU) * R_INT * R_INT
+}
+
+/// The sweep spec of one Ω (what `validate sweep` reads from a TOML with
+/// the same fields).
+fn spec(
+    name: String,
+    omega: f64,
+    ns: &[usize],
+    cpp: f64,
+    seeds: &[u64],
+) -> Result<SweepSpec, crate::InvalidParameter> {
+    let s = SweepSpec {
+        name,
+        setting: Setting::Main,
+        mu: MU,
+        r_int: R_INT,
+        t_wall: 1.0,
+        mu_wall: None,
+        tc: crate::md::config::TC_DEFAULT,
+        warmup_cpp: WARMUP_CPP,
+        cpp,
+        sample_every_cpp: SAMPLE_EVERY_CPP,
+        p1_bin_width: P1_BIN_WIDTH,
+        kmax: 5,
+        bins: 20,
+        observables: vec!["p1".into()],
+        seeds: seeds.to_vec(),
+        n_range: None,
+        axes: Axes {
+            omega: vec![omega],
+            n: Some(ns.to_vec()),
+            f: None,
+        },
+    };
+    s.validate()?;
+    Ok(s)
+}
+
+/// One MD run to do: its spec, the spec digest, the point.
+struct Job {
+    spec: SweepSpec,
+    digest: String,
+    point: Point,
+    /// Fraction of [`CPP`] (1 for the sweep itself).
+    fraction: f64,
+}
+
+/// The sweep points of [`GRID`] followed by the run-length study points.
+fn jobs() -> Result<Vec<Job>, crate::InvalidParameter> {
+    let mut out = Vec::new();
+    let mut push = |s: SweepSpec, fraction: f64| -> Result<(), crate::InvalidParameter> {
+        let digest = s.digest();
+        for point in s.points()? {
+            out.push(Job {
+                spec: s.clone(),
+                digest: digest.clone(),
+                point,
+                fraction,
+            });
+        }
+        Ok(())
+    };
+    for (omega, tag, ns) in GRID {
+        push(
+            spec(format!("fig8_coarse_omega{tag}"), omega, ns, CPP, &SEEDS)?,
+            1.0,
+        )?;
+    }
+    for (omega, n) in STUDY {
+        for frac in STUDY_FRACTIONS {
+            push(
+                spec(
+                    format!("fig8_coarse_study_omega{omega}_n{n}_cpp{}", CPP * frac)
+                        .replace('.', "p"),
+                    omega,
+                    &[n],
+                    CPP * frac,
+                    &SEEDS[..1],
+                )?,
+                frac,
+            )?;
+        }
+    }
+    Ok(out)
+}
+
+/// The hydrostatic results at one Ω.
+struct HydroAt {
+    omega: f64,
+    marginal: Result<Option<(f64, f64)>, String>,
+    spinodal: Result<Option<(f64, f64)>, String>,
+    binodal: Result<BinodalPoint, String>,
+    seconds: f64,
+}
+
+fn hydro_at(omega: f64) -> HydroAt {
+    let t0 = std::time::Instant::now();
+    let (marginal, spinodal, binodal) = match HydroParams::new(omega, lambda(), WallSetting::Main) {
+        Ok(p) => (
+            stability::marginal_interval(&p, 1.0, HYDRO_RTOL).map_err(|e| e.to_string()),
+            spinodal::spinodal(&p, HYDRO_RTOL).map_err(|e| e.to_string()),
+            binodal_point(&p, &BranchOptions::default()).map_err(|e| e.to_string()),
+        ),
+        Err(e) => (Err(e.to_string()), Err(e.to_string()), Err(e.to_string())),
+    };
+    HydroAt {
+        omega,
+        marginal,
+        spinodal,
+        binodal,
+        seconds: t0.elapsed().as_secs_f64(),
+    }
+}
+
+/// Bisection on Ω for the onset of an interval `of(Ω)` (None below, Some
+/// above): `(Ω just above the onset, the interval there)`.
+fn onset(
+    stable: f64,
+    unstable: f64,
+    of: impl Fn(f64) -> Result<Option<(f64, f64)>, HydroError>,
+) -> Result<(f64, (f64, f64)), HydroError> {
+    let (mut lo, mut hi) = (stable, unstable);
+    let mut at_hi = of(hi)?.ok_or_else(|| HydroError::NoBracket {
+        what: "onset (upper end stable)".into(),
+        lo,
+        hi,
+    })?;
+    for _ in 0..ONSET_STEPS {
+        let mid = 0.5 * (lo + hi);
+        match of(mid)? {
+            Some(iv) => {
+                hi = mid;
+                at_hi = iv;
+            }
+            None => lo = mid,
+        }
+    }
+    Ok((hi, at_hi))
+}
+
+/// The first Ω of the hydrostatic grid where `get` is an interval, and
+/// the Ω before it (stable), if both exist.
+fn onset_bracket(
+    h: &[HydroAt],
+    get: impl Fn(&HydroAt) -> Option<(f64, f64)>,
+) -> Option<(f64, f64)> {
+    let i = h.iter().position(|x| get(x).is_some())?;
+    (i > 0).then(|| (h[i - 1].omega, h[i].omega))
+}
+
+fn fmt_opt(x: Option<f64>) -> String {
+    x.map(|v| format!("{v:.5}")).unwrap_or_else(|| "—".into())
+}
+
+fn fmt_iv(x: Option<(f64, f64)>) -> String {
+    x.map(|(a, b)| format!("({a:.5}, {b:.5})"))
+        .unwrap_or_else(|| "none".into())
+}
+
+/// P_1 summary of a record: (max at zero, max location, ⟨A_1²⟩/a_0², error).
+fn p1_of(r: &PointRecord) -> Option<(bool, f64, f64, f64)> {
+    let p = r.result.as_ref()?.pointer("/observables/p1")?;
+    Some((
+        p.get("max_at_zero")?.as_bool()?,
+        p.get("max_location")?.as_f64()?,
+        p.pointer("/mean/value")?.as_f64()?,
+        p.pointer("/mean/error")?.as_f64()?,
+    ))
+}
+
+fn u64_of(r: &PointRecord, key: &str) -> u64 {
+    r.result
+        .as_ref()
+        .and_then(|v| v.get(key))
+        .and_then(|v| v.as_u64())
+        .unwrap_or(0)
+}
+
+impl Scene for Fig8 {
+    fn name(&self) -> &'static str {
+        "paper_fig8_phase_diagram"
+    }
+    fn description(&self) -> &'static str {
+        "Paper Fig. 8: the Ω–f phase diagram at Λ = 81.09 — a coarse MD sweep (25 (Ω, N) points × 2 seeds, P_1-maximum classification, uncertain when seeds disagree) with the hydrostatic k = 1 marginal, spinodal and 2-D binodal lines; instability ⊂ MD separation, binodal ⊇ marginal, spinodal ⊇ marginal"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Full]
+    }
+    fn expected_seconds(&self) -> f64 {
+        1500.0
+    }
+    fn family(&self) -> Family {
+        Family::Md
+    }
+    fn seed(&self) -> Option<u64> {
+        Some(SEEDS[0])
+    }
+    fn parameters(&self) -> serde_json::Value {
+        let grid: Vec<serde_json::Value> = GRID
+            .iter()
+            .map(|(o, _, ns)| serde_json::json!({ "omega": o, "n": ns }))
+            .collect();
+        serde_json::json!({ "mu": MU, "r_int": R_INT, "lambda": lambda(), "setting": "main",
+            "warmup_cpp": WARMUP_CPP, "cpp": CPP, "sample_every_cpp": SAMPLE_EVERY_CPP,
+            "p1_bin_width": P1_BIN_WIDTH, "seeds": SEEDS, "grid": grid,
+            "hydro_omegas": HYDRO_OMEGAS, "hydro_rtol": HYDRO_RTOL,
+            "binodal_grid": [BranchOptions::default().nr, BranchOptions::default().nt],
+            "study": STUDY, "study_fractions": STUDY_FRACTIONS })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let jobs = match jobs() {
+            Ok(j) => j,
+            Err(e) => {
+                out.checks
+                    .push(Check::error("sweep specs", &e, Rule::Exact));
+                return out;
+            }
+        };
+        // MD points and hydrostatics in parallel; each is a pure function
+        // of its inputs, collected in input order.
+        let (files, hydro): (Vec<PointFile>, Vec<HydroAt>) = rayon::join(
+            || {
+                jobs.par_iter()
+                    .map(|j| run_point(&j.spec, &j.digest, &j.point))
+                    .collect()
+            },
+            || HYDRO_OMEGAS.par_iter().map(|&o| hydro_at(o)).collect(),
+        );
+        let sweep: Vec<(&Job, &PointFile)> = jobs
+            .iter()
+            .zip(&files)
+            .filter(|(j, _)| j.fraction == 1.0)
+            .collect();
+        let records: Vec<&PointRecord> = sweep.iter().map(|(_, f)| &f.record).collect();
+        let rows = classify(&records);
+        let md_seconds: f64 = sweep.iter().map(|(_, f)| f.seconds).sum();
+        let hydro_seconds: f64 = hydro.iter().map(|h| h.seconds).sum();
+
+        self.design_notes(&mut out, &sweep);
+        for h in &hydro {
+            for (what, e) in [
+                ("k = 1 marginal interval", h.marginal.as_ref().err()),
+                ("spinodal", h.spinodal.as_ref().err()),
+                (
+                    "2-D binodal (binodal_point, 40×32)",
+                    h.binodal.as_ref().err(),
+                ),
+            ] {
+                if let Some(e) = e {
+                    out.notes.push(format!(
+                        "hydrostatics FAILED at Ω = {}: {what}: {e}",
+                        h.omega
+                    ));
+                }
+            }
+        }
+        for f in &files {
+            if let Some(e) = &f.record.error {
+                out.notes.push(format!(
+                    "MD point FAILED: Ω = {}, N = {}, seed {}: {} ({})",
+                    f.record.omega, f.record.n, f.record.seed, e.message, e.kind
+                ));
+            }
+        }
+
+        let lines = self.lines(&mut out, &hydro);
+        let borders: Vec<Border> = hydro
+            .iter()
+            .map(|h| Border {
+                omega: h.omega,
+                interval: h.marginal.clone().ok().flatten(),
+            })
+            .collect();
+        let md_binodal = phase::estimate_binodal(&rows);
+
+        self.check_inclusion(&mut out, &rows, &borders, md_seconds);
+        self.check_hydro_lines(&mut out, &hydro, hydro_seconds);
+        self.md_against_binodal(&mut out, &rows, &hydro);
+        self.run_length_study(&mut out, &jobs, &files);
+
+        // The figure and the CSV files.
+        match phase::phase_diagram_svg(
+            &format!("Ω–f phase diagram, Λ = {:.2} (main setting)", lambda()),
+            &rows,
+            &lines,
+            &md_binodal,
+        ) {
+            Ok(svg) => out.artifacts.push(Artifact {
+                name: "phase_diagram".into(),
+                title: "Fig. 8: MD points by P_1 class, hydrostatic k = 1 marginal borders, spinodal, 2-D hydrostatic binodal and the MD binodal estimate".into(),
+                kind: ArtifactKind::Svg,
+                content: svg,
+            }),
+            Err(e) => out
+                .checks
+                .push(Check::error("phase-diagram SVG", &e, Rule::Exact)),
+        }
+        let text = |b: Vec<u8>| String::from_utf8(b).expect("CSV writers emit UTF-8");
+        out.artifacts.push(Artifact {
+            name: "points".into(),
+            title: "MD grid points: classification over seeds (columns of validate merge's classification.csv)".into(),
+            kind: ArtifactKind::Csv,
+            content: text(classification_csv(&rows)),
+        });
+        out.artifacts.push(Artifact {
+            name: "hydro_lines".into(),
+            title: "hydrostatic lines at Λ = 81.09: marginal (k = 1), spinodal, 2-D binodal (40×32), long format".into(),
+            kind: ArtifactKind::Csv,
+            content: text(phase::lines_csv(&lines)),
+        });
+        out.artifacts.push(Artifact {
+            name: "md_binodal".into(),
+            title: "binodal estimated from the MD points (midpoints between the outermost separated/uncertain point and its annular neighbour)".into(),
+            kind: ArtifactKind::Csv,
+            content: text(phase::binodal_csv(&md_binodal)),
+        });
+
+        // Golden: the classification (text) and the hydrostatic lines.
+        let mut classes = String::new();
+        for r in &rows {
+            let _ = write!(
+                classes,
+                "Ω={} N={} {} ({}/{} separated); ",
+                r.omega,
+                r.n,
+                r.class.name(),
+                r.phase_separated,
+                r.seeds
+            );
+        }
+        out.golden.push(GoldenItem::Text {
+            name: "classification".into(),
+            value: classes.trim_end().to_string(),
+        });
+        for l in &lines {
+            let rtol = match l.kind {
+                LineKind::Binodal => 1e-7,
+                _ => HYDRO_RTOL,
+            };
+            for &(omega, lo, hi) in &l.points {
+                for (side, v) in [("low", lo), ("high", hi)] {
+                    if let Some(v) = v {
+                        out.golden.push(GoldenItem::Scalar {
+                            name: format!("{}_{side}_omega{omega}", l.kind.name()),
+                            value: Value::exact(v),
+                            rule: GoldenRule::Deterministic { rtol },
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+impl Fig8 {
+    /// The grid, the run lengths and their cost.
+    fn design_notes(&self, out: &mut SceneOutput, sweep: &[(&Job, &PointFile)]) {
+        let collisions: u64 = sweep
+            .iter()
+            .map(|(_, f)| u64_of(&f.record, "collisions"))
+            .sum();
+        let events: u64 = sweep.iter().map(|(_, f)| u64_of(&f.record, "events")).sum();
+        let disk_cpp: f64 = sweep
+            .iter()
+            .map(|(j, _)| j.point.n as f64 * (WARMUP_CPP + CPP))
+            .sum();
+        out.notes.push(format!(
+            "MD sweep: {} runs ({} grid points × {} seeds), warm-up {WARMUP_CPP} + {CPP} measured collisions per particle, a sample every {SAMPLE_EVERY_CPP} ({} samples per run), P_1 bin width {P1_BIN_WIDTH}; {collisions} collisions and {events} events in all ({:.1} events per collision; {:.2e} disk-cpp). The dilute points (f ≲ 0.03 at Ω ≥ 4) cost the most per collision: most of their events are cell crossings and wall hits.",
+            sweep.len(),
+            sweep.len() / SEEDS.len(),
+            SEEDS.len(),
+            (CPP / SAMPLE_EVERY_CPP).round(),
+            events as f64 / collisions.max(1) as f64,
+            disk_cpp
+        ));
+        out.notes.push(format!(
+            "Relation to sweeps/fig8.toml (the shipped full-resolution sweep: 10 Ω × 20 f, 3 seeds, 3000 + 30 000 cpp, a sample every 150 cpp, ~4e10 collisions, ~22 core-hours): this scene is a {:.0}× cheaper coarse version with the same physics, classification and code path. Its {} N per Ω are placed relative to the hydrostatic lines (inside the k = 1 interval, between it and the binodal or spinodal, and beyond), so the borders are bracketed only to the spacing of those N; the full sweep resolves them to Δf = 0.01. More run time buys (a) more seeds per point, which turns borderline points into 'uncertain' rather than a chance class, and (b) longer runs, which shrink the error of ⟨A_1²⟩/a_0² as 1/√t (see the run-length study) and let metastable annular states near the binodal nucleate or not on a longer time scale.",
+            4.0e10 / collisions.max(1) as f64,
+            GRID.iter().map(|g| g.2.len()).sum::<usize>(),
+        ));
+    }
+
+    /// The hydrostatic lines (with the onsets), and notes of their values.
+    fn lines(&self, out: &mut SceneOutput, hydro: &[HydroAt]) -> Vec<HydroLine> {
+        let mut marginal: Vec<(f64, Option<f64>, Option<f64>)> = Vec::new();
+        let mut spin: Vec<(f64, Option<f64>, Option<f64>)> = Vec::new();
+        let mut bin: Vec<(f64, Option<f64>, Option<f64>)> = Vec::new();
+        for h in hydro {
+            let m = h.marginal.clone().ok().flatten();
+            let s = h.spinodal.clone().ok().flatten();
+            marginal.push((h.omega, m.map(|x| x.0), m.map(|x| x.1)));
+            spin.push((h.omega, s.map(|x| x.0), s.map(|x| x.1)));
+            let (lo, hi) = match &h.binodal {
+                Ok(b) => (
+                    b.low.as_ref().and_then(|s| s.border_f),
+                    b.high.as_ref().and_then(|s| s.border_f),
+                ),
+                Err(_) => (None, None),
+            };
+            bin.push((h.omega, lo, hi));
+            let sides = match &h.binodal {
+                Ok(b) => {
+                    let d = |s: &Option<crate::hydro2d::branch::BinodalSide>| match s {
+                        Some(s) => format!(
+                            "{} (bifurcation {:.5}, {}, fold {})",
+                            fmt_opt(s.border_f),
+                            s.bifurcation_f,
+                            s.criticality.name(),
+                            fmt_opt(s.fold_f)
+                        ),
+                        None => "—".into(),
+                    };
+                    format!("low {}, high {}", d(&b.low), d(&b.high))
+                }
+                Err(_) => "not computed".into(),
+            };
+            out.notes.push(format!(
+                "hydrostatics Ω = {}: k = 1 interval {}, spinodal {}, binodal {sides}",
+                h.omega,
+                fmt_iv(m),
+                fmt_iv(s)
+            ));
+        }
+        // Onsets: the k = 1 interval and the spinodal shrink to a point.
+        let lam = lambda();
+        let params = move |o: f64| HydroParams::new(o, lam, WallSetting::Main);
+        let onsets: [(
+            &str,
+            Option<(f64, f64)>,
+            &mut Vec<(f64, Option<f64>, Option<f64>)>,
+        ); 2] = [
+            (
+                "k = 1 instability",
+                onset_bracket(hydro, |h| h.marginal.clone().ok().flatten()),
+                &mut marginal,
+            ),
+            (
+                "spinodal",
+                onset_bracket(hydro, |h| h.spinodal.clone().ok().flatten()),
+                &mut spin,
+            ),
+        ];
+        for (i, (what, bracket, line)) in onsets.into_iter().enumerate() {
+            let Some((a, b)) = bracket else { continue };
+            let r = onset(a, b, |o| {
+                let p = params(o)?;
+                if i == 0 {
+                    stability::marginal_interval(&p, 1.0, HYDRO_RTOL)
+                } else {
+                    spinodal::spinodal(&p, HYDRO_RTOL)
+                }
+            });
+            match r {
+                Ok((o, (lo, hi))) => {
+                    line.push((o, Some(lo), Some(hi)));
+                    line.sort_by(|x, y| x.0.total_cmp(&y.0));
+                    out.notes.push(format!(
+                        "onset of the {what}: Ω* = {o:.6} (bisection to {:.0e}), interval there ({lo:.5}, {hi:.5})",
+                        (b - a) / 2f64.powi(ONSET_STEPS as i32)
+                    ));
+                }
+                Err(e) => out.notes.push(format!(
+                    "onset of the {what} between Ω = {a} and {b} not located: {e}"
+                )),
+            }
+        }
+        vec![
+            HydroLine {
+                kind: LineKind::Spinodal,
+                label: "spinodal f₁(Ω), f₂(Ω) (∂P/∂f = 0)".into(),
+                points: spin,
+            },
+            HydroLine::marginal_points(marginal),
+            HydroLine {
+                kind: LineKind::Binodal,
+                label: "hydrostatic binodal (2-D, 40×32: fold or marginal point)".into(),
+                points: bin,
+            },
+        ]
+    }
+
+    /// Check 1: the hydrostatic instability region inside the MD phase
+    /// separation region.
+    fn check_inclusion(
+        &self,
+        out: &mut SceneOutput,
+        rows: &[Classified],
+        borders: &[Border],
+        seconds: f64,
+    ) {
+        let inside: Vec<&Classified> = rows
+            .iter()
+            .filter(|r| {
+                phase::interval_at(borders, r.omega).is_some_and(|(lo, hi)| r.f > lo && r.f < hi)
+            })
+            .collect();
+        let count = |c: Class| inside.iter().filter(|r| r.class == c).count();
+        let bad = phase::annular_inside_instability(rows, borders);
+        let mut uncovered = Vec::new();
+        for (omega, _, _) in GRID {
+            let unstable = phase::interval_at(borders, omega).is_some();
+            if unstable && !inside.iter().any(|r| r.omega == omega) {
+                uncovered.push(omega);
+            }
+        }
+        let mut detail = format!(
+            "{} MD grid points lie inside the k = 1 interval: {} phase separated, {} uncertain, {} annular, {} failed",
+            inside.len(),
+            count(Class::PhaseSeparated),
+            count(Class::Uncertain),
+            count(Class::Annular),
+            count(Class::Failed)
+        );
+        for (o, n, f) in &bad {
+            let _ = write!(detail, "; ANNULAR inside: Ω = {o}, N = {n}, f = {f:.4}");
+        }
+        for r in inside.iter().filter(|r| r.class == Class::Failed) {
+            let _ = write!(detail, "; FAILED inside: Ω = {}, N = {}", r.omega, r.n);
+        }
+        if !uncovered.is_empty() {
+            let _ = write!(
+                detail,
+                "; unstable Ω without an MD point inside: {uncovered:?}"
+            );
+        }
+        out.checks.push(
+            Check::statement(
+                "k = 1 instability region inside the MD phase-separation region",
+                bad.is_empty() && count(Class::Failed) == 0 && uncovered.is_empty() && !inside.is_empty(),
+                detail,
+                Source::Literature(
+                    "paper Sec. III, Fig. 8: the instability region is located within the phase separation region".into(),
+                ),
+            )
+            .timed(seconds),
+        );
+        let uncertain: Vec<String> = rows
+            .iter()
+            .filter(|r| r.class == Class::Uncertain)
+            .map(|r| {
+                format!(
+                    "Ω = {}, N = {} (f = {:.4}; {} of {} seeds separated)",
+                    r.omega, r.n, r.f, r.phase_separated, r.seeds
+                )
+            })
+            .collect();
+        out.notes.push(format!(
+            "MD classification: {} grid points: {} phase separated, {} annular, {} uncertain, {} failed. Uncertain (seeds disagree): {}.",
+            rows.len(),
+            rows.iter().filter(|r| r.class == Class::PhaseSeparated).count(),
+            rows.iter().filter(|r| r.class == Class::Annular).count(),
+            uncertain.len(),
+            rows.iter().filter(|r| r.class == Class::Failed).count(),
+            if uncertain.is_empty() {
+                "none".to_string()
+            } else {
+                uncertain.join("; ")
+            }
+        ));
+    }
+
+    /// Checks 2 and 3: binodal ⊇ marginal, spinodal ⊇ marginal.
+    fn check_hydro_lines(&self, out: &mut SceneOutput, hydro: &[HydroAt], seconds: f64) {
+        let mut bin_ok = true;
+        let mut bin_detail = Vec::new();
+        let mut spin_ok = true;
+        let mut spin_detail = Vec::new();
+        let mut unstable = 0;
+        for h in hydro {
+            let Ok(Some((fmin, fmax))) = h.marginal.clone() else {
+                if h.marginal.is_err() {
+                    bin_detail.push(format!("Ω = {}: marginal interval not computed", h.omega));
+                    spin_detail.push(format!("Ω = {}: marginal interval not computed", h.omega));
+                    bin_ok = false;
+                    spin_ok = false;
+                }
+                continue;
+            };
+            unstable += 1;
+            match &h.spinodal {
+                Ok(Some((f1, f2))) => {
+                    let ok = *f1 < fmin && fmax < *f2;
+                    spin_ok &= ok;
+                    spin_detail.push(format!(
+                        "Ω = {}: {f1:.5} < {fmin:.5} < {fmax:.5} < {f2:.5}{}",
+                        h.omega,
+                        if ok { "" } else { " VIOLATED" }
+                    ));
+                }
+                other => {
+                    spin_ok = false;
+                    spin_detail.push(format!(
+                        "Ω = {}: unstable but spinodal {}",
+                        h.omega,
+                        match other {
+                            Ok(_) => "none".to_string(),
+                            Err(e) => format!("not computed ({e})"),
+                        }
+                    ));
+                }
+            }
+            match &h.binodal {
+                Ok(b) => {
+                    // The discrete bifurcation point's distance from the
+                    // continuous border is the grid's measured error there.
+                    let side = |s: &Option<crate::hydro2d::branch::BinodalSide>,
+                                border: f64,
+                                low: bool|
+                     -> (bool, String) {
+                        match s {
+                            Some(s) => {
+                                let tol = (s.bifurcation_f - border).abs();
+                                match s.border_f {
+                                    Some(bf) => {
+                                        let ok = if low {
+                                            bf <= border + tol
+                                        } else {
+                                            bf >= border - tol
+                                        };
+                                        (ok, format!("{bf:.5} (±{tol:.1e})"))
+                                    }
+                                    None => (false, format!("no border ({})", s.end)),
+                                }
+                            }
+                            None => (false, "no branch".into()),
+                        }
+                    };
+                    let (ok_lo, d_lo) = side(&b.low, fmin, true);
+                    let (ok_hi, d_hi) = side(&b.high, fmax, false);
+                    bin_ok &= ok_lo && ok_hi;
+                    bin_detail.push(format!(
+                        "Ω = {}: binodal [{d_lo}, {d_hi}] ⊇ [{fmin:.5}, {fmax:.5}]{}",
+                        h.omega,
+                        if ok_lo && ok_hi { "" } else { " VIOLATED" }
+                    ));
+                }
+                Err(e) => {
+                    bin_ok = false;
+                    bin_detail.push(format!("Ω = {}: binodal not computed ({e})", h.omega));
+                }
+            }
+        }
+        let src = Source::Engine(
+            "hydrostatics: 1-D marginal stability, spinodal; hydro2d branch continuation (40×32)"
+                .into(),
+        );
+        out.checks.push(
+            Check::statement(
+                "hydrostatic binodal contains the k = 1 interval",
+                bin_ok && unstable > 0,
+                format!("{unstable} unstable Ω: {}", bin_detail.join("; ")),
+                src.clone(),
+            )
+            .timed(seconds),
+        );
+        out.checks.push(
+            Check::statement(
+                "spinodal contains the k = 1 interval",
+                spin_ok && unstable > 0,
+                format!("{unstable} unstable Ω: {}", spin_detail.join("; ")),
+                Source::Literature(
+                    "paper Sec. II: negative compressibility is necessary for the instability"
+                        .into(),
+                ),
+            )
+            .timed(seconds),
+        );
+    }
+
+    /// Where the MD phase-separation region lies relative to the
+    /// hydrostatic binodal, per MD Ω (notes).
+    fn md_against_binodal(&self, out: &mut SceneOutput, rows: &[Classified], hydro: &[HydroAt]) {
+        let sep = |c: Class| matches!(c, Class::PhaseSeparated | Class::Uncertain);
+        for (omega, _, _) in GRID {
+            let mut at: Vec<&Classified> = rows
+                .iter()
+                .filter(|r| r.omega == omega && r.class != Class::Failed)
+                .collect();
+            at.sort_by(|a, b| a.f.total_cmp(&b.f));
+            let h = hydro.iter().find(|h| h.omega == omega);
+            let (b_lo, b_hi) = match h.map(|h| &h.binodal) {
+                Some(Ok(b)) => (
+                    b.low.as_ref().and_then(|s| s.border_f),
+                    b.high.as_ref().and_then(|s| s.border_f),
+                ),
+                _ => (None, None),
+            };
+            let absent = if matches!(h.map(|h| &h.binodal), Some(Ok(_))) {
+                "no hydrostatic binodal here"
+            } else {
+                "hydrostatic binodal not computed"
+            };
+            let first = at.iter().position(|r| sep(r.class));
+            let last = at.iter().rposition(|r| sep(r.class));
+            let mut s = format!("MD vs hydrostatic binodal at Ω = {omega}: ");
+            let (Some(first), Some(last)) = (first, last) else {
+                let _ = write!(
+                    s,
+                    "no MD point phase separated ({} points, f = {:.4} … {:.4}); hydrostatic binodal {}",
+                    at.len(),
+                    at.first().map_or(f64::NAN, |r| r.f),
+                    at.last().map_or(f64::NAN, |r| r.f),
+                    if b_lo.is_some() || b_hi.is_some() {
+                        format!(
+                            "({}, {}): the MD sees no separation where hydrostatics admits it",
+                            fmt_opt(b_lo),
+                            fmt_opt(b_hi)
+                        )
+                    } else {
+                        "absent (stable k = 1): agrees".into()
+                    }
+                );
+                out.notes.push(s);
+                continue;
+            };
+            let describe = |low: bool| -> String {
+                let (inner, outer) = if low {
+                    (at[first].f, (first > 0).then(|| at[first - 1].f))
+                } else {
+                    (at[last].f, (last + 1 < at.len()).then(|| at[last + 1].f))
+                };
+                let side = if low { "dilute" } else { "dense" };
+                let hb = if low { b_lo } else { b_hi };
+                let md = match outer {
+                    Some(o) => {
+                        format!("MD border between f = {o:.4} (annular) and {inner:.4} (separated)")
+                    }
+                    None => format!("MD separated up to the outermost point f = {inner:.4}"),
+                };
+                let rel = match (hb, outer) {
+                    (None, _) => absent.to_string(),
+                    (Some(b), Some(o)) => {
+                        let beyond = if low { b > inner } else { b < inner };
+                        let short = if low { b < o } else { b > o };
+                        if beyond {
+                            format!(
+                                "hydrostatic binodal {b:.4}: MD separation extends BEYOND it (outside the hydrostatic existence region of non-symmetric states)"
+                            )
+                        } else if short {
+                            format!(
+                                "hydrostatic binodal {b:.4}: MD separation region lies INSIDE it (the annular MD point at {o:.4} is in the hydrostatic binodal: metastable there)"
+                            )
+                        } else {
+                            format!(
+                                "hydrostatic binodal {b:.4}: coincides within the MD grid spacing"
+                            )
+                        }
+                    }
+                    (Some(b), None) => {
+                        let beyond = if low { b > inner } else { b < inner };
+                        format!(
+                            "hydrostatic binodal {b:.4}: {}",
+                            if beyond {
+                                "MD separation extends BEYOND it"
+                            } else {
+                                "not bracketed by the MD grid"
+                            }
+                        )
+                    }
+                };
+                format!("{side} side: {md}; {rel}")
+            };
+            let _ = write!(s, "{}; {}", describe(true), describe(false));
+            let annular_between = at[first..=last]
+                .iter()
+                .filter(|r| r.class == Class::Annular)
+                .map(|r| format!("{:.4}", r.f))
+                .collect::<Vec<_>>();
+            if !annular_between.is_empty() {
+                let _ = write!(
+                    s,
+                    "; annular points between separated ones at f = {}",
+                    annular_between.join(", ")
+                );
+            }
+            out.notes.push(s);
+        }
+    }
+
+    /// Error of ⟨A_1²⟩/a_0² and the class against run length (first seed).
+    fn run_length_study(&self, out: &mut SceneOutput, jobs: &[Job], files: &[PointFile]) {
+        for (omega, n) in STUDY {
+            let mut s = format!("run-length study Ω = {omega}, N = {n}, seed {}:", SEEDS[0]);
+            let mut pts: Vec<(f64, &PointFile)> = jobs
+                .iter()
+                .zip(files)
+                .filter(|(j, _)| {
+                    j.point.omega == omega && j.point.n == n && j.point.seed == SEEDS[0]
+                })
+                .map(|(j, f)| (j.fraction, f))
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for (frac, f) in pts {
+                let cpp = CPP * frac;
+                match p1_of(&f.record) {
+                    Some((at_zero, loc, mean, err)) => {
+                        out.work.push(WorkPoint {
+                            series: format!("⟨A_1²⟩/a_0² at Ω = {omega}, N = {n}"),
+                            knob: format!("cpp = {cpp}"),
+                            error: err,
+                            seconds: f.seconds,
+                        });
+                        let _ = write!(
+                            s,
+                            " cpp {cpp}: {} (max at {loc:.2}), ⟨A_1²⟩/a_0² = {mean:.4} ± {err:.4};",
+                            if at_zero { "annular" } else { "separated" }
+                        );
+                    }
+                    None => {
+                        let _ = write!(s, " cpp {cpp}: no P_1;");
+                    }
+                }
+            }
+            out.notes.push(s.trim_end_matches(';').to_string());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_is_in_the_papers_range_and_specs_validate() {
+        let jobs = jobs().unwrap();
+        let sweep: Vec<&Job> = jobs.iter().filter(|j| j.fraction == 1.0).collect();
+        assert_eq!(
+            sweep.len(),
+            SEEDS.len() * GRID.iter().map(|g| g.2.len()).sum::<usize>()
+        );
+        for j in &sweep {
+            assert!((527..=7800).contains(&j.point.n), "N = {}", j.point.n);
+            assert!((1.5..=6.0).contains(&j.point.omega));
+        }
+        assert!((lambda() - 81.09).abs() < 0.01);
+        // Every study point is a grid point.
+        for (o, n) in STUDY {
+            assert!(GRID.iter().any(|g| g.0 == o && g.2.contains(&n)));
+        }
+    }
+
+    #[test]
+    fn onset_bisection_finds_a_known_threshold() {
+        let of = |o: f64| -> Result<Option<(f64, f64)>, HydroError> {
+            Ok((o > 2.7).then(|| (0.1 - (o - 2.7).sqrt(), 0.1 + (o - 2.7).sqrt())))
+        };
+        let (o, (lo, hi)) = onset(2.5, 3.0, of).unwrap();
+        assert!(o > 2.7 && o - 2.7 < 1e-6, "{o}");
+        assert!(hi - lo < 2e-3);
+        assert!(onset(2.5, 2.6, of).is_err());
+    }
 }

@@ -4,10 +4,12 @@
 //! ```text
 //! instability region at Ω:  f_min(Ω) < f < f_max(Ω),   (f_min, f_max) = stability::marginal_interval(Ω, Λ, k = 1)
 //! ```
-//! Axes as in the paper: f horizontal, Ω vertical. Filled circles: phase
-//! separated; hollow circles: annular; crosses: uncertain (seeds disagree).
-//! The estimated binodal (dashed) joins, at each Ω, the midpoints between
-//! the outermost phase-separated points and their annular neighbours.
+//! Axes as in the paper's Fig. 8: Ω horizontal, f vertical. Filled
+//! circles: phase separated; hollow circles: annular; crosses: uncertain
+//! (seeds disagree). The estimated binodal (dashed) joins, at each Ω, the
+//! midpoints between the outermost phase-separated points and their
+//! annular neighbours. Further hydrostatic lines (spinodal, the 2-D
+//! hydrostatic binodal) are [`HydroLine`]s, drawn by [`phase_diagram_svg`].
 //!
 //! # References
 //! The paper, Sec. III, Fig. 8.
@@ -105,9 +107,10 @@ pub fn annular_inside_instability(
         .collect()
 }
 
-/// The interval at Ω, linear between neighbouring computed borders (both
-/// must be unstable), exact at a computed Ω.
-fn interval_at(borders: &[Border], omega: f64) -> Option<(f64, f64)> {
+/// The k = 1 instability interval at Ω: exact at a computed Ω, linear
+/// between the neighbouring computed borders (both must be unstable),
+/// `None` outside the computed Ω range or next to a stable Ω.
+pub fn interval_at(borders: &[Border], omega: f64) -> Option<(f64, f64)> {
     if let Some(b) = borders.iter().find(|b| b.omega == omega) {
         return b.interval;
     }
@@ -150,10 +153,83 @@ pub fn binodal_csv(b: &[Binodal]) -> Vec<u8> {
     s.into_bytes()
 }
 
-/// Draw the phase diagram SVG at `path`.
+/// Which hydrostatic border a [`HydroLine`] is (decides its style).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LineKind {
+    /// The k = 1 marginal-stability borders f_min(Ω), f_max(Ω) (solid black).
+    Marginal,
+    /// The spinodal borders f₁(Ω), f₂(Ω), ∂P/∂f = 0 (dotted grey).
+    Spinodal,
+    /// The hydrostatic binodal: the existence border of non-symmetric
+    /// steady states (solid green).
+    Binodal,
+}
+
+impl LineKind {
+    /// Name in CSV files.
+    pub fn name(self) -> &'static str {
+        match self {
+            LineKind::Marginal => "marginal",
+            LineKind::Spinodal => "spinodal",
+            LineKind::Binodal => "binodal",
+        }
+    }
+}
+
+/// A pair of hydrostatic border lines f_low(Ω), f_high(Ω) on the diagram.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HydroLine {
+    /// What the line is.
+    pub kind: LineKind,
+    /// Legend label.
+    pub label: String,
+    /// `(Ω, f_low, f_high)` in increasing Ω; `None` where that border does
+    /// not exist or was not computed (the line is broken there, never
+    /// bridged).
+    pub points: Vec<(f64, Option<f64>, Option<f64>)>,
+}
+
+impl HydroLine {
+    /// The k = 1 marginal line of computed [`Border`]s.
+    pub fn marginal(borders: &[Border]) -> Self {
+        Self::marginal_points(
+            borders
+                .iter()
+                .map(|b| (b.omega, b.interval.map(|i| i.0), b.interval.map(|i| i.1)))
+                .collect(),
+        )
+    }
+
+    /// The k = 1 marginal line of `(Ω, f_min, f_max)` points (sorted by Ω here).
+    pub fn marginal_points(mut points: Vec<(f64, Option<f64>, Option<f64>)>) -> Self {
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Self {
+            kind: LineKind::Marginal,
+            label: "hydrostatic k = 1 instability borders f_min(Ω), f_max(Ω)".into(),
+            points,
+        }
+    }
+}
+
+/// CSV of hydrostatic lines, long format: `line,omega,f_low,f_high`
+/// (empty cells where a border does not exist).
+pub fn lines_csv(lines: &[HydroLine]) -> Vec<u8> {
+    let mut s = String::from("line,omega,f_low,f_high\n");
+    let o = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+    for l in lines {
+        for &(omega, lo, hi) in &l.points {
+            let _ = writeln!(s, "{},{omega},{},{}", l.kind.name(), o(lo), o(hi));
+        }
+    }
+    s.into_bytes()
+}
+
+/// Draw the phase diagram SVG at `path` (the k = 1 marginal borders, the
+/// MD points and the MD binodal estimate; see [`phase_diagram_svg`]).
 ///
 /// # Errors
-/// [`SweepError::Plot`] if the backend fails.
+/// [`SweepError::Plot`] if the backend fails, [`SweepError::Io`] if the
+/// file cannot be written.
 pub fn draw_phase_diagram(
     path: &Path,
     title: &str,
@@ -161,8 +237,54 @@ pub fn draw_phase_diagram(
     borders: &[Border],
     binodal: &[Binodal],
 ) -> Result<(), SweepError> {
+    let svg =
+        phase_diagram_svg(title, rows, &[HydroLine::marginal(borders)], binodal).map_err(|e| {
+            match e {
+                SweepError::Plot { message, .. } => SweepError::Plot {
+                    path: path.display().to_string(),
+                    message,
+                },
+                other => other,
+            }
+        })?;
+    super::write_file(path, svg.as_bytes())
+}
+
+/// The runs of consecutive Ω where one side of a line is defined, as
+/// `(Ω, f)` polylines.
+fn side_runs(points: &[(f64, Option<f64>, Option<f64>)], high: bool) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for &(omega, lo, hi) in points {
+        match if high { hi } else { lo } {
+            Some(f) => runs.last_mut().expect("non-empty").push((omega, f)),
+            None => {
+                if !runs.last().expect("non-empty").is_empty() {
+                    runs.push(Vec::new());
+                }
+            }
+        }
+    }
+    runs.retain(|r| !r.is_empty());
+    runs
+}
+
+/// The phase diagram as SVG text: Ω horizontal, f vertical (the paper's
+/// Fig. 8). Filled circles: phase separated; hollow circles: annular;
+/// crosses: uncertain (seeds disagree); grey triangles: failed. Each
+/// [`HydroLine`] side is drawn over its contiguous defined Ω runs (a
+/// single defined point as a short tick); the MD binodal estimate dashed
+/// blue.
+///
+/// # Errors
+/// [`SweepError::Plot`] if the backend fails.
+pub fn phase_diagram_svg(
+    title: &str,
+    rows: &[Classified],
+    lines: &[HydroLine],
+    binodal: &[Binodal],
+) -> Result<String, SweepError> {
     let perr = |e: &dyn std::fmt::Display| SweepError::Plot {
-        path: path.display().to_string(),
+        path: "(in-memory SVG)".into(),
         message: e.to_string(),
     };
     let mut fmax: f64 = 0.0;
@@ -172,126 +294,135 @@ pub fn draw_phase_diagram(
         omin = omin.min(r.omega);
         omax = omax.max(r.omega);
     }
-    for b in borders {
-        if let Some((_, hi)) = b.interval {
-            fmax = fmax.max(hi);
+    for l in lines {
+        for &(o, lo, hi) in &l.points {
+            for f in [lo, hi].into_iter().flatten() {
+                fmax = fmax.max(f);
+            }
+            omin = omin.min(o);
+            omax = omax.max(o);
         }
-        omin = omin.min(b.omega);
-        omax = omax.max(b.omega);
     }
-    if !omin.is_finite() {
+    if !omin.is_finite() || !(fmax > 0.0) {
         (omin, omax, fmax) = (1.0, 2.0, 1.0);
     }
-    let fpad = 0.05 * fmax.max(1e-3);
     let opad = 0.05 * (omax - omin).max(0.1);
-    let root = SVGBackend::new(path, (760, 560)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| perr(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(44)
-        .y_label_area_size(56)
-        // Headroom above the data for the legend.
-        .build_cartesian_2d(0.0..(fmax + fpad), (omin - opad)..(omax + 6.0 * opad))
-        .map_err(|e| perr(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc("f")
-        .y_desc("Ω")
-        .draw()
-        .map_err(|e| perr(&e))?;
-    // Hydrostatic borders: f_min(Ω) and f_max(Ω) as one closed curve over
-    // the contiguous unstable Ω runs.
-    let mut runs: Vec<Vec<(f64, f64, f64)>> = vec![Vec::new()];
-    for b in borders {
-        match b.interval {
-            Some((lo, hi)) => runs.last_mut().expect("non-empty").push((b.omega, lo, hi)),
-            None => {
-                if !runs.last().expect("non-empty").is_empty() {
-                    runs.push(Vec::new());
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, (820, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| perr(&e))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(60)
+            // Headroom above the data for the legend.
+            .build_cartesian_2d((omin - opad)..(omax + opad), 0.0..(1.55 * fmax))
+            .map_err(|e| perr(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("Ω")
+            .y_desc("f")
+            .draw()
+            .map_err(|e| perr(&e))?;
+        let grey = RGBColor(120, 120, 120);
+        let green = RGBColor(20, 140, 60);
+        for l in lines {
+            let (color, width) = match l.kind {
+                LineKind::Marginal => (BLACK, 2),
+                LineKind::Spinodal => (grey, 2),
+                LineKind::Binodal => (green, 3),
+            };
+            let style = color.stroke_width(width);
+            let mut labelled = false;
+            for high in [false, true] {
+                for run in side_runs(&l.points, high) {
+                    let run = if run.len() == 1 {
+                        let (o, f) = run[0];
+                        vec![(o - 0.3 * opad, f), (o + 0.3 * opad, f)]
+                    } else {
+                        run
+                    };
+                    let drawn = match l.kind {
+                        LineKind::Spinodal => chart
+                            .draw_series(DashedLineSeries::new(run, 3, 4, style))
+                            .map_err(|e| perr(&e))?,
+                        _ => chart
+                            .draw_series(LineSeries::new(run, style))
+                            .map_err(|e| perr(&e))?,
+                    };
+                    if !labelled {
+                        drawn.label(l.label.clone()).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 16, y)], style)
+                        });
+                        labelled = true;
+                    }
                 }
             }
         }
-    }
-    // Each border as its own line (joining them at the ends of the Ω grid
-    // would draw borders that were not computed).
-    let mut labelled = false;
-    for run in runs.iter().filter(|r| !r.is_empty()) {
-        for side in [0, 1] {
-            let pts: Vec<(f64, f64)> = run
+        // Binodal estimate from MD, dashed.
+        let blue = RGBColor(30, 90, 200);
+        let mut labelled = false;
+        for high in [false, true] {
+            let pts: Vec<(f64, f64)> = binodal
                 .iter()
-                .map(|&(o, lo, hi)| (if side == 0 { lo } else { hi }, o))
+                .filter_map(|b| if high { b.high } else { b.low }.map(|f| (b.omega, f)))
                 .collect();
-            let s = chart
-                .draw_series(LineSeries::new(pts, BLACK.stroke_width(2)))
-                .map_err(|e| perr(&e))?;
-            if !labelled {
-                s.label("hydrostatic k = 1 instability borders f_min(Ω), f_max(Ω)")
-                    .legend(|(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 16, y)], BLACK.stroke_width(2))
+            if pts.len() >= 2 {
+                let s = chart
+                    .draw_series(DashedLineSeries::new(pts, 6, 4, blue.stroke_width(2)))
+                    .map_err(|e| perr(&e))?;
+                if !labelled {
+                    s.label("estimated binodal (MD)").legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 16, y)], blue.stroke_width(2))
                     });
-                labelled = true;
+                    labelled = true;
+                }
             }
         }
-    }
-    // Binodal estimate, dashed.
-    let blue = RGBColor(30, 90, 200);
-    for side in [0, 1] {
-        let pts: Vec<(f64, f64)> = binodal
-            .iter()
-            .filter_map(|b| if side == 0 { b.low } else { b.high }.map(|f| (f, b.omega)))
-            .collect();
-        if pts.len() >= 2 {
-            let s = chart
-                .draw_series(DashedLineSeries::new(pts, 6, 4, blue.stroke_width(2)))
-                .map_err(|e| perr(&e))?;
-            if side == 0 {
-                s.label("estimated binodal (MD)").legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], blue.stroke_width(2))
-                });
-            }
-        }
-    }
-    let red = RGBColor(200, 30, 30);
-    let pick = |c: Class| {
-        rows.iter()
-            .filter(move |r| r.class == c)
-            .map(|r| (r.f, r.omega))
-    };
-    chart
-        .draw_series(pick(Class::PhaseSeparated).map(|p| Circle::new(p, 5, red.filled())))
-        .map_err(|e| perr(&e))?
-        .label("phase separated (P_1 maximum away from 0)")
-        .legend(move |(x, y)| Circle::new((x + 8, y), 5, red.filled()));
-    chart
-        .draw_series(pick(Class::Annular).map(|p| Circle::new(p, 5, red.stroke_width(2))))
-        .map_err(|e| perr(&e))?
-        .label("annular (P_1 maximum at 0)")
-        .legend(move |(x, y)| Circle::new((x + 8, y), 5, red.stroke_width(2)));
-    chart
-        .draw_series(pick(Class::Uncertain).map(|p| Cross::new(p, 6, BLACK.stroke_width(2))))
-        .map_err(|e| perr(&e))?
-        .label("uncertain (seeds disagree)")
-        .legend(|(x, y)| Cross::new((x + 8, y), 6, BLACK.stroke_width(2)));
-    if rows.iter().any(|r| r.class == Class::Failed) {
+        let red = RGBColor(200, 30, 30);
+        let pick = |c: Class| {
+            rows.iter()
+                .filter(move |r| r.class == c)
+                .map(|r| (r.omega, r.f))
+        };
         chart
-            .draw_series(
-                pick(Class::Failed)
-                    .map(|p| TriangleMarker::new(p, 5, RGBColor(128, 128, 128).filled())),
-            )
+            .draw_series(pick(Class::PhaseSeparated).map(|p| Circle::new(p, 5, red.filled())))
             .map_err(|e| perr(&e))?
-            .label("failed (no P_1)")
-            .legend(|(x, y)| TriangleMarker::new((x + 8, y), 5, RGBColor(128, 128, 128).filled()));
+            .label("MD phase separated (P_1 maximum away from 0)")
+            .legend(move |(x, y)| Circle::new((x + 8, y), 5, red.filled()));
+        chart
+            .draw_series(pick(Class::Annular).map(|p| Circle::new(p, 5, red.stroke_width(2))))
+            .map_err(|e| perr(&e))?
+            .label("MD annular (P_1 maximum at 0)")
+            .legend(move |(x, y)| Circle::new((x + 8, y), 5, red.stroke_width(2)));
+        chart
+            .draw_series(pick(Class::Uncertain).map(|p| Cross::new(p, 6, BLACK.stroke_width(2))))
+            .map_err(|e| perr(&e))?
+            .label("MD uncertain (seeds disagree)")
+            .legend(|(x, y)| Cross::new((x + 8, y), 6, BLACK.stroke_width(2)));
+        if rows.iter().any(|r| r.class == Class::Failed) {
+            chart
+                .draw_series(
+                    pick(Class::Failed)
+                        .map(|p| TriangleMarker::new(p, 5, RGBColor(128, 128, 128).filled())),
+                )
+                .map_err(|e| perr(&e))?
+                .label("MD failed (no P_1)")
+                .legend(|(x, y)| {
+                    TriangleMarker::new((x + 8, y), 5, RGBColor(128, 128, 128).filled())
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| perr(&e))?;
+        root.present().map_err(|e| perr(&e))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| perr(&e))?;
-    root.present().map_err(|e| perr(&e))?;
-    Ok(())
+    Ok(buf)
 }
 
 /// Classified points + hydrostatic borders at the spec's Λ on `omegas` →
@@ -421,5 +552,84 @@ mod tests {
             },
         ];
         assert!(annular_inside_instability(&rows, &stable_gap).is_empty());
+    }
+    #[test]
+    fn lines_are_broken_where_undefined_and_written_long_format() {
+        let pts = vec![
+            (2.0, None, None),
+            (3.0, Some(0.1), Some(0.11)),
+            (4.0, Some(0.05), None),
+            (5.0, Some(0.04), Some(0.12)),
+        ];
+        let low = side_runs(&pts, false);
+        assert_eq!(low, vec![vec![(3.0, 0.1), (4.0, 0.05), (5.0, 0.04)]]);
+        let high = side_runs(&pts, true);
+        assert_eq!(high, vec![vec![(3.0, 0.11)], vec![(5.0, 0.12)]]);
+        let line = HydroLine {
+            kind: LineKind::Binodal,
+            label: "b".into(),
+            points: pts,
+        };
+        let csv = String::from_utf8(lines_csv(std::slice::from_ref(&line))).unwrap();
+        assert_eq!(
+            csv,
+            "line,omega,f_low,f_high\nbinodal,2,,\nbinodal,3,0.1,0.11\nbinodal,4,0.05,\nbinodal,5,0.04,0.12\n"
+        );
+        let m = HydroLine::marginal(&[
+            Border {
+                omega: 4.0,
+                interval: Some((0.05, 0.11)),
+            },
+            Border {
+                omega: 3.0,
+                interval: None,
+            },
+        ]);
+        assert_eq!(
+            m.points,
+            vec![(3.0, None, None), (4.0, Some(0.05), Some(0.11))]
+        );
+    }
+
+    #[test]
+    fn svg_has_every_class_and_line_in_its_legend_and_is_deterministic() {
+        use Class::*;
+        let rows = vec![
+            row(3.0, 0.05, Annular),
+            row(3.0, 0.10, PhaseSeparated),
+            row(4.0, 0.11, Uncertain),
+            row(4.0, 0.15, Failed),
+        ];
+        let lines = [
+            HydroLine::marginal(&[
+                Border {
+                    omega: 3.0,
+                    interval: Some((0.099, 0.114)),
+                },
+                Border {
+                    omega: 4.0,
+                    interval: Some((0.056, 0.111)),
+                },
+            ]),
+            HydroLine {
+                kind: LineKind::Spinodal,
+                label: "spinodal".into(),
+                points: vec![(3.0, Some(0.07), Some(0.13)), (4.0, Some(0.04), Some(0.12))],
+            },
+        ];
+        let b = estimate_binodal(&rows);
+        let svg = phase_diagram_svg("t", &rows, &lines, &b).unwrap();
+        assert!(svg.starts_with("<svg"), "{}", &svg[..40]);
+        for label in [
+            "instability borders",
+            "spinodal",
+            "MD phase separated",
+            "MD annular",
+            "MD uncertain",
+            "MD failed",
+        ] {
+            assert!(svg.contains(label), "{label} missing");
+        }
+        assert_eq!(svg, phase_diagram_svg("t", &rows, &lines, &b).unwrap());
     }
 }
