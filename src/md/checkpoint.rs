@@ -145,22 +145,26 @@ impl Checkpoint {
     pub(crate) fn capture(e: &Engine) -> Self {
         let st = &e.st;
         let a = &st.acc;
+        // per-disk arrays in external-id order (independent of the
+        // engine's storage order)
+        let ext: Vec<usize> = st.inv.iter().map(|&k| k as usize).collect();
+        let by_id = |f: &dyn Fn(usize) -> u64| ext.iter().map(|&k| f(k)).collect::<Vec<u64>>();
         let state = CheckpointState {
             n: st.n,
-            x: st.d.iter().map(|d| d.x.to_bits()).collect(),
-            y: st.d.iter().map(|d| d.y.to_bits()).collect(),
-            vx: st.d.iter().map(|d| d.vx.to_bits()).collect(),
-            vy: st.d.iter().map(|d| d.vy.to_bits()).collect(),
-            t: st.d.iter().map(|d| d.t.to_bits()).collect(),
-            count: st.d.iter().map(|d| d.count).collect(),
-            t_last: st.d.iter().map(|d| d.t_last.to_bits()).collect(),
-            cx: e.cx.clone(),
-            cy: e.cy.clone(),
-            ev_t: bits(&e.ev_t),
-            ev_tie: e.ev_tie.clone(),
-            ev_pc: e.ev_pc.clone(),
-            cr_t: bits(&e.cr_t),
-            cr_tie: e.cr_tie.clone(),
+            x: by_id(&|k| st.d[k].x.to_bits()),
+            y: by_id(&|k| st.d[k].y.to_bits()),
+            vx: by_id(&|k| st.d[k].vx.to_bits()),
+            vy: by_id(&|k| st.d[k].vy.to_bits()),
+            t: by_id(&|k| st.d[k].t.to_bits()),
+            count: ext.iter().map(|&k| st.d[k].count).collect(),
+            t_last: by_id(&|k| st.d[k].t_last.to_bits()),
+            cx: ext.iter().map(|&k| e.cx[k]).collect(),
+            cy: ext.iter().map(|&k| e.cy[k]).collect(),
+            ev_t: by_id(&|k| e.ev_t[k].to_bits()),
+            ev_tie: by_id(&|k| e.ev_tie[k]),
+            ev_pc: ext.iter().map(|&k| e.ev_pc[k]).collect(),
+            cr_t: by_id(&|k| e.cr_t[k].to_bits()),
+            cr_tie: by_id(&|k| e.cr_tie[k]),
             time: st.time.to_bits(),
             collisions: st.collisions,
             wall_hits: st.wall_hits,
@@ -261,6 +265,7 @@ impl Checkpoint {
                 t: f64::from_bits(s.t[i]),
                 t_last: f64::from_bits(s.t_last[i]),
                 count: s.count[i],
+                id: i as u32,
             };
         }
         st.time = f64::from_bits(s.time);
@@ -333,7 +338,7 @@ impl Checkpoint {
             k_time: b.k_time,
             samples: b.samples,
         });
-        if let Err(w) = e.relink_and_key() {
+        if let Err(w) = e.reorder() {
             return bad(w);
         }
         Ok(e)

@@ -29,10 +29,14 @@ use crate::md::config::MdConfig;
 use crate::md::init;
 use crate::md::sample::{Observer, SampleView};
 use crate::md::state::{
-    self, Geom, KIND_CROSS, KIND_INNER, KIND_OUTER, KIND_PAIR, State, before, tie,
+    self, Disk, Geom, KIND_CROSS, KIND_INNER, KIND_OUTER, KIND_PAIR, State, before, tie,
 };
 use crate::md::{MdError, geometry};
 use serde::{Deserialize, Serialize};
+
+/// Events per disk between two refreshes of the storage order (a disk
+/// moves about a diameter in that time at ν ≈ 0.45).
+const REORDER_EVENTS_PER_DISK: u64 = 32;
 
 /// Calendar key of a disk's earliest event: one `u128` whose integer order
 /// is the total event order (time, kind, lower id, higher id, owner).
@@ -193,8 +197,11 @@ pub struct Engine {
     pub(crate) ev_pc: Vec<u32>,
     pub(crate) cr_t: Vec<f64>,
     pub(crate) cr_tie: Vec<u64>,
-    // calendar: tournament tree of calendar keys, leaves at leaf_base + i
+    // calendar: tournament tree of calendar keys over 2n nodes, leaves at
+    // leaf_base + i with leaf_base = n (node p = min of 2p and 2p + 1)
     leaf_base: usize,
+    /// Event count at which the storage order is next refreshed.
+    reorder_at: u64,
     nodes: Vec<u128>,
     pub(crate) sched: Option<SampleState>,
     pub(crate) ke0: f64,
@@ -229,9 +236,9 @@ impl Engine {
             let (cx, cy) = e.cell_of(e.st.d[i].x, e.st.d[i].y);
             e.cx[i] = cx;
             e.cy[i] = cy;
-            e.link(i)
-                .expect("non-overlapping disks fit their cells (Oler bound)");
         }
+        e.reorder()
+            .expect("non-overlapping disks fit their cells (Oler bound)");
         for i in 0..e.st.n {
             e.predict_full(i);
         }
@@ -253,7 +260,7 @@ impl Engine {
                 (m as i32, side / m, 0.0, true)
             }
         };
-        let leaf_base = n.next_power_of_two().max(1);
+        let leaf_base = n.max(1);
         let stride = cell_capacity(s) + 1;
         Engine {
             cfg,
@@ -274,6 +281,7 @@ impl Engine {
             cr_tie: vec![u64::MAX; n],
             leaf_base,
             nodes: vec![u128::MAX; 2 * leaf_base],
+            reorder_at: 0,
             sched: None,
             ke0: 0.0,
             stale_events: 0,
@@ -351,8 +359,9 @@ impl Engine {
     fn sync_buffers(&mut self) {
         let tau = self.st.time;
         for i in 0..self.st.n {
-            self.pos_buf[i] = self.st.position_at(i, tau);
-            self.vel_buf[i] = [self.st.d[i].vx, self.st.d[i].vy];
+            let e = self.st.d[i].id as usize;
+            self.pos_buf[e] = self.st.position_at(i, tau);
+            self.vel_buf[e] = [self.st.d[i].vx, self.st.d[i].vy];
         }
     }
 
@@ -431,26 +440,27 @@ impl Engine {
     // ---------------------------------------------------------- prediction
 
     /// Scan one cell for a better partner of disk i than (bt, bk). The
-    /// result is the minimum in the total order (t, tie word), so it does
-    /// not depend on the order of the cell's members.
-    #[inline]
-    fn scan_cell(&self, i: usize, cell: usize, bt: &mut f64, bk: &mut u64, bpc: &mut u32) {
+    /// result is the minimum in the total order (t, tie word), kept as one
+    /// u128 key (t ≥ 0, so its bits order like the value), so it does not
+    /// depend on the order of the cell's members; the kernel has no
+    /// data-dependent branches ([`geometry::disk_disk_select`]).
+    #[inline(always)]
+    fn scan_cell(&self, i: usize, di: &Disk, cell: usize, best: &mut u128, pc: &mut u32) {
         for &k in self.members(cell) {
             let j = k as usize;
-            if j != i {
-                let t = self.st.pair_time(i, j);
-                if t <= *bt {
-                    let kk = if i < j {
-                        tie(KIND_PAIR, i, j)
-                    } else {
-                        tie(KIND_PAIR, j, i)
-                    };
-                    if before(t, kk, *bt, *bk) {
-                        *bt = t;
-                        *bk = kk;
-                        *bpc = self.st.d[j].count;
-                    }
-                }
+            let dj = &self.st.d[j];
+            let t = self.st.pair_time_of(di, dj);
+            let (lo, hi) = if di.id < dj.id {
+                (di.id, dj.id)
+            } else {
+                (dj.id, di.id)
+            };
+            let key =
+                ((t.to_bits() as u128) << 64) | tie(KIND_PAIR, lo as usize, hi as usize) as u128;
+            let key = if j == i { u128::MAX } else { key };
+            if key < *best {
+                *best = key;
+                *pc = dj.count;
             }
         }
     }
@@ -478,7 +488,7 @@ impl Engine {
             self.cr_tie[i] = u64::MAX;
         } else {
             self.cr_t[i] = self.st.d[i].t + dt;
-            self.cr_tie[i] = tie(KIND_CROSS, i, dir);
+            self.cr_tie[i] = tie(KIND_CROSS, self.st.d[i].id as usize, dir);
         }
     }
 
@@ -495,19 +505,23 @@ impl Engine {
 
     /// Full re-prediction of disk i: walls, all pairs in the 3×3 cells, crossing.
     fn predict_full(&mut self, i: usize) {
-        let (mut bt, mut bk) = self.st.wall_event(i);
-        let mut bpc = 0u32;
+        let (bt, bk) = self.st.wall_event(i);
+        let mut best = ((bt.to_bits() as u128) << 64) | bk as u128;
+        let mut pc = 0u32;
+        let di = self.st.d[i];
         let (cx, cy) = (self.cx[i], self.cy[i]);
         for dy in -1..=1 {
             for dx in -1..=1 {
                 if let Some(c) = self.cell_index(cx + dx, cy + dy) {
-                    self.scan_cell(i, c, &mut bt, &mut bk, &mut bpc);
+                    self.scan_cell(i, &di, c, &mut best, &mut pc);
                 }
             }
         }
-        self.store_prediction(i, bt, bk, bpc);
+        self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 
+    /// Disk i's disk/wall event is a pair event whose partner changed
+    /// velocity since the prediction (its counter moved on).
     #[inline]
     fn is_stale(&self, i: usize) -> bool {
         let k = self.ev_tie[i];
@@ -515,8 +529,8 @@ impl Engine {
             return false;
         }
         let (a, b) = state::tie_ids(k);
-        let j = if a == i { b } else { a };
-        self.st.d[j].count != self.ev_pc[i]
+        let partner = if a == self.st.d[i].id as usize { b } else { a };
+        self.st.d[self.st.inv[partner] as usize].count != self.ev_pc[i]
     }
 
     /// Calendar key of disk i: the earlier of its crossing and its
@@ -524,9 +538,9 @@ impl Engine {
     #[inline]
     fn leaf_key(&self, i: usize) -> u128 {
         if before(self.cr_t[i], self.cr_tie[i], self.ev_t[i], self.ev_tie[i]) {
-            calendar_key(self.cr_t[i], self.cr_tie[i], i)
+            calendar_key(self.cr_t[i], self.cr_tie[i], self.st.d[i].id as usize)
         } else {
-            calendar_key(self.ev_t[i], self.ev_tie[i], i)
+            calendar_key(self.ev_t[i], self.ev_tie[i], self.st.d[i].id as usize)
         }
     }
 
@@ -562,20 +576,47 @@ impl Engine {
 
     // ------------------------------------------------------------ processing
 
-    /// Rebuild cell records and keys from the stored per-disk events
-    /// (restart).
+    /// Put the disks in storage order (row-major by cell, then by
+    /// external id), so that neighbours sit in nearby cache lines and
+    /// calendar leaves; rebuild the cell records, the keys and the tree
+    /// from the stored per-disk events. Called at the start, on restart
+    /// and every [`REORDER_EVENTS_PER_DISK`] · N events. Results do not
+    /// depend on the storage order: ties and sums use external ids.
     ///
     /// # Errors
     /// A message if a disk lies outside the grid or a cell is overfull
     /// (only possible for a corrupt checkpoint).
-    pub(crate) fn relink_and_key(&mut self) -> Result<(), &'static str> {
-        for i in 0..self.st.n {
+    pub(crate) fn reorder(&mut self) -> Result<(), &'static str> {
+        let n = self.st.n;
+        let m = self.m as i64;
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        order.sort_unstable_by_key(|&k| {
+            let k = k as usize;
+            (self.cy[k] as i64 * m + self.cx[k] as i64, self.st.d[k].id)
+        });
+        fn gather<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
+            *v = order.iter().map(|&k| v[k as usize]).collect();
+        }
+        gather(&mut self.st.d, &order);
+        gather(&mut self.cx, &order);
+        gather(&mut self.cy, &order);
+        gather(&mut self.ev_t, &order);
+        gather(&mut self.ev_tie, &order);
+        gather(&mut self.ev_pc, &order);
+        gather(&mut self.cr_t, &order);
+        gather(&mut self.cr_tie, &order);
+        for (k, d) in self.st.d.iter().enumerate() {
+            self.st.inv[d.id as usize] = k as u32;
+        }
+        self.cells.fill(0);
+        for i in 0..n {
             self.link(i)?;
         }
-        for i in 0..self.st.n {
+        for i in 0..n {
             self.nodes[self.leaf_base + i] = self.leaf_key(i);
         }
         self.build_tree();
+        self.reorder_at = self.st.events + REORDER_EVENTS_PER_DISK * n as u64;
         Ok(())
     }
 
@@ -614,7 +655,9 @@ impl Engine {
             self.predict_full(i);
             return;
         }
-        let (mut bt, mut bk, mut bpc) = (self.ev_t[i], self.ev_tie[i], self.ev_pc[i]);
+        let mut best = ((self.ev_t[i].to_bits() as u128) << 64) | self.ev_tie[i] as u128;
+        let mut pc = self.ev_pc[i];
+        let di = self.st.d[i];
         let (cx, cy) = (self.cx[i], self.cy[i]);
         for k in -1..=1 {
             let (ncx, ncy) = match dir {
@@ -624,10 +667,10 @@ impl Engine {
                 _ => (cx + k, cy - 1),
             };
             if let Some(c) = self.cell_index(ncx, ncy) {
-                self.scan_cell(i, c, &mut bt, &mut bk, &mut bpc);
+                self.scan_cell(i, &di, c, &mut best, &mut pc);
             }
         }
-        self.store_prediction(i, bt, bk, bpc);
+        self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 
     /// Process the next calendar entry that is due before `t_limit`
@@ -635,10 +678,15 @@ impl Engine {
     /// event is later than `t_limit` or there is none.
     #[inline]
     fn step(&mut self, t_limit: f64) -> Option<(u64, usize, usize)> {
-        let (te, kind, a, b, w) = decode_key(self.nodes[1]);
+        if self.st.events >= self.reorder_at {
+            self.reorder()
+                .expect("re-linking the disks of a consistent state cannot fail");
+        }
+        let (te, kind, a, b, owner) = decode_key(self.nodes[1]);
         if !(te <= t_limit) || te == f64::INFINITY {
             return None;
         }
+        let w = self.st.inv[owner] as usize;
         let now = te.max(self.st.time);
         self.st.time = now;
         match kind {
@@ -648,6 +696,7 @@ impl Engine {
                     self.predict_full(w);
                     return Some((u64::MAX, w, w));
                 }
+                let (a, b) = (self.st.inv[a] as usize, self.st.inv[b] as usize);
                 self.st.collide_pair(a, b, now);
                 self.predict_full(a);
                 self.predict_full(b);
@@ -854,6 +903,7 @@ impl Engine {
     // --------------------------------------------------------------- audit
 
     fn overlap_error(&self, i: usize, j: usize, d: f64) -> MdError {
+        let (i, j) = (self.st.d[i].id, self.st.d[j].id);
         MdError::Audit {
             event: self.st.events,
             what: format!(
@@ -872,7 +922,10 @@ impl Engine {
             if r < rc_in - tol || r > rc_out + tol {
                 return Err(MdError::Audit {
                     event: self.st.events,
-                    what: format!("disk {i} at r = {r:.17} outside [{rc_in}, {rc_out}]"),
+                    what: format!(
+                        "disk {} at r = {r:.17} outside [{rc_in}, {rc_out}]",
+                        self.st.d[i].id
+                    ),
                 });
             }
         }
@@ -962,6 +1015,7 @@ impl Engine {
             + 4 // ev_pc
             + 8 * 2 // ev_tie, cr_tie
             + 4 * 2 + 1 // cx cy, slot
+            + 4 // inv
             + 16 * 2; // view buffers
         let tree = 2 * self.leaf_base * std::mem::size_of::<u128>();
         (

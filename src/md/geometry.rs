@@ -49,6 +49,22 @@ pub fn disk_disk(dx: f64, dy: f64, dvx: f64, dvy: f64) -> f64 {
     c / (-b + disc.sqrt())
 }
 
+/// [`disk_disk`] without data-dependent branches: every quantity is
+/// computed and the case is chosen by selects, so a neighbour scan does not
+/// pay a mispredicted branch per pair. Bitwise equal to [`disk_disk`] for
+/// finite input (each case uses the same formula; √ of max(D, 0)).
+#[inline(always)]
+pub fn disk_disk_select(dx: f64, dy: f64, dvx: f64, dvy: f64) -> f64 {
+    let b = dx * dvx + dy * dvy;
+    let c = dx * dx + dy * dy - 1.0;
+    let a = dvx * dvx + dvy * dvy;
+    let disc = b * b - a * c;
+    let t = c / (-b + disc.max(0.0).sqrt());
+    let t = if disc <= 0.0 { f64::INFINITY } else { t };
+    let t = if c <= 0.0 { 0.0 } else { t };
+    if b >= 0.0 { f64::INFINITY } else { t }
+}
+
 /// Time until a disk centre at `(x, y)` with velocity `(vx, vy)`, outside
 /// the circle of radius `rc` about the origin, reaches it (the inner wall:
 /// rc = R_int + ½). Only while moving inwards (b = r·v < 0).
@@ -178,6 +194,40 @@ mod tests {
         assert!((t - chord).abs() < 1e-9, "t = {t}");
         // marginally outside and moving out: hit now.
         assert_eq!(circle_from_inside(rc + 1e-13, 0.0, 1.0, 0.0, rc), 0.0);
+    }
+
+    #[test]
+    fn select_kernel_is_bitwise_the_branchy_one() {
+        // deterministic pseudo-random separations and velocities covering
+        // approach, recession, overlap, grazing and miss
+        let mut z = 0x9e37_79b9_7f4a_7c15u64;
+        let mut u = || {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            (z >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut cases = 0;
+        for _ in 0..200_000 {
+            let (dx, dy) = (4.0 * u() - 2.0, 4.0 * u() - 2.0);
+            let (vx, vy) = (4.0 * u() - 2.0, 4.0 * u() - 2.0);
+            let (a, b) = (disk_disk(dx, dy, vx, vy), disk_disk_select(dx, dy, vx, vy));
+            assert_eq!(a.to_bits(), b.to_bits(), "{dx} {dy} {vx} {vy}");
+            cases += usize::from(a.is_finite() && a > 0.0);
+        }
+        assert!(cases > 10_000, "too few hits exercised: {cases}");
+        for (dx, dy, vx, vy) in [
+            (1.0 - 1e-15, 0.0, -1e-3, 0.0),
+            (1.0 - 1e-15, 0.0, 1e-3, 0.0),
+            (1.0 + 1e-12, 0.0, -1.0, 0.0),
+            (3.0, 1.0, -1.0, 0.0),
+            (0.0, 0.0, 0.0, 0.0),
+        ] {
+            assert_eq!(
+                disk_disk(dx, dy, vx, vy).to_bits(),
+                disk_disk_select(dx, dy, vx, vy).to_bits()
+            );
+        }
     }
 
     #[test]

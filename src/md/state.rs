@@ -114,14 +114,21 @@ pub(crate) struct Disk {
     pub t_last: f64,
     /// Event counter (bumped at every velocity change).
     pub count: u32,
+    /// External id of the disk (its index in the initial state, the
+    /// checkpoint, the sample view and every tie word). The fast engine
+    /// stores disks in a spatial order of its own; every event order and
+    /// every sum uses this id, so results do not depend on that order.
+    pub id: u32,
 }
 
 /// All dynamical state.
 #[derive(Debug, Clone)]
 pub(crate) struct State {
     pub n: usize,
-    /// Per-disk dynamical record, one cache line each.
+    /// Per-disk dynamical record, one cache line each, in storage order.
     pub d: Vec<Disk>,
+    /// Storage slot of each external id: `d[inv[e]].id == e`.
+    pub inv: Vec<u32>,
     pub time: f64,
     pub collisions: u64,
     pub wall_hits: u64,
@@ -180,10 +187,12 @@ impl State {
         let nb = cfg.virial_grid.as_ref().map_or(0, |g| g.bins);
         Self {
             n,
+            inv: (0..n as u32).collect(),
             d: pos
                 .iter()
                 .zip(vel)
-                .map(|(p, v)| Disk {
+                .enumerate()
+                .map(|(e, (p, v))| Disk {
                     x: p[0],
                     y: p[1],
                     vx: v[0],
@@ -191,6 +200,7 @@ impl State {
                     t: 0.0,
                     t_last: f64::NEG_INFINITY,
                     count: 0,
+                    id: e as u32,
                 })
                 .collect(),
             time: 0.0,
@@ -250,6 +260,19 @@ impl State {
         )
     }
 
+    /// [`State::pair_time`] from the two records, in the order given:
+    /// bitwise equal to it for either order (the separation and relative
+    /// velocity change sign exactly, b and c not at all; `max` is
+    /// symmetric), with the branch-free kernel.
+    #[inline(always)]
+    pub(crate) fn pair_time_of(&self, p: &Disk, q: &Disk) -> f64 {
+        let tr = p.t.max(q.t);
+        let (dp, dq) = (tr - p.t, tr - q.t);
+        let dx = self.wrap_d((p.x + p.vx * dp) - (q.x + q.vx * dq));
+        let dy = self.wrap_d((p.y + p.vy * dp) - (q.y + q.vy * dq));
+        tr + geometry::disk_disk_select(dx, dy, p.vx - q.vx, p.vy - q.vy)
+    }
+
     /// Next wall event of disk i: (absolute time, tie word). ∞ in the box.
     #[inline]
     pub(crate) fn wall_event(&self, i: usize) -> (f64, u64) {
@@ -259,9 +282,9 @@ impl State {
                 let ti = self.d[i].t + geometry::circle_from_outside(x, y, vx, vy, rc_in);
                 let to = self.d[i].t + geometry::circle_from_inside(x, y, vx, vy, rc_out);
                 if ti <= to {
-                    (ti, tie(KIND_INNER, i, 0))
+                    (ti, tie(KIND_INNER, self.d[i].id as usize, 0))
                 } else {
-                    (to, tie(KIND_OUTER, i, 0))
+                    (to, tie(KIND_OUTER, self.d[i].id as usize, 0))
                 }
             }
             Geom::Box { .. } => (f64::INFINITY, u64::MAX),
@@ -284,7 +307,12 @@ impl State {
 
     /// Execute the collision of disks i and j at `now`.
     pub(crate) fn collide_pair(&mut self, i: usize, j: usize, now: f64) {
-        let (a, b) = if i < j { (i, j) } else { (j, i) };
+        // a = the lower external id (sign convention of r_ab and the hash)
+        let (a, b) = if self.d[i].id < self.d[j].id {
+            (i, j)
+        } else {
+            (j, i)
+        };
         self.advance(a, now);
         self.advance(b, now);
         let dx = self.wrap_d(self.d[a].x - self.d[b].x);
@@ -334,7 +362,10 @@ impl State {
         self.d[a].t_last = now;
         self.d[b].t_last = now;
         self.collisions += 1;
-        self.record(now, tie(KIND_PAIR, a, b));
+        self.record(
+            now,
+            tie(KIND_PAIR, self.d[a].id as usize, self.d[b].id as usize),
+        );
     }
 
     /// Execute the hit of disk i on wall `kind` (inner/outer) at `now`.
@@ -385,7 +416,7 @@ impl State {
         self.d[i].count = self.d[i].count.wrapping_add(1);
         self.d[i].t_last = now;
         self.wall_hits += 1;
-        self.record(now, tie(kind, i, 0));
+        self.record(now, tie(kind, self.d[i].id as usize, 0));
     }
 
     /// Wall counterpart of the pair grazing guard.
@@ -431,10 +462,14 @@ impl State {
 
     /// Total kinetic energy ½ Σ v².
     pub(crate) fn kinetic_energy(&self) -> f64 {
+        // summed in external-id order: independent of the storage order
         0.5 * self
-            .d
+            .inv
             .iter()
-            .map(|d| d.vx * d.vx + d.vy * d.vy)
+            .map(|&k| {
+                let d = &self.d[k as usize];
+                d.vx * d.vx + d.vy * d.vy
+            })
             .sum::<f64>()
     }
 
