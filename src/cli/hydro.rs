@@ -22,6 +22,7 @@ use crate::hydro::critical::critical_point;
 use crate::hydro::spinodal::{pressure_curve, spinodal};
 use crate::hydro::workprecision::{WorkPrecisionOptions, table};
 use crate::hydro::{HydroError, stability};
+use crate::hydro2d::branch::{Border, BranchOptions, follow_branch};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -446,9 +447,26 @@ fn best_of<T>(
     Ok((best, out.expect("n ≥ 1")))
 }
 
+/// Target of the 2-D benchmark (issue 6): one branch from its bifurcation
+/// point to its fold on an 80 × 64 grid, wall seconds.
+pub const BRANCH2D_TARGET_SECONDS: f64 = 2.0;
+
+/// CPU time (user + system) of this process so far, from `/proc/self/stat`
+/// (Linux, `USER_HZ` = 100 ticks per second); `None` where unavailable.
+fn process_cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // fields after the parenthesised command name; utime, stime are fields 14, 15
+    let rest = &text[text.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 /// `validate bench hydro`: one annular solve, one `borders` call and one
-/// `critical` call at Λ = 1e4, Ω = 1.5 (main), relative accuracy 1e-8,
-/// best of several repetitions; writes `bench-hydro.json` into `out_dir`.
+/// `critical` call at Λ = 1e4, Ω = 1.5 (main), relative accuracy 1e-8, and
+/// one 2-D branch (Ω = 4, Λ = 81.09, dense border, 80 × 64, bifurcation to
+/// fold, target [`BRANCH2D_TARGET_SECONDS`]), best of several repetitions;
+/// writes `bench-hydro.json` into `out_dir`.
 ///
 /// # Errors
 /// Solver failure or i/o.
@@ -458,10 +476,26 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
     let (t_annular, s) = best_of(20, || annular::solve_from_z_elastic(&p, 2.0, rtol))?;
     let (t_borders, b) = best_of(5, || borders(&p, 1.0, rtol))?;
     let (t_critical, c) = best_of(3, || critical_point(1.5, WallSetting::Main, rtol))?;
+    // Issue 6: one 2-D branch from its bifurcation point to its fold, 80 × 64.
+    let p2 = HydroParams::new(4.0, 81.09, WallSetting::Main)?;
+    let opt2 = BranchOptions {
+        nr: 80,
+        nt: 64,
+        stop_at_fold: true,
+        ..BranchOptions::default()
+    };
+    let cpu0 = process_cpu_seconds();
+    let (t_branch, br) = best_of(3, || follow_branch(&p2, Border::High, &opt2))?;
+    let cpu_branch = match (cpu0, process_cpu_seconds()) {
+        (Some(a), Some(b)) => Some((b - a) / 3.0),
+        _ => None,
+    };
+    let fold_f = br.folds.first().map(|f| f.f);
     let rows = [
         ("annular", t_annular, f64::NAN),
         ("borders", t_borders, 0.050),
         ("critical", t_critical, 0.500),
+        ("branch2d", t_branch, BRANCH2D_TARGET_SECONDS),
     ];
     println!(
         "bench hydro (release build expected; Λ = 1e4, Ω = 1.5, main, rtol = 1e-8, best of n)"
@@ -490,6 +524,15 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
         c.lambda_c,
         c.f_c
     );
+    println!(
+        "branch2d: Ω = 4, Λ = 81.09, main, high border, 80×64 grid, bifurcation f = {:.8} to fold f = {}: {} states, {} numeric LU factorisations ({:.3} s of the last run), mean CPU time {} s per run",
+        br.bifurcation.f,
+        fold_f.map_or("none".to_string(), |f| format!("{f:.10}")),
+        br.points.len(),
+        br.factorizations,
+        br.factor_seconds,
+        cpu_branch.map_or("n/a".to_string(), |c| format!("{c:.3}"))
+    );
     if let Some(dir) = out_dir {
         std::fs::create_dir_all(dir).map_err(io_err(dir))?;
         let path = dir.join("bench-hydro.json");
@@ -499,6 +542,10 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
             "annular_seconds": t_annular,
             "borders_seconds": t_borders, "borders_target_seconds": 0.050,
             "critical_seconds": t_critical, "critical_target_seconds": 0.500,
+            "branch2d": {"omega": 4.0, "lambda": 81.09, "setting": "main", "border": "high", "nr": 80, "ntheta": 64,
+                         "seconds": t_branch, "target_seconds": BRANCH2D_TARGET_SECONDS, "met": t_branch < BRANCH2D_TARGET_SECONDS,
+                         "cpu_seconds": cpu_branch, "bifurcation_f": br.bifurcation.f, "fold_f": fold_f,
+                         "states": br.points.len(), "factorizations": br.factorizations, "factor_seconds": br.factor_seconds},
             "results": {"f": s.f(), "spinodal_f": pair(b.spinodal_f), "marginal_f": pair(b.marginal_f),
                          "kmax": b.kmax, "lambda_c": c.lambda_c, "f_c": c.f_c, "p_c": c.p_c},
         });

@@ -29,7 +29,7 @@
 //! *Introduction to Numerical Continuation Methods* (SIAM, 2003), ch. 8;
 //! the paper, Section II (marginal stability) and eq. (spectral).
 use super::grid::Grid;
-use super::sparse::{Factored, factor_with_dense_rows};
+use super::sparse::{Factored, Pattern};
 use super::steady::{NEWTON_STEP_TOL, k1_determinant, k1_null_vector, radial_state_at_f};
 use crate::InvalidParameter;
 use crate::hydro::annular::solve_from_f;
@@ -181,6 +181,8 @@ pub enum BranchEnd {
     MaxAmplitude,
     /// The stated number of steps was taken.
     MaxSteps,
+    /// Stopped after the first fold (as asked).
+    Fold,
     /// The step size fell below its minimum (Newton failed repeatedly).
     StepUnderflow,
 }
@@ -195,6 +197,7 @@ impl BranchEnd {
             BranchEnd::ClosePacking => "close packing (min Z ≤ 1)".to_string(),
             BranchEnd::MaxAmplitude => "maximum amplitude A1²/a0² reached".to_string(),
             BranchEnd::MaxSteps => "maximum number of steps".to_string(),
+            BranchEnd::Fold => "stopped at the first fold".to_string(),
             BranchEnd::StepUnderflow => "step size underflow (Newton failed)".to_string(),
         }
     }
@@ -253,7 +256,7 @@ impl Default for BranchOptions {
             nr: 40,
             nt: 32,
             ds0: 0.01,
-            ds_max: 0.1,
+            ds_max: 0.25,
             max_steps: 300,
             a1sq_max: 2.0,
             stop_at_fold: false,
@@ -307,26 +310,61 @@ pub struct Branch {
     pub widest_x: Vec<f64>,
     /// Wall time (s).
     pub seconds: f64,
+    /// Wall time of locating the discrete bifurcation point (s).
+    pub bifurcation_seconds: f64,
+    /// Numeric LU factorisations of the continuation matrix (one symbolic).
+    pub factorizations: usize,
+    /// Wall time of those factorisations (s).
+    pub factor_seconds: f64,
 }
+
+/// The chord corrector refactorises when an update is larger than this
+/// fraction of the previous one.
+pub const CHORD_RATE: f64 = 0.1;
+/// The tangent's iterative refinement stops when the correction is below
+/// this fraction of its largest component.
+pub const TANGENT_RTOL: f64 = 1e-12;
+/// A step converging in at most this many chord solves with at most one
+/// refactorisation lets the next step grow (three or more shrink it).
+pub const CHORD_EASY_SOLVES: usize = 8;
+/// Growth factor of an easy step.
+pub const DS_GROWTH: f64 = 2.0;
+/// Largest number of linear solves of one corrector.
+pub const CHORD_MAX_SOLVES: usize = 24;
 
 /// The extended system on one grid.
 struct Extended<'a> {
     grid: &'a Grid,
     w: Vec<f64>,
+    /// The fixed pattern of the bordered matrix (symbolic LU done once).
+    pattern: Pattern,
 }
 
 /// One converged continuation point.
 struct Point {
     y: Vec<f64>,
     tau: Vec<f64>,
-    iterations: usize,
+    /// Linear solves of the corrector.
+    solves: usize,
+    /// Numeric factorisations done by the corrector.
+    refreshes: usize,
+    /// The last factorised bordered matrix, if this corrector factorised
+    /// one (else the caller's is still the latest): the next corrector
+    /// starts with it.
+    lu: Option<Factored>,
 }
 
 impl<'a> Extended<'a> {
-    fn new(grid: &'a Grid) -> Self {
+    fn new(grid: &'a Grid) -> Result<Self, HydroError> {
         let mut w = grid.l2_weights();
         w.push(1.0);
-        Self { grid, w }
+        let n = w.len();
+        let m = grid.node_unknowns();
+        let mut t = Vec::with_capacity(6 * n);
+        grid.jacobian(&vec![2.0; n - 1], &mut t);
+        t.push((m, n - 1, -1.0));
+        let pattern = Pattern::new(n, &t, &[m, m + 1], "pseudo-arclength corrector")?;
+        Ok(Self { grid, w, pattern })
     }
     fn n(&self) -> usize {
         self.w.len()
@@ -348,28 +386,129 @@ impl<'a> Extended<'a> {
         let g = self.grid;
         let (m, n) = (g.node_unknowns(), self.n());
         let x = &y[..n - 1];
-        let mut t = Vec::with_capacity(8 * n);
+        let mut t = Vec::with_capacity(6 * n);
         g.jacobian(x, &mut t);
         t.push((m, n - 1, -1.0));
-        let grad = g.f_gradient(x);
+        let mut grad_y = g.f_gradient(x);
+        grad_y.push(0.0);
         let arc: Vec<f64> = (0..n).map(|c| self.w[c] * tau[c]).collect();
-        factor_with_dense_rows(
-            n,
-            &t,
-            &[(m, &grad), (m + 1, &arc)],
-            "pseudo-arclength corrector",
-        )
+        self.pattern.factor(&t, &[&grad_y, &arc])
     }
 
-    /// Newton on the arclength system from `y0` along `tau0`, step `ds`;
+    /// The tangent at `y` (arclength row `tau0`): `A(y) τ = e_f`, solved by
+    /// iterative refinement with the factorised matrix `lu` of a nearby
+    /// state (residual with the exact `A(y)`), until the correction is below
+    /// [`TANGENT_RTOL`]; `None` if the refinement does not contract fast.
+    fn tangent(
+        &self,
+        y: &[f64],
+        tau0: &[f64],
+        lu: &Factored,
+    ) -> Result<Option<Vec<f64>>, HydroError> {
+        let g = self.grid;
+        let (m, n) = (g.node_unknowns(), self.n());
+        let x = &y[..n - 1];
+        let mut t = Vec::with_capacity(6 * n);
+        g.jacobian(x, &mut t);
+        let grad = g.f_gradient(x);
+        let apply = |v: &[f64]| -> Vec<f64> {
+            let mut out = vec![0.0; n];
+            for &(r, c, a) in &t {
+                out[r] += a * v[c];
+            }
+            out[m] = grad.iter().zip(v).map(|(a, b)| a * b).sum::<f64>() - v[n - 1];
+            out[m + 1] = (0..n).map(|c| self.w[c] * tau0[c] * v[c]).sum();
+            out
+        };
+        let mut e = vec![0.0; n];
+        e[n - 1] = 1.0;
+        let mut tau = lu.solve(&e)?;
+        let mut prev = f64::INFINITY;
+        for _ in 0..8 {
+            let av = apply(&tau);
+            let r: Vec<f64> = e.iter().zip(&av).map(|(a, b)| a - b).collect();
+            let d = lu.solve(&r)?;
+            tau.iter_mut().zip(&d).for_each(|(a, b)| *a += b);
+            let size = d.iter().fold(0.0, |q: f64, v| q.max(v.abs()));
+            let scale = tau.iter().fold(0.0, |q: f64, v| q.max(v.abs()));
+            if size <= TANGENT_RTOL * scale {
+                return Ok(Some(tau));
+            }
+            if !(size < CHORD_RATE * prev) && prev.is_finite() {
+                return Ok(None);
+            }
+            prev = size;
+        }
+        Ok(None)
+    }
+
+    /// Newton on the arclength system from `y0` along `tau0`, step `ds`,
+    /// from the predictor `y0 + ds τ0`, starting with the matrix `lu0`;
     /// returns the point and its tangent (oriented along `tau0`).
-    fn correct(&self, y0: &[f64], tau0: &[f64], ds: f64) -> Result<Point, HydroError> {
+    fn correct(
+        &self,
+        y0: &[f64],
+        tau0: &[f64],
+        ds: f64,
+        lu0: Option<&Factored>,
+    ) -> Result<Point, HydroError> {
+        let start: Vec<f64> = y0.iter().zip(tau0).map(|(a, t)| a + ds * t).collect();
+        self.correct_from(y0, tau0, ds, start, lu0)
+    }
+
+    /// As [`Self::correct`], from the starting guess `start`: a chord
+    /// (modified) Newton iteration
+    ///
+    /// ```text
+    /// A δy = −(R, f(x) − f, ⟨τ₀, y − y₀⟩_W − ds),  A ≈ [∂R/∂x 0 ; ∂f/∂x −1 ; (Wτ₀)ᵀ]
+    /// ```
+    /// with `A` the matrix `lu0` (factorised at a nearby state) or factorised
+    /// afresh whenever an update shrinks by less than [`CHORD_RATE`], until
+    /// `max |δy| ≤ 10 NEWTON_STEP_TOL` (the same fixed point as full Newton:
+    /// only the iteration matrix differs). The tangent solves the exact
+    /// `A(y) τ = e_f` at the converged state ([`Self::tangent`]).
+    ///
+    /// If the iteration with `lu0` fails, it is repeated once from `start`
+    /// with a matrix factorised there.
+    fn correct_from(
+        &self,
+        y0: &[f64],
+        tau0: &[f64],
+        ds: f64,
+        start: Vec<f64>,
+        lu0: Option<&Factored>,
+    ) -> Result<Point, HydroError> {
+        match lu0 {
+            Some(_) => self
+                .chord(y0, tau0, ds, start.clone(), lu0)
+                .or_else(|_| self.chord(y0, tau0, ds, start, None)),
+            None => self.chord(y0, tau0, ds, start, None),
+        }
+    }
+
+    /// The chord iteration of [`Self::correct_from`].
+    fn chord(
+        &self,
+        y0: &[f64],
+        tau0: &[f64],
+        ds: f64,
+        start: Vec<f64>,
+        lu0: Option<&Factored>,
+    ) -> Result<Point, HydroError> {
         let g = self.grid;
         let n = self.n();
-        let mut y: Vec<f64> = y0.iter().zip(tau0).map(|(a, t)| a + ds * t).collect();
-        for it in 0..12 {
+        let tol = NEWTON_STEP_TOL * 10.0;
+        let mut y = start;
+        let mut own: Option<Factored> = None;
+        let mut refreshes = 0;
+        let mut prev = f64::INFINITY;
+        for it in 0..CHORD_MAX_SOLVES {
             g.check_physical(&y[..n - 1])?;
-            let lu = self.matrix(&y, tau0)?;
+            if own.is_none() && lu0.is_none() {
+                own = Some(self.matrix(&y, tau0)?);
+                refreshes += 1;
+            }
+            let lu = own.as_ref().or(lu0).expect("a matrix");
             let mut rhs = g.residual(&y[..n - 1]);
             rhs.push(g.f_of(&y[..n - 1]) - y[n - 1]);
             let diff: Vec<f64> = y.iter().zip(y0).map(|(a, b)| a - b).collect();
@@ -378,23 +517,42 @@ impl<'a> Extended<'a> {
             let dy = lu.solve(&rhs)?;
             y.iter_mut().zip(&dy).for_each(|(a, d)| *a += d);
             let big = dy.iter().fold(0.0, |m: f64, d| m.max(d.abs()));
-            if big <= NEWTON_STEP_TOL * 10.0 {
-                let mut e = vec![0.0; n];
-                e[n - 1] = 1.0;
-                let mut tau = lu.solve(&e)?;
+            if big <= tol {
+                g.check_physical(&y[..n - 1])?;
+                let (mut tau, lu) = match self.tangent(&y, tau0, lu)? {
+                    Some(t) => (t, own),
+                    None => {
+                        // factorised at y itself: the direct solve is the tangent
+                        let fresh = self.matrix(&y, tau0)?;
+                        refreshes += 1;
+                        let mut e = vec![0.0; n];
+                        e[n - 1] = 1.0;
+                        let t = fresh.solve(&e)?;
+                        (t, Some(fresh))
+                    }
+                };
                 self.normalise(&mut tau);
                 if self.dot(&tau, tau0) < 0.0 {
                     tau.iter_mut().for_each(|v| *v = -*v);
                 }
-                g.check_physical(&y[..n - 1])?;
                 return Ok(Point {
                     y,
                     tau,
-                    iterations: it + 1,
+                    solves: it + 1,
+                    refreshes,
+                    lu,
                 });
             }
             if !big.is_finite() || big > 1.0 {
                 break;
+            }
+            if big > CHORD_RATE * prev {
+                g.check_physical(&y[..n - 1])?;
+                own = Some(self.matrix(&y, tau0)?);
+                refreshes += 1;
+                prev = f64::INFINITY;
+            } else {
+                prev = big;
             }
         }
         Err(HydroError::NoConvergence {
@@ -432,7 +590,8 @@ pub fn follow_branch(
     let t0 = Instant::now();
     let grid = Grid::new(p, opt.nr, opt.nt)?;
     let bif = bifurcation_point(&grid, border)?;
-    let ext = Extended::new(&grid);
+    let bifurcation_seconds = t0.elapsed().as_secs_f64();
+    let ext = Extended::new(&grid)?;
     let n = ext.n();
     let mut y: Vec<f64> = grid.from_rows(&bif.rows);
     y.push(bif.f);
@@ -454,8 +613,17 @@ pub fn follow_branch(
     let mut widest = (0.0, y.clone());
     let mut a1_prev = 0.0;
     let mut steps = 0;
+    let mut lu: Option<Factored> = None;
+    let mut last_refreshes = 0;
     while steps < opt.max_steps {
-        let next = match ext.correct(&y, &tau, ds) {
+        // Reuse the last matrix only while it still gives a fast chord
+        // iteration; else factorise at the predictor straight away.
+        let reuse = if last_refreshes == 0 {
+            lu.as_ref()
+        } else {
+            None
+        };
+        let next = match ext.correct(&y, &tau, ds, reuse) {
             Ok(pt) => pt,
             Err(e) => {
                 if steps == 0 && ds <= ds_min {
@@ -471,18 +639,20 @@ pub fn follow_branch(
         };
         steps += 1;
         s += ds;
+
         let bp = ext.point(&next.y, s);
-        // Fold: df/ds changes sign (not on the first step, whose tangent τ₀ has τ_f = 0).
-        if steps > 1 && tau[n - 1] * next.tau[n - 1] < 0.0 {
-            if let Ok(fold) = locate_fold(&ext, &y, &tau, ds) {
-                folds.push(fold);
-            }
-        }
+        // Reconnection: a_1/a_0 changes sign (the branch passed through the
+        // pitchfork of the annular state; df/ds changes sign there too, which
+        // is not a fold).
         let a1 = grid.a1_over_a0(&next.y[..n - 1]);
         let crossed = steps > 1 && a1 * a1_prev < 0.0;
         let f_cross = points.last().map_or(bp.f, |q: &BranchPoint| {
             q.f + (bp.f - q.f) * a1_prev / (a1_prev - a1)
         });
+        // Fold: df/ds changes sign (not on the first step, whose tangent τ₀ has τ_f = 0).
+        if steps > 1 && !crossed && tau[n - 1] * next.tau[n - 1] < 0.0 {
+            folds.push(locate_fold(&ext, &y, &tau, lu.as_ref(), ds, &next)?);
+        }
         a1_prev = a1;
         if bp.a1sq > widest.0 {
             widest = (bp.a1sq, next.y.clone());
@@ -490,6 +660,10 @@ pub fn follow_branch(
         points.push(bp);
         y = next.y;
         tau = next.tau;
+        if next.lu.is_some() {
+            lu = next.lu;
+        }
+        last_refreshes = next.refreshes;
         if bp.z_min <= 1.0 {
             end = BranchEnd::ClosePacking;
             break;
@@ -503,12 +677,12 @@ pub fn follow_branch(
             break;
         }
         if opt.stop_at_fold && !folds.is_empty() {
-            end = BranchEnd::MaxSteps;
+            end = BranchEnd::Fold;
             break;
         }
-        if next.iterations <= 3 {
-            ds = (ds * 1.5).min(opt.ds_max);
-        } else if next.iterations >= 6 {
+        if next.refreshes <= 1 && next.solves <= CHORD_EASY_SOLVES {
+            ds = (ds * DS_GROWTH).min(opt.ds_max);
+        } else if next.refreshes >= 3 {
             ds *= 0.7;
         }
     }
@@ -522,6 +696,9 @@ pub fn follow_branch(
         widest_x: widest.1[..n - 1].to_vec(),
         points,
         seconds: t0.elapsed().as_secs_f64(),
+        bifurcation_seconds,
+        factorizations: ext.pattern.factorizations(),
+        factor_seconds: ext.pattern.factor_seconds(),
     })
 }
 
@@ -552,24 +729,81 @@ fn classify(bif: &Bifurcation, points: &[BranchPoint]) -> Result<Criticality, Hy
     })
 }
 
-/// The fold between `y0` (tangent `tau0`) and the point at arclength `ds`:
-/// Brent on σ ∈ (0, ds) for `τ_f(σ) = 0`.
-fn locate_fold(ext: &Extended, y0: &[f64], tau0: &[f64], ds: f64) -> Result<Fold, HydroError> {
+/// A fold is located when `|df/ds|` (W-unit tangent) is below this. Near
+/// the fold `f(σ) ≈ f* − κ(σ − σ*)²/2` and `df/ds ≈ −κ(σ − σ*)`, so the
+/// error of f is `(df/ds)²/(2κ)`: below 1e-16 for κ ≥ 1e-4 (the fold f is
+/// located to round-off; κ ≈ 1e-2 on the Λ = 81.09 branches).
+pub const FOLD_DFDS_TOL: f64 = 1e-10;
+
+/// The fold between `y0` (tangent `tau0`) and the point `end` at
+/// arclength `ds`: regula falsi (Illinois) on σ ∈ (0, ds) for
+/// `τ_f(σ) = 0`, each corrector warm-started from the nearest state
+/// already computed (tangent predictor onto the hyperplane
+/// `⟨τ₀, y − y₀⟩_W = σ`).
+///
+/// # References
+/// M. Dowell and P. Jarratt, BIT 11, 168 (1971) (Illinois method).
+fn locate_fold(
+    ext: &Extended,
+    y0: &[f64],
+    tau0: &[f64],
+    lu_y0: Option<&Factored>,
+    ds: f64,
+    end: &Point,
+) -> Result<Fold, HydroError> {
     let n = ext.n();
-    let tf = |sigma: f64| -> Result<f64, HydroError> {
-        if sigma == 0.0 {
-            return Ok(tau0[n - 1]);
+    let mut tried: Vec<(f64, Point)> = Vec::new();
+    let mut latest: Option<Factored> = None;
+    let (mut a, mut fa) = (0.0, tau0[n - 1]);
+    let (mut b, mut fb) = (ds, end.tau[n - 1]);
+    for _ in 0..60 {
+        let mut sigma = b - fb * (b - a) / (fb - fa);
+        if !(sigma > a.min(b) && sigma < a.max(b)) {
+            sigma = 0.5 * (a + b);
         }
-        Ok(ext.correct(y0, tau0, sigma)?.tau[n - 1])
-    };
-    let sigma = brent("fold of f", tf, 0.0, ds, 1e-10 * ds.max(1e-3))?;
-    let pt = ext.correct(y0, tau0, sigma)?;
-    let bp = ext.point(&pt.y, sigma);
-    Ok(Fold {
-        f: bp.f,
-        a1sq: bp.a1sq,
-        z_thermal: bp.z_thermal,
-        df_ds: pt.tau[n - 1],
+        // the nearest state already computed: (σ, y, τ)
+        let mut near: (f64, &[f64], &[f64]) = (0.0, y0, tau0);
+        for (sk, pk) in std::iter::once((ds, end)).chain(tried.iter().map(|(s, p)| (*s, p))) {
+            if (sk - sigma).abs() < (near.0 - sigma).abs() {
+                near = (sk, &pk.y, &pk.tau);
+            }
+        }
+        let scale = (sigma - near.0) / ext.dot(tau0, near.2);
+        let start: Vec<f64> = near
+            .1
+            .iter()
+            .zip(near.2)
+            .map(|(y, t)| y + scale * t)
+            .collect();
+        let lu = latest.as_ref().or(end.lu.as_ref()).or(lu_y0);
+        let mut pt = ext.correct_from(y0, tau0, sigma, start, lu)?;
+        if pt.lu.is_some() {
+            latest = pt.lu.take();
+        }
+        let fs = pt.tau[n - 1];
+        if fs.abs() <= FOLD_DFDS_TOL || (b - a).abs() <= 1e-13 * ds {
+            let bp = ext.point(&pt.y, sigma);
+            return Ok(Fold {
+                f: bp.f,
+                a1sq: bp.a1sq,
+                z_thermal: bp.z_thermal,
+                df_ds: fs,
+            });
+        }
+        if fs * fb < 0.0 {
+            a = b;
+            fa = fb;
+        } else {
+            fa *= 0.5;
+        }
+        b = sigma;
+        fb = fs;
+        tried.push((sigma, pt));
+    }
+    Err(HydroError::NoConvergence {
+        what: "fold of f".to_string(),
+        rtol: FOLD_DFDS_TOL,
+        reason: "regula falsi on df/ds did not converge in 60 correctors".to_string(),
     })
 }
 

@@ -48,8 +48,11 @@ pub struct BranchArgs {
     /// Stop when A1²/a0² exceeds this (1e-8 … 4).
     #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
     pub a1sq_max: f64,
+    /// First arclength step (RMS change of Z).
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    pub ds0: f64,
     /// Largest arclength step (RMS change of Z).
-    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
     pub ds_max: f64,
     /// Stop after the first fold.
     #[arg(long)]
@@ -83,6 +86,7 @@ impl BranchArgs {
             nt: self.ntheta,
             max_steps: self.max_steps,
             a1sq_max: self.a1sq_max,
+            ds0: self.ds0,
             ds_max: self.ds_max,
             stop_at_fold: self.stop_at_fold,
             ..BranchOptions::default()
@@ -108,6 +112,9 @@ pub fn branch_json(p: &HydroParams, b: &Branch, opt: &BranchOptions) -> serde_js
         "end": b.end.describe(),
         "branch": b.points.iter().map(|q| serde_json::json!({"f": q.f, "a1sq": q.a1sq, "z_thermal": q.z_thermal})).collect::<Vec<_>>(),
         "seconds": b.seconds,
+        "bifurcation_seconds": b.bifurcation_seconds,
+        "factorizations": b.factorizations,
+        "factor_seconds": b.factor_seconds,
     })
 }
 
@@ -140,7 +147,7 @@ pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
             None => "no fold".to_string(),
         };
         println!(
-            "k = 1 branch ({} setting, Ω = {}, Λ = {}, {} border, {}×{} grid): bifurcation f = {:.8} (continuous {:.8}), {}, {}; {} states, end: {} ({:.3} s)",
+            "k = 1 branch ({} setting, Ω = {}, Λ = {}, {} border, {}×{} grid): bifurcation f = {:.8} (continuous {:.8}), {}, {}; {} states, end: {} ({:.3} s; bifurcation point {:.3} s; {} LU factorisations)",
             p.setting.name(),
             p.omega,
             p.lambda,
@@ -153,7 +160,9 @@ pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
             fold,
             b.points.len(),
             b.end.describe(),
-            b.seconds
+            b.seconds,
+            b.bifurcation_seconds,
+            b.factorizations
         );
     }
     Ok(0)
