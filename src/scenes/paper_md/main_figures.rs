@@ -440,6 +440,15 @@ fn table_i<'a>(out: &mut SceneOutput, get: &Get<'a>) {
                 ))
                 .timed(run.seconds),
             );
+            if k == 0 {
+                // 1/√t: the run-length factor that brings our error to e'.
+                let factor = |target: f64| (e / target).powi(2);
+                out.notes.push(format!(
+                    "Table I ({letter}) k = 1: our error {e:.4} vs the paper's {pe:.2}; a run {:.2}× as long would give the paper's error, {:.2}× half of it (if 1/√t holds, see the work table)",
+                    factor(pe),
+                    factor(0.5 * pe)
+                ));
+            }
             out.golden.push(GoldenItem::Scalar {
                 name: format!("table_i_{letter}_k{}", k + 1),
                 value: Value::new(v, e),
