@@ -158,13 +158,13 @@ impl Checkpoint {
             t: by_id(&|k| st.d[k].t.to_bits()),
             count: ext.iter().map(|&k| st.d[k].count).collect(),
             t_last: by_id(&|k| st.d[k].t_last.to_bits()),
-            cx: ext.iter().map(|&k| e.cx[k]).collect(),
-            cy: ext.iter().map(|&k| e.cy[k]).collect(),
-            ev_t: by_id(&|k| e.ev_t[k].to_bits()),
-            ev_tie: by_id(&|k| e.ev_tie[k]),
-            ev_pc: ext.iter().map(|&k| e.ev_pc[k]).collect(),
-            cr_t: by_id(&|k| e.cr_t[k].to_bits()),
-            cr_tie: by_id(&|k| e.cr_tie[k]),
+            cx: ext.iter().map(|&k| e.sc[k].cx).collect(),
+            cy: ext.iter().map(|&k| e.sc[k].cy).collect(),
+            ev_t: by_id(&|k| e.sc[k].ev_t.to_bits()),
+            ev_tie: by_id(&|k| e.sc[k].ev_tie),
+            ev_pc: ext.iter().map(|&k| e.sc[k].ev_pc).collect(),
+            cr_t: by_id(&|k| e.sc[k].cr_t.to_bits()),
+            cr_tie: by_id(&|k| e.sc[k].cr_tie),
             time: st.time.to_bits(),
             collisions: st.collisions,
             wall_hits: st.wall_hits,
@@ -317,13 +317,15 @@ impl Checkpoint {
         if !ids_ok {
             return bad("event refers to a disk that does not exist");
         }
-        e.cx = s.cx;
-        e.cy = s.cy;
-        e.ev_t = unbits(&s.ev_t);
-        e.ev_tie = s.ev_tie;
-        e.ev_pc = s.ev_pc;
-        e.cr_t = unbits(&s.cr_t);
-        e.cr_tie = s.cr_tie;
+        for (i, sc) in e.sc.iter_mut().enumerate() {
+            sc.cx = s.cx[i];
+            sc.cy = s.cy[i];
+            sc.ev_t = f64::from_bits(s.ev_t[i]);
+            sc.ev_tie = s.ev_tie[i];
+            sc.ev_pc = s.ev_pc[i];
+            sc.cr_t = f64::from_bits(s.cr_t[i]);
+            sc.cr_tie = s.cr_tie[i];
+        }
         e.ke0 = f64::from_bits(s.ke0);
         e.sched = s.sched.map(|b| SampleState {
             schedule: SampleSchedule {

@@ -5,17 +5,35 @@
 //!   always in the same or adjacent cells. The annulus uses the bounding
 //!   square [−R_ext, R_ext]² (cells outside the annulus stay empty); the
 //!   periodic box uses L/s cells per side (≥ 5, so the minimum image of
-//!   neighbours is unambiguous). Membership is a doubly linked list per cell.
+//!   neighbours is unambiguous). Each cell is one fixed record
+//!   `[count, members…]` of u32 (capacity from Oler's bound on points at
+//!   mutual distance ≥ 1, so it cannot overflow for disks that do not
+//!   overlap; one cache line for s < 2): a scan reads contiguous ids, and a
+//!   crossing moves a disk with two O(1) slot writes instead of linked-list
+//!   pointer chasing.
 //! * **Per-disk next event.** Each disk keeps its earliest predicted
 //!   collision-like event (partner disk or wall), the partner's event
 //!   counter at prediction time (a stale event — the partner changed
 //!   velocity since — is discarded in O(1) when it reaches the top and the
 //!   disk re-predicts), and separately its next cell crossing. A crossing
 //!   scans only the three newly adjacent cells and keeps the previous best.
-//! * **Calendar.** A complete binary tournament tree over the disks (each
-//!   leaf the disk's earliest event; O(log N) per update, no allocation
-//!   after construction, 8 bytes per disk). The ordering is total: time,
-//!   then kind (pair < inner wall < outer wall < crossing < sample), then ids.
+//! * **Neighbour scan.** Branch-free pair kernel
+//!   ([`geometry::disk_disk_select`], bitwise equal to
+//!   [`geometry::disk_disk`]); the running best is one u128 key (time bits,
+//!   tie word), kept by an integer `min`.
+//! * **Calendar.** A tournament tree of 2N nodes over the disks (leaf = the
+//!   disk's earliest event; node p = min of 2p and 2p + 1; O(log N) per
+//!   update with early exit, no allocation after construction). Each node
+//!   is one u128 key (16 bytes; time bits, kind, ids, owner bit) whose
+//!   integer order is the total event order: time, then kind (pair < inner
+//!   wall < outer wall < crossing; samples are handled outside), then ids.
+//! * **Data layout.** One 64-byte record per disk with what the pair
+//!   kernel and the collision rule read (x, y, vx, vy, t, t_last, counter,
+//!   external id) and one 48-byte schedule record (cell, events, slot).
+//!   Disks are stored in cell order (rebuilt at the start, on restart and
+//!   every 32 N events); every tie word, the hash, the sample view, the
+//!   checkpoint and every sum use the external id (the index in the
+//!   initial state), so no result depends on the storage order.
 //! * **Lazy updates.** Disks are moved only when their velocity changes
 //!   (and, in the periodic box, when they cross a cell edge, where they are
 //!   also wrapped into [0, L)).
@@ -24,6 +42,21 @@
 //!
 //! Collisions per particle (cpp) are C/N with C the number of disk–disk
 //! collisions, each counted once.
+//!
+//! # Measured (`validate bench md`, thread CPU time, best of 2 repetitions)
+//! On the shared 2-core machine at load ≈ 9 (2026-12-12), periodic box
+//! ν = 0.45: N = 500 / 4096 / 5000 / 50 000 → ≈ 620 / 700 / 720 / 1280 ns
+//! per collision (1.4 M collisions/s at N = 4096; the linked-list,
+//! 24-byte-node, struct-of-arrays version measured ≈ 850 ns at N = 4096 on
+//! the same footing); 1.75 calendar events per collision (0.59 crossings,
+//! 0.16 stale entries); 180 bytes per disk plus the grid. Profile
+//! (perf, N = 4096): neighbour scan ≈ 55 %, prediction storage and tree
+//! ≈ 20 %, event dispatch ≈ 10 %. At N = 50 000 the same shares hold but
+//! every access is an L2 miss (about 9 MB of state against 2 MB of L2
+//! per core): the first load of each neighbour record is a quarter of the
+//! scan. Storage in cell order and the packed records did not change this
+//! measurably (each event sits at a random place), so the cost per
+//! collision at N = 50 000 stays ≈ 2× that at N = 500.
 use crate::md::checkpoint::{Checkpoint, SampleState};
 use crate::md::config::MdConfig;
 use crate::md::init;
@@ -33,6 +66,44 @@ use crate::md::state::{
 };
 use crate::md::{MdError, geometry};
 use serde::{Deserialize, Serialize};
+
+/// Per-disk scheduling state in one 48-byte record (one or two cache
+/// lines instead of eight scattered arrays): the cell, the earliest
+/// disk/wall event with the partner's counter, the next crossing, and the
+/// disk's slot in its cell record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(16))]
+pub(crate) struct Sched {
+    /// Time of the earliest disk/wall event.
+    pub ev_t: f64,
+    /// Its tie word (u64::MAX: none).
+    pub ev_tie: u64,
+    /// Time of the next cell crossing.
+    pub cr_t: f64,
+    /// Its tie word (u64::MAX: none).
+    pub cr_tie: u64,
+    /// Partner's event counter when the pair event was predicted.
+    pub ev_pc: u32,
+    /// Cell column.
+    pub cx: i32,
+    /// Cell row.
+    pub cy: i32,
+    /// Position in the cell record.
+    pub slot: u8,
+}
+
+impl Sched {
+    const EMPTY: Sched = Sched {
+        ev_t: f64::INFINITY,
+        ev_tie: u64::MAX,
+        cr_t: f64::INFINITY,
+        cr_tie: u64::MAX,
+        ev_pc: 0,
+        cx: 0,
+        cy: 0,
+        slot: 0,
+    };
+}
 
 /// Events per disk between two refreshes of the storage order (a disk
 /// moves about a diameter in that time at ν ≈ 0.45).
@@ -188,15 +259,8 @@ pub struct Engine {
     /// Cell records, `stride` u32 each (one cache line for s < 2).
     cells: Vec<u32>,
     /// Position of each disk within its cell record.
-    slot: Vec<u8>,
-    pub(crate) cx: Vec<i32>,
-    pub(crate) cy: Vec<i32>,
-    // per-disk events
-    pub(crate) ev_t: Vec<f64>,
-    pub(crate) ev_tie: Vec<u64>,
-    pub(crate) ev_pc: Vec<u32>,
-    pub(crate) cr_t: Vec<f64>,
-    pub(crate) cr_tie: Vec<u64>,
+    /// Per-disk schedule record (cell, predicted events), storage order.
+    pub(crate) sc: Vec<Sched>,
     // calendar: tournament tree of calendar keys over 2n nodes, leaves at
     // leaf_base + i with leaf_base = n (node p = min of 2p and 2p + 1)
     leaf_base: usize,
@@ -234,8 +298,8 @@ impl Engine {
         let mut e = Self::skeleton(cfg.clone(), st);
         for i in 0..e.st.n {
             let (cx, cy) = e.cell_of(e.st.d[i].x, e.st.d[i].y);
-            e.cx[i] = cx;
-            e.cy[i] = cy;
+            e.sc[i].cx = cx;
+            e.sc[i].cy = cy;
         }
         e.reorder()
             .expect("non-overlapping disks fit their cells (Oler bound)");
@@ -271,14 +335,7 @@ impl Engine {
             periodic,
             stride,
             cells: vec![0; (m as usize) * (m as usize) * stride],
-            slot: vec![0; n],
-            cx: vec![0; n],
-            cy: vec![0; n],
-            ev_t: vec![f64::INFINITY; n],
-            ev_tie: vec![u64::MAX; n],
-            ev_pc: vec![0; n],
-            cr_t: vec![f64::INFINITY; n],
-            cr_tie: vec![u64::MAX; n],
+            sc: vec![Sched::EMPTY; n],
             leaf_base,
             nodes: vec![u128::MAX; 2 * leaf_base],
             reorder_at: 0,
@@ -409,7 +466,7 @@ impl Engine {
     #[inline]
     fn link(&mut self, i: usize) -> Result<(), &'static str> {
         let c = self
-            .cell_index(self.cx[i], self.cy[i])
+            .cell_index(self.sc[i].cx, self.sc[i].cy)
             .ok_or("disk outside the cell grid")?;
         let base = c * self.stride;
         let count = self.cells[base] as usize;
@@ -418,7 +475,7 @@ impl Engine {
         }
         self.cells[base + 1 + count] = i as u32;
         self.cells[base] = (count + 1) as u32;
-        self.slot[i] = count as u8;
+        self.sc[i].slot = count as u8;
         Ok(())
     }
 
@@ -426,14 +483,14 @@ impl Engine {
     #[inline]
     fn unlink(&mut self, i: usize) {
         let c = self
-            .cell_index(self.cx[i], self.cy[i])
+            .cell_index(self.sc[i].cx, self.sc[i].cy)
             .expect("disk inside the grid");
         let base = c * self.stride;
         let last = self.cells[base] as usize - 1;
         let moved = self.cells[base + 1 + last];
-        let k = self.slot[i] as usize;
+        let k = self.sc[i].slot as usize;
         self.cells[base + 1 + k] = moved;
-        self.slot[moved as usize] = k as u8;
+        self.sc[moved as usize].slot = k as u8;
         self.cells[base] = last as u32;
     }
 
@@ -467,7 +524,7 @@ impl Engine {
 
     /// Next cell crossing of disk i from its stored state.
     fn predict_cross(&mut self, i: usize) {
-        let (cx, cy) = (self.cx[i], self.cy[i]);
+        let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
         let lox = self.origin + cx as f64 * self.s;
         let loy = self.origin + cy as f64 * self.s;
         let (tx, upx) = geometry::cell_exit(self.st.d[i].x, self.st.d[i].vx, lox, lox + self.s);
@@ -484,11 +541,11 @@ impl Engine {
             _ => (cx, cy - 1),
         };
         if self.cell_index(nx, ny).is_none() || !dt.is_finite() {
-            self.cr_t[i] = f64::INFINITY;
-            self.cr_tie[i] = u64::MAX;
+            self.sc[i].cr_t = f64::INFINITY;
+            self.sc[i].cr_tie = u64::MAX;
         } else {
-            self.cr_t[i] = self.st.d[i].t + dt;
-            self.cr_tie[i] = tie(KIND_CROSS, self.st.d[i].id as usize, dir);
+            self.sc[i].cr_t = self.st.d[i].t + dt;
+            self.sc[i].cr_tie = tie(KIND_CROSS, self.st.d[i].id as usize, dir);
         }
     }
 
@@ -496,9 +553,9 @@ impl Engine {
     /// predict its next cell crossing, and update its calendar key.
     #[inline]
     fn store_prediction(&mut self, i: usize, t: f64, tie_key: u64, partner_count: u32) {
-        self.ev_t[i] = t;
-        self.ev_tie[i] = tie_key;
-        self.ev_pc[i] = partner_count;
+        self.sc[i].ev_t = t;
+        self.sc[i].ev_tie = tie_key;
+        self.sc[i].ev_pc = partner_count;
         self.predict_cross(i);
         self.set_key(i);
     }
@@ -509,7 +566,7 @@ impl Engine {
         let mut best = ((bt.to_bits() as u128) << 64) | bk as u128;
         let mut pc = 0u32;
         let di = self.st.d[i];
-        let (cx, cy) = (self.cx[i], self.cy[i]);
+        let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
         for dy in -1..=1 {
             for dx in -1..=1 {
                 if let Some(c) = self.cell_index(cx + dx, cy + dy) {
@@ -524,23 +581,28 @@ impl Engine {
     /// velocity since the prediction (its counter moved on).
     #[inline]
     fn is_stale(&self, i: usize) -> bool {
-        let k = self.ev_tie[i];
+        let k = self.sc[i].ev_tie;
         if state::tie_kind(k) != KIND_PAIR || k == u64::MAX {
             return false;
         }
         let (a, b) = state::tie_ids(k);
         let partner = if a == self.st.d[i].id as usize { b } else { a };
-        self.st.d[self.st.inv[partner] as usize].count != self.ev_pc[i]
+        self.st.d[self.st.inv[partner] as usize].count != self.sc[i].ev_pc
     }
 
     /// Calendar key of disk i: the earlier of its crossing and its
     /// disk/wall event.
     #[inline]
     fn leaf_key(&self, i: usize) -> u128 {
-        if before(self.cr_t[i], self.cr_tie[i], self.ev_t[i], self.ev_tie[i]) {
-            calendar_key(self.cr_t[i], self.cr_tie[i], self.st.d[i].id as usize)
+        if before(
+            self.sc[i].cr_t,
+            self.sc[i].cr_tie,
+            self.sc[i].ev_t,
+            self.sc[i].ev_tie,
+        ) {
+            calendar_key(self.sc[i].cr_t, self.sc[i].cr_tie, self.st.d[i].id as usize)
         } else {
-            calendar_key(self.ev_t[i], self.ev_tie[i], self.st.d[i].id as usize)
+            calendar_key(self.sc[i].ev_t, self.sc[i].ev_tie, self.st.d[i].id as usize)
         }
     }
 
@@ -592,19 +654,16 @@ impl Engine {
         let mut order: Vec<u32> = (0..n as u32).collect();
         order.sort_unstable_by_key(|&k| {
             let k = k as usize;
-            (self.cy[k] as i64 * m + self.cx[k] as i64, self.st.d[k].id)
+            (
+                self.sc[k].cy as i64 * m + self.sc[k].cx as i64,
+                self.st.d[k].id,
+            )
         });
         fn gather<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
             *v = order.iter().map(|&k| v[k as usize]).collect();
         }
         gather(&mut self.st.d, &order);
-        gather(&mut self.cx, &order);
-        gather(&mut self.cy, &order);
-        gather(&mut self.ev_t, &order);
-        gather(&mut self.ev_tie, &order);
-        gather(&mut self.ev_pc, &order);
-        gather(&mut self.cr_t, &order);
-        gather(&mut self.cr_tie, &order);
+        gather(&mut self.sc, &order);
         for (k, d) in self.st.d.iter().enumerate() {
             self.st.inv[d.id as usize] = k as u32;
         }
@@ -626,25 +685,25 @@ impl Engine {
             self.st.advance(i, now);
         }
         match dir {
-            0 => self.cx[i] += 1,
-            1 => self.cx[i] -= 1,
-            2 => self.cy[i] += 1,
-            _ => self.cy[i] -= 1,
+            0 => self.sc[i].cx += 1,
+            1 => self.sc[i].cx -= 1,
+            2 => self.sc[i].cy += 1,
+            _ => self.sc[i].cy -= 1,
         }
         if self.periodic {
             if let Geom::Box { side } = self.st.geom {
-                if self.cx[i] >= self.m {
-                    self.cx[i] -= self.m;
+                if self.sc[i].cx >= self.m {
+                    self.sc[i].cx -= self.m;
                     self.st.d[i].x -= side;
-                } else if self.cx[i] < 0 {
-                    self.cx[i] += self.m;
+                } else if self.sc[i].cx < 0 {
+                    self.sc[i].cx += self.m;
                     self.st.d[i].x += side;
                 }
-                if self.cy[i] >= self.m {
-                    self.cy[i] -= self.m;
+                if self.sc[i].cy >= self.m {
+                    self.sc[i].cy -= self.m;
                     self.st.d[i].y -= side;
-                } else if self.cy[i] < 0 {
-                    self.cy[i] += self.m;
+                } else if self.sc[i].cy < 0 {
+                    self.sc[i].cy += self.m;
                     self.st.d[i].y += side;
                 }
             }
@@ -655,10 +714,10 @@ impl Engine {
             self.predict_full(i);
             return;
         }
-        let mut best = ((self.ev_t[i].to_bits() as u128) << 64) | self.ev_tie[i] as u128;
-        let mut pc = self.ev_pc[i];
+        let mut best = ((self.sc[i].ev_t.to_bits() as u128) << 64) | self.sc[i].ev_tie as u128;
+        let mut pc = self.sc[i].ev_pc;
         let di = self.st.d[i];
-        let (cx, cy) = (self.cx[i], self.cy[i]);
+        let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
         for k in -1..=1 {
             let (ncx, ncy) = match dir {
                 0 => (cx + 1, cy + k),
@@ -929,7 +988,7 @@ impl Engine {
                 });
             }
         }
-        let (cx, cy) = (self.cx[i], self.cy[i]);
+        let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
         for dy in -1..=1 {
             for dx in -1..=1 {
                 if let Some(c) = self.cell_index(cx + dx, cy + dy) {
@@ -1011,10 +1070,7 @@ impl Engine {
     /// links, sample buffers), and bytes of the cell grid.
     pub fn memory_bytes(&self) -> (f64, usize) {
         let per_disk = std::mem::size_of::<state::Disk>() // x y vx vy t t_last count
-            + 8 * 2 // ev_t cr_t
-            + 4 // ev_pc
-            + 8 * 2 // ev_tie, cr_tie
-            + 4 * 2 + 1 // cx cy, slot
+            + std::mem::size_of::<Sched>() // cell, events, slot
             + 4 // inv
             + 16 * 2; // view buffers
         let tree = 2 * self.leaf_base * std::mem::size_of::<u128>();
