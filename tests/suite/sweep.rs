@@ -279,3 +279,58 @@ fn bad_input_exits_2_naming_the_field() {
     assert_ne!(code, 0, "{err}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn merge_writes_the_phase_diagram_svg_and_csv_files() {
+    let d = tmp("phase");
+    std::fs::create_dir_all(&d).unwrap();
+    let spec = d.join("tiny.toml");
+    std::fs::write(&spec, TINY).unwrap();
+    let out = d.join("out");
+    let o = std::process::Command::new(validate_bin())
+        .args([
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let pd = d.join("pd");
+    let o = std::process::Command::new(validate_bin())
+        .args([
+            "merge",
+            out.to_str().unwrap(),
+            "--out",
+            d.join("m/results.jsonl").to_str().unwrap(),
+            "--phase-diagram",
+            pd.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // 2 Ω × 2 N grid points, each classified.
+    assert!(stdout.contains("4 grid points"), "{stdout}");
+    let svg = std::fs::read_to_string(pd.join("phase_diagram.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert!(svg.contains("MD annular") && svg.contains("MD phase separated"));
+    // Borders at the spec's Ω and their midpoint; Λ = 5.2 is far below the
+    // k = 1 onset at these Ω, so every interval is empty.
+    let borders = std::fs::read_to_string(pd.join("phase_diagram_borders.csv")).unwrap();
+    assert_eq!(borders, "omega,f_min,f_max\n2,,\n2.25,,\n2.5,,\n");
+    let binodal = std::fs::read_to_string(pd.join("phase_diagram_binodal.csv")).unwrap();
+    assert!(binodal.starts_with("omega,f_low,f_high\n"));
+    let _ = std::fs::remove_dir_all(&d);
+}
