@@ -36,9 +36,9 @@ pub enum ThermalWall {
 /// above it. The thermal wall (main setting: the inner one) is red.
 ///
 /// # Errors
-/// [`InvalidParameter`] naming the argument: `diameter` not finite and
-/// > 0, `r_int` not finite and ≥ 0, `r_ext` not finite and > `r_int`, or a
-/// non-finite position.
+/// [`InvalidParameter`] naming the argument: `diameter` not finite or
+/// not positive, `r_int` not finite or negative, `r_ext` not finite or not
+/// above `r_int`, or a non-finite position.
 ///
 /// # References
 /// The paper's Fig. 5 (snapshots of the annulus, drawn to scale).

@@ -74,8 +74,11 @@ const CASES: [(Case, Wants); 12] = [
     (Case::paper("o225_n1000", 2.25, 1000), TABLE),
 ];
 
-/// Table I of the paper: (case letter, key, [⟨A_k²⟩/a_0² ± error for k = 1, 2, 3]).
-const TABLE_I: [(&str, &str, [(f64, f64); 3]); 4] = [
+/// A row of Table I: (case letter, key, [⟨A_k²⟩/a_0² ± error for k = 1, 2, 3]).
+type TableRow = (&'static str, &'static str, [(f64, f64); 3]);
+
+/// Table I of the paper.
+const TABLE_I: [TableRow; 4] = [
     ("a", "o3_n2634", [(0.66, 0.05), (0.04, 0.02), (0.03, 0.02)]),
     ("b", "o4_n5267", [(0.39, 0.04), (0.05, 0.02), (0.03, 0.03)]),
     (
@@ -408,9 +411,8 @@ fn table_i<'a>(out: &mut SceneOutput, get: &Get<'a>) {
             err: Some(paper.iter().map(|p| p.1).collect()),
             points: true,
         });
-        for k in 0..3 {
+        for (k, &(pv, pe)) in paper.iter().enumerate() {
             let (v, e) = (sp.value[k], sp.error[k]);
-            let (pv, pe) = paper[k];
             let dev = (v - pv) / (e * e + pe * pe).sqrt();
             csv.push_str(&format!(
                 "{letter},{},{},{},{v},{e},{pv},{pe},{dev:.3}\n",
