@@ -1,7 +1,585 @@
-//! The hydrostatic binodal line over Ω with its grid-convergence study, branch diagrams of both wall settings (issue 6).
-use crate::harness::Scene;
+//! Issue 6, full scene: the hydrostatic binodal line over Ω at the paper's
+//! Λ = 81.09 (main setting) with a grid-convergence study of the fold, the
+//! branch diagrams A₁²/a₀² against f, and a branch of the swapped setting.
+//!
+//! ```text
+//! binodal border = fold f of the k = 1 branch   (subcritical bifurcation)
+//!                = marginal f of mode k = 1      (supercritical bifurcation)
+//! observed order p = log₂[(f_h − f_{h/2}) / (f_{h/2} − f_{h/4})]
+//! Richardson       f_∞ = f_{h/4} + (f_{h/4} − f_{h/2})/(2² − 1)
+//! ```
+//!
+//! Checks (each could fail):
+//! * per Ω and border, the discrete bifurcation f (40×32) equals the
+//!   continuous 1-D marginal border (`stability::marginal_interval`, an
+//!   independent engine) within the 20×16 – 40×32 difference (second order:
+//!   the fine-grid error is ≈ ⅓ of it);
+//! * the spinodal interval contains the k = 1 marginal interval;
+//! * the binodal lies outside or on the marginal border (low binodal ≤
+//!   low bifurcation, high binodal ≥ high bifurcation, same grid);
+//! * the observed order of the fold f at Ω = 4 on 20×16 … 160×128 is the
+//!   scheme's formal order 2 within 0.3;
+//! * the normalisation of the computed states holds to round-off;
+//! * the mirror-symmetric state satisfies the full-circle equation;
+//! * the residual of a state interpolated on a grid twice as fine is
+//!   small and falls at second order (area-weighted L¹ norm).
+//!
+//! # References
+//! The paper, Section II and Fig. 8 (axes Ω, f; Λ = 81.09); L. F.
+//! Richardson, Phil. Trans. R. Soc. A 210, 307 (1911).
+use crate::harness::{
+    Check, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext, SceneOutput,
+    Series, Source, Suite, Value, WorkPoint,
+};
+use crate::hydro::HydroError;
+use crate::hydro::annular::{HydroParams, WallSetting};
+use crate::hydro::spinodal::spinodal;
+use crate::hydro::stability::marginal_interval;
+use crate::hydro2d::Grid;
+use crate::hydro2d::branch::{
+    BinodalPoint, Border, Branch, BranchOptions, bifurcation_point, binodal_point, follow_branch,
+};
+use std::time::Instant;
 
 /// The scenes of this file.
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
-    Vec::new()
+    vec![Box::new(Binodal)]
+}
+
+const LAMBDA: f64 = 81.09;
+/// Ω of the binodal line (the paper's Fig. 8 range).
+const OMEGAS: [f64; 10] = [1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0];
+/// Grid of the binodal line and the coarser grid of its error bound.
+const LINE_GRID: (usize, usize) = (40, 32);
+const BOUND_GRID: (usize, usize) = (20, 16);
+/// The convergence study: Ω, border, grids (h and Δθ halved together).
+const CONV_OMEGA: f64 = 4.0;
+const CONV_GRIDS: [(usize, usize); 4] = [(20, 16), (40, 32), (80, 64), (160, 128)];
+/// Formal order of the finite-volume scheme.
+const FORMAL_ORDER: f64 = 2.0;
+/// Allowed deviation of the observed order from the formal one.
+const ORDER_TOL: f64 = 0.3;
+/// Ω of the branch diagrams (main setting).
+const DIAGRAM_OMEGAS: [f64; 3] = [3.0, 4.0, 5.0];
+/// The swapped setting: Λ of the swapped MD case (no k = 1 instability at
+/// Λ = 81.09 for Ω ≤ 6), Ω.
+const SWAPPED_LAMBDA: f64 = 377.0;
+const SWAPPED_OMEGA: f64 = 4.0;
+/// 1-D curves of the phase diagram: Ω from 1.5 to 6 in this step.
+const CURVE_STEP: f64 = 0.05;
+/// Largest relative L¹ residual on the twice finer grid of the states of
+/// the 40×32 and finer grids ("small": a 1 % flux imbalance).
+const FINE_RESIDUAL_MAX: f64 = 1e-2;
+/// Tolerance of the 1-D border solvers.
+const RTOL_1D: f64 = 1e-9;
+
+struct Binodal;
+
+fn line_options(grid: (usize, usize)) -> BranchOptions {
+    BranchOptions {
+        nr: grid.0,
+        nt: grid.1,
+        ..BranchOptions::default()
+    }
+}
+
+/// Options of a branch diagram: the whole arc (to the reconnection), finer
+/// steps for the picture.
+fn diagram_options() -> BranchOptions {
+    BranchOptions {
+        nr: LINE_GRID.0,
+        nt: LINE_GRID.1,
+        ds_max: 0.1,
+        ..BranchOptions::default()
+    }
+}
+
+fn engine(what: &str) -> Source {
+    Source::Engine(what.into())
+}
+
+fn side_border(p: &BinodalPoint, border: Border) -> Option<f64> {
+    let s = match border {
+        Border::Low => &p.low,
+        Border::High => &p.high,
+    };
+    s.as_ref().and_then(|s| s.border_f)
+}
+
+/// Area-weighted L¹ norm of the residual of `x` (on `g`) interpolated on
+/// the grid twice as fine, relative to the residual scale.
+fn fine_grid_residual(g: &Grid, x: &[f64]) -> Result<f64, HydroError> {
+    let fine = Grid::new(g.params(), 2 * g.nr(), 2 * g.nt())?;
+    let xf = g.interpolate_to(&fine, x)?;
+    let w = fine.l2_weights();
+    let r: f64 = fine
+        .residual(&xf)
+        .iter()
+        .zip(&w)
+        .map(|(r, w)| r.abs() * w)
+        .sum();
+    Ok(r / g.residual_scale(x))
+}
+
+impl Binodal {
+    /// The binodal line, its checks and the phase diagram.
+    fn line(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
+        let t0 = Instant::now();
+        let mut rows = Vec::new();
+        for om in OMEGAS {
+            let p = HydroParams::new(om, LAMBDA, WallSetting::Main)?;
+            rows.push(binodal_point(&p, &line_options(LINE_GRID))?);
+        }
+        let secs = t0.elapsed().as_secs_f64();
+        let mut spin_ok = Vec::new();
+        let mut bin_ok = Vec::new();
+        for r in &rows {
+            let p = HydroParams::new(r.omega, LAMBDA, WallSetting::Main)?;
+            let (Some(m), Some(s)) = (r.marginal_f, r.spinodal_f) else {
+                out.notes.push(format!(
+                    "Ω = {}: mode k = 1 stable for every f (marginal {:?}, spinodal {:?}): no branch",
+                    r.omega, r.marginal_f, r.spinodal_f
+                ));
+                continue;
+            };
+            spin_ok.push((r.omega, s.0 <= m.0 && m.1 <= s.1, m, s));
+            let coarse = Grid::new(&p, BOUND_GRID.0, BOUND_GRID.1)?;
+            for (border, side, f_cont) in [(Border::Low, &r.low, m.0), (Border::High, &r.high, m.1)]
+            {
+                let Some(side) = side else { continue };
+                let f_coarse = bifurcation_point(&coarse, border)?.f;
+                out.checks.push(
+                    Check::compare(
+                        format!(
+                            "Ω = {}: {} bifurcation f (40×32) = continuous marginal f",
+                            r.omega,
+                            border.name()
+                        ),
+                        Value::exact(side.bifurcation_f),
+                        Reference {
+                            value: Value::exact(f_cont),
+                            source: engine("hydrostatics: 1-D marginal stability"),
+                        },
+                        Rule::Truncation {
+                            bound: (f_coarse - side.bifurcation_f).abs(),
+                            reason: "second order: fine-grid error ≈ ⅓ |f(20×16) − f(40×32)|"
+                                .into(),
+                        },
+                    )
+                    .timed(secs / OMEGAS.len() as f64),
+                );
+                let outside = match (border, side.border_f) {
+                    (Border::Low, Some(b)) => b <= side.bifurcation_f,
+                    (Border::High, Some(b)) => b >= side.bifurcation_f,
+                    (_, None) => false,
+                };
+                bin_ok.push((r.omega, border, outside, side.border_f, side.criticality));
+            }
+            out.notes.push(format!(
+                "Ω = {}: marginal ({:.6}, {:.6}), spinodal ({:.6}, {:.6}); low {} → binodal {:?}; high {} → binodal {:?} (fold {:?}); ends: {} / {}",
+                r.omega,
+                m.0,
+                m.1,
+                s.0,
+                s.1,
+                r.low.as_ref().map_or("-", |s| s.criticality.name()),
+                side_border(r, Border::Low),
+                r.high.as_ref().map_or("-", |s| s.criticality.name()),
+                side_border(r, Border::High),
+                r.high.as_ref().and_then(|s| s.fold_f),
+                r.low.as_ref().map_or("-", |s| s.end.as_str()),
+                r.high.as_ref().map_or("-", |s| s.end.as_str()),
+            ));
+        }
+        out.checks.push(Check::statement(
+            "spinodal ⊇ k = 1 marginal interval (every Ω with an instability)",
+            !spin_ok.is_empty() && spin_ok.iter().all(|s| s.1),
+            spin_ok
+                .iter()
+                .map(|(om, ok, m, s)| {
+                    format!(
+                        "Ω = {om}: spinodal ({:.5}, {:.5}) vs marginal ({:.5}, {:.5}){}",
+                        s.0,
+                        s.1,
+                        m.0,
+                        m.1,
+                        if *ok { "" } else { " NOT CONTAINED" }
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; "),
+            engine("hydrostatics: spinodal and marginal stability"),
+        ));
+        out.checks.push(
+            Check::statement(
+                "binodal outside or on the marginal border (low ≤ f_b,low; high ≥ f_b,high)",
+                !bin_ok.is_empty() && bin_ok.iter().all(|b| b.2),
+                bin_ok
+                    .iter()
+                    .map(|(om, b, ok, f, c)| {
+                        format!(
+                            "Ω = {om} {}: {} {}{}",
+                            b.name(),
+                            f.map_or("none".to_string(), |f| format!("{f:.6}")),
+                            c.name(),
+                            if *ok { "" } else { " INSIDE" }
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; "),
+                engine("hydro2d continuation"),
+            )
+            .timed(secs),
+        );
+        // Phase diagram: 1-D curves on a fine Ω grid, 2-D binodal at OMEGAS.
+        let mut curves: [Vec<(f64, f64)>; 4] = Default::default();
+        let steps = ((OMEGAS[OMEGAS.len() - 1] - OMEGAS[0]) / CURVE_STEP).round() as usize;
+        for k in 0..=steps {
+            let om = OMEGAS[0] + CURVE_STEP * k as f64;
+            let p = HydroParams::new(om, LAMBDA, WallSetting::Main)?;
+            if let Some((a, b)) = marginal_interval(&p, 1.0, RTOL_1D)? {
+                curves[0].push((om, a));
+                curves[1].push((om, b));
+            }
+            if let Some((a, b)) = spinodal(&p, RTOL_1D)? {
+                curves[2].push((om, a));
+                curves[3].push((om, b));
+            }
+        }
+        let line = |label: &str, pts: &[(f64, f64)], points: bool| Series {
+            label: label.into(),
+            x: pts.iter().map(|p| p.0).collect(),
+            y: pts.iter().map(|p| p.1).collect(),
+            err: None,
+            points,
+        };
+        let bin = |border| -> Vec<(f64, f64)> {
+            rows.iter()
+                .filter_map(|r| side_border(r, border).map(|f| (r.omega, f)))
+                .collect()
+        };
+        out.plots.push(Plot {
+            name: "phase_diagram".into(),
+            title: format!(
+                "Extended phase diagram, Λ = {LAMBDA} (main): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, 40×32)"
+            ),
+            x_label: "Ω".into(),
+            y_label: "f".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                line("marginal k = 1, f_min", &curves[0], false),
+                line("marginal k = 1, f_max", &curves[1], false),
+                line("spinodal, low", &curves[2], false),
+                line("spinodal, high", &curves[3], false),
+                line("binodal, low (2-D)", &bin(Border::Low), true),
+                line("binodal, high (2-D)", &bin(Border::High), true),
+            ],
+        });
+        let mut table = vec![
+            ("omega", Vec::new()),
+            ("binodal_low", Vec::new()),
+            ("binodal_high", Vec::new()),
+        ];
+        for r in &rows {
+            if let (Some(a), Some(b)) = (side_border(r, Border::Low), side_border(r, Border::High))
+            {
+                table[0].1.push(r.omega);
+                table[1].1.push(a);
+                table[2].1.push(b);
+            }
+        }
+        out.golden.push(GoldenItem::Table {
+            name: "binodal_40x32".into(),
+            columns: table
+                .into_iter()
+                .map(|(name, values)| crate::harness::Column {
+                    name: name.into(),
+                    values,
+                    rule: GoldenRule::Deterministic { rtol: 1e-8 },
+                    error_column: None,
+                })
+                .collect(),
+        });
+        Ok(())
+    }
+
+    /// The grid-convergence study of the fold at Ω = 4 (dense border) and
+    /// the residual/normalisation checks on its states.
+    fn convergence(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
+        let p = HydroParams::new(CONV_OMEGA, LAMBDA, WallSetting::Main)?;
+        let mut runs: Vec<(usize, usize, Branch)> = Vec::new();
+        for (nr, nt) in CONV_GRIDS {
+            let opt = BranchOptions {
+                stop_at_fold: true,
+                ..line_options((nr, nt))
+            };
+            runs.push((nr, nt, follow_branch(&p, Border::High, &opt)?));
+        }
+        let mut folds = Vec::new();
+        for (nr, nt, b) in &runs {
+            match b.folds.first() {
+                Some(f) => folds.push(f.f),
+                None => {
+                    out.checks.push(Check::statement(
+                        format!("fold found on {nr}×{nt}"),
+                        false,
+                        format!("branch end: {}", b.end.describe()),
+                        engine("hydro2d continuation"),
+                    ));
+                    return Ok(());
+                }
+            }
+        }
+        let k = folds.len();
+        let order = |a: f64, b: f64, c: f64| ((a - b) / (b - c)).log2();
+        let p_fine = order(folds[k - 3], folds[k - 2], folds[k - 1]);
+        let p_coarse = order(folds[0], folds[1], folds[2]);
+        let rich = folds[k - 1] + (folds[k - 1] - folds[k - 2]) / (2f64.powf(FORMAL_ORDER) - 1.0);
+        let rich_obs = folds[k - 1] + (folds[k - 1] - folds[k - 2]) / (2f64.powf(p_fine) - 1.0);
+        let total: f64 = runs.iter().map(|r| r.2.seconds).sum();
+        out.checks.push(
+            Check::compare(
+                "observed order of the fold f (Ω = 4, dense border; 40×32, 80×64, 160×128)",
+                Value::exact(p_fine),
+                Reference {
+                    value: Value::exact(FORMAL_ORDER),
+                    source: Source::Analytic(
+                        "formal order of the finite-volume scheme (second order in h, Δθ)".into(),
+                    ),
+                },
+                Rule::Truncation {
+                    bound: ORDER_TOL,
+                    reason: "asymptotic range: higher-order terms".into(),
+                },
+            )
+            .timed(total),
+        );
+        out.notes.push(format!(
+            "fold f at Ω = 4 (dense border): {}; observed order {p_coarse:.3} (20×16…80×64), {p_fine:.3} (40×32…160×128); Richardson (p = 2) f_∞ = {rich:.9}, with the observed p {rich_obs:.9}",
+            runs.iter()
+                .zip(&folds)
+                .map(|((nr, nt, b), f)| format!(
+                    "{f:.9} ({nr}×{nt}, {:.2} s, {} LUs)",
+                    b.seconds, b.factorizations
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        for ((nr, nt, b), f) in runs.iter().zip(&folds) {
+            out.work.push(WorkPoint {
+                series: "fold f (Ω = 4, Λ = 81.09, dense border) vs Richardson".into(),
+                knob: format!("{nr}×{nt}"),
+                error: (f - rich).abs(),
+                seconds: b.seconds,
+            });
+        }
+        out.golden.push(GoldenItem::Scalar {
+            name: "fold_f_richardson".into(),
+            value: Value::new(rich, (rich - rich_obs).abs()),
+            rule: GoldenRule::Deterministic { rtol: 1e-8 },
+        });
+        out.golden.push(GoldenItem::Scalar {
+            name: "fold_f_order".into(),
+            value: Value::exact(p_fine),
+            rule: GoldenRule::Deterministic { rtol: 1e-5 },
+        });
+        // States: the last state of each run (just past the fold).
+        let mut norm_dev: f64 = 0.0;
+        let mut fine_res = Vec::new();
+        for (nr, nt, b) in &runs {
+            let g = Grid::new(&p, *nr, *nt)?;
+            let f_state = b.points.last().map_or(f64::NAN, |q| q.f);
+            norm_dev = norm_dev.max((g.f_of(&b.last_x) - f_state).abs() / f_state);
+            if *nr <= 80 {
+                fine_res.push((*nr, *nt, fine_grid_residual(&g, &b.last_x)?));
+            }
+        }
+        out.checks.push(Check::compare(
+            "normalisation f(Z) of the computed states = their f (all grids, worst)",
+            Value::exact(1.0 + norm_dev),
+            Reference {
+                value: Value::exact(1.0),
+                source: Source::Analytic("the normalisation is one of the equations".into()),
+            },
+            Rule::Roundoff,
+        ));
+        let (nr, nt, b) = &runs[2];
+        let g = Grid::new(&p, *nr, *nt)?;
+        let scale = g.residual_scale(&b.last_x);
+        let half = g
+            .residual(&b.last_x)
+            .iter()
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        let full = g.full_circle_residual(&b.last_x);
+        out.checks.push(Check::compare(
+            format!("full-circle residual (no symmetry) of a branch state, {nr}×{nt}, / max ΛQ"),
+            Value::exact(full / scale),
+            Reference {
+                value: Value::exact(0.0),
+                source: Source::Analytic("exact steady state".into()),
+            },
+            Rule::Truncation {
+                bound: 1e-9,
+                reason: format!(
+                    "Newton termination (update ≤ 1e-10); half-domain residual {:.1e}",
+                    half / scale
+                ),
+            },
+        ));
+        let ratios: Vec<f64> = fine_res.windows(2).map(|w| w[0].2 / w[1].2).collect();
+        out.checks.push(Check::statement(
+            "residual on the twice finer grid (interpolated state) is small (≤ 1e-2 from 40×32 on) and second order (ratio > 2.8)",
+            fine_res.iter().all(|r| r.0 < 40 || r.2 < FINE_RESIDUAL_MAX)
+                && ratios.iter().all(|r| *r > 2.8),
+            format!(
+                "area-weighted L¹ residual / max ΛQ: {}; ratios {:?} (second order ≈ 4)",
+                fine_res
+                    .iter()
+                    .map(|(a, b, r)| format!("{r:.3e} ({a}×{b} → {}×{})", 2 * a, 2 * b))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                ratios.iter().map(|r| format!("{r:.2}")).collect::<Vec<_>>()
+            ),
+            engine("hydro2d grid"),
+        ));
+        Ok(())
+    }
+
+    /// Branch diagrams A₁²/a₀² against f: main setting at DIAGRAM_OMEGAS and
+    /// the swapped setting at Λ = 377.
+    fn diagrams(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
+        let mut series = Vec::new();
+        for om in DIAGRAM_OMEGAS {
+            let p = HydroParams::new(om, LAMBDA, WallSetting::Main)?;
+            let b = follow_branch(&p, Border::Low, &diagram_options())?;
+            series.extend(branch_series(&format!("Ω = {om}"), &b));
+            out.notes.push(branch_note("main", om, LAMBDA, &b));
+        }
+        out.plots.push(Plot {
+            name: "branches_main".into(),
+            title: format!(
+                "k = 1 branches, main setting, Λ = {LAMBDA}, 40×32 (from the low border to the reconnection)"
+            ),
+            x_label: "f".into(),
+            y_label: "A1²/a0²".into(),
+            log_x: false,
+            log_y: false,
+            series,
+        });
+        let p = HydroParams::new(SWAPPED_OMEGA, SWAPPED_LAMBDA, WallSetting::Swapped)?;
+        let low = follow_branch(&p, Border::Low, &diagram_options())?;
+        let high = follow_branch(&p, Border::High, &diagram_options())?;
+        let mut series = branch_series("from the low border", &low);
+        series.extend(branch_series("from the high border", &high));
+        out.plots.push(Plot {
+            name: "branches_swapped".into(),
+            title: format!(
+                "k = 1 branches, swapped setting (thermal outer wall), Ω = {SWAPPED_OMEGA}, Λ = {SWAPPED_LAMBDA}, 40×32"
+            ),
+            x_label: "f".into(),
+            y_label: "A1²/a0²".into(),
+            log_x: false,
+            log_y: false,
+            series,
+        });
+        for (b, border) in [(&low, Border::Low), (&high, Border::High)] {
+            out.notes
+                .push(branch_note("swapped", SWAPPED_OMEGA, SWAPPED_LAMBDA, b));
+            let (fb, fc) = (b.bifurcation.f, b.bifurcation.f_continuous);
+            out.checks.push(Check::statement(
+                format!(
+                    "swapped Ω = {SWAPPED_OMEGA}, Λ = {SWAPPED_LAMBDA}: {} border branch computed, criticality decided",
+                    border.name()
+                ),
+                (fb - fc).abs() < 1e-3 * fc,
+                format!(
+                    "bifurcation f = {fb:.7} (continuous {fc:.7}), {}, fold {:?}, end: {}",
+                    b.criticality.name(),
+                    b.folds.first().map(|f| f.f),
+                    b.end.describe()
+                ),
+                engine("hydro2d continuation"),
+            ));
+            out.golden.push(GoldenItem::Text {
+                name: format!("swapped_{}_criticality", border.name()),
+                value: b.criticality.name().into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+fn branch_series(label: &str, b: &Branch) -> Vec<Series> {
+    let mut v = vec![Series {
+        label: label.into(),
+        x: b.points.iter().map(|q| q.f).collect(),
+        y: b.points.iter().map(|q| q.a1sq).collect(),
+        err: None,
+        points: false,
+    }];
+    if let Some(f) = b.folds.first() {
+        v.push(Series {
+            label: format!("{label}: fold"),
+            x: vec![f.f],
+            y: vec![f.a1sq],
+            err: None,
+            points: true,
+        });
+    }
+    v
+}
+
+fn branch_note(setting: &str, om: f64, lam: f64, b: &Branch) -> String {
+    format!(
+        "{setting} Ω = {om}, Λ = {lam}, {} border: bifurcation f = {:.7} (continuous {:.7}), {}; folds {:?}; {} states; end: {} ({:.2} s)",
+        b.bifurcation.border.name(),
+        b.bifurcation.f,
+        b.bifurcation.f_continuous,
+        b.criticality.name(),
+        b.folds.iter().map(|f| (f.f, f.a1sq)).collect::<Vec<_>>(),
+        b.points.len(),
+        b.end.describe(),
+        b.seconds
+    )
+}
+
+impl Scene for Binodal {
+    fn name(&self) -> &'static str {
+        "hydro2d_binodal"
+    }
+    fn description(&self) -> &'static str {
+        "2-D steady states (issue 6): the hydrostatic binodal over 1.5 ≤ Ω ≤ 6 at Λ = 81.09 (main) beside the k = 1 marginal and spinodal lines; grid convergence of the Ω = 4 fold (20×16…160×128, order, Richardson, error vs time); branch diagrams A1²/a0² vs f (main Ω = 3, 4, 5; swapped Ω = 4, Λ = 377)"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Full]
+    }
+    fn expected_seconds(&self) -> f64 {
+        40.0
+    }
+    fn family(&self) -> Family {
+        Family::Hydro
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({
+            "lambda": LAMBDA, "omegas": OMEGAS, "line_grid": LINE_GRID, "bound_grid": BOUND_GRID,
+            "convergence": {"omega": CONV_OMEGA, "border": "high", "grids": CONV_GRIDS},
+            "diagram_omegas": DIAGRAM_OMEGAS,
+            "swapped": {"omega": SWAPPED_OMEGA, "lambda": SWAPPED_LAMBDA},
+        })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let parts: [(&str, fn(&Self, &mut SceneOutput) -> Result<(), HydroError>); 3] = [
+            ("binodal line", Self::line),
+            ("grid convergence", Self::convergence),
+            ("branch diagrams", Self::diagrams),
+        ];
+        for (what, part) in parts {
+            if let Err(e) = part(self, &mut out) {
+                out.checks.push(Check::error(what, &e, Rule::Exact));
+            }
+        }
+        out
+    }
 }
