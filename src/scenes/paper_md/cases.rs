@@ -71,6 +71,19 @@ impl Case {
         format!("Ω = {}, N = {}", self.omega, self.n)
     }
 
+    /// Expected CPU seconds of `cpp` collisions per particle (release, this
+    /// machine), from the rates measured in `paper_md_main_full`:
+    ///
+    /// ```text
+    /// seconds = N · cpp · (1 + 0.05/f) / 1e6
+    /// ```
+    ///
+    /// (~1e6 collisions/s when dense; a dilute gas spends most events on
+    /// walls and cell crossings: ~5× slower per collision at f = 0.0125).
+    pub fn expected_seconds(&self, cpp: f64) -> f64 {
+        self.n as f64 * cpp * (1.0 + 0.05 / self.f()) / 1e6
+    }
+
     /// The parameters, for provenance.
     pub fn json(&self) -> serde_json::Value {
         serde_json::json!({ "key": self.key, "setting": self.setting.name(), "mu": self.mu, "r_int": self.r_int,

@@ -126,8 +126,9 @@ pub struct MainFigures {
 }
 
 impl MainFigures {
-    fn total_particle_cpp(&self) -> f64 {
-        CASES.iter().map(|(c, _)| c.n as f64).sum::<f64>() * (self.len.warmup_cpp + self.len.cpp)
+    fn expected(&self) -> f64 {
+        let cpp = self.len.warmup_cpp + self.len.cpp;
+        CASES.iter().map(|(c, _)| c.expected_seconds(cpp)).sum()
     }
 }
 
@@ -142,8 +143,7 @@ impl Scene for MainFigures {
         &[Suite::Full]
     }
     fn expected_seconds(&self) -> f64 {
-        // Measured ~1e6 collisions per CPU second (release, this machine).
-        self.total_particle_cpp() / 1e6
+        self.expected()
     }
     fn family(&self) -> Family {
         Family::Md

@@ -41,7 +41,10 @@ impl Scene for Quick {
         &[Suite::Quick]
     }
     fn expected_seconds(&self) -> f64 {
-        CASES.iter().map(|(c, _)| c.n as f64).sum::<f64>() * (LEN.warmup_cpp + LEN.cpp) / 1e6
+        CASES
+            .iter()
+            .map(|(c, _)| c.expected_seconds(LEN.warmup_cpp + LEN.cpp))
+            .sum()
     }
     fn family(&self) -> Family {
         Family::Md

@@ -99,9 +99,11 @@ impl Scene for WallVariant {
         &[Suite::Full]
     }
     fn expected_seconds(&self) -> f64 {
-        self.cases().iter().map(|(c, _, _)| c.n as f64).sum::<f64>()
-            * (self.len.warmup_cpp + self.len.cpp)
-            / 1e6
+        let cpp = self.len.warmup_cpp + self.len.cpp;
+        self.cases()
+            .iter()
+            .map(|(c, _, _)| c.expected_seconds(cpp))
+            .sum()
     }
     fn family(&self) -> Family {
         Family::Md
