@@ -45,48 +45,90 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
-    vec![Box::new(Fig8)]
+    vec![Box::new(Fig8(FULL)), Box::new(Fig8(QUICK))]
 }
 
 /// Disk–disk restitution (paper Sec. III).
 const MU: f64 = 0.92;
 /// Inner radius in d (paper Sec. III).
 const R_INT: f64 = 22.0;
-/// Warm-up before sampling, collisions per particle.
-const WARMUP_CPP: f64 = 1000.0;
-/// Measured length, collisions per particle.
-const CPP: f64 = 3000.0;
-/// Sampling interval, collisions per particle (150 samples per run).
+/// Sampling interval, collisions per particle.
 const SAMPLE_EVERY_CPP: f64 = 20.0;
 /// P_1 bin width: resolves an annular state (w ≥ 8/N) for N ≥ 400.
 const P1_BIN_WIDTH: f64 = 0.02;
 /// Seeds of every grid point.
 const SEEDS: [u64; 2] = [1, 2];
-/// The MD grid: (Ω, spec-name tag, N). At each unstable Ω the N put one or
-/// more points inside the k = 1 interval, one between it and the
-/// hydrostatic binodal or spinodal where there is room, and points beyond
-/// on both sides.
-const GRID: [(f64, &str, &[usize]); 6] = [
-    (1.5, "1p5", &[527]),
-    (2.0, "2", &[527, 1000]),
-    (3.0, "3", &[700, 1150, 1500, 1800, 2400]),
-    (4.0, "4", &[800, 1200, 2000, 2800, 3200, 4200]),
-    (5.0, "5", &[1100, 1500, 2800, 4500, 5600]),
-    (6.0, "6", &[1300, 1800, 3400, 6300, 7800]),
-];
-/// Ω grid of the hydrostatic lines.
-const HYDRO_OMEGAS: [f64; 10] = [1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0];
 /// Tolerance of the 1-D hydrostatic borders (marginal, spinodal).
 const HYDRO_RTOL: f64 = 1e-9;
 /// Bisection steps for the onsets Ω* (bracket 0.5 → 0.5/2^20 ≈ 5e-7).
 const ONSET_STEPS: usize = 20;
-/// Run-length study: grid points re-run (first seed) with these fractions
-/// of the measured length, same warm-up.
-const STUDY: [(f64, usize); 2] = [(4.0, 1200), (5.0, 1500)];
-/// The fractions of [`CPP`] of the study.
+/// The fractions of the measured length in the run-length study.
 const STUDY_FRACTIONS: [f64; 2] = [0.25, 0.5];
 
-struct Fig8;
+/// What distinguishes the full scene from its quick variant.
+struct Design {
+    name: &'static str,
+    description: &'static str,
+    suites: &'static [Suite],
+    expected_seconds: f64,
+    /// Spec-name part: `fig8_{tag}_omega…`.
+    tag: &'static str,
+    /// Warm-up before sampling, collisions per particle.
+    warmup_cpp: f64,
+    /// Measured length, collisions per particle.
+    cpp: f64,
+    /// The MD grid: (Ω, spec-name tag, N).
+    grid: &'static [(f64, &'static str, &'static [usize])],
+    /// Ω grid of the hydrostatic lines.
+    hydro_omegas: &'static [f64],
+    /// Run-length study: grid points re-run (first seed) with
+    /// [`STUDY_FRACTIONS`] of the measured length, same warm-up.
+    study: &'static [(f64, usize)],
+    /// Locate the onsets Ω* of the k = 1 interval and of the spinodal.
+    onsets: bool,
+}
+
+/// The full scene. At each unstable Ω the N put one or more points inside
+/// the k = 1 interval, one between it and the hydrostatic binodal or
+/// spinodal where there is room, and points beyond on both sides.
+const FULL: Design = Design {
+    name: "paper_fig8_phase_diagram",
+    description: "Paper Fig. 8: the Ω–f phase diagram at Λ = 81.09 — a coarse MD sweep (24 (Ω, N) points × 2 seeds, P_1-maximum classification, uncertain when seeds disagree) with the hydrostatic k = 1 marginal, spinodal and 2-D binodal lines; instability ⊂ MD separation, binodal ⊇ marginal, spinodal ⊇ marginal",
+    suites: &[Suite::Full],
+    expected_seconds: 1500.0,
+    tag: "coarse",
+    warmup_cpp: 1000.0,
+    cpp: 3000.0,
+    grid: &[
+        (1.5, "1p5", &[527]),
+        (2.0, "2", &[527, 1000]),
+        (3.0, "3", &[700, 1150, 1500, 1800, 2400]),
+        (4.0, "4", &[800, 1200, 2000, 2800, 3200, 4200]),
+        (5.0, "5", &[1100, 1500, 2800, 4500, 5600]),
+        (6.0, "6", &[1300, 1800, 3400, 6300, 7800]),
+    ],
+    hydro_omegas: &[1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0],
+    study: &[(4.0, 1200), (5.0, 1500)],
+    onsets: true,
+};
+
+/// The quick variant: Ω = 3 only, one point well inside the k = 1
+/// interval, one far below the spinodal, short runs.
+const QUICK: Design = Design {
+    name: "paper_fig8_quick",
+    description: "Paper Fig. 8, quick: Ω = 3, Λ = 81.09 — N = 1500 (f = 0.107, inside the k = 1 interval) must be phase separated or uncertain, N = 527 (f = 0.038, below the spinodal) is reported; 2 seeds, 300 + 1000 cpp; binodal ⊇ marginal and spinodal ⊇ marginal at Ω = 3",
+    suites: &[Suite::Quick, Suite::Full],
+    expected_seconds: 12.0,
+    tag: "quick",
+    warmup_cpp: 300.0,
+    cpp: 1000.0,
+    grid: &[(3.0, "3", &[527, 1500])],
+    hydro_omegas: &[3.0],
+    study: &[],
+    onsets: false,
+};
+
+struct Fig8(Design);
 
 /// Λ of the MD parameters.
 fn lambda() -> f64 {
@@ -99,6 +141,7 @@ fn spec(
     name: String,
     omega: f64,
     ns: &[usize],
+    warmup_cpp: f64,
     cpp: f64,
     seeds: &[u64],
 ) -> Result<SweepSpec, crate::InvalidParameter> {
@@ -110,7 +153,7 @@ fn spec(
         t_wall: 1.0,
         mu_wall: None,
         tc: crate::md::config::TC_DEFAULT,
-        warmup_cpp: WARMUP_CPP,
+        warmup_cpp,
         cpp,
         sample_every_cpp: SAMPLE_EVERY_CPP,
         p1_bin_width: P1_BIN_WIDTH,
@@ -134,12 +177,12 @@ struct Job {
     spec: SweepSpec,
     digest: String,
     point: Point,
-    /// Fraction of [`CPP`] (1 for the sweep itself).
+    /// Fraction of the measured length (1 for the sweep itself).
     fraction: f64,
 }
 
-/// The sweep points of [`GRID`] followed by the run-length study points.
-fn jobs() -> Result<Vec<Job>, crate::InvalidParameter> {
+/// The sweep points of the design's grid followed by the run-length study points.
+fn jobs(d: &Design) -> Result<Vec<Job>, crate::InvalidParameter> {
     let mut out = Vec::new();
     let mut push = |s: SweepSpec, fraction: f64| -> Result<(), crate::InvalidParameter> {
         let digest = s.digest();
@@ -153,21 +196,29 @@ fn jobs() -> Result<Vec<Job>, crate::InvalidParameter> {
         }
         Ok(())
     };
-    for (omega, tag, ns) in GRID {
+    for &(omega, tag, ns) in d.grid {
         push(
-            spec(format!("fig8_coarse_omega{tag}"), omega, ns, CPP, &SEEDS)?,
+            spec(
+                format!("fig8_{}_omega{tag}", d.tag),
+                omega,
+                ns,
+                d.warmup_cpp,
+                d.cpp,
+                &SEEDS,
+            )?,
             1.0,
         )?;
     }
-    for (omega, n) in STUDY {
+    for &(omega, n) in d.study {
         for frac in STUDY_FRACTIONS {
             push(
                 spec(
-                    format!("fig8_coarse_study_omega{omega}_n{n}_cpp{}", CPP * frac)
+                    format!("fig8_{}_study_omega{omega}_n{n}_cpp{}", d.tag, d.cpp * frac)
                         .replace('.', "p"),
                     omega,
                     &[n],
-                    CPP * frac,
+                    d.warmup_cpp,
+                    d.cpp * frac,
                     &SEEDS[..1],
                 )?,
                 frac,
@@ -271,16 +322,16 @@ fn u64_of(r: &PointRecord, key: &str) -> u64 {
 
 impl Scene for Fig8 {
     fn name(&self) -> &'static str {
-        "paper_fig8_phase_diagram"
+        self.0.name
     }
     fn description(&self) -> &'static str {
-        "Paper Fig. 8: the Ω–f phase diagram at Λ = 81.09 — a coarse MD sweep (25 (Ω, N) points × 2 seeds, P_1-maximum classification, uncertain when seeds disagree) with the hydrostatic k = 1 marginal, spinodal and 2-D binodal lines; instability ⊂ MD separation, binodal ⊇ marginal, spinodal ⊇ marginal"
+        self.0.description
     }
     fn suites(&self) -> &'static [Suite] {
-        &[Suite::Full]
+        self.0.suites
     }
     fn expected_seconds(&self) -> f64 {
-        1500.0
+        self.0.expected_seconds
     }
     fn family(&self) -> Family {
         Family::Md
@@ -289,20 +340,22 @@ impl Scene for Fig8 {
         Some(SEEDS[0])
     }
     fn parameters(&self) -> serde_json::Value {
-        let grid: Vec<serde_json::Value> = GRID
+        let d = &self.0;
+        let grid: Vec<serde_json::Value> = d
+            .grid
             .iter()
             .map(|(o, _, ns)| serde_json::json!({ "omega": o, "n": ns }))
             .collect();
         serde_json::json!({ "mu": MU, "r_int": R_INT, "lambda": lambda(), "setting": "main",
-            "warmup_cpp": WARMUP_CPP, "cpp": CPP, "sample_every_cpp": SAMPLE_EVERY_CPP,
+            "warmup_cpp": d.warmup_cpp, "cpp": d.cpp, "sample_every_cpp": SAMPLE_EVERY_CPP,
             "p1_bin_width": P1_BIN_WIDTH, "seeds": SEEDS, "grid": grid,
-            "hydro_omegas": HYDRO_OMEGAS, "hydro_rtol": HYDRO_RTOL,
+            "hydro_omegas": d.hydro_omegas, "hydro_rtol": HYDRO_RTOL,
             "binodal_grid": [BranchOptions::default().nr, BranchOptions::default().nt],
-            "study": STUDY, "study_fractions": STUDY_FRACTIONS })
+            "study": d.study, "study_fractions": STUDY_FRACTIONS })
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let jobs = match jobs() {
+        let jobs = match jobs(&self.0) {
             Ok(j) => j,
             Err(e) => {
                 out.checks
@@ -318,7 +371,13 @@ impl Scene for Fig8 {
                     .map(|j| run_point(&j.spec, &j.digest, &j.point))
                     .collect()
             },
-            || HYDRO_OMEGAS.par_iter().map(|&o| hydro_at(o)).collect(),
+            || {
+                self.0
+                    .hydro_omegas
+                    .par_iter()
+                    .map(|&o| hydro_at(o))
+                    .collect()
+            },
         );
         let sweep: Vec<(&Job, &PointFile)> = jobs
             .iter()
@@ -457,21 +516,24 @@ impl Fig8 {
         let events: u64 = sweep.iter().map(|(_, f)| u64_of(&f.record, "events")).sum();
         let disk_cpp: f64 = sweep
             .iter()
-            .map(|(j, _)| j.point.n as f64 * (WARMUP_CPP + CPP))
+            .map(|(j, _)| j.point.n as f64 * (self.0.warmup_cpp + self.0.cpp))
             .sum();
         out.notes.push(format!(
-            "MD sweep: {} runs ({} grid points × {} seeds), warm-up {WARMUP_CPP} + {CPP} measured collisions per particle, a sample every {SAMPLE_EVERY_CPP} ({} samples per run), P_1 bin width {P1_BIN_WIDTH}; {collisions} collisions and {events} events in all ({:.1} events per collision; {:.2e} disk-cpp). The dilute points (f ≲ 0.03 at Ω ≥ 4) cost the most per collision: most of their events are cell crossings and wall hits.",
+            "MD sweep: {} runs ({} grid points × {} seeds), warm-up {} + {} measured collisions per particle, a sample every {SAMPLE_EVERY_CPP} ({} samples per run), P_1 bin width {P1_BIN_WIDTH}; {collisions} collisions and {events} events in all ({:.1} events per collision; {:.2e} disk-cpp). The dilute points (f ≲ 0.03 at Ω ≥ 4) cost the most per collision: most of their events are cell crossings and wall hits.",
             sweep.len(),
             sweep.len() / SEEDS.len(),
             SEEDS.len(),
-            (CPP / SAMPLE_EVERY_CPP).round(),
+            self.0.warmup_cpp,
+            self.0.cpp,
+            (self.0.cpp / SAMPLE_EVERY_CPP).round(),
             events as f64 / collisions.max(1) as f64,
             disk_cpp
         ));
         out.notes.push(format!(
-            "Relation to sweeps/fig8.toml (the shipped full-resolution sweep: 10 Ω × 20 f, 3 seeds, 3000 + 30 000 cpp, a sample every 150 cpp, ~4e10 collisions, ~22 core-hours): this scene is a {:.0}× cheaper coarse version with the same physics, classification and code path. Its {} N per Ω are placed relative to the hydrostatic lines (inside the k = 1 interval, between it and the binodal or spinodal, and beyond), so the borders are bracketed only to the spacing of those N; the full sweep resolves them to Δf = 0.01. More run time buys (a) more seeds per point, which turns borderline points into 'uncertain' rather than a chance class, and (b) longer runs, which shrink the error of ⟨A_1²⟩/a_0² as 1/√t (see the run-length study) and let metastable annular states near the binodal nucleate or not on a longer time scale.",
+            "Relation to sweeps/fig8.toml (the shipped full-resolution sweep: 10 Ω × 20 f, 3 seeds, 3000 + 30 000 cpp, a sample every 150 cpp, ~4e10 collisions, ~22 core-hours): this scene is a {:.0}× cheaper coarse version with the same physics, classification and code path. Its {} grid points at {} values of Ω are placed relative to the hydrostatic lines (inside the k = 1 interval, between it and the binodal or spinodal, and beyond), so the borders are bracketed only to the spacing of those N; the full sweep resolves them to Δf = 0.01. More run time buys (a) more seeds per point, which turns borderline points into 'uncertain' rather than a chance class, and (b) longer runs, which shrink the error of ⟨A_1²⟩/a_0² as 1/√t (see the run-length study) and let metastable annular states near the binodal nucleate or not on a longer time scale.",
             4.0e10 / collisions.max(1) as f64,
-            GRID.iter().map(|g| g.2.len()).sum::<usize>(),
+            self.0.grid.iter().map(|g| g.2.len()).sum::<usize>(),
+            self.0.grid.len(),
         ));
     }
 
@@ -536,7 +598,9 @@ impl Fig8 {
             ),
         ];
         for (i, (what, bracket, line)) in onsets.into_iter().enumerate() {
-            let Some((a, b)) = bracket else { continue };
+            let Some((a, b)) = bracket.filter(|_| self.0.onsets) else {
+                continue;
+            };
             let r = onset(a, b, |o| {
                 let p = params(o)?;
                 if i == 0 {
@@ -592,7 +656,7 @@ impl Fig8 {
         let count = |c: Class| inside.iter().filter(|r| r.class == c).count();
         let bad = phase::annular_inside_instability(rows, borders);
         let mut uncovered = Vec::new();
-        for (omega, _, _) in GRID {
+        for &(omega, _, _) in self.0.grid {
             let unstable = phase::interval_at(borders, omega).is_some();
             if unstable && !inside.iter().any(|r| r.omega == omega) {
                 uncovered.push(omega);
@@ -766,7 +830,7 @@ impl Fig8 {
     /// hydrostatic binodal, per MD Ω (notes).
     fn md_against_binodal(&self, out: &mut SceneOutput, rows: &[Classified], hydro: &[HydroAt]) {
         let sep = |c: Class| matches!(c, Class::PhaseSeparated | Class::Uncertain);
-        for (omega, _, _) in GRID {
+        for &(omega, _, _) in self.0.grid {
             let mut at: Vec<&Classified> = rows
                 .iter()
                 .filter(|r| r.omega == omega && r.class != Class::Failed)
@@ -874,7 +938,7 @@ impl Fig8 {
 
     /// Error of ⟨A_1²⟩/a_0² and the class against run length (first seed).
     fn run_length_study(&self, out: &mut SceneOutput, jobs: &[Job], files: &[PointFile]) {
-        for (omega, n) in STUDY {
+        for &(omega, n) in self.0.study {
             let mut s = format!("run-length study Ω = {omega}, N = {n}, seed {}:", SEEDS[0]);
             let mut pts: Vec<(f64, &PointFile)> = jobs
                 .iter()
@@ -886,7 +950,7 @@ impl Fig8 {
                 .collect();
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             for (frac, f) in pts {
-                let cpp = CPP * frac;
+                let cpp = self.0.cpp * frac;
                 match p1_of(&f.record) {
                     Some((at_zero, loc, mean, err)) => {
                         out.work.push(WorkPoint {
@@ -917,21 +981,25 @@ mod tests {
 
     #[test]
     fn grid_is_in_the_papers_range_and_specs_validate() {
-        let jobs = jobs().unwrap();
-        let sweep: Vec<&Job> = jobs.iter().filter(|j| j.fraction == 1.0).collect();
-        assert_eq!(
-            sweep.len(),
-            SEEDS.len() * GRID.iter().map(|g| g.2.len()).sum::<usize>()
-        );
-        for j in &sweep {
-            assert!((527..=7800).contains(&j.point.n), "N = {}", j.point.n);
-            assert!((1.5..=6.0).contains(&j.point.omega));
+        for d in [&FULL, &QUICK] {
+            let jobs = jobs(d).unwrap();
+            let sweep: Vec<&Job> = jobs.iter().filter(|j| j.fraction == 1.0).collect();
+            assert_eq!(
+                sweep.len(),
+                SEEDS.len() * d.grid.iter().map(|g| g.2.len()).sum::<usize>()
+            );
+            for j in &sweep {
+                assert!((527..=7800).contains(&j.point.n), "N = {}", j.point.n);
+                assert!((1.5..=6.0).contains(&j.point.omega));
+                // Every MD Ω has its hydrostatic lines.
+                assert!(d.hydro_omegas.contains(&j.point.omega));
+            }
+            // Every study point is a grid point.
+            for &(o, n) in d.study {
+                assert!(d.grid.iter().any(|g| g.0 == o && g.2.contains(&n)));
+            }
         }
         assert!((lambda() - 81.09).abs() < 0.01);
-        // Every study point is a grid point.
-        for (o, n) in STUDY {
-            assert!(GRID.iter().any(|g| g.0 == o && g.2.contains(&n)));
-        }
     }
 
     #[test]
