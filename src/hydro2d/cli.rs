@@ -3,7 +3,7 @@
 //!
 //! | flags | JSON fields |
 //! |---|---|
-//! | `--omega W --lambda L [--swapped] --border low\|high [--nr N] [--ntheta M] [--csv FILE]` | `bifurcation_f`, `criticality`, `fold_f` (null if none), `fold_a1sq`, `end`, `branch` (`[{f, a1sq, z_thermal}]`), `seconds` |
+//! | `--omega W --lambda L [--swapped] --border low\|high [--nr N] [--ntheta M] [--ds0 S] [--ds-max S] [--max-steps K] [--a1sq-max A] [--stop-at-fold] [--csv FILE]` | `bifurcation_f`, `criticality`, `fold_f` (null if none), `fold_a1sq`, `end`, `branch` (`[{f, a1sq, z_thermal}]`), `seconds`; also `bifurcation_seconds`, `factorizations` (numeric LUs), `factor_seconds` |
 //!
 //! Bad input exits with code 2 and one line naming the parameter and its
 //! range; a branch that cannot be computed exits with code 1.

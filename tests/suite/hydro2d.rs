@@ -435,3 +435,68 @@ fn fold_converges_at_second_order_and_is_met_from_both_ends() {
         "fold f {folds:?}: ratio {ratio}"
     );
 }
+
+/// The reusable pattern (symbolic LU once, numeric factorisations after)
+/// solves the same bordered system as a one-off factorisation at another
+/// state, exactly (the dense rows are exact partial-sum chains): the
+/// solution satisfies the original equations to round-off; a matrix of
+/// another pattern is a typed error, not a panic.
+#[test]
+fn pattern_reuse_solves_the_bordered_system_exactly() {
+    use granular_annulus::hydro2d::sparse::{Pattern, factor_with_dense_rows};
+    let p = params(3.0, LAMBDA, WallSetting::Main);
+    let g = Grid::new(&p, 12, 8).unwrap();
+    let (m, n) = (g.node_unknowns(), g.unknowns());
+    let mut t0 = Vec::new();
+    g.jacobian(&vec![2.0; n], &mut t0);
+    let pattern = Pattern::new(n, &t0, &[m], "test").unwrap();
+    let x = skewed(&g, 0.1);
+    let mut t = Vec::new();
+    g.jacobian(&x, &mut t);
+    let grad = g.f_gradient(&x);
+    let b: Vec<f64> = (0..n).map(|i| (0.3 * i as f64).sin()).collect();
+    let y = pattern.factor(&t, &[&grad]).unwrap().solve(&b).unwrap();
+    let y1 = factor_with_dense_rows(n, &t, &[(m, &grad)], "test")
+        .unwrap()
+        .solve(&b)
+        .unwrap();
+    let mut ay = vec![0.0; n];
+    for &(r, c, v) in &t {
+        ay[r] += v * y[c];
+    }
+    ay[m] = grad.iter().zip(&y).map(|(a, b)| a * b).sum();
+    let scale = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    for i in 0..n {
+        assert!((ay[i] - b[i]).abs() < 1e-9 * (1.0 + b[i].abs()), "row {i}");
+        assert!((y[i] - y1[i]).abs() < 1e-10 * scale, "unknown {i}");
+    }
+    assert_eq!(pattern.factorizations(), 1);
+    assert!(pattern.factor(&t[1..], &[&grad]).is_err());
+    assert!(pattern.factor(&t, &[]).is_err());
+}
+
+/// Ω = 3 (both bifurcations supercritical): the branch from the low border
+/// passes through the pitchfork at the high border (a_1 changes sign, and
+/// df/ds with it) and ends there as a reconnection, not a fold.
+#[test]
+fn supercritical_arc_reconnects_without_a_fold() {
+    let p = params(3.0, LAMBDA, WallSetting::Main);
+    let opt = BranchOptions {
+        nr: 12,
+        nt: 8,
+        ..BranchOptions::default()
+    };
+    let b = follow_branch(&p, Border::Low, &opt).unwrap();
+    assert!(b.folds.is_empty(), "folds {:?}", b.folds);
+    let high = follow_branch(&p, Border::High, &opt).unwrap();
+    match b.end {
+        granular_annulus::hydro2d::BranchEnd::Reconnected { f } => {
+            let fb = high.bifurcation.f;
+            assert!(
+                (f - fb).abs() < 1e-3 * fb,
+                "reconnected at {f}, high border {fb}"
+            );
+        }
+        e => panic!("end {e:?}"),
+    }
+}
