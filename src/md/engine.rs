@@ -43,20 +43,23 @@
 //! Collisions per particle (cpp) are C/N with C the number of disk–disk
 //! collisions, each counted once.
 //!
-//! # Measured (`validate bench md`, thread CPU time, best of 2 repetitions)
-//! On the shared 2-core machine at load ≈ 9 (2026-12-12), periodic box
-//! ν = 0.45: N = 500 / 4096 / 5000 / 50 000 → ≈ 620 / 700 / 720 / 1280 ns
-//! per collision (1.4 M collisions/s at N = 4096; the linked-list,
-//! 24-byte-node, struct-of-arrays version measured ≈ 850 ns at N = 4096 on
-//! the same footing); 1.75 calendar events per collision (0.59 crossings,
-//! 0.16 stale entries); 180 bytes per disk plus the grid. Profile
-//! (perf, N = 4096): neighbour scan ≈ 55 %, prediction storage and tree
-//! ≈ 20 %, event dispatch ≈ 10 %. At N = 50 000 the same shares hold but
-//! every access is an L2 miss (about 9 MB of state against 2 MB of L2
-//! per core): the first load of each neighbour record is a quarter of the
-//! scan. Storage in cell order and the packed records did not change this
-//! measurably (each event sits at a random place), so the cost per
-//! collision at N = 50 000 stays ≈ 2× that at N = 500.
+//! # Measured
+//! Shared 2-core machine at load 5–9 (2026-12-12), periodic box ν = 0.45,
+//! elastic; thread CPU time. `validate bench md` (best of 2 repetitions of
+//! 300 cpp): N = 500 / 4096 / 5000 / 50 000 → 587 / 674 / 672 / 1176 ns
+//! per collision (1.48 M collisions/s at N = 4096; paper annulus N = 5267:
+//! 711 ns); 1.75 calendar events per collision (0.59 crossings, 0.16
+//! stale entries; 1.97 in the annulus); 180 bytes per disk plus the grid.
+//! Same-footing A/B against the previous design (linked lists, 24-byte
+//! nodes, struct of arrays; `md run` task-clock, best of 2): N = 500
+//! 757 → 616 ns, N = 4096 847 → 669 ns, N = 50 000 1423 → 1241 ns.
+//! Profile (perf, N = 4096): neighbour scan ≈ 55 %, prediction storage
+//! and tree ≈ 20 %, event dispatch ≈ 10 %. At N = 50 000 the shares are
+//! the same but the state (≈ 9 MB) exceeds the 2 MB L2 of a core and each
+//! event sits at a random place: the first load of each neighbour record
+//! is a quarter of the scan. Storage in cell order and the packed records
+//! did not change this measurably, so the cost per collision at
+//! N = 50 000 stays ≈ 2× that at N = 500.
 use crate::md::checkpoint::{Checkpoint, SampleState};
 use crate::md::config::MdConfig;
 use crate::md::init;
