@@ -10,14 +10,14 @@
 //! ```
 //!
 //! Checks (each could fail):
-//! * per Ω and border, the discrete bifurcation f (40×32) equals the
+//! * per Ω and border, the discrete bifurcation f (line grid) equals the
 //!   continuous 1-D marginal border (`stability::marginal_interval`, an
-//!   independent engine) within the 20×16 – 40×32 difference (second order:
+//!   independent engine) within the difference to a grid half as fine (second order:
 //!   the fine-grid error is ≈ ⅓ of it);
 //! * the spinodal interval contains the k = 1 marginal interval;
 //! * the binodal lies outside or on the marginal border (low binodal ≤
 //!   low bifurcation, high binodal ≥ high bifurcation, same grid);
-//! * the observed order of the fold f at Ω = 4 on 20×16 … 160×128 is the
+//! * the observed order of the fold f at Ω = 4 on the three finest grids is the
 //!   scheme's formal order 2 within 0.3;
 //! * the normalisation of the computed states holds to round-off;
 //! * the mirror-symmetric state satisfies the full-circle equation;
@@ -35,6 +35,7 @@ use crate::hydro::HydroError;
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro::spinodal::spinodal;
 use crate::hydro::stability::marginal_interval;
+use crate::hydro2d::Criticality;
 use crate::hydro2d::Grid;
 use crate::hydro2d::branch::{
     BinodalPoint, Border, Branch, BranchOptions, bifurcation_point, binodal_point, follow_branch,
@@ -43,24 +44,59 @@ use std::time::Instant;
 
 /// The scenes of this file.
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
-    vec![Box::new(Binodal)]
+    vec![Box::new(Binodal(&FULL)), Box::new(Binodal(&QUICK))]
 }
 
 const LAMBDA: f64 = 81.09;
-/// Ω of the binodal line (the paper's Fig. 8 range).
-const OMEGAS: [f64; 10] = [1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0];
-/// Grid of the binodal line and the coarser grid of its error bound.
-const LINE_GRID: (usize, usize) = (40, 32);
-const BOUND_GRID: (usize, usize) = (20, 16);
-/// The convergence study: Ω, border, grids (h and Δθ halved together).
+/// What a variant computes.
+struct Config {
+    name: &'static str,
+    description: &'static str,
+    suites: &'static [Suite],
+    expected_seconds: f64,
+    /// Ω of the binodal line.
+    omegas: &'static [f64],
+    /// Grid of the binodal line and the coarser grid of its error bound.
+    line_grid: (usize, usize),
+    bound_grid: (usize, usize),
+    /// Convergence grids (h and Δθ halved together), at least 3.
+    conv_grids: &'static [(usize, usize)],
+    /// Ω of the main-setting branch diagrams.
+    diagram_omegas: &'static [f64],
+}
+
+/// The full variant: the paper's Fig. 8 range, four grids.
+const FULL: Config = Config {
+    name: "hydro2d_binodal",
+    description: "2-D steady states (issue 6): the hydrostatic binodal over 1.5 ≤ Ω ≤ 6 at Λ = 81.09 (main) beside the k = 1 marginal and spinodal lines; grid convergence of the Ω = 4 fold (20×16…160×128, order, Richardson, error vs time); branch diagrams A1²/a0² vs f (main Ω = 3, 4, 5; swapped Ω = 4, Λ = 377)",
+    suites: &[Suite::Full],
+    expected_seconds: 15.0,
+    omegas: &[1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0],
+    line_grid: (40, 32),
+    bound_grid: (20, 16),
+    conv_grids: &[(20, 16), (40, 32), (80, 64), (160, 128)],
+    diagram_omegas: &[3.0, 4.0, 5.0],
+};
+
+/// The quick variant: three Ω, coarse grids.
+const QUICK: Config = Config {
+    name: "hydro2d_binodal_quick",
+    description: "2-D steady states (issue 6), quick: the hydrostatic binodal at Ω = 3, 4, 5, Λ = 81.09 (main) on 24×16; fold convergence 12×8…48×32; branch diagrams (main Ω = 4; swapped Ω = 4, Λ = 377)",
+    suites: &[Suite::Quick],
+    expected_seconds: 2.0,
+    omegas: &[3.0, 4.0, 5.0],
+    line_grid: (24, 16),
+    bound_grid: (12, 8),
+    conv_grids: &[(12, 8), (24, 16), (48, 32)],
+    diagram_omegas: &[4.0],
+};
+
+/// The convergence study: Ω and (dense) border.
 const CONV_OMEGA: f64 = 4.0;
-const CONV_GRIDS: [(usize, usize); 4] = [(20, 16), (40, 32), (80, 64), (160, 128)];
 /// Formal order of the finite-volume scheme.
 const FORMAL_ORDER: f64 = 2.0;
 /// Allowed deviation of the observed order from the formal one.
 const ORDER_TOL: f64 = 0.3;
-/// Ω of the branch diagrams (main setting).
-const DIAGRAM_OMEGAS: [f64; 3] = [3.0, 4.0, 5.0];
 /// The swapped setting: Λ of the swapped MD case (no k = 1 instability at
 /// Λ = 81.09 for Ω ≤ 6), Ω.
 const SWAPPED_LAMBDA: f64 = 377.0;
@@ -68,12 +104,12 @@ const SWAPPED_OMEGA: f64 = 4.0;
 /// 1-D curves of the phase diagram: Ω from 1.5 to 6 in this step.
 const CURVE_STEP: f64 = 0.05;
 /// Largest relative L¹ residual on the twice finer grid of the states of
-/// the 40×32 and finer grids ("small": a 1 % flux imbalance).
+/// the finest grid where it is computed ("small": a 1 % flux imbalance).
 const FINE_RESIDUAL_MAX: f64 = 1e-2;
 /// Tolerance of the 1-D border solvers.
 const RTOL_1D: f64 = 1e-9;
 
-struct Binodal;
+struct Binodal(&'static Config);
 
 fn line_options(grid: (usize, usize)) -> BranchOptions {
     BranchOptions {
@@ -85,10 +121,10 @@ fn line_options(grid: (usize, usize)) -> BranchOptions {
 
 /// Options of a branch diagram: the whole arc (to the reconnection), finer
 /// steps for the picture.
-fn diagram_options() -> BranchOptions {
+fn diagram_options(grid: (usize, usize)) -> BranchOptions {
     BranchOptions {
-        nr: LINE_GRID.0,
-        nt: LINE_GRID.1,
+        nr: grid.0,
+        nt: grid.1,
         ds_max: 0.1,
         ..BranchOptions::default()
     }
@@ -126,9 +162,11 @@ impl Binodal {
     fn line(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
         let t0 = Instant::now();
         let mut rows = Vec::new();
-        for om in OMEGAS {
+        let c = self.0;
+        let (lg, bg) = (c.line_grid, c.bound_grid);
+        for &om in c.omegas {
             let p = HydroParams::new(om, LAMBDA, WallSetting::Main)?;
-            rows.push(binodal_point(&p, &line_options(LINE_GRID))?);
+            rows.push(binodal_point(&p, &line_options(lg))?);
         }
         let secs = t0.elapsed().as_secs_f64();
         let mut spin_ok = Vec::new();
@@ -143,7 +181,7 @@ impl Binodal {
                 continue;
             };
             spin_ok.push((r.omega, s.0 <= m.0 && m.1 <= s.1, m, s));
-            let coarse = Grid::new(&p, BOUND_GRID.0, BOUND_GRID.1)?;
+            let coarse = Grid::new(&p, bg.0, bg.1)?;
             for (border, side, f_cont) in [(Border::Low, &r.low, m.0), (Border::High, &r.high, m.1)]
             {
                 let Some(side) = side else { continue };
@@ -151,9 +189,11 @@ impl Binodal {
                 out.checks.push(
                     Check::compare(
                         format!(
-                            "Ω = {}: {} bifurcation f (40×32) = continuous marginal f",
+                            "Ω = {}: {} bifurcation f ({}×{}) = continuous marginal f",
                             r.omega,
-                            border.name()
+                            border.name(),
+                            lg.0,
+                            lg.1
                         ),
                         Value::exact(side.bifurcation_f),
                         Reference {
@@ -162,11 +202,13 @@ impl Binodal {
                         },
                         Rule::Truncation {
                             bound: (f_coarse - side.bifurcation_f).abs(),
-                            reason: "second order: fine-grid error ≈ ⅓ |f(20×16) − f(40×32)|"
-                                .into(),
+                            reason: format!(
+                                "second order: fine-grid error ≈ ⅓ |f({}×{}) − f({}×{})|",
+                                bg.0, bg.1, lg.0, lg.1
+                            ),
                         },
                     )
-                    .timed(secs / OMEGAS.len() as f64),
+                    .timed(secs / c.omegas.len() as f64),
                 );
                 let outside = match (border, side.border_f) {
                     (Border::Low, Some(b)) => b <= side.bifurcation_f,
@@ -231,11 +273,12 @@ impl Binodal {
             )
             .timed(secs),
         );
-        // Phase diagram: 1-D curves on a fine Ω grid, 2-D binodal at OMEGAS.
+        // Phase diagram: 1-D curves on a fine Ω grid, 2-D binodal at the line's Ω.
         let mut curves: [Vec<(f64, f64)>; 4] = Default::default();
-        let steps = ((OMEGAS[OMEGAS.len() - 1] - OMEGAS[0]) / CURVE_STEP).round() as usize;
+        let (om_lo, om_hi) = (c.omegas[0], c.omegas[c.omegas.len() - 1]);
+        let steps = ((om_hi - om_lo) / CURVE_STEP).round() as usize;
         for k in 0..=steps {
-            let om = OMEGAS[0] + CURVE_STEP * k as f64;
+            let om = om_lo + CURVE_STEP * k as f64;
             let p = HydroParams::new(om, LAMBDA, WallSetting::Main)?;
             if let Some((a, b)) = marginal_interval(&p, 1.0, RTOL_1D)? {
                 curves[0].push((om, a));
@@ -261,7 +304,8 @@ impl Binodal {
         out.plots.push(Plot {
             name: "phase_diagram".into(),
             title: format!(
-                "Extended phase diagram, Λ = {LAMBDA} (main): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, 40×32)"
+                "Extended phase diagram, Λ = {LAMBDA} (main): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, {}×{})",
+                lg.0, lg.1
             ),
             x_label: "Ω".into(),
             y_label: "f".into(),
@@ -290,7 +334,7 @@ impl Binodal {
             }
         }
         out.golden.push(GoldenItem::Table {
-            name: "binodal_40x32".into(),
+            name: "binodal_line".into(),
             columns: table
                 .into_iter()
                 .map(|(name, values)| crate::harness::Column {
@@ -309,7 +353,8 @@ impl Binodal {
     fn convergence(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
         let p = HydroParams::new(CONV_OMEGA, LAMBDA, WallSetting::Main)?;
         let mut runs: Vec<(usize, usize, Branch)> = Vec::new();
-        for (nr, nt) in CONV_GRIDS {
+        let c = self.0;
+        for &(nr, nt) in c.conv_grids {
             let opt = BranchOptions {
                 stop_at_fold: true,
                 ..line_options((nr, nt))
@@ -340,7 +385,10 @@ impl Binodal {
         let total: f64 = runs.iter().map(|r| r.2.seconds).sum();
         out.checks.push(
             Check::compare(
-                "observed order of the fold f (Ω = 4, dense border; 40×32, 80×64, 160×128)",
+                format!(
+                    "observed order of the fold f (Ω = 4, dense border; {})",
+                    grid_list(&c.conv_grids[k - 3..])
+                ),
                 Value::exact(p_fine),
                 Reference {
                     value: Value::exact(FORMAL_ORDER),
@@ -356,7 +404,7 @@ impl Binodal {
             .timed(total),
         );
         out.notes.push(format!(
-            "fold f at Ω = 4 (dense border): {}; observed order {p_coarse:.3} (20×16…80×64), {p_fine:.3} (40×32…160×128); Richardson (p = 2) f_∞ = {rich:.9}, with the observed p {rich_obs:.9}",
+            "fold f at Ω = 4 (dense border): {}; observed order {p_coarse:.3} (three coarsest grids), {p_fine:.3} (three finest); Richardson (p = 2) f_∞ = {rich:.9}, with the observed p {rich_obs:.9}",
             runs.iter()
                 .zip(&folds)
                 .map(|((nr, nt, b), f)| format!(
@@ -387,11 +435,11 @@ impl Binodal {
         // States: the last state of each run (just past the fold).
         let mut norm_dev: f64 = 0.0;
         let mut fine_res = Vec::new();
-        for (nr, nt, b) in &runs {
+        for (idx, (nr, nt, b)) in runs.iter().enumerate() {
             let g = Grid::new(&p, *nr, *nt)?;
             let f_state = b.points.last().map_or(f64::NAN, |q| q.f);
             norm_dev = norm_dev.max((g.f_of(&b.last_x) - f_state).abs() / f_state);
-            if *nr <= 80 {
+            if idx + 1 < runs.len() {
                 fine_res.push((*nr, *nt, fine_grid_residual(&g, &b.last_x)?));
             }
         }
@@ -429,8 +477,8 @@ impl Binodal {
         ));
         let ratios: Vec<f64> = fine_res.windows(2).map(|w| w[0].2 / w[1].2).collect();
         out.checks.push(Check::statement(
-            "residual on the twice finer grid (interpolated state) is small (≤ 1e-2 from 40×32 on) and second order (ratio > 2.8)",
-            fine_res.iter().all(|r| r.0 < 40 || r.2 < FINE_RESIDUAL_MAX)
+            "residual on the twice finer grid (interpolated state) is small (≤ 1e-2 on the finest pair) and second order (ratio > 2.8)",
+            fine_res.last().is_some_and(|r| r.2 < FINE_RESIDUAL_MAX)
                 && ratios.iter().all(|r| *r > 2.8),
             format!(
                 "area-weighted L¹ residual / max ΛQ: {}; ratios {:?} (second order ≈ 4)",
@@ -450,16 +498,18 @@ impl Binodal {
     /// the swapped setting at Λ = 377.
     fn diagrams(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
         let mut series = Vec::new();
-        for om in DIAGRAM_OMEGAS {
+        let lg = self.0.line_grid;
+        for &om in self.0.diagram_omegas {
             let p = HydroParams::new(om, LAMBDA, WallSetting::Main)?;
-            let b = follow_branch(&p, Border::Low, &diagram_options())?;
+            let b = follow_branch(&p, Border::Low, &diagram_options(lg))?;
             series.extend(branch_series(&format!("Ω = {om}"), &b));
             out.notes.push(branch_note("main", om, LAMBDA, &b));
         }
         out.plots.push(Plot {
             name: "branches_main".into(),
             title: format!(
-                "k = 1 branches, main setting, Λ = {LAMBDA}, 40×32 (from the low border to the reconnection)"
+                "k = 1 branches, main setting, Λ = {LAMBDA}, {}×{} (from the low border to the reconnection)",
+                lg.0, lg.1
             ),
             x_label: "f".into(),
             y_label: "A1²/a0²".into(),
@@ -468,14 +518,15 @@ impl Binodal {
             series,
         });
         let p = HydroParams::new(SWAPPED_OMEGA, SWAPPED_LAMBDA, WallSetting::Swapped)?;
-        let low = follow_branch(&p, Border::Low, &diagram_options())?;
-        let high = follow_branch(&p, Border::High, &diagram_options())?;
+        let low = follow_branch(&p, Border::Low, &diagram_options(lg))?;
+        let high = follow_branch(&p, Border::High, &diagram_options(lg))?;
         let mut series = branch_series("from the low border", &low);
         series.extend(branch_series("from the high border", &high));
         out.plots.push(Plot {
             name: "branches_swapped".into(),
             title: format!(
-                "k = 1 branches, swapped setting (thermal outer wall), Ω = {SWAPPED_OMEGA}, Λ = {SWAPPED_LAMBDA}, 40×32"
+                "k = 1 branches, swapped setting (thermal outer wall), Ω = {SWAPPED_OMEGA}, Λ = {SWAPPED_LAMBDA}, {}×{}",
+                lg.0, lg.1
             ),
             x_label: "f".into(),
             y_label: "A1²/a0²".into(),
@@ -483,19 +534,57 @@ impl Binodal {
             log_y: false,
             series,
         });
+        let bg = self.0.bound_grid;
+        let coarse = Grid::new(&p, bg.0, bg.1)?;
         for (b, border) in [(&low, Border::Low), (&high, Border::High)] {
             out.notes
                 .push(branch_note("swapped", SWAPPED_OMEGA, SWAPPED_LAMBDA, b));
             let (fb, fc) = (b.bifurcation.f, b.bifurcation.f_continuous);
+            let f_coarse = bifurcation_point(&coarse, border)?.f;
+            out.checks.push(
+                Check::compare(
+                    format!(
+                        "swapped Ω = {SWAPPED_OMEGA}, Λ = {SWAPPED_LAMBDA}: {} bifurcation f ({}×{}) = continuous marginal f ({})",
+                        border.name(),
+                        lg.0,
+                        lg.1,
+                        b.criticality.name()
+                    ),
+                    Value::exact(fb),
+                    Reference {
+                        value: Value::exact(fc),
+                        source: engine("hydrostatics: 1-D marginal stability"),
+                    },
+                    Rule::Truncation {
+                        bound: (f_coarse - fb).abs(),
+                        reason: format!(
+                            "second order: fine-grid error ≈ ⅓ |f({}×{}) − f({}×{})|",
+                            bg.0, bg.1, lg.0, lg.1
+                        ),
+                    },
+                )
+                .timed(b.seconds),
+            );
+            // the existence border lies outside or on the marginal one
+            let border_f = match b.criticality {
+                Criticality::Supercritical => Some(fb),
+                Criticality::Subcritical => b.folds.first().map(|f| f.f),
+            };
+            let outside = match (border, border_f) {
+                (Border::Low, Some(x)) => x <= fb,
+                (Border::High, Some(x)) => x >= fb,
+                (_, None) => false,
+            };
             out.checks.push(Check::statement(
                 format!(
-                    "swapped Ω = {SWAPPED_OMEGA}, Λ = {SWAPPED_LAMBDA}: {} border branch computed, criticality decided",
+                    "swapped Ω = {SWAPPED_OMEGA}, Λ = {SWAPPED_LAMBDA}: {} binodal outside or on the marginal border",
                     border.name()
                 ),
-                (fb - fc).abs() < 1e-3 * fc,
+                outside,
                 format!(
-                    "bifurcation f = {fb:.7} (continuous {fc:.7}), {}, fold {:?}, end: {}",
+                    "bifurcation f = {fb:.7}, {}, binodal {:?}, fold {:?}, end: {}",
                     b.criticality.name(),
+                    border_f,
                     b.folds.first().map(|f| f.f),
                     b.end.describe()
                 ),
@@ -508,6 +597,14 @@ impl Binodal {
         }
         Ok(())
     }
+}
+
+fn grid_list(grids: &[(usize, usize)]) -> String {
+    grids
+        .iter()
+        .map(|(a, b)| format!("{a}×{b}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn branch_series(label: &str, b: &Branch) -> Vec<Series> {
@@ -546,25 +643,25 @@ fn branch_note(setting: &str, om: f64, lam: f64, b: &Branch) -> String {
 
 impl Scene for Binodal {
     fn name(&self) -> &'static str {
-        "hydro2d_binodal"
+        self.0.name
     }
     fn description(&self) -> &'static str {
-        "2-D steady states (issue 6): the hydrostatic binodal over 1.5 ≤ Ω ≤ 6 at Λ = 81.09 (main) beside the k = 1 marginal and spinodal lines; grid convergence of the Ω = 4 fold (20×16…160×128, order, Richardson, error vs time); branch diagrams A1²/a0² vs f (main Ω = 3, 4, 5; swapped Ω = 4, Λ = 377)"
+        self.0.description
     }
     fn suites(&self) -> &'static [Suite] {
-        &[Suite::Full]
+        self.0.suites
     }
     fn expected_seconds(&self) -> f64 {
-        40.0
+        self.0.expected_seconds
     }
     fn family(&self) -> Family {
         Family::Hydro
     }
     fn parameters(&self) -> serde_json::Value {
         serde_json::json!({
-            "lambda": LAMBDA, "omegas": OMEGAS, "line_grid": LINE_GRID, "bound_grid": BOUND_GRID,
-            "convergence": {"omega": CONV_OMEGA, "border": "high", "grids": CONV_GRIDS},
-            "diagram_omegas": DIAGRAM_OMEGAS,
+            "lambda": LAMBDA, "omegas": self.0.omegas, "line_grid": self.0.line_grid, "bound_grid": self.0.bound_grid,
+            "convergence": {"omega": CONV_OMEGA, "border": "high", "grids": self.0.conv_grids},
+            "diagram_omegas": self.0.diagram_omegas,
             "swapped": {"omega": SWAPPED_OMEGA, "lambda": SWAPPED_LAMBDA},
         })
     }
