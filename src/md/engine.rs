@@ -556,15 +556,32 @@ impl Engine {
     /// predict its next cell crossing, and update its calendar key.
     #[inline]
     fn store_prediction(&mut self, i: usize, t: f64, tie_key: u64, partner_count: u32) {
+        self.store_leaf(i, t, tie_key, partner_count);
+        self.update_tree(i);
+    }
+
+    /// [`Self::store_prediction`] without replaying the tree above the leaf.
+    #[inline]
+    fn store_leaf(&mut self, i: usize, t: f64, tie_key: u64, partner_count: u32) {
         self.sc[i].ev_t = t;
         self.sc[i].ev_tie = tie_key;
         self.sc[i].ev_pc = partner_count;
         self.predict_cross(i);
-        self.set_key(i);
+        self.nodes[self.leaf_base + i] = self.leaf_key(i);
     }
 
-    /// Full re-prediction of disk i: walls, all pairs in the 3×3 cells, crossing.
+    /// Full re-prediction of disk i: walls, all pairs in the 3×3 cells,
+    /// crossing; calendar updated.
     fn predict_full(&mut self, i: usize) {
+        self.predict_full_leaf(i);
+        self.update_tree(i);
+    }
+
+    /// [`Self::predict_full`] without replaying the tree: after a pair
+    /// collision both leaves are written first and the two walks share the
+    /// upper part of their paths (the second stops where the first already
+    /// left a node that is the min of its children).
+    fn predict_full_leaf(&mut self, i: usize) {
         let (bt, bk) = self.st.wall_event(i);
         let mut best = ((bt.to_bits() as u128) << 64) | bk as u128;
         let mut pc = 0u32;
@@ -577,7 +594,7 @@ impl Engine {
                 }
             }
         }
-        self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
+        self.store_leaf(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 
     /// Disk i's disk/wall event is a pair event whose partner changed
@@ -607,12 +624,6 @@ impl Engine {
         } else {
             calendar_key(self.sc[i].ev_t, self.sc[i].ev_tie, self.st.d[i].id as usize)
         }
-    }
-
-    #[inline]
-    fn set_key(&mut self, i: usize) {
-        self.nodes[self.leaf_base + i] = self.leaf_key(i);
-        self.update_tree(i);
     }
 
     // ------------------------------------------------------------- calendar
@@ -760,8 +771,10 @@ impl Engine {
                 }
                 let (a, b) = (self.st.inv[a] as usize, self.st.inv[b] as usize);
                 self.st.collide_pair(a, b, now);
-                self.predict_full(a);
-                self.predict_full(b);
+                self.predict_full_leaf(a);
+                self.predict_full_leaf(b);
+                self.update_tree(a);
+                self.update_tree(b);
                 self.st.events += 1;
                 Some((kind, a, b))
             }
