@@ -17,8 +17,15 @@
 //! `ξ = Γ/F` of the continuous problem as the grid is refined), which
 //! excludes the symmetric branch (orthogonal to `τ₀`).
 //!
-//! A fold of f is a sign change of `τ_f = df/ds`; it is located by Brent's
-//! method on the arclength from the last point before it. The bifurcation is
+//! Each corrector is a chord Newton iteration on the bordered matrix, which
+//! is factorised afresh (numeric LU only: the sparsity pattern and its
+//! symbolic factorisation are fixed, [`super::sparse::Pattern`]) whenever
+//! an update shrinks by less than [`CHORD_RATE`]; the tangent solves the
+//! exact matrix at the converged state by iterative refinement. A fold of f
+//! is a sign change of `τ_f = df/ds` (not at a crossing of the annular
+//! state, where `a_1/a_0` changes sign and the branch ends as reconnected);
+//! it is located by regula falsi (Illinois) on the arclength from the last
+//! point before it, to `|df/ds| ≤` [`FOLD_DFDS_TOL`]. The bifurcation is
 //! supercritical when the branch enters the linearly unstable interval
 //! (f > f_low at the low border, f < f_high at the high border), else
 //! subcritical.
