@@ -1114,3 +1114,76 @@ fn progress_bar(cfg: &MdConfig, stop: Stop, e: &Engine) -> Option<indicatif::Pro
     );
     Some(b)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::md::config::{Domain, WallKind, box_side_for_nu};
+
+    /// Hash and full checkpoint after `events` events, re-sorting the
+    /// storage order every `every` steps (`None`: never, not even the
+    /// periodic refresh).
+    fn run(cfg: &MdConfig, every: Option<u64>, events: u64) -> (u64, Checkpoint) {
+        let mut e = Engine::new(cfg).expect("valid case");
+        if every.is_none() {
+            e.reorder_at = u64::MAX;
+        }
+        let mut steps = 0u64;
+        while e.st.events < events {
+            if let Some(k) = every {
+                if steps % k == 0 {
+                    e.reorder().expect("consistent state");
+                    e.reorder_at = u64::MAX;
+                }
+            }
+            steps += 1;
+            if e.step(f64::INFINITY).is_none() {
+                break;
+            }
+        }
+        (e.event_hash(), e.checkpoint())
+    }
+
+    #[test]
+    fn storage_order_never_changes_results() {
+        let side = box_side_for_nu(300, 0.45).expect("valid density");
+        let mut boxed = MdConfig::new(Domain::PeriodicBox { side }, 300, 1.0, 3);
+        boxed.progress = false;
+        let mut annulus = MdConfig::new(
+            Domain::Annulus {
+                r_int: 10.0,
+                omega: 2.0,
+                inner: WallKind::Thermal { temperature: 1.0 },
+                outer: WallKind::Elastic,
+            },
+            200,
+            0.92,
+            5,
+        );
+        annulus.progress = false;
+        for cfg in [boxed, annulus] {
+            let (h0, c0) = run(&cfg, None, 20_000);
+            for every in [1, 7, 997] {
+                let (h, c) = run(&cfg, Some(every), 20_000);
+                assert_eq!(
+                    h, h0,
+                    "event hash changed with re-sorting every {every} steps"
+                );
+                assert!(c == c0, "state changed with re-sorting every {every} steps");
+            }
+        }
+    }
+
+    #[test]
+    fn cell_capacity_holds_the_densest_arrangements() {
+        // a square cell of side s ∈ [1, 2) holds the 4 corners (s ≥ 1) and
+        // never 10 (the records stay within one cache line)
+        for s in [1.0, 1.000_001, 1.2, 1.5, 1.999] {
+            let c = cell_capacity(s);
+            assert!((4..=9).contains(&c), "s = {s}: capacity {c}");
+        }
+        // hexagonal rows at s = 1.999: 2 + 2 (offset row at height √3/2)
+        // + 2 (third row at √3 ≈ 1.732) = 6 points ≤ capacity
+        assert!(cell_capacity(1.999) >= 6);
+    }
+}
