@@ -63,19 +63,22 @@ struct Config {
     conv_grids: &'static [(usize, usize)],
     /// Ω of the main-setting branch diagrams.
     diagram_omegas: &'static [f64],
+    /// Ω of the swapped-setting binodal line at Λ = 377 (none: skipped).
+    swapped_omegas: &'static [f64],
 }
 
 /// The full variant: the paper's Fig. 8 range, four grids.
 const FULL: Config = Config {
     name: "hydro2d_binodal",
-    description: "2-D steady states (issue 6): the hydrostatic binodal over 1.5 ≤ Ω ≤ 6 at Λ = 81.09 (main) beside the k = 1 marginal and spinodal lines; grid convergence of the Ω = 4 fold (20×16…160×128, order, Richardson, error vs time); branch diagrams A1²/a0² vs f (main Ω = 3, 4, 5; swapped Ω = 4, Λ = 377)",
+    description: "2-D steady states (issue 6): the hydrostatic binodal over 1.5 ≤ Ω ≤ 6 at Λ = 81.09 (main) beside the k = 1 marginal and spinodal lines; grid convergence of the Ω = 4 fold (20×16…160×128, order, Richardson, error vs time); branch diagrams A1²/a0² vs f (main Ω = 3, 4, 5; swapped Ω = 4, Λ = 377); the swapped binodal line at Λ = 377 (2.5 ≤ Ω ≤ 6)",
     suites: &[Suite::Full],
-    expected_seconds: 15.0,
+    expected_seconds: 25.0,
     omegas: &[1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0],
     line_grid: (40, 32),
     bound_grid: (20, 16),
     conv_grids: &[(20, 16), (40, 32), (80, 64), (160, 128)],
     diagram_omegas: &[3.0, 4.0, 5.0],
+    swapped_omegas: &[2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0],
 };
 
 /// The quick variant: three Ω, coarse grids.
@@ -89,6 +92,7 @@ const QUICK: Config = Config {
     bound_grid: (12, 8),
     conv_grids: &[(12, 8), (24, 16), (48, 32)],
     diagram_omegas: &[4.0],
+    swapped_omegas: &[],
 };
 
 /// The convergence study: Ω and (dense) border.
@@ -158,24 +162,56 @@ fn fine_grid_residual(g: &Grid, x: &[f64]) -> Result<f64, HydroError> {
 }
 
 impl Binodal {
-    /// The binodal line, its checks and the phase diagram.
+    /// The binodal line of the main setting at Λ = 81.09.
     fn line(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
+        self.line_for(out, WallSetting::Main, LAMBDA, self.0.omegas)
+    }
+
+    /// The binodal line of the swapped setting at Λ = 377 (if asked for).
+    fn line_swapped(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
+        if self.0.swapped_omegas.is_empty() {
+            return Ok(());
+        }
+        self.line_for(
+            out,
+            WallSetting::Swapped,
+            SWAPPED_LAMBDA,
+            self.0.swapped_omegas,
+        )
+    }
+
+    /// A binodal line, its checks and the phase diagram.
+    fn line_for(
+        &self,
+        out: &mut SceneOutput,
+        setting: WallSetting,
+        lambda: f64,
+        omegas: &[f64],
+    ) -> Result<(), HydroError> {
         let t0 = Instant::now();
         let mut rows = Vec::new();
         let c = self.0;
+        let tag = match setting {
+            WallSetting::Main => String::new(),
+            WallSetting::Swapped => format!("swapped, Λ = {lambda}: "),
+        };
+        let suffix = match setting {
+            WallSetting::Main => "",
+            WallSetting::Swapped => "_swapped",
+        };
         let (lg, bg) = (c.line_grid, c.bound_grid);
-        for &om in c.omegas {
-            let p = HydroParams::new(om, LAMBDA, WallSetting::Main)?;
+        for &om in omegas {
+            let p = HydroParams::new(om, lambda, setting)?;
             rows.push(binodal_point(&p, &line_options(lg))?);
         }
         let secs = t0.elapsed().as_secs_f64();
         let mut spin_ok = Vec::new();
         let mut bin_ok = Vec::new();
         for r in &rows {
-            let p = HydroParams::new(r.omega, LAMBDA, WallSetting::Main)?;
+            let p = HydroParams::new(r.omega, lambda, setting)?;
             let (Some(m), Some(s)) = (r.marginal_f, r.spinodal_f) else {
                 out.notes.push(format!(
-                    "Ω = {}: mode k = 1 stable for every f (marginal {:?}, spinodal {:?}): no branch",
+                    "{tag}Ω = {}: mode k = 1 stable for every f (marginal {:?}, spinodal {:?}): no branch",
                     r.omega, r.marginal_f, r.spinodal_f
                 ));
                 continue;
@@ -189,7 +225,7 @@ impl Binodal {
                 out.checks.push(
                     Check::compare(
                         format!(
-                            "Ω = {}: {} bifurcation f ({}×{}) = continuous marginal f",
+                            "{tag}Ω = {}: {} bifurcation f ({}×{}) = continuous marginal f",
                             r.omega,
                             border.name(),
                             lg.0,
@@ -208,7 +244,7 @@ impl Binodal {
                             ),
                         },
                     )
-                    .timed(secs / c.omegas.len() as f64),
+                    .timed(secs / omegas.len() as f64),
                 );
                 let outside = match (border, side.border_f) {
                     (Border::Low, Some(b)) => b <= side.bifurcation_f,
@@ -218,7 +254,7 @@ impl Binodal {
                 bin_ok.push((r.omega, border, outside, side.border_f, side.criticality));
             }
             out.notes.push(format!(
-                "Ω = {}: marginal ({:.6}, {:.6}), spinodal ({:.6}, {:.6}); low {} → binodal {:?}; high {} → binodal {:?} (fold {:?}); ends: {} / {}",
+                "{tag}Ω = {}: marginal ({:.6}, {:.6}), spinodal ({:.6}, {:.6}); low {} → binodal {:?}; high {} → binodal {:?} (fold {:?}); ends: {} / {}",
                 r.omega,
                 m.0,
                 m.1,
@@ -234,7 +270,7 @@ impl Binodal {
             ));
         }
         out.checks.push(Check::statement(
-            "spinodal ⊇ k = 1 marginal interval (every Ω with an instability)",
+            format!("{tag}spinodal ⊇ k = 1 marginal interval (every Ω with an instability)"),
             !spin_ok.is_empty() && spin_ok.iter().all(|s| s.1),
             spin_ok
                 .iter()
@@ -254,7 +290,9 @@ impl Binodal {
         ));
         out.checks.push(
             Check::statement(
-                "binodal outside or on the marginal border (low ≤ f_b,low; high ≥ f_b,high)",
+                format!(
+                    "{tag}binodal outside or on the marginal border (low ≤ f_b,low; high ≥ f_b,high)"
+                ),
                 !bin_ok.is_empty() && bin_ok.iter().all(|b| b.2),
                 bin_ok
                     .iter()
@@ -275,11 +313,11 @@ impl Binodal {
         );
         // Phase diagram: 1-D curves on a fine Ω grid, 2-D binodal at the line's Ω.
         let mut curves: [Vec<(f64, f64)>; 4] = Default::default();
-        let (om_lo, om_hi) = (c.omegas[0], c.omegas[c.omegas.len() - 1]);
+        let (om_lo, om_hi) = (omegas[0], omegas[omegas.len() - 1]);
         let steps = ((om_hi - om_lo) / CURVE_STEP).round() as usize;
         for k in 0..=steps {
             let om = om_lo + CURVE_STEP * k as f64;
-            let p = HydroParams::new(om, LAMBDA, WallSetting::Main)?;
+            let p = HydroParams::new(om, lambda, setting)?;
             if let Some((a, b)) = marginal_interval(&p, 1.0, RTOL_1D)? {
                 curves[0].push((om, a));
                 curves[1].push((om, b));
@@ -302,10 +340,12 @@ impl Binodal {
                 .collect()
         };
         out.plots.push(Plot {
-            name: "phase_diagram".into(),
+            name: format!("phase_diagram{suffix}"),
             title: format!(
-                "Extended phase diagram, Λ = {LAMBDA} (main): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, {}×{})",
-                lg.0, lg.1
+                "Extended phase diagram, Λ = {lambda} ({} setting): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, {}×{})",
+                setting.name(),
+                lg.0,
+                lg.1
             ),
             x_label: "Ω".into(),
             y_label: "f".into(),
@@ -334,7 +374,7 @@ impl Binodal {
             }
         }
         out.golden.push(GoldenItem::Table {
-            name: "binodal_line".into(),
+            name: format!("binodal_line{suffix}"),
             columns: table
                 .into_iter()
                 .map(|(name, values)| crate::harness::Column {
@@ -662,13 +702,14 @@ impl Scene for Binodal {
             "lambda": LAMBDA, "omegas": self.0.omegas, "line_grid": self.0.line_grid, "bound_grid": self.0.bound_grid,
             "convergence": {"omega": CONV_OMEGA, "border": "high", "grids": self.0.conv_grids},
             "diagram_omegas": self.0.diagram_omegas,
-            "swapped": {"omega": SWAPPED_OMEGA, "lambda": SWAPPED_LAMBDA},
+            "swapped": {"omega": SWAPPED_OMEGA, "lambda": SWAPPED_LAMBDA, "line_omegas": self.0.swapped_omegas},
         })
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let parts: [(&str, fn(&Self, &mut SceneOutput) -> Result<(), HydroError>); 3] = [
+        let parts: [(&str, fn(&Self, &mut SceneOutput) -> Result<(), HydroError>); 4] = [
             ("binodal line", Self::line),
+            ("binodal line (swapped)", Self::line_swapped),
             ("grid convergence", Self::convergence),
             ("branch diagrams", Self::diagrams),
         ];
