@@ -95,7 +95,7 @@ const FULL: Design = Design {
     name: "paper_fig8_phase_diagram",
     description: "Paper Fig. 8: the Ω–f phase diagram at Λ = 81.09 — a coarse MD sweep (24 (Ω, N) points × 2 seeds, P_1-maximum classification, uncertain when seeds disagree) with the hydrostatic k = 1 marginal, spinodal and 2-D binodal lines; instability ⊂ MD separation, binodal ⊇ marginal, spinodal ⊇ marginal",
     suites: &[Suite::Full],
-    expected_seconds: 1500.0,
+    expected_seconds: 800.0,
     tag: "coarse",
     warmup_cpp: 1000.0,
     cpp: 3000.0,
@@ -129,6 +129,12 @@ const QUICK: Design = Design {
 };
 
 struct Fig8(Design);
+
+/// `(Ω, f_low, f_high)` points of one hydrostatic line.
+type LinePoints = Vec<(f64, Option<f64>, Option<f64>)>;
+
+/// An onset to locate: what, the stable/unstable Ω bracket, the line it closes.
+type Onset<'a> = (&'static str, Option<(f64, f64)>, &'a mut LinePoints);
 
 /// Λ of the MD parameters.
 fn lambda() -> f64 {
@@ -491,10 +497,21 @@ impl Scene for Fig8 {
                 _ => HYDRO_RTOL,
             };
             for &(omega, lo, hi) in &l.points {
+                // Grid points are keyed by Ω, the bisected onset by name.
+                let at = if self.0.hydro_omegas.contains(&omega) {
+                    format!("omega{omega}")
+                } else {
+                    out.golden.push(GoldenItem::Scalar {
+                        name: format!("{}_onset_omega", l.kind.name()),
+                        value: Value::exact(omega),
+                        rule: GoldenRule::Deterministic { rtol: 1e-6 },
+                    });
+                    "onset".to_string()
+                };
                 for (side, v) in [("low", lo), ("high", hi)] {
                     if let Some(v) = v {
                         out.golden.push(GoldenItem::Scalar {
-                            name: format!("{}_{side}_omega{omega}", l.kind.name()),
+                            name: format!("{}_{side}_{at}", l.kind.name()),
                             value: Value::exact(v),
                             rule: GoldenRule::Deterministic { rtol },
                         });
@@ -539,9 +556,9 @@ impl Fig8 {
 
     /// The hydrostatic lines (with the onsets), and notes of their values.
     fn lines(&self, out: &mut SceneOutput, hydro: &[HydroAt]) -> Vec<HydroLine> {
-        let mut marginal: Vec<(f64, Option<f64>, Option<f64>)> = Vec::new();
-        let mut spin: Vec<(f64, Option<f64>, Option<f64>)> = Vec::new();
-        let mut bin: Vec<(f64, Option<f64>, Option<f64>)> = Vec::new();
+        let mut marginal: LinePoints = Vec::new();
+        let mut spin: LinePoints = Vec::new();
+        let mut bin: LinePoints = Vec::new();
         for h in hydro {
             let m = h.marginal.clone().ok().flatten();
             let s = h.spinodal.clone().ok().flatten();
@@ -581,11 +598,7 @@ impl Fig8 {
         // Onsets: the k = 1 interval and the spinodal shrink to a point.
         let lam = lambda();
         let params = move |o: f64| HydroParams::new(o, lam, WallSetting::Main);
-        let onsets: [(
-            &str,
-            Option<(f64, f64)>,
-            &mut Vec<(f64, Option<f64>, Option<f64>)>,
-        ); 2] = [
+        let onsets: [Onset<'_>; 2] = [
             (
                 "k = 1 instability",
                 onset_bracket(hydro, |h| h.marginal.clone().ok().flatten()),

@@ -303,7 +303,7 @@ pub fn phase_diagram_svg(
             omax = omax.max(o);
         }
     }
-    if !omin.is_finite() || !(fmax > 0.0) {
+    if !omin.is_finite() || fmax.is_nan() || fmax <= 0.0 {
         (omin, omax, fmax) = (1.0, 2.0, 1.0);
     }
     let opad = 0.05 * (omax - omin).max(0.1);
