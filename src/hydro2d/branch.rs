@@ -441,7 +441,7 @@ impl<'a> Extended<'a> {
             if size <= TANGENT_RTOL * scale {
                 return Ok(Some(tau));
             }
-            if !(size < CHORD_RATE * prev) && prev.is_finite() {
+            if prev.is_finite() && (size.is_nan() || size >= CHORD_RATE * prev) {
                 return Ok(None);
             }
             prev = size;

@@ -89,7 +89,6 @@ impl BranchArgs {
             ds0: self.ds0,
             ds_max: self.ds_max,
             stop_at_fold: self.stop_at_fold,
-            ..BranchOptions::default()
         };
         opt.check()?;
         crate::hydro2d::Grid::new(&p, opt.nr, opt.nt)?;

@@ -115,6 +115,9 @@ const RTOL_1D: f64 = 1e-9;
 
 struct Binodal(&'static Config);
 
+/// One part of the scene's run.
+type Part = fn(&Binodal, &mut SceneOutput) -> Result<(), HydroError>;
+
 fn line_options(grid: (usize, usize)) -> BranchOptions {
     BranchOptions {
         nr: grid.0,
@@ -707,7 +710,7 @@ impl Scene for Binodal {
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let parts: [(&str, fn(&Self, &mut SceneOutput) -> Result<(), HydroError>); 4] = [
+        let parts: [(&str, Part); 4] = [
             ("binodal line", Self::line),
             ("binodal line (swapped)", Self::line_swapped),
             ("grid convergence", Self::convergence),
