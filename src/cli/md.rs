@@ -101,8 +101,12 @@ pub struct RunArgs {
     #[arg(long)]
     pub cpp: Option<f64>,
     /// Sampling interval in collisions per particle (paper: 150) [default: 150].
-    #[arg(long = "sample-every-cpp")]
+    #[arg(long = "sample-every-cpp", conflicts_with = "sample_every_time")]
     pub sample_every_cpp: Option<f64>,
+    /// Sample at fixed time intervals instead (no collision-count bias in
+    /// the measured temperature).
+    #[arg(long = "sample-every-time")]
+    pub sample_every_time: Option<f64>,
     /// Comma-separated observables: energy, profile, temperature, pressure,
     /// spectrum, p1, com, snapshots [default: energy].
     #[arg(long)]
@@ -256,6 +260,7 @@ fn names_configuration(a: &RunArgs) -> bool {
         || a.seed.is_some()
         || a.warmup_cpp.is_some()
         || a.sample_every_cpp.is_some()
+        || a.sample_every_time.is_some()
         || a.observe.is_some()
         || a.tc.is_some()
         || a.bins.is_some()
@@ -371,6 +376,7 @@ pub fn settings(a: &RunArgs) -> Result<(MdConfig, RunPlan), Error> {
         warmup_cpp: a.warmup_cpp.unwrap_or(DEFAULT_WARMUP_CPP),
         cpp: a.cpp.unwrap_or(DEFAULT_CPP),
         sample_every_cpp: a.sample_every_cpp.unwrap_or(DEFAULT_SAMPLE_EVERY_CPP),
+        sample_every_time: a.sample_every_time,
         observe,
         bins: a.bins.unwrap_or(DEFAULT_BINS),
         kmax: a.kmax.unwrap_or(DEFAULT_KMAX),
@@ -473,30 +479,14 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
     let rows = crate::md::bench::run_bench(BENCH_WARMUP_CPP, BENCH_TIMED_CPP)?;
     let release = !cfg!(debug_assertions);
     println!(
-        "bench md ({} build; warm-up {BENCH_WARMUP_CPP} cpp, timed {BENCH_TIMED_CPP} cpp, one core)",
+        "bench md ({} build; warm-up {BENCH_WARMUP_CPP} cpp, timed {BENCH_TIMED_CPP} cpp, one core; thread CPU time, two repetitions, ns/coll of the faster)",
         if release {
             "release"
         } else {
             "debug (use --release for real numbers)"
         }
     );
-    println!(
-        "{:<48} {:>7} {:>6} {:>12} {:>10} {:>9} {:>11} {:>6}",
-        "case", "N", "nu", "coll/s", "ns/coll", "B/disk", "grid B", "tc"
-    );
-    for r in &rows {
-        println!(
-            "{:<48} {:>7} {:>6.3} {:>12.4e} {:>10.1} {:>9.1} {:>11} {:>6}",
-            r.case,
-            r.n,
-            r.nu,
-            r.collisions_per_second,
-            r.ns_per_collision,
-            r.bytes_per_disk,
-            r.grid_bytes,
-            r.tc_elastic_collisions
-        );
-    }
+    print!("{}", crate::md::bench::table(&rows));
     let targets = bench_targets(&rows);
     println!(
         "{:<48} {:>12} {:>12} {:>5}",

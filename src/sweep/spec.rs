@@ -272,6 +272,7 @@ impl SweepSpec {
             warmup_cpp: self.warmup_cpp,
             cpp: self.cpp,
             sample_every_cpp: self.sample_every_cpp,
+            sample_every_time: None,
             observe: self.observable_set()?,
             bins: self.bins,
             kmax: self.kmax,

@@ -1,4 +1,5 @@
-//! Integration tests: `validate md run --resume` without repeating the run's flags.
+//! Integration tests of `validate md run` flags: `--resume` without repeating
+//! the run's flags, and `--sample-every-time`.
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -34,8 +35,6 @@ fn md_run(extra: &[&str], configured: bool, code: i32) -> Output {
             "11",
             "--warmup-cpp",
             "20",
-            "--sample-every-cpp",
-            "5",
             "--observe",
             "energy,spectrum",
         ];
@@ -73,9 +72,18 @@ fn resume_without_flags_continues_the_checkpoints_own_run() {
         d.join("rest.json"),
         d.join("ck.json"),
     );
-    md_run(&["--cpp", "200", "--json", &s(&full)], true, 0);
+    let every = ["--sample-every-cpp", "5"];
     md_run(
-        &["--cpp", "100", "--json", &s(&part), "--checkpoint", &s(&ck)],
+        &[&every[..], &["--cpp", "200", "--json", &s(&full)]].concat(),
+        true,
+        0,
+    );
+    md_run(
+        &[
+            &every[..],
+            &["--cpp", "100", "--json", &s(&part), "--checkpoint", &s(&ck)],
+        ]
+        .concat(),
         true,
         0,
     );
@@ -98,5 +106,41 @@ fn resume_without_flags_continues_the_checkpoints_own_run() {
     assert!(e.contains("--resume") && e.contains("omit"), "{e}");
     assert_eq!(e.trim().lines().count(), 1, "{e}");
     assert_eq!(observables(&full), observables(&rest));
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn sampling_by_time_spaces_samples_exactly_and_refuses_bad_intervals() {
+    let d = scratch("by-time");
+    let out = d.join("t.json");
+    let s = out.to_str().unwrap();
+    let dt = 0.5;
+    md_run(
+        &["--cpp", "100", "--sample-every-time", "0.5", "--json", s],
+        true,
+        0,
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let t: Vec<f64> = v["observables"]["energy"]["time"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(t.len() > 10, "{} samples", t.len());
+    assert_eq!(v["samples"].as_u64().unwrap() as usize, t.len());
+    for w in t.windows(2) {
+        assert!((w[1] - w[0] - dt).abs() < 1e-9 * w[1], "{w:?}");
+    }
+    // A non-positive interval, or both kinds of interval, is bad input.
+    let o = md_run(&["--sample-every-time", "0"], true, 2);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--sample-every-time"));
+    let o = md_run(
+        &["--sample-every-time", "1", "--sample-every-cpp", "5"],
+        true,
+        2,
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--sample-every-time"));
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -412,6 +412,13 @@ pub struct RunPlan {
     pub cpp: f64,
     /// Sampling interval in collisions per particle (paper: 150).
     pub sample_every_cpp: f64,
+    /// Sampling interval in time instead (units of d/√(T_0/m)); when set,
+    /// `sample_every_cpp` is not used. Samples at fixed times carry no
+    /// collision-count bias: sampling right after every C-th collision
+    /// raises the measured kinetic temperature of an elastic gas by
+    /// T_0/(2N) (VALIDATION.md, check 1), sampling at fixed times does not.
+    #[serde(default)]
+    pub sample_every_time: Option<f64>,
     /// Observables to compute.
     pub observe: BTreeSet<ObservableKind>,
     /// Number of radial bins (profile, temperature, pressure).
@@ -437,6 +444,7 @@ impl Default for RunPlan {
             warmup_cpp: 1000.0,
             cpp: 3000.0,
             sample_every_cpp: 150.0,
+            sample_every_time: None,
             observe: [ObservableKind::Energy].into_iter().collect(),
             bins: 20,
             kmax: 5,
@@ -453,7 +461,9 @@ impl RunPlan {
     ///
     /// # Errors
     /// [`InvalidParameter`] naming the flag: `--warmup-cpp` < 0, `--cpp` ≤ 0,
-    /// `--sample-every-cpp` ≤ 0 or > `--cpp`, `--bins`, `--kmax` outside
+    /// `--sample-every-cpp` ≤ 0 or > `--cpp` (when sampling by collisions),
+    /// `--sample-every-time` ≤ 0 or
+    /// non-finite, `--bins`, `--kmax` outside
     /// 1..=1000, `--p1-bin-width` outside (0, 4], `--snapshot-every` 0,
     /// `snapshots` without a file, or an annulus-only observable in the box.
     pub fn validate(&self, domain: &Domain) -> Result<(), InvalidParameter> {
@@ -465,15 +475,19 @@ impl RunPlan {
             ));
         }
         InvalidParameter::check_gt("--cpp", self.cpp, 0.0, "> 0 (finite)")?;
-        if !(self.sample_every_cpp.is_finite()
-            && self.sample_every_cpp > 0.0
-            && self.sample_every_cpp <= self.cpp)
+        if self.sample_every_time.is_none()
+            && !(self.sample_every_cpp.is_finite()
+                && self.sample_every_cpp > 0.0
+                && self.sample_every_cpp <= self.cpp)
         {
             return Err(InvalidParameter::new(
                 "--sample-every-cpp",
                 self.sample_every_cpp,
                 format!("0 < interval ≤ --cpp = {}", self.cpp),
             ));
+        }
+        if let Some(dt) = self.sample_every_time {
+            InvalidParameter::check_gt("--sample-every-time", dt, 0.0, "> 0 (finite)")?;
         }
         if self.bins == 0 || self.bins > 100_000 {
             return Err(InvalidParameter::new(
@@ -891,6 +905,7 @@ impl RunState {
         let a = &self.plan;
         let same = a.warmup_cpp == plan.warmup_cpp
             && a.sample_every_cpp == plan.sample_every_cpp
+            && a.sample_every_time == plan.sample_every_time
             && a.observe == plan.observe
             && a.bins == plan.bins
             && a.kmax == plan.kmax
@@ -954,8 +969,11 @@ pub fn run_md_resumable(
     };
     let schedule = SampleSchedule {
         warmup_cpp: plan.warmup_cpp,
-        every_cpp: Some(plan.sample_every_cpp),
-        every_time: None,
+        every_cpp: match plan.sample_every_time {
+            Some(_) => None,
+            None => Some(plan.sample_every_cpp),
+        },
+        every_time: plan.sample_every_time,
     };
     let summary = engine.run(
         Stop::CollisionsPerParticle(plan.warmup_cpp + plan.cpp),
