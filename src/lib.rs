@@ -12,7 +12,7 @@
 //! | [`sweep`] | parameter sweeps: shards, resume, merge |
 //! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box) |
 //! | [`stats`] | block averaging, standard errors, effective sample counts |
-//! | [`reference`] | literature references: hard-disk equations of state, virial series |
+//! | [`reference`](mod@reference) | literature references: hard-disk equations of state, virial series |
 //! | [`harness`] | scenes, checks, verdicts, golden data, the markdown report |
 //! | [`scenes`] | the registry of named validation scenes |
 //! | [`cli`] | the `validate` command line: arguments -> validated settings -> library call |
