@@ -612,3 +612,60 @@ mod paper_figures {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
+
+mod sampling {
+    //! The collision-count sampling bias and its removal by time sampling.
+    use granular_annulus::md::observables::{ObservableKind, RunPlan, run_md};
+    use granular_annulus::md::{Domain, MdConfig};
+
+    /// Elastic gas (μ = 1) between a thermal inner wall at T_0 = 1 and an
+    /// elastic outer wall: equilibrium at T_0. Sampling right after every
+    /// C-th collision weights states by the collision rate ∝ √K, so with
+    /// K ~ Gamma(N, T_0) the sampled ⟨K⟩/N is T_0 (1 + 1/(2N)) exactly
+    /// (VALIDATION.md, check 1); sampling at fixed times is unbiased. The
+    /// same trajectories (same seeds) sampled both ways: the paired
+    /// difference must be T_0/(2N) and the time-sampled T must be T_0,
+    /// each within 4σ.
+    #[test]
+    fn time_sampling_removes_the_collision_sampling_bias() {
+        let n = 76usize;
+        let (mut diff, mut t_time, mut var_diff, mut var_time) = (0.0, 0.0, 0.0, 0.0);
+        let seeds = [1u64, 2];
+        for &seed in &seeds {
+            let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), n, 1.0, seed);
+            cfg.progress = false;
+            let plan = |time: Option<f64>| RunPlan {
+                warmup_cpp: 100.0,
+                cpp: 30_000.0,
+                sample_every_cpp: 5.0,
+                sample_every_time: time,
+                observe: [ObservableKind::Temperature].into_iter().collect(),
+                bins: 4,
+                ..RunPlan::default()
+            };
+            let by_coll = run_md(&cfg, &plan(None)).unwrap();
+            let by_time = run_md(&cfg, &plan(Some(0.5))).unwrap();
+            assert_eq!(by_coll.collisions, by_time.collisions);
+            let (a, b) = (
+                by_coll.observables.temperature.unwrap().global,
+                by_time.observables.temperature.unwrap().global,
+            );
+            diff += a.value - b.value;
+            t_time += b.value;
+            // The paired difference is far less noisy than either; its
+            // error is bounded by the larger of the two errors.
+            var_diff += a.error.max(b.error).powi(2);
+            var_time += b.error.powi(2);
+        }
+        let k = seeds.len() as f64;
+        let (diff, t_time) = (diff / k, t_time / k);
+        let (e_diff, e_time) = (var_diff.sqrt() / k, var_time.sqrt() / k);
+        let bias = 1.0 / (2.0 * n as f64);
+        assert!(
+            (diff - bias).abs() < 4.0 * e_diff,
+            "{diff} vs {bias} ± {e_diff}"
+        );
+        assert!(diff > 3.0 * e_diff, "bias {diff} not resolved (± {e_diff})");
+        assert!((t_time - 1.0).abs() < 4.0 * e_time, "{t_time} ± {e_time}");
+    }
+}
