@@ -155,6 +155,7 @@ pub fn bifurcation_point(grid: &Grid, border: Border) -> Result<Bifurcation, Hyd
 
 /// Sub- or supercritical.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Criticality {
     /// The branch leaves the linearly unstable interval.
     Subcritical,
