@@ -90,20 +90,22 @@ struct Design {
 
 /// The full scene. At each unstable Ω the N put one or more points inside
 /// the k = 1 interval, one between it and the hydrostatic binodal or
-/// spinodal where there is room, and points beyond on both sides.
+/// spinodal where there is room, and points beyond on both sides; at
+/// Ω = 3 and 4 the grid reaches the dense annular states (f ≈ 0.375 at
+/// Ω = 3, N = 5267, the paper's Fig. 5b) to bracket the dense MD border.
 const FULL: Design = Design {
     name: "paper_fig8_phase_diagram",
-    description: "Paper Fig. 8: the Ω–f phase diagram at Λ = 81.09 — a coarse MD sweep (24 (Ω, N) points × 2 seeds, P_1-maximum classification, uncertain when seeds disagree) with the hydrostatic k = 1 marginal, spinodal and 2-D binodal lines; instability ⊂ MD separation, binodal ⊇ marginal, spinodal ⊇ marginal",
+    description: "Paper Fig. 8: the Ω–f phase diagram at Λ = 81.09 — a coarse MD sweep (28 (Ω, N) points × 2 seeds, P_1-maximum classification, uncertain when seeds disagree) with the hydrostatic k = 1 marginal, spinodal and 2-D binodal lines; instability ⊂ MD separation, binodal ⊇ marginal, spinodal ⊇ marginal",
     suites: &[Suite::Full],
-    expected_seconds: 800.0,
+    expected_seconds: 1000.0,
     tag: "coarse",
     warmup_cpp: 1000.0,
     cpp: 3000.0,
     grid: &[
         (1.5, "1p5", &[527]),
         (2.0, "2", &[527, 1000]),
-        (3.0, "3", &[700, 1150, 1500, 1800, 2400]),
-        (4.0, "4", &[800, 1200, 2000, 2800, 3200, 4200]),
+        (3.0, "3", &[700, 1150, 1500, 1800, 2400, 3500, 5267]),
+        (4.0, "4", &[800, 1200, 2000, 2800, 3200, 4200, 5267, 7800]),
         (5.0, "5", &[1100, 1500, 2800, 4500, 5600]),
         (6.0, "6", &[1300, 1800, 3400, 6300, 7800]),
     ],
