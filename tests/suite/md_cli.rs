@@ -1,21 +1,8 @@
 //! Integration tests of `validate md run` flags: `--resume` without repeating
 //! the run's flags, and `--sample-every-time`.
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn validate(args: &[String]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_validate"))
-        .args(args)
-        .output()
-        .expect("the validate binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ga-mdcli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use super::md_observables::{scratch, validate};
+use std::path::Path;
+use std::process::Output;
 
 /// `validate md run` with a small annulus (N = 60, R_int = 5, Ω = 2.5) and
 /// the given extra flags; asserts exit code `code`.
@@ -41,7 +28,7 @@ fn md_run(extra: &[&str], configured: bool, code: i32) -> Output {
         a.extend(cfg.iter().map(|s| s.to_string()));
     }
     a.extend(extra.iter().map(|s| s.to_string()));
-    let o = validate(&a);
+    let o = validate(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(
         o.status.code(),
         Some(code),

@@ -2,14 +2,17 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn validate(args: &[&str]) -> Output {
+/// Run the built `validate` binary (shared with `md_cli`).
+pub(crate) fn validate(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_validate"))
         .args(args)
         .output()
         .expect("the validate binary runs")
 }
 
-fn scratch(name: &str) -> PathBuf {
+/// A fresh scratch folder for one test (shared with `md_cli`; names must
+/// be unique across both modules).
+pub(crate) fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("ga-mdobs-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
