@@ -67,7 +67,7 @@ use crate::md::sample::{Observer, SampleView};
 use crate::md::state::{
     self, Disk, Geom, KIND_CROSS, KIND_INNER, KIND_OUTER, KIND_PAIR, State, before, tie,
 };
-use crate::md::{MdError, geometry};
+use crate::md::{MdError, geometry, kernel};
 use serde::{Deserialize, Serialize};
 
 /// Per-disk scheduling state in one 48-byte record (one or two cache
@@ -107,6 +107,10 @@ impl Sched {
         slot: 0,
     };
 }
+
+/// Capacity of the neighbour gather buffer (9 cell records of ≤ 16 slots;
+/// cells of side s < 2 hold ≤ 9 disks, see [`cell_capacity`]).
+const GATHER: usize = 9 * 16;
 
 /// Events per disk between two refreshes of the storage order (a disk
 /// moves about a diameter in that time at ν ≈ 0.45).
@@ -328,7 +332,13 @@ impl Engine {
             }
         };
         let leaf_base = n.max(1);
-        let stride = cell_capacity(s) + 1;
+        // [count, members…] with the member slots padded to a multiple of 4
+        // (the gather copies them in 16-byte chunks)
+        let stride = 1 + cell_capacity(s).div_ceil(4) * 4;
+        assert!(
+            9 * stride <= GATHER,
+            "cell side {s} < 2 keeps a cell record within the gather buffer"
+        );
         Engine {
             cfg,
             st,
@@ -337,7 +347,9 @@ impl Engine {
             origin,
             periodic,
             stride,
-            cells: vec![0; (m as usize) * (m as usize) * stride],
+            // one extra record at the end: the always-empty neighbour of
+            // edge cells in the annulus
+            cells: vec![0; ((m as usize) * (m as usize) + 1) * stride],
             sc: vec![Sched::EMPTY; n],
             leaf_base,
             nodes: vec![u128::MAX; 2 * leaf_base],
@@ -499,29 +511,83 @@ impl Engine {
 
     // ---------------------------------------------------------- prediction
 
-    /// Scan one cell for a better partner of disk i than (bt, bk). The
-    /// result is the minimum in the total order (t, tie word), kept as one
-    /// u128 key (t ≥ 0, so its bits order like the value), so it does not
-    /// depend on the order of the cell's members; the kernel has no
-    /// data-dependent branches ([`geometry::disk_disk_select`]).
+    /// Record index of cell (cx, cy), with neighbours one cell outside the
+    /// grid wrapped (periodic box) or sent to the always-empty record
+    /// [`Self::empty_cell`] (annulus). Branch-free (selects only), for the
+    /// neighbour scans.
     #[inline(always)]
-    fn scan_cell(&self, i: usize, di: &Disk, cell: usize, best: &mut u128, pc: &mut u32) {
-        for &k in self.members(cell) {
-            let j = k as usize;
-            let dj = &self.st.d[j];
-            let t = self.st.pair_time_of(di, dj);
-            let (lo, hi) = if di.id < dj.id {
-                (di.id, dj.id)
-            } else {
-                (dj.id, di.id)
+    fn neighbour_cell(&self, cx: i32, cy: i32) -> usize {
+        let m = self.m;
+        if self.periodic {
+            let w = |c: i32| {
+                let c = if c < 0 { c + m } else { c };
+                if c >= m { c - m } else { c }
             };
+            (w(cy) * m + w(cx)) as usize
+        } else {
+            let inside = (cx as u32) < m as u32 && (cy as u32) < m as u32;
+            if inside {
+                (cy * m + cx) as usize
+            } else {
+                self.empty_cell()
+            }
+        }
+    }
+
+    /// The record after the last grid cell: never linked, always empty.
+    #[inline(always)]
+    fn empty_cell(&self) -> usize {
+        (self.m as usize) * (self.m as usize)
+    }
+
+    /// Copy the members of `cells` into `buf` (each record's full capacity
+    /// is copied and the write position advances by its count, so there is
+    /// no branch on the occupancy) and return how many were gathered.
+    #[inline(always)]
+    fn gather(&self, cells: &[usize], buf: &mut [u32; GATHER]) -> usize {
+        let chunks = (self.stride - 1) / 4;
+        let mut len = 0usize;
+        for &c in cells {
+            let rec = &self.cells[c * self.stride..(c + 1) * self.stride];
+            for q in 0..chunks {
+                let src: &[u32; 4] = rec[1 + 4 * q..5 + 4 * q].try_into().expect("4 slots");
+                let dst: &mut [u32; 4] = (&mut buf[len + 4 * q..len + 4 * q + 4])
+                    .try_into()
+                    .expect("4 slots");
+                *dst = *src;
+            }
+            len += rec[0] as usize;
+        }
+        len
+    }
+
+    /// Best partner of disk i among the gathered disks, against the running
+    /// best (key, partner counter). The result is the minimum in the total
+    /// order (t, tie word), kept as one u128 key (t ≥ 0, so its bits order
+    /// like the value), so it does not depend on the order of the
+    /// candidates; the kernel has no data-dependent branches
+    /// ([`geometry::disk_disk_select`]).
+    #[inline(always)]
+    fn scan(&self, i: usize, di: &Disk, cand: &[u32], best: &mut u128, pc: &mut u32) {
+        let side = self.st.wrap_side();
+        let mut consider = |j: usize, t: f64| {
+            let dj = &self.st.d[j];
+            let lo = di.id.min(dj.id);
+            let hi = di.id.max(dj.id);
             let key =
                 ((t.to_bits() as u128) << 64) | tie(KIND_PAIR, lo as usize, hi as usize) as u128;
             let key = if j == i { u128::MAX } else { key };
-            if key < *best {
-                *best = key;
-                *pc = dj.count;
-            }
+            let better = key < *best;
+            *best = if better { key } else { *best };
+            *pc = if better { dj.count } else { *pc };
+        };
+        for two in cand.chunks(2) {
+            let j0 = two[0] as usize;
+            // an odd last candidate is paired with disk i itself (masked)
+            let j1 = two.get(1).map_or(i, |&k| k as usize);
+            let (t0, t1) = kernel::pair_times_x2(di, &self.st.d[j0], &self.st.d[j1], side);
+            consider(j0, t0);
+            consider(j1, t1);
         }
     }
 
@@ -587,13 +653,15 @@ impl Engine {
         let mut pc = 0u32;
         let di = self.st.d[i];
         let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
-        for dy in -1..=1 {
-            for dx in -1..=1 {
-                if let Some(c) = self.cell_index(cx + dx, cy + dy) {
-                    self.scan_cell(i, &di, c, &mut best, &mut pc);
-                }
+        let mut cells = [0usize; 9];
+        for (r, dy) in (-1..=1).enumerate() {
+            for (q, dx) in (-1..=1).enumerate() {
+                cells[3 * r + q] = self.neighbour_cell(cx + dx, cy + dy);
             }
         }
+        let mut buf = [0u32; GATHER];
+        let len = self.gather(&cells, &mut buf);
+        self.scan(i, &di, &buf[..len], &mut best, &mut pc);
         self.store_leaf(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 
@@ -732,17 +800,19 @@ impl Engine {
         let mut pc = self.sc[i].ev_pc;
         let di = self.st.d[i];
         let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
-        for k in -1..=1 {
+        let mut cells = [0usize; 3];
+        for (q, k) in (-1..=1).enumerate() {
             let (ncx, ncy) = match dir {
                 0 => (cx + 1, cy + k),
                 1 => (cx - 1, cy + k),
                 2 => (cx + k, cy + 1),
                 _ => (cx + k, cy - 1),
             };
-            if let Some(c) = self.cell_index(ncx, ncy) {
-                self.scan_cell(i, &di, c, &mut best, &mut pc);
-            }
+            cells[q] = self.neighbour_cell(ncx, ncy);
         }
+        let mut buf = [0u32; GATHER];
+        let len = self.gather(&cells, &mut buf);
+        self.scan(i, &di, &buf[..len], &mut best, &mut pc);
         self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 

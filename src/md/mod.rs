@@ -4,6 +4,7 @@
 //! |---|---|
 //! | [`config`] | run configuration, density variables, validation |
 //! | [`geometry`] | pure collision times (disk–disk, circular walls, cells) |
+//! | `kernel` | the neighbour scan's two-lane pair-time kernel |
 //! | [`collide`] | collision rules (disks, walls, thermal re-emission) |
 //! | [`engine`] | the cell-list event-driven engine, checkpoints, audit |
 //! | [`init`] | initial state: RSA, melted lattice, Maxwellian velocities |
@@ -18,6 +19,7 @@ pub mod engine;
 mod error;
 pub mod geometry;
 pub mod init;
+mod kernel;
 pub mod observables;
 pub mod reference;
 pub mod sample;

@@ -223,6 +223,16 @@ impl State {
         }
     }
 
+    /// Box side for the minimum image of [`crate::md::kernel`] (+∞ in
+    /// the annulus: no wrap).
+    #[inline(always)]
+    pub(crate) fn wrap_side(&self) -> f64 {
+        match self.geom {
+            Geom::Box { side } => side,
+            Geom::Annulus { .. } => f64::INFINITY,
+        }
+    }
+
     /// Minimum-image correction of a separation component (box only).
     #[inline(always)]
     fn wrap_d(&self, d: f64) -> f64 {
@@ -231,13 +241,9 @@ impl State {
             // lazy drift, so |d| < 3L/2 and one conditional shift suffices
             // (and avoids a libm `round` call per pair)
             Geom::Box { side } => {
-                if d > 0.5 * side {
-                    d - side
-                } else if d < -0.5 * side {
-                    d + side
-                } else {
-                    d
-                }
+                // two selects (the cases exclude each other), no branch
+                let d = if d > 0.5 * side { d - side } else { d };
+                if d < -0.5 * side { d + side } else { d }
             }
             Geom::Annulus { .. } => d,
         }
@@ -258,19 +264,6 @@ impl State {
             self.d[a].vx - self.d[b].vx,
             self.d[a].vy - self.d[b].vy,
         )
-    }
-
-    /// [`State::pair_time`] from the two records, in the order given:
-    /// bitwise equal to it for either order (the separation and relative
-    /// velocity change sign exactly, b and c not at all; `max` is
-    /// symmetric), with the branch-free kernel.
-    #[inline(always)]
-    pub(crate) fn pair_time_of(&self, p: &Disk, q: &Disk) -> f64 {
-        let tr = p.t.max(q.t);
-        let (dp, dq) = (tr - p.t, tr - q.t);
-        let dx = self.wrap_d((p.x + p.vx * dp) - (q.x + q.vx * dq));
-        let dy = self.wrap_d((p.y + p.vy * dp) - (q.y + q.vy * dq));
-        tr + geometry::disk_disk_select(dx, dy, p.vx - q.vx, p.vy - q.vy)
     }
 
     /// Next wall event of disk i: (absolute time, tie word). ∞ in the box.

@@ -1,0 +1,157 @@
+//! The neighbour-scan kernel: two disk–disk contact times at once.
+//!
+//! [`pair_times_x2`] is [`crate::md::state::State::pair_time`] for two
+//! partners q₀, q₁ of one disk p, evaluated in the two lanes of one SSE2
+//! register (x86-64 baseline, so no run-time feature test): the same IEEE
+//! operations in the same order (no fused multiply-add), so each lane is
+//! bitwise equal to the scalar kernel. The case analysis of
+//! [`crate::md::geometry::disk_disk_select`] is done with compare masks,
+//! never with branches: LLVM turns the scalar selects back into
+//! branches, and whether a neighbour approaches is a coin flip that the
+//! branch predictor cannot learn (≈ 7 mispredictions per scan).
+//!
+//! ```text
+//! t_r = max(t_p, t_q),   Δr = (r_p + v_p (t_r − t_p)) − (r_q + v_q (t_r − t_q))
+//! Δr ← minimum image (periodic box: one conditional shift by ±L)
+//! b = Δr·Δv,  c = |Δr|² − 1,  a = |Δv|²,  D = b² − a c
+//! t = t_r + { ∞ if b ≥ 0;  0 if c ≤ 0;  ∞ if D ≤ 0;  c / (−b + √max(D, 0)) }
+//! ```
+//! Other targets use the scalar kernel.
+use crate::md::state::Disk;
+
+/// Contact times (absolute) of disk `p` with `q0` and with `q1`; `side` is
+/// the periodic box side for the minimum image, or +∞ for no wrap.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn pair_times_x2(p: &Disk, q0: &Disk, q1: &Disk, side: f64) -> (f64, f64) {
+    use std::arch::x86_64::*;
+    // SAFETY: the intrinsics below only need SSE2, which every x86-64 CPU
+    // has (it is part of the target's baseline); none touches memory.
+    unsafe {
+        // lane 0: q0, lane 1: q1 (`_mm_set_pd` takes the high lane first)
+        let lanes = |a: f64, b: f64| _mm_set_pd(b, a);
+        let qt = lanes(q0.t, q1.t);
+        let pt = _mm_set1_pd(p.t);
+        let tr = _mm_max_pd(pt, qt);
+        let (dp, dq) = (_mm_sub_pd(tr, pt), _mm_sub_pd(tr, qt));
+        let sep = |pc: f64, pv: f64, qc: __m128d, qv: __m128d| {
+            let a = _mm_add_pd(_mm_set1_pd(pc), _mm_mul_pd(_mm_set1_pd(pv), dp));
+            let b = _mm_add_pd(qc, _mm_mul_pd(qv, dq));
+            _mm_sub_pd(a, b)
+        };
+        let (qvx, qvy) = (lanes(q0.vx, q1.vx), lanes(q0.vy, q1.vy));
+        let dx = sep(p.x, p.vx, lanes(q0.x, q1.x), qvx);
+        let dy = sep(p.y, p.vy, lanes(q0.y, q1.y), qvy);
+        let select = |mask: __m128d, yes: __m128d, no: __m128d| {
+            _mm_or_pd(_mm_and_pd(mask, yes), _mm_andnot_pd(mask, no))
+        };
+        let (l, h) = (_mm_set1_pd(side), _mm_set1_pd(0.5 * side));
+        let wrap = |d: __m128d| {
+            let d = select(_mm_cmpgt_pd(d, h), _mm_sub_pd(d, l), d);
+            let mh = _mm_sub_pd(_mm_setzero_pd(), h);
+            select(_mm_cmplt_pd(d, mh), _mm_add_pd(d, l), d)
+        };
+        let (dx, dy) = (wrap(dx), wrap(dy));
+        let dvx = _mm_sub_pd(_mm_set1_pd(p.vx), qvx);
+        let dvy = _mm_sub_pd(_mm_set1_pd(p.vy), qvy);
+        let zero = _mm_setzero_pd();
+        let one = _mm_set1_pd(1.0);
+        let inf = _mm_set1_pd(f64::INFINITY);
+        let b = _mm_add_pd(_mm_mul_pd(dx, dvx), _mm_mul_pd(dy, dvy));
+        let c = _mm_sub_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), one);
+        let a = _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy));
+        let disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, c));
+        let neg_b = _mm_xor_pd(b, _mm_set1_pd(-0.0));
+        let t = _mm_div_pd(c, _mm_add_pd(neg_b, _mm_sqrt_pd(_mm_max_pd(disc, zero))));
+        let t = select(_mm_cmple_pd(disc, zero), inf, t);
+        let t = _mm_andnot_pd(_mm_cmple_pd(c, zero), t);
+        let t = select(_mm_cmpge_pd(b, zero), inf, t);
+        let t = _mm_add_pd(tr, t);
+        (_mm_cvtsd_f64(t), _mm_cvtsd_f64(_mm_unpackhi_pd(t, t)))
+    }
+}
+
+/// Scalar fallback of [`pair_times_x2`] on targets without SSE2.
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+pub(crate) fn pair_times_x2(p: &Disk, q0: &Disk, q1: &Disk, side: f64) -> (f64, f64) {
+    (pair_time(p, q0, side), pair_time(p, q1, side))
+}
+
+/// The scalar kernel in the form [`pair_times_x2`] uses (minimum image by
+/// `side`, +∞ for none): the reference of its bitwise test, and the
+/// kernel itself off x86-64.
+#[cfg(any(test, not(target_arch = "x86_64")))]
+#[inline(always)]
+pub(crate) fn pair_time(p: &Disk, q: &Disk, side: f64) -> f64 {
+    let tr = p.t.max(q.t);
+    let (dp, dq) = (tr - p.t, tr - q.t);
+    let wrap = |d: f64| {
+        let d = if d > 0.5 * side { d - side } else { d };
+        if d < -(0.5 * side) { d + side } else { d }
+    };
+    let dx = wrap((p.x + p.vx * dp) - (q.x + q.vx * dq));
+    let dy = wrap((p.y + p.vy * dp) - (q.y + q.vy * dq));
+    tr + crate::md::geometry::disk_disk_select(dx, dy, p.vx - q.vx, p.vy - q.vy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn disk(x: f64, y: f64, vx: f64, vy: f64, t: f64) -> Disk {
+        Disk {
+            x,
+            y,
+            vx,
+            vy,
+            t,
+            t_last: f64::NEG_INFINITY,
+            count: 0,
+            id: 0,
+        }
+    }
+
+    #[test]
+    fn both_lanes_are_bitwise_the_scalar_kernel() {
+        let mut z = 0x2545_f491_4f6c_dd1du64;
+        let mut u = || {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            (z >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut hits = 0;
+        for side in [f64::INFINITY, 9.7] {
+            for _ in 0..100_000 {
+                let mut d = || {
+                    disk(
+                        3.0 * u(),
+                        3.0 * u(),
+                        4.0 * u() - 2.0,
+                        4.0 * u() - 2.0,
+                        if u() < 0.3 { 0.0 } else { u() },
+                    )
+                };
+                let (p, q0, q1) = (d(), d(), d());
+                let (t0, t1) = pair_times_x2(&p, &q0, &q1, side);
+                let (s0, s1) = (pair_time(&p, &q0, side), pair_time(&p, &q1, side));
+                assert_eq!(t0.to_bits(), s0.to_bits(), "{p:?} {q0:?}");
+                assert_eq!(t1.to_bits(), s1.to_bits(), "{p:?} {q1:?}");
+                hits += usize::from(s0.is_finite() && s0 > p.t.max(q0.t));
+            }
+        }
+        assert!(hits > 10_000, "too few contacts exercised: {hits}");
+        // touching and separating, touching and approaching, self, wrap
+        let p = disk(0.0, 0.0, 0.0, 0.0, 0.0);
+        for q in [
+            disk(1.0 - 1e-15, 0.0, 1e-3, 0.0, 0.0),
+            disk(1.0 - 1e-15, 0.0, -1e-3, 0.0, 0.0),
+            p,
+            disk(9.0, 0.0, 1.0, 0.0, 0.5),
+        ] {
+            let (t, _) = pair_times_x2(&p, &q, &q, 9.7);
+            assert_eq!(t.to_bits(), pair_time(&p, &q, 9.7).to_bits());
+        }
+    }
+}
