@@ -65,7 +65,7 @@ use crate::md::config::MdConfig;
 use crate::md::init;
 use crate::md::sample::{Observer, SampleView};
 use crate::md::state::{
-    self, Disk, Geom, KIND_CROSS, KIND_INNER, KIND_OUTER, KIND_PAIR, State, before, tie,
+    self, Disk, Geom, KIND_CROSS, KIND_INNER, KIND_OUTER, KIND_PAIR, State, tie,
 };
 use crate::md::{MdError, geometry, kernel};
 use serde::{Deserialize, Serialize};
@@ -132,16 +132,13 @@ const REORDER_EVENTS_PER_DISK: u64 = 32;
 /// (+∞, u64::MAX); empty padding leaves are `u128::MAX`.
 #[inline(always)]
 fn calendar_key(t: f64, tie_word: u64, owner: usize) -> u128 {
-    let low = if tie_word == u64::MAX {
-        u64::MAX
-    } else {
-        let kind = state::tie_kind(tie_word);
-        let (a, b) = state::tie_ids(tie_word);
-        (kind << 62)
-            | ((a as u64) << 32)
-            | ((b as u64) << 2)
-            | u64::from(kind == KIND_PAIR && owner == b)
-    };
+    let kind = state::tie_kind(tie_word);
+    let (a, b) = state::tie_ids(tie_word);
+    let low = (kind << 62)
+        | ((a as u64) << 32)
+        | ((b as u64) << 2)
+        | u64::from(kind == KIND_PAIR && owner == b);
+    let low = std::hint::select_unpredictable(tie_word == u64::MAX, u64::MAX, low);
     ((t.to_bits() as u128) << 64) | low as u128
 }
 
@@ -281,6 +278,8 @@ pub struct Engine {
     pub(crate) stale_events: u64,
     pos_buf: Vec<[f64; 2]>,
     vel_buf: Vec<[f64; 2]>,
+    /// Scratch of the neighbour scans ([`GATHER`] ids; not state).
+    gather_buf: Vec<u32>,
 }
 
 impl Engine {
@@ -336,8 +335,8 @@ impl Engine {
         // (the gather copies them in 16-byte chunks)
         let stride = 1 + cell_capacity(s).div_ceil(4) * 4;
         assert!(
-            9 * stride <= GATHER,
-            "cell side {s} < 2 keeps a cell record within the gather buffer"
+            9 * (stride - 1) < GATHER,
+            "cell side {s} < 2 keeps 9 cell records within the gather buffer"
         );
         Engine {
             cfg,
@@ -359,6 +358,7 @@ impl Engine {
             stale_events: 0,
             pos_buf: vec![[0.0; 2]; n],
             vel_buf: vec![[0.0; 2]; n],
+            gather_buf: vec![0; GATHER],
         }
     }
 
@@ -534,6 +534,34 @@ impl Engine {
         }
     }
 
+    /// Record indices of the 3 × 3 cells centred on (cx, cy), as
+    /// [`Self::neighbour_cell`] gives them, from three wrapped rows and
+    /// three wrapped columns.
+    #[inline(always)]
+    fn block(&self, cx: i32, cy: i32) -> [usize; 9] {
+        let m = self.m;
+        let mut out = [0usize; 9];
+        if self.periodic {
+            let w = |c: i32| {
+                let c = if c < 0 { c + m } else { c };
+                if c >= m { c - m } else { c }
+            };
+            let cols = [w(cx - 1), cx, w(cx + 1)];
+            for (r, row) in [w(cy - 1), cy, w(cy + 1)].into_iter().enumerate() {
+                for q in 0..3 {
+                    out[3 * r + q] = (row * m + cols[q]) as usize;
+                }
+            }
+        } else {
+            for (r, dy) in (-1..=1).enumerate() {
+                for (q, dx) in (-1..=1).enumerate() {
+                    out[3 * r + q] = self.neighbour_cell(cx + dx, cy + dy);
+                }
+            }
+        }
+        out
+    }
+
     /// The record after the last grid cell: never linked, always empty.
     #[inline(always)]
     fn empty_cell(&self) -> usize {
@@ -542,33 +570,42 @@ impl Engine {
 
     /// Copy the members of `cells` into `buf` (each record's full capacity
     /// is copied and the write position advances by its count, so there is
-    /// no branch on the occupancy) and return how many were gathered.
+    /// no branch on the occupancy), append disk `pad` once (so the list
+    /// splits into pairs) and return how many members were gathered.
     #[inline(always)]
-    fn gather(&self, cells: &[usize], buf: &mut [u32; GATHER]) -> usize {
-        let chunks = (self.stride - 1) / 4;
+    fn gather(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
+        let cap = self.stride - 1;
+        assert!(cells.len() <= 9 && 9 * cap < buf.len());
         let mut len = 0usize;
         for &c in cells {
             let rec = &self.cells[c * self.stride..(c + 1) * self.stride];
-            for q in 0..chunks {
-                let src: &[u32; 4] = rec[1 + 4 * q..5 + 4 * q].try_into().expect("4 slots");
-                let dst: &mut [u32; 4] = (&mut buf[len + 4 * q..len + 4 * q + 4])
-                    .try_into()
-                    .expect("4 slots");
-                *dst = *src;
+            // SAFETY: `rec` has 1 + cap slots (cap a multiple of 4) and
+            // len ≤ 8 cap before the last record (each step adds at most
+            // cap), so every 4-slot copy reads inside `rec` and writes
+            // below 9 cap < buf.len().
+            for q in 0..cap / 4 {
+                unsafe {
+                    std::ptr::copy_nonoverlapping(
+                        rec.as_ptr().add(1 + 4 * q),
+                        buf.as_mut_ptr().add(len + 4 * q),
+                        4,
+                    );
+                }
             }
-            len += rec[0] as usize;
+            len += (rec[0] as usize).min(cap);
         }
+        buf[len] = pad as u32;
         len
     }
 
-    /// Best partner of disk i among the gathered disks, against the running
-    /// best (key, partner counter). The result is the minimum in the total
-    /// order (t, tie word), kept as one u128 key (t ≥ 0, so its bits order
-    /// like the value), so it does not depend on the order of the
-    /// candidates; the kernel has no data-dependent branches
-    /// ([`geometry::disk_disk_select`]).
+    /// Best partner of disk i among the gathered disks (`cand[..len]`,
+    /// with `cand[len]` = i as padding), against the running best (key,
+    /// partner counter). The result is the minimum in the total order (t,
+    /// tie word), kept as one u128 key (t ≥ 0, so its bits order like the
+    /// value), so it does not depend on the order of the candidates; the
+    /// kernel has no data-dependent branches ([`kernel::pair_times_x2`]).
     #[inline(always)]
-    fn scan(&self, i: usize, di: &Disk, cand: &[u32], best: &mut u128, pc: &mut u32) {
+    fn scan(&self, i: usize, di: &Disk, cand: &[u32], len: usize, best: &mut u128, pc: &mut u32) {
         let side = self.st.wrap_side();
         let mut consider = |j: usize, t: f64| {
             let dj = &self.st.d[j];
@@ -581,10 +618,8 @@ impl Engine {
             *best = if better { key } else { *best };
             *pc = if better { dj.count } else { *pc };
         };
-        for two in cand.chunks(2) {
-            let j0 = two[0] as usize;
-            // an odd last candidate is paired with disk i itself (masked)
-            let j1 = two.get(1).map_or(i, |&k| k as usize);
+        for q in 0..len.div_ceil(2) {
+            let (j0, j1) = (cand[2 * q] as usize, cand[2 * q + 1] as usize);
             let (t0, t1) = kernel::pair_times_x2(di, &self.st.d[j0], &self.st.d[j1], side);
             consider(j0, t0);
             consider(j1, t1);
@@ -593,29 +628,23 @@ impl Engine {
 
     /// Next cell crossing of disk i from its stored state.
     fn predict_cross(&mut self, i: usize) {
+        use std::hint::select_unpredictable as pick;
         let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
+        let d = &self.st.d[i];
         let lox = self.origin + cx as f64 * self.s;
         let loy = self.origin + cy as f64 * self.s;
-        let (tx, upx) = geometry::cell_exit(self.st.d[i].x, self.st.d[i].vx, lox, lox + self.s);
-        let (ty, upy) = geometry::cell_exit(self.st.d[i].y, self.st.d[i].vy, loy, loy + self.s);
-        let (dt, dir) = if tx <= ty {
-            (tx, if upx { 0 } else { 1 })
-        } else {
-            (ty, if upy { 2 } else { 3 })
-        };
-        let (nx, ny) = match dir {
-            0 => (cx + 1, cy),
-            1 => (cx - 1, cy),
-            2 => (cx, cy + 1),
-            _ => (cx, cy - 1),
-        };
-        if self.cell_index(nx, ny).is_none() || !dt.is_finite() {
-            self.sc[i].cr_t = f64::INFINITY;
-            self.sc[i].cr_tie = u64::MAX;
-        } else {
-            self.sc[i].cr_t = self.st.d[i].t + dt;
-            self.sc[i].cr_tie = tie(KIND_CROSS, self.st.d[i].id as usize, dir);
-        }
+        // conditional moves only: the direction of a disk is a coin flip
+        let (tx, upx) = geometry::cell_exit(d.x, d.vx, lox, lox + self.s);
+        let (ty, upy) = geometry::cell_exit(d.y, d.vy, loy, loy + self.s);
+        let x_first = tx <= ty;
+        let dt = pick(x_first, tx, ty);
+        let dir = pick(x_first, pick(upx, 0usize, 1), pick(upy, 2usize, 3));
+        const STEP: [(i32, i32); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
+        let (nx, ny) = (cx + STEP[dir].0, cy + STEP[dir].1);
+        let none = self.cell_index(nx, ny).is_none() || !dt.is_finite();
+        let (t, id) = (d.t, d.id as usize);
+        self.sc[i].cr_t = pick(none, f64::INFINITY, t + dt);
+        self.sc[i].cr_tie = pick(none, u64::MAX, tie(KIND_CROSS, id, dir));
     }
 
     /// Store disk i's best disk/wall event (time, tie key, partner counter),
@@ -652,16 +681,11 @@ impl Engine {
         let mut best = ((bt.to_bits() as u128) << 64) | bk as u128;
         let mut pc = 0u32;
         let di = self.st.d[i];
-        let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
-        let mut cells = [0usize; 9];
-        for (r, dy) in (-1..=1).enumerate() {
-            for (q, dx) in (-1..=1).enumerate() {
-                cells[3 * r + q] = self.neighbour_cell(cx + dx, cy + dy);
-            }
-        }
-        let mut buf = [0u32; GATHER];
-        let len = self.gather(&cells, &mut buf);
-        self.scan(i, &di, &buf[..len], &mut best, &mut pc);
+        let cells = self.block(self.sc[i].cx, self.sc[i].cy);
+        let mut buf = std::mem::take(&mut self.gather_buf);
+        let len = self.gather(&cells, &mut buf, i);
+        self.scan(i, &di, &buf, len, &mut best, &mut pc);
+        self.gather_buf = buf;
         self.store_leaf(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 
@@ -682,16 +706,12 @@ impl Engine {
     /// disk/wall event.
     #[inline]
     fn leaf_key(&self, i: usize) -> u128 {
-        if before(
-            self.sc[i].cr_t,
-            self.sc[i].cr_tie,
-            self.sc[i].ev_t,
-            self.sc[i].ev_tie,
-        ) {
-            calendar_key(self.sc[i].cr_t, self.sc[i].cr_tie, self.st.d[i].id as usize)
-        } else {
-            calendar_key(self.sc[i].ev_t, self.sc[i].ev_tie, self.st.d[i].id as usize)
-        }
+        // the key order is the event order (time, tie word), so the earlier
+        // event is the smaller key; no branch on which one it is
+        let id = self.st.d[i].id as usize;
+        let cross = calendar_key(self.sc[i].cr_t, self.sc[i].cr_tie, id);
+        let event = calendar_key(self.sc[i].ev_t, self.sc[i].ev_tie, id);
+        std::hint::select_unpredictable(cross < event, cross, event)
     }
 
     // ------------------------------------------------------------- calendar
@@ -707,13 +727,21 @@ impl Engine {
     /// walk stops once a node is unchanged (its ancestors then are too).
     #[inline]
     fn update_tree(&mut self, i: usize) {
+        assert!(i < self.leaf_base && self.nodes.len() == 2 * self.leaf_base);
         let mut p = (self.leaf_base + i) >> 1;
         while p >= 1 {
-            let w = self.nodes[2 * p].min(self.nodes[2 * p + 1]);
-            if self.nodes[p] == w {
-                break;
+            // SAFETY: 1 ≤ p < leaf_base (p starts at (leaf_base + i)/2 with
+            // i < leaf_base and only halves), so 2p + 1 < 2 leaf_base =
+            // nodes.len().
+            unsafe {
+                let w =
+                    (*self.nodes.get_unchecked(2 * p)).min(*self.nodes.get_unchecked(2 * p + 1));
+                let node = self.nodes.get_unchecked_mut(p);
+                if *node == w {
+                    break;
+                }
+                *node = w;
             }
-            self.nodes[p] = w;
             p >>= 1;
         }
     }
@@ -810,9 +838,10 @@ impl Engine {
             };
             cells[q] = self.neighbour_cell(ncx, ncy);
         }
-        let mut buf = [0u32; GATHER];
-        let len = self.gather(&cells, &mut buf);
-        self.scan(i, &di, &buf[..len], &mut best, &mut pc);
+        let mut buf = std::mem::take(&mut self.gather_buf);
+        let len = self.gather(&cells, &mut buf, i);
+        self.scan(i, &di, &buf, len, &mut best, &mut pc);
+        self.gather_buf = buf;
         self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 

@@ -116,13 +116,11 @@ pub fn circle_from_inside(x: f64, y: f64, vx: f64, vy: f64, rc: f64) -> f64 {
 /// edge is crossed.
 #[inline]
 pub fn cell_exit(x: f64, v: f64, lo: f64, hi: f64) -> (f64, bool) {
-    if v > 0.0 {
-        (((hi - x) / v).max(0.0), true)
-    } else if v < 0.0 {
-        (((lo - x) / v).max(0.0), false)
-    } else {
-        (f64::INFINITY, false)
-    }
+    // selects, not branches: the sign of v is a coin flip per crossing
+    let up = v > 0.0;
+    let edge = if up { hi } else { lo };
+    let t = ((edge - x) / v).max(0.0);
+    (if v == 0.0 { f64::INFINITY } else { t }, up)
 }
 
 #[cfg(test)]
