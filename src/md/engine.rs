@@ -541,7 +541,17 @@ impl Engine {
     fn block(&self, cx: i32, cy: i32) -> [usize; 9] {
         let m = self.m;
         let mut out = [0usize; 9];
-        if self.periodic {
+        if cx >= 1 && cy >= 1 && cx < m - 1 && cy < m - 1 {
+            // interior cell (all but a thin frame): fixed offsets, no wrap
+            let c = (cy * m + cx) as isize;
+            let m = m as isize;
+            for (k, off) in [-m - 1, -m, -m + 1, -1, 0, 1, m - 1, m, m + 1]
+                .into_iter()
+                .enumerate()
+            {
+                out[k] = (c + off) as usize;
+            }
+        } else if self.periodic {
             let w = |c: i32| {
                 let c = if c < 0 { c + m } else { c };
                 if c >= m { c - m } else { c }
@@ -574,25 +584,30 @@ impl Engine {
     /// splits into pairs) and return how many members were gathered.
     #[inline(always)]
     fn gather(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
-        let cap = self.stride - 1;
-        assert!(cells.len() <= 9 && 9 * cap < buf.len());
+        // the capacity is 4 for every cell side below 1.28, i.e. for every
+        // grid of more than 4 cells a side; a fixed width unrolls the copy
+        match self.stride - 1 {
+            4 => self.gather_cap::<4>(cells, buf, pad),
+            8 => self.gather_cap::<8>(cells, buf, pad),
+            12 => self.gather_cap::<12>(cells, buf, pad),
+            cap => unreachable!("cell capacity {cap} (cell side < 2 gives 4, 8 or 12)"),
+        }
+    }
+
+    /// [`Self::gather`] for records of `CAP` member slots.
+    #[inline(always)]
+    fn gather_cap<const CAP: usize>(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
+        assert!(cells.len() <= 9 && 9 * CAP < buf.len() && self.stride == CAP + 1);
         let mut len = 0usize;
         for &c in cells {
-            let rec = &self.cells[c * self.stride..(c + 1) * self.stride];
-            // SAFETY: `rec` has 1 + cap slots (cap a multiple of 4) and
-            // len ≤ 8 cap before the last record (each step adds at most
-            // cap), so every 4-slot copy reads inside `rec` and writes
-            // below 9 cap < buf.len().
-            for q in 0..cap / 4 {
-                unsafe {
-                    std::ptr::copy_nonoverlapping(
-                        rec.as_ptr().add(1 + 4 * q),
-                        buf.as_mut_ptr().add(len + 4 * q),
-                        4,
-                    );
-                }
+            let rec = &self.cells[c * (CAP + 1)..(c + 1) * (CAP + 1)];
+            // SAFETY: `rec` has 1 + CAP slots and len ≤ 8 CAP before the
+            // last record (each step adds at most CAP), so the copy reads
+            // inside `rec` and writes below 9 CAP < buf.len().
+            unsafe {
+                std::ptr::copy_nonoverlapping(rec.as_ptr().add(1), buf.as_mut_ptr().add(len), CAP);
             }
-            len += (rec[0] as usize).min(cap);
+            len += (rec[0] as usize).min(CAP);
         }
         buf[len] = pad as u32;
         len
@@ -1269,6 +1284,42 @@ mod tests {
                     "event hash changed with re-sorting every {every} steps"
                 );
                 assert!(c == c0, "state changed with re-sorting every {every} steps");
+            }
+        }
+    }
+
+    #[test]
+    fn every_cell_record_width_finds_every_contact() {
+        // box sides giving 4- and 8-slot cell records (side 6: 5 cells of
+        // 1.2 a side hold up to 5 centres); a candidate lost by the gather
+        // shows up as an overlap in the audit after a few collisions
+        for (side, n, width) in [(6.0, 30, 8), (12.0, 80, 4)] {
+            let mut cfg = MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 9);
+            cfg.progress = false;
+            cfg.audit = true;
+            let mut e = Engine::new(&cfg).expect("valid case");
+            assert_eq!(e.stride - 1, width, "side {side}");
+            let run = e
+                .run(Stop::Events(100_000), SampleSchedule::none(), &mut [])
+                .expect("no overlap, energy conserved");
+            assert!(
+                run.collisions > 20_000,
+                "side {side}: {} collisions",
+                run.collisions
+            );
+            // the branch-free gather returns exactly the members of the
+            // 3 × 3 block, then the padding disk
+            let mut buf = vec![0u32; GATHER];
+            for i in 0..n {
+                let cells = e.block(e.sc[i].cx, e.sc[i].cy);
+                let len = e.gather(&cells, &mut buf, i);
+                let mut got = buf[..len].to_vec();
+                let mut want: Vec<u32> =
+                    cells.iter().flat_map(|&c| e.members(c).to_vec()).collect();
+                got.sort_unstable();
+                want.sort_unstable();
+                assert_eq!(got, want, "side {side}, disk {i}");
+                assert_eq!(buf[len] as usize, i);
             }
         }
     }
