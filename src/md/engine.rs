@@ -534,6 +534,16 @@ impl Engine {
         }
     }
 
+    /// Whether partners in the 3 × 3 cells around (cx, cy) can lie across a
+    /// periodic edge. Elsewhere the minimum image is a no-op: stored
+    /// positions lie in their tracked cells up to round-off (a box disk is
+    /// advanced and wrapped at every crossing), so |Δx| ≤ 2s + ε < L/2 for
+    /// L ≥ 5s, and the scan may skip it with bitwise the same times.
+    #[inline(always)]
+    fn needs_wrap(&self, cx: i32, cy: i32) -> bool {
+        self.periodic && !(cx >= 1 && cy >= 1 && cx < self.m - 1 && cy < self.m - 1)
+    }
+
     /// Record indices of the 3 × 3 cells centred on (cx, cy), as
     /// [`Self::neighbour_cell`] gives them, from three wrapped rows and
     /// three wrapped columns.
@@ -620,7 +630,15 @@ impl Engine {
     /// value), so it does not depend on the order of the candidates; the
     /// kernel has no data-dependent branches ([`kernel::pair_times_x2`]).
     #[inline(always)]
-    fn scan(&self, i: usize, di: &Disk, cand: &[u32], len: usize, best: &mut u128, pc: &mut u32) {
+    fn scan<const WRAP: bool>(
+        &self,
+        i: usize,
+        di: &Disk,
+        cand: &[u32],
+        len: usize,
+        best: &mut u128,
+        pc: &mut u32,
+    ) {
         let side = self.st.wrap_side();
         let mut consider = |j: usize, t: f64| {
             let dj = &self.st.d[j];
@@ -635,7 +653,7 @@ impl Engine {
         };
         for q in 0..len.div_ceil(2) {
             let (j0, j1) = (cand[2 * q] as usize, cand[2 * q + 1] as usize);
-            let (t0, t1) = kernel::pair_times_x2(di, &self.st.d[j0], &self.st.d[j1], side);
+            let (t0, t1) = kernel::pair_times_x2::<WRAP>(di, &self.st.d[j0], &self.st.d[j1], side);
             consider(j0, t0);
             consider(j1, t1);
         }
@@ -699,7 +717,11 @@ impl Engine {
         let cells = self.block(self.sc[i].cx, self.sc[i].cy);
         let mut buf = std::mem::take(&mut self.gather_buf);
         let len = self.gather(&cells, &mut buf, i);
-        self.scan(i, &di, &buf, len, &mut best, &mut pc);
+        if self.needs_wrap(self.sc[i].cx, self.sc[i].cy) {
+            self.scan::<true>(i, &di, &buf, len, &mut best, &mut pc);
+        } else {
+            self.scan::<false>(i, &di, &buf, len, &mut best, &mut pc);
+        }
         self.gather_buf = buf;
         self.store_leaf(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
@@ -855,7 +877,11 @@ impl Engine {
         }
         let mut buf = std::mem::take(&mut self.gather_buf);
         let len = self.gather(&cells, &mut buf, i);
-        self.scan(i, &di, &buf, len, &mut best, &mut pc);
+        if self.needs_wrap(self.sc[i].cx, self.sc[i].cy) {
+            self.scan::<true>(i, &di, &buf, len, &mut best, &mut pc);
+        } else {
+            self.scan::<false>(i, &di, &buf, len, &mut best, &mut pc);
+        }
         self.gather_buf = buf;
         self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }

@@ -20,10 +20,17 @@
 use crate::md::state::Disk;
 
 /// Contact times (absolute) of disk `p` with `q0` and with `q1`; `side` is
-/// the periodic box side for the minimum image, or +∞ for no wrap.
+/// the periodic box side for the minimum image, or +∞ for no wrap. With
+/// `WRAP = false` the minimum-image step is left out: the caller knows it
+/// is a no-op (no partner across a periodic edge, |Δ| < L/2).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-pub(crate) fn pair_times_x2(p: &Disk, q0: &Disk, q1: &Disk, side: f64) -> (f64, f64) {
+pub(crate) fn pair_times_x2<const WRAP: bool>(
+    p: &Disk,
+    q0: &Disk,
+    q1: &Disk,
+    side: f64,
+) -> (f64, f64) {
     use std::arch::x86_64::*;
     // SAFETY: the intrinsics below only need SSE2, which every x86-64 CPU
     // has (it is part of the target's baseline); none touches memory.
@@ -51,7 +58,7 @@ pub(crate) fn pair_times_x2(p: &Disk, q0: &Disk, q1: &Disk, side: f64) -> (f64, 
             let mh = _mm_sub_pd(_mm_setzero_pd(), h);
             select(_mm_cmplt_pd(d, mh), _mm_add_pd(d, l), d)
         };
-        let (dx, dy) = (wrap(dx), wrap(dy));
+        let (dx, dy) = if WRAP { (wrap(dx), wrap(dy)) } else { (dx, dy) };
         let dvx = _mm_sub_pd(_mm_set1_pd(p.vx), qvx);
         let dvy = _mm_sub_pd(_mm_set1_pd(p.vy), qvy);
         let zero = _mm_setzero_pd();
@@ -74,7 +81,12 @@ pub(crate) fn pair_times_x2(p: &Disk, q0: &Disk, q1: &Disk, side: f64) -> (f64, 
 /// Scalar fallback of [`pair_times_x2`] on targets without SSE2.
 #[cfg(not(target_arch = "x86_64"))]
 #[inline(always)]
-pub(crate) fn pair_times_x2(p: &Disk, q0: &Disk, q1: &Disk, side: f64) -> (f64, f64) {
+pub(crate) fn pair_times_x2<const WRAP: bool>(
+    p: &Disk,
+    q0: &Disk,
+    q1: &Disk,
+    side: f64,
+) -> (f64, f64) {
     (pair_time(p, q0, side), pair_time(p, q1, side))
 }
 
@@ -134,7 +146,11 @@ mod tests {
                     )
                 };
                 let (p, q0, q1) = (d(), d(), d());
-                let (t0, t1) = pair_times_x2(&p, &q0, &q1, side);
+                let (t0, t1) = pair_times_x2::<true>(&p, &q0, &q1, side);
+                if side.is_infinite() {
+                    let (u0, u1) = pair_times_x2::<false>(&p, &q0, &q1, side);
+                    assert_eq!((u0.to_bits(), u1.to_bits()), (t0.to_bits(), t1.to_bits()));
+                }
                 let (s0, s1) = (pair_time(&p, &q0, side), pair_time(&p, &q1, side));
                 assert_eq!(t0.to_bits(), s0.to_bits(), "{p:?} {q0:?}");
                 assert_eq!(t1.to_bits(), s1.to_bits(), "{p:?} {q1:?}");
@@ -150,7 +166,7 @@ mod tests {
             p,
             disk(9.0, 0.0, 1.0, 0.0, 0.5),
         ] {
-            let (t, _) = pair_times_x2(&p, &q, &q, 9.7);
+            let (t, _) = pair_times_x2::<true>(&p, &q, &q, 9.7);
             assert_eq!(t.to_bits(), pair_time(&p, &q, 9.7).to_bits());
         }
     }
