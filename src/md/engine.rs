@@ -17,10 +17,17 @@
 //!   velocity since — is discarded in O(1) when it reaches the top and the
 //!   disk re-predicts), and separately its next cell crossing. A crossing
 //!   scans only the three newly adjacent cells and keeps the previous best.
-//! * **Neighbour scan.** Branch-free pair kernel
-//!   ([`geometry::disk_disk_select`], bitwise equal to
-//!   [`geometry::disk_disk`]); the running best is one u128 key (time bits,
-//!   tie word), kept by an integer `min`.
+//! * **Neighbour scan.** The member slots of the 9 (or, after a crossing,
+//!   3) cell records are copied into one candidate list with no branch on
+//!   the occupancy (fixed-width copy per record, write position advanced by
+//!   the count), then the candidates go two at a time through the SSE2
+//!   kernel `kernel::pair_times_x2` (compare masks instead of branches,
+//!   bitwise equal to the scalar `State::pair_time`). The minimum image
+//!   is skipped where it is a no-op (annulus, and box blocks away from the
+//!   periodic edge). The running best is one u128 key (time bits, tie
+//!   word). Crossing prediction and calendar keys use conditional moves:
+//!   a disk's direction and whether a neighbour approaches are coin flips
+//!   that a branch predictor cannot learn.
 //! * **Calendar.** A tournament tree of 2N nodes over the disks (leaf = the
 //!   disk's earliest event; node p = min of 2p and 2p + 1; O(log N) per
 //!   update with early exit, no allocation after construction). Each node
@@ -44,22 +51,32 @@
 //! collisions, each counted once.
 //!
 //! # Measured
-//! Shared 2-core machine at load 5–9 (2026-12-12), periodic box ν = 0.45,
-//! elastic; thread CPU time. `validate bench md` (best of 2 repetitions of
-//! 300 cpp): N = 500 / 4096 / 5000 / 50 000 → 587 / 674 / 672 / 1176 ns
-//! per collision (1.48 M collisions/s at N = 4096; paper annulus N = 5267:
-//! 711 ns); 1.75 calendar events per collision (0.59 crossings, 0.16
-//! stale entries; 1.97 in the annulus); 180 bytes per disk plus the grid.
-//! Same-footing A/B against the previous design (linked lists, 24-byte
-//! nodes, struct of arrays; `md run` task-clock, best of 2): N = 500
-//! 757 → 616 ns, N = 4096 847 → 669 ns, N = 50 000 1423 → 1241 ns.
-//! Profile (perf, N = 4096): neighbour scan ≈ 55 %, prediction storage
-//! and tree ≈ 20 %, event dispatch ≈ 10 %. At N = 50 000 the shares are
-//! the same but the state (≈ 9 MB) exceeds the 2 MB L2 of a core and each
-//! event sits at a random place: the first load of each neighbour record
-//! is a quarter of the scan. Storage in cell order and the packed records
-//! did not change this measurably, so the cost per collision at
-//! N = 50 000 stays ≈ 2× that at N = 500.
+//! 2-core machine, periodic box ν = 0.45, elastic; thread CPU time,
+//! `validate bench md` (300 cpp, best of 2 repetitions), 2026-12-12, idle
+//! machine: N = 500 / 4096 / 5000 / 50 000 → 293 / 309–345 / 315–354 /
+//! 706–746 ns per collision (3.2 M collisions/s at N = 4096; paper annulus
+//! N = 5267: 372–400 ns); 1.75 calendar events per collision (0.59
+//! crossings, 0.16 stale entries; 1.97 in the annulus); 180 bytes per disk
+//! plus the grid. The same machine drifts by ±10 % between runs, so
+//! changes were judged by interleaved A/B runs of two binaries. From 576
+//! ns (N = 4096, session start) to 310–345 ns: gather-then-SSE2 kernel
+//! (−20 %), conditional moves in crossing and key code (−6 %), fixed-width
+//! gather and interior blocks by fixed offsets (−6.5 %, −13 % instructions),
+//! minimum image skipped where it is a no-op (−9 %). Instructions per
+//! collision (cachegrind): 4 400 → 3 500; mispredicted branches 25 → 17.
+//! At N = 50 000 the state (≈ 9 MB) exceeds the 2 MB L2 of a core and
+//! every event starts at a random place: ≈ 30 L2 misses per collision
+//! (simulated), about 400 ns that the faster kernel does not touch, so the
+//! cost ratio N = 50 000 / 500 grew from 2.0 to 2.2–2.5. Tried without a
+//! measurable effect (within the ±3 % A/B noise, or worse): re-sorting
+//! every 4, 8, 16 or 128 N events instead of 32 N, Z-order storage,
+//! prefetching the tree paths, a compact per-id copy of the event
+//! counters, transparent huge pages, link-time optimisation, interleaving
+//! the two scans of a collision, a combined tree walk for the two disks,
+//! conditional moves for the running best, and prefetching the next
+//! event's records from the calendar's runner-up (+14 % at N = 50 000,
+//! +55 % at N = 4096: finding the runner-up costs more than the misses it
+//! hides).
 use crate::md::checkpoint::{Checkpoint, SampleState};
 use crate::md::config::MdConfig;
 use crate::md::init;
