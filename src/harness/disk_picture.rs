@@ -175,3 +175,42 @@ fn xml_escape(t: &str) -> String {
     }
     o
 }
+
+/// A snapshot frame as report artifacts: the to-scale SVG picture
+/// (`{name}_picture.svg`) and the extended-XYZ frame (`{name}_frame.xyz`,
+/// readable by OVITO and ASE), captioned `title (t = …)`.
+///
+/// # Errors
+/// Text for the report when the picture's inputs are invalid (see
+/// [`disk_picture_svg`]).
+pub fn snapshot_artifacts(
+    frame: &crate::md::observables::snapshots::Frame,
+    r_int: f64,
+    r_ext: f64,
+    thermal: ThermalWall,
+    name: &str,
+    title: &str,
+) -> Result<Vec<crate::harness::Artifact>, String> {
+    use crate::harness::{Artifact, ArtifactKind};
+    let caption = format!("{title} (t = {:.1})", frame.time);
+    let svg = disk_picture_svg(&frame.positions, 1.0, r_int, r_ext, thermal, &caption)
+        .map_err(|e| e.to_string())?;
+    let wall = match thermal {
+        ThermalWall::None => "no thermal wall",
+        _ => "thermal wall red",
+    };
+    Ok(vec![
+        Artifact {
+            name: format!("{name}_picture"),
+            title: format!("{caption}: disks to scale, {wall}"),
+            kind: ArtifactKind::Svg,
+            content: svg,
+        },
+        Artifact {
+            name: format!("{name}_frame"),
+            title: format!("{caption}: extended XYZ (OVITO, ASE)"),
+            kind: ArtifactKind::Xyz,
+            content: frame.text.clone(),
+        },
+    ])
+}

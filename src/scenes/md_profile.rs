@@ -19,7 +19,11 @@
 //! reported beside it. The first and last 1-d bins (the walls' contact
 //! layers, where hard disks layer and hydrostatics has no wall physics)
 //! are left out of the comparison.
+//!
+//! The Fig. 1 scenes also keep the run's last snapshot and draw it to
+//! scale (the paper's Fig. 1 left panel), as SVG and extended XYZ.
 use super::md_common;
+use crate::harness::disk_picture::{ThermalWall, snapshot_artifacts};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneOutput, Series, Source, Suite, Value,
@@ -43,6 +47,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         expected,
         seed,
         strict,
+        picture: true,
     };
     vec![
         Box::new(fig1(
@@ -75,6 +80,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
             expected: 60.0,
             seed: 321,
             strict: true,
+            picture: false,
         }),
         Box::new(Profile {
             name: "md_profile_swapped_full",
@@ -88,6 +94,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
             expected: 100.0,
             seed: 331,
             strict: true,
+            picture: false,
         }),
     ]
 }
@@ -106,6 +113,8 @@ struct Profile {
     /// Gate on the χ² agreement (full suite) or only report it and pin the
     /// profiles by golden data (quick suite): see VALIDATION.md, check 3.
     strict: bool,
+    /// Keep the last snapshot and draw it (the paper's Fig. 1 left panel).
+    picture: bool,
 }
 
 const R_INT: f64 = 22.0;
@@ -184,7 +193,7 @@ impl Scene for Profile {
         ));
         let mut cfg = MdConfig::new(domain, self.n, MU, self.seed);
         cfg.progress = false;
-        let plan = RunPlan {
+        let mut plan = RunPlan {
             warmup_cpp: self.warmup_cpp,
             cpp: self.cpp,
             sample_every_cpp: 10.0,
@@ -194,7 +203,42 @@ impl Scene for Profile {
             bins: self.bins(),
             ..RunPlan::default()
         };
-        let run = match md_common::run(&cfg, &plan) {
+        // The snapshot file is a private temporary: read back, then removed.
+        let xyz = self.picture.then(|| {
+            std::env::temp_dir().join(format!(
+                "{}-{}-{}.xyz",
+                self.name,
+                self.seed,
+                std::process::id()
+            ))
+        });
+        if let Some(path) = &xyz {
+            plan.observe.insert(ObservableKind::Snapshots);
+            plan.snapshots = Some(path.clone());
+            // first, middle and last sample: the last frame is drawn
+            plan.snapshot_every = ((self.cpp / 10.0) as usize / 2).max(1);
+        }
+        let run = md_common::run(&cfg, &plan);
+        if let Some(path) = &xyz {
+            let frame = std::fs::read_to_string(path)
+                .map_err(|e| e.to_string())
+                .and_then(|t| crate::md::observables::snapshots::last_frame(&t));
+            let _ = std::fs::remove_file(path);
+            if run.is_ok() {
+                let thermal = match self.setting {
+                    WallSetting::Main => ThermalWall::Inner,
+                    WallSetting::Swapped => ThermalWall::Outer,
+                };
+                let title = format!("Fig. 1 MD: Ω = {}, N = {}", self.omega, self.n);
+                match frame
+                    .and_then(|f| snapshot_artifacts(&f, R_INT, r_ext, thermal, "snapshot", &title))
+                {
+                    Ok(a) => out.artifacts.extend(a),
+                    Err(e) => out.notes.push(format!("no snapshot picture: {e}")),
+                }
+            }
+        }
+        let run = match run {
             Ok(r) => r,
             Err(e) => {
                 out.checks.push(Check::error(

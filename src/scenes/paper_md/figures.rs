@@ -3,9 +3,9 @@
 //! centre-of-mass and A_1²/a_0² time-series plots (Fig. 6), and the
 //! error-against-run-time rows of ⟨A_1²/a_0²⟩.
 use super::cases::{CaseRun, Lengths};
-use crate::harness::disk_picture::{ThermalWall, disk_picture_svg};
+use crate::harness::disk_picture::ThermalWall;
 use crate::harness::{
-    Artifact, ArtifactKind, Check, GoldenItem, GoldenRule, Plot, Series, Source, Value, WorkPoint,
+    Artifact, Check, GoldenItem, GoldenRule, Plot, Series, Source, Value, WorkPoint,
 };
 use crate::hydro::annular::WallSetting;
 
@@ -117,30 +117,14 @@ pub fn snapshot_artifacts(run: &CaseRun, name: &str, title: &str) -> Result<Vec<
         WallSetting::Main => ThermalWall::Inner,
         WallSetting::Swapped => ThermalWall::Outer,
     };
-    let caption = format!("{title} (t = {:.1})", frame.time);
-    let svg = disk_picture_svg(
-        &frame.positions,
-        1.0,
+    crate::harness::disk_picture::snapshot_artifacts(
+        frame,
         c.r_int,
         c.r_int * c.omega,
         thermal,
-        &caption,
+        name,
+        title,
     )
-    .map_err(|e| e.to_string())?;
-    Ok(vec![
-        Artifact {
-            name: format!("{name}_picture"),
-            title: format!("{caption}: disks to scale, thermal wall red"),
-            kind: ArtifactKind::Svg,
-            content: svg,
-        },
-        Artifact {
-            name: format!("{name}_frame"),
-            title: format!("{caption}: extended XYZ (OVITO, ASE)"),
-            kind: ArtifactKind::Xyz,
-            content: frame.text.clone(),
-        },
-    ])
 }
 
 /// The check that a snapshot frame holds N disks, each inside the
