@@ -640,6 +640,21 @@ impl Engine {
         len
     }
 
+    /// Best partner of disk i among the members of `cells`, against the
+    /// running best: [`Self::gather`], then [`Self::scan`] with the minimum
+    /// image only where [`Self::needs_wrap`].
+    #[inline(always)]
+    fn best_in(&mut self, i: usize, di: &Disk, cells: &[usize], best: &mut u128, pc: &mut u32) {
+        let mut buf = std::mem::take(&mut self.gather_buf);
+        let len = self.gather(cells, &mut buf, i);
+        if self.needs_wrap(self.sc[i].cx, self.sc[i].cy) {
+            self.scan::<true>(i, di, &buf, len, best, pc);
+        } else {
+            self.scan::<false>(i, di, &buf, len, best, pc);
+        }
+        self.gather_buf = buf;
+    }
+
     /// Best partner of disk i among the gathered disks (`cand[..len]`,
     /// with `cand[len]` = i as padding), against the running best (key,
     /// partner counter). The result is the minimum in the total order (t,
@@ -732,14 +747,7 @@ impl Engine {
         let mut pc = 0u32;
         let di = self.st.d[i];
         let cells = self.block(self.sc[i].cx, self.sc[i].cy);
-        let mut buf = std::mem::take(&mut self.gather_buf);
-        let len = self.gather(&cells, &mut buf, i);
-        if self.needs_wrap(self.sc[i].cx, self.sc[i].cy) {
-            self.scan::<true>(i, &di, &buf, len, &mut best, &mut pc);
-        } else {
-            self.scan::<false>(i, &di, &buf, len, &mut best, &mut pc);
-        }
-        self.gather_buf = buf;
+        self.best_in(i, &di, &cells, &mut best, &mut pc);
         self.store_leaf(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 
@@ -892,14 +900,7 @@ impl Engine {
             };
             cells[q] = self.neighbour_cell(ncx, ncy);
         }
-        let mut buf = std::mem::take(&mut self.gather_buf);
-        let len = self.gather(&cells, &mut buf, i);
-        if self.needs_wrap(self.sc[i].cx, self.sc[i].cy) {
-            self.scan::<true>(i, &di, &buf, len, &mut best, &mut pc);
-        } else {
-            self.scan::<false>(i, &di, &buf, len, &mut best, &mut pc);
-        }
-        self.gather_buf = buf;
+        self.best_in(i, &di, &cells, &mut best, &mut pc);
         self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 
