@@ -54,7 +54,7 @@
 //! 2-core machine, periodic box ν = 0.45, elastic; thread CPU time,
 //! `validate bench md` (300 cpp, best of 2 repetitions), 2026-12-12, idle
 //! machine: N = 500 / 4096 / 5000 / 50 000 → 293 / 309–345 / 315–355 /
-//! 695–746 ns per collision (2.9–3.2 M collisions/s at N = 4096; paper
+//! 644–746 ns per collision (2.9–3.2 M collisions/s at N = 4096; paper
 //! annulus N = 5267: 370–400 ns); 1.75 calendar events per collision (0.59
 //! crossings, 0.16 stale entries; 1.97 in the annulus); 180 bytes per disk
 //! plus the grid. The same machine drifts by ±10 % between runs, so
