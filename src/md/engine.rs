@@ -279,8 +279,8 @@ pub struct Engine {
     stride: usize,
     /// Cell records, `stride` u32 each (one cache line for s < 2).
     cells: Vec<u32>,
-    /// Position of each disk within its cell record.
-    /// Per-disk schedule record (cell, predicted events), storage order.
+    /// Per-disk schedule record (cell, predicted events, slot in the cell
+    /// record), storage order.
     pub(crate) sc: Vec<Sched>,
     // calendar: tournament tree of calendar keys over 2n nodes, leaves at
     // leaf_base + i with leaf_base = n (node p = min of 2p and 2p + 1)
@@ -558,36 +558,30 @@ impl Engine {
     /// L ≥ 5s, and the scan may skip it with bitwise the same times.
     #[inline(always)]
     fn needs_wrap(&self, cx: i32, cy: i32) -> bool {
-        self.periodic && !(cx >= 1 && cy >= 1 && cx < self.m - 1 && cy < self.m - 1)
+        self.periodic && !self.interior(cx, cy)
+    }
+
+    /// Whether all 8 neighbours of cell (cx, cy) lie inside the grid (every
+    /// cell but the outer frame).
+    #[inline(always)]
+    fn interior(&self, cx: i32, cy: i32) -> bool {
+        cx >= 1 && cy >= 1 && cx < self.m - 1 && cy < self.m - 1
     }
 
     /// Record indices of the 3 × 3 cells centred on (cx, cy), as
-    /// [`Self::neighbour_cell`] gives them, from three wrapped rows and
-    /// three wrapped columns.
+    /// [`Self::neighbour_cell`] gives them: by fixed offsets for an
+    /// interior cell, through [`Self::neighbour_cell`] on the frame.
     #[inline(always)]
     fn block(&self, cx: i32, cy: i32) -> [usize; 9] {
-        let m = self.m;
         let mut out = [0usize; 9];
-        if cx >= 1 && cy >= 1 && cx < m - 1 && cy < m - 1 {
-            // interior cell (all but a thin frame): fixed offsets, no wrap
-            let c = (cy * m + cx) as isize;
-            let m = m as isize;
+        if self.interior(cx, cy) {
+            let m = self.m as isize;
+            let c = cy as isize * m + cx as isize;
             for (k, off) in [-m - 1, -m, -m + 1, -1, 0, 1, m - 1, m, m + 1]
                 .into_iter()
                 .enumerate()
             {
                 out[k] = (c + off) as usize;
-            }
-        } else if self.periodic {
-            let w = |c: i32| {
-                let c = if c < 0 { c + m } else { c };
-                if c >= m { c - m } else { c }
-            };
-            let cols = [w(cx - 1), cx, w(cx + 1)];
-            for (r, row) in [w(cy - 1), cy, w(cy + 1)].into_iter().enumerate() {
-                for q in 0..3 {
-                    out[3 * r + q] = (row * m + cols[q]) as usize;
-                }
             }
         } else {
             for (r, dy) in (-1..=1).enumerate() {
@@ -611,8 +605,9 @@ impl Engine {
     /// splits into pairs) and return how many members were gathered.
     #[inline(always)]
     fn gather(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
-        // the capacity is 4 for every cell side below 1.28, i.e. for every
-        // grid of more than 4 cells a side; a fixed width unrolls the copy
+        // the padded capacity is 4 for cell sides below ≈ 1.19 (every grid
+        // of 6 or more cells a side), else 8 or 12; a fixed width unrolls
+        // the copy
         match self.stride - 1 {
             4 => self.gather_cap::<4>(cells, buf, pad),
             8 => self.gather_cap::<8>(cells, buf, pad),
