@@ -90,21 +90,28 @@ pub(crate) fn pair_times_x2<const WRAP: bool>(
     (pair_time(p, q0, side), pair_time(p, q1, side))
 }
 
-/// The scalar kernel in the form [`pair_times_x2`] uses (minimum image by
-/// `side`, +∞ for none): the reference of its bitwise test, and the
-/// kernel itself off x86-64.
-#[cfg(any(test, not(target_arch = "x86_64")))]
+/// The scalar kernel: contact time (absolute) of disks p and q, both
+/// advanced to t_r = max(t_p, t_q), with the minimum image by `side` (+∞
+/// for none). The reference of [`pair_times_x2`]'s bitwise test, the
+/// all-pairs oracle's kernel (through `State::pair_time`), and the scan's
+/// kernel off x86-64.
 #[inline(always)]
 pub(crate) fn pair_time(p: &Disk, q: &Disk, side: f64) -> f64 {
     let tr = p.t.max(q.t);
     let (dp, dq) = (tr - p.t, tr - q.t);
-    let wrap = |d: f64| {
-        let d = if d > 0.5 * side { d - side } else { d };
-        if d < -(0.5 * side) { d + side } else { d }
-    };
-    let dx = wrap((p.x + p.vx * dp) - (q.x + q.vx * dq));
-    let dy = wrap((p.y + p.vy * dp) - (q.y + q.vy * dq));
+    let dx = min_image((p.x + p.vx * dp) - (q.x + q.vx * dq), side);
+    let dy = min_image((p.y + p.vy * dp) - (q.y + q.vy * dq), side);
     tr + crate::md::geometry::disk_disk_select(dx, dy, p.vx - q.vx, p.vy - q.vy)
+}
+
+/// Minimum image of a separation component in a periodic box of side
+/// `side` (+∞: none, the annulus). Stored box coordinates stay within
+/// [0, L) up to one cell of lazy drift, so |d| < 3L/2 and one conditional
+/// shift suffices (two selects; the cases exclude each other).
+#[inline(always)]
+pub(crate) fn min_image(d: f64, side: f64) -> f64 {
+    let d = if d > 0.5 * side { d - side } else { d };
+    if d < -(0.5 * side) { d + side } else { d }
 }
 
 #[cfg(test)]

@@ -9,8 +9,8 @@
 //! by which scheduler it is made.
 use crate::md::collide;
 use crate::md::config::{Domain, MdConfig, RadialGrid, WallKind};
-use crate::md::geometry;
 use crate::md::sample::Accumulators;
+use crate::md::{geometry, kernel};
 use crate::rng::{self, Purpose};
 use rand_chacha::ChaCha20Rng;
 
@@ -233,37 +233,20 @@ impl State {
         }
     }
 
-    /// Minimum-image correction of a separation component (box only).
+    /// Minimum-image correction of a separation component (box only):
+    /// [`kernel::min_image`] with this geometry's side.
     #[inline(always)]
     fn wrap_d(&self, d: f64) -> f64 {
-        match self.geom {
-            // stored box coordinates stay within [0, L) up to one cell of
-            // lazy drift, so |d| < 3L/2 and one conditional shift suffices
-            // (and avoids a libm `round` call per pair)
-            Geom::Box { side } => {
-                // two selects (the cases exclude each other), no branch
-                let d = if d > 0.5 * side { d - side } else { d };
-                if d < -0.5 * side { d + side } else { d }
-            }
-            Geom::Annulus { .. } => d,
-        }
+        kernel::min_image(d, self.wrap_side())
     }
 
-    /// Absolute time of the next contact of disks i and j (∞ if none).
-    /// Symmetric bitwise in (i, j).
+    /// Absolute time of the next contact of disks i and j (∞ if none):
+    /// [`kernel::pair_time`], the formula the engine's two-lane scan
+    /// evaluates. Symmetric bitwise in (i, j).
     #[inline(always)]
     pub(crate) fn pair_time(&self, i: usize, j: usize) -> f64 {
         let (a, b) = if i < j { (i, j) } else { (j, i) };
-        let tr = self.d[a].t.max(self.d[b].t);
-        let (da, db) = (tr - self.d[a].t, tr - self.d[b].t);
-        let dx = self.wrap_d((self.d[a].x + self.d[a].vx * da) - (self.d[b].x + self.d[b].vx * db));
-        let dy = self.wrap_d((self.d[a].y + self.d[a].vy * da) - (self.d[b].y + self.d[b].vy * db));
-        tr + geometry::disk_disk(
-            dx,
-            dy,
-            self.d[a].vx - self.d[b].vx,
-            self.d[a].vy - self.d[b].vy,
-        )
+        kernel::pair_time(&self.d[a], &self.d[b], self.wrap_side())
     }
 
     /// Next wall event of disk i: (absolute time, tie word). ∞ in the box.
