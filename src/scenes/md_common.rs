@@ -5,6 +5,26 @@ use crate::md::MdConfig;
 use crate::md::observables::{Observables, RadialProfile, RunPlan};
 use statrs::distribution::{ChiSquared, ContinuousCDF, Normal};
 
+/// A private temporary file for a scene's snapshot frames (unique per
+/// scene, case, seed and process); read back with [`take_last_frame`].
+pub fn scratch_xyz(scene: &str, case: &str, seed: u64) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("{scene}-{case}-{seed}-{}.xyz", std::process::id()))
+}
+
+/// The last frame of the extended-XYZ file at `path`, which is removed
+/// whether or not it could be read.
+///
+/// # Errors
+/// Text naming the file when it cannot be read or holds no complete frame.
+pub fn take_last_frame(
+    path: &std::path::Path,
+) -> Result<crate::md::observables::snapshots::Frame, String> {
+    let text = std::fs::read_to_string(path);
+    let _ = std::fs::remove_file(path);
+    let text = text.map_err(|e| format!("snapshot file {}: {e}", path.display()))?;
+    crate::md::observables::snapshots::last_frame(&text)
+}
+
 /// One finished MD run, as the scenes see it.
 #[derive(Debug, Clone)]
 pub struct MdRun {

@@ -204,26 +204,18 @@ impl Scene for Profile {
             ..RunPlan::default()
         };
         // The snapshot file is a private temporary: read back, then removed.
-        let xyz = self.picture.then(|| {
-            std::env::temp_dir().join(format!(
-                "{}-{}-{}.xyz",
-                self.name,
-                self.seed,
-                std::process::id()
-            ))
-        });
+        let xyz = self
+            .picture
+            .then(|| md_common::scratch_xyz(self.name, "fig1", self.seed));
         if let Some(path) = &xyz {
             plan.observe.insert(ObservableKind::Snapshots);
             plan.snapshots = Some(path.clone());
             // first, middle and last sample: the last frame is drawn
-            plan.snapshot_every = ((self.cpp / 10.0) as usize / 2).max(1);
+            plan.snapshot_every = ((self.cpp / plan.sample_every_cpp) as usize / 2).max(1);
         }
         let run = md_common::run(&cfg, &plan);
         if let Some(path) = &xyz {
-            let frame = std::fs::read_to_string(path)
-                .map_err(|e| e.to_string())
-                .and_then(|t| crate::md::observables::snapshots::last_frame(&t));
-            let _ = std::fs::remove_file(path);
+            let frame = md_common::take_last_frame(path);
             if run.is_ok() {
                 let thermal = match self.setting {
                     WallSetting::Main => ThermalWall::Inner,

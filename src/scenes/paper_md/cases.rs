@@ -9,10 +9,11 @@
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::md::observables::com::ComResult;
 use crate::md::observables::p1::P1Result;
-use crate::md::observables::snapshots::{Frame, last_frame};
+use crate::md::observables::snapshots::Frame;
 use crate::md::observables::spectrum::SpectrumResult;
 use crate::md::observables::{ObservableKind, RunPlan};
 use crate::md::{Domain, MdConfig};
+use crate::scenes::md_common;
 use rayon::prelude::*;
 use std::collections::BTreeSet;
 
@@ -213,13 +214,9 @@ fn run_case(
         observe.insert(ObservableKind::Com);
     }
     // The snapshot file is a private temporary: read back, then removed.
-    let xyz = wants.snapshot.then(|| {
-        std::env::temp_dir().join(format!(
-            "{scene}-{}-{}-{seed}.xyz",
-            case.key,
-            std::process::id()
-        ))
-    });
+    let xyz = wants
+        .snapshot
+        .then(|| md_common::scratch_xyz(scene, case.key, seed));
     if xyz.is_some() {
         observe.insert(ObservableKind::Snapshots);
     }
@@ -239,15 +236,10 @@ fn run_case(
     let result = crate::md::observables::run_md(&cfg, &plan);
     let frame = match &xyz {
         Some(path) => {
-            let text = std::fs::read_to_string(path);
-            let _ = std::fs::remove_file(path);
-            match (&result, text) {
-                (Ok(_), Ok(t)) => {
-                    Some(last_frame(&t).map_err(|e| format!("snapshot of {}: {e}", case.key))?)
-                }
-                (Ok(_), Err(e)) => {
-                    return Err(format!("snapshot file of {}: {e}", case.key));
-                }
+            let frame = md_common::take_last_frame(path);
+            match (&result, frame) {
+                (Ok(_), Ok(f)) => Some(f),
+                (Ok(_), Err(e)) => return Err(format!("snapshot of {}: {e}", case.key)),
                 (Err(_), _) => None,
             }
         }
