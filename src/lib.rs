@@ -11,6 +11,8 @@
 //! | [`hydro2d`] | 2-D steady states of the density equation, branches, the hydrostatic binodal |
 //! | [`sweep`] | parameter sweeps: shards, resume, merge |
 //! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box) |
+//! | [`units`] | units, n_c, Λ and f of an MD annulus, the centre-accessible MD → hydrostatics mapping |
+//! | [`paper`] | the paper's parameters μ = 0.92, R_int = 22, Λ |
 //! | [`stats`] | block averaging, standard errors, effective sample counts |
 //! | [`reference`](mod@reference) | literature references: hard-disk equations of state, virial series |
 //! | [`harness`] | scenes, checks, verdicts, golden data, the markdown report |
@@ -33,6 +35,7 @@ pub mod hydro;
 pub mod hydro2d;
 pub mod io;
 pub mod md;
+pub mod paper;
 pub mod perturb;
 pub mod reference;
 pub mod rng;
@@ -40,5 +43,6 @@ pub mod scenes;
 pub mod stats;
 pub mod sweep;
 pub mod tol;
+pub mod units;
 
 pub use error::{Error, InvalidParameter};

@@ -14,7 +14,7 @@
 //! `--observe`, `--snapshots`, `--mu-wall` are refused (exit 2).
 //!
 //! Hydrostatics: the centre-accessible mapping
-//! ([`crate::scenes::centre_accessible`]: R' = R_int + ½,
+//! ([`crate::units::centre_accessible`]: R' = R_int + ½,
 //! Ω' = (R_ext − ½)/R', Λ' = (2π/3)(1 − μ)R'², f' from N), one state per
 //! `--model` ([`HydroModel::parse`]; default `paper`).
 //!
@@ -59,7 +59,7 @@ use crate::hydro::model::{self, HydroModel, ModelState, PhysicalScale};
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{MdResult, RadialProfile, RunError, run_md};
 use crate::md::{Domain, MdConfig};
-use crate::scenes::{CentreMapping, centre_accessible};
+use crate::units::{CentreMapping, centre_accessible};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -372,7 +372,7 @@ pub fn evaluate(
         return Err(RunError::Contract("fewer than 3 radial bins".into()).into());
     }
     let kept: Vec<usize> = (1..nb - 1).collect();
-    let nc = crate::md::config::N_CLOSE_PACKING;
+    let nc = crate::units::N_CLOSE;
     // Bulk pressure (area-weighted over the kept bins), n_c T_w units.
     let area = |i: usize| {
         let (a, b) = (dens.r_edges[i], dens.r_edges[i + 1]);
@@ -754,7 +754,7 @@ fn write_csvs(
     let dens = obs.profile.as_ref().map(|p| &p.profile);
     let temp = obs.temperature.as_ref().and_then(|t| t.profile.as_ref());
     let pres = obs.pressure.as_ref().and_then(|p| p.profile.as_ref());
-    let nc = crate::md::config::N_CLOSE_PACKING;
+    let nc = crate::units::N_CLOSE;
     let cell = |p: Option<&RadialProfile>, i: usize, scale: f64| -> (String, String) {
         match p.and_then(|p| bin_values(p, i)) {
             Some((v, e)) => (format!("{:.10e}", v * scale), format!("{:.10e}", e * scale)),

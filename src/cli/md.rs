@@ -704,10 +704,10 @@ mod tests {
     #[test]
     fn f_and_nu_flags_give_the_papers_n() {
         // Paper case (b): N = 5267, Ω = 4, R_int = 22 ⇒ f = 0.19999.
-        let f = crate::md::config::f_from_n(5267, 22.0, 4.0);
+        let f = crate::units::f_of_n(5267, 22.0, 4.0);
         let (c, _) = settings(&args(&["--f", &f.to_string()])).unwrap();
         assert_eq!(c.n, 5267);
-        let nu = crate::md::config::nu_from_f(f);
+        let nu = crate::units::nu_of_f(f);
         let (c, _) = settings(&args(&["--nu", &nu.to_string()])).unwrap();
         assert_eq!(c.n, 5267);
         assert!((c.nu() - nu).abs() < 1e-12);

@@ -33,9 +33,6 @@ use std::f64::consts::PI;
 /// The Carnahan–Starling (Henderson) singularity `Z* = π/(2√3)` (ν = 1).
 pub const Z_STAR: f64 = PI / (2.0 * 1.732_050_807_568_877_2);
 
-/// Close-packing number density `n_c = 2/(√3 d²)` with `d = 1`.
-pub const N_CLOSE: f64 = 2.0 / 1.732_050_807_568_877_2;
-
 /// A dual number type usable by the generic constitutive functions.
 pub trait Real: DualNum<Primitive = f64> + Copy {}
 impl<T: DualNum<Primitive = f64> + Copy> Real for T {}
@@ -222,6 +219,7 @@ pub fn loss_rate(n: f64, t: f64, mu: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::tol::{ROUNDOFF_REL, close_rel};
+    use crate::units::N_CLOSE;
 
     #[test]
     fn z_star_and_n_close_match_their_definitions() {

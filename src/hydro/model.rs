@@ -537,7 +537,7 @@ mod tests {
         let xi = jump_length(c, z);
         let ell = mean_free_path(c, z);
         assert!((xi / ell - 8.0 / 3.0).abs() < 1e-5, "{}", xi / ell);
-        let n = constitutive::N_CLOSE / z;
+        let n = crate::units::N_CLOSE / z;
         assert!((xi * 2f64.sqrt() * n - 4.0 / 3.0).abs() < 1e-5);
     }
 

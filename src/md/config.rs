@@ -14,10 +14,8 @@
 //! In the periodic box ν = N (π/4) / L².
 use crate::InvalidParameter;
 use crate::md::MdError;
+use crate::units::{N_CLOSE, f_of_nu, nu_of_f};
 use serde::{Deserialize, Serialize};
-
-/// Close-packing number density of hard disks, n_c = 2/(√3 d²).
-pub const N_CLOSE_PACKING: f64 = 1.154_700_538_379_251_5;
 
 /// Smallest allowed inner radius R_int (in d).
 ///
@@ -432,15 +430,7 @@ fn check_wall(w: &WallKind) -> Result<(), MdError> {
     Ok(())
 }
 
-/// The paper's f from N:
-/// ```text
-/// f = N / (π n_c R_int² (Ω² − 1)),  n_c = 2/√3
-/// ```
-pub fn f_from_n(n: usize, r_int: f64, omega: f64) -> f64 {
-    n as f64 / (std::f64::consts::PI * N_CLOSE_PACKING * r_int * r_int * (omega * omega - 1.0))
-}
-
-/// N from the paper's f, rounded to the nearest integer (inverse of [`f_from_n`]).
+/// N from the paper's f, rounded to the nearest integer (inverse of [`crate::units::f_of_n`]).
 ///
 /// # Errors
 /// [`MdError::Invalid`] (`--f`) if f is not finite and > 0, or the rounded
@@ -448,7 +438,7 @@ pub fn f_from_n(n: usize, r_int: f64, omega: f64) -> f64 {
 /// N ≤ [`N_MAX`]); the message gives the f range that works here.
 pub fn n_from_f(f: f64, r_int: f64, omega: f64) -> Result<usize, MdError> {
     InvalidParameter::check_gt("--f", f, 0.0, "f > 0 (finite)")?;
-    let per_f = std::f64::consts::PI * N_CLOSE_PACKING * r_int * r_int * (omega * omega - 1.0);
+    let per_f = std::f64::consts::PI * N_CLOSE * r_int * r_int * (omega * omega - 1.0);
     let n = (f * per_f).round();
     let n_max = n_max_for_area(std::f64::consts::PI * r_int * r_int * (omega * omega - 1.0));
     if !(n >= 1.0 && n <= n_max as f64) {
@@ -466,16 +456,6 @@ pub fn n_from_f(f: f64, r_int: f64, omega: f64) -> Result<usize, MdError> {
     Ok(n as usize)
 }
 
-/// Covered area fraction from the paper's f: ν = (π/(2√3)) f.
-pub fn nu_from_f(f: f64) -> f64 {
-    f * std::f64::consts::PI / (2.0 * 3f64.sqrt())
-}
-
-/// The paper's f from the covered area fraction: f = (2√3/π) ν.
-pub fn f_from_nu(nu: f64) -> f64 {
-    nu * 2.0 * 3f64.sqrt() / std::f64::consts::PI
-}
-
 /// N for a covered fraction ν in an annulus (rounded):
 /// N = ν π (R_ext² − R_int²) / (π/4).
 ///
@@ -486,16 +466,16 @@ pub fn n_from_nu_annulus(nu: f64, r_int: f64, omega: f64) -> Result<usize, MdErr
     if !(nu.is_finite() && nu > 0.0 && nu < 1.0) {
         return Err(InvalidParameter::new("--nu", nu, "0 < ν < 1").into());
     }
-    let per_f = std::f64::consts::PI * N_CLOSE_PACKING * r_int * r_int * (omega * omega - 1.0);
-    n_from_f(f_from_nu(nu), r_int, omega).map_err(|_| {
+    let per_f = std::f64::consts::PI * N_CLOSE * r_int * r_int * (omega * omega - 1.0);
+    n_from_f(f_of_nu(nu), r_int, omega).map_err(|_| {
         let n_max = n_max_for_area(std::f64::consts::PI * r_int * r_int * (omega * omega - 1.0));
         InvalidParameter::new(
             "--nu",
             nu,
             format!(
                 "{} ≤ ν ≤ {} here (1 ≤ N ≤ {n_max}: ν ≤ {NU_MAX_PLACEABLE} placeable, N ≤ {N_MAX})",
-                six_digits(nu_from_f(0.5 / per_f), true),
-                six_digits(nu_from_f(n_max as f64 / per_f), false)
+                six_digits(nu_of_f(0.5 / per_f), true),
+                six_digits(nu_of_f(n_max as f64 / per_f), false)
             ),
         )
         .into()
@@ -539,6 +519,7 @@ pub fn box_side_for_nu(n: usize, nu: f64) -> Result<f64, MdError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::units::f_of_n;
 
     fn paper(n: usize) -> MdConfig {
         MdConfig::new(Domain::main_setting(22.0, 4.0, 1.0, None), n, 0.92, 1)
@@ -546,11 +527,11 @@ mod tests {
 
     #[test]
     fn f_and_nu_round_trip_and_differ() {
-        let f = f_from_n(5267, 22.0, 4.0);
+        let f = f_of_n(5267, 22.0, 4.0);
         assert_eq!(n_from_f(f, 22.0, 4.0).unwrap(), 5267);
-        let nu = nu_from_f(f);
+        let nu = nu_of_f(f);
         assert!((paper(5267).nu() - nu).abs() < 1e-12);
-        assert!((f_from_nu(nu) - f).abs() < 1e-12);
+        assert!((f_of_nu(nu) - f).abs() < 1e-12);
         assert!(nu < f);
     }
 

@@ -47,7 +47,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![Box::new(Binodal(&FULL)), Box::new(Binodal(&QUICK))]
 }
 
-const LAMBDA: f64 = 81.09;
+use crate::paper::LAMBDA;
 /// What a variant computes.
 struct Config {
     name: &'static str,
@@ -551,7 +551,7 @@ impl Binodal {
         out.plots.push(Plot {
             name: "branches_main".into(),
             title: format!(
-                "k = 1 branches, main setting, Λ = {LAMBDA}, {}×{} (from the low border to the reconnection)",
+                "k = 1 branches, main setting, Λ = {LAMBDA:.2}, {}×{} (from the low border to the reconnection)",
                 lg.0, lg.1
             ),
             x_label: "f".into(),

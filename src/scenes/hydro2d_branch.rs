@@ -25,7 +25,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 }
 
 const OMEGA: f64 = 4.0;
-const LAMBDA: f64 = 81.09;
+use crate::paper::LAMBDA;
 /// Coarse and fine grids (radial × angular intervals on [0, π]).
 const GRIDS: [(usize, usize); 2] = [(20, 16), (40, 32)];
 

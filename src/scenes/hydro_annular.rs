@@ -15,11 +15,6 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![Box::new(Fig1), Box::new(Stiff)]
 }
 
-/// Λ = (2π/3)(1 − μ)(R_int/d)² for the paper's μ = 0.92, R_int = 22.
-pub fn lambda_paper() -> f64 {
-    2.0 * std::f64::consts::PI / 3.0 * (1.0 - 0.92) * 22.0 * 22.0
-}
-
 /// Converged-as-tolerance-tightens check of a deterministic output.
 pub fn convergence(name: &str, loose: Result<f64, String>, tight: Result<f64, String>) -> Check {
     match (loose, tight) {
@@ -55,11 +50,11 @@ impl Scene for Fig1 {
         Family::Hydro
     }
     fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "omega": 2.0, "lambda": lambda_paper(), "z_omega": 2.351, "n": 1250, "r_int": 22.0, "mu": 0.92, "rtol": RTOL })
+        serde_json::json!({ "omega": 2.0, "lambda": crate::paper::LAMBDA, "z_omega": 2.351, "n": 1250, "r_int": crate::paper::R_INT, "mu": crate::paper::MU, "rtol": RTOL })
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let lam = lambda_paper();
+        let lam = crate::paper::LAMBDA;
         let p = match HydroParams::new(2.0, lam, WallSetting::Main) {
             Ok(p) => p,
             Err(e) => {
@@ -71,7 +66,7 @@ impl Scene for Fig1 {
             "Λ = (2π/3)(1 − μ)(R_int/d)² = 81.09",
             Value::exact(lam),
             Reference {
-                value: Value::exact(81.09),
+                value: Value::exact(crate::paper::LAMBDA_PRINTED),
                 source: Source::Literature("paper, Fig. 1 caption".into()),
             },
             Rule::Truncation {
@@ -79,7 +74,7 @@ impl Scene for Fig1 {
                 reason: "printed to 2 decimals".into(),
             },
         ));
-        let f_n = crate::md::config::f_from_n(1250, 22.0, 2.0);
+        let f_n = crate::units::f_of_n(1250, crate::paper::R_INT, 2.0);
         let f_tight = annular::f_of_z_elastic(&p, 2.351, RTOL).map_err(|e| e.to_string());
         out.checks.push(convergence(
             "f(z_Ω = 2.351)",
@@ -189,9 +184,14 @@ const STIFF_CASES: [(&str, f64, f64, f64); 7] = [
     ("Λ = 1e6, Ω = 1.5", 1.5, 1e6, 3.0),
     ("Λ = 1, Ω = 1.5", 1.5, 1.0, 3.0),
     ("Ω = 1.01", 1.01, 100.0, 2.0),
-    ("Ω = 20", 20.0, 81.09, 50.0),
-    ("z_Ω near close packing", 2.0, 81.09, 0.9069 * (1.0 + 1e-4)),
-    ("z_Ω = 1e4 (dilute)", 2.0, 81.09, 1e4),
+    ("Ω = 20", 20.0, crate::paper::LAMBDA_PRINTED, 50.0),
+    (
+        "z_Ω near close packing",
+        2.0,
+        crate::paper::LAMBDA_PRINTED,
+        0.9069 * (1.0 + 1e-4),
+    ),
+    ("z_Ω = 1e4 (dilute)", 2.0, crate::paper::LAMBDA_PRINTED, 1e4),
     ("Λ = 1e6, Ω = 20", 20.0, 1e6, 1e4),
 ];
 

@@ -2,7 +2,7 @@
 //! (`hydro::stability`), critical point (`hydro::critical`).
 //! Checks 4 (spinodal contains marginal; marginal → spinodal as k → 0) and
 //! the hydrostatic half of check 5 (swapped interval narrower, Fig. 9).
-use super::hydro_annular::{RTOL, RTOL_LOOSE, convergence, lambda_paper};
+use super::hydro_annular::{RTOL, RTOL_LOOSE, convergence};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneOutput, Series, Source, Suite, Value,
@@ -32,24 +32,26 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 }
 
 /// (Ω, Λ) grid points where both settings are examined.
-const QUICK_GRID: &[(f64, f64)] = &[(1.5, 1e4), (3.0, 1e3), (5.0, 81.09)];
+/// The paper's Λ in a grid (as printed; [`params`] maps it to the exact value).
+const PAPER: f64 = crate::paper::LAMBDA_PRINTED;
+const QUICK_GRID: &[(f64, f64)] = &[(1.5, 1e4), (3.0, 1e3), (5.0, PAPER)];
 const FULL_GRID: &[(f64, f64)] = &[
     (1.5, 1.5e3),
     (1.5, 1e4),
     (1.5, 1e5),
     (2.0, 1e3),
-    (3.0, 81.09),
+    (3.0, PAPER),
     (3.0, 1e3),
     (3.0, 1e4),
-    (5.0, 81.09),
+    (5.0, PAPER),
     (5.0, 1e3),
-    (6.0, 81.09),
+    (6.0, PAPER),
 ];
 
 fn params(omega: f64, lambda: f64, s: WallSetting) -> Result<HydroParams, String> {
-    // Λ = 81.09 stands for the paper's exact value.
-    let lambda = if lambda == 81.09 {
-        lambda_paper()
+    // The printed value stands for the paper's exact Λ.
+    let lambda = if lambda == PAPER {
+        crate::paper::LAMBDA
     } else {
         lambda
     };

@@ -321,7 +321,7 @@ impl Scene for Equilibrium {
         }
         // Bulk pressure: local P/(nT) against the accurate hard-disk EOS at the bulk density.
         if let Some(rp) = &press.reduced_profile {
-            let nu_bulk = mean * crate::md::config::N_CLOSE_PACKING * std::f64::consts::FRAC_PI_4;
+            let nu_bulk = mean * crate::units::N_CLOSE * std::f64::consts::FRAC_PI_4;
             let (mut w, mut wx) = (0.0, 0.0);
             for i in (0..rp.r.len()).filter(|&i| keep(i)) {
                 if let (Some(v), Some(e)) = (rp.value[i], rp.error[i])

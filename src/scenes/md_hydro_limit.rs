@@ -44,7 +44,7 @@ use statrs::distribution::{ChiSquared, ContinuousCDF};
 use std::f64::consts::PI;
 
 /// Λ of the family (the paper's μ = 0.92, R_int = 22).
-pub const LAMBDA: f64 = 81.09;
+pub use crate::paper::LAMBDA;
 
 /// One size of a family.
 #[derive(Debug, Clone, Copy)]
@@ -188,13 +188,12 @@ struct HydroLimit {
 
 /// μ = 1 − 3Λ/(2π R_int²) at fixed Λ.
 pub fn mu_of(r_int: f64) -> f64 {
-    1.0 - 3.0 * LAMBDA / (2.0 * PI * r_int * r_int)
+    crate::units::mu_of(LAMBDA, r_int)
 }
 
 /// N = round(f π n_c R_int² (Ω² − 1)).
 pub fn n_of(f: f64, r_int: f64, omega: f64) -> usize {
-    (f * PI * crate::md::config::N_CLOSE_PACKING * r_int * r_int * (omega * omega - 1.0)).round()
-        as usize
+    (f * PI * crate::units::N_CLOSE * r_int * r_int * (omega * omega - 1.0)).round() as usize
 }
 
 fn models() -> Vec<HydroModel> {

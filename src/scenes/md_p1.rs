@@ -76,7 +76,7 @@ const SAMPLE_EVERY_CPP: f64 = 20.0;
 
 impl P1Case {
     fn lambda(&self) -> f64 {
-        2.0 * std::f64::consts::PI / 3.0 * (1.0 - self.mu) * self.r_int * self.r_int
+        crate::units::lambda_of(self.mu, self.r_int)
     }
 }
 
@@ -106,7 +106,7 @@ impl Scene for P1Case {
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let f = crate::md::config::f_from_n(self.n, self.r_int, self.omega);
+        let f = crate::units::f_of_n(self.n, self.r_int, self.omega);
         // Where the case lies according to hydrostatics (elastic-wall theory).
         let hydro = HydroParams::new(self.omega, self.lambda(), self.setting)
             .and_then(|p| crate::hydro::stability::marginal_interval(&p, 1.0, 1e-8));

@@ -117,48 +117,8 @@ struct Profile {
     picture: bool,
 }
 
-const R_INT: f64 = 22.0;
-const MU: f64 = 0.92;
-
-fn lambda_of(r: f64) -> f64 {
-    lambda_at(MU, r)
-}
-
-/// `Λ = (2π/3)(1 − μ) r²` (r in d).
-fn lambda_at(mu: f64, r: f64) -> f64 {
-    2.0 * std::f64::consts::PI / 3.0 * (1.0 - mu) * r * r
-}
-
-/// The centre-accessible mapping of an MD annulus onto hydrostatics (see
-/// the module docs): the one definition, used by this scene, by
-/// `validate md compare-hydro` and by the `md_hydro_limit_*` scenes.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct CentreMapping {
-    /// R' = R_int + ½, the hydrostatic unit of length, in d.
-    pub r_unit: f64,
-    /// Ω' = (R_ext − ½)/R'.
-    pub omega: f64,
-    /// Λ' = (2π/3)(1 − μ) R'².
-    pub lambda: f64,
-    /// f' = N/(π n_c R'² (Ω'² − 1)).
-    pub f: f64,
-}
-
-/// [`CentreMapping`] of N disks with restitution μ in walls at `r_int`,
-/// `omega · r_int` (d).
-pub fn centre_accessible(r_int: f64, omega: f64, mu: f64, n: usize) -> CentreMapping {
-    let r_ext = omega * r_int;
-    let rp = r_int + 0.5;
-    let op = (r_ext - 0.5) / rp;
-    let nc = crate::md::config::N_CLOSE_PACKING;
-    let fp = n as f64 / (std::f64::consts::PI * nc * rp * rp * (op * op - 1.0));
-    CentreMapping {
-        r_unit: rp,
-        omega: op,
-        lambda: lambda_at(mu, rp),
-        f: fp,
-    }
-}
+use crate::paper::{MU, R_INT};
+use crate::units::{centre_accessible, lambda_of};
 
 impl Profile {
     fn bins(&self) -> usize {
@@ -200,14 +160,14 @@ impl Scene for Profile {
         // Hydrostatics first (cheap): both mappings.
         let map = centre_accessible(R_INT, self.omega, MU, self.n);
         let (rp, op, fp) = (map.r_unit, map.omega, map.f);
-        let f_nom = crate::md::config::f_from_n(self.n, R_INT, self.omega);
+        let f_nom = crate::units::f_of_n(self.n, R_INT, self.omega);
         let hydro = |omega: f64, lambda: f64, f: f64| {
             HydroParams::new(omega, lambda, self.setting)
                 .and_then(|p| annular::solve_from_f(&p, f, RTOL))
         };
         let (mapped, nominal) = match (
             hydro(op, map.lambda, fp),
-            hydro(self.omega, lambda_of(R_INT), f_nom),
+            hydro(self.omega, lambda_of(MU, R_INT), f_nom),
         ) {
             (Ok(a), Ok(b)) => (a, b),
             (Err(e), _) | (_, Err(e)) => {
@@ -218,11 +178,11 @@ impl Scene for Profile {
         };
         out.notes.push(format!(
             "hydrostatics, mapped (R' = {rp}, Ω' = {op:.5}, Λ' = {:.3}, f' = {fp:.5}): z_Ω = {:.4}, z_thermal = {:.4}; nominal (Ω = {}, Λ = {:.3}, f = {f_nom:.5}): z_Ω = {:.4}",
-            lambda_of(rp),
+            lambda_of(MU, rp),
             mapped.z_elastic(),
             mapped.z_thermal(),
             self.omega,
-            lambda_of(R_INT),
+            lambda_of(MU, R_INT),
             nominal.z_elastic()
         ));
         let mut cfg = MdConfig::new(domain, self.n, MU, self.seed);

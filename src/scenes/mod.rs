@@ -38,8 +38,6 @@ mod paper_hydro;
 mod paper_md;
 mod ref_eos;
 
-pub use md_profile::{CentreMapping, centre_accessible};
-
 /// Every scene, sorted by name.
 pub fn registry() -> Vec<Box<dyn Scene>> {
     let mut v: Vec<Box<dyn Scene>> = Vec::new();

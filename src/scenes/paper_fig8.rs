@@ -48,10 +48,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![Box::new(Fig8(FULL)), Box::new(Fig8(QUICK))]
 }
 
-/// Disk–disk restitution (paper Sec. III).
-const MU: f64 = 0.92;
-/// Inner radius in d (paper Sec. III).
-const R_INT: f64 = 22.0;
+use crate::paper::{LAMBDA, MU, R_INT};
 /// Sampling interval, collisions per particle.
 const SAMPLE_EVERY_CPP: f64 = 20.0;
 /// P_1 bin width: resolves an annular state (w ≥ 8/N) for N ≥ 400.
@@ -137,11 +134,6 @@ type LinePoints = Vec<(f64, Option<f64>, Option<f64>)>;
 
 /// An onset to locate: what, the stable/unstable Ω bracket, the line it closes.
 type Onset<'a> = (&'static str, Option<(f64, f64)>, &'a mut LinePoints);
-
-/// Λ of the MD parameters.
-fn lambda() -> f64 {
-    2.0 * std::f64::consts::PI / 3.0 * (1.0 - MU) * R_INT * R_INT
-}
 
 /// The sweep spec of one Ω (what `validate sweep` reads from a TOML with
 /// the same fields).
@@ -247,7 +239,7 @@ struct HydroAt {
 
 fn hydro_at(omega: f64) -> HydroAt {
     let t0 = std::time::Instant::now();
-    let (marginal, spinodal, binodal) = match HydroParams::new(omega, lambda(), WallSetting::Main) {
+    let (marginal, spinodal, binodal) = match HydroParams::new(omega, LAMBDA, WallSetting::Main) {
         Ok(p) => (
             stability::marginal_interval(&p, 1.0, HYDRO_RTOL).map_err(|e| e.to_string()),
             spinodal::spinodal(&p, HYDRO_RTOL).map_err(|e| e.to_string()),
@@ -354,7 +346,7 @@ impl Scene for Fig8 {
             .iter()
             .map(|(o, _, ns)| serde_json::json!({ "omega": o, "n": ns }))
             .collect();
-        serde_json::json!({ "mu": MU, "r_int": R_INT, "lambda": lambda(), "setting": "main",
+        serde_json::json!({ "mu": MU, "r_int": R_INT, "lambda": LAMBDA, "setting": "main",
             "warmup_cpp": d.warmup_cpp, "cpp": d.cpp, "sample_every_cpp": SAMPLE_EVERY_CPP,
             "p1_bin_width": P1_BIN_WIDTH, "seeds": SEEDS, "grid": grid,
             "hydro_omegas": d.hydro_omegas, "hydro_rtol": HYDRO_RTOL,
@@ -441,7 +433,7 @@ impl Scene for Fig8 {
 
         // The figure and the CSV files.
         match phase::phase_diagram_svg(
-            &format!("Ω–f phase diagram, Λ = {:.2} (main setting)", lambda()),
+            &format!("Ω–f phase diagram, Λ = {:.2} (main setting)", LAMBDA),
             &rows,
             &lines,
             &md_binodal,
@@ -598,7 +590,7 @@ impl Fig8 {
             ));
         }
         // Onsets: the k = 1 interval and the spinodal shrink to a point.
-        let lam = lambda();
+        let lam = LAMBDA;
         let params = move |o: f64| HydroParams::new(o, lam, WallSetting::Main);
         let onsets: [Onset<'_>; 2] = [
             (
@@ -1014,7 +1006,7 @@ mod tests {
                 assert!(d.grid.iter().any(|g| g.0 == o && g.2.contains(&n)));
             }
         }
-        assert!((lambda() - 81.09).abs() < 0.01);
+        assert!((LAMBDA - crate::paper::LAMBDA_PRINTED).abs() < 0.005);
     }
 
     #[test]

@@ -291,7 +291,7 @@ impl SweepSpec {
 
     /// The hydrostatic loss parameter Λ = (2π/3)(1 − μ)(R_int/d)² (paper Sec. II).
     pub fn lambda(&self) -> f64 {
-        2.0 * std::f64::consts::PI / 3.0 * (1.0 - self.mu) * self.r_int * self.r_int
+        crate::units::lambda_of(self.mu, self.r_int)
     }
 
     /// Check every field and every grid point.
@@ -488,7 +488,7 @@ impl SweepSpec {
                         index: out.len(),
                         omega,
                         n,
-                        f: config::f_from_n(n, self.r_int, omega),
+                        f: crate::units::f_of_n(n, self.r_int, omega),
                         seed,
                         config: cfg,
                     });

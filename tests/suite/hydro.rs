@@ -4,11 +4,12 @@ use granular_annulus::hydro::annular::{
     HydroParams, WallSetting, f_of_z_elastic, f_range, sensitivities, solve_from_f,
     solve_from_z_elastic, z_elastic_of_f, z_elastic_search,
 };
-use granular_annulus::hydro::constitutive::{N_CLOSE, Z_STAR};
+use granular_annulus::hydro::constitutive::Z_STAR;
 use granular_annulus::hydro::critical::critical_point;
 use granular_annulus::hydro::spinodal::{dp_df, spinodal};
 use granular_annulus::hydro::{AnnularState, HydroError};
 use granular_annulus::tol::close_rel;
+use granular_annulus::units::N_CLOSE;
 use std::f64::consts::PI;
 use std::process::Command;
 

@@ -44,9 +44,6 @@ pub mod snapshots;
 pub mod spectrum;
 pub mod temperature;
 
-/// Close-packing density n_c = 2/√3 (d = 1).
-pub const N_C: f64 = crate::md::config::N_CLOSE_PACKING;
-
 /// Why a run with observables failed.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -921,7 +918,7 @@ impl Parameters {
                 inner,
                 ..
             } => (
-                Some(crate::md::config::f_from_n(cfg.n, *r_int, *omega)),
+                Some(crate::units::f_of_n(cfg.n, *r_int, *omega)),
                 if matches!(inner, crate::md::WallKind::Thermal { .. }) {
                     "main"
                 } else {

@@ -66,7 +66,7 @@ impl ProfileObserver {
             .value
             .iter()
             .zip(self.bins.areas())
-            .map(|(v, a)| v.unwrap_or(0.0) * super::N_C * a)
+            .map(|(v, a)| v.unwrap_or(0.0) * crate::units::N_CLOSE * a)
             .sum();
         Ok(ProfileResult {
             profile,
@@ -88,7 +88,7 @@ impl Observer for ProfileObserver {
             }
         }
         for ((series, c), a) in self.density.iter_mut().zip(counts).zip(self.bins.areas()) {
-            series.push(c as f64 / (a * super::N_C));
+            series.push(c as f64 / (a * crate::units::N_CLOSE));
         }
     }
 }
@@ -135,7 +135,7 @@ mod tests {
         // Uniform density n = N / (π (29.5² − 10.5²)) in every bin, within 4σ.
         let expected = n as f64
             / (std::f64::consts::PI * (29.5f64.powi(2) - 10.5f64.powi(2)))
-            / super::super::N_C;
+            / crate::units::N_CLOSE;
         for (v, e) in r.profile.value.iter().zip(&r.profile.error) {
             let (v, e) = (v.unwrap(), e.unwrap());
             assert!((v - expected).abs() < 4.0 * e, "{v} ± {e} vs {expected}");

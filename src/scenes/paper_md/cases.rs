@@ -17,10 +17,7 @@ use crate::scenes::md_common;
 use rayon::prelude::*;
 use std::collections::BTreeSet;
 
-/// The paper's restitution coefficient μ (Sec. III).
-pub const PAPER_MU: f64 = 0.92;
-/// The paper's interior radius R_int/d (Sec. III).
-pub const PAPER_R_INT: f64 = 22.0;
+pub use crate::paper::{MU as PAPER_MU, R_INT as PAPER_R_INT};
 /// Solver tolerance of the hydrostatic borders quoted beside each case.
 const HYDRO_RTOL: f64 = 1e-8;
 
@@ -59,12 +56,12 @@ impl Case {
 
     /// Λ = (2π/3)(1 − μ)(R_int/d)².
     pub fn lambda(&self) -> f64 {
-        2.0 * std::f64::consts::PI / 3.0 * (1.0 - self.mu) * self.r_int * self.r_int
+        crate::units::lambda_of(self.mu, self.r_int)
     }
 
     /// The paper's f = N/(π n_c R_int² (Ω² − 1)).
     pub fn f(&self) -> f64 {
-        crate::md::config::f_from_n(self.n, self.r_int, self.omega)
+        crate::units::f_of_n(self.n, self.r_int, self.omega)
     }
 
     /// "Ω = 3, N = 1250".

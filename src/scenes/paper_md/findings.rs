@@ -423,7 +423,7 @@ fn border_point(scene: &str, seed: u64, omega: f64, f: f64) -> Result<BorderPoin
         PointClass::Uncertain
     };
     Ok(BorderPoint {
-        f: crate::md::config::f_from_n(n, PAPER_R_INT, omega),
+        f: crate::units::f_of_n(n, PAPER_R_INT, omega),
         n,
         class,
         means,
