@@ -26,5 +26,5 @@ pub use report::Report;
 pub use runner::{SceneInfo, SceneRun};
 pub use scene::{
     Artifact, ArtifactKind, Column, Family, GoldenItem, GoldenRule, Plot, Scene, SceneContext,
-    SceneOutput, Series, Suite, WorkPoint,
+    SceneMeta, SceneOutput, Series, Suite, WorkPoint,
 };

@@ -52,31 +52,68 @@ pub struct SceneContext {
     pub perturbation: crate::perturb::Perturbation,
 }
 
+/// What the harness and the report need to know about a scene before it
+/// runs: its identity, cost and parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneMeta {
+    /// Unique name (registry key, golden file stem): `[a-z0-9_]+`.
+    pub name: &'static str,
+    /// One-line description.
+    pub description: &'static str,
+    /// The suites the scene belongs to.
+    pub suites: &'static [Suite],
+    /// The family (for the error-against-run-time plots).
+    pub family: Family,
+    /// Expected cost on one core of this machine, in seconds (release build).
+    pub expected_seconds: f64,
+    /// The seed of a stochastic scene (None if deterministic).
+    pub seed: Option<u64>,
+    /// The parameters, for provenance (golden files, report).
+    pub parameters: serde_json::Value,
+}
+
 /// A named, documented validation case.
 ///
 /// `run` computes only what the scene needs (a hydrostatics scene starts no
 /// MD; an MD scene asks only for its observables) and must be a pure
 /// function of the scene's parameters and seed: the harness runs scenes in
 /// parallel and every result must be identical whatever the thread count.
+///
+/// A scene implements [`meta`](Scene::meta) and [`run`](Scene::run); the
+/// other methods read fields of the meta.
 pub trait Scene: Send + Sync {
-    /// Unique name (registry key, golden file stem): `[a-z0-9_]+`.
-    fn name(&self) -> &'static str;
-    /// One-line description.
-    fn description(&self) -> &'static str;
-    /// The suites the scene belongs to.
-    fn suites(&self) -> &'static [Suite];
-    /// Expected cost on one core of this machine, in seconds (release build).
-    fn expected_seconds(&self) -> f64;
-    /// The family (for the error-against-run-time plots).
-    fn family(&self) -> Family;
-    /// The seed of a stochastic scene (None if deterministic).
-    fn seed(&self) -> Option<u64> {
-        None
-    }
-    /// The parameters, for provenance (golden files, report).
-    fn parameters(&self) -> serde_json::Value;
+    /// Identity, cost and parameters.
+    fn meta(&self) -> SceneMeta;
     /// Compute and compare.
     fn run(&self, ctx: &SceneContext) -> SceneOutput;
+    /// [`SceneMeta::name`].
+    fn name(&self) -> &'static str {
+        self.meta().name
+    }
+    /// [`SceneMeta::description`].
+    fn description(&self) -> &'static str {
+        self.meta().description
+    }
+    /// [`SceneMeta::suites`].
+    fn suites(&self) -> &'static [Suite] {
+        self.meta().suites
+    }
+    /// [`SceneMeta::expected_seconds`].
+    fn expected_seconds(&self) -> f64 {
+        self.meta().expected_seconds
+    }
+    /// [`SceneMeta::family`].
+    fn family(&self) -> Family {
+        self.meta().family
+    }
+    /// [`SceneMeta::seed`].
+    fn seed(&self) -> Option<u64> {
+        self.meta().seed
+    }
+    /// [`SceneMeta::parameters`].
+    fn parameters(&self) -> serde_json::Value {
+        self.meta().parameters
+    }
 }
 
 /// One curve of a plot.

@@ -377,7 +377,10 @@ mod tests {
         let (p, mu) = (0.37, 0.92);
         for i in 0..30 {
             let z = Z_STAR * 1.01 * 1.25f64.powi(i);
-            let n = N_CLOSE / z;
+            // n with π n/4 = Z*/z to the last bit: near close packing G̃
+            // amplifies a 1-ulp difference between π n_c/4 and Z* by
+            // 2ν/(1 − ν) ≈ 180, which this algebraic check is not about.
+            let n = 4.0 * (Z_STAR / z) / PI;
             let t = p * z / (1.0 + 2.0 * g(z));
             assert!(close_rel(pressure(n, t) / N_CLOSE, p, 1e-14));
             assert!(close_rel(pressure_scaled(z, t), p, 1e-14));

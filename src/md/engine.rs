@@ -1359,7 +1359,7 @@ impl Engine {
 
     /// Process calendar entries up to and including the next physical
     /// event (disk–disk collision or wall hit) and return it as
-    /// [`crate::md::reference::Reference::step_event`] does: (time, kind,
+    /// [`crate::md::oracle::Oracle::step_event`] does: (time, kind,
     /// lower external id, higher external id). `None` if no event is left.
     pub fn step_physical(&mut self) -> Option<(f64, u64, usize, usize)> {
         loop {
@@ -1375,7 +1375,7 @@ impl Engine {
     }
 
     /// Run, without samples or audit, until `n` physical events have been
-    /// processed in total (for comparison with [`crate::md::reference`]).
+    /// processed in total (for comparison with [`crate::md::oracle`]).
     pub fn run_physical_events(&mut self, n: u64) {
         while self.physical_events() < n {
             if self.step(f64::INFINITY).is_none() {

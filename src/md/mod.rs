@@ -10,7 +10,7 @@
 //! | [`engine`] | the cell-list event-driven engine, checkpoints, audit |
 //! | [`init`] | initial state: RSA, melted lattice, Maxwellian velocities |
 //! | [`checkpoint`] | bitwise checkpoint / restart |
-//! | `reference` | slow all-pairs oracle scheduler |
+//! | `oracle` | slow all-pairs oracle scheduler (checks the fast engine) |
 //! | `bench` | speed benchmark |
 pub mod bench;
 pub mod checkpoint;
@@ -23,7 +23,7 @@ mod grid;
 pub mod init;
 mod kernel;
 pub mod observables;
-pub mod reference;
+pub mod oracle;
 pub mod sample;
 mod state;
 

@@ -28,8 +28,8 @@
 //! The paper, Section II and Fig. 8 (axes Ω, f; Λ = 81.09); L. F.
 //! Richardson, Phil. Trans. R. Soc. A 210, 307 (1911).
 use crate::harness::{
-    Check, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext, SceneOutput,
-    Series, Source, Suite, Value, WorkPoint,
+    Check, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext, SceneMeta,
+    SceneOutput, Series, Source, Suite, Value, WorkPoint,
 };
 use crate::hydro::HydroError;
 use crate::hydro::annular::{HydroParams, WallSetting};
@@ -685,28 +685,23 @@ fn branch_note(setting: &str, om: f64, lam: f64, b: &Branch) -> String {
 }
 
 impl Scene for Binodal {
-    fn name(&self) -> &'static str {
-        self.0.name
-    }
-    fn description(&self) -> &'static str {
-        self.0.description
-    }
-    fn suites(&self) -> &'static [Suite] {
-        self.0.suites
-    }
-    fn expected_seconds(&self) -> f64 {
-        self.0.expected_seconds
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({
-            "lambda": LAMBDA, "omegas": self.0.omegas, "line_grid": self.0.line_grid, "bound_grid": self.0.bound_grid,
-            "convergence": {"omega": CONV_OMEGA, "border": "high", "grids": self.0.conv_grids},
-            "diagram_omegas": self.0.diagram_omegas,
-            "swapped": {"omega": SWAPPED_OMEGA, "lambda": SWAPPED_LAMBDA, "line_omegas": self.0.swapped_omegas},
-        })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: self.0.name,
+            description: self.0.description,
+            suites: self.0.suites,
+            family: Family::Hydro,
+            expected_seconds: self.0.expected_seconds,
+            seed: None,
+            parameters: {
+                serde_json::json!({
+                    "lambda": LAMBDA, "omegas": self.0.omegas, "line_grid": self.0.line_grid, "bound_grid": self.0.bound_grid,
+                    "convergence": {"omega": CONV_OMEGA, "border": "high", "grids": self.0.conv_grids},
+                    "diagram_omegas": self.0.diagram_omegas,
+                    "swapped": {"omega": SWAPPED_OMEGA, "lambda": SWAPPED_LAMBDA, "line_omegas": self.0.swapped_omegas},
+                })
+            },
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

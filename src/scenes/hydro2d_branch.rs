@@ -14,8 +14,8 @@
 //!   pinned by golden data (the fold's second-order grid convergence is a
 //!   test in `tests/suite/hydro2d.rs`; the coarse-grid fold is in the notes).
 use crate::harness::{
-    Check, Family, GoldenItem, GoldenRule, Reference, Rule, Scene, SceneContext, SceneOutput,
-    Source, Suite, Value,
+    Check, Family, GoldenItem, GoldenRule, Reference, Rule, Scene, SceneContext, SceneMeta,
+    SceneOutput, Source, Suite, Value,
 };
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro2d::branch::{Border, BranchOptions, Criticality, follow_branch};
@@ -32,23 +32,16 @@ const GRIDS: [(usize, usize); 2] = [(20, 16), (40, 32)];
 struct BranchQuick;
 
 impl Scene for BranchQuick {
-    fn name(&self) -> &'static str {
-        "hydro2d_branch_quick"
-    }
-    fn description(&self) -> &'static str {
-        "2-D steady states (issue 6): the k = 1 branch from the dense marginal point at Ω = 4, Λ = 81.09 (main) on 20×16 and 40×32 grids: bifurcation f → 1-D marginal border, fold f converges, criticality; golden"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick, Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        2.0
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "omega": OMEGA, "lambda": LAMBDA, "setting": "main", "border": "high", "grids": GRIDS, "stop_at_fold": true })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "hydro2d_branch_quick",
+            description: "2-D steady states (issue 6): the k = 1 branch from the dense marginal point at Ω = 4, Λ = 81.09 (main) on 20×16 and 40×32 grids: bifurcation f → 1-D marginal border, fold f converges, criticality; golden",
+            suites: &[Suite::Quick, Suite::Full],
+            family: Family::Hydro,
+            expected_seconds: 2.0,
+            seed: None,
+            parameters: serde_json::json!({ "omega": OMEGA, "lambda": LAMBDA, "setting": "main", "border": "high", "grids": GRIDS, "stop_at_fold": true }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

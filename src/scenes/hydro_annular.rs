@@ -2,7 +2,7 @@
 //! Fig. 1 parameters and the stiff/extreme cases.
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
-    SceneOutput, Series, Source, Suite, Value,
+    SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::annular::{self, HydroParams, WallSetting};
 
@@ -34,23 +34,16 @@ pub fn convergence(name: &str, loose: Result<f64, String>, tight: Result<f64, St
 struct Fig1;
 
 impl Scene for Fig1 {
-    fn name(&self) -> &'static str {
-        "hydro_annular_fig1"
-    }
-    fn description(&self) -> &'static str {
-        "Annular state at the paper's Fig. 1 parameters (Ω = 2, Λ = 81.09, z_Ω = 2.351): consistency of the caption's f, N, z_Ω; convergence; golden profile z(r)"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick, Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        0.05
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "omega": 2.0, "lambda": crate::paper::LAMBDA, "z_omega": 2.351, "n": 1250, "r_int": crate::paper::R_INT, "mu": crate::paper::MU, "rtol": RTOL })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "hydro_annular_fig1",
+            description: "Annular state at the paper's Fig. 1 parameters (Ω = 2, Λ = 81.09, z_Ω = 2.351): consistency of the caption's f, N, z_Ω; convergence; golden profile z(r)",
+            suites: &[Suite::Quick, Suite::Full],
+            family: Family::Hydro,
+            expected_seconds: 0.05,
+            seed: None,
+            parameters: serde_json::json!({ "omega": 2.0, "lambda": crate::paper::LAMBDA, "z_omega": 2.351, "n": 1250, "r_int": crate::paper::R_INT, "mu": crate::paper::MU, "rtol": RTOL }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -196,27 +189,22 @@ const STIFF_CASES: [(&str, f64, f64, f64); 7] = [
 ];
 
 impl Scene for Stiff {
-    fn name(&self) -> &'static str {
-        "hydro_stiff_cases"
-    }
-    fn description(&self) -> &'static str {
-        "Stiff and extreme hydrostatic parameters (Λ 1…1e6, Ω 1.01…20, z_Ω near close packing to 1e4), both settings: f converges as rtol tightens, or a typed error says why not"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick, Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        0.5
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        let cases: Vec<_> = STIFF_CASES
-            .iter()
-            .map(|c| serde_json::json!({"case": c.0, "omega": c.1, "lambda": c.2, "z_omega": c.3}))
-            .collect();
-        serde_json::json!({ "cases": cases, "settings": ["main", "swapped"], "rtol": [RTOL_LOOSE, RTOL] })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "hydro_stiff_cases",
+            description: "Stiff and extreme hydrostatic parameters (Λ 1…1e6, Ω 1.01…20, z_Ω near close packing to 1e4), both settings: f converges as rtol tightens, or a typed error says why not",
+            suites: &[Suite::Quick, Suite::Full],
+            family: Family::Hydro,
+            expected_seconds: 0.5,
+            seed: None,
+            parameters: {
+                let cases: Vec<_> = STIFF_CASES
+                    .iter()
+                    .map(|c| serde_json::json!({"case": c.0, "omega": c.1, "lambda": c.2, "z_omega": c.3}))
+                    .collect();
+                serde_json::json!({ "cases": cases, "settings": ["main", "swapped"], "rtol": [RTOL_LOOSE, RTOL] })
+            },
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -5,7 +5,7 @@
 use super::hydro_annular::{RTOL, RTOL_LOOSE, convergence};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
-    SceneOutput, Series, Source, Suite, Value,
+    SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro::{critical, spinodal, stability};
@@ -65,23 +65,16 @@ struct Contains {
 }
 
 impl Scene for Contains {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-    fn description(&self) -> &'static str {
-        "Check 4: f1 < f_min < f_max < f2 (k = 1) on a (Ω, Λ) grid in both settings; the marginal borders tend to the spinodal ones as k → 0 (Richardson in k²)"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        self.suites
-    }
-    fn expected_seconds(&self) -> f64 {
-        0.1 * self.grid.len() as f64
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "grid_omega_lambda": self.grid, "settings": ["main", "swapped"], "k": 1, "k_limit": [0.1, 0.05], "rtol": BORDER_RTOL })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: self.name,
+            description: "Check 4: f1 < f_min < f_max < f2 (k = 1) on a (Ω, Λ) grid in both settings; the marginal borders tend to the spinodal ones as k → 0 (Richardson in k²)",
+            suites: self.suites,
+            family: Family::Hydro,
+            expected_seconds: 0.1 * self.grid.len() as f64,
+            seed: None,
+            parameters: serde_json::json!({ "grid_omega_lambda": self.grid, "settings": ["main", "swapped"], "k": 1, "k_limit": [0.1, 0.05], "rtol": BORDER_RTOL }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -186,23 +179,16 @@ struct Narrower;
 const NARROWER_GRID: &[(f64, f64)] = &[(1.5, 1e4), (3.0, 1e3), (3.0, 1e4)];
 
 impl Scene for Narrower {
-    fn name(&self) -> &'static str {
-        "hydro_swapped_narrower"
-    }
-    fn description(&self) -> &'static str {
-        "Check 5 (hydrostatics, Fig. 9): the swapped setting's k = 1 instability interval is narrower than the main setting's at the same (Ω, Λ)"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick, Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        0.2
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "grid_omega_lambda": NARROWER_GRID, "k": 1, "rtol": BORDER_RTOL })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "hydro_swapped_narrower",
+            description: "Check 5 (hydrostatics, Fig. 9): the swapped setting's k = 1 instability interval is narrower than the main setting's at the same (Ω, Λ)",
+            suites: &[Suite::Quick, Suite::Full],
+            family: Family::Hydro,
+            expected_seconds: 0.2,
+            seed: None,
+            parameters: serde_json::json!({ "grid_omega_lambda": NARROWER_GRID, "k": 1, "rtol": BORDER_RTOL }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -252,23 +238,16 @@ struct KmaxScaling;
 const KMAX_LAMBDAS: [f64; 4] = [1e4, 5e4, 1e5, 1e6];
 
 impl Scene for KmaxScaling {
-    fn name(&self) -> &'static str {
-        "hydro_kmax_scaling"
-    }
-    fn description(&self) -> &'static str {
-        "Paper Fig. 2 inset: k_max/√Λ tends to a constant at large Λ (Ω = 1.5, Λ = 1e4…1e6): the local log-log slope approaches ½ as the fitted intercept predicts"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick, Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        0.5
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "omega": 1.5, "lambda": KMAX_LAMBDAS, "setting": "main", "rtol": BORDER_RTOL })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "hydro_kmax_scaling",
+            description: "Paper Fig. 2 inset: k_max/√Λ tends to a constant at large Λ (Ω = 1.5, Λ = 1e4…1e6): the local log-log slope approaches ½ as the fitted intercept predicts",
+            suites: &[Suite::Quick, Suite::Full],
+            family: Family::Hydro,
+            expected_seconds: 0.5,
+            seed: None,
+            parameters: serde_json::json!({ "omega": 1.5, "lambda": KMAX_LAMBDAS, "setting": "main", "rtol": BORDER_RTOL }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -365,23 +344,16 @@ impl Scene for KmaxScaling {
 struct Critical;
 
 impl Scene for Critical {
-    fn name(&self) -> &'static str {
-        "hydro_critical_point"
-    }
-    fn description(&self) -> &'static str {
-        "Critical point (Λ_c, f_c, P_c) at Ω = 1.5 and 3, both settings: converged as rtol tightens; spinodal present just above Λ_c, absent just below; golden"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick, Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        0.3
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "omega": [1.5, 3.0], "settings": ["main", "swapped"], "rtol": [RTOL_LOOSE, RTOL] })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "hydro_critical_point",
+            description: "Critical point (Λ_c, f_c, P_c) at Ω = 1.5 and 3, both settings: converged as rtol tightens; spinodal present just above Λ_c, absent just below; golden",
+            suites: &[Suite::Quick, Suite::Full],
+            family: Family::Hydro,
+            expected_seconds: 0.3,
+            seed: None,
+            parameters: serde_json::json!({ "omega": [1.5, 3.0], "settings": ["main", "swapped"], "rtol": [RTOL_LOOSE, RTOL] }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

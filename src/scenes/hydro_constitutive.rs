@@ -1,7 +1,7 @@
 //! Scenes of the constitutive layer (`crate::hydro::constitutive`): closed
 //! forms, no solver.
 use crate::harness::{
-    Check, Column, Family, GoldenItem, GoldenRule, Reference, Rule, Scene, SceneContext,
+    Check, Column, Family, GoldenItem, GoldenRule, Reference, Rule, Scene, SceneContext, SceneMeta,
     SceneOutput, Source, Suite, Value,
 };
 use crate::hydro::constitutive as cst;
@@ -19,23 +19,16 @@ const Z_GRID: [f64; 8] = [0.95, 1.0, 1.1, 1.3, 1.6, 2.351, 5.0, 100.0];
 struct Constitutive;
 
 impl Scene for Constitutive {
-    fn name(&self) -> &'static str {
-        "hydro_constitutive"
-    }
-    fn description(&self) -> &'static str {
-        "Constitutive relations: 1 + 2G̃(ν) against Henderson's hard-disk EOS (reference module) to round-off; G(Z) = G̃(Z*/Z); golden table of G, F1, F2, F, Q, dQ/dZ"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick, Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        0.01
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "z": Z_GRID, "nu": super::ref_eos::NU_GRID })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "hydro_constitutive",
+            description: "Constitutive relations: 1 + 2G̃(ν) against Henderson's hard-disk EOS (reference module) to round-off; G(Z) = G̃(Z*/Z); golden table of G, F1, F2, F, Q, dQ/dZ",
+            suites: &[Suite::Quick, Suite::Full],
+            family: Family::Hydro,
+            expected_seconds: 0.01,
+            seed: None,
+            parameters: serde_json::json!({ "z": Z_GRID, "nu": super::ref_eos::NU_GRID }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -3,7 +3,7 @@
 //! tight reference at 1e-13 and, where one exists, an analytic small-Λ
 //! limit). Pinned by `golden/hydro_work_precision.csv`.
 use crate::harness::{
-    Check, Column, Family, GoldenItem, GoldenRule, Reference, Rule, Scene, SceneContext,
+    Check, Column, Family, GoldenItem, GoldenRule, Reference, Rule, Scene, SceneContext, SceneMeta,
     SceneOutput, Source, Suite, Value, WorkPoint,
 };
 use crate::hydro::workprecision::{WorkPrecisionOptions, table};
@@ -15,25 +15,20 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 struct WorkPrecision;
 
 impl Scene for WorkPrecision {
-    fn name(&self) -> &'static str {
-        "hydro_work_precision"
-    }
-    fn description(&self) -> &'static str {
-        "Work-precision study of the hydrostatic solvers (f(z_Ω), z_Ω(f), P, spinodal and marginal borders, k_max, critical point): error against a tight reference and an analytic limit for rtol 1e-3…1e-12, beside the run time"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick, Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        5.0
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        let o = WorkPrecisionOptions::default();
-        serde_json::json!({ "rtols": o.rtols, "reference_rtol": o.reference_rtol, "stability": o.stability, "critical": o.critical,
-            "cases": "hydro::workprecision: Ω = 1.5, Λ = 1e4, main, z_Ω = 2; critical at Ω = 1.5; analytic at Ω = 2, Λ = 1e-6" })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "hydro_work_precision",
+            description: "Work-precision study of the hydrostatic solvers (f(z_Ω), z_Ω(f), P, spinodal and marginal borders, k_max, critical point): error against a tight reference and an analytic limit for rtol 1e-3…1e-12, beside the run time",
+            suites: &[Suite::Quick, Suite::Full],
+            family: Family::Hydro,
+            expected_seconds: 5.0,
+            seed: None,
+            parameters: {
+                let o = WorkPrecisionOptions::default();
+                serde_json::json!({ "rtols": o.rtols, "reference_rtol": o.reference_rtol, "stability": o.stability, "critical": o.critical,
+                    "cases": "hydro::workprecision: Ω = 1.5, Λ = 1e4, main, z_Ω = 2; critical at Ω = 1.5; analytic at Ω = 2, Λ = 1e-6" })
+            },
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -6,7 +6,7 @@
 use super::md_common::{self, p_check};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
-    SceneOutput, Series, Source, Suite, Value,
+    SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
 use crate::md::observables::{ObservableKind, RunPlan};
 use crate::md::{Domain, MdConfig};
@@ -110,37 +110,31 @@ impl Equilibrium {
 }
 
 impl Scene for Equilibrium {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-    fn description(&self) -> &'static str {
-        match self.setting {
-            Setting::Main => {
-                "Elastic limit (μ = 1), thermal inner wall T_0 = 1, elastic outer: T(r) = 1, uniform bulk density, Maxwellian velocities (χ²), equipartition, bulk pressure vs hard-disk EOS, equilibration time"
-            }
-            Setting::Swapped => {
-                "Elastic limit (μ = 1), elastic inner wall, thermal outer wall T_0 = 1: T(r) = 1, uniform bulk density, Maxwellian velocities (χ²), equipartition, bulk pressure vs hard-disk EOS, equilibration time"
-            }
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: self.name,
+            description: {
+                match self.setting {
+                    Setting::Main => {
+                        "Elastic limit (μ = 1), thermal inner wall T_0 = 1, elastic outer: T(r) = 1, uniform bulk density, Maxwellian velocities (χ²), equipartition, bulk pressure vs hard-disk EOS, equilibration time"
+                    }
+                    Setting::Swapped => {
+                        "Elastic limit (μ = 1), elastic inner wall, thermal outer wall T_0 = 1: T(r) = 1, uniform bulk density, Maxwellian velocities (χ²), equipartition, bulk pressure vs hard-disk EOS, equilibration time"
+                    }
+                }
+            },
+            suites: self.suites,
+            family: Family::Md,
+            expected_seconds: self.expected,
+            seed: Some(self.seed),
+            parameters: {
+                serde_json::json!({
+                    "setting": self.setting, "r_int": self.r_int, "omega": self.omega, "nu": self.nu, "n": self.n(),
+                    "mu": 1.0, "t_wall": 1.0, "warmup_cpp": self.warmup_cpp, "cpp": self.cpp, "sample_every_cpp": 10.0,
+                    "bins": self.bins(), "contact_bins_excluded": CONTACT_BINS, "cold_start_t0": 0.1
+                })
+            },
         }
-    }
-    fn suites(&self) -> &'static [Suite] {
-        self.suites
-    }
-    fn expected_seconds(&self) -> f64 {
-        self.expected
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(self.seed)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({
-            "setting": self.setting, "r_int": self.r_int, "omega": self.omega, "nu": self.nu, "n": self.n(),
-            "mu": 1.0, "t_wall": 1.0, "warmup_cpp": self.warmup_cpp, "cpp": self.cpp, "sample_every_cpp": 10.0,
-            "bins": self.bins(), "contact_bins_excluded": CONTACT_BINS, "cold_start_t0": 0.1
-        })
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

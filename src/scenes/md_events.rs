@@ -12,7 +12,7 @@
 //! is compared exactly only on the same platform; elsewhere the check is
 //! replaced by a note and the statistical golden checks still apply.
 use crate::harness::{
-    Check, Family, GoldenItem, Rule, Scene, SceneContext, SceneOutput, Source, Suite,
+    Check, Family, GoldenItem, Rule, Scene, SceneContext, SceneMeta, SceneOutput, Source, Suite,
 };
 use crate::md::{Domain, MdConfig};
 
@@ -84,30 +84,22 @@ pub fn tiny_run(
 struct Hashes;
 
 impl Scene for Hashes {
-    fn name(&self) -> &'static str {
-        "md_event_hashes"
-    }
-    fn description(&self) -> &'static str {
-        "Seeded short MD trajectories (20 000 physical events; closed elastic annulus, box, main and swapped settings) pinned exactly by their event hash (same platform) and their event counts"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick, Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        0.2
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(401)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        let c: Vec<_> = cases()
-            .into_iter()
-            .map(|(l, d, n, mu)| serde_json::json!({"case": l, "domain": d, "n": n, "mu": mu}))
-            .collect();
-        serde_json::json!({ "cases": c, "physical_events": EVENTS, "platform": platform() })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "md_event_hashes",
+            description: "Seeded short MD trajectories (20 000 physical events; closed elastic annulus, box, main and swapped settings) pinned exactly by their event hash (same platform) and their event counts",
+            suites: &[Suite::Quick, Suite::Full],
+            family: Family::Md,
+            expected_seconds: 0.2,
+            seed: Some(401),
+            parameters: {
+                let c: Vec<_> = cases()
+                    .into_iter()
+                    .map(|(l, d, n, mu)| serde_json::json!({"case": l, "domain": d, "n": n, "mu": mu}))
+                    .collect();
+                serde_json::json!({ "cases": c, "physical_events": EVENTS, "platform": platform() })
+            },
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

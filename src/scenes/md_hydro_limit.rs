@@ -33,7 +33,7 @@
 use crate::cli::compare_hydro::{self, Comparison, Extrapolation};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
-    SceneOutput, Series, Source, Suite, Value,
+    SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::WallSetting;
 use crate::hydro::annular::HydroParams;
@@ -323,38 +323,30 @@ pub fn elastic_limit_jumps() -> Result<(f64, f64, f64), crate::hydro::HydroError
 }
 
 impl Scene for HydroLimit {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-    fn description(&self) -> &'static str {
-        self.desc
-    }
-    fn suites(&self) -> &'static [Suite] {
-        self.suites
-    }
-    fn expected_seconds(&self) -> f64 {
-        self.expected
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(self.seed)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        let fams: Vec<serde_json::Value> = self
-            .families
-            .iter()
-            .map(|f| {
-                serde_json::json!({"setting": f.setting.name(), "omega": f.omega, "f": f.f, "lambda": LAMBDA,
-                "cases": f.cases.iter().map(|c| serde_json::json!({"r_int": c.r_int, "n": n_of(f.f, c.r_int, f.omega),
-                    "mu": mu_of(c.r_int), "warmup_cpp": c.warmup_cpp, "cpp": c.cpp})).collect::<Vec<_>>()})
-            })
-            .collect();
-        serde_json::json!({"families": fams, "sample_every_cpp": compare_hydro::DEFAULT_SAMPLE_EVERY_CPP,
-            "models": models().iter().map(|m| m.name()).collect::<Vec<_>>(),
-            "mapping": "centre-accessible annulus", "contact_bins_excluded": 1, "rtol": compare_hydro::RTOL,
-            "rule": "R_int -> inf extrapolation of each deviation (weighted LSQ in 1/R_int) consistent with 0 within 3 sigma"})
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: self.name,
+            description: self.desc,
+            suites: self.suites,
+            family: Family::Md,
+            expected_seconds: self.expected,
+            seed: Some(self.seed),
+            parameters: {
+                let fams: Vec<serde_json::Value> = self
+                    .families
+                    .iter()
+                    .map(|f| {
+                        serde_json::json!({"setting": f.setting.name(), "omega": f.omega, "f": f.f, "lambda": LAMBDA,
+                        "cases": f.cases.iter().map(|c| serde_json::json!({"r_int": c.r_int, "n": n_of(f.f, c.r_int, f.omega),
+                            "mu": mu_of(c.r_int), "warmup_cpp": c.warmup_cpp, "cpp": c.cpp})).collect::<Vec<_>>()})
+                    })
+                    .collect();
+                serde_json::json!({"families": fams, "sample_every_cpp": compare_hydro::DEFAULT_SAMPLE_EVERY_CPP,
+                    "models": models().iter().map(|m| m.name()).collect::<Vec<_>>(),
+                    "mapping": "centre-accessible annulus", "contact_bins_excluded": 1, "rtol": compare_hydro::RTOL,
+                    "rule": "R_int -> inf extrapolation of each deviation (weighted LSQ in 1/R_int) consistent with 0 within 3 sigma"})
+            },
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -9,8 +9,8 @@
 //! Each case first confirms from hydrostatics that it lies where claimed.
 use super::md_common;
 use crate::harness::{
-    Check, Column, Family, GoldenItem, GoldenRule, Plot, Rule, Scene, SceneContext, SceneOutput,
-    Series, Source, Suite, Value,
+    Check, Column, Family, GoldenItem, GoldenRule, Plot, Rule, Scene, SceneContext, SceneMeta,
+    SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::md::observables::{ObservableKind, RunPlan};
@@ -81,28 +81,20 @@ impl P1Case {
 }
 
 impl Scene for P1Case {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-    fn description(&self) -> &'static str {
-        self.desc
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        self.n as f64 * (WARMUP_CPP + CPP) / 3e5
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(self.seed)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "setting": self.setting.name(), "mu": self.mu, "mu_wall": self.mu_wall, "r_int": self.r_int, "omega": self.omega,
-            "n": self.n, "lambda": self.lambda(), "warmup_cpp": WARMUP_CPP, "cpp": CPP, "sample_every_cpp": SAMPLE_EVERY_CPP,
-            "expect_phase_separated": self.separated })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: self.name,
+            description: self.desc,
+            suites: &[Suite::Full],
+            family: Family::Md,
+            expected_seconds: self.n as f64 * (WARMUP_CPP + CPP) / 3e5,
+            seed: Some(self.seed),
+            parameters: {
+                serde_json::json!({ "setting": self.setting.name(), "mu": self.mu, "mu_wall": self.mu_wall, "r_int": self.r_int, "omega": self.omega,
+                    "n": self.n, "lambda": self.lambda(), "warmup_cpp": WARMUP_CPP, "cpp": CPP, "sample_every_cpp": SAMPLE_EVERY_CPP,
+                    "expect_phase_separated": self.separated })
+            },
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

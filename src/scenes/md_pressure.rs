@@ -5,7 +5,7 @@
 use super::md_common;
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
-    SceneOutput, Series, Source, Suite, Value, WorkPoint,
+    SceneMeta, SceneOutput, Series, Source, Suite, Value, WorkPoint,
 };
 use crate::md::observables::{ObservableKind, RunPlan};
 use crate::md::{Domain, MdConfig};
@@ -80,27 +80,19 @@ impl BoxPressure {
 }
 
 impl Scene for BoxPressure {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-    fn description(&self) -> &'static str {
-        "Periodic box, elastic hard disks: MD virial Z = βP/n (full suite: extrapolated to N → ∞ from two sizes) against the Padé-resummed virial series (Clisby & McCoy) within 3σ; Henderson's deviation reported"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        self.suites
-    }
-    fn expected_seconds(&self) -> f64 {
-        self.expected
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(self.seed)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "n": self.n, "nu": self.nus, "mu": 1.0, "warmup_cpp": self.warmup_cpp, "cpp": self.cpp,
-            "sample_every_cpp": 5.0, "replica_seeds": "rng::replica_seed(seed, index of ν; + 1000 for the small system)", "small_n": self.small_n })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: self.name,
+            description: "Periodic box, elastic hard disks: MD virial Z = βP/n (full suite: extrapolated to N → ∞ from two sizes) against the Padé-resummed virial series (Clisby & McCoy) within 3σ; Henderson's deviation reported",
+            suites: self.suites,
+            family: Family::Md,
+            expected_seconds: self.expected,
+            seed: Some(self.seed),
+            parameters: {
+                serde_json::json!({ "n": self.n, "nu": self.nus, "mu": 1.0, "warmup_cpp": self.warmup_cpp, "cpp": self.cpp,
+                    "sample_every_cpp": 5.0, "replica_seeds": "rng::replica_seed(seed, index of ν; + 1000 for the small system)", "small_n": self.small_n })
+            },
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         use rayon::prelude::*;

@@ -26,7 +26,7 @@ use super::md_common;
 use crate::harness::disk_picture::{ThermalWall, snapshot_artifacts};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
-    SceneOutput, Series, Source, Suite, Value,
+    SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::annular::{self, HydroParams, WallSetting};
 use crate::md::observables::{ObservableKind, RunPlan};
@@ -127,28 +127,20 @@ impl Profile {
 }
 
 impl Scene for Profile {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-    fn description(&self) -> &'static str {
-        self.desc
-    }
-    fn suites(&self) -> &'static [Suite] {
-        self.suites
-    }
-    fn expected_seconds(&self) -> f64 {
-        self.expected
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(self.seed)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "setting": self.setting.name(), "omega": self.omega, "n": self.n, "mu": MU, "r_int": R_INT,
-            "warmup_cpp": self.warmup_cpp, "cpp": self.cpp, "sample_every_cpp": 10.0, "bins": self.bins(),
-            "mapping": "centre-accessible annulus R' = R_int + 1/2, Omega' = (R_ext - 1/2)/R'", "contact_bins_excluded": 1, "rtol": RTOL })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: self.name,
+            description: self.desc,
+            suites: self.suites,
+            family: Family::Md,
+            expected_seconds: self.expected,
+            seed: Some(self.seed),
+            parameters: {
+                serde_json::json!({ "setting": self.setting.name(), "omega": self.omega, "n": self.n, "mu": MU, "r_int": R_INT,
+                    "warmup_cpp": self.warmup_cpp, "cpp": self.cpp, "sample_every_cpp": 10.0, "bins": self.bins(),
+                    "mapping": "centre-accessible annulus R' = R_int + 1/2, Omega' = (R_ext - 1/2)/R'", "contact_bins_excluded": 1, "rtol": RTOL })
+            },
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -31,7 +31,7 @@
 //! criterion, Fig. 8); issue 6 (hydrostatic binodal).
 use crate::harness::{
     Artifact, ArtifactKind, Check, Family, GoldenItem, GoldenRule, Rule, Scene, SceneContext,
-    SceneOutput, Source, Suite, Value, WorkPoint,
+    SceneMeta, SceneOutput, Source, Suite, Value, WorkPoint,
 };
 use crate::hydro::HydroError;
 use crate::hydro::annular::{HydroParams, WallSetting};
@@ -321,37 +321,29 @@ fn u64_of(r: &PointRecord, key: &str) -> u64 {
 }
 
 impl Scene for Fig8 {
-    fn name(&self) -> &'static str {
-        self.0.name
-    }
-    fn description(&self) -> &'static str {
-        self.0.description
-    }
-    fn suites(&self) -> &'static [Suite] {
-        self.0.suites
-    }
-    fn expected_seconds(&self) -> f64 {
-        self.0.expected_seconds
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(SEEDS[0])
-    }
-    fn parameters(&self) -> serde_json::Value {
-        let d = &self.0;
-        let grid: Vec<serde_json::Value> = d
-            .grid
-            .iter()
-            .map(|(o, _, ns)| serde_json::json!({ "omega": o, "n": ns }))
-            .collect();
-        serde_json::json!({ "mu": MU, "r_int": R_INT, "lambda": LAMBDA, "setting": "main",
-            "warmup_cpp": d.warmup_cpp, "cpp": d.cpp, "sample_every_cpp": SAMPLE_EVERY_CPP,
-            "p1_bin_width": P1_BIN_WIDTH, "seeds": SEEDS, "grid": grid,
-            "hydro_omegas": d.hydro_omegas, "hydro_rtol": HYDRO_RTOL,
-            "binodal_grid": [BranchOptions::default().nr, BranchOptions::default().nt],
-            "study": d.study, "study_fractions": STUDY_FRACTIONS })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: self.0.name,
+            description: self.0.description,
+            suites: self.0.suites,
+            family: Family::Md,
+            expected_seconds: self.0.expected_seconds,
+            seed: Some(SEEDS[0]),
+            parameters: {
+                let d = &self.0;
+                let grid: Vec<serde_json::Value> = d
+                    .grid
+                    .iter()
+                    .map(|(o, _, ns)| serde_json::json!({ "omega": o, "n": ns }))
+                    .collect();
+                serde_json::json!({ "mu": MU, "r_int": R_INT, "lambda": LAMBDA, "setting": "main",
+                    "warmup_cpp": d.warmup_cpp, "cpp": d.cpp, "sample_every_cpp": SAMPLE_EVERY_CPP,
+                    "p1_bin_width": P1_BIN_WIDTH, "seeds": SEEDS, "grid": grid,
+                    "hydro_omegas": d.hydro_omegas, "hydro_rtol": HYDRO_RTOL,
+                    "binodal_grid": [BranchOptions::default().nr, BranchOptions::default().nt],
+                    "study": d.study, "study_fractions": STUDY_FRACTIONS })
+            },
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

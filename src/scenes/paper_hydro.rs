@@ -1,7 +1,9 @@
 //! Scenes of the paper's hydrostatic figures (2, 3, 4, 9), drawn by
 //! [`crate::sweep::figures`]: the plots go into the report, the numbers
 //! into its notes, and each figure's qualitative claim is a check.
-use crate::harness::{Check, Family, Rule, Scene, SceneContext, SceneOutput, Source, Suite};
+use crate::harness::{
+    Check, Family, Rule, Scene, SceneContext, SceneMeta, SceneOutput, Source, Suite,
+};
 use crate::sweep::figures;
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
@@ -13,23 +15,16 @@ struct Figures;
 type FigureFn = fn(&mut Vec<String>) -> Result<Vec<crate::harness::Plot>, crate::sweep::SweepError>;
 
 impl Scene for Figures {
-    fn name(&self) -> &'static str {
-        "paper_hydro_figures"
-    }
-    fn description(&self) -> &'static str {
-        "Paper Figs. 2, 3, 4, 9 from the hydrostatic solvers (k(f), k_max vs Λ^½, marginal curves on [Λ, f(Ω²−1)/2], P(f) with the spinodal balloon and critical point, main vs swapped)"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        60.0
-    }
-    fn family(&self) -> Family {
-        Family::Hydro
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "rtol": figures::FIGURE_RTOL, "figures": [2, 3, 4, 9] })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "paper_hydro_figures",
+            description: "Paper Figs. 2, 3, 4, 9 from the hydrostatic solvers (k(f), k_max vs Λ^½, marginal curves on [Λ, f(Ω²−1)/2], P(f) with the spinodal balloon and critical point, main vs swapped)",
+            suites: &[Suite::Full],
+            family: Family::Hydro,
+            expected_seconds: 60.0,
+            seed: None,
+            parameters: serde_json::json!({ "rtol": figures::FIGURE_RTOL, "figures": [2, 3, 4, 9] }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -3,7 +3,7 @@
 //! closed forms. No engine runs.
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
-    SceneOutput, Series, Source, Suite, Value,
+    SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
 use crate::reference::eos;
 
@@ -24,23 +24,16 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 struct EosReferences;
 
 impl Scene for EosReferences {
-    fn name(&self) -> &'static str {
-        "ref_eos_hard_disks"
-    }
-    fn description(&self) -> &'static str {
-        "Hard-disk EOS references: exact b3, b4 against Clisby & McCoy's digits; Padé [4/5] against the virial series at low ν; Henderson's deviation from the resummed series on ν = 0.05…0.65"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick, Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        0.01
-    }
-    fn family(&self) -> Family {
-        Family::Reference
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "nu": NU_GRID, "pade": "[4/5], spread vs [5/4], [4/4]" })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "ref_eos_hard_disks",
+            description: "Hard-disk EOS references: exact b3, b4 against Clisby & McCoy's digits; Padé [4/5] against the virial series at low ν; Henderson's deviation from the resummed series on ν = 0.05…0.65",
+            suites: &[Suite::Quick, Suite::Full],
+            family: Family::Reference,
+            expected_seconds: 0.01,
+            seed: None,
+            parameters: serde_json::json!({ "nu": NU_GRID, "pade": "[4/5], spread vs [5/4], [4/4]" }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

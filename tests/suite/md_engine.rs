@@ -6,7 +6,7 @@
 //! engine itself.
 use granular_annulus::md::collide;
 use granular_annulus::md::config::{self, Domain, MdConfig, WallKind};
-use granular_annulus::md::reference::Reference;
+use granular_annulus::md::oracle::Oracle;
 use granular_annulus::md::sample::{Observer, SampleView};
 use granular_annulus::md::{Checkpoint, Engine, MdError, SampleSchedule, Stop};
 use granular_annulus::rng::{self, Purpose};
@@ -65,7 +65,7 @@ fn engine_matches_all_pairs_oracle() {
 /// trajectories agree up to round-off, which the chaotic dynamics
 /// amplifies (×e in ≈ 50 events in the dilute gas). So the oracle shadows
 /// the engine: every 100 physical events it takes over the engine's state
-/// ([`Reference::resync`]), then both must give the same next 100 events,
+/// ([`Oracle::resync`]), then both must give the same next 100 events,
 /// kinds and ids exactly and times to 1e-9 relative. Over 20 collisions
 /// per disk, for a dilute box (cells several diameters wide, chosen by the
 /// cost model), a moderate and a dense one. A missed, invented or
@@ -80,7 +80,7 @@ fn box_engine_matches_all_pairs_oracle_event_by_event() {
         let mut c = cfg(Domain::PeriodicBox { side }, n, 0.95, 70 + k as u64);
         c.tc = 0.0;
         let mut e = Engine::new(&c).unwrap();
-        let mut r = Reference::new(&c).unwrap();
+        let mut r = Oracle::new(&c).unwrap();
         let mut compared = 0;
         while e.collisions() < 20 * n as u64 {
             let v = e.view();
@@ -114,7 +114,7 @@ fn check_oracle(k: usize, c: &MdConfig) {
     let n = c.n;
     {
         let mut e = Engine::new(c).unwrap();
-        let mut r = Reference::new(c).unwrap();
+        let mut r = Oracle::new(c).unwrap();
         let events = 100_000;
         e.run_physical_events(events);
         r.run_physical_events(events);

@@ -20,8 +20,8 @@
 use super::cases::{Case, CaseRun, Lengths, PAPER_R_INT, Wants, run_cases};
 use super::figures::{self, State};
 use crate::harness::{
-    Artifact, ArtifactKind, Check, Family, GoldenItem, Rule, Scene, SceneContext, SceneOutput,
-    Source, Suite,
+    Artifact, ArtifactKind, Check, Family, GoldenItem, Rule, Scene, SceneContext, SceneMeta,
+    SceneOutput, Source, Suite,
 };
 use rayon::prelude::*;
 
@@ -103,29 +103,21 @@ pub struct DenseBorder {
 }
 
 impl Scene for DenseBorder {
-    fn name(&self) -> &'static str {
-        "paper_md_dense_border_full"
-    }
-    fn description(&self) -> &'static str {
-        "Fig. 7(h) and the dense MD border at Λ = 81.09: Ω = 5 (N = 9500, 11 500, 13 500) and Ω = 6 (N = 9000, 12 000, 15 000), 2000 + 6000 cpp; P_1 maximum and ⟨A_1²/a_0²⟩ against 4/N"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        DENSE
-            .iter()
-            .map(|(c, _)| c.expected_seconds(DENSE_LEN.warmup_cpp + DENSE_LEN.cpp))
-            .sum()
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(self.seed)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "lengths": DENSE_LEN.json(), "cases": DENSE.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "paper_md_dense_border_full",
+            description: "Fig. 7(h) and the dense MD border at Λ = 81.09: Ω = 5 (N = 9500, 11 500, 13 500) and Ω = 6 (N = 9000, 12 000, 15 000), 2000 + 6000 cpp; P_1 maximum and ⟨A_1²/a_0²⟩ against 4/N",
+            suites: &[Suite::Full],
+            family: Family::Md,
+            expected_seconds: {
+                DENSE
+                    .iter()
+                    .map(|(c, _)| c.expected_seconds(DENSE_LEN.warmup_cpp + DENSE_LEN.cpp))
+                    .sum()
+            },
+            seed: Some(self.seed),
+            parameters: serde_json::json!({ "lengths": DENSE_LEN.json(), "cases": DENSE.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -144,29 +136,21 @@ pub struct TableLong {
 }
 
 impl Scene for TableLong {
-    fn name(&self) -> &'static str {
-        "paper_md_table_i_long_full"
-    }
-    fn description(&self) -> &'static str {
-        "Table I (a) Ω = 3, N = 2634 and (b) Ω = 4, N = 5267 at Λ = 81.09, 2000 + 72 000 cpp (4× the main scene): ⟨A_k²⟩/a_0² against the paper, and whether the ¼, ½ and full error estimates agree (1/√t)"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        TABLE_AB
-            .iter()
-            .map(|(_, c, _)| c.expected_seconds(TABLE_LEN.warmup_cpp + TABLE_LEN.cpp))
-            .sum()
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(self.seed)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "lengths": TABLE_LEN.json(), "cases": TABLE_AB.iter().map(|(_, c, _)| c.json()).collect::<Vec<_>>() })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "paper_md_table_i_long_full",
+            description: "Table I (a) Ω = 3, N = 2634 and (b) Ω = 4, N = 5267 at Λ = 81.09, 2000 + 72 000 cpp (4× the main scene): ⟨A_k²⟩/a_0² against the paper, and whether the ¼, ½ and full error estimates agree (1/√t)",
+            suites: &[Suite::Full],
+            family: Family::Md,
+            expected_seconds: {
+                TABLE_AB
+                    .iter()
+                    .map(|(_, c, _)| c.expected_seconds(TABLE_LEN.warmup_cpp + TABLE_LEN.cpp))
+                    .sum()
+            },
+            seed: Some(self.seed),
+            parameters: serde_json::json!({ "lengths": TABLE_LEN.json(), "cases": TABLE_AB.iter().map(|(_, c, _)| c.json()).collect::<Vec<_>>() }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -189,36 +173,28 @@ pub struct DiluteBorder {
 }
 
 impl Scene for DiluteBorder {
-    fn name(&self) -> &'static str {
-        "paper_md_dilute_border_full"
-    }
-    fn description(&self) -> &'static str {
-        "Fig. 8's dilute MD border at Λ = 81.09, bisected in f at Ω = 3, 4, 5, 6 from the brackets of paper_fig8_phase_diagram (both ends re-run) to Δf ≤ 0.005; 1000 + 4000 cpp, two seeds per point (four where they disagree)"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        // ≈ 5 points per Ω, ≈ 2.5 seeds each, N ≈ 700–1800 (f ≈ 0.02–0.08)
-        DILUTE_START
-            .iter()
-            .map(|&(omega, lo, hi)| {
-                let n =
-                    crate::md::config::n_from_f(0.5 * (lo + hi), PAPER_R_INT, omega).unwrap_or(0);
-                5.0 * 2.5
-                    * Case::paper("border", omega, n)
-                        .expected_seconds(BORDER_LEN.warmup_cpp + BORDER_LEN.cpp)
-            })
-            .sum()
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(self.seed)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "lengths": BORDER_LEN.json(), "start": DILUTE_START, "seeds": BORDER_SEEDS, "bracket": DILUTE_BRACKET })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "paper_md_dilute_border_full",
+            description: "Fig. 8's dilute MD border at Λ = 81.09, bisected in f at Ω = 3, 4, 5, 6 from the brackets of paper_fig8_phase_diagram (both ends re-run) to Δf ≤ 0.005; 1000 + 4000 cpp, two seeds per point (four where they disagree)",
+            suites: &[Suite::Full],
+            family: Family::Md,
+            expected_seconds: {
+                // ≈ 5 points per Ω, ≈ 2.5 seeds each, N ≈ 700–1800 (f ≈ 0.02–0.08)
+                DILUTE_START
+                    .iter()
+                    .map(|&(omega, lo, hi)| {
+                        let n = crate::md::config::n_from_f(0.5 * (lo + hi), PAPER_R_INT, omega)
+                            .unwrap_or(0);
+                        5.0 * 2.5
+                            * Case::paper("border", omega, n)
+                                .expected_seconds(BORDER_LEN.warmup_cpp + BORDER_LEN.cpp)
+                    })
+                    .sum()
+            },
+            seed: Some(self.seed),
+            parameters: serde_json::json!({ "lengths": BORDER_LEN.json(), "start": DILUTE_START, "seeds": BORDER_SEEDS, "bracket": DILUTE_BRACKET }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

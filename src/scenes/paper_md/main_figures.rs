@@ -29,7 +29,7 @@ use super::cases::{Case, CaseRun, Lengths, Wants, run_cases};
 use super::figures::{self, State};
 use crate::harness::{
     Artifact, ArtifactKind, Check, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene,
-    SceneContext, SceneOutput, Series, Source, Suite, Value,
+    SceneContext, SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
 
 const SNAP: Wants = Wants {
@@ -125,28 +125,20 @@ impl MainFigures {
 }
 
 impl Scene for MainFigures {
-    fn name(&self) -> &'static str {
-        "paper_md_main_full"
-    }
-    fn description(&self) -> &'static str {
-        "Paper Figs. 5, 6, 7 and Table I (MD, Λ = 81.09: μ = 0.92, R_int = 22, main setting): twelve runs; snapshots to scale + XYZ, COM and A_1²/a_0² series, P_1 classification and widths at Ω = 3 and 5, ⟨A_k²⟩/a_0² against the paper's table in σ"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        self.expected()
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(self.seed)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "lengths": self.len.json(),
-            "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>(),
-            "rule_table_i": "|ours − paper| ≤ 3σ combined (tol::SIGMA_PASS)" })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "paper_md_main_full",
+            description: "Paper Figs. 5, 6, 7 and Table I (MD, Λ = 81.09: μ = 0.92, R_int = 22, main setting): twelve runs; snapshots to scale + XYZ, COM and A_1²/a_0² series, P_1 classification and widths at Ω = 3 and 5, ⟨A_k²⟩/a_0² against the paper's table in σ",
+            suites: &[Suite::Full],
+            family: Family::Md,
+            expected_seconds: self.expected(),
+            seed: Some(self.seed),
+            parameters: {
+                serde_json::json!({ "lengths": self.len.json(),
+                    "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>(),
+                    "rule_table_i": "|ours − paper| ≤ 3σ combined (tol::SIGMA_PASS)" })
+            },
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

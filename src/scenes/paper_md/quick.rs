@@ -6,7 +6,8 @@
 use super::cases::{Case, CaseRun, Lengths, Wants, run_cases};
 use super::figures::{self, State};
 use crate::harness::{
-    Check, Family, Plot, Reference, Rule, Scene, SceneContext, SceneOutput, Source, Suite, Value,
+    Check, Family, Plot, Reference, Rule, Scene, SceneContext, SceneMeta, SceneOutput, Source,
+    Suite, Value,
 };
 
 const WANTS: Wants = Wants {
@@ -31,29 +32,21 @@ const LEN: Lengths = Lengths {
 pub struct Quick;
 
 impl Scene for Quick {
-    fn name(&self) -> &'static str {
-        "paper_md_quick"
-    }
-    fn description(&self) -> &'static str {
-        "Paper MD figure pipeline, cheap: Ω = 5, N = 527 (annular) and N = 3000 (phase separated) at Λ = 81.09, 1000 cpp: P_1 maximum classification, snapshot picture + XYZ, COM and A_1²/a_0² series"
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Quick]
-    }
-    fn expected_seconds(&self) -> f64 {
-        CASES
-            .iter()
-            .map(|(c, _)| c.expected_seconds(LEN.warmup_cpp + LEN.cpp))
-            .sum()
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(5300)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "lengths": LEN.json(), "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() })
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: "paper_md_quick",
+            description: "Paper MD figure pipeline, cheap: Ω = 5, N = 527 (annular) and N = 3000 (phase separated) at Λ = 81.09, 1000 cpp: P_1 maximum classification, snapshot picture + XYZ, COM and A_1²/a_0² series",
+            suites: &[Suite::Quick],
+            family: Family::Md,
+            expected_seconds: {
+                CASES
+                    .iter()
+                    .map(|(c, _)| c.expected_seconds(LEN.warmup_cpp + LEN.cpp))
+                    .sum()
+            },
+            seed: Some(5300),
+            parameters: serde_json::json!({ "lengths": LEN.json(), "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() }),
+        }
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

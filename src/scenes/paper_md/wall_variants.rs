@@ -18,7 +18,8 @@
 use super::cases::{Case, CaseRun, Lengths, Wants, run_cases};
 use super::figures::{self, State};
 use crate::harness::{
-    Check, Family, Reference, Rule, Scene, SceneContext, SceneOutput, Source, Suite, Value,
+    Check, Family, Reference, Rule, Scene, SceneContext, SceneMeta, SceneOutput, Source, Suite,
+    Value,
 };
 use crate::hydro::annular::WallSetting;
 
@@ -79,41 +80,39 @@ impl WallVariant {
 }
 
 impl Scene for WallVariant {
-    fn name(&self) -> &'static str {
-        match self.variant {
-            Variant::InelasticWall => "paper_md_fig10_full",
-            Variant::Swapped => "paper_md_swapped_full",
+    fn meta(&self) -> SceneMeta {
+        SceneMeta {
+            name: {
+                match self.variant {
+                    Variant::InelasticWall => "paper_md_fig10_full",
+                    Variant::Swapped => "paper_md_swapped_full",
+                }
+            },
+            description: {
+                match self.variant {
+                    Variant::InelasticWall => {
+                        "Paper Fig. 10 (MD): inelastic exterior wall μ_w = 0.99, Ω = 5, N = 527 and 3000 at Λ = 81.09: snapshots to scale + XYZ and P_1; phase separation persists inside the instability"
+                    }
+                    Variant::Swapped => {
+                        "Paper Sec. IV (MD): swapped setting (thermal exterior, elastic interior wall), μ = 0.8, R_int = 30, Ω = 3, N = 1254 inside the swapped k = 1 instability: snapshot, P_1, cluster at the interior wall"
+                    }
+                }
+            },
+            suites: &[Suite::Full],
+            family: Family::Md,
+            expected_seconds: {
+                let cpp = self.len.warmup_cpp + self.len.cpp;
+                self.cases()
+                    .iter()
+                    .map(|(c, _, _)| c.expected_seconds(cpp))
+                    .sum()
+            },
+            seed: Some(self.seed),
+            parameters: {
+                serde_json::json!({ "lengths": self.len.json(),
+                    "cases": self.cases().iter().map(|(c, _, _)| c.json()).collect::<Vec<_>>() })
+            },
         }
-    }
-    fn description(&self) -> &'static str {
-        match self.variant {
-            Variant::InelasticWall => {
-                "Paper Fig. 10 (MD): inelastic exterior wall μ_w = 0.99, Ω = 5, N = 527 and 3000 at Λ = 81.09: snapshots to scale + XYZ and P_1; phase separation persists inside the instability"
-            }
-            Variant::Swapped => {
-                "Paper Sec. IV (MD): swapped setting (thermal exterior, elastic interior wall), μ = 0.8, R_int = 30, Ω = 3, N = 1254 inside the swapped k = 1 instability: snapshot, P_1, cluster at the interior wall"
-            }
-        }
-    }
-    fn suites(&self) -> &'static [Suite] {
-        &[Suite::Full]
-    }
-    fn expected_seconds(&self) -> f64 {
-        let cpp = self.len.warmup_cpp + self.len.cpp;
-        self.cases()
-            .iter()
-            .map(|(c, _, _)| c.expected_seconds(cpp))
-            .sum()
-    }
-    fn family(&self) -> Family {
-        Family::Md
-    }
-    fn seed(&self) -> Option<u64> {
-        Some(self.seed)
-    }
-    fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "lengths": self.len.json(),
-            "cases": self.cases().iter().map(|(c, _, _)| c.json()).collect::<Vec<_>>() })
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -3,7 +3,7 @@
 //! The oracle for the fast engine. It shares the particle state and the
 //! collision execution with the engine (the private `md::state`), so for the
 //! same seed both must produce the same physical event sequence (the same
-//! [`Reference::event_hash`] as [`crate::md::Engine::event_hash`]) if and
+//! [`Oracle::event_hash`] as [`crate::md::Engine::event_hash`]) if and
 //! only if the engine's cell list, stale-event logic and calendar never
 //! miss, reorder or invent an event. After each event every disk's next
 //! event is brought up to date exactly: disks whose best event involved an
@@ -15,7 +15,7 @@
 //! crossing, which this scheduler (no cells) does not; it wraps a disk
 //! into [0, L) after each of its collisions instead. Both trajectories are
 //! then equal up to round-off only, so there the comparison is event by
-//! event ([`Reference::step_event`] against
+//! event ([`Oracle::step_event`] against
 //! [`crate::md::Engine::step_physical`]): the same kinds and ids in the same
 //! order and times equal to a relative 1e-9, over a run short enough that
 //! the chaotic growth of the round-off difference stays below that.
@@ -25,7 +25,7 @@ use crate::md::{MdError, init};
 
 /// All-pairs event-driven MD (oracle).
 #[derive(Debug, Clone)]
-pub struct Reference {
+pub struct Oracle {
     st: State,
     domain: Domain,
     /// Box only: time of the next refresh, when every disk is advanced,
@@ -35,7 +35,7 @@ pub struct Reference {
     best_tie: Vec<u64>,
 }
 
-impl Reference {
+impl Oracle {
     /// The same initial state as [`crate::md::Engine::new`] for `cfg`.
     ///
     /// # Errors
@@ -46,7 +46,7 @@ impl Reference {
         let vel = init::maxwellian(cfg);
         let st = State::new(cfg, &pos, &vel);
         let n = st.n;
-        let mut r = Reference {
+        let mut r = Oracle {
             st,
             domain: cfg.domain.clone(),
             refresh_at: f64::INFINITY,
