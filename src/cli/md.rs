@@ -487,6 +487,7 @@ fn config_from(a: &RunArgs) -> Result<MdConfig, Error> {
     );
     cfg.tc = a.tc.unwrap_or(TC_DEFAULT);
     cfg.audit = a.audit;
+    cfg.progress = true;
     cfg.validate()?;
     Ok(cfg)
 }

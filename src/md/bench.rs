@@ -138,8 +138,7 @@ pub fn run_bench(warmup_cpp: f64, timed_cpp: f64) -> Result<Vec<BenchRow>, MdErr
     crate::InvalidParameter::check_gt("timed_cpp", timed_cpp, 0.0, "> 0 (finite)")?;
     crate::InvalidParameter::check_in("warmup_cpp", warmup_cpp, 0.0, f64::MAX, "≥ 0 (finite)")?;
     let mut rows = Vec::new();
-    for (name, mut cfg, case_warmup) in cases()? {
-        cfg.progress = false;
+    for (name, cfg, case_warmup) in cases()? {
         let warmup_cpp = warmup_cpp.max(case_warmup);
         let mut e = Engine::new(&cfg)?;
         let warm = e.run(

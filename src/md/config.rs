@@ -229,7 +229,7 @@ pub struct MdConfig {
 
 impl MdConfig {
     /// A configuration with the documented defaults: t_c = [`TC_DEFAULT`],
-    /// T_0 = 1, audit off, no virial grid, progress bar on (terminal only).
+    /// T_0 = 1, audit off, no virial grid, progress bar off (the CLI turns it on).
     pub fn new(domain: Domain, n: usize, mu: f64, seed: u64) -> Self {
         Self {
             domain,
@@ -240,7 +240,7 @@ impl MdConfig {
             initial_temperature: 1.0,
             audit: false,
             virial_grid: None,
-            progress: true,
+            progress: false,
         }
     }
 

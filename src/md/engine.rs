@@ -1450,7 +1450,6 @@ mod tests {
     fn storage_order_never_changes_results() {
         let side = box_side_for_nu(300, 0.45).expect("valid density");
         let mut boxed = MdConfig::new(Domain::PeriodicBox { side }, 300, 1.0, 3);
-        boxed.progress = false;
         let mut annulus = MdConfig::new(
             Domain::Annulus {
                 r_int: 10.0,
@@ -1462,7 +1461,6 @@ mod tests {
             0.92,
             5,
         );
-        annulus.progress = false;
         for cfg in [boxed, annulus] {
             let (h0, c0) = run(&cfg, None, 20_000);
             for every in [1, 7, 997] {
@@ -1483,7 +1481,6 @@ mod tests {
         // shows up as an overlap in the audit after a few collisions
         for (side, n, width) in [(6.0, 30, 8), (12.0, 80, 4)] {
             let mut cfg = MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 9);
-            cfg.progress = false;
             cfg.audit = true;
             let mut e = Engine::new(&cfg).expect("valid case");
             assert_eq!(e.stride - 1, width, "side {side}");
@@ -1529,7 +1526,6 @@ mod tests {
             0.92,
             4,
         );
-        cfg.progress = false;
         cfg.audit = true;
         let mut a = Engine::new(&cfg).expect("valid case");
         assert!(a.s >= 2.0, "dilute gas keeps a fine grid: s = {}", a.s);

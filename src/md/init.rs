@@ -223,7 +223,6 @@ fn lattice_melted(cfg: &MdConfig, rng: &mut ChaCha20Rng) -> Result<Vec<[f64; 2]>
     melt.mu = 1.0;
     melt.tc = 0.0;
     melt.audit = false;
-    melt.progress = false;
     melt.virial_grid = None;
     if let Domain::Annulus { inner, outer, .. } = &mut melt.domain {
         *inner = WallKind::Elastic;

@@ -138,8 +138,7 @@ impl Scene for Equilibrium {
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let mut cfg = MdConfig::new(self.domain(), self.n(), 1.0, self.seed);
-        cfg.progress = false;
+        let cfg = MdConfig::new(self.domain(), self.n(), 1.0, self.seed);
         let bins = self.bins();
         let plan = RunPlan {
             warmup_cpp: self.warmup_cpp,

@@ -73,8 +73,7 @@ pub fn tiny_run(
     mu: f64,
     seed: u64,
 ) -> Result<(u64, u64, u64, u64), String> {
-    let mut cfg = MdConfig::new(domain, n, mu, seed);
-    cfg.progress = false;
+    let cfg = MdConfig::new(domain, n, mu, seed);
     let mut e = crate::md::engine::Engine::new(&cfg).map_err(|e| e.to_string())?;
     e.run_physical_events(EVENTS);
     let tc = e.view().tc_elastic_collisions;

@@ -401,7 +401,7 @@ impl Scene for HydroLimit {
                 let n = n_of(fam.f, c.r_int, fam.omega);
                 let mu = mu_of(c.r_int);
                 let seed = self.seed + 10 * fi as u64 + ci as u64;
-                let mut cfg = MdConfig::new(
+                let cfg = MdConfig::new(
                     match fam.setting {
                         WallSetting::Main => Domain::main_setting(c.r_int, fam.omega, 1.0, None),
                         WallSetting::Swapped => {
@@ -412,7 +412,6 @@ impl Scene for HydroLimit {
                     mu,
                     seed,
                 );
-                cfg.progress = false;
                 let plan = RunPlan {
                     warmup_cpp: c.warmup_cpp,
                     cpp: c.cpp,

@@ -127,8 +127,7 @@ impl Scene for P1Case {
                 Domain::swapped_setting(self.r_int, self.omega, 1.0, self.mu_wall)
             }
         };
-        let mut cfg = MdConfig::new(domain, self.n, self.mu, self.seed);
-        cfg.progress = false;
+        let cfg = MdConfig::new(domain, self.n, self.mu, self.seed);
         let bins = ((self.omega - 1.0) * self.r_int / 2.0).floor().max(2.0) as usize;
         let plan = RunPlan {
             warmup_cpp: WARMUP_CPP,

@@ -177,8 +177,7 @@ impl Scene for Profile {
             lambda_of(MU, R_INT),
             nominal.z_elastic()
         ));
-        let mut cfg = MdConfig::new(domain, self.n, MU, self.seed);
-        cfg.progress = false;
+        let cfg = MdConfig::new(domain, self.n, MU, self.seed);
         let mut plan = RunPlan {
             warmup_cpp: self.warmup_cpp,
             cpp: self.cpp,

@@ -476,7 +476,6 @@ impl SweepSpec {
                 for &seed in &self.seeds {
                     let mut cfg = MdConfig::new(self.domain(omega), n, self.mu, seed);
                     cfg.tc = self.tc;
-                    cfg.progress = false;
                     cfg.validate().map_err(|e| {
                         field(
                             "axes",
