@@ -17,7 +17,7 @@
 //! t = t_r + { ∞ if b ≥ 0;  0 if c ≤ 0;  ∞ if D ≤ 0;  c / (−b + √max(D, 0)) }
 //! ```
 //! Other targets use the scalar kernel.
-use crate::md::state::Disk;
+use crate::md::disk::Disk;
 
 /// Contact times (absolute) of disk `p` with `q0` and with `q1`; `side` is
 /// the periodic box side for the minimum image, or +∞ for no wrap. With

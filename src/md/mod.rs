@@ -6,8 +6,10 @@
 //! | [`geometry`] | pure collision times (disk–disk, circular walls, cells) |
 //! | `grid` | the cell grid's cost model: cell side from the local density and speeds |
 //! | `kernel` | the neighbour scan's two-lane pair-time kernel |
+//! | `disk` | the 64-byte per-disk record the kernel and the collision rule read |
+//! | `state` | the particle state and the exact collision execution shared by engine and oracle |
 //! | [`collide`] | collision rules (disks, walls, thermal re-emission) |
-//! | [`engine`] | the cell-list event-driven engine, checkpoints, audit |
+//! | [`engine`] | the cell-list event-driven engine (cells, prediction, calendar, audit) |
 //! | [`init`] | initial state: RSA, melted lattice, Maxwellian velocities |
 //! | [`checkpoint`] | bitwise checkpoint / restart |
 //! | `oracle` | slow all-pairs oracle scheduler (checks the fast engine) |
@@ -16,6 +18,7 @@ pub mod bench;
 pub mod checkpoint;
 pub mod collide;
 pub mod config;
+mod disk;
 pub mod engine;
 mod error;
 pub mod geometry;

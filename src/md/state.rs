@@ -9,6 +9,7 @@
 //! by which scheduler it is made.
 use crate::md::collide;
 use crate::md::config::{Domain, MdConfig, RadialGrid, WallKind};
+pub(crate) use crate::md::disk::Disk;
 use crate::md::sample::Accumulators;
 use crate::md::{geometry, kernel};
 use crate::rng::{self, Purpose};
@@ -92,33 +93,6 @@ impl Geom {
             Domain::PeriodicBox { side } => Geom::Box { side },
         }
     }
-}
-
-/// One disk's dynamical record: everything the pair-time kernel and the
-/// collision rule read, in one 64-byte cache line (array of structs, so a
-/// neighbour costs one line, not six).
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(64))]
-pub(crate) struct Disk {
-    /// Position at the disk's own last-update time `t`.
-    pub x: f64,
-    /// Position at the disk's own last-update time `t`.
-    pub y: f64,
-    /// Velocity.
-    pub vx: f64,
-    /// Velocity.
-    pub vy: f64,
-    /// Own last-update time of the disk.
-    pub t: f64,
-    /// Time of the disk's last collision (TC model); −∞ if none.
-    pub t_last: f64,
-    /// Event counter (bumped at every velocity change).
-    pub count: u32,
-    /// External id of the disk (its index in the initial state, the
-    /// checkpoint, the sample view and every tie word). The fast engine
-    /// stores disks in a spatial order of its own; every event order and
-    /// every sum uses this id, so results do not depend on that order.
-    pub id: u32,
 }
 
 /// All dynamical state.

@@ -1,0 +1,704 @@
+//! The event-driven engine: cell list, per-disk next event, event calendar.
+//!
+//! * **Cells.** A square grid of side s ≥ 1 (+10⁻⁶ margin for round-off in
+//!   the integer-tracked cell membership), so two disks that can touch are
+//!   always in the same or adjacent cells. The side comes from the cost
+//!   model of [`grid`]: one diameter in a dense gas, several where the
+//!   mean free path is long (a dilute gas otherwise spends its events on
+//!   cell crossings). The annulus uses the bounding square [−R_ext, R_ext]²
+//!   (cells outside the annulus stay empty) and is re-evaluated every
+//!   32 N events (a grid never changes the annulus' physical event
+//!   sequence); the periodic box keeps the grid it is built with, at least
+//!   5 cells a side (the minimum image of neighbours is then unambiguous).
+//!   Each cell is one fixed record `[count, members…]` of u32: for s < 2
+//!   its capacity is Oler's bound on points at mutual distance ≥ 1 (it
+//!   cannot overflow for disks that do not overlap; one cache line), for
+//!   wider cells the largest occupancy plus headroom, grown on demand. A
+//!   scan reads contiguous ids, and a crossing moves a disk with two O(1)
+//!   slot writes instead of linked-list pointer chasing.
+//! * **Per-disk next event.** Each disk keeps its earliest predicted
+//!   collision-like event (partner disk or wall), the partner's event
+//!   counter at prediction time (a stale event — the partner changed
+//!   velocity since — is discarded in O(1) when it reaches the top and the
+//!   disk re-predicts), and separately its next cell crossing. A crossing
+//!   scans only the three newly adjacent cells and keeps the previous best.
+//! * **Neighbour scan.** The member slots of the 9 (or, after a crossing,
+//!   3) cell records are copied into one candidate list with no branch on
+//!   the occupancy (fixed-width copy per record, write position advanced by
+//!   the count), then the candidates go two at a time through the SSE2
+//!   kernel `kernel::pair_times_x2` (compare masks instead of branches,
+//!   bitwise equal to the scalar `State::pair_time`). The minimum image
+//!   is skipped where it is a no-op (annulus, and box blocks away from the
+//!   periodic edge). The running best is one u128 key (time bits, tie
+//!   word). Crossing prediction and calendar keys use conditional moves:
+//!   a disk's direction and whether a neighbour approaches are coin flips
+//!   that a branch predictor cannot learn.
+//! * **Calendar.** A tournament tree of 2N nodes over the disks (leaf = the
+//!   disk's earliest event; node p = min of 2p and 2p + 1; O(log N) per
+//!   update with early exit, no allocation after construction). Each node
+//!   is one u128 key (16 bytes; time bits, kind, ids, owner bit) whose
+//!   integer order is the total event order: time, then kind (pair < inner
+//!   wall < outer wall < crossing; samples are handled outside), then ids.
+//! * **Data layout.** One 64-byte record per disk with what the pair
+//!   kernel and the collision rule read (x, y, vx, vy, t, t_last, counter,
+//!   external id) and one 48-byte schedule record (cell, events, slot).
+//!   Disks are stored in cell order (rebuilt at the start, on restart and
+//!   every 32 N events); every tie word, the hash, the sample view, the
+//!   checkpoint and every sum use the external id (the index in the
+//!   initial state), so no result depends on the storage order.
+//! * **Lazy updates.** Disks are moved only when their velocity changes
+//!   (and, in the periodic box, when they cross a cell edge, where they are
+//!   also wrapped into [0, L)).
+//! * **Samples** are scheduled events (by time or by collisions per
+//!   particle) that read a synchronised copy of the state and change nothing.
+//!
+//! Collisions per particle (cpp) are C/N with C the number of disk–disk
+//! collisions, each counted once.
+//!
+//! | file | what |
+//! |---|---|
+//! | `mod.rs` | the engine: construction, stepping, processing, samples, run, checkpoint |
+//! | `cells.rs` | cell records, membership, candidate gather, storage order, regrid |
+//! | `predict.rs` | pair, wall and crossing prediction |
+//! | `calendar.rs` | schedule records, the u128 event key, the tournament tree |
+//! | `audit.rs` | overlap checks and the energy ledger |
+//!
+//! Speed: `validate bench md`; the measured numbers of each change are in
+//! VALIDATION.md ("Event-driven MD").
+use crate::md::checkpoint::{Checkpoint, SampleState};
+use crate::md::config::MdConfig;
+use crate::md::init;
+use crate::md::sample::{Observer, SampleView};
+use crate::md::state::{
+    self, Disk, Geom, KIND_CROSS, KIND_INNER, KIND_OUTER, KIND_PAIR, State, tie,
+};
+use crate::md::{MdError, geometry, grid, kernel};
+use serde::{Deserialize, Serialize};
+
+mod audit;
+mod calendar;
+mod cells;
+mod predict;
+#[cfg(test)]
+mod tests;
+
+use calendar::{Sched, decode_key};
+use cells::REGRID_EVENTS_PER_DISK;
+
+/// When a run stops. Counts are cumulative over the engine's life (a
+/// resumed run continues to the same absolute target).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Stop {
+    /// Stop once C/N reaches this value (C disk–disk collisions).
+    CollisionsPerParticle(f64),
+    /// Stop once this many events have been processed.
+    Events(u64),
+    /// Stop at this simulation time (the state is then at exactly this time).
+    Time(f64),
+}
+
+/// When to sample. After the warm-up of `warmup_cpp` collisions per
+/// particle a first sample is taken, then one every `every_cpp` collisions
+/// per particle and/or every `every_time` time units after the warm-up end.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SampleSchedule {
+    /// Collisions per particle before the first sample.
+    pub warmup_cpp: f64,
+    /// Sample spacing in collisions per particle.
+    pub every_cpp: Option<f64>,
+    /// Sample spacing in time.
+    pub every_time: Option<f64>,
+}
+
+impl SampleSchedule {
+    /// No samples at all.
+    pub fn none() -> Self {
+        Self {
+            warmup_cpp: f64::INFINITY,
+            every_cpp: None,
+            every_time: None,
+        }
+    }
+
+    fn validate(&self) -> Result<(), MdError> {
+        if !(self.warmup_cpp >= 0.0) {
+            return Err(
+                crate::InvalidParameter::new("--warmup-cpp", self.warmup_cpp, "≥ 0").into(),
+            );
+        }
+        if let Some(e) = self.every_cpp {
+            crate::InvalidParameter::check_gt("--sample-every-cpp", e, 0.0, "> 0 (finite)")?;
+        }
+        if let Some(e) = self.every_time {
+            crate::InvalidParameter::check_gt("--sample-every-time", e, 0.0, "> 0 (finite)")?;
+        }
+        Ok(())
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Disk–disk collisions since the engine started.
+    pub collisions: u64,
+    /// Events (collisions, wall hits, cell crossings, samples) since start.
+    pub events: u64,
+    /// Wall hits since start.
+    pub wall_collisions: u64,
+    /// Disk–disk collisions made elastic by the TC model since start.
+    pub tc_elastic_collisions: u64,
+    /// Samples taken since start.
+    pub samples: u64,
+    /// Simulation time at the end.
+    pub time: f64,
+    /// Disk–disk collisions in this call.
+    pub collisions_this_run: u64,
+    /// Wall-clock seconds of this call (reporting only; never affects results).
+    pub seconds: f64,
+    /// `collisions_this_run / seconds`.
+    pub collisions_per_second: f64,
+    /// True if the run ended because no event was left (e.g. all disks at rest).
+    pub exhausted: bool,
+    /// Times the grazing guard acted since start (a contact whose
+    /// post-collision normal velocity was below round-off, or a disk leaving
+    /// the outer wall at an angle below 1e-6 rad; see `state.rs`).
+    pub graze_guard_fixes: u64,
+}
+
+/// The event-driven MD engine.
+#[derive(Debug, Clone)]
+pub struct Engine {
+    pub(crate) cfg: MdConfig,
+    pub(crate) st: State,
+    // cells
+    m: i32,
+    s: f64,
+    origin: f64,
+    periodic: bool,
+    /// Slots per cell record: `[count, member₀, …, member_{cap−1}]`.
+    stride: usize,
+    /// Cell records, `stride` u32 each (one cache line for s < 2).
+    cells: Vec<u32>,
+    /// Event count at which the annulus grid's cost model is next
+    /// evaluated ([`REGRID_EVENTS_PER_DISK`]; checkpointed).
+    pub(crate) next_regrid: u64,
+    /// Per-disk schedule record (cell, predicted events, slot in the cell
+    /// record), storage order.
+    pub(crate) sc: Vec<Sched>,
+    // calendar: tournament tree of calendar keys over 2n nodes, leaves at
+    // leaf_base + i with leaf_base = n (node p = min of 2p and 2p + 1)
+    leaf_base: usize,
+    /// Event count at which the storage order is next refreshed.
+    reorder_at: u64,
+    nodes: Vec<u128>,
+    pub(crate) sched: Option<SampleState>,
+    pub(crate) ke0: f64,
+    /// Stale calendar entries discarded (diagnostic for the benchmark; not
+    /// checkpointed, never part of a result).
+    pub(crate) stale_events: u64,
+    pos_buf: Vec<[f64; 2]>,
+    vel_buf: Vec<[f64; 2]>,
+    /// Scratch of the neighbour scans (9 records' capacity + 2 ids; not state).
+    gather_buf: Vec<u32>,
+}
+
+impl Engine {
+    /// A validated configuration → initial state (random sequential
+    /// addition, or a melted lattice start at high density; Maxwellian
+    /// velocities at T_0 from stream `InitialVelocities`) → engine at t = 0.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] for a bad configuration; [`MdError::Placement`]
+    /// when N disks cannot be placed.
+    pub fn new(cfg: &MdConfig) -> Result<Engine, MdError> {
+        cfg.validate()?;
+        let pos = init::positions(cfg)?;
+        let vel = init::maxwellian(cfg);
+        Ok(Self::from_state(cfg, &pos, &vel))
+    }
+
+    /// An engine at t = 0 from given non-overlapping positions and velocities
+    /// (the configuration must already be validated; `pos.len()` disks).
+    pub(crate) fn from_state(cfg: &MdConfig, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> Engine {
+        let st = State::new(cfg, pos, vel);
+        let m = grid::CostModel::new(&st.geom, pos, vel).best().0;
+        let mut e = Self::skeleton(cfg.clone(), st, m);
+        for i in 0..e.st.n {
+            let (cx, cy) = e.cell_of(e.st.d[i].x, e.st.d[i].y);
+            e.sc[i].cx = cx;
+            e.sc[i].cy = cy;
+        }
+        e.reorder()
+            .expect("non-overlapping disks fit their cells (Oler bound)");
+        for i in 0..e.st.n {
+            e.predict_full(i);
+        }
+        e.build_tree();
+        e.ke0 = e.st.kinetic_energy();
+        e.next_regrid = REGRID_EVENTS_PER_DISK * e.st.n as u64;
+        e
+    }
+
+    /// Engine with a grid of `m` cells a side (admissible for the
+    /// geometry, see [`grid::admissible`]) and buffers, but no disks linked
+    /// and no events.
+    pub(crate) fn skeleton(cfg: MdConfig, st: State, m: i32) -> Engine {
+        let n = st.n;
+        let leaf_base = n.max(1);
+        let (origin, periodic) = match st.geom {
+            Geom::Annulus { r_ext, .. } => (-r_ext, false),
+            Geom::Box { .. } => (0.0, true),
+        };
+        let mut e = Engine {
+            cfg,
+            st,
+            m: 1,
+            s: 1.0,
+            origin,
+            periodic,
+            stride: 0,
+            cells: Vec::new(),
+            next_regrid: u64::MAX,
+            sc: vec![Sched::EMPTY; n],
+            leaf_base,
+            nodes: vec![u128::MAX; 2 * leaf_base],
+            reorder_at: 0,
+            sched: None,
+            ke0: 0.0,
+            stale_events: 0,
+            pos_buf: vec![[0.0; 2]; n],
+            vel_buf: vec![[0.0; 2]; n],
+            gather_buf: Vec::new(),
+        };
+        e.set_grid(m);
+        e
+    }
+
+    /// The configuration this engine runs.
+    pub fn config(&self) -> &MdConfig {
+        &self.cfg
+    }
+
+    /// Current simulation time.
+    pub fn time(&self) -> f64 {
+        self.st.time
+    }
+
+    /// Disk–disk collisions so far.
+    pub fn collisions(&self) -> u64 {
+        self.st.collisions
+    }
+
+    /// Events so far.
+    pub fn events(&self) -> u64 {
+        self.st.events
+    }
+
+    /// Collisions per particle so far, C/N.
+    pub fn collisions_per_particle(&self) -> f64 {
+        self.st.collisions as f64 / self.st.n as f64
+    }
+
+    /// Running hash of the physical event sequence: for every disk–disk
+    /// collision and wall hit, its time bits, kind and ids are mixed in
+    /// (splitmix64). Cell crossings and samples are not included, so the
+    /// all-pairs oracle produces the same hash.
+    pub fn event_hash(&self) -> u64 {
+        self.st.hash
+    }
+
+    /// Total kinetic energy ½ Σ v² (m = 1).
+    pub fn kinetic_energy(&self) -> f64 {
+        self.st.kinetic_energy()
+    }
+
+    /// Kinetic energy at t = 0 (reference of the energy ledger).
+    pub fn initial_kinetic_energy(&self) -> f64 {
+        self.ke0
+    }
+
+    /// The state synchronised to the current time.
+    pub fn view(&mut self) -> SampleView<'_> {
+        self.sync_buffers();
+        SampleView {
+            time: self.st.time,
+            collisions: self.st.collisions,
+            events: self.st.events,
+            tc_elastic_collisions: self.st.tc_elastic,
+            n: self.st.n,
+            positions: &self.pos_buf,
+            velocities: &self.vel_buf,
+            acc: &self.st.acc,
+        }
+    }
+
+    fn sync_buffers(&mut self) {
+        let tau = self.st.time;
+        for i in 0..self.st.n {
+            let e = self.st.d[i].id as usize;
+            self.pos_buf[e] = self.st.position_at(i, tau);
+            self.vel_buf[e] = [self.st.d[i].vx, self.st.d[i].vy];
+        }
+    }
+
+    fn process_cross(&mut self, i: usize, dir: usize, now: f64) {
+        self.unlink(i);
+        if self.periodic {
+            self.st.advance(i, now);
+        }
+        match dir {
+            0 => self.sc[i].cx += 1,
+            1 => self.sc[i].cx -= 1,
+            2 => self.sc[i].cy += 1,
+            _ => self.sc[i].cy -= 1,
+        }
+        if self.periodic {
+            if let Geom::Box { side } = self.st.geom {
+                if self.sc[i].cx >= self.m {
+                    self.sc[i].cx -= self.m;
+                    self.st.d[i].x -= side;
+                } else if self.sc[i].cx < 0 {
+                    self.sc[i].cx += self.m;
+                    self.st.d[i].x += side;
+                }
+                if self.sc[i].cy >= self.m {
+                    self.sc[i].cy -= self.m;
+                    self.st.d[i].y -= side;
+                } else if self.sc[i].cy < 0 {
+                    self.sc[i].cy += self.m;
+                    self.st.d[i].y += side;
+                }
+            }
+        }
+        self.link_growing(i);
+        if self.is_stale(i) {
+            self.predict_full(i);
+            return;
+        }
+        let mut best = ((self.sc[i].ev_t.to_bits() as u128) << 64) | self.sc[i].ev_tie as u128;
+        let mut pc = self.sc[i].ev_pc;
+        let di = self.st.d[i];
+        let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
+        let mut cells = [0usize; 3];
+        for (q, k) in (-1..=1).enumerate() {
+            let (ncx, ncy) = match dir {
+                0 => (cx + 1, cy + k),
+                1 => (cx - 1, cy + k),
+                2 => (cx + k, cy + 1),
+                _ => (cx + k, cy - 1),
+            };
+            cells[q] = self.neighbour_cell(ncx, ncy);
+        }
+        self.best_in(i, &di, &cells, &mut best, &mut pc);
+        self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
+    }
+
+    /// Process the next calendar entry that is due before `t_limit`
+    /// (exclusive of samples). Returns the kind processed, `None` if the top
+    /// event is later than `t_limit` or there is none.
+    #[inline]
+    fn step(&mut self, t_limit: f64) -> Option<(u64, usize, usize)> {
+        if self.st.events >= self.next_regrid {
+            self.maybe_regrid();
+        }
+        if self.st.events >= self.reorder_at {
+            self.reorder()
+                .expect("re-linking the disks of a consistent state cannot fail");
+        }
+        let (te, kind, a, b, owner) = decode_key(self.nodes[1]);
+        if !(te <= t_limit) || te == f64::INFINITY {
+            return None;
+        }
+        let w = self.st.inv[owner] as usize;
+        let now = te.max(self.st.time);
+        self.st.time = now;
+        match kind {
+            KIND_PAIR => {
+                if self.is_stale(w) {
+                    self.stale_events += 1;
+                    self.predict_full(w);
+                    return Some((u64::MAX, w, w));
+                }
+                let (a, b) = (self.st.inv[a] as usize, self.st.inv[b] as usize);
+                self.st.collide_pair(a, b, now);
+                self.predict_full_leaf(a);
+                self.predict_full_leaf(b);
+                self.update_tree(a);
+                self.update_tree(b);
+                self.st.events += 1;
+                Some((kind, a, b))
+            }
+            KIND_INNER | KIND_OUTER => {
+                self.st.collide_wall(w, kind, now);
+                self.predict_full(w);
+                self.st.events += 1;
+                Some((kind, w, w))
+            }
+            _ => {
+                self.process_cross(w, b, now);
+                self.st.events += 1;
+                Some((kind, w, w))
+            }
+        }
+    }
+
+    // ------------------------------------------------------------ sampling
+
+    fn take_sample(&mut self, observers: &mut [&mut dyn Observer]) {
+        self.st.events += 1;
+        if let Some(s) = self.sched.as_mut() {
+            s.samples += 1;
+        }
+        let view = self.view();
+        for o in observers.iter_mut() {
+            o.on_sample(&view);
+        }
+    }
+
+    /// Warm-up bookkeeping: start the schedule once the warm-up is over.
+    fn maybe_start_sampling(&mut self, observers: &mut [&mut dyn Observer]) {
+        let n = self.st.n as f64;
+        let Some(s) = self.sched.as_mut() else { return };
+        if s.started || !(self.st.collisions as f64 >= s.schedule.warmup_cpp * n) {
+            return;
+        }
+        s.started = true;
+        s.t_warm = self.st.time;
+        s.warm_collisions = self.st.collisions;
+        s.k_cpp = 1;
+        s.k_time = 1;
+        self.take_sample(observers);
+    }
+
+    fn next_cpp_threshold(&self) -> u64 {
+        match &self.sched {
+            Some(s) if s.started => match s.schedule.every_cpp {
+                Some(e) => {
+                    s.warm_collisions + (e * self.st.n as f64 * s.k_cpp as f64).ceil() as u64
+                }
+                None => u64::MAX,
+            },
+            _ => u64::MAX,
+        }
+    }
+
+    fn next_sample_time(&self) -> f64 {
+        match &self.sched {
+            Some(s) if s.started => match s.schedule.every_time {
+                Some(dt) => s.t_warm + dt * s.k_time as f64,
+                None => f64::INFINITY,
+            },
+            _ => f64::INFINITY,
+        }
+    }
+
+    // ---------------------------------------------------------------- run
+
+    /// Run until `stop`, sampling on `schedule` and handing each sample to
+    /// every observer.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] for a bad stop or schedule; [`MdError::Audit`]
+    /// in audit mode when an overlap beyond [`crate::tol::AUDIT_OVERLAP`]
+    /// or an energy-ledger residual beyond [`crate::tol::ENERGY_LEDGER_REL`]
+    /// is found.
+    pub fn run(
+        &mut self,
+        stop: Stop,
+        schedule: SampleSchedule,
+        observers: &mut [&mut dyn Observer],
+    ) -> Result<RunSummary, MdError> {
+        match stop {
+            Stop::CollisionsPerParticle(c) if !(c >= 0.0 && c.is_finite()) => {
+                return Err(crate::InvalidParameter::new("--cpp", c, "≥ 0 (finite)").into());
+            }
+            Stop::Time(t) if !(t.is_finite()) => {
+                return Err(crate::InvalidParameter::new("stop time", t, "finite").into());
+            }
+            _ => {}
+        }
+        schedule.validate()?;
+        if self.sched.as_ref().map(|s| &s.schedule) != Some(&schedule) {
+            self.sched = Some(SampleState::new(schedule));
+        }
+        let clock = std::time::Instant::now();
+        let c0 = self.st.collisions;
+        let n = self.st.n as f64;
+        let (stop_coll, stop_events, stop_time) = match stop {
+            Stop::CollisionsPerParticle(c) => ((c * n).ceil() as u64, u64::MAX, f64::INFINITY),
+            Stop::Events(e) => (u64::MAX, e, f64::INFINITY),
+            Stop::Time(t) => (u64::MAX, u64::MAX, t),
+        };
+        let bar = progress_bar(&self.cfg, stop, self);
+        let audit = self.cfg.audit;
+        let sweep_every = (self.st.n as u64).max(1000);
+        let mut since_sweep = 0u64;
+        let mut exhausted = false;
+        self.maybe_start_sampling(observers);
+        let mut next_cpp = self.next_cpp_threshold();
+        let mut next_ts = self.next_sample_time();
+        loop {
+            if self.st.collisions >= stop_coll || self.st.events >= stop_events {
+                break;
+            }
+            let te = self.next_event_time();
+            if next_ts < te && next_ts <= stop_time {
+                self.st.time = next_ts.max(self.st.time);
+                self.take_sample(observers);
+                if let Some(s) = self.sched.as_mut() {
+                    s.k_time += 1;
+                }
+                next_ts = self.next_sample_time();
+                continue;
+            }
+            let c_before = self.st.collisions;
+            let Some((kind, a, b)) = self.step(stop_time) else {
+                if te.is_infinite() {
+                    exhausted = true;
+                }
+                if stop_time.is_finite() {
+                    self.st.time = self.st.time.max(stop_time);
+                }
+                break;
+            };
+            if audit && kind != u64::MAX && kind != KIND_CROSS {
+                self.audit_disk(a)?;
+                self.audit_disk(b)?;
+                since_sweep += 1;
+                if since_sweep >= sweep_every {
+                    since_sweep = 0;
+                    self.audit_full()?;
+                }
+            }
+            if self.st.collisions != c_before {
+                if self.sched.as_ref().is_some_and(|s| !s.started) {
+                    self.maybe_start_sampling(observers);
+                    next_cpp = self.next_cpp_threshold();
+                    next_ts = self.next_sample_time();
+                } else if self.st.collisions >= next_cpp {
+                    self.take_sample(observers);
+                    if let Some(s) = self.sched.as_mut() {
+                        s.k_cpp += 1;
+                    }
+                    next_cpp = self.next_cpp_threshold();
+                }
+            }
+            if let Some(b) = &bar {
+                if self.st.events & 0xffff == 0 {
+                    b.set_position(match stop {
+                        Stop::CollisionsPerParticle(_) => self.st.collisions,
+                        Stop::Events(_) => self.st.events,
+                        Stop::Time(_) => self.st.time as u64,
+                    });
+                }
+            }
+        }
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        if audit {
+            self.audit_full()?;
+        }
+        let seconds = clock.elapsed().as_secs_f64();
+        let dc = self.st.collisions - c0;
+        Ok(RunSummary {
+            collisions: self.st.collisions,
+            events: self.st.events,
+            wall_collisions: self.st.wall_hits,
+            tc_elastic_collisions: self.st.tc_elastic,
+            samples: self.sched.as_ref().map_or(0, |s| s.samples),
+            time: self.st.time,
+            collisions_this_run: dc,
+            seconds,
+            collisions_per_second: if seconds > 0.0 {
+                dc as f64 / seconds
+            } else {
+                0.0
+            },
+            exhausted,
+            graze_guard_fixes: self.st.graze_fixes,
+        })
+    }
+
+    // ---------------------------------------------------------- checkpoint
+
+    /// Snapshot of the full state (see [`Checkpoint`]).
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint::capture(self)
+    }
+
+    /// Continue from a checkpoint; `cfg` must be the configuration it was
+    /// taken with.
+    ///
+    /// # Errors
+    /// [`MdError::Checkpoint`] if the checkpoint is corrupt or was taken with
+    /// another configuration; [`MdError::Invalid`] if `cfg` is invalid.
+    pub fn from_checkpoint(c: Checkpoint, cfg: &MdConfig) -> Result<Engine, MdError> {
+        cfg.validate()?;
+        c.restore(cfg)
+    }
+
+    /// Physical events (disk–disk collisions + wall hits) so far.
+    pub fn physical_events(&self) -> u64 {
+        self.st.collisions + self.st.wall_hits
+    }
+
+    /// Process calendar entries up to and including the next physical
+    /// event (disk–disk collision or wall hit) and return it as
+    /// [`crate::md::oracle::Oracle::step_event`] does: (time, kind,
+    /// lower external id, higher external id). `None` if no event is left.
+    pub fn step_physical(&mut self) -> Option<(f64, u64, usize, usize)> {
+        loop {
+            let (_, _, a, b, _) = decode_key(self.nodes[1]);
+            let (kind, _, _) = self.step(f64::INFINITY)?;
+            if kind == KIND_PAIR {
+                return Some((self.st.time, kind, a, b));
+            }
+            if kind == KIND_INNER || kind == KIND_OUTER {
+                return Some((self.st.time, kind, a, a));
+            }
+        }
+    }
+
+    /// Run, without samples or audit, until `n` physical events have been
+    /// processed in total (for comparison with [`crate::md::oracle`]).
+    pub fn run_physical_events(&mut self, n: u64) {
+        while self.physical_events() < n {
+            if self.step(f64::INFINITY).is_none() {
+                break;
+            }
+        }
+    }
+
+    /// Bytes held per disk by the engine (state, events, calendar, cell
+    /// links, sample buffers), and bytes of the cell grid.
+    pub fn memory_bytes(&self) -> (f64, usize) {
+        let per_disk = std::mem::size_of::<state::Disk>() // x y vx vy t t_last count
+            + std::mem::size_of::<Sched>() // cell, events, slot
+            + 4 // inv
+            + 16 * 2; // view buffers
+        let tree = 2 * self.leaf_base * std::mem::size_of::<u128>();
+        (
+            (per_disk * self.st.n + tree) as f64 / self.st.n as f64,
+            self.cells.len() * 4,
+        )
+    }
+}
+
+fn progress_bar(cfg: &MdConfig, stop: Stop, e: &Engine) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !cfg.progress || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let len = match stop {
+        Stop::CollisionsPerParticle(c) => (c * e.st.n as f64) as u64,
+        Stop::Events(n) => n,
+        Stop::Time(t) => t as u64,
+    };
+    let b = indicatif::ProgressBar::new(len);
+    b.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {percent}% {per_sec} ETA {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    Some(b)
+}

@@ -1,0 +1,108 @@
+//! Event prediction: a disk's earliest pair or wall event from the
+//! candidates of its cell block (two at a time through the SSE2 kernel)
+//! and its next cell crossing.
+use super::*;
+
+impl Engine {
+    /// Best partner of disk i among the members of `cells`, against the
+    /// running best: [`Self::gather`], then [`Self::scan`] with the minimum
+    /// image only where [`Self::needs_wrap`].
+    #[inline(always)]
+    pub(super) fn best_in(
+        &mut self,
+        i: usize,
+        di: &Disk,
+        cells: &[usize],
+        best: &mut u128,
+        pc: &mut u32,
+    ) {
+        let mut buf = std::mem::take(&mut self.gather_buf);
+        let len = self.gather(cells, &mut buf, i);
+        if self.needs_wrap(self.sc[i].cx, self.sc[i].cy) {
+            self.scan::<true>(i, di, &buf, len, best, pc);
+        } else {
+            self.scan::<false>(i, di, &buf, len, best, pc);
+        }
+        self.gather_buf = buf;
+    }
+
+    /// Best partner of disk i among the gathered disks (`cand[..len]`,
+    /// with `cand[len]` = i as padding), against the running best (key,
+    /// partner counter). The result is the minimum in the total order (t,
+    /// tie word), kept as one u128 key (t ≥ 0, so its bits order like the
+    /// value), so it does not depend on the order of the candidates; the
+    /// kernel has no data-dependent branches ([`kernel::pair_times_x2`]).
+    #[inline(always)]
+    pub(super) fn scan<const WRAP: bool>(
+        &self,
+        i: usize,
+        di: &Disk,
+        cand: &[u32],
+        len: usize,
+        best: &mut u128,
+        pc: &mut u32,
+    ) {
+        let side = self.st.wrap_side();
+        let mut consider = |j: usize, t: f64| {
+            let dj = &self.st.d[j];
+            let lo = di.id.min(dj.id);
+            let hi = di.id.max(dj.id);
+            let key =
+                ((t.to_bits() as u128) << 64) | tie(KIND_PAIR, lo as usize, hi as usize) as u128;
+            let key = if j == i { u128::MAX } else { key };
+            let better = key < *best;
+            *best = if better { key } else { *best };
+            *pc = if better { dj.count } else { *pc };
+        };
+        // one bounds check for the whole list (`len` + the padding), then
+        // none per pair
+        for pair in cand[..2 * len.div_ceil(2)].chunks_exact(2) {
+            let (j0, j1) = (pair[0] as usize, pair[1] as usize);
+            let (t0, t1) = kernel::pair_times_x2::<WRAP>(di, &self.st.d[j0], &self.st.d[j1], side);
+            consider(j0, t0);
+            consider(j1, t1);
+        }
+    }
+
+    /// Next cell crossing of disk i from its stored state.
+    pub(super) fn predict_cross(&mut self, i: usize) {
+        use std::hint::select_unpredictable as pick;
+        let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
+        let d = &self.st.d[i];
+        let lox = self.origin + cx as f64 * self.s;
+        let loy = self.origin + cy as f64 * self.s;
+        // conditional moves only: the direction of a disk is a coin flip
+        let (tx, upx) = geometry::cell_exit(d.x, d.vx, lox, lox + self.s);
+        let (ty, upy) = geometry::cell_exit(d.y, d.vy, loy, loy + self.s);
+        let x_first = tx <= ty;
+        let dt = pick(x_first, tx, ty);
+        let dir = pick(x_first, pick(upx, 0usize, 1), pick(upy, 2usize, 3));
+        const STEP: [(i32, i32); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
+        let (nx, ny) = (cx + STEP[dir].0, cy + STEP[dir].1);
+        let none = self.cell_index(nx, ny).is_none() || !dt.is_finite();
+        let (t, id) = (d.t, d.id as usize);
+        self.sc[i].cr_t = pick(none, f64::INFINITY, t + dt);
+        self.sc[i].cr_tie = pick(none, u64::MAX, tie(KIND_CROSS, id, dir));
+    }
+
+    /// Full re-prediction of disk i: walls, all pairs in the 3×3 cells,
+    /// crossing; calendar updated.
+    pub(super) fn predict_full(&mut self, i: usize) {
+        self.predict_full_leaf(i);
+        self.update_tree(i);
+    }
+
+    /// [`Self::predict_full`] without replaying the tree: after a pair
+    /// collision both leaves are written first and the two walks share the
+    /// upper part of their paths (the second stops where the first already
+    /// left a node that is the min of its children).
+    pub(super) fn predict_full_leaf(&mut self, i: usize) {
+        let (bt, bk) = self.st.wall_event(i);
+        let mut best = ((bt.to_bits() as u128) << 64) | bk as u128;
+        let mut pc = 0u32;
+        let di = self.st.d[i];
+        let cells = self.block(self.sc[i].cx, self.sc[i].cy);
+        self.best_in(i, &di, &cells, &mut best, &mut pc);
+        self.store_leaf(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
+    }
+}

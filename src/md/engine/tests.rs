@@ -1,0 +1,147 @@
+//! Engine unit tests: storage order, record widths, regrids.
+use super::*;
+use crate::md::config::{Domain, WallKind, box_side_for_nu};
+
+/// Hash and full checkpoint after `events` events, re-sorting the
+/// storage order every `every` steps (`None`: never, not even the
+/// periodic refresh).
+fn run(cfg: &MdConfig, every: Option<u64>, events: u64) -> (u64, Checkpoint) {
+    let mut e = Engine::new(cfg).expect("valid case");
+    if every.is_none() {
+        e.reorder_at = u64::MAX;
+    }
+    let mut steps = 0u64;
+    while e.st.events < events {
+        if let Some(k) = every {
+            if steps % k == 0 {
+                e.reorder().expect("consistent state");
+                e.reorder_at = u64::MAX;
+            }
+        }
+        steps += 1;
+        if e.step(f64::INFINITY).is_none() {
+            break;
+        }
+    }
+    (e.event_hash(), e.checkpoint())
+}
+
+#[test]
+fn storage_order_never_changes_results() {
+    let side = box_side_for_nu(300, 0.45).expect("valid density");
+    let mut boxed = MdConfig::new(Domain::PeriodicBox { side }, 300, 1.0, 3);
+    let mut annulus = MdConfig::new(
+        Domain::Annulus {
+            r_int: 10.0,
+            omega: 2.0,
+            inner: WallKind::Thermal { temperature: 1.0 },
+            outer: WallKind::Elastic,
+        },
+        200,
+        0.92,
+        5,
+    );
+    for cfg in [boxed, annulus] {
+        let (h0, c0) = run(&cfg, None, 20_000);
+        for every in [1, 7, 997] {
+            let (h, c) = run(&cfg, Some(every), 20_000);
+            assert_eq!(
+                h, h0,
+                "event hash changed with re-sorting every {every} steps"
+            );
+            assert!(c == c0, "state changed with re-sorting every {every} steps");
+        }
+    }
+}
+
+#[test]
+fn every_cell_record_width_finds_every_contact() {
+    // box sides giving 4- and 8-slot cell records (side 6: 5 cells of
+    // 1.2 a side hold up to 5 centres); a candidate lost by the gather
+    // shows up as an overlap in the audit after a few collisions
+    for (side, n, width) in [(6.0, 30, 8), (12.0, 80, 4)] {
+        let mut cfg = MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 9);
+        cfg.audit = true;
+        let mut e = Engine::new(&cfg).expect("valid case");
+        assert_eq!(e.stride - 1, width, "side {side}");
+        let run = e
+            .run(Stop::Events(100_000), SampleSchedule::none(), &mut [])
+            .expect("no overlap, energy conserved");
+        assert!(
+            run.collisions > 20_000,
+            "side {side}: {} collisions",
+            run.collisions
+        );
+        // the branch-free gather returns exactly the members of the
+        // 3 × 3 block, then the padding disk
+        let mut buf = vec![0u32; e.gather_buf.len()];
+        for i in 0..n {
+            let cells = e.block(e.sc[i].cx, e.sc[i].cy);
+            let len = e.gather(&cells, &mut buf, i);
+            let mut got = buf[..len].to_vec();
+            let mut want: Vec<u32> = cells.iter().flat_map(|&c| e.members(c).to_vec()).collect();
+            got.sort_unstable();
+            want.sort_unstable();
+            assert_eq!(got, want, "side {side}, disk {i}");
+            assert_eq!(buf[len] as usize, i);
+        }
+    }
+}
+
+#[test]
+fn wide_records_grow_and_regrids_keep_the_event_sequence() {
+    // a dilute annulus gets cells several diameters wide with records
+    // fitted to the occupancy; growing them (forced here down to the
+    // smallest capacity) and regridding must leave the physical event
+    // sequence and the audit clean
+    let mut cfg = MdConfig::new(
+        Domain::Annulus {
+            r_int: 10.0,
+            omega: 4.0,
+            inner: WallKind::Thermal { temperature: 1.0 },
+            outer: WallKind::Elastic,
+        },
+        60,
+        0.92,
+        4,
+    );
+    cfg.audit = true;
+    let mut a = Engine::new(&cfg).expect("valid case");
+    assert!(a.s >= 2.0, "dilute gas keeps a fine grid: s = {}", a.s);
+    let mut b = a.clone();
+    b.resize_records(4);
+    for i in 0..b.st.n {
+        b.link_growing(i);
+    }
+    let mut buf = vec![0u32; b.gather_buf.len()];
+    for i in 0..b.st.n {
+        let cells = b.block(b.sc[i].cx, b.sc[i].cy);
+        let len = b.gather(&cells, &mut buf, i);
+        let mut got = buf[..len].to_vec();
+        let mut want: Vec<u32> = cells.iter().flat_map(|&c| b.members(c).to_vec()).collect();
+        got.sort_unstable();
+        want.sort_unstable();
+        assert_eq!(got, want, "disk {i}");
+    }
+    let ra = a
+        .run(Stop::Events(200_000), SampleSchedule::none(), &mut [])
+        .expect("audit clean");
+    let rb = b
+        .run(Stop::Events(200_000), SampleSchedule::none(), &mut [])
+        .expect("audit clean");
+    assert_eq!(ra.collisions, rb.collisions);
+    assert_eq!(a.event_hash(), b.event_hash());
+    assert!(ra.collisions > 5_000, "{} collisions", ra.collisions);
+    // a grid forced to the finest one gives the same physics
+    let mut c = Engine::new(&cfg).expect("valid case");
+    c.regrid(grid::finest_cells(&c.st.geom));
+    c.next_regrid = u64::MAX;
+    // the same number of physical events (crossings differ with the grid)
+    c.run_physical_events(a.physical_events());
+    assert_eq!(
+        c.event_hash(),
+        a.event_hash(),
+        "grid changed the event sequence"
+    );
+    c.audit_full().expect("audit clean");
+}
