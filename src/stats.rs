@@ -324,9 +324,25 @@ fn chi2_quantile(p: f64, dof: f64) -> f64 {
     }
 }
 
+/// Least-squares line `y = a + b x`.
+pub fn line_fit(x: &[f64], y: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    let b = sxy / sxx;
+    (my - b * mx, b)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn line_fit_is_exact_on_a_line() {
+        let (a, b) = line_fit(&[1.0, 2.0, 4.0], &[3.0, 5.0, 9.0]);
+        assert!((a - 1.0).abs() < 1e-14 && (b - 2.0).abs() < 1e-14);
+    }
     use crate::rng::{Purpose, stream, uniform_open0};
 
     fn gaussians(seed: u64, n: usize) -> Vec<f64> {

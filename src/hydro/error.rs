@@ -68,3 +68,12 @@ impl HydroError {
         matches!(self, HydroError::Invalid(_))
     }
 }
+
+/// Error for a quantity that could not be computed to the requested accuracy.
+pub(crate) fn not_converged(what: &str, rtol: f64, reason: String) -> HydroError {
+    HydroError::NoConvergence {
+        what: what.to_string(),
+        rtol,
+        reason,
+    }
+}

@@ -16,8 +16,10 @@ pub mod critical;
 mod error;
 pub mod model;
 pub mod roots;
+pub mod scaling;
 pub mod spinodal;
 pub mod stability;
+pub mod sturm;
 pub mod workprecision;
 
 pub use annular::{AnnularState, HydroParams, WallSetting};

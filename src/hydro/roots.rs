@@ -11,6 +11,7 @@
 //! R. P. Brent, *Algorithms for Minimization without Derivatives*
 //! (Prentice-Hall, 1973), ch. 4.
 use super::HydroError;
+use super::error::not_converged;
 
 /// Find `x` in `[a, b]` with `g(x) = 0`, to `|δx| <= xtol + 4 ε |x|`.
 ///
@@ -144,9 +145,104 @@ where
     })
 }
 
+/// Minimise `g` on `[a, b]` from an interior point `x` with known `g(x)`,
+/// to `|δx| ≲ tol` (golden section with parabolic steps; Brent 1973, ch. 5).
+///
+/// Written here because the crate's root finder (`roots`) has no minimiser
+/// and our objective is fallible (`Result`); see `roots.rs` for the same
+/// reasoning about crates.
+pub(crate) fn brent_localmin<G>(
+    g: &mut G,
+    a: f64,
+    b: f64,
+    x: f64,
+    gx: f64,
+    tol: f64,
+) -> Result<(f64, f64), HydroError>
+where
+    G: FnMut(f64) -> Result<f64, HydroError>,
+{
+    const GOLD: f64 = 0.381_966_011_250_105_1; // (3 − √5)/2
+    let (mut a, mut b) = (a.min(b), a.max(b));
+    let (mut x, mut w, mut v) = (x, x, x);
+    let (mut fx, mut fw, mut fv) = (gx, gx, gx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        let tol1 = f64::EPSILON.sqrt() * x.abs() * 1e-4 + tol / 3.0;
+        let tol2 = 2.0 * tol1;
+        if (x - m).abs() <= tol2 - 0.5 * (b - a) {
+            return Ok((x, fx));
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let r = e;
+            e = d;
+            if p.abs() < (0.5 * q * r).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = if x < m { tol1 } else { -tol1 };
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x < m { b - x } else { a - x };
+            d = GOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let fu = g(u)?;
+        if fu <= fx {
+            if u < x {
+                b = x;
+            } else {
+                a = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    Err(not_converged(
+        "minimum of λ0 over the annular states",
+        tol,
+        "Brent's localmin did not converge in 200 steps".to_string(),
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn localmin_finds_a_parabola_minimum() {
+        let mut g = |x: f64| -> Result<f64, HydroError> { Ok((x - 0.3).powi(2) + 2.0) };
+        let (x, fx) = brent_localmin(&mut g, -1.0, 2.0, 0.0, 2.09, 1e-8).unwrap();
+        assert!((x - 0.3).abs() < 1e-7 && (fx - 2.0).abs() < 1e-14);
+    }
 
     #[test]
     fn finds_known_roots_and_rejects_non_brackets() {

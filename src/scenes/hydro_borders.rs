@@ -251,7 +251,12 @@ impl Scene for KmaxScaling {
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        match stability::kmax_scaling(1.5, WallSetting::Main, &KMAX_LAMBDAS, BORDER_RTOL) {
+        match crate::hydro::scaling::kmax_scaling(
+            1.5,
+            WallSetting::Main,
+            &KMAX_LAMBDAS,
+            BORDER_RTOL,
+        ) {
             Ok(fit) => {
                 // With k_max = a + b√Λ the local slope between Λ_i and Λ_j is
                 // ½ − ½ a/(b√Λ) + …; the last pair must approach ½ within that.

@@ -109,7 +109,7 @@ pub fn fig2(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
         curves,
     );
     let lambdas = [1e4, 2e4, 5e4, 1e5, 2e5, 5e5];
-    let fit = stability::kmax_scaling(omega, WallSetting::Main, &lambdas, FIGURE_RTOL)?;
+    let fit = crate::hydro::scaling::kmax_scaling(omega, WallSetting::Main, &lambdas, FIGURE_RTOL)?;
     let sq: Vec<f64> = fit.points.iter().map(|p| p.0.sqrt()).collect();
     let ks: Vec<f64> = fit.points.iter().map(|p| p.1).collect();
     let line: Vec<f64> = sq.iter().map(|s| fit.a + fit.b * s).collect();

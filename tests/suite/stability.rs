@@ -5,7 +5,7 @@
 //! independent quadrature), then on the annular state against the spinodal
 //! (an independent computation: the k → 0 limit of the marginal borders is
 //! exactly dP/df = 0) and against the paper's qualitative statements.
-use granular_annulus::hydro::stability::ModeProblem;
+use granular_annulus::hydro::sturm::ModeProblem;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 // ---------------------------------------------------------------------------
@@ -387,7 +387,9 @@ fn intervals_are_nested_and_close_at_kmax() {
 #[test]
 fn kmax_scales_as_sqrt_lambda() {
     let lambdas = [1e4, 5e4, 1e5, 1e6];
-    let fit = stability::kmax_scaling(1.5, WallSetting::Main, &lambdas, 1e-8).unwrap();
+    let fit =
+        granular_annulus::hydro::scaling::kmax_scaling(1.5, WallSetting::Main, &lambdas, 1e-8)
+            .unwrap();
     let dev: Vec<f64> = fit.local_slopes.iter().map(|s| (s - 0.5).abs()).collect();
     assert!(
         dev.windows(2).all(|w| w[1] < w[0]),
@@ -448,9 +450,13 @@ fn physical_bad_inputs_are_typed_errors() {
     for rtol in [0.0, 1e-20, 0.5, f64::NAN] {
         assert!(stability::kmax(&p, rtol).unwrap_err().is_invalid_input());
     }
-    let e = stability::kmax_scaling(1.5, WallSetting::Main, &[1e4, 1e4], 1e-6).unwrap_err();
+    let e =
+        granular_annulus::hydro::scaling::kmax_scaling(1.5, WallSetting::Main, &[1e4, 1e4], 1e-6)
+            .unwrap_err();
     assert!(e.is_invalid_input(), "{e}");
-    let e = stability::kmax_scaling(1.5, WallSetting::Main, &[1e4, -3.0], 1e-6).unwrap_err();
+    let e =
+        granular_annulus::hydro::scaling::kmax_scaling(1.5, WallSetting::Main, &[1e4, -3.0], 1e-6)
+            .unwrap_err();
     assert!(
         e.is_invalid_input() && e.to_string().contains("--lambda"),
         "{e}"

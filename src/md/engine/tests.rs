@@ -29,8 +29,8 @@ fn run(cfg: &MdConfig, every: Option<u64>, events: u64) -> (u64, Checkpoint) {
 #[test]
 fn storage_order_never_changes_results() {
     let side = box_side_for_nu(300, 0.45).expect("valid density");
-    let mut boxed = MdConfig::new(Domain::PeriodicBox { side }, 300, 1.0, 3);
-    let mut annulus = MdConfig::new(
+    let boxed = MdConfig::new(Domain::PeriodicBox { side }, 300, 1.0, 3);
+    let annulus = MdConfig::new(
         Domain::Annulus {
             r_int: 10.0,
             omega: 2.0,

@@ -1,0 +1,523 @@
+//! A Sturm–Liouville eigenvalue solver for the Schrödinger problem of unit
+//! weight on `0 ≤ x ≤ L`:
+//!
+//! ```text
+//! −Γ_xx + W(x) Γ = E Γ,   Γ(0) = 0 (Dirichlet),   Γ_x(L) = 0 (Neumann),
+//! ```
+//!
+//! the lowest eigenvalue `E₀` and the sign of the angle mismatch at a trial
+//! `E`. [`super::stability`] applies it to the marginal stability of the
+//! annular state (`W = r² Λ Q'(z)/F(z)`, `E = −k²`).
+//!
+//! # Numerics
+//! The eigenvalue comes from a scaled Prüfer transform `Γ = ρ sin φ`,
+//! `Γ_x = σ ρ cos φ` (constant scale `σ`), whose angle obeys
+//!
+//! ```text
+//! φ' = σ cos²φ − ((W − λ)/σ) sin²φ,
+//! ```
+//!
+//! integrated with error control (Dormand–Prince 8(5,3), `ode_solvers`)
+//! from the Dirichlet end (`φ = 0`) forward and from the Neumann end
+//! (`φ = π/2`) backward to a matching point `x_m` in the potential well.
+//! The angle is bounded, so the exponentially growing solutions of the
+//! forbidden zones (`W > λ`, rates up to `√Λ ≈ 10³` at Λ = 10⁶) never
+//! overflow: in each direction they are the stable fixed point of the angle
+//! equation. The mismatch `Δ(λ) = φ_L(x_m) − φ_R(x_m)` increases strictly
+//! with `λ` (`∂φ'/∂λ = sin²φ/σ ≥ 0`) from `−π` (λ → −∞); its zero is the
+//! lowest eigenvalue (oscillation theorem: the `n`-th eigenvalue has
+//! `Δ = nπ`). `∂Δ/∂λ` comes from the variational equation of `φ`, so the
+//! root is found by a bracketed (safeguarded) Newton iteration, and the
+//! sign of `Δ(−k²)` alone says whether mode `k` is stable.
+//!
+//! # References
+//! * P. B. Bailey, M. K. Gordon, L. F. Shampine, "Automatic solution of the
+//!   Sturm–Liouville problem", ACM TOMS 4, 193 (1978) — scaled Prüfer
+//!   transform, matching of two angles.
+//! * J. D. Pryce, *Numerical Solution of Sturm–Liouville Problems*
+//!   (Oxford, 1993), ch. 5 — the oscillation (node-count) theorem.
+use super::HydroError;
+use super::annular;
+use super::error::not_converged;
+use crate::InvalidParameter;
+use ode_solvers::{Dop853, OutputType, System, Vector3};
+use std::f64::consts::FRAC_PI_2;
+
+/// Number of points on which `W` is sampled to choose the scale and the
+/// matching point (they affect the conditioning, not the result).
+const SAMPLE_POINTS: usize = 257;
+
+/// Smallest ODE tolerance used: below this Dop853 is limited by round-off.
+pub(crate) const MIN_ODE_TOL: f64 = 1e-14;
+
+/// Smallest ODE tolerance of the error check (a few ulps of an O(1) angle).
+const MIN_CHECK_TOL: f64 = 1e-15;
+
+/// Largest ODE tolerance used, whatever the requested accuracy.
+pub(crate) const MAX_ODE_TOL: f64 = 1e-4;
+
+/// Ratio between the working and the checking ODE tolerance.
+const CHECK_TOL_RATIO: f64 = 100.0;
+
+/// Step budget per integration (Λ = 10⁶ needs a few thousand).
+const MAX_STEPS: u32 = 500_000;
+
+/// Newton iterations allowed per eigenvalue.
+const MAX_NEWTON: usize = 200;
+
+/// Eigenvalue floor of the accuracy target: `|δλ| ≤ rtol · max(|λ|, 1)`,
+/// i.e. `k` to relative `rtol` for `k ≥ 1` (the smallest azimuthal mode).
+pub(crate) const LAMBDA_FLOOR: f64 = 1.0;
+
+// ===========================================================================
+// The generic mode problem
+// ===========================================================================
+
+/// The Prüfer angle and its λ-derivative, as an ODE system in `x`.
+///
+/// ```text
+/// φ' = σ cos²φ − ((W − λ)/σ) sin²φ
+/// η' = sin²φ/σ − sin 2φ (σ + (W − λ)/σ) η,     η = ∂φ/∂λ
+/// x' = 1
+/// ```
+///
+/// The system is made autonomous (`x` is the third component) because
+/// `ode_solvers` 0.6.2's Dop853 has wrong nodes `c₁₂ = c₁₃ = 0` (should be
+/// 1): it is silently wrong for non-autonomous right-hand sides (first-order
+/// error behaviour, spurious stiffness), correct for autonomous ones
+/// (srenevey/ode-solvers PR #42; reproduced on `y' = cos x`).
+struct PruferSystem<'a, W> {
+    coef: &'a W,
+    lambda: f64,
+    scale: f64,
+}
+
+impl<W: Fn(f64) -> f64> System<f64, Vector3<f64>> for PruferSystem<'_, W> {
+    fn system(&self, _x: f64, y: &Vector3<f64>, dy: &mut Vector3<f64>) {
+        let (s, c) = y[0].sin_cos();
+        let q = ((self.coef)(y[2]) - self.lambda) / self.scale;
+        dy[0] = self.scale * c * c - q * s * s;
+        dy[1] = s * s / self.scale - 2.0 * s * c * (self.scale + q) * y[1];
+        dy[2] = 1.0;
+    }
+}
+
+/// Value and slope of the Prüfer mismatch `Δ(λ) = φ_L(x_m) − φ_R(x_m)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mismatch {
+    /// `Δ(λ)`: negative below the lowest eigenvalue, zero at it, `nπ` at the `n`-th.
+    pub delta: f64,
+    /// `∂Δ/∂λ > 0`.
+    pub slope: f64,
+}
+
+impl Mismatch {
+    /// `Δ/(∂Δ/∂λ)`: the Newton distance `λ − λ0` to first order; its sign is
+    /// that of `λ − λ0` exactly.
+    pub fn distance(&self) -> f64 {
+        self.delta / self.slope
+    }
+}
+
+/// The lowest eigenvalue of a mode problem and how well it is known.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundState {
+    /// The lowest eigenvalue `λ0` (any sign); the marginal `k` is `√(−λ0)`.
+    pub lambda: f64,
+    /// Estimated absolute error of `lambda`: the Newton correction from a
+    /// re-evaluation at a 100 times tighter ODE tolerance (already applied).
+    pub error: f64,
+    /// Number of Prüfer integrations (pairs of shots) spent.
+    pub integrations: u32,
+    /// The ODE tolerance the iteration settled on.
+    pub ode_tol: f64,
+}
+
+impl GroundState {
+    /// `k = √(−λ0)` when `λ0 < 0` (some mode is unstable), else `None`.
+    pub fn marginal_k(&self) -> Option<f64> {
+        (self.lambda < 0.0).then(|| (-self.lambda).sqrt())
+    }
+}
+
+/// The mode problem `−Γ'' + W(x) Γ = λ Γ` on `[0, L]`, `Γ(0) = 0`, `Γ'(L) = 0`.
+///
+/// Generic in the coefficient, so that it is tested on manufactured and
+/// Bessel problems independently of the annular state.
+pub struct ModeProblem<W> {
+    coef: W,
+    length: f64,
+    scale: f64,
+    x_match: f64,
+    /// Presumed lower bound of `λ0` (`min W + k0²`).
+    lower: f64,
+    /// Presumed upper bound of `λ0` (Rayleigh quotient).
+    upper: f64,
+    /// Range of `W` (or `k0²`, or 1): the scale of bracket margins.
+    spread: f64,
+    /// `W` on the sample grid (for the finite-difference starting value).
+    samples: Vec<f64>,
+}
+
+/// Lowest eigenvalue of the second-order finite-difference matrix of
+/// `−Γ'' + WΓ` on the equispaced samples `w[0..n]` of `[0, L]` (`Γ_0 = 0`,
+/// ghost-point Neumann at the end), by bisection on the Sturm count of the
+/// symmetrised tridiagonal matrix in `[lo, hi]`; a starting value only.
+fn fd_ground_state(w: &[f64], length: f64, lo: f64, hi: f64) -> f64 {
+    let n = w.len() - 1; // unknowns Γ_1..Γ_n
+    let h2 = (length / n as f64).powi(2);
+    let diag: Vec<f64> = w[1..].iter().map(|wi| 2.0 / h2 + wi).collect();
+    let (off, off_last) = (1.0 / (h2 * h2), 2.0 / (h2 * h2));
+    let has_eigenvalue_below = |lambda: f64| {
+        let mut d = diag[0] - lambda;
+        if d < 0.0 {
+            return true;
+        }
+        for (i, di) in diag.iter().enumerate().skip(1) {
+            let o = if i == n - 1 { off_last } else { off };
+            d = di - lambda - o / d.max(f64::MIN_POSITIVE);
+            if d < 0.0 {
+                return true;
+            }
+        }
+        false
+    };
+    let (mut a, mut b) = (lo, hi);
+    if has_eigenvalue_below(a) || !has_eigenvalue_below(b) {
+        return f64::NAN;
+    }
+    while b - a > 1e-6 * a.abs().max(b.abs()).max(LAMBDA_FLOOR) {
+        let m = 0.5 * (a + b);
+        if has_eigenvalue_below(m) {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+impl<W: Fn(f64) -> f64> ModeProblem<W> {
+    /// Set up the problem; samples `W` to choose the Prüfer scale
+    /// `σ = √max(1, max|W|)`, the matching point `x_m = argmin W` and the
+    /// starting bracket of `λ0`:
+    ///
+    /// ```text
+    /// min W + k0² ≤ λ0 ≤ k0² + ∫W sin²(k0 x) dx / ∫sin²(k0 x) dx,   k0 = π/(2L)
+    /// ```
+    /// (comparison with constant `W = min W`; Rayleigh quotient of the
+    /// constant-`W` eigenfunction — both up to sampling error, hence
+    /// verified and widened lazily).
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] if `length` is not finite and positive or `W`
+    /// is not finite on `[0, L]`.
+    pub fn new(coef: W, length: f64) -> Result<Self, HydroError> {
+        InvalidParameter::check_gt("length", length, 0.0, "L > 0 (finite)")?;
+        let k0 = FRAC_PI_2 / length;
+        let mut w_min = f64::INFINITY;
+        let mut w_max = f64::NEG_INFINITY;
+        let mut x_match = 0.0;
+        let (mut num, mut den) = (0.0, 0.0);
+        let mut samples = Vec::with_capacity(SAMPLE_POINTS);
+        for i in 0..SAMPLE_POINTS {
+            let x = length * i as f64 / (SAMPLE_POINTS - 1) as f64;
+            let w = coef(x);
+            if !w.is_finite() {
+                return Err(InvalidParameter::new(
+                    "W(x)",
+                    format!("{w} at x = {x}"),
+                    "a finite mode coefficient on [0, L]",
+                )
+                .into());
+            }
+            if w < w_min {
+                w_min = w;
+                x_match = x;
+            }
+            w_max = w_max.max(w);
+            samples.push(w);
+            let weight = if i == 0 || i == SAMPLE_POINTS - 1 {
+                0.5
+            } else {
+                1.0
+            };
+            let s2 = (k0 * x).sin().powi(2) * weight;
+            num += w * s2;
+            den += s2;
+        }
+        let scale = w_min.abs().max(w_max.abs()).max(1.0).sqrt();
+        Ok(Self {
+            coef,
+            length,
+            scale,
+            x_match,
+            lower: w_min + k0 * k0,
+            upper: k0 * k0 + num / den,
+            spread: (w_max - w_min).max(k0 * k0).max(LAMBDA_FLOOR),
+            samples,
+        })
+    }
+
+    /// The interval length `L`.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// The starting bracket of `λ0` (see [`Self::new`]).
+    pub fn bounds(&self) -> (f64, f64) {
+        (self.lower, self.upper)
+    }
+
+    /// Integrate the Prüfer system from `from` (angle `phi0`) to `to`.
+    fn shoot(
+        &self,
+        from: f64,
+        to: f64,
+        phi0: f64,
+        lambda: f64,
+        tol: f64,
+    ) -> Result<Vector3<f64>, HydroError> {
+        if from == to {
+            return Ok(Vector3::new(phi0, 0.0, to));
+        }
+        let system = PruferSystem {
+            coef: &self.coef,
+            lambda,
+            scale: self.scale,
+        };
+        let span = (to - from).abs();
+        let mut solver = Dop853::from_param(
+            system,
+            from,
+            to,
+            span,
+            Vector3::new(phi0, 0.0, from),
+            tol,
+            tol,
+            0.9,
+            0.0,
+            0.333,
+            6.0,
+            span,
+            0.0,
+            MAX_STEPS,
+            // The forbidden zones are mildly stiff by design (the stable
+            // fixed point of the angle): stiffness detection off.
+            u32::MAX,
+            OutputType::Sparse,
+        );
+        let what = "Prüfer angle of the mode problem";
+        solver
+            .integrate()
+            .map_err(|e| not_converged(what, tol, format!("{e} (λ = {lambda:e})")))?;
+        let y = *solver
+            .y_out()
+            .last()
+            .expect("Dop853 stores the initial value");
+        if !(y[0].is_finite() && y[1].is_finite()) || (y[2] - to).abs() > 1e-9 * self.length {
+            return Err(not_converged(
+                what,
+                tol,
+                format!("no finite angle at x = {to} (λ = {lambda:e})"),
+            ));
+        }
+        Ok(y)
+    }
+
+    /// `Δ(λ)` and `∂Δ/∂λ` with the angle integrated at tolerance `tol`.
+    ///
+    /// # Errors
+    /// [`HydroError::NoConvergence`] if the integrator fails.
+    pub fn mismatch(&self, lambda: f64, tol: f64) -> Result<Mismatch, HydroError> {
+        let left = self.shoot(0.0, self.x_match, 0.0, lambda, tol)?;
+        let right = self.shoot(self.length, self.x_match, FRAC_PI_2, lambda, tol)?;
+        Ok(Mismatch {
+            delta: left[0] - right[0],
+            slope: left[1] - right[1],
+        })
+    }
+
+    /// The lowest eigenvalue `λ0`, to `|δλ| ≤ rtol · max(|λ0|, 1)`.
+    ///
+    /// `guess` (e.g. the eigenvalue of a nearby state) only speeds up the
+    /// Newton iteration; any value is safe. Without one, the iteration starts
+    /// from the finite-difference eigenvalue of the sampled `W`.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] for `rtol` outside `[1e-14, 1e-2]`;
+    /// [`HydroError::NoConvergence`] when the iteration fails or a
+    /// re-evaluation at a 100 times tighter ODE tolerance moves `λ0` by more
+    /// than the requested accuracy even at the smallest usable tolerance.
+    pub fn ground_state(&self, rtol: f64, guess: Option<f64>) -> Result<GroundState, HydroError> {
+        let rtol = annular::check_rtol(rtol)?;
+        let mut integrations = 0u32;
+        let mut ode_tol = (0.1 * rtol).clamp(MIN_ODE_TOL, MAX_ODE_TOL);
+        let mut tuned = false;
+        let mut lambda = guess.unwrap_or_else(|| {
+            let margin = 1e-3 * self.spread;
+            fd_ground_state(
+                &self.samples,
+                self.length,
+                self.lower - margin,
+                self.upper + margin,
+            )
+        });
+        // A few rounds: Newton at `ode_tol`, then the check; tighten on failure.
+        for _round in 0..4 {
+            lambda = self.newton(lambda, rtol, &mut ode_tol, &mut tuned, &mut integrations)?;
+            let tight = (ode_tol / CHECK_TOL_RATIO).max(MIN_CHECK_TOL);
+            let m = self.mismatch(lambda, tight)?;
+            integrations += 1;
+            let correction = -m.distance();
+            let corrected = lambda + correction;
+            let achieved = correction.abs() / corrected.abs().max(LAMBDA_FLOOR);
+            if achieved <= rtol {
+                return Ok(GroundState {
+                    lambda: corrected,
+                    error: correction.abs(),
+                    integrations,
+                    ode_tol,
+                });
+            }
+            if !achieved.is_finite() {
+                return Err(not_converged(
+                    "lowest eigenvalue λ0 of the mode problem",
+                    rtol,
+                    format!(
+                        "non-finite error estimate (Δ = {}, ∂Δ/∂λ = {})",
+                        m.delta, m.slope
+                    ),
+                ));
+            }
+            if ode_tol <= MIN_ODE_TOL {
+                return Err(not_converged(
+                    "lowest eigenvalue λ0 of the mode problem",
+                    rtol,
+                    format!(
+                        "error estimate {achieved:.2e} at the smallest ODE tolerance {MIN_ODE_TOL:e}"
+                    ),
+                ));
+            }
+            ode_tol = (ode_tol * 0.1 * rtol / achieved)
+                .min(0.1 * ode_tol)
+                .max(MIN_ODE_TOL);
+            lambda = corrected;
+        }
+        Err(not_converged(
+            "lowest eigenvalue λ0 of the mode problem",
+            rtol,
+            "error check failed after tightening the ODE tolerance".to_string(),
+        ))
+    }
+
+    /// Safeguarded Newton iteration on `Δ(λ) = 0` at tolerance `ode_tol`
+    /// (tuned after the first evaluation so that `|δΔ|/slope` meets the target).
+    fn newton(
+        &self,
+        start: f64,
+        rtol: f64,
+        ode_tol: &mut f64,
+        tuned: &mut bool,
+        integrations: &mut u32,
+    ) -> Result<f64, HydroError> {
+        // Presumed bounds (see `new`), verified and widened lazily.
+        let margin = 1e-3 * self.spread;
+        let (mut lo, mut hi) = (self.lower - margin, self.upper + margin);
+        let (mut lo_ok, mut hi_ok) = (false, false);
+        // From above, where Δ is nearly linear, unless a guess is given.
+        let mut lambda = if start.is_finite() && start > lo && start < hi {
+            start
+        } else {
+            hi
+        };
+        for _ in 0..MAX_NEWTON {
+            let m = self.mismatch(lambda, *ode_tol)?;
+            *integrations += 1;
+            if !*tuned && m.slope > 0.0 {
+                // |δλ| = |δΔ|/slope: ask |δΔ| ≲ 0.1 rtol max(|λ|, 1) slope.
+                *ode_tol = (0.1 * rtol * lambda.abs().max(LAMBDA_FLOOR) * m.slope)
+                    .clamp(MIN_ODE_TOL, MAX_ODE_TOL);
+                *tuned = true;
+            }
+            if m.delta < 0.0 {
+                lo = lambda;
+                lo_ok = true;
+                if !hi_ok && lambda >= hi {
+                    hi = lambda + 2.0 * (hi - lo).max(self.spread);
+                }
+            } else {
+                hi = lambda;
+                hi_ok = true;
+                if !lo_ok && lambda <= lo {
+                    lo = lambda - 2.0 * (hi - lo).max(self.spread);
+                }
+            }
+            if m.delta == 0.0 {
+                return Ok(lambda);
+            }
+            let target = 0.1 * rtol * lambda.abs().max(LAMBDA_FLOOR);
+            let newton = if m.slope > 0.0 {
+                lambda - m.distance()
+            } else {
+                f64::NAN
+            };
+            let next = if newton > lo && newton < hi {
+                newton
+            } else if lo_ok && hi_ok {
+                0.5 * (lo + hi)
+            } else if !hi_ok {
+                hi
+            } else {
+                lo
+            };
+            let converged =
+                (next - lambda).abs() <= target || (lo_ok && hi_ok && hi - lo <= target);
+            lambda = next;
+            if converged {
+                return Ok(lambda);
+            }
+        }
+        Err(not_converged(
+            "lowest eigenvalue λ0 of the mode problem",
+            rtol,
+            format!("no convergence in {MAX_NEWTON} Newton steps"),
+        ))
+    }
+}
+
+// ===========================================================================
+// The mode problem of an annular state
+// ===========================================================================
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Constant W: λ_n = W + ((n + ½)π/L)² exactly.
+    #[test]
+    fn constant_coefficient_eigenvalue_is_exact() {
+        for &(w0, len) in &[(-50.0, 0.4), (3.0, 1.0), (-1e6, 0.405), (0.0, 2.0)] {
+            let p = ModeProblem::new(|_x: f64| w0, len).unwrap();
+            let gs = p.ground_state(1e-10, None).unwrap();
+            let exact = w0 + (FRAC_PI_2 / len).powi(2);
+            assert!(
+                (gs.lambda - exact).abs() <= 1e-9 * exact.abs().max(1.0),
+                "W={w0}, L={len}: {} vs {exact}",
+                gs.lambda
+            );
+        }
+    }
+
+    /// The first excited state has Δ = π (one node): the mismatch counts nodes.
+    #[test]
+    fn mismatch_counts_nodes() {
+        let len = 1.0;
+        let p = ModeProblem::new(|_x: f64| 0.0, len).unwrap();
+        let l1 = (3.0 * FRAC_PI_2 / len).powi(2);
+        let m = p.mismatch(l1, 1e-12).unwrap();
+        assert!((m.delta - std::f64::consts::PI).abs() < 1e-9, "{m:?}");
+        let below = p.mismatch(-100.0, 1e-10).unwrap();
+        assert!(below.delta < 0.0 && below.delta > -std::f64::consts::PI && below.slope > 0.0);
+    }
+}
