@@ -23,7 +23,7 @@ use crate::hydro::critical::critical_point;
 use crate::hydro::spinodal::{pressure_curve, spinodal};
 use crate::hydro::workprecision::{WorkPrecisionOptions, table};
 use crate::hydro::{HydroError, stability};
-use crate::hydro2d::branch::{Border, BranchOptions, follow_branch};
+use crate::hydro2d::{Border, BranchOptions, follow_branch};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

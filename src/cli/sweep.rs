@@ -25,8 +25,7 @@
 //! Exit codes: 0 all done; 1 some point failed, points missing, or an
 //! i/o/solver failure; 2 bad input (the message names the spec field or flag).
 use crate::Error;
-use crate::hydro::annular::WallSetting;
-use crate::sweep::{self, Setting, Shard, SweepError, SweepSpec};
+use crate::sweep::{self, Shard, SweepError, SweepSpec};
 use std::path::PathBuf;
 
 /// Arguments of `validate sweep`.
@@ -206,10 +205,7 @@ pub fn run_merge(a: MergeArgs) -> Result<u8, Error> {
             .into());
         }
         let spec = &merged.header.spec;
-        let setting = match spec.setting {
-            Setting::Main => WallSetting::Main,
-            Setting::Swapped => WallSetting::Swapped,
-        };
+        let setting = spec.setting;
         let omegas = border_omegas(&spec.axes.omega);
         match sweep::phase::write_phase_diagram(pd, &rows, spec.lambda(), setting, &omegas) {
             Ok(s) => println!("{s}"),

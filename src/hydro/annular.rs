@@ -38,8 +38,11 @@ use nalgebra::SVector;
 use ode_solvers::{Dop853, OutputType, System};
 use std::cell::Cell;
 
-/// Which wall is driving (thermal) and which is elastic.
+/// Which wall is driving (thermal) and which is elastic. The one setting
+/// type of the crate: hydrostatics, MD scenes, sweeps and the CLI use it
+/// (serialised `"main"` / `"swapped"`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum WallSetting {
     /// Paper's main setting: thermal wall at r = 1, elastic wall at r = Ω.
     Main,

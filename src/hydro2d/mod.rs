@@ -13,18 +13,22 @@
 //! | [`sparse`] | faer sparse LU (why faer: see there) |
 //! | [`steady`] | Newton at given f; θ-independent states at given z_t; the k = 1 matrix |
 //! | [`cli`] | `validate hydro branch` |
-//! | [`branch`] | bifurcation point, branch switching, pseudo-arclength, folds, criticality |
+//! | [`bifurcation`] | the discrete bifurcation point of the k = 1 branch |
+//! | [`branch`] | branch switching, pseudo-arclength continuation, folds, criticality |
+//! | [`binodal`] | the hydrostatic binodal: both branches' borders at fixed (Λ, Ω) |
 //!
 //! The 1-D layer ([`crate::hydro`]) supplies the constitutive functions,
 //! the continuous annular state (starting guesses, reference) and the
 //! continuous marginal borders (starting brackets, reference).
+pub mod bifurcation;
+pub mod binodal;
 pub mod branch;
 pub mod cli;
 pub mod grid;
 pub mod sparse;
 pub mod steady;
 
-pub use branch::{
-    Border, Branch, BranchEnd, BranchOptions, BranchPoint, Criticality, Fold, follow_branch,
-};
+pub use bifurcation::{Bifurcation, Border, bifurcation_point};
+pub use binodal::{BinodalPoint, BinodalSide, binodal_point};
+pub use branch::{Branch, BranchEnd, BranchOptions, BranchPoint, Criticality, Fold, follow_branch};
 pub use grid::Grid;

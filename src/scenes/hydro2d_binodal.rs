@@ -37,7 +37,7 @@ use crate::hydro::spinodal::spinodal;
 use crate::hydro::stability::marginal_interval;
 use crate::hydro2d::Criticality;
 use crate::hydro2d::Grid;
-use crate::hydro2d::branch::{
+use crate::hydro2d::{
     BinodalPoint, Border, Branch, BranchOptions, bifurcation_point, binodal_point, follow_branch,
 };
 use std::time::Instant;

@@ -18,7 +18,7 @@ use crate::harness::{
     SceneOutput, Source, Suite, Value,
 };
 use crate::hydro::annular::{HydroParams, WallSetting};
-use crate::hydro2d::branch::{Border, BranchOptions, Criticality, follow_branch};
+use crate::hydro2d::{Border, BranchOptions, Criticality, follow_branch};
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![Box::new(BranchQuick)]
@@ -74,7 +74,7 @@ impl Scene for BranchQuick {
         }
         let (coarse, fine) = (&runs[0], &runs[1]);
         let secs = coarse.seconds + fine.seconds;
-        let bif = |b: &crate::hydro2d::branch::Branch| b.bifurcation.f;
+        let bif = |b: &crate::hydro2d::Branch| b.bifurcation.f;
         out.checks.push(
             Check::compare(
                 "bifurcation f (40×32) = continuous f_max",

@@ -8,17 +8,9 @@ use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
+use crate::hydro::annular::WallSetting;
 use crate::md::observables::{ObservableKind, RunPlan};
 use crate::md::{Domain, MdConfig};
-
-/// Main or swapped wall setting.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-pub enum Setting {
-    /// Thermal inner wall, elastic outer.
-    Main,
-    /// Elastic inner wall, thermal outer.
-    Swapped,
-}
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     let mk = |name, setting, warmup_cpp, cpp, suites: &'static [Suite], expected, seed| {
@@ -38,7 +30,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![
         mk(
             "md_equilibrium_main_quick",
-            Setting::Main,
+            WallSetting::Main,
             200.0,
             3000.0,
             &[Suite::Quick],
@@ -47,7 +39,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         ),
         mk(
             "md_equilibrium_swapped_quick",
-            Setting::Swapped,
+            WallSetting::Swapped,
             200.0,
             3000.0,
             &[Suite::Quick],
@@ -56,7 +48,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         ),
         mk(
             "md_equilibrium_main_full",
-            Setting::Main,
+            WallSetting::Main,
             500.0,
             30000.0,
             &[Suite::Full],
@@ -65,7 +57,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         ),
         mk(
             "md_equilibrium_swapped_full",
-            Setting::Swapped,
+            WallSetting::Swapped,
             500.0,
             30000.0,
             &[Suite::Full],
@@ -77,7 +69,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 
 struct Equilibrium {
     name: &'static str,
-    setting: Setting,
+    setting: WallSetting,
     r_int: f64,
     omega: f64,
     nu: f64,
@@ -97,8 +89,8 @@ const EQUILIBRIUM: &str = "equilibrium at T_0 = 1 (canonical ensemble: elastic g
 impl Equilibrium {
     fn domain(&self) -> Domain {
         match self.setting {
-            Setting::Main => Domain::main_setting(self.r_int, self.omega, 1.0, None),
-            Setting::Swapped => Domain::swapped_setting(self.r_int, self.omega, 1.0, None),
+            WallSetting::Main => Domain::main_setting(self.r_int, self.omega, 1.0, None),
+            WallSetting::Swapped => Domain::swapped_setting(self.r_int, self.omega, 1.0, None),
         }
     }
     fn bins(&self) -> usize {
@@ -115,10 +107,10 @@ impl Scene for Equilibrium {
             name: self.name,
             description: {
                 match self.setting {
-                    Setting::Main => {
+                    WallSetting::Main => {
                         "Elastic limit (μ = 1), thermal inner wall T_0 = 1, elastic outer: T(r) = 1, uniform bulk density, Maxwellian velocities (χ²), equipartition, bulk pressure vs hard-disk EOS, equilibration time"
                     }
-                    Setting::Swapped => {
+                    WallSetting::Swapped => {
                         "Elastic limit (μ = 1), elastic inner wall, thermal outer wall T_0 = 1: T(r) = 1, uniform bulk density, Maxwellian velocities (χ²), equipartition, bulk pressure vs hard-disk EOS, equilibration time"
                     }
                 }

@@ -36,11 +36,11 @@ use crate::harness::{
 use crate::hydro::HydroError;
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro::{spinodal, stability};
-use crate::hydro2d::branch::{BinodalPoint, BranchOptions, binodal_point};
+use crate::hydro2d::{BinodalPoint, BranchOptions, binodal_point};
 use crate::sweep::merge::{Class, Classified, classification_csv, classify};
 use crate::sweep::phase::{self, Border, HydroLine, LineKind};
 use crate::sweep::run::{PointFile, PointRecord, run_point};
-use crate::sweep::spec::{Axes, Point, Setting, SweepSpec};
+use crate::sweep::spec::{Axes, Point, SweepSpec};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 
@@ -147,7 +147,7 @@ fn spec(
 ) -> Result<SweepSpec, crate::InvalidParameter> {
     let s = SweepSpec {
         name,
-        setting: Setting::Main,
+        setting: WallSetting::Main,
         mu: MU,
         r_int: R_INT,
         t_wall: 1.0,
@@ -560,7 +560,7 @@ impl Fig8 {
             bin.push((h.omega, lo, hi));
             let sides = match &h.binodal {
                 Ok(b) => {
-                    let d = |s: &Option<crate::hydro2d::branch::BinodalSide>| match s {
+                    let d = |s: &Option<crate::hydro2d::BinodalSide>| match s {
                         Some(s) => format!(
                             "{} (bifurcation {:.5}, {}, fold {})",
                             fmt_opt(s.border_f),
@@ -761,7 +761,7 @@ impl Fig8 {
                 Ok(b) => {
                     // The discrete bifurcation point's distance from the
                     // continuous border is the grid's measured error there.
-                    let side = |s: &Option<crate::hydro2d::branch::BinodalSide>,
+                    let side = |s: &Option<crate::hydro2d::BinodalSide>,
                                 border: f64,
                                 low: bool|
                      -> (bool, String) {

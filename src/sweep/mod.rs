@@ -20,7 +20,7 @@ pub mod spec;
 
 pub use merge::{Class, Classified, Merged, classify, gather};
 pub use run::{PointFile, PointRecord, ShardSummary, run_shard};
-pub use spec::{Point, Setting, Shard, SweepSpec};
+pub use spec::{Point, Shard, SweepSpec};
 
 use std::path::Path;
 

@@ -35,22 +35,13 @@
 //! values out of range and grid points the engine would refuse are
 //! [`InvalidParameter`]s naming the field (exit code 2).
 use crate::InvalidParameter;
+use crate::hydro::annular::WallSetting;
 use crate::md::config::{self, TC_DEFAULT};
 use crate::md::observables::{ObservableKind, RunPlan};
 use crate::md::{Domain, MdConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 use std::path::Path;
-
-/// Which wall is thermal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Setting {
-    /// Thermal inner wall, elastic (or `mu_wall`) outer wall.
-    Main,
-    /// Thermal outer wall, elastic (or `mu_wall`) inner wall.
-    Swapped,
-}
 
 /// The axes of the grid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -85,8 +76,8 @@ fn default_kmax() -> usize {
 fn default_bins() -> usize {
     20
 }
-fn default_setting() -> Setting {
-    Setting::Main
+fn default_setting() -> WallSetting {
+    WallSetting::Main
 }
 
 /// A sweep specification (see the module doc for the file format).
@@ -97,7 +88,7 @@ pub struct SweepSpec {
     pub name: String,
     /// Wall setting.
     #[serde(default = "default_setting")]
-    pub setting: Setting,
+    pub setting: WallSetting,
     /// Disk–disk restitution μ.
     pub mu: f64,
     /// Inner wall radius R_int in d.
@@ -282,8 +273,8 @@ impl SweepSpec {
 
     fn domain(&self, omega: f64) -> Domain {
         match self.setting {
-            Setting::Main => Domain::main_setting(self.r_int, omega, self.t_wall, self.mu_wall),
-            Setting::Swapped => {
+            WallSetting::Main => Domain::main_setting(self.r_int, omega, self.t_wall, self.mu_wall),
+            WallSetting::Swapped => {
                 Domain::swapped_setting(self.r_int, omega, self.t_wall, self.mu_wall)
             }
         }
