@@ -8,9 +8,9 @@
 //! | `critical --omega W [--swapped]` | `lambda_c`, `f_c`, `p_c`, `seconds` |
 //! | `curves --omega W --lambda L [--swapped] --csv FILE` | CSV `z_omega,f,pressure,k` (`k` empty where the state is stable for every k) |
 //! | `work-precision --csv FILE` | CSV of [`crate::hydro::workprecision::WorkPrecisionRow`] |
-//! | `branch --omega W --lambda L [--swapped] --border low\|high [--csv FILE]` | see [`crate::hydro2d::cli`] |
-//! | `field <branch flags> --svg FILE` | SVG of the branch's most asymmetric state ([`crate::hydro2d::cli::run_field`]) |
-//! | `binodal --lambda L --omega-from A --omega-to B --points N [--csv FILE]` | see [`crate::hydro2d::cli::run_binodal`] |
+//! | `branch --omega W --lambda L [--swapped] --border low\|high [--csv FILE]` | see [`crate::cli::hydro2d`] |
+//! | `field <branch flags> --svg FILE` | SVG of the branch's most asymmetric state ([`crate::cli::hydro2d::run_field`]) |
+//! | `binodal --lambda L --omega-from A --omega-to B --points N [--csv FILE]` | see [`crate::cli::hydro2d::run_binodal`] |
 //!
 //! `seconds` is the wall time of the computation (not of parsing or
 //! printing). Bad input exits with code 2 and one line naming the
@@ -49,11 +49,11 @@ pub enum HydroCommand {
     /// Work-precision table of all solver outputs, as CSV.
     WorkPrecision(WorkPrecisionArgs),
     /// The bifurcating k = 1 branch of 2-D steady states from a marginal point.
-    Branch(crate::hydro2d::cli::BranchArgs),
+    Branch(crate::cli::hydro2d::BranchArgs),
     /// Marginal, spinodal and hydrostatic binodal borders over Ω.
-    Binodal(crate::hydro2d::cli::BinodalArgs),
+    Binodal(crate::cli::hydro2d::BinodalArgs),
     /// SVG picture of the most asymmetric state of a k = 1 branch.
-    Field(crate::hydro2d::cli::FieldArgs),
+    Field(crate::cli::hydro2d::FieldArgs),
 }
 
 /// Flags shared by the state-level subcommands.
@@ -190,9 +190,9 @@ pub fn run(a: HydroArgs) -> Result<u8, Error> {
         HydroCommand::Critical(a) => run_critical(&a),
         HydroCommand::Curves(a) => run_curves(&a),
         HydroCommand::WorkPrecision(a) => run_work_precision(&a),
-        HydroCommand::Branch(a) => crate::hydro2d::cli::run_branch(&a),
-        HydroCommand::Binodal(a) => crate::hydro2d::cli::run_binodal(&a),
-        HydroCommand::Field(a) => crate::hydro2d::cli::run_field(&a),
+        HydroCommand::Branch(a) => crate::cli::hydro2d::run_branch(&a),
+        HydroCommand::Binodal(a) => crate::cli::hydro2d::run_binodal(&a),
+        HydroCommand::Field(a) => crate::cli::hydro2d::run_field(&a),
     }
 }
 

@@ -1,12 +1,14 @@
 //! The `validate` command line.
 //!
 //! Each subcommand group lives in its own file and owns its clap `Args`
-//! type and its `run` function: [`hydro`], [`md`], [`report`] (report,
+//! type and its `run` function: [`hydro`] (with [`hydro2d`] for the 2-D
+//! branch, binodal and field commands), [`md`], [`compare_hydro`], [`sweep`], [`report`] (report,
 //! scenes, bless). `main` is thin (`src/bin/validate.rs`).
 use clap::{Parser, Subcommand, ValueEnum};
 
 pub mod compare_hydro;
 pub mod hydro;
+pub mod hydro2d;
 pub mod md;
 pub mod report;
 pub mod sweep;

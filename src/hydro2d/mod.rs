@@ -12,7 +12,6 @@
 //! | [`grid`] | polar grid, conservative finite-volume residual, analytic Jacobian, f, A₁²/a₀², checks |
 //! | [`sparse`] | faer sparse LU (why faer: see there) |
 //! | [`steady`] | Newton at given f; θ-independent states at given z_t; the k = 1 matrix |
-//! | [`cli`] | `validate hydro branch` |
 //! | [`bifurcation`] | the discrete bifurcation point of the k = 1 branch |
 //! | [`branch`] | branch switching, pseudo-arclength continuation, folds, criticality |
 //! | [`binodal`] | the hydrostatic binodal: both branches' borders at fixed (Λ, Ω) |
@@ -23,7 +22,6 @@
 pub mod bifurcation;
 pub mod binodal;
 pub mod branch;
-pub mod cli;
 pub mod grid;
 pub mod sparse;
 pub mod steady;

@@ -14,7 +14,7 @@
 //! | `hydro2d_branch.rs` | the 2-D k = 1 branch: bifurcation → marginal border, fold convergence (issue 6) |
 //! | `hydro2d_binodal.rs` | the hydrostatic binodal over Ω, grid convergence, branch diagrams of both settings (issue 6) |
 //! | `paper_md.rs` (+ `paper_md/`) | the paper's MD figures 1, 5, 6, 7, 10, Table I, swapped MD (issue 5) |
-//! | `paper_fig8.rs` | the Ω–f phase diagram: MD sweep + hydrostatic marginal, spinodal, binodal (issues 5, 6) |
+//! | `paper_fig8/` | the Ω–f phase diagram: MD sweep + hydrostatic marginal, spinodal, binodal (issues 5, 6); its checks in `checks.rs` |
 //! | `paper_hydro.rs` | the paper's hydrostatic figures 2, 3, 4, 9 (written by the paper-reproduction work) |
 //!
 //! The registry is sorted by name; that order is the report's order.

@@ -112,13 +112,9 @@ impl From<SweepError> for crate::Error {
 /// # Errors
 /// [`SweepError::Io`].
 pub fn write_file(path: &Path, data: &[u8]) -> Result<(), SweepError> {
-    use crate::md::observables::{RunError, snapshots::write_atomic};
-    write_atomic(path, data).map_err(|e| match e {
-        RunError::Io { path, source } => SweepError::Io { path, source },
-        other => SweepError::Io {
-            path: path.display().to_string(),
-            source: std::io::Error::other(other.to_string()),
-        },
+    crate::io::write_atomic(path, data).map_err(|source| SweepError::Io {
+        path: path.display().to_string(),
+        source,
     })
 }
 

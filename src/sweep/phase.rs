@@ -488,9 +488,48 @@ pub fn write_phase_diagram(
     Ok(s)
 }
 
+/// Bisection on Ω for the onset of an interval `of(Ω)` (None below, Some
+/// above), `steps` halvings of the bracket [stable, unstable]: `(Ω just
+/// above the onset, the interval there)`.
+pub fn onset(
+    stable: f64,
+    unstable: f64,
+    steps: usize,
+    of: impl Fn(f64) -> Result<Option<(f64, f64)>, crate::hydro::HydroError>,
+) -> Result<(f64, (f64, f64)), crate::hydro::HydroError> {
+    let (mut lo, mut hi) = (stable, unstable);
+    let mut at_hi = of(hi)?.ok_or_else(|| crate::hydro::HydroError::NoBracket {
+        what: "onset (upper end stable)".into(),
+        lo,
+        hi,
+    })?;
+    for _ in 0..steps {
+        let mid = 0.5 * (lo + hi);
+        match of(mid)? {
+            Some(iv) => {
+                hi = mid;
+                at_hi = iv;
+            }
+            None => lo = mid,
+        }
+    }
+    Ok((hi, at_hi))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn onset_bisection_finds_a_known_threshold() {
+        let of = |o: f64| -> Result<Option<(f64, f64)>, crate::hydro::HydroError> {
+            Ok((o > 2.7).then(|| (0.1 - (o - 2.7).sqrt(), 0.1 + (o - 2.7).sqrt())))
+        };
+        let (o, (lo, hi)) = onset(2.5, 3.0, 20, of).unwrap();
+        assert!(o > 2.7 && o - 2.7 < 1e-6, "{o}");
+        assert!(hi - lo < 2e-3);
+        assert!(onset(2.5, 2.6, 20, of).is_err());
+    }
 
     fn row(omega: f64, f: f64, class: Class) -> Classified {
         Classified {

@@ -21,7 +21,7 @@
 //! identical whatever the thread count or the shard layout.
 use super::SweepError;
 use super::spec::{Point, Shard, SweepSpec};
-use crate::md::observables::{RunError, run_md, snapshots::write_atomic};
+use crate::md::observables::{RunError, run_md};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -155,13 +155,7 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> SweepError + '_ {
 }
 
 fn atomic(path: &Path, data: &[u8]) -> Result<(), SweepError> {
-    write_atomic(path, data).map_err(|e| match e {
-        RunError::Io { path, source } => SweepError::Io { path, source },
-        other => SweepError::Io {
-            path: path.display().to_string(),
-            source: std::io::Error::other(other.to_string()),
-        },
-    })
+    super::write_file(path, data)
 }
 
 /// Read `DIR/spec.json`.

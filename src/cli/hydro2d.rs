@@ -7,9 +7,9 @@
 //!
 //! Bad input exits with code 2 and one line naming the parameter and its
 //! range; a branch that cannot be computed exits with code 1.
-use super::{Border, Branch, BranchOptions, follow_branch};
 use crate::Error;
 use crate::hydro::{HydroParams, WallSetting};
+use crate::hydro2d::{Border, Branch, BranchOptions, follow_branch};
 use std::path::PathBuf;
 
 /// `--border`.
@@ -245,13 +245,14 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
         };
         let p = HydroParams::new(om, a.lambda, setting)?;
         crate::hydro2d::Grid::new(&p, opt.nr, opt.nt)?;
-        rows.push(super::binodal_point(&p, &opt)?);
+        rows.push(crate::hydro2d::binodal_point(&p, &opt)?);
     }
     let seconds = t.elapsed().as_secs_f64();
     let pair =
         |x: Option<(f64, f64)>| x.map_or(serde_json::json!([]), |(u, v)| serde_json::json!([u, v]));
-    let border = |s: &Option<super::BinodalSide>| s.as_ref().and_then(|s| s.border_f);
-    let crit = |s: &Option<super::BinodalSide>| s.as_ref().map_or("", |s| s.criticality.name());
+    let border = |s: &Option<crate::hydro2d::BinodalSide>| s.as_ref().and_then(|s| s.border_f);
+    let crit =
+        |s: &Option<crate::hydro2d::BinodalSide>| s.as_ref().map_or("", |s| s.criticality.name());
     if let Some(path) = &a.csv {
         let mut text = String::from(
             "omega,marginal_low,marginal_high,spinodal_low,spinodal_high,binodal_low,binodal_high,criticality_low,criticality_high\n",
