@@ -23,7 +23,7 @@ use crate::hydro::critical::critical_point;
 use crate::hydro::spinodal::{pressure_curve, spinodal};
 use crate::hydro::workprecision::{WorkPrecisionOptions, table};
 use crate::hydro::{HydroError, stability};
-use crate::hydro2d::{Border, BranchOptions, follow_branch};
+use crate::hydro2d::{BorderSide, BranchOptions, follow_branch};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -383,7 +383,7 @@ fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
 
 /// The result of `borders`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Borders {
+pub struct BordersReport {
     /// `(f1, f2)` or `None`.
     pub spinodal_f: Option<(f64, f64)>,
     /// `(f_min, f_max)` of mode k or `None`.
@@ -398,11 +398,11 @@ pub struct Borders {
 ///
 /// # Errors
 /// As [`spinodal`] and [`stability::stability_borders`].
-pub fn borders(p: &HydroParams, k: f64, rtol: f64) -> Result<Borders, HydroError> {
+pub fn borders(p: &HydroParams, k: f64, rtol: f64) -> Result<BordersReport, HydroError> {
     InvalidParameter::check_gt("--k", k, 0.0, "K > 0 (finite)")?;
     let sp = spinodal(p, rtol)?;
     let st = stability::stability_borders(p, k, rtol)?;
-    Ok(Borders {
+    Ok(BordersReport {
         spinodal_f: sp,
         marginal_f: st.interval,
         kmax: st.kmax.k,
@@ -612,7 +612,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
         ..BranchOptions::default()
     };
     let cpu0 = process_cpu_seconds();
-    let (t_branch, br) = best_of(3, || follow_branch(&p2, Border::High, &opt2))?;
+    let (t_branch, br) = best_of(3, || follow_branch(&p2, BorderSide::High, &opt2))?;
     let cpu_branch = match (cpu0, process_cpu_seconds()) {
         (Some(a), Some(b)) => Some((b - a) / 3.0),
         _ => None,

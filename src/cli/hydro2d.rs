@@ -9,12 +9,12 @@
 //! range; a branch that cannot be computed exits with code 1.
 use crate::Error;
 use crate::hydro::{HydroParams, WallSetting};
-use crate::hydro2d::{Border, Branch, BranchOptions, follow_branch};
+use crate::hydro2d::{BorderSide, Branch, BranchOptions, follow_branch};
 use std::path::PathBuf;
 
 /// `--border`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum BorderArg {
+pub enum BorderSideArg {
     /// The lower marginal point f_min.
     Low,
     /// The upper marginal point f_max.
@@ -35,7 +35,7 @@ pub struct BranchArgs {
     pub swapped: bool,
     /// Which k = 1 marginal point to start from.
     #[arg(long, value_enum)]
-    pub border: BorderArg,
+    pub border: BorderSideArg,
     /// Radial intervals (4 … 2048).
     #[arg(long, default_value_t = 40)]
     pub nr: usize,
@@ -70,7 +70,7 @@ impl BranchArgs {
     ///
     /// # Errors
     /// Bad input ([`Error::exit_code`] 2).
-    pub fn setup(&self) -> Result<(HydroParams, Border, BranchOptions), Error> {
+    pub fn setup(&self) -> Result<(HydroParams, BorderSide, BranchOptions), Error> {
         let setting = if self.swapped {
             WallSetting::Swapped
         } else {
@@ -78,8 +78,8 @@ impl BranchArgs {
         };
         let p = HydroParams::new(self.omega, self.lambda, setting)?;
         let border = match self.border {
-            BorderArg::Low => Border::Low,
-            BorderArg::High => Border::High,
+            BorderSideArg::Low => BorderSide::Low,
+            BorderSideArg::High => BorderSide::High,
         };
         let opt = BranchOptions {
             nr: self.nr,

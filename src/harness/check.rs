@@ -37,6 +37,21 @@ pub struct Value {
     pub error: f64,
 }
 
+/// An MD average as a harness value: mean ± its block-averaged standard
+/// error (the meaning of every ± in a report).
+impl From<&crate::md::observables::Scalar> for Value {
+    fn from(s: &crate::md::observables::Scalar) -> Self {
+        Value::new(s.value, s.error)
+    }
+}
+
+/// A statistics estimate as a harness value: mean ± standard error.
+impl From<&crate::stats::Estimate> for Value {
+    fn from(e: &crate::stats::Estimate) -> Self {
+        Value::new(e.mean, e.error)
+    }
+}
+
 impl Value {
     /// A value with standard error.
     pub fn new(value: f64, error: f64) -> Self {

@@ -2,19 +2,23 @@
 //!
 //! | module | what |
 //! |---|---|
+//! | [`params`] | Ω, Λ and the wall setting, validated |
 //! | [`constitutive`] | G, F1, F2, F, Q, dQ/dZ; p, κ, I in physical units (no solver) |
 //! | [`annular`] | the annular state by a Cauchy problem from the elastic wall; f ↔ z_Ω |
 //! | [`model`] | model variants (exact cooling factor, Padé EOS, Knudsen-layer temperature jump); default = the paper |
 //! | [`spinodal`] | P(f), the spinodal borders (∂P/∂f = 0) |
+//! | [`sturm`] | the Sturm–Liouville eigenvalue solver (scaled Prüfer, angle mismatch) |
 //! | [`stability`] | marginal stability: k(f), (f_min, f_max) for integer k, k_max |
+//! | [`scaling`] | the large-Λ fit of k_max(Λ) |
 //! | [`critical`] | the critical point (Λ_c, f_c, P_c) at fixed Ω |
-//! | [`roots`] | bracketed root finding (Brent) |
+//! | [`roots`] | bracketed root finding and minimisation (Brent) |
 //! | [`workprecision`] | error against tolerance and run time of every solver output |
 pub mod annular;
 pub mod constitutive;
 pub mod critical;
 mod error;
 pub mod model;
+pub mod params;
 pub mod roots;
 pub mod scaling;
 pub mod spinodal;

@@ -458,7 +458,7 @@ pub fn marginal_interval(
 
 /// Marginal borders of one mode and the curve maximum, sharing one scan.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StabilityBorders {
+pub struct MarginalStability {
     /// [`marginal_interval`] of the mode.
     pub interval: Option<(f64, f64)>,
     /// [`kmax`].
@@ -474,10 +474,10 @@ pub fn stability_borders(
     p: &HydroParams,
     k: f64,
     rtol: f64,
-) -> Result<StabilityBorders, HydroError> {
+) -> Result<MarginalStability, HydroError> {
     InvalidParameter::check_gt("--k", k, 0.0, "k > 0 (finite)")?;
     let m = curve_minimum(p, rtol)?;
-    Ok(StabilityBorders {
+    Ok(MarginalStability {
         interval: interval_of(p, &m, k, rtol)?,
         kmax: kmax_of(&m),
     })

@@ -12,19 +12,19 @@ use crate::hydro::stability::marginal_interval;
 
 /// Which marginal point of mode k = 1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-pub enum Border {
+pub enum BorderSide {
     /// The lower border f_min (dilute side).
     Low,
     /// The upper border f_max (dense side).
     High,
 }
 
-impl Border {
+impl BorderSide {
     /// `"low"` or `"high"`.
     pub fn name(self) -> &'static str {
         match self {
-            Border::Low => "low",
-            Border::High => "high",
+            BorderSide::Low => "low",
+            BorderSide::High => "high",
         }
     }
 }
@@ -35,7 +35,7 @@ pub struct Bifurcation {
     /// The grid.
     pub grid: Grid,
     /// Which border.
-    pub border: Border,
+    pub border: BorderSide,
     /// f of the discrete bifurcation point.
     pub f: f64,
     /// The continuous marginal border ([`marginal_interval`], rtol 1e-9).
@@ -56,7 +56,7 @@ pub struct Bifurcation {
 /// [`HydroError::Unresolvable`] if mode k = 1 is stable for every f at
 /// these parameters; [`HydroError::NoBracket`] if the discrete point cannot
 /// be bracketed near the continuous one; solver errors.
-pub fn bifurcation_point(grid: &Grid, border: Border) -> Result<Bifurcation, HydroError> {
+pub fn bifurcation_point(grid: &Grid, border: BorderSide) -> Result<Bifurcation, HydroError> {
     let p = *grid.params();
     let Some((f_lo, f_hi)) = marginal_interval(&p, 1.0, 1e-9)? else {
         return Err(HydroError::Unresolvable {
@@ -70,8 +70,8 @@ pub fn bifurcation_point(grid: &Grid, border: Border) -> Result<Bifurcation, Hyd
         });
     };
     let (f_c, f_other) = match border {
-        Border::Low => (f_lo, f_hi),
-        Border::High => (f_hi, f_lo),
+        BorderSide::Low => (f_lo, f_hi),
+        BorderSide::High => (f_hi, f_lo),
     };
     let state = solve_from_f(&p, f_c, 1e-10)?;
     let guess: Vec<f64> = (0..=grid.nr()).map(|i| state.z(grid.radius(i))).collect();

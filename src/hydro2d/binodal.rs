@@ -1,7 +1,7 @@
 //! The hydrostatic binodal at fixed (Λ, Ω): both k = 1 branches followed
 //! from their bifurcation points; each side's border is the fold of f
 //! (subcritical) or the bifurcation itself (supercritical).
-use super::bifurcation::Border;
+use super::bifurcation::BorderSide;
 use super::branch::{BranchOptions, Criticality, follow_branch};
 use crate::hydro::stability::marginal_interval;
 use crate::hydro::{HydroError, HydroParams};
@@ -74,7 +74,7 @@ pub fn binodal_point(p: &HydroParams, opt: &BranchOptions) -> Result<BinodalPoin
         omega: p.omega,
         marginal_f: marginal,
         spinodal_f: spinodal,
-        low: side(Border::Low)?,
-        high: side(Border::High)?,
+        low: side(BorderSide::Low)?,
+        high: side(BorderSide::High)?,
     })
 }

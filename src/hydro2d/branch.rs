@@ -35,7 +35,7 @@
 //! 1977), pp. 359–384 (pseudo-arclength); E. L. Allgower and K. Georg,
 //! *Introduction to Numerical Continuation Methods* (SIAM, 2003), ch. 8;
 //! the paper, Section II (marginal stability) and eq. (spectral).
-use super::bifurcation::{Bifurcation, Border, bifurcation_point};
+use super::bifurcation::{Bifurcation, BorderSide, bifurcation_point};
 use super::grid::Grid;
 use super::sparse::{Factored, Pattern};
 use super::steady::NEWTON_STEP_TOL;
@@ -481,7 +481,7 @@ impl<'a> Extended<'a> {
 /// first point can be computed or the criticality cannot be decided.
 pub fn follow_branch(
     p: &HydroParams,
-    border: Border,
+    border: BorderSide,
     opt: &BranchOptions,
 ) -> Result<Branch, HydroError> {
     opt.check()?;
@@ -617,8 +617,8 @@ fn classify(bif: &Bifurcation, points: &[BranchPoint]) -> Result<Criticality, Hy
         });
     };
     let inward = match bif.border {
-        Border::Low => pt.f > bif.f,
-        Border::High => pt.f < bif.f,
+        BorderSide::Low => pt.f > bif.f,
+        BorderSide::High => pt.f < bif.f,
     };
     Ok(if inward {
         Criticality::Supercritical

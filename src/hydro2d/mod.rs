@@ -26,7 +26,7 @@ pub mod grid;
 pub mod sparse;
 pub mod steady;
 
-pub use bifurcation::{Bifurcation, Border, bifurcation_point};
+pub use bifurcation::{Bifurcation, BorderSide, bifurcation_point};
 pub use binodal::{BinodalPoint, BinodalSide, binodal_point};
 pub use branch::{Branch, BranchEnd, BranchOptions, BranchPoint, Criticality, Fold, follow_branch};
 pub use grid::Grid;

@@ -38,7 +38,8 @@ use crate::hydro::stability::marginal_interval;
 use crate::hydro2d::Criticality;
 use crate::hydro2d::Grid;
 use crate::hydro2d::{
-    BinodalPoint, Border, Branch, BranchOptions, bifurcation_point, binodal_point, follow_branch,
+    BinodalPoint, BorderSide, Branch, BranchOptions, bifurcation_point, binodal_point,
+    follow_branch,
 };
 use std::time::Instant;
 
@@ -141,10 +142,10 @@ fn engine(what: &str) -> Source {
     Source::Engine(what.into())
 }
 
-fn side_border(p: &BinodalPoint, border: Border) -> Option<f64> {
+fn side_border(p: &BinodalPoint, border: BorderSide) -> Option<f64> {
     let s = match border {
-        Border::Low => &p.low,
-        Border::High => &p.high,
+        BorderSide::Low => &p.low,
+        BorderSide::High => &p.high,
     };
     s.as_ref().and_then(|s| s.border_f)
 }
@@ -221,8 +222,10 @@ impl Binodal {
             };
             spin_ok.push((r.omega, s.0 <= m.0 && m.1 <= s.1, m, s));
             let coarse = Grid::new(&p, bg.0, bg.1)?;
-            for (border, side, f_cont) in [(Border::Low, &r.low, m.0), (Border::High, &r.high, m.1)]
-            {
+            for (border, side, f_cont) in [
+                (BorderSide::Low, &r.low, m.0),
+                (BorderSide::High, &r.high, m.1),
+            ] {
                 let Some(side) = side else { continue };
                 let f_coarse = bifurcation_point(&coarse, border)?.f;
                 out.checks.push(
@@ -250,8 +253,8 @@ impl Binodal {
                     .timed(secs / omegas.len() as f64),
                 );
                 let outside = match (border, side.border_f) {
-                    (Border::Low, Some(b)) => b <= side.bifurcation_f,
-                    (Border::High, Some(b)) => b >= side.bifurcation_f,
+                    (BorderSide::Low, Some(b)) => b <= side.bifurcation_f,
+                    (BorderSide::High, Some(b)) => b >= side.bifurcation_f,
                     (_, None) => false,
                 };
                 bin_ok.push((r.omega, border, outside, side.border_f, side.criticality));
@@ -264,9 +267,9 @@ impl Binodal {
                 s.0,
                 s.1,
                 r.low.as_ref().map_or("-", |s| s.criticality.name()),
-                side_border(r, Border::Low),
+                side_border(r, BorderSide::Low),
                 r.high.as_ref().map_or("-", |s| s.criticality.name()),
-                side_border(r, Border::High),
+                side_border(r, BorderSide::High),
                 r.high.as_ref().and_then(|s| s.fold_f),
                 r.low.as_ref().map_or("-", |s| s.end.as_str()),
                 r.high.as_ref().map_or("-", |s| s.end.as_str()),
@@ -359,8 +362,8 @@ impl Binodal {
                 line("marginal k = 1, f_max", &curves[1], false),
                 line("spinodal, low", &curves[2], false),
                 line("spinodal, high", &curves[3], false),
-                line("binodal, low (2-D)", &bin(Border::Low), true),
-                line("binodal, high (2-D)", &bin(Border::High), true),
+                line("binodal, low (2-D)", &bin(BorderSide::Low), true),
+                line("binodal, high (2-D)", &bin(BorderSide::High), true),
             ],
         });
         let mut table = vec![
@@ -369,8 +372,10 @@ impl Binodal {
             ("binodal_high", Vec::new()),
         ];
         for r in &rows {
-            if let (Some(a), Some(b)) = (side_border(r, Border::Low), side_border(r, Border::High))
-            {
+            if let (Some(a), Some(b)) = (
+                side_border(r, BorderSide::Low),
+                side_border(r, BorderSide::High),
+            ) {
                 table[0].1.push(r.omega);
                 table[1].1.push(a);
                 table[2].1.push(b);
@@ -402,7 +407,7 @@ impl Binodal {
                 stop_at_fold: true,
                 ..line_options((nr, nt))
             };
-            runs.push((nr, nt, follow_branch(&p, Border::High, &opt)?));
+            runs.push((nr, nt, follow_branch(&p, BorderSide::High, &opt)?));
         }
         let mut folds = Vec::new();
         for (nr, nt, b) in &runs {
@@ -544,7 +549,7 @@ impl Binodal {
         let lg = self.0.line_grid;
         for &om in self.0.diagram_omegas {
             let p = HydroParams::new(om, LAMBDA, WallSetting::Main)?;
-            let b = follow_branch(&p, Border::Low, &diagram_options(lg))?;
+            let b = follow_branch(&p, BorderSide::Low, &diagram_options(lg))?;
             series.extend(branch_series(&format!("Ω = {om}"), &b));
             out.notes.push(branch_note("main", om, LAMBDA, &b));
         }
@@ -561,8 +566,8 @@ impl Binodal {
             series,
         });
         let p = HydroParams::new(SWAPPED_OMEGA, SWAPPED_LAMBDA, WallSetting::Swapped)?;
-        let low = follow_branch(&p, Border::Low, &diagram_options(lg))?;
-        let high = follow_branch(&p, Border::High, &diagram_options(lg))?;
+        let low = follow_branch(&p, BorderSide::Low, &diagram_options(lg))?;
+        let high = follow_branch(&p, BorderSide::High, &diagram_options(lg))?;
         let mut series = branch_series("from the low border", &low);
         series.extend(branch_series("from the high border", &high));
         out.plots.push(Plot {
@@ -579,7 +584,7 @@ impl Binodal {
         });
         let bg = self.0.bound_grid;
         let coarse = Grid::new(&p, bg.0, bg.1)?;
-        for (b, border) in [(&low, Border::Low), (&high, Border::High)] {
+        for (b, border) in [(&low, BorderSide::Low), (&high, BorderSide::High)] {
             out.notes
                 .push(branch_note("swapped", SWAPPED_OMEGA, SWAPPED_LAMBDA, b));
             let (fb, fc) = (b.bifurcation.f, b.bifurcation.f_continuous);
@@ -614,8 +619,8 @@ impl Binodal {
                 Criticality::Subcritical => b.folds.first().map(|f| f.f),
             };
             let outside = match (border, border_f) {
-                (Border::Low, Some(x)) => x <= fb,
-                (Border::High, Some(x)) => x >= fb,
+                (BorderSide::Low, Some(x)) => x <= fb,
+                (BorderSide::High, Some(x)) => x >= fb,
                 (_, None) => false,
             };
             out.checks.push(Check::statement(

@@ -18,7 +18,7 @@ use crate::harness::{
     SceneOutput, Source, Suite, Value,
 };
 use crate::hydro::annular::{HydroParams, WallSetting};
-use crate::hydro2d::{Border, BranchOptions, Criticality, follow_branch};
+use crate::hydro2d::{BorderSide, BranchOptions, Criticality, follow_branch};
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![Box::new(BranchQuick)]
@@ -60,7 +60,7 @@ impl Scene for BranchQuick {
                 stop_at_fold: true,
                 ..BranchOptions::default()
             };
-            match follow_branch(&p, Border::High, &opt) {
+            match follow_branch(&p, BorderSide::High, &opt) {
                 Ok(b) => runs.push(b),
                 Err(e) => {
                     out.checks.push(Check::error(

@@ -196,7 +196,7 @@ impl Scene for Equilibrium {
         out.checks.push(
             Check::compare(
                 "global T = T_0 (1 + 1/(2N))",
-                Value::new(temp.global.value, temp.global.error),
+                Value::from(&temp.global),
                 Reference {
                     value: Value::exact(t_ref),
                     source: eq(),
@@ -277,7 +277,7 @@ impl Scene for Equilibrium {
                 },
             )),
         }
-        let ep = |s: &crate::md::observables::Scalar| Value::new(s.value, s.error);
+        let ep = |s: &crate::md::observables::Scalar| Value::from(s);
         out.checks.push(
             Check::compare(
                 "equipartition ⟨v_x²⟩ = ⟨v_y²⟩",
@@ -401,7 +401,7 @@ impl Scene for Equilibrium {
         let stat = GoldenRule::Statistical;
         out.golden.push(GoldenItem::Scalar {
             name: "t_global".into(),
-            value: Value::new(temp.global.value, temp.global.error),
+            value: Value::from(&temp.global),
             rule: stat,
         });
         out.golden.push(GoldenItem::Scalar {

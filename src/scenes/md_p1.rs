@@ -225,7 +225,7 @@ impl Scene for P1Case {
         ));
         out.golden.push(GoldenItem::Scalar {
             name: "mean_a1_sq".into(),
-            value: Value::new(p1.mean.value, p1.mean.error),
+            value: Value::from(&p1.mean),
             rule: GoldenRule::Statistical,
         });
         out.golden.push(GoldenItem::Table {

@@ -156,7 +156,7 @@ impl Scene for BoxPressure {
             let h = eos::henderson(nu).unwrap_or(f64::NAN);
             // The compared value: Z_N itself, or the N → ∞ extrapolation.
             let measured = match (self.small_n, sm) {
-                (None, _) => Value::new(z.value, z.error),
+                (None, _) => Value::from(&z),
                 (Some(n), Some(Ok(rs))) => {
                     match rs.obs.pressure.as_ref().and_then(|p| p.reduced.clone()) {
                         Some(zs) => {

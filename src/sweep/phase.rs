@@ -26,7 +26,7 @@ pub const BORDER_RTOL: f64 = 1e-6;
 
 /// The k = 1 instability interval at one Ω.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Border {
+pub struct MarginalInterval {
     /// Ω.
     pub omega: f64,
     /// `(f_min, f_max)`, `None` where the annular state is stable for k = 1.
@@ -41,12 +41,12 @@ pub fn instability_borders(
     omegas: &[f64],
     lambda: f64,
     setting: WallSetting,
-) -> Result<Vec<Border>, SweepError> {
+) -> Result<Vec<MarginalInterval>, SweepError> {
     omegas
         .iter()
         .map(|&omega| {
             let p = HydroParams::new(omega, lambda, setting)?;
-            Ok(Border {
+            Ok(MarginalInterval {
                 omega,
                 interval: stability::marginal_interval(&p, 1.0, BORDER_RTOL)?,
             })
@@ -98,7 +98,7 @@ pub fn estimate_binodal(rows: &[Classified]) -> Vec<Binodal> {
 /// inside the phase-separation region" fails at each of them.
 pub fn annular_inside_instability(
     rows: &[Classified],
-    borders: &[Border],
+    borders: &[MarginalInterval],
 ) -> Vec<(f64, usize, f64)> {
     rows.iter()
         .filter(|r| r.class == Class::Annular)
@@ -110,7 +110,7 @@ pub fn annular_inside_instability(
 /// The k = 1 instability interval at Ω: exact at a computed Ω, linear
 /// between the neighbouring computed borders (both must be unstable),
 /// `None` outside the computed Ω range or next to a stable Ω.
-pub fn interval_at(borders: &[Border], omega: f64) -> Option<(f64, f64)> {
+pub fn interval_at(borders: &[MarginalInterval], omega: f64) -> Option<(f64, f64)> {
     if let Some(b) = borders.iter().find(|b| b.omega == omega) {
         return b.interval;
     }
@@ -128,7 +128,7 @@ pub fn interval_at(borders: &[Border], omega: f64) -> Option<(f64, f64)> {
 }
 
 /// CSV of the borders: `omega,f_min,f_max` (empty cells where stable).
-pub fn borders_csv(borders: &[Border]) -> Vec<u8> {
+pub fn borders_csv(borders: &[MarginalInterval]) -> Vec<u8> {
     let mut s = String::from("omega,f_min,f_max\n");
     for b in borders {
         match b.interval {
@@ -190,8 +190,8 @@ pub struct HydroLine {
 }
 
 impl HydroLine {
-    /// The k = 1 marginal line of computed [`Border`]s.
-    pub fn marginal(borders: &[Border]) -> Self {
+    /// The k = 1 marginal line of computed [`MarginalInterval`]s.
+    pub fn marginal(borders: &[MarginalInterval]) -> Self {
         Self::marginal_points(
             borders
                 .iter()
@@ -234,7 +234,7 @@ pub fn draw_phase_diagram(
     path: &Path,
     title: &str,
     rows: &[Classified],
-    borders: &[Border],
+    borders: &[MarginalInterval],
     binodal: &[Binodal],
 ) -> Result<(), SweepError> {
     let svg =
@@ -565,11 +565,11 @@ mod tests {
         assert!((b[0].low.unwrap() - 0.07).abs() < 1e-12);
         assert!((b[0].high.unwrap() - 0.13).abs() < 1e-12);
         let borders = [
-            Border {
+            MarginalInterval {
                 omega: 3.0,
                 interval: Some((0.08, 0.12)),
             },
-            Border {
+            MarginalInterval {
                 omega: 5.0,
                 interval: Some((0.06, 0.14)),
             },
@@ -581,11 +581,11 @@ mod tests {
             vec![0.10, 0.12]
         );
         let stable_gap = [
-            Border {
+            MarginalInterval {
                 omega: 3.0,
                 interval: Some((0.08, 0.12)),
             },
-            Border {
+            MarginalInterval {
                 omega: 5.0,
                 interval: None,
             },
@@ -615,11 +615,11 @@ mod tests {
             "line,omega,f_low,f_high\nbinodal,2,,\nbinodal,3,0.1,0.11\nbinodal,4,0.05,\nbinodal,5,0.04,0.12\n"
         );
         let m = HydroLine::marginal(&[
-            Border {
+            MarginalInterval {
                 omega: 4.0,
                 interval: Some((0.05, 0.11)),
             },
-            Border {
+            MarginalInterval {
                 omega: 3.0,
                 interval: None,
             },
@@ -641,11 +641,11 @@ mod tests {
         ];
         let lines = [
             HydroLine::marginal(&[
-                Border {
+                MarginalInterval {
                     omega: 3.0,
                     interval: Some((0.099, 0.114)),
                 },
-                Border {
+                MarginalInterval {
                     omega: 4.0,
                     interval: Some((0.056, 0.111)),
                 },

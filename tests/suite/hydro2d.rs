@@ -2,7 +2,7 @@
 use granular_annulus::hydro::annular::{HydroParams, WallSetting, solve_from_f};
 use granular_annulus::hydro::stability::marginal_interval;
 use granular_annulus::hydro2d::steady::{sample_annular, solve_at_f};
-use granular_annulus::hydro2d::{Border, BranchOptions, Grid, follow_branch};
+use granular_annulus::hydro2d::{BorderSide, BranchOptions, Grid, follow_branch};
 use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_validate");
@@ -165,7 +165,7 @@ fn branch_state_satisfies_the_full_circle_equation() {
         max_steps: 8,
         ..BranchOptions::default()
     };
-    let b = follow_branch(&p, Border::Low, &opt).unwrap();
+    let b = follow_branch(&p, BorderSide::Low, &opt).unwrap();
     let g = Grid::new(&p, 16, 12).unwrap();
     assert!(g.a1sq(&b.last_x) > 1e-6);
     let scale = g.residual_scale(&b.last_x);
@@ -195,7 +195,7 @@ fn branch_start_reproduces_the_marginal_border() {
             ds_max: 0.005,
             ..BranchOptions::default()
         };
-        let b = follow_branch(&p, Border::Low, &opt).unwrap();
+        let b = follow_branch(&p, BorderSide::Low, &opt).unwrap();
         errs.push((b.bifurcation.f - f_lo).abs());
         // f − f_b ∝ A² near a pitchfork: a linear fit in a1sq through the
         // first states extrapolates to f_b.
@@ -404,7 +404,7 @@ fn fold_converges_at_second_order_and_is_met_from_both_ends() {
             stop_at_fold: true,
             ..BranchOptions::default()
         };
-        let b = follow_branch(&p, Border::High, &opt).unwrap();
+        let b = follow_branch(&p, BorderSide::High, &opt).unwrap();
         assert_eq!(b.criticality.name(), "subcritical");
         let fold = b.folds[0];
         assert!(fold.df_ds.abs() < 1e-6, "df/ds at the fold: {}", fold.df_ds);
@@ -413,7 +413,7 @@ fn fold_converges_at_second_order_and_is_met_from_both_ends() {
         if nr == 24 {
             let low = follow_branch(
                 &p,
-                Border::Low,
+                BorderSide::Low,
                 &BranchOptions {
                     stop_at_fold: true,
                     ..opt
@@ -486,9 +486,9 @@ fn supercritical_arc_reconnects_without_a_fold() {
         nt: 8,
         ..BranchOptions::default()
     };
-    let b = follow_branch(&p, Border::Low, &opt).unwrap();
+    let b = follow_branch(&p, BorderSide::Low, &opt).unwrap();
     assert!(b.folds.is_empty(), "folds {:?}", b.folds);
-    let high = follow_branch(&p, Border::High, &opt).unwrap();
+    let high = follow_branch(&p, BorderSide::High, &opt).unwrap();
     match b.end {
         granular_annulus::hydro2d::BranchEnd::Reconnected { f } => {
             let fb = high.bifurcation.f;

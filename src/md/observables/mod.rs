@@ -155,6 +155,13 @@ pub struct Scalar {
     pub reliable: bool,
 }
 
+/// [`Scalar::from_estimate`].
+impl From<&Estimate> for Scalar {
+    fn from(e: &Estimate) -> Self {
+        Scalar::from_estimate(e)
+    }
+}
+
 impl Scalar {
     /// From a statistics estimate.
     pub fn from_estimate(e: &Estimate) -> Self {

@@ -10,7 +10,7 @@ impl Fig8 {
         &self,
         out: &mut SceneOutput,
         rows: &[Classified],
-        borders: &[Border],
+        borders: &[MarginalInterval],
         seconds: f64,
     ) {
         let inside: Vec<&Classified> = rows

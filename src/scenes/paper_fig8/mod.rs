@@ -37,7 +37,7 @@ use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro::{spinodal, stability};
 use crate::hydro2d::{BinodalPoint, BranchOptions, binodal_point};
 use crate::sweep::merge::{Class, Classified, classification_csv, classify};
-use crate::sweep::phase::{self, Border, HydroLine, LineKind};
+use crate::sweep::phase::{self, HydroLine, LineKind, MarginalInterval};
 use crate::sweep::run::{PointFile, PointRecord, run_point};
 use crate::sweep::spec::{Axes, Point, SweepSpec};
 use rayon::prelude::*;
@@ -384,9 +384,9 @@ impl Scene for Fig8 {
         }
 
         let lines = self.lines(&mut out, &hydro);
-        let borders: Vec<Border> = hydro
+        let borders: Vec<MarginalInterval> = hydro
             .iter()
-            .map(|h| Border {
+            .map(|h| MarginalInterval {
                 omega: h.omega,
                 interval: h.marginal.clone().ok().flatten(),
             })

@@ -221,7 +221,7 @@ pub fn work_points(run: &CaseRun, len: &Lengths) -> (Vec<WorkPoint>, String) {
 pub fn golden_mean(run: &CaseRun) -> GoldenItem {
     GoldenItem::Scalar {
         name: format!("{}_mean_a1_sq", run.case.key),
-        value: Value::new(run.p1.mean.value, run.p1.mean.error),
+        value: Value::from(&run.p1.mean),
         rule: GoldenRule::Statistical,
     }
 }

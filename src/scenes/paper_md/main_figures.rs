@@ -235,7 +235,7 @@ fn fig6<'a>(out: &mut SceneOutput, get: &Get<'a>, len: &Lengths) {
         if let Some(c) = &run.com {
             out.golden.push(GoldenItem::Scalar {
                 name: format!("{}_com_radius", run.case.key),
-                value: Value::new(c.radius.value, c.radius.error),
+                value: Value::from(&c.radius),
                 rule: GoldenRule::Statistical,
             });
             out.notes.push(format!(
@@ -273,9 +273,9 @@ fn fig6<'a>(out: &mut SceneOutput, get: &Get<'a>, len: &Lengths) {
     if let (Some(c), Some(d)) = (find("c"), find("d")) {
         out.checks.push(Check::compare(
             "Fig. 6: ⟨A_1²/a_0²⟩ of (c) (deep) above that of (d) (near the border)",
-            Value::new(c.p1.mean.value, c.p1.mean.error),
+            Value::from(&c.p1.mean),
             Reference {
-                value: Value::new(d.p1.mean.value, d.p1.mean.error),
+                value: Value::from(&d.p1.mean),
                 source: src("the averaged A_1²/a_0² in (c) is larger than in (d)"),
             },
             Rule::Above,
@@ -290,11 +290,7 @@ fn fig6<'a>(out: &mut SceneOutput, get: &Get<'a>, len: &Lengths) {
             src("near the phase separation border the fluctuations are stronger (case (d))"),
         ));
     }
-    let radius = |r: &CaseRun| {
-        r.com
-            .as_ref()
-            .map(|c| Value::new(c.radius.value, c.radius.error))
-    };
+    let radius = |r: &CaseRun| r.com.as_ref().map(|c| Value::from(&c.radius));
     if let (Some(a), Some(b)) = (find("a").and_then(radius), find("b").and_then(radius)) {
         out.checks.push(Check::compare(
             "Fig. 6: COM fluctuations of (b) (dense annular) below those of (a) (dilute annular)",

@@ -90,9 +90,9 @@ impl Scene for Quick {
         if let [dilute, dense] = &runs[..] {
             out.checks.push(Check::compare(
                 "⟨A_1²/a_0²⟩ of the separated state above the annular one",
-                Value::new(dense.p1.mean.value, dense.p1.mean.error),
+                Value::from(&dense.p1.mean),
                 Reference {
-                    value: Value::new(dilute.p1.mean.value, dilute.p1.mean.error),
+                    value: Value::from(&dilute.p1.mean),
                     source: Source::Literature("paper Sec. III (Fig. 6)".into()),
                 },
                 Rule::Above,
