@@ -13,16 +13,16 @@
 //! `0 ≤ x ≤ L = ln Ω`:
 //!
 //! ```text
-//! −Γ_xx + W(x) Γ = λ Γ,   W(x) = r² Λ Q'(z(r))/F(z(r)),   λ = −k²,
+//! −Γ_xx + W(x) Γ = E Γ,   W(x) = r² Λ Q'(z(r))/F(z(r)),   E = −k²,
 //! Γ(0) = 0 (thermal wall),   Γ_x(L) = 0 (elastic wall).
 //! ```
 //!
-//! Its lowest eigenvalue `λ0` belongs to the fundamental radial mode (no
-//! interior node). Mode `k` is marginal when `λ0 = −k²` and unstable when
-//! `k² < −λ0` (the operator `−∂²ₓ + W + k²` then has a negative eigenvalue,
+//! Its lowest eigenvalue `E₀` belongs to the fundamental radial mode (no
+//! interior node). Mode `k` is marginal when `E₀ = −k²` and unstable when
+//! `k² < −E₀` (the operator `−∂²ₓ + W + k²` then has a negative eigenvalue,
 //! a growing direction of the linearised time-dependent problem), so the
-//! marginal curve is `k(f) = √(−λ0(f))` and the annular state is unstable
-//! *below* it, as the paper's Fig. 2 states. Where `λ0 ≥ 0` every mode is
+//! marginal curve is `k(f) = √(−E₀(f))` and the annular state is unstable
+//! *below* it, as the paper's Fig. 2 states. Where `E₀ ≥ 0` every mode is
 //! stable. At `k → 0` the marginal condition is `∂z_t/∂z_Ω = 0`, i.e.
 //! `∂P/∂f = 0`: the marginal borders tend to the spinodal borders.
 //!
@@ -33,11 +33,11 @@
 //! Over the family of annular states the search variable is
 //! `u = ln(z_Ω − Z*)` (as in [`super::annular::z_elastic_of_f`]), f being
 //! monotone in z_Ω. A scan of 25 states tests the sign of `Δ(0)` (is any
-//! mode unstable?) and computes `λ0` only where it is negative (if none is,
-//! `λ0` everywhere, so that a narrow instability near the critical point is
-//! still found). The scan brackets the minimum of `λ0` (→ `k_max`, refined
-//! by Brent's minimisation) and the crossings `λ0 = −k²` (→ the instability
-//! interval, refined by Brent's root finder on `Δ(−k²)/∂Δ/∂λ`: one annular
+//! mode unstable?) and computes `E₀` only where it is negative (if none is,
+//! `E₀` everywhere, so that a narrow instability near the critical point is
+//! still found). The scan brackets the minimum of `E₀` (→ `k_max`, refined
+//! by Brent's minimisation) and the crossings `E₀ = −k²` (→ the instability
+//! interval, refined by Brent's root finder on `Δ(−k²)/∂Δ/∂E`: one annular
 //! solve and one Prüfer integration per iterate, the bracket re-verified at
 //! full accuracy).
 //!
@@ -49,10 +49,10 @@ use super::constitutive::{Z_STAR, dq_dz, f_total};
 use super::error::not_converged;
 use super::roots::brent_known;
 use super::roots::brent_localmin;
-use super::sturm::{GroundState, LAMBDA_FLOOR, MAX_ODE_TOL, MIN_ODE_TOL, ModeProblem};
+use super::sturm::{EIG_FLOOR, GroundState, MAX_ODE_TOL, MIN_ODE_TOL, ModeProblem};
 use crate::InvalidParameter;
 
-/// Scan points of `λ0(u)` over the z_Ω search range.
+/// Scan points of `E₀(u)` over the z_Ω search range.
 const SCAN_POINTS: usize = 25;
 
 /// The coefficient `W(x) = r² Λ Q'(z(r))/F(z(r))` of an annular state, with
@@ -80,7 +80,7 @@ pub fn mode_problem(
     ModeProblem::new(mode_coefficient(state), state.params().omega.ln())
 }
 
-/// The lowest eigenvalue `λ0` of the state's mode problem (see module docs).
+/// The lowest eigenvalue `E₀` of the state's mode problem (see module docs).
 ///
 /// # Errors
 /// As [`ModeProblem::ground_state`].
@@ -92,11 +92,11 @@ pub fn ground_state(
     mode_problem(state)?.ground_state(rtol, guess)
 }
 
-/// `k(f)` of the fundamental radial mode: `√(−λ0)` when `λ0 < 0`; `None`
-/// when `λ0 ≥ 0` (the state is stable for every `k ≥ 0`).
+/// `k(f)` of the fundamental radial mode: `√(−E₀)` when `E₀ < 0`; `None`
+/// when `E₀ ≥ 0` (the state is stable for every `k ≥ 0`).
 ///
 /// ```text
-/// k(f)² = −λ0,   −Γ_xx + r²ΛQ'(z)/F(z) Γ = λ0 Γ,   Γ(thermal) = 0, Γ_x(elastic) = 0
+/// k(f)² = −E₀,   −Γ_xx + r²ΛQ'(z)/F(z) Γ = E₀ Γ,   Γ(thermal) = 0, Γ_x(elastic) = 0
 /// ```
 /// Accuracy: relative `rtol` on `k` for `k ≥ 1` (absolute `rtol` on `k²`
 /// below), for the eigenproblem of the given state (whose own accuracy is
@@ -104,7 +104,7 @@ pub fn ground_state(
 ///
 /// # Errors
 /// [`HydroError::Invalid`] for `rtol` outside `[1e-14, 1e-2]`;
-/// [`HydroError::NoConvergence`] if `λ0` cannot be computed to `rtol`.
+/// [`HydroError::NoConvergence`] if `E₀` cannot be computed to `rtol`.
 ///
 /// # References
 /// The paper, eqs. (MSA), (MSA_BC), Fig. 2.
@@ -125,8 +125,8 @@ pub struct CurvePoint {
     pub z_elastic: f64,
     /// The area fraction over close packing.
     pub f: f64,
-    /// The lowest eigenvalue `λ0`; `k(f) = √(−λ0)` where negative.
-    pub lambda0: f64,
+    /// The lowest eigenvalue `E₀`; `k(f) = √(−E₀)` where negative.
+    pub eig0: f64,
     /// The ODE tolerance of its eigenvalue iteration.
     pub ode_tol: f64,
 }
@@ -134,7 +134,7 @@ pub struct CurvePoint {
 impl CurvePoint {
     /// `k(f)`, or `None` where every mode is stable.
     pub fn k(&self) -> Option<f64> {
-        (self.lambda0 < 0.0).then(|| (-self.lambda0).sqrt())
+        (self.eig0 < 0.0).then(|| (-self.eig0).sqrt())
     }
 }
 
@@ -154,7 +154,7 @@ fn u_range(p: &HydroParams) -> (f64, f64) {
     ((lo - Z_STAR).ln(), (hi - Z_STAR).ln())
 }
 
-/// The state at `u` and its `λ0`.
+/// The state at `u` and its `E₀`.
 fn curve_point(
     p: &HydroParams,
     u: f64,
@@ -168,19 +168,19 @@ fn curve_point(
         u,
         z_elastic: z,
         f: state.f(),
-        lambda0: gs.lambda,
+        eig0: gs.eig,
         ode_tol: gs.ode_tol,
     })
 }
 
-/// `λ0` on `n ≥ 2` states equally spaced in `u = ln(z_Ω − Z*)` over the
+/// `E₀` on `n ≥ 2` states equally spaced in `u = ln(z_Ω − Z*)` over the
 /// search range of [`z_elastic_search`] (`z_Ω` from `Z*(1 + 10⁻⁶)` to
 /// `max(10⁴, 100 Ω √Λ)`; f decreasing along the list).
 ///
 /// # Errors
 /// [`HydroError::Invalid`] for bad parameters or `n < 2`; solver errors of
 /// the annular state or the eigenvalue.
-pub fn lambda0_scan(p: &HydroParams, n: usize, rtol: f64) -> Result<Vec<CurvePoint>, HydroError> {
+pub fn eig0_scan(p: &HydroParams, n: usize, rtol: f64) -> Result<Vec<CurvePoint>, HydroError> {
     let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
     annular::check_rtol(rtol)?;
     if n < 2 {
@@ -199,31 +199,31 @@ pub fn lambda0_scan(p: &HydroParams, n: usize, rtol: f64) -> Result<Vec<CurvePoi
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KMax {
     /// `k_max = max_f k(f)`; `0` when the annular state is stable for every
-    /// `k ≥ 0` at every f (`λ0 ≥ 0` throughout).
+    /// `k ≥ 0` at every f (`E₀ ≥ 0` throughout).
     pub k: f64,
-    /// The f where the maximum is reached (where `λ0` is smallest, also when
+    /// The f where the maximum is reached (where `E₀` is smallest, also when
     /// `k = 0`). Known only to about `√rtol` relative: `k` is stationary there.
     pub f: f64,
 }
 
-/// One state of the coarse scan: the sign of `λ0` always, its value where
+/// One state of the coarse scan: the sign of `E₀` always, its value where
 /// negative (or where the fallback scan computed it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct ScanPoint {
     u: f64,
     f: f64,
-    /// `λ0` if computed; `None` for states known to have `λ0 > 0` only.
-    lambda0: Option<f64>,
+    /// `E₀` if computed; `None` for states known to have `E₀ > 0` only.
+    eig0: Option<f64>,
 }
 
 impl ScanPoint {
-    /// Is mode `k` (`λ = −k²`) stable here?
+    /// Is mode `k` (`E = −k²`) stable here?
     fn stable_for(&self, k: f64) -> bool {
-        self.lambda0.is_none_or(|l| l > -k * k)
+        self.eig0.is_none_or(|l| l > -k * k)
     }
 }
 
-/// The refined minimum of `λ0(u)` and the scan it was bracketed on.
+/// The refined minimum of `E₀(u)` and the scan it was bracketed on.
 #[derive(Debug, Clone)]
 struct CurveMinimum {
     scan: Vec<ScanPoint>,
@@ -235,11 +235,11 @@ fn sign_tol(rtol: f64) -> f64 {
     (0.1 * rtol).clamp(1e-10, 1e-6)
 }
 
-/// Scan the states, then refine the minimum of `λ0(u)` by Brent's `localmin`.
+/// Scan the states, then refine the minimum of `E₀(u)` by Brent's `localmin`.
 ///
 /// Phase 1: on [`SCAN_POINTS`] states equally spaced in `u`, the sign of
-/// `Δ(0)` says whether `λ0 < 0` (one integration each); `λ0` is computed
-/// only where negative. If no state is unstable, the smooth `λ0(u)` is
+/// `Δ(0)` says whether `E₀ < 0` (one integration each); `E₀` is computed
+/// only where negative. If no state is unstable, the smooth `E₀(u)` is
 /// computed everywhere instead, so that a narrow instability between scan
 /// points (near the critical point) is still found by the minimisation.
 fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError> {
@@ -252,68 +252,68 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
         let u = u0 + h * i as f64;
         let state = annular::solve_from_z_elastic(&p, z_of_u(u), state_rtol(rtol))?;
         let mp = mode_problem(&state)?;
-        let lambda0 = if mp.mismatch(0.0, sign_tol(rtol))?.delta < 0.0 {
+        let eig0 = if mp.mismatch(0.0, sign_tol(rtol))?.delta < 0.0 {
             None
         } else {
-            Some(mp.ground_state(rtol, None)?.lambda)
+            Some(mp.ground_state(rtol, None)?.eig)
         };
         scan.push(ScanPoint {
             u,
             f: state.f(),
-            lambda0,
+            eig0,
         });
     }
-    if scan.iter().all(|c| c.lambda0.is_none()) {
-        scan = lambda0_scan(&p, SCAN_POINTS, rtol)?
+    if scan.iter().all(|c| c.eig0.is_none()) {
+        scan = eig0_scan(&p, SCAN_POINTS, rtol)?
             .into_iter()
             .map(|c| ScanPoint {
                 u: c.u,
                 f: c.f,
-                lambda0: Some(c.lambda0),
+                eig0: Some(c.eig0),
             })
             .collect();
     }
-    let value = |c: &ScanPoint| c.lambda0.unwrap_or(f64::INFINITY);
+    let value = |c: &ScanPoint| c.eig0.unwrap_or(f64::INFINITY);
     let i = (0..scan.len())
         .min_by(|&a, &b| value(&scan[a]).total_cmp(&value(&scan[b])))
         .expect("n ≥ 2");
     let m = scan[i];
-    let m_lambda = value(&m);
+    let m_eig = value(&m);
     let edge = i == 0 || i == scan.len() - 1;
-    if edge && m_lambda < 0.0 {
-        // λ0 smallest at an end of the search range: the extremum is not
+    if edge && m_eig < 0.0 {
+        // E₀ smallest at an end of the search range: the extremum is not
         // bracketed (k(f) would still grow beyond the searched f).
         return Err(HydroError::NoBracket {
             what: format!(
-                "maximum of k(f) (λ0 smallest at the end z_Ω = {:e} of the search range)",
+                "maximum of k(f) (E₀ smallest at the end z_Ω = {:e} of the search range)",
                 z_of_u(m.u)
             ),
             lo: scan[scan.len() - 1].f,
             hi: scan[0].f,
         });
     }
-    let start = curve_point(&p, m.u, rtol, Some(m_lambda))?;
+    let start = curve_point(&p, m.u, rtol, Some(m_eig))?;
     if edge {
         // Stable everywhere, least stable at an end: nothing to refine.
         return Ok(CurveMinimum { scan, best: start });
     }
-    // λ0 varies by O(|λ0|) over one scan spacing h, so λ0'' ~ |λ0|/h² and
-    // ½ λ0'' δu² ≤ 0.1 rtol |λ0| needs δu ≲ h √(0.1 rtol).
+    // E₀ varies by O(|E₀|) over one scan spacing h, so E₀'' ~ |E₀|/h² and
+    // ½ E₀'' δu² ≤ 0.1 rtol |E₀| needs δu ≲ h √(0.1 rtol).
     let u_tol = h * (0.1 * rtol).sqrt();
     let mut best = start;
     let mut eval = |u: f64| -> Result<f64, HydroError> {
-        let c = curve_point(&p, u, rtol, Some(best.lambda0))?;
-        if c.lambda0 < best.lambda0 {
+        let c = curve_point(&p, u, rtol, Some(best.eig0))?;
+        if c.eig0 < best.eig0 {
             best = c;
         }
-        Ok(c.lambda0)
+        Ok(c.eig0)
     };
     brent_localmin(
         &mut eval,
         scan[i - 1].u,
         scan[i + 1].u,
         start.u,
-        start.lambda0,
+        start.eig0,
         u_tol,
     )?;
     Ok(CurveMinimum { scan, best })
@@ -323,7 +323,7 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
 /// reached (`k = 0` if no mode is ever unstable).
 ///
 /// A scan of 25 states equally spaced in `ln(z_Ω − Z*)` brackets the
-/// minimum of `λ0`, refined by Brent's minimisation; `k_max` is accurate to
+/// minimum of `E₀`, refined by Brent's minimisation; `k_max` is accurate to
 /// relative `rtol` (the f of the maximum only to about `√rtol`).
 ///
 /// # Errors
@@ -344,7 +344,7 @@ fn kmax_of(m: &CurveMinimum) -> KMax {
     }
 }
 
-/// `Δ(−k²)/∂Δ/∂λ` of the state at `u` (≈ `−k² − λ0`, sign exact: positive
+/// `Δ(−k²)/∂Δ/∂E` of the state at `u` (≈ `−k² − E₀`, sign exact: positive
 /// where mode `k` is unstable).
 fn instability_distance(
     p: &HydroParams,
@@ -365,7 +365,7 @@ fn interval_of(
     rtol: f64,
 ) -> Result<Option<(f64, f64)>, HydroError> {
     let target = -k * k;
-    if m.best.lambda0 >= target {
+    if m.best.eig0 >= target {
         return Ok(None);
     }
     let scan = &m.scan;
@@ -378,7 +378,7 @@ fn interval_of(
         return Err(not_converged(
             &format!("instability interval of mode k = {k}"),
             rtol,
-            format!("λ0(f) crosses −k² {crossings} times: the unstable set is not one interval"),
+            format!("E₀(f) crosses −k² {crossings} times: the unstable set is not one interval"),
         ));
     }
     // Stable scan points on each side of the minimum.
@@ -396,11 +396,10 @@ fn interval_of(
             hi: scan[0].f,
         });
     };
-    // δλ ≲ 0.1 rtol max(k², 1): the eigenvalue iteration's tolerance at the
-    // minimum, rescaled from |λ0| to k².
-    let ode_tol = (m.best.ode_tol * target.abs().max(LAMBDA_FLOOR)
-        / m.best.lambda0.abs().max(LAMBDA_FLOOR))
-    .clamp(MIN_ODE_TOL, MAX_ODE_TOL);
+    // δE ≲ 0.1 rtol max(k², 1): the eigenvalue iteration's tolerance at the
+    // minimum, rescaled from |E₀| to k².
+    let ode_tol = (m.best.ode_tol * target.abs().max(EIG_FLOOR) / m.best.eig0.abs().max(EIG_FLOOR))
+        .clamp(MIN_ODE_TOL, MAX_ODE_TOL);
     let p = *p;
     let distance = |u: f64| instability_distance(&p, u, k, rtol, ode_tol);
     let inner = distance(m.best.u)?;
@@ -432,10 +431,10 @@ fn interval_of(
 
 /// The interval `(f_min, f_max)` where mode `k` (any `k > 0`; the paper's
 /// modes are integers) is unstable: the two roots of `k(f) = k`, bracketed
-/// on the scan of `λ0` and refined by Brent's method; `None` if `k ≥ k_max`.
+/// on the scan of `E₀` and refined by Brent's method; `None` if `k ≥ k_max`.
 ///
 /// ```text
-/// f_min < f < f_max  ⇔  λ0(f) < −k²
+/// f_min < f < f_max  ⇔  E₀(f) < −k²
 /// ```
 /// The borders are accurate to about relative `rtol` (the state and the
 /// eigenproblem are solved to `rtol/10`), except where the interval

@@ -14,19 +14,19 @@
 //! `Γ_x = σ ρ cos φ` (constant scale `σ`), whose angle obeys
 //!
 //! ```text
-//! φ' = σ cos²φ − ((W − λ)/σ) sin²φ,
+//! φ' = σ cos²φ − ((W − E)/σ) sin²φ,
 //! ```
 //!
 //! integrated with error control (Dormand–Prince 8(5,3), `ode_solvers`)
 //! from the Dirichlet end (`φ = 0`) forward and from the Neumann end
 //! (`φ = π/2`) backward to a matching point `x_m` in the potential well.
 //! The angle is bounded, so the exponentially growing solutions of the
-//! forbidden zones (`W > λ`, rates up to `√Λ ≈ 10³` at Λ = 10⁶) never
+//! forbidden zones (`W > E`, rates up to `√Λ ≈ 10³` at Λ = 10⁶) never
 //! overflow: in each direction they are the stable fixed point of the angle
-//! equation. The mismatch `Δ(λ) = φ_L(x_m) − φ_R(x_m)` increases strictly
-//! with `λ` (`∂φ'/∂λ = sin²φ/σ ≥ 0`) from `−π` (λ → −∞); its zero is the
+//! equation. The mismatch `Δ(E) = φ_L(x_m) − φ_R(x_m)` increases strictly
+//! with `E` (`∂φ'/∂E = sin²φ/σ ≥ 0`) from `−π` (E → −∞); its zero is the
 //! lowest eigenvalue (oscillation theorem: the `n`-th eigenvalue has
-//! `Δ = nπ`). `∂Δ/∂λ` comes from the variational equation of `φ`, so the
+//! `Δ = nπ`). `∂Δ/∂E` comes from the variational equation of `φ`, so the
 //! root is found by a bracketed (safeguarded) Newton iteration, and the
 //! sign of `Δ(−k²)` alone says whether mode `k` is stable.
 //!
@@ -65,19 +65,19 @@ const MAX_STEPS: u32 = 500_000;
 /// Newton iterations allowed per eigenvalue.
 const MAX_NEWTON: usize = 200;
 
-/// Eigenvalue floor of the accuracy target: `|δλ| ≤ rtol · max(|λ|, 1)`,
+/// Eigenvalue floor of the accuracy target: `|δE| ≤ rtol · max(|E|, 1)`,
 /// i.e. `k` to relative `rtol` for `k ≥ 1` (the smallest azimuthal mode).
-pub(crate) const LAMBDA_FLOOR: f64 = 1.0;
+pub(crate) const EIG_FLOOR: f64 = 1.0;
 
 // ===========================================================================
 // The generic mode problem
 // ===========================================================================
 
-/// The Prüfer angle and its λ-derivative, as an ODE system in `x`.
+/// The Prüfer angle and its E-derivative, as an ODE system in `x`.
 ///
 /// ```text
-/// φ' = σ cos²φ − ((W − λ)/σ) sin²φ
-/// η' = sin²φ/σ − sin 2φ (σ + (W − λ)/σ) η,     η = ∂φ/∂λ
+/// φ' = σ cos²φ − ((W − E)/σ) sin²φ
+/// η' = sin²φ/σ − sin 2φ (σ + (W − E)/σ) η,     η = ∂φ/∂E
 /// x' = 1
 /// ```
 ///
@@ -88,32 +88,32 @@ pub(crate) const LAMBDA_FLOOR: f64 = 1.0;
 /// (srenevey/ode-solvers PR #42; reproduced on `y' = cos x`).
 struct PruferSystem<'a, W> {
     coef: &'a W,
-    lambda: f64,
+    eig: f64,
     scale: f64,
 }
 
 impl<W: Fn(f64) -> f64> System<f64, Vector3<f64>> for PruferSystem<'_, W> {
     fn system(&self, _x: f64, y: &Vector3<f64>, dy: &mut Vector3<f64>) {
         let (s, c) = y[0].sin_cos();
-        let q = ((self.coef)(y[2]) - self.lambda) / self.scale;
+        let q = ((self.coef)(y[2]) - self.eig) / self.scale;
         dy[0] = self.scale * c * c - q * s * s;
         dy[1] = s * s / self.scale - 2.0 * s * c * (self.scale + q) * y[1];
         dy[2] = 1.0;
     }
 }
 
-/// Value and slope of the Prüfer mismatch `Δ(λ) = φ_L(x_m) − φ_R(x_m)`.
+/// Value and slope of the Prüfer mismatch `Δ(E) = φ_L(x_m) − φ_R(x_m)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mismatch {
-    /// `Δ(λ)`: negative below the lowest eigenvalue, zero at it, `nπ` at the `n`-th.
+    /// `Δ(E)`: negative below the lowest eigenvalue, zero at it, `nπ` at the `n`-th.
     pub delta: f64,
-    /// `∂Δ/∂λ > 0`.
+    /// `∂Δ/∂E > 0`.
     pub slope: f64,
 }
 
 impl Mismatch {
-    /// `Δ/(∂Δ/∂λ)`: the Newton distance `λ − λ0` to first order; its sign is
-    /// that of `λ − λ0` exactly.
+    /// `Δ/(∂Δ/∂E)`: the Newton distance `E − E₀` to first order; its sign is
+    /// that of `E − E₀` exactly.
     pub fn distance(&self) -> f64 {
         self.delta / self.slope
     }
@@ -122,9 +122,9 @@ impl Mismatch {
 /// The lowest eigenvalue of a mode problem and how well it is known.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GroundState {
-    /// The lowest eigenvalue `λ0` (any sign); the marginal `k` is `√(−λ0)`.
-    pub lambda: f64,
-    /// Estimated absolute error of `lambda`: the Newton correction from a
+    /// The lowest eigenvalue `E₀` (any sign); the marginal `k` is `√(−E₀)`.
+    pub eig: f64,
+    /// Estimated absolute error of `eig`: the Newton correction from a
     /// re-evaluation at a 100 times tighter ODE tolerance (already applied).
     pub error: f64,
     /// Number of Prüfer integrations (pairs of shots) spent.
@@ -134,13 +134,13 @@ pub struct GroundState {
 }
 
 impl GroundState {
-    /// `k = √(−λ0)` when `λ0 < 0` (some mode is unstable), else `None`.
+    /// `k = √(−E₀)` when `E₀ < 0` (some mode is unstable), else `None`.
     pub fn marginal_k(&self) -> Option<f64> {
-        (self.lambda < 0.0).then(|| (-self.lambda).sqrt())
+        (self.eig < 0.0).then(|| (-self.eig).sqrt())
     }
 }
 
-/// The mode problem `−Γ'' + W(x) Γ = λ Γ` on `[0, L]`, `Γ(0) = 0`, `Γ'(L) = 0`.
+/// The mode problem `−Γ'' + W(x) Γ = E Γ` on `[0, L]`, `Γ(0) = 0`, `Γ'(L) = 0`.
 ///
 /// Generic in the coefficient, so that it is tested on manufactured and
 /// Bessel problems independently of the annular state.
@@ -149,9 +149,9 @@ pub struct ModeProblem<W> {
     length: f64,
     scale: f64,
     x_match: f64,
-    /// Presumed lower bound of `λ0` (`min W + k0²`).
+    /// Presumed lower bound of `E₀` (`min W + k0²`).
     lower: f64,
-    /// Presumed upper bound of `λ0` (Rayleigh quotient).
+    /// Presumed upper bound of `E₀` (Rayleigh quotient).
     upper: f64,
     /// Range of `W` (or `k0²`, or 1): the scale of bracket margins.
     spread: f64,
@@ -168,14 +168,14 @@ fn fd_ground_state(w: &[f64], length: f64, lo: f64, hi: f64) -> f64 {
     let h2 = (length / n as f64).powi(2);
     let diag: Vec<f64> = w[1..].iter().map(|wi| 2.0 / h2 + wi).collect();
     let (off, off_last) = (1.0 / (h2 * h2), 2.0 / (h2 * h2));
-    let has_eigenvalue_below = |lambda: f64| {
-        let mut d = diag[0] - lambda;
+    let has_eigenvalue_below = |eig: f64| {
+        let mut d = diag[0] - eig;
         if d < 0.0 {
             return true;
         }
         for (i, di) in diag.iter().enumerate().skip(1) {
             let o = if i == n - 1 { off_last } else { off };
-            d = di - lambda - o / d.max(f64::MIN_POSITIVE);
+            d = di - eig - o / d.max(f64::MIN_POSITIVE);
             if d < 0.0 {
                 return true;
             }
@@ -186,7 +186,7 @@ fn fd_ground_state(w: &[f64], length: f64, lo: f64, hi: f64) -> f64 {
     if has_eigenvalue_below(a) || !has_eigenvalue_below(b) {
         return f64::NAN;
     }
-    while b - a > 1e-6 * a.abs().max(b.abs()).max(LAMBDA_FLOOR) {
+    while b - a > 1e-6 * a.abs().max(b.abs()).max(EIG_FLOOR) {
         let m = 0.5 * (a + b);
         if has_eigenvalue_below(m) {
             b = m;
@@ -200,10 +200,10 @@ fn fd_ground_state(w: &[f64], length: f64, lo: f64, hi: f64) -> f64 {
 impl<W: Fn(f64) -> f64> ModeProblem<W> {
     /// Set up the problem; samples `W` to choose the Prüfer scale
     /// `σ = √max(1, max|W|)`, the matching point `x_m = argmin W` and the
-    /// starting bracket of `λ0`:
+    /// starting bracket of `E₀`:
     ///
     /// ```text
-    /// min W + k0² ≤ λ0 ≤ k0² + ∫W sin²(k0 x) dx / ∫sin²(k0 x) dx,   k0 = π/(2L)
+    /// min W + k0² ≤ E₀ ≤ k0² + ∫W sin²(k0 x) dx / ∫sin²(k0 x) dx,   k0 = π/(2L)
     /// ```
     /// (comparison with constant `W = min W`; Rayleigh quotient of the
     /// constant-`W` eigenfunction — both up to sampling error, hence
@@ -254,7 +254,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
             x_match,
             lower: w_min + k0 * k0,
             upper: k0 * k0 + num / den,
-            spread: (w_max - w_min).max(k0 * k0).max(LAMBDA_FLOOR),
+            spread: (w_max - w_min).max(k0 * k0).max(EIG_FLOOR),
             samples,
         })
     }
@@ -264,7 +264,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         self.length
     }
 
-    /// The starting bracket of `λ0` (see [`Self::new`]).
+    /// The starting bracket of `E₀` (see [`Self::new`]).
     pub fn bounds(&self) -> (f64, f64) {
         (self.lower, self.upper)
     }
@@ -275,7 +275,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         from: f64,
         to: f64,
         phi0: f64,
-        lambda: f64,
+        eig: f64,
         tol: f64,
     ) -> Result<Vector3<f64>, HydroError> {
         if from == to {
@@ -283,7 +283,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         }
         let system = PruferSystem {
             coef: &self.coef,
-            lambda,
+            eig,
             scale: self.scale,
         };
         let span = (to - from).abs();
@@ -310,7 +310,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         let what = "Prüfer angle of the mode problem";
         solver
             .integrate()
-            .map_err(|e| not_converged(what, tol, format!("{e} (λ = {lambda:e})")))?;
+            .map_err(|e| not_converged(what, tol, format!("{e} (E = {eig:e})")))?;
         let y = *solver
             .y_out()
             .last()
@@ -319,26 +319,26 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
             return Err(not_converged(
                 what,
                 tol,
-                format!("no finite angle at x = {to} (λ = {lambda:e})"),
+                format!("no finite angle at x = {to} (E = {eig:e})"),
             ));
         }
         Ok(y)
     }
 
-    /// `Δ(λ)` and `∂Δ/∂λ` with the angle integrated at tolerance `tol`.
+    /// `Δ(E)` and `∂Δ/∂E` with the angle integrated at tolerance `tol`.
     ///
     /// # Errors
     /// [`HydroError::NoConvergence`] if the integrator fails.
-    pub fn mismatch(&self, lambda: f64, tol: f64) -> Result<Mismatch, HydroError> {
-        let left = self.shoot(0.0, self.x_match, 0.0, lambda, tol)?;
-        let right = self.shoot(self.length, self.x_match, FRAC_PI_2, lambda, tol)?;
+    pub fn mismatch(&self, eig: f64, tol: f64) -> Result<Mismatch, HydroError> {
+        let left = self.shoot(0.0, self.x_match, 0.0, eig, tol)?;
+        let right = self.shoot(self.length, self.x_match, FRAC_PI_2, eig, tol)?;
         Ok(Mismatch {
             delta: left[0] - right[0],
             slope: left[1] - right[1],
         })
     }
 
-    /// The lowest eigenvalue `λ0`, to `|δλ| ≤ rtol · max(|λ0|, 1)`.
+    /// The lowest eigenvalue `E₀`, to `|δE| ≤ rtol · max(|E₀|, 1)`.
     ///
     /// `guess` (e.g. the eigenvalue of a nearby state) only speeds up the
     /// Newton iteration; any value is safe. Without one, the iteration starts
@@ -347,14 +347,14 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
     /// # Errors
     /// [`HydroError::Invalid`] for `rtol` outside `[1e-14, 1e-2]`;
     /// [`HydroError::NoConvergence`] when the iteration fails or a
-    /// re-evaluation at a 100 times tighter ODE tolerance moves `λ0` by more
+    /// re-evaluation at a 100 times tighter ODE tolerance moves `E₀` by more
     /// than the requested accuracy even at the smallest usable tolerance.
     pub fn ground_state(&self, rtol: f64, guess: Option<f64>) -> Result<GroundState, HydroError> {
         let rtol = annular::check_rtol(rtol)?;
         let mut integrations = 0u32;
         let mut ode_tol = (0.1 * rtol).clamp(MIN_ODE_TOL, MAX_ODE_TOL);
         let mut tuned = false;
-        let mut lambda = guess.unwrap_or_else(|| {
+        let mut eig = guess.unwrap_or_else(|| {
             let margin = 1e-3 * self.spread;
             fd_ground_state(
                 &self.samples,
@@ -365,16 +365,16 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         });
         // A few rounds: Newton at `ode_tol`, then the check; tighten on failure.
         for _round in 0..4 {
-            lambda = self.newton(lambda, rtol, &mut ode_tol, &mut tuned, &mut integrations)?;
+            eig = self.newton(eig, rtol, &mut ode_tol, &mut tuned, &mut integrations)?;
             let tight = (ode_tol / CHECK_TOL_RATIO).max(MIN_CHECK_TOL);
-            let m = self.mismatch(lambda, tight)?;
+            let m = self.mismatch(eig, tight)?;
             integrations += 1;
             let correction = -m.distance();
-            let corrected = lambda + correction;
-            let achieved = correction.abs() / corrected.abs().max(LAMBDA_FLOOR);
+            let corrected = eig + correction;
+            let achieved = correction.abs() / corrected.abs().max(EIG_FLOOR);
             if achieved <= rtol {
                 return Ok(GroundState {
-                    lambda: corrected,
+                    eig: corrected,
                     error: correction.abs(),
                     integrations,
                     ode_tol,
@@ -382,17 +382,17 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
             }
             if !achieved.is_finite() {
                 return Err(not_converged(
-                    "lowest eigenvalue λ0 of the mode problem",
+                    "lowest eigenvalue E₀ of the mode problem",
                     rtol,
                     format!(
-                        "non-finite error estimate (Δ = {}, ∂Δ/∂λ = {})",
+                        "non-finite error estimate (Δ = {}, ∂Δ/∂E = {})",
                         m.delta, m.slope
                     ),
                 ));
             }
             if ode_tol <= MIN_ODE_TOL {
                 return Err(not_converged(
-                    "lowest eigenvalue λ0 of the mode problem",
+                    "lowest eigenvalue E₀ of the mode problem",
                     rtol,
                     format!(
                         "error estimate {achieved:.2e} at the smallest ODE tolerance {MIN_ODE_TOL:e}"
@@ -402,16 +402,16 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
             ode_tol = (ode_tol * 0.1 * rtol / achieved)
                 .min(0.1 * ode_tol)
                 .max(MIN_ODE_TOL);
-            lambda = corrected;
+            eig = corrected;
         }
         Err(not_converged(
-            "lowest eigenvalue λ0 of the mode problem",
+            "lowest eigenvalue E₀ of the mode problem",
             rtol,
             "error check failed after tightening the ODE tolerance".to_string(),
         ))
     }
 
-    /// Safeguarded Newton iteration on `Δ(λ) = 0` at tolerance `ode_tol`
+    /// Safeguarded Newton iteration on `Δ(E) = 0` at tolerance `ode_tol`
     /// (tuned after the first evaluation so that `|δΔ|/slope` meets the target).
     fn newton(
         &self,
@@ -426,39 +426,39 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         let (mut lo, mut hi) = (self.lower - margin, self.upper + margin);
         let (mut lo_ok, mut hi_ok) = (false, false);
         // From above, where Δ is nearly linear, unless a guess is given.
-        let mut lambda = if start.is_finite() && start > lo && start < hi {
+        let mut eig = if start.is_finite() && start > lo && start < hi {
             start
         } else {
             hi
         };
         for _ in 0..MAX_NEWTON {
-            let m = self.mismatch(lambda, *ode_tol)?;
+            let m = self.mismatch(eig, *ode_tol)?;
             *integrations += 1;
             if !*tuned && m.slope > 0.0 {
-                // |δλ| = |δΔ|/slope: ask |δΔ| ≲ 0.1 rtol max(|λ|, 1) slope.
-                *ode_tol = (0.1 * rtol * lambda.abs().max(LAMBDA_FLOOR) * m.slope)
+                // |δE| = |δΔ|/slope: ask |δΔ| ≲ 0.1 rtol max(|E|, 1) slope.
+                *ode_tol = (0.1 * rtol * eig.abs().max(EIG_FLOOR) * m.slope)
                     .clamp(MIN_ODE_TOL, MAX_ODE_TOL);
                 *tuned = true;
             }
             if m.delta < 0.0 {
-                lo = lambda;
+                lo = eig;
                 lo_ok = true;
-                if !hi_ok && lambda >= hi {
-                    hi = lambda + 2.0 * (hi - lo).max(self.spread);
+                if !hi_ok && eig >= hi {
+                    hi = eig + 2.0 * (hi - lo).max(self.spread);
                 }
             } else {
-                hi = lambda;
+                hi = eig;
                 hi_ok = true;
-                if !lo_ok && lambda <= lo {
-                    lo = lambda - 2.0 * (hi - lo).max(self.spread);
+                if !lo_ok && eig <= lo {
+                    lo = eig - 2.0 * (hi - lo).max(self.spread);
                 }
             }
             if m.delta == 0.0 {
-                return Ok(lambda);
+                return Ok(eig);
             }
-            let target = 0.1 * rtol * lambda.abs().max(LAMBDA_FLOOR);
+            let target = 0.1 * rtol * eig.abs().max(EIG_FLOOR);
             let newton = if m.slope > 0.0 {
-                lambda - m.distance()
+                eig - m.distance()
             } else {
                 f64::NAN
             };
@@ -471,15 +471,14 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
             } else {
                 lo
             };
-            let converged =
-                (next - lambda).abs() <= target || (lo_ok && hi_ok && hi - lo <= target);
-            lambda = next;
+            let converged = (next - eig).abs() <= target || (lo_ok && hi_ok && hi - lo <= target);
+            eig = next;
             if converged {
-                return Ok(lambda);
+                return Ok(eig);
             }
         }
         Err(not_converged(
-            "lowest eigenvalue λ0 of the mode problem",
+            "lowest eigenvalue E₀ of the mode problem",
             rtol,
             format!("no convergence in {MAX_NEWTON} Newton steps"),
         ))
@@ -494,7 +493,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
 mod tests {
     use super::*;
 
-    /// Constant W: λ_n = W + ((n + ½)π/L)² exactly.
+    /// Constant W: E_n = W + ((n + ½)π/L)² exactly.
     #[test]
     fn constant_coefficient_eigenvalue_is_exact() {
         for &(w0, len) in &[(-50.0, 0.4), (3.0, 1.0), (-1e6, 0.405), (0.0, 2.0)] {
@@ -502,9 +501,9 @@ mod tests {
             let gs = p.ground_state(1e-10, None).unwrap();
             let exact = w0 + (FRAC_PI_2 / len).powi(2);
             assert!(
-                (gs.lambda - exact).abs() <= 1e-9 * exact.abs().max(1.0),
+                (gs.eig - exact).abs() <= 1e-9 * exact.abs().max(1.0),
                 "W={w0}, L={len}: {} vs {exact}",
-                gs.lambda
+                gs.eig
             );
         }
     }

@@ -51,13 +51,13 @@ fn manufactured_eigenfunction_returns_its_k() {
         assert!(
             (got - k).abs() <= 1e-9 * k,
             "k={k}, c={c}: got {got} (λ0 = {}, est. error {:e}, {} integrations)",
-            gs.lambda,
+            gs.eig,
             gs.error,
             gs.integrations
         );
         // The error estimate is honest: it bounds the true error (× a safety of 10).
         assert!(
-            (gs.lambda + k * k).abs() <= 10.0 * gs.error.max(1e-12 * k * k),
+            (gs.eig + k * k).abs() <= 10.0 * gs.error.max(1e-12 * k * k),
             "k={k}, c={c}"
         );
     }
@@ -188,7 +188,7 @@ fn positive_potential_is_stable_for_every_k() {
         .unwrap()
         .ground_state(1e-10, None)
         .unwrap();
-    assert!(gs.lambda > 5.0 && gs.marginal_k().is_none());
+    assert!(gs.eig > 5.0 && gs.marginal_k().is_none());
 }
 
 #[test]
@@ -261,14 +261,14 @@ fn prufer_eigenvalue_matches_finite_differences_on_annular_states() {
             let gs = stability::ground_state(&state, 1e-10, None).unwrap();
             let w = mode_coefficient(&state);
             let len = 1.5f64.ln();
-            let (lo, hi) = (gs.lambda - 50.0, gs.lambda + 50.0);
+            let (lo, hi) = (gs.eig - 50.0, gs.eig + 50.0);
             let l1 = fd_lowest_eigenvalue(&w, len, 4000, lo, hi);
             let l2 = fd_lowest_eigenvalue(&w, len, 8000, lo, hi);
             let richardson = (4.0 * l2 - l1) / 3.0;
             assert!(
-                (gs.lambda - richardson).abs() <= 1e-5 * gs.lambda.abs().max(1.0),
+                (gs.eig - richardson).abs() <= 1e-5 * gs.eig.abs().max(1.0),
                 "{setting:?} z_el={z_el}: Prüfer {} vs FD {richardson} (N=4000: {l1}, 8000: {l2})",
-                gs.lambda
+                gs.eig
             );
             // The FD error really is second order: the extrapolation moved it.
             assert!((l2 - richardson).abs() < (l1 - richardson).abs());
@@ -602,9 +602,9 @@ fn extreme_states_are_computed() {
             let first_order = k0 * k0 + mean_w;
             let gs = stability::ground_state(&state, 1e-10, None).unwrap();
             assert!(
-                (gs.lambda - first_order).abs() <= 1e-9 * first_order,
+                (gs.eig - first_order).abs() <= 1e-9 * first_order,
                 "{setting:?} Ω={omega}: λ0 = {} vs k0² + ⟨W⟩ = {first_order} (⟨W⟩ = {mean_w:e})",
-                gs.lambda
+                gs.eig
             );
             for &(lambda, z_el) in &[
                 (1e6, Z_STAR * (1.0 + 1e-6)),
@@ -614,7 +614,7 @@ fn extreme_states_are_computed() {
                 let p = HydroParams::new(omega, lambda, setting).unwrap();
                 let at = |rtol: f64| {
                     let s = annular::solve_from_z_elastic(&p, z_el, 0.1 * rtol).unwrap();
-                    stability::ground_state(&s, rtol, None).unwrap().lambda
+                    stability::ground_state(&s, rtol, None).unwrap().eig
                 };
                 let (l6, l10) = (at(1e-6), at(1e-10));
                 assert!(
