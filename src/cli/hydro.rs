@@ -10,6 +10,7 @@
 //! | `work-precision --csv FILE` | CSV of [`crate::hydro::workprecision::WorkPrecisionRow`] |
 //! | `branch --omega W --lambda L [--swapped] --border low\|high [--csv FILE]` | see [`crate::hydro2d::cli`] |
 //! | `field <branch flags> --svg FILE` | SVG of the branch's most asymmetric state ([`crate::hydro2d::cli::run_field`]) |
+//! | `growth ...`, `dispersion ...` | see [`super::growth`] |
 //! | `binodal --lambda L --omega-from A --omega-to B --points N [--csv FILE]` | see [`crate::hydro2d::cli::run_binodal`] |
 //!
 //! `seconds` is the wall time of the computation (not of parsing or
@@ -54,6 +55,10 @@ pub enum HydroCommand {
     Binodal(crate::hydro2d::cli::BinodalArgs),
     /// SVG picture of the most asymmetric state of a k = 1 branch.
     Field(crate::hydro2d::cli::FieldArgs),
+    /// Growth/decay rates of mode k from the linearised hydrodynamics.
+    Growth(super::growth::GrowthArgs),
+    /// γ(k) for k = 1 … K, or a γ₀(f) scan, as CSV.
+    Dispersion(super::growth::DispersionArgs),
 }
 
 /// Flags shared by the state-level subcommands.
@@ -193,6 +198,8 @@ pub fn run(a: HydroArgs) -> Result<u8, Error> {
         HydroCommand::Branch(a) => crate::hydro2d::cli::run_branch(&a),
         HydroCommand::Binodal(a) => crate::hydro2d::cli::run_binodal(&a),
         HydroCommand::Field(a) => crate::hydro2d::cli::run_field(&a),
+        HydroCommand::Growth(a) => super::growth::run_growth(&a),
+        HydroCommand::Dispersion(a) => super::growth::run_dispersion(&a),
     }
 }
 

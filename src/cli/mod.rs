@@ -6,6 +6,7 @@
 use clap::{Parser, Subcommand, ValueEnum};
 
 pub mod compare_hydro;
+pub mod growth;
 pub mod hydro;
 pub mod md;
 pub mod report;

@@ -7,6 +7,7 @@
 //! | [`model`] | model variants (exact cooling factor, Padé EOS, Knudsen-layer temperature jump); default = the paper |
 //! | [`spinodal`] | P(f), the spinodal borders (∂P/∂f = 0) |
 //! | [`stability`] | marginal stability: k(f), (f_min, f_max) for integer k, k_max |
+//! | [`growth`] | growth/decay rates γ(k, f) from the linearised full hydrodynamics (issue 16) |
 //! | [`critical`] | the critical point (Λ_c, f_c, P_c) at fixed Ω |
 //! | [`roots`] | bracketed root finding (Brent) |
 //! | [`workprecision`] | error against tolerance and run time of every solver output |
@@ -14,6 +15,7 @@ pub mod annular;
 pub mod constitutive;
 pub mod critical;
 mod error;
+pub mod growth;
 pub mod model;
 pub mod roots;
 pub mod spinodal;

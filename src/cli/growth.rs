@@ -1,0 +1,270 @@
+//! `validate hydro growth`, `validate hydro dispersion` and the growth-rate
+//! rows of `validate bench hydro` (issue 16).
+//!
+//! | subcommand | output |
+//! |---|---|
+//! | `growth --omega W --lambda L (--f F \| --z-omega Z) [--k K] [--swapped] [--r-int R] [--grid N] --json` | `gamma`, `eigenvalues` ([re, im] pairs, first few), `static`, `real`, `velocity_amplitude`, `k`, `f`, `z_omega`, `r_int`, `mu`, `grid`, `error_estimate`, `seconds` |
+//! | `dispersion ... (--f F \| --z-omega Z) [--kmax K] --csv FILE` | γ(k) for k = 1 … K |
+//! | `dispersion ... --f-from A --f-to B --points N [--k K] --csv FILE` | γ₀(f) of mode k |
+//!
+//! Rates are in MD units `d (m/T₀)^½`; `--r-int` (the inner radius in `d`,
+//! default 22, the paper's MD) fixes the restitution `μ = 1 − 3Λ/(2πR²)`
+//! and the time unit ([`crate::hydro::growth`]). Bad input exits with 2.
+use crate::Error;
+use crate::InvalidParameter;
+use crate::hydro::HydroError;
+use crate::hydro::annular::{self, AnnularState, HydroParams, WallSetting};
+use crate::hydro::growth::scan::{self, STATE_RTOL};
+use crate::hydro::growth::{GrowthProblem, Spectrum};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Default `--r-int`: the paper's MD inner radius (`R_int = 22 d`).
+pub const DEFAULT_R_INT: f64 = 22.0;
+
+/// Largest `--kmax` and `--points`.
+pub const MAX_SCAN: usize = 10_000;
+
+/// Flags shared by `growth` and `dispersion`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GrowthFlags {
+    /// Aspect ratio Ω = R_ext/R_int (> 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega: f64,
+    /// Inelastic loss parameter Λ = (2π/3)(1 − μ)(R_int/d)² (> 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub lambda: f64,
+    /// Swapped setting: thermal wall at r = Ω, elastic wall at r = 1.
+    #[arg(long)]
+    pub swapped: bool,
+    /// Inner radius R_int in disk diameters (the hydrostatic unit of
+    /// length); with Λ it fixes μ = 1 − 3Λ/(2πR²) and the time unit.
+    #[arg(long = "r-int", default_value_t = DEFAULT_R_INT, allow_negative_numbers = true)]
+    pub r_int: f64,
+    /// Area fraction over close packing.
+    #[arg(long, allow_negative_numbers = true)]
+    pub f: Option<f64>,
+    /// Inverse density at the elastic wall, z_Ω > π/(2√3).
+    #[arg(long, allow_negative_numbers = true)]
+    pub z_omega: Option<f64>,
+}
+
+impl GrowthFlags {
+    fn params(&self) -> Result<HydroParams, HydroError> {
+        let s = if self.swapped {
+            WallSetting::Swapped
+        } else {
+            WallSetting::Main
+        };
+        HydroParams::new(self.omega, self.lambda, s)
+    }
+
+    fn state(&self) -> Result<AnnularState, HydroError> {
+        let p = self.params()?;
+        match (self.z_omega, self.f) {
+            (Some(z), None) => annular::solve_from_z_elastic(&p, z, STATE_RTOL),
+            (None, Some(f)) => annular::solve_from_f(&p, f, STATE_RTOL),
+            _ => Err(InvalidParameter::new(
+                "--z-omega/--f",
+                "both or neither",
+                "exactly one of --z-omega, --f",
+            )
+            .into()),
+        }
+    }
+}
+
+/// `validate hydro growth`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GrowthArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub flags: GrowthFlags,
+    /// Azimuthal wavenumber (integer ≥ 1).
+    #[arg(long, default_value_t = 1)]
+    pub k: u32,
+    /// Fixed Chebyshev degree instead of the converged grid sequence.
+    #[arg(long)]
+    pub grid: Option<usize>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `validate hydro dispersion`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct DispersionArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub flags: GrowthFlags,
+    /// γ(k) for k = 1 … K (with --f or --z-omega).
+    #[arg(long, default_value_t = 10)]
+    pub kmax: u32,
+    /// Mode of a γ₀(f) scan.
+    #[arg(long, default_value_t = 1)]
+    pub k: u32,
+    /// Start of a γ₀(f) scan.
+    #[arg(long, allow_negative_numbers = true, requires = "f_to")]
+    pub f_from: Option<f64>,
+    /// End of a γ₀(f) scan.
+    #[arg(long, allow_negative_numbers = true, requires = "f_from")]
+    pub f_to: Option<f64>,
+    /// Points of a γ₀(f) scan (≥ 2).
+    #[arg(long, default_value_t = 100)]
+    pub points: usize,
+    /// Write the CSV here.
+    #[arg(long)]
+    pub csv: PathBuf,
+}
+
+fn pairs(s: &Spectrum) -> Vec<[f64; 2]> {
+    s.eigenvalues.iter().map(|e| [e.re, e.im]).collect()
+}
+
+/// Run `validate hydro growth`.
+///
+/// # Errors
+/// Bad input (exit 2), solver failure (1).
+pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
+    let t = Instant::now();
+    let state = a.flags.state()?;
+    let prob = GrowthProblem::new(&state, a.flags.r_int)?;
+    let s = match a.grid {
+        Some(g) => prob.spectrum(a.k, g)?,
+        None => prob.converged(a.k)?,
+    };
+    let seconds = t.elapsed().as_secs_f64();
+    if a.json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "omega": a.flags.omega, "lambda": a.flags.lambda, "setting": state.params().setting.name(),
+                "f": state.f(), "z_omega": state.z_elastic(), "r_int": prob.r_unit(), "mu": prob.mu(),
+                "k": s.k, "gamma": s.gamma(), "eigenvalues": pairs(&s), "real": s.leading_real,
+                "static": s.is_static(), "velocity_amplitude": s.velocity_amplitude, "grid": s.grid,
+                "error_estimate": s.error_estimate, "seconds": seconds,
+            })
+        );
+    } else {
+        let e = s.eigenvalues[0];
+        println!(
+            "k = {}: γ₀ = {:.10e}{} (MD units; {} mode, velocity amplitude {:.3e}); γ₁ = {:.6e} {:+.6e}i; f = {:.10}, μ = {:.6}, grid {} ({:.3} s)",
+            s.k,
+            e.re,
+            if s.leading_real {
+                String::new()
+            } else {
+                format!(" ± {:.6e}i", e.im)
+            },
+            if s.is_static() {
+                "static"
+            } else if s.leading_real {
+                "real"
+            } else {
+                "oscillatory"
+            },
+            s.velocity_amplitude,
+            s.eigenvalues.get(1).map_or(f64::NAN, |e| e.re),
+            s.eigenvalues.get(1).map_or(f64::NAN, |e| e.im),
+            state.f(),
+            prob.mu(),
+            s.grid,
+            seconds
+        );
+    }
+    Ok(0)
+}
+
+fn record(f: f64, z: f64, s: &Spectrum) -> Vec<String> {
+    let e1 = s.eigenvalues.get(1).copied();
+    vec![
+        format!("{f:.12e}"),
+        format!("{z:.12e}"),
+        s.k.to_string(),
+        format!("{:.12e}", s.eigenvalues[0].re),
+        format!("{:.12e}", s.eigenvalues[0].im),
+        e1.map_or(String::new(), |e| format!("{:.12e}", e.re)),
+        e1.map_or(String::new(), |e| format!("{:.12e}", e.im)),
+        s.leading_real.to_string(),
+        s.is_static().to_string(),
+        format!("{:.6e}", s.velocity_amplitude),
+        s.grid.to_string(),
+        s.error_estimate
+            .map_or(String::new(), |e| format!("{e:.3e}")),
+    ]
+}
+
+const HEADER: [&str; 12] = [
+    "f",
+    "z_omega",
+    "k",
+    "gamma",
+    "gamma_im",
+    "gamma1",
+    "gamma1_im",
+    "real",
+    "static",
+    "velocity_amplitude",
+    "grid",
+    "error_estimate",
+];
+
+/// Run `validate hydro dispersion`.
+///
+/// # Errors
+/// Bad input (exit 2), solver failure or i/o (1).
+pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
+    crate::io::check_output_file("--csv", &a.csv)?;
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    match (a.f_from, a.f_to) {
+        (Some(f0), Some(f1)) => {
+            if a.flags.f.is_some() || a.flags.z_omega.is_some() {
+                return Err(InvalidParameter::new(
+                    "--f-from",
+                    f0,
+                    "a γ₀(f) scan (--f-from/--f-to) without --f or --z-omega",
+                )
+                .into());
+            }
+            if !(2..=MAX_SCAN).contains(&a.points) {
+                return Err(InvalidParameter::new(
+                    "--points",
+                    a.points,
+                    format!("2 ≤ points ≤ {MAX_SCAN}"),
+                )
+                .into());
+            }
+            let p = a.flags.params()?;
+            for pt in scan::f_scan(&p, a.flags.r_int, a.k, (f0, f1), a.points)? {
+                rows.push(record(pt.f, pt.z_omega, &pt.spectrum));
+            }
+        }
+        _ => {
+            if a.kmax == 0 || a.kmax as usize > MAX_SCAN {
+                return Err(
+                    InvalidParameter::new("--kmax", a.kmax, format!("1 ≤ K ≤ {MAX_SCAN}")).into(),
+                );
+            }
+            let state = a.flags.state()?;
+            let prob = GrowthProblem::new(&state, a.flags.r_int)?;
+            for s in scan::dispersion(&prob, a.kmax)? {
+                rows.push(record(state.f(), state.z_elastic(), &s));
+            }
+        }
+    }
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let io = |e: csv::Error| Error::Io {
+        path: a.csv.display().to_string(),
+        source: std::io::Error::other(e.to_string()),
+    };
+    w.write_record(HEADER).map_err(io)?;
+    for r in &rows {
+        w.write_record(r).map_err(io)?;
+    }
+    let bytes = w.into_inner().map_err(|e| io(e.into_error().into()))?;
+    crate::io::write_atomic(&a.csv, &bytes).map_err(|source| Error::Io {
+        path: a.csv.display().to_string(),
+        source,
+    })?;
+    Ok(0)
+}

@@ -1,0 +1,350 @@
+//! Growth and decay rates of azimuthal perturbations of the annular state
+//! from the linearised time-dependent granular hydrodynamics (issue 16).
+//!
+//! Continuity, momentum and energy of a gas of inelastic hard disks with
+//! the Jenkins–Richman closures ([`transport`]) are linearised about the
+//! annular state (`u = 0`, `n₀(r)`, `T₀(r)` from
+//! [`crate::hydro::annular`]); perturbations go as `e^{ikθ + γt}`:
+//!
+//! ```text
+//! ∂n/∂t + ∇·(n u) = 0
+//! n (∂u/∂t + u·∇u) = −∇p + ∇·τ,        τ = η(∇u + ∇uᵀ − 𝟙 ∇·u) + ζ 𝟙 ∇·u      (2-D)
+//! n (∂T/∂t + u·∇T) = ∇·(κ∇T) − p ∇·u + τ:∇u − I                          (d = m = 1)
+//! ```
+//!
+//! The energy equation is the 2-D one (kinetic energy per disk `T`), so that
+//! its steady, flow-free form is the paper's `∇·(κ∇T) = I`. The operator is
+//! written out in [`operator`]; it is discretised by Chebyshev collocation
+//! in r ([`cheb`]) and the generalised problem `A x = γ B x` (`B` diagonal:
+//! `1, n₀, n₀, n₀` on the equation rows, zero on the boundary rows) is
+//! reduced to a standard one by eliminating the six boundary unknowns and
+//! solved by a dense real Schur eigen-decomposition (faer, already a
+//! dependency).
+//!
+//! # Boundary conditions (k ≥ 1)
+//! * **Both walls: no normal flow**, `u_r = 0` (impermeable walls).
+//! * **Elastic (specular) wall: zero tangential stress**, `τ_rθ = 0`, i.e.
+//!   `w' − w/r + k u_r/r = 0`. A specular wall reverses the normal velocity
+//!   and transmits no tangential momentum (Maxwell's slip condition with
+//!   accommodation coefficient 0: J. C. Maxwell, Phil. Trans. R. Soc. 170,
+//!   231 (1879); for granular flows J. T. Jenkins, J. Appl. Mech. 59, 120
+//!   (1992), the frictionless limit of its flat-wall conditions).
+//! * **Elastic wall: zero heat flux**, `κ₀ T₁' + κ₁ T₀' = 0` (paper,
+//!   eq. (boundary): no energy crosses an elastic wall).
+//! * **Thermal wall: `T₁ = 0`** (the paper's `T = T_w`; the temperature-jump
+//!   variant of [`crate::hydro::model`] is not carried over here).
+//! * **Thermal wall: no slip**, `u_r = u_θ = 0`: the diffuse wall re-emits
+//!   disks with zero mean tangential velocity; at vanishing Knudsen number
+//!   the Maxwell slip length (∝ mean free path) vanishes and the condition
+//!   is no-slip (Maxwell 1879, accommodation 1; C. Cercignani, *The
+//!   Boltzmann Equation and its Applications* (Springer, 1988), ch. V).
+//! * No μ_w-dependent inelastic-wall condition: the hydrostatic solver has
+//!   no inelastic-wall setting, so there is no base state to perturb.
+//!
+//! # Units and the extra parameter
+//! Lengths in `d`, time in `d (m/T₀)^½`, so γ compares with MD directly.
+//! The hydrostatics depends on (Ω, Λ, f) only; the dynamics also on the
+//! length unit `R` (the inner radius in `d`, [`GrowthProblem::r_unit`]):
+//! `1 − μ = 3Λ/(2πR²)`, diffusive rates scale as `1/R²`, acoustic ones as
+//! `1/R`.
+//!
+//! # Why the zero crossing is the hydrostatic marginal border
+//! At `γ = 0` with `u = 0` the continuity and θ-momentum equations reduce to
+//! `∇p₁ = 0`, so `p₁ = 0` for `k ≥ 1`, and the energy equation becomes the
+//! linearisation of `∇·(κ∇T) = I` at constant pressure, which is the
+//! paper's (MSA) for `Γ = F(z) Ξ` with `Γ = 0` at the thermal wall (`T₁ = 0`
+//! and `p₁ = 0` fix `z`) and `Γ' = 0` at the elastic wall (no heat flux).
+//! So a static mode with `γ = 0` exists exactly at the marginal borders of
+//! [`crate::hydro::stability`]; the quick-suite scene `hydro_growth`
+//! checks it numerically.
+//!
+//! # References
+//! * The paper, Section II (hydrostatics, eq. (MSA)).
+//! * J. T. Jenkins and M. W. Richman, Phys. Fluids 28, 3485 (1985).
+//! * L. D. Landau and E. M. Lifshitz, *Fluid Mechanics* (2nd ed.), §15
+//!   (stress tensor components in polar coordinates).
+//! * L. N. Trefethen, *Spectral Methods in MATLAB* (SIAM, 2000).
+pub mod cheb;
+pub(crate) mod operator;
+pub mod scan;
+pub mod transport;
+
+use super::HydroError;
+use super::annular::AnnularState;
+use crate::InvalidParameter;
+use cheb::Cheb;
+
+/// The grids tried by [`GrowthProblem::converged`], coarse to fine: the
+/// first is the shipped grid; a finer one is used only where the two
+/// coarsest disagree (dense, cold layers at large Λ).
+pub const GRIDS: [usize; 5] = [40, 56, 80, 112, 160];
+
+/// Accuracy target of [`GrowthProblem::converged`]: consecutive grids agree
+/// on γ₀ to `CONVERGED_REL · max(|γ₀|, |γ₁|)` (the second eigenvalue sets
+/// the scale where γ₀ crosses zero).
+pub const CONVERGED_REL: f64 = 1e-6;
+
+/// Smallest and largest accepted polynomial degree.
+pub const GRID_RANGE: (usize, usize) = (8, 160);
+
+/// Number of eigenvalues (largest real part first) kept in a [`Spectrum`].
+pub const EIGENVALUES_KEPT: usize = 8;
+
+/// Relative size of an imaginary part below which an eigenvalue counts as
+/// real: a few hundred ulps of the spectral radius of the reduced matrix
+/// (faer's real Schur form returns real eigenvalues with a zero imaginary
+/// part; this only absorbs round-off in a nearly defective pair).
+pub const REAL_EIG_REL: f64 = 1e-13;
+
+/// Velocity amplitude (Mach number per unit relative density amplitude)
+/// below which a real leading mode counts as static. At γ = 0 a static
+/// mode has `u = 0` exactly; away from it continuity slaves `u` to
+/// `γ n₁/n₀` (`U ~ |γ| R/√T`), so this only marks modes within a few
+/// percent of the crossing at the paper's sizes.
+pub const STATIC_MACH: f64 = 1e-3;
+
+/// One eigenvalue `γ = re + i im` (MD units).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Rate {
+    /// Real part: growth (> 0) or decay (< 0) rate.
+    pub re: f64,
+    /// Imaginary part: angular frequency (a complex pair has ± im).
+    pub im: f64,
+}
+
+/// The leading eigenvalues of one (state, k) problem.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Spectrum {
+    /// Azimuthal wavenumber.
+    pub k: u32,
+    /// Polynomial degree of the grid.
+    pub grid: usize,
+    /// The first [`EIGENVALUES_KEPT`] eigenvalues by decreasing real part
+    /// (of a complex pair only the one with `im > 0`).
+    pub eigenvalues: Vec<Rate>,
+    /// Whether the leading eigenvalue is real.
+    pub leading_real: bool,
+    /// `|γ₀(grid) − γ₀(previous grid)|` for [`GrowthProblem::converged`]
+    /// (complex modulus), `None` for a single-grid [`GrowthProblem::spectrum`].
+    pub error_estimate: Option<f64>,
+    /// Velocity amplitude of the leading mode,
+    /// `max|u|/√T₀` over `max|n₁|/n₀` (0 for a static mode).
+    pub velocity_amplitude: f64,
+}
+
+impl Spectrum {
+    /// γ₀, the real part of the leading eigenvalue.
+    pub fn gamma(&self) -> f64 {
+        self.eigenvalues[0].re
+    }
+
+    /// A real leading mode with velocity amplitude below [`STATIC_MACH`].
+    pub fn is_static(&self) -> bool {
+        self.leading_real && self.velocity_amplitude < STATIC_MACH
+    }
+}
+
+/// An annular state together with the length unit that makes it dynamic.
+#[derive(Debug, Clone)]
+pub struct GrowthProblem<'a> {
+    state: &'a AnnularState,
+    r_unit: f64,
+    one_minus_mu: f64,
+}
+
+impl<'a> GrowthProblem<'a> {
+    /// The problem of `state` at inner radius `r_unit` (in `d`).
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] (`--r-int`) unless `r_unit` is finite and
+    /// `R > √(3Λ/(2π))`, i.e. the implied restitution `μ = 1 − 3Λ/(2πR²)`
+    /// lies in `(0, 1)`.
+    pub fn new(state: &'a AnnularState, r_unit: f64) -> Result<Self, HydroError> {
+        let lambda = state.params().lambda;
+        let rmin = (3.0 * lambda / (2.0 * std::f64::consts::PI)).sqrt();
+        InvalidParameter::check_gt(
+            "--r-int",
+            r_unit,
+            rmin,
+            &format!("R_int > √(3Λ/2π) = {rmin:.6} (restitution μ = 1 − 3Λ/(2πR²) in (0, 1))"),
+        )?;
+        Ok(Self {
+            state,
+            r_unit,
+            one_minus_mu: 3.0 * lambda / (2.0 * std::f64::consts::PI * r_unit * r_unit),
+        })
+    }
+
+    /// The inner radius in `d` (the hydrostatic unit of length).
+    pub fn r_unit(&self) -> f64 {
+        self.r_unit
+    }
+
+    /// The implied restitution coefficient `μ = 1 − 3Λ/(2πR²)`.
+    pub fn mu(&self) -> f64 {
+        1.0 - self.one_minus_mu
+    }
+
+    /// The leading eigenvalues for mode `k` on the first grid of [`GRIDS`]
+    /// where γ₀ agrees with the previous grid to [`CONVERGED_REL`].
+    ///
+    /// # Errors
+    /// As [`Self::spectrum`]; [`HydroError::NoConvergence`] if no two
+    /// consecutive grids agree.
+    pub fn converged(&self, k: u32) -> Result<Spectrum, HydroError> {
+        let mut prev = self.spectrum(k, GRIDS[0])?;
+        let mut last_err = f64::NAN;
+        for &grid in &GRIDS[1..] {
+            let mut s = self.spectrum(k, grid)?;
+            let (a, b) = (prev.eigenvalues[0], s.eigenvalues[0]);
+            let err = (a.re - b.re).hypot(a.im - b.im);
+            let scale =
+                b.re.hypot(b.im)
+                    .max(s.eigenvalues.get(1).map_or(0.0, |e| e.re.hypot(e.im)));
+            s.error_estimate = Some(err);
+            if err <= CONVERGED_REL * scale {
+                return Ok(s);
+            }
+            last_err = err / scale;
+            prev = s;
+        }
+        Err(HydroError::NoConvergence {
+            what: format!("leading growth rate γ₀ of mode k = {k}"),
+            rtol: CONVERGED_REL,
+            reason: format!(
+                "grids {} and {} still differ by {last_err:.2e} relative (dense layer not resolved)",
+                GRIDS[GRIDS.len() - 2],
+                GRIDS[GRIDS.len() - 1]
+            ),
+        })
+    }
+
+    /// The leading eigenvalues for azimuthal wavenumber `k` on a grid of
+    /// degree `grid`.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] for `k = 0` (`--k`, k ≥ 1) or `grid` outside
+    /// [`GRID_RANGE`]; [`HydroError::NoConvergence`] if the eigen-solver
+    /// fails.
+    pub fn spectrum(&self, k: u32, grid: usize) -> Result<Spectrum, HydroError> {
+        if k == 0 {
+            return Err(InvalidParameter::new("--k", k, "integer k ≥ 1").into());
+        }
+        if !(GRID_RANGE.0..=GRID_RANGE.1).contains(&grid) {
+            return Err(InvalidParameter::new(
+                "--grid",
+                grid,
+                format!("{} ≤ grid ≤ {}", GRID_RANGE.0, GRID_RANGE.1),
+            )
+            .into());
+        }
+        let p = self.state.params();
+        let cheb = Cheb::new(grid, 1.0, p.omega);
+        let nodes = operator::base_nodes(self.state, self.r_unit, self.one_minus_mu, &cheb.r);
+        let mut dcheb = cheb.clone();
+        for v in dcheb.d.col_iter_mut() {
+            for x in v.iter_mut() {
+                *x /= self.r_unit;
+            }
+        }
+        let fail = |reason: String| HydroError::NoConvergence {
+            what: format!("growth-rate eigenproblem (k = {k}, grid {grid})"),
+            rtol: 0.0,
+            reason,
+        };
+        let red = operator::assemble(&dcheb, &nodes, k as f64, p.setting).map_err(fail)?;
+        let eig = faer::linalg::solvers::Eigen::new_from_real(red.m.as_ref())
+            .map_err(|e| fail(format!("{e:?}")))?;
+        let s = eig.S();
+        let vals: Vec<(usize, f64, f64)> =
+            (0..red.m.nrows()).map(|i| (i, s[i].re, s[i].im)).collect();
+        let radius = vals.iter().map(|v| v.1.hypot(v.2)).fold(0.0, f64::max);
+        let real_tol = REAL_EIG_REL * radius;
+        let mut order: Vec<(usize, f64, f64)> =
+            vals.into_iter().filter(|v| v.2 >= -real_tol).collect();
+        order.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.2.total_cmp(&b.2)));
+        let eigenvalues: Vec<Rate> = order
+            .iter()
+            .take(EIGENVALUES_KEPT)
+            .map(|v| Rate {
+                re: v.1,
+                im: if v.2.abs() <= real_tol { 0.0 } else { v.2 },
+            })
+            .collect();
+        let lead = order[0].0;
+        let leading_real = order[0].2.abs() <= real_tol;
+        let u = eig.U();
+        let np = cheb.len();
+        let full = red.expand(
+            &(0..red.kept.len())
+                .map(|q| u[(q, lead)])
+                .collect::<Vec<_>>(),
+        );
+        if std::env::var("GROWTH_DUMP").is_ok() {
+            for (j, nd) in nodes.iter().enumerate() {
+                eprintln!(
+                    "r {:.4} n1/n {:.3e} T1/T {:.3e} ur {:.3e} w {:.3e}",
+                    nd.r,
+                    full[j].norm() / nd.n,
+                    full[np + j].norm() / nd.t,
+                    full[2 * np + j].norm(),
+                    full[3 * np + j].norm()
+                );
+            }
+        }
+        let (mut umax, mut nmax) = (0.0f64, 0.0f64);
+        for (j, nd) in nodes.iter().enumerate() {
+            nmax = nmax.max(full[operator::N1 * np + j].norm() / nd.n);
+            let uj = full[operator::UR * np + j]
+                .norm()
+                .max(full[operator::W * np + j].norm());
+            umax = umax.max(uj / nd.t.sqrt());
+        }
+        Ok(Spectrum {
+            k,
+            grid,
+            eigenvalues,
+            leading_real,
+            error_estimate: None,
+            velocity_amplitude: if nmax > 0.0 {
+                umax / nmax
+            } else {
+                f64::INFINITY
+            },
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hydro::annular::{HydroParams, WallSetting, solve_from_f};
+
+    #[test]
+    fn explore() {
+        let Ok(spec) = std::env::var("GROWTH_EXPLORE") else {
+            return;
+        };
+        let v: Vec<f64> = spec.split(',').map(|x| x.parse().unwrap()).collect();
+        let (om, lam, r, k) = (v[0], v[1], v[2], v[3] as u32);
+        let p = HydroParams::new(om, lam, WallSetting::Main).unwrap();
+        for &f in &v[4..] {
+            let st = solve_from_f(&p, f, 1e-12).unwrap();
+            let prob = GrowthProblem::new(&st, r).unwrap();
+            for grid in [16, 24, 32, 48, 64, 96] {
+                let t = std::time::Instant::now();
+                let s = prob.spectrum(k, grid).unwrap();
+                eprintln!(
+                    "f {f} N {grid} {:?} real {} U {:.3e} {:.3}s",
+                    s.eigenvalues[..4]
+                        .iter()
+                        .map(|e| (e.re, e.im))
+                        .collect::<Vec<_>>(),
+                    s.leading_real,
+                    s.velocity_amplitude,
+                    t.elapsed().as_secs_f64()
+                );
+            }
+        }
+    }
+}
