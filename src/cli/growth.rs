@@ -268,3 +268,92 @@ pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
     })?;
     Ok(0)
 }
+
+/// Target of one converged (f, k) rate, seconds (issue 16).
+pub const RATE_TARGET_SECONDS: f64 = 0.2;
+/// Target of a 100-point γ₀(f) scan, seconds (issue 16).
+pub const SCAN_TARGET_SECONDS: f64 = 10.0;
+
+/// The growth-rate rows of `validate bench hydro` (issue 16): one
+/// converged (f, k = 1) rate at Ω = 3, Λ = 81.09, R_int = 22, f = 0.105
+/// (best of 5, annular solve included); a 100-point γ₀(f) scan across the
+/// Ω = 5 interval (one run); the error estimate of the rate; the zero of
+/// γ₀ against the 1-D border f_min at Ω = 3. Printed, and returned as JSON.
+/// A benchmark, not a test.
+///
+/// # Errors
+/// Solver failure.
+pub fn bench() -> Result<serde_json::Value, Error> {
+    let lam = 2.0 * std::f64::consts::PI / 3.0 * 0.08 * 22.0 * 22.0;
+    let p3 = HydroParams::new(3.0, lam, WallSetting::Main)?;
+    let p5 = HydroParams::new(5.0, lam, WallSetting::Main)?;
+    let mut best = f64::INFINITY;
+    let mut pt = None;
+    for _ in 0..5 {
+        let t = Instant::now();
+        let r = scan::at_f(&p3, DEFAULT_R_INT, 0.105, 1)?;
+        best = best.min(t.elapsed().as_secs_f64());
+        pt = Some(r);
+    }
+    let pt = pt.expect("five runs");
+    let (lo, hi) =
+        crate::hydro::stability::marginal_interval(&p5, 1.0, 1e-10)?.ok_or_else(|| {
+            Error::from(HydroError::Unresolvable {
+                what: "Ω = 5 interval".into(),
+                reason: "none".into(),
+            })
+        })?;
+    let t = Instant::now();
+    let sc = scan::f_scan(&p5, DEFAULT_R_INT, 1, (lo * 0.9, hi * 1.02), 100)?;
+    let t_scan = t.elapsed().as_secs_f64();
+    let (fmin3, _) =
+        crate::hydro::stability::marginal_interval(&p3, 1.0, 1e-10)?.ok_or_else(|| {
+            Error::from(HydroError::Unresolvable {
+                what: "Ω = 3 interval".into(),
+                reason: "none".into(),
+            })
+        })?;
+    let cr = scan::crossing(&p3, DEFAULT_R_INT, 1, fmin3, 1e-4)?;
+    let cross_rel = (cr.f - fmin3).abs() / fmin3;
+    let err_rel = pt.spectrum.error_estimate.unwrap_or(f64::NAN) / pt.spectrum.gamma().abs();
+    let gmax = sc
+        .iter()
+        .map(|q| q.spectrum.gamma())
+        .fold(f64::MIN, f64::max);
+    println!("growth rates (issue 16; Λ = 81.09, R_int = 22, main, k = 1)");
+    println!(
+        "  one (f, k) rate, Ω = 3, f = 0.105: {:.1} ms (target {:.0} ms, {}); γ₀ = {:.10e}, grid {}, error estimate {:.1e} relative (target 1e-6)",
+        best * 1e3,
+        RATE_TARGET_SECONDS * 1e3,
+        if best < RATE_TARGET_SECONDS {
+            "met"
+        } else {
+            "NOT met"
+        },
+        pt.spectrum.gamma(),
+        pt.spectrum.grid,
+        err_rel
+    );
+    println!(
+        "  γ₀(f) scan, Ω = 5, 100 points over [{:.5}, {:.5}]: {:.2} s (target {:.0} s, {}); max γ₀ = {gmax:.4e}",
+        lo * 0.9,
+        hi * 1.02,
+        t_scan,
+        SCAN_TARGET_SECONDS,
+        if t_scan < SCAN_TARGET_SECONDS {
+            "met"
+        } else {
+            "NOT met"
+        }
+    );
+    println!(
+        "  zero of γ₀, Ω = 3: f = {:.12} vs 1-D f_min = {fmin3:.12}: {cross_rel:.1e} relative (target 1e-5)",
+        cr.f
+    );
+    Ok(serde_json::json!({
+        "rate_seconds": best, "rate_target_seconds": RATE_TARGET_SECONDS, "rate_gamma": pt.spectrum.gamma(),
+        "rate_grid": pt.spectrum.grid, "rate_error_estimate_rel": err_rel,
+        "scan_seconds": t_scan, "scan_points": 100, "scan_target_seconds": SCAN_TARGET_SECONDS,
+        "crossing_f": cr.f, "marginal_f_min": fmin3, "crossing_rel": cross_rel,
+    }))
+}

@@ -625,6 +625,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
         _ => None,
     };
     let fold_f = br.folds.first().map(|f| f.f);
+    let growth = super::growth::bench()?;
     let rows = [
         ("annular", t_annular, f64::NAN),
         ("borders", t_borders, 0.050),
@@ -680,6 +681,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
                          "seconds": t_branch, "target_seconds": BRANCH2D_TARGET_SECONDS, "met": t_branch < BRANCH2D_TARGET_SECONDS,
                          "cpu_seconds": cpu_branch, "bifurcation_f": br.bifurcation.f, "fold_f": fold_f,
                          "states": br.points.len(), "factorizations": br.factorizations, "factor_seconds": br.factor_seconds},
+            "growth": growth,
             "results": {"f": s.f(), "spinodal_f": pair(b.spinodal_f), "marginal_f": pair(b.marginal_f),
                          "kmax": b.kmax, "lambda_c": c.lambda_c, "f_c": c.f_c, "p_c": c.p_c},
         });

@@ -6,6 +6,7 @@
 //! | `hydro_constitutive.rs` | constitutive relations against Henderson; golden table |
 //! | `hydro_annular.rs` | annular state: Fig. 1 consistency, stiff/extreme cases |
 //! | `hydro_borders.rs` | spinodal ⊃ marginal (check 4), swapped narrower (check 5), k_max scaling, critical point |
+//! | `hydro_growth.rs` | growth rates of the linearised hydrodynamics: zero crossing = marginal border, dispersion, γ₀(f), convergence (issue 16) |
 //! | `hydro_work_precision.rs` | error against run time of the solvers (golden/hydro_work_precision.csv) |
 //! | `md_equilibrium.rs`, `md_pressure.rs`, `md_profile.rs` | MD checks 1, 2 and 3 |
 //! | `md_hydro_limit.rs` | check 3 decided: MD vs hydrostatics at fixed Λ over R_int, model variants, R_int → ∞ (issue 12) |
@@ -25,6 +26,7 @@ mod hydro2d_branch;
 mod hydro_annular;
 mod hydro_borders;
 mod hydro_constitutive;
+mod hydro_growth;
 mod hydro_work_precision;
 mod md_common;
 mod md_equilibrium;
@@ -47,6 +49,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(hydro_constitutive::scenes());
     v.extend(hydro_annular::scenes());
     v.extend(hydro_borders::scenes());
+    v.extend(hydro_growth::scenes());
     v.extend(hydro_work_precision::scenes());
     v.extend(md_equilibrium::scenes());
     v.extend(md_pressure::scenes());

@@ -280,18 +280,6 @@ impl<'a> GrowthProblem<'a> {
                 .map(|q| u[(q, lead)])
                 .collect::<Vec<_>>(),
         );
-        if std::env::var("GROWTH_DUMP").is_ok() {
-            for (j, nd) in nodes.iter().enumerate() {
-                eprintln!(
-                    "r {:.4} n1/n {:.3e} T1/T {:.3e} ur {:.3e} w {:.3e}",
-                    nd.r,
-                    full[j].norm() / nd.n,
-                    full[np + j].norm() / nd.t,
-                    full[2 * np + j].norm(),
-                    full[3 * np + j].norm()
-                );
-            }
-        }
         let (mut umax, mut nmax) = (0.0f64, 0.0f64);
         for (j, nd) in nodes.iter().enumerate() {
             nmax = nmax.max(full[operator::N1 * np + j].norm() / nd.n);
@@ -320,31 +308,65 @@ mod tests {
     use super::*;
     use crate::hydro::annular::{HydroParams, WallSetting, solve_from_f};
 
+    fn paper_state(omega: f64, f: f64) -> AnnularState {
+        let lambda = 2.0 * std::f64::consts::PI / 3.0 * 0.08 * 22.0 * 22.0;
+        let p = HydroParams::new(omega, lambda, WallSetting::Main).unwrap();
+        solve_from_f(&p, f, 1e-12).unwrap()
+    }
+
+    /// With n₁ of the velocity's degree (P_N – P_N) a spurious density mode
+    /// ∝ T_N(x) had a rate → 0 like 1/N² and became the "leading"
+    /// eigenvalue of stable states; with P_N – P_{N−2} γ₀ converges.
     #[test]
-    fn explore() {
-        let Ok(spec) = std::env::var("GROWTH_EXPLORE") else {
-            return;
-        };
-        let v: Vec<f64> = spec.split(',').map(|x| x.parse().unwrap()).collect();
-        let (om, lam, r, k) = (v[0], v[1], v[2], v[3] as u32);
-        let p = HydroParams::new(om, lam, WallSetting::Main).unwrap();
-        for &f in &v[4..] {
+    fn no_spurious_near_neutral_density_mode() {
+        let st = paper_state(3.0, 0.05);
+        let prob = GrowthProblem::new(&st, 22.0).unwrap();
+        let a = prob.spectrum(1, 32).unwrap().gamma();
+        let b = prob.spectrum(1, 64).unwrap().gamma();
+        assert!(
+            a < -1e-3,
+            "γ₀ = {a}: the leading mode must be the physical one"
+        );
+        assert!((a - b).abs() < 1e-6 * a.abs(), "{a} vs {b}");
+    }
+
+    /// γ₀ changes sign at the 1-D marginal border (Ω = 3, Λ = 81.09: f_min
+    /// = 0.0993023, `validate hydro borders`), growing inside.
+    #[test]
+    fn growth_rate_changes_sign_at_the_marginal_border() {
+        let lambda = 2.0 * std::f64::consts::PI / 3.0 * 0.08 * 22.0 * 22.0;
+        let p = HydroParams::new(3.0, lambda, WallSetting::Main).unwrap();
+        let (fmin, _) = crate::hydro::stability::marginal_interval(&p, 1.0, 1e-10)
+            .unwrap()
+            .unwrap();
+        let g = |f: f64| {
             let st = solve_from_f(&p, f, 1e-12).unwrap();
-            let prob = GrowthProblem::new(&st, r).unwrap();
-            for grid in [16, 24, 32, 48, 64, 96] {
-                let t = std::time::Instant::now();
-                let s = prob.spectrum(k, grid).unwrap();
-                eprintln!(
-                    "f {f} N {grid} {:?} real {} U {:.3e} {:.3}s",
-                    s.eigenvalues[..4]
-                        .iter()
-                        .map(|e| (e.re, e.im))
-                        .collect::<Vec<_>>(),
-                    s.leading_real,
-                    s.velocity_amplitude,
-                    t.elapsed().as_secs_f64()
-                );
-            }
-        }
+            GrowthProblem::new(&st, 22.0).unwrap().converged(1).unwrap()
+        };
+        let (lo, hi) = (g(fmin * (1.0 - 1e-5)), g(fmin * (1.0 + 1e-5)));
+        assert!(
+            lo.gamma() < 0.0 && hi.gamma() > 0.0,
+            "{} {}",
+            lo.gamma(),
+            hi.gamma()
+        );
+        assert!(lo.is_static() && hi.is_static());
+    }
+
+    #[test]
+    fn bad_input_is_a_typed_error_naming_the_parameter() {
+        let st = paper_state(3.0, 0.1);
+        let err = |e: HydroError| match e {
+            HydroError::Invalid(p) => p.to_string(),
+            other => panic!("not an input error: {other}"),
+        };
+        let msg = err(GrowthProblem::new(&st, 5.0).unwrap_err());
+        assert!(msg.contains("--r-int"), "{msg}");
+        let msg = err(GrowthProblem::new(&st, f64::NAN).unwrap_err());
+        assert!(msg.contains("--r-int"), "{msg}");
+        let prob = GrowthProblem::new(&st, 22.0).unwrap();
+        assert!(err(prob.spectrum(0, 40).unwrap_err()).contains("--k"));
+        assert!(err(prob.spectrum(1, 4).unwrap_err()).contains("--grid"));
+        assert!((prob.mu() - 0.92).abs() < 1e-4);
     }
 }

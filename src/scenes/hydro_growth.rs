@@ -1,0 +1,461 @@
+//! Scenes of the growth rates from the linearised hydrodynamics (issue 16,
+//! [`crate::hydro::growth`]).
+//!
+//! * `hydro_growth_crossing_quick`: γ₀(k = 1) vanishes at the hydrostatic
+//!   marginal borders of [`crate::hydro::stability::marginal_interval`]
+//!   (both borders, four (Ω, Λ), both settings), the mode there is static,
+//!   and it grows on the inner side.
+//! * `hydro_growth_rates_full`: the dispersion relation γ(k) at Table I (a),
+//!   γ₀(f) across the instability interval at Ω = 3 and 5, the
+//!   fastest-growing k, the grid-convergence table, and the count of
+//!   unstable k against the 1-D marginal curve k(f).
+use super::hydro_annular::lambda_paper;
+use super::md_profile::centre_accessible;
+use crate::harness::{
+    Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
+    SceneOutput, Series, Source, Suite, Value,
+};
+use crate::hydro::annular::{self, HydroParams, WallSetting};
+use crate::hydro::growth::scan::{self, STATE_RTOL};
+use crate::hydro::growth::{GRIDS, GrowthProblem};
+use crate::hydro::stability;
+
+/// Tolerance of the 1-D marginal borders (accurate to ~1e-10 relative).
+const BORDER_RTOL: f64 = 1e-10;
+
+/// Issue 16 target: the zero of γ₀ equals the marginal border to this
+/// relative accuracy.
+const CROSSING_REL: f64 = 1e-5;
+
+/// At the border the leading mode is static: its velocity amplitude
+/// (Mach number per relative density amplitude) is ∝ |γ₀| R and |γ₀| is at
+/// round-off there (≤ 1e-12 of |γ₁|), so 1e-6 leaves six orders of margin
+/// while a non-static (acoustic, shear) mode has U = O(0.1–1).
+const STATIC_AT_BORDER: f64 = 1e-6;
+
+/// The paper's restitution; R_int follows from Λ = (2π/3)(1 − μ)R².
+const MU: f64 = 0.92;
+
+fn r_of_lambda(lambda: f64) -> f64 {
+    (lambda / (2.0 * std::f64::consts::PI / 3.0 * (1.0 - MU))).sqrt()
+}
+
+pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
+    vec![Box::new(Crossing), Box::new(Rates)]
+}
+
+/// (Ω, Λ) cases of the crossing check (Λ = 81.09 is the paper's exact value).
+const CASES: &[(f64, f64)] = &[(1.5, 1e4), (3.0, 1e3), (3.0, 81.09), (5.0, 81.09)];
+
+fn params(omega: f64, lambda: f64, s: WallSetting) -> Result<HydroParams, String> {
+    let lambda = if lambda == 81.09 {
+        lambda_paper()
+    } else {
+        lambda
+    };
+    HydroParams::new(omega, lambda, s).map_err(|e| e.to_string())
+}
+
+struct Crossing;
+
+impl Scene for Crossing {
+    fn name(&self) -> &'static str {
+        "hydro_growth_crossing_quick"
+    }
+    fn description(&self) -> &'static str {
+        "Issue 16: γ₀(k = 1) of the linearised full hydrodynamics changes sign at the 1-D hydrostatic marginal borders (within 1e-5 relative), with a static mode (real, u → 0) there and growth on the inner side; four (Ω, Λ), both settings, μ = 0.92"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Quick]
+    }
+    fn expected_seconds(&self) -> f64 {
+        4.0
+    }
+    fn family(&self) -> Family {
+        Family::Hydro
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({ "cases_omega_lambda": CASES, "settings": ["main", "swapped"], "k": 1, "mu": MU,
+            "border_rtol": BORDER_RTOL, "crossing_rel": CROSSING_REL, "state_rtol": STATE_RTOL, "grids": GRIDS })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let engine = || Reference {
+            value: Value::exact(0.0),
+            source: Source::Engine("hydrostatics: stability::marginal_interval (Prüfer)".into()),
+        };
+        for setting in [WallSetting::Main, WallSetting::Swapped] {
+            for &(omega, lambda) in CASES {
+                let label = format!("{} Ω = {omega}, Λ = {lambda}", setting.name());
+                let p = match params(omega, lambda, setting) {
+                    Ok(p) => p,
+                    Err(e) => {
+                        out.checks.push(Check::error(label, &e, Rule::Exact));
+                        continue;
+                    }
+                };
+                let r = r_of_lambda(p.lambda);
+                let (lo, hi) = match stability::marginal_interval(&p, 1.0, BORDER_RTOL) {
+                    Ok(Some(i)) => i,
+                    Ok(None) => {
+                        out.notes.push(format!(
+                            "{label}: no k = 1 instability interval (nothing to cross)"
+                        ));
+                        continue;
+                    }
+                    Err(e) => {
+                        out.checks.push(Check::error(label, &e, Rule::Exact));
+                        continue;
+                    }
+                };
+                for (which, fb, inward) in [("f_min", lo, 1.0), ("f_max", hi, -1.0)] {
+                    let name = format!("{label}: {which} = {fb:.8}");
+                    let t0 = std::time::Instant::now();
+                    let at = |f: f64| scan::at_f(&p, r, f, 1).map_err(|e| e.to_string());
+                    let (inner, outer, mid) = match (
+                        at(fb * (1.0 + inward * CROSSING_REL)),
+                        at(fb * (1.0 - inward * CROSSING_REL)),
+                        at(fb),
+                    ) {
+                        (Ok(a), Ok(b), Ok(c)) => (a, b, c),
+                        (Err(e), _, _) | (_, Err(e), _) | (_, _, Err(e)) => {
+                            out.checks.push(Check::error(name, &e, Rule::Exact));
+                            continue;
+                        }
+                    };
+                    let secs = t0.elapsed().as_secs_f64();
+                    let (gi, go) = (inner.spectrum.gamma(), outer.spectrum.gamma());
+                    out.checks.push(
+                        Check::statement(
+                            format!(
+                                "{name}: γ₀ > 0 at f (1 {} 1e-5) (inside), < 0 outside",
+                                if inward > 0.0 { "+" } else { "−" }
+                            ),
+                            gi > 0.0 && go < 0.0,
+                            format!(
+                                "γ₀ inside {gi:.4e}, outside {go:.4e} (MD units, R_int = {r:.3})"
+                            ),
+                            Source::Engine("hydrostatics: marginal border".into()),
+                        )
+                        .timed(secs),
+                    );
+                    // Secant zero between the two bracketing points.
+                    let (fi, fo) = (inner.f, outer.f);
+                    let fx = fo + (fi - fo) * (-go) / (gi - go);
+                    out.checks.push(Check::compare(
+                        format!("{name}: zero of γ₀(f) (secant) vs the 1-D border"),
+                        Value::exact(fx),
+                        Reference {
+                            value: Value::exact(fb),
+                            ..engine()
+                        },
+                        Rule::Truncation {
+                            bound: CROSSING_REL * fb,
+                            reason: "issue 16 target: 1e-5 relative".into(),
+                        },
+                    ));
+                    let s = &mid.spectrum;
+                    out.checks.push(Check::statement(
+                        format!("{name}: the mode at the border is static"),
+                        s.leading_real && s.velocity_amplitude < STATIC_AT_BORDER,
+                        format!(
+                            "γ₀ = {:.3e}, real = {}, velocity amplitude {:.3e} (< {STATIC_AT_BORDER:e}), γ₁ = {:.4e}{:+.4e}i, grid {}",
+                            s.gamma(),
+                            s.leading_real,
+                            s.velocity_amplitude,
+                            s.eigenvalues[1].re,
+                            s.eigenvalues[1].im,
+                            s.grid
+                        ),
+                        Source::Analytic("at γ = 0, u = 0 the linearised equations are the (MSA) problem".into()),
+                    ));
+                }
+            }
+        }
+        out
+    }
+}
+
+struct Rates;
+
+/// A labelled dispersion case: (label, golden name, (params, f, R_int)).
+type DispersionCase = (
+    String,
+    &'static str,
+    Result<(HydroParams, f64, f64), String>,
+);
+
+/// Polynomial degrees of the convergence table.
+const CONV_GRIDS: [usize; 6] = [24, 32, 40, 56, 80, 112];
+
+/// Points of each γ₀(f) scan.
+const SCAN_POINTS: usize = 41;
+
+impl Scene for Rates {
+    fn name(&self) -> &'static str {
+        "hydro_growth_rates_full"
+    }
+    fn description(&self) -> &'static str {
+        "Issue 16: dispersion γ(k) at Table I (a) (centre-accessible mapping), γ₀(f) across the k = 1 instability interval at Ω = 3 and 5 (Λ = 81.09, R_int = 22), the fastest-growing k, the number of unstable k against the 1-D marginal curve k(f), and the grid-convergence table"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Full]
+    }
+    fn expected_seconds(&self) -> f64 {
+        15.0
+    }
+    fn family(&self) -> Family {
+        Family::Hydro
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({ "table_i_a": {"n": 2634, "omega": 3.0, "r_int": 22.0, "mu": MU, "mapping": "centre-accessible"},
+            "scan_omegas": [3.0, 5.0], "lambda": 81.09, "r_int": 22.0, "scan_points": SCAN_POINTS, "kmax": 6,
+            "convergence_grids": CONV_GRIDS, "state_rtol": STATE_RTOL })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        // --- dispersion at Table I (a) and at the maximum of k(f), Ω = 5
+        let m = centre_accessible(22.0, 3.0, MU, 2634);
+        let k5 = params(5.0, 81.09, WallSetting::Main).and_then(|p| {
+            stability::kmax(&p, BORDER_RTOL)
+                .map_err(|e| e.to_string())
+                .map(|k| (p, k.f))
+        });
+        let mut cases: Vec<DispersionCase> = vec![(
+            format!(
+                "Table I (a) (N = 2634, Ω = 3, R_int = 22, μ = 0.92 → Ω' = {:.6}, Λ' = {:.4}, f' = {:.6}, R' = {})",
+                m.omega, m.lambda, m.f, m.r_unit
+            ),
+            "dispersion",
+            HydroParams::new(m.omega, m.lambda, WallSetting::Main)
+                .map(|p| (p, m.f, m.r_unit))
+                .map_err(|e| e.to_string()),
+        )];
+        cases.push((
+            "Ω = 5, Λ = 81.09, R_int = 22 at the f of k_max".into(),
+            "dispersion_omega5_kmax",
+            k5.map(|(p, f)| (p, f, 22.0)),
+        ));
+        for (label, gname, case) in cases {
+            let disp = case.and_then(|(p, f, r)| {
+                let st = annular::solve_from_f(&p, f, STATE_RTOL).map_err(|e| e.to_string())?;
+                let prob = GrowthProblem::new(&st, r).map_err(|e| e.to_string())?;
+                let d = scan::dispersion(&prob, 6).map_err(|e| e.to_string())?;
+                let kf = stability::marginal_k(&st, BORDER_RTOL).map_err(|e| e.to_string())?;
+                Ok((d, kf, st.f()))
+            });
+            match disp {
+                Ok((d, kf, f)) => {
+                    let ks: Vec<f64> = d.iter().map(|s| s.k as f64).collect();
+                    let g: Vec<f64> = d.iter().map(|s| s.gamma()).collect();
+                    let unstable = g.iter().filter(|&&x| x > 0.0).count();
+                    let expected = kf.map_or(0, |k| k.ceil() as usize - 1);
+                    out.checks.push(Check::statement(
+                        format!("{label}: number of unstable k = number of integers below the 1-D marginal k(f)"),
+                        unstable == expected,
+                        format!("{unstable} unstable of k = 1…6 at f = {f:.6}; k(f) = {}", kf.map_or("none (stable for all k)".into(), |k| format!("{k:.6}"))),
+                        Source::Engine("hydrostatics: stability::marginal_k".into()),
+                    ));
+                    let kbest = d
+                        .iter()
+                        .max_by(|a, b| a.gamma().total_cmp(&b.gamma()))
+                        .map_or(0, |s| s.k);
+                    out.notes.push(format!(
+                        "{label}: γ(k) = {}; least stable / fastest-growing k = {kbest}",
+                        d.iter()
+                            .map(|s| format!(
+                                "k={}: {:.4e}{}",
+                                s.k,
+                                s.gamma(),
+                                if s.leading_real {
+                                    String::new()
+                                } else {
+                                    format!("±{:.3e}i", s.eigenvalues[0].im)
+                                }
+                            ))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ));
+                    out.plots.push(Plot {
+                        name: gname.into(),
+                        title: format!("γ₀(k), {label} (MD units)"),
+                        x_label: "k".into(),
+                        y_label: "γ₀ [(T₀/m)^½/d]".into(),
+                        log_x: false,
+                        log_y: false,
+                        series: vec![Series {
+                            label: "linearised hydrodynamics".into(),
+                            x: ks.clone(),
+                            y: g.clone(),
+                            err: None,
+                            points: true,
+                        }],
+                    });
+                    out.golden.push(GoldenItem::Table {
+                        name: gname.into(),
+                        columns: vec![
+                            Column {
+                                name: "k".into(),
+                                values: ks,
+                                rule: GoldenRule::Deterministic { rtol: 1e-8 },
+                                error_column: None,
+                            },
+                            Column {
+                                name: "gamma".into(),
+                                values: g,
+                                rule: GoldenRule::Deterministic { rtol: 1e-6 },
+                                error_column: None,
+                            },
+                        ],
+                    });
+                }
+                Err(e) => out.checks.push(Check::error(
+                    format!("{label}: dispersion"),
+                    &e,
+                    Rule::Exact,
+                )),
+            }
+        }
+        // --- γ₀(f) across the interval, Ω = 3 and 5
+        let r = 22.0;
+        let mut series = Vec::new();
+        for omega in [3.0, 5.0] {
+            let res = (|| -> Result<_, String> {
+                let p = params(omega, 81.09, WallSetting::Main)?;
+                let (lo, hi) = stability::marginal_interval(&p, 1.0, BORDER_RTOL)
+                    .map_err(|e| e.to_string())?
+                    .ok_or("no k = 1 interval")?;
+                let (a, b) = (lo - 0.25 * (hi - lo), hi + 0.25 * (hi - lo));
+                let pts = scan::f_scan(&p, r, 1, (a, b), SCAN_POINTS).map_err(|e| e.to_string())?;
+                Ok((lo, hi, pts))
+            })();
+            match res {
+                Ok((lo, hi, pts)) => {
+                    let f: Vec<f64> = pts.iter().map(|q| q.f).collect();
+                    let g: Vec<f64> = pts.iter().map(|q| q.spectrum.gamma()).collect();
+                    let inside_ok = pts
+                        .iter()
+                        .all(|q| (q.spectrum.gamma() > 0.0) == (q.f > lo && q.f < hi));
+                    out.checks.push(Check::statement(
+                        format!("Ω = {omega}: γ₀(k = 1) > 0 exactly inside (f_min, f_max) on the {SCAN_POINTS}-point scan"),
+                        inside_ok,
+                        format!("(f_min, f_max) = ({lo:.6}, {hi:.6}); max γ₀ = {:.4e}", g.iter().cloned().fold(f64::MIN, f64::max)),
+                        Source::Engine("hydrostatics: stability::marginal_interval".into()),
+                    ));
+                    let osc: Vec<String> = pts
+                        .iter()
+                        .filter(|q| !q.spectrum.leading_real)
+                        .map(|q| format!("{:.4}", q.f))
+                        .collect();
+                    let osc_unstable = pts
+                        .iter()
+                        .any(|q| !q.spectrum.leading_real && q.spectrum.gamma() > 0.0);
+                    out.checks.push(Check::statement(
+                        format!("Ω = {omega}: no oscillatory instability (every growing leading mode is real)"),
+                        !osc_unstable,
+                        format!("leading mode a complex pair (decaying) at f = [{}]", osc.join(", ")),
+                        Source::Analytic("the instability is the static (MSA) one".into()),
+                    ));
+                    series.push(Series {
+                        label: format!("Ω = {omega}"),
+                        x: f.clone(),
+                        y: g.clone(),
+                        err: None,
+                        points: false,
+                    });
+                    out.golden.push(GoldenItem::Table {
+                        name: format!("gamma_of_f_omega{omega}"),
+                        columns: vec![
+                            Column {
+                                name: "f".into(),
+                                values: f,
+                                rule: GoldenRule::Deterministic { rtol: 1e-8 },
+                                error_column: None,
+                            },
+                            Column {
+                                name: "gamma".into(),
+                                values: g,
+                                rule: GoldenRule::Deterministic { rtol: 1e-6 },
+                                error_column: None,
+                            },
+                        ],
+                    });
+                }
+                Err(e) => out.checks.push(Check::error(
+                    format!("Ω = {omega}: γ₀(f) scan"),
+                    &e,
+                    Rule::Exact,
+                )),
+            }
+        }
+        out.plots.push(Plot {
+            name: "gamma_of_f".into(),
+            title: "γ₀(f), k = 1, Λ = 81.09, R_int = 22 (MD units)".into(),
+            x_label: "f".into(),
+            y_label: "γ₀".into(),
+            log_x: false,
+            log_y: false,
+            series,
+        });
+        // --- convergence table
+        for (omega, f) in [(3.0, 0.105), (5.0, 0.07), (3.0, 0.2)] {
+            let res = (|| -> Result<Vec<(usize, f64, f64)>, String> {
+                let p = params(omega, 81.09, WallSetting::Main)?;
+                let st = annular::solve_from_f(&p, f, STATE_RTOL).map_err(|e| e.to_string())?;
+                let prob = GrowthProblem::new(&st, r).map_err(|e| e.to_string())?;
+                CONV_GRIDS
+                    .iter()
+                    .map(|&n| {
+                        prob.spectrum(1, n)
+                            .map(|s| (n, s.eigenvalues[0].re, s.eigenvalues[0].im))
+                            .map_err(|e| e.to_string())
+                    })
+                    .collect()
+            })();
+            match res {
+                Ok(rows) => {
+                    let (_, gref, iref) = rows[rows.len() - 1];
+                    let scale = gref.hypot(iref);
+                    let table = rows
+                        .iter()
+                        .map(|&(n, g, i)| {
+                            format!(
+                                "N = {n}: {g:.12e}{:+.3e}i (|Δ|/|γ| = {:.1e})",
+                                i,
+                                (g - gref).hypot(i - iref) / scale
+                            )
+                        })
+                        .collect::<Vec<_>>()
+                        .join("; ");
+                    out.notes
+                        .push(format!("convergence Ω = {omega}, f = {f}: {table}"));
+                    let (_, g40, _) = rows[2];
+                    debug_assert_eq!(rows[2].0, GRIDS[0]);
+                    out.checks.push(Check::compare(
+                        format!(
+                            "Ω = {omega}, f = {f}: γ₀ at the shipped grid N = {} vs N = 112",
+                            GRIDS[0]
+                        ),
+                        Value::exact(g40),
+                        Reference {
+                            value: Value::exact(gref),
+                            source: Source::Engine("growth, N = 112".into()),
+                        },
+                        Rule::Truncation {
+                            bound: 1e-6 * scale,
+                            reason:
+                                "issue 16 target: converged to 1e-6 relative at the shipped grid"
+                                    .into(),
+                        },
+                    ));
+                }
+                Err(e) => out.checks.push(Check::error(
+                    format!("convergence Ω = {omega}, f = {f}"),
+                    &e,
+                    Rule::Exact,
+                )),
+            }
+        }
+        out
+    }
+}
