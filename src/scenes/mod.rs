@@ -11,6 +11,7 @@
 //! | `md_equilibrium.rs`, `md_pressure.rs`, `md_profile.rs` | MD checks 1, 2 and 3 |
 //! | `md_hydro_limit.rs` | check 3 decided: MD vs hydrostatics at fixed Λ over R_int, model variants, R_int → ∞ (issue 12) |
 //! | `md_p1.rs` | MD halves of checks 5 and 6 (P_1 maximum) |
+//! | `md_growth.rs` | MD decay time of the first angular Fourier mode and early growth vs the hydrodynamic γ₀ (issue 16) |
 //! | `md_events.rs` | exact event hashes of short seeded trajectories |
 //! | `hydro2d_branch.rs` | the 2-D k = 1 branch: bifurcation → marginal border, fold convergence (issue 6) |
 //! | `hydro2d_binodal.rs` | the hydrostatic binodal over Ω, grid convergence, branch diagrams of both settings (issue 6) |
@@ -31,6 +32,7 @@ mod hydro_work_precision;
 mod md_common;
 mod md_equilibrium;
 mod md_events;
+mod md_growth;
 mod md_hydro_limit;
 mod md_p1;
 mod md_pressure;
@@ -57,6 +59,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(md_hydro_limit::scenes());
     v.extend(md_p1::scenes());
     v.extend(md_events::scenes());
+    v.extend(md_growth::scenes());
     v.extend(paper_hydro::scenes());
     v.extend(hydro2d_branch::scenes());
     v.extend(hydro2d_binodal::scenes());

@@ -37,6 +37,7 @@ use std::collections::BTreeSet;
 
 pub mod com;
 pub mod energy;
+pub mod mode;
 pub mod p1;
 pub mod pressure;
 pub mod profile;

@@ -1,0 +1,330 @@
+//! `md_growth_relaxation_full` (issue 16): MD against the growth rates of
+//! the linearised hydrodynamics ([`crate::hydro::growth`]).
+//!
+//! 1. Onsager regression, Ω = 5 below the dilute border f_min: the decay
+//!    time τ of the autocorrelation of the complex first Fourier mode of the
+//!    disk angles ([`crate::md::observables::mode`]) against 1/|γ₀(k = 1)|,
+//!    at four N approaching the border (critical slowing down, one plot).
+//! 2. Inside the interval: the ensemble mean ⟨A₁²⟩/a₀² from a random
+//!    (near-annular) start against e^{2γ₀t} over its first decade.
+//!
+//! MD → hydrodynamics by the centre-accessible mapping of
+//! [`super::md_profile::centre_accessible`] (R' = R_int + ½, Ω', Λ', f'),
+//! with R' as the length unit of the rates.
+use super::md_profile::centre_accessible;
+use crate::harness::{
+    Check, Family, Plot, Reference, Rule, Scene, SceneContext, SceneOutput, Series, Source, Suite,
+    Value,
+};
+use crate::hydro::annular::{HydroParams, WallSetting};
+use crate::hydro::growth::scan;
+use crate::md::observables::mode::{ModeObserver, jackknife_decay_time};
+use crate::md::{Domain, Engine, MdConfig, SampleSchedule, Stop};
+
+const R_INT: f64 = 22.0;
+const OMEGA: f64 = 5.0;
+const MU: f64 = 0.92;
+/// N of the relaxation runs (f' from 0.024 to 0.038; f_min' = 0.04122).
+const RELAX_N: [usize; 4] = [1000, 1200, 1400, 1600];
+/// Length of each relaxation run in units of the hydrodynamic 1/|γ₀|
+/// (sets the statistics: ≈ 30 τ per block with 10 blocks).
+const RUN_TAUS: f64 = 300.0;
+/// Sample spacing and largest lag, in units of 1/|γ₀|.
+const SAMPLE_TAUS: f64 = 1.0 / 40.0;
+const MAX_LAG_TAUS: f64 = 8.0;
+/// Jackknife blocks of each series (error of τ).
+const BLOCKS: usize = 10;
+/// Warm-up (collisions per disk) before sampling: the radial profile
+/// relaxes at the k = 0 rates, ≳ 10× faster than the k = 1 mode here.
+const WARMUP_CPP: f64 = 200.0;
+/// The growth run: N inside the interval, seeds, sample spacing, duration.
+const GROW_N: usize = 2000;
+const GROW_SEEDS: u64 = 12;
+const GROW_DT: f64 = 100.0;
+const GROW_T: f64 = 9000.0;
+
+pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
+    vec![Box::new(Relaxation { seed: 1601 })]
+}
+
+struct Relaxation {
+    seed: u64,
+}
+
+fn hydro_gamma(n: usize) -> Result<(f64, f64, bool), String> {
+    let m = centre_accessible(R_INT, OMEGA, MU, n);
+    let p = HydroParams::new(m.omega, m.lambda, WallSetting::Main).map_err(|e| e.to_string())?;
+    let pt = scan::at_f(&p, m.r_unit, m.f, 1).map_err(|e| e.to_string())?;
+    Ok((m.f, pt.spectrum.gamma(), pt.spectrum.leading_real))
+}
+
+fn run_series(
+    n: usize,
+    seed: u64,
+    t_total: f64,
+    dt: f64,
+    warmup: f64,
+) -> Result<ModeObserver, String> {
+    let domain = Domain::main_setting(R_INT, OMEGA, 1.0, None);
+    let mut cfg = MdConfig::new(domain, n, MU, seed);
+    cfg.progress = false;
+    let mut eng = Engine::new(&cfg).map_err(|e| e.to_string())?;
+    let mut obs = ModeObserver::default();
+    let sched = SampleSchedule {
+        warmup_cpp: warmup,
+        every_cpp: None,
+        every_time: Some(dt),
+    };
+    // Warm-up by collisions, then sample for t_total time units.
+    eng.run(
+        Stop::CollisionsPerParticle(warmup),
+        sched.clone(),
+        &mut [&mut obs],
+    )
+    .map_err(|e| e.to_string())?;
+    let t_end = eng.time() + t_total;
+    eng.run(Stop::Time(t_end), sched, &mut [&mut obs])
+        .map_err(|e| e.to_string())?;
+    Ok(obs)
+}
+
+impl Scene for Relaxation {
+    fn name(&self) -> &'static str {
+        "md_growth_relaxation_full"
+    }
+    fn description(&self) -> &'static str {
+        "Issue 16: MD decay time of the first Fourier mode of the disk angles vs hydrodynamic 1/|γ₀(k=1)| at Ω = 5 below f_min (N = 1000…1600, R_int = 22, μ = 0.92; critical slowing down), and the early MD growth of ⟨A₁²⟩ inside the interval (N = 2000, 12 seeds) vs e^{2γ₀t}"
+    }
+    fn suites(&self) -> &'static [Suite] {
+        &[Suite::Full]
+    }
+    fn expected_seconds(&self) -> f64 {
+        150.0
+    }
+    fn family(&self) -> Family {
+        Family::Md
+    }
+    fn seed(&self) -> Option<u64> {
+        Some(self.seed)
+    }
+    fn parameters(&self) -> serde_json::Value {
+        serde_json::json!({ "omega": OMEGA, "r_int": R_INT, "mu": MU, "relax_n": RELAX_N, "run_taus": RUN_TAUS,
+            "sample_taus": SAMPLE_TAUS, "max_lag_taus": MAX_LAG_TAUS, "blocks": BLOCKS, "warmup_cpp": WARMUP_CPP,
+            "fit_window_c": [crate::md::observables::mode::C_HI, crate::md::observables::mode::C_LO],
+            "grow_n": GROW_N, "grow_seeds": GROW_SEEDS, "grow_dt": GROW_DT, "grow_t": GROW_T,
+            "mapping": "centre-accessible R' = R_int + 1/2, Omega' = (R_ext - 1/2)/R'" })
+    }
+    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+        let mut out = SceneOutput::default();
+        let (mut fx, mut tau_md, mut tau_err, mut tau_h) = (vec![], vec![], vec![], vec![]);
+        for (i, &n) in RELAX_N.iter().enumerate() {
+            let label = format!("Ω = {OMEGA}, N = {n}");
+            let (f, g, real) = match hydro_gamma(n) {
+                Ok(v) => v,
+                Err(e) => {
+                    out.checks
+                        .push(Check::error(format!("{label}: hydro γ₀"), &e, Rule::Exact));
+                    continue;
+                }
+            };
+            if g >= 0.0 {
+                out.checks.push(Check::statement(
+                    format!("{label}: hydro stable"),
+                    false,
+                    format!("γ₀ = {g:e} at f' = {f:.5}"),
+                    Source::Engine("growth".into()),
+                ));
+                continue;
+            }
+            let th = 1.0 / g.abs();
+            let dt = th * SAMPLE_TAUS;
+            let t0 = std::time::Instant::now();
+            let obs = match run_series(n, self.seed + i as u64, RUN_TAUS * th, dt, WARMUP_CPP) {
+                Ok(o) => o,
+                Err(e) => {
+                    out.checks
+                        .push(Check::error(format!("{label}: MD run"), &e, Rule::Exact));
+                    continue;
+                }
+            };
+            let secs = t0.elapsed().as_secs_f64();
+            let max_lag = (MAX_LAG_TAUS / SAMPLE_TAUS) as usize;
+            match jackknife_decay_time(&obs.a1, dt, max_lag, BLOCKS) {
+                Some((m, e, _)) => {
+                    out.checks.push(
+                        Check::compare(
+                            format!("{label} (f' = {f:.5}): MD τ of a₁ vs hydro 1/|γ₀|"),
+                            Value::new(m, e),
+                            Reference { value: Value::exact(th), source: Source::Engine(format!("linearised hydrodynamics (γ₀ = {g:.4e}, {})", if real { "real" } else { "complex pair" })) },
+                            Rule::Sigma { k: crate::tol::SIGMA_PASS },
+                        )
+                        .timed(secs),
+                    );
+                    out.notes.push(format!(
+                        "{label}: f' = {f:.5}, hydro 1/|γ₀| = {th:.1}; MD τ = {m:.1} ± {e:.1} (jackknife, {BLOCKS} blocks; {} samples, Δt = {dt:.2}, run {:.3e} time units = {:.0} MD τ, {:.1} s); ratio {:.3}",
+                        obs.a1.len(),
+                        RUN_TAUS * th,
+                        RUN_TAUS * th / m,
+                        secs,
+                        m / th
+                    ));
+                    fx.push(f);
+                    tau_md.push(m);
+                    tau_err.push(e);
+                    tau_h.push(th);
+                }
+                None => out.checks.push(Check::error(
+                    format!("{label}: MD τ"),
+                    &format!("the autocorrelation (or a leave-one-block-out one) did not fall below {} within {MAX_LAG_TAUS} hydro times", crate::md::observables::mode::C_LO),
+                    Rule::Exact,
+                )),
+            }
+        }
+        // Hydro curve on a finer f' grid up to the border.
+        let (mut fh, mut th) = (vec![], vec![]);
+        for n in (900..=1680).step_by(30) {
+            if let Ok((f, g, _)) = hydro_gamma(n) {
+                if g < 0.0 {
+                    fh.push(f);
+                    th.push(1.0 / g.abs());
+                }
+            }
+        }
+        out.plots.push(Plot {
+            name: "critical_slowing_down".into(),
+            title: format!(
+                "Critical slowing down, Ω = {OMEGA}, R_int = {R_INT}, μ = {MU}: decay time of a₁"
+            ),
+            x_label: "f' (centre-accessible)".into(),
+            y_label: "τ [d (m/T₀)^½]".into(),
+            log_x: false,
+            log_y: true,
+            series: vec![
+                Series {
+                    label: "hydro 1/|γ₀(k=1)|".into(),
+                    x: fh,
+                    y: th,
+                    err: None,
+                    points: false,
+                },
+                Series {
+                    label: "MD τ (10 blocks)".into(),
+                    x: fx,
+                    y: tau_md,
+                    err: Some(tau_err),
+                    points: true,
+                },
+            ],
+        });
+        // Growth inside the interval.
+        let grow = (|| -> Result<_, String> {
+            let (f, g, _) = hydro_gamma(GROW_N)?;
+            let mut runs = Vec::new();
+            for s in 0..GROW_SEEDS {
+                let o = run_series(GROW_N, self.seed + 100 + s, GROW_T, GROW_DT, 0.0)?;
+                runs.push(
+                    o.a1.iter()
+                        .map(|a| 4.0 * (a[0] * a[0] + a[1] * a[1]))
+                        .collect::<Vec<f64>>(),
+                );
+            }
+            Ok((f, g, runs))
+        })();
+        match grow {
+            Ok((f, g, runs)) => {
+                let len = runs.iter().map(Vec::len).min().unwrap_or(0);
+                let mean = |skip: Option<usize>| -> Vec<f64> {
+                    (0..len)
+                        .map(|t| {
+                            let v: Vec<f64> = runs
+                                .iter()
+                                .enumerate()
+                                .filter(|(i, _)| Some(*i) != skip)
+                                .map(|(_, r)| r[t])
+                                .collect();
+                            v.iter().sum::<f64>() / v.len() as f64
+                        })
+                        .collect()
+                };
+                let m = mean(None);
+                // First decade above the uniform-angle baseline 4/N (the
+                // random start has ⟨A₁²⟩/a₀² below it, RSA packing): from
+                // the first sample above 2·4/N to the first above 20·4/N.
+                let base = m[0];
+                let floor = 4.0 / GROW_N as f64;
+                let a = m.iter().position(|&x| x > 2.0 * floor);
+                let b = m.iter().position(|&x| x > 20.0 * floor);
+                let fit = |y: &[f64], a: usize, b: usize| -> f64 {
+                    let pts: Vec<(f64, f64)> =
+                        (a..=b).map(|t| (t as f64 * GROW_DT, y[t].ln())).collect();
+                    let n = pts.len() as f64;
+                    let (mx, my) = (
+                        pts.iter().map(|p| p.0).sum::<f64>() / n,
+                        pts.iter().map(|p| p.1).sum::<f64>() / n,
+                    );
+                    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+                    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+                    0.5 * sxy / sxx
+                };
+                match (a, b) {
+                    (Some(a), Some(b)) if b > a + 2 => {
+                        let gm = fit(&m, a, b);
+                        // Jackknife over seeds.
+                        let k = runs.len() as f64;
+                        let jk: Vec<f64> =
+                            (0..runs.len()).map(|i| fit(&mean(Some(i)), a, b)).collect();
+                        let jm = jk.iter().sum::<f64>() / k;
+                        let je = ((k - 1.0) / k
+                            * jk.iter().map(|x| (x - jm) * (x - jm)).sum::<f64>())
+                        .sqrt();
+                        out.checks.push(Check::compare(
+                            format!("Ω = {OMEGA}, N = {GROW_N} (f' = {f:.5}): MD growth rate of ⟨A₁²⟩/2 over its first decade vs hydro γ₀"),
+                            Value::new(gm, je),
+                            Reference { value: Value::exact(g), source: Source::Engine("linearised hydrodynamics".into()) },
+                            Rule::Sigma { k: crate::tol::SIGMA_PASS },
+                        ));
+                        out.notes.push(format!(
+                            "growth, N = {GROW_N}, f' = {f:.5}: ⟨A₁²⟩/a₀² = {base:.4} at t = 0 ({GROW_SEEDS} seeds; 4/N = {floor:.4}), 2·4/N at t = {:.0}, 20·4/N at t = {:.0}; fitted rate {gm:.4e} ± {je:.1e} (jackknife over seeds) vs hydro γ₀ = {g:.4e} (ratio {:.3})",
+                            a as f64 * GROW_DT,
+                            b as f64 * GROW_DT,
+                            gm / g
+                        ));
+                    }
+                    _ => out.checks.push(Check::statement(
+                        format!(
+                            "Ω = {OMEGA}, N = {GROW_N}: ⟨A₁²⟩ grows by a decade within t = {GROW_T}"
+                        ),
+                        false,
+                        format!(
+                            "mean A₁²/a₀² from {base:.4} to {:.4}",
+                            m.last().copied().unwrap_or(f64::NAN)
+                        ),
+                        Source::Engine("linearised hydrodynamics".into()),
+                    )),
+                }
+                let t: Vec<f64> = (0..len).map(|i| i as f64 * GROW_DT).collect();
+                let t_a = a.map_or(0.0, |a| a as f64 * GROW_DT);
+                let pred: Vec<f64> = t
+                    .iter()
+                    .map(|&x| 2.0 * floor * (2.0 * g * (x - t_a)).exp())
+                    .collect();
+                out.plots.push(Plot {
+                    name: "growth".into(),
+                    title: format!("⟨A₁²⟩/a₀² from a random start, Ω = {OMEGA}, N = {GROW_N}, {GROW_SEEDS} seeds"),
+                    x_label: "t [d (m/T₀)^½]".into(),
+                    y_label: "⟨A₁²⟩/a₀²".into(),
+                    log_x: false,
+                    log_y: true,
+                    series: vec![
+                        Series { label: "MD ensemble mean".into(), x: t.clone(), y: m, err: None, points: true },
+                        Series { label: "(8/N) e^{2γ₀(t − t_a)} (hydro)".into(), x: t, y: pred, err: None, points: false },
+                    ],
+                });
+            }
+            Err(e) => out
+                .checks
+                .push(Check::error("growth runs", &e, Rule::Exact)),
+        }
+        out
+    }
+}
