@@ -29,9 +29,14 @@ const RELAX_N: [usize; 4] = [1000, 1200, 1400, 1600];
 /// Length of each relaxation run in units of the hydrodynamic 1/|γ₀|
 /// (sets the statistics: ≈ 30 τ per block with 10 blocks).
 const RUN_TAUS: f64 = 300.0;
-/// Sample spacing and largest lag, in units of 1/|γ₀|.
+/// Shortest relaxation run in time units: far from the border the MD τ
+/// came out 3–4× the hydro 1/|γ₀|, so 300 hydro times alone would give
+/// fewer than 100 MD correlation times.
+const RUN_TIME_MIN: f64 = 3e5;
+/// Sample spacing and largest lag, in units of 1/|γ₀| (the lag range
+/// reaches 20 hydro times so that a τ several times longer is still fitted).
 const SAMPLE_TAUS: f64 = 1.0 / 40.0;
-const MAX_LAG_TAUS: f64 = 8.0;
+const MAX_LAG_TAUS: f64 = 20.0;
 /// Jackknife blocks of each series (error of τ).
 const BLOCKS: usize = 10;
 /// Warm-up (collisions per disk) before sampling: the radial profile
@@ -108,7 +113,7 @@ impl Scene for Relaxation {
         Some(self.seed)
     }
     fn parameters(&self) -> serde_json::Value {
-        serde_json::json!({ "omega": OMEGA, "r_int": R_INT, "mu": MU, "relax_n": RELAX_N, "run_taus": RUN_TAUS,
+        serde_json::json!({ "omega": OMEGA, "r_int": R_INT, "mu": MU, "relax_n": RELAX_N, "run_taus": RUN_TAUS, "run_time_min": RUN_TIME_MIN,
             "sample_taus": SAMPLE_TAUS, "max_lag_taus": MAX_LAG_TAUS, "blocks": BLOCKS, "warmup_cpp": WARMUP_CPP,
             "fit_window_c": [crate::md::observables::mode::C_HI, crate::md::observables::mode::C_LO],
             "grow_n": GROW_N, "grow_seeds": GROW_SEEDS, "grow_dt": GROW_DT, "grow_t": GROW_T,
@@ -139,7 +144,8 @@ impl Scene for Relaxation {
             let th = 1.0 / g.abs();
             let dt = th * SAMPLE_TAUS;
             let t0 = std::time::Instant::now();
-            let obs = match run_series(n, self.seed + i as u64, RUN_TAUS * th, dt, WARMUP_CPP) {
+            let t_run = (RUN_TAUS * th).max(RUN_TIME_MIN);
+            let obs = match run_series(n, self.seed + i as u64, t_run, dt, WARMUP_CPP) {
                 Ok(o) => o,
                 Err(e) => {
                     out.checks
@@ -163,8 +169,8 @@ impl Scene for Relaxation {
                     out.notes.push(format!(
                         "{label}: f' = {f:.5}, hydro 1/|γ₀| = {th:.1}; MD τ = {m:.1} ± {e:.1} (jackknife, {BLOCKS} blocks; {} samples, Δt = {dt:.2}, run {:.3e} time units = {:.0} MD τ, {:.1} s); ratio {:.3}",
                         obs.a1.len(),
-                        RUN_TAUS * th,
-                        RUN_TAUS * th / m,
+                        t_run,
+                        t_run / m,
                         secs,
                         m / th
                     ));
@@ -183,11 +189,11 @@ impl Scene for Relaxation {
         // Hydro curve on a finer f' grid up to the border.
         let (mut fh, mut th) = (vec![], vec![]);
         for n in (900..=1680).step_by(30) {
-            if let Ok((f, g, _)) = hydro_gamma(n) {
-                if g < 0.0 {
-                    fh.push(f);
-                    th.push(1.0 / g.abs());
-                }
+            if let Ok((f, g, _)) = hydro_gamma(n)
+                && g < 0.0
+            {
+                fh.push(f);
+                th.push(1.0 / g.abs());
             }
         }
         out.plots.push(Plot {
