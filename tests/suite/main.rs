@@ -1,6 +1,5 @@
 //! The one integration-test binary; one module per area.
 mod growth;
-mod growth;
 mod harness;
 mod hydro;
 mod hydro2d;

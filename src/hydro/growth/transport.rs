@@ -185,7 +185,7 @@ mod tests {
     #[test]
     fn partials_match_finite_differences() {
         let (n, t) = (0.5, 0.8);
-        let (v, dn, dt) = partials(|a, b| shear_viscosity(a, b), n, t);
+        let (v, dn, dt) = partials(shear_viscosity, n, t);
         assert_eq!(v, shear_viscosity(n, t));
         let h = 1e-6;
         let fdn = (shear_viscosity(n + h, t) - shear_viscosity(n - h, t)) / (2.0 * h);

@@ -173,8 +173,8 @@ mod tests {
             let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-300), rng.random());
             let g = (-2.0 * u1.ln()).sqrt();
             x = [
-                phi * x[0] + s * g * (6.283185307179586 * u2).cos(),
-                phi * x[1] + s * g * (6.283185307179586 * u2).sin(),
+                phi * x[0] + s * g * (std::f64::consts::TAU * u2).cos(),
+                phi * x[1] + s * g * (std::f64::consts::TAU * u2).sin(),
             ];
             a.push(x);
         }
