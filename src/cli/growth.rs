@@ -7,6 +7,8 @@
 //! | `dispersion ... (--f F \| --z-omega Z) [--kmax K] --csv FILE` | γ(k) for k = 1 … K |
 //! | `dispersion ... --f-from A --f-to B --points N [--k K] --csv FILE` | γ₀(f) of mode k |
 //!
+//! CSV columns: `f, z_omega, k, gamma, gamma_im, gamma1, gamma1_im, real, static, velocity_amplitude, grid, error_estimate, error`; a point that cannot be computed has only `f`, `k` and `error` (exit code 1).
+//!
 //! Rates are in MD units `d (m/T₀)^½`; `--r-int` (the inner radius in `d`,
 //! default 22, the paper's MD) fixes the restitution `μ = 1 − 3Λ/(2πR²)`
 //! and the time unit ([`crate::hydro::growth`]). Bad input exits with 2.
@@ -191,10 +193,22 @@ fn record(f: f64, z: f64, s: &Spectrum) -> Vec<String> {
         s.grid.to_string(),
         s.error_estimate
             .map_or(String::new(), |e| format!("{e:.3e}")),
+        String::new(),
     ]
 }
 
-const HEADER: [&str; 12] = [
+/// The row of a point that could not be computed: f (or z_Ω) and k, the
+/// error text in `error`, every number empty (never a guessed value).
+fn failed_record(f: Option<f64>, z: Option<f64>, k: u32, e: &HydroError) -> Vec<String> {
+    let mut r = vec![String::new(); HEADER.len()];
+    r[0] = f.map_or(String::new(), |f| format!("{f:.12e}"));
+    r[1] = z.map_or(String::new(), |z| format!("{z:.12e}"));
+    r[2] = k.to_string();
+    r[HEADER.len() - 1] = e.to_string();
+    r
+}
+
+const HEADER: [&str; 13] = [
     "f",
     "z_omega",
     "k",
@@ -207,15 +221,20 @@ const HEADER: [&str; 12] = [
     "velocity_amplitude",
     "grid",
     "error_estimate",
+    "error",
 ];
 
-/// Run `validate hydro dispersion`.
+/// Run `validate hydro dispersion`. A point (f, or k) whose rate cannot be
+/// computed (e.g. [`HydroError::NoConvergence`] in an unresolved dense
+/// layer) is written as a row with its error text and empty numbers, the
+/// scan goes on, and the exit code is 1.
 ///
 /// # Errors
-/// Bad input (exit 2), solver failure or i/o (1).
+/// Bad input (exit 2), i/o (1).
 pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
     crate::io::check_output_file("--csv", &a.csv)?;
     let mut rows: Vec<Vec<String>> = Vec::new();
+    let mut failed = 0usize;
     match (a.f_from, a.f_to) {
         (Some(f0), Some(f1)) => {
             if a.flags.f.is_some() || a.flags.z_omega.is_some() {
@@ -235,8 +254,16 @@ pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
                 .into());
             }
             let p = a.flags.params()?;
-            for pt in scan::f_scan(&p, a.flags.r_int, a.k, (f0, f1), a.points)? {
-                rows.push(record(pt.f, pt.z_omega, &pt.spectrum));
+            for i in 0..a.points {
+                let f = f0 + (f1 - f0) * i as f64 / (a.points - 1) as f64;
+                match scan::at_f(&p, a.flags.r_int, f, a.k) {
+                    Ok(pt) => rows.push(record(pt.f, pt.z_omega, &pt.spectrum)),
+                    Err(e) if e.is_invalid_input() => return Err(e.into()),
+                    Err(e) => {
+                        failed += 1;
+                        rows.push(failed_record(Some(f), None, a.k, &e));
+                    }
+                }
             }
         }
         _ => {
@@ -247,8 +274,20 @@ pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
             }
             let state = a.flags.state()?;
             let prob = GrowthProblem::new(&state, a.flags.r_int)?;
-            for s in scan::dispersion(&prob, a.kmax)? {
-                rows.push(record(state.f(), state.z_elastic(), &s));
+            for k in 1..=a.kmax {
+                match prob.converged(k) {
+                    Ok(s) => rows.push(record(state.f(), state.z_elastic(), &s)),
+                    Err(e) if e.is_invalid_input() => return Err(e.into()),
+                    Err(e) => {
+                        failed += 1;
+                        rows.push(failed_record(
+                            Some(state.f()),
+                            Some(state.z_elastic()),
+                            k,
+                            &e,
+                        ));
+                    }
+                }
             }
         }
     }
@@ -266,6 +305,14 @@ pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
         path: a.csv.display().to_string(),
         source,
     })?;
+    if failed > 0 {
+        eprintln!(
+            "{failed} of {} points could not be computed (see the `error` column of {})",
+            rows.len(),
+            a.csv.display()
+        );
+        return Ok(1);
+    }
     Ok(0)
 }
 
