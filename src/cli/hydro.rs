@@ -599,7 +599,8 @@ fn process_cpu_seconds() -> Option<f64> {
 /// `validate bench hydro`: one annular solve, one `borders` call and one
 /// `critical` call at Λ = 1e4, Ω = 1.5 (main), relative accuracy 1e-8, and
 /// one 2-D branch (Ω = 4, Λ = 81.09, dense border, 80 × 64, bifurcation to
-/// fold, target [`BRANCH2D_TARGET_SECONDS`]), best of several repetitions;
+/// fold, target [`BRANCH2D_TARGET_SECONDS`]), best of several repetitions,
+/// then the growth-rate rows of [`super::growth::bench`] (issue 16);
 /// writes `bench-hydro.json` into `out_dir`.
 ///
 /// # Errors
