@@ -10,6 +10,7 @@
 //! | `work-precision --csv FILE` | CSV of [`crate::hydro::workprecision::WorkPrecisionRow`] |
 //! | `branch --omega W --lambda L [--swapped] --border low\|high [--csv FILE]` | see [`crate::cli::hydro2d`] |
 //! | `field <branch flags> --svg FILE` | SVG of the branch's most asymmetric state ([`crate::cli::hydro2d::run_field`]) |
+//! | `growth ...`, `dispersion ...` | see [`super::growth`] |
 //! | `binodal --lambda L --omega-from A --omega-to B --points N [--csv FILE]` | see [`crate::cli::hydro2d::run_binodal`] |
 //!
 //! `seconds` is the wall time of the computation (not of parsing or
@@ -54,6 +55,10 @@ pub enum HydroCommand {
     Binodal(crate::cli::hydro2d::BinodalArgs),
     /// SVG picture of the most asymmetric state of a k = 1 branch.
     Field(crate::cli::hydro2d::FieldArgs),
+    /// Growth/decay rates of mode k from the linearised hydrodynamics.
+    Growth(super::growth::GrowthArgs),
+    /// γ(k) for k = 1 … K, or a γ₀(f) scan, as CSV.
+    Dispersion(super::growth::DispersionArgs),
 }
 
 /// Flags shared by the state-level subcommands.
@@ -193,6 +198,8 @@ pub fn run(a: HydroArgs) -> Result<u8, Error> {
         HydroCommand::Branch(a) => crate::cli::hydro2d::run_branch(&a),
         HydroCommand::Binodal(a) => crate::cli::hydro2d::run_binodal(&a),
         HydroCommand::Field(a) => crate::cli::hydro2d::run_field(&a),
+        HydroCommand::Growth(a) => super::growth::run_growth(&a),
+        HydroCommand::Dispersion(a) => super::growth::run_dispersion(&a),
     }
 }
 
@@ -592,7 +599,8 @@ fn process_cpu_seconds() -> Option<f64> {
 /// `validate bench hydro`: one annular solve, one `borders` call and one
 /// `critical` call at Λ = 1e4, Ω = 1.5 (main), relative accuracy 1e-8, and
 /// one 2-D branch (Ω = 4, Λ = 81.09, dense border, 80 × 64, bifurcation to
-/// fold, target [`BRANCH2D_TARGET_SECONDS`]), best of several repetitions;
+/// fold, target [`BRANCH2D_TARGET_SECONDS`]), best of several repetitions,
+/// then the growth-rate rows of [`super::growth::bench`] (issue 16);
 /// writes `bench-hydro.json` into `out_dir`.
 ///
 /// # Errors
@@ -618,6 +626,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
         _ => None,
     };
     let fold_f = br.folds.first().map(|f| f.f);
+    let growth = super::growth::bench()?;
     let rows = [
         ("annular", t_annular, f64::NAN),
         ("borders", t_borders, 0.050),
@@ -673,6 +682,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
                          "seconds": t_branch, "target_seconds": BRANCH2D_TARGET_SECONDS, "met": t_branch < BRANCH2D_TARGET_SECONDS,
                          "cpu_seconds": cpu_branch, "bifurcation_f": br.bifurcation.f, "fold_f": fold_f,
                          "states": br.points.len(), "factorizations": br.factorizations, "factor_seconds": br.factor_seconds},
+            "growth": growth,
             "results": {"f": s.f(), "spinodal_f": pair(b.spinodal_f), "marginal_f": pair(b.marginal_f),
                          "kmax": b.kmax, "lambda_c": c.lambda_c, "f_c": c.f_c, "p_c": c.p_c},
         });

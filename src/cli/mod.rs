@@ -7,6 +7,7 @@
 use clap::{Parser, Subcommand, ValueEnum};
 
 pub mod compare_hydro;
+pub mod growth;
 pub mod hydro;
 pub mod hydro2d;
 pub mod md;

@@ -10,6 +10,7 @@
 //! | [`sturm`] | the Sturm–Liouville eigenvalue solver (scaled Prüfer, angle mismatch) |
 //! | [`stability`] | marginal stability: k(f), (f_min, f_max) for integer k, k_max |
 //! | [`scaling`] | the large-Λ fit of k_max(Λ) |
+//! | [`growth`] | growth/decay rates γ(k, f) from the linearised full hydrodynamics (issue 16) |
 //! | [`critical`] | the critical point (Λ_c, f_c, P_c) at fixed Ω |
 //! | [`roots`] | bracketed root finding and minimisation (Brent) |
 //! | [`workprecision`] | error against tolerance and run time of every solver output |
@@ -17,6 +18,7 @@ pub mod annular;
 pub mod constitutive;
 pub mod critical;
 mod error;
+pub mod growth;
 pub mod model;
 pub mod params;
 pub mod roots;

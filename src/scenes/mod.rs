@@ -6,10 +6,12 @@
 //! | `hydro_constitutive.rs` | constitutive relations against Henderson; golden table |
 //! | `hydro_annular.rs` | annular state: Fig. 1 consistency, stiff/extreme cases |
 //! | `hydro_borders.rs` | spinodal ⊃ marginal (check 4), swapped narrower (check 5), k_max scaling, critical point |
+//! | `hydro_growth.rs` | growth rates of the linearised hydrodynamics: zero crossing = marginal border, dispersion, γ₀(f), convergence (issue 16) |
 //! | `hydro_work_precision.rs` | error against run time of the solvers (golden/hydro_work_precision.csv) |
 //! | `md_equilibrium.rs`, `md_pressure.rs`, `md_profile.rs` | MD checks 1, 2 and 3 |
 //! | `md_hydro_limit.rs` | check 3 decided: MD vs hydrostatics at fixed Λ over R_int, model variants, R_int → ∞ (issue 12) |
 //! | `md_p1.rs` | MD halves of checks 5 and 6 (P_1 maximum) |
+//! | `md_growth.rs` | MD decay time of the first angular Fourier mode and early growth vs the hydrodynamic γ₀ (issue 16) |
 //! | `md_events.rs` | exact event hashes of short seeded trajectories |
 //! | `hydro2d_branch.rs` | the 2-D k = 1 branch: bifurcation → marginal border, fold convergence (issue 6) |
 //! | `hydro2d_binodal.rs` | the hydrostatic binodal over Ω, grid convergence, branch diagrams of both settings (issue 6) |
@@ -25,10 +27,12 @@ mod hydro2d_branch;
 mod hydro_annular;
 mod hydro_borders;
 mod hydro_constitutive;
+mod hydro_growth;
 mod hydro_work_precision;
 mod md_common;
 mod md_equilibrium;
 mod md_events;
+mod md_growth;
 mod md_hydro_limit;
 mod md_p1;
 mod md_pressure;
@@ -45,6 +49,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(hydro_constitutive::scenes());
     v.extend(hydro_annular::scenes());
     v.extend(hydro_borders::scenes());
+    v.extend(hydro_growth::scenes());
     v.extend(hydro_work_precision::scenes());
     v.extend(md_equilibrium::scenes());
     v.extend(md_pressure::scenes());
@@ -52,6 +57,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(md_hydro_limit::scenes());
     v.extend(md_p1::scenes());
     v.extend(md_events::scenes());
+    v.extend(md_growth::scenes());
     v.extend(paper_hydro::scenes());
     v.extend(hydro2d_branch::scenes());
     v.extend(hydro2d_binodal::scenes());

@@ -1,0 +1,406 @@
+//! `validate hydro growth`, `validate hydro dispersion` and the growth-rate
+//! rows of `validate bench hydro` (issue 16).
+//!
+//! | subcommand | output |
+//! |---|---|
+//! | `growth --omega W --lambda L (--f F \| --z-omega Z) [--k K] [--swapped] [--r-int R] [--grid N] --json` | `gamma`, `eigenvalues` ([re, im] pairs, first few), `static`, `real`, `velocity_amplitude`, `k`, `f`, `z_omega`, `r_int`, `mu`, `grid`, `error_estimate`, `seconds` |
+//! | `dispersion ... (--f F \| --z-omega Z) [--kmax K] --csv FILE` | γ(k) for k = 1 … K |
+//! | `dispersion ... --f-from A --f-to B --points N [--k K] --csv FILE` | γ₀(f) of mode k |
+//!
+//! CSV columns: `f, z_omega, k, gamma, gamma_im, gamma1, gamma1_im, real, static, velocity_amplitude, grid, error_estimate, error`; a point that cannot be computed has only `f`, `k` and `error` (exit code 1).
+//!
+//! Rates are in MD units `d (m/T₀)^½`; `--r-int` (the inner radius in `d`,
+//! default 22, the paper's MD) fixes the restitution `μ = 1 − 3Λ/(2πR²)`
+//! and the time unit ([`crate::hydro::growth`]). Bad input exits with 2.
+use crate::Error;
+use crate::InvalidParameter;
+use crate::hydro::HydroError;
+use crate::hydro::annular::{self, AnnularState, HydroParams, WallSetting};
+use crate::hydro::growth::scan::{self, STATE_RTOL};
+use crate::hydro::growth::{GrowthProblem, Spectrum};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Default `--r-int`: the paper's MD inner radius (`R_int = 22 d`).
+pub const DEFAULT_R_INT: f64 = 22.0;
+
+/// Largest `--kmax` and `--points`.
+pub const MAX_SCAN: usize = 10_000;
+
+/// Flags shared by `growth` and `dispersion`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GrowthFlags {
+    /// Aspect ratio Ω = R_ext/R_int (> 1).
+    #[arg(long, allow_negative_numbers = true)]
+    pub omega: f64,
+    /// Inelastic loss parameter Λ = (2π/3)(1 − μ)(R_int/d)² (> 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub lambda: f64,
+    /// Swapped setting: thermal wall at r = Ω, elastic wall at r = 1.
+    #[arg(long)]
+    pub swapped: bool,
+    /// Inner radius R_int in disk diameters (the hydrostatic unit of
+    /// length); with Λ it fixes μ = 1 − 3Λ/(2πR²) and the time unit.
+    #[arg(long = "r-int", default_value_t = DEFAULT_R_INT, allow_negative_numbers = true)]
+    pub r_int: f64,
+    /// Area fraction over close packing.
+    #[arg(long, allow_negative_numbers = true)]
+    pub f: Option<f64>,
+    /// Inverse density at the elastic wall, z_Ω > π/(2√3).
+    #[arg(long, allow_negative_numbers = true)]
+    pub z_omega: Option<f64>,
+}
+
+impl GrowthFlags {
+    fn params(&self) -> Result<HydroParams, HydroError> {
+        let s = if self.swapped {
+            WallSetting::Swapped
+        } else {
+            WallSetting::Main
+        };
+        HydroParams::new(self.omega, self.lambda, s)
+    }
+
+    fn state(&self) -> Result<AnnularState, HydroError> {
+        let p = self.params()?;
+        match (self.z_omega, self.f) {
+            (Some(z), None) => annular::solve_from_z_elastic(&p, z, STATE_RTOL),
+            (None, Some(f)) => annular::solve_from_f(&p, f, STATE_RTOL),
+            _ => Err(InvalidParameter::new(
+                "--z-omega/--f",
+                "both or neither",
+                "exactly one of --z-omega, --f",
+            )
+            .into()),
+        }
+    }
+}
+
+/// `validate hydro growth`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GrowthArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub flags: GrowthFlags,
+    /// Azimuthal wavenumber (integer ≥ 1).
+    #[arg(long, default_value_t = 1)]
+    pub k: u32,
+    /// Fixed Chebyshev degree instead of the converged grid sequence.
+    #[arg(long)]
+    pub grid: Option<usize>,
+    /// Print one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `validate hydro dispersion`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct DispersionArgs {
+    #[command(flatten)]
+    #[allow(missing_docs)]
+    pub flags: GrowthFlags,
+    /// γ(k) for k = 1 … K (with --f or --z-omega).
+    #[arg(long, default_value_t = 10)]
+    pub kmax: u32,
+    /// Mode of a γ₀(f) scan.
+    #[arg(long, default_value_t = 1)]
+    pub k: u32,
+    /// Start of a γ₀(f) scan.
+    #[arg(long, allow_negative_numbers = true, requires = "f_to")]
+    pub f_from: Option<f64>,
+    /// End of a γ₀(f) scan.
+    #[arg(long, allow_negative_numbers = true, requires = "f_from")]
+    pub f_to: Option<f64>,
+    /// Points of a γ₀(f) scan (≥ 2).
+    #[arg(long, default_value_t = 100)]
+    pub points: usize,
+    /// Write the CSV here.
+    #[arg(long)]
+    pub csv: PathBuf,
+}
+
+fn pairs(s: &Spectrum) -> Vec<[f64; 2]> {
+    s.eigenvalues.iter().map(|e| [e.re, e.im]).collect()
+}
+
+/// Run `validate hydro growth`.
+///
+/// # Errors
+/// Bad input (exit 2), solver failure (1).
+pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
+    let t = Instant::now();
+    let state = a.flags.state()?;
+    let prob = GrowthProblem::new(&state, a.flags.r_int)?;
+    let s = match a.grid {
+        Some(g) => prob.spectrum(a.k, g)?,
+        None => prob.converged(a.k)?,
+    };
+    let seconds = t.elapsed().as_secs_f64();
+    if a.json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "omega": a.flags.omega, "lambda": a.flags.lambda, "setting": state.params().setting.name(),
+                "f": state.f(), "z_omega": state.z_elastic(), "r_int": prob.r_unit(), "mu": prob.mu(),
+                "k": s.k, "gamma": s.gamma(), "eigenvalues": pairs(&s), "real": s.leading_real,
+                "static": s.is_static(), "velocity_amplitude": s.velocity_amplitude, "grid": s.grid,
+                "error_estimate": s.error_estimate, "seconds": seconds,
+            })
+        );
+    } else {
+        let e = s.eigenvalues[0];
+        println!(
+            "k = {}: γ₀ = {:.10e}{} (MD units; {} mode, velocity amplitude {:.3e}); γ₁ = {:.6e} {:+.6e}i; f = {:.10}, μ = {:.6}, grid {} ({:.3} s)",
+            s.k,
+            e.re,
+            if s.leading_real {
+                String::new()
+            } else {
+                format!(" ± {:.6e}i", e.im)
+            },
+            if s.is_static() {
+                "static"
+            } else if s.leading_real {
+                "real"
+            } else {
+                "oscillatory"
+            },
+            s.velocity_amplitude,
+            s.eigenvalues.get(1).map_or(f64::NAN, |e| e.re),
+            s.eigenvalues.get(1).map_or(f64::NAN, |e| e.im),
+            state.f(),
+            prob.mu(),
+            s.grid,
+            seconds
+        );
+    }
+    Ok(0)
+}
+
+fn record(f: f64, z: f64, s: &Spectrum) -> Vec<String> {
+    let e1 = s.eigenvalues.get(1).copied();
+    vec![
+        format!("{f:.12e}"),
+        format!("{z:.12e}"),
+        s.k.to_string(),
+        format!("{:.12e}", s.eigenvalues[0].re),
+        format!("{:.12e}", s.eigenvalues[0].im),
+        e1.map_or(String::new(), |e| format!("{:.12e}", e.re)),
+        e1.map_or(String::new(), |e| format!("{:.12e}", e.im)),
+        s.leading_real.to_string(),
+        s.is_static().to_string(),
+        format!("{:.6e}", s.velocity_amplitude),
+        s.grid.to_string(),
+        s.error_estimate
+            .map_or(String::new(), |e| format!("{e:.3e}")),
+        String::new(),
+    ]
+}
+
+/// The row of a point that could not be computed: f (or z_Ω) and k, the
+/// error text in `error`, every number empty (never a guessed value).
+fn failed_record(f: Option<f64>, z: Option<f64>, k: u32, e: &HydroError) -> Vec<String> {
+    let mut r = vec![String::new(); HEADER.len()];
+    r[0] = f.map_or(String::new(), |f| format!("{f:.12e}"));
+    r[1] = z.map_or(String::new(), |z| format!("{z:.12e}"));
+    r[2] = k.to_string();
+    r[HEADER.len() - 1] = e.to_string();
+    r
+}
+
+const HEADER: [&str; 13] = [
+    "f",
+    "z_omega",
+    "k",
+    "gamma",
+    "gamma_im",
+    "gamma1",
+    "gamma1_im",
+    "real",
+    "static",
+    "velocity_amplitude",
+    "grid",
+    "error_estimate",
+    "error",
+];
+
+/// Run `validate hydro dispersion`. A point (f, or k) whose rate cannot be
+/// computed (e.g. [`HydroError::NoConvergence`] in an unresolved dense
+/// layer) is written as a row with its error text and empty numbers, the
+/// scan goes on, and the exit code is 1.
+///
+/// # Errors
+/// Bad input (exit 2), i/o (1).
+pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
+    crate::io::check_output_file("--csv", &a.csv)?;
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    let mut failed = 0usize;
+    match (a.f_from, a.f_to) {
+        (Some(f0), Some(f1)) => {
+            if a.flags.f.is_some() || a.flags.z_omega.is_some() {
+                return Err(InvalidParameter::new(
+                    "--f-from",
+                    f0,
+                    "a γ₀(f) scan (--f-from/--f-to) without --f or --z-omega",
+                )
+                .into());
+            }
+            if !(2..=MAX_SCAN).contains(&a.points) {
+                return Err(InvalidParameter::new(
+                    "--points",
+                    a.points,
+                    format!("2 ≤ points ≤ {MAX_SCAN}"),
+                )
+                .into());
+            }
+            let p = a.flags.params()?;
+            for i in 0..a.points {
+                let f = f0 + (f1 - f0) * i as f64 / (a.points - 1) as f64;
+                match scan::at_f(&p, a.flags.r_int, f, a.k) {
+                    Ok(pt) => rows.push(record(pt.f, pt.z_omega, &pt.spectrum)),
+                    Err(e) if e.is_invalid_input() => return Err(e.into()),
+                    Err(e) => {
+                        failed += 1;
+                        rows.push(failed_record(Some(f), None, a.k, &e));
+                    }
+                }
+            }
+        }
+        _ => {
+            if a.kmax == 0 || a.kmax as usize > MAX_SCAN {
+                return Err(
+                    InvalidParameter::new("--kmax", a.kmax, format!("1 ≤ K ≤ {MAX_SCAN}")).into(),
+                );
+            }
+            let state = a.flags.state()?;
+            let prob = GrowthProblem::new(&state, a.flags.r_int)?;
+            for k in 1..=a.kmax {
+                match prob.converged(k) {
+                    Ok(s) => rows.push(record(state.f(), state.z_elastic(), &s)),
+                    Err(e) if e.is_invalid_input() => return Err(e.into()),
+                    Err(e) => {
+                        failed += 1;
+                        rows.push(failed_record(
+                            Some(state.f()),
+                            Some(state.z_elastic()),
+                            k,
+                            &e,
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let io = |e: csv::Error| Error::Io {
+        path: a.csv.display().to_string(),
+        source: std::io::Error::other(e.to_string()),
+    };
+    w.write_record(HEADER).map_err(io)?;
+    for r in &rows {
+        w.write_record(r).map_err(io)?;
+    }
+    let bytes = w.into_inner().map_err(|e| io(e.into_error().into()))?;
+    crate::io::write_atomic(&a.csv, &bytes).map_err(|source| Error::Io {
+        path: a.csv.display().to_string(),
+        source,
+    })?;
+    if failed > 0 {
+        eprintln!(
+            "{failed} of {} points could not be computed (see the `error` column of {})",
+            rows.len(),
+            a.csv.display()
+        );
+        return Ok(1);
+    }
+    Ok(0)
+}
+
+/// Target of one converged (f, k) rate, seconds (issue 16).
+pub const RATE_TARGET_SECONDS: f64 = 0.2;
+/// Target of a 100-point γ₀(f) scan, seconds (issue 16).
+pub const SCAN_TARGET_SECONDS: f64 = 10.0;
+
+/// The growth-rate rows of `validate bench hydro` (issue 16): one
+/// converged (f, k = 1) rate at Ω = 3, Λ = 81.09, R_int = 22, f = 0.105
+/// (best of 5, annular solve included); a 100-point γ₀(f) scan across the
+/// Ω = 5 interval (one run); the error estimate of the rate; the zero of
+/// γ₀ against the 1-D border f_min at Ω = 3. Printed, and returned as JSON.
+/// A benchmark, not a test.
+///
+/// # Errors
+/// Solver failure.
+pub fn bench() -> Result<serde_json::Value, Error> {
+    let lam = 2.0 * std::f64::consts::PI / 3.0 * 0.08 * 22.0 * 22.0;
+    let p3 = HydroParams::new(3.0, lam, WallSetting::Main)?;
+    let p5 = HydroParams::new(5.0, lam, WallSetting::Main)?;
+    let mut best = f64::INFINITY;
+    let mut pt = None;
+    for _ in 0..5 {
+        let t = Instant::now();
+        let r = scan::at_f(&p3, DEFAULT_R_INT, 0.105, 1)?;
+        best = best.min(t.elapsed().as_secs_f64());
+        pt = Some(r);
+    }
+    let pt = pt.expect("five runs");
+    let (lo, hi) =
+        crate::hydro::stability::marginal_interval(&p5, 1.0, 1e-10)?.ok_or_else(|| {
+            Error::from(HydroError::Unresolvable {
+                what: "Ω = 5 interval".into(),
+                reason: "none".into(),
+            })
+        })?;
+    let t = Instant::now();
+    let sc = scan::f_scan(&p5, DEFAULT_R_INT, 1, (lo * 0.9, hi * 1.02), 100)?;
+    let t_scan = t.elapsed().as_secs_f64();
+    let (fmin3, _) =
+        crate::hydro::stability::marginal_interval(&p3, 1.0, 1e-10)?.ok_or_else(|| {
+            Error::from(HydroError::Unresolvable {
+                what: "Ω = 3 interval".into(),
+                reason: "none".into(),
+            })
+        })?;
+    let cr = scan::crossing(&p3, DEFAULT_R_INT, 1, fmin3, 1e-4)?;
+    let cross_rel = (cr.f - fmin3).abs() / fmin3;
+    let err_rel = pt.spectrum.error_estimate.unwrap_or(f64::NAN) / pt.spectrum.gamma().abs();
+    let gmax = sc
+        .iter()
+        .map(|q| q.spectrum.gamma())
+        .fold(f64::MIN, f64::max);
+    println!("growth rates (issue 16; Λ = 81.09, R_int = 22, main, k = 1)");
+    println!(
+        "  one (f, k) rate, Ω = 3, f = 0.105: {:.1} ms (target {:.0} ms, {}); γ₀ = {:.10e}, grid {}, error estimate {:.1e} relative (target 1e-6)",
+        best * 1e3,
+        RATE_TARGET_SECONDS * 1e3,
+        if best < RATE_TARGET_SECONDS {
+            "met"
+        } else {
+            "NOT met"
+        },
+        pt.spectrum.gamma(),
+        pt.spectrum.grid,
+        err_rel
+    );
+    println!(
+        "  γ₀(f) scan, Ω = 5, 100 points over [{:.5}, {:.5}]: {:.2} s (target {:.0} s, {}); max γ₀ = {gmax:.4e}",
+        lo * 0.9,
+        hi * 1.02,
+        t_scan,
+        SCAN_TARGET_SECONDS,
+        if t_scan < SCAN_TARGET_SECONDS {
+            "met"
+        } else {
+            "NOT met"
+        }
+    );
+    println!(
+        "  zero of γ₀, Ω = 3: f = {:.12} vs 1-D f_min = {fmin3:.12}: {cross_rel:.1e} relative (target 1e-5)",
+        cr.f
+    );
+    Ok(serde_json::json!({
+        "rate_seconds": best, "rate_target_seconds": RATE_TARGET_SECONDS, "rate_gamma": pt.spectrum.gamma(),
+        "rate_grid": pt.spectrum.grid, "rate_error_estimate_rel": err_rel,
+        "scan_seconds": t_scan, "scan_points": 100, "scan_target_seconds": SCAN_TARGET_SECONDS,
+        "crossing_f": cr.f, "marginal_f_min": fmin3, "crossing_rel": cross_rel,
+    }))
+}
