@@ -1,4 +1,5 @@
 //! The one integration-test binary; one module per area.
+mod extxyz;
 mod harness;
 mod hydro;
 mod hydro2d;

@@ -563,7 +563,13 @@ mod paper_figures {
         let text = frame(region, 1.5, &a, &vel[..2]) + &frame(region, 2.25, &b, &vel);
         let f = last_frame(&text).unwrap();
         assert_eq!(f.time, 2.25);
-        assert_eq!(f.positions, b.to_vec());
+        // Written shifted by R_ext (the cell starts at 0), read back
+        // unshifted: equal to round-off of the shift.
+        assert_eq!(f.positions.len(), b.len());
+        for (p, q) in f.positions.iter().zip(&b) {
+            approx::assert_abs_diff_eq!(p[0], q[0], epsilon = 4.0 * f64::EPSILON * 12.5);
+            approx::assert_abs_diff_eq!(p[1], q[1], epsilon = 4.0 * f64::EPSILON * 12.5);
+        }
         assert_eq!(f.text, frame(region, 2.25, &b, &vel));
         assert!(last_frame("").is_err());
         let cut: String = text.lines().take(6).collect::<Vec<_>>().join("\n");

@@ -757,13 +757,20 @@ impl ObserverSet {
     /// As [`ObserverSet::new`].
     pub fn restart_snapshots(&mut self, plan: &RunPlan) -> Result<(), RunError> {
         if let (Some(o), Some(path)) = (&self.snapshots, &plan.snapshots) {
-            self.snapshots = Some(snapshots::SnapshotsObserver::new(
-                o.region(),
-                path,
-                plan.snapshot_every,
-            )?);
+            let mut fresh =
+                snapshots::SnapshotsObserver::new(o.region(), path, plan.snapshot_every)?;
+            fresh.set_meta(o.meta().to_string());
+            self.snapshots = Some(fresh);
         }
         Ok(())
+    }
+
+    /// Describe the run in the snapshot frames' headers
+    /// ([`snapshots::frame_meta`]); no-op without snapshots.
+    pub fn describe_snapshots(&mut self, cfg: &MdConfig) {
+        if let Some(o) = &mut self.snapshots {
+            o.set_meta(snapshots::frame_meta(cfg));
+        }
     }
 
     /// Finish every observer and collect the results.
@@ -1340,6 +1347,7 @@ pub fn run_md_checkpointed(
             (engine, observers)
         }
     };
+    observers.describe_snapshots(cfg);
     let schedule = SampleSchedule {
         warmup_cpp: plan.warmup_cpp,
         every_cpp: match plan.sample_every_time {

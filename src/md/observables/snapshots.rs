@@ -1,16 +1,33 @@
-//! `snapshots`: extended-XYZ frames (readable by OVITO and ASE).
+//! `snapshots`: extended-XYZ frames, read in full by ASE and OVITO.
 //!
-//! One frame per `every` samples:
+//! One frame per `every` samples (annulus shown; numbers in Rust's
+//! shortest round-trip form):
 //! ```text
 //! N
-//! Lattice="Lx 0 0 0 Ly 0 0 0 1" Origin="ox oy 0" Properties=species:S:1:pos:R:3:velo:R:3 Time=t pbc="F F F"
-//! X x y 0 vx vy 0
+//! Lattice="2R_ext 0 0 0 2R_ext 0 0 0 1" Properties=species:S:1:id:I:1:pos:R:3:velo:R:3:momenta:R:3:masses:R:1:radius:R:1 Time=t pbc="F F F" dimensions=2 geometry=annulus centre="R_ext R_ext 0" R_int=… R_ext=… Omega=… N=… mu=… mu_w=… setting=main inner_wall=thermal T_w=1 outer_wall=elastic seed=… t_c=… units=d_m_T0
+//! X id x y 0 vx vy 0 vx vy 0 1 0.5
 //! ...
 //! ```
-//! Species `X` (ASE's dummy element; disks have d = 1, m = 1). Annulus: the
-//! lattice is the square 2R_ext × 2R_ext around the centre, Origin =
-//! (−R_ext, −R_ext, 0), pbc F F F. Box: L × L from the origin, pbc T T F.
-//! Numbers are written in Rust's shortest round-trip form.
+//! * The cell has its origin at 0 (ASE ignores an `Origin` key), so in the
+//!   annulus the positions are shifted by (R_ext, R_ext): the annulus
+//!   centre is `centre=` and every disk lies inside the 2R_ext × 2R_ext
+//!   cell. The periodic box is L × L from 0 (pbc T T F), positions as in
+//!   the engine.
+//! * Velocities twice: `velo` is the name OVITO maps to its Velocity
+//!   property, `momenta` (with `masses` = 1, m = 1) is what ASE's reader
+//!   turns into `get_velocities()` (ASE stores an unknown `velo` as a
+//!   plain array and reports zero velocities).
+//! * `id` (0-based disk index, the same disk in every frame; OVITO's
+//!   Particle Identifier) and `radius` = ½ (d = 1; OVITO's Radius).
+//! * Species `X` (ASE's dummy element, atomic mass 1).
+//! * The header carries the run: R_int, R_ext, Ω, N, μ, μ_w (the
+//!   restitution of the non-thermal wall, 1 when elastic), the setting
+//!   (`main`: thermal inner wall, `swapped`: thermal outer wall, `other`),
+//!   each wall, the seed and t_c. Lengths in d, time in d (m/T_0)^½.
+//! * 2-D: z = 0 and the third cell vector is a unit thickness with pbc F,
+//!   `dimensions=2`. OVITO's reader detects a 2-D cell only from a
+//!   two-column `pos`, which ASE refuses (it needs three), so in OVITO set
+//!   `data.cell_.is2D = True` (README, "Snapshots").
 //!
 //! The file is written atomically: frames go to a temporary file next to
 //! the target, which is renamed over it only when the run finishes, so an
@@ -32,6 +49,10 @@ pub struct SnapshotsObserver {
     #[serde(skip)]
     out: Option<crate::io::AtomicFile>,
     error: Option<String>,
+    /// Run description for the frame header ([`frame_meta`]); empty in
+    /// checkpoints written before it existed.
+    #[serde(default)]
+    meta: String,
 }
 
 impl Clone for SnapshotsObserver {
@@ -46,6 +67,7 @@ impl Clone for SnapshotsObserver {
             frames: self.frames,
             out: None,
             error: self.error.clone(),
+            meta: self.meta.clone(),
         }
     }
 }
@@ -77,23 +99,107 @@ pub fn write_atomic(path: &Path, data: &[u8]) -> Result<(), RunError> {
     })
 }
 
-/// One extended-XYZ frame.
-pub fn frame(region: Region, time: f64, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> String {
-    use std::fmt::Write as _;
-    let (lx, ox, pbc) = match region {
-        Region::Annulus { r_ext, .. } => (2.0 * r_ext, -r_ext, "F F F"),
-        Region::PeriodicBox { side } => (side, 0.0, "T T F"),
+/// The run description of the frame header (key=value pairs, ASE's and
+/// OVITO's comment-line syntax): geometry, N, μ, the walls, μ_w, the
+/// setting, the seed and t_c.
+pub fn frame_meta(cfg: &crate::md::MdConfig) -> String {
+    use crate::md::{Domain, WallKind};
+    let wall = |w: &WallKind| match *w {
+        WallKind::Thermal { temperature } => ("thermal".to_string(), Some(temperature), 1.0),
+        WallKind::Elastic => ("elastic".to_string(), None, 1.0),
+        WallKind::Inelastic { mu_wall } => ("inelastic".to_string(), None, mu_wall),
     };
-    let mut s = String::with_capacity(64 * pos.len() + 200);
-    let _ = writeln!(s, "{}", pos.len());
-    let _ = writeln!(
-        s,
-        "Lattice=\"{lx} 0 0 0 {lx} 0 0 0 1\" Origin=\"{ox} {ox} 0\" Properties=species:S:1:pos:R:3:velo:R:3 Time={time} pbc=\"{pbc}\""
+    let tail = format!(
+        "N={} mu={} seed={} t_c={} units=d_m_T0",
+        cfg.n, cfg.mu, cfg.seed, cfg.tc
     );
-    for (p, v) in pos.iter().zip(vel) {
-        let _ = writeln!(s, "X {} {} 0 {} {} 0", p[0], p[1], v[0], v[1]);
+    match &cfg.domain {
+        Domain::Annulus {
+            r_int,
+            omega,
+            inner,
+            outer,
+        } => {
+            let (ik, it, imu) = wall(inner);
+            let (ok, ot, omu) = wall(outer);
+            let (setting, mu_w) = match (it, ot) {
+                (Some(_), None) => ("main", omu),
+                (None, Some(_)) => ("swapped", imu),
+                _ => ("other", if imu != 1.0 { imu } else { omu }),
+            };
+            let t_w = it.or(ot).map(|t| format!(" T_w={t}")).unwrap_or_default();
+            format!(
+                "R_int={r_int} R_ext={} Omega={omega} mu_w={mu_w} setting={setting} inner_wall={ik} outer_wall={ok}{t_w} {tail}",
+                r_int * omega
+            )
+        }
+        Domain::PeriodicBox { side } => format!("L={side} setting=box {tail}"),
+    }
+}
+
+/// One extended-XYZ frame without a run description (see [`frame_with`]).
+pub fn frame(region: Region, time: f64, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> String {
+    frame_with(region, "", time, pos, vel)
+}
+
+/// One extended-XYZ frame (module doc), `meta` ([`frame_meta`]) appended
+/// to the header. Positions are engine coordinates (annulus centre at 0);
+/// in the annulus they are written shifted by (R_ext, R_ext).
+pub fn frame_with(
+    region: Region,
+    meta: &str,
+    time: f64,
+    pos: &[[f64; 2]],
+    vel: &[[f64; 2]],
+) -> String {
+    use std::fmt::Write as _;
+    let (lx, shift, pbc, geometry) = match region {
+        Region::Annulus { r_ext, .. } => (2.0 * r_ext, r_ext, "F F F", "annulus"),
+        Region::PeriodicBox { side } => (side, 0.0, "T T F", "box"),
+    };
+    let mut s = String::with_capacity(96 * pos.len() + 400);
+    let _ = writeln!(s, "{}", pos.len());
+    let _ = write!(
+        s,
+        "Lattice=\"{lx} 0 0 0 {lx} 0 0 0 1\" Properties={PROPERTIES} Time={time} pbc=\"{pbc}\" dimensions=2 geometry={geometry} centre=\"{shift} {shift} 0\""
+    );
+    if !meta.is_empty() {
+        let _ = write!(s, " {meta}");
+    }
+    s.push('\n');
+    for (id, (p, v)) in pos.iter().zip(vel).enumerate() {
+        let (x, y) = (p[0] + shift, p[1] + shift);
+        let _ = writeln!(
+            s,
+            "X {id} {x} {y} 0 {vx} {vy} 0 {vx} {vy} 0 1 0.5",
+            vx = v[0],
+            vy = v[1]
+        );
     }
     s
+}
+
+/// The per-disk columns (module doc).
+pub const PROPERTIES: &str =
+    "species:S:1:id:I:1:pos:R:3:velo:R:3:momenta:R:3:masses:R:1:radius:R:1";
+
+/// The value of `key=` in a frame's comment line: a bare word or a
+/// double-quoted string (quotes removed).
+pub fn header_value<'a>(comment: &'a str, key: &str) -> Option<&'a str> {
+    let mut rest = comment;
+    let pat = format!("{key}=");
+    loop {
+        let at = rest.find(&pat)?;
+        let before_ok = at == 0 || rest.as_bytes()[at - 1] == b' ';
+        let after = &rest[at + pat.len()..];
+        if before_ok {
+            return Some(match after.strip_prefix('"') {
+                Some(q) => &q[..q.find('"')?],
+                None => after.split(' ').next().unwrap_or(""),
+            });
+        }
+        rest = after;
+    }
 }
 
 /// One frame read back from an extended-XYZ text written by [`frame`].
@@ -104,7 +210,8 @@ pub struct Frame {
     pub text: String,
     /// The `Time=` of the comment line.
     pub time: f64,
-    /// Disk centres (x, y).
+    /// Disk centres (x, y) in engine coordinates (annulus centre at 0: the
+    /// header's `centre=` subtracted).
     pub positions: Vec<[f64; 2]>,
 }
 
@@ -113,7 +220,7 @@ pub struct Frame {
 ///
 /// # Errors
 /// A message naming the line that is not a frame of that format (a count
-/// line, a comment line with `Time=`, then `X x y z vx vy vz` lines), or
+/// line, a comment line with `Time=`, then `X id x y z ...` lines), or
 /// "no frame" for an empty text.
 pub fn last_frame(text: &str) -> Result<Frame, String> {
     let lines: Vec<&str> = text.lines().collect();
@@ -140,20 +247,34 @@ pub fn last_frame(text: &str) -> Result<Frame, String> {
     }
     let (start, count) = last.ok_or_else(|| "no frame".to_string())?;
     let comment = lines[start + 1];
-    let time = comment
-        .split_whitespace()
-        .find_map(|w| w.strip_prefix("Time="))
+    let time = header_value(comment, "Time")
         .and_then(|t| t.parse::<f64>().ok())
         .ok_or_else(|| format!("line {}: no Time= in the comment line", start + 2))?;
+    let centre: Vec<f64> = match header_value(comment, "centre") {
+        Some(c) => c
+            .split(' ')
+            .map(|x| x.parse::<f64>())
+            .collect::<Result<_, _>>()
+            .ok()
+            .filter(|c: &Vec<f64>| c.len() == 3)
+            .ok_or_else(|| format!("line {}: centre= is not three numbers", start + 2))?,
+        None => vec![0.0; 3],
+    };
+    // Column of x: after `species` (and `id` when the frame has one).
+    let skip = if comment.contains("species:S:1:id:I:1:pos") {
+        2
+    } else {
+        1
+    };
     let mut positions = Vec::with_capacity(count);
     for (k, line) in lines[start + 2..start + 2 + count].iter().enumerate() {
-        let mut w = line.split_whitespace().skip(1);
+        let mut w = line.split_whitespace().skip(skip);
         let mut coord = || w.next().and_then(|x| x.parse::<f64>().ok());
         match (coord(), coord()) {
-            (Some(x), Some(y)) => positions.push([x, y]),
+            (Some(x), Some(y)) => positions.push([x - centre[0], y - centre[1]]),
             _ => {
                 return Err(format!(
-                    "line {}: expected `X x y ...`, found {line:?}",
+                    "line {}: expected `X id x y ...`, found {line:?}",
                     start + 3 + k
                 ));
             }
@@ -184,7 +305,18 @@ impl SnapshotsObserver {
             frames: 0,
             out: None,
             error: None,
+            meta: String::new(),
         })
+    }
+
+    /// Describe the run in every frame's header ([`frame_meta`]).
+    pub fn set_meta(&mut self, meta: String) {
+        self.meta = meta;
+    }
+
+    /// The run description of the frame headers.
+    pub fn meta(&self) -> &str {
+        &self.meta
     }
 
     /// The region the frames describe.
@@ -233,7 +365,7 @@ impl Observer for SnapshotsObserver {
         if !take || self.error.is_some() {
             return;
         }
-        let text = frame(self.region, v.time, v.positions, v.velocities);
+        let text = frame_with(self.region, &self.meta, v.time, v.positions, v.velocities);
         match self.write(&text) {
             Ok(()) => self.frames += 1,
             Err(e) => self.error = Some(e.to_string()),
@@ -271,15 +403,24 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 3 * 4);
         assert_eq!(lines[0], "2");
-        assert!(lines[1].starts_with("Lattice=\"20 0 0 0 20 0 0 0 1\" Origin=\"-10 -10 0\""));
-        assert!(lines[1].contains("Properties=species:S:1:pos:R:3:velo:R:3 Time=0 "));
-        assert!(lines[5].contains("Time=2 "));
+        // Cell from the origin 0, positions shifted by R_ext = 10.
+        assert!(lines[1].starts_with("Lattice=\"20 0 0 0 20 0 0 0 1\" Properties="));
+        assert!(!lines[1].contains("Origin"));
+        assert_eq!(header_value(lines[1], "centre"), Some("10 10 0"));
+        assert_eq!(header_value(lines[1], "Time"), Some("0"));
+        assert_eq!(header_value(lines[5], "Time"), Some("2"));
         let f: Vec<f64> = lines[3]
             .split_whitespace()
             .skip(1)
             .map(|x| x.parse().unwrap())
             .collect();
-        assert_eq!(f, vec![-7.25, 1.0, 0.0, 1e-3, 2.0, 0.0]);
+        assert_eq!(
+            f,
+            vec![
+                1.0, 2.75, 11.0, 0.0, 1e-3, 2.0, 0.0, 1e-3, 2.0, 0.0, 1.0, 0.5
+            ]
+        );
+        assert_eq!(last_frame(&text).unwrap().positions, pos.to_vec());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
