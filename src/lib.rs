@@ -10,6 +10,8 @@
 //! | [`hydro`] | granular hydrostatics: constitutive relations, annular state, pressure, spinodal, marginal stability, critical point |
 //! | [`hydro2d`] | 2-D steady states of the density equation, branches, the hydrostatic binodal |
 //! | [`sweep`] | parameter sweeps: shards, resume, merge |
+//! | [`plot`] | SVG figures: palette, markers, dashes, log axes, legends outside the data |
+//! | [`table`] | the one CSV dialect (ASCII names with units, `#` provenance lines) |
 //! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box) |
 //! | [`stats`] | block averaging, standard errors, effective sample counts |
 //! | [`reference`](mod@reference) | literature references: hard-disk equations of state, virial series |
@@ -34,11 +36,13 @@ pub mod hydro2d;
 pub mod io;
 pub mod md;
 pub mod perturb;
+pub mod plot;
 pub mod reference;
 pub mod rng;
 pub mod scenes;
 pub mod stats;
 pub mod sweep;
+pub mod table;
 pub mod tol;
 
 pub use error::{Error, InvalidParameter};

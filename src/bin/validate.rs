@@ -22,7 +22,19 @@ fn main() -> ExitCode {
                 .take_while(|l| !l.trim().is_empty())
                 .map(str::trim)
                 .collect();
-            eprintln!("{} (see --help)", first.join(" "));
+            // clap's typo suggestions ("tip: a similar argument exists:
+            // '--omega'") follow the first paragraph: keep them.
+            let tips: Vec<&str> = text
+                .lines()
+                .map(str::trim)
+                .filter(|l| l.starts_with("tip:"))
+                .collect();
+            let mut line = first.join(" ");
+            for t in tips {
+                line += "; ";
+                line += t;
+            }
+            eprintln!("{line} (see --help)");
             return ExitCode::from(2);
         }
     };

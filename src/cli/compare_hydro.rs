@@ -60,7 +60,6 @@ use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{MdResult, RadialProfile, RunError, run_md};
 use crate::md::{Domain, MdConfig};
 use crate::scenes::{CentreMapping, centre_accessible};
-use std::path::PathBuf;
 use std::time::Instant;
 
 /// Non-contact bins next to the thermal wall fitted for `t_gas_wall`.
@@ -83,9 +82,7 @@ pub struct CompareArgs {
     /// '+'-joined combination (repeatable) [default: paper].
     #[arg(long = "model")]
     pub models: Vec<String>,
-    /// Write one profile CSV per model into this folder.
-    #[arg(long)]
-    pub csv: Option<PathBuf>,
+    // `--csv DIR` (one profile CSV per model) is the flattened `run.csv`.
 }
 
 /// A number with its standard error.
@@ -665,7 +662,7 @@ pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     if let Some(p) = a.run.json.as_deref().filter(|p| p.as_os_str() != "-") {
         crate::io::check_output_file("--json", p)?;
     }
-    if let Some(dir) = &a.csv {
+    if let Some(dir) = &a.run.csv {
         crate::io::check_output_dir("--csv", dir)?;
         std::fs::create_dir_all(dir).map_err(|source| Error::Io {
             path: dir.display().to_string(),
@@ -674,7 +671,7 @@ pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     }
     let md = run_md(&cfg, &plan)?;
     let (cmp, rows) = evaluate(&cfg, &md, &models)?;
-    if let Some(dir) = &a.csv {
+    if let Some(dir) = &a.run.csv {
         write_csvs(dir, &cmp, &rows, &md)?;
     }
     let json = serde_json::to_string_pretty(&cmp)

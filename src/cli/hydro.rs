@@ -69,7 +69,7 @@ pub struct StateFlags {
     #[arg(long)]
     pub swapped: bool,
     /// Relative tolerance of the solvers (1e-14 … 1e-2).
-    #[arg(long, default_value_t = crate::tol::SOLVER_RTOL_DEFAULT)]
+    #[arg(long, default_value = "1e-10")] // = tol::SOLVER_RTOL_DEFAULT (tested)
     pub rtol: f64,
     /// Print one JSON object on stdout instead of a human-readable line.
     #[arg(long)]
@@ -141,7 +141,7 @@ pub struct CriticalArgs {
     #[arg(long)]
     pub swapped: bool,
     /// Relative tolerance (1e-14 … 1e-2).
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value = "1e-9")]
     pub rtol: f64,
     /// Print JSON.
     #[arg(long)]
@@ -169,7 +169,7 @@ pub struct WorkPrecisionArgs {
     #[arg(long)]
     pub csv: PathBuf,
     /// Tightest tolerance measured (decades from 1e-3 down to this).
-    #[arg(long, default_value_t = 1e-12)]
+    #[arg(long, default_value = "1e-12")]
     pub rtol_min: f64,
     /// Skip the marginal-stability quantities.
     #[arg(long)]

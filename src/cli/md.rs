@@ -135,6 +135,12 @@ pub struct RunArgs {
     /// Write the JSON result here (atomically) instead of stdout.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Also write every profile, spectrum, histogram and time series as
+    /// its own CSV into this folder (created if missing; units in the
+    /// column names, `#` provenance lines: `pandas.read_csv(f, comment="#")`).
+    /// In `compare-hydro`: one profile CSV per model.
+    #[arg(long, value_name = "DIR")]
+    pub csv: Option<PathBuf>,
     /// Extended-XYZ file for the `snapshots` observable.
     #[arg(long)]
     pub snapshots: Option<PathBuf>,
@@ -175,7 +181,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     // Outputs are checked before the run: an unwritable path is bad input
     // (exit 2), not a lost run.
     check_outputs(a)?;
-    let (cfg, plan, resume) = match &a.resume {
+    let (mut cfg, plan, resume) = match &a.resume {
         None => {
             let (cfg, plan) = settings(a)?;
             (cfg, plan, None)
@@ -190,6 +196,9 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
             (cfg, plan, Some(state))
         }
     };
+    if super::verbosity() < 0 {
+        cfg.progress = false; // -q: no progress bar
+    }
     let mut periodic = |state: &RunState| {
         // A failed periodic write is reported and the run goes on (the
         // final write reports its own failure).
@@ -212,19 +221,50 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
             first_error.get_or_insert(e);
         }
     };
+    // The JSON says the unit of each value (`units`, see md_csv).
+    let json_value = serde_json::to_value(&result).map(|mut v| {
+        if let Some(m) = v.as_object_mut() {
+            m.insert("units".into(), super::md_csv::units_json());
+        }
+        v
+    });
     match &a.json {
         Some(path) => keep(
-            serde_json::to_string_pretty(&result)
+            json_value
+                .as_ref()
+                .map_err(|e| e.to_string())
+                .and_then(|v| serde_json::to_string_pretty(v).map_err(|e| e.to_string()))
                 .map_err(|e| RunError::Contract(format!("result not serialisable: {e}")).into())
                 .and_then(|json| Ok(write_atomic(path, json.as_bytes())?)),
         ),
-        None => match serde_json::to_string_pretty(&result) {
+        None => match json_value.and_then(|v| serde_json::to_string_pretty(&v)) {
             Ok(json) => println!("{json}"),
             Err(e) => keep(Err(RunError::Contract(format!(
                 "result not serialisable: {e}"
             ))
             .into())),
         },
+    }
+    if let Some(dir) = &a.csv {
+        let meta = [
+            ("written by", "validate md run".to_string()),
+            ("command", std::env::args().collect::<Vec<_>>().join(" ")),
+            ("commit", crate::harness::provenance::commit()),
+            (
+                "parameters",
+                serde_json::to_string(&result.parameters).unwrap_or_default(),
+            ),
+            (
+                "units",
+                "m = d = T_0 = 1; columns name [unit]; errors: one standard error (block averages)"
+                    .to_string(),
+            ),
+        ];
+        keep(
+            super::md_csv::write(dir, &result, &meta)
+                .map(|_| ())
+                .map_err(Into::into),
+        );
     }
     if let Some(path) = &a.checkpoint {
         keep(
@@ -233,11 +273,11 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
                 .and_then(|text| Ok(write_atomic(path, &text)?)),
         );
     }
-    eprintln!(
-        "md run: {} collisions in {:.2} s ({:.3e} /s), {} samples, t_c elastic {}",
+    crate::status!(
+        "md run: {} collisions in {:.2} s ({}), {} samples, t_c elastic {}",
         result.collisions,
         result.seconds,
-        result.collisions_per_second,
+        super::rate(result.collisions_per_second, "coll"),
         result.samples,
         result.tc_elastic_collisions
     );
@@ -273,6 +313,16 @@ fn check_outputs(a: &RunArgs) -> Result<(), Error> {
     ] {
         if let Some(p) = path {
             crate::io::check_output_file(flag, p)?;
+        }
+    }
+    if let Some(d) = &a.csv {
+        if d.exists() && !d.is_dir() {
+            return Err(InvalidParameter::new(
+                "--csv",
+                d.display(),
+                "a folder (created if missing), not an existing file",
+            )
+            .into());
         }
     }
     Ok(())

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 pub mod compare_hydro;
 pub mod hydro;
 pub mod md;
+pub mod md_csv;
 pub mod report;
 pub mod sweep;
 
@@ -19,6 +20,12 @@ pub mod sweep;
     about = "Validation and regression suite for a driven granular gas in an annulus"
 )]
 pub struct Cli {
+    /// Quieter: warnings and errors only on stderr (no progress or summary lines).
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// More detail on stderr (repeat for more).
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    pub verbose: u8,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
@@ -68,8 +75,71 @@ pub enum BenchTarget {
     All,
 }
 
+/// How much goes to stderr: -1 quiet (`-q`), 0 normal, ≥ 1 verbose (`-v`).
+static VERBOSITY: std::sync::atomic::AtomicI8 = std::sync::atomic::AtomicI8::new(0);
+
+/// The verbosity set by `-q` / `-v` (see [`VERBOSITY`]).
+pub fn verbosity() -> i8 {
+    VERBOSITY.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// `eprintln!` for progress and summary lines: silent under `-q`.
+#[macro_export]
+macro_rules! status {
+    ($($t:tt)*) => {
+        if $crate::cli::verbosity() >= 0 {
+            eprintln!($($t)*);
+        }
+    };
+}
+
+/// `eprintln!` for detail shown only with `-v`.
+#[macro_export]
+macro_rules! detail {
+    ($($t:tt)*) => {
+        if $crate::cli::verbosity() >= 1 {
+            eprintln!($($t)*);
+        }
+    };
+}
+
+/// A rate with an SI prefix and its unit, three significant figures:
+/// `rate(2_194_396.9, "coll")` is `2.19 M coll/s`.
+pub fn rate(per_second: f64, unit: &str) -> String {
+    let (v, p) = match per_second.abs() {
+        x if x >= 1e9 => (per_second / 1e9, "G "),
+        x if x >= 1e6 => (per_second / 1e6, "M "),
+        x if x >= 1e3 => (per_second / 1e3, "k "),
+        _ => (per_second, ""),
+    };
+    format!("{} {p}{unit}/s", Sig3(v))
+}
+
+/// Three significant figures.
+struct Sig3(f64);
+
+impl std::fmt::Display for Sig3 {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        let d = if a >= 100.0 {
+            0
+        } else if a >= 10.0 {
+            1
+        } else {
+            2
+        };
+        write!(f, "{:.*}", d, self.0)
+    }
+}
+
 /// Run a parsed command line; `Ok(exit code)`.
 pub fn run(cli: Cli) -> Result<u8, crate::Error> {
+    let v = if cli.quiet {
+        -1
+    } else {
+        cli.verbose.min(i8::MAX as u8) as i8
+    };
+    VERBOSITY.store(v, std::sync::atomic::Ordering::Relaxed);
     match cli.command {
         Command::Hydro(a) => hydro::run(a),
         Command::Md(a) => md::run(a),
@@ -88,5 +158,34 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
             }
             Ok(code)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[test]
+    fn rates_have_a_prefix_and_a_unit() {
+        assert_eq!(rate(2_194_396.9446, "coll"), "2.19 M coll/s");
+        assert_eq!(rate(523.4, "coll"), "523 coll/s");
+        assert_eq!(rate(12_345.0, "coll"), "12.3 k coll/s");
+        assert_eq!(rate(3.2e9, "ev"), "3.20 G ev/s");
+    }
+
+    #[test]
+    fn quiet_and_verbose_parse_anywhere_and_defaults_are_the_constants() {
+        let c = Cli::try_parse_from(["validate", "scenes", "-q"]).unwrap();
+        assert!(c.quiet);
+        let c = Cli::try_parse_from(["validate", "-vv", "scenes"]).unwrap();
+        assert_eq!(c.verbose, 2);
+        assert!(Cli::try_parse_from(["validate", "-q", "-v", "scenes"]).is_err());
+        // `--rtol` defaults are written as text ("1e-10", not
+        // 0.0000000001 in --help); they must equal the constant.
+        assert_eq!(
+            "1e-10".parse::<f64>().unwrap(),
+            crate::tol::SOLVER_RTOL_DEFAULT
+        );
     }
 }

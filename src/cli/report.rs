@@ -36,7 +36,8 @@ pub struct ReportArgs {
     /// Exit 1 unless every check passes (the CI gate).
     #[arg(long)]
     pub gate: bool,
-    /// Golden-data folder (default: golden/ in the crate root).
+    /// Golden-data folder [default: $VALIDATE_GOLDEN_DIR, else ./golden,
+    /// else golden/ of the build tree; the first that exists].
     #[arg(long)]
     pub golden_dir: Option<PathBuf>,
     /// Worker threads (default: all cores). Results do not depend on it.
@@ -66,7 +67,8 @@ pub struct BlessArgs {
     /// Bless the scenes of this suite (ignored when scenes are named).
     #[arg(long, value_enum)]
     pub suite: Option<Suite>,
-    /// Golden-data folder (default: golden/ in the crate root).
+    /// Golden-data folder to write [default: $VALIDATE_GOLDEN_DIR, else
+    /// golden/ of the build tree].
     #[arg(long)]
     pub golden_dir: Option<PathBuf>,
     /// Worker threads (default: all cores).
@@ -129,19 +131,6 @@ fn check_markdown_output(flag: &str, out: &Path, default_stem: &str) -> Result<(
     Ok(())
 }
 
-/// `--golden-dir` must name an existing folder.
-fn check_golden_dir(dir: &Path) -> Result<(), Error> {
-    if !dir.is_dir() {
-        return Err(crate::InvalidParameter::new(
-            "--golden-dir",
-            dir.display(),
-            "an existing golden-data folder (written by `validate bless`)",
-        )
-        .into());
-    }
-    Ok(())
-}
-
 /// Run the selected scenes and build the report (library entry of `validate report`).
 ///
 /// # Errors
@@ -158,7 +147,7 @@ pub fn build_report(
     let ctx = SceneContext { perturbation };
     let t0 = Instant::now();
     let runs = with_pool(threads, || {
-        runner::run_all(&selected, &ctx, Some(golden_dir), true)
+        runner::run_all(&selected, &ctx, Some(golden_dir), super::verbosity() >= 0)
     })?;
     let total = t0.elapsed().as_secs_f64();
     let mut r = Report::new(
@@ -179,10 +168,9 @@ pub fn build_report(
 /// Bad input (exit 2) or a harness failure (exit 1).
 pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
     crate::perturb::set(a.test_perturb);
-    let gdir = a.golden_dir.clone().unwrap_or_else(golden::default_dir);
-    if a.golden_dir.is_some() {
-        check_golden_dir(&gdir)?;
-    }
+    // Found at run time (golden::resolve): flag, environment, ./golden,
+    // the build tree; missing everywhere is bad input naming each place.
+    let gdir = golden::resolve(a.golden_dir.as_deref())?;
     // Outputs are checked before the suite runs (bad path: exit 2).
     if let Some(out) = &a.out {
         check_markdown_output("--out", out, "report")?;
@@ -217,7 +205,7 @@ pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
         return Err(e);
     }
     let s = report.summary;
-    eprintln!(
+    crate::status!(
         "[harness] PASS {}/{} · FAIL {} · REGRESSION {} · ERROR {}",
         s.pass,
         s.total(),
@@ -280,7 +268,11 @@ pub fn run_scenes(a: ScenesArgs) -> Result<u8, Error> {
 /// # Errors
 /// Unknown scene (exit 2); file-system failure (exit 1).
 pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
-    let gdir = a.golden_dir.clone().unwrap_or_else(golden::default_dir);
+    let gdir = a.golden_dir.clone().unwrap_or_else(|| {
+        std::env::var_os(golden::GOLDEN_DIR_ENV)
+            .filter(|v| !v.is_empty())
+            .map_or_else(golden::default_dir, PathBuf::from)
+    });
     crate::io::check_output_dir("--golden-dir", &gdir)?;
     if let Some(path) = &a.report {
         check_markdown_output("--report", path, "bless")?;

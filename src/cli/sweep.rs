@@ -1,14 +1,16 @@
 //! `validate sweep` and `validate merge` (issue 5).
 //!
 //! ```text
-//! validate sweep SPEC [--shard I/N] [--out DIR] [--threads T] [--retry-failed]
+//! validate sweep SPEC [--shard I/N | --point I] [--out DIR] [--threads T] [--retry-failed]
+//! validate sweep SPEC --list [--shard I/N]        # index, parameters, expected cost
 //! validate sweep --figures DIR                    # the paper's hydrostatic Figs. 2, 3, 4, 9
 //! validate merge DIR... --out FILE [--phase-diagram DIR]
 //! ```
 //!
 //! `validate sweep` runs the points of SPEC (TOML, or JSON if it ends in
 //! `.json`; format in [`crate::sweep::spec`]) owned by shard `I/N`
-//! (0-based I: points with index ≡ I mod N; default `0/1`, everything)
+//! (0-based I; shards balanced by expected cost, [`crate::sweep::balance`];
+//! default `0/1`, everything), or the single point `--point I`
 //! into DIR (default `sweep-<name>`), on T threads (default: every core).
 //! Each finished point is written at once as `DIR/points/pNNNNNN.json`
 //! (atomically); running the same command again resumes: finished points
@@ -35,9 +37,18 @@ pub struct SweepArgs {
     /// The sweep spec (TOML, or JSON if it ends in `.json`).
     #[arg(required_unless_present = "figures", conflicts_with = "figures")]
     pub spec: Option<PathBuf>,
-    /// Run only shard I of N (0-based I: points with index ≡ I mod N).
-    #[arg(long)]
+    /// Run only shard I of N (0-based I). Shards are balanced by expected
+    /// cost (N × collisions per particle), not by index modulo N.
+    #[arg(long, conflicts_with = "point")]
     pub shard: Option<String>,
+    /// Run only point I (0-based, as `--list` numbers them): one job per
+    /// point for workflow engines. The merge is the same as for shards.
+    #[arg(long, value_name = "I")]
+    pub point: Option<usize>,
+    /// Print the points (index, Ω, N, f, seed, expected cost) and exit;
+    /// with `--shard I/N`, only that shard's points.
+    #[arg(long, conflicts_with_all = ["point", "figures"])]
+    pub list: bool,
     /// Output directory (default `sweep-<name>`); reused to resume.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -85,7 +96,7 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
         crate::io::check_output_dir("--figures", dir)?;
         return match sweep::figures::write_all(dir) {
             Ok(summary) => {
-                println!("{summary}");
+                crate::status!("{summary}");
                 Ok(0)
             }
             Err(e) => finish(e),
@@ -104,6 +115,42 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
         Some(s) => Shard::parse(s)?,
         None => Shard::ALL,
     };
+    if a.list {
+        spec.validate()?;
+        let points = spec.points()?;
+        let cpp = spec.warmup_cpp + spec.cpp;
+        let mine = shard.owned(&points, cpp);
+        println!(
+            "# sweep {}: {} points; expected cost in disk-disk collisions, N x (warmup_cpp + cpp)",
+            spec.name,
+            points.len()
+        );
+        println!("index\tomega\tN\tf\tseed\texpected_collisions");
+        for &i in &mine {
+            let p = &points[i];
+            println!(
+                "{}\t{}\t{}\t{:.6}\t{}\t{:.3e}",
+                p.index,
+                p.omega,
+                p.n,
+                p.f,
+                p.seed,
+                sweep::expected_cost(p, cpp)
+            );
+        }
+        return Ok(0);
+    }
+    if let Some(i) = a.point {
+        let total = spec.points()?.len();
+        if i >= total {
+            return Err(crate::InvalidParameter::new(
+                "--point",
+                i,
+                format!("a point index 0 ≤ I < {total} (see --list)"),
+            )
+            .into());
+        }
+    }
     let dir = a
         .out
         .clone()
@@ -130,21 +177,30 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
             None => "ok".to_string(),
             Some(e) => format!("ERROR ({}): {}", e.kind, e.message),
         };
-        eprintln!(
+        crate::status!(
             "sweep {}: point {} (Ω = {}, N = {}, f = {:.4}, seed {}) {what} in {:.1} s [{k}/{todo}]",
-            spec.name, r.index, r.omega, r.n, r.f, r.seed, pf.seconds
+            spec.name,
+            r.index,
+            r.omega,
+            r.n,
+            r.f,
+            r.seed,
+            pf.seconds
         );
     };
-    let summary =
-        match pool.install(|| sweep::run_shard(&spec, shard, &dir, a.retry_failed, &progress)) {
-            Ok(s) => s,
-            Err(e) => return finish(e),
-        };
-    eprintln!(
-        "sweep {}: shard {}/{}: {} of {} points owned, {} already finished (skipped), {} run, {} failed; {}",
+    let summary = match pool
+        .install(|| sweep::run_points(&spec, shard, a.point, &dir, a.retry_failed, &progress))
+    {
+        Ok(s) => s,
+        Err(e) => return finish(e),
+    };
+    let which = match a.point {
+        Some(i) => format!("point {i}"),
+        None => format!("shard {}/{}", shard.index, shard.count),
+    };
+    crate::status!(
+        "sweep {}: {which}: {} of {} points owned, {} already finished (skipped), {} run, {} failed; {}",
         spec.name,
-        shard.index,
-        shard.count,
         summary.owned,
         summary.total,
         summary.skipped,
@@ -164,7 +220,7 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
         if let Err(e) = sweep::write_merged(&merged, &dir.join("results.jsonl")) {
             return finish(e);
         }
-        eprintln!(
+        crate::status!(
             "sweep {}: wrote {}",
             spec.name,
             dir.join("results.jsonl").display()
@@ -191,7 +247,7 @@ pub fn run_merge(a: MergeArgs) -> Result<u8, Error> {
         Ok(r) => r,
         Err(e) => return finish(e),
     };
-    eprintln!(
+    crate::status!(
         "merge: {} points -> {}",
         merged.points.len(),
         a.out.display()
@@ -212,7 +268,7 @@ pub fn run_merge(a: MergeArgs) -> Result<u8, Error> {
         };
         let omegas = border_omegas(&spec.axes.omega);
         match sweep::phase::write_phase_diagram(pd, &rows, spec.lambda(), setting, &omegas) {
-            Ok(s) => println!("{s}"),
+            Ok(s) => crate::status!("{s}"),
             Err(e) => return finish(e),
         }
     }

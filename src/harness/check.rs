@@ -4,7 +4,11 @@ use crate::tol;
 use serde::{Deserialize, Serialize};
 
 /// Where a reference value comes from.
+///
+/// JSON: `{"kind": "Analytic", "text": "..."}` (flat under
+/// `pandas.json_normalize`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", content = "text")]
 pub enum Source {
     /// A closed formula (given in words).
     Analytic(String),
@@ -59,7 +63,10 @@ pub struct Reference {
 
 /// How a measured value is compared with its reference. Never a bare
 /// percentage: each rule names the tolerance of `crate::tol` it uses.
+///
+/// JSON: internally tagged, `{"kind": "Sigma", "k": 3.0}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind")]
 pub enum Rule {
     /// Stochastic: |m − r| ≤ k √(e_m² + e_r²).
     Sigma {
@@ -142,7 +149,10 @@ impl Outcome {
 }
 
 /// How far the measurement is from the reference, in the rule's units.
+///
+/// JSON: `{"kind": "Sigma", "value": 1.2}`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", content = "value")]
 pub enum Deviation {
     /// In combined standard errors.
     Sigma(f64),
@@ -157,12 +167,47 @@ pub enum Deviation {
 }
 
 /// What was measured: a number or a text (event hash).
+///
+/// JSON: internally tagged and flat, `{"kind": "Number", "value": 1.0,
+/// "error": 0.1}` or `{"kind": "Text", "text": "..."}`, so that
+/// `pandas.json_normalize` gives `measured.value`, not
+/// `measured.Number.value`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(into = "MeasuredJson", from = "MeasuredJson")]
 pub enum Measured {
     /// A number ± error.
     Number(Value),
     /// A text compared exactly.
     Text(String),
+}
+
+/// The JSON form of [`Measured`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind")]
+enum MeasuredJson {
+    Number { value: f64, error: f64 },
+    Text { text: String },
+}
+
+impl From<Measured> for MeasuredJson {
+    fn from(m: Measured) -> Self {
+        match m {
+            Measured::Number(v) => MeasuredJson::Number {
+                value: v.value,
+                error: v.error,
+            },
+            Measured::Text(text) => MeasuredJson::Text { text },
+        }
+    }
+}
+
+impl From<MeasuredJson> for Measured {
+    fn from(m: MeasuredJson) -> Self {
+        match m {
+            MeasuredJson::Number { value, error } => Measured::Number(Value { value, error }),
+            MeasuredJson::Text { text } => Measured::Text(text),
+        }
+    }
 }
 
 /// One comparison with its verdict.

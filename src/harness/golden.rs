@@ -17,9 +17,54 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The default golden folder: `golden/` in the crate root.
+/// The golden folder of the build tree: `golden/` in the crate root the
+/// binary was compiled from (the last place [`resolve`] looks).
 pub fn default_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("golden")
+}
+
+/// The environment variable naming the golden folder.
+pub const GOLDEN_DIR_ENV: &str = "VALIDATE_GOLDEN_DIR";
+
+/// Where the golden folder is looked for, in order: `--golden-dir`, then
+/// `$VALIDATE_GOLDEN_DIR`, then `golden/` in the working directory (a
+/// checkout, or a copy next to the job script on a cluster), then the
+/// build tree ([`default_dir`]). An installed binary (`cargo install`) on
+/// a node without the build tree thus finds the data it is given.
+pub fn candidates(flag: Option<&Path>) -> Vec<(String, PathBuf)> {
+    if let Some(f) = flag {
+        return vec![("--golden-dir".into(), f.to_path_buf())];
+    }
+    let mut out = Vec::new();
+    if let Some(v) = std::env::var_os(GOLDEN_DIR_ENV).filter(|v| !v.is_empty()) {
+        return vec![(format!("${GOLDEN_DIR_ENV}"), PathBuf::from(v))];
+    }
+    out.push(("working directory".into(), PathBuf::from("golden")));
+    out.push(("build tree".into(), default_dir()));
+    out
+}
+
+/// The first existing folder of [`candidates`].
+///
+/// # Errors
+/// [`crate::InvalidParameter`] `--golden-dir` naming every place looked in.
+pub fn resolve(flag: Option<&Path>) -> Result<PathBuf, crate::InvalidParameter> {
+    let c = candidates(flag);
+    if let Some((_, p)) = c.iter().find(|(_, p)| p.is_dir()) {
+        return Ok(p.clone());
+    }
+    let looked: Vec<String> = c
+        .iter()
+        .map(|(w, p)| format!("{} ({w})", p.display()))
+        .collect();
+    Err(crate::InvalidParameter::new(
+        "--golden-dir",
+        looked.join(", "),
+        format!(
+            "an existing golden-data folder: pass --golden-dir DIR, set ${GOLDEN_DIR_ENV}, \
+             or run where ./golden exists (a checkout of the repository)"
+        ),
+    ))
 }
 
 /// A stored scalar.

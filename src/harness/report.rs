@@ -365,6 +365,16 @@ pub fn strip_volatile(md: &str) -> String {
     out
 }
 
+/// The provenance lines of a report table of `scene`.
+fn table_meta(r: &Report, scene: &str) -> Vec<(&'static str, String)> {
+    vec![
+        ("scene", scene.to_string()),
+        ("written by", "validate report".into()),
+        ("commit", r.environment.commit.clone()),
+        ("perturbation", r.perturbation.clone()),
+    ]
+}
+
 /// Write every plot of the report (scene plots and one error-against-run-time
 /// plot per family) into `dir`. Returns the files written, sorted.
 ///
@@ -379,14 +389,23 @@ pub fn write_plots(r: &Report, dir: &Path) -> Result<Vec<PathBuf>, HarnessError>
             plot::write_svg(p, &path)?;
             files.push(path);
             let data = dir.join(plot_data_file(&run.info.name, &p.name));
-            crate::io::write_atomic(&data, &plot::plot_csv(p))
+            crate::io::write_atomic(&data, &plot::plot_csv(p, &table_meta(r, &run.info.name)))
                 .map_err(|e| HarnessError::io(&data, e))?;
             files.push(data);
         }
         for a in &run.output.artifacts {
             let path = dir.join(artifact_file(&run.info.name, a));
-            crate::io::write_atomic(&path, a.content.as_bytes())
-                .map_err(|e| HarnessError::io(&path, e))?;
+            // Tables in the one CSV dialect (crate::table): provenance
+            // lines in front, an ASCII header row.
+            let bytes = match a.kind {
+                ArtifactKind::Csv => {
+                    let mut m = table_meta(r, &run.info.name);
+                    m.push(("table", a.title.clone()));
+                    crate::table::adopt(&m, &a.content)
+                }
+                _ => a.content.clone().into_bytes(),
+            };
+            crate::io::write_atomic(&path, &bytes).map_err(|e| HarnessError::io(&path, e))?;
             files.push(path);
         }
     }

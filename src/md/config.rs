@@ -82,7 +82,9 @@ pub const NU_MAX_PLACEABLE: f64 = 0.80;
 pub const TC_DEFAULT: f64 = 1e-5;
 
 /// What a wall does to a disk that hits it. Closed set.
+/// JSON: internally tagged, `{"kind": "Thermal", "temperature": 1.0}`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind")]
 pub enum WallKind {
     /// Thermal wall at temperature T_w: the disk forgets its velocity and is
     /// re-emitted with the flux-weighted Maxwellian (normal component
@@ -101,7 +103,10 @@ pub enum WallKind {
 }
 
 /// The simulation domain.
+/// JSON: internally tagged, `{"kind": "Annulus", "r_int": 22.0, ...}`
+/// (flat under `pandas.json_normalize`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind")]
 pub enum Domain {
     /// Annulus between circles of radii R_int and R_ext = Ω R_int.
     Annulus {

@@ -415,28 +415,28 @@ impl Profile {
                 self.omega,
                 self.n
             ),
-            x_label: "r [d]".into(),
+            x_label: "r / R_int".into(), // as hydro_annular_fig1 (issue 15)
             y_label: "n / n_c".into(),
             log_x: false,
             log_y: false,
             series: vec![
                 Series {
                     label: "MD".into(),
-                    x: prof.r.clone(),
+                    x: prof.r_scaled.clone(),
                     y: opt(&prof.value),
                     err: Some(opt(&prof.error)),
                     points: true,
                 },
                 Series {
                     label: "hydrostatics, centre-accessible mapping".into(),
-                    x: prof.r.clone(),
+                    x: prof.r_scaled.clone(),
                     y: hm,
                     err: None,
                     points: false,
                 },
                 Series {
                     label: "hydrostatics, nominal wall-to-wall".into(),
-                    x: prof.r.clone(),
+                    x: prof.r_scaled.clone(),
                     y: hn,
                     err: None,
                     points: false,

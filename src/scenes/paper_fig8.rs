@@ -118,14 +118,17 @@ const FULL: Design = Design {
 /// interval, one far below the spinodal, short runs.
 const QUICK: Design = Design {
     name: "paper_fig8_quick",
-    description: "Paper Fig. 8, quick: Ω = 3, Λ = 81.09 — N = 1500 (f = 0.107, inside the k = 1 interval) must be phase separated or uncertain, N = 527 (f = 0.038, below the spinodal) is reported; 2 seeds, 300 + 1000 cpp; binodal ⊇ marginal and spinodal ⊇ marginal at Ω = 3",
+    description: "Paper Fig. 8, quick: Ω = 3, Λ = 81.09 — N = 1500 (f = 0.107, inside the k = 1 interval) must be phase separated or uncertain, N = 527 (f = 0.038, below the spinodal) is reported; 2 seeds, 300 + 1000 cpp; hydrostatic lines over 1.5 ≤ Ω ≤ 6: binodal ⊇ marginal and spinodal ⊇ marginal",
     suites: &[Suite::Quick, Suite::Full],
     expected_seconds: 12.0,
     tag: "quick",
     warmup_cpp: 300.0,
     cpp: 1000.0,
     grid: &[(3.0, "3", &[527, 1500])],
-    hydro_omegas: &[3.0],
+    // The full scene's hydrostatic lines (a few CPU seconds beside the
+    // MD), so that the quick figure shows the diagram over 1.5 ≤ Ω ≤ 6
+    // with the two MD points on it (issue 15).
+    hydro_omegas: FULL.hydro_omegas,
     study: &[],
     onsets: false,
 };

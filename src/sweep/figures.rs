@@ -385,7 +385,7 @@ pub fn write_plot(dir: &Path, p: &Plot) -> Result<(), SweepError> {
     })?;
     super::write_file(
         &dir.join(format!("{}.csv", p.name)),
-        &crate::harness::plot::plot_csv(p),
+        &crate::harness::plot::plot_csv(p, &[("written by", "validate sweep".into())]),
     )
 }
 

@@ -19,8 +19,8 @@ pub mod run;
 pub mod spec;
 
 pub use merge::{Class, Classified, Merged, classify, gather};
-pub use run::{PointFile, PointRecord, ShardSummary, run_shard};
-pub use spec::{Point, Setting, Shard, SweepSpec};
+pub use run::{PointFile, PointRecord, ShardSummary, run_points, run_shard};
+pub use spec::{Point, Setting, Shard, SweepSpec, balance, expected_cost};
 
 use std::path::Path;
 

@@ -306,123 +306,169 @@ pub fn phase_diagram_svg(
     if !omin.is_finite() || fmax.is_nan() || fmax <= 0.0 {
         (omin, omax, fmax) = (1.0, 2.0, 1.0);
     }
-    let opad = 0.05 * (omax - omin).max(0.1);
+    use crate::plot::{self, Dash, LegendEntry, Marker, PALETTE, px};
+    let (o0, o1, _) = plot::nice_range(omin, omax);
+    let (_, f1, _) = plot::nice_range(0.0, fmax);
+    // Colours and dashes: marginal black solid, spinodal blue dashed,
+    // 2-D binodal green solid (thick), MD binodal estimate purple dotted;
+    // MD points vermillion (filled: separated, hollow: annular), black
+    // crosses (uncertain), grey triangles (failed).
+    let line_look = |k: LineKind| match k {
+        LineKind::Marginal => (BLACK, Dash::Solid, 2.0),
+        LineKind::Spinodal => (PALETTE[0], Dash::Dashed, 2.0),
+        LineKind::Binodal => (PALETTE[2], Dash::Solid, 3.0),
+    };
+    let md_line = (PALETTE[3], Dash::Dotted, 2.5);
+    let red = PALETTE[1];
+    let grey = RGBColor(120, 120, 120);
+    let mut entries: Vec<LegendEntry> = Vec::new();
+    for l in lines {
+        let (colour, dash, width) = line_look(l.kind);
+        entries.push(LegendEntry {
+            label: l.label.clone(),
+            colour,
+            marker: None,
+            dash: Some(dash),
+            width,
+        });
+    }
+    if binodal.iter().filter(|b| b.low.is_some()).count() >= 2
+        || binodal.iter().filter(|b| b.high.is_some()).count() >= 2
+    {
+        entries.push(LegendEntry {
+            label: "estimated binodal (MD)".into(),
+            colour: md_line.0,
+            marker: None,
+            dash: Some(md_line.1),
+            width: md_line.2,
+        });
+    }
+    for (label, colour, mk, filled, class) in [
+        (
+            "MD phase separated (P_1 maximum away from 0)",
+            red,
+            Marker::Circle,
+            true,
+            Class::PhaseSeparated,
+        ),
+        (
+            "MD annular (P_1 maximum at 0)",
+            red,
+            Marker::Circle,
+            false,
+            Class::Annular,
+        ),
+        (
+            "MD uncertain (seeds disagree)",
+            BLACK,
+            Marker::Cross,
+            false,
+            Class::Uncertain,
+        ),
+        (
+            "MD failed (no P_1)",
+            grey,
+            Marker::Triangle,
+            true,
+            Class::Failed,
+        ),
+    ] {
+        if class != Class::Failed || rows.iter().any(|r| r.class == Class::Failed) {
+            entries.push(LegendEntry {
+                label: label.into(),
+                colour,
+                marker: Some((mk, filled)),
+                dash: None,
+                width: 2.0,
+            });
+        }
+    }
+    let size = plot::SIZE;
+    let legend_rows = plot::legend_layout(&entries, size.0 as f64 - 80.0);
+    let legend_h = plot::legend_height(&legend_rows);
+    let title_h = 34.0;
     let mut buf = String::new();
     {
-        let root = SVGBackend::with_string(&mut buf, (820, 600)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut buf, (size.0 * plot::SCALE, size.1 * plot::SCALE))
+            .into_drawing_area();
         root.fill(&WHITE).map_err(|e| perr(&e))?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(44)
-            .y_label_area_size(60)
-            // Headroom above the data for the legend.
-            .build_cartesian_2d((omin - opad)..(omax + opad), 0.0..(1.55 * fmax))
+        let (top, rest) = root.split_vertically(px(title_h));
+        let (chart_area, legend_area) =
+            rest.split_vertically(px(size.1 as f64 - title_h - legend_h));
+        plot::draw_title(&top, title, plot::title_size(title, size.0 as f64), title_h)
             .map_err(|e| perr(&e))?;
+        let mut chart = ChartBuilder::on(&chart_area)
+            .margin_left(px(8.0))
+            .margin_right(px(22.0))
+            .margin_top(px(4.0))
+            .x_label_area_size(px(42.0))
+            .y_label_area_size(px(66.0))
+            .build_cartesian_2d(o0..o1, 0.0..f1)
+            .map_err(|e| perr(&e))?;
+        let fmt = |v: &f64| plot::tick_label(*v);
         chart
             .configure_mesh()
             .x_desc("Ω")
             .y_desc("f")
+            .label_style(("sans-serif", 12.0 * plot::SCALE as f64))
+            .axis_desc_style(("sans-serif", 13.0 * plot::SCALE as f64))
+            .x_label_formatter(&fmt)
+            .y_label_formatter(&fmt)
+            .bold_line_style(RGBColor(0xdd, 0xdd, 0xdd).stroke_width(px(1.0) as u32))
+            .light_line_style(RGBColor(0xf2, 0xf2, 0xf2).stroke_width(px(0.5) as u32))
+            .axis_style(BLACK.stroke_width(px(1.0) as u32))
+            .set_all_tick_mark_size(px(4.0))
             .draw()
             .map_err(|e| perr(&e))?;
-        let grey = RGBColor(120, 120, 120);
-        let green = RGBColor(20, 140, 60);
-        for l in lines {
-            let (color, width) = match l.kind {
-                LineKind::Marginal => (BLACK, 2),
-                LineKind::Spinodal => (grey, 2),
-                LineKind::Binodal => (green, 3),
+        let opad = 0.01 * (o1 - o0);
+        let mut draw_run = |run: Vec<(f64, f64)>, colour: RGBColor, dash: Dash, width: f64| {
+            let style = colour.stroke_width(px(width) as u32);
+            let run = if run.len() == 1 {
+                let (o, f) = run[0];
+                vec![(o - opad, f), (o + opad, f)]
+            } else {
+                run
             };
-            let style = color.stroke_width(width);
-            let mut labelled = false;
+            match plot::dash_lengths(dash) {
+                None => chart.draw_series(LineSeries::new(run, style)).map(|_| ()),
+                Some((on, off)) => chart
+                    .draw_series(DashedLineSeries::new(run, on, off, style))
+                    .map(|_| ()),
+            }
+            .map_err(|e| perr(&e))
+        };
+        for l in lines {
+            let (colour, dash, width) = line_look(l.kind);
             for high in [false, true] {
                 for run in side_runs(&l.points, high) {
-                    let run = if run.len() == 1 {
-                        let (o, f) = run[0];
-                        vec![(o - 0.3 * opad, f), (o + 0.3 * opad, f)]
-                    } else {
-                        run
-                    };
-                    let drawn = match l.kind {
-                        LineKind::Spinodal => chart
-                            .draw_series(DashedLineSeries::new(run, 3, 4, style))
-                            .map_err(|e| perr(&e))?,
-                        _ => chart
-                            .draw_series(LineSeries::new(run, style))
-                            .map_err(|e| perr(&e))?,
-                    };
-                    if !labelled {
-                        drawn.label(l.label.clone()).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 16, y)], style)
-                        });
-                        labelled = true;
-                    }
+                    draw_run(run, colour, dash, width)?;
                 }
             }
         }
-        // Binodal estimate from MD, dashed.
-        let blue = RGBColor(30, 90, 200);
-        let mut labelled = false;
         for high in [false, true] {
             let pts: Vec<(f64, f64)> = binodal
                 .iter()
                 .filter_map(|b| if high { b.high } else { b.low }.map(|f| (b.omega, f)))
                 .collect();
             if pts.len() >= 2 {
-                let s = chart
-                    .draw_series(DashedLineSeries::new(pts, 6, 4, blue.stroke_width(2)))
-                    .map_err(|e| perr(&e))?;
-                if !labelled {
-                    s.label("estimated binodal (MD)").legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 16, y)], blue.stroke_width(2))
-                    });
-                    labelled = true;
-                }
+                draw_run(pts, md_line.0, md_line.1, md_line.2)?;
             }
         }
-        let red = RGBColor(200, 30, 30);
-        let pick = |c: Class| {
-            rows.iter()
-                .filter(move |r| r.class == c)
-                .map(|r| (r.omega, r.f))
-        };
-        chart
-            .draw_series(pick(Class::PhaseSeparated).map(|p| Circle::new(p, 5, red.filled())))
-            .map_err(|e| perr(&e))?
-            .label("MD phase separated (P_1 maximum away from 0)")
-            .legend(move |(x, y)| Circle::new((x + 8, y), 5, red.filled()));
-        chart
-            .draw_series(pick(Class::Annular).map(|p| Circle::new(p, 5, red.stroke_width(2))))
-            .map_err(|e| perr(&e))?
-            .label("MD annular (P_1 maximum at 0)")
-            .legend(move |(x, y)| Circle::new((x + 8, y), 5, red.stroke_width(2)));
-        chart
-            .draw_series(pick(Class::Uncertain).map(|p| Cross::new(p, 6, BLACK.stroke_width(2))))
-            .map_err(|e| perr(&e))?
-            .label("MD uncertain (seeds disagree)")
-            .legend(|(x, y)| Cross::new((x + 8, y), 6, BLACK.stroke_width(2)));
-        if rows.iter().any(|r| r.class == Class::Failed) {
-            chart
-                .draw_series(
-                    pick(Class::Failed)
-                        .map(|p| TriangleMarker::new(p, 5, RGBColor(128, 128, 128).filled())),
-                )
-                .map_err(|e| perr(&e))?
-                .label("MD failed (no P_1)")
-                .legend(|(x, y)| {
-                    TriangleMarker::new((x + 8, y), 5, RGBColor(128, 128, 128).filled())
-                });
+        let r = px(5.0);
+        for row in rows {
+            let c = chart.backend_coord(&(row.omega, row.f));
+            let (mk, style) = match row.class {
+                Class::PhaseSeparated => (Marker::Circle, red.filled()),
+                Class::Annular => (Marker::Circle, red.stroke_width(px(2.0) as u32)),
+                Class::Uncertain => (Marker::Cross, BLACK.stroke_width(px(2.0) as u32)),
+                Class::Failed => (Marker::Triangle, grey.filled()),
+            };
+            plot::marker(&root, mk, c, r, style).map_err(|e| perr(&e))?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| perr(&e))?;
+        plot::draw_legend(&legend_area, &entries, &legend_rows).map_err(|e| perr(&e))?;
         root.present().map_err(|e| perr(&e))?;
     }
-    Ok(buf)
+    Ok(plot::shown_at(buf, size))
 }
 
 /// Classified points + hydrostatic borders at the spec's Λ on `omegas` →

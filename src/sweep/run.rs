@@ -244,11 +244,39 @@ pub fn run_shard(
     retry_failed: bool,
     on_done: &(dyn Fn(&PointFile, usize, usize) + Sync),
 ) -> Result<ShardSummary, SweepError> {
+    run_points(spec, shard, None, dir, retry_failed, on_done)
+}
+
+/// As [`run_shard`], but for the single point `only` when given (`--point
+/// I`, one job per point for workflow engines); the shard is then ignored.
+///
+/// # Errors
+/// As [`run_shard`]; [`SweepError::Invalid`] `--point` for an index past
+/// the last point.
+pub fn run_points(
+    spec: &SweepSpec,
+    shard: Shard,
+    only: Option<usize>,
+    dir: &Path,
+    retry_failed: bool,
+    on_done: &(dyn Fn(&PointFile, usize, usize) + Sync),
+) -> Result<ShardSummary, SweepError> {
     spec.validate()?;
     let points = spec.points()?;
     let total = points.len();
     let digest = prepare_dir(dir, spec, total)?;
-    let owned: Vec<&Point> = points.iter().filter(|p| shard.owns(p.index)).collect();
+    let mine = match only {
+        Some(i) if i >= total => {
+            return Err(SweepError::Invalid(crate::InvalidParameter::new(
+                "--point",
+                i,
+                format!("a point index 0 ≤ I < {total} (see --list)"),
+            )));
+        }
+        Some(i) => vec![i],
+        None => shard.owned(&points, spec.warmup_cpp + spec.cpp),
+    };
+    let owned: Vec<&Point> = mine.iter().map(|&i| &points[i]).collect();
     let mut todo = Vec::new();
     let mut failed_before = 0;
     for p in &owned {

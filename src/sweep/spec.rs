@@ -155,7 +155,8 @@ pub struct Point {
     pub config: MdConfig,
 }
 
-/// A shard `I/N`: points with `index % count == index_of_shard`.
+/// A shard `I/N` of a sweep: the points [`balance`] assigns to shard I,
+/// so that every shard has about the same expected cost.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
     /// I, 0-based.
@@ -183,10 +184,50 @@ impl Shard {
         Ok(Self { index, count })
     }
 
-    /// Does this shard own point `index`?
-    pub fn owns(&self, index: usize) -> bool {
-        index % self.count == self.index
+    /// The indices of `points` this shard owns ([`balance`]), ascending.
+    pub fn owned(&self, points: &[Point], plan_cpp: f64) -> Vec<usize> {
+        let costs: Vec<f64> = points.iter().map(|p| expected_cost(p, plan_cpp)).collect();
+        balance(&costs, self.count)
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| **s == self.index)
+            .map(|(i, _)| points[i].index)
+            .collect()
     }
+}
+
+/// Expected cost of a point in disk–disk collisions: N (warm-up + run
+/// length in collisions per particle). The engine's time per collision
+/// depends little on N (cell lists), so this is proportional to the run
+/// time; points of one sweep differ by the ratio of their N (15× in the
+/// paper's grid).
+pub fn expected_cost(p: &Point, cpp_total: f64) -> f64 {
+    p.n as f64 * cpp_total
+}
+
+/// Static shards balanced by expected cost: the shard of each point
+/// (`costs[i]` of point i), by longest-processing-time-first: points in
+/// order of decreasing cost (ties: lower index first) each go to the shard
+/// with the least total so far (ties: lower shard). Deterministic, and the
+/// heaviest shard is within 4/3 of the optimum (Graham 1969). With
+/// `count = 1` every point is in shard 0.
+pub fn balance(costs: &[f64], count: usize) -> Vec<usize> {
+    let count = count.max(1);
+    let mut order: Vec<usize> = (0..costs.len()).collect();
+    order.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]).then(a.cmp(&b)));
+    let mut load = vec![0.0_f64; count];
+    let mut out = vec![0usize; costs.len()];
+    for i in order {
+        let mut best = 0;
+        for s in 1..count {
+            if load[s] < load[best] {
+                best = s;
+            }
+        }
+        load[best] += costs[i];
+        out[i] = best;
+    }
+    out
 }
 
 fn field(
@@ -629,12 +670,38 @@ n = [20, 30, 40]
         let sh: Vec<Shard> = (0..3)
             .map(|i| Shard::parse(&format!("{i}/3")).unwrap())
             .collect();
-        for idx in 0..50 {
-            assert_eq!(sh.iter().filter(|s| s.owns(idx)).count(), 1);
-        }
+        let s = SweepSpec::parse(TINY, false).unwrap();
+        let p = s.points().unwrap();
+        let mut all: Vec<usize> = sh.iter().flat_map(|x| x.owned(&p, 1.0)).collect();
+        all.sort_unstable();
+        assert_eq!(all, (0..p.len()).collect::<Vec<_>>());
+        // Balanced by cost (N = 20, 30, 40, each twice per Ω): every shard
+        // carries 2 × (20 + 30 + 40) · 2 / 3 = 120; modulo 3 would give
+        // shard loads 180, 180, 180 only by luck of this grid's order.
+        let load = |x: &Shard| x.owned(&p, 1.0).iter().map(|&i| p[i].n).sum::<usize>();
+        let loads: Vec<usize> = sh.iter().map(load).collect();
+        assert_eq!(loads.iter().sum::<usize>(), 4 * 90);
+        assert!(
+            loads.iter().max().unwrap() - loads.iter().min().unwrap() <= 20,
+            "{loads:?}"
+        );
         for bad in ["3/3", "1/0", "a/2", "2", "-1/2"] {
             assert_eq!(Shard::parse(bad).unwrap_err().name, "--shard", "{bad}");
         }
+    }
+
+    #[test]
+    fn balance_is_longest_first_and_beats_modulo_on_skewed_costs() {
+        // Costs 15, 1, 1, 1, 15, 1, 1, 1 on 2 shards: modulo gives 17 / 19
+        // (fine here) but on 4 costs 15, 15, 1, 1 modulo 2 gives 16 / 16;
+        // take a case where modulo is bad: 15, 1, 15, 1 → modulo 30 / 2.
+        let c = [15.0, 1.0, 15.0, 1.0];
+        let a = balance(&c, 2);
+        assert_eq!(a, vec![0, 0, 1, 1]);
+        assert_eq!(balance(&c, 1), vec![0; 4]);
+        assert_eq!(balance(&[], 3), Vec::<usize>::new());
+        // Deterministic ties: equal costs fill shards in order.
+        assert_eq!(balance(&[1.0; 5], 2), vec![0, 1, 0, 1, 0]);
     }
 
     #[test]

@@ -211,7 +211,7 @@ fn fig1_caption_consistency() {
         "quoted Λ is Λ(μ, R_int) to its 4 digits"
     );
     let f_n = n / (PI * N_CLOSE * r_int * r_int * (omega * omega - 1.0));
-    assert!((f_n - 0.237_314_435_012_823_7).abs() < 1e-13, "{f_n}");
+    approx::assert_abs_diff_eq!(f_n, 0.237_314_435_012_823_7, epsilon = 1e-13);
     let p = params(omega, lambda, WallSetting::Main);
     let f_at = |z: f64| f_of_z_elastic(&p, z, 1e-12).unwrap();
     let (f_hi, f_mid, f_lo) = (f_at(z_omega - 5e-4), f_at(z_omega), f_at(z_omega + 5e-4));
@@ -221,9 +221,9 @@ fn fig1_caption_consistency() {
     );
     assert!(close_rel(f_mid, f_n, 5e-5), "f(2.351) = {f_mid} vs {f_n}");
     let half = f_mid * (omega * omega - 1.0) / 2.0;
-    assert!((half - 0.356).abs() < 5e-4, "f(Ω²−1)/2 = {half}");
+    approx::assert_abs_diff_eq!(half, 0.356, epsilon = 5e-4);
     let z = z_elastic_of_f(&p, 0.356, 1e-12).unwrap();
-    assert!((z - 1.4593).abs() < 1e-4, "z_Ω(0.356) = {z}");
+    approx::assert_abs_diff_eq!(z, 1.4593, epsilon = 1e-4);
     // the two Λ values move f(z_Ω) by 1.7e-5 relative, and z_Ω(f_N) stays
     // 2.351 to the caption's digits for both
     let p_mu = params(omega, lambda_mu, WallSetting::Main);
@@ -234,7 +234,7 @@ fn fig1_caption_consistency() {
     );
     for q in [&p, &p_mu] {
         let z = z_elastic_of_f(q, f_n, 1e-12).unwrap();
-        assert!((z - z_omega).abs() < 5e-4, "z_Ω(f_N) = {z}");
+        approx::assert_abs_diff_eq!(z, z_omega, epsilon = 5e-4);
     }
 }
 

@@ -81,7 +81,7 @@ fn normalisation_holds_to_roundoff() {
         let p = params(3.0, LAMBDA, s);
         let g = Grid::new(&p, 16, 8).unwrap();
         let uniform = g.sample(|_, _| 2.5, 2.5);
-        assert!((g.f_of(&uniform) - 0.4).abs() < 1e-15);
+        approx::assert_abs_diff_eq!(g.f_of(&uniform), 0.4, epsilon = 1e-15);
         let f = 0.2;
         let st = solve_at_f(
             &g,
@@ -89,7 +89,7 @@ fn normalisation_holds_to_roundoff() {
             &sample_annular(&g, &solve_from_f(&p, f, 1e-10).unwrap()),
         )
         .unwrap();
-        assert!((g.f_of(&st.x) - f).abs() < 4.0 * f64::EPSILON, "{s:?}");
+        approx::assert_abs_diff_eq!(g.f_of(&st.x), f, epsilon = 4.0 * f64::EPSILON);
         assert!(st.residual < 1e-9 * g.residual_scale(&st.x), "{s:?}");
     }
 }

@@ -41,7 +41,7 @@ fn jump_vanishes_in_the_elastic_limit_in_both_settings() {
             ((b.t_jump / a.t_jump) - 100.0).abs() < 1e-2,
             "{s:?}: not linear in Λ"
         );
-        assert!((a.pressure / a.pressure_ideal - 1.0).abs() < 1e-9);
+        approx::assert_abs_diff_eq!(a.pressure / a.pressure_ideal, 1.0, epsilon = 1e-9);
         assert!(
             c.t_jump < -0.05 && c.pressure < c.pressure_ideal,
             "{s:?}: {}",
@@ -129,7 +129,7 @@ fn variants_change_what_they_should() {
     );
     assert_eq!(cool.lambda_eff, 84.8 * 1.92 / 2.0);
     assert!(cool.state.z_thermal() < paper.state.z_thermal());
-    assert!((eos.pressure / paper.pressure - 1.0).abs() < 1e-2);
+    approx::assert_abs_diff_eq!(eos.pressure / paper.pressure, 1.0, epsilon = 1e-2);
     assert_ne!(eos.pressure, paper.pressure);
     assert_eq!(
         jump.state.z_thermal().to_bits(),

@@ -204,7 +204,11 @@ fn tiny_run_has_the_documented_fields_and_is_deterministic() {
     assert!(obs["com"]["x"].is_array());
     assert!(obs["snapshots"]["frames"].as_u64().unwrap() >= 3);
     // The profile integrates to N.
-    assert!((obs["profile"]["integral"].as_f64().unwrap() - 60.0).abs() < 1e-9);
+    approx::assert_abs_diff_eq!(
+        obs["profile"]["integral"].as_f64().unwrap(),
+        60.0,
+        epsilon = 1e-9
+    );
     // Same seed, same JSON (minus wall-clock fields).
     assert_eq!(without_timing(va), without_timing(json_of(&b)));
     // Extended XYZ: N + 2 lines per frame.
@@ -214,7 +218,7 @@ fn tiny_run_has_the_documented_fields_and_is_deterministic() {
         text.lines()
             .nth(1)
             .unwrap()
-            .contains("Properties=species:S:1:pos:R:3:velo:R:3")
+            .contains("Properties=species:S:1:id:I:1:pos:R:3:velo:R:3:momenta:R:3")
     );
     std::fs::remove_dir_all(&d).unwrap();
 }
@@ -369,7 +373,7 @@ mod library {
         );
         assert!(z.reliable, "{z:?}");
         assert!(dev < SIGMA_PASS, "{z:?} vs {henderson}");
-        assert!((p.nu.unwrap() - nu).abs() < 1e-12);
+        approx::assert_abs_diff_eq!(p.nu.unwrap(), nu, epsilon = 1e-12);
         // Elastic box: energy is conserved exactly, so the temperature is
         // the initial one up to round-off, and equipartition holds.
         let t = r.observables.temperature.unwrap();
@@ -466,8 +470,8 @@ mod paper_figures {
             .collect();
         assert_eq!(disks.len(), pos.len());
         for (l, p) in disks.iter().zip(&pos) {
-            assert!((attr(l, "cx") - p[0]).abs() <= 5e-4, "{l}");
-            assert!((attr(l, "cy") + p[1]).abs() <= 5e-4, "{l}");
+            approx::assert_abs_diff_eq!(attr(l, "cx"), p[0], epsilon = 5e-4);
+            approx::assert_abs_diff_eq!(attr(l, "cy"), -p[1], epsilon = 5e-4);
             assert_eq!(attr(l, "r"), 0.5);
         }
         let inner = svg.lines().find(|l| l.contains("inner-wall")).unwrap();
@@ -608,7 +612,7 @@ mod paper_figures {
             "{mean} vs {}",
             sp.value[0]
         );
-        assert!((mean - p1.mean.value).abs() <= 1e-12);
+        approx::assert_abs_diff_eq!(mean, p1.mean.value, epsilon = 1e-12);
         assert!(p1.series.iter().all(|&a| (0.0..=4.0).contains(&a)));
         let text = std::fs::read_to_string(&xyz).unwrap();
         let f = last_frame(&text).unwrap();

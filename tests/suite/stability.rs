@@ -74,7 +74,7 @@ fn manufactured_deep_well_converges_with_tolerance() {
     let mut previous = f64::NAN;
     for &rtol in &[1e-4, 1e-6, 1e-8, 1e-10] {
         let got = p.ground_state(rtol, None).unwrap().marginal_k().unwrap();
-        assert!((got - k).abs() <= rtol * k, "rtol={rtol}: {got}");
+        approx::assert_relative_eq!(got, k, max_relative = rtol);
         if previous.is_finite() {
             assert!((got - previous).abs() <= 2.0 * (previous - k).abs().max(rtol * k));
         }
@@ -133,10 +133,14 @@ fn cross(n: i32, c: f64, omega: f64) -> f64 {
 #[test]
 fn bessel_oracle_reproduces_tabulated_values() {
     // Abramowitz & Stegun Table 9.1.
-    assert!((bessel_j(0, 1.0) - 0.765_197_686_557_966_6).abs() < 1e-12);
-    assert!((bessel_j(1, 2.0) - 0.576_724_807_756_873_4).abs() < 1e-12);
-    assert!((bessel_y(0, 1.0) - 0.088_256_964_215_676_96).abs() < 1e-10);
-    assert!((bessel_y(1, 2.0) - (-0.107_032_431_540_937_5)).abs() < 1e-10);
+    approx::assert_abs_diff_eq!(bessel_j(0, 1.0), 0.765_197_686_557_966_6, epsilon = 1e-12);
+    approx::assert_abs_diff_eq!(bessel_j(1, 2.0), 0.576_724_807_756_873_4, epsilon = 1e-12);
+    approx::assert_abs_diff_eq!(bessel_y(0, 1.0), 0.088_256_964_215_676_96, epsilon = 1e-10);
+    approx::assert_abs_diff_eq!(
+        bessel_y(1, 2.0),
+        (-0.107_032_431_540_937_5),
+        epsilon = 1e-10
+    );
 }
 
 /// For integer order n, the smallest c > 0 at which the Bessel cross product
@@ -177,7 +181,7 @@ fn constant_potential_in_r_is_bessel() {
             .ground_state(1e-11, None)
             .unwrap();
         let k = gs.marginal_k().unwrap();
-        assert!((k - n as f64).abs() < 1e-7, "n={n}, c={c}: k={k}");
+        approx::assert_abs_diff_eq!(k, n as f64, epsilon = 1e-7);
     }
 }
 
@@ -402,7 +406,7 @@ fn kmax_scales_as_sqrt_lambda() {
     );
     // The straight-line fit reproduces the points to within 1 mode.
     for &(l, k, _) in &fit.points {
-        assert!((fit.a + fit.b * l.sqrt() - k).abs() < 1.0, "fit {fit:?}");
+        approx::assert_abs_diff_eq!(fit.a + fit.b * l.sqrt(), k, epsilon = 1.0);
     }
 }
 
@@ -560,10 +564,10 @@ fn borders_meet_their_requested_accuracy() {
             let got = stability::stability_borders(&p, 1.0, rtol).unwrap();
             let (a, b) = got.interval.unwrap();
             let label = format!("{setting:?} Ω={omega} Λ={lambda} rtol={rtol}");
-            assert!((a - a0).abs() <= rtol * a0, "{label}: f_min {a} vs {a0}");
-            assert!((b - b0).abs() <= rtol * b0, "{label}: f_max {b} vs {b0}");
+            approx::assert_relative_eq!(a, a0, max_relative = rtol);
+            approx::assert_relative_eq!(b, b0, max_relative = rtol);
             let (k, k0) = (got.kmax.k, reference.kmax.k);
-            assert!((k - k0).abs() <= rtol * k0, "{label}: k_max {k} vs {k0}");
+            approx::assert_relative_eq!(k, k0, max_relative = rtol);
             // The f of the maximum is only known to ~√rtol (k is stationary there).
             let (f, f0) = (got.kmax.f, reference.kmax.f);
             assert!(
@@ -638,6 +642,6 @@ fn manufactured_extreme_wells() {
             .ground_state(1e-6, None)
             .unwrap();
         let got = gs.marginal_k().unwrap();
-        assert!((got - k).abs() <= 1e-6 * k, "k={k} c={c}: {got}");
+        approx::assert_relative_eq!(got, k, max_relative = 1e-6);
     }
 }

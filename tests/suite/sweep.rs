@@ -334,3 +334,132 @@ fn merge_writes_the_phase_diagram_svg_and_csv_files() {
     assert!(binodal.starts_with("omega,f_low,f_high\n"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Issue 15 item 11: `--list` numbers the points with their expected cost,
+/// and one `--point I` job per listed index (as a workflow engine runs
+/// them), merged, gives the single run's results byte for byte; so do
+/// cost-balanced shards.
+#[test]
+fn list_and_point_jobs_merge_to_the_single_run_byte_for_byte() {
+    let dir = tmp("listpoint");
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = dir.join("tiny.toml");
+    std::fs::write(&spec, TINY).unwrap();
+    let out = std::process::Command::new(validate_bin())
+        .args(["sweep", spec.to_str().unwrap(), "--list"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows[0], "index\tomega\tN\tf\tseed\texpected_collisions");
+    assert_eq!(rows.len(), 1 + 8);
+    // Cost = N (warmup_cpp + cpp) = N · 120.
+    assert!(
+        rows[1].starts_with("0\t2\t30\t") && rows[1].ends_with("\t3.600e3"),
+        "{}",
+        rows[1]
+    );
+    let run = |args: &[&str]| {
+        let o = std::process::Command::new(validate_bin())
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let single = dir.join("single");
+    run(&[
+        "-q",
+        "sweep",
+        spec.to_str().unwrap(),
+        "--out",
+        single.to_str().unwrap(),
+    ]);
+    let single_bytes = std::fs::read(single.join("results.jsonl")).unwrap();
+    // One job per point, each in its own folder, then merge.
+    let mut dirs = Vec::new();
+    for r in &rows[1..] {
+        let i = r.split('\t').next().unwrap();
+        let d = dir.join(format!("p{i}"));
+        run(&[
+            "-q",
+            "sweep",
+            spec.to_str().unwrap(),
+            "--point",
+            i,
+            "--out",
+            d.to_str().unwrap(),
+        ]);
+        dirs.push(d.to_str().unwrap().to_string());
+    }
+    let merged = dir.join("merged.jsonl");
+    let mut args = vec!["merge".to_string()];
+    args.extend(dirs.iter().cloned());
+    args.extend(["--out".into(), merged.to_str().unwrap().to_string()]);
+    let o = std::process::Command::new(validate_bin())
+        .args(&args)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(o.stdout.is_empty(), "merge summary goes to stderr");
+    assert_eq!(std::fs::read(&merged).unwrap(), single_bytes);
+    // Three cost-balanced shards: listed points partition the sweep, and
+    // the merge is the same bytes.
+    let mut listed = Vec::new();
+    let mut sdirs = Vec::new();
+    for s in 0..3 {
+        let sh = format!("{s}/3");
+        let o = std::process::Command::new(validate_bin())
+            .args(["sweep", spec.to_str().unwrap(), "--list", "--shard", &sh])
+            .output()
+            .unwrap();
+        for l in String::from_utf8(o.stdout).unwrap().lines().skip(2) {
+            listed.push(l.split('\t').next().unwrap().parse::<usize>().unwrap());
+        }
+        let d = dir.join(format!("s{s}"));
+        run(&[
+            "-q",
+            "sweep",
+            spec.to_str().unwrap(),
+            "--shard",
+            &sh,
+            "--out",
+            d.to_str().unwrap(),
+        ]);
+        sdirs.push(d.to_str().unwrap().to_string());
+    }
+    listed.sort_unstable();
+    assert_eq!(listed, (0..8).collect::<Vec<_>>());
+    let merged3 = dir.join("merged3.jsonl");
+    let mut args = vec!["merge".to_string()];
+    args.extend(sdirs);
+    args.extend(["--out".into(), merged3.to_str().unwrap().to_string()]);
+    let o = std::process::Command::new(validate_bin())
+        .args(&args)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert_eq!(std::fs::read(&merged3).unwrap(), single_bytes);
+    // A point past the end is bad input naming --point.
+    let (code, err) = exit_code(&["sweep", spec.to_str().unwrap(), "--point", "8"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--point"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 15 item 12: clap's typo suggestion survives the one-line usage
+/// error, and `--help` shows tolerances as `1e-10`, not `0.0000000001`.
+#[test]
+fn usage_errors_keep_the_typo_tip_and_help_prints_small_defaults_in_e_notation() {
+    let (code, err) = exit_code(&["md", "run", "--omgea", "2"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("tip:") && err.contains("--omega"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    let o = std::process::Command::new(validate_bin())
+        .args(["hydro", "annular", "--help"])
+        .output()
+        .unwrap();
+    let help = String::from_utf8(o.stdout).unwrap();
+    assert!(help.contains("[default: 1e-10]"), "{help}");
+    assert!(!help.contains("0.0000000001"));
+}

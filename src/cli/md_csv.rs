@@ -1,0 +1,299 @@
+//! `validate md run --csv DIR`: every profile, spectrum, histogram and
+//! time series of an [`MdResult`] as its own CSV in the crate's dialect
+//! ([`crate::table`]: `#` provenance lines, ASCII column names with the
+//! unit in brackets), plus `scalars.csv` with every scalar estimate.
+//!
+//! Units (m = 1, d = 1, T_0 = 1, k_B = 1): lengths in d, time in
+//! d (m/T_0)^(1/2), velocities in (T_0/m)^(1/2), energies and temperatures
+//! in T_0, pressures in T_0/d² (2-D: force per length), densities as
+//! n/n_c with n_c = 2/√3 the close-packing number density. [`units_json`]
+//! says the same for the JSON result.
+use crate::md::observables::{MdResult, RadialProfile, Scalar};
+use crate::table::{num, render_columns};
+use std::path::{Path, PathBuf};
+
+/// Time unit.
+const T: &str = "d sqrt(m/T_0)";
+/// Velocity unit.
+const V: &str = "sqrt(T_0/m)";
+/// Pressure unit.
+const P: &str = "T_0/d^2";
+
+/// One CSV file: name and bytes.
+type File = (String, Vec<u8>);
+
+fn col(name: &str, unit: &str, v: impl IntoIterator<Item = Option<f64>>) -> (String, Vec<String>) {
+    (format!("{name} [{unit}]"), v.into_iter().map(num).collect())
+}
+
+fn some(v: &[f64]) -> impl Iterator<Item = Option<f64>> + '_ {
+    v.iter().map(|&x| Some(x))
+}
+
+fn flags(name: &str, v: &[bool]) -> (String, Vec<String>) {
+    (name.to_string(), v.iter().map(|b| b.to_string()).collect())
+}
+
+/// The bin columns of a radial profile, then `value [unit]`, its error, n_eff.
+fn profile_columns(p: &RadialProfile, value: &str, unit: &str) -> Vec<(String, Vec<String>)> {
+    let edges = &p.r_edges;
+    vec![
+        col("r", "d", some(&p.r)),
+        col("r/R_int", "1", some(&p.r_scaled)),
+        col("r_lo", "d", edges.iter().take(p.r.len()).map(|&x| Some(x))),
+        col("r_hi", "d", edges.iter().skip(1).map(|&x| Some(x))),
+        col(value, unit, p.value.iter().copied()),
+        col(&format!("{value}_err"), unit, p.error.iter().copied()),
+        col("n_eff", "samples", p.n_eff.iter().copied()),
+        flags("error_reliable", &p.reliable),
+    ]
+}
+
+/// The CSV files of `r` (name → content), in a fixed order.
+pub fn tables(r: &MdResult, meta: &[(&str, String)]) -> Vec<File> {
+    let o = &r.observables;
+    let mut files: Vec<File> = Vec::new();
+    let mut add = |name: &str, what: &str, cols: Vec<(String, Vec<String>)>| {
+        let mut m = meta.to_vec();
+        m.push(("table", what.to_string()));
+        files.push((format!("{name}.csv"), render_columns(&m, &cols)));
+    };
+    let mut scalars: Vec<(String, &Scalar, &str)> = Vec::new();
+    if let Some(e) = &o.energy {
+        add(
+            "energy_series",
+            "kinetic energy at each sample (time series)",
+            vec![
+                col("t", T, some(&e.time)),
+                col("cpp", "collisions per disk", some(&e.cpp)),
+                col("E_kin", "T_0", some(&e.kinetic_energy)),
+            ],
+        );
+        scalars.push(("energy.mean".into(), &e.mean, "T_0"));
+        scalars.push(("energy.per_disk".into(), &e.per_disk, "T_0"));
+    }
+    if let Some(p) = &o.profile {
+        add(
+            "density_profile",
+            "density profile n(r)/n_c per radial bin",
+            profile_columns(&p.profile, "n/n_c", "1"),
+        );
+    }
+    if let Some(t) = &o.temperature {
+        for (name, prof, what) in [
+            (
+                "temperature_profile",
+                &t.profile,
+                "T(r) = (T_r + T_theta)/2",
+            ),
+            ("temperature_radial_profile", &t.radial_profile, "T_r(r)"),
+            (
+                "temperature_azimuthal_profile",
+                &t.azimuthal_profile,
+                "T_theta(r)",
+            ),
+        ] {
+            if let Some(p) = prof {
+                add(name, what, profile_columns(p, "T", "T_0"));
+            }
+        }
+        if !t.velocity_samples.is_empty() {
+            add(
+                "velocity_samples",
+                "subsample of lab-frame velocity components (histogram input)",
+                vec![
+                    col("v_x", V, t.velocity_samples.iter().map(|v| Some(v[0]))),
+                    col("v_y", V, t.velocity_samples.iter().map(|v| Some(v[1]))),
+                ],
+            );
+        }
+        scalars.push(("temperature.global".into(), &t.global, "T_0"));
+        scalars.push(("temperature.mean_vx2".into(), &t.mean_vx2, "T_0/m"));
+        scalars.push(("temperature.mean_vy2".into(), &t.mean_vy2, "T_0/m"));
+        if let Some(s) = &t.mean_vr2 {
+            scalars.push(("temperature.mean_vr2".into(), s, "T_0/m"));
+        }
+        if let Some(s) = &t.mean_vt2 {
+            scalars.push(("temperature.mean_vt2".into(), s, "T_0/m"));
+        }
+    }
+    if let Some(p) = &o.pressure {
+        if let Some(pr) = &p.profile {
+            add(
+                "pressure_profile",
+                "local collisional-virial pressure P(r) per radial bin",
+                profile_columns(pr, "p", P),
+            );
+        }
+        if let Some(pr) = &p.reduced_profile {
+            add(
+                "pressure_reduced_profile",
+                "local P/(n T) per radial bin",
+                profile_columns(pr, "p/(nT)", "1"),
+            );
+        }
+        if let Some(s) = &p.pressure {
+            scalars.push(("pressure.p".into(), s, P));
+        }
+        if let Some(s) = &p.reduced {
+            scalars.push(("pressure.reduced".into(), s, "1"));
+        }
+        if let Some(s) = &p.wall_inner {
+            scalars.push(("pressure.wall_inner".into(), s, P));
+        }
+        if let Some(s) = &p.wall_outer {
+            scalars.push(("pressure.wall_outer".into(), s, P));
+        }
+    }
+    if let Some(s) = &o.spectrum {
+        add(
+            "spectrum",
+            "azimuthal spectrum <A_k^2>/a_0^2 per mode k",
+            vec![
+                col("k", "1", s.k.iter().map(|&k| Some(k as f64))),
+                col("<A_k^2>/a_0^2", "1", some(&s.value)),
+                col("<A_k^2>/a_0^2_err", "1", some(&s.error)),
+                col("n_eff", "samples", some(&s.n_eff)),
+                flags("error_reliable", &s.reliable),
+            ],
+        );
+    }
+    if let Some(p) = &o.p1 {
+        add(
+            "p1_histogram",
+            "normalised histogram P_1 of A_1^2/a_0^2",
+            vec![
+                col("A_1^2/a_0^2", "1", some(&p.bins)),
+                col(
+                    "bin_lo",
+                    "1",
+                    p.edges.iter().take(p.bins.len()).map(|&x| Some(x)),
+                ),
+                col("bin_hi", "1", p.edges.iter().skip(1).map(|&x| Some(x))),
+                col("P_1", "1", some(&p.density)),
+                col("P_1_err", "1", some(&p.error)),
+            ],
+        );
+        if !p.series.is_empty() {
+            add(
+                "p1_series",
+                "A_1^2/a_0^2 at each sample (time series)",
+                vec![
+                    col("sample", "1", (0..p.series.len()).map(|i| Some(i as f64))),
+                    col("A_1^2/a_0^2", "1", some(&p.series)),
+                ],
+            );
+        }
+        scalars.push(("p1.mean".into(), &p.mean, "1"));
+    }
+    if let Some(c) = &o.com {
+        add(
+            "com_series",
+            "centre of mass at each sample (time series)",
+            vec![
+                col("t", T, some(&c.time)),
+                col("x_com", "d", some(&c.x)),
+                col("y_com", "d", some(&c.y)),
+            ],
+        );
+        scalars.push(("com.radius".into(), &c.radius, "d"));
+    }
+    let cols = vec![
+        (
+            "quantity".to_string(),
+            scalars.iter().map(|s| s.0.clone()).collect(),
+        ),
+        (
+            "unit".into(),
+            scalars.iter().map(|s| s.2.to_string()).collect(),
+        ),
+        (
+            "value".into(),
+            scalars.iter().map(|s| num(Some(s.1.value))).collect(),
+        ),
+        (
+            "error".into(),
+            scalars.iter().map(|s| num(Some(s.1.error))).collect(),
+        ),
+        (
+            "n_eff [samples]".into(),
+            scalars.iter().map(|s| num(Some(s.1.n_eff))).collect(),
+        ),
+        (
+            "tau_int [samples]".into(),
+            scalars.iter().map(|s| num(Some(s.1.tau_int))).collect(),
+        ),
+        (
+            "error_reliable".into(),
+            scalars.iter().map(|s| s.1.reliable.to_string()).collect(),
+        ),
+    ];
+    add(
+        "scalars",
+        "every scalar estimate: mean, block-averaged standard error (in the unit of the row)",
+        cols,
+    );
+    files
+}
+
+/// Write [`tables`] into `dir` (created if missing), each file atomically.
+/// Returns the files written.
+///
+/// # Errors
+/// [`crate::md::observables::RunError::Io`] naming the file or folder.
+pub fn write(
+    dir: &Path,
+    r: &MdResult,
+    meta: &[(&str, String)],
+) -> Result<Vec<PathBuf>, crate::md::observables::RunError> {
+    std::fs::create_dir_all(dir).map_err(|source| crate::md::observables::RunError::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let mut out = Vec::new();
+    for (name, bytes) in tables(r, meta) {
+        let path = dir.join(name);
+        crate::md::observables::snapshots::write_atomic(&path, &bytes)?;
+        out.push(path);
+    }
+    Ok(out)
+}
+
+/// The unit of each value of the JSON result, by its path
+/// (`observables.profile.value` → `n/n_c`), as the JSON's `units` object.
+pub fn units_json() -> serde_json::Value {
+    serde_json::json!({
+        "convention": "m = 1, d = 1 (disk diameter), T_0 = 1 (initial temperature), k_B = 1; n_c = 2/sqrt(3) close packing",
+        "time": T,
+        "seconds": "s (wall clock)",
+        "collisions_per_second": "1/s (wall clock)",
+        "parameters.config.domain": "d (radii, side); temperature T_0",
+        "parameters.plan.warmup_cpp": "collisions per disk",
+        "parameters.plan.cpp": "collisions per disk",
+        "observables.*.r": "d",
+        "observables.*.r_edges": "d",
+        "observables.*.r_scaled": "R_int",
+        "observables.*.error": "same unit as the value it belongs to (one standard error, block averages)",
+        "observables.*.n_eff": "samples",
+        "observables.*.tau_int": "samples",
+        "observables.energy": "T_0",
+        "observables.energy.time": T,
+        "observables.energy.cpp": "collisions per disk",
+        "observables.profile.value": "n/n_c",
+        "observables.profile.integral": "disks (equals N)",
+        "observables.temperature": "T_0",
+        "observables.temperature.mean_vx2": "T_0/m",
+        "observables.temperature.velocity_samples": V,
+        "observables.pressure.value": P,
+        "observables.pressure.profile": P,
+        "observables.pressure.reduced": "1 (p/(n T))",
+        "observables.pressure.reduced_profile": "1 (p/(n T))",
+        "observables.pressure.wall_inner": P,
+        "observables.pressure.wall_outer": P,
+        "observables.spectrum.value": "1 (<A_k^2>/a_0^2)",
+        "observables.p1.bins": "1 (A_1^2/a_0^2)",
+        "observables.p1.density": "1 (probability density of A_1^2/a_0^2)",
+        "observables.com": "d",
+        "observables.com.time": T,
+    })
+}
