@@ -6,6 +6,7 @@
 use clap::{Parser, Subcommand, ValueEnum};
 
 pub mod compare_hydro;
+pub mod figures;
 pub mod hydro;
 pub mod md;
 pub mod md_csv;
@@ -50,6 +51,8 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Merge shard result files into the single-machine output, byte for byte.
     Merge(sweep::MergeArgs),
+    /// Redraw the reference figures (golden/figures) from the stored full-suite goldens.
+    Figures(figures::FiguresArgs),
 }
 
 /// `validate bench TARGET`.
@@ -147,6 +150,7 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
         Command::Scenes(a) => report::run_scenes(a),
         Command::Bless(a) => report::run_bless(a),
         Command::Sweep(a) => sweep::run_sweep(a),
+        Command::Figures(a) => figures::run(a),
         Command::Merge(a) => sweep::run_merge(a),
         Command::Bench(a) => {
             let mut code = 0;

@@ -6,8 +6,8 @@ pub use crate::plot::{render_svg, write_svg};
 
 /// The data of a plot as long-format CSV in the crate's dialect
 /// ([`crate::table`]), one row per point:
-/// `series,<x label>,<y label>,error` (ASCII labels; error empty where a
-/// series has none), after `meta` and the plot's own `#` lines (title, the
+/// `series,style,<x label>,<y label>,error` (ASCII labels; style `points`
+/// or `line`; error empty where a series has none), after `meta` and the plot's own `#` lines (title, the
 /// axes with their units, what the error is). Written beside every SVG so
 /// that a reader can re-plot it (`ci/plot.py`).
 pub fn plot_csv(p: &Plot, meta: &[(&str, String)]) -> Vec<u8> {
@@ -29,12 +29,12 @@ pub fn plot_csv(p: &Plot, meta: &[(&str, String)]) -> Vec<u8> {
     ));
     let (xl, yl) = (ascii_label(&p.x_label), ascii_label(&p.y_label));
     // Distinct names even when the axes share a label.
-    let yl = if yl == xl || yl == "series" || yl == "error" {
+    let yl = if yl == xl || ["series", "style", "error"].contains(&yl.as_str()) {
         format!("y: {yl}")
     } else {
         yl
     };
-    let xl = if xl == "series" || xl == "error" {
+    let xl = if ["series", "style", "error"].contains(&xl.as_str()) {
         format!("x: {xl}")
     } else {
         xl
@@ -43,7 +43,14 @@ pub fn plot_csv(p: &Plot, meta: &[(&str, String)]) -> Vec<u8> {
     for c in &p.series {
         for (i, (x, y)) in c.x.iter().zip(&c.y).enumerate() {
             let e = c.err.as_ref().map(|e| e[i]);
-            rows.push(vec![c.label.clone(), num(Some(*x)), num(Some(*y)), num(e)]);
+            let style = if c.points { "points" } else { "line" };
+            rows.push(vec![
+                c.label.clone(),
+                style.into(),
+                num(Some(*x)),
+                num(Some(*y)),
+                num(e),
+            ]);
         }
     }
     // Series labels are data, but they are column values pandas users
@@ -51,5 +58,45 @@ pub fn plot_csv(p: &Plot, meta: &[(&str, String)]) -> Vec<u8> {
     for r in &mut rows {
         r[0] = ascii_label(&r[0]);
     }
-    crate::table::render(&m, &["series".into(), xl, yl, "error".into()], &rows)
+    crate::table::render(
+        &m,
+        &["series".into(), "style".into(), xl, yl, "error".into()],
+        &rows,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::harness::scene::Series;
+
+    /// Issue 15 item 4: report plot data is in the one dialect: `#`
+    /// provenance lines, then ASCII column names (no `²`, no U+2212).
+    #[test]
+    fn plot_csv_is_ascii_with_comment_header_and_style_column() {
+        let p = Plot {
+            name: "z_rel".into(),
+            title: "(Z_MD − Z_ref)/Z_ref against ν".into(),
+            x_label: "ν".into(),
+            y_label: "A_1²/a_0²".into(),
+            log_x: false,
+            log_y: true,
+            series: vec![Series {
+                label: "MD ± σ".into(),
+                x: vec![0.1, 0.2],
+                y: vec![1.0, 2.0],
+                err: Some(vec![0.5, f64::NAN]),
+                points: true,
+            }],
+        };
+        let t = String::from_utf8(plot_csv(&p, &[("scene", "s".into())])).unwrap();
+        assert!(t.is_ascii(), "{t}");
+        let lines: Vec<&str> = t.lines().collect();
+        assert_eq!(lines[0], "# scene: s");
+        let head = lines.iter().position(|l| !l.starts_with('#')).unwrap();
+        assert_eq!(lines[head], "series,style,nu,A_1^2/a_0^2,error");
+        assert!(t.contains("# y: A_1^2/a_0^2 (log axis)"));
+        assert_eq!(lines[head + 1], "MD +/- sigma,points,0.1,1.0,0.5");
+        assert_eq!(lines[head + 2], "MD +/- sigma,points,0.2,2.0,NaN");
+    }
 }

@@ -196,9 +196,19 @@ pub fn marker<DB: DrawingBackend>(
     match kind {
         Marker::Circle => area.draw(&Circle::new(c, r, style)).map_err(e),
         Marker::Square => {
+            // A closed path, not plotters' Rectangle: its SVG rect
+            // ignores the stroke width.
             let q = (r as f64 * 0.85).round() as i32;
-            area.draw(&Rectangle::new([(x - q, y - q), (x + q, y + q)], style))
-                .map_err(e)
+            if style.filled {
+                return area
+                    .draw(&Rectangle::new([(x - q, y - q), (x + q, y + q)], style))
+                    .map_err(e);
+            }
+            area.draw(&PathElement::new(
+                vec![(x - q, y - q), (x + q, y - q), (x + q, y + q), (x - q, y + q), (x - q, y - q)],
+                style,
+            ))
+            .map_err(e)
         }
         Marker::Triangle => {
             let h = (r as f64 * 1.1).round() as i32;

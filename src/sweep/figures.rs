@@ -2,7 +2,7 @@
 //!
 //! Each figure is computed into [`Plot`]s (the harness's plot type, drawn
 //! by [`crate::harness::plot::write_svg`]) and written as `figN.svg` with
-//! `figN.csv` beside it (long format `series,x,y,error`: one row per point of
+//! `figN.csv` beside it (long format `series,style,x,y,error`: one row per point of
 //! every curve, so that a reader can re-plot it).
 //!
 //! | figure | content |

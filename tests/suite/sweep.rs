@@ -321,8 +321,11 @@ fn merge_writes_the_phase_diagram_svg_and_csv_files() {
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
-    // 2 Ω × 2 N grid points, each classified.
-    assert!(stdout.contains("4 grid points"), "{stdout}");
+    // 2 Ω × 2 N grid points, each classified; the summary is on stderr
+    // like every command's (issue 15 item 12), stdout stays empty.
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("4 grid points"), "{stderr}");
+    assert!(stdout.is_empty(), "{stdout}");
     let svg = std::fs::read_to_string(pd.join("phase_diagram.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     assert!(svg.contains("MD annular") && svg.contains("MD phase separated"));

@@ -1,0 +1,310 @@
+//! `validate figures [--out DIR] [--golden-dir DIR]`: the reference
+//! figures shipped in `golden/figures/`, redrawn in one command without
+//! running any MD.
+//!
+//! What is drawn from what (also written to `DIR/INDEX.md` with each
+//! source's provenance lines):
+//! * MD figures are drawn from the stored **full-suite golden CSVs**
+//!   (`validate bless` of the full scenes; their `# commit:` and `# date:`
+//!   lines say which run): Fig. 1 (density profile, MD against
+//!   hydrostatics), the P_1 histograms of the inelastic-wall and swapped
+//!   variants, and the box equation of state against the hard-disk
+//!   references. Nothing is re-simulated.
+//! * The hydrostatic Figs. 2, 3, 4 and 9 are recomputed
+//!   ([`crate::sweep::figures::write_all`], seconds; deterministic).
+//!
+//! Figures of the full suite that are not here: the snapshot pictures
+//! (Fig. 5) and Fig. 10, whose data the goldens do not store, and the Fig. 8
+//! phase diagram and Table I, which the goldens hold only as scalars and a
+//! classification text; they are in the full report (`validate report
+//! --suite full --out …`).
+use crate::Error;
+use crate::harness::scene::{Plot, Series};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `validate figures`.
+#[derive(Debug, clap::Args)]
+pub struct FiguresArgs {
+    /// Output folder [default: golden/figures of the golden folder found].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Golden-data folder to read (found as for `validate report`).
+    #[arg(long)]
+    pub golden_dir: Option<PathBuf>,
+}
+
+/// A golden CSV: its `#` lines (key → value) and its columns by name.
+struct Table {
+    meta: BTreeMap<String, String>,
+    cols: BTreeMap<String, Vec<f64>>,
+}
+
+fn bad(path: &Path, why: impl std::fmt::Display) -> Error {
+    crate::InvalidParameter::new(
+        "--golden-dir",
+        path.display(),
+        format!("a golden folder with readable full-suite CSVs ({why})"),
+    )
+    .into()
+}
+
+fn read_table(path: &Path) -> Result<Table, Error> {
+    let text = std::fs::read_to_string(path).map_err(|e| bad(path, e))?;
+    let mut meta = BTreeMap::new();
+    for l in text.lines().take_while(|l| l.starts_with('#')) {
+        if let Some((k, v)) = l[1..].split_once(':') {
+            meta.insert(k.trim().to_string(), v.trim().to_string());
+        }
+    }
+    let mut rd = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let names: Vec<String> = rd
+        .headers()
+        .map_err(|e| bad(path, e))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let mut cols: BTreeMap<String, Vec<f64>> = names.iter().map(|n| (n.clone(), vec![])).collect();
+    for rec in rd.records() {
+        let rec = rec.map_err(|e| bad(path, e))?;
+        for (n, v) in names.iter().zip(rec.iter()) {
+            let x = v.trim().parse::<f64>().unwrap_or(f64::NAN);
+            cols.get_mut(n).expect("named").push(x);
+        }
+    }
+    Ok(Table { meta, cols })
+}
+
+impl Table {
+    fn col(&self, name: &str, path: &Path) -> Result<Vec<f64>, Error> {
+        self.cols
+            .get(name)
+            .cloned()
+            .ok_or_else(|| bad(path, format!("no column {name}")))
+    }
+
+    fn param(&self, key: &str) -> Option<f64> {
+        let p: serde_json::Value = serde_json::from_str(self.meta.get("parameters")?).ok()?;
+        p.get(key)?.as_f64()
+    }
+
+    /// The provenance lines for the index.
+    fn provenance(&self) -> String {
+        ["scene", "commit", "date", "command"]
+            .iter()
+            .filter_map(|k| self.meta.get(*k).map(|v| format!("{k}: {v}")))
+            .collect::<Vec<_>>()
+            .join("; ")
+    }
+}
+
+fn series(label: &str, x: Vec<f64>, y: Vec<f64>, err: Option<Vec<f64>>, points: bool) -> Series {
+    Series {
+        label: label.into(),
+        x,
+        y,
+        err,
+        points,
+    }
+}
+
+/// Run `validate figures`.
+///
+/// # Errors
+/// Bad input (exit 2): no golden folder, a missing or malformed source
+/// CSV, an unwritable output; hydrostatic or plot errors (exit 1).
+pub fn run(a: FiguresArgs) -> Result<u8, Error> {
+    let golden = crate::harness::golden::resolve(a.golden_dir.as_deref())?;
+    let out = a.out.clone().unwrap_or_else(|| golden.join("figures"));
+    crate::io::check_output_dir("--out", &out)?;
+    std::fs::create_dir_all(&out).map_err(|e| crate::harness::HarnessError::io(&out, e))?;
+    let mut index = vec![
+        "# Reference figures".to_string(),
+        String::new(),
+        "Written by `validate figures` (src/cli/figures.rs). MD figures are drawn from the stored \
+         full-suite golden CSVs named below (no MD is re-run; the provenance of each source says \
+         which blessed run it holds); the hydrostatic Figs. 2, 3, 4, 9 are recomputed. Each SVG \
+         has its data beside it as CSV (`python3 ci/plot.py FILE.csv` redraws it)."
+            .to_string(),
+        String::new(),
+        "| figure | what | drawn from |".to_string(),
+        "|---|---|---|".to_string(),
+    ];
+    let mut plots: Vec<(Plot, String, String)> = Vec::new();
+
+    // Fig. 1: density profile, MD (full run) against hydrostatics.
+    let p = golden.join("md_profile_fig1_full__profile.csv");
+    let t = read_table(&p)?;
+    let r_int = t
+        .param("r_int")
+        .ok_or_else(|| bad(&p, "no r_int parameter"))?;
+    let r: Vec<f64> = t.col("r", &p)?.iter().map(|r| r / r_int).collect();
+    plots.push((
+        Plot {
+            name: "fig1_density_profile".into(),
+            title: format!(
+                "Fig. 1: n(r)/n_c, MD (full run) against hydrostatics (Ω = {}, N = {})",
+                t.param("omega").unwrap_or(f64::NAN),
+                t.param("n").unwrap_or(f64::NAN)
+            ),
+            x_label: "r / R_int".into(),
+            y_label: "n / n_c".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                series(
+                    "MD (±1 standard error)",
+                    r.clone(),
+                    t.col("density_md", &p)?,
+                    Some(t.col("density_md_err", &p)?),
+                    true,
+                ),
+                series(
+                    "hydrostatics, centre-accessible mapping",
+                    r.clone(),
+                    t.col("density_hydro_mapped", &p)?,
+                    None,
+                    false,
+                ),
+                series(
+                    "hydrostatics, nominal wall-to-wall",
+                    r,
+                    t.col("density_hydro_nominal", &p)?,
+                    None,
+                    false,
+                ),
+            ],
+        },
+        "Fig. 1 density profile".into(),
+        format!(
+            "`{}` ({})",
+            p.file_name().unwrap().to_string_lossy(),
+            t.provenance()
+        ),
+    ));
+
+    // P_1 histograms of the wall variants.
+    let mut p1_series = Vec::new();
+    let mut p1_src = Vec::new();
+    for (file, label) in [
+        (
+            "md_p1_inelastic_wall_inside_full__p1.csv",
+            "inelastic outer wall, inside the k = 1 interval",
+        ),
+        (
+            "md_p1_inelastic_wall_outside_full__p1.csv",
+            "inelastic outer wall, outside",
+        ),
+        (
+            "md_p1_swapped_inside_full__p1.csv",
+            "swapped setting, inside",
+        ),
+    ] {
+        let p = golden.join(file);
+        let t = read_table(&p)?;
+        p1_series.push(series(
+            label,
+            t.col("bin", &p)?,
+            t.col("density", &p)?,
+            Some(t.col("error", &p)?),
+            true,
+        ));
+        p1_src.push(format!("`{file}` ({})", t.provenance()));
+    }
+    plots.push((
+        Plot {
+            name: "p1_histograms".into(),
+            title: "P_1(A_1²/a_0²) of the wall variants (full runs)".into(),
+            x_label: "A_1²/a_0²".into(),
+            y_label: "P_1".into(),
+            log_x: false,
+            log_y: false,
+            series: p1_series,
+        },
+        "P_1 histograms (paper Sec. IV, wall variants)".into(),
+        p1_src.join("<br>"),
+    ));
+
+    // Box equation of state.
+    let p = golden.join("md_eos_box_full__z.csv");
+    let t = read_table(&p)?;
+    let nu = t.col("nu", &p)?;
+    let henderson: Vec<f64> = nu
+        .iter()
+        .map(|&v| crate::reference::eos::henderson(v))
+        .collect::<Result<_, _>>()
+        .map_err(|e| bad(&p, e))?;
+    plots.push((
+        Plot {
+            name: "eos_box".into(),
+            title: "hard-disk Z(ν): MD in the periodic box (full runs) against Henderson".into(),
+            x_label: "ν".into(),
+            y_label: "Z = p/(nT)".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                series(
+                    "MD (±1 standard error)",
+                    nu.clone(),
+                    t.col("z_md", &p)?,
+                    Some(t.col("z_md_err", &p)?),
+                    true,
+                ),
+                series("Henderson", nu, henderson, None, false),
+            ],
+        },
+        "box equation of state (check 2)".into(),
+        format!("`md_eos_box_full__z.csv` ({})", t.provenance()),
+    ));
+
+    for (pl, what, src) in &plots {
+        let svg = out.join(format!("{}.svg", pl.name));
+        crate::plot::write_svg(pl, &svg)?;
+        let meta = [
+            ("written by", "validate figures".to_string()),
+            ("drawn from", src.replace("<br>", " and ").replace('`', "")),
+        ];
+        let csv = out.join(format!("{}.csv", pl.name));
+        crate::io::write_atomic(&csv, &crate::harness::plot::plot_csv(pl, &meta))
+            .map_err(|e| crate::harness::HarnessError::io(&csv, e))?;
+        index.push(format!("| [{n}]({n}.svg) | {what} | {src} |", n = pl.name));
+    }
+    // The hydrostatic figures, recomputed.
+    match crate::sweep::figures::write_all(&out) {
+        Ok(_) => {
+            for (n, what) in [
+                ("fig2", "Fig. 2"),
+                ("fig3", "Fig. 3"),
+                ("fig4", "Fig. 4"),
+                ("fig9", "Fig. 9"),
+            ] {
+                index.push(format!(
+                    "| [{n}]({n}.svg) | {what} (hydrostatics) | recomputed by `validate sweep --figures` (same code); notes in figures.txt |"
+                ));
+            }
+        }
+        Err(e) => {
+            eprintln!("error: hydrostatic figures: {e}");
+            return Ok(1);
+        }
+    }
+    index.push(String::new());
+    index.push(
+        "Not here: Fig. 5 (snapshot pictures) and Fig. 10, whose data the goldens do not store, \
+         and Fig. 8 and Table I, held in the goldens only as scalars and a classification text; \
+         `validate report --suite full --out DIR/report.md` draws them (about 25 minutes on 2 cores)."
+            .to_string(),
+    );
+    let text = index.join("\n") + "\n";
+    let idx = out.join("INDEX.md");
+    crate::io::write_atomic(&idx, text.as_bytes())
+        .map_err(|e| crate::harness::HarnessError::io(&idx, e))?;
+    crate::status!(
+        "figures: wrote {} figures and INDEX.md into {}",
+        plots.len() + 4,
+        out.display()
+    );
+    Ok(0)
+}
