@@ -211,6 +211,20 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
             }
         }
     };
+    crate::detail!(
+        "md run: N = {}, ν = {:.6}, μ = {}, seed {}, t_c = {:e}; warm-up {} + {} collisions per disk, sampling every {}",
+        cfg.n,
+        cfg.nu(),
+        cfg.mu,
+        cfg.seed,
+        cfg.tc,
+        plan.warmup_cpp,
+        plan.cpp,
+        plan.sample_every_time
+            .map_or(format!("{} cpp", plan.sample_every_cpp), |t| format!(
+                "{t} time units"
+            ))
+    );
     let (result, state) =
         run_md_checkpointed(&cfg, &plan, resume, a.checkpoint_every, &mut periodic)?;
     // Write every output that can be written, then report the first
@@ -262,7 +276,11 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
         ];
         keep(
             super::md_csv::write(dir, &result, &meta)
-                .map(|_| ())
+                .map(|files| {
+                    for f in files {
+                        crate::detail!("md run: wrote {}", f.display());
+                    }
+                })
                 .map_err(Into::into),
         );
     }
@@ -315,15 +333,13 @@ fn check_outputs(a: &RunArgs) -> Result<(), Error> {
             crate::io::check_output_file(flag, p)?;
         }
     }
-    if let Some(d) = &a.csv {
-        if d.exists() && !d.is_dir() {
-            return Err(InvalidParameter::new(
-                "--csv",
-                d.display(),
-                "a folder (created if missing), not an existing file",
-            )
-            .into());
-        }
+    if let Some(d) = a.csv.as_ref().filter(|d| d.exists() && !d.is_dir()) {
+        return Err(InvalidParameter::new(
+            "--csv",
+            d.display(),
+            "a folder (created if missing), not an existing file",
+        )
+        .into());
     }
     Ok(())
 }

@@ -172,7 +172,7 @@ mod tests {
 
     #[test]
     fn rates_have_a_prefix_and_a_unit() {
-        assert_eq!(rate(2_194_396.9446, "coll"), "2.19 M coll/s");
+        assert_eq!(rate(2_194_396.944_6, "coll"), "2.19 M coll/s");
         assert_eq!(rate(523.4, "coll"), "523 coll/s");
         assert_eq!(rate(12_345.0, "coll"), "12.3 k coll/s");
         assert_eq!(rate(3.2e9, "ev"), "3.20 G ev/s");

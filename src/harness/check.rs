@@ -55,7 +55,9 @@ impl Value {
 /// A reference: a value ± error and its source.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Reference {
-    /// The reference value.
+    /// The reference value (JSON: flattened, `reference.value`,
+    /// `reference.error`).
+    #[serde(flatten)]
     pub value: Value,
     /// Where it comes from.
     pub source: Source,

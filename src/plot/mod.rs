@@ -205,7 +205,13 @@ pub fn marker<DB: DrawingBackend>(
                     .map_err(e);
             }
             area.draw(&PathElement::new(
-                vec![(x - q, y - q), (x + q, y - q), (x + q, y + q), (x - q, y + q), (x - q, y - q)],
+                vec![
+                    (x - q, y - q),
+                    (x + q, y - q),
+                    (x + q, y + q),
+                    (x - q, y + q),
+                    (x - q, y - q),
+                ],
                 style,
             ))
             .map_err(e)

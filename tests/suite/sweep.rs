@@ -466,3 +466,43 @@ fn usage_errors_keep_the_typo_tip_and_help_prints_small_defaults_in_e_notation()
     assert!(help.contains("[default: 1e-10]"), "{help}");
     assert!(!help.contains("0.0000000001"));
 }
+
+/// Issue 15 item 9: the golden folder is found at run time; missing
+/// everywhere, `report` exits 2 naming where it looked.
+#[test]
+fn report_finds_the_golden_folder_at_run_time_and_names_where_it_looked() {
+    let d = tmp("goldenfind");
+    std::fs::create_dir_all(&d).unwrap();
+    let run = |env: Option<&str>| {
+        let mut c = std::process::Command::new(validate_bin());
+        c.args(["-q", "report", "--scene", "ref_eos_hard_disks"])
+            .current_dir(&d)
+            .env_remove("VALIDATE_GOLDEN_DIR");
+        if let Some(v) = env {
+            c.env("VALIDATE_GOLDEN_DIR", v);
+        }
+        c.output().unwrap()
+    };
+    let missing = d.join("no-such-golden");
+    let o = run(Some(missing.to_str().unwrap()));
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no-such-golden") && err.contains("$VALIDATE_GOLDEN_DIR"),
+        "{err}"
+    );
+    // The environment variable pointing at the real folder: all checks pass.
+    let real = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
+    let o = run(Some(real.to_str().unwrap()));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("ERROR 0"));
+    // No variable, no ./golden here: the build tree's folder.
+    let o = run(None);
+    assert_eq!(o.status.code(), Some(0));
+    let _ = std::fs::remove_dir_all(&d);
+}
