@@ -328,38 +328,24 @@ pub struct FieldArgs {
 /// # Errors
 /// Bad input (exit 2), solver failure or i/o (exit 1).
 pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
-    use plotters::prelude::*;
     let (p, border, opt) = a.branch.setup()?;
     crate::io::check_output_file("--svg", &a.svg)?;
     let b = follow_branch(&p, border, &opt)?;
     let grid = crate::hydro2d::Grid::new(&p, opt.nr, opt.nt)?;
     let z = grid.nodes(&b.widest_x);
     let w = grid.nt() + 1;
-    let (lo, hi) = z.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &v| {
-        (l.min(1.0 / v), h.max(1.0 / v))
-    });
     let draw_err = |e: String| Error::Io {
         path: a.svg.display().to_string(),
         source: std::io::Error::other(e),
     };
-    let mut svg = String::new();
-    let root = SVGBackend::with_string(&mut svg, (640, 640)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| draw_err(e.to_string()))?;
-    let om = p.omega * 1.02;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!(
-                "ν = 1/Z, Ω = {}, Λ = {}, {} setting, f = {:.5}, A1²/a0² = {:.4}",
-                p.omega,
-                p.lambda,
-                p.setting.name(),
-                grid.f_of(&b.widest_x),
-                grid.a1sq(&b.widest_x)
-            ),
-            ("sans-serif", 16),
-        )
-        .build_cartesian_2d(-om..om, -om..om)
-        .map_err(|e| draw_err(e.to_string()))?;
+    let title = format!(
+        "ν = 1/Z, Ω = {}, Λ = {}, {} setting, f = {:.5}, A1²/a0² = {:.4}",
+        p.omega,
+        p.lambda,
+        p.setting.name(),
+        grid.f_of(&b.widest_x),
+        grid.a1sq(&b.widest_x)
+    );
     let h = (p.omega - 1.0) / grid.nr() as f64;
     let dth = std::f64::consts::PI / grid.nt() as f64;
     let mut cells = Vec::new();
@@ -367,26 +353,12 @@ pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
         let r0 = (grid.radius(i) - 0.5 * h).max(1.0);
         let r1 = (grid.radius(i) + 0.5 * h).min(p.omega);
         for j in 0..=grid.nt() {
-            let nu = 1.0 / z[i * w + j];
-            let shade = 1.0 - (nu - lo) / (hi - lo).max(1e-300);
-            let g = (255.0 * shade).round() as u8;
-            for sign in [1.0, -1.0] {
-                let t0 = (grid.angle(j) - 0.5 * dth).max(0.0);
-                let t1 = (grid.angle(j) + 0.5 * dth).min(std::f64::consts::PI);
-                let pt = |r: f64, t: f64| (r * t.cos(), sign * r * t.sin());
-                cells.push(Polygon::new(
-                    vec![pt(r0, t0), pt(r1, t0), pt(r1, t1), pt(r0, t1)],
-                    RGBColor(g, g, g).filled(),
-                ));
-            }
+            let t0 = (grid.angle(j) - 0.5 * dth).max(0.0);
+            let t1 = (grid.angle(j) + 0.5 * dth).min(std::f64::consts::PI);
+            cells.push((r0, r1, t0, t1, 1.0 / z[i * w + j]));
         }
     }
-    chart
-        .draw_series(cells)
-        .map_err(|e| draw_err(e.to_string()))?;
-    root.present().map_err(|e| draw_err(e.to_string()))?;
-    drop(chart);
-    drop(root);
+    let svg = crate::plot::field::annulus_field_svg(&title, p.omega, &cells).map_err(draw_err)?;
     crate::io::write_atomic(&a.svg, svg.as_bytes()).map_err(|e| draw_err(e.to_string()))?;
     println!(
         "wrote {} (state of largest A1²/a0² on the {} border branch)",

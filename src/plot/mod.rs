@@ -13,8 +13,13 @@
 //! * the legend sits below the axes, never over the data;
 //! * the title shrinks to fit the width instead of being clipped.
 //!
-//! (Disk pictures: [`crate::harness::disk_picture`]; the Ω–f phase
-//! diagram: [`crate::sweep::phase`]; both share [`PALETTE`].)
+//! [`field`] draws the 2-D hydrostatic states (`validate hydro field`);
+//! the Ω–f phase diagram ([`crate::sweep::phase`]) uses this module's
+//! title, legend, marker and scale helpers. (Disk pictures are still in
+//! [`crate::harness::disk_picture`]: its `ThermalWall` enum is being
+//! unified in the architecture refactor, issue 14.)
+pub mod field;
+
 use crate::harness::HarnessError;
 use crate::harness::scene::Plot;
 use plotters::coord::Shift;
