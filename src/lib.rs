@@ -10,6 +10,8 @@
 //! | [`hydro`] | granular hydrostatics: constitutive relations, annular state, pressure, spinodal, marginal stability, critical point |
 //! | [`hydro2d`] | 2-D steady states of the density equation, branches, the hydrostatic binodal |
 //! | [`sweep`] | parameter sweeps: shards, resume, merge |
+//! | [`plot`] | SVG figures: palette, markers, dashes, log axes, legends outside the data |
+//! | [`table`] | the one CSV dialect (ASCII names with units, `#` provenance lines) |
 //! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box) |
 //! | [`units`] | units, n_c, Λ and f of an MD annulus, the centre-accessible MD → hydrostatics mapping |
 //! | [`paper`] | the paper's parameters μ = 0.92, R_int = 22, Λ |
@@ -37,11 +39,13 @@ pub mod io;
 pub mod md;
 pub mod paper;
 pub mod perturb;
+pub mod plot;
 pub mod reference;
 pub mod rng;
 pub mod scenes;
 pub mod stats;
 pub mod sweep;
+pub mod table;
 pub mod tol;
 pub mod units;
 

@@ -500,6 +500,7 @@ pub fn run_md_checkpointed(
             (engine, observers)
         }
     };
+    observers.describe_snapshots(cfg);
     let schedule = SampleSchedule {
         warmup_cpp: plan.warmup_cpp,
         every_cpp: match plan.sample_every_time {
