@@ -7,21 +7,23 @@
 //!
 //! | module | what lives there |
 //! |---|---|
-//! | [`hydro`] | granular hydrostatics: constitutive relations, annular state, pressure, spinodal, marginal stability, critical point |
+//! | [`hydro`] | granular hydrostatics: parameters, constitutive relations, annular state, pressure, spinodal, the Sturm–Liouville solver, marginal stability, critical point, growth rates of the linearised hydrodynamics |
 //! | [`hydro2d`] | 2-D steady states of the density equation, branches, the hydrostatic binodal |
 //! | [`sweep`] | parameter sweeps: shards, resume, merge |
-//! | [`plot`] | SVG figures: palette, markers, dashes, log axes, legends outside the data |
+//! | [`plot`] | SVG figures: palette, markers, dashes, log axes, legends outside the data; disk pictures; 2-D fields |
 //! | [`table`] | the one CSV dialect (ASCII names with units, `#` provenance lines) |
-//! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box) |
-//! | [`units`] | units, n_c, Λ and f of an MD annulus, the centre-accessible MD → hydrostatics mapping |
+//! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box): engine, oracle, observables and the run driver |
+//! | [`units`] | units, n_c, Λ and f of an MD annulus, the centre-accessible MD → hydrostatics mapping, rates with SI prefixes |
 //! | [`paper`] | the paper's parameters μ = 0.92, R_int = 22, Λ |
-//! | [`stats`] | block averaging, standard errors, effective sample counts |
+//! | [`stats`] | block averaging, standard errors, effective sample counts, least-squares line |
 //! | [`reference`](mod@reference) | literature references: hard-disk equations of state, virial series |
-//! | [`harness`] | scenes, checks, verdicts, golden data, the markdown report |
+//! | [`harness`] | the Scene trait (meta + run), checks, verdicts, golden data, the markdown report |
 //! | [`scenes`] | the registry of named validation scenes |
 //! | [`cli`] | the `validate` command line: arguments -> validated settings -> library call |
 //! | [`error`] | typed errors shared by the layers, exit-code mapping |
 //! | [`tol`] | the named tolerance policy |
+//! | [`io`] | the one writer of output files |
+//! | [`perturb`] | test-only physics perturbations that prove the gate bites |
 //! | [`rng`] | seed -> named ChaCha streams |
 //!
 //! Units throughout: disk diameter d = 1, mass m = 1, wall temperature

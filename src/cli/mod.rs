@@ -109,34 +109,7 @@ macro_rules! detail {
     };
 }
 
-/// A rate with an SI prefix and its unit, three significant figures:
-/// `rate(2_194_396.9, "coll")` is `2.19 M coll/s`.
-pub fn rate(per_second: f64, unit: &str) -> String {
-    let (v, p) = match per_second.abs() {
-        x if x >= 1e9 => (per_second / 1e9, "G "),
-        x if x >= 1e6 => (per_second / 1e6, "M "),
-        x if x >= 1e3 => (per_second / 1e3, "k "),
-        _ => (per_second, ""),
-    };
-    format!("{} {p}{unit}/s", Sig3(v))
-}
-
-/// Three significant figures.
-struct Sig3(f64);
-
-impl std::fmt::Display for Sig3 {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let a = self.0.abs();
-        let d = if a >= 100.0 {
-            0
-        } else if a >= 10.0 {
-            1
-        } else {
-            2
-        };
-        write!(f, "{:.*}", d, self.0)
-    }
-}
+pub use crate::units::rate;
 
 /// Run a parsed command line; `Ok(exit code)`.
 pub fn run(cli: Cli) -> Result<u8, crate::Error> {

@@ -8,10 +8,8 @@
 //! | [`runner`] | parallel, order-preserving execution with timing and golden comparison |
 //! | [`report`] | markdown verdict, JSON, volatile-part stripping |
 //! | [`plot`] | SVG plots (plotters) and their CSV data |
-//! | [`disk_picture`] | SVG pictures of disk snapshots |
 //! | [`provenance`] | commit, rustc, CPU, date |
 pub mod check;
-pub mod disk_picture;
 mod error;
 pub mod golden;
 pub mod plot;

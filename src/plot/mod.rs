@@ -15,9 +15,9 @@
 //!
 //! [`field`] draws the 2-D hydrostatic states (`validate hydro field`);
 //! the Ω–f phase diagram ([`crate::sweep::phase`]) uses this module's
-//! title, legend, marker and scale helpers. (Disk pictures are still in
-//! [`crate::harness::disk_picture`]: its `ThermalWall` enum is being
-//! unified in the architecture refactor, issue 14.)
+//! title, legend, marker and scale helpers; [`disk_picture`] draws MD
+//! snapshots to scale.
+pub mod disk_picture;
 pub mod field;
 
 use crate::harness::HarnessError;

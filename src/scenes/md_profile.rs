@@ -23,7 +23,6 @@
 //! The Fig. 1 scenes also keep the run's last snapshot and draw it to
 //! scale (the paper's Fig. 1 left panel), as SVG and extended XYZ.
 use super::md_common;
-use crate::harness::disk_picture::{ThermalWall, snapshot_artifacts};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
@@ -31,6 +30,7 @@ use crate::harness::{
 use crate::hydro::annular::{self, HydroParams, WallSetting};
 use crate::md::observables::{ObservableKind, RunPlan};
 use crate::md::{Domain, MdConfig};
+use crate::plot::disk_picture::snapshot_artifacts;
 
 const RTOL: f64 = 1e-9;
 
@@ -202,10 +202,7 @@ impl Scene for Profile {
         if let Some(path) = &xyz {
             let frame = md_common::take_last_frame(path);
             if run.is_ok() {
-                let thermal = match self.setting {
-                    WallSetting::Main => ThermalWall::Inner,
-                    WallSetting::Swapped => ThermalWall::Outer,
-                };
+                let thermal = Some(self.setting);
                 let title = format!("Fig. 1 MD: Ω = {}, N = {}", self.omega, self.n);
                 match frame
                     .and_then(|f| snapshot_artifacts(&f, R_INT, r_ext, thermal, "snapshot", &title))

@@ -437,10 +437,11 @@ mod library {
 
 /// The paper-figure helpers: disk pictures, frames read back, the P_1 series.
 mod paper_figures {
-    use granular_annulus::harness::disk_picture::{ThermalWall, disk_picture_svg};
+    use granular_annulus::hydro::WallSetting;
     use granular_annulus::md::observables::snapshots::{frame, last_frame};
     use granular_annulus::md::observables::{ObservableKind, Region, RunPlan, run_md};
     use granular_annulus::md::{Domain, MdConfig};
+    use granular_annulus::plot::disk_picture::disk_picture_svg;
 
     /// The value of attribute `name` in an SVG element line.
     fn attr(line: &str, name: &str) -> f64 {
@@ -457,10 +458,10 @@ mod paper_figures {
     fn picture_draws_every_disk_to_scale_with_y_up() {
         let pos = [[10.0, 0.0], [0.0, 12.25], [-8.5, -9.0], [11.0, -3.0]];
         let svg =
-            disk_picture_svg(&pos, 1.0, 5.0, 15.0, ThermalWall::Inner, "N = 4 <a&b>").unwrap();
+            disk_picture_svg(&pos, 1.0, 5.0, 15.0, Some(WallSetting::Main), "N = 4 <a&b>").unwrap();
         assert_eq!(
             svg,
-            disk_picture_svg(&pos, 1.0, 5.0, 15.0, ThermalWall::Inner, "N = 4 <a&b>").unwrap()
+            disk_picture_svg(&pos, 1.0, 5.0, 15.0, Some(WallSetting::Main), "N = 4 <a&b>").unwrap()
         );
         assert!(svg.starts_with("<svg ") && svg.trim_end().ends_with("</svg>"));
         assert!(svg.contains("N = 4 &lt;a&amp;b&gt;"));
@@ -491,7 +492,8 @@ mod paper_figures {
             .map(|x| x.parse().unwrap())
             .collect();
         assert!(vb[0] < -15.0 && vb[1] < -15.0 && vb[0] + vb[2] > 15.0 && vb[1] + vb[3] > 15.0);
-        let swapped = disk_picture_svg(&pos, 1.0, 5.0, 15.0, ThermalWall::Outer, "").unwrap();
+        let swapped =
+            disk_picture_svg(&pos, 1.0, 5.0, 15.0, Some(WallSetting::Swapped), "").unwrap();
         assert!(
             swapped
                 .lines()
@@ -511,7 +513,7 @@ mod paper_figures {
                 0.0,
                 5.0,
                 15.0,
-                ThermalWall::Inner,
+                Some(WallSetting::Main),
                 ""
             )),
             "diameter"
@@ -522,7 +524,7 @@ mod paper_figures {
                 f64::NAN,
                 5.0,
                 15.0,
-                ThermalWall::Inner,
+                Some(WallSetting::Main),
                 ""
             )),
             "diameter"
@@ -533,13 +535,20 @@ mod paper_figures {
                 1.0,
                 -1.0,
                 15.0,
-                ThermalWall::Inner,
+                Some(WallSetting::Main),
                 ""
             )),
             "r_int"
         );
         assert_eq!(
-            name(disk_picture_svg(&ok, 1.0, 5.0, 5.0, ThermalWall::Inner, "")),
+            name(disk_picture_svg(
+                &ok,
+                1.0,
+                5.0,
+                5.0,
+                Some(WallSetting::Main),
+                ""
+            )),
             "r_ext"
         );
         assert_eq!(
@@ -548,7 +557,7 @@ mod paper_figures {
                 1.0,
                 5.0,
                 15.0,
-                ThermalWall::Inner,
+                Some(WallSetting::Main),
                 ""
             )),
             "positions"

@@ -695,9 +695,22 @@ fn progress_bar(cfg: &MdConfig, stop: Stop, e: &Engine) -> Option<indicatif::Pro
         Stop::Events(n) => n,
         Stop::Time(t) => t as u64,
     };
+    let unit = match stop {
+        Stop::CollisionsPerParticle(_) => "coll",
+        Stop::Events(_) => "events",
+        Stop::Time(_) => "t",
+    };
     let b = indicatif::ProgressBar::new(len);
     b.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {percent}% {per_sec} ETA {eta}")
+        indicatif::ProgressStyle::with_template("{bar:40} {percent}% {rate} ETA {eta}")
+            .map(|s| {
+                s.with_key(
+                    "rate",
+                    move |st: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                        let _ = w.write_str(&crate::units::rate(st.per_sec(), unit));
+                    },
+                )
+            })
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     Some(b)

@@ -3,12 +3,10 @@
 //! centre-of-mass and A_1²/a_0² time-series plots (Fig. 6), and the
 //! error-against-run-time rows of ⟨A_1²/a_0²⟩.
 use super::cases::{CaseRun, Lengths};
-use crate::harness::disk_picture::ThermalWall;
 use crate::harness::{
     Artifact, Check, GoldenItem, GoldenRule, Plot, Reference, Rule, SceneOutput, Series, Source,
     Value, WorkPoint,
 };
-use crate::hydro::annular::WallSetting;
 use crate::md::observables::spectrum::SpectrumResult;
 
 /// The paper's sampling interval of the Fig. 6 time series, in collisions
@@ -115,11 +113,8 @@ pub fn snapshot_artifacts(run: &CaseRun, name: &str, title: &str) -> Result<Vec<
         .as_ref()
         .ok_or_else(|| format!("{}: the run kept no snapshot", run.case.key))?;
     let c = &run.case;
-    let thermal = match c.setting {
-        WallSetting::Main => ThermalWall::Inner,
-        WallSetting::Swapped => ThermalWall::Outer,
-    };
-    crate::harness::disk_picture::snapshot_artifacts(
+    let thermal = Some(c.setting);
+    crate::plot::disk_picture::snapshot_artifacts(
         frame,
         c.r_int,
         c.r_int * c.omega,

@@ -14,26 +14,16 @@
 //! Walls are drawn as circles of the wall radius: the disk centres stay in
 //! R_int + d/2 ≤ r ≤ R_ext − d/2, so disks touch the wall lines.
 use crate::InvalidParameter;
+use crate::hydro::WallSetting;
 use std::fmt::Write as _;
 
 /// Decimals of every coordinate written (1e-3 d: far below a pixel).
 const DECIMALS: usize = 3;
 
-/// Which wall is drawn as the driving (thermal) wall: it is drawn red, the
-/// other wall black.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ThermalWall {
-    /// The inner wall r = R_int (the paper's main setting).
-    Inner,
-    /// The outer wall r = R_ext (the swapped setting, paper Sec. IV).
-    Outer,
-    /// Neither (e.g. an elastic test system).
-    None,
-}
-
 /// An SVG picture of disks of diameter `diameter` at `positions` (origin at
 /// the annulus centre) between the walls `r_int` and `r_ext`, with `title`
-/// above it. The thermal wall (main setting: the inner one) is red.
+/// above it. The thermal wall of `thermal` (main setting: the inner one) is
+/// red, the other black; `None` (an elastic test system) draws both black.
 ///
 /// # Errors
 /// [`InvalidParameter`] naming the argument: `diameter` not finite or
@@ -47,7 +37,7 @@ pub fn disk_picture_svg(
     diameter: f64,
     r_int: f64,
     r_ext: f64,
-    thermal: ThermalWall,
+    thermal: Option<WallSetting>,
     title: &str,
 ) -> Result<String, InvalidParameter> {
     if !(diameter.is_finite() && diameter > 0.0) {
@@ -87,9 +77,9 @@ pub fn disk_picture_svg(
     let stroke = (0.004 * r_ext).max(0.1 * diameter);
     let n = |x: f64| fmt_num(x);
     let (inner_colour, outer_colour) = match thermal {
-        ThermalWall::Inner => ("#c0392b", "#000000"),
-        ThermalWall::Outer => ("#000000", "#c0392b"),
-        ThermalWall::None => ("#000000", "#000000"),
+        Some(WallSetting::Main) => ("#c0392b", "#000000"),
+        Some(WallSetting::Swapped) => ("#000000", "#c0392b"),
+        None => ("#000000", "#000000"),
     };
     let mut s = String::with_capacity(48 * positions.len() + 1024);
     let _ = writeln!(
@@ -187,7 +177,7 @@ pub fn snapshot_artifacts(
     frame: &crate::md::observables::snapshots::Frame,
     r_int: f64,
     r_ext: f64,
-    thermal: ThermalWall,
+    thermal: Option<WallSetting>,
     name: &str,
     title: &str,
 ) -> Result<Vec<crate::harness::Artifact>, String> {
@@ -196,8 +186,8 @@ pub fn snapshot_artifacts(
     let svg = disk_picture_svg(&frame.positions, 1.0, r_int, r_ext, thermal, &caption)
         .map_err(|e| e.to_string())?;
     let wall = match thermal {
-        ThermalWall::None => "no thermal wall",
-        _ => "thermal wall red",
+        None => "no thermal wall",
+        Some(_) => "thermal wall red",
     };
     Ok(vec![
         Artifact {
