@@ -48,7 +48,8 @@ const FULL_GRID: &[(f64, f64)] = &[
     (6.0, PAPER),
 ];
 
-fn params(omega: f64, lambda: f64, s: WallSetting) -> Result<HydroParams, String> {
+/// Validated parameters; the printed paper Λ ([`PAPER`]) stands for the exact one.
+pub(super) fn params(omega: f64, lambda: f64, s: WallSetting) -> Result<HydroParams, String> {
     // The printed value stands for the paper's exact Λ.
     let lambda = if lambda == PAPER {
         crate::paper::LAMBDA

@@ -45,14 +45,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 /// (Ω, Λ) cases of the crossing check ([`PAPER`] stands for the paper's exact Λ).
 const CASES: &[(f64, f64)] = &[(1.5, 1e4), (3.0, 1e3), (3.0, PAPER), (5.0, PAPER)];
 
-fn params(omega: f64, lambda: f64, s: WallSetting) -> Result<HydroParams, String> {
-    let lambda = if lambda == PAPER {
-        crate::paper::LAMBDA
-    } else {
-        lambda
-    };
-    HydroParams::new(omega, lambda, s).map_err(|e| e.to_string())
-}
+use super::hydro_borders::params;
 
 struct Crossing;
 
