@@ -1,27 +1,208 @@
-//! Typed errors, one enum per layer.
+//! The ground floor of the errors: [`Param`], the parameters a user sets,
+//! and [`InvalidParameter`], the record of an offending input (which
+//! parameter, its value and the allowed range).
 //!
-//! Every layer (hydrostatics, MD, harness) owns its own error enum in its own
-//! module (`hydro::HydroError`, `md::MdError`, `harness::HarnessError`). This
-//! module holds what they share: [`InvalidParameter`], the record of an
-//! offending input (its name, its value and the allowed range), and the
-//! crate-level [`Error`] that the command-line tool maps to exit codes.
-//!
-//! Exit-code contract of `validate` (see README):
-//! * 0 — success, every check passed;
-//! * 1 — a check failed, regressed or errored (with `--gate`), or a
-//!   computation could not be done to the requested accuracy;
-//! * 2 — bad input (an [`InvalidParameter`] or a usage error).
-
+//! Every layer (hydrostatics, MD, harness, sweeps) owns its own error enum
+//! in its own module and wraps an [`InvalidParameter`] for bad input. This
+//! module imports nothing of the crate: the library names a parameter by
+//! what it is in the physics (`Ω`, `Λ`, `μ`, …); only the command line
+//! (`crate::cli::flags`) knows which flag sets it. The crate-level error
+//! that the binary maps to exit codes is [`crate::cli::Error`].
+use std::borrow::Cow;
 use std::fmt;
+
+/// A parameter a user can set, named by what it is, not by how it is set.
+///
+/// `Display` gives the physics symbol (`Ω`, `Λ`, `μ_w`, …) or, for run and
+/// output options, the name of the setting (`cpp`, `observe`, …).
+/// [`Param::Other`] names anything else (a sweep-spec entry, an internal
+/// argument).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum Param {
+    /// Aspect ratio Ω = R_ext/R_int.
+    Omega,
+    /// Inelasticity Λ = (2π/3)(1 − μ) R_int².
+    Lambda,
+    /// Disk–disk restitution μ.
+    Mu,
+    /// Wall restitution μ_w.
+    MuWall,
+    /// Thermal-wall temperature T_w.
+    TWall,
+    /// Initial temperature T_0.
+    T0,
+    /// Number of disks N.
+    N,
+    /// Mean density over close packing f.
+    F,
+    /// Covered area fraction ν.
+    Nu,
+    /// Rescaled inverse density at the elastic wall z_Ω.
+    ZOmega,
+    /// Inner radius R_int (in d).
+    RInt,
+    /// TC-model duration t_c.
+    Tc,
+    /// Periodic box side L.
+    BoxSide,
+    /// Azimuthal wavenumber k.
+    K,
+    /// Solver relative tolerance.
+    Rtol,
+    /// Smallest solver tolerance of a convergence study.
+    RtolMin,
+    /// Polynomial degree of the growth-rate grid.
+    Grid,
+    /// Radial intervals of the 2-D grid.
+    Nr,
+    /// Angular intervals of the 2-D grid.
+    Ntheta,
+    /// First continuation step.
+    Ds0,
+    /// Largest continuation step.
+    DsMax,
+    /// Largest number of continuation steps.
+    MaxSteps,
+    /// Largest A₁²/a₀² of a branch.
+    A1sqMax,
+    /// Number of points of a curve or scan.
+    Points,
+    /// Largest azimuthal mode of the spectrum.
+    Kmax,
+    /// Radial bins of the profiles.
+    Bins,
+    /// Measured run length, in collisions per particle.
+    Cpp,
+    /// Warm-up length, in collisions per particle.
+    WarmupCpp,
+    /// Sampling interval in collisions per particle.
+    SampleEveryCpp,
+    /// Sampling interval in time.
+    SampleEveryTime,
+    /// Bin width of the P_1 histogram.
+    P1BinWidth,
+    /// The observables of a run.
+    Observe,
+    /// The snapshot file.
+    Snapshots,
+    /// Snapshot interval in samples.
+    SnapshotEvery,
+    /// The checkpoint file.
+    Checkpoint,
+    /// Periodic checkpoint interval.
+    CheckpointEvery,
+    /// The hydrostatic model variant.
+    Model,
+    /// The wall boundary condition of the hydrostatic model.
+    WallBc,
+    /// A JSON output file.
+    Json,
+    /// A CSV output file or folder.
+    Csv,
+    /// An SVG output file.
+    Svg,
+    /// An output folder.
+    Out,
+    /// The markdown report file.
+    Report,
+    /// The golden-data folder.
+    GoldenDir,
+    /// A shard `I/M` of a sweep.
+    Shard,
+    /// One point of a sweep.
+    Point,
+    /// Worker threads.
+    Threads,
+    /// The radial grid of the per-bin collisional virial.
+    VirialGrid,
+    /// Anything else, by its name (a sweep-spec entry, an internal argument).
+    Other(Cow<'static, str>),
+}
+
+impl Param {
+    /// The name the library uses for this parameter in messages.
+    pub fn name(&self) -> &str {
+        match self {
+            Param::Omega => "Ω",
+            Param::Lambda => "Λ",
+            Param::Mu => "μ",
+            Param::MuWall => "μ_w",
+            Param::TWall => "T_w",
+            Param::T0 => "T_0",
+            Param::N => "N",
+            Param::F => "f",
+            Param::Nu => "ν",
+            Param::ZOmega => "z_Ω",
+            Param::RInt => "R_int",
+            Param::Tc => "t_c",
+            Param::BoxSide => "box side L",
+            Param::K => "k",
+            Param::Rtol => "rtol",
+            Param::RtolMin => "smallest rtol",
+            Param::Grid => "grid degree",
+            Param::Nr => "nr",
+            Param::Ntheta => "ntheta",
+            Param::Ds0 => "ds0",
+            Param::DsMax => "ds_max",
+            Param::MaxSteps => "max_steps",
+            Param::A1sqMax => "A1²/a0² max",
+            Param::Points => "points",
+            Param::Kmax => "kmax",
+            Param::Bins => "bins",
+            Param::Cpp => "cpp",
+            Param::WarmupCpp => "warmup_cpp",
+            Param::SampleEveryCpp => "sample_every_cpp",
+            Param::SampleEveryTime => "sample_every_time",
+            Param::P1BinWidth => "p1_bin_width",
+            Param::Observe => "observe",
+            Param::Snapshots => "snapshots",
+            Param::SnapshotEvery => "snapshot_every",
+            Param::Checkpoint => "checkpoint",
+            Param::CheckpointEvery => "checkpoint_every",
+            Param::Model => "model",
+            Param::WallBc => "wall_bc",
+            Param::Json => "JSON file",
+            Param::Csv => "CSV output",
+            Param::Svg => "SVG file",
+            Param::Out => "output",
+            Param::Report => "report file",
+            Param::GoldenDir => "golden directory",
+            Param::Shard => "shard",
+            Param::Point => "point",
+            Param::Threads => "threads",
+            Param::VirialGrid => "virial_grid",
+            Param::Other(s) => s,
+        }
+    }
+}
+
+impl fmt::Display for Param {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl From<&'static str> for Param {
+    fn from(s: &'static str) -> Self {
+        Param::Other(Cow::Borrowed(s))
+    }
+}
+
+impl From<String> for Param {
+    fn from(s: String) -> Self {
+        Param::Other(Cow::Owned(s))
+    }
+}
 
 /// An input outside its allowed range.
 ///
-/// `Display` gives one line, e.g.
-/// `invalid --omega = 0.5: allowed Ω > 1 (finite)`.
+/// `Display` gives one line, e.g. `invalid Ω = 0.5: allowed Ω > 1 (finite)`;
+/// the command line shows the same line with the flag
+/// (`invalid --omega = 0.5: ...`, see [`InvalidParameter::render`]).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub struct InvalidParameter {
-    /// The parameter as the user spells it (`--omega`, `mu`, `z_omega`, ...).
-    pub name: String,
+    /// Which parameter.
+    pub param: Param,
     /// The offending value, as given.
     pub value: String,
     /// The allowed range, in words or interval notation.
@@ -30,43 +211,50 @@ pub struct InvalidParameter {
 
 impl fmt::Display for InvalidParameter {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "invalid {} = {}: allowed {}",
-            self.name, self.value, self.allowed
-        )
+        f.write_str(&self.render(self.param.name()))
     }
 }
 
 impl InvalidParameter {
     /// Build from anything printable.
     pub fn new(
-        name: impl Into<String>,
+        param: impl Into<Param>,
         value: impl fmt::Display,
         allowed: impl Into<String>,
     ) -> Self {
         Self {
-            name: name.into(),
+            param: param.into(),
             value: compact_number(value.to_string()),
             allowed: allowed.into(),
         }
     }
 
+    /// The message with the parameter called `name` (the CLI passes the flag).
+    pub fn render(&self, name: &str) -> String {
+        format!("invalid {name} = {}: allowed {}", self.value, self.allowed)
+    }
+
     /// `Ok(x)` if `x` is finite and `x > lo`, else the error.
-    pub fn check_gt(name: &str, x: f64, lo: f64, allowed: &str) -> Result<f64, Self> {
+    pub fn check_gt(param: impl Into<Param>, x: f64, lo: f64, allowed: &str) -> Result<f64, Self> {
         if x.is_finite() && x > lo {
             Ok(x)
         } else {
-            Err(Self::new(name, x, allowed))
+            Err(Self::new(param, x, allowed))
         }
     }
 
     /// `Ok(x)` if `x` is finite and `lo <= x <= hi`, else the error.
-    pub fn check_in(name: &str, x: f64, lo: f64, hi: f64, allowed: &str) -> Result<f64, Self> {
+    pub fn check_in(
+        param: impl Into<Param>,
+        x: f64,
+        lo: f64,
+        hi: f64,
+        allowed: &str,
+    ) -> Result<f64, Self> {
         if x.is_finite() && x >= lo && x <= hi {
             Ok(x)
         } else {
-            Err(Self::new(name, x, allowed))
+            Err(Self::new(param, x, allowed))
         }
     }
 }
@@ -88,47 +276,4 @@ fn compact_number(v: String) -> String {
         return format!("{x:e}");
     }
     v
-}
-
-/// Crate-level error: what the binary sees.
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    /// Bad input (exit code 2).
-    #[error(transparent)]
-    Invalid(#[from] InvalidParameter),
-    /// Granular hydrostatics.
-    #[error(transparent)]
-    Hydro(#[from] crate::hydro::HydroError),
-    /// Event-driven MD.
-    #[error(transparent)]
-    Md(#[from] crate::md::MdError),
-    /// Validation harness.
-    #[error(transparent)]
-    Harness(#[from] crate::harness::HarnessError),
-    /// An MD run with observables (input errors exit 2).
-    #[error(transparent)]
-    Run(#[from] crate::md::observables::RunError),
-    /// File-system or other I/O.
-    #[error("i/o error on {path}: {source}")]
-    Io {
-        /// The file involved.
-        path: String,
-        /// The underlying error.
-        #[source]
-        source: std::io::Error,
-    },
-}
-
-impl Error {
-    /// The process exit code for this error: 2 for bad input, 1 otherwise.
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            Error::Invalid(_) => 2,
-            Error::Hydro(e) if e.is_invalid_input() => 2,
-            Error::Md(e) if e.is_invalid_input() => 2,
-            Error::Harness(e) if e.is_invalid_input() => 2,
-            Error::Run(e) if e.is_invalid_input() => 2,
-            _ => 1,
-        }
-    }
 }

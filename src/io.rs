@@ -269,8 +269,12 @@ impl Drop for AtomicFile {
 ///
 /// # Errors
 /// [`InvalidParameter`] naming `flag` and saying what is wrong.
-pub fn check_output_file(flag: &str, path: &Path) -> Result<(), InvalidParameter> {
-    let bad = |why: String| InvalidParameter::new(flag, path.display(), why);
+pub fn check_output_file(
+    flag: impl Into<crate::Param>,
+    path: &Path,
+) -> Result<(), InvalidParameter> {
+    let flag = flag.into();
+    let bad = |why: String| InvalidParameter::new(flag.clone(), path.display(), why);
     let target = resolve(path).map_err(|e| bad(format!("a writable file path ({e})")))?;
     match target_kind(&target) {
         TargetKind::Directory => Err(bad("a file path, not a directory".into())),
@@ -318,8 +322,12 @@ pub fn check_output_file(flag: &str, path: &Path) -> Result<(), InvalidParameter
 ///
 /// # Errors
 /// [`InvalidParameter`] naming `flag`.
-pub fn check_output_dir(flag: &str, path: &Path) -> Result<(), InvalidParameter> {
-    let bad = |why: &str| InvalidParameter::new(flag, path.display(), why);
+pub fn check_output_dir(
+    flag: impl Into<crate::Param>,
+    path: &Path,
+) -> Result<(), InvalidParameter> {
+    let flag = flag.into();
+    let bad = |why: &str| InvalidParameter::new(flag.clone(), path.display(), why);
     let target = resolve(path).map_err(|_| bad("a usable folder (broken symbolic link)"))?;
     match target_kind(&target) {
         TargetKind::Directory => Ok(()),
@@ -364,12 +372,12 @@ mod tests {
         assert_eq!(std::fs::read(&p).unwrap(), b"third");
         assert!(write_atomic(&d, b"x").is_err());
         assert!(
-            check_output_file("--json", &p.join("x")).is_err(),
+            check_output_file(crate::Param::Json, &p.join("x")).is_err(),
             "below a file"
         );
-        assert!(check_output_file("--json", &d.join("new/sub/x")).is_ok());
-        assert!(check_output_file("--json", &d).is_err());
-        assert!(check_output_file("--json", &p).is_ok());
+        assert!(check_output_file(crate::Param::Json, &d.join("new/sub/x")).is_ok());
+        assert!(check_output_file(crate::Param::Json, &d).is_err());
+        assert!(check_output_file(crate::Param::Json, &p).is_ok());
         let leftovers = std::fs::read_dir(&d).unwrap().count();
         assert_eq!(leftovers, 2, "no temporary files left");
         write_atomic(&d.join("new/sub/x.json"), b"y").unwrap();

@@ -20,7 +20,7 @@
 //! | [`harness`] | the Scene trait (meta + run), checks, verdicts, golden data, the markdown report |
 //! | [`scenes`] | the registry of named validation scenes |
 //! | [`cli`] | the `validate` command line: arguments -> validated settings -> library call |
-//! | [`error`] | typed errors shared by the layers, exit-code mapping |
+//! | [`error`] | the ground floor of the errors: [`Param`] and [`InvalidParameter`] |
 //! | [`tol`] | the named tolerance policy |
 //! | [`io`] | the one writer of output files |
 //! | [`perturb`] | test-only physics perturbations that prove the gate bites |
@@ -51,4 +51,5 @@ pub mod table;
 pub mod tol;
 pub mod units;
 
-pub use error::{Error, InvalidParameter};
+pub use cli::Error;
+pub use error::{InvalidParameter, Param};

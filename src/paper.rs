@@ -15,3 +15,47 @@ pub const LAMBDA_PRINTED: f64 = 81.09;
 
 /// Λ = (2π/3)(1 − μ) R_int² = 81.0950… at the paper's μ and R_int.
 pub const LAMBDA: f64 = crate::units::lambda_of(MU, R_INT);
+
+/// Λ as a point of a scene's (Ω, Λ) grid: the paper's exact [`LAMBDA`],
+/// named on purpose, or any other value.
+///
+/// It prints and serialises as the paper prints it ([`LAMBDA_PRINTED`]),
+/// so labels and scene parameters read "81.09", while [`GridLambda::value`]
+/// gives the exact Λ to the solvers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GridLambda {
+    /// The paper's Λ = (2π/3)(1 − μ) R_int² at μ = 0.92, R_int = 22.
+    Paper,
+    /// Any other Λ.
+    Value(f64),
+}
+
+impl GridLambda {
+    /// The Λ to compute with.
+    pub fn value(self) -> f64 {
+        match self {
+            GridLambda::Paper => LAMBDA,
+            GridLambda::Value(x) => x,
+        }
+    }
+
+    /// The Λ to print ([`LAMBDA_PRINTED`] for the paper's).
+    pub fn printed(self) -> f64 {
+        match self {
+            GridLambda::Paper => LAMBDA_PRINTED,
+            GridLambda::Value(x) => x,
+        }
+    }
+}
+
+impl std::fmt::Display for GridLambda {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Display::fmt(&self.printed(), f)
+    }
+}
+
+impl serde::Serialize for GridLambda {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_f64(self.printed())
+    }
+}

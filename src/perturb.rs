@@ -1,16 +1,29 @@
 //! Test-only perturbations, used to prove that the regression gate bites.
 //!
-//! `validate report --test-perturb NAME` (a hidden flag) switches one of
-//! these on for the whole process before any scene runs; the physics code
-//! reads [`active`] at the one place each perturbation acts. With no flag
-//! the state is [`Perturbation::None`] and results are unaffected.
-//! Never set in production runs; the report states it when one is active.
-use std::sync::atomic::{AtomicU8, Ordering};
+//! `validate report --test-perturb NAME` (a hidden flag) puts one of these
+//! into the [`crate::harness::SceneContext`]; each scene passes it into the
+//! configurations it builds ([`crate::hydro::HydroParams::with_perturbation`],
+//! [`crate::md::MdConfig::with_perturbation`]), and the physics code reads
+//! it from there at the one place each perturbation acts. It is data, not
+//! process state: with [`Perturbation::None`] (the default) results are
+//! unaffected, and the report states it when one is active.
 
 /// A deliberate, documented change of one physics rule.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Eq,
+    clap::ValueEnum,
+    serde::Serialize,
+    serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
 pub enum Perturbation {
     /// No perturbation (the default).
+    #[default]
     None,
     /// The 7/16 coefficient of the Carnahan–Starling/Henderson factor G̃(ν)
     /// is multiplied by (1 + 1e-3) in `hydro::constitutive`.
@@ -20,23 +33,39 @@ pub enum Perturbation {
     Restitution,
 }
 
-static ACTIVE: AtomicU8 = AtomicU8::new(0);
+impl Perturbation {
+    /// True for [`Perturbation::None`].
+    pub fn is_none(&self) -> bool {
+        *self == Perturbation::None
+    }
 
-/// Switch a perturbation on (or off with `Perturbation::None`) for this process.
-pub fn set(p: Perturbation) {
-    let v = match p {
-        Perturbation::None => 0,
-        Perturbation::ConstitutiveG => 1,
-        Perturbation::Restitution => 2,
-    };
-    ACTIVE.store(v, Ordering::SeqCst);
+    /// The coefficient c of G̃(ν) = ν(1 − cν)/(1 − ν)²: 7/16, or
+    /// 7/16 · (1 + 1e-3) under [`Perturbation::ConstitutiveG`].
+    pub fn cs_coefficient(self) -> f64 {
+        let c = 7.0 / 16.0;
+        match self {
+            Perturbation::ConstitutiveG => c * (1.0 + 1e-3),
+            _ => c,
+        }
+    }
 }
 
-/// The active perturbation.
-pub fn active() -> Perturbation {
-    match ACTIVE.load(Ordering::Relaxed) {
-        1 => Perturbation::ConstitutiveG,
-        2 => Perturbation::Restitution,
-        _ => Perturbation::None,
+// Transitional: the hydrostatic perturbation still travels through this
+// process global until `hydro::constitutive` takes the coefficient from
+// `HydroParams` (issue 24, item 4). The MD perturbation is data already.
+static ACTIVE_HYDRO: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
+
+/// Switch the hydrostatic perturbation on (or off) for this process (transitional).
+pub fn set_hydro(p: Perturbation) {
+    let v = u8::from(p == Perturbation::ConstitutiveG);
+    ACTIVE_HYDRO.store(v, std::sync::atomic::Ordering::SeqCst);
+}
+
+/// The active hydrostatic perturbation (transitional).
+pub fn active_hydro() -> Perturbation {
+    if ACTIVE_HYDRO.load(std::sync::atomic::Ordering::Relaxed) == 1 {
+        Perturbation::ConstitutiveG
+    } else {
+        Perturbation::None
     }
 }

@@ -41,7 +41,7 @@ fn main() -> ExitCode {
     match granular_annulus::cli::run(cli) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", e.render());
             ExitCode::from(e.exit_code())
         }
     }

@@ -181,7 +181,7 @@ pub fn default_bins(r_int: f64, omega: f64) -> usize {
 }
 
 fn setting_of(cfg: &MdConfig) -> WallSetting {
-    match cfg.domain {
+    match cfg.domain() {
         Domain::Annulus {
             inner: crate::md::WallKind::Thermal { .. },
             ..
@@ -191,7 +191,7 @@ fn setting_of(cfg: &MdConfig) -> WallSetting {
 }
 
 fn t_wall_of(cfg: &MdConfig) -> f64 {
-    match cfg.domain {
+    match cfg.domain() {
         Domain::Annulus { inner, outer, .. } => match (inner, outer) {
             (
                 crate::md::WallKind::Thermal {
@@ -204,7 +204,7 @@ fn t_wall_of(cfg: &MdConfig) -> f64 {
                 crate::md::WallKind::Thermal {
                     temperature: t_wall,
                 },
-            ) => t_wall,
+            ) => *t_wall,
             _ => 1.0,
         },
         Domain::PeriodicBox { .. } => 1.0,
@@ -335,12 +335,12 @@ pub fn evaluate(
     md: &MdResult,
     models: &[HydroModel],
 ) -> Result<(Comparison, Vec<ProfileRows>), Error> {
-    let Domain::Annulus { r_int, omega, .. } = cfg.domain else {
+    let &Domain::Annulus { r_int, omega, .. } = cfg.domain() else {
         return Err(RunError::Contract("compare-hydro needs an annulus".into()).into());
     };
     let setting = setting_of(cfg);
     let t_wall = t_wall_of(cfg);
-    let map = centre_accessible(r_int, omega, cfg.mu, cfg.n);
+    let map = centre_accessible(r_int, omega, cfg.mu(), cfg.n());
     let missing =
         |w: &str| -> Error { RunError::Contract(format!("no {w} in the MD result")).into() };
     let dens = &md
@@ -431,7 +431,7 @@ pub fn evaluate(
         let t0 = Instant::now();
         let p = HydroParams::new(map.omega, map.lambda, setting)?;
         let scale = PhysicalScale {
-            mu: cfg.mu,
+            mu: cfg.mu(),
             r_unit: map.r_unit,
             t_wall: 1.0,
         };
@@ -459,8 +459,8 @@ pub fn evaluate(
     Ok((
         Comparison {
             setting: setting.name().into(),
-            n: cfg.n,
-            mu: cfg.mu,
+            n: cfg.n(),
+            mu: cfg.mu(),
             r_int,
             omega,
             t_wall,
@@ -478,7 +478,7 @@ pub fn evaluate(
 /// Area average of n/n_c = 1/z and density-weighted average of T/T_w over
 /// each bin (composite Simpson, 16 panels, in physical r).
 fn bin_averages(st: &ModelState, dens: &RadialProfile, r_unit: f64) -> (Vec<f64>, Vec<f64>) {
-    let om = st.state.params().omega;
+    let om = st.state.params().omega();
     let panels = 16;
     let nb = dens.r.len();
     let mut nh = Vec::with_capacity(nb);
@@ -603,7 +603,7 @@ pub fn settings(
     a: &CompareArgs,
 ) -> Result<(MdConfig, crate::md::observables::RunPlan, Vec<HydroModel>), Error> {
     let r = &a.run;
-    let refuse = |flag: &str, given: bool| -> Result<(), Error> {
+    let refuse = |flag: &'static str, given: bool| -> Result<(), Error> {
         if given {
             Err(InvalidParameter::new(
                 flag,

@@ -140,7 +140,7 @@ pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
         println!(
             "{}",
             serde_json::json!({
-                "omega": a.flags.omega, "lambda": a.flags.lambda, "setting": state.params().setting.name(),
+                "omega": a.flags.omega, "lambda": a.flags.lambda, "setting": state.params().setting().name(),
                 "f": state.f(), "z_omega": state.z_elastic(), "r_int": prob.r_unit(), "mu": prob.mu(),
                 "k": s.k, "gamma": s.gamma(), "eigenvalues": pairs(&s), "real": s.leading_real,
                 "static": s.is_static(), "velocity_amplitude": s.velocity_amplitude, "grid": s.grid,

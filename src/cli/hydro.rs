@@ -281,7 +281,7 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
     if let Some(path) = &a.profile_csv {
         write_csv(path, |w| {
             w.write_record(["r", "z", "dz_dr", "density"])?;
-            let om = s.params().omega;
+            let om = s.params().omega();
             for i in 0..a.profile_points {
                 let r = 1.0 + (om - 1.0) * i as f64 / (a.profile_points - 1) as f64;
                 let z = s.z(r);
@@ -292,16 +292,16 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
     }
     if a.state.json {
         print_json(serde_json::json!({
-            "omega": s.params().omega, "lambda": s.params().lambda, "setting": s.params().setting.name(),
+            "omega": s.params().omega(), "lambda": s.params().lambda(), "setting": s.params().setting().name(),
             "f": s.f(), "z_omega": s.z_elastic(), "z_thermal": s.z_thermal(), "pressure": s.pressure(),
             "rtol": a.state.rtol, "seconds": seconds,
         }));
     } else {
         println!(
             "annular state ({} setting, Ω = {}, Λ = {}): f = {:.12}, z_Ω = {:.12}, z_thermal = {:.12}, P = {:.12e} ({:.3} ms)",
-            s.params().setting.name(),
-            s.params().omega,
-            s.params().lambda,
+            s.params().setting().name(),
+            s.params().omega(),
+            s.params().lambda(),
             s.f(),
             s.z_elastic(),
             s.z_thermal(),
@@ -361,7 +361,7 @@ fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
     let st = &s.state;
     if a.state.json {
         print_json(serde_json::json!({
-            "omega": st.params().omega, "lambda": st.params().lambda, "setting": st.params().setting.name(),
+            "omega": st.params().omega(), "lambda": st.params().lambda(), "setting": st.params().setting().name(),
             "f": st.f(), "z_omega": st.z_elastic(), "z_thermal": st.z_thermal(), "pressure": s.pressure,
             "wall_bc": "jump", "r_int": r_unit, "pressure_ideal": s.pressure_ideal, "t_gas_wall": s.t_gas_wall,
             "t_jump": s.t_jump, "jump_length": s.jump_length, "mean_free_path": s.mean_free_path, "zeta": s.zeta,
@@ -370,9 +370,9 @@ fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
     } else {
         println!(
             "annular state ({} setting, Ω = {}, Λ = {}, R = {r_unit} d, temperature-jump wall): f = {:.12}, z_Ω = {:.12}, z_thermal = {:.12}, P = {:.12e} (ideal wall {:.12e}), T_gas(wall) = {:.6} T_w, jump length ξ = {:.4} d (ℓ = {:.4} d, ζ = {:.4}) ({:.3} ms)",
-            st.params().setting.name(),
-            st.params().omega,
-            st.params().lambda,
+            st.params().setting().name(),
+            st.params().omega(),
+            st.params().lambda(),
             st.f(),
             st.z_elastic(),
             st.z_thermal(),
@@ -431,7 +431,7 @@ fn run_borders(a: &BordersArgs) -> Result<u8, Error> {
     let seconds = t.elapsed().as_secs_f64();
     if a.state.json {
         print_json(serde_json::json!({
-            "omega": p.omega, "lambda": p.lambda, "setting": p.setting.name(), "k": a.k,
+            "omega": p.omega(), "lambda": p.lambda(), "setting": p.setting().name(), "k": a.k,
             "spinodal_f": pair(b.spinodal_f), "marginal_f": pair(b.marginal_f),
             "kmax": b.kmax, "kmax_f": b.kmax_f, "rtol": a.state.rtol, "seconds": seconds,
         }));
@@ -442,9 +442,9 @@ fn run_borders(a: &BordersArgs) -> Result<u8, Error> {
         };
         println!(
             "borders ({} setting, Ω = {}, Λ = {}): spinodal f ∈ {}, marginal (k = {}) f ∈ {}, k_max = {:.6} at f ≈ {:.6} ({:.3} ms)",
-            p.setting.name(),
-            p.omega,
-            p.lambda,
+            p.setting().name(),
+            p.omega(),
+            p.lambda(),
             show(b.spinodal_f),
             a.k,
             show(b.marginal_f),

@@ -100,7 +100,7 @@ impl BranchArgs {
 pub fn branch_json(p: &HydroParams, b: &Branch, opt: &BranchOptions) -> serde_json::Value {
     let fold = b.folds.first();
     serde_json::json!({
-        "omega": p.omega, "lambda": p.lambda, "setting": p.setting.name(),
+        "omega": p.omega(), "lambda": p.lambda(), "setting": p.setting().name(),
         "border": b.bifurcation.border.name(), "nr": opt.nr, "ntheta": opt.nt,
         "bifurcation_f": b.bifurcation.f,
         "marginal_f_continuous": b.bifurcation.f_continuous,
@@ -150,9 +150,9 @@ pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
         };
         println!(
             "k = 1 branch ({} setting, Ω = {}, Λ = {}, {} border, {}×{} grid): bifurcation f = {:.8} (continuous {:.8}), {}, {}; {} states, end: {} ({:.3} s; bifurcation point {:.3} s; {} LU factorisations)",
-            p.setting.name(),
-            p.omega,
-            p.lambda,
+            p.setting().name(),
+            p.omega(),
+            p.lambda(),
             border.name(),
             opt.nr,
             opt.nt,
@@ -340,25 +340,25 @@ pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
     };
     let title = format!(
         "ν = 1/Z, Ω = {}, Λ = {}, {} setting, f = {:.5}, A1²/a0² = {:.4}",
-        p.omega,
-        p.lambda,
-        p.setting.name(),
+        p.omega(),
+        p.lambda(),
+        p.setting().name(),
         grid.f_of(&b.widest_x),
         grid.a1sq(&b.widest_x)
     );
-    let h = (p.omega - 1.0) / grid.nr() as f64;
+    let h = (p.omega() - 1.0) / grid.nr() as f64;
     let dth = std::f64::consts::PI / grid.nt() as f64;
     let mut cells = Vec::new();
     for i in 0..=grid.nr() {
         let r0 = (grid.radius(i) - 0.5 * h).max(1.0);
-        let r1 = (grid.radius(i) + 0.5 * h).min(p.omega);
+        let r1 = (grid.radius(i) + 0.5 * h).min(p.omega());
         for j in 0..=grid.nt() {
             let t0 = (grid.angle(j) - 0.5 * dth).max(0.0);
             let t1 = (grid.angle(j) + 0.5 * dth).min(std::f64::consts::PI);
             cells.push((r0, r1, t0, t1, 1.0 / z[i * w + j]));
         }
     }
-    let svg = crate::plot::field::annulus_field_svg(&title, p.omega, &cells).map_err(draw_err)?;
+    let svg = crate::plot::field::annulus_field_svg(&title, p.omega(), &cells).map_err(draw_err)?;
     crate::io::write_atomic(&a.svg, svg.as_bytes()).map_err(|e| draw_err(e.to_string()))?;
     println!(
         "wrote {} (state of largest A1²/a0² on the {} border branch)",

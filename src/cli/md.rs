@@ -197,7 +197,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
         }
     };
     if super::verbosity() < 0 {
-        cfg.progress = false; // -q: no progress bar
+        cfg = cfg.with_progress(false); // -q: no progress bar
     }
     let mut periodic = |state: &RunState| {
         // A failed periodic write is reported and the run goes on (the
@@ -213,11 +213,11 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     };
     crate::detail!(
         "md run: N = {}, ν = {:.6}, μ = {}, seed {}, t_c = {:e}; warm-up {} + {} collisions per disk, sampling every {}",
-        cfg.n,
+        cfg.n(),
         cfg.nu(),
-        cfg.mu,
-        cfg.seed,
-        cfg.tc,
+        cfg.mu(),
+        cfg.seed(),
+        cfg.tc(),
         plan.warmup_cpp,
         plan.cpp,
         plan.sample_every_time
@@ -440,8 +440,7 @@ fn names_configuration(a: &RunArgs) -> bool {
 /// # Errors
 /// [`Error::Invalid`] from the plan's validation.
 fn resumed_settings(a: &RunArgs, state: &RunState) -> Result<(MdConfig, RunPlan), Error> {
-    let mut cfg = state.config.clone();
-    cfg.audit = a.audit;
+    let cfg = state.config.clone().with_audit(a.audit);
     let mut plan = state.plan.clone();
     if let Some(cpp) = a.cpp {
         plan.cpp = cpp;
@@ -545,16 +544,15 @@ fn config_from(a: &RunArgs) -> Result<MdConfig, Error> {
             _ => unreachable!("exactly one density flag was checked above"),
         }
     };
-    let mut cfg = MdConfig::new(
+    let cfg = MdConfig::new(
         domain,
         n,
         a.mu.unwrap_or(DEFAULT_MU),
         a.seed.unwrap_or(DEFAULT_SEED),
-    );
-    cfg.tc = a.tc.unwrap_or(TC_DEFAULT);
-    cfg.audit = a.audit;
-    cfg.progress = true;
-    cfg.validate()?;
+    )?
+    .with_tc(a.tc.unwrap_or(TC_DEFAULT))?
+    .with_audit(a.audit)
+    .with_progress(true);
     Ok(cfg)
 }
 

@@ -7,7 +7,9 @@
 use clap::{Parser, Subcommand, ValueEnum};
 
 pub mod compare_hydro;
+pub mod error;
 pub mod figures;
+pub mod flags;
 pub mod growth;
 pub mod hydro;
 pub mod hydro2d;
@@ -110,6 +112,7 @@ macro_rules! detail {
 }
 
 pub use crate::units::rate;
+pub use error::Error;
 
 /// Run a parsed command line; `Ok(exit code)`.
 pub fn run(cli: Cli) -> Result<u8, crate::Error> {

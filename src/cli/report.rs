@@ -124,8 +124,8 @@ fn plots_dir_of(out: &Path, default_stem: &str) -> (PathBuf, String) {
 }
 
 /// Check a markdown output and its plot folder before anything runs.
-fn check_markdown_output(flag: &str, out: &Path, default_stem: &str) -> Result<(), Error> {
-    crate::io::check_output_file(flag, out)?;
+fn check_markdown_output(flag: crate::Param, out: &Path, default_stem: &str) -> Result<(), Error> {
+    crate::io::check_output_file(flag.clone(), out)?;
     let (plots_dir, _) = plots_dir_of(out, default_stem);
     crate::io::check_output_dir(flag, &plots_dir)?;
     Ok(())
@@ -167,13 +167,13 @@ pub fn build_report(
 /// # Errors
 /// Bad input (exit 2) or a harness failure (exit 1).
 pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
-    crate::perturb::set(a.test_perturb);
+    crate::perturb::set_hydro(a.test_perturb);
     // Found at run time (golden::resolve): flag, environment, ./golden,
     // the build tree; missing everywhere is bad input naming each place.
     let gdir = golden::resolve(a.golden_dir.as_deref())?;
     // Outputs are checked before the suite runs (bad path: exit 2).
     if let Some(out) = &a.out {
-        check_markdown_output("--out", out, "report")?;
+        check_markdown_output(crate::Param::Out, out, "report")?;
     }
     if let Some(j) = &a.json {
         crate::io::check_output_file("--json", j)?;
@@ -275,7 +275,7 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
     });
     crate::io::check_output_dir("--golden-dir", &gdir)?;
     if let Some(path) = &a.report {
-        check_markdown_output("--report", path, "bless")?;
+        check_markdown_output(crate::Param::Report, path, "bless")?;
     }
     let all = crate::scenes::registry();
     let names = a.scenes.clone();
@@ -287,7 +287,7 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
     let ctx = SceneContext {
         perturbation: crate::perturb::Perturbation::None,
     };
-    crate::perturb::set(crate::perturb::Perturbation::None);
+    crate::perturb::set_hydro(crate::perturb::Perturbation::None);
     let t0 = Instant::now();
     let runs = with_pool(a.threads, || runner::run_all(&selected, &ctx, None, true))?;
     if let Some(path) = &a.report {

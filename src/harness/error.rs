@@ -48,6 +48,14 @@ impl HarnessError {
         )
     }
 
+    /// The offending input, when the error is one.
+    pub fn invalid_parameter(&self) -> Option<&InvalidParameter> {
+        match self {
+            HarnessError::Invalid(p) => Some(p),
+            _ => None,
+        }
+    }
+
     /// An I/O error on `path`.
     pub fn io(path: &std::path::Path, e: impl std::fmt::Display) -> Self {
         HarnessError::Io {

@@ -33,7 +33,7 @@ pub const GOLDEN_DIR_ENV: &str = "VALIDATE_GOLDEN_DIR";
 /// a node without the build tree thus finds the data it is given.
 pub fn candidates(flag: Option<&Path>) -> Vec<(String, PathBuf)> {
     if let Some(f) = flag {
-        return vec![("--golden-dir".into(), f.to_path_buf())];
+        return vec![("given".into(), f.to_path_buf())];
     }
     let mut out = Vec::new();
     if let Some(v) = std::env::var_os(GOLDEN_DIR_ENV).filter(|v| !v.is_empty()) {
@@ -58,10 +58,10 @@ pub fn resolve(flag: Option<&Path>) -> Result<PathBuf, crate::InvalidParameter> 
         .map(|(w, p)| format!("{} ({w})", p.display()))
         .collect();
     Err(crate::InvalidParameter::new(
-        "--golden-dir",
+        crate::Param::GoldenDir,
         looked.join(", "),
         format!(
-            "an existing golden-data folder: pass --golden-dir DIR, set ${GOLDEN_DIR_ENV}, \
+            "an existing golden-data folder: give one, set ${GOLDEN_DIR_ENV}, \
              or run where ./golden exists (a checkout of the repository)"
         ),
     ))

@@ -53,7 +53,7 @@ pub const RTOL_MAX: f64 = 1e-2;
 pub fn z_elastic_search(p: &HydroParams) -> (f64, f64) {
     (
         Z_ELASTIC_SEARCH.0,
-        (100.0 * p.omega * p.lambda.sqrt()).max(Z_ELASTIC_SEARCH.1),
+        (100.0 * p.omega() * p.lambda().sqrt()).max(Z_ELASTIC_SEARCH.1),
     )
 }
 
@@ -67,7 +67,7 @@ const BLOWUP: f64 = 1e100;
 
 pub(crate) fn check_rtol(rtol: f64) -> Result<f64, HydroError> {
     Ok(InvalidParameter::check_in(
-        "--rtol",
+        crate::Param::Rtol,
         rtol,
         RTOL_MIN,
         RTOL_MAX,
@@ -77,7 +77,7 @@ pub(crate) fn check_rtol(rtol: f64) -> Result<f64, HydroError> {
 
 fn check_z_elastic(z_elastic: f64) -> Result<f64, HydroError> {
     Ok(InvalidParameter::check_gt(
-        "--z-omega",
+        crate::Param::ZOmega,
         z_elastic,
         Z_STAR,
         "z_Ω > π/(2√3) ≈ 0.906900 (finite)",
@@ -199,8 +199,8 @@ fn integrate_with<const N: usize>(
     rtol: f64,
     closure: &dyn Constitutive,
 ) -> Result<Trajectory<N>, HydroError> {
-    let r0 = p.setting.elastic_r(p.omega);
-    let r1 = p.setting.thermal_r(p.omega);
+    let r0 = p.setting().elastic_r(p.omega());
+    let r1 = p.setting().thermal_r(p.omega());
     let mut y0 = SVector::<f64, N>::zeros();
     y0[0] = z_el;
     y0[3] = r0;
@@ -209,14 +209,14 @@ fn integrate_with<const N: usize>(
     }
     let watch = Watch::default();
     let sys = Cauchy::<N> {
-        lambda: p.lambda,
+        lambda: p.lambda(),
         watch: &watch,
         closure,
     };
     // Absolute tolerance: the components start at 0 (w, m, variations);
     // a small multiple of rtol relative to their natural O(1)-or-larger scale.
     let atol = rtol * 1e-3;
-    let h_max = (p.omega - 1.0) / 8.0;
+    let h_max = (p.omega() - 1.0) / 8.0;
     let mut solver = Dop853::from_param(
         sys,
         r0,
@@ -250,7 +250,8 @@ fn integrate_with<const N: usize>(
                 r,
                 reason: format!(
                     "{e} (Λ = {:e}, Ω = {}, z_el = {z_el}, rtol = {rtol:e})",
-                    p.lambda, p.omega
+                    p.lambda(),
+                    p.omega()
                 ),
             });
         }
@@ -259,7 +260,8 @@ fn integrate_with<const N: usize>(
         return Err(HydroError::BlowUp {
             what: format!(
                 "annular state (Λ = {:e}, Ω = {}, z_el = {z_el})",
-                p.lambda, p.omega
+                p.lambda(),
+                p.omega()
             ),
             r,
             value,
@@ -268,7 +270,7 @@ fn integrate_with<const N: usize>(
     let r = solver.x_out().clone();
     let y = solver.y_out().clone();
     let last = *r.last().unwrap_or(&r0);
-    if (last - r1).abs() > 1e-12 * p.omega || y.iter().any(|v| v.iter().any(|c| !c.is_finite())) {
+    if (last - r1).abs() > 1e-12 * p.omega() || y.iter().any(|v| v.iter().any(|c| !c.is_finite())) {
         return Err(HydroError::Integration {
             what: what.to_string(),
             r: last,
@@ -313,7 +315,7 @@ impl AnnularState {
     }
 
     fn debug_check_r(&self, r: f64) {
-        let om = self.params.omega;
+        let om = self.params.omega();
         debug_assert!(
             r >= 1.0 - 1e-12 * om && r <= om * (1.0 + 1e-12),
             "AnnularState::z: r = {r} outside [1, Ω = {om}]"
@@ -331,7 +333,7 @@ impl AnnularState {
     /// # Errors
     /// [`HydroError::Invalid`] for `r` outside the annulus.
     pub fn try_z(&self, r: f64) -> Result<f64, HydroError> {
-        InvalidParameter::check_in("r", r, 1.0, self.params.omega, "1 ≤ r ≤ Ω")?;
+        InvalidParameter::check_in("r", r, 1.0, self.params.omega(), "1 ≤ r ≤ Ω")?;
         Ok(self.z(r))
     }
 
@@ -420,8 +422,8 @@ pub fn dpressure_dz_thermal(z_t: f64) -> f64 {
 }
 
 fn f_of_m(p: &HydroParams, m: f64) -> f64 {
-    let sign = (p.setting.thermal_r(p.omega) - p.setting.elastic_r(p.omega)).signum();
-    2.0 * sign * m / (p.omega * p.omega - 1.0)
+    let sign = (p.setting().thermal_r(p.omega()) - p.setting().elastic_r(p.omega())).signum();
+    2.0 * sign * m / (p.omega() * p.omega() - 1.0)
 }
 
 /// The annular state with inverse density `z_elastic` at the elastic wall.
@@ -450,7 +452,7 @@ pub fn solve_from_z_elastic_with(
     rtol: f64,
     closure: &dyn Constitutive,
 ) -> Result<AnnularState, HydroError> {
-    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    let p = *p;
     check_z_elastic(z_elastic)?;
     check_z_closure(z_elastic, closure)?;
     check_rtol(rtol)?;
@@ -466,7 +468,7 @@ pub fn solve_from_z_elastic_with(
                 let (f, fp, _) = closure.f_jet(z);
                 let (q, _, _) = closure.q_jet(z);
                 let dz = w / (r * f);
-                let d2z = (r * p.lambda * q - (f + r * fp * dz) * dz) / (r * f);
+                let d2z = (r * p.lambda() * q - (f + r * fp * dz) * dz) / (r * f);
                 Node { r, z, dz, d2z }
             })
             .collect();
@@ -496,7 +498,7 @@ pub fn sensitivities(
     rtol: f64,
     second: bool,
 ) -> Result<Sensitivities, HydroError> {
-    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    let p = *p;
     check_z_elastic(z_elastic)?;
     check_rtol(rtol)?;
     let sign = f_of_m(&p, 1.0);
@@ -546,7 +548,7 @@ fn f_of_z_elastic_with(
     check_z_elastic(z_elastic)?;
     check_z_closure(z_elastic, closure)?;
     check_rtol(rtol)?;
-    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    let p = *p;
     let tr = integrate_with::<4>(&p, z_elastic, rtol, closure)?;
     Ok(f_of_m(&p, tr.y.last().expect("initial point")[2]))
 }
@@ -579,7 +581,7 @@ fn z_elastic_of_f_with(
     closure: &dyn Constitutive,
 ) -> Result<f64, HydroError> {
     check_rtol(rtol)?;
-    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    let p = *p;
     let (zlo, zhi) = z_elastic_search(&p);
     let zlo = zlo.max(closure.z_search_min());
     // Tighter integration than the root tolerance, so the root is not noise-limited.
@@ -590,13 +592,13 @@ fn z_elastic_of_f_with(
     );
     if !(f.is_finite() && f >= fmin && f <= fmax) {
         return Err(InvalidParameter::new(
-            "--f",
+            crate::Param::F,
             f,
             format!(
                 "{fmin:.10} ≤ f ≤ {fmax:.10} (achievable at Ω = {}, Λ = {:e}, {} setting, z_Ω in [{zlo:.7}, {zhi:e}])",
-                p.omega,
-                p.lambda,
-                p.setting.name()
+                p.omega(),
+                p.lambda(),
+                p.setting().name()
             ),
         )
         .into());
@@ -642,7 +644,7 @@ pub fn solve_from_f_with(
 /// same as [`check_z_elastic`]).
 fn check_z_closure(z_elastic: f64, closure: &dyn Constitutive) -> Result<f64, HydroError> {
     Ok(InvalidParameter::check_gt(
-        "--z-omega",
+        crate::Param::ZOmega,
         z_elastic,
         closure.z_min(),
         &format!(

@@ -129,19 +129,35 @@ fn absurd_lambda_is_a_typed_solver_error() {
 #[test]
 fn bad_inputs_are_typed_errors_naming_the_parameter() {
     let e = HydroParams::new(1.0, 1.0, WallSetting::Main).unwrap_err();
-    assert!(e.is_invalid_input() && e.to_string().contains("--omega"));
+    assert!(
+        e.is_invalid_input()
+            && e.invalid_parameter().map(|p| &p.param) == Some(&crate::Param::Omega)
+    );
     for l in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         let e = HydroParams::new(2.0, l, WallSetting::Main).unwrap_err();
-        assert!(e.is_invalid_input() && e.to_string().contains("--lambda"));
+        assert!(
+            e.is_invalid_input()
+                && e.invalid_parameter().map(|p| &p.param) == Some(&crate::Param::Lambda)
+        );
     }
     let p = params(2.0, 10.0, WallSetting::Main);
     let e = solve_from_z_elastic(&p, Z_STAR, 1e-8).unwrap_err();
-    assert!(e.is_invalid_input() && e.to_string().contains("--z-omega"));
+    assert!(
+        e.is_invalid_input()
+            && e.invalid_parameter().map(|p| &p.param) == Some(&crate::Param::ZOmega)
+    );
     let e = solve_from_z_elastic(&p, 2.0, 0.5).unwrap_err();
-    assert!(e.is_invalid_input() && e.to_string().contains("rtol"));
+    assert!(
+        e.is_invalid_input()
+            && e.invalid_parameter().map(|p| &p.param) == Some(&crate::Param::Rtol)
+    );
     let (fmin, fmax) = f_range(&p, 1e-10).unwrap();
     for f in [fmax * 1.01, fmin * 0.99, f64::NAN] {
         let e = solve_from_f(&p, f, 1e-10).unwrap_err();
-        assert!(e.is_invalid_input() && e.to_string().contains("--f"), "{e}");
+        assert!(
+            e.is_invalid_input()
+                && e.invalid_parameter().map(|p| &p.param) == Some(&crate::Param::F),
+            "{e}"
+        );
     }
 }

@@ -42,11 +42,7 @@ impl<T: DualNum<Primitive = f64> + Copy> Real for T {}
 /// The single place where the test-only perturbation
 /// [`crate::perturb::Perturbation::ConstitutiveG`] acts (`c → c (1 + 1e-3)`).
 pub fn cs_coefficient() -> f64 {
-    let c = 7.0 / 16.0;
-    match crate::perturb::active() {
-        crate::perturb::Perturbation::ConstitutiveG => c * (1.0 + 1e-3),
-        _ => c,
-    }
+    crate::perturb::active_hydro().cs_coefficient()
 }
 
 /// Covered area fraction `ν = Z*/Z` of the inverse density `Z`.

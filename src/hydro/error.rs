@@ -67,6 +67,14 @@ impl HydroError {
     pub fn is_invalid_input(&self) -> bool {
         matches!(self, HydroError::Invalid(_))
     }
+
+    /// The offending input, when the error is one.
+    pub fn invalid_parameter(&self) -> Option<&InvalidParameter> {
+        match self {
+            HydroError::Invalid(p) => Some(p),
+            _ => None,
+        }
+    }
 }
 
 /// Error for a quantity that could not be computed to the requested accuracy.

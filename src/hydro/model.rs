@@ -276,7 +276,7 @@ impl WallBc {
     ///
     /// # Errors
     /// [`InvalidParameter`] naming `flag`.
-    pub fn parse(flag: &str, s: &str) -> Result<Self, InvalidParameter> {
+    pub fn parse(flag: impl Into<crate::Param>, s: &str) -> Result<Self, InvalidParameter> {
         match s {
             "ideal" => Ok(WallBc::Ideal),
             "jump" => Ok(WallBc::Jump),
@@ -318,7 +318,7 @@ impl HydroModel {
     /// # Errors
     /// [`InvalidParameter`] `--model` for an unknown name.
     pub fn parse(s: &str) -> Result<Self, InvalidParameter> {
-        let bad = || InvalidParameter::new("--model", s, MODEL_NAMES);
+        let bad = || InvalidParameter::new(crate::Param::Model, s, MODEL_NAMES);
         let mut m = Self::PAPER;
         match s {
             "paper" => return Ok(m),
@@ -448,25 +448,25 @@ pub fn solve_from_f(
     rtol: f64,
 ) -> Result<ModelState, HydroError> {
     let lambda_eff = match model.cooling {
-        Cooling::FirstOrder => p.lambda,
+        Cooling::FirstOrder => p.lambda(),
         Cooling::Exact => {
             let mu = scale
                 .ok_or_else(|| {
                     InvalidParameter::new(
-                        "--mu",
+                        crate::Param::Mu,
                         "missing",
                         "0 < μ ≤ 1 (the exact cooling factor needs μ)",
                     )
                 })?
                 .mu;
-            InvalidParameter::check_in("--mu", mu, 0.0, 1.0, "0 < μ ≤ 1")?;
-            p.lambda * (1.0 + mu) / 2.0
+            InvalidParameter::check_in(crate::Param::Mu, mu, 0.0, 1.0, "0 < μ ≤ 1")?;
+            p.lambda() * (1.0 + mu) / 2.0
         }
     };
     let t_wall = scale.map_or(1.0, |s| s.t_wall);
-    InvalidParameter::check_gt("--t-wall", t_wall, 0.0, "T_w > 0 (finite)")?;
+    InvalidParameter::check_gt(crate::Param::TWall, t_wall, 0.0, "T_w > 0 (finite)")?;
     let closure = model.closure();
-    let pe = HydroParams::new(p.omega, lambda_eff, p.setting)?;
+    let pe = HydroParams::new(p.omega(), lambda_eff, p.setting())?;
     let state = match model.eos {
         Eos::Henderson => annular::solve_from_f(&pe, f, rtol)?,
         Eos::Pade => annular::solve_from_f_with(&pe, f, rtol, closure)?,
@@ -482,18 +482,23 @@ pub fn solve_from_f(
             let r_unit = scale
                 .ok_or_else(|| {
                     InvalidParameter::new(
-                        "--r-int",
+                        crate::Param::RInt,
                         "missing",
                         "R > 0 disk diameters (the jump condition needs the size)",
                     )
                 })?
                 .r_unit;
-            InvalidParameter::check_gt("--r-int", r_unit, 0.0, "R > 0 disk diameters (finite)")?;
-            let s = match p.setting {
+            InvalidParameter::check_gt(
+                crate::Param::RInt,
+                r_unit,
+                0.0,
+                "R > 0 disk diameters (finite)",
+            )?;
+            let s = match p.setting() {
                 WallSetting::Main => 1.0,
                 WallSetting::Swapped => -1.0,
             };
-            let rt = p.setting.thermal_r(p.omega);
+            let rt = p.setting().thermal_r(p.omega());
             let one_2g = 1.0 + 2.0 * g_t;
             let f2 = one_2g - 2.0 * z_t * closure.dg_dz(z_t);
             let tau_p = f2 / (one_2g * one_2g);

@@ -2,6 +2,7 @@
 //! aspect ratio Ω, the inelasticity Λ and which wall is thermal.
 use super::HydroError;
 use crate::InvalidParameter;
+use crate::perturb::Perturbation;
 
 /// Which wall is driving (thermal) and which is elastic. The one setting
 /// type of the crate: hydrostatics, MD scenes, sweeps and the CLI use it
@@ -40,14 +41,35 @@ impl WallSetting {
 }
 
 /// The dimensionless parameters of the hydrostatic problem (besides f).
+///
+/// The fields are private: a value exists only through [`HydroParams::new`]
+/// (or deserialisation, which goes through it), so every `HydroParams` is
+/// valid and the solvers that take one never check it again.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "HydroParamsRaw")]
 pub struct HydroParams {
-    /// Aspect ratio Ω = R_ext/R_int > 1.
-    pub omega: f64,
-    /// Inelastic loss parameter Λ = (2π/3)(1 − μ)(R_int/d)² > 0.
-    pub lambda: f64,
-    /// Which wall drives.
-    pub setting: WallSetting,
+    omega: f64,
+    lambda: f64,
+    setting: WallSetting,
+    #[serde(skip_serializing_if = "Perturbation::is_none")]
+    perturbation: Perturbation,
+}
+
+/// The unchecked serialised form of [`HydroParams`].
+#[derive(serde::Deserialize)]
+struct HydroParamsRaw {
+    omega: f64,
+    lambda: f64,
+    setting: WallSetting,
+    #[serde(default)]
+    perturbation: Perturbation,
+}
+
+impl TryFrom<HydroParamsRaw> for HydroParams {
+    type Error = HydroError;
+    fn try_from(r: HydroParamsRaw) -> Result<Self, HydroError> {
+        Ok(Self::new(r.omega, r.lambda, r.setting)?.with_perturbation(r.perturbation))
+    }
 }
 
 impl HydroParams {
@@ -56,12 +78,89 @@ impl HydroParams {
     /// # Errors
     /// [`HydroError::Invalid`] unless Ω > 1 and Λ > 0, both finite.
     pub fn new(omega: f64, lambda: f64, setting: WallSetting) -> Result<Self, HydroError> {
-        InvalidParameter::check_gt("--omega", omega, 1.0, "Ω > 1 (finite)")?;
-        InvalidParameter::check_gt("--lambda", lambda, 0.0, "Λ > 0 (finite)")?;
+        InvalidParameter::check_gt(crate::Param::Omega, omega, 1.0, "Ω > 1 (finite)")?;
+        InvalidParameter::check_gt(crate::Param::Lambda, lambda, 0.0, "Λ > 0 (finite)")?;
+        #[cfg(test)]
+        tests::count_validation();
         Ok(Self {
             omega,
             lambda,
             setting,
+            perturbation: Perturbation::None,
         })
+    }
+
+    /// The same parameters under a test-only physics perturbation
+    /// ([`Perturbation::ConstitutiveG`] acts on the closure's G̃).
+    pub fn with_perturbation(mut self, perturbation: Perturbation) -> Self {
+        self.perturbation = perturbation;
+        self
+    }
+
+    /// The test-only perturbation ([`Perturbation::None`] in every real run).
+    pub fn perturbation(&self) -> Perturbation {
+        self.perturbation
+    }
+
+    /// Aspect ratio Ω = R_ext/R_int > 1.
+    pub fn omega(&self) -> f64 {
+        self.omega
+    }
+
+    /// Inelastic loss parameter Λ = (2π/3)(1 − μ)(R_int/d)² > 0.
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// Which wall drives.
+    pub fn setting(&self) -> WallSetting {
+        self.setting
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    thread_local! {
+        /// Validations of a `HydroParams` on this thread (test-only counter).
+        static VALIDATIONS: Cell<usize> = const { Cell::new(0) };
+    }
+
+    /// Count one validation (called by [`HydroParams::new`]).
+    pub(crate) fn count_validation() {
+        VALIDATIONS.with(|c| c.set(c.get() + 1));
+    }
+
+    /// Validations so far on this thread.
+    pub(crate) fn validations() -> usize {
+        VALIDATIONS.with(Cell::get)
+    }
+
+    #[test]
+    fn deserialising_invalid_params_is_refused() {
+        let p = HydroParams::new(4.0, 81.0, WallSetting::Main).unwrap();
+        let text = serde_json::to_string(&p).unwrap();
+        assert_eq!(text, r#"{"omega":4.0,"lambda":81.0,"setting":"main"}"#);
+        assert_eq!(serde_json::from_str::<HydroParams>(&text).unwrap(), p);
+        for bad in [
+            r#"{"omega":1.0,"lambda":81.0,"setting":"main"}"#,
+            r#"{"omega":4.0,"lambda":-1.0,"setting":"main"}"#,
+        ] {
+            assert!(serde_json::from_str::<HydroParams>(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn the_borders_of_one_command_validate_the_parameters_once() {
+        // What `validate hydro borders` computes: the spinodal, the k = 1
+        // marginal interval and k_max, from one validated HydroParams.
+        let before = validations();
+        let p = HydroParams::new(5.0, crate::paper::LAMBDA, WallSetting::Main).unwrap();
+        let s = crate::hydro::spinodal::spinodal(&p, 1e-8);
+        let m = crate::hydro::stability::stability_borders(&p, 1.0, 1e-8);
+        assert!(s.is_ok() && m.is_ok());
+        assert_eq!(validations() - before, 1);
     }
 }

@@ -40,7 +40,7 @@ pub fn kmax_scaling(
 ) -> Result<ScalingFit, HydroError> {
     let mut sorted: Vec<f64> = lambdas.to_vec();
     for &l in &sorted {
-        InvalidParameter::check_gt("--lambda", l, 0.0, "Λ > 0 (finite)")?;
+        InvalidParameter::check_gt(crate::Param::Lambda, l, 0.0, "Λ > 0 (finite)")?;
     }
     sorted.sort_by(f64::total_cmp);
     sorted.dedup();

@@ -219,9 +219,9 @@ pub fn spinodal_borders(p: &HydroParams, rtol: f64) -> Result<Option<SpinodalBor
             what: "spinodal borders".into(),
             reason: format!(
                 "∂P/∂f ≤ 0 at the {end} of the search range (Λ = {:e}, Ω = {}, {} setting): the spinodal extends beyond it",
-                p.lambda,
-                p.omega,
-                p.setting.name()
+                p.lambda(),
+                p.omega(),
+                p.setting().name()
             ),
         });
     }

@@ -61,12 +61,12 @@ const SCAN_POINTS: usize = 25;
 pub fn mode_coefficient(state: &AnnularState) -> impl Fn(f64) -> f64 + '_ {
     let p = *state.params();
     move |x: f64| {
-        let r = match p.setting {
+        let r = match p.setting() {
             WallSetting::Main => x.exp(),
-            WallSetting::Swapped => p.omega * (-x).exp(),
+            WallSetting::Swapped => p.omega() * (-x).exp(),
         };
         let z = state.z(r);
-        r * r * p.lambda * dq_dz(z) / f_total(z)
+        r * r * p.lambda() * dq_dz(z) / f_total(z)
     }
 }
 
@@ -77,7 +77,7 @@ pub fn mode_coefficient(state: &AnnularState) -> impl Fn(f64) -> f64 + '_ {
 pub fn mode_problem(
     state: &AnnularState,
 ) -> Result<ModeProblem<impl Fn(f64) -> f64 + '_>, HydroError> {
-    ModeProblem::new(mode_coefficient(state), state.params().omega.ln())
+    ModeProblem::new(mode_coefficient(state), state.params().omega().ln())
 }
 
 /// The lowest eigenvalue `E₀` of the state's mode problem (see module docs).
@@ -181,7 +181,7 @@ fn curve_point(
 /// [`HydroError::Invalid`] for bad parameters or `n < 2`; solver errors of
 /// the annular state or the eigenvalue.
 pub fn eig0_scan(p: &HydroParams, n: usize, rtol: f64) -> Result<Vec<CurvePoint>, HydroError> {
-    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    let p = *p;
     annular::check_rtol(rtol)?;
     if n < 2 {
         return Err(InvalidParameter::new("points", n, "n ≥ 2").into());
@@ -243,7 +243,7 @@ fn sign_tol(rtol: f64) -> f64 {
 /// computed everywhere instead, so that a narrow instability between scan
 /// points (near the critical point) is still found by the minimisation.
 fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError> {
-    let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
+    let p = *p;
     annular::check_rtol(rtol)?;
     let (u0, u1) = u_range(&p);
     let h = (u1 - u0) / (SCAN_POINTS - 1) as f64;
@@ -450,7 +450,7 @@ pub fn marginal_interval(
     k: f64,
     rtol: f64,
 ) -> Result<Option<(f64, f64)>, HydroError> {
-    InvalidParameter::check_gt("--k", k, 0.0, "k > 0 (finite)")?;
+    InvalidParameter::check_gt(crate::Param::K, k, 0.0, "k > 0 (finite)")?;
     let m = curve_minimum(p, rtol)?;
     interval_of(p, &m, k, rtol)
 }
@@ -474,7 +474,7 @@ pub fn stability_borders(
     k: f64,
     rtol: f64,
 ) -> Result<MarginalStability, HydroError> {
-    InvalidParameter::check_gt("--k", k, 0.0, "k > 0 (finite)")?;
+    InvalidParameter::check_gt(crate::Param::K, k, 0.0, "k > 0 (finite)")?;
     let m = curve_minimum(p, rtol)?;
     Ok(MarginalStability {
         interval: interval_of(p, &m, k, rtol)?,

@@ -63,9 +63,9 @@ pub fn bifurcation_point(grid: &Grid, border: BorderSide) -> Result<Bifurcation,
             what: "k = 1 bifurcation".to_string(),
             reason: format!(
                 "mode k = 1 is linearly stable for every f at Ω = {}, Λ = {}, {} setting (k_max < 1)",
-                p.omega,
-                p.lambda,
-                p.setting.name()
+                p.omega(),
+                p.lambda(),
+                p.setting().name()
             ),
         });
     };

@@ -71,7 +71,7 @@ pub fn binodal_point(p: &HydroParams, opt: &BranchOptions) -> Result<BinodalPoin
         }))
     };
     Ok(BinodalPoint {
-        omega: p.omega,
+        omega: p.omega(),
         marginal_f: marginal,
         spinodal_f: spinodal,
         low: side(BorderSide::Low)?,

@@ -168,10 +168,16 @@ impl BranchOptions {
     /// # Errors
     /// [`HydroError::Invalid`] naming the option and its range.
     pub fn check(&self) -> Result<(), HydroError> {
-        InvalidParameter::check_in("--ds0", self.ds0, 1e-6, 1.0, "1e-6 ≤ ds0 ≤ 1")?;
-        InvalidParameter::check_in("--ds-max", self.ds_max, self.ds0, 10.0, "ds0 ≤ ds_max ≤ 10")?;
+        InvalidParameter::check_in(crate::Param::Ds0, self.ds0, 1e-6, 1.0, "1e-6 ≤ ds0 ≤ 1")?;
         InvalidParameter::check_in(
-            "--a1sq-max",
+            crate::Param::DsMax,
+            self.ds_max,
+            self.ds0,
+            10.0,
+            "ds0 ≤ ds_max ≤ 10",
+        )?;
+        InvalidParameter::check_in(
+            crate::Param::A1sqMax,
             self.a1sq_max,
             1e-8,
             4.0,
@@ -179,7 +185,7 @@ impl BranchOptions {
         )?;
         if !(1..=100_000).contains(&self.max_steps) {
             return Err(InvalidParameter::new(
-                "--max-steps",
+                crate::Param::MaxSteps,
                 self.max_steps,
                 "1 ≤ max steps ≤ 100000",
             )

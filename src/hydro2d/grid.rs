@@ -81,15 +81,21 @@ impl Grid {
     /// [`HydroError::Invalid`] (parameters `--nr`, `--ntheta`) unless
     /// `4 ≤ nr, nt ≤ 2048`, or for invalid `p`.
     pub fn new(p: &HydroParams, nr: usize, nt: usize) -> Result<Self, HydroError> {
-        let p = HydroParams::new(p.omega, p.lambda, p.setting)?;
-        for (name, n, lo) in [("--nr", nr, NR_MIN), ("--ntheta", nt, NT_MIN)] {
+        let p = *p;
+        for (name, n, lo) in [
+            (crate::Param::Nr, nr, NR_MIN),
+            (crate::Param::Ntheta, nt, NT_MIN),
+        ] {
             if !(lo..=N_MAX).contains(&n) {
-                return Err(
-                    InvalidParameter::new(name, n, format!("{lo} ≤ {name} ≤ {N_MAX}")).into(),
-                );
+                return Err(InvalidParameter::new(
+                    name.clone(),
+                    n,
+                    format!("{lo} ≤ {name} ≤ {N_MAX}"),
+                )
+                .into());
             }
         }
-        let h = (p.omega - 1.0) / nr as f64;
+        let h = (p.omega() - 1.0) / nr as f64;
         let dth = PI / nt as f64;
         let r: Vec<f64> = (0..=nr).map(|i| 1.0 + h * i as f64).collect();
         let lo = |i: usize| if i == 0 { r[0] } else { r[i] - 0.5 * h };
@@ -101,7 +107,7 @@ impl Grid {
         let wt: Vec<f64> = (0..=nt)
             .map(|j| if j == 0 || j == nt { 0.5 * dth } else { dth })
             .collect();
-        let total_area = 0.5 * PI * (p.omega * p.omega - 1.0);
+        let total_area = 0.5 * PI * (p.omega() * p.omega() - 1.0);
         Ok(Self {
             params: p,
             nr,
@@ -138,7 +144,7 @@ impl Grid {
     }
     /// The row of nodes on the thermal wall (0 main, `nr` swapped).
     pub fn thermal_row(&self) -> usize {
-        match self.params.setting {
+        match self.params.setting() {
             WallSetting::Main => 0,
             WallSetting::Swapped => self.nr,
         }
@@ -224,7 +230,7 @@ impl Grid {
         let (nr, nt, w) = (self.nr, self.nt, self.nt + 1);
         let z = self.nodes(x);
         let fz: Vec<f64> = z.iter().map(|&v| f_total(v)).collect();
-        let lam = self.params.lambda;
+        let lam = self.params.lambda();
         let it = self.thermal_row();
         let mut out = vec![0.0; self.node_unknowns()];
         for i in (0..=nr).filter(|&i| i != it) {
@@ -260,7 +266,7 @@ impl Grid {
         let z = self.nodes(x);
         let fz: Vec<f64> = z.iter().map(|&v| f_total(v)).collect();
         let fp: Vec<f64> = z.iter().map(|&v| df_dz(v)).collect();
-        let lam = self.params.lambda;
+        let lam = self.params.lambda();
         let it = self.thermal_row();
         for i in (0..=nr).filter(|&i| i != it) {
             let ar = self.area_r[i];
@@ -373,7 +379,7 @@ impl Grid {
             let jj = if j <= nt { j } else { n - j };
             half[i * (nt + 1) + jj]
         };
-        let lam = self.params.lambda;
+        let lam = self.params.lambda();
         let it = self.thermal_row();
         let mut worst: f64 = 0.0;
         for i in (0..=nr).filter(|&i| i != it) {
@@ -401,7 +407,7 @@ impl Grid {
     pub fn residual_scale(&self, x: &[f64]) -> f64 {
         self.nodes(x)
             .iter()
-            .map(|&z| self.params.lambda * q(z))
+            .map(|&z| self.params.lambda() * q(z))
             .fold(0.0, f64::max)
     }
 
@@ -450,7 +456,7 @@ impl Grid {
     pub fn radial_system(&self, z_rows: &[f64], k2: f64) -> RadialSystem {
         let rows = self.radial_rows();
         let n = rows.len();
-        let lam = self.params.lambda;
+        let lam = self.params.lambda();
         let mut s = RadialSystem {
             residual: vec![0.0; n],
             lower: vec![0.0; n],

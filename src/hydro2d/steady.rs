@@ -61,7 +61,7 @@ fn max_abs(v: &[f64]) -> f64 {
 /// does not converge in [`NEWTON_MAX_ITER`] iterations or its matrix is
 /// singular (e.g. at a bifurcation point).
 pub fn solve_at_f(grid: &Grid, f: f64, x0: &[f64]) -> Result<SteadyState, HydroError> {
-    InvalidParameter::check_gt("--f", f, 0.0, "f > 0 (finite)")?;
+    InvalidParameter::check_gt(crate::Param::F, f, 0.0, "f > 0 (finite)")?;
     let n = grid.unknowns();
     if x0.len() != n {
         return Err(InvalidParameter::new("x0", x0.len(), format!("length {n}")).into());
@@ -101,7 +101,7 @@ pub fn solve_at_f(grid: &Grid, f: f64, x0: &[f64]) -> Result<SteadyState, HydroE
 /// The annular state sampled on the grid (θ-independent starting guess).
 pub fn sample_annular(grid: &Grid, state: &AnnularState) -> Vec<f64> {
     grid.sample(
-        |r, _| state.z(r.clamp(1.0, grid.params().omega)),
+        |r, _| state.z(r.clamp(1.0, grid.params().omega())),
         state.z_thermal(),
     )
 }

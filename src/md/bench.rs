@@ -79,7 +79,7 @@ pub const PAPER_CASES: [(f64, usize); 5] = [
 pub fn cases() -> Result<Vec<(String, MdConfig, f64)>, MdError> {
     let boxed = |n: usize, nu: f64| -> Result<MdConfig, MdError> {
         let side = config::box_side_for_nu(n, nu)?;
-        Ok(MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 1))
+        MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 1)
     };
     let paper = |omega: f64, n: usize| {
         MdConfig::new(
@@ -98,7 +98,7 @@ pub fn cases() -> Result<Vec<(String, MdConfig, f64)>, MdError> {
     for (omega, n) in PAPER_CASES {
         out.push((
             format!("paper annulus N={n} Omega={omega} R_int=22 mu=0.92"),
-            paper(omega, n),
+            paper(omega, n)?,
             PAPER_WARMUP_CPP,
         ));
     }
@@ -178,7 +178,7 @@ pub fn run_bench(warmup_cpp: f64, timed_cpp: f64) -> Result<Vec<BenchRow>, MdErr
         let (bpd, grid) = e.memory_bytes();
         rows.push(BenchRow {
             case: name,
-            n: cfg.n,
+            n: cfg.n(),
             nu: cfg.nu(),
             collisions: best_c,
             seconds: best_s,

@@ -240,7 +240,7 @@ impl Checkpoint {
         }
         let s = self.state;
         let n = s.n;
-        if n != cfg.n {
+        if n != cfg.n() {
             return bad("disk count differs from the configuration");
         }
         let lens = [

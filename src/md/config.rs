@@ -14,6 +14,7 @@
 //! In the periodic box ν = N (π/4) / L².
 use crate::InvalidParameter;
 use crate::md::MdError;
+use crate::perturb::Perturbation;
 use crate::units::{N_CLOSE, f_of_nu, nu_of_f};
 use serde::{Deserialize, Serialize};
 
@@ -210,33 +211,76 @@ impl RadialGrid {
 }
 
 /// Full configuration of one MD run.
+///
+/// The fields are private: a value exists only through [`MdConfig::new`]
+/// and the `with_*` setters (or deserialisation, which goes through the
+/// same checks), so every `MdConfig` is valid and the engine, the oracle
+/// and the run driver never check it again.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "MdConfigRaw")]
 pub struct MdConfig {
-    /// Geometry and walls.
-    pub domain: Domain,
-    /// Number of disks N (≥ 1).
-    pub n: usize,
-    /// Disk–disk restitution μ in (0, 1] (paper eq. velocs).
-    pub mu: f64,
-    /// TC-model duration t_c ≥ 0 (0 switches the model off); see [`TC_DEFAULT`].
-    pub tc: f64,
-    /// Scene seed for all named random streams.
-    pub seed: u64,
-    /// Temperature of the initial Maxwellian (paper: T_0 = 1).
-    pub initial_temperature: f64,
-    /// Audit mode: overlap checks after every event and an energy ledger.
-    pub audit: bool,
-    /// Radial grid for the per-bin collisional virial (annulus only).
-    pub virial_grid: Option<RadialGrid>,
-    /// Show a progress bar on stderr (only ever when stderr is a terminal).
-    pub progress: bool,
+    domain: Domain,
+    n: usize,
+    mu: f64,
+    tc: f64,
+    seed: u64,
+    initial_temperature: f64,
+    audit: bool,
+    virial_grid: Option<RadialGrid>,
+    progress: bool,
+    #[serde(skip_serializing_if = "Perturbation::is_none")]
+    perturbation: Perturbation,
+}
+
+/// The unchecked serialised form of [`MdConfig`] (checkpoints, sweep files).
+#[derive(Deserialize)]
+struct MdConfigRaw {
+    domain: Domain,
+    n: usize,
+    mu: f64,
+    tc: f64,
+    seed: u64,
+    initial_temperature: f64,
+    audit: bool,
+    virial_grid: Option<RadialGrid>,
+    progress: bool,
+    #[serde(default)]
+    perturbation: Perturbation,
+}
+
+impl TryFrom<MdConfigRaw> for MdConfig {
+    type Error = MdError;
+    fn try_from(r: MdConfigRaw) -> Result<Self, MdError> {
+        let c = MdConfig {
+            domain: r.domain,
+            n: r.n,
+            mu: r.mu,
+            tc: r.tc,
+            seed: r.seed,
+            initial_temperature: r.initial_temperature,
+            audit: r.audit,
+            virial_grid: r.virial_grid,
+            progress: r.progress,
+            perturbation: r.perturbation,
+        };
+        c.check()?;
+        Ok(c)
+    }
 }
 
 impl MdConfig {
-    /// A configuration with the documented defaults: t_c = [`TC_DEFAULT`],
-    /// T_0 = 1, audit off, no virial grid, progress bar off (the CLI turns it on).
-    pub fn new(domain: Domain, n: usize, mu: f64, seed: u64) -> Self {
-        Self {
+    /// A validated configuration with the documented defaults:
+    /// t_c = [`TC_DEFAULT`], T_0 = 1, audit off, no virial grid, progress
+    /// bar off (the CLI turns it on), no perturbation.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] naming the parameter and its allowed range, for:
+    /// Ω ≤ 1; R_int < [`R_INT_MIN`]; a radial gap (Ω − 1) R_int < 1 (no disk
+    /// fits); μ or μ_w outside (0, 1]; T_w outside [`T_WALL_RANGE`]; N < 1;
+    /// ν > [`NU_MAX_PLACEABLE`]; box side outside
+    /// [[`BOX_SIDE_MIN`], [`BOX_SIDE_MAX`]]; any non-finite value.
+    pub fn new(domain: Domain, n: usize, mu: f64, seed: u64) -> Result<Self, MdError> {
+        let c = Self {
             domain,
             n,
             mu,
@@ -246,7 +290,127 @@ impl MdConfig {
             audit: false,
             virial_grid: None,
             progress: false,
+            perturbation: Perturbation::None,
+        };
+        c.check()?;
+        Ok(c)
+    }
+
+    /// The same run with TC-model duration `tc`.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] unless t_c ≥ 0 and finite (0 switches it off).
+    pub fn with_tc(mut self, tc: f64) -> Result<Self, MdError> {
+        check_tc(tc)?;
+        self.tc = tc;
+        Ok(self)
+    }
+
+    /// The same run with a radial grid for the per-bin collisional virial.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] for an empty or non-finite grid, or any grid in
+    /// the periodic box.
+    pub fn with_virial_grid(mut self, grid: Option<RadialGrid>) -> Result<Self, MdError> {
+        check_virial_grid(&self.domain, grid.as_ref())?;
+        self.virial_grid = grid;
+        Ok(self)
+    }
+
+    /// The same run with an initial Maxwellian at temperature `t0`.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] unless T_0 > 0 and finite.
+    pub fn with_initial_temperature(mut self, t0: f64) -> Result<Self, MdError> {
+        InvalidParameter::check_gt(crate::Param::T0, t0, 0.0, "T_0 > 0 (finite)")?;
+        self.initial_temperature = t0;
+        Ok(self)
+    }
+
+    /// The same run with audit mode on or off (overlap checks after every
+    /// event and an energy ledger).
+    pub fn with_audit(mut self, audit: bool) -> Self {
+        self.audit = audit;
+        self
+    }
+
+    /// The same run with the progress bar on or off.
+    pub fn with_progress(mut self, progress: bool) -> Self {
+        self.progress = progress;
+        self
+    }
+
+    /// The same run under a test-only physics perturbation
+    /// ([`Perturbation::Restitution`] acts on the collision rule).
+    pub fn with_perturbation(mut self, perturbation: Perturbation) -> Self {
+        self.perturbation = perturbation;
+        self
+    }
+
+    /// Geometry and walls.
+    pub fn domain(&self) -> &Domain {
+        &self.domain
+    }
+    /// Number of disks N (≥ 1).
+    pub fn n(&self) -> usize {
+        self.n
+    }
+    /// Disk–disk restitution μ in (0, 1] (paper eq. velocs).
+    pub fn mu(&self) -> f64 {
+        self.mu
+    }
+    /// TC-model duration t_c ≥ 0 (0: off); see [`TC_DEFAULT`].
+    pub fn tc(&self) -> f64 {
+        self.tc
+    }
+    /// Scene seed for all named random streams.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+    /// Temperature of the initial Maxwellian (paper: T_0 = 1).
+    pub fn initial_temperature(&self) -> f64 {
+        self.initial_temperature
+    }
+    /// Audit mode: overlap checks after every event and an energy ledger.
+    pub fn audit(&self) -> bool {
+        self.audit
+    }
+    /// Radial grid for the per-bin collisional virial (annulus only).
+    pub fn virial_grid(&self) -> Option<&RadialGrid> {
+        self.virial_grid.as_ref()
+    }
+    /// Show a progress bar on stderr (only ever when stderr is a terminal).
+    pub fn progress(&self) -> bool {
+        self.progress
+    }
+    /// The test-only perturbation ([`Perturbation::None`] in every real run).
+    pub fn perturbation(&self) -> Perturbation {
+        self.perturbation
+    }
+
+    /// The restitution the collision rule uses: μ, or μ − 0.02 under
+    /// [`Perturbation::Restitution`].
+    pub fn mu_pair(&self) -> f64 {
+        match self.perturbation {
+            Perturbation::Restitution => self.mu - 0.02,
+            _ => self.mu,
         }
+    }
+
+    /// The configuration of the initial-state melt: the same disks and
+    /// geometry with elastic walls, elastic collisions (μ = 1), no TC model,
+    /// no audit and no virial grid (the perturbation is kept).
+    pub(crate) fn melt(&self) -> Self {
+        let mut melt = self.clone();
+        melt.mu = 1.0;
+        melt.tc = 0.0;
+        melt.audit = false;
+        melt.virial_grid = None;
+        if let Domain::Annulus { inner, outer, .. } = &mut melt.domain {
+            *inner = WallKind::Elastic;
+            *outer = WallKind::Elastic;
+        }
+        melt
     }
 
     /// Covered area fraction ν = N (π/4) / area.
@@ -254,17 +418,7 @@ impl MdConfig {
         self.n as f64 * std::f64::consts::FRAC_PI_4 / self.domain.area()
     }
 
-    /// Check every parameter.
-    ///
-    /// # Errors
-    /// [`MdError::Invalid`] naming the CLI flag (`--omega`, `--r-int`,
-    /// `--mu`, `--mu-wall`, `--t-wall`, `--n`, `--tc`, `--box`, `--seed`
-    /// never fails) and its allowed range, for: Ω ≤ 1; R_int < [`R_INT_MIN`];
-    /// a radial gap (Ω − 1) R_int < 1 (no disk fits); μ or μ_w outside
-    /// (0, 1]; T_w or T_0 not > 0; N < 1; ν > [`NU_MAX_PLACEABLE`];
-    /// t_c < 0; box side < [`BOX_SIDE_MIN`]; a virial grid that is empty
-    /// or given for the box; any non-finite value.
-    pub fn validate(&self) -> Result<(), MdError> {
+    fn check(&self) -> Result<(), MdError> {
         match &self.domain {
             Domain::Annulus {
                 r_int,
@@ -275,7 +429,7 @@ impl MdConfig {
                 check_annulus_geometry(*r_int, *omega)?;
                 if (omega - 1.0) * r_int < 1.0 {
                     return Err(InvalidParameter::new(
-                        "--omega",
+                        crate::Param::Omega,
                         omega,
                         format!(
                             "(Ω − 1) R_int ≥ 1 so a disk fits between the walls, i.e. Ω ≥ {}",
@@ -286,23 +440,11 @@ impl MdConfig {
                 }
                 check_wall(inner)?;
                 check_wall(outer)?;
-                if let Some(g) = &self.virial_grid {
-                    let ok =
-                        g.bins >= 1 && g.r_lo.is_finite() && g.r_hi.is_finite() && g.r_hi > g.r_lo;
-                    if !ok {
-                        return Err(InvalidParameter::new(
-                            "virial_grid",
-                            format!("[{}, {}) in {} bins", g.r_lo, g.r_hi, g.bins),
-                            "≥ 1 bins over a finite interval r_lo < r_hi",
-                        )
-                        .into());
-                    }
-                }
             }
             Domain::PeriodicBox { side } => {
                 if !(side.is_finite() && *side >= BOX_SIDE_MIN && *side <= BOX_SIDE_MAX) {
                     return Err(InvalidParameter::new(
-                        "--box",
+                        crate::Param::BoxSide,
                         side,
                         format!(
                             "box side {BOX_SIDE_MIN} ≤ L ≤ {BOX_SIDE_MAX} (the cell grid of L² must stay below {:.1} GB)",
@@ -311,30 +453,22 @@ impl MdConfig {
                     )
                     .into());
                 }
-                if self.virial_grid.is_some() {
-                    return Err(InvalidParameter::new(
-                        "virial_grid",
-                        "given",
-                        "none in the periodic box (radial bins need an annulus)",
-                    )
-                    .into());
-                }
             }
         }
         if !(self.mu.is_finite() && self.mu > 0.0 && self.mu <= 1.0) {
-            return Err(InvalidParameter::new("--mu", self.mu, "0 < μ ≤ 1").into());
+            return Err(InvalidParameter::new(crate::Param::Mu, self.mu, "0 < μ ≤ 1").into());
         }
-        if !(self.tc.is_finite() && self.tc >= 0.0) {
-            return Err(InvalidParameter::new(
-                "--tc",
-                self.tc,
-                "t_c ≥ 0 (finite; 0 switches the TC model off)",
-            )
-            .into());
-        }
-        InvalidParameter::check_gt("--t0", self.initial_temperature, 0.0, "T_0 > 0 (finite)")?;
+        check_tc(self.tc)?;
+        InvalidParameter::check_gt(
+            crate::Param::T0,
+            self.initial_temperature,
+            0.0,
+            "T_0 > 0 (finite)",
+        )?;
         if self.n < 1 || self.n > N_MAX {
-            return Err(InvalidParameter::new("--n", self.n, format!("1 ≤ N ≤ {N_MAX}")).into());
+            return Err(
+                InvalidParameter::new(crate::Param::N, self.n, format!("1 ≤ N ≤ {N_MAX}")).into(),
+            );
         }
         let nu = self.nu();
         // (a relative 1e-12 of slack: the box side from ν = 0.8 gives back
@@ -343,7 +477,7 @@ impl MdConfig {
             let n_max =
                 (NU_MAX_PLACEABLE * self.domain.area() / std::f64::consts::FRAC_PI_4).floor();
             return Err(InvalidParameter::new(
-                "--n",
+                crate::Param::N,
                 self.n,
                 format!(
                     "N ≤ {n_max} here (covered fraction ν = {nu:.4} exceeds the placeable maximum {NU_MAX_PLACEABLE})"
@@ -351,8 +485,45 @@ impl MdConfig {
             )
             .into());
         }
+        check_virial_grid(&self.domain, self.virial_grid.as_ref())?;
+        #[cfg(test)]
+        tests::count_validation();
         Ok(())
     }
+}
+
+fn check_tc(tc: f64) -> Result<(), MdError> {
+    if !(tc.is_finite() && tc >= 0.0) {
+        return Err(InvalidParameter::new(
+            crate::Param::Tc,
+            tc,
+            "t_c ≥ 0 (finite; 0 switches the TC model off)",
+        )
+        .into());
+    }
+    Ok(())
+}
+
+fn check_virial_grid(domain: &Domain, grid: Option<&RadialGrid>) -> Result<(), MdError> {
+    let Some(g) = grid else { return Ok(()) };
+    if matches!(domain, Domain::PeriodicBox { .. }) {
+        return Err(InvalidParameter::new(
+            crate::Param::VirialGrid,
+            "given",
+            "none in the periodic box (radial bins need an annulus)",
+        )
+        .into());
+    }
+    let ok = g.bins >= 1 && g.r_lo.is_finite() && g.r_hi.is_finite() && g.r_hi > g.r_lo;
+    if !ok {
+        return Err(InvalidParameter::new(
+            crate::Param::VirialGrid,
+            format!("[{}, {}) in {} bins", g.r_lo, g.r_hi, g.bins),
+            "≥ 1 bins over a finite interval r_lo < r_hi",
+        )
+        .into());
+    }
+    Ok(())
 }
 
 /// Check the annulus geometry: Ω > 1, R_int ≥ [`R_INT_MIN`], and
@@ -362,10 +533,10 @@ impl MdConfig {
 /// # Errors
 /// [`MdError::Invalid`] naming the flag and the limit.
 pub fn check_annulus_geometry(r_int: f64, omega: f64) -> Result<(), MdError> {
-    InvalidParameter::check_gt("--omega", omega, 1.0, "Ω > 1 (finite)")?;
+    InvalidParameter::check_gt(crate::Param::Omega, omega, 1.0, "Ω > 1 (finite)")?;
     if !(r_int.is_finite() && r_int >= R_INT_MIN) {
         return Err(InvalidParameter::new(
-            "--r-int",
+            crate::Param::RInt,
             r_int,
             format!("R_int ≥ {R_INT_MIN} disk diameters (finite)"),
         )
@@ -379,13 +550,13 @@ pub fn check_annulus_geometry(r_int: f64, omega: f64) -> Result<(), MdError> {
         );
         return Err(if R_EXT_MAX / omega >= R_INT_MIN {
             InvalidParameter::new(
-                "--r-int",
+                crate::Param::RInt,
                 r_int,
                 format!("R_int ≤ {} at Ω = {omega}: {why}", R_EXT_MAX / omega),
             )
         } else {
             InvalidParameter::new(
-                "--omega",
+                crate::Param::Omega,
                 omega,
                 format!("Ω ≤ {} at R_int = {r_int}: {why}", R_EXT_MAX / r_int),
             )
@@ -418,7 +589,7 @@ fn check_wall(w: &WallKind) -> Result<(), MdError> {
     match *w {
         WallKind::Thermal { temperature } => {
             InvalidParameter::check_in(
-                "--t-wall",
+                crate::Param::TWall,
                 temperature,
                 T_WALL_RANGE.0,
                 T_WALL_RANGE.1,
@@ -428,7 +599,9 @@ fn check_wall(w: &WallKind) -> Result<(), MdError> {
         WallKind::Elastic => {}
         WallKind::Inelastic { mu_wall } => {
             if !(mu_wall.is_finite() && mu_wall > 0.0 && mu_wall <= 1.0) {
-                return Err(InvalidParameter::new("--mu-wall", mu_wall, "0 < μ_w ≤ 1").into());
+                return Err(
+                    InvalidParameter::new(crate::Param::MuWall, mu_wall, "0 < μ_w ≤ 1").into(),
+                );
             }
         }
     }
@@ -442,13 +615,13 @@ fn check_wall(w: &WallKind) -> Result<(), MdError> {
 /// N is 0 or above what validation accepts (ν ≤ [`NU_MAX_PLACEABLE`],
 /// N ≤ [`N_MAX`]); the message gives the f range that works here.
 pub fn n_from_f(f: f64, r_int: f64, omega: f64) -> Result<usize, MdError> {
-    InvalidParameter::check_gt("--f", f, 0.0, "f > 0 (finite)")?;
+    InvalidParameter::check_gt(crate::Param::F, f, 0.0, "f > 0 (finite)")?;
     let per_f = std::f64::consts::PI * N_CLOSE * r_int * r_int * (omega * omega - 1.0);
     let n = (f * per_f).round();
     let n_max = n_max_for_area(std::f64::consts::PI * r_int * r_int * (omega * omega - 1.0));
     if !(n >= 1.0 && n <= n_max as f64) {
         return Err(InvalidParameter::new(
-            "--f",
+            crate::Param::F,
             f,
             format!(
                 "{} ≤ f ≤ {} here (1 ≤ N ≤ {n_max}: covered fraction ν ≤ {NU_MAX_PLACEABLE}, N ≤ {N_MAX})",
@@ -469,13 +642,13 @@ pub fn n_from_f(f: f64, r_int: f64, omega: f64) -> Result<usize, MdError> {
 /// above what validation accepts; the message gives the ν range.
 pub fn n_from_nu_annulus(nu: f64, r_int: f64, omega: f64) -> Result<usize, MdError> {
     if !(nu.is_finite() && nu > 0.0 && nu < 1.0) {
-        return Err(InvalidParameter::new("--nu", nu, "0 < ν < 1").into());
+        return Err(InvalidParameter::new(crate::Param::Nu, nu, "0 < ν < 1").into());
     }
     let per_f = std::f64::consts::PI * N_CLOSE * r_int * r_int * (omega * omega - 1.0);
     n_from_f(f_of_nu(nu), r_int, omega).map_err(|_| {
         let n_max = n_max_for_area(std::f64::consts::PI * r_int * r_int * (omega * omega - 1.0));
         InvalidParameter::new(
-            "--nu",
+            crate::Param::Nu,
             nu,
             format!(
                 "{} ≤ ν ≤ {} here (1 ≤ N ≤ {n_max}: ν ≤ {NU_MAX_PLACEABLE} placeable, N ≤ {N_MAX})",
@@ -496,7 +669,7 @@ pub fn n_from_nu_annulus(nu: f64, r_int: f64, omega: f64) -> Result<usize, MdErr
 /// this N).
 pub fn box_side_for_nu(n: usize, nu: f64) -> Result<f64, MdError> {
     if !(1..=N_MAX).contains(&n) {
-        return Err(InvalidParameter::new("--n", n, format!("1 ≤ N ≤ {N_MAX}")).into());
+        return Err(InvalidParameter::new(crate::Param::N, n, format!("1 ≤ N ≤ {N_MAX}")).into());
     }
     let a = n as f64 * std::f64::consts::FRAC_PI_4;
     let side = (a / nu).sqrt();
@@ -508,7 +681,7 @@ pub fn box_side_for_nu(n: usize, nu: f64) -> Result<f64, MdError> {
         let lo = a / (BOX_SIDE_MAX * BOX_SIDE_MAX);
         let hi = (a / (BOX_SIDE_MIN * BOX_SIDE_MIN)).min(NU_MAX_PLACEABLE);
         return Err(InvalidParameter::new(
-            "--nu",
+            crate::Param::Nu,
             nu,
             format!(
                 "{} ≤ ν ≤ {} for N = {n} in the box (ν ≤ {NU_MAX_PLACEABLE} placeable; side {BOX_SIDE_MIN} ≤ L ≤ {BOX_SIDE_MAX})",
@@ -522,12 +695,32 @@ pub fn box_side_for_nu(n: usize, nu: f64) -> Result<f64, MdError> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::units::f_of_n;
+    use std::cell::Cell;
+
+    thread_local! {
+        /// Full validations of an `MdConfig` on this thread (test-only counter).
+        static VALIDATIONS: Cell<usize> = const { Cell::new(0) };
+    }
+
+    /// Count one full validation (called by `MdConfig::check`).
+    pub(crate) fn count_validation() {
+        VALIDATIONS.with(|c| c.set(c.get() + 1));
+    }
+
+    /// Full validations so far on this thread.
+    pub(crate) fn validations() -> usize {
+        VALIDATIONS.with(Cell::get)
+    }
+
+    fn paper_domain(r_int: f64, omega: f64, mu_wall: Option<f64>) -> Domain {
+        Domain::main_setting(r_int, omega, 1.0, mu_wall)
+    }
 
     fn paper(n: usize) -> MdConfig {
-        MdConfig::new(Domain::main_setting(22.0, 4.0, 1.0, None), n, 0.92, 1)
+        MdConfig::new(paper_domain(22.0, 4.0, None), n, 0.92, 1).unwrap()
     }
 
     #[test]
@@ -540,32 +733,83 @@ mod tests {
         assert!(nu < f);
     }
 
-    #[test]
-    fn bad_inputs_name_their_flag() {
-        let name = |c: MdConfig| match c.validate() {
-            Err(MdError::Invalid(p)) => p.name,
+    fn param_of<T: std::fmt::Debug>(r: Result<T, MdError>) -> crate::Param {
+        match r {
+            Err(MdError::Invalid(p)) => p.param,
             other => panic!("expected invalid, got {other:?}"),
-        };
-        let mut c = paper(100);
-        c.domain = Domain::main_setting(22.0, 1.0, 1.0, None);
-        assert_eq!(name(c), "--omega");
-        let mut c = paper(100);
-        c.domain = Domain::main_setting(1.0, 4.0, 1.0, None);
-        assert_eq!(name(c), "--r-int");
-        let mut c = paper(100);
-        c.mu = 0.0;
-        assert_eq!(name(c), "--mu");
-        let mut c = paper(100);
-        c.mu = f64::NAN;
-        assert_eq!(name(c), "--mu");
-        let mut c = paper(100);
-        c.domain = Domain::main_setting(22.0, 4.0, 1.0, Some(1.5));
-        assert_eq!(name(c), "--mu-wall");
-        assert_eq!(name(paper(0)), "--n");
-        assert_eq!(name(paper(100_000)), "--n");
-        let mut c = paper(100);
-        c.tc = -1.0;
-        assert_eq!(name(c), "--tc");
-        assert!(paper(5267).validate().is_ok());
+        }
+    }
+
+    #[test]
+    fn bad_inputs_name_their_parameter() {
+        use crate::Param;
+        let new = |d: Domain, n: usize, mu: f64| MdConfig::new(d, n, mu, 1);
+        assert_eq!(
+            param_of(new(paper_domain(22.0, 1.0, None), 100, 0.92)),
+            Param::Omega
+        );
+        assert_eq!(
+            param_of(new(paper_domain(1.0, 4.0, None), 100, 0.92)),
+            Param::RInt
+        );
+        assert_eq!(
+            param_of(new(paper_domain(22.0, 4.0, None), 100, 0.0)),
+            Param::Mu
+        );
+        assert_eq!(
+            param_of(new(paper_domain(22.0, 4.0, None), 100, f64::NAN)),
+            Param::Mu
+        );
+        assert_eq!(
+            param_of(new(paper_domain(22.0, 4.0, Some(1.5)), 100, 0.92)),
+            Param::MuWall
+        );
+        assert_eq!(
+            param_of(new(paper_domain(22.0, 4.0, None), 0, 0.92)),
+            Param::N
+        );
+        assert_eq!(
+            param_of(new(paper_domain(22.0, 4.0, None), 100_000, 0.92)),
+            Param::N
+        );
+        assert_eq!(param_of(paper(100).with_tc(-1.0)), Param::Tc);
+        assert_eq!(
+            param_of(
+                MdConfig::new(Domain::PeriodicBox { side: 20.0 }, 10, 1.0, 1)
+                    .unwrap()
+                    .with_virial_grid(Some(RadialGrid::wall_to_wall(22.0, 4.0, 4)))
+            ),
+            Param::VirialGrid
+        );
+    }
+
+    #[test]
+    fn deserialising_an_invalid_config_is_refused() {
+        let good = serde_json::to_string(&paper(100)).unwrap();
+        let back: MdConfig = serde_json::from_str(&good).unwrap();
+        assert_eq!(back, paper(100));
+        // The serialised form carries no perturbation field when there is none.
+        assert!(!good.contains("perturbation"));
+        let bad = good.replace("\"mu\":0.92", "\"mu\":1.5");
+        assert_ne!(bad, good);
+        let e = serde_json::from_str::<MdConfig>(&bad).unwrap_err();
+        assert!(e.to_string().contains("μ"), "{e}");
+        let bad_n = good.replace("\"n\":100", "\"n\":0");
+        assert!(serde_json::from_str::<MdConfig>(&bad_n).is_err());
+    }
+
+    #[test]
+    fn setters_do_not_revalidate_the_whole_config() {
+        let before = validations();
+        let c = paper(100)
+            .with_tc(0.0)
+            .unwrap()
+            .with_audit(true)
+            .with_progress(false)
+            .with_virial_grid(Some(RadialGrid::wall_to_wall(22.0, 4.0, 8)))
+            .unwrap();
+        assert_eq!(validations() - before, 1);
+        assert_eq!(c.tc(), 0.0);
+        assert!(c.audit());
     }
 }

@@ -39,4 +39,12 @@ impl MdError {
             MdError::Invalid(_) | MdError::Placement { .. } | MdError::Checkpoint(_)
         )
     }
+
+    /// The offending input, when the error is one.
+    pub fn invalid_parameter(&self) -> Option<&InvalidParameter> {
+        match self {
+            MdError::Invalid(p) => Some(p),
+            _ => None,
+        }
+    }
 }

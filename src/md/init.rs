@@ -17,7 +17,7 @@
 //! momentum is conserved there and would otherwise drift the whole gas).
 use crate::md::MdError;
 use crate::md::collide::standard_normal;
-use crate::md::config::{Domain, MdConfig, WallKind};
+use crate::md::config::{Domain, MdConfig};
 use crate::md::engine::{Engine, SampleSchedule, Stop};
 use crate::rng::{self, Purpose};
 use rand::RngExt;
@@ -131,18 +131,18 @@ fn inside(d: &Domain, p: [f64; 2]) -> bool {
 
 /// `Ok(None)` when the trial budget runs out.
 fn rsa(cfg: &MdConfig, rng: &mut ChaCha20Rng) -> Result<Option<Vec<[f64; 2]>>, MdError> {
-    let (origin, extent, periodic) = frame(&cfg.domain);
-    let mut grid = Grid::new(origin, extent, periodic, cfg.n)?;
+    let (origin, extent, periodic) = frame(cfg.domain());
+    let mut grid = Grid::new(origin, extent, periodic, cfg.n())?;
     let s = grid.side(extent);
-    let mut pos = Vec::with_capacity(cfg.n);
-    let budget = 200 * cfg.n as u64 + 10_000;
+    let mut pos = Vec::with_capacity(cfg.n());
+    let budget = 200 * cfg.n() as u64 + 10_000;
     let mut tries = 0u64;
-    while pos.len() < cfg.n {
+    while pos.len() < cfg.n() {
         if tries >= budget {
             return Ok(None);
         }
         tries += 1;
-        let p = match cfg.domain {
+        let p = match cfg.domain() {
             Domain::Annulus { r_int, omega, .. } => {
                 let (a, b) = (
                     r_int + 0.5 + PLACE_MARGIN,
@@ -157,7 +157,7 @@ fn rsa(cfg: &MdConfig, rng: &mut ChaCha20Rng) -> Result<Option<Vec<[f64; 2]>>, M
                 [side * rng.random::<f64>(), side * rng.random::<f64>()]
             }
         };
-        if !inside(&cfg.domain, p) || !grid.free(&pos, p, s) {
+        if !inside(cfg.domain(), p) || !grid.free(&pos, p, s) {
             continue;
         }
         grid.insert(p, pos.len(), s);
@@ -196,12 +196,12 @@ fn lattice_melted(cfg: &MdConfig, rng: &mut ChaCha20Rng) -> Result<Vec<[f64; 2]>
     let mut a = (std::f64::consts::PI / (2.0 * 3f64.sqrt()) / nu)
         .sqrt()
         .max(1.0 + 2.0 * PLACE_MARGIN);
-    let mut sites = lattice_sites(&cfg.domain, a, cfg.n)?;
-    while sites.len() < cfg.n {
+    let mut sites = lattice_sites(cfg.domain(), a, cfg.n())?;
+    while sites.len() < cfg.n() {
         a *= 0.995;
         if a < 1.0 + 2.0 * PLACE_MARGIN {
             return Err(MdError::Placement {
-                n: cfg.n,
+                n: cfg.n(),
                 nu,
                 why: format!(
                     "a hexagonal lattice of spacing 1 holds only {} sites here, so the lattice start takes at most {} disks at this size (ν = 0.8 is not reached in small or narrow domains)",
@@ -210,25 +210,17 @@ fn lattice_melted(cfg: &MdConfig, rng: &mut ChaCha20Rng) -> Result<Vec<[f64; 2]>
                 ),
             });
         }
-        sites = lattice_sites(&cfg.domain, a, cfg.n)?;
+        sites = lattice_sites(cfg.domain(), a, cfg.n())?;
     }
     // random subset: partial Fisher–Yates
-    for k in 0..cfg.n {
+    for k in 0..cfg.n() {
         let j = k + (rng.random::<u64>() % (sites.len() - k) as u64) as usize;
         sites.swap(k, j);
     }
-    sites.truncate(cfg.n);
+    sites.truncate(cfg.n());
     // melt: elastic dynamics, elastic walls, no TC
-    let mut melt = cfg.clone();
-    melt.mu = 1.0;
-    melt.tc = 0.0;
-    melt.audit = false;
-    melt.virial_grid = None;
-    if let Domain::Annulus { inner, outer, .. } = &mut melt.domain {
-        *inner = WallKind::Elastic;
-        *outer = WallKind::Elastic;
-    }
-    let vel: Vec<[f64; 2]> = (0..cfg.n)
+    let melt = cfg.melt();
+    let vel: Vec<[f64; 2]> = (0..cfg.n())
         .map(|_| [standard_normal(rng), standard_normal(rng)])
         .collect();
     let mut e = Engine::from_state(&melt, &sites, &vel);
@@ -246,7 +238,7 @@ fn lattice_melted(cfg: &MdConfig, rng: &mut ChaCha20Rng) -> Result<Vec<[f64; 2]>
 /// # Errors
 /// [`MdError::Placement`] when even the lattice start cannot hold N disks.
 pub fn positions(cfg: &MdConfig) -> Result<Vec<[f64; 2]>, MdError> {
-    let mut rng = rng::stream(cfg.seed, Purpose::InitialPositions);
+    let mut rng = rng::stream(cfg.seed(), Purpose::InitialPositions);
     match rsa(cfg, &mut rng)? {
         Some(p) => Ok(p),
         None => lattice_melted(cfg, &mut rng),
@@ -255,13 +247,13 @@ pub fn positions(cfg: &MdConfig) -> Result<Vec<[f64; 2]>, MdError> {
 
 /// Maxwellian velocities at T_0 (box: mean velocity removed).
 pub fn maxwellian(cfg: &MdConfig) -> Vec<[f64; 2]> {
-    let mut rng = rng::stream(cfg.seed, Purpose::InitialVelocities);
-    let s = cfg.initial_temperature.sqrt();
-    let mut v: Vec<[f64; 2]> = (0..cfg.n)
+    let mut rng = rng::stream(cfg.seed(), Purpose::InitialVelocities);
+    let s = cfg.initial_temperature().sqrt();
+    let mut v: Vec<[f64; 2]> = (0..cfg.n())
         .map(|_| [s * standard_normal(&mut rng), s * standard_normal(&mut rng)])
         .collect();
-    if matches!(cfg.domain, Domain::PeriodicBox { .. }) && cfg.n > 1 {
-        let n = cfg.n as f64;
+    if matches!(cfg.domain(), Domain::PeriodicBox { .. }) && cfg.n() > 1 {
+        let n = cfg.n() as f64;
         let mx = v.iter().map(|a| a[0]).sum::<f64>() / n;
         let my = v.iter().map(|a| a[1]).sum::<f64>() / n;
         for a in &mut v {

@@ -41,14 +41,13 @@ impl Oracle {
     /// # Errors
     /// As `Engine::new`.
     pub fn new(cfg: &MdConfig) -> Result<Self, MdError> {
-        cfg.validate()?;
         let pos = init::positions(cfg)?;
         let vel = init::maxwellian(cfg);
         let st = State::new(cfg, &pos, &vel);
         let n = st.n;
         let mut r = Oracle {
             st,
-            domain: cfg.domain.clone(),
+            domain: cfg.domain().clone(),
             refresh_at: f64::INFINITY,
             best_t: vec![f64::INFINITY; n],
             best_tie: vec![u64::MAX; n],

@@ -143,22 +143,18 @@ impl State {
     /// Fresh state at time 0 from positions and velocities.
     pub(crate) fn new(cfg: &MdConfig, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> Self {
         let n = pos.len();
-        let geom = Geom::of(&cfg.domain);
+        let geom = Geom::of(cfg.domain());
         let (rng_inner, rng_outer) = match &geom {
             Geom::Annulus { inner, outer, .. } => (
                 matches!(inner, WallKind::Thermal { .. })
-                    .then(|| rng::stream(cfg.seed, Purpose::ThermalWall(0))),
+                    .then(|| rng::stream(cfg.seed(), Purpose::ThermalWall(0))),
                 matches!(outer, WallKind::Thermal { .. })
-                    .then(|| rng::stream(cfg.seed, Purpose::ThermalWall(1))),
+                    .then(|| rng::stream(cfg.seed(), Purpose::ThermalWall(1))),
             ),
             Geom::Box { .. } => (None, None),
         };
-        let mu_pair = if crate::perturb::active() == crate::perturb::Perturbation::Restitution {
-            cfg.mu - 0.02
-        } else {
-            cfg.mu
-        };
-        let nb = cfg.virial_grid.as_ref().map_or(0, |g| g.bins);
+        let mu_pair = cfg.mu_pair();
+        let nb = cfg.virial_grid().as_ref().map_or(0, |g| g.bins);
         Self {
             n,
             inv: (0..n as u32).collect(),
@@ -191,8 +187,8 @@ impl State {
             hash: 0x6772_616e_756c_6172,
             geom,
             mu_pair,
-            tc: cfg.tc,
-            virial_grid: cfg.virial_grid.clone(),
+            tc: cfg.tc(),
+            virial_grid: cfg.virial_grid().cloned(),
             graze_fixes: 0,
         }
     }

@@ -32,36 +32,33 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 }
 
 /// (Ω, Λ) grid points where both settings are examined.
-/// The paper's Λ in a grid (as printed; [`params`] maps it to the exact value).
-const PAPER: f64 = crate::paper::LAMBDA_PRINTED;
-const QUICK_GRID: &[(f64, f64)] = &[(1.5, 1e4), (3.0, 1e3), (5.0, PAPER)];
-const FULL_GRID: &[(f64, f64)] = &[
-    (1.5, 1.5e3),
-    (1.5, 1e4),
-    (1.5, 1e5),
-    (2.0, 1e3),
+use crate::paper::GridLambda::{self, Paper as PAPER, Value as L};
+const QUICK_GRID: &[(f64, GridLambda)] = &[(1.5, L(1e4)), (3.0, L(1e3)), (5.0, PAPER)];
+const FULL_GRID: &[(f64, GridLambda)] = &[
+    (1.5, L(1.5e3)),
+    (1.5, L(1e4)),
+    (1.5, L(1e5)),
+    (2.0, L(1e3)),
     (3.0, PAPER),
-    (3.0, 1e3),
-    (3.0, 1e4),
+    (3.0, L(1e3)),
+    (3.0, L(1e4)),
     (5.0, PAPER),
-    (5.0, 1e3),
+    (5.0, L(1e3)),
     (6.0, PAPER),
 ];
 
-/// Validated parameters; the printed paper Λ ([`PAPER`]) stands for the exact one.
-pub(super) fn params(omega: f64, lambda: f64, s: WallSetting) -> Result<HydroParams, String> {
-    // The printed value stands for the paper's exact Λ.
-    let lambda = if lambda == PAPER {
-        crate::paper::LAMBDA
-    } else {
-        lambda
-    };
-    HydroParams::new(omega, lambda, s).map_err(|e| e.to_string())
+/// Validated parameters of a grid point (the paper's Λ is the exact one).
+pub(super) fn params(
+    omega: f64,
+    lambda: GridLambda,
+    s: WallSetting,
+) -> Result<HydroParams, String> {
+    HydroParams::new(omega, lambda.value(), s).map_err(|e| e.to_string())
 }
 
 struct Contains {
     name: &'static str,
-    grid: &'static [(f64, f64)],
+    grid: &'static [(f64, GridLambda)],
     suites: &'static [Suite],
 }
 
@@ -113,7 +110,7 @@ impl Scene for Contains {
                         );
                         for (c, v) in cols.iter_mut().zip([
                             omega,
-                            lambda,
+                            lambda.printed(),
                             if setting == WallSetting::Main { 0.0 } else { 1.0 },
                             f1,
                             a,
@@ -177,7 +174,7 @@ impl Scene for Contains {
 /// Paper Fig. 9: the swapped setting's k = 1 interval is narrower.
 struct Narrower;
 
-const NARROWER_GRID: &[(f64, f64)] = &[(1.5, 1e4), (3.0, 1e3), (3.0, 1e4)];
+const NARROWER_GRID: &[(f64, GridLambda)] = &[(1.5, L(1e4)), (3.0, L(1e3)), (3.0, L(1e4))];
 
 impl Scene for Narrower {
     fn meta(&self) -> SceneMeta {
@@ -387,7 +384,7 @@ impl Scene for Critical {
                 );
                 let Ok(c) = tight else { continue };
                 let around = |factor: f64| {
-                    params(omega, c.lambda_c * factor, setting).and_then(|p| {
+                    params(omega, L(c.lambda_c * factor), setting).and_then(|p| {
                         spinodal::spinodal(&p, BORDER_RTOL).map_err(|e| e.to_string())
                     })
                 };

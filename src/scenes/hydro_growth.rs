@@ -17,7 +17,8 @@ use crate::hydro::annular::{self, HydroParams, WallSetting};
 use crate::hydro::growth::scan::{self, STATE_RTOL};
 use crate::hydro::growth::{GRIDS, GrowthProblem};
 use crate::hydro::stability;
-use crate::paper::{LAMBDA_PRINTED as PAPER, MU, R_INT};
+use crate::paper::GridLambda::{self, Paper as PAPER, Value as L};
+use crate::paper::{MU, R_INT};
 use crate::units::centre_accessible;
 
 /// Tolerance of the 1-D marginal borders (accurate to ~1e-10 relative).
@@ -43,7 +44,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 }
 
 /// (Ω, Λ) cases of the crossing check ([`PAPER`] stands for the paper's exact Λ).
-const CASES: &[(f64, f64)] = &[(1.5, 1e4), (3.0, 1e3), (3.0, PAPER), (5.0, PAPER)];
+const CASES: &[(f64, GridLambda)] = &[(1.5, L(1e4)), (3.0, L(1e3)), (3.0, PAPER), (5.0, PAPER)];
 
 use super::hydro_borders::params;
 
@@ -80,7 +81,7 @@ impl Scene for Crossing {
                         continue;
                     }
                 };
-                let r = r_of_lambda(p.lambda);
+                let r = r_of_lambda(p.lambda());
                 let (lo, hi) = match stability::marginal_interval(&p, 1.0, BORDER_RTOL) {
                     Ok(Some(i)) => i,
                     Ok(None) => {

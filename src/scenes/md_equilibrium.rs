@@ -128,9 +128,15 @@ impl Scene for Equilibrium {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let cfg = MdConfig::new(self.domain(), self.n(), 1.0, self.seed);
+        let cfg = match MdConfig::new(self.domain(), self.n(), 1.0, self.seed) {
+            Ok(c) => c.with_perturbation(ctx.perturbation),
+            Err(e) => {
+                out.checks.push(Check::error("MD run", &e, Rule::Exact));
+                return out;
+            }
+        };
         let bins = self.bins();
         let plan = RunPlan {
             warmup_cpp: self.warmup_cpp,
@@ -184,7 +190,7 @@ impl Scene for Equilibrium {
         // K ~ Gamma(N, T_0) (2N quadratic degrees of freedom, no momentum
         // conservation with walls), hence
         //   ⟨K/N⟩_sampled = ⟨K^{3/2}⟩/(N⟨K^{1/2}⟩) = T_0 (N + ½)/N.
-        let t_ref = 1.0 + 0.5 / cfg.n as f64;
+        let t_ref = 1.0 + 0.5 / cfg.n() as f64;
         out.notes.push(format!(
             "temperature reference T_0 (1 + 1/(2N)) = {t_ref:.6}: sampling at fixed collision counts weights states by their collision rate ∝ √K"
         ));
@@ -342,8 +348,10 @@ impl Scene for Equilibrium {
         }
         // Equilibration from a cold start (T = 0.1): collisions per particle
         // until E/N first reaches T_0 − σ, σ the stationary per-sample spread.
-        let mut cold = cfg.clone();
-        cold.initial_temperature = 0.1;
+        let cold = cfg
+            .clone()
+            .with_initial_temperature(0.1)
+            .expect("T_0 = 0.1 is valid");
         let cold_plan = RunPlan {
             warmup_cpp: 0.0,
             cpp: 200.0,
@@ -355,7 +363,7 @@ impl Scene for Equilibrium {
         match md_common::run(&cold, &cold_plan) {
             Ok(c) => {
                 if let Some(e) = &c.obs.energy {
-                    let n = cfg.n as f64;
+                    let n = cfg.n() as f64;
                     let per: Vec<f64> = e.kinetic_energy.iter().map(|k| k / n).collect();
                     let tail = &per[per.len() / 2..];
                     let m = tail.iter().sum::<f64>() / tail.len() as f64;
@@ -386,7 +394,7 @@ impl Scene for Equilibrium {
         let per: Vec<f64> = energy
             .kinetic_energy
             .iter()
-            .map(|k| k / cfg.n as f64)
+            .map(|k| k / cfg.n() as f64)
             .collect();
         let (w, note) = md_common::work_rows("E/N", &per, secs, self.warmup_cpp, self.cpp);
         out.work = w;

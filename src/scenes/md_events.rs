@@ -72,8 +72,11 @@ pub fn tiny_run(
     n: usize,
     mu: f64,
     seed: u64,
+    perturbation: crate::perturb::Perturbation,
 ) -> Result<(u64, u64, u64, u64), String> {
-    let cfg = MdConfig::new(domain, n, mu, seed);
+    let cfg = MdConfig::new(domain, n, mu, seed)
+        .map_err(|e| e.to_string())?
+        .with_perturbation(perturbation);
     let mut e = crate::md::engine::Engine::new(&cfg).map_err(|e| e.to_string())?;
     e.run_physical_events(EVENTS);
     let tc = e.view().tc_elastic_collisions;
@@ -100,11 +103,17 @@ impl Scene for Hashes {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         for (i, (label, domain, n, mu)) in cases().into_iter().enumerate() {
             let key = format!("case{i}");
-            match tiny_run(domain, n, mu, crate::rng::replica_seed(401, i as u32)) {
+            match tiny_run(
+                domain,
+                n,
+                mu,
+                crate::rng::replica_seed(401, i as u32),
+                ctx.perturbation,
+            ) {
                 Ok((hash, coll, events, tc)) => {
                     out.golden.push(GoldenItem::Text {
                         name: format!("{key}@{}", platform()),

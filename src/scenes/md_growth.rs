@@ -70,7 +70,7 @@ fn run_series(
     warmup: f64,
 ) -> Result<ModeObserver, String> {
     let domain = Domain::main_setting(R_INT, OMEGA, 1.0, None);
-    let cfg = MdConfig::new(domain, n, MU, seed);
+    let cfg = MdConfig::new(domain, n, MU, seed).map_err(|e| e.to_string())?;
     let mut eng = Engine::new(&cfg).map_err(|e| e.to_string())?;
     let mut obs = ModeObserver::default();
     let sched = SampleSchedule {

@@ -348,7 +348,7 @@ impl Scene for HydroLimit {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let src = Source::Engine(
             "hydrostatics (centre-accessible mapping), model variants of src/hydro/model.rs".into(),
@@ -411,7 +411,8 @@ impl Scene for HydroLimit {
                     n,
                     mu,
                     seed,
-                );
+                )
+                .map(|c| c.with_perturbation(ctx.perturbation));
                 let plan = RunPlan {
                     warmup_cpp: c.warmup_cpp,
                     cpp: c.cpp,
@@ -426,9 +427,11 @@ impl Scene for HydroLimit {
                     bins: compare_hydro::default_bins(c.r_int, fam.omega),
                     ..RunPlan::default()
                 };
-                let res = run_md(&cfg, &plan)
-                    .map_err(crate::Error::from)
-                    .and_then(|md| compare_hydro::evaluate(&cfg, &md, &models()));
+                let res = cfg.map_err(crate::Error::from).and_then(|cfg| {
+                    run_md(&cfg, &plan)
+                        .map_err(crate::Error::from)
+                        .and_then(|md| compare_hydro::evaluate(&cfg, &md, &models()))
+                });
                 match res {
                     Ok((cmp, _)) => {
                         radii.push(c.r_int);

@@ -96,7 +96,7 @@ impl Scene for P1Case {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let f = crate::units::f_of_n(self.n, self.r_int, self.omega);
         // Where the case lies according to hydrostatics (elastic-wall theory).
@@ -127,7 +127,13 @@ impl Scene for P1Case {
                 Domain::swapped_setting(self.r_int, self.omega, 1.0, self.mu_wall)
             }
         };
-        let cfg = MdConfig::new(domain, self.n, self.mu, self.seed);
+        let cfg = match MdConfig::new(domain, self.n, self.mu, self.seed) {
+            Ok(c) => c.with_perturbation(ctx.perturbation),
+            Err(e) => {
+                out.checks.push(Check::error("MD run", &e, Rule::Exact));
+                return out;
+            }
+        };
         let bins = ((self.omega - 1.0) * self.r_int / 2.0).floor().max(2.0) as usize;
         let plan = RunPlan {
             warmup_cpp: WARMUP_CPP,

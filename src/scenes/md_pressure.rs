@@ -59,13 +59,13 @@ impl BoxPressure {
     }
     fn cfg_n(&self, nu: f64, i: usize, n: usize) -> Result<MdConfig, String> {
         let side = crate::md::config::box_side_for_nu(n, nu).map_err(|e| e.to_string())?;
-        let c = MdConfig::new(
+        MdConfig::new(
             Domain::PeriodicBox { side },
             n,
             1.0,
             crate::rng::replica_seed(self.seed, i as u32),
-        );
-        Ok(c)
+        )
+        .map_err(|e| e.to_string())
     }
     fn plan(&self, cpp: f64) -> RunPlan {
         RunPlan {

@@ -142,7 +142,7 @@ impl Scene for Profile {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let r_ext = self.omega * R_INT;
         let domain = match self.setting {
@@ -177,7 +177,13 @@ impl Scene for Profile {
             lambda_of(MU, R_INT),
             nominal.z_elastic()
         ));
-        let cfg = MdConfig::new(domain, self.n, MU, self.seed);
+        let cfg = match MdConfig::new(domain, self.n, MU, self.seed) {
+            Ok(c) => c.with_perturbation(ctx.perturbation),
+            Err(e) => {
+                out.checks.push(Check::error("MD run", &e, Rule::Exact));
+                return out;
+            }
+        };
         let mut plan = RunPlan {
             warmup_cpp: self.warmup_cpp,
             cpp: self.cpp,
@@ -249,7 +255,7 @@ impl Scene for Profile {
                 out.notes.push(format!("profile agreement: {detail}"));
                 if !self.strict {
                     out.notes.push("quick variant: agreement reported, not gated (hydrostatics is an approximate theory; the full-suite variants gate on it); the MD and hydrostatic profiles are pinned by golden data".into());
-                    return self.finish(out, &run, &prof, &h_mapped, &h_nominal, cfg.n);
+                    return self.finish(out, &run, &prof, &h_mapped, &h_nominal, cfg.n());
                 }
                 out.checks.push(
                     md_common::p_check(
@@ -284,7 +290,7 @@ impl Scene for Profile {
                 },
             )),
         }
-        self.finish(out, &run, &prof, &h_mapped, &h_nominal, cfg.n)
+        self.finish(out, &run, &prof, &h_mapped, &h_nominal, cfg.n())
     }
 }
 

@@ -91,18 +91,13 @@ impl SweepError {
             _ => false,
         }
     }
-}
 
-impl From<SweepError> for crate::Error {
-    fn from(e: SweepError) -> Self {
-        match e {
-            SweepError::Invalid(p) => crate::Error::Invalid(p),
-            SweepError::Io { path, source } => crate::Error::Io { path, source },
-            SweepError::Hydro(h) => crate::Error::Hydro(h),
-            other => crate::Error::Io {
-                path: String::new(),
-                source: std::io::Error::other(other.to_string()),
-            },
+    /// The offending input, when the error is one.
+    pub fn invalid_parameter(&self) -> Option<&crate::InvalidParameter> {
+        match self {
+            SweepError::Invalid(p) => Some(p),
+            SweepError::Hydro(e) => e.invalid_parameter(),
+            _ => None,
         }
     }
 }

@@ -185,7 +185,7 @@ pub fn prepare_dir(dir: &Path, spec: &SweepSpec, total: usize) -> Result<String,
         let h = read_header(dir)?;
         if h.spec_sha256 != digest {
             return Err(crate::InvalidParameter::new(
-                "--out",
+                crate::Param::Out,
                 dir.display(),
                 format!(
                     "a new directory or one holding this same sweep (it holds sweep `{}`, spec SHA-256 {}; this spec is {digest})",
@@ -262,7 +262,7 @@ pub fn run_points(
     let mine = match only {
         Some(i) if i >= total => {
             return Err(SweepError::Invalid(crate::InvalidParameter::new(
-                "--point",
+                crate::Param::Point,
                 i,
                 format!("a point index 0 ≤ I < {total} (see --list)"),
             )));

@@ -165,7 +165,13 @@ impl Shard {
     /// # Errors
     /// [`InvalidParameter`] `--shard` for anything else.
     pub fn parse(s: &str) -> Result<Self, InvalidParameter> {
-        let bad = || InvalidParameter::new("--shard", s, "I/N with integers 0 ≤ I < N (0-based I)");
+        let bad = || {
+            InvalidParameter::new(
+                crate::Param::Shard,
+                s,
+                "I/N with integers 0 ≤ I < N (0-based I)",
+            )
+        };
         let (i, n) = s.split_once('/').ok_or_else(bad)?;
         let index: usize = i.trim().parse().map_err(|_| bad())?;
         let count: usize = n.trim().parse().map_err(|_| bad())?;
@@ -245,7 +251,7 @@ impl SweepSpec {
         })?;
         let json = path.extension().is_some_and(|e| e == "json");
         Self::parse(&text, json).map_err(|mut e| {
-            if e.name == "SPEC" {
+            if e.param.name() == "SPEC" {
                 e.value = match e.value.strip_prefix("(line ") {
                     Some(line) => format!("{} (line {line}", path.display()),
                     None => path.display().to_string(),
@@ -457,7 +463,7 @@ impl SweepSpec {
         }
         for p in &points {
             plan.validate_for(&p.config)
-                .map_err(|e| field(plan_field(&e.name), e.value, e.allowed))?;
+                .map_err(|e| field(&plan_field(&e.param), e.value, e.allowed))?;
         }
         Ok(())
     }
@@ -506,15 +512,15 @@ impl SweepSpec {
                     continue;
                 }
                 for &seed in &self.seeds {
-                    let mut cfg = MdConfig::new(self.domain(omega), n, self.mu, seed);
-                    cfg.tc = self.tc;
-                    cfg.validate().map_err(|e| {
-                        field(
-                            "axes",
-                            format!("(Ω = {omega}, N = {n})"),
-                            format!("grid points the engine accepts: {e}"),
-                        )
-                    })?;
+                    let cfg = MdConfig::new(self.domain(omega), n, self.mu, seed)
+                        .and_then(|c| c.with_tc(self.tc))
+                        .map_err(|e| {
+                            field(
+                                "axes",
+                                format!("(Ω = {omega}, N = {n})"),
+                                format!("grid points the engine accepts: {e}"),
+                            )
+                        })?;
                     out.push(Point {
                         index: out.len(),
                         omega,
@@ -604,18 +610,19 @@ fn toml_error(text: &str, e: &toml::de::Error) -> InvalidParameter {
     InvalidParameter::new(name, value, format!("a valid sweep spec entry ({msg})"))
 }
 
-/// The spec field of a `validate md run` flag reported by the plan check.
-fn plan_field(flag: &str) -> &str {
-    match flag {
-        "--warmup-cpp" => "warmup_cpp",
-        "--cpp" => "cpp",
-        "--sample-every-cpp" => "sample_every_cpp",
-        "--bins" => "bins",
-        "--kmax" => "kmax",
-        "--p1-bin-width" => "p1_bin_width",
-        "--observe" => "observables",
-        "--n" => "axes",
-        other => other,
+/// The spec field of a run-plan parameter reported by the plan check.
+fn plan_field(p: &crate::Param) -> String {
+    use crate::Param;
+    match p {
+        Param::WarmupCpp => "warmup_cpp".into(),
+        Param::Cpp => "cpp".into(),
+        Param::SampleEveryCpp => "sample_every_cpp".into(),
+        Param::Bins => "bins".into(),
+        Param::Kmax => "kmax".into(),
+        Param::P1BinWidth => "p1_bin_width".into(),
+        Param::Observe => "observables".into(),
+        Param::N => "axes".into(),
+        other => other.name().to_string(),
     }
 }
 
@@ -676,7 +683,11 @@ n = [20, 30, 40]
             "{loads:?}"
         );
         for bad in ["3/3", "1/0", "a/2", "2", "-1/2"] {
-            assert_eq!(Shard::parse(bad).unwrap_err().name, "--shard", "{bad}");
+            assert_eq!(
+                Shard::parse(bad).unwrap_err().param,
+                crate::Param::Shard,
+                "{bad}"
+            );
         }
     }
 
@@ -720,7 +731,7 @@ n = [20, 30, 40]
         for (from, to, name) in cases {
             let text = TINY.replace(from, to);
             let e = SweepSpec::parse(&text, false).unwrap_err();
-            assert_eq!(e.name, name, "{to}: {e}");
+            assert_eq!(e.param.name(), name, "{to}: {e}");
         }
     }
 

@@ -232,8 +232,9 @@ fn run_frames_carry_the_run_description() {
         60,
         0.9,
         11,
-    );
-    cfg.progress = false;
+    )
+    .expect("valid config");
+    cfg = cfg.with_progress(false);
     let plan = RunPlan {
         warmup_cpp: 10.0,
         cpp: 40.0,
@@ -286,7 +287,7 @@ fn run_frames_carry_the_run_description() {
     assert!(a.velocities().iter().any(|v| v[0] != 0.0));
     // frame_with with the same meta reproduces the frame's header line.
     let again = frame_with(
-        Region::of(&cfg.domain),
+        Region::of(cfg.domain()),
         &frame_meta(&cfg),
         last.time,
         &last.positions,

@@ -118,7 +118,12 @@ fn f_near_both_ends_of_the_range() {
             }
             for f in [fmin * 0.999, fmax * 1.001] {
                 let e = solve_from_f(&p, f, 1e-10).unwrap_err();
-                assert!(e.is_invalid_input() && e.to_string().contains("--f"), "{e}");
+                assert!(
+                    e.is_invalid_input()
+                        && e.invalid_parameter().map(|p| &p.param)
+                            == Some(&granular_annulus::Param::F),
+                    "{e}"
+                );
             }
         }
     }

@@ -18,7 +18,7 @@ fn params(omega: f64, lambda: f64, s: WallSetting) -> HydroParams {
 /// r- and θ-dependent factor.
 fn skewed(grid: &Grid, f: f64) -> Vec<f64> {
     let s = solve_from_f(grid.params(), f, 1e-10).unwrap();
-    let om = grid.params().omega;
+    let om = grid.params().omega();
     grid.sample(
         |r, th| {
             s.z(r)

@@ -140,7 +140,8 @@ fn variants_change_what_they_should() {
     let e = model::solve_from_f(HydroModel::parse("jump").unwrap(), &p, 0.2486, None, 1e-9)
         .unwrap_err();
     assert!(
-        e.is_invalid_input() && e.to_string().contains("--r-int"),
+        e.is_invalid_input()
+            && e.invalid_parameter().map(|p| &p.param) == Some(&granular_annulus::Param::RInt),
         "{e}"
     );
     let e = model::solve_from_f(
@@ -152,7 +153,8 @@ fn variants_change_what_they_should() {
     )
     .unwrap_err();
     assert!(
-        e.is_invalid_input() && e.to_string().contains("--mu"),
+        e.is_invalid_input()
+            && e.invalid_parameter().map(|p| &p.param) == Some(&granular_annulus::Param::Mu),
         "{e}"
     );
 }

@@ -1,6 +1,7 @@
 //! Issue 13: no panic, hang or clobbered file on any input; digests that
 //! cover what they claim; byte-stable reports. One test (at least) per
 //! numbered item, named after it.
+use granular_annulus::Param;
 use granular_annulus::cli::{Cli, Command, md as climd};
 use granular_annulus::md::config::{self, Domain, MdConfig};
 use granular_annulus::md::observables::RunPlan;
@@ -117,15 +118,18 @@ fn issue13_item1_huge_r_int_is_refused() {
     refused(&["md", "run", "--omega", "1e9", "--n", "10"], "--omega");
     // library: the configuration itself refuses it (naming the limit), so
     // the placement grid is never sized from it
-    let c = MdConfig::new(Domain::main_setting(1e9, 2.0, 1.0, None), 10, 0.9, 1);
-    let e = c.validate().unwrap_err().to_string();
-    assert!(e.contains("--r-int") && e.contains("5000"), "{e}");
-    let c = MdConfig::new(Domain::PeriodicBox { side: 1e6 }, 10, 0.9, 1);
-    assert!(c.validate().unwrap_err().to_string().contains("--box"));
+    let e = MdConfig::new(Domain::main_setting(1e9, 2.0, 1.0, None), 10, 0.9, 1).unwrap_err();
+    let p = e.invalid_parameter().expect("an input error");
+    assert!(p.param == Param::RInt && p.allowed.contains("5000"), "{e}");
+    let e = MdConfig::new(Domain::PeriodicBox { side: 1e6 }, 10, 0.9, 1).unwrap_err();
+    assert_eq!(
+        e.invalid_parameter().map(|p| &p.param),
+        Some(&Param::BoxSide)
+    );
     // … the same inside a sweep spec (worker threads never see it)
     let spec = TINY_SPEC.replace("r_int = 5.0", "r_int = 1e9");
     let e = SweepSpec::parse(&spec, false).unwrap_err();
-    assert_eq!(e.name, "spec.r_int", "{e}");
+    assert_eq!(e.param.name(), "spec.r_int", "{e}");
     // generous: every case the project runs stays allowed
     let ok = [
         MdConfig::new(
@@ -133,13 +137,15 @@ fn issue13_item1_huge_r_int_is_refused() {
             1_000_000,
             0.92,
             1,
-        ),
+        )
+        .expect("valid config"),
         MdConfig::new(
             Domain::swapped_setting(100.0, 10.0, 1.0, None),
             50_000,
             0.92,
             1,
-        ),
+        )
+        .expect("valid config"),
         MdConfig::new(
             Domain::PeriodicBox {
                 side: config::box_side_for_nu(4096, 1e-3).unwrap(),
@@ -147,7 +153,8 @@ fn issue13_item1_huge_r_int_is_refused() {
             4096,
             1.0,
             1,
-        ),
+        )
+        .expect("valid config"),
         MdConfig::new(
             Domain::PeriodicBox {
                 side: config::box_side_for_nu(1_000_000, 0.45).unwrap(),
@@ -155,11 +162,10 @@ fn issue13_item1_huge_r_int_is_refused() {
             1_000_000,
             1.0,
             1,
-        ),
+        )
+        .expect("valid config"),
     ];
-    for c in ok {
-        c.validate().unwrap();
-    }
+    assert_eq!(ok.len(), 4);
 }
 
 #[test]
@@ -596,7 +602,7 @@ fn issue13_item10_f_values_rounding_to_one_n_are_refused() {
     SweepSpec::parse(TINY_SPEC, false).unwrap();
     let spec = TINY_SPEC.replace("f = [0.1, 0.2]", "f = [0.1, 0.1004]");
     let e = SweepSpec::parse(&spec, false).unwrap_err();
-    assert_eq!(e.name, "spec.axes.f", "{e}");
+    assert_eq!(e.param.name(), "spec.axes.f", "{e}");
     assert!(e.value.contains("0.1") && e.value.contains("0.1004"), "{e}");
     assert!(e.allowed.contains("distinct N"), "{e}");
 }
@@ -782,14 +788,15 @@ fn issue13_item17_empty_observe_stray_snapshots_and_tiny_intervals_are_refused()
         "--sample-every-cpp",
     );
     // library: the plan refuses them too
-    let cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 200, 0.9, 1);
+    let cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 200, 0.9, 1)
+        .expect("valid config");
     let plan = RunPlan {
         sample_every_cpp: 0.001,
         ..RunPlan::default()
     };
     assert_eq!(
-        plan.validate_for(&cfg).unwrap_err().name,
-        "--sample-every-cpp"
+        plan.validate_for(&cfg).unwrap_err().param,
+        Param::SampleEveryCpp
     );
 }
 
@@ -906,8 +913,9 @@ fn issue13_beyond_checkpoint_every_resumes_bitwise() {
     use granular_annulus::md::observables::{
         ObservableKind, RunState, run_md_checkpointed, run_md_resumable,
     };
-    let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 150, 0.9, 7);
-    cfg.progress = false;
+    let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 150, 0.9, 7)
+        .expect("valid config");
+    cfg = cfg.with_progress(false);
     let plan = RunPlan {
         warmup_cpp: 20.0,
         cpp: 120.0,
@@ -1019,9 +1027,9 @@ fn issue13_beyond_audit_stress_1e8_events() {
     ];
     let mut total = 0u64;
     for (name, domain, n, mu, cpp) in cases {
-        let mut cfg = MdConfig::new(domain, n, mu, 13);
-        cfg.audit = true;
-        cfg.progress = false;
+        let mut cfg = MdConfig::new(domain, n, mu, 13).expect("valid config");
+        cfg = cfg.with_audit(true);
+        cfg = cfg.with_progress(false);
         let plan = RunPlan {
             warmup_cpp: 0.0,
             cpp,

@@ -129,12 +129,18 @@ fn issue13_beyond_property_md_config_and_densities() {
             1 => Domain::swapped_setting(g.f64(), g.f64(), g.f64(), g.opt()),
             _ => Domain::PeriodicBox { side: g.f64() },
         };
-        let mut c = MdConfig::new(domain.clone(), g.usize(), g.f64(), g.u64());
-        c.tc = g.f64();
-        if g.u64().is_multiple_of(4) {
-            c.initial_temperature = g.f64();
-        }
-        check(&format!("MdConfig::validate {c:?}"), || c.validate());
+        let (n, mu, seed, tc) = (g.usize(), g.f64(), g.u64(), g.f64());
+        let t0 = g.u64().is_multiple_of(4).then(|| g.f64());
+        check(
+            &format!("MdConfig::new {domain:?} N = {n}, μ = {mu}, t_c = {tc}, T_0 = {t0:?}"),
+            || {
+                let c = MdConfig::new(domain.clone(), n, mu, seed)?.with_tc(tc)?;
+                match t0 {
+                    Some(t) => c.with_initial_temperature(t).map(|_| ()),
+                    None => Ok(()),
+                }
+            },
+        );
         let (r, o, x) = (g.f64(), g.f64(), g.f64());
         check(&format!("n_from_f({x}, {r}, {o})"), || {
             config::check_annulus_geometry(r, o)?;
@@ -155,15 +161,17 @@ fn issue13_beyond_property_md_config_and_densities() {
 fn issue13_beyond_property_run_plan() {
     let mut g = Gen(17);
     let cfgs = [
-        MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 200, 0.9, 1),
+        MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 200, 0.9, 1)
+            .expect("valid config"),
         MdConfig::new(
             Domain::swapped_setting(22.0, 4.0, 2.0, Some(0.9)),
             5267,
             0.92,
             1,
-        ),
-        MdConfig::new(Domain::PeriodicBox { side: 30.0 }, 300, 1.0, 1),
-        MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 1, 0.9, 1),
+        )
+        .expect("valid config"),
+        MdConfig::new(Domain::PeriodicBox { side: 30.0 }, 300, 1.0, 1).expect("valid config"),
+        MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 1, 0.9, 1).expect("valid config"),
     ];
     let kinds = ObservableKind::ALL;
     for _ in 0..CASES {

@@ -4,6 +4,7 @@
 //! scheduler), an exact conservation law, an analytic distribution, or the
 //! hard-disk equation of state; none compares with stored outputs of the
 //! engine itself.
+use granular_annulus::Param;
 use granular_annulus::md::collide;
 use granular_annulus::md::config::{self, Domain, MdConfig, WallKind};
 use granular_annulus::md::oracle::Oracle;
@@ -22,9 +23,9 @@ fn annulus(r_int: f64, omega: f64, inner: WallKind, outer: WallKind) -> Domain {
 }
 
 fn cfg(domain: Domain, n: usize, mu: f64, seed: u64) -> MdConfig {
-    let mut c = MdConfig::new(domain, n, mu, seed);
-    c.audit = true;
-    c.progress = false;
+    let mut c = MdConfig::new(domain, n, mu, seed).expect("valid config");
+    c = c.with_audit(true);
+    c = c.with_progress(false);
     c
 }
 
@@ -78,7 +79,7 @@ fn box_engine_matches_all_pairs_oracle_event_by_event() {
     {
         let side = granular_annulus::md::config::box_side_for_nu(n, nu).unwrap();
         let mut c = cfg(Domain::PeriodicBox { side }, n, 0.95, 70 + k as u64);
-        c.tc = 0.0;
+        c = c.with_tc(0.0).expect("valid t_c");
         let mut e = Engine::new(&c).unwrap();
         let mut r = Oracle::new(&c).unwrap();
         let mut compared = 0;
@@ -111,7 +112,7 @@ fn box_engine_matches_all_pairs_oracle_event_by_event() {
 }
 
 fn check_oracle(k: usize, c: &MdConfig) {
-    let n = c.n;
+    let n = c.n();
     {
         let mut e = Engine::new(c).unwrap();
         let mut r = Oracle::new(c).unwrap();
@@ -227,8 +228,7 @@ fn bad_checkpoints_are_typed_errors() {
         Checkpoint::from_json("{not json"),
         Err(MdError::Checkpoint(_))
     ));
-    let mut other = c.clone();
-    other.mu = 0.8;
+    let other = MdConfig::new(c.domain().clone(), c.n(), 0.8, c.seed()).unwrap();
     let ck = Checkpoint::from_json(&text).unwrap();
     assert!(matches!(
         Engine::from_checkpoint(ck.clone(), &other),
@@ -462,36 +462,33 @@ fn periodic_box_hard_disk_equation_of_state() {
     );
 }
 
-/// Bad configurations are typed errors naming the flag, from `Engine::new`.
+/// Bad configurations cannot be built: typed errors naming the parameter
+/// (so `Engine::new` only ever sees a valid one).
 #[test]
-fn bad_configs_are_rejected_by_the_engine() {
-    let flag = |c: MdConfig| match Engine::new(&c) {
-        Err(MdError::Invalid(p)) => p.name,
-        other => panic!("expected invalid input, got {:?}", other.map(|_| ())),
+fn bad_configs_cannot_be_built() {
+    let param = |r: Result<MdConfig, MdError>| match r {
+        Err(MdError::Invalid(p)) => p.param,
+        other => panic!("expected invalid input, got {other:?}"),
     };
-    let good = cfg(annulus(22.0, 4.0, THERMAL, WallKind::Elastic), 500, 0.92, 1);
-    let mut c = good.clone();
-    c.domain = annulus(22.0, 0.5, THERMAL, WallKind::Elastic);
-    assert_eq!(flag(c), "--omega");
-    let mut c = good.clone();
-    c.domain = annulus(f64::INFINITY, 4.0, THERMAL, WallKind::Elastic);
-    assert_eq!(flag(c), "--r-int");
-    let mut c = good.clone();
-    c.domain = annulus(22.0, 4.0, THERMAL, WallKind::Inelastic { mu_wall: 0.0 });
-    assert_eq!(flag(c), "--mu-wall");
-    let mut c = good.clone();
-    c.mu = 1.2;
-    assert_eq!(flag(c), "--mu");
-    let mut c = good.clone();
-    c.n = 30_000;
-    assert_eq!(flag(c), "--n");
-    let mut c = good.clone();
-    c.tc = f64::NAN;
-    assert_eq!(flag(c), "--tc");
-    let mut c = good.clone();
-    c.domain = Domain::PeriodicBox { side: 3.0 };
-    c.n = 4;
-    assert_eq!(flag(c), "--box");
+    let new = |d: Domain, n: usize, mu: f64| MdConfig::new(d, n, mu, 1);
+    let ok = annulus(22.0, 4.0, THERMAL, WallKind::Elastic);
+    assert!(Engine::new(&cfg(ok.clone(), 500, 0.92, 1)).is_ok());
+    let d = annulus(22.0, 0.5, THERMAL, WallKind::Elastic);
+    assert_eq!(param(new(d, 500, 0.92)), Param::Omega);
+    let d = annulus(f64::INFINITY, 4.0, THERMAL, WallKind::Elastic);
+    assert_eq!(param(new(d, 500, 0.92)), Param::RInt);
+    let d = annulus(22.0, 4.0, THERMAL, WallKind::Inelastic { mu_wall: 0.0 });
+    assert_eq!(param(new(d, 500, 0.92)), Param::MuWall);
+    assert_eq!(param(new(ok.clone(), 500, 1.2)), Param::Mu);
+    assert_eq!(param(new(ok.clone(), 30_000, 0.92)), Param::N);
+    assert_eq!(
+        param(new(ok, 500, 0.92).unwrap().with_tc(f64::NAN)),
+        Param::Tc
+    );
+    assert_eq!(
+        param(new(Domain::PeriodicBox { side: 3.0 }, 4, 1.0)),
+        Param::BoxSide
+    );
 }
 
 /// TC sensitivity (issue 3): in the paper's case (N = 5267, Ω = 4,
@@ -508,8 +505,8 @@ fn tc_default_is_harmless_in_the_paper_case() {
         config::TC_DEFAULT * 10.0,
     ] {
         let mut c = cfg(Domain::main_setting(22.0, 4.0, 1.0, None), 5267, 0.92, 7);
-        c.tc = tc;
-        c.audit = false;
+        c = c.with_tc(tc).expect("valid t_c");
+        c = c.with_audit(false);
         let mut e = Engine::new(&c).unwrap();
         let mut obs = Recorder::default();
         let sched = SampleSchedule {

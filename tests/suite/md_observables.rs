@@ -356,8 +356,9 @@ mod library {
     fn box_pressure_matches_the_hard_disk_eos() {
         let (n, nu) = (400usize, 0.2);
         let side = (n as f64 * std::f64::consts::FRAC_PI_4 / nu).sqrt();
-        let mut cfg = MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 11);
-        cfg.progress = false;
+        let mut cfg =
+            MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 11).expect("valid config");
+        cfg = cfg.with_progress(false);
         let r = run_md(
             &cfg,
             &plan("pressure,temperature,energy", 50.0, 2000.0, 10.0),
@@ -393,9 +394,10 @@ mod library {
     #[test]
     fn observables_do_not_depend_on_tc() {
         let run = |tc: f64| {
-            let mut cfg = MdConfig::new(Domain::main_setting(8.0, 3.0, 1.0, None), 300, 0.92, 5);
-            cfg.tc = tc;
-            cfg.progress = false;
+            let mut cfg = MdConfig::new(Domain::main_setting(8.0, 3.0, 1.0, None), 300, 0.92, 5)
+                .expect("valid config");
+            cfg = cfg.with_tc(tc).expect("valid t_c");
+            cfg = cfg.with_progress(false);
             run_md(&cfg, &plan("energy,profile,spectrum", 300.0, 3000.0, 10.0)).unwrap()
         };
         let base = run(1e-5);
@@ -506,7 +508,9 @@ mod paper_figures {
     #[test]
     fn picture_refuses_bad_geometry_naming_it() {
         let ok = [[6.0, 0.0]];
-        let name = |r: Result<String, granular_annulus::InvalidParameter>| r.unwrap_err().name;
+        let name = |r: Result<String, granular_annulus::InvalidParameter>| {
+            r.unwrap_err().param.name().to_string()
+        };
         assert_eq!(
             name(disk_picture_svg(
                 &ok,
@@ -598,8 +602,9 @@ mod paper_figures {
         let dir = std::env::temp_dir().join(format!("ga-paperfig-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let xyz = dir.join("run.xyz");
-        let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 60, 0.9, 3);
-        cfg.progress = false;
+        let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 60, 0.9, 3)
+            .expect("valid config");
+        cfg = cfg.with_progress(false);
         let plan = RunPlan {
             warmup_cpp: 20.0,
             cpp: 200.0,
@@ -654,8 +659,9 @@ mod sampling {
         let (mut diff, mut t_time, mut var_diff, mut var_time) = (0.0, 0.0, 0.0, 0.0);
         let seeds = [1u64, 2];
         for &seed in &seeds {
-            let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), n, 1.0, seed);
-            cfg.progress = false;
+            let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), n, 1.0, seed)
+                .expect("valid config");
+            cfg = cfg.with_progress(false);
             let plan = |time: Option<f64>| RunPlan {
                 warmup_cpp: 100.0,
                 cpp: 30_000.0,

@@ -449,7 +449,11 @@ fn physical_bad_inputs_are_typed_errors() {
     let p = HydroParams::new(1.5, 1e4, WallSetting::Main).unwrap();
     for k in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         let e = stability::marginal_interval(&p, k, 1e-8).unwrap_err();
-        assert!(e.is_invalid_input() && e.to_string().contains("--k"), "{e}");
+        assert!(
+            e.is_invalid_input()
+                && e.invalid_parameter().map(|p| &p.param) == Some(&granular_annulus::Param::K),
+            "{e}"
+        );
     }
     for rtol in [0.0, 1e-20, 0.5, f64::NAN] {
         assert!(stability::kmax(&p, rtol).unwrap_err().is_invalid_input());
@@ -462,7 +466,8 @@ fn physical_bad_inputs_are_typed_errors() {
         granular_annulus::hydro::scaling::kmax_scaling(1.5, WallSetting::Main, &[1e4, -3.0], 1e-6)
             .unwrap_err();
     assert!(
-        e.is_invalid_input() && e.to_string().contains("--lambda"),
+        e.is_invalid_input()
+            && e.invalid_parameter().map(|p| &p.param) == Some(&granular_annulus::Param::Lambda),
         "{e}"
     );
 }

@@ -113,7 +113,7 @@ fn shards_merge_to_the_single_run_byte_for_byte_and_resume_skips_finished_points
     let other = SweepSpec::parse(&TINY.replace("seeds = [11, 12]", "seeds = [13]"), false).unwrap();
     let e = sweep::run_shard(&other, Shard::ALL, &a, false, &none).unwrap_err();
     match e {
-        sweep::SweepError::Invalid(p) => assert_eq!(p.name, "--out"),
+        sweep::SweepError::Invalid(p) => assert_eq!(p.param, granular_annulus::Param::Out),
         other => panic!("{other}"),
     }
     // Merging directories of two different sweeps is refused.

@@ -160,10 +160,10 @@ impl<'a> GrowthProblem<'a> {
     /// `R > √(3Λ/(2π))`, i.e. the implied restitution `μ = 1 − 3Λ/(2πR²)`
     /// lies in `(0, 1)`.
     pub fn new(state: &'a AnnularState, r_unit: f64) -> Result<Self, HydroError> {
-        let lambda = state.params().lambda;
+        let lambda = state.params().lambda();
         let rmin = (3.0 * lambda / (2.0 * std::f64::consts::PI)).sqrt();
         InvalidParameter::check_gt(
-            "--r-int",
+            crate::Param::RInt,
             r_unit,
             rmin,
             &format!("R_int > √(3Λ/2π) = {rmin:.6} (restitution μ = 1 − 3Λ/(2πR²) in (0, 1))"),
@@ -228,18 +228,18 @@ impl<'a> GrowthProblem<'a> {
     /// fails.
     pub fn spectrum(&self, k: u32, grid: usize) -> Result<Spectrum, HydroError> {
         if k == 0 {
-            return Err(InvalidParameter::new("--k", k, "integer k ≥ 1").into());
+            return Err(InvalidParameter::new(crate::Param::K, k, "integer k ≥ 1").into());
         }
         if !(GRID_RANGE.0..=GRID_RANGE.1).contains(&grid) {
             return Err(InvalidParameter::new(
-                "--grid",
+                crate::Param::Grid,
                 grid,
                 format!("{} ≤ grid ≤ {}", GRID_RANGE.0, GRID_RANGE.1),
             )
             .into());
         }
         let p = self.state.params();
-        let cheb = Cheb::new(grid, 1.0, p.omega);
+        let cheb = Cheb::new(grid, 1.0, p.omega());
         let nodes = operator::base_nodes(self.state, self.r_unit, self.one_minus_mu, &cheb.r);
         let mut dcheb = cheb.clone();
         for v in dcheb.d.col_iter_mut() {
@@ -252,7 +252,7 @@ impl<'a> GrowthProblem<'a> {
             rtol: 0.0,
             reason,
         };
-        let red = operator::assemble(&dcheb, &nodes, k as f64, p.setting).map_err(fail)?;
+        let red = operator::assemble(&dcheb, &nodes, k as f64, p.setting()).map_err(fail)?;
         let eig = faer::linalg::solvers::Eigen::new_from_real(red.m.as_ref())
             .map_err(|e| fail(format!("{e:?}")))?;
         let s = eig.S();
@@ -357,16 +357,16 @@ mod tests {
     fn bad_input_is_a_typed_error_naming_the_parameter() {
         let st = paper_state(3.0, 0.1);
         let err = |e: HydroError| match e {
-            HydroError::Invalid(p) => p.to_string(),
+            HydroError::Invalid(p) => p.param,
             other => panic!("not an input error: {other}"),
         };
         let msg = err(GrowthProblem::new(&st, 5.0).unwrap_err());
-        assert!(msg.contains("--r-int"), "{msg}");
+        assert_eq!(msg, crate::Param::RInt);
         let msg = err(GrowthProblem::new(&st, f64::NAN).unwrap_err());
-        assert!(msg.contains("--r-int"), "{msg}");
+        assert_eq!(msg, crate::Param::RInt);
         let prob = GrowthProblem::new(&st, 22.0).unwrap();
-        assert!(err(prob.spectrum(0, 40).unwrap_err()).contains("--k"));
-        assert!(err(prob.spectrum(1, 4).unwrap_err()).contains("--grid"));
+        assert_eq!(err(prob.spectrum(0, 40).unwrap_err()), crate::Param::K);
+        assert_eq!(err(prob.spectrum(1, 4).unwrap_err()), crate::Param::Grid);
         assert!((prob.mu() - 0.92).abs() < 1e-4);
     }
 }

@@ -17,7 +17,7 @@ pub const STATE_RTOL: f64 = 1e-12;
 /// As [`GrowthProblem::converged`]; [`HydroError::Invalid`] for `kmax = 0`.
 pub fn dispersion(prob: &GrowthProblem, kmax: u32) -> Result<Vec<Spectrum>, HydroError> {
     if kmax == 0 {
-        return Err(InvalidParameter::new("--kmax", kmax, "integer K ≥ 1").into());
+        return Err(InvalidParameter::new(crate::Param::Kmax, kmax, "integer K ≥ 1").into());
     }
     (1..=kmax).map(|k| prob.converged(k)).collect()
 }
@@ -61,7 +61,7 @@ pub fn f_scan(
     points: usize,
 ) -> Result<Vec<ScanPoint>, HydroError> {
     if points < 2 {
-        return Err(InvalidParameter::new("--points", points, "integer ≥ 2").into());
+        return Err(InvalidParameter::new(crate::Param::Points, points, "integer ≥ 2").into());
     }
     (0..points)
         .map(|i| {

@@ -122,15 +122,28 @@ impl SampleSchedule {
 
     fn validate(&self) -> Result<(), MdError> {
         if !(self.warmup_cpp >= 0.0) {
-            return Err(
-                crate::InvalidParameter::new("--warmup-cpp", self.warmup_cpp, "≥ 0").into(),
-            );
+            return Err(crate::InvalidParameter::new(
+                crate::Param::WarmupCpp,
+                self.warmup_cpp,
+                "≥ 0",
+            )
+            .into());
         }
         if let Some(e) = self.every_cpp {
-            crate::InvalidParameter::check_gt("--sample-every-cpp", e, 0.0, "> 0 (finite)")?;
+            crate::InvalidParameter::check_gt(
+                crate::Param::SampleEveryCpp,
+                e,
+                0.0,
+                "> 0 (finite)",
+            )?;
         }
         if let Some(e) = self.every_time {
-            crate::InvalidParameter::check_gt("--sample-every-time", e, 0.0, "> 0 (finite)")?;
+            crate::InvalidParameter::check_gt(
+                crate::Param::SampleEveryTime,
+                e,
+                0.0,
+                "> 0 (finite)",
+            )?;
         }
         Ok(())
     }
@@ -208,10 +221,9 @@ impl Engine {
     /// velocities at T_0 from stream `InitialVelocities`) → engine at t = 0.
     ///
     /// # Errors
-    /// [`MdError::Invalid`] for a bad configuration; [`MdError::Placement`]
-    /// when N disks cannot be placed.
+    /// [`MdError::Placement`] when N disks cannot be placed (the
+    /// configuration is valid by construction).
     pub fn new(cfg: &MdConfig) -> Result<Engine, MdError> {
-        cfg.validate()?;
         let pos = init::positions(cfg)?;
         let vel = init::maxwellian(cfg);
         Ok(Self::from_state(cfg, &pos, &vel))
@@ -510,7 +522,9 @@ impl Engine {
     ) -> Result<RunSummary, MdError> {
         match stop {
             Stop::CollisionsPerParticle(c) if !(c >= 0.0 && c.is_finite()) => {
-                return Err(crate::InvalidParameter::new("--cpp", c, "≥ 0 (finite)").into());
+                return Err(
+                    crate::InvalidParameter::new(crate::Param::Cpp, c, "≥ 0 (finite)").into(),
+                );
             }
             Stop::Time(t) if !(t.is_finite()) => {
                 return Err(crate::InvalidParameter::new("stop time", t, "finite").into());
@@ -530,7 +544,7 @@ impl Engine {
             Stop::Time(t) => (u64::MAX, u64::MAX, t),
         };
         let bar = progress_bar(&self.cfg, stop, self);
-        let audit = self.cfg.audit;
+        let audit = self.cfg.audit();
         let sweep_every = (self.st.n as u64).max(1000);
         let mut since_sweep = 0u64;
         let mut exhausted = false;
@@ -632,9 +646,8 @@ impl Engine {
     ///
     /// # Errors
     /// [`MdError::Checkpoint`] if the checkpoint is corrupt or was taken with
-    /// another configuration; [`MdError::Invalid`] if `cfg` is invalid.
+    /// another configuration.
     pub fn from_checkpoint(c: Checkpoint, cfg: &MdConfig) -> Result<Engine, MdError> {
-        cfg.validate()?;
         c.restore(cfg)
     }
 
@@ -687,7 +700,7 @@ impl Engine {
 
 fn progress_bar(cfg: &MdConfig, stop: Stop, e: &Engine) -> Option<indicatif::ProgressBar> {
     use std::io::IsTerminal;
-    if !cfg.progress || !std::io::stderr().is_terminal() {
+    if !cfg.progress() || !std::io::stderr().is_terminal() {
         return None;
     }
     let len = match stop {

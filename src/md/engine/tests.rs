@@ -29,7 +29,7 @@ fn run(cfg: &MdConfig, every: Option<u64>, events: u64) -> (u64, Checkpoint) {
 #[test]
 fn storage_order_never_changes_results() {
     let side = box_side_for_nu(300, 0.45).expect("valid density");
-    let boxed = MdConfig::new(Domain::PeriodicBox { side }, 300, 1.0, 3);
+    let boxed = MdConfig::new(Domain::PeriodicBox { side }, 300, 1.0, 3).expect("valid config");
     let annulus = MdConfig::new(
         Domain::Annulus {
             r_int: 10.0,
@@ -40,7 +40,8 @@ fn storage_order_never_changes_results() {
         200,
         0.92,
         5,
-    );
+    )
+    .expect("valid config");
     for cfg in [boxed, annulus] {
         let (h0, c0) = run(&cfg, None, 20_000);
         for every in [1, 7, 997] {
@@ -60,8 +61,8 @@ fn every_cell_record_width_finds_every_contact() {
     // 1.2 a side hold up to 5 centres); a candidate lost by the gather
     // shows up as an overlap in the audit after a few collisions
     for (side, n, width) in [(6.0, 30, 8), (12.0, 80, 4)] {
-        let mut cfg = MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 9);
-        cfg.audit = true;
+        let mut cfg = MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 9).expect("valid config");
+        cfg = cfg.with_audit(true);
         let mut e = Engine::new(&cfg).expect("valid case");
         assert_eq!(e.stride - 1, width, "side {side}");
         let run = e
@@ -104,8 +105,9 @@ fn wide_records_grow_and_regrids_keep_the_event_sequence() {
         60,
         0.92,
         4,
-    );
-    cfg.audit = true;
+    )
+    .expect("valid config");
+    cfg = cfg.with_audit(true);
     let mut a = Engine::new(&cfg).expect("valid case");
     assert!(a.s >= 2.0, "dilute gas keeps a fine grid: s = {}", a.s);
     let mut b = a.clone();

@@ -118,7 +118,7 @@ impl ObservableKind {
                 }
                 None => {
                     return Err(InvalidParameter::new(
-                        "--observe",
+                        crate::Param::Observe,
                         item,
                         "comma-separated names from energy, profile, temperature, pressure, spectrum, p1, com, snapshots",
                     ));
@@ -294,12 +294,16 @@ impl RadialBins {
     /// accessible region.
     pub fn new(r_int: f64, r_ext: f64, bins: usize) -> Result<Self, InvalidParameter> {
         if bins == 0 || bins > 100_000 {
-            return Err(InvalidParameter::new("--bins", bins, "1 ≤ bins ≤ 100000"));
+            return Err(InvalidParameter::new(
+                crate::Param::Bins,
+                bins,
+                "1 ≤ bins ≤ 100000",
+            ));
         }
         let (lo, hi) = (r_int + 0.5, r_ext - 0.5);
         if !(lo.is_finite() && hi.is_finite() && hi > lo) {
             return Err(InvalidParameter::new(
-                "--omega",
+                crate::Param::Omega,
                 r_ext / r_int,
                 "walls at least one diameter apart",
             ));
@@ -572,7 +576,7 @@ mod tests {
             ]
         );
         let e = ObservableKind::parse_list("energy,entropy").unwrap_err();
-        assert_eq!(e.name, "--observe");
+        assert_eq!(e.param, crate::Param::Observe);
         assert_eq!(e.value, "entropy");
     }
 
@@ -597,13 +601,13 @@ mod tests {
             ..RunPlan::default()
         };
         let e = p.validate(&Domain::PeriodicBox { side: 30.0 }).unwrap_err();
-        assert_eq!(e.name, "--observe");
+        assert_eq!(e.param, crate::Param::Observe);
         p.observe = ObservableKind::parse_list("snapshots").unwrap();
         assert_eq!(
             p.validate(&Domain::PeriodicBox { side: 30.0 })
                 .unwrap_err()
-                .name,
-            "--snapshots"
+                .param,
+            crate::Param::Snapshots
         );
     }
 }

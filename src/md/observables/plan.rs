@@ -90,21 +90,21 @@ impl RunPlan {
     /// [`InvalidParameter`] naming the flag (`--n`, `--cpp`,
     /// `--warmup-cpp`, `--sample-every-cpp`, `--sample-every-time`).
     pub fn validate_for(&self, cfg: &MdConfig) -> Result<(), InvalidParameter> {
-        self.validate(&cfg.domain)?;
-        if cfg.n < 2 {
+        self.validate(cfg.domain())?;
+        if cfg.n() < 2 {
             return Err(InvalidParameter::new(
-                "--n",
-                cfg.n,
+                crate::Param::N,
+                cfg.n(),
                 "N ≥ 2 (a run's length is counted in disk–disk collisions, which one disk never makes)",
             ));
         }
-        let n = cfg.n as f64;
+        let n = cfg.n() as f64;
         let total = (self.warmup_cpp + self.cpp) * n;
         if total.is_nan() || total > MAX_RUN_COLLISIONS {
             let flag = if self.cpp >= self.warmup_cpp {
-                ("--cpp", self.cpp)
+                (crate::Param::Cpp, self.cpp)
             } else {
-                ("--warmup-cpp", self.warmup_cpp)
+                (crate::Param::WarmupCpp, self.warmup_cpp)
             };
             return Err(InvalidParameter::new(
                 flag.0,
@@ -112,7 +112,7 @@ impl RunPlan {
                 format!(
                     "(--warmup-cpp + --cpp) · N ≤ {MAX_RUN_COLLISIONS:e} collisions, i.e. --warmup-cpp + --cpp ≤ {:.6e} for N = {}",
                     MAX_RUN_COLLISIONS / n,
-                    cfg.n
+                    cfg.n()
                 ),
             ));
         }
@@ -121,7 +121,7 @@ impl RunPlan {
                 let min_every = (self.cpp / MAX_SAMPLES).max(1.0 / n);
                 if self.sample_every_cpp < min_every {
                     return Err(InvalidParameter::new(
-                        "--sample-every-cpp",
+                        crate::Param::SampleEveryCpp,
                         self.sample_every_cpp,
                         format!(
                             "{min_every:.6e} ≤ interval ≤ --cpp (at least one collision between samples, 1/N, and at most {MAX_SAMPLES:e} samples, --cpp/{MAX_SAMPLES:e})"
@@ -130,21 +130,21 @@ impl RunPlan {
                 }
             }
             Some(dt) => {
-                let t_max = match &cfg.domain {
+                let t_max = match cfg.domain() {
                     Domain::Annulus { inner, outer, .. } => [inner, outer]
                         .iter()
                         .filter_map(|w| match w {
                             crate::md::WallKind::Thermal { temperature } => Some(*temperature),
                             _ => None,
                         })
-                        .fold(cfg.initial_temperature, f64::max),
-                    Domain::PeriodicBox { .. } => cfg.initial_temperature,
+                        .fold(cfg.initial_temperature(), f64::max),
+                    Domain::PeriodicBox { .. } => cfg.initial_temperature(),
                 };
                 let shortest = self.cpp / (COLLISION_RATE_BOUND * t_max.sqrt());
                 let min_dt = shortest / MAX_SAMPLES;
                 if dt.is_nan() || dt < min_dt {
                     return Err(InvalidParameter::new(
-                        "--sample-every-time",
+                        crate::Param::SampleEveryTime,
                         dt,
                         format!(
                             "≥ {min_dt:.3e} here (at most {MAX_SAMPLES:e} samples over the run: {} collisions per particle last at least {shortest:.3e} time units)",
@@ -169,50 +169,54 @@ impl RunPlan {
     pub fn validate(&self, domain: &Domain) -> Result<(), InvalidParameter> {
         if !(self.warmup_cpp.is_finite() && self.warmup_cpp >= 0.0) {
             return Err(InvalidParameter::new(
-                "--warmup-cpp",
+                crate::Param::WarmupCpp,
                 self.warmup_cpp,
                 "≥ 0 (finite)",
             ));
         }
-        InvalidParameter::check_gt("--cpp", self.cpp, 0.0, "> 0 (finite)")?;
+        InvalidParameter::check_gt(crate::Param::Cpp, self.cpp, 0.0, "> 0 (finite)")?;
         if self.sample_every_time.is_none()
             && !(self.sample_every_cpp.is_finite()
                 && self.sample_every_cpp > 0.0
                 && self.sample_every_cpp <= self.cpp)
         {
             return Err(InvalidParameter::new(
-                "--sample-every-cpp",
+                crate::Param::SampleEveryCpp,
                 self.sample_every_cpp,
                 format!("0 < interval ≤ --cpp = {}", self.cpp),
             ));
         }
         if let Some(dt) = self.sample_every_time {
-            InvalidParameter::check_gt("--sample-every-time", dt, 0.0, "> 0 (finite)")?;
+            InvalidParameter::check_gt(crate::Param::SampleEveryTime, dt, 0.0, "> 0 (finite)")?;
         }
         if self.bins == 0 || self.bins > 100_000 {
             return Err(InvalidParameter::new(
-                "--bins",
+                crate::Param::Bins,
                 self.bins,
                 "1 ≤ bins ≤ 100000",
             ));
         }
         if self.kmax == 0 || self.kmax > 1000 {
-            return Err(InvalidParameter::new("--kmax", self.kmax, "1 ≤ K ≤ 1000"));
+            return Err(InvalidParameter::new(
+                crate::Param::Kmax,
+                self.kmax,
+                "1 ≤ K ≤ 1000",
+            ));
         }
         if !(self.p1_bin_width.is_finite() && (P1_BIN_WIDTH_MIN..=4.0).contains(&self.p1_bin_width))
         {
             return Err(InvalidParameter::new(
-                "--p1-bin-width",
+                crate::Param::P1BinWidth,
                 self.p1_bin_width,
                 format!("{P1_BIN_WIDTH_MIN:e} ≤ width ≤ 4 (A_1²/a_0² ∈ [0, 4]; at most 4e6 bins)"),
             ));
         }
         if self.snapshot_every == 0 {
-            return Err(InvalidParameter::new("--snapshot-every", 0, "≥ 1"));
+            return Err(InvalidParameter::new(crate::Param::SnapshotEvery, 0, "≥ 1"));
         }
         if self.observe.contains(&ObservableKind::Snapshots) && self.snapshots.is_none() {
             return Err(InvalidParameter::new(
-                "--snapshots",
+                crate::Param::Snapshots,
                 "missing",
                 "a file name when --observe has snapshots",
             ));
@@ -221,7 +225,7 @@ impl RunPlan {
             && !self.observe.contains(&ObservableKind::Snapshots)
         {
             return Err(InvalidParameter::new(
-                "--snapshots",
+                crate::Param::Snapshots,
                 path.display(),
                 "only with --observe snapshots (nothing would be written)",
             ));
@@ -231,7 +235,7 @@ impl RunPlan {
         {
             {
                 return Err(InvalidParameter::new(
-                    "--observe",
+                    crate::Param::Observe,
                     k.name(),
                     "energy, temperature, pressure or snapshots in the periodic box (radii and angles need the annulus)",
                 ));
@@ -246,14 +250,20 @@ impl RunPlan {
     /// # Errors
     /// `--bins` or geometry errors of [`RadialBins::new`].
     pub fn engine_config(&self, cfg: &MdConfig) -> Result<MdConfig, InvalidParameter> {
-        let mut c = cfg.clone();
-        if let Region::Annulus { r_int, r_ext } = Region::of(&cfg.domain)
+        if let Region::Annulus { r_int, r_ext } = Region::of(cfg.domain())
             && self.observe.contains(&ObservableKind::Pressure)
         {
-            {
-                c.virial_grid = Some(RadialBins::new(r_int, r_ext, self.bins)?.grid);
-            }
+            let grid = RadialBins::new(r_int, r_ext, self.bins)?.grid;
+            return cfg
+                .clone()
+                .with_virial_grid(Some(grid))
+                .map_err(|e| match e {
+                    MdError::Invalid(p) => p,
+                    other => {
+                        InvalidParameter::new(crate::Param::Bins, self.bins, other.to_string())
+                    }
+                });
         }
-        Ok(c)
+        Ok(cfg.clone())
     }
 }

@@ -14,7 +14,7 @@ pub enum RunError {
     Md(#[from] MdError),
     /// An observable cannot be estimated (e.g. fewer than 2 samples).
     #[error(
-        "observable {observable}: {source}; run longer or sample more often (--cpp, --sample-every-cpp)"
+        "observable {observable}: {source}; run longer or sample more often (a longer measured run or a shorter sampling interval)"
     )]
     Statistics {
         /// The observable's name.
@@ -47,6 +47,15 @@ impl RunError {
             _ => false,
         }
     }
+
+    /// The offending input, when the error is one.
+    pub fn invalid_parameter(&self) -> Option<&InvalidParameter> {
+        match self {
+            RunError::Invalid(p) => Some(p),
+            RunError::Md(e) => e.invalid_parameter(),
+            _ => None,
+        }
+    }
 }
 
 /// Attach an observable name to a statistics error.
@@ -74,14 +83,14 @@ pub struct Parameters {
 
 impl Parameters {
     fn of(cfg: &MdConfig, plan: &RunPlan) -> Self {
-        let (f, setting) = match &cfg.domain {
+        let (f, setting) = match cfg.domain() {
             Domain::Annulus {
                 r_int,
                 omega,
                 inner,
                 ..
             } => (
-                Some(crate::units::f_of_n(cfg.n, *r_int, *omega)),
+                Some(crate::units::f_of_n(cfg.n(), *r_int, *omega)),
                 if matches!(inner, crate::md::WallKind::Thermal { .. }) {
                     "main"
                 } else {
@@ -93,7 +102,7 @@ impl Parameters {
         Self {
             config: cfg.clone(),
             plan: plan.clone(),
-            n: cfg.n,
+            n: cfg.n(),
             nu: cfg.nu(),
             f,
             setting: setting.to_string(),
@@ -259,7 +268,7 @@ impl Observer for SampleGuard {
         if taken > MAX_SAMPLES || projected > 10.0 * MAX_SAMPLES {
             let factor = (projected / MAX_SAMPLES).max(taken / MAX_SAMPLES);
             std::panic::resume_unwind(Box::new(TooManySamples(InvalidParameter::new(
-                "--sample-every-time",
+                crate::Param::SampleEveryTime,
                 self.every_time,
                 format!(
                     "an interval giving at most {MAX_SAMPLES:e} samples: this run measured {per_sample:.3} collisions per sample and would take about {projected:.3e} samples; try ≥ {:.3e}",
@@ -353,8 +362,8 @@ impl RunState {
                 why.push(format!("{what} {x} ≠ {y}"));
             }
         };
-        differ("N", a.n.to_string(), cfg.n.to_string());
-        match (&a.domain, &cfg.domain) {
+        differ("N", a.n().to_string(), cfg.n().to_string());
+        match (a.domain(), cfg.domain()) {
             (
                 Domain::Annulus {
                     r_int: r1,
@@ -379,15 +388,15 @@ impl RunState {
             }
             (d1, d2) => differ("domain", format!("{d1:?}"), format!("{d2:?}")),
         }
-        differ("μ", a.mu.to_string(), cfg.mu.to_string());
-        differ("t_c", a.tc.to_string(), cfg.tc.to_string());
+        differ("μ", a.mu().to_string(), cfg.mu().to_string());
+        differ("t_c", a.tc().to_string(), cfg.tc().to_string());
         differ(
             "T_0",
-            a.initial_temperature.to_string(),
-            cfg.initial_temperature.to_string(),
+            a.initial_temperature().to_string(),
+            cfg.initial_temperature().to_string(),
         );
-        differ("seed", a.seed.to_string(), cfg.seed.to_string());
-        if why.is_empty() && a.domain != cfg.domain {
+        differ("seed", a.seed().to_string(), cfg.seed().to_string());
+        if why.is_empty() && a.domain() != cfg.domain() {
             why.push("domain differs".into());
         }
         (!why.is_empty()).then(|| why.join(", "))
@@ -476,19 +485,18 @@ pub fn run_md_checkpointed(
         && !(e.is_finite() && e > 0.0 && target / e <= MAX_PERIODIC_CHECKPOINTS)
     {
         return Err(InvalidParameter::new(
-            "--checkpoint-every",
+            crate::Param::CheckpointEvery,
             e,
             format!(
-                "{:.6e} ≤ interval (finite; at most {MAX_PERIODIC_CHECKPOINTS:e} checkpoints over --warmup-cpp + --cpp = {target})",
+                "{:.6e} ≤ interval (finite; at most {MAX_PERIODIC_CHECKPOINTS:e} checkpoints over the warm-up and measured length, {target} collisions per particle)",
                 target / MAX_PERIODIC_CHECKPOINTS
             ),
         )
         .into());
     }
     let ecfg = plan.engine_config(cfg)?;
-    ecfg.validate()?;
     let (mut engine, mut observers) = match resume {
-        None => (Engine::new(&ecfg)?, ObserverSet::new(plan, &cfg.domain)?),
+        None => (Engine::new(&ecfg)?, ObserverSet::new(plan, cfg.domain())?),
         Some(state) => {
             state.verify().map_err(MdError::Checkpoint)?;
             if let Some(why) = state.mismatch(&ecfg).or_else(|| state.plan_mismatch(plan)) {
@@ -511,8 +519,8 @@ pub fn run_md_checkpointed(
     };
     let events_before = engine.events();
     let mut probe = AuditProbe {
-        periodic: match cfg.domain {
-            Domain::PeriodicBox { side } => Some(side),
+        periodic: match cfg.domain() {
+            Domain::PeriodicBox { side } => Some(*side),
             Domain::Annulus { .. } => None,
         },
         min_distance: f64::INFINITY,
@@ -520,13 +528,13 @@ pub fn run_md_checkpointed(
     };
     let mut guard = plan.sample_every_time.map(|dt| SampleGuard {
         every_time: dt,
-        target_collisions: (target * cfg.n as f64).ceil(),
+        target_collisions: (target * cfg.n() as f64).ceil(),
         samples: observers.samples,
         seen: 0,
         first: None,
     });
     // Chunk ends: the periodic checkpoints still ahead, then the target.
-    let n = cfg.n as f64;
+    let n = cfg.n() as f64;
     let done_cpp = engine.collisions() as f64 / n;
     let mut stops: Vec<f64> = match every_cpp {
         Some(e) => (1..)
@@ -542,7 +550,7 @@ pub fn run_md_checkpointed(
     let mut summary = None;
     for (k, &stop_cpp) in stops.iter().enumerate() {
         let mut list: Vec<&mut dyn Observer> = vec![&mut observers];
-        if ecfg.audit {
+        if ecfg.audit() {
             list.push(&mut probe);
         }
         if let Some(g) = guard.as_mut() {
@@ -601,7 +609,7 @@ pub fn run_md_checkpointed(
     };
     state.seal();
     let observables = observers.finish()?;
-    let audit = ecfg.audit.then(|| {
+    let audit = ecfg.audit().then(|| {
         let residual = engine.energy_ledger_residual();
         let ke0 = engine.initial_kinetic_energy();
         let ke = engine.kinetic_energy();
@@ -612,7 +620,7 @@ pub fn run_md_checkpointed(
             .min(min_pair_distance(view.positions, probe.periodic));
         AuditSummary {
             events_audited: summary.events - events_before,
-            full_check_every: (cfg.n as u64).max(1000),
+            full_check_every: (cfg.n() as u64).max(1000),
             overlap_tolerance: crate::tol::AUDIT_OVERLAP,
             worst_overlap: (1.0 - min_d).max(0.0),
             min_pair_distance: min_d,

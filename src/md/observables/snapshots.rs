@@ -111,9 +111,12 @@ pub fn frame_meta(cfg: &crate::md::MdConfig) -> String {
     };
     let tail = format!(
         "N={} mu={} seed={} t_c={} units=d_m_T0",
-        cfg.n, cfg.mu, cfg.seed, cfg.tc
+        cfg.n(),
+        cfg.mu(),
+        cfg.seed(),
+        cfg.tc()
     );
-    match &cfg.domain {
+    match cfg.domain() {
         Domain::Annulus {
             r_int,
             omega,
@@ -296,7 +299,7 @@ impl SnapshotsObserver {
     /// [`RunError::Invalid`] (`--snapshots`) if `path` cannot be written
     /// ([`crate::io::check_output_file`]).
     pub fn new(region: Region, path: &Path, every: usize) -> Result<Self, RunError> {
-        crate::io::check_output_file("--snapshots", path)?;
+        crate::io::check_output_file(crate::Param::Snapshots, path)?;
         Ok(Self {
             region,
             path: path.to_path_buf(),

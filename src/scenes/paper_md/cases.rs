@@ -217,7 +217,7 @@ fn run_case(
         WallSetting::Main => Domain::main_setting(case.r_int, case.omega, 1.0, case.mu_wall),
         WallSetting::Swapped => Domain::swapped_setting(case.r_int, case.omega, 1.0, case.mu_wall),
     };
-    let cfg = MdConfig::new(domain, case.n, case.mu, seed);
+    let cfg = MdConfig::new(domain, case.n, case.mu, seed).map_err(|e| e.to_string())?;
     let mut observe: BTreeSet<ObservableKind> = [ObservableKind::P1].into_iter().collect();
     if wants.spectrum {
         observe.insert(ObservableKind::Spectrum);
