@@ -3,16 +3,22 @@
 //! * `report [--suite quick|full] [--scene NAME…] [--out FILE.md] [--json FILE] [--gate]`:
 //!   runs the scenes (in parallel), compares with golden data, writes the
 //!   markdown verdict to FILE.md (plots as SVG in `FILE_plots/` beside it)
-//!   or to stdout (no plots). Exit 0 when all checks pass; with `--gate`,
-//!   1 on any FAIL/REGRESSION/ERROR (without `--gate`, 0 unless the harness
-//!   itself fails); 2 on bad input (unknown scene or suite).
+//!   or to stdout (no plots). The declared findings of the golden folder
+//!   (`findings.toml`, pinned in `findings_pins.json`) are applied
+//!   (`harness::declared`). Exit 0 when all checks pass; with `--gate`,
+//!   1 on any FAIL/REGRESSION/ERROR/CHANGED, FINDINGs allowed (without
+//!   `--gate`, 0 unless the harness itself fails); 2 on bad input (unknown
+//!   scene or suite, bad declarations).
 //! * `scenes [--suite S] [--json]`: the registry, with suite and expected cost.
 //! * `bless [SCENE…]`: regenerate golden data (the only writer of golden/)
 //!   and print a diff summary against the old data.
+//! * `bless --findings [SCENE…]`: pin the declared findings of the named
+//!   scenes (default: every scene with a declaration) in
+//!   `golden/findings_pins.json`, the only writer of that file.
 use crate::Error;
 use crate::harness::{
-    HarnessError, Outcome, Report, SceneContext, Suite, golden, provenance::Provenance,
-    report as md, runner,
+    HarnessError, Outcome, Report, SceneContext, Suite, declared, findings, golden,
+    provenance::Provenance, report as md, report::Summary, runner,
 };
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -33,7 +39,8 @@ pub struct ReportArgs {
     /// Also write the full results as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
-    /// Exit 1 unless every check passes (the CI gate).
+    /// Exit 1 on any FAIL, REGRESSION, ERROR or CHANGED (the CI gate;
+    /// declared FINDINGs are allowed).
     #[arg(long)]
     pub gate: bool,
     /// Golden-data folder [default: $VALIDATE_GOLDEN_DIR, else ./golden,
@@ -78,6 +85,18 @@ pub struct BlessArgs {
     /// only: there is nothing to compare with) to this file.
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Pin the declared findings (golden/findings.toml) of the scenes
+    /// (default: every scene with a declaration) in
+    /// golden/findings_pins.json; no other golden file is written.
+    #[arg(long)]
+    pub findings: bool,
+}
+
+/// The exit code of `validate report`: 1 with `--gate` unless the gate
+/// passes ([`Summary::gate_passes`]: no FAIL, REGRESSION, ERROR or
+/// CHANGED), else 0.
+pub fn gate_exit_code(summary: &Summary, gate: bool) -> u8 {
+    u8::from(gate && !summary.gate_passes())
 }
 
 fn with_pool<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T, Error> {
@@ -144,10 +163,19 @@ pub fn build_report(
 ) -> Result<Report, Error> {
     let all = crate::scenes::registry();
     let selected = crate::scenes::select(&all, suite, names)?;
+    let decls = findings::load(golden_dir)?;
+    let registered: Vec<&str> = all.iter().map(|s| s.name()).collect();
+    decls.check_scenes(&registered)?;
     let ctx = SceneContext { perturbation };
     let t0 = Instant::now();
     let runs = with_pool(threads, || {
-        runner::run_all(&selected, &ctx, Some(golden_dir), super::verbosity() >= 0)
+        runner::run_all(
+            &selected,
+            &ctx,
+            Some(golden_dir),
+            &decls,
+            super::verbosity() >= 0,
+        )
     })?;
     let total = t0.elapsed().as_secs_f64();
     let mut r = Report::new(
@@ -205,15 +233,8 @@ pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
         return Err(e);
     }
     let s = report.summary;
-    crate::status!(
-        "[harness] PASS {}/{} · FAIL {} · REGRESSION {} · ERROR {}",
-        s.pass,
-        s.total(),
-        s.fail,
-        s.regression,
-        s.error
-    );
-    Ok(if a.gate && !s.all_pass() { 1 } else { 0 })
+    crate::status!("[harness] {}", s.counts_label());
+    Ok(gate_exit_code(&s, a.gate))
 }
 
 /// Run `validate scenes`.
@@ -278,7 +299,22 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         check_markdown_output("--report", path, "bless")?;
     }
     let all = crate::scenes::registry();
-    let names = a.scenes.clone();
+    let decls = findings::load(&gdir)?;
+    let registered: Vec<&str> = all.iter().map(|s| s.name()).collect();
+    decls.check_scenes(&registered)?;
+    let mut names = a.scenes.clone();
+    if a.findings && names.is_empty() {
+        names = decls.scenes();
+        let in_suite = |n: &String| {
+            a.suite
+                .is_none_or(|s| all.iter().any(|x| x.name() == n && x.suites().contains(&s)))
+        };
+        names.retain(in_suite);
+        if names.is_empty() {
+            println!("no declared findings to pin in {}", gdir.display());
+            return Ok(0);
+        }
+    }
     let selected: Vec<_> = match (names.is_empty(), a.suite) {
         (true, None) => all.iter().map(|s| s.as_ref()).collect(),
         (true, Some(s)) => crate::scenes::select(&all, s, &[])?,
@@ -289,7 +325,10 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
     };
     crate::perturb::set(crate::perturb::Perturbation::None);
     let t0 = Instant::now();
-    let runs = with_pool(a.threads, || runner::run_all(&selected, &ctx, None, true))?;
+    let none = findings::Findings::none();
+    let runs = with_pool(a.threads, || {
+        runner::run_all(&selected, &ctx, None, &none, true)
+    })?;
     if let Some(path) = &a.report {
         let r = Report::new(
             a.suite,
@@ -310,6 +349,28 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         crate::harness::provenance::rustc_version(),
         crate::harness::provenance::utc_now(),
     );
+    let prov_of = |run: &runner::SceneRun| Provenance {
+        scene: run.info.name.clone(),
+        parameters: run.info.parameters.clone(),
+        seed: run.info.seed,
+        command: command.clone(),
+        commit: commit.clone(),
+        rustc: rustc.clone(),
+        date: date.clone(),
+    };
+    if a.findings {
+        let (pins, log) = declared::bless_pins(&decls, &runs, &decls.pins, &prov_of)?;
+        for l in &log {
+            println!("{l}");
+        }
+        let path = findings::write_pins(&gdir, &pins)?;
+        println!(
+            "wrote {}: pinned the declared findings of {} scenes",
+            path.display(),
+            runs.len()
+        );
+        return Ok(0);
+    }
     let mut not_passing = 0;
     for run in &runs {
         let bad: Vec<&str> = run
@@ -348,17 +409,18 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
                 c.name.trim_start_matches("golden ")
             );
         }
-        let prov = Provenance {
-            scene: run.info.name.clone(),
-            parameters: run.info.parameters.clone(),
-            seed: run.info.seed,
-            command: command.clone(),
-            commit: commit.clone(),
-            rustc: rustc.clone(),
-            date: date.clone(),
-        };
-        for f in golden::write(&gdir, &prov, &run.output.golden)? {
+        for f in golden::write(&gdir, &prov_of(run), &run.output.golden)? {
             println!("wrote {}", f.display());
+        }
+    }
+    for run in &runs {
+        if decls.of_scene(&run.info.name).next().is_some() {
+            println!(
+                "note: {} has declared findings; their pins are not rewritten by this bless: \
+                 check them with `validate report --scene {0}` and re-pin on purpose with \
+                 `validate bless --findings {0}`",
+                run.info.name
+            );
         }
     }
     println!(

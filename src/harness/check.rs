@@ -151,6 +151,14 @@ pub enum Outcome {
     Regression,
     /// Could not be computed (the typed error's message is kept).
     Error,
+    /// Fails its physics rule as declared in golden/findings.toml, and its
+    /// value is within the pin tolerance of the blessed one: a known
+    /// disagreement, allowed by the gate (see `harness::declared`).
+    Finding,
+    /// Declared as a finding but passes its physics rule: the known
+    /// disagreement vanished. Fails the gate until the declaration and
+    /// VALIDATION.md are updated on purpose.
+    Changed,
 }
 
 impl Outcome {
@@ -161,6 +169,8 @@ impl Outcome {
             Outcome::Fail => "FAIL",
             Outcome::Regression => "REGRESSION",
             Outcome::Error => "ERROR",
+            Outcome::Finding => "FINDING",
+            Outcome::Changed => "CHANGED",
         }
     }
 }
@@ -248,6 +258,23 @@ pub struct Check {
     pub message: Option<String>,
     /// Wall-clock seconds spent computing what this check compares.
     pub seconds: f64,
+    /// The declaration of golden/findings.toml this check is under, if any
+    /// (set by `harness::declared::apply`; absent from the JSON otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub declared: Option<Declared>,
+}
+
+/// What the report shows of a declared finding: the magnitude text, the
+/// VALIDATION.md paragraph that explains it, and the commit where it was
+/// established.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Declared {
+    /// The magnitude found, in words ("residual 3.5 %").
+    pub known: String,
+    /// The explaining paragraph, `VALIDATION.md#anchor`.
+    pub anchor: String,
+    /// The commit where the finding was established.
+    pub established: String,
 }
 
 impl Check {
@@ -291,6 +318,7 @@ impl Check {
             outcome: Outcome::Error,
             message: None,
             seconds: 0.0,
+            declared: None,
         };
         let finite = [m.value, m.error, r.value, r.error]
             .iter()
@@ -363,6 +391,7 @@ impl Check {
             outcome: if holds { Outcome::Pass } else { Outcome::Fail },
             message: None,
             seconds: 0.0,
+            declared: None,
         }
     }
 
@@ -385,6 +414,7 @@ impl Check {
             },
             message: None,
             seconds: 0.0,
+            declared: None,
         }
     }
 
@@ -400,6 +430,7 @@ impl Check {
             outcome: Outcome::Error,
             message: Some(error.to_string()),
             seconds: 0.0,
+            declared: None,
         }
     }
 

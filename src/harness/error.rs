@@ -29,6 +29,17 @@ pub enum HarnessError {
         /// What is wrong with it.
         message: String,
     },
+    /// The declarations of known findings (golden/findings.toml) or their
+    /// pins are unusable: the file, the entry and what is wrong.
+    #[error("{path}: {entry}: {message}")]
+    BadFindings {
+        /// The declarations or pins file.
+        path: String,
+        /// Which entry (`finding 2 (scene …, check …)`), or `file`.
+        entry: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// A plot could not be drawn.
     #[error("plot {path}: {message}")]
     Plot {
@@ -44,7 +55,9 @@ impl HarnessError {
     pub fn is_invalid_input(&self) -> bool {
         matches!(
             self,
-            HarnessError::Invalid(_) | HarnessError::UnknownScene { .. }
+            HarnessError::Invalid(_)
+                | HarnessError::UnknownScene { .. }
+                | HarnessError::BadFindings { .. }
         )
     }
 

@@ -31,16 +31,73 @@ pub struct Summary {
     pub regression: usize,
     /// Checks that could not be computed.
     pub error: usize,
+    /// Declared findings that disagree as declared (allowed by the gate).
+    #[serde(default)]
+    pub finding: usize,
+    /// Declared findings that no longer disagree (fail the gate).
+    #[serde(default)]
+    pub changed: usize,
 }
 
 impl Summary {
+    /// Count one check's outcome.
+    pub fn add(&mut self, o: Outcome) {
+        match o {
+            Outcome::Pass => self.pass += 1,
+            Outcome::Fail => self.fail += 1,
+            Outcome::Regression => self.regression += 1,
+            Outcome::Error => self.error += 1,
+            Outcome::Finding => self.finding += 1,
+            Outcome::Changed => self.changed += 1,
+        }
+    }
     /// Total number of checks.
     pub fn total(&self) -> usize {
-        self.pass + self.fail + self.regression + self.error
+        self.pass + self.fail + self.regression + self.error + self.finding + self.changed
     }
     /// True when every check passed (and there is at least one).
     pub fn all_pass(&self) -> bool {
         self.total() > 0 && self.pass == self.total()
+    }
+    /// The gate's verdict: at least one check, and no FAIL, REGRESSION,
+    /// ERROR or CHANGED (declared FINDINGs are allowed).
+    pub fn gate_passes(&self) -> bool {
+        self.total() > 0 && self.pass + self.finding == self.total()
+    }
+    /// The headline counts: the historical `PASS n/m · FAIL · REGRESSION ·
+    /// ERROR` while no check is declared, else every outcome.
+    pub fn counts_label(&self) -> String {
+        if self.finding == 0 && self.changed == 0 {
+            format!(
+                "PASS {}/{} · FAIL {} · REGRESSION {} · ERROR {}",
+                self.pass,
+                self.total(),
+                self.fail,
+                self.regression,
+                self.error
+            )
+        } else {
+            format!(
+                "PASS {}/{} · FINDING {} · REGRESSION {} · FAIL {} · ERROR {} · CHANGED {}",
+                self.pass,
+                self.total(),
+                self.finding,
+                self.regression,
+                self.fail,
+                self.error,
+                self.changed
+            )
+        }
+    }
+    /// The verdict word: PASS, "PASSING with findings" or NOT PASSING.
+    pub fn verdict(&self) -> &'static str {
+        if self.all_pass() {
+            "PASS"
+        } else if self.gate_passes() {
+            "PASSING with findings"
+        } else {
+            "NOT PASSING"
+        }
     }
 }
 
@@ -71,12 +128,7 @@ impl Report {
     ) -> Self {
         let mut s = Summary::default();
         for c in scenes.iter().flat_map(|r| &r.output.checks) {
-            match c.outcome {
-                Outcome::Pass => s.pass += 1,
-                Outcome::Fail => s.fail += 1,
-                Outcome::Regression => s.regression += 1,
-                Outcome::Error => s.error += 1,
-            }
+            s.add(c.outcome);
         }
         Self {
             suite,
@@ -176,16 +228,12 @@ fn artifact_file(scene: &str, a: &Artifact) -> String {
 pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
     let mut m = String::new();
     let s = r.summary;
-    let verdict = if s.all_pass() { "PASS" } else { "NOT PASSING" };
     let _ = writeln!(m, "# Validation report\n");
     let _ = writeln!(
         m,
-        "**{verdict}: PASS {}/{} · FAIL {} · REGRESSION {} · ERROR {}** · total run time {}\n",
-        s.pass,
-        s.total(),
-        s.fail,
-        s.regression,
-        s.error,
+        "**{}: {}** · total run time {}\n",
+        s.verdict(),
+        s.counts_label(),
         fmt_secs(r.total_seconds)
     );
     let suite = r.suite.map_or("selected scenes".to_string(), |x| {
@@ -199,6 +247,7 @@ pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
             r.perturbation
         );
     }
+    findings_table(&mut m, r);
     let _ = writeln!(m, "\n## Checks\n");
     let _ = writeln!(
         m,
@@ -220,8 +269,8 @@ pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
                 cell(&reference_cell(c)),
                 cell(&c.rule.label()),
                 cell(&deviation_cell(c)),
-                if c.outcome == Outcome::Pass {
-                    "PASS".to_string()
+                if matches!(c.outcome, Outcome::Pass | Outcome::Finding) {
+                    c.outcome.label().to_string()
                 } else {
                     format!("**{}**", c.outcome.label())
                 },
@@ -327,6 +376,59 @@ pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
     let _ = writeln!(m, "- threads: {}", e.threads);
     let _ = writeln!(m, "- build profile: {}", e.profile);
     m
+}
+
+/// The findings table: every declared check of the run (FINDING, and the
+/// declared checks that turned CHANGED, REGRESSION or ERROR), with its
+/// measured value, reference, deviation, the known magnitude and the
+/// VALIDATION.md paragraph (as `VALIDATION.md#anchor` of the repository:
+/// the report may be written anywhere, so no relative link would hold).
+/// Nothing is written when no check is declared,
+/// so a report without declarations keeps its bytes.
+fn findings_table(m: &mut String, r: &Report) {
+    let rows: Vec<(&str, &Check)> = r
+        .scenes
+        .iter()
+        .flat_map(|run| {
+            run.output
+                .checks
+                .iter()
+                .map(move |c| (run.info.name.as_str(), c))
+        })
+        .filter(|(_, c)| c.declared.is_some())
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    let _ = writeln!(m, "\n## Findings\n");
+    let _ = writeln!(
+        m,
+        "Known disagreements with a physics reference, declared in golden/findings.toml, explained in VALIDATION.md and pinned in golden/findings_pins.json (see VALIDATION.md, *Declared findings*). FINDING: disagrees as declared; CHANGED: no longer disagrees; REGRESSION: moved beyond its pin.\n"
+    );
+    let _ = writeln!(
+        m,
+        "| scene | check | measured ± error | reference ± error (source) | deviation | known | explained in | verdict |"
+    );
+    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|");
+    for (scene, c) in rows {
+        let Some(d) = &c.declared else { continue };
+        let _ = writeln!(
+            m,
+            "| {scene} | {} | {} | {} | {} | {} (since {}) | `{}` | {} |",
+            cell(&c.name),
+            cell(&measured_cell(c)),
+            cell(&reference_cell(c)),
+            cell(&deviation_cell(c)),
+            cell(&d.known),
+            cell(&d.established),
+            cell(&d.anchor),
+            if c.outcome == Outcome::Finding {
+                "FINDING".to_string()
+            } else {
+                format!("**{}**", c.outcome.label())
+            }
+        );
+    }
 }
 
 fn families_with_work(r: &Report) -> Vec<Family> {

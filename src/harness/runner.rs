@@ -1,6 +1,8 @@
 //! Running scenes: in parallel, collected in registry order, with golden
-//! comparison and per-scene timing.
+//! comparison, the declared findings applied, and per-scene timing.
 use super::check::{Check, Outcome, Rule};
+use super::declared;
+use super::findings::Findings;
 use super::golden;
 use super::scene::{Family, Scene, SceneContext, SceneOutput, Suite};
 use rayon::prelude::*;
@@ -62,8 +64,15 @@ impl SceneRun {
 }
 
 /// Run one scene, catching panics as an `Error` check; compare its golden
-/// items with `golden_dir` when given.
-pub fn run_one(scene: &dyn Scene, ctx: &SceneContext, golden_dir: Option<&Path>) -> SceneRun {
+/// items with `golden_dir` when given; then apply the declarations of
+/// `findings` to its checks ([`declared::apply`]; [`Findings::none`] keeps
+/// every verdict).
+pub fn run_one(
+    scene: &dyn Scene,
+    ctx: &SceneContext,
+    golden_dir: Option<&Path>,
+    findings: &Findings,
+) -> SceneRun {
     let t0 = Instant::now();
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| scene.run(ctx)));
     let seconds = t0.elapsed().as_secs_f64();
@@ -97,6 +106,12 @@ pub fn run_one(scene: &dyn Scene, ctx: &SceneContext, golden_dir: Option<&Path>)
         }
         output.checks.extend(g);
     }
+    declared::apply(findings, scene.name(), &mut output.checks);
+    for c in output.checks.iter_mut() {
+        if c.seconds == 0.0 {
+            c.seconds = seconds;
+        }
+    }
     SceneRun {
         info: SceneInfo::of(scene),
         output,
@@ -111,6 +126,7 @@ pub fn run_all(
     scenes: &[&dyn Scene],
     ctx: &SceneContext,
     golden_dir: Option<&Path>,
+    findings: &Findings,
     progress: bool,
 ) -> Vec<SceneRun> {
     let done = AtomicUsize::new(0);
@@ -125,14 +141,14 @@ pub fn run_all(
                     s.expected_seconds()
                 );
             }
-            let r = run_one(*s, ctx, golden_dir);
+            let r = run_one(*s, ctx, golden_dir, findings);
             if progress {
                 let k = done.fetch_add(1, Ordering::SeqCst) + 1;
                 let bad = r
                     .output
                     .checks
                     .iter()
-                    .filter(|c| c.outcome != Outcome::Pass)
+                    .filter(|c| !matches!(c.outcome, Outcome::Pass | Outcome::Finding))
                     .count();
                 eprintln!(
                     "[harness] {k}/{total} done {} in {:.2} s: {} checks, {} not passing",
