@@ -1,5 +1,6 @@
 //! The one integration-test binary; one module per area.
 mod extxyz;
+mod findings;
 mod growth;
 mod harness;
 mod hydro;
