@@ -363,3 +363,122 @@ fn bad_declarations_are_bad_input_exit_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no such scene"));
 }
+
+/// The full-suite scene with declared findings used by the perturbation
+/// proof (≈ 16 s on one core): two checks FAIL as declared.
+const FULL_FINDING_SCENE: &str = "md_profile_main_dilute_full";
+
+/// Issue 20 item 4, guards: the gate on a full-suite scene with declared
+/// findings passes on the committed golden data (FINDING, gate 0) and turns
+/// REGRESSION (gate 1) when the golden pin of a finding is perturbed by
+/// 1 % — the finding "grew" beyond its pin tolerance.
+#[test]
+fn full_suite_finding_gate_passes_and_a_perturbed_pin_is_a_regression() {
+    let g = granular_annulus::harness::golden::default_dir();
+    let decls = findings::load(&g).unwrap();
+    let declared: Vec<_> = decls.of_scene(FULL_FINDING_SCENE).collect();
+    assert_eq!(declared.len(), 2, "{:?}", decls.declarations);
+    let all = granular_annulus::scenes::registry();
+    let scene = all.iter().find(|s| s.name() == FULL_FINDING_SCENE).unwrap();
+    let ctx = SceneContext {
+        perturbation: Perturbation::None,
+    };
+    // One run; the verdict is then formed as the runner forms it (golden
+    // comparison, then the declarations), once per set of pins.
+    let raw = runner::run_one(scene.as_ref(), &ctx, Some(&g), &findings::Findings::none());
+    let judge = |f: &findings::Findings| {
+        let mut run = raw.clone();
+        declared::apply(f, FULL_FINDING_SCENE, &mut run.output.checks);
+        Report::new(None, Perturbation::None, vec![run], 0.0)
+    };
+    let clean = judge(&decls);
+    for d in &declared {
+        assert_eq!(
+            check(&clean, &d.check).outcome,
+            Outcome::Finding,
+            "{:?}",
+            check(&clean, &d.check)
+        );
+    }
+    assert_eq!(clean.summary.finding, 2);
+    assert_eq!(
+        gate_exit_code(&clean.summary, true),
+        0,
+        "{:?}",
+        clean.summary
+    );
+    let md = report::render_markdown(&clean, None);
+    assert!(md.contains("**PASSING with findings: PASS "), "{md}");
+    // Perturb the golden pin of the L2 finding by 1 %.
+    let l2 = "L2 deviation in MD error bars (mapped)";
+    let mut bad = decls.clone();
+    let pin = bad
+        .pins
+        .scenes
+        .get_mut(FULL_FINDING_SCENE)
+        .and_then(|s| s.checks.get_mut(l2))
+        .unwrap();
+    let granular_annulus::harness::Measured::Number(v) = &mut pin.measured else {
+        panic!("L2 is a number: {pin:?}");
+    };
+    v.value *= 1.01;
+    let perturbed = judge(&bad);
+    let c = check(&perturbed, l2);
+    assert_eq!(c.outcome, Outcome::Regression, "{c:?}");
+    assert!(
+        c.message
+            .as_deref()
+            .unwrap()
+            .starts_with("finding moved from "),
+        "{c:?}"
+    );
+    assert_eq!(gate_exit_code(&perturbed.summary, true), 1);
+}
+
+/// Issue 20 item 4, guards: a perturbed physics rule (MD restitution
+/// μ → μ − 0.02) moves the declared findings of the full-suite scene, so
+/// the built binary's gate exits 1 with the declared checks no longer
+/// FINDING (REGRESSION or CHANGED).
+#[test]
+fn full_suite_finding_moves_under_perturbed_restitution() {
+    let dir =
+        std::env::temp_dir().join(format!("granular-findings-perturb-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("r.json");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_validate"))
+        .args([
+            "report",
+            "--gate",
+            "-q",
+            "--test-perturb",
+            "restitution",
+            "--scene",
+            FULL_FINDING_SCENE,
+            "--json",
+        ])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let r: Report = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let declared: Vec<&Check> = r.scenes[0]
+        .output
+        .checks
+        .iter()
+        .filter(|c| c.declared.is_some())
+        .collect();
+    assert_eq!(declared.len(), 2, "{:?}", r.scenes[0].output.checks);
+    for c in declared {
+        assert!(
+            matches!(c.outcome, Outcome::Regression | Outcome::Changed),
+            "{c:?}"
+        );
+    }
+    assert_eq!(r.summary.finding, 0, "{:?}", r.summary);
+}
