@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The CI regression gate: run the quick suite against the committed golden
-# data and fail on any FAIL, REGRESSION or ERROR (`validate report --gate`
-# exits 1 then, 2 on bad input). The report (markdown + SVG plots + JSON)
+# data and declared findings, and fail on any FAIL, REGRESSION, ERROR or
+# CHANGED (`validate report --gate` exits 1 then, 2 on bad input; declared
+# FINDINGs are allowed). The report (markdown + SVG plots + JSON)
 # is left in target/ci/ for inspection.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -11,7 +12,7 @@ code=$?
 if [ -f target/ci/report.md ]; then
   # The verdict line, and every check that did not pass.
   grep -m1 '^\*\*' target/ci/report.md || true
-  grep -E '\| \*\*(FAIL|REGRESSION|ERROR)\*\* \|' target/ci/report.md || true
+  grep -E '\| \*\*(FAIL|REGRESSION|ERROR|CHANGED)\*\* \|' target/ci/report.md || true
 fi
 if [ "$code" -ne 0 ]; then
   echo "quality gate: FAILED (exit $code); see target/ci/report.md"
