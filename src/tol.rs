@@ -50,6 +50,21 @@ pub const SIGMA_REGRESSION: f64 = 4.0;
 /// Significance level of distribution tests (Kolmogorov–Smirnov, χ²).
 pub const SIGNIFICANCE: f64 = 1e-3;
 
+/// A declared finding (golden/findings.toml) with a standard error is
+/// pinned within this many combined standard errors of its blessed value
+/// √(e_m² + e_pin²): the same reasoning as [`SIGMA_REGRESSION`] (with the
+/// same seed and code the value is reproduced exactly; 4σ admits
+/// reorderings of floating-point sums, never a physics change of a few σ).
+pub const FINDING_PIN_SIGMA: f64 = SIGMA_REGRESSION;
+
+/// A declared finding reported without a standard error by a seeded MD
+/// scene (an L2 deviation in σ, a p-value, a margin) is pinned to this
+/// relative closeness. With the same seed and code it is reproduced bit
+/// for bit; any change of the trajectory moves it by a statistical amount
+/// ≫ 1e-9, which must be looked at and re-pinned by `validate bless
+/// --findings`, exactly as a changed event hash is.
+pub const FINDING_PIN_SEEDED_REL: f64 = 1e-9;
+
 /// Relative closeness of two floats, `|a - b| <= rel * max(|a|, |b|)`.
 pub fn close_rel(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs())
@@ -88,18 +103,3 @@ pub const AUDIT_OVERLAP: f64 = 1e-9;
 /// magnitudes involved. Round-off per event is ~1e-16 relative and
 /// accumulates like a random walk, so 1e-9 holds for ≫ 1e7 events.
 pub const ENERGY_LEDGER_REL: f64 = 1e-9;
-
-/// A declared finding (golden/findings.toml) with a standard error is
-/// pinned within this many combined standard errors of its blessed value
-/// √(e_m² + e_pin²): the same reasoning as [`SIGMA_REGRESSION`] (with the
-/// same seed and code the value is reproduced exactly; 4σ admits
-/// reorderings of floating-point sums, never a physics change of a few σ).
-pub const FINDING_PIN_SIGMA: f64 = SIGMA_REGRESSION;
-
-/// A declared finding reported without a standard error by a seeded MD
-/// scene (an L2 deviation in σ, a p-value, a margin) is pinned to this
-/// relative closeness. With the same seed and code it is reproduced bit
-/// for bit; any change of the trajectory moves it by a statistical amount
-/// ≫ 1e-9, which must be looked at and re-pinned by `validate bless
-/// --findings`, exactly as a changed event hash is.
-pub const FINDING_PIN_SEEDED_REL: f64 = 1e-9;
