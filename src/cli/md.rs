@@ -34,7 +34,9 @@ use crate::Error;
 use crate::InvalidParameter;
 use crate::md::config::{self, TC_DEFAULT};
 use crate::md::observables::snapshots::write_atomic;
-use crate::md::observables::{ObservableKind, RunError, RunPlan, RunState, run_md_checkpointed};
+use crate::md::observables::{
+    ObservableKind, PlanSpec, RunError, RunPlan, RunState, run_md_checkpointed,
+};
 use crate::md::{Domain, MdConfig};
 use std::path::{Path, PathBuf};
 
@@ -441,13 +443,13 @@ fn names_configuration(a: &RunArgs) -> bool {
 /// [`Error::Invalid`] from the plan's validation.
 fn resumed_settings(a: &RunArgs, state: &RunState) -> Result<(MdConfig, RunPlan), Error> {
     let cfg = state.config.clone().with_audit(a.audit);
-    let mut plan = state.plan.clone();
+    let mut spec = state.plan.clone().into_spec();
     if let Some(cpp) = a.cpp {
-        plan.cpp = cpp;
+        spec.cpp = cpp;
     }
-    plan.snapshots = a.snapshots.clone();
-    plan.snapshot_every = a.snapshot_every;
-    plan.validate_for(&cfg)?;
+    spec.snapshots = a.snapshots.clone();
+    spec.snapshot_every = a.snapshot_every;
+    let plan = RunPlan::new(spec, &cfg)?;
     Ok((cfg, plan))
 }
 
@@ -561,7 +563,7 @@ fn config_from(a: &RunArgs) -> Result<MdConfig, Error> {
 /// # Errors
 /// [`Error::Invalid`] naming the flag and range.
 fn plan_from(a: &RunArgs, cfg: &MdConfig) -> Result<RunPlan, Error> {
-    let plan = RunPlan {
+    let plan = PlanSpec {
         warmup_cpp: a.warmup_cpp.unwrap_or(DEFAULT_WARMUP_CPP),
         cpp: a.cpp.unwrap_or(DEFAULT_CPP),
         sample_every_cpp: a.sample_every_cpp.unwrap_or(DEFAULT_SAMPLE_EVERY_CPP),
@@ -572,10 +574,9 @@ fn plan_from(a: &RunArgs, cfg: &MdConfig) -> Result<RunPlan, Error> {
         p1_bin_width: a.p1_bin_width.unwrap_or(DEFAULT_P1_BIN_WIDTH),
         snapshots: a.snapshots.clone(),
         snapshot_every: a.snapshot_every,
-        max_velocity_samples: RunPlan::default().max_velocity_samples,
+        max_velocity_samples: PlanSpec::default().max_velocity_samples,
     };
-    plan.validate_for(cfg)?;
-    Ok(plan)
+    Ok(RunPlan::new(plan, cfg)?)
 }
 
 /// Read a checkpoint written by `--checkpoint`.

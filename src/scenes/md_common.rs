@@ -2,7 +2,7 @@
 //! tests (statrs), profile χ², error-against-run-time rows.
 use crate::harness::{Check, Reference, Rule, Source, Value, WorkPoint};
 use crate::md::MdConfig;
-use crate::md::observables::{Observables, RadialProfile, RunPlan};
+use crate::md::observables::{Observables, PlanSpec, RadialProfile, RunPlan};
 use statrs::distribution::{ChiSquared, ContinuousCDF, Normal};
 
 /// A private temporary file for a scene's snapshot frames (unique per
@@ -38,12 +38,13 @@ pub struct MdRun {
     pub seconds: f64,
 }
 
-/// Run the engine with `plan` (only the plan's observables are computed).
+/// Run the engine with the plan `spec` (only its observables are computed).
 ///
 /// # Errors
-/// The engine's typed error, as text for the report.
-pub fn run(cfg: &MdConfig, plan: &RunPlan) -> Result<MdRun, String> {
-    let r = crate::md::observables::run_md(cfg, plan).map_err(|e| e.to_string())?;
+/// The plan's or the engine's typed error, as text for the report.
+pub fn run(cfg: &MdConfig, spec: &PlanSpec) -> Result<MdRun, String> {
+    let plan = RunPlan::new(spec.clone(), cfg).map_err(|e| e.to_string())?;
+    let r = crate::md::observables::run_md(cfg, &plan).map_err(|e| e.to_string())?;
     Ok(MdRun {
         obs: r.observables,
         collisions: r.collisions,

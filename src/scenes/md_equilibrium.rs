@@ -9,7 +9,7 @@ use crate::harness::{
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::annular::WallSetting;
-use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::observables::{ObservableKind, PlanSpec};
 use crate::md::{Domain, MdConfig};
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
@@ -138,7 +138,7 @@ impl Scene for Equilibrium {
             }
         };
         let bins = self.bins();
-        let plan = RunPlan {
+        let plan = PlanSpec {
             warmup_cpp: self.warmup_cpp,
             cpp: self.cpp,
             sample_every_cpp: 10.0,
@@ -151,7 +151,7 @@ impl Scene for Equilibrium {
             .into_iter()
             .collect(),
             bins,
-            ..RunPlan::default()
+            ..PlanSpec::default()
         };
         let run = match md_common::run(&cfg, &plan) {
             Ok(r) => r,
@@ -352,13 +352,13 @@ impl Scene for Equilibrium {
             .clone()
             .with_initial_temperature(0.1)
             .expect("T_0 = 0.1 is valid");
-        let cold_plan = RunPlan {
+        let cold_plan = PlanSpec {
             warmup_cpp: 0.0,
             cpp: 200.0,
             sample_every_cpp: 0.5,
             observe: [ObservableKind::Energy].into_iter().collect(),
             bins,
-            ..RunPlan::default()
+            ..PlanSpec::default()
         };
         match md_common::run(&cold, &cold_plan) {
             Ok(c) => {

@@ -38,7 +38,7 @@ use crate::harness::{
 use crate::hydro::WallSetting;
 use crate::hydro::annular::HydroParams;
 use crate::hydro::model::{self, HydroModel, PhysicalScale, WallBc};
-use crate::md::observables::{ObservableKind, RunPlan, run_md};
+use crate::md::observables::{ObservableKind, PlanSpec, RunPlan, run_md};
 use crate::md::{Domain, MdConfig};
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 use std::f64::consts::PI;
@@ -413,7 +413,7 @@ impl Scene for HydroLimit {
                     seed,
                 )
                 .map(|c| c.with_perturbation(ctx.perturbation));
-                let plan = RunPlan {
+                let plan = PlanSpec {
                     warmup_cpp: c.warmup_cpp,
                     cpp: c.cpp,
                     sample_every_cpp: compare_hydro::DEFAULT_SAMPLE_EVERY_CPP,
@@ -425,11 +425,12 @@ impl Scene for HydroLimit {
                     .into_iter()
                     .collect(),
                     bins: compare_hydro::default_bins(c.r_int, fam.omega),
-                    ..RunPlan::default()
+                    ..PlanSpec::default()
                 };
                 let res = cfg.map_err(crate::Error::from).and_then(|cfg| {
-                    run_md(&cfg, &plan)
+                    RunPlan::new(plan, &cfg)
                         .map_err(crate::Error::from)
+                        .and_then(|plan| run_md(&cfg, &plan).map_err(crate::Error::from))
                         .and_then(|md| compare_hydro::evaluate(&cfg, &md, &models()))
                 });
                 match res {

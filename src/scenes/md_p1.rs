@@ -13,7 +13,7 @@ use crate::harness::{
     SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::annular::{HydroParams, WallSetting};
-use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::observables::{ObservableKind, PlanSpec};
 use crate::md::{Domain, MdConfig};
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
@@ -135,7 +135,7 @@ impl Scene for P1Case {
             }
         };
         let bins = ((self.omega - 1.0) * self.r_int / 2.0).floor().max(2.0) as usize;
-        let plan = RunPlan {
+        let plan = PlanSpec {
             warmup_cpp: WARMUP_CPP,
             cpp: CPP,
             sample_every_cpp: SAMPLE_EVERY_CPP,
@@ -144,7 +144,7 @@ impl Scene for P1Case {
                 .collect(),
             bins,
             p1_bin_width: 0.02,
-            ..RunPlan::default()
+            ..PlanSpec::default()
         };
         let run = match md_common::run(&cfg, &plan) {
             Ok(r) => r,

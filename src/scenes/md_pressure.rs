@@ -7,7 +7,7 @@ use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value, WorkPoint,
 };
-use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::observables::{ObservableKind, PlanSpec};
 use crate::md::{Domain, MdConfig};
 use crate::reference::eos;
 
@@ -67,13 +67,13 @@ impl BoxPressure {
         )
         .map_err(|e| e.to_string())
     }
-    fn plan(&self, cpp: f64) -> RunPlan {
-        RunPlan {
+    fn plan(&self, cpp: f64) -> PlanSpec {
+        PlanSpec {
             warmup_cpp: self.warmup_cpp,
             cpp,
             sample_every_cpp: 5.0,
             observe: [ObservableKind::Pressure].into_iter().collect(),
-            ..RunPlan::default()
+            ..PlanSpec::default()
         }
     }
 }

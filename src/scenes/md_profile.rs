@@ -28,7 +28,7 @@ use crate::harness::{
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::annular::{self, HydroParams, WallSetting};
-use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::observables::{ObservableKind, PlanSpec};
 use crate::md::{Domain, MdConfig};
 use crate::plot::disk_picture::snapshot_artifacts;
 
@@ -184,7 +184,7 @@ impl Scene for Profile {
                 return out;
             }
         };
-        let mut plan = RunPlan {
+        let mut plan = PlanSpec {
             warmup_cpp: self.warmup_cpp,
             cpp: self.cpp,
             sample_every_cpp: 10.0,
@@ -192,7 +192,7 @@ impl Scene for Profile {
                 .into_iter()
                 .collect(),
             bins: self.bins(),
-            ..RunPlan::default()
+            ..PlanSpec::default()
         };
         // The snapshot file is a private temporary: read back, then removed.
         let xyz = self

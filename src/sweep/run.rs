@@ -97,6 +97,7 @@ pub fn run_point(spec: &SweepSpec, digest: &str, point: &Point) -> PointFile {
     let t0 = std::time::Instant::now();
     let outcome = spec
         .plan()
+        .and_then(|s| crate::md::observables::RunPlan::new(s, &point.config))
         .map_err(RunError::from)
         .and_then(|plan| run_md(&point.config, &plan))
         .and_then(|r| {

@@ -37,7 +37,7 @@
 use crate::InvalidParameter;
 use crate::hydro::annular::WallSetting;
 use crate::md::config::{self, TC_DEFAULT};
-use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::observables::{ObservableKind, PlanSpec, RunPlan};
 use crate::md::{Domain, MdConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
@@ -298,12 +298,13 @@ impl SweepSpec {
         Ok(set)
     }
 
-    /// The run plan shared by every point.
+    /// The run plan shared by every point, as asked for (each point checks
+    /// it against its own configuration, [`RunPlan::new`]).
     ///
     /// # Errors
     /// As [`SweepSpec::observable_set`].
-    pub fn plan(&self) -> Result<RunPlan, InvalidParameter> {
-        Ok(RunPlan {
+    pub fn plan(&self) -> Result<PlanSpec, InvalidParameter> {
+        Ok(PlanSpec {
             warmup_cpp: self.warmup_cpp,
             cpp: self.cpp,
             sample_every_cpp: self.sample_every_cpp,
@@ -314,7 +315,7 @@ impl SweepSpec {
             p1_bin_width: self.p1_bin_width,
             snapshots: None,
             snapshot_every: 1,
-            max_velocity_samples: RunPlan::default().max_velocity_samples,
+            max_velocity_samples: PlanSpec::default().max_velocity_samples,
         })
     }
 
@@ -462,7 +463,7 @@ impl SweepSpec {
             ));
         }
         for p in &points {
-            plan.validate_for(&p.config)
+            RunPlan::new(plan.clone(), &p.config)
                 .map_err(|e| field(&plan_field(&e.param), e.value, e.allowed))?;
         }
         Ok(())

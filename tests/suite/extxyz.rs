@@ -14,7 +14,7 @@
 use granular_annulus::md::observables::snapshots::{
     PROPERTIES, frame, frame_meta, frame_with, last_frame,
 };
-use granular_annulus::md::observables::{ObservableKind, Region, RunPlan, run_md};
+use granular_annulus::md::observables::{ObservableKind, PlanSpec, Region, RunPlan, run_md};
 use granular_annulus::md::{Domain, MdConfig};
 use std::collections::BTreeMap;
 
@@ -235,15 +235,19 @@ fn run_frames_carry_the_run_description() {
     )
     .expect("valid config");
     cfg = cfg.with_progress(false);
-    let plan = RunPlan {
-        warmup_cpp: 10.0,
-        cpp: 40.0,
-        sample_every_cpp: 5.0,
-        observe: ObservableKind::parse_list("snapshots").unwrap(),
-        snapshots: Some(xyz.clone()),
-        snapshot_every: 3,
-        ..RunPlan::default()
-    };
+    let plan = RunPlan::new(
+        PlanSpec {
+            warmup_cpp: 10.0,
+            cpp: 40.0,
+            sample_every_cpp: 5.0,
+            observe: ObservableKind::parse_list("snapshots").unwrap(),
+            snapshots: Some(xyz.clone()),
+            snapshot_every: 3,
+            ..PlanSpec::default()
+        },
+        &cfg,
+    )
+    .expect("valid plan");
     run_md(&cfg, &plan).unwrap();
     let text = std::fs::read_to_string(&xyz).unwrap();
     let last = last_frame(&text).unwrap();

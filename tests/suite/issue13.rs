@@ -4,7 +4,7 @@
 use granular_annulus::Param;
 use granular_annulus::cli::{Cli, Command, md as climd};
 use granular_annulus::md::config::{self, Domain, MdConfig};
-use granular_annulus::md::observables::RunPlan;
+use granular_annulus::md::observables::{PlanSpec, RunPlan};
 use granular_annulus::sweep::spec::SweepSpec;
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -790,9 +790,9 @@ fn issue13_item17_empty_observe_stray_snapshots_and_tiny_intervals_are_refused()
     // library: the plan refuses them too
     let cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 200, 0.9, 1)
         .expect("valid config");
-    let plan = RunPlan {
+    let plan = PlanSpec {
         sample_every_cpp: 0.001,
-        ..RunPlan::default()
+        ..PlanSpec::default()
     };
     assert_eq!(
         plan.validate_for(&cfg).unwrap_err().param,
@@ -916,13 +916,17 @@ fn issue13_beyond_checkpoint_every_resumes_bitwise() {
     let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 150, 0.9, 7)
         .expect("valid config");
     cfg = cfg.with_progress(false);
-    let plan = RunPlan {
-        warmup_cpp: 20.0,
-        cpp: 120.0,
-        sample_every_cpp: 5.0,
-        observe: ObservableKind::parse_list("energy,spectrum,p1,temperature").unwrap(),
-        ..RunPlan::default()
-    };
+    let plan = RunPlan::new(
+        PlanSpec {
+            warmup_cpp: 20.0,
+            cpp: 120.0,
+            sample_every_cpp: 5.0,
+            observe: ObservableKind::parse_list("energy,spectrum,p1,temperature").unwrap(),
+            ..PlanSpec::default()
+        },
+        &cfg,
+    )
+    .expect("valid plan");
     let strip = |mut r: granular_annulus::md::observables::MdResult| {
         r.seconds = 0.0;
         r.collisions_per_second = 0.0;
@@ -1030,12 +1034,16 @@ fn issue13_beyond_audit_stress_1e8_events() {
         let mut cfg = MdConfig::new(domain, n, mu, 13).expect("valid config");
         cfg = cfg.with_audit(true);
         cfg = cfg.with_progress(false);
-        let plan = RunPlan {
-            warmup_cpp: 0.0,
-            cpp,
-            sample_every_cpp: cpp / 20.0,
-            ..RunPlan::default()
-        };
+        let plan = RunPlan::new(
+            PlanSpec {
+                warmup_cpp: 0.0,
+                cpp,
+                sample_every_cpp: cpp / 20.0,
+                ..PlanSpec::default()
+            },
+            &cfg,
+        )
+        .expect("valid plan");
         let r = run_md(&cfg, &plan).unwrap_or_else(|e| panic!("{name}: {e}"));
         let a = r.audit.expect("audit summary");
         println!(

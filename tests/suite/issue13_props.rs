@@ -8,7 +8,7 @@ use granular_annulus::cli::{Cli, Command, md as climd};
 use granular_annulus::hydro::{HydroParams, WallSetting};
 use granular_annulus::hydro2d::{BranchOptions, Grid};
 use granular_annulus::md::config::{self, Domain, MdConfig};
-use granular_annulus::md::observables::{ObservableKind, RunPlan};
+use granular_annulus::md::observables::{ObservableKind, PlanSpec};
 use granular_annulus::sweep::spec::SweepSpec;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -182,7 +182,7 @@ fn issue13_beyond_property_run_plan() {
                 observe.insert(k);
             }
         }
-        let plan = RunPlan {
+        let plan = PlanSpec {
             warmup_cpp: g.f64(),
             cpp: g.f64(),
             sample_every_cpp: g.f64(),

@@ -334,18 +334,18 @@ fn checkpoint_then_resume_equals_uninterrupted_run() {
 
 mod library {
     //! Library-level runs through `run_md` (what the harness calls).
-    use granular_annulus::md::observables::{ObservableKind, RunPlan, run_md};
+    use granular_annulus::md::observables::{ObservableKind, PlanSpec, RunPlan, run_md};
     use granular_annulus::md::{Domain, MdConfig};
     use granular_annulus::tol::{SIGMA_PASS, sigma_deviation};
 
-    fn plan(observe: &str, warmup: f64, cpp: f64, every: f64) -> RunPlan {
-        RunPlan {
+    fn plan(observe: &str, warmup: f64, cpp: f64, every: f64) -> PlanSpec {
+        PlanSpec {
             warmup_cpp: warmup,
             cpp,
             sample_every_cpp: every,
             observe: ObservableKind::parse_list(observe).unwrap(),
             bins: 6,
-            ..RunPlan::default()
+            ..PlanSpec::default()
         }
     }
 
@@ -361,7 +361,11 @@ mod library {
         cfg = cfg.with_progress(false);
         let r = run_md(
             &cfg,
-            &plan("pressure,temperature,energy", 50.0, 2000.0, 10.0),
+            &RunPlan::new(
+                plan("pressure,temperature,energy", 50.0, 2000.0, 10.0),
+                &cfg,
+            )
+            .unwrap(),
         )
         .unwrap();
         let p = r.observables.pressure.unwrap();
@@ -398,7 +402,11 @@ mod library {
                 .expect("valid config");
             cfg = cfg.with_tc(tc).expect("valid t_c");
             cfg = cfg.with_progress(false);
-            run_md(&cfg, &plan("energy,profile,spectrum", 300.0, 3000.0, 10.0)).unwrap()
+            run_md(
+                &cfg,
+                &RunPlan::new(plan("energy,profile,spectrum", 300.0, 3000.0, 10.0), &cfg).unwrap(),
+            )
+            .unwrap()
         };
         let base = run(1e-5);
         let mut fired = vec![base.tc_elastic_collisions];
@@ -441,7 +449,7 @@ mod library {
 mod paper_figures {
     use granular_annulus::hydro::WallSetting;
     use granular_annulus::md::observables::snapshots::{frame, last_frame};
-    use granular_annulus::md::observables::{ObservableKind, Region, RunPlan, run_md};
+    use granular_annulus::md::observables::{ObservableKind, PlanSpec, Region, RunPlan, run_md};
     use granular_annulus::md::{Domain, MdConfig};
     use granular_annulus::plot::disk_picture::disk_picture_svg;
 
@@ -605,16 +613,20 @@ mod paper_figures {
         let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), 60, 0.9, 3)
             .expect("valid config");
         cfg = cfg.with_progress(false);
-        let plan = RunPlan {
-            warmup_cpp: 20.0,
-            cpp: 200.0,
-            sample_every_cpp: 5.0,
-            observe: ObservableKind::parse_list("p1,spectrum,snapshots").unwrap(),
-            kmax: 1,
-            snapshots: Some(xyz.clone()),
-            snapshot_every: 7,
-            ..RunPlan::default()
-        };
+        let plan = RunPlan::new(
+            PlanSpec {
+                warmup_cpp: 20.0,
+                cpp: 200.0,
+                sample_every_cpp: 5.0,
+                observe: ObservableKind::parse_list("p1,spectrum,snapshots").unwrap(),
+                kmax: 1,
+                snapshots: Some(xyz.clone()),
+                snapshot_every: 7,
+                ..PlanSpec::default()
+            },
+            &cfg,
+        )
+        .expect("valid plan");
         let r = run_md(&cfg, &plan).unwrap();
         let p1 = r.observables.p1.unwrap();
         let sp = r.observables.spectrum.unwrap();
@@ -642,7 +654,7 @@ mod paper_figures {
 
 mod sampling {
     //! The collision-count sampling bias and its removal by time sampling.
-    use granular_annulus::md::observables::{ObservableKind, RunPlan, run_md};
+    use granular_annulus::md::observables::{ObservableKind, PlanSpec, RunPlan, run_md};
     use granular_annulus::md::{Domain, MdConfig};
 
     /// Elastic gas (μ = 1) between a thermal inner wall at T_0 = 1 and an
@@ -662,17 +674,17 @@ mod sampling {
             let mut cfg = MdConfig::new(Domain::main_setting(5.0, 2.5, 1.0, None), n, 1.0, seed)
                 .expect("valid config");
             cfg = cfg.with_progress(false);
-            let plan = |time: Option<f64>| RunPlan {
+            let plan = |time: Option<f64>| PlanSpec {
                 warmup_cpp: 100.0,
                 cpp: 30_000.0,
                 sample_every_cpp: 5.0,
                 sample_every_time: time,
                 observe: [ObservableKind::Temperature].into_iter().collect(),
                 bins: 4,
-                ..RunPlan::default()
+                ..PlanSpec::default()
             };
-            let by_coll = run_md(&cfg, &plan(None)).unwrap();
-            let by_time = run_md(&cfg, &plan(Some(0.5))).unwrap();
+            let by_coll = run_md(&cfg, &RunPlan::new(plan(None), &cfg).unwrap()).unwrap();
+            let by_time = run_md(&cfg, &RunPlan::new(plan(Some(0.5)), &cfg).unwrap()).unwrap();
             assert_eq!(by_coll.collisions, by_time.collisions);
             let (a, b) = (
                 by_coll.observables.temperature.unwrap().global,

@@ -420,10 +420,9 @@ impl ObserverSet {
     /// Observers for `plan` in `domain`.
     ///
     /// # Errors
-    /// As [`RunPlan::validate`]; [`RunError::Io`] if the snapshot file
-    /// cannot be created.
+    /// [`RunError::Io`] if the snapshot file cannot be created (the plan
+    /// is valid by construction).
     pub fn new(plan: &RunPlan, domain: &Domain) -> Result<Self, RunError> {
-        plan.validate(domain)?;
         let region = Region::of(domain);
         let bins = match region {
             Region::Annulus { r_int, r_ext } => Some(RadialBins::new(r_int, r_ext, plan.bins)?),
@@ -596,9 +595,9 @@ mod tests {
 
     #[test]
     fn plan_refuses_annulus_observables_in_the_box() {
-        let mut p = RunPlan {
+        let mut p = PlanSpec {
             observe: ObservableKind::parse_list("energy,spectrum").unwrap(),
-            ..RunPlan::default()
+            ..PlanSpec::default()
         };
         let e = p.validate(&Domain::PeriodicBox { side: 30.0 }).unwrap_err();
         assert_eq!(e.param, crate::Param::Observe);

@@ -3,9 +3,11 @@
 //! against the domain, and the bounds it is checked against.
 use super::*;
 
-/// What a run should do and observe (everything but the engine config).
+/// What a run should do and observe (everything but the engine config), as
+/// asked for: the unchecked description a caller fills in. A run takes a
+/// [`RunPlan`], the same description checked against its configuration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunPlan {
+pub struct PlanSpec {
     /// Warm-up length in collisions per particle (no samples before it).
     pub warmup_cpp: f64,
     /// Measured length after the warm-up, in collisions per particle.
@@ -35,7 +37,7 @@ pub struct RunPlan {
     pub max_velocity_samples: usize,
 }
 
-impl Default for RunPlan {
+impl Default for PlanSpec {
     /// Warm-up 1000 cpp, 3000 cpp measured, a sample every 150 cpp (paper),
     /// observe energy only, 20 bins, K = 5, P_1 bin width 0.02, a snapshot
     /// every sample, at most 20 000 velocity samples.
@@ -77,8 +79,62 @@ pub const MAX_SAMPLES: f64 = 1e6;
 /// would give too many samples even for a run 16 times faster).
 pub const COLLISION_RATE_BOUND: f64 = 1e3;
 
+/// A validated run plan: a [`PlanSpec`] that passed every check against the
+/// configuration it was built for ([`RunPlan::new`]). It reads like its
+/// spec (`Deref`) and cannot be changed; to change a setting, take the spec
+/// back ([`RunPlan::into_spec`]) and build a new plan. Serialised as its
+/// spec; deserialising checks everything that does not need the
+/// configuration (a resumed run checks the rest against its own).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "PlanSpec", into = "PlanSpec")]
+pub struct RunPlan {
+    spec: PlanSpec,
+}
+
 impl RunPlan {
-    /// [`RunPlan::validate`], plus the checks that need the configuration:
+    /// Check `spec` against `cfg` (see [`PlanSpec::validate_for`]).
+    ///
+    /// # Errors
+    /// [`InvalidParameter`] naming the parameter and its allowed range.
+    pub fn new(spec: PlanSpec, cfg: &MdConfig) -> Result<Self, InvalidParameter> {
+        spec.validate_for(cfg)?;
+        Ok(Self { spec })
+    }
+
+    /// The description this plan was built from.
+    pub fn spec(&self) -> &PlanSpec {
+        &self.spec
+    }
+
+    /// The description back, to change and validate again.
+    pub fn into_spec(self) -> PlanSpec {
+        self.spec
+    }
+}
+
+impl std::ops::Deref for RunPlan {
+    type Target = PlanSpec;
+    fn deref(&self) -> &PlanSpec {
+        &self.spec
+    }
+}
+
+impl TryFrom<PlanSpec> for RunPlan {
+    type Error = InvalidParameter;
+    fn try_from(spec: PlanSpec) -> Result<Self, InvalidParameter> {
+        spec.validate_common()?;
+        Ok(Self { spec })
+    }
+}
+
+impl From<RunPlan> for PlanSpec {
+    fn from(p: RunPlan) -> Self {
+        p.spec
+    }
+}
+
+impl PlanSpec {
+    /// [`PlanSpec::validate`], plus the checks that need the configuration:
     /// N ≥ 2 (a run's length is counted in disk–disk collisions, which one
     /// disk never makes); (warm-up + measured) · N ≤ [`MAX_RUN_COLLISIONS`];
     /// at most [`MAX_SAMPLES`] samples (by collisions: `--cpp /
@@ -110,7 +166,7 @@ impl RunPlan {
                 flag.0,
                 flag.1,
                 format!(
-                    "(--warmup-cpp + --cpp) · N ≤ {MAX_RUN_COLLISIONS:e} collisions, i.e. --warmup-cpp + --cpp ≤ {:.6e} for N = {}",
+                    "(warm-up + measured length) · N ≤ {MAX_RUN_COLLISIONS:e} collisions, i.e. warmup_cpp + cpp ≤ {:.6e} for N = {}",
                     MAX_RUN_COLLISIONS / n,
                     cfg.n()
                 ),
@@ -124,7 +180,7 @@ impl RunPlan {
                         crate::Param::SampleEveryCpp,
                         self.sample_every_cpp,
                         format!(
-                            "{min_every:.6e} ≤ interval ≤ --cpp (at least one collision between samples, 1/N, and at most {MAX_SAMPLES:e} samples, --cpp/{MAX_SAMPLES:e})"
+                            "{min_every:.6e} ≤ interval ≤ cpp (at least one collision between samples, 1/N, and at most {MAX_SAMPLES:e} samples, cpp/{MAX_SAMPLES:e})"
                         ),
                     ));
                 }
@@ -167,6 +223,12 @@ impl RunPlan {
     /// 1..=1000, `--p1-bin-width` outside (0, 4], `--snapshot-every` 0,
     /// `snapshots` without a file, or an annulus-only observable in the box.
     pub fn validate(&self, domain: &Domain) -> Result<(), InvalidParameter> {
+        self.validate_common()?;
+        self.validate_domain(domain)
+    }
+
+    /// The checks of [`PlanSpec::validate`] that need no domain.
+    fn validate_common(&self) -> Result<(), InvalidParameter> {
         if !(self.warmup_cpp.is_finite() && self.warmup_cpp >= 0.0) {
             return Err(InvalidParameter::new(
                 crate::Param::WarmupCpp,
@@ -183,7 +245,7 @@ impl RunPlan {
             return Err(InvalidParameter::new(
                 crate::Param::SampleEveryCpp,
                 self.sample_every_cpp,
-                format!("0 < interval ≤ --cpp = {}", self.cpp),
+                format!("0 < interval ≤ the measured length cpp = {}", self.cpp),
             ));
         }
         if let Some(dt) = self.sample_every_time {
@@ -218,7 +280,7 @@ impl RunPlan {
             return Err(InvalidParameter::new(
                 crate::Param::Snapshots,
                 "missing",
-                "a file name when --observe has snapshots",
+                "a file name when the snapshots observable is requested",
             ));
         }
         if let Some(path) = &self.snapshots
@@ -227,19 +289,23 @@ impl RunPlan {
             return Err(InvalidParameter::new(
                 crate::Param::Snapshots,
                 path.display(),
-                "only with --observe snapshots (nothing would be written)",
+                "only when the snapshots observable is requested (nothing would be written)",
             ));
         }
+        Ok(())
+    }
+
+    /// The check of [`PlanSpec::validate`] that needs the domain: no
+    /// annulus-only observable in the periodic box.
+    fn validate_domain(&self, domain: &Domain) -> Result<(), InvalidParameter> {
         if let Domain::PeriodicBox { .. } = domain
             && let Some(k) = self.observe.iter().find(|k| k.needs_annulus())
         {
-            {
-                return Err(InvalidParameter::new(
-                    crate::Param::Observe,
-                    k.name(),
-                    "energy, temperature, pressure or snapshots in the periodic box (radii and angles need the annulus)",
-                ));
-            }
+            return Err(InvalidParameter::new(
+                crate::Param::Observe,
+                k.name(),
+                "energy, temperature, pressure or snapshots in the periodic box (radii and angles need the annulus)",
+            ));
         }
         Ok(())
     }

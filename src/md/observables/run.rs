@@ -237,7 +237,7 @@ struct TooManySamples(InvalidParameter);
 /// collisions per sample of more than 10 × [`MAX_SAMPLES`] by the end, stops
 /// the run (an unwind with [`TooManySamples`], caught by
 /// [`run_md_resumable`]). The a-priori bound of
-/// [`RunPlan::validate_for`] cannot know the collision rate; this one
+/// [`PlanSpec::validate_for`] cannot know the collision rate; this one
 /// measures it.
 struct SampleGuard {
     every_time: f64,
@@ -479,7 +479,6 @@ pub fn run_md_checkpointed(
     on_checkpoint: &mut dyn FnMut(&RunState),
 ) -> Result<(MdResult, RunState), RunError> {
     use crate::md::engine::{Engine, SampleSchedule, Stop};
-    plan.validate_for(cfg)?;
     let target = plan.warmup_cpp + plan.cpp;
     if let Some(e) = every_cpp
         && !(e.is_finite() && e > 0.0 && target / e <= MAX_PERIODIC_CHECKPOINTS)

@@ -11,7 +11,7 @@ use crate::md::observables::com::ComResult;
 use crate::md::observables::p1::P1Result;
 use crate::md::observables::snapshots::Frame;
 use crate::md::observables::spectrum::SpectrumResult;
-use crate::md::observables::{ObservableKind, RunPlan};
+use crate::md::observables::{ObservableKind, PlanSpec, RunPlan};
 use crate::md::{Domain, MdConfig};
 use crate::scenes::md_common;
 use rayon::prelude::*;
@@ -233,7 +233,7 @@ fn run_case(
         observe.insert(ObservableKind::Snapshots);
     }
     let samples = (len.cpp / len.sample_every_cpp).floor().max(1.0) as usize;
-    let plan = RunPlan {
+    let plan = PlanSpec {
         warmup_cpp: len.warmup_cpp,
         cpp: len.cpp,
         sample_every_cpp: len.sample_every_cpp,
@@ -243,9 +243,11 @@ fn run_case(
         snapshots: xyz.clone(),
         // About three frames (first, middle, last); the last one is kept.
         snapshot_every: (samples / 2).max(1),
-        ..RunPlan::default()
+        ..PlanSpec::default()
     };
-    let result = crate::md::observables::run_md(&cfg, &plan);
+    let result = RunPlan::new(plan, &cfg)
+        .map_err(crate::md::observables::RunError::from)
+        .and_then(|plan| crate::md::observables::run_md(&cfg, &plan));
     let frame = match &xyz {
         Some(path) => {
             let frame = md_common::take_last_frame(path);
