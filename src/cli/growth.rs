@@ -22,7 +22,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 /// Default `--r-int`: the paper's MD inner radius (`R_int = 22 d`).
-pub const DEFAULT_R_INT: f64 = 22.0;
+pub const DEFAULT_R_INT: f64 = crate::paper::R_INT;
 
 /// Largest `--kmax` and `--points`.
 pub const MAX_SCAN: usize = 10_000;
@@ -30,15 +30,9 @@ pub const MAX_SCAN: usize = 10_000;
 /// Flags shared by `growth` and `dispersion`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct GrowthFlags {
-    /// Aspect ratio Ω = R_ext/R_int (> 1).
-    #[arg(long, allow_negative_numbers = true)]
-    pub omega: f64,
-    /// Inelastic loss parameter Λ = (2π/3)(1 − μ)(R_int/d)² (> 0).
-    #[arg(long, allow_negative_numbers = true)]
-    pub lambda: f64,
-    /// Swapped setting: thermal wall at r = Ω, elastic wall at r = 1.
-    #[arg(long)]
-    pub swapped: bool,
+    /// Ω, Λ and the wall setting.
+    #[command(flatten)]
+    pub hydro: super::args::HydroStateArgs,
     /// Inner radius R_int in disk diameters (the hydrostatic unit of
     /// length); with Λ it fixes μ = 1 − 3Λ/(2πR²) and the time unit.
     #[arg(long = "r-int", default_value_t = DEFAULT_R_INT, allow_negative_numbers = true)]
@@ -53,12 +47,7 @@ pub struct GrowthFlags {
 
 impl GrowthFlags {
     fn params(&self) -> Result<HydroParams, HydroError> {
-        let s = if self.swapped {
-            WallSetting::Swapped
-        } else {
-            WallSetting::Main
-        };
-        HydroParams::new(self.omega, self.lambda, s)
+        HydroParams::try_from(&self.hydro)
     }
 
     fn state(&self) -> Result<AnnularState, HydroError> {
@@ -140,7 +129,7 @@ pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
         println!(
             "{}",
             serde_json::json!({
-                "omega": a.flags.omega, "lambda": a.flags.lambda, "setting": state.params().setting().name(),
+                "omega": a.flags.hydro.omega, "lambda": a.flags.hydro.lambda, "setting": state.params().setting().name(),
                 "f": state.f(), "z_omega": state.z_elastic(), "r_int": prob.r_unit(), "mu": prob.mu(),
                 "k": s.k, "gamma": s.gamma(), "eigenvalues": pairs(&s), "real": s.leading_real,
                 "static": s.is_static(), "velocity_amplitude": s.velocity_amplitude, "grid": s.grid,

@@ -64,15 +64,9 @@ pub enum HydroCommand {
 /// Flags shared by the state-level subcommands.
 #[derive(Debug, Clone, clap::Args)]
 pub struct StateFlags {
-    /// Aspect ratio Ω = R_ext/R_int (> 1).
-    #[arg(long, allow_negative_numbers = true)]
-    pub omega: f64,
-    /// Inelastic loss parameter Λ = (2π/3)(1 − μ)(R_int/d)² (> 0).
-    #[arg(long, allow_negative_numbers = true)]
-    pub lambda: f64,
-    /// Swapped setting: thermal wall at r = Ω, elastic wall at r = 1.
-    #[arg(long)]
-    pub swapped: bool,
+    /// Ω, Λ and the wall setting.
+    #[command(flatten)]
+    pub hydro: super::args::HydroStateArgs,
     /// Relative tolerance of the solvers (1e-14 … 1e-2).
     #[arg(long, default_value = "1e-10")] // = tol::SOLVER_RTOL_DEFAULT (tested)
     pub rtol: f64,
@@ -83,17 +77,11 @@ pub struct StateFlags {
 
 impl StateFlags {
     fn params(&self) -> Result<HydroParams, HydroError> {
-        HydroParams::new(self.omega, self.lambda, setting(self.swapped))
+        HydroParams::try_from(&self.hydro)
     }
 }
 
-fn setting(swapped: bool) -> WallSetting {
-    if swapped {
-        WallSetting::Swapped
-    } else {
-        WallSetting::Main
-    }
-}
+use super::args::setting;
 
 /// `validate hydro annular`.
 #[derive(Debug, Clone, clap::Args)]

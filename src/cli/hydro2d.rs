@@ -8,7 +8,7 @@
 //! Bad input exits with code 2 and one line naming the parameter and its
 //! range; a branch that cannot be computed exits with code 1.
 use crate::Error;
-use crate::hydro::{HydroParams, WallSetting};
+use crate::hydro::HydroParams;
 use crate::hydro2d::{BorderSide, Branch, BranchOptions, follow_branch};
 use std::path::PathBuf;
 
@@ -24,15 +24,9 @@ pub enum BorderSideArg {
 /// Arguments of `validate hydro branch`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct BranchArgs {
-    /// Aspect ratio Ω = R_ext/R_int (> 1).
-    #[arg(long, allow_negative_numbers = true)]
-    pub omega: f64,
-    /// Inelastic loss parameter Λ (> 0).
-    #[arg(long, allow_negative_numbers = true)]
-    pub lambda: f64,
-    /// Swapped setting: thermal wall at r = Ω, elastic wall at r = 1.
-    #[arg(long)]
-    pub swapped: bool,
+    /// Ω, Λ and the wall setting.
+    #[command(flatten)]
+    pub hydro: super::args::HydroStateArgs,
     /// Which k = 1 marginal point to start from.
     #[arg(long, value_enum)]
     pub border: BorderSideArg,
@@ -71,12 +65,7 @@ impl BranchArgs {
     /// # Errors
     /// Bad input ([`Error::exit_code`] 2).
     pub fn setup(&self) -> Result<(HydroParams, BorderSide, BranchOptions), Error> {
-        let setting = if self.swapped {
-            WallSetting::Swapped
-        } else {
-            WallSetting::Main
-        };
-        let p = HydroParams::new(self.omega, self.lambda, setting)?;
+        let p = HydroParams::try_from(&self.hydro)?;
         let border = match self.border {
             BorderSideArg::Low => BorderSide::Low,
             BorderSideArg::High => BorderSide::High,
@@ -210,11 +199,7 @@ pub struct BinodalArgs {
 /// Bad input (exit 2), solver failure or i/o (exit 1).
 pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
     use crate::InvalidParameter;
-    let setting = if a.swapped {
-        WallSetting::Swapped
-    } else {
-        WallSetting::Main
-    };
+    let setting = super::args::setting(a.swapped);
     HydroParams::new(a.omega_from, a.lambda, setting)?;
     InvalidParameter::check_in(
         "--omega-to",

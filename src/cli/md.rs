@@ -389,9 +389,9 @@ fn resumed_with_flags(
 /// Default of `--omega`.
 pub const DEFAULT_OMEGA: f64 = 4.0;
 /// Default of `--r-int` (the paper's R_int = 22 d).
-pub const DEFAULT_R_INT: f64 = 22.0;
+pub const DEFAULT_R_INT: f64 = crate::paper::R_INT;
 /// Default of `--mu` (the paper's μ = 0.92).
-pub const DEFAULT_MU: f64 = 0.92;
+pub const DEFAULT_MU: f64 = crate::paper::MU;
 /// Default of `--t-wall`.
 pub const DEFAULT_T_WALL: f64 = 1.0;
 /// Default of `--seed`.

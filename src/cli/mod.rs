@@ -6,6 +6,7 @@
 //! scenes, bless). `main` is thin (`src/bin/validate.rs`).
 use clap::{Parser, Subcommand, ValueEnum};
 
+pub mod args;
 pub mod compare_hydro;
 pub mod error;
 pub mod figures;
