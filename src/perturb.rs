@@ -40,32 +40,13 @@ impl Perturbation {
     }
 
     /// The coefficient c of G̃(ν) = ν(1 − cν)/(1 − ν)²: 7/16, or
-    /// 7/16 · (1 + 1e-3) under [`Perturbation::ConstitutiveG`].
+    /// 7/16 · (1 + 1e-3) under [`Perturbation::ConstitutiveG`]. Read by
+    /// [`crate::hydro::constitutive::Henderson::new`] only.
     pub fn cs_coefficient(self) -> f64 {
         let c = 7.0 / 16.0;
         match self {
             Perturbation::ConstitutiveG => c * (1.0 + 1e-3),
             _ => c,
         }
-    }
-}
-
-// Transitional: the hydrostatic perturbation still travels through this
-// process global until `hydro::constitutive` takes the coefficient from
-// `HydroParams` (issue 24, item 4). The MD perturbation is data already.
-static ACTIVE_HYDRO: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
-
-/// Switch the hydrostatic perturbation on (or off) for this process (transitional).
-pub fn set_hydro(p: Perturbation) {
-    let v = u8::from(p == Perturbation::ConstitutiveG);
-    ACTIVE_HYDRO.store(v, std::sync::atomic::Ordering::SeqCst);
-}
-
-/// The active hydrostatic perturbation (transitional).
-pub fn active_hydro() -> Perturbation {
-    if ACTIVE_HYDRO.load(std::sync::atomic::Ordering::Relaxed) == 1 {
-        Perturbation::ConstitutiveG
-    } else {
-        Perturbation::None
     }
 }

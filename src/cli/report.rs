@@ -195,7 +195,6 @@ pub fn build_report(
 /// # Errors
 /// Bad input (exit 2) or a harness failure (exit 1).
 pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
-    crate::perturb::set_hydro(a.test_perturb);
     // Found at run time (golden::resolve): flag, environment, ./golden,
     // the build tree; missing everywhere is bad input naming each place.
     let gdir = golden::resolve(a.golden_dir.as_deref())?;
@@ -323,7 +322,6 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
     let ctx = SceneContext {
         perturbation: crate::perturb::Perturbation::None,
     };
-    crate::perturb::set_hydro(crate::perturb::Perturbation::None);
     let t0 = Instant::now();
     let none = findings::Findings::none();
     let runs = with_pool(a.threads, || {

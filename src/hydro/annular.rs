@@ -30,8 +30,8 @@
 //! The paper, Section II, eq. (annular) and the paragraph below it;
 //! E. Hairer, S. P. Nørsett, G. Wanner, *Solving ODEs I*, II.5 (DOP853).
 use super::HydroError;
-use super::constitutive::{Z_STAR, g};
-use super::model::{Constitutive, Henderson};
+use super::closure::{Constitutive, Henderson, Z_SEARCH_MIN};
+use super::constitutive::Z_STAR;
 use super::roots::brent_known;
 use crate::InvalidParameter;
 use nalgebra::SVector;
@@ -60,7 +60,7 @@ pub fn z_elastic_search(p: &HydroParams) -> (f64, f64) {
 /// The base z_el search interval `(Z*(1 + 1e-6), 1e4)`; it equals
 /// [`z_elastic_search`] whenever `100 Ω √Λ ≤ 1e4`, which extends the upper
 /// end otherwise.
-pub const Z_ELASTIC_SEARCH: (f64, f64) = (Z_STAR * (1.0 + 1e-6), 1e4);
+pub const Z_ELASTIC_SEARCH: (f64, f64) = (Z_SEARCH_MIN, 1e4);
 
 /// Any state component beyond this magnitude is treated as a blow-up.
 const BLOWUP: f64 = 1e100;
@@ -190,7 +190,7 @@ fn integrate<const N: usize>(
     z_el: f64,
     rtol: f64,
 ) -> Result<Trajectory<N>, HydroError> {
-    integrate_with::<N>(p, z_el, rtol, &Henderson)
+    integrate_with::<N>(p, z_el, rtol, &Henderson::of(p))
 }
 
 fn integrate_with<const N: usize>(
@@ -410,15 +410,16 @@ impl AnnularState {
 }
 
 /// `P = (1 + 2G(z_t))/z_t`, the rescaled pressure `p/(n_c T_0)` of a state
-/// whose thermal-wall inverse density is `z_t`.
-pub fn pressure_of_z_thermal(z_t: f64) -> f64 {
-    (1.0 + 2.0 * g(z_t)) / z_t
+/// of the parameters `p` whose thermal-wall inverse density is `z_t`.
+pub fn pressure_of_z_thermal(p: &HydroParams, z_t: f64) -> f64 {
+    Henderson::of(p).pressure_of_z_thermal(z_t)
 }
 
-/// `dP/dz_t`.
-pub fn dpressure_dz_thermal(z_t: f64) -> f64 {
-    let gp = super::constitutive::dg_dz(z_t);
-    (2.0 * gp * z_t - (1.0 + 2.0 * g(z_t))) / (z_t * z_t)
+/// `dP/dz_t` (for the parameters `p`).
+pub fn dpressure_dz_thermal(p: &HydroParams, z_t: f64) -> f64 {
+    let h = Henderson::of(p);
+    let gp = h.dg_dz(z_t);
+    (2.0 * gp * z_t - (1.0 + 2.0 * h.g(z_t))) / (z_t * z_t)
 }
 
 fn f_of_m(p: &HydroParams, m: f64) -> f64 {
@@ -437,11 +438,13 @@ pub fn solve_from_z_elastic(
     z_elastic: f64,
     rtol: f64,
 ) -> Result<AnnularState, HydroError> {
-    solve_from_z_elastic_with(p, z_elastic, rtol, &Henderson)
+    solve_from_z_elastic_with(p, z_elastic, rtol, &Henderson::of(p))
 }
 
 /// [`solve_from_z_elastic`] with another constitutive closure (model
-/// variants, [`super::model`]); `&Henderson` is the paper's, bitwise.
+/// variants, [`super::model`]); `&Henderson::of(p)` is the paper's, bitwise.
+/// The closure carries its own coefficient c: pass `Henderson::of(p)`, so
+/// that the perturbation of `p` (if any) acts.
 ///
 /// # Errors
 /// As [`solve_from_z_elastic`]; `--z-omega` must exceed the closure's
@@ -536,7 +539,7 @@ pub fn sensitivities(
 /// # Errors
 /// As [`solve_from_z_elastic`].
 pub fn f_of_z_elastic(p: &HydroParams, z_elastic: f64, rtol: f64) -> Result<f64, HydroError> {
-    f_of_z_elastic_with(p, z_elastic, rtol, &Henderson)
+    f_of_z_elastic_with(p, z_elastic, rtol, &Henderson::of(p))
 }
 
 fn f_of_z_elastic_with(
@@ -571,7 +574,7 @@ pub fn f_range(p: &HydroParams, rtol: f64) -> Result<(f64, f64), HydroError> {
 /// [`HydroError::Invalid`] (parameter `--f`, with the achievable range) if
 /// `f` is outside [`f_range`]; solver errors as [`solve_from_z_elastic`].
 pub fn z_elastic_of_f(p: &HydroParams, f: f64, rtol: f64) -> Result<f64, HydroError> {
-    z_elastic_of_f_with(p, f, rtol, &Henderson)
+    z_elastic_of_f_with(p, f, rtol, &Henderson::of(p))
 }
 
 fn z_elastic_of_f_with(

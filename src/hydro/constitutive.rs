@@ -27,6 +27,8 @@
 //! * D. Henderson, Mol. Phys. 30, 971 (1975) — the hard-disk equation of
 //!   state `(1 + ν²/8)/(1 − ν)²` that the paper calls Carnahan–Starling.
 //! * The paper, Section II, eqs. (JR), (CS), (funct).
+use super::HydroParams;
+use crate::perturb::Perturbation;
 use num_dual::{DualNum, second_derivative};
 use std::f64::consts::PI;
 
@@ -37,23 +39,208 @@ pub const Z_STAR: f64 = PI / (2.0 * 1.732_050_807_568_877_2);
 pub trait Real: DualNum<Primitive = f64> + Copy {}
 impl<T: DualNum<Primitive = f64> + Copy> Real for T {}
 
-/// The coefficient `c = 7/16` of `G̃(ν) = ν(1 − cν)/(1 − ν)²`.
+/// The Carnahan–Starling/Henderson closure, carrying the coefficient `c`
+/// of `G̃(ν) = ν(1 − cν)/(1 − ν)²`: every function of this module is a
+/// method of it, so that `c` is data of the problem being solved.
 ///
-/// The single place where the test-only perturbation
-/// [`crate::perturb::Perturbation::ConstitutiveG`] acts (`c → c (1 + 1e-3)`).
-pub fn cs_coefficient() -> f64 {
-    crate::perturb::active_hydro().cs_coefficient()
+/// `c = 7/16` ([`Henderson::PAPER`]) except under the test-only
+/// perturbation [`Perturbation::ConstitutiveG`], the single place where it
+/// acts (`c → c (1 + 1e-3)`). A solver takes its closure from the
+/// parameters it solves, [`Henderson::of`]`(&p)`, so a perturbation that a
+/// scene put into its [`HydroParams`] reaches every evaluation, and one
+/// that it did not put there reaches none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Henderson {
+    c: f64,
+}
+
+impl Default for Henderson {
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+impl Henderson {
+    /// The paper's closure, `c = 7/16` (no perturbation).
+    pub const PAPER: Henderson = Henderson { c: 7.0 / 16.0 };
+
+    /// The closure under `perturbation` (`c` from
+    /// [`Perturbation::cs_coefficient`]).
+    pub fn new(perturbation: Perturbation) -> Self {
+        Self {
+            c: perturbation.cs_coefficient(),
+        }
+    }
+
+    /// The closure of the parameters `p` (their perturbation).
+    pub fn of(p: &HydroParams) -> Self {
+        Self::new(p.perturbation())
+    }
+
+    /// The coefficient `c` of `G̃(ν) = ν(1 − cν)/(1 − ν)²`.
+    pub fn c(&self) -> f64 {
+        self.c
+    }
+
+    /// `G̃(ν) = ν (1 − cν)/(1 − ν)²` (paper, below eq. (CS)).
+    pub fn g_tilde(&self, nu: f64) -> f64 {
+        let c = self.c;
+        nu * (1.0 - c * nu) / ((1.0 - nu) * (1.0 - nu))
+    }
+
+    /// `G(Z) = Z* (Z − c Z*)/(Z − Z*)²`, generic (see module docs).
+    pub fn g_d<D: Real>(&self, z: D) -> D {
+        let c = self.c;
+        let dz = z - Z_STAR;
+        (z - c * Z_STAR) * Z_STAR / (dz * dz)
+    }
+
+    /// `dG/dZ = Z* (2cZ* − Z − Z*)/(Z − Z*)³`, generic.
+    pub fn dg_dz_d<D: Real>(&self, z: D) -> D {
+        let c = self.c;
+        let dz = z - Z_STAR;
+        (-z + (2.0 * c - 1.0) * Z_STAR) * Z_STAR / (dz * dz * dz)
+    }
+
+    /// `F1(Z)`, generic.
+    pub fn f1_d<D: Real>(&self, z: D) -> D {
+        let g = self.g_d(z);
+        let one_2g = g * 2.0 + 1.0;
+        let b = (g * 1.5).recip() + 1.0;
+        g * (b * b * (9.0 * PI / 16.0) + 1.0) / (z.sqrt() * one_2g.powi(2) * one_2g.sqrt())
+    }
+
+    /// `F2(Z) = 1 + 2G − 2Z G'`, generic.
+    pub fn f2_d<D: Real>(&self, z: D) -> D {
+        self.g_d(z) * 2.0 + 1.0 - z * self.dg_dz_d(z) * 2.0
+    }
+
+    /// `F(Z) = F1(Z) F2(Z)`, generic, in a form free of cancellation near Z*.
+    ///
+    /// With `δ = Z − Z*`, `γ = δ² G = Z*(Z − cZ*)` and `γ' = δ³ G' = Z*((2c − 1)Z* − Z)`
+    /// (both smooth), the factors `δ^{±3}` of F1 and F2 cancel analytically:
+    ///
+    /// ```text
+    /// F = γ H (δ³ + 2γδ − 2Zγ') / (Z^½ (δ² + 2γ)^{5/2}),   H = 1 + (9π/16)(1 + 2δ²/(3γ))²
+    /// ```
+    ///
+    /// Computing `F1 · F2` instead loses `|log10 δ|` digits in F and twice as
+    /// many in F', F'' (dual numbers), which stalls a tight-tolerance
+    /// integrator near close packing.
+    pub fn f_total_d<D: Real>(&self, z: D) -> D {
+        let (d, gam, gamp) = self.reduced(z);
+        let d2 = d * d;
+        let b = d2 / (gam * 1.5) + 1.0;
+        let h = b * b * (9.0 * PI / 16.0) + 1.0;
+        let den = d2 + gam * 2.0;
+        gam * h * (d2 * d + gam * d * 2.0 - z * gamp * 2.0) / (z.sqrt() * den * den * den.sqrt())
+    }
+
+    /// `(δ, γ, γ') = (Z − Z*, δ²G, δ³G')`, see [`Henderson::f_total_d`].
+    fn reduced<D: Real>(&self, z: D) -> (D, D, D) {
+        let c = self.c;
+        let d = z - Z_STAR;
+        let gam = (z - c * Z_STAR) * Z_STAR;
+        let gamp = (-z + (2.0 * c - 1.0) * Z_STAR) * Z_STAR;
+        (d, gam, gamp)
+    }
+
+    /// `Q(Z) = (6/π) Z^½ G/(1 + 2G)^{3/2} = (6/π) Z^½ γ δ/(δ² + 2γ)^{3/2}`,
+    /// generic (the second form, free of cancellation near Z*).
+    pub fn q_d<D: Real>(&self, z: D) -> D {
+        let (d, gam, _) = self.reduced(z);
+        let den = d * d + gam * 2.0;
+        z.sqrt() * gam * d * (6.0 / PI) / (den * den.sqrt())
+    }
+
+    /// `G(Z)`; see [`Henderson::g_d`].
+    pub fn g(&self, z: f64) -> f64 {
+        self.g_d(z)
+    }
+
+    /// `dG/dZ`; see [`Henderson::dg_dz_d`].
+    pub fn dg_dz(&self, z: f64) -> f64 {
+        self.dg_dz_d(z)
+    }
+
+    /// `F1(Z)`; see [`Henderson::f1_d`].
+    pub fn f1(&self, z: f64) -> f64 {
+        self.f1_d(z)
+    }
+
+    /// `F2(Z)`; see [`Henderson::f2_d`].
+    pub fn f2(&self, z: f64) -> f64 {
+        self.f2_d(z)
+    }
+
+    /// `F(Z) = F1 F2`.
+    pub fn f_total(&self, z: f64) -> f64 {
+        self.f_total_d(z)
+    }
+
+    /// `dF/dZ`, exact (dual numbers).
+    pub fn df_dz(&self, z: f64) -> f64 {
+        second_derivative(|x| self.f_total_d(x), z).1
+    }
+
+    /// `Q(Z)`; see [`Henderson::q_d`].
+    pub fn q(&self, z: f64) -> f64 {
+        self.q_d(z)
+    }
+
+    /// `dQ/dZ`, analytic (logarithmic derivative of `Q`):
+    ///
+    /// ```text
+    /// dQ/dZ = Q [ 1/(2Z) + G'/G − 3G'/(1 + 2G) ]
+    ///       = Q [ 1/(2Z) + γ'(δ² − γ)/(δ γ (δ² + 2γ)) ]     (δ, γ, γ' as in f_total_d)
+    /// ```
+    pub fn dq_dz(&self, z: f64) -> f64 {
+        let (d, gam, gamp) = self.reduced(z);
+        let d2 = d * d;
+        self.q(z) * (0.5 / z + gamp * (d2 - gam) / (d * gam * (d2 + 2.0 * gam)))
+    }
+
+    /// `(F, F', F'')` at `Z`, exact (dual numbers).
+    pub fn f_jet(&self, z: f64) -> (f64, f64, f64) {
+        second_derivative(|x| self.f_total_d(x), z)
+    }
+
+    /// `(Q, Q', Q'')` at `Z`, exact (dual numbers).
+    pub fn q_jet(&self, z: f64) -> (f64, f64, f64) {
+        second_derivative(|x| self.q_d(x), z)
+    }
+
+    /// Rescaled pressure of a gas at inverse density `Z` and temperature
+    /// `T/T_0`: `P = p/(n_c T_0) = T (1 + 2G(Z))/Z`.
+    pub fn pressure_scaled(&self, z: f64, t: f64) -> f64 {
+        t * (1.0 + 2.0 * self.g(z)) / z
+    }
+
+    /// Equation of state in physical units (eq. (CS), `d = 1`):
+    /// `p = n T (1 + 2G̃(ν))`, `ν = π n/4`.
+    pub fn pressure(&self, n: f64, t: f64) -> f64 {
+        n * t * (1.0 + 2.0 * self.g_tilde(PI * n / 4.0))
+    }
+
+    /// Jenkins–Richman heat conductivity (eq. (JR), `d = m = 1`):
+    /// `κ = (2 n T^½ G̃/√π) [1 + (9π/16)(1 + 2/(3G̃))²]`.
+    pub fn conductivity(&self, n: f64, t: f64) -> f64 {
+        let gt = self.g_tilde(PI * n / 4.0);
+        let b = 1.0 + 2.0 / (3.0 * gt);
+        2.0 * n * t.sqrt() * gt / PI.sqrt() * (1.0 + 9.0 * PI / 16.0 * b * b)
+    }
+
+    /// Jenkins–Richman collisional loss rate per unit area (eq. (JR), `d = 1`):
+    /// `I = 8 (1 − μ) n T^{3/2} G̃/√π`.
+    pub fn loss_rate(&self, n: f64, t: f64, mu: f64) -> f64 {
+        let gt = self.g_tilde(PI * n / 4.0);
+        8.0 * (1.0 - mu) * n * t.powf(1.5) * gt / PI.sqrt()
+    }
 }
 
 /// Covered area fraction `ν = Z*/Z` of the inverse density `Z`.
 pub fn nu_of_z(z: f64) -> f64 {
     Z_STAR / z
-}
-
-/// `G̃(ν) = ν (1 − cν)/(1 − ν)²` (paper, below eq. (CS)), `c = 7/16`.
-pub fn g_tilde(nu: f64) -> f64 {
-    let c = cs_coefficient();
-    nu * (1.0 - c * nu) / ((1.0 - nu) * (1.0 - nu))
 }
 
 /// Henderson's hard-disk compressibility `(1 + ν²/8)/(1 − ν)²`,
@@ -62,153 +249,43 @@ pub fn henderson_z(nu: f64) -> f64 {
     (1.0 + nu * nu / 8.0) / ((1.0 - nu) * (1.0 - nu))
 }
 
-/// `G(Z) = Z* (Z − c Z*)/(Z − Z*)²`, generic (see module docs).
-pub fn g_d<D: Real>(z: D) -> D {
-    let c = cs_coefficient();
-    let dz = z - Z_STAR;
-    (z - c * Z_STAR) * Z_STAR / (dz * dz)
+// The unperturbed paper closure as plain functions, for callers that hold
+// no `HydroParams` (tables of the closure itself). A solver never uses
+// these: it evaluates `Henderson::of(&p)`.
+
+/// `G̃(ν)` of [`Henderson::PAPER`].
+pub fn g_tilde(nu: f64) -> f64 {
+    Henderson::PAPER.g_tilde(nu)
 }
 
-/// `dG/dZ = Z* (2cZ* − Z − Z*)/(Z − Z*)³`, generic.
-pub fn dg_dz_d<D: Real>(z: D) -> D {
-    let c = cs_coefficient();
-    let dz = z - Z_STAR;
-    (-z + (2.0 * c - 1.0) * Z_STAR) * Z_STAR / (dz * dz * dz)
-}
-
-/// `F1(Z)`, generic.
-pub fn f1_d<D: Real>(z: D) -> D {
-    let g = g_d(z);
-    let one_2g = g * 2.0 + 1.0;
-    let b = (g * 1.5).recip() + 1.0;
-    g * (b * b * (9.0 * PI / 16.0) + 1.0) / (z.sqrt() * one_2g.powi(2) * one_2g.sqrt())
-}
-
-/// `F2(Z) = 1 + 2G − 2Z G'`, generic.
-pub fn f2_d<D: Real>(z: D) -> D {
-    g_d(z) * 2.0 + 1.0 - z * dg_dz_d(z) * 2.0
-}
-
-/// `F(Z) = F1(Z) F2(Z)`, generic, in a form free of cancellation near Z*.
-///
-/// With `δ = Z − Z*`, `γ = δ² G = Z*(Z − cZ*)` and `γ' = δ³ G' = Z*((2c − 1)Z* − Z)`
-/// (both smooth), the factors `δ^{±3}` of F1 and F2 cancel analytically:
-///
-/// ```text
-/// F = γ H (δ³ + 2γδ − 2Zγ') / (Z^½ (δ² + 2γ)^{5/2}),   H = 1 + (9π/16)(1 + 2δ²/(3γ))²
-/// ```
-///
-/// Computing `F1 · F2` instead loses `|log10 δ|` digits in F and twice as
-/// many in F', F'' (dual numbers), which stalls a tight-tolerance
-/// integrator near close packing.
-pub fn f_total_d<D: Real>(z: D) -> D {
-    let (d, gam, gamp) = reduced(z);
-    let d2 = d * d;
-    let b = d2 / (gam * 1.5) + 1.0;
-    let h = b * b * (9.0 * PI / 16.0) + 1.0;
-    let den = d2 + gam * 2.0;
-    gam * h * (d2 * d + gam * d * 2.0 - z * gamp * 2.0) / (z.sqrt() * den * den * den.sqrt())
-}
-
-/// `(δ, γ, γ') = (Z − Z*, δ²G, δ³G')`, see [`f_total_d`].
-fn reduced<D: Real>(z: D) -> (D, D, D) {
-    let c = cs_coefficient();
-    let d = z - Z_STAR;
-    let gam = (z - c * Z_STAR) * Z_STAR;
-    let gamp = (-z + (2.0 * c - 1.0) * Z_STAR) * Z_STAR;
-    (d, gam, gamp)
-}
-
-/// `Q(Z) = (6/π) Z^½ G/(1 + 2G)^{3/2} = (6/π) Z^½ γ δ/(δ² + 2γ)^{3/2}`,
-/// generic (the second form, free of cancellation near Z*).
-pub fn q_d<D: Real>(z: D) -> D {
-    let (d, gam, _) = reduced(z);
-    let den = d * d + gam * 2.0;
-    z.sqrt() * gam * d * (6.0 / PI) / (den * den.sqrt())
-}
-
-/// `G(Z)`; see [`g_d`].
+/// `G(Z)` of [`Henderson::PAPER`].
 pub fn g(z: f64) -> f64 {
-    g_d(z)
+    Henderson::PAPER.g(z)
 }
 
-/// `dG/dZ`; see [`dg_dz_d`].
-pub fn dg_dz(z: f64) -> f64 {
-    dg_dz_d(z)
-}
-
-/// `F1(Z)`; see [`f1_d`].
+/// `F1(Z)` of [`Henderson::PAPER`].
 pub fn f1(z: f64) -> f64 {
-    f1_d(z)
+    Henderson::PAPER.f1(z)
 }
 
-/// `F2(Z)`; see [`f2_d`].
+/// `F2(Z)` of [`Henderson::PAPER`].
 pub fn f2(z: f64) -> f64 {
-    f2_d(z)
+    Henderson::PAPER.f2(z)
 }
 
-/// `F(Z) = F1 F2`.
+/// `F(Z)` of [`Henderson::PAPER`].
 pub fn f_total(z: f64) -> f64 {
-    f_total_d(z)
+    Henderson::PAPER.f_total(z)
 }
 
-/// `dF/dZ`, exact (dual numbers).
-pub fn df_dz(z: f64) -> f64 {
-    second_derivative(f_total_d, z).1
-}
-
-/// `Q(Z)`; see [`q_d`].
+/// `Q(Z)` of [`Henderson::PAPER`].
 pub fn q(z: f64) -> f64 {
-    q_d(z)
+    Henderson::PAPER.q(z)
 }
 
-/// `dQ/dZ`, analytic (logarithmic derivative of `Q`):
-///
-/// ```text
-/// dQ/dZ = Q [ 1/(2Z) + G'/G − 3G'/(1 + 2G) ]
-///       = Q [ 1/(2Z) + γ'(δ² − γ)/(δ γ (δ² + 2γ)) ]     (δ, γ, γ' as in f_total_d)
-/// ```
+/// `dQ/dZ` of [`Henderson::PAPER`].
 pub fn dq_dz(z: f64) -> f64 {
-    let (d, gam, gamp) = reduced(z);
-    let d2 = d * d;
-    q(z) * (0.5 / z + gamp * (d2 - gam) / (d * gam * (d2 + 2.0 * gam)))
-}
-
-/// `(F, F', F'')` at `Z`, exact (dual numbers).
-pub fn f_jet(z: f64) -> (f64, f64, f64) {
-    second_derivative(f_total_d, z)
-}
-
-/// `(Q, Q', Q'')` at `Z`, exact (dual numbers).
-pub fn q_jet(z: f64) -> (f64, f64, f64) {
-    second_derivative(q_d, z)
-}
-
-/// Rescaled pressure of a gas at inverse density `Z` and temperature
-/// `T/T_0`: `P = p/(n_c T_0) = T (1 + 2G(Z))/Z`.
-pub fn pressure_scaled(z: f64, t: f64) -> f64 {
-    t * (1.0 + 2.0 * g(z)) / z
-}
-
-/// Equation of state in physical units (eq. (CS), `d = 1`):
-/// `p = n T (1 + 2G̃(ν))`, `ν = π n/4`.
-pub fn pressure(n: f64, t: f64) -> f64 {
-    n * t * (1.0 + 2.0 * g_tilde(PI * n / 4.0))
-}
-
-/// Jenkins–Richman heat conductivity (eq. (JR), `d = m = 1`):
-/// `κ = (2 n T^½ G̃/√π) [1 + (9π/16)(1 + 2/(3G̃))²]`.
-pub fn conductivity(n: f64, t: f64) -> f64 {
-    let gt = g_tilde(PI * n / 4.0);
-    let b = 1.0 + 2.0 / (3.0 * gt);
-    2.0 * n * t.sqrt() * gt / PI.sqrt() * (1.0 + 9.0 * PI / 16.0 * b * b)
-}
-
-/// Jenkins–Richman collisional loss rate per unit area (eq. (JR), `d = 1`):
-/// `I = 8 (1 − μ) n T^{3/2} G̃/√π`.
-pub fn loss_rate(n: f64, t: f64, mu: f64) -> f64 {
-    let gt = g_tilde(PI * n / 4.0);
-    8.0 * (1.0 - mu) * n * t.powf(1.5) * gt / PI.sqrt()
+    Henderson::PAPER.dq_dz(z)
 }
 
 #[cfg(test)]
@@ -216,6 +293,60 @@ mod tests {
     use super::*;
     use crate::tol::{ROUNDOFF_REL, close_rel};
     use crate::units::N_CLOSE;
+
+    // The paper closure's methods under the names the checks below use.
+    fn df_dz(z: f64) -> f64 {
+        Henderson::PAPER.df_dz(z)
+    }
+    fn f_jet(z: f64) -> (f64, f64, f64) {
+        Henderson::PAPER.f_jet(z)
+    }
+    fn q_jet(z: f64) -> (f64, f64, f64) {
+        Henderson::PAPER.q_jet(z)
+    }
+    fn pressure_scaled(z: f64, t: f64) -> f64 {
+        Henderson::PAPER.pressure_scaled(z, t)
+    }
+    fn pressure(n: f64, t: f64) -> f64 {
+        Henderson::PAPER.pressure(n, t)
+    }
+    fn conductivity(n: f64, t: f64) -> f64 {
+        Henderson::PAPER.conductivity(n, t)
+    }
+    fn loss_rate(n: f64, t: f64, mu: f64) -> f64 {
+        Henderson::PAPER.loss_rate(n, t, mu)
+    }
+
+    /// The perturbation acts through the parameters and only through them:
+    /// the closure of perturbed `HydroParams` has c = 7/16 (1 + 1e-3), so
+    /// `G̃(ν) − ν/(1 − ν)²` (which is `−c ν²/(1 − ν)²`) scales by exactly
+    /// that factor up to round-off; unperturbed parameters, and the plain
+    /// functions, keep the paper's c bit for bit.
+    #[test]
+    fn the_perturbation_changes_g_tilde_by_its_factor_only_when_carried() {
+        use crate::hydro::WallSetting;
+        let p = HydroParams::new(4.0, 81.0, WallSetting::Main).unwrap();
+        let pp = p.with_perturbation(Perturbation::ConstitutiveG);
+        assert_eq!(Henderson::of(&p), Henderson::PAPER);
+        assert_eq!(Henderson::PAPER.c(), 7.0 / 16.0);
+        assert_eq!(Henderson::of(&pp).c(), 7.0 / 16.0 * (1.0 + 1e-3));
+        for nu in [0.1, 0.4, 0.7] {
+            let ideal = nu / ((1.0 - nu) * (1.0 - nu));
+            let (g0, g1) = (
+                Henderson::of(&p).g_tilde(nu),
+                Henderson::of(&pp).g_tilde(nu),
+            );
+            assert_eq!(g0.to_bits(), g_tilde(nu).to_bits());
+            assert!(
+                close_rel((g1 - ideal) / (g0 - ideal), 1.0 + 1e-3, 1e-12),
+                "ν = {nu}"
+            );
+            // and in the Z form the solvers use
+            let z = Z_STAR / nu;
+            assert_eq!(Henderson::of(&p).g(z).to_bits(), g(z).to_bits());
+            assert!(Henderson::of(&pp).g(z) < g(z));
+        }
+    }
 
     #[test]
     fn z_star_and_n_close_match_their_definitions() {

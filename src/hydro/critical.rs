@@ -24,6 +24,7 @@ use super::annular::{
 use super::constitutive::Z_STAR;
 use super::roots::brent_known;
 use super::spinodal::{PhiMinimum, phi_minima, phi_minimum_in};
+use crate::perturb::Perturbation;
 use std::cell::Cell;
 
 /// The critical point `(Λ_c, f_c, P_c)` at fixed Ω.
@@ -65,8 +66,24 @@ pub fn critical_point(
     setting: WallSetting,
     rtol: f64,
 ) -> Result<CriticalPoint, HydroError> {
+    critical_point_with(omega, setting, Perturbation::None, rtol)
+}
+
+/// [`critical_point`] under a test-only `perturbation`, which every
+/// `HydroParams` of the Λ search carries.
+///
+/// # Errors
+/// As [`critical_point`].
+pub fn critical_point_with(
+    omega: f64,
+    setting: WallSetting,
+    perturbation: Perturbation,
+    rtol: f64,
+) -> Result<CriticalPoint, HydroError> {
     check_rtol(rtol)?;
-    let params = |lambda: f64| HydroParams::new(omega, lambda, setting);
+    let params = |lambda: f64| {
+        HydroParams::new(omega, lambda, setting).map(|p| p.with_perturbation(perturbation))
+    };
     let irtol = (0.1 * rtol).max(super::annular::RTOL_MIN);
     // ψ(Λ) by a full scan, returning the minimum.
     let psi_full = |lambda: f64| -> Result<Option<PhiMinimum>, HydroError> {
@@ -154,7 +171,7 @@ pub fn critical_point(
         omega,
         lambda_c,
         f_c: s.f,
-        p_c: pressure_of_z_thermal(s.z_thermal),
+        p_c: pressure_of_z_thermal(&p, s.z_thermal),
         z_elastic_c: z_c,
     })
 }

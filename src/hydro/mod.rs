@@ -4,6 +4,7 @@
 //! |---|---|
 //! | [`params`] | Ω, Λ and the wall setting, validated |
 //! | [`constitutive`] | G, F1, F2, F, Q, dQ/dZ; p, κ, I in physical units (no solver) |
+//! | [`closure`] | the closure interface a solver integrates: Henderson (with the coefficient c of the parameters), Padé |
 //! | [`annular`] | the annular state by a Cauchy problem from the elastic wall; f ↔ z_Ω |
 //! | [`model`] | model variants (exact cooling factor, Padé EOS, Knudsen-layer temperature jump); default = the paper |
 //! | [`spinodal`] | P(f), the spinodal borders (∂P/∂f = 0) |
@@ -15,6 +16,7 @@
 //! | [`roots`] | bracketed root finding and minimisation (Brent) |
 //! | [`workprecision`] | error against tolerance and run time of every solver output |
 pub mod annular;
+pub mod closure;
 pub mod constitutive;
 pub mod critical;
 mod error;

@@ -84,165 +84,10 @@
 //! is used, with that uncertainty stated, and no parameter is fitted.
 use super::HydroError;
 use super::annular::{self, AnnularState, HydroParams, WallSetting};
-use super::constitutive::{self, Real, Z_STAR};
 use crate::InvalidParameter;
-use num_dual::second_derivative;
 use std::f64::consts::PI;
-use std::sync::OnceLock;
 
-/// The constitutive closure the annular solver integrates with.
-pub trait Constitutive: Sync {
-    /// Short name (`"henderson"`, `"pade"`).
-    fn name(&self) -> &'static str;
-    /// `(F, F', F'')` at Z.
-    fn f_jet(&self, z: f64) -> (f64, f64, f64);
-    /// `(Q, Q', Q'')` at Z.
-    fn q_jet(&self, z: f64) -> (f64, f64, f64);
-    /// `G(Z) = G̃(ν)`, with `1 + 2G` the compressibility factor.
-    fn g(&self, z: f64) -> f64;
-    /// `dG/dZ`.
-    fn dg_dz(&self, z: f64) -> f64;
-    /// Lower end of validity in Z (the Cauchy problem treats z ≤ z_min as
-    /// outside the domain).
-    fn z_min(&self) -> f64;
-    /// Lower end of the z_el search of `f → z_el`.
-    fn z_search_min(&self) -> f64;
-    /// `P = (1 + 2G(z_t))/z_t`.
-    fn pressure_of_z_thermal(&self, z_t: f64) -> f64 {
-        (1.0 + 2.0 * self.g(z_t)) / z_t
-    }
-}
-
-/// The paper's closure (Henderson EOS, Jenkins–Richman): the functions of
-/// [`super::constitutive`], unchanged.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Henderson;
-
-impl Constitutive for Henderson {
-    fn name(&self) -> &'static str {
-        "henderson"
-    }
-    fn f_jet(&self, z: f64) -> (f64, f64, f64) {
-        constitutive::f_jet(z)
-    }
-    fn q_jet(&self, z: f64) -> (f64, f64, f64) {
-        constitutive::q_jet(z)
-    }
-    fn g(&self, z: f64) -> f64 {
-        constitutive::g(z)
-    }
-    fn dg_dz(&self, z: f64) -> f64 {
-        constitutive::dg_dz(z)
-    }
-    fn z_min(&self) -> f64 {
-        Z_STAR
-    }
-    fn z_search_min(&self) -> f64 {
-        annular::Z_ELASTIC_SEARCH.0
-    }
-    fn pressure_of_z_thermal(&self, z_t: f64) -> f64 {
-        annular::pressure_of_z_thermal(z_t)
-    }
-}
-
-/// Largest covered fraction ν of the Padé closure (fluid branch; the
-/// [4/5] approximant is pole-free and within its stated uncertainty there,
-/// [`crate::reference::eos::accurate`]).
-pub const PADE_NU_MAX: f64 = 0.85;
-
-/// The accurate closure: `1 + 2G = [4/5] Padé of the hard-disk virial
-/// series` (module docs).
-#[derive(Debug, Clone)]
-pub struct Pade {
-    num: Vec<f64>,
-    den: Vec<f64>,
-}
-
-impl Pade {
-    /// The shared [4/5] closure.
-    ///
-    /// # Panics
-    /// Never in practice: the [4/5] system of the tabulated coefficients
-    /// is regular (tested in [`crate::reference::eos`]).
-    pub fn get() -> &'static Pade {
-        static P: OnceLock<Pade> = OnceLock::new();
-        P.get_or_init(|| {
-            let p = crate::reference::eos::Pade::new(
-                &crate::reference::eos::series_coefficients(),
-                4,
-                5,
-            )
-            .expect("the [4/5] Padé of the hard-disk series is regular");
-            Pade {
-                num: p.num,
-                den: p.den,
-            }
-        })
-    }
-
-    fn poly<D: Real>(c: &[f64], x: D) -> D {
-        c.iter()
-            .rev()
-            .fold(D::from(0.0), |acc, &c| acc * x + D::from(c))
-    }
-
-    /// `(G, dG/dZ)` at Z, generic: `G = (Z_eos(ν) − 1)/2`, `ν = Z*/Z`,
-    /// `dG/dZ = −(ν/Z) Z_eos'(ν)/2`.
-    fn g_pair<D: Real>(&self, z: D) -> (D, D) {
-        let nu = z.recip() * Z_STAR;
-        let (n, d) = (Self::poly(&self.num, nu), Self::poly(&self.den, nu));
-        let dn: Vec<f64> = (1..self.num.len())
-            .map(|i| i as f64 * self.num[i])
-            .collect();
-        let dd: Vec<f64> = (1..self.den.len())
-            .map(|i| i as f64 * self.den[i])
-            .collect();
-        let (np, dp) = (Self::poly(&dn, nu), Self::poly(&dd, nu));
-        let zeos = n / d;
-        let zeos_p = (np * d - n * dp) / (d * d);
-        ((zeos - 1.0) * 0.5, -(nu / z) * zeos_p * 0.5)
-    }
-
-    fn f_d<D: Real>(&self, z: D) -> D {
-        let (g, gp) = self.g_pair(z);
-        let one_2g = g * 2.0 + 1.0;
-        let b = (g * 1.5).recip() + 1.0;
-        let f1 =
-            g * (b * b * (9.0 * PI / 16.0) + 1.0) / (z.sqrt() * one_2g.powi(2) * one_2g.sqrt());
-        let f2 = one_2g - z * gp * 2.0;
-        f1 * f2
-    }
-
-    fn q_d<D: Real>(&self, z: D) -> D {
-        let (g, _) = self.g_pair(z);
-        let one_2g = g * 2.0 + 1.0;
-        z.sqrt() * g * (6.0 / PI) / (one_2g * one_2g.sqrt())
-    }
-}
-
-impl Constitutive for Pade {
-    fn name(&self) -> &'static str {
-        "pade"
-    }
-    fn f_jet(&self, z: f64) -> (f64, f64, f64) {
-        second_derivative(|x| self.f_d(x), z)
-    }
-    fn q_jet(&self, z: f64) -> (f64, f64, f64) {
-        second_derivative(|x| self.q_d(x), z)
-    }
-    fn g(&self, z: f64) -> f64 {
-        self.g_pair(z).0
-    }
-    fn dg_dz(&self, z: f64) -> f64 {
-        self.g_pair(z).1
-    }
-    fn z_min(&self) -> f64 {
-        Z_STAR / PADE_NU_MAX
-    }
-    fn z_search_min(&self) -> f64 {
-        Z_STAR / PADE_NU_MAX * (1.0 + 1e-6)
-    }
-}
+pub use super::closure::{Constitutive, Henderson, PADE_NU_MAX, Pade};
 
 /// Cooling factor of the loss term.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -362,11 +207,32 @@ impl HydroModel {
         }
     }
 
-    /// The closure of this model's EOS.
-    pub fn closure(&self) -> &'static dyn Constitutive {
+    /// The closure of this model's EOS for the parameters `p` (the
+    /// Henderson closure carries their perturbation, [`Henderson::of`]).
+    pub fn closure(&self, p: &HydroParams) -> ModelClosure {
         match self.eos {
-            Eos::Henderson => &Henderson,
-            Eos::Pade => Pade::get(),
+            Eos::Henderson => ModelClosure::Henderson(Henderson::of(p)),
+            Eos::Pade => ModelClosure::Pade(Pade::get()),
+        }
+    }
+}
+
+/// The closure of a [`HydroModel`] for given parameters
+/// ([`HydroModel::closure`]).
+#[derive(Debug, Clone, Copy)]
+pub enum ModelClosure {
+    /// The paper's closure with the parameters' coefficient c.
+    Henderson(Henderson),
+    /// The shared Padé closure.
+    Pade(&'static Pade),
+}
+
+impl ModelClosure {
+    /// The closure as the solvers take it.
+    pub fn as_dyn(&self) -> &dyn Constitutive {
+        match self {
+            ModelClosure::Henderson(h) => h,
+            ModelClosure::Pade(p) => *p,
         }
     }
 }
@@ -411,7 +277,7 @@ pub struct ModelState {
 impl ModelState {
     /// `τ(z) = z/(1 + 2G(z))`: T/P at constant pressure.
     fn tau(&self, z: f64) -> f64 {
-        z / (1.0 + 2.0 * self.model.closure().g(z))
+        z / (1.0 + 2.0 * self.model.closure(self.state.params()).as_dyn().g(z))
     }
 
     /// Hydrostatic temperature T(r)/T_0 = P τ(z(r)), r in units of R.
@@ -465,8 +331,10 @@ pub fn solve_from_f(
     };
     let t_wall = scale.map_or(1.0, |s| s.t_wall);
     InvalidParameter::check_gt(crate::Param::TWall, t_wall, 0.0, "T_w > 0 (finite)")?;
-    let closure = model.closure();
-    let pe = HydroParams::new(p.omega(), lambda_eff, p.setting())?;
+    let pe =
+        HydroParams::new(p.omega(), lambda_eff, p.setting())?.with_perturbation(p.perturbation());
+    let model_closure = model.closure(&pe);
+    let closure = model_closure.as_dyn();
     let state = match model.eos {
         Eos::Henderson => annular::solve_from_f(&pe, f, rtol)?,
         Eos::Pade => annular::solve_from_f_with(&pe, f, rtol, closure)?,
@@ -538,7 +406,7 @@ mod tests {
     #[test]
     fn dilute_zeta_is_eight_thirds_and_xi_four_thirds_of_the_3d_path() {
         let z = 1e7;
-        let c = &Henderson;
+        let c = &Henderson::PAPER;
         let xi = jump_length(c, z);
         let ell = mean_free_path(c, z);
         assert!((xi / ell - 8.0 / 3.0).abs() < 1e-5, "{}", xi / ell);
@@ -550,9 +418,10 @@ mod tests {
     fn pade_closure_is_close_to_henderson_and_its_jets_are_consistent() {
         let p = Pade::get();
         for z in [1.5, 2.0, 5.0, 20.0] {
-            let (fh, fp) = (Henderson.f_jet(z).0, p.f_jet(z).0);
+            let h = Henderson::PAPER;
+            let (fh, fp) = (h.f_jet(z).0, p.f_jet(z).0);
             assert!((fh / fp - 1.0).abs() < 0.05, "F at {z}: {fh} vs {fp}");
-            let (qh, qp) = (Henderson.q_jet(z).0, p.q_jet(z).0);
+            let (qh, qp) = (h.q_jet(z).0, p.q_jet(z).0);
             assert!((qh / qp - 1.0).abs() < 0.05, "Q at {z}");
             let h = 1e-5 * z;
             let fd = (p.g(z + h) - p.g(z - h)) / (2.0 * h);

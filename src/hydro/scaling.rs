@@ -7,6 +7,7 @@ use super::annular::WallSetting;
 use super::error::not_converged;
 use super::stability::kmax;
 use crate::InvalidParameter;
+use crate::perturb::Perturbation;
 use crate::stats::line_fit;
 
 /// `k_max(Λ)` at fixed Ω fitted by `k_max = a + b Λ^½`, and the log-log slope.
@@ -38,6 +39,21 @@ pub fn kmax_scaling(
     lambdas: &[f64],
     rtol: f64,
 ) -> Result<ScalingFit, HydroError> {
+    kmax_scaling_with(omega, setting, Perturbation::None, lambdas, rtol)
+}
+
+/// [`kmax_scaling`] under a test-only `perturbation`, which every
+/// `HydroParams` of the fit carries.
+///
+/// # Errors
+/// As [`kmax_scaling`].
+pub fn kmax_scaling_with(
+    omega: f64,
+    setting: WallSetting,
+    perturbation: Perturbation,
+    lambdas: &[f64],
+    rtol: f64,
+) -> Result<ScalingFit, HydroError> {
     let mut sorted: Vec<f64> = lambdas.to_vec();
     for &l in &sorted {
         InvalidParameter::check_gt(crate::Param::Lambda, l, 0.0, "Λ > 0 (finite)")?;
@@ -54,7 +70,8 @@ pub fn kmax_scaling(
     }
     let mut points = Vec::with_capacity(lambdas.len());
     for &l in lambdas {
-        let km = kmax(&HydroParams::new(omega, l, setting)?, rtol)?;
+        let p = HydroParams::new(omega, l, setting)?.with_perturbation(perturbation);
+        let km = kmax(&p, rtol)?;
         if km.k <= 0.0 {
             return Err(not_converged(
                 "k_max scaling",

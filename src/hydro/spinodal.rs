@@ -43,12 +43,12 @@ pub struct CurvePoint {
 }
 
 impl CurvePoint {
-    fn from_sens(s: &Sensitivities) -> Self {
+    fn from_sens(p: &HydroParams, s: &Sensitivities) -> Self {
         CurvePoint {
             z_elastic: s.z_elastic,
             f: s.f,
-            pressure: pressure_of_z_thermal(s.z_thermal),
-            dp_df: dpressure_dz_thermal(s.z_thermal) * s.dzt / s.df,
+            pressure: pressure_of_z_thermal(p, s.z_thermal),
+            dp_df: dpressure_dz_thermal(p, s.z_thermal) * s.dzt / s.df,
         }
     }
 }
@@ -93,12 +93,10 @@ pub fn pressure_curve(p: &HydroParams, n: usize, rtol: f64) -> Result<Vec<CurveP
         .rev()
         .map(|i| {
             let x = xl + (xh - xl) * i as f64 / (n - 1) as f64;
-            Ok(CurvePoint::from_sens(&sensitivities(
+            Ok(CurvePoint::from_sens(
                 p,
-                z_of(x),
-                rtol,
-                false,
-            )?))
+                &sensitivities(p, z_of(x), rtol, false)?,
+            ))
         })
         .collect()
 }
@@ -108,7 +106,7 @@ pub fn pressure_curve(p: &HydroParams, n: usize, rtol: f64) -> Result<Vec<CurveP
 /// # Errors
 /// As [`sensitivities`].
 pub fn dp_df(p: &HydroParams, z_elastic: f64, rtol: f64) -> Result<f64, HydroError> {
-    Ok(CurvePoint::from_sens(&sensitivities(p, z_elastic, rtol, false)?).dp_df)
+    Ok(CurvePoint::from_sens(p, &sensitivities(p, z_elastic, rtol, false)?).dp_df)
 }
 
 /// A local minimum of `φ = ∂z_t/∂z_el` in `x = ln(z_el − Z*)`.
@@ -257,8 +255,8 @@ pub fn spinodal_borders(p: &HydroParams, rtol: f64) -> Result<Option<SpinodalBor
                 f2: s2.f,
                 z_elastic_1: s1.z_elastic,
                 z_elastic_2: s2.z_elastic,
-                p1: pressure_of_z_thermal(s1.z_thermal),
-                p2: pressure_of_z_thermal(s2.z_thermal),
+                p1: pressure_of_z_thermal(p, s1.z_thermal),
+                p2: pressure_of_z_thermal(p, s2.z_thermal),
             }))
         }
         k => Err(HydroError::Unresolvable {
@@ -283,9 +281,10 @@ mod tests {
 
     #[test]
     fn pressure_of_z_is_decreasing_so_the_border_is_a_root_of_dzt() {
+        let p = HydroParams::new(4.0, 81.0, WallSetting::Main).unwrap();
         let mut z = Z_STAR * 1.000_001;
         while z < 1e6 {
-            assert!(dpressure_dz_thermal(z) < 0.0, "P'({z}) ≥ 0");
+            assert!(dpressure_dz_thermal(&p, z) < 0.0, "P'({z}) ≥ 0");
             z *= 1.1;
         }
     }

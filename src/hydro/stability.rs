@@ -45,7 +45,7 @@
 //! * The paper, Section II, eqs. (MSA), (MSA_BC), Figs. 2, 3, 9.
 use super::HydroError;
 use super::annular::{self, AnnularState, HydroParams, WallSetting, z_elastic_search};
-use super::constitutive::{Z_STAR, dq_dz, f_total};
+use super::constitutive::{Henderson, Z_STAR};
 use super::error::not_converged;
 use super::roots::brent_known;
 use super::roots::brent_localmin;
@@ -60,13 +60,14 @@ const SCAN_POINTS: usize = 25;
 /// thermal wall, `x = ln Ω` the elastic wall.
 pub fn mode_coefficient(state: &AnnularState) -> impl Fn(f64) -> f64 + '_ {
     let p = *state.params();
+    let h = Henderson::of(&p);
     move |x: f64| {
         let r = match p.setting() {
             WallSetting::Main => x.exp(),
             WallSetting::Swapped => p.omega() * (-x).exp(),
         };
         let z = state.z(r);
-        r * r * p.lambda() * dq_dz(z) / f_total(z)
+        r * r * p.lambda() * h.dq_dz(z) / h.f_total(z)
     }
 }
 

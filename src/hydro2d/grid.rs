@@ -30,7 +30,7 @@
 //! # References
 //! The paper, Section II, eqs. (density_eq), (boundary), (norma), (spectral).
 use crate::InvalidParameter;
-use crate::hydro::constitutive::{Z_STAR, df_dz, dq_dz, f_total, q};
+use crate::hydro::constitutive::{Henderson, Z_STAR};
 use crate::hydro::{HydroError, HydroParams, WallSetting};
 use std::f64::consts::PI;
 
@@ -60,6 +60,8 @@ pub struct RadialSystem {
 #[derive(Debug, Clone)]
 pub struct Grid {
     params: HydroParams,
+    /// The closure of `params` (the coefficient c of G̃, [`Henderson::of`]).
+    closure: Henderson,
     nr: usize,
     nt: usize,
     h: f64,
@@ -110,6 +112,7 @@ impl Grid {
         let total_area = 0.5 * PI * (p.omega() * p.omega() - 1.0);
         Ok(Self {
             params: p,
+            closure: Henderson::of(&p),
             nr,
             nt,
             h,
@@ -229,7 +232,7 @@ impl Grid {
     pub fn residual(&self, x: &[f64]) -> Vec<f64> {
         let (nr, nt, w) = (self.nr, self.nt, self.nt + 1);
         let z = self.nodes(x);
-        let fz: Vec<f64> = z.iter().map(|&v| f_total(v)).collect();
+        let fz: Vec<f64> = z.iter().map(|&v| self.closure.f_total(v)).collect();
         let lam = self.params.lambda();
         let it = self.thermal_row();
         let mut out = vec![0.0; self.node_unknowns()];
@@ -253,7 +256,7 @@ impl Grid {
                 if j < nt {
                     face(k + 1, ca);
                 }
-                out[self.equation(i, j)] = s - lam * q(z[k]);
+                out[self.equation(i, j)] = s - lam * self.closure.q(z[k]);
             }
         }
         out
@@ -264,8 +267,8 @@ impl Grid {
     pub fn jacobian(&self, x: &[f64], out: &mut Vec<(usize, usize, f64)>) {
         let (nr, nt, w) = (self.nr, self.nt, self.nt + 1);
         let z = self.nodes(x);
-        let fz: Vec<f64> = z.iter().map(|&v| f_total(v)).collect();
-        let fp: Vec<f64> = z.iter().map(|&v| df_dz(v)).collect();
+        let fz: Vec<f64> = z.iter().map(|&v| self.closure.f_total(v)).collect();
+        let fp: Vec<f64> = z.iter().map(|&v| self.closure.df_dz(v)).collect();
         let lam = self.params.lambda();
         let it = self.thermal_row();
         for i in (0..=nr).filter(|&i| i != it) {
@@ -274,7 +277,7 @@ impl Grid {
             for j in 0..=nt {
                 let k = i * w + j;
                 let row = self.equation(i, j);
-                let mut diag = -lam * dq_dz(z[k]);
+                let mut diag = -lam * self.closure.dq_dz(z[k]);
                 let mut face = |nb: usize, inb: usize, jnb: usize, c: f64| {
                     let fbar = 0.5 * (fz[k] + fz[nb]);
                     let dzv = z[nb] - z[k];
@@ -386,8 +389,8 @@ impl Grid {
             let ar = self.area_r[i];
             for j in 0..n {
                 let zk = zf(i, j);
-                let fk = f_total(zk);
-                let flux = |zn: f64, c: f64| c * 0.5 * (fk + f_total(zn)) * (zn - zk);
+                let fk = self.closure.f_total(zk);
+                let flux = |zn: f64, c: f64| c * 0.5 * (fk + self.closure.f_total(zn)) * (zn - zk);
                 let mut s = 0.0;
                 if i > 0 {
                     s += flux(zf(i - 1, j), (self.r[i] - 0.5 * self.h) * self.dth / self.h);
@@ -397,7 +400,7 @@ impl Grid {
                 }
                 let ca = self.log_r[i] / self.dth;
                 s += flux(zf(i, (j + n - 1) % n), ca) + flux(zf(i, (j + 1) % n), ca);
-                worst = worst.max((s / (ar * self.dth) - lam * q(zk)).abs());
+                worst = worst.max((s / (ar * self.dth) - lam * self.closure.q(zk)).abs());
             }
         }
         worst
@@ -407,7 +410,7 @@ impl Grid {
     pub fn residual_scale(&self, x: &[f64]) -> f64 {
         self.nodes(x)
             .iter()
-            .map(|&z| self.params.lambda() * q(z))
+            .map(|&z| self.params.lambda() * self.closure.q(z))
             .fold(0.0, f64::max)
     }
 
@@ -466,9 +469,13 @@ impl Grid {
         };
         for (a, &i) in rows.iter().enumerate() {
             let ar = self.area_r[i];
-            let (zk, fk, fpk) = (z_rows[i], f_total(z_rows[i]), df_dz(z_rows[i]));
-            let mut res = -lam * q(zk);
-            let mut diag = -lam * dq_dz(zk) - k2 * self.log_r[i] * fk / ar;
+            let (zk, fk, fpk) = (
+                z_rows[i],
+                self.closure.f_total(z_rows[i]),
+                self.closure.df_dz(z_rows[i]),
+            );
+            let mut res = -lam * self.closure.q(zk);
+            let mut diag = -lam * self.closure.dq_dz(zk) - k2 * self.log_r[i] * fk / ar;
             for (nb, c) in [
                 (
                     i.checked_sub(1),
@@ -488,7 +495,11 @@ impl Grid {
                 ),
             ] {
                 let Some(nb) = nb else { continue };
-                let (zn, fnb, fpn) = (z_rows[nb], f_total(z_rows[nb]), df_dz(z_rows[nb]));
+                let (zn, fnb, fpn) = (
+                    z_rows[nb],
+                    self.closure.f_total(z_rows[nb]),
+                    self.closure.df_dz(z_rows[nb]),
+                );
                 let fbar = 0.5 * (fk + fnb);
                 res += c * fbar * (zn - zk);
                 diag += c * (0.5 * fpk * (zn - zk) - fbar);

@@ -91,7 +91,7 @@ fn paper_model_is_bitwise_unchanged() {
         let p = HydroParams::new(1.93, 84.8, setting).unwrap();
         let a = annular::solve_from_f(&p, 0.2486, 1e-9).unwrap();
         let m = model::solve_from_f(HydroModel::PAPER, &p, 0.2486, None, 1e-9).unwrap();
-        let w = annular::solve_from_f_with(&p, 0.2486, 1e-9, &model::Henderson).unwrap();
+        let w = annular::solve_from_f_with(&p, 0.2486, 1e-9, &model::Henderson::of(&p)).unwrap();
         for b in [&m.state, &w] {
             assert_eq!(a.z_thermal().to_bits(), b.z_thermal().to_bits());
             assert_eq!(a.f().to_bits(), b.f().to_bits());

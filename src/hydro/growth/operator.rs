@@ -22,7 +22,7 @@
 use super::cheb::Cheb;
 use super::transport;
 use crate::hydro::annular::{AnnularState, WallSetting};
-use crate::hydro::constitutive::{dg_dz, g};
+use crate::hydro::constitutive::Henderson;
 use crate::units::N_CLOSE;
 use faer::Mat;
 
@@ -57,17 +57,19 @@ pub(crate) fn base_nodes(
     rhat: &[f64],
 ) -> Vec<Node> {
     let p_scaled = state.pressure();
+    let h = Henderson::of(state.params());
     rhat.iter()
         .map(|&rh| {
             let (z, dz) = (state.z(rh), state.dz(rh));
-            let one2g = 1.0 + 2.0 * g(z);
+            let one2g = 1.0 + 2.0 * h.g(z);
             let n = N_CLOSE / z;
             let t = p_scaled * z / one2g;
-            let dt = p_scaled * dz * (one2g - 2.0 * z * dg_dz(z)) / (one2g * one2g) / r_unit;
-            let (p, p_n, p_t) = transport::partials(transport::pressure, n, t);
-            let (kappa, kappa_n, kappa_t) = transport::partials(transport::conductivity, n, t);
+            let dt = p_scaled * dz * (one2g - 2.0 * z * h.dg_dz(z)) / (one2g * one2g) / r_unit;
+            let (p, p_n, p_t) = transport::partials(|a, b| transport::pressure(&h, a, b), n, t);
+            let (kappa, kappa_n, kappa_t) =
+                transport::partials(|a, b| transport::conductivity(&h, a, b), n, t);
             let (_, i_n, i_t) =
-                transport::partials(|a, b| transport::loss_rate(a, b, one_minus_mu), n, t);
+                transport::partials(|a, b| transport::loss_rate(&h, a, b, one_minus_mu), n, t);
             Node {
                 r: rh * r_unit,
                 n,
@@ -81,8 +83,8 @@ pub(crate) fn base_nodes(
                 kappa_t,
                 i_n,
                 i_t,
-                eta: transport::shear_viscosity(n, t),
-                zeta: transport::bulk_viscosity(n, t),
+                eta: transport::shear_viscosity(&h, n, t),
+                zeta: transport::bulk_viscosity(&h, n, t),
             }
         })
         .collect()

@@ -42,42 +42,45 @@
 //!   transport coefficients in `d` dimensions (their `α → 1` limit).
 //! * D. M. Gass, J. Chem. Phys. 54, 1898 (1971) — Enskog theory of the rigid
 //!   disk fluid.
-use crate::hydro::constitutive::{Real, g_d};
+use crate::hydro::constitutive::{Henderson, Real};
 use crate::units::N_CLOSE;
 use std::f64::consts::PI;
 
-/// `G̃ = νχ` as a function of the number density (`d = 1`).
-pub fn g_tilde_n<D: Real>(n: D) -> D {
-    g_d(n.recip() * N_CLOSE)
+/// `G̃ = νχ` of the closure `h` as a function of the number density (`d = 1`).
+///
+/// Every coefficient below takes the closure `h` (the coefficient c of G̃,
+/// [`Henderson::of`] the parameters being solved).
+pub fn g_tilde_n<D: Real>(h: &Henderson, n: D) -> D {
+    h.g_d(n.recip() * N_CLOSE)
 }
 
 /// `p = n T (1 + 2G̃)`.
-pub fn pressure<D: Real>(n: D, t: D) -> D {
-    n * t * (g_tilde_n(n) * 2.0 + 1.0)
+pub fn pressure<D: Real>(h: &Henderson, n: D, t: D) -> D {
+    n * t * (g_tilde_n(h, n) * 2.0 + 1.0)
 }
 
 /// Shear viscosity `η = (n T^½ G̃/√π)[1 + (π/8)(1 + 1/G̃)²]`.
-pub fn shear_viscosity<D: Real>(n: D, t: D) -> D {
-    let g = g_tilde_n(n);
+pub fn shear_viscosity<D: Real>(h: &Henderson, n: D, t: D) -> D {
+    let g = g_tilde_n(h, n);
     let b = g.recip() + 1.0;
     n * t.sqrt() * g * (b * b * (PI / 8.0) + 1.0) / PI.sqrt()
 }
 
 /// Bulk viscosity `ζ = 2 n T^½ G̃/√π`.
-pub fn bulk_viscosity<D: Real>(n: D, t: D) -> D {
-    n * t.sqrt() * g_tilde_n(n) * (2.0 / PI.sqrt())
+pub fn bulk_viscosity<D: Real>(h: &Henderson, n: D, t: D) -> D {
+    n * t.sqrt() * g_tilde_n(h, n) * (2.0 / PI.sqrt())
 }
 
 /// Heat conductivity `κ = (2 n T^½ G̃/√π)[1 + (9π/16)(1 + 2/(3G̃))²]`.
-pub fn conductivity<D: Real>(n: D, t: D) -> D {
-    let g = g_tilde_n(n);
+pub fn conductivity<D: Real>(h: &Henderson, n: D, t: D) -> D {
+    let g = g_tilde_n(h, n);
     let b = (g * 1.5).recip() + 1.0;
     n * t.sqrt() * g * (b * b * (9.0 * PI / 16.0) + 1.0) * (2.0 / PI.sqrt())
 }
 
 /// Collisional loss per unit area `I = 8(1 − μ) n T^{3/2} G̃/√π`.
-pub fn loss_rate<D: Real>(n: D, t: D, one_minus_mu: f64) -> D {
-    n * t * t.sqrt() * g_tilde_n(n) * (8.0 * one_minus_mu / PI.sqrt())
+pub fn loss_rate<D: Real>(h: &Henderson, n: D, t: D, one_minus_mu: f64) -> D {
+    n * t * t.sqrt() * g_tilde_n(h, n) * (8.0 * one_minus_mu / PI.sqrt())
 }
 
 /// A closure's value and its partial derivatives `(φ, ∂φ/∂n, ∂φ/∂T)`.
@@ -111,6 +114,8 @@ pub fn enskog_ratios(d: f64, phi: f64, chi: f64) -> (f64, f64, f64) {
 mod tests {
     use super::*;
     use crate::hydro::constitutive;
+
+    const H: Henderson = Henderson::PAPER;
     use crate::tol::close_rel;
 
     #[test]
@@ -119,19 +124,15 @@ mod tests {
             let nu = 0.85 * i as f64 / 60.0;
             let n = 4.0 * nu / PI;
             for t in [0.05, 0.3, 1.0] {
+                assert!(close_rel(pressure(&H, n, t), H.pressure(n, t), 1e-13));
                 assert!(close_rel(
-                    pressure(n, t),
-                    constitutive::pressure(n, t),
+                    conductivity(&H, n, t),
+                    H.conductivity(n, t),
                     1e-13
                 ));
                 assert!(close_rel(
-                    conductivity(n, t),
-                    constitutive::conductivity(n, t),
-                    1e-13
-                ));
-                assert!(close_rel(
-                    loss_rate(n, t, 0.08),
-                    constitutive::loss_rate(n, t, 0.92),
+                    loss_rate(&H, n, t, 0.08),
+                    H.loss_rate(n, t, 0.92),
                     1e-13
                 ));
             }
@@ -151,15 +152,15 @@ mod tests {
             let eta0 = 0.5 * (t / PI).sqrt();
             let kappa0 = 2.0 * (t / PI).sqrt();
             assert!(
-                close_rel(kappa * kappa0, conductivity(n, t), 1e-12),
+                close_rel(kappa * kappa0, conductivity(&H, n, t), 1e-12),
                 "κ at ν={nu}"
             );
             assert!(
-                close_rel(eta * eta0, shear_viscosity(n, t), 1e-12),
+                close_rel(eta * eta0, shear_viscosity(&H, n, t), 1e-12),
                 "η at ν={nu}"
             );
             assert!(
-                close_rel(zeta * eta0, bulk_viscosity(n, t), 1e-12),
+                close_rel(zeta * eta0, bulk_viscosity(&H, n, t), 1e-12),
                 "ζ at ν={nu}"
             );
         }
@@ -175,22 +176,26 @@ mod tests {
     fn dilute_limits_are_the_boltzmann_values() {
         let (n, t) = (1e-9, 2.0);
         assert!(close_rel(
-            shear_viscosity(n, t),
+            shear_viscosity(&H, n, t),
             0.5 * (t / PI).sqrt(),
             1e-7
         ));
-        assert!(close_rel(conductivity(n, t), 2.0 * (t / PI).sqrt(), 1e-7));
-        assert!(bulk_viscosity(n, t) < 1e-15);
+        assert!(close_rel(
+            conductivity(&H, n, t),
+            2.0 * (t / PI).sqrt(),
+            1e-7
+        ));
+        assert!(bulk_viscosity(&H, n, t) < 1e-15);
     }
 
     #[test]
     fn partials_match_finite_differences() {
         let (n, t) = (0.5, 0.8);
-        let (v, dn, dt) = partials(shear_viscosity, n, t);
-        assert_eq!(v, shear_viscosity(n, t));
+        let (v, dn, dt) = partials(|a, b| shear_viscosity(&H, a, b), n, t);
+        assert_eq!(v, shear_viscosity(&H, n, t));
         let h = 1e-6;
-        let fdn = (shear_viscosity(n + h, t) - shear_viscosity(n - h, t)) / (2.0 * h);
-        let fdt = (shear_viscosity(n, t + h) - shear_viscosity(n, t - h)) / (2.0 * h);
+        let fdn = (shear_viscosity(&H, n + h, t) - shear_viscosity(&H, n - h, t)) / (2.0 * h);
+        let fdt = (shear_viscosity(&H, n, t + h) - shear_viscosity(&H, n, t - h)) / (2.0 * h);
         assert!(close_rel(dn, fdn, 1e-8) && close_rel(dt, fdt, 1e-8));
     }
 }
