@@ -103,3 +103,14 @@ pub const AUDIT_OVERLAP: f64 = 1e-9;
 /// magnitudes involved. Round-off per event is ~1e-16 relative and
 /// accumulates like a random walk, so 1e-9 holds for ≫ 1e7 events.
 pub const ENERGY_LEDGER_REL: f64 = 1e-9;
+
+// --- MD and support floors (issue 24) ---
+
+/// Solver accuracy (relative) of every hydrostatic figure that `sweep`
+/// draws (Figs. 2, 3, 4, 9): far below a line width on the plots.
+pub const FIGURE_RTOL: f64 = 1e-6;
+
+/// Solver accuracy (relative) of the hydrostatic borders overlaid on the
+/// MD phase diagram and checked by the hydro_borders scenes: far below
+/// the plot's resolution and below every border bound they enter.
+pub const BORDER_RTOL: f64 = 1e-6;

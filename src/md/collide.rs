@@ -37,6 +37,10 @@ pub struct PairOutcome {
 /// is not approaching (v·r̂ ≥ 0, possible only through round-off) is left
 /// unchanged.
 #[inline]
+#[allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "the negated test sends a NaN down the early-return branch"
+)]
 pub fn pair(r: [f64; 2], v: [f64; 2], mu: f64) -> PairOutcome {
     let dist = (r[0] * r[0] + r[1] * r[1]).sqrt();
     let (nx, ny) = (r[0] / dist, r[1] / dist);

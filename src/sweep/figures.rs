@@ -23,8 +23,11 @@ use crate::hydro::annular::{self, HydroParams, WallSetting};
 use crate::hydro::{critical, spinodal, stability};
 use std::path::Path;
 
-/// Solver accuracy of every figure (relative).
-pub const FIGURE_RTOL: f64 = 1e-6;
+/// Solver accuracy of every figure (relative); the value lives in `tol.rs`.
+pub use crate::tol::FIGURE_RTOL;
+
+/// A curve as its x and y columns.
+type Curve = (Vec<f64>, Vec<f64>);
 
 fn series(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, points: bool) -> Series {
     Series {
@@ -143,7 +146,7 @@ fn marginal_curve(
     lambdas: &[f64],
     notes: &mut Vec<String>,
     fig: &str,
-) -> Result<Option<(Vec<f64>, Vec<f64>)>, SweepError> {
+) -> Result<Option<Curve>, SweepError> {
     let scale = 0.5 * (omega * omega - 1.0);
     let mut rows = Vec::new();
     for &l in lambdas {

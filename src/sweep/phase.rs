@@ -21,8 +21,8 @@ use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Accuracy of the overlaid borders (relative; far below the plot's resolution).
-pub const BORDER_RTOL: f64 = 1e-6;
+/// Accuracy of the overlaid borders (relative); the value lives in `tol.rs`.
+pub use crate::tol::BORDER_RTOL;
 
 /// The k = 1 instability interval at one Ω.
 #[derive(Debug, Clone, Copy, PartialEq)]

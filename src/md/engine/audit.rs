@@ -63,6 +63,10 @@ impl Engine {
     ///
     /// # Errors
     /// [`MdError::Audit`] with the violated invariant.
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "the negated test sends a NaN down the early-return branch"
+    )]
     pub fn audit_full(&self) -> Result<(), MdError> {
         for i in 0..self.st.n {
             self.audit_disk(i)?;

@@ -113,6 +113,10 @@ impl Engine {
     /// only: there the grid never changes the physical event sequence;
     /// see [`grid`]). Every disk is then re-assigned to the cell of its
     /// current position and fully re-predicted over the new neighbourhood.
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "the negated test sends a NaN down the early-return branch"
+    )]
     pub(super) fn maybe_regrid(&mut self) {
         self.next_regrid = self
             .st

@@ -120,6 +120,10 @@ impl SampleSchedule {
         }
     }
 
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "the negated test sends a NaN down the early-return branch"
+    )]
     fn validate(&self) -> Result<(), MdError> {
         if !(self.warmup_cpp >= 0.0) {
             return Err(crate::InvalidParameter::new(
@@ -364,22 +368,22 @@ impl Engine {
             2 => self.sc[i].cy += 1,
             _ => self.sc[i].cy -= 1,
         }
-        if self.periodic {
-            if let Geom::Box { side } = self.st.geom {
-                if self.sc[i].cx >= self.m {
-                    self.sc[i].cx -= self.m;
-                    self.st.d[i].x -= side;
-                } else if self.sc[i].cx < 0 {
-                    self.sc[i].cx += self.m;
-                    self.st.d[i].x += side;
-                }
-                if self.sc[i].cy >= self.m {
-                    self.sc[i].cy -= self.m;
-                    self.st.d[i].y -= side;
-                } else if self.sc[i].cy < 0 {
-                    self.sc[i].cy += self.m;
-                    self.st.d[i].y += side;
-                }
+        if self.periodic
+            && let Geom::Box { side } = self.st.geom
+        {
+            if self.sc[i].cx >= self.m {
+                self.sc[i].cx -= self.m;
+                self.st.d[i].x -= side;
+            } else if self.sc[i].cx < 0 {
+                self.sc[i].cx += self.m;
+                self.st.d[i].x += side;
+            }
+            if self.sc[i].cy >= self.m {
+                self.sc[i].cy -= self.m;
+                self.st.d[i].y -= side;
+            } else if self.sc[i].cy < 0 {
+                self.sc[i].cy += self.m;
+                self.st.d[i].y += side;
             }
         }
         self.link_growing(i);
@@ -409,6 +413,10 @@ impl Engine {
     /// (exclusive of samples). Returns the kind processed, `None` if the top
     /// event is later than `t_limit` or there is none.
     #[inline]
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "the negated test sends a NaN down the early-return branch"
+    )]
     fn step(&mut self, t_limit: f64) -> Option<(u64, usize, usize)> {
         if self.st.events >= self.next_regrid {
             self.maybe_regrid();
@@ -468,6 +476,10 @@ impl Engine {
     }
 
     /// Warm-up bookkeeping: start the schedule once the warm-up is over.
+    #[allow(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "the negated test sends a NaN down the early-return branch"
+    )]
     fn maybe_start_sampling(&mut self, observers: &mut [&mut dyn Observer]) {
         let n = self.st.n as f64;
         let Some(s) = self.sched.as_mut() else { return };
@@ -597,14 +609,14 @@ impl Engine {
                     next_cpp = self.next_cpp_threshold();
                 }
             }
-            if let Some(b) = &bar {
-                if self.st.events & 0xffff == 0 {
-                    b.set_position(match stop {
-                        Stop::CollisionsPerParticle(_) => self.st.collisions,
-                        Stop::Events(_) => self.st.events,
-                        Stop::Time(_) => self.st.time as u64,
-                    });
-                }
+            if let Some(b) = &bar
+                && self.st.events & 0xffff == 0
+            {
+                b.set_position(match stop {
+                    Stop::CollisionsPerParticle(_) => self.st.collisions,
+                    Stop::Events(_) => self.st.events,
+                    Stop::Time(_) => self.st.time as u64,
+                });
             }
         }
         if let Some(b) = bar {

@@ -12,11 +12,11 @@ fn run(cfg: &MdConfig, every: Option<u64>, events: u64) -> (u64, Checkpoint) {
     }
     let mut steps = 0u64;
     while e.st.events < events {
-        if let Some(k) = every {
-            if steps % k == 0 {
-                e.reorder().expect("consistent state");
-                e.reorder_at = u64::MAX;
-            }
+        if let Some(k) = every
+            && steps.is_multiple_of(k)
+        {
+            e.reorder().expect("consistent state");
+            e.reorder_at = u64::MAX;
         }
         steps += 1;
         if e.step(f64::INFINITY).is_none() {

@@ -141,6 +141,10 @@ impl PressureObserver {
                 let areas = bins.areas();
                 let mut p_est = Vec::new();
                 let mut z_est = Vec::new();
+                #[allow(
+                    clippy::needless_range_loop,
+                    reason = "k indexes several parallel per-bin arrays"
+                )]
                 for k in 0..bins.len() {
                     let p = super::stat(NAME, block_average(&self.pa_bin[k]))?;
                     p_est.push(Some(crate::stats::Estimate {
@@ -226,6 +230,10 @@ impl Observer for PressureObserver {
                         kin[k] += 0.5 * (u[0] * u[0] + u[1] * u[1]);
                     }
                 }
+                #[allow(
+                    clippy::needless_range_loop,
+                    reason = "k indexes several parallel per-bin arrays"
+                )]
                 for k in 0..bins.len() {
                     let dvir = v.acc.virial_by_bin[k] - prev.acc.virial_by_bin[k];
                     self.kin_bin[k].push(kin[k]);
