@@ -26,6 +26,9 @@ use std::path::{Path, PathBuf};
 /// Arguments of `validate figures`.
 #[derive(Debug, clap::Args)]
 pub struct FiguresArgs {
+    /// What goes to stderr (from the global `-q` / `-v`).
+    #[arg(skip)]
+    pub verbosity: super::Verbosity,
     /// Output folder [default: golden/figures of the golden folder found].
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -302,6 +305,7 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
     crate::io::write_atomic(&idx, text.as_bytes())
         .map_err(|e| crate::harness::HarnessError::io(&idx, e))?;
     crate::status!(
+        a.verbosity,
         "figures: wrote {} figures and INDEX.md into {}",
         plots.len() + 4,
         out.display()

@@ -63,6 +63,9 @@ pub enum MdCommand {
 #[derive(Debug, Clone, clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct RunArgs {
+    /// What goes to stderr (from the global `-q` / `-v`).
+    #[arg(skip)]
+    pub verbosity: super::Verbosity,
     /// Aspect ratio Ω = R_ext / R_int (> 1) [default: 4].
     #[arg(long)]
     pub omega: Option<f64>,
@@ -198,7 +201,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
             (cfg, plan, Some(state))
         }
     };
-    if super::verbosity() < 0 {
+    if !a.verbosity.status() {
         cfg = cfg.with_progress(false); // -q: no progress bar
     }
     let mut periodic = |state: &RunState| {
@@ -214,6 +217,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
         }
     };
     crate::detail!(
+        a.verbosity,
         "md run: N = {}, ν = {:.6}, μ = {}, seed {}, t_c = {:e}; warm-up {} + {} collisions per disk, sampling every {}",
         cfg.n(),
         cfg.nu(),
@@ -280,7 +284,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
             super::md_csv::write(dir, &result, &meta)
                 .map(|files| {
                     for f in files {
-                        crate::detail!("md run: wrote {}", f.display());
+                        crate::detail!(a.verbosity, "md run: wrote {}", f.display());
                     }
                 })
                 .map_err(Into::into),
@@ -294,6 +298,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
         );
     }
     crate::status!(
+        a.verbosity,
         "md run: {} collisions in {:.2} s ({}), {} samples, t_c elastic {}",
         result.collisions,
         result.seconds,

@@ -85,28 +85,40 @@ pub enum BenchTarget {
 }
 
 /// How much goes to stderr: -1 quiet (`-q`), 0 normal, ≥ 1 verbose (`-v`).
-static VERBOSITY: std::sync::atomic::AtomicI8 = std::sync::atomic::AtomicI8::new(0);
+///
+/// Data, not process state: [`run`] puts it into the arguments of the
+/// subcommands that print (`#[arg(skip)]` fields), which pass it on.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Verbosity(pub i8);
 
-/// The verbosity set by `-q` / `-v` (see [`VERBOSITY`]).
-pub fn verbosity() -> i8 {
-    VERBOSITY.load(std::sync::atomic::Ordering::Relaxed)
+impl Verbosity {
+    /// Progress and summary lines are shown (not `-q`).
+    pub fn status(self) -> bool {
+        self.0 >= 0
+    }
+    /// Detail lines are shown (`-v`).
+    pub fn detail(self) -> bool {
+        self.0 >= 1
+    }
 }
 
-/// `eprintln!` for progress and summary lines: silent under `-q`.
+/// `eprintln!` for progress and summary lines: silent under `-q`
+/// (`status!(verbosity, "...", ...)`).
 #[macro_export]
 macro_rules! status {
-    ($($t:tt)*) => {
-        if $crate::cli::verbosity() >= 0 {
+    ($v:expr, $($t:tt)*) => {
+        if $v.status() {
             eprintln!($($t)*);
         }
     };
 }
 
-/// `eprintln!` for detail shown only with `-v`.
+/// `eprintln!` for detail shown only with `-v`
+/// (`detail!(verbosity, "...", ...)`).
 #[macro_export]
 macro_rules! detail {
-    ($($t:tt)*) => {
-        if $crate::cli::verbosity() >= 1 {
+    ($v:expr, $($t:tt)*) => {
+        if $v.detail() {
             eprintln!($($t)*);
         }
     };
@@ -122,16 +134,33 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
     } else {
         cli.verbose.min(i8::MAX as u8) as i8
     };
-    VERBOSITY.store(v, std::sync::atomic::Ordering::Relaxed);
+    let v = Verbosity(v);
     match cli.command {
         Command::Hydro(a) => hydro::run(a),
-        Command::Md(a) => md::run(a),
-        Command::Report(a) => report::run_report(a),
+        Command::Md(mut a) => {
+            if let md::MdCommand::Run(r) = &mut a.command {
+                r.verbosity = v;
+            }
+            md::run(a)
+        }
+        Command::Report(mut a) => {
+            a.verbosity = v;
+            report::run_report(a)
+        }
         Command::Scenes(a) => report::run_scenes(a),
         Command::Bless(a) => report::run_bless(a),
-        Command::Sweep(a) => sweep::run_sweep(a),
-        Command::Figures(a) => figures::run(a),
-        Command::Merge(a) => sweep::run_merge(a),
+        Command::Sweep(mut a) => {
+            a.verbosity = v;
+            sweep::run_sweep(a)
+        }
+        Command::Figures(mut a) => {
+            a.verbosity = v;
+            figures::run(a)
+        }
+        Command::Merge(mut a) => {
+            a.verbosity = v;
+            sweep::run_merge(a)
+        }
         Command::Bench(a) => {
             let mut code = 0;
             if matches!(a.target, BenchTarget::Hydro | BenchTarget::All) {

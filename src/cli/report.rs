@@ -26,6 +26,9 @@ use std::time::Instant;
 /// Arguments of `validate report`.
 #[derive(Debug, clap::Args)]
 pub struct ReportArgs {
+    /// What goes to stderr (from the global `-q` / `-v`).
+    #[arg(skip)]
+    pub verbosity: super::Verbosity,
     /// The suite to run (ignored when --scene is given).
     #[arg(long, value_enum, default_value = "quick")]
     pub suite: Suite,
@@ -150,7 +153,8 @@ fn check_markdown_output(flag: crate::Param, out: &Path, default_stem: &str) -> 
     Ok(())
 }
 
-/// Run the selected scenes and build the report (library entry of `validate report`).
+/// Run the selected scenes and build the report (library entry of
+/// `validate report`), with no progress lines.
 ///
 /// # Errors
 /// Unknown scene (invalid input); thread-pool failure.
@@ -161,6 +165,18 @@ pub fn build_report(
     threads: Option<usize>,
     perturbation: crate::perturb::Perturbation,
 ) -> Result<Report, Error> {
+    run_suite(suite, names, golden_dir, threads, perturbation, false)
+}
+
+/// [`build_report`], with a progress line per scene on stderr when `progress`.
+fn run_suite(
+    suite: Suite,
+    names: &[String],
+    golden_dir: &Path,
+    threads: Option<usize>,
+    perturbation: crate::perturb::Perturbation,
+    progress: bool,
+) -> Result<Report, Error> {
     let all = crate::scenes::registry();
     let selected = crate::scenes::select(&all, suite, names)?;
     let decls = findings::load(golden_dir)?;
@@ -169,13 +185,7 @@ pub fn build_report(
     let ctx = SceneContext { perturbation };
     let t0 = Instant::now();
     let runs = with_pool(threads, || {
-        runner::run_all(
-            &selected,
-            &ctx,
-            Some(golden_dir),
-            &decls,
-            super::verbosity() >= 0,
-        )
+        runner::run_all(&selected, &ctx, Some(golden_dir), &decls, progress)
     })?;
     let total = t0.elapsed().as_secs_f64();
     let mut r = Report::new(
@@ -205,7 +215,14 @@ pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
     if let Some(j) = &a.json {
         crate::io::check_output_file("--json", j)?;
     }
-    let report = build_report(a.suite, &a.scene, &gdir, a.threads, a.test_perturb)?;
+    let report = run_suite(
+        a.suite,
+        &a.scene,
+        &gdir,
+        a.threads,
+        a.test_perturb,
+        a.verbosity.status(),
+    )?;
     // Write what can be written; report the first failure afterwards.
     let mut first_error: Option<Error> = None;
     match &a.out {
@@ -232,7 +249,7 @@ pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
         return Err(e);
     }
     let s = report.summary;
-    crate::status!("[harness] {}", s.counts_label());
+    crate::status!(a.verbosity, "[harness] {}", s.counts_label());
     Ok(gate_exit_code(&s, a.gate))
 }
 

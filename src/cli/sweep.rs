@@ -33,6 +33,9 @@ use std::path::PathBuf;
 /// Arguments of `validate sweep`.
 #[derive(Debug, clap::Args)]
 pub struct SweepArgs {
+    /// What goes to stderr (from the global `-q` / `-v`).
+    #[arg(skip)]
+    pub verbosity: super::Verbosity,
     /// The sweep spec (TOML, or JSON if it ends in `.json`).
     #[arg(required_unless_present = "figures", conflicts_with = "figures")]
     pub spec: Option<PathBuf>,
@@ -66,6 +69,9 @@ pub struct SweepArgs {
 /// Arguments of `validate merge`.
 #[derive(Debug, clap::Args)]
 pub struct MergeArgs {
+    /// What goes to stderr (from the global `-q` / `-v`).
+    #[arg(skip)]
+    pub verbosity: super::Verbosity,
     /// Shard output directories of one sweep.
     #[arg(required = true)]
     pub dirs: Vec<PathBuf>,
@@ -95,7 +101,7 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
         crate::io::check_output_dir("--figures", dir)?;
         return match sweep::figures::write_all(dir) {
             Ok(summary) => {
-                crate::status!("{summary}");
+                crate::status!(a.verbosity, "{summary}");
                 Ok(0)
             }
             Err(e) => finish(e),
@@ -177,6 +183,7 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
             Some(e) => format!("ERROR ({}): {}", e.kind, e.message),
         };
         crate::status!(
+            a.verbosity,
             "sweep {}: point {} (Ω = {}, N = {}, f = {:.4}, seed {}) {what} in {:.1} s [{k}/{todo}]",
             spec.name,
             r.index,
@@ -198,6 +205,7 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
         None => format!("shard {}/{}", shard.index, shard.count),
     };
     crate::status!(
+        a.verbosity,
         "sweep {}: {which}: {} of {} points owned, {} already finished (skipped), {} run, {} failed; {}",
         spec.name,
         summary.owned,
@@ -220,6 +228,7 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
             return finish(e);
         }
         crate::status!(
+            a.verbosity,
             "sweep {}: wrote {}",
             spec.name,
             dir.join("results.jsonl").display()
@@ -247,6 +256,7 @@ pub fn run_merge(a: MergeArgs) -> Result<u8, Error> {
         Err(e) => return finish(e),
     };
     crate::status!(
+        a.verbosity,
         "merge: {} points -> {}",
         merged.points.len(),
         a.out.display()
@@ -264,7 +274,7 @@ pub fn run_merge(a: MergeArgs) -> Result<u8, Error> {
         let setting = spec.setting;
         let omegas = border_omegas(&spec.axes.omega);
         match sweep::phase::write_phase_diagram(pd, &rows, spec.lambda(), setting, &omegas) {
-            Ok(s) => crate::status!("{s}"),
+            Ok(s) => crate::status!(a.verbosity, "{s}"),
             Err(e) => return finish(e),
         }
     }
