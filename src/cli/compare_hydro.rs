@@ -429,7 +429,8 @@ pub fn evaluate(
     let mut rows = Vec::new();
     for m in models {
         let t0 = Instant::now();
-        let p = HydroParams::new(map.omega, map.lambda, setting)?;
+        let p =
+            HydroParams::new(map.omega, map.lambda, setting)?.with_perturbation(cfg.perturbation());
         let scale = PhysicalScale {
             mu: cfg.mu(),
             r_unit: map.r_unit,

@@ -41,6 +41,7 @@ use crate::hydro2d::{
     BinodalPoint, BorderSide, Branch, BranchOptions, bifurcation_point, binodal_point,
     follow_branch,
 };
+use crate::perturb::Perturbation;
 use std::time::Instant;
 
 /// The scenes of this file.
@@ -117,7 +118,7 @@ const RTOL_1D: f64 = 1e-9;
 struct Binodal(&'static Config);
 
 /// One part of the scene's run.
-type Part = fn(&Binodal, &mut SceneOutput) -> Result<(), HydroError>;
+type Part = fn(&Binodal, &mut SceneOutput, Perturbation) -> Result<(), HydroError>;
 
 fn line_options(grid: (usize, usize)) -> BranchOptions {
     BranchOptions {
@@ -167,12 +168,16 @@ fn fine_grid_residual(g: &Grid, x: &[f64]) -> Result<f64, HydroError> {
 
 impl Binodal {
     /// The binodal line of the main setting at Λ = 81.09.
-    fn line(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
-        self.line_for(out, WallSetting::Main, LAMBDA, self.0.omegas)
+    fn line(&self, out: &mut SceneOutput, perturbation: Perturbation) -> Result<(), HydroError> {
+        self.line_for(out, WallSetting::Main, LAMBDA, self.0.omegas, perturbation)
     }
 
     /// The binodal line of the swapped setting at Λ = 377 (if asked for).
-    fn line_swapped(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
+    fn line_swapped(
+        &self,
+        out: &mut SceneOutput,
+        perturbation: Perturbation,
+    ) -> Result<(), HydroError> {
         if self.0.swapped_omegas.is_empty() {
             return Ok(());
         }
@@ -181,6 +186,7 @@ impl Binodal {
             WallSetting::Swapped,
             SWAPPED_LAMBDA,
             self.0.swapped_omegas,
+            perturbation,
         )
     }
 
@@ -191,6 +197,7 @@ impl Binodal {
         setting: WallSetting,
         lambda: f64,
         omegas: &[f64],
+        perturbation: Perturbation,
     ) -> Result<(), HydroError> {
         let t0 = Instant::now();
         let mut rows = Vec::new();
@@ -205,14 +212,14 @@ impl Binodal {
         };
         let (lg, bg) = (c.line_grid, c.bound_grid);
         for &om in omegas {
-            let p = HydroParams::new(om, lambda, setting)?;
+            let p = HydroParams::new(om, lambda, setting)?.with_perturbation(perturbation);
             rows.push(binodal_point(&p, &line_options(lg))?);
         }
         let secs = t0.elapsed().as_secs_f64();
         let mut spin_ok = Vec::new();
         let mut bin_ok = Vec::new();
         for r in &rows {
-            let p = HydroParams::new(r.omega, lambda, setting)?;
+            let p = HydroParams::new(r.omega, lambda, setting)?.with_perturbation(perturbation);
             let (Some(m), Some(s)) = (r.marginal_f, r.spinodal_f) else {
                 out.notes.push(format!(
                     "{tag}Ω = {}: mode k = 1 stable for every f (marginal {:?}, spinodal {:?}): no branch",
@@ -323,7 +330,7 @@ impl Binodal {
         let steps = ((om_hi - om_lo) / CURVE_STEP).round() as usize;
         for k in 0..=steps {
             let om = om_lo + CURVE_STEP * k as f64;
-            let p = HydroParams::new(om, lambda, setting)?;
+            let p = HydroParams::new(om, lambda, setting)?.with_perturbation(perturbation);
             if let Some((a, b)) = marginal_interval(&p, 1.0, RTOL_1D)? {
                 curves[0].push((om, a));
                 curves[1].push((om, b));
@@ -398,8 +405,13 @@ impl Binodal {
 
     /// The grid-convergence study of the fold at Ω = 4 (dense border) and
     /// the residual/normalisation checks on its states.
-    fn convergence(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
-        let p = HydroParams::new(CONV_OMEGA, LAMBDA, WallSetting::Main)?;
+    fn convergence(
+        &self,
+        out: &mut SceneOutput,
+        perturbation: Perturbation,
+    ) -> Result<(), HydroError> {
+        let p = HydroParams::new(CONV_OMEGA, LAMBDA, WallSetting::Main)?
+            .with_perturbation(perturbation);
         let mut runs: Vec<(usize, usize, Branch)> = Vec::new();
         let c = self.0;
         for &(nr, nt) in c.conv_grids {
@@ -544,11 +556,16 @@ impl Binodal {
 
     /// Branch diagrams A₁²/a₀² against f: main setting at DIAGRAM_OMEGAS and
     /// the swapped setting at Λ = 377.
-    fn diagrams(&self, out: &mut SceneOutput) -> Result<(), HydroError> {
+    fn diagrams(
+        &self,
+        out: &mut SceneOutput,
+        perturbation: Perturbation,
+    ) -> Result<(), HydroError> {
         let mut series = Vec::new();
         let lg = self.0.line_grid;
         for &om in self.0.diagram_omegas {
-            let p = HydroParams::new(om, LAMBDA, WallSetting::Main)?;
+            let p =
+                HydroParams::new(om, LAMBDA, WallSetting::Main)?.with_perturbation(perturbation);
             let b = follow_branch(&p, BorderSide::Low, &diagram_options(lg))?;
             series.extend(branch_series(&format!("Ω = {om}"), &b));
             out.notes.push(branch_note("main", om, LAMBDA, &b));
@@ -565,7 +582,8 @@ impl Binodal {
             log_y: false,
             series,
         });
-        let p = HydroParams::new(SWAPPED_OMEGA, SWAPPED_LAMBDA, WallSetting::Swapped)?;
+        let p = HydroParams::new(SWAPPED_OMEGA, SWAPPED_LAMBDA, WallSetting::Swapped)?
+            .with_perturbation(perturbation);
         let low = follow_branch(&p, BorderSide::Low, &diagram_options(lg))?;
         let high = follow_branch(&p, BorderSide::High, &diagram_options(lg))?;
         let mut series = branch_series("from the low border", &low);
@@ -708,7 +726,7 @@ impl Scene for Binodal {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let parts: [(&str, Part); 4] = [
             ("binodal line", Self::line),
@@ -717,7 +735,7 @@ impl Scene for Binodal {
             ("branch diagrams", Self::diagrams),
         ];
         for (what, part) in parts {
-            if let Err(e) = part(self, &mut out) {
+            if let Err(e) = part(self, &mut out, ctx.perturbation) {
                 out.checks.push(Check::error(what, &e, Rule::Exact));
             }
         }

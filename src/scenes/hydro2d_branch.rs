@@ -43,9 +43,11 @@ impl Scene for BranchQuick {
             parameters: serde_json::json!({ "omega": OMEGA, "lambda": LAMBDA, "setting": "main", "border": "high", "grids": GRIDS, "stop_at_fold": true }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let p = match HydroParams::new(OMEGA, LAMBDA, WallSetting::Main) {
+        let p = match HydroParams::new(OMEGA, LAMBDA, WallSetting::Main)
+            .map(|p| p.with_perturbation(ctx.perturbation))
+        {
             Ok(p) => p,
             Err(e) => {
                 out.checks.push(Check::error("parameters", &e, Rule::Exact));

@@ -45,10 +45,12 @@ impl Scene for Fig1 {
             parameters: serde_json::json!({ "omega": 2.0, "lambda": crate::paper::LAMBDA, "z_omega": 2.351, "n": 1250, "r_int": crate::paper::R_INT, "mu": crate::paper::MU, "rtol": RTOL }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let lam = crate::paper::LAMBDA;
-        let p = match HydroParams::new(2.0, lam, WallSetting::Main) {
+        let p = match HydroParams::new(2.0, lam, WallSetting::Main)
+            .map(|p| p.with_perturbation(ctx.perturbation))
+        {
             Ok(p) => p,
             Err(e) => {
                 out.checks.push(Check::error("parameters", &e, Rule::Exact));
@@ -206,7 +208,7 @@ impl Scene for Stiff {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let mut golden_names = Vec::new();
         let mut golden_values = Vec::new();
@@ -214,7 +216,9 @@ impl Scene for Stiff {
             for (i, &(label, omega, lambda, z)) in STIFF_CASES.iter().enumerate() {
                 let name = format!("{} {label}", setting.name());
                 let t0 = std::time::Instant::now();
-                let p = match HydroParams::new(omega, lambda, setting) {
+                let p = match HydroParams::new(omega, lambda, setting)
+                    .map(|p| p.with_perturbation(ctx.perturbation))
+                {
                     Ok(p) => p,
                     Err(e) => {
                         out.checks.push(Check::error(name, &e, Rule::Exact));
@@ -257,7 +261,9 @@ impl Scene for Stiff {
         // k(f) at Λ = 1e6 (issue 2: the eigenvalue shooting must stay well
         // conditioned there) converges as the tolerance tightens.
         let k_at = |rtol: f64| -> Result<f64, String> {
-            let p = HydroParams::new(1.5, 1e6, WallSetting::Main).map_err(|e| e.to_string())?;
+            let p = HydroParams::new(1.5, 1e6, WallSetting::Main)
+                .map_err(|e| e.to_string())?
+                .with_perturbation(ctx.perturbation);
             let s = annular::solve_from_z_elastic(&p, 3.0, rtol).map_err(|e| e.to_string())?;
             crate::hydro::stability::marginal_k(&s, rtol)
                 .map_err(|e| e.to_string())?

@@ -9,6 +9,7 @@ use crate::harness::{
 };
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro::{critical, spinodal, stability};
+use crate::perturb::Perturbation;
 
 /// Tolerance of the border computations (the borders are accurate to ~rtol).
 const BORDER_RTOL: f64 = 1e-8;
@@ -52,8 +53,11 @@ pub(super) fn params(
     omega: f64,
     lambda: GridLambda,
     s: WallSetting,
+    perturbation: Perturbation,
 ) -> Result<HydroParams, String> {
-    HydroParams::new(omega, lambda.value(), s).map_err(|e| e.to_string())
+    HydroParams::new(omega, lambda.value(), s)
+        .map(|p| p.with_perturbation(perturbation))
+        .map_err(|e| e.to_string())
 }
 
 struct Contains {
@@ -74,7 +78,7 @@ impl Scene for Contains {
             parameters: serde_json::json!({ "grid_omega_lambda": self.grid, "settings": ["main", "swapped"], "k": 1, "k_limit": [0.1, 0.05], "rtol": BORDER_RTOL }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let src = || {
             Source::Analytic(
@@ -86,7 +90,7 @@ impl Scene for Contains {
             for &(omega, lambda) in self.grid {
                 let label = format!("{} Ω = {omega}, Λ = {lambda}", setting.name());
                 let t0 = std::time::Instant::now();
-                let p = match params(omega, lambda, setting) {
+                let p = match params(omega, lambda, setting, ctx.perturbation) {
                     Ok(p) => p,
                     Err(e) => {
                         out.checks.push(Check::error(label, &e, Rule::Exact));
@@ -188,12 +192,12 @@ impl Scene for Narrower {
             parameters: serde_json::json!({ "grid_omega_lambda": NARROWER_GRID, "k": 1, "rtol": BORDER_RTOL }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         for &(omega, lambda) in NARROWER_GRID {
             let label = format!("Ω = {omega}, Λ = {lambda}");
             let iv = |s| {
-                params(omega, lambda, s).and_then(|p| {
+                params(omega, lambda, s, ctx.perturbation).and_then(|p| {
                     stability::marginal_interval(&p, 1.0, BORDER_RTOL).map_err(|e| e.to_string())
                 })
             };
@@ -358,7 +362,7 @@ impl Scene for Critical {
             parameters: serde_json::json!({ "omega": [1.5, 3.0], "settings": ["main", "swapped"], "rtol": [RTOL_LOOSE, RTOL] }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let mut cols: [Vec<f64>; 5] = Default::default();
         for setting in [WallSetting::Main, WallSetting::Swapped] {
@@ -384,7 +388,7 @@ impl Scene for Critical {
                 );
                 let Ok(c) = tight else { continue };
                 let around = |factor: f64| {
-                    params(omega, L(c.lambda_c * factor), setting).and_then(|p| {
+                    params(omega, L(c.lambda_c * factor), setting, ctx.perturbation).and_then(|p| {
                         spinodal::spinodal(&p, BORDER_RTOL).map_err(|e| e.to_string())
                     })
                 };

@@ -65,7 +65,7 @@ impl Scene for Crossing {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let engine = || Reference {
             value: Value::exact(0.0),
@@ -74,7 +74,7 @@ impl Scene for Crossing {
         for setting in [WallSetting::Main, WallSetting::Swapped] {
             for &(omega, lambda) in CASES {
                 let label = format!("{} Ω = {omega}, Λ = {lambda}", setting.name());
-                let p = match params(omega, lambda, setting) {
+                let p = match params(omega, lambda, setting, ctx.perturbation) {
                     Ok(p) => p,
                     Err(e) => {
                         out.checks.push(Check::error(label, &e, Rule::Exact));
@@ -194,11 +194,11 @@ impl Scene for Rates {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         // --- dispersion at Table I (a) and at the maximum of k(f), Ω = 5
         let m = centre_accessible(R_INT, 3.0, MU, 2634);
-        let k5 = params(5.0, PAPER, WallSetting::Main).and_then(|p| {
+        let k5 = params(5.0, PAPER, WallSetting::Main, ctx.perturbation).and_then(|p| {
             stability::kmax(&p, BORDER_RTOL)
                 .map_err(|e| e.to_string())
                 .map(|k| (p, k.f))
@@ -210,7 +210,7 @@ impl Scene for Rates {
             ),
             "dispersion",
             HydroParams::new(m.omega, m.lambda, WallSetting::Main)
-                .map(|p| (p, m.f, m.r_unit))
+                .map(|p| (p.with_perturbation(ctx.perturbation), m.f, m.r_unit))
                 .map_err(|e| e.to_string()),
         )];
         cases.push((
@@ -303,7 +303,7 @@ impl Scene for Rates {
         let mut series = Vec::new();
         for omega in [3.0, 5.0] {
             let res = (|| -> Result<_, String> {
-                let p = params(omega, PAPER, WallSetting::Main)?;
+                let p = params(omega, PAPER, WallSetting::Main, ctx.perturbation)?;
                 let (lo, hi) = stability::marginal_interval(&p, 1.0, BORDER_RTOL)
                     .map_err(|e| e.to_string())?
                     .ok_or("no k = 1 interval")?;
@@ -382,7 +382,7 @@ impl Scene for Rates {
         // --- convergence table
         for (omega, f) in [(3.0, 0.105), (5.0, 0.07), (3.0, 0.2)] {
             let res = (|| -> Result<Vec<(usize, f64, f64)>, String> {
-                let p = params(omega, PAPER, WallSetting::Main)?;
+                let p = params(omega, PAPER, WallSetting::Main, ctx.perturbation)?;
                 let st = annular::solve_from_f(&p, f, STATE_RTOL).map_err(|e| e.to_string())?;
                 let prob = GrowthProblem::new(&st, r).map_err(|e| e.to_string())?;
                 CONV_GRIDS

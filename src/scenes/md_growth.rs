@@ -22,6 +22,7 @@ use crate::md::{Domain, Engine, MdConfig, SampleSchedule, Stop};
 use crate::units::centre_accessible;
 
 use crate::paper::{MU, R_INT};
+use crate::perturb::Perturbation;
 const OMEGA: f64 = 5.0;
 /// N of the relaxation runs (f' from 0.024 to 0.038; f_min' = 0.04122).
 const RELAX_N: [usize; 4] = [1000, 1200, 1400, 1600];
@@ -55,9 +56,11 @@ struct Relaxation {
     seed: u64,
 }
 
-fn hydro_gamma(n: usize) -> Result<(f64, f64, bool), String> {
+fn hydro_gamma(n: usize, perturbation: Perturbation) -> Result<(f64, f64, bool), String> {
     let m = centre_accessible(R_INT, OMEGA, MU, n);
-    let p = HydroParams::new(m.omega, m.lambda, WallSetting::Main).map_err(|e| e.to_string())?;
+    let p = HydroParams::new(m.omega, m.lambda, WallSetting::Main)
+        .map_err(|e| e.to_string())?
+        .with_perturbation(perturbation);
     let pt = scan::at_f(&p, m.r_unit, m.f, 1).map_err(|e| e.to_string())?;
     Ok((m.f, pt.spectrum.gamma(), pt.spectrum.leading_real))
 }
@@ -68,9 +71,12 @@ fn run_series(
     t_total: f64,
     dt: f64,
     warmup: f64,
+    perturbation: Perturbation,
 ) -> Result<ModeObserver, String> {
     let domain = Domain::main_setting(R_INT, OMEGA, 1.0, None);
-    let cfg = MdConfig::new(domain, n, MU, seed).map_err(|e| e.to_string())?;
+    let cfg = MdConfig::new(domain, n, MU, seed)
+        .map_err(|e| e.to_string())?
+        .with_perturbation(perturbation);
     let mut eng = Engine::new(&cfg).map_err(|e| e.to_string())?;
     let mut obs = ModeObserver::default();
     let sched = SampleSchedule {
@@ -109,12 +115,12 @@ impl Scene for Relaxation {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let (mut fx, mut tau_md, mut tau_err, mut tau_h) = (vec![], vec![], vec![], vec![]);
         for (i, &n) in RELAX_N.iter().enumerate() {
             let label = format!("Ω = {OMEGA}, N = {n}");
-            let (f, g, real) = match hydro_gamma(n) {
+            let (f, g, real) = match hydro_gamma(n, ctx.perturbation) {
                 Ok(v) => v,
                 Err(e) => {
                     out.checks
@@ -135,7 +141,14 @@ impl Scene for Relaxation {
             let dt = th * SAMPLE_TAUS;
             let t0 = std::time::Instant::now();
             let t_run = (RUN_TAUS * th).max(RUN_TIME_MIN);
-            let obs = match run_series(n, self.seed + i as u64, t_run, dt, WARMUP_CPP) {
+            let obs = match run_series(
+                n,
+                self.seed + i as u64,
+                t_run,
+                dt,
+                WARMUP_CPP,
+                ctx.perturbation,
+            ) {
                 Ok(o) => o,
                 Err(e) => {
                     out.checks
@@ -179,7 +192,7 @@ impl Scene for Relaxation {
         // Hydro curve on a finer f' grid up to the border.
         let (mut fh, mut th) = (vec![], vec![]);
         for n in (900..=1680).step_by(30) {
-            if let Ok((f, g, _)) = hydro_gamma(n)
+            if let Ok((f, g, _)) = hydro_gamma(n, ctx.perturbation)
                 && g < 0.0
             {
                 fh.push(f);
@@ -214,10 +227,17 @@ impl Scene for Relaxation {
         });
         // Growth inside the interval.
         let grow = (|| -> Result<_, String> {
-            let (f, g, _) = hydro_gamma(GROW_N)?;
+            let (f, g, _) = hydro_gamma(GROW_N, ctx.perturbation)?;
             let mut runs = Vec::new();
             for s in 0..GROW_SEEDS {
-                let o = run_series(GROW_N, self.seed + 100 + s, GROW_T, GROW_DT, 0.0)?;
+                let o = run_series(
+                    GROW_N,
+                    self.seed + 100 + s,
+                    GROW_T,
+                    GROW_DT,
+                    0.0,
+                    ctx.perturbation,
+                )?;
                 runs.push(
                     o.a1.iter()
                         .map(|a| 4.0 * (a[0] * a[0] + a[1] * a[1]))

@@ -40,6 +40,7 @@ use crate::hydro::annular::HydroParams;
 use crate::hydro::model::{self, HydroModel, PhysicalScale, WallBc};
 use crate::md::observables::{ObservableKind, PlanSpec, RunPlan, run_md};
 use crate::md::{Domain, MdConfig};
+use crate::perturb::Perturbation;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 use std::f64::consts::PI;
 
@@ -304,7 +305,9 @@ fn deviations(rows: &[Comparison]) -> Vec<Deviation> {
 /// The jump condition in the elastic limit: T_gas − T_w → 0 linearly
 /// with Λ (the heat flux), at the Fig. 1 mapping (Ω' = 1.9333, f' = 0.2486,
 /// R' = 22.5): returns (jump at Λ = 1e-8, jump at 1e-6, their ratio).
-pub fn elastic_limit_jumps() -> Result<(f64, f64, f64), crate::hydro::HydroError> {
+pub fn elastic_limit_jumps(
+    perturbation: Perturbation,
+) -> Result<(f64, f64, f64), crate::hydro::HydroError> {
     let m = HydroModel {
         wall_bc: WallBc::Jump,
         ..HydroModel::PAPER
@@ -315,7 +318,8 @@ pub fn elastic_limit_jumps() -> Result<(f64, f64, f64), crate::hydro::HydroError
         t_wall: 1.0,
     };
     let jump = |lambda: f64| -> Result<f64, crate::hydro::HydroError> {
-        let p = HydroParams::new(43.5 / 22.5, lambda, WallSetting::Main)?;
+        let p = HydroParams::new(43.5 / 22.5, lambda, WallSetting::Main)?
+            .with_perturbation(perturbation);
         Ok(model::solve_from_f(m, &p, 0.2486, Some(scale), 1e-10)?.t_jump)
     };
     let (a, b) = (jump(1e-8)?, jump(1e-6)?);
@@ -355,7 +359,7 @@ impl Scene for HydroLimit {
         );
         // Deterministic consistency of the jump condition: it vanishes with
         // the heat flux, linearly in Λ.
-        match elastic_limit_jumps() {
+        match elastic_limit_jumps(ctx.perturbation) {
             Ok((a, b, ratio)) => {
                 out.checks.push(Check::compare(
                     "jump condition, elastic limit: |T_gas − T_w| at Λ = 1e-8",

@@ -101,6 +101,7 @@ impl Scene for P1Case {
         let f = crate::units::f_of_n(self.n, self.r_int, self.omega);
         // Where the case lies according to hydrostatics (elastic-wall theory).
         let hydro = HydroParams::new(self.omega, self.lambda(), self.setting)
+            .map(|p| p.with_perturbation(ctx.perturbation))
             .and_then(|p| crate::hydro::stability::marginal_interval(&p, 1.0, 1e-8));
         let hsrc = Source::Engine("hydrostatics: k = 1 marginal interval".into());
         match hydro {

@@ -9,6 +9,7 @@ use crate::harness::{
 };
 use crate::md::observables::{ObservableKind, PlanSpec};
 use crate::md::{Domain, MdConfig};
+use crate::perturb::Perturbation;
 use crate::reference::eos;
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
@@ -54,10 +55,16 @@ struct BoxPressure {
 }
 
 impl BoxPressure {
-    fn cfg(&self, nu: f64, i: usize) -> Result<MdConfig, String> {
-        self.cfg_n(nu, i, self.n)
+    fn cfg(&self, nu: f64, i: usize, perturbation: Perturbation) -> Result<MdConfig, String> {
+        self.cfg_n(nu, i, self.n, perturbation)
     }
-    fn cfg_n(&self, nu: f64, i: usize, n: usize) -> Result<MdConfig, String> {
+    fn cfg_n(
+        &self,
+        nu: f64,
+        i: usize,
+        n: usize,
+        perturbation: Perturbation,
+    ) -> Result<MdConfig, String> {
         let side = crate::md::config::box_side_for_nu(n, nu).map_err(|e| e.to_string())?;
         MdConfig::new(
             Domain::PeriodicBox { side },
@@ -65,6 +72,7 @@ impl BoxPressure {
             1.0,
             crate::rng::replica_seed(self.seed, i as u32),
         )
+        .map(|c| c.with_perturbation(perturbation))
         .map_err(|e| e.to_string())
     }
     fn plan(&self, cpp: f64) -> PlanSpec {
@@ -93,7 +101,7 @@ impl Scene for BoxPressure {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         use rayon::prelude::*;
         let mut out = SceneOutput::default();
         let sig = Rule::Sigma {
@@ -105,7 +113,7 @@ impl Scene for BoxPressure {
             .par_iter()
             .enumerate()
             .map(|(i, &nu)| {
-                self.cfg(nu, i)
+                self.cfg(nu, i, ctx.perturbation)
                     .and_then(|c| md_common::run(&c, &self.plan(self.cpp)))
             })
             .collect();
@@ -116,7 +124,7 @@ impl Scene for BoxPressure {
             .enumerate()
             .map(|(i, &nu)| {
                 self.small_n.map(|n| {
-                    self.cfg_n(nu, i + 1000, n)
+                    self.cfg_n(nu, i + 1000, n, ctx.perturbation)
                         .and_then(|c| md_common::run(&c, &self.plan(self.cpp)))
                 })
             })
@@ -235,7 +243,7 @@ impl Scene for BoxPressure {
         let nu = self.nus[mid];
         for frac in [0.25, 0.5] {
             match self
-                .cfg(nu, mid)
+                .cfg(nu, mid, ctx.perturbation)
                 .and_then(|c| md_common::run(&c, &self.plan(self.cpp * frac)))
             {
                 Ok(r) => {

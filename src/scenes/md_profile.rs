@@ -155,6 +155,7 @@ impl Scene for Profile {
         let f_nom = crate::units::f_of_n(self.n, R_INT, self.omega);
         let hydro = |omega: f64, lambda: f64, f: f64| {
             HydroParams::new(omega, lambda, self.setting)
+                .map(|p| p.with_perturbation(ctx.perturbation))
                 .and_then(|p| annular::solve_from_f(&p, f, RTOL))
         };
         let (mapped, nominal) = match (

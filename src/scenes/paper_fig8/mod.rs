@@ -50,6 +50,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 }
 
 use crate::paper::{LAMBDA, MU, R_INT};
+use crate::perturb::Perturbation;
 /// Sampling interval, collisions per particle.
 const SAMPLE_EVERY_CPP: f64 = 20.0;
 /// P_1 bin width: resolves an annular state (w ≥ 8/N) for N ≥ 400.
@@ -241,9 +242,11 @@ struct HydroAt {
     seconds: f64,
 }
 
-fn hydro_at(omega: f64) -> HydroAt {
+fn hydro_at(omega: f64, perturbation: Perturbation) -> HydroAt {
     let t0 = std::time::Instant::now();
-    let (marginal, spinodal, binodal) = match HydroParams::new(omega, LAMBDA, WallSetting::Main) {
+    let (marginal, spinodal, binodal) = match HydroParams::new(omega, LAMBDA, WallSetting::Main)
+        .map(|p| p.with_perturbation(perturbation))
+    {
         Ok(p) => (
             stability::marginal_interval(&p, 1.0, HYDRO_RTOL).map_err(|e| e.to_string()),
             spinodal::spinodal(&p, HYDRO_RTOL).map_err(|e| e.to_string()),
@@ -323,7 +326,7 @@ impl Scene for Fig8 {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let jobs = match jobs(&self.0) {
             Ok(j) => j,
@@ -345,7 +348,7 @@ impl Scene for Fig8 {
                 self.0
                     .hydro_omegas
                     .par_iter()
-                    .map(|&o| hydro_at(o))
+                    .map(|&o| hydro_at(o, ctx.perturbation))
                     .collect()
             },
         );
@@ -386,7 +389,7 @@ impl Scene for Fig8 {
             }
         }
 
-        let lines = self.lines(&mut out, &hydro);
+        let lines = self.lines(&mut out, &hydro, ctx.perturbation);
         let borders: Vec<MarginalInterval> = hydro
             .iter()
             .map(|h| MarginalInterval {
@@ -519,7 +522,12 @@ impl Fig8 {
     }
 
     /// The hydrostatic lines (with the onsets), and notes of their values.
-    fn lines(&self, out: &mut SceneOutput, hydro: &[HydroAt]) -> Vec<HydroLine> {
+    fn lines(
+        &self,
+        out: &mut SceneOutput,
+        hydro: &[HydroAt],
+        perturbation: Perturbation,
+    ) -> Vec<HydroLine> {
         let mut marginal: LinePoints = Vec::new();
         let mut spin: LinePoints = Vec::new();
         let mut bin: LinePoints = Vec::new();
@@ -561,7 +569,9 @@ impl Fig8 {
         }
         // Onsets: the k = 1 interval and the spinodal shrink to a point.
         let lam = LAMBDA;
-        let params = move |o: f64| HydroParams::new(o, lam, WallSetting::Main);
+        let params = move |o: f64| {
+            HydroParams::new(o, lam, WallSetting::Main).map(|p| p.with_perturbation(perturbation))
+        };
         let onsets: [Onset<'_>; 2] = [
             (
                 "k = 1 instability",

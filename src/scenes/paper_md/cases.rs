@@ -13,6 +13,7 @@ use crate::md::observables::snapshots::Frame;
 use crate::md::observables::spectrum::SpectrumResult;
 use crate::md::observables::{ObservableKind, PlanSpec, RunPlan};
 use crate::md::{Domain, MdConfig};
+use crate::perturb::Perturbation;
 use crate::scenes::md_common;
 use rayon::prelude::*;
 use std::collections::BTreeSet;
@@ -91,8 +92,10 @@ impl Case {
 
     /// Where the case lies in the hydrostatic diagram (elastic-wall theory):
     /// a sentence with f, the k = 1 marginal interval and the spinodal.
-    pub fn hydro_position(&self) -> String {
-        let p = match HydroParams::new(self.omega, self.lambda(), self.setting) {
+    pub fn hydro_position(&self, perturbation: Perturbation) -> String {
+        let p = match HydroParams::new(self.omega, self.lambda(), self.setting)
+            .map(|p| p.with_perturbation(perturbation))
+        {
             Ok(p) => p,
             Err(e) => return format!("f = {:.4}; hydrostatics: {e}", self.f()),
         };
@@ -175,6 +178,8 @@ pub struct CaseRun {
     pub case: Case,
     /// Its seed.
     pub seed: u64,
+    /// The test perturbation it ran under (normally `None`).
+    pub perturbation: Perturbation,
     /// P_1 (with the A_1²/a_0² series).
     pub p1: P1Result,
     /// ⟨A_k²⟩/a_0², k = 1..3, if asked for.
@@ -198,11 +203,12 @@ pub fn run_cases(
     seed: u64,
     cases: &[(Case, Wants)],
     len: &Lengths,
+    perturbation: Perturbation,
 ) -> Vec<Result<CaseRun, String>> {
     cases
         .par_iter()
         .enumerate()
-        .map(|(i, (case, wants))| run_case(scene, seed + i as u64, case, *wants, len))
+        .map(|(i, (case, wants))| run_case(scene, seed + i as u64, case, *wants, len, perturbation))
         .collect()
 }
 
@@ -212,12 +218,15 @@ fn run_case(
     case: &Case,
     wants: Wants,
     len: &Lengths,
+    perturbation: Perturbation,
 ) -> Result<CaseRun, String> {
     let domain = match case.setting {
         WallSetting::Main => Domain::main_setting(case.r_int, case.omega, 1.0, case.mu_wall),
         WallSetting::Swapped => Domain::swapped_setting(case.r_int, case.omega, 1.0, case.mu_wall),
     };
-    let cfg = MdConfig::new(domain, case.n, case.mu, seed).map_err(|e| e.to_string())?;
+    let cfg = MdConfig::new(domain, case.n, case.mu, seed)
+        .map_err(|e| e.to_string())?
+        .with_perturbation(perturbation);
     let mut observe: BTreeSet<ObservableKind> = [ObservableKind::P1].into_iter().collect();
     if wants.spectrum {
         observe.insert(ObservableKind::Spectrum);
@@ -266,6 +275,7 @@ fn run_case(
     Ok(CaseRun {
         case: case.clone(),
         seed,
+        perturbation,
         p1,
         spectrum: o.spectrum,
         com: o.com,

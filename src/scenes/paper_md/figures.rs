@@ -57,7 +57,7 @@ pub fn p1_summary(run: &CaseRun) -> String {
         p.mean.tau_int,
         p.uniform_baseline,
         p.samples,
-        run.case.hydro_position()
+        run.case.hydro_position(run.perturbation)
     )
 }
 

@@ -23,6 +23,7 @@ use crate::harness::{
     Artifact, ArtifactKind, Check, Family, GoldenItem, Rule, Scene, SceneContext, SceneMeta,
     SceneOutput, Source, Suite,
 };
+use crate::perturb::Perturbation;
 use rayon::prelude::*;
 
 const P1_ONLY: Wants = Wants::P1_ONLY;
@@ -119,11 +120,11 @@ impl Scene for DenseBorder {
             parameters: serde_json::json!({ "lengths": DENSE_LEN.json(), "cases": DENSE.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         dense_border(
             &mut out,
-            run_cases(self.name(), self.seed, &DENSE, &DENSE_LEN),
+            run_cases(self.name(), self.seed, &DENSE, &DENSE_LEN, ctx.perturbation),
         );
         out
     }
@@ -152,7 +153,7 @@ impl Scene for TableLong {
             parameters: serde_json::json!({ "lengths": TABLE_LEN.json(), "cases": TABLE_AB.iter().map(|(_, c, _)| c.json()).collect::<Vec<_>>() }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let cases: Vec<(Case, Wants)> = TABLE_AB
             .iter()
@@ -160,7 +161,7 @@ impl Scene for TableLong {
             .collect();
         table_i_long(
             &mut out,
-            run_cases(self.name(), self.seed, &cases, &TABLE_LEN),
+            run_cases(self.name(), self.seed, &cases, &TABLE_LEN, ctx.perturbation),
         );
         out
     }
@@ -196,12 +197,19 @@ impl Scene for DiluteBorder {
             parameters: serde_json::json!({ "lengths": BORDER_LEN.json(), "start": DILUTE_START, "seeds": BORDER_SEEDS, "bracket": DILUTE_BRACKET }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let all: Vec<Bisection> = DILUTE_START
             .par_iter()
             .enumerate()
-            .map(|(k, s)| bisect_dilute(self.name(), self.seed + 1000 * k as u64, *s))
+            .map(|(k, s)| {
+                bisect_dilute(
+                    self.name(),
+                    self.seed + 1000 * k as u64,
+                    *s,
+                    ctx.perturbation,
+                )
+            })
             .collect();
         dilute_border(&mut out, all);
         out
@@ -369,7 +377,13 @@ struct Bisection {
 /// Run the seeds of the point (Ω, f): [`BORDER_SEEDS`] first; if they
 /// disagree, as many again, and the point takes the class of at least
 /// three quarters of all its seeds (else it is uncertain).
-fn border_point(scene: &str, seed: u64, omega: f64, f: f64) -> Result<BorderPoint, String> {
+fn border_point(
+    scene: &str,
+    seed: u64,
+    omega: f64,
+    f: f64,
+    perturbation: Perturbation,
+) -> Result<BorderPoint, String> {
     let n = crate::md::config::n_from_f(f, PAPER_R_INT, omega).map_err(|e| e.to_string())?;
     let mut states = Vec::new();
     let mut means = Vec::new();
@@ -378,7 +392,7 @@ fn border_point(scene: &str, seed: u64, omega: f64, f: f64) -> Result<BorderPoin
         let cases: Vec<(Case, Wants)> = (0..BORDER_SEEDS)
             .map(|_| (Case::paper("border", omega, n), P1_ONLY))
             .collect();
-        for r in run_cases(scene, first, &cases, &BORDER_LEN) {
+        for r in run_cases(scene, first, &cases, &BORDER_LEN, perturbation) {
             let r = r?;
             states.push(State::of(&r));
             means.push((r.p1.mean.value, r.p1.mean.error));
@@ -408,7 +422,12 @@ fn border_point(scene: &str, seed: u64, omega: f64, f: f64) -> Result<BorderPoin
 }
 
 /// Bisect the dilute border at one Ω from its start bracket.
-fn bisect_dilute(scene: &str, seed: u64, (omega, lo, hi): (f64, f64, f64)) -> Bisection {
+fn bisect_dilute(
+    scene: &str,
+    seed: u64,
+    (omega, lo, hi): (f64, f64, f64),
+    perturbation: Perturbation,
+) -> Bisection {
     let mut b = Bisection {
         omega,
         points: Vec::new(),
@@ -418,7 +437,7 @@ fn bisect_dilute(scene: &str, seed: u64, (omega, lo, hi): (f64, f64, f64)) -> Bi
     let mut step = 0u64;
     let mut point = |f: f64, b: &mut Bisection| -> Option<PointClass> {
         step += 1;
-        match border_point(scene, seed + 10 * step, omega, f) {
+        match border_point(scene, seed + 10 * step, omega, f, perturbation) {
             Ok(p) => {
                 let c = p.class;
                 b.points.push(p);

@@ -140,9 +140,9 @@ impl Scene for MainFigures {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let results = run_cases(self.name(), self.seed, &CASES, &self.len);
+        let results = run_cases(self.name(), self.seed, &CASES, &self.len, ctx.perturbation);
         let mut runs: Vec<CaseRun> = Vec::new();
         for r in results {
             match r {

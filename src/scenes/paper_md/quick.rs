@@ -48,10 +48,10 @@ impl Scene for Quick {
             parameters: serde_json::json!({ "lengths": LEN.json(), "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let mut runs: Vec<CaseRun> = Vec::new();
-        for r in run_cases(self.name(), 5300, &CASES, &LEN) {
+        for r in run_cases(self.name(), 5300, &CASES, &LEN, ctx.perturbation) {
             match r {
                 Ok(run) => runs.push(run),
                 Err(e) => out.checks.push(Check::error("MD run", &e, Rule::Exact)),

@@ -114,11 +114,11 @@ impl Scene for WallVariant {
             },
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let cases = self.cases();
         let specs: Vec<(Case, Wants)> = cases.iter().map(|(c, w, _)| (c.clone(), *w)).collect();
-        let results = run_cases(self.name(), self.seed, &specs, &self.len);
+        let results = run_cases(self.name(), self.seed, &specs, &self.len, ctx.perturbation);
         let mut runs: Vec<(&CaseRun, State)> = Vec::new();
         let owned: Vec<Result<CaseRun, String>> = results;
         for (r, (_, _, state)) in owned.iter().zip(&cases) {
