@@ -30,14 +30,15 @@ impl Scene for Constitutive {
             parameters: serde_json::json!({ "z": Z_GRID, "nu": super::ref_eos::NU_GRID }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
+        let closure = cst::Henderson::new(ctx.perturbation);
         for &nu in super::ref_eos::NU_GRID.iter() {
             let name = format!("1 + 2G̃ = Henderson at ν = {nu}");
             match crate::reference::eos::henderson(nu) {
                 Ok(h) => out.checks.push(Check::compare(
                     name,
-                    Value::exact(1.0 + 2.0 * cst::g_tilde(nu)),
+                    Value::exact(1.0 + 2.0 * closure.g_tilde(nu)),
                     Reference {
                         value: Value::exact(h),
                         source: Source::Literature("Henderson, Mol. Phys. 30, 971 (1975)".into()),
@@ -50,9 +51,9 @@ impl Scene for Constitutive {
         for &z in &[1.0, 2.351] {
             out.checks.push(Check::compare(
                 format!("G(Z) = G̃(Z*/Z) at Z = {z}"),
-                Value::exact(cst::g(z)),
+                Value::exact(closure.g(z)),
                 Reference {
-                    value: Value::exact(cst::g_tilde(cst::nu_of_z(z))),
+                    value: Value::exact(closure.g_tilde(cst::nu_of_z(z))),
                     source: Source::Analytic("G̃(ν), ν = Z*/Z".into()),
                 },
                 Rule::Roundoff,
@@ -71,12 +72,12 @@ impl Scene for Constitutive {
             name: "functions".into(),
             columns: vec![
                 col("z", &|z| z, GoldenRule::RecordOnly),
-                col("g", &cst::g, det),
-                col("f1", &cst::f1, det),
-                col("f2", &cst::f2, det),
-                col("f", &cst::f_total, det),
-                col("q", &cst::q, det),
-                col("dq_dz", &cst::dq_dz, det),
+                col("g", &|z| closure.g(z), det),
+                col("f1", &|z| closure.f1(z), det),
+                col("f2", &|z| closure.f2(z), det),
+                col("f", &|z| closure.f_total(z), det),
+                col("q", &|z| closure.q(z), det),
+                col("dq_dz", &|z| closure.dq_dz(z), det),
             ],
         });
         out
