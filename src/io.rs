@@ -25,7 +25,6 @@
 use crate::InvalidParameter;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Longest chain of symbolic links followed.
 const MAX_LINKS: usize = 40;
@@ -116,15 +115,28 @@ fn existing_ancestor(path: &Path) -> PathBuf {
     PathBuf::from(".")
 }
 
-/// A fresh temporary sibling of `target` (unique per process and call).
+/// A fresh temporary sibling of `target`: `.NAME.tmp-PID-THREAD-K` with
+/// the first K for which nothing exists yet. Unique per process and thread
+/// (the thread id is in the name) and per call within a thread (a name in
+/// use exists), with no process-global counter.
 pub fn temp_path(target: &Path) -> PathBuf {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
     let name = target
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let k = COUNTER.fetch_add(1, Ordering::Relaxed);
-    target.with_file_name(format!(".{name}.tmp-{}-{k}", std::process::id()))
+    let thread: String = format!("{:?}", std::thread::current().id())
+        .chars()
+        .filter(char::is_ascii_digit)
+        .collect();
+    let pid = std::process::id();
+    let mut k = 0u64;
+    loop {
+        let p = target.with_file_name(format!(".{name}.tmp-{pid}-{thread}-{k}"));
+        if p.symlink_metadata().is_err() {
+            return p;
+        }
+        k += 1;
+    }
 }
 
 fn is_a_directory(path: &Path) -> std::io::Error {

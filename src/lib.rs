@@ -19,6 +19,7 @@
 //! | [`reference`](mod@reference) | literature references: hard-disk equations of state, virial series |
 //! | [`harness`] | the Scene trait (meta + run), checks, verdicts, golden data, the markdown report |
 //! | [`scenes`] | the registry of named validation scenes |
+//! | [`compare`] | MD against hydrostatics: one run's profiles against each model's state, the R_int → ∞ extrapolation, the table |
 //! | [`cli`] | the `validate` command line: arguments -> validated settings -> library call |
 //! | [`error`] | the ground floor of the errors: [`Param`] and [`InvalidParameter`] |
 //! | [`tol`] | the named tolerance policy |
@@ -33,6 +34,7 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod compare;
 pub mod error;
 pub mod harness;
 pub mod hydro;

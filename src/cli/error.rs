@@ -25,6 +25,9 @@ pub enum Error {
     /// An MD run with observables (input errors exit 2).
     #[error(transparent)]
     Run(#[from] crate::md::observables::RunError),
+    /// An MD-against-hydrostatics comparison.
+    #[error(transparent)]
+    Compare(#[from] crate::compare::CompareError),
     /// A sweep, merge or figure.
     #[error(transparent)]
     Sweep(#[from] crate::sweep::SweepError),
@@ -49,6 +52,7 @@ impl Error {
             Error::Harness(e) if e.is_invalid_input() => 2,
             Error::Run(e) if e.is_invalid_input() => 2,
             Error::Sweep(e) if e.is_invalid_input() => 2,
+            Error::Compare(e) if e.is_invalid_input() => 2,
             _ => 1,
         }
     }
@@ -62,6 +66,7 @@ impl Error {
             Error::Harness(e) => e.invalid_parameter(),
             Error::Run(e) => e.invalid_parameter(),
             Error::Sweep(e) => e.invalid_parameter(),
+            Error::Compare(e) => e.invalid_parameter(),
             Error::Io { .. } => None,
         }
     }

@@ -79,8 +79,8 @@ fn judge_against_pin(findings: &Findings, scene: &str, c: &mut Check, known: &st
             set_message(
                 c,
                 format!(
-                    "declared finding has no pinned value in golden/findings_pins.json: run \
-                     `validate bless --findings {scene}` and commit golden/ ({known})"
+                    "declared finding has no pinned value in golden/findings_pins.json: pin it \
+                     with the findings bless of scene {scene} and commit golden/ ({known})"
                 ),
             );
         }

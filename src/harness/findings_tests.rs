@@ -164,7 +164,7 @@ fn committed_declarations_point_at_validation_md() {
             pins.scenes
                 .get(&x.scene)
                 .is_some_and(|s| s.checks.contains_key(&x.check)),
-            "declared finding {x:?} is not pinned: run `validate bless --findings {}`",
+            "declared finding {x:?} is not pinned: pin it with the findings bless of {}",
             x.scene
         );
     }

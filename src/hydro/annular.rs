@@ -71,7 +71,7 @@ pub(crate) fn check_rtol(rtol: f64) -> Result<f64, HydroError> {
         rtol,
         RTOL_MIN,
         RTOL_MAX,
-        "1e-14 ≤ --rtol ≤ 1e-2",
+        "1e-14 ≤ rtol ≤ 1e-2",
     )?)
 }
 

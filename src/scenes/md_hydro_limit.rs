@@ -12,11 +12,11 @@
 //! so the Knudsen number falls as 1/R_int and 1 − μ as 1/R_int². Each size
 //! is one MD run (profile, temperature, pressure) compared with the
 //! hydrostatic state of each model ([`crate::hydro::model`]: paper, jump,
-//! cooling, eos, all) through [`crate::cli::compare_hydro::evaluate`]
+//! cooling, eos, all) through [`crate::compare::evaluate`]
 //! (centre-accessible mapping, contact bins excluded; definitions there).
 //!
 //! Every deviation is fitted against x = 1/R_int by weighted least squares
-//! ([`crate::cli::compare_hydro::extrapolate`]; Birge-scaled errors), in
+//! ([`crate::compare::extrapolate`]; Birge-scaled errors), in
 //! (1/R_int, 1/R_int²) when there are ≥ 4 sizes (both orders are present
 //! at fixed Λ: the Knudsen number ∝ 1/R_int and its square, and
 //! 1 − μ ∝ 1/R_int²), in 1/R_int otherwise. **Rule**: hydrostatics (with that ingredient) is
@@ -30,7 +30,7 @@
 //!
 //! Costs (one core, ≈ 0.8–1.5 µs per collision, collisions = N · cpp):
 //! see [`cases_full`]; VALIDATION.md, check 3, has the measured numbers.
-use crate::cli::compare_hydro::{self, Comparison, Extrapolation};
+use crate::compare::{self as compare_hydro, Comparison, Extrapolation};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
@@ -431,12 +431,16 @@ impl Scene for HydroLimit {
                     bins: compare_hydro::default_bins(c.r_int, fam.omega),
                     ..PlanSpec::default()
                 };
-                let res = cfg.map_err(crate::Error::from).and_then(|cfg| {
-                    RunPlan::new(plan, &cfg)
-                        .map_err(crate::Error::from)
-                        .and_then(|plan| run_md(&cfg, &plan).map_err(crate::Error::from))
-                        .and_then(|md| compare_hydro::evaluate(&cfg, &md, &models()))
-                });
+                let res = cfg
+                    .map_err(compare_hydro::CompareError::from)
+                    .and_then(|cfg| {
+                        RunPlan::new(plan, &cfg)
+                            .map_err(compare_hydro::CompareError::from)
+                            .and_then(|plan| {
+                                run_md(&cfg, &plan).map_err(compare_hydro::CompareError::from)
+                            })
+                            .and_then(|md| compare_hydro::evaluate(&cfg, &md, &models()))
+                    });
                 match res {
                     Ok((cmp, _)) => {
                         radii.push(c.r_int);

@@ -265,7 +265,7 @@ pub fn run_points(
             return Err(SweepError::Invalid(crate::InvalidParameter::new(
                 crate::Param::Point,
                 i,
-                format!("a point index 0 ≤ I < {total} (see --list)"),
+                format!("a point index 0 ≤ I < {total} (the sweep lists its points)"),
             )));
         }
         Some(i) => vec![i],

@@ -297,7 +297,7 @@ fn stale_declaration_and_missing_pin_are_errors_never_silent() {
         c.message
             .as_deref()
             .unwrap()
-            .contains("validate bless --findings test_knob")
+            .contains("findings bless of scene test_knob")
     );
     let s = check(&r, &declared::stale_name("renamed away"));
     assert_eq!(s.outcome, Outcome::Error);

@@ -1,4 +1,5 @@
 //! The one integration-test binary; one module per area.
+mod architecture;
 mod extxyz;
 mod findings;
 mod growth;

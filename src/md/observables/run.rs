@@ -339,7 +339,7 @@ impl RunState {
     /// file is corrupt or was edited).
     pub fn verify(&self) -> Result<(), String> {
         if self.digest.is_empty() {
-            return Err("no digest (not written by this version's --checkpoint)".into());
+            return Err("no digest (not a checkpoint written by this version)".into());
         }
         if self.content_digest() != self.digest {
             return Err(
@@ -422,7 +422,7 @@ impl RunState {
         }
         if plan.cpp < a.cpp {
             return Some(format!(
-                "--cpp {} is below the checkpoint's {}",
+                "the measured length cpp = {} is below the checkpoint's {}",
                 plan.cpp, a.cpp
             ));
         }

@@ -1,0 +1,626 @@
+//! MD against hydrostatics: one MD run's radial profiles compared with the
+//! matching hydrostatic state of each model, the extrapolation of the
+//! residuals to R_int → ∞, and the comparison table.
+//!
+//! The definitions of every reported number (bins, `l2_rel`, `pressure_ratio`,
+//! `t_gas_wall`, …) are in the docs of `validate md compare-hydro`
+//! ([`crate::cli::compare_hydro`]), which, like the hydrodynamic-limit
+//! scenes, calls [`evaluate`], [`extrapolate`] and [`table`] from here.
+use crate::InvalidParameter;
+use crate::hydro::model::{self, HydroModel, ModelState, PhysicalScale};
+use crate::hydro::{HydroError, HydroParams, WallSetting};
+use crate::md::observables::{MdResult, RadialProfile, RunError};
+use crate::md::{Domain, MdConfig};
+use crate::units::{CentreMapping, centre_accessible};
+use std::time::Instant;
+
+/// Why a comparison could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    /// An input outside its allowed range.
+    #[error(transparent)]
+    Invalid(#[from] InvalidParameter),
+    /// The MD run or its result.
+    #[error(transparent)]
+    Run(#[from] RunError),
+    /// A hydrostatic solve.
+    #[error(transparent)]
+    Hydro(#[from] HydroError),
+}
+
+impl From<crate::md::MdError> for CompareError {
+    fn from(e: crate::md::MdError) -> Self {
+        CompareError::Run(RunError::Md(e))
+    }
+}
+
+impl CompareError {
+    /// True for bad input (exit code 2).
+    pub fn is_invalid_input(&self) -> bool {
+        match self {
+            CompareError::Invalid(_) => true,
+            CompareError::Run(e) => e.is_invalid_input(),
+            CompareError::Hydro(e) => e.is_invalid_input(),
+        }
+    }
+
+    /// The offending input, when the error is one.
+    pub fn invalid_parameter(&self) -> Option<&InvalidParameter> {
+        match self {
+            CompareError::Invalid(p) => Some(p),
+            CompareError::Run(e) => e.invalid_parameter(),
+            CompareError::Hydro(e) => e.invalid_parameter(),
+        }
+    }
+}
+
+/// Non-contact bins next to the thermal wall fitted for `t_gas_wall`.
+pub const WALL_FIT_BINS: usize = 4;
+/// Default `--sample-every-cpp` of compare-hydro (denser than `md run`'s
+/// 150, so that profiles get block errors from a few-thousand-cpp run).
+pub const DEFAULT_SAMPLE_EVERY_CPP: f64 = 10.0;
+/// Relative tolerance of the hydrostatic solves.
+pub const RTOL: f64 = 1e-9;
+
+/// A number with its standard error.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Measured {
+    /// The value.
+    pub value: f64,
+    /// Its standard error.
+    pub error: f64,
+}
+
+/// The comparison of one model with the MD run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ModelComparison {
+    /// Model name ([`HydroModel::name`]).
+    pub model: String,
+    /// RMS of n_MD/n_hydro − 1 over the kept bins.
+    pub l2_rel: f64,
+    /// Its delta-method standard error.
+    pub l2_rel_error: f64,
+    /// The RMS with the noise floor removed.
+    pub l2_rel_debiased: f64,
+    /// RMS of (n_MD − n_hydro)/σ_MD.
+    pub l2_sigma: f64,
+    /// Largest |n_MD/n_hydro − 1| over the kept bins.
+    pub max_rel: f64,
+    /// The error of that bin's ratio.
+    pub max_rel_error: f64,
+    /// Radius (d) of that bin.
+    pub max_rel_r: f64,
+    /// RMS of T_MD/T_hydro − 1 over the kept bins.
+    pub t_l2_rel: f64,
+    /// Its delta-method standard error.
+    pub t_l2_rel_error: f64,
+    /// Bulk MD pressure, n_c T_w units.
+    pub pressure_md: Measured,
+    /// The model's pressure, n_c T_w units.
+    pub pressure_hydro: f64,
+    /// pressure_md / pressure_hydro.
+    pub pressure_ratio: Measured,
+    /// MD T/T_w extrapolated to the thermal wall.
+    pub t_gas_wall: Measured,
+    /// The model's T_gas − T_w at the wall (T_w units).
+    pub t_jump_predicted: f64,
+    /// The model's jump length ξ (d) at the wall density.
+    pub jump_length: f64,
+    /// Λ integrated (Λ' or Λ'(1 + μ)/2).
+    pub lambda_eff: f64,
+    /// Seconds of the hydrostatic solve.
+    pub seconds: f64,
+}
+
+/// Per-bin profiles of one model (the `--csv` rows).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfileRows {
+    /// Bin centres, d.
+    pub r: Vec<f64>,
+    /// n_hydro/n_c per bin.
+    pub n_hydro: Vec<f64>,
+    /// T_hydro/T_w per bin.
+    pub t_hydro: Vec<f64>,
+}
+
+/// The whole comparison.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Comparison {
+    /// Setting `main` or `swapped`.
+    pub setting: String,
+    /// N.
+    pub n: usize,
+    /// μ.
+    pub mu: f64,
+    /// R_int (d).
+    pub r_int: f64,
+    /// Ω.
+    pub omega: f64,
+    /// T_w.
+    pub t_wall: f64,
+    /// The centre-accessible mapping.
+    pub mapping: CentreMapping,
+    /// Number of radial bins (the first and last are excluded).
+    pub bins: usize,
+    /// Disk–disk collisions of the run.
+    pub collisions: u64,
+    /// Wall seconds of the MD run.
+    pub md_seconds: f64,
+    /// One entry per model.
+    pub models: Vec<ModelComparison>,
+    /// MD global outer-(non-thermal-)wall momentum flux, n_c T_w units.
+    pub pressure_wall_elastic: Option<Measured>,
+}
+
+/// `⌊(R_ext − R_int) − 1⌋`: bins about one diameter wide.
+pub fn default_bins(r_int: f64, omega: f64) -> usize {
+    (((omega - 1.0) * r_int - 1.0).floor() as usize).max(3)
+}
+
+fn setting_of(cfg: &MdConfig) -> WallSetting {
+    match cfg.domain() {
+        Domain::Annulus {
+            inner: crate::md::WallKind::Thermal { .. },
+            ..
+        } => WallSetting::Main,
+        _ => WallSetting::Swapped,
+    }
+}
+
+fn t_wall_of(cfg: &MdConfig) -> f64 {
+    match cfg.domain() {
+        Domain::Annulus { inner, outer, .. } => match (inner, outer) {
+            (
+                crate::md::WallKind::Thermal {
+                    temperature: t_wall,
+                },
+                _,
+            )
+            | (
+                _,
+                crate::md::WallKind::Thermal {
+                    temperature: t_wall,
+                },
+            ) => *t_wall,
+            _ => 1.0,
+        },
+        Domain::PeriodicBox { .. } => 1.0,
+    }
+}
+
+/// The value and error of bin `i` of a profile (`None` when missing or not finite).
+pub fn bin_values(p: &RadialProfile, i: usize) -> Option<(f64, f64)> {
+    match (
+        p.value.get(i).copied().flatten(),
+        p.error.get(i).copied().flatten(),
+    ) {
+        (Some(v), Some(e)) if v.is_finite() && e.is_finite() => Some((v, e)),
+        _ => None,
+    }
+}
+
+/// Weighted straight-line fit `y = a + b x`; returns `(a, b, σ_a, σ_b, cov_ab)`.
+pub fn weighted_line(x: &[f64], y: &[f64], err: &[f64]) -> Option<(f64, f64, f64, f64, f64)> {
+    let (mut s, mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for ((&x, &y), &e) in x.iter().zip(y).zip(err) {
+        if !(e > 0.0 && e.is_finite()) {
+            return None;
+        }
+        let w = 1.0 / (e * e);
+        s += w;
+        sx += w * x;
+        sy += w * y;
+        sxx += w * x * x;
+        sxy += w * x * y;
+    }
+    let det = s * sxx - sx * sx;
+    if x.len() < 2 || det.abs() <= 1e-300 {
+        return None;
+    }
+    let a = (sxx * sy - sx * sxy) / det;
+    let b = (s * sxy - sx * sy) / det;
+    Some((a, b, (sxx / det).sqrt(), (s / det).sqrt(), -sx / det))
+}
+
+/// A weighted least-squares fit `y = Σ_j c_j x^j` (j ≤ degree) and its
+/// value at x = 0 (the R_int → ∞ extrapolation when x = 1/R_int).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Extrapolation {
+    /// Polynomial degree (1: a + b x; 2: a + b x + c x²).
+    pub degree: usize,
+    /// Coefficients c_0 … c_degree.
+    pub coefficients: Vec<f64>,
+    /// Their standard errors (covariance scaled by max(1, χ²/dof)).
+    pub errors: Vec<f64>,
+    /// χ² of the fit with the given errors.
+    pub chi2: f64,
+    /// Degrees of freedom (points − degree − 1).
+    pub dof: usize,
+}
+
+impl Extrapolation {
+    /// The extrapolated value c_0 and its error.
+    pub fn at_zero(&self) -> (f64, f64) {
+        (self.coefficients[0], self.errors[0])
+    }
+
+    /// The stated rule: asymptotically exact iff |c_0| ≤ 3 σ(c_0).
+    pub fn consistent_with_zero(&self) -> bool {
+        let (a, e) = self.at_zero();
+        a.abs() <= 3.0 * e
+    }
+}
+
+/// Weighted least squares of `y ± err` on `1, x, …, x^degree` (normal
+/// equations, weights 1/err²). The covariance is (AᵀWA)⁻¹, multiplied by
+/// the Birge ratio² max(1, χ²/dof) when dof > 0, so that a scatter beyond
+/// the error bars widens the extrapolation's error instead of being ignored.
+/// `None` for fewer than degree + 1 points, a non-positive error or a
+/// singular system.
+pub fn extrapolate(x: &[f64], y: &[f64], err: &[f64], degree: usize) -> Option<Extrapolation> {
+    let k = degree + 1;
+    if x.len() < k || x.len() != y.len() || x.len() != err.len() {
+        return None;
+    }
+    let mut ata = nalgebra::DMatrix::<f64>::zeros(k, k);
+    let mut aty = nalgebra::DVector::<f64>::zeros(k);
+    for ((&xi, &yi), &ei) in x.iter().zip(y).zip(err) {
+        if !(ei > 0.0 && ei.is_finite() && xi.is_finite() && yi.is_finite()) {
+            return None;
+        }
+        let w = 1.0 / (ei * ei);
+        for a in 0..k {
+            aty[a] += w * xi.powi(a as i32) * yi;
+            for b in 0..k {
+                ata[(a, b)] += w * xi.powi((a + b) as i32);
+            }
+        }
+    }
+    let cov = ata.try_inverse()?;
+    let c = &cov * &aty;
+    let chi2: f64 = x
+        .iter()
+        .zip(y)
+        .zip(err)
+        .map(|((&xi, &yi), &ei)| {
+            let m: f64 = (0..k).map(|j| c[j] * xi.powi(j as i32)).sum();
+            ((yi - m) / ei).powi(2)
+        })
+        .sum();
+    let dof = x.len() - k;
+    let birge = if dof > 0 {
+        (chi2 / dof as f64).max(1.0)
+    } else {
+        1.0
+    };
+    Some(Extrapolation {
+        degree,
+        coefficients: c.iter().copied().collect(),
+        errors: (0..k).map(|j| (cov[(j, j)] * birge).sqrt()).collect(),
+        chi2,
+        dof,
+    })
+}
+
+/// Compare one finished MD run (with profile, temperature and pressure)
+/// with each model's hydrostatic state. `cfg` is the run's configuration.
+///
+/// # Errors
+/// Hydrostatic solver errors; [`RunError::Contract`] when an observable
+/// is missing or the profile has fewer than 3 usable kept bins.
+pub fn evaluate(
+    cfg: &MdConfig,
+    md: &MdResult,
+    models: &[HydroModel],
+) -> Result<(Comparison, Vec<ProfileRows>), CompareError> {
+    let &Domain::Annulus { r_int, omega, .. } = cfg.domain() else {
+        return Err(RunError::Contract("compare-hydro needs an annulus".into()).into());
+    };
+    let setting = setting_of(cfg);
+    let t_wall = t_wall_of(cfg);
+    let map = centre_accessible(r_int, omega, cfg.mu(), cfg.n());
+    let missing =
+        |w: &str| -> CompareError { RunError::Contract(format!("no {w} in the MD result")).into() };
+    let dens = &md
+        .observables
+        .profile
+        .as_ref()
+        .ok_or_else(|| missing("profile"))?
+        .profile;
+    let temp = md
+        .observables
+        .temperature
+        .as_ref()
+        .and_then(|t| t.profile.as_ref())
+        .ok_or_else(|| missing("temperature profile"))?;
+    let pres_obs = md
+        .observables
+        .pressure
+        .as_ref()
+        .ok_or_else(|| missing("pressure"))?;
+    let pres = pres_obs
+        .profile
+        .as_ref()
+        .ok_or_else(|| missing("pressure profile"))?;
+    let nb = dens.r.len();
+    if nb < 3 {
+        return Err(RunError::Contract("fewer than 3 radial bins".into()).into());
+    }
+    let kept: Vec<usize> = (1..nb - 1).collect();
+    let nc = crate::units::N_CLOSE;
+    // Bulk pressure (area-weighted over the kept bins), n_c T_w units.
+    let area = |i: usize| {
+        let (a, b) = (dens.r_edges[i], dens.r_edges[i + 1]);
+        b * b - a * a
+    };
+    let (mut pw, mut pe, mut aw) = (0.0, 0.0, 0.0);
+    for &i in &kept {
+        if let Some((v, e)) = bin_values(pres, i) {
+            pw += area(i) * v;
+            pe += area(i) * e;
+            aw += area(i);
+        }
+    }
+    if aw <= 0.0 {
+        return Err(missing("usable pressure bin"));
+    }
+    let pressure_md = Measured {
+        value: pw / aw / (nc * t_wall),
+        error: pe / aw / (nc * t_wall),
+    };
+    let pressure_wall_elastic = match setting {
+        WallSetting::Main => pres_obs.wall_outer.as_ref(),
+        WallSetting::Swapped => pres_obs.wall_inner.as_ref(),
+    }
+    .map(|s| Measured {
+        value: s.value / (nc * t_wall),
+        error: s.error / (nc * t_wall),
+    });
+    // MD temperature extrapolated to the thermal wall (centre-accessible radius).
+    let (wall_r, wall_bins): (f64, Vec<usize>) = match setting {
+        WallSetting::Main => (map.r_unit, (1..=WALL_FIT_BINS.min(nb - 2)).collect()),
+        WallSetting::Swapped => (
+            map.r_unit * map.omega,
+            (nb.saturating_sub(1 + WALL_FIT_BINS).max(1)..nb - 1).collect(),
+        ),
+    };
+    let mut fx = Vec::new();
+    let mut fy = Vec::new();
+    let mut fe = Vec::new();
+    for &i in &wall_bins {
+        if let Some((v, e)) = bin_values(temp, i) {
+            fx.push(temp.r[i] - wall_r);
+            fy.push(v / t_wall);
+            fe.push(e / t_wall);
+        }
+    }
+    let t_gas_wall = weighted_line(&fx, &fy, &fe)
+        .map(|(a, _, sa, _, _)| Measured {
+            value: a,
+            error: sa,
+        })
+        .unwrap_or(Measured {
+            value: f64::NAN,
+            error: f64::NAN,
+        });
+    let mut out = Vec::new();
+    let mut rows = Vec::new();
+    for m in models {
+        let t0 = Instant::now();
+        let p =
+            HydroParams::new(map.omega, map.lambda, setting)?.with_perturbation(cfg.perturbation());
+        let scale = PhysicalScale {
+            mu: cfg.mu(),
+            r_unit: map.r_unit,
+            t_wall: 1.0,
+        };
+        let st = model::solve_from_f(*m, &p, map.f, Some(scale), RTOL)?;
+        let (nh, th) = bin_averages(&st, dens, map.r_unit);
+        let seconds = t0.elapsed().as_secs_f64();
+        out.push(compare_one(
+            m,
+            &st,
+            dens,
+            temp,
+            &kept,
+            &nh,
+            &th,
+            pressure_md,
+            t_gas_wall,
+            seconds,
+        )?);
+        rows.push(ProfileRows {
+            r: dens.r.clone(),
+            n_hydro: nh,
+            t_hydro: th,
+        });
+    }
+    Ok((
+        Comparison {
+            setting: setting.name().into(),
+            n: cfg.n(),
+            mu: cfg.mu(),
+            r_int,
+            omega,
+            t_wall,
+            mapping: map,
+            bins: nb,
+            collisions: md.collisions,
+            md_seconds: md.seconds,
+            models: out,
+            pressure_wall_elastic,
+        },
+        rows,
+    ))
+}
+
+/// Area average of n/n_c = 1/z and density-weighted average of T/T_w over
+/// each bin (composite Simpson, 16 panels, in physical r).
+fn bin_averages(st: &ModelState, dens: &RadialProfile, r_unit: f64) -> (Vec<f64>, Vec<f64>) {
+    let om = st.state.params().omega();
+    let panels = 16;
+    let nb = dens.r.len();
+    let mut nh = Vec::with_capacity(nb);
+    let mut th = Vec::with_capacity(nb);
+    for i in 0..nb {
+        let (a, b) = (dens.r_edges[i], dens.r_edges[i + 1]);
+        let h = (b - a) / panels as f64;
+        let (mut sa, mut sn, mut snt) = (0.0, 0.0, 0.0);
+        for k in 0..=panels {
+            let w = if k == 0 || k == panels {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            let r = a + k as f64 * h;
+            let rs = (r / r_unit).clamp(1.0, om);
+            let n = 1.0 / st.state.z(rs);
+            sa += w * r;
+            sn += w * r * n;
+            snt += w * r * n * st.temperature(rs);
+        }
+        nh.push(sn / sa);
+        th.push(snt / sn);
+    }
+    (nh, th)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn compare_one(
+    m: &HydroModel,
+    st: &ModelState,
+    dens: &RadialProfile,
+    temp: &RadialProfile,
+    kept: &[usize],
+    nh: &[f64],
+    th: &[f64],
+    pressure_md: Measured,
+    t_gas_wall: Measured,
+    seconds: f64,
+) -> Result<ModelComparison, CompareError> {
+    let (mut s2, mut s2e, mut snoise, mut ssig, mut k) = (0.0, 0.0, 0.0, 0.0, 0usize);
+    let (mut max_rel, mut max_err, mut max_r) = (0.0f64, 0.0, f64::NAN);
+    for &i in kept {
+        let Some((v, e)) = bin_values(dens, i) else {
+            continue;
+        };
+        let d = v / nh[i] - 1.0;
+        let sd = e / nh[i];
+        s2 += d * d;
+        s2e += (d * sd).powi(2);
+        snoise += sd * sd;
+        if e > 0.0 {
+            ssig += ((v - nh[i]) / e).powi(2);
+        }
+        if d.abs() > max_rel {
+            max_rel = d.abs();
+            max_err = sd;
+            max_r = dens.r[i];
+        }
+        k += 1;
+    }
+    if k < 3 {
+        return Err(RunError::Contract("fewer than 3 usable density bins".into()).into());
+    }
+    let kf = k as f64;
+    let l2 = (s2 / kf).sqrt();
+    let (mut t2, mut t2e, mut kt) = (0.0, 0.0, 0usize);
+    for &i in kept {
+        if let Some((v, e)) = bin_values(temp, i) {
+            let d = v / th[i] - 1.0;
+            t2 += d * d;
+            t2e += (d * e / th[i]).powi(2);
+            kt += 1;
+        }
+    }
+    let tl2 = if kt > 0 {
+        (t2 / kt as f64).sqrt()
+    } else {
+        f64::NAN
+    };
+    let ratio = pressure_md.value / st.pressure;
+    Ok(ModelComparison {
+        model: m.name(),
+        l2_rel: l2,
+        l2_rel_error: if l2 > 0.0 {
+            s2e.sqrt() / (kf * l2)
+        } else {
+            0.0
+        },
+        l2_rel_debiased: ((s2 - snoise) / kf).max(0.0).sqrt(),
+        l2_sigma: (ssig / kf).sqrt(),
+        max_rel,
+        max_rel_error: max_err,
+        max_rel_r: max_r,
+        t_l2_rel: tl2,
+        t_l2_rel_error: if tl2 > 0.0 {
+            t2e.sqrt() / (kt as f64 * tl2)
+        } else {
+            0.0
+        },
+        pressure_md,
+        pressure_hydro: st.pressure,
+        pressure_ratio: Measured {
+            value: ratio,
+            error: pressure_md.error / st.pressure,
+        },
+        t_gas_wall,
+        t_jump_predicted: st.t_jump,
+        jump_length: st.jump_length,
+        lambda_eff: st.lambda_eff,
+        seconds,
+    })
+}
+
+/// Human-readable table of a comparison.
+pub fn table(c: &Comparison) -> String {
+    let mut s = format!(
+        "compare-hydro ({} setting, N = {}, μ = {}, R_int = {}, Ω = {}; mapped R' = {}, Ω' = {:.5}, Λ' = {:.3}, f' = {:.5}; {} bins, contact bins excluded)\n",
+        c.setting,
+        c.n,
+        c.mu,
+        c.r_int,
+        c.omega,
+        c.mapping.r_unit,
+        c.mapping.omega,
+        c.mapping.lambda,
+        c.mapping.f,
+        c.bins
+    );
+    s += &format!(
+        "{:<18} {:>16} {:>9} {:>16} {:>8} {:>16} {:>10} {:>16} {:>16} {:>9}\n",
+        "model",
+        "l2_rel",
+        "l2_sigma",
+        "max_rel",
+        "t_l2_rel",
+        "pressure_md",
+        "p_hydro",
+        "p_ratio",
+        "t_gas_wall",
+        "t_jump"
+    );
+    for m in &c.models {
+        s += &format!(
+            "{:<18} {:>8.4}±{:<7.4} {:>9.2} {:>8.4}±{:<7.4} {:>8.4} {:>8.5}±{:<7.5} {:>10.5} {:>8.4}±{:<7.4} {:>8.4}±{:<7.4} {:>9.4}\n",
+            m.model,
+            m.l2_rel,
+            m.l2_rel_error,
+            m.l2_sigma,
+            m.max_rel,
+            m.max_rel_error,
+            m.t_l2_rel,
+            m.pressure_md.value,
+            m.pressure_md.error,
+            m.pressure_hydro,
+            m.pressure_ratio.value,
+            m.pressure_ratio.error,
+            m.t_gas_wall.value,
+            m.t_gas_wall.error,
+            m.t_jump_predicted
+        );
+    }
+    s
+}
