@@ -75,23 +75,6 @@ pub fn sigma_deviation(a: f64, ea: f64, b: f64, eb: f64) -> f64 {
     (a - b).abs() / (ea * ea + eb * eb).sqrt()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn close_rel_is_symmetric_and_strict() {
-        assert!(close_rel(1.0, 1.0 + 1e-12, 1e-11));
-        assert!(!close_rel(1.0, 1.0 + 1e-10, 1e-11));
-        assert_eq!(close_rel(2.0, 3.0, 0.4), close_rel(3.0, 2.0, 0.4));
-    }
-
-    #[test]
-    fn sigma_deviation_combines_in_quadrature() {
-        assert!((sigma_deviation(5.0, 3.0, 0.0, 4.0) - 1.0).abs() < 1e-15);
-    }
-}
-
 /// MD audit: largest tolerated overlap of two disks (or of a disk and a
 /// wall), in disk diameters. Positions carry round-off of a few ULP of the
 /// largest coordinate (|x| ≲ 200 d → ~1e-13); a genuinely missed collision
@@ -114,3 +97,20 @@ pub const FIGURE_RTOL: f64 = 1e-6;
 /// MD phase diagram and checked by the hydro_borders scenes: far below
 /// the plot's resolution and below every border bound they enter.
 pub const BORDER_RTOL: f64 = 1e-6;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn close_rel_is_symmetric_and_strict() {
+        assert!(close_rel(1.0, 1.0 + 1e-12, 1e-11));
+        assert!(!close_rel(1.0, 1.0 + 1e-10, 1e-11));
+        assert_eq!(close_rel(2.0, 3.0, 0.4), close_rel(3.0, 2.0, 0.4));
+    }
+
+    #[test]
+    fn sigma_deviation_combines_in_quadrature() {
+        assert!((sigma_deviation(5.0, 3.0, 0.0, 4.0) - 1.0).abs() < 1e-15);
+    }
+}

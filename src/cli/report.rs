@@ -56,6 +56,12 @@ pub struct ReportArgs {
     /// Test only: deliberately perturb one physics rule to prove the gate.
     #[arg(long, value_enum, hide = true, default_value = "none")]
     pub test_perturb: crate::perturb::Perturbation,
+    /// Run no scene: judge the results of a finished run (its `--json`)
+    /// again under the current declared findings and pins, e.g. after
+    /// declaring the findings of a nightly full-suite run. The physics
+    /// and golden verdicts are the run's own.
+    #[arg(long, conflicts_with_all = ["scene", "test_perturb"])]
+    pub rejudge: Option<PathBuf>,
 }
 
 /// Arguments of `validate scenes`.
@@ -93,6 +99,73 @@ pub struct BlessArgs {
     /// golden/findings_pins.json; no other golden file is written.
     #[arg(long)]
     pub findings: bool,
+    /// With `--findings`: take the measured values from the JSON of a
+    /// finished `validate report` run (e.g. the nightly full suite)
+    /// instead of running the scenes again. The pins record that run's
+    /// commit. Its declared checks count as the FAIL they were before the
+    /// declarations were applied (FINDING, or REGRESSION of a moved pin).
+    #[arg(long, requires = "findings")]
+    pub from_report: Option<PathBuf>,
+}
+
+/// The report JSON at `path`, judged again under the declarations and pins
+/// of `golden_dir` (`validate report --rejudge`).
+fn rejudge(path: &Path, golden_dir: &Path) -> Result<Report, Error> {
+    let old = read_report(path)?;
+    let (mut runs, _) = runs_of_report(path)?;
+    let decls = findings::load(golden_dir)?;
+    let all = crate::scenes::registry();
+    let registered: Vec<&str> = all.iter().map(|s| s.name()).collect();
+    decls.check_scenes(&registered)?;
+    for run in runs.iter_mut() {
+        declared::apply(&decls, &run.info.name, &mut run.output.checks);
+    }
+    let mut r = Report::new(
+        old.suite,
+        crate::perturb::Perturbation::None,
+        runs,
+        old.total_seconds,
+    );
+    r.perturbation = old.perturbation;
+    r.environment = old.environment;
+    Ok(r)
+}
+
+fn read_report(path: &Path) -> Result<Report, Error> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        source: e,
+    })?;
+    Ok(serde_json::from_str(&text).map_err(|e| {
+        crate::InvalidParameter::new(
+            "--from-report/--rejudge",
+            path.display(),
+            format!("the JSON of a `validate report` run ({e})"),
+        )
+    })?)
+}
+
+/// The scene runs of a report JSON, with each declared finding's outcome
+/// put back to what the physics rule said (FAIL for a FINDING or a moved
+/// pin, PASS for a CHANGED; the stale-declaration checks dropped), and
+/// the commit the report was made at.
+fn runs_of_report(path: &Path) -> Result<(Vec<runner::SceneRun>, String), Error> {
+    let r = read_report(path)?;
+    let mut runs = r.scenes;
+    for s in runs.iter_mut() {
+        let stale = declared::stale_name("");
+        s.output.checks.retain(|c| !c.name.starts_with(&stale));
+    }
+    for c in runs.iter_mut().flat_map(|s| s.output.checks.iter_mut()) {
+        if c.declared.take().is_some() {
+            c.outcome = match c.outcome {
+                Outcome::Finding | Outcome::Regression => Outcome::Fail,
+                Outcome::Changed => Outcome::Pass,
+                o => o,
+            };
+        }
+    }
+    Ok((runs, r.environment.commit))
 }
 
 /// The exit code of `validate report`: 1 with `--gate` unless the gate
@@ -215,14 +288,17 @@ pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
     if let Some(j) = &a.json {
         crate::io::check_output_file("--json", j)?;
     }
-    let report = run_suite(
-        a.suite,
-        &a.scene,
-        &gdir,
-        a.threads,
-        a.test_perturb,
-        a.verbosity.status(),
-    )?;
+    let report = match &a.rejudge {
+        Some(path) => rejudge(path, &gdir)?,
+        None => run_suite(
+            a.suite,
+            &a.scene,
+            &gdir,
+            a.threads,
+            a.test_perturb,
+            a.verbosity.status(),
+        )?,
+    };
     // Write what can be written; report the first failure afterwards.
     let mut first_error: Option<Error> = None;
     match &a.out {
@@ -341,9 +417,34 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
     };
     let t0 = Instant::now();
     let none = findings::Findings::none();
-    let runs = with_pool(a.threads, || {
-        runner::run_all(&selected, &ctx, None, &none, true)
-    })?;
+    let (runs, run_commit) = match &a.from_report {
+        Some(path) => {
+            let (all_runs, commit) = runs_of_report(path)?;
+            let wanted: Vec<&str> = selected.iter().map(|s| s.name()).collect();
+            let runs: Vec<_> = all_runs
+                .into_iter()
+                .filter(|r| wanted.contains(&r.info.name.as_str()))
+                .collect();
+            if let Some(missing) = wanted
+                .iter()
+                .find(|w| !runs.iter().any(|r| r.info.name == **w))
+            {
+                return Err(crate::InvalidParameter::new(
+                    "--from-report",
+                    path.display(),
+                    format!("a report that ran scene {missing}"),
+                )
+                .into());
+            }
+            (runs, Some(commit))
+        }
+        None => (
+            with_pool(a.threads, || {
+                runner::run_all(&selected, &ctx, None, &none, true)
+            })?,
+            None,
+        ),
+    };
     if let Some(path) = &a.report {
         let r = Report::new(
             a.suite,
@@ -360,7 +461,7 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         .collect::<Vec<_>>()
         .join(" ");
     let (commit, rustc, date) = (
-        crate::harness::provenance::commit(),
+        run_commit.unwrap_or_else(crate::harness::provenance::commit),
         crate::harness::provenance::rustc_version(),
         crate::harness::provenance::utc_now(),
     );

@@ -36,9 +36,17 @@ impl Source {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Value {
     /// The value.
+    #[serde(deserialize_with = "f64_or_nan")]
     pub value: f64,
     /// Its standard error (≥ 0); 0 when exact or deterministic.
+    #[serde(deserialize_with = "f64_or_nan")]
     pub error: f64,
+}
+
+/// A JSON number, or NaN for `null` (how serde_json writes a non-finite
+/// f64), so that a report's JSON reads back (`validate report --rejudge`).
+pub fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// An MD average as a harness value: mean ± its block-averaged standard
@@ -212,8 +220,15 @@ pub enum Measured {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind")]
 enum MeasuredJson {
-    Number { value: f64, error: f64 },
-    Text { text: String },
+    Number {
+        #[serde(deserialize_with = "f64_or_nan")]
+        value: f64,
+        #[serde(deserialize_with = "f64_or_nan")]
+        error: f64,
+    },
+    Text {
+        text: String,
+    },
 }
 
 impl From<Measured> for MeasuredJson {

@@ -166,8 +166,7 @@ impl Domain {
 
 fn outer_or_elastic(mu_wall: Option<f64>) -> WallKind {
     match mu_wall {
-        None => WallKind::Elastic,
-        Some(m) if m == 1.0 => WallKind::Elastic,
+        None | Some(1.0) => WallKind::Elastic,
         Some(mu_wall) => WallKind::Inelastic { mu_wall },
     }
 }

@@ -304,3 +304,57 @@ fn a_non_finite_measurement_is_an_error_not_a_pass() {
         );
     }
 }
+
+/// `validate report --rejudge` judges a finished run's JSON again without
+/// running a scene: with the same declarations it gives the same verdict
+/// and the same markdown (outside timings).
+#[test]
+fn rejudging_a_report_reproduces_its_verdict() {
+    let dir = temp_dir("rejudge");
+    let (md1, json1, md2) = (dir.join("a.md"), dir.join("a.json"), dir.join("b.md"));
+    let o = Command::new(BIN)
+        .args(["report", "--gate", "--scene", "hydro_constitutive", "--out"])
+        .arg(&md1)
+        .arg("--json")
+        .arg(&json1)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let o = Command::new(BIN)
+        .args(["report", "--gate", "--rejudge"])
+        .arg(&json1)
+        .arg("--out")
+        .arg(&md2)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let strip = |p: &std::path::Path| {
+        let t = std::fs::read_to_string(p).unwrap();
+        let t = t.split("<!-- volatile").next().unwrap().to_string();
+        let mut out = String::new();
+        let mut rest = t.as_str();
+        while let Some(i) = rest.find("<sub>") {
+            out.push_str(&rest[..i]);
+            rest = &rest[i..];
+            let j = rest.find("</sub>").map_or(rest.len(), |j| j + 6);
+            rest = &rest[j..];
+        }
+        out.push_str(rest);
+        out.replace("a_plots", "X_plots")
+            .replace("b_plots", "X_plots")
+    };
+    assert_eq!(strip(&md1), strip(&md2));
+    // Not a report: bad input naming the flag.
+    let o = Command::new(BIN)
+        .args(["report", "--rejudge"])
+        .arg(&md1)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--rejudge"));
+}

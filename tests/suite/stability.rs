@@ -235,9 +235,9 @@ fn fd_lowest_eigenvalue(w: &dyn Fn(f64) -> f64, len: f64, n: usize, lo: f64, hi:
         if d < 0.0 {
             count += 1;
         }
-        for i in 1..n {
+        for (i, &di) in diag.iter().enumerate().take(n).skip(1) {
             let prev = if d == 0.0 { 1e-300 } else { d };
-            d = diag[i] - lambda - off2(i) / prev;
+            d = di - lambda - off2(i) / prev;
             if d < 0.0 {
                 count += 1;
             }
