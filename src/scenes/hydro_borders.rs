@@ -251,11 +251,12 @@ impl Scene for KmaxScaling {
             parameters: serde_json::json!({ "omega": 1.5, "lambda": KMAX_LAMBDAS, "setting": "main", "rtol": BORDER_RTOL }),
         }
     }
-    fn run(&self, _ctx: &SceneContext) -> SceneOutput {
+    fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        match crate::hydro::scaling::kmax_scaling(
+        match crate::hydro::scaling::kmax_scaling_with(
             1.5,
             WallSetting::Main,
+            ctx.perturbation,
             &KMAX_LAMBDAS,
             BORDER_RTOL,
         ) {
@@ -369,8 +370,9 @@ impl Scene for Critical {
             for omega in [1.5, 3.0] {
                 let label = format!("{} Ω = {omega}", setting.name());
                 let t0 = std::time::Instant::now();
-                let tight = critical::critical_point(omega, setting, RTOL);
-                let loose = critical::critical_point(omega, setting, RTOL_LOOSE);
+                let tight = critical::critical_point_with(omega, setting, ctx.perturbation, RTOL);
+                let loose =
+                    critical::critical_point_with(omega, setting, ctx.perturbation, RTOL_LOOSE);
                 let secs = t0.elapsed().as_secs_f64();
                 out.checks.push(
                     convergence(
