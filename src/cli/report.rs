@@ -112,11 +112,12 @@ pub struct BlessArgs {
 /// of `golden_dir` (`validate report --rejudge`).
 fn rejudge(path: &Path, golden_dir: &Path) -> Result<Report, Error> {
     let old = read_report(path)?;
-    let (mut runs, _) = runs_of_report(path)?;
     let decls = findings::load(golden_dir)?;
     let all = crate::scenes::registry();
     let registered: Vec<&str> = all.iter().map(|s| s.name()).collect();
     decls.check_scenes(&registered)?;
+    let mut runs = old.scenes;
+    undeclare(&mut runs);
     for run in runs.iter_mut() {
         declared::apply(&decls, &run.info.name, &mut run.output.checks);
     }
@@ -131,6 +132,7 @@ fn rejudge(path: &Path, golden_dir: &Path) -> Result<Report, Error> {
     Ok(r)
 }
 
+/// The report written as JSON at `path` (`--from-report`, `--rejudge`).
 fn read_report(path: &Path) -> Result<Report, Error> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
         path: path.display().to_string(),
@@ -145,15 +147,13 @@ fn read_report(path: &Path) -> Result<Report, Error> {
     })?)
 }
 
-/// The scene runs of a report JSON, with each declared finding's outcome
-/// put back to what the physics rule said (FAIL for a FINDING or a moved
-/// pin, PASS for a CHANGED; the stale-declaration checks dropped), and
-/// the commit the report was made at.
-fn runs_of_report(path: &Path) -> Result<(Vec<runner::SceneRun>, String), Error> {
-    let r = read_report(path)?;
-    let mut runs = r.scenes;
+/// Undo the declarations applied to `runs`: each declared finding's
+/// outcome goes back to what the physics rule said (FAIL for a FINDING or
+/// a moved pin, PASS for a CHANGED), and the stale-declaration checks are
+/// dropped.
+fn undeclare(runs: &mut [runner::SceneRun]) {
+    let stale = declared::stale_name("");
     for s in runs.iter_mut() {
-        let stale = declared::stale_name("");
         s.output.checks.retain(|c| !c.name.starts_with(&stale));
     }
     for c in runs.iter_mut().flat_map(|s| s.output.checks.iter_mut()) {
@@ -165,7 +165,6 @@ fn runs_of_report(path: &Path) -> Result<(Vec<runner::SceneRun>, String), Error>
             };
         }
     }
-    Ok((runs, r.environment.commit))
 }
 
 /// The exit code of `validate report`: 1 with `--gate` unless the gate
@@ -419,7 +418,10 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
     let none = findings::Findings::none();
     let (runs, run_commit) = match &a.from_report {
         Some(path) => {
-            let (all_runs, commit) = runs_of_report(path)?;
+            let report = read_report(path)?;
+            let commit = report.environment.commit;
+            let mut all_runs = report.scenes;
+            undeclare(&mut all_runs);
             let wanted: Vec<&str> = selected.iter().map(|s| s.name()).collect();
             let runs: Vec<_> = all_runs
                 .into_iter()
