@@ -601,12 +601,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
     let (t_critical, c) = best_of(3, || critical_point(1.5, WallSetting::Main, rtol))?;
     // Issue 6: one 2-D branch from its bifurcation point to its fold, 80 × 64.
     let p2 = HydroParams::new(4.0, 81.09, WallSetting::Main)?;
-    let opt2 = BranchOptions {
-        nr: 80,
-        nt: 64,
-        stop_at_fold: true,
-        ..BranchOptions::default()
-    };
+    let opt2 = BranchOptions::new(80, 64)?.stopping_at_fold(true);
     let cpu0 = process_cpu_seconds();
     let (t_branch, br) = best_of(3, || follow_branch(&p2, BorderSide::High, &opt2))?;
     let cpu_branch = match (cpu0, process_cpu_seconds()) {

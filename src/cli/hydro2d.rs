@@ -70,17 +70,11 @@ impl BranchArgs {
             BorderSideArg::Low => BorderSide::Low,
             BorderSideArg::High => BorderSide::High,
         };
-        let opt = BranchOptions {
-            nr: self.nr,
-            nt: self.ntheta,
-            max_steps: self.max_steps,
-            a1sq_max: self.a1sq_max,
-            ds0: self.ds0,
-            ds_max: self.ds_max,
-            stop_at_fold: self.stop_at_fold,
-        };
-        opt.check()?;
-        crate::hydro2d::Grid::new(&p, opt.nr, opt.nt)?;
+        let opt = BranchOptions::new(self.nr, self.ntheta)?
+            .with_steps(self.ds0, self.ds_max)?
+            .with_max_steps(self.max_steps)?
+            .with_a1sq_max(self.a1sq_max)?
+            .stopping_at_fold(self.stop_at_fold);
         Ok((p, border, opt))
     }
 }
@@ -90,7 +84,7 @@ pub fn branch_json(p: &HydroParams, b: &Branch, opt: &BranchOptions) -> serde_js
     let fold = b.folds.first();
     serde_json::json!({
         "omega": p.omega(), "lambda": p.lambda(), "setting": p.setting().name(),
-        "border": b.bifurcation.border.name(), "nr": opt.nr, "ntheta": opt.nt,
+        "border": b.bifurcation.border.name(), "nr": opt.nr(), "ntheta": opt.nt(),
         "bifurcation_f": b.bifurcation.f,
         "marginal_f_continuous": b.bifurcation.f_continuous,
         "criticality": b.criticality.name(),
@@ -143,8 +137,8 @@ pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
             p.omega(),
             p.lambda(),
             border.name(),
-            opt.nr,
-            opt.nt,
+            opt.nr(),
+            opt.nt(),
             b.bifurcation.f,
             b.bifurcation.f_continuous,
             b.criticality.name(),
@@ -214,12 +208,7 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
     if let Some(path) = &a.csv {
         crate::io::check_output_file("--csv", path)?;
     }
-    let opt = BranchOptions {
-        nr: a.nr,
-        nt: a.ntheta,
-        ..BranchOptions::default()
-    };
-    opt.check()?;
+    let opt = BranchOptions::new(a.nr, a.ntheta)?;
     let t = std::time::Instant::now();
     let mut rows = Vec::new();
     for k in 0..a.points {
@@ -229,7 +218,6 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
             a.omega_from + (a.omega_to - a.omega_from) * k as f64 / (a.points - 1) as f64
         };
         let p = HydroParams::new(om, a.lambda, setting)?;
-        crate::hydro2d::Grid::new(&p, opt.nr, opt.nt)?;
         rows.push(crate::hydro2d::binodal_point(&p, &opt)?);
     }
     let seconds = t.elapsed().as_secs_f64();
@@ -274,7 +262,7 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
             .collect();
         println!(
             "{}",
-            serde_json::json!({"lambda": a.lambda, "setting": setting.name(), "nr": opt.nr, "ntheta": opt.nt, "points": list, "seconds": seconds})
+            serde_json::json!({"lambda": a.lambda, "setting": setting.name(), "nr": opt.nr(), "ntheta": opt.nt(), "points": list, "seconds": seconds})
         );
     } else {
         for r in &rows {
@@ -316,7 +304,7 @@ pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
     let (p, border, opt) = a.branch.setup()?;
     crate::io::check_output_file("--svg", &a.svg)?;
     let b = follow_branch(&p, border, &opt)?;
-    let grid = crate::hydro2d::Grid::new(&p, opt.nr, opt.nt)?;
+    let grid = crate::hydro2d::Grid::new(&p, opt.nr(), opt.nt())?;
     let z = grid.nodes(&b.widest_x);
     let w = grid.nt() + 1;
     let draw_err = |e: String| Error::Io {

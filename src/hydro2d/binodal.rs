@@ -53,10 +53,7 @@ pub fn binodal_point(p: &HydroParams, opt: &BranchOptions) -> Result<BinodalPoin
         let b = follow_branch(
             p,
             border,
-            &BranchOptions {
-                stop_at_fold: true,
-                ..*opt
-            },
+            &opt.stopping_at_fold(true),
         )?;
         let fold_f = b.folds.first().map(|f| f.f);
         Ok(Some(BinodalSide {

@@ -129,23 +129,25 @@ pub struct Fold {
     pub df_ds: f64,
 }
 
-/// Continuation options.
+/// Continuation options, valid by construction: build them with
+/// [`BranchOptions::new`] (or take the [`Default`]) and the `with_*` setters,
+/// each of which checks what it sets.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BranchOptions {
     /// Radial intervals.
-    pub nr: usize,
+    nr: usize,
     /// Angular intervals on [0, π].
-    pub nt: usize,
+    nt: usize,
     /// First step (W-norm, i.e. RMS change of Z).
-    pub ds0: f64,
+    ds0: f64,
     /// Largest step.
-    pub ds_max: f64,
+    ds_max: f64,
     /// Largest number of steps.
-    pub max_steps: usize,
+    max_steps: usize,
     /// Stop when `A_1²/a_0²` exceeds this.
-    pub a1sq_max: f64,
+    a1sq_max: f64,
     /// Stop after the first fold.
-    pub stop_at_fold: bool,
+    stop_at_fold: bool,
 }
 
 impl Default for BranchOptions {
@@ -163,35 +165,102 @@ impl Default for BranchOptions {
 }
 
 impl BranchOptions {
-    /// Validate.
+    /// The default options on an `nr × nt` grid.
     ///
     /// # Errors
-    /// [`HydroError::Invalid`] naming the option and its range.
-    pub fn check(&self) -> Result<(), HydroError> {
-        InvalidParameter::check_in(crate::Param::Ds0, self.ds0, 1e-6, 1.0, "1e-6 ≤ ds0 ≤ 1")?;
-        InvalidParameter::check_in(
-            crate::Param::DsMax,
-            self.ds_max,
-            self.ds0,
-            10.0,
-            "ds0 ≤ ds_max ≤ 10",
-        )?;
-        InvalidParameter::check_in(
-            crate::Param::A1sqMax,
-            self.a1sq_max,
-            1e-8,
-            4.0,
-            "1e-8 ≤ A1²/a0² max ≤ 4",
-        )?;
-        if !(1..=100_000).contains(&self.max_steps) {
+    /// [`HydroError::Invalid`] if `nr` or `nt` is outside
+    /// [`grid::NR_MIN`](crate::hydro2d::grid::NR_MIN) … [`grid::N_MAX`](crate::hydro2d::grid::N_MAX).
+    pub fn new(nr: usize, nt: usize) -> Result<Self, HydroError> {
+        crate::hydro2d::grid::check_size(nr, nt)?;
+        Ok(Self {
+            nr,
+            nt,
+            ..Self::default()
+        })
+    }
+
+    /// Set the first and the largest step: `1e-6 ≤ ds0 ≤ 1`, `ds0 ≤ ds_max ≤ 10`.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] naming the step and its range.
+    pub fn with_steps(self, ds0: f64, ds_max: f64) -> Result<Self, HydroError> {
+        InvalidParameter::check_in(crate::Param::Ds0, ds0, 1e-6, 1.0, "1e-6 ≤ ds0 ≤ 1")?;
+        InvalidParameter::check_in(crate::Param::DsMax, ds_max, ds0, 10.0, "ds0 ≤ ds_max ≤ 10")?;
+        Ok(Self { ds0, ds_max, ..self })
+    }
+
+    /// Set the largest step: `ds0 ≤ ds_max ≤ 10`.
+    ///
+    /// # Errors
+    /// As [`BranchOptions::with_steps`].
+    pub fn with_ds_max(self, ds_max: f64) -> Result<Self, HydroError> {
+        self.with_steps(self.ds0, ds_max)
+    }
+
+    /// Set the largest number of steps: `1 ≤ max_steps ≤ 100 000`.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] outside that range.
+    pub fn with_max_steps(self, max_steps: usize) -> Result<Self, HydroError> {
+        if !(1..=100_000).contains(&max_steps) {
             return Err(InvalidParameter::new(
                 crate::Param::MaxSteps,
-                self.max_steps,
+                max_steps,
                 "1 ≤ max steps ≤ 100000",
             )
             .into());
         }
-        Ok(())
+        Ok(Self { max_steps, ..self })
+    }
+
+    /// Set where the branch stops in `A_1²/a_0²`: `1e-8 ≤ a1sq_max ≤ 4`.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] outside that range.
+    pub fn with_a1sq_max(self, a1sq_max: f64) -> Result<Self, HydroError> {
+        InvalidParameter::check_in(
+            crate::Param::A1sqMax,
+            a1sq_max,
+            1e-8,
+            4.0,
+            "1e-8 ≤ A1²/a0² max ≤ 4",
+        )?;
+        Ok(Self { a1sq_max, ..self })
+    }
+
+    /// Stop after the first fold (or not).
+    #[must_use]
+    pub fn stopping_at_fold(self, stop_at_fold: bool) -> Self {
+        Self { stop_at_fold, ..self }
+    }
+
+    /// Radial intervals.
+    pub fn nr(&self) -> usize {
+        self.nr
+    }
+    /// Angular intervals on [0, π].
+    pub fn nt(&self) -> usize {
+        self.nt
+    }
+    /// First step.
+    pub fn ds0(&self) -> f64 {
+        self.ds0
+    }
+    /// Largest step.
+    pub fn ds_max(&self) -> f64 {
+        self.ds_max
+    }
+    /// Largest number of steps.
+    pub fn max_steps(&self) -> usize {
+        self.max_steps
+    }
+    /// Where the branch stops in `A_1²/a_0²`.
+    pub fn a1sq_max(&self) -> f64 {
+        self.a1sq_max
+    }
+    /// Whether the branch stops after its first fold.
+    pub fn stops_at_fold(&self) -> bool {
+        self.stop_at_fold
     }
 }
 
@@ -490,9 +559,8 @@ pub fn follow_branch(
     border: BorderSide,
     opt: &BranchOptions,
 ) -> Result<Branch, HydroError> {
-    opt.check()?;
     let t0 = Instant::now();
-    let grid = Grid::new(p, opt.nr, opt.nt)?;
+    let grid = Grid::new(p, opt.nr(), opt.nt())?;
     let bif = bifurcation_point(&grid, border)?;
     let bifurcation_seconds = t0.elapsed().as_secs_f64();
     let ext = Extended::new(&grid)?;
@@ -510,8 +578,8 @@ pub fn follow_branch(
     ext.normalise(&mut tau);
     let mut points = vec![ext.point(&y, 0.0)];
     let mut folds = Vec::new();
-    let mut ds = opt.ds0;
-    let ds_min = opt.ds0 * 1e-4;
+    let mut ds = opt.ds0();
+    let ds_min = opt.ds0() * 1e-4;
     let mut s = 0.0;
     let mut end = BranchEnd::MaxSteps;
     let mut widest = (0.0, y.clone());
@@ -519,7 +587,7 @@ pub fn follow_branch(
     let mut steps = 0;
     let mut lu: Option<Factored> = None;
     let mut last_refreshes = 0;
-    while steps < opt.max_steps {
+    while steps < opt.max_steps() {
         // Reuse the last matrix only while it still gives a fast chord
         // iteration; else factorise at the predictor straight away.
         let reuse = if last_refreshes == 0 {
@@ -572,7 +640,7 @@ pub fn follow_branch(
             end = BranchEnd::ClosePacking;
             break;
         }
-        if bp.a1sq >= opt.a1sq_max {
+        if bp.a1sq >= opt.a1sq_max() {
             end = BranchEnd::MaxAmplitude;
             break;
         }
@@ -580,12 +648,12 @@ pub fn follow_branch(
             end = BranchEnd::Reconnected { f: f_cross };
             break;
         }
-        if opt.stop_at_fold && !folds.is_empty() {
+        if opt.stops_at_fold() && !folds.is_empty() {
             end = BranchEnd::Fold;
             break;
         }
         if next.refreshes <= 1 && next.solves <= CHORD_EASY_SOLVES {
-            ds = (ds * DS_GROWTH).min(opt.ds_max);
+            ds = (ds * DS_GROWTH).min(opt.ds_max());
         } else if next.refreshes >= 3 {
             ds *= 0.7;
         }

@@ -76,6 +76,27 @@ pub struct Grid {
     total_area: f64,
 }
 
+/// Check a grid size: `NR_MIN ≤ nr ≤ N_MAX`, `NT_MIN ≤ nt ≤ N_MAX`.
+///
+/// # Errors
+/// [`HydroError::Invalid`] naming the count and its range.
+pub fn check_size(nr: usize, nt: usize) -> Result<(), HydroError> {
+    for (name, n, lo) in [
+        (crate::Param::Nr, nr, NR_MIN),
+        (crate::Param::Ntheta, nt, NT_MIN),
+    ] {
+        if !(lo..=N_MAX).contains(&n) {
+            return Err(InvalidParameter::new(
+                name.clone(),
+                n,
+                format!("{lo} ≤ {name} ≤ {N_MAX}"),
+            )
+            .into());
+        }
+    }
+    Ok(())
+}
+
 impl Grid {
     /// A grid of `nr` radial and `nt` angular intervals (on [0, π]).
     ///
@@ -84,19 +105,7 @@ impl Grid {
     /// `4 ≤ nr, nt ≤ 2048`, or for invalid `p`.
     pub fn new(p: &HydroParams, nr: usize, nt: usize) -> Result<Self, HydroError> {
         let p = *p;
-        for (name, n, lo) in [
-            (crate::Param::Nr, nr, NR_MIN),
-            (crate::Param::Ntheta, nt, NT_MIN),
-        ] {
-            if !(lo..=N_MAX).contains(&n) {
-                return Err(InvalidParameter::new(
-                    name.clone(),
-                    n,
-                    format!("{lo} ≤ {name} ≤ {N_MAX}"),
-                )
-                .into());
-            }
-        }
+        check_size(nr, nt)?;
         let h = (p.omega() - 1.0) / nr as f64;
         let dth = PI / nt as f64;
         let r: Vec<f64> = (0..=nr).map(|i| 1.0 + h * i as f64).collect();

@@ -120,23 +120,14 @@ struct Binodal(&'static Config);
 /// One part of the scene's run.
 type Part = fn(&Binodal, &mut SceneOutput, Perturbation) -> Result<(), HydroError>;
 
-fn line_options(grid: (usize, usize)) -> BranchOptions {
-    BranchOptions {
-        nr: grid.0,
-        nt: grid.1,
-        ..BranchOptions::default()
-    }
+fn line_options(grid: (usize, usize)) -> Result<BranchOptions, HydroError> {
+    BranchOptions::new(grid.0, grid.1)
 }
 
 /// Options of a branch diagram: the whole arc (to the reconnection), finer
 /// steps for the picture.
-fn diagram_options(grid: (usize, usize)) -> BranchOptions {
-    BranchOptions {
-        nr: grid.0,
-        nt: grid.1,
-        ds_max: 0.1,
-        ..BranchOptions::default()
-    }
+fn diagram_options(grid: (usize, usize)) -> Result<BranchOptions, HydroError> {
+    BranchOptions::new(grid.0, grid.1)?.with_ds_max(0.1)
 }
 
 fn engine(what: &str) -> Source {
@@ -213,7 +204,7 @@ impl Binodal {
         let (lg, bg) = (c.line_grid, c.bound_grid);
         for &om in omegas {
             let p = HydroParams::new(om, lambda, setting)?.with_perturbation(perturbation);
-            rows.push(binodal_point(&p, &line_options(lg))?);
+            rows.push(binodal_point(&p, &line_options(lg)?)?);
         }
         let secs = t0.elapsed().as_secs_f64();
         let mut spin_ok = Vec::new();
@@ -415,10 +406,7 @@ impl Binodal {
         let mut runs: Vec<(usize, usize, Branch)> = Vec::new();
         let c = self.0;
         for &(nr, nt) in c.conv_grids {
-            let opt = BranchOptions {
-                stop_at_fold: true,
-                ..line_options((nr, nt))
-            };
+            let opt = line_options((nr, nt))?.stopping_at_fold(true);
             runs.push((nr, nt, follow_branch(&p, BorderSide::High, &opt)?));
         }
         let mut folds = Vec::new();
@@ -566,7 +554,7 @@ impl Binodal {
         for &om in self.0.diagram_omegas {
             let p =
                 HydroParams::new(om, LAMBDA, WallSetting::Main)?.with_perturbation(perturbation);
-            let b = follow_branch(&p, BorderSide::Low, &diagram_options(lg))?;
+            let b = follow_branch(&p, BorderSide::Low, &diagram_options(lg)?)?;
             series.extend(branch_series(&format!("Ω = {om}"), &b));
             out.notes.push(branch_note("main", om, LAMBDA, &b));
         }
@@ -584,8 +572,8 @@ impl Binodal {
         });
         let p = HydroParams::new(SWAPPED_OMEGA, SWAPPED_LAMBDA, WallSetting::Swapped)?
             .with_perturbation(perturbation);
-        let low = follow_branch(&p, BorderSide::Low, &diagram_options(lg))?;
-        let high = follow_branch(&p, BorderSide::High, &diagram_options(lg))?;
+        let low = follow_branch(&p, BorderSide::Low, &diagram_options(lg)?)?;
+        let high = follow_branch(&p, BorderSide::High, &diagram_options(lg)?)?;
         let mut series = branch_series("from the low border", &low);
         series.extend(branch_series("from the high border", &high));
         out.plots.push(Plot {

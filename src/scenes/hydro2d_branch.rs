@@ -56,13 +56,8 @@ impl Scene for BranchQuick {
         };
         let mut runs = Vec::new();
         for (nr, nt) in GRIDS {
-            let opt = BranchOptions {
-                nr,
-                nt,
-                stop_at_fold: true,
-                ..BranchOptions::default()
-            };
-            match follow_branch(&p, BorderSide::High, &opt) {
+            let opt = BranchOptions::new(nr, nt).map(|o| o.stopping_at_fold(true));
+            match opt.and_then(|opt| follow_branch(&p, BorderSide::High, &opt)) {
                 Ok(b) => runs.push(b),
                 Err(e) => {
                     out.checks.push(Check::error(

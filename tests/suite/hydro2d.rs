@@ -159,12 +159,9 @@ fn annular_state_is_reproduced_at_second_order() {
 #[test]
 fn branch_state_satisfies_the_full_circle_equation() {
     let p = params(3.0, LAMBDA, WallSetting::Main);
-    let opt = BranchOptions {
-        nr: 16,
-        nt: 12,
-        max_steps: 8,
-        ..BranchOptions::default()
-    };
+    let opt = BranchOptions::new(16, 12)
+        .and_then(|o| o.with_max_steps(8))
+        .unwrap();
     let b = follow_branch(&p, BorderSide::Low, &opt).unwrap();
     let g = Grid::new(&p, 16, 12).unwrap();
     assert!(g.a1sq(&b.last_x) > 1e-6);
@@ -187,14 +184,10 @@ fn branch_start_reproduces_the_marginal_border() {
     let (f_lo, _) = marginal_interval(&p, 1.0, 1e-10).unwrap().unwrap();
     let mut errs = Vec::new();
     for (nr, nt) in [(12usize, 8usize), (24, 16), (48, 32)] {
-        let opt = BranchOptions {
-            nr,
-            nt,
-            max_steps: 4,
-            ds0: 0.005,
-            ds_max: 0.005,
-            ..BranchOptions::default()
-        };
+        let opt = BranchOptions::new(nr, nt)
+            .and_then(|o| o.with_max_steps(4))
+            .and_then(|o| o.with_steps(0.005, 0.005))
+            .unwrap();
         let b = follow_branch(&p, BorderSide::Low, &opt).unwrap();
         errs.push((b.bifurcation.f - f_lo).abs());
         // f − f_b ∝ A² near a pitchfork: a linear fit in a1sq through the
@@ -398,12 +391,7 @@ fn fold_converges_at_second_order_and_is_met_from_both_ends() {
     let p = params(4.0, LAMBDA, WallSetting::Main);
     let mut folds = Vec::new();
     for (nr, nt) in [(12usize, 8usize), (24, 16), (48, 32)] {
-        let opt = BranchOptions {
-            nr,
-            nt,
-            stop_at_fold: true,
-            ..BranchOptions::default()
-        };
+        let opt = BranchOptions::new(nr, nt).unwrap().stopping_at_fold(true);
         let b = follow_branch(&p, BorderSide::High, &opt).unwrap();
         assert_eq!(b.criticality.name(), "subcritical");
         let fold = b.folds[0];
@@ -414,10 +402,7 @@ fn fold_converges_at_second_order_and_is_met_from_both_ends() {
             let low = follow_branch(
                 &p,
                 BorderSide::Low,
-                &BranchOptions {
-                    stop_at_fold: true,
-                    ..opt
-                },
+                &opt.stopping_at_fold(true),
             )
             .unwrap();
             assert_eq!(low.criticality.name(), "supercritical");
@@ -481,11 +466,7 @@ fn pattern_reuse_solves_the_bordered_system_exactly() {
 #[test]
 fn supercritical_arc_reconnects_without_a_fold() {
     let p = params(3.0, LAMBDA, WallSetting::Main);
-    let opt = BranchOptions {
-        nr: 12,
-        nt: 8,
-        ..BranchOptions::default()
-    };
+    let opt = BranchOptions::new(12, 8).unwrap();
     let b = follow_branch(&p, BorderSide::Low, &opt).unwrap();
     assert!(b.folds.is_empty(), "folds {:?}", b.folds);
     let high = follow_branch(&p, BorderSide::High, &opt).unwrap();

@@ -215,16 +215,17 @@ fn issue13_beyond_property_hydro_params_and_branch_options() {
         check(&format!("HydroParams::new({o}, {l})"), || {
             HydroParams::new(o, l, setting)
         });
-        let opt = BranchOptions {
-            nr: g.usize(),
-            nt: g.usize(),
-            ds0: g.f64(),
-            ds_max: g.f64(),
-            max_steps: g.usize(),
-            a1sq_max: g.f64(),
-            ..BranchOptions::default()
-        };
-        check(&format!("BranchOptions::check {opt:?}"), || opt.check());
+        let (nr, nt, ds0, ds_max, steps, a1) =
+            (g.usize(), g.usize(), g.f64(), g.f64(), g.usize(), g.f64());
+        check(
+            &format!("BranchOptions({nr}, {nt}, {ds0}, {ds_max}, {steps}, {a1})"),
+            || {
+                BranchOptions::new(nr, nt)?
+                    .with_steps(ds0, ds_max)?
+                    .with_max_steps(steps)?
+                    .with_a1sq_max(a1)
+            },
+        );
         // grids only at sizes that are refused or small (no big allocations)
         if let Ok(p) = HydroParams::new(2.0, 81.09, setting) {
             let (nr, nt) = (

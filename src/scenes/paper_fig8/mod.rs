@@ -321,7 +321,7 @@ impl Scene for Fig8 {
                     "warmup_cpp": d.warmup_cpp, "cpp": d.cpp, "sample_every_cpp": SAMPLE_EVERY_CPP,
                     "p1_bin_width": P1_BIN_WIDTH, "seeds": SEEDS, "grid": grid,
                     "hydro_omegas": d.hydro_omegas, "hydro_rtol": HYDRO_RTOL,
-                    "binodal_grid": [BranchOptions::default().nr, BranchOptions::default().nt],
+                    "binodal_grid": [BranchOptions::default().nr(), BranchOptions::default().nt()],
                     "study": d.study, "study_fractions": STUDY_FRACTIONS })
             },
         }
