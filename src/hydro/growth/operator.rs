@@ -124,127 +124,193 @@ pub(crate) fn assemble(
     setting: WallSetting,
 ) -> Result<Reduced, String> {
     let np = cheb.len();
-    let size = 4 * np;
-    let idx = |f: usize, j: usize| f * np + j;
-    let d = &cheb.d;
-    let mut a = Mat::<f64>::zeros(size, size);
-    let mut bdiag = vec![0.0; size];
     let (thermal, elastic) = match setting {
         // r[0] = b = Ω R (outer), r[N] = a = R (inner).
         WallSetting::Main => (np - 1, 0),
         WallSetting::Swapped => (0, np - 1),
     };
+    let mut op = Operator {
+        a: Mat::<f64>::zeros(4 * np, 4 * np),
+        bdiag: vec![0.0; 4 * np],
+        d: &cheb.d,
+        nodes,
+        k,
+        np,
+    };
     for i in 0..np {
-        let ni = &nodes[i];
-        let ri = ni.r;
-        // Continuity (all nodes).
-        let row = idx(N1, i);
-        bdiag[row] = 1.0;
-        for j in 0..np {
-            a[(row, idx(UR, j))] -= d[(i, j)] * nodes[j].r * nodes[j].n / ri;
-        }
-        a[(row, idx(W, i))] += k * ni.n / ri;
+        op.continuity(i);
         if i == thermal || i == elastic {
             continue;
         }
-        // r-momentum.
+        op.r_momentum(i);
+        op.theta_momentum(i);
+        op.energy(i);
+    }
+    op.wall_rows(thermal, elastic);
+    reduce(op.a, &op.bdiag, np, thermal, elastic)
+}
+
+/// The full operator `A` and the diagonal of `B` while they are assembled,
+/// one interior equation (one row) at a time.
+struct Operator<'a> {
+    a: Mat<f64>,
+    bdiag: Vec<f64>,
+    d: &'a Mat<f64>,
+    nodes: &'a [Node],
+    k: f64,
+    np: usize,
+}
+
+impl Operator<'_> {
+    /// `γ n₁ = −(1/r)(r n₀ u_r)' + (k/r) n₀ w` (all nodes).
+    fn continuity(&mut self, i: usize) {
+        let (np, k, d, nodes) = (self.np, self.k, self.d, self.nodes);
+        let idx = |f: usize, j: usize| f * np + j;
+        let ni = &nodes[i];
+        let ri = ni.r;
+        let row = idx(N1, i);
+        self.bdiag[row] = 1.0;
+        for j in 0..np {
+            self.a[(row, idx(UR, j))] -= d[(i, j)] * nodes[j].r * nodes[j].n / ri;
+        }
+        self.a[(row, idx(W, i))] += k * ni.n / ri;
+    }
+
+    /// `γ n₀ u_r = −p₁' + (1/r)(r τ_rr)' − (k/r) η s − τ_θθ/r`.
+    fn r_momentum(&mut self, i: usize) {
+        let (np, k, d, nodes) = (self.np, self.k, self.d, self.nodes);
+        let idx = |f: usize, j: usize| f * np + j;
+        let ni = &nodes[i];
+        let ri = ni.r;
         let row = idx(UR, i);
-        bdiag[row] = ni.n;
+        self.bdiag[row] = ni.n;
         for j in 0..np {
             let dij = d[(i, j)];
-            a[(row, idx(N1, j))] -= dij * nodes[j].p_n;
-            a[(row, idx(T1, j))] -= dij * nodes[j].p_t;
+            self.a[(row, idx(N1, j))] -= dij * nodes[j].p_n;
+            self.a[(row, idx(T1, j))] -= dij * nodes[j].p_t;
             // (1/r_i) D_ij r_j τ_rr,j ;  τ_rr = η(e_rr − e_θθ) + ζ div
             let nj = &nodes[j];
             let c = dij * nj.r / ri;
             // e_rr_j = Σ_l D_jl ur_l ; e_θθ_j = (ur_j − k w_j)/r_j
             for l in 0..np {
-                a[(row, idx(UR, l))] += c * (nj.eta + nj.zeta) * d[(j, l)];
+                self.a[(row, idx(UR, l))] += c * (nj.eta + nj.zeta) * d[(j, l)];
             }
-            a[(row, idx(UR, j))] += c * (nj.zeta - nj.eta) / nj.r;
-            a[(row, idx(W, j))] += c * (nj.eta - nj.zeta) * k / nj.r;
+            self.a[(row, idx(UR, j))] += c * (nj.zeta - nj.eta) / nj.r;
+            self.a[(row, idx(W, j))] += c * (nj.eta - nj.zeta) * k / nj.r;
         }
         // − (k/r) η s, s = k ur/r + w' − w/r
         let ck = -k * ni.eta / ri;
-        a[(row, idx(UR, i))] += ck * k / ri;
-        a[(row, idx(W, i))] -= ck / ri;
+        self.a[(row, idx(UR, i))] += ck * k / ri;
+        self.a[(row, idx(W, i))] -= ck / ri;
         for j in 0..np {
-            a[(row, idx(W, j))] += ck * d[(i, j)];
+            self.a[(row, idx(W, j))] += ck * d[(i, j)];
         }
-        // − τ_θθ/r, τ_θθ = η(e_θθ − e_rr) + ζ div
-        let c = -1.0 / ri;
-        for j in 0..np {
-            a[(row, idx(UR, j))] += c * (ni.zeta - ni.eta) * d[(i, j)];
-        }
-        a[(row, idx(UR, i))] += c * (ni.eta + ni.zeta) / ri;
-        a[(row, idx(W, i))] -= c * (ni.eta + ni.zeta) * k / ri;
+        self.tau_thetatheta(row, i, -1.0 / ri);
+    }
 
-        // θ-momentum.
+    /// `γ n₀ w = −(k/r) p₁ + (1/r²)(r² η s)' + (k/r) τ_θθ`.
+    fn theta_momentum(&mut self, i: usize) {
+        let (np, k, d, nodes) = (self.np, self.k, self.d, self.nodes);
+        let idx = |f: usize, j: usize| f * np + j;
+        let ni = &nodes[i];
+        let ri = ni.r;
         let row = idx(W, i);
-        bdiag[row] = ni.n;
-        a[(row, idx(N1, i))] -= k / ri * ni.p_n;
-        a[(row, idx(T1, i))] -= k / ri * ni.p_t;
+        self.bdiag[row] = ni.n;
+        self.a[(row, idx(N1, i))] -= k / ri * ni.p_n;
+        self.a[(row, idx(T1, i))] -= k / ri * ni.p_t;
         for j in 0..np {
             // (1/r_i²) D_ij r_j² η_j s_j
             let nj = &nodes[j];
             let c = d[(i, j)] * nj.r * nj.r * nj.eta / (ri * ri);
-            a[(row, idx(UR, j))] += c * k / nj.r;
-            a[(row, idx(W, j))] -= c / nj.r;
+            self.a[(row, idx(UR, j))] += c * k / nj.r;
+            self.a[(row, idx(W, j))] -= c / nj.r;
             for l in 0..np {
-                a[(row, idx(W, l))] += c * d[(j, l)];
+                self.a[(row, idx(W, l))] += c * d[(j, l)];
             }
         }
-        // + (k/r) τ_θθ
-        let c = k / ri;
-        for j in 0..np {
-            a[(row, idx(UR, j))] += c * (ni.zeta - ni.eta) * d[(i, j)];
-        }
-        a[(row, idx(UR, i))] += c * (ni.eta + ni.zeta) / ri;
-        a[(row, idx(W, i))] -= c * (ni.eta + ni.zeta) * k / ri;
+        self.tau_thetatheta(row, i, k / ri);
+    }
 
-        // Energy.
+    /// `c τ_θθ` at node `i` into `row`, `τ_θθ = η(e_θθ − e_rr) + ζ div`.
+    fn tau_thetatheta(&mut self, row: usize, i: usize, c: f64) {
+        let (np, k, d) = (self.np, self.k, self.d);
+        let idx = |f: usize, j: usize| f * np + j;
+        let ni = &self.nodes[i];
+        let ri = ni.r;
+        for j in 0..np {
+            self.a[(row, idx(UR, j))] += c * (ni.zeta - ni.eta) * d[(i, j)];
+        }
+        self.a[(row, idx(UR, i))] += c * (ni.eta + ni.zeta) / ri;
+        self.a[(row, idx(W, i))] -= c * (ni.eta + ni.zeta) * k / ri;
+    }
+
+    /// `γ n₀ T₁ = −n₀ T₀' u_r − p₀ div + (1/r)(r (κ₀ T₁' + κ₁ T₀'))' − (k²/r²) κ₀ T₁ − I₁`.
+    fn energy(&mut self, i: usize) {
+        let (np, k, d, nodes) = (self.np, self.k, self.d, self.nodes);
+        let idx = |f: usize, j: usize| f * np + j;
+        let ni = &nodes[i];
+        let ri = ni.r;
         let row = idx(T1, i);
-        bdiag[row] = ni.n;
-        a[(row, idx(UR, i))] -= ni.n * ni.dt;
+        self.bdiag[row] = ni.n;
+        self.a[(row, idx(UR, i))] -= ni.n * ni.dt;
         // − p₀ div
         for j in 0..np {
-            a[(row, idx(UR, j))] -= ni.p * d[(i, j)];
+            self.a[(row, idx(UR, j))] -= ni.p * d[(i, j)];
         }
-        a[(row, idx(UR, i))] -= ni.p / ri;
-        a[(row, idx(W, i))] += ni.p * k / ri;
+        self.a[(row, idx(UR, i))] -= ni.p / ri;
+        self.a[(row, idx(W, i))] += ni.p * k / ri;
         // (1/r_i) D_ij r_j (κ_j D_jl T_l + κ_T,j T0'_j T_j + κ_n,j T0'_j n_j)
         for j in 0..np {
             let nj = &nodes[j];
             let c = d[(i, j)] * nj.r / ri;
             for l in 0..np {
-                a[(row, idx(T1, l))] += c * nj.kappa * d[(j, l)];
+                self.a[(row, idx(T1, l))] += c * nj.kappa * d[(j, l)];
             }
-            a[(row, idx(T1, j))] += c * nj.kappa_t * nj.dt;
-            a[(row, idx(N1, j))] += c * nj.kappa_n * nj.dt;
+            self.a[(row, idx(T1, j))] += c * nj.kappa_t * nj.dt;
+            self.a[(row, idx(N1, j))] += c * nj.kappa_n * nj.dt;
         }
-        a[(row, idx(T1, i))] -= k * k / (ri * ri) * ni.kappa + ni.i_t;
-        a[(row, idx(N1, i))] -= ni.i_n;
+        self.a[(row, idx(T1, i))] -= k * k / (ri * ri) * ni.kappa + ni.i_t;
+        self.a[(row, idx(N1, i))] -= ni.i_n;
     }
-    // Boundary rows.
-    for f in [T1, UR, W] {
-        a[(idx(f, thermal), idx(f, thermal))] = 1.0;
-    }
-    a[(idx(UR, elastic), idx(UR, elastic))] = 1.0;
-    {
+
+    /// Thermal wall `T₁ = u_r = w = 0`; elastic wall `u_r = 0`,
+    /// `s = w' − w/r + k u_r/r = 0`, `κ₀T₁' + κ₁T₀' = 0`.
+    fn wall_rows(&mut self, thermal: usize, elastic: usize) {
+        let (np, k, d) = (self.np, self.k, self.d);
+        let idx = |f: usize, j: usize| f * np + j;
+        for f in [T1, UR, W] {
+            let t = idx(f, thermal);
+            self.a[(t, t)] = 1.0;
+        }
+        let e = idx(UR, elastic);
+        self.a[(e, e)] = 1.0;
+        let ne = &self.nodes[elastic];
         let row = idx(W, elastic);
-        let ne = &nodes[elastic];
         for j in 0..np {
-            a[(row, idx(W, j))] += d[(elastic, j)];
+            self.a[(row, idx(W, j))] += d[(elastic, j)];
         }
-        a[(row, idx(W, elastic))] -= 1.0 / ne.r;
-        a[(row, idx(UR, elastic))] += k / ne.r;
+        self.a[(row, idx(W, elastic))] -= 1.0 / ne.r;
+        self.a[(row, idx(UR, elastic))] += k / ne.r;
         let row = idx(T1, elastic);
         for j in 0..np {
-            a[(row, idx(T1, j))] += ne.kappa * d[(elastic, j)];
+            self.a[(row, idx(T1, j))] += ne.kappa * d[(elastic, j)];
         }
-        a[(row, idx(T1, elastic))] += ne.kappa_t * ne.dt;
-        a[(row, idx(N1, elastic))] += ne.kappa_n * ne.dt;
+        self.a[(row, idx(T1, elastic))] += ne.kappa_t * ne.dt;
+        self.a[(row, idx(N1, elastic))] += ne.kappa_n * ne.dt;
     }
+}
+
+/// Reduce the assembled `A x = γ B x` (`B` diagonal) to the P_N – P_{N−2}
+/// system and eliminate the six boundary unknowns.
+fn reduce(
+    a: Mat<f64>,
+    bdiag: &[f64],
+    np: usize,
+    thermal: usize,
+    elastic: usize,
+) -> Result<Reduced, String> {
+    let size = 4 * np;
+    let idx = |f: usize, j: usize| f * np + j;
     // P_N – P_{N−2}: n₁ is a polynomial of degree N − 2, fixed by its
     // values at the N − 1 interior nodes and extrapolated to the walls;
     // continuity is collocated at the interior nodes only. With n₁ of the

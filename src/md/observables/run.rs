@@ -478,35 +478,11 @@ pub fn run_md_checkpointed(
     every_cpp: Option<f64>,
     on_checkpoint: &mut dyn FnMut(&RunState),
 ) -> Result<(MdResult, RunState), RunError> {
-    use crate::md::engine::{Engine, SampleSchedule, Stop};
+    use crate::md::engine::{SampleSchedule, Stop};
     let target = plan.warmup_cpp + plan.cpp;
-    if let Some(e) = every_cpp
-        && !(e.is_finite() && e > 0.0 && target / e <= MAX_PERIODIC_CHECKPOINTS)
-    {
-        return Err(InvalidParameter::new(
-            crate::Param::CheckpointEvery,
-            e,
-            format!(
-                "{:.6e} ≤ interval (finite; at most {MAX_PERIODIC_CHECKPOINTS:e} checkpoints over the warm-up and measured length, {target} collisions per particle)",
-                target / MAX_PERIODIC_CHECKPOINTS
-            ),
-        )
-        .into());
-    }
+    check_checkpoint_every(every_cpp, target)?;
     let ecfg = plan.engine_config(cfg)?;
-    let (mut engine, mut observers) = match resume {
-        None => (Engine::new(&ecfg)?, ObserverSet::new(plan, cfg.domain())?),
-        Some(state) => {
-            state.verify().map_err(MdError::Checkpoint)?;
-            if let Some(why) = state.mismatch(&ecfg).or_else(|| state.plan_mismatch(plan)) {
-                return Err(MdError::Checkpoint(format!("does not match this run: {why}")).into());
-            }
-            let engine = Engine::from_checkpoint(state.engine, &ecfg)?;
-            let mut observers = state.observers;
-            observers.restart_snapshots(plan)?;
-            (engine, observers)
-        }
-    };
+    let (mut engine, mut observers) = start_or_resume(cfg, plan, &ecfg, resume)?;
     observers.describe_snapshots(cfg);
     let schedule = SampleSchedule {
         warmup_cpp: plan.warmup_cpp,
@@ -532,18 +508,7 @@ pub fn run_md_checkpointed(
         seen: 0,
         first: None,
     });
-    // Chunk ends: the periodic checkpoints still ahead, then the target.
-    let n = cfg.n() as f64;
-    let done_cpp = engine.collisions() as f64 / n;
-    let mut stops: Vec<f64> = match every_cpp {
-        Some(e) => (1..)
-            .map(|k| k as f64 * e)
-            .skip_while(|&c| c <= done_cpp)
-            .take_while(|&c| c < target)
-            .collect(),
-        None => Vec::new(),
-    };
-    stops.push(target);
+    let stops = chunk_ends(every_cpp, engine.collisions() as f64 / cfg.n() as f64, target);
     let collisions_before = engine.collisions();
     let mut seconds = 0.0;
     let mut summary = None;
@@ -555,36 +520,18 @@ pub fn run_md_checkpointed(
         if let Some(g) = guard.as_mut() {
             list.push(g);
         }
-        // A SampleGuard unwinds (without the panic hook) out of the engine
-        // when a fixed-time schedule turns out to need more than
-        // MAX_SAMPLES samples; the run is then refused naming
-        // --sample-every-time.
-        let s = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let s = run_guarded(|| {
             engine.run(
                 Stop::CollisionsPerParticle(stop_cpp),
                 schedule.clone(),
                 &mut list,
             )
-        })) {
-            Ok(r) => r?,
-            Err(payload) => match payload.downcast::<TooManySamples>() {
-                Ok(t) => return Err(RunError::Invalid(t.0)),
-                Err(other) => std::panic::resume_unwind(other),
-            },
-        };
+        })?;
         drop(list);
         seconds += s.seconds;
         let last = k + 1 == stops.len() || s.exhausted;
         if !last {
-            let mut periodic = RunState {
-                config: ecfg.clone(),
-                plan: plan.clone(),
-                engine: engine.checkpoint(),
-                observers: observers.clone(),
-                digest: String::new(),
-            };
-            periodic.seal();
-            on_checkpoint(&periodic);
+            on_checkpoint(&sealed_state(&ecfg, plan, &engine, &observers));
         }
         summary = Some(s);
         if last {
@@ -599,40 +546,11 @@ pub fn run_md_checkpointed(
     } else {
         0.0
     };
-    let mut state = RunState {
-        config: ecfg.clone(),
-        plan: plan.clone(),
-        engine: engine.checkpoint(),
-        observers: observers.clone(),
-        digest: String::new(),
-    };
-    state.seal();
+    let state = sealed_state(&ecfg, plan, &engine, &observers);
     let observables = observers.finish()?;
-    let audit = ecfg.audit().then(|| {
-        let residual = engine.energy_ledger_residual();
-        let ke0 = engine.initial_kinetic_energy();
-        let ke = engine.kinetic_energy();
-        let view = engine.view();
-        let scale = ke0 + ke + view.acc.energy_injected.abs() + view.acc.energy_dissipated;
-        let min_d = probe
-            .min_distance
-            .min(min_pair_distance(view.positions, probe.periodic));
-        AuditSummary {
-            events_audited: summary.events - events_before,
-            full_check_every: (cfg.n() as u64).max(1000),
-            overlap_tolerance: crate::tol::AUDIT_OVERLAP,
-            worst_overlap: (1.0 - min_d).max(0.0),
-            min_pair_distance: min_d,
-            states_measured: probe.states + 1,
-            ledger_residual: residual,
-            ledger_residual_relative: if scale > 0.0 {
-                residual.abs() / scale
-            } else {
-                0.0
-            },
-            ledger_tolerance: crate::tol::ENERGY_LEDGER_REL,
-        }
-    });
+    let audit = ecfg
+        .audit()
+        .then(|| audit_summary(&mut engine, &probe, summary.events - events_before, cfg.n()));
     let result = MdResult {
         parameters: Parameters::of(&ecfg, plan),
         collisions: summary.collisions,
@@ -647,4 +565,130 @@ pub fn run_md_checkpointed(
         audit,
     };
     Ok((result, state))
+}
+
+/// Refuse a `--checkpoint-every` interval that is not finite and > 0, or
+/// that gives more than [`MAX_PERIODIC_CHECKPOINTS`] over `target` cpp.
+fn check_checkpoint_every(every_cpp: Option<f64>, target: f64) -> Result<(), RunError> {
+    match every_cpp {
+        Some(e) if !(e.is_finite() && e > 0.0 && target / e <= MAX_PERIODIC_CHECKPOINTS) => {
+            Err(InvalidParameter::new(
+                crate::Param::CheckpointEvery,
+                e,
+                format!(
+                    "{:.6e} ≤ interval (finite; at most {MAX_PERIODIC_CHECKPOINTS:e} checkpoints over the warm-up and measured length, {target} collisions per particle)",
+                    target / MAX_PERIODIC_CHECKPOINTS
+                ),
+            )
+            .into())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// A new engine and observers, or those of `resume` once its digest and its
+/// match with this run's configuration and plan are verified.
+fn start_or_resume(
+    cfg: &MdConfig,
+    plan: &RunPlan,
+    ecfg: &MdConfig,
+    resume: Option<RunState>,
+) -> Result<(crate::md::engine::Engine, ObserverSet), RunError> {
+    use crate::md::engine::Engine;
+    Ok(match resume {
+        None => (Engine::new(ecfg)?, ObserverSet::new(plan, cfg.domain())?),
+        Some(state) => {
+            state.verify().map_err(MdError::Checkpoint)?;
+            if let Some(why) = state.mismatch(ecfg).or_else(|| state.plan_mismatch(plan)) {
+                return Err(MdError::Checkpoint(format!("does not match this run: {why}")).into());
+            }
+            let engine = Engine::from_checkpoint(state.engine, ecfg)?;
+            let mut observers = state.observers;
+            observers.restart_snapshots(plan)?;
+            (engine, observers)
+        }
+    })
+}
+
+/// Chunk ends in collisions per particle: the periodic checkpoints
+/// `k · every_cpp` still ahead of `done_cpp`, then the `target`.
+fn chunk_ends(every_cpp: Option<f64>, done_cpp: f64, target: f64) -> Vec<f64> {
+    let mut stops: Vec<f64> = match every_cpp {
+        Some(e) => (1..)
+            .map(|k| k as f64 * e)
+            .skip_while(|&c| c <= done_cpp)
+            .take_while(|&c| c < target)
+            .collect(),
+        None => Vec::new(),
+    };
+    stops.push(target);
+    stops
+}
+
+/// Run one engine chunk. A [`SampleGuard`] unwinds (without the panic
+/// hook) out of the engine when a fixed-time schedule turns out to need
+/// more than `MAX_SAMPLES` samples; the run is then refused naming
+/// `--sample-every-time`. Any other panic is resumed.
+fn run_guarded<T>(
+    chunk: impl FnOnce() -> Result<T, MdError>,
+) -> Result<T, RunError> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(chunk)) {
+        Ok(r) => Ok(r?),
+        Err(payload) => match payload.downcast::<TooManySamples>() {
+            Ok(t) => Err(RunError::Invalid(t.0)),
+            Err(other) => std::panic::resume_unwind(other),
+        },
+    }
+}
+
+/// The run's state now, sealed with its digest (a checkpoint).
+fn sealed_state(
+    ecfg: &MdConfig,
+    plan: &RunPlan,
+    engine: &crate::md::engine::Engine,
+    observers: &ObserverSet,
+) -> RunState {
+    let mut state = RunState {
+        config: ecfg.clone(),
+        plan: plan.clone(),
+        engine: engine.checkpoint(),
+        observers: observers.clone(),
+        digest: String::new(),
+    };
+    state.seal();
+    state
+}
+
+/// The audit of a finished run: the closest approach seen (probe and final
+/// state) and the energy ledger's residual, relative to the energy scale
+/// `KE₀ + KE + |injected| + dissipated`.
+fn audit_summary(
+    engine: &mut crate::md::engine::Engine,
+    probe: &AuditProbe,
+    events_audited: u64,
+    n: usize,
+) -> AuditSummary {
+    let residual = engine.energy_ledger_residual();
+    let ke0 = engine.initial_kinetic_energy();
+    let ke = engine.kinetic_energy();
+    let view = engine.view();
+    let scale = ke0 + ke + view.acc.energy_injected.abs() + view.acc.energy_dissipated;
+    let min_d = probe
+        .min_distance
+        .min(min_pair_distance(view.positions, probe.periodic));
+    AuditSummary {
+        events_audited,
+        full_check_every: (n as u64).max(1000),
+        overlap_tolerance: crate::tol::AUDIT_OVERLAP,
+        worst_overlap: (1.0 - min_d).max(0.0),
+        min_pair_distance: min_d,
+        states_measured: probe.states + 1,
+        ledger_residual: residual,
+        ledger_residual_relative: if scale > 0.0 {
+            residual.abs() / scale
+        } else {
+            0.0
+        },
+        ledger_tolerance: crate::tol::ENERGY_LEDGER_REL,
+    }
 }
