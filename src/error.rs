@@ -277,3 +277,33 @@ fn compact_number(v: String) -> String {
     }
     v
 }
+
+/// Test-only counters of full validations per thread, by parameter type: a
+/// test shows that one command validates each parameter set once.
+#[cfg(test)]
+pub(crate) mod validation_count {
+    use std::cell::Cell;
+
+    /// Which validated type.
+    #[derive(Clone, Copy)]
+    pub(crate) enum Kind {
+        /// `HydroParams::new`.
+        Hydro,
+        /// `MdConfig::check`.
+        Md,
+    }
+
+    thread_local! {
+        static COUNTS: [Cell<usize>; 2] = const { [Cell::new(0), Cell::new(0)] };
+    }
+
+    /// Count one validation of `kind` on this thread.
+    pub(crate) fn count(kind: Kind) {
+        COUNTS.with(|c| c[kind as usize].set(c[kind as usize].get() + 1));
+    }
+
+    /// Validations of `kind` so far on this thread.
+    pub(crate) fn get(kind: Kind) -> usize {
+        COUNTS.with(|c| c[kind as usize].get())
+    }
+}

@@ -81,7 +81,7 @@ impl HydroParams {
         InvalidParameter::check_gt(crate::Param::Omega, omega, 1.0, "Ω > 1 (finite)")?;
         InvalidParameter::check_gt(crate::Param::Lambda, lambda, 0.0, "Λ > 0 (finite)")?;
         #[cfg(test)]
-        tests::count_validation();
+        crate::error::validation_count::count(crate::error::validation_count::Kind::Hydro);
         Ok(Self {
             omega,
             lambda,
@@ -121,22 +121,6 @@ impl HydroParams {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use std::cell::Cell;
-
-    thread_local! {
-        /// Validations of a `HydroParams` on this thread (test-only counter).
-        static VALIDATIONS: Cell<usize> = const { Cell::new(0) };
-    }
-
-    /// Count one validation (called by [`HydroParams::new`]).
-    pub(crate) fn count_validation() {
-        VALIDATIONS.with(|c| c.set(c.get() + 1));
-    }
-
-    /// Validations so far on this thread.
-    pub(crate) fn validations() -> usize {
-        VALIDATIONS.with(Cell::get)
-    }
 
     #[test]
     fn deserialising_invalid_params_is_refused() {
@@ -156,11 +140,16 @@ pub(crate) mod tests {
     fn the_borders_of_one_command_validate_the_parameters_once() {
         // What `validate hydro borders` computes: the spinodal, the k = 1
         // marginal interval and k_max, from one validated HydroParams.
-        let before = validations();
+        let before =
+            crate::error::validation_count::get(crate::error::validation_count::Kind::Hydro);
         let p = HydroParams::new(5.0, crate::paper::LAMBDA, WallSetting::Main).unwrap();
         let s = crate::hydro::spinodal::spinodal(&p, 1e-8);
         let m = crate::hydro::stability::stability_borders(&p, 1.0, 1e-8);
         assert!(s.is_ok() && m.is_ok());
-        assert_eq!(validations() - before, 1);
+        assert_eq!(
+            crate::error::validation_count::get(crate::error::validation_count::Kind::Hydro)
+                - before,
+            1
+        );
     }
 }

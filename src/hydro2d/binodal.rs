@@ -50,11 +50,7 @@ pub fn binodal_point(p: &HydroParams, opt: &BranchOptions) -> Result<BinodalPoin
         if marginal.is_none() {
             return Ok(None);
         }
-        let b = follow_branch(
-            p,
-            border,
-            &opt.stopping_at_fold(true),
-        )?;
+        let b = follow_branch(p, border, &opt.stopping_at_fold(true))?;
         let fold_f = b.folds.first().map(|f| f.f);
         Ok(Some(BinodalSide {
             bifurcation_f: b.bifurcation.f,

@@ -186,7 +186,11 @@ impl BranchOptions {
     pub fn with_steps(self, ds0: f64, ds_max: f64) -> Result<Self, HydroError> {
         InvalidParameter::check_in(crate::Param::Ds0, ds0, 1e-6, 1.0, "1e-6 ≤ ds0 ≤ 1")?;
         InvalidParameter::check_in(crate::Param::DsMax, ds_max, ds0, 10.0, "ds0 ≤ ds_max ≤ 10")?;
-        Ok(Self { ds0, ds_max, ..self })
+        Ok(Self {
+            ds0,
+            ds_max,
+            ..self
+        })
     }
 
     /// Set the largest step: `ds0 ≤ ds_max ≤ 10`.
@@ -231,7 +235,10 @@ impl BranchOptions {
     /// Stop after the first fold (or not).
     #[must_use]
     pub fn stopping_at_fold(self, stop_at_fold: bool) -> Self {
-        Self { stop_at_fold, ..self }
+        Self {
+            stop_at_fold,
+            ..self
+        }
     }
 
     /// Radial intervals.

@@ -86,12 +86,9 @@ pub fn check_size(nr: usize, nt: usize) -> Result<(), HydroError> {
         (crate::Param::Ntheta, nt, NT_MIN),
     ] {
         if !(lo..=N_MAX).contains(&n) {
-            return Err(InvalidParameter::new(
-                name.clone(),
-                n,
-                format!("{lo} ≤ {name} ≤ {N_MAX}"),
-            )
-            .into());
+            return Err(
+                InvalidParameter::new(name.clone(), n, format!("{lo} ≤ {name} ≤ {N_MAX}")).into(),
+            );
         }
     }
     Ok(())

@@ -486,7 +486,7 @@ impl MdConfig {
         }
         check_virial_grid(&self.domain, self.virial_grid.as_ref())?;
         #[cfg(test)]
-        tests::count_validation();
+        crate::error::validation_count::count(crate::error::validation_count::Kind::Md);
         Ok(())
     }
 }
@@ -697,22 +697,6 @@ pub fn box_side_for_nu(n: usize, nu: f64) -> Result<f64, MdError> {
 pub(crate) mod tests {
     use super::*;
     use crate::units::f_of_n;
-    use std::cell::Cell;
-
-    thread_local! {
-        /// Full validations of an `MdConfig` on this thread (test-only counter).
-        static VALIDATIONS: Cell<usize> = const { Cell::new(0) };
-    }
-
-    /// Count one full validation (called by `MdConfig::check`).
-    pub(crate) fn count_validation() {
-        VALIDATIONS.with(|c| c.set(c.get() + 1));
-    }
-
-    /// Full validations so far on this thread.
-    pub(crate) fn validations() -> usize {
-        VALIDATIONS.with(Cell::get)
-    }
 
     fn paper_domain(r_int: f64, omega: f64, mu_wall: Option<f64>) -> Domain {
         Domain::main_setting(r_int, omega, 1.0, mu_wall)
@@ -799,7 +783,7 @@ pub(crate) mod tests {
 
     #[test]
     fn setters_do_not_revalidate_the_whole_config() {
-        let before = validations();
+        let before = crate::error::validation_count::get(crate::error::validation_count::Kind::Md);
         let c = paper(100)
             .with_tc(0.0)
             .unwrap()
@@ -807,7 +791,10 @@ pub(crate) mod tests {
             .with_progress(false)
             .with_virial_grid(Some(RadialGrid::wall_to_wall(22.0, 4.0, 8)))
             .unwrap();
-        assert_eq!(validations() - before, 1);
+        assert_eq!(
+            crate::error::validation_count::get(crate::error::validation_count::Kind::Md) - before,
+            1
+        );
         assert_eq!(c.tc(), 0.0);
         assert!(c.audit());
     }

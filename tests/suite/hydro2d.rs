@@ -399,12 +399,7 @@ fn fold_converges_at_second_order_and_is_met_from_both_ends() {
         assert!(fold.f > b.bifurcation.f);
         folds.push(fold.f);
         if nr == 24 {
-            let low = follow_branch(
-                &p,
-                BorderSide::Low,
-                &opt.stopping_at_fold(true),
-            )
-            .unwrap();
+            let low = follow_branch(&p, BorderSide::Low, &opt.stopping_at_fold(true)).unwrap();
             assert_eq!(low.criticality.name(), "supercritical");
             assert!(
                 (low.folds[0].f - fold.f).abs() < 1e-8,

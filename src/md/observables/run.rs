@@ -508,7 +508,11 @@ pub fn run_md_checkpointed(
         seen: 0,
         first: None,
     });
-    let stops = chunk_ends(every_cpp, engine.collisions() as f64 / cfg.n() as f64, target);
+    let stops = chunk_ends(
+        every_cpp,
+        engine.collisions() as f64 / cfg.n() as f64,
+        target,
+    );
     let collisions_before = engine.collisions();
     let mut seconds = 0.0;
     let mut summary = None;
@@ -629,9 +633,7 @@ fn chunk_ends(every_cpp: Option<f64>, done_cpp: f64, target: f64) -> Vec<f64> {
 /// hook) out of the engine when a fixed-time schedule turns out to need
 /// more than `MAX_SAMPLES` samples; the run is then refused naming
 /// `--sample-every-time`. Any other panic is resumed.
-fn run_guarded<T>(
-    chunk: impl FnOnce() -> Result<T, MdError>,
-) -> Result<T, RunError> {
+fn run_guarded<T>(chunk: impl FnOnce() -> Result<T, MdError>) -> Result<T, RunError> {
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(chunk)) {
         Ok(r) => Ok(r?),
         Err(payload) => match payload.downcast::<TooManySamples>() {

@@ -40,6 +40,11 @@ pub struct SpectrumResult {
     pub reliable: Vec<bool>,
     /// 4/N, the value for independent uniform angles.
     pub uniform_baseline: f64,
+    /// The per-sample values, `series[k-1][s]` (in memory only: for
+    /// estimators that need the whole series, e.g. the regenerative error
+    /// of [`crate::stats::two_state`]; not serialised).
+    #[serde(skip)]
+    pub series: Vec<Vec<f64>>,
 }
 
 /// A_k²/a_0² = 4 |Σ e^{ikθ_i}|²/N² for k = 1..=kmax of centres `pos`
@@ -98,6 +103,7 @@ impl SpectrumObserver {
             n_eff: est.iter().map(|e| e.n_eff).collect(),
             reliable: est.iter().map(|e| e.reliable).collect(),
             uniform_baseline: 4.0 / self.n.max(1) as f64,
+            series: self.series.clone(),
         })
     }
 }

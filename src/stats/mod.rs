@@ -499,3 +499,5 @@ mod tests {
         assert_eq!(t[0].blocks, 1 << 14);
     }
 }
+
+pub mod two_state;
