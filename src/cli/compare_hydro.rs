@@ -11,7 +11,8 @@
 //! `--warmup-cpp`, `--cpp`, `--sample-every-cpp` [default here 10],
 //! `--sample-every-time`, `--tc`, `--bins`), always with the observables
 //! profile, temperature, pressure. `--box`, `--resume`, `--checkpoint`,
-//! `--observe`, `--snapshots`, `--mu-wall` are refused (exit 2).
+//! `--observe`, `--snapshots` are not its flags; `--mu-wall` is refused
+//! (all exit 2).
 //!
 //! Hydrostatics: the centre-accessible mapping
 //! ([`crate::units::centre_accessible`]: R' = R_int + ½,
@@ -50,74 +51,114 @@
 //! `r,n_md,n_md_err,n_hydro,t_md,t_md_err,t_hydro,p_md,p_md_err`.
 //! Exit codes: 0 ok; 2 bad input (one line naming the flag and range); 1
 //! engine or solver failure.
-use super::md::RunArgs;
+use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArgs, plan_spec};
 use crate::Error;
 use crate::InvalidParameter;
 pub use crate::compare::*;
 use crate::hydro::model::HydroModel;
 use crate::md::MdConfig;
+use crate::md::config::TC_DEFAULT;
 use crate::md::observables::snapshots::write_atomic;
-use crate::md::observables::{MdResult, RadialProfile, RunError, run_md};
+use crate::md::observables::{MdResult, ObservableKind, RadialProfile, RunError, RunPlan, run_md};
 
-/// Flags of `validate md compare-hydro`.
+/// Flags of `validate md compare-hydro`: those of `md run` that apply to
+/// a comparison in the annulus (no box, checkpoint, observables or
+/// snapshots).
 #[derive(Debug, Clone, clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct CompareArgs {
-    /// The `md run` flags (geometry, density, run length; `--json FILE`:
-    /// write the comparison JSON there, `-` for stdout).
+    /// The annulus, its disks and walls, the seed.
     #[command(flatten)]
-    pub run: RunArgs,
+    pub system: SystemArgs,
+    /// Warm-up and measured length.
+    #[command(flatten)]
+    pub length: RunLengthArgs,
+    /// Sampling interval in collisions per particle [default: 10].
+    #[arg(long = "sample-every-cpp", conflicts_with = "sample_every_time")]
+    pub sample_every_cpp: Option<f64>,
+    /// Sample at fixed time intervals instead (no collision-count bias in
+    /// the measured temperature).
+    #[arg(long = "sample-every-time")]
+    pub sample_every_time: Option<f64>,
+    /// TC-model duration t_c (0 switches it off) [default: 1e-5].
+    #[arg(long)]
+    pub tc: Option<f64>,
+    /// `--json FILE` (the comparison JSON; `-` for stdout), `--csv DIR`
+    /// (one profile CSV per model).
+    #[command(flatten)]
+    pub outputs: OutputArgs,
+    /// `--bins` [default here: one diameter wide], `--kmax`, `--p1-bin-width`.
+    #[command(flatten)]
+    pub binning: BinningArgs,
+    /// Audit mode (slow): after every collision and wall hit the disks
+    /// involved are checked for overlap with their neighbours and the walls;
+    /// every max(N, 1000) such events and at the end, all disks and the
+    /// energy ledger. The summary (events audited, worst overlap, ledger
+    /// residual) goes to the JSON's `audit` and to stderr.
+    #[arg(long)]
+    pub audit: bool,
     /// Hydrostatic model(s): paper, jump, cooling, eos, all, or a
     /// '+'-joined combination (repeatable) [default: paper].
     #[arg(long = "model")]
     pub models: Vec<String>,
-    // `--csv DIR` (one profile CSV per model) is the flattened `run.csv`.
 }
 
 /// Validated MD configuration and plan of compare-hydro, and the models.
 ///
 /// # Errors
 /// [`Error::Invalid`] naming the flag and its range.
-pub fn settings(
-    a: &CompareArgs,
-) -> Result<(MdConfig, crate::md::observables::RunPlan, Vec<HydroModel>), Error> {
-    let r = &a.run;
-    let refuse = |flag: &'static str, given: bool| -> Result<(), Error> {
-        if given {
-            Err(InvalidParameter::new(
-                flag,
-                "given",
-                "not with compare-hydro (annulus only; observables are fixed to profile,temperature,pressure)",
-            )
-            .into())
-        } else {
-            Ok(())
-        }
-    };
-    refuse("--box", r.periodic_box)?;
-    refuse("--resume", r.resume.is_some())?;
-    refuse("--checkpoint", r.checkpoint.is_some())?;
-    refuse("--observe", r.observe.is_some())?;
-    refuse("--snapshots", r.snapshots.is_some())?;
-    refuse("--mu-wall", r.mu_wall.is_some())?;
-    let mut r = r.clone();
-    r.observe = Some("profile,temperature,pressure".into());
-    if r.sample_every_time.is_none() && r.sample_every_cpp.is_none() {
-        r.sample_every_cpp = Some(DEFAULT_SAMPLE_EVERY_CPP);
+pub fn settings(a: &CompareArgs) -> Result<(MdConfig, RunPlan, Vec<HydroModel>), Error> {
+    if a.system.mu_wall.is_some() {
+        return Err(InvalidParameter::new(
+            "--mu-wall",
+            "given",
+            "not with compare-hydro (annulus only; observables are fixed to profile,temperature,pressure)",
+        )
+        .into());
     }
-    let omega = r.omega.unwrap_or(super::md::DEFAULT_OMEGA);
-    let r_int = r.r_int.unwrap_or(super::md::DEFAULT_R_INT);
-    if r.bins.is_none() && omega.is_finite() && r_int.is_finite() && omega > 1.0 && r_int > 0.0 {
-        r.bins = Some(default_bins(r_int, omega));
+    let spec = plan(a)?;
+    let cfg = a
+        .system
+        .config(false)?
+        .with_tc(a.tc.unwrap_or(TC_DEFAULT))?
+        .with_audit(a.audit)
+        .with_progress(true);
+    let plan = RunPlan::new(spec, &cfg)?;
+    Ok((cfg, plan, models(a)?))
+}
+
+/// The plan: profile, temperature and pressure, bins one diameter wide
+/// unless `--bins` is given (at least 3).
+fn plan(a: &CompareArgs) -> Result<crate::md::observables::PlanSpec, Error> {
+    let (omega, r_int) = (a.system.omega(), a.system.r_int());
+    let mut binning = a.binning.clone();
+    if binning.bins.is_none() && omega.is_finite() && r_int.is_finite() && omega > 1.0 && r_int > 0.0
+    {
+        binning.bins = Some(default_bins(r_int, omega));
     }
-    if let Some(b) = r.bins
+    if let Some(b) = binning.bins
         && b < 3
     {
         return Err(
             InvalidParameter::new("--bins", b, "≥ 3 (two contact bins are excluded)").into(),
         );
     }
-    let (cfg, plan) = super::md::settings(&r)?;
+    let every = SampleEvery {
+        cpp: a.sample_every_cpp.unwrap_or(DEFAULT_SAMPLE_EVERY_CPP),
+        time: a.sample_every_time,
+    };
+    let observe = [
+        ObservableKind::Profile,
+        ObservableKind::Temperature,
+        ObservableKind::Pressure,
+    ]
+    .into_iter()
+    .collect();
+    Ok(plan_spec(&a.length, every, observe, &binning))
+}
+
+/// The models of `--model`, each once, in order (default `paper`).
+fn models(a: &CompareArgs) -> Result<Vec<HydroModel>, Error> {
     let mut models = Vec::new();
     for s in &a.models {
         let m = HydroModel::parse(s)?;
@@ -128,7 +169,7 @@ pub fn settings(
     if models.is_empty() {
         models.push(HydroModel::PAPER);
     }
-    Ok((cfg, plan, models))
+    Ok(models)
 }
 
 /// Run `validate md compare-hydro`.
@@ -138,10 +179,10 @@ pub fn settings(
 pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     let (cfg, plan, models) = settings(a)?;
     // every output path is checked before the run (exit 2), as `md run`
-    if let Some(p) = a.run.json.as_deref().filter(|p| p.as_os_str() != "-") {
+    if let Some(p) = a.outputs.json.as_deref().filter(|p| p.as_os_str() != "-") {
         crate::io::check_output_file("--json", p)?;
     }
-    if let Some(dir) = &a.run.csv {
+    if let Some(dir) = &a.outputs.csv {
         crate::io::check_output_dir("--csv", dir)?;
         std::fs::create_dir_all(dir).map_err(|source| Error::Io {
             path: dir.display().to_string(),
@@ -150,12 +191,12 @@ pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     }
     let md = run_md(&cfg, &plan)?;
     let (cmp, rows) = evaluate(&cfg, &md, &models)?;
-    if let Some(dir) = &a.run.csv {
+    if let Some(dir) = &a.outputs.csv {
         write_csvs(dir, &cmp, &rows, &md)?;
     }
     let json = serde_json::to_string_pretty(&cmp)
         .map_err(|e| RunError::Contract(format!("result not serialisable: {e}")))?;
-    match a.run.json.as_deref() {
+    match a.outputs.json.as_deref() {
         Some(p) if p.as_os_str() == "-" => println!("{json}"),
         Some(p) => write_atomic(p, json.as_bytes())?,
         None => print!("{}", table(&cmp)),

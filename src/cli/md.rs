@@ -32,12 +32,13 @@
 //! 1 anything else (engine failure, too few samples, i/o).
 use crate::Error;
 use crate::InvalidParameter;
-use crate::md::config::{self, TC_DEFAULT};
+use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArgs, plan_spec};
+use crate::md::config::TC_DEFAULT;
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{
-    ObservableKind, PlanSpec, RunError, RunPlan, RunState, run_md_checkpointed,
+    ObservableKind, RunError, RunPlan, RunState, run_md_checkpointed,
 };
-use crate::md::{Domain, MdConfig};
+use crate::md::MdConfig;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `validate md`.
@@ -66,48 +67,17 @@ pub struct RunArgs {
     /// What goes to stderr (from the global `-q` / `-v`).
     #[arg(skip)]
     pub verbosity: super::Verbosity,
-    /// Aspect ratio Ω = R_ext / R_int (> 1) [default: 4].
-    #[arg(long)]
-    pub omega: Option<f64>,
-    /// Inner wall radius R_int in disk diameters [default: 22].
-    #[arg(long = "r-int")]
-    pub r_int: Option<f64>,
-    /// Number of disks N.
-    #[arg(long)]
-    pub n: Option<usize>,
-    /// The paper's f (mean density over close packing); converted to N.
-    #[arg(long)]
-    pub f: Option<f64>,
-    /// Covered area fraction ν = (π/(2√3)) f; converted to N (annulus) or
-    /// the box side (with --box).
-    #[arg(long)]
-    pub nu: Option<f64>,
-    /// Disk–disk restitution μ in (0, 1] [default: 0.92].
-    #[arg(long)]
-    pub mu: Option<f64>,
-    /// Restitution μ_w of the non-thermal wall (outer; inner with
-    /// --swapped); omitted: elastic.
-    #[arg(long = "mu-wall")]
-    pub mu_wall: Option<f64>,
-    /// Swapped setting: thermal outer wall, elastic (or --mu-wall) inner wall.
-    #[arg(long)]
-    pub swapped: bool,
+    /// The annulus, its disks and walls, the seed.
+    #[command(flatten)]
+    pub system: SystemArgs,
     /// Periodic square box instead of the annulus (needs --n and --nu).
-    #[arg(long = "box")]
+    // Listed between `--swapped` and `--t-wall` (the place it had before
+    // the flag sets were shared).
+    #[arg(long = "box", display_order = 8)]
     pub periodic_box: bool,
-    /// Thermal wall temperature T_w [default: 1].
-    #[arg(long = "t-wall")]
-    pub t_wall: Option<f64>,
-    /// Seed of all random streams [default: 1].
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Warm-up in collisions per particle (no samples) [default: 1000].
-    #[arg(long = "warmup-cpp")]
-    pub warmup_cpp: Option<f64>,
-    /// Measured run length after the warm-up, collisions per particle
-    /// [default: 3000; with --resume: the checkpoint's, i.e. no new samples].
-    #[arg(long)]
-    pub cpp: Option<f64>,
+    /// Warm-up and measured length.
+    #[command(flatten)]
+    pub length: RunLengthArgs,
     /// Sampling interval in collisions per particle (paper: 150) [default: 150].
     #[arg(long = "sample-every-cpp", conflicts_with = "sample_every_time")]
     pub sample_every_cpp: Option<f64>,
@@ -137,30 +107,18 @@ pub struct RunArgs {
     /// apply); configuration flags that are given must match it.
     #[arg(long)]
     pub resume: Option<PathBuf>,
-    /// Write the JSON result here (atomically) instead of stdout.
-    #[arg(long)]
-    pub json: Option<PathBuf>,
-    /// Also write every profile, spectrum, histogram and time series as
-    /// its own CSV into this folder (created if missing; units in the
-    /// column names, `#` provenance lines: `pandas.read_csv(f, comment="#")`).
-    /// In `compare-hydro`: one profile CSV per model.
-    #[arg(long, value_name = "DIR")]
-    pub csv: Option<PathBuf>,
+    /// `--json`, `--csv`.
+    #[command(flatten)]
+    pub outputs: OutputArgs,
     /// Extended-XYZ file for the `snapshots` observable.
     #[arg(long)]
     pub snapshots: Option<PathBuf>,
     /// Write a snapshot frame every this many samples.
     #[arg(long = "snapshot-every", default_value_t = 1)]
     pub snapshot_every: usize,
-    /// Radial bins of profile, temperature and pressure [default: 20].
-    #[arg(long)]
-    pub bins: Option<usize>,
-    /// Largest azimuthal mode K of the spectrum [default: 5].
-    #[arg(long)]
-    pub kmax: Option<usize>,
-    /// Bin width of the P_1 histogram in A_1²/a_0² [default: 0.02].
-    #[arg(long = "p1-bin-width")]
-    pub p1_bin_width: Option<f64>,
+    /// `--bins`, `--kmax`, `--p1-bin-width`.
+    #[command(flatten)]
+    pub binning: BinningArgs,
     /// Audit mode (slow): after every collision and wall hit the disks
     /// involved are checked for overlap with their neighbours and the walls;
     /// every max(N, 1000) such events and at the end, all disks and the
@@ -248,7 +206,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
         }
         v
     });
-    match &a.json {
+    match &a.outputs.json {
         Some(path) => keep(
             json_value
                 .as_ref()
@@ -265,7 +223,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
             .into())),
         },
     }
-    if let Some(dir) = &a.csv {
+    if let Some(dir) = &a.outputs.csv {
         let meta = [
             ("written by", "validate md run".to_string()),
             ("command", std::env::args().collect::<Vec<_>>().join(" ")),
@@ -332,7 +290,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
 /// [`Error::Invalid`] naming the flag.
 fn check_outputs(a: &RunArgs) -> Result<(), Error> {
     for (flag, path) in [
-        ("--json", &a.json),
+        ("--json", &a.outputs.json),
         ("--checkpoint", &a.checkpoint),
         ("--snapshots", &a.snapshots),
     ] {
@@ -340,7 +298,7 @@ fn check_outputs(a: &RunArgs) -> Result<(), Error> {
             crate::io::check_output_file(flag, p)?;
         }
     }
-    if let Some(d) = a.csv.as_ref().filter(|d| d.exists() && !d.is_dir()) {
+    if let Some(d) = a.outputs.csv.as_ref().filter(|d| d.exists() && !d.is_dir()) {
         return Err(InvalidParameter::new(
             "--csv",
             d.display(),
@@ -391,53 +349,22 @@ fn resumed_with_flags(
     Ok((cfg, plan))
 }
 
-/// Default of `--omega`.
-pub const DEFAULT_OMEGA: f64 = 4.0;
-/// Default of `--r-int` (the paper's R_int = 22 d).
-pub const DEFAULT_R_INT: f64 = crate::paper::R_INT;
-/// Default of `--mu` (the paper's μ = 0.92).
-pub const DEFAULT_MU: f64 = crate::paper::MU;
-/// Default of `--t-wall`.
-pub const DEFAULT_T_WALL: f64 = 1.0;
-/// Default of `--seed`.
-pub const DEFAULT_SEED: u64 = 1;
-/// Default of `--warmup-cpp`.
-pub const DEFAULT_WARMUP_CPP: f64 = 1000.0;
-/// Default of `--cpp`.
-pub const DEFAULT_CPP: f64 = 3000.0;
 /// Default of `--sample-every-cpp` (the paper's 150).
 pub const DEFAULT_SAMPLE_EVERY_CPP: f64 = 150.0;
 /// Default of `--observe`.
 pub const DEFAULT_OBSERVE: &str = "energy";
-/// Default of `--bins`.
-pub const DEFAULT_BINS: usize = 20;
-/// Default of `--kmax`.
-pub const DEFAULT_KMAX: usize = 5;
-/// Default of `--p1-bin-width`.
-pub const DEFAULT_P1_BIN_WIDTH: f64 = 0.02;
 
 /// True when any flag that defines the configuration or the sampling plan
 /// is given (then a resumed checkpoint must match them all).
 fn names_configuration(a: &RunArgs) -> bool {
-    a.omega.is_some()
-        || a.r_int.is_some()
-        || a.n.is_some()
-        || a.f.is_some()
-        || a.nu.is_some()
-        || a.mu.is_some()
-        || a.mu_wall.is_some()
-        || a.swapped
+    a.system.any_given()
         || a.periodic_box
-        || a.t_wall.is_some()
-        || a.seed.is_some()
-        || a.warmup_cpp.is_some()
+        || a.length.warmup_cpp.is_some()
         || a.sample_every_cpp.is_some()
         || a.sample_every_time.is_some()
         || a.observe.is_some()
         || a.tc.is_some()
-        || a.bins.is_some()
-        || a.kmax.is_some()
-        || a.p1_bin_width.is_some()
+        || a.binning.any_given()
 }
 
 /// The configuration and plan of a checkpoint, continued: only the run
@@ -449,7 +376,7 @@ fn names_configuration(a: &RunArgs) -> bool {
 fn resumed_settings(a: &RunArgs, state: &RunState) -> Result<(MdConfig, RunPlan), Error> {
     let cfg = state.config.clone().with_audit(a.audit);
     let mut spec = state.plan.clone().into_spec();
-    if let Some(cpp) = a.cpp {
+    if let Some(cpp) = a.length.cpp {
         spec.cpp = cpp;
     }
     spec.snapshots = a.snapshots.clone();
@@ -492,74 +419,12 @@ fn observables(a: &RunArgs) -> Result<std::collections::BTreeSet<ObservableKind>
 /// # Errors
 /// [`Error::Invalid`] / [`Error::Md`] naming the flag and range.
 fn config_from(a: &RunArgs) -> Result<MdConfig, Error> {
-    let omega = a.omega.unwrap_or(DEFAULT_OMEGA);
-    let r_int = a.r_int.unwrap_or(DEFAULT_R_INT);
-    let t_wall = a.t_wall.unwrap_or(DEFAULT_T_WALL);
-    let domain = if a.periodic_box {
-        if a.swapped || a.mu_wall.is_some() || a.f.is_some() {
-            return Err(InvalidParameter::new(
-                "--box",
-                "with --swapped/--mu-wall/--f",
-                "--box takes --n and --nu only",
-            )
-            .into());
-        }
-        let (Some(n), Some(nu)) = (a.n, a.nu) else {
-            return Err(InvalidParameter::new(
-                "--box",
-                "without --n and --nu",
-                "--box needs both --n and --nu",
-            )
-            .into());
-        };
-        Domain::PeriodicBox {
-            side: config::box_side_for_nu(n, nu)?,
-        }
-    } else if a.swapped {
-        Domain::swapped_setting(r_int, omega, t_wall, a.mu_wall)
-    } else {
-        Domain::main_setting(r_int, omega, t_wall, a.mu_wall)
-    };
-    if let Some(mw) = a.mu_wall {
-        // mu_wall = 1 is mapped to an elastic wall; check the range here so
-        // that values outside (0, 1] never pass silently.
-        if !(mw.is_finite() && mw > 0.0 && mw <= 1.0) {
-            return Err(InvalidParameter::new("--mu-wall", mw, "0 < μ_w ≤ 1").into());
-        }
-    }
-    let n = if a.periodic_box {
-        a.n.unwrap_or(0)
-    } else {
-        let given = [a.n.is_some(), a.f.is_some(), a.nu.is_some()]
-            .iter()
-            .filter(|b| **b)
-            .count();
-        if given != 1 {
-            return Err(InvalidParameter::new(
-                "--n/--f/--nu",
-                format!("{given} given"),
-                "exactly one of --n (disks), --f (paper's f) or --nu (area fraction)",
-            )
-            .into());
-        }
-        // Check the geometry before converting densities with it.
-        config::check_annulus_geometry(r_int, omega)?;
-        match (a.n, a.f, a.nu) {
-            (Some(n), _, _) => n,
-            (_, Some(f), _) => config::n_from_f(f, r_int, omega)?,
-            (_, _, Some(nu)) => config::n_from_nu_annulus(nu, r_int, omega)?,
-            _ => unreachable!("exactly one density flag was checked above"),
-        }
-    };
-    let cfg = MdConfig::new(
-        domain,
-        n,
-        a.mu.unwrap_or(DEFAULT_MU),
-        a.seed.unwrap_or(DEFAULT_SEED),
-    )?
-    .with_tc(a.tc.unwrap_or(TC_DEFAULT))?
-    .with_audit(a.audit)
-    .with_progress(true);
+    let cfg = a
+        .system
+        .config(a.periodic_box)?
+        .with_tc(a.tc.unwrap_or(TC_DEFAULT))?
+        .with_audit(a.audit)
+        .with_progress(true);
     Ok(cfg)
 }
 
@@ -568,19 +433,13 @@ fn config_from(a: &RunArgs) -> Result<MdConfig, Error> {
 /// # Errors
 /// [`Error::Invalid`] naming the flag and range.
 fn plan_from(a: &RunArgs, cfg: &MdConfig) -> Result<RunPlan, Error> {
-    let plan = PlanSpec {
-        warmup_cpp: a.warmup_cpp.unwrap_or(DEFAULT_WARMUP_CPP),
-        cpp: a.cpp.unwrap_or(DEFAULT_CPP),
-        sample_every_cpp: a.sample_every_cpp.unwrap_or(DEFAULT_SAMPLE_EVERY_CPP),
-        sample_every_time: a.sample_every_time,
-        observe: observables(a)?,
-        bins: a.bins.unwrap_or(DEFAULT_BINS),
-        kmax: a.kmax.unwrap_or(DEFAULT_KMAX),
-        p1_bin_width: a.p1_bin_width.unwrap_or(DEFAULT_P1_BIN_WIDTH),
-        snapshots: a.snapshots.clone(),
-        snapshot_every: a.snapshot_every,
-        max_velocity_samples: PlanSpec::default().max_velocity_samples,
+    let every = SampleEvery {
+        cpp: a.sample_every_cpp.unwrap_or(DEFAULT_SAMPLE_EVERY_CPP),
+        time: a.sample_every_time,
     };
+    let mut plan = plan_spec(&a.length, every, observables(a)?, &a.binning);
+    plan.snapshots = a.snapshots.clone();
+    plan.snapshot_every = a.snapshot_every;
     Ok(RunPlan::new(plan, cfg)?)
 }
 

@@ -1,5 +1,6 @@
 //! Unit tests of the `md` command line.
 use super::*;
+use crate::md::Domain;
 use clap::Parser;
 
 fn args(extra: &[&str]) -> RunArgs {
