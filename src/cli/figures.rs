@@ -135,145 +135,8 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
         "| figure | what | drawn from |".to_string(),
         "|---|---|---|".to_string(),
     ];
-    let mut plots: Vec<(Plot, String, String)> = Vec::new();
-
-    // Fig. 1: density profile, MD (full run) against hydrostatics.
-    let p = golden.join("md_profile_fig1_full__profile.csv");
-    let t = read_table(&p)?;
-    let r_int = t
-        .param("r_int")
-        .ok_or_else(|| bad(&p, "no r_int parameter"))?;
-    let r: Vec<f64> = t.col("r", &p)?.iter().map(|r| r / r_int).collect();
-    plots.push((
-        Plot {
-            name: "fig1_density_profile".into(),
-            title: format!(
-                "Fig. 1: n(r)/n_c, MD (full run) against hydrostatics (Ω = {}, N = {})",
-                t.param("omega").unwrap_or(f64::NAN),
-                t.param("n").unwrap_or(f64::NAN)
-            ),
-            x_label: "r / R_int".into(),
-            y_label: "n / n_c".into(),
-            log_x: false,
-            log_y: false,
-            series: vec![
-                series(
-                    "MD (±1 standard error)",
-                    r.clone(),
-                    t.col("density_md", &p)?,
-                    Some(t.col("density_md_err", &p)?),
-                    true,
-                ),
-                series(
-                    "hydrostatics, centre-accessible mapping",
-                    r.clone(),
-                    t.col("density_hydro_mapped", &p)?,
-                    None,
-                    false,
-                ),
-                series(
-                    "hydrostatics, nominal wall-to-wall",
-                    r,
-                    t.col("density_hydro_nominal", &p)?,
-                    None,
-                    false,
-                ),
-            ],
-        },
-        "Fig. 1 density profile".into(),
-        format!(
-            "`{}` ({})",
-            p.file_name().unwrap().to_string_lossy(),
-            t.provenance()
-        ),
-    ));
-
-    // P_1 histograms of the wall variants.
-    let mut p1_series = Vec::new();
-    let mut p1_src = Vec::new();
-    for (file, label) in [
-        (
-            "md_p1_inelastic_wall_inside_full__p1.csv",
-            "inelastic outer wall, inside the k = 1 interval",
-        ),
-        (
-            "md_p1_inelastic_wall_outside_full__p1.csv",
-            "inelastic outer wall, outside",
-        ),
-        (
-            "md_p1_swapped_inside_full__p1.csv",
-            "swapped setting, inside",
-        ),
-    ] {
-        let p = golden.join(file);
-        let t = read_table(&p)?;
-        p1_series.push(series(
-            label,
-            t.col("bin", &p)?,
-            t.col("density", &p)?,
-            Some(t.col("error", &p)?),
-            true,
-        ));
-        p1_src.push(format!("`{file}` ({})", t.provenance()));
-    }
-    plots.push((
-        Plot {
-            name: "p1_histograms".into(),
-            title: "P_1(A_1²/a_0²) of the wall variants (full runs)".into(),
-            x_label: "A_1²/a_0²".into(),
-            y_label: "P_1".into(),
-            log_x: false,
-            log_y: false,
-            series: p1_series,
-        },
-        "P_1 histograms (paper Sec. IV, wall variants)".into(),
-        p1_src.join("<br>"),
-    ));
-
-    // Box equation of state.
-    let p = golden.join("md_eos_box_full__z.csv");
-    let t = read_table(&p)?;
-    let nu = t.col("nu", &p)?;
-    let henderson: Vec<f64> = nu
-        .iter()
-        .map(|&v| crate::reference::eos::henderson(v))
-        .collect::<Result<_, _>>()
-        .map_err(|e| bad(&p, e))?;
-    plots.push((
-        Plot {
-            name: "eos_box".into(),
-            title: "hard-disk Z(ν): MD in the periodic box (full runs) against Henderson".into(),
-            x_label: "ν".into(),
-            y_label: "Z = p/(nT)".into(),
-            log_x: false,
-            log_y: false,
-            series: vec![
-                series(
-                    "MD (±1 standard error)",
-                    nu.clone(),
-                    t.col("z_md", &p)?,
-                    Some(t.col("z_md_err", &p)?),
-                    true,
-                ),
-                series("Henderson", nu, henderson, None, false),
-            ],
-        },
-        "box equation of state (check 2)".into(),
-        format!("`md_eos_box_full__z.csv` ({})", t.provenance()),
-    ));
-
-    for (pl, what, src) in &plots {
-        let svg = out.join(format!("{}.svg", pl.name));
-        crate::plot::write_svg(pl, &svg)?;
-        let meta = [
-            ("written by", "validate figures".to_string()),
-            ("drawn from", src.replace("<br>", " and ").replace('`', "")),
-        ];
-        let csv = out.join(format!("{}.csv", pl.name));
-        crate::io::write_atomic(&csv, &crate::harness::plot::plot_csv(pl, &meta))
-            .map_err(|e| crate::harness::HarnessError::io(&csv, e))?;
-        index.push(format!("| [{n}]({n}.svg) | {what} | {src} |", n = pl.name));
-    }
+    let plots = [fig1_profile(&golden)?, p1_histograms(&golden)?, eos_box(&golden)?];
+    write_figures(&out, &plots, &mut index)?;
     // The hydrostatic figures, recomputed.
     match crate::sweep::figures::write_all(&out) {
         Ok(_) => {
@@ -311,4 +174,154 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
         out.display()
     );
     Ok(0)
+}
+
+/// A figure, what it shows (index text) and what it is drawn from.
+type Figure = (Plot, String, String);
+
+/// Fig. 1: the density profile, MD (full run) against hydrostatics.
+fn fig1_profile(golden: &Path) -> Result<Figure, Error> {
+    let p = golden.join("md_profile_fig1_full__profile.csv");
+    let t = read_table(&p)?;
+    let r_int = t
+        .param("r_int")
+        .ok_or_else(|| bad(&p, "no r_int parameter"))?;
+    let r: Vec<f64> = t.col("r", &p)?.iter().map(|r| r / r_int).collect();
+    Ok((
+        Plot {
+            name: "fig1_density_profile".into(),
+            title: format!(
+                "Fig. 1: n(r)/n_c, MD (full run) against hydrostatics (Ω = {}, N = {})",
+                t.param("omega").unwrap_or(f64::NAN),
+                t.param("n").unwrap_or(f64::NAN)
+            ),
+            x_label: "r / R_int".into(),
+            y_label: "n / n_c".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                md_series(&t, &p, r.clone(), "density_md")?,
+                series(
+                    "hydrostatics, centre-accessible mapping",
+                    r.clone(),
+                    t.col("density_hydro_mapped", &p)?,
+                    None,
+                    false,
+                ),
+                series(
+                    "hydrostatics, nominal wall-to-wall",
+                    r,
+                    t.col("density_hydro_nominal", &p)?,
+                    None,
+                    false,
+                ),
+            ],
+        },
+        "Fig. 1 density profile".into(),
+        format!(
+            "`{}` ({})",
+            p.file_name().unwrap().to_string_lossy(),
+            t.provenance()
+        ),
+    ))
+}
+
+/// The P_1 histograms of the wall variants.
+fn p1_histograms(golden: &Path) -> Result<Figure, Error> {
+    let mut p1_series = Vec::new();
+    let mut p1_src = Vec::new();
+    for (file, label) in [
+        (
+            "md_p1_inelastic_wall_inside_full__p1.csv",
+            "inelastic outer wall, inside the k = 1 interval",
+        ),
+        (
+            "md_p1_inelastic_wall_outside_full__p1.csv",
+            "inelastic outer wall, outside",
+        ),
+        (
+            "md_p1_swapped_inside_full__p1.csv",
+            "swapped setting, inside",
+        ),
+    ] {
+        let p = golden.join(file);
+        let t = read_table(&p)?;
+        p1_series.push(series(
+            label,
+            t.col("bin", &p)?,
+            t.col("density", &p)?,
+            Some(t.col("error", &p)?),
+            true,
+        ));
+        p1_src.push(format!("`{file}` ({})", t.provenance()));
+    }
+    Ok((
+        Plot {
+            name: "p1_histograms".into(),
+            title: "P_1(A_1²/a_0²) of the wall variants (full runs)".into(),
+            x_label: "A_1²/a_0²".into(),
+            y_label: "P_1".into(),
+            log_x: false,
+            log_y: false,
+            series: p1_series,
+        },
+        "P_1 histograms (paper Sec. IV, wall variants)".into(),
+        p1_src.join("<br>"),
+    ))
+}
+
+/// The box equation of state against Henderson.
+fn eos_box(golden: &Path) -> Result<Figure, Error> {
+    let p = golden.join("md_eos_box_full__z.csv");
+    let t = read_table(&p)?;
+    let nu = t.col("nu", &p)?;
+    let henderson: Vec<f64> = nu
+        .iter()
+        .map(|&v| crate::reference::eos::henderson(v))
+        .collect::<Result<_, _>>()
+        .map_err(|e| bad(&p, e))?;
+    Ok((
+        Plot {
+            name: "eos_box".into(),
+            title: "hard-disk Z(ν): MD in the periodic box (full runs) against Henderson".into(),
+            x_label: "ν".into(),
+            y_label: "Z = p/(nT)".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![
+                md_series(&t, &p, nu.clone(), "z_md")?,
+                series("Henderson", nu, henderson, None, false),
+            ],
+        },
+        "box equation of state (check 2)".into(),
+        format!("`md_eos_box_full__z.csv` ({})", t.provenance()),
+    ))
+}
+
+/// Write each figure as SVG + CSV into `out`; its row of the index.
+fn write_figures(out: &Path, plots: &[Figure], index: &mut Vec<String>) -> Result<(), Error> {
+    for (pl, what, src) in plots {
+        let svg = out.join(format!("{}.svg", pl.name));
+        crate::plot::write_svg(pl, &svg)?;
+        let meta = [
+            ("written by", "validate figures".to_string()),
+            ("drawn from", src.replace("<br>", " and ").replace('`', "")),
+        ];
+        let csv = out.join(format!("{}.csv", pl.name));
+        crate::io::write_atomic(&csv, &crate::harness::plot::plot_csv(pl, &meta))
+            .map_err(|e| crate::harness::HarnessError::io(&csv, e))?;
+        index.push(format!("| [{n}]({n}.svg) | {what} | {src} |", n = pl.name));
+    }
+    Ok(())
+}
+
+/// The MD series of column `col` (error bars from `col_err`) against `x`.
+fn md_series(t: &Table, p: &Path, x: Vec<f64>, col: &str) -> Result<Series, Error> {
+    Ok(series(
+        "MD (±1 standard error)",
+        x,
+        t.col(col, p)?,
+        Some(t.col(&format!("{col}_err"), p)?),
+        true,
+    ))
 }

@@ -36,7 +36,7 @@ use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArg
 use crate::md::config::TC_DEFAULT;
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{
-    ObservableKind, RunError, RunPlan, RunState, run_md_checkpointed,
+    MdResult, ObservableKind, RunError, RunPlan, RunState, run_md_checkpointed,
 };
 use crate::md::MdConfig;
 use std::path::{Path, PathBuf};
@@ -144,21 +144,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     // Outputs are checked before the run: an unwritable path is bad input
     // (exit 2), not a lost run.
     check_outputs(a)?;
-    let (mut cfg, plan, resume) = match &a.resume {
-        None => {
-            let (cfg, plan) = settings(a)?;
-            (cfg, plan, None)
-        }
-        Some(path) => {
-            let state = read_checkpoint(path)?;
-            let (cfg, plan) = if names_configuration(a) {
-                resumed_with_flags(a, path, &state)?
-            } else {
-                resumed_settings(a, &state)?
-            };
-            (cfg, plan, Some(state))
-        }
-    };
+    let (mut cfg, plan, resume) = start(a)?;
     if !a.verbosity.status() {
         cfg = cfg.with_progress(false); // -q: no progress bar
     }
@@ -191,8 +177,34 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     );
     let (result, state) =
         run_md_checkpointed(&cfg, &plan, resume, a.checkpoint_every, &mut periodic)?;
-    // Write every output that can be written, then report the first
-    // failure (a bad checkpoint path does not cost the JSON).
+    let written = write_outputs(a, &result, &state);
+    print_summary(a, &result);
+    written
+}
+
+/// The configuration, plan and (with `--resume`) the checkpoint to start from.
+fn start(a: &RunArgs) -> Result<(MdConfig, RunPlan, Option<RunState>), Error> {
+    Ok(match &a.resume {
+        None => {
+            let (cfg, plan) = settings(a)?;
+            (cfg, plan, None)
+        }
+        Some(path) => {
+            let state = read_checkpoint(path)?;
+            let (cfg, plan) = if names_configuration(a) {
+                resumed_with_flags(a, path, &state)?
+            } else {
+                resumed_settings(a, &state)?
+            };
+            (cfg, plan, Some(state))
+        }
+    })
+}
+
+/// Write the JSON (or print it), the CSVs and the checkpoint: every output
+/// that can be written, then the first failure (a bad checkpoint path
+/// does not cost the JSON); `Ok(0)` when all were written.
+fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8, Error> {
     let mut first_error: Option<Error> = None;
     let mut keep = |r: Result<(), Error>| {
         if let Err(e) = r {
@@ -200,7 +212,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
         }
     };
     // The JSON says the unit of each value (`units`, see md_csv).
-    let json_value = serde_json::to_value(&result).map(|mut v| {
+    let json_value = serde_json::to_value(result).map(|mut v| {
         if let Some(m) = v.as_object_mut() {
             m.insert("units".into(), super::md_csv::units_json());
         }
@@ -239,7 +251,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
             ),
         ];
         keep(
-            super::md_csv::write(dir, &result, &meta)
+            super::md_csv::write(dir, result, &meta)
                 .map(|files| {
                     for f in files {
                         crate::detail!(a.verbosity, "md run: wrote {}", f.display());
@@ -250,11 +262,19 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     }
     if let Some(path) = &a.checkpoint {
         keep(
-            serde_json::to_vec(&state)
+            serde_json::to_vec(state)
                 .map_err(|e| RunError::Contract(format!("checkpoint not serialisable: {e}")).into())
                 .and_then(|text| Ok(write_atomic(path, &text)?)),
         );
     }
+    match first_error {
+        Some(e) => Err(e),
+        None => Ok(0),
+    }
+}
+
+/// The summary line on stderr, and the audit's with `--audit`.
+fn print_summary(a: &RunArgs, result: &MdResult) {
     crate::status!(
         a.verbosity,
         "md run: {} collisions in {:.2} s ({}), {} samples, t_c elastic {}",
@@ -277,10 +297,6 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
             au.ledger_residual_relative,
             au.ledger_tolerance
         );
-    }
-    match first_error {
-        Some(e) => Err(e),
-        None => Ok(0),
     }
 }
 

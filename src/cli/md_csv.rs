@@ -52,101 +52,29 @@ fn profile_columns(p: &RadialProfile, value: &str, unit: &str) -> Vec<(String, V
 /// The CSV files of `r` (name → content), in a fixed order.
 pub fn tables(r: &MdResult, meta: &[(&str, String)]) -> Vec<File> {
     let o = &r.observables;
-    let mut files: Vec<File> = Vec::new();
-    let mut add = |name: &str, what: &str, cols: Vec<(String, Vec<String>)>| {
-        let mut m = meta.to_vec();
-        m.push(("table", what.to_string()));
-        files.push((format!("{name}.csv"), render_columns(&m, &cols)));
+    let mut t = Tables {
+        meta,
+        files: Vec::new(),
+        scalars: Vec::new(),
     };
-    let mut scalars: Vec<(String, &Scalar, &str)> = Vec::new();
     if let Some(e) = &o.energy {
-        add(
-            "energy_series",
-            "kinetic energy at each sample (time series)",
-            vec![
-                col("t", T, some(&e.time)),
-                col("cpp", "collisions per disk", some(&e.cpp)),
-                col("E_kin", "T_0", some(&e.kinetic_energy)),
-            ],
-        );
-        scalars.push(("energy.mean".into(), &e.mean, "T_0"));
-        scalars.push(("energy.per_disk".into(), &e.per_disk, "T_0"));
+        energy_tables(&mut t, e);
     }
     if let Some(p) = &o.profile {
-        add(
+        t.add(
             "density_profile",
             "density profile n(r)/n_c per radial bin",
             profile_columns(&p.profile, "n/n_c", "1"),
         );
     }
-    if let Some(t) = &o.temperature {
-        for (name, prof, what) in [
-            (
-                "temperature_profile",
-                &t.profile,
-                "T(r) = (T_r + T_theta)/2",
-            ),
-            ("temperature_radial_profile", &t.radial_profile, "T_r(r)"),
-            (
-                "temperature_azimuthal_profile",
-                &t.azimuthal_profile,
-                "T_theta(r)",
-            ),
-        ] {
-            if let Some(p) = prof {
-                add(name, what, profile_columns(p, "T", "T_0"));
-            }
-        }
-        if !t.velocity_samples.is_empty() {
-            add(
-                "velocity_samples",
-                "subsample of lab-frame velocity components (histogram input)",
-                vec![
-                    col("v_x", V, t.velocity_samples.iter().map(|v| Some(v[0]))),
-                    col("v_y", V, t.velocity_samples.iter().map(|v| Some(v[1]))),
-                ],
-            );
-        }
-        scalars.push(("temperature.global".into(), &t.global, "T_0"));
-        scalars.push(("temperature.mean_vx2".into(), &t.mean_vx2, "T_0/m"));
-        scalars.push(("temperature.mean_vy2".into(), &t.mean_vy2, "T_0/m"));
-        if let Some(s) = &t.mean_vr2 {
-            scalars.push(("temperature.mean_vr2".into(), s, "T_0/m"));
-        }
-        if let Some(s) = &t.mean_vt2 {
-            scalars.push(("temperature.mean_vt2".into(), s, "T_0/m"));
-        }
+    if let Some(x) = &o.temperature {
+        temperature_tables(&mut t, x);
     }
     if let Some(p) = &o.pressure {
-        if let Some(pr) = &p.profile {
-            add(
-                "pressure_profile",
-                "local collisional-virial pressure P(r) per radial bin",
-                profile_columns(pr, "p", P),
-            );
-        }
-        if let Some(pr) = &p.reduced_profile {
-            add(
-                "pressure_reduced_profile",
-                "local P/(n T) per radial bin",
-                profile_columns(pr, "p/(nT)", "1"),
-            );
-        }
-        if let Some(s) = &p.pressure {
-            scalars.push(("pressure.p".into(), s, P));
-        }
-        if let Some(s) = &p.reduced {
-            scalars.push(("pressure.reduced".into(), s, "1"));
-        }
-        if let Some(s) = &p.wall_inner {
-            scalars.push(("pressure.wall_inner".into(), s, P));
-        }
-        if let Some(s) = &p.wall_outer {
-            scalars.push(("pressure.wall_outer".into(), s, P));
-        }
+        pressure_tables(&mut t, p);
     }
     if let Some(s) = &o.spectrum {
-        add(
+        t.add(
             "spectrum",
             "azimuthal spectrum <A_k^2>/a_0^2 per mode k",
             vec![
@@ -159,81 +87,203 @@ pub fn tables(r: &MdResult, meta: &[(&str, String)]) -> Vec<File> {
         );
     }
     if let Some(p) = &o.p1 {
-        add(
-            "p1_histogram",
-            "normalised histogram P_1 of A_1^2/a_0^2",
-            vec![
-                col("A_1^2/a_0^2", "1", some(&p.bins)),
-                col(
-                    "bin_lo",
-                    "1",
-                    p.edges.iter().take(p.bins.len()).map(|&x| Some(x)),
-                ),
-                col("bin_hi", "1", p.edges.iter().skip(1).map(|&x| Some(x))),
-                col("P_1", "1", some(&p.density)),
-                col("P_1_err", "1", some(&p.error)),
-            ],
-        );
-        if !p.series.is_empty() {
-            add(
-                "p1_series",
-                "A_1^2/a_0^2 at each sample (time series)",
-                vec![
-                    col("sample", "1", (0..p.series.len()).map(|i| Some(i as f64))),
-                    col("A_1^2/a_0^2", "1", some(&p.series)),
-                ],
-            );
-        }
-        scalars.push(("p1.mean".into(), &p.mean, "1"));
+        p1_tables(&mut t, p);
     }
     if let Some(c) = &o.com {
-        add(
-            "com_series",
-            "centre of mass at each sample (time series)",
+        com_tables(&mut t, c);
+    }
+    t.scalars_table();
+    t.files
+}
+
+/// The files collected so far and the scalars for `scalars.csv`.
+struct Tables<'a> {
+    meta: &'a [(&'a str, String)],
+    files: Vec<File>,
+    scalars: Vec<(String, &'a Scalar, &'static str)>,
+}
+
+impl<'a> Tables<'a> {
+    /// Add the file `name.csv` (`what` in its provenance lines).
+    fn add(&mut self, name: &str, what: &str, cols: Vec<(String, Vec<String>)>) {
+        let mut m = self.meta.to_vec();
+        m.push(("table", what.to_string()));
+        self.files.push((format!("{name}.csv"), render_columns(&m, &cols)));
+    }
+
+    /// Add a row of `scalars.csv`.
+    fn scalar(&mut self, name: &str, s: &'a Scalar, unit: &'static str) {
+        self.scalars.push((name.to_string(), s, unit));
+    }
+
+    /// Add `scalars.csv`: every scalar estimate.
+    fn scalars_table(&mut self) {
+        let scalars = &self.scalars;
+        let cols = vec![
+            (
+                "quantity".to_string(),
+                scalars.iter().map(|s| s.0.clone()).collect(),
+            ),
+            (
+                "unit".into(),
+                scalars.iter().map(|s| s.2.to_string()).collect(),
+            ),
+            (
+                "value".into(),
+                scalars.iter().map(|s| num(Some(s.1.value))).collect(),
+            ),
+            (
+                "error".into(),
+                scalars.iter().map(|s| num(Some(s.1.error))).collect(),
+            ),
+            (
+                "n_eff [samples]".into(),
+                scalars.iter().map(|s| num(Some(s.1.n_eff))).collect(),
+            ),
+            (
+                "tau_int [samples]".into(),
+                scalars.iter().map(|s| num(Some(s.1.tau_int))).collect(),
+            ),
+            (
+                "error_reliable".into(),
+                scalars.iter().map(|s| s.1.reliable.to_string()).collect(),
+            ),
+        ];
+        self.add(
+            "scalars",
+            "every scalar estimate: mean, block-averaged standard error (in the unit of the row)",
+            cols,
+        );
+    }
+}
+
+/// The kinetic-energy series.
+fn energy_tables<'a>(t: &mut Tables<'a>, e: &'a crate::md::observables::energy::EnergyResult) {
+    t.add(
+        "energy_series",
+        "kinetic energy at each sample (time series)",
+        vec![
+            col("t", T, some(&e.time)),
+            col("cpp", "collisions per disk", some(&e.cpp)),
+            col("E_kin", "T_0", some(&e.kinetic_energy)),
+        ],
+    );
+    t.scalar("energy.mean", &e.mean, "T_0");
+    t.scalar("energy.per_disk", &e.per_disk, "T_0");
+}
+
+/// The temperature profiles and velocity samples.
+fn temperature_tables<'a>(tb: &mut Tables<'a>, t: &'a crate::md::observables::temperature::TemperatureResult) {
+    for (name, prof, what) in [
+        (
+            "temperature_profile",
+            &t.profile,
+            "T(r) = (T_r + T_theta)/2",
+        ),
+        ("temperature_radial_profile", &t.radial_profile, "T_r(r)"),
+        (
+            "temperature_azimuthal_profile",
+            &t.azimuthal_profile,
+            "T_theta(r)",
+        ),
+    ] {
+        if let Some(p) = prof {
+            tb.add(name, what, profile_columns(p, "T", "T_0"));
+        }
+    }
+    if !t.velocity_samples.is_empty() {
+        tb.add(
+            "velocity_samples",
+            "subsample of lab-frame velocity components (histogram input)",
             vec![
-                col("t", T, some(&c.time)),
-                col("x_com", "d", some(&c.x)),
-                col("y_com", "d", some(&c.y)),
+                col("v_x", V, t.velocity_samples.iter().map(|v| Some(v[0]))),
+                col("v_y", V, t.velocity_samples.iter().map(|v| Some(v[1]))),
             ],
         );
-        scalars.push(("com.radius".into(), &c.radius, "d"));
     }
-    let cols = vec![
-        (
-            "quantity".to_string(),
-            scalars.iter().map(|s| s.0.clone()).collect(),
-        ),
-        (
-            "unit".into(),
-            scalars.iter().map(|s| s.2.to_string()).collect(),
-        ),
-        (
-            "value".into(),
-            scalars.iter().map(|s| num(Some(s.1.value))).collect(),
-        ),
-        (
-            "error".into(),
-            scalars.iter().map(|s| num(Some(s.1.error))).collect(),
-        ),
-        (
-            "n_eff [samples]".into(),
-            scalars.iter().map(|s| num(Some(s.1.n_eff))).collect(),
-        ),
-        (
-            "tau_int [samples]".into(),
-            scalars.iter().map(|s| num(Some(s.1.tau_int))).collect(),
-        ),
-        (
-            "error_reliable".into(),
-            scalars.iter().map(|s| s.1.reliable.to_string()).collect(),
-        ),
-    ];
-    add(
-        "scalars",
-        "every scalar estimate: mean, block-averaged standard error (in the unit of the row)",
-        cols,
+    tb.scalar("temperature.global", &t.global, "T_0");
+    tb.scalar("temperature.mean_vx2", &t.mean_vx2, "T_0/m");
+    tb.scalar("temperature.mean_vy2", &t.mean_vy2, "T_0/m");
+    if let Some(s) = &t.mean_vr2 {
+        tb.scalar("temperature.mean_vr2", s, "T_0/m");
+    }
+    if let Some(s) = &t.mean_vt2 {
+        tb.scalar("temperature.mean_vt2", s, "T_0/m");
+    }
+}
+
+/// The pressure profiles.
+fn pressure_tables<'a>(t: &mut Tables<'a>, p: &'a crate::md::observables::pressure::PressureResult) {
+    if let Some(pr) = &p.profile {
+        t.add(
+            "pressure_profile",
+            "local collisional-virial pressure P(r) per radial bin",
+            profile_columns(pr, "p", P),
+        );
+    }
+    if let Some(pr) = &p.reduced_profile {
+        t.add(
+            "pressure_reduced_profile",
+            "local P/(n T) per radial bin",
+            profile_columns(pr, "p/(nT)", "1"),
+        );
+    }
+    if let Some(s) = &p.pressure {
+        t.scalar("pressure.p", s, P);
+    }
+    if let Some(s) = &p.reduced {
+        t.scalar("pressure.reduced", s, "1");
+    }
+    if let Some(s) = &p.wall_inner {
+        t.scalar("pressure.wall_inner", s, P);
+    }
+    if let Some(s) = &p.wall_outer {
+        t.scalar("pressure.wall_outer", s, P);
+    }
+}
+
+/// The P_1 histogram and the A_1² series.
+fn p1_tables<'a>(t: &mut Tables<'a>, p: &'a crate::md::observables::p1::P1Result) {
+    t.add(
+        "p1_histogram",
+        "normalised histogram P_1 of A_1^2/a_0^2",
+        vec![
+            col("A_1^2/a_0^2", "1", some(&p.bins)),
+            col(
+                "bin_lo",
+                "1",
+                p.edges.iter().take(p.bins.len()).map(|&x| Some(x)),
+            ),
+            col("bin_hi", "1", p.edges.iter().skip(1).map(|&x| Some(x))),
+            col("P_1", "1", some(&p.density)),
+            col("P_1_err", "1", some(&p.error)),
+        ],
     );
-    files
+    if !p.series.is_empty() {
+        t.add(
+            "p1_series",
+            "A_1^2/a_0^2 at each sample (time series)",
+            vec![
+                col("sample", "1", (0..p.series.len()).map(|i| Some(i as f64))),
+                col("A_1^2/a_0^2", "1", some(&p.series)),
+            ],
+        );
+    }
+    t.scalar("p1.mean", &p.mean, "1");
+}
+
+/// The centre-of-mass series.
+fn com_tables<'a>(t: &mut Tables<'a>, c: &'a crate::md::observables::com::ComResult) {
+    t.add(
+        "com_series",
+        "centre of mass at each sample (time series)",
+        vec![
+            col("t", T, some(&c.time)),
+            col("x_com", "d", some(&c.x)),
+            col("y_com", "d", some(&c.y)),
+        ],
+    );
+    t.scalar("com.radius", &c.radius, "d");
 }
 
 /// Write [`tables`] into `dir` (created if missing), each file atomically.

@@ -393,19 +393,17 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
     let decls = findings::load(&gdir)?;
     let registered: Vec<&str> = all.iter().map(|s| s.name()).collect();
     decls.check_scenes(&registered)?;
-    let mut names = a.scenes.clone();
-    if a.findings && names.is_empty() {
-        names = decls.scenes();
-        let in_suite = |n: &String| {
-            a.suite
-                .is_none_or(|s| all.iter().any(|x| x.name() == n && x.suites().contains(&s)))
-        };
-        names.retain(in_suite);
-        if names.is_empty() {
+    let names = a.scenes.clone();
+    let names = if a.findings && names.is_empty() {
+        let declared = declared_in_suite(&decls, &all, a.suite);
+        if declared.is_empty() {
             println!("no declared findings to pin in {}", gdir.display());
             return Ok(0);
         }
-    }
+        declared
+    } else {
+        names
+    };
     let selected: Vec<_> = match (names.is_empty(), a.suite) {
         (true, None) => all.iter().map(|s| s.as_ref()).collect(),
         (true, Some(s)) => crate::scenes::select(&all, s, &[])?,
@@ -418,26 +416,8 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
     let none = findings::Findings::none();
     let (runs, run_commit) = match &a.from_report {
         Some(path) => {
-            let report = read_report(path)?;
-            let commit = report.environment.commit;
-            let mut all_runs = report.scenes;
-            undeclare(&mut all_runs);
             let wanted: Vec<&str> = selected.iter().map(|s| s.name()).collect();
-            let runs: Vec<_> = all_runs
-                .into_iter()
-                .filter(|r| wanted.contains(&r.info.name.as_str()))
-                .collect();
-            if let Some(missing) = wanted
-                .iter()
-                .find(|w| !runs.iter().any(|r| r.info.name == **w))
-            {
-                return Err(crate::InvalidParameter::new(
-                    "--from-report",
-                    path.display(),
-                    format!("a report that ran scene {missing}"),
-                )
-                .into());
-            }
+            let (runs, commit) = runs_from_report(path, &wanted)?;
             (runs, Some(commit))
         }
         None => (
@@ -489,8 +469,63 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         );
         return Ok(0);
     }
+    let not_passing = bless_goldens(&gdir, &runs, &prov_of)?;
+    note_declared(&decls, &runs);
+    println!(
+        "blessed {} scenes; {not_passing} physics checks not passing",
+        runs.len()
+    );
+    Ok(0)
+}
+
+/// The scenes with declared findings, within `suite` if given.
+fn declared_in_suite(
+    decls: &findings::Findings,
+    all: &[Box<dyn crate::harness::Scene>],
+    suite: Option<Suite>,
+) -> Vec<String> {
+    let mut names = decls.scenes();
+    let in_suite = |n: &String| {
+        suite.is_none_or(|s| all.iter().any(|x| x.name() == n && x.suites().contains(&s)))
+    };
+    names.retain(in_suite);
+    names
+}
+
+/// The runs of the `wanted` scenes in the report JSON at `path`
+/// (`--from-report`), undeclared, and that run's commit.
+fn runs_from_report(path: &Path, wanted: &[&str]) -> Result<(Vec<runner::SceneRun>, String), Error> {
+    let report = read_report(path)?;
+    let commit = report.environment.commit;
+    let mut all_runs = report.scenes;
+    undeclare(&mut all_runs);
+    let runs: Vec<_> = all_runs
+        .into_iter()
+        .filter(|r| wanted.contains(&r.info.name.as_str()))
+        .collect();
+    if let Some(missing) = wanted
+        .iter()
+        .find(|w| !runs.iter().any(|r| r.info.name == **w))
+    {
+        return Err(crate::InvalidParameter::new(
+            "--from-report",
+            path.display(),
+            format!("a report that ran scene {missing}"),
+        )
+        .into());
+    }
+    Ok((runs, commit))
+}
+
+/// Write the golden data of each run, printing how it compares with the
+/// old; the number of physics checks not passing.
+fn bless_goldens(
+    gdir: &Path,
+    runs: &[runner::SceneRun],
+    prov_of: &dyn Fn(&runner::SceneRun) -> Provenance,
+) -> Result<usize, Error> {
     let mut not_passing = 0;
-    for run in &runs {
+    for run in runs {
         let bad: Vec<&str> = run
             .output
             .checks
@@ -509,7 +544,7 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         if run.output.golden.is_empty() {
             continue;
         }
-        let diff = golden::compare(&gdir, &run.info.name, &run.output.golden);
+        let diff = golden::compare(gdir, &run.info.name, &run.output.golden);
         for c in &diff {
             let state = match c.outcome {
                 Outcome::Pass => "unchanged within tolerance".to_string(),
@@ -527,11 +562,16 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
                 c.name.trim_start_matches("golden ")
             );
         }
-        for f in golden::write(&gdir, &prov_of(run), &run.output.golden)? {
+        for f in golden::write(gdir, &prov_of(run), &run.output.golden)? {
             println!("wrote {}", f.display());
         }
     }
-    for run in &runs {
+    Ok(not_passing)
+}
+
+/// A note for each run with declared findings: their pins stay.
+fn note_declared(decls: &findings::Findings, runs: &[runner::SceneRun]) {
+    for run in runs {
         if decls.of_scene(&run.info.name).next().is_some() {
             println!(
                 "note: {} has declared findings; their pins are not rewritten by this bless: \
@@ -541,9 +581,4 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
             );
         }
     }
-    println!(
-        "blessed {} scenes; {not_passing} physics checks not passing",
-        runs.len()
-    );
-    Ok(0)
 }

@@ -98,14 +98,7 @@ fn finish(e: SweepError) -> Result<u8, Error> {
 /// [`Error::Invalid`] for bad input (exit 2), [`Error::Io`].
 pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
     if let Some(dir) = &a.figures {
-        crate::io::check_output_dir("--figures", dir)?;
-        return match sweep::figures::write_all(dir) {
-            Ok(summary) => {
-                crate::status!(a.verbosity, "{summary}");
-                Ok(0)
-            }
-            Err(e) => finish(e),
-        };
+        return write_figures(dir, a.verbosity);
     }
     let Some(spec_path) = &a.spec else {
         return Err(crate::InvalidParameter::new(
@@ -121,61 +114,17 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
         None => Shard::ALL,
     };
     if a.list {
-        spec.validate()?;
-        let points = spec.points()?;
-        let cpp = spec.warmup_cpp + spec.cpp;
-        let mine = shard.owned(&points, cpp);
-        println!(
-            "# sweep {}: {} points; expected cost in disk-disk collisions, N x (warmup_cpp + cpp)",
-            spec.name,
-            points.len()
-        );
-        println!("index\tomega\tN\tf\tseed\texpected_collisions");
-        for &i in &mine {
-            let p = &points[i];
-            println!(
-                "{}\t{}\t{}\t{:.6}\t{}\t{:.3e}",
-                p.index,
-                p.omega,
-                p.n,
-                p.f,
-                p.seed,
-                sweep::expected_cost(p, cpp)
-            );
-        }
-        return Ok(0);
+        return list_points(&spec, shard);
     }
     if let Some(i) = a.point {
-        let total = spec.points()?.len();
-        if i >= total {
-            return Err(crate::InvalidParameter::new(
-                "--point",
-                i,
-                format!("a point index 0 ≤ I < {total} (see --list)"),
-            )
-            .into());
-        }
+        check_point(&spec, i)?;
     }
     let dir = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("sweep-{}", spec.name)));
     crate::io::check_output_dir("--out", &dir)?;
-    let threads = match a.threads {
-        Some(0) => return Err(crate::InvalidParameter::new("--threads", 0, "T ≥ 1").into()),
-        Some(t) => t,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| {
-            crate::InvalidParameter::new(
-                "--threads",
-                threads,
-                format!("a thread count the system grants ({e})"),
-            )
-        })?;
+    let pool = thread_pool(a.threads)?;
     let progress = |pf: &sweep::PointFile, k: usize, todo: usize| {
         let r = &pf.record;
         let what = match &r.error {
@@ -219,22 +168,102 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
             "other shards pending"
         }
     );
-    if summary.complete {
-        let merged = match sweep::gather(&[dir.as_path()]) {
-            Ok(m) => m,
-            Err(e) => return finish(e),
-        };
-        if let Err(e) = sweep::write_merged(&merged, &dir.join("results.jsonl")) {
-            return finish(e);
-        }
-        crate::status!(
-            a.verbosity,
-            "sweep {}: wrote {}",
-            spec.name,
-            dir.join("results.jsonl").display()
-        );
+    if summary.complete
+        && let Err(e) = merge_complete(&spec.name, &dir, a.verbosity)
+    {
+        return finish(e);
     }
     Ok(if summary.failed > 0 { 1 } else { 0 })
+}
+
+/// `validate sweep --figures DIR`.
+fn write_figures(dir: &std::path::Path, verbosity: super::Verbosity) -> Result<u8, Error> {
+    crate::io::check_output_dir("--figures", dir)?;
+    match sweep::figures::write_all(dir) {
+        Ok(summary) => {
+            crate::status!(verbosity, "{summary}");
+            Ok(0)
+        }
+        Err(e) => finish(e),
+    }
+}
+
+/// `--list`: the points of `shard` with their expected cost.
+fn list_points(spec: &SweepSpec, shard: Shard) -> Result<u8, Error> {
+    spec.validate()?;
+    let points = spec.points()?;
+    let cpp = spec.warmup_cpp + spec.cpp;
+    let mine = shard.owned(&points, cpp);
+    println!(
+        "# sweep {}: {} points; expected cost in disk-disk collisions, N x (warmup_cpp + cpp)",
+        spec.name,
+        points.len()
+    );
+    println!("index\tomega\tN\tf\tseed\texpected_collisions");
+    for &i in &mine {
+        let p = &points[i];
+        println!(
+            "{}\t{}\t{}\t{:.6}\t{}\t{:.3e}",
+            p.index,
+            p.omega,
+            p.n,
+            p.f,
+            p.seed,
+            sweep::expected_cost(p, cpp)
+        );
+    }
+    Ok(0)
+}
+
+/// `--point I` must number a point of the spec.
+fn check_point(spec: &SweepSpec, i: usize) -> Result<(), Error> {
+    let total = spec.points()?.len();
+    if i >= total {
+        return Err(crate::InvalidParameter::new(
+            "--point",
+            i,
+            format!("a point index 0 ≤ I < {total} (see --list)"),
+        )
+        .into());
+    }
+    Ok(())
+}
+
+/// The worker pool of `--threads` (default: every core).
+fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Error> {
+    let threads = match threads {
+        Some(0) => return Err(crate::InvalidParameter::new("--threads", 0, "T ≥ 1").into()),
+        Some(t) => t,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| {
+            crate::InvalidParameter::new(
+                "--threads",
+                threads,
+                format!("a thread count the system grants ({e})"),
+            )
+            .into()
+        })
+}
+
+/// Merge a complete output directory into its `results.jsonl`.
+fn merge_complete(
+    name: &str,
+    dir: &std::path::Path,
+    verbosity: super::Verbosity,
+) -> Result<(), SweepError> {
+    let merged = sweep::gather(&[dir])?;
+    sweep::write_merged(&merged, &dir.join("results.jsonl"))?;
+    crate::status!(
+        verbosity,
+        "sweep {}: wrote {}",
+        name,
+        dir.join("results.jsonl").display()
+    );
+    Ok(())
 }
 
 /// Run `validate merge`.

@@ -248,6 +248,25 @@ pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
         );
     }
     findings_table(&mut m, r);
+    checks_table(&mut m, r);
+    let _ = writeln!(m, "\n## Scenes\n");
+    for run in &r.scenes {
+        scene_section(&mut m, run, plots_rel);
+    }
+    work_plots(&mut m, r, plots_rel);
+    let _ = writeln!(m, "{VOLATILE_MARKER}");
+    let e = &r.environment;
+    let _ = writeln!(m, "## Environment\n");
+    let _ = writeln!(m, "- commit: `{}`", e.commit);
+    let _ = writeln!(m, "- rustc: `{}`", e.rustc);
+    let _ = writeln!(m, "- CPU: {}", e.cpu);
+    let _ = writeln!(m, "- threads: {}", e.threads);
+    let _ = writeln!(m, "- build profile: {}", e.profile);
+    m
+}
+
+/// The table of every check.
+fn checks_table(m: &mut String, r: &Report) {
     let _ = writeln!(m, "\n## Checks\n");
     let _ = writeln!(
         m,
@@ -278,82 +297,93 @@ pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
             );
         }
     }
-    let _ = writeln!(m, "\n## Scenes\n");
-    for run in &r.scenes {
-        let i = &run.info;
-        let _ = writeln!(m, "### {}\n", i.name);
-        let _ = writeln!(m, "{}\n", i.description);
-        let suites: Vec<&str> = i.suites.iter().map(|s| s.label()).collect();
-        let _ = writeln!(
-            m,
-            "Family `{}`, suites {}, seed {}, run time {}.\n",
-            i.family.label(),
-            suites.join("+"),
-            i.seed.map_or("none".into(), |x| x.to_string()),
-            fmt_secs(run.seconds)
-        );
-        let _ = writeln!(m, "Parameters: `{}`\n", i.parameters);
-        for c in &run.output.checks {
-            if let Some(msg) = &c.message {
-                let _ = writeln!(
-                    m,
-                    "- *{}* ({}): {}",
-                    c.name,
-                    c.outcome.label(),
-                    msg.replace('\n', " ")
-                );
-            }
-        }
-        for n in &run.output.notes {
-            let _ = writeln!(m, "- {n}");
-        }
-        if run.output.checks.iter().any(|c| c.message.is_some()) || !run.output.notes.is_empty() {
-            let _ = writeln!(m);
-        }
-        if let Some(rel) = plots_rel {
-            for p in &run.output.plots {
-                let _ = writeln!(
-                    m,
-                    "![{}]({rel}/{})\n\n[data (CSV)]({rel}/{})\n",
-                    p.title,
-                    plot_file(&i.name, &p.name),
-                    plot_data_file(&i.name, &p.name)
-                );
-            }
-            for a in &run.output.artifacts {
-                let file = artifact_file(&i.name, a);
-                if a.kind == ArtifactKind::Svg {
-                    let _ = writeln!(m, "![{}]({rel}/{file})\n", a.title);
-                } else {
-                    let _ = writeln!(m, "- [{}]({rel}/{file})", a.title);
-                }
-            }
-            if run
-                .output
-                .artifacts
-                .iter()
-                .any(|a| a.kind != ArtifactKind::Svg)
-            {
-                let _ = writeln!(m);
-            }
-        }
-        if !run.output.work.is_empty() {
-            let _ = writeln!(m, "Error against run time:\n");
-            let _ = writeln!(m, "| output | knob | error | run time |");
-            let _ = writeln!(m, "|---|---|---|---|");
-            for w in &run.output.work {
-                let _ = writeln!(
-                    m,
-                    "| {} | {} | {:.3e} | {} |",
-                    cell(&w.series),
-                    cell(&w.knob),
-                    w.error,
-                    fmt_secs(w.seconds)
-                );
-            }
-            let _ = writeln!(m);
+}
+
+/// A scene's section: description, parameters, messages, plots, work.
+fn scene_section(m: &mut String, run: &SceneRun, plots_rel: Option<&str>) {
+    let i = &run.info;
+    let _ = writeln!(m, "### {}\n", i.name);
+    let _ = writeln!(m, "{}\n", i.description);
+    let suites: Vec<&str> = i.suites.iter().map(|s| s.label()).collect();
+    let _ = writeln!(
+        m,
+        "Family `{}`, suites {}, seed {}, run time {}.\n",
+        i.family.label(),
+        suites.join("+"),
+        i.seed.map_or("none".into(), |x| x.to_string()),
+        fmt_secs(run.seconds)
+    );
+    let _ = writeln!(m, "Parameters: `{}`\n", i.parameters);
+    for c in &run.output.checks {
+        if let Some(msg) = &c.message {
+            let _ = writeln!(
+                m,
+                "- *{}* ({}): {}",
+                c.name,
+                c.outcome.label(),
+                msg.replace('\n', " ")
+            );
         }
     }
+    for n in &run.output.notes {
+        let _ = writeln!(m, "- {n}");
+    }
+    if run.output.checks.iter().any(|c| c.message.is_some()) || !run.output.notes.is_empty() {
+        let _ = writeln!(m);
+    }
+    if let Some(rel) = plots_rel {
+        scene_links(m, run, rel);
+    }
+    if !run.output.work.is_empty() {
+        let _ = writeln!(m, "Error against run time:\n");
+        let _ = writeln!(m, "| output | knob | error | run time |");
+        let _ = writeln!(m, "|---|---|---|---|");
+        for w in &run.output.work {
+            let _ = writeln!(
+                m,
+                "| {} | {} | {:.3e} | {} |",
+                cell(&w.series),
+                cell(&w.knob),
+                w.error,
+                fmt_secs(w.seconds)
+            );
+        }
+        let _ = writeln!(m);
+    }
+}
+
+/// The plots and artifacts of a scene, linked under `rel`.
+fn scene_links(m: &mut String, run: &SceneRun, rel: &str) {
+    let i = &run.info;
+    for p in &run.output.plots {
+        let _ = writeln!(
+            m,
+            "![{}]({rel}/{})\n\n[data (CSV)]({rel}/{})\n",
+            p.title,
+            plot_file(&i.name, &p.name),
+            plot_data_file(&i.name, &p.name)
+        );
+    }
+    for a in &run.output.artifacts {
+        let file = artifact_file(&i.name, a);
+        if a.kind == ArtifactKind::Svg {
+            let _ = writeln!(m, "![{}]({rel}/{file})\n", a.title);
+        } else {
+            let _ = writeln!(m, "- [{}]({rel}/{file})", a.title);
+        }
+    }
+    if run
+        .output
+        .artifacts
+        .iter()
+        .any(|a| a.kind != ArtifactKind::Svg)
+    {
+        let _ = writeln!(m);
+    }
+}
+
+/// The error-against-run-time plots, one per family.
+fn work_plots(m: &mut String, r: &Report, plots_rel: Option<&str>) {
     let families = families_with_work(r);
     if !families.is_empty() {
         let _ = writeln!(m, "## Error against run time\n");
@@ -367,15 +397,6 @@ pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
             }
         }
     }
-    let _ = writeln!(m, "{VOLATILE_MARKER}");
-    let e = &r.environment;
-    let _ = writeln!(m, "## Environment\n");
-    let _ = writeln!(m, "- commit: `{}`", e.commit);
-    let _ = writeln!(m, "- rustc: `{}`", e.rustc);
-    let _ = writeln!(m, "- CPU: {}", e.cpu);
-    let _ = writeln!(m, "- threads: {}", e.threads);
-    let _ = writeln!(m, "- build profile: {}", e.profile);
-    m
 }
 
 /// The findings table: every declared check of the run (FINDING, and the

@@ -268,25 +268,9 @@ fn side_runs(points: &[(f64, Option<f64>, Option<f64>)], high: bool) -> Vec<Vec<
     runs
 }
 
-/// The phase diagram as SVG text: Ω horizontal, f vertical (the paper's
-/// Fig. 8). Filled circles: phase separated; hollow circles: annular;
-/// crosses: uncertain (seeds disagree); grey triangles: failed. Each
-/// [`HydroLine`] side is drawn over its contiguous defined Ω runs (a
-/// single defined point as a short tick); the MD binodal estimate dashed
-/// blue.
-///
-/// # Errors
-/// [`SweepError::Plot`] if the backend fails.
-pub fn phase_diagram_svg(
-    title: &str,
-    rows: &[Classified],
-    lines: &[HydroLine],
-    binodal: &[Binodal],
-) -> Result<String, SweepError> {
-    let perr = |e: &dyn std::fmt::Display| SweepError::Plot {
-        path: "(in-memory SVG)".into(),
-        message: e.to_string(),
-    };
+/// The Ω range and largest f of the points and lines (a unit box when
+/// there is nothing to show).
+fn data_range(rows: &[Classified], lines: &[HydroLine]) -> (f64, f64, f64) {
     let mut fmax: f64 = 0.0;
     let (mut omin, mut omax) = (f64::INFINITY, f64::NEG_INFINITY);
     for r in rows {
@@ -306,21 +290,35 @@ pub fn phase_diagram_svg(
     if !omin.is_finite() || fmax.is_nan() || fmax <= 0.0 {
         (omin, omax, fmax) = (1.0, 2.0, 1.0);
     }
-    use crate::plot::{self, Dash, LegendEntry, Marker, PALETTE, px};
-    let (o0, o1, _) = plot::nice_range(omin, omax);
-    let (_, f1, _) = plot::nice_range(0.0, fmax);
-    // Colours and dashes: marginal black solid, spinodal blue dashed,
-    // 2-D binodal green solid (thick), MD binodal estimate purple dotted;
-    // MD points vermillion (filled: separated, hollow: annular), black
-    // crosses (uncertain), grey triangles (failed).
-    let line_look = |k: LineKind| match k {
+    (omin, omax, fmax)
+}
+
+/// Colour, dash and width of a hydrostatic line: marginal black solid,
+/// spinodal blue dashed, 2-D binodal green solid (thick).
+fn line_look(k: LineKind) -> (RGBColor, crate::plot::Dash, f64) {
+    use crate::plot::{Dash, PALETTE};
+    match k {
         LineKind::Marginal => (BLACK, Dash::Solid, 2.0),
         LineKind::Spinodal => (PALETTE[0], Dash::Dashed, 2.0),
         LineKind::Binodal => (PALETTE[2], Dash::Solid, 3.0),
-    };
-    let md_line = (PALETTE[3], Dash::Dotted, 2.5);
-    let red = PALETTE[1];
-    let grey = RGBColor(120, 120, 120);
+    }
+}
+
+/// The MD binodal estimate: purple dotted.
+const MD_LINE: (RGBColor, crate::plot::Dash, f64) =
+    (crate::plot::PALETTE[3], crate::plot::Dash::Dotted, 2.5);
+/// Failed points.
+const GREY: RGBColor = RGBColor(120, 120, 120);
+
+/// The legend: the lines, the MD binodal (if drawn), the point classes
+/// (failed only if any failed).
+fn legend_entries(
+    rows: &[Classified],
+    lines: &[HydroLine],
+    binodal: &[Binodal],
+) -> Vec<crate::plot::LegendEntry> {
+    use crate::plot::{LegendEntry, Marker, PALETTE};
+    let (md_line, red, grey) = (MD_LINE, PALETTE[1], GREY);
     let mut entries: Vec<LegendEntry> = Vec::new();
     for l in lines {
         let (colour, dash, width) = line_look(l.kind);
@@ -383,6 +381,38 @@ pub fn phase_diagram_svg(
             });
         }
     }
+    entries
+}
+
+/// The phase diagram as SVG text: Ω horizontal, f vertical (the paper's
+/// Fig. 8). Filled circles: phase separated; hollow circles: annular;
+/// crosses: uncertain (seeds disagree); grey triangles: failed. Each
+/// [`HydroLine`] side is drawn over its contiguous defined Ω runs (a
+/// single defined point as a short tick); the MD binodal estimate dashed
+/// blue.
+///
+/// # Errors
+/// [`SweepError::Plot`] if the backend fails.
+pub fn phase_diagram_svg(
+    title: &str,
+    rows: &[Classified],
+    lines: &[HydroLine],
+    binodal: &[Binodal],
+) -> Result<String, SweepError> {
+    let perr = |e: &dyn std::fmt::Display| SweepError::Plot {
+        path: "(in-memory SVG)".into(),
+        message: e.to_string(),
+    };
+    let (omin, omax, fmax) = data_range(rows, lines);
+    use crate::plot::{self, Dash, Marker, PALETTE, px};
+    let (o0, o1, _) = plot::nice_range(omin, omax);
+    let (_, f1, _) = plot::nice_range(0.0, fmax);
+    // Colours and dashes: marginal black solid, spinodal blue dashed,
+    // 2-D binodal green solid (thick), MD binodal estimate purple dotted;
+    // MD points vermillion (filled: separated, hollow: annular), black
+    // crosses (uncertain), grey triangles (failed).
+    let (md_line, red, grey) = (MD_LINE, PALETTE[1], GREY);
+    let entries = legend_entries(rows, lines, binodal);
     let size = plot::SIZE;
     let legend_rows = plot::legend_layout(&entries, size.0 as f64 - 80.0);
     let legend_h = plot::legend_height(&legend_rows);
