@@ -98,6 +98,12 @@ pub const FIGURE_RTOL: f64 = 1e-6;
 /// the plot's resolution and below every border bound they enter.
 pub const BORDER_RTOL: f64 = 1e-6;
 
+// --- scenes (issue 24 item 8) ---
+
+/// Closed forms (Henderson, Padé, constitutive identities) compared with
+/// each other: round-off only, a few hundred flops at ~1e-16 each.
+pub const CLOSED_FORM_RTOL: f64 = 1e-13;
+
 #[cfg(test)]
 mod tests {
     use super::*;

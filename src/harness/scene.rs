@@ -1,5 +1,5 @@
 //! The [`Scene`] trait (the harness's extension point) and what a scene returns.
-use super::check::Check;
+use super::check::{Check, Rule};
 use serde::{Deserialize, Serialize};
 
 /// A suite of scenes.
@@ -70,6 +70,82 @@ pub struct SceneMeta {
     pub seed: Option<u64>,
     /// The parameters, for provenance (golden files, report).
     pub parameters: serde_json::Value,
+}
+
+impl SceneMeta {
+    /// A deterministic scene without parameters; add them with
+    /// [`with_parameters`](Self::with_parameters), a seed with [`seeded`](Self::seeded).
+    pub fn new(
+        name: &'static str,
+        description: &'static str,
+        suites: &'static [Suite],
+        family: Family,
+        expected_seconds: f64,
+    ) -> Self {
+        SceneMeta {
+            name,
+            description,
+            suites,
+            family,
+            expected_seconds,
+            seed: None,
+            parameters: serde_json::Value::Null,
+        }
+    }
+    /// The same meta for a stochastic scene with this seed.
+    #[must_use]
+    pub fn seeded(mut self, seed: u64) -> Self {
+        self.seed = Some(seed);
+        self
+    }
+    /// The same meta with these provenance parameters.
+    #[must_use]
+    pub fn with_parameters(mut self, parameters: serde_json::Value) -> Self {
+        self.parameters = parameters;
+        self
+    }
+}
+
+/// A stage of a scene that could not run: reported as one
+/// [`Check::error`] with this name, message and rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneError {
+    name: String,
+    message: String,
+    rule: Rule,
+}
+
+impl SceneError {
+    /// The error check `name` would report: `error` as its message.
+    pub fn new(name: impl Into<String>, error: &dyn std::fmt::Display, rule: Rule) -> Self {
+        SceneError {
+            name: name.into(),
+            message: error.to_string(),
+            rule,
+        }
+    }
+    /// The check the report shows.
+    pub fn into_check(self) -> Check {
+        Check::error(self.name, &self.message, self.rule)
+    }
+}
+
+/// What a stage of a scene returns.
+pub type SceneResult<T> = Result<T, SceneError>;
+
+/// `?` for a scene stage: an error becomes the [`SceneError`] of check `name`.
+pub trait OrCheck<T> {
+    /// `Err(e)` → `SceneError::new(name, &e, rule)`.
+    ///
+    /// # Errors
+    /// The scene error of check `name` when `self` is an error.
+    fn or_check(self, name: impl Into<String>, rule: Rule) -> SceneResult<T>;
+}
+
+impl<T, E: std::fmt::Display> OrCheck<T> for Result<T, E> {
+    fn or_check(self, name: impl Into<String>, rule: Rule) -> SceneResult<T> {
+        self.map_err(|e| SceneError::new(name, &e, rule))
+    }
 }
 
 /// A named, documented validation case.
@@ -236,6 +312,15 @@ pub struct SceneOutput {
     /// written beside the plots as `{scene}__{name}` and linked from the report.
     #[serde(default)]
     pub artifacts: Vec<Artifact>,
+}
+
+impl SceneOutput {
+    /// Push the error check of a stage that failed (nothing when it ran).
+    pub fn push_stage(&mut self, stage: SceneResult<()>) {
+        if let Err(e) = stage {
+            self.checks.push(e.into_check());
+        }
+    }
 }
 
 /// What an [`Artifact`] holds; decides its file extension and how the

@@ -697,22 +697,19 @@ fn branch_note(setting: &str, om: f64, lam: f64, b: &Branch) -> String {
 
 impl Scene for Binodal {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: self.0.name,
-            description: self.0.description,
-            suites: self.0.suites,
-            family: Family::Hydro,
-            expected_seconds: self.0.expected_seconds,
-            seed: None,
-            parameters: {
-                serde_json::json!({
+        SceneMeta::new(
+            self.0.name,
+            self.0.description,
+            self.0.suites,
+            Family::Hydro,
+            self.0.expected_seconds,
+        )
+        .with_parameters(serde_json::json!({
                     "lambda": LAMBDA, "omegas": self.0.omegas, "line_grid": self.0.line_grid, "bound_grid": self.0.bound_grid,
                     "convergence": {"omega": CONV_OMEGA, "border": "high", "grids": self.0.conv_grids},
                     "diagram_omegas": self.0.diagram_omegas,
                     "swapped": {"omega": SWAPPED_OMEGA, "lambda": SWAPPED_LAMBDA, "line_omegas": self.0.swapped_omegas},
-                })
-            },
-        }
+                }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

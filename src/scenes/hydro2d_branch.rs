@@ -33,15 +33,14 @@ struct BranchQuick;
 
 impl Scene for BranchQuick {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "hydro2d_branch_quick",
-            description: "2-D steady states (issue 6): the k = 1 branch from the dense marginal point at Ω = 4, Λ = 81.09 (main) on 20×16 and 40×32 grids: bifurcation f → 1-D marginal border, fold f converges, criticality; golden",
-            suites: &[Suite::Quick, Suite::Full],
-            family: Family::Hydro,
-            expected_seconds: 2.0,
-            seed: None,
-            parameters: serde_json::json!({ "omega": OMEGA, "lambda": LAMBDA, "setting": "main", "border": "high", "grids": GRIDS, "stop_at_fold": true }),
-        }
+        SceneMeta::new(
+            "hydro2d_branch_quick",
+            "2-D steady states (issue 6): the k = 1 branch from the dense marginal point at Ω = 4, Λ = 81.09 (main) on 20×16 and 40×32 grids: bifurcation f → 1-D marginal border, fold f converges, criticality; golden",
+            &[Suite::Quick, Suite::Full],
+            Family::Hydro,
+            2.0,
+        )
+        .with_parameters(serde_json::json!({ "omega": OMEGA, "lambda": LAMBDA, "setting": "main", "border": "high", "grids": GRIDS, "stop_at_fold": true }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

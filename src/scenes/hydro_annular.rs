@@ -6,10 +6,11 @@ use crate::harness::{
 };
 use crate::hydro::annular::{self, HydroParams, WallSetting};
 
-/// Solver tolerance of the golden values.
-pub const RTOL: f64 = 1e-10;
+/// Solver tolerance of the golden values of the annular scenes (a local
+/// choice: the golden profile is pinned at `solver_rel` of it).
+pub const ANNULAR_RTOL: f64 = 1e-10;
 /// The looser tolerance a convergence check compares against.
-pub const RTOL_LOOSE: f64 = 1e-7;
+pub const ANNULAR_RTOL_LOOSE: f64 = 1e-7;
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![Box::new(Fig1), Box::new(Stiff)]
@@ -19,15 +20,23 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 pub fn convergence(name: &str, loose: Result<f64, String>, tight: Result<f64, String>) -> Check {
     match (loose, tight) {
         (Ok(a), Ok(b)) => Check::compare(
-            format!("{name}: rtol {RTOL_LOOSE:.0e} → {RTOL:.0e}"),
+            format!("{name}: rtol {ANNULAR_RTOL_LOOSE:.0e} → {ANNULAR_RTOL:.0e}"),
             Value::exact(a),
             Reference {
                 value: Value::exact(b),
-                source: Source::Engine(format!("same solver at rtol {RTOL:.0e}")),
+                source: Source::Engine(format!("same solver at rtol {ANNULAR_RTOL:.0e}")),
             },
-            Rule::SolverRel { rtol: RTOL_LOOSE },
+            Rule::SolverRel {
+                rtol: ANNULAR_RTOL_LOOSE,
+            },
         ),
-        (Err(e), _) | (_, Err(e)) => Check::error(name, &e, Rule::SolverRel { rtol: RTOL_LOOSE }),
+        (Err(e), _) | (_, Err(e)) => Check::error(
+            name,
+            &e,
+            Rule::SolverRel {
+                rtol: ANNULAR_RTOL_LOOSE,
+            },
+        ),
     }
 }
 
@@ -35,15 +44,14 @@ struct Fig1;
 
 impl Scene for Fig1 {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "hydro_annular_fig1",
-            description: "Annular state at the paper's Fig. 1 parameters (Ω = 2, Λ = 81.09, z_Ω = 2.351): consistency of the caption's f, N, z_Ω; convergence; golden profile z(r)",
-            suites: &[Suite::Quick, Suite::Full],
-            family: Family::Hydro,
-            expected_seconds: 0.05,
-            seed: None,
-            parameters: serde_json::json!({ "omega": 2.0, "lambda": crate::paper::LAMBDA, "z_omega": 2.351, "n": 1250, "r_int": crate::paper::R_INT, "mu": crate::paper::MU, "rtol": RTOL }),
-        }
+        SceneMeta::new(
+            "hydro_annular_fig1",
+            "Annular state at the paper's Fig. 1 parameters (Ω = 2, Λ = 81.09, z_Ω = 2.351): consistency of the caption's f, N, z_Ω; convergence; golden profile z(r)",
+            &[Suite::Quick, Suite::Full],
+            Family::Hydro,
+            0.05,
+        )
+        .with_parameters(serde_json::json!({ "omega": 2.0, "lambda": crate::paper::LAMBDA, "z_omega": 2.351, "n": 1250, "r_int": crate::paper::R_INT, "mu": crate::paper::MU, "rtol": ANNULAR_RTOL }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -70,19 +78,19 @@ impl Scene for Fig1 {
             },
         ));
         let f_n = crate::units::f_of_n(1250, crate::paper::R_INT, 2.0);
-        let f_tight = annular::f_of_z_elastic(&p, 2.351, RTOL).map_err(|e| e.to_string());
+        let f_tight = annular::f_of_z_elastic(&p, 2.351, ANNULAR_RTOL).map_err(|e| e.to_string());
         out.checks.push(convergence(
             "f(z_Ω = 2.351)",
-            annular::f_of_z_elastic(&p, 2.351, RTOL_LOOSE).map_err(|e| e.to_string()),
+            annular::f_of_z_elastic(&p, 2.351, ANNULAR_RTOL_LOOSE).map_err(|e| e.to_string()),
             f_tight.clone(),
         ));
-        match annular::solve_from_z_elastic(&p, 2.351, RTOL) {
+        match annular::solve_from_z_elastic(&p, 2.351, ANNULAR_RTOL) {
             Ok(s) => {
                 // f from the hydrostatics against f from N = 1250: the caption's z_Ω is
                 // printed to 4 digits, so f is known to |df/dz_Ω| · 5e-4.
                 let dfdz = match (
-                    annular::f_of_z_elastic(&p, 2.3515, RTOL),
-                    annular::f_of_z_elastic(&p, 2.3505, RTOL),
+                    annular::f_of_z_elastic(&p, 2.3515, ANNULAR_RTOL),
+                    annular::f_of_z_elastic(&p, 2.3505, ANNULAR_RTOL),
                 ) {
                     (Ok(a), Ok(b)) => (a - b) / 1e-3,
                     _ => f64::NAN,
@@ -107,8 +115,8 @@ impl Scene for Fig1 {
                     s.pressure()
                 ));
                 let st = s.stats();
-                out.notes.push(format!("solver statistics at rtol {RTOL:.0e}: {} evaluations, {} accepted, {} rejected steps", st.evaluations, st.accepted, st.rejected));
-                let det = GoldenRule::Deterministic { rtol: RTOL };
+                out.notes.push(format!("solver statistics at rtol {ANNULAR_RTOL:.0e}: {} evaluations, {} accepted, {} rejected steps", st.evaluations, st.accepted, st.rejected));
+                let det = GoldenRule::Deterministic { rtol: ANNULAR_RTOL };
                 out.golden.push(GoldenItem::Scalar {
                     name: "f".into(),
                     value: Value::exact(s.f()),
@@ -162,7 +170,7 @@ impl Scene for Fig1 {
             Err(e) => out.checks.push(Check::error(
                 "annular state",
                 &e,
-                Rule::SolverRel { rtol: RTOL },
+                Rule::SolverRel { rtol: ANNULAR_RTOL },
             )),
         }
         out
@@ -192,21 +200,20 @@ const STIFF_CASES: [(&str, f64, f64, f64); 7] = [
 
 impl Scene for Stiff {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "hydro_stiff_cases",
-            description: "Stiff and extreme hydrostatic parameters (Λ 1…1e6, Ω 1.01…20, z_Ω near close packing to 1e4), both settings: f converges as rtol tightens, or a typed error says why not",
-            suites: &[Suite::Quick, Suite::Full],
-            family: Family::Hydro,
-            expected_seconds: 0.5,
-            seed: None,
-            parameters: {
+        SceneMeta::new(
+            "hydro_stiff_cases",
+            "Stiff and extreme hydrostatic parameters (Λ 1…1e6, Ω 1.01…20, z_Ω near close packing to 1e4), both settings: f converges as rtol tightens, or a typed error says why not",
+            &[Suite::Quick, Suite::Full],
+            Family::Hydro,
+            0.5,
+        )
+        .with_parameters({
                 let cases: Vec<_> = STIFF_CASES
                     .iter()
                     .map(|c| serde_json::json!({"case": c.0, "omega": c.1, "lambda": c.2, "z_omega": c.3}))
                     .collect();
-                serde_json::json!({ "cases": cases, "settings": ["main", "swapped"], "rtol": [RTOL_LOOSE, RTOL] })
-            },
-        }
+                serde_json::json!({ "cases": cases, "settings": ["main", "swapped"], "rtol": [ANNULAR_RTOL_LOOSE, ANNULAR_RTOL] })
+            })
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -225,8 +232,8 @@ impl Scene for Stiff {
                         continue;
                     }
                 };
-                let loose = annular::f_of_z_elastic(&p, z, RTOL_LOOSE);
-                let tight = annular::f_of_z_elastic(&p, z, RTOL);
+                let loose = annular::f_of_z_elastic(&p, z, ANNULAR_RTOL_LOOSE);
+                let tight = annular::f_of_z_elastic(&p, z, ANNULAR_RTOL);
                 let secs = t0.elapsed().as_secs_f64();
                 match (loose, tight) {
                     (Ok(a), Ok(b)) => {
@@ -270,7 +277,7 @@ impl Scene for Stiff {
                 .ok_or_else(|| "stable: no marginal k".to_string())
         };
         let t0 = std::time::Instant::now();
-        let (kl, kt) = (k_at(RTOL_LOOSE), k_at(RTOL));
+        let (kl, kt) = (k_at(ANNULAR_RTOL_LOOSE), k_at(ANNULAR_RTOL));
         out.checks.push(
             convergence("main Λ = 1e6, Ω = 1.5, z_Ω = 3: marginal k", kl, kt.clone())
                 .timed(t0.elapsed().as_secs_f64()),
@@ -279,7 +286,7 @@ impl Scene for Stiff {
             out.golden.push(GoldenItem::Scalar {
                 name: "k_lambda_1e6".into(),
                 value: Value::exact(k),
-                rule: GoldenRule::Deterministic { rtol: RTOL },
+                rule: GoldenRule::Deterministic { rtol: ANNULAR_RTOL },
             });
         }
         out.golden.push(GoldenItem::Table {
@@ -294,7 +301,7 @@ impl Scene for Stiff {
                 Column {
                     name: "f".into(),
                     values: golden_values,
-                    rule: GoldenRule::Deterministic { rtol: RTOL },
+                    rule: GoldenRule::Deterministic { rtol: ANNULAR_RTOL },
                     error_column: None,
                 },
             ],

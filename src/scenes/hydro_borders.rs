@@ -2,7 +2,7 @@
 //! (`hydro::stability`), critical point (`hydro::critical`).
 //! Checks 4 (spinodal contains marginal; marginal → spinodal as k → 0) and
 //! the hydrostatic half of check 5 (swapped interval narrower, Fig. 9).
-use super::hydro_annular::{RTOL, RTOL_LOOSE, convergence};
+use super::hydro_annular::{ANNULAR_RTOL, ANNULAR_RTOL_LOOSE, convergence};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
@@ -11,8 +11,10 @@ use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro::{critical, spinodal, stability};
 use crate::perturb::Perturbation;
 
-/// Tolerance of the border computations (the borders are accurate to ~rtol).
-const BORDER_RTOL: f64 = 1e-8;
+/// Tolerance of the border computations of these checks (the borders are
+/// accurate to ~rtol); a local choice, tighter than [`crate::tol::BORDER_RTOL`]
+/// (plot overlays), because the checks compare border bounds themselves.
+const BORDER_CHECK_RTOL: f64 = 1e-8;
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![
@@ -68,15 +70,14 @@ struct Contains {
 
 impl Scene for Contains {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: self.name,
-            description: "Check 4: f1 < f_min < f_max < f2 (k = 1) on a (Ω, Λ) grid in both settings; the marginal borders tend to the spinodal ones as k → 0 (Richardson in k²)",
-            suites: self.suites,
-            family: Family::Hydro,
-            expected_seconds: 0.1 * self.grid.len() as f64,
-            seed: None,
-            parameters: serde_json::json!({ "grid_omega_lambda": self.grid, "settings": ["main", "swapped"], "k": 1, "k_limit": [0.1, 0.05], "rtol": BORDER_RTOL }),
-        }
+        SceneMeta::new(
+            self.name,
+            "Check 4: f1 < f_min < f_max < f2 (k = 1) on a (Ω, Λ) grid in both settings; the marginal borders tend to the spinodal ones as k → 0 (Richardson in k²)",
+            self.suites,
+            Family::Hydro,
+            0.1 * self.grid.len() as f64,
+        )
+        .with_parameters(serde_json::json!({ "grid_omega_lambda": self.grid, "settings": ["main", "swapped"], "k": 1, "k_limit": [0.1, 0.05], "rtol": BORDER_CHECK_RTOL }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -97,8 +98,8 @@ impl Scene for Contains {
                         continue;
                     }
                 };
-                let sp = spinodal::spinodal(&p, BORDER_RTOL);
-                let mi = stability::marginal_interval(&p, 1.0, BORDER_RTOL);
+                let sp = spinodal::spinodal(&p, BORDER_CHECK_RTOL);
+                let mi = stability::marginal_interval(&p, 1.0, BORDER_CHECK_RTOL);
                 let secs = t0.elapsed().as_secs_f64();
                 match (sp, mi) {
                     (Ok(Some((f1, f2))), Ok(Some((a, b)))) => {
@@ -124,7 +125,7 @@ impl Scene for Contains {
                             c.push(v);
                         }
                         // k → 0: f_min(k) = f1 + c k² + O(k⁴).
-                        let lim = |k: f64| stability::marginal_interval(&p, k, BORDER_RTOL);
+                        let lim = |k: f64| stability::marginal_interval(&p, k, BORDER_CHECK_RTOL);
                         match (lim(0.1), lim(0.05)) {
                             (Ok(Some(i1)), Ok(Some(i2))) => {
                                 for (which, x1, x2, f) in [("f_min → f1", i1.0, i2.0, f1), ("f_max → f2", i1.1, i2.1, f2)] {
@@ -134,7 +135,7 @@ impl Scene for Contains {
                                         Value::exact(extrap),
                                         Reference { value: Value::exact(f), source: Source::Engine("hydrostatics: spinodal".into()) },
                                         Rule::Truncation {
-                                            bound: 0.25 * (x2 - extrap).abs() + 2.0 * crate::tol::solver_rel(BORDER_RTOL) * f,
+                                            bound: 0.25 * (x2 - extrap).abs() + 2.0 * crate::tol::solver_rel(BORDER_CHECK_RTOL) * f,
                                             reason: "Richardson from k = 0.1, 0.05 assuming k²; next term ≤ ¼ of the k² term, plus solver_rel".into(),
                                         },
                                     ));
@@ -155,7 +156,9 @@ impl Scene for Contains {
                 }
             }
         }
-        let det = GoldenRule::Deterministic { rtol: BORDER_RTOL };
+        let det = GoldenRule::Deterministic {
+            rtol: BORDER_CHECK_RTOL,
+        };
         let names = ["omega", "lambda", "swapped", "f1", "f_min", "f_max", "f2"];
         out.golden.push(GoldenItem::Table {
             name: "borders".into(),
@@ -182,15 +185,14 @@ const NARROWER_GRID: &[(f64, GridLambda)] = &[(1.5, L(1e4)), (3.0, L(1e3)), (3.0
 
 impl Scene for Narrower {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "hydro_swapped_narrower",
-            description: "Check 5 (hydrostatics, Fig. 9): the swapped setting's k = 1 instability interval is narrower than the main setting's at the same (Ω, Λ)",
-            suites: &[Suite::Quick, Suite::Full],
-            family: Family::Hydro,
-            expected_seconds: 0.2,
-            seed: None,
-            parameters: serde_json::json!({ "grid_omega_lambda": NARROWER_GRID, "k": 1, "rtol": BORDER_RTOL }),
-        }
+        SceneMeta::new(
+            "hydro_swapped_narrower",
+            "Check 5 (hydrostatics, Fig. 9): the swapped setting's k = 1 instability interval is narrower than the main setting's at the same (Ω, Λ)",
+            &[Suite::Quick, Suite::Full],
+            Family::Hydro,
+            0.2,
+        )
+        .with_parameters(serde_json::json!({ "grid_omega_lambda": NARROWER_GRID, "k": 1, "rtol": BORDER_CHECK_RTOL }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -198,7 +200,8 @@ impl Scene for Narrower {
             let label = format!("Ω = {omega}, Λ = {lambda}");
             let iv = |s| {
                 params(omega, lambda, s, ctx.perturbation).and_then(|p| {
-                    stability::marginal_interval(&p, 1.0, BORDER_RTOL).map_err(|e| e.to_string())
+                    stability::marginal_interval(&p, 1.0, BORDER_CHECK_RTOL)
+                        .map_err(|e| e.to_string())
                 })
             };
             match (iv(WallSetting::Main), iv(WallSetting::Swapped)) {
@@ -241,15 +244,14 @@ const KMAX_LAMBDAS: [f64; 4] = [1e4, 5e4, 1e5, 1e6];
 
 impl Scene for KmaxScaling {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "hydro_kmax_scaling",
-            description: "Paper Fig. 2 inset: k_max/√Λ tends to a constant at large Λ (Ω = 1.5, Λ = 1e4…1e6): the local log-log slope approaches ½ as the fitted intercept predicts",
-            suites: &[Suite::Quick, Suite::Full],
-            family: Family::Hydro,
-            expected_seconds: 0.5,
-            seed: None,
-            parameters: serde_json::json!({ "omega": 1.5, "lambda": KMAX_LAMBDAS, "setting": "main", "rtol": BORDER_RTOL }),
-        }
+        SceneMeta::new(
+            "hydro_kmax_scaling",
+            "Paper Fig. 2 inset: k_max/√Λ tends to a constant at large Λ (Ω = 1.5, Λ = 1e4…1e6): the local log-log slope approaches ½ as the fitted intercept predicts",
+            &[Suite::Quick, Suite::Full],
+            Family::Hydro,
+            0.5,
+        )
+        .with_parameters(serde_json::json!({ "omega": 1.5, "lambda": KMAX_LAMBDAS, "setting": "main", "rtol": BORDER_CHECK_RTOL }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -258,7 +260,7 @@ impl Scene for KmaxScaling {
             WallSetting::Main,
             ctx.perturbation,
             &KMAX_LAMBDAS,
-            BORDER_RTOL,
+            BORDER_CHECK_RTOL,
         ) {
             Ok(fit) => {
                 // With k_max = a + b√Λ the local slope between Λ_i and Λ_j is
@@ -292,7 +294,9 @@ impl Scene for KmaxScaling {
                     .collect();
                 out.notes.push(format!("fit k_max = a + b√Λ: a = {:.4}, b = {:.6}; log-log slope {:.4}; local slopes {:?}", fit.a, fit.b, fit.loglog_slope, fit.local_slopes.iter().map(|s| format!("{s:.4}")).collect::<Vec<_>>()));
                 out.notes.extend(ratios);
-                let det = GoldenRule::Deterministic { rtol: BORDER_RTOL };
+                let det = GoldenRule::Deterministic {
+                    rtol: BORDER_CHECK_RTOL,
+                };
                 // k_max is stationary in f: the k value itself is well conditioned.
                 out.golden.push(GoldenItem::Table {
                     name: "kmax".into(),
@@ -353,15 +357,14 @@ struct Critical;
 
 impl Scene for Critical {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "hydro_critical_point",
-            description: "Critical point (Λ_c, f_c, P_c) at Ω = 1.5 and 3, both settings: converged as rtol tightens; spinodal present just above Λ_c, absent just below; golden",
-            suites: &[Suite::Quick, Suite::Full],
-            family: Family::Hydro,
-            expected_seconds: 0.3,
-            seed: None,
-            parameters: serde_json::json!({ "omega": [1.5, 3.0], "settings": ["main", "swapped"], "rtol": [RTOL_LOOSE, RTOL] }),
-        }
+        SceneMeta::new(
+            "hydro_critical_point",
+            "Critical point (Λ_c, f_c, P_c) at Ω = 1.5 and 3, both settings: converged as rtol tightens; spinodal present just above Λ_c, absent just below; golden",
+            &[Suite::Quick, Suite::Full],
+            Family::Hydro,
+            0.3,
+        )
+        .with_parameters(serde_json::json!({ "omega": [1.5, 3.0], "settings": ["main", "swapped"], "rtol": [ANNULAR_RTOL_LOOSE, ANNULAR_RTOL] }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -370,9 +373,14 @@ impl Scene for Critical {
             for omega in [1.5, 3.0] {
                 let label = format!("{} Ω = {omega}", setting.name());
                 let t0 = std::time::Instant::now();
-                let tight = critical::critical_point_with(omega, setting, ctx.perturbation, RTOL);
-                let loose =
-                    critical::critical_point_with(omega, setting, ctx.perturbation, RTOL_LOOSE);
+                let tight =
+                    critical::critical_point_with(omega, setting, ctx.perturbation, ANNULAR_RTOL);
+                let loose = critical::critical_point_with(
+                    omega,
+                    setting,
+                    ctx.perturbation,
+                    ANNULAR_RTOL_LOOSE,
+                );
                 let secs = t0.elapsed().as_secs_f64();
                 out.checks.push(
                     convergence(
@@ -391,7 +399,7 @@ impl Scene for Critical {
                 let Ok(c) = tight else { continue };
                 let around = |factor: f64| {
                     params(omega, L(c.lambda_c * factor), setting, ctx.perturbation).and_then(|p| {
-                        spinodal::spinodal(&p, BORDER_RTOL).map_err(|e| e.to_string())
+                        spinodal::spinodal(&p, BORDER_CHECK_RTOL).map_err(|e| e.to_string())
                     })
                 };
                 match (around(0.99), around(1.01)) {
@@ -428,8 +436,10 @@ impl Scene for Critical {
         }
         // Λ_c is a root (well conditioned); f_c and P_c sit where the spinodal
         // interval closes, determined only to about √rtol.
-        let det = GoldenRule::Deterministic { rtol: RTOL };
-        let sqrt_det = GoldenRule::Deterministic { rtol: RTOL.sqrt() };
+        let det = GoldenRule::Deterministic { rtol: ANNULAR_RTOL };
+        let sqrt_det = GoldenRule::Deterministic {
+            rtol: ANNULAR_RTOL.sqrt(),
+        };
         out.golden.push(GoldenItem::Table {
             name: "critical".into(),
             columns: vec![

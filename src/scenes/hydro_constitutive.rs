@@ -6,8 +6,7 @@ use crate::harness::{
 };
 use crate::hydro::constitutive as cst;
 
-/// Closed forms are compared at this "solver" tolerance (round-off only).
-const CLOSED_FORM_RTOL: f64 = 1e-13;
+use crate::tol::CLOSED_FORM_RTOL;
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![Box::new(Constitutive)]
@@ -20,15 +19,14 @@ struct Constitutive;
 
 impl Scene for Constitutive {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "hydro_constitutive",
-            description: "Constitutive relations: 1 + 2G̃(ν) against Henderson's hard-disk EOS (reference module) to round-off; G(Z) = G̃(Z*/Z); golden table of G, F1, F2, F, Q, dQ/dZ",
-            suites: &[Suite::Quick, Suite::Full],
-            family: Family::Hydro,
-            expected_seconds: 0.01,
-            seed: None,
-            parameters: serde_json::json!({ "z": Z_GRID, "nu": super::ref_eos::NU_GRID }),
-        }
+        SceneMeta::new(
+            "hydro_constitutive",
+            "Constitutive relations: 1 + 2G̃(ν) against Henderson's hard-disk EOS (reference module) to round-off; G(Z) = G̃(Z*/Z); golden table of G, F1, F2, F, Q, dQ/dZ",
+            &[Suite::Quick, Suite::Full],
+            Family::Hydro,
+            0.01,
+        )
+        .with_parameters(serde_json::json!({ "z": Z_GRID, "nu": super::ref_eos::NU_GRID }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -21,8 +21,10 @@ use crate::paper::GridLambda::{self, Paper as PAPER, Value as L};
 use crate::paper::{MU, R_INT};
 use crate::units::centre_accessible;
 
-/// Tolerance of the 1-D marginal borders (accurate to ~1e-10 relative).
-const BORDER_RTOL: f64 = 1e-10;
+/// Tolerance of the 1-D marginal borders (accurate to ~1e-10 relative); a
+/// local choice, far tighter than [`crate::tol::BORDER_RTOL`], because the
+/// zero of γ₀ is compared with the border at [`CROSSING_REL`].
+const GROWTH_BORDER_RTOL: f64 = 1e-10;
 
 /// Issue 16 target: the zero of γ₀ equals the marginal border to this
 /// relative accuracy.
@@ -52,18 +54,15 @@ struct Crossing;
 
 impl Scene for Crossing {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "hydro_growth_crossing_quick",
-            description: "Issue 16: γ₀(k = 1) of the linearised full hydrodynamics changes sign at the 1-D hydrostatic marginal borders (within 1e-5 relative), with a static mode (real, u → 0) there and growth on the inner side; four (Ω, Λ), both settings, μ = 0.92",
-            suites: &[Suite::Quick],
-            family: Family::Hydro,
-            expected_seconds: 4.0,
-            seed: None,
-            parameters: {
-                serde_json::json!({ "cases_omega_lambda": CASES, "settings": ["main", "swapped"], "k": 1, "mu": MU,
-                    "border_rtol": BORDER_RTOL, "crossing_rel": CROSSING_REL, "state_rtol": STATE_RTOL, "grids": GRIDS })
-            },
-        }
+        SceneMeta::new(
+            "hydro_growth_crossing_quick",
+            "Issue 16: γ₀(k = 1) of the linearised full hydrodynamics changes sign at the 1-D hydrostatic marginal borders (within 1e-5 relative), with a static mode (real, u → 0) there and growth on the inner side; four (Ω, Λ), both settings, μ = 0.92",
+            &[Suite::Quick],
+            Family::Hydro,
+            4.0,
+        )
+        .with_parameters(serde_json::json!({ "cases_omega_lambda": CASES, "settings": ["main", "swapped"], "k": 1, "mu": MU,
+                    "border_rtol": GROWTH_BORDER_RTOL, "crossing_rel": CROSSING_REL, "state_rtol": STATE_RTOL, "grids": GRIDS }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -82,7 +81,7 @@ impl Scene for Crossing {
                     }
                 };
                 let r = r_of_lambda(p.lambda());
-                let (lo, hi) = match stability::marginal_interval(&p, 1.0, BORDER_RTOL) {
+                let (lo, hi) = match stability::marginal_interval(&p, 1.0, GROWTH_BORDER_RTOL) {
                     Ok(Some(i)) => i,
                     Ok(None) => {
                         out.notes.push(format!(
@@ -180,264 +179,276 @@ const SCAN_POINTS: usize = 41;
 
 impl Scene for Rates {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "hydro_growth_rates_full",
-            description: "Issue 16: dispersion γ(k) at Table I (a) (centre-accessible mapping), γ₀(f) across the k = 1 instability interval at Ω = 3 and 5 (Λ = 81.09, R_int = 22), the fastest-growing k, the number of unstable k against the 1-D marginal curve k(f), and the grid-convergence table",
-            suites: &[Suite::Full],
-            family: Family::Hydro,
-            expected_seconds: 15.0,
-            seed: None,
-            parameters: {
-                serde_json::json!({ "table_i_a": {"n": 2634, "omega": 3.0, "r_int": R_INT, "mu": MU, "mapping": "centre-accessible"},
+        SceneMeta::new(
+            "hydro_growth_rates_full",
+            "Issue 16: dispersion γ(k) at Table I (a) (centre-accessible mapping), γ₀(f) across the k = 1 instability interval at Ω = 3 and 5 (Λ = 81.09, R_int = 22), the fastest-growing k, the number of unstable k against the 1-D marginal curve k(f), and the grid-convergence table",
+            &[Suite::Full],
+            Family::Hydro,
+            15.0,
+        )
+        .with_parameters(serde_json::json!({ "table_i_a": {"n": 2634, "omega": 3.0, "r_int": R_INT, "mu": MU, "mapping": "centre-accessible"},
                     "scan_omegas": [3.0, 5.0], "lambda": crate::paper::LAMBDA, "r_int": R_INT, "scan_points": SCAN_POINTS, "kmax": 6,
-                    "convergence_grids": CONV_GRIDS, "state_rtol": STATE_RTOL })
-            },
-        }
+                    "convergence_grids": CONV_GRIDS, "state_rtol": STATE_RTOL }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        // --- dispersion at Table I (a) and at the maximum of k(f), Ω = 5
-        let m = centre_accessible(R_INT, 3.0, MU, 2634);
-        let k5 = params(5.0, PAPER, WallSetting::Main, ctx.perturbation).and_then(|p| {
-            stability::kmax(&p, BORDER_RTOL)
-                .map_err(|e| e.to_string())
-                .map(|k| (p, k.f))
+        dispersions(&mut out, ctx);
+        gamma_of_f(&mut out, ctx);
+        convergence(&mut out, ctx);
+        out
+    }
+}
+
+/// Dispersion γ(k), k = 1…6, at Table I (a) and at the maximum of k(f),
+/// Ω = 5: the unstable k against the 1-D marginal k(f); golden, plots.
+fn dispersions(out: &mut SceneOutput, ctx: &SceneContext) {
+    // --- dispersion at Table I (a) and at the maximum of k(f), Ω = 5
+    let m = centre_accessible(R_INT, 3.0, MU, 2634);
+    let k5 = params(5.0, PAPER, WallSetting::Main, ctx.perturbation).and_then(|p| {
+        stability::kmax(&p, GROWTH_BORDER_RTOL)
+            .map_err(|e| e.to_string())
+            .map(|k| (p, k.f))
+    });
+    let mut cases: Vec<DispersionCase> = vec![(
+        format!(
+            "Table I (a) (N = 2634, Ω = 3, R_int = 22, μ = 0.92 → Ω' = {:.6}, Λ' = {:.4}, f' = {:.6}, R' = {})",
+            m.omega, m.lambda, m.f, m.r_unit
+        ),
+        "dispersion",
+        HydroParams::new(m.omega, m.lambda, WallSetting::Main)
+            .map(|p| (p.with_perturbation(ctx.perturbation), m.f, m.r_unit))
+            .map_err(|e| e.to_string()),
+    )];
+    cases.push((
+        "Ω = 5, Λ = 81.09, R_int = 22 at the f of k_max".into(),
+        "dispersion_omega5_kmax",
+        k5.map(|(p, f)| (p, f, R_INT)),
+    ));
+    for (label, gname, case) in cases {
+        let disp = case.and_then(|(p, f, r)| {
+            let st = annular::solve_from_f(&p, f, STATE_RTOL).map_err(|e| e.to_string())?;
+            let prob = GrowthProblem::new(&st, r).map_err(|e| e.to_string())?;
+            let d = scan::dispersion(&prob, 6).map_err(|e| e.to_string())?;
+            let kf = stability::marginal_k(&st, GROWTH_BORDER_RTOL).map_err(|e| e.to_string())?;
+            Ok((d, kf, st.f()))
         });
-        let mut cases: Vec<DispersionCase> = vec![(
-            format!(
-                "Table I (a) (N = 2634, Ω = 3, R_int = 22, μ = 0.92 → Ω' = {:.6}, Λ' = {:.4}, f' = {:.6}, R' = {})",
-                m.omega, m.lambda, m.f, m.r_unit
-            ),
-            "dispersion",
-            HydroParams::new(m.omega, m.lambda, WallSetting::Main)
-                .map(|p| (p.with_perturbation(ctx.perturbation), m.f, m.r_unit))
-                .map_err(|e| e.to_string()),
-        )];
-        cases.push((
-            "Ω = 5, Λ = 81.09, R_int = 22 at the f of k_max".into(),
-            "dispersion_omega5_kmax",
-            k5.map(|(p, f)| (p, f, R_INT)),
-        ));
-        for (label, gname, case) in cases {
-            let disp = case.and_then(|(p, f, r)| {
-                let st = annular::solve_from_f(&p, f, STATE_RTOL).map_err(|e| e.to_string())?;
-                let prob = GrowthProblem::new(&st, r).map_err(|e| e.to_string())?;
-                let d = scan::dispersion(&prob, 6).map_err(|e| e.to_string())?;
-                let kf = stability::marginal_k(&st, BORDER_RTOL).map_err(|e| e.to_string())?;
-                Ok((d, kf, st.f()))
-            });
-            match disp {
-                Ok((d, kf, f)) => {
-                    let ks: Vec<f64> = d.iter().map(|s| s.k as f64).collect();
-                    let g: Vec<f64> = d.iter().map(|s| s.gamma()).collect();
-                    let unstable = g.iter().filter(|&&x| x > 0.0).count();
-                    let expected = kf.map_or(0, |k| k.ceil() as usize - 1);
-                    out.checks.push(Check::statement(
+        match disp {
+            Ok((d, kf, f)) => {
+                let ks: Vec<f64> = d.iter().map(|s| s.k as f64).collect();
+                let g: Vec<f64> = d.iter().map(|s| s.gamma()).collect();
+                let unstable = g.iter().filter(|&&x| x > 0.0).count();
+                let expected = kf.map_or(0, |k| k.ceil() as usize - 1);
+                out.checks.push(Check::statement(
                         format!("{label}: number of unstable k = number of integers below the 1-D marginal k(f)"),
                         unstable == expected,
                         format!("{unstable} unstable of k = 1…6 at f = {f:.6}; k(f) = {}", kf.map_or("none (stable for all k)".into(), |k| format!("{k:.6}"))),
                         Source::Engine("hydrostatics: stability::marginal_k".into()),
                     ));
-                    let kbest = d
-                        .iter()
-                        .max_by(|a, b| a.gamma().total_cmp(&b.gamma()))
-                        .map_or(0, |s| s.k);
-                    out.notes.push(format!(
-                        "{label}: γ(k) = {}; least stable / fastest-growing k = {kbest}",
-                        d.iter()
-                            .map(|s| format!(
-                                "k={}: {:.4e}{}",
-                                s.k,
-                                s.gamma(),
-                                if s.leading_real {
-                                    String::new()
-                                } else {
-                                    format!("±{:.3e}i", s.eigenvalues[0].im)
-                                }
-                            ))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ));
-                    out.plots.push(Plot {
-                        name: gname.into(),
-                        title: format!("γ₀(k), {label} (MD units)"),
-                        x_label: "k".into(),
-                        y_label: "γ₀ [(T₀/m)^½/d]".into(),
-                        log_x: false,
-                        log_y: false,
-                        series: vec![Series {
-                            label: "linearised hydrodynamics".into(),
-                            x: ks.clone(),
-                            y: g.clone(),
-                            err: None,
-                            points: true,
-                        }],
-                    });
-                    out.golden.push(GoldenItem::Table {
-                        name: gname.into(),
-                        columns: vec![
-                            Column {
-                                name: "k".into(),
-                                values: ks,
-                                rule: GoldenRule::Deterministic { rtol: 1e-8 },
-                                error_column: None,
-                            },
-                            Column {
-                                name: "gamma".into(),
-                                values: g,
-                                rule: GoldenRule::Deterministic { rtol: 1e-6 },
-                                error_column: None,
-                            },
-                        ],
-                    });
-                }
-                Err(e) => out.checks.push(Check::error(
-                    format!("{label}: dispersion"),
-                    &e,
-                    Rule::Exact,
-                )),
+                let kbest = d
+                    .iter()
+                    .max_by(|a, b| a.gamma().total_cmp(&b.gamma()))
+                    .map_or(0, |s| s.k);
+                out.notes.push(format!(
+                    "{label}: γ(k) = {}; least stable / fastest-growing k = {kbest}",
+                    d.iter()
+                        .map(|s| format!(
+                            "k={}: {:.4e}{}",
+                            s.k,
+                            s.gamma(),
+                            if s.leading_real {
+                                String::new()
+                            } else {
+                                format!("±{:.3e}i", s.eigenvalues[0].im)
+                            }
+                        ))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+                out.plots.push(Plot {
+                    name: gname.into(),
+                    title: format!("γ₀(k), {label} (MD units)"),
+                    x_label: "k".into(),
+                    y_label: "γ₀ [(T₀/m)^½/d]".into(),
+                    log_x: false,
+                    log_y: false,
+                    series: vec![Series {
+                        label: "linearised hydrodynamics".into(),
+                        x: ks.clone(),
+                        y: g.clone(),
+                        err: None,
+                        points: true,
+                    }],
+                });
+                out.golden.push(GoldenItem::Table {
+                    name: gname.into(),
+                    columns: vec![
+                        Column {
+                            name: "k".into(),
+                            values: ks,
+                            rule: GoldenRule::Deterministic { rtol: 1e-8 },
+                            error_column: None,
+                        },
+                        Column {
+                            name: "gamma".into(),
+                            values: g,
+                            rule: GoldenRule::Deterministic { rtol: 1e-6 },
+                            error_column: None,
+                        },
+                    ],
+                });
             }
+            Err(e) => out.checks.push(Check::error(
+                format!("{label}: dispersion"),
+                &e,
+                Rule::Exact,
+            )),
         }
-        // --- γ₀(f) across the interval, Ω = 3 and 5
-        let r = R_INT;
-        let mut series = Vec::new();
-        for omega in [3.0, 5.0] {
-            let res = (|| -> Result<_, String> {
-                let p = params(omega, PAPER, WallSetting::Main, ctx.perturbation)?;
-                let (lo, hi) = stability::marginal_interval(&p, 1.0, BORDER_RTOL)
-                    .map_err(|e| e.to_string())?
-                    .ok_or("no k = 1 interval")?;
-                let (a, b) = (lo - 0.25 * (hi - lo), hi + 0.25 * (hi - lo));
-                let pts = scan::f_scan(&p, r, 1, (a, b), SCAN_POINTS).map_err(|e| e.to_string())?;
-                Ok((lo, hi, pts))
-            })();
-            match res {
-                Ok((lo, hi, pts)) => {
-                    let f: Vec<f64> = pts.iter().map(|q| q.f).collect();
-                    let g: Vec<f64> = pts.iter().map(|q| q.spectrum.gamma()).collect();
-                    let inside_ok = pts
-                        .iter()
-                        .all(|q| (q.spectrum.gamma() > 0.0) == (q.f > lo && q.f < hi));
-                    out.checks.push(Check::statement(
+    }
+}
+
+/// γ₀(f), k = 1, across the instability interval at Ω = 3 and 5: positive
+/// exactly inside (f_min, f_max), never oscillatory; golden, plot.
+fn gamma_of_f(out: &mut SceneOutput, ctx: &SceneContext) {
+    // --- γ₀(f) across the interval, Ω = 3 and 5
+    let mut series = Vec::new();
+    for omega in [3.0, 5.0] {
+        let res = (|| -> Result<_, String> {
+            let p = params(omega, PAPER, WallSetting::Main, ctx.perturbation)?;
+            let (lo, hi) = stability::marginal_interval(&p, 1.0, GROWTH_BORDER_RTOL)
+                .map_err(|e| e.to_string())?
+                .ok_or("no k = 1 interval")?;
+            let (a, b) = (lo - 0.25 * (hi - lo), hi + 0.25 * (hi - lo));
+            let pts = scan::f_scan(&p, R_INT, 1, (a, b), SCAN_POINTS).map_err(|e| e.to_string())?;
+            Ok((lo, hi, pts))
+        })();
+        match res {
+            Ok((lo, hi, pts)) => {
+                let f: Vec<f64> = pts.iter().map(|q| q.f).collect();
+                let g: Vec<f64> = pts.iter().map(|q| q.spectrum.gamma()).collect();
+                let inside_ok = pts
+                    .iter()
+                    .all(|q| (q.spectrum.gamma() > 0.0) == (q.f > lo && q.f < hi));
+                out.checks.push(Check::statement(
                         format!("Ω = {omega}: γ₀(k = 1) > 0 exactly inside (f_min, f_max) on the {SCAN_POINTS}-point scan"),
                         inside_ok,
                         format!("(f_min, f_max) = ({lo:.6}, {hi:.6}); max γ₀ = {:.4e}", g.iter().cloned().fold(f64::MIN, f64::max)),
                         Source::Engine("hydrostatics: stability::marginal_interval".into()),
                     ));
-                    let osc: Vec<String> = pts
-                        .iter()
-                        .filter(|q| !q.spectrum.leading_real)
-                        .map(|q| format!("{:.4}", q.f))
-                        .collect();
-                    let osc_unstable = pts
-                        .iter()
-                        .any(|q| !q.spectrum.leading_real && q.spectrum.gamma() > 0.0);
-                    out.checks.push(Check::statement(
+                let osc: Vec<String> = pts
+                    .iter()
+                    .filter(|q| !q.spectrum.leading_real)
+                    .map(|q| format!("{:.4}", q.f))
+                    .collect();
+                let osc_unstable = pts
+                    .iter()
+                    .any(|q| !q.spectrum.leading_real && q.spectrum.gamma() > 0.0);
+                out.checks.push(Check::statement(
                         format!("Ω = {omega}: no oscillatory instability (every growing leading mode is real)"),
                         !osc_unstable,
                         format!("leading mode a complex pair (decaying) at f = [{}]", osc.join(", ")),
                         Source::Analytic("the instability is the static (MSA) one".into()),
                     ));
-                    series.push(Series {
-                        label: format!("Ω = {omega}"),
-                        x: f.clone(),
-                        y: g.clone(),
-                        err: None,
-                        points: false,
-                    });
-                    out.golden.push(GoldenItem::Table {
-                        name: format!("gamma_of_f_omega{omega}"),
-                        columns: vec![
-                            Column {
-                                name: "f".into(),
-                                values: f,
-                                rule: GoldenRule::Deterministic { rtol: 1e-8 },
-                                error_column: None,
-                            },
-                            Column {
-                                name: "gamma".into(),
-                                values: g,
-                                rule: GoldenRule::Deterministic { rtol: 1e-6 },
-                                error_column: None,
-                            },
-                        ],
-                    });
-                }
-                Err(e) => out.checks.push(Check::error(
-                    format!("Ω = {omega}: γ₀(f) scan"),
-                    &e,
-                    Rule::Exact,
-                )),
+                series.push(Series {
+                    label: format!("Ω = {omega}"),
+                    x: f.clone(),
+                    y: g.clone(),
+                    err: None,
+                    points: false,
+                });
+                out.golden.push(GoldenItem::Table {
+                    name: format!("gamma_of_f_omega{omega}"),
+                    columns: vec![
+                        Column {
+                            name: "f".into(),
+                            values: f,
+                            rule: GoldenRule::Deterministic { rtol: 1e-8 },
+                            error_column: None,
+                        },
+                        Column {
+                            name: "gamma".into(),
+                            values: g,
+                            rule: GoldenRule::Deterministic { rtol: 1e-6 },
+                            error_column: None,
+                        },
+                    ],
+                });
             }
+            Err(e) => out.checks.push(Check::error(
+                format!("Ω = {omega}: γ₀(f) scan"),
+                &e,
+                Rule::Exact,
+            )),
         }
-        out.plots.push(Plot {
-            name: "gamma_of_f".into(),
-            title: "γ₀(f), k = 1, Λ = 81.09, R_int = 22 (MD units)".into(),
-            x_label: "f".into(),
-            y_label: "γ₀".into(),
-            log_x: false,
-            log_y: false,
-            series,
-        });
-        // --- convergence table
-        for (omega, f) in [(3.0, 0.105), (5.0, 0.07), (3.0, 0.2)] {
-            let res = (|| -> Result<Vec<(usize, f64, f64)>, String> {
-                let p = params(omega, PAPER, WallSetting::Main, ctx.perturbation)?;
-                let st = annular::solve_from_f(&p, f, STATE_RTOL).map_err(|e| e.to_string())?;
-                let prob = GrowthProblem::new(&st, r).map_err(|e| e.to_string())?;
-                CONV_GRIDS
+    }
+    out.plots.push(Plot {
+        name: "gamma_of_f".into(),
+        title: "γ₀(f), k = 1, Λ = 81.09, R_int = 22 (MD units)".into(),
+        x_label: "f".into(),
+        y_label: "γ₀".into(),
+        log_x: false,
+        log_y: false,
+        series,
+    });
+}
+
+/// Grid convergence of γ₀ at three states: the shipped grid against N = 112.
+fn convergence(out: &mut SceneOutput, ctx: &SceneContext) {
+    // --- convergence table
+    for (omega, f) in [(3.0, 0.105), (5.0, 0.07), (3.0, 0.2)] {
+        let res = (|| -> Result<Vec<(usize, f64, f64)>, String> {
+            let p = params(omega, PAPER, WallSetting::Main, ctx.perturbation)?;
+            let st = annular::solve_from_f(&p, f, STATE_RTOL).map_err(|e| e.to_string())?;
+            let prob = GrowthProblem::new(&st, R_INT).map_err(|e| e.to_string())?;
+            CONV_GRIDS
+                .iter()
+                .map(|&n| {
+                    prob.spectrum(1, n)
+                        .map(|s| (n, s.eigenvalues[0].re, s.eigenvalues[0].im))
+                        .map_err(|e| e.to_string())
+                })
+                .collect()
+        })();
+        match res {
+            Ok(rows) => {
+                let (_, gref, iref) = rows[rows.len() - 1];
+                let scale = gref.hypot(iref);
+                let table = rows
                     .iter()
-                    .map(|&n| {
-                        prob.spectrum(1, n)
-                            .map(|s| (n, s.eigenvalues[0].re, s.eigenvalues[0].im))
-                            .map_err(|e| e.to_string())
-                    })
-                    .collect()
-            })();
-            match res {
-                Ok(rows) => {
-                    let (_, gref, iref) = rows[rows.len() - 1];
-                    let scale = gref.hypot(iref);
-                    let table = rows
-                        .iter()
-                        .map(|&(n, g, i)| {
-                            format!(
-                                "N = {n}: {g:.12e}{:+.3e}i (|Δ|/|γ| = {:.1e})",
-                                i,
-                                (g - gref).hypot(i - iref) / scale
-                            )
-                        })
-                        .collect::<Vec<_>>()
-                        .join("; ");
-                    out.notes
-                        .push(format!("convergence Ω = {omega}, f = {f}: {table}"));
-                    let (_, g40, _) = rows[2];
-                    debug_assert_eq!(rows[2].0, GRIDS[0]);
-                    out.checks.push(Check::compare(
+                    .map(|&(n, g, i)| {
                         format!(
-                            "Ω = {omega}, f = {f}: γ₀ at the shipped grid N = {} vs N = 112",
-                            GRIDS[0]
-                        ),
-                        Value::exact(g40),
-                        Reference {
-                            value: Value::exact(gref),
-                            source: Source::Engine("growth, N = 112".into()),
-                        },
-                        Rule::Truncation {
-                            bound: 1e-6 * scale,
-                            reason:
-                                "issue 16 target: converged to 1e-6 relative at the shipped grid"
-                                    .into(),
-                        },
-                    ));
-                }
-                Err(e) => out.checks.push(Check::error(
-                    format!("convergence Ω = {omega}, f = {f}"),
-                    &e,
-                    Rule::Exact,
-                )),
+                            "N = {n}: {g:.12e}{:+.3e}i (|Δ|/|γ| = {:.1e})",
+                            i,
+                            (g - gref).hypot(i - iref) / scale
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; ");
+                out.notes
+                    .push(format!("convergence Ω = {omega}, f = {f}: {table}"));
+                let (_, g40, _) = rows[2];
+                debug_assert_eq!(rows[2].0, GRIDS[0]);
+                out.checks.push(Check::compare(
+                    format!(
+                        "Ω = {omega}, f = {f}: γ₀ at the shipped grid N = {} vs N = 112",
+                        GRIDS[0]
+                    ),
+                    Value::exact(g40),
+                    Reference {
+                        value: Value::exact(gref),
+                        source: Source::Engine("growth, N = 112".into()),
+                    },
+                    Rule::Truncation {
+                        bound: 1e-6 * scale,
+                        reason: "issue 16 target: converged to 1e-6 relative at the shipped grid"
+                            .into(),
+                    },
+                ));
             }
+            Err(e) => out.checks.push(Check::error(
+                format!("convergence Ω = {omega}, f = {f}"),
+                &e,
+                Rule::Exact,
+            )),
         }
-        out
     }
 }

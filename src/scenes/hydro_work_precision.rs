@@ -16,19 +16,18 @@ struct WorkPrecision;
 
 impl Scene for WorkPrecision {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "hydro_work_precision",
-            description: "Work-precision study of the hydrostatic solvers (f(z_Ω), z_Ω(f), P, spinodal and marginal borders, k_max, critical point): error against a tight reference and an analytic limit for rtol 1e-3…1e-12, beside the run time",
-            suites: &[Suite::Quick, Suite::Full],
-            family: Family::Hydro,
-            expected_seconds: 5.0,
-            seed: None,
-            parameters: {
+        SceneMeta::new(
+            "hydro_work_precision",
+            "Work-precision study of the hydrostatic solvers (f(z_Ω), z_Ω(f), P, spinodal and marginal borders, k_max, critical point): error against a tight reference and an analytic limit for rtol 1e-3…1e-12, beside the run time",
+            &[Suite::Quick, Suite::Full],
+            Family::Hydro,
+            5.0,
+        )
+        .with_parameters({
                 let o = WorkPrecisionOptions::default();
                 serde_json::json!({ "rtols": o.rtols, "reference_rtol": o.reference_rtol, "stability": o.stability, "critical": o.critical,
                     "cases": "hydro::workprecision: Ω = 1.5, Λ = 1e4, main, z_Ω = 2; critical at Ω = 1.5; analytic at Ω = 2, Λ = 1e-6" })
-            },
-        }
+            })
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -4,6 +4,7 @@
 //! from the walls' contact layers, velocities are Maxwellian and
 //! equipartition holds. Also the equilibration time from a cold start.
 use super::md_common::{self, p_check};
+use crate::harness::scene::{OrCheck, SceneError, SceneResult};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
@@ -103,9 +104,9 @@ impl Equilibrium {
 
 impl Scene for Equilibrium {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: self.name,
-            description: {
+        SceneMeta::new(
+            self.name,
+            {
                 match self.setting {
                     WallSetting::Main => {
                         "Elastic limit (μ = 1), thermal inner wall T_0 = 1, elastic outer: T(r) = 1, uniform bulk density, Maxwellian velocities (χ²), equipartition, bulk pressure vs hard-disk EOS, equilibration time"
@@ -115,30 +116,68 @@ impl Scene for Equilibrium {
                     }
                 }
             },
-            suites: self.suites,
-            family: Family::Md,
-            expected_seconds: self.expected,
-            seed: Some(self.seed),
-            parameters: {
-                serde_json::json!({
+            self.suites,
+            Family::Md,
+            self.expected,
+        )
+        .seeded(self.seed)
+        .with_parameters(serde_json::json!({
                     "setting": self.setting, "r_int": self.r_int, "omega": self.omega, "nu": self.nu, "n": self.n(),
                     "mu": 1.0, "t_wall": 1.0, "warmup_cpp": self.warmup_cpp, "cpp": self.cpp, "sample_every_cpp": 10.0,
                     "bins": self.bins(), "contact_bins_excluded": CONTACT_BINS, "cold_start_t0": 0.1
-                })
-            },
-        }
+                }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let cfg = match MdConfig::new(self.domain(), self.n(), 1.0, self.seed) {
-            Ok(c) => c.with_perturbation(ctx.perturbation),
-            Err(e) => {
-                out.checks.push(Check::error("MD run", &e, Rule::Exact));
-                return out;
-            }
-        };
-        let bins = self.bins();
-        let plan = PlanSpec {
+        let stages = self.stages(ctx, &mut out);
+        out.push_stage(stages);
+        out
+    }
+}
+
+/// The σ rule of every statistical check of these scenes.
+fn sig() -> Rule {
+    Rule::Sigma {
+        k: crate::tol::SIGMA_PASS,
+    }
+}
+
+/// The equilibrium reference, sampled at fixed collision counts.
+fn eq_source() -> Source {
+    Source::Analytic(format!(
+        "{EQUILIBRIUM}, sampled at fixed collision counts: T_0 (1 + 1/(2N))"
+    ))
+}
+
+/// Bin `i` of `len` lies in the bulk (outside both contact layers).
+fn bulk_bin(i: usize, len: usize) -> bool {
+    i >= CONTACT_BINS && i + CONTACT_BINS < len
+}
+
+/// Inverse-variance sums (Σ 1/e², Σ v/e²) over the bins of `p` that are
+/// bulk bins of a profile of `len` bins.
+fn bulk_weights(p: &crate::md::observables::RadialProfile, len: usize) -> (f64, f64) {
+    let (mut w, mut wx) = (0.0, 0.0);
+    for i in (0..p.r.len()).filter(|&i| bulk_bin(i, len)) {
+        if let (Some(v), Some(e)) = (p.value[i], p.error[i])
+            && e > 0.0
+        {
+            w += 1.0 / (e * e);
+            wx += v / (e * e);
+        }
+    }
+    (w, wx)
+}
+
+/// Profile values with missing bins as NaN.
+fn opt(v: &[Option<f64>]) -> Vec<f64> {
+    v.iter().map(|x| x.unwrap_or(f64::NAN)).collect()
+}
+
+impl Equilibrium {
+    /// The plan of the main run: energy, profile, temperature, pressure.
+    fn plan(&self) -> PlanSpec {
+        PlanSpec {
             warmup_cpp: self.warmup_cpp,
             cpp: self.cpp,
             sample_every_cpp: 10.0,
@@ -150,38 +189,29 @@ impl Scene for Equilibrium {
             ]
             .into_iter()
             .collect(),
-            bins,
+            bins: self.bins(),
             ..PlanSpec::default()
-        };
-        let run = match md_common::run(&cfg, &plan) {
-            Ok(r) => r,
-            Err(e) => {
-                out.checks.push(Check::error(
-                    "MD run",
-                    &e,
-                    Rule::Sigma {
-                        k: crate::tol::SIGMA_PASS,
-                    },
-                ));
-                return out;
-            }
-        };
+        }
+    }
+
+    /// Configure and run the main MD run, then check everything it observed.
+    fn stages(&self, ctx: &SceneContext, out: &mut SceneOutput) -> SceneResult<()> {
+        let cfg = MdConfig::new(self.domain(), self.n(), 1.0, self.seed)
+            .or_check("MD run", Rule::Exact)?
+            .with_perturbation(ctx.perturbation);
+        let run = md_common::run(&cfg, &self.plan()).or_check("MD run", sig())?;
         let secs = run.seconds;
-        let sig = Rule::Sigma {
-            k: crate::tol::SIGMA_PASS,
-        };
         let (Some(temp), Some(prof), Some(press), Some(energy)) = (
             &run.obs.temperature,
             &run.obs.profile,
             &run.obs.pressure,
             &run.obs.energy,
         ) else {
-            out.checks.push(Check::error(
+            return Err(SceneError::new(
                 "observables",
                 &"engine returned without a requested observable",
-                sig,
+                sig(),
             ));
-            return out;
         };
         // Samples are taken when the disk–disk collision counter crosses a
         // multiple of the interval, so a state is sampled in proportion to its
@@ -194,160 +224,35 @@ impl Scene for Equilibrium {
         out.notes.push(format!(
             "temperature reference T_0 (1 + 1/(2N)) = {t_ref:.6}: sampling at fixed collision counts weights states by their collision rate ∝ √K"
         ));
-        let eq = || {
-            Source::Analytic(format!(
-                "{EQUILIBRIUM}, sampled at fixed collision counts: T_0 (1 + 1/(2N))"
-            ))
-        };
-        out.checks.push(
-            Check::compare(
-                "global T = T_0 (1 + 1/(2N))",
-                Value::from(&temp.global),
-                Reference {
-                    value: Value::exact(t_ref),
-                    source: eq(),
-                },
-                sig.clone(),
-            )
-            .timed(secs),
-        );
-        if let Some(tp) = &temp.profile {
-            match md_common::profile_chi2(tp, &|_| true, &|_| t_ref, 0) {
-                Some((chi2, dof, p, l2, max)) => out.checks.push(
-                    p_check(
-                        "T(r) = T_0 (1 + 1/(2N)) in every bin (χ²)",
-                        p,
-                        &format!("χ² = {chi2:.2} for {dof} dof; L2 = {l2:.2}σ, max = {max:.2}σ"),
-                        eq(),
-                    )
-                    .timed(secs),
-                ),
-                None => out.checks.push(Check::error(
-                    "T(r) = 1 (χ²)",
-                    &"profile without usable error bars",
-                    Rule::Significance {
-                        alpha: crate::tol::SIGNIFICANCE,
-                    },
-                )),
-            }
-        }
-        // Density: uniform away from the contact layers (one fitted mean).
-        let pr = &prof.profile;
-        let keep = |i: usize| i >= CONTACT_BINS && i + CONTACT_BINS < pr.r.len();
-        let (mut sw, mut swx) = (0.0, 0.0);
-        for i in (0..pr.r.len()).filter(|&i| keep(i)) {
-            if let (Some(v), Some(e)) = (pr.value[i], pr.error[i])
-                && e > 0.0
-            {
-                sw += 1.0 / (e * e);
-                swx += v / (e * e);
-            }
-        }
-        let mean = if sw > 0.0 { swx / sw } else { f64::NAN };
-        match md_common::profile_chi2(pr, &keep, &|_| mean, 1) {
-            Some((chi2, dof, p, l2, max)) => out.checks.push(
-                p_check(
-                    "bulk density uniform (χ² vs weighted mean)",
-                    p,
-                    &format!("bulk n/n_c = {mean:.5}; χ² = {chi2:.2} for {dof} dof; L2 = {l2:.2}σ, max = {max:.2}σ; {CONTACT_BINS} bins (1 d each) at each wall excluded"),
-                    Source::Analytic("equilibrium fluid: no external field, uniform bulk".into()),
-                )
-                .timed(secs),
-            ),
-            None => out.checks.push(Check::error("bulk density uniform", &"profile without usable error bars", Rule::Significance { alpha: crate::tol::SIGNIFICANCE })),
-        }
-        // Velocities: Maxwellian at T_0 (χ² on 20 equiprobable bins) and equipartition.
-        let comps: Vec<f64> = temp
-            .velocity_samples
-            .iter()
-            .flat_map(|v| [v[0], v[1]])
-            .collect();
-        match md_common::normal_chi2(&comps, 20) {
-            Some((chi2, dof, p)) => out.checks.push(
-                p_check(
-                    "velocity components ~ N(0, T_0) (χ², 20 bins)",
-                    p,
-                    &format!(
-                        "χ² = {chi2:.2} for {dof} dof over {} components",
-                        comps.len()
-                    ),
-                    Source::Analytic("Maxwell–Boltzmann at T_0 = 1".into()),
-                )
-                .timed(secs),
-            ),
-            None => out.checks.push(Check::error(
-                "velocity distribution",
-                &format!("only {} velocity samples", comps.len()),
-                Rule::Significance {
-                    alpha: crate::tol::SIGNIFICANCE,
-                },
-            )),
-        }
-        let ep = |s: &crate::md::observables::Scalar| Value::from(s);
-        out.checks.push(
-            Check::compare(
-                "equipartition ⟨v_x²⟩ = ⟨v_y²⟩",
-                ep(&temp.mean_vx2),
-                Reference {
-                    value: ep(&temp.mean_vy2),
-                    source: Source::Analytic("equipartition".into()),
-                },
-                sig.clone(),
-            )
-            .timed(secs),
-        );
-        if let (Some(vr), Some(vt)) = (&temp.mean_vr2, &temp.mean_vt2) {
-            out.checks.push(
-                Check::compare(
-                    "equipartition ⟨v_r²⟩ = ⟨v_θ²⟩",
-                    ep(vr),
-                    Reference {
-                        value: ep(vt),
-                        source: Source::Analytic("equipartition".into()),
-                    },
-                    sig.clone(),
-                )
-                .timed(secs),
-            );
-        }
-        // Bulk pressure: local P/(nT) against the accurate hard-disk EOS at the bulk density.
+        temperature_checks(out, temp, t_ref, secs);
+        let mean = density_check(out, &prof.profile, secs);
+        velocity_checks(out, temp, secs);
         if let Some(rp) = &press.reduced_profile {
-            let nu_bulk = mean * crate::units::N_CLOSE * std::f64::consts::FRAC_PI_4;
-            let (mut w, mut wx) = (0.0, 0.0);
-            for i in (0..rp.r.len()).filter(|&i| keep(i)) {
-                if let (Some(v), Some(e)) = (rp.value[i], rp.error[i])
-                    && e > 0.0
-                {
-                    w += 1.0 / (e * e);
-                    wx += v / (e * e);
-                }
-            }
-            // The estimator is ⟨K_k + W_k⟩/⟨K_k⟩ with K_k sampled (biased by
-            // 1 + 1/(2N), see above) and the virial W_k a time average: the
-            // expected value is 1 + (Z − 1)/(1 + 1/(2N)).
-            match crate::reference::eos::accurate(nu_bulk) {
-                Ok((z, ez)) if w > 0.0 => out.checks.push(
-                    Check::compare(
-                        format!("bulk P/(nT) = 1 + (Z_hd(ν = {nu_bulk:.4}) − 1)/(1 + 1/(2N))"),
-                        Value::new(wx / w, 1.0 / w.sqrt()),
-                        Reference {
-                            value: Value::new(1.0 + (z - 1.0) / t_ref, ez),
-                            source: Source::Literature(
-                                "Clisby & McCoy B2..B10, Padé [4/5]; sampling correction".into(),
-                            ),
-                        },
-                        sig.clone(),
-                    )
-                    .timed(secs),
-                ),
-                Ok(_) => {}
-                Err(e) => out
-                    .checks
-                    .push(Check::error("bulk P/(nT)", &e, sig.clone())),
-            }
+            pressure_check(out, rp, prof.profile.r.len(), mean, t_ref, secs);
         }
-        // Equilibration from a cold start (T = 0.1): collisions per particle
-        // until E/N first reaches T_0 − σ, σ the stationary per-sample spread.
+        self.cold_start(out, &cfg);
+        // Error against run time on the kinetic energy per disk.
+        let per: Vec<f64> = energy
+            .kinetic_energy
+            .iter()
+            .map(|k| k / cfg.n() as f64)
+            .collect();
+        let (w, note) = md_common::work_rows("E/N", &per, secs, self.warmup_cpp, self.cpp);
+        out.work = w;
+        out.notes.push(note);
+        out.notes.push(format!(
+            "{} collisions, <sub>{:.0} collisions/s</sub>, TC-model elastic collisions: {}",
+            run.collisions,
+            run.collisions as f64 / secs.max(1e-9),
+            run.tc_elastic
+        ));
+        golden_and_plot(out, temp, &prof.profile);
+        Ok(())
+    }
+
+    /// Equilibration from a cold start (T = 0.1): collisions per particle
+    /// until E/N first reaches T_0 − σ, σ the stationary per-sample spread.
+    fn cold_start(&self, out: &mut SceneOutput, cfg: &MdConfig) {
         let cold = cfg
             .clone()
             .with_initial_temperature(0.1)
@@ -357,7 +262,7 @@ impl Scene for Equilibrium {
             cpp: 200.0,
             sample_every_cpp: 0.5,
             observe: [ObservableKind::Energy].into_iter().collect(),
-            bins,
+            bins: self.bins(),
             ..PlanSpec::default()
         };
         match md_common::run(&cold, &cold_plan) {
@@ -380,7 +285,7 @@ impl Scene for Equilibrium {
                             "equilibrates from a cold start within 200 cpp",
                             hit.is_some(),
                             detail,
-                            eq(),
+                            eq_source(),
                         )
                         .timed(c.seconds),
                     );
@@ -390,82 +295,231 @@ impl Scene for Equilibrium {
                 .checks
                 .push(Check::error("cold-start equilibration", &e, Rule::Exact)),
         }
-        // Error against run time on the kinetic energy per disk.
-        let per: Vec<f64> = energy
-            .kinetic_energy
-            .iter()
-            .map(|k| k / cfg.n() as f64)
-            .collect();
-        let (w, note) = md_common::work_rows("E/N", &per, secs, self.warmup_cpp, self.cpp);
-        out.work = w;
-        out.notes.push(note);
-        out.notes.push(format!(
-            "{} collisions, <sub>{:.0} collisions/s</sub>, TC-model elastic collisions: {}",
-            run.collisions,
-            run.collisions as f64 / secs.max(1e-9),
-            run.tc_elastic
-        ));
-        // Golden: global T, equipartition, profiles (statistical).
-        let stat = GoldenRule::Statistical;
-        out.golden.push(GoldenItem::Scalar {
-            name: "t_global".into(),
-            value: Value::from(&temp.global),
-            rule: stat,
-        });
-        out.golden.push(GoldenItem::Scalar {
-            name: "mean_vx2".into(),
-            value: ep(&temp.mean_vx2),
-            rule: stat,
-        });
-        let col = |name: &str, v: Vec<f64>, rule, error_column| Column {
-            name: name.into(),
-            values: v,
-            rule,
-            error_column,
-        };
-        let opt = |v: &[Option<f64>]| {
-            v.iter()
-                .map(|x| x.unwrap_or(f64::NAN))
-                .collect::<Vec<f64>>()
-        };
-        let mut cols = vec![
-            col("r", pr.r.clone(), GoldenRule::RecordOnly, None),
-            col("density", opt(&pr.value), stat, Some(2)),
-            col("density_err", opt(&pr.error), GoldenRule::RecordOnly, None),
-        ];
-        if let Some(tp) = &temp.profile {
-            cols.push(col("temperature", opt(&tp.value), stat, Some(4)));
-            cols.push(col(
-                "temperature_err",
-                opt(&tp.error),
-                GoldenRule::RecordOnly,
-                None,
-            ));
-        }
-        out.golden.push(GoldenItem::Table {
-            name: "profiles".into(),
-            columns: cols,
-        });
-        let pts = |label: &str, p: &crate::md::observables::RadialProfile| Series {
-            label: label.into(),
-            x: p.r.clone(),
-            y: opt(&p.value),
-            err: Some(opt(&p.error)),
-            points: true,
-        };
-        let mut series = vec![pts("n(r)/n_c", pr)];
-        if let Some(tp) = &temp.profile {
-            series.push(pts("T(r)/T_0", tp));
-        }
-        out.plots.push(Plot {
-            name: "profiles".into(),
-            title: "equilibrium profiles (density scaled, temperature)".into(),
-            x_label: "r [d]".into(),
-            y_label: "value".into(),
-            log_x: false,
-            log_y: false,
-            series,
-        });
-        out
     }
+}
+
+/// Global T and T(r) against T_0 (1 + 1/(2N)) (χ² over the bins).
+fn temperature_checks(
+    out: &mut SceneOutput,
+    temp: &crate::md::observables::temperature::TemperatureResult,
+    t_ref: f64,
+    secs: f64,
+) {
+    out.checks.push(
+        Check::compare(
+            "global T = T_0 (1 + 1/(2N))",
+            Value::from(&temp.global),
+            Reference {
+                value: Value::exact(t_ref),
+                source: eq_source(),
+            },
+            sig(),
+        )
+        .timed(secs),
+    );
+    if let Some(tp) = &temp.profile {
+        match md_common::profile_chi2(tp, &|_| true, &|_| t_ref, 0) {
+            Some((chi2, dof, p, l2, max)) => out.checks.push(
+                p_check(
+                    "T(r) = T_0 (1 + 1/(2N)) in every bin (χ²)",
+                    p,
+                    &format!("χ² = {chi2:.2} for {dof} dof; L2 = {l2:.2}σ, max = {max:.2}σ"),
+                    eq_source(),
+                )
+                .timed(secs),
+            ),
+            None => out.checks.push(Check::error(
+                "T(r) = 1 (χ²)",
+                &"profile without usable error bars",
+                Rule::Significance {
+                    alpha: crate::tol::SIGNIFICANCE,
+                },
+            )),
+        }
+    }
+}
+
+/// Density uniform away from the contact layers (one fitted mean, χ²);
+/// returns the bulk mean n/n_c.
+fn density_check(
+    out: &mut SceneOutput,
+    pr: &crate::md::observables::RadialProfile,
+    secs: f64,
+) -> f64 {
+    let len = pr.r.len();
+    let keep = |i: usize| bulk_bin(i, len);
+    let (sw, swx) = bulk_weights(pr, len);
+    let mean = if sw > 0.0 { swx / sw } else { f64::NAN };
+    match md_common::profile_chi2(pr, &keep, &|_| mean, 1) {
+        Some((chi2, dof, p, l2, max)) => out.checks.push(
+            p_check(
+                "bulk density uniform (χ² vs weighted mean)",
+                p,
+                &format!("bulk n/n_c = {mean:.5}; χ² = {chi2:.2} for {dof} dof; L2 = {l2:.2}σ, max = {max:.2}σ; {CONTACT_BINS} bins (1 d each) at each wall excluded"),
+                Source::Analytic("equilibrium fluid: no external field, uniform bulk".into()),
+            )
+            .timed(secs),
+        ),
+        None => out.checks.push(Check::error("bulk density uniform", &"profile without usable error bars", Rule::Significance { alpha: crate::tol::SIGNIFICANCE })),
+    }
+    mean
+}
+
+/// Velocities: Maxwellian at T_0 (χ² on 20 equiprobable bins) and equipartition.
+fn velocity_checks(
+    out: &mut SceneOutput,
+    temp: &crate::md::observables::temperature::TemperatureResult,
+    secs: f64,
+) {
+    let comps: Vec<f64> = temp
+        .velocity_samples
+        .iter()
+        .flat_map(|v| [v[0], v[1]])
+        .collect();
+    match md_common::normal_chi2(&comps, 20) {
+        Some((chi2, dof, p)) => out.checks.push(
+            p_check(
+                "velocity components ~ N(0, T_0) (χ², 20 bins)",
+                p,
+                &format!(
+                    "χ² = {chi2:.2} for {dof} dof over {} components",
+                    comps.len()
+                ),
+                Source::Analytic("Maxwell–Boltzmann at T_0 = 1".into()),
+            )
+            .timed(secs),
+        ),
+        None => out.checks.push(Check::error(
+            "velocity distribution",
+            &format!("only {} velocity samples", comps.len()),
+            Rule::Significance {
+                alpha: crate::tol::SIGNIFICANCE,
+            },
+        )),
+    }
+    let ep = |s: &crate::md::observables::Scalar| Value::from(s);
+    out.checks.push(
+        Check::compare(
+            "equipartition ⟨v_x²⟩ = ⟨v_y²⟩",
+            ep(&temp.mean_vx2),
+            Reference {
+                value: ep(&temp.mean_vy2),
+                source: Source::Analytic("equipartition".into()),
+            },
+            sig(),
+        )
+        .timed(secs),
+    );
+    if let (Some(vr), Some(vt)) = (&temp.mean_vr2, &temp.mean_vt2) {
+        out.checks.push(
+            Check::compare(
+                "equipartition ⟨v_r²⟩ = ⟨v_θ²⟩",
+                ep(vr),
+                Reference {
+                    value: ep(vt),
+                    source: Source::Analytic("equipartition".into()),
+                },
+                sig(),
+            )
+            .timed(secs),
+        );
+    }
+}
+
+/// Bulk pressure: local P/(nT) against the accurate hard-disk EOS at the
+/// bulk density `mean` (n/n_c); `len` bins of the density profile.
+fn pressure_check(
+    out: &mut SceneOutput,
+    rp: &crate::md::observables::RadialProfile,
+    len: usize,
+    mean: f64,
+    t_ref: f64,
+    secs: f64,
+) {
+    let nu_bulk = mean * crate::units::N_CLOSE * std::f64::consts::FRAC_PI_4;
+    let (w, wx) = bulk_weights(rp, len);
+    // The estimator is ⟨K_k + W_k⟩/⟨K_k⟩ with K_k sampled (biased by
+    // 1 + 1/(2N), see above) and the virial W_k a time average: the
+    // expected value is 1 + (Z − 1)/(1 + 1/(2N)).
+    match crate::reference::eos::accurate(nu_bulk) {
+        Ok((z, ez)) if w > 0.0 => out.checks.push(
+            Check::compare(
+                format!("bulk P/(nT) = 1 + (Z_hd(ν = {nu_bulk:.4}) − 1)/(1 + 1/(2N))"),
+                Value::new(wx / w, 1.0 / w.sqrt()),
+                Reference {
+                    value: Value::new(1.0 + (z - 1.0) / t_ref, ez),
+                    source: Source::Literature(
+                        "Clisby & McCoy B2..B10, Padé [4/5]; sampling correction".into(),
+                    ),
+                },
+                sig(),
+            )
+            .timed(secs),
+        ),
+        Ok(_) => {}
+        Err(e) => out.checks.push(Check::error("bulk P/(nT)", &e, sig())),
+    }
+}
+
+/// Golden: global T, equipartition, profiles (statistical); the profile plot.
+fn golden_and_plot(
+    out: &mut SceneOutput,
+    temp: &crate::md::observables::temperature::TemperatureResult,
+    pr: &crate::md::observables::RadialProfile,
+) {
+    let stat = GoldenRule::Statistical;
+    out.golden.push(GoldenItem::Scalar {
+        name: "t_global".into(),
+        value: Value::from(&temp.global),
+        rule: stat,
+    });
+    out.golden.push(GoldenItem::Scalar {
+        name: "mean_vx2".into(),
+        value: Value::from(&temp.mean_vx2),
+        rule: stat,
+    });
+    let col = |name: &str, v: Vec<f64>, rule, error_column| Column {
+        name: name.into(),
+        values: v,
+        rule,
+        error_column,
+    };
+    let mut cols = vec![
+        col("r", pr.r.clone(), GoldenRule::RecordOnly, None),
+        col("density", opt(&pr.value), stat, Some(2)),
+        col("density_err", opt(&pr.error), GoldenRule::RecordOnly, None),
+    ];
+    if let Some(tp) = &temp.profile {
+        cols.push(col("temperature", opt(&tp.value), stat, Some(4)));
+        cols.push(col(
+            "temperature_err",
+            opt(&tp.error),
+            GoldenRule::RecordOnly,
+            None,
+        ));
+    }
+    out.golden.push(GoldenItem::Table {
+        name: "profiles".into(),
+        columns: cols,
+    });
+    let pts = |label: &str, p: &crate::md::observables::RadialProfile| Series {
+        label: label.into(),
+        x: p.r.clone(),
+        y: opt(&p.value),
+        err: Some(opt(&p.error)),
+        points: true,
+    };
+    let mut series = vec![pts("n(r)/n_c", pr)];
+    if let Some(tp) = &temp.profile {
+        series.push(pts("T(r)/T_0", tp));
+    }
+    out.plots.push(Plot {
+        name: "profiles".into(),
+        title: "equilibrium profiles (density scaled, temperature)".into(),
+        x_label: "r [d]".into(),
+        y_label: "value".into(),
+        log_x: false,
+        log_y: false,
+        series,
+    });
 }

@@ -87,21 +87,21 @@ struct Hashes;
 
 impl Scene for Hashes {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "md_event_hashes",
-            description: "Seeded short MD trajectories (20 000 physical events; closed elastic annulus, box, main and swapped settings) pinned exactly by their event hash (same platform) and their event counts",
-            suites: &[Suite::Quick, Suite::Full],
-            family: Family::Md,
-            expected_seconds: 0.2,
-            seed: Some(401),
-            parameters: {
+        SceneMeta::new(
+            "md_event_hashes",
+            "Seeded short MD trajectories (20 000 physical events; closed elastic annulus, box, main and swapped settings) pinned exactly by their event hash (same platform) and their event counts",
+            &[Suite::Quick, Suite::Full],
+            Family::Md,
+            0.2,
+        )
+        .seeded(401)
+        .with_parameters({
                 let c: Vec<_> = cases()
                     .into_iter()
                     .map(|(l, d, n, mu)| serde_json::json!({"case": l, "domain": d, "n": n, "mu": mu}))
                     .collect();
                 serde_json::json!({ "cases": c, "physical_events": EVENTS, "platform": platform() })
-            },
-        }
+            })
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

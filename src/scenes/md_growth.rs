@@ -99,21 +99,19 @@ fn run_series(
 
 impl Scene for Relaxation {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "md_growth_relaxation_full",
-            description: "Issue 16: MD decay time of the first Fourier mode of the disk angles vs hydrodynamic 1/|γ₀(k=1)| at Ω = 5 below f_min (N = 1000…1600, R_int = 22, μ = 0.92; critical slowing down), and the early MD growth of ⟨A₁²⟩ inside the interval (N = 2000, 12 seeds) vs e^{2γ₀t}",
-            suites: &[Suite::Full],
-            family: Family::Md,
-            expected_seconds: 150.0,
-            seed: Some(self.seed),
-            parameters: {
-                serde_json::json!({ "omega": OMEGA, "r_int": R_INT, "mu": MU, "relax_n": RELAX_N, "run_taus": RUN_TAUS, "run_time_min": RUN_TIME_MIN,
+        SceneMeta::new(
+            "md_growth_relaxation_full",
+            "Issue 16: MD decay time of the first Fourier mode of the disk angles vs hydrodynamic 1/|γ₀(k=1)| at Ω = 5 below f_min (N = 1000…1600, R_int = 22, μ = 0.92; critical slowing down), and the early MD growth of ⟨A₁²⟩ inside the interval (N = 2000, 12 seeds) vs e^{2γ₀t}",
+            &[Suite::Full],
+            Family::Md,
+            150.0,
+        )
+        .seeded(self.seed)
+        .with_parameters(serde_json::json!({ "omega": OMEGA, "r_int": R_INT, "mu": MU, "relax_n": RELAX_N, "run_taus": RUN_TAUS, "run_time_min": RUN_TIME_MIN,
                     "sample_taus": SAMPLE_TAUS, "max_lag_taus": MAX_LAG_TAUS, "blocks": BLOCKS, "warmup_cpp": WARMUP_CPP,
                     "fit_window_c": [crate::md::observables::mode::C_HI, crate::md::observables::mode::C_LO],
                     "grow_n": GROW_N, "grow_seeds": GROW_SEEDS, "grow_dt": GROW_DT, "grow_t": GROW_T,
-                    "mapping": "centre-accessible R' = R_int + 1/2, Omega' = (R_ext - 1/2)/R'" })
-            },
-        }
+                    "mapping": "centre-accessible R' = R_int + 1/2, Omega' = (R_ext - 1/2)/R'" }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -31,6 +31,7 @@
 //! Costs (one core, ≈ 0.8–1.5 µs per collision, collisions = N · cpp):
 //! see [`cases_full`]; VALIDATION.md, check 3, has the measured numbers.
 use crate::compare::{self as compare_hydro, Comparison, Extrapolation};
+use crate::harness::scene::{SceneError, SceneResult};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
@@ -328,14 +329,15 @@ pub fn elastic_limit_jumps(
 
 impl Scene for HydroLimit {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: self.name,
-            description: self.desc,
-            suites: self.suites,
-            family: Family::Md,
-            expected_seconds: self.expected,
-            seed: Some(self.seed),
-            parameters: {
+        SceneMeta::new(
+            self.name,
+            self.desc,
+            self.suites,
+            Family::Md,
+            self.expected,
+        )
+        .seeded(self.seed)
+        .with_parameters({
                 let fams: Vec<serde_json::Value> = self
                     .families
                     .iter()
@@ -349,231 +351,77 @@ impl Scene for HydroLimit {
                     "models": models().iter().map(|m| m.name()).collect::<Vec<_>>(),
                     "mapping": "centre-accessible annulus", "contact_bins_excluded": 1, "rtol": compare_hydro::RTOL,
                     "rule": "R_int -> inf extrapolation of each deviation (weighted LSQ in 1/R_int) consistent with 0 within 3 sigma"})
-            },
-        }
+            })
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let src = Source::Engine(
-            "hydrostatics (centre-accessible mapping), model variants of src/hydro/model.rs".into(),
-        );
-        // Deterministic consistency of the jump condition: it vanishes with
-        // the heat flux, linearly in Λ.
-        match elastic_limit_jumps(ctx.perturbation) {
-            Ok((a, b, ratio)) => {
-                out.checks.push(Check::compare(
-                    "jump condition, elastic limit: |T_gas − T_w| at Λ = 1e-8",
-                    Value::exact(a.abs()),
-                    Reference {
-                        value: Value::exact(0.0),
-                        source: Source::Analytic("T_gas − T_w = −ξ ∂T/∂n → 0 with the flux".into()),
-                    },
-                    Rule::Truncation {
-                        bound: 1e-6,
-                        reason: "the jump is O(Λ ξ/R) ≈ 1e-8 here; 1e-6 leaves a factor 100".into(),
-                    },
-                ));
-                out.checks.push(Check::compare(
-                    "jump condition, elastic limit: jump(Λ = 1e-6)/jump(Λ = 1e-8)",
-                    Value::exact(ratio),
-                    Reference {
-                        value: Value::exact(100.0),
-                        source: Source::Analytic("linear in Λ at small Λ".into()),
-                    },
-                    Rule::Truncation {
-                        bound: 1e-2,
-                        reason: "O(Λ) corrections to linearity are ≤ 1e-4 relative at Λ ≤ 1e-6"
-                            .into(),
-                    },
-                ));
-                out.notes.push(format!(
-                    "elastic limit of the jump condition: T_gas − T_w = {a:.3e} (Λ = 1e-8), {b:.3e} (Λ = 1e-6)"
-                ));
-            }
-            Err(e) => out.checks.push(Check::error(
-                "jump condition, elastic limit",
-                &e,
-                Rule::Exact,
-            )),
+        jump_checks(&mut out, ctx);
+        let families = self.families(&mut out, ctx);
+        out.push_stage(families);
+        out
+    }
+}
+
+/// The source of the MD-against-hydrostatics checks.
+fn hydro_source() -> Source {
+    Source::Engine(
+        "hydrostatics (centre-accessible mapping), model variants of src/hydro/model.rs".into(),
+    )
+}
+
+/// Deterministic consistency of the jump condition: it vanishes with the
+/// heat flux, linearly in Λ.
+fn jump_checks(out: &mut SceneOutput, ctx: &SceneContext) {
+    match elastic_limit_jumps(ctx.perturbation) {
+        Ok((a, b, ratio)) => {
+            out.checks.push(Check::compare(
+                "jump condition, elastic limit: |T_gas − T_w| at Λ = 1e-8",
+                Value::exact(a.abs()),
+                Reference {
+                    value: Value::exact(0.0),
+                    source: Source::Analytic("T_gas − T_w = −ξ ∂T/∂n → 0 with the flux".into()),
+                },
+                Rule::Truncation {
+                    bound: 1e-6,
+                    reason: "the jump is O(Λ ξ/R) ≈ 1e-8 here; 1e-6 leaves a factor 100".into(),
+                },
+            ));
+            out.checks.push(Check::compare(
+                "jump condition, elastic limit: jump(Λ = 1e-6)/jump(Λ = 1e-8)",
+                Value::exact(ratio),
+                Reference {
+                    value: Value::exact(100.0),
+                    source: Source::Analytic("linear in Λ at small Λ".into()),
+                },
+                Rule::Truncation {
+                    bound: 1e-2,
+                    reason: "O(Λ) corrections to linearity are ≤ 1e-4 relative at Λ ≤ 1e-6".into(),
+                },
+            ));
+            out.notes.push(format!(
+                "elastic limit of the jump condition: T_gas − T_w = {a:.3e} (Λ = 1e-8), {b:.3e} (Λ = 1e-6)"
+            ));
         }
+        Err(e) => out.checks.push(Check::error(
+            "jump condition, elastic limit",
+            &e,
+            Rule::Exact,
+        )),
+    }
+}
+
+impl HydroLimit {
+    /// Every family: MD runs, comparisons, fits; the deviation plot and
+    /// (quick variant) the golden table. Stops at the first failed run.
+    fn families(&self, out: &mut SceneOutput, ctx: &SceneContext) -> SceneResult<()> {
+        let src = hydro_source();
         let mut golden_rows: Vec<(f64, usize, Comparison)> = Vec::new();
         let mut plot_series = Vec::new();
         for (fi, fam) in self.families.iter().enumerate() {
-            let mut rows: Vec<Comparison> = Vec::new();
-            let mut radii = Vec::new();
-            for (ci, c) in fam.cases.iter().enumerate() {
-                let n = n_of(fam.f, c.r_int, fam.omega);
-                let mu = mu_of(c.r_int);
-                let seed = self.seed + 10 * fi as u64 + ci as u64;
-                let cfg = MdConfig::new(
-                    match fam.setting {
-                        WallSetting::Main => Domain::main_setting(c.r_int, fam.omega, 1.0, None),
-                        WallSetting::Swapped => {
-                            Domain::swapped_setting(c.r_int, fam.omega, 1.0, None)
-                        }
-                    },
-                    n,
-                    mu,
-                    seed,
-                )
-                .map(|c| c.with_perturbation(ctx.perturbation));
-                let plan = PlanSpec {
-                    warmup_cpp: c.warmup_cpp,
-                    cpp: c.cpp,
-                    sample_every_cpp: compare_hydro::DEFAULT_SAMPLE_EVERY_CPP,
-                    observe: [
-                        ObservableKind::Profile,
-                        ObservableKind::Temperature,
-                        ObservableKind::Pressure,
-                    ]
-                    .into_iter()
-                    .collect(),
-                    bins: compare_hydro::default_bins(c.r_int, fam.omega),
-                    ..PlanSpec::default()
-                };
-                let res = cfg
-                    .map_err(compare_hydro::CompareError::from)
-                    .and_then(|cfg| {
-                        RunPlan::new(plan, &cfg)
-                            .map_err(compare_hydro::CompareError::from)
-                            .and_then(|plan| {
-                                run_md(&cfg, &plan).map_err(compare_hydro::CompareError::from)
-                            })
-                            .and_then(|md| compare_hydro::evaluate(&cfg, &md, &models()))
-                    });
-                match res {
-                    Ok((cmp, _)) => {
-                        radii.push(c.r_int);
-                        rows.push(cmp);
-                    }
-                    Err(e) => {
-                        out.checks.push(Check::error(
-                            format!("{}: R_int = {}", fam.label, c.r_int),
-                            &e,
-                            Rule::Sigma {
-                                k: crate::tol::SIGMA_PASS,
-                            },
-                        ));
-                        return out;
-                    }
-                }
-            }
+            let (rows, radii) = self.family_runs(ctx, fi, fam)?;
             out.notes.push(table_note(fam.label, &rows));
-            // Quick gate: the jump condition moves the pressure ratio towards 1.
-            for c in &rows {
-                let g = |name: &str| c.models.iter().find(|m| m.model == name).cloned();
-                if let (Some(p), Some(j)) = (g("paper"), g("jump")) {
-                    let (dp, dj) = (
-                        (p.pressure_ratio.value - 1.0).abs(),
-                        (j.pressure_ratio.value - 1.0).abs(),
-                    );
-                    let e = p.pressure_ratio.error + j.pressure_ratio.error;
-                    out.checks.push(Check::statement(
-                        format!(
-                            "{}, R_int = {}: the jump condition brings P_MD/P_hydro closer to 1",
-                            fam.label, c.r_int
-                        ),
-                        dj + e < dp,
-                        format!(
-                            "ideal wall {:.4} ± {:.4}, jump {:.4} ± {:.4}",
-                            p.pressure_ratio.value,
-                            p.pressure_ratio.error,
-                            j.pressure_ratio.value,
-                            j.pressure_ratio.error
-                        ),
-                        src.clone(),
-                    ));
-                }
-            }
-            // Fits against 1/R_int.
-            let x: Vec<f64> = radii.iter().map(|r| 1.0 / r).collect();
-            let mut fit_lines = vec![format!(
-                "{}: fits against x = 1/R_int (R_int = {:?}); rule: exact iff |extrapolation| ≤ 3σ",
-                fam.label, radii
-            )];
-            for d in deviations(&rows) {
-                plot_series.push(Series {
-                    label: format!("{} [{}]", d.label, fam.tag),
-                    x: x.clone(),
-                    y: d.y.clone(),
-                    err: Some(d.e.clone()),
-                    points: true,
-                });
-                let Some((fitted, p_lin)) = fit(&x, &d) else {
-                    fit_lines.push(format!("  {}: no fit (non-positive error)", d.label));
-                    continue;
-                };
-                let (a, ea) = fitted.at_zero();
-                let slope = (fitted.coefficients[1], fitted.errors[1]);
-                let exact = d.exact(&fitted);
-                let verdict = if exact {
-                    if d.nonneg && a < -3.0 * ea {
-                        "asymptotically exact (falls faster than the fit: an RMS cannot be negative)".to_string()
-                    } else {
-                        "asymptotically exact".to_string()
-                    }
-                } else {
-                    format!("residual of size {a:.4} ± {ea:.4}")
-                };
-                let lin_note = p_lin.map_or(String::new(), |p| format!(", linear fit p = {p:.1e}"));
-                fit_lines.push(format!(
-                    "  {}: values {:?}; degree {} fit, R_int → ∞: {a:.4} ± {ea:.4} (slope {:.3} ± {:.3}, χ² = {:.2} for {} dof{lin_note}) → {verdict}",
-                    d.label,
-                    d.y.iter()
-                        .zip(&d.e)
-                        .map(|(y, e)| format!("{y:.4}±{e:.4}"))
-                        .collect::<Vec<_>>(),
-                    fitted.degree,
-                    slope.0,
-                    slope.1,
-                    fitted.chi2,
-                    fitted.dof
-                ));
-                if self.strict {
-                    // The deviation falls with R_int beyond its errors
-                    // (smallest against largest size).
-                    let (first, last) = (d.y[0].abs(), d.y[d.y.len() - 1].abs());
-                    let s = (d.e[0].powi(2) + d.e[d.e.len() - 1].powi(2)).sqrt();
-                    out.checks.push(Check::statement(
-                        format!(
-                            "{}: |{}| falls from R_int = {} to {}",
-                            fam.label,
-                            d.label,
-                            radii[0],
-                            radii[radii.len() - 1]
-                        ),
-                        first <= 3.0 * d.e[0] || first - last > 3.0 * s,
-                        format!(
-                            "{first:.4} → {last:.4} (3σ = {:.4}; passes also when already ≤ 3σ at the smallest size)",
-                            3.0 * s
-                        ),
-                        src.clone(),
-                    ));
-                    let name = format!("{}: {} extrapolated to R_int → ∞", fam.label, d.label);
-                    out.checks.push(if d.nonneg {
-                        Check::statement(
-                            name,
-                            exact,
-                            format!(
-                                "{a:.4} ± {ea:.4} ≤ 3σ (one-sided: ≥ 0 by construction) → {verdict}"
-                            ),
-                            src.clone(),
-                        )
-                    } else {
-                        Check::compare(
-                            name,
-                            Value::new(a, ea),
-                            Reference {
-                                value: Value::exact(0.0),
-                                source: src.clone(),
-                            },
-                            Rule::Sigma { k: 3.0 },
-                        )
-                        .note(verdict)
-                    });
-                }
-            }
-            out.notes.push(fit_lines.join("\n"));
+            jump_improves(out, fam, &rows, &src);
+            self.fits(out, fam, &rows, &radii, &src, &mut plot_series);
             if fi == 0 {
                 golden_rows.extend(rows.iter().zip(&radii).map(|(c, &r)| (r, c.n, c.clone())));
             }
@@ -591,7 +439,205 @@ impl Scene for HydroLimit {
             out.notes.push("quick variant: the fits have no degrees of freedom and are reported, not gated; the full-suite scene md_hydro_limit_full gates on the asymptotic rule".into());
             out.golden.push(golden_table(&golden_rows));
         }
-        out
+        Ok(())
+    }
+
+    /// The MD runs of one family, each compared with the hydrostatic models:
+    /// the comparisons and their R_int.
+    fn family_runs(
+        &self,
+        ctx: &SceneContext,
+        fi: usize,
+        fam: &FamilySpec,
+    ) -> SceneResult<(Vec<Comparison>, Vec<f64>)> {
+        let mut rows: Vec<Comparison> = Vec::new();
+        let mut radii = Vec::new();
+        for (ci, c) in fam.cases.iter().enumerate() {
+            let n = n_of(fam.f, c.r_int, fam.omega);
+            let mu = mu_of(c.r_int);
+            let seed = self.seed + 10 * fi as u64 + ci as u64;
+            let cfg = MdConfig::new(
+                match fam.setting {
+                    WallSetting::Main => Domain::main_setting(c.r_int, fam.omega, 1.0, None),
+                    WallSetting::Swapped => Domain::swapped_setting(c.r_int, fam.omega, 1.0, None),
+                },
+                n,
+                mu,
+                seed,
+            )
+            .map(|c| c.with_perturbation(ctx.perturbation));
+            let plan = PlanSpec {
+                warmup_cpp: c.warmup_cpp,
+                cpp: c.cpp,
+                sample_every_cpp: compare_hydro::DEFAULT_SAMPLE_EVERY_CPP,
+                observe: [
+                    ObservableKind::Profile,
+                    ObservableKind::Temperature,
+                    ObservableKind::Pressure,
+                ]
+                .into_iter()
+                .collect(),
+                bins: compare_hydro::default_bins(c.r_int, fam.omega),
+                ..PlanSpec::default()
+            };
+            let res = cfg
+                .map_err(compare_hydro::CompareError::from)
+                .and_then(|cfg| {
+                    RunPlan::new(plan, &cfg)
+                        .map_err(compare_hydro::CompareError::from)
+                        .and_then(|plan| {
+                            run_md(&cfg, &plan).map_err(compare_hydro::CompareError::from)
+                        })
+                        .and_then(|md| compare_hydro::evaluate(&cfg, &md, &models()))
+                });
+            match res {
+                Ok((cmp, _)) => {
+                    radii.push(c.r_int);
+                    rows.push(cmp);
+                }
+                Err(e) => {
+                    return Err(SceneError::new(
+                        format!("{}: R_int = {}", fam.label, c.r_int),
+                        &e,
+                        Rule::Sigma {
+                            k: crate::tol::SIGMA_PASS,
+                        },
+                    ));
+                }
+            }
+        }
+        Ok((rows, radii))
+    }
+
+    /// Fits of each deviation against 1/R_int: notes, plot series and (strict
+    /// variant) the falling and extrapolated-to-zero checks.
+    fn fits(
+        &self,
+        out: &mut SceneOutput,
+        fam: &FamilySpec,
+        rows: &[Comparison],
+        radii: &[f64],
+        src: &Source,
+        plot_series: &mut Vec<Series>,
+    ) {
+        let x: Vec<f64> = radii.iter().map(|r| 1.0 / r).collect();
+        let mut fit_lines = vec![format!(
+            "{}: fits against x = 1/R_int (R_int = {:?}); rule: exact iff |extrapolation| ≤ 3σ",
+            fam.label, radii
+        )];
+        for d in deviations(rows) {
+            plot_series.push(Series {
+                label: format!("{} [{}]", d.label, fam.tag),
+                x: x.clone(),
+                y: d.y.clone(),
+                err: Some(d.e.clone()),
+                points: true,
+            });
+            let Some((fitted, p_lin)) = fit(&x, &d) else {
+                fit_lines.push(format!("  {}: no fit (non-positive error)", d.label));
+                continue;
+            };
+            let (a, ea) = fitted.at_zero();
+            let slope = (fitted.coefficients[1], fitted.errors[1]);
+            let exact = d.exact(&fitted);
+            let verdict = if exact {
+                if d.nonneg && a < -3.0 * ea {
+                    "asymptotically exact (falls faster than the fit: an RMS cannot be negative)"
+                        .to_string()
+                } else {
+                    "asymptotically exact".to_string()
+                }
+            } else {
+                format!("residual of size {a:.4} ± {ea:.4}")
+            };
+            let lin_note = p_lin.map_or(String::new(), |p| format!(", linear fit p = {p:.1e}"));
+            fit_lines.push(format!(
+                "  {}: values {:?}; degree {} fit, R_int → ∞: {a:.4} ± {ea:.4} (slope {:.3} ± {:.3}, χ² = {:.2} for {} dof{lin_note}) → {verdict}",
+                d.label,
+                d.y.iter()
+                    .zip(&d.e)
+                    .map(|(y, e)| format!("{y:.4}±{e:.4}"))
+                    .collect::<Vec<_>>(),
+                fitted.degree,
+                slope.0,
+                slope.1,
+                fitted.chi2,
+                fitted.dof
+            ));
+            if self.strict {
+                // The deviation falls with R_int beyond its errors
+                // (smallest against largest size).
+                let (first, last) = (d.y[0].abs(), d.y[d.y.len() - 1].abs());
+                let s = (d.e[0].powi(2) + d.e[d.e.len() - 1].powi(2)).sqrt();
+                out.checks.push(Check::statement(
+                    format!(
+                        "{}: |{}| falls from R_int = {} to {}",
+                        fam.label,
+                        d.label,
+                        radii[0],
+                        radii[radii.len() - 1]
+                    ),
+                    first <= 3.0 * d.e[0] || first - last > 3.0 * s,
+                    format!(
+                        "{first:.4} → {last:.4} (3σ = {:.4}; passes also when already ≤ 3σ at the smallest size)",
+                        3.0 * s
+                    ),
+                    src.clone(),
+                ));
+                let name = format!("{}: {} extrapolated to R_int → ∞", fam.label, d.label);
+                out.checks.push(if d.nonneg {
+                    Check::statement(
+                        name,
+                        exact,
+                        format!(
+                            "{a:.4} ± {ea:.4} ≤ 3σ (one-sided: ≥ 0 by construction) → {verdict}"
+                        ),
+                        src.clone(),
+                    )
+                } else {
+                    Check::compare(
+                        name,
+                        Value::new(a, ea),
+                        Reference {
+                            value: Value::exact(0.0),
+                            source: src.clone(),
+                        },
+                        Rule::Sigma { k: 3.0 },
+                    )
+                    .note(verdict)
+                });
+            }
+        }
+        out.notes.push(fit_lines.join("\n"));
+    }
+}
+
+/// Quick gate: the jump condition moves the pressure ratio towards 1.
+fn jump_improves(out: &mut SceneOutput, fam: &FamilySpec, rows: &[Comparison], src: &Source) {
+    for c in rows {
+        let g = |name: &str| c.models.iter().find(|m| m.model == name).cloned();
+        if let (Some(p), Some(j)) = (g("paper"), g("jump")) {
+            let (dp, dj) = (
+                (p.pressure_ratio.value - 1.0).abs(),
+                (j.pressure_ratio.value - 1.0).abs(),
+            );
+            let e = p.pressure_ratio.error + j.pressure_ratio.error;
+            out.checks.push(Check::statement(
+                format!(
+                    "{}, R_int = {}: the jump condition brings P_MD/P_hydro closer to 1",
+                    fam.label, c.r_int
+                ),
+                dj + e < dp,
+                format!(
+                    "ideal wall {:.4} ± {:.4}, jump {:.4} ± {:.4}",
+                    p.pressure_ratio.value,
+                    p.pressure_ratio.error,
+                    j.pressure_ratio.value,
+                    j.pressure_ratio.error
+                ),
+                src.clone(),
+            ));
+        }
     }
 }
 

@@ -82,19 +82,17 @@ impl P1Case {
 
 impl Scene for P1Case {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: self.name,
-            description: self.desc,
-            suites: &[Suite::Full],
-            family: Family::Md,
-            expected_seconds: self.n as f64 * (WARMUP_CPP + CPP) / 3e5,
-            seed: Some(self.seed),
-            parameters: {
-                serde_json::json!({ "setting": self.setting.name(), "mu": self.mu, "mu_wall": self.mu_wall, "r_int": self.r_int, "omega": self.omega,
+        SceneMeta::new(
+            self.name,
+            self.desc,
+            &[Suite::Full],
+            Family::Md,
+            self.n as f64 * (WARMUP_CPP + CPP) / 3e5,
+        )
+        .seeded(self.seed)
+        .with_parameters(serde_json::json!({ "setting": self.setting.name(), "mu": self.mu, "mu_wall": self.mu_wall, "r_int": self.r_int, "omega": self.omega,
                     "n": self.n, "lambda": self.lambda(), "warmup_cpp": WARMUP_CPP, "cpp": CPP, "sample_every_cpp": SAMPLE_EVERY_CPP,
-                    "expect_phase_separated": self.separated })
-            },
-        }
+                    "expect_phase_separated": self.separated }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -3,6 +3,7 @@
 //! accurate reference (virial series B2…B10 of Clisby & McCoy, Padé [4/5])
 //! within k standard errors; Henderson's deviation reported beside it.
 use super::md_common;
+use crate::harness::scene::{OrCheck, SceneError, SceneResult};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value, WorkPoint,
@@ -88,25 +89,22 @@ impl BoxPressure {
 
 impl Scene for BoxPressure {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: self.name,
-            description: "Periodic box, elastic hard disks: MD virial Z = βP/n (full suite: extrapolated to N → ∞ from two sizes) against the Padé-resummed virial series (Clisby & McCoy) within 3σ; Henderson's deviation reported",
-            suites: self.suites,
-            family: Family::Md,
-            expected_seconds: self.expected,
-            seed: Some(self.seed),
-            parameters: {
+        SceneMeta::new(
+            self.name,
+            "Periodic box, elastic hard disks: MD virial Z = βP/n (full suite: extrapolated to N → ∞ from two sizes) against the Padé-resummed virial series (Clisby & McCoy) within 3σ; Henderson's deviation reported",
+            self.suites,
+            Family::Md,
+            self.expected,
+        )
+        .seeded(self.seed)
+        .with_parameters({
                 serde_json::json!({ "n": self.n, "nu": self.nus, "mu": 1.0, "warmup_cpp": self.warmup_cpp, "cpp": self.cpp,
                     "sample_every_cpp": 5.0, "replica_seeds": "rng::replica_seed(seed, index of ν; + 1000 for the small system)", "small_n": self.small_n })
-            },
-        }
+            })
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         use rayon::prelude::*;
         let mut out = SceneOutput::default();
-        let sig = Rule::Sigma {
-            k: crate::tol::SIGMA_PASS,
-        };
         // Independent densities (independent seeds) in parallel, collected in order.
         let runs: Vec<_> = self
             .nus
@@ -129,116 +127,133 @@ impl Scene for BoxPressure {
                 })
             })
             .collect();
-        let mut cols: [Vec<f64>; 3] = Default::default();
         let mut md_pts = (Vec::new(), Vec::new(), Vec::new());
         for ((&nu, r), sm) in self.nus.iter().zip(&runs).zip(&small) {
-            let name = match self.small_n {
-                None => format!("Z(ν = {nu:.2}) = Z_hd"),
-                Some(n) => format!(
-                    "Z(ν = {nu:.2}) extrapolated from N = {n}, {} to N → ∞ = Z_hd",
-                    self.n
-                ),
-            };
-            let run = match r {
-                Ok(r) => r,
-                Err(e) => {
-                    out.checks.push(Check::error(name, e, sig.clone()));
-                    continue;
+            match self.density_check(&mut out, nu, r, sm.as_ref()) {
+                Ok((z, e)) => {
+                    md_pts.0.push(nu);
+                    md_pts.1.push(z);
+                    md_pts.2.push(e);
                 }
-            };
-            let Some(z) = run.obs.pressure.as_ref().and_then(|p| p.reduced.clone()) else {
-                out.checks.push(Check::error(
-                    name,
-                    &"no reduced pressure in the box result",
-                    sig.clone(),
-                ));
-                continue;
-            };
-            let (zref, eref) = match eos::accurate(nu) {
-                Ok(a) => a,
-                Err(e) => {
-                    out.checks.push(Check::error(name, &e, sig.clone()));
-                    continue;
-                }
-            };
-            let h = eos::henderson(nu).unwrap_or(f64::NAN);
-            // The compared value: Z_N itself, or the N → ∞ extrapolation.
-            let measured = match (self.small_n, sm) {
-                (None, _) => Value::from(&z),
-                (Some(n), Some(Ok(rs))) => {
-                    match rs.obs.pressure.as_ref().and_then(|p| p.reduced.clone()) {
-                        Some(zs) => {
-                            let (bn, sn) = (self.n as f64, n as f64);
-                            let zi = (bn * z.value - sn * zs.value) / (bn - sn);
-                            let ei = ((bn * z.error).powi(2) + (sn * zs.error).powi(2)).sqrt()
-                                / (bn - sn);
-                            out.notes.push(format!(
-                            "ν = {nu:.2}: Z_{n} = {:.5} ± {:.1e}, Z_{} = {:.5} ± {:.1e} → Z_∞ = {zi:.5} ± {ei:.1e}; Padé − Z_∞ = {:+.1}σ; finite-size slope N (Z_N − Z_∞) = {:+.3}",
-                            zs.value,
-                            zs.error,
-                            self.n,
-                            z.value,
-                            z.error,
-                            (zref - zi) / (ei * ei + eref * eref).sqrt(),
-                            bn * (z.value - zi)
-                        ));
-                            Value::new(zi, ei)
-                        }
-                        None => {
-                            out.checks.push(Check::error(
-                                name,
-                                &"no reduced pressure in the small-N result",
-                                sig.clone(),
-                            ));
-                            continue;
-                        }
-                    }
-                }
-                (Some(_), Some(Err(e))) => {
-                    out.checks.push(Check::error(name, e, sig.clone()));
-                    continue;
-                }
-                (Some(_), None) => {
-                    out.checks
-                        .push(Check::error(name, &"small-N run missing", sig.clone()));
-                    continue;
-                }
-            };
-            let mut c = Check::compare(
-                name,
-                measured,
-                Reference {
-                    value: Value::new(zref, eref),
-                    source: Source::Literature("Clisby & McCoy 2006 B2..B10, Padé [4/5]".into()),
-                },
-                sig.clone(),
-            )
-            .timed(run.seconds);
-            if !z.reliable {
-                c.message = Some(format!(
-                    "error bar not reliable (τ_int = {:.1} samples)",
-                    z.tau_int
-                ));
+                Err(e) => out.checks.push(e.into_check()),
             }
-            out.checks.push(c);
-            out.notes.push(format!(
-                "ν = {nu:.2}: MD Z = {:.5} ± {:.1e} (n_eff {:.0}); Padé {zref:.5} ± {eref:.1e}; Henderson {h:.5}: Henderson − MD = {:+.2e} = {:+.1}σ, Padé − MD = {:+.1}σ",
-                z.value,
-                z.error,
-                z.n_eff,
-                h - z.value,
-                (h - z.value) / z.error,
-                (zref - z.value) / (z.error * z.error + eref * eref).sqrt()
-            ));
-            for (c, v) in cols.iter_mut().zip([nu, z.value, z.error]) {
-                c.push(v);
-            }
-            md_pts.0.push(nu);
-            md_pts.1.push(z.value);
-            md_pts.2.push(z.error);
         }
-        // Error against run time: the middle density at ¼, ½ and all of the run
-        // (separate runs with the same seed: the shorter are prefixes of the longer).
+        self.work_points(&mut out, ctx, &runs);
+        golden_and_plots(&mut out, &md_pts);
+        out
+    }
+}
+
+/// The σ rule of the Z checks.
+fn sig() -> Rule {
+    Rule::Sigma {
+        k: crate::tol::SIGMA_PASS,
+    }
+}
+
+impl BoxPressure {
+    /// Z(ν) of one density (or its N → ∞ extrapolation from the small
+    /// system) against the Padé EOS; returns the MD Z_N and its error.
+    fn density_check(
+        &self,
+        out: &mut SceneOutput,
+        nu: f64,
+        r: &Result<md_common::MdRun, String>,
+        sm: Option<&Result<md_common::MdRun, String>>,
+    ) -> SceneResult<(f64, f64)> {
+        let name = match self.small_n {
+            None => format!("Z(ν = {nu:.2}) = Z_hd"),
+            Some(n) => format!(
+                "Z(ν = {nu:.2}) extrapolated from N = {n}, {} to N → ∞ = Z_hd",
+                self.n
+            ),
+        };
+        let run = r.as_ref().or_check(name.clone(), sig())?;
+        let z = run
+            .obs
+            .pressure
+            .as_ref()
+            .and_then(|p| p.reduced.clone())
+            .ok_or_else(|| {
+                SceneError::new(
+                    name.clone(),
+                    &"no reduced pressure in the box result",
+                    sig(),
+                )
+            })?;
+        let (zref, eref) = eos::accurate(nu).or_check(name.clone(), sig())?;
+        let h = eos::henderson(nu).unwrap_or(f64::NAN);
+        // The compared value: Z_N itself, or the N → ∞ extrapolation.
+        let measured = match (self.small_n, sm) {
+            (None, _) => Value::from(&z),
+            (Some(n), Some(Ok(rs))) => {
+                let zs = rs
+                    .obs
+                    .pressure
+                    .as_ref()
+                    .and_then(|p| p.reduced.clone())
+                    .ok_or_else(|| {
+                        SceneError::new(
+                            name.clone(),
+                            &"no reduced pressure in the small-N result",
+                            sig(),
+                        )
+                    })?;
+                let (bn, sn) = (self.n as f64, n as f64);
+                let zi = (bn * z.value - sn * zs.value) / (bn - sn);
+                let ei = ((bn * z.error).powi(2) + (sn * zs.error).powi(2)).sqrt() / (bn - sn);
+                out.notes.push(format!(
+                    "ν = {nu:.2}: Z_{n} = {:.5} ± {:.1e}, Z_{} = {:.5} ± {:.1e} → Z_∞ = {zi:.5} ± {ei:.1e}; Padé − Z_∞ = {:+.1}σ; finite-size slope N (Z_N − Z_∞) = {:+.3}",
+                    zs.value,
+                    zs.error,
+                    self.n,
+                    z.value,
+                    z.error,
+                    (zref - zi) / (ei * ei + eref * eref).sqrt(),
+                    bn * (z.value - zi)
+                ));
+                Value::new(zi, ei)
+            }
+            (Some(_), Some(Err(e))) => return Err(SceneError::new(name, e, sig())),
+            (Some(_), None) => return Err(SceneError::new(name, &"small-N run missing", sig())),
+        };
+        let mut c = Check::compare(
+            name,
+            measured,
+            Reference {
+                value: Value::new(zref, eref),
+                source: Source::Literature("Clisby & McCoy 2006 B2..B10, Padé [4/5]".into()),
+            },
+            sig(),
+        )
+        .timed(run.seconds);
+        if !z.reliable {
+            c.message = Some(format!(
+                "error bar not reliable (τ_int = {:.1} samples)",
+                z.tau_int
+            ));
+        }
+        out.checks.push(c);
+        out.notes.push(format!(
+            "ν = {nu:.2}: MD Z = {:.5} ± {:.1e} (n_eff {:.0}); Padé {zref:.5} ± {eref:.1e}; Henderson {h:.5}: Henderson − MD = {:+.2e} = {:+.1}σ, Padé − MD = {:+.1}σ",
+            z.value,
+            z.error,
+            z.n_eff,
+            h - z.value,
+            (h - z.value) / z.error,
+            (zref - z.value) / (z.error * z.error + eref * eref).sqrt()
+        ));
+        Ok((z.value, z.error))
+    }
+
+    /// Error against run time: the middle density at ¼, ½ and all of the run
+    /// (separate runs with the same seed: the shorter are prefixes of the longer).
+    fn work_points(
+        &self,
+        out: &mut SceneOutput,
+        ctx: &SceneContext,
+        runs: &[Result<md_common::MdRun, String>],
+    ) {
         let mid = self.nus.len() / 2;
         let nu = self.nus[mid];
         for frac in [0.25, 0.5] {
@@ -276,95 +291,98 @@ impl Scene for BoxPressure {
             );
             out.notes.push(format!("error against run time at ν = {nu:.2}: err(¼)/err(all) = {q:.2} (1/√t: 2), err(½)/err(all) = {h:.2} (1/√t: 1.41)"));
         }
-        out.golden.push(GoldenItem::Table {
-            name: "z".into(),
-            columns: vec![
-                Column {
-                    name: "nu".into(),
-                    values: cols[0].clone(),
-                    rule: GoldenRule::RecordOnly,
-                    error_column: None,
-                },
-                Column {
-                    name: "z_md".into(),
-                    values: cols[1].clone(),
-                    rule: GoldenRule::Statistical,
-                    error_column: Some(2),
-                },
-                Column {
-                    name: "z_md_err".into(),
-                    values: cols[2].clone(),
-                    rule: GoldenRule::RecordOnly,
-                    error_column: None,
-                },
-            ],
-        });
-        let fine: Vec<f64> = (1..=68).map(|i| i as f64 * 0.01).collect();
-        let line = |label: &str, f: &dyn Fn(f64) -> Option<f64>| {
-            let (x, y): (Vec<f64>, Vec<f64>) =
-                fine.iter().filter_map(|&x| f(x).map(|y| (x, y))).unzip();
-            Series {
-                label: label.into(),
-                x,
-                y,
-                err: None,
-                points: false,
-            }
-        };
-        let dev = |f: &dyn Fn(f64) -> Option<f64>| -> Vec<f64> {
-            md_pts
-                .0
-                .iter()
-                .zip(&md_pts.1)
-                .map(|(&x, &y)| f(x).map_or(f64::NAN, |r| (y - r) / r))
-                .collect()
-        };
-        let pade = |x: f64| eos::accurate(x).ok().map(|a| a.0);
-        let hend = |x: f64| eos::henderson(x).ok();
-        out.plots.push(Plot {
-            name: "z".into(),
-            title: "hard-disk Z = βP/n: MD (box) against references".into(),
-            x_label: "ν".into(),
-            y_label: "Z".into(),
-            log_x: false,
-            log_y: true,
-            series: vec![
-                line("Henderson", &hend),
-                line("Padé [4/5]", &pade),
-                Series {
-                    label: "MD".into(),
-                    x: md_pts.0.clone(),
-                    y: md_pts.1.clone(),
-                    err: Some(md_pts.2.clone()),
-                    points: true,
-                },
-            ],
-        });
-        let rel_err: Vec<f64> = md_pts.1.iter().zip(&md_pts.2).map(|(y, e)| e / y).collect();
-        out.plots.push(Plot {
-            name: "z_rel".into(),
-            title: "MD Z relative to the references".into(),
-            x_label: "ν".into(),
-            y_label: "(Z_MD − Z_ref)/Z_ref".into(),
-            log_x: false,
-            log_y: false,
-            series: vec![
-                Series {
-                    label: "MD vs Padé [4/5]".into(),
-                    x: md_pts.0.clone(),
-                    y: dev(&pade),
-                    err: Some(rel_err.clone()),
-                    points: true,
-                },
-                Series {
-                    label: "MD vs Henderson".into(),
-                    x: md_pts.0.clone(),
-                    y: dev(&hend),
-                    err: Some(rel_err),
-                    points: true,
-                },
-            ],
-        });
-        out
     }
+}
+
+/// Golden table Z(ν) and the plots of MD Z (ν, Z, error) against the references.
+fn golden_and_plots(out: &mut SceneOutput, md_pts: &(Vec<f64>, Vec<f64>, Vec<f64>)) {
+    out.golden.push(GoldenItem::Table {
+        name: "z".into(),
+        columns: vec![
+            Column {
+                name: "nu".into(),
+                values: md_pts.0.clone(),
+                rule: GoldenRule::RecordOnly,
+                error_column: None,
+            },
+            Column {
+                name: "z_md".into(),
+                values: md_pts.1.clone(),
+                rule: GoldenRule::Statistical,
+                error_column: Some(2),
+            },
+            Column {
+                name: "z_md_err".into(),
+                values: md_pts.2.clone(),
+                rule: GoldenRule::RecordOnly,
+                error_column: None,
+            },
+        ],
+    });
+    let fine: Vec<f64> = (1..=68).map(|i| i as f64 * 0.01).collect();
+    let line = |label: &str, f: &dyn Fn(f64) -> Option<f64>| {
+        let (x, y): (Vec<f64>, Vec<f64>) =
+            fine.iter().filter_map(|&x| f(x).map(|y| (x, y))).unzip();
+        Series {
+            label: label.into(),
+            x,
+            y,
+            err: None,
+            points: false,
+        }
+    };
+    let dev = |f: &dyn Fn(f64) -> Option<f64>| -> Vec<f64> {
+        md_pts
+            .0
+            .iter()
+            .zip(&md_pts.1)
+            .map(|(&x, &y)| f(x).map_or(f64::NAN, |r| (y - r) / r))
+            .collect()
+    };
+    let pade = |x: f64| eos::accurate(x).ok().map(|a| a.0);
+    let hend = |x: f64| eos::henderson(x).ok();
+    out.plots.push(Plot {
+        name: "z".into(),
+        title: "hard-disk Z = βP/n: MD (box) against references".into(),
+        x_label: "ν".into(),
+        y_label: "Z".into(),
+        log_x: false,
+        log_y: true,
+        series: vec![
+            line("Henderson", &hend),
+            line("Padé [4/5]", &pade),
+            Series {
+                label: "MD".into(),
+                x: md_pts.0.clone(),
+                y: md_pts.1.clone(),
+                err: Some(md_pts.2.clone()),
+                points: true,
+            },
+        ],
+    });
+    let rel_err: Vec<f64> = md_pts.1.iter().zip(&md_pts.2).map(|(y, e)| e / y).collect();
+    out.plots.push(Plot {
+        name: "z_rel".into(),
+        title: "MD Z relative to the references".into(),
+        x_label: "ν".into(),
+        y_label: "(Z_MD − Z_ref)/Z_ref".into(),
+        log_x: false,
+        log_y: false,
+        series: vec![
+            Series {
+                label: "MD vs Padé [4/5]".into(),
+                x: md_pts.0.clone(),
+                y: dev(&pade),
+                err: Some(rel_err.clone()),
+                points: true,
+            },
+            Series {
+                label: "MD vs Henderson".into(),
+                x: md_pts.0.clone(),
+                y: dev(&hend),
+                err: Some(rel_err),
+                points: true,
+            },
+        ],
+    });
 }

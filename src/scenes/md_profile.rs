@@ -32,7 +32,9 @@ use crate::md::observables::{ObservableKind, PlanSpec};
 use crate::md::{Domain, MdConfig};
 use crate::plot::disk_picture::snapshot_artifacts;
 
-const RTOL: f64 = 1e-9;
+/// Solver tolerance of the hydrostatic profile the MD profile is compared
+/// with: a local choice, far below the MD statistical errors (~1e-3).
+const PROFILE_HYDRO_RTOL: f64 = 1e-9;
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     let fig1 = |name, warmup_cpp, cpp, suites, expected, seed, strict| Profile {
@@ -128,19 +130,17 @@ impl Profile {
 
 impl Scene for Profile {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: self.name,
-            description: self.desc,
-            suites: self.suites,
-            family: Family::Md,
-            expected_seconds: self.expected,
-            seed: Some(self.seed),
-            parameters: {
-                serde_json::json!({ "setting": self.setting.name(), "omega": self.omega, "n": self.n, "mu": MU, "r_int": R_INT,
+        SceneMeta::new(
+            self.name,
+            self.desc,
+            self.suites,
+            Family::Md,
+            self.expected,
+        )
+        .seeded(self.seed)
+        .with_parameters(serde_json::json!({ "setting": self.setting.name(), "omega": self.omega, "n": self.n, "mu": MU, "r_int": R_INT,
                     "warmup_cpp": self.warmup_cpp, "cpp": self.cpp, "sample_every_cpp": 10.0, "bins": self.bins(),
-                    "mapping": "centre-accessible annulus R' = R_int + 1/2, Omega' = (R_ext - 1/2)/R'", "contact_bins_excluded": 1, "rtol": RTOL })
-            },
-        }
+                    "mapping": "centre-accessible annulus R' = R_int + 1/2, Omega' = (R_ext - 1/2)/R'", "contact_bins_excluded": 1, "rtol": PROFILE_HYDRO_RTOL }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -156,7 +156,7 @@ impl Scene for Profile {
         let hydro = |omega: f64, lambda: f64, f: f64| {
             HydroParams::new(omega, lambda, self.setting)
                 .map(|p| p.with_perturbation(ctx.perturbation))
-                .and_then(|p| annular::solve_from_f(&p, f, RTOL))
+                .and_then(|p| annular::solve_from_f(&p, f, PROFILE_HYDRO_RTOL))
         };
         let (mapped, nominal) = match (
             hydro(op, map.lambda, fp),
@@ -351,13 +351,17 @@ impl Profile {
                 Column {
                     name: "density_hydro_mapped".into(),
                     values: hm.clone(),
-                    rule: GoldenRule::Deterministic { rtol: RTOL },
+                    rule: GoldenRule::Deterministic {
+                        rtol: PROFILE_HYDRO_RTOL,
+                    },
                     error_column: None,
                 },
                 Column {
                     name: "density_hydro_nominal".into(),
                     values: hn.clone(),
-                    rule: GoldenRule::Deterministic { rtol: RTOL },
+                    rule: GoldenRule::Deterministic {
+                        rtol: PROFILE_HYDRO_RTOL,
+                    },
                     error_column: None,
                 },
             ],

@@ -16,15 +16,14 @@ type FigureFn = fn(&mut Vec<String>) -> Result<Vec<crate::harness::Plot>, crate:
 
 impl Scene for Figures {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "paper_hydro_figures",
-            description: "Paper Figs. 2, 3, 4, 9 from the hydrostatic solvers (k(f), k_max vs Λ^½, marginal curves on [Λ, f(Ω²−1)/2], P(f) with the spinodal balloon and critical point, main vs swapped)",
-            suites: &[Suite::Full],
-            family: Family::Hydro,
-            expected_seconds: 60.0,
-            seed: None,
-            parameters: serde_json::json!({ "rtol": figures::FIGURE_RTOL, "figures": [2, 3, 4, 9] }),
-        }
+        SceneMeta::new(
+            "paper_hydro_figures",
+            "Paper Figs. 2, 3, 4, 9 from the hydrostatic solvers (k(f), k_max vs Λ^½, marginal curves on [Λ, f(Ω²−1)/2], P(f) with the spinodal balloon and critical point, main vs swapped)",
+            &[Suite::Full],
+            Family::Hydro,
+            60.0,
+        )
+        .with_parameters(serde_json::json!({ "rtol": figures::FIGURE_RTOL, "figures": [2, 3, 4, 9] }))
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -11,8 +11,7 @@ use crate::reference::eos;
 /// is checked): ν = 0.05 … 0.65.
 pub const NU_GRID: [f64; 7] = [0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65];
 
-/// Closed forms are compared at this "solver" tolerance (round-off only).
-const CLOSED_FORM_RTOL: f64 = 1e-13;
+use crate::tol::CLOSED_FORM_RTOL;
 
 const CLISBY: &str = "Clisby & McCoy, J. Stat. Phys. 122, 15 (2006), Table 1";
 
@@ -25,15 +24,14 @@ struct EosReferences;
 
 impl Scene for EosReferences {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "ref_eos_hard_disks",
-            description: "Hard-disk EOS references: exact b3, b4 against Clisby & McCoy's digits; Padé [4/5] against the virial series at low ν; Henderson's deviation from the resummed series on ν = 0.05…0.65",
-            suites: &[Suite::Quick, Suite::Full],
-            family: Family::Reference,
-            expected_seconds: 0.01,
-            seed: None,
-            parameters: serde_json::json!({ "nu": NU_GRID, "pade": "[4/5], spread vs [5/4], [4/4]" }),
-        }
+        SceneMeta::new(
+            "ref_eos_hard_disks",
+            "Hard-disk EOS references: exact b3, b4 against Clisby & McCoy's digits; Padé [4/5] against the virial series at low ν; Henderson's deviation from the resummed series on ν = 0.05…0.65",
+            &[Suite::Quick, Suite::Full],
+            Family::Reference,
+            0.01,
+        )
+        .with_parameters(serde_json::json!({ "nu": NU_GRID, "pade": "[4/5], spread vs [5/4], [4/4]" }))
     }
     fn run(&self, _ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -57,8 +57,9 @@ const SAMPLE_EVERY_CPP: f64 = 20.0;
 const P1_BIN_WIDTH: f64 = 0.02;
 /// Seeds of every grid point.
 const SEEDS: [u64; 2] = [1, 2];
-/// Tolerance of the 1-D hydrostatic borders (marginal, spinodal).
-const HYDRO_RTOL: f64 = 1e-9;
+/// Tolerance of the 1-D hydrostatic borders (marginal, spinodal) drawn on
+/// Fig. 8: a local choice, far below the plot resolution.
+const FIG8_HYDRO_RTOL: f64 = 1e-9;
 /// Bisection steps for the onsets Ω* (bracket 0.5 → 0.5/2^20 ≈ 5e-7).
 const ONSET_STEPS: usize = 20;
 /// The fractions of the measured length in the run-length study.
@@ -248,8 +249,8 @@ fn hydro_at(omega: f64, perturbation: Perturbation) -> HydroAt {
         .map(|p| p.with_perturbation(perturbation))
     {
         Ok(p) => (
-            stability::marginal_interval(&p, 1.0, HYDRO_RTOL).map_err(|e| e.to_string()),
-            spinodal::spinodal(&p, HYDRO_RTOL).map_err(|e| e.to_string()),
+            stability::marginal_interval(&p, 1.0, FIG8_HYDRO_RTOL).map_err(|e| e.to_string()),
+            spinodal::spinodal(&p, FIG8_HYDRO_RTOL).map_err(|e| e.to_string()),
             binodal_point(&p, &BranchOptions::default()).map_err(|e| e.to_string()),
         ),
         Err(e) => (Err(e.to_string()), Err(e.to_string()), Err(e.to_string())),
@@ -303,28 +304,28 @@ fn u64_of(r: &PointRecord, key: &str) -> u64 {
 
 impl Scene for Fig8 {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: self.0.name,
-            description: self.0.description,
-            suites: self.0.suites,
-            family: Family::Md,
-            expected_seconds: self.0.expected_seconds,
-            seed: Some(SEEDS[0]),
-            parameters: {
-                let d = &self.0;
-                let grid: Vec<serde_json::Value> = d
-                    .grid
-                    .iter()
-                    .map(|(o, _, ns)| serde_json::json!({ "omega": o, "n": ns }))
-                    .collect();
-                serde_json::json!({ "mu": MU, "r_int": R_INT, "lambda": LAMBDA, "setting": "main",
+        SceneMeta::new(
+            self.0.name,
+            self.0.description,
+            self.0.suites,
+            Family::Md,
+            self.0.expected_seconds,
+        )
+        .seeded(SEEDS[0])
+        .with_parameters({
+            let d = &self.0;
+            let grid: Vec<serde_json::Value> = d
+                .grid
+                .iter()
+                .map(|(o, _, ns)| serde_json::json!({ "omega": o, "n": ns }))
+                .collect();
+            serde_json::json!({ "mu": MU, "r_int": R_INT, "lambda": LAMBDA, "setting": "main",
                     "warmup_cpp": d.warmup_cpp, "cpp": d.cpp, "sample_every_cpp": SAMPLE_EVERY_CPP,
                     "p1_bin_width": P1_BIN_WIDTH, "seeds": SEEDS, "grid": grid,
-                    "hydro_omegas": d.hydro_omegas, "hydro_rtol": HYDRO_RTOL,
+                    "hydro_omegas": d.hydro_omegas, "hydro_rtol": FIG8_HYDRO_RTOL,
                     "binodal_grid": [BranchOptions::default().nr(), BranchOptions::default().nt()],
                     "study": d.study, "study_fractions": STUDY_FRACTIONS })
-            },
-        }
+        })
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -461,7 +462,7 @@ impl Scene for Fig8 {
         for l in &lines {
             let rtol = match l.kind {
                 LineKind::Binodal => 1e-7,
-                _ => HYDRO_RTOL,
+                _ => FIG8_HYDRO_RTOL,
             };
             for &(omega, lo, hi) in &l.points {
                 // Grid points are keyed by Ω, the bisected onset by name.
@@ -591,9 +592,9 @@ impl Fig8 {
             let r = phase::onset(a, b, ONSET_STEPS, |o| {
                 let p = params(o)?;
                 if i == 0 {
-                    stability::marginal_interval(&p, 1.0, HYDRO_RTOL)
+                    stability::marginal_interval(&p, 1.0, FIG8_HYDRO_RTOL)
                 } else {
-                    spinodal::spinodal(&p, HYDRO_RTOL)
+                    spinodal::spinodal(&p, FIG8_HYDRO_RTOL)
                 }
             });
             match r {

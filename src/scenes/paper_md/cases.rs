@@ -19,8 +19,9 @@ use rayon::prelude::*;
 use std::collections::BTreeSet;
 
 pub use crate::paper::{MU as PAPER_MU, R_INT as PAPER_R_INT};
-/// Solver tolerance of the hydrostatic borders quoted beside each case.
-const HYDRO_RTOL: f64 = 1e-8;
+/// Solver tolerance of the hydrostatic borders quoted beside each case (a
+/// local choice: quoted to a few digits).
+const CASES_HYDRO_RTOL: f64 = 1e-8;
 
 /// One MD case.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,8 +101,8 @@ impl Case {
             Err(e) => return format!("f = {:.4}; hydrostatics: {e}", self.f()),
         };
         let f = self.f();
-        let marginal = crate::hydro::stability::marginal_interval(&p, 1.0, HYDRO_RTOL);
-        let spinodal = crate::hydro::spinodal::spinodal(&p, HYDRO_RTOL);
+        let marginal = crate::hydro::stability::marginal_interval(&p, 1.0, CASES_HYDRO_RTOL);
+        let spinodal = crate::hydro::spinodal::spinodal(&p, CASES_HYDRO_RTOL);
         let iv = |r: &Result<Option<(f64, f64)>, crate::hydro::HydroError>| match r {
             Ok(Some((a, b))) => {
                 let side = if f < *a {

@@ -105,20 +105,20 @@ pub struct DenseBorder {
 
 impl Scene for DenseBorder {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "paper_md_dense_border_full",
-            description: "Fig. 7(h) and the dense MD border at Λ = 81.09: Ω = 5 (N = 9500, 11 500, 13 500) and Ω = 6 (N = 9000, 12 000, 15 000), 2000 + 6000 cpp; P_1 maximum and ⟨A_1²/a_0²⟩ against 4/N",
-            suites: &[Suite::Full],
-            family: Family::Md,
-            expected_seconds: {
+        SceneMeta::new(
+            "paper_md_dense_border_full",
+            "Fig. 7(h) and the dense MD border at Λ = 81.09: Ω = 5 (N = 9500, 11 500, 13 500) and Ω = 6 (N = 9000, 12 000, 15 000), 2000 + 6000 cpp; P_1 maximum and ⟨A_1²/a_0²⟩ against 4/N",
+            &[Suite::Full],
+            Family::Md,
+            {
                 DENSE
                     .iter()
                     .map(|(c, _)| c.expected_seconds(DENSE_LEN.warmup_cpp + DENSE_LEN.cpp))
                     .sum()
             },
-            seed: Some(self.seed),
-            parameters: serde_json::json!({ "lengths": DENSE_LEN.json(), "cases": DENSE.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() }),
-        }
+        )
+        .seeded(self.seed)
+        .with_parameters(serde_json::json!({ "lengths": DENSE_LEN.json(), "cases": DENSE.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -138,20 +138,20 @@ pub struct TableLong {
 
 impl Scene for TableLong {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "paper_md_table_i_long_full",
-            description: "Table I (a) Ω = 3, N = 2634 and (b) Ω = 4, N = 5267 at Λ = 81.09, 2000 + 72 000 cpp (4× the main scene): ⟨A_k²⟩/a_0² against the paper, and whether the ¼, ½ and full error estimates agree (1/√t)",
-            suites: &[Suite::Full],
-            family: Family::Md,
-            expected_seconds: {
+        SceneMeta::new(
+            "paper_md_table_i_long_full",
+            "Table I (a) Ω = 3, N = 2634 and (b) Ω = 4, N = 5267 at Λ = 81.09, 2000 + 72 000 cpp (4× the main scene): ⟨A_k²⟩/a_0² against the paper, and whether the ¼, ½ and full error estimates agree (1/√t)",
+            &[Suite::Full],
+            Family::Md,
+            {
                 TABLE_AB
                     .iter()
                     .map(|(_, c, _)| c.expected_seconds(TABLE_LEN.warmup_cpp + TABLE_LEN.cpp))
                     .sum()
             },
-            seed: Some(self.seed),
-            parameters: serde_json::json!({ "lengths": TABLE_LEN.json(), "cases": TABLE_AB.iter().map(|(_, c, _)| c.json()).collect::<Vec<_>>() }),
-        }
+        )
+        .seeded(self.seed)
+        .with_parameters(serde_json::json!({ "lengths": TABLE_LEN.json(), "cases": TABLE_AB.iter().map(|(_, c, _)| c.json()).collect::<Vec<_>>() }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -175,12 +175,12 @@ pub struct DiluteBorder {
 
 impl Scene for DiluteBorder {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "paper_md_dilute_border_full",
-            description: "Fig. 8's dilute MD border at Λ = 81.09, bisected in f at Ω = 3, 4, 5, 6 from the brackets of paper_fig8_phase_diagram (both ends re-run) to Δf ≤ 0.005; 1000 + 4000 cpp, two seeds per point (four where they disagree)",
-            suites: &[Suite::Full],
-            family: Family::Md,
-            expected_seconds: {
+        SceneMeta::new(
+            "paper_md_dilute_border_full",
+            "Fig. 8's dilute MD border at Λ = 81.09, bisected in f at Ω = 3, 4, 5, 6 from the brackets of paper_fig8_phase_diagram (both ends re-run) to Δf ≤ 0.005; 1000 + 4000 cpp, two seeds per point (four where they disagree)",
+            &[Suite::Full],
+            Family::Md,
+            {
                 // ≈ 5 points per Ω, ≈ 2.5 seeds each, N ≈ 700–1800 (f ≈ 0.02–0.08)
                 DILUTE_START
                     .iter()
@@ -193,9 +193,9 @@ impl Scene for DiluteBorder {
                     })
                     .sum()
             },
-            seed: Some(self.seed),
-            parameters: serde_json::json!({ "lengths": BORDER_LEN.json(), "start": DILUTE_START, "seeds": BORDER_SEEDS, "bracket": DILUTE_BRACKET }),
-        }
+        )
+        .seeded(self.seed)
+        .with_parameters(serde_json::json!({ "lengths": BORDER_LEN.json(), "start": DILUTE_START, "seeds": BORDER_SEEDS, "bracket": DILUTE_BRACKET }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

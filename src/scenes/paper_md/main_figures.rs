@@ -126,19 +126,17 @@ impl MainFigures {
 
 impl Scene for MainFigures {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "paper_md_main_full",
-            description: "Paper Figs. 5, 6, 7 and Table I (MD, Λ = 81.09: μ = 0.92, R_int = 22, main setting): twelve runs; snapshots to scale + XYZ, COM and A_1²/a_0² series, P_1 classification and widths at Ω = 3 and 5, ⟨A_k²⟩/a_0² against the paper's table in σ",
-            suites: &[Suite::Full],
-            family: Family::Md,
-            expected_seconds: self.expected(),
-            seed: Some(self.seed),
-            parameters: {
-                serde_json::json!({ "lengths": self.len.json(),
+        SceneMeta::new(
+            "paper_md_main_full",
+            "Paper Figs. 5, 6, 7 and Table I (MD, Λ = 81.09: μ = 0.92, R_int = 22, main setting): twelve runs; snapshots to scale + XYZ, COM and A_1²/a_0² series, P_1 classification and widths at Ω = 3 and 5, ⟨A_k²⟩/a_0² against the paper's table in σ",
+            &[Suite::Full],
+            Family::Md,
+            self.expected(),
+        )
+        .seeded(self.seed)
+        .with_parameters(serde_json::json!({ "lengths": self.len.json(),
                     "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>(),
-                    "rule_table_i": "|ours − paper| ≤ 3σ combined (tol::SIGMA_PASS)" })
-            },
-        }
+                    "rule_table_i": "|ours − paper| ≤ 3σ combined (tol::SIGMA_PASS)" }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

@@ -33,20 +33,20 @@ pub struct Quick;
 
 impl Scene for Quick {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: "paper_md_quick",
-            description: "Paper MD figure pipeline, cheap: Ω = 5, N = 527 (annular) and N = 3000 (phase separated) at Λ = 81.09, 1000 cpp: P_1 maximum classification, snapshot picture + XYZ, COM and A_1²/a_0² series",
-            suites: &[Suite::Quick],
-            family: Family::Md,
-            expected_seconds: {
+        SceneMeta::new(
+            "paper_md_quick",
+            "Paper MD figure pipeline, cheap: Ω = 5, N = 527 (annular) and N = 3000 (phase separated) at Λ = 81.09, 1000 cpp: P_1 maximum classification, snapshot picture + XYZ, COM and A_1²/a_0² series",
+            &[Suite::Quick],
+            Family::Md,
+            {
                 CASES
                     .iter()
                     .map(|(c, _)| c.expected_seconds(LEN.warmup_cpp + LEN.cpp))
                     .sum()
             },
-            seed: Some(5300),
-            parameters: serde_json::json!({ "lengths": LEN.json(), "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() }),
-        }
+        )
+        .seeded(5300)
+        .with_parameters(serde_json::json!({ "lengths": LEN.json(), "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();

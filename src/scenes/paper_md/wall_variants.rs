@@ -81,14 +81,14 @@ impl WallVariant {
 
 impl Scene for WallVariant {
     fn meta(&self) -> SceneMeta {
-        SceneMeta {
-            name: {
+        SceneMeta::new(
+            {
                 match self.variant {
                     Variant::InelasticWall => "paper_md_fig10_full",
                     Variant::Swapped => "paper_md_swapped_full",
                 }
             },
-            description: {
+            {
                 match self.variant {
                     Variant::InelasticWall => {
                         "Paper Fig. 10 (MD): inelastic exterior wall μ_w = 0.99, Ω = 5, N = 527 and 3000 at Λ = 81.09: snapshots to scale + XYZ and P_1; phase separation persists inside the instability"
@@ -98,21 +98,19 @@ impl Scene for WallVariant {
                     }
                 }
             },
-            suites: &[Suite::Full],
-            family: Family::Md,
-            expected_seconds: {
+            &[Suite::Full],
+            Family::Md,
+            {
                 let cpp = self.len.warmup_cpp + self.len.cpp;
                 self.cases()
                     .iter()
                     .map(|(c, _, _)| c.expected_seconds(cpp))
                     .sum()
             },
-            seed: Some(self.seed),
-            parameters: {
-                serde_json::json!({ "lengths": self.len.json(),
-                    "cases": self.cases().iter().map(|(c, _, _)| c.json()).collect::<Vec<_>>() })
-            },
-        }
+        )
+        .seeded(self.seed)
+        .with_parameters(serde_json::json!({ "lengths": self.len.json(),
+                    "cases": self.cases().iter().map(|(c, _, _)| c.json()).collect::<Vec<_>>() }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
