@@ -132,7 +132,11 @@ pub fn settings(a: &CompareArgs) -> Result<(MdConfig, RunPlan, Vec<HydroModel>),
 fn plan(a: &CompareArgs) -> Result<crate::md::observables::PlanSpec, Error> {
     let (omega, r_int) = (a.system.omega(), a.system.r_int());
     let mut binning = a.binning.clone();
-    if binning.bins.is_none() && omega.is_finite() && r_int.is_finite() && omega > 1.0 && r_int > 0.0
+    if binning.bins.is_none()
+        && omega.is_finite()
+        && r_int.is_finite()
+        && omega > 1.0
+        && r_int > 0.0
     {
         binning.bins = Some(default_bins(r_int, omega));
     }

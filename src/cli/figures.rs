@@ -135,7 +135,11 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
         "| figure | what | drawn from |".to_string(),
         "|---|---|---|".to_string(),
     ];
-    let plots = [fig1_profile(&golden)?, p1_histograms(&golden)?, eos_box(&golden)?];
+    let plots = [
+        fig1_profile(&golden)?,
+        p1_histograms(&golden)?,
+        eos_box(&golden)?,
+    ];
     write_figures(&out, &plots, &mut index)?;
     // The hydrostatic figures, recomputed.
     match crate::sweep::figures::write_all(&out) {

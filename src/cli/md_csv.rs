@@ -108,7 +108,8 @@ impl<'a> Tables<'a> {
     fn add(&mut self, name: &str, what: &str, cols: Vec<(String, Vec<String>)>) {
         let mut m = self.meta.to_vec();
         m.push(("table", what.to_string()));
-        self.files.push((format!("{name}.csv"), render_columns(&m, &cols)));
+        self.files
+            .push((format!("{name}.csv"), render_columns(&m, &cols)));
     }
 
     /// Add a row of `scalars.csv`.
@@ -173,7 +174,10 @@ fn energy_tables<'a>(t: &mut Tables<'a>, e: &'a crate::md::observables::energy::
 }
 
 /// The temperature profiles and velocity samples.
-fn temperature_tables<'a>(tb: &mut Tables<'a>, t: &'a crate::md::observables::temperature::TemperatureResult) {
+fn temperature_tables<'a>(
+    tb: &mut Tables<'a>,
+    t: &'a crate::md::observables::temperature::TemperatureResult,
+) {
     for (name, prof, what) in [
         (
             "temperature_profile",
@@ -213,7 +217,10 @@ fn temperature_tables<'a>(tb: &mut Tables<'a>, t: &'a crate::md::observables::te
 }
 
 /// The pressure profiles.
-fn pressure_tables<'a>(t: &mut Tables<'a>, p: &'a crate::md::observables::pressure::PressureResult) {
+fn pressure_tables<'a>(
+    t: &mut Tables<'a>,
+    p: &'a crate::md::observables::pressure::PressureResult,
+) {
     if let Some(pr) = &p.profile {
         t.add(
             "pressure_profile",

@@ -494,7 +494,10 @@ fn declared_in_suite(
 
 /// The runs of the `wanted` scenes in the report JSON at `path`
 /// (`--from-report`), undeclared, and that run's commit.
-fn runs_from_report(path: &Path, wanted: &[&str]) -> Result<(Vec<runner::SceneRun>, String), Error> {
+fn runs_from_report(
+    path: &Path,
+    wanted: &[&str],
+) -> Result<(Vec<runner::SceneRun>, String), Error> {
     let report = read_report(path)?;
     let commit = report.environment.commit;
     let mut all_runs = report.scenes;

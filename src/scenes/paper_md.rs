@@ -21,6 +21,7 @@ mod figures;
 mod findings;
 mod main_figures;
 mod quick;
+mod table_seeds;
 mod wall_variants;
 
 /// Run lengths of the main figures: 2000 cpp warm-up, 18 000 cpp measured,
@@ -49,7 +50,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         }),
         Box::new(quick::Quick),
         Box::new(findings::DenseBorder { seed: 9000 }),
-        Box::new(findings::TableLong { seed: 9100 }),
+        Box::new(table_seeds::TableLong { seed: 9100 }),
         Box::new(findings::DiluteBorder { seed: 10000 }),
     ];
     for s in wall_variants::scenes(VARIANT_LENGTHS) {

@@ -159,10 +159,8 @@ pub fn classify(x: &[f64], th: Thresholds) -> Vec<bool> {
         .collect()
 }
 
-/// Analyse `x` (sampled every `dt`) with thresholds `th`.
-pub fn analyse(x: &[f64], dt: f64, th: Thresholds) -> TwoState {
-    let states = classify(x, th);
-    // Stays: (state, first index, length).
+/// The stays of a classified series: (state, first index, length).
+fn stays_of(states: &[bool]) -> Vec<(bool, usize, usize)> {
     let mut stays: Vec<(bool, usize, usize)> = Vec::new();
     for (i, &s) in states.iter().enumerate() {
         match stays.last_mut() {
@@ -170,6 +168,46 @@ pub fn analyse(x: &[f64], dt: f64, th: Thresholds) -> TwoState {
             _ => stays.push((s, i, 1)),
         }
     }
+    stays
+}
+
+/// The lengths (in samples) of the complete stays of `x`, low and high
+/// (the first and last stays are censored and left out), and the number
+/// of switches: for pooling several independent series.
+pub fn complete_dwells(x: &[f64], th: Thresholds) -> ([Vec<usize>; 2], usize) {
+    let stays = stays_of(&classify(x, th));
+    let mut d = [Vec::new(), Vec::new()];
+    if stays.len() > 2 {
+        for s in &stays[1..stays.len() - 1] {
+            d[usize::from(s.0)].push(s.2);
+        }
+    }
+    (d, stays.len().saturating_sub(1))
+}
+
+/// Mean and standard error `sd/√n` of independent values (NaN error for
+/// fewer than 2; NaN value for none).
+pub fn mean_and_error(d: &[f64]) -> Estimate {
+    let n = d.len();
+    if n == 0 {
+        return Estimate {
+            value: f64::NAN,
+            error: f64::NAN,
+        };
+    }
+    let m = d.iter().sum::<f64>() / n as f64;
+    let error = if n < 2 {
+        f64::NAN
+    } else {
+        (d.iter().map(|v| (v - m).powi(2)).sum::<f64>() / ((n - 1) * n) as f64).sqrt()
+    };
+    Estimate { value: m, error }
+}
+
+/// Analyse `x` (sampled every `dt`) with thresholds `th`.
+pub fn analyse(x: &[f64], dt: f64, th: Thresholds) -> TwoState {
+    let states = classify(x, th);
+    let stays = stays_of(&states);
     let switches = stays.len().saturating_sub(1);
     let complete = if stays.len() > 2 {
         &stays[1..stays.len() - 1]
@@ -247,25 +285,6 @@ pub fn regenerative_mean(y: &[f64], x: &[f64], th: Thresholds) -> Estimate {
         .map(|w| (y[w[0]..w[1]].iter().sum(), 0.0, (w[1] - w[0]) as f64))
         .collect();
     ratio_estimate(&cycles, |c| c.0)
-}
-
-/// Mean and standard error `sd/√n` of independent values (NaN error for
-/// fewer than 2).
-fn mean_and_error(d: &[f64]) -> Estimate {
-    let n = d.len();
-    if n == 0 {
-        return Estimate {
-            value: f64::NAN,
-            error: f64::NAN,
-        };
-    }
-    let m = d.iter().sum::<f64>() / n as f64;
-    let error = if n < 2 {
-        f64::NAN
-    } else {
-        (d.iter().map(|v| (v - m).powi(2)).sum::<f64>() / ((n - 1) * n) as f64).sqrt()
-    };
-    Estimate { value: m, error }
 }
 
 /// Ratio estimator `Σ Y / Σ L` over cycles `(·, ·, L)` with `Y = pick(c)`.
@@ -385,6 +404,18 @@ mod tests {
         assert_eq!((a.switches, a.cycles), (0, 0));
         assert!(!a.resolved() && a.mean_regenerative.error.is_nan());
         assert_eq!(a.occupancy_high.value, 0.0);
+    }
+
+    #[test]
+    fn pooled_dwells_match_the_single_analysis() {
+        let x = telegraph(20_000, 40.0, 60.0, 4);
+        let th = thresholds_from_levels(&x).unwrap();
+        let a = analyse(&x, 2.0, th);
+        let ([lo, hi], switches) = complete_dwells(&x, th);
+        assert_eq!(switches, a.switches);
+        assert_eq!([lo.len(), hi.len()], a.dwells);
+        let lo: Vec<f64> = lo.iter().map(|&n| 2.0 * n as f64).collect();
+        assert_eq!(mean_and_error(&lo), a.dwell_low);
     }
 
     #[test]

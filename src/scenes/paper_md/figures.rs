@@ -259,13 +259,48 @@ pub fn table_i_entries(
     sp: &SpectrumResult,
     paper: &[(f64, f64); 3],
 ) {
-    for (k, &(pv, pe)) in paper.iter().enumerate() {
-        let (v, e) = (sp.value[k], sp.error[k]);
+    let ours: Vec<(f64, f64, String)> = (0..paper.len())
+        .map(|k| {
+            (
+                sp.value[k],
+                sp.error[k],
+                format!(
+                    "ours reliable: {}, n_eff = {:.0}",
+                    sp.reliable[k], sp.n_eff[k]
+                ),
+            )
+        })
+        .collect();
+    table_i_rows(
+        out,
+        csv,
+        (letter, tag, name),
+        &run.case,
+        &ours,
+        run.seconds,
+        paper,
+    );
+}
+
+/// The Table I checks, CSV rows and golden pins of one case from our
+/// `(value, error, note)` per k = 1..3; `id` = (letter, golden tag, check
+/// name prefix); `seconds` is the run time the checks report.
+pub fn table_i_rows(
+    out: &mut SceneOutput,
+    csv: &mut String,
+    (letter, tag, name): (&str, &str, &str),
+    case: &super::cases::Case,
+    ours: &[(f64, f64, String)],
+    seconds: f64,
+    paper: &[(f64, f64); 3],
+) {
+    for (k, (&(pv, pe), (v, e, note))) in paper.iter().zip(ours).enumerate() {
+        let (v, e) = (*v, *e);
         let dev = (v - pv) / (e * e + pe * pe).sqrt();
         csv.push_str(&format!(
             "{letter},{},{},{},{v},{e},{pv},{pe},{dev:.3}\n",
-            run.case.omega,
-            run.case.n,
+            case.omega,
+            case.n,
             k + 1
         ));
         out.checks.push(
@@ -280,11 +315,8 @@ pub fn table_i_entries(
                     k: crate::tol::SIGMA_PASS,
                 },
             )
-            .note(format!(
-                "deviation {dev:+.2}σ combined; ours reliable: {}, n_eff = {:.0}",
-                sp.reliable[k], sp.n_eff[k]
-            ))
-            .timed(run.seconds),
+            .note(format!("deviation {dev:+.2}σ combined; {note}"))
+            .timed(seconds),
         );
         out.golden.push(GoldenItem::Scalar {
             name: format!("table_i_{tag}_k{}", k + 1),

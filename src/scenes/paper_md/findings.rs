@@ -1,22 +1,20 @@
 //! The open MD findings of the paper's main setting at Λ = 81.09, settled
 //! with runs the density-sized cell grid makes affordable (issue 11), as
-//! three full-suite scenes:
+//! full-suite scenes:
 //!
 //! * **Fig. 7(h) and the dense border at Ω = 5, 6** ([`DenseBorder`]). The paper's panel (h)
 //!   is annular at large N at Ω = 5; at its upper N = 7800 our state
 //!   fluctuates (`paper_md_main_full`). N is extended at Ω = 5 and 6 until
 //!   the P_1 maximum returns to zero; ⟨A_1²⟩/a_0² is reported against the
 //!   uniform-gas 4/N.
-//! * **Table I (a) and (b)** ([`TableLong`]; Ω = 3, N = 2634; Ω = 4, N = 5267), whose
-//!   errors were unreliable at 18 000 cpp (the state switches on and off):
-//!   run several times longer, with the ¼, ½ and full error estimates
-//!   compared (1/√t).
+//! * **Table I (a) and (b)** are in [`super::table_seeds`].
 //! * **Fig. 8's dilute MD border** ([`DiluteBorder`]), bisected in f at Ω = 3, 4, 5, 6 from
 //!   the brackets of `paper_fig8_phase_diagram` (both ends re-run) to
-//!   Δf ≤ [`DILUTE_BRACKET`], two seeds per point and two more where
-//!   they disagree (a point takes the class of ≥ ¾ of its seeds; an even
-//!   split stops the bisection: the border is there within the run
-//!   length).
+//!   Δf ≤ [`DILUTE_BRACKET`], two seeds per point and two more at a
+//!   time where they disagree, until Wald's sequential test decides
+//!   ([`SPRT_MARGIN`]) or [`BORDER_SEED_BUDGET`] seeds have run; a point
+//!   undecided at the budget stops the bisection: the border is there
+//!   within the run length.
 use super::cases::{Case, CaseRun, Lengths, PAPER_R_INT, Wants, run_cases};
 use super::figures::{self, State};
 use crate::harness::{
@@ -27,7 +25,6 @@ use crate::perturb::Perturbation;
 use rayon::prelude::*;
 
 const P1_ONLY: Wants = Wants::P1_ONLY;
-const TABLE: Wants = Wants::TABLE;
 
 /// Large-N runs at Ω = 5 and 6 (the paper's N ≤ 7800 stops short of the
 /// dense border at Ω = 5; f = 0.225 … 0.32 at Ω = 5, 0.147 … 0.244 at 6).
@@ -44,31 +41,6 @@ const DENSE: [(Case, Wants); 6] = [
 const DENSE_LEN: Lengths = Lengths {
     warmup_cpp: 2000.0,
     cpp: 6000.0,
-    sample_every_cpp: 30.0,
-    p1_bin_width: 0.02,
-};
-
-/// A Table I case: letter, case, the paper's ⟨A_k²⟩/a_0² ± error, k = 1..3.
-type TableCase = (&'static str, Case, [(f64, f64); 3]);
-
-/// Table I (a) and (b) with the paper's values of ⟨A_k²⟩/a_0², k = 1..3.
-const TABLE_AB: [TableCase; 2] = [
-    (
-        "a",
-        Case::paper("o3_n2634_long", 3.0, 2634),
-        [(0.66, 0.05), (0.04, 0.02), (0.03, 0.02)],
-    ),
-    (
-        "b",
-        Case::paper("o4_n5267_long", 4.0, 5267),
-        [(0.39, 0.04), (0.05, 0.02), (0.03, 0.03)],
-    ),
-];
-
-/// Run lengths of Table I (a), (b): 4× the main scene's 18 000 cpp.
-const TABLE_LEN: Lengths = Lengths {
-    warmup_cpp: 2000.0,
-    cpp: 72000.0,
     sample_every_cpp: 30.0,
     p1_bin_width: 0.02,
 };
@@ -96,6 +68,23 @@ const BORDER_LEN: Lengths = Lengths {
 
 /// Seeds per border point (doubled where they disagree).
 const BORDER_SEEDS: u64 = 2;
+
+/// Most seeds one border point may run (issue 20, item 5): at a split,
+/// seeds are added in pairs until the majority is decided or this budget
+/// is spent.
+pub const BORDER_SEED_BUDGET: usize = 16;
+
+/// The class is decided when `|#separated − #annular| ≥` this margin:
+/// Wald's sequential probability-ratio test of p_sep = ¼ against ¾ with
+/// α = β = 0.1 (each seed moves the log-likelihood ratio by ± ln 3, the
+/// bounds are ± ln 9). Its first steps are the rules before issue 20
+/// (2 of 2, 3 of 4).
+pub const SPRT_MARGIN: usize = 2;
+
+/// Offset of the seeds beyond the first four of a point, so that no two
+/// points share a seed (points are 10 seeds apart; the first four keep
+/// the seeds they had before issue 20).
+const EXTRA_SEED_OFFSET: u64 = 500;
 
 /// Fig. 7(h) and the dense MD border at Ω = 5, 6.
 pub struct DenseBorder {
@@ -130,43 +119,6 @@ impl Scene for DenseBorder {
     }
 }
 
-/// Table I (a) and (b) at 72 000 cpp.
-pub struct TableLong {
-    /// Seed of the first run (case i: seed + i).
-    pub seed: u64,
-}
-
-impl Scene for TableLong {
-    fn meta(&self) -> SceneMeta {
-        SceneMeta::new(
-            "paper_md_table_i_long_full",
-            "Table I (a) Ω = 3, N = 2634 and (b) Ω = 4, N = 5267 at Λ = 81.09, 2000 + 72 000 cpp (4× the main scene): ⟨A_k²⟩/a_0² against the paper, and whether the ¼, ½ and full error estimates agree (1/√t)",
-            &[Suite::Full],
-            Family::Md,
-            {
-                TABLE_AB
-                    .iter()
-                    .map(|(_, c, _)| c.expected_seconds(TABLE_LEN.warmup_cpp + TABLE_LEN.cpp))
-                    .sum()
-            },
-        )
-        .seeded(self.seed)
-        .with_parameters(serde_json::json!({ "lengths": TABLE_LEN.json(), "cases": TABLE_AB.iter().map(|(_, c, _)| c.json()).collect::<Vec<_>>() }))
-    }
-    fn run(&self, ctx: &SceneContext) -> SceneOutput {
-        let mut out = SceneOutput::default();
-        let cases: Vec<(Case, Wants)> = TABLE_AB
-            .iter()
-            .map(|(_, c, _)| (c.clone(), TABLE))
-            .collect();
-        table_i_long(
-            &mut out,
-            run_cases(self.name(), self.seed, &cases, &TABLE_LEN, ctx.perturbation),
-        );
-        out
-    }
-}
-
 /// Fig. 8's dilute MD border, bisected at Ω = 3, 4, 5, 6.
 pub struct DiluteBorder {
     /// Seed of the first Ω's runs (Ω k: seed + 1000 k).
@@ -177,7 +129,7 @@ impl Scene for DiluteBorder {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
             "paper_md_dilute_border_full",
-            "Fig. 8's dilute MD border at Λ = 81.09, bisected in f at Ω = 3, 4, 5, 6 from the brackets of paper_fig8_phase_diagram (both ends re-run) to Δf ≤ 0.005; 1000 + 4000 cpp, two seeds per point (four where they disagree)",
+            "Fig. 8's dilute MD border at Λ = 81.09, bisected in f at Ω = 3, 4, 5, 6 from the brackets of paper_fig8_phase_diagram (both ends re-run) to Δf ≤ 0.005; 1000 + 4000 cpp, two seeds per point and more in pairs where they disagree, until a sequential test decides or 16 seeds have run",
             &[Suite::Full],
             Family::Md,
             {
@@ -195,7 +147,7 @@ impl Scene for DiluteBorder {
             },
         )
         .seeded(self.seed)
-        .with_parameters(serde_json::json!({ "lengths": BORDER_LEN.json(), "start": DILUTE_START, "seeds": BORDER_SEEDS, "bracket": DILUTE_BRACKET }))
+        .with_parameters(serde_json::json!({ "lengths": BORDER_LEN.json(), "start": DILUTE_START, "seeds": BORDER_SEEDS, "seed_budget": BORDER_SEED_BUDGET, "sprt_margin": SPRT_MARGIN, "bracket": DILUTE_BRACKET }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -285,66 +237,6 @@ fn dense_border(out: &mut SceneOutput, results: Vec<Result<CaseRun, String>>) {
     });
 }
 
-/// Table I (a), (b) at 4× the run length, with the 1/√t check.
-fn table_i_long(out: &mut SceneOutput, results: Vec<Result<CaseRun, String>>) {
-    let mut csv =
-        String::from("case,omega,n,k,ours,ours_error,paper,paper_error,deviation_sigma\n");
-    for ((letter, _, paper), r) in TABLE_AB.iter().zip(results) {
-        let run = match r {
-            Ok(run) => run,
-            Err(e) => {
-                out.checks
-                    .push(Check::error(format!("Table I ({letter})"), &e, Rule::Exact));
-                continue;
-            }
-        };
-        let Some(sp) = &run.spectrum else {
-            out.checks.push(Check::error(
-                format!("Table I ({letter})"),
-                &"no spectrum",
-                Rule::Exact,
-            ));
-            continue;
-        };
-        figures::table_i_entries(
-            out,
-            &mut csv,
-            letter,
-            &format!("{letter}_long"),
-            &format!(
-                "Table I ({letter}) {}, {} cpp",
-                run.case.label(),
-                TABLE_LEN.cpp
-            ),
-            &run,
-            sp,
-            paper,
-        );
-        let (w, note) = figures::work_points(&run, &TABLE_LEN);
-        let holds = note.contains("1/√t holds");
-        out.work.extend(w);
-        out.checks.push(Check::statement(
-            format!(
-                "Table I ({letter}) {}: ¼, ½ and full error estimates of ⟨A_1²/a_0²⟩ agree (1/√t)",
-                run.case.label()
-            ),
-            holds,
-            note,
-            Source::Analytic(
-                "block averaging: the error of a stationary series falls as 1/√t".into(),
-            ),
-        ));
-        out.notes.push(figures::p1_summary(&run));
-        out.notes.push(figures::cost_note(&run));
-    }
-    out.artifacts.push(Artifact {
-        name: "table_i_long".into(),
-        title: "Table I (a), (b) at 72 000 cpp: ours ± error beside the paper's".into(),
-        kind: ArtifactKind::Csv,
-        content: csv,
-    });
-}
-
 /// Class of a border point from its seeds: both annular, both separated,
 /// or uncertain (the seeds disagree).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -361,6 +253,8 @@ struct BorderPoint {
     n: usize,
     class: PointClass,
     means: Vec<(f64, f64)>,
+    /// Seeds that ended annular.
+    annular: usize,
     collisions: u64,
 }
 
@@ -371,12 +265,16 @@ struct Bisection {
     points: Vec<BorderPoint>,
     /// (last annular f, first separated f), if the start bracket held.
     bracket: Option<(f64, f64)>,
+    /// A point still undecided after [`BORDER_SEED_BUDGET`] seeds: there
+    /// p_sep is near ½, so the border lies at it within this run length.
+    undecided: Option<usize>,
     error: Option<String>,
 }
 
-/// Run the seeds of the point (Ω, f): [`BORDER_SEEDS`] first; if they
-/// disagree, as many again, and the point takes the class of at least
-/// three quarters of all its seeds (else it is uncertain).
+/// Run the seeds of the point (Ω, f), [`BORDER_SEEDS`] at a time, until
+/// the sequential test decides (`|#separated − #annular| ≥`
+/// [`SPRT_MARGIN`]) or [`BORDER_SEED_BUDGET`] seeds have run; undecided at
+/// the budget, the point is uncertain.
 fn border_point(
     scene: &str,
     seed: u64,
@@ -400,14 +298,25 @@ fn border_point(
         }
         Ok(())
     };
-    run(seed, &mut states)?;
-    if states.iter().any(|&s| s != states[0]) {
-        run(seed + BORDER_SEEDS, &mut states)?;
+    loop {
+        let j = states.len() as u64;
+        let first = if j < 2 * BORDER_SEEDS {
+            seed + j
+        } else {
+            seed + EXTRA_SEED_OFFSET + j
+        };
+        run(first, &mut states)?;
+        let annular = states.iter().filter(|&&s| s == State::Annular).count();
+        let margin = annular.abs_diff(states.len() - annular);
+        if margin >= SPRT_MARGIN || states.len() >= BORDER_SEED_BUDGET {
+            break;
+        }
     }
     let annular = states.iter().filter(|&&s| s == State::Annular).count();
-    let class = if 4 * annular >= 3 * states.len() {
+    let separated = states.len() - annular;
+    let class = if annular >= separated + SPRT_MARGIN {
         PointClass::Annular
-    } else if 4 * (states.len() - annular) >= 3 * states.len() {
+    } else if separated >= annular + SPRT_MARGIN {
         PointClass::Separated
     } else {
         PointClass::Uncertain
@@ -417,6 +326,7 @@ fn border_point(
         n,
         class,
         means,
+        annular,
         collisions,
     })
 }
@@ -432,6 +342,7 @@ fn bisect_dilute(
         omega,
         points: Vec::new(),
         bracket: None,
+        undecided: None,
         error: None,
     };
     let mut step = 0u64;
@@ -468,10 +379,15 @@ fn bisect_dilute(
             PointClass::Annular => a = f,
             PointClass::Separated => s = f,
             PointClass::Uncertain => {
+                let p = b.points.last().expect("just pushed");
+                let separated = p.means.len() - p.annular;
                 b.error = Some(format!(
-                    "seeds split evenly at f = {f:.4} (N = {}): the border lies there within this run length",
-                    b.points.last().map_or(0, |p| p.n)
+                    "undecided at f = {f:.4} (N = {}) after the budget of {} seeds ({separated} separated, {} annular; the test needs a margin of {SPRT_MARGIN}): the border lies there within this run length",
+                    p.n,
+                    p.means.len(),
+                    p.annular
                 ));
+                b.undecided = Some(b.points.len() - 1);
                 b.bracket = Some((a, s));
                 return b;
             }
@@ -516,10 +432,10 @@ fn dilute_border(out: &mut SceneOutput, all: Vec<Bisection>) {
         };
         let ok = b
             .bracket
-            .is_some_and(|(a, s)| s - a <= DILUTE_BRACKET + 1e-12);
+            .is_some_and(|(a, s)| s - a <= DILUTE_BRACKET + 1e-12 || b.undecided.is_some());
         out.checks.push(Check::statement(
             format!(
-                "Fig. 8 dilute MD border at Ω = {} bracketed to Δf ≤ {DILUTE_BRACKET}",
+                "Fig. 8 dilute MD border at Ω = {} bracketed to Δf ≤ {DILUTE_BRACKET} (or located at a point {BORDER_SEED_BUDGET} seeds leave undecided)",
                 b.omega
             ),
             ok,
@@ -535,7 +451,7 @@ fn dilute_border(out: &mut SceneOutput, all: Vec<Bisection>) {
     }
     out.artifacts.push(Artifact {
         name: "dilute_border".into(),
-        title: "Fig. 8 dilute MD border: bisection points (two seeds each)".into(),
+        title: "Fig. 8 dilute MD border: bisection points (2 to 16 seeds each)".into(),
         kind: ArtifactKind::Csv,
         content: csv,
     });
