@@ -7,7 +7,7 @@
 //! | `paper_md_swapped_full` | Sec. IV: swapped setting, cluster at the interior wall ([`wall_variants`]) |
 //! | `paper_md_quick` | the same pipeline, two short runs (quick suite) ([`quick`]) |
 //! | `paper_md_dense_border_full` | Fig. 7(h) and the dense border at Ω = 5, 6, N ≤ 15 000 ([`findings`]) |
-//! | `paper_md_table_i_long_full` | Table I (a), (b) at 72 000 cpp with the 1/√t check ([`findings`]) |
+//! | `paper_md_table_i_long_full` | Table I (a), (b) from 16 independent seeds each, with the occupancy, dwell times and switches ([`table_seeds`]) |
 //! | `paper_md_dilute_border_full` | Fig. 8's dilute border bisected to Δf ≤ 0.005 ([`findings`]) |
 //!
 //! Fig. 1 (MD side) is `md_profile_fig1_full` (src/scenes/md_profile.rs).
