@@ -15,7 +15,7 @@
 //! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box): engine, oracle, observables and the run driver |
 //! | [`units`] | units, n_c, Λ and f of an MD annulus, the centre-accessible MD → hydrostatics mapping, rates with SI prefixes |
 //! | [`paper`] | the paper's parameters μ = 0.92, R_int = 22, Λ |
-//! | [`stats`] | block averaging, standard errors, effective sample counts, least-squares line |
+//! | [`stats`] | block averaging, standard errors, effective sample counts, least-squares line, two-state (switching) series |
 //! | [`reference`](mod@reference) | literature references: hard-disk equations of state, virial series |
 //! | [`harness`] | the Scene trait (meta + run), checks, verdicts, golden data, the markdown report |
 //! | [`scenes`] | the registry of named validation scenes |
