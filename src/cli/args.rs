@@ -1,7 +1,7 @@
 //! Flag sets shared by several subcommands, one per concept, each
 //! converting into the validated library type.
 use crate::hydro::{HydroError, HydroParams, WallSetting};
-use crate::md::config;
+use crate::md::config::{self, TC_DEFAULT};
 use crate::md::observables::{ObservableKind, PlanSpec};
 use crate::md::{Domain, MdConfig};
 use crate::{Error, InvalidParameter};
@@ -155,6 +155,25 @@ impl SystemArgs {
             self.mu.unwrap_or(crate::paper::MU),
             self.seed.unwrap_or(DEFAULT_SEED),
         )?)
+    }
+
+    /// The configuration of a command-line MD run: [`Self::config`] with
+    /// the TC-model duration `--tc` (default [`TC_DEFAULT`]), `--audit` and
+    /// the progress line on.
+    ///
+    /// # Errors
+    /// As [`Self::config`], and [`Error::Md`] for an invalid t_c.
+    pub fn run_config(
+        &self,
+        periodic_box: bool,
+        tc: Option<f64>,
+        audit: bool,
+    ) -> Result<MdConfig, Error> {
+        Ok(self
+            .config(periodic_box)?
+            .with_tc(tc.unwrap_or(TC_DEFAULT))?
+            .with_audit(audit)
+            .with_progress(true))
     }
 
     fn t_wall(&self) -> f64 {

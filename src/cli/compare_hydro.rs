@@ -57,7 +57,6 @@ use crate::InvalidParameter;
 pub use crate::compare::*;
 use crate::hydro::model::HydroModel;
 use crate::md::MdConfig;
-use crate::md::config::TC_DEFAULT;
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{MdResult, ObservableKind, RadialProfile, RunError, RunPlan, run_md};
 
@@ -117,12 +116,7 @@ pub fn settings(a: &CompareArgs) -> Result<(MdConfig, RunPlan, Vec<HydroModel>),
         .into());
     }
     let spec = plan(a)?;
-    let cfg = a
-        .system
-        .config(false)?
-        .with_tc(a.tc.unwrap_or(TC_DEFAULT))?
-        .with_audit(a.audit)
-        .with_progress(true);
+    let cfg = a.system.run_config(false, a.tc, a.audit)?;
     let plan = RunPlan::new(spec, &cfg)?;
     Ok((cfg, plan, models(a)?))
 }

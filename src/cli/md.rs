@@ -33,7 +33,6 @@
 use crate::Error;
 use crate::InvalidParameter;
 use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArgs, plan_spec};
-use crate::md::config::TC_DEFAULT;
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{
     MdResult, ObservableKind, RunError, RunPlan, RunState, run_md_checkpointed,
@@ -435,13 +434,7 @@ fn observables(a: &RunArgs) -> Result<std::collections::BTreeSet<ObservableKind>
 /// # Errors
 /// [`Error::Invalid`] / [`Error::Md`] naming the flag and range.
 fn config_from(a: &RunArgs) -> Result<MdConfig, Error> {
-    let cfg = a
-        .system
-        .config(a.periodic_box)?
-        .with_tc(a.tc.unwrap_or(TC_DEFAULT))?
-        .with_audit(a.audit)
-        .with_progress(true);
-    Ok(cfg)
+    a.system.run_config(a.periodic_box, a.tc, a.audit)
 }
 
 /// The validated run plan from the flags, for `cfg`.

@@ -361,6 +361,38 @@ pub fn title_size(title: &str, width: f64) -> f64 {
     size
 }
 
+/// The chart builder of every figure: the margins (8, 22, 4 px left,
+/// right, top) and the label areas (42 px under, 66 px left of the axes).
+pub fn chart_builder<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut b = ChartBuilder::on(area);
+    b.margin_left(px(8.0))
+        .margin_right(px(22.0))
+        .margin_top(px(4.0))
+        .x_label_area_size(px(42.0))
+        .y_label_area_size(px(66.0));
+    b
+}
+
+/// The grid of every figure: 12/13 pt tick and axis labels, light grey
+/// major and minor lines, black axes, 4 px tick marks.
+pub fn grid_style<'m, 'a, 'b, X, Y, DB>(
+    mesh: &'m mut plotters::chart::MeshStyle<'a, 'b, X, Y, DB>,
+) -> &'m mut plotters::chart::MeshStyle<'a, 'b, X, Y, DB>
+where
+    X: Ranged,
+    Y: Ranged,
+    DB: DrawingBackend,
+{
+    mesh.label_style(("sans-serif", 12.0 * SCALE as f64))
+        .axis_desc_style(("sans-serif", 13.0 * SCALE as f64))
+        .bold_line_style(RGBColor(0xdd, 0xdd, 0xdd).stroke_width(px(1.0) as u32))
+        .light_line_style(RGBColor(0xf2, 0xf2, 0xf2).stroke_width(px(0.5) as u32))
+        .axis_style(BLACK.stroke_width(px(1.0) as u32))
+        .set_all_tick_mark_size(px(4.0))
+}
+
 /// Draw `title` centred in the band `area` of height `h` px.
 ///
 /// # Errors
@@ -517,30 +549,17 @@ where
     let chart_h = SIZE.1 as f64 - title_h - legend_h;
     let (chart_area, legend_area) = rest.split_vertically(px(chart_h));
     draw_title(&top, &plot.title, size, title_h)?;
-    let mut chart = ChartBuilder::on(&chart_area)
-        .margin_left(px(8.0))
-        .margin_right(px(22.0))
-        .margin_top(px(4.0))
-        .x_label_area_size(px(42.0))
-        .y_label_area_size(px(66.0))
+    let mut chart = chart_builder(&chart_area)
         .build_cartesian_2d(xs, ys)
         .map_err(|e| err(&e))?;
-    let font = ("sans-serif", 12.0 * SCALE as f64);
     let fmt = |v: &f64| tick_label(*v);
-    chart
-        .configure_mesh()
+    grid_style(&mut chart.configure_mesh())
         .x_desc(plot.x_label.clone())
         .y_desc(plot.y_label.clone())
-        .label_style(font)
-        .axis_desc_style(("sans-serif", 13.0 * SCALE as f64))
         .x_label_formatter(&fmt)
         .y_label_formatter(&fmt)
         .x_labels(8)
         .y_labels(8)
-        .bold_line_style(RGBColor(0xdd, 0xdd, 0xdd).stroke_width(px(1.0) as u32))
-        .light_line_style(RGBColor(0xf2, 0xf2, 0xf2).stroke_width(px(0.5) as u32))
-        .axis_style(BLACK.stroke_width(px(1.0) as u32))
-        .set_all_tick_mark_size(px(4.0))
         .draw()
         .map_err(|e| err(&e))?;
     let line_w = px(2.0) as u32;

@@ -36,6 +36,39 @@ const CROSSING_REL: f64 = 1e-5;
 /// while a non-static (acoustic, shear) mode has U = O(0.1–1).
 const STATIC_AT_BORDER: f64 = 1e-6;
 
+/// Issue 16 target: γ₀ at the shipped grid converged to this relative
+/// accuracy against the finest grid (N = 112).
+const GRID_CONVERGED_REL: f64 = 1e-6;
+
+/// Golden rtol of a scan's abscissa (k or f): set, not computed, so
+/// round-off only.
+const GOLDEN_X_RTOL: f64 = 1e-8;
+
+/// Golden rtol of γ₀: an eigenvalue of the discretised operator, stable
+/// to ~1e-8 across platforms; 1e-6 leaves margin.
+const GOLDEN_GAMMA_RTOL: f64 = 1e-6;
+
+/// The golden table of one γ₀ scan: the abscissa column `x_name` and γ₀.
+fn gamma_table(name: String, x_name: &str, x: Vec<f64>, gamma: Vec<f64>) -> GoldenItem {
+    GoldenItem::Table {
+        name,
+        columns: vec![
+            Column {
+                name: x_name.into(),
+                values: x,
+                rule: GoldenRule::Deterministic { rtol: GOLDEN_X_RTOL },
+                error_column: None,
+            },
+            Column {
+                name: "gamma".into(),
+                values: gamma,
+                rule: GoldenRule::Deterministic { rtol: GOLDEN_GAMMA_RTOL },
+                error_column: None,
+            },
+        ],
+    }
+}
+
 /// R_int at the paper's μ from Λ = (2π/3)(1 − μ)R².
 fn r_of_lambda(lambda: f64) -> f64 {
     (lambda / crate::units::lambda_of(MU, 1.0)).sqrt()
@@ -279,23 +312,7 @@ fn dispersions(out: &mut SceneOutput, ctx: &SceneContext) {
                         points: true,
                     }],
                 });
-                out.golden.push(GoldenItem::Table {
-                    name: gname.into(),
-                    columns: vec![
-                        Column {
-                            name: "k".into(),
-                            values: ks,
-                            rule: GoldenRule::Deterministic { rtol: 1e-8 },
-                            error_column: None,
-                        },
-                        Column {
-                            name: "gamma".into(),
-                            values: g,
-                            rule: GoldenRule::Deterministic { rtol: 1e-6 },
-                            error_column: None,
-                        },
-                    ],
-                });
+                out.golden.push(gamma_table(gname.into(), "k", ks, g));
             }
             Err(e) => out.checks.push(Check::error(
                 format!("{label}: dispersion"),
@@ -355,23 +372,7 @@ fn gamma_of_f(out: &mut SceneOutput, ctx: &SceneContext) {
                     err: None,
                     points: false,
                 });
-                out.golden.push(GoldenItem::Table {
-                    name: format!("gamma_of_f_omega{omega}"),
-                    columns: vec![
-                        Column {
-                            name: "f".into(),
-                            values: f,
-                            rule: GoldenRule::Deterministic { rtol: 1e-8 },
-                            error_column: None,
-                        },
-                        Column {
-                            name: "gamma".into(),
-                            values: g,
-                            rule: GoldenRule::Deterministic { rtol: 1e-6 },
-                            error_column: None,
-                        },
-                    ],
-                });
+                out.golden.push(gamma_table(format!("gamma_of_f_omega{omega}"), "f", f, g));
             }
             Err(e) => out.checks.push(Check::error(
                 format!("Ω = {omega}: γ₀(f) scan"),
@@ -438,7 +439,7 @@ fn convergence(out: &mut SceneOutput, ctx: &SceneContext) {
                         source: Source::Engine("growth, N = 112".into()),
                     },
                     Rule::Truncation {
-                        bound: 1e-6 * scale,
+                        bound: GRID_CONVERGED_REL * scale,
                         reason: "issue 16 target: converged to 1e-6 relative at the shipped grid"
                             .into(),
                     },

@@ -68,6 +68,27 @@ struct FamilySpec {
     cases: Vec<Case>,
 }
 
+/// One size: R_int [d], warm-up and measured length [collisions per disk].
+const fn case(r_int: f64, warmup_cpp: f64, cpp: f64) -> Case {
+    Case {
+        r_int,
+        warmup_cpp,
+        cpp,
+    }
+}
+
+/// The Fig. 1 family (Ω = 2, f = 0.2373, main setting) at these sizes.
+fn fig1_family(cases: Vec<Case>) -> FamilySpec {
+    FamilySpec {
+        label: "Fig. 1 family (Ω = 2, f = 0.2373)",
+        tag: "Ω = 2",
+        setting: WallSetting::Main,
+        omega: 2.0,
+        f: 0.2373,
+        cases,
+    }
+}
+
 /// Full-suite sizes. Costs (collisions = N·(warm-up + cpp); CPU seconds
 /// measured on the shared 2-core machine, VALIDATION.md check 3): main
 /// R_int = 22, 33, 44, 66, 88 → N = 1250, 2812, 5000, 11249, 19999 with
@@ -82,49 +103,35 @@ struct FamilySpec {
 /// its error. The measured length shrinks at large R_int, where each
 /// sample holds more disks.
 fn cases_full() -> Vec<FamilySpec> {
-    let c = |r_int, warmup_cpp, cpp| Case {
-        r_int,
-        warmup_cpp,
-        cpp,
-    };
+    let c = case;
     vec![
-        FamilySpec {
-            label: "Fig. 1 family (Ω = 2, f = 0.2373)",
-            tag: "Ω = 2",
-            setting: WallSetting::Main,
-            omega: 2.0,
-            f: 0.2373,
-            cases: vec![
-                c(22.0, 2000.0, 10000.0),
-                c(33.0, 3000.0, 8000.0),
-                c(44.0, 4000.0, 6000.0),
-                c(66.0, 6000.0, 4000.0),
-                c(88.0, 8000.0, 2500.0),
-            ],
-        },
+        fig1_family(vec![
+            c(22.0, 2000.0, 10000.0),
+            c(33.0, 3000.0, 8000.0),
+            c(44.0, 4000.0, 6000.0),
+            c(66.0, 6000.0, 4000.0),
+            c(88.0, 8000.0, 2500.0),
+        ]),
         FamilySpec {
             label: "dilute family (Ω = 3, f = 0.04)",
             tag: "Ω = 3",
-            setting: WallSetting::Main,
             omega: 3.0,
             f: 0.04,
-            cases: vec![
+            ..fig1_family(vec![
                 c(22.0, 2000.0, 10000.0),
                 c(44.0, 4000.0, 6000.0),
                 c(88.0, 5000.0, 2000.0),
-            ],
+            ])
         },
         FamilySpec {
             label: "swapped Fig. 1 family (thermal outer wall, Ω = 2, f = 0.2373; no k = 1 instability at Λ = 81.09)",
             tag: "swapped Ω = 2",
             setting: WallSetting::Swapped,
-            omega: 2.0,
-            f: 0.2373,
-            cases: vec![
+            ..fig1_family(vec![
                 c(22.0, 2000.0, 10000.0),
                 c(44.0, 4000.0, 6000.0),
                 c(88.0, 8000.0, 2500.0),
-            ],
+            ])
         },
     ]
 }
@@ -133,25 +140,10 @@ fn cases_full() -> Vec<FamilySpec> {
 /// (N = 1250, 2812; 300 + 1500 cpp: 2.3 M + 5.1 M collisions, ≈ 4
 /// CPU-seconds).
 fn cases_quick() -> Vec<FamilySpec> {
-    vec![FamilySpec {
-        label: "Fig. 1 family (Ω = 2, f = 0.2373)",
-        tag: "Ω = 2",
-        setting: WallSetting::Main,
-        omega: 2.0,
-        f: 0.2373,
-        cases: vec![
-            Case {
-                r_int: 22.0,
-                warmup_cpp: 300.0,
-                cpp: 1500.0,
-            },
-            Case {
-                r_int: 33.0,
-                warmup_cpp: 300.0,
-                cpp: 1500.0,
-            },
-        ],
-    }]
+    vec![fig1_family(vec![
+        case(22.0, 300.0, 1500.0),
+        case(33.0, 300.0, 1500.0),
+    ])]
 }
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
@@ -303,6 +295,14 @@ fn deviations(rows: &[Comparison]) -> Vec<Deviation> {
     out
 }
 
+/// Bound on |T_gas − T_w| at Λ = 1e-8: the jump is O(Λ ξ/R) ≈ 1e-8
+/// there; 1e-6 leaves a factor 100.
+const ELASTIC_JUMP_BOUND: f64 = 1e-6;
+
+/// Bound on jump(1e-6)/jump(1e-8) − 100: the O(Λ) corrections to
+/// linearity are ≤ 1e-4 relative at Λ ≤ 1e-6; 1e-2 absolute on 100.
+const JUMP_LINEARITY_BOUND: f64 = 1e-2;
+
 /// The jump condition in the elastic limit: T_gas − T_w → 0 linearly
 /// with Λ (the heat flux), at the Fig. 1 mapping (Ω' = 1.9333, f' = 0.2486,
 /// R' = 22.5): returns (jump at Λ = 1e-8, jump at 1e-6, their ratio).
@@ -382,7 +382,7 @@ fn jump_checks(out: &mut SceneOutput, ctx: &SceneContext) {
                     source: Source::Analytic("T_gas − T_w = −ξ ∂T/∂n → 0 with the flux".into()),
                 },
                 Rule::Truncation {
-                    bound: 1e-6,
+                    bound: ELASTIC_JUMP_BOUND,
                     reason: "the jump is O(Λ ξ/R) ≈ 1e-8 here; 1e-6 leaves a factor 100".into(),
                 },
             ));
@@ -394,7 +394,7 @@ fn jump_checks(out: &mut SceneOutput, ctx: &SceneContext) {
                     source: Source::Analytic("linear in Λ at small Λ".into()),
                 },
                 Rule::Truncation {
-                    bound: 1e-2,
+                    bound: JUMP_LINEARITY_BOUND,
                     reason: "O(Λ) corrections to linearity are ≤ 1e-4 relative at Λ ≤ 1e-6".into(),
                 },
             ));

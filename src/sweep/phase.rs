@@ -427,27 +427,15 @@ pub fn phase_diagram_svg(
             rest.split_vertically(px(size.1 as f64 - title_h - legend_h));
         plot::draw_title(&top, title, plot::title_size(title, size.0 as f64), title_h)
             .map_err(|e| perr(&e))?;
-        let mut chart = ChartBuilder::on(&chart_area)
-            .margin_left(px(8.0))
-            .margin_right(px(22.0))
-            .margin_top(px(4.0))
-            .x_label_area_size(px(42.0))
-            .y_label_area_size(px(66.0))
+        let mut chart = plot::chart_builder(&chart_area)
             .build_cartesian_2d(o0..o1, 0.0..f1)
             .map_err(|e| perr(&e))?;
         let fmt = |v: &f64| plot::tick_label(*v);
-        chart
-            .configure_mesh()
+        plot::grid_style(&mut chart.configure_mesh())
             .x_desc("Ω")
             .y_desc("f")
-            .label_style(("sans-serif", 12.0 * plot::SCALE as f64))
-            .axis_desc_style(("sans-serif", 13.0 * plot::SCALE as f64))
             .x_label_formatter(&fmt)
             .y_label_formatter(&fmt)
-            .bold_line_style(RGBColor(0xdd, 0xdd, 0xdd).stroke_width(px(1.0) as u32))
-            .light_line_style(RGBColor(0xf2, 0xf2, 0xf2).stroke_width(px(0.5) as u32))
-            .axis_style(BLACK.stroke_width(px(1.0) as u32))
-            .set_all_tick_mark_size(px(4.0))
             .draw()
             .map_err(|e| perr(&e))?;
         let opad = 0.01 * (o1 - o0);
