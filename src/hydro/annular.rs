@@ -505,33 +505,27 @@ pub fn sensitivities(
     check_z_elastic(z_elastic)?;
     check_rtol(rtol)?;
     let sign = f_of_m(&p, 1.0);
-    if second {
+    // The first-order components (z_T, f, dz_T, df) and, with `second`,
+    // the second-order ones of the longer system.
+    let (y, d2zt, d2f, stats) = if second {
         let tr = integrate::<10>(&p, z_elastic, rtol)?;
         let y = tr.y.last().expect("initial point");
-        Ok(Sensitivities {
-            z_elastic,
-            z_thermal: y[0],
-            f: sign * y[2],
-            dzt: y[4],
-            df: sign * y[6],
-            d2zt: y[7],
-            d2f: sign * y[9],
-            stats: tr.stats,
-        })
+        ([y[0], y[2], y[4], y[6]], y[7], sign * y[9], tr.stats)
     } else {
         let tr = integrate::<7>(&p, z_elastic, rtol)?;
         let y = tr.y.last().expect("initial point");
-        Ok(Sensitivities {
-            z_elastic,
-            z_thermal: y[0],
-            f: sign * y[2],
-            dzt: y[4],
-            df: sign * y[6],
-            d2zt: f64::NAN,
-            d2f: f64::NAN,
-            stats: tr.stats,
-        })
-    }
+        ([y[0], y[2], y[4], y[6]], f64::NAN, f64::NAN, tr.stats)
+    };
+    Ok(Sensitivities {
+        z_elastic,
+        z_thermal: y[0],
+        f: sign * y[1],
+        dzt: y[2],
+        df: sign * y[3],
+        d2zt,
+        d2f,
+        stats,
+    })
 }
 
 /// f of the state with `z_elastic`, without storing the profile.

@@ -120,6 +120,19 @@ struct Binodal(&'static Config);
 /// One part of the scene's run.
 type Part = fn(&Binodal, &mut SceneOutput, Perturbation) -> Result<(), HydroError>;
 
+/// A plot of k = 1 branches: A1²/a0² against f, linear axes.
+fn branch_plot(name: &str, title: String, series: Vec<Series>) -> Plot {
+    Plot {
+        name: name.into(),
+        title,
+        x_label: "f".into(),
+        y_label: "A1²/a0²".into(),
+        log_x: false,
+        log_y: false,
+        series,
+    }
+}
+
 fn line_options(grid: (usize, usize)) -> Result<BranchOptions, HydroError> {
     BranchOptions::new(grid.0, grid.1)
 }
@@ -558,36 +571,28 @@ impl Binodal {
             series.extend(branch_series(&format!("Ω = {om}"), &b));
             out.notes.push(branch_note("main", om, LAMBDA, &b));
         }
-        out.plots.push(Plot {
-            name: "branches_main".into(),
-            title: format!(
-                "k = 1 branches, main setting, Λ = {LAMBDA:.2}, {}×{} (from the low border to the reconnection)",
-                lg.0, lg.1
-            ),
-            x_label: "f".into(),
-            y_label: "A1²/a0²".into(),
-            log_x: false,
-            log_y: false,
+        out.plots.push(branch_plot(
+            "branches_main",
+            format!(
+            "k = 1 branches, main setting, Λ = {LAMBDA:.2}, {}×{} (from the low border to the reconnection)",
+            lg.0, lg.1
+        ),
             series,
-        });
+        ));
         let p = HydroParams::new(SWAPPED_OMEGA, SWAPPED_LAMBDA, WallSetting::Swapped)?
             .with_perturbation(perturbation);
         let low = follow_branch(&p, BorderSide::Low, &diagram_options(lg)?)?;
         let high = follow_branch(&p, BorderSide::High, &diagram_options(lg)?)?;
         let mut series = branch_series("from the low border", &low);
         series.extend(branch_series("from the high border", &high));
-        out.plots.push(Plot {
-            name: "branches_swapped".into(),
-            title: format!(
-                "k = 1 branches, swapped setting (thermal outer wall), Ω = {SWAPPED_OMEGA}, Λ = {SWAPPED_LAMBDA}, {}×{}",
-                lg.0, lg.1
-            ),
-            x_label: "f".into(),
-            y_label: "A1²/a0²".into(),
-            log_x: false,
-            log_y: false,
+        out.plots.push(branch_plot(
+            "branches_swapped",
+            format!(
+            "k = 1 branches, swapped setting (thermal outer wall), Ω = {SWAPPED_OMEGA}, Λ = {SWAPPED_LAMBDA}, {}×{}",
+            lg.0, lg.1
+        ),
             series,
-        });
+        ));
         let bg = self.0.bound_grid;
         let coarse = Grid::new(&p, bg.0, bg.1)?;
         for (b, border) in [(&low, BorderSide::Low), (&high, BorderSide::High)] {

@@ -269,16 +269,9 @@ impl Scene for Relaxation {
                 let a = m.iter().position(|&x| x > 2.0 * floor);
                 let b = m.iter().position(|&x| x > 20.0 * floor);
                 let fit = |y: &[f64], a: usize, b: usize| -> f64 {
-                    let pts: Vec<(f64, f64)> =
-                        (a..=b).map(|t| (t as f64 * GROW_DT, y[t].ln())).collect();
-                    let n = pts.len() as f64;
-                    let (mx, my) = (
-                        pts.iter().map(|p| p.0).sum::<f64>() / n,
-                        pts.iter().map(|p| p.1).sum::<f64>() / n,
-                    );
-                    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-                    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-                    0.5 * sxy / sxx
+                    let t: Vec<f64> = (a..=b).map(|t| t as f64 * GROW_DT).collect();
+                    let ln_y: Vec<f64> = (a..=b).map(|t| y[t].ln()).collect();
+                    0.5 * crate::stats::line_fit(&t, &ln_y).1
                 };
                 match (a, b) {
                     (Some(a), Some(b)) if b > a + 2 => {

@@ -234,65 +234,61 @@ fn fit(x: &[f64], d: &Deviation) -> Option<(Extrapolation, Option<f64>)> {
     Some((lin, None))
 }
 
+/// The deviations fitted against 1/R_int: (label, model, (value, error)
+/// of one size).
 fn deviations(rows: &[Comparison]) -> Vec<Deviation> {
-    let get = |c: &Comparison, name: &str| {
-        c.models
-            .iter()
-            .find(|m| m.model == name)
-            .cloned()
-            .expect("every model is evaluated")
-    };
-    let mut out = Vec::new();
-    let mut push = |label: &'static str, f: &dyn Fn(&Comparison) -> (f64, f64)| {
-        let (y, e): (Vec<f64>, Vec<f64>) = rows.iter().map(f).unzip();
-        let nonneg = label.contains("L2") || label.contains("max");
-        out.push(Deviation {
-            label,
-            y,
-            e,
-            nonneg,
-        });
-    };
-    push("density L2 rel (paper, noise removed)", &|c| {
-        let m = get(c, "paper");
-        (m.l2_rel_debiased, m.l2_rel_error)
-    });
-    push("density L2 rel (exact cooling)", &|c| {
-        let m = get(c, "cooling");
-        (m.l2_rel_debiased, m.l2_rel_error)
-    });
-    push("density max |rel dev| (paper)", &|c| {
-        let m = get(c, "paper");
-        (m.max_rel, m.max_rel_error)
-    });
-    push("T(r) L2 rel (paper, ideal wall)", &|c| {
-        let m = get(c, "paper");
-        (m.t_l2_rel, m.t_l2_rel_error)
-    });
-    push("T(r) L2 rel (jump)", &|c| {
-        let m = get(c, "jump");
-        (m.t_l2_rel, m.t_l2_rel_error)
-    });
-    push("pressure ratio − 1 (paper, ideal wall)", &|c| {
-        let m = get(c, "paper");
-        (m.pressure_ratio.value - 1.0, m.pressure_ratio.error)
-    });
-    push("pressure ratio − 1 (jump)", &|c| {
-        let m = get(c, "jump");
-        (m.pressure_ratio.value - 1.0, m.pressure_ratio.error)
-    });
-    push("MD T_gas(wall) − T_w (measured jump)", &|c| {
-        let m = get(c, "paper");
-        (m.t_gas_wall.value - 1.0, m.t_gas_wall.error)
-    });
-    push("MD T_gas(wall) − predicted (jump)", &|c| {
-        let m = get(c, "jump");
-        (
-            m.t_gas_wall.value - (1.0 + m.t_jump_predicted),
-            m.t_gas_wall.error,
-        )
-    });
-    out
+    type Pick = fn(&compare_hydro::ModelComparison) -> (f64, f64);
+    let table: [(&'static str, &str, Pick); 9] = [
+        ("density L2 rel (paper, noise removed)", "paper", |m| {
+            (m.l2_rel_debiased, m.l2_rel_error)
+        }),
+        ("density L2 rel (exact cooling)", "cooling", |m| {
+            (m.l2_rel_debiased, m.l2_rel_error)
+        }),
+        ("density max |rel dev| (paper)", "paper", |m| {
+            (m.max_rel, m.max_rel_error)
+        }),
+        ("T(r) L2 rel (paper, ideal wall)", "paper", |m| {
+            (m.t_l2_rel, m.t_l2_rel_error)
+        }),
+        ("T(r) L2 rel (jump)", "jump", |m| {
+            (m.t_l2_rel, m.t_l2_rel_error)
+        }),
+        ("pressure ratio − 1 (paper, ideal wall)", "paper", |m| {
+            (m.pressure_ratio.value - 1.0, m.pressure_ratio.error)
+        }),
+        ("pressure ratio − 1 (jump)", "jump", |m| {
+            (m.pressure_ratio.value - 1.0, m.pressure_ratio.error)
+        }),
+        ("MD T_gas(wall) − T_w (measured jump)", "paper", |m| {
+            (m.t_gas_wall.value - 1.0, m.t_gas_wall.error)
+        }),
+        ("MD T_gas(wall) − predicted (jump)", "jump", |m| {
+            (
+                m.t_gas_wall.value - (1.0 + m.t_jump_predicted),
+                m.t_gas_wall.error,
+            )
+        }),
+    ];
+    table
+        .iter()
+        .map(|&(label, model, pick)| {
+            let (y, e): (Vec<f64>, Vec<f64>) = rows
+                .iter()
+                .map(|c| {
+                    let m = c.models.iter().find(|m| m.model == model);
+                    pick(m.expect("every model is evaluated"))
+                })
+                .unzip();
+            let nonneg = label.contains("L2") || label.contains("max");
+            Deviation {
+                label,
+                y,
+                e,
+                nonneg,
+            }
+        })
+        .collect()
 }
 
 /// Bound on |T_gas − T_w| at Λ = 1e-8: the jump is O(Λ ξ/R) ≈ 1e-8

@@ -8,7 +8,7 @@ use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value, WorkPoint,
 };
-use crate::md::observables::{ObservableKind, PlanSpec};
+use crate::md::observables::{ObservableKind, PlanSpec, Scalar};
 use crate::md::{Domain, MdConfig};
 use crate::perturb::Perturbation;
 use crate::reference::eos;
@@ -53,6 +53,15 @@ struct BoxPressure {
     /// Z_∞ = (N Z_N − n Z_n)/(N − n), assuming the leading O(1/N)
     /// finite-size correction of a fixed-N, fixed-momentum periodic system.
     small_n: Option<usize>,
+}
+
+/// βP/n of a box run, or the scene error of check `name` saying `missing`.
+fn reduced_z(run: &md_common::MdRun, name: &str, missing: &str) -> SceneResult<Scalar> {
+    run.obs
+        .pressure
+        .as_ref()
+        .and_then(|p| p.reduced.clone())
+        .ok_or_else(|| SceneError::new(name, &missing, sig()))
 }
 
 impl BoxPressure {
@@ -169,36 +178,14 @@ impl BoxPressure {
             ),
         };
         let run = r.as_ref().or_check(name.clone(), sig())?;
-        let z = run
-            .obs
-            .pressure
-            .as_ref()
-            .and_then(|p| p.reduced.clone())
-            .ok_or_else(|| {
-                SceneError::new(
-                    name.clone(),
-                    &"no reduced pressure in the box result",
-                    sig(),
-                )
-            })?;
+        let z = reduced_z(run, &name, "no reduced pressure in the box result")?;
         let (zref, eref) = eos::accurate(nu).or_check(name.clone(), sig())?;
         let h = eos::henderson(nu).unwrap_or(f64::NAN);
         // The compared value: Z_N itself, or the N → ∞ extrapolation.
         let measured = match (self.small_n, sm) {
             (None, _) => Value::from(&z),
             (Some(n), Some(Ok(rs))) => {
-                let zs = rs
-                    .obs
-                    .pressure
-                    .as_ref()
-                    .and_then(|p| p.reduced.clone())
-                    .ok_or_else(|| {
-                        SceneError::new(
-                            name.clone(),
-                            &"no reduced pressure in the small-N result",
-                            sig(),
-                        )
-                    })?;
+                let zs = reduced_z(rs, &name, "no reduced pressure in the small-N result")?;
                 let (bn, sn) = (self.n as f64, n as f64);
                 let zi = (bn * z.value - sn * zs.value) / (bn - sn);
                 let ei = ((bn * z.error).powi(2) + (sn * zs.error).powi(2)).sqrt() / (bn - sn);

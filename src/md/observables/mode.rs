@@ -84,15 +84,9 @@ pub fn decay_time(c: &[f64], dt: f64) -> Option<f64> {
     if end < start + 3 {
         return None;
     }
-    let pts: Vec<(f64, f64)> = (start..end).map(|l| (l as f64 * dt, c[l].ln())).collect();
-    let n = pts.len() as f64;
-    let (mx, my) = (
-        pts.iter().map(|p| p.0).sum::<f64>() / n,
-        pts.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-    let slope = sxy / sxx;
+    let t: Vec<f64> = (start..end).map(|l| l as f64 * dt).collect();
+    let ln_c: Vec<f64> = (start..end).map(|l| c[l].ln()).collect();
+    let (_, slope) = crate::stats::line_fit(&t, &ln_c);
     (slope < 0.0).then(|| -1.0 / slope)
 }
 
