@@ -56,13 +56,17 @@ fn gamma_table(name: String, x_name: &str, x: Vec<f64>, gamma: Vec<f64>) -> Gold
             Column {
                 name: x_name.into(),
                 values: x,
-                rule: GoldenRule::Deterministic { rtol: GOLDEN_X_RTOL },
+                rule: GoldenRule::Deterministic {
+                    rtol: GOLDEN_X_RTOL,
+                },
                 error_column: None,
             },
             Column {
                 name: "gamma".into(),
                 values: gamma,
-                rule: GoldenRule::Deterministic { rtol: GOLDEN_GAMMA_RTOL },
+                rule: GoldenRule::Deterministic {
+                    rtol: GOLDEN_GAMMA_RTOL,
+                },
                 error_column: None,
             },
         ],
@@ -372,7 +376,8 @@ fn gamma_of_f(out: &mut SceneOutput, ctx: &SceneContext) {
                     err: None,
                     points: false,
                 });
-                out.golden.push(gamma_table(format!("gamma_of_f_omega{omega}"), "f", f, g));
+                out.golden
+                    .push(gamma_table(format!("gamma_of_f_omega{omega}"), "f", f, g));
             }
             Err(e) => out.checks.push(Check::error(
                 format!("Ω = {omega}: γ₀(f) scan"),

@@ -38,6 +38,19 @@ pub struct MdRun {
     pub seconds: f64,
 }
 
+impl MdRun {
+    /// The report note of a run's cost: collisions, the rate (a timing,
+    /// in `<sub>`) and the TC-model elastic collisions.
+    pub fn collisions_note(&self) -> String {
+        format!(
+            "{} collisions, <sub>{:.0} collisions/s</sub>, TC-model elastic collisions: {}",
+            self.collisions,
+            self.collisions as f64 / self.seconds.max(1e-9),
+            self.tc_elastic
+        )
+    }
+}
+
 /// Run the engine with the plan `spec` (only its observables are computed).
 ///
 /// # Errors

@@ -240,12 +240,7 @@ impl Equilibrium {
         let (w, note) = md_common::work_rows("E/N", &per, secs, self.warmup_cpp, self.cpp);
         out.work = w;
         out.notes.push(note);
-        out.notes.push(format!(
-            "{} collisions, <sub>{:.0} collisions/s</sub>, TC-model elastic collisions: {}",
-            run.collisions,
-            run.collisions as f64 / secs.max(1e-9),
-            run.tc_elastic
-        ));
+        out.notes.push(run.collisions_note());
         golden_and_plot(out, temp, &prof.profile);
         Ok(())
     }

@@ -676,109 +676,102 @@ fn table_note(label: &str, rows: &[Comparison]) -> String {
     s
 }
 
+/// The golden table of the sizes: R_int, N, then per model the values
+/// gated (statistically against their error column, or deterministically
+/// at [`compare_hydro::RTOL`]) or only recorded.
 fn golden_table(rows: &[(f64, usize, Comparison)]) -> GoldenItem {
-    let pick = |name: &str, f: &dyn Fn(&compare_hydro::ModelComparison) -> f64| -> Vec<f64> {
-        rows.iter()
-            .map(|(_, _, c)| {
-                c.models
-                    .iter()
-                    .find(|m| m.model == name)
-                    .map_or(f64::NAN, f)
-            })
-            .collect()
+    type Pick = fn(&compare_hydro::ModelComparison) -> f64;
+    use GoldenRule::{RecordOnly as Rec, Statistical as Stat};
+    let det = GoldenRule::Deterministic {
+        rtol: compare_hydro::RTOL,
     };
-    let col =
+    let by_model: [(&str, &str, Pick, GoldenRule, Option<usize>); 11] = [
+        ("l2_rel_paper", "paper", |m| m.l2_rel, Stat, Some(3)),
+        ("l2_rel_paper_err", "paper", |m| m.l2_rel_error, Rec, None),
+        (
+            "pressure_md",
+            "paper",
+            |m| m.pressure_md.value,
+            Stat,
+            Some(5),
+        ),
+        (
+            "pressure_md_err",
+            "paper",
+            |m| m.pressure_md.error,
+            Rec,
+            None,
+        ),
+        (
+            "t_gas_wall_md",
+            "paper",
+            |m| m.t_gas_wall.value,
+            Stat,
+            Some(7),
+        ),
+        (
+            "t_gas_wall_md_err",
+            "paper",
+            |m| m.t_gas_wall.error,
+            Rec,
+            None,
+        ),
+        (
+            "pressure_hydro_paper",
+            "paper",
+            |m| m.pressure_hydro,
+            det,
+            None,
+        ),
+        (
+            "pressure_hydro_jump",
+            "jump",
+            |m| m.pressure_hydro,
+            det,
+            None,
+        ),
+        (
+            "pressure_hydro_cooling",
+            "cooling",
+            |m| m.pressure_hydro,
+            det,
+            None,
+        ),
+        ("pressure_hydro_eos", "eos", |m| m.pressure_hydro, det, None),
+        (
+            "t_jump_predicted",
+            "jump",
+            |m| m.t_jump_predicted,
+            det,
+            None,
+        ),
+    ];
+    let column =
         |name: &str, values: Vec<f64>, rule: GoldenRule, error_column: Option<usize>| Column {
             name: name.into(),
             values,
             rule,
             error_column,
         };
-    let det = GoldenRule::Deterministic {
-        rtol: compare_hydro::RTOL,
-    };
+    let mut columns = vec![
+        column("r_int", rows.iter().map(|r| r.0).collect(), Rec, None),
+        column("n", rows.iter().map(|r| r.1 as f64).collect(), Rec, None),
+    ];
+    columns.extend(by_model.into_iter().map(|(name, model, pick, rule, err)| {
+        let values = rows
+            .iter()
+            .map(|(_, _, c)| {
+                c.models
+                    .iter()
+                    .find(|m| m.model == model)
+                    .map_or(f64::NAN, pick)
+            })
+            .collect();
+        column(name, values, rule, err)
+    }));
     GoldenItem::Table {
         name: "sizes".into(),
-        columns: vec![
-            col(
-                "r_int",
-                rows.iter().map(|r| r.0).collect(),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            col(
-                "n",
-                rows.iter().map(|r| r.1 as f64).collect(),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            col(
-                "l2_rel_paper",
-                pick("paper", &|m| m.l2_rel),
-                GoldenRule::Statistical,
-                Some(3),
-            ),
-            col(
-                "l2_rel_paper_err",
-                pick("paper", &|m| m.l2_rel_error),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            col(
-                "pressure_md",
-                pick("paper", &|m| m.pressure_md.value),
-                GoldenRule::Statistical,
-                Some(5),
-            ),
-            col(
-                "pressure_md_err",
-                pick("paper", &|m| m.pressure_md.error),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            col(
-                "t_gas_wall_md",
-                pick("paper", &|m| m.t_gas_wall.value),
-                GoldenRule::Statistical,
-                Some(7),
-            ),
-            col(
-                "t_gas_wall_md_err",
-                pick("paper", &|m| m.t_gas_wall.error),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            col(
-                "pressure_hydro_paper",
-                pick("paper", &|m| m.pressure_hydro),
-                det,
-                None,
-            ),
-            col(
-                "pressure_hydro_jump",
-                pick("jump", &|m| m.pressure_hydro),
-                det,
-                None,
-            ),
-            col(
-                "pressure_hydro_cooling",
-                pick("cooling", &|m| m.pressure_hydro),
-                det,
-                None,
-            ),
-            col(
-                "pressure_hydro_eos",
-                pick("eos", &|m| m.pressure_hydro),
-                det,
-                None,
-            ),
-            col(
-                "t_jump_predicted",
-                pick("jump", &|m| m.t_jump_predicted),
-                det,
-                None,
-            ),
-        ],
+        columns,
     }
 }
 

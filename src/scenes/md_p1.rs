@@ -222,12 +222,7 @@ impl Scene for P1Case {
             });
         }
         out.notes.push(detail);
-        out.notes.push(format!(
-            "{} collisions, <sub>{:.0} collisions/s</sub>, TC-model elastic collisions: {}",
-            run.collisions,
-            run.collisions as f64 / run.seconds.max(1e-9),
-            run.tc_elastic
-        ));
+        out.notes.push(run.collisions_note());
         out.golden.push(GoldenItem::Scalar {
             name: "mean_a1_sq".into(),
             value: Value::from(&p1.mean),

@@ -314,12 +314,7 @@ impl Profile {
             out.work = w;
             out.notes.push(note);
         }
-        out.notes.push(format!(
-            "{} collisions, <sub>{:.0} collisions/s</sub>, TC-model elastic collisions: {}",
-            run.collisions,
-            run.collisions as f64 / run.seconds.max(1e-9),
-            run.tc_elastic
-        ));
+        out.notes.push(run.collisions_note());
         let opt = |v: &[Option<f64>]| {
             v.iter()
                 .map(|x| x.unwrap_or(f64::NAN))
