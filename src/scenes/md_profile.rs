@@ -151,33 +151,18 @@ impl Scene for Profile {
         };
         // Hydrostatics first (cheap): both mappings.
         let map = centre_accessible(R_INT, self.omega, MU, self.n);
-        let (rp, op, fp) = (map.r_unit, map.omega, map.f);
-        let f_nom = crate::units::f_of_n(self.n, R_INT, self.omega);
-        let hydro = |omega: f64, lambda: f64, f: f64| {
-            HydroParams::new(omega, lambda, self.setting)
-                .map(|p| p.with_perturbation(ctx.perturbation))
-                .and_then(|p| annular::solve_from_f(&p, f, PROFILE_HYDRO_RTOL))
-        };
-        let (mapped, nominal) = match (
-            hydro(op, map.lambda, fp),
-            hydro(self.omega, lambda_of(MU, R_INT), f_nom),
-        ) {
-            (Ok(a), Ok(b)) => (a, b),
-            (Err(e), _) | (_, Err(e)) => {
+        let (rp, op) = (map.r_unit, map.omega);
+        let (mapped, nominal) = match self.hydrostatics(ctx) {
+            Ok((a, b, note)) => {
+                out.notes.push(note);
+                (a, b)
+            }
+            Err(e) => {
                 out.checks
                     .push(Check::error("hydrostatic annular state", &e, Rule::Exact));
                 return out;
             }
         };
-        out.notes.push(format!(
-            "hydrostatics, mapped (R' = {rp}, Ω' = {op:.5}, Λ' = {:.3}, f' = {fp:.5}): z_Ω = {:.4}, z_thermal = {:.4}; nominal (Ω = {}, Λ = {:.3}, f = {f_nom:.5}): z_Ω = {:.4}",
-            lambda_of(MU, rp),
-            mapped.z_elastic(),
-            mapped.z_thermal(),
-            self.omega,
-            lambda_of(MU, R_INT),
-            nominal.z_elastic()
-        ));
         let cfg = match MdConfig::new(domain, self.n, MU, self.seed) {
             Ok(c) => c.with_perturbation(ctx.perturbation),
             Err(e) => {
@@ -296,6 +281,36 @@ impl Scene for Profile {
 }
 
 impl Profile {
+    /// The hydrostatic states of the centre-accessible mapping (R', Ω', Λ',
+    /// f') and of the nominal wall-to-wall one (R_int, Ω, Λ, f), with the
+    /// note that states both.
+    fn hydrostatics(
+        &self,
+        ctx: &SceneContext,
+    ) -> Result<(annular::AnnularState, annular::AnnularState, String), crate::hydro::HydroError>
+    {
+        let map = centre_accessible(R_INT, self.omega, MU, self.n);
+        let (rp, op, fp) = (map.r_unit, map.omega, map.f);
+        let f_nom = crate::units::f_of_n(self.n, R_INT, self.omega);
+        let hydro = |omega: f64, lambda: f64, f: f64| {
+            HydroParams::new(omega, lambda, self.setting)
+                .map(|p| p.with_perturbation(ctx.perturbation))
+                .and_then(|p| annular::solve_from_f(&p, f, PROFILE_HYDRO_RTOL))
+        };
+        let mapped = hydro(op, map.lambda, fp)?;
+        let nominal = hydro(self.omega, lambda_of(MU, R_INT), f_nom)?;
+        let note = format!(
+            "hydrostatics, mapped (R' = {rp}, Ω' = {op:.5}, Λ' = {:.3}, f' = {fp:.5}): z_Ω = {:.4}, z_thermal = {:.4}; nominal (Ω = {}, Λ = {:.3}, f = {f_nom:.5}): z_Ω = {:.4}",
+            lambda_of(MU, rp),
+            mapped.z_elastic(),
+            mapped.z_thermal(),
+            self.omega,
+            lambda_of(MU, R_INT),
+            nominal.z_elastic()
+        );
+        Ok((mapped, nominal, note))
+    }
+
     fn finish(
         &self,
         mut out: SceneOutput,
