@@ -30,14 +30,14 @@
 //!
 //! Exit codes: 0 ok; 2 bad input (one line naming the flag and range);
 //! 1 anything else (engine failure, too few samples, i/o).
+use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArgs, plan_spec};
 use crate::Error;
 use crate::InvalidParameter;
-use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArgs, plan_spec};
+use crate::md::MdConfig;
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{
     MdResult, ObservableKind, RunError, RunPlan, RunState, run_md_checkpointed,
 };
-use crate::md::MdConfig;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `validate md`.
