@@ -68,6 +68,27 @@ struct FamilySpec {
     cases: Vec<Case>,
 }
 
+/// One size: R_int [d], warm-up and measured length [collisions per disk].
+const fn case(r_int: f64, warmup_cpp: f64, cpp: f64) -> Case {
+    Case {
+        r_int,
+        warmup_cpp,
+        cpp,
+    }
+}
+
+/// The Fig. 1 family (Ω = 2, f = 0.2373, main setting) at these sizes.
+fn fig1_family(cases: Vec<Case>) -> FamilySpec {
+    FamilySpec {
+        label: "Fig. 1 family (Ω = 2, f = 0.2373)",
+        tag: "Ω = 2",
+        setting: WallSetting::Main,
+        omega: 2.0,
+        f: 0.2373,
+        cases,
+    }
+}
+
 /// Full-suite sizes. Costs (collisions = N·(warm-up + cpp); CPU seconds
 /// measured on the shared 2-core machine, VALIDATION.md check 3): main
 /// R_int = 22, 33, 44, 66, 88 → N = 1250, 2812, 5000, 11249, 19999 with
@@ -82,49 +103,35 @@ struct FamilySpec {
 /// its error. The measured length shrinks at large R_int, where each
 /// sample holds more disks.
 fn cases_full() -> Vec<FamilySpec> {
-    let c = |r_int, warmup_cpp, cpp| Case {
-        r_int,
-        warmup_cpp,
-        cpp,
-    };
+    let c = case;
     vec![
-        FamilySpec {
-            label: "Fig. 1 family (Ω = 2, f = 0.2373)",
-            tag: "Ω = 2",
-            setting: WallSetting::Main,
-            omega: 2.0,
-            f: 0.2373,
-            cases: vec![
-                c(22.0, 2000.0, 10000.0),
-                c(33.0, 3000.0, 8000.0),
-                c(44.0, 4000.0, 6000.0),
-                c(66.0, 6000.0, 4000.0),
-                c(88.0, 8000.0, 2500.0),
-            ],
-        },
+        fig1_family(vec![
+            c(22.0, 2000.0, 10000.0),
+            c(33.0, 3000.0, 8000.0),
+            c(44.0, 4000.0, 6000.0),
+            c(66.0, 6000.0, 4000.0),
+            c(88.0, 8000.0, 2500.0),
+        ]),
         FamilySpec {
             label: "dilute family (Ω = 3, f = 0.04)",
             tag: "Ω = 3",
-            setting: WallSetting::Main,
             omega: 3.0,
             f: 0.04,
-            cases: vec![
+            ..fig1_family(vec![
                 c(22.0, 2000.0, 10000.0),
                 c(44.0, 4000.0, 6000.0),
                 c(88.0, 5000.0, 2000.0),
-            ],
+            ])
         },
         FamilySpec {
             label: "swapped Fig. 1 family (thermal outer wall, Ω = 2, f = 0.2373; no k = 1 instability at Λ = 81.09)",
             tag: "swapped Ω = 2",
             setting: WallSetting::Swapped,
-            omega: 2.0,
-            f: 0.2373,
-            cases: vec![
+            ..fig1_family(vec![
                 c(22.0, 2000.0, 10000.0),
                 c(44.0, 4000.0, 6000.0),
                 c(88.0, 8000.0, 2500.0),
-            ],
+            ])
         },
     ]
 }
@@ -133,25 +140,10 @@ fn cases_full() -> Vec<FamilySpec> {
 /// (N = 1250, 2812; 300 + 1500 cpp: 2.3 M + 5.1 M collisions, ≈ 4
 /// CPU-seconds).
 fn cases_quick() -> Vec<FamilySpec> {
-    vec![FamilySpec {
-        label: "Fig. 1 family (Ω = 2, f = 0.2373)",
-        tag: "Ω = 2",
-        setting: WallSetting::Main,
-        omega: 2.0,
-        f: 0.2373,
-        cases: vec![
-            Case {
-                r_int: 22.0,
-                warmup_cpp: 300.0,
-                cpp: 1500.0,
-            },
-            Case {
-                r_int: 33.0,
-                warmup_cpp: 300.0,
-                cpp: 1500.0,
-            },
-        ],
-    }]
+    vec![fig1_family(vec![
+        case(22.0, 300.0, 1500.0),
+        case(33.0, 300.0, 1500.0),
+    ])]
 }
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
@@ -242,66 +234,70 @@ fn fit(x: &[f64], d: &Deviation) -> Option<(Extrapolation, Option<f64>)> {
     Some((lin, None))
 }
 
+/// The deviations fitted against 1/R_int: (label, model, (value, error)
+/// of one size).
 fn deviations(rows: &[Comparison]) -> Vec<Deviation> {
-    let get = |c: &Comparison, name: &str| {
-        c.models
-            .iter()
-            .find(|m| m.model == name)
-            .cloned()
-            .expect("every model is evaluated")
-    };
-    let mut out = Vec::new();
-    let mut push = |label: &'static str, f: &dyn Fn(&Comparison) -> (f64, f64)| {
-        let (y, e): (Vec<f64>, Vec<f64>) = rows.iter().map(f).unzip();
-        let nonneg = label.contains("L2") || label.contains("max");
-        out.push(Deviation {
-            label,
-            y,
-            e,
-            nonneg,
-        });
-    };
-    push("density L2 rel (paper, noise removed)", &|c| {
-        let m = get(c, "paper");
-        (m.l2_rel_debiased, m.l2_rel_error)
-    });
-    push("density L2 rel (exact cooling)", &|c| {
-        let m = get(c, "cooling");
-        (m.l2_rel_debiased, m.l2_rel_error)
-    });
-    push("density max |rel dev| (paper)", &|c| {
-        let m = get(c, "paper");
-        (m.max_rel, m.max_rel_error)
-    });
-    push("T(r) L2 rel (paper, ideal wall)", &|c| {
-        let m = get(c, "paper");
-        (m.t_l2_rel, m.t_l2_rel_error)
-    });
-    push("T(r) L2 rel (jump)", &|c| {
-        let m = get(c, "jump");
-        (m.t_l2_rel, m.t_l2_rel_error)
-    });
-    push("pressure ratio − 1 (paper, ideal wall)", &|c| {
-        let m = get(c, "paper");
-        (m.pressure_ratio.value - 1.0, m.pressure_ratio.error)
-    });
-    push("pressure ratio − 1 (jump)", &|c| {
-        let m = get(c, "jump");
-        (m.pressure_ratio.value - 1.0, m.pressure_ratio.error)
-    });
-    push("MD T_gas(wall) − T_w (measured jump)", &|c| {
-        let m = get(c, "paper");
-        (m.t_gas_wall.value - 1.0, m.t_gas_wall.error)
-    });
-    push("MD T_gas(wall) − predicted (jump)", &|c| {
-        let m = get(c, "jump");
-        (
-            m.t_gas_wall.value - (1.0 + m.t_jump_predicted),
-            m.t_gas_wall.error,
-        )
-    });
-    out
+    type Pick = fn(&compare_hydro::ModelComparison) -> (f64, f64);
+    let table: [(&'static str, &str, Pick); 9] = [
+        ("density L2 rel (paper, noise removed)", "paper", |m| {
+            (m.l2_rel_debiased, m.l2_rel_error)
+        }),
+        ("density L2 rel (exact cooling)", "cooling", |m| {
+            (m.l2_rel_debiased, m.l2_rel_error)
+        }),
+        ("density max |rel dev| (paper)", "paper", |m| {
+            (m.max_rel, m.max_rel_error)
+        }),
+        ("T(r) L2 rel (paper, ideal wall)", "paper", |m| {
+            (m.t_l2_rel, m.t_l2_rel_error)
+        }),
+        ("T(r) L2 rel (jump)", "jump", |m| {
+            (m.t_l2_rel, m.t_l2_rel_error)
+        }),
+        ("pressure ratio − 1 (paper, ideal wall)", "paper", |m| {
+            (m.pressure_ratio.value - 1.0, m.pressure_ratio.error)
+        }),
+        ("pressure ratio − 1 (jump)", "jump", |m| {
+            (m.pressure_ratio.value - 1.0, m.pressure_ratio.error)
+        }),
+        ("MD T_gas(wall) − T_w (measured jump)", "paper", |m| {
+            (m.t_gas_wall.value - 1.0, m.t_gas_wall.error)
+        }),
+        ("MD T_gas(wall) − predicted (jump)", "jump", |m| {
+            (
+                m.t_gas_wall.value - (1.0 + m.t_jump_predicted),
+                m.t_gas_wall.error,
+            )
+        }),
+    ];
+    table
+        .iter()
+        .map(|&(label, model, pick)| {
+            let (y, e): (Vec<f64>, Vec<f64>) = rows
+                .iter()
+                .map(|c| {
+                    let m = c.models.iter().find(|m| m.model == model);
+                    pick(m.expect("every model is evaluated"))
+                })
+                .unzip();
+            let nonneg = label.contains("L2") || label.contains("max");
+            Deviation {
+                label,
+                y,
+                e,
+                nonneg,
+            }
+        })
+        .collect()
 }
+
+/// Bound on |T_gas − T_w| at Λ = 1e-8: the jump is O(Λ ξ/R) ≈ 1e-8
+/// there; 1e-6 leaves a factor 100.
+const ELASTIC_JUMP_BOUND: f64 = 1e-6;
+
+/// Bound on jump(1e-6)/jump(1e-8) − 100: the O(Λ) corrections to
+/// linearity are ≤ 1e-4 relative at Λ ≤ 1e-6; 1e-2 absolute on 100.
+const JUMP_LINEARITY_BOUND: f64 = 1e-2;
 
 /// The jump condition in the elastic limit: T_gas − T_w → 0 linearly
 /// with Λ (the heat flux), at the Fig. 1 mapping (Ω' = 1.9333, f' = 0.2486,
@@ -382,7 +378,7 @@ fn jump_checks(out: &mut SceneOutput, ctx: &SceneContext) {
                     source: Source::Analytic("T_gas − T_w = −ξ ∂T/∂n → 0 with the flux".into()),
                 },
                 Rule::Truncation {
-                    bound: 1e-6,
+                    bound: ELASTIC_JUMP_BOUND,
                     reason: "the jump is O(Λ ξ/R) ≈ 1e-8 here; 1e-6 leaves a factor 100".into(),
                 },
             ));
@@ -394,7 +390,7 @@ fn jump_checks(out: &mut SceneOutput, ctx: &SceneContext) {
                     source: Source::Analytic("linear in Λ at small Λ".into()),
                 },
                 Rule::Truncation {
-                    bound: 1e-2,
+                    bound: JUMP_LINEARITY_BOUND,
                     reason: "O(Λ) corrections to linearity are ≤ 1e-4 relative at Λ ≤ 1e-6".into(),
                 },
             ));
@@ -680,109 +676,102 @@ fn table_note(label: &str, rows: &[Comparison]) -> String {
     s
 }
 
+/// The golden table of the sizes: R_int, N, then per model the values
+/// gated (statistically against their error column, or deterministically
+/// at [`compare_hydro::RTOL`]) or only recorded.
 fn golden_table(rows: &[(f64, usize, Comparison)]) -> GoldenItem {
-    let pick = |name: &str, f: &dyn Fn(&compare_hydro::ModelComparison) -> f64| -> Vec<f64> {
-        rows.iter()
-            .map(|(_, _, c)| {
-                c.models
-                    .iter()
-                    .find(|m| m.model == name)
-                    .map_or(f64::NAN, f)
-            })
-            .collect()
+    type Pick = fn(&compare_hydro::ModelComparison) -> f64;
+    use GoldenRule::{RecordOnly as Rec, Statistical as Stat};
+    let det = GoldenRule::Deterministic {
+        rtol: compare_hydro::RTOL,
     };
-    let col =
+    let by_model: [(&str, &str, Pick, GoldenRule, Option<usize>); 11] = [
+        ("l2_rel_paper", "paper", |m| m.l2_rel, Stat, Some(3)),
+        ("l2_rel_paper_err", "paper", |m| m.l2_rel_error, Rec, None),
+        (
+            "pressure_md",
+            "paper",
+            |m| m.pressure_md.value,
+            Stat,
+            Some(5),
+        ),
+        (
+            "pressure_md_err",
+            "paper",
+            |m| m.pressure_md.error,
+            Rec,
+            None,
+        ),
+        (
+            "t_gas_wall_md",
+            "paper",
+            |m| m.t_gas_wall.value,
+            Stat,
+            Some(7),
+        ),
+        (
+            "t_gas_wall_md_err",
+            "paper",
+            |m| m.t_gas_wall.error,
+            Rec,
+            None,
+        ),
+        (
+            "pressure_hydro_paper",
+            "paper",
+            |m| m.pressure_hydro,
+            det,
+            None,
+        ),
+        (
+            "pressure_hydro_jump",
+            "jump",
+            |m| m.pressure_hydro,
+            det,
+            None,
+        ),
+        (
+            "pressure_hydro_cooling",
+            "cooling",
+            |m| m.pressure_hydro,
+            det,
+            None,
+        ),
+        ("pressure_hydro_eos", "eos", |m| m.pressure_hydro, det, None),
+        (
+            "t_jump_predicted",
+            "jump",
+            |m| m.t_jump_predicted,
+            det,
+            None,
+        ),
+    ];
+    let column =
         |name: &str, values: Vec<f64>, rule: GoldenRule, error_column: Option<usize>| Column {
             name: name.into(),
             values,
             rule,
             error_column,
         };
-    let det = GoldenRule::Deterministic {
-        rtol: compare_hydro::RTOL,
-    };
+    let mut columns = vec![
+        column("r_int", rows.iter().map(|r| r.0).collect(), Rec, None),
+        column("n", rows.iter().map(|r| r.1 as f64).collect(), Rec, None),
+    ];
+    columns.extend(by_model.into_iter().map(|(name, model, pick, rule, err)| {
+        let values = rows
+            .iter()
+            .map(|(_, _, c)| {
+                c.models
+                    .iter()
+                    .find(|m| m.model == model)
+                    .map_or(f64::NAN, pick)
+            })
+            .collect();
+        column(name, values, rule, err)
+    }));
     GoldenItem::Table {
         name: "sizes".into(),
-        columns: vec![
-            col(
-                "r_int",
-                rows.iter().map(|r| r.0).collect(),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            col(
-                "n",
-                rows.iter().map(|r| r.1 as f64).collect(),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            col(
-                "l2_rel_paper",
-                pick("paper", &|m| m.l2_rel),
-                GoldenRule::Statistical,
-                Some(3),
-            ),
-            col(
-                "l2_rel_paper_err",
-                pick("paper", &|m| m.l2_rel_error),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            col(
-                "pressure_md",
-                pick("paper", &|m| m.pressure_md.value),
-                GoldenRule::Statistical,
-                Some(5),
-            ),
-            col(
-                "pressure_md_err",
-                pick("paper", &|m| m.pressure_md.error),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            col(
-                "t_gas_wall_md",
-                pick("paper", &|m| m.t_gas_wall.value),
-                GoldenRule::Statistical,
-                Some(7),
-            ),
-            col(
-                "t_gas_wall_md_err",
-                pick("paper", &|m| m.t_gas_wall.error),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            col(
-                "pressure_hydro_paper",
-                pick("paper", &|m| m.pressure_hydro),
-                det,
-                None,
-            ),
-            col(
-                "pressure_hydro_jump",
-                pick("jump", &|m| m.pressure_hydro),
-                det,
-                None,
-            ),
-            col(
-                "pressure_hydro_cooling",
-                pick("cooling", &|m| m.pressure_hydro),
-                det,
-                None,
-            ),
-            col(
-                "pressure_hydro_eos",
-                pick("eos", &|m| m.pressure_hydro),
-                det,
-                None,
-            ),
-            col(
-                "t_jump_predicted",
-                pick("jump", &|m| m.t_jump_predicted),
-                det,
-                None,
-            ),
-        ],
+        columns,
     }
 }
 
