@@ -328,82 +328,8 @@ impl Binodal {
             )
             .timed(secs),
         );
-        // Phase diagram: 1-D curves on a fine Ω grid, 2-D binodal at the line's Ω.
-        let mut curves: [Vec<(f64, f64)>; 4] = Default::default();
-        let (om_lo, om_hi) = (omegas[0], omegas[omegas.len() - 1]);
-        let steps = ((om_hi - om_lo) / CURVE_STEP).round() as usize;
-        for k in 0..=steps {
-            let om = om_lo + CURVE_STEP * k as f64;
-            let p = HydroParams::new(om, lambda, setting)?.with_perturbation(perturbation);
-            if let Some((a, b)) = marginal_interval(&p, 1.0, RTOL_1D)? {
-                curves[0].push((om, a));
-                curves[1].push((om, b));
-            }
-            if let Some((a, b)) = spinodal(&p, RTOL_1D)? {
-                curves[2].push((om, a));
-                curves[3].push((om, b));
-            }
-        }
-        let line = |label: &str, pts: &[(f64, f64)], points: bool| Series {
-            label: label.into(),
-            x: pts.iter().map(|p| p.0).collect(),
-            y: pts.iter().map(|p| p.1).collect(),
-            err: None,
-            points,
-        };
-        let bin = |border| -> Vec<(f64, f64)> {
-            rows.iter()
-                .filter_map(|r| side_border(r, border).map(|f| (r.omega, f)))
-                .collect()
-        };
-        out.plots.push(Plot {
-            name: format!("phase_diagram{suffix}"),
-            title: format!(
-                "Extended phase diagram, Λ = {lambda} ({} setting): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, {}×{})",
-                setting.name(),
-                lg.0,
-                lg.1
-            ),
-            x_label: "Ω".into(),
-            y_label: "f".into(),
-            log_x: false,
-            log_y: false,
-            series: vec![
-                line("marginal k = 1, f_min", &curves[0], false),
-                line("marginal k = 1, f_max", &curves[1], false),
-                line("spinodal, low", &curves[2], false),
-                line("spinodal, high", &curves[3], false),
-                line("binodal, low (2-D)", &bin(BorderSide::Low), true),
-                line("binodal, high (2-D)", &bin(BorderSide::High), true),
-            ],
-        });
-        let mut table = vec![
-            ("omega", Vec::new()),
-            ("binodal_low", Vec::new()),
-            ("binodal_high", Vec::new()),
-        ];
-        for r in &rows {
-            if let (Some(a), Some(b)) = (
-                side_border(r, BorderSide::Low),
-                side_border(r, BorderSide::High),
-            ) {
-                table[0].1.push(r.omega);
-                table[1].1.push(a);
-                table[2].1.push(b);
-            }
-        }
-        out.golden.push(GoldenItem::Table {
-            name: format!("binodal_line{suffix}"),
-            columns: table
-                .into_iter()
-                .map(|(name, values)| crate::harness::Column {
-                    name: name.into(),
-                    values,
-                    rule: GoldenRule::Deterministic { rtol: 1e-8 },
-                    error_column: None,
-                })
-                .collect(),
-        });
+        phase_plot(out, setting, lambda, omegas, perturbation, &rows, lg)?;
+        golden_line(out, &rows, suffix);
         Ok(())
     }
 
@@ -731,4 +657,101 @@ impl Scene for Binodal {
         }
         out
     }
+}
+
+/// The extended phase diagram of one line: the 1-D marginal and spinodal
+/// curves on a fine Ω grid, the 2-D binodal at the line's Ω.
+fn phase_plot(
+    out: &mut SceneOutput,
+    setting: WallSetting,
+    lambda: f64,
+    omegas: &[f64],
+    perturbation: Perturbation,
+    rows: &[BinodalPoint],
+    lg: (usize, usize),
+) -> Result<(), HydroError> {
+    let suffix = match setting {
+        WallSetting::Main => "",
+        WallSetting::Swapped => "_swapped",
+    };
+    let mut curves: [Vec<(f64, f64)>; 4] = Default::default();
+    let (om_lo, om_hi) = (omegas[0], omegas[omegas.len() - 1]);
+    let steps = ((om_hi - om_lo) / CURVE_STEP).round() as usize;
+    for k in 0..=steps {
+        let om = om_lo + CURVE_STEP * k as f64;
+        let p = HydroParams::new(om, lambda, setting)?.with_perturbation(perturbation);
+        if let Some((a, b)) = marginal_interval(&p, 1.0, RTOL_1D)? {
+            curves[0].push((om, a));
+            curves[1].push((om, b));
+        }
+        if let Some((a, b)) = spinodal(&p, RTOL_1D)? {
+            curves[2].push((om, a));
+            curves[3].push((om, b));
+        }
+    }
+    let line = |label: &str, pts: &[(f64, f64)], points: bool| Series {
+        label: label.into(),
+        x: pts.iter().map(|p| p.0).collect(),
+        y: pts.iter().map(|p| p.1).collect(),
+        err: None,
+        points,
+    };
+    let bin = |border| -> Vec<(f64, f64)> {
+        rows.iter()
+            .filter_map(|r| side_border(r, border).map(|f| (r.omega, f)))
+            .collect()
+    };
+    out.plots.push(Plot {
+        name: format!("phase_diagram{suffix}"),
+        title: format!(
+            "Extended phase diagram, Λ = {lambda} ({} setting): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, {}×{})",
+            setting.name(),
+            lg.0,
+            lg.1
+        ),
+        x_label: "Ω".into(),
+        y_label: "f".into(),
+        log_x: false,
+        log_y: false,
+        series: vec![
+            line("marginal k = 1, f_min", &curves[0], false),
+            line("marginal k = 1, f_max", &curves[1], false),
+            line("spinodal, low", &curves[2], false),
+            line("spinodal, high", &curves[3], false),
+            line("binodal, low (2-D)", &bin(BorderSide::Low), true),
+            line("binodal, high (2-D)", &bin(BorderSide::High), true),
+        ],
+    });
+    Ok(())
+}
+
+/// Golden: the binodal line (Ω, low, high) where both sides exist.
+fn golden_line(out: &mut SceneOutput, rows: &[BinodalPoint], suffix: &str) {
+    let mut table = vec![
+        ("omega", Vec::new()),
+        ("binodal_low", Vec::new()),
+        ("binodal_high", Vec::new()),
+    ];
+    for r in rows {
+        if let (Some(a), Some(b)) = (
+            side_border(r, BorderSide::Low),
+            side_border(r, BorderSide::High),
+        ) {
+            table[0].1.push(r.omega);
+            table[1].1.push(a);
+            table[2].1.push(b);
+        }
+    }
+    out.golden.push(GoldenItem::Table {
+        name: format!("binodal_line{suffix}"),
+        columns: table
+            .into_iter()
+            .map(|(name, values)| crate::harness::Column {
+                name: name.into(),
+                values,
+                rule: GoldenRule::Deterministic { rtol: 1e-8 },
+                error_column: None,
+            })
+            .collect(),
+    });
 }

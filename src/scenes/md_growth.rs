@@ -115,223 +115,275 @@ impl Scene for Relaxation {
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let (mut fx, mut tau_md, mut tau_err, mut tau_h) = (vec![], vec![], vec![], vec![]);
+        let (mut fx, mut tau_md, mut tau_err) = (vec![], vec![], vec![]);
         for (i, &n) in RELAX_N.iter().enumerate() {
-            let label = format!("Ω = {OMEGA}, N = {n}");
-            let (f, g, real) = match hydro_gamma(n, ctx.perturbation) {
-                Ok(v) => v,
-                Err(e) => {
-                    out.checks
-                        .push(Check::error(format!("{label}: hydro γ₀"), &e, Rule::Exact));
-                    continue;
-                }
-            };
-            if g >= 0.0 {
-                out.checks.push(Check::statement(
-                    format!("{label}: hydro stable"),
-                    false,
-                    format!("γ₀ = {g:e} at f' = {f:.5}"),
-                    Source::Engine("growth".into()),
-                ));
-                continue;
-            }
-            let th = 1.0 / g.abs();
-            let dt = th * SAMPLE_TAUS;
-            let t0 = std::time::Instant::now();
-            let t_run = (RUN_TAUS * th).max(RUN_TIME_MIN);
-            let obs = match run_series(
-                n,
-                self.seed + i as u64,
-                t_run,
-                dt,
-                WARMUP_CPP,
-                ctx.perturbation,
-            ) {
-                Ok(o) => o,
-                Err(e) => {
-                    out.checks
-                        .push(Check::error(format!("{label}: MD run"), &e, Rule::Exact));
-                    continue;
-                }
-            };
-            let secs = t0.elapsed().as_secs_f64();
-            let max_lag = (MAX_LAG_TAUS / SAMPLE_TAUS) as usize;
-            match jackknife_decay_time(&obs.a1, dt, max_lag, BLOCKS) {
-                Some((m, e, _)) => {
-                    out.checks.push(
-                        Check::compare(
-                            format!("{label} (f' = {f:.5}): MD τ of a₁ vs hydro 1/|γ₀|"),
-                            Value::new(m, e),
-                            Reference { value: Value::exact(th), source: Source::Engine(format!("linearised hydrodynamics (γ₀ = {g:.4e}, {})", if real { "real" } else { "complex pair" })) },
-                            Rule::Sigma { k: crate::tol::SIGMA_PASS },
-                        )
-                        .timed(secs),
-                    );
-                    out.notes.push(format!(
-                        "{label}: f' = {f:.5}, hydro 1/|γ₀| = {th:.1}; MD τ = {m:.1} ± {e:.1} (jackknife, {BLOCKS} blocks; {} samples, Δt = {dt:.2}, run {:.3e} time units = {:.0} MD τ, {:.1} s); ratio {:.3}",
-                        obs.a1.len(),
-                        t_run,
-                        t_run / m,
-                        secs,
-                        m / th
-                    ));
-                    fx.push(f);
-                    tau_md.push(m);
-                    tau_err.push(e);
-                    tau_h.push(th);
-                }
-                None => out.checks.push(Check::error(
-                    format!("{label}: MD τ"),
-                    &format!("the autocorrelation (or a leave-one-block-out one) did not fall below {} within {MAX_LAG_TAUS} hydro times", crate::md::observables::mode::C_LO),
-                    Rule::Exact,
-                )),
+            if let Some((f, m, e)) = self.relaxation(&mut out, ctx, i, n) {
+                fx.push(f);
+                tau_md.push(m);
+                tau_err.push(e);
             }
         }
-        // Hydro curve on a finer f' grid up to the border.
-        let (mut fh, mut th) = (vec![], vec![]);
-        for n in (900..=1680).step_by(30) {
-            if let Ok((f, g, _)) = hydro_gamma(n, ctx.perturbation)
-                && g < 0.0
-            {
-                fh.push(f);
-                th.push(1.0 / g.abs());
-            }
-        }
-        out.plots.push(Plot {
-            name: "critical_slowing_down".into(),
-            title: format!(
-                "Critical slowing down, Ω = {OMEGA}, R_int = {R_INT}, μ = {MU}: decay time of a₁"
-            ),
-            x_label: "f' (centre-accessible)".into(),
-            y_label: "τ [d (m/T₀)^½]".into(),
-            log_x: false,
-            log_y: true,
-            series: vec![
-                Series {
-                    label: "hydro 1/|γ₀(k=1)|".into(),
-                    x: fh,
-                    y: th,
-                    err: None,
-                    points: false,
-                },
-                Series {
-                    label: "MD τ (10 blocks)".into(),
-                    x: fx,
-                    y: tau_md,
-                    err: Some(tau_err),
-                    points: true,
-                },
-            ],
-        });
-        // Growth inside the interval.
-        let grow = (|| -> Result<_, String> {
-            let (f, g, _) = hydro_gamma(GROW_N, ctx.perturbation)?;
-            let mut runs = Vec::new();
-            for s in 0..GROW_SEEDS {
-                let o = run_series(
-                    GROW_N,
-                    self.seed + 100 + s,
-                    GROW_T,
-                    GROW_DT,
-                    0.0,
-                    ctx.perturbation,
-                )?;
-                runs.push(
-                    o.a1.iter()
-                        .map(|a| 4.0 * (a[0] * a[0] + a[1] * a[1]))
-                        .collect::<Vec<f64>>(),
-                );
-            }
-            Ok((f, g, runs))
-        })();
-        match grow {
-            Ok((f, g, runs)) => {
-                let len = runs.iter().map(Vec::len).min().unwrap_or(0);
-                let mean = |skip: Option<usize>| -> Vec<f64> {
-                    (0..len)
-                        .map(|t| {
-                            let v: Vec<f64> = runs
-                                .iter()
-                                .enumerate()
-                                .filter(|(i, _)| Some(*i) != skip)
-                                .map(|(_, r)| r[t])
-                                .collect();
-                            v.iter().sum::<f64>() / v.len() as f64
-                        })
-                        .collect()
-                };
-                let m = mean(None);
-                // First decade above the uniform-angle baseline 4/N (the
-                // random start has ⟨A₁²⟩/a₀² below it, RSA packing): from
-                // the first sample above 2·4/N to the first above 20·4/N.
-                let base = m[0];
-                let floor = 4.0 / GROW_N as f64;
-                let a = m.iter().position(|&x| x > 2.0 * floor);
-                let b = m.iter().position(|&x| x > 20.0 * floor);
-                let fit = |y: &[f64], a: usize, b: usize| -> f64 {
-                    let t: Vec<f64> = (a..=b).map(|t| t as f64 * GROW_DT).collect();
-                    let ln_y: Vec<f64> = (a..=b).map(|t| y[t].ln()).collect();
-                    0.5 * crate::stats::line_fit(&t, &ln_y).1
-                };
-                match (a, b) {
-                    (Some(a), Some(b)) if b > a + 2 => {
-                        let gm = fit(&m, a, b);
-                        // Jackknife over seeds.
-                        let k = runs.len() as f64;
-                        let jk: Vec<f64> =
-                            (0..runs.len()).map(|i| fit(&mean(Some(i)), a, b)).collect();
-                        let jm = jk.iter().sum::<f64>() / k;
-                        let je = ((k - 1.0) / k
-                            * jk.iter().map(|x| (x - jm) * (x - jm)).sum::<f64>())
-                        .sqrt();
-                        out.checks.push(Check::compare(
-                            format!("Ω = {OMEGA}, N = {GROW_N} (f' = {f:.5}): MD growth rate of ⟨A₁²⟩/2 over its first decade vs hydro γ₀"),
-                            Value::new(gm, je),
-                            Reference { value: Value::exact(g), source: Source::Engine("linearised hydrodynamics".into()) },
-                            Rule::Sigma { k: crate::tol::SIGMA_PASS },
-                        ));
-                        out.notes.push(format!(
-                            "growth, N = {GROW_N}, f' = {f:.5}: ⟨A₁²⟩/a₀² = {base:.4} at t = 0 ({GROW_SEEDS} seeds; 4/N = {floor:.4}), 2·4/N at t = {:.0}, 20·4/N at t = {:.0}; fitted rate {gm:.4e} ± {je:.1e} (jackknife over seeds) vs hydro γ₀ = {g:.4e} (ratio {:.3})",
-                            a as f64 * GROW_DT,
-                            b as f64 * GROW_DT,
-                            gm / g
-                        ));
-                    }
-                    _ => out.checks.push(Check::statement(
-                        format!(
-                            "Ω = {OMEGA}, N = {GROW_N}: ⟨A₁²⟩ grows by a decade within t = {GROW_T}"
-                        ),
-                        false,
-                        format!(
-                            "mean A₁²/a₀² from {base:.4} to {:.4}",
-                            m.last().copied().unwrap_or(f64::NAN)
-                        ),
-                        Source::Engine("linearised hydrodynamics".into()),
-                    )),
-                }
-                let t: Vec<f64> = (0..len).map(|i| i as f64 * GROW_DT).collect();
-                let t_a = a.map_or(0.0, |a| a as f64 * GROW_DT);
-                let pred: Vec<f64> = t
-                    .iter()
-                    .map(|&x| 2.0 * floor * (2.0 * g * (x - t_a)).exp())
-                    .collect();
-                out.plots.push(Plot {
-                    name: "growth".into(),
-                    title: format!("⟨A₁²⟩/a₀² from a random start, Ω = {OMEGA}, N = {GROW_N}, {GROW_SEEDS} seeds"),
-                    x_label: "t [d (m/T₀)^½]".into(),
-                    y_label: "⟨A₁²⟩/a₀²".into(),
-                    log_x: false,
-                    log_y: true,
-                    series: vec![
-                        Series { label: "MD ensemble mean".into(), x: t.clone(), y: m, err: None, points: true },
-                        Series { label: "(8/N) e^{2γ₀(t − t_a)} (hydro)".into(), x: t, y: pred, err: None, points: false },
-                    ],
-                });
-            }
+        slowing_down_plot(&mut out, ctx, fx, tau_md, tau_err);
+        match self.growth_runs(ctx) {
+            Ok((f, g, runs)) => growth_checks(&mut out, f, g, &runs),
             Err(e) => out
                 .checks
                 .push(Check::error("growth runs", &e, Rule::Exact)),
         }
         out
     }
+}
+
+impl Relaxation {
+    /// One relaxation case below f_min: hydro γ₀, the MD decay time of a₁
+    /// and their check; `(f', τ, error)` for the plot, `None` if it failed.
+    fn relaxation(
+        &self,
+        out: &mut SceneOutput,
+        ctx: &SceneContext,
+        i: usize,
+        n: usize,
+    ) -> Option<(f64, f64, f64)> {
+        let label = format!("Ω = {OMEGA}, N = {n}");
+        let (f, g, real) = match hydro_gamma(n, ctx.perturbation) {
+            Ok(v) => v,
+            Err(e) => {
+                out.checks
+                    .push(Check::error(format!("{label}: hydro γ₀"), &e, Rule::Exact));
+                return None;
+            }
+        };
+        if g >= 0.0 {
+            out.checks.push(Check::statement(
+                format!("{label}: hydro stable"),
+                false,
+                format!("γ₀ = {g:e} at f' = {f:.5}"),
+                Source::Engine("growth".into()),
+            ));
+            return None;
+        }
+        let th = 1.0 / g.abs();
+        let dt = th * SAMPLE_TAUS;
+        let t0 = std::time::Instant::now();
+        let t_run = (RUN_TAUS * th).max(RUN_TIME_MIN);
+        let obs = match run_series(
+            n,
+            self.seed + i as u64,
+            t_run,
+            dt,
+            WARMUP_CPP,
+            ctx.perturbation,
+        ) {
+            Ok(o) => o,
+            Err(e) => {
+                out.checks
+                    .push(Check::error(format!("{label}: MD run"), &e, Rule::Exact));
+                return None;
+            }
+        };
+        let secs = t0.elapsed().as_secs_f64();
+        let max_lag = (MAX_LAG_TAUS / SAMPLE_TAUS) as usize;
+        match jackknife_decay_time(&obs.a1, dt, max_lag, BLOCKS) {
+            Some((m, e, _)) => {
+                out.checks.push(
+                    Check::compare(
+                        format!("{label} (f' = {f:.5}): MD τ of a₁ vs hydro 1/|γ₀|"),
+                        Value::new(m, e),
+                        Reference {
+                            value: Value::exact(th),
+                            source: Source::Engine(format!(
+                                "linearised hydrodynamics (γ₀ = {g:.4e}, {})",
+                                if real { "real" } else { "complex pair" }
+                            )),
+                        },
+                        Rule::Sigma {
+                            k: crate::tol::SIGMA_PASS,
+                        },
+                    )
+                    .timed(secs),
+                );
+                out.notes.push(format!(
+                    "{label}: f' = {f:.5}, hydro 1/|γ₀| = {th:.1}; MD τ = {m:.1} ± {e:.1} (jackknife, {BLOCKS} blocks; {} samples, Δt = {dt:.2}, run {:.3e} time units = {:.0} MD τ, {:.1} s); ratio {:.3}",
+                    obs.a1.len(),
+                    t_run,
+                    t_run / m,
+                    secs,
+                    m / th
+                ));
+                Some((f, m, e))
+            }
+            None => {
+                out.checks.push(Check::error(
+                    format!("{label}: MD τ"),
+                    &format!("the autocorrelation (or a leave-one-block-out one) did not fall below {} within {MAX_LAG_TAUS} hydro times", crate::md::observables::mode::C_LO),
+                    Rule::Exact,
+                ));
+                None
+            }
+        }
+    }
+
+    /// Growth inside the interval: hydro γ₀ at `GROW_N` and the A₁² series
+    /// of `GROW_SEEDS` seeds from a random start.
+    fn growth_runs(&self, ctx: &SceneContext) -> Result<(f64, f64, Vec<Vec<f64>>), String> {
+        let (f, g, _) = hydro_gamma(GROW_N, ctx.perturbation)?;
+        let mut runs = Vec::new();
+        for s in 0..GROW_SEEDS {
+            let o = run_series(
+                GROW_N,
+                self.seed + 100 + s,
+                GROW_T,
+                GROW_DT,
+                0.0,
+                ctx.perturbation,
+            )?;
+            runs.push(
+                o.a1.iter()
+                    .map(|a| 4.0 * (a[0] * a[0] + a[1] * a[1]))
+                    .collect::<Vec<f64>>(),
+            );
+        }
+        Ok((f, g, runs))
+    }
+}
+
+/// Critical slowing down: hydro 1/|γ₀| on a finer f' grid up to the
+/// border, beside the MD decay times.
+fn slowing_down_plot(
+    out: &mut SceneOutput,
+    ctx: &SceneContext,
+    fx: Vec<f64>,
+    tau_md: Vec<f64>,
+    tau_err: Vec<f64>,
+) {
+    let (mut fh, mut th) = (vec![], vec![]);
+    for n in (900..=1680).step_by(30) {
+        if let Ok((f, g, _)) = hydro_gamma(n, ctx.perturbation)
+            && g < 0.0
+        {
+            fh.push(f);
+            th.push(1.0 / g.abs());
+        }
+    }
+    out.plots.push(Plot {
+        name: "critical_slowing_down".into(),
+        title: format!(
+            "Critical slowing down, Ω = {OMEGA}, R_int = {R_INT}, μ = {MU}: decay time of a₁"
+        ),
+        x_label: "f' (centre-accessible)".into(),
+        y_label: "τ [d (m/T₀)^½]".into(),
+        log_x: false,
+        log_y: true,
+        series: vec![
+            Series {
+                label: "hydro 1/|γ₀(k=1)|".into(),
+                x: fh,
+                y: th,
+                err: None,
+                points: false,
+            },
+            Series {
+                label: "MD τ (10 blocks)".into(),
+                x: fx,
+                y: tau_md,
+                err: Some(tau_err),
+                points: true,
+            },
+        ],
+    });
+}
+
+/// The early growth of the seeds' mean ⟨A₁²⟩ over its first decade against
+/// e^{2γ₀t}: rate (jackknife over seeds), notes and the plot.
+fn growth_checks(out: &mut SceneOutput, f: f64, g: f64, runs: &[Vec<f64>]) {
+    let len = runs.iter().map(Vec::len).min().unwrap_or(0);
+    let mean = |skip: Option<usize>| -> Vec<f64> {
+        (0..len)
+            .map(|t| {
+                let v: Vec<f64> = runs
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| Some(*i) != skip)
+                    .map(|(_, r)| r[t])
+                    .collect();
+                v.iter().sum::<f64>() / v.len() as f64
+            })
+            .collect()
+    };
+    let m = mean(None);
+    // First decade above the uniform-angle baseline 4/N (the
+    // random start has ⟨A₁²⟩/a₀² below it, RSA packing): from
+    // the first sample above 2·4/N to the first above 20·4/N.
+    let base = m[0];
+    let floor = 4.0 / GROW_N as f64;
+    let a = m.iter().position(|&x| x > 2.0 * floor);
+    let b = m.iter().position(|&x| x > 20.0 * floor);
+    let fit = |y: &[f64], a: usize, b: usize| -> f64 {
+        let t: Vec<f64> = (a..=b).map(|t| t as f64 * GROW_DT).collect();
+        let ln_y: Vec<f64> = (a..=b).map(|t| y[t].ln()).collect();
+        0.5 * crate::stats::line_fit(&t, &ln_y).1
+    };
+    match (a, b) {
+        (Some(a), Some(b)) if b > a + 2 => {
+            let gm = fit(&m, a, b);
+            // Jackknife over seeds.
+            let k = runs.len() as f64;
+            let jk: Vec<f64> = (0..runs.len()).map(|i| fit(&mean(Some(i)), a, b)).collect();
+            let jm = jk.iter().sum::<f64>() / k;
+            let je = ((k - 1.0) / k * jk.iter().map(|x| (x - jm) * (x - jm)).sum::<f64>()).sqrt();
+            out.checks.push(Check::compare(
+        format!("Ω = {OMEGA}, N = {GROW_N} (f' = {f:.5}): MD growth rate of ⟨A₁²⟩/2 over its first decade vs hydro γ₀"),
+        Value::new(gm, je),
+        Reference { value: Value::exact(g), source: Source::Engine("linearised hydrodynamics".into()) },
+        Rule::Sigma { k: crate::tol::SIGMA_PASS },
+    ));
+            out.notes.push(format!(
+        "growth, N = {GROW_N}, f' = {f:.5}: ⟨A₁²⟩/a₀² = {base:.4} at t = 0 ({GROW_SEEDS} seeds; 4/N = {floor:.4}), 2·4/N at t = {:.0}, 20·4/N at t = {:.0}; fitted rate {gm:.4e} ± {je:.1e} (jackknife over seeds) vs hydro γ₀ = {g:.4e} (ratio {:.3})",
+        a as f64 * GROW_DT,
+        b as f64 * GROW_DT,
+        gm / g
+    ));
+        }
+        _ => out.checks.push(Check::statement(
+            format!("Ω = {OMEGA}, N = {GROW_N}: ⟨A₁²⟩ grows by a decade within t = {GROW_T}"),
+            false,
+            format!(
+                "mean A₁²/a₀² from {base:.4} to {:.4}",
+                m.last().copied().unwrap_or(f64::NAN)
+            ),
+            Source::Engine("linearised hydrodynamics".into()),
+        )),
+    }
+    let t: Vec<f64> = (0..len).map(|i| i as f64 * GROW_DT).collect();
+    let t_a = a.map_or(0.0, |a| a as f64 * GROW_DT);
+    let pred: Vec<f64> = t
+        .iter()
+        .map(|&x| 2.0 * floor * (2.0 * g * (x - t_a)).exp())
+        .collect();
+    out.plots.push(Plot {
+        name: "growth".into(),
+        title: format!(
+            "⟨A₁²⟩/a₀² from a random start, Ω = {OMEGA}, N = {GROW_N}, {GROW_SEEDS} seeds"
+        ),
+        x_label: "t [d (m/T₀)^½]".into(),
+        y_label: "⟨A₁²⟩/a₀²".into(),
+        log_x: false,
+        log_y: true,
+        series: vec![
+            Series {
+                label: "MD ensemble mean".into(),
+                x: t.clone(),
+                y: m,
+                err: None,
+                points: true,
+            },
+            Series {
+                label: "(8/N) e^{2γ₀(t − t_a)} (hydro)".into(),
+                x: t,
+                y: pred,
+                err: None,
+                points: false,
+            },
+        ],
+    });
 }

@@ -8,13 +8,20 @@
 //!
 //! Each case first confirms from hydrostatics that it lies where claimed.
 use super::md_common;
+use crate::harness::scene::{OrCheck, SceneError, SceneResult};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Rule, Scene, SceneContext, SceneMeta,
     SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::annular::{HydroParams, WallSetting};
+use crate::md::observables::p1::P1Result;
+use crate::md::observables::profile::ProfileResult;
 use crate::md::observables::{ObservableKind, PlanSpec};
 use crate::md::{Domain, MdConfig};
+
+/// Tolerance of the hydrostatic k = 1 interval that places each case
+/// (the placement margins are ≥ 1e-3 in f).
+const MARGINAL_RTOL: f64 = 1e-8;
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![
@@ -96,11 +103,35 @@ impl Scene for P1Case {
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
+        self.hydro_check(&mut out, ctx);
+        let stage = self.md_run(ctx).and_then(|run| {
+            let p1 = run
+                .obs
+                .p1
+                .as_ref()
+                .ok_or_else(|| SceneError::new("P_1", &"no p1 in the result", Rule::Exact))?;
+            let detail = self.p1_check(&mut out, p1, run.seconds);
+            if let Some(pr) = &run.obs.profile {
+                self.profile_check(&mut out, pr);
+            }
+            out.notes.push(detail);
+            out.notes.push(run.collisions_note());
+            self.golden_and_plot(&mut out, p1);
+            Ok(())
+        });
+        out.push_stage(stage);
+        out
+    }
+}
+
+impl P1Case {
+    /// Where the case lies according to hydrostatics (elastic-wall theory):
+    /// inside or outside the k = 1 marginal interval, as claimed.
+    fn hydro_check(&self, out: &mut SceneOutput, ctx: &SceneContext) {
         let f = crate::units::f_of_n(self.n, self.r_int, self.omega);
-        // Where the case lies according to hydrostatics (elastic-wall theory).
         let hydro = HydroParams::new(self.omega, self.lambda(), self.setting)
             .map(|p| p.with_perturbation(ctx.perturbation))
-            .and_then(|p| crate::hydro::stability::marginal_interval(&p, 1.0, 1e-8));
+            .and_then(|p| crate::hydro::stability::marginal_interval(&p, 1.0, MARGINAL_RTOL));
         let hsrc = Source::Engine("hydrostatics: k = 1 marginal interval".into());
         match hydro {
             Ok(iv) => {
@@ -120,19 +151,19 @@ impl Scene for P1Case {
                 .checks
                 .push(Check::error("hydrostatic interval", &e, Rule::Exact)),
         }
+    }
+
+    /// The MD run: P_1 and the radial profile.
+    fn md_run(&self, ctx: &SceneContext) -> SceneResult<md_common::MdRun> {
         let domain = match self.setting {
             WallSetting::Main => Domain::main_setting(self.r_int, self.omega, 1.0, self.mu_wall),
             WallSetting::Swapped => {
                 Domain::swapped_setting(self.r_int, self.omega, 1.0, self.mu_wall)
             }
         };
-        let cfg = match MdConfig::new(domain, self.n, self.mu, self.seed) {
-            Ok(c) => c.with_perturbation(ctx.perturbation),
-            Err(e) => {
-                out.checks.push(Check::error("MD run", &e, Rule::Exact));
-                return out;
-            }
-        };
+        let cfg = MdConfig::new(domain, self.n, self.mu, self.seed)
+            .or_check("MD run", Rule::Exact)?
+            .with_perturbation(ctx.perturbation);
         let bins = ((self.omega - 1.0) * self.r_int / 2.0).floor().max(2.0) as usize;
         let plan = PlanSpec {
             warmup_cpp: WARMUP_CPP,
@@ -145,18 +176,11 @@ impl Scene for P1Case {
             p1_bin_width: 0.02,
             ..PlanSpec::default()
         };
-        let run = match md_common::run(&cfg, &plan) {
-            Ok(r) => r,
-            Err(e) => {
-                out.checks.push(Check::error("MD run", &e, Rule::Exact));
-                return out;
-            }
-        };
-        let Some(p1) = &run.obs.p1 else {
-            out.checks
-                .push(Check::error("P_1", &"no p1 in the result", Rule::Exact));
-            return out;
-        };
+        md_common::run(&cfg, &plan).or_check("MD run", Rule::Exact)
+    }
+
+    /// The claim on the P_1 maximum; returns the detail text (also a note).
+    fn p1_check(&self, out: &mut SceneOutput, p1: &P1Result, seconds: f64) -> String {
         let src = Source::Literature(
             "paper Sec. III: P_1 maximum away from zero ⇔ phase separated".into(),
         );
@@ -178,77 +202,74 @@ impl Scene for P1Case {
         };
         out.checks.push(
             Check::statement(claim, p1.max_at_zero != self.separated, detail.clone(), src)
-                .timed(run.seconds),
+                .timed(seconds),
         );
-        if let Some(pr) = &run.obs.profile {
-            let v: Vec<f64> = pr
-                .profile
-                .value
-                .iter()
-                .map(|x| x.unwrap_or(f64::NAN))
-                .collect();
-            let (first, last) = (v[0], v[v.len() - 1]);
-            // The dense phase sits at the elastic wall: inner in the swapped setting.
-            let dense_at_elastic = match self.setting {
-                WallSetting::Main => last > first,
-                WallSetting::Swapped => first > last,
-            };
-            out.checks.push(Check::statement(
-                "dense states at the elastic wall",
-                dense_at_elastic,
-                format!("n/n_c at the inner bin {first:.4}, outer bin {last:.4}"),
-                Source::Literature("paper Sec. IV".into()),
-            ));
-            out.plots.push(Plot {
-                name: "profile".into(),
-                title: "radial density n(r)/n_c".into(),
-                x_label: "r [d]".into(),
-                y_label: "n / n_c".into(),
-                log_x: false,
-                log_y: false,
-                series: vec![Series {
-                    label: "MD".into(),
-                    x: pr.profile.r.clone(),
-                    y: v,
-                    err: Some(
-                        pr.profile
-                            .error
-                            .iter()
-                            .map(|x| x.unwrap_or(f64::NAN))
-                            .collect(),
-                    ),
-                    points: true,
-                }],
-            });
-        }
-        out.notes.push(detail);
-        out.notes.push(run.collisions_note());
+        detail
+    }
+
+    /// The dense phase sits at the elastic wall (inner in the swapped
+    /// setting); the profile plot.
+    fn profile_check(&self, out: &mut SceneOutput, pr: &ProfileResult) {
+        let v: Vec<f64> = pr
+            .profile
+            .value
+            .iter()
+            .map(|x| x.unwrap_or(f64::NAN))
+            .collect();
+        let (first, last) = (v[0], v[v.len() - 1]);
+        let dense_at_elastic = match self.setting {
+            WallSetting::Main => last > first,
+            WallSetting::Swapped => first > last,
+        };
+        out.checks.push(Check::statement(
+            "dense states at the elastic wall",
+            dense_at_elastic,
+            format!("n/n_c at the inner bin {first:.4}, outer bin {last:.4}"),
+            Source::Literature("paper Sec. IV".into()),
+        ));
+        out.plots.push(Plot {
+            name: "profile".into(),
+            title: "radial density n(r)/n_c".into(),
+            x_label: "r [d]".into(),
+            y_label: "n / n_c".into(),
+            log_x: false,
+            log_y: false,
+            series: vec![Series {
+                label: "MD".into(),
+                x: pr.profile.r.clone(),
+                y: v,
+                err: Some(
+                    pr.profile
+                        .error
+                        .iter()
+                        .map(|x| x.unwrap_or(f64::NAN))
+                        .collect(),
+                ),
+                points: true,
+            }],
+        });
+    }
+
+    /// Golden: ⟨A_1²/a_0²⟩ (statistical) and the P_1 histogram (recorded);
+    /// the P_1 plot.
+    fn golden_and_plot(&self, out: &mut SceneOutput, p1: &P1Result) {
         out.golden.push(GoldenItem::Scalar {
             name: "mean_a1_sq".into(),
             value: Value::from(&p1.mean),
             rule: GoldenRule::Statistical,
         });
+        let column = |name: &str, values: &[f64]| Column {
+            name: name.into(),
+            values: values.to_vec(),
+            rule: GoldenRule::RecordOnly,
+            error_column: None,
+        };
         out.golden.push(GoldenItem::Table {
             name: "p1".into(),
             columns: vec![
-                Column {
-                    name: "bin".into(),
-                    values: p1.bins.clone(),
-                    rule: GoldenRule::RecordOnly,
-                    error_column: None,
-                },
-                Column {
-                    name: "density".into(),
-                    values: p1.density.clone(),
-                    rule: GoldenRule::RecordOnly,
-                    error_column: None,
-                },
-                Column {
-                    name: "error".into(),
-                    values: p1.error.clone(),
-                    rule: GoldenRule::RecordOnly,
-                    error_column: None,
-                },
+                column("bin", &p1.bins),
+                column("density", &p1.density),
+                column("error", &p1.error),
             ],
         });
         out.plots.push(Plot {
@@ -266,6 +287,5 @@ impl Scene for P1Case {
                 points: true,
             }],
         });
-        out
     }
 }

@@ -364,31 +364,7 @@ impl Scene for Fig8 {
         let hydro_seconds: f64 = hydro.iter().map(|h| h.seconds).sum();
 
         self.design_notes(&mut out, &sweep);
-        for h in &hydro {
-            for (what, e) in [
-                ("k = 1 marginal interval", h.marginal.as_ref().err()),
-                ("spinodal", h.spinodal.as_ref().err()),
-                (
-                    "2-D binodal (binodal_point, 40×32)",
-                    h.binodal.as_ref().err(),
-                ),
-            ] {
-                if let Some(e) = e {
-                    out.notes.push(format!(
-                        "hydrostatics FAILED at Ω = {}: {what}: {e}",
-                        h.omega
-                    ));
-                }
-            }
-        }
-        for f in &files {
-            if let Some(e) = &f.record.error {
-                out.notes.push(format!(
-                    "MD point FAILED: Ω = {}, N = {}, seed {}: {} ({})",
-                    f.record.omega, f.record.n, f.record.seed, e.message, e.kind
-                ));
-            }
-        }
+        failure_notes(&mut out, &hydro, &files);
 
         let lines = self.lines(&mut out, &hydro, ctx.perturbation);
         let borders: Vec<MarginalInterval> = hydro
@@ -405,46 +381,17 @@ impl Scene for Fig8 {
         self.md_against_binodal(&mut out, &rows, &hydro);
         self.run_length_study(&mut out, &jobs, &files);
 
-        // The figure and the CSV files.
-        match phase::phase_diagram_svg(
-            &format!("Ω–f phase diagram, Λ = {:.2} (main setting)", LAMBDA),
-            &rows,
-            &lines,
-            &md_binodal,
-        ) {
-            Ok(svg) => out.artifacts.push(Artifact {
-                name: "phase_diagram".into(),
-                title: "Fig. 8: MD points by P_1 class, hydrostatic k = 1 marginal borders, spinodal, 2-D hydrostatic binodal and the MD binodal estimate".into(),
-                kind: ArtifactKind::Svg,
-                content: svg,
-            }),
-            Err(e) => out
-                .checks
-                .push(Check::error("phase-diagram SVG", &e, Rule::Exact)),
-        }
-        let text = |b: Vec<u8>| String::from_utf8(b).expect("CSV writers emit UTF-8");
-        out.artifacts.push(Artifact {
-            name: "points".into(),
-            title: "MD grid points: classification over seeds (columns of validate merge's classification.csv)".into(),
-            kind: ArtifactKind::Csv,
-            content: text(classification_csv(&rows)),
-        });
-        out.artifacts.push(Artifact {
-            name: "hydro_lines".into(),
-            title: "hydrostatic lines at Λ = 81.09: marginal (k = 1), spinodal, 2-D binodal (40×32), long format".into(),
-            kind: ArtifactKind::Csv,
-            content: text(phase::lines_csv(&lines)),
-        });
-        out.artifacts.push(Artifact {
-            name: "md_binodal".into(),
-            title: "binodal estimated from the MD points (midpoints between the outermost separated/uncertain point and its annular neighbour)".into(),
-            kind: ArtifactKind::Csv,
-            content: text(phase::binodal_csv(&md_binodal)),
-        });
+        figure_and_tables(&mut out, &rows, &lines, &md_binodal);
+        self.golden(&mut out, &rows, &lines);
+        out
+    }
+}
 
-        // Golden: the classification (text) and the hydrostatic lines.
+impl Fig8 {
+    /// Golden: the classification (text) and the hydrostatic lines.
+    fn golden(&self, out: &mut SceneOutput, rows: &[Classified], lines: &[HydroLine]) {
         let mut classes = String::new();
-        for r in &rows {
+        for r in rows {
             let _ = write!(
                 classes,
                 "Ω={} N={} {} ({}/{} separated); ",
@@ -459,7 +406,7 @@ impl Scene for Fig8 {
             name: "classification".into(),
             value: classes.trim_end().to_string(),
         });
-        for l in &lines {
+        for l in lines {
             let rtol = match l.kind {
                 LineKind::Binodal => 1e-7,
                 _ => FIG8_HYDRO_RTOL,
@@ -487,11 +434,8 @@ impl Scene for Fig8 {
                 }
             }
         }
-        out
     }
-}
 
-impl Fig8 {
     /// The grid, the run lengths and their cost.
     fn design_notes(&self, out: &mut SceneOutput, sweep: &[(&Job, &PointFile)]) {
         let collisions: u64 = sweep
@@ -653,4 +597,78 @@ mod tests {
         }
         assert!((LAMBDA - crate::paper::LAMBDA_PRINTED).abs() < 0.005);
     }
+}
+
+/// Notes on every hydrostatic line and MD point that failed.
+fn failure_notes(out: &mut SceneOutput, hydro: &[HydroAt], files: &[PointFile]) {
+    for h in hydro {
+        for (what, e) in [
+            ("k = 1 marginal interval", h.marginal.as_ref().err()),
+            ("spinodal", h.spinodal.as_ref().err()),
+            (
+                "2-D binodal (binodal_point, 40×32)",
+                h.binodal.as_ref().err(),
+            ),
+        ] {
+            if let Some(e) = e {
+                out.notes.push(format!(
+                    "hydrostatics FAILED at Ω = {}: {what}: {e}",
+                    h.omega
+                ));
+            }
+        }
+    }
+    for f in files {
+        if let Some(e) = &f.record.error {
+            out.notes.push(format!(
+                "MD point FAILED: Ω = {}, N = {}, seed {}: {} ({})",
+                f.record.omega, f.record.n, f.record.seed, e.message, e.kind
+            ));
+        }
+    }
+}
+
+/// The phase-diagram SVG and the CSV files of the points, the hydrostatic
+/// lines and the MD binodal estimate.
+fn figure_and_tables(
+    out: &mut SceneOutput,
+    rows: &[Classified],
+    lines: &[HydroLine],
+    md_binodal: &[phase::Binodal],
+) {
+    match phase::phase_diagram_svg(
+        &format!("Ω–f phase diagram, Λ = {:.2} (main setting)", LAMBDA),
+        rows,
+        lines,
+        md_binodal,
+    ) {
+        Ok(svg) => out.artifacts.push(Artifact {
+            name: "phase_diagram".into(),
+            title: "Fig. 8: MD points by P_1 class, hydrostatic k = 1 marginal borders, spinodal, 2-D hydrostatic binodal and the MD binodal estimate".into(),
+            kind: ArtifactKind::Svg,
+            content: svg,
+        }),
+        Err(e) => out
+            .checks
+            .push(Check::error("phase-diagram SVG", &e, Rule::Exact)),
+    }
+    let text = |b: Vec<u8>| String::from_utf8(b).expect("CSV writers emit UTF-8");
+    out.artifacts.push(Artifact {
+        name: "points".into(),
+        title: "MD grid points: classification over seeds (columns of validate merge's classification.csv)".into(),
+        kind: ArtifactKind::Csv,
+        content: text(classification_csv(rows)),
+    });
+    out.artifacts.push(Artifact {
+        name: "hydro_lines".into(),
+        title: "hydrostatic lines at Λ = 81.09: marginal (k = 1), spinodal, 2-D binodal (40×32), long format".into(),
+        kind: ArtifactKind::Csv,
+        content: text(phase::lines_csv(lines)),
+    });
+    out.artifacts.push(Artifact {
+        name: "md_binodal".into(),
+        title: "binodal estimated from the MD points (midpoints between the outermost separated/uncertain point and its annular neighbour)".into(),
+        kind: ArtifactKind::Csv,
+        content: text(phase::binodal_csv(md_binodal)),
+    });
 }
