@@ -571,34 +571,6 @@ impl Fig8 {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn grid_is_in_the_papers_range_and_specs_validate() {
-        for d in [&FULL, &QUICK] {
-            let jobs = jobs(d).unwrap();
-            let sweep: Vec<&Job> = jobs.iter().filter(|j| j.fraction == 1.0).collect();
-            assert_eq!(
-                sweep.len(),
-                SEEDS.len() * d.grid.iter().map(|g| g.2.len()).sum::<usize>()
-            );
-            for j in &sweep {
-                assert!((527..=7800).contains(&j.point.n), "N = {}", j.point.n);
-                assert!((1.5..=6.0).contains(&j.point.omega));
-                // Every MD Ω has its hydrostatic lines.
-                assert!(d.hydro_omegas.contains(&j.point.omega));
-            }
-            // Every study point is a grid point.
-            for &(o, n) in d.study {
-                assert!(d.grid.iter().any(|g| g.0 == o && g.2.contains(&n)));
-            }
-        }
-        assert!((LAMBDA - crate::paper::LAMBDA_PRINTED).abs() < 0.005);
-    }
-}
-
 /// Notes on every hydrostatic line and MD point that failed.
 fn failure_notes(out: &mut SceneOutput, hydro: &[HydroAt], files: &[PointFile]) {
     for h in hydro {
@@ -671,4 +643,32 @@ fn figure_and_tables(
         kind: ArtifactKind::Csv,
         content: text(phase::binodal_csv(md_binodal)),
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_is_in_the_papers_range_and_specs_validate() {
+        for d in [&FULL, &QUICK] {
+            let jobs = jobs(d).unwrap();
+            let sweep: Vec<&Job> = jobs.iter().filter(|j| j.fraction == 1.0).collect();
+            assert_eq!(
+                sweep.len(),
+                SEEDS.len() * d.grid.iter().map(|g| g.2.len()).sum::<usize>()
+            );
+            for j in &sweep {
+                assert!((527..=7800).contains(&j.point.n), "N = {}", j.point.n);
+                assert!((1.5..=6.0).contains(&j.point.omega));
+                // Every MD Ω has its hydrostatic lines.
+                assert!(d.hydro_omegas.contains(&j.point.omega));
+            }
+            // Every study point is a grid point.
+            for &(o, n) in d.study {
+                assert!(d.grid.iter().any(|g| g.0 == o && g.2.contains(&n)));
+            }
+        }
+        assert!((LAMBDA - crate::paper::LAMBDA_PRINTED).abs() < 0.005);
+    }
 }
