@@ -81,12 +81,6 @@ const WARMUP_CPP: f64 = 2000.0;
 const CPP: f64 = 12000.0;
 const SAMPLE_EVERY_CPP: f64 = 20.0;
 
-impl P1Case {
-    fn lambda(&self) -> f64 {
-        crate::units::lambda_of(self.mu, self.r_int)
-    }
-}
-
 impl Scene for P1Case {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
@@ -125,6 +119,10 @@ impl Scene for P1Case {
 }
 
 impl P1Case {
+    fn lambda(&self) -> f64 {
+        crate::units::lambda_of(self.mu, self.r_int)
+    }
+
     /// Where the case lies according to hydrostatics (elastic-wall theory):
     /// inside or outside the k = 1 marginal interval, as claimed.
     fn hydro_check(&self, out: &mut SceneOutput, ctx: &SceneContext) {

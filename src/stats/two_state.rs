@@ -171,11 +171,12 @@ fn stays_of(states: &[bool]) -> Vec<(bool, usize, usize)> {
     stays
 }
 
-/// The lengths (in samples) of the complete stays of `x`, low and high
-/// (the first and last stays are censored and left out), and the number
-/// of switches: for pooling several independent series.
-pub fn complete_dwells(x: &[f64], th: Thresholds) -> ([Vec<usize>; 2], usize) {
-    let stays = stays_of(&classify(x, th));
+/// The lengths (in samples) of the complete stays of a classified series
+/// ([`classify`]), low and high (the first and last stays are censored and
+/// left out), and the number of switches: for pooling several independent
+/// series.
+pub fn complete_dwells(states: &[bool]) -> ([Vec<usize>; 2], usize) {
+    let stays = stays_of(states);
     let mut d = [Vec::new(), Vec::new()];
     if stays.len() > 2 {
         for s in &stays[1..stays.len() - 1] {
@@ -224,17 +225,7 @@ pub fn analyse(x: &[f64], dt: f64, th: Thresholds) -> TwoState {
     };
     let (dwell_low, n_low) = dwell(false);
     let (dwell_high, n_high) = dwell(true);
-    // Regenerative cycles: from each entry into the high state to the next.
-    let entries: Vec<usize> = stays.iter().skip(1).filter(|s| s.0).map(|s| s.1).collect();
-    let cycles: Vec<(f64, f64, f64)> = entries
-        .windows(2)
-        .map(|w| {
-            let (a, b) = (w[0], w[1]);
-            let y: f64 = x[a..b].iter().sum();
-            let high = states[a..b].iter().filter(|&&s| s).count() as f64;
-            (y, high, (b - a) as f64)
-        })
-        .collect();
+    let cycles = cycles_of(&states, x);
     let level = |high: bool| {
         let v: Vec<f64> = x
             .iter()
@@ -273,18 +264,23 @@ pub fn analyse(x: &[f64], dt: f64, th: Thresholds) -> TwoState {
 /// The regenerative mean and error of any other series `y` sampled at the
 /// same times as the classified one (e.g. `A_2²` with the cycles of `A_1²`).
 pub fn regenerative_mean(y: &[f64], x: &[f64], th: Thresholds) -> Estimate {
-    let states = classify(x, th);
-    let mut entries = Vec::new();
-    for i in 1..states.len() {
-        if states[i] && !states[i - 1] {
-            entries.push(i);
-        }
-    }
-    let cycles: Vec<(f64, f64, f64)> = entries
-        .windows(2)
-        .map(|w| (y[w[0]..w[1]].iter().sum(), 0.0, (w[1] - w[0]) as f64))
+    ratio_estimate(&cycles_of(&classify(x, th), y), |c| c.0)
+}
+
+/// Regenerative cycles of `states`, from each entry into the high state to
+/// the next: `(Σ y, samples high, length)` per cycle.
+fn cycles_of(states: &[bool], y: &[f64]) -> Vec<(f64, f64, f64)> {
+    let entries: Vec<usize> = (1..states.len())
+        .filter(|&i| states[i] && !states[i - 1])
         .collect();
-    ratio_estimate(&cycles, |c| c.0)
+    entries
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let high = states[a..b].iter().filter(|&&s| s).count() as f64;
+            (y[a..b].iter().sum(), high, (b - a) as f64)
+        })
+        .collect()
 }
 
 /// Ratio estimator `Σ Y / Σ L` over cycles `(·, ·, L)` with `Y = pick(c)`.
@@ -411,7 +407,7 @@ mod tests {
         let x = telegraph(20_000, 40.0, 60.0, 4);
         let th = thresholds_from_levels(&x).unwrap();
         let a = analyse(&x, 2.0, th);
-        let ([lo, hi], switches) = complete_dwells(&x, th);
+        let ([lo, hi], switches) = complete_dwells(&classify(&x, th));
         assert_eq!(switches, a.switches);
         assert_eq!([lo.len(), hi.len()], a.dwells);
         let lo: Vec<f64> = lo.iter().map(|&n| 2.0 * n as f64).collect();

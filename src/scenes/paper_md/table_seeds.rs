@@ -101,7 +101,7 @@ impl Scene for TableLong {
         );
         for (letter, case, paper) in &TABLE_AB {
             let runs: Vec<_> = results.by_ref().take(TABLE_SEEDS).collect();
-            let stage = seed_ensemble(letter, &runs).map(|e| {
+            let stage = seed_ensemble(letter, runs).map(|e| {
                 report_case(&mut out, &mut csv, &mut seeds_csv, letter, case, paper, &e);
             });
             out.push_stage(stage);
@@ -131,7 +131,10 @@ impl Scene for TableLong {
 
 /// The seeds of one case and what they give together.
 struct Ensemble {
+    /// The runs (their spectra moved to `spectra`).
     runs: Vec<CaseRun>,
+    /// Each seed's spectrum, in seed order.
+    spectra: Vec<crate::md::observables::spectrum::SpectrumResult>,
     /// ⟨A_k²⟩/a_0² ± SD/√M, k = 1..3.
     values: Vec<Estimate>,
     /// The seeds' block errors of ⟨A_1²⟩ combined as if they were honest:
@@ -149,41 +152,41 @@ struct Ensemble {
     seconds: f64,
 }
 
+impl Ensemble {
+    /// Each seed's ⟨A_1²/a_0²⟩.
+    fn a1_means(&self) -> Vec<f64> {
+        self.spectra.iter().map(|s| s.value[0]).collect()
+    }
+}
+
 /// The seeds' A_k² means and their spread, and the pooled two-state
 /// analysis.
-fn seed_ensemble(letter: &str, results: &[Result<CaseRun, String>]) -> SceneResult<Ensemble> {
+fn seed_ensemble(letter: &str, results: Vec<Result<CaseRun, String>>) -> SceneResult<Ensemble> {
     let name = format!("Table I ({letter})");
     let mut runs = Vec::with_capacity(results.len());
+    let mut spectra = Vec::with_capacity(results.len());
     for r in results {
-        let run = r
-            .clone()
-            .map_err(|e| SceneError::new(&*name, &e, Rule::Exact))?;
-        if run.spectrum.is_none() {
-            return Err(SceneError::new(&*name, &"no spectrum", Rule::Exact));
-        }
+        let mut run = r.map_err(|e| SceneError::new(&*name, &e, Rule::Exact))?;
+        let sp = run
+            .spectrum
+            .take()
+            .ok_or_else(|| SceneError::new(&*name, &"no spectrum", Rule::Exact))?;
         runs.push(run);
+        spectra.push(sp);
     }
-    let spectrum = |r: &CaseRun| r.spectrum.clone().expect("checked above");
     let values = (0..3)
-        .map(|k| {
-            mean_and_error(
-                &runs
-                    .iter()
-                    .map(|r| spectrum(r).value[k])
-                    .collect::<Vec<_>>(),
-            )
-        })
+        .map(|k| mean_and_error(&spectra.iter().map(|s| s.value[k]).collect::<Vec<_>>()))
         .collect();
-    let m = runs.len() as f64;
-    let block_error = runs
+    let m = spectra.len() as f64;
+    let block_error = spectra
         .iter()
-        .map(|r| spectrum(r).error[0].powi(2))
+        .map(|s| s.error[0].powi(2))
         .sum::<f64>()
         .sqrt()
         / m;
-    let all: Vec<f64> = runs
+    let all: Vec<f64> = spectra
         .iter()
-        .flat_map(|r| spectrum(r).series[0].clone())
+        .flat_map(|s| s.series[0].iter().copied())
         .collect();
     let thresholds = two_state::thresholds_from_levels(&all).ok_or_else(|| {
         SceneError::new(
@@ -194,10 +197,9 @@ fn seed_ensemble(letter: &str, results: &[Result<CaseRun, String>]) -> SceneResu
     })?;
     let mut dwells = [Vec::new(), Vec::new()];
     let mut per_seed = Vec::new();
-    for r in &runs {
-        let series = &spectrum(r).series[0];
-        let ([lo, hi], switches) = two_state::complete_dwells(series, thresholds);
-        let high = two_state::classify(series, thresholds);
+    for sp in &spectra {
+        let high = two_state::classify(&sp.series[0], thresholds);
+        let ([lo, hi], switches) = two_state::complete_dwells(&high);
         let occupancy = high.iter().filter(|&&h| h).count() as f64 / high.len().max(1) as f64;
         per_seed.push((switches, occupancy));
         for (pool, d) in dwells.iter_mut().zip([lo, hi]) {
@@ -213,17 +215,14 @@ fn seed_ensemble(letter: &str, results: &[Result<CaseRun, String>]) -> SceneResu
         dwell_counts: [dwells[0].len(), dwells[1].len()],
         dwells: [mean_and_error(&dwells[0]), mean_and_error(&dwells[1])],
         runs,
+        spectra,
     })
 }
 
 /// F-statistic of the seeds' ⟨A_1²⟩ in the first and the second half, and
 /// its two-sided acceptance interval at [`F_TEST_LEVEL`].
 fn halves_f_test(e: &Ensemble) -> (f64, f64, f64) {
-    let means: Vec<f64> = e
-        .runs
-        .iter()
-        .map(|r| r.spectrum.as_ref().map_or(f64::NAN, |s| s.value[0]))
-        .collect();
+    let means = e.a1_means();
     let (a, b) = means.split_at(means.len() / 2);
     let var = |v: &[f64]| {
         let m = v.iter().sum::<f64>() / v.len() as f64;
@@ -318,8 +317,7 @@ fn report_case(
         rule: GoldenRule::Statistical,
     });
     work_points(out, e, &label);
-    for (r, (sw, occ)) in e.runs.iter().zip(&e.per_seed) {
-        let sp = r.spectrum.as_ref().expect("checked in seed_ensemble");
+    for ((r, sp), (sw, occ)) in e.runs.iter().zip(&e.spectra).zip(&e.per_seed) {
         seeds_csv.push_str(&format!(
             "{letter},{},{},{},{},{},{sw},{occ:.4}\n",
             r.seed, sp.value[0], sp.error[0], sp.value[1], sp.value[2]
@@ -336,15 +334,10 @@ fn report_case(
 /// Error of ⟨A_1²⟩ from the first 4, 8 and all seeds against their run
 /// time: independent seeds fall as 1/√M.
 fn work_points(out: &mut SceneOutput, e: &Ensemble, label: &str) {
-    let m = e.runs.len();
+    let (m, means) = (e.runs.len(), e.a1_means());
     for k in [m / 4, m / 2, m] {
         let part = &e.runs[..k];
-        let est = mean_and_error(
-            &part
-                .iter()
-                .map(|r| r.spectrum.as_ref().map_or(f64::NAN, |s| s.value[0]))
-                .collect::<Vec<_>>(),
-        );
+        let est = mean_and_error(&means[..k]);
         out.work.push(WorkPoint {
             series: format!("⟨A_1²/a_0²⟩ {label}"),
             knob: format!("{k} seeds"),
