@@ -196,6 +196,7 @@ impl Scene for Narrower {
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
+        let mut widths: [Vec<f64>; 4] = Default::default();
         for &(omega, lambda) in NARROWER_GRID {
             let label = format!("Ω = {omega}, Λ = {lambda}");
             let iv = |s| {
@@ -208,6 +209,9 @@ impl Scene for Narrower {
                 (Ok(Some(m)), Ok(s)) => {
                     let ws = s.map_or(0.0, |s| s.1 - s.0);
                     let wm = m.1 - m.0;
+                    for (col, v) in widths.iter_mut().zip([omega, lambda.value(), wm, ws]) {
+                        col.push(v);
+                    }
                     out.checks.push(Check::compare(
                         format!("{label}: width swapped < width main"),
                         Value::exact(ws),
@@ -233,6 +237,25 @@ impl Scene for Narrower {
                 (Err(e), _) | (_, Err(e)) => out.checks.push(Check::error(label, &e, Rule::Below)),
             }
         }
+        let det = GoldenRule::Deterministic {
+            rtol: BORDER_CHECK_RTOL,
+        };
+        let [omega, lambda, main, swapped] = widths;
+        let column = |name: &str, values, rule| Column {
+            name: name.into(),
+            values,
+            rule,
+            error_column: None,
+        };
+        out.golden.push(GoldenItem::Table {
+            name: "widths".into(),
+            columns: vec![
+                column("omega", omega, GoldenRule::RecordOnly),
+                column("lambda", lambda, GoldenRule::RecordOnly),
+                column("width_main", main, det.clone()),
+                column("width_swapped", swapped, det),
+            ],
+        });
         out
     }
 }

@@ -12,9 +12,10 @@
 //! [`crate::units::centre_accessible`] (R' = R_int + ½, Ω', Λ', f'),
 //! with R' as the length unit of the rates.
 use crate::harness::{
-    Check, Family, Plot, Reference, Rule, Scene, SceneContext, SceneMeta, SceneOutput, Series,
-    Source, Suite, Value,
+    Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
+    SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
+use crate::hydro::growth::CONVERGED_REL;
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro::growth::scan;
 use crate::md::observables::mode::{ModeObserver, jackknife_decay_time};
@@ -47,6 +48,17 @@ const GROW_N: usize = 2000;
 const GROW_SEEDS: u64 = 12;
 const GROW_DT: f64 = 100.0;
 const GROW_T: f64 = 9000.0;
+/// Golden tolerance of the mapped area fraction f' (a closed-form mapping).
+const GOLDEN_F_RTOL: f64 = 1e-8;
+
+/// One relaxation case that ran: N, f', hydro 1/|γ₀|, MD τ ± error.
+struct RelaxRow {
+    n: usize,
+    f: f64,
+    hydro_time: f64,
+    tau: f64,
+    tau_err: f64,
+}
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![Box::new(Relaxation { seed: 1601 })]
@@ -115,15 +127,19 @@ impl Scene for Relaxation {
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let (mut fx, mut tau_md, mut tau_err) = (vec![], vec![], vec![]);
-        for (i, &n) in RELAX_N.iter().enumerate() {
-            if let Some((f, m, e)) = self.relaxation(&mut out, ctx, i, n) {
-                fx.push(f);
-                tau_md.push(m);
-                tau_err.push(e);
-            }
-        }
-        slowing_down_plot(&mut out, ctx, fx, tau_md, tau_err);
+        let rows: Vec<RelaxRow> = RELAX_N
+            .iter()
+            .enumerate()
+            .filter_map(|(i, &n)| self.relaxation(&mut out, ctx, i, n))
+            .collect();
+        out.golden.push(relaxation_table(&rows));
+        slowing_down_plot(
+            &mut out,
+            ctx,
+            rows.iter().map(|r| r.f).collect(),
+            rows.iter().map(|r| r.tau).collect(),
+            rows.iter().map(|r| r.tau_err).collect(),
+        );
         match self.growth_runs(ctx) {
             Ok((f, g, runs)) => growth_checks(&mut out, f, g, &runs),
             Err(e) => out
@@ -136,14 +152,15 @@ impl Scene for Relaxation {
 
 impl Relaxation {
     /// One relaxation case below f_min: hydro γ₀, the MD decay time of a₁
-    /// and their check; `(f', τ, error)` for the plot, `None` if it failed.
+    /// and their check; the row for the plot and the golden table, `None`
+    /// if it failed.
     fn relaxation(
         &self,
         out: &mut SceneOutput,
         ctx: &SceneContext,
         i: usize,
         n: usize,
-    ) -> Option<(f64, f64, f64)> {
+    ) -> Option<RelaxRow> {
         let label = format!("Ω = {OMEGA}, N = {n}");
         let (f, g, real) = match hydro_gamma(n, ctx.perturbation) {
             Ok(v) => v,
@@ -203,14 +220,20 @@ impl Relaxation {
                     .timed(secs),
                 );
                 out.notes.push(format!(
-                    "{label}: f' = {f:.5}, hydro 1/|γ₀| = {th:.1}; MD τ = {m:.1} ± {e:.1} (jackknife, {BLOCKS} blocks; {} samples, Δt = {dt:.2}, run {:.3e} time units = {:.0} MD τ, {:.1} s); ratio {:.3}",
+                    "{label}: f' = {f:.5}, hydro 1/|γ₀| = {th:.1}; MD τ = {m:.1} ± {e:.1} (jackknife, {BLOCKS} blocks; {} samples, Δt = {dt:.2}, run {:.3e} time units = {:.0} MD τ, <sub>{:.1} s</sub>); ratio {:.3}",
                     obs.a1.len(),
                     t_run,
                     t_run / m,
                     secs,
                     m / th
                 ));
-                Some((f, m, e))
+                Some(RelaxRow {
+                    n,
+                    f,
+                    hydro_time: th,
+                    tau: m,
+                    tau_err: e,
+                })
             }
             None => {
                 out.checks.push(Check::error(
@@ -244,6 +267,41 @@ impl Relaxation {
             );
         }
         Ok((f, g, runs))
+    }
+}
+
+/// The golden table of the relaxation cases: N, f', hydro 1/|γ₀| (at the
+/// growth solver's convergence tolerance) and the MD τ with its error.
+fn relaxation_table(rows: &[RelaxRow]) -> GoldenItem {
+    let column = |name: &str, pick: fn(&RelaxRow) -> f64, rule, error_column| Column {
+        name: name.into(),
+        values: rows.iter().map(pick).collect(),
+        rule,
+        error_column,
+    };
+    GoldenItem::Table {
+        name: "relaxation".into(),
+        columns: vec![
+            column("n", |r| r.n as f64, GoldenRule::RecordOnly, None),
+            column(
+                "f_mapped",
+                |r| r.f,
+                GoldenRule::Deterministic {
+                    rtol: GOLDEN_F_RTOL,
+                },
+                None,
+            ),
+            column(
+                "hydro_inv_gamma0",
+                |r| r.hydro_time,
+                GoldenRule::Deterministic {
+                    rtol: CONVERGED_REL,
+                },
+                None,
+            ),
+            column("tau_md", |r| r.tau, GoldenRule::Statistical, Some(4)),
+            column("tau_md_err", |r| r.tau_err, GoldenRule::RecordOnly, None),
+        ],
     }
 }
 
@@ -337,6 +395,18 @@ fn growth_checks(out: &mut SceneOutput, f: f64, g: f64, runs: &[Vec<f64>]) {
         Reference { value: Value::exact(g), source: Source::Engine("linearised hydrodynamics".into()) },
         Rule::Sigma { k: crate::tol::SIGMA_PASS },
     ));
+            out.golden.push(GoldenItem::Scalar {
+                name: "growth rate MD".into(),
+                value: Value::new(gm, je),
+                rule: GoldenRule::Statistical,
+            });
+            out.golden.push(GoldenItem::Scalar {
+                name: "growth rate hydro γ₀".into(),
+                value: Value::exact(g),
+                rule: GoldenRule::Deterministic {
+                    rtol: CONVERGED_REL,
+                },
+            });
             out.notes.push(format!(
         "growth, N = {GROW_N}, f' = {f:.5}: ⟨A₁²⟩/a₀² = {base:.4} at t = 0 ({GROW_SEEDS} seeds; 4/N = {floor:.4}), 2·4/N at t = {:.0}, 20·4/N at t = {:.0}; fitted rate {gm:.4e} ± {je:.1e} (jackknife over seeds) vs hydro γ₀ = {g:.4e} (ratio {:.3})",
         a as f64 * GROW_DT,

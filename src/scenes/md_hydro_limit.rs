@@ -418,7 +418,11 @@ impl HydroLimit {
             out.notes.push(table_note(fam.label, &rows));
             jump_improves(out, fam, &rows, &src);
             self.fits(out, fam, &rows, &radii, &src, &mut plot_series);
-            if fi == 0 {
+            if self.strict {
+                // Every family's sizes are pinned in the full variant.
+                let fam_rows: Vec<_> = rows.iter().zip(&radii).map(|(c, &r)| (r, c.n, c.clone())).collect();
+                out.golden.push(golden_table(&format!("sizes_{}", slug(fam.tag)), &fam_rows));
+            } else if fi == 0 {
                 golden_rows.extend(rows.iter().zip(&radii).map(|(c, &r)| (r, c.n, c.clone())));
             }
         }
@@ -433,7 +437,7 @@ impl HydroLimit {
         });
         if !self.strict {
             out.notes.push("quick variant: the fits have no degrees of freedom and are reported, not gated; the full-suite scene md_hydro_limit_full gates on the asymptotic rule".into());
-            out.golden.push(golden_table(&golden_rows));
+            out.golden.push(golden_table("sizes", &golden_rows));
         }
         Ok(())
     }
@@ -561,6 +565,13 @@ impl HydroLimit {
                 fitted.dof
             ));
             if self.strict {
+                // The limit is pinned: a finding that grows or shrinks
+                // beyond its own error is a regression.
+                out.golden.push(GoldenItem::Scalar {
+                    name: format!("{}: {} at R_int → ∞", slug(fam.tag), d.label),
+                    value: Value::new(a, ea),
+                    rule: GoldenRule::Statistical,
+                });
                 // The deviation falls with R_int beyond its errors
                 // (smallest against largest size).
                 let (first, last) = (d.y[0].abs(), d.y[d.y.len() - 1].abs());
@@ -679,7 +690,7 @@ fn table_note(label: &str, rows: &[Comparison]) -> String {
 /// The golden table of the sizes: R_int, N, then per model the values
 /// gated (statistically against their error column, or deterministically
 /// at [`compare_hydro::RTOL`]) or only recorded.
-fn golden_table(rows: &[(f64, usize, Comparison)]) -> GoldenItem {
+fn golden_table(name: &str, rows: &[(f64, usize, Comparison)]) -> GoldenItem {
     type Pick = fn(&compare_hydro::ModelComparison) -> f64;
     use GoldenRule::{RecordOnly as Rec, Statistical as Stat};
     let det = GoldenRule::Deterministic {
@@ -770,9 +781,14 @@ fn golden_table(rows: &[(f64, usize, Comparison)]) -> GoldenItem {
         column(name, values, rule, err)
     }));
     GoldenItem::Table {
-        name: "sizes".into(),
+        name: name.into(),
         columns,
     }
+}
+
+/// A file-name part from a family tag: "swapped Ω = 2" → "swapped_omega2".
+fn slug(tag: &str) -> String {
+    tag.replace("Ω = ", "omega").replace(' ', "_")
 }
 
 #[cfg(test)]
@@ -817,6 +833,10 @@ mod tests {
         assert!(out.checks.iter().all(|c| c.outcome != Outcome::Error));
         assert!(out.checks[..2].iter().all(|c| c.outcome == Outcome::Pass));
         assert!(out.notes.iter().any(|n| n.contains("degree 2 fit")));
-        assert!(out.golden.is_empty());
+        // The full variant pins the family's sizes table and every
+        // deviation's limit.
+        let tables = out.golden.iter().filter(|g| matches!(g, GoldenItem::Table { name, .. } if name == "sizes_small")).count();
+        let limits = out.golden.iter().filter(|g| matches!(g, GoldenItem::Scalar { name, .. } if name.ends_with("at R_int → ∞"))).count();
+        assert_eq!((tables, limits), (1, n_dev));
     }
 }

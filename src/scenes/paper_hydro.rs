@@ -2,7 +2,8 @@
 //! [`crate::sweep::figures`]: the plots go into the report, the numbers
 //! into its notes, and each figure's qualitative claim is a check.
 use crate::harness::{
-    Check, Family, Rule, Scene, SceneContext, SceneMeta, SceneOutput, Source, Suite,
+    Check, Column, Family, GoldenItem, GoldenRule, Plot, Rule, Scene, SceneContext, SceneMeta,
+    SceneOutput, Source, Suite,
 };
 use crate::sweep::figures;
 
@@ -52,6 +53,7 @@ impl Scene for Figures {
                         )
                         .timed(t0.elapsed().as_secs_f64()),
                     );
+                    out.golden.extend(plots.iter().map(curves_table));
                     out.plots.extend(plots);
                 }
                 Err(e) => out.checks.push(Check::error(name, &e, Rule::Exact)),
@@ -60,5 +62,33 @@ impl Scene for Figures {
         // Run times are not deterministic: keep them out of the notes.
         out.notes = notes.into_iter().filter(|n| !n.ends_with(" s")).collect();
         out
+    }
+}
+
+/// The golden table of one figure: every curve's points in order, with
+/// the curve's index; the values at the figures' solver tolerance.
+fn curves_table(plot: &Plot) -> GoldenItem {
+    let det = GoldenRule::Deterministic {
+        rtol: figures::FIGURE_RTOL,
+    };
+    let (mut index, mut x, mut y) = (vec![], vec![], vec![]);
+    for (i, s) in plot.series.iter().enumerate() {
+        index.extend(std::iter::repeat_n(i as f64, s.x.len()));
+        x.extend(&s.x);
+        y.extend(&s.y);
+    }
+    let column = |name: &str, values, rule| Column {
+        name: name.into(),
+        values,
+        rule,
+        error_column: None,
+    };
+    GoldenItem::Table {
+        name: plot.name.clone(),
+        columns: vec![
+            column("curve", index, GoldenRule::RecordOnly),
+            column("x", x, det.clone()),
+            column("y", y, det),
+        ],
     }
 }
