@@ -48,7 +48,9 @@
 //! Output: a table on stdout; `--json FILE` writes the JSON object
 //! atomically (`--json -`: stdout); `--csv DIR` writes
 //! `DIR/compare-<model>.csv` with columns
-//! `r,n_md,n_md_err,n_hydro,t_md,t_md_err,t_hydro,p_md,p_md_err`.
+//! `r,n_md,n_md_err,n_hydro,t_md,t_md_err,t_hydro,p_md,p_md_err`, and
+//! `DIR/transport-edges.csv`, `DIR/transport-bins.csv` with the heat flux,
+//! κ and loss measured in the run ([`crate::compare::transport`]).
 //! Exit codes: 0 ok; 2 bad input (one line naming the flag and range); 1
 //! engine or solver failure.
 use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArgs, plan_spec};
@@ -149,6 +151,7 @@ fn plan(a: &CompareArgs) -> Result<crate::md::observables::PlanSpec, Error> {
         ObservableKind::Profile,
         ObservableKind::Temperature,
         ObservableKind::Pressure,
+        ObservableKind::Transport,
     ]
     .into_iter()
     .collect();
@@ -197,7 +200,12 @@ pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     match a.outputs.json.as_deref() {
         Some(p) if p.as_os_str() == "-" => println!("{json}"),
         Some(p) => write_atomic(p, json.as_bytes())?,
-        None => print!("{}", table(&cmp)),
+        None => {
+            print!("{}", table(&cmp));
+            if let Some(t) = &cmp.transport {
+                println!("{}", transport::table(t));
+            }
+        }
     }
     eprintln!(
         "compare-hydro: {} collisions in {:.2} s; {} model(s)",
@@ -242,5 +250,32 @@ fn write_csvs(
             text.as_bytes(),
         )?;
     }
+    if let Some(t) = &c.transport {
+        write_transport_csvs(dir, t)?;
+    }
+    Ok(())
+}
+
+/// `DIR/transport-edges.csv` (per inner bin edge: r, ν, q from the balance
+/// and directly, ∂_r T, κ_MD, κ_Enskog, bulk) and `DIR/transport-bins.csv`
+/// (per bin: r, ν, I_MD, I_Enskog). MD units (d = m = 1).
+fn write_transport_csvs(dir: &std::path::Path, t: &transport::TransportComparison) -> Result<(), Error> {
+    let mut e = String::from("r,nu,q_balance,q_balance_err,q_direct,q_direct_err,dt_dr,dt_dr_err,kappa_md,kappa_md_err,kappa_enskog,bulk\n");
+    for j in 0..t.edge_r.len() {
+        e += &format!(
+            "{:.6},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{}\n",
+            t.edge_r[j], t.edge_nu[j], t.q_balance[j], t.q_balance_err[j], t.q_direct[j], t.q_direct_err[j],
+            t.dt_dr[j], t.dt_dr_err[j], t.kappa_md[j], t.kappa_md_err[j], t.kappa_enskog[j], u8::from(t.bulk[j])
+        );
+    }
+    write_atomic(&dir.join("transport-edges.csv"), e.as_bytes())?;
+    let mut b = String::from("r,nu,i_md,i_md_err,i_enskog\n");
+    for k in 0..t.bin_r.len() {
+        b += &format!(
+            "{:.6},{:.10e},{:.10e},{:.10e},{:.10e}\n",
+            t.bin_r[k], t.bin_nu[k], t.i_md[k], t.i_md_err[k], t.i_enskog[k]
+        );
+    }
+    write_atomic(&dir.join("transport-bins.csv"), b.as_bytes())?;
     Ok(())
 }

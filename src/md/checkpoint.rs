@@ -61,6 +61,10 @@ struct AccBits {
     wall_impulse_outer: u64,
     energy_injected: u64,
     energy_dissipated: u64,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    loss_by_bin: Vec<u64>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    transfer_by_edge: Vec<u64>,
 }
 
 /// A sample schedule and its progress, f64 as bits.
@@ -187,6 +191,8 @@ impl Checkpoint {
                 wall_impulse_outer: a.wall_impulse_outer.to_bits(),
                 energy_injected: a.energy_injected.to_bits(),
                 energy_dissipated: a.energy_dissipated.to_bits(),
+                loss_by_bin: bits(&a.loss_by_bin),
+                transfer_by_edge: bits(&a.transfer_by_edge),
             },
             rng_inner: st.rng_inner.as_ref().map(StreamState::capture),
             rng_outer: st.rng_outer.as_ref().map(StreamState::capture),
@@ -288,8 +294,11 @@ impl Checkpoint {
         if !finite || !st.time.is_finite() {
             return bad("non-finite disk state");
         }
-        if s.acc.virial_by_bin.len() != st.acc.virial_by_bin.len() {
-            return bad("virial grid differs");
+        if s.acc.virial_by_bin.len() != st.acc.virial_by_bin.len()
+            || s.acc.loss_by_bin.len() != st.acc.loss_by_bin.len()
+            || s.acc.transfer_by_edge.len() != st.acc.transfer_by_edge.len()
+        {
+            return bad("virial grid or transport tallies differ");
         }
         st.acc = Accumulators {
             virial: f64::from_bits(s.acc.virial),
@@ -298,6 +307,8 @@ impl Checkpoint {
             wall_impulse_outer: f64::from_bits(s.acc.wall_impulse_outer),
             energy_injected: f64::from_bits(s.acc.energy_injected),
             energy_dissipated: f64::from_bits(s.acc.energy_dissipated),
+            loss_by_bin: unbits(&s.acc.loss_by_bin),
+            transfer_by_edge: unbits(&s.acc.transfer_by_edge),
         };
         if st.rng_inner.is_some() != s.rng_inner.is_some()
             || st.rng_outer.is_some() != s.rng_outer.is_some()

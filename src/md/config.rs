@@ -226,6 +226,11 @@ pub struct MdConfig {
     initial_temperature: f64,
     audit: bool,
     virial_grid: Option<RadialGrid>,
+    /// Tally the collisional loss per bin and the collisional energy
+    /// transfer across the bin edges of `virial_grid` (the `transport`
+    /// observable); off, and absent from the serialised form, otherwise.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    transport: bool,
     progress: bool,
     #[serde(skip_serializing_if = "Perturbation::is_none")]
     perturbation: Perturbation,
@@ -242,6 +247,8 @@ struct MdConfigRaw {
     initial_temperature: f64,
     audit: bool,
     virial_grid: Option<RadialGrid>,
+    #[serde(default)]
+    transport: bool,
     progress: bool,
     #[serde(default)]
     perturbation: Perturbation,
@@ -259,6 +266,7 @@ impl TryFrom<MdConfigRaw> for MdConfig {
             initial_temperature: r.initial_temperature,
             audit: r.audit,
             virial_grid: r.virial_grid,
+            transport: r.transport,
             progress: r.progress,
             perturbation: r.perturbation,
         };
@@ -288,6 +296,7 @@ impl MdConfig {
             initial_temperature: 1.0,
             audit: false,
             virial_grid: None,
+            transport: false,
             progress: false,
             perturbation: Perturbation::None,
         };
@@ -313,6 +322,18 @@ impl MdConfig {
     pub fn with_virial_grid(mut self, grid: Option<RadialGrid>) -> Result<Self, MdError> {
         check_virial_grid(&self.domain, grid.as_ref())?;
         self.virial_grid = grid;
+        Ok(self)
+    }
+
+    /// The same run with the transport tallies on or off: the collisional
+    /// energy loss per bin of the virial grid (at the contact point) and
+    /// the collisional energy transfer across its inner bin edges.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] when switched on without a virial grid.
+    pub fn with_transport(mut self, on: bool) -> Result<Self, MdError> {
+        self.transport = on;
+        self.check()?;
         Ok(self)
     }
 
@@ -378,6 +399,10 @@ impl MdConfig {
     pub fn virial_grid(&self) -> Option<&RadialGrid> {
         self.virial_grid.as_ref()
     }
+    /// Transport tallies on (see [`MdConfig::with_transport`]).
+    pub fn transport(&self) -> bool {
+        self.transport
+    }
     /// Show a progress bar on stderr (only ever when stderr is a terminal).
     pub fn progress(&self) -> bool {
         self.progress
@@ -405,6 +430,7 @@ impl MdConfig {
         melt.tc = 0.0;
         melt.audit = false;
         melt.virial_grid = None;
+        melt.transport = false;
         if let Domain::Annulus { inner, outer, .. } = &mut melt.domain {
             *inner = WallKind::Elastic;
             *outer = WallKind::Elastic;

@@ -29,6 +29,18 @@ pub struct Accumulators {
     pub energy_injected: f64,
     /// Kinetic energy lost in inelastic disk–disk and disk–wall collisions.
     pub energy_dissipated: f64,
+    /// Energy lost in disk–disk collisions whose contact point lies in each
+    /// bin of the virial grid (transport tallies only; else empty).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub loss_by_bin: Vec<f64>,
+    /// Collisional energy transfer outward across each edge of the virial
+    /// grid (`bins + 1` entries; the two wall edges stay 0): for a pair
+    /// whose centres straddle the edge, the energy gained by the outer disk
+    /// when the contact point lies inside the edge, or lost by the inner
+    /// disk when it lies outside (the loss stays on the contact's side).
+    /// Transport tallies only; else empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub transfer_by_edge: Vec<f64>,
 }
 
 /// Everything an observer may read at a sample.

@@ -180,6 +180,8 @@ impl State {
             tc_elastic: 0,
             acc: Accumulators {
                 virial_by_bin: vec![0.0; nb],
+                loss_by_bin: vec![0.0; if cfg.transport() { nb } else { 0 }],
+                transfer_by_edge: vec![0.0; if cfg.transport() { nb + 1 } else { 0 }],
                 ..Default::default()
             },
             rng_inner,
@@ -283,8 +285,32 @@ impl State {
         if let Some(g) = &self.virial_grid {
             let cx = self.d[b].x + 0.5 * dx;
             let cy = self.d[b].y + 0.5 * dy;
-            if let Some(k) = g.bin_of((cx * cx + cy * cy).sqrt()) {
+            let rc = (cx * cx + cy * cy).sqrt();
+            if let Some(k) = g.bin_of(rc) {
                 self.acc.virial_by_bin[k] += o.virial;
+                if !self.acc.loss_by_bin.is_empty() {
+                    self.acc.loss_by_bin[k] += o.energy_lost;
+                }
+            }
+            if !self.acc.transfer_by_edge.is_empty() {
+                let ke = |d: &Disk| 0.5 * (d.vx * d.vx + d.vy * d.vy);
+                let (da, db) = (&self.d[a], &self.d[b]);
+                // Energy change of each disk: ½|v + Δv|² − ½|v|².
+                let de_a = ke(da) - 0.5 * ((da.vx - o.dv[0]).powi(2) + (da.vy - o.dv[1]).powi(2));
+                let de_b = ke(db) - 0.5 * ((db.vx + o.dv[0]).powi(2) + (db.vy + o.dv[1]).powi(2));
+                let (ra, rb) = (da.x.hypot(da.y), db.x.hypot(db.y));
+                let ((r_in, de_in), (r_out, de_out)) =
+                    if ra < rb { ((ra, de_a), (rb, de_b)) } else { ((rb, de_b), (ra, de_a)) };
+                let w = (g.r_hi - g.r_lo) / g.bins as f64;
+                let first = ((r_in - g.r_lo) / w).floor() as i64 + 1;
+                let last = ((r_out - g.r_lo) / w).ceil() as i64 - 1;
+                for j in first.max(1)..=last.min(g.bins as i64 - 1) {
+                    let edge = g.r_lo + j as f64 * w;
+                    if edge > r_in && edge < r_out {
+                        self.acc.transfer_by_edge[j as usize] +=
+                            if rc < edge { -de_in } else { de_out };
+                    }
+                }
             }
         }
         // Grazing guard: the predictor must see the pair receding

@@ -72,7 +72,7 @@ struct Config {
 /// The full variant: the paper's Fig. 8 range, four grids.
 const FULL: Config = Config {
     name: "hydro2d_binodal",
-    description: "2-D steady states (issue 6): the hydrostatic binodal over 1.5 ≤ Ω ≤ 6 at Λ = 81.09 (main) beside the k = 1 marginal and spinodal lines; grid convergence of the Ω = 4 fold (20×16…160×128, order, Richardson, error vs time); branch diagrams A1²/a0² vs f (main Ω = 3, 4, 5; swapped Ω = 4, Λ = 377); the swapped binodal line at Λ = 377 (2.5 ≤ Ω ≤ 6)",
+    description: "2-D steady states (the full θ-dependent hydrostatics): the hydrostatic binodal over 1.5 ≤ Ω ≤ 6 at Λ = 81.09 (main) beside the k = 1 marginal and spinodal lines; grid convergence of the Ω = 4 fold (20×16…160×128, order, Richardson, error vs time); branch diagrams A1²/a0² vs f (main Ω = 3, 4, 5; swapped Ω = 4, Λ = 377); the swapped binodal line at Λ = 377 (2.5 ≤ Ω ≤ 6)",
     suites: &[Suite::Full],
     expected_seconds: 25.0,
     omegas: &[1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0],
@@ -86,7 +86,7 @@ const FULL: Config = Config {
 /// The quick variant: three Ω, coarse grids.
 const QUICK: Config = Config {
     name: "hydro2d_binodal_quick",
-    description: "2-D steady states (issue 6), quick: the hydrostatic binodal at Ω = 3, 4, 5, Λ = 81.09 (main) on 24×16; fold convergence 12×8…48×32; branch diagrams (main Ω = 4; swapped Ω = 4, Λ = 377)",
+    description: "2-D steady states (the full θ-dependent hydrostatics), quick: the hydrostatic binodal at Ω = 3, 4, 5, Λ = 81.09 (main) on 24×16; fold convergence 12×8…48×32; branch diagrams (main Ω = 4; swapped Ω = 4, Λ = 377)",
     suites: &[Suite::Quick],
     expected_seconds: 2.0,
     omegas: &[3.0, 4.0, 5.0],

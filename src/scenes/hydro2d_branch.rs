@@ -35,7 +35,7 @@ impl Scene for BranchQuick {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
             "hydro2d_branch_quick",
-            "2-D steady states (issue 6): the k = 1 branch from the dense marginal point at Ω = 4, Λ = 81.09 (main) on 20×16 and 40×32 grids: bifurcation f → 1-D marginal border, fold f converges, criticality; golden",
+            "2-D steady states (the full θ-dependent hydrostatics): the k = 1 branch from the dense marginal point at Ω = 4, Λ = 81.09 (main) on 20×16 and 40×32 grids: bifurcation f → 1-D marginal border, fold f converges, criticality; golden",
             &[Suite::Quick, Suite::Full],
             Family::Hydro,
             2.0,

@@ -93,7 +93,7 @@ impl Scene for Crossing {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
             "hydro_growth_crossing_quick",
-            "Issue 16: γ₀(k = 1) of the linearised full hydrodynamics changes sign at the 1-D hydrostatic marginal borders (within 1e-5 relative), with a static mode (real, u → 0) there and growth on the inner side; four (Ω, Λ), both settings, μ = 0.92",
+            "Growth rates: γ₀(k = 1) of the linearised full hydrodynamics changes sign at the 1-D hydrostatic marginal borders (within 1e-5 relative), with a static mode (real, u → 0) there and growth on the inner side; four (Ω, Λ), both settings, μ = 0.92",
             &[Suite::Quick],
             Family::Hydro,
             4.0,
@@ -174,7 +174,7 @@ impl Scene for Crossing {
                         },
                         Rule::Truncation {
                             bound: CROSSING_REL * fb,
-                            reason: "issue 16 target: 1e-5 relative".into(),
+                            reason: "target: 1e-5 relative".into(),
                         },
                     ));
                     let s = &mid.spectrum;
@@ -218,18 +218,21 @@ impl Scene for Rates {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
             "hydro_growth_rates_full",
-            "Issue 16: dispersion γ(k) at Table I (a) (centre-accessible mapping), γ₀(f) across the k = 1 instability interval at Ω = 3 and 5 (Λ = 81.09, R_int = 22), the fastest-growing k, the number of unstable k against the 1-D marginal curve k(f), and the grid-convergence table",
+            "Growth rates: the dispersion γ(k) at Table I (a) (centre-accessible mapping), γ₀(f) across the k = 1 instability interval at Ω = 3 and 5 (Λ = 81.09, R_int = 22), the fastest-growing k, the number of unstable k against the 1-D marginal curve k(f), and the grid-convergence table",
             &[Suite::Full],
             Family::Hydro,
-            15.0,
+            30.0,
         )
         .with_parameters(serde_json::json!({ "table_i_a": {"n": 2634, "omega": 3.0, "r_int": R_INT, "mu": MU, "mapping": "centre-accessible"},
                     "scan_omegas": [3.0, 5.0], "lambda": crate::paper::LAMBDA, "r_int": R_INT, "scan_points": SCAN_POINTS, "kmax": 6,
-                    "convergence_grids": CONV_GRIDS, "state_rtol": STATE_RTOL }))
+                    "convergence_grids": CONV_GRIDS, "state_rtol": STATE_RTOL,
+                    "fastest_mode": {"omega": FASTEST_OMEGA, "mu": MU, "lambdas": FASTEST_LAMBDAS, "kmax": FASTEST_KMAX,
+                        "f": "middle of the k = 1 marginal interval", "example": {"lambda": 1e4, "f": FASTEST_EXAMPLE_F}} }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         dispersions(&mut out, ctx);
+        fastest_mode(&mut out, ctx);
         gamma_of_f(&mut out, ctx);
         convergence(&mut out, ctx);
         out
@@ -324,6 +327,113 @@ fn dispersions(out: &mut SceneOutput, ctx: &SceneContext) {
                 Rule::Exact,
             )),
         }
+    }
+}
+
+/// The fastest-growing k against Λ: Ω, μ (R_int from Λ and μ), the Λ grid
+/// and the modes examined.
+const FASTEST_OMEGA: f64 = 1.5;
+const FASTEST_LAMBDAS: [f64; 6] = [2e3, 3e3, 5e3, 1e4, 2e4, 3e4];
+const FASTEST_KMAX: u32 = 8;
+/// The worked example (Λ = 10⁴, R_int = 244): f of the quench proposal.
+const FASTEST_EXAMPLE_F: f64 = 0.045;
+
+/// R_int = (3Λ/(2π(1 − μ)))^½ at the paper's μ.
+fn r_int_of(lambda: f64) -> f64 {
+    (3.0 * lambda / (2.0 * std::f64::consts::PI * (1.0 - MU))).sqrt()
+}
+
+/// γ(k), k = 1 … `FASTEST_KMAX`, and the fastest-growing k at (Λ, f),
+/// Ω = `FASTEST_OMEGA`, μ = 0.92.
+fn fastest_at(p: &HydroParams, lambda: f64, f: f64) -> Result<(Vec<f64>, u32), String> {
+    let st = annular::solve_from_f(p, f, STATE_RTOL).map_err(|e| e.to_string())?;
+    let prob = GrowthProblem::new(&st, r_int_of(lambda)).map_err(|e| e.to_string())?;
+    let d = scan::dispersion(&prob, FASTEST_KMAX).map_err(|e| e.to_string())?;
+    let best = d
+        .iter()
+        .max_by(|a, b| a.gamma().total_cmp(&b.gamma()))
+        .map_or(0, |s| s.k);
+    Ok((d.iter().map(|s| s.gamma()).collect(), best))
+}
+
+/// The fastest-growing k against Λ at Ω = 1.5 (f in the middle of the
+/// k = 1 interval): it is k = 1 only at moderate Λ. Golden table, plot,
+/// and the check of the worked example (Λ = 10⁴, f = 0.045: k = 3).
+fn fastest_mode(out: &mut SceneOutput, ctx: &SceneContext) {
+    let (mut lam, mut fs, mut ks, mut gs) = (vec![], vec![], vec![], vec![]);
+    let mut lines = vec![format!(
+        "fastest-growing k against Λ (Ω = {FASTEST_OMEGA}, μ = {MU}, R_int = (3Λ/(2π(1 − μ)))^½, f = middle of the k = 1 interval, k = 1 … {FASTEST_KMAX}):"
+    )];
+    for &lambda in &FASTEST_LAMBDAS {
+        let label = format!("Ω = {FASTEST_OMEGA}, Λ = {lambda}");
+        let res = params(FASTEST_OMEGA, L(lambda), WallSetting::Main, ctx.perturbation).and_then(|p| {
+            let iv = stability::marginal_interval(&p, 1.0, GROWTH_BORDER_RTOL).map_err(|e| e.to_string())?;
+            let Some((a, b)) = iv else { return Ok(None) };
+            let f = 0.5 * (a + b);
+            fastest_at(&p, lambda, f).map(|(g, k)| Some((a, b, f, g, k)))
+        });
+        match res {
+            Ok(Some((a, b, f, g, k))) => {
+                lines.push(format!(
+                    "  Λ = {lambda} (R_int = {:.1}): interval ({a:.6}, {b:.6}), f = {f:.6}, fastest k = {k}; γ(k) = {}",
+                    r_int_of(lambda),
+                    g.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(", ")
+                ));
+                lam.push(lambda);
+                fs.push(f);
+                ks.push(k as f64);
+                gs.push(g[k as usize - 1]);
+            }
+            Ok(None) => lines.push(format!("  Λ = {lambda}: no k = 1 instability")),
+            Err(e) => out.checks.push(Check::error(format!("{label}: fastest k"), &e, Rule::Exact)),
+        }
+    }
+    out.notes.push(lines.join("\n"));
+    out.plots.push(Plot {
+        name: "fastest_k".into(),
+        title: format!("Fastest-growing k against Λ, Ω = {FASTEST_OMEGA}, μ = {MU}, f mid-interval"),
+        x_label: "Λ [1]".into(),
+        y_label: "fastest-growing k [1]".into(),
+        log_x: true,
+        log_y: false,
+        series: vec![Series {
+            label: "linearised hydrodynamics".into(),
+            x: lam.clone(),
+            y: ks.clone(),
+            err: None,
+            points: true,
+        }],
+    });
+    let det = |rtol| GoldenRule::Deterministic { rtol };
+    let column = |name: &str, values, rule| Column {
+        name: name.into(),
+        values,
+        rule,
+        error_column: None,
+    };
+    out.golden.push(GoldenItem::Table {
+        name: "fastest_k".into(),
+        columns: vec![
+            column("lambda", lam, GoldenRule::RecordOnly),
+            column("f", fs, det(GROWTH_BORDER_RTOL)),
+            column("k_fastest", ks, det(GOLDEN_X_RTOL)),
+            column("gamma_max", gs, det(GOLDEN_GAMMA_RTOL)),
+        ],
+    });
+    // The worked example of VALIDATION.md (check 10) and of the quench.
+    let example = params(FASTEST_OMEGA, L(1e4), WallSetting::Main, ctx.perturbation)
+        .and_then(|p| fastest_at(&p, 1e4, FASTEST_EXAMPLE_F));
+    match example {
+        Ok((g, k)) => out.checks.push(Check::statement(
+            format!("Ω = {FASTEST_OMEGA}, Λ = 1e4, R_int = 244, f = {FASTEST_EXAMPLE_F}: the fastest-growing mode is k = 3, not k = 1"),
+            k == 3,
+            format!(
+                "fastest k = {k}; γ(k) = {}",
+                g.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(", ")
+            ),
+            Source::Engine("linearised hydrodynamics (growth operator)".into()),
+        )),
+        Err(e) => out.checks.push(Check::error("fastest k at Λ = 1e4, f = 0.045", &e, Rule::Exact)),
     }
 }
 
@@ -445,7 +555,7 @@ fn convergence(out: &mut SceneOutput, ctx: &SceneContext) {
                     },
                     Rule::Truncation {
                         bound: GRID_CONVERGED_REL * scale,
-                        reason: "issue 16 target: converged to 1e-6 relative at the shipped grid"
+                        reason: "target: converged to 1e-6 relative at the shipped grid"
                             .into(),
                     },
                 ));

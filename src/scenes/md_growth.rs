@@ -113,7 +113,7 @@ impl Scene for Relaxation {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
             "md_growth_relaxation_full",
-            "Issue 16: MD decay time of the first Fourier mode of the disk angles vs hydrodynamic 1/|γ₀(k=1)| at Ω = 5 below f_min (N = 1000…1600, R_int = 22, μ = 0.92; critical slowing down), and the early MD growth of ⟨A₁²⟩ inside the interval (N = 2000, 12 seeds) vs e^{2γ₀t}",
+            "Linear relaxation in MD: the decay time of the first Fourier mode of the disk angles vs hydrodynamic 1/|γ₀(k=1)| at Ω = 5 below f_min (N = 1000…1600, R_int = 22, μ = 0.92; critical slowing down), and the early MD growth of ⟨A₁²⟩ inside the interval (N = 2000, 12 seeds) vs e^{2γ₀t}",
             &[Suite::Full],
             Family::Md,
             150.0,

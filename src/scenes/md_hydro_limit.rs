@@ -474,6 +474,7 @@ impl HydroLimit {
                     ObservableKind::Profile,
                     ObservableKind::Temperature,
                     ObservableKind::Pressure,
+                    ObservableKind::Transport,
                 ]
                 .into_iter()
                 .collect(),
@@ -663,6 +664,19 @@ fn table_note(label: &str, rows: &[Comparison]) -> String {
             c.models[0].pressure_md.value,
             c.models[0].pressure_md.error
         );
+        if let Some(t) = &c.transport {
+            let m = |x: &Option<compare_hydro::Measured>| {
+                x.as_ref().map_or("—".into(), |m| format!("{:.4} ± {:.4}", m.value, m.error))
+            };
+            s += &format!(
+                "\n    transport (measured in the run): κ_MD/κ_Enskog = {} over {} bulk edges, I_MD/I_Enskog = {} (exact cooling factor), q_direct vs q_balance χ² = {:.1} for {} edges",
+                m(&t.kappa_ratio),
+                t.bulk.iter().filter(|&&b| b).count(),
+                m(&t.loss_ratio),
+                t.flux_chi2.0,
+                t.flux_chi2.1
+            );
+        }
         for m in &c.models {
             s += &format!(
                 "\n    {:<16} L2 {:.4} ± {:.4} ({:.1}σ), max {:.4} ± {:.4}, T L2 {:.3} ± {:.3}, P ratio {:.4} ± {:.4} (P_hydro {:.5}), T_wall MD {:.3} ± {:.3} vs {:.3}, ξ = {:.2}",

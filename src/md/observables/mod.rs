@@ -7,6 +7,7 @@
 //! | `profile` | [`profile`] | radial density n(r)/n_c per bin |
 //! | `temperature` | [`temperature`] | T(r) per bin, global T, equipartition, velocity subsample |
 //! | `pressure` | [`pressure`] | collisional-virial pressure (box or per bin), wall momentum fluxes, βP/n |
+//! | `transport` | [`transport`] | collisional loss I(r) per bin, radial heat flux from the energy balance and directly (annulus) |
 //! | `spectrum` | [`spectrum`] | ⟨A_k²⟩/a_0² for k = 1..K |
 //! | `p1` | [`p1`] | histogram P_1 of A_1²/a_0², its maximum and width |
 //! | `com` | [`com`] | centre-of-mass trajectory |
@@ -45,6 +46,7 @@ pub mod energy;
 pub mod mode;
 pub mod p1;
 pub mod pressure;
+pub mod transport;
 pub mod profile;
 pub mod snapshots;
 pub mod spectrum;
@@ -67,6 +69,8 @@ pub enum ObservableKind {
     Temperature,
     /// `pressure`.
     Pressure,
+    /// `transport`.
+    Transport,
     /// `spectrum`.
     Spectrum,
     /// `p1`.
@@ -79,11 +83,12 @@ pub enum ObservableKind {
 
 impl ObservableKind {
     /// All kinds, in output order.
-    pub const ALL: [ObservableKind; 8] = [
+    pub const ALL: [ObservableKind; 9] = [
         ObservableKind::Energy,
         ObservableKind::Profile,
         ObservableKind::Temperature,
         ObservableKind::Pressure,
+        ObservableKind::Transport,
         ObservableKind::Spectrum,
         ObservableKind::P1,
         ObservableKind::Com,
@@ -97,6 +102,7 @@ impl ObservableKind {
             ObservableKind::Profile => "profile",
             ObservableKind::Temperature => "temperature",
             ObservableKind::Pressure => "pressure",
+            ObservableKind::Transport => "transport",
             ObservableKind::Spectrum => "spectrum",
             ObservableKind::P1 => "p1",
             ObservableKind::Com => "com",
@@ -120,7 +126,7 @@ impl ObservableKind {
                     return Err(InvalidParameter::new(
                         crate::Param::Observe,
                         item,
-                        "comma-separated names from energy, profile, temperature, pressure, spectrum, p1, com, snapshots",
+                        "comma-separated names from energy, profile, temperature, pressure, transport, spectrum, p1, com, snapshots",
                     ));
                 }
             }
@@ -134,6 +140,7 @@ impl ObservableKind {
         matches!(
             self,
             ObservableKind::Profile
+                | ObservableKind::Transport
                 | ObservableKind::Spectrum
                 | ObservableKind::P1
                 | ObservableKind::Com
@@ -386,6 +393,9 @@ pub struct Observables {
     /// `pressure`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pressure: Option<pressure::PressureResult>,
+    /// `transport`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub transport: Option<transport::TransportResult>,
     /// `spectrum`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spectrum: Option<spectrum::SpectrumResult>,
@@ -410,6 +420,8 @@ pub struct ObserverSet {
     profile: Option<profile::ProfileObserver>,
     temperature: Option<temperature::TemperatureObserver>,
     pressure: Option<pressure::PressureObserver>,
+    #[serde(default)]
+    transport: Option<transport::TransportObserver>,
     spectrum: Option<spectrum::SpectrumObserver>,
     p1: Option<p1::P1Observer>,
     com: Option<com::ComObserver>,
@@ -434,6 +446,13 @@ impl ObserverSet {
             (Some(b), true) => Some(profile::ProfileObserver::new(b.clone())),
             _ => None,
         };
+        let transport = match (&bins, want(ObservableKind::Transport), domain) {
+            (Some(b), true, Domain::Annulus { inner, .. }) => Some(transport::TransportObserver::new(
+                b.clone(),
+                matches!(inner, crate::md::WallKind::Thermal { .. }),
+            )),
+            _ => None,
+        };
         Ok(Self {
             samples: 0,
             energy: want(ObservableKind::Energy).then(energy::EnergyObserver::new),
@@ -447,6 +466,7 @@ impl ObserverSet {
             }),
             pressure: want(ObservableKind::Pressure)
                 .then(|| pressure::PressureObserver::new(region, bins.clone())),
+            transport,
             spectrum: want(ObservableKind::Spectrum)
                 .then(|| spectrum::SpectrumObserver::new(plan.kmax)),
             p1: want(ObservableKind::P1).then(|| p1::P1Observer::new(plan.p1_bin_width)),
@@ -496,6 +516,7 @@ impl ObserverSet {
             profile: self.profile.as_ref().map(|o| o.finish()).transpose()?,
             temperature: self.temperature.as_ref().map(|o| o.finish()).transpose()?,
             pressure: self.pressure.as_ref().map(|o| o.finish()).transpose()?,
+            transport: self.transport.as_ref().map(|o| o.finish()).transpose()?,
             spectrum: self.spectrum.as_ref().map(|o| o.finish()).transpose()?,
             p1: self.p1.as_ref().map(|o| o.finish()).transpose()?,
             com: self.com.as_ref().map(|o| o.finish()).transpose()?,
@@ -517,6 +538,9 @@ impl Observer for ObserverSet {
             o.on_sample(view);
         }
         if let Some(o) = &mut self.pressure {
+            o.on_sample(view);
+        }
+        if let Some(o) = &mut self.transport {
             o.on_sample(view);
         }
         if let Some(o) = &mut self.spectrum {

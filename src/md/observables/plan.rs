@@ -311,18 +311,21 @@ impl PlanSpec {
     }
 
     /// The engine configuration this plan needs: `cfg` with the per-bin
-    /// virial grid switched on when pressure is observed in the annulus.
+    /// virial grid switched on when pressure or transport is observed in
+    /// the annulus (and the transport tallies with transport).
     ///
     /// # Errors
     /// `--bins` or geometry errors of [`RadialBins::new`].
     pub fn engine_config(&self, cfg: &MdConfig) -> Result<MdConfig, InvalidParameter> {
+        let transport = self.observe.contains(&ObservableKind::Transport);
         if let Region::Annulus { r_int, r_ext } = Region::of(cfg.domain())
-            && self.observe.contains(&ObservableKind::Pressure)
+            && (self.observe.contains(&ObservableKind::Pressure) || transport)
         {
             let grid = RadialBins::new(r_int, r_ext, self.bins)?.grid;
             return cfg
                 .clone()
                 .with_virial_grid(Some(grid))
+                .and_then(|c| c.with_transport(transport))
                 .map_err(|e| match e {
                     MdError::Invalid(p) => p,
                     other => {

@@ -14,6 +14,8 @@ use crate::md::{Domain, MdConfig};
 use crate::units::{CentreMapping, centre_accessible};
 use std::time::Instant;
 
+pub mod transport;
+
 /// Why a comparison could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
@@ -150,6 +152,10 @@ pub struct Comparison {
     pub models: Vec<ModelComparison>,
     /// MD global outer-(non-thermal-)wall momentum flux, n_c T_w units.
     pub pressure_wall_elastic: Option<Measured>,
+    /// Heat conductivity and loss measured in the run against Enskog
+    /// (when the run observed `transport`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transport: Option<transport::TransportComparison>,
 }
 
 /// `⌊(R_ext − R_int) − 1⌋`: bins about one diameter wide.
@@ -449,6 +455,9 @@ pub fn evaluate(
             md_seconds: md.seconds,
             models: out,
             pressure_wall_elastic,
+            transport: md.observables.transport.as_ref().and_then(|tr| {
+                transport::compare(tr, dens, temp, cfg.mu(), (r_int, omega * r_int))
+            }),
         },
         rows,
     ))
