@@ -29,6 +29,63 @@ use std::path::{Path, PathBuf};
 /// Longest chain of symbolic links followed.
 const MAX_LINKS: usize = 40;
 
+/// Longest file name (bytes) of one path component (Linux NAME_MAX).
+pub const NAME_MAX: usize = 255;
+
+/// Bytes of the target's name kept in a temporary name: the rest of
+/// [`NAME_MAX`] holds `.`, `.tmp-`, the process id (≤ 10 digits), the
+/// thread id (≤ 20) and the counter (≤ 20) with their dashes.
+const TEMP_NAME_KEEP: usize = NAME_MAX - 60;
+
+/// The output path that means standard output (`-`, for every output flag).
+pub const STDOUT: &str = "-";
+
+/// True when `path` is `-`: standard output.
+pub fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == STDOUT
+}
+
+/// Run `f` with SIGTERM and SIGINT held back on this thread (blocked, then
+/// delivered when `f` returns): a write that must not be cut in half (a
+/// snapshot frame, a temporary file and its rename) finishes before the
+/// signal's default action ends the process. Holds no state: the mask is
+/// the thread's own, restored even if `f` panics.
+pub fn signals_deferred<T>(f: impl FnOnce() -> T) -> T {
+    struct Restore(libc::sigset_t);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            // SAFETY: restores the mask saved below; `self.0` is a valid
+            // signal set filled in by pthread_sigmask.
+            unsafe {
+                libc::pthread_sigmask(libc::SIG_SETMASK, &self.0, std::ptr::null_mut());
+            }
+        }
+    }
+    // SAFETY: sigset_t is plain data (zeroed is a valid value to fill);
+    // pthread_sigmask only changes this thread's mask.
+    let _restore = unsafe {
+        let mut set: libc::sigset_t = std::mem::zeroed();
+        libc::sigemptyset(&mut set);
+        libc::sigaddset(&mut set, libc::SIGTERM);
+        libc::sigaddset(&mut set, libc::SIGINT);
+        let mut old: libc::sigset_t = std::mem::zeroed();
+        libc::pthread_sigmask(libc::SIG_BLOCK, &set, &mut old);
+        Restore(old)
+    };
+    f()
+}
+
+/// Write `data` to standard output and flush it.
+///
+/// # Errors
+/// The underlying write error (a closed pipe ends the process by SIGPIPE
+/// in the `validate` binary, which restores the default action).
+pub fn write_stdout(data: &[u8]) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(data)?;
+    out.flush()
+}
+
 /// What a (resolved) output path is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TargetKind {
@@ -53,7 +110,7 @@ pub fn resolve(path: &Path) -> std::io::Result<PathBuf> {
         match std::fs::symlink_metadata(&p) {
             Ok(m) if m.file_type().is_symlink() => {
                 let t = std::fs::read_link(&p)?;
-                p = if t.is_absolute() {
+                let next = if t.is_absolute() {
                     t
                 } else {
                     match p.parent() {
@@ -61,6 +118,16 @@ pub fn resolve(path: &Path) -> std::io::Result<PathBuf> {
                         None => t,
                     }
                 };
+                // A kernel "magic" link (`/proc/self/fd/1` → `pipe:[123]`,
+                // the target of `/dev/stdout` and of `>(…)`) names no path,
+                // but opening the link itself reaches the pipe or socket:
+                // the link is then the target (written through).
+                if std::fs::symlink_metadata(&next).is_err()
+                    && std::fs::metadata(&p).is_ok_and(|m| !m.is_file() && !m.is_dir())
+                {
+                    return Ok(p);
+                }
+                p = next;
             }
             Ok(_) => return Ok(p),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(p),
@@ -120,10 +187,20 @@ fn existing_ancestor(path: &Path) -> PathBuf {
 /// (the thread id is in the name) and per call within a thread (a name in
 /// use exists), with no process-global counter.
 pub fn temp_path(target: &Path) -> PathBuf {
-    let name = target
+    let mut name = target
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
+    // The temporary name must be legal wherever the target's is (at most
+    // NAME_MAX = 255 bytes): a long name is cut (on a character boundary)
+    // to leave room for the `.`, `.tmp-PID-THREAD-K` suffix.
+    if name.len() > TEMP_NAME_KEEP {
+        let mut cut = TEMP_NAME_KEEP;
+        while !name.is_char_boundary(cut) {
+            cut -= 1;
+        }
+        name.truncate(cut);
+    }
     let thread: String = format!("{:?}", std::thread::current().id())
         .chars()
         .filter(char::is_ascii_digit)
@@ -150,6 +227,9 @@ fn is_a_directory(path: &Path) -> std::io::Error {
 /// # Errors
 /// The underlying i/o error; an existing regular file is then unchanged.
 pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
+    if is_stdout(path) {
+        return write_stdout(data);
+    }
     let target = resolve(path)?;
     match target_kind(&target) {
         TargetKind::Directory => Err(is_a_directory(path)),
@@ -158,7 +238,7 @@ pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
             f.write_all(data)?;
             f.flush()
         }
-        kind => {
+        kind => signals_deferred(|| {
             create_folder_of(&target)?;
             let tmp = temp_path(&target);
             let result = (|| {
@@ -176,22 +256,34 @@ pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
                 let _ = std::fs::remove_file(&tmp);
             }
             result
-        }
+        }),
     }
 }
 
 /// An output file written incrementally and committed at the end
 /// ([`AtomicFile::commit`]): a temporary sibling of the (resolved) target
-/// for regular files, renamed over it on commit; for a device or FIFO the
-/// data go to a temporary file in the system's temp folder and are copied
-/// through on commit. Dropped without commit, the temporary file is removed
-/// and the target is untouched.
+/// for regular files, renamed over it on commit. A device, FIFO or
+/// standard output (`-`) is written through as the data come (no
+/// temporary file, so no temporary folder is needed). Dropped without
+/// commit, the temporary file is removed and a regular target is
+/// untouched.
 #[derive(Debug)]
 pub struct AtomicFile {
     target: PathBuf,
     kind: TargetKind,
-    tmp: PathBuf,
+    tmp: Option<PathBuf>,
     out: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+/// Standard output as a file (a duplicate of descriptor 1).
+///
+/// # Errors
+/// Descriptor 1 is closed.
+pub fn stdout_file() -> std::io::Result<std::fs::File> {
+    use std::os::fd::AsFd;
+    Ok(std::fs::File::from(
+        std::io::stdout().as_fd().try_clone_to_owned()?,
+    ))
 }
 
 impl AtomicFile {
@@ -200,24 +292,39 @@ impl AtomicFile {
     /// # Errors
     /// A directory target; the temporary file cannot be created.
     pub fn create(path: &Path) -> std::io::Result<Self> {
+        if is_stdout(path) {
+            return Ok(Self {
+                target: path.to_path_buf(),
+                kind: TargetKind::Special,
+                tmp: None,
+                out: Some(std::io::BufWriter::new(stdout_file()?)),
+            });
+        }
         let target = resolve(path)?;
         let kind = target_kind(&target);
-        if kind == TargetKind::Directory {
-            return Err(is_a_directory(path));
+        match kind {
+            TargetKind::Directory => Err(is_a_directory(path)),
+            TargetKind::Special => {
+                let f = std::fs::OpenOptions::new().write(true).open(&target)?;
+                Ok(Self {
+                    target,
+                    kind,
+                    tmp: None,
+                    out: Some(std::io::BufWriter::new(f)),
+                })
+            }
+            _ => {
+                create_folder_of(&target)?;
+                let tmp = temp_path(&target);
+                let f = std::fs::File::create(&tmp)?;
+                Ok(Self {
+                    target,
+                    kind,
+                    tmp: Some(tmp),
+                    out: Some(std::io::BufWriter::new(f)),
+                })
+            }
         }
-        let tmp = if kind == TargetKind::Special {
-            temp_path(&std::env::temp_dir().join("granular-annulus-output"))
-        } else {
-            create_folder_of(&target)?;
-            temp_path(&target)
-        };
-        let f = std::fs::File::create(&tmp)?;
-        Ok(Self {
-            target,
-            kind,
-            tmp,
-            out: Some(std::io::BufWriter::new(f)),
-        })
     }
 
     /// Append bytes.
@@ -242,42 +349,109 @@ impl AtomicFile {
             .take()
             .ok_or_else(|| std::io::Error::other("output already committed"))?;
         let f = w.into_inner().map_err(|e| e.into_error())?;
-        f.sync_all()?;
-        drop(f);
-        let result = match self.kind {
-            TargetKind::Special => (|| {
-                let mut src = std::fs::File::open(&self.tmp)?;
-                let mut dst = std::fs::OpenOptions::new().write(true).open(&self.target)?;
-                std::io::copy(&mut src, &mut dst)?;
-                dst.flush()
-            })(),
-            _ => {
-                if self.kind == TargetKind::Regular
-                    && let Ok(m) = std::fs::metadata(&self.target)
-                {
-                    let _ = std::fs::set_permissions(&self.tmp, m.permissions());
-                }
-                std::fs::rename(&self.tmp, &self.target)
-            }
+        let Some(tmp) = self.tmp.take() else {
+            // Written through: flushed above.
+            return Ok(());
         };
-        let _ = std::fs::remove_file(&self.tmp);
+        let result = (|| {
+            f.sync_all()?;
+            drop(f);
+            if self.kind == TargetKind::Regular
+                && let Ok(m) = std::fs::metadata(&self.target)
+            {
+                let _ = std::fs::set_permissions(&tmp, m.permissions());
+            }
+            std::fs::rename(&tmp, &self.target)
+        })();
+        if result.is_err() {
+            let _ = std::fs::remove_file(&tmp);
+        }
         result
     }
 }
 
 impl Drop for AtomicFile {
     fn drop(&mut self) {
-        if self.out.is_some() {
-            self.out = None;
-            let _ = std::fs::remove_file(&self.tmp);
+        self.out = None;
+        if let Some(tmp) = self.tmp.take() {
+            let _ = std::fs::remove_file(&tmp);
         }
     }
 }
 
+/// Folders where no new file or folder is ever created: the kernel's
+/// device and process trees. An existing device there (`/dev/null`,
+/// `/dev/stdout`) is written through; a new name there (`/dev/null_plots`,
+/// `/dev/x.json`) is refused.
+pub const DEVICE_FOLDERS: [&str; 3] = ["/dev", "/proc", "/sys"];
+
+/// True when the (absolute, canonical) `folder` is one of
+/// [`DEVICE_FOLDERS`] or below one.
+fn is_device_folder(folder: &Path) -> bool {
+    DEVICE_FOLDERS.iter().any(|d| folder.starts_with(d))
+}
+
+/// The canonical form of `path` (which need not exist): its nearest
+/// existing ancestor canonicalised, with the missing rest appended.
+pub fn canonical(path: &Path) -> PathBuf {
+    let abs = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir().unwrap_or_default().join(path)
+    };
+    let mut rest = Vec::new();
+    let mut a = abs.as_path();
+    loop {
+        if let Ok(c) = std::fs::canonicalize(a) {
+            let mut c = c;
+            for r in rest.iter().rev() {
+                c.push(r);
+            }
+            return c;
+        }
+        match (a.parent(), a.file_name()) {
+            (Some(p), Some(n)) => {
+                rest.push(n.to_os_string());
+                a = p;
+            }
+            _ => return abs,
+        }
+    }
+}
+
+/// Refuse a new name (file or folder) to be created below a device folder,
+/// and a name component longer than [`NAME_MAX`].
+fn check_new_name(
+    target: &Path,
+    bad: &dyn Fn(String) -> InvalidParameter,
+) -> Result<(), InvalidParameter> {
+    if let Some(c) = target
+        .components()
+        .map(|c| c.as_os_str().len())
+        .find(|&l| l > NAME_MAX)
+    {
+        return Err(bad(format!(
+            "a path whose every name has at most {NAME_MAX} bytes (one has {c})"
+        )));
+    }
+    let folder = canonical(&folder_of(target));
+    if is_device_folder(&folder) {
+        return Err(bad(format!(
+            "a path outside the device folders {} (only an existing device there is written through; {} does not exist)",
+            DEVICE_FOLDERS.join(", "),
+            target.display()
+        )));
+    }
+    Ok(())
+}
+
 /// Check, before any computation, that `path` can be written by
-/// [`write_atomic`]: symlinks resolve, the target is not a directory, an
-/// existing regular file is writable, and its folder exists and accepts a
-/// new (temporary) file. Devices and FIFOs pass (they are written through).
+/// [`write_atomic`]: `-` (standard output) passes; symlinks resolve, the
+/// target is not a directory, an existing regular file is writable, a new
+/// file is not created below a device folder ([`DEVICE_FOLDERS`]), every
+/// name has at most [`NAME_MAX`] bytes, and the folder exists (or can be
+/// created) and accepts a new (temporary) file. Devices and FIFOs pass
+/// (they are written through).
 ///
 /// # Errors
 /// [`InvalidParameter`] naming `flag` and saying what is wrong.
@@ -286,51 +460,68 @@ pub fn check_output_file(
     path: &Path,
 ) -> Result<(), InvalidParameter> {
     let flag = flag.into();
+    if is_stdout(path) {
+        return Ok(());
+    }
     let bad = |why: String| InvalidParameter::new(flag.clone(), path.display(), why);
+    if path.as_os_str().is_empty() {
+        return Err(bad("a file path (empty; `-` is standard output)".into()));
+    }
     let target = resolve(path).map_err(|e| bad(format!("a writable file path ({e})")))?;
     match target_kind(&target) {
         TargetKind::Directory => Err(bad("a file path, not a directory".into())),
         TargetKind::Special => Ok(()),
         kind => {
+            check_new_name(&target, &bad)?;
             if kind == TargetKind::Regular
                 && std::fs::metadata(&target).is_ok_and(|m| m.permissions().readonly())
             {
                 return Err(bad("a writable file (this one is read-only)".into()));
             }
-            let folder = folder_of(&target);
-            let probe_dir = if folder.is_dir() {
-                folder
-            } else {
-                let a = existing_ancestor(&target);
-                if !a.is_dir() {
-                    return Err(bad(format!(
-                        "a path whose folders exist or can be created ({} is not a folder)",
-                        a.display()
-                    )));
-                }
-                a
-            };
-            let probe = temp_path(&probe_dir.join("probe"));
-            match std::fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(&probe)
-            {
-                Ok(_) => {
-                    let _ = std::fs::remove_file(&probe);
-                    Ok(())
-                }
-                Err(e) => Err(bad(format!(
-                    "a file in a writable folder ({}: {e})",
-                    probe_dir.display()
-                ))),
-            }
+            probe_folder(&target, &bad)
         }
     }
 }
 
-/// Check that an output *folder* `path` can be used: it is a directory or
-/// can be created (its nearest existing ancestor is a directory).
+/// Check that a new file can be created in the folder of `target` (or, if
+/// that folder is missing, in its nearest existing ancestor).
+fn probe_folder(
+    target: &Path,
+    bad: &dyn Fn(String) -> InvalidParameter,
+) -> Result<(), InvalidParameter> {
+    let folder = folder_of(target);
+    let probe_dir = if folder.is_dir() {
+        folder
+    } else {
+        let a = existing_ancestor(target);
+        if !a.is_dir() {
+            return Err(bad(format!(
+                "a path whose folders exist or can be created ({} is not a folder)",
+                a.display()
+            )));
+        }
+        a
+    };
+    let probe = temp_path(&probe_dir.join("probe"));
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(bad(format!(
+            "a file in a writable folder ({}: {e})",
+            probe_dir.display()
+        ))),
+    }
+}
+
+/// Check that an output *folder* `path` can be used: an existing folder
+/// that accepts new files, or one that can be created (its nearest
+/// existing ancestor is a writable folder, not below a device folder).
 ///
 /// # Errors
 /// [`InvalidParameter`] naming `flag`.
@@ -339,18 +530,232 @@ pub fn check_output_dir(
     path: &Path,
 ) -> Result<(), InvalidParameter> {
     let flag = flag.into();
-    let bad = |why: &str| InvalidParameter::new(flag.clone(), path.display(), why);
-    let target = resolve(path).map_err(|_| bad("a usable folder (broken symbolic link)"))?;
+    let bad = |why: String| InvalidParameter::new(flag.clone(), path.display(), why);
+    if is_stdout(path) {
+        return Err(bad(
+            "a folder (`-`, standard output, is for file outputs)".into()
+        ));
+    }
+    if path.as_os_str().is_empty() {
+        return Err(bad("a folder path (empty)".into()));
+    }
+    let target = resolve(path).map_err(|_| bad("a usable folder (broken symbolic link)".into()))?;
     match target_kind(&target) {
-        TargetKind::Directory => Ok(()),
+        TargetKind::Directory => probe_folder(&target.join("probe"), &bad),
         TargetKind::Missing => {
+            check_new_name(&target, &bad)?;
             if existing_ancestor(&target).is_dir() {
-                Ok(())
+                probe_folder(&target.join("probe"), &bad)
             } else {
-                Err(bad("a folder path (a parent is not a folder)"))
+                Err(bad("a folder path (a parent is not a folder)".into()))
             }
         }
-        _ => Err(bad("a folder (this path is a file)")),
+        _ => Err(bad("a folder (this path is a file)".into())),
+    }
+}
+
+/// Write the file `name` of an output folder `dir`: `dir/name` by
+/// [`write_atomic`] (the folder created if missing), or, when `dir` is `-`,
+/// to standard output after a `# file: NAME` line (the files of a folder
+/// one after another).
+///
+/// # Errors
+/// The underlying i/o error.
+pub fn write_in_folder(dir: &Path, name: &str, data: &[u8]) -> std::io::Result<PathBuf> {
+    if is_stdout(dir) {
+        let mut text = format!("# file: {name}\n").into_bytes();
+        text.extend_from_slice(data);
+        write_stdout(&text)?;
+        return Ok(dir.to_path_buf());
+    }
+    let path = dir.join(name);
+    write_atomic(&path, data)?;
+    Ok(path)
+}
+
+/// What an output of an [`OutputPlan`] is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    /// One file (`-`: standard output).
+    File,
+    /// A folder of files.
+    Folder,
+    /// A folder of files, or `-`: the files one after another on standard
+    /// output.
+    FolderOrStdout,
+}
+
+/// Where an output or input really goes, for collision checks.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Identity {
+    /// An existing file system object (device and inode).
+    Node(u64, u64),
+    /// A path that does not exist yet (canonical form).
+    Path(PathBuf),
+    /// The null device, or a descriptor that cannot be examined: never
+    /// a collision.
+    Sink,
+}
+
+fn identity(path: &Path) -> Identity {
+    use std::os::unix::fs::MetadataExt;
+    let meta = if is_stdout(path) {
+        stdout_file().and_then(|f| f.metadata())
+    } else {
+        std::fs::metadata(path)
+    };
+    match meta {
+        Ok(m) => {
+            let null = std::fs::metadata("/dev/null").ok();
+            if null.is_some_and(|n| n.rdev() == m.rdev() && m.rdev() != 0) {
+                Identity::Sink
+            } else {
+                Identity::Node(m.dev(), m.ino())
+            }
+        }
+        Err(_) if is_stdout(path) => Identity::Sink,
+        Err(_) => Identity::Path(canonical(&resolve(path).unwrap_or_else(|_| path.into()))),
+    }
+}
+
+/// One planned output or input.
+#[derive(Debug, Clone)]
+struct Planned {
+    flag: crate::Param,
+    path: PathBuf,
+    shape: Shape,
+    /// Another output with the same flag pair may share its path (a
+    /// checkpoint written over the one it resumed).
+    may_share: Option<crate::Param>,
+}
+
+/// Every output path of one command, derived ones (the plot folder)
+/// included, and its input paths, checked together before any
+/// computation ([`OutputPlan::check`]): each output can be written
+/// ([`check_output_file`], [`check_output_dir`]); no two outputs are the
+/// same file or stream (after following symbolic links; the null device
+/// excepted); no output is an input or lies below an input folder.
+#[derive(Debug, Clone, Default)]
+pub struct OutputPlan {
+    outputs: Vec<Planned>,
+    inputs: Vec<Planned>,
+}
+
+impl OutputPlan {
+    /// An empty plan.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Plan an output file (`-`: standard output).
+    pub fn file(&mut self, flag: impl Into<crate::Param>, path: &Path) -> &mut Self {
+        self.outputs.push(Planned {
+            flag: flag.into(),
+            path: path.to_path_buf(),
+            shape: Shape::File,
+            may_share: None,
+        });
+        self
+    }
+
+    /// Plan the command's standard output (a result printed when no file
+    /// is named); `what` names it in messages.
+    pub fn stdout(&mut self, what: impl Into<crate::Param>) -> &mut Self {
+        self.file(what, Path::new(STDOUT))
+    }
+
+    /// Plan an output folder.
+    pub fn folder(
+        &mut self,
+        flag: impl Into<crate::Param>,
+        path: &Path,
+        shape: Shape,
+    ) -> &mut Self {
+        self.outputs.push(Planned {
+            flag: flag.into(),
+            path: path.to_path_buf(),
+            shape,
+            may_share: None,
+        });
+        self
+    }
+
+    /// Plan an input (file or folder) that no output may overwrite; an
+    /// output of flag `may_share` may be the same file (a checkpoint
+    /// written over the checkpoint it resumed).
+    pub fn input(
+        &mut self,
+        flag: impl Into<crate::Param>,
+        path: &Path,
+        may_share: Option<crate::Param>,
+    ) -> &mut Self {
+        self.inputs.push(Planned {
+            flag: flag.into(),
+            path: path.to_path_buf(),
+            shape: Shape::File,
+            may_share,
+        });
+        self
+    }
+
+    /// Check the plan (see the type's doc).
+    ///
+    /// # Errors
+    /// [`InvalidParameter`] naming the flag of the first offending output.
+    pub fn check(&self) -> Result<(), InvalidParameter> {
+        for o in &self.outputs {
+            match o.shape {
+                Shape::File => check_output_file(o.flag.clone(), &o.path)?,
+                Shape::FolderOrStdout if is_stdout(&o.path) => {}
+                Shape::Folder | Shape::FolderOrStdout => {
+                    check_output_dir(o.flag.clone(), &o.path)?;
+                }
+            }
+        }
+        let ids: Vec<Identity> = self.outputs.iter().map(|o| identity(&o.path)).collect();
+        for (i, a) in self.outputs.iter().enumerate() {
+            for (j, b) in self.outputs.iter().enumerate().skip(i + 1) {
+                if ids[i] != Identity::Sink && ids[i] == ids[j] {
+                    return Err(InvalidParameter::new(
+                        b.flag.clone(),
+                        b.path.display(),
+                        format!(
+                            "a path different from that of the other output {} ({}): two outputs on one path would lose one",
+                            a.flag,
+                            a.path.display()
+                        ),
+                    ));
+                }
+            }
+        }
+        for inp in &self.inputs {
+            let in_id = identity(&inp.path);
+            let in_canon = canonical(&resolve(&inp.path).unwrap_or_else(|_| inp.path.clone()));
+            let in_folder = std::fs::metadata(&inp.path).is_ok_and(|m| m.is_dir());
+            for (o, id) in self.outputs.iter().zip(&ids) {
+                if inp.may_share.as_ref() == Some(&o.flag) {
+                    continue;
+                }
+                let same = *id != Identity::Sink && *id == in_id;
+                let below = in_folder
+                    && !is_stdout(&o.path)
+                    && canonical(&resolve(&o.path).unwrap_or_else(|_| o.path.clone()))
+                        .starts_with(&in_canon);
+                if same || below {
+                    return Err(InvalidParameter::new(
+                        o.flag.clone(),
+                        o.path.display(),
+                        format!(
+                            "an output path that is not the input {} ({}){}",
+                            inp.flag,
+                            inp.path.display(),
+                            if below && !same { " nor inside it" } else { "" }
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 }
 

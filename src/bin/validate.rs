@@ -5,6 +5,8 @@ use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    // A closed stdout ends the program quietly (SIGPIPE's default action).
+    granular_annulus::cli::signals::default_sigpipe();
     let cli = match granular_annulus::cli::Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

@@ -45,6 +45,10 @@ impl TryFrom<&HydroStateArgs> for HydroParams {
     }
 }
 
+/// Most worker threads `--threads` may ask for (`report`, `bless`,
+/// `sweep`): far above any core count, far below what a system grants.
+pub const MAX_THREADS: usize = 1024;
+
 /// Default of `--omega`.
 pub const DEFAULT_OMEGA: f64 = 4.0;
 /// Default of `--t-wall`.

@@ -177,28 +177,34 @@ fn models(a: &CompareArgs) -> Result<Vec<HydroModel>, Error> {
 pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     let (cfg, plan, models) = settings(a)?;
     // every output path is checked before the run (exit 2), as `md run`
-    if let Some(p) = a.outputs.json.as_deref().filter(|p| p.as_os_str() != "-") {
-        crate::io::check_output_file("--json", p)?;
-    }
+    let mut outputs = crate::io::OutputPlan::new();
+    match &a.outputs.json {
+        Some(p) => outputs.file("--json", p),
+        None => outputs.stdout("--json (none: the table on standard output)"),
+    };
     if let Some(dir) = &a.outputs.csv {
-        crate::io::check_output_dir("--csv", dir)?;
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-            path: dir.display().to_string(),
-            source,
-        })?;
+        outputs.folder("--csv", dir, crate::io::Shape::FolderOrStdout);
     }
+    outputs.check()?;
     let md = run_md(&cfg, &plan)?;
     let (cmp, rows) = evaluate(&cfg, &md, &models)?;
-    if let Some(dir) = &a.outputs.csv {
-        write_csvs(dir, &cmp, &rows, &md)?;
-    }
+    // Files first, standard output last; every output is attempted.
+    let csvs = match &a.outputs.csv {
+        Some(dir) => write_csvs(dir, &cmp, &rows, &md),
+        None => Ok(()),
+    };
     let json = serde_json::to_string_pretty(&cmp)
         .map_err(|e| RunError::Contract(format!("result not serialisable: {e}")))?;
-    match a.outputs.json.as_deref() {
-        Some(p) if p.as_os_str() == "-" => println!("{json}"),
-        Some(p) => write_atomic(p, json.as_bytes())?,
-        None => print!("{}", table(&cmp)),
-    }
+    let main = match a.outputs.json.as_deref() {
+        Some(p) if crate::io::is_stdout(p) => write_atomic(p, (json + "\n").as_bytes()),
+        Some(p) => write_atomic(p, json.as_bytes()),
+        None => write_atomic(
+            std::path::Path::new(crate::io::STDOUT),
+            table(&cmp).as_bytes(),
+        ),
+    };
+    csvs?;
+    main?;
     eprintln!(
         "compare-hydro: {} collisions in {:.2} s; {} model(s)",
         cmp.collisions,
@@ -237,10 +243,11 @@ fn write_csvs(
                 r.r[i], r.n_hydro[i], r.t_hydro[i]
             );
         }
-        write_atomic(
-            &dir.join(format!("compare-{}.csv", m.model)),
-            text.as_bytes(),
-        )?;
+        let name = format!("compare-{}.csv", m.model);
+        crate::io::write_in_folder(dir, &name, text.as_bytes()).map_err(|source| Error::Io {
+            path: dir.join(&name).display().to_string(),
+            source,
+        })?;
     }
     Ok(())
 }

@@ -36,7 +36,7 @@ use crate::InvalidParameter;
 use crate::md::MdConfig;
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{
-    MdResult, ObservableKind, RunError, RunPlan, RunState, run_md_checkpointed,
+    MdResult, ObservableKind, RunError, RunPlan, RunState, run_md_keeping_outputs,
 };
 use std::path::{Path, PathBuf};
 
@@ -174,11 +174,16 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
                 "{t} time units"
             ))
     );
-    let (result, state) =
-        run_md_checkpointed(&cfg, &plan, resume, a.checkpoint_every, &mut periodic)?;
+    // A snapshot file that failed does not cost the other outputs: they
+    // are written, then its error is reported.
+    let (result, state, snapshot_error) =
+        run_md_keeping_outputs(&cfg, &plan, resume, a.checkpoint_every, &mut periodic)?;
     let written = write_outputs(a, &result, &state);
     print_summary(a, &result);
-    written
+    match snapshot_error {
+        Some(e) => Err(e.into()),
+        None => written,
+    }
 }
 
 /// The configuration, plan and (with `--resume`) the checkpoint to start from.
@@ -217,23 +222,12 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
         }
         v
     });
-    match &a.outputs.json {
-        Some(path) => keep(
-            json_value
-                .as_ref()
-                .map_err(|e| e.to_string())
-                .and_then(|v| serde_json::to_string_pretty(v).map_err(|e| e.to_string()))
-                .map_err(|e| RunError::Contract(format!("result not serialisable: {e}")).into())
-                .and_then(|json| Ok(write_atomic(path, json.as_bytes())?)),
-        ),
-        None => match json_value.and_then(|v| serde_json::to_string_pretty(&v)) {
-            Ok(json) => println!("{json}"),
-            Err(e) => keep(Err(RunError::Contract(format!(
-                "result not serialisable: {e}"
-            ))
-            .into())),
-        },
-    }
+    let json_text = json_value
+        .map_err(|e| e.to_string())
+        .and_then(|v| serde_json::to_string_pretty(&v).map_err(|e| e.to_string()))
+        .map_err(|e| -> Error {
+            RunError::Contract(format!("result not serialisable: {e}")).into()
+        });
     if let Some(dir) = &a.outputs.csv {
         let meta = [
             ("written by", "validate md run".to_string()),
@@ -266,6 +260,21 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
                 .and_then(|text| Ok(write_atomic(path, &text)?)),
         );
     }
+    // The JSON last: files first, so that a closed standard output
+    // (SIGPIPE) cannot cost the checkpoint or the CSVs.
+    let json_path = a
+        .outputs
+        .json
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(crate::io::STDOUT));
+    keep(json_text.and_then(|json| {
+        let text = if crate::io::is_stdout(&json_path) {
+            json + "\n"
+        } else {
+            json
+        };
+        Ok(write_atomic(&json_path, text.as_bytes())?)
+    }));
     match first_error {
         Some(e) => Err(e),
         None => Ok(0),
@@ -299,29 +308,37 @@ fn print_summary(a: &RunArgs, result: &MdResult) {
     }
 }
 
-/// Check every output path before the run ([`crate::io::check_output_file`]).
+/// The output plan of `md run` ([`crate::io::OutputPlan`]): the JSON (or
+/// standard output), the checkpoint, the snapshots and the CSV folder,
+/// against each other and against the `--resume` input (which only
+/// `--checkpoint` may name: a checkpoint continued in place).
+pub fn output_plan(a: &RunArgs) -> crate::io::OutputPlan {
+    let mut plan = crate::io::OutputPlan::new();
+    match &a.outputs.json {
+        Some(p) => plan.file("--json", p),
+        None => plan.stdout("--json (none: the result on standard output)"),
+    };
+    if let Some(p) = &a.checkpoint {
+        plan.file("--checkpoint", p);
+    }
+    if let Some(p) = &a.snapshots {
+        plan.file("--snapshots", p);
+    }
+    if let Some(d) = &a.outputs.csv {
+        plan.folder("--csv", d, crate::io::Shape::FolderOrStdout);
+    }
+    if let Some(r) = &a.resume {
+        plan.input("--resume", r, Some("--checkpoint".into()));
+    }
+    plan
+}
+
+/// Check every output path before the run ([`output_plan`]).
 ///
 /// # Errors
 /// [`Error::Invalid`] naming the flag.
 fn check_outputs(a: &RunArgs) -> Result<(), Error> {
-    for (flag, path) in [
-        ("--json", &a.outputs.json),
-        ("--checkpoint", &a.checkpoint),
-        ("--snapshots", &a.snapshots),
-    ] {
-        if let Some(p) = path {
-            crate::io::check_output_file(flag, p)?;
-        }
-    }
-    if let Some(d) = a.outputs.csv.as_ref().filter(|d| d.exists() && !d.is_dir()) {
-        return Err(InvalidParameter::new(
-            "--csv",
-            d.display(),
-            "a folder (created if missing), not an existing file",
-        )
-        .into());
-    }
-    Ok(())
+    Ok(output_plan(a).check()?)
 }
 
 /// Resume with configuration flags: they must repeat the checkpoint's
@@ -452,6 +469,15 @@ fn plan_from(a: &RunArgs, cfg: &MdConfig) -> Result<RunPlan, Error> {
     Ok(RunPlan::new(plan, cfg)?)
 }
 
+/// `text` cut to 160 characters (a parser's message can quote a long line).
+fn brief_text(text: &str) -> String {
+    const MAX: usize = 160;
+    match text.char_indices().nth(MAX) {
+        Some((i, _)) => format!("{}…", &text[..i]),
+        None => text.to_string(),
+    }
+}
+
 /// Read a checkpoint written by `--checkpoint`.
 ///
 /// # Errors
@@ -461,9 +487,21 @@ fn read_checkpoint(path: &Path) -> Result<RunState, Error> {
         |why: String| -> Error { InvalidParameter::new("--resume", path.display(), why).into() };
     let text = std::fs::read(path).map_err(|e| bad(format!("a readable checkpoint file ({e})")))?;
     let state: RunState = serde_json::from_slice(&text).map_err(|e| {
-        bad(format!(
-            "a checkpoint written by --checkpoint (corrupt: {e})"
-        ))
+        // A JSON object with an engine format other than this build's is a
+        // checkpoint of another version: say so, not which field it lacks.
+        let format = serde_json::from_slice::<serde_json::Value>(&text)
+            .ok()
+            .and_then(|v| v.get("engine").and_then(|g| g.get("format")).and_then(|f| f.as_u64()));
+        let this = crate::md::checkpoint::CHECKPOINT_FORMAT;
+        match format {
+            Some(f) if f != u64::from(this) => bad(format!(
+                "a checkpoint of format {this}, the one this version of validate writes and reads (this file is format {f}, from another version: rerun it with this version)"
+            )),
+            _ => bad(format!(
+                "a checkpoint of format {this} written by --checkpoint of this version (corrupt or from another version: {})",
+                brief_text(&e.to_string())
+            )),
+        }
     })?;
     state.verify().map_err(|why| {
         bad(format!(

@@ -293,7 +293,8 @@ fn com_tables<'a>(t: &mut Tables<'a>, c: &'a crate::md::observables::com::ComRes
     t.scalar("com.radius", &c.radius, "d");
 }
 
-/// Write [`tables`] into `dir` (created if missing), each file atomically.
+/// Write [`tables`] into `dir` (created if missing), each file atomically
+/// (`-`: one after another on standard output, [`crate::io::write_in_folder`]).
 /// Returns the files written.
 ///
 /// # Errors
@@ -303,14 +304,14 @@ pub fn write(
     r: &MdResult,
     meta: &[(&str, String)],
 ) -> Result<Vec<PathBuf>, crate::md::observables::RunError> {
-    std::fs::create_dir_all(dir).map_err(|source| crate::md::observables::RunError::Io {
-        path: dir.display().to_string(),
-        source,
-    })?;
     let mut out = Vec::new();
     for (name, bytes) in tables(r, meta) {
-        let path = dir.join(name);
-        crate::md::observables::snapshots::write_atomic(&path, &bytes)?;
+        let path = crate::io::write_in_folder(dir, &name, &bytes).map_err(|source| {
+            crate::md::observables::RunError::Io {
+                path: dir.join(&name).display().to_string(),
+                source,
+            }
+        })?;
         out.push(path);
     }
     Ok(out)

@@ -17,6 +17,7 @@ pub mod hydro2d;
 pub mod md;
 pub mod md_csv;
 pub mod report;
+pub mod signals;
 pub mod sweep;
 
 /// Top-level arguments.
@@ -162,6 +163,10 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
             sweep::run_merge(a)
         }
         Command::Bench(a) => {
+            // The folder is checked before the benchmarks run (exit 2).
+            if let Some(d) = &a.out_dir {
+                crate::io::check_output_dir("--out-dir", d)?;
+            }
             let mut code = 0;
             if matches!(a.target, BenchTarget::Hydro | BenchTarget::All) {
                 code = code.max(hydro::bench(a.out_dir.as_deref())?);

@@ -178,13 +178,15 @@ fn with_pool<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> R
     match threads {
         None => Ok(f()),
         Some(n) => {
-            let n = crate::InvalidParameter::check_in(
-                "--threads",
-                n as f64,
-                1.0,
-                1024.0,
-                "1 ≤ threads ≤ 1024",
-            )? as usize;
+            let max = super::args::MAX_THREADS;
+            if !(1..=max).contains(&n) {
+                return Err(crate::InvalidParameter::new(
+                    "--threads",
+                    n,
+                    format!("1 ≤ threads ≤ {max}"),
+                )
+                .into());
+            }
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
                 .build()
@@ -204,8 +206,18 @@ fn write_file(path: &Path, text: &str) -> Result<(), Error> {
     crate::io::write_atomic(path, text.as_bytes()).map_err(|e| HarnessError::io(path, e).into())
 }
 
-/// The plot folder `<stem>_plots/` beside a markdown output, and its name.
-fn plots_dir_of(out: &Path, default_stem: &str) -> (PathBuf, String) {
+/// The plot folder `<stem>_plots/` beside a markdown output, and its name;
+/// `None` when the markdown goes to standard output (`-`), a device or a
+/// FIFO (`/dev/null`, `/dev/stdout`, a pipe): no folder is ever created
+/// beside a device, and such a report has no plots.
+pub fn plots_dir_of(out: &Path, default_stem: &str) -> Option<(PathBuf, String)> {
+    if crate::io::is_stdout(out) {
+        return None;
+    }
+    let target = crate::io::resolve(out).unwrap_or_else(|_| out.to_path_buf());
+    if crate::io::target_kind(&target) == crate::io::TargetKind::Special {
+        return None;
+    }
     let stem = out
         .file_stem()
         .map(|s| s.to_string_lossy().to_string())
@@ -214,15 +226,34 @@ fn plots_dir_of(out: &Path, default_stem: &str) -> (PathBuf, String) {
     let plots_dir = out
         .parent()
         .map_or_else(|| PathBuf::from(&plots_name), |p| p.join(&plots_name));
-    (plots_dir, plots_name)
+    Some((plots_dir, plots_name))
 }
 
-/// Check a markdown output and its plot folder before anything runs.
-fn check_markdown_output(flag: crate::Param, out: &Path, default_stem: &str) -> Result<(), Error> {
-    crate::io::check_output_file(flag.clone(), out)?;
-    let (plots_dir, _) = plots_dir_of(out, default_stem);
-    crate::io::check_output_dir(flag, &plots_dir)?;
-    Ok(())
+/// Plan a markdown output and its plot folder (derived: `<stem>_plots/`).
+fn plan_markdown(
+    plan: &mut crate::io::OutputPlan,
+    flag: crate::Param,
+    out: &Path,
+    default_stem: &str,
+) {
+    plan.file(flag.clone(), out);
+    if let Some((plots_dir, _)) = plots_dir_of(out, default_stem) {
+        plan.folder(flag, &plots_dir, crate::io::Shape::Folder);
+    }
+}
+
+/// Write the markdown of `r` to `out` and its plots into the plot folder:
+/// the markdown is written even when the plots are not; the first failure
+/// is returned.
+fn write_markdown(r: &Report, out: &Path, default_stem: &str) -> Result<(), Error> {
+    match plots_dir_of(out, default_stem) {
+        Some((plots_dir, plots_name)) => {
+            let plots = md::write_plots(r, &plots_dir).map_err(Error::from);
+            let text = write_file(out, &md::render_markdown(r, Some(&plots_name)));
+            plots.and(text)
+        }
+        None => write_file(out, &md::render_markdown(r, None)),
+    }
 }
 
 /// Run the selected scenes and build the report (library entry of
@@ -281,12 +312,26 @@ pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
     // the build tree; missing everywhere is bad input naming each place.
     let gdir = golden::resolve(a.golden_dir.as_deref())?;
     // Outputs are checked before the suite runs (bad path: exit 2).
-    if let Some(out) = &a.out {
-        check_markdown_output(crate::Param::Out, out, "report")?;
+    let mut plan = crate::io::OutputPlan::new();
+    match &a.out {
+        Some(out) => plan_markdown(&mut plan, crate::Param::Out, out, "report"),
+        None => {
+            plan.stdout("--out (none: the markdown on standard output)");
+        }
     }
     if let Some(j) = &a.json {
-        crate::io::check_output_file("--json", j)?;
+        plan.file("--json", j);
     }
+    if let Some(r) = &a.rejudge {
+        plan.input("--rejudge", r, None);
+    }
+    plan.input(
+        "--golden-dir",
+        &gdir.join(findings::DECLARATIONS_FILE),
+        None,
+    )
+    .input("--golden-dir", &gdir.join(findings::PINS_FILE), None);
+    plan.check()?;
     let report = match &a.rejudge {
         Some(path) => rejudge(path, &gdir)?,
         None => run_suite(
@@ -298,26 +343,27 @@ pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
             a.verbosity.status(),
         )?,
     };
-    // Write what can be written; report the first failure afterwards.
+    // Write what can be written (files first, standard output last);
+    // report the first failure afterwards.
     let mut first_error: Option<Error> = None;
-    match &a.out {
-        Some(out) => {
-            let (plots_dir, plots_name) = plots_dir_of(out, "report");
-            let written = md::write_plots(&report, &plots_dir)
-                .map_err(Error::from)
-                .and_then(|_| write_file(out, &md::render_markdown(&report, Some(&plots_name))));
-            if let Err(e) = written {
-                first_error.get_or_insert(e);
-            }
-        }
-        None => print!("{}", md::render_markdown(&report, None)),
-    }
     if let Some(j) = &a.json {
         let written = serde_json::to_string_pretty(&report)
             .map_err(|e| HarnessError::io(j, e).into())
             .and_then(|text| write_file(j, &(text + "\n")));
         if let Err(e) = written {
             first_error.get_or_insert(e);
+        }
+    }
+    match &a.out {
+        Some(out) => {
+            if let Err(e) = write_markdown(&report, out, "report") {
+                first_error.get_or_insert(e);
+            }
+        }
+        None => {
+            if let Err(e) = crate::io::write_stdout(md::render_markdown(&report, None).as_bytes()) {
+                first_error.get_or_insert(HarnessError::io(Path::new("standard output"), e).into());
+            }
         }
     }
     if let Some(e) = first_error {
@@ -385,10 +431,15 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
             .filter(|v| !v.is_empty())
             .map_or_else(golden::default_dir, PathBuf::from)
     });
-    crate::io::check_output_dir("--golden-dir", &gdir)?;
+    let mut plan = crate::io::OutputPlan::new();
+    plan.folder("--golden-dir", &gdir, crate::io::Shape::Folder);
     if let Some(path) = &a.report {
-        check_markdown_output(crate::Param::Report, path, "bless")?;
+        plan_markdown(&mut plan, crate::Param::Report, path, "bless");
     }
+    if let Some(r) = &a.from_report {
+        plan.input("--from-report", r, None);
+    }
+    plan.check()?;
     let all = crate::scenes::registry();
     let decls = findings::load(&gdir)?;
     let registered: Vec<&str> = all.iter().map(|s| s.name()).collect();
@@ -427,17 +478,22 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
             None,
         ),
     };
-    if let Some(path) = &a.report {
-        let r = Report::new(
-            a.suite,
-            crate::perturb::Perturbation::None,
-            runs.clone(),
-            t0.elapsed().as_secs_f64(),
-        );
-        let (plots_dir, plots_name) = plots_dir_of(path, "bless");
-        md::write_plots(&r, &plots_dir)?;
-        write_file(path, &md::render_markdown(&r, Some(&plots_name)))?;
-    }
+    // The report of the blessing run is written after the golden data
+    // (a report that cannot be written never costs them).
+    let write_report = || -> Result<(), Error> {
+        match &a.report {
+            Some(path) => {
+                let r = Report::new(
+                    a.suite,
+                    crate::perturb::Perturbation::None,
+                    runs.clone(),
+                    t0.elapsed().as_secs_f64(),
+                );
+                write_markdown(&r, path, "bless")
+            }
+            None => Ok(()),
+        }
+    };
     let command = std::iter::once("validate".to_string())
         .chain(std::env::args().skip(1))
         .collect::<Vec<_>>()
@@ -461,20 +517,26 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         for l in &log {
             println!("{l}");
         }
-        let path = findings::write_pins(&gdir, &pins)?;
+        let path = findings::write_pins(&gdir, &pins);
+        let report = write_report();
+        let path = path?;
         println!(
             "wrote {}: pinned the declared findings of {} scenes",
             path.display(),
             runs.len()
         );
+        report?;
         return Ok(0);
     }
-    let not_passing = bless_goldens(&gdir, &runs, &prov_of)?;
+    let blessed = bless_goldens(&gdir, &runs, &prov_of);
+    let report = write_report();
+    let not_passing = blessed?;
     note_declared(&decls, &runs);
     println!(
         "blessed {} scenes; {not_passing} physics checks not passing",
         runs.len()
     );
+    report?;
     Ok(0)
 }
 

@@ -123,7 +123,10 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("sweep-{}", spec.name)));
-    crate::io::check_output_dir("--out", &dir)?;
+    let mut plan = crate::io::OutputPlan::new();
+    plan.folder("--out", &dir, crate::io::Shape::Folder)
+        .input("SPEC", spec_path, None);
+    plan.check()?;
     let pool = thread_pool(a.threads)?;
     let progress = |pf: &sweep::PointFile, k: usize, todo: usize| {
         let r = &pf.record;
@@ -232,7 +235,14 @@ fn check_point(spec: &SweepSpec, i: usize) -> Result<(), Error> {
 /// The worker pool of `--threads` (default: every core).
 fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Error> {
     let threads = match threads {
-        Some(0) => return Err(crate::InvalidParameter::new("--threads", 0, "T ≥ 1").into()),
+        Some(t) if !(1..=super::args::MAX_THREADS).contains(&t) => {
+            return Err(crate::InvalidParameter::new(
+                "--threads",
+                t,
+                format!("1 ≤ T ≤ {}", super::args::MAX_THREADS),
+            )
+            .into());
+        }
         Some(t) => t,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
@@ -271,10 +281,7 @@ fn merge_complete(
 /// # Errors
 /// [`Error::Invalid`] for bad input (exit 2), [`Error::Io`].
 pub fn run_merge(a: MergeArgs) -> Result<u8, Error> {
-    crate::io::check_output_file("--out", &a.out)?;
-    if let Some(pd) = &a.phase_diagram {
-        crate::io::check_output_dir("--phase-diagram", pd)?;
-    }
+    merge_plan(&a).check()?;
     let dirs: Vec<&std::path::Path> = a.dirs.iter().map(|d| d.as_path()).collect();
     let merged = match sweep::gather(&dirs) {
         Ok(m) => m,
@@ -317,6 +324,24 @@ pub fn run_merge(a: MergeArgs) -> Result<u8, Error> {
         return Ok(1);
     }
     Ok(0)
+}
+
+/// The output plan of `validate merge`: `--out`, the `timing.csv` and
+/// `classification.csv` beside it (not for standard output or a device),
+/// `--phase-diagram`; no output may be a shard folder or lie inside one.
+fn merge_plan(a: &MergeArgs) -> crate::io::OutputPlan {
+    let mut plan = crate::io::OutputPlan::new();
+    plan.file("--out", &a.out);
+    for side in sweep::merged_side_files(&a.out) {
+        plan.file("--out", &side);
+    }
+    if let Some(pd) = &a.phase_diagram {
+        plan.folder("--phase-diagram", pd, crate::io::Shape::Folder);
+    }
+    for d in &a.dirs {
+        plan.input("DIR", d, None);
+    }
+    plan
 }
 
 /// The spec's Ω values and the midpoints between consecutive ones (sorted).

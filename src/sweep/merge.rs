@@ -36,7 +36,27 @@ pub fn gather(dirs: &[&Path]) -> Result<Merged, SweepError> {
         )
         .into());
     };
+    if let Some(d) = dirs.iter().find(|d| !d.is_dir()) {
+        return Err(crate::InvalidParameter::new(
+            "DIR",
+            d.display(),
+            "an existing sweep output folder (written by `validate sweep --out`)",
+        )
+        .into());
+    }
     let header = read_header(first)?;
+    if header.points > super::spec::MAX_POINTS {
+        return Err(crate::InvalidParameter::new(
+            "DIR",
+            first.display(),
+            format!(
+                "a sweep folder whose header counts at most {} points (it says {})",
+                super::spec::MAX_POINTS,
+                header.points
+            ),
+        )
+        .into());
+    }
     for d in &dirs[1..] {
         let h = read_header(d)?;
         if h.spec_sha256 != header.spec_sha256 {

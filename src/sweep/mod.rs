@@ -22,7 +22,7 @@ pub use merge::{Class, Classified, Merged, classify, gather};
 pub use run::{PointFile, PointRecord, ShardSummary, run_points, run_shard};
 pub use spec::{Point, Shard, SweepSpec, balance, expected_cost};
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Why a sweep, merge or figure failed.
 #[derive(Debug, thiserror::Error)]
@@ -121,24 +121,41 @@ pub fn write_file(path: &Path, data: &[u8]) -> Result<(), SweepError> {
 /// # Errors
 /// [`SweepError::Io`].
 pub fn write_merged(m: &Merged, out: &Path) -> Result<Vec<Classified>, SweepError> {
+    let side = merged_side_files(out);
+    let has_p1 = m.header.spec.observables.iter().any(|o| o == "p1");
+    let rows = if has_p1 {
+        classify(&m.records())
+    } else {
+        Vec::new()
+    };
+    // Every file is attempted; the first failure is returned.
+    let mut result = write_file(out, &m.results_jsonl());
+    if let [timing, classification] = side.as_slice() {
+        result = result.and(write_file(timing, &m.timing_csv()));
+        if has_p1 {
+            result = result.and(write_file(
+                classification,
+                &merge::classification_csv(&rows),
+            ));
+        }
+    }
+    result.map(|()| rows)
+}
+
+/// The files written beside a merged `out`: `timing.csv` and
+/// `classification.csv` in its folder; none when `out` is standard output
+/// (`-`) or a device or FIFO (no file is created beside a device).
+pub fn merged_side_files(out: &Path) -> Vec<PathBuf> {
+    if crate::io::is_stdout(out) {
+        return Vec::new();
+    }
+    let target = crate::io::resolve(out).unwrap_or_else(|_| out.to_path_buf());
+    if crate::io::target_kind(&target) == crate::io::TargetKind::Special {
+        return Vec::new();
+    }
     let dir = out
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(|source| SweepError::Io {
-        path: dir.display().to_string(),
-        source,
-    })?;
-    write_file(out, &m.results_jsonl())?;
-    write_file(&dir.join("timing.csv"), &m.timing_csv())?;
-    let has_p1 = m.header.spec.observables.iter().any(|o| o == "p1");
-    if !has_p1 {
-        return Ok(Vec::new());
-    }
-    let rows = classify(&m.records());
-    write_file(
-        &dir.join("classification.csv"),
-        &merge::classification_csv(&rows),
-    )?;
-    Ok(rows)
+    vec![dir.join("timing.csv"), dir.join("classification.csv")]
 }

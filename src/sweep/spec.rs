@@ -178,6 +178,15 @@ impl Shard {
         if count == 0 || index >= count {
             return Err(bad());
         }
+        if count > MAX_SHARDS {
+            return Err(InvalidParameter::new(
+                crate::Param::Shard,
+                s,
+                format!(
+                    "I/N with 0 ≤ I < N ≤ {MAX_SHARDS} (the most points a sweep may have; more shards than points leave shards empty)"
+                ),
+            ));
+        }
         Ok(Self { index, count })
     }
 
@@ -208,24 +217,53 @@ pub fn expected_cost(p: &Point, cpp_total: f64) -> f64 {
 /// with the least total so far (ties: lower shard). Deterministic, and the
 /// heaviest shard is within 4/3 of the optimum (Graham 1969). With
 /// `count = 1` every point is in shard 0.
+///
+/// Work and memory are O(P log P) for P points, whatever `count`: shards
+/// beyond the P-th never receive a point (each point goes to the lowest
+/// empty shard before any shard gets a second), so only min(count, P)
+/// shards are kept, in a heap ordered by (load, shard).
 pub fn balance(costs: &[f64], count: usize) -> Vec<usize> {
-    let count = count.max(1);
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    /// A shard's load with f64's total order.
+    #[derive(PartialEq)]
+    struct Load(f64);
+    impl Eq for Load {}
+    impl PartialOrd for Load {
+        fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+            Some(self.cmp(o))
+        }
+    }
+    impl Ord for Load {
+        fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+            self.0.total_cmp(&o.0)
+        }
+    }
+    let count = count.max(1).min(costs.len().max(1));
     let mut order: Vec<usize> = (0..costs.len()).collect();
     order.sort_by(|&a, &b| costs[b].total_cmp(&costs[a]).then(a.cmp(&b)));
-    let mut load = vec![0.0_f64; count];
+    // The least-loaded shard, ties to the lower shard: the linear scan's
+    // choice (the first s with a strictly smaller load wins).
+    let mut heap: BinaryHeap<Reverse<(Load, usize)>> =
+        (0..count).map(|s| Reverse((Load(0.0), s))).collect();
     let mut out = vec![0usize; costs.len()];
     for i in order {
-        let mut best = 0;
-        for s in 1..count {
-            if load[s] < load[best] {
-                best = s;
-            }
-        }
-        load[best] += costs[i];
+        let Some(Reverse((Load(load), best))) = heap.pop() else {
+            break;
+        };
         out[i] = best;
+        heap.push(Reverse((Load(load + costs[i]), best)));
     }
     out
 }
+
+/// Most points a sweep spec may describe (Ω values × densities × seeds),
+/// each an MD run; also the most shards.
+pub const MAX_POINTS: usize = 100_000;
+
+/// Most shards `--shard I/N` may name ([`MAX_POINTS`]: more shards than
+/// points would be empty).
+pub const MAX_SHARDS: usize = MAX_POINTS;
 
 fn field(
     name: &str,
@@ -385,12 +423,32 @@ impl SweepSpec {
         if self.seeds.is_empty() {
             return Err(field("seeds", "[]", "a non-empty list of distinct seeds"));
         }
-        let distinct: BTreeSet<u64> = self.seeds.iter().copied().collect();
-        if distinct.len() != self.seeds.len() {
+        let mut distinct: BTreeSet<u64> = BTreeSet::new();
+        if let Some(dup) = self.seeds.iter().find(|s| !distinct.insert(**s)) {
+            // The repeated value only: the list itself may be long.
             return Err(field(
                 "seeds",
-                format!("{:?}", self.seeds),
+                format!("{dup} (repeated; {} seeds)", self.seeds.len()),
                 "distinct seeds",
+            ));
+        }
+        let per_omega = match (&self.axes.n, &self.axes.f) {
+            (Some(n), _) => n.len(),
+            (_, Some(f)) => f.len(),
+            _ => 0,
+        };
+        let grid = (self.axes.omega.len() as f64) * (per_omega as f64) * (self.seeds.len() as f64);
+        if grid > MAX_POINTS as f64 {
+            return Err(field(
+                "axes",
+                format!(
+                    "{} Ω × {per_omega} densities × {} seeds = {grid:.3e} points",
+                    self.axes.omega.len(),
+                    self.seeds.len()
+                ),
+                format!(
+                    "at most {MAX_POINTS} points (each one an MD run; the list of points is held in memory)"
+                ),
             ));
         }
         if self.axes.omega.is_empty() {
@@ -404,22 +462,18 @@ impl SweepSpec {
         if has_duplicates(&self.axes.omega) {
             return Err(field(
                 "axes.omega",
-                format!("{:?}", self.axes.omega),
+                brief(&self.axes.omega),
                 "distinct values",
             ));
         }
         match (&self.axes.n, &self.axes.f) {
             (Some(n), None) => {
                 if n.is_empty() || n.contains(&0) {
-                    return Err(field(
-                        "axes.n",
-                        format!("{n:?}"),
-                        "a non-empty list of N ≥ 1",
-                    ));
+                    return Err(field("axes.n", brief(n), "a non-empty list of N ≥ 1"));
                 }
                 let d: BTreeSet<usize> = n.iter().copied().collect();
                 if d.len() != n.len() {
-                    return Err(field("axes.n", format!("{n:?}"), "distinct values"));
+                    return Err(field("axes.n", brief(n), "distinct values"));
                 }
             }
             (None, Some(f)) => {
@@ -432,7 +486,7 @@ impl SweepSpec {
                     }
                 }
                 if has_duplicates(f) {
-                    return Err(field("axes.f", format!("{f:?}"), "distinct values"));
+                    return Err(field("axes.f", brief(f), "distinct values"));
                 }
             }
             _ => {
@@ -625,6 +679,17 @@ fn plan_field(p: &crate::Param) -> String {
         Param::N => "axes".into(),
         other => other.name().to_string(),
     }
+}
+
+/// A list for a message: its first 8 values, then how many there are (a
+/// spec may hold thousands; a message stays one short line).
+fn brief<T: std::fmt::Debug>(v: &[T]) -> String {
+    const SHOWN: usize = 8;
+    if v.len() <= SHOWN {
+        return format!("{v:?}");
+    }
+    let head: Vec<String> = v[..SHOWN].iter().map(|x| format!("{x:?}")).collect();
+    format!("[{}, … ({} values)]", head.join(", "), v.len())
 }
 
 fn has_duplicates(x: &[f64]) -> bool {

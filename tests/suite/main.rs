@@ -9,6 +9,7 @@ mod hydro2d;
 mod hydro_limit;
 mod issue13;
 mod issue13_props;
+mod issue25;
 mod md_cli;
 mod md_engine;
 mod md_observables;

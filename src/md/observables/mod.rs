@@ -462,17 +462,16 @@ impl ObserverSet {
         })
     }
 
-    /// After a resume: the snapshot writer starts a fresh file (it holds
-    /// the frames of the continued part only).
+    /// After a resume: the snapshot writer continues the checkpoint's file
+    /// (cut back to its frames, then appended to) when the plan names the
+    /// same file, else starts a fresh one
+    /// ([`snapshots::SnapshotsObserver::continued`]).
     ///
     /// # Errors
     /// As [`ObserverSet::new`].
     pub fn restart_snapshots(&mut self, plan: &RunPlan) -> Result<(), RunError> {
         if let (Some(o), Some(path)) = (&self.snapshots, &plan.snapshots) {
-            let mut fresh =
-                snapshots::SnapshotsObserver::new(o.region(), path, plan.snapshot_every)?;
-            fresh.set_meta(o.meta().to_string());
-            self.snapshots = Some(fresh);
+            self.snapshots = Some(o.continued(path, plan.snapshot_every)?);
         }
         Ok(())
     }

@@ -256,14 +256,14 @@ impl Observer for SampleGuard {
         let first = *self.first.get_or_insert(view.collisions);
         let taken = self.samples as f64;
         let per_sample = (view.collisions - first) as f64 / self.seen as f64;
+        // No collision yet between these samples: at most one per `seen`
+        // samples, a finite bound (the interval is far below the time
+        // between collisions).
+        let rate = per_sample.max(1.0 / self.seen as f64);
         let mut projected = taken;
         if self.seen >= 10_000 {
             let left = (self.target_collisions - view.collisions as f64).max(0.0);
-            projected = if per_sample > 0.0 {
-                taken + left / per_sample
-            } else {
-                f64::INFINITY
-            };
+            projected = taken + left / rate;
         }
         if taken > MAX_SAMPLES || projected > 10.0 * MAX_SAMPLES {
             let factor = (projected / MAX_SAMPLES).max(taken / MAX_SAMPLES);
@@ -271,7 +271,12 @@ impl Observer for SampleGuard {
                 crate::Param::SampleEveryTime,
                 self.every_time,
                 format!(
-                    "an interval giving at most {MAX_SAMPLES:e} samples: this run measured {per_sample:.3} collisions per sample and would take about {projected:.3e} samples; try ≥ {:.3e}",
+                    "an interval giving at most {MAX_SAMPLES:e} samples: this run measured {} collisions per sample and would take about {projected:.3e} samples; try ≥ {:.3e}",
+                    if per_sample > 0.0 {
+                        format!("{per_sample:.3}")
+                    } else {
+                        format!("fewer than {rate:.1e}")
+                    },
                     1.2 * self.every_time * factor
                 ),
             ))));
@@ -478,6 +483,28 @@ pub fn run_md_checkpointed(
     every_cpp: Option<f64>,
     on_checkpoint: &mut dyn FnMut(&RunState),
 ) -> Result<(MdResult, RunState), RunError> {
+    let (result, state, snapshot_error) =
+        run_md_keeping_outputs(cfg, plan, resume, every_cpp, on_checkpoint)?;
+    match snapshot_error {
+        Some(e) => Err(e),
+        None => Ok((result, state)),
+    }
+}
+
+/// [`run_md_checkpointed`], but a snapshot file that could not be written
+/// does not cost the result: it is returned with the result and the final
+/// state (whose `observables.snapshots` is then `None`), so that a caller
+/// still writes its other outputs before reporting it.
+///
+/// # Errors
+/// As [`run_md_checkpointed`], except the snapshot writer's.
+pub fn run_md_keeping_outputs(
+    cfg: &MdConfig,
+    plan: &RunPlan,
+    resume: Option<RunState>,
+    every_cpp: Option<f64>,
+    on_checkpoint: &mut dyn FnMut(&RunState),
+) -> Result<(MdResult, RunState, Option<RunError>), RunError> {
     use crate::md::engine::{SampleSchedule, Stop};
     let target = plan.warmup_cpp + plan.cpp;
     check_checkpoint_every(every_cpp, target)?;
@@ -551,7 +578,17 @@ pub fn run_md_checkpointed(
         0.0
     };
     let state = sealed_state(&ecfg, plan, &engine, &observers);
-    let observables = observers.finish()?;
+    let mut snapshots = observers.snapshots.take();
+    let snapshot_result = snapshots.as_mut().map(|o| o.finish()).transpose();
+    let mut observables = observers.finish()?;
+    observers.snapshots = snapshots;
+    let snapshot_error = match snapshot_result {
+        Ok(r) => {
+            observables.snapshots = r;
+            None
+        }
+        Err(e) => Some(e),
+    };
     let audit = ecfg
         .audit()
         .then(|| audit_summary(&mut engine, &probe, summary.events - events_before, cfg.n()));
@@ -568,7 +605,7 @@ pub fn run_md_checkpointed(
         observables,
         audit,
     };
-    Ok((result, state))
+    Ok((result, state, snapshot_error))
 }
 
 /// Refuse a `--checkpoint-every` interval that is not finite and > 0, or

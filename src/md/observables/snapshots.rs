@@ -29,10 +29,16 @@
 //!   two-column `pos`, which ASE refuses (it needs three), so in OVITO set
 //!   `data.cell_.is2D = True` (README, "Snapshots").
 //!
-//! The file is written atomically: frames go to a temporary file next to
-//! the target, which is renamed over it only when the run finishes, so an
-//! existing file is never half-overwritten. After a resume, the file holds
-//! the frames of the resumed part only.
+//! The file is written as the run goes: each frame is appended whole (one
+//! write, with SIGTERM and SIGINT held back until it is done,
+//! [`crate::io::signals_deferred`]), so a run that is stopped leaves a
+//! valid file of the complete frames so far. A fresh run starts the file
+//! anew at its first frame. A resumed run (`--resume`) with the same file
+//! continues it: the file is cut back to the frames the checkpoint had
+//! written (later frames of the killed run are written again, identically)
+//! and the new frames are appended, so the file equals the uninterrupted
+//! run's. With a different file, it holds the frames of the resumed part
+//! only.
 use super::{Region, RunError};
 use crate::md::sample::{Observer, SampleView};
 use serde::{Deserialize, Serialize};
@@ -47,17 +53,21 @@ pub struct SnapshotsObserver {
     seen: u64,
     frames: u64,
     #[serde(skip)]
-    out: Option<crate::io::AtomicFile>,
+    out: Option<std::fs::File>,
     error: Option<String>,
     /// Run description for the frame header ([`frame_meta`]); empty in
     /// checkpoints written before it existed.
     #[serde(default)]
     meta: String,
+    /// Bytes of the frames written so far (what a resume keeps of the
+    /// file); 0 in checkpoints written before it existed.
+    #[serde(default)]
+    bytes: u64,
 }
 
 impl Clone for SnapshotsObserver {
-    /// A clone does not share the open file: it starts a fresh temporary
-    /// file on its next frame.
+    /// A clone does not share the open file: it opens it again on its
+    /// next frame (a checkpoint's copy, continued by a resume).
     fn clone(&self) -> Self {
         Self {
             region: self.region,
@@ -68,6 +78,7 @@ impl Clone for SnapshotsObserver {
             out: None,
             error: self.error.clone(),
             meta: self.meta.clone(),
+            bytes: self.bytes,
         }
     }
 }
@@ -293,7 +304,8 @@ pub fn last_frame(text: &str) -> Result<Frame, String> {
 }
 
 impl SnapshotsObserver {
-    /// Frames of every `every`-th sample into `path` (created at finish).
+    /// Frames of every `every`-th sample into `path` (started anew at the
+    /// first frame).
     ///
     /// # Errors
     /// [`RunError::Invalid`] (`--snapshots`) if `path` cannot be written
@@ -309,7 +321,51 @@ impl SnapshotsObserver {
             out: None,
             error: None,
             meta: String::new(),
+            bytes: 0,
         })
+    }
+
+    /// The observer of a resumed run writing `path`: the checkpoint's own
+    /// (`self`) continued when `path` is its file (the file is cut back to
+    /// the checkpoint's frames and appended to; its `every` is kept, the
+    /// plan's must match), else a fresh one for `path` with the same
+    /// region and header.
+    ///
+    /// # Errors
+    /// [`RunError::Invalid`] (`--snapshots`) when `path` cannot be written,
+    /// or is the checkpoint's file but holds fewer bytes than the frames
+    /// the checkpoint had written.
+    pub fn continued(&self, path: &Path, every: usize) -> Result<Self, RunError> {
+        let same = crate::io::canonical(&crate::io::resolve(path).unwrap_or_else(|_| path.into()))
+            == crate::io::canonical(
+                &crate::io::resolve(&self.path).unwrap_or_else(|_| self.path.clone()),
+            );
+        if !same || self.every != every.max(1) || crate::io::is_stdout(path) {
+            let mut fresh = Self::new(self.region, path, every)?;
+            fresh.set_meta(self.meta.clone());
+            return Ok(fresh);
+        }
+        crate::io::check_output_file(crate::Param::Snapshots, path)?;
+        let target = crate::io::resolve(path).unwrap_or_else(|_| path.into());
+        if crate::io::target_kind(&target) == crate::io::TargetKind::Regular || self.bytes > 0 {
+            let len = std::fs::metadata(&target).map_or(0, |m| m.len());
+            if crate::io::target_kind(&target) != crate::io::TargetKind::Special && len < self.bytes
+            {
+                return Err(crate::InvalidParameter::new(
+                    crate::Param::Snapshots,
+                    path.display(),
+                    format!(
+                        "the checkpoint's snapshot file with its {} frames ({} bytes) to append to; it has {len} bytes (give another file to hold the resumed frames only)",
+                        self.frames, self.bytes
+                    ),
+                )
+                .into());
+            }
+        }
+        let mut c = self.clone();
+        c.path = path.to_path_buf();
+        c.error = None;
+        Ok(c)
     }
 
     /// Describe the run in every frame's header ([`frame_meta`]).
@@ -327,7 +383,8 @@ impl SnapshotsObserver {
         self.region
     }
 
-    /// Flush and rename the temporary file over the target.
+    /// The file written, and how many frames it holds. A run without a
+    /// frame leaves an empty file (created now).
     ///
     /// # Errors
     /// [`RunError::Io`] for any write error during the run or now.
@@ -339,23 +396,62 @@ impl SnapshotsObserver {
         if let Some(e) = &self.error {
             return Err(io(&self.path, std::io::Error::other(e.clone())));
         }
-        let w = match self.out.take() {
-            Some(o) => o,
-            None => crate::io::AtomicFile::create(&self.path).map_err(|e| io(&self.path, e))?,
-        };
-        w.commit().map_err(|e| io(&self.path, e))?;
+        if self.out.is_none() {
+            self.open().map_err(|e| io(&self.path, e))?;
+        }
+        self.out = None;
         Ok(SnapshotsResult {
             file: self.path.display().to_string(),
             frames: self.frames,
         })
     }
 
-    fn write(&mut self, text: &str) -> std::io::Result<()> {
-        if self.out.is_none() {
-            self.out = Some(crate::io::AtomicFile::create(&self.path)?);
+    /// Open the file for appending: standard output, a device or FIFO as
+    /// it is; a regular file (or a new one) cut to the frames written so
+    /// far ([`Self::bytes`]: 0 in a fresh run).
+    fn open(&mut self) -> std::io::Result<()> {
+        use std::io::{Seek, SeekFrom};
+        if crate::io::is_stdout(&self.path) {
+            self.out = Some(crate::io::stdout_file()?);
+            return Ok(());
         }
-        if let Some(w) = &mut self.out {
-            w.write_all(text.as_bytes())?;
+        let target = crate::io::resolve(&self.path)?;
+        let f = match crate::io::target_kind(&target) {
+            crate::io::TargetKind::Special => {
+                std::fs::OpenOptions::new().write(true).open(&target)?
+            }
+            crate::io::TargetKind::Directory => {
+                return Err(std::io::Error::other(format!(
+                    "{} is a directory",
+                    self.path.display()
+                )));
+            }
+            _ => {
+                if let Some(d) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(d)?;
+                }
+                let mut f = std::fs::OpenOptions::new()
+                    .write(true)
+                    .create(true)
+                    .truncate(false)
+                    .open(&target)?;
+                f.set_len(self.bytes)?;
+                f.seek(SeekFrom::End(0))?;
+                f
+            }
+        };
+        self.out = Some(f);
+        Ok(())
+    }
+
+    fn write(&mut self, text: &str) -> std::io::Result<()> {
+        use std::io::Write;
+        if self.out.is_none() {
+            self.open()?;
+        }
+        if let Some(f) = &mut self.out {
+            crate::io::signals_deferred(|| f.write_all(text.as_bytes()))?;
+            self.bytes += text.len() as u64;
         }
         Ok(())
     }
@@ -383,7 +479,7 @@ mod tests {
     use crate::md::sample::Accumulators;
 
     #[test]
-    fn frames_parse_back_and_file_appears_only_at_finish() {
+    fn frames_parse_back_and_each_frame_is_written_at_once() {
         let dir = std::env::temp_dir().join(format!("ga-snap-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("s.xyz");
@@ -398,8 +494,10 @@ mod tests {
         let vel = [[0.1, -0.2], [1e-3, 2.0]];
         for s in 0..5 {
             o.on_sample(&view(s as f64, &pos, &vel, &acc));
+            // Each frame is in the file as soon as it is taken.
+            let text = std::fs::read_to_string(&path).unwrap();
+            assert_eq!(text.lines().count(), 4 * (s / 2 + 1), "sample {s}");
         }
-        assert_eq!(std::fs::read_to_string(&path).unwrap(), "old");
         let r = o.finish().unwrap();
         assert_eq!(r.frames, 3);
         let text = std::fs::read_to_string(&path).unwrap();
