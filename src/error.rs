@@ -225,7 +225,7 @@ impl InvalidParameter {
         Self {
             param: param.into(),
             value: compact_number(value.to_string()),
-            allowed: allowed.into(),
+            allowed: compact_numbers_in(&allowed.into()),
         }
     }
 
@@ -278,8 +278,60 @@ fn compact_number(v: String) -> String {
     v
 }
 
+/// `text` with every long plain decimal in it (more than 30 characters:
+/// `0.000…01`, the 301 digits of `1e300`) in exponent form ([`compact_number`]); the rest unchanged.
+fn compact_numbers_in(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut run = String::new();
+    let flush = |run: &mut String, out: &mut String| {
+        // (only runs longer than any number this crate prints on purpose)
+        let r = std::mem::take(run);
+        if r.len() > 30 {
+            out.push_str(&compact_number(r));
+        } else {
+            out.push_str(&r);
+        }
+    };
+    for c in text.chars() {
+        if c.is_ascii_digit() || c == '.' || (c == '-' && run.is_empty()) {
+            run.push(c);
+        } else {
+            flush(&mut run, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut run, &mut out);
+    out
+}
+
 /// Test-only counters of full validations per thread, by parameter type: a
 /// test shows that one command validates each parameter set once.
+#[cfg(test)]
+mod compact_tests {
+    #[test]
+    fn item8_long_numbers_in_messages_are_in_exponent_form() {
+        let tiny = format!("{}", 1e-300_f64);
+        let huge = format!("{}", 1e300_f64);
+        assert!(tiny.len() > 300 && huge.len() > 300);
+        let e = super::InvalidParameter::new(
+            "x",
+            1e300_f64,
+            format!(
+                "0 < interval ≤ the measured length cpp = {tiny} (or {huge}); 1 ≤ N ≤ 10000000, Ω ≥ 1.0454545454545454"
+            ),
+        );
+        let m = e.to_string();
+        assert!(m.len() < 200, "{m}");
+        assert!(m.contains("cpp = 1e-300") && m.contains("or 1e300"), "{m}");
+        assert!(m.contains("invalid x = 1e300"), "{m}");
+        // Short numbers, ranges and words are left alone.
+        assert!(
+            m.contains("1 ≤ N ≤ 10000000, Ω ≥ 1.0454545454545454"),
+            "{m}"
+        );
+    }
+}
+
 #[cfg(test)]
 pub(crate) mod validation_count {
     use std::cell::Cell;

@@ -45,34 +45,33 @@ pub fn is_stdout(path: &Path) -> bool {
     path.as_os_str() == STDOUT
 }
 
-/// Run `f` with SIGTERM and SIGINT held back on this thread (blocked, then
-/// delivered when `f` returns): a write that must not be cut in half (a
-/// snapshot frame, a temporary file and its rename) finishes before the
-/// signal's default action ends the process. Holds no state: the mask is
-/// the thread's own, restored even if `f` panics.
+/// The output gate: every write that must not be cut in half holds it
+/// shared ([`signals_deferred`]); the `validate` binary's signal thread
+/// takes it exclusively before it ends the process on SIGTERM or SIGINT
+/// ([`hold_writes`]). The one process-wide state of the library, because
+/// signals are process-wide: it holds no data, only orders a write before
+/// the end of the process.
+static WRITE_GATE: std::sync::RwLock<()> = std::sync::RwLock::new(());
+
+/// Run `f` as one write that a SIGTERM or SIGINT waits for (a snapshot
+/// frame; a temporary file, its data and its rename): in the `validate`
+/// binary such a signal ends the process only between such writes, so an
+/// output is never left half-written and no temporary file is left. Not
+/// to be nested.
 pub fn signals_deferred<T>(f: impl FnOnce() -> T) -> T {
-    struct Restore(libc::sigset_t);
-    impl Drop for Restore {
-        fn drop(&mut self) {
-            // SAFETY: restores the mask saved below; `self.0` is a valid
-            // signal set filled in by pthread_sigmask.
-            unsafe {
-                libc::pthread_sigmask(libc::SIG_SETMASK, &self.0, std::ptr::null_mut());
-            }
-        }
-    }
-    // SAFETY: sigset_t is plain data (zeroed is a valid value to fill);
-    // pthread_sigmask only changes this thread's mask.
-    let _restore = unsafe {
-        let mut set: libc::sigset_t = std::mem::zeroed();
-        libc::sigemptyset(&mut set);
-        libc::sigaddset(&mut set, libc::SIGTERM);
-        libc::sigaddset(&mut set, libc::SIGINT);
-        let mut old: libc::sigset_t = std::mem::zeroed();
-        libc::pthread_sigmask(libc::SIG_BLOCK, &set, &mut old);
-        Restore(old)
-    };
+    let _shared = WRITE_GATE
+        .read()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     f()
+}
+
+/// Wait until no write of [`signals_deferred`] is in progress and hold
+/// off new ones while the guard lives (the signal thread's, before it
+/// ends the process).
+pub fn hold_writes() -> std::sync::RwLockWriteGuard<'static, ()> {
+    WRITE_GATE
+        .write()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
 /// Write `data` to standard output and flush it.

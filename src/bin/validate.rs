@@ -5,8 +5,9 @@ use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    // A closed stdout ends the program quietly (SIGPIPE's default action).
-    granular_annulus::cli::signals::default_sigpipe();
+    // A closed stdout ends the program quietly (SIGPIPE's default action);
+    // SIGTERM and SIGINT wait for the write in progress.
+    granular_annulus::cli::signals::install();
     let cli = match granular_annulus::cli::Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

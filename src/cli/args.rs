@@ -114,6 +114,25 @@ impl SystemArgs {
     pub fn r_int(&self) -> f64 {
         self.r_int.unwrap_or(crate::paper::R_INT)
     }
+    /// The flags of this set that are given, by name.
+    pub fn given(&self) -> Vec<&'static str> {
+        [
+            (self.omega.is_some(), "--omega"),
+            (self.r_int.is_some(), "--r-int"),
+            (self.n.is_some(), "--n"),
+            (self.f.is_some(), "--f"),
+            (self.nu.is_some(), "--nu"),
+            (self.mu.is_some(), "--mu"),
+            (self.mu_wall.is_some(), "--mu-wall"),
+            (self.swapped, "--swapped"),
+            (self.t_wall.is_some(), "--t-wall"),
+            (self.seed.is_some(), "--seed"),
+        ]
+        .into_iter()
+        .filter_map(|(g, f)| g.then_some(f))
+        .collect()
+    }
+
     /// True when any of these flags is given.
     pub fn any_given(&self) -> bool {
         self.omega.is_some()
@@ -134,6 +153,21 @@ impl SystemArgs {
     /// # Errors
     /// [`Error::Invalid`] / [`Error::Md`] naming the flag and range.
     pub fn config(&self, periodic_box: bool) -> Result<MdConfig, Error> {
+        if let Some(n) = self.n
+            && !(2..=config::N_MAX).contains(&n)
+        {
+            // (the engine holds one disk, but a run is counted in
+            // disk–disk collisions: say the range a run has)
+            return Err(InvalidParameter::new(
+                "--n",
+                n,
+                format!(
+                    "2 ≤ N ≤ {} (a run's length is counted in disk–disk collisions, which one disk never makes)",
+                    config::N_MAX
+                ),
+            )
+            .into());
+        }
         let domain = if periodic_box {
             self.box_domain()?
         } else if self.swapped {
@@ -186,11 +220,19 @@ impl SystemArgs {
 
     /// The periodic box of `--box`: `--n` and `--nu` only.
     fn box_domain(&self) -> Result<Domain, Error> {
-        if self.swapped || self.mu_wall.is_some() || self.f.is_some() {
+        let annulus_only = [
+            (self.swapped, "--swapped"),
+            (self.mu_wall.is_some(), "--mu-wall"),
+            (self.f.is_some(), "--f"),
+            (self.omega.is_some(), "--omega"),
+            (self.r_int.is_some(), "--r-int"),
+            (self.t_wall.is_some(), "--t-wall"),
+        ];
+        if let Some((_, flag)) = annulus_only.iter().find(|(given, _)| *given) {
             return Err(InvalidParameter::new(
                 "--box",
-                "with --swapped/--mu-wall/--f",
-                "--box takes --n and --nu only",
+                format!("with {flag}"),
+                "--box takes --n and --nu only (the periodic box has no walls: --omega, --r-int, --t-wall, --mu-wall, --swapped and --f describe the annulus)",
             )
             .into());
         }
@@ -216,7 +258,11 @@ impl SystemArgs {
         if given != 1 {
             return Err(InvalidParameter::new(
                 "--n/--f/--nu",
-                format!("{given} given"),
+                if given == 0 {
+                    "none of them".to_string()
+                } else {
+                    format!("{given} of them")
+                },
                 "exactly one of --n (disks), --f (paper's f) or --nu (area fraction)",
             )
             .into());

@@ -65,6 +65,8 @@ use crate::md::observables::{MdResult, ObservableKind, RadialProfile, RunError, 
 /// snapshots).
 #[derive(Debug, Clone, clap::Args)]
 #[command(allow_negative_numbers = true)]
+// --mu-wall is refused here (annulus with an elastic wall only): not listed.
+#[command(mut_arg("mu_wall", |a| a.hide(true)))]
 pub struct CompareArgs {
     /// The annulus, its disks and walls, the seed.
     #[command(flatten)]
@@ -112,6 +114,19 @@ pub fn settings(a: &CompareArgs) -> Result<(MdConfig, RunPlan, Vec<HydroModel>),
             "--mu-wall",
             "given",
             "not with compare-hydro (annulus only; observables are fixed to profile,temperature,pressure)",
+        )
+        .into());
+    }
+    // The hydrostatic state needs Λ ∝ (1 − μ) > 0: an elastic gas has
+    // none to compare with (said here, naming --mu, not as Λ = 0).
+    if let Some(mu) = a.system.mu
+        && mu.is_finite()
+        && mu >= 1.0
+    {
+        return Err(InvalidParameter::new(
+            "--mu",
+            mu,
+            "0 < μ < 1 in compare-hydro (the hydrostatic state needs an inelastic gas, Λ = (2π/3)(1 − μ) R_int² > 0)",
         )
         .into());
     }

@@ -112,9 +112,10 @@ pub struct RunArgs {
     /// Extended-XYZ file for the `snapshots` observable.
     #[arg(long)]
     pub snapshots: Option<PathBuf>,
-    /// Write a snapshot frame every this many samples.
-    #[arg(long = "snapshot-every", default_value_t = 1)]
-    pub snapshot_every: usize,
+    /// Write a snapshot frame every this many samples [default: 1; with
+    /// --resume: the checkpoint's].
+    #[arg(long = "snapshot-every")]
+    pub snapshot_every: Option<usize>,
     /// `--bins`, `--kmax`, `--p1-bin-width`.
     #[command(flatten)]
     pub binning: BinningArgs,
@@ -146,6 +147,9 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     let (mut cfg, plan, resume) = start(a)?;
     if !a.verbosity.status() {
         cfg = cfg.with_progress(false); // -q: no progress bar
+    }
+    if resume.is_none() {
+        wall_event_warning(&cfg, &plan);
     }
     let mut periodic = |state: &RunState| {
         // A failed periodic write is reported and the run goes on (the
@@ -186,6 +190,106 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     }
 }
 
+/// Events of the probe of [`wall_event_warning`].
+pub const PROBE_EVENTS: u64 = 200_000;
+
+/// Runs estimated to take longer than this (seconds) get a warning.
+pub const SLOW_RUN_SECONDS: f64 = 600.0;
+
+/// The estimate of [`wall_event_warning`]: events per collision (a lower
+/// bound when the probe saw no collision), the events the run needs and
+/// the seconds that takes at the probe's rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventEstimate {
+    /// Events per disk–disk collision.
+    pub events_per_collision: f64,
+    /// True when the probe saw no collision (then a lower bound).
+    pub lower_bound: bool,
+    /// Events of the whole run.
+    pub events: f64,
+    /// Seconds at the probe's rate.
+    pub seconds: f64,
+}
+
+/// Probe a geometry where wall events may swamp collisions (a radial room
+/// R_ext − R_int − 1 below one diameter, or a wall restitution μ_w < ½):
+/// [`PROBE_EVENTS`] events on a separate engine (the run itself is not
+/// touched, so its result is unchanged), extrapolated to the run's length.
+/// `None` for other geometries and the periodic box.
+pub fn estimate_events(cfg: &MdConfig, plan: &RunPlan) -> Option<EventEstimate> {
+    use crate::md::engine::{Engine, SampleSchedule, Stop};
+    use crate::md::{Domain, WallKind};
+    let Domain::Annulus {
+        r_int,
+        omega,
+        inner,
+        outer,
+    } = cfg.domain()
+    else {
+        return None;
+    };
+    let room = r_int * (omega - 1.0) - 1.0;
+    let low_mu = [inner, outer]
+        .iter()
+        .any(|w| matches!(w, WallKind::Inelastic { mu_wall } if *mu_wall < 0.5));
+    if room >= 1.0 && !low_mu {
+        return None;
+    }
+    let ecfg = plan
+        .engine_config(cfg)
+        .ok()?
+        .with_progress(false)
+        .with_audit(false);
+    let mut e = Engine::new(&ecfg).ok()?;
+    let schedule = SampleSchedule {
+        warmup_cpp: f64::MAX,
+        every_cpp: None,
+        every_time: None,
+    };
+    let t = std::time::Instant::now();
+    let s = e.run(Stop::Events(PROBE_EVENTS), schedule, &mut []).ok()?;
+    let seconds = t.elapsed().as_secs_f64().max(1e-9);
+    let lower_bound = s.collisions == 0;
+    let per = s.events as f64 / (s.collisions.max(1) as f64);
+    let events = per * cfg.n() as f64 * (plan.warmup_cpp + plan.cpp);
+    Some(EventEstimate {
+        events_per_collision: per,
+        lower_bound,
+        events,
+        seconds: events * seconds / (s.events.max(1) as f64),
+    })
+}
+
+/// A warning on stderr (also under `-q`) when [`estimate_events`] expects
+/// the run to take longer than [`SLOW_RUN_SECONDS`]: how many events per
+/// collision, how many events in all, and how long.
+fn wall_event_warning(cfg: &MdConfig, plan: &RunPlan) {
+    if let Some(e) = estimate_events(cfg, plan)
+        && e.seconds > SLOW_RUN_SECONDS
+    {
+        eprintln!(
+            "warning: this geometry makes {}{:.3e} events per disk–disk collision (wall events: a narrow annulus or an almost sticking wall); the run needs about {:.2e} events, {} at this machine's rate (a probe of {PROBE_EVENTS} events; shorten --cpp/--warmup-cpp, widen the annulus or raise --mu-wall)",
+            if e.lower_bound { "more than " } else { "" },
+            e.events_per_collision,
+            e.events,
+            human_duration(e.seconds)
+        );
+    }
+}
+
+/// Seconds as `42 s`, `3.1 min`, `5.0 h`, `12 d`.
+fn human_duration(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else if s < 172_800.0 {
+        format!("{:.1} h", s / 3600.0)
+    } else {
+        format!("{:.3e} d", s / 86400.0)
+    }
+}
+
 /// The configuration, plan and (with `--resume`) the checkpoint to start from.
 fn start(a: &RunArgs) -> Result<(MdConfig, RunPlan, Option<RunState>), Error> {
     Ok(match &a.resume {
@@ -217,6 +321,7 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
     };
     // The JSON says the unit of each value (`units`, see md_csv).
     let json_value = serde_json::to_value(result).map(|mut v| {
+        strip_progress(&mut v["parameters"]);
         if let Some(m) = v.as_object_mut() {
             m.insert("units".into(), super::md_csv::units_json());
         }
@@ -235,7 +340,12 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
             ("commit", crate::harness::provenance::commit()),
             (
                 "parameters",
-                serde_json::to_string(&result.parameters).unwrap_or_default(),
+                serde_json::to_value(&result.parameters)
+                    .map(|mut v| {
+                        strip_progress(&mut v);
+                        v.to_string()
+                    })
+                    .unwrap_or_default(),
             ),
             (
                 "units",
@@ -278,6 +388,18 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
     match first_error {
         Some(e) => Err(e),
         None => Ok(0),
+    }
+}
+
+/// Drop `config.progress` from the JSON of a run's parameters: whether a
+/// progress bar was drawn (`-q`) is no parameter of the run, and the
+/// result's bytes must not depend on it.
+fn strip_progress(parameters: &mut serde_json::Value) {
+    if let Some(c) = parameters
+        .get_mut("config")
+        .and_then(serde_json::Value::as_object_mut)
+    {
+        c.remove("progress");
     }
 }
 
@@ -356,9 +478,17 @@ fn resumed_with_flags(
     let resume_err =
         |why: String| -> Error { InvalidParameter::new("--resume", path.display(), why).into() };
     let cfg = config_from(a).map_err(|e| {
+        let given = a.system.given();
+        let given = if given.is_empty() {
+            "the sampling flags given".to_string()
+        } else {
+            given.join(" ")
+        };
         resume_err(format!(
             "configuration flags that repeat the checkpoint's whole configuration, or none \
-             (omit them to continue the checkpoint's own); the flags given: {e}"
+             (omit them to continue the checkpoint's own); {given} alone do not make a whole \
+             configuration: {}",
+            e.render()
         ))
     })?;
     if let Some(why) = state.mismatch(&cfg) {
@@ -412,7 +542,9 @@ fn resumed_settings(a: &RunArgs, state: &RunState) -> Result<(MdConfig, RunPlan)
         spec.cpp = cpp;
     }
     spec.snapshots = a.snapshots.clone();
-    spec.snapshot_every = a.snapshot_every;
+    // The checkpoint's spacing unless given: a resumed snapshot file goes
+    // on with the frames the uninterrupted run would write.
+    spec.snapshot_every = a.snapshot_every.unwrap_or(spec.snapshot_every);
     let plan = RunPlan::new(spec, &cfg)?;
     Ok((cfg, plan))
 }
@@ -465,7 +597,7 @@ fn plan_from(a: &RunArgs, cfg: &MdConfig) -> Result<RunPlan, Error> {
     };
     let mut plan = plan_spec(&a.length, every, observables(a)?, &a.binning);
     plan.snapshots = a.snapshots.clone();
-    plan.snapshot_every = a.snapshot_every;
+    plan.snapshot_every = a.snapshot_every.unwrap_or(1);
     Ok(RunPlan::new(plan, cfg)?)
 }
 

@@ -417,7 +417,12 @@ pub fn run_scenes(a: ScenesArgs) -> Result<u8, Error> {
         .filter(|i| i.suites.contains(&Suite::Full))
         .map(|i| i.expected_seconds)
         .sum();
-    println!("\nexpected single-core cost: quick {quick:.0} s, full {full:.0} s");
+    // The cost of the suite asked for (both without --suite).
+    match a.suite {
+        Some(Suite::Quick) => println!("\nexpected single-core cost: quick {quick:.0} s"),
+        Some(Suite::Full) => println!("\nexpected single-core cost: full {full:.0} s"),
+        None => println!("\nexpected single-core cost: quick {quick:.0} s, full {full:.0} s"),
+    }
     Ok(0)
 }
 

@@ -7,7 +7,7 @@
 //! single-machine run writes the same file through the same function, so
 //! merge(shards) and the single run agree byte for byte.
 use super::SweepError;
-use super::run::{DirHeader, PointFile, PointRecord, read_header, read_point};
+use super::run::{DirHeader, PointFile, PointRecord, read_header};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -40,7 +40,7 @@ pub fn gather(dirs: &[&Path]) -> Result<Merged, SweepError> {
         return Err(crate::InvalidParameter::new(
             "DIR",
             d.display(),
-            "an existing sweep output folder (written by `validate sweep --out`)",
+            "an existing sweep output folder (written by `validate sweep`)",
         )
         .into());
     }
@@ -75,10 +75,18 @@ pub fn gather(dirs: &[&Path]) -> Result<Merged, SweepError> {
     }
     let mut points = Vec::with_capacity(header.points);
     let mut missing = Vec::new();
+    let mut corrupt: Option<String> = None;
     for i in 0..header.points {
         let mut found: Option<PointFile> = None;
         for d in dirs {
-            if let Some(pf) = read_point(d, &header.spec_sha256, i) {
+            let pf = match super::run::check_point_file(d, &header.spec_sha256, i) {
+                Ok(pf) => pf,
+                Err(why) => {
+                    corrupt.get_or_insert(why);
+                    None
+                }
+            };
+            if let Some(pf) = pf {
                 match &found {
                     Some(prev) if prev.record != pf.record => {
                         return Err(SweepError::Conflict {
@@ -95,6 +103,20 @@ pub fn gather(dirs: &[&Path]) -> Result<Merged, SweepError> {
             Some(pf) => points.push(pf),
             None => missing.push(i),
         }
+    }
+    if let Some(why) = corrupt.filter(|_| !missing.is_empty()) {
+        // A point with a damaged file and no good copy: say so, not
+        // "missing".
+        return Err(crate::InvalidParameter::new(
+            "DIR",
+            why,
+            format!(
+                "point files that parse ({} of {} points have no valid file; rerun them with `validate sweep` on that folder)",
+                missing.len(),
+                header.points
+            ),
+        )
+        .into());
     }
     if !missing.is_empty() {
         return Err(SweepError::Incomplete {

@@ -132,9 +132,35 @@ pub fn run_point(spec: &SweepSpec, digest: &str, point: &Point) -> PointFile {
 
 /// Read the point file of `index` if it is a finished point of this sweep.
 pub fn read_point(dir: &Path, digest: &str, index: usize) -> Option<PointFile> {
-    let text = std::fs::read(point_path(dir, index)).ok()?;
-    let pf: PointFile = serde_json::from_slice(&text).ok()?;
-    (pf.record.spec_sha256 == digest && pf.record.index == index).then_some(pf)
+    check_point_file(dir, digest, index).ok().flatten()
+}
+
+/// The point file of `index` in `dir`: `Ok(None)` when there is none,
+/// `Err(why)` when there is a file but it is not this sweep's record of
+/// this point (unreadable, corrupt, of another sweep or point).
+///
+/// # Errors
+/// Why the file that is there is not a point record.
+pub fn check_point_file(
+    dir: &Path,
+    digest: &str,
+    index: usize,
+) -> Result<Option<PointFile>, String> {
+    let path = point_path(dir, index);
+    let text = match std::fs::read(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(format!("{}: unreadable ({e})", path.display())),
+    };
+    let pf: PointFile = serde_json::from_slice(&text)
+        .map_err(|e| format!("{}: not a point record ({e})", path.display()))?;
+    if pf.record.spec_sha256 != digest || pf.record.index != index {
+        return Err(format!(
+            "{}: the record of another sweep or point",
+            path.display()
+        ));
+    }
+    Ok(Some(pf))
 }
 
 /// The `spec.json` of a directory.

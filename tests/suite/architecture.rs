@@ -105,8 +105,11 @@ fn error_rs_is_the_ground_floor() {
 #[test]
 fn no_process_global_mutable_state() {
     // The thread pool is rayon's; the Padé closure is a lazily built
-    // constant (OnceLock). Anything else static and mutable is refused;
-    // test-only counters are thread-local and #[cfg(test)].
+    // constant (OnceLock); io.rs's WRITE_GATE (a static RwLock<()>, no
+    // data) orders a write before the end of the process on SIGTERM,
+    // because signals are process-wide (issue 25). Anything else static
+    // and mutable is refused; test-only counters are thread-local and
+    // #[cfg(test)].
     let mut hits = Vec::new();
     for (rel, text) in library_files() {
         for (i, line) in text.lines().enumerate() {

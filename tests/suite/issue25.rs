@@ -527,3 +527,448 @@ fn item2_balance_is_the_linear_scan_for_any_shard_count() {
         vec![0, 1]
     );
 }
+
+// ---- item 8: messages ------------------------------------------------------
+
+#[test]
+fn item8_messages_name_the_right_flag_and_stay_short() {
+    let d = scratch("msg");
+    let o = validate_in(&d, &["md", "compare-hydro", "--mu", "1", "--n", "100"]);
+    refused(&o, "--mu");
+    assert!(!err(&o).contains("--lambda"), "{}", err(&o));
+    for n in ["0", "1"] {
+        let o = validate_in(&d, &["md", "run", "--n", n]);
+        refused(&o, "2 ≤ N");
+    }
+    let o = validate_in(&d, &["md", "run", "--n", "10", "--cpp", "1e-300"]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(err(&o).len() < 300, "no 300-digit number: {}", err(&o));
+    // A resume with part of a configuration says what is missing, not
+    // "--n/--f/--nu = 0 given".
+    let c = s(&d.join("c.json"));
+    let o = run_in(
+        &d,
+        &tiny(&["--checkpoint", &c, "--json", &s(&d.join("a.json"))]),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let o = validate_in(&d, &["md", "run", "--resume", &c, "--omega", "4"]);
+    refused(&o, "--resume");
+    assert!(!err(&o).contains("= 0 given"), "{}", err(&o));
+    assert!(err(&o).contains("--omega alone"), "{}", err(&o));
+    // A checkpoint of another format is named as such.
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&c).unwrap()).unwrap();
+    v["engine"]["format"] = serde_json::json!(1);
+    v["engine"].as_object_mut().unwrap().remove("state");
+    std::fs::write(d.join("old.json"), v.to_string()).unwrap();
+    let o = validate_in(&d, &["md", "run", "--resume", &s(&d.join("old.json"))]);
+    refused(&o, "--resume");
+    assert!(
+        err(&o).contains("format 1") && err(&o).contains("format 2"),
+        "{}",
+        err(&o)
+    );
+    // No temporary file for a device: TMPDIR does not matter.
+    let o = Command::new(BIN)
+        .current_dir(&d)
+        .env("TMPDIR", "/nonexistent")
+        .args(tiny(&[
+            "--observe",
+            "energy,snapshots",
+            "--snapshots",
+            "/dev/null",
+            "--json",
+            "/dev/null",
+        ]))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    // A fixed-time interval far below the collision time: a finite estimate.
+    let o = validate_in(
+        &d,
+        &[
+            "md",
+            "run",
+            "-q",
+            "--n",
+            "20",
+            "--sample-every-time",
+            "1e-6",
+            "--cpp",
+            "100",
+        ],
+    );
+    refused(&o, "--sample-every-time");
+    assert!(!err(&o).contains("inf"), "{}", err(&o));
+    // A duplicate in a long list: the value, not the list.
+    let seeds: Vec<String> = (0..5000)
+        .map(|i| i.to_string())
+        .chain(["7".into()])
+        .collect();
+    let spec = SPEC.replace("seeds = [1, 2]", &format!("seeds = [{}]", seeds.join(", ")));
+    std::fs::write(d.join("dup.toml"), spec).unwrap();
+    let o = validate_in(&d, &["sweep", "dup.toml", "--list"]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(
+        err(&o).len() < 300 && err(&o).contains("7 (repeated"),
+        "{}",
+        err(&o)
+    );
+    // compare-hydro --help lists no flag it always refuses.
+    let o = validate_in(&d, &["md", "compare-hydro", "--help"]);
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        help.contains("[default: 10]") && !help.contains("--mu-wall <"),
+        "{help}"
+    );
+    for f in ["--box", "--observe", "--snapshots", "--checkpoint"] {
+        assert!(!help.contains(&format!("{f} ")), "{f} in {help}");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+// ---- item 9: minor -----------------------------------------------------------
+
+#[test]
+fn item9_box_refuses_annulus_flags_and_merge_names_its_inputs() {
+    let d = scratch("minor");
+    for f in [
+        &["--omega", "3"][..],
+        &["--r-int", "10"][..],
+        &["--t-wall", "2"][..],
+    ] {
+        let mut a = vec!["md", "run", "--box", "--n", "100", "--nu", "0.3"];
+        a.extend_from_slice(f);
+        let o = validate_in(&d, &a);
+        refused(&o, "--box");
+        assert!(err(&o).contains(f[0]), "{}", err(&o));
+    }
+    let o = validate_in(&d, &["merge", "nowhere", "--out", "m.jsonl"]);
+    refused(&o, "nowhere");
+    // A corrupt point file is reported as corrupt, not missing.
+    std::fs::write(d.join("s.toml"), SPEC).unwrap();
+    let o = validate_in(
+        &d,
+        &["-q", "sweep", "s.toml", "--out", "sw", "--threads", "2"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    std::fs::write(d.join("sw/points/p000001.json"), b"{ not json").unwrap();
+    let o = validate_in(&d, &["merge", "sw", "--out", "m.jsonl"]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(
+        err(&o).contains("p000001.json") && err(&o).contains("not a point record"),
+        "{}",
+        err(&o)
+    );
+    // The result's bytes do not depend on -q.
+    let q = run_in(&d, &tiny(&["--json", "q.json"]));
+    let mut loud = tiny(&["--json", "l.json"]);
+    loud.retain(|x| x != "-q");
+    let l = run_in(&d, &loud);
+    assert_eq!(q.status.code(), Some(0));
+    assert_eq!(l.status.code(), Some(0));
+    let strip = |p: &str| {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join(p)).unwrap()).unwrap();
+        for k in ["seconds", "collisions_per_second"] {
+            v.as_object_mut().unwrap().remove(k);
+        }
+        v
+    };
+    assert_eq!(strip("q.json"), strip("l.json"));
+    assert!(
+        !std::fs::read_to_string(d.join("q.json"))
+            .unwrap()
+            .contains("progress")
+    );
+    // scenes --suite full prints the full suite's cost.
+    let o = validate_in(&d, &["scenes", "--suite", "full"]);
+    let last = String::from_utf8_lossy(&o.stdout)
+        .trim()
+        .lines()
+        .last()
+        .unwrap()
+        .to_string();
+    assert!(last.contains("full") && !last.contains("quick"), "{last}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+// ---- item 6: trajectories on SIGTERM and resume -------------------------------
+
+/// Whole frames of an extended-XYZ file of `n` disks: the frame count,
+/// or a panic naming the first incomplete one.
+fn whole_frames(text: &str, n: usize) -> usize {
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(
+        text.is_empty() || text.ends_with('\n'),
+        "ends with a full line"
+    );
+    assert_eq!(
+        lines.len() % (n + 2),
+        0,
+        "{} lines: not whole frames of {n}",
+        lines.len()
+    );
+    for (k, f) in lines.chunks(n + 2).enumerate() {
+        assert_eq!(f[0], n.to_string(), "frame {k} header");
+        assert!(f[1].starts_with("Lattice="), "frame {k} comment line");
+        for l in &f[2..] {
+            assert_eq!(l.split_whitespace().count(), 13, "frame {k}: {l}");
+        }
+    }
+    lines.len() / (n + 2)
+}
+
+#[test]
+fn item6_resume_appends_snapshot_frames() {
+    let d = scratch("append");
+    let base = ["--observe", "energy,snapshots", "--snapshot-every", "3"];
+    let mut full = tiny(&base);
+    full.extend(["--snapshots", "full.xyz", "--json", "full.json"].map(String::from));
+    full.iter_mut().for_each(|x| {
+        if x == "20" {
+            *x = "40".into();
+        }
+    });
+    let o = run_in(&d, &full);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let mut part = tiny(&base);
+    part.extend(
+        [
+            "--snapshots",
+            "k.xyz",
+            "--checkpoint",
+            "c.json",
+            "--json",
+            "a.json",
+        ]
+        .map(String::from),
+    );
+    let o = run_in(&d, &part);
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let first = whole_frames(&std::fs::read_to_string(d.join("k.xyz")).unwrap(), 40);
+    assert!(first > 0);
+    let o = validate_in(
+        &d,
+        &[
+            "md",
+            "run",
+            "-q",
+            "--resume",
+            "c.json",
+            "--cpp",
+            "40",
+            "--snapshots",
+            "k.xyz",
+            "--json",
+            "b.json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let k = std::fs::read_to_string(d.join("k.xyz")).unwrap();
+    assert!(whole_frames(&k, 40) > first, "frames appended");
+    assert_eq!(
+        k,
+        std::fs::read_to_string(d.join("full.xyz")).unwrap(),
+        "the uninterrupted run's file"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn item6_sigterm_leaves_whole_frames_and_the_last_checkpoint() {
+    let d = scratch("sigterm");
+    let run = |extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = [
+            "md",
+            "run",
+            "-q",
+            "--r-int",
+            "4",
+            "--omega",
+            "2.5",
+            "--n",
+            "40",
+            "--seed",
+            "5",
+            "--warmup-cpp",
+            "5",
+            "--cpp",
+            "200000",
+            "--sample-every-cpp",
+            "2",
+            "--observe",
+            "energy,snapshots",
+            "--snapshot-every",
+            "2000",
+        ]
+        .map(String::from)
+        .to_vec();
+        a.extend(extra.iter().map(|x| x.to_string()));
+        a
+    };
+    let mut child = Command::new(BIN)
+        .current_dir(&d)
+        .args(run(&[
+            "--snapshots",
+            "k.xyz",
+            "--checkpoint",
+            "c.json",
+            "--checkpoint-every",
+            "20000",
+            "--json",
+            "a.json",
+        ]))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait (hang guard only, not a timing assertion) for a checkpoint and
+    // a few frames, then stop the run as a batch system would.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let mut finished = false;
+    loop {
+        if d.join("c.json").exists()
+            && std::fs::metadata(d.join("k.xyz")).is_ok_and(|m| m.len() > 0)
+        {
+            break;
+        }
+        if child.try_wait().unwrap().is_some() {
+            finished = true;
+            break;
+        }
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no checkpoint written"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    if !finished {
+        let _ = Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status();
+    }
+    let status = child.wait().unwrap();
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert!(
+            status.signal() == Some(15) || status.success(),
+            "{status:?}"
+        );
+    }
+    // Only complete outputs: whole frames, no temporary file.
+    whole_frames(&std::fs::read_to_string(d.join("k.xyz")).unwrap(), 40);
+    let leftovers: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp-"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    // The checkpoint is a complete one: resuming it into the same snapshot
+    // file gives the uninterrupted run's file and result.
+    let o = validate_in(
+        &d,
+        &[
+            "md",
+            "run",
+            "-q",
+            "--resume",
+            "c.json",
+            "--snapshots",
+            "k.xyz",
+            "--json",
+            "b.json",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let o = run_in(&d, &run(&["--snapshots", "u.xyz", "--json", "u.json"]));
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let (k, u) = (
+        std::fs::read(d.join("k.xyz")).unwrap(),
+        std::fs::read(d.join("u.xyz")).unwrap(),
+    );
+    assert!(
+        k == u,
+        "resumed snapshot file ({} bytes) = uninterrupted ({} bytes)",
+        k.len(),
+        u.len()
+    );
+    let obs = |p: &str| {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join(p)).unwrap()).unwrap();
+        (v["events"].clone(), v["observables"]["energy"].clone())
+    };
+    assert_eq!(obs("b.json"), obs("u.json"));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+// ---- item 7: extreme wall-event rates -------------------------------------------
+
+#[test]
+fn item7_a_near_degenerate_annulus_gets_an_estimate_and_a_warning() {
+    use clap::Parser;
+    use granular_annulus::cli::{Cli, Command as C, md};
+    let settings = |args: &[&str]| {
+        let mut v = vec!["validate", "md", "run", "--sample-every-cpp", "1"];
+        v.extend_from_slice(args);
+        let C::Md(m) = Cli::try_parse_from(v).unwrap().command else {
+            unreachable!()
+        };
+        let md::MdCommand::Run(r) = m.command else {
+            unreachable!()
+        };
+        md::settings(&r).unwrap()
+    };
+    // The reproducer of the issue: 1e-4 d of radial room.
+    let (cfg, plan) = settings(&[
+        "--omega",
+        "1.10001",
+        "--r-int",
+        "10",
+        "--n",
+        "10",
+        "--warmup-cpp",
+        "1",
+        "--cpp",
+        "2",
+    ]);
+    let e = md::estimate_events(&cfg, &plan).expect("a narrow annulus is probed");
+    assert!(e.events_per_collision > 1e4, "{e:?}");
+    assert!(e.events > 1e5 && e.seconds.is_finite(), "{e:?}");
+    // An almost sticking wall is probed too; an ordinary annulus is not.
+    let (cfg, plan) = settings(&[
+        "--n",
+        "100",
+        "--mu-wall",
+        "1e-300",
+        "--warmup-cpp",
+        "1",
+        "--cpp",
+        "2",
+    ]);
+    assert!(md::estimate_events(&cfg, &plan).is_some());
+    let (cfg, plan) = settings(&["--n", "100", "--cpp", "2"]);
+    assert!(md::estimate_events(&cfg, &plan).is_none());
+    // The CLI warns before the run (the default length: hours); the test
+    // stops it once the warning is read.
+    let mut child = Command::new(BIN)
+        .args([
+            "md", "run", "-q", "--omega", "1.10001", "--r-int", "10", "--n", "10",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(child.stderr.take().unwrap()),
+        &mut line,
+    )
+    .unwrap();
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(
+        line.starts_with("warning:") && line.contains("events per disk–disk collision"),
+        "{line}"
+    );
+}
