@@ -794,7 +794,7 @@ fn item6_sigterm_leaves_whole_frames_and_the_last_checkpoint() {
             "--warmup-cpp",
             "5",
             "--cpp",
-            "200000",
+            "100000",
             "--sample-every-cpp",
             "2",
             "--observe",
@@ -815,7 +815,7 @@ fn item6_sigterm_leaves_whole_frames_and_the_last_checkpoint() {
             "--checkpoint",
             "c.json",
             "--checkpoint-every",
-            "20000",
+            "10000",
             "--json",
             "a.json",
         ]))
