@@ -70,11 +70,14 @@ impl BranchArgs {
             BorderSideArg::Low => BorderSide::Low,
             BorderSideArg::High => BorderSide::High,
         };
-        let opt = BranchOptions::new(self.nr, self.ntheta)?
-            .with_steps(self.ds0, self.ds_max)?
-            .with_max_steps(self.max_steps)?
-            .with_a1sq_max(self.a1sq_max)?
-            .stopping_at_fold(self.stop_at_fold);
+        let opt = {
+            check_grid_cells(self.nr, self.ntheta)?;
+            BranchOptions::new(self.nr, self.ntheta)?
+        }
+        .with_steps(self.ds0, self.ds_max)?
+        .with_max_steps(self.max_steps)?
+        .with_a1sq_max(self.a1sq_max)?
+        .stopping_at_fold(self.stop_at_fold);
         Ok((p, border, opt))
     }
 }
@@ -208,6 +211,7 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
     if let Some(path) = &a.csv {
         crate::io::check_output_file("--csv", path)?;
     }
+    check_grid_cells(a.nr, a.ntheta)?;
     let opt = BranchOptions::new(a.nr, a.ntheta)?;
     let t = std::time::Instant::now();
     let mut rows = Vec::new();
@@ -339,4 +343,29 @@ pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
         border.name()
     );
     Ok(0)
+}
+
+/// Most grid cells `--nr` × `--ntheta` of a 2-D solve: the sparse LU's
+/// memory and time grow faster than the cell count (measured on one
+/// core: 64² 26 MB / 0.6 s, 128² 0.11 GB / 2.7 s, 256² 0.61 GB / 15 s per
+/// step), so 512² takes about 3 GB and over a minute per step; beyond
+/// it the factorisation runs out of memory.
+pub const MAX_GRID_CELLS: usize = 512 * 512;
+
+/// Refuse `nr × ntheta` above [`MAX_GRID_CELLS`], naming both flags.
+///
+/// # Errors
+/// [`Error::Invalid`] naming `--nr`/`--ntheta`.
+fn check_grid_cells(nr: usize, nt: usize) -> Result<(), Error> {
+    match nr.checked_mul(nt) {
+        Some(c) if c <= MAX_GRID_CELLS => Ok(()),
+        _ => Err(crate::InvalidParameter::new(
+            "--nr/--ntheta",
+            format!("{nr} × {nt}"),
+            format!(
+                "nr × ntheta ≤ {MAX_GRID_CELLS} (512²: the sparse LU needs about 3 GB there and grows faster than the cells)"
+            ),
+        )
+        .into()),
+    }
 }

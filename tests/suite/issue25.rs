@@ -475,6 +475,33 @@ fn item2_shard_point_and_thread_counts_are_bounded() {
 }
 
 #[test]
+fn item2_grid_sizes_are_bounded_by_memory() {
+    let d = scratch("grid");
+    let o = validate_in(
+        &d,
+        &[
+            "hydro",
+            "branch",
+            "--omega",
+            "4",
+            "--lambda",
+            "81.09",
+            "--border",
+            "high",
+            "--nr",
+            "2048",
+            "--ntheta",
+            "2048",
+            "--max-steps",
+            "1",
+        ],
+    );
+    refused(&o, "--nr/--ntheta");
+    assert!(!err(&o).contains("OutOfMemory"), "{}", err(&o));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
 fn item2_balance_is_the_linear_scan_for_any_shard_count() {
     // The reference: the linear-scan LPT of 41f42d8.
     fn linear(costs: &[f64], count: usize) -> Vec<usize> {

@@ -2,6 +2,7 @@
 mod architecture;
 mod extxyz;
 mod findings;
+mod fuzz;
 mod growth;
 mod harness;
 mod hydro;
