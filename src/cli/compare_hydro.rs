@@ -67,6 +67,8 @@ use crate::md::observables::{MdResult, ObservableKind, RadialProfile, RunError, 
 /// snapshots).
 #[derive(Debug, Clone, clap::Args)]
 #[command(allow_negative_numbers = true)]
+// --mu-wall is refused here (annulus with an elastic wall only): not listed.
+#[command(mut_arg("mu_wall", |a| a.hide(true)))]
 pub struct CompareArgs {
     /// The annulus, its disks and walls, the seed.
     #[command(flatten)]
@@ -114,6 +116,19 @@ pub fn settings(a: &CompareArgs) -> Result<(MdConfig, RunPlan, Vec<HydroModel>),
             "--mu-wall",
             "given",
             "not with compare-hydro (annulus only; observables are fixed to profile,temperature,pressure)",
+        )
+        .into());
+    }
+    // The hydrostatic state needs Λ ∝ (1 − μ) > 0: an elastic gas has
+    // none to compare with (said here, naming --mu, not as Λ = 0).
+    if let Some(mu) = a.system.mu
+        && mu.is_finite()
+        && mu >= 1.0
+    {
+        return Err(InvalidParameter::new(
+            "--mu",
+            mu,
+            "0 < μ < 1 in compare-hydro (the hydrostatic state needs an inelastic gas, Λ = (2π/3)(1 − μ) R_int² > 0)",
         )
         .into());
     }
@@ -180,33 +195,38 @@ fn models(a: &CompareArgs) -> Result<Vec<HydroModel>, Error> {
 pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     let (cfg, plan, models) = settings(a)?;
     // every output path is checked before the run (exit 2), as `md run`
-    if let Some(p) = a.outputs.json.as_deref().filter(|p| p.as_os_str() != "-") {
-        crate::io::check_output_file("--json", p)?;
-    }
+    let mut outputs = crate::io::OutputPlan::new();
+    match &a.outputs.json {
+        Some(p) => outputs.file("--json", p),
+        None => outputs.stdout("--json (none: the table on standard output)"),
+    };
     if let Some(dir) = &a.outputs.csv {
-        crate::io::check_output_dir("--csv", dir)?;
-        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-            path: dir.display().to_string(),
-            source,
-        })?;
+        outputs.folder("--csv", dir, crate::io::Shape::FolderOrStdout);
     }
+    outputs.check()?;
     let md = run_md(&cfg, &plan)?;
     let (cmp, rows) = evaluate(&cfg, &md, &models)?;
-    if let Some(dir) = &a.outputs.csv {
-        write_csvs(dir, &cmp, &rows, &md)?;
-    }
+    // Files first, standard output last; every output is attempted.
+    let csvs = match &a.outputs.csv {
+        Some(dir) => write_csvs(dir, &cmp, &rows, &md),
+        None => Ok(()),
+    };
     let json = serde_json::to_string_pretty(&cmp)
         .map_err(|e| RunError::Contract(format!("result not serialisable: {e}")))?;
-    match a.outputs.json.as_deref() {
-        Some(p) if p.as_os_str() == "-" => println!("{json}"),
-        Some(p) => write_atomic(p, json.as_bytes())?,
+    let main = match a.outputs.json.as_deref() {
+        Some(p) if crate::io::is_stdout(p) => write_atomic(p, (json + "\n").as_bytes()),
+        Some(p) => write_atomic(p, json.as_bytes()),
         None => {
-            print!("{}", table(&cmp));
+            let mut text = table(&cmp);
             if let Some(t) = &cmp.transport {
-                println!("{}", transport::table(t));
+                text += &transport::table(t);
+                text += "\n";
             }
+            write_atomic(std::path::Path::new(crate::io::STDOUT), text.as_bytes())
         }
-    }
+    };
+    csvs?;
+    main?;
     eprintln!(
         "compare-hydro: {} collisions in {:.2} s; {} model(s)",
         cmp.collisions,
@@ -245,10 +265,11 @@ fn write_csvs(
                 r.r[i], r.n_hydro[i], r.t_hydro[i]
             );
         }
-        write_atomic(
-            &dir.join(format!("compare-{}.csv", m.model)),
-            text.as_bytes(),
-        )?;
+        let name = format!("compare-{}.csv", m.model);
+        crate::io::write_in_folder(dir, &name, text.as_bytes()).map_err(|source| Error::Io {
+            path: dir.join(&name).display().to_string(),
+            source,
+        })?;
     }
     if let Some(t) = &c.transport {
         write_transport_csvs(dir, t)?;
@@ -268,7 +289,10 @@ fn write_transport_csvs(dir: &std::path::Path, t: &transport::TransportCompariso
             t.dt_dr[j], t.dt_dr_err[j], t.kappa_md[j], t.kappa_md_err[j], t.kappa_enskog[j], u8::from(t.bulk[j])
         );
     }
-    write_atomic(&dir.join("transport-edges.csv"), e.as_bytes())?;
+    crate::io::write_in_folder(dir, "transport-edges.csv", e.as_bytes()).map_err(|source| Error::Io {
+        path: dir.join("transport-edges.csv").display().to_string(),
+        source,
+    })?;
     let mut b = String::from("r,nu,i_md,i_md_err,i_enskog\n");
     for k in 0..t.bin_r.len() {
         b += &format!(
@@ -276,6 +300,9 @@ fn write_transport_csvs(dir: &std::path::Path, t: &transport::TransportCompariso
             t.bin_r[k], t.bin_nu[k], t.i_md[k], t.i_md_err[k], t.i_enskog[k]
         );
     }
-    write_atomic(&dir.join("transport-bins.csv"), b.as_bytes())?;
+    crate::io::write_in_folder(dir, "transport-bins.csv", b.as_bytes()).map_err(|source| Error::Io {
+        path: dir.join("transport-bins.csv").display().to_string(),
+        source,
+    })?;
     Ok(())
 }

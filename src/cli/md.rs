@@ -36,7 +36,7 @@ use crate::InvalidParameter;
 use crate::md::MdConfig;
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{
-    MdResult, ObservableKind, RunError, RunPlan, RunState, run_md_checkpointed,
+    MdResult, ObservableKind, RunError, RunPlan, RunState, run_md_keeping_outputs,
 };
 use std::path::{Path, PathBuf};
 
@@ -112,9 +112,10 @@ pub struct RunArgs {
     /// Extended-XYZ file for the `snapshots` observable.
     #[arg(long)]
     pub snapshots: Option<PathBuf>,
-    /// Write a snapshot frame every this many samples.
-    #[arg(long = "snapshot-every", default_value_t = 1)]
-    pub snapshot_every: usize,
+    /// Write a snapshot frame every this many samples [default: 1; with
+    /// --resume: the checkpoint's].
+    #[arg(long = "snapshot-every")]
+    pub snapshot_every: Option<usize>,
     /// `--bins`, `--kmax`, `--p1-bin-width`.
     #[command(flatten)]
     pub binning: BinningArgs,
@@ -147,6 +148,9 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     if !a.verbosity.status() {
         cfg = cfg.with_progress(false); // -q: no progress bar
     }
+    if resume.is_none() {
+        wall_event_warning(&cfg, &plan);
+    }
     let mut periodic = |state: &RunState| {
         // A failed periodic write is reported and the run goes on (the
         // final write reports its own failure).
@@ -174,11 +178,116 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
                 "{t} time units"
             ))
     );
-    let (result, state) =
-        run_md_checkpointed(&cfg, &plan, resume, a.checkpoint_every, &mut periodic)?;
+    // A snapshot file that failed does not cost the other outputs: they
+    // are written, then its error is reported.
+    let (result, state, snapshot_error) =
+        run_md_keeping_outputs(&cfg, &plan, resume, a.checkpoint_every, &mut periodic)?;
     let written = write_outputs(a, &result, &state);
     print_summary(a, &result);
-    written
+    match snapshot_error {
+        Some(e) => Err(e.into()),
+        None => written,
+    }
+}
+
+/// Events of the probe of [`wall_event_warning`].
+pub const PROBE_EVENTS: u64 = 200_000;
+
+/// Runs estimated to take longer than this (seconds) get a warning.
+pub const SLOW_RUN_SECONDS: f64 = 600.0;
+
+/// The estimate of [`wall_event_warning`]: events per collision (a lower
+/// bound when the probe saw no collision), the events the run needs and
+/// the seconds that takes at the probe's rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventEstimate {
+    /// Events per disk–disk collision.
+    pub events_per_collision: f64,
+    /// True when the probe saw no collision (then a lower bound).
+    pub lower_bound: bool,
+    /// Events of the whole run.
+    pub events: f64,
+    /// Seconds at the probe's rate.
+    pub seconds: f64,
+}
+
+/// Probe a geometry where wall events may swamp collisions (a radial room
+/// R_ext − R_int − 1 below one diameter, or a wall restitution μ_w < ½):
+/// [`PROBE_EVENTS`] events on a separate engine (the run itself is not
+/// touched, so its result is unchanged), extrapolated to the run's length.
+/// `None` for other geometries and the periodic box.
+pub fn estimate_events(cfg: &MdConfig, plan: &RunPlan) -> Option<EventEstimate> {
+    use crate::md::engine::{Engine, SampleSchedule, Stop};
+    use crate::md::{Domain, WallKind};
+    let Domain::Annulus {
+        r_int,
+        omega,
+        inner,
+        outer,
+    } = cfg.domain()
+    else {
+        return None;
+    };
+    let room = r_int * (omega - 1.0) - 1.0;
+    let low_mu = [inner, outer]
+        .iter()
+        .any(|w| matches!(w, WallKind::Inelastic { mu_wall } if *mu_wall < 0.5));
+    if room >= 1.0 && !low_mu {
+        return None;
+    }
+    let ecfg = plan
+        .engine_config(cfg)
+        .ok()?
+        .with_progress(false)
+        .with_audit(false);
+    let mut e = Engine::new(&ecfg).ok()?;
+    let schedule = SampleSchedule {
+        warmup_cpp: f64::MAX,
+        every_cpp: None,
+        every_time: None,
+    };
+    let t = std::time::Instant::now();
+    let s = e.run(Stop::Events(PROBE_EVENTS), schedule, &mut []).ok()?;
+    let seconds = t.elapsed().as_secs_f64().max(1e-9);
+    let lower_bound = s.collisions == 0;
+    let per = s.events as f64 / (s.collisions.max(1) as f64);
+    let events = per * cfg.n() as f64 * (plan.warmup_cpp + plan.cpp);
+    Some(EventEstimate {
+        events_per_collision: per,
+        lower_bound,
+        events,
+        seconds: events * seconds / (s.events.max(1) as f64),
+    })
+}
+
+/// A warning on stderr (also under `-q`) when [`estimate_events`] expects
+/// the run to take longer than [`SLOW_RUN_SECONDS`]: how many events per
+/// collision, how many events in all, and how long.
+fn wall_event_warning(cfg: &MdConfig, plan: &RunPlan) {
+    if let Some(e) = estimate_events(cfg, plan)
+        && e.seconds > SLOW_RUN_SECONDS
+    {
+        eprintln!(
+            "warning: this geometry makes {}{:.3e} events per disk–disk collision (wall events: a narrow annulus or an almost sticking wall); the run needs about {:.2e} events, {} at this machine's rate (a probe of {PROBE_EVENTS} events; shorten --cpp/--warmup-cpp, widen the annulus or raise --mu-wall)",
+            if e.lower_bound { "more than " } else { "" },
+            e.events_per_collision,
+            e.events,
+            human_duration(e.seconds)
+        );
+    }
+}
+
+/// Seconds as `42 s`, `3.1 min`, `5.0 h`, `12 d`.
+fn human_duration(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.0} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else if s < 172_800.0 {
+        format!("{:.1} h", s / 3600.0)
+    } else {
+        format!("{:.3e} d", s / 86400.0)
+    }
 }
 
 /// The configuration, plan and (with `--resume`) the checkpoint to start from.
@@ -212,28 +321,18 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
     };
     // The JSON says the unit of each value (`units`, see md_csv).
     let json_value = serde_json::to_value(result).map(|mut v| {
+        strip_progress(&mut v["parameters"]);
         if let Some(m) = v.as_object_mut() {
             m.insert("units".into(), super::md_csv::units_json());
         }
         v
     });
-    match &a.outputs.json {
-        Some(path) => keep(
-            json_value
-                .as_ref()
-                .map_err(|e| e.to_string())
-                .and_then(|v| serde_json::to_string_pretty(v).map_err(|e| e.to_string()))
-                .map_err(|e| RunError::Contract(format!("result not serialisable: {e}")).into())
-                .and_then(|json| Ok(write_atomic(path, json.as_bytes())?)),
-        ),
-        None => match json_value.and_then(|v| serde_json::to_string_pretty(&v)) {
-            Ok(json) => println!("{json}"),
-            Err(e) => keep(Err(RunError::Contract(format!(
-                "result not serialisable: {e}"
-            ))
-            .into())),
-        },
-    }
+    let json_text = json_value
+        .map_err(|e| e.to_string())
+        .and_then(|v| serde_json::to_string_pretty(&v).map_err(|e| e.to_string()))
+        .map_err(|e| -> Error {
+            RunError::Contract(format!("result not serialisable: {e}")).into()
+        });
     if let Some(dir) = &a.outputs.csv {
         let meta = [
             ("written by", "validate md run".to_string()),
@@ -241,7 +340,12 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
             ("commit", crate::harness::provenance::commit()),
             (
                 "parameters",
-                serde_json::to_string(&result.parameters).unwrap_or_default(),
+                serde_json::to_value(&result.parameters)
+                    .map(|mut v| {
+                        strip_progress(&mut v);
+                        v.to_string()
+                    })
+                    .unwrap_or_default(),
             ),
             (
                 "units",
@@ -266,9 +370,36 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
                 .and_then(|text| Ok(write_atomic(path, &text)?)),
         );
     }
+    // The JSON last: files first, so that a closed standard output
+    // (SIGPIPE) cannot cost the checkpoint or the CSVs.
+    let json_path = a
+        .outputs
+        .json
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(crate::io::STDOUT));
+    keep(json_text.and_then(|json| {
+        let text = if crate::io::is_stdout(&json_path) {
+            json + "\n"
+        } else {
+            json
+        };
+        Ok(write_atomic(&json_path, text.as_bytes())?)
+    }));
     match first_error {
         Some(e) => Err(e),
         None => Ok(0),
+    }
+}
+
+/// Drop `config.progress` from the JSON of a run's parameters: whether a
+/// progress bar was drawn (`-q`) is no parameter of the run, and the
+/// result's bytes must not depend on it.
+fn strip_progress(parameters: &mut serde_json::Value) {
+    if let Some(c) = parameters
+        .get_mut("config")
+        .and_then(serde_json::Value::as_object_mut)
+    {
+        c.remove("progress");
     }
 }
 
@@ -299,29 +430,37 @@ fn print_summary(a: &RunArgs, result: &MdResult) {
     }
 }
 
-/// Check every output path before the run ([`crate::io::check_output_file`]).
+/// The output plan of `md run` ([`crate::io::OutputPlan`]): the JSON (or
+/// standard output), the checkpoint, the snapshots and the CSV folder,
+/// against each other and against the `--resume` input (which only
+/// `--checkpoint` may name: a checkpoint continued in place).
+pub fn output_plan(a: &RunArgs) -> crate::io::OutputPlan {
+    let mut plan = crate::io::OutputPlan::new();
+    match &a.outputs.json {
+        Some(p) => plan.file("--json", p),
+        None => plan.stdout("--json (none: the result on standard output)"),
+    };
+    if let Some(p) = &a.checkpoint {
+        plan.file("--checkpoint", p);
+    }
+    if let Some(p) = &a.snapshots {
+        plan.file("--snapshots", p);
+    }
+    if let Some(d) = &a.outputs.csv {
+        plan.folder("--csv", d, crate::io::Shape::FolderOrStdout);
+    }
+    if let Some(r) = &a.resume {
+        plan.input("--resume", r, Some("--checkpoint".into()));
+    }
+    plan
+}
+
+/// Check every output path before the run ([`output_plan`]).
 ///
 /// # Errors
 /// [`Error::Invalid`] naming the flag.
 fn check_outputs(a: &RunArgs) -> Result<(), Error> {
-    for (flag, path) in [
-        ("--json", &a.outputs.json),
-        ("--checkpoint", &a.checkpoint),
-        ("--snapshots", &a.snapshots),
-    ] {
-        if let Some(p) = path {
-            crate::io::check_output_file(flag, p)?;
-        }
-    }
-    if let Some(d) = a.outputs.csv.as_ref().filter(|d| d.exists() && !d.is_dir()) {
-        return Err(InvalidParameter::new(
-            "--csv",
-            d.display(),
-            "a folder (created if missing), not an existing file",
-        )
-        .into());
-    }
-    Ok(())
+    Ok(output_plan(a).check()?)
 }
 
 /// Resume with configuration flags: they must repeat the checkpoint's
@@ -339,9 +478,17 @@ fn resumed_with_flags(
     let resume_err =
         |why: String| -> Error { InvalidParameter::new("--resume", path.display(), why).into() };
     let cfg = config_from(a).map_err(|e| {
+        let given = a.system.given();
+        let given = if given.is_empty() {
+            "the sampling flags given".to_string()
+        } else {
+            given.join(" ")
+        };
         resume_err(format!(
             "configuration flags that repeat the checkpoint's whole configuration, or none \
-             (omit them to continue the checkpoint's own); the flags given: {e}"
+             (omit them to continue the checkpoint's own); {given} alone do not make a whole \
+             configuration: {}",
+            e.render()
         ))
     })?;
     if let Some(why) = state.mismatch(&cfg) {
@@ -395,7 +542,9 @@ fn resumed_settings(a: &RunArgs, state: &RunState) -> Result<(MdConfig, RunPlan)
         spec.cpp = cpp;
     }
     spec.snapshots = a.snapshots.clone();
-    spec.snapshot_every = a.snapshot_every;
+    // The checkpoint's spacing unless given: a resumed snapshot file goes
+    // on with the frames the uninterrupted run would write.
+    spec.snapshot_every = a.snapshot_every.unwrap_or(spec.snapshot_every);
     let plan = RunPlan::new(spec, &cfg)?;
     Ok((cfg, plan))
 }
@@ -448,8 +597,17 @@ fn plan_from(a: &RunArgs, cfg: &MdConfig) -> Result<RunPlan, Error> {
     };
     let mut plan = plan_spec(&a.length, every, observables(a)?, &a.binning);
     plan.snapshots = a.snapshots.clone();
-    plan.snapshot_every = a.snapshot_every;
+    plan.snapshot_every = a.snapshot_every.unwrap_or(1);
     Ok(RunPlan::new(plan, cfg)?)
+}
+
+/// `text` cut to 160 characters (a parser's message can quote a long line).
+fn brief_text(text: &str) -> String {
+    const MAX: usize = 160;
+    match text.char_indices().nth(MAX) {
+        Some((i, _)) => format!("{}…", &text[..i]),
+        None => text.to_string(),
+    }
 }
 
 /// Read a checkpoint written by `--checkpoint`.
@@ -461,9 +619,21 @@ fn read_checkpoint(path: &Path) -> Result<RunState, Error> {
         |why: String| -> Error { InvalidParameter::new("--resume", path.display(), why).into() };
     let text = std::fs::read(path).map_err(|e| bad(format!("a readable checkpoint file ({e})")))?;
     let state: RunState = serde_json::from_slice(&text).map_err(|e| {
-        bad(format!(
-            "a checkpoint written by --checkpoint (corrupt: {e})"
-        ))
+        // A JSON object with an engine format other than this build's is a
+        // checkpoint of another version: say so, not which field it lacks.
+        let format = serde_json::from_slice::<serde_json::Value>(&text)
+            .ok()
+            .and_then(|v| v.get("engine").and_then(|g| g.get("format")).and_then(|f| f.as_u64()));
+        let this = crate::md::checkpoint::CHECKPOINT_FORMAT;
+        match format {
+            Some(f) if f != u64::from(this) => bad(format!(
+                "a checkpoint of format {this}, the one this version of validate writes and reads (this file is format {f}, from another version: rerun it with this version)"
+            )),
+            _ => bad(format!(
+                "a checkpoint of format {this} written by --checkpoint of this version (corrupt or from another version: {})",
+                brief_text(&e.to_string())
+            )),
+        }
     })?;
     state.verify().map_err(|why| {
         bad(format!(
