@@ -253,6 +253,18 @@ pub struct Column {
     pub error_column: Option<usize>,
 }
 
+impl Column {
+    /// A column without an error column.
+    pub fn plain(name: &str, values: Vec<f64>, rule: GoldenRule) -> Self {
+        Self {
+            name: name.into(),
+            values,
+            rule,
+            error_column: None,
+        }
+    }
+}
+
 /// A quantity a scene produces and golden data pins.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum GoldenItem {

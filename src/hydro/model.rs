@@ -51,7 +51,11 @@
 //! `ξ = κ/(2h)`. This is Kennard's formula
 //! `ξ = [(2 − α)/α] [2γ/(γ + 1)] λ/Pr` (E. H. Kennard, *Kinetic Theory of
 //! Gases*, McGraw-Hill 1938, §§ 180–182; M. von Smoluchowski, Ann. Phys.
-//! 64, 101 (1898)) evaluated for a 2-D gas (γ = 2, Pr = 1, λ from η).
+//! 64, 101 (1898)) written for a 2-D gas (γ = 2). The formula's λ/Pr is a
+//! stand-in for κ; the code uses the model's own κ directly (`ξ = κ/(2h)`
+//! above), so no Prandtl number enters. (For first-Sonine hard disks
+//! Pr = (d − 1)/d = 1/2; the dilute ζ₀ = 8/3 below follows from κ and h,
+//! not from a Pr.)
 //!
 //! Enskog finite-density correction: κ is the model's own Jenkins–Richman
 //! (Enskog) conductivity, collisional transfer included, and the wall
@@ -75,8 +79,9 @@
 //! mapping) in disk diameters and `z'` the derivative in r = r_phys/R. In
 //! the elastic limit Λ → 0, z' → 0 and the jump vanishes with the flux.
 //!
-//! Value used and why: ζ₀ = 8/3 (ξ₀ = (4/3) ℓ' with the 3-D-convention
-//! path ℓ' = 1/(√2 n d)) is the Maxwell–Smoluchowski value. Accurate
+//! Value used and why: ζ₀ = ξ₀/ℓ₀ = 8/3 in the dilute limit (ℓ₀ the
+//! Enskog mean free path of hard disks above) is the Maxwell–Smoluchowski
+//! value. Accurate
 //! half-space solutions of the linearized Boltzmann equation for 3-D hard
 //! spheres exceed the Maxwell–Smoluchowski estimate by roughly 10–20 %
 //! (Sharipov, J. Phys. Chem. Ref. Data 40, 023101 (2011), review); no

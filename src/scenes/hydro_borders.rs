@@ -241,19 +241,13 @@ impl Scene for Narrower {
             rtol: BORDER_CHECK_RTOL,
         };
         let [omega, lambda, main, swapped] = widths;
-        let column = |name: &str, values, rule| Column {
-            name: name.into(),
-            values,
-            rule,
-            error_column: None,
-        };
         out.golden.push(GoldenItem::Table {
             name: "widths".into(),
             columns: vec![
-                column("omega", omega, GoldenRule::RecordOnly),
-                column("lambda", lambda, GoldenRule::RecordOnly),
-                column("width_main", main, det.clone()),
-                column("width_swapped", swapped, det),
+                Column::plain("omega", omega, GoldenRule::RecordOnly),
+                Column::plain("lambda", lambda, GoldenRule::RecordOnly),
+                Column::plain("width_main", main, det.clone()),
+                Column::plain("width_swapped", swapped, det),
             ],
         });
         out

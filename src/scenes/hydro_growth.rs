@@ -405,19 +405,13 @@ fn fastest_mode(out: &mut SceneOutput, ctx: &SceneContext) {
         }],
     });
     let det = |rtol| GoldenRule::Deterministic { rtol };
-    let column = |name: &str, values, rule| Column {
-        name: name.into(),
-        values,
-        rule,
-        error_column: None,
-    };
     out.golden.push(GoldenItem::Table {
         name: "fastest_k".into(),
         columns: vec![
-            column("lambda", lam, GoldenRule::RecordOnly),
-            column("f", fs, det(GROWTH_BORDER_RTOL)),
-            column("k_fastest", ks, det(GOLDEN_X_RTOL)),
-            column("gamma_max", gs, det(GOLDEN_GAMMA_RTOL)),
+            Column::plain("lambda", lam, GoldenRule::RecordOnly),
+            Column::plain("f", fs, det(GROWTH_BORDER_RTOL)),
+            Column::plain("k_fastest", ks, det(GOLDEN_X_RTOL)),
+            Column::plain("gamma_max", gs, det(GOLDEN_GAMMA_RTOL)),
         ],
     });
     // The worked example of VALIDATION.md (check 10) and of the quench.

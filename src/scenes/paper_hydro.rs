@@ -77,18 +77,12 @@ fn curves_table(plot: &Plot) -> GoldenItem {
         x.extend(&s.x);
         y.extend(&s.y);
     }
-    let column = |name: &str, values, rule| Column {
-        name: name.into(),
-        values,
-        rule,
-        error_column: None,
-    };
     GoldenItem::Table {
         name: plot.name.clone(),
         columns: vec![
-            column("curve", index, GoldenRule::RecordOnly),
-            column("x", x, det.clone()),
-            column("y", y, det),
+            Column::plain("curve", index, GoldenRule::RecordOnly),
+            Column::plain("x", x, det.clone()),
+            Column::plain("y", y, det),
         ],
     }
 }
