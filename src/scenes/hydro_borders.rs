@@ -246,7 +246,7 @@ impl Scene for Narrower {
             columns: vec![
                 Column::plain("omega", omega, GoldenRule::RecordOnly),
                 Column::plain("lambda", lambda, GoldenRule::RecordOnly),
-                Column::plain("width_main", main, det.clone()),
+                Column::plain("width_main", main, det),
                 Column::plain("width_swapped", swapped, det),
             ],
         });

@@ -81,7 +81,7 @@ fn curves_table(plot: &Plot) -> GoldenItem {
         name: plot.name.clone(),
         columns: vec![
             Column::plain("curve", index, GoldenRule::RecordOnly),
-            Column::plain("x", x, det.clone()),
+            Column::plain("x", x, det),
             Column::plain("y", y, det),
         ],
     }

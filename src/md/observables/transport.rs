@@ -115,8 +115,7 @@ impl TransportObserver {
         let n_int = self.dt.len();
         let (mut q_balance, mut q_direct, mut q_coll, mut inner_edges) =
             (vec![], vec![], vec![], vec![]);
-        for j in 1..nb {
-            let e = edges[j];
+        for (j, &e) in edges.iter().enumerate().take(nb).skip(1) {
             // Σ of the losses on the non-thermal side of the edge, per interval.
             let beyond: Vec<f64> = (0..n_int)
                 .map(|t| {
