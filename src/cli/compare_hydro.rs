@@ -280,18 +280,35 @@ fn write_csvs(
 /// `DIR/transport-edges.csv` (per inner bin edge: r, ν, q from the balance
 /// and directly, ∂_r T, κ_MD, κ_Enskog, bulk) and `DIR/transport-bins.csv`
 /// (per bin: r, ν, I_MD, I_Enskog). MD units (d = m = 1).
-fn write_transport_csvs(dir: &std::path::Path, t: &transport::TransportComparison) -> Result<(), Error> {
-    let mut e = String::from("r,nu,q_balance,q_balance_err,q_direct,q_direct_err,dt_dr,dt_dr_err,kappa_md,kappa_md_err,kappa_enskog,bulk\n");
+fn write_transport_csvs(
+    dir: &std::path::Path,
+    t: &transport::TransportComparison,
+) -> Result<(), Error> {
+    let mut e = String::from(
+        "r,nu,q_balance,q_balance_err,q_direct,q_direct_err,dt_dr,dt_dr_err,kappa_md,kappa_md_err,kappa_enskog,bulk\n",
+    );
     for j in 0..t.edge_r.len() {
         e += &format!(
             "{:.6},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{}\n",
-            t.edge_r[j], t.edge_nu[j], t.q_balance[j], t.q_balance_err[j], t.q_direct[j], t.q_direct_err[j],
-            t.dt_dr[j], t.dt_dr_err[j], t.kappa_md[j], t.kappa_md_err[j], t.kappa_enskog[j], u8::from(t.bulk[j])
+            t.edge_r[j],
+            t.edge_nu[j],
+            t.q_balance[j],
+            t.q_balance_err[j],
+            t.q_direct[j],
+            t.q_direct_err[j],
+            t.dt_dr[j],
+            t.dt_dr_err[j],
+            t.kappa_md[j],
+            t.kappa_md_err[j],
+            t.kappa_enskog[j],
+            u8::from(t.bulk[j])
         );
     }
-    crate::io::write_in_folder(dir, "transport-edges.csv", e.as_bytes()).map_err(|source| Error::Io {
-        path: dir.join("transport-edges.csv").display().to_string(),
-        source,
+    crate::io::write_in_folder(dir, "transport-edges.csv", e.as_bytes()).map_err(|source| {
+        Error::Io {
+            path: dir.join("transport-edges.csv").display().to_string(),
+            source,
+        }
     })?;
     let mut b = String::from("r,nu,i_md,i_md_err,i_enskog\n");
     for k in 0..t.bin_r.len() {
@@ -300,9 +317,11 @@ fn write_transport_csvs(dir: &std::path::Path, t: &transport::TransportCompariso
             t.bin_r[k], t.bin_nu[k], t.i_md[k], t.i_md_err[k], t.i_enskog[k]
         );
     }
-    crate::io::write_in_folder(dir, "transport-bins.csv", b.as_bytes()).map_err(|source| Error::Io {
-        path: dir.join("transport-bins.csv").display().to_string(),
-        source,
+    crate::io::write_in_folder(dir, "transport-bins.csv", b.as_bytes()).map_err(|source| {
+        Error::Io {
+            path: dir.join("transport-bins.csv").display().to_string(),
+            source,
+        }
     })?;
     Ok(())
 }

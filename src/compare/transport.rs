@@ -148,7 +148,10 @@ pub fn compare(
         let t = 0.5 * (t0 + t1);
         let (g, ge) = ((t1 - t0) / dr, e0.hypot(e1) / dr);
         let circle = TAU * r;
-        let (qb, qbe) = (tr.q_balance[j].value / circle, tr.q_balance[j].error / circle);
+        let (qb, qbe) = (
+            tr.q_balance[j].value / circle,
+            tr.q_balance[j].error / circle,
+        );
         let (qd, qde) = (tr.q_direct[j].value / circle, tr.q_direct[j].error / circle);
         chi2 += ((qd - qb) / qde.hypot(qbe)).powi(2);
         let kappa = -qb / g;

@@ -299,8 +299,11 @@ impl State {
                 let de_a = ke(da) - 0.5 * ((da.vx - o.dv[0]).powi(2) + (da.vy - o.dv[1]).powi(2));
                 let de_b = ke(db) - 0.5 * ((db.vx + o.dv[0]).powi(2) + (db.vy + o.dv[1]).powi(2));
                 let (ra, rb) = (da.x.hypot(da.y), db.x.hypot(db.y));
-                let ((r_in, de_in), (r_out, de_out)) =
-                    if ra < rb { ((ra, de_a), (rb, de_b)) } else { ((rb, de_b), (ra, de_a)) };
+                let ((r_in, de_in), (r_out, de_out)) = if ra < rb {
+                    ((ra, de_a), (rb, de_b))
+                } else {
+                    ((rb, de_b), (ra, de_a))
+                };
                 let w = (g.r_hi - g.r_lo) / g.bins as f64;
                 let first = ((r_in - g.r_lo) / w).floor() as i64 + 1;
                 let last = ((r_out - g.r_lo) / w).ceil() as i64 - 1;

@@ -366,8 +366,15 @@ fn fastest_mode(out: &mut SceneOutput, ctx: &SceneContext) {
     )];
     for &lambda in &FASTEST_LAMBDAS {
         let label = format!("Ω = {FASTEST_OMEGA}, Λ = {lambda}");
-        let res = params(FASTEST_OMEGA, L(lambda), WallSetting::Main, ctx.perturbation).and_then(|p| {
-            let iv = stability::marginal_interval(&p, 1.0, GROWTH_BORDER_RTOL).map_err(|e| e.to_string())?;
+        let res = params(
+            FASTEST_OMEGA,
+            L(lambda),
+            WallSetting::Main,
+            ctx.perturbation,
+        )
+        .and_then(|p| {
+            let iv = stability::marginal_interval(&p, 1.0, GROWTH_BORDER_RTOL)
+                .map_err(|e| e.to_string())?;
             let Some((a, b)) = iv else { return Ok(None) };
             let f = 0.5 * (a + b);
             fastest_at(&p, lambda, f).map(|(g, k)| Some((a, b, f, g, k)))
@@ -385,13 +392,17 @@ fn fastest_mode(out: &mut SceneOutput, ctx: &SceneContext) {
                 gs.push(g[k as usize - 1]);
             }
             Ok(None) => lines.push(format!("  Λ = {lambda}: no k = 1 instability")),
-            Err(e) => out.checks.push(Check::error(format!("{label}: fastest k"), &e, Rule::Exact)),
+            Err(e) => out
+                .checks
+                .push(Check::error(format!("{label}: fastest k"), &e, Rule::Exact)),
         }
     }
     out.notes.push(lines.join("\n"));
     out.plots.push(Plot {
         name: "fastest_k".into(),
-        title: format!("Fastest-growing k against Λ, Ω = {FASTEST_OMEGA}, μ = {MU}, f mid-interval"),
+        title: format!(
+            "Fastest-growing k against Λ, Ω = {FASTEST_OMEGA}, μ = {MU}, f mid-interval"
+        ),
         x_label: "Λ [1]".into(),
         y_label: "fastest-growing k [1]".into(),
         log_x: true,
@@ -549,8 +560,7 @@ fn convergence(out: &mut SceneOutput, ctx: &SceneContext) {
                     },
                     Rule::Truncation {
                         bound: GRID_CONVERGED_REL * scale,
-                        reason: "target: converged to 1e-6 relative at the shipped grid"
-                            .into(),
+                        reason: "target: converged to 1e-6 relative at the shipped grid".into(),
                     },
                 ));
             }

@@ -15,8 +15,8 @@ use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
-use crate::hydro::growth::CONVERGED_REL;
 use crate::hydro::annular::{HydroParams, WallSetting};
+use crate::hydro::growth::CONVERGED_REL;
 use crate::hydro::growth::scan;
 use crate::md::observables::mode::{ModeObserver, jackknife_decay_time};
 use crate::md::{Domain, Engine, MdConfig, SampleSchedule, Stop};

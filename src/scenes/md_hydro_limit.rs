@@ -420,8 +420,13 @@ impl HydroLimit {
             self.fits(out, fam, &rows, &radii, &src, &mut plot_series);
             if self.strict {
                 // Every family's sizes are pinned in the full variant.
-                let fam_rows: Vec<_> = rows.iter().zip(&radii).map(|(c, &r)| (r, c.n, c.clone())).collect();
-                out.golden.push(golden_table(&format!("sizes_{}", slug(fam.tag)), &fam_rows));
+                let fam_rows: Vec<_> = rows
+                    .iter()
+                    .zip(&radii)
+                    .map(|(c, &r)| (r, c.n, c.clone()))
+                    .collect();
+                out.golden
+                    .push(golden_table(&format!("sizes_{}", slug(fam.tag)), &fam_rows));
             } else if fi == 0 {
                 golden_rows.extend(rows.iter().zip(&radii).map(|(c, &r)| (r, c.n, c.clone())));
             }
@@ -666,7 +671,8 @@ fn table_note(label: &str, rows: &[Comparison]) -> String {
         );
         if let Some(t) = &c.transport {
             let m = |x: &Option<compare_hydro::Measured>| {
-                x.as_ref().map_or("—".into(), |m| format!("{:.4} ± {:.4}", m.value, m.error))
+                x.as_ref()
+                    .map_or("—".into(), |m| format!("{:.4} ± {:.4}", m.value, m.error))
             };
             s += &format!(
                 "\n    transport (measured in the run): κ_MD/κ_Enskog = {} over {} bulk edges, I_MD/I_Enskog = {} (exact cooling factor), q_direct vs q_balance χ² = {:.1} for {} edges",
@@ -849,8 +855,18 @@ mod tests {
         assert!(out.notes.iter().any(|n| n.contains("degree 2 fit")));
         // The full variant pins the family's sizes table and every
         // deviation's limit.
-        let tables = out.golden.iter().filter(|g| matches!(g, GoldenItem::Table { name, .. } if name == "sizes_small")).count();
-        let limits = out.golden.iter().filter(|g| matches!(g, GoldenItem::Scalar { name, .. } if name.ends_with("at R_int → ∞"))).count();
+        let tables = out
+            .golden
+            .iter()
+            .filter(|g| matches!(g, GoldenItem::Table { name, .. } if name == "sizes_small"))
+            .count();
+        let limits = out
+            .golden
+            .iter()
+            .filter(
+                |g| matches!(g, GoldenItem::Scalar { name, .. } if name.ends_with("at R_int → ∞")),
+            )
+            .count();
         assert_eq!((tables, limits), (1, n_dev));
     }
 }

@@ -46,11 +46,11 @@ pub mod energy;
 pub mod mode;
 pub mod p1;
 pub mod pressure;
-pub mod transport;
 pub mod profile;
 pub mod snapshots;
 pub mod spectrum;
 pub mod temperature;
+pub mod transport;
 
 mod plan;
 mod run;
@@ -447,10 +447,12 @@ impl ObserverSet {
             _ => None,
         };
         let transport = match (&bins, want(ObservableKind::Transport), domain) {
-            (Some(b), true, Domain::Annulus { inner, .. }) => Some(transport::TransportObserver::new(
-                b.clone(),
-                matches!(inner, crate::md::WallKind::Thermal { .. }),
-            )),
+            (Some(b), true, Domain::Annulus { inner, .. }) => {
+                Some(transport::TransportObserver::new(
+                    b.clone(),
+                    matches!(inner, crate::md::WallKind::Thermal { .. }),
+                ))
+            }
             _ => None,
         };
         Ok(Self {
