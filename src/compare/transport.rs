@@ -138,7 +138,7 @@ pub fn compare(
         c.i_md_err.push(ie);
         c.i_enskog.push(loss_rate(&h, n, t, one_minus_mu_exact));
     }
-    let (mut ratios, mut loss_ratios, mut chi2) = (vec![], vec![], 0.0);
+    let (mut ratios, mut bulk_bins, mut chi2) = (vec![], std::collections::BTreeSet::new(), 0.0);
     for (j, &r) in tr.edges.iter().enumerate() {
         // Edge j + 1 of the grid lies between bins j and j + 1.
         let (n0, n1) = (bin_values(dens, j)?.0, bin_values(dens, j + 1)?.0);
@@ -167,9 +167,7 @@ pub fn compare(
             && g.abs() > GRADIENT_SIGMA * ge;
         if bulk {
             ratios.push((kappa / ke, kappa_err / ke));
-            for k in [j, j + 1] {
-                loss_ratios.push((c.i_md[k] / c.i_enskog[k], c.i_md_err[k] / c.i_enskog[k]));
-            }
+            bulk_bins.extend([j, j + 1]);
         }
         c.edge_r.push(r);
         c.edge_nu.push(nu);
@@ -184,10 +182,13 @@ pub fn compare(
         c.kappa_enskog.push(ke);
         c.bulk.push(bulk);
     }
-    // Each bulk bin once in the loss ratio.
-    loss_ratios.dedup_by(|a, b| a.0 == b.0 && a.1 == b.1);
     c.kappa_ratio = weighted_mean(ratios.into_iter());
-    c.loss_ratio = weighted_mean(loss_ratios.into_iter());
+    // Each bin of a bulk edge once.
+    c.loss_ratio = weighted_mean(
+        bulk_bins
+            .into_iter()
+            .map(|k| (c.i_md[k] / c.i_enskog[k], c.i_md_err[k] / c.i_enskog[k])),
+    );
     c.flux_chi2 = (chi2, tr.edges.len());
     Some(c)
 }
