@@ -95,6 +95,8 @@ pub enum Param {
     Model,
     /// The wall boundary condition of the hydrostatic model.
     WallBc,
+    /// The measured κ correction c₀,c₁ of the kappa-md model.
+    Kappa,
     /// A JSON output file.
     Json,
     /// A CSV output file or folder.
@@ -161,6 +163,7 @@ impl Param {
             Param::CheckpointEvery => "checkpoint_every",
             Param::Model => "model",
             Param::WallBc => "wall_bc",
+            Param::Kappa => "kappa",
             Param::Json => "JSON file",
             Param::Csv => "CSV output",
             Param::Svg => "SVG file",

@@ -17,7 +17,12 @@
 //! Hydrostatics: the centre-accessible mapping
 //! ([`crate::units::centre_accessible`]: R' = R_int + ½,
 //! Ω' = (R_ext − ½)/R', Λ' = (2π/3)(1 − μ)R'², f' from N), one state per
-//! `--model` ([`HydroModel::parse`]; default `paper`).
+//! `--model` ([`HydroModel::parse`]; default `paper`). A `kappa-md` model
+//! multiplies the Enskog κ by c(ν) = c₀ + c₁ν, fitted to the κ_MD/κ_Enskog
+//! of this run's bulk edges ([`crate::compare::transport`],
+//! [`crate::hydro::kappa`]), or given by `--kappa C0,C1`; its fit's
+//! covariance is propagated to `l2_rel`, `t_l2_rel` and `pressure_ratio`
+//! (the JSON's `kappa` object per model).
 //!
 //! Definitions (so that numbers compare across tools), per model:
 //! * radial bins one diameter wide by default: `bins = ⌊(R_ext − R_int) − 1⌋`
@@ -57,7 +62,8 @@ use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArg
 use crate::Error;
 use crate::InvalidParameter;
 pub use crate::compare::*;
-use crate::hydro::model::HydroModel;
+use crate::hydro::kappa::KappaCorrection;
+use crate::hydro::model::{HydroModel, Kappa};
 use crate::md::MdConfig;
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{MdResult, ObservableKind, RadialProfile, RunError, RunPlan, run_md};
@@ -100,10 +106,16 @@ pub struct CompareArgs {
     /// residual) goes to the JSON's `audit` and to stderr.
     #[arg(long)]
     pub audit: bool,
-    /// Hydrostatic model(s): paper, jump, cooling, eos, all, or a
-    /// '+'-joined combination (repeatable) [default: paper].
+    /// Hydrostatic model(s): paper, jump, cooling, eos, kappa-md, all, or a
+    /// '+'-joined combination (repeatable) [default: paper]. kappa-md
+    /// multiplies κ by c(ν) = c₀ + c₁ν fitted to this run's κ_MD/κ_Enskog
+    /// (or `--kappa`).
     #[arg(long = "model")]
     pub models: Vec<String>,
+    /// `C0,C1`: the kappa-md models use κ = (C0 + C1 ν) κ_Enskog instead of
+    /// the correction fitted in the run (needs a kappa-md `--model`).
+    #[arg(long = "kappa", value_name = "C0,C1")]
+    pub kappa: Option<String>,
 }
 
 /// Validated MD configuration and plan of compare-hydro, and the models.
@@ -111,6 +123,7 @@ pub struct CompareArgs {
 /// # Errors
 /// [`Error::Invalid`] naming the flag and its range.
 pub fn settings(a: &CompareArgs) -> Result<(MdConfig, RunPlan, Vec<HydroModel>), Error> {
+    kappa(a)?;
     if a.system.mu_wall.is_some() {
         return Err(InvalidParameter::new(
             "--mu-wall",
@@ -188,6 +201,23 @@ fn models(a: &CompareArgs) -> Result<Vec<HydroModel>, Error> {
     Ok(models)
 }
 
+/// The `--kappa` correction, checked before the run; it needs a kappa-md model.
+fn kappa(a: &CompareArgs) -> Result<Option<KappaCorrection>, Error> {
+    let Some(s) = &a.kappa else {
+        return Ok(None);
+    };
+    let c = KappaCorrection::parse(s)?;
+    if !models(a)?.iter().any(|m| m.kappa == Kappa::Measured) {
+        return Err(InvalidParameter::new(
+            "--kappa",
+            s.as_str(),
+            "with a kappa-md --model (e.g. --model jump+kappa-md); alone it changes nothing",
+        )
+        .into());
+    }
+    Ok(Some(c))
+}
+
 /// Run `validate md compare-hydro`.
 ///
 /// # Errors
@@ -205,7 +235,7 @@ pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     }
     outputs.check()?;
     let md = run_md(&cfg, &plan)?;
-    let (cmp, rows) = evaluate(&cfg, &md, &models)?;
+    let (cmp, rows) = evaluate_with_kappa(&cfg, &md, &models, kappa(a)?)?;
     // Files first, standard output last; every output is attempted.
     let csvs = match &a.outputs.csv {
         Some(dir) => write_csvs(dir, &cmp, &rows, &md),

@@ -47,6 +47,7 @@ pub fn flag(p: &Param) -> Option<&'static str> {
         Param::CheckpointEvery => "--checkpoint-every",
         Param::Model => "--model",
         Param::WallBc => "--wall-bc",
+        Param::Kappa => "--kappa",
         Param::Json => "--json",
         Param::Csv => "--csv",
         Param::Svg => "--svg",

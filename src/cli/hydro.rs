@@ -335,6 +335,7 @@ fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
         mu: f64::NAN,
         r_unit,
         t_wall: 1.0,
+        kappa: None,
     };
     let s = model::solve_from_f(m, &p, f, Some(scale), a.state.rtol)?;
     let seconds = t.elapsed().as_secs_f64();

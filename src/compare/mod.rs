@@ -7,7 +7,8 @@
 //! ([`crate::cli::compare_hydro`]), which, like the hydrodynamic-limit
 //! scenes, calls [`evaluate`], [`extrapolate`] and [`table`] from here.
 use crate::InvalidParameter;
-use crate::hydro::model::{self, HydroModel, ModelState, PhysicalScale};
+use crate::hydro::kappa::KappaCorrection;
+use crate::hydro::model::{self, HydroModel, Kappa, ModelState, PhysicalScale};
 use crate::hydro::{HydroError, HydroParams, WallSetting};
 use crate::md::observables::{MdResult, RadialProfile, RunError};
 use crate::md::{Domain, MdConfig};
@@ -28,6 +29,9 @@ pub enum CompareError {
     /// A hydrostatic solve.
     #[error(transparent)]
     Hydro(#[from] HydroError),
+    /// A kappa-md model whose correction c(ν) cannot be fitted in this run.
+    #[error("kappa-md: {0}")]
+    NoKappaFit(String),
 }
 
 impl From<crate::md::MdError> for CompareError {
@@ -43,6 +47,7 @@ impl CompareError {
             CompareError::Invalid(_) => true,
             CompareError::Run(e) => e.is_invalid_input(),
             CompareError::Hydro(e) => e.is_invalid_input(),
+            CompareError::NoKappaFit(_) => false,
         }
     }
 
@@ -52,6 +57,7 @@ impl CompareError {
             CompareError::Invalid(p) => Some(p),
             CompareError::Run(e) => e.invalid_parameter(),
             CompareError::Hydro(e) => e.invalid_parameter(),
+            CompareError::NoKappaFit(_) => None,
         }
     }
 }
@@ -112,6 +118,27 @@ pub struct ModelComparison {
     pub lambda_eff: f64,
     /// Seconds of the hydrostatic solve.
     pub seconds: f64,
+    /// The κ correction used and its propagated uncertainty (kappa-md
+    /// models only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kappa: Option<KappaFeedback>,
+}
+
+/// The κ correction of a kappa-md model, and the standard errors that its
+/// covariance gives the model's residuals: central differences at ±1σ
+/// along each principal axis of the fit, added in quadrature.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct KappaFeedback {
+    /// `c(ν) = c₀ + c₁ ν`, fitted in this run or given (`--kappa`).
+    pub correction: KappaCorrection,
+    /// `in-situ` (fitted to this run's bulk edges) or `given`.
+    pub source: &'static str,
+    /// Error of `l2_rel` from the fit.
+    pub l2_rel_model_error: f64,
+    /// Error of `t_l2_rel` from the fit.
+    pub t_l2_rel_model_error: f64,
+    /// Error of `pressure_ratio` from the fit.
+    pub pressure_ratio_model_error: f64,
 }
 
 /// Per-bin profiles of one model (the `--csv` rows).
@@ -319,6 +346,48 @@ pub fn evaluate(
     md: &MdResult,
     models: &[HydroModel],
 ) -> Result<(Comparison, Vec<ProfileRows>), CompareError> {
+    evaluate_with_kappa(cfg, md, models, None)
+}
+
+/// The κ correction of the kappa-md models: `given`, or fitted to the
+/// run's bulk edges ([`KappaCorrection::fit`] of κ_MD/κ_Enskog against ν).
+fn kappa_of(
+    given: Option<KappaCorrection>,
+    tc: Option<&transport::TransportComparison>,
+) -> Result<(KappaCorrection, &'static str), CompareError> {
+    if let Some(c) = given {
+        return Ok((c, "given"));
+    }
+    let tc = tc.ok_or_else(|| {
+        CompareError::NoKappaFit("the run has no transport observable to fit c(ν)".into())
+    })?;
+    let (mut nu, mut y, mut e) = (vec![], vec![], vec![]);
+    for j in (0..tc.edge_r.len()).filter(|&j| tc.bulk[j]) {
+        nu.push(tc.edge_nu[j]);
+        y.push(tc.kappa_md[j] / tc.kappa_enskog[j]);
+        e.push(tc.kappa_md_err[j] / tc.kappa_enskog[j]);
+    }
+    let c = KappaCorrection::fit(&nu, &y, &e).ok_or_else(|| {
+        CompareError::NoKappaFit(format!(
+            "{} bulk edges with a significant temperature gradient; fitting c(ν) needs 3 over a range of ν (a longer run or a larger R_int), or give it with --kappa C0,C1",
+            nu.len()
+        ))
+    })?;
+    Ok((c, "in-situ"))
+}
+
+/// [`evaluate`], with the kappa-md models' correction `given` instead of
+/// fitted in the run.
+///
+/// # Errors
+/// As [`evaluate`]; [`CompareError::NoKappaFit`] when a kappa-md model
+/// has no correction to use (too few bulk edges).
+pub fn evaluate_with_kappa(
+    cfg: &MdConfig,
+    md: &MdResult,
+    models: &[HydroModel],
+    given: Option<KappaCorrection>,
+) -> Result<(Comparison, Vec<ProfileRows>), CompareError> {
     let &Domain::Annulus { r_int, omega, .. } = cfg.domain() else {
         return Err(RunError::Contract("compare-hydro needs an annulus".into()).into());
     };
@@ -409,21 +478,29 @@ pub fn evaluate(
             value: f64::NAN,
             error: f64::NAN,
         });
-    let mut out = Vec::new();
-    let mut rows = Vec::new();
-    for m in models {
+    let transport = md
+        .observables
+        .transport
+        .as_ref()
+        .and_then(|tr| transport::compare(tr, dens, temp, cfg.mu(), (r_int, omega * r_int)));
+    let kappa = if models.iter().any(|m| m.kappa == Kappa::Measured) {
+        Some(kappa_of(given, transport.as_ref())?)
+    } else {
+        None
+    };
+    let p = HydroParams::new(map.omega, map.lambda, setting)?.with_perturbation(cfg.perturbation());
+    let solve = |m: &HydroModel, c: Option<KappaCorrection>| {
         let t0 = Instant::now();
-        let p =
-            HydroParams::new(map.omega, map.lambda, setting)?.with_perturbation(cfg.perturbation());
         let scale = PhysicalScale {
             mu: cfg.mu(),
             r_unit: map.r_unit,
             t_wall: 1.0,
+            kappa: c,
         };
         let st = model::solve_from_f(*m, &p, map.f, Some(scale), RTOL)?;
         let (nh, th) = bin_averages(&st, dens, map.r_unit);
         let seconds = t0.elapsed().as_secs_f64();
-        out.push(compare_one(
+        let cmp = compare_one(
             m,
             &st,
             dens,
@@ -434,7 +511,31 @@ pub fn evaluate(
             pressure_md,
             t_gas_wall,
             seconds,
-        )?);
+        )?;
+        Ok::<_, CompareError>((cmp, nh, th))
+    };
+    let mut out = Vec::new();
+    let mut rows = Vec::new();
+    for m in models {
+        let c = kappa.filter(|_| m.kappa == Kappa::Measured);
+        let (mut cmp, nh, th) = solve(m, c.map(|c| c.0))?;
+        if let Some((c, source)) = c {
+            let (mut sl, mut st, mut sp) = (0.0f64, 0.0f64, 0.0f64);
+            for (plus, minus) in c.principal_shifts() {
+                let (a, b) = (solve(m, Some(plus))?.0, solve(m, Some(minus))?.0);
+                sl += (0.5 * (a.l2_rel - b.l2_rel)).powi(2);
+                st += (0.5 * (a.t_l2_rel - b.t_l2_rel)).powi(2);
+                sp += (0.5 * (a.pressure_ratio.value - b.pressure_ratio.value)).powi(2);
+            }
+            cmp.kappa = Some(KappaFeedback {
+                correction: c,
+                source,
+                l2_rel_model_error: sl.sqrt(),
+                t_l2_rel_model_error: st.sqrt(),
+                pressure_ratio_model_error: sp.sqrt(),
+            });
+        }
+        out.push(cmp);
         rows.push(ProfileRows {
             r: dens.r.clone(),
             n_hydro: nh,
@@ -455,9 +556,7 @@ pub fn evaluate(
             md_seconds: md.seconds,
             models: out,
             pressure_wall_elastic,
-            transport: md.observables.transport.as_ref().and_then(|tr| {
-                transport::compare(tr, dens, temp, cfg.mu(), (r_int, omega * r_int))
-            }),
+            transport,
         },
         rows,
     ))
@@ -580,6 +679,7 @@ fn compare_one(
         jump_length: st.jump_length,
         lambda_eff: st.lambda_eff,
         seconds,
+        kappa: None,
     })
 }
 
@@ -630,6 +730,25 @@ pub fn table(c: &Comparison) -> String {
             m.t_gas_wall.error,
             m.t_jump_predicted
         );
+    }
+    for m in &c.models {
+        if let Some(k) = &m.kappa {
+            let c = &k.correction;
+            s += &format!(
+                "{}: κ = c(ν) κ_Enskog, c(ν) = {:.4} ± {:.4} + ({:.4} ± {:.4}) ν ({}, χ² = {:.1} for {} dof); from the fit's covariance: l2_rel ± {:.4}, t_l2_rel ± {:.4}, p_ratio ± {:.4}\n",
+                m.model,
+                c.c0,
+                c.cov[0][0].sqrt(),
+                c.c1,
+                c.cov[1][1].sqrt(),
+                k.source,
+                c.chi2,
+                c.dof,
+                k.l2_rel_model_error,
+                k.t_l2_rel_model_error,
+                k.pressure_ratio_model_error
+            );
+        }
     }
     s
 }

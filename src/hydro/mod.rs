@@ -6,7 +6,8 @@
 //! | [`constitutive`] | G, F1, F2, F, Q, dQ/dZ; p, κ, I in physical units (no solver) |
 //! | [`closure`] | the closure interface a solver integrates: Henderson (with the coefficient c of the parameters), Padé |
 //! | [`annular`] | the annular state by a Cauchy problem from the elastic wall; f ↔ z_Ω |
-//! | [`model`] | model variants (exact cooling factor, Padé EOS, Knudsen-layer temperature jump); default = the paper |
+//! | [`model`] | model variants (exact cooling factor, Padé EOS, Knudsen-layer temperature jump, measured κ); default = the paper |
+//! | [`kappa`] | κ = c(ν) κ_Enskog: the fitted correction and its closure |
 //! | [`spinodal`] | P(f), the spinodal borders (∂P/∂f = 0) |
 //! | [`sturm`] | the Sturm–Liouville eigenvalue solver (scaled Prüfer, angle mismatch) |
 //! | [`stability`] | marginal stability: k(f), (f_min, f_max) for integer k, k_max |
@@ -21,6 +22,7 @@ pub mod constitutive;
 pub mod critical;
 mod error;
 pub mod growth;
+pub mod kappa;
 pub mod model;
 pub mod params;
 pub mod roots;

@@ -8,6 +8,7 @@
 //! | cooling factor | `1 − μ` (Jenkins–Richman, first order) | `(1 − μ²)/2`: Λ → Λ (1 + μ)/2 ([`Cooling::Exact`]) |
 //! | equation of state | Henderson, `1 + 2G = (1 + ν²/8)/(1 − ν)²` | Padé [4/5] of the hard-disk virial series ([`Eos::Pade`]) |
 //! | thermal-wall condition | `T = T_w` ([`WallBc::Ideal`]) | Knudsen-layer temperature jump ([`WallBc::Jump`]) |
+//! | heat conductivity | Jenkins–Richman (Enskog) κ ([`Kappa::Enskog`]) | `c(ν) κ` with c fitted to κ_MD/κ_Enskog ([`Kappa::Measured`], [`super::kappa`]) |
 //!
 //! Not implemented: the O(1 − μ) density-gradient heat flux
 //! `q = −κ∇T − μ_n ∇n` of the inelastic Enskog theory (Garzó & Dufty,
@@ -89,6 +90,7 @@
 //! is used, with that uncertainty stated, and no parameter is fitted.
 use super::HydroError;
 use super::annular::{self, AnnularState, HydroParams, WallSetting};
+use super::kappa::{KappaCorrection, KappaScaled};
 use crate::InvalidParameter;
 use std::f64::consts::PI;
 
@@ -135,6 +137,16 @@ impl WallBc {
     }
 }
 
+/// The heat conductivity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Kappa {
+    /// Jenkins–Richman (Enskog), the paper.
+    Enskog,
+    /// `c(ν) κ_Enskog` with a measured [`KappaCorrection`] (needs it in the
+    /// [`PhysicalScale`]).
+    Measured,
+}
+
 /// One selection of model ingredients; each switchable on its own.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct HydroModel {
@@ -144,10 +156,12 @@ pub struct HydroModel {
     pub eos: Eos,
     /// The thermal-wall condition.
     pub wall_bc: WallBc,
+    /// The heat conductivity.
+    pub kappa: Kappa,
 }
 
 /// Names accepted by [`HydroModel::parse`].
-pub const MODEL_NAMES: &str = "paper, jump, cooling, eos, all, or a '+'-joined combination of jump, cooling, eos (e.g. cooling+jump)";
+pub const MODEL_NAMES: &str = "paper, jump, cooling, eos, kappa-md, all (= cooling+eos+jump), or a '+'-joined combination of these (e.g. cooling+jump, all+kappa-md)";
 
 impl Default for HydroModel {
     fn default() -> Self {
@@ -161,6 +175,7 @@ impl HydroModel {
         cooling: Cooling::FirstOrder,
         eos: Eos::Henderson,
         wall_bc: WallBc::Ideal,
+        kappa: Kappa::Enskog,
     };
 
     /// Parse a model name ([`MODEL_NAMES`]).
@@ -170,22 +185,20 @@ impl HydroModel {
     pub fn parse(s: &str) -> Result<Self, InvalidParameter> {
         let bad = || InvalidParameter::new(crate::Param::Model, s, MODEL_NAMES);
         let mut m = Self::PAPER;
-        match s {
-            "paper" => return Ok(m),
-            "all" => {
-                return Ok(Self {
-                    cooling: Cooling::Exact,
-                    eos: Eos::Pade,
-                    wall_bc: WallBc::Jump,
-                });
-            }
-            _ => {}
+        if s == "paper" {
+            return Ok(m);
         }
         for part in s.split('+') {
             match part {
                 "jump" => m.wall_bc = WallBc::Jump,
                 "cooling" => m.cooling = Cooling::Exact,
                 "eos" => m.eos = Eos::Pade,
+                "kappa-md" => m.kappa = Kappa::Measured,
+                "all" => {
+                    m.cooling = Cooling::Exact;
+                    m.eos = Eos::Pade;
+                    m.wall_bc = WallBc::Jump;
+                }
                 _ => return Err(bad()),
             }
         }
@@ -193,7 +206,7 @@ impl HydroModel {
     }
 
     /// Canonical name: `paper`, or the '+'-joined variants in the order
-    /// cooling, eos, jump.
+    /// cooling, eos, jump, kappa-md.
     pub fn name(&self) -> String {
         let mut v = Vec::new();
         if self.cooling == Cooling::Exact {
@@ -204,6 +217,9 @@ impl HydroModel {
         }
         if self.wall_bc == WallBc::Jump {
             v.push("jump");
+        }
+        if self.kappa == Kappa::Measured {
+            v.push("kappa-md");
         }
         if v.is_empty() {
             "paper".into()
@@ -252,6 +268,8 @@ pub struct PhysicalScale {
     pub r_unit: f64,
     /// Thermal wall temperature in units of T_0.
     pub t_wall: f64,
+    /// The measured κ correction, for [`Kappa::Measured`].
+    pub kappa: Option<KappaCorrection>,
 }
 
 /// An annular state of a model, with its pressure and wall temperature.
@@ -340,15 +358,27 @@ pub fn solve_from_f(
         HydroParams::new(p.omega(), lambda_eff, p.setting())?.with_perturbation(p.perturbation());
     let model_closure = model.closure(&pe);
     let closure = model_closure.as_dyn();
-    let state = match model.eos {
-        Eos::Henderson => annular::solve_from_f(&pe, f, rtol)?,
-        Eos::Pade => annular::solve_from_f_with(&pe, f, rtol, closure)?,
+    let kappa = match model.kappa {
+        Kappa::Enskog => None,
+        Kappa::Measured => Some(kappa_correction(scale)?),
+    };
+    let state = match (model.eos, kappa) {
+        (_, Some(c)) => {
+            annular::solve_from_f_with(&pe, f, rtol, &KappaScaled { inner: closure, c })?
+        }
+        (Eos::Henderson, None) => annular::solve_from_f(&pe, f, rtol)?,
+        (Eos::Pade, None) => annular::solve_from_f_with(&pe, f, rtol, closure)?,
     };
     let z_t = state.z_thermal();
     let g_t = closure.g(z_t);
     let tau_t = z_t / (1.0 + 2.0 * g_t);
     let pressure_ideal = t_wall * state.pressure();
-    let (xi, ell) = (jump_length(closure, z_t), mean_free_path(closure, z_t));
+    // ξ = κ/(2h) scales with κ.
+    let c_wall = kappa.map_or(1.0, |c| c.at(super::constitutive::Z_STAR / z_t));
+    let (xi, ell) = (
+        c_wall * jump_length(closure, z_t),
+        mean_free_path(closure, z_t),
+    );
     let (pressure, t_jump) = match model.wall_bc {
         WallBc::Ideal => (pressure_ideal, 0.0),
         WallBc::Jump => {
@@ -394,16 +424,41 @@ pub fn solve_from_f(
     })
 }
 
+/// The scale's κ correction, checked ([`KappaCorrection::check`]).
+fn kappa_correction(scale: Option<PhysicalScale>) -> Result<KappaCorrection, InvalidParameter> {
+    let c = scale.and_then(|s| s.kappa).ok_or_else(|| {
+        InvalidParameter::new(
+            crate::Param::Kappa,
+            "missing",
+            "c₀,c₁ of κ = (c₀ + c₁ν) κ_Enskog (the kappa-md model needs a measured correction)",
+        )
+    })?;
+    c.check()?;
+    Ok(c)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn names_round_trip() {
-        for s in ["paper", "jump", "cooling", "eos", "cooling+eos+jump"] {
+        for s in [
+            "paper",
+            "jump",
+            "cooling",
+            "eos",
+            "kappa-md",
+            "cooling+eos+jump",
+            "cooling+eos+jump+kappa-md",
+        ] {
             assert_eq!(HydroModel::parse(s).unwrap().name(), s);
         }
         assert_eq!(HydroModel::parse("all").unwrap().name(), "cooling+eos+jump");
+        assert_eq!(
+            HydroModel::parse("all+kappa-md").unwrap().name(),
+            "cooling+eos+jump+kappa-md"
+        );
         assert!(HydroModel::parse("bogus").is_err());
         assert_eq!(HydroModel::default(), HydroModel::PAPER);
     }
@@ -434,5 +489,69 @@ mod tests {
             let fd = (p.f_jet(z + h).0 - p.f_jet(z - h).0) / (2.0 * h);
             assert!((fd - p.f_jet(z).1).abs() < 1e-6 * p.f_jet(z).1.abs().max(1e-3));
         }
+    }
+
+    /// A constant κ factor c is Λ → Λ/c in the density equation
+    /// (c F ∇Z = Λ Q ⇔ F ∇Z = (Λ/c) Q), so kappa-md with c(ν) ≡ 1.25 has
+    /// the density profile of the paper's model at Λ/1.25; and c ≡ 1 is the
+    /// paper's model. The jump length scales with c. A κ that is not
+    /// positive on 0 ≤ ν ≤ 1, or a missing correction, is refused naming
+    /// `--kappa`.
+    #[test]
+    fn kappa_md_constant_factor_is_a_rescaled_lambda() {
+        let (om, lam, f) = (1.93, 84.8, 0.2486);
+        let p = HydroParams::new(om, lam, WallSetting::Main).unwrap();
+        let scale = |c: KappaCorrection| {
+            Some(PhysicalScale {
+                mu: 0.92,
+                r_unit: 22.5,
+                t_wall: 1.0,
+                kappa: Some(c),
+            })
+        };
+        let km = HydroModel::parse("kappa-md").unwrap();
+        let paper = |l: f64| {
+            let p = HydroParams::new(om, l, WallSetting::Main).unwrap();
+            solve_from_f(HydroModel::PAPER, &p, f, None, 1e-10).unwrap()
+        };
+        let one = solve_from_f(km, &p, f, scale(KappaCorrection::exact(1.0, 0.0)), 1e-10).unwrap();
+        let c = solve_from_f(km, &p, f, scale(KappaCorrection::exact(1.25, 0.0)), 1e-10).unwrap();
+        let (p1, pc) = (paper(lam), paper(lam / 1.25));
+        for r in [1.0, 1.3, 1.6, om] {
+            let rel = |a: &ModelState, b: &ModelState| a.state.z(r) / b.state.z(r) - 1.0;
+            assert!(rel(&one, &p1).abs() < 1e-8, "c = 1 at r = {r}");
+            assert!(rel(&c, &pc).abs() < 1e-8, "c = 1.25 at r = {r}");
+            assert!(rel(&c, &p1).abs() > 1e-3, "c = 1.25 changes the profile");
+        }
+        let jm = HydroModel::parse("jump+kappa-md").unwrap();
+        let j1 = solve_from_f(jm, &p, f, scale(KappaCorrection::exact(1.0, 0.0)), 1e-10).unwrap();
+        let j2 = solve_from_f(jm, &p, f, scale(KappaCorrection::exact(2.0, 0.0)), 1e-10).unwrap();
+        let z_ratio = j2.state.z_thermal() / j1.state.z_thermal();
+        let ell_ratio = j2.mean_free_path / j1.mean_free_path;
+        // ξ ∝ c κ(ν_wall); ℓ depends on the wall density only.
+        let xi_per_ell =
+            (j2.jump_length / j2.mean_free_path) / (j1.jump_length / j1.mean_free_path);
+        assert!(z_ratio != 1.0 && ell_ratio.is_finite());
+        let expected = jump_length(&Henderson::PAPER, j2.state.z_thermal())
+            / jump_length(&Henderson::PAPER, j1.state.z_thermal())
+            * 2.0
+            / ell_ratio;
+        assert!(
+            (xi_per_ell - expected).abs() < 1e-12,
+            "{xi_per_ell} vs {expected}"
+        );
+        for bad in [
+            KappaCorrection::exact(0.0, 1.0),
+            KappaCorrection::exact(1.0, -1.0),
+        ] {
+            let e = solve_from_f(km, &p, f, scale(bad), 1e-10).unwrap_err();
+            assert_eq!(
+                e.invalid_parameter().unwrap().param,
+                crate::Param::Kappa,
+                "{e}"
+            );
+        }
+        let e = solve_from_f(km, &p, f, None, 1e-10).unwrap_err();
+        assert_eq!(e.invalid_parameter().unwrap().param, crate::Param::Kappa);
     }
 }

@@ -313,6 +313,7 @@ pub fn elastic_limit_jumps(
         mu: 1.0,
         r_unit: 22.5,
         t_wall: 1.0,
+        kappa: None,
     };
     let jump = |lambda: f64| -> Result<f64, crate::hydro::HydroError> {
         let p = HydroParams::new(43.5 / 22.5, lambda, WallSetting::Main)?

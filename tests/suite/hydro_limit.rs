@@ -22,6 +22,7 @@ fn scale(r_unit: f64) -> Option<PhysicalScale> {
         mu: 1.0,
         r_unit,
         t_wall: 1.0,
+        kappa: None,
     })
 }
 
@@ -117,6 +118,7 @@ fn variants_change_what_they_should() {
         mu: 0.92,
         r_unit: 22.5,
         t_wall: 1.0,
+        kappa: None,
     });
     let solve = |name: &str| {
         model::solve_from_f(HydroModel::parse(name).unwrap(), &p, 0.2486, sc, 1e-9).unwrap()
@@ -157,6 +159,74 @@ fn variants_change_what_they_should() {
             && e.invalid_parameter().map(|p| &p.param) == Some(&granular_annulus::Param::Mu),
         "{e}"
     );
+}
+
+/// `--model kappa-md` with a given correction: c ≡ 1 is the paper's model
+/// (same residuals to 1e-9), c ≡ 1.3 moves them, and the JSON carries the
+/// correction with zero propagated error (a given c has no covariance).
+/// Without `--kappa`, a run too short for 3 bulk edges cannot fit c(ν):
+/// exit 1 with a message that says so, not a silent paper model.
+#[test]
+fn compare_hydro_kappa_md_uses_the_given_or_fitted_correction() {
+    let dir = std::env::temp_dir().join(format!("ga-compare-kappa-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("k.json");
+    let base = [
+        "md",
+        "compare-hydro",
+        "--omega",
+        "2",
+        "--r-int",
+        "8",
+        "--n",
+        "160",
+        "--mu",
+        "0.9",
+        "--seed",
+        "3",
+        "--warmup-cpp",
+        "50",
+        "--cpp",
+        "200",
+    ];
+    let run = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend(extra);
+        validate(&a)
+    };
+    let js = json.to_str().unwrap();
+    let mut models = vec![];
+    for c in ["1,0", "1.3,0"] {
+        let o = run(&[
+            "--model", "paper", "--model", "kappa-md", "--kappa", c, "--json", js,
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        models.push(v["models"].clone());
+    }
+    let l2 = |m: &serde_json::Value, i: usize| m[i]["l2_rel"].as_f64().unwrap();
+    assert_eq!(models[0][1]["model"], "kappa-md");
+    assert!((l2(&models[0], 1) - l2(&models[0], 0)).abs() < 1e-9);
+    assert!((l2(&models[1], 1) - l2(&models[1], 0)).abs() > 1e-4);
+    let k = &models[1][1]["kappa"];
+    assert_eq!(k["source"], "given");
+    assert_eq!(k["correction"]["c0"].as_f64(), Some(1.3));
+    assert_eq!(k["l2_rel_model_error"].as_f64(), Some(0.0));
+    assert!(models[1][0].get("kappa").is_none());
+    let o = run(&["--model", "kappa-md"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("kappa-md") && err.contains("bulk edges"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 fn validate(args: &[&str]) -> std::process::Output {
@@ -236,6 +306,10 @@ fn compare_hydro_writes_every_field_and_refuses_bad_input_with_exit_2() {
         (vec!["--box"], "--box"),
         (vec!["--observe", "energy"], "--observe"),
         (vec!["--mu", "1.5"], "--mu"),
+        (vec!["--model", "kappa-md", "--kappa", "1"], "--kappa"),
+        (vec!["--model", "kappa-md", "--kappa", "0,1"], "--kappa"),
+        (vec!["--model", "kappa-md", "--kappa", "1,-1.5"], "--kappa"),
+        (vec!["--model", "jump", "--kappa", "1,0"], "--kappa"),
     ] {
         let mut a: Vec<&str> = base.to_vec();
         a.extend(extra);
