@@ -369,7 +369,7 @@ fn kappa_of(
     }
     let c = KappaCorrection::fit(&nu, &y, &e).ok_or_else(|| {
         CompareError::NoKappaFit(format!(
-            "{} bulk edges with a significant temperature gradient; fitting c(ν) needs 3 over a range of ν (a longer run or a larger R_int), or give it with --kappa C0,C1",
+            "{} bulk edges with a significant temperature gradient; fitting c(ν) needs 3 over a range of ν (a longer run or a larger R_int), or give the correction c₀,c₁ explicitly",
             nu.len()
         ))
     })?;
