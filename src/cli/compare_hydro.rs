@@ -118,12 +118,26 @@ pub struct CompareArgs {
     pub kappa: Option<String>,
 }
 
-/// Validated MD configuration and plan of compare-hydro, and the models.
+/// Validated MD configuration and plan of compare-hydro, the models and
+/// the `--kappa` correction.
+pub struct Settings {
+    /// The MD configuration.
+    pub cfg: MdConfig,
+    /// Its run plan.
+    pub plan: RunPlan,
+    /// The models, each once.
+    pub models: Vec<HydroModel>,
+    /// The given κ correction of the kappa-md models (`--kappa`).
+    pub kappa: Option<KappaCorrection>,
+}
+
+/// Validate the flags of compare-hydro ([`Settings`]).
 ///
 /// # Errors
 /// [`Error::Invalid`] naming the flag and its range.
-pub fn settings(a: &CompareArgs) -> Result<(MdConfig, RunPlan, Vec<HydroModel>), Error> {
-    kappa(a)?;
+pub fn settings(a: &CompareArgs) -> Result<Settings, Error> {
+    let models = models(a)?;
+    let kappa = kappa(a, &models)?;
     if a.system.mu_wall.is_some() {
         return Err(InvalidParameter::new(
             "--mu-wall",
@@ -148,7 +162,12 @@ pub fn settings(a: &CompareArgs) -> Result<(MdConfig, RunPlan, Vec<HydroModel>),
     let spec = plan(a)?;
     let cfg = a.system.run_config(false, a.tc, a.audit)?;
     let plan = RunPlan::new(spec, &cfg)?;
-    Ok((cfg, plan, models(a)?))
+    Ok(Settings {
+        cfg,
+        plan,
+        models,
+        kappa,
+    })
 }
 
 /// The plan: profile, temperature and pressure, bins one diameter wide
@@ -202,12 +221,12 @@ fn models(a: &CompareArgs) -> Result<Vec<HydroModel>, Error> {
 }
 
 /// The `--kappa` correction, checked before the run; it needs a kappa-md model.
-fn kappa(a: &CompareArgs) -> Result<Option<KappaCorrection>, Error> {
+fn kappa(a: &CompareArgs, models: &[HydroModel]) -> Result<Option<KappaCorrection>, Error> {
     let Some(s) = &a.kappa else {
         return Ok(None);
     };
     let c = KappaCorrection::parse(s)?;
-    if !models(a)?.iter().any(|m| m.kappa == Kappa::Measured) {
+    if !models.iter().any(|m| m.kappa == Kappa::Measured) {
         return Err(InvalidParameter::new(
             "--kappa",
             s.as_str(),
@@ -223,7 +242,12 @@ fn kappa(a: &CompareArgs) -> Result<Option<KappaCorrection>, Error> {
 /// # Errors
 /// Bad input (exit 2), engine/solver failures and i/o (exit 1).
 pub fn run(a: &CompareArgs) -> Result<u8, Error> {
-    let (cfg, plan, models) = settings(a)?;
+    let Settings {
+        cfg,
+        plan,
+        models,
+        kappa,
+    } = settings(a)?;
     // every output path is checked before the run (exit 2), as `md run`
     let mut outputs = crate::io::OutputPlan::new();
     match &a.outputs.json {
@@ -235,7 +259,7 @@ pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     }
     outputs.check()?;
     let md = run_md(&cfg, &plan)?;
-    let (cmp, rows) = evaluate_with_kappa(&cfg, &md, &models, kappa(a)?)?;
+    let (cmp, rows) = evaluate_with_kappa(&cfg, &md, &models, kappa)?;
     // Files first, standard output last; every output is attempted.
     let csvs = match &a.outputs.csv {
         Some(dir) => write_csvs(dir, &cmp, &rows, &md),

@@ -265,6 +265,10 @@ pub struct Extrapolation {
     pub coefficients: Vec<f64>,
     /// Their standard errors (covariance scaled by max(1, χ²/dof)).
     pub errors: Vec<f64>,
+    /// That scaled covariance, row-major (degree + 1)² (not serialised:
+    /// the outputs carry `errors`).
+    #[serde(skip)]
+    pub covariance: Vec<f64>,
     /// χ² of the fit with the given errors.
     pub chi2: f64,
     /// Degrees of freedom (points − degree − 1).
@@ -326,10 +330,12 @@ pub fn extrapolate(x: &[f64], y: &[f64], err: &[f64], degree: usize) -> Option<E
     } else {
         1.0
     };
+    let covariance: Vec<f64> = (0..k * k).map(|i| cov[(i / k, i % k)] * birge).collect();
     Some(Extrapolation {
         degree,
         coefficients: c.iter().copied().collect(),
-        errors: (0..k).map(|j| (cov[(j, j)] * birge).sqrt()).collect(),
+        errors: (0..k).map(|j| covariance[j * k + j].sqrt()).collect(),
+        covariance,
         chi2,
         dof,
     })
@@ -367,13 +373,32 @@ fn kappa_of(
         y.push(tc.kappa_md[j] / tc.kappa_enskog[j]);
         e.push(tc.kappa_md_err[j] / tc.kappa_enskog[j]);
     }
-    let c = KappaCorrection::fit(&nu, &y, &e).ok_or_else(|| {
+    let c = kappa_fit(&nu, &y, &e).ok_or_else(|| {
         CompareError::NoKappaFit(format!(
             "{} bulk edges with a significant temperature gradient; fitting c(ν) needs 3 over a range of ν (a longer run or a larger R_int), or give the correction c₀,c₁ explicitly",
             nu.len()
         ))
     })?;
     Ok((c, "in-situ"))
+}
+
+/// Weighted straight-line fit of `ratio ± err` against `nu` ([`extrapolate`],
+/// degree 1, its Birge-scaled covariance); `None` for fewer than 3 points
+/// (a line needs a dof to test it), a non-positive error or a degenerate ν
+/// range.
+fn kappa_fit(nu: &[f64], ratio: &[f64], err: &[f64]) -> Option<KappaCorrection> {
+    if nu.len() < 3 {
+        return None;
+    }
+    let e = extrapolate(nu, ratio, err, 1)?;
+    let v = &e.covariance;
+    Some(KappaCorrection {
+        c0: e.coefficients[0],
+        c1: e.coefficients[1],
+        cov: [[v[0], v[1]], [v[2], v[3]]],
+        chi2: e.chi2,
+        dof: e.dof,
+    })
 }
 
 /// [`evaluate`], with the kappa-md models' correction `given` instead of
@@ -751,4 +776,40 @@ pub fn table(c: &Comparison) -> String {
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::kappa_fit;
+
+    /// A line through noiseless points is recovered; its covariance is
+    /// that of the normal equations, and the principal shifts reproduce it:
+    /// Σ_k v_k v_kᵀ = cov.
+    #[test]
+    fn fit_recovers_a_line_and_shifts_span_the_covariance() {
+        let nu = [0.1, 0.2, 0.3, 0.4];
+        let y: Vec<f64> = nu.iter().map(|x| 1.2 - 0.5 * x).collect();
+        let e = [0.02; 4];
+        let c = kappa_fit(&nu, &y, &e).unwrap();
+        assert!((c.c0 - 1.2).abs() < 1e-12 && (c.c1 + 0.5).abs() < 1e-12);
+        assert_eq!(c.dof, 2);
+        // σ(c(ν̄)) at the weighted mean ν̄ = 0.25 is σ/√n.
+        assert!((c.error_at(0.25) - 0.01).abs() < 1e-12);
+        let mut sum = [[0.0; 2]; 2];
+        for (p, m) in c.principal_shifts() {
+            let v = [p.c0 - c.c0, p.c1 - c.c1];
+            assert!((m.c0 - c.c0 + v[0]).abs() < 1e-15);
+            for (row, va) in sum.iter_mut().zip(v) {
+                for (x, vb) in row.iter_mut().zip(v) {
+                    *x += va * vb;
+                }
+            }
+        }
+        for (row, crow) in sum.iter().zip(&c.cov) {
+            for (x, cx) in row.iter().zip(crow) {
+                assert!((x - cx).abs() < 1e-12 * c.cov[1][1]);
+            }
+        }
+        assert!(kappa_fit(&nu[..2], &y[..2], &e[..2]).is_none());
+    }
 }

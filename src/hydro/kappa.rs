@@ -3,8 +3,9 @@
 //! ```text
 //! c(ν) = c₀ + c₁ ν,     ν = Z*/Z
 //! ```
-//! fitted (inverse-variance weights) to the ratios κ_MD/κ_Enskog that an MD
-//! run measured at its bulk bin edges ([`crate::compare::transport`]).
+//! fitted (inverse-variance weights, in `crate::compare`) to the ratios
+//! κ_MD/κ_Enskog that an MD run measured at its bulk bin edges
+//! ([`crate::compare::transport`]).
 //!
 //! κ enters the density equation only through F = F1 F2, and F1 is
 //! proportional to κ (paper eq. (funct); [`super::constitutive`]), so the
@@ -96,42 +97,6 @@ impl KappaCorrection {
     /// `c(ν)`.
     pub fn at(&self, nu: f64) -> f64 {
         self.c0 + self.c1 * nu
-    }
-
-    /// Weighted straight-line fit of `ratio ± err` against `nu`; `None`
-    /// for fewer than 3 points (a line needs a dof to test it), a
-    /// non-positive error or a degenerate ν range.
-    pub fn fit(nu: &[f64], ratio: &[f64], err: &[f64]) -> Option<Self> {
-        if nu.len() < 3 {
-            return None;
-        }
-        let e = crate::compare::extrapolate(nu, ratio, err, 1)?;
-        let (a, b) = (e.coefficients[0], e.coefficients[1]);
-        // Rebuild the (Birge-scaled) covariance from the normal equations.
-        let (mut s, mut sx, mut sxx) = (0.0, 0.0, 0.0);
-        for (&x, &e) in nu.iter().zip(err) {
-            let w = 1.0 / (e * e);
-            s += w;
-            sx += w * x;
-            sxx += w * x * x;
-        }
-        let det = s * sxx - sx * sx;
-        let birge = if e.dof > 0 {
-            (e.chi2 / e.dof as f64).max(1.0)
-        } else {
-            1.0
-        };
-        let cov = [
-            [birge * sxx / det, -birge * sx / det],
-            [-birge * sx / det, birge * s / det],
-        ];
-        Some(Self {
-            c0: a,
-            c1: b,
-            cov,
-            chi2: e.chi2,
-            dof: e.dof,
-        })
     }
 
     /// The standard error of c(ν) from the covariance.
@@ -245,36 +210,5 @@ mod tests {
             );
             assert_eq!(k.q_jet(z), h.q_jet(z));
         }
-    }
-
-    /// A line through noiseless points is recovered; its covariance is
-    /// that of the normal equations, and the principal shifts reproduce it:
-    /// Σ_k v_k v_kᵀ = cov.
-    #[test]
-    fn fit_recovers_a_line_and_shifts_span_the_covariance() {
-        let nu = [0.1, 0.2, 0.3, 0.4];
-        let y: Vec<f64> = nu.iter().map(|x| 1.2 - 0.5 * x).collect();
-        let e = [0.02; 4];
-        let c = KappaCorrection::fit(&nu, &y, &e).unwrap();
-        assert!((c.c0 - 1.2).abs() < 1e-12 && (c.c1 + 0.5).abs() < 1e-12);
-        assert_eq!(c.dof, 2);
-        // σ(c(ν̄)) at the weighted mean ν̄ = 0.25 is σ/√n.
-        assert!((c.error_at(0.25) - 0.01).abs() < 1e-12);
-        let mut sum = [[0.0; 2]; 2];
-        for (p, m) in c.principal_shifts() {
-            let v = [p.c0 - c.c0, p.c1 - c.c1];
-            assert!((m.c0 - c.c0 + v[0]).abs() < 1e-15);
-            for (row, va) in sum.iter_mut().zip(v) {
-                for (x, vb) in row.iter_mut().zip(v) {
-                    *x += va * vb;
-                }
-            }
-        }
-        for (row, crow) in sum.iter().zip(&c.cov) {
-            for (x, cx) in row.iter().zip(crow) {
-                assert!((x - cx).abs() < 1e-12 * c.cov[1][1]);
-            }
-        }
-        assert!(KappaCorrection::fit(&nu[..2], &y[..2], &e[..2]).is_none());
     }
 }

@@ -171,24 +171,7 @@ fn compare_hydro_kappa_md_uses_the_given_or_fitted_correction() {
     let dir = std::env::temp_dir().join(format!("ga-compare-kappa-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let json = dir.join("k.json");
-    let base = [
-        "md",
-        "compare-hydro",
-        "--omega",
-        "2",
-        "--r-int",
-        "8",
-        "--n",
-        "160",
-        "--mu",
-        "0.9",
-        "--seed",
-        "3",
-        "--warmup-cpp",
-        "50",
-        "--cpp",
-        "200",
-    ];
+    let base = COMPARE_BASE;
     let run = |extra: &[&str]| {
         let mut a: Vec<&str> = base.to_vec();
         a.extend(extra);
@@ -229,6 +212,26 @@ fn compare_hydro_kappa_md_uses_the_given_or_fitted_correction() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A short compare-hydro run (R_int = 8, 160 disks, 200 cpp) the CLI tests share.
+const COMPARE_BASE: [&str; 16] = [
+    "md",
+    "compare-hydro",
+    "--omega",
+    "2",
+    "--r-int",
+    "8",
+    "--n",
+    "160",
+    "--mu",
+    "0.9",
+    "--seed",
+    "3",
+    "--warmup-cpp",
+    "50",
+    "--cpp",
+    "200",
+];
+
 fn validate(args: &[&str]) -> std::process::Output {
     Command::new(BIN).args(args).output().unwrap()
 }
@@ -238,24 +241,7 @@ fn compare_hydro_writes_every_field_and_refuses_bad_input_with_exit_2() {
     let dir = std::env::temp_dir().join(format!("ga-compare-hydro-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let json = dir.join("c.json");
-    let base = [
-        "md",
-        "compare-hydro",
-        "--omega",
-        "2",
-        "--r-int",
-        "8",
-        "--n",
-        "160",
-        "--mu",
-        "0.9",
-        "--seed",
-        "3",
-        "--warmup-cpp",
-        "50",
-        "--cpp",
-        "200",
-    ];
+    let base = COMPARE_BASE;
     let mut a: Vec<&str> = base.to_vec();
     let (js, cs) = (json.to_str().unwrap(), dir.to_str().unwrap());
     a.extend([
