@@ -20,6 +20,16 @@ pub struct HydroStateArgs {
     /// Swapped setting: thermal wall at r = Ω, elastic wall at r = 1.
     #[arg(long)]
     pub swapped: bool,
+    /// Restitution μ_w in (0, 1] of the non-thermal wall (outer; inner
+    /// with --swapped); omitted: elastic. Needs --r-int: the wall's loss
+    /// group is β_w = (1 − μ_w²) R/(2√2).
+    #[arg(long = "mu-wall", allow_negative_numbers = true)]
+    pub mu_wall: Option<f64>,
+    /// Hydrostatic unit of length R (the R_int of Λ) in disk diameters:
+    /// needed by --mu-wall and --wall-bc jump; the growth rates' R
+    /// [default there: 22].
+    #[arg(long = "r-int", allow_negative_numbers = true)]
+    pub r_int: Option<f64>,
 }
 
 /// `--swapped` as a wall setting.
@@ -38,10 +48,34 @@ impl HydroStateArgs {
     }
 }
 
-impl TryFrom<&HydroStateArgs> for HydroParams {
-    type Error = HydroError;
-    fn try_from(a: &HydroStateArgs) -> Result<Self, HydroError> {
-        HydroParams::new(a.omega, a.lambda, a.setting())
+impl HydroStateArgs {
+    /// The validated parameters, with the inelastic wall's loss group
+    /// when `--mu-wall` is given (it needs `--r-int`). `r_int_elsewhere`:
+    /// the command also uses `--r-int` on its own (the jump condition, the
+    /// growth rates); otherwise `--r-int` without `--mu-wall` is refused as
+    /// unused.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] naming the flag and its range.
+    pub fn params(&self, r_int_elsewhere: bool) -> Result<HydroParams, HydroError> {
+        let p = HydroParams::new(self.omega, self.lambda, self.setting())?;
+        match (self.mu_wall, self.r_int) {
+            (None, None) => Ok(p),
+            (None, Some(_)) if r_int_elsewhere => Ok(p),
+            (None, Some(r)) => Err(InvalidParameter::new(
+                "--r-int",
+                r,
+                "--r-int only with --mu-wall (or --wall-bc jump in `annular`, or the growth rates): here it is unused",
+            )
+            .into()),
+            (Some(_), None) => Err(InvalidParameter::new(
+                "--r-int",
+                "missing",
+                "R > 0 disk diameters (required by --mu-wall: β_w = (1 − μ_w²) R/(2√2))",
+            )
+            .into()),
+            (Some(mw), Some(r)) => p.with_wall_loss(crate::hydro::wall::loss_group(mw, r)?),
+        }
     }
 }
 

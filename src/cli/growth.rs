@@ -33,10 +33,6 @@ pub struct GrowthFlags {
     /// Ω, Λ and the wall setting.
     #[command(flatten)]
     pub hydro: super::args::HydroStateArgs,
-    /// Inner radius R_int in disk diameters (the hydrostatic unit of
-    /// length); with Λ it fixes μ = 1 − 3Λ/(2πR²) and the time unit.
-    #[arg(long = "r-int", default_value_t = DEFAULT_R_INT, allow_negative_numbers = true)]
-    pub r_int: f64,
     /// Area fraction over close packing.
     #[arg(long, allow_negative_numbers = true)]
     pub f: Option<f64>,
@@ -47,7 +43,14 @@ pub struct GrowthFlags {
 
 impl GrowthFlags {
     fn params(&self) -> Result<HydroParams, HydroError> {
-        HydroParams::try_from(&self.hydro)
+        self.hydro.params(true)
+    }
+
+    /// Inner radius R_int in disk diameters (the hydrostatic unit of
+    /// length, `--r-int`, default 22); with Λ it fixes μ = 1 − 3Λ/(2πR²)
+    /// and the time unit.
+    fn r_int(&self) -> f64 {
+        self.hydro.r_int.unwrap_or(DEFAULT_R_INT)
     }
 
     fn state(&self) -> Result<AnnularState, HydroError> {
@@ -119,7 +122,7 @@ fn pairs(s: &Spectrum) -> Vec<[f64; 2]> {
 pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
     let t = Instant::now();
     let state = a.flags.state()?;
-    let prob = GrowthProblem::new(&state, a.flags.r_int)?;
+    let prob = GrowthProblem::new(&state, a.flags.r_int())?;
     let s = match a.grid {
         Some(g) => prob.spectrum(a.k, g)?,
         None => prob.converged(a.k)?,
@@ -245,7 +248,7 @@ pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
             let p = a.flags.params()?;
             for i in 0..a.points {
                 let f = f0 + (f1 - f0) * i as f64 / (a.points - 1) as f64;
-                match scan::at_f(&p, a.flags.r_int, f, a.k) {
+                match scan::at_f(&p, a.flags.r_int(), f, a.k) {
                     Ok(pt) => rows.push(record(pt.f, pt.z_omega, &pt.spectrum)),
                     Err(e) if e.is_invalid_input() => return Err(e.into()),
                     Err(e) => {
@@ -262,7 +265,7 @@ pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
                 );
             }
             let state = a.flags.state()?;
-            let prob = GrowthProblem::new(&state, a.flags.r_int)?;
+            let prob = GrowthProblem::new(&state, a.flags.r_int())?;
             for k in 1..=a.kmax {
                 match prob.converged(k) {
                     Ok(s) => rows.push(record(state.f(), state.z_elastic(), &s)),

@@ -20,7 +20,7 @@
 use crate::Error;
 use crate::InvalidParameter;
 use crate::hydro::annular::{self, AnnularState, HydroParams, WallSetting};
-use crate::hydro::critical::critical_point;
+use crate::hydro::critical::{critical_point, critical_point_of};
 use crate::hydro::spinodal::{pressure_curve, spinodal};
 use crate::hydro::workprecision::{WorkPrecisionOptions, table};
 use crate::hydro::{HydroError, stability};
@@ -77,7 +77,7 @@ pub struct StateFlags {
 
 impl StateFlags {
     fn params(&self) -> Result<HydroParams, HydroError> {
-        HydroParams::try_from(&self.hydro)
+        self.hydro.params(false)
     }
 }
 
@@ -107,10 +107,6 @@ pub struct AnnularArgs {
     /// `--r-int`). The density profile does not depend on it, P and T do.
     #[arg(long = "wall-bc", default_value = "ideal")]
     pub wall_bc: String,
-    /// Hydrostatic unit of length R (the R_int of Λ) in disk diameters;
-    /// needed by `--wall-bc jump`.
-    #[arg(long = "r-int", allow_negative_numbers = true)]
-    pub r_int: Option<f64>,
 }
 
 /// `validate hydro borders`.
@@ -133,6 +129,14 @@ pub struct CriticalArgs {
     /// Swapped setting.
     #[arg(long)]
     pub swapped: bool,
+    /// Restitution μ_w in (0, 1] of the non-thermal wall; omitted:
+    /// elastic. Needs --r-int; the critical point is then that of fixed R
+    /// and μ_w (β_w fixed, μ varying with Λ).
+    #[arg(long = "mu-wall", allow_negative_numbers = true)]
+    pub mu_wall: Option<f64>,
+    /// Hydrostatic unit of length R in disk diameters (with --mu-wall).
+    #[arg(long = "r-int", allow_negative_numbers = true)]
+    pub r_int: Option<f64>,
     /// Relative tolerance (1e-14 … 1e-2).
     #[arg(long, default_value = "1e-9")]
     pub rtol: f64,
@@ -279,11 +283,13 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
         })?;
     }
     if a.state.json {
-        print_json(serde_json::json!({
+        let mut v = serde_json::json!({
             "omega": s.params().omega(), "lambda": s.params().lambda(), "setting": s.params().setting().name(),
             "f": s.f(), "z_omega": s.z_elastic(), "z_thermal": s.z_thermal(), "pressure": s.pressure(),
             "rtol": a.state.rtol, "seconds": seconds,
-        }));
+        });
+        add_wall_fields(&mut v, &a.state.hydro, &s);
+        print_json(v);
     } else {
         println!(
             "annular state ({} setting, Ω = {}, Λ = {}): f = {:.12}, z_Ω = {:.12}, z_thermal = {:.12}, P = {:.12e} ({:.3} ms)",
@@ -296,8 +302,37 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
             s.pressure(),
             seconds * 1e3
         );
+        if let Some(line) = wall_line(&a.state.hydro, &s) {
+            println!("{line}");
+        }
     }
     Ok(0)
+}
+
+/// With `--mu-wall`: `mu_wall`, `r_int`, the loss group `wall_loss_group`
+/// (β_w) and `wall_loss_fraction` (the share of the injected energy the
+/// wall absorbs, [`crate::hydro::wall::loss_fraction`]) in the JSON.
+fn add_wall_fields(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, s: &AnnularState) {
+    if let (Some(mw), Some(o)) = (h.mu_wall, v.as_object_mut()) {
+        o.insert("mu_wall".into(), mw.into());
+        o.insert("r_int".into(), h.r_int.into());
+        o.insert("wall_loss_group".into(), s.params().wall_loss().into());
+        o.insert(
+            "wall_loss_fraction".into(),
+            crate::hydro::wall::loss_fraction(s).into(),
+        );
+    }
+}
+
+/// The human-readable line of the inelastic wall, if there is one.
+fn wall_line(h: &super::args::HydroStateArgs, s: &AnnularState) -> Option<String> {
+    let mw = h.mu_wall?;
+    Some(format!(
+        "inelastic wall μ_w = {mw}, R = {} d: β_w = {:.6e}, the wall absorbs {:.4} % of the energy injected at the thermal wall",
+        h.r_int.unwrap_or(f64::NAN),
+        s.params().wall_loss(),
+        100.0 * crate::hydro::wall::loss_fraction(s)
+    ))
 }
 
 /// `validate hydro annular --wall-bc jump`: the same density profile, the
@@ -305,7 +340,7 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
 fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
     use crate::hydro::model::{self, HydroModel, PhysicalScale, WallBc};
     let t = Instant::now();
-    let Some(r_unit) = a.r_int else {
+    let Some(r_unit) = a.state.hydro.r_int else {
         return Err(InvalidParameter::new(
             "--r-int",
             "missing",
@@ -314,7 +349,7 @@ fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
         .into());
     };
     InvalidParameter::check_gt("--r-int", r_unit, 0.0, "R > 0 disk diameters (finite)")?;
-    let p = a.state.params()?;
+    let p = a.state.hydro.params(true)?;
     let f = match (a.z_omega, a.f) {
         (Some(z), None) => annular::solve_from_z_elastic(&p, z, a.state.rtol)?.f(),
         (None, Some(f)) => f,
@@ -446,19 +481,39 @@ fn run_borders(a: &BordersArgs) -> Result<u8, Error> {
 }
 
 fn run_critical(a: &CriticalArgs) -> Result<u8, Error> {
+    // Λ = 1 stands for the family: critical_point_of varies it.
+    let template = super::args::HydroStateArgs {
+        omega: a.omega,
+        lambda: 1.0,
+        swapped: a.swapped,
+        mu_wall: a.mu_wall,
+        r_int: a.r_int,
+    }
+    .params(false)?;
     let t = Instant::now();
-    let c = critical_point(a.omega, setting(a.swapped), a.rtol)?;
+    let c = critical_point_of(&template, a.rtol)?;
     let seconds = t.elapsed().as_secs_f64();
     if a.json {
-        print_json(serde_json::json!({
+        let mut v = serde_json::json!({
             "omega": c.omega, "setting": setting(a.swapped).name(), "lambda_c": c.lambda_c, "f_c": c.f_c,
             "p_c": c.p_c, "z_omega_c": c.z_elastic_c, "rtol": a.rtol, "seconds": seconds,
-        }));
+        });
+        if let (Some(mw), Some(o)) = (a.mu_wall, v.as_object_mut()) {
+            o.insert("mu_wall".into(), mw.into());
+            o.insert("r_int".into(), a.r_int.into());
+            o.insert("wall_loss_group".into(), template.wall_loss().into());
+        }
+        print_json(v);
     } else {
         println!(
-            "critical point ({} setting, Ω = {}): Λ_c = {:.10}, f_c = {:.10}, P_c = {:.10e}, z_Ω,c = {:.8} ({:.1} ms)",
+            "critical point ({} setting, Ω = {}{}): Λ_c = {:.10}, f_c = {:.10}, P_c = {:.10e}, z_Ω,c = {:.8} ({:.1} ms)",
             setting(a.swapped).name(),
             c.omega,
+            a.mu_wall.map_or(String::new(), |mw| format!(
+                ", μ_w = {mw}, R = {} d, β_w = {:.6e}",
+                a.r_int.unwrap_or(f64::NAN),
+                template.wall_loss()
+            )),
             c.lambda_c,
             c.f_c,
             c.p_c,

@@ -65,7 +65,7 @@ impl BranchArgs {
     /// # Errors
     /// Bad input ([`Error::exit_code`] 2).
     pub fn setup(&self) -> Result<(HydroParams, BorderSide, BranchOptions), Error> {
-        let p = HydroParams::try_from(&self.hydro)?;
+        let p = self.hydro.params(false)?;
         let border = match self.border {
             BorderSideArg::Low => BorderSide::Low,
             BorderSideArg::High => BorderSide::High,

@@ -3,6 +3,7 @@
 //! ```text
 //! [r F(z) z']' = r Λ Q(z)          on the annulus 1 ≤ r ≤ Ω
 //! z' = 0, z = z_el                 at the elastic wall (r = Ω main, r = 1 swapped)
+//! F(z) ∂z/∂n = −β_w h(z), z = z_el at an inelastic wall (super::wall; n into the wall)
 //! ∫₁^Ω z⁻¹ r dr = (Ω² − 1) f / 2   normalisation
 //! P = (1 + 2G(z_t))/z_t            pressure, z_t = z at the thermal wall
 //! ```
@@ -206,6 +207,25 @@ fn integrate_with<const N: usize>(
     y0[3] = r0;
     if N >= 7 {
         y0[4] = 1.0;
+    }
+    if !p.has_elastic_wall() {
+        // F ∂z/∂n = −β_w h(z) (super::wall): w = rFz' = −n_r r β_w h, with
+        // n_r = +1 at the outer wall, −1 at the inner one; its z_el
+        // variations follow from h' and h''. At β_w = 0 nothing is set, so
+        // the elastic wall's initial values stay exactly zero.
+        let n_r = match p.setting() {
+            WallSetting::Main => 1.0,
+            WallSetting::Swapped => -1.0,
+        };
+        let a = -n_r * r0 * p.wall_loss();
+        let (h, h1, h2) = closure.wall_h_jet(z_el);
+        y0[1] = a * h;
+        if N >= 7 {
+            y0[5] = a * h1;
+        }
+        if N >= 10 {
+            y0[8] = a * h2;
+        }
     }
     let watch = Watch::default();
     let sys = Cauchy::<N> {

@@ -34,6 +34,9 @@ pub trait Constitutive: Sync {
     fn g(&self, z: f64) -> f64;
     /// `dG/dZ`.
     fn dg_dz(&self, z: f64) -> f64;
+    /// `(h, h', h'')` at Z of the inelastic wall's `h(Z) = √(Z/(1 + 2G))`
+    /// ([`super::wall`]).
+    fn wall_h_jet(&self, z: f64) -> (f64, f64, f64);
     /// Lower end of validity in Z (the Cauchy problem treats z ≤ z_min as
     /// outside the domain).
     fn z_min(&self) -> f64;
@@ -61,12 +64,20 @@ impl Constitutive for Henderson {
     fn dg_dz(&self, z: f64) -> f64 {
         Henderson::dg_dz(self, z)
     }
+    fn wall_h_jet(&self, z: f64) -> (f64, f64, f64) {
+        second_derivative(|x| wall_h(x, self.g_d(x)), z)
+    }
     fn z_min(&self) -> f64 {
         Z_STAR
     }
     fn z_search_min(&self) -> f64 {
         Z_SEARCH_MIN
     }
+}
+
+/// `h = √(Z/(1 + 2G))` of the inelastic wall ([`super::wall`]), generic.
+fn wall_h<D: Real>(z: D, g: D) -> D {
+    (z / (g * 2.0 + 1.0)).sqrt()
 }
 
 /// Largest covered fraction ν of the Padé closure (fluid branch; the
@@ -159,6 +170,9 @@ impl Constitutive for Pade {
     }
     fn dg_dz(&self, z: f64) -> f64 {
         self.g_pair(z).1
+    }
+    fn wall_h_jet(&self, z: f64) -> (f64, f64, f64) {
+        second_derivative(|x| wall_h(x, self.g_pair(x).0), z)
     }
     fn z_min(&self) -> f64 {
         Z_STAR / PADE_NU_MAX

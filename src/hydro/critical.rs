@@ -80,10 +80,21 @@ pub fn critical_point_with(
     perturbation: Perturbation,
     rtol: f64,
 ) -> Result<CriticalPoint, HydroError> {
+    let template = HydroParams::new(omega, 1.0, setting)?.with_perturbation(perturbation);
+    critical_point_of(&template, rtol)
+}
+
+/// [`critical_point`] of the family of `template` over Λ: every other
+/// parameter (the setting, an inelastic wall's β_w, a test perturbation)
+/// is kept, so with an inelastic wall the critical point is that of fixed
+/// R and μ_w (β_w fixed, μ varying with Λ).
+///
+/// # Errors
+/// As [`critical_point`].
+pub fn critical_point_of(template: &HydroParams, rtol: f64) -> Result<CriticalPoint, HydroError> {
     check_rtol(rtol)?;
-    let params = |lambda: f64| {
-        HydroParams::new(omega, lambda, setting).map(|p| p.with_perturbation(perturbation))
-    };
+    let omega = template.omega();
+    let params = |lambda: f64| template.with_lambda(lambda);
     let irtol = (0.1 * rtol).max(super::annular::RTOL_MIN);
     // ψ(Λ) by a full scan, returning the minimum.
     let psi_full = |lambda: f64| -> Result<Option<PhiMinimum>, HydroError> {
@@ -91,7 +102,6 @@ pub fn critical_point_with(
     };
     // Doubling search for a sign change of ψ, starting near the slab
     // estimate 300/(Ω − 1)².
-    HydroParams::new(omega, 1.0, setting)?;
     let (lmin, lmax) = lambda_search(omega);
     let start = (300.0 / ((omega - 1.0) * (omega - 1.0))).clamp(1e-3, 1e12);
     let (mut lo, mut hi): (f64, f64) = (start, start);

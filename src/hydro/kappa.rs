@@ -172,6 +172,11 @@ impl Constitutive for KappaScaled<'_> {
     fn dg_dz(&self, z: f64) -> f64 {
         self.inner.dg_dz(z)
     }
+    /// Unchanged by κ → cκ: c multiplies F on both sides of the wall
+    /// condition ([`super::wall`]).
+    fn wall_h_jet(&self, z: f64) -> (f64, f64, f64) {
+        self.inner.wall_h_jet(z)
+    }
     fn z_min(&self) -> f64 {
         self.inner.z_min()
     }

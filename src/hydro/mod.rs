@@ -2,7 +2,8 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`params`] | Ω, Λ and the wall setting, validated |
+//! | [`params`] | Ω, Λ, the wall setting and the inelastic wall's loss group, validated |
+//! | [`wall`] | the inelastic non-thermal wall: F ∂z/∂n = −β_w h(z), β_w = (1 − μ_w²)R/(2√2) |
 //! | [`constitutive`] | G, F1, F2, F, Q, dQ/dZ; p, κ, I in physical units (no solver) |
 //! | [`closure`] | the closure interface a solver integrates: Henderson (with the coefficient c of the parameters), Padé |
 //! | [`annular`] | the annular state by a Cauchy problem from the elastic wall; f ↔ z_Ω |
@@ -30,6 +31,7 @@ pub mod scaling;
 pub mod spinodal;
 pub mod stability;
 pub mod sturm;
+pub mod wall;
 pub mod workprecision;
 
 pub use annular::{AnnularState, HydroParams, WallSetting};

@@ -354,8 +354,7 @@ pub fn solve_from_f(
     };
     let t_wall = scale.map_or(1.0, |s| s.t_wall);
     InvalidParameter::check_gt(crate::Param::TWall, t_wall, 0.0, "T_w > 0 (finite)")?;
-    let pe =
-        HydroParams::new(p.omega(), lambda_eff, p.setting())?.with_perturbation(p.perturbation());
+    let pe = p.with_lambda(lambda_eff)?;
     let model_closure = model.closure(&pe);
     let closure = model_closure.as_dyn();
     let kappa = match model.kappa {

@@ -1,5 +1,6 @@
 //! The parameters of the hydrostatic problem besides the density: the
-//! aspect ratio Ω, the inelasticity Λ and which wall is thermal.
+//! aspect ratio Ω, the inelasticity Λ, which wall is thermal, and the
+//! loss group β_w of an inelastic non-thermal wall ([`super::wall`]).
 use super::HydroError;
 use crate::InvalidParameter;
 use crate::perturb::Perturbation;
@@ -51,8 +52,15 @@ pub struct HydroParams {
     omega: f64,
     lambda: f64,
     setting: WallSetting,
+    /// β_w of the non-thermal wall ([`super::wall`]); 0: elastic.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    wall_loss: f64,
     #[serde(skip_serializing_if = "Perturbation::is_none")]
     perturbation: Perturbation,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// The unchecked serialised form of [`HydroParams`].
@@ -62,13 +70,17 @@ struct HydroParamsRaw {
     lambda: f64,
     setting: WallSetting,
     #[serde(default)]
+    wall_loss: f64,
+    #[serde(default)]
     perturbation: Perturbation,
 }
 
 impl TryFrom<HydroParamsRaw> for HydroParams {
     type Error = HydroError;
     fn try_from(r: HydroParamsRaw) -> Result<Self, HydroError> {
-        Ok(Self::new(r.omega, r.lambda, r.setting)?.with_perturbation(r.perturbation))
+        Self::new(r.omega, r.lambda, r.setting)?
+            .with_wall_loss(r.wall_loss)
+            .map(|p| p.with_perturbation(r.perturbation))
     }
 }
 
@@ -86,8 +98,37 @@ impl HydroParams {
             omega,
             lambda,
             setting,
+            wall_loss: 0.0,
             perturbation: Perturbation::None,
         })
+    }
+
+    /// The same parameters with an inelastic non-thermal wall of loss
+    /// group `beta` = β_w = (1 − μ_w²) R/(2√2 d) ([`super::wall::loss_group`]);
+    /// 0 is the elastic wall (the paper).
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] naming μ_w unless β_w ≥ 0 and finite.
+    pub fn with_wall_loss(mut self, beta: f64) -> Result<Self, HydroError> {
+        if !(beta.is_finite() && beta >= 0.0) {
+            return Err(InvalidParameter::new(
+                crate::Param::MuWall,
+                format!("β_w = {beta}"),
+                "β_w = (1 − μ_w²) R/(2√2 d) ≥ 0 (finite), i.e. 0 < μ_w ≤ 1",
+            )
+            .into());
+        }
+        self.wall_loss = beta;
+        Ok(self)
+    }
+
+    /// The same parameters at another Λ (everything else kept).
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] unless Λ > 0 and finite.
+    pub fn with_lambda(self, lambda: f64) -> Result<Self, HydroError> {
+        InvalidParameter::check_gt(crate::Param::Lambda, lambda, 0.0, "Λ > 0 (finite)")?;
+        Ok(Self { lambda, ..self })
     }
 
     /// The same parameters under a test-only physics perturbation
@@ -115,6 +156,32 @@ impl HydroParams {
     /// Which wall drives.
     pub fn setting(&self) -> WallSetting {
         self.setting
+    }
+
+    /// The loss group β_w of the non-thermal wall (0: elastic).
+    pub fn wall_loss(&self) -> f64 {
+        self.wall_loss
+    }
+
+    /// True for the paper's elastic non-thermal wall (β_w = 0).
+    pub fn has_elastic_wall(&self) -> bool {
+        self.wall_loss == 0.0
+    }
+
+    /// Refuse an inelastic wall in a solver that has the elastic one only.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] naming μ_w when β_w > 0.
+    pub fn require_elastic_wall(&self, solver: &str) -> Result<(), HydroError> {
+        if self.has_elastic_wall() {
+            return Ok(());
+        }
+        Err(InvalidParameter::new(
+            crate::Param::MuWall,
+            format!("β_w = {:.4e}", self.wall_loss),
+            format!("μ_w = 1: {solver} has the elastic non-thermal wall only"),
+        )
+        .into())
     }
 }
 

@@ -7,6 +7,9 @@
 //! Γ'' + Γ'/r − (k²/r² + Λ Q'(z)/F(z)) Γ = 0,   Γ(thermal wall) = 0,   Γ'(elastic wall) = 0.
 //! ```
 //!
+//! (At an inelastic non-thermal wall the last condition is the Robin
+//! condition of [`wall_robin`].)
+//!
 //! In the log-radius measured from the thermal wall, `x = ln r` (main
 //! setting, thermal wall at r = 1) or `x = ln(Ω/r)` (swapped setting,
 //! thermal wall at r = Ω), this is a Schrödinger problem of unit weight on
@@ -45,6 +48,7 @@
 //! * The paper, Section II, eqs. (MSA), (MSA_BC), Figs. 2, 3, 9.
 use super::HydroError;
 use super::annular::{self, AnnularState, HydroParams, WallSetting, z_elastic_search};
+use super::closure::Constitutive;
 use super::constitutive::{Henderson, Z_STAR};
 use super::error::not_converged;
 use super::roots::brent_known;
@@ -78,7 +82,28 @@ pub fn mode_coefficient(state: &AnnularState) -> impl Fn(f64) -> f64 + '_ {
 pub fn mode_problem(
     state: &AnnularState,
 ) -> Result<ModeProblem<impl Fn(f64) -> f64 + '_>, HydroError> {
-    ModeProblem::new(mode_coefficient(state), state.params().omega().ln())
+    let problem = ModeProblem::new(mode_coefficient(state), state.params().omega().ln())?;
+    let alpha = wall_robin(state);
+    if alpha == 0.0 {
+        return Ok(problem);
+    }
+    problem.with_robin_end(alpha)
+}
+
+/// The Robin coefficient `α = r_w β_w h'(z_w)/F(z_w)` of the non-thermal
+/// wall in `x` (`Γ_x + αΓ = 0` at `x = ln Ω`): the linearised
+/// `F ∂z/∂n = −β_w h(z)` ([`super::wall`]) acts on `Γ = F Ξ` as
+/// `∂Γ/∂n = −β_w (h'/F) Γ`, and `∂/∂x = r_w ∂/∂n` at the wall in both
+/// settings. Exactly 0 for the elastic wall.
+pub fn wall_robin(state: &AnnularState) -> f64 {
+    let p = state.params();
+    if p.has_elastic_wall() {
+        return 0.0;
+    }
+    let h = Henderson::of(p);
+    let z_w = state.z_elastic();
+    let r_w = p.setting().elastic_r(p.omega());
+    r_w * p.wall_loss() * Constitutive::wall_h_jet(&h, z_w).1 / h.f_total(z_w)
 }
 
 /// The lowest eigenvalue `E₀` of the state's mode problem (see module docs).

@@ -2,8 +2,11 @@
 //! weight on `0 ≤ x ≤ L`:
 //!
 //! ```text
-//! −Γ_xx + W(x) Γ = E Γ,   Γ(0) = 0 (Dirichlet),   Γ_x(L) = 0 (Neumann),
+//! −Γ_xx + W(x) Γ = E Γ,   Γ(0) = 0 (Dirichlet),   Γ_x(L) + α Γ(L) = 0 (Robin),
 //! ```
+//!
+//! with `α = 0` (Neumann, the elastic wall) unless
+//! [`ModeProblem::with_robin_end`] sets it (an inelastic wall, [`super::wall`]);
 //!
 //! the lowest eigenvalue `E₀` and the sign of the angle mismatch at a trial
 //! `E`. [`super::stability`] applies it to the marginal stability of the
@@ -18,8 +21,9 @@
 //! ```
 //!
 //! integrated with error control (Dormand–Prince 8(5,3), `ode_solvers`)
-//! from the Dirichlet end (`φ = 0`) forward and from the Neumann end
-//! (`φ = π/2`) backward to a matching point `x_m` in the potential well.
+//! from the Dirichlet end (`φ = 0`) forward and from the Robin end
+//! (`σ cos φ + α sin φ = 0`, `φ = π/2 + atan(α/σ)`; `π/2` for Neumann)
+//! backward to a matching point `x_m` in the potential well.
 //! The angle is bounded, so the exponentially growing solutions of the
 //! forbidden zones (`W > E`, rates up to `√Λ ≈ 10³` at Λ = 10⁶) never
 //! overflow: in each direction they are the stable fixed point of the angle
@@ -140,13 +144,16 @@ impl GroundState {
     }
 }
 
-/// The mode problem `−Γ'' + W(x) Γ = E Γ` on `[0, L]`, `Γ(0) = 0`, `Γ'(L) = 0`.
+/// The mode problem `−Γ'' + W(x) Γ = E Γ` on `[0, L]`, `Γ(0) = 0`,
+/// `Γ'(L) + αΓ(L) = 0` (α = 0 unless [`Self::with_robin_end`]).
 ///
 /// Generic in the coefficient, so that it is tested on manufactured and
 /// Bessel problems independently of the annular state.
 pub struct ModeProblem<W> {
     coef: W,
     length: f64,
+    /// The Robin coefficient α of the end `x = L` (0: Neumann).
+    robin: f64,
     scale: f64,
     x_match: f64,
     /// Presumed lower bound of `E₀` (`min W + k0²`).
@@ -161,12 +168,15 @@ pub struct ModeProblem<W> {
 
 /// Lowest eigenvalue of the second-order finite-difference matrix of
 /// `−Γ'' + WΓ` on the equispaced samples `w[0..n]` of `[0, L]` (`Γ_0 = 0`,
-/// ghost-point Neumann at the end), by bisection on the Sturm count of the
+/// ghost-point Robin/Neumann at the end), by bisection on the Sturm count of the
 /// symmetrised tridiagonal matrix in `[lo, hi]`; a starting value only.
-fn fd_ground_state(w: &[f64], length: f64, lo: f64, hi: f64) -> f64 {
+fn fd_ground_state(w: &[f64], length: f64, robin: f64, lo: f64, hi: f64) -> f64 {
     let n = w.len() - 1; // unknowns Γ_1..Γ_n
-    let h2 = (length / n as f64).powi(2);
-    let diag: Vec<f64> = w[1..].iter().map(|wi| 2.0 / h2 + wi).collect();
+    let h = length / n as f64;
+    let h2 = h * h;
+    let mut diag: Vec<f64> = w[1..].iter().map(|wi| 2.0 / h2 + wi).collect();
+    // Ghost point Γ_{n+1} = Γ_{n−1} − 2hαΓ_n (Robin end).
+    diag[n - 1] += 2.0 * robin / h;
     let (off, off_last) = (1.0 / (h2 * h2), 2.0 / (h2 * h2));
     let has_eigenvalue_below = |eig: f64| {
         let mut d = diag[0] - eig;
@@ -250,6 +260,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         Ok(Self {
             coef,
             length,
+            robin: 0.0,
             scale,
             x_match,
             lower: w_min + k0 * k0,
@@ -257,6 +268,38 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
             spread: (w_max - w_min).max(k0 * k0).max(EIG_FLOOR),
             samples,
         })
+    }
+
+    /// The same problem with the Robin end `Γ'(L) + αΓ(L) = 0`; the
+    /// starting bracket takes the boundary term of the Rayleigh quotient
+    /// (`α/∫sin²(k₀x)dx = 2α/L` for α > 0) and, for α < 0, the bound
+    /// state of the half line (`min W − α²`). `α = 0` is the unchanged
+    /// Neumann problem.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] if α is not finite.
+    pub fn with_robin_end(mut self, alpha: f64) -> Result<Self, HydroError> {
+        if !alpha.is_finite() {
+            return Err(InvalidParameter::new("α (Robin end)", alpha, "finite").into());
+        }
+        if alpha > 0.0 {
+            self.upper += 2.0 * alpha / self.length;
+        } else if alpha < 0.0 {
+            self.lower -= alpha * alpha;
+        }
+        self.spread = self.spread.max(alpha.abs() / self.length);
+        self.robin = alpha;
+        Ok(self)
+    }
+
+    /// The Prüfer angle of the Robin end, `π/2 + atan(α/σ)` (`π/2` exactly
+    /// for Neumann).
+    fn end_angle(&self) -> f64 {
+        if self.robin == 0.0 {
+            FRAC_PI_2
+        } else {
+            FRAC_PI_2 + (self.robin / self.scale).atan()
+        }
     }
 
     /// The interval length `L`.
@@ -331,7 +374,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
     /// [`HydroError::NoConvergence`] if the integrator fails.
     pub fn mismatch(&self, eig: f64, tol: f64) -> Result<Mismatch, HydroError> {
         let left = self.shoot(0.0, self.x_match, 0.0, eig, tol)?;
-        let right = self.shoot(self.length, self.x_match, FRAC_PI_2, eig, tol)?;
+        let right = self.shoot(self.length, self.x_match, self.end_angle(), eig, tol)?;
         Ok(Mismatch {
             delta: left[0] - right[0],
             slope: left[1] - right[1],
@@ -359,6 +402,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
             fd_ground_state(
                 &self.samples,
                 self.length,
+                self.robin,
                 self.lower - margin,
                 self.upper + margin,
             )

@@ -101,6 +101,7 @@ impl Grid {
     /// [`HydroError::Invalid`] (parameters `--nr`, `--ntheta`) unless
     /// `4 ≤ nr, nt ≤ 2048`, or for invalid `p`.
     pub fn new(p: &HydroParams, nr: usize, nt: usize) -> Result<Self, HydroError> {
+        p.require_elastic_wall("the 2-D steady-state solver")?;
         let p = *p;
         check_size(nr, nt)?;
         let h = (p.omega() - 1.0) / nr as f64;

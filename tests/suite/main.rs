@@ -8,6 +8,7 @@ mod harness;
 mod hydro;
 mod hydro2d;
 mod hydro_limit;
+mod inelastic_wall;
 mod issue13;
 mod issue13_props;
 mod issue25;

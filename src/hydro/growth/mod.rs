@@ -160,6 +160,9 @@ impl<'a> GrowthProblem<'a> {
     /// `R > √(3Λ/(2π))`, i.e. the implied restitution `μ = 1 − 3Λ/(2πR²)`
     /// lies in `(0, 1)`.
     pub fn new(state: &'a AnnularState, r_unit: f64) -> Result<Self, HydroError> {
+        state
+            .params()
+            .require_elastic_wall("the growth-rate operator")?;
         let lambda = state.params().lambda();
         let rmin = (3.0 * lambda / (2.0 * std::f64::consts::PI)).sqrt();
         InvalidParameter::check_gt(

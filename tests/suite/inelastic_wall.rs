@@ -1,0 +1,200 @@
+//! Integration tests: the inelastic non-thermal wall in hydrostatics
+//! (`--mu-wall` with `--r-int` on the hydrostatic commands).
+use granular_annulus::hydro::annular::{HydroParams, WallSetting, sensitivities, z_elastic_search};
+use granular_annulus::hydro::constitutive::Z_STAR;
+use granular_annulus::hydro::wall::loss_group;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_validate");
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let o = Command::new(BIN).args(args).output().unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// The JSON of a command without its wall time.
+fn json_without_seconds(args: &[&str]) -> serde_json::Value {
+    let (rc, out, err) = run(args);
+    assert_eq!(rc, 0, "{args:?}: {err}");
+    let mut v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    v.as_object_mut().unwrap().remove("seconds");
+    v
+}
+
+/// `--mu-wall 1` gives the elastic numbers bitwise (the JSON is the same
+/// but for the wall's own fields), on `borders` and `annular`, both settings.
+#[test]
+fn mu_wall_one_is_the_elastic_wall_bitwise() {
+    for swapped in [false, true] {
+        let mut base = vec![
+            "hydro", "borders", "--omega", "5", "--lambda", "81.09", "--json",
+        ];
+        if swapped {
+            base = vec![
+                "hydro",
+                "borders",
+                "--omega",
+                "1.5",
+                "--lambda",
+                "1e4",
+                "--json",
+                "--swapped",
+            ];
+        }
+        let elastic = json_without_seconds(&base);
+        let mut with = base.clone();
+        with.extend(["--mu-wall", "1", "--r-int", "22"]);
+        assert_eq!(elastic, json_without_seconds(&with), "swapped = {swapped}");
+        let lossy = {
+            let mut a = base.clone();
+            a.extend(["--mu-wall", "0.95", "--r-int", "22"]);
+            json_without_seconds(&a)
+        };
+        assert_ne!(elastic["marginal_f"], lossy["marginal_f"]);
+    }
+    let a = [
+        "hydro", "annular", "--omega", "2", "--lambda", "81.09", "--f", "0.356", "--json",
+    ];
+    let elastic = json_without_seconds(&a);
+    let mut w = json_without_seconds(&[&a[..], &["--mu-wall", "1", "--r-int", "22"]].concat());
+    assert_eq!(w["wall_loss_fraction"], 0.0);
+    for k in ["mu_wall", "r_int", "wall_loss_group", "wall_loss_fraction"] {
+        w.as_object_mut().unwrap().remove(k);
+    }
+    assert_eq!(elastic, w);
+}
+
+/// A lossy wall: the annular JSON reports β_w = (1 − μ_w²)R/(2√2) and a
+/// wall share of the injected energy in (0, 1) that grows as μ_w falls.
+#[test]
+fn annular_reports_the_wall_loss() {
+    let frac = |mw: &str| {
+        let v = json_without_seconds(&[
+            "hydro",
+            "annular",
+            "--omega",
+            "2",
+            "--lambda",
+            "81.09",
+            "--f",
+            "0.356",
+            "--json",
+            "--mu-wall",
+            mw,
+            "--r-int",
+            "22",
+        ]);
+        let beta = v["wall_loss_group"].as_f64().unwrap();
+        let mw: f64 = mw.parse().unwrap();
+        assert!((beta - (1.0 - mw * mw) * 22.0 / 8f64.sqrt()).abs() < 1e-14);
+        v["wall_loss_fraction"].as_f64().unwrap()
+    };
+    let (a, b) = (frac("0.99"), frac("0.9"));
+    assert!(0.0 < a && a < b && b < 1.0, "{a} {b}");
+}
+
+/// Bad input exits 2 naming the flag and its range; solvers that have
+/// the elastic wall only (growth rates, 2-D states) refuse `--mu-wall`.
+#[test]
+fn bad_wall_input_is_refused_with_exit_2() {
+    let base = ["hydro", "borders", "--omega", "5", "--lambda", "81.09"];
+    for (extra, names) in [
+        (vec!["--mu-wall", "0.9"], "--r-int"),
+        (vec!["--r-int", "22"], "--r-int"),
+        (vec!["--mu-wall", "0", "--r-int", "22"], "0 < μ_w ≤ 1"),
+        (vec!["--mu-wall", "1.01", "--r-int", "22"], "0 < μ_w ≤ 1"),
+        (vec!["--mu-wall", "nan", "--r-int", "22"], "--mu-wall"),
+        (vec!["--mu-wall", "0.9", "--r-int", "-3"], "--r-int"),
+    ] {
+        let (rc, _, err) = run(&[&base[..], &extra[..]].concat());
+        assert_eq!(rc, 2, "{extra:?}: {err}");
+        assert!(err.contains(names), "{extra:?}: {err}");
+    }
+    for cmd in [
+        vec![
+            "hydro",
+            "growth",
+            "--omega",
+            "5",
+            "--lambda",
+            "81.09",
+            "--f",
+            "0.06",
+            "--mu-wall",
+            "0.9",
+            "--r-int",
+            "22",
+        ],
+        vec![
+            "hydro",
+            "branch",
+            "--omega",
+            "5",
+            "--lambda",
+            "81.09",
+            "--border",
+            "low",
+            "--mu-wall",
+            "0.9",
+            "--r-int",
+            "22",
+        ],
+    ] {
+        let (rc, _, err) = run(&cmd);
+        assert_eq!(rc, 2, "{cmd:?}: {err}");
+        assert!(
+            err.contains("--mu-wall") && err.contains("elastic"),
+            "{err}"
+        );
+    }
+    let (rc, out, err) = run(&[
+        "hydro",
+        "critical",
+        "--omega",
+        "5",
+        "--mu-wall",
+        "0.95",
+        "--r-int",
+        "22",
+        "--json",
+    ]);
+    assert_eq!(rc, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (rc, out, _) = run(&["hydro", "critical", "--omega", "5", "--json"]);
+    assert_eq!(rc, 0);
+    let e: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // A lossy wall cools the dense layer: phase separation needs a larger Λ.
+    assert!(v["lambda_c"].as_f64().unwrap() > e["lambda_c"].as_f64().unwrap());
+}
+
+/// f(z_Ω) stays strictly decreasing with a lossy wall (so f ↔ z_Ω is one
+/// to one), over the whole search range, both settings.
+#[test]
+fn f_of_z_elastic_is_decreasing_with_a_lossy_wall() {
+    for s in [WallSetting::Main, WallSetting::Swapped] {
+        for &(omega, lambda) in &[(1.5, 1e4), (5.0, 81.09), (20.0, 100.0)] {
+            for mu_w in [0.99, 0.8, 0.3] {
+                let p = HydroParams::new(omega, lambda, s)
+                    .unwrap()
+                    .with_wall_loss(loss_group(mu_w, 50.0).unwrap())
+                    .unwrap();
+                let (lo, hi) = z_elastic_search(&p);
+                let (xl, xh) = ((lo - Z_STAR).ln(), (hi - Z_STAR).ln());
+                let mut prev = f64::INFINITY;
+                for i in 0..40 {
+                    let z = Z_STAR + (xl + (xh - xl) * i as f64 / 39.0).exp();
+                    let sens = sensitivities(&p, z, 1e-8, false).unwrap();
+                    assert!(
+                        sens.f < prev && sens.df < 0.0,
+                        "{s:?} Ω={omega} Λ={lambda} μ_w={mu_w} z={z}"
+                    );
+                    prev = sens.f;
+                }
+            }
+        }
+    }
+}
