@@ -324,6 +324,27 @@ fn add_wall_fields(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, s
     }
 }
 
+/// With `--mu-wall`: `mu_wall`, `r_int` and the loss group
+/// `wall_loss_group` (β_w) in the JSON.
+fn add_wall_group(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, p: &HydroParams) {
+    if let (Some(mw), Some(o)) = (h.mu_wall, v.as_object_mut()) {
+        o.insert("mu_wall".into(), mw.into());
+        o.insert("r_int".into(), h.r_int.into());
+        o.insert("wall_loss_group".into(), p.wall_loss().into());
+    }
+}
+
+/// `, μ_w = …, R = … d, β_w = …` for a human-readable line, or nothing.
+fn wall_suffix(h: &super::args::HydroStateArgs, p: &HydroParams) -> String {
+    h.mu_wall.map_or(String::new(), |mw| {
+        format!(
+            ", μ_w = {mw}, R = {} d, β_w = {:.6e}",
+            h.r_int.unwrap_or(f64::NAN),
+            p.wall_loss()
+        )
+    })
+}
+
 /// The human-readable line of the inelastic wall, if there is one.
 fn wall_line(h: &super::args::HydroStateArgs, s: &AnnularState) -> Option<String> {
     let mw = h.mu_wall?;
@@ -454,21 +475,24 @@ fn run_borders(a: &BordersArgs) -> Result<u8, Error> {
     let b = borders(&p, a.k, a.state.rtol)?;
     let seconds = t.elapsed().as_secs_f64();
     if a.state.json {
-        print_json(serde_json::json!({
+        let mut v = serde_json::json!({
             "omega": p.omega(), "lambda": p.lambda(), "setting": p.setting().name(), "k": a.k,
             "spinodal_f": pair(b.spinodal_f), "marginal_f": pair(b.marginal_f),
             "kmax": b.kmax, "kmax_f": b.kmax_f, "rtol": a.state.rtol, "seconds": seconds,
-        }));
+        });
+        add_wall_group(&mut v, &a.state.hydro, &p);
+        print_json(v);
     } else {
         let show = |x: Option<(f64, f64)>| match x {
             Some((a, b)) => format!("({a:.10}, {b:.10})"),
             None => "none".to_string(),
         };
         println!(
-            "borders ({} setting, Ω = {}, Λ = {}): spinodal f ∈ {}, marginal (k = {}) f ∈ {}, k_max = {:.6} at f ≈ {:.6} ({:.3} ms)",
+            "borders ({} setting, Ω = {}, Λ = {}{}): spinodal f ∈ {}, marginal (k = {}) f ∈ {}, k_max = {:.6} at f ≈ {:.6} ({:.3} ms)",
             p.setting().name(),
             p.omega(),
             p.lambda(),
+            wall_suffix(&a.state.hydro, &p),
             show(b.spinodal_f),
             a.k,
             show(b.marginal_f),
@@ -559,15 +583,18 @@ fn run_curves(a: &CurvesArgs) -> Result<u8, Error> {
         Ok(())
     })?;
     if a.state.json {
-        print_json(
-            serde_json::json!({"csv": path.display().to_string(), "points": curve.len(), "seconds": seconds}),
-        );
+        print_json({
+            let mut v = serde_json::json!({"csv": path.display().to_string(), "points": curve.len(), "seconds": seconds});
+            add_wall_group(&mut v, &a.state.hydro, &p);
+            v
+        });
     } else {
         println!(
-            "wrote {} states to {} ({:.3} s)",
+            "wrote {} states to {} ({:.3} s{})",
             curve.len(),
             path.display(),
-            seconds
+            seconds,
+            wall_suffix(&a.state.hydro, &p)
         );
     }
     Ok(0)

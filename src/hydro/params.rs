@@ -178,7 +178,7 @@ impl HydroParams {
         }
         Err(InvalidParameter::new(
             crate::Param::MuWall,
-            format!("β_w = {:.4e}", self.wall_loss),
+            format!("μ_w < 1 (β_w = {:.4})", self.wall_loss),
             format!("μ_w = 1: {solver} has the elastic non-thermal wall only"),
         )
         .into())

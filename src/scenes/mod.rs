@@ -6,6 +6,7 @@
 //! | `hydro_constitutive.rs` | constitutive relations against Henderson; golden table |
 //! | `hydro_annular.rs` | annular state: Fig. 1 consistency, stiff/extreme cases |
 //! | `hydro_borders.rs` | spinodal ⊃ marginal (check 4), swapped narrower (check 5), k_max scaling, critical point |
+//! | `hydro_inelastic_wall.rs` | the k = 1 instability and spinodal with an inelastic outer wall on the Ω–f plane; MD cases of check 6 and Fig. 10 placed |
 //! | `hydro_growth.rs` | growth rates of the linearised hydrodynamics: zero crossing = marginal border, dispersion, γ₀(f), convergence (issue 16) |
 //! | `hydro_work_precision.rs` | error against run time of the solvers (golden/hydro_work_precision.csv) |
 //! | `md_equilibrium.rs`, `md_pressure.rs`, `md_profile.rs` | MD checks 1, 2 and 3 |
@@ -28,6 +29,7 @@ mod hydro_annular;
 mod hydro_borders;
 mod hydro_constitutive;
 mod hydro_growth;
+mod hydro_inelastic_wall;
 mod hydro_work_precision;
 mod md_common;
 mod md_equilibrium;
@@ -50,6 +52,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(hydro_annular::scenes());
     v.extend(hydro_borders::scenes());
     v.extend(hydro_growth::scenes());
+    v.extend(hydro_inelastic_wall::scenes());
     v.extend(hydro_work_precision::scenes());
     v.extend(md_equilibrium::scenes());
     v.extend(md_pressure::scenes());
