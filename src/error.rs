@@ -283,14 +283,19 @@ fn compact_number(v: String) -> String {
 
 /// `text` with every long plain decimal in it (more than 30 characters:
 /// `0.000…01`, the 301 digits of `1e300`) in exponent form ([`compact_number`]); the rest unchanged.
-fn compact_numbers_in(text: &str) -> String {
+pub(crate) fn compact_numbers_in(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     let mut run = String::new();
     let flush = |run: &mut String, out: &mut String| {
         // (only runs longer than any number this crate prints on purpose)
         let r = std::mem::take(run);
         if r.len() > 30 {
-            out.push_str(&compact_number(r));
+            // (a full stop after the number stays: `x = 1000…0.`)
+            let stop = r.ends_with('.');
+            out.push_str(&compact_number(r.trim_end_matches('.').to_string()));
+            if stop {
+                out.push('.');
+            }
         } else {
             out.push_str(&r);
         }
@@ -327,6 +332,10 @@ mod compact_tests {
         assert!(m.len() < 200, "{m}");
         assert!(m.contains("cpp = 1e-300") && m.contains("or 1e300"), "{m}");
         assert!(m.contains("invalid x = 1e300"), "{m}");
+        assert_eq!(
+            super::compact_numbers_in(&format!("stopped at x = {huge}. Step")),
+            "stopped at x = 1e300. Step"
+        );
         // Short numbers, ranges and words are left alone.
         assert!(
             m.contains("1 ≤ N ≤ 10000000, Ω ≥ 1.0454545454545454"),

@@ -48,9 +48,15 @@ pub fn is_stdout(path: &Path) -> bool {
 /// The output gate: every write that must not be cut in half holds it
 /// shared ([`signals_deferred`]); the `validate` binary's signal thread
 /// takes it exclusively before it ends the process on SIGTERM or SIGINT
-/// ([`hold_writes`]). The one process-wide state of the library, because
-/// signals are process-wide: it holds no data, only orders a write before
-/// the end of the process.
+/// ([`hold_writes`]).
+///
+/// The one named exception to "no process-global mutable state" (issue
+/// 24; allow-listed in the architecture test): a signal ends the whole
+/// process, whichever thread is writing, so what it waits for must be
+/// visible to every thread; passing a handle instead would thread it
+/// through every writer of the crate (scenes, harness, snapshots) for no
+/// gain. It holds no data, only orders a write before the end of the
+/// process, and without the signal thread nobody takes it exclusively.
 static WRITE_GATE: std::sync::RwLock<()> = std::sync::RwLock::new(());
 
 /// Run `f` as one write that a SIGTERM or SIGINT waits for (a snapshot
@@ -259,21 +265,6 @@ pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {
     }
 }
 
-/// An output file written incrementally and committed at the end
-/// ([`AtomicFile::commit`]): a temporary sibling of the (resolved) target
-/// for regular files, renamed over it on commit. A device, FIFO or
-/// standard output (`-`) is written through as the data come (no
-/// temporary file, so no temporary folder is needed). Dropped without
-/// commit, the temporary file is removed and a regular target is
-/// untouched.
-#[derive(Debug)]
-pub struct AtomicFile {
-    target: PathBuf,
-    kind: TargetKind,
-    tmp: Option<PathBuf>,
-    out: Option<std::io::BufWriter<std::fs::File>>,
-}
-
 /// Standard output as a file (a duplicate of descriptor 1).
 ///
 /// # Errors
@@ -283,99 +274,6 @@ pub fn stdout_file() -> std::io::Result<std::fs::File> {
     Ok(std::fs::File::from(
         std::io::stdout().as_fd().try_clone_to_owned()?,
     ))
-}
-
-impl AtomicFile {
-    /// Start writing `path`.
-    ///
-    /// # Errors
-    /// A directory target; the temporary file cannot be created.
-    pub fn create(path: &Path) -> std::io::Result<Self> {
-        if is_stdout(path) {
-            return Ok(Self {
-                target: path.to_path_buf(),
-                kind: TargetKind::Special,
-                tmp: None,
-                out: Some(std::io::BufWriter::new(stdout_file()?)),
-            });
-        }
-        let target = resolve(path)?;
-        let kind = target_kind(&target);
-        match kind {
-            TargetKind::Directory => Err(is_a_directory(path)),
-            TargetKind::Special => {
-                let f = std::fs::OpenOptions::new().write(true).open(&target)?;
-                Ok(Self {
-                    target,
-                    kind,
-                    tmp: None,
-                    out: Some(std::io::BufWriter::new(f)),
-                })
-            }
-            _ => {
-                create_folder_of(&target)?;
-                let tmp = temp_path(&target);
-                let f = std::fs::File::create(&tmp)?;
-                Ok(Self {
-                    target,
-                    kind,
-                    tmp: Some(tmp),
-                    out: Some(std::io::BufWriter::new(f)),
-                })
-            }
-        }
-    }
-
-    /// Append bytes.
-    ///
-    /// # Errors
-    /// The underlying write error.
-    pub fn write_all(&mut self, data: &[u8]) -> std::io::Result<()> {
-        match &mut self.out {
-            Some(w) => w.write_all(data),
-            None => Err(std::io::Error::other("output already committed")),
-        }
-    }
-
-    /// Flush, sync and put the data in place.
-    ///
-    /// # Errors
-    /// The underlying i/o error (the target is then unchanged, except a
-    /// device or FIFO that may have received part of the data).
-    pub fn commit(mut self) -> std::io::Result<()> {
-        let w = self
-            .out
-            .take()
-            .ok_or_else(|| std::io::Error::other("output already committed"))?;
-        let f = w.into_inner().map_err(|e| e.into_error())?;
-        let Some(tmp) = self.tmp.take() else {
-            // Written through: flushed above.
-            return Ok(());
-        };
-        let result = (|| {
-            f.sync_all()?;
-            drop(f);
-            if self.kind == TargetKind::Regular
-                && let Ok(m) = std::fs::metadata(&self.target)
-            {
-                let _ = std::fs::set_permissions(&tmp, m.permissions());
-            }
-            std::fs::rename(&tmp, &self.target)
-        })();
-        if result.is_err() {
-            let _ = std::fs::remove_file(&tmp);
-        }
-        result
-    }
-}
-
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        self.out = None;
-        if let Some(tmp) = self.tmp.take() {
-            let _ = std::fs::remove_file(&tmp);
-        }
-    }
 }
 
 /// Folders where no new file or folder is ever created: the kernel's

@@ -72,9 +72,10 @@ impl Error {
     }
 
     /// The message for the user: as `Display`, with the offending
-    /// parameter called by its command-line flag ([`super::flags`]).
+    /// parameter called by its command-line flag ([`super::flags`]) and
+    /// long plain decimals (the 301 digits of `1e300`) in exponent form.
     pub fn render(&self) -> String {
-        let text = self.to_string();
+        let text = crate::error::compact_numbers_in(&self.to_string());
         match self.invalid_parameter() {
             Some(p) => super::flags::with_flag(&text, p),
             None => text,

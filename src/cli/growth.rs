@@ -221,7 +221,7 @@ const HEADER: [&str; 13] = [
 /// # Errors
 /// Bad input (exit 2), i/o (1).
 pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
-    crate::io::check_output_file("--csv", &a.csv)?;
+    super::hydro::check_outputs(None, &[("--csv", Some(&a.csv))])?;
     let mut rows: Vec<Vec<String>> = Vec::new();
     let mut failed = 0usize;
     match (a.f_from, a.f_to) {

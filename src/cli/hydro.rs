@@ -229,6 +229,42 @@ fn print_json(v: serde_json::Value) {
     println!("{v}");
 }
 
+/// What a hydro command prints on standard output, as an output of its
+/// plan: a file output on `-` or `/dev/stdout` would be mixed into it.
+pub(crate) const RESULT_ON_STDOUT: &str = "standard output (the result)";
+
+/// Check every output path of a hydro command before any computation, by
+/// the one [`crate::io::OutputPlan`] of all commands: standard output when
+/// the command prints its result there (`result`), then each file given.
+///
+/// # Errors
+/// [`Error::Invalid`] naming the flag of the first offending output.
+pub(crate) fn check_outputs(
+    result: Option<&'static str>,
+    files: &[(&'static str, Option<&Path>)],
+) -> Result<(), Error> {
+    let mut plan = crate::io::OutputPlan::new();
+    if let Some(what) = result {
+        plan.stdout(what);
+    }
+    for (flag, path) in files {
+        if let Some(p) = path {
+            plan.file(*flag, p);
+        }
+    }
+    Ok(plan.check()?)
+}
+
+/// A "wrote FILE" summary: on standard output, or on standard error when
+/// the file itself went to standard output (`-`), so as not to mix into it.
+pub(crate) fn wrote_line(path: &Path, line: &str) {
+    if crate::io::is_stdout(path) {
+        eprintln!("{line}");
+    } else {
+        println!("{line}");
+    }
+}
+
 /// Solve the annular state requested by the flags.
 ///
 /// # Errors
@@ -252,22 +288,25 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
     if wall_bc == crate::hydro::model::WallBc::Jump {
         return run_annular_jump(a);
     }
-    if let Some(path) = &a.profile_csv {
-        if !(2..=MAX_PROFILE_POINTS).contains(&a.profile_points) {
-            return Err(InvalidParameter::new(
-                "--profile-points",
-                a.profile_points,
-                format!("2 ≤ points ≤ {MAX_PROFILE_POINTS}"),
-            )
-            .into());
-        }
-        crate::io::check_output_file("--profile-csv", path)?;
+    if a.profile_csv.is_some() && !(2..=MAX_PROFILE_POINTS).contains(&a.profile_points) {
+        return Err(InvalidParameter::new(
+            "--profile-points",
+            a.profile_points,
+            format!("2 ≤ points ≤ {MAX_PROFILE_POINTS}"),
+        )
+        .into());
     }
+    check_outputs(
+        Some(RESULT_ON_STDOUT),
+        &[("--profile-csv", a.profile_csv.as_deref())],
+    )?;
     let t = Instant::now();
     let s = annular_state(a)?;
     let seconds = t.elapsed().as_secs_f64();
-    if let Some(path) = &a.profile_csv {
-        write_csv(path, |w| {
+    // The file first, the result on standard output even if it failed.
+    let written = match &a.profile_csv {
+        None => Ok(()),
+        Some(path) => write_csv(path, |w| {
             w.write_record(["r", "z", "dz_dr", "density"])?;
             let om = s.params().omega();
             for i in 0..a.profile_points {
@@ -276,8 +315,8 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
                 w.write_record([r, z, s.dz(r), 1.0 / z].map(|x| format!("{x:.15e}")))?;
             }
             Ok(())
-        })?;
-    }
+        }),
+    };
     if a.state.json {
         print_json(serde_json::json!({
             "omega": s.params().omega(), "lambda": s.params().lambda(), "setting": s.params().setting().name(),
@@ -297,6 +336,7 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
             seconds * 1e3
         );
     }
+    written?;
     Ok(0)
 }
 
@@ -304,6 +344,14 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
 /// pressure and wall temperature of the Knudsen-layer jump condition.
 fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
     use crate::hydro::model::{self, HydroModel, PhysicalScale, WallBc};
+    if a.profile_csv.is_some() {
+        return Err(InvalidParameter::new(
+            "--profile-csv",
+            "with --wall-bc jump",
+            "--profile-csv with --wall-bc ideal (the density profile is the same)",
+        )
+        .into());
+    }
     let t = Instant::now();
     let Some(r_unit) = a.r_int else {
         return Err(InvalidParameter::new(
@@ -339,14 +387,6 @@ fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
     };
     let s = model::solve_from_f(m, &p, f, Some(scale), a.state.rtol)?;
     let seconds = t.elapsed().as_secs_f64();
-    if a.profile_csv.is_some() {
-        return Err(InvalidParameter::new(
-            "--profile-csv",
-            "with --wall-bc jump",
-            "--profile-csv with --wall-bc ideal (the density profile is the same)",
-        )
-        .into());
-    }
     let st = &s.state;
     if a.state.json {
         print_json(serde_json::json!({
@@ -480,7 +520,8 @@ fn run_curves(a: &CurvesArgs) -> Result<u8, Error> {
         )
         .into());
     }
-    crate::io::check_output_file("--csv", &a.csv)?;
+    let summary = a.state.json.then_some("--json (the summary on standard output)");
+    check_outputs(summary, &[("--csv", Some(&a.csv))])?;
     let t = Instant::now();
     let curve = pressure_curve(&p, a.points, rtol)?;
     let mut ks = Vec::with_capacity(curve.len());
@@ -508,11 +549,14 @@ fn run_curves(a: &CurvesArgs) -> Result<u8, Error> {
             serde_json::json!({"csv": path.display().to_string(), "points": curve.len(), "seconds": seconds}),
         );
     } else {
-        println!(
-            "wrote {} states to {} ({:.3} s)",
-            curve.len(),
-            path.display(),
-            seconds
+        wrote_line(
+            path,
+            &format!(
+                "wrote {} states to {} ({:.3} s)",
+                curve.len(),
+                path.display(),
+                seconds
+            ),
         );
     }
     Ok(0)
@@ -532,15 +576,16 @@ fn run_work_precision(a: &WorkPrecisionArgs) -> Result<u8, Error> {
         ..Default::default()
     };
     opts.rtols.retain(|&r| r >= a.rtol_min * (1.0 - 1e-9));
-    crate::io::check_output_file("--csv", &a.csv)?;
+    check_outputs(Some(RESULT_ON_STDOUT), &[("--csv", Some(&a.csv))])?;
     let rows = table(&opts)?;
     let path = &a.csv;
-    write_csv(path, |w| {
+    // The file first, the table on standard output even if it failed.
+    let written = write_csv(path, |w| {
         for r in &rows {
             w.serialize(r)?;
         }
         Ok(())
-    })?;
+    });
     println!(
         "{:<26} {:>8} {:>22} {:>10} {:>10} note",
         "quantity", "rtol", "value", "rel_error", "seconds"
@@ -551,6 +596,7 @@ fn run_work_precision(a: &WorkPrecisionArgs) -> Result<u8, Error> {
             r.quantity, r.rtol, r.value, r.rel_error, r.seconds, r.note
         );
     }
+    written?;
     Ok(0)
 }
 
@@ -569,6 +615,9 @@ fn best_of<T>(
     }
     Ok((best, out.expect("n ≥ 1")))
 }
+
+/// The file `validate bench hydro` writes into `--out-dir`.
+pub const BENCH_HYDRO_JSON: &str = "bench-hydro.json";
 
 /// Target of the 2-D benchmark (issue 6): one branch from its bifurcation
 /// point to its fold on an 80 × 64 grid, wall seconds.
@@ -654,8 +703,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
         cpu_branch.map_or("n/a".to_string(), |c| format!("{c:.3}"))
     );
     if let Some(dir) = out_dir {
-        std::fs::create_dir_all(dir).map_err(io_err(dir))?;
-        let path = dir.join("bench-hydro.json");
+        let path = dir.join(BENCH_HYDRO_JSON);
         let v = serde_json::json!({
             "case": {"omega": 1.5, "lambda": 1e4, "setting": "main", "rtol": rtol},
             "release": !cfg!(debug_assertions),

@@ -30,10 +30,10 @@ pub struct BranchArgs {
     /// Which k = 1 marginal point to start from.
     #[arg(long, value_enum)]
     pub border: BorderSideArg,
-    /// Radial intervals (4 … 2048).
+    /// Radial intervals (4 … 2048, with nr × ntheta ≤ 512²).
     #[arg(long, default_value_t = 40)]
     pub nr: usize,
-    /// Angular intervals on [0, π] (4 … 2048).
+    /// Angular intervals on [0, π] (4 … 2048, with nr × ntheta ≤ 512²).
     #[arg(long, default_value_t = 32)]
     pub ntheta: usize,
     /// Largest number of continuation steps.
@@ -109,10 +109,13 @@ pub fn branch_json(p: &HydroParams, b: &Branch, opt: &BranchOptions) -> serde_js
 /// Bad input (exit 2), solver failure or i/o (exit 1).
 pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
     let (p, border, opt) = a.setup()?;
-    if let Some(path) = &a.csv {
-        crate::io::check_output_file("--csv", path)?;
-    }
+    super::hydro::check_outputs(
+        Some(super::hydro::RESULT_ON_STDOUT),
+        &[("--csv", a.csv.as_deref())],
+    )?;
     let b = follow_branch(&p, border, &opt)?;
+    // The file first, the result on standard output even if it failed.
+    let mut written = Ok(());
     if let Some(path) = &a.csv {
         let io = |e: std::io::Error| Error::Io {
             path: path.display().to_string(),
@@ -125,7 +128,7 @@ pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
                 q.f, q.a1sq, q.z_thermal, q.z_min, q.s
             ));
         }
-        crate::io::write_atomic(path, text.as_bytes()).map_err(io)?;
+        written = crate::io::write_atomic(path, text.as_bytes()).map_err(io);
     }
     if a.json {
         println!("{}", branch_json(&p, &b, &opt));
@@ -153,6 +156,7 @@ pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
             b.factorizations
         );
     }
+    written?;
     Ok(0)
 }
 
@@ -208,10 +212,11 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
     if !(1..=1000).contains(&a.points) {
         return Err(InvalidParameter::new("--points", a.points, "1 ≤ N ≤ 1000").into());
     }
-    if let Some(path) = &a.csv {
-        crate::io::check_output_file("--csv", path)?;
-    }
     check_grid_cells(a.nr, a.ntheta)?;
+    super::hydro::check_outputs(
+        Some(super::hydro::RESULT_ON_STDOUT),
+        &[("--csv", a.csv.as_deref())],
+    )?;
     let opt = BranchOptions::new(a.nr, a.ntheta)?;
     let t = std::time::Instant::now();
     let mut rows = Vec::new();
@@ -230,6 +235,8 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
     let border = |s: &Option<crate::hydro2d::BinodalSide>| s.as_ref().and_then(|s| s.border_f);
     let crit =
         |s: &Option<crate::hydro2d::BinodalSide>| s.as_ref().map_or("", |s| s.criticality.name());
+    // The file first, the result on standard output even if it failed.
+    let mut written = Ok(());
     if let Some(path) = &a.csv {
         let mut text = String::from(
             "omega,marginal_low,marginal_high,spinodal_low,spinodal_high,binodal_low,binodal_high,criticality_low,criticality_high\n",
@@ -249,10 +256,10 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
                 crit(&r.high)
             ));
         }
-        crate::io::write_atomic(path, text.as_bytes()).map_err(|e| Error::Io {
+        written = crate::io::write_atomic(path, text.as_bytes()).map_err(|e| Error::Io {
             path: path.display().to_string(),
             source: e,
-        })?;
+        });
     }
     if a.json {
         let list: Vec<_> = rows
@@ -283,6 +290,7 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
         }
         println!("({seconds:.3} s)");
     }
+    written?;
     Ok(0)
 }
 
@@ -306,7 +314,15 @@ pub struct FieldArgs {
 /// Bad input (exit 2), solver failure or i/o (exit 1).
 pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
     let (p, border, opt) = a.branch.setup()?;
-    crate::io::check_output_file("--svg", &a.svg)?;
+    if a.branch.csv.is_some() || a.branch.json {
+        return Err(crate::InvalidParameter::new(
+            "--csv/--json",
+            "given",
+            "neither with hydro field (it writes the --svg picture only; hydro branch writes the branch)",
+        )
+        .into());
+    }
+    super::hydro::check_outputs(None, &[("--svg", Some(&a.svg))])?;
     let b = follow_branch(&p, border, &opt)?;
     let grid = crate::hydro2d::Grid::new(&p, opt.nr(), opt.nt())?;
     let z = grid.nodes(&b.widest_x);
@@ -337,10 +353,13 @@ pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
     }
     let svg = crate::plot::field::annulus_field_svg(&title, p.omega(), &cells).map_err(draw_err)?;
     crate::io::write_atomic(&a.svg, svg.as_bytes()).map_err(|e| draw_err(e.to_string()))?;
-    println!(
-        "wrote {} (state of largest A1²/a0² on the {} border branch)",
-        a.svg.display(),
-        border.name()
+    super::hydro::wrote_line(
+        &a.svg,
+        &format!(
+            "wrote {} (state of largest A1²/a0² on the {} border branch)",
+            a.svg.display(),
+            border.name()
+        ),
     );
     Ok(0)
 }
@@ -363,7 +382,9 @@ fn check_grid_cells(nr: usize, nt: usize) -> Result<(), Error> {
             "--nr/--ntheta",
             format!("{nr} × {nt}"),
             format!(
-                "nr × ntheta ≤ {MAX_GRID_CELLS} (512²: the sparse LU needs about 3 GB there and grows faster than the cells)"
+                "{lo} ≤ nr, ntheta ≤ {hi} with nr × ntheta ≤ {MAX_GRID_CELLS} (512²: the sparse LU needs about 3 GB there and grows faster than the cells)",
+                lo = crate::hydro2d::grid::NR_MIN,
+                hi = crate::hydro2d::grid::N_MAX
             ),
         )
         .into()),

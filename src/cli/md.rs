@@ -738,6 +738,9 @@ pub fn bench_targets(rows: &[crate::md::bench::BenchRow]) -> Vec<BenchTarget> {
     out
 }
 
+/// The file `validate bench md` writes into `--out-dir`.
+pub const BENCH_MD_JSON: &str = "bench-md.json";
+
 /// `validate bench md`: [`crate::md::bench::run_bench`] (warm-up
 /// [`BENCH_WARMUP_CPP`], timed [`BENCH_TIMED_CPP`] collisions per particle,
 /// one core) as a table with the targets of issue 3; writes
@@ -789,7 +792,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
         });
         let text =
             serde_json::to_string_pretty(&v).map_err(|e| io(std::io::Error::other(e)))? + "\n";
-        write_atomic(&dir.join("bench-md.json"), text.as_bytes())?;
+        write_atomic(&dir.join(BENCH_MD_JSON), text.as_bytes())?;
     }
     Ok(0)
 }

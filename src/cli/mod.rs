@@ -163,16 +163,28 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
             sweep::run_merge(a)
         }
         Command::Bench(a) => {
-            // The folder is checked before the benchmarks run (exit 2).
+            let hydro_on = matches!(a.target, BenchTarget::Hydro | BenchTarget::All);
+            let md_on = matches!(a.target, BenchTarget::Md | BenchTarget::All);
+            // Every output (the tables, the folder and its JSON files) is
+            // checked before the benchmarks run (exit 2).
+            let mut plan = crate::io::OutputPlan::new();
+            plan.stdout("standard output (the benchmark tables)");
             if let Some(d) = &a.out_dir {
-                crate::io::check_output_dir("--out-dir", d)?;
+                plan.folder("--out-dir", d, crate::io::Shape::Folder);
+                for (on, name) in [(hydro_on, hydro::BENCH_HYDRO_JSON), (md_on, md::BENCH_MD_JSON)] {
+                    if on {
+                        plan.file("--out-dir", &d.join(name));
+                    }
+                }
             }
+            plan.check()?;
+            // Both run even if the first fails to write its file.
+            let dir = a.out_dir.as_deref();
+            let hydro = hydro_on.then(|| hydro::bench(dir));
+            let md = md_on.then(|| md::bench(dir));
             let mut code = 0;
-            if matches!(a.target, BenchTarget::Hydro | BenchTarget::All) {
-                code = code.max(hydro::bench(a.out_dir.as_deref())?);
-            }
-            if matches!(a.target, BenchTarget::Md | BenchTarget::All) {
-                code = code.max(md::bench(a.out_dir.as_deref())?);
+            for r in [hydro, md].into_iter().flatten() {
+                code = code.max(r?);
             }
             Ok(code)
         }

@@ -249,9 +249,10 @@ fn integrate_with<const N: usize>(
                 what: what.to_string(),
                 r,
                 reason: format!(
-                    "{e} (Λ = {:e}, Ω = {}, z_el = {z_el}, rtol = {rtol:e})",
+                    "{e} (Λ = {:e}, Ω = {}, z_el = {z_el}, rtol = {})",
                     p.lambda(),
-                    p.omega()
+                    p.omega(),
+                    super::error::tolerance(rtol)
                 ),
             });
         }

@@ -51,7 +51,7 @@ pub enum HydroError {
         reason: String,
     },
     /// An iteration did not reach the requested accuracy.
-    #[error("{what} did not converge to rtol {rtol:e}: {reason}")]
+    #[error("{what} did not converge to rtol {}: {reason}", tolerance(*.rtol))]
     NoConvergence {
         /// What was sought.
         what: String,
@@ -60,6 +60,25 @@ pub enum HydroError {
         /// Why.
         reason: String,
     },
+    /// A direct numerical step failed outright (a sparse factorisation, a
+    /// dense eigen-solver): no tolerance is involved.
+    #[error("{what} failed: {reason}")]
+    Numerical {
+        /// What was computed.
+        what: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// A tolerance as one would type it: at most three significant digits
+/// (`1e-11`, `2.5e-9`), not `1.0000000000000001e-11`.
+pub(crate) fn tolerance(x: f64) -> String {
+    let s = format!("{x:.2e}");
+    match s.split_once('e') {
+        Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+        None => s,
+    }
 }
 
 impl HydroError {
@@ -83,5 +102,15 @@ pub(crate) fn not_converged(what: &str, rtol: f64, reason: String) -> HydroError
         what: what.to_string(),
         rtol,
         reason,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn tolerances_print_as_typed() {
+        assert_eq!(super::tolerance(1e-12), "1e-12");
+        assert_eq!(super::tolerance(1.0000000000000001e-11), "1e-11");
+        assert_eq!(super::tolerance(2.5e-9), "2.5e-9");
     }
 }

@@ -44,9 +44,8 @@ pub struct Factored {
 }
 
 fn failure(what: &str, reason: String) -> HydroError {
-    HydroError::NoConvergence {
+    HydroError::Numerical {
         what: what.to_string(),
-        rtol: 0.0,
         reason,
     }
 }
@@ -73,7 +72,7 @@ impl Pattern {
     /// `dense_rows` (added to any triplets of those rows).
     ///
     /// # Errors
-    /// [`HydroError::NoConvergence`] if a position is out of range or the
+    /// [`HydroError::Numerical`] if a position is out of range or the
     /// symbolic factorisation fails.
     pub fn new(
         n: usize,
@@ -126,7 +125,7 @@ impl Pattern {
     /// the dense rows (one slice of length `n` per dense row, in order).
     ///
     /// # Errors
-    /// [`HydroError::NoConvergence`] if the triplets do not match the
+    /// [`HydroError::Numerical`] if the triplets do not match the
     /// pattern or the matrix is singular.
     pub fn factor(
         &self,
@@ -188,7 +187,7 @@ impl Pattern {
 /// (no duplicate positions) once (symbolic and numeric).
 ///
 /// # Errors
-/// [`HydroError::NoConvergence`] if the matrix is structurally singular or
+/// [`HydroError::Numerical`] if the matrix is structurally singular or
 /// the triplets are out of range.
 pub fn factor(
     n: usize,
@@ -219,7 +218,7 @@ impl Factored {
     /// Solve `A y = b`.
     ///
     /// # Errors
-    /// [`HydroError::NoConvergence`] if the solution is not finite (a
+    /// [`HydroError::Numerical`] if the solution is not finite (a
     /// numerically singular matrix).
     pub fn solve(&self, b: &[f64]) -> Result<Vec<f64>, HydroError> {
         let mut rhs =

@@ -27,6 +27,21 @@ use serde::{Deserialize, Serialize};
 /// geometry itself is exact for any radius; this is a modelling bound.
 pub const R_INT_MIN: f64 = 2.0;
 
+/// Least radial room for the disk centres, (Ω − 1) R_int − 1 (in d).
+///
+/// Centres move in R_int + ½ ≤ r ≤ R_ext − ½; with no room there
+/// (Ω = 1 + 1/R_int) no disk can be placed (placement keeps 10⁻⁹ from each
+/// wall). 10⁻⁶ d is far above that margin and the round-off of r ≤
+/// [`R_EXT_MAX`], so every Ω ≥ [`omega_min`] can be placed; such narrow
+/// annuli are slow (a warning estimates their cost), not refused.
+pub const RADIAL_ROOM_MIN: f64 = 1e-6;
+
+/// The smallest Ω at inner radius `r_int`: (Ω − 1) R_int = 1 +
+/// [`RADIAL_ROOM_MIN`]. The one bound both the check and its message use.
+pub fn omega_min(r_int: f64) -> f64 {
+    1.0 + (1.0 + RADIAL_ROOM_MIN) / r_int
+}
+
 /// Smallest periodic box side L (in d): the cell grid needs at least
 /// 5 cells of side ≥ 1 (+1e-6) per dimension so that the minimum image of two
 /// disks in adjacent cells is unambiguous (|Δx| < 2 s < L/2).
@@ -282,8 +297,8 @@ impl MdConfig {
     ///
     /// # Errors
     /// [`MdError::Invalid`] naming the parameter and its allowed range, for:
-    /// Ω ≤ 1; R_int < [`R_INT_MIN`]; a radial gap (Ω − 1) R_int < 1 (no disk
-    /// fits); μ or μ_w outside (0, 1]; T_w outside [`T_WALL_RANGE`]; N < 1;
+    /// R_int < [`R_INT_MIN`]; Ω < [`omega_min`]`(R_int)` (no room for the
+    /// disk centres); μ or μ_w outside (0, 1]; T_w outside [`T_WALL_RANGE`]; N < 1;
     /// ν > [`NU_MAX_PLACEABLE`]; box side outside
     /// [[`BOX_SIDE_MIN`], [`BOX_SIDE_MAX`]]; any non-finite value.
     pub fn new(domain: Domain, n: usize, mu: f64, seed: u64) -> Result<Self, MdError> {
@@ -452,17 +467,6 @@ impl MdConfig {
                 outer,
             } => {
                 check_annulus_geometry(*r_int, *omega)?;
-                if (omega - 1.0) * r_int < 1.0 {
-                    return Err(InvalidParameter::new(
-                        crate::Param::Omega,
-                        omega,
-                        format!(
-                            "(Ω − 1) R_int ≥ 1 so a disk fits between the walls, i.e. Ω ≥ {}",
-                            1.0 + 1.0 / r_int
-                        ),
-                    )
-                    .into());
-                }
                 check_wall(inner)?;
                 check_wall(outer)?;
             }
@@ -551,19 +555,29 @@ fn check_virial_grid(domain: &Domain, grid: Option<&RadialGrid>) -> Result<(), M
     Ok(())
 }
 
-/// Check the annulus geometry: Ω > 1, R_int ≥ [`R_INT_MIN`], and
-/// R_ext = Ω R_int ≤ [`R_EXT_MAX`] (the cell-grid memory bound), naming
-/// `--omega` or `--r-int`.
+/// Check the annulus geometry: R_int ≥ [`R_INT_MIN`], Ω ≥
+/// [`omega_min`]`(R_int)` (room for the disk centres), and R_ext = Ω R_int
+/// ≤ [`R_EXT_MAX`] (the cell-grid memory bound), naming Ω or R_int.
 ///
 /// # Errors
-/// [`MdError::Invalid`] naming the flag and the limit.
+/// [`MdError::Invalid`] naming the parameter and the limit.
 pub fn check_annulus_geometry(r_int: f64, omega: f64) -> Result<(), MdError> {
-    InvalidParameter::check_gt(crate::Param::Omega, omega, 1.0, "Ω > 1 (finite)")?;
     if !(r_int.is_finite() && r_int >= R_INT_MIN) {
         return Err(InvalidParameter::new(
             crate::Param::RInt,
             r_int,
             format!("R_int ≥ {R_INT_MIN} disk diameters (finite)"),
+        )
+        .into());
+    }
+    let lo = omega_min(r_int);
+    if omega.is_nan() || omega < lo {
+        return Err(InvalidParameter::new(
+            crate::Param::Omega,
+            omega,
+            format!(
+                "Ω ≥ {lo} at R_int = {r_int}: (Ω − 1) R_int ≥ 1 + {RADIAL_ROOM_MIN:e}, room for the disk centres between the walls"
+            ),
         )
         .into());
     }

@@ -451,12 +451,22 @@ impl SweepSpec {
                 ),
             ));
         }
+        // The least Ω of the MD configuration itself (one bound, one message).
+        let lo = config::omega_min(self.r_int);
+        let omega_range = format!(
+            "Ω ≥ {lo} at r_int = {} (finite; room for the disk centres between the walls)",
+            self.r_int
+        );
         if self.axes.omega.is_empty() {
-            return Err(field("axes.omega", "[]", "a non-empty list of Ω > 1"));
+            return Err(field(
+                "axes.omega",
+                "[]",
+                format!("a non-empty list of {omega_range}"),
+            ));
         }
         for &o in &self.axes.omega {
-            if !(o.is_finite() && o > 1.0) {
-                return Err(field("axes.omega", o, "Ω > 1 (finite)"));
+            if !(o.is_finite() && o >= lo) {
+                return Err(field("axes.omega", o, omega_range));
             }
         }
         if has_duplicates(&self.axes.omega) {

@@ -102,28 +102,57 @@ fn error_rs_is_the_ground_floor() {
     }
 }
 
+/// The `static` items library code may have, each with its reason; any
+/// other `static` (mutable, interior-mutable or not) is refused.
+const ALLOWED_STATICS: [(&str, &str, &str); 3] = [
+    (
+        "src/io.rs",
+        "WRITE_GATE",
+        "a RwLock<()> with no data: a SIGTERM waits for the write in progress, and signals are process-wide (issue 25)",
+    ),
+    (
+        "src/hydro/closure.rs",
+        "P",
+        "a OnceLock: the Padé closure, a constant built once",
+    ),
+    (
+        "src/error.rs",
+        "COUNTS",
+        "thread-local test-only validation counters (#[cfg(test)])",
+    ),
+];
+
 #[test]
 fn no_process_global_mutable_state() {
-    // The thread pool is rayon's; the Padé closure is a lazily built
-    // constant (OnceLock); io.rs's WRITE_GATE (a static RwLock<()>, no
-    // data) orders a write before the end of the process on SIGTERM,
-    // because signals are process-wide (issue 25). Anything else static
-    // and mutable is refused; test-only counters are thread-local and
-    // #[cfg(test)].
+    // The thread pool is rayon's. Every `static` item of the library is
+    // in ALLOWED_STATICS, with its reason; `static mut` never.
     let mut hits = Vec::new();
     for (rel, text) in library_files() {
         for (i, line) in text.lines().enumerate() {
-            let code = code_of(line);
-            let global = code.contains("static mut")
-                || (code.contains("static ") && code.contains("Atomic"));
-            if global {
+            // A `static` item: the line starts with it (after `pub`).
+            let item = code_of(line).trim_start();
+            let item = ["pub(crate) ", "pub(super) ", "pub "]
+                .iter()
+                .fold(item, |s, p| s.strip_prefix(p).unwrap_or(s));
+            let Some(rest) = item.strip_prefix("static ") else {
+                continue;
+            };
+            let name: String = rest
+                .trim_start_matches("mut ")
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            let allowed = ALLOWED_STATICS
+                .iter()
+                .any(|(f, n, _)| *f == rel && *n == name);
+            if rest.starts_with("mut ") || !allowed {
                 hits.push(format!("{rel}:{}: {}", i + 1, line.trim()));
             }
         }
     }
     assert!(
         hits.is_empty(),
-        "process-global mutable state:\n{}",
+        "process-global state outside ALLOWED_STATICS:\n{}",
         hits.join("\n")
     );
 }

@@ -999,3 +999,273 @@ fn item7_a_near_degenerate_annulus_gets_an_estimate_and_a_warning() {
         "{line}"
     );
 }
+
+// ---- item 8: the Ω range said is the Ω range taken --------------------------
+
+/// The least Ω a refusal of `md run --r-int 10 --omega OMEGA` states.
+fn stated_omega_min(omega: &str) -> f64 {
+    let o = validate_in(
+        Path::new("."),
+        &["md", "run", "--r-int", "10", "--omega", omega, "--n", "10"],
+    );
+    refused(&o, "--omega");
+    let e = err(&o);
+    let at = e.find("Ω ≥ ").unwrap_or_else(|| panic!("states a least Ω: {e}")) + "Ω ≥ ".len();
+    let num: String = e[at..]
+        .chars()
+        .take_while(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | '-'))
+        .collect();
+    num.parse().unwrap_or_else(|_| panic!("a number after Ω ≥: {e}"))
+}
+
+#[test]
+fn item8_the_stated_omega_range_is_the_one_accepted() {
+    // Every refusal states the same least Ω: Ω ≤ 1 as well as a gap too
+    // narrow for a disk.
+    let lo = stated_omega_min("1.05");
+    assert!(lo > 1.1 && lo < 1.1001, "Ω_min at R_int = 10: {lo}");
+    assert_eq!(stated_omega_min("1"), lo);
+    // Ω = 1.1 exactly (a gap of one diameter, no room for a centre) is
+    // below it, so refused with the range, not by the placement later.
+    assert_eq!(stated_omega_min("1.1"), lo);
+    // At the stated bound the disks are placed and the run starts: the
+    // first line is the slow-geometry warning (after a probe run of the
+    // real start), not an error. The test stops the run there.
+    let mut child = Command::new(BIN)
+        .args([
+            "md",
+            "run",
+            "-q",
+            "--r-int",
+            "10",
+            "--omega",
+            &lo.to_string(),
+            "--n",
+            "10",
+            "--json",
+            "/dev/null",
+        ])
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(child.stderr.take().unwrap()),
+        &mut line,
+    )
+    .unwrap();
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(line.starts_with("warning:"), "Ω = {lo}: {line}");
+}
+
+// ---- item 8: a 2-D grid beyond memory; tolerances as typed ------------------
+
+#[test]
+fn item8_a_huge_2d_grid_is_refused_with_its_range_and_no_rtol_0() {
+    let d = scratch("grid8");
+    let o = validate_in(
+        &d,
+        &[
+            "hydro",
+            "branch",
+            "--omega",
+            "4",
+            "--lambda",
+            "81.09",
+            "--border",
+            "high",
+            "--nr",
+            "2048",
+            "--ntheta",
+            "2048",
+            "--max-steps",
+            "1",
+        ],
+    );
+    refused(&o, "--nr/--ntheta");
+    let e = err(&o);
+    assert!(
+        e.contains("4 ≤ nr, ntheta ≤ 2048") && e.contains("nr × ntheta ≤ 262144"),
+        "the whole range: {e}"
+    );
+    assert!(!e.contains("0e0") && !e.contains("OutOfMemory"), "{e}");
+    // A convergence failure prints its tolerance as one would type it.
+    let m = granular_annulus::hydro::HydroError::NoConvergence {
+        what: "x".into(),
+        rtol: 1.0000000000000001e-11,
+        reason: "r".into(),
+    }
+    .to_string();
+    assert!(m.contains("to rtol 1e-11:"), "{m}");
+    // And no failure without a tolerance claims one of 0 (a factorisation
+    // or an eigen-solver that fails has no rtol).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    for sub in ["hydro", "hydro2d"] {
+        for e in walk(&root.join(sub)) {
+            let text = std::fs::read_to_string(&e).unwrap();
+            assert!(!text.contains("rtol: 0.0,"), "{}", e.display());
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+    out
+}
+
+// ---- items 1, 3, 4 for the hydro commands: the output-path plan -------------
+
+const BRANCH: &[&str] = &[
+    "hydro",
+    "branch",
+    "--omega",
+    "4",
+    "--lambda",
+    "81.09",
+    "--border",
+    "high",
+];
+
+fn with(base: &[&str], extra: &[&str]) -> Vec<String> {
+    base.iter().chain(extra).map(|x| x.to_string()).collect()
+}
+
+/// Refused before any work: exit 2 naming `flag`, nothing on stdout.
+fn refused_first(o: &Output, flag: &str) {
+    refused(o, flag);
+    assert!(
+        o.stdout.is_empty(),
+        "no result printed: {}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+}
+
+#[test]
+fn item3_hydro_outputs_on_the_result_stream_are_refused_before_the_work() {
+    let d = scratch("hydro-collide");
+    let annular = ["hydro", "annular", "--omega", "2", "--lambda", "81", "--f", "0.05"];
+    // The result goes to standard output (a pipe here): a file output on
+    // the same stream, by `-` or through /dev/stdout, would be mixed in.
+    for out in ["-", "/dev/stdout"] {
+        refused_first(
+            &run_in(&d, &with(&annular, &["--profile-csv", out])),
+            "--profile-csv",
+        );
+        refused_first(&run_in(&d, &with(BRANCH, &["--csv", out])), "--csv");
+        refused_first(
+            &validate_in(&d, &["hydro", "work-precision", "--csv", out]),
+            "--csv",
+        );
+    }
+    // A CSV that is the only output may go to standard output.
+    let o = validate_in(
+        &d,
+        &[
+            "hydro", "curves", "--omega", "2", "--lambda", "81", "--points", "3", "--csv", "-",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", err(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.starts_with("z_omega,f,pressure,k\n"), "{out}");
+    assert_eq!(out.lines().count(), 4, "the CSV alone on stdout: {out}");
+    // bench: its JSON files are part of the plan, checked before it runs.
+    std::fs::create_dir_all(d.join("b/bench-hydro.json")).unwrap();
+    refused_first(
+        &validate_in(&d, &["bench", "hydro", "--out-dir", &s(&d.join("b"))]),
+        "--out-dir",
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn item1_hydro_outputs_below_dev_are_refused_before_the_work() {
+    let d = scratch("hydro-dev");
+    let name = format!("/dev/ga-issue25-hydro-{}", std::process::id());
+    let csv = format!("{name}.csv");
+    let cases = [
+        with(BRANCH, &["--csv", &csv]),
+        with(
+            &["hydro", "curves", "--omega", "2", "--lambda", "81"],
+            &["--csv", &csv],
+        ),
+        with(
+            &["hydro", "dispersion", "--omega", "3", "--lambda", "81.09"],
+            &["--f", "0.1", "--csv", &csv],
+        ),
+        with(
+            &["hydro", "annular", "--omega", "2", "--lambda", "81"],
+            &["--f", "0.05", "--profile-csv", &csv],
+        ),
+        with(&["bench", "hydro"], &["--out-dir", &name]),
+    ];
+    for args in &cases {
+        let o = run_in(&d, args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", err(&o));
+        assert!(o.stdout.is_empty(), "{args:?}: nothing computed");
+    }
+    assert!(!Path::new(&csv).exists() && !Path::new(&name).exists());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn item4_a_failed_hydro_write_does_not_cost_the_result() {
+    if !Path::new("/dev/full").exists() {
+        return;
+    }
+    let d = scratch("hydro-full");
+    let o = validate_in(
+        &d,
+        &[
+            "hydro",
+            "annular",
+            "--omega",
+            "2",
+            "--lambda",
+            "81",
+            "--f",
+            "0.05",
+            "--profile-csv",
+            "/dev/full",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", err(&o));
+    assert!(err(&o).contains("/dev/full"), "{}", err(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("annular state"),
+        "the result is still printed"
+    );
+    let o = run_in(
+        &d,
+        &with(BRANCH, &["--max-steps", "3", "--csv", "/dev/full", "--json"]),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", err(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("the JSON is printed");
+    assert!(v["bifurcation_f"].as_f64().is_some(), "{v}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn item8_hydro_failures_carry_no_300_digit_numbers() {
+    let o = validate_in(
+        Path::new("."),
+        &[
+            "hydro", "annular", "--omega", "1e300", "--lambda", "81", "--f", "0.05",
+        ],
+    );
+    let e = err(&o);
+    assert_ne!(o.status.code(), Some(0), "{e}");
+    assert!(e.len() < 300 && !e.contains("000000000000"), "{e}");
+    assert!(!e.contains("1.0000000000000001e-11"), "rtol as typed: {e}");
+}

@@ -224,7 +224,7 @@ impl<'a> GrowthProblem<'a> {
     ///
     /// # Errors
     /// [`HydroError::Invalid`] for `k = 0` (`--k`, k ≥ 1) or `grid` outside
-    /// [`GRID_RANGE`]; [`HydroError::NoConvergence`] if the eigen-solver
+    /// [`GRID_RANGE`]; [`HydroError::Numerical`] if the eigen-solver
     /// fails.
     pub fn spectrum(&self, k: u32, grid: usize) -> Result<Spectrum, HydroError> {
         if k == 0 {
@@ -247,9 +247,8 @@ impl<'a> GrowthProblem<'a> {
                 *x /= self.r_unit;
             }
         }
-        let fail = |reason: String| HydroError::NoConvergence {
+        let fail = |reason: String| HydroError::Numerical {
             what: format!("growth-rate eigenproblem (k = {k}, grid {grid})"),
-            rtol: 0.0,
             reason,
         };
         let red = operator::assemble(&dcheb, &nodes, k as f64, p.setting()).map_err(fail)?;
