@@ -71,7 +71,7 @@ pub const DEFAULT_P1_BIN_WIDTH: f64 = 0.02;
 /// into `md run` and `md compare-hydro`; `None` means the default.
 #[derive(Debug, Clone, clap::Args)]
 pub struct SystemArgs {
-    /// Aspect ratio Ω = R_ext / R_int (> 1) [default: 4].
+    /// Aspect ratio Ω = R_ext / R_int (≥ 1 + (1 + 1e-6)/R_int, room for a disk) [default: 4].
     #[arg(long)]
     pub omega: Option<f64>,
     /// Inner wall radius R_int in disk diameters [default: 22].

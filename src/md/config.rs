@@ -126,7 +126,7 @@ pub enum Domain {
     Annulus {
         /// Inner wall radius R_int (in d).
         r_int: f64,
-        /// Aspect ratio Ω = R_ext / R_int (> 1).
+        /// Aspect ratio Ω = R_ext / R_int (≥ [`omega_min`] of R_int).
         omega: f64,
         /// Inner wall behaviour.
         inner: WallKind,

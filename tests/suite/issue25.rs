@@ -53,7 +53,8 @@ const TINY: &[&str] = &[
 ];
 
 /// The same annulus, but a run far too long to finish in a test: a
-/// command that reaches it has not refused its input first.
+/// command that reaches it has not refused its input first. (A valid run
+/// on 41f42d8 too, so that a refusal there is not for its length.)
 const LONG: &[&str] = &[
     "md",
     "run",
@@ -67,6 +68,8 @@ const LONG: &[&str] = &[
     "1e9",
     "--cpp",
     "1e9",
+    "--sample-every-cpp",
+    "1000",
 ];
 
 fn tiny(extra: &[&str]) -> Vec<String> {
@@ -178,8 +181,8 @@ fn item1_report_out_dev_null_writes_no_plot_folder() {
             ],
         );
         assert_eq!(o.status.code(), Some(0), "{out}: {}", err(&o));
+        assert!(!Path::new("/dev/null_plots").exists(), "after {out}");
     }
-    assert!(!Path::new("/dev/null_plots").exists());
     assert!(!Path::new("/dev/stdout_plots").exists());
     assert!(!d.join("-_plots").exists() && !d.join("-").exists());
     // bless: the same rule for --report.
