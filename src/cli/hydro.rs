@@ -520,7 +520,10 @@ fn run_curves(a: &CurvesArgs) -> Result<u8, Error> {
         )
         .into());
     }
-    let summary = a.state.json.then_some("--json (the summary on standard output)");
+    let summary = a
+        .state
+        .json
+        .then_some("--json (the summary on standard output)");
     check_outputs(summary, &[("--csv", Some(&a.csv))])?;
     let t = Instant::now();
     let curve = pressure_curve(&p, a.points, rtol)?;

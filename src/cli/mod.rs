@@ -171,7 +171,10 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
             plan.stdout("standard output (the benchmark tables)");
             if let Some(d) = &a.out_dir {
                 plan.folder("--out-dir", d, crate::io::Shape::Folder);
-                for (on, name) in [(hydro_on, hydro::BENCH_HYDRO_JSON), (md_on, md::BENCH_MD_JSON)] {
+                for (on, name) in [
+                    (hydro_on, hydro::BENCH_HYDRO_JSON),
+                    (md_on, md::BENCH_MD_JSON),
+                ] {
                     if on {
                         plan.file("--out-dir", &d.join(name));
                     }

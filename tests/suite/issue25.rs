@@ -1013,12 +1013,16 @@ fn stated_omega_min(omega: &str) -> f64 {
     );
     refused(&o, "--omega");
     let e = err(&o);
-    let at = e.find("Ω ≥ ").unwrap_or_else(|| panic!("states a least Ω: {e}")) + "Ω ≥ ".len();
+    let at = e
+        .find("Ω ≥ ")
+        .unwrap_or_else(|| panic!("states a least Ω: {e}"))
+        + "Ω ≥ ".len();
     let num: String = e[at..]
         .chars()
         .take_while(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | '-'))
         .collect();
-    num.parse().unwrap_or_else(|_| panic!("a number after Ω ≥: {e}"))
+    num.parse()
+        .unwrap_or_else(|_| panic!("a number after Ω ≥: {e}"))
 }
 
 #[test]
@@ -1131,14 +1135,7 @@ fn walk(dir: &Path) -> Vec<PathBuf> {
 // ---- items 1, 3, 4 for the hydro commands: the output-path plan -------------
 
 const BRANCH: &[&str] = &[
-    "hydro",
-    "branch",
-    "--omega",
-    "4",
-    "--lambda",
-    "81.09",
-    "--border",
-    "high",
+    "hydro", "branch", "--omega", "4", "--lambda", "81.09", "--border", "high",
 ];
 
 fn with(base: &[&str], extra: &[&str]) -> Vec<String> {
@@ -1158,7 +1155,9 @@ fn refused_first(o: &Output, flag: &str) {
 #[test]
 fn item3_hydro_outputs_on_the_result_stream_are_refused_before_the_work() {
     let d = scratch("hydro-collide");
-    let annular = ["hydro", "annular", "--omega", "2", "--lambda", "81", "--f", "0.05"];
+    let annular = [
+        "hydro", "annular", "--omega", "2", "--lambda", "81", "--f", "0.05",
+    ];
     // The result goes to standard output (a pipe here): a file output on
     // the same stream, by `-` or through /dev/stdout, would be mixed in.
     for out in ["-", "/dev/stdout"] {
@@ -1251,7 +1250,10 @@ fn item4_a_failed_hydro_write_does_not_cost_the_result() {
     );
     let o = run_in(
         &d,
-        &with(BRANCH, &["--max-steps", "3", "--csv", "/dev/full", "--json"]),
+        &with(
+            BRANCH,
+            &["--max-steps", "3", "--csv", "/dev/full", "--json"],
+        ),
     );
     assert_eq!(o.status.code(), Some(1), "{}", err(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("the JSON is printed");
