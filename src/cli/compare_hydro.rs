@@ -76,6 +76,9 @@ use crate::md::observables::{MdResult, ObservableKind, RadialProfile, RunError, 
 // --mu-wall is refused here (annulus with an elastic wall only): not listed.
 #[command(mut_arg("mu_wall", |a| a.hide(true)))]
 pub struct CompareArgs {
+    /// What goes to stderr (from the global `-q` / `-v`).
+    #[arg(skip)]
+    pub verbosity: super::Verbosity,
     /// The annulus, its disks and walls, the seed.
     #[command(flatten)]
     pub system: SystemArgs,
@@ -160,7 +163,10 @@ pub fn settings(a: &CompareArgs) -> Result<Settings, Error> {
         .into());
     }
     let spec = plan(a)?;
-    let cfg = a.system.run_config(false, a.tc, a.audit)?;
+    let cfg = a
+        .system
+        .run_config(false, a.tc, a.audit)?
+        .with_progress(a.verbosity.status()); // -q: no progress
     let plan = RunPlan::new(spec, &cfg)?;
     Ok(Settings {
         cfg,
@@ -281,7 +287,8 @@ pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     };
     csvs?;
     main?;
-    eprintln!(
+    crate::status!(
+        a.verbosity,
         "compare-hydro: {} collisions in {:.2} s; {} model(s)",
         cmp.collisions,
         cmp.md_seconds,

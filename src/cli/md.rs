@@ -146,7 +146,7 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     check_outputs(a)?;
     let (mut cfg, plan, resume) = start(a)?;
     if !a.verbosity.status() {
-        cfg = cfg.with_progress(false); // -q: no progress bar
+        cfg = cfg.with_progress(false); // -q: no progress bar or lines
     }
     if resume.is_none() {
         wall_event_warning(&cfg, &plan);
@@ -392,7 +392,7 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
 }
 
 /// Drop `config.progress` from the JSON of a run's parameters: whether a
-/// progress bar was drawn (`-q`) is no parameter of the run, and the
+/// progress was shown (`-q`, a terminal or not) is no parameter of the run, and the
 /// result's bytes must not depend on it.
 fn strip_progress(parameters: &mut serde_json::Value) {
     if let Some(c) = parameters

@@ -139,8 +139,9 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
     match cli.command {
         Command::Hydro(a) => hydro::run(a),
         Command::Md(mut a) => {
-            if let md::MdCommand::Run(r) = &mut a.command {
-                r.verbosity = v;
+            match &mut a.command {
+                md::MdCommand::Run(r) => r.verbosity = v,
+                md::MdCommand::CompareHydro(c) => c.verbosity = v,
             }
             md::run(a)
         }
@@ -149,7 +150,10 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
             report::run_report(a)
         }
         Command::Scenes(a) => report::run_scenes(a),
-        Command::Bless(a) => report::run_bless(a),
+        Command::Bless(mut a) => {
+            a.verbosity = v;
+            report::run_bless(a)
+        }
         Command::Sweep(mut a) => {
             a.verbosity = v;
             sweep::run_sweep(a)

@@ -78,6 +78,9 @@ pub struct ScenesArgs {
 /// Arguments of `validate bless`.
 #[derive(Debug, clap::Args)]
 pub struct BlessArgs {
+    /// What goes to stderr (from the global `-q` / `-v`).
+    #[arg(skip)]
+    pub verbosity: super::Verbosity,
     /// Scenes to bless (default: every scene, or those of --suite).
     pub scenes: Vec<String>,
     /// Bless the scenes of this suite (ignored when scenes are named).
@@ -478,7 +481,7 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         }
         None => (
             with_pool(a.threads, || {
-                runner::run_all(&selected, &ctx, None, &none, true)
+                runner::run_all(&selected, &ctx, None, &none, a.verbosity.status())
             })?,
             None,
         ),

@@ -354,7 +354,7 @@ impl MdConfig {
         self
     }
 
-    /// The same run with the progress bar on or off.
+    /// The same run with its progress display on stderr on or off.
     pub fn with_progress(mut self, progress: bool) -> Self {
         self.progress = progress;
         self
@@ -403,7 +403,8 @@ impl MdConfig {
     pub fn transport(&self) -> bool {
         self.transport
     }
-    /// Show a progress bar on stderr (only ever when stderr is a terminal).
+    /// Show progress on stderr: a bar when stderr is a terminal, plain
+    /// lines otherwise (see [`crate::md::engine::progress`]).
     pub fn progress(&self) -> bool {
         self.progress
     }

@@ -1,5 +1,6 @@
 //! The one integration-test binary; one module per area.
 mod architecture;
+mod cli_conventions;
 mod extxyz;
 mod findings;
 mod fuzz;

@@ -62,6 +62,7 @@
 //! | `predict.rs` | pair, wall and crossing prediction |
 //! | `calendar.rs` | schedule records, the u128 event key, the tournament tree |
 //! | `audit.rs` | overlap checks and the energy ledger |
+//! | `progress.rs` | progress on stderr: a bar on a terminal, plain lines in a log |
 //!
 //! Speed: `validate bench md`; the measured numbers of each change are in
 //! VALIDATION.md ("Event-driven MD").
@@ -79,6 +80,7 @@ mod audit;
 mod calendar;
 mod cells;
 mod predict;
+pub mod progress;
 #[cfg(test)]
 mod tests;
 
@@ -544,6 +546,8 @@ impl Engine {
             _ => {}
         }
         schedule.validate()?;
+        // (for the phase shown by the progress lines)
+        let warmup_collisions = schedule.warmup_cpp * self.st.n as f64;
         if self.sched.as_ref().map(|s| &s.schedule) != Some(&schedule) {
             self.sched = Some(SampleState::new(schedule));
         }
@@ -555,7 +559,7 @@ impl Engine {
             Stop::Events(e) => (u64::MAX, e, f64::INFINITY),
             Stop::Time(t) => (u64::MAX, u64::MAX, t),
         };
-        let bar = progress_bar(&self.cfg, stop, self);
+        let mut progress = start_progress(&self.cfg, stop, self);
         let audit = self.cfg.audit();
         let sweep_every = (self.st.n as u64).max(1000);
         let mut since_sweep = 0u64;
@@ -609,18 +613,19 @@ impl Engine {
                     next_cpp = self.next_cpp_threshold();
                 }
             }
-            if let Some(b) = &bar
-                && self.st.events & 0xffff == 0
+            if self.st.events & 0xffff == 0
+                && let Some(p) = progress.as_mut()
             {
-                b.set_position(match stop {
-                    Stop::CollisionsPerParticle(_) => self.st.collisions,
-                    Stop::Events(_) => self.st.events,
-                    Stop::Time(_) => self.st.time as u64,
-                });
+                let phase = if (self.st.collisions as f64) < warmup_collisions {
+                    "warm-up"
+                } else {
+                    "measuring"
+                };
+                p.update(progress_position(stop, self), phase);
             }
         }
-        if let Some(b) = bar {
-            b.finish_and_clear();
+        if let Some(p) = progress {
+            p.finish();
         }
         if audit {
             self.audit_full()?;
@@ -710,33 +715,22 @@ impl Engine {
     }
 }
 
-fn progress_bar(cfg: &MdConfig, stop: Stop, e: &Engine) -> Option<indicatif::ProgressBar> {
-    use std::io::IsTerminal;
-    if !cfg.progress() || !std::io::stderr().is_terminal() {
-        return None;
+/// The progress display of a run to `stop` (see [`progress`]): positions
+/// count collisions, events or whole time units from the engine's start.
+fn start_progress(cfg: &MdConfig, stop: Stop, e: &Engine) -> Option<progress::Progress> {
+    let (total, unit) = match stop {
+        Stop::CollisionsPerParticle(c) => ((c * e.st.n as f64) as u64, "coll"),
+        Stop::Events(n) => (n, "events"),
+        Stop::Time(t) => (t as u64, "t"),
+    };
+    progress::Progress::start(cfg.progress(), progress_position(stop, e), total, unit)
+}
+
+/// Where a run to `stop` is, in the unit of [`start_progress`].
+fn progress_position(stop: Stop, e: &Engine) -> u64 {
+    match stop {
+        Stop::CollisionsPerParticle(_) => e.st.collisions,
+        Stop::Events(_) => e.st.events,
+        Stop::Time(_) => e.st.time as u64,
     }
-    let len = match stop {
-        Stop::CollisionsPerParticle(c) => (c * e.st.n as f64) as u64,
-        Stop::Events(n) => n,
-        Stop::Time(t) => t as u64,
-    };
-    let unit = match stop {
-        Stop::CollisionsPerParticle(_) => "coll",
-        Stop::Events(_) => "events",
-        Stop::Time(_) => "t",
-    };
-    let b = indicatif::ProgressBar::new(len);
-    b.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {percent}% {rate} ETA {eta}")
-            .map(|s| {
-                s.with_key(
-                    "rate",
-                    move |st: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                        let _ = w.write_str(&crate::units::rate(st.per_sec(), unit));
-                    },
-                )
-            })
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    Some(b)
 }

@@ -1,0 +1,121 @@
+//! The command line's conventions: progress lines in a batch log.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_validate");
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ga-conventions-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A run of ~0.3 M collisions (≥ 65 536 events, where the engine first
+/// looks at its progress).
+const SMALL_RUN: &[&str] = &[
+    "md",
+    "run",
+    "--r-int",
+    "8",
+    "--omega",
+    "2",
+    "--n",
+    "150",
+    "--mu",
+    "0.9",
+    "--seed",
+    "3",
+    "--warmup-cpp",
+    "100",
+    "--cpp",
+    "2000",
+    "--observe",
+    "energy,spectrum",
+];
+
+/// `validate ARGS` with stderr into a file (not a terminal); its stderr.
+fn run_logged(args: &[&str], log: &Path) -> String {
+    let o = Command::new(BIN)
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(std::fs::File::create(log).unwrap())
+        .status()
+        .unwrap();
+    let err = std::fs::read_to_string(log).unwrap();
+    assert_eq!(o.code(), Some(0), "{args:?}: {err}");
+    err
+}
+
+fn progress_lines(log: &str) -> Vec<&str> {
+    log.lines()
+        .filter(|l| l.starts_with("md progress: "))
+        .collect()
+}
+
+/// The result without its run times (`seconds`, `collisions_per_second`).
+fn physics_of(json: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+    let m = v.as_object_mut().unwrap();
+    m.remove("seconds");
+    m.remove("collisions_per_second");
+    v
+}
+
+#[test]
+fn a_logged_run_writes_progress_lines_and_q_silences_them() {
+    let d = scratch("progress");
+    let (j1, j2) = (d.join("a.json"), d.join("b.json"));
+    let mut args = SMALL_RUN.to_vec();
+    args.extend(["--json", j1.to_str().unwrap()]);
+    let log = run_logged(&args, &d.join("a.log"));
+    let lines = progress_lines(&log);
+    assert!(!lines.is_empty(), "no progress line in:\n{log}");
+    let l = lines[0];
+    for part in ["/", " coll (", " %), ", " coll/s, ETA "] {
+        assert!(l.contains(part), "{l}");
+    }
+    assert!(l.contains("warm-up") || l.contains("measuring"), "{l}");
+    let mut quiet = SMALL_RUN.to_vec();
+    quiet.extend(["--json", j2.to_str().unwrap(), "-q"]);
+    let log = run_logged(&quiet, &d.join("b.log"));
+    assert!(progress_lines(&log).is_empty(), "-q:\n{log}");
+    // The result does not depend on -q (nor on progress being shown).
+    assert_eq!(physics_of(&j1), physics_of(&j2));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// The "done means": a long `md run 2>log` shows progress in the
+/// log while it runs (the run is stopped once a line is seen).
+#[test]
+fn a_long_run_shows_progress_in_its_log_while_it_runs() {
+    let d = scratch("long");
+    let log = d.join("run.log");
+    let mut args = SMALL_RUN.to_vec();
+    args[15] = "100000"; // --cpp: 1.5e7 collisions, seconds to minutes
+    let mut child = Command::new(BIN)
+        .args(&args)
+        .stdout(Stdio::null())
+        .stderr(std::fs::File::create(&log).unwrap())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    let seen = loop {
+        let text = std::fs::read_to_string(&log).unwrap_or_default();
+        if !progress_lines(&text).is_empty() {
+            break Some(text);
+        }
+        if child.try_wait().unwrap().is_some() || t0.elapsed() > Duration::from_secs(300) {
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let running = child.try_wait().unwrap().is_none();
+    let _ = child.kill();
+    let _ = child.wait();
+    let text = seen.expect("a progress line before the run ended");
+    assert!(running, "the run had ended:\n{text}");
+    let _ = std::fs::remove_dir_all(&d);
+}
