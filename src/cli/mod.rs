@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 pub mod args;
 pub mod compare_hydro;
+pub mod completions;
 pub mod error;
 pub mod figures;
 pub mod flags;
@@ -25,19 +26,27 @@ pub mod sweep;
 #[command(
     name = "validate",
     version,
+    propagate_version = true,
     about = "Validation and regression suite for a driven granular gas in an annulus"
 )]
 pub struct Cli {
     /// Quieter: warnings and errors only on stderr (no progress or summary lines).
-    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    #[arg(short, long, global = true, conflicts_with = "verbose", help_heading = GLOBAL_HEADING, display_order = GLOBAL_ORDER)]
     pub quiet: bool,
     /// More detail on stderr (repeat for more).
-    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    #[arg(short, long, global = true, action = clap::ArgAction::Count, help_heading = GLOBAL_HEADING, display_order = GLOBAL_ORDER + 1)]
     pub verbose: u8,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
 }
+
+/// The help heading of the global flags (`-q`, `-v`), shown after every
+/// command's own options.
+pub const GLOBAL_HEADING: &str = "Global options";
+
+/// Display order of the global flags: after every command's own.
+const GLOBAL_ORDER: usize = 10_000;
 
 /// Subcommands.
 #[derive(Debug, Subcommand)]
@@ -60,6 +69,8 @@ pub enum Command {
     Merge(sweep::MergeArgs),
     /// Redraw the reference figures (golden/figures) from the stored full-suite goldens.
     Figures(figures::FiguresArgs),
+    /// Print a shell completion script (bash, zsh, fish, …) on stdout.
+    Completions(completions::CompletionsArgs),
 }
 
 /// `validate bench TARGET`.
@@ -150,6 +161,7 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
             report::run_report(a)
         }
         Command::Scenes(a) => report::run_scenes(a),
+        Command::Completions(a) => completions::run(&a),
         Command::Bless(mut a) => {
             a.verbosity = v;
             report::run_bless(a)

@@ -1,15 +1,106 @@
-//! The command line's conventions: progress lines in a batch log.
+//! The command line's conventions: `--version` on every subcommand, shell
+//! completions, global flags last in help, progress lines in a batch log.
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_validate");
+
+fn validate(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("validate runs")
+}
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("ga-conventions-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+#[test]
+fn every_subcommand_prints_the_version() {
+    let version = env!("CARGO_PKG_VERSION");
+    for args in [
+        &["--version"][..],
+        &["md", "--version"],
+        &["md", "run", "--version"],
+        &["md", "compare-hydro", "--version"],
+        &["hydro", "--version"],
+        &["report", "--version"],
+        &["bless", "--version"],
+        &["sweep", "--version"],
+        &["figures", "--version"],
+        &["completions", "--version"],
+    ] {
+        let o = validate(args);
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", text(&o.stderr));
+        let out = text(&o.stdout);
+        assert!(out.contains(version), "{args:?}: {out}");
+        assert!(!text(&o.stderr).contains("--verbose"), "{args:?}");
+    }
+}
+
+#[test]
+fn completions_name_the_subcommands_in_each_shell() {
+    for shell in ["bash", "zsh", "fish"] {
+        let o = validate(&["completions", shell]);
+        assert_eq!(o.status.code(), Some(0), "{shell}: {}", text(&o.stderr));
+        let script = text(&o.stdout);
+        assert!(script.len() > 1000, "{shell}: {} bytes", script.len());
+        for word in ["validate", "compare-hydro", "figures", "omega"] {
+            assert!(script.contains(word), "{shell} script lacks {word}");
+        }
+    }
+    // The bash script parses (bash is on every machine this runs on).
+    let d = scratch("completions");
+    let f = d.join("validate.bash");
+    std::fs::write(&f, validate(&["completions", "bash"]).stdout).unwrap();
+    if let Ok(s) = Command::new("bash").arg("-n").arg(&f).status() {
+        assert!(s.success(), "bash -n refuses the script");
+    }
+    let _ = std::fs::remove_dir_all(&d);
+    let o = validate(&["completions", "tcsh"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+/// The global flags come last, under their own heading, in every help.
+#[test]
+fn global_flags_are_listed_last_in_help() {
+    for args in [
+        &["--help"][..],
+        &["md", "run", "--help"],
+        &["report", "--help"],
+    ] {
+        let o = validate(args);
+        assert_eq!(o.status.code(), Some(0), "{args:?}");
+        let help = text(&o.stdout);
+        let heading = help
+            .find("Global options:")
+            .unwrap_or_else(|| panic!("{args:?}: no heading:\n{help}"));
+        let own = help.find("Options:").expect("an Options section");
+        assert!(own < heading, "{args:?}: own options after the global ones");
+        let tail = &help[heading..];
+        assert!(
+            tail.contains("--quiet") && tail.contains("--verbose"),
+            "{tail}"
+        );
+        let flags_after = tail
+            .lines()
+            .filter(|l| l.trim_start().starts_with('-'))
+            .count();
+        assert_eq!(
+            flags_after, 2,
+            "{args:?}: only -q and -v after the heading:\n{tail}"
+        );
+        assert!(!help[..heading].contains("--quiet"), "{args:?}");
+    }
 }
 
 /// A run of ~0.3 M collisions (≥ 65 536 events, where the engine first
