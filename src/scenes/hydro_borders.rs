@@ -72,7 +72,7 @@ impl Scene for Contains {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
             self.name,
-            "Check 4: f1 < f_min < f_max < f2 (k = 1) on a (Ω, Λ) grid in both settings; the marginal borders tend to the spinodal ones as k → 0 (Richardson in k²)",
+            "The spinodal interval contains the k = 1 instability interval: f1 < f_min < f_max < f2 on a (Ω, Λ) grid in both settings; the marginal borders tend to the spinodal ones as k → 0 (Richardson in k²) (VALIDATION.md check 4)",
             self.suites,
             Family::Hydro,
             0.1 * self.grid.len() as f64,
@@ -187,7 +187,7 @@ impl Scene for Narrower {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
             "hydro_swapped_narrower",
-            "Check 5 (hydrostatics, Fig. 9): the swapped setting's k = 1 instability interval is narrower than the main setting's at the same (Ω, Λ)",
+            "Paper Fig. 9, hydrostatics: the swapped setting's k = 1 instability interval is narrower than the main setting's at the same (Ω, Λ) (VALIDATION.md check 5)",
             &[Suite::Quick, Suite::Full],
             Family::Hydro,
             0.2,

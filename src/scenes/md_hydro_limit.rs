@@ -150,7 +150,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![
         Box::new(HydroLimit {
             name: "md_hydro_limit_quick",
-            desc: "Check 3, hydrodynamic limit (quick): MD against hydrostatics at fixed Λ = 81.09, f = 0.2373, Ω = 2 for R_int = 22, 33 (μ = 1 − 3Λ/(2πR²)); models paper, jump, cooling, eos; Knudsen-layer jump consistency",
+            desc: "Hydrodynamic limit, quick: MD against hydrostatics at fixed Λ = 81.09, f = 0.2373, Ω = 2 for R_int = 22, 33 (μ = 1 − 3Λ/(2πR²)); models paper, jump, cooling, eos; Knudsen-layer jump consistency (VALIDATION.md check 3)",
             suites: &[Suite::Quick],
             expected: 6.0,
             seed: 1201,
@@ -159,7 +159,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         }) as Box<dyn Scene>,
         Box::new(HydroLimit {
             name: "md_hydro_limit_full",
-            desc: "Check 3 decided: MD against hydrostatics at fixed Λ = 81.09 for R_int = 22…88 (Ω = 2, f = 0.2373) and 22…88 (Ω = 3, f = 0.04); every deviation fitted against 1/R_int and extrapolated to R_int → ∞ (exact iff consistent with 0 within 3σ)",
+            desc: "Hydrodynamic limit: MD against hydrostatics at fixed Λ = 81.09 for R_int = 22…88 (Ω = 2, f = 0.2373) and 22…88 (Ω = 3, f = 0.04); every deviation fitted against 1/R_int and extrapolated to R_int → ∞ (exact iff consistent with 0 within 3σ) (VALIDATION.md check 3)",
             suites: &[Suite::Full],
             expected: 750.0,
             seed: 1211,

@@ -27,7 +27,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![
         Box::new(P1Case {
             name: "md_p1_swapped_inside_full",
-            desc: "Check 5 (MD): swapped setting (μ = 0.8, R_int = 30, Ω = 3, N = 1254, f = 0.048 inside the swapped k = 1 instability (0.0428, 0.0539)): P_1 maximum away from zero, dense at the inner elastic wall",
+            desc: "Swapped setting in MD (μ = 0.8, R_int = 30, Ω = 3, N = 1254, f = 0.048 inside the swapped k = 1 instability (0.0428, 0.0539)): P_1 maximum away from zero (phase separated), dense at the inner elastic wall (VALIDATION.md check 5)",
             setting: WallSetting::Swapped,
             mu: 0.8,
             r_int: 30.0,
@@ -39,7 +39,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         }),
         Box::new(P1Case {
             name: "md_p1_inelastic_wall_inside_full",
-            desc: "Check 6: inelastic outer wall μ_w = 0.99, main setting (μ = 0.92, R_int = 22, Ω = 3, N = 1500, f = 0.107 inside the k = 1 instability (0.0993, 0.1145)): P_1 maximum away from zero",
+            desc: "Inelastic outer wall μ_w = 0.99, main setting (μ = 0.92, R_int = 22, Ω = 3, N = 1500, f = 0.107 inside the k = 1 instability (0.0993, 0.1145)): P_1 maximum away from zero, phase separated (VALIDATION.md check 6)",
             setting: WallSetting::Main,
             mu: 0.92,
             r_int: 22.0,
@@ -51,7 +51,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         }),
         Box::new(P1Case {
             name: "md_p1_inelastic_wall_outside_full",
-            desc: "Check 6: inelastic outer wall μ_w = 0.99, main setting (μ = 0.92, R_int = 22, Ω = 3, N = 421, f = 0.030, well below the k = 1 instability and the spinodal (0.0738, 0.1330)): P_1 maximum at zero",
+            desc: "Inelastic outer wall μ_w = 0.99, main setting (μ = 0.92, R_int = 22, Ω = 3, N = 421, f = 0.030, well below the k = 1 instability and the spinodal (0.0738, 0.1330)): P_1 maximum at zero, annular (VALIDATION.md check 6)",
             setting: WallSetting::Main,
             mu: 0.92,
             r_int: 22.0,

@@ -39,7 +39,7 @@ const PROFILE_HYDRO_RTOL: f64 = 1e-9;
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     let fig1 = |name, warmup_cpp, cpp, suites, expected, seed, strict| Profile {
         name,
-        desc: "Check 3: MD radial density against the hydrostatic annular state at the paper's Fig. 1 parameters (Ω = 2, N = 1250, μ = 0.92, R_int = 22, main setting)",
+        desc: "MD radial density against the hydrostatic annular state at the paper's Fig. 1 parameters (Ω = 2, N = 1250, μ = 0.92, R_int = 22, main setting) (VALIDATION.md check 3)",
         setting: WallSetting::Main,
         omega: 2.0,
         n: 1250,
@@ -72,7 +72,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         )),
         Box::new(Profile {
             name: "md_profile_main_dilute_full",
-            desc: "Check 3: MD radial density against hydrostatics, main setting, Ω = 3, N = 562 (f = 0.04, far below the k = 1 instability (0.099, 0.115))",
+            desc: "MD radial density against hydrostatics, main setting, Ω = 3, N = 562 (f = 0.04, far below the k = 1 instability (0.099, 0.115)) (VALIDATION.md check 3)",
             setting: WallSetting::Main,
             omega: 3.0,
             n: 562,
@@ -86,7 +86,7 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         }),
         Box::new(Profile {
             name: "md_profile_swapped_full",
-            desc: "Check 3: MD radial density against hydrostatics, swapped setting, Ω = 2, N = 1250 (no spinodal at Λ = 81.09)",
+            desc: "MD radial density against hydrostatics, swapped setting, Ω = 2, N = 1250 (no spinodal at Λ = 81.09) (VALIDATION.md check 3)",
             setting: WallSetting::Swapped,
             omega: 2.0,
             n: 1250,

@@ -1,5 +1,6 @@
 //! The command line's conventions: `--version` on every subcommand, shell
-//! completions, global flags last in help, progress lines in a batch log.
+//! completions, global flags last in help, scene descriptions in physics
+//! words, progress lines in a batch log.
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -101,6 +102,29 @@ fn global_flags_are_listed_last_in_help() {
         );
         assert!(!help[..heading].contains("--quiet"), "{args:?}");
     }
+}
+
+/// `issue 16`, `Issue 6`, `issue16` … (the test regex /issue\s*\d/i).
+fn names_an_issue(s: &str) -> bool {
+    let l = s.to_lowercase();
+    l.match_indices("issue").any(|(i, w)| {
+        l[i + w.len()..]
+            .trim_start()
+            .starts_with(|c: char| c.is_ascii_digit())
+    })
+}
+
+#[test]
+fn scene_descriptions_say_physics_not_issue_numbers() {
+    assert!(names_an_issue("Issue 16: growth"));
+    assert!(names_an_issue("the binodal (issue6)"));
+    assert!(!names_an_issue("an issue of taste, 6 cases"));
+    let bad: Vec<String> = granular_annulus::scenes::registry()
+        .iter()
+        .filter(|s| names_an_issue(s.description()))
+        .map(|s| format!("{}: {}", s.name(), s.description()))
+        .collect();
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
 
 /// A run of ~0.3 M collisions (≥ 65 536 events, where the engine first
