@@ -143,7 +143,13 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
     write_figures(&out, &plots, &mut index)?;
     // The hydrostatic figures, recomputed.
     match crate::sweep::figures::write_all(&out) {
-        Ok(_) => {
+        Ok(w) => {
+            // The run times go to stderr only: the folder is byte-stable.
+            crate::status!(
+                a.verbosity,
+                "figures: hydrostatic compute time {}",
+                w.timing_line()
+            );
             for (n, what) in [
                 ("fig2", "Fig. 2"),
                 ("fig3", "Fig. 3"),

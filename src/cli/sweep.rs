@@ -183,8 +183,9 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
 fn write_figures(dir: &std::path::Path, verbosity: super::Verbosity) -> Result<u8, Error> {
     crate::io::check_output_dir("--figures", dir)?;
     match sweep::figures::write_all(dir) {
-        Ok(summary) => {
-            crate::status!(verbosity, "{summary}");
+        Ok(w) => {
+            crate::status!(verbosity, "{}", w.notes.trim_end());
+            crate::status!(verbosity, "compute time: {}", w.timing_line());
             Ok(0)
         }
         Err(e) => finish(e),

@@ -392,32 +392,53 @@ pub fn write_plot(dir: &Path, p: &Plot) -> Result<(), SweepError> {
     )
 }
 
-/// Compute and write Figs. 2, 3, 4, 9 into `dir`; returns the notes
-/// (numbers and any grid point that failed), one per line.
+/// What [`write_all`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Written {
+    /// The notes (numbers and any grid point that failed), one per line,
+    /// as stored in `figures.txt`.
+    pub notes: String,
+    /// The compute time of each figure in seconds, by name (`fig2` …).
+    /// Not stored: the folder's bytes do not depend on the machine or its
+    /// load, so regenerating it changes nothing.
+    pub seconds: Vec<(String, f64)>,
+}
+
+impl Written {
+    /// The compute times as one line (`fig2 0.1 s, fig3 1.2 s, …`).
+    pub fn timing_line(&self) -> String {
+        self.seconds
+            .iter()
+            .map(|(n, s)| format!("{n} {s:.1} s"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// Compute and write Figs. 2, 3, 4, 9 into `dir`, with their notes in
+/// `figures.txt` (deterministic: no run time in it).
 ///
 /// # Errors
 /// Hydrostatic, plot and i/o errors.
-pub fn write_all(dir: &Path) -> Result<String, SweepError> {
+pub fn write_all(dir: &Path) -> Result<Written, SweepError> {
     std::fs::create_dir_all(dir).map_err(|source| SweepError::Io {
         path: dir.display().to_string(),
         source,
     })?;
     let mut notes = Vec::new();
-    let mut plots = Vec::new();
+    let mut seconds = Vec::new();
     for fig in [fig2, fig3, fig4, fig9] {
         let t0 = std::time::Instant::now();
         let ps = fig(&mut notes)?;
         for p in &ps {
             write_plot(dir, p)?;
         }
-        notes.push(format!(
-            "{}: {:.1} s",
-            ps[0].name,
-            t0.elapsed().as_secs_f64()
-        ));
-        plots.extend(ps);
+        seconds.push((ps[0].name.clone(), t0.elapsed().as_secs_f64()));
     }
     let text = notes.join("\n") + "\n";
     super::write_file(&dir.join("figures.txt"), text.as_bytes())?;
-    Ok(text)
+    Ok(Written {
+        notes: text,
+        seconds,
+    })
 }

@@ -1,6 +1,6 @@
 //! The command line's conventions: `--version` on every subcommand, shell
 //! completions, global flags last in help, scene descriptions in physics
-//! words, progress lines in a batch log.
+//! words, progress lines in a batch log, byte-stable `validate figures`.
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -232,5 +232,58 @@ fn a_long_run_shows_progress_in_its_log_while_it_runs() {
     let _ = child.wait();
     let text = seen.expect("a progress line before the run ended");
     assert!(running, "the run had ended:\n{text}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Every file of `dir`, by name, with its bytes.
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let p = e.unwrap().path();
+            (
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read(&p).unwrap(),
+            )
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn figures_are_byte_stable_and_hold_no_run_time() {
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
+    let d = scratch("figures");
+    let (a, b) = (d.join("a"), d.join("b"));
+    for out in [&a, &b] {
+        let o = validate(&[
+            "figures",
+            "--golden-dir",
+            golden.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+        assert!(text(&o.stderr).contains("compute time"), "timing on stderr");
+    }
+    let (fa, fb) = (files(&a), files(&b));
+    assert!(fa.len() > 10, "{} files", fa.len());
+    assert_eq!(fa.len(), fb.len());
+    for ((na, ba), (nb, bb)) in fa.iter().zip(&fb) {
+        assert_eq!(na, nb);
+        assert!(ba == bb, "{na} differs between two runs");
+    }
+    let notes = std::fs::read_to_string(a.join("figures.txt")).unwrap();
+    assert!(
+        !notes.lines().any(|l| l.ends_with(" s")),
+        "a run time in figures.txt:\n{notes}"
+    );
+    // The stored folder is what the command writes.
+    assert_eq!(
+        std::fs::read_to_string(golden.join("figures/figures.txt")).unwrap(),
+        notes,
+        "golden/figures/figures.txt is stale: regenerate it with `validate figures`"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
