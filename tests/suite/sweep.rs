@@ -506,3 +506,32 @@ fn report_finds_the_golden_folder_at_run_time_and_names_where_it_looked() {
     assert_eq!(o.status.code(), Some(0));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `sweeps/example.toml`, the spec to try the sweep pipeline on: 10 points
+/// of at most 2000 disks and ≤ 1e8 collisions in all (a few minutes on 2
+/// cores at the ~5e5 collisions/s of a loaded machine), a thousandth of
+/// `sweeps/fig8.toml`.
+#[test]
+fn the_example_spec_is_small() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps");
+    let cost = |spec: &SweepSpec| -> f64 {
+        let cpp = spec.warmup_cpp + spec.cpp;
+        spec.points()
+            .unwrap()
+            .iter()
+            .map(|p| sweep::expected_cost(p, cpp))
+            .sum()
+    };
+    let example = SweepSpec::read(&root.join("example.toml")).unwrap();
+    let points = example.points().unwrap();
+    assert_eq!(points.len(), 10);
+    assert!(
+        points.iter().all(|p| p.n <= 2000),
+        "{:?}",
+        points.iter().map(|p| p.n).collect::<Vec<_>>()
+    );
+    let c = cost(&example);
+    assert!(c <= 1e8, "example: {c:.3e} collisions");
+    let fig8 = cost(&SweepSpec::read(&root.join("fig8.toml")).unwrap());
+    assert!(c * 500.0 < fig8, "example {c:.3e} against fig8 {fig8:.3e}");
+}
