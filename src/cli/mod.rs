@@ -3,7 +3,7 @@
 //! Each subcommand group lives in its own file and owns its clap `Args`
 //! type and its `run` function: [`hydro`] (with [`hydro2d`] for the 2-D
 //! branch, binodal and field commands), [`md`], [`compare_hydro`], [`sweep`], [`report`] (report,
-//! scenes, bless). `main` is thin (`src/bin/validate.rs`).
+//! scenes, bless), [`figures`], [`completions`]. `main` is thin (`src/bin/validate.rs`).
 use clap::{Parser, Subcommand, ValueEnum};
 
 pub mod args;
