@@ -219,6 +219,12 @@ pub struct Engine {
     vel_buf: Vec<[f64; 2]>,
     /// Scratch of the neighbour scans (9 records' capacity + 2 ids; not state).
     gather_buf: Vec<u32>,
+    /// Progress display only (not state, never part of a result): the
+    /// collision count at which the whole run ends when it is made of
+    /// several calls ([`Engine::set_progress_total`]) …
+    progress_total: Option<u64>,
+    /// … and what the plain progress lines carry from call to call.
+    progress_carry: Option<progress::Carry>,
 }
 
 impl Engine {
@@ -287,9 +293,18 @@ impl Engine {
             pos_buf: vec![[0.0; 2]; n],
             vel_buf: vec![[0.0; 2]; n],
             gather_buf: Vec::new(),
+            progress_total: None,
+            progress_carry: None,
         };
         e.set_grid(m);
         e
+    }
+
+    /// Show `collisions` as the total of the progress display of runs to
+    /// a collision count: the end of the whole run when it is made of
+    /// several [`Engine::run`] calls (periodic checkpoints). Display only.
+    pub fn set_progress_total(&mut self, collisions: Option<u64>) {
+        self.progress_total = collisions;
     }
 
     /// The configuration this engine runs.
@@ -559,7 +574,7 @@ impl Engine {
             Stop::Events(e) => (u64::MAX, e, f64::INFINITY),
             Stop::Time(t) => (u64::MAX, u64::MAX, t),
         };
-        let mut progress = start_progress(&self.cfg, stop, self);
+        let mut progress = self.start_progress(stop);
         let audit = self.cfg.audit();
         let sweep_every = (self.st.n as u64).max(1000);
         let mut since_sweep = 0u64;
@@ -625,7 +640,7 @@ impl Engine {
             }
         }
         if let Some(p) = progress {
-            p.finish();
+            self.progress_carry = p.finish();
         }
         if audit {
             self.audit_full()?;
@@ -700,6 +715,27 @@ impl Engine {
         }
     }
 
+    /// The progress display of a run to `stop` (see [`progress`]):
+    /// positions count collisions, events or whole time units from the
+    /// engine's start.
+    fn start_progress(&mut self, stop: Stop) -> Option<progress::Progress> {
+        let (total, unit) = match stop {
+            Stop::CollisionsPerParticle(c) => {
+                let end = (c * self.st.n as f64) as u64;
+                (end.max(self.progress_total.unwrap_or(0)), "coll")
+            }
+            Stop::Events(n) => (n, "events"),
+            Stop::Time(t) => (t as u64, "t"),
+        };
+        progress::Progress::start(
+            self.cfg.progress(),
+            progress_position(stop, self),
+            total,
+            unit,
+            self.progress_carry.take(),
+        )
+    }
+
     /// Bytes held per disk by the engine (state, events, calendar, cell
     /// links, sample buffers), and bytes of the cell grid.
     pub fn memory_bytes(&self) -> (f64, usize) {
@@ -713,17 +749,6 @@ impl Engine {
             self.cells.len() * 4,
         )
     }
-}
-
-/// The progress display of a run to `stop` (see [`progress`]): positions
-/// count collisions, events or whole time units from the engine's start.
-fn start_progress(cfg: &MdConfig, stop: Stop, e: &Engine) -> Option<progress::Progress> {
-    let (total, unit) = match stop {
-        Stop::CollisionsPerParticle(c) => ((c * e.st.n as f64) as u64, "coll"),
-        Stop::Events(n) => (n, "events"),
-        Stop::Time(t) => (t as u64, "t"),
-    };
-    progress::Progress::start(cfg.progress(), progress_position(stop, e), total, unit)
 }
 
 /// Where a run to `stop` is, in the unit of [`start_progress`].

@@ -6,7 +6,9 @@
 //! [`LINE_MAX_GAP_SECONDS`] without one, whichever comes first, but never
 //! within [`LINE_MIN_GAP_SECONDS`] of the previous line ([`LineSchedule`]).
 //! It says the phase, done/total, the rate and the expected time left
-//! ([`line`]). Progress is output only: no result depends on it.
+//! ([`line`]). A run made of several engine calls (periodic checkpoints)
+//! keeps one schedule across them ([`Carry`]) and shows the whole run's
+//! total. Progress is output only: no result depends on it.
 use std::time::Instant;
 
 /// A plain line at every this fraction of the run (5 %) …
@@ -35,6 +37,14 @@ impl LineSchedule {
             last: None,
             next_step: step_of(fraction) + 1,
         }
+    }
+
+    /// The schedule of the next engine call of the same run, at
+    /// `fraction` of its total: the last line's time stays, so that the
+    /// spacing holds across calls.
+    pub fn next_call(mut self, fraction: f64) -> Self {
+        self.next_step = step_of(fraction) + 1;
+        self
     }
 
     /// True when a line is due at `seconds` with `fraction` done; it then
@@ -103,33 +113,55 @@ pub(super) enum Progress {
 
 /// The state of the plain lines of one run call.
 pub(super) struct Lines {
+    /// Start of this call (the rate is this call's).
     clock: Instant,
     start: u64,
     total: u64,
     unit: &'static str,
+    carry: Carry,
+}
+
+/// What the plain lines carry from one engine call to the next: the clock
+/// of the first call and the schedule (seconds since that clock).
+#[derive(Debug, Clone)]
+pub(super) struct Carry {
+    origin: Instant,
     schedule: LineSchedule,
 }
 
 impl Progress {
     /// The display of a run from `position` to `total` (in `unit`s), or
-    /// `None` when `enabled` is false.
+    /// `None` when `enabled` is false; `carry` is what the previous call
+    /// of the same run left ([`Progress::finish`]).
     pub(super) fn start(
         enabled: bool,
         position: u64,
         total: u64,
         unit: &'static str,
+        carry: Option<Carry>,
     ) -> Option<Progress> {
         use std::io::IsTerminal;
         if !enabled {
             return None;
         }
         if !std::io::stderr().is_terminal() {
+            let f = fraction(position, total);
+            let carry = match carry {
+                Some(c) => Carry {
+                    origin: c.origin,
+                    schedule: c.schedule.next_call(f),
+                },
+                None => Carry {
+                    origin: Instant::now(),
+                    schedule: LineSchedule::new(f),
+                },
+            };
             return Some(Progress::Lines(Lines {
                 clock: Instant::now(),
                 start: position,
                 total,
                 unit,
-                schedule: LineSchedule::new(fraction(position, total)),
+                carry,
             }));
         }
         let b = indicatif::ProgressBar::new(total);
@@ -154,8 +186,12 @@ impl Progress {
         match self {
             Progress::Bar(b) => b.set_position(position),
             Progress::Lines(l) => {
-                let seconds = l.clock.elapsed().as_secs_f64();
-                if l.schedule.due(seconds, fraction(position, l.total)) {
+                let since_origin = l.carry.origin.elapsed().as_secs_f64();
+                if l.carry
+                    .schedule
+                    .due(since_origin, fraction(position, l.total))
+                {
+                    let seconds = l.clock.elapsed().as_secs_f64();
                     let per_second = if seconds > 0.0 {
                         position.saturating_sub(l.start) as f64 / seconds
                     } else {
@@ -167,10 +203,15 @@ impl Progress {
         }
     }
 
-    /// The run call ended: the bar is cleared (the caller prints its summary).
-    pub(super) fn finish(self) {
-        if let Progress::Bar(b) = self {
-            b.finish_and_clear();
+    /// The run call ended: the bar is cleared (the caller prints its
+    /// summary); the lines' state is handed back for the next call.
+    pub(super) fn finish(self) -> Option<Carry> {
+        match self {
+            Progress::Bar(b) => {
+                b.finish_and_clear();
+                None
+            }
+            Progress::Lines(l) => Some(l.carry),
         }
     }
 }
@@ -241,6 +282,18 @@ mod tests {
         let mut s = LineSchedule::new(0.52);
         assert!(!s.due(1.0, 0.54));
         assert!(s.due(2.0, 0.55));
+    }
+
+    #[test]
+    fn the_next_call_of_a_run_keeps_the_spacing() {
+        // A line at 3 s; the next chunk starts at 4 s and crosses a step
+        // at once: not before 13 s.
+        let mut s = LineSchedule::new(0.0);
+        assert!(s.due(3.0, 0.06));
+        let mut s = s.next_call(0.30);
+        assert!(!s.due(4.0, 0.36));
+        assert!(!s.due(12.9, 0.37));
+        assert!(s.due(13.0, 0.37));
     }
 
     #[test]

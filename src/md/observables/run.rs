@@ -541,6 +541,8 @@ pub fn run_md_keeping_outputs(
         target,
     );
     let collisions_before = engine.collisions();
+    // The progress display shows the whole run, not each chunk.
+    engine.set_progress_total(Some((target * cfg.n() as f64).ceil() as u64));
     let mut seconds = 0.0;
     let mut summary = None;
     for (k, &stop_cpp) in stops.iter().enumerate() {
