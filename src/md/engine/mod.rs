@@ -62,6 +62,7 @@
 //! | `predict.rs` | pair, wall and crossing prediction |
 //! | `calendar.rs` | schedule records, the u128 event key, the tournament tree |
 //! | `audit.rs` | overlap checks and the energy ledger |
+//! | `progress.rs` | progress on stderr: a bar on a terminal, plain lines in a log |
 //!
 //! Speed: `validate bench md`; the measured numbers of each change are in
 //! VALIDATION.md ("Event-driven MD").
@@ -79,6 +80,7 @@ mod audit;
 mod calendar;
 mod cells;
 mod predict;
+pub mod progress;
 #[cfg(test)]
 mod tests;
 
@@ -217,6 +219,12 @@ pub struct Engine {
     vel_buf: Vec<[f64; 2]>,
     /// Scratch of the neighbour scans (9 records' capacity + 2 ids; not state).
     gather_buf: Vec<u32>,
+    /// Progress display only (not state, never part of a result): the
+    /// collision count at which the whole run ends when it is made of
+    /// several calls ([`Engine::set_progress_total`]) …
+    progress_total: Option<u64>,
+    /// … and what the plain progress lines carry from call to call.
+    progress_carry: Option<progress::Carry>,
 }
 
 impl Engine {
@@ -285,9 +293,18 @@ impl Engine {
             pos_buf: vec![[0.0; 2]; n],
             vel_buf: vec![[0.0; 2]; n],
             gather_buf: Vec::new(),
+            progress_total: None,
+            progress_carry: None,
         };
         e.set_grid(m);
         e
+    }
+
+    /// Show `collisions` as the total of the progress display of runs to
+    /// a collision count: the end of the whole run when it is made of
+    /// several [`Engine::run`] calls (periodic checkpoints). Display only.
+    pub fn set_progress_total(&mut self, collisions: Option<u64>) {
+        self.progress_total = collisions;
     }
 
     /// The configuration this engine runs.
@@ -544,6 +561,8 @@ impl Engine {
             _ => {}
         }
         schedule.validate()?;
+        // (for the phase shown by the progress lines)
+        let warmup_collisions = schedule.warmup_cpp * self.st.n as f64;
         if self.sched.as_ref().map(|s| &s.schedule) != Some(&schedule) {
             self.sched = Some(SampleState::new(schedule));
         }
@@ -555,7 +574,7 @@ impl Engine {
             Stop::Events(e) => (u64::MAX, e, f64::INFINITY),
             Stop::Time(t) => (u64::MAX, u64::MAX, t),
         };
-        let bar = progress_bar(&self.cfg, stop, self);
+        let mut progress = self.start_progress(stop);
         let audit = self.cfg.audit();
         let sweep_every = (self.st.n as u64).max(1000);
         let mut since_sweep = 0u64;
@@ -609,18 +628,19 @@ impl Engine {
                     next_cpp = self.next_cpp_threshold();
                 }
             }
-            if let Some(b) = &bar
-                && self.st.events & 0xffff == 0
+            if self.st.events & 0xffff == 0
+                && let Some(p) = progress.as_mut()
             {
-                b.set_position(match stop {
-                    Stop::CollisionsPerParticle(_) => self.st.collisions,
-                    Stop::Events(_) => self.st.events,
-                    Stop::Time(_) => self.st.time as u64,
-                });
+                let phase = if (self.st.collisions as f64) < warmup_collisions {
+                    "warm-up"
+                } else {
+                    "measuring"
+                };
+                p.update(progress_position(stop, self), phase);
             }
         }
-        if let Some(b) = bar {
-            b.finish_and_clear();
+        if let Some(p) = progress {
+            self.progress_carry = p.finish();
         }
         if audit {
             self.audit_full()?;
@@ -695,6 +715,27 @@ impl Engine {
         }
     }
 
+    /// The progress display of a run to `stop` (see [`progress`]):
+    /// positions count collisions, events or whole time units from the
+    /// engine's start.
+    fn start_progress(&mut self, stop: Stop) -> Option<progress::Progress> {
+        let (total, unit) = match stop {
+            Stop::CollisionsPerParticle(c) => {
+                let end = (c * self.st.n as f64) as u64;
+                (end.max(self.progress_total.unwrap_or(0)), "coll")
+            }
+            Stop::Events(n) => (n, "events"),
+            Stop::Time(t) => (t as u64, "t"),
+        };
+        progress::Progress::start(
+            self.cfg.progress(),
+            progress_position(stop, self),
+            total,
+            unit,
+            self.progress_carry.take(),
+        )
+    }
+
     /// Bytes held per disk by the engine (state, events, calendar, cell
     /// links, sample buffers), and bytes of the cell grid.
     pub fn memory_bytes(&self) -> (f64, usize) {
@@ -710,33 +751,11 @@ impl Engine {
     }
 }
 
-fn progress_bar(cfg: &MdConfig, stop: Stop, e: &Engine) -> Option<indicatif::ProgressBar> {
-    use std::io::IsTerminal;
-    if !cfg.progress() || !std::io::stderr().is_terminal() {
-        return None;
+/// Where a run to `stop` is, in the unit of [`start_progress`].
+fn progress_position(stop: Stop, e: &Engine) -> u64 {
+    match stop {
+        Stop::CollisionsPerParticle(_) => e.st.collisions,
+        Stop::Events(_) => e.st.events,
+        Stop::Time(_) => e.st.time as u64,
     }
-    let len = match stop {
-        Stop::CollisionsPerParticle(c) => (c * e.st.n as f64) as u64,
-        Stop::Events(n) => n,
-        Stop::Time(t) => t as u64,
-    };
-    let unit = match stop {
-        Stop::CollisionsPerParticle(_) => "coll",
-        Stop::Events(_) => "events",
-        Stop::Time(_) => "t",
-    };
-    let b = indicatif::ProgressBar::new(len);
-    b.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {percent}% {rate} ETA {eta}")
-            .map(|s| {
-                s.with_key(
-                    "rate",
-                    move |st: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                        let _ = w.write_str(&crate::units::rate(st.per_sec(), unit));
-                    },
-                )
-            })
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    Some(b)
 }
