@@ -48,7 +48,12 @@ fn mu_wall_one_is_the_elastic_wall_bitwise() {
         let elastic = json_without_seconds(&base);
         let mut with = base.clone();
         with.extend(["--mu-wall", "1", "--r-int", "22"]);
-        assert_eq!(elastic, json_without_seconds(&with), "swapped = {swapped}");
+        let mut w = json_without_seconds(&with);
+        assert_eq!(w["wall_loss_group"], 0.0);
+        for k in ["mu_wall", "r_int", "wall_loss_group"] {
+            w.as_object_mut().unwrap().remove(k);
+        }
+        assert_eq!(elastic, w, "swapped = {swapped}");
         let lossy = {
             let mut a = base.clone();
             a.extend(["--mu-wall", "0.95", "--r-int", "22"]);

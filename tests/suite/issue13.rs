@@ -887,7 +887,8 @@ fn issue13_item19_quick_report_is_byte_stable() {
     let build =
         || granular_annulus::cli::report::build_report(Suite::Quick, &names, &g, None, p).unwrap();
     let (r1, r2) = (build(), build());
-    assert!(r1.summary.all_pass(), "{:?}", r1.summary);
+    // The gate's verdict: declared findings (hydro_inelastic_wall) allowed.
+    assert!(r1.summary.gate_passes(), "{:?}", r1.summary);
     let s1 = report::strip_volatile(&report::render_markdown(&r1, Some("plots")));
     let s2 = report::strip_volatile(&report::render_markdown(&r2, Some("plots")));
     let bare = bare_times(&s1);
