@@ -73,8 +73,6 @@ use crate::md::observables::{MdResult, ObservableKind, RadialProfile, RunError, 
 /// snapshots).
 #[derive(Debug, Clone, clap::Args)]
 #[command(allow_negative_numbers = true)]
-// --mu-wall is refused here (annulus with an elastic wall only): not listed.
-#[command(mut_arg("mu_wall", |a| a.hide(true)))]
 pub struct CompareArgs {
     /// What goes to stderr (from the global `-q` / `-v`).
     #[arg(skip)]
@@ -141,14 +139,6 @@ pub struct Settings {
 pub fn settings(a: &CompareArgs) -> Result<Settings, Error> {
     let models = models(a)?;
     let kappa = kappa(a, &models)?;
-    if a.system.mu_wall.is_some() {
-        return Err(InvalidParameter::new(
-            "--mu-wall",
-            "given",
-            "not with compare-hydro (annulus only; observables are fixed to profile,temperature,pressure)",
-        )
-        .into());
-    }
     // The hydrostatic state needs Λ ∝ (1 − μ) > 0: an elastic gas has
     // none to compare with (said here, naming --mu, not as Λ = 0).
     if let Some(mu) = a.system.mu

@@ -122,6 +122,10 @@ pub struct ModelComparison {
     /// models only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kappa: Option<KappaFeedback>,
+    /// The share of the injected energy the inelastic wall absorbs in the
+    /// model ([`crate::hydro::wall`]; runs with an inelastic wall only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_loss_fraction: Option<f64>,
 }
 
 /// The κ correction of a kappa-md model, and the standard errors that its
@@ -183,6 +187,14 @@ pub struct Comparison {
     /// (when the run observed `transport`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub transport: Option<transport::TransportComparison>,
+    /// μ_w of the inelastic non-thermal wall; every model then carries its
+    /// wall condition (`β_w` of the mapped R').
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mu_wall: Option<f64>,
+    /// MD share of the dissipated power lost at that wall (the run
+    /// observed `transport`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_loss_fraction_md: Option<Measured>,
 }
 
 /// `⌊(R_ext − R_int) − 1⌋`: bins about one diameter wide.
@@ -197,6 +209,17 @@ fn setting_of(cfg: &MdConfig) -> WallSetting {
             ..
         } => WallSetting::Main,
         _ => WallSetting::Swapped,
+    }
+}
+
+/// μ_w of an inelastic wall of the run's annulus (the non-thermal one).
+fn mu_wall_of(cfg: &MdConfig) -> Option<f64> {
+    match cfg.domain() {
+        Domain::Annulus { inner, outer, .. } => [inner, outer].iter().find_map(|w| match w {
+            crate::md::WallKind::Inelastic { mu_wall } => Some(*mu_wall),
+            _ => None,
+        }),
+        _ => None,
     }
 }
 
@@ -513,7 +536,12 @@ pub fn evaluate_with_kappa(
     } else {
         None
     };
-    let p = HydroParams::new(map.omega, map.lambda, setting)?.with_perturbation(cfg.perturbation());
+    let mu_wall = mu_wall_of(cfg);
+    let mut p =
+        HydroParams::new(map.omega, map.lambda, setting)?.with_perturbation(cfg.perturbation());
+    if let Some(mw) = mu_wall {
+        p = p.with_wall_loss(crate::hydro::wall::loss_group(mw, map.r_unit)?)?;
+    }
     let solve = |m: &HydroModel, c: Option<KappaCorrection>| {
         let t0 = Instant::now();
         let scale = PhysicalScale {
@@ -537,6 +565,10 @@ pub fn evaluate_with_kappa(
             t_gas_wall,
             seconds,
         )?;
+        let cmp = ModelComparison {
+            wall_loss_fraction: mu_wall.map(|_| st.wall_loss_fraction),
+            ..cmp
+        };
         Ok::<_, CompareError>((cmp, nh, th))
     };
     let mut out = Vec::new();
@@ -581,7 +613,17 @@ pub fn evaluate_with_kappa(
             md_seconds: md.seconds,
             models: out,
             pressure_wall_elastic,
+            wall_loss_fraction_md: md
+                .observables
+                .transport
+                .as_ref()
+                .and_then(|t| t.wall_loss_fraction.as_ref())
+                .map(|f| Measured {
+                    value: f.value,
+                    error: f.error,
+                }),
             transport,
+            mu_wall,
         },
         rows,
     ))
@@ -705,6 +747,7 @@ fn compare_one(
         lambda_eff: st.lambda_eff,
         seconds,
         kappa: None,
+        wall_loss_fraction: None,
     })
 }
 
@@ -774,6 +817,22 @@ pub fn table(c: &Comparison) -> String {
                 k.pressure_ratio_model_error
             );
         }
+    }
+    if let Some(mw) = c.mu_wall {
+        let md = c
+            .wall_loss_fraction_md
+            .map_or("not observed (add transport)".into(), |f| {
+                format!("{:.4} ± {:.4}", f.value, f.error)
+            });
+        let models: Vec<String> = c
+            .models
+            .iter()
+            .filter_map(|m| m.wall_loss_fraction.map(|w| format!("{} {w:.4}", m.model)))
+            .collect();
+        s += &format!(
+            "inelastic wall μ_w = {mw}: share of the injected energy it absorbs: MD {md}; {}\n",
+            models.join(", ")
+        );
     }
     s
 }

@@ -295,6 +295,10 @@ pub struct ModelState {
     pub mean_free_path: f64,
     /// ζ = ξ/ℓ at the wall density.
     pub zeta: f64,
+    /// The share of the injected energy an inelastic wall absorbs
+    /// ([`super::wall::loss_fraction_with`] of this model's closure; 0 for
+    /// the elastic wall).
+    pub wall_loss_fraction: f64,
 }
 
 impl ModelState {
@@ -361,12 +365,23 @@ pub fn solve_from_f(
         Kappa::Enskog => None,
         Kappa::Measured => Some(kappa_correction(scale)?),
     };
-    let state = match (model.eos, kappa) {
+    let (state, wall_loss_fraction) = match (model.eos, kappa) {
         (_, Some(c)) => {
-            annular::solve_from_f_with(&pe, f, rtol, &KappaScaled { inner: closure, c })?
+            let scaled = KappaScaled { inner: closure, c };
+            let s = annular::solve_from_f_with(&pe, f, rtol, &scaled)?;
+            let w = super::wall::loss_fraction_with(&s, &scaled);
+            (s, w)
         }
-        (Eos::Henderson, None) => annular::solve_from_f(&pe, f, rtol)?,
-        (Eos::Pade, None) => annular::solve_from_f_with(&pe, f, rtol, closure)?,
+        (Eos::Henderson, None) => {
+            let s = annular::solve_from_f(&pe, f, rtol)?;
+            let w = super::wall::loss_fraction_with(&s, closure);
+            (s, w)
+        }
+        (Eos::Pade, None) => {
+            let s = annular::solve_from_f_with(&pe, f, rtol, closure)?;
+            let w = super::wall::loss_fraction_with(&s, closure);
+            (s, w)
+        }
     };
     let z_t = state.z_thermal();
     let g_t = closure.g(z_t);
@@ -419,6 +434,7 @@ pub fn solve_from_f(
         jump_length: xi,
         mean_free_path: ell,
         zeta: xi / ell,
+        wall_loss_fraction,
         state,
     })
 }

@@ -43,6 +43,7 @@
 //! * The loss per collision and the flux weighting follow from the
 //!   Maxwellian directly (above); no coefficient is taken from either paper.
 use super::annular::AnnularState;
+use super::closure::Constitutive;
 use super::constitutive::Henderson;
 use crate::{InvalidParameter, Param};
 use std::f64::consts::PI;
@@ -78,12 +79,17 @@ pub fn energy_loss_rate(mu_wall: f64, pressure: f64, temperature: f64) -> f64 {
 /// (the rest is lost in collisions in the bulk; 0 for the elastic wall),
 /// for a state of the paper's closure ([`Henderson::of`] its parameters).
 pub fn loss_fraction(state: &AnnularState) -> f64 {
+    loss_fraction_with(state, &Henderson::of(state.params()))
+}
+
+/// [`loss_fraction`] of a state solved with the closure `closure` (the
+/// heat flux at the thermal wall is `F z'` of that closure).
+pub fn loss_fraction_with(state: &AnnularState, closure: &dyn Constitutive) -> f64 {
     let p = state.params();
     if p.has_elastic_wall() {
         return 0.0;
     }
-    let c = Henderson::of(p);
-    let w = |r: f64| r * c.f_total(state.z(r)) * state.dz(r);
+    let w = |r: f64| r * closure.f_jet(state.z(r)).0 * state.dz(r);
     let (r_w, r_t) = (
         p.setting().elastic_r(p.omega()),
         p.setting().thermal_r(p.omega()),

@@ -7,6 +7,7 @@
 //! | `hydro_annular.rs` | annular state: Fig. 1 consistency, stiff/extreme cases |
 //! | `hydro_borders.rs` | spinodal ⊃ marginal (check 4), swapped narrower (check 5), k_max scaling, critical point |
 //! | `hydro_inelastic_wall.rs` | the k = 1 instability and spinodal with an inelastic outer wall on the Ω–f plane; MD cases of check 6 and Fig. 10 placed |
+//! | `md_inelastic_wall.rs` | MD with an inelastic outer wall against the inelastic-wall hydrostatics: wall share of the energy, profile (check 6) |
 //! | `hydro_growth.rs` | growth rates of the linearised hydrodynamics: zero crossing = marginal border, dispersion, γ₀(f), convergence (issue 16) |
 //! | `hydro_work_precision.rs` | error against run time of the solvers (golden/hydro_work_precision.csv) |
 //! | `md_equilibrium.rs`, `md_pressure.rs`, `md_profile.rs` | MD checks 1, 2 and 3 |
@@ -36,6 +37,7 @@ mod md_equilibrium;
 mod md_events;
 mod md_growth;
 mod md_hydro_limit;
+mod md_inelastic_wall;
 mod md_p1;
 mod md_pressure;
 mod md_profile;
@@ -58,6 +60,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(md_pressure::scenes());
     v.extend(md_profile::scenes());
     v.extend(md_hydro_limit::scenes());
+    v.extend(md_inelastic_wall::scenes());
     v.extend(md_p1::scenes());
     v.extend(md_events::scenes());
     v.extend(md_growth::scenes());

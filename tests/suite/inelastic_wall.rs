@@ -203,3 +203,39 @@ fn f_of_z_elastic_is_decreasing_with_a_lossy_wall() {
         }
     }
 }
+
+/// `compare-hydro --mu-wall`: the models carry the wall condition and the
+/// result gives the wall's share, MD and model, both in (0, 1); without
+/// the flag neither field appears.
+#[test]
+fn compare_hydro_with_an_inelastic_wall_reports_the_wall_share() {
+    let base = [
+        "md",
+        "compare-hydro",
+        "--omega",
+        "3",
+        "--n",
+        "421",
+        "--r-int",
+        "22",
+        "--warmup-cpp",
+        "100",
+        "--cpp",
+        "600",
+        "--json",
+        "-",
+        "-q",
+    ];
+    let with = json_without_seconds(&[&base[..], &["--mu-wall", "0.99"]].concat());
+    assert_eq!(with["mu_wall"], 0.99);
+    let md = with["wall_loss_fraction_md"]["value"].as_f64().unwrap();
+    let model = with["models"][0]["wall_loss_fraction"].as_f64().unwrap();
+    assert!(
+        md > 0.0 && md < 1.0 && model > 0.0 && model < 1.0,
+        "{md} {model}"
+    );
+    let elastic = json_without_seconds(&base);
+    assert!(elastic.get("mu_wall").is_none());
+    assert!(elastic.get("wall_loss_fraction_md").is_none());
+    assert!(elastic["models"][0].get("wall_loss_fraction").is_none());
+}

@@ -447,12 +447,17 @@ impl ObserverSet {
             _ => None,
         };
         let transport = match (&bins, want(ObservableKind::Transport), domain) {
-            (Some(b), true, Domain::Annulus { inner, .. }) => {
-                Some(transport::TransportObserver::new(
+            (Some(b), true, Domain::Annulus { inner, outer, .. }) => Some(
+                transport::TransportObserver::new(
                     b.clone(),
                     matches!(inner, crate::md::WallKind::Thermal { .. }),
-                ))
-            }
+                )
+                .with_lossy_wall(
+                    [inner, outer]
+                        .iter()
+                        .any(|w| matches!(w, crate::md::WallKind::Inelastic { .. })),
+                ),
+            ),
             _ => None,
         };
         Ok(Self {

@@ -48,6 +48,9 @@ pub struct TransportObserver {
     kinetic: Vec<Vec<f64>>,
     /// The engine's tallies did not match the grid at some sample.
     grid_mismatch: Option<(usize, usize)>,
+    /// The domain has an inelastic wall: report its share of the loss.
+    #[serde(default)]
+    lossy_wall: bool,
 }
 
 /// `observables.transport`.
@@ -65,6 +68,12 @@ pub struct TransportResult {
     pub q_collisional: Vec<Scalar>,
     /// Power lost at an inelastic wall (0 with elastic walls).
     pub wall_loss: Scalar,
+    /// The share of all dissipated power lost at the inelastic wall,
+    /// `Σ L_wall / Σ (L_wall + Σ_k L_k)` (ratio estimate over the
+    /// intervals; in a steady state the share of the injected power).
+    /// Absent with elastic walls.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_loss_fraction: Option<Scalar>,
     /// Number of sample intervals used.
     pub intervals: usize,
 }
@@ -84,7 +93,16 @@ impl TransportObserver {
             transfer: vec![Vec::new(); k + 1],
             kinetic: vec![Vec::new(); k],
             grid_mismatch: None,
+            lossy_wall: false,
         }
+    }
+
+    /// With `lossy` (an inelastic wall in the domain) the result carries
+    /// the wall's share of the loss, [`TransportResult::wall_loss_fraction`].
+    #[must_use]
+    pub fn with_lossy_wall(mut self, lossy: bool) -> Self {
+        self.lossy_wall = lossy;
+        self
     }
 
     /// The result.
@@ -147,8 +165,24 @@ impl TransportObserver {
             q_direct,
             q_collisional: q_coll,
             wall_loss: Scalar::from_estimate(&rate(&self.wall_loss)?),
+            wall_loss_fraction: self.wall_loss_fraction()?,
             intervals: n_int,
         })
+    }
+}
+
+impl TransportObserver {
+    /// [`TransportResult::wall_loss_fraction`]; `None` without an
+    /// inelastic wall.
+    fn wall_loss_fraction(&self) -> Result<Option<Scalar>, RunError> {
+        if !self.lossy_wall {
+            return Ok(None);
+        }
+        let total: Vec<f64> = (0..self.dt.len())
+            .map(|t| self.wall_loss[t] + self.loss.iter().map(|l| l[t]).sum::<f64>())
+            .collect();
+        let e = super::stat("transport", ratio_estimate(&self.wall_loss, &total))?;
+        Ok(Some(Scalar::from_estimate(&e)))
     }
 }
 
@@ -231,6 +265,31 @@ mod tests {
             assert!(r.wall_loss.value.abs() < 1e-12);
             let area = bins.areas()[1];
             assert!((r.loss.value[1].unwrap() - 3.0 / area).abs() < 1e-12);
+        }
+    }
+
+    /// Wall loss W and bulk loss B per unit time: the wall share is
+    /// W/(W + B); absent without an inelastic wall.
+    #[test]
+    fn wall_loss_fraction_is_the_wall_share() {
+        let bins = RadialBins::new(10.0, 20.0, 2).unwrap();
+        for (wall, want) in [(1.0, Some(0.25)), (0.0, None)] {
+            let mut o = TransportObserver::new(bins.clone(), true).with_lossy_wall(wall > 0.0);
+            for s in 0..20 {
+                let t = s as f64;
+                let acc = Accumulators {
+                    loss_by_bin: vec![1.0 * t, 2.0 * t],
+                    transfer_by_edge: vec![0.0; 3],
+                    energy_dissipated: (3.0 + wall) * t,
+                    ..Default::default()
+                };
+                o.on_sample(&view(t, &[[12.0, 0.0]], &[[0.0, 1.0]], &acc));
+            }
+            let got = o.finish().unwrap().wall_loss_fraction.map(|s| s.value);
+            match (got, want) {
+                (Some(g), Some(w)) => assert!((g - w).abs() < 1e-12, "{g}"),
+                (g, w) => assert_eq!(g, w),
+            }
         }
     }
 
