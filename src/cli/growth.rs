@@ -18,6 +18,7 @@ use crate::hydro::HydroError;
 use crate::hydro::annular::{self, AnnularState, HydroParams, WallSetting};
 use crate::hydro::growth::scan::{self, STATE_RTOL};
 use crate::hydro::growth::{GrowthProblem, Spectrum};
+use crate::hydro::model::WallBc;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -39,6 +40,11 @@ pub struct GrowthFlags {
     /// Inverse density at the elastic wall, z_Ω > π/(2√3).
     #[arg(long, allow_negative_numbers = true)]
     pub z_omega: Option<f64>,
+    /// Thermal-wall condition: `ideal` (T₁ = 0, no slip: the paper's wall)
+    /// or `jump` (the jump model's base state and temperature scale, the
+    /// linearised temperature jump and Maxwell slip; R = --r-int).
+    #[arg(long = "wall-bc", default_value = "ideal")]
+    pub wall_bc: String,
 }
 
 impl GrowthFlags {
@@ -51,6 +57,15 @@ impl GrowthFlags {
     /// and the time unit.
     fn r_int(&self) -> f64 {
         self.hydro.r_int.unwrap_or(DEFAULT_R_INT)
+    }
+
+    fn wall_bc(&self) -> Result<WallBc, HydroError> {
+        Ok(WallBc::parse("--wall-bc", &self.wall_bc)?)
+    }
+
+    /// The growth problem of `state` with these flags' R and wall condition.
+    fn problem<'a>(&self, state: &'a AnnularState) -> Result<GrowthProblem<'a>, HydroError> {
+        Ok(GrowthProblem::new(state, self.r_int())?.with_wall_bc(self.wall_bc()?))
     }
 
     fn state(&self) -> Result<AnnularState, HydroError> {
@@ -121,8 +136,9 @@ fn pairs(s: &Spectrum) -> Vec<[f64; 2]> {
 /// Bad input (exit 2), solver failure (1).
 pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
     let t = Instant::now();
+    let bc = a.flags.wall_bc()?;
     let state = a.flags.state()?;
-    let prob = GrowthProblem::new(&state, a.flags.r_int())?;
+    let prob = a.flags.problem(&state)?;
     let s = match a.grid {
         Some(g) => prob.spectrum(a.k, g)?,
         None => prob.converged(a.k)?,
@@ -136,13 +152,14 @@ pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
                 "f": state.f(), "z_omega": state.z_elastic(), "r_int": prob.r_unit(), "mu": prob.mu(),
                 "k": s.k, "gamma": s.gamma(), "eigenvalues": pairs(&s), "real": s.leading_real,
                 "static": s.is_static(), "velocity_amplitude": s.velocity_amplitude, "grid": s.grid,
-                "error_estimate": s.error_estimate, "seconds": seconds,
+                "error_estimate": s.error_estimate, "wall_bc": a.flags.wall_bc, "pressure": prob.pressure(),
+                "t_gas_wall": prob.t_gas_wall(), "mu_wall": a.flags.hydro.mu_wall, "seconds": seconds,
             })
         );
     } else {
         let e = s.eigenvalues[0];
         println!(
-            "k = {}: γ₀ = {:.10e}{} (MD units; {} mode, velocity amplitude {:.3e}); γ₁ = {:.6e} {:+.6e}i; f = {:.10}, μ = {:.6}, grid {} ({:.3} s)",
+            "k = {}: γ₀ = {:.10e}{} (MD units; {} mode, velocity amplitude {:.3e}); γ₁ = {:.6e} {:+.6e}i; f = {:.10}, μ = {:.6}, grid {}{} ({:.3} s)",
             s.k,
             e.re,
             if s.leading_real {
@@ -163,6 +180,16 @@ pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
             state.f(),
             prob.mu(),
             s.grid,
+            match (bc, a.flags.hydro.mu_wall) {
+                (WallBc::Ideal, None) => String::new(),
+                (bc, mw) => format!(
+                    "; {} thermal wall, P = {:.6e}, T_gas(wall) = {:.5} T_w{}",
+                    if bc == WallBc::Jump { "jump" } else { "ideal" },
+                    prob.pressure(),
+                    prob.t_gas_wall(),
+                    mw.map_or(String::new(), |m| format!(", μ_w = {m}"))
+                ),
+            },
             seconds
         );
     }
@@ -248,7 +275,7 @@ pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
             let p = a.flags.params()?;
             for i in 0..a.points {
                 let f = f0 + (f1 - f0) * i as f64 / (a.points - 1) as f64;
-                match scan::at_f(&p, a.flags.r_int(), f, a.k) {
+                match scan::at_f(&p, a.flags.r_int(), a.flags.wall_bc()?, f, a.k) {
                     Ok(pt) => rows.push(record(pt.f, pt.z_omega, &pt.spectrum)),
                     Err(e) if e.is_invalid_input() => return Err(e.into()),
                     Err(e) => {
@@ -265,7 +292,7 @@ pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
                 );
             }
             let state = a.flags.state()?;
-            let prob = GrowthProblem::new(&state, a.flags.r_int())?;
+            let prob = a.flags.problem(&state)?;
             for k in 1..=a.kmax {
                 match prob.converged(k) {
                     Ok(s) => rows.push(record(state.f(), state.z_elastic(), &s)),
@@ -330,7 +357,7 @@ pub fn bench() -> Result<serde_json::Value, Error> {
     let mut pt = None;
     for _ in 0..5 {
         let t = Instant::now();
-        let r = scan::at_f(&p3, DEFAULT_R_INT, 0.105, 1)?;
+        let r = scan::at_f(&p3, DEFAULT_R_INT, WallBc::Ideal, 0.105, 1)?;
         best = best.min(t.elapsed().as_secs_f64());
         pt = Some(r);
     }
@@ -343,7 +370,14 @@ pub fn bench() -> Result<serde_json::Value, Error> {
             })
         })?;
     let t = Instant::now();
-    let sc = scan::f_scan(&p5, DEFAULT_R_INT, 1, (lo * 0.9, hi * 1.02), 100)?;
+    let sc = scan::f_scan(
+        &p5,
+        DEFAULT_R_INT,
+        WallBc::Ideal,
+        1,
+        (lo * 0.9, hi * 1.02),
+        100,
+    )?;
     let t_scan = t.elapsed().as_secs_f64();
     let (fmin3, _) =
         crate::hydro::stability::marginal_interval(&p3, 1.0, 1e-10)?.ok_or_else(|| {
@@ -352,7 +386,7 @@ pub fn bench() -> Result<serde_json::Value, Error> {
                 reason: "none".into(),
             })
         })?;
-    let cr = scan::crossing(&p3, DEFAULT_R_INT, 1, fmin3, 1e-4)?;
+    let cr = scan::crossing(&p3, DEFAULT_R_INT, WallBc::Ideal, 1, fmin3, 1e-4)?;
     let cross_rel = (cr.f - fmin3).abs() / fmin3;
     let err_rel = pt.spectrum.error_estimate.unwrap_or(f64::NAN) / pt.spectrum.gamma().abs();
     let gmax = sc

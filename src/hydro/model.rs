@@ -321,6 +321,46 @@ pub fn jump_length(closure: &dyn Constitutive, z: f64) -> f64 {
     2.0 * 2f64.sqrt() * g * h / (3.0 * (1.0 + 2.0 * g))
 }
 
+/// `dξ/dZ` of [`jump_length`]: `ξ = c G H/(1 + 2G)`, `c = 2√2/3`,
+/// `dH/dG = −(3π/4)(1 + 2/(3G))/G²`, times `G'(Z)`.
+pub fn jump_length_dz(closure: &dyn Constitutive, z: f64) -> f64 {
+    let g = closure.g(z);
+    let b = 1.0 + 2.0 / (3.0 * g);
+    let h = 1.0 + 9.0 * PI / 16.0 * b * b;
+    let dh = -3.0 * PI / 4.0 * b / (g * g);
+    let one_2g = 1.0 + 2.0 * g;
+    let dxi_dg =
+        2.0 * 2f64.sqrt() / 3.0 * ((h + g * dh) * one_2g - 2.0 * g * h) / (one_2g * one_2g);
+    dxi_dg * closure.dg_dz(z)
+}
+
+/// The pressure `P = T_w/(τ_t − s (ξ/R) τ'_t z'_t)` of the temperature-jump
+/// condition for the density profile of `state` (module docs; `s = +1`
+/// main, −1 swapped; `xi` the jump length at the thermal wall in d, `r_unit`
+/// the hydrostatic unit of length in d).
+pub fn jump_pressure(
+    closure: &dyn Constitutive,
+    state: &AnnularState,
+    xi: f64,
+    r_unit: f64,
+    t_wall: f64,
+) -> f64 {
+    let p = state.params();
+    let z_t = state.z_thermal();
+    let g_t = closure.g(z_t);
+    let tau_t = z_t / (1.0 + 2.0 * g_t);
+    let s = match p.setting() {
+        WallSetting::Main => 1.0,
+        WallSetting::Swapped => -1.0,
+    };
+    let rt = p.setting().thermal_r(p.omega());
+    let one_2g = 1.0 + 2.0 * g_t;
+    let f2 = one_2g - 2.0 * z_t * closure.dg_dz(z_t);
+    let tau_p = f2 / (one_2g * one_2g);
+    let denom = tau_t - s * xi / r_unit * tau_p * state.dz(rt);
+    t_wall / denom
+}
+
 /// Enskog mean free path of hard disks `ℓ = 1/(2√2 n χ) = π/(8√2 G)` in d.
 pub fn mean_free_path(closure: &dyn Constitutive, z: f64) -> f64 {
     PI / (8.0 * 2f64.sqrt() * closure.g(z))
@@ -411,16 +451,7 @@ pub fn solve_from_f(
                 0.0,
                 "R > 0 disk diameters (finite)",
             )?;
-            let s = match p.setting() {
-                WallSetting::Main => 1.0,
-                WallSetting::Swapped => -1.0,
-            };
-            let rt = p.setting().thermal_r(p.omega());
-            let one_2g = 1.0 + 2.0 * g_t;
-            let f2 = one_2g - 2.0 * z_t * closure.dg_dz(z_t);
-            let tau_p = f2 / (one_2g * one_2g);
-            let denom = tau_t - s * xi / r_unit * tau_p * state.dz(rt);
-            let pj = t_wall / denom;
+            let pj = jump_pressure(closure, &state, xi, r_unit, t_wall);
             (pj, pj * tau_t - t_wall)
         }
     };
@@ -455,6 +486,21 @@ fn kappa_correction(scale: Option<PhysicalScale>) -> Result<KappaCorrection, Inv
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `dξ/dZ` against a central difference of `ξ(Z)`, dilute to dense.
+    #[test]
+    fn jump_length_derivative_is_the_difference_quotient() {
+        let h = Henderson::PAPER;
+        for z in [1.0, 1.5, 3.0, 10.0, 100.0] {
+            let dz = 1e-5 * z;
+            let fd = (jump_length(&h, z + dz) - jump_length(&h, z - dz)) / (2.0 * dz);
+            let an = jump_length_dz(&h, z);
+            assert!(
+                (an - fd).abs() <= 1e-7 * an.abs().max(1e-12),
+                "z = {z}: {an} vs {fd}"
+            );
+        }
+    }
 
     #[test]
     fn names_round_trip() {

@@ -178,15 +178,11 @@ fn stiff_cases_converge_with_a_lossy_wall() {
     }
 }
 
-/// Solvers that have the elastic wall only refuse a lossy one, naming μ_w.
+/// Solvers that have the elastic wall only (the 2-D states) refuse a
+/// lossy one, naming μ_w; a bad loss group is refused.
 #[test]
 fn elastic_only_solvers_refuse_a_lossy_wall() {
     let p = params(5.0, 81.09, WallSetting::Main, 0.1);
-    let st = annular::solve_from_f(&p, 0.06, 1e-10).unwrap();
-    let e = crate::hydro::growth::GrowthProblem::new(&st, 22.0)
-        .err()
-        .unwrap();
-    assert_eq!(e.invalid_parameter().unwrap().param, Param::MuWall);
     let e = crate::hydro2d::Grid::new(&p, 16, 16).err().unwrap();
     assert_eq!(e.invalid_parameter().unwrap().param, Param::MuWall);
     for bad in [-1.0, f64::NAN, f64::INFINITY] {

@@ -16,6 +16,7 @@ use crate::harness::{
 use crate::hydro::annular::{self, HydroParams, WallSetting};
 use crate::hydro::growth::scan::{self, STATE_RTOL};
 use crate::hydro::growth::{GRIDS, GrowthProblem};
+use crate::hydro::model::WallBc;
 use crate::hydro::stability;
 use crate::paper::GridLambda::{self, Paper as PAPER, Value as L};
 use crate::paper::{MU, R_INT};
@@ -134,7 +135,8 @@ impl Scene for Crossing {
                 for (which, fb, inward) in [("f_min", lo, 1.0), ("f_max", hi, -1.0)] {
                     let name = format!("{label}: {which} = {fb:.8}");
                     let t0 = std::time::Instant::now();
-                    let at = |f: f64| scan::at_f(&p, r, f, 1).map_err(|e| e.to_string());
+                    let at =
+                        |f: f64| scan::at_f(&p, r, WallBc::Ideal, f, 1).map_err(|e| e.to_string());
                     let (inner, outer, mid) = match (
                         at(fb * (1.0 + inward * CROSSING_REL)),
                         at(fb * (1.0 - inward * CROSSING_REL)),
@@ -454,7 +456,8 @@ fn gamma_of_f(out: &mut SceneOutput, ctx: &SceneContext) {
                 .map_err(|e| e.to_string())?
                 .ok_or("no k = 1 interval")?;
             let (a, b) = (lo - 0.25 * (hi - lo), hi + 0.25 * (hi - lo));
-            let pts = scan::f_scan(&p, R_INT, 1, (a, b), SCAN_POINTS).map_err(|e| e.to_string())?;
+            let pts = scan::f_scan(&p, R_INT, WallBc::Ideal, 1, (a, b), SCAN_POINTS)
+                .map_err(|e| e.to_string())?;
             Ok((lo, hi, pts))
         })();
         match res {

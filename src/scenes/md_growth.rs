@@ -18,6 +18,7 @@ use crate::harness::{
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro::growth::CONVERGED_REL;
 use crate::hydro::growth::scan;
+use crate::hydro::model::WallBc;
 use crate::md::observables::mode::{ModeObserver, jackknife_decay_time};
 use crate::md::{Domain, Engine, MdConfig, SampleSchedule, Stop};
 use crate::units::centre_accessible;
@@ -73,7 +74,7 @@ fn hydro_gamma(n: usize, perturbation: Perturbation) -> Result<(f64, f64, bool),
     let p = HydroParams::new(m.omega, m.lambda, WallSetting::Main)
         .map_err(|e| e.to_string())?
         .with_perturbation(perturbation);
-    let pt = scan::at_f(&p, m.r_unit, m.f, 1).map_err(|e| e.to_string())?;
+    let pt = scan::at_f(&p, m.r_unit, WallBc::Ideal, m.f, 1).map_err(|e| e.to_string())?;
     Ok((m.f, pt.spectrum.gamma(), pt.spectrum.leading_real))
 }
 

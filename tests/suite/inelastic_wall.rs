@@ -102,8 +102,8 @@ fn annular_reports_the_wall_loss() {
     assert!(0.0 < a && a < b && b < 1.0, "{a} {b}");
 }
 
-/// Bad input exits 2 naming the flag and its range; solvers that have
-/// the elastic wall only (growth rates, 2-D states) refuse `--mu-wall`.
+/// Bad input exits 2 naming the flag and its range; the solvers that have
+/// the elastic wall only (2-D states) refuse `--mu-wall`.
 #[test]
 fn bad_wall_input_is_refused_with_exit_2() {
     let base = ["hydro", "borders", "--omega", "5", "--lambda", "81.09"];
@@ -119,36 +119,20 @@ fn bad_wall_input_is_refused_with_exit_2() {
         assert_eq!(rc, 2, "{extra:?}: {err}");
         assert!(err.contains(names), "{extra:?}: {err}");
     }
-    for cmd in [
-        vec![
-            "hydro",
-            "growth",
-            "--omega",
-            "5",
-            "--lambda",
-            "81.09",
-            "--f",
-            "0.06",
-            "--mu-wall",
-            "0.9",
-            "--r-int",
-            "22",
-        ],
-        vec![
-            "hydro",
-            "branch",
-            "--omega",
-            "5",
-            "--lambda",
-            "81.09",
-            "--border",
-            "low",
-            "--mu-wall",
-            "0.9",
-            "--r-int",
-            "22",
-        ],
-    ] {
+    for cmd in [vec![
+        "hydro",
+        "branch",
+        "--omega",
+        "5",
+        "--lambda",
+        "81.09",
+        "--border",
+        "low",
+        "--mu-wall",
+        "0.9",
+        "--r-int",
+        "22",
+    ]] {
         let (rc, _, err) = run(&cmd);
         assert_eq!(rc, 2, "{cmd:?}: {err}");
         assert!(
@@ -238,4 +222,27 @@ fn compare_hydro_with_an_inelastic_wall_reports_the_wall_share() {
     assert!(elastic.get("mu_wall").is_none());
     assert!(elastic.get("wall_loss_fraction_md").is_none());
     assert!(elastic["models"][0].get("wall_loss_fraction").is_none());
+}
+
+/// `hydro growth`: `--mu-wall 1` is the elastic wall bitwise, a lossy wall
+/// changes γ₀; `--wall-bc jump` reports the jump's colder wall.
+#[test]
+fn growth_takes_the_wall_conditions() {
+    let base = [
+        "hydro", "growth", "--omega", "5", "--lambda", "81.09", "--f", "0.05", "--json",
+    ];
+    let g = |extra: &[&str]| json_without_seconds(&[&base[..], extra].concat());
+    let elastic = g(&[]);
+    let one = g(&["--mu-wall", "1", "--r-int", "22"]);
+    assert_eq!(elastic["eigenvalues"], one["eigenvalues"]);
+    let lossy = g(&["--mu-wall", "0.9", "--r-int", "22"]);
+    assert_ne!(elastic["gamma"], lossy["gamma"]);
+    let jump = g(&["--wall-bc", "jump"]);
+    assert_eq!(elastic["t_gas_wall"], 1.0);
+    let t = jump["t_gas_wall"].as_f64().unwrap();
+    assert!(t > 0.0 && t < 1.0, "{t}");
+    assert_ne!(elastic["gamma"], jump["gamma"]);
+    let (rc, _, err) = run(&[&base[..], &["--wall-bc", "slip"]].concat());
+    assert_eq!(rc, 2, "{err}");
+    assert!(err.contains("--wall-bc"), "{err}");
 }

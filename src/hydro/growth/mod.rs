@@ -31,15 +31,32 @@
 //!   (1992), the frictionless limit of its flat-wall conditions).
 //! * **Elastic wall: zero heat flux**, `κ₀ T₁' + κ₁ T₀' = 0` (paper,
 //!   eq. (boundary): no energy crosses an elastic wall).
-//! * **Thermal wall: `T₁ = 0`** (the paper's `T = T_w`; the temperature-jump
-//!   variant of [`crate::hydro::model`] is not carried over here).
-//! * **Thermal wall: no slip**, `u_r = u_θ = 0`: the diffuse wall re-emits
-//!   disks with zero mean tangential velocity; at vanishing Knudsen number
-//!   the Maxwell slip length (∝ mean free path) vanishes and the condition
-//!   is no-slip (Maxwell 1879, accommodation 1; C. Cercignani, *The
-//!   Boltzmann Equation and its Applications* (Springer, 1988), ch. V).
-//! * No μ_w-dependent inelastic-wall condition: the hydrostatic solver has
-//!   no inelastic-wall setting, so there is no base state to perturb.
+//! * **Inelastic non-thermal wall** (μ_w < 1): the heat flux into the wall
+//!   is its energy loss, `−n_r κ T' = D = (1 − μ_w²) p T^{1/2}/√(2π)`
+//!   ([`crate::hydro::wall`]), linearised:
+//!   `κ₀T₁' + κ₁T₀' + n_r [(D/p) p₁ + (D/2T) T₁] = 0`, with
+//!   `1 − μ_w² = 2√2 β_w/R` from the base state's β_w (so the row is the
+//!   linearisation of the condition the base state satisfies).
+//! * **Thermal wall, ideal** ([`WallBc::Ideal`], default): `T₁ = 0` (the
+//!   paper's `T = T_w`) and **no slip**, `u_r = u_θ = 0`: the diffuse wall
+//!   re-emits disks with zero mean tangential velocity; at vanishing
+//!   Knudsen number the Maxwell slip length (∝ mean free path) vanishes
+//!   and the condition is no-slip (Maxwell 1879, accommodation 1;
+//!   C. Cercignani, *The Boltzmann Equation and its Applications*
+//!   (Springer, 1988), ch. V).
+//! * **Thermal wall with the Knudsen layer** ([`WallBc::Jump`],
+//!   [`GrowthProblem::with_wall_bc`]): the base state is the jump model's
+//!   of [`crate::hydro::model`] (same density profile, pressure
+//!   `P = T_w/(τ_t − s (ξ/R) τ'_t z'_t)`, so the gas at the wall is colder
+//!   than T_w and every rate is on that temperature scale); the rows are
+//!   the linearised jump `T₁ + n_r (ξ T₁' + ξ_n T₀' n₁) = 0` (ξ depends on
+//!   n only) and Maxwell's first-order slip with full accommodation,
+//!   `w + n_r ℓ_s (w' − w/r + k u_r/r) = 0`, `ℓ_s = η/(2j)`,
+//!   `j = (p/T)√(T/2π)` the wall collision rate (the tangential-momentum
+//!   balance of incoming and diffusely re-emitted disks, Maxwell 1879;
+//!   E. H. Kennard, *Kinetic Theory of Gases* (1938), § 180; written with
+//!   the model's own η, as ξ is with its κ; ℓ_s → the mean free path
+//!   1/(2√2 n) in the dilute limit). `u_r = 0` at both walls.
 //!
 //! # Units and the extra parameter
 //! Lengths in `d`, time in `d (m/T₀)^½`, so γ compares with MD directly.
@@ -71,7 +88,10 @@ pub mod transport;
 
 use super::HydroError;
 use super::annular::AnnularState;
+use super::constitutive::Henderson;
+use super::model::{self, WallBc};
 use crate::InvalidParameter;
+use crate::units::N_CLOSE;
 use cheb::Cheb;
 
 /// The grids tried by [`GrowthProblem::converged`], coarse to fine: the
@@ -150,6 +170,10 @@ pub struct GrowthProblem<'a> {
     state: &'a AnnularState,
     r_unit: f64,
     one_minus_mu: f64,
+    /// The base state's pressure scale P = p/(n_c T_w) (ideal wall: the
+    /// state's; jump: [`crate::hydro::model::jump_pressure`]).
+    pressure: f64,
+    walls: operator::Walls,
 }
 
 impl<'a> GrowthProblem<'a> {
@@ -160,9 +184,6 @@ impl<'a> GrowthProblem<'a> {
     /// `R > √(3Λ/(2π))`, i.e. the implied restitution `μ = 1 − 3Λ/(2πR²)`
     /// lies in `(0, 1)`.
     pub fn new(state: &'a AnnularState, r_unit: f64) -> Result<Self, HydroError> {
-        state
-            .params()
-            .require_elastic_wall("the growth-rate operator")?;
         let lambda = state.params().lambda();
         let rmin = (3.0 * lambda / (2.0 * std::f64::consts::PI)).sqrt();
         InvalidParameter::check_gt(
@@ -171,11 +192,60 @@ impl<'a> GrowthProblem<'a> {
             rmin,
             &format!("R_int > √(3Λ/2π) = {rmin:.6} (restitution μ = 1 − 3Λ/(2πR²) in (0, 1))"),
         )?;
+        // 1 − μ_w² = 2√2 β_w/R (crate::hydro::wall), with the R of this
+        // problem, so the wall row linearises the base state's condition.
+        let wall_loss = 2.0 * std::f64::consts::SQRT_2 * state.params().wall_loss() / r_unit;
         Ok(Self {
             state,
             r_unit,
             one_minus_mu: 3.0 * lambda / (2.0 * std::f64::consts::PI * r_unit * r_unit),
+            pressure: state.pressure(),
+            walls: operator::Walls {
+                wall_loss,
+                jump: None,
+            },
         })
+    }
+
+    /// The same problem with the thermal-wall condition `bc`: with
+    /// [`WallBc::Jump`] the base state is the jump model's (same density
+    /// profile, pressure [`crate::hydro::model::jump_pressure`], so every
+    /// temperature and rate on its scale), and the operator's thermal-wall
+    /// rows are the linearised jump `T₁ + s ξ T₁' + s ξ_n T₀' n₁ = 0` and
+    /// Maxwell's slip `w + s ℓ_s (w' − w/r) = 0` (see the module docs).
+    pub fn with_wall_bc(mut self, bc: WallBc) -> Self {
+        match bc {
+            WallBc::Ideal => {
+                self.pressure = self.state.pressure();
+                self.walls.jump = None;
+            }
+            WallBc::Jump => {
+                let h = Henderson::of(self.state.params());
+                let z_t = self.state.z_thermal();
+                let xi = model::jump_length(&h, z_t);
+                self.pressure = model::jump_pressure(&h, self.state, xi, self.r_unit, 1.0);
+                // dξ/dn = (dξ/dZ)(dZ/dn), Z = n_c/n.
+                let dxi_dn = -model::jump_length_dz(&h, z_t) * z_t * z_t / N_CLOSE;
+                self.walls.jump = Some(operator::Jump { xi, dxi_dn });
+            }
+        }
+        self
+    }
+
+    /// The base state's pressure scale `P = p/(n_c T_w)`.
+    pub fn pressure(&self) -> f64 {
+        self.pressure
+    }
+
+    /// The gas temperature at the thermal wall, `T/T_w` (1 for the ideal
+    /// wall; `P τ(z_t)` with the jump).
+    pub fn t_gas_wall(&self) -> f64 {
+        let h = Henderson::of(self.state.params());
+        let z_t = self.state.z_thermal();
+        if self.walls.jump.is_none() {
+            return 1.0;
+        }
+        self.pressure * z_t / (1.0 + 2.0 * h.g(z_t))
     }
 
     /// The inner radius in `d` (the hydrostatic unit of length).
@@ -243,7 +313,13 @@ impl<'a> GrowthProblem<'a> {
         }
         let p = self.state.params();
         let cheb = Cheb::new(grid, 1.0, p.omega());
-        let nodes = operator::base_nodes(self.state, self.r_unit, self.one_minus_mu, &cheb.r);
+        let nodes = operator::base_nodes(
+            self.state,
+            self.pressure,
+            self.r_unit,
+            self.one_minus_mu,
+            &cheb.r,
+        );
         let mut dcheb = cheb.clone();
         for v in dcheb.d.col_iter_mut() {
             for x in v.iter_mut() {
@@ -254,7 +330,8 @@ impl<'a> GrowthProblem<'a> {
             what: format!("growth-rate eigenproblem (k = {k}, grid {grid})"),
             reason,
         };
-        let red = operator::assemble(&dcheb, &nodes, k as f64, p.setting()).map_err(fail)?;
+        let red =
+            operator::assemble(&dcheb, &nodes, k as f64, p.setting(), &self.walls).map_err(fail)?;
         let eig = faer::linalg::solvers::Eigen::new_from_real(red.m.as_ref())
             .map_err(|e| fail(format!("{e:?}")))?;
         let s = eig.S();
@@ -330,6 +407,72 @@ mod tests {
             "γ₀ = {a}: the leading mode must be the physical one"
         );
         assert!((a - b).abs() < 1e-6 * a.abs(), "{a} vs {b}");
+    }
+
+    /// With an inelastic wall (μ_w = 0.99, R = 22) γ₀ changes sign at the
+    /// marginal border of the hydrostatics with the same wall (its Robin
+    /// end, `stability::wall_robin`): the operator's wall row linearises
+    /// the condition the base state satisfies.
+    #[test]
+    fn lossy_wall_growth_rate_changes_sign_at_its_marginal_border() {
+        let lambda = 2.0 * std::f64::consts::PI / 3.0 * 0.08 * 22.0 * 22.0;
+        let beta = crate::hydro::wall::loss_group(0.99, 22.0).unwrap();
+        let p = HydroParams::new(5.0, lambda, WallSetting::Main)
+            .unwrap()
+            .with_wall_loss(beta)
+            .unwrap();
+        let (fmin, fmax) = crate::hydro::stability::marginal_interval(&p, 1.0, 1e-10)
+            .unwrap()
+            .unwrap();
+        for (f, inside) in [(fmin, 1.0), (fmax, -1.0)] {
+            let g = |f: f64| {
+                let st = solve_from_f(&p, f, 1e-12).unwrap();
+                GrowthProblem::new(&st, 22.0).unwrap().converged(1).unwrap()
+            };
+            let (lo, hi) = (g(f * (1.0 - 1e-5)), g(f * (1.0 + 1e-5)));
+            assert!(
+                inside * lo.gamma() < 0.0 && inside * hi.gamma() > 0.0,
+                "f = {f}: {} {}",
+                lo.gamma(),
+                hi.gamma()
+            );
+            assert!(lo.is_static() && hi.is_static());
+        }
+    }
+
+    /// `with_wall_bc(Ideal)` is the default problem, bitwise; with the jump
+    /// the base state is colder at the wall (P and T_gas below the ideal
+    /// ones) and the spectrum differs.
+    #[test]
+    fn ideal_wall_bc_is_the_default_and_the_jump_changes_the_scale() {
+        let st = paper_state(5.0, 0.05);
+        let base = GrowthProblem::new(&st, 22.0).unwrap();
+        let ideal = base.clone().with_wall_bc(WallBc::Ideal);
+        assert_eq!(
+            base.spectrum(1, 40).unwrap(),
+            ideal.spectrum(1, 40).unwrap()
+        );
+        assert_eq!(ideal.t_gas_wall(), 1.0);
+        let jump = base.clone().with_wall_bc(WallBc::Jump);
+        assert!(jump.pressure() < ideal.pressure());
+        assert!(jump.t_gas_wall() > 0.0 && jump.t_gas_wall() < 1.0);
+        assert_ne!(
+            jump.spectrum(1, 40).unwrap(),
+            ideal.spectrum(1, 40).unwrap()
+        );
+    }
+
+    /// With the jump the k = 1 zero crossing at the paper's mapped Fig. 10
+    /// state (Ω' = 4.8667, Λ' = 84.823, R' = 22.5) moves from the ideal
+    /// wall's f'_min = 0.04122 to 0.0385, where issue 22's independent
+    /// shooting calculation with a linearised jump put it; the mode there
+    /// is static (a hydrostatic marginal mode of the jump model).
+    #[test]
+    fn jump_moves_the_zero_crossing_to_the_shooting_result() {
+        let p = HydroParams::new(109.5 / 22.5, 84.82300164692437, WallSetting::Main).unwrap();
+        let c = scan::crossing(&p, 22.5, WallBc::Jump, 1, 0.0385, 0.01).unwrap();
+        assert!((c.f - 0.0385).abs() < 2e-4, "{}", c.f);
+        assert!(c.spectrum.is_static(), "{:?}", c.spectrum);
     }
 
     /// γ₀ changes sign at the 1-D marginal border (Ω = 3, Λ = 81.09: f_min

@@ -45,18 +45,20 @@ pub(crate) struct Node {
     pub zeta: f64,
 }
 
-/// Base-state coefficients on the nodes `r̂_j` (hydrostatic units of `R`).
+/// Base-state coefficients on the nodes `r̂_j` (hydrostatic units of `R`),
+/// with the pressure scale `P = p_scaled` (the ideal wall's
+/// `state.pressure()`, or the jump model's):
 ///
 /// ```text
 /// n₀ = n_c/z,   T₀ = P z/(1 + 2G(z)),   dT₀/dr = P z' (1 + 2G − 2zG')/(R (1 + 2G)²)
 /// ```
 pub(crate) fn base_nodes(
     state: &AnnularState,
+    p_scaled: f64,
     r_unit: f64,
     one_minus_mu: f64,
     rhat: &[f64],
 ) -> Vec<Node> {
-    let p_scaled = state.pressure();
     let h = Henderson::of(state.params());
     rhat.iter()
         .map(|&rh| {
@@ -90,6 +92,26 @@ pub(crate) fn base_nodes(
         .collect()
 }
 
+/// The wall conditions beyond the paper's ideal walls.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Walls {
+    /// `1 − μ_w²` of the non-thermal wall (0: elastic). Its energy loss
+    /// per unit length `D = (1 − μ_w²) p T^{1/2}/√(2π)` equals the heat
+    /// flux into it ([`crate::hydro::wall`]).
+    pub wall_loss: f64,
+    /// The temperature jump at the thermal wall, if any.
+    pub jump: Option<Jump>,
+}
+
+/// The Knudsen-layer condition at the thermal wall ([`crate::hydro::model`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Jump {
+    /// Jump length ξ at the wall (d).
+    pub xi: f64,
+    /// `dξ/dn` at the wall (d³).
+    pub dxi_dn: f64,
+}
+
 /// Field blocks of the unknown vector.
 pub(crate) const N1: usize = 0;
 pub(crate) const T1: usize = 1;
@@ -115,13 +137,16 @@ pub(crate) struct Reduced {
 /// boundary unknowns (`T₁, u_r, w` at both walls).
 ///
 /// Boundary conditions (each with its source in [`super`]'s docs):
-/// thermal wall `T₁ = 0, u_r = 0, w = 0`; elastic wall `u_r = 0`,
-/// `s = 0` (`τ_rθ = 0`), `κ₀T₁' + κ₁T₀' = 0` (no heat flux).
+/// thermal wall `T₁ = 0, u_r = 0, w = 0` (with `walls.jump`: the
+/// linearised jump and Maxwell slip instead of `T₁ = 0`, `w = 0`);
+/// elastic wall `u_r = 0`, `s = 0` (`τ_rθ = 0`), `κ₀T₁' + κ₁T₀' = 0` (no
+/// heat flux; with `walls.wall_loss > 0` the flux is the wall's loss).
 pub(crate) fn assemble(
     cheb: &Cheb,
     nodes: &[Node],
     k: f64,
     setting: WallSetting,
+    walls: &Walls,
 ) -> Result<Reduced, String> {
     let np = cheb.len();
     let (thermal, elastic) = match setting {
@@ -147,6 +172,14 @@ pub(crate) fn assemble(
         op.energy(i);
     }
     op.wall_rows(thermal, elastic);
+    // n_r of each wall: +1 at the outer wall r[0], −1 at the inner r[N].
+    let outward = |i: usize| if i == 0 { 1.0 } else { -1.0 };
+    if walls.wall_loss > 0.0 {
+        op.lossy_wall_row(elastic, outward(elastic), walls.wall_loss);
+    }
+    if let Some(j) = walls.jump {
+        op.jump_rows(thermal, outward(thermal), j);
+    }
     reduce(op.a, &op.bdiag, np, thermal, elastic)
 }
 
@@ -297,6 +330,49 @@ impl Operator<'_> {
         }
         self.a[(row, idx(T1, elastic))] += ne.kappa_t * ne.dt;
         self.a[(row, idx(N1, elastic))] += ne.kappa_n * ne.dt;
+    }
+}
+
+impl Operator<'_> {
+    /// The inelastic wall's energy condition `−n_r κ T' = D(p, T)`,
+    /// `D = (1 − μ_w²) p T^{1/2}/√(2π)`, linearised and divided by `n_r`:
+    /// `κ₀T₁' + κ₁T₀' + n_r [(D/p) p₁ + (D/2T) T₁] = 0` (the terms added to
+    /// the elastic wall's row).
+    fn lossy_wall_row(&mut self, wall: usize, n_r: f64, loss: f64) {
+        let np = self.np;
+        let idx = |f: usize, j: usize| f * np + j;
+        let nw = &self.nodes[wall];
+        let d = loss * nw.p * nw.t.sqrt() / (2.0 * std::f64::consts::PI).sqrt();
+        let row = idx(T1, wall);
+        self.a[(row, idx(N1, wall))] += n_r * d / nw.p * nw.p_n;
+        self.a[(row, idx(T1, wall))] += n_r * (d / nw.p * nw.p_t + d / (2.0 * nw.t));
+    }
+
+    /// The thermal wall with the Knudsen layer, replacing `T₁ = 0` and
+    /// `w = 0`: the linearised jump `T − T_w = −ξ ∂T/∂n` (`∂/∂n = n_r ∂/∂r`,
+    /// ξ a function of n only), `T₁ + n_r (ξ T₁' + ξ_n T₀' n₁) = 0`, and
+    /// Maxwell's slip with full accommodation, `u_θ = −n_r ℓ_s τ_rθ/η`:
+    /// `w + n_r ℓ_s (w' − w/r + k u_r/r) = 0`, `ℓ_s = η/(2j)` with the wall
+    /// collision rate `j = (p/T)√(T/2π)` (J. C. Maxwell, Phil. Trans. R.
+    /// Soc. 170, 231 (1879), the tangential-momentum balance of incoming and
+    /// diffusely re-emitted disks, written with the model's own η as ξ is
+    /// with its κ; ℓ_s is the mean free path 1/(2√2 n) in the dilute limit).
+    fn jump_rows(&mut self, wall: usize, n_r: f64, jump: Jump) {
+        let (np, k, d) = (self.np, self.k, self.d);
+        let idx = |f: usize, j: usize| f * np + j;
+        let nw = self.nodes[wall];
+        let row = idx(T1, wall);
+        for j in 0..np {
+            self.a[(row, idx(T1, j))] += n_r * jump.xi * d[(wall, j)];
+        }
+        self.a[(row, idx(N1, wall))] += n_r * jump.dxi_dn * nw.dt;
+        let slip = nw.eta * (2.0 * std::f64::consts::PI * nw.t).sqrt() / (2.0 * nw.p);
+        let row = idx(W, wall);
+        for j in 0..np {
+            self.a[(row, idx(W, j))] += n_r * slip * d[(wall, j)];
+        }
+        self.a[(row, idx(W, wall))] -= n_r * slip / nw.r;
+        self.a[(row, idx(UR, wall))] += n_r * slip * k / nw.r;
     }
 }
 

@@ -4,6 +4,7 @@ use super::{GrowthProblem, Spectrum};
 use crate::InvalidParameter;
 use crate::hydro::HydroError;
 use crate::hydro::annular::{self, HydroParams};
+use crate::hydro::model::WallBc;
 use crate::hydro::roots::brent_known;
 
 /// Tolerance of the annular solves under a growth rate: the base state
@@ -33,13 +34,22 @@ pub struct ScanPoint {
     pub spectrum: Spectrum,
 }
 
-/// The spectrum of mode `k` at the state with area fraction `f`.
+/// The spectrum of mode `k` at the state with area fraction `f`, with the
+/// thermal-wall condition `bc` ([`GrowthProblem::with_wall_bc`]).
 ///
 /// # Errors
 /// As [`annular::solve_from_f`] and [`GrowthProblem::converged`].
-pub fn at_f(p: &HydroParams, r_unit: f64, f: f64, k: u32) -> Result<ScanPoint, HydroError> {
+pub fn at_f(
+    p: &HydroParams,
+    r_unit: f64,
+    bc: WallBc,
+    f: f64,
+    k: u32,
+) -> Result<ScanPoint, HydroError> {
     let state = annular::solve_from_f(p, f, STATE_RTOL)?;
-    let spectrum = GrowthProblem::new(&state, r_unit)?.converged(k)?;
+    let spectrum = GrowthProblem::new(&state, r_unit)?
+        .with_wall_bc(bc)
+        .converged(k)?;
     Ok(ScanPoint {
         f: state.f(),
         z_omega: state.z_elastic(),
@@ -56,6 +66,7 @@ pub fn at_f(p: &HydroParams, r_unit: f64, f: f64, k: u32) -> Result<ScanPoint, H
 pub fn f_scan(
     p: &HydroParams,
     r_unit: f64,
+    bc: WallBc,
     k: u32,
     (f_from, f_to): (f64, f64),
     points: usize,
@@ -66,7 +77,7 @@ pub fn f_scan(
     (0..points)
         .map(|i| {
             let f = f_from + (f_to - f_from) * i as f64 / (points - 1) as f64;
-            at_f(p, r_unit, f, k)
+            at_f(p, r_unit, bc, f, k)
         })
         .collect()
 }
@@ -93,13 +104,14 @@ pub const CROSSING_FTOL: f64 = 1e-9;
 pub fn crossing(
     p: &HydroParams,
     r_unit: f64,
+    bc: WallBc,
     k: u32,
     f_guess: f64,
     rel: f64,
 ) -> Result<Crossing, HydroError> {
     let (fa, fb) = (f_guess * (1.0 - rel), f_guess * (1.0 + rel));
-    let ga = at_f(p, r_unit, fa, k)?.spectrum.gamma();
-    let gb = at_f(p, r_unit, fb, k)?.spectrum.gamma();
+    let ga = at_f(p, r_unit, bc, fa, k)?.spectrum.gamma();
+    let gb = at_f(p, r_unit, bc, fb, k)?.spectrum.gamma();
     if ga.signum() == gb.signum() {
         return Err(HydroError::NoBracket {
             what: format!("zero of γ₀(f) for k = {k} (γ₀ = {ga:e}, {gb:e} at the ends)"),
@@ -109,7 +121,7 @@ pub fn crossing(
     }
     let f = brent_known(
         "zero of γ₀(f)",
-        |f: f64| Ok(at_f(p, r_unit, f, k)?.spectrum.gamma()),
+        |f: f64| Ok(at_f(p, r_unit, bc, f, k)?.spectrum.gamma()),
         fa,
         ga,
         fb,
@@ -119,6 +131,6 @@ pub fn crossing(
     Ok(Crossing {
         f,
         bracket: [(fa, ga), (fb, gb)],
-        spectrum: at_f(p, r_unit, f, k)?.spectrum,
+        spectrum: at_f(p, r_unit, bc, f, k)?.spectrum,
     })
 }
