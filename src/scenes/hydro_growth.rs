@@ -104,10 +104,6 @@ impl Scene for Crossing {
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let engine = || Reference {
-            value: Value::exact(0.0),
-            source: Source::Engine("hydrostatics: stability::marginal_interval (Prüfer)".into()),
-        };
         for setting in [WallSetting::Main, WallSetting::Swapped] {
             for &(omega, lambda) in CASES {
                 let label = format!("{} Ω = {omega}, Λ = {lambda}", setting.name());
@@ -132,71 +128,30 @@ impl Scene for Crossing {
                         continue;
                     }
                 };
-                for (which, fb, inward) in [("f_min", lo, 1.0), ("f_max", hi, -1.0)] {
-                    let name = format!("{label}: {which} = {fb:.8}");
-                    let t0 = std::time::Instant::now();
-                    let at =
-                        |f: f64| scan::at_f(&p, r, WallBc::Ideal, f, 1).map_err(|e| e.to_string());
-                    let (inner, outer, mid) = match (
-                        at(fb * (1.0 + inward * CROSSING_REL)),
-                        at(fb * (1.0 - inward * CROSSING_REL)),
-                        at(fb),
-                    ) {
-                        (Ok(a), Ok(b), Ok(c)) => (a, b, c),
-                        (Err(e), _, _) | (_, Err(e), _) | (_, _, Err(e)) => {
-                            out.checks.push(Check::error(name, &e, Rule::Exact));
-                            continue;
-                        }
-                    };
-                    let secs = t0.elapsed().as_secs_f64();
-                    let (gi, go) = (inner.spectrum.gamma(), outer.spectrum.gamma());
-                    out.checks.push(
-                        Check::statement(
-                            format!(
-                                "{name}: γ₀ > 0 at f (1 {} 1e-5) (inside), < 0 outside",
-                                if inward > 0.0 { "+" } else { "−" }
-                            ),
-                            gi > 0.0 && go < 0.0,
-                            format!(
-                                "γ₀ inside {gi:.4e}, outside {go:.4e} (MD units, R_int = {r:.3})"
-                            ),
-                            Source::Engine("hydrostatics: marginal border".into()),
-                        )
-                        .timed(secs),
-                    );
-                    // Secant zero between the two bracketing points.
-                    let (fi, fo) = (inner.f, outer.f);
-                    let fx = fo + (fi - fo) * (-go) / (gi - go);
-                    out.checks.push(Check::compare(
-                        format!("{name}: zero of γ₀(f) (secant) vs the 1-D border"),
-                        Value::exact(fx),
-                        Reference {
-                            value: Value::exact(fb),
-                            ..engine()
-                        },
-                        Rule::Truncation {
-                            bound: CROSSING_REL * fb,
-                            reason: "target: 1e-5 relative".into(),
-                        },
-                    ));
-                    let s = &mid.spectrum;
-                    out.checks.push(Check::statement(
-                        format!("{name}: the mode at the border is static"),
-                        s.leading_real && s.velocity_amplitude < STATIC_AT_BORDER,
-                        format!(
-                            "γ₀ = {:.3e}, real = {}, velocity amplitude {:.3e} (< {STATIC_AT_BORDER:e}), γ₁ = {:.4e}{:+.4e}i, grid {}",
-                            s.gamma(),
-                            s.leading_real,
-                            s.velocity_amplitude,
-                            s.eigenvalues[1].re,
-                            s.eigenvalues[1].im,
-                            s.grid
-                        ),
-                        Source::Analytic("at γ = 0, u = 0 the linearised equations are the (MSA) problem".into()),
-                    ));
-                }
+                crossing_checks(&mut out, &p, r, &label, (lo, hi));
             }
         }
+        // The inelastic outer wall (μ_w = 0.99, R = 22): the operator's
+        // linearised wall row against the hydrostatic Robin end.
+        let lossy = params(5.0, PAPER, WallSetting::Main, ctx.perturbation).and_then(|p| {
+            crate::hydro::wall::loss_group(0.99, R_INT)
+                .map_err(|e| e.to_string())
+                .and_then(|b| p.with_wall_loss(b).map_err(|e| e.to_string()))
+        });
+        let label = "main Ω = 5, Λ = 81.09, μ_w = 0.99 (R = 22)";
+        match lossy.and_then(|p| {
+            stability::marginal_interval(&p, 1.0, GROWTH_BORDER_RTOL)
+                .map_err(|e| e.to_string())
+                .map(|iv| (p, iv))
+        }) {
+            Ok((p, Some(iv))) => crossing_checks(&mut out, &p, R_INT, label, iv),
+            Ok((_, None)) => {
+                out.checks
+                    .push(Check::error(label, &"no k = 1 interval", Rule::Exact))
+            }
+            Err(e) => out.checks.push(Check::error(label, &e, Rule::Exact)),
+        }
+        jump_crossing_check(&mut out, ctx);
         out
     }
 }
@@ -575,3 +530,137 @@ fn convergence(out: &mut SceneOutput, ctx: &SceneContext) {
         }
     }
 }
+
+/// γ₀(k = 1) at both borders `(lo, hi)` of `p` (R = `r`): sign change
+/// within [`CROSSING_REL`], the secant zero against the border, a static
+/// mode there.
+fn crossing_checks(
+    out: &mut SceneOutput,
+    p: &HydroParams,
+    r: f64,
+    label: &str,
+    (lo, hi): (f64, f64),
+) {
+    let engine = || Reference {
+        value: Value::exact(0.0),
+        source: Source::Engine("hydrostatics: stability::marginal_interval (Prüfer)".into()),
+    };
+    for (which, fb, inward) in [("f_min", lo, 1.0), ("f_max", hi, -1.0)] {
+        let name = format!("{label}: {which} = {fb:.8}");
+        let t0 = std::time::Instant::now();
+        let at = |f: f64| scan::at_f(&p, r, WallBc::Ideal, f, 1).map_err(|e| e.to_string());
+        let (inner, outer, mid) = match (
+            at(fb * (1.0 + inward * CROSSING_REL)),
+            at(fb * (1.0 - inward * CROSSING_REL)),
+            at(fb),
+        ) {
+            (Ok(a), Ok(b), Ok(c)) => (a, b, c),
+            (Err(e), _, _) | (_, Err(e), _) | (_, _, Err(e)) => {
+                out.checks.push(Check::error(name, &e, Rule::Exact));
+                continue;
+            }
+        };
+        let secs = t0.elapsed().as_secs_f64();
+        let (gi, go) = (inner.spectrum.gamma(), outer.spectrum.gamma());
+        out.checks.push(
+            Check::statement(
+                format!(
+                    "{name}: γ₀ > 0 at f (1 {} 1e-5) (inside), < 0 outside",
+                    if inward > 0.0 { "+" } else { "−" }
+                ),
+                gi > 0.0 && go < 0.0,
+                format!("γ₀ inside {gi:.4e}, outside {go:.4e} (MD units, R_int = {r:.3})"),
+                Source::Engine("hydrostatics: marginal border".into()),
+            )
+            .timed(secs),
+        );
+        // Secant zero between the two bracketing points.
+        let (fi, fo) = (inner.f, outer.f);
+        let fx = fo + (fi - fo) * (-go) / (gi - go);
+        out.checks.push(Check::compare(
+            format!("{name}: zero of γ₀(f) (secant) vs the 1-D border"),
+            Value::exact(fx),
+            Reference {
+                value: Value::exact(fb),
+                ..engine()
+            },
+            Rule::Truncation {
+                bound: CROSSING_REL * fb,
+                reason: "target: 1e-5 relative".into(),
+            },
+        ));
+        let s = &mid.spectrum;
+        out.checks.push(Check::statement(
+                format!("{name}: the mode at the border is static"),
+                s.leading_real && s.velocity_amplitude < STATIC_AT_BORDER,
+                format!(
+                    "γ₀ = {:.3e}, real = {}, velocity amplitude {:.3e} (< {STATIC_AT_BORDER:e}), γ₁ = {:.4e}{:+.4e}i, grid {}",
+                    s.gamma(),
+                    s.leading_real,
+                    s.velocity_amplitude,
+                    s.eigenvalues[1].re,
+                    s.eigenvalues[1].im,
+                    s.grid
+                ),
+                Source::Analytic("at γ = 0, u = 0 the linearised equations are the (MSA) problem".into()),
+            ));
+    }
+}
+
+/// The Knudsen-layer thermal wall in the growth operator at the mapped
+/// Fig. 10 state (Ω' = 4.8667, Λ' = 84.823, R' = 22.5): the k = 1 zero
+/// crossing moves from f'_min = 0.04122 (ideal wall) to where issue 22's
+/// independent shooting calculation with a linearised jump put it, 0.0385
+/// (quoted to 4 decimals), and the mode there is static.
+fn jump_crossing_check(out: &mut SceneOutput, ctx: &SceneContext) {
+    let m = centre_accessible(R_INT, 5.0, MU, 527);
+    let name = format!(
+        "main Ω' = {:.4}, Λ' = {:.3}, R' = {}, temperature jump: zero of γ₀(f') (k = 1)",
+        m.omega, m.lambda, m.r_unit
+    );
+    let t0 = std::time::Instant::now();
+    let c = HydroParams::new(m.omega, m.lambda, WallSetting::Main)
+        .map(|p| p.with_perturbation(ctx.perturbation))
+        .map_err(|e| e.to_string())
+        .and_then(|p| {
+            scan::crossing(&p, m.r_unit, WallBc::Jump, 1, JUMP_CROSSING_REF, 0.01)
+                .map_err(|e| e.to_string())
+        });
+    match c {
+        Ok(c) => {
+            out.checks.push(
+                Check::compare(
+                    format!("{name} vs issue 22's shooting result"),
+                    Value::exact(c.f),
+                    Reference {
+                        value: Value::exact(JUMP_CROSSING_REF),
+                        source: Source::Literature(
+                            "issue 22: a referee's shooting calculation with the linearised jump moved f'_min from 0.0412 to 0.0385 at Ω = 5".into(),
+                        ),
+                    },
+                    Rule::Truncation {
+                        bound: 5e-5,
+                        reason: "the reference is quoted to 4 decimals".into(),
+                    },
+                )
+                .timed(t0.elapsed().as_secs_f64()),
+            );
+            let s = &c.spectrum;
+            out.checks.push(Check::statement(
+                format!("{name}: the mode at the crossing is static"),
+                s.leading_real && s.velocity_amplitude < STATIC_AT_BORDER,
+                format!(
+                    "f' = {:.6}, γ₀ = {:.3e}, velocity amplitude {:.3e} (< {STATIC_AT_BORDER:e})",
+                    c.f,
+                    s.gamma(),
+                    s.velocity_amplitude
+                ),
+                Source::Analytic("at γ = 0, u = 0 a static hydrostatic mode".into()),
+            ));
+        }
+        Err(e) => out.checks.push(Check::error(name, &e, Rule::Exact)),
+    }
+}
+
+/// Issue 22's f'_min with the linearised jump (mapped Fig. 10 state).
+const JUMP_CROSSING_REF: f64 = 0.0385;

@@ -26,8 +26,12 @@ use crate::units::centre_accessible;
 use crate::paper::{MU, R_INT};
 use crate::perturb::Perturbation;
 const OMEGA: f64 = 5.0;
-/// N of the relaxation runs (f' from 0.024 to 0.038; f_min' = 0.04122).
-const RELAX_N: [usize; 4] = [1000, 1200, 1400, 1600];
+/// N and seed of the relaxation runs (f' from 0.019 to 0.034), all below
+/// the MD's own dilute border at Ω = 5 (f ≈ 0.031–0.036, check 8; N = 1400
+/// lies in that bracket); the hydro f_min' = 0.04122 (ideal wall), 0.0385
+/// (jump). N = 1600 (f' = 0.0384, seed 1604) was dropped: it lies in the MD
+/// separated region, so it is no linear-relaxation test (issue 22 item 5).
+const RELAX: [(usize, u64); 4] = [(800, 1605), (1000, 1601), (1200, 1602), (1400, 1603)];
 /// Length of each relaxation run in units of the hydrodynamic 1/|γ₀|
 /// (sets the statistics: ≈ 30 τ per block with 10 blocks).
 const RUN_TAUS: f64 = 300.0;
@@ -52,11 +56,13 @@ const GROW_T: f64 = 9000.0;
 /// Golden tolerance of the mapped area fraction f' (a closed-form mapping).
 const GOLDEN_F_RTOL: f64 = 1e-8;
 
-/// One relaxation case that ran: N, f', hydro 1/|γ₀|, MD τ ± error.
+/// One relaxation case that ran: N, f', hydro 1/|γ₀| (ideal and jump
+/// thermal wall), MD τ ± error.
 struct RelaxRow {
     n: usize,
     f: f64,
     hydro_time: f64,
+    hydro_time_jump: f64,
     tau: f64,
     tau_err: f64,
 }
@@ -70,11 +76,21 @@ struct Relaxation {
 }
 
 fn hydro_gamma(n: usize, perturbation: Perturbation) -> Result<(f64, f64, bool), String> {
+    hydro_gamma_with(n, perturbation, WallBc::Ideal)
+}
+
+/// f', γ₀(k = 1) and whether it is real at N disks, with the thermal-wall
+/// condition `bc` of the growth operator (R = the mapped R').
+fn hydro_gamma_with(
+    n: usize,
+    perturbation: Perturbation,
+    bc: WallBc,
+) -> Result<(f64, f64, bool), String> {
     let m = centre_accessible(R_INT, OMEGA, MU, n);
     let p = HydroParams::new(m.omega, m.lambda, WallSetting::Main)
         .map_err(|e| e.to_string())?
         .with_perturbation(perturbation);
-    let pt = scan::at_f(&p, m.r_unit, WallBc::Ideal, m.f, 1).map_err(|e| e.to_string())?;
+    let pt = scan::at_f(&p, m.r_unit, bc, m.f, 1).map_err(|e| e.to_string())?;
     Ok((m.f, pt.spectrum.gamma(), pt.spectrum.leading_real))
 }
 
@@ -120,7 +136,7 @@ impl Scene for Relaxation {
             150.0,
         )
         .seeded(self.seed)
-        .with_parameters(serde_json::json!({ "omega": OMEGA, "r_int": R_INT, "mu": MU, "relax_n": RELAX_N, "run_taus": RUN_TAUS, "run_time_min": RUN_TIME_MIN,
+        .with_parameters(serde_json::json!({ "omega": OMEGA, "r_int": R_INT, "mu": MU, "relax_n_seed": RELAX, "hydro_wall_bc": ["ideal", "jump"], "run_taus": RUN_TAUS, "run_time_min": RUN_TIME_MIN,
                     "sample_taus": SAMPLE_TAUS, "max_lag_taus": MAX_LAG_TAUS, "blocks": BLOCKS, "warmup_cpp": WARMUP_CPP,
                     "fit_window_c": [crate::md::observables::mode::C_HI, crate::md::observables::mode::C_LO],
                     "grow_n": GROW_N, "grow_seeds": GROW_SEEDS, "grow_dt": GROW_DT, "grow_t": GROW_T,
@@ -128,10 +144,9 @@ impl Scene for Relaxation {
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let rows: Vec<RelaxRow> = RELAX_N
+        let rows: Vec<RelaxRow> = RELAX
             .iter()
-            .enumerate()
-            .filter_map(|(i, &n)| self.relaxation(&mut out, ctx, i, n))
+            .filter_map(|&(n, seed)| self.relaxation(&mut out, ctx, seed, n))
             .collect();
         out.golden.push(relaxation_table(&rows));
         slowing_down_plot(
@@ -142,7 +157,19 @@ impl Scene for Relaxation {
             rows.iter().map(|r| r.tau_err).collect(),
         );
         match self.growth_runs(ctx) {
-            Ok((f, g, runs)) => growth_checks(&mut out, f, g, &runs),
+            Ok((f, g, runs)) => {
+                growth_checks(&mut out, f, g, &runs);
+                match hydro_gamma_with(GROW_N, ctx.perturbation, WallBc::Jump) {
+                    Ok((_, gj, _)) => out.notes.push(format!(
+                        "Ω = {OMEGA}, N = {GROW_N}: hydro γ₀ = {g:.4e} (ideal wall), {gj:.4e} (temperature jump)"
+                    )),
+                    Err(e) => out.checks.push(Check::error(
+                        "growth: hydro γ₀ with the temperature jump",
+                        &e,
+                        Rule::Exact,
+                    )),
+                }
+            }
             Err(e) => out
                 .checks
                 .push(Check::error("growth runs", &e, Rule::Exact)),
@@ -159,7 +186,7 @@ impl Relaxation {
         &self,
         out: &mut SceneOutput,
         ctx: &SceneContext,
-        i: usize,
+        seed: u64,
         n: usize,
     ) -> Option<RelaxRow> {
         let label = format!("Ω = {OMEGA}, N = {n}");
@@ -184,14 +211,7 @@ impl Relaxation {
         let dt = th * SAMPLE_TAUS;
         let t0 = std::time::Instant::now();
         let t_run = (RUN_TAUS * th).max(RUN_TIME_MIN);
-        let obs = match run_series(
-            n,
-            self.seed + i as u64,
-            t_run,
-            dt,
-            WARMUP_CPP,
-            ctx.perturbation,
-        ) {
+        let obs = match run_series(n, seed, t_run, dt, WARMUP_CPP, ctx.perturbation) {
             Ok(o) => o,
             Err(e) => {
                 out.checks
@@ -220,18 +240,63 @@ impl Relaxation {
                     )
                     .timed(secs),
                 );
+                // The same comparison with the jump model's rates (its
+                // colder wall and linearised jump and slip): the ratio MD
+                // τ / hydro 1/|γ₀| for both wall models.
+                let tj = match hydro_gamma_with(n, ctx.perturbation, WallBc::Jump) {
+                    Ok((_, gj, realj)) if gj < 0.0 => {
+                        let tj = 1.0 / gj.abs();
+                        out.checks.push(
+                            Check::compare(
+                                format!("{label} (f' = {f:.5}): MD τ of a₁ vs hydro 1/|γ₀| with the temperature jump"),
+                                Value::new(m, e),
+                                Reference {
+                                    value: Value::exact(tj),
+                                    source: Source::Engine(format!(
+                                        "linearised hydrodynamics, jump thermal wall (γ₀ = {gj:.4e}, {})",
+                                        if realj { "real" } else { "complex pair" }
+                                    )),
+                                },
+                                Rule::Sigma {
+                                    k: crate::tol::SIGMA_PASS,
+                                },
+                            )
+                            .timed(secs),
+                        );
+                        tj
+                    }
+                    Ok((_, gj, _)) => {
+                        out.checks.push(Check::statement(
+                            format!("{label}: hydro stable with the temperature jump"),
+                            false,
+                            format!("γ₀ = {gj:e} at f' = {f:.5}"),
+                            Source::Engine("growth, jump thermal wall".into()),
+                        ));
+                        f64::NAN
+                    }
+                    Err(err) => {
+                        out.checks.push(Check::error(
+                            format!("{label}: hydro γ₀ with the temperature jump"),
+                            &err,
+                            Rule::Exact,
+                        ));
+                        f64::NAN
+                    }
+                };
                 out.notes.push(format!(
-                    "{label}: f' = {f:.5}, hydro 1/|γ₀| = {th:.1}; MD τ = {m:.1} ± {e:.1} (jackknife, {BLOCKS} blocks; {} samples, Δt = {dt:.2}, run {:.3e} time units = {:.0} MD τ, <sub>{:.1} s</sub>); ratio {:.3}",
+                    "{label}: f' = {f:.5}, hydro 1/|γ₀| = {th:.1} (ideal wall), {tj:.1} (jump); MD τ = {m:.1} ± {e:.1} (jackknife, {BLOCKS} blocks; {} samples, Δt = {dt:.2}, run {:.3e} time units = {:.0} MD τ, <sub>{:.1} s</sub>); ratio MD/hydro {:.3} (ideal), {:.3} (jump)",
                     obs.a1.len(),
                     t_run,
                     t_run / m,
                     secs,
-                    m / th
+                    m / th,
+                    m / tj
                 ));
                 Some(RelaxRow {
                     n,
                     f,
                     hydro_time: th,
+                    hydro_time_jump: tj,
                     tau: m,
                     tau_err: e,
                 })
@@ -300,7 +365,15 @@ fn relaxation_table(rows: &[RelaxRow]) -> GoldenItem {
                 },
                 None,
             ),
-            column("tau_md", |r| r.tau, GoldenRule::Statistical, Some(4)),
+            column(
+                "hydro_inv_gamma0_jump",
+                |r| r.hydro_time_jump,
+                GoldenRule::Deterministic {
+                    rtol: CONVERGED_REL,
+                },
+                None,
+            ),
+            column("tau_md", |r| r.tau, GoldenRule::Statistical, Some(5)),
             column("tau_md_err", |r| r.tau_err, GoldenRule::RecordOnly, None),
         ],
     }
@@ -316,12 +389,19 @@ fn slowing_down_plot(
     tau_err: Vec<f64>,
 ) {
     let (mut fh, mut th) = (vec![], vec![]);
-    for n in (900..=1680).step_by(30) {
+    let (mut fj, mut tj) = (vec![], vec![]);
+    for n in (720..=1680).step_by(30) {
         if let Ok((f, g, _)) = hydro_gamma(n, ctx.perturbation)
             && g < 0.0
         {
             fh.push(f);
             th.push(1.0 / g.abs());
+        }
+        if let Ok((f, g, _)) = hydro_gamma_with(n, ctx.perturbation, WallBc::Jump)
+            && g < 0.0
+        {
+            fj.push(f);
+            tj.push(1.0 / g.abs());
         }
     }
     out.plots.push(Plot {
@@ -335,9 +415,16 @@ fn slowing_down_plot(
         log_y: true,
         series: vec![
             Series {
-                label: "hydro 1/|γ₀(k=1)|".into(),
+                label: "hydro 1/|γ₀(k=1)|, ideal thermal wall".into(),
                 x: fh,
                 y: th,
+                err: None,
+                points: false,
+            },
+            Series {
+                label: "hydro 1/|γ₀(k=1)|, temperature jump".into(),
+                x: fj,
+                y: tj,
                 err: None,
                 points: false,
             },
