@@ -202,17 +202,19 @@ impl Scene for Stiff {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
             "hydro_stiff_cases",
-            "Stiff and extreme hydrostatic parameters (Λ 1…1e6, Ω 1.01…20, z_Ω near close packing to 1e4), both settings: f converges as rtol tightens, or a typed error says why not",
+            "Stiff and extreme hydrostatic parameters (Λ 1…1e6, Ω 1.01…20, z_Ω near close packing to 1e4), both settings: f converges as rtol tightens, or a typed error says why not; the growth rate of a dense cold layer (Ω = 3, Λ = 3000, f = 0.2) converges on a grid mapped to its front",
             &[Suite::Quick, Suite::Full],
             Family::Hydro,
-            0.5,
+            5.0,
         )
         .with_parameters({
                 let cases: Vec<_> = STIFF_CASES
                     .iter()
                     .map(|c| serde_json::json!({"case": c.0, "omega": c.1, "lambda": c.2, "z_omega": c.3}))
                     .collect();
-                serde_json::json!({ "cases": cases, "settings": ["main", "swapped"], "rtol": [ANNULAR_RTOL_LOOSE, ANNULAR_RTOL] })
+                serde_json::json!({ "cases": cases, "settings": ["main", "swapped"], "rtol": [ANNULAR_RTOL_LOOSE, ANNULAR_RTOL],
+                    "growth_cases": [{"setting": "main", "omega": 3.0, "lambda": 3000.0, "r_int": 60.0, "f": 0.2, "k": 1},
+                                     {"setting": "swapped", "omega": 5.0, "lambda": crate::paper::LAMBDA, "r_int": 22.0, "f": 0.2, "k": 1}] })
             })
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
@@ -289,6 +291,7 @@ impl Scene for Stiff {
                 rule: GoldenRule::Deterministic { rtol: ANNULAR_RTOL },
             });
         }
+        stiff_growth(&mut out, ctx);
         out.golden.push(GoldenItem::Table {
             name: "f".into(),
             columns: vec![
@@ -307,5 +310,91 @@ impl Scene for Stiff {
             ],
         });
         out
+    }
+}
+
+/// Growth rates of dense, cold layers: main Ω = 3, Λ = 3000, R = 60,
+/// f = 0.2 converges only on the grid mapped to the base state's front
+/// ([`crate::hydro::growth::GrowthProblem::converged`]) and agrees with the
+/// finest plain grid within that grid's own error estimate; swapped Ω = 5,
+/// Λ = 81.09, f = 0.2 (a layer at the inner wall) is still refused with a
+/// typed error that says why.
+fn stiff_growth(out: &mut SceneOutput, ctx: &SceneContext) {
+    use crate::hydro::growth::{GRIDS, GrowthProblem};
+    let t0 = std::time::Instant::now();
+    let run = |omega: f64, lambda: f64, setting: WallSetting, r: f64| {
+        HydroParams::new(omega, lambda, setting)
+            .map(|p| p.with_perturbation(ctx.perturbation))
+            .and_then(|p| annular::solve_from_f(&p, 0.2, crate::hydro::growth::scan::STATE_RTOL))
+            .and_then(|st| {
+                let prob = GrowthProblem::new(&st, r)?;
+                let (n1, n0) = (GRIDS[GRIDS.len() - 1], GRIDS[GRIDS.len() - 2]);
+                let (fine, coarse) = (prob.spectrum(1, n1)?, prob.spectrum(1, n0)?);
+                Ok((
+                    prob.converged(1),
+                    fine.gamma(),
+                    (fine.gamma() - coarse.gamma()).abs(),
+                ))
+            })
+    };
+    let name = "growth main Ω = 3, Λ = 3000, R = 60, f = 0.2 (k = 1)";
+    match run(3.0, 3000.0, WallSetting::Main, 60.0) {
+        Ok((Ok(s), plain, plain_err)) => {
+            out.checks.push(
+                Check::compare(
+                    format!("{name}: γ₀ on the mapped grid vs the finest plain grid"),
+                    Value::exact(s.gamma()),
+                    Reference {
+                        value: Value::exact(plain),
+                        source: Source::Engine(format!(
+                            "plain Chebyshev grid {} (error estimate {plain_err:.2e} from grid {})",
+                            GRIDS[GRIDS.len() - 1],
+                            GRIDS[GRIDS.len() - 2]
+                        )),
+                    },
+                    Rule::Truncation {
+                        bound: plain_err,
+                        reason: "the plain grid's own error estimate".into(),
+                    },
+                )
+                .timed(t0.elapsed().as_secs_f64()),
+            );
+            out.checks.push(Check::statement(
+                format!("{name}: converged to 1e-6 on a grid mapped to the front"),
+                s.front.is_some() && s.error_estimate.is_some(),
+                format!(
+                    "γ₀ = {:.10e}, grid {}, front {:?}, error estimate {:.2e}",
+                    s.gamma(),
+                    s.grid,
+                    s.front,
+                    s.error_estimate.unwrap_or(f64::NAN)
+                ),
+                Source::Engine("growth operator, Bayliss–Turkel mapped grid".into()),
+            ));
+            out.golden.push(GoldenItem::Scalar {
+                name: "growth_dense_layer_gamma0".into(),
+                value: Value::exact(s.gamma()),
+                rule: GoldenRule::Deterministic {
+                    rtol: crate::hydro::growth::CONVERGED_REL,
+                },
+            });
+        }
+        Ok((Err(e), _, _)) | Err(e) => out.checks.push(Check::error(name, &e, Rule::Exact)),
+    }
+    let name = "growth swapped Ω = 5, Λ = 81.09, R = 22, f = 0.2 (k = 1)";
+    match run(5.0, crate::paper::LAMBDA, WallSetting::Swapped, 22.0) {
+        Ok((Ok(s), _, _)) => out.notes.push(format!(
+            "{name}: converged, γ₀ = {:.6e} (grid {}, front {:?})",
+            s.gamma(),
+            s.grid,
+            s.front
+        )),
+        Ok((Err(e), _, _)) => out.checks.push(Check::statement(
+            format!("{name}: typed error"),
+            matches!(e, crate::hydro::HydroError::NoConvergence { .. }),
+            e.to_string(),
+            Source::Engine("growth operator".into()),
+        )),
+        Err(e) => out.checks.push(Check::error(name, &e, Rule::Exact)),
     }
 }

@@ -104,6 +104,13 @@ pub const GRIDS: [usize; 5] = [40, 56, 80, 112, 160];
 /// the scale where γ₀ crosses zero).
 pub const CONVERGED_REL: f64 = 1e-6;
 
+/// Widths of the mapped grids tried after the plain ones fail, in units
+/// of the base state's front length `1/max|z'/z|` ([`Cheb::mapped`]).
+pub const FRONT_WIDTHS: [f64; 3] = [2.0, 6.0, 0.7];
+
+/// Uniform samples of the base state that locate the front.
+pub const FRONT_SAMPLES: usize = 4000;
+
 /// Smallest and largest accepted polynomial degree.
 pub const GRID_RANGE: (usize, usize) = (8, 160);
 
@@ -150,6 +157,10 @@ pub struct Spectrum {
     /// Velocity amplitude of the leading mode,
     /// `max|u|/√T₀` over `max|n₁|/n₀` (0 for a static mode).
     pub velocity_amplitude: f64,
+    /// The front the grid was mapped to ([`Cheb::mapped`]), `None` for the
+    /// plain Chebyshev grid.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub front: Option<cheb::Front>,
 }
 
 impl Spectrum {
@@ -265,10 +276,52 @@ impl<'a> GrowthProblem<'a> {
     /// As [`Self::spectrum`]; [`HydroError::NoConvergence`] if no two
     /// consecutive grids agree.
     pub fn converged(&self, k: u32) -> Result<Spectrum, HydroError> {
-        let mut prev = self.spectrum(k, GRIDS[0])?;
+        let plain = match self.converged_on(k, None) {
+            Ok(s) => return Ok(s),
+            Err(e) => e,
+        };
+        // A dense layer the plain grid does not resolve: the grids mapped
+        // to the base state's steepest front, at FRONT_WIDTHS of its scale.
+        let Some((centre, scale)) = self.steepest_front() else {
+            return Err(plain);
+        };
+        let mut last = plain;
+        for c in FRONT_WIDTHS {
+            let front = cheb::Front {
+                centre,
+                width: c * scale,
+            };
+            match self.converged_on(k, Some(front)) {
+                Ok(s) => return Ok(s),
+                Err(e) => last = e,
+            }
+        }
+        Err(last)
+    }
+
+    /// The position of the largest `|z'/z|` of the base state (on
+    /// [`FRONT_SAMPLES`] uniform points, walls excluded) and its length
+    /// `1/max|z'/z|` (hydrostatic units), if it lies inside the annulus.
+    fn steepest_front(&self) -> Option<(f64, f64)> {
+        let om = self.state.params().omega();
+        let (mut best, mut at) = (0.0f64, f64::NAN);
+        for i in 1..FRONT_SAMPLES {
+            let r = 1.0 + (om - 1.0) * i as f64 / FRONT_SAMPLES as f64;
+            let g = (self.state.dz(r) / self.state.z(r)).abs();
+            if g > best {
+                (best, at) = (g, r);
+            }
+        }
+        (best > 0.0 && at.is_finite()).then(|| (at, 1.0 / best))
+    }
+
+    /// [`Self::converged`] on plain grids (`front = None`) or grids mapped
+    /// to `front`.
+    fn converged_on(&self, k: u32, front: Option<cheb::Front>) -> Result<Spectrum, HydroError> {
+        let mut prev = self.spectrum_on(k, GRIDS[0], front)?;
         let mut last_err = f64::NAN;
         for &grid in &GRIDS[1..] {
-            let mut s = self.spectrum(k, grid)?;
+            let mut s = self.spectrum_on(k, grid, front)?;
             let (a, b) = (prev.eigenvalues[0], s.eigenvalues[0]);
             let err = (a.re - b.re).hypot(a.im - b.im);
             let scale =
@@ -285,9 +338,13 @@ impl<'a> GrowthProblem<'a> {
             what: format!("leading growth rate γ₀ of mode k = {k}"),
             rtol: CONVERGED_REL,
             reason: format!(
-                "grids {} and {} still differ by {last_err:.2e} relative (dense layer not resolved)",
+                "grids {} and {} still differ by {last_err:.2e} relative (dense layer not resolved{})",
                 GRIDS[GRIDS.len() - 2],
-                GRIDS[GRIDS.len() - 1]
+                GRIDS[GRIDS.len() - 1],
+                front.map_or(String::new(), |f| format!(
+                    "; grid mapped to the front at r = {:.4}, width {:.2e}",
+                    f.centre, f.width
+                ))
             ),
         })
     }
@@ -300,6 +357,16 @@ impl<'a> GrowthProblem<'a> {
     /// [`GRID_RANGE`]; [`HydroError::Numerical`] if the eigen-solver
     /// fails.
     pub fn spectrum(&self, k: u32, grid: usize) -> Result<Spectrum, HydroError> {
+        self.spectrum_on(k, grid, None)
+    }
+
+    /// [`Self::spectrum`] on the plain grid or one mapped to `front`.
+    fn spectrum_on(
+        &self,
+        k: u32,
+        grid: usize,
+        front: Option<cheb::Front>,
+    ) -> Result<Spectrum, HydroError> {
         if k == 0 {
             return Err(InvalidParameter::new(crate::Param::K, k, "integer k ≥ 1").into());
         }
@@ -312,7 +379,10 @@ impl<'a> GrowthProblem<'a> {
             .into());
         }
         let p = self.state.params();
-        let cheb = Cheb::new(grid, 1.0, p.omega());
+        let cheb = match front {
+            None => Cheb::new(grid, 1.0, p.omega()),
+            Some(f) => Cheb::mapped(grid, 1.0, p.omega(), f),
+        };
         let nodes = operator::base_nodes(
             self.state,
             self.pressure,
@@ -378,6 +448,7 @@ impl<'a> GrowthProblem<'a> {
             } else {
                 f64::INFINITY
             },
+            front,
         })
     }
 }
@@ -407,6 +478,36 @@ mod tests {
             "γ₀ = {a}: the leading mode must be the physical one"
         );
         assert!((a - b).abs() < 1e-6 * a.abs(), "{a} vs {b}");
+    }
+
+    /// On a smooth state the grid mapped to the state's steepest front
+    /// gives the plain grid's γ₀ (to the convergence target); on the dense
+    /// cold layer (Ω = 3, Λ = 3000, f = 0.2) only the mapped grids
+    /// converge.
+    #[test]
+    fn mapped_grid_agrees_on_smooth_states_and_resolves_the_dense_layer() {
+        let st = paper_state(5.0, 0.05);
+        let prob = GrowthProblem::new(&st, 22.0).unwrap();
+        let (centre, scale) = prob.steepest_front().unwrap();
+        let front = cheb::Front {
+            centre,
+            width: FRONT_WIDTHS[0] * scale,
+        };
+        let plain = prob.converged(1).unwrap();
+        assert!(plain.front.is_none());
+        let mapped = prob.spectrum_on(1, 112, Some(front)).unwrap();
+        assert!(
+            (mapped.gamma() - plain.gamma()).abs() <= CONVERGED_REL * plain.gamma().abs(),
+            "{} vs {}",
+            mapped.gamma(),
+            plain.gamma()
+        );
+        let p = HydroParams::new(3.0, 3000.0, WallSetting::Main).unwrap();
+        let dense = solve_from_f(&p, 0.2, 1e-12).unwrap();
+        let prob = GrowthProblem::new(&dense, 60.0).unwrap();
+        assert!(prob.converged_on(1, None).is_err());
+        let s = prob.converged(1).unwrap();
+        assert!(s.front.is_some() && s.gamma() < 0.0, "{s:?}");
     }
 
     /// With an inelastic wall (μ_w = 0.99, R = 22) γ₀ changes sign at the
