@@ -548,7 +548,7 @@ fn crossing_checks(
     for (which, fb, inward) in [("f_min", lo, 1.0), ("f_max", hi, -1.0)] {
         let name = format!("{label}: {which} = {fb:.8}");
         let t0 = std::time::Instant::now();
-        let at = |f: f64| scan::at_f(&p, r, WallBc::Ideal, f, 1).map_err(|e| e.to_string());
+        let at = |f: f64| scan::at_f(p, r, WallBc::Ideal, f, 1).map_err(|e| e.to_string());
         let (inner, outer, mid) = match (
             at(fb * (1.0 + inward * CROSSING_REL)),
             at(fb * (1.0 - inward * CROSSING_REL)),

@@ -119,7 +119,7 @@ fn bad_wall_input_is_refused_with_exit_2() {
         assert_eq!(rc, 2, "{extra:?}: {err}");
         assert!(err.contains(names), "{extra:?}: {err}");
     }
-    for cmd in [vec![
+    let cmd = [
         "hydro",
         "branch",
         "--omega",
@@ -132,14 +132,13 @@ fn bad_wall_input_is_refused_with_exit_2() {
         "0.9",
         "--r-int",
         "22",
-    ]] {
-        let (rc, _, err) = run(&cmd);
-        assert_eq!(rc, 2, "{cmd:?}: {err}");
-        assert!(
-            err.contains("--mu-wall") && err.contains("elastic"),
-            "{err}"
-        );
-    }
+    ];
+    let (rc, _, err) = run(&cmd);
+    assert_eq!(rc, 2, "{cmd:?}: {err}");
+    assert!(
+        err.contains("--mu-wall") && err.contains("elastic"),
+        "{err}"
+    );
     let (rc, out, err) = run(&[
         "hydro",
         "critical",

@@ -644,11 +644,12 @@ fn item8_messages_name_the_right_flag_and_stay_short() {
         "{}",
         err(&o)
     );
-    // compare-hydro --help lists no flag it always refuses.
+    // compare-hydro --help lists no flag it always refuses (--mu-wall is
+    // taken since the hydrostatics has the inelastic wall, issue 22).
     let o = validate_in(&d, &["md", "compare-hydro", "--help"]);
     let help = String::from_utf8_lossy(&o.stdout);
     assert!(
-        help.contains("[default: 10]") && !help.contains("--mu-wall <"),
+        help.contains("[default: 10]") && help.contains("--mu-wall <"),
         "{help}"
     );
     for f in ["--box", "--observe", "--snapshots", "--checkpoint"] {
