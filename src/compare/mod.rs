@@ -62,7 +62,10 @@ impl CompareError {
     }
 }
 
-/// Non-contact bins next to the thermal wall fitted for `t_gas_wall`.
+/// Non-contact bins next to the thermal wall fitted for `t_gas_wall` (a
+/// straight line extrapolated to the wall). They lie inside the Knudsen
+/// layer, so the fit gives the gas temperature next to the wall, the T_gas
+/// of the jump condition, not the outer solution's extrapolation.
 pub const WALL_FIT_BINS: usize = 4;
 /// Default `--sample-every-cpp` of compare-hydro (denser than `md run`'s
 /// 150, so that profiles get block errors from a few-thousand-cpp run).
