@@ -82,12 +82,71 @@ pub fn mode_coefficient(state: &AnnularState) -> impl Fn(f64) -> f64 + '_ {
 pub fn mode_problem(
     state: &AnnularState,
 ) -> Result<ModeProblem<impl Fn(f64) -> f64 + '_>, HydroError> {
-    let problem = ModeProblem::new(mode_coefficient(state), state.params().omega().ln())?;
+    mode_problem_with(state, ThermalEnd::Ideal)
+}
+
+/// The thermal wall of the mode problem: the paper's `Γ = 0`, or the
+/// linearised temperature jump of [`super::model`] ([`jump_robin`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ThermalEnd {
+    /// `T = T_w`: `Γ(0) = 0`.
+    Ideal,
+    /// The Knudsen-layer jump with the hydrostatic unit of length `r_unit`
+    /// (d): `Γ(0) = ℓ Γ_x(0)`.
+    Jump {
+        /// R in disk diameters.
+        r_unit: f64,
+    },
+}
+
+/// [`mode_problem`] with the thermal-wall condition `end`.
+///
+/// # Errors
+/// As [`mode_problem`]; [`HydroError::Invalid`] (R) for a jump with
+/// `r_unit` not finite and positive.
+pub fn mode_problem_with(
+    state: &AnnularState,
+    end: ThermalEnd,
+) -> Result<ModeProblem<impl Fn(f64) -> f64 + '_>, HydroError> {
+    let mut problem = ModeProblem::new(mode_coefficient(state), state.params().omega().ln())?;
     let alpha = wall_robin(state);
-    if alpha == 0.0 {
-        return Ok(problem);
+    if alpha != 0.0 {
+        problem = problem.with_robin_end(alpha)?;
     }
-    problem.with_robin_end(alpha)
+    if let ThermalEnd::Jump { r_unit } = end {
+        InvalidParameter::check_gt(crate::Param::RInt, r_unit, 0.0, "R > 0 disk diameters")?;
+        problem = problem.with_robin_start(jump_robin(state, r_unit))?;
+    }
+    Ok(problem)
+}
+
+/// The extrapolation length `ℓ` (in x) of the linearised temperature jump
+/// at the thermal wall, `Γ(0) = ℓ Γ_x(0)`. With `p₁ = 0` (k ≥ 1, u = 0),
+/// `T₁ = P τ'(z) Ξ`, `Ξ = Γ/F`, the jump `T − T_w = −(n_r/R) ξ ∂_r T`
+/// ([`super::model`], ξ(z) of the density only) linearises to
+///
+/// ```text
+/// c₀ Γ + c₁ Γ_r = 0,   c₁ = (n_r/R) ξ τ',
+/// c₀ = τ' + (n_r/R) z' (ξ τ'' + ξ_z τ' − ξ τ' F_z/F)      (at z_t, z' = dz/dr)
+/// ```
+/// and `Γ_r = s Γ_x / r_t` (`s = +1` main, −1 swapped), so
+/// `ℓ = −c₁ s/(r_t c₀)`; `ℓ → ξ/R` where the wall flux vanishes.
+pub fn jump_robin(state: &AnnularState, r_unit: f64) -> f64 {
+    let p = state.params();
+    let h = Henderson::of(p);
+    let (r_t, n_r, s) = match p.setting() {
+        WallSetting::Main => (1.0, -1.0, 1.0),
+        WallSetting::Swapped => (p.omega(), 1.0, -1.0),
+    };
+    let z = state.z_thermal();
+    let dz = state.dz(r_t);
+    let (_, tau1, tau2) = num_dual::second_derivative(|x| x / (h.g_d(x) * 2.0 + 1.0), z);
+    let (f, f_z, _) = h.f_jet(z);
+    let xi = super::model::jump_length(&h, z);
+    let xi_z = super::model::jump_length_dz(&h, z);
+    let c1 = n_r / r_unit * xi * tau1;
+    let c0 = tau1 + n_r / r_unit * dz * (xi * tau2 + xi_z * tau1 - xi * tau1 * f_z / f);
+    -c1 * s / (r_t * c0)
 }
 
 /// The Robin coefficient `α = r_w β_w h'(z_w)/F(z_w)` of the non-thermal
@@ -116,6 +175,19 @@ pub fn ground_state(
     guess: Option<f64>,
 ) -> Result<GroundState, HydroError> {
     mode_problem(state)?.ground_state(rtol, guess)
+}
+
+/// [`ground_state`] with the thermal-wall condition `end`.
+///
+/// # Errors
+/// As [`ground_state`].
+pub fn ground_state_with(
+    state: &AnnularState,
+    rtol: f64,
+    guess: Option<f64>,
+    end: ThermalEnd,
+) -> Result<GroundState, HydroError> {
+    mode_problem_with(state, end)?.ground_state(rtol, guess)
 }
 
 /// `k(f)` of the fundamental radial mode: `√(−E₀)` when `E₀ < 0`; `None`
@@ -186,10 +258,11 @@ fn curve_point(
     u: f64,
     rtol: f64,
     guess: Option<f64>,
+    end: ThermalEnd,
 ) -> Result<CurvePoint, HydroError> {
     let z = z_of_u(u);
     let state = annular::solve_from_z_elastic(p, z, state_rtol(rtol))?;
-    let gs = ground_state(&state, rtol, guess)?;
+    let gs = ground_state_with(&state, rtol, guess, end)?;
     Ok(CurvePoint {
         u,
         z_elastic: z,
@@ -207,6 +280,15 @@ fn curve_point(
 /// [`HydroError::Invalid`] for bad parameters or `n < 2`; solver errors of
 /// the annular state or the eigenvalue.
 pub fn eig0_scan(p: &HydroParams, n: usize, rtol: f64) -> Result<Vec<CurvePoint>, HydroError> {
+    eig0_scan_with(p, n, rtol, ThermalEnd::Ideal)
+}
+
+fn eig0_scan_with(
+    p: &HydroParams,
+    n: usize,
+    rtol: f64,
+    end: ThermalEnd,
+) -> Result<Vec<CurvePoint>, HydroError> {
     let p = *p;
     annular::check_rtol(rtol)?;
     if n < 2 {
@@ -216,7 +298,7 @@ pub fn eig0_scan(p: &HydroParams, n: usize, rtol: f64) -> Result<Vec<CurvePoint>
     let mut out: Vec<CurvePoint> = Vec::with_capacity(n);
     for i in 0..n {
         let u = u0 + (u1 - u0) * i as f64 / (n - 1) as f64;
-        out.push(curve_point(&p, u, rtol, None)?);
+        out.push(curve_point(&p, u, rtol, None, end)?);
     }
     Ok(out)
 }
@@ -268,7 +350,7 @@ fn sign_tol(rtol: f64) -> f64 {
 /// only where negative. If no state is unstable, the smooth `E₀(u)` is
 /// computed everywhere instead, so that a narrow instability between scan
 /// points (near the critical point) is still found by the minimisation.
-fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError> {
+fn curve_minimum(p: &HydroParams, rtol: f64, end: ThermalEnd) -> Result<CurveMinimum, HydroError> {
     let p = *p;
     annular::check_rtol(rtol)?;
     let (u0, u1) = u_range(&p);
@@ -277,7 +359,7 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
     for i in 0..SCAN_POINTS {
         let u = u0 + h * i as f64;
         let state = annular::solve_from_z_elastic(&p, z_of_u(u), state_rtol(rtol))?;
-        let mp = mode_problem(&state)?;
+        let mp = mode_problem_with(&state, end)?;
         let eig0 = if mp.mismatch(0.0, sign_tol(rtol))?.delta < 0.0 {
             None
         } else {
@@ -290,7 +372,7 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
         });
     }
     if scan.iter().all(|c| c.eig0.is_none()) {
-        scan = eig0_scan(&p, SCAN_POINTS, rtol)?
+        scan = eig0_scan_with(&p, SCAN_POINTS, rtol, end)?
             .into_iter()
             .map(|c| ScanPoint {
                 u: c.u,
@@ -318,7 +400,7 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
             hi: scan[0].f,
         });
     }
-    let start = curve_point(&p, m.u, rtol, Some(m_eig))?;
+    let start = curve_point(&p, m.u, rtol, Some(m_eig), end)?;
     if edge {
         // Stable everywhere, least stable at an end: nothing to refine.
         return Ok(CurveMinimum { scan, best: start });
@@ -328,7 +410,7 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
     let u_tol = h * (0.1 * rtol).sqrt();
     let mut best = start;
     let mut eval = |u: f64| -> Result<f64, HydroError> {
-        let c = curve_point(&p, u, rtol, Some(best.eig0))?;
+        let c = curve_point(&p, u, rtol, Some(best.eig0), end)?;
         if c.eig0 < best.eig0 {
             best = c;
         }
@@ -359,7 +441,7 @@ fn curve_minimum(p: &HydroParams, rtol: f64) -> Result<CurveMinimum, HydroError>
 /// # References
 /// The paper, Fig. 2 and its inset.
 pub fn kmax(p: &HydroParams, rtol: f64) -> Result<KMax, HydroError> {
-    let m = curve_minimum(p, rtol)?;
+    let m = curve_minimum(p, rtol, ThermalEnd::Ideal)?;
     Ok(kmax_of(&m))
 }
 
@@ -378,9 +460,12 @@ fn instability_distance(
     k: f64,
     rtol: f64,
     ode_tol: f64,
+    end: ThermalEnd,
 ) -> Result<f64, HydroError> {
     let state = annular::solve_from_z_elastic(p, z_of_u(u), state_rtol(rtol))?;
-    Ok(mode_problem(&state)?.mismatch(-k * k, ode_tol)?.distance())
+    Ok(mode_problem_with(&state, end)?
+        .mismatch(-k * k, ode_tol)?
+        .distance())
 }
 
 /// The instability interval of mode `k` from a refined curve minimum.
@@ -389,6 +474,7 @@ fn interval_of(
     m: &CurveMinimum,
     k: f64,
     rtol: f64,
+    end: ThermalEnd,
 ) -> Result<Option<(f64, f64)>, HydroError> {
     let target = -k * k;
     if m.best.eig0 >= target {
@@ -427,7 +513,7 @@ fn interval_of(
     let ode_tol = (m.best.ode_tol * target.abs().max(EIG_FLOOR) / m.best.eig0.abs().max(EIG_FLOOR))
         .clamp(MIN_ODE_TOL, MAX_ODE_TOL);
     let p = *p;
-    let distance = |u: f64| instability_distance(&p, u, k, rtol, ode_tol);
+    let distance = |u: f64| instability_distance(&p, u, k, rtol, ode_tol, end);
     let inner = distance(m.best.u)?;
     let border = |outer: &ScanPoint| -> Result<f64, HydroError> {
         let what = format!("border of the instability interval of mode k = {k}");
@@ -476,9 +562,23 @@ pub fn marginal_interval(
     k: f64,
     rtol: f64,
 ) -> Result<Option<(f64, f64)>, HydroError> {
+    marginal_interval_with(p, k, rtol, ThermalEnd::Ideal)
+}
+
+/// [`marginal_interval`] with the thermal-wall condition `end` (the
+/// jump model's marginal borders with [`ThermalEnd::Jump`]).
+///
+/// # Errors
+/// As [`marginal_interval`].
+pub fn marginal_interval_with(
+    p: &HydroParams,
+    k: f64,
+    rtol: f64,
+    end: ThermalEnd,
+) -> Result<Option<(f64, f64)>, HydroError> {
     InvalidParameter::check_gt(crate::Param::K, k, 0.0, "k > 0 (finite)")?;
-    let m = curve_minimum(p, rtol)?;
-    interval_of(p, &m, k, rtol)
+    let m = curve_minimum(p, rtol, end)?;
+    interval_of(p, &m, k, rtol, end)
 }
 
 /// Marginal borders of one mode and the curve maximum, sharing one scan.
@@ -501,9 +601,9 @@ pub fn stability_borders(
     rtol: f64,
 ) -> Result<MarginalStability, HydroError> {
     InvalidParameter::check_gt(crate::Param::K, k, 0.0, "k > 0 (finite)")?;
-    let m = curve_minimum(p, rtol)?;
+    let m = curve_minimum(p, rtol, ThermalEnd::Ideal)?;
     Ok(MarginalStability {
-        interval: interval_of(p, &m, k, rtol)?,
+        interval: interval_of(p, &m, k, rtol, ThermalEnd::Ideal)?,
         kmax: kmax_of(&m),
     })
 }

@@ -154,6 +154,9 @@ pub struct ModeProblem<W> {
     length: f64,
     /// The Robin coefficient α of the end `x = L` (0: Neumann).
     robin: f64,
+    /// The extrapolation length ℓ of the start, `Γ(0) = ℓ Γ_x(0)`
+    /// (0: Dirichlet).
+    start_length: f64,
     scale: f64,
     x_match: f64,
     /// Presumed lower bound of `E₀` (`min W + k0²`).
@@ -261,6 +264,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
             coef,
             length,
             robin: 0.0,
+            start_length: 0.0,
             scale,
             x_match,
             lower: w_min + k0 * k0,
@@ -290,6 +294,38 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
         self.spread = self.spread.max(alpha.abs() / self.length);
         self.robin = alpha;
         Ok(self)
+    }
+
+    /// The same problem with the Robin start `Γ(0) = ℓ Γ_x(0)` (a
+    /// temperature jump at the thermal wall, [`super::stability::jump_robin`]);
+    /// `ℓ = 0` is the unchanged Dirichlet problem. For ℓ > 0 the lower
+    /// bound drops the `k₀²` of the Dirichlet end (the eigenvalue can only
+    /// fall). The start angle `atan(ℓσ)` lies in `[0, π/2)`, so the node
+    /// count of the oscillation theorem is unchanged.
+    ///
+    /// # Errors
+    /// [`HydroError::Invalid`] unless ℓ ≥ 0 and finite (an extrapolation
+    /// length inside the domain has no place in this solver).
+    pub fn with_robin_start(mut self, ell: f64) -> Result<Self, HydroError> {
+        if !(ell.is_finite() && ell >= 0.0) {
+            return Err(InvalidParameter::new("ℓ (Robin start)", ell, "ℓ ≥ 0 (finite)").into());
+        }
+        if ell > 0.0 {
+            let k0 = FRAC_PI_2 / self.length;
+            self.lower -= k0 * k0;
+        }
+        self.start_length = ell;
+        Ok(self)
+    }
+
+    /// The Prüfer angle of the start: `atan(ℓσ)` (`sin φ = ℓσ cos φ`; 0
+    /// exactly for Dirichlet).
+    fn start_angle(&self) -> f64 {
+        if self.start_length == 0.0 {
+            0.0
+        } else {
+            (self.start_length * self.scale).atan()
+        }
     }
 
     /// The Prüfer angle of the Robin end, `π/2 + atan(α/σ)` (`π/2` exactly
@@ -373,7 +409,7 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
     /// # Errors
     /// [`HydroError::NoConvergence`] if the integrator fails.
     pub fn mismatch(&self, eig: f64, tol: f64) -> Result<Mismatch, HydroError> {
-        let left = self.shoot(0.0, self.x_match, 0.0, eig, tol)?;
+        let left = self.shoot(0.0, self.x_match, self.start_angle(), eig, tol)?;
         let right = self.shoot(self.length, self.x_match, self.end_angle(), eig, tol)?;
         Ok(Mismatch {
             delta: left[0] - right[0],
@@ -550,6 +586,41 @@ mod tests {
                 gs.eig
             );
         }
+    }
+
+    /// Constant W with the Robin start Γ(0) = ℓΓ'(0) and Neumann end:
+    /// Γ = sin(qx + θ), tan θ = ℓq, qL + atan(ℓq) = π/2, E = W + q².
+    #[test]
+    fn robin_start_eigenvalue_is_exact_for_constant_w() {
+        for &(w0, len, ell) in &[(-50.0, 0.4, 0.05), (3.0, 1.0, 0.5), (0.0, 2.0, 10.0)] {
+            let (mut a, mut b) = (0.0, FRAC_PI_2 / len);
+            let g = |q: f64| q * len + (ell * q).atan() - FRAC_PI_2;
+            for _ in 0..200 {
+                let m = 0.5 * (a + b);
+                if g(m) > 0.0 {
+                    b = m;
+                } else {
+                    a = m;
+                }
+            }
+            let q = 0.5 * (a + b);
+            let exact = w0 + q * q;
+            let mp = ModeProblem::new(|_x: f64| w0, len)
+                .unwrap()
+                .with_robin_start(ell)
+                .unwrap();
+            let e = mp.ground_state(1e-10, None).unwrap().eig;
+            assert!(
+                (e - exact).abs() < 1e-8 * exact.abs().max(1.0),
+                "W = {w0}, L = {len}, ℓ = {ell}: {e} vs {exact}"
+            );
+        }
+        assert!(
+            ModeProblem::new(|_x: f64| 0.0, 1.0)
+                .unwrap()
+                .with_robin_start(-0.1)
+                .is_err()
+        );
     }
 
     /// The first excited state has Δ = π (one node): the mismatch counts nodes.

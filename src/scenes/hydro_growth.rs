@@ -626,6 +626,47 @@ fn jump_crossing_check(out: &mut SceneOutput, ctx: &SceneContext) {
             scan::crossing(&p, m.r_unit, WallBc::Jump, 1, JUMP_CROSSING_REF, 0.01)
                 .map_err(|e| e.to_string())
         });
+    let border = HydroParams::new(m.omega, m.lambda, WallSetting::Main)
+        .map(|p| p.with_perturbation(ctx.perturbation))
+        .and_then(|p| {
+            stability::marginal_interval_with(
+                &p,
+                1.0,
+                GROWTH_BORDER_RTOL,
+                stability::ThermalEnd::Jump { r_unit: m.r_unit },
+            )
+        })
+        .map_err(|e| e.to_string());
+    match &border {
+        Ok(Some((fb, _))) => {
+            if let Ok(c) = &c {
+                out.checks.push(Check::compare(
+                    format!("{name} vs the jump model's hydrostatic marginal border"),
+                    Value::exact(c.f),
+                    Reference {
+                        value: Value::exact(*fb),
+                        source: Source::Engine(
+                            "hydrostatics: stability::marginal_interval_with (Prüfer, Robin start of the linearised jump)".into(),
+                        ),
+                    },
+                    Rule::Truncation {
+                        bound: CROSSING_REL * fb,
+                        reason: "target: 1e-5 relative".into(),
+                    },
+                ));
+            }
+        }
+        Ok(None) => out.checks.push(Check::error(
+            format!("{name}: jump marginal border"),
+            &"no k = 1 interval with the jump",
+            Rule::Exact,
+        )),
+        Err(e) => out.checks.push(Check::error(
+            format!("{name}: jump marginal border"),
+            e,
+            Rule::Exact,
+        )),
+    }
     match c {
         Ok(c) => {
             out.checks.push(

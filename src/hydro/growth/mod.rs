@@ -576,6 +576,32 @@ mod tests {
         assert!(c.spectrum.is_static(), "{:?}", c.spectrum);
     }
 
+    /// The jump model's hydrostatic marginal border (the mode problem with
+    /// the linearised jump, `stability::ThermalEnd::Jump`) is where the
+    /// growth operator with the jump has γ₀ = 0, on both borders of the
+    /// mapped Fig. 10 state and in the swapped setting (Ω = 1.5, Λ = 1e4).
+    #[test]
+    fn jump_crossing_is_the_jump_models_marginal_border() {
+        use crate::hydro::stability::{ThermalEnd, marginal_interval_with};
+        for (omega, lambda, setting, r) in [
+            (109.5 / 22.5, 84.82300164692437, WallSetting::Main, 22.5),
+            (1.5, 1e4, WallSetting::Swapped, 244.0),
+        ] {
+            let p = HydroParams::new(omega, lambda, setting).unwrap();
+            let (lo, hi) = marginal_interval_with(&p, 1.0, 1e-10, ThermalEnd::Jump { r_unit: r })
+                .unwrap()
+                .unwrap();
+            for fb in [lo, hi] {
+                let c = scan::crossing(&p, r, WallBc::Jump, 1, fb, 1e-3).unwrap();
+                assert!(
+                    (c.f - fb).abs() < 1e-6 * fb,
+                    "{setting:?} Ω = {omega}: crossing {} vs border {fb}",
+                    c.f
+                );
+            }
+        }
+    }
+
     /// γ₀ changes sign at the 1-D marginal border (Ω = 3, Λ = 81.09: f_min
     /// = 0.0993023, `validate hydro borders`), growing inside.
     #[test]
