@@ -66,7 +66,7 @@ use crate::hydro::kappa::KappaCorrection;
 use crate::hydro::model::{HydroModel, Kappa};
 use crate::md::MdConfig;
 use crate::md::observables::snapshots::write_atomic;
-use crate::md::observables::{MdResult, ObservableKind, RadialProfile, RunError, RunPlan, run_md};
+use crate::md::observables::{MdResult, RadialProfile, RunError, RunPlan, run_md};
 
 /// Flags of `validate md compare-hydro`: those of `md run` that apply to
 /// a comparison in the annulus (no box, checkpoint, observables or
@@ -190,15 +190,12 @@ fn plan(a: &CompareArgs) -> Result<crate::md::observables::PlanSpec, Error> {
         cpp: a.sample_every_cpp.unwrap_or(DEFAULT_SAMPLE_EVERY_CPP),
         time: a.sample_every_time,
     };
-    let observe = [
-        ObservableKind::Profile,
-        ObservableKind::Temperature,
-        ObservableKind::Pressure,
-        ObservableKind::Transport,
-    ]
-    .into_iter()
-    .collect();
-    Ok(plan_spec(&a.length, every, observe, &binning))
+    Ok(plan_spec(
+        &a.length,
+        every,
+        crate::compare::observables(),
+        &binning,
+    ))
 }
 
 /// The models of `--model`, each once, in order (default `paper`).

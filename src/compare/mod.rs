@@ -10,7 +10,7 @@ use crate::InvalidParameter;
 use crate::hydro::kappa::KappaCorrection;
 use crate::hydro::model::{self, HydroModel, Kappa, ModelState, PhysicalScale};
 use crate::hydro::{HydroError, HydroParams, WallSetting};
-use crate::md::observables::{MdResult, RadialProfile, RunError};
+use crate::md::observables::{MdResult, ObservableKind, PlanSpec, RadialProfile, RunError};
 use crate::md::{Domain, MdConfig};
 use crate::units::{CentreMapping, centre_accessible};
 use std::time::Instant;
@@ -198,6 +198,33 @@ pub struct Comparison {
     /// observed `transport`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wall_loss_fraction_md: Option<Measured>,
+}
+
+/// The observables a comparison reads: profile, temperature, pressure and
+/// transport ([`evaluate`]).
+pub fn observables() -> std::collections::BTreeSet<ObservableKind> {
+    [
+        ObservableKind::Profile,
+        ObservableKind::Temperature,
+        ObservableKind::Pressure,
+        ObservableKind::Transport,
+    ]
+    .into_iter()
+    .collect()
+}
+
+/// The run plan of a comparison in an annulus of `r_int`, `omega`:
+/// [`observables`], [`default_bins`], a sample every
+/// [`DEFAULT_SAMPLE_EVERY_CPP`].
+pub fn comparison_plan(warmup_cpp: f64, cpp: f64, r_int: f64, omega: f64) -> PlanSpec {
+    PlanSpec {
+        warmup_cpp,
+        cpp,
+        sample_every_cpp: DEFAULT_SAMPLE_EVERY_CPP,
+        observe: observables(),
+        bins: default_bins(r_int, omega),
+        ..PlanSpec::default()
+    }
 }
 
 /// `⌊(R_ext − R_int) − 1⌋`: bins about one diameter wide.

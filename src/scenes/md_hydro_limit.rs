@@ -39,7 +39,7 @@ use crate::harness::{
 use crate::hydro::WallSetting;
 use crate::hydro::annular::HydroParams;
 use crate::hydro::model::{self, HydroModel, PhysicalScale, WallBc};
-use crate::md::observables::{ObservableKind, PlanSpec, RunPlan, run_md};
+use crate::md::observables::{RunPlan, run_md};
 use crate::md::{Domain, MdConfig};
 use crate::perturb::Perturbation;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
@@ -472,21 +472,7 @@ impl HydroLimit {
                 seed,
             )
             .map(|c| c.with_perturbation(ctx.perturbation));
-            let plan = PlanSpec {
-                warmup_cpp: c.warmup_cpp,
-                cpp: c.cpp,
-                sample_every_cpp: compare_hydro::DEFAULT_SAMPLE_EVERY_CPP,
-                observe: [
-                    ObservableKind::Profile,
-                    ObservableKind::Temperature,
-                    ObservableKind::Pressure,
-                    ObservableKind::Transport,
-                ]
-                .into_iter()
-                .collect(),
-                bins: compare_hydro::default_bins(c.r_int, fam.omega),
-                ..PlanSpec::default()
-            };
+            let plan = compare_hydro::comparison_plan(c.warmup_cpp, c.cpp, c.r_int, fam.omega);
             let res = cfg
                 .map_err(compare_hydro::CompareError::from)
                 .and_then(|cfg| {

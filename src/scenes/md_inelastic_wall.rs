@@ -19,7 +19,7 @@ use crate::harness::{
     SceneOutput, Source, Suite, Value,
 };
 use crate::hydro::model::HydroModel;
-use crate::md::observables::{ObservableKind, PlanSpec, RunPlan, run_md};
+use crate::md::observables::{RunPlan, run_md};
 use crate::md::{Domain, MdConfig};
 
 /// One annular MD case with the inelastic wall.
@@ -70,21 +70,7 @@ fn cfg(c: &Case, mu_wall: Option<f64>, ctx: &SceneContext) -> Result<MdConfig, S
 /// The MD run and its comparisons with the wall and with the elastic wall.
 fn compare(c: &Case, ctx: &SceneContext) -> Result<(Comparison, Comparison, f64, String), String> {
     let with = cfg(c, Some(MU_WALL), ctx)?;
-    let plan = PlanSpec {
-        warmup_cpp: WARMUP_CPP,
-        cpp: CPP,
-        sample_every_cpp: compare_hydro::DEFAULT_SAMPLE_EVERY_CPP,
-        observe: [
-            ObservableKind::Profile,
-            ObservableKind::Temperature,
-            ObservableKind::Pressure,
-            ObservableKind::Transport,
-        ]
-        .into_iter()
-        .collect(),
-        bins: compare_hydro::default_bins(crate::paper::R_INT, c.omega),
-        ..PlanSpec::default()
-    };
+    let plan = compare_hydro::comparison_plan(WARMUP_CPP, CPP, crate::paper::R_INT, c.omega);
     let plan = RunPlan::new(plan, &with).map_err(|e| e.to_string())?;
     let md = run_md(&with, &plan).map_err(|e| e.to_string())?;
     let models = [HydroModel::PAPER];

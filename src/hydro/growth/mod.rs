@@ -251,11 +251,11 @@ impl<'a> GrowthProblem<'a> {
     /// The gas temperature at the thermal wall, `T/T_w` (1 for the ideal
     /// wall; `P τ(z_t)` with the jump).
     pub fn t_gas_wall(&self) -> f64 {
-        let h = Henderson::of(self.state.params());
-        let z_t = self.state.z_thermal();
         if self.walls.jump.is_none() {
             return 1.0;
         }
+        let h = Henderson::of(self.state.params());
+        let z_t = self.state.z_thermal();
         self.pressure * z_t / (1.0 + 2.0 * h.g(z_t))
     }
 
