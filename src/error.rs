@@ -115,6 +115,8 @@ pub enum Param {
     Point,
     /// Worker threads.
     Threads,
+    /// The initial state of a MD run.
+    Start,
     /// The radial grid of the per-bin collisional virial.
     VirialGrid,
     /// Anything else, by its name (a sweep-spec entry, an internal argument).
@@ -173,6 +175,7 @@ impl Param {
             Param::Shard => "shard",
             Param::Point => "point",
             Param::Threads => "threads",
+            Param::Start => "start",
             Param::VirialGrid => "virial_grid",
             Param::Other(s) => s,
         }

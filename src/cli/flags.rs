@@ -57,6 +57,7 @@ pub fn flag(p: &Param) -> Option<&'static str> {
         Param::Shard => "--shard",
         Param::Point => "--point",
         Param::Threads => "--threads",
+        Param::Start => "--start",
         Param::VirialGrid | Param::Other(_) => return None,
     })
 }

@@ -85,9 +85,20 @@ pub struct RunArgs {
     #[arg(long = "sample-every-time")]
     pub sample_every_time: Option<f64>,
     /// Comma-separated observables: energy, profile, temperature, pressure,
-    /// spectrum, p1, com, snapshots [default: energy].
+    /// spectrum, p1, com, mode, snapshots [default: energy].
     #[arg(long)]
     pub observe: Option<String>,
+    /// Initial state: `uniform` (the paper's: uniform random disks,
+    /// Maxwellian at T_0) or `annular` (drawn from the hydrostatic annular
+    /// state of --start-model: centres with density ∝ n(r), uniform in θ,
+    /// velocities Maxwellian at the local T(r); annulus only) [default:
+    /// uniform].
+    #[arg(long, value_enum)]
+    pub start: Option<StartKind>,
+    /// Hydrostatic model of `--start annular` (paper, jump, cooling, eos,
+    /// all or a '+'-combination; not kappa-md) [default: jump].
+    #[arg(long = "start-model", requires = "start")]
+    pub start_model: Option<String>,
     /// TC-model duration t_c (0 switches it off) [default: 1e-5].
     #[arg(long)]
     pub tc: Option<f64>,
@@ -127,6 +138,20 @@ pub struct RunArgs {
     #[arg(long)]
     pub audit: bool,
 }
+
+/// `--start`: which initial state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum StartKind {
+    /// Uniform random disks, Maxwellian at T_0 (paper Sec. III).
+    Uniform,
+    /// Drawn from the hydrostatic annular state (`--start-model`).
+    Annular,
+}
+
+/// Model of `--start annular` when `--start-model` is not given: the jump
+/// model, the one closest to MD among those the growth operator
+/// linearises about (VALIDATION.md, check 3).
+pub const DEFAULT_START_MODEL: &str = "jump";
 
 /// Run `validate md`.
 ///
@@ -343,6 +368,7 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
                 serde_json::to_value(&result.parameters)
                     .map(|mut v| {
                         strip_progress(&mut v);
+                        strip_start_table(&mut v);
                         v.to_string()
                     })
                     .unwrap_or_default(),
@@ -400,6 +426,19 @@ fn strip_progress(parameters: &mut serde_json::Value) {
         .and_then(serde_json::Value::as_object_mut)
     {
         c.remove("progress");
+    }
+}
+
+/// A radial start's table stays in the JSON; in the CSV provenance line
+/// its `source` says what it is.
+fn strip_start_table(parameters: &mut serde_json::Value) {
+    if let Some(t) = parameters
+        .pointer_mut("/config/start")
+        .and_then(serde_json::Value::as_object_mut)
+    {
+        for column in ["r", "density", "temperature"] {
+            t.remove(column);
+        }
     }
 }
 
@@ -525,6 +564,7 @@ fn names_configuration(a: &RunArgs) -> bool {
         || a.sample_every_cpp.is_some()
         || a.sample_every_time.is_some()
         || a.observe.is_some()
+        || a.start.is_some()
         || a.tc.is_some()
         || a.binning.any_given()
 }
@@ -571,7 +611,7 @@ fn observables(a: &RunArgs) -> Result<std::collections::BTreeSet<ObservableKind>
         return Err(InvalidParameter::new(
             "--observe",
             format!("'{list}'"),
-            "at least one of energy, profile, temperature, pressure, spectrum, p1, com, snapshots",
+            "at least one of energy, profile, temperature, pressure, spectrum, p1, com, mode, snapshots",
         )
         .into());
     }
@@ -583,7 +623,24 @@ fn observables(a: &RunArgs) -> Result<std::collections::BTreeSet<ObservableKind>
 /// # Errors
 /// [`Error::Invalid`] / [`Error::Md`] naming the flag and range.
 fn config_from(a: &RunArgs) -> Result<MdConfig, Error> {
-    a.system.run_config(a.periodic_box, a.tc, a.audit)
+    let cfg = a.system.run_config(a.periodic_box, a.tc, a.audit)?;
+    if a.start != Some(StartKind::Annular) {
+        return Ok(cfg);
+    }
+    // The library names the model `model`; here it is --start-model.
+    let as_start_model =
+        |e: &InvalidParameter| InvalidParameter::new("--start-model", &e.value, &e.allowed);
+    let model = crate::hydro::model::HydroModel::parse(
+        a.start_model.as_deref().unwrap_or(DEFAULT_START_MODEL),
+    )
+    .map_err(|e| as_start_model(&e))?;
+    let table = crate::compare::start::annular_start(&cfg, model).map_err(|e| {
+        match e.invalid_parameter() {
+            Some(p) if p.param == crate::Param::Model => Error::from(as_start_model(p)),
+            _ => Error::from(e),
+        }
+    })?;
+    Ok(cfg.with_start(crate::md::Start::Radial(table))?)
 }
 
 /// The validated run plan from the flags, for `cfg`.

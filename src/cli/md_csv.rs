@@ -92,6 +92,9 @@ pub fn tables(r: &MdResult, meta: &[(&str, String)]) -> Vec<File> {
     if let Some(c) = &o.com {
         com_tables(&mut t, c);
     }
+    if let Some(m) = &o.mode {
+        mode_tables(&mut t, m);
+    }
     t.scalars_table();
     t.files
 }
@@ -293,6 +296,29 @@ fn com_tables<'a>(t: &mut Tables<'a>, c: &'a crate::md::observables::com::ComRes
     t.scalar("com.radius", &c.radius, "d");
 }
 
+/// The Fourier-mode series, one row per (sample, k) (long format: a
+/// pandas pivot gives one column per k).
+fn mode_tables(t: &mut Tables<'_>, m: &crate::md::observables::mode::ModeResult) {
+    let samples = m.time.len();
+    let rows = |f: &dyn Fn(usize, usize) -> f64| -> Vec<Option<f64>> {
+        (0..samples)
+            .flat_map(|s| (0..m.k.len()).map(move |k| (s, k)))
+            .map(|(s, k)| Some(f(s, k)))
+            .collect()
+    };
+    t.add(
+        "mode_series",
+        "complex Fourier modes a_k = (1/N) sum_j exp(i k theta_j) and A_k^2/a_0^2 = 4|a_k|^2 at each sample (time series, one row per sample and k)",
+        vec![
+            col("t", T, rows(&|s, _| m.time[s])),
+            col("k", "1", rows(&|_, k| m.k[k] as f64)),
+            col("Re a_k", "1", rows(&|s, k| m.re[k][s])),
+            col("Im a_k", "1", rows(&|s, k| m.im[k][s])),
+            col("A_k^2/a_0^2", "1", rows(&|s, k| m.a_sq[k][s])),
+        ],
+    );
+}
+
 /// Write [`tables`] into `dir` (created if missing), each file atomically
 /// (`-`: one after another on standard output, [`crate::io::write_in_folder`]).
 /// Returns the files written.
@@ -353,5 +379,9 @@ pub fn units_json() -> serde_json::Value {
         "observables.p1.density": "1 (probability density of A_1^2/a_0^2)",
         "observables.com": "d",
         "observables.com.time": T,
+        "observables.mode.time": T,
+        "observables.mode.re": "1 (Re a_k)",
+        "observables.mode.im": "1 (Im a_k)",
+        "observables.mode.a_sq": "1 (A_k^2/a_0^2 = 4|a_k|^2)",
     })
 }

@@ -1,6 +1,6 @@
 //! `validate report`, `validate scenes`, `validate bless`.
 //!
-//! * `report [--suite quick|full] [--scene NAME…] [--out FILE.md] [--json FILE] [--gate]`:
+//! * `report [--suite quick|full|long] [--scene NAME…] [--out FILE.md] [--json FILE] [--gate]`:
 //!   runs the scenes (in parallel), compares with golden data, writes the
 //!   markdown verdict to FILE.md (plots as SVG in `FILE_plots/` beside it)
 //!   or to stdout (no plots). The declared findings of the golden folder
@@ -420,11 +420,19 @@ pub fn run_scenes(a: ScenesArgs) -> Result<u8, Error> {
         .filter(|i| i.suites.contains(&Suite::Full))
         .map(|i| i.expected_seconds)
         .sum();
-    // The cost of the suite asked for (both without --suite).
+    let long: f64 = infos
+        .iter()
+        .filter(|i| i.suites.contains(&Suite::Long))
+        .map(|i| i.expected_seconds)
+        .sum();
+    // The cost of the suite asked for (all without --suite).
     match a.suite {
         Some(Suite::Quick) => println!("\nexpected single-core cost: quick {quick:.0} s"),
         Some(Suite::Full) => println!("\nexpected single-core cost: full {full:.0} s"),
-        None => println!("\nexpected single-core cost: quick {quick:.0} s, full {full:.0} s"),
+        Some(Suite::Long) => println!("\nexpected single-core cost: long {long:.0} s"),
+        None => println!(
+            "\nexpected single-core cost: quick {quick:.0} s, full {full:.0} s, long {long:.0} s"
+        ),
     }
     Ok(0)
 }

@@ -11,6 +11,10 @@ pub enum Suite {
     Quick,
     /// Everything, including long MD runs; under 60 minutes on 2 cores.
     Full,
+    /// Larger systems beside full-suite scenes (the trend towards the
+    /// hydrodynamic limit), about an hour each on 2 cores: run on purpose
+    /// (`report --suite long`), never gated by CI.
+    Long,
 }
 
 impl Suite {
@@ -19,6 +23,7 @@ impl Suite {
         match self {
             Suite::Quick => "quick",
             Suite::Full => "full",
+            Suite::Long => "long",
         }
     }
 }

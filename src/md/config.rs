@@ -14,6 +14,7 @@
 //! In the periodic box ν = N (π/4) / L².
 use crate::InvalidParameter;
 use crate::md::MdError;
+use crate::md::start::Start;
 use crate::perturb::Perturbation;
 use crate::units::{N_CLOSE, f_of_nu, nu_of_f};
 use serde::{Deserialize, Serialize};
@@ -249,6 +250,10 @@ pub struct MdConfig {
     progress: bool,
     #[serde(skip_serializing_if = "Perturbation::is_none")]
     perturbation: Perturbation,
+    /// The initial state (absent from the serialised form for the
+    /// paper's uniform start).
+    #[serde(default, skip_serializing_if = "Start::is_uniform")]
+    start: Start,
 }
 
 /// The unchecked serialised form of [`MdConfig`] (checkpoints, sweep files).
@@ -267,6 +272,8 @@ struct MdConfigRaw {
     progress: bool,
     #[serde(default)]
     perturbation: Perturbation,
+    #[serde(default)]
+    start: Start,
 }
 
 impl TryFrom<MdConfigRaw> for MdConfig {
@@ -284,6 +291,7 @@ impl TryFrom<MdConfigRaw> for MdConfig {
             transport: r.transport,
             progress: r.progress,
             perturbation: r.perturbation,
+            start: r.start,
         };
         c.check()?;
         Ok(c)
@@ -314,6 +322,7 @@ impl MdConfig {
             transport: false,
             progress: false,
             perturbation: Perturbation::None,
+            start: Start::Uniform,
         };
         c.check()?;
         Ok(c)
@@ -382,6 +391,18 @@ impl MdConfig {
         self
     }
 
+    /// The same run from the initial state `start`.
+    ///
+    /// # Errors
+    /// [`MdError::Invalid`] (`start`) for a radial start outside an
+    /// annulus, or one whose table does not cover the disk centres' range
+    /// [R_int + ½, R_ext − ½].
+    pub fn with_start(mut self, start: Start) -> Result<Self, MdError> {
+        check_start(&self.domain, &start)?;
+        self.start = start;
+        Ok(self)
+    }
+
     /// Geometry and walls.
     pub fn domain(&self) -> &Domain {
         &self.domain
@@ -426,6 +447,10 @@ impl MdConfig {
     /// The test-only perturbation ([`Perturbation::None`] in every real run).
     pub fn perturbation(&self) -> Perturbation {
         self.perturbation
+    }
+    /// The initial state ([`Start::Uniform`]: the paper's).
+    pub fn start(&self) -> &Start {
+        &self.start
     }
 
     /// The restitution the collision rule uses: μ, or μ − 0.02 under
@@ -516,6 +541,7 @@ impl MdConfig {
             .into());
         }
         check_virial_grid(&self.domain, self.virial_grid.as_ref())?;
+        check_start(&self.domain, &self.start)?;
         #[cfg(test)]
         crate::error::validation_count::count(crate::error::validation_count::Kind::Md);
         Ok(())
@@ -532,6 +558,23 @@ fn check_tc(tc: f64) -> Result<(), MdError> {
         .into());
     }
     Ok(())
+}
+
+fn check_start(domain: &Domain, start: &Start) -> Result<(), MdError> {
+    let Start::Radial(table) = start else {
+        return Ok(());
+    };
+    match *domain {
+        Domain::Annulus { r_int, omega, .. } => {
+            Ok(table.check_covers(r_int + 0.5, omega * r_int - 0.5)?)
+        }
+        Domain::PeriodicBox { .. } => Err(InvalidParameter::new(
+            crate::Param::Start,
+            "a radial profile",
+            "the uniform start in the periodic box (a radial start needs an annulus)",
+        )
+        .into()),
+    }
 }
 
 fn check_virial_grid(domain: &Domain, grid: Option<&RadialGrid>) -> Result<(), MdError> {

@@ -1,5 +1,7 @@
 //! Initial state (paper Sec. III): a uniform random distribution of
-//! non-overlapping disks and Maxwellian velocities at T_0.
+//! non-overlapping disks and Maxwellian velocities at T_0; or, for a
+//! radial start ([`crate::md::start`]), disks drawn from a profile n(r)
+//! with velocities at the local T(r) ([`positions`], [`velocities`]).
 //!
 //! Positions: random sequential addition (RSA) with a cell grid of side 1,
 //! drawing from stream `InitialPositions` (annulus: r² uniform on
@@ -19,6 +21,7 @@ use crate::md::MdError;
 use crate::md::collide::standard_normal;
 use crate::md::config::{Domain, MdConfig};
 use crate::md::engine::{Engine, SampleSchedule, Stop};
+use crate::md::start::{RadialStart, Start};
 use crate::rng::{self, Purpose};
 use rand::RngExt;
 use rand_chacha::ChaCha20Rng;
@@ -236,13 +239,90 @@ fn lattice_melted(cfg: &MdConfig, rng: &mut ChaCha20Rng) -> Result<Vec<[f64; 2]>
 /// Initial positions for a validated configuration.
 ///
 /// # Errors
-/// [`MdError::Placement`] when even the lattice start cannot hold N disks.
+/// [`MdError::Placement`] when even the lattice start cannot hold N disks,
+/// or a radial start cannot place a disk at its drawn radius.
 pub fn positions(cfg: &MdConfig) -> Result<Vec<[f64; 2]>, MdError> {
     let mut rng = rng::stream(cfg.seed(), Purpose::InitialPositions);
+    if let Start::Radial(table) = cfg.start() {
+        return radial(cfg, table, &mut rng);
+    }
     match rsa(cfg, &mut rng)? {
         Some(p) => Ok(p),
         None => lattice_melted(cfg, &mut rng),
     }
+}
+
+/// Angles tried at one drawn radius before the radial start gives up.
+pub const RADIAL_ANGLE_TRIES: u64 = 10_000;
+
+/// Radial start ([`crate::md::start`]): each disk's radius is drawn from
+/// `n(r) r` by rejection (proposal uniform in area, r² uniform on the
+/// centres' range; accepted with probability n(r)/n_max, so the accepted
+/// radii follow the interpolated profile exactly), then angles uniform
+/// in [0, 2π) are tried at that radius until the disk overlaps none placed
+/// before. Keeping the radius while retrying the angle keeps the radial
+/// distribution unbiased by crowding (a redrawn radius would thin the
+/// dense rings).
+fn radial(
+    cfg: &MdConfig,
+    table: &RadialStart,
+    rng: &mut ChaCha20Rng,
+) -> Result<Vec<[f64; 2]>, MdError> {
+    let Domain::Annulus { r_int, omega, .. } = *cfg.domain() else {
+        unreachable!("MdConfig refuses a radial start outside an annulus")
+    };
+    let (origin, extent, periodic) = frame(cfg.domain());
+    let mut grid = Grid::new(origin, extent, periodic, cfg.n())?;
+    let s = grid.side(extent);
+    let (a, b) = (
+        r_int + 0.5 + PLACE_MARGIN,
+        omega * r_int - 0.5 - PLACE_MARGIN,
+    );
+    let n_max = table.density_max_on(a, b);
+    let mut pos = Vec::with_capacity(cfg.n());
+    while pos.len() < cfg.n() {
+        let r = loop {
+            let r = (a * a + (b * b - a * a) * rng.random::<f64>()).sqrt();
+            if rng.random::<f64>() * n_max < table.density_at(r) {
+                break r;
+            }
+        };
+        let placed = (0..RADIAL_ANGLE_TRIES).find_map(|_| {
+            let th = std::f64::consts::TAU * rng.random::<f64>();
+            let p = [r * th.cos(), r * th.sin()];
+            (inside(cfg.domain(), p) && grid.free(&pos, p, s)).then_some(p)
+        });
+        let Some(p) = placed else {
+            return Err(MdError::Placement {
+                n: cfg.n(),
+                nu: cfg.nu(),
+                why: format!(
+                    "the radial start found no free angle at r = {r:.4} d in {RADIAL_ANGLE_TRIES} tries after {} disks (the profile is too dense there for random placement; the uniform start melts a lattice instead)",
+                    pos.len()
+                ),
+            });
+        };
+        grid.insert(p, pos.len(), s);
+        pos.push(p);
+    }
+    Ok(pos)
+}
+
+/// Initial velocities for the positions `pos` of a validated
+/// configuration: [`maxwellian`] at T_0 for the uniform start; for a
+/// radial start each component N(0, T(r_i)) at the disk's radius, from the
+/// same `InitialVelocities` stream.
+pub fn velocities(cfg: &MdConfig, pos: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    let Start::Radial(table) = cfg.start() else {
+        return maxwellian(cfg);
+    };
+    let mut rng = rng::stream(cfg.seed(), Purpose::InitialVelocities);
+    pos.iter()
+        .map(|p| {
+            let s = table.temperature_at(p[0].hypot(p[1])).sqrt();
+            [s * standard_normal(&mut rng), s * standard_normal(&mut rng)]
+        })
+        .collect()
 }
 
 /// Maxwellian velocities at T_0 (box: mean velocity removed).

@@ -10,7 +10,8 @@
 //! | `state` | the particle state and the exact collision execution shared by engine and oracle |
 //! | [`collide`] | collision rules (disks, walls, thermal re-emission) |
 //! | [`engine`] | the cell-list event-driven engine (cells, prediction, calendar, audit) |
-//! | [`init`] | initial state: RSA, melted lattice, Maxwellian velocities |
+//! | [`init`] | initial state: RSA, melted lattice, Maxwellian velocities; the radial start's draw |
+//! | [`start`] | which initial state: uniform (paper) or drawn from a radial profile |
 //! | [`checkpoint`] | bitwise checkpoint / restart |
 //! | `oracle` | slow all-pairs oracle scheduler (checks the fast engine) |
 //! | `bench` | speed benchmark |
@@ -28,9 +29,11 @@ mod kernel;
 pub mod observables;
 pub mod oracle;
 pub mod sample;
+pub mod start;
 mod state;
 
 pub use checkpoint::Checkpoint;
 pub use config::{Domain, MdConfig, RadialGrid, WallKind};
 pub use engine::{Engine, RunSummary, SampleSchedule, Stop};
 pub use error::MdError;
+pub use start::{RadialStart, Start};

@@ -42,7 +42,7 @@ impl Oracle {
     /// As `Engine::new`.
     pub fn new(cfg: &MdConfig) -> Result<Self, MdError> {
         let pos = init::positions(cfg)?;
-        let vel = init::maxwellian(cfg);
+        let vel = init::velocities(cfg, &pos);
         let st = State::new(cfg, &pos, &vel);
         let n = st.n;
         let mut r = Oracle {

@@ -166,6 +166,66 @@ fn xml_escape(t: &str) -> String {
     o
 }
 
+/// Pixel width of one panel of [`panel_grid_svg`].
+const PANEL_PX: f64 = 400.0;
+
+/// SVG pictures (each one from [`disk_picture_svg`]) as panels of one
+/// figure, `cols` to a row, in order; each panel keeps its own viewBox
+/// (so its scale), [`PANEL_PX`] wide. A picture without a viewBox is left
+/// out (none of [`disk_picture_svg`]'s).
+pub fn panel_grid_svg(pictures: &[String], cols: usize) -> String {
+    let cols = cols.max(1);
+    // (viewBox, aspect height/width, body) of each picture
+    let panels: Vec<(&str, f64, &str)> = pictures
+        .iter()
+        .filter_map(|p| {
+            let vb_at = p.find("viewBox=\"")? + "viewBox=\"".len();
+            let vb = &p[vb_at..vb_at + p[vb_at..].find('"')?];
+            let dims: Vec<f64> = vb.split(' ').filter_map(|x| x.parse().ok()).collect();
+            let aspect = match dims.as_slice() {
+                [_, _, w, h] if *w > 0.0 => h / w,
+                _ => return None,
+            };
+            let body_at = p.find('>')? + 1;
+            let body_end = p.rfind("</svg>")?;
+            Some((vb, aspect, &p[body_at..body_end]))
+        })
+        .collect();
+    let row_h = panels.iter().map(|p| p.1 * PANEL_PX).fold(0.0, f64::max);
+    let rows = panels.len().div_ceil(cols);
+    let (w, h) = (cols as f64 * PANEL_PX, rows as f64 * row_h);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" viewBox="0 0 {} {}">"#,
+        fmt_num(w),
+        fmt_num(h),
+        fmt_num(w),
+        fmt_num(h)
+    );
+    let _ = writeln!(
+        s,
+        r#"<rect x="0" y="0" width="{}" height="{}" fill="white"/>"#,
+        fmt_num(w),
+        fmt_num(h)
+    );
+    for (i, (vb, aspect, body)) in panels.iter().enumerate() {
+        let (x, y) = ((i % cols) as f64 * PANEL_PX, (i / cols) as f64 * row_h);
+        let _ = writeln!(
+            s,
+            r#"<svg x="{}" y="{}" width="{}" height="{}" viewBox="{vb}">"#,
+            fmt_num(x),
+            fmt_num(y),
+            fmt_num(PANEL_PX),
+            fmt_num(aspect * PANEL_PX)
+        );
+        s.push_str(body);
+        s.push_str("</svg>\n");
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
 /// A snapshot frame as report artifacts: the to-scale SVG picture
 /// (`{name}_picture.svg`) and the extended-XYZ frame (`{name}_frame.xyz`,
 /// readable by OVITO and ASE), captioned `title (t = …)`.
@@ -203,4 +263,35 @@ pub fn snapshot_artifacts(
             content: frame.text.clone(),
         },
     ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn panels_keep_each_picture_and_its_view_box() {
+        let a = disk_picture_svg(&[[3.0, 0.0]], 1.0, 2.0, 5.0, None, "a").unwrap();
+        let b = disk_picture_svg(&[[0.0, 4.0], [0.0, -4.0]], 1.0, 2.0, 5.0, None, "b").unwrap();
+        let g = panel_grid_svg(&[a.clone(), b, a], 2);
+        assert_eq!(
+            g.matches("<circle").count(),
+            4 + 3 * 2,
+            "disks plus two walls each"
+        );
+        assert_eq!(g.matches("<svg").count(), 4);
+        assert_eq!(g.matches("</svg>").count(), 4);
+        // two rows of two columns: 800 px wide
+        assert!(
+            g.starts_with(r#"<svg xmlns="http://www.w3.org/2000/svg" width="800""#),
+            "{}",
+            &g[..120]
+        );
+        assert!(
+            panel_grid_svg(&["<svg>no box</svg>".into()], 3)
+                .matches("<svg")
+                .count()
+                == 1
+        );
+    }
 }

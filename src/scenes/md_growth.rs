@@ -221,7 +221,7 @@ impl Relaxation {
         };
         let secs = t0.elapsed().as_secs_f64();
         let max_lag = (MAX_LAG_TAUS / SAMPLE_TAUS) as usize;
-        match jackknife_decay_time(&obs.a1, dt, max_lag, BLOCKS) {
+        match jackknife_decay_time(obs.mode(1), dt, max_lag, BLOCKS) {
             Some((m, e, _)) => {
                 out.checks.push(
                     Check::compare(
@@ -285,7 +285,7 @@ impl Relaxation {
                 };
                 out.notes.push(format!(
                     "{label}: f' = {f:.5}, hydro 1/|γ₀| = {th:.1} (ideal wall), {tj:.1} (jump); MD τ = {m:.1} ± {e:.1} (jackknife, {BLOCKS} blocks; {} samples, Δt = {dt:.2}, run {:.3e} time units = {:.0} MD τ, <sub>{:.1} s</sub>); ratio MD/hydro {:.3} (ideal), {:.3} (jump)",
-                    obs.a1.len(),
+                    obs.mode(1).len(),
                     t_run,
                     t_run / m,
                     secs,
@@ -327,7 +327,8 @@ impl Relaxation {
                 ctx.perturbation,
             )?;
             runs.push(
-                o.a1.iter()
+                o.mode(1)
+                    .iter()
                     .map(|a| 4.0 * (a[0] * a[0] + a[1] * a[1]))
                     .collect::<Vec<f64>>(),
             );

@@ -14,6 +14,7 @@
 //! | `md_hydro_limit.rs` | check 3 decided: MD vs hydrostatics at fixed Λ over R_int, model variants, R_int → ∞ (issue 12) |
 //! | `md_p1.rs` | MD halves of checks 5 and 6 (P_1 maximum) |
 //! | `md_growth.rs` | MD decay time of the first angular Fourier mode and early growth vs the hydrodynamic γ₀ (issue 16) |
+//! | `md_quench.rs` | beyond the paper: the MD dispersion relation after a quench from the prepared annular state vs the growth operator (issue 23) |
 //! | `md_events.rs` | exact event hashes of short seeded trajectories |
 //! | `hydro2d_branch.rs` | the 2-D k = 1 branch: bifurcation → marginal border, fold convergence (issue 6) |
 //! | `hydro2d_binodal.rs` | the hydrostatic binodal over Ω, grid convergence, branch diagrams of both settings (issue 6) |
@@ -41,6 +42,7 @@ mod md_inelastic_wall;
 mod md_p1;
 mod md_pressure;
 mod md_profile;
+mod md_quench;
 mod paper_fig8;
 mod paper_hydro;
 mod paper_md;
@@ -64,6 +66,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(md_p1::scenes());
     v.extend(md_events::scenes());
     v.extend(md_growth::scenes());
+    v.extend(md_quench::scenes());
     v.extend(paper_hydro::scenes());
     v.extend(hydro2d_branch::scenes());
     v.extend(hydro2d_binodal::scenes());

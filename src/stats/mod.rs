@@ -500,4 +500,5 @@ mod tests {
     }
 }
 
+pub mod growth;
 pub mod two_state;

@@ -16,5 +16,6 @@ mod issue25;
 mod md_cli;
 mod md_engine;
 mod md_observables;
+mod quench;
 mod stability;
 mod sweep;

@@ -237,7 +237,7 @@ impl Engine {
     /// configuration is valid by construction).
     pub fn new(cfg: &MdConfig) -> Result<Engine, MdError> {
         let pos = init::positions(cfg)?;
-        let vel = init::maxwellian(cfg);
+        let vel = init::velocities(cfg, &pos);
         Ok(Self::from_state(cfg, &pos, &vel))
     }
 

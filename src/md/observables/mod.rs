@@ -79,11 +79,13 @@ pub enum ObservableKind {
     Com,
     /// `snapshots`.
     Snapshots,
+    /// `mode`.
+    Mode,
 }
 
 impl ObservableKind {
     /// All kinds, in output order.
-    pub const ALL: [ObservableKind; 9] = [
+    pub const ALL: [ObservableKind; 10] = [
         ObservableKind::Energy,
         ObservableKind::Profile,
         ObservableKind::Temperature,
@@ -92,6 +94,7 @@ impl ObservableKind {
         ObservableKind::Spectrum,
         ObservableKind::P1,
         ObservableKind::Com,
+        ObservableKind::Mode,
         ObservableKind::Snapshots,
     ];
 
@@ -107,6 +110,7 @@ impl ObservableKind {
             ObservableKind::P1 => "p1",
             ObservableKind::Com => "com",
             ObservableKind::Snapshots => "snapshots",
+            ObservableKind::Mode => "mode",
         }
     }
 
@@ -126,7 +130,7 @@ impl ObservableKind {
                     return Err(InvalidParameter::new(
                         crate::Param::Observe,
                         item,
-                        "comma-separated names from energy, profile, temperature, pressure, transport, spectrum, p1, com, snapshots",
+                        "comma-separated names from energy, profile, temperature, pressure, transport, spectrum, p1, com, mode, snapshots",
                     ));
                 }
             }
@@ -144,6 +148,7 @@ impl ObservableKind {
                 | ObservableKind::Spectrum
                 | ObservableKind::P1
                 | ObservableKind::Com
+                | ObservableKind::Mode
         )
     }
 }
@@ -405,6 +410,9 @@ pub struct Observables {
     /// `com`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub com: Option<com::ComResult>,
+    /// `mode`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub mode: Option<mode::ModeResult>,
     /// `snapshots`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub snapshots: Option<snapshots::SnapshotsResult>,
@@ -425,6 +433,8 @@ pub struct ObserverSet {
     spectrum: Option<spectrum::SpectrumObserver>,
     p1: Option<p1::P1Observer>,
     com: Option<com::ComObserver>,
+    #[serde(default)]
+    mode: Option<mode::ModeObserver>,
     snapshots: Option<snapshots::SnapshotsObserver>,
 }
 
@@ -478,6 +488,7 @@ impl ObserverSet {
                 .then(|| spectrum::SpectrumObserver::new(plan.kmax)),
             p1: want(ObservableKind::P1).then(|| p1::P1Observer::new(plan.p1_bin_width)),
             com: want(ObservableKind::Com).then(com::ComObserver::new),
+            mode: want(ObservableKind::Mode).then(|| mode::ModeObserver::new(plan.kmax)),
             snapshots: match (want(ObservableKind::Snapshots), &plan.snapshots) {
                 (true, Some(path)) => Some(snapshots::SnapshotsObserver::new(
                     region,
@@ -526,6 +537,7 @@ impl ObserverSet {
             spectrum: self.spectrum.as_ref().map(|o| o.finish()).transpose()?,
             p1: self.p1.as_ref().map(|o| o.finish()).transpose()?,
             com: self.com.as_ref().map(|o| o.finish()).transpose()?,
+            mode: self.mode.as_ref().map(|o| o.finish()).transpose()?,
             snapshots: self.snapshots.as_mut().map(|o| o.finish()).transpose()?,
         })
     }
@@ -556,6 +568,9 @@ impl Observer for ObserverSet {
             o.on_sample(view);
         }
         if let Some(o) = &mut self.com {
+            o.on_sample(view);
+        }
+        if let Some(o) = &mut self.mode {
             o.on_sample(view);
         }
         if let Some(o) = &mut self.snapshots {

@@ -1,6 +1,6 @@
-//! `mode`: the complex first Fourier mode of the disk angles,
-//! `a₁(t) = (1/N) Σ_j e^{iθ_j(t)}`, as a time series, and the decay time of
-//! its autocorrelation (issue 16: Onsager regression against the
+//! `mode`: the complex Fourier modes of the disk angles,
+//! `a_k(t) = (1/N) Σ_j e^{ikθ_j(t)}` (k = 1 … K), as time series, and the
+//! decay time of the autocorrelation of a₁ (issue 16: Onsager regression against the
 //! hydrodynamic rate 1/|γ₀(k = 1)|).
 //!
 //! ```text
@@ -19,7 +19,9 @@
 //! # References
 //! L. Onsager, Phys. Rev. 38, 2265 (1931) (regression of fluctuations);
 //! H. Flyvbjerg and H. G. Petersen, J. Chem. Phys. 91, 461 (1989) (blocking).
+use super::RunError;
 use crate::md::sample::{Observer, SampleView};
+use serde::{Deserialize, Serialize};
 
 /// Upper end of the fit window in C.
 pub const C_HI: f64 = 0.8;
@@ -27,30 +29,124 @@ pub const C_HI: f64 = 0.8;
 /// about `√(2τ/T)` for a block of length T ≫ τ).
 pub const C_LO: f64 = 0.25;
 
-/// Collects `(t, a₁)` per sample (radians measured from the annulus centre
-/// at the origin).
-#[derive(Debug, Clone, Default)]
+/// Collects `(t, a_k)` per sample for k = 1 … K, `a_k = (1/N) Σ_j
+/// e^{ikθ_j}` (radians measured from the annulus centre at the origin;
+/// `e^{ikθ} = (e^{iθ})^k` by repeated complex multiplication, so a₁ is
+/// `(x/r, y/r)` summed).
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ModeObserver {
+    kmax: usize,
     /// Sample times.
-    pub times: Vec<f64>,
-    /// `(Re a₁, Im a₁)` per sample.
-    pub a1: Vec<[f64; 2]>,
+    times: Vec<f64>,
+    /// `a[k-1][s] = (Re a_k, Im a_k)`.
+    a: Vec<Vec<[f64; 2]>>,
+}
+
+impl Default for ModeObserver {
+    /// The first mode only (the growth scenes' relaxation series).
+    fn default() -> Self {
+        Self::new(1)
+    }
+}
+
+impl ModeObserver {
+    /// Modes 1 … `kmax` (≥ 1).
+    pub fn new(kmax: usize) -> Self {
+        let kmax = kmax.max(1);
+        Self {
+            kmax,
+            times: Vec::new(),
+            a: vec![Vec::new(); kmax],
+        }
+    }
+
+    /// Sample times.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// The series of mode `k` (1 ≤ k ≤ K), one `(Re, Im)` per sample.
+    pub fn mode(&self, k: usize) -> &[[f64; 2]] {
+        &self.a[k - 1]
+    }
+
+    /// The result: the series of every mode and A_k²/a₀² = 4|a_k|².
+    ///
+    /// # Errors
+    /// [`RunError::Statistics`] with no sample.
+    pub fn finish(&self) -> Result<ModeResult, RunError> {
+        if self.times.is_empty() {
+            return Err(RunError::Statistics {
+                observable: "mode",
+                source: crate::stats::StatsError::TooShort { len: 0, need: 1 },
+            });
+        }
+        Ok(ModeResult {
+            k: (1..=self.kmax).collect(),
+            time: self.times.clone(),
+            re: self
+                .a
+                .iter()
+                .map(|s| s.iter().map(|z| z[0]).collect())
+                .collect(),
+            im: self
+                .a
+                .iter()
+                .map(|s| s.iter().map(|z| z[1]).collect())
+                .collect(),
+            a_sq: self
+                .a
+                .iter()
+                .map(|s| {
+                    s.iter()
+                        .map(|z| 4.0 * (z[0] * z[0] + z[1] * z[1]))
+                        .collect()
+                })
+                .collect(),
+        })
+    }
 }
 
 impl Observer for ModeObserver {
     fn on_sample(&mut self, view: &SampleView<'_>) {
-        let (mut c, mut s) = (0.0, 0.0);
+        let mut sum = vec![[0.0f64; 2]; self.kmax];
         for p in view.positions {
             let r = p[0].hypot(p[1]);
             if r > 0.0 {
-                c += p[0] / r;
-                s += p[1] / r;
+                let e1 = [p[0] / r, p[1] / r];
+                let mut z = e1;
+                for (k, acc) in sum.iter_mut().enumerate() {
+                    if k > 0 {
+                        z = [z[0] * e1[0] - z[1] * e1[1], z[0] * e1[1] + z[1] * e1[0]];
+                    }
+                    acc[0] += z[0];
+                    acc[1] += z[1];
+                }
             }
         }
         let n = view.n as f64;
         self.times.push(view.time);
-        self.a1.push([c / n, s / n]);
+        for (series, acc) in self.a.iter_mut().zip(&sum) {
+            series.push([acc[0] / n, acc[1] / n]);
+        }
     }
+}
+
+/// `observables.mode`: the time series of the complex Fourier modes of the
+/// disk angles, `a_k(t) = (1/N) Σ_j e^{ikθ_j(t)}`, k = 1 … K, and the
+/// paper's A_k²/a₀² = 4|a_k|² ([`super::spectrum`]) per sample.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModeResult {
+    /// Modes 1 … K.
+    pub k: Vec<usize>,
+    /// Sample times.
+    pub time: Vec<f64>,
+    /// `re[k-1][s]` = Re a_k at sample s.
+    pub re: Vec<Vec<f64>>,
+    /// `im[k-1][s]` = Im a_k.
+    pub im: Vec<Vec<f64>>,
+    /// `a_sq[k-1][s]` = A_k²/a₀² = 4|a_k|².
+    pub a_sq: Vec<Vec<f64>>,
 }
 
 /// `C(ℓ)` for `ℓ = 0 … max_lag` (see the module docs); empty if the

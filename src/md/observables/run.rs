@@ -229,6 +229,14 @@ pub fn min_pair_distance(pos: &[[f64; 2]], periodic: Option<f64>) -> f64 {
     best
 }
 
+/// A start in a mismatch message: `uniform`, or the radial table's source.
+fn start_name(s: &crate::md::Start) -> String {
+    match s {
+        crate::md::Start::Uniform => "uniform".into(),
+        crate::md::Start::Radial(t) => format!("radial ({})", t.source()),
+    }
+}
+
 /// Why a [`SampleGuard`] stopped a run.
 struct TooManySamples(InvalidParameter);
 
@@ -401,6 +409,7 @@ impl RunState {
             cfg.initial_temperature().to_string(),
         );
         differ("seed", a.seed().to_string(), cfg.seed().to_string());
+        differ("start", start_name(a.start()), start_name(cfg.start()));
         if why.is_empty() && a.domain() != cfg.domain() {
             why.push("domain differs".into());
         }
