@@ -472,42 +472,131 @@ pub fn evaluate_with_kappa(
     let setting = setting_of(cfg);
     let t_wall = t_wall_of(cfg);
     let map = centre_accessible(r_int, omega, cfg.mu(), cfg.n());
-    let missing =
-        |w: &str| -> CompareError { RunError::Contract(format!("no {w} in the MD result")).into() };
-    let dens = &md
-        .observables
-        .profile
-        .as_ref()
-        .ok_or_else(|| missing("profile"))?
-        .profile;
-    let temp = md
-        .observables
-        .temperature
-        .as_ref()
-        .and_then(|t| t.profile.as_ref())
-        .ok_or_else(|| missing("temperature profile"))?;
-    let pres_obs = md
-        .observables
-        .pressure
-        .as_ref()
-        .ok_or_else(|| missing("pressure"))?;
-    let pres = pres_obs
-        .profile
-        .as_ref()
-        .ok_or_else(|| missing("pressure profile"))?;
-    let nb = dens.r.len();
+    let obs = MdProfiles::of(md)?;
+    let nb = obs.dens.r.len();
     if nb < 3 {
         return Err(RunError::Contract("fewer than 3 radial bins".into()).into());
     }
     let kept: Vec<usize> = (1..nb - 1).collect();
-    let nc = crate::units::N_CLOSE;
-    // Bulk pressure (area-weighted over the kept bins), n_c T_w units.
+    let pn = crate::units::N_CLOSE * t_wall;
+    let side = MdSide {
+        dens: obs.dens,
+        temp: obs.temp,
+        pressure_md: bulk_pressure(obs.dens, obs.pres, &kept, pn)?,
+        t_gas_wall: t_gas_wall(obs.temp, nb, setting, &map, t_wall),
+        kept,
+    };
+    let transport = md.observables.transport.as_ref().and_then(|tr| {
+        transport::compare(tr, obs.dens, obs.temp, cfg.mu(), (r_int, omega * r_int))
+    });
+    let kappa = if models.iter().any(|m| m.kappa == Kappa::Measured) {
+        Some(kappa_of(given, transport.as_ref())?)
+    } else {
+        None
+    };
+    let mu_wall = mu_wall_of(cfg);
+    let solver = Solver {
+        params: hydro_params(cfg, &map, setting, mu_wall)?,
+        map,
+        mu: cfg.mu(),
+        mu_wall,
+        side,
+    };
+    let mut out = Vec::new();
+    let mut rows = Vec::new();
+    for m in models {
+        let c = kappa.filter(|_| m.kappa == Kappa::Measured);
+        let (mut cmp, n_hydro, t_hydro) = solver.solve(m, c.map(|c| c.0))?;
+        if let Some((c, source)) = c {
+            cmp.kappa = Some(solver.kappa_feedback(m, c, source)?);
+        }
+        out.push(cmp);
+        rows.push(ProfileRows {
+            r: obs.dens.r.clone(),
+            n_hydro,
+            t_hydro,
+        });
+    }
+    Ok((
+        Comparison {
+            setting: setting.name().into(),
+            n: cfg.n(),
+            mu: cfg.mu(),
+            r_int,
+            omega,
+            t_wall,
+            mapping: map,
+            bins: nb,
+            collisions: md.collisions,
+            md_seconds: md.seconds,
+            models: out,
+            pressure_wall_elastic: wall_pressure(obs.pressure, setting, pn),
+            wall_loss_fraction_md: wall_loss_fraction_md(md),
+            transport,
+            mu_wall,
+        },
+        rows,
+    ))
+}
+
+/// The MD observables a comparison reads, each one required.
+struct MdProfiles<'a> {
+    /// The density profile.
+    dens: &'a RadialProfile,
+    /// The temperature profile.
+    temp: &'a RadialProfile,
+    /// The pressure observable (its wall fluxes).
+    pressure: &'a crate::md::observables::pressure::PressureResult,
+    /// Its profile.
+    pres: &'a RadialProfile,
+}
+
+impl<'a> MdProfiles<'a> {
+    /// The profiles of `md`, or a [`RunError::Contract`] naming the first
+    /// one missing.
+    fn of(md: &'a MdResult) -> Result<Self, CompareError> {
+        let missing = |w: &str| -> CompareError {
+            RunError::Contract(format!("no {w} in the MD result")).into()
+        };
+        let o = &md.observables;
+        let dens = &o
+            .profile
+            .as_ref()
+            .ok_or_else(|| missing("profile"))?
+            .profile;
+        let temp = o
+            .temperature
+            .as_ref()
+            .and_then(|t| t.profile.as_ref())
+            .ok_or_else(|| missing("temperature profile"))?;
+        let pressure = o.pressure.as_ref().ok_or_else(|| missing("pressure"))?;
+        let pres = pressure
+            .profile
+            .as_ref()
+            .ok_or_else(|| missing("pressure profile"))?;
+        Ok(MdProfiles {
+            dens,
+            temp,
+            pressure,
+            pres,
+        })
+    }
+}
+
+/// Bulk MD pressure in units of `pn` = n_c T_w: the area-weighted average
+/// of the pressure profile over the `kept` bins.
+fn bulk_pressure(
+    dens: &RadialProfile,
+    pres: &RadialProfile,
+    kept: &[usize],
+    pn: f64,
+) -> Result<Measured, CompareError> {
     let area = |i: usize| {
         let (a, b) = (dens.r_edges[i], dens.r_edges[i + 1]);
         b * b - a * a
     };
     let (mut pw, mut pe, mut aw) = (0.0, 0.0, 0.0);
-    for &i in &kept {
+    for &i in kept {
         if let Some((v, e)) = bin_values(pres, i) {
             pw += area(i) * v;
             pe += area(i) * e;
@@ -515,21 +604,40 @@ pub fn evaluate_with_kappa(
         }
     }
     if aw <= 0.0 {
-        return Err(missing("usable pressure bin"));
+        return Err(RunError::Contract("no usable pressure bin in the MD result".into()).into());
     }
-    let pressure_md = Measured {
-        value: pw / aw / (nc * t_wall),
-        error: pe / aw / (nc * t_wall),
-    };
-    let pressure_wall_elastic = match setting {
-        WallSetting::Main => pres_obs.wall_outer.as_ref(),
-        WallSetting::Swapped => pres_obs.wall_inner.as_ref(),
+    Ok(Measured {
+        value: pw / aw / pn,
+        error: pe / aw / pn,
+    })
+}
+
+/// MD momentum flux on the non-thermal wall, in units of `pn` = n_c T_w.
+fn wall_pressure(
+    pressure: &crate::md::observables::pressure::PressureResult,
+    setting: WallSetting,
+    pn: f64,
+) -> Option<Measured> {
+    match setting {
+        WallSetting::Main => pressure.wall_outer.as_ref(),
+        WallSetting::Swapped => pressure.wall_inner.as_ref(),
     }
     .map(|s| Measured {
-        value: s.value / (nc * t_wall),
-        error: s.error / (nc * t_wall),
-    });
-    // MD temperature extrapolated to the thermal wall (centre-accessible radius).
+        value: s.value / pn,
+        error: s.error / pn,
+    })
+}
+
+/// MD T/T_w extrapolated to the thermal wall (the centre-accessible
+/// radius): a weighted line through the [`WALL_FIT_BINS`] non-contact bins
+/// next to it (of `nb`); NaN when the fit fails.
+fn t_gas_wall(
+    temp: &RadialProfile,
+    nb: usize,
+    setting: WallSetting,
+    map: &CentreMapping,
+    t_wall: f64,
+) -> Measured {
     let (wall_r, wall_bins): (f64, Vec<usize>) = match setting {
         WallSetting::Main => (map.r_unit, (1..=WALL_FIT_BINS.min(nb - 2)).collect()),
         WallSetting::Swapped => (
@@ -547,7 +655,7 @@ pub fn evaluate_with_kappa(
             fe.push(e / t_wall);
         }
     }
-    let t_gas_wall = weighted_line(&fx, &fy, &fe)
+    weighted_line(&fx, &fy, &fe)
         .map(|(a, _, sa, _, _)| Measured {
             value: a,
             error: sa,
@@ -555,108 +663,128 @@ pub fn evaluate_with_kappa(
         .unwrap_or(Measured {
             value: f64::NAN,
             error: f64::NAN,
-        });
-    let transport = md
-        .observables
-        .transport
-        .as_ref()
-        .and_then(|tr| transport::compare(tr, dens, temp, cfg.mu(), (r_int, omega * r_int)));
-    let kappa = if models.iter().any(|m| m.kappa == Kappa::Measured) {
-        Some(kappa_of(given, transport.as_ref())?)
-    } else {
-        None
-    };
-    let mu_wall = mu_wall_of(cfg);
+        })
+}
+
+/// The hydrostatic parameters of the mapped run (Ω', Λ', the wall setting,
+/// the run's perturbation, and the inelastic wall's loss group if any).
+fn hydro_params(
+    cfg: &MdConfig,
+    map: &CentreMapping,
+    setting: WallSetting,
+    mu_wall: Option<f64>,
+) -> Result<HydroParams, CompareError> {
     let mut p =
         HydroParams::new(map.omega, map.lambda, setting)?.with_perturbation(cfg.perturbation());
     if let Some(mw) = mu_wall {
         p = p.with_wall_loss(crate::hydro::wall::loss_group(mw, map.r_unit)?)?;
     }
-    let solve = |m: &HydroModel, c: Option<KappaCorrection>| {
+    Ok(p)
+}
+
+/// MD share of the dissipated power lost at the inelastic wall (runs that
+/// observed `transport`).
+fn wall_loss_fraction_md(md: &MdResult) -> Option<Measured> {
+    md.observables
+        .transport
+        .as_ref()
+        .and_then(|t| t.wall_loss_fraction.as_ref())
+        .map(|f| Measured {
+            value: f.value,
+            error: f.error,
+        })
+}
+
+/// The MD side of every model's comparison.
+struct MdSide<'a> {
+    /// The density profile.
+    dens: &'a RadialProfile,
+    /// The temperature profile.
+    temp: &'a RadialProfile,
+    /// The bins compared (all but the contact bins).
+    kept: Vec<usize>,
+    /// Bulk MD pressure, n_c T_w units.
+    pressure_md: Measured,
+    /// MD T/T_w extrapolated to the thermal wall.
+    t_gas_wall: Measured,
+}
+
+/// One hydrostatic solve per model (and per κ correction), compared with
+/// the MD side.
+struct Solver<'a> {
+    /// The mapped hydrostatic parameters.
+    params: HydroParams,
+    /// The centre-accessible mapping.
+    map: CentreMapping,
+    /// μ of the run.
+    mu: f64,
+    /// μ_w of the inelastic wall, if any.
+    mu_wall: Option<f64>,
+    /// What the models are compared with.
+    side: MdSide<'a>,
+}
+
+impl Solver<'_> {
+    /// Model `m`'s state with κ correction `c`, compared with the MD side;
+    /// also its per-bin n/n_c and T/T_w.
+    fn solve(
+        &self,
+        m: &HydroModel,
+        c: Option<KappaCorrection>,
+    ) -> Result<(ModelComparison, Vec<f64>, Vec<f64>), CompareError> {
+        let s = &self.side;
         let t0 = Instant::now();
         let scale = PhysicalScale {
-            mu: cfg.mu(),
-            r_unit: map.r_unit,
+            mu: self.mu,
+            r_unit: self.map.r_unit,
             t_wall: 1.0,
             kappa: c,
         };
-        let st = model::solve_from_f(*m, &p, map.f, Some(scale), RTOL)?;
-        let (nh, th) = bin_averages(&st, dens, map.r_unit);
+        let st = model::solve_from_f(*m, &self.params, self.map.f, Some(scale), RTOL)?;
+        let (nh, th) = bin_averages(&st, s.dens, self.map.r_unit);
         let seconds = t0.elapsed().as_secs_f64();
         let cmp = compare_one(
             m,
             &st,
-            dens,
-            temp,
-            &kept,
+            s.dens,
+            s.temp,
+            &s.kept,
             &nh,
             &th,
-            pressure_md,
-            t_gas_wall,
+            s.pressure_md,
+            s.t_gas_wall,
             seconds,
         )?;
         let cmp = ModelComparison {
-            wall_loss_fraction: mu_wall.map(|_| st.wall_loss_fraction),
+            wall_loss_fraction: self.mu_wall.map(|_| st.wall_loss_fraction),
             ..cmp
         };
-        Ok::<_, CompareError>((cmp, nh, th))
-    };
-    let mut out = Vec::new();
-    let mut rows = Vec::new();
-    for m in models {
-        let c = kappa.filter(|_| m.kappa == Kappa::Measured);
-        let (mut cmp, nh, th) = solve(m, c.map(|c| c.0))?;
-        if let Some((c, source)) = c {
-            let (mut sl, mut st, mut sp) = (0.0f64, 0.0f64, 0.0f64);
-            for (plus, minus) in c.principal_shifts() {
-                let (a, b) = (solve(m, Some(plus))?.0, solve(m, Some(minus))?.0);
-                sl += (0.5 * (a.l2_rel - b.l2_rel)).powi(2);
-                st += (0.5 * (a.t_l2_rel - b.t_l2_rel)).powi(2);
-                sp += (0.5 * (a.pressure_ratio.value - b.pressure_ratio.value)).powi(2);
-            }
-            cmp.kappa = Some(KappaFeedback {
-                correction: c,
-                source,
-                l2_rel_model_error: sl.sqrt(),
-                t_l2_rel_model_error: st.sqrt(),
-                pressure_ratio_model_error: sp.sqrt(),
-            });
-        }
-        out.push(cmp);
-        rows.push(ProfileRows {
-            r: dens.r.clone(),
-            n_hydro: nh,
-            t_hydro: th,
-        });
+        Ok((cmp, nh, th))
     }
-    Ok((
-        Comparison {
-            setting: setting.name().into(),
-            n: cfg.n(),
-            mu: cfg.mu(),
-            r_int,
-            omega,
-            t_wall,
-            mapping: map,
-            bins: nb,
-            collisions: md.collisions,
-            md_seconds: md.seconds,
-            models: out,
-            pressure_wall_elastic,
-            wall_loss_fraction_md: md
-                .observables
-                .transport
-                .as_ref()
-                .and_then(|t| t.wall_loss_fraction.as_ref())
-                .map(|f| Measured {
-                    value: f.value,
-                    error: f.error,
-                }),
-            transport,
-            mu_wall,
-        },
-        rows,
-    ))
+
+    /// The residuals' errors from κ correction `c`'s covariance: central
+    /// differences at ±1σ along each principal axis, in quadrature.
+    fn kappa_feedback(
+        &self,
+        m: &HydroModel,
+        c: KappaCorrection,
+        source: &'static str,
+    ) -> Result<KappaFeedback, CompareError> {
+        let (mut sl, mut st, mut sp) = (0.0f64, 0.0f64, 0.0f64);
+        for (plus, minus) in c.principal_shifts() {
+            let (a, b) = (self.solve(m, Some(plus))?.0, self.solve(m, Some(minus))?.0);
+            sl += (0.5 * (a.l2_rel - b.l2_rel)).powi(2);
+            st += (0.5 * (a.t_l2_rel - b.t_l2_rel)).powi(2);
+            sp += (0.5 * (a.pressure_ratio.value - b.pressure_ratio.value)).powi(2);
+        }
+        Ok(KappaFeedback {
+            correction: c,
+            source,
+            l2_rel_model_error: sl.sqrt(),
+            t_l2_rel_model_error: st.sqrt(),
+            pressure_ratio_model_error: sp.sqrt(),
+        })
+    }
 }
 
 /// Area average of n/n_c = 1/z and density-weighted average of T/T_w over

@@ -377,6 +377,18 @@ impl SweepSpec {
     /// [`InvalidParameter`] naming the field (`spec.name`, `spec.mu`,
     /// `spec.axes.omega`, ...) and its allowed range.
     pub fn validate(&self) -> Result<(), InvalidParameter> {
+        self.check_name()?;
+        self.check_physics()?;
+        self.check_seeds()?;
+        self.check_grid_size()?;
+        self.check_omega_axis()?;
+        self.check_density_axis()?;
+        self.check_n_range()?;
+        self.check_points()
+    }
+
+    /// `name`: a non-empty `[A-Za-z0-9_-]+`.
+    fn check_name(&self) -> Result<(), InvalidParameter> {
         if self.name.is_empty()
             || !self
                 .name
@@ -385,6 +397,11 @@ impl SweepSpec {
         {
             return Err(field("name", &self.name, "a non-empty [A-Za-z0-9_-]+ name"));
         }
+        Ok(())
+    }
+
+    /// μ, μ_w, R_int (also against the largest Ω's R_ext) and T_w.
+    fn check_physics(&self) -> Result<(), InvalidParameter> {
         let in01 = |name: &str, x: f64| {
             if x.is_finite() && x > 0.0 && x <= 1.0 {
                 Ok(())
@@ -420,6 +437,11 @@ impl SweepSpec {
         if !(self.t_wall.is_finite() && (lo..=hi).contains(&self.t_wall)) {
             return Err(field("t_wall", self.t_wall, "1e-6 ≤ T_w ≤ 1e6"));
         }
+        Ok(())
+    }
+
+    /// `seeds`: a non-empty list of distinct seeds.
+    fn check_seeds(&self) -> Result<(), InvalidParameter> {
         if self.seeds.is_empty() {
             return Err(field("seeds", "[]", "a non-empty list of distinct seeds"));
         }
@@ -432,6 +454,11 @@ impl SweepSpec {
                 "distinct seeds",
             ));
         }
+        Ok(())
+    }
+
+    /// The grid (Ω × density × seed) has at most [`MAX_POINTS`] points.
+    fn check_grid_size(&self) -> Result<(), InvalidParameter> {
         let per_omega = match (&self.axes.n, &self.axes.f) {
             (Some(n), _) => n.len(),
             (_, Some(f)) => f.len(),
@@ -451,7 +478,12 @@ impl SweepSpec {
                 ),
             ));
         }
-        // The least Ω of the MD configuration itself (one bound, one message).
+        Ok(())
+    }
+
+    /// `axes.omega`: a non-empty list of distinct Ω, each at least the MD
+    /// configuration's least Ω at this R_int (one bound, one message).
+    fn check_omega_axis(&self) -> Result<(), InvalidParameter> {
         let lo = config::omega_min(self.r_int);
         let omega_range = format!(
             "Ω ≥ {lo} at r_int = {} (finite; room for the disk centres between the walls)",
@@ -476,6 +508,12 @@ impl SweepSpec {
                 "distinct values",
             ));
         }
+        Ok(())
+    }
+
+    /// Exactly one density axis: `axes.n` (distinct N ≥ 1) or `axes.f`
+    /// (distinct finite f > 0), non-empty.
+    fn check_density_axis(&self) -> Result<(), InvalidParameter> {
         match (&self.axes.n, &self.axes.f) {
             (Some(n), None) => {
                 if n.is_empty() || n.contains(&0) {
@@ -507,6 +545,11 @@ impl SweepSpec {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// `n_range`: N_min ≤ N_max.
+    fn check_n_range(&self) -> Result<(), InvalidParameter> {
         if let Some([lo, hi]) = self.n_range
             && lo > hi
         {
@@ -516,7 +559,12 @@ impl SweepSpec {
                 "[N_min, N_max] with N_min ≤ N_max",
             ));
         }
-        // The plan and every point's configuration, as the engine checks them.
+        Ok(())
+    }
+
+    /// The plan and every point's configuration, as the engine checks
+    /// them; at least one point is left after `n_range`.
+    fn check_points(&self) -> Result<(), InvalidParameter> {
         let plan = self.plan()?;
         let points = self.points()?;
         if points.is_empty() {
