@@ -31,22 +31,12 @@
 /// b = r·v < 0 required (approaching); c = r² − 1 ≤ 0 → 0 (touching now);
 /// D = b² − v² c ≤ 0 → none (miss or graze); else t = c / (−b + √D)
 /// ```
+///
+/// The same quadratic as [`circle_from_outside`] with `rc` = σ = 1: the
+/// separation reaching the contact circle about the partner.
 #[inline(always)]
 pub fn disk_disk(dx: f64, dy: f64, dvx: f64, dvy: f64) -> f64 {
-    let b = dx * dvx + dy * dvy;
-    if b >= 0.0 {
-        return f64::INFINITY;
-    }
-    let c = dx * dx + dy * dy - 1.0;
-    if c <= 0.0 {
-        return 0.0;
-    }
-    let a = dvx * dvx + dvy * dvy;
-    let disc = b * b - a * c;
-    if disc <= 0.0 {
-        return f64::INFINITY;
-    }
-    c / (-b + disc.sqrt())
+    circle_from_outside(dx, dy, dvx, dvy, 1.0)
 }
 
 /// [`disk_disk`] without data-dependent branches: every quantity is
@@ -68,7 +58,7 @@ pub fn disk_disk_select(dx: f64, dy: f64, dvx: f64, dvy: f64) -> f64 {
 /// Time until a disk centre at `(x, y)` with velocity `(vx, vy)`, outside
 /// the circle of radius `rc` about the origin, reaches it (the inner wall:
 /// rc = R_int + ½). Only while moving inwards (b = r·v < 0).
-#[inline]
+#[inline(always)]
 pub fn circle_from_outside(x: f64, y: f64, vx: f64, vy: f64, rc: f64) -> f64 {
     let b = x * vx + y * vy;
     if b >= 0.0 {
@@ -121,6 +111,19 @@ pub fn cell_exit(x: f64, v: f64, lo: f64, hi: f64) -> (f64, bool) {
     let edge = if up { hi } else { lo };
     let t = ((edge - x) / v).max(0.0);
     (if v == 0.0 { f64::INFINITY } else { t }, up)
+}
+
+/// Deterministic uniforms in [0, 1) from a xorshift64 stream seeded with
+/// `seed` (non-zero): the test input of the bitwise kernel comparisons.
+#[cfg(test)]
+pub(crate) fn uniforms(seed: u64) -> impl FnMut() -> f64 {
+    let mut z = seed;
+    move || {
+        z ^= z << 13;
+        z ^= z >> 7;
+        z ^= z << 17;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
 }
 
 #[cfg(test)]
@@ -198,13 +201,7 @@ mod tests {
     fn select_kernel_is_bitwise_the_branchy_one() {
         // deterministic pseudo-random separations and velocities covering
         // approach, recession, overlap, grazing and miss
-        let mut z = 0x9e37_79b9_7f4a_7c15u64;
-        let mut u = || {
-            z ^= z << 13;
-            z ^= z >> 7;
-            z ^= z << 17;
-            (z >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut u = uniforms(0x9e37_79b9_7f4a_7c15);
         let mut cases = 0;
         for _ in 0..200_000 {
             let (dx, dy) = (4.0 * u() - 2.0, 4.0 * u() - 2.0);

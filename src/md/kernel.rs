@@ -133,13 +133,7 @@ mod tests {
 
     #[test]
     fn both_lanes_are_bitwise_the_scalar_kernel() {
-        let mut z = 0x2545_f491_4f6c_dd1du64;
-        let mut u = || {
-            z ^= z << 13;
-            z ^= z >> 7;
-            z ^= z << 17;
-            (z >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut u = crate::md::geometry::uniforms(0x2545_f491_4f6c_dd1d);
         let mut hits = 0;
         for side in [f64::INFINITY, 9.7] {
             for _ in 0..100_000 {
