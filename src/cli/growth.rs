@@ -340,6 +340,17 @@ pub const RATE_TARGET_SECONDS: f64 = 0.2;
 /// Target of a 100-point γ₀(f) scan, seconds (issue 16).
 pub const SCAN_TARGET_SECONDS: f64 = 10.0;
 
+/// The k = 1 unstable f interval of `p` (rtol 1e-10) for the benchmark;
+/// an error when there is none.
+fn unstable_interval(p: &HydroParams) -> Result<(f64, f64), Error> {
+    crate::hydro::stability::marginal_interval(p, 1.0, 1e-10)?.ok_or_else(|| {
+        Error::from(HydroError::Unresolvable {
+            what: format!("Ω = {} interval", p.omega()),
+            reason: "none".into(),
+        })
+    })
+}
+
 /// The growth-rate rows of `validate bench hydro` (issue 16): one
 /// converged (f, k = 1) rate at Ω = 3, Λ = 81.09, R_int = 22, f = 0.105
 /// (best of 5, annular solve included); a 100-point γ₀(f) scan across the
@@ -362,13 +373,7 @@ pub fn bench() -> Result<serde_json::Value, Error> {
         pt = Some(r);
     }
     let pt = pt.expect("five runs");
-    let (lo, hi) =
-        crate::hydro::stability::marginal_interval(&p5, 1.0, 1e-10)?.ok_or_else(|| {
-            Error::from(HydroError::Unresolvable {
-                what: "Ω = 5 interval".into(),
-                reason: "none".into(),
-            })
-        })?;
+    let (lo, hi) = unstable_interval(&p5)?;
     let t = Instant::now();
     let sc = scan::f_scan(
         &p5,
@@ -379,13 +384,7 @@ pub fn bench() -> Result<serde_json::Value, Error> {
         100,
     )?;
     let t_scan = t.elapsed().as_secs_f64();
-    let (fmin3, _) =
-        crate::hydro::stability::marginal_interval(&p3, 1.0, 1e-10)?.ok_or_else(|| {
-            Error::from(HydroError::Unresolvable {
-                what: "Ω = 3 interval".into(),
-                reason: "none".into(),
-            })
-        })?;
+    let (fmin3, _) = unstable_interval(&p3)?;
     let cr = scan::crossing(&p3, DEFAULT_R_INT, WallBc::Ideal, 1, fmin3, 1e-4)?;
     let cross_rel = (cr.f - fmin3).abs() / fmin3;
     let err_rel = pt.spectrum.error_estimate.unwrap_or(f64::NAN) / pt.spectrum.gamma().abs();

@@ -265,6 +265,12 @@ pub fn render_markdown(r: &Report, plots_rel: Option<&str>) -> String {
     m
 }
 
+/// The header row and separator of a markdown table with `columns`.
+fn table_head(m: &mut String, columns: &[&str]) {
+    let _ = writeln!(m, "| {} |", columns.join(" | "));
+    let _ = writeln!(m, "|{}", "---|".repeat(columns.len()));
+}
+
 /// The table of every check.
 fn checks_table(m: &mut String, r: &Report) {
     let _ = writeln!(m, "\n## Checks\n");
@@ -272,11 +278,19 @@ fn checks_table(m: &mut String, r: &Report) {
         m,
         "Run times (last column, in small print) are wall-clock and not byte-stable; everything else is.\n"
     );
-    let _ = writeln!(
+    table_head(
         m,
-        "| scene | check | measured ± error | reference ± error (source) | tolerance rule | deviation | verdict | run time |"
+        &[
+            "scene",
+            "check",
+            "measured ± error",
+            "reference ± error (source)",
+            "tolerance rule",
+            "deviation",
+            "verdict",
+            "run time",
+        ],
     );
-    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|");
     for run in &r.scenes {
         for c in &run.output.checks {
             let _ = writeln!(
@@ -336,8 +350,7 @@ fn scene_section(m: &mut String, run: &SceneRun, plots_rel: Option<&str>) {
     }
     if !run.output.work.is_empty() {
         let _ = writeln!(m, "Error against run time:\n");
-        let _ = writeln!(m, "| output | knob | error | run time |");
-        let _ = writeln!(m, "|---|---|---|---|");
+        table_head(m, &["output", "knob", "error", "run time"]);
         for w in &run.output.work {
             let _ = writeln!(
                 m,
@@ -426,11 +439,19 @@ fn findings_table(m: &mut String, r: &Report) {
         m,
         "Known disagreements with a physics reference, declared in golden/findings.toml, explained in VALIDATION.md and pinned in golden/findings_pins.json (see VALIDATION.md, *Declared findings*). FINDING: disagrees as declared; CHANGED: no longer disagrees; REGRESSION: moved beyond its pin.\n"
     );
-    let _ = writeln!(
+    table_head(
         m,
-        "| scene | check | measured ± error | reference ± error (source) | deviation | known | explained in | verdict |"
+        &[
+            "scene",
+            "check",
+            "measured ± error",
+            "reference ± error (source)",
+            "deviation",
+            "known",
+            "explained in",
+            "verdict",
+        ],
     );
-    let _ = writeln!(m, "|---|---|---|---|---|---|---|---|");
     for (scene, c) in rows {
         let Some(d) = &c.declared else { continue };
         let _ = writeln!(

@@ -125,6 +125,21 @@ fn thomas(s: &RadialSystem, b: &[f64]) -> Vec<f64> {
     d
 }
 
+/// A radial Newton has converged: a full step (`t` = 1) of at most
+/// [`NEWTON_STEP_TOL`] relative to `z`.
+fn newton_converged(t: f64, dz: &[f64], z: &[f64]) -> bool {
+    t == 1.0 && max_abs(dz) <= NEWTON_STEP_TOL * max_abs(z)
+}
+
+/// The error of a radial Newton that did not converge to `what`.
+fn newton_failed(what: String) -> HydroError {
+    HydroError::NoConvergence {
+        what,
+        rtol: NEWTON_STEP_TOL,
+        reason: "radial Newton did not converge".to_string(),
+    }
+}
+
 /// The θ-independent discrete state with thermal-wall value `zt`: Newton
 /// on the tridiagonal radial problem from the row values `guess`
 /// (all `nr + 1` rows; the thermal row is overwritten by `zt`).
@@ -147,15 +162,13 @@ pub fn radial_state(grid: &Grid, zt: f64, guess: &[f64]) -> Result<Vec<f64>, Hyd
         for (a, &i) in rows.iter().enumerate() {
             z[i] += t * dz[a];
         }
-        if t == 1.0 && max_abs(&dz) <= NEWTON_STEP_TOL * max_abs(&z) {
+        if newton_converged(t, &dz, &z) {
             return Ok(z);
         }
     }
-    Err(HydroError::NoConvergence {
-        what: format!("discrete annular state at z_t = {zt}"),
-        rtol: NEWTON_STEP_TOL,
-        reason: "radial Newton did not converge".to_string(),
-    })
+    Err(newton_failed(format!(
+        "discrete annular state at z_t = {zt}"
+    )))
 }
 
 /// The θ-independent discrete state with area fraction `f`: Newton on the
@@ -196,15 +209,11 @@ pub fn radial_state_at_f(grid: &Grid, f: f64, guess: &[f64]) -> Result<Vec<f64>,
             z[i] += tdamp * dz[a];
         }
         z[it] += tdamp * dz[n - 1];
-        if tdamp == 1.0 && max_abs(&dz) <= NEWTON_STEP_TOL * max_abs(&z) {
+        if newton_converged(tdamp, &dz, &z) {
             return Ok(z);
         }
     }
-    Err(HydroError::NoConvergence {
-        what: format!("discrete annular state at f = {f}"),
-        rtol: NEWTON_STEP_TOL,
-        reason: "radial Newton did not converge".to_string(),
-    })
+    Err(newton_failed(format!("discrete annular state at f = {f}")))
 }
 
 /// The determinant of the k = 1 matrix `M` of a θ-independent state,
