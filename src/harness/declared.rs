@@ -73,43 +73,36 @@ fn judge_against_pin(findings: &Findings, scene: &str, c: &mut Check, known: &st
     let Some(m) = c.measured.clone() else {
         return;
     };
-    match findings.pin(scene, &c.name) {
-        None => {
-            c.outcome = Outcome::Error;
-            set_message(
-                c,
-                format!(
-                    "declared finding has no pinned value in golden/findings_pins.json: pin it \
-                     with the findings bless of scene {scene} and commit golden/ ({known})"
-                ),
-            );
-        }
-        Some((pin, prov)) if pin.tolerance.holds(&m, &pin.measured) => {
-            c.outcome = Outcome::Finding;
-            set_message(
-                c,
-                format!(
-                    "{known}; pinned {} at {} within {}",
-                    measured_label(&pin.measured),
-                    short(&prov.commit),
-                    pin.tolerance.label()
-                ),
-            );
-        }
-        Some((pin, prov)) => {
-            c.outcome = Outcome::Regression;
-            set_message(
-                c,
-                format!(
-                    "finding moved from {} (pinned at {}) to {}, beyond {}; {known}",
-                    measured_label(&pin.measured),
-                    short(&prov.commit),
-                    measured_label(&m),
-                    pin.tolerance.label()
-                ),
-            );
-        }
-    }
+    let (outcome, text) = match findings.pin(scene, &c.name) {
+        None => (
+            Outcome::Error,
+            format!(
+                "declared finding has no pinned value in golden/findings_pins.json: pin it \
+                 with the findings bless of scene {scene} and commit golden/ ({known})"
+            ),
+        ),
+        Some((pin, prov)) if pin.tolerance.holds(&m, &pin.measured) => (
+            Outcome::Finding,
+            format!(
+                "{known}; pinned {} at {} within {}",
+                measured_label(&pin.measured),
+                short(&prov.commit),
+                pin.tolerance.label()
+            ),
+        ),
+        Some((pin, prov)) => (
+            Outcome::Regression,
+            format!(
+                "finding moved from {} (pinned at {}) to {}, beyond {}; {known}",
+                measured_label(&pin.measured),
+                short(&prov.commit),
+                measured_label(&m),
+                pin.tolerance.label()
+            ),
+        ),
+    };
+    c.outcome = outcome;
+    set_message(c, text);
 }
 
 fn short(commit: &str) -> &str {

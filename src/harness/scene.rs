@@ -254,14 +254,24 @@ pub struct Column {
 }
 
 impl Column {
-    /// A column without an error column.
-    pub fn plain(name: &str, values: Vec<f64>, rule: GoldenRule) -> Self {
+    /// A column whose standard errors, if any, are column `error_column`.
+    pub fn new(
+        name: &str,
+        values: Vec<f64>,
+        rule: GoldenRule,
+        error_column: Option<usize>,
+    ) -> Self {
         Self {
             name: name.into(),
             values,
             rule,
-            error_column: None,
+            error_column,
         }
+    }
+
+    /// A column without an error column.
+    pub fn plain(name: &str, values: Vec<f64>, rule: GoldenRule) -> Self {
+        Self::new(name, values, rule, None)
     }
 }
 
@@ -332,6 +342,12 @@ impl SceneOutput {
         if let Err(e) = stage {
             self.checks.push(e.into_check());
         }
+    }
+
+    /// The value of a stage that ran; `None` after pushing its error
+    /// check when it failed.
+    pub fn ok<T>(&mut self, stage: SceneResult<T>) -> Option<T> {
+        stage.map_err(|e| self.checks.push(e.into_check())).ok()
     }
 }
 

@@ -15,7 +15,7 @@ use crate::harness::{
 };
 use crate::hydro::annular::{self, HydroParams, WallSetting};
 use crate::hydro::growth::scan::{self, STATE_RTOL};
-use crate::hydro::growth::{GRIDS, GrowthProblem};
+use crate::hydro::growth::{GRIDS, GrowthProblem, Spectrum};
 use crate::hydro::model::WallBc;
 use crate::hydro::stability;
 use crate::paper::GridLambda::{self, Paper as PAPER, Value as L};
@@ -37,6 +37,18 @@ const CROSSING_REL: f64 = 1e-5;
 /// while a non-static (acoustic, shear) mode has U = O(0.1–1).
 const STATIC_AT_BORDER: f64 = 1e-6;
 
+/// The statement `name` that the leading mode of `s` is static (real,
+/// velocity amplitude below [`STATIC_AT_BORDER`]), with the analytic
+/// reason `why`.
+fn static_mode_check(name: String, s: &Spectrum, detail: String, why: &str) -> Check {
+    Check::statement(
+        name,
+        s.leading_real && s.velocity_amplitude < STATIC_AT_BORDER,
+        detail,
+        Source::Analytic(why.into()),
+    )
+}
+
 /// Issue 16 target: γ₀ at the shipped grid converged to this relative
 /// accuracy against the finest grid (N = 112).
 const GRID_CONVERGED_REL: f64 = 1e-6;
@@ -54,22 +66,20 @@ fn gamma_table(name: String, x_name: &str, x: Vec<f64>, gamma: Vec<f64>) -> Gold
     GoldenItem::Table {
         name,
         columns: vec![
-            Column {
-                name: x_name.into(),
-                values: x,
-                rule: GoldenRule::Deterministic {
+            Column::plain(
+                x_name,
+                x,
+                GoldenRule::Deterministic {
                     rtol: GOLDEN_X_RTOL,
                 },
-                error_column: None,
-            },
-            Column {
-                name: "gamma".into(),
-                values: gamma,
-                rule: GoldenRule::Deterministic {
+            ),
+            Column::plain(
+                "gamma",
+                gamma,
+                GoldenRule::Deterministic {
                     rtol: GOLDEN_GAMMA_RTOL,
                 },
-                error_column: None,
-            },
+            ),
         ],
     }
 }
@@ -590,9 +600,9 @@ fn crossing_checks(
             },
         ));
         let s = &mid.spectrum;
-        out.checks.push(Check::statement(
+        out.checks.push(static_mode_check(
                 format!("{name}: the mode at the border is static"),
-                s.leading_real && s.velocity_amplitude < STATIC_AT_BORDER,
+                s,
                 format!(
                     "γ₀ = {:.3e}, real = {}, velocity amplitude {:.3e} (< {STATIC_AT_BORDER:e}), γ₁ = {:.4e}{:+.4e}i, grid {}",
                     s.gamma(),
@@ -602,7 +612,7 @@ fn crossing_checks(
                     s.eigenvalues[1].im,
                     s.grid
                 ),
-                Source::Analytic("at γ = 0, u = 0 the linearised equations are the (MSA) problem".into()),
+                "at γ = 0, u = 0 the linearised equations are the (MSA) problem",
             ));
     }
 }
@@ -687,16 +697,16 @@ fn jump_crossing_check(out: &mut SceneOutput, ctx: &SceneContext) {
                 .timed(t0.elapsed().as_secs_f64()),
             );
             let s = &c.spectrum;
-            out.checks.push(Check::statement(
+            out.checks.push(static_mode_check(
                 format!("{name}: the mode at the crossing is static"),
-                s.leading_real && s.velocity_amplitude < STATIC_AT_BORDER,
+                s,
                 format!(
                     "f' = {:.6}, γ₀ = {:.3e}, velocity amplitude {:.3e} (< {STATIC_AT_BORDER:e})",
                     c.f,
                     s.gamma(),
                     s.velocity_amplitude
                 ),
-                Source::Analytic("at γ = 0, u = 0 a static hydrostatic mode".into()),
+                "at γ = 0, u = 0 a static hydrostatic mode",
             ));
         }
         Err(e) => out.checks.push(Check::error(name, &e, Rule::Exact)),

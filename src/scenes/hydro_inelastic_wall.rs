@@ -10,6 +10,7 @@
 //! placed against the μ_w = 0.99 hydrostatic k = 1 instability: an
 //! annular MD case must lie outside it, a separated one is predicted when
 //! it lies inside. No MD runs in this scene.
+use crate::harness::scene::OrCheck;
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Rule, Scene, SceneContext, SceneMeta,
     SceneOutput, Series, Source, Suite,
@@ -170,40 +171,32 @@ impl Scene for InelasticWall {
             let mut row = Vec::new();
             for &mw in &MU_WALLS {
                 let t0 = std::time::Instant::now();
-                match borders(omega, mw, ctx) {
-                    Ok(b) => {
-                        if let (Some((a, bb)), Some((f1, f2))) = b {
-                            for (c, v) in cols.iter_mut().zip([omega, mw, f1, a, bb, f2]) {
-                                c.push(v);
-                            }
-                            out.checks.push(
-                                Check::statement(
-                                    format!("Ω = {omega}, μ_w = {mw}: f1 < f_min < f_max < f2"),
-                                    f1 < a && a < bb && bb < f2,
-                                    format!("{f1:.6} < {a:.6} < {bb:.6} < {f2:.6}"),
-                                    analytic(),
-                                )
-                                .timed(t0.elapsed().as_secs_f64()),
-                            );
-                        } else if let (Some((a, bb)), None) = b {
-                            out.checks.push(Check::statement(
-                                format!("Ω = {omega}, μ_w = {mw}: instability implies spinodal"),
-                                false,
-                                format!("k = 1 unstable on ({a:.6}, {bb:.6}) without a spinodal"),
-                                analytic(),
-                            ));
+                let b = out.ok(borders(omega, mw, ctx)
+                    .or_check(format!("Ω = {omega}, μ_w = {mw}"), Rule::Exact));
+                if let Some(b) = b {
+                    if let (Some((a, bb)), Some((f1, f2))) = b {
+                        for (c, v) in cols.iter_mut().zip([omega, mw, f1, a, bb, f2]) {
+                            c.push(v);
                         }
-                        row.push(Some(b));
-                    }
-                    Err(e) => {
-                        out.checks.push(Check::error(
-                            format!("Ω = {omega}, μ_w = {mw}"),
-                            &e,
-                            Rule::Exact,
+                        out.checks.push(
+                            Check::statement(
+                                format!("Ω = {omega}, μ_w = {mw}: f1 < f_min < f_max < f2"),
+                                f1 < a && a < bb && bb < f2,
+                                format!("{f1:.6} < {a:.6} < {bb:.6} < {f2:.6}"),
+                                analytic(),
+                            )
+                            .timed(t0.elapsed().as_secs_f64()),
+                        );
+                    } else if let (Some((a, bb)), None) = b {
+                        out.checks.push(Check::statement(
+                            format!("Ω = {omega}, μ_w = {mw}: instability implies spinodal"),
+                            false,
+                            format!("k = 1 unstable on ({a:.6}, {bb:.6}) without a spinodal"),
+                            analytic(),
                         ));
-                        row.push(None);
                     }
                 }
+                row.push(b);
             }
             // Nested: a lossier wall never widens the interval.
             for j in 1..MU_WALLS.len() {
@@ -238,23 +231,14 @@ impl Scene for InelasticWall {
         // The onset Ω*(μ_w): bisection on "the k = 1 interval exists".
         let mut onsets = Vec::new();
         for &mw in &MU_WALLS {
-            match onset(mw, ctx) {
-                Ok(o) => {
-                    out.notes.push(format!(
-                        "μ_w = {mw}: k = 1 instability for Ω > Ω* = {:.4} (± {ONSET_TOL:e}), at f ≈ {:.4} there",
-                        o.0, o.1
-                    ));
-                    onsets.push(Some(o));
-                }
-                Err(e) => {
-                    out.checks.push(Check::error(
-                        format!("μ_w = {mw}: onset Ω*"),
-                        &e,
-                        Rule::Exact,
-                    ));
-                    onsets.push(None);
-                }
+            let o = out.ok(onset(mw, ctx).or_check(format!("μ_w = {mw}: onset Ω*"), Rule::Exact));
+            if let Some(o) = o {
+                out.notes.push(format!(
+                    "μ_w = {mw}: k = 1 instability for Ω > Ω* = {:.4} (± {ONSET_TOL:e}), at f ≈ {:.4} there",
+                    o.0, o.1
+                ));
             }
+            onsets.push(o);
         }
         if let [Some(a), Some(b), Some(c), Some(d)] = onsets[..] {
             out.checks.push(Check::statement(

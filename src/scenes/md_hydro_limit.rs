@@ -764,16 +764,9 @@ fn golden_table(name: &str, rows: &[(f64, usize, Comparison)]) -> GoldenItem {
             None,
         ),
     ];
-    let column =
-        |name: &str, values: Vec<f64>, rule: GoldenRule, error_column: Option<usize>| Column {
-            name: name.into(),
-            values,
-            rule,
-            error_column,
-        };
     let mut columns = vec![
-        column("r_int", rows.iter().map(|r| r.0).collect(), Rec, None),
-        column("n", rows.iter().map(|r| r.1 as f64).collect(), Rec, None),
+        Column::new("r_int", rows.iter().map(|r| r.0).collect(), Rec, None),
+        Column::new("n", rows.iter().map(|r| r.1 as f64).collect(), Rec, None),
     ];
     columns.extend(by_model.into_iter().map(|(name, model, pick, rule, err)| {
         let values = rows
@@ -785,7 +778,7 @@ fn golden_table(name: &str, rows: &[(f64, usize, Comparison)]) -> GoldenItem {
                     .map_or(f64::NAN, pick)
             })
             .collect();
-        column(name, values, rule, err)
+        Column::new(name, values, rule, err)
     }));
     GoldenItem::Table {
         name: name.into(),

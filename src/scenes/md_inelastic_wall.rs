@@ -228,13 +228,6 @@ impl WallCompare {
 }
 
 fn golden_table(rows: &[(Case, Comparison, Comparison)]) -> GoldenItem {
-    let col =
-        |name: &str, values: Vec<f64>, rule: GoldenRule, error_column: Option<usize>| Column {
-            name: name.into(),
-            values,
-            rule,
-            error_column,
-        };
     let pick = |f: fn(&(Case, Comparison, Comparison)) -> f64| rows.iter().map(f).collect();
     use GoldenRule::{RecordOnly as Rec, Statistical as Stat};
     let det = GoldenRule::Deterministic {
@@ -243,46 +236,46 @@ fn golden_table(rows: &[(Case, Comparison, Comparison)]) -> GoldenItem {
     GoldenItem::Table {
         name: "cases".into(),
         columns: vec![
-            col("omega", pick(|r| r.0.omega), Rec, None),
-            col("n", pick(|r| r.0.n as f64), Rec, None),
-            col(
+            Column::new("omega", pick(|r| r.0.omega), Rec, None),
+            Column::new("n", pick(|r| r.0.n as f64), Rec, None),
+            Column::new(
                 "wall_share_md",
                 pick(|r| r.1.wall_loss_fraction_md.map_or(f64::NAN, |m| m.value)),
                 Stat,
                 Some(3),
             ),
-            col(
+            Column::new(
                 "wall_share_md_err",
                 pick(|r| r.1.wall_loss_fraction_md.map_or(f64::NAN, |m| m.error)),
                 Rec,
                 None,
             ),
-            col(
+            Column::new(
                 "wall_share_hydro",
                 pick(|r| r.1.models[0].wall_loss_fraction.unwrap_or(f64::NAN)),
                 det,
                 None,
             ),
-            col("l2_rel_wall", pick(|r| r.1.models[0].l2_rel), Stat, Some(6)),
-            col(
+            Column::new("l2_rel_wall", pick(|r| r.1.models[0].l2_rel), Stat, Some(6)),
+            Column::new(
                 "l2_rel_wall_err",
                 pick(|r| r.1.models[0].l2_rel_error),
                 Rec,
                 None,
             ),
-            col(
+            Column::new(
                 "l2_rel_elastic",
                 pick(|r| r.2.models[0].l2_rel),
                 Stat,
                 Some(8),
             ),
-            col(
+            Column::new(
                 "l2_rel_elastic_err",
                 pick(|r| r.2.models[0].l2_rel_error),
                 Rec,
                 None,
             ),
-            col("l2_sigma_wall", pick(|r| r.1.models[0].l2_sigma), Rec, None),
+            Column::new("l2_sigma_wall", pick(|r| r.1.models[0].l2_sigma), Rec, None),
         ],
     }
 }

@@ -27,6 +27,7 @@
 //! paper's 527 ≤ N ≤ 7800. Fig. 1 (MD side) is `md_profile_fig1_full`.
 use super::cases::{Case, CaseRun, Lengths, Wants, run_cases};
 use super::figures::{self, State};
+use crate::harness::scene::OrCheck;
 use crate::harness::{
     Artifact, ArtifactKind, Check, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene,
     SceneContext, SceneMeta, SceneOutput, Series, Source, Suite, Value,
@@ -183,18 +184,21 @@ fn fig5<'a>(out: &mut SceneOutput, get: &Get<'a>) {
             "paper Fig. 5: (a), (b) annular, (c) broken symmetry (phase separated)",
         ));
         out.checks.push(figures::snapshot_check(run));
-        match figures::snapshot_artifacts(
-            run,
-            &format!("fig5{letter}"),
-            &format!("Fig. 5({letter}): {}", run.case.label()),
-        ) {
-            Ok(a) => out.artifacts.extend(a),
-            Err(e) => out.checks.push(Check::error(
-                format!("Fig. 5({letter}) snapshot"),
-                &e,
-                Rule::Exact,
-            )),
-        }
+        snapshot_panel(out, run, 5, letter);
+    }
+}
+
+/// The snapshot artifacts of panel `letter` of Fig. `fig`, or an error
+/// check when they cannot be drawn.
+fn snapshot_panel(out: &mut SceneOutput, run: &CaseRun, fig: u32, letter: &str) {
+    let artifacts = figures::snapshot_artifacts(
+        run,
+        &format!("fig{fig}{letter}"),
+        &format!("Fig. {fig}({letter}): {}", run.case.label()),
+    )
+    .or_check(format!("Fig. {fig}({letter}) snapshot"), Rule::Exact);
+    if let Some(a) = out.ok(artifacts) {
+        out.artifacts.extend(a);
     }
 }
 
@@ -211,18 +215,7 @@ fn fig6<'a>(out: &mut SceneOutput, get: &Get<'a>, len: &Lengths) {
             state,
             "paper Fig. 6: (a), (b) annular, (c), (d) broken symmetry",
         ));
-        match figures::snapshot_artifacts(
-            run,
-            &format!("fig6{letter}"),
-            &format!("Fig. 6({letter}): {}", run.case.label()),
-        ) {
-            Ok(a) => out.artifacts.extend(a),
-            Err(e) => out.checks.push(Check::error(
-                format!("Fig. 6({letter}) snapshot"),
-                &e,
-                Rule::Exact,
-            )),
-        }
+        snapshot_panel(out, run, 6, letter);
         if let Some(mut s) = figures::com_series(run, len) {
             s.label = format!("({letter}) {}", s.label);
             com.push(s);
