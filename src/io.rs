@@ -526,6 +526,18 @@ struct Planned {
     may_share: Option<crate::Param>,
 }
 
+impl Planned {
+    /// `flag (path)`, as an error message names another path.
+    fn named(&self) -> String {
+        format!("{} ({})", self.flag, self.path.display())
+    }
+
+    /// The error that this path is refused: it should be `allowed`.
+    fn refused(&self, allowed: String) -> InvalidParameter {
+        InvalidParameter::new(self.flag.clone(), self.path.display(), allowed)
+    }
+}
+
 /// Every output path of one command, derived ones (the plot folder)
 /// included, and its input paths, checked together before any
 /// computation ([`OutputPlan::check`]): each output can be written
@@ -613,15 +625,10 @@ impl OutputPlan {
         for (i, a) in self.outputs.iter().enumerate() {
             for (j, b) in self.outputs.iter().enumerate().skip(i + 1) {
                 if ids[i] != Identity::Sink && ids[i] == ids[j] {
-                    return Err(InvalidParameter::new(
-                        b.flag.clone(),
-                        b.path.display(),
-                        format!(
-                            "a path different from that of the other output {} ({}): two outputs on one path would lose one",
-                            a.flag,
-                            a.path.display()
-                        ),
-                    ));
+                    return Err(b.refused(format!(
+                        "a path different from that of the other output {}: two outputs on one path would lose one",
+                        a.named()
+                    )));
                 }
             }
         }
@@ -639,16 +646,11 @@ impl OutputPlan {
                     && canonical(&resolve(&o.path).unwrap_or_else(|_| o.path.clone()))
                         .starts_with(&in_canon);
                 if same || below {
-                    return Err(InvalidParameter::new(
-                        o.flag.clone(),
-                        o.path.display(),
-                        format!(
-                            "an output path that is not the input {} ({}){}",
-                            inp.flag,
-                            inp.path.display(),
-                            if below && !same { " nor inside it" } else { "" }
-                        ),
-                    ));
+                    return Err(o.refused(format!(
+                        "an output path that is not the input {}{}",
+                        inp.named(),
+                        if below && !same { " nor inside it" } else { "" }
+                    )));
                 }
             }
         }

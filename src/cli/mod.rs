@@ -156,28 +156,13 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
             }
             md::run(a)
         }
-        Command::Report(mut a) => {
-            a.verbosity = v;
-            report::run_report(a)
-        }
+        Command::Report(a) => report::run_report(report::ReportArgs { verbosity: v, ..a }),
         Command::Scenes(a) => report::run_scenes(a),
         Command::Completions(a) => completions::run(&a),
-        Command::Bless(mut a) => {
-            a.verbosity = v;
-            report::run_bless(a)
-        }
-        Command::Sweep(mut a) => {
-            a.verbosity = v;
-            sweep::run_sweep(a)
-        }
-        Command::Figures(mut a) => {
-            a.verbosity = v;
-            figures::run(a)
-        }
-        Command::Merge(mut a) => {
-            a.verbosity = v;
-            sweep::run_merge(a)
-        }
+        Command::Bless(a) => report::run_bless(report::BlessArgs { verbosity: v, ..a }),
+        Command::Sweep(a) => sweep::run_sweep(sweep::SweepArgs { verbosity: v, ..a }),
+        Command::Figures(a) => figures::run(figures::FiguresArgs { verbosity: v, ..a }),
+        Command::Merge(a) => sweep::run_merge(sweep::MergeArgs { verbosity: v, ..a }),
         Command::Bench(a) => {
             let hydro_on = matches!(a.target, BenchTarget::Hydro | BenchTarget::All);
             let md_on = matches!(a.target, BenchTarget::Md | BenchTarget::All);

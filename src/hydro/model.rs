@@ -383,15 +383,12 @@ pub fn solve_from_f(
     let lambda_eff = match model.cooling {
         Cooling::FirstOrder => p.lambda(),
         Cooling::Exact => {
-            let mu = scale
-                .ok_or_else(|| {
-                    InvalidParameter::new(
-                        crate::Param::Mu,
-                        "missing",
-                        "0 < μ ≤ 1 (the exact cooling factor needs μ)",
-                    )
-                })?
-                .mu;
+            let mu = needed(
+                scale,
+                crate::Param::Mu,
+                "0 < μ ≤ 1 (the exact cooling factor needs μ)",
+            )?
+            .mu;
             InvalidParameter::check_in(crate::Param::Mu, mu, 0.0, 1.0, "0 < μ ≤ 1")?;
             p.lambda() * (1.0 + mu) / 2.0
         }
@@ -436,15 +433,12 @@ pub fn solve_from_f(
     let (pressure, t_jump) = match model.wall_bc {
         WallBc::Ideal => (pressure_ideal, 0.0),
         WallBc::Jump => {
-            let r_unit = scale
-                .ok_or_else(|| {
-                    InvalidParameter::new(
-                        crate::Param::RInt,
-                        "missing",
-                        "R > 0 disk diameters (the jump condition needs the size)",
-                    )
-                })?
-                .r_unit;
+            let r_unit = needed(
+                scale,
+                crate::Param::RInt,
+                "R > 0 disk diameters (the jump condition needs the size)",
+            )?
+            .r_unit;
             InvalidParameter::check_gt(
                 crate::Param::RInt,
                 r_unit,
@@ -471,6 +465,16 @@ pub fn solve_from_f(
 }
 
 /// The scale's κ correction, checked ([`KappaCorrection::check`]).
+/// The physical scale, which a variant needs for `param`; when it is
+/// missing, the error that `param` (`allowed`) is.
+fn needed(
+    scale: Option<PhysicalScale>,
+    param: crate::Param,
+    allowed: &str,
+) -> Result<PhysicalScale, InvalidParameter> {
+    scale.ok_or_else(|| InvalidParameter::new(param, "missing", allowed))
+}
+
 fn kappa_correction(scale: Option<PhysicalScale>) -> Result<KappaCorrection, InvalidParameter> {
     let c = scale.and_then(|s| s.kappa).ok_or_else(|| {
         InvalidParameter::new(
