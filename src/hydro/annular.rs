@@ -675,4 +675,4 @@ fn check_z_closure(z_elastic: f64, closure: &dyn Constitutive) -> Result<f64, Hy
 
 #[cfg(test)]
 #[path = "annular_tests.rs"]
-mod tests;
+pub(crate) mod tests;

@@ -61,31 +61,37 @@ fn dense_output_agrees_with_rescaled_direct_solves() {
 #[test]
 fn variational_derivatives_match_finite_differences() {
     for setting in [WallSetting::Main, WallSetting::Swapped] {
-        let p = params(1.5, 1e4, setting);
-        for z_el in [1.05, 2.0, 10.0] {
-            let s = sensitivities(&p, z_el, 1e-12, true).unwrap();
-            let h = 1e-4 * z_el;
-            let sp = sensitivities(&p, z_el + h, 1e-12, true).unwrap();
-            let sm = sensitivities(&p, z_el - h, 1e-12, true).unwrap();
-            let fd = |a: f64, b: f64| (a - b) / (2.0 * h);
-            let tol = |x: f64, y: f64| 1e-6 * x.abs().max(y.abs());
-            assert!(
-                (s.dzt - fd(sp.z_thermal, sm.z_thermal)).abs() < tol(s.dzt, 1.0),
-                "dzt {setting:?} {z_el}"
-            );
-            assert!(
-                (s.df - fd(sp.f, sm.f)).abs() < tol(s.df, s.f / z_el),
-                "df {setting:?} {z_el}"
-            );
-            assert!(
-                (s.d2zt - fd(sp.dzt, sm.dzt)).abs() < tol(s.d2zt, s.dzt / z_el),
-                "d2zt {setting:?} {z_el}"
-            );
-            assert!(
-                (s.d2f - fd(sp.df, sm.df)).abs() < tol(s.d2f, s.df / z_el),
-                "d2f {setting:?} {z_el}"
-            );
-        }
+        assert_sensitivities_match_differences(&params(1.5, 1e4, setting));
+    }
+}
+
+/// The z_el sensitivities of `p` (first and second order) against central
+/// differences at z_el = 1.05, 2 and 10.
+pub(crate) fn assert_sensitivities_match_differences(p: &HydroParams) {
+    let setting = p.setting();
+    for z_el in [1.05, 2.0, 10.0] {
+        let s = sensitivities(p, z_el, 1e-12, true).unwrap();
+        let h = 1e-4 * z_el;
+        let sp = sensitivities(p, z_el + h, 1e-12, true).unwrap();
+        let sm = sensitivities(p, z_el - h, 1e-12, true).unwrap();
+        let fd = |a: f64, b: f64| (a - b) / (2.0 * h);
+        let tol = |x: f64, y: f64| 1e-6 * x.abs().max(y.abs());
+        assert!(
+            (s.dzt - fd(sp.z_thermal, sm.z_thermal)).abs() < tol(s.dzt, 1.0),
+            "dzt {setting:?} {z_el}"
+        );
+        assert!(
+            (s.df - fd(sp.f, sm.f)).abs() < tol(s.df, s.f / z_el),
+            "df {setting:?} {z_el}"
+        );
+        assert!(
+            (s.d2zt - fd(sp.dzt, sm.dzt)).abs() < tol(s.d2zt, s.dzt / z_el),
+            "d2zt {setting:?} {z_el}"
+        );
+        assert!(
+            (s.d2f - fd(sp.df, sm.df)).abs() < tol(s.d2f, s.df / z_el),
+            "d2f {setting:?} {z_el}"
+        );
     }
 }
 

@@ -565,6 +565,35 @@ impl<W: Fn(f64) -> f64> ModeProblem<W> {
     }
 }
 
+/// Test support: `mp` has the constant coefficient `w0`, so its ground
+/// state is E = w0 + q² with q the root of its boundary conditions'
+/// `secular` function in `bracket` (a sign change; 200 bisections). The
+/// solver's ground state matches to 1e-8 relative.
+#[cfg(test)]
+pub(crate) fn assert_constant_w_exact<W: Fn(f64) -> f64>(
+    mp: &ModeProblem<W>,
+    w0: f64,
+    secular: impl Fn(f64) -> f64,
+    bracket: (f64, f64),
+) {
+    let (mut a, mut b) = bracket;
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if secular(a) * secular(m) <= 0.0 {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    let q = 0.5 * (a + b);
+    let exact = w0 + q * q;
+    let e = mp.ground_state(1e-10, None).unwrap().eig;
+    assert!(
+        (e - exact).abs() < 1e-8 * exact.abs().max(1.0),
+        "W = {w0}, bracket {bracket:?}: {e} vs {exact}"
+    );
+}
+
 // ===========================================================================
 // The mode problem of an annular state
 // ===========================================================================
@@ -593,27 +622,12 @@ mod tests {
     #[test]
     fn robin_start_eigenvalue_is_exact_for_constant_w() {
         for &(w0, len, ell) in &[(-50.0, 0.4, 0.05), (3.0, 1.0, 0.5), (0.0, 2.0, 10.0)] {
-            let (mut a, mut b) = (0.0, FRAC_PI_2 / len);
-            let g = |q: f64| q * len + (ell * q).atan() - FRAC_PI_2;
-            for _ in 0..200 {
-                let m = 0.5 * (a + b);
-                if g(m) > 0.0 {
-                    b = m;
-                } else {
-                    a = m;
-                }
-            }
-            let q = 0.5 * (a + b);
-            let exact = w0 + q * q;
             let mp = ModeProblem::new(|_x: f64| w0, len)
                 .unwrap()
                 .with_robin_start(ell)
                 .unwrap();
-            let e = mp.ground_state(1e-10, None).unwrap().eig;
-            assert!(
-                (e - exact).abs() < 1e-8 * exact.abs().max(1.0),
-                "W = {w0}, L = {len}, ℓ = {ell}: {e} vs {exact}"
-            );
+            let secular = |q: f64| q * len + (ell * q).atan() - FRAC_PI_2;
+            assert_constant_w_exact(&mp, w0, secular, (0.0, FRAC_PI_2 / len));
         }
         assert!(
             ModeProblem::new(|_x: f64| 0.0, 1.0)

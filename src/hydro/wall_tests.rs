@@ -1,7 +1,7 @@
 //! Tests of the inelastic non-thermal wall in the annular state, its
 //! sensitivities, the marginal stability and the refusals.
 use super::*;
-use crate::hydro::annular::{self, HydroParams, WallSetting, sensitivities};
+use crate::hydro::annular::{self, HydroParams, WallSetting};
 use crate::hydro::closure::Constitutive;
 use crate::hydro::spinodal::spinodal;
 use crate::hydro::stability::stability_borders;
@@ -86,19 +86,7 @@ fn state_meets_the_wall_condition_and_the_energy_balance() {
 #[test]
 fn wall_sensitivities_match_finite_differences() {
     for s in SETTINGS {
-        let p = params(1.5, 1e4, s, 10.0);
-        for z_el in [1.05, 2.0, 10.0] {
-            let d = sensitivities(&p, z_el, 1e-12, true).unwrap();
-            let h = 1e-4 * z_el;
-            let dp = sensitivities(&p, z_el + h, 1e-12, true).unwrap();
-            let dm = sensitivities(&p, z_el - h, 1e-12, true).unwrap();
-            let fd = |a: f64, b: f64| (a - b) / (2.0 * h);
-            let tol = |x: f64, y: f64| 1e-6 * x.abs().max(y.abs());
-            assert!((d.dzt - fd(dp.z_thermal, dm.z_thermal)).abs() < tol(d.dzt, 1.0));
-            assert!((d.df - fd(dp.f, dm.f)).abs() < tol(d.df, d.f / z_el));
-            assert!((d.d2zt - fd(dp.dzt, dm.dzt)).abs() < tol(d.d2zt, d.dzt / z_el));
-            assert!((d.d2f - fd(dp.df, dm.df)).abs() < tol(d.d2f, d.df / z_el));
-        }
+        annular::tests::assert_sensitivities_match_differences(&params(1.5, 1e4, s, 10.0));
     }
 }
 
@@ -107,30 +95,16 @@ fn wall_sensitivities_match_finite_differences() {
 #[test]
 fn robin_end_eigenvalue_is_exact_for_constant_w() {
     for &(w0, len, alpha) in &[(-50.0, 0.4, 3.0), (3.0, 1.0, 0.2), (0.0, 2.0, 40.0)] {
-        let (mut a, mut b) = (
-            std::f64::consts::FRAC_PI_2 / len,
-            std::f64::consts::PI / len,
-        );
-        let g = |k: f64| k * (k * len).cos() + alpha * (k * len).sin();
-        for _ in 0..200 {
-            let m = 0.5 * (a + b);
-            if g(a) * g(m) <= 0.0 {
-                b = m;
-            } else {
-                a = m;
-            }
-        }
-        let kappa = 0.5 * (a + b);
-        let exact = w0 + kappa * kappa;
         let mp = ModeProblem::new(|_x: f64| w0, len)
             .unwrap()
             .with_robin_end(alpha)
             .unwrap();
-        let e = mp.ground_state(1e-10, None).unwrap().eig;
-        assert!(
-            (e - exact).abs() < 1e-8 * exact.abs().max(1.0),
-            "{e} vs {exact}"
+        let secular = |k: f64| k * (k * len).cos() + alpha * (k * len).sin();
+        let bracket = (
+            std::f64::consts::FRAC_PI_2 / len,
+            std::f64::consts::PI / len,
         );
+        crate::hydro::sturm::assert_constant_w_exact(&mp, w0, secular, bracket);
     }
 }
 
