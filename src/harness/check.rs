@@ -475,21 +475,19 @@ mod tests {
 
     #[test]
     fn sigma_rule_combines_errors() {
-        let c = Check::compare(
-            "a",
-            Value::new(1.0, 0.3),
-            refr(0.0, 0.4),
-            Rule::Sigma { k: 2.0 },
-        );
+        // |1.0 − 0| = 2 √(0.3² + 0.4²): on the border; 1.1 beyond it.
+        let at = |v: f64| {
+            Check::compare(
+                "a",
+                Value::new(v, 0.3),
+                refr(0.0, 0.4),
+                Rule::Sigma { k: 2.0 },
+            )
+        };
+        let c = at(1.0);
         assert_eq!(c.outcome, Outcome::Pass);
         assert_eq!(c.deviation, Some(Deviation::Sigma(2.0)));
-        let c = Check::compare(
-            "a",
-            Value::new(1.1, 0.3),
-            refr(0.0, 0.4),
-            Rule::Sigma { k: 2.0 },
-        );
-        assert_eq!(c.outcome, Outcome::Fail);
+        assert_eq!(at(1.1).outcome, Outcome::Fail);
     }
 
     #[test]

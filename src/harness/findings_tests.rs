@@ -52,26 +52,30 @@ fn bad_declarations_name_the_file_the_entry_and_the_problem() {
         "{e}"
     );
     assert!(e.contains("no heading or <a id>"), "{e}");
-    let e = err_of(&entry("s", "c", "#finding-dilute", "41f42d8"));
-    assert!(e.contains("must start with \"VALIDATION.md#\""), "{e}");
-    let e = err_of(&entry("s", "c", "VALIDATION.md#finding-dilute", "HEAD"));
-    assert!(e.contains("commit hash"), "{e}");
-    let e = err_of(&entry(
-        "S-1",
-        "c",
-        "VALIDATION.md#finding-dilute",
-        "41f42d8",
-    ));
-    assert!(e.contains("registry name"), "{e}");
-    let e = err_of(&entry(
-        "s",
-        "golden x",
-        "VALIDATION.md#finding-dilute",
-        "41f42d8",
-    ));
-    assert!(e.contains("cannot be declared a finding"), "{e}");
-    let e = err_of(&entry("s", " ", "VALIDATION.md#finding-dilute", "41f42d8"));
-    assert!(e.contains("`check` is empty"), "{e}");
+    const A: &str = "VALIDATION.md#finding-dilute";
+    // (scene, check, anchor, commit) of one bad entry, and what its error says.
+    for (scene, check, anchor, commit, says) in [
+        (
+            "s",
+            "c",
+            "#finding-dilute",
+            "41f42d8",
+            "must start with \"VALIDATION.md#\"",
+        ),
+        ("s", "c", A, "HEAD", "commit hash"),
+        ("S-1", "c", A, "41f42d8", "registry name"),
+        (
+            "s",
+            "golden x",
+            A,
+            "41f42d8",
+            "cannot be declared a finding",
+        ),
+        ("s", " ", A, "41f42d8", "`check` is empty"),
+    ] {
+        let e = err_of(&entry(scene, check, anchor, commit));
+        assert!(e.contains(says), "{e}");
+    }
     let e = err_of(&(ok.clone() + &ok));
     assert!(
         e.contains("finding 2") && e.contains("declared twice"),
