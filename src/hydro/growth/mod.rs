@@ -525,20 +525,26 @@ mod tests {
         let (fmin, fmax) = crate::hydro::stability::marginal_interval(&p, 1.0, 1e-10)
             .unwrap()
             .unwrap();
-        for (f, inside) in [(fmin, 1.0), (fmax, -1.0)] {
-            let g = |f: f64| {
-                let st = solve_from_f(&p, f, 1e-12).unwrap();
-                GrowthProblem::new(&st, 22.0).unwrap().converged(1).unwrap()
-            };
-            let (lo, hi) = (g(f * (1.0 - 1e-5)), g(f * (1.0 + 1e-5)));
-            assert!(
-                inside * lo.gamma() < 0.0 && inside * hi.gamma() > 0.0,
-                "f = {f}: {} {}",
-                lo.gamma(),
-                hi.gamma()
-            );
-            assert!(lo.is_static() && hi.is_static());
-        }
+        assert_sign_change_at(&p, fmin, 1.0);
+        assert_sign_change_at(&p, fmax, -1.0);
+    }
+
+    /// γ₀ (k = 1, R = 22) changes sign across the marginal border `f` of
+    /// `p`, growing on the side of the instability (`inside` = +1 when
+    /// that is above `f`, −1 when below), and the mode there is static.
+    fn assert_sign_change_at(p: &HydroParams, f: f64, inside: f64) {
+        let g = |f: f64| {
+            let st = solve_from_f(p, f, 1e-12).unwrap();
+            GrowthProblem::new(&st, 22.0).unwrap().converged(1).unwrap()
+        };
+        let (lo, hi) = (g(f * (1.0 - 1e-5)), g(f * (1.0 + 1e-5)));
+        assert!(
+            inside * lo.gamma() < 0.0 && inside * hi.gamma() > 0.0,
+            "f = {f}: {} {}",
+            lo.gamma(),
+            hi.gamma()
+        );
+        assert!(lo.is_static() && hi.is_static());
     }
 
     /// `with_wall_bc(Ideal)` is the default problem, bitwise; with the jump
@@ -611,18 +617,7 @@ mod tests {
         let (fmin, _) = crate::hydro::stability::marginal_interval(&p, 1.0, 1e-10)
             .unwrap()
             .unwrap();
-        let g = |f: f64| {
-            let st = solve_from_f(&p, f, 1e-12).unwrap();
-            GrowthProblem::new(&st, 22.0).unwrap().converged(1).unwrap()
-        };
-        let (lo, hi) = (g(fmin * (1.0 - 1e-5)), g(fmin * (1.0 + 1e-5)));
-        assert!(
-            lo.gamma() < 0.0 && hi.gamma() > 0.0,
-            "{} {}",
-            lo.gamma(),
-            hi.gamma()
-        );
-        assert!(lo.is_static() && hi.is_static());
+        assert_sign_change_at(&p, fmin, 1.0);
     }
 
     #[test]
