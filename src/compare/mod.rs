@@ -482,7 +482,7 @@ pub fn evaluate_with_kappa(
     let side = MdSide {
         dens: obs.dens,
         temp: obs.temp,
-        pressure_md: bulk_pressure(obs.dens, obs.pres, &kept, pn)?,
+        pressure_md: bulk_pressure(obs.dens, obs.pressure_profile, &kept, pn)?,
         t_gas_wall: t_gas_wall(obs.temp, nb, setting, &map, t_wall),
         kept,
     };
@@ -548,7 +548,7 @@ struct MdProfiles<'a> {
     /// The pressure observable (its wall fluxes).
     pressure: &'a crate::md::observables::pressure::PressureResult,
     /// Its profile.
-    pres: &'a RadialProfile,
+    pressure_profile: &'a RadialProfile,
 }
 
 impl<'a> MdProfiles<'a> {
@@ -570,7 +570,7 @@ impl<'a> MdProfiles<'a> {
             .and_then(|t| t.profile.as_ref())
             .ok_or_else(|| missing("temperature profile"))?;
         let pressure = o.pressure.as_ref().ok_or_else(|| missing("pressure"))?;
-        let pres = pressure
+        let pressure_profile = pressure
             .profile
             .as_ref()
             .ok_or_else(|| missing("pressure profile"))?;
@@ -578,7 +578,7 @@ impl<'a> MdProfiles<'a> {
             dens,
             temp,
             pressure,
-            pres,
+            pressure_profile,
         })
     }
 }
