@@ -1,9 +1,19 @@
 //! What the MD scenes share: the call into the MD engine, distribution
 //! tests (statrs), profile χ², error-against-run-time rows.
 use crate::harness::{Check, Reference, Rule, Source, Value, WorkPoint};
-use crate::md::MdConfig;
+use crate::hydro::WallSetting;
 use crate::md::observables::{Observables, PlanSpec, RadialProfile, RunPlan};
+use crate::md::{Domain, MdConfig};
 use statrs::distribution::{ChiSquared, ContinuousCDF, Normal};
+
+/// The annulus of wall setting `setting` (the thermal wall at T_w = 1),
+/// the non-thermal wall of restitution `mu_wall` (`None`: elastic).
+pub fn annulus(setting: WallSetting, r_int: f64, omega: f64, mu_wall: Option<f64>) -> Domain {
+    match setting {
+        WallSetting::Main => Domain::main_setting(r_int, omega, 1.0, mu_wall),
+        WallSetting::Swapped => Domain::swapped_setting(r_int, omega, 1.0, mu_wall),
+    }
+}
 
 /// A private temporary file for a scene's snapshot frames (unique per
 /// scene, case, seed and process); read back with [`take_last_frame`].

@@ -89,10 +89,7 @@ const EQUILIBRIUM: &str = "equilibrium at T_0 = 1 (canonical ensemble: elastic g
 
 impl Equilibrium {
     fn domain(&self) -> Domain {
-        match self.setting {
-            WallSetting::Main => Domain::main_setting(self.r_int, self.omega, 1.0, None),
-            WallSetting::Swapped => Domain::swapped_setting(self.r_int, self.omega, 1.0, None),
-        }
+        md_common::annulus(self.setting, self.r_int, self.omega, None)
     }
     fn bins(&self) -> usize {
         ((self.omega - 1.0) * self.r_int - 1.0).floor() as usize

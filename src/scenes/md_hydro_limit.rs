@@ -30,6 +30,7 @@
 //!
 //! Costs (one core, ≈ 0.8–1.5 µs per collision, collisions = N · cpp):
 //! see [`cases_full`]; VALIDATION.md, check 3, has the measured numbers.
+use super::md_common;
 use crate::compare::{self as compare_hydro, Comparison, Extrapolation};
 use crate::harness::scene::{SceneError, SceneResult};
 use crate::harness::{
@@ -39,8 +40,8 @@ use crate::harness::{
 use crate::hydro::WallSetting;
 use crate::hydro::annular::HydroParams;
 use crate::hydro::model::{self, HydroModel, PhysicalScale, WallBc};
+use crate::md::MdConfig;
 use crate::md::observables::{RunPlan, run_md};
-use crate::md::{Domain, MdConfig};
 use crate::perturb::Perturbation;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 use std::f64::consts::PI;
@@ -463,10 +464,7 @@ impl HydroLimit {
             let mu = mu_of(c.r_int);
             let seed = self.seed + 10 * fi as u64 + ci as u64;
             let cfg = MdConfig::new(
-                match fam.setting {
-                    WallSetting::Main => Domain::main_setting(c.r_int, fam.omega, 1.0, None),
-                    WallSetting::Swapped => Domain::swapped_setting(c.r_int, fam.omega, 1.0, None),
-                },
+                md_common::annulus(fam.setting, c.r_int, fam.omega, None),
                 n,
                 mu,
                 seed,

@@ -14,10 +14,10 @@ use crate::harness::{
     SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::annular::{HydroParams, WallSetting};
+use crate::md::MdConfig;
 use crate::md::observables::p1::P1Result;
 use crate::md::observables::profile::ProfileResult;
 use crate::md::observables::{ObservableKind, PlanSpec};
-use crate::md::{Domain, MdConfig};
 
 /// Tolerance of the hydrostatic k = 1 interval that places each case
 /// (the placement margins are ≥ 1e-3 in f).
@@ -153,12 +153,7 @@ impl P1Case {
 
     /// The MD run: P_1 and the radial profile.
     fn md_run(&self, ctx: &SceneContext) -> SceneResult<md_common::MdRun> {
-        let domain = match self.setting {
-            WallSetting::Main => Domain::main_setting(self.r_int, self.omega, 1.0, self.mu_wall),
-            WallSetting::Swapped => {
-                Domain::swapped_setting(self.r_int, self.omega, 1.0, self.mu_wall)
-            }
-        };
+        let domain = md_common::annulus(self.setting, self.r_int, self.omega, self.mu_wall);
         let cfg = MdConfig::new(domain, self.n, self.mu, self.seed)
             .or_check("MD run", Rule::Exact)?
             .with_perturbation(ctx.perturbation);

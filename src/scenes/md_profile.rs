@@ -28,8 +28,8 @@ use crate::harness::{
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
 };
 use crate::hydro::annular::{self, HydroParams, WallSetting};
+use crate::md::MdConfig;
 use crate::md::observables::{ObservableKind, PlanSpec};
-use crate::md::{Domain, MdConfig};
 use crate::plot::disk_picture::snapshot_artifacts;
 
 /// Solver tolerance of the hydrostatic profile the MD profile is compared
@@ -145,10 +145,7 @@ impl Scene for Profile {
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let r_ext = self.omega * R_INT;
-        let domain = match self.setting {
-            WallSetting::Main => Domain::main_setting(R_INT, self.omega, 1.0, None),
-            WallSetting::Swapped => Domain::swapped_setting(R_INT, self.omega, 1.0, None),
-        };
+        let domain = md_common::annulus(self.setting, R_INT, self.omega, None);
         // Hydrostatics first (cheap): both mappings.
         let map = centre_accessible(R_INT, self.omega, MU, self.n);
         let (rp, op) = (map.r_unit, map.omega);

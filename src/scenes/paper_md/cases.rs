@@ -7,12 +7,12 @@
 //! Cases of one scene run in parallel (rayon); each run is a pure function
 //! of its case and seed, so the results do not depend on the thread count.
 use crate::hydro::annular::{HydroParams, WallSetting};
+use crate::md::MdConfig;
 use crate::md::observables::com::ComResult;
 use crate::md::observables::p1::P1Result;
 use crate::md::observables::snapshots::Frame;
 use crate::md::observables::spectrum::SpectrumResult;
 use crate::md::observables::{ObservableKind, PlanSpec, RunPlan};
-use crate::md::{Domain, MdConfig};
 use crate::perturb::Perturbation;
 use crate::scenes::md_common;
 use rayon::prelude::*;
@@ -221,10 +221,7 @@ fn run_case(
     len: &Lengths,
     perturbation: Perturbation,
 ) -> Result<CaseRun, String> {
-    let domain = match case.setting {
-        WallSetting::Main => Domain::main_setting(case.r_int, case.omega, 1.0, case.mu_wall),
-        WallSetting::Swapped => Domain::swapped_setting(case.r_int, case.omega, 1.0, case.mu_wall),
-    };
+    let domain = md_common::annulus(case.setting, case.r_int, case.omega, case.mu_wall);
     let cfg = MdConfig::new(domain, case.n, case.mu, seed)
         .map_err(|e| e.to_string())?
         .with_perturbation(perturbation);
