@@ -746,11 +746,12 @@ fn golden_line(out: &mut SceneOutput, rows: &[BinodalPoint], suffix: &str) {
         name: format!("binodal_line{suffix}"),
         columns: table
             .into_iter()
-            .map(|(name, values)| crate::harness::Column {
-                name: name.into(),
-                values,
-                rule: GoldenRule::Deterministic { rtol: 1e-8 },
-                error_column: None,
+            .map(|(name, values)| {
+                crate::harness::Column::plain(
+                    name,
+                    values,
+                    GoldenRule::Deterministic { rtol: 1e-8 },
+                )
             })
             .collect(),
     });

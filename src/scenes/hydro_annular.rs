@@ -137,18 +137,8 @@ impl Scene for Fig1 {
                 out.golden.push(GoldenItem::Table {
                     name: "profile".into(),
                     columns: vec![
-                        Column {
-                            name: "r".into(),
-                            values: r.clone(),
-                            rule: GoldenRule::RecordOnly,
-                            error_column: None,
-                        },
-                        Column {
-                            name: "z".into(),
-                            values: z.clone(),
-                            rule: det,
-                            error_column: None,
-                        },
+                        Column::plain("r", r.clone(), GoldenRule::RecordOnly),
+                        Column::plain("z", z.clone(), det),
                     ],
                 });
                 out.plots.push(Plot {
@@ -295,18 +285,12 @@ impl Scene for Stiff {
         out.golden.push(GoldenItem::Table {
             name: "f".into(),
             columns: vec![
-                Column {
-                    name: "case".into(),
-                    values: golden_names,
-                    rule: GoldenRule::RecordOnly,
-                    error_column: None,
-                },
-                Column {
-                    name: "f".into(),
-                    values: golden_values,
-                    rule: GoldenRule::Deterministic { rtol: ANNULAR_RTOL },
-                    error_column: None,
-                },
+                Column::plain("case", golden_names, GoldenRule::RecordOnly),
+                Column::plain(
+                    "f",
+                    golden_values,
+                    GoldenRule::Deterministic { rtol: ANNULAR_RTOL },
+                ),
             ],
         });
         out

@@ -166,11 +166,8 @@ impl Scene for Contains {
                 .iter()
                 .zip(cols)
                 .enumerate()
-                .map(|(i, (n, v))| Column {
-                    name: (*n).into(),
-                    values: v,
-                    rule: if i < 3 { GoldenRule::RecordOnly } else { det },
-                    error_column: None,
+                .map(|(i, (n, v))| {
+                    Column::plain(n, v, if i < 3 { GoldenRule::RecordOnly } else { det })
                 })
                 .collect(),
         });
@@ -318,18 +315,12 @@ impl Scene for KmaxScaling {
                 out.golden.push(GoldenItem::Table {
                     name: "kmax".into(),
                     columns: vec![
-                        Column {
-                            name: "lambda".into(),
-                            values: fit.points.iter().map(|p| p.0).collect(),
-                            rule: GoldenRule::RecordOnly,
-                            error_column: None,
-                        },
-                        Column {
-                            name: "kmax".into(),
-                            values: fit.points.iter().map(|p| p.1).collect(),
-                            rule: det,
-                            error_column: None,
-                        },
+                        Column::plain(
+                            "lambda",
+                            fit.points.iter().map(|p| p.0).collect(),
+                            GoldenRule::RecordOnly,
+                        ),
+                        Column::plain("kmax", fit.points.iter().map(|p| p.1).collect(), det),
                     ],
                 });
                 out.plots.push(Plot {
@@ -460,36 +451,11 @@ impl Scene for Critical {
         out.golden.push(GoldenItem::Table {
             name: "critical".into(),
             columns: vec![
-                Column {
-                    name: "omega".into(),
-                    values: cols[0].clone(),
-                    rule: GoldenRule::RecordOnly,
-                    error_column: None,
-                },
-                Column {
-                    name: "swapped".into(),
-                    values: cols[1].clone(),
-                    rule: GoldenRule::RecordOnly,
-                    error_column: None,
-                },
-                Column {
-                    name: "lambda_c".into(),
-                    values: cols[2].clone(),
-                    rule: det,
-                    error_column: None,
-                },
-                Column {
-                    name: "f_c".into(),
-                    values: cols[3].clone(),
-                    rule: sqrt_det,
-                    error_column: None,
-                },
-                Column {
-                    name: "p_c".into(),
-                    values: cols[4].clone(),
-                    rule: sqrt_det,
-                    error_column: None,
-                },
+                Column::plain("omega", cols[0].clone(), GoldenRule::RecordOnly),
+                Column::plain("swapped", cols[1].clone(), GoldenRule::RecordOnly),
+                Column::plain("lambda_c", cols[2].clone(), det),
+                Column::plain("f_c", cols[3].clone(), sqrt_det),
+                Column::plain("p_c", cols[4].clone(), sqrt_det),
             ],
         });
         out

@@ -60,11 +60,8 @@ impl Scene for Constitutive {
         let det = GoldenRule::Deterministic {
             rtol: CLOSED_FORM_RTOL,
         };
-        let col = |name: &str, f: &dyn Fn(f64) -> f64, rule| Column {
-            name: name.into(),
-            values: Z_GRID.iter().map(|&z| f(z)).collect(),
-            rule,
-            error_column: None,
+        let col = |name: &str, f: &dyn Fn(f64) -> f64, rule| {
+            Column::plain(name, Z_GRID.iter().map(|&z| f(z)).collect(), rule)
         };
         out.golden.push(GoldenItem::Table {
             name: "functions".into(),

@@ -163,17 +163,15 @@ fn golden_table(rows: &[WorkPrecisionRow], ids: &[String]) -> GoldenItem {
         ("rel_error", |r| r.rel_error, rec),
         ("seconds", |r| r.seconds, rec),
     ];
-    let column = |name: &str, values: Vec<f64>, rule| Column {
-        name: name.into(),
-        values,
-        rule,
-        error_column: None,
-    };
-    let mut columns = vec![column("quantity_id", rows.iter().map(id).collect(), rec)];
+    let mut columns = vec![Column::plain(
+        "quantity_id",
+        rows.iter().map(id).collect(),
+        rec,
+    )];
     columns.extend(
         by_row
             .into_iter()
-            .map(|(name, pick, rule)| column(name, rows.iter().map(pick).collect(), rule)),
+            .map(|(name, pick, rule)| Column::plain(name, rows.iter().map(pick).collect(), rule)),
     );
     GoldenItem::Table {
         name: String::new(),

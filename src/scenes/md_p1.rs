@@ -251,11 +251,8 @@ impl P1Case {
             value: Value::from(&p1.mean),
             rule: GoldenRule::Statistical,
         });
-        let column = |name: &str, values: &[f64]| Column {
-            name: name.into(),
-            values: values.to_vec(),
-            rule: GoldenRule::RecordOnly,
-            error_column: None,
+        let column = |name: &str, values: &[f64]| {
+            Column::plain(name, values.to_vec(), GoldenRule::RecordOnly)
         };
         out.golden.push(GoldenItem::Table {
             name: "p1".into(),

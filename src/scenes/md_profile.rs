@@ -337,24 +337,14 @@ impl Profile {
         out.golden.push(GoldenItem::Table {
             name: "profile".into(),
             columns: vec![
-                Column {
-                    name: "r".into(),
-                    values: prof.r.clone(),
-                    rule: GoldenRule::RecordOnly,
-                    error_column: None,
-                },
+                Column::plain("r", prof.r.clone(), GoldenRule::RecordOnly),
                 Column {
                     name: "density_md".into(),
                     values: opt(&prof.value),
                     rule: GoldenRule::Statistical,
                     error_column: Some(2),
                 },
-                Column {
-                    name: "density_md_err".into(),
-                    values: opt(&prof.error),
-                    rule: GoldenRule::RecordOnly,
-                    error_column: None,
-                },
+                Column::plain("density_md_err", opt(&prof.error), GoldenRule::RecordOnly),
                 Column {
                     name: "density_hydro_mapped".into(),
                     values: hm.clone(),

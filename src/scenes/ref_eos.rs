@@ -174,12 +174,7 @@ fn golden_table(out: &mut SceneOutput, cols: &[Vec<f64>; 6]) {
             .iter()
             .zip(rules)
             .zip(cols.iter())
-            .map(|((n, r), v)| Column {
-                name: (*n).into(),
-                values: v.clone(),
-                rule: r,
-                error_column: None,
-            })
+            .map(|((n, r), v)| Column::plain(n, v.clone(), r))
             .collect(),
     });
 }
