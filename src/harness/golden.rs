@@ -480,6 +480,12 @@ fn compare_column(
     let mut worst: Option<Check> = None;
     let mut worst_score = -1.0;
     for i in 0..old.len() {
+        // No estimate at bless time and none now (e.g. a mode without a
+        // linear window, stored as NaN): the same outcome, not compared.
+        // A NaN on one side only is compared, and is an ERROR.
+        if old[i].is_nan() && col.values[i].is_nan() {
+            continue;
+        }
         let m = Value::new(col.values[i], new_err.as_ref().map_or(0.0, |e| e[i]));
         let g = Value::new(old[i], old_err.as_ref().map_or(0.0, |e| e[i]));
         let c = Check::golden(

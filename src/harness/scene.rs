@@ -245,12 +245,21 @@ pub enum GoldenRule {
     RecordOnly,
 }
 
+/// `[1.0, null]` → `[1.0, NaN]`: the JSON form of a column with missing
+/// values (serde_json writes a non-finite f64 as `null`).
+fn null_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    let v: Vec<Option<f64>> = Deserialize::deserialize(d)?;
+    Ok(v.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
+}
+
 /// A table column kept in golden data.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Column {
     /// Header.
     pub name: String,
-    /// Values, one per row.
+    /// Values, one per row (NaN: no value, e.g. no estimate; JSON writes
+    /// it as `null`, read back as NaN).
+    #[serde(deserialize_with = "null_as_nan")]
     pub values: Vec<f64>,
     /// Comparison rule.
     pub rule: GoldenRule,

@@ -283,7 +283,7 @@ mod tests {
         assert_eq!(g.matches("</svg>").count(), 4);
         // two rows of two columns: 800 px wide
         assert!(
-            g.starts_with(r#"<svg xmlns="http://www.w3.org/2000/svg" width="800""#),
+            g.starts_with(r#"<svg xmlns="http://www.w3.org/2000/svg" width="800.000""#),
             "{}",
             &g[..120]
         );

@@ -287,6 +287,55 @@ fn golden_round_trip_and_regression_detection() {
 }
 
 #[test]
+fn a_golden_row_without_an_estimate_then_and_now_is_the_same_outcome() {
+    let dir = std::env::temp_dir().join(format!("ga-golden-nan-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let table = |y: [f64; 3]| {
+        vec![GoldenItem::Table {
+            name: "rates".into(),
+            columns: vec![
+                Column {
+                    name: "y".into(),
+                    values: y.to_vec(),
+                    rule: GoldenRule::Statistical,
+                    error_column: Some(1),
+                },
+                Column {
+                    name: "y_err".into(),
+                    values: vec![0.1, f64::NAN, 0.1],
+                    rule: GoldenRule::RecordOnly,
+                    error_column: None,
+                },
+            ],
+        }]
+    };
+    golden::write(&dir, &prov("s"), &table([1.0, f64::NAN, 2.0])).unwrap();
+    let same = golden::compare(&dir, "s", &table([1.05, f64::NAN, 1.95]));
+    assert!(same.iter().all(|c| c.outcome == Outcome::Pass), "{same:?}");
+    // an estimate that appeared or vanished is compared: an error, not a pass
+    let appeared = golden::compare(&dir, "s", &table([1.0, 1.5, 2.0]));
+    assert!(
+        appeared.iter().all(|c| c.outcome == Outcome::Error),
+        "{appeared:?}"
+    );
+    let vanished = golden::compare(&dir, "s", &table([f64::NAN, f64::NAN, 2.0]));
+    assert!(
+        vanished.iter().all(|c| c.outcome == Outcome::Error),
+        "{vanished:?}"
+    );
+    // the report JSON writes NaN as null and reads it back as NaN
+    let GoldenItem::Table { columns, .. } = &table([1.0, f64::NAN, 2.0])[0] else {
+        unreachable!()
+    };
+    let json = serde_json::to_string(&columns[0]).unwrap();
+    assert!(json.contains("null"), "{json}");
+    let back: Column = serde_json::from_str(&json).unwrap();
+    assert!(back.values[1].is_nan() && back.values[2] == 2.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn a_non_finite_measurement_is_an_error_not_a_pass() {
     let r = Reference {
         value: Value::exact(1.0),

@@ -7,11 +7,11 @@ use granular_annulus::md::{Domain, MdConfig, Start, init};
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
 /// A dilute annulus with a strong profile: Ω = 1.5, R_int = 60, f = 0.06,
-/// Λ ≈ 600 (μ = 0.92): the density rises about fivefold towards the
-/// elastic wall.
+/// μ = 0.7 (Λ ≈ 2300): the density rises about fourfold towards the
+/// elastic wall, the temperature falls fivefold.
 fn prepared(seed: u64) -> MdConfig {
     let n = granular_annulus::md::config::n_from_f(0.06, 60.0, 1.5).unwrap();
-    let cfg = MdConfig::new(Domain::main_setting(60.0, 1.5, 1.0, None), n, 0.92, seed).unwrap();
+    let cfg = MdConfig::new(Domain::main_setting(60.0, 1.5, 1.0, None), n, 0.7, seed).unwrap();
     let table = annular_start(&cfg, HydroModel::parse("jump").unwrap()).unwrap();
     cfg.with_start(Start::Radial(table)).unwrap()
 }
