@@ -121,6 +121,9 @@ struct Case {
     gamma_ideal: Vec<f64>,
     gamma_jump: Vec<f64>,
     kn: Knudsen,
+    /// The prepared start of every seed (the jump model's state; it does
+    /// not depend on the seed, so it is solved once).
+    start: Start,
 }
 
 /// Knudsen numbers ℓ/L of the base state (paper model): at the thermal
@@ -243,6 +246,14 @@ fn hydro_case(
             .map(|s| s.gamma())
             .collect())
     };
+    let cfg = MdConfig::new(Domain::main_setting(r_int, OMEGA, 1.0, None), n, mu, seed0)
+        .map_err(|e| e.to_string())?
+        .with_perturbation(perturbation);
+    let jump = HydroModel {
+        wall_bc: WallBc::Jump,
+        ..HydroModel::PAPER
+    };
+    let start = Start::Radial(annular_start(&cfg, jump).map_err(|e| e.to_string())?);
     Ok(Case {
         r_int,
         mu,
@@ -253,6 +264,7 @@ fn hydro_case(
         gamma_ideal: rates(WallBc::Ideal)?,
         gamma_jump: rates(WallBc::Jump)?,
         kn: knudsen(&state, &p, map.r_unit),
+        start,
     })
 }
 
@@ -330,10 +342,7 @@ fn quench_config(c: &Case, seed: u64, perturbation: Perturbation) -> Result<MdCo
     )
     .map_err(|e| e.to_string())?
     .with_perturbation(perturbation);
-    let table = annular_start(&cfg, HydroModel::parse("jump").map_err(|e| e.to_string())?)
-        .map_err(|e| e.to_string())?;
-    cfg.with_start(Start::Radial(table))
-        .map_err(|e| e.to_string())
+    cfg.with_start(c.start.clone()).map_err(|e| e.to_string())
 }
 
 /// Run one seed: warm-up, then `observers` sampled every `dt` for `length`
@@ -384,20 +393,15 @@ fn measure(c: &Case, perturbation: Perturbation) -> Result<Measured, String> {
     let runs: Vec<ModeObserver> = runs.into_iter().collect::<Result<_, _>>()?;
     let seconds = t0.elapsed().as_secs_f64();
     let len = runs.iter().map(|o| o.times().len()).min().unwrap_or(0);
-    // power[seed][k-1][sample]
+    // power[seed][k-1][sample] = A_k²/a₀², cut to the shortest run
     let power: Vec<Vec<Vec<f64>>> = runs
         .iter()
-        .map(|o| {
-            (1..=KMAX)
-                .map(|k| {
-                    o.mode(k)[..len]
-                        .iter()
-                        .map(|z| 4.0 * (z[0] * z[0] + z[1] * z[1]))
-                        .collect()
-                })
-                .collect()
+        .map(|o| -> Result<Vec<Vec<f64>>, String> {
+            let mut a_sq = o.finish().map_err(|e| e.to_string())?.a_sq;
+            a_sq.iter_mut().for_each(|series| series.truncate(len));
+            Ok(a_sq)
         })
-        .collect();
+        .collect::<Result<_, _>>()?;
     let mean = |skip: Option<usize>| -> Vec<Vec<f64>> {
         (0..KMAX)
             .map(|k| {
@@ -687,16 +691,11 @@ fn late_stage(out: &mut SceneOutput, c: &Case, perturbation: Perturbation) -> Re
         LATE_RATES / g + 0.5 * dt,
         &mut [&mut modes, &mut frames],
     )?;
+    let a_sq = modes.finish().map_err(|e| e.to_string())?.a_sq;
     let dominant: Vec<f64> = (0..modes.times().len())
         .map(|s| {
             (1..=KMAX)
-                .max_by(|&a, &b| {
-                    let p = |k: usize| {
-                        let z = modes.mode(k)[s];
-                        z[0] * z[0] + z[1] * z[1]
-                    };
-                    p(a).total_cmp(&p(b))
-                })
+                .max_by(|&a, &b| a_sq[a - 1][s].total_cmp(&a_sq[b - 1][s]))
                 .unwrap_or(1) as f64
         })
         .collect();
