@@ -32,6 +32,9 @@
 //! R_int (so the annulus is 1 ≤ r ≤ Ω). `f` is the paper's mean density over
 //! close packing, `nu` the covered area fraction ν = (π/(2√3)) f.
 #![warn(missing_docs)]
+// clippy.toml forbids the platform-libm f64 methods; only md/ denies them
+// (md/mod.rs), the rest of the crate may use them.
+#![allow(clippy::disallowed_methods)]
 
 pub mod cli;
 pub mod compare;

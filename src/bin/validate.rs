@@ -1,6 +1,8 @@
 //! `validate`: the command-line front end. Thin: parse, call the library,
 //! map the result to an exit code (0 ok, 1 check failed / not computable,
 //! 2 bad input).
+// clippy.toml's platform-libm ban is for md/ only (see md::fmath).
+#![allow(clippy::disallowed_methods)]
 use clap::Parser;
 use std::process::ExitCode;
 

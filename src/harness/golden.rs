@@ -372,29 +372,6 @@ pub fn compare(dir: &Path, scene: &str, items: &[GoldenItem]) -> Vec<Check> {
             {
                 Err(e) => checks.push(missing(name, scene, e, Rule::Exact)),
                 Ok(file) => match file.texts.get(name) {
-                    // A platform-tagged text (`key@arch-os`, event hashes) blessed on
-                    // another platform: libm may differ there, so it is not compared.
-                    None if name.contains('@')
-                        && file
-                            .texts
-                            .keys()
-                            .any(|k| k.split('@').next() == name.split('@').next()) =>
-                    {
-                        let other: Vec<&str> = file
-                            .texts
-                            .keys()
-                            .filter(|k| k.split('@').next() == name.split('@').next())
-                            .map(|k| k.as_str())
-                            .collect();
-                        checks.push(Check::statement(
-                            format!("golden {name}"),
-                            true,
-                            format!("not compared: golden blessed as {}", other.join(", ")),
-                            Source::Analytic(
-                                "exact hashes only on the blessing platform (libm)".into(),
-                            ),
-                        ));
-                    }
                     None => checks.push(Check::error(
                         format!("golden {name}"),
                         &format!(

@@ -19,6 +19,7 @@
 //! Pöschel & Schwager, *Computational Granular Dynamics* (2005),
 //! pp. 173–177 (thermal wall); Tehver et al., PRE 57, R17 (1998);
 //! Box & Muller, Ann. Math. Stat. 29, 610 (1958) (Gaussian variates).
+use crate::md::fmath;
 use rand_chacha::ChaCha20Rng;
 
 /// Result of a disk–disk collision rule.
@@ -80,7 +81,7 @@ pub fn standard_normal(rng: &mut ChaCha20Rng) -> f64 {
     use rand::RngExt;
     let u1 = crate::rng::uniform_open0(rng);
     let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    (-2.0 * fmath::ln(u1)).sqrt() * fmath::cos(std::f64::consts::TAU * u2)
 }
 
 /// Re-emission velocity at a thermal wall at temperature `t_wall`:
@@ -90,7 +91,7 @@ pub fn standard_normal(rng: &mut ChaCha20Rng) -> f64 {
 /// the two uniforms of the Gaussian.
 #[inline]
 pub fn thermal_emission(e_in: [f64; 2], t_wall: f64, rng: &mut ChaCha20Rng) -> [f64; 2] {
-    let un = (-2.0 * t_wall * crate::rng::uniform_open0(rng).ln()).sqrt();
+    let un = (-2.0 * t_wall * fmath::ln(crate::rng::uniform_open0(rng))).sqrt();
     let ut = t_wall.sqrt() * standard_normal(rng);
     // tangent t̂ = (−e_y, e_x)
     [un * e_in[0] - ut * e_in[1], un * e_in[1] + ut * e_in[0]]

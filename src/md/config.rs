@@ -14,6 +14,7 @@
 //! In the periodic box ν = N (π/4) / L².
 use crate::InvalidParameter;
 use crate::md::MdError;
+use crate::md::fmath;
 use crate::md::start::Start;
 use crate::perturb::Perturbation;
 use crate::units::{N_CLOSE, f_of_nu, nu_of_f};
@@ -655,7 +656,7 @@ fn six_digits(x: f64, up: bool) -> f64 {
     if !(x.is_finite() && x > 0.0) {
         return x;
     }
-    let e = 10f64.powi(5 - x.log10().floor() as i32);
+    let e = 10f64.powi(5 - fmath::log10(x).floor() as i32);
     if up {
         (x * e).ceil() / e
     } else {

@@ -225,7 +225,7 @@ mod tests {
         let vel = (0..n)
             .map(|k| {
                 let a = k as f64 * 2.4;
-                [a.cos(), a.sin()]
+                crate::md::fmath::polar(1.0, a)
             })
             .collect();
         (pos, vel)

@@ -21,6 +21,7 @@ use crate::md::MdError;
 use crate::md::collide::standard_normal;
 use crate::md::config::{Domain, MdConfig};
 use crate::md::engine::{Engine, SampleSchedule, Stop};
+use crate::md::fmath;
 use crate::md::start::{RadialStart, Start};
 use crate::rng::{self, Purpose};
 use rand::RngExt;
@@ -154,7 +155,7 @@ fn rsa(cfg: &MdConfig, rng: &mut ChaCha20Rng) -> Result<Option<Vec<[f64; 2]>>, M
                 let r2 = a * a + (b * b - a * a) * rng.random::<f64>();
                 let th = std::f64::consts::TAU * rng.random::<f64>();
                 let r = r2.sqrt();
-                [r * th.cos(), r * th.sin()]
+                fmath::polar(r, th)
             }
             Domain::PeriodicBox { side } => {
                 [side * rng.random::<f64>(), side * rng.random::<f64>()]
@@ -289,7 +290,7 @@ fn radial(
         };
         let placed = (0..RADIAL_ANGLE_TRIES).find_map(|_| {
             let th = std::f64::consts::TAU * rng.random::<f64>();
-            let p = [r * th.cos(), r * th.sin()];
+            let p = fmath::polar(r, th);
             (inside(cfg.domain(), p) && grid.free(&pos, p, s)).then_some(p)
         });
         let Some(p) = placed else {
@@ -319,7 +320,7 @@ pub fn velocities(cfg: &MdConfig, pos: &[[f64; 2]]) -> Vec<[f64; 2]> {
     let mut rng = rng::stream(cfg.seed(), Purpose::InitialVelocities);
     pos.iter()
         .map(|p| {
-            let s = table.temperature_at(p[0].hypot(p[1])).sqrt();
+            let s = table.temperature_at(fmath::hypot(p[0], p[1])).sqrt();
             [s * standard_normal(&mut rng), s * standard_normal(&mut rng)]
         })
         .collect()

@@ -15,6 +15,11 @@
 //! | [`checkpoint`] | bitwise checkpoint / restart |
 //! | `oracle` | slow all-pairs oracle scheduler (checks the fast engine) |
 //! | `bench` | speed benchmark |
+//! | [`fmath`] | ln, exp, sin, cos, hypot from one libm on every platform |
+
+// Every transcendental function through `fmath` (clippy.toml lists the
+// forbidden platform-libm methods): one event sequence on every platform.
+#![deny(clippy::disallowed_methods)]
 pub mod bench;
 pub mod checkpoint;
 pub mod collide;
@@ -22,6 +27,7 @@ pub mod config;
 mod disk;
 pub mod engine;
 mod error;
+pub mod fmath;
 pub mod geometry;
 mod grid;
 pub mod init;

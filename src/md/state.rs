@@ -10,6 +10,7 @@
 use crate::md::collide;
 use crate::md::config::{Domain, MdConfig, RadialGrid, WallKind};
 pub(crate) use crate::md::disk::Disk;
+use crate::md::fmath;
 use crate::md::sample::Accumulators;
 use crate::md::{geometry, kernel};
 use crate::rng::{self, Purpose};
@@ -298,7 +299,7 @@ impl State {
                 // Energy change of each disk: ½|v + Δv|² − ½|v|².
                 let de_a = ke(da) - 0.5 * ((da.vx - o.dv[0]).powi(2) + (da.vy - o.dv[1]).powi(2));
                 let de_b = ke(db) - 0.5 * ((db.vx + o.dv[0]).powi(2) + (db.vy + o.dv[1]).powi(2));
-                let (ra, rb) = (da.x.hypot(da.y), db.x.hypot(db.y));
+                let (ra, rb) = (fmath::hypot(da.x, da.y), fmath::hypot(db.x, db.y));
                 let ((r_in, de_in), (r_out, de_out)) = if ra < rb {
                     ((ra, de_a), (rb, de_b))
                 } else {

@@ -1,28 +1,19 @@
 //! Seeded short trajectories pinned exactly by their event hash, and the
 //! event-count summary of tiny seeded runs.
 //!
-//! Platform note (VALIDATION.md, "Event hashes"): event prediction and the
-//! elastic and inelastic collision rules use only +, −, ×, ÷ and sqrt,
-//! which IEEE 754 rounds correctly on every platform, so a trajectory of a
-//! closed system (elastic walls, no thermal wall) is bitwise reproducible
-//! everywhere once its initial state is. Initial Maxwellian velocities and
-//! thermal-wall re-emission go through libm (ln, and cos/sin or similar):
-//! libm results may differ in the last bit between platforms. The golden
-//! hash therefore records the platform (`arch-os`) it was produced on and
-//! is compared exactly only on the same platform; elsewhere the check is
-//! replaced by a note and the statistical golden checks still apply.
+//! Platform note (VALIDATION.md, "Event hashes on every platform"): event
+//! prediction and the collision rules use only +, −, ×, ÷ and √, which
+//! IEEE 754 rounds correctly on every platform; the initial velocities and
+//! the thermal-wall re-emission take ln, cos and sin from `md::fmath`, one
+//! pure-Rust libm on every platform. So one untagged golden hash serves
+//! x86_64 and aarch64, Linux and macOS alike.
 use crate::harness::{
-    Check, Family, GoldenItem, Rule, Scene, SceneContext, SceneMeta, SceneOutput, Source, Suite,
+    Check, Family, GoldenItem, Rule, Scene, SceneContext, SceneMeta, SceneOutput, Suite,
 };
 use crate::md::{Domain, MdConfig};
 
 pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
     vec![Box::new(Hashes)]
-}
-
-/// The platform string stored beside a golden hash.
-pub fn platform() -> String {
-    format!("{}-{}", std::env::consts::ARCH, std::env::consts::OS)
 }
 
 /// (label, domain, N, μ).
@@ -89,7 +80,7 @@ impl Scene for Hashes {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
             "md_event_hashes",
-            "Seeded short MD trajectories (20 000 physical events; closed elastic annulus, box, main and swapped settings) pinned exactly by their event hash (same platform) and their event counts",
+            "Seeded short MD trajectories (20 000 physical events; closed elastic annulus, box, main and swapped settings) pinned exactly by their event hash (the same on every platform) and their event counts",
             &[Suite::Quick, Suite::Full],
             Family::Md,
             0.2,
@@ -100,7 +91,7 @@ impl Scene for Hashes {
                     .into_iter()
                     .map(|(l, d, n, mu)| serde_json::json!({"case": l, "domain": d, "n": n, "mu": mu}))
                     .collect();
-                serde_json::json!({ "cases": c, "physical_events": EVENTS, "platform": platform() })
+                serde_json::json!({ "cases": c, "physical_events": EVENTS })
             })
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
@@ -116,7 +107,7 @@ impl Scene for Hashes {
             ) {
                 Ok((hash, coll, events, tc)) => {
                     out.golden.push(GoldenItem::Text {
-                        name: format!("{key}@{}", platform()),
+                        name: key,
                         value: format!(
                             "hash {hash:016x}, {coll} collisions, {events} events, {tc} TC-elastic"
                         ),
@@ -126,7 +117,6 @@ impl Scene for Hashes {
                 Err(e) => out.checks.push(Check::error(label, &e, Rule::Exact)),
             }
         }
-        let _ = Source::Analytic(String::new());
         out
     }
 }

@@ -1,4 +1,6 @@
 //! The one integration-test binary; one module per area.
+// clippy.toml's platform-libm ban is for the library's md/ only.
+#![allow(clippy::disallowed_methods)]
 mod architecture;
 mod cli_conventions;
 mod extxyz;

@@ -8,6 +8,7 @@
 //! granulate sits off-centre (zero for a deterministic annular state, a
 //! fluctuation level ∝ 1/√N for a fluctuating one).
 use super::{RunError, Scalar};
+use crate::md::fmath;
 use crate::md::sample::{Observer, SampleView};
 use serde::{Deserialize, Serialize};
 
@@ -47,7 +48,7 @@ impl ComObserver {
             .x
             .iter()
             .zip(&self.y)
-            .map(|(x, y)| x.hypot(*y))
+            .map(|(x, y)| fmath::hypot(*x, *y))
             .collect();
         Ok(ComResult {
             time: self.time.clone(),

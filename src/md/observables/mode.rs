@@ -20,6 +20,7 @@
 //! L. Onsager, Phys. Rev. 38, 2265 (1931) (regression of fluctuations);
 //! H. Flyvbjerg and H. G. Petersen, J. Chem. Phys. 91, 461 (1989) (blocking).
 use super::RunError;
+use crate::md::fmath;
 use crate::md::sample::{Observer, SampleView};
 use serde::{Deserialize, Serialize};
 
@@ -111,7 +112,7 @@ impl Observer for ModeObserver {
     fn on_sample(&mut self, view: &SampleView<'_>) {
         let mut sum = vec![[0.0f64; 2]; self.kmax];
         for p in view.positions {
-            let r = p[0].hypot(p[1]);
+            let r = fmath::hypot(p[0], p[1]);
             if r > 0.0 {
                 let e1 = [p[0] / r, p[1] / r];
                 let mut z = e1;
@@ -181,7 +182,7 @@ pub fn decay_time(c: &[f64], dt: f64) -> Option<f64> {
         return None;
     }
     let t: Vec<f64> = (start..end).map(|l| l as f64 * dt).collect();
-    let ln_c: Vec<f64> = (start..end).map(|l| c[l].ln()).collect();
+    let ln_c: Vec<f64> = (start..end).map(|l| fmath::ln(c[l])).collect();
     let (_, slope) = crate::stats::line_fit(&t, &ln_c);
     (slope < 0.0).then(|| -1.0 / slope)
 }
@@ -254,17 +255,17 @@ mod tests {
     fn decay_time_recovers_a_known_exponential() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(16);
         let (tau, dt, n): (f64, f64, usize) = (50.0, 2.0, 200_000);
-        let phi = (-dt / tau).exp();
+        let phi = fmath::exp(-dt / tau);
         let s = (1.0 - phi * phi).sqrt();
         let mut x = [0.0, 0.0];
         let mut a = Vec::with_capacity(n);
         for _ in 0..n {
             // Box–Muller pair
             let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-300), rng.random());
-            let g = (-2.0 * u1.ln()).sqrt();
+            let g = (-2.0 * fmath::ln(u1)).sqrt();
             x = [
-                phi * x[0] + s * g * (std::f64::consts::TAU * u2).cos(),
-                phi * x[1] + s * g * (std::f64::consts::TAU * u2).sin(),
+                phi * x[0] + s * g * fmath::cos(std::f64::consts::TAU * u2),
+                phi * x[1] + s * g * fmath::sin(std::f64::consts::TAU * u2),
             ];
             a.push(x);
         }
@@ -272,7 +273,7 @@ mod tests {
         assert!((m - tau).abs() < 3.0 * e && e < 0.1 * tau, "τ = {m} ± {e}");
         // the fit window excludes the noise floor: C(ℓ) of the whole series is exponential there
         let c = autocorrelation(&a, 200);
-        assert!((c[25] - (-1.0f64).exp()).abs() < 0.05, "C(τ) = {}", c[25]);
+        assert!((c[25] - fmath::exp(-1.0)).abs() < 0.05, "C(τ) = {}", c[25]);
         assert!(autocorrelation(&a[..10], 20).is_empty());
     }
 }

@@ -169,7 +169,7 @@ mod tests {
         (0..n)
             .map(|_| {
                 let t = spread * (rng.random::<f64>() - 0.5) * std::f64::consts::TAU;
-                [25.0 * t.cos(), 25.0 * t.sin()]
+                crate::md::fmath::polar(25.0, t)
             })
             .collect()
     }
@@ -190,7 +190,7 @@ mod tests {
         assert!(r.bin_width_resolves_annular);
         // P(A_1²/a_0² < w) = 1 − exp(−w N/4) = 1 − e^{−2} for w = 0.02, N = 400.
         let p0 = r.density[0] * r.bin_width;
-        let expected = 1.0 - (-2.0f64).exp();
+        let expected = 1.0 - crate::md::fmath::exp(-2.0);
         assert!(
             (p0 - expected).abs() < 4.0 * r.error[0] * r.bin_width,
             "{p0} vs {expected}"
@@ -210,8 +210,9 @@ mod tests {
         }
         let r = o.finish().unwrap();
         assert!(!r.max_at_zero && r.classification == "phase_separated");
-        let expected =
-            4.0 * (std::f64::consts::FRAC_PI_4.sin() / std::f64::consts::FRAC_PI_4).powi(2);
+        let expected = 4.0
+            * (crate::md::fmath::sin(std::f64::consts::FRAC_PI_4) / std::f64::consts::FRAC_PI_4)
+                .powi(2);
         assert!(
             (r.max_location - expected).abs() < 0.1,
             "{} vs {expected}",

@@ -28,6 +28,7 @@
 //!   mechanical equilibrium of an isotropic fluid it equals the contact
 //!   pressure of the gas at the wall.
 use super::{Previous, RadialBins, RadialProfile, Region, RunError, Scalar};
+use crate::md::fmath;
 use crate::md::sample::{Observer, SampleView};
 use crate::stats::{block_average, ratio_estimate};
 use serde::{Deserialize, Serialize};
@@ -226,7 +227,7 @@ impl Observer for PressureObserver {
                 }
                 let mut kin = vec![0.0; bins.len()];
                 for (p, u) in v.positions.iter().zip(v.velocities) {
-                    if let Some(k) = bins.bin_of(p[0].hypot(p[1])) {
+                    if let Some(k) = bins.bin_of(fmath::hypot(p[0], p[1])) {
                         kin[k] += 0.5 * (u[0] * u[0] + u[1] * u[1]);
                     }
                 }

@@ -10,6 +10,7 @@
 //! Because centres cannot reach the walls, the hydrostatic n(r) (defined
 //! wall to wall) must be compared on this region.
 use super::{RadialBins, RadialProfile, RunError};
+use crate::md::fmath;
 use crate::md::sample::{Observer, SampleView};
 use serde::{Deserialize, Serialize};
 
@@ -82,7 +83,7 @@ impl Observer for ProfileObserver {
         self.n = v.n;
         let mut counts = vec![0u64; self.bins.len()];
         for p in v.positions {
-            match self.bins.bin_of(p[0].hypot(p[1])) {
+            match self.bins.bin_of(fmath::hypot(p[0], p[1])) {
                 Some(k) => counts[k] += 1,
                 None => self.outside += 1,
             }
@@ -109,7 +110,7 @@ mod tests {
                 let u: f64 = r.random();
                 let th: f64 = r.random::<f64>() * std::f64::consts::TAU;
                 let rad = (lo * lo + u * (hi * hi - lo * lo)).sqrt();
-                [rad * th.cos(), rad * th.sin()]
+                fmath::polar(rad, th)
             })
             .collect()
     }

@@ -13,6 +13,7 @@
 //! one angle). Baseline: for N independent uniform angles E|Σ e^{ikθ}|² = N,
 //! so ⟨A_k²⟩/a_0² = 4/N — an annular state is judged against 4/N, not 0.
 use super::{RunError, Scalar};
+use crate::md::fmath;
 use crate::md::sample::{Observer, SampleView};
 use serde::{Deserialize, Serialize};
 
@@ -53,7 +54,7 @@ pub fn amplitudes(pos: &[[f64; 2]], kmax: usize) -> Vec<f64> {
     let mut re = vec![0.0; kmax];
     let mut im = vec![0.0; kmax];
     for p in pos {
-        let r = p[0].hypot(p[1]);
+        let r = fmath::hypot(p[0], p[1]);
         let (c, s) = if r > 0.0 {
             (p[0] / r, p[1] / r)
         } else {
@@ -135,7 +136,7 @@ mod tests {
         let pos: Vec<[f64; 2]> = (0..6)
             .map(|j| {
                 let t = std::f64::consts::TAU * j as f64 / 6.0 + 0.3;
-                [30.0 * t.cos(), 30.0 * t.sin()]
+                fmath::polar(30.0, t)
             })
             .collect();
         let a = amplitudes(&pos, 12);
@@ -163,7 +164,7 @@ mod tests {
                 .map(|_| {
                     let t = rng.random::<f64>() * std::f64::consts::TAU;
                     let r = 20.0 + 10.0 * rng.random::<f64>();
-                    [r * t.cos(), r * t.sin()]
+                    fmath::polar(r, t)
                 })
                 .collect();
             o.on_sample(&view(s as f64, &pos, &vel, &acc));

@@ -25,6 +25,7 @@
 //! is dropped and only every second sample is admitted afterwards: the
 //! subsample stays bounded, spread over the whole run, and deterministic.
 use super::{RadialBins, RadialProfile, Region, RunError, Scalar};
+use crate::md::fmath;
 use crate::md::sample::{Observer, SampleView};
 use serde::{Deserialize, Serialize};
 
@@ -213,7 +214,7 @@ impl Observer for TemperatureObserver {
             sx += u[0] * u[0];
             sy += u[1] * u[1];
             if let Region::Annulus { .. } = self.region {
-                let r = p[0].hypot(p[1]);
+                let r = fmath::hypot(p[0], p[1]);
                 let (c, s) = if r > 0.0 {
                     (p[0] / r, p[1] / r)
                 } else {
@@ -267,9 +268,9 @@ mod tests {
         let mut r = stream(seed, Purpose::Other(902));
         (0..n)
             .map(|_| {
-                let rad = (-2.0 * t * uniform_open0(&mut r).ln()).sqrt();
+                let rad = (-2.0 * t * fmath::ln(uniform_open0(&mut r))).sqrt();
                 let th = r.random::<f64>() * std::f64::consts::TAU;
-                [rad * th.cos(), rad * th.sin()]
+                fmath::polar(rad, th)
             })
             .collect()
     }
@@ -288,7 +289,7 @@ mod tests {
             .map(|i| {
                 let th = i as f64 * 0.37;
                 let r = 10.5 + 9.0 * (i as f64 + 0.5) / n as f64;
-                [r * th.cos(), r * th.sin()]
+                fmath::polar(r, th)
             })
             .collect();
         for s in 0..100 {

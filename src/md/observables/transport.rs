@@ -25,6 +25,7 @@
 //! Units: MD units (d = m = 1, energies in T units): I in T/(d² t),
 //! Q in T/t (power through the whole circle).
 use super::{Previous, RadialBins, RadialProfile, RunError, Scalar};
+use crate::md::fmath;
 use crate::md::sample::{Observer, SampleView};
 use crate::stats::ratio_estimate;
 use serde::{Deserialize, Serialize};
@@ -220,7 +221,7 @@ impl Observer for TransportObserver {
         }
         let mut kin = vec![0.0; nb];
         for (p, u) in v.positions.iter().zip(v.velocities) {
-            let r = p[0].hypot(p[1]);
+            let r = fmath::hypot(p[0], p[1]);
             if let Some(k) = self.bins.bin_of(r) {
                 let vr = (u[0] * p[0] + u[1] * p[1]) / r;
                 kin[k] += 0.5 * (u[0] * u[0] + u[1] * u[1]) * vr;
