@@ -15,6 +15,7 @@ use crate::md::{Domain, MdConfig};
 use crate::units::{CentreMapping, centre_accessible};
 use std::time::Instant;
 
+pub mod binwise;
 pub mod start;
 pub mod transport;
 

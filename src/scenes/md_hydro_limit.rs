@@ -31,7 +31,7 @@
 //! Costs (one core, ≈ 0.8–1.5 µs per collision, collisions = N · cpp):
 //! see [`cases_full`]; VALIDATION.md, check 3, has the measured numbers.
 use super::md_common;
-use crate::compare::{self as compare_hydro, Comparison, Extrapolation};
+use crate::compare::{self as compare_hydro, Comparison, Extrapolation, binwise};
 use crate::harness::scene::{SceneError, SceneResult};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
@@ -415,9 +415,11 @@ impl HydroLimit {
         let src = hydro_source();
         let mut golden_rows: Vec<(f64, usize, Comparison)> = Vec::new();
         let mut plot_series = Vec::new();
+        let mut binwise_series = Vec::new();
         for (fi, fam) in self.families.iter().enumerate() {
-            let (rows, radii) = self.family_runs(ctx, fi, fam)?;
+            let (rows, radii, cells) = self.family_runs(ctx, fi, fam)?;
             out.notes.push(table_note(fam.label, &rows));
+            binwise_limits(out, fam, &radii, &cells, self.strict, &mut binwise_series);
             jump_improves(out, fam, &rows, &src);
             self.fits(out, fam, &rows, &radii, &src, &mut plot_series);
             if self.strict {
@@ -442,6 +444,16 @@ impl HydroLimit {
             log_y: false,
             series: plot_series,
         });
+        out.plots.push(Plot {
+            name: "binwise_limits".into(),
+            title: "Residual profiles extrapolated to R_int → ∞ cell by cell (linear in 1/R_int)"
+                .into(),
+            x_label: "s = (r − R_int)/(R_ext − R_int) [1]".into(),
+            y_label: "X_MD/X_hydro − 1 at R_int → ∞ [1]".into(),
+            log_x: false,
+            log_y: false,
+            series: binwise_series,
+        });
         if !self.strict {
             out.notes.push("quick variant: the fits have no degrees of freedom and are reported, not gated; the full-suite scene md_hydro_limit_full gates on the asymptotic rule".into());
             out.golden.push(golden_table("sizes", &golden_rows));
@@ -456,9 +468,10 @@ impl HydroLimit {
         ctx: &SceneContext,
         fi: usize,
         fam: &FamilySpec,
-    ) -> SceneResult<(Vec<Comparison>, Vec<f64>)> {
+    ) -> SceneResult<(Vec<Comparison>, Vec<f64>, Vec<SizeCells>)> {
         let mut rows: Vec<Comparison> = Vec::new();
         let mut radii = Vec::new();
+        let mut cells = Vec::new();
         for (ci, c) in fam.cases.iter().enumerate() {
             let n = n_of(fam.f, c.r_int, fam.omega);
             let mu = mu_of(c.r_int);
@@ -479,12 +492,17 @@ impl HydroLimit {
                         .and_then(|plan| {
                             run_md(&cfg, &plan).map_err(compare_hydro::CompareError::from)
                         })
-                        .and_then(|md| compare_hydro::evaluate(&cfg, &md, &models()))
+                        .and_then(|md| {
+                            let (cmp, profiles) = compare_hydro::evaluate(&cfg, &md, &models())?;
+                            let cells = SizeCells::of(&md, &profiles, c.r_int, fam.omega)?;
+                            Ok((cmp, cells))
+                        })
                 });
             match res {
-                Ok((cmp, _)) => {
+                Ok((cmp, size_cells)) => {
                     radii.push(c.r_int);
                     rows.push(cmp);
+                    cells.push(size_cells);
                 }
                 Err(e) => {
                     return Err(SceneError::new(
@@ -497,7 +515,7 @@ impl HydroLimit {
                 }
             }
         }
-        Ok((rows, radii))
+        Ok((rows, radii, cells))
     }
 
     /// Fits of each deviation against 1/R_int: notes, plot series and (strict
@@ -637,6 +655,144 @@ fn jump_improves(out: &mut SceneOutput, fam: &FamilySpec, rows: &[Comparison], s
             ));
         }
     }
+}
+
+/// Models whose residual profiles are extrapolated bin by bin.
+const BINWISE_MODELS: [&str; 2] = ["paper", "cooling+eos+jump"];
+
+/// One size's residual profiles on the cells of s
+/// ([`compare_hydro::binwise`]), per model of [`BINWISE_MODELS`]: density
+/// and temperature.
+struct SizeCells {
+    density: Vec<binwise::CellProfile>,
+    temperature: Vec<binwise::CellProfile>,
+}
+
+impl SizeCells {
+    /// From the run and its hydrostatic profiles (one per model of
+    /// [`models`], in that order).
+    fn of(
+        md: &crate::md::observables::MdResult,
+        profiles: &[compare_hydro::ProfileRows],
+        r_int: f64,
+        omega: f64,
+    ) -> Result<Self, compare_hydro::CompareError> {
+        let missing = |w: &str| {
+            compare_hydro::CompareError::from(crate::md::observables::RunError::Contract(format!(
+                "no {w} in the MD result"
+            )))
+        };
+        let o = &md.observables;
+        let dens = &o
+            .profile
+            .as_ref()
+            .ok_or_else(|| missing("profile"))?
+            .profile;
+        let temp = o
+            .temperature
+            .as_ref()
+            .and_then(|t| t.profile.as_ref())
+            .ok_or_else(|| missing("temperature profile"))?;
+        let names = models();
+        let (mut density, mut temperature) = (Vec::new(), Vec::new());
+        for name in BINWISE_MODELS {
+            let i = names
+                .iter()
+                .position(|m| m.name() == name)
+                .ok_or_else(|| missing("binwise model"))?;
+            let p = profiles
+                .get(i)
+                .ok_or_else(|| missing("hydrostatic profile"))?;
+            let (a, b) = (r_int, omega * r_int);
+            density.push(binwise::CellProfile::of(dens, &p.n_hydro, a, b));
+            temperature.push(binwise::CellProfile::of(temp, &p.t_hydro, a, b));
+        }
+        Ok(Self {
+            density,
+            temperature,
+        })
+    }
+}
+
+/// Issue 21, item 4: the residual profiles of density and T(r) extrapolated
+/// cell by cell, with each fit form's RMS and their spread (notes; in the
+/// full variant also golden pins), and the linear-form profiles for the
+/// plot (density of `paper`, T of `cooling+eos+jump` = `all`).
+fn binwise_limits(
+    out: &mut SceneOutput,
+    fam: &FamilySpec,
+    radii: &[f64],
+    cells: &[SizeCells],
+    strict: bool,
+    series: &mut Vec<Series>,
+) {
+    let mut lines = vec![format!(
+        "{}: residual profiles extrapolated cell by cell ({} cells of s = (r − R_int)/(R_ext − R_int), contact bins excluded; RMS of the limit ± delta-method error, debiased RMS, Σχ²/Σdof of the cell fits)",
+        fam.label,
+        binwise::CELLS
+    )];
+    for (qi, quantity) in ["density", "T(r)"].iter().enumerate() {
+        for (mi, model) in BINWISE_MODELS.iter().enumerate() {
+            let sizes: Vec<binwise::CellProfile> = cells
+                .iter()
+                .map(|c| if qi == 0 { &c.density } else { &c.temperature }[mi].clone())
+                .collect();
+            let lim = binwise::limits(radii, &sizes);
+            let forms: Vec<String> = lim
+                .iter()
+                .flatten()
+                .map(|l| {
+                    format!(
+                        "{} {:.4} ± {:.4} (debiased {:.4}, χ² {:.1}/{})",
+                        l.form.name(),
+                        l.rms.0,
+                        l.rms.1,
+                        l.rms_debiased,
+                        l.chi2.0,
+                        l.chi2.1
+                    )
+                })
+                .collect();
+            let spread = binwise::spread(&lim).map_or("—".into(), |s| format!("{s:.4}"));
+            lines.push(format!(
+                "  {quantity} ({model}): {}; fit-form spread {spread}",
+                forms.join("; ")
+            ));
+            if let Some(Some(l)) = lim.first() {
+                lines.push(format!(
+                    "    linear limit per cell (s: value ± error): {}",
+                    l.profile
+                        .iter()
+                        .map(|p| format!("{:.2}: {:+.4} ± {:.4}", p.0, p.1, p.2))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+                if (qi == 0) == (mi == 0) {
+                    series.push(Series {
+                        label: format!("{quantity} ({model}) [{}]", fam.tag),
+                        x: l.profile.iter().map(|p| p.0).collect(),
+                        y: l.profile.iter().map(|p| p.1).collect(),
+                        err: Some(l.profile.iter().map(|p| p.2).collect()),
+                        points: true,
+                    });
+                }
+            }
+            if strict {
+                for l in lim.iter().flatten() {
+                    out.golden.push(GoldenItem::Scalar {
+                        name: format!(
+                            "{}: binwise {quantity} RMS ({model}, {}) at R_int → ∞",
+                            slug(fam.tag),
+                            l.form.name()
+                        ),
+                        value: Value::new(l.rms.0, l.rms.1),
+                        rule: GoldenRule::Statistical,
+                    });
+                }
+            }
+        }
+    }
+    out.notes.push(lines.join("\n"));
 }
 
 fn table_note(label: &str, rows: &[Comparison]) -> String {

@@ -14,6 +14,7 @@
 //! | `md_hydro_limit.rs` | check 3 decided: MD vs hydrostatics at fixed Λ over R_int, model variants, R_int → ∞ (issue 12) |
 //! | `md_p1.rs` | MD halves of checks 5 and 6 (P_1 maximum) |
 //! | `md_growth.rs` | MD decay time of the first angular Fourier mode and early growth vs the hydrodynamic γ₀ (issue 16) |
+//! | `md_kappa.rs` | the heat conductivity of elastic disks between two thermal walls against Enskog (issue 21) |
 //! | `md_quench.rs` | beyond the paper: the MD dispersion relation after a quench from the prepared annular state vs the growth operator (issue 23) |
 //! | `md_events.rs` | exact event hashes of short seeded trajectories |
 //! | `hydro2d_branch.rs` | the 2-D k = 1 branch: bifurcation → marginal border, fold convergence (issue 6) |
@@ -39,6 +40,7 @@ mod md_events;
 mod md_growth;
 mod md_hydro_limit;
 mod md_inelastic_wall;
+mod md_kappa;
 mod md_p1;
 mod md_pressure;
 mod md_profile;
@@ -66,6 +68,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
     v.extend(md_p1::scenes());
     v.extend(md_events::scenes());
     v.extend(md_growth::scenes());
+    v.extend(md_kappa::scenes());
     v.extend(md_quench::scenes());
     v.extend(paper_hydro::scenes());
     v.extend(hydro2d_branch::scenes());
