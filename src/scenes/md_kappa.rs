@@ -7,7 +7,7 @@
 //! steady state carries a constant power Q through every circle and no
 //! energy is lost. Per run:
 //! ```text
-//! Q        = mean of Q_direct(r) over the bulk edges      (kinetic + collisional transfer)
+//! Q        = Q_direct averaged over every edge per interval (kinetic + collisional transfer)
 //! I(r_k)   = ∫_{r_0}^{r_k} dr / (2π r κ_E(n(r), T(r)))   (trapezoid on the bin centres)
 //! T(r_k)   = A + B I(r_k)                                 (weighted fit over the bulk bins)
 //! c        = κ_MD/κ_E = −Q/B
@@ -19,8 +19,11 @@
 //! the Knudsen layers and the contact layering). Fourier's law with a
 //! conductivity proportional to κ_E holds when the fit's χ² is acceptable;
 //! c is then the measured correction, constant over the bulk by
-//! construction. The error of Q is taken as the mean single-edge error
-//! (the edges share disks: no 1/√edges reduction), combined with σ_B.
+//! construction. With μ = 1 the power Q is the same through every circle,
+//! Knudsen layers included, so Q is the mean over all edges of each
+//! sampling interval's power, with the block error of that series
+//! ([`crate::md::observables::transport::TransportResult::q_direct_mean`]),
+//! combined with σ_B.
 //!
 //! Widths: W = max(30, 10 ℓ_E(ν)) and 2W, at each mean area fraction ν.
 //! In 2-D the long-time tails make κ grow as ln L (Ernst, Hauge & van
@@ -61,8 +64,12 @@ const WIDTH_PATHS: f64 = 10.0;
 const WIDTH_MIN: f64 = 30.0;
 /// Bins across the narrow width (twice as many across the wide one: same bin width).
 const BINS: usize = 24;
-/// Disk–disk collisions per run (≈ 20 s on one core).
+/// Disk–disk collisions per run at ν ≥ [`NU_FULL_BUDGET`] (≈ 20–30 s on
+/// one core); below it the budget falls as ν/[`NU_FULL_BUDGET`] (a dilute
+/// gas costs ≈ 20× more per collision: cell crossings and wall events).
 const COLLISIONS: f64 = 3.0e7;
+/// The area fraction from which a run gets the full [`COLLISIONS`].
+const NU_FULL_BUDGET: f64 = 0.1;
 /// Warm-up (the 10 % temperature difference relaxes diffusively).
 const WARMUP_CPP: f64 = 500.0;
 /// Sampling interval.
@@ -111,7 +118,7 @@ struct Measured {
     q: (f64, f64),
     /// χ² and dof of the Fourier fit.
     chi2: (f64, usize),
-    /// Largest |Q_j − Q|/σ_j over the bulk edges.
+    /// Largest |Q_j − Q|/σ_j over the bulk edges (Q constant in r).
     q_spread: f64,
     /// Mean local ν over the bulk bins.
     nu_bulk: f64,
@@ -141,7 +148,7 @@ fn measure(c: &Case, seed: u64, perturbation: Perturbation) -> Result<Measured, 
     let n = cfg.n();
     let spec = PlanSpec {
         warmup_cpp: WARMUP_CPP,
-        cpp: (COLLISIONS / n as f64).round(),
+        cpp: (COLLISIONS * (c.nu / NU_FULL_BUDGET).min(1.0) / n as f64).round(),
         sample_every_cpp: SAMPLE_EVERY_CPP,
         observe: [
             ObservableKind::Profile,
@@ -212,23 +219,17 @@ fn measure(c: &Case, seed: u64, perturbation: Perturbation) -> Result<Measured, 
         .zip(&tes)
         .map(|((x, y), e)| ((y - a - b * x) / e).powi(2))
         .sum();
-    // Q over the edges between two bulk bins.
+    // Q: the mean over every edge of each interval's power (the same Q
+    // through every circle when nothing is lost), with its block error;
+    // the bulk edges' own values only test that Q is constant.
+    let (q, qe) = (tr.q_direct_mean.value, tr.q_direct_mean.error);
     let (b_first, b_last) = (bulk[0].0, bulk[bulk.len() - 1].0);
-    let qs: Vec<(f64, f64)> = tr
+    let q_spread = tr
         .edges
         .iter()
         .zip(&tr.q_direct)
         .filter(|(e, _)| **e > b_first && **e < b_last)
-        .map(|(_, q)| (q.value, q.error))
-        .collect();
-    if qs.is_empty() {
-        return Err("no edge between two bulk bins".into());
-    }
-    let q = qs.iter().map(|x| x.0).sum::<f64>() / qs.len() as f64;
-    let qe = qs.iter().map(|x| x.1).sum::<f64>() / qs.len() as f64;
-    let q_spread = qs
-        .iter()
-        .map(|(v, e)| (v - q).abs() / e)
+        .map(|(_, x)| (x.value - q).abs() / x.error)
         .fold(0.0, f64::max);
     let c_ratio = -q / b;
     let c_err = c_ratio.abs() * ((qe / q).powi(2) + (sb / b).powi(2)).sqrt();
@@ -259,12 +260,12 @@ impl Scene for TwoWallKappa {
             "Heat conductivity of elastic hard disks between two thermal walls (T = 1.05, 0.95) at ν = 0.02 … 0.45 and two widths, against Enskog's κ at the measured local density and temperature",
             &[Suite::Full],
             Family::Md,
-            300.0,
+            450.0,
         )
         .seeded(SEED)
         .with_parameters(serde_json::json!({
             "t_hot": T_HOT, "t_cold": T_COLD, "mu": 1.0, "omega": 2.0, "cases_nu_width_bins": cases(),
-            "collisions_per_run": COLLISIONS, "warmup_cpp": WARMUP_CPP, "sample_every_cpp": SAMPLE_EVERY_CPP,
+            "collisions_per_run": COLLISIONS, "collisions_scaled_below_nu": NU_FULL_BUDGET, "warmup_cpp": WARMUP_CPP, "sample_every_cpp": SAMPLE_EVERY_CPP,
             "bulk_mean_free_paths": BULK_MEAN_FREE_PATHS, "kappa_enskog": "first Sonine, Henderson chi (hydro::growth::transport::conductivity)",
         }))
     }

@@ -65,6 +65,13 @@ pub struct TransportResult {
     pub q_balance: Vec<Scalar>,
     /// Power through each edge's circle, kinetic + collisional transfer.
     pub q_direct: Vec<Scalar>,
+    /// The mean of `q_direct` over every edge, per interval, then its rate
+    /// and block error: with no energy lost (μ = 1, elastic or thermal
+    /// walls) the power through every circle is the same Q, and averaging
+    /// the edges before the error analysis divides the kinetic-flux noise
+    /// by ≈ √edges (the edges hold different disks). Meaningless when
+    /// energy is lost (Q then varies with r).
+    pub q_direct_mean: Scalar,
     /// Of `q_direct`: the collisional-transfer part.
     pub q_collisional: Vec<Scalar>,
     /// Power lost at an inelastic wall (0 with elastic walls).
@@ -134,6 +141,7 @@ impl TransportObserver {
         let n_int = self.dt.len();
         let (mut q_balance, mut q_direct, mut q_coll, mut inner_edges) =
             (vec![], vec![], vec![], vec![]);
+        let mut direct_sum = vec![0.0; n_int];
         for (j, &e) in edges.iter().enumerate().take(nb).skip(1) {
             // Σ of the losses on the non-thermal side of the edge, per interval.
             let beyond: Vec<f64> = (0..n_int)
@@ -155,14 +163,21 @@ impl TransportObserver {
                 .map(|t| self.transfer[j][t] + self.dt[t] * kin_flux(t))
                 .collect();
             q_balance.push(Scalar::from_estimate(&rate(&beyond)?));
+            for (acc, d) in direct_sum.iter_mut().zip(&direct) {
+                *acc += d;
+            }
             q_direct.push(Scalar::from_estimate(&rate(&direct)?));
             q_coll.push(Scalar::from_estimate(&rate(&self.transfer[j])?));
             inner_edges.push(e);
         }
+        let k = inner_edges.len().max(1) as f64;
+        let mean: Vec<f64> = direct_sum.iter().map(|x| x / k).collect();
+        let q_direct_mean = Scalar::from_estimate(&rate(&mean)?);
         Ok(TransportResult {
             loss: RadialProfile::from_estimates(&self.bins, &loss_est, 1.0),
             edges: inner_edges,
             q_balance,
+            q_direct_mean,
             q_direct,
             q_collisional: q_coll,
             wall_loss: Scalar::from_estimate(&rate(&self.wall_loss)?),
@@ -263,6 +278,7 @@ mod tests {
             assert_eq!(r.edges, vec![15.0]);
             assert!((r.q_balance[0].value - want).abs() < 1e-12, "{r:?}");
             assert!((r.q_direct[0].value - 2.0).abs() < 1e-12, "{r:?}");
+            assert!((r.q_direct_mean.value - 2.0).abs() < 1e-12, "{r:?}");
             assert!(r.wall_loss.value.abs() < 1e-12);
             let area = bins.areas()[1];
             assert!((r.loss.value[1].unwrap() - 3.0 / area).abs() < 1e-12);
