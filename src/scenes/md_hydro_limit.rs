@@ -994,13 +994,21 @@ mod tests {
             .iter()
             .filter(|g| matches!(g, GoldenItem::Table { name, .. } if name == "sizes_small"))
             .count();
-        let limits = out
+        let limit_names: Vec<&str> = out
             .golden
             .iter()
-            .filter(
-                |g| matches!(g, GoldenItem::Scalar { name, .. } if name.ends_with("at R_int → ∞")),
-            )
-            .count();
-        assert_eq!((tables, limits), (1, n_dev));
+            .filter_map(|g| match g {
+                GoldenItem::Scalar { name, .. } if name.ends_with("at R_int → ∞") => {
+                    Some(name.as_str())
+                }
+                _ => None,
+            })
+            .collect();
+        let binwise = limit_names.iter().filter(|n| n.contains("binwise")).count();
+        assert_eq!((tables, limit_names.len() - binwise), (1, n_dev));
+        // And the bin-by-bin limits: 3 fit forms (4 sizes) × density and
+        // T(r) × the two models.
+        assert_eq!(binwise, 3 * 2 * BINWISE_MODELS.len(), "{limit_names:#?}");
+        assert!(out.notes.iter().any(|n| n.contains("fit-form spread")));
     }
 }
