@@ -41,7 +41,7 @@ impl CellProfile {
             let (Some((v, e)), Some(&h)) = (bin_values(md, i), hydro.get(i)) else {
                 continue;
             };
-            if !(h > 0.0) {
+            if h.is_nan() || h <= 0.0 {
                 continue;
             }
             let s = (md.r[i] - r_in) / (r_out - r_in);

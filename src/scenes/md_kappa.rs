@@ -342,7 +342,7 @@ fn checks_of(out: &mut SceneOutput, m: &Measured) {
         .timed(m.seconds),
     );
     out.notes.push(format!(
-        "{}: N = {}, bulk ν = {:.4}, Q = {:.5} ± {:.5} (bulk edges within {:.1}σ of it), κ_MD/κ_E = {:.4} ± {:.4}, Fourier χ² = {:.1}/{}; {}",
+        "{}: N = {}, bulk ν = {:.4}, Q = {:.5} ± {:.5} (bulk edges within {:.1}σ of it), κ_MD/κ_E = {:.4} ± {:.4}, Fourier χ² = {:.1}/{}; {} collisions, <sub>{:.0} collisions/s</sub>",
         label(m),
         m.n,
         m.nu_bulk,
@@ -353,11 +353,8 @@ fn checks_of(out: &mut SceneOutput, m: &Measured) {
         m.ratio.1,
         m.chi2.0,
         m.chi2.1,
-        format!(
-            "{} collisions, <sub>{:.0} collisions/s</sub>",
-            m.collisions,
-            m.collisions as f64 / m.seconds.max(1e-9)
-        )
+        m.collisions,
+        m.collisions as f64 / m.seconds.max(1e-9)
     ));
 }
 
