@@ -480,6 +480,9 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         perturbation: crate::perturb::Perturbation::None,
     };
     let t0 = Instant::now();
+    // The commit of the code that runs, read before the scenes: a commit
+    // made while a long bless runs must not become its provenance.
+    let start_commit = crate::harness::provenance::commit();
     let none = findings::Findings::none();
     let (runs, run_commit) = match &a.from_report {
         Some(path) => {
@@ -515,7 +518,7 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         .collect::<Vec<_>>()
         .join(" ");
     let (commit, rustc, date) = (
-        run_commit.unwrap_or_else(crate::harness::provenance::commit),
+        run_commit.unwrap_or(start_commit),
         crate::harness::provenance::rustc_version(),
         crate::harness::provenance::utc_now(),
     );
