@@ -10,7 +10,9 @@ use crate::InvalidParameter;
 use crate::hydro::kappa::KappaCorrection;
 use crate::hydro::model::{self, HydroModel, Kappa, ModelState, PhysicalScale};
 use crate::hydro::{HydroError, HydroParams, WallSetting};
-use crate::md::observables::{MdResult, ObservableKind, PlanSpec, RadialProfile, RunError};
+use crate::md::observables::{
+    MdResult, ObservableKind, Observables, PlanSpec, RadialProfile, RunError,
+};
 use crate::md::{Domain, MdConfig};
 use crate::units::{CentreMapping, centre_accessible};
 use std::time::Instant;
@@ -553,24 +555,36 @@ struct MdProfiles<'a> {
     pressure_profile: &'a RadialProfile,
 }
 
+/// A [`RunError::Contract`] naming an observable the MD result lacks.
+fn missing_observable(what: &str) -> RunError {
+    RunError::Contract(format!("no {what} in the MD result"))
+}
+
+/// The density and temperature profiles of a run's observables, or a
+/// [`RunError::Contract`] naming the first one missing.
+pub fn density_and_temperature(
+    o: &Observables,
+) -> Result<(&RadialProfile, &RadialProfile), RunError> {
+    let dens = &o
+        .profile
+        .as_ref()
+        .ok_or_else(|| missing_observable("profile"))?
+        .profile;
+    let temp = o
+        .temperature
+        .as_ref()
+        .and_then(|t| t.profile.as_ref())
+        .ok_or_else(|| missing_observable("temperature profile"))?;
+    Ok((dens, temp))
+}
+
 impl<'a> MdProfiles<'a> {
     /// The profiles of `md`, or a [`RunError::Contract`] naming the first
     /// one missing.
     fn of(md: &'a MdResult) -> Result<Self, CompareError> {
-        let missing = |w: &str| -> CompareError {
-            RunError::Contract(format!("no {w} in the MD result")).into()
-        };
+        let missing = |w: &str| -> CompareError { missing_observable(w).into() };
         let o = &md.observables;
-        let dens = &o
-            .profile
-            .as_ref()
-            .ok_or_else(|| missing("profile"))?
-            .profile;
-        let temp = o
-            .temperature
-            .as_ref()
-            .and_then(|t| t.profile.as_ref())
-            .ok_or_else(|| missing("temperature profile"))?;
+        let (dens, temp) = density_and_temperature(o)?;
         let pressure = o.pressure.as_ref().ok_or_else(|| missing("pressure"))?;
         let pressure_profile = pressure
             .profile

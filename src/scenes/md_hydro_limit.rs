@@ -677,32 +677,19 @@ impl SizeCells {
         r_int: f64,
         omega: f64,
     ) -> Result<Self, compare_hydro::CompareError> {
-        let missing = |w: &str| {
-            compare_hydro::CompareError::from(crate::md::observables::RunError::Contract(format!(
-                "no {w} in the MD result"
-            )))
-        };
-        let o = &md.observables;
-        let dens = &o
-            .profile
-            .as_ref()
-            .ok_or_else(|| missing("profile"))?
-            .profile;
-        let temp = o
-            .temperature
-            .as_ref()
-            .and_then(|t| t.profile.as_ref())
-            .ok_or_else(|| missing("temperature profile"))?;
+        let (dens, temp) = compare_hydro::density_and_temperature(&md.observables)?;
         let names = models();
         let (mut density, mut temperature) = (Vec::new(), Vec::new());
         for name in BINWISE_MODELS {
-            let i = names
+            let p = names
                 .iter()
                 .position(|m| m.name() == name)
-                .ok_or_else(|| missing("binwise model"))?;
-            let p = profiles
-                .get(i)
-                .ok_or_else(|| missing("hydrostatic profile"))?;
+                .and_then(|i| profiles.get(i))
+                .ok_or_else(|| {
+                    crate::md::observables::RunError::Contract(format!(
+                        "no hydrostatic profile of model {name} among the comparison's"
+                    ))
+                })?;
             let (a, b) = (r_int, omega * r_int);
             density.push(binwise::CellProfile::of(dens, &p.n_hydro, a, b));
             temperature.push(binwise::CellProfile::of(temp, &p.t_hydro, a, b));

@@ -161,19 +161,9 @@ fn measure(c: &Case, seed: u64, perturbation: Perturbation) -> Result<Measured, 
         ..PlanSpec::default()
     };
     let run = md_common::run(&cfg, &spec)?;
+    let (dens, temp) =
+        crate::compare::density_and_temperature(&run.obs).map_err(|e| e.to_string())?;
     let missing = |what: &str| format!("the run has no {what}");
-    let dens = &run
-        .obs
-        .profile
-        .as_ref()
-        .ok_or_else(|| missing("profile"))?
-        .profile;
-    let temp = run
-        .obs
-        .temperature
-        .as_ref()
-        .and_then(|t| t.profile.as_ref())
-        .ok_or_else(|| missing("temperature profile"))?;
     let tr = run
         .obs
         .transport
