@@ -366,7 +366,7 @@ fn add_wall_fields(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, s
 
 /// With `--mu-wall`: `mu_wall`, `r_int` and the loss group
 /// `wall_loss_group` (β_w) in the JSON.
-fn add_wall_group(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, p: &HydroParams) {
+pub(super) fn add_wall_group(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, p: &HydroParams) {
     if let (Some(mw), Some(o)) = (h.mu_wall, v.as_object_mut()) {
         o.insert("mu_wall".into(), mw.into());
         o.insert("r_int".into(), h.r_int.into());
@@ -375,7 +375,7 @@ fn add_wall_group(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, p:
 }
 
 /// `, μ_w = …, R = … d, β_w = …` for a human-readable line, or nothing.
-fn wall_suffix(h: &super::args::HydroStateArgs, p: &HydroParams) -> String {
+pub(super) fn wall_suffix(h: &super::args::HydroStateArgs, p: &HydroParams) -> String {
     h.mu_wall.map_or(String::new(), |mw| {
         format!(
             ", μ_w = {mw}, R = {} d, β_w = {:.6e}",

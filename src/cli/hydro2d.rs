@@ -131,17 +131,20 @@ pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
         written = crate::io::write_atomic(path, text.as_bytes()).map_err(io);
     }
     if a.json {
-        println!("{}", branch_json(&p, &b, &opt));
+        let mut v = branch_json(&p, &b, &opt);
+        super::hydro::add_wall_group(&mut v, &a.hydro, &p);
+        println!("{v}");
     } else {
         let fold = match b.folds.first() {
             Some(f) => format!("fold at f = {:.8} (A1²/a0² = {:.5})", f.f, f.a1sq),
             None => "no fold".to_string(),
         };
         println!(
-            "k = 1 branch ({} setting, Ω = {}, Λ = {}, {} border, {}×{} grid): bifurcation f = {:.8} (continuous {:.8}), {}, {}; {} states, end: {} ({:.3} s; bifurcation point {:.3} s; {} LU factorisations)",
+            "k = 1 branch ({} setting, Ω = {}, Λ = {}{}, {} border, {}×{} grid): bifurcation f = {:.8} (continuous {:.8}), {}, {}; {} states, end: {} ({:.3} s; bifurcation point {:.3} s; {} LU factorisations)",
             p.setting().name(),
             p.omega(),
             p.lambda(),
+            super::hydro::wall_suffix(&a.hydro, &p),
             border.name(),
             opt.nr(),
             opt.nt(),
@@ -178,6 +181,13 @@ pub struct BinodalArgs {
     /// Swapped setting.
     #[arg(long)]
     pub swapped: bool,
+    /// Restitution μ_w in (0, 1] of the non-thermal wall; omitted:
+    /// elastic. Needs --r-int (β_w = (1 − μ_w²) R/(2√2), the same at every Ω).
+    #[arg(long = "mu-wall", allow_negative_numbers = true)]
+    pub mu_wall: Option<f64>,
+    /// Hydrostatic unit of length R in disk diameters (with --mu-wall).
+    #[arg(long = "r-int", allow_negative_numbers = true)]
+    pub r_int: Option<f64>,
     /// Radial intervals.
     #[arg(long, default_value_t = 40)]
     pub nr: usize,
@@ -201,7 +211,14 @@ pub struct BinodalArgs {
 pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
     use crate::InvalidParameter;
     let setting = super::args::setting(a.swapped);
-    HydroParams::new(a.omega_from, a.lambda, setting)?;
+    let state = |omega: f64| super::args::HydroStateArgs {
+        omega,
+        lambda: a.lambda,
+        swapped: a.swapped,
+        mu_wall: a.mu_wall,
+        r_int: a.r_int,
+    };
+    let first = state(a.omega_from).params(false)?;
     InvalidParameter::check_in(
         "--omega-to",
         a.omega_to,
@@ -226,7 +243,7 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
         } else {
             a.omega_from + (a.omega_to - a.omega_from) * k as f64 / (a.points - 1) as f64
         };
-        let p = HydroParams::new(om, a.lambda, setting)?;
+        let p = state(om).params(false)?;
         rows.push(crate::hydro2d::binodal_point(&p, &opt)?);
     }
     let seconds = t.elapsed().as_secs_f64();
@@ -271,15 +288,15 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
                 })
             })
             .collect();
-        println!(
-            "{}",
-            serde_json::json!({"lambda": a.lambda, "setting": setting.name(), "nr": opt.nr(), "ntheta": opt.nt(), "points": list, "seconds": seconds})
-        );
+        let mut v = serde_json::json!({"lambda": a.lambda, "setting": setting.name(), "nr": opt.nr(), "ntheta": opt.nt(), "points": list, "seconds": seconds});
+        super::hydro::add_wall_group(&mut v, &state(a.omega_from), &first);
+        println!("{v}");
     } else {
         for r in &rows {
             println!(
-                "Ω = {:.4}: marginal {}, spinodal {}, binodal [{:?} ({}), {:?} ({})]",
+                "Ω = {:.4}{}: marginal {}, spinodal {}, binodal [{:?} ({}), {:?} ({})]",
                 r.omega,
+                super::hydro::wall_suffix(&state(r.omega), &first),
                 pair(r.marginal_f),
                 pair(r.spinodal_f),
                 border(&r.low),

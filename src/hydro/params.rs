@@ -167,22 +167,6 @@ impl HydroParams {
     pub fn has_elastic_wall(&self) -> bool {
         self.wall_loss == 0.0
     }
-
-    /// Refuse an inelastic wall in a solver that has the elastic one only.
-    ///
-    /// # Errors
-    /// [`HydroError::Invalid`] naming μ_w when β_w > 0.
-    pub fn require_elastic_wall(&self, solver: &str) -> Result<(), HydroError> {
-        if self.has_elastic_wall() {
-            return Ok(());
-        }
-        Err(InvalidParameter::new(
-            crate::Param::MuWall,
-            format!("μ_w < 1 (β_w = {:.4})", self.wall_loss),
-            format!("μ_w = 1: {solver} has the elastic non-thermal wall only"),
-        )
-        .into())
-    }
 }
 
 #[cfg(test)]

@@ -44,7 +44,6 @@ pub struct BinodalPoint {
 /// # Errors
 /// As [`follow_branch`] (a stable mode k = 1 is not an error: both sides `None`).
 pub fn binodal_point(p: &HydroParams, opt: &BranchOptions) -> Result<BinodalPoint, HydroError> {
-    p.require_elastic_wall("the 2-D steady-state solver")?;
     let marginal = marginal_interval(p, 1.0, 1e-9)?;
     let spinodal = crate::hydro::spinodal::spinodal(p, 1e-9)?;
     let side = |border| -> Result<Option<BinodalSide>, HydroError> {

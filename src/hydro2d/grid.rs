@@ -4,7 +4,7 @@
 //! ```text
 //! ∇·[F(Z)∇Z] = ΛQ(Z)                 1 ≤ r ≤ Ω, 0 ≤ θ ≤ π, Z(r, θ) = Z(r, −θ)
 //! Z = z_t (free constant)            on the thermal wall
-//! ∂Z/∂r = 0                          on the elastic wall
+//! F(Z) ∂Z/∂n = −β_w h(Z)             on the non-thermal wall (0: elastic)
 //! ∂Z/∂θ = 0                          at θ = 0, π (mirror symmetry)
 //! ∫₀^{2π}∫₁^Ω Z⁻¹ r dr dθ = π f (Ω² − 1)
 //! ```
@@ -19,7 +19,12 @@
 //! radial face  r_{i±½}:  c = r_{i±½} Δθ_j / h
 //! angular face θ_{j±½}:  c = (∫ dr/r over the cell) / Δθ
 //! F̄ = (F(Z_ij) + F(Z_nb))/2
+//! wall face r_w (non-thermal row): −(r_w/∫r dr) β_w h(Z_ij)
 //! ```
+//! The wall face carries the inelastic wall's energy condition
+//! ([`crate::hydro::wall`]: `h = √(Z/(1 + 2G))`, `β_w = (1 − μ_w²)R/(2√2)`);
+//! it is not added at all for the elastic wall (β_w = 0), which keeps the
+//! elastic discretisation bitwise.
 //! second order in h and Δθ. The thermal-wall row of nodes is not an
 //! unknown: its value is the single unknown `z_t`. The unknown vector is
 //! `x = [Z at the non-thermal nodes (row-major: i outer, j inner), z_t]`.
@@ -101,7 +106,6 @@ impl Grid {
     /// [`HydroError::Invalid`] (parameters `--nr`, `--ntheta`) unless
     /// `4 ≤ nr, nt ≤ 2048`, or for invalid `p`.
     pub fn new(p: &HydroParams, nr: usize, nt: usize) -> Result<Self, HydroError> {
-        p.require_elastic_wall("the 2-D steady-state solver")?;
         let p = *p;
         check_size(nr, nt)?;
         let h = (p.omega() - 1.0) / nr as f64;
@@ -158,6 +162,23 @@ impl Grid {
             WallSetting::Main => 0,
             WallSetting::Swapped => self.nr,
         }
+    }
+    /// The row of nodes on the non-thermal wall (`nr` main, 0 swapped).
+    pub fn wall_row(&self) -> usize {
+        self.nr - self.thermal_row()
+    }
+    /// The inelastic wall's face term of node row `i` and its derivative,
+    /// `−(r_w/∫r dr) β_w (h, h')(z)`; `None` off the wall row or for the
+    /// elastic wall.
+    fn wall_term(&self, i: usize, z: f64) -> Option<(f64, f64)> {
+        let beta = self.params.wall_loss();
+        if i != self.wall_row() || beta == 0.0 {
+            return None;
+        }
+        use crate::hydro::closure::Constitutive;
+        let (h, h1, _) = self.closure.wall_h_jet(z);
+        let c = -self.r[i] * beta / self.area_r[i];
+        Some((c * h, c * h1))
     }
     /// Number of unknown node values (all rows but the thermal one).
     pub fn node_unknowns(&self) -> usize {
@@ -263,6 +284,9 @@ impl Grid {
                 if j < nt {
                     face(k + 1, ca);
                 }
+                if let Some((wall, _)) = self.wall_term(i, z[k]) {
+                    s += wall;
+                }
                 out[self.equation(i, j)] = s - lam * self.closure.q(z[k]);
             }
         }
@@ -303,6 +327,9 @@ impl Grid {
                 }
                 if j < nt {
                     face(k + 1, i, j + 1, ca);
+                }
+                if let Some((_, d_wall)) = self.wall_term(i, z[k]) {
+                    diag += d_wall;
                 }
                 out.push((row, row, diag));
             }
@@ -407,7 +434,8 @@ impl Grid {
                 }
                 let ca = self.log_r[i] / self.dth;
                 s += flux(zf(i, (j + n - 1) % n), ca) + flux(zf(i, (j + 1) % n), ca);
-                worst = worst.max((s / (ar * self.dth) - lam * self.closure.q(zk)).abs());
+                let wall = self.wall_term(i, zk).map_or(0.0, |(w, _)| w);
+                worst = worst.max((s / (ar * self.dth) + wall - lam * self.closure.q(zk)).abs());
             }
         }
         worst
@@ -520,6 +548,10 @@ impl Grid {
                 } else {
                     s.upper[a] = off;
                 }
+            }
+            if let Some((wall, d_wall)) = self.wall_term(i, zk) {
+                res += wall;
+                diag += d_wall;
             }
             s.residual[a] = res;
             s.diag[a] = diag;

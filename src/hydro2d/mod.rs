@@ -3,7 +3,8 @@
 //!
 //! ```text
 //! ∇·[F(Z)∇Z] = ΛQ(Z)   in 1 ≤ r ≤ Ω, mirror-symmetric Z(r, θ) = Z(r, −θ)
-//! Z = z_t (free) on the thermal wall, ∂Z/∂n = 0 on the elastic wall,
+//! Z = z_t (free) on the thermal wall, F ∂Z/∂n = −β_w h(Z) on the other
+//! (0: elastic; the inelastic wall of [`crate::hydro::wall`]),
 //! ∫∫ Z⁻¹ r dr dθ = π f (Ω² − 1)
 //! ```
 //!

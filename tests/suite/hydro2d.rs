@@ -31,11 +31,15 @@ fn skewed(grid: &Grid, f: f64) -> Vec<f64> {
 }
 
 /// The analytic Jacobian agrees with central differences of the residual
-/// (every column, both settings) to the difference's truncation error.
+/// (every column, both settings, elastic and inelastic wall) to the
+/// difference's truncation error.
 #[test]
 fn jacobian_matches_finite_differences_of_the_residual() {
-    for s in SETTINGS {
-        let g = Grid::new(&params(2.0, LAMBDA, s), 6, 5).unwrap();
+    for (s, p) in SETTINGS
+        .into_iter()
+        .flat_map(|s| [(s, params(2.0, LAMBDA, s)), (s, lossy(params(2.0, LAMBDA, s)))])
+    {
+        let g = Grid::new(&p, 6, 5).unwrap();
         let x = skewed(&g, 0.3);
         let mut trip = Vec::new();
         g.jacobian(&x, &mut trip);
@@ -103,11 +107,55 @@ fn normalisation_holds_to_roundoff() {
 #[test]
 fn annular_state_is_reproduced_at_second_order() {
     for s in SETTINGS {
-        let p = params(2.0, LAMBDA, s);
+        annular_state_at_second_order(params(2.0, LAMBDA, s));
+    }
+}
+
+/// The same with the inelastic non-thermal wall (μ_w = 0.9, R = 22,
+/// β_w = 1.48): the wall face's energy condition keeps the scheme second
+/// order against the continuous lossy-wall state, both settings (the
+/// fine-grid max residual of the coarsest grid, 0.037 in the main setting,
+/// is the wall half cell's first-order error under a nonzero wall
+/// gradient; from n = 20 on it is below the elastic bound); the
+/// lossy state is not the elastic one (the test could not pass with the
+/// wall term dropped).
+#[test]
+fn annular_state_with_an_inelastic_wall_is_reproduced_at_second_order() {
+    for s in SETTINGS {
+        let p = lossy(params(2.0, LAMBDA, s));
+        annular_state_at_second_order(p);
+        let (f, n) = (0.25, 20);
+        let g = Grid::new(&p, n, 8).unwrap();
+        let cont = solve_from_f(&p, f, 1e-11).unwrap();
+        let st = solve_at_f(&g, f, &sample_annular(&g, &cont)).unwrap();
+        let elastic = solve_from_f(&params(2.0, LAMBDA, s), f, 1e-11).unwrap();
+        let z = g.nodes(&st.x);
+        let iw = g.wall_row() * (g.nt() + 1);
+        let r_w = g.radius(g.wall_row());
+        assert!(
+            (z[iw] - elastic.z(r_w)).abs() > 100.0 * (z[iw] - cont.z(r_w)).abs(),
+            "{s:?}: lossy {} elastic {} discrete {}",
+            cont.z(r_w),
+            elastic.z(r_w),
+            z[iw]
+        );
+    }
+}
+
+/// `p` with the inelastic wall μ_w = 0.9 at R = 22 (β_w = 1.48).
+fn lossy(p: HydroParams) -> HydroParams {
+    p.with_wall_loss(granular_annulus::hydro::wall::loss_group(0.9, 22.0).unwrap())
+        .unwrap()
+}
+
+fn annular_state_at_second_order(p: HydroParams) {
+    let s = p.setting();
+    {
         let f = 0.25;
         let cont = solve_from_f(&p, f, 1e-11).unwrap();
         let mut errs = Vec::new();
         let mut fine_res = Vec::new();
+        let mut fine_max = Vec::new();
         for n in [10usize, 20, 40] {
             let g = Grid::new(&p, n, 8).unwrap();
             let st = solve_at_f(&g, f, &sample_annular(&g, &cont)).unwrap();
@@ -135,7 +183,10 @@ fn annular_state_is_reproduced_at_second_order() {
             // covers an O(h) area, so this norm is second order
             let w = g2.l2_weights();
             let r1: f64 = r2.iter().zip(&w).map(|(r, w)| r.abs() * w).sum::<f64>() / scale;
-            assert!(rmax < 3e-2, "{s:?}: fine-grid max residual {rmax}");
+            if n > 10 || p.has_elastic_wall() {
+                assert!(rmax < 3e-2, "{s:?}: fine-grid max residual {rmax}");
+            }
+            fine_max.push(rmax);
             fine_res.push(r1);
         }
         for w in errs.windows(2) {
@@ -143,6 +194,11 @@ fn annular_state_is_reproduced_at_second_order() {
             assert!((3.3..4.8).contains(&ratio), "{s:?}: errors {errs:?}");
         }
         assert!(errs[2] < 1e-3, "{s:?}: {errs:?}");
+        // The max norm is the wall's half cell (first order there).
+        assert!(
+            fine_max.windows(2).all(|w| w[0] / w[1] > 1.4),
+            "{s:?}: fine-grid max residuals {fine_max:?}"
+        );
         assert!(
             fine_res[2] < 2e-2,
             "{s:?}: fine-grid residuals {fine_res:?}"
@@ -180,7 +236,25 @@ fn branch_state_satisfies_the_full_circle_equation() {
 /// f(A₁²/a₀²) extrapolates to the discrete bifurcation f.
 #[test]
 fn branch_start_reproduces_the_marginal_border() {
-    let p = params(3.0, LAMBDA, WallSetting::Main);
+    branch_start_at_the_marginal_border(params(3.0, LAMBDA, WallSetting::Main));
+}
+
+/// The same with the inelastic wall (μ_w = 0.9, R = 22): the discrete
+/// bifurcation converges at second order to the continuous marginal border
+/// of the lossy wall (the Robin end of the mode problem), which the wall
+/// moves well beyond the discretisation error (0.0558 → 0.0657 at Ω = 4);
+/// swapped at Ω = 3, Λ = 1000, where mode k = 1 is unstable with the wall.
+#[test]
+fn branch_start_reproduces_the_lossy_marginal_border() {
+    let main = params(4.0, LAMBDA, WallSetting::Main);
+    let elastic = marginal_interval(&main, 1.0, 1e-10).unwrap().unwrap();
+    let with_wall = marginal_interval(&lossy(main), 1.0, 1e-10).unwrap().unwrap();
+    assert!(with_wall.0 - elastic.0 > 5e-3, "{elastic:?} {with_wall:?}");
+    branch_start_at_the_marginal_border(lossy(main));
+    branch_start_at_the_marginal_border(lossy(params(3.0, 1000.0, WallSetting::Swapped)));
+}
+
+fn branch_start_at_the_marginal_border(p: HydroParams) {
     let (f_lo, _) = marginal_interval(&p, 1.0, 1e-10).unwrap().unwrap();
     let mut errs = Vec::new();
     for (nr, nt) in [(12usize, 8usize), (24, 16), (48, 32)] {

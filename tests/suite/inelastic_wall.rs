@@ -102,8 +102,8 @@ fn annular_reports_the_wall_loss() {
     assert!(0.0 < a && a < b && b < 1.0, "{a} {b}");
 }
 
-/// Bad input exits 2 naming the flag and its range; the solvers that have
-/// the elastic wall only (2-D states) refuse `--mu-wall`.
+/// Bad input exits 2 naming the flag and its range, in the 1-D and the
+/// 2-D commands.
 #[test]
 fn bad_wall_input_is_refused_with_exit_2() {
     let base = ["hydro", "borders", "--omega", "5", "--lambda", "81.09"];
@@ -133,12 +133,16 @@ fn bad_wall_input_is_refused_with_exit_2() {
         "--r-int",
         "22",
     ];
-    let (rc, _, err) = run(&cmd);
+    // The 2-D solvers take the wall; a lossy wall at Ω = 5 still needs
+    // --r-int, and μ_w is range-checked there as everywhere.
+    let (rc, _, err) = run(&cmd[..cmd.len() - 2]);
     assert_eq!(rc, 2, "{cmd:?}: {err}");
-    assert!(
-        err.contains("--mu-wall") && err.contains("elastic"),
-        "{err}"
-    );
+    assert!(err.contains("--r-int"), "{err}");
+    let mut bad = cmd.to_vec();
+    bad[9] = "1.5";
+    let (rc, _, err) = run(&bad);
+    assert_eq!(rc, 2, "{bad:?}: {err}");
+    assert!(err.contains("0 < μ_w ≤ 1"), "{err}");
     let (rc, out, err) = run(&[
         "hydro",
         "critical",
@@ -244,4 +248,62 @@ fn growth_takes_the_wall_conditions() {
     let (rc, _, err) = run(&[&base[..], &["--wall-bc", "slip"]].concat());
     assert_eq!(rc, 2, "{err}");
     assert!(err.contains("--wall-bc"), "{err}");
+}
+
+/// The 2-D commands with the wall: `hydro branch` and `hydro binodal`
+/// give the elastic numbers bitwise at `--mu-wall 1` (the JSON equal but
+/// for the wall's own fields and timings), and with μ_w = 0.9 a branch
+/// that starts at the lossy wall's marginal border (its continuous f is
+/// `hydro borders`'s with the same wall), not at the elastic one.
+#[test]
+fn two_dimensional_states_take_the_inelastic_wall() {
+    let strip = |mut v: serde_json::Value| {
+        let o = v.as_object_mut().unwrap();
+        for k in [
+            "bifurcation_seconds",
+            "factor_seconds",
+            "mu_wall",
+            "r_int",
+            "wall_loss_group",
+        ] {
+            o.remove(k);
+        }
+        v
+    };
+    let branch = [
+        "hydro", "branch", "--omega", "4", "--lambda", "81.09", "--border", "low", "--nr", "12",
+        "--ntheta", "8", "--max-steps", "6", "--json",
+    ];
+    let wall = |mw: &'static str| [&branch[..], &["--mu-wall", mw, "--r-int", "22"]].concat();
+    let elastic = json_without_seconds(&branch);
+    let one = json_without_seconds(&wall("1"));
+    assert_eq!(one["wall_loss_group"], 0.0);
+    assert_eq!(strip(elastic.clone()), strip(one));
+    let lossy = json_without_seconds(&wall("0.9"));
+    let borders = json_without_seconds(&[
+        "hydro", "borders", "--omega", "4", "--lambda", "81.09", "--mu-wall", "0.9", "--r-int",
+        "22", "--json",
+    ]);
+    let f_cont = lossy["marginal_f_continuous"].as_f64().unwrap();
+    let f_border = borders["marginal_f"][0].as_f64().unwrap();
+    assert!((f_cont - f_border).abs() < 1e-8, "{f_cont} vs {f_border}");
+    let (fe, fl) = (
+        elastic["bifurcation_f"].as_f64().unwrap(),
+        lossy["bifurcation_f"].as_f64().unwrap(),
+    );
+    assert!(fl - fe > 5e-3, "elastic {fe}, lossy {fl}");
+    assert!((fl - f_cont).abs() < 2e-3, "discrete {fl} vs continuous {f_cont}");
+
+    let binodal = [
+        "hydro", "binodal", "--lambda", "81.09", "--omega-from", "4", "--omega-to", "4",
+        "--points", "1", "--nr", "12", "--ntheta", "8", "--json",
+    ];
+    let elastic = json_without_seconds(&binodal);
+    let one = json_without_seconds(&[&binodal[..], &["--mu-wall", "1", "--r-int", "22"]].concat());
+    assert_eq!(strip(elastic.clone()), strip(one));
+    let lossy =
+        json_without_seconds(&[&binodal[..], &["--mu-wall", "0.9", "--r-int", "22"]].concat());
+    let f_bin = lossy["points"][0]["marginal_f"][0].as_f64().unwrap();
+    assert!((f_bin - f_border).abs() < 1e-7, "{f_bin} vs {f_border}");
+    assert_ne!(elastic["points"], lossy["points"]);
 }
