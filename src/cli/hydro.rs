@@ -5,6 +5,7 @@
 //! | `annular --omega W --lambda L (--z-omega Z \| --f F) [--swapped] [--profile-csv FILE]` | `f`, `z_omega`, `z_thermal`, `pressure`, `seconds` |
 //! | `annular ... --wall-bc jump --r-int R` | the above (`pressure` with the jump) + `wall_bc`, `r_int`, `pressure_ideal`, `t_gas_wall`, `t_jump`, `jump_length`, `mean_free_path`, `zeta` |
 //! | `borders --omega W --lambda L [--swapped] [--k K]` | `spinodal_f` ([f1, f2] or []), `marginal_f` ([f_min, f_max] or []), `kmax`, `seconds` |
+//! | `borders ... --wall-bc jump --r-int R` | the same for the temperature-jump wall, + `wall_bc`, `r_int` |
 //! | `critical --omega W [--swapped]` | `lambda_c`, `f_c`, `p_c`, `seconds` |
 //! | `curves --omega W --lambda L [--swapped] --csv FILE` | CSV `z_omega,f,pressure,k` (`k` empty where the state is stable for every k) |
 //! | `work-precision --csv FILE` | CSV of [`crate::hydro::workprecision::WorkPrecisionRow`] |
@@ -21,7 +22,7 @@ use crate::Error;
 use crate::InvalidParameter;
 use crate::hydro::annular::{self, AnnularState, HydroParams, WallSetting};
 use crate::hydro::critical::{critical_point, critical_point_of};
-use crate::hydro::spinodal::{pressure_curve, spinodal};
+use crate::hydro::spinodal::pressure_curve;
 use crate::hydro::workprecision::{WorkPrecisionOptions, table};
 use crate::hydro::{HydroError, stability};
 use crate::hydro2d::{BorderSide, BranchOptions, follow_branch};
@@ -118,6 +119,11 @@ pub struct BordersArgs {
     /// Azimuthal mode number of the marginal interval (> 0).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub k: f64,
+    /// Thermal-wall condition: `ideal` (T = T_w, the paper) or `jump`
+    /// (Knudsen-layer temperature jump; needs `--r-int`): the spinodal of
+    /// the jump pressure and the marginal borders of the linearised jump.
+    #[arg(long = "wall-bc", default_value = "ideal")]
+    pub wall_bc: String,
 }
 
 /// `validate hydro critical`.
@@ -486,14 +492,20 @@ pub struct BordersReport {
     pub kmax_f: f64,
 }
 
-/// Spinodal borders, marginal interval of mode `k` and k_max.
+/// Spinodal borders, marginal interval of mode `k` and k_max, with the
+/// thermal-wall condition `end`.
 ///
 /// # Errors
-/// As [`spinodal`] and [`stability::stability_borders`].
-pub fn borders(p: &HydroParams, k: f64, rtol: f64) -> Result<BordersReport, HydroError> {
+/// As [`stability::spinodal_with`] and [`stability::stability_borders_with`].
+pub fn borders(
+    p: &HydroParams,
+    k: f64,
+    rtol: f64,
+    end: stability::ThermalEnd,
+) -> Result<BordersReport, HydroError> {
     InvalidParameter::check_gt("--k", k, 0.0, "K > 0 (finite)")?;
-    let sp = spinodal(p, rtol)?;
-    let st = stability::stability_borders(p, k, rtol)?;
+    let sp = stability::spinodal_with(p, rtol, end)?;
+    let st = stability::stability_borders_with(p, k, rtol, end)?;
     Ok(BordersReport {
         spinodal_f: sp,
         marginal_f: st.interval,
@@ -509,11 +521,39 @@ fn pair(x: Option<(f64, f64)>) -> serde_json::Value {
     }
 }
 
+/// The thermal end of `--wall-bc` (`jump` needs `--r-int`), and the
+/// parameters (with `--r-int` used by the jump when there is no `--mu-wall`).
+fn thermal_end(
+    wall_bc: &str,
+    h: &super::args::HydroStateArgs,
+) -> Result<(HydroParams, stability::ThermalEnd), Error> {
+    use crate::hydro::model::WallBc;
+    match WallBc::parse("--wall-bc", wall_bc)? {
+        WallBc::Ideal => Ok((h.params(false)?, stability::ThermalEnd::Ideal)),
+        WallBc::Jump => {
+            let Some(r_unit) = h.r_int else {
+                return Err(InvalidParameter::new(
+                    "--r-int",
+                    "missing",
+                    "R > 0 disk diameters (required by --wall-bc jump)",
+                )
+                .into());
+            };
+            InvalidParameter::check_gt("--r-int", r_unit, 0.0, "R > 0 disk diameters (finite)")?;
+            Ok((h.params(true)?, stability::ThermalEnd::Jump { r_unit }))
+        }
+    }
+}
+
 fn run_borders(a: &BordersArgs) -> Result<u8, Error> {
-    let p = a.state.params()?;
+    let (p, end) = thermal_end(&a.wall_bc, &a.state.hydro)?;
     let t = Instant::now();
-    let b = borders(&p, a.k, a.state.rtol)?;
+    let b = borders(&p, a.k, a.state.rtol, end)?;
     let seconds = t.elapsed().as_secs_f64();
+    let jump = match end {
+        stability::ThermalEnd::Jump { r_unit } => Some(r_unit),
+        stability::ThermalEnd::Ideal => None,
+    };
     if a.state.json {
         let mut v = serde_json::json!({
             "omega": p.omega(), "lambda": p.lambda(), "setting": p.setting().name(), "k": a.k,
@@ -521,6 +561,10 @@ fn run_borders(a: &BordersArgs) -> Result<u8, Error> {
             "kmax": b.kmax, "kmax_f": b.kmax_f, "rtol": a.state.rtol, "seconds": seconds,
         });
         add_wall_group(&mut v, &a.state.hydro, &p);
+        if let (Some(r_unit), Some(o)) = (jump, v.as_object_mut()) {
+            o.insert("wall_bc".into(), "jump".into());
+            o.insert("r_int".into(), r_unit.into());
+        }
         print_json(v);
     } else {
         let show = |x: Option<(f64, f64)>| match x {
@@ -528,11 +572,12 @@ fn run_borders(a: &BordersArgs) -> Result<u8, Error> {
             None => "none".to_string(),
         };
         println!(
-            "borders ({} setting, Ω = {}, Λ = {}{}): spinodal f ∈ {}, marginal (k = {}) f ∈ {}, k_max = {:.6} at f ≈ {:.6} ({:.3} ms)",
+            "borders ({} setting, Ω = {}, Λ = {}{}{}): spinodal f ∈ {}, marginal (k = {}) f ∈ {}, k_max = {:.6} at f ≈ {:.6} ({:.3} ms)",
             p.setting().name(),
             p.omega(),
             p.lambda(),
             wall_suffix(&a.state.hydro, &p),
+            jump.map_or(String::new(), |r| format!(", temperature-jump wall, R = {r} d")),
             show(b.spinodal_f),
             a.k,
             show(b.marginal_f),
@@ -732,7 +777,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
     let p = HydroParams::new(1.5, 1e4, WallSetting::Main)?;
     let rtol = 1e-8;
     let (t_annular, s) = best_of(20, || annular::solve_from_z_elastic(&p, 2.0, rtol))?;
-    let (t_borders, b) = best_of(5, || borders(&p, 1.0, rtol))?;
+    let (t_borders, b) = best_of(5, || borders(&p, 1.0, rtol, stability::ThermalEnd::Ideal))?;
     let (t_critical, c) = best_of(3, || critical_point(1.5, WallSetting::Main, rtol))?;
     // Issue 6: one 2-D branch from its bifurcation point to its fold, 80 × 64.
     let p2 = HydroParams::new(4.0, 81.09, WallSetting::Main)?;

@@ -581,6 +581,33 @@ pub fn marginal_interval_with(
     interval_of(p, &m, k, rtol, end)
 }
 
+/// The spinodal of the thermal-wall condition `end`: the interval where
+/// `E₀(f) < 0`, the `k → 0` limit of the marginal borders.
+///
+/// A `k = 0` solution of the mode problem is a neighbouring annular state
+/// at the same pressure that meets the same wall conditions, so `E₀ = 0`
+/// is `∂P/∂f = 0` of that condition's pressure: for [`ThermalEnd::Ideal`]
+/// `∂z_t/∂z_Ω = 0` (computed by [`super::spinodal::spinodal`], bitwise the
+/// paper's), for [`ThermalEnd::Jump`] the extrema of the jump pressure
+/// `P = T_w/(τ_t − s (ξ/R) τ'_t z'_t)` ([`super::model::jump_pressure`];
+/// tested against a fit of P(f) at its extremum).
+///
+/// # Errors
+/// As [`super::spinodal::spinodal`] (ideal) or [`marginal_interval`] (jump).
+pub fn spinodal_with(
+    p: &HydroParams,
+    rtol: f64,
+    end: ThermalEnd,
+) -> Result<Option<(f64, f64)>, HydroError> {
+    match end {
+        ThermalEnd::Ideal => super::spinodal::spinodal(p, rtol),
+        ThermalEnd::Jump { .. } => {
+            let m = curve_minimum(p, rtol, end)?;
+            interval_of(p, &m, 0.0, rtol, end)
+        }
+    }
+}
+
 /// Marginal borders of one mode and the curve maximum, sharing one scan.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MarginalStability {
@@ -600,10 +627,23 @@ pub fn stability_borders(
     k: f64,
     rtol: f64,
 ) -> Result<MarginalStability, HydroError> {
+    stability_borders_with(p, k, rtol, ThermalEnd::Ideal)
+}
+
+/// [`stability_borders`] with the thermal-wall condition `end`.
+///
+/// # Errors
+/// As [`marginal_interval`].
+pub fn stability_borders_with(
+    p: &HydroParams,
+    k: f64,
+    rtol: f64,
+    end: ThermalEnd,
+) -> Result<MarginalStability, HydroError> {
     InvalidParameter::check_gt(crate::Param::K, k, 0.0, "k > 0 (finite)")?;
-    let m = curve_minimum(p, rtol, ThermalEnd::Ideal)?;
+    let m = curve_minimum(p, rtol, end)?;
     Ok(MarginalStability {
-        interval: interval_of(p, &m, k, rtol, ThermalEnd::Ideal)?,
+        interval: interval_of(p, &m, k, rtol, end)?,
         kmax: kmax_of(&m),
     })
 }

@@ -307,3 +307,33 @@ fn two_dimensional_states_take_the_inelastic_wall() {
     assert!((f_bin - f_border).abs() < 1e-7, "{f_bin} vs {f_border}");
     assert_ne!(elastic["points"], lossy["points"]);
 }
+
+/// `hydro borders --wall-bc`: `ideal` is the default bitwise; `jump` needs
+/// `--r-int` (exit 2 naming it), a bad value names `--wall-bc`; the jump
+/// JSON names its condition and widens the spinodal around the k = 1
+/// interval (the spinodal's check against P_jump(f) is in `stability`).
+#[test]
+fn borders_take_the_temperature_jump() {
+    let base = [
+        "hydro", "borders", "--omega", "5", "--lambda", "81.09", "--json",
+    ];
+    let with = |extra: &[&'static str]| [&base[..], extra].concat();
+    assert_eq!(
+        json_without_seconds(&base),
+        json_without_seconds(&with(&["--wall-bc", "ideal"]))
+    );
+    let (rc, _, err) = run(&with(&["--wall-bc", "jump"]));
+    assert_eq!(rc, 2, "{err}");
+    assert!(err.contains("--r-int"), "{err}");
+    let (rc, _, err) = run(&with(&["--wall-bc", "sticky", "--r-int", "22"]));
+    assert_eq!(rc, 2, "{err}");
+    assert!(err.contains("--wall-bc"), "{err}");
+    let ideal = json_without_seconds(&base);
+    let jump = json_without_seconds(&with(&["--wall-bc", "jump", "--r-int", "22"]));
+    assert_eq!(jump["wall_bc"], "jump");
+    assert_eq!(jump["r_int"], 22.0);
+    let g = |v: &serde_json::Value, k: &str, i: usize| v[k][i].as_f64().unwrap();
+    assert!(g(&jump, "spinodal_f", 0) < g(&ideal, "spinodal_f", 0));
+    assert!(g(&jump, "spinodal_f", 0) < g(&jump, "marginal_f", 0));
+    assert!(g(&jump, "marginal_f", 1) < g(&jump, "spinodal_f", 1));
+}

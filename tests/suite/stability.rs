@@ -656,3 +656,76 @@ fn manufactured_extreme_wells() {
         approx::assert_relative_eq!(got, k, max_relative = 1e-6);
     }
 }
+
+// ---------------------------------------------------------------------------
+// The temperature-jump wall: spinodal and marginal borders
+// ---------------------------------------------------------------------------
+
+/// The jump pressure `P(f)` of the Knudsen-layer model at R (d).
+fn jump_pressure_of_f(
+    p: &granular_annulus::hydro::HydroParams,
+    r_unit: f64,
+    f: f64,
+) -> f64 {
+    use granular_annulus::hydro::model::{self, HydroModel, PhysicalScale, WallBc};
+    let m = HydroModel {
+        wall_bc: WallBc::Jump,
+        ..HydroModel::PAPER
+    };
+    let scale = PhysicalScale {
+        mu: f64::NAN,
+        r_unit,
+        t_wall: 1.0,
+        kappa: None,
+    };
+    model::solve_from_f(m, p, f, Some(scale), 1e-12)
+        .unwrap()
+        .pressure
+}
+
+/// The jump model's spinodal (E₀ = 0 of the mode problem with the
+/// linearised jump) lies on the extrema of its own pressure P_jump(f), an
+/// independent computation (a parabola through five states on each
+/// border): a local maximum at the dilute border, a local minimum at the
+/// dense one, to the stencil's O(δ²) error (0.7–2.4e-5 relative at
+/// δ = 2e-3 f, 4× less at δ/2: measured when written); it is not the ideal-wall
+/// spinodal; and it contains the jump model's k = 1 interval. Main
+/// setting Ω = 5, Λ = 81.09; swapped Ω = 5, Λ = 300; main with the
+/// inelastic wall μ_w = 0.95 (R = 22 throughout).
+#[test]
+fn jump_spinodal_is_where_the_jump_pressure_turns() {
+    use granular_annulus::hydro::stability::{ThermalEnd, marginal_interval_with, spinodal_with};
+    use granular_annulus::hydro::{HydroParams, WallSetting, wall};
+    let r_unit = 22.0;
+    let cases = [
+        HydroParams::new(5.0, 81.09, WallSetting::Main).unwrap(),
+        HydroParams::new(5.0, 300.0, WallSetting::Swapped).unwrap(),
+        HydroParams::new(4.0, 81.09, WallSetting::Main)
+            .unwrap()
+            .with_wall_loss(wall::loss_group(0.95, r_unit).unwrap())
+            .unwrap(),
+    ];
+    for p in cases {
+        let end = ThermalEnd::Jump { r_unit };
+        let (f1, f2) = spinodal_with(&p, 1e-10, end).unwrap().unwrap();
+        let (i1, _) = spinodal_with(&p, 1e-10, ThermalEnd::Ideal).unwrap().unwrap();
+        assert!((f1 - i1).abs() > 1e-3, "{p:?}: jump {f1} vs ideal {i1}");
+        for (fb, is_max) in [(f1, true), (f2, false)] {
+            let d = 2e-3 * fb;
+            let pr: Vec<f64> = (-2..=2)
+                .map(|j| jump_pressure_of_f(&p, r_unit, fb + j as f64 * d))
+                .collect();
+            // Least-squares parabola on the symmetric stencil j = −2 … 2.
+            let b = (-2.0 * pr[0] - pr[1] + pr[3] + 2.0 * pr[4]) / (10.0 * d);
+            let c = (2.0 * pr[0] - pr[1] - 2.0 * pr[2] - pr[3] + 2.0 * pr[4]) / (14.0 * d * d);
+            let vertex = fb - b / (2.0 * c);
+            assert_eq!(c < 0.0, is_max, "{p:?} f = {fb}: curvature {c}");
+            assert!(
+                (vertex / fb - 1.0).abs() < 5e-5,
+                "{p:?}: extremum of P_jump at {vertex}, spinodal border {fb}"
+            );
+        }
+        let (m1, m2) = marginal_interval_with(&p, 1.0, 1e-10, end).unwrap().unwrap();
+        assert!(f1 < m1 && m2 < f2, "{p:?}: spinodal ({f1}, {f2}) vs k = 1 ({m1}, {m2})");
+    }
+}
