@@ -338,13 +338,19 @@ impl<'a> GrowthProblem<'a> {
             what: format!("leading growth rate γ₀ of mode k = {k}"),
             rtol: CONVERGED_REL,
             reason: format!(
-                "grids {} and {} still differ by {last_err:.2e} relative (dense layer not resolved{})",
+                "grids {} and {} still differ by {last_err:.2e} relative (dense layer not resolved{}; densest n/n_c = {:.4}, at the {} wall)",
                 GRIDS[GRIDS.len() - 2],
                 GRIDS[GRIDS.len() - 1],
                 front.map_or(String::new(), |f| format!(
                     "; grid mapped to the front at r = {:.4}, width {:.2e}",
                     f.centre, f.width
-                ))
+                )),
+                super::constitutive::Z_STAR / self.state.z_elastic().min(self.state.z_thermal()),
+                if self.state.z_elastic() <= self.state.z_thermal() {
+                    "non-thermal"
+                } else {
+                    "thermal"
+                }
             ),
         })
     }
