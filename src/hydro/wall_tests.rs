@@ -152,13 +152,9 @@ fn stiff_cases_converge_with_a_lossy_wall() {
     }
 }
 
-/// Solvers that have the elastic wall only (the 2-D states) refuse a
-/// lossy one, naming μ_w; a bad loss group is refused.
+/// A bad loss group is refused, naming μ_w.
 #[test]
-fn elastic_only_solvers_refuse_a_lossy_wall() {
-    let p = params(5.0, 81.09, WallSetting::Main, 0.1);
-    let e = crate::hydro2d::Grid::new(&p, 16, 16).err().unwrap();
-    assert_eq!(e.invalid_parameter().unwrap().param, Param::MuWall);
+fn bad_loss_group_is_refused() {
     for bad in [-1.0, f64::NAN, f64::INFINITY] {
         let e = HydroParams::new(5.0, 81.09, WallSetting::Main)
             .unwrap()

@@ -337,3 +337,57 @@ fn borders_take_the_temperature_jump() {
     assert!(g(&jump, "spinodal_f", 0) < g(&jump, "marginal_f", 0));
     assert!(g(&jump, "marginal_f", 1) < g(&jump, "spinodal_f", 1));
 }
+
+/// `--mu-wall 1` is the elastic wall bitwise on the remaining commands:
+/// `critical` (JSON but for the wall's fields), `curves` and `dispersion`
+/// (the CSV files byte for byte but for provenance lines naming the
+/// command), both settings for `curves`.
+#[test]
+fn mu_wall_one_is_elastic_on_critical_curves_and_dispersion() {
+    let strip = |mut v: serde_json::Value| {
+        for k in ["mu_wall", "r_int", "wall_loss_group"] {
+            v.as_object_mut().unwrap().remove(k);
+        }
+        v
+    };
+    let crit = ["hydro", "critical", "--omega", "5", "--json"];
+    assert_eq!(
+        json_without_seconds(&crit),
+        strip(json_without_seconds(
+            &[&crit[..], &["--mu-wall", "1", "--r-int", "22"]].concat()
+        ))
+    );
+    let dir = std::env::temp_dir().join(format!("ga-muw1-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let data = |path: &std::path::Path| -> Vec<String> {
+        std::fs::read_to_string(path)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(str::to_owned)
+            .collect()
+    };
+    let cases: [(&str, Vec<&str>); 3] = [
+        ("curves", vec!["hydro", "curves", "--omega", "4", "--lambda", "81.09", "--points", "12"]),
+        (
+            "curves-swapped",
+            vec!["hydro", "curves", "--omega", "4", "--lambda", "300", "--points", "12", "--swapped"],
+        ),
+        (
+            "dispersion",
+            vec!["hydro", "dispersion", "--omega", "5", "--lambda", "81.09", "--f", "0.06", "--kmax", "3"],
+        ),
+    ];
+    for (name, args) in cases {
+        let (a, b) = (dir.join(format!("{name}-a.csv")), dir.join(format!("{name}-b.csv")));
+        let (sa, sb) = (a.to_str().unwrap(), b.to_str().unwrap());
+        let (rc, _, err) = run(&[&args[..], &["--csv", sa]].concat());
+        assert_eq!(rc, 0, "{name}: {err}");
+        let (rc, _, err) = run(&[&args[..], &["--csv", sb, "--mu-wall", "1", "--r-int", "22"]].concat());
+        assert_eq!(rc, 0, "{name}: {err}");
+        let (da, db) = (data(&a), data(&b));
+        assert!(da.len() > 2, "{name}: {da:?}");
+        assert_eq!(da, db, "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
