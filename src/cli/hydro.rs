@@ -405,7 +405,7 @@ fn wall_line(h: &super::args::HydroStateArgs, s: &AnnularState) -> Option<String
 /// `validate hydro annular --wall-bc jump`: the same density profile, the
 /// pressure and wall temperature of the Knudsen-layer jump condition.
 fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
-    use crate::hydro::model::{self, HydroModel, PhysicalScale, WallBc};
+    use crate::hydro::model;
     if a.profile_csv.is_some() {
         return Err(InvalidParameter::new(
             "--profile-csv",
@@ -415,15 +415,7 @@ fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
         .into());
     }
     let t = Instant::now();
-    let Some(r_unit) = a.state.hydro.r_int else {
-        return Err(InvalidParameter::new(
-            "--r-int",
-            "missing",
-            "R > 0 disk diameters (required by --wall-bc jump)",
-        )
-        .into());
-    };
-    InvalidParameter::check_gt("--r-int", r_unit, 0.0, "R > 0 disk diameters (finite)")?;
+    let r_unit = jump_r_unit(&a.state.hydro)?;
     let p = a.state.hydro.params(true)?;
     let f = match (a.z_omega, a.f) {
         (Some(z), None) => annular::solve_from_z_elastic(&p, z, a.state.rtol)?.f(),
@@ -437,17 +429,7 @@ fn run_annular_jump(a: &AnnularArgs) -> Result<u8, Error> {
             .into());
         }
     };
-    let m = HydroModel {
-        wall_bc: WallBc::Jump,
-        ..HydroModel::PAPER
-    };
-    let scale = PhysicalScale {
-        mu: f64::NAN,
-        r_unit,
-        t_wall: 1.0,
-        kappa: None,
-    };
-    let s = model::solve_from_f(m, &p, f, Some(scale), a.state.rtol)?;
+    let s = model::solve_jump_from_f(&p, f, r_unit, a.state.rtol)?;
     let seconds = t.elapsed().as_secs_f64();
     let st = &s.state;
     if a.state.json {
@@ -531,18 +513,24 @@ fn thermal_end(
     match WallBc::parse("--wall-bc", wall_bc)? {
         WallBc::Ideal => Ok((h.params(false)?, stability::ThermalEnd::Ideal)),
         WallBc::Jump => {
-            let Some(r_unit) = h.r_int else {
-                return Err(InvalidParameter::new(
-                    "--r-int",
-                    "missing",
-                    "R > 0 disk diameters (required by --wall-bc jump)",
-                )
-                .into());
-            };
-            InvalidParameter::check_gt("--r-int", r_unit, 0.0, "R > 0 disk diameters (finite)")?;
+            let r_unit = jump_r_unit(h)?;
             Ok((h.params(true)?, stability::ThermalEnd::Jump { r_unit }))
         }
     }
+}
+
+/// `--r-int` of `--wall-bc jump`: required, finite and positive.
+fn jump_r_unit(h: &super::args::HydroStateArgs) -> Result<f64, Error> {
+    let Some(r_unit) = h.r_int else {
+        return Err(InvalidParameter::new(
+            "--r-int",
+            "missing",
+            "R > 0 disk diameters (required by --wall-bc jump)",
+        )
+        .into());
+    };
+    InvalidParameter::check_gt("--r-int", r_unit, 0.0, "R > 0 disk diameters (finite)")?;
+    Ok(r_unit)
 }
 
 fn run_borders(a: &BordersArgs) -> Result<u8, Error> {

@@ -464,6 +464,31 @@ pub fn solve_from_f(
     })
 }
 
+/// The paper's model with the temperature-jump wall at hydrostatic unit
+/// `r_unit` (d) and `T_w = T_0`: the state of `validate hydro annular
+/// --wall-bc jump`.
+///
+/// # Errors
+/// As [`solve_from_f`].
+pub fn solve_jump_from_f(
+    p: &HydroParams,
+    f: f64,
+    r_unit: f64,
+    rtol: f64,
+) -> Result<ModelState, HydroError> {
+    let m = HydroModel {
+        wall_bc: WallBc::Jump,
+        ..HydroModel::PAPER
+    };
+    let scale = PhysicalScale {
+        mu: f64::NAN,
+        r_unit,
+        t_wall: 1.0,
+        kappa: None,
+    };
+    solve_from_f(m, p, f, Some(scale), rtol)
+}
+
 /// The scale's κ correction, checked ([`KappaCorrection::check`]).
 /// The physical scale, which a variant needs for `param`; when it is
 /// missing, the error that `param` (`allowed`) is.

@@ -667,18 +667,7 @@ fn jump_pressure_of_f(
     r_unit: f64,
     f: f64,
 ) -> f64 {
-    use granular_annulus::hydro::model::{self, HydroModel, PhysicalScale, WallBc};
-    let m = HydroModel {
-        wall_bc: WallBc::Jump,
-        ..HydroModel::PAPER
-    };
-    let scale = PhysicalScale {
-        mu: f64::NAN,
-        r_unit,
-        t_wall: 1.0,
-        kappa: None,
-    };
-    model::solve_from_f(m, p, f, Some(scale), 1e-12)
+    granular_annulus::hydro::model::solve_jump_from_f(p, f, r_unit, 1e-12)
         .unwrap()
         .pressure
 }
