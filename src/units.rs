@@ -32,6 +32,12 @@ pub fn f_of_n(n: usize, r_int: f64, omega: f64) -> f64 {
     n as f64 / (std::f64::consts::PI * N_CLOSE * r_int * r_int * (omega * omega - 1.0))
 }
 
+/// The number of disks of area fraction f between walls at R_int and
+/// Ω R_int (inverse of [`f_of_n`], rounded): N = round(f π n_c R_int² (Ω² − 1)).
+pub fn n_of_f(f: f64, r_int: f64, omega: f64) -> usize {
+    (f * std::f64::consts::PI * N_CLOSE * r_int * r_int * (omega * omega - 1.0)).round() as usize
+}
+
 /// Covered area fraction from the paper's f: ν = (π/(2√3)) f.
 pub fn nu_of_f(f: f64) -> f64 {
     f * std::f64::consts::PI / (2.0 * 3f64.sqrt())

@@ -795,6 +795,13 @@ pub fn bench_targets(rows: &[crate::md::bench::BenchRow]) -> Vec<BenchTarget> {
     out
 }
 
+/// Issue 21: the transport tallies may cost the hydro-limit comparison
+/// run less than this fraction of extra MD time.
+pub const TARGET_TRANSPORT_COST: f64 = 0.15;
+
+/// Alternating repetitions of each transport-cost run (the faster counts).
+pub const COST_REPETITIONS: usize = 3;
+
 /// The file `validate bench md` writes into `--out-dir`.
 pub const BENCH_MD_JSON: &str = "bench-md.json";
 
@@ -819,7 +826,17 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
         }
     );
     print!("{}", crate::md::bench::table(&rows));
-    let targets = bench_targets(&rows);
+    let cost = crate::compare::cost::transport_cost(COST_REPETITIONS)?;
+    print!("{}", crate::compare::cost::table(&cost));
+    let mut targets = bench_targets(&rows);
+    let worst = cost.iter().map(|r| r.cost).fold(f64::NEG_INFINITY, f64::max);
+    targets.push(BenchTarget {
+        name: "transport tallies, extra MD time (max)".into(),
+        value: worst,
+        relation: "<".into(),
+        target: TARGET_TRANSPORT_COST,
+        met: worst < TARGET_TRANSPORT_COST,
+    });
     println!(
         "{:<48} {:>12} {:>12} {:>5}",
         "target", "measured", "target", "met"
@@ -845,6 +862,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
             "warmup_cpp": BENCH_WARMUP_CPP,
             "timed_cpp": BENCH_TIMED_CPP,
             "rows": rows,
+            "transport_cost": cost,
             "targets": targets,
         });
         let text =

@@ -119,7 +119,7 @@ fn thread_cpu_seconds() -> Option<f64> {
 
 /// Seconds of `f` on this thread (CPU time; wall clock as fallback) and
 /// whether it was CPU time.
-fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, bool) {
+pub fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, bool) {
     let wall = std::time::Instant::now();
     let c0 = thread_cpu_seconds();
     let out = f();

@@ -44,7 +44,6 @@ use crate::md::MdConfig;
 use crate::md::observables::{RunPlan, run_md};
 use crate::perturb::Perturbation;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
-use std::f64::consts::PI;
 
 /// Λ of the family (the paper's μ = 0.92, R_int = 22).
 pub use crate::paper::LAMBDA;
@@ -188,7 +187,7 @@ pub fn mu_of(r_int: f64) -> f64 {
 
 /// N = round(f π n_c R_int² (Ω² − 1)).
 pub fn n_of(f: f64, r_int: f64, omega: f64) -> usize {
-    (f * PI * crate::units::N_CLOSE * r_int * r_int * (omega * omega - 1.0)).round() as usize
+    crate::units::n_of_f(f, r_int, omega)
 }
 
 fn models() -> Vec<HydroModel> {
