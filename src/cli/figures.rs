@@ -10,14 +10,15 @@
 //!   hydrostatics), the P_1 histograms of the inelastic-wall and swapped
 //!   variants, and the box equation of state against the hard-disk
 //!   references. Nothing is re-simulated.
+//! * Fig. 8, the phase diagram, from the full-suite golden scalars and
+//!   classification texts ([`super::fig8`]).
 //! * The hydrostatic Figs. 2, 3, 4 and 9 are recomputed
 //!   ([`crate::sweep::figures::write_all`], seconds; deterministic).
 //!
 //! Figures of the full suite that are not here: the snapshot pictures
-//! (Fig. 5) and Fig. 10, whose data the goldens do not store, and the Fig. 8
-//! phase diagram and Table I, which the goldens hold only as scalars and a
-//! classification text; they are in the full report (`validate report
-//! --suite full --out …`).
+//! (Fig. 5) and Fig. 10, whose data the goldens do not store, and Table I,
+//! which the goldens hold only as scalars; they are in the full report
+//! (`validate report --suite full --out …`).
 use crate::Error;
 use crate::harness::scene::{Plot, Series};
 use std::collections::BTreeMap;
@@ -43,11 +44,12 @@ struct Table {
     cols: BTreeMap<String, Vec<f64>>,
 }
 
-fn bad(path: &Path, why: impl std::fmt::Display) -> Error {
+/// Bad input naming the golden file and what is wrong with it (exit 2).
+pub(super) fn bad(path: &Path, why: impl std::fmt::Display) -> Error {
     crate::InvalidParameter::new(
         "--golden-dir",
         path.display(),
-        format!("a golden folder with readable full-suite CSVs ({why})"),
+        format!("a golden folder with readable full-suite goldens ({why})"),
     )
     .into()
 }
@@ -141,6 +143,7 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
         eos_box(&golden)?,
     ];
     write_figures(&out, &plots, &mut index)?;
+    index.push(super::fig8::write(&golden, &out)?);
     // The hydrostatic figures, recomputed.
     match crate::sweep::figures::write_all(&out) {
         Ok(w) => {
@@ -169,8 +172,8 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
     index.push(String::new());
     index.push(
         "Not here: Fig. 5 (snapshot pictures) and Fig. 10, whose data the goldens do not store, \
-         and Fig. 8 and Table I, held in the goldens only as scalars and a classification text; \
-         `validate report --suite full --out DIR/report.md` draws them (about 25 minutes on 2 cores)."
+         and Table I, held in the goldens only as scalars; \
+         `validate report --suite full --out DIR/report.md` draws them (about 45 minutes on 2 cores)."
             .to_string(),
     );
     let text = index.join("\n") + "\n";
@@ -180,7 +183,7 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
     crate::status!(
         a.verbosity,
         "figures: wrote {} figures and INDEX.md into {}",
-        plots.len() + 4,
+        plots.len() + 5,
         out.display()
     );
     Ok(0)

@@ -10,6 +10,7 @@ pub mod args;
 pub mod compare_hydro;
 pub mod completions;
 pub mod error;
+pub mod fig8;
 pub mod figures;
 pub mod flags;
 pub mod growth;

@@ -811,35 +811,20 @@ pub(crate) mod tests {
     #[test]
     fn bad_inputs_name_their_parameter() {
         use crate::Param;
-        let new = |d: Domain, n: usize, mu: f64| MdConfig::new(d, n, mu, 1);
-        assert_eq!(
-            param_of(new(paper_domain(22.0, 1.0, None), 100, 0.92)),
-            Param::Omega
-        );
-        assert_eq!(
-            param_of(new(paper_domain(1.0, 4.0, None), 100, 0.92)),
-            Param::RInt
-        );
-        assert_eq!(
-            param_of(new(paper_domain(22.0, 4.0, None), 100, 0.0)),
-            Param::Mu
-        );
-        assert_eq!(
-            param_of(new(paper_domain(22.0, 4.0, None), 100, f64::NAN)),
-            Param::Mu
-        );
-        assert_eq!(
-            param_of(new(paper_domain(22.0, 4.0, Some(1.5)), 100, 0.92)),
-            Param::MuWall
-        );
-        assert_eq!(
-            param_of(new(paper_domain(22.0, 4.0, None), 0, 0.92)),
-            Param::N
-        );
-        assert_eq!(
-            param_of(new(paper_domain(22.0, 4.0, None), 100_000, 0.92)),
-            Param::N
-        );
+        // (R_int, Ω, μ_w, N, μ) and the parameter each bad value names.
+        let cases = [
+            (22.0, 1.0, None, 100, 0.92, Param::Omega),
+            (1.0, 4.0, None, 100, 0.92, Param::RInt),
+            (22.0, 4.0, None, 100, 0.0, Param::Mu),
+            (22.0, 4.0, None, 100, f64::NAN, Param::Mu),
+            (22.0, 4.0, Some(1.5), 100, 0.92, Param::MuWall),
+            (22.0, 4.0, None, 0, 0.92, Param::N),
+            (22.0, 4.0, None, 100_000, 0.92, Param::N),
+        ];
+        for (r_int, omega, mu_wall, n, mu, param) in cases {
+            let cfg = MdConfig::new(paper_domain(r_int, omega, mu_wall), n, mu, 1);
+            assert_eq!(param_of(cfg), param, "{r_int} {omega} {mu_wall:?} {n} {mu}");
+        }
         assert_eq!(param_of(paper(100).with_tc(-1.0)), Param::Tc);
         assert_eq!(
             param_of(

@@ -287,3 +287,68 @@ fn figures_are_byte_stable_and_hold_no_run_time() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `validate figures` draws Fig. 8 from the full-suite goldens alone: every
+/// MD point of the classification text and the dense-border scene, the
+/// hydrostatic lines as the golden scalars give them, and the dilute MD
+/// border at the midpoint of the refined bracket; the stored folder is
+/// what the command writes.
+#[test]
+fn figures_draw_fig8_from_the_goldens() {
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
+    let d = scratch("figures-fig8");
+    let o = validate(&[
+        "figures",
+        "--golden-dir",
+        golden.to_str().unwrap(),
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let json = |name: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(golden.join(name)).unwrap()).unwrap()
+    };
+    let fig8 = json("paper_fig8_phase_diagram.json");
+    let dense = json("paper_md_dense_border_full.json");
+    let dilute = json("paper_md_dilute_border_full.json");
+    let points = std::fs::read_to_string(d.join("fig8_points.csv")).unwrap();
+    let n_class = fig8["texts"]["classification"]
+        .as_str()
+        .unwrap()
+        .split(';')
+        .filter(|e| !e.trim().is_empty())
+        .count();
+    let n_dense = dense["texts"].as_object().unwrap().len();
+    assert_eq!(points.lines().count(), 1 + n_class + n_dense, "{points}");
+    let lines = std::fs::read_to_string(d.join("fig8_lines.csv")).unwrap();
+    let m3 = fig8["scalars"]["marginal_low_omega3"]["value"].as_f64().unwrap();
+    assert!(
+        lines.lines().any(|l| l.starts_with("marginal,3,")
+            && l.split(',').nth(2).unwrap().parse::<f64>().unwrap() == m3),
+        "{lines}"
+    );
+    let bracket = dilute["texts"]["dilute_border_omega4"].as_str().unwrap();
+    let (a, b) = bracket
+        .trim_matches(|c| c == '(' || c == ')')
+        .split_once(',')
+        .unwrap();
+    let mid = 0.5 * (a.trim().parse::<f64>().unwrap() + b.trim().parse::<f64>().unwrap());
+    let binodal = std::fs::read_to_string(d.join("fig8_binodal.csv")).unwrap();
+    let low4: f64 = binodal
+        .lines()
+        .find(|l| l.starts_with("4,"))
+        .and_then(|l| l.split(',').nth(1))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(low4, mid, "{binodal}");
+    assert!(std::fs::read_to_string(d.join("fig8.svg")).unwrap().contains("<svg"));
+    for f in ["fig8_points.csv", "fig8_lines.csv", "fig8_binodal.csv", "INDEX.md"] {
+        assert_eq!(
+            std::fs::read(golden.join("figures").join(f)).ok(),
+            std::fs::read(d.join(f)).ok(),
+            "golden/figures/{f} is stale: regenerate it with `validate figures`"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
