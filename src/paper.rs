@@ -16,6 +16,18 @@ pub const LAMBDA_PRINTED: f64 = 81.09;
 /// Λ = (2π/3)(1 − μ) R_int² = 81.0950… at the paper's μ and R_int.
 pub const LAMBDA: f64 = crate::units::lambda_of(MU, R_INT);
 
+/// One row of the paper's Table I: case letter, Ω, N and ⟨A_k²⟩/a_0² ±
+/// error for k = 1, 2, 3 (μ = 0.92, R_int = 22).
+pub type TableIRow = (&'static str, f64, usize, [(f64, f64); 3]);
+
+/// The paper's Table I: ⟨A_k²⟩/a_0² of cases (a)–(d).
+pub const TABLE_I: [TableIRow; 4] = [
+    ("a", 3.0, 2634, [(0.66, 0.05), (0.04, 0.02), (0.03, 0.02)]),
+    ("b", 4.0, 5267, [(0.39, 0.04), (0.05, 0.02), (0.03, 0.03)]),
+    ("c", 2.25, 1000, [(0.30, 0.08), (0.07, 0.01), (0.02, 0.02)]),
+    ("d", 3.0, 1250, [(0.77, 0.05), (0.28, 0.09), (0.11, 0.08)]),
+];
+
 /// Λ as a point of a scene's (Ω, Λ) grid: the paper's exact [`LAMBDA`],
 /// named on purpose, or any other value.
 ///

@@ -11,13 +11,14 @@
 //!   variants, and the box equation of state against the hard-disk
 //!   references. Nothing is re-simulated.
 //! * Fig. 8, the phase diagram, from the full-suite golden scalars and
-//!   classification texts ([`super::fig8`]).
+//!   classification texts ([`super::fig8`]), and Table I beside the
+//!   paper's values ([`super::table_i`]).
 //! * The hydrostatic Figs. 2, 3, 4 and 9 are recomputed
 //!   ([`crate::sweep::figures::write_all`], seconds; deterministic).
 //!
 //! Figures of the full suite that are not here: the snapshot pictures
-//! (Fig. 5) and Fig. 10, whose data the goldens do not store, and Table I,
-//! which the goldens hold only as scalars; they are in the full report
+//! (Fig. 5), the P_1 and ⟨A_1²⟩ panels of Figs. 6, 7 and Fig. 10, whose
+//! curves the goldens do not store; they are in the full report
 //! (`validate report --suite full --out …`).
 use crate::Error;
 use crate::harness::scene::{Plot, Series};
@@ -144,6 +145,7 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
     ];
     write_figures(&out, &plots, &mut index)?;
     index.push(super::fig8::write(&golden, &out)?);
+    index.push(super::table_i::write(&golden, &out)?);
     // The hydrostatic figures, recomputed.
     match crate::sweep::figures::write_all(&out) {
         Ok(w) => {
@@ -171,8 +173,7 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
     }
     index.push(String::new());
     index.push(
-        "Not here: Fig. 5 (snapshot pictures) and Fig. 10, whose data the goldens do not store, \
-         and Table I, held in the goldens only as scalars; \
+        "Not here: Fig. 5 (snapshot pictures), Figs. 6, 7 (P_1 and ⟨A_1²⟩ panels) and Fig. 10, whose curves the goldens do not store; \
          `validate report --suite full --out DIR/report.md` draws them (about 45 minutes on 2 cores)."
             .to_string(),
     );

@@ -21,6 +21,7 @@ pub mod md_csv;
 pub mod report;
 pub mod signals;
 pub mod sweep;
+pub mod table_i;
 
 /// Top-level arguments.
 #[derive(Debug, Parser)]

@@ -291,10 +291,11 @@ fn figures_are_byte_stable_and_hold_no_run_time() {
 /// `validate figures` draws Fig. 8 from the full-suite goldens alone: every
 /// MD point of the classification text and the dense-border scene, the
 /// hydrostatic lines as the golden scalars give them, and the dilute MD
-/// border at the midpoint of the refined bracket; the stored folder is
-/// what the command writes.
+/// border at the midpoint of the refined bracket; Table I with every
+/// case's stored value beside the paper's; the stored folder is what the
+/// command writes.
 #[test]
-fn figures_draw_fig8_from_the_goldens() {
+fn figures_draw_fig8_and_table_i_from_the_goldens() {
     let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
     let d = scratch("figures-fig8");
     let o = validate(&[
@@ -343,7 +344,21 @@ fn figures_draw_fig8_from_the_goldens() {
         .unwrap();
     assert_eq!(low4, mid, "{binodal}");
     assert!(std::fs::read_to_string(d.join("fig8.svg")).unwrap().contains("<svg"));
-    for f in ["fig8_points.csv", "fig8_lines.csv", "fig8_binodal.csv", "INDEX.md"] {
+    let main = json("paper_md_main_full.json");
+    let table = std::fs::read_to_string(d.join("table_i.csv")).unwrap();
+    assert_eq!(table.lines().count(), 1 + 4 * 3, "{table}");
+    let b1 = main["scalars"]["table_i_b_k1"]["value"].as_f64().unwrap();
+    let row = table.lines().find(|l| l.starts_with("b,4,5267,1,")).unwrap();
+    assert_eq!(row.split(',').nth(6).unwrap().parse::<f64>().unwrap(), b1, "{row}");
+    assert!(row.contains(",0.39,0.04,"), "the paper's (b) k = 1: {row}");
+    for f in [
+        "fig8_points.csv",
+        "fig8_lines.csv",
+        "fig8_binodal.csv",
+        "table_i.csv",
+        "table_i.md",
+        "INDEX.md",
+    ] {
         assert_eq!(
             std::fs::read(golden.join("figures").join(f)).ok(),
             std::fs::read(d.join(f)).ok(),

@@ -70,16 +70,12 @@ const CASES: [(Case, Wants); 12] = [
 /// A row of Table I: (case letter, key, [⟨A_k²⟩/a_0² ± error for k = 1, 2, 3]).
 type TableRow = (&'static str, &'static str, [(f64, f64); 3]);
 
-/// Table I of the paper.
+/// Table I of the paper ([`crate::paper::TABLE_I`]) with our run keys.
 const TABLE_I: [TableRow; 4] = [
-    ("a", "o3_n2634", [(0.66, 0.05), (0.04, 0.02), (0.03, 0.02)]),
-    ("b", "o4_n5267", [(0.39, 0.04), (0.05, 0.02), (0.03, 0.03)]),
-    (
-        "c",
-        "o225_n1000",
-        [(0.30, 0.08), (0.07, 0.01), (0.02, 0.02)],
-    ),
-    ("d", "o3_n1250", [(0.77, 0.05), (0.28, 0.09), (0.11, 0.08)]),
+    ("a", "o3_n2634", crate::paper::TABLE_I[0].3),
+    ("b", "o4_n5267", crate::paper::TABLE_I[1].3),
+    ("c", "o225_n1000", crate::paper::TABLE_I[2].3),
+    ("d", "o3_n1250", crate::paper::TABLE_I[3].3),
 ];
 
 /// Fig. 5 panels: (letter, key, the paper's state).

@@ -36,17 +36,18 @@ const F_TEST_LEVEL: f64 = 0.01;
 /// A Table I case: letter, case, the paper's ⟨A_k²⟩/a_0² ± error, k = 1..3.
 type TableCase = (&'static str, Case, [(f64, f64); 3]);
 
-/// Table I (a) and (b) with the paper's values of ⟨A_k²⟩/a_0², k = 1..3.
+/// Table I (a) and (b) with the paper's values of ⟨A_k²⟩/a_0², k = 1..3
+/// ([`crate::paper::TABLE_I`]).
 const TABLE_AB: [TableCase; 2] = [
     (
         "a",
         Case::paper("o3_n2634_long", 3.0, 2634),
-        [(0.66, 0.05), (0.04, 0.02), (0.03, 0.02)],
+        crate::paper::TABLE_I[0].3,
     ),
     (
         "b",
         Case::paper("o4_n5267_long", 4.0, 5267),
-        [(0.39, 0.04), (0.05, 0.02), (0.03, 0.03)],
+        crate::paper::TABLE_I[1].3,
     ),
 ];
 
