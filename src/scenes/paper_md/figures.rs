@@ -325,3 +325,87 @@ pub fn table_i_rows(
         });
     }
 }
+
+/// Figure data stored as golden tables, so that `validate figures`
+/// redraws the MD figures with no MD (record-only: nothing compares
+/// them; the statistical pins are the scalars). Every table has the
+/// columns `omega [1]`, `n [1]` naming the run of each row, in the order
+/// of `runs`.
+pub mod stored {
+    use super::{CaseRun, Lengths, a1_time_series, com_series};
+    use crate::harness::{Column, GoldenItem, GoldenRule};
+
+    fn table(name: &str, names: &[&str], rows: Vec<Vec<f64>>) -> GoldenItem {
+        let columns = names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| Column {
+                name: (*n).into(),
+                values: rows.iter().map(|r| r[i]).collect(),
+                rule: GoldenRule::RecordOnly,
+                error_column: None,
+            })
+            .collect();
+        GoldenItem::Table {
+            name: name.into(),
+            columns,
+        }
+    }
+
+    fn id(run: &CaseRun) -> [f64; 2] {
+        [run.case.omega, run.case.n as f64]
+    }
+
+    /// `{name}`: the P_1 histograms, `a1sq [1]`, `p1 [1]`, `p1_err [1]`.
+    pub fn p1(name: &str, runs: &[&CaseRun]) -> GoldenItem {
+        let mut rows = Vec::new();
+        for r in runs {
+            for i in 0..r.p1.bins.len() {
+                rows.push(
+                    [id(r).as_slice(), &[r.p1.bins[i], r.p1.density[i], r.p1.error[i]]].concat(),
+                );
+            }
+        }
+        table(name, &["omega [1]", "n [1]", "a1sq [1]", "p1 [1]", "p1_err [1]"], rows)
+    }
+
+    /// `{name}`: the snapshot positions, `t [d/sqrt(T_0/m)]`, `x [d]`, `y [d]`
+    /// (runs without a frame are left out).
+    pub fn snapshots(name: &str, runs: &[&CaseRun]) -> GoldenItem {
+        let mut rows = Vec::new();
+        for r in runs {
+            let Some(f) = &r.frame else { continue };
+            for p in &f.positions {
+                rows.push([id(r).as_slice(), &[f.time, p[0], p[1]]].concat());
+            }
+        }
+        let cols = ["omega [1]", "n [1]", "t [d/sqrt(T_0/m)]", "x [d]", "y [d]"];
+        table(name, &cols, rows)
+    }
+
+    /// `{name}`: the Fig. 6 A_1²/a_0² series ([`a1_time_series`]),
+    /// `cpp [collisions per disk]`, `a1sq [1]`.
+    pub fn a1_series(name: &str, runs: &[&CaseRun], len: &Lengths) -> GoldenItem {
+        let mut rows = Vec::new();
+        for r in runs {
+            let s = a1_time_series(r, len);
+            for (x, y) in s.x.iter().zip(&s.y) {
+                rows.push([id(r).as_slice(), &[*x, *y]].concat());
+            }
+        }
+        table(name, &["omega [1]", "n [1]", "cpp [collisions per disk]", "a1sq [1]"], rows)
+    }
+
+    /// `{name}`: the Fig. 6 centre-of-mass trajectories ([`com_series`]),
+    /// `x_com [d]`, `y_com [d]`.
+    pub fn com(name: &str, runs: &[&CaseRun], len: &Lengths) -> GoldenItem {
+        let mut rows = Vec::new();
+        for r in runs {
+            let Some(s) = com_series(r, len) else { continue };
+            for (x, y) in s.x.iter().zip(&s.y) {
+                rows.push([id(r).as_slice(), &[*x, *y]].concat());
+            }
+        }
+        table(name, &["omega [1]", "n [1]", "x_com [d]", "y_com [d]"], rows)
+    }
+}

@@ -150,6 +150,7 @@ impl Scene for MainFigures {
         fig6(&mut out, &get, &self.len);
         fig7(&mut out, &get);
         table_i(&mut out, &get);
+        figure_goldens(&mut out, &get, &self.len);
         for run in &runs {
             let (w, note) = figures::work_points(run, &self.len);
             out.work.extend(w);
@@ -168,6 +169,25 @@ impl Scene for MainFigures {
 }
 
 type Get<'a> = dyn Fn(&str) -> Option<&'a CaseRun> + 'a;
+
+/// The curves of Figs. 5, 6 and 7 as record-only golden tables
+/// ([`figures::stored`]): `fig5_snapshots`, `fig6_snapshots`, `fig6_a1`,
+/// `fig6_com`, `fig7_p1`, each in its figure's panel order.
+fn figure_goldens<'a>(out: &mut SceneOutput, get: &Get<'a>, len: &Lengths) {
+    let runs = |keys: &mut dyn Iterator<Item = &'static str>| -> Vec<&'a CaseRun> {
+        keys.filter_map(|k| get(k)).collect()
+    };
+    let fig5 = runs(&mut FIG5.iter().map(|p| p.1));
+    let fig6 = runs(&mut FIG6_ROWS.iter().map(|p| p.1));
+    let fig7 = runs(&mut FIG7.iter().map(|p| p.1));
+    out.golden.extend([
+        figures::stored::snapshots("fig5_snapshots", &fig5),
+        figures::stored::snapshots("fig6_snapshots", &fig6),
+        figures::stored::a1_series("fig6_a1", &fig6, len),
+        figures::stored::com("fig6_com", &fig6, len),
+        figures::stored::p1("fig7_p1", &fig7),
+    ]);
+}
 
 fn fig5<'a>(out: &mut SceneOutput, get: &Get<'a>) {
     for (letter, key, state) in FIG5 {

@@ -158,6 +158,11 @@ impl Scene for WallVariant {
             out.golden.push(figures::golden_mean(run));
         }
         let all: Vec<&CaseRun> = runs.iter().map(|(r, _)| *r).collect();
+        // The figure's curves, record-only, for `validate figures`.
+        out.golden.extend([
+            figures::stored::p1("p1", &all),
+            figures::stored::snapshots("snapshots", &all),
+        ]);
         out.plots.push(figures::p1_plot(
             "p1",
             &format!("{}: P_1(A_1²/a_0²)", self.title()),
