@@ -10,16 +10,17 @@
 //!   hydrostatics), the P_1 histograms of the inelastic-wall and swapped
 //!   variants, and the box equation of state against the hard-disk
 //!   references. Nothing is re-simulated.
+//! * Figs. 5, 6, 7 and 10 (snapshots to scale, centre-of-mass and
+//!   A_1²/a_0² series, P_1 histograms) from the record-only golden tables
+//!   of the paper's MD scenes ([`super::md_figures`]).
 //! * Fig. 8, the phase diagram, from the full-suite golden scalars and
 //!   classification texts ([`super::fig8`]), and Table I beside the
 //!   paper's values ([`super::table_i`]).
 //! * The hydrostatic Figs. 2, 3, 4 and 9 are recomputed
 //!   ([`crate::sweep::figures::write_all`], seconds; deterministic).
 //!
-//! Figures of the full suite that are not here: the snapshot pictures
-//! (Fig. 5), the P_1 and ⟨A_1²⟩ panels of Figs. 6, 7 and Fig. 10, whose
-//! curves the goldens do not store; they are in the full report
-//! (`validate report --suite full --out …`).
+//! Every figure of the paper and Table I are here; the full report
+//! (`validate report --suite full --out …`) draws them from new runs.
 use crate::Error;
 use crate::harness::scene::{Plot, Series};
 use std::collections::BTreeMap;
@@ -40,7 +41,7 @@ pub struct FiguresArgs {
 }
 
 /// A golden CSV: its `#` lines (key → value) and its columns by name.
-struct Table {
+pub(super) struct Table {
     meta: BTreeMap<String, String>,
     cols: BTreeMap<String, Vec<f64>>,
 }
@@ -55,7 +56,8 @@ pub(super) fn bad(path: &Path, why: impl std::fmt::Display) -> Error {
     .into()
 }
 
-fn read_table(path: &Path) -> Result<Table, Error> {
+/// Read a golden CSV (bad input naming it when unreadable).
+pub(super) fn read_table(path: &Path) -> Result<Table, Error> {
     let text = std::fs::read_to_string(path).map_err(|e| bad(path, e))?;
     let mut meta = BTreeMap::new();
     for l in text.lines().take_while(|l| l.starts_with('#')) {
@@ -84,7 +86,8 @@ fn read_table(path: &Path) -> Result<Table, Error> {
 }
 
 impl Table {
-    fn col(&self, name: &str, path: &Path) -> Result<Vec<f64>, Error> {
+    /// Column `name` (bad input naming it when absent).
+    pub(super) fn col(&self, name: &str, path: &Path) -> Result<Vec<f64>, Error> {
         self.cols
             .get(name)
             .cloned()
@@ -97,7 +100,7 @@ impl Table {
     }
 
     /// The provenance lines for the index.
-    fn provenance(&self) -> String {
+    pub(super) fn provenance(&self) -> String {
         ["scene", "commit", "date", "command"]
             .iter()
             .filter_map(|k| self.meta.get(*k).map(|v| format!("{k}: {v}")))
@@ -106,7 +109,8 @@ impl Table {
     }
 }
 
-fn series(label: &str, x: Vec<f64>, y: Vec<f64>, err: Option<Vec<f64>>, points: bool) -> Series {
+/// A plot series.
+pub(super) fn series(label: &str, x: Vec<f64>, y: Vec<f64>, err: Option<Vec<f64>>, points: bool) -> Series {
     Series {
         label: label.into(),
         x,
@@ -144,6 +148,9 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
         eos_box(&golden)?,
     ];
     write_figures(&out, &plots, &mut index)?;
+    let (md_plots, md_rows) = super::md_figures::figures(&golden, &out)?;
+    index.extend(md_rows);
+    write_figures(&out, &md_plots, &mut index)?;
     index.push(super::fig8::write(&golden, &out)?);
     index.push(super::table_i::write(&golden, &out)?);
     // The hydrostatic figures, recomputed.
@@ -173,8 +180,9 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
     }
     index.push(String::new());
     index.push(
-        "Not here: Fig. 5 (snapshot pictures), Figs. 6, 7 (P_1 and ⟨A_1²⟩ panels) and Fig. 10, whose curves the goldens do not store; \
-         `validate report --suite full --out DIR/report.md` draws them (about 45 minutes on 2 cores)."
+        "Every figure of the paper (Figs. 1–10) and Table I is here. The full report \
+         (`validate report --suite full --out DIR/report.md`, about 45 minutes on 2 cores) \
+         draws them again from new runs, with their checks."
             .to_string(),
     );
     let text = index.join("\n") + "\n";
@@ -184,14 +192,14 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
     crate::status!(
         a.verbosity,
         "figures: wrote {} figures and INDEX.md into {}",
-        plots.len() + 5,
+        plots.len() + md_plots.len() + 8,
         out.display()
     );
     Ok(0)
 }
 
 /// A figure, what it shows (index text) and what it is drawn from.
-type Figure = (Plot, String, String);
+pub(super) type Figure = (Plot, String, String);
 
 /// Fig. 1: the density profile, MD (full run) against hydrostatics.
 fn fig1_profile(golden: &Path) -> Result<Figure, Error> {
