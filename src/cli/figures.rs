@@ -205,8 +205,8 @@ fn fig1_profile(golden: &Path) -> Result<Figure, Error> {
                 t.param("omega").unwrap_or(f64::NAN),
                 t.param("n").unwrap_or(f64::NAN)
             ),
-            x_label: "r / R_int".into(),
-            y_label: "n / n_c".into(),
+            x_label: "r / R_int [1]".into(),
+            y_label: "n / n_c [1]".into(),
             log_x: false,
             log_y: false,
             series: vec![
@@ -269,8 +269,8 @@ fn p1_histograms(golden: &Path) -> Result<Figure, Error> {
         Plot {
             name: "p1_histograms".into(),
             title: "P_1(A_1²/a_0²) of the wall variants (full runs)".into(),
-            x_label: "A_1²/a_0²".into(),
-            y_label: "P_1".into(),
+            x_label: "A_1²/a_0² [1]".into(),
+            y_label: "P_1 (density in A_1²/a_0²) [1]".into(),
             log_x: false,
             log_y: false,
             series: p1_series,
@@ -285,7 +285,12 @@ fn eos_box(golden: &Path) -> Result<Figure, Error> {
     let p = golden.join("md_eos_box_full__z.csv");
     let t = read_table(&p)?;
     let nu = t.col("nu", &p)?;
-    let henderson: Vec<f64> = nu
+    // Henderson as a curve (100 steps over the MD range), not joined dots.
+    let (lo, hi) = nu
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let fine: Vec<f64> = (0..=100).map(|i| lo + (hi - lo) * i as f64 / 100.0).collect();
+    let henderson: Vec<f64> = fine
         .iter()
         .map(|&v| crate::reference::eos::henderson(v))
         .collect::<Result<_, _>>()
@@ -294,13 +299,13 @@ fn eos_box(golden: &Path) -> Result<Figure, Error> {
         Plot {
             name: "eos_box".into(),
             title: "hard-disk Z(ν): MD in the periodic box (full runs) against Henderson".into(),
-            x_label: "ν".into(),
-            y_label: "Z = p/(nT)".into(),
+            x_label: "area fraction ν = n π d²/4 [1]".into(),
+            y_label: "Z = p/(nT) [1]".into(),
             log_x: false,
             log_y: false,
             series: vec![
                 md_series(&t, &p, nu.clone(), "z_md")?,
-                series("Henderson", nu, henderson, None, false),
+                series("Henderson", fine, henderson, None, false),
             ],
         },
         "box equation of state (check 2)".into(),

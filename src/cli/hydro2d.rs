@@ -306,7 +306,7 @@ pub struct FieldArgs {
     pub svg: PathBuf,
 }
 
-/// Run `validate hydro field`: the density `ν = 1/Z` of the branch's state
+/// Run `validate hydro field`: the density `n/n_c = 1/Z` of the branch's state
 /// of largest A₁²/a₀² on the full annulus (mirror image for θ < 0), grey
 /// scale from white (dilute) to black (densest), as SVG.
 ///
@@ -332,7 +332,7 @@ pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
         source: std::io::Error::other(e),
     };
     let title = format!(
-        "ν = 1/Z, Ω = {}, Λ = {}, {} setting, f = {:.5}, A1²/a0² = {:.4}",
+        "Density n/n_c = 1/Z, Ω = {}, Λ = {}, {} setting, f = {:.5}, A1²/a0² = {:.4}",
         p.omega(),
         p.lambda(),
         p.setting().name(),
@@ -351,7 +351,7 @@ pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
             cells.push((r0, r1, t0, t1, 1.0 / z[i * w + j]));
         }
     }
-    let svg = crate::plot::field::annulus_field_svg(&title, p.omega(), &cells).map_err(draw_err)?;
+    let svg = crate::plot::field::annulus_field_svg(&title, "n/n_c = 1/Z [1]", p.omega(), &cells).map_err(draw_err)?;
     crate::io::write_atomic(&a.svg, svg.as_bytes()).map_err(|e| draw_err(e.to_string()))?;
     super::hydro::wrote_line(
         &a.svg,

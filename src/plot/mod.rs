@@ -1,17 +1,21 @@
 //! Plotting: the report's curve plots (SVG via plotters) and their CSV.
 //!
 //! One look for every figure:
-//! * 720 × 480 px, drawn at [`SCALE`]× that resolution inside a
+//! * 720 × 600 px, drawn at [`SCALE`]× that resolution inside a
 //!   `viewBox`, so curves are smooth and markers sit at quarter-pixel
 //!   positions (plotters' SVG backend rounds to whole backend pixels);
-//! * series differ by colour (Okabe–Ito, colour-blind safe, without its
-//!   yellow: [`PALETTE`]), by marker shape and by dash pattern;
-//! * markers are hollow and error bars are drawn over them with caps
-//!   wider than the marker, so even short bars stay visible;
-//! * log axes are true log scales (decade ticks, labels in data units);
-//! * linear axes end on a tick ([`nice_range`]), so the last tick is shown;
-//! * the legend sits below the axes, never over the data;
-//! * the title shrinks to fit the width instead of being clipped.
+//! * text sized for print at one journal column ([`PRINT_WIDTH_CM`] =
+//!   8.5 cm): no text below [`MIN_TEXT_PT`] = 7 pt there ([`pt_px`]);
+//! * series differ by colour ([`PALETTE`]: Okabe–Ito without its yellow,
+//!   plus two of Tol's), and also in greyscale: by marker shape and
+//!   filling, and by dash pattern ([`look`]);
+//! * markers are hollow; error bars are drawn where they reach beyond the
+//!   marker, and a note under the legend says so where some do not;
+//! * axis ranges are fitted to the data ([`fitted_range`],
+//!   [`fitted_log_range`]); log axes are true log scales with labels in
+//!   data units; a tick within round-off of 0 reads `0`;
+//! * the title is set above the axes, wrapped onto more lines rather than
+//!   shrunk; the legend sits below the axes, never over the data.
 //!
 //! [`field`] draws the 2-D hydrostatic states (`validate hydro field`);
 //! the Ω–f phase diagram ([`crate::sweep::phase`]) uses this module's
@@ -26,18 +30,62 @@ use plotters::coord::Shift;
 use plotters::coord::combinators::IntoLogRange;
 use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// Nominal size of a figure in px.
-pub const SIZE: (u32, u32) = (720, 480);
+pub const SIZE: (u32, u32) = (720, 600);
+
+/// Print width the figures are laid out for: one journal column, cm.
+pub const PRINT_WIDTH_CM: f64 = 8.5;
+
+/// Smallest text at [`PRINT_WIDTH_CM`], pt (the referee's rule).
+pub const MIN_TEXT_PT: f64 = 7.0;
+
+/// Tick labels and the legend, pt at print width.
+pub const TICK_PT: f64 = 7.0;
+/// Axis labels, pt at print width.
+pub const LABEL_PT: f64 = 8.0;
+/// The title, pt at print width.
+pub const TITLE_PT: f64 = 8.5;
+
+/// Nominal px of `pt` points on a figure `width` px wide printed
+/// [`PRINT_WIDTH_CM`] wide (1 pt = 2.54/72 cm).
+pub fn pt_px(pt: f64, width: f64) -> f64 {
+    pt * 2.54 / 72.0 / PRINT_WIDTH_CM * width
+}
+
+/// The font size to hand plotters for text `size` nominal px tall (its
+/// SVG backend writes `font-size` = whole part of the given size / 1.24,
+/// hence the rounding up).
+pub fn font(size: f64) -> f64 {
+    (size * 1.24 * SCALE as f64).ceil()
+}
+
+/// Tick and legend text on a [`SIZE`] figure, nominal px.
+pub fn tick_px() -> f64 {
+    pt_px(TICK_PT, SIZE.0 as f64)
+}
+
+/// Axis-label text on a [`SIZE`] figure, nominal px.
+pub fn label_px() -> f64 {
+    pt_px(LABEL_PT, SIZE.0 as f64)
+}
+
+/// Width estimate of `text` at `size` px (sans-serif, DejaVu or
+/// Helvetica, averages about 0.55 em per character of mixed text).
+pub fn text_width(text: &str, size: f64) -> f64 {
+    0.55 * size * text.chars().count() as f64
+}
 
 /// Drawing resolution per nominal px.
 pub const SCALE: u32 = 4;
 
 /// Okabe & Ito (2008) colour-blind-safe palette, yellow left out (it
 /// vanishes on white): blue, vermillion, bluish green, reddish purple,
-/// sky blue, orange, black.
-pub const PALETTE: [RGBColor; 7] = [
+/// sky blue, orange, black; then Tol's (2021) wine and grey, so that nine
+/// series get nine colours.
+pub const PALETTE: [RGBColor; 9] = [
     RGBColor(0x00, 0x72, 0xB2),
     RGBColor(0xD5, 0x5E, 0x00),
     RGBColor(0x00, 0x9E, 0x73),
@@ -45,6 +93,8 @@ pub const PALETTE: [RGBColor; 7] = [
     RGBColor(0x56, 0xB4, 0xE9),
     RGBColor(0xE6, 0x9F, 0x00),
     RGBColor(0x00, 0x00, 0x00),
+    RGBColor(0x88, 0x22, 0x55),
+    RGBColor(0x88, 0x88, 0x88),
 ];
 
 /// Marker shapes, in the order series get them.
@@ -60,6 +110,8 @@ pub enum Marker {
     Diamond,
     /// Diagonal cross.
     Cross,
+    /// Upright plus.
+    Plus,
 }
 
 /// Dash patterns, in the order line series get them.
@@ -73,19 +125,48 @@ pub enum Dash {
     Dotted,
     /// Short dashes.
     Short,
+    /// Dash, dot.
+    DashDot,
+    /// Long dash, two dots.
+    DashDotDot,
+    /// Long dash, short dash.
+    LongShort,
 }
 
-/// The look of series `k`: colour, marker, dash.
-pub fn look(k: usize) -> (RGBColor, Marker, Dash) {
-    const M: [Marker; 5] = [
-        Marker::Circle,
-        Marker::Square,
-        Marker::Triangle,
-        Marker::Diamond,
-        Marker::Cross,
+/// The line styles in the order line series get them: seven, each told
+/// apart without colour.
+pub const DASHES: [Dash; 7] = [
+    Dash::Solid,
+    Dash::Dashed,
+    Dash::Dotted,
+    Dash::DashDot,
+    Dash::Short,
+    Dash::DashDotDot,
+    Dash::LongShort,
+];
+
+/// The look of series `k`: colour, marker (and whether it is filled),
+/// dash. Markers: circle, square, triangle, diamond, cross hollow, then
+/// the four filled and a plus, so ten point series differ in greyscale;
+/// lines: the seven [`DASHES`].
+pub fn look(k: usize) -> (RGBColor, (Marker, bool), Dash) {
+    const M: [(Marker, bool); 10] = [
+        (Marker::Circle, false),
+        (Marker::Square, false),
+        (Marker::Triangle, false),
+        (Marker::Diamond, false),
+        (Marker::Cross, false),
+        (Marker::Circle, true),
+        (Marker::Square, true),
+        (Marker::Triangle, true),
+        (Marker::Diamond, true),
+        (Marker::Plus, false),
     ];
-    const D: [Dash; 4] = [Dash::Solid, Dash::Dashed, Dash::Dotted, Dash::Short];
-    (PALETTE[k % PALETTE.len()], M[k % M.len()], D[k % D.len()])
+    (
+        PALETTE[k % PALETTE.len()],
+        M[k % M.len()],
+        DASHES[k % DASHES.len()],
+    )
 }
 
 /// Nominal px → drawing units.
@@ -138,6 +219,60 @@ pub fn decade_range(lo: f64, hi: f64) -> (f64, f64) {
     (a, b)
 }
 
+/// A linear axis range fitted to data in `[lo, hi]`: each end moves out
+/// to the next tick of [`nice_range`] if that costs at most 6 % of the
+/// span, else by a 3 % margin. A zero-width range is opened around its
+/// value.
+pub fn fitted_range(lo: f64, hi: f64) -> (f64, f64) {
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        let d = 0.5 * lo.abs().max(1.0);
+        (lo - d, hi + d)
+    };
+    let span = hi - lo;
+    let (a, b, _) = nice_range(lo, hi);
+    let a = if lo - a <= 0.06 * span {
+        a
+    } else {
+        lo - 0.03 * span
+    };
+    let b = if b - hi <= 0.06 * span {
+        b
+    } else {
+        hi + 0.03 * span
+    };
+    (a, b)
+}
+
+/// A log axis range fitted to data in `[lo, hi]` (both > 0): as
+/// [`fitted_range`] in log10, ends snapping to a decade within 0.15 of a
+/// decade; the range holds at least one decade tick and spans at least
+/// 0.3 decades.
+pub fn fitted_log_range(lo: f64, hi: f64) -> (f64, f64) {
+    let (l, h) = (lo.log10(), hi.log10());
+    let (l, h) = if h - l < 0.3 {
+        let m = 0.5 * (l + h);
+        (m - 0.15, m + 0.15)
+    } else {
+        (l, h)
+    };
+    let pad = 0.03 * (h - l);
+    let snap_lo = (l + 1e-9).floor();
+    let snap_hi = (h - 1e-9).ceil();
+    let mut a = if l - snap_lo <= 0.15 { snap_lo } else { l - pad };
+    let mut b = if snap_hi - h <= 0.15 { snap_hi } else { h + pad };
+    // At least one decade inside: else the labels would be the ends only.
+    if a.ceil() > b.floor() {
+        if a.ceil() - b < a - a.floor() {
+            b = a.ceil();
+        } else {
+            a = a.floor();
+        }
+    }
+    (10f64.powf(a), 10f64.powf(b))
+}
+
 /// A tick label: plain decimals for moderate numbers, `1e-5` otherwise,
 /// no trailing zeros.
 pub fn tick_label(v: f64) -> String {
@@ -145,7 +280,7 @@ pub fn tick_label(v: f64) -> String {
         return "0".into();
     }
     let a = v.abs();
-    if !(1e-3..1e5).contains(&a) {
+    if !(1e-3..1e4).contains(&a) {
         let e = a.log10().floor();
         let m = v / 10f64.powf(e);
         if (m.abs() - 1.0).abs() < 1e-9 {
@@ -158,6 +293,33 @@ pub fn tick_label(v: f64) -> String {
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" { "0".into() } else { s.to_string() }
+}
+
+/// The tick label of `v` on a linear axis spanning `span`: a tick within
+/// round-off of 0 (|v| < 1e-9 span, e.g. plotters' `-1.11e-16`) reads `0`.
+pub fn axis_tick_label(v: f64, span: f64) -> String {
+    if v.abs() < 1e-9 * span.abs() {
+        "0".into()
+    } else {
+        tick_label(v)
+    }
+}
+
+/// The longest tick label (characters) a linear axis `[a, b]` or a log
+/// axis (decade labels) shows: what the label area must hold.
+pub fn tick_chars(a: f64, b: f64, log: bool) -> usize {
+    let labels: Vec<String> = if log {
+        let (p, q) = (a.log10().ceil() as i32, b.log10().floor() as i32);
+        (p..=q.max(p)).map(|e| tick_label(10f64.powi(e))).collect()
+    } else {
+        let step = nice_step(b - a, 6.0);
+        let k0 = (a / step).ceil() as i64;
+        let k1 = (b / step).floor() as i64;
+        (k0..=k1.max(k0))
+            .map(|k| axis_tick_label(k as f64 * step, b - a))
+            .collect()
+    };
+    labels.iter().map(|l| l.chars().count()).max().unwrap_or(1)
 }
 
 /// One plotted point: (x, y, optional error-bar ends).
@@ -187,6 +349,9 @@ fn points(plot: &Plot) -> Vec<Vec<Point>> {
         .collect()
 }
 
+/// Marker radius, nominal px.
+pub const MARKER_R: f64 = 5.5;
+
 /// Draw a marker of `kind` centred at backend point `c`, radius `r`
 /// (drawing units), outlined or filled by `style`.
 pub fn marker<DB: DrawingBackend>(
@@ -198,81 +363,149 @@ pub fn marker<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let (x, y) = c;
+    let poly = |v: Vec<(i32, i32)>| {
+        if style.filled {
+            area.draw(&Polygon::new(v, style)).map_err(e)
+        } else {
+            area.draw(&PathElement::new(v, style)).map_err(e)
+        }
+    };
     match kind {
         Marker::Circle => area.draw(&Circle::new(c, r, style)).map_err(e),
         Marker::Square => {
             // A closed path, not plotters' Rectangle: its SVG rect
             // ignores the stroke width.
             let q = (r as f64 * 0.85).round() as i32;
-            if style.filled {
-                return area
-                    .draw(&Rectangle::new([(x - q, y - q), (x + q, y + q)], style))
-                    .map_err(e);
-            }
-            area.draw(&PathElement::new(
-                vec![
-                    (x - q, y - q),
-                    (x + q, y - q),
-                    (x + q, y + q),
-                    (x - q, y + q),
-                    (x - q, y - q),
-                ],
-                style,
-            ))
-            .map_err(e)
+            poly(vec![
+                (x - q, y - q),
+                (x + q, y - q),
+                (x + q, y + q),
+                (x - q, y + q),
+                (x - q, y - q),
+            ])
         }
         Marker::Triangle => {
             let h = (r as f64 * 1.1).round() as i32;
             let w = (r as f64 * 0.95).round() as i32;
-            area.draw(&PathElement::new(
-                vec![
-                    (x, y - h),
-                    (x + w, y + h * 2 / 3),
-                    (x - w, y + h * 2 / 3),
-                    (x, y - h),
-                ],
-                style,
-            ))
-            .map_err(e)
+            poly(vec![
+                (x, y - h),
+                (x + w, y + h * 2 / 3),
+                (x - w, y + h * 2 / 3),
+                (x, y - h),
+            ])
         }
         Marker::Diamond => {
             let d = (r as f64 * 1.15).round() as i32;
-            area.draw(&PathElement::new(
-                vec![(x, y - d), (x + d, y), (x, y + d), (x - d, y), (x, y - d)],
-                style,
-            ))
-            .map_err(e)
+            poly(vec![
+                (x, y - d),
+                (x + d, y),
+                (x, y + d),
+                (x - d, y),
+                (x, y - d),
+            ])
         }
-        Marker::Cross => {
-            area.draw(&PathElement::new(
-                vec![(x - r, y - r), (x + r, y + r)],
-                style,
-            ))
-            .map_err(e)?;
-            area.draw(&PathElement::new(
-                vec![(x - r, y + r), (x + r, y - r)],
-                style,
-            ))
-            .map_err(e)
+        Marker::Cross | Marker::Plus => {
+            let (a, b) = if kind == Marker::Cross {
+                ([(x - r, y - r), (x + r, y + r)], [(x - r, y + r), (x + r, y - r)])
+            } else {
+                let q = (r as f64 * 1.25).round() as i32;
+                ([(x - q, y), (x + q, y)], [(x, y - q), (x, y + q)])
+            };
+            let st = ShapeStyle {
+                filled: false,
+                ..style
+            };
+            area.draw(&PathElement::new(a.to_vec(), st)).map_err(e)?;
+            area.draw(&PathElement::new(b.to_vec(), st)).map_err(e)
         }
     }
 }
 
-/// Dash and gap lengths (drawing units) of a pattern.
-pub fn dash_lengths(d: Dash) -> Option<(i32, i32)> {
+/// The on/off lengths (drawing units) of a dash pattern, repeated along
+/// the line; `None` for a solid line.
+pub fn dash_lengths(d: Dash) -> Option<Vec<i32>> {
+    let v = |l: &[f64]| Some(l.iter().map(|&x| px(x)).collect());
     match d {
         Dash::Solid => None,
-        Dash::Dashed => Some((px(7.0), px(4.0))),
-        Dash::Dotted => Some((px(1.5), px(2.5))),
-        Dash::Short => Some((px(3.5), px(2.5))),
+        Dash::Dashed => v(&[9.0, 5.0]),
+        Dash::Dotted => v(&[2.0, 3.5]),
+        Dash::Short => v(&[4.5, 3.5]),
+        Dash::DashDot => v(&[9.0, 3.5, 2.0, 3.5]),
+        Dash::DashDotDot => v(&[9.0, 3.0, 2.0, 3.0, 2.0, 3.0]),
+        Dash::LongShort => v(&[12.0, 3.5, 5.0, 3.5]),
     }
 }
 
-/// A legend entry's width in nominal px (sample + label).
+/// The "on" pieces of the polyline `pts` (backend coordinates) under the
+/// on/off `pattern`, which runs on across vertices.
+pub fn dash_pieces(pts: &[(i32, i32)], pattern: &[i32]) -> Vec<Vec<(i32, i32)>> {
+    let mut out: Vec<Vec<(i32, i32)>> = Vec::new();
+    if pts.len() < 2 || pattern.is_empty() {
+        return out;
+    }
+    let (mut k, mut left) = (0usize, pattern[0] as f64);
+    let mut cur: Vec<(i32, i32)> = vec![pts[0]];
+    for w in pts.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        let (dx, dy) = ((q.0 - p.0) as f64, (q.1 - p.1) as f64);
+        let len = (dx * dx + dy * dy).sqrt();
+        let mut at = 0.0;
+        while len - at > left {
+            at += left;
+            let c = (
+                p.0 + (dx * at / len).round() as i32,
+                p.1 + (dy * at / len).round() as i32,
+            );
+            if k % 2 == 0 {
+                if cur.last() != Some(&c) {
+                    cur.push(c);
+                }
+                out.push(std::mem::take(&mut cur));
+            } else {
+                cur = vec![c];
+            }
+            k = (k + 1) % pattern.len();
+            left = pattern[k] as f64;
+        }
+        left -= len - at;
+        if k % 2 == 0 && cur.last() != Some(&q) {
+            cur.push(q);
+        }
+    }
+    if k % 2 == 0 && cur.len() >= 2 {
+        out.push(cur);
+    }
+    out
+}
+
+/// Draw the polyline `pts` (backend coordinates) in `dash` with `style`.
+///
+/// # Errors
+/// The backend's message.
+pub fn draw_line<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pts: &[(i32, i32)],
+    dash: Dash,
+    style: ShapeStyle,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    match dash_lengths(dash) {
+        None => area.draw(&PathElement::new(pts.to_vec(), style)).map_err(e),
+        Some(pattern) => {
+            for piece in dash_pieces(pts, &pattern) {
+                area.draw(&PathElement::new(piece, style)).map_err(e)?;
+            }
+            Ok(())
+        }
+    }
+}
+
+/// Width in px of the line sample of a legend entry.
+const SAMPLE_W: f64 = 40.0;
+
+/// A legend entry's width in nominal px (sample + gap + label + gap).
 fn entry_width(label: &str) -> f64 {
-    // The naive font estimate of plotters without a font backend:
-    // 0.7 em per character, em = size / 1.24².
-    34.0 + 12.0 / 1.24 / 1.24 * 0.7 * label.chars().count() as f64 + 14.0
+    SAMPLE_W + 8.0 + text_width(label, tick_px()) + 26.0
 }
 
 /// Legend rows (entry indices) packed left to right within `width` px.
@@ -319,64 +552,105 @@ pub fn render_svg(plot: &Plot) -> Result<String, String> {
         let root =
             SVGBackend::with_string(&mut svg, (SIZE.0 * SCALE, SIZE.1 * SCALE)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let xs = if plot.log_x {
-            Axis::Log(decade_range(x0, x1))
+        let (xa, xb) = if plot.log_x {
+            fitted_log_range(x0, x1)
         } else {
-            let (a, b, _) = nice_range(x0, x1);
-            Axis::Lin(a, b)
+            fitted_range(x0, x1)
         };
-        let ys = if plot.log_y {
-            Axis::Log(decade_range(y0, y1))
+        let (ya, yb) = if plot.log_y {
+            fitted_log_range(y0, y1)
         } else {
-            let (a, b, _) = nice_range(y0, y1);
-            Axis::Lin(a, b)
+            fitted_range(y0, y1)
         };
-        match (xs, ys) {
-            (Axis::Lin(a, b), Axis::Lin(c, d)) => draw(&root, plot, &data, a..b, c..d)?,
-            (Axis::Lin(a, b), Axis::Log((c, d))) => {
-                draw(&root, plot, &data, a..b, (c..d).log_scale())?
-            }
-            (Axis::Log((a, b)), Axis::Lin(c, d)) => {
-                draw(&root, plot, &data, (a..b).log_scale(), c..d)?
-            }
-            (Axis::Log((a, b)), Axis::Log((c, d))) => {
-                draw(&root, plot, &data, (a..b).log_scale(), (c..d).log_scale())?
-            }
+        let span = |a: f64, b: f64, log: bool| if log { (b / a).log10() } else { b - a };
+        let ax = AxisInfo {
+            x_span: span(xa, xb, plot.log_x),
+            y_span: span(ya, yb, plot.log_y),
+            x_log: plot.log_x,
+            y_log: plot.log_y,
+            x_range: (xa, xb),
+            y_range: (ya, yb),
+            x_log_range: plot.log_x.then_some((xa, xb)),
+            y_log_range: plot.log_y.then_some((ya, yb)),
+            y_chars: tick_chars(ya, yb, plot.log_y),
+        };
+        match (plot.log_x, plot.log_y) {
+            (false, false) => draw(&root, plot, &data, xa..xb, ya..yb, &ax)?,
+            (false, true) => draw(&root, plot, &data, xa..xb, (ya..yb).log_scale(), &ax)?,
+            (true, false) => draw(&root, plot, &data, (xa..xb).log_scale(), ya..yb, &ax)?,
+            (true, true) => draw(
+                &root,
+                plot,
+                &data,
+                (xa..xb).log_scale(),
+                (ya..yb).log_scale(),
+                &ax,
+            )?,
         }
         root.present().map_err(|e| e.to_string())?;
     }
     // The drawing is SCALE× the nominal size; the viewBox keeps it, the
-    // width and height make it 720 × 480 on screen.
+    // width and height make it SIZE on screen.
     Ok(shown_at(svg, SIZE))
 }
 
-/// The title's font size: 18 px, shrunk (to 10 px at least) until the
-/// naive width estimate fits `width` − 24 px.
-pub fn title_size(title: &str, width: f64) -> f64 {
-    let est = |s: f64| s / 1.24 / 1.24 * 0.7 * title.chars().count() as f64;
-    let mut size = 18.0;
-    while size > 10.0 && est(size) > width - 24.0 {
-        size -= 0.5;
-    }
-    size
+/// A title set in lines at [`TITLE_PT`], wrapped at spaces to fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TitleBlock {
+    /// The lines.
+    pub lines: Vec<String>,
+    /// Font size, nominal px.
+    pub size: f64,
 }
 
-/// The chart builder of every figure: the margins (8, 22, 4 px left,
-/// right, top) and the label areas (42 px under, 66 px left of the axes).
+impl TitleBlock {
+    /// `title` wrapped to fit a figure `width` px wide (12 px margins).
+    pub fn new(title: &str, width: f64) -> Self {
+        let size = pt_px(TITLE_PT, width);
+        let room = width - 24.0;
+        let mut lines: Vec<String> = Vec::new();
+        for word in title.split(' ') {
+            match lines.last_mut() {
+                Some(l) if text_width(&format!("{l} {word}"), size) <= room => {
+                    l.push(' ');
+                    l.push_str(word);
+                }
+                _ => lines.push(word.to_string()),
+            }
+        }
+        TitleBlock { lines, size }
+    }
+
+    /// Height of the band the title takes, nominal px.
+    pub fn height(&self) -> f64 {
+        if self.lines.is_empty() {
+            0.0
+        } else {
+            1.25 * self.size * self.lines.len() as f64 + 10.0
+        }
+    }
+}
+
+/// The chart builder of every figure: the margins (8, 26, 8 px left,
+/// right, top), the label area under the axes (tick + axis label) and
+/// left of them (for `y_chars` tick characters and the axis label).
 pub fn chart_builder<'a, 'b, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
+    y_chars: usize,
 ) -> ChartBuilder<'a, 'b, DB> {
     let mut b = ChartBuilder::on(area);
+    let (t, l) = (tick_px(), label_px());
     b.margin_left(px(8.0))
-        .margin_right(px(22.0))
-        .margin_top(px(4.0))
-        .x_label_area_size(px(42.0))
-        .y_label_area_size(px(66.0));
+        .margin_right(px(26.0))
+        .margin_top(px(8.0))
+        .x_label_area_size(px(t + 1.3 * l + 16.0))
+        .y_label_area_size(px(text_width(&"0".repeat(y_chars), t) + 1.3 * l + 18.0));
     b
 }
 
-/// The grid of every figure: 12/13 pt tick and axis labels, light grey
-/// major and minor lines, black axes, 4 px tick marks.
+/// The grid of every figure: tick labels at [`TICK_PT`] and axis labels
+/// at [`LABEL_PT`] (print size), light grey major and minor lines, black
+/// axes, 6 px tick marks.
 pub fn grid_style<'m, 'a, 'b, X, Y, DB>(
     mesh: &'m mut plotters::chart::MeshStyle<'a, 'b, X, Y, DB>,
 ) -> &'m mut plotters::chart::MeshStyle<'a, 'b, X, Y, DB>
@@ -385,37 +659,40 @@ where
     Y: Ranged,
     DB: DrawingBackend,
 {
-    mesh.label_style(("sans-serif", 12.0 * SCALE as f64))
-        .axis_desc_style(("sans-serif", 13.0 * SCALE as f64))
+    mesh.label_style(("sans-serif", font(tick_px())))
+        .axis_desc_style(("sans-serif", font(label_px())))
         .bold_line_style(RGBColor(0xdd, 0xdd, 0xdd).stroke_width(px(1.0) as u32))
         .light_line_style(RGBColor(0xf2, 0xf2, 0xf2).stroke_width(px(0.5) as u32))
-        .axis_style(BLACK.stroke_width(px(1.0) as u32))
-        .set_all_tick_mark_size(px(4.0))
+        .axis_style(BLACK.stroke_width(px(1.2) as u32))
+        .set_all_tick_mark_size(px(6.0))
+        .x_labels(6)
+        .y_labels(6)
 }
 
-/// Draw `title` centred in the band `area` of height `h` px.
+/// Draw the title `t` centred in the band `area` (of height `t.height()`).
 ///
 /// # Errors
 /// The backend's message.
 pub fn draw_title<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    title: &str,
-    size: f64,
-    h: f64,
+    t: &TitleBlock,
 ) -> Result<(), String> {
     let (w, _) = area.dim_in_pixel();
-    area.draw(&Text::new(
-        title.to_string(),
-        (w as i32 / 2, px(h / 2.0 + 2.0)),
-        ("sans-serif", size * SCALE as f64)
-            .into_font()
-            .color(&BLACK)
-            .pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Center,
-                plotters::style::text_anchor::VPos::Center,
-            )),
-    ))
-    .map_err(|e| e.to_string())
+    for (i, line) in t.lines.iter().enumerate() {
+        area.draw(&Text::new(
+            line.clone(),
+            (w as i32 / 2, px(6.0 + 1.25 * t.size * (i as f64 + 0.5))),
+            ("sans-serif", font(t.size))
+                .into_font()
+                .color(&BLACK)
+                .pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Center,
+                )),
+        ))
+        .map_err(|e| e.to_string())?;
+    }
+    Ok(())
 }
 
 /// One legend entry: a line sample (with its dash) and/or a marker
@@ -434,12 +711,17 @@ pub struct LegendEntry {
     pub width: f64,
 }
 
+/// Height of one legend row, nominal px.
+fn row_h() -> f64 {
+    1.45 * tick_px()
+}
+
 /// Height in px of a legend of `rows` rows.
 pub fn legend_height(rows: &[Vec<usize>]) -> f64 {
     if rows.is_empty() || rows.iter().all(Vec::is_empty) {
         0.0
     } else {
-        8.0 + 18.0 * rows.len() as f64
+        8.0 + row_h() * rows.len() as f64
     }
 }
 
@@ -447,6 +729,27 @@ pub fn legend_height(rows: &[Vec<usize>]) -> f64 {
 pub fn legend_layout(entries: &[LegendEntry], width: f64) -> Vec<Vec<usize>> {
     let labels: Vec<&str> = entries.iter().map(|e| e.label.as_str()).collect();
     legend_rows(&labels, width)
+}
+
+/// Left-aligned text at `(x, y)` (drawing units, vertically centred) at
+/// the tick size.
+fn left_text<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    at: (i32, i32),
+) -> Result<(), String> {
+    area.draw(&Text::new(
+        text.to_string(),
+        at,
+        ("sans-serif", font(tick_px()))
+            .into_font()
+            .color(&BLACK)
+            .pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Center,
+            )),
+    ))
+    .map_err(|e| e.to_string())
 }
 
 /// Draw the legend `entries` in `rows` into `area` (a band below the axes).
@@ -458,56 +761,36 @@ pub fn draw_legend<DB: DrawingBackend>(
     entries: &[LegendEntry],
     rows: &[Vec<usize>],
 ) -> Result<(), String> {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    let mut y = px(12.0);
+    let mut y = px(4.0 + 0.5 * row_h());
     for row in rows {
-        let mut x = px(72.0);
+        let mut x = px(LEGEND_LEFT);
         for &k in row {
             let en = &entries[k];
             let st = en.colour.stroke_width(px(en.width) as u32);
             if let Some(dash) = en.dash {
-                let (a, b) = (x, x + px(26.0));
-                match dash_lengths(dash) {
-                    None => area
-                        .draw(&PathElement::new(vec![(a, y), (b, y)], st))
-                        .map_err(err)?,
-                    Some((on, off)) => {
-                        let mut p = a;
-                        while p < b {
-                            let q = (p + on).min(b);
-                            area.draw(&PathElement::new(vec![(p, y), (q, y)], st))
-                                .map_err(err)?;
-                            p = q + off;
-                        }
-                    }
-                }
+                draw_line(area, &[(x, y), (x + px(SAMPLE_W), y)], dash, st)?;
             }
             if let Some((mk, filled)) = en.marker {
                 let style = if filled {
                     en.colour.filled()
                 } else {
-                    en.colour.stroke_width(px(1.6) as u32)
+                    en.colour.stroke_width(px(1.8) as u32)
                 };
-                marker(area, mk, (x + px(13.0), y), px(3.5), style)?;
+                marker(area, mk, (x + px(SAMPLE_W / 2.0), y), px(MARKER_R), style)?;
             }
-            area.draw(&Text::new(
-                en.label.clone(),
-                (x + px(32.0), y),
-                ("sans-serif", 12.0 * SCALE as f64)
-                    .into_font()
-                    .color(&BLACK)
-                    .pos(plotters::style::text_anchor::Pos::new(
-                        plotters::style::text_anchor::HPos::Left,
-                        plotters::style::text_anchor::VPos::Center,
-                    )),
-            ))
-            .map_err(err)?;
+            left_text(area, &en.label, (x + px(SAMPLE_W + 8.0), y))?;
             x += px(entry_width(&en.label));
         }
-        y += px(18.0);
+        y += px(row_h());
     }
     Ok(())
 }
+
+/// Left edge of the legend, nominal px.
+const LEGEND_LEFT: f64 = 24.0;
+
+/// The note under the legend where some error bars are not drawn.
+pub const SMALL_BARS_NOTE: &str = "Error bars smaller than the symbol are not drawn.";
 
 /// The SVG text of a drawing made at [`SCALE`]× `size`, shown at `size`
 /// (the viewBox keeps the drawing's units).
@@ -520,9 +803,101 @@ pub fn shown_at(svg: String, size: (u32, u32)) -> String {
     )
 }
 
-enum Axis {
-    Lin(f64, f64),
-    Log((f64, f64)),
+/// What the layout needs to know of the axes: the span of a linear
+/// axis (data units) or of a log axis (decades), and the widest y label.
+struct AxisInfo {
+    x_span: f64,
+    y_span: f64,
+    x_log: bool,
+    y_log: bool,
+    /// The ranges of the axes, for a point inside them.
+    x_range: (f64, f64),
+    y_range: (f64, f64),
+    /// `Some(range)` on a log axis.
+    x_log_range: Option<(f64, f64)>,
+    y_log_range: Option<(f64, f64)>,
+    y_chars: usize,
+}
+
+/// A value inside the x range (for the other coordinate of a y mark).
+fn x_any(ax: &AxisInfo) -> f64 {
+    ax.x_range.0
+}
+
+/// A value inside the y range (for the other coordinate of an x mark).
+fn y_any(ax: &AxisInfo) -> f64 {
+    ax.y_range.0
+}
+
+/// Decades below which a log axis labels 2 and 5 × 10^k too.
+const FEW_DECADES: f64 = 2.5;
+
+/// The marks of a log axis over `[a, b]`: every m × 10^k (m = 1 … 9)
+/// inside, with whether it is labelled (10^k always; 2 and 5 × 10^k
+/// too on an axis of fewer than [`FEW_DECADES`] decades).
+pub fn log_ticks(a: f64, b: f64) -> Vec<(f64, bool)> {
+    let few = (b / a).log10() < FEW_DECADES;
+    let mut out = Vec::new();
+    let (k0, k1) = (a.log10().floor() as i32, b.log10().ceil() as i32);
+    for k in k0..=k1 {
+        for m in 1..=9 {
+            let v = f64::from(m) * 10f64.powi(k);
+            if v >= a * (1.0 - 1e-9) && v <= b * (1.0 + 1e-9) {
+                out.push((v, m == 1 || (few && (m == 2 || m == 5))));
+            }
+        }
+    }
+    out
+}
+
+/// Draw the marks of a log axis: minor and labelled ticks, the labels
+/// (ours, not plotters': it labels only whole decades, and none below
+/// the first one inside the range), and a grid line at each label.
+fn draw_log_axis<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    (xr, yr): (std::ops::Range<i32>, std::ops::Range<i32>),
+    ticks: &[(i32, f64, bool)],
+    vertical: bool,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let axis = BLACK.stroke_width(px(1.2) as u32);
+    let grid = RGBColor(0xdd, 0xdd, 0xdd).stroke_width(px(1.0) as u32);
+    for &(c, v, labelled) in ticks {
+        let len = if labelled { px(6.0) } else { px(3.5) };
+        let (tick, line, at, pos) = if vertical {
+            (
+                [(xr.start - len, c), (xr.start, c)],
+                [(xr.start, c), (xr.end, c)],
+                (xr.start - len - px(4.0), c),
+                Pos::new(HPos::Right, VPos::Center),
+            )
+        } else {
+            (
+                [(c, yr.end), (c, yr.end + len)],
+                [(c, yr.start), (c, yr.end)],
+                (c, yr.end + len + px(4.0)),
+                Pos::new(HPos::Center, VPos::Top),
+            )
+        };
+        if labelled {
+            root.draw(&PathElement::new(line.to_vec(), grid)).map_err(e)?;
+            root.draw(&Text::new(
+                tick_label(v),
+                at,
+                ("sans-serif", font(tick_px())).into_font().color(&BLACK).pos(pos),
+            ))
+            .map_err(e)?;
+        }
+        root.draw(&PathElement::new(tick.to_vec(), axis)).map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Whether an error bar from `ylo` to `yhi` (backend units) ends within
+/// 2 px of the marker of radius `r`: then it is left out (a bar inside
+/// its marker reads as a glyph, not as an error).
+fn bar_is_short(ylo: i32, yhi: i32, r: i32) -> bool {
+    (ylo - yhi).abs() < 2 * (r + px(2.0))
 }
 
 fn draw<XS, YS>(
@@ -531,6 +906,7 @@ fn draw<XS, YS>(
     data: &[Vec<Point>],
     xs: XS,
     ys: YS,
+    ax: &AxisInfo,
 ) -> Result<(), String>
 where
     XS: AsRangedCoord<Value = f64>,
@@ -540,46 +916,96 @@ where
 {
     let err = |e: &dyn std::fmt::Display| e.to_string();
     let width = SIZE.0 as f64;
-    let size = title_size(&plot.title, width);
-    let title_h = 34.0;
+    let title = TitleBlock::new(&plot.title, width);
+    let title_h = title.height();
     let labels: Vec<&str> = plot.series.iter().map(|s| s.label.as_str()).collect();
-    let rows = legend_rows(&labels, width - 80.0);
-    let legend_h = legend_height(&rows);
+    let rows = legend_rows(&labels, width - 2.0 * LEGEND_LEFT);
+    let r = px(MARKER_R);
+    // Do some bars fall inside their marker? Decided on the final
+    // coordinates below; the note's row is reserved when any series
+    // with errors has points (a note row that stays empty is harmless).
+    let has_bars = plot.series.iter().zip(data).any(|(s, d)| {
+        s.points && d.iter().any(|p| p.2.is_some())
+    });
+    let note_h = if has_bars { row_h() } else { 0.0 };
+    let legend_h = legend_height(&rows) + note_h;
     let (top, rest) = root.split_vertically(px(title_h));
     let chart_h = SIZE.1 as f64 - title_h - legend_h;
     let (chart_area, legend_area) = rest.split_vertically(px(chart_h));
-    draw_title(&top, &plot.title, size, title_h)?;
-    let mut chart = chart_builder(&chart_area)
+    draw_title(&top, &title)?;
+    let mut chart = chart_builder(&chart_area, ax.y_chars)
         .build_cartesian_2d(xs, ys)
         .map_err(|e| err(&e))?;
-    let fmt = |v: &f64| tick_label(*v);
-    grid_style(&mut chart.configure_mesh())
+    // Linear axes: plotters' ticks (near-zero snapped). Log axes: no
+    // plotters grid or labels; [`draw_log_axis`] marks them.
+    let fx = |v: &f64| {
+        if ax.x_log {
+            String::new()
+        } else {
+            axis_tick_label(*v, ax.x_span)
+        }
+    };
+    let fy = |v: &f64| {
+        if ax.y_log {
+            String::new()
+        } else {
+            axis_tick_label(*v, ax.y_span)
+        }
+    };
+    let mut mesh = chart.configure_mesh();
+    grid_style(&mut mesh)
         .x_desc(plot.x_label.clone())
         .y_desc(plot.y_label.clone())
-        .x_label_formatter(&fmt)
-        .y_label_formatter(&fmt)
-        .x_labels(8)
-        .y_labels(8)
-        .draw()
-        .map_err(|e| err(&e))?;
-    let line_w = px(2.0) as u32;
-    let r = px(3.5);
-    let cap = px(4.0);
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy);
+    if ax.x_log {
+        mesh.disable_x_mesh().x_labels(0);
+    }
+    if ax.y_log {
+        mesh.disable_y_mesh().y_labels(0);
+    }
+    mesh.draw().map_err(|e| err(&e))?;
+    let range = chart.plotting_area().get_pixel_range();
+    if let Some((a, b)) = ax.x_log_range {
+        let t: Vec<(i32, f64, bool)> = log_ticks(a, b)
+            .into_iter()
+            .map(|(v, l)| (chart.backend_coord(&(v, y_any(ax))).0, v, l))
+            .collect();
+        draw_log_axis(root, range.clone(), &t, false)?;
+    }
+    if let Some((a, b)) = ax.y_log_range {
+        let t: Vec<(i32, f64, bool)> = log_ticks(a, b)
+            .into_iter()
+            .map(|(v, l)| (chart.backend_coord(&(x_any(ax), v)).1, v, l))
+            .collect();
+        draw_log_axis(root, range.clone(), &t, true)?;
+    }
+    let line_w = px(2.2) as u32;
+    let cap = px(MARKER_R + 1.0);
+    let mut short_bars = 0usize;
     for (k, (s, d)) in plot.series.iter().zip(data).enumerate() {
-        let (colour, mk, dash) = look(k);
-        let line = colour.stroke_width(line_w);
+        let (colour, (mk, filled), dash) = look(k);
         if s.points {
-            // Hollow markers, then the error bars over them.
             for &(x, y, _) in d {
                 let c = chart.backend_coord(&(x, y));
-                marker(root, mk, c, r, colour.stroke_width(px(1.6) as u32))?;
+                let style = if filled {
+                    colour.filled()
+                } else {
+                    colour.stroke_width(px(1.8) as u32)
+                };
+                marker(root, mk, c, r, style)?;
             }
+            // The error bars, where they reach beyond the marker.
             for &(x, y, b) in d {
                 let Some((lo, hi)) = b else { continue };
                 let lo = if lo > 0.0 || !plot.log_y { lo } else { y };
                 let (cx, ylo) = chart.backend_coord(&(x, lo));
                 let (_, yhi) = chart.backend_coord(&(x, hi));
-                let st = colour.stroke_width(px(1.3) as u32);
+                if bar_is_short(ylo, yhi, r) {
+                    short_bars += 1;
+                    continue;
+                }
+                let st = colour.stroke_width(px(1.5) as u32);
                 root.draw(&PathElement::new(vec![(cx, ylo), (cx, yhi)], st))
                     .map_err(|e| err(&e))?;
                 for yy in [ylo, yhi] {
@@ -588,19 +1014,11 @@ where
                 }
             }
         } else {
-            let pts: Vec<(f64, f64)> = d.iter().map(|&(x, y, _)| (x, y)).collect();
-            match dash_lengths(dash) {
-                None => {
-                    chart
-                        .draw_series(LineSeries::new(pts, line))
-                        .map_err(|e| err(&e))?;
-                }
-                Some((on, off)) => {
-                    chart
-                        .draw_series(DashedLineSeries::new(pts, on, off, line))
-                        .map_err(|e| err(&e))?;
-                }
-            }
+            let pts: Vec<(i32, i32)> = d
+                .iter()
+                .map(|&(x, y, _)| chart.backend_coord(&(x, y)))
+                .collect();
+            draw_line(root, &pts, dash, colour.stroke_width(line_w))?;
         }
     }
     // The legend, below the axes.
@@ -613,13 +1031,17 @@ where
             LegendEntry {
                 label: s.label.clone(),
                 colour,
-                marker: s.points.then_some((mk, false)),
+                marker: s.points.then_some(mk),
                 dash: (!s.points).then_some(dash),
-                width: 2.0,
+                width: 2.2,
             }
         })
         .collect();
     draw_legend(&legend_area, &entries, &rows)?;
+    if short_bars > 0 {
+        let y = px(legend_height(&rows) + 0.5 * row_h());
+        left_text(&legend_area, SMALL_BARS_NOTE, (px(LEGEND_LEFT), y))?;
+    }
     Ok(())
 }
 
@@ -637,7 +1059,7 @@ pub fn write_svg(plot: &Plot, path: &Path) -> Result<(), HarnessError> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::harness::scene::Series;
 
@@ -676,10 +1098,10 @@ mod tests {
     }
 
     #[test]
-    fn svg_is_720_by_480_drawn_at_the_scale_and_deterministic() {
+    fn svg_is_720_by_600_drawn_at_the_scale_and_deterministic() {
         let s = render_svg(&plot(false)).unwrap();
         assert!(
-            s.contains("width=\"720\" height=\"480\" viewBox=\"0 0 2880 1920\""),
+            s.contains("width=\"720\" height=\"600\" viewBox=\"0 0 2880 2400\""),
             "{}",
             &s[..200]
         );
@@ -712,6 +1134,140 @@ mod tests {
         assert_eq!(tick_label(2.5e-7), "2.5e-7");
         assert_eq!(tick_label(0.25), "0.25");
         assert_eq!(tick_label(40.0), "40");
+    }
+
+    /// Every `font-size` of an SVG drawn at [`SCALE`], in nominal px.
+    pub(crate) fn font_sizes(svg: &str) -> Vec<f64> {
+        svg.split("font-size=\"")
+            .skip(1)
+            .map(|t| t[..t.find('"').unwrap()].parse::<f64>().unwrap() / SCALE as f64)
+            .collect()
+    }
+
+    /// Issue 26: no text under 7 pt when the figure is printed one
+    /// column (8.5 cm) wide: on 720 px that is 20.9 px, not the 9.7 px
+    /// of before.
+    #[test]
+    fn text_is_at_least_7_pt_at_single_column_width() {
+        let min = pt_px(MIN_TEXT_PT, SIZE.0 as f64);
+        assert!((min - 20.92).abs() < 0.01, "{min}");
+        for log in [false, true] {
+            let sizes = font_sizes(&render_svg(&plot(log)).unwrap());
+            assert!(sizes.len() > 10, "tick, axis, legend and title text");
+            for s in sizes {
+                assert!(s >= min - 1e-9, "{s} px < {min} px");
+            }
+        }
+    }
+
+    /// Issue 26: the title is set above the axes (wrapped, not shrunk),
+    /// and the tick labels sit below it.
+    #[test]
+    fn title_wraps_above_the_axes() {
+        let p = plot(false);
+        let t = TitleBlock::new(&p.title, SIZE.0 as f64);
+        assert!(t.lines.len() >= 2 && t.size >= pt_px(MIN_TEXT_PT, SIZE.0 as f64));
+        assert_eq!(t.lines.join(" "), p.title);
+        for l in &t.lines {
+            assert!(text_width(l, t.size) <= SIZE.0 as f64 - 24.0, "{l}");
+        }
+    }
+
+    /// Issue 26: a tick within round-off of 0 reads `0` (the deviation
+    /// plot showed `-1.11e-16`).
+    #[test]
+    fn near_zero_ticks_snap_to_zero() {
+        assert_eq!(axis_tick_label(-1.1102230246251565e-16, 0.6), "0");
+        assert_eq!(axis_tick_label(1e-12, 1e-3), "0");
+        assert_eq!(axis_tick_label(-0.1, 0.6), "-0.1");
+        assert_eq!(axis_tick_label(2e-7, 1e-6), "2e-7");
+        assert_ne!(tick_label(-1.1102230246251565e-16), "0", "the raw label does not snap");
+    }
+
+    /// Issue 26: axis ranges fit the data: a histogram whose bars dip
+    /// under 0 does not get an axis down to −10, a log axis does not
+    /// carry decades without data.
+    #[test]
+    fn ranges_are_fitted_to_the_data() {
+        // P_1-like: values 0 … 35.4, error bars down to −0.3.
+        let (a, b) = fitted_range(-0.3, 35.4);
+        assert!(a < -0.3 && a > -0.3 - 0.06 * 35.7, "{a}");
+        assert!((35.4..35.4 + 0.06 * 35.7).contains(&b), "{b}");
+        // Data that end near a tick keep that tick.
+        assert_eq!(fitted_range(0.0, 0.98), (0.0, 1.0));
+        // Ω from 3 to 5: the axis starts at 3, not at 1.
+        assert_eq!(fitted_range(3.0, 5.0), (3.0, 5.0));
+        // Log: P from 3e-3 to 0.062 → within 0.15 decades of the data.
+        let (a, b) = fitted_log_range(3e-3, 0.062);
+        assert!(a <= 3e-3 && a >= 3e-3 / 10f64.powf(0.15), "{a}");
+        assert!(b >= 0.062 && b <= 0.062 * 10f64.powf(0.15), "{b}");
+        // Ends near a decade snap to it.
+        assert_eq!(fitted_log_range(0.012, 0.95), (0.01, 1.0));
+        // At least one decade tick inside a narrow range.
+        let (a, b) = fitted_log_range(0.2, 0.6);
+        assert!(a.log10().ceil() <= b.log10().floor(), "{a} {b}");
+        // And in a drawn SVG: no tick label −10 for the P_1-like data.
+        let mut p = plot(false);
+        p.series.truncate(1);
+        p.series[0].y = vec![0.0, 35.0, 0.2];
+        p.series[0].err = Some(vec![0.3, 0.4, 0.3]);
+        let s = render_svg(&p).unwrap();
+        let texts: Vec<&str> = s.lines().map(str::trim).collect();
+        assert!(!texts.contains(&"-10") && !texts.contains(&"-5"), "fitted y axis");
+    }
+
+    /// Issue 26: bars shorter than the marker are not drawn as a glyph
+    /// through it; a note under the legend says so. Long bars are drawn,
+    /// with no note.
+    #[test]
+    fn short_error_bars_get_a_note_long_ones_are_drawn() {
+        let mut p = plot(false);
+        p.series.truncate(1);
+        p.series[0].err = Some(vec![1e-6, 1e-6, 1e-6]);
+        let s = render_svg(&p).unwrap();
+        assert!(s.contains(SMALL_BARS_NOTE));
+        p.series[0].err = Some(vec![0.05, 0.05, 0.05]);
+        let s = render_svg(&p).unwrap();
+        assert!(!s.contains(SMALL_BARS_NOTE));
+        // Three bars, each a stem and two caps, in the series' colour.
+        let paths = s
+            .lines()
+            .filter(|l| l.contains("#0072B2") && l.contains("polyline"))
+            .count();
+        assert_eq!(paths, 9);
+    }
+
+    /// Issue 26: series differ without colour: ten point series by
+    /// marker shape and filling, seven line series by dash; nine
+    /// colours before one repeats.
+    #[test]
+    fn series_differ_in_greyscale() {
+        let marks: std::collections::HashSet<String> =
+            (0..10).map(|k| format!("{:?}", look(k).1)).collect();
+        assert_eq!(marks.len(), 10);
+        let dashes: std::collections::HashSet<String> =
+            (0..7).map(|k| format!("{:?}", dash_lengths(look(k).2))).collect();
+        assert_eq!(dashes.len(), 7);
+        let colours: std::collections::HashSet<(u8, u8, u8)> =
+            (0..9).map(|k| look(k).0.rgb()).collect();
+        assert_eq!(colours.len(), 9);
+        // A greyscale printer: the dash patterns are told apart by their
+        // on/off lengths, not their colour.
+        for (k, a) in DASHES.iter().enumerate() {
+            for b in &DASHES[..k] {
+                assert_ne!(dash_lengths(*a), dash_lengths(*b));
+            }
+        }
+    }
+
+    #[test]
+    fn dash_pieces_follow_the_pattern_across_vertices() {
+        let pieces = dash_pieces(&[(0, 0), (10, 0), (10, 10)], &[4, 2]);
+        assert_eq!(pieces[0], vec![(0, 0), (4, 0)]);
+        assert_eq!(pieces[1], vec![(6, 0), (10, 0)]);
+        // The third dash turns the corner.
+        assert_eq!(pieces[2], vec![(10, 2), (10, 6)]);
+        assert_eq!(pieces[3], vec![(10, 8), (10, 10)]);
     }
 
     #[test]

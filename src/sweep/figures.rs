@@ -26,6 +26,12 @@ use std::path::Path;
 /// Solver accuracy of every figure (relative); the value lives in `tol.rs`.
 pub use crate::tol::FIGURE_RTOL;
 
+/// The x label of the Λ axes (the paper's definition, Section II).
+const LAMBDA_LABEL: &str = "Λ = (2π/3)(1−μ)(R_int/d)² [1]";
+
+/// The label of an area-fraction axis (f = N/(π n_c R_int² (Ω²−1))).
+const AREA_FRACTION: &str = "area fraction f [1]";
+
 /// A curve as its x and y columns.
 type Curve = (Vec<f64>, Vec<f64>);
 
@@ -105,8 +111,8 @@ pub fn fig2(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
     let main = plot(
         "fig2",
         "Fig. 2: marginal stability k(f), Ω = 1.5 (unstable below each curve)",
-        "f",
-        "k",
+        AREA_FRACTION,
+        "azimuthal wavenumber k [1]",
         false,
         false,
         curves,
@@ -126,8 +132,8 @@ pub fn fig2(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
             "Fig. 2 inset: k_max vs Λ^½, Ω = 1.5; fit {:.3} + {:.5} Λ^½",
             fit.a, fit.b
         ),
-        "Λ^½",
-        "k_max",
+        "Λ^½ [1]",
+        "k_max [1]",
         false,
         false,
         vec![
@@ -138,44 +144,75 @@ pub fn fig2(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
     Ok(vec![main, inset])
 }
 
-/// The k = 1 marginal curve on the [Λ, f(Ω²−1)/2] plane: a closed line
-/// (f_min branch up in Λ, f_max branch back), or `None` if never unstable.
+/// Points of a curve's Λ grid: enough that the fold at its onset and the
+/// decades above it are drawn without visible corners.
+const CURVE_POINTS: usize = 48;
+
+/// A Λ grid from `start` to `end` (> start) crowded at `start`, where a
+/// curve folds back: ln(Λ/start) = u² ln(end/start), u = i/n (i = 1..n).
+/// Near a fold f − f* ∝ (Λ − Λ*)^½ ∝ u, so the points fall evenly along
+/// the curve there; far from it the spacing is at most 2/n of ln(end/start).
+pub fn fold_grid(start: f64, end: f64, n: usize) -> Vec<f64> {
+    let l = (end / start).ln();
+    (1..=n)
+        .map(|i| {
+            let u = i as f64 / n as f64;
+            start * (u * u * l).exp()
+        })
+        .collect()
+}
+
+/// The k = 1 marginal curve on the [Λ, f(Ω²−1)/2] plane, for Λ up to
+/// `end`: a closed line (f_max branch from `end` down to the onset Λ*,
+/// where f_min = f_max, then the f_min branch back up), or `None` if
+/// never unstable. The onset is found on `coarse` and refined by
+/// bisection; the curve is then sampled on a [`fold_grid`] from Λ*.
 fn marginal_curve(
     omega: f64,
     setting: WallSetting,
-    lambdas: &[f64],
+    coarse: &[f64],
     notes: &mut Vec<String>,
     fig: &str,
 ) -> Result<Option<Curve>, SweepError> {
     let scale = 0.5 * (omega * omega - 1.0);
-    let mut rows = Vec::new();
-    for &l in lambdas {
+    let interval = |l: f64, notes: &mut Vec<String>| -> Result<Option<(f64, f64)>, SweepError> {
         let p = HydroParams::new(omega, l, setting)?;
         match stability::marginal_interval(&p, 1.0, FIGURE_RTOL) {
-            Ok(Some((lo, hi))) => rows.push((l, lo * scale, hi * scale)),
-            Ok(None) => {}
-            Err(e) => notes.push(format!(
-                "{fig}: Ω = {omega}, Λ = {l:.4e} ({}): {e}",
-                setting.name()
-            )),
+            Ok(v) => Ok(v),
+            Err(e) => {
+                notes.push(format!(
+                    "{fig}: Ω = {omega}, Λ = {l:.4e} ({}): {e}",
+                    setting.name()
+                ));
+                Ok(None)
+            }
+        }
+    };
+    let mut first = None;
+    for (i, &l) in coarse.iter().enumerate() {
+        if interval(l, notes)?.is_some() {
+            first = Some(i);
+            break;
         }
     }
-    if rows.is_empty() {
+    let Some(first) = first else {
         return Ok(None);
-    }
-    // Close the curve at its onset Λ* (k_max = 1, where f_min = f_max):
-    // bisection in ln Λ between the last stable grid Λ and the first unstable.
-    let first = rows[0].0;
-    if let Some(&below) = lambdas.iter().rev().find(|&&l| l < first) {
+    };
+    let end = *coarse.last().expect("a grid");
+    let mut rows = Vec::new();
+    let mut start = coarse[first];
+    // The onset Λ* (k_max = 1, where f_min = f_max): bisection in ln Λ
+    // between the last stable grid Λ and the first unstable.
+    if first > 0 {
         let km = |l: f64| -> Result<stability::KMax, SweepError> {
             Ok(stability::kmax(
                 &HydroParams::new(omega, l, setting)?,
                 FIGURE_RTOL,
             )?)
         };
-        let (mut lo, mut hi) = (below.ln(), first.ln());
+        let (mut lo, mut hi) = (coarse[first - 1].ln(), coarse[first].ln());
         let mut at = None;
-        for _ in 0..30 {
+        for _ in 0..40 {
             let mid = 0.5 * (lo + hi);
             match km(mid.exp()) {
                 Ok(k) if k.k > 1.0 => {
@@ -195,26 +232,35 @@ fn marginal_curve(
                 setting.name(),
                 hi.exp()
             ));
-            rows.insert(0, (hi.exp(), f * scale, f * scale));
+            rows.push((hi.exp(), f * scale, f * scale));
+            start = hi.exp();
+        }
+    }
+    for l in fold_grid(start, end, CURVE_POINTS) {
+        if let Some((lo, hi)) = interval(l, notes)? {
+            rows.push((l, lo * scale, hi * scale));
         }
     }
     // Dense branch from large Λ down to the onset, then the dilute branch up.
     let mut x: Vec<f64> = rows.iter().rev().map(|r| r.0).collect();
     let mut y: Vec<f64> = rows.iter().rev().map(|r| r.2).collect();
-    x.extend(rows.iter().map(|r| r.0));
-    y.extend(rows.iter().map(|r| r.1));
+    x.extend(rows.iter().skip(1).map(|r| r.0));
+    y.extend(rows.iter().skip(1).map(|r| r.1));
     Ok(Some((x, y)))
 }
 
-/// The spinodal curve on the same plane.
+/// The spinodal curve on the same plane at Ω, up to Λ = `end`: the f₂
+/// branch from `end` down to the critical point (Λ_c, f_c), then the f₁
+/// branch back up; one line, so no segment joins the branches at `end`.
 fn spinodal_curve(
     omega: f64,
-    lambdas: &[f64],
+    end: f64,
     notes: &mut Vec<String>,
 ) -> Result<(Vec<f64>, Vec<f64>), SweepError> {
     let scale = 0.5 * (omega * omega - 1.0);
-    let mut rows = Vec::new();
-    for &l in lambdas {
+    let c = critical::critical_point(omega, WallSetting::Main, FIGURE_RTOL)?;
+    let mut rows = vec![(c.lambda_c, c.f_c * scale, c.f_c * scale)];
+    for l in fold_grid(c.lambda_c, end, CURVE_POINTS) {
         let p = HydroParams::new(omega, l, WallSetting::Main)?;
         match spinodal::spinodal(&p, FIGURE_RTOL) {
             Ok(Some((a, b))) => rows.push((l, a * scale, b * scale)),
@@ -224,15 +270,16 @@ fn spinodal_curve(
             )),
         }
     }
-    let mut x: Vec<f64> = rows.iter().map(|r| r.0).collect();
-    let mut y: Vec<f64> = rows.iter().map(|r| r.1).collect();
-    x.extend(rows.iter().rev().map(|r| r.0));
-    y.extend(rows.iter().rev().map(|r| r.2));
+    let mut x: Vec<f64> = rows.iter().rev().map(|r| r.0).collect();
+    let mut y: Vec<f64> = rows.iter().rev().map(|r| r.2).collect();
+    x.extend(rows.iter().skip(1).map(|r| r.0));
+    y.extend(rows.iter().skip(1).map(|r| r.1));
     Ok((x, y))
 }
 
-/// Λ grid of the marginal curves at Ω: from just below the critical Λ_c
-/// of the spinodal (no k = 1 instability below it) to 1e5.
+/// Coarse Λ grid of the marginal curves at Ω (where the onset is looked
+/// for): from the critical Λ_c of the spinodal (no k = 1 instability
+/// below it) to 1e5.
 fn lambda_grid(omega: f64, setting: WallSetting, n: usize) -> Result<Vec<f64>, SweepError> {
     let c = critical::critical_point(omega, setting, FIGURE_RTOL)?;
     Ok(logspace(c.lambda_c, 1e5, n))
@@ -258,7 +305,7 @@ pub fn fig3(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
             ));
         }
         if omega == 3.0 {
-            let (x, y) = spinodal_curve(omega, &grid, notes)?;
+            let (x, y) = spinodal_curve(omega, 1e5, notes)?;
             inset.push(series("spinodal (∂P/∂f = 0), Ω = 3", x, y, false));
         }
     }
@@ -266,8 +313,8 @@ pub fn fig3(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
         plot(
             "fig3",
             "Fig. 3: k = 1 marginal stability on the [Λ, f(Ω²−1)/2] plane",
-            "Λ",
-            "f(Ω²−1)/2",
+            LAMBDA_LABEL,
+            "f(Ω²−1)/2 [1]",
             true,
             false,
             curves,
@@ -275,8 +322,8 @@ pub fn fig3(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
         plot(
             "fig3_inset",
             "Fig. 3 inset: Ω = 3, marginal curve inside the spinodal region",
-            "Λ",
-            "f(Ω²−1)/2",
+            LAMBDA_LABEL,
+            "f(Ω²−1)/2 [1]",
             true,
             false,
             inset,
@@ -291,13 +338,18 @@ pub fn fig3(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
 pub fn fig4(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
     let omega = 1.5;
     let f_max = 0.5;
+    // The window starts where the curves part: below it P = f (the
+    // dilute limit) for every Λ, two decades of one straight line.
+    let f_min = 3e-3;
     let mut s = Vec::new();
-    for lambda in [1.1e3, 1.5e3, 3.5e3, 5e4] {
+    // In this order the lines get the paper's styles (Fig. 4 caption):
+    // 5e4 solid, 3.5e3 dashed, 1.1e3 dotted, 1.5e3 dash-dotted.
+    for lambda in [5e4, 3.5e3, 1.1e3, 1.5e3] {
         let p = HydroParams::new(omega, lambda, WallSetting::Main)?;
         let c = spinodal::pressure_curve(&p, 240, FIGURE_RTOL)?;
         let (x, y): (Vec<f64>, Vec<f64>) = c
             .iter()
-            .filter(|q| q.f <= f_max)
+            .filter(|q| (f_min..=f_max).contains(&q.f))
             .map(|q| (q.f, q.pressure))
             .unzip();
         s.push(series(format!("Λ = {lambda:e}"), x, y, false));
@@ -338,10 +390,10 @@ pub fn fig4(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
     ));
     Ok(vec![plot(
         "fig4",
-        "Fig. 4: pressure P(f), Ω = 1.5, and the spinodal balloon",
-        "f",
-        "P",
-        false,
+        "Fig. 4: pressure P(f), Ω = 1.5, and the spinodal balloon (f ≥ 0.003; below it P ≈ f for every Λ)",
+        AREA_FRACTION,
+        "P = p/(n_c T_0) [1]",
+        true,
         true,
         s,
     )])
@@ -367,8 +419,8 @@ pub fn fig9(notes: &mut Vec<String>) -> Result<Vec<Plot>, SweepError> {
     Ok(vec![plot(
         "fig9",
         "Fig. 9: k = 1 marginal stability, main vs swapped setting, Ω = 3",
-        "Λ",
-        "f(Ω²−1)/2",
+        LAMBDA_LABEL,
+        "f(Ω²−1)/2 [1]",
         true,
         false,
         s,

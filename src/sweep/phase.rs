@@ -278,13 +278,15 @@ fn data_range(rows: &[Classified], lines: &[HydroLine]) -> (f64, f64, f64) {
         omin = omin.min(r.omega);
         omax = omax.max(r.omega);
     }
+    // A line counts only where it is defined: its undefined Ω (no
+    // instability there) would widen the axis with nothing drawn.
     for l in lines {
         for &(o, lo, hi) in &l.points {
             for f in [lo, hi].into_iter().flatten() {
                 fmax = fmax.max(f);
+                omin = omin.min(o);
+                omax = omax.max(o);
             }
-            omin = omin.min(o);
-            omax = omax.max(o);
         }
     }
     if !omin.is_finite() || fmax.is_nan() || fmax <= 0.0 {
@@ -405,8 +407,8 @@ pub fn phase_diagram_svg(
     };
     let (omin, omax, fmax) = data_range(rows, lines);
     use crate::plot::{self, Dash, Marker, PALETTE, px};
-    let (o0, o1, _) = plot::nice_range(omin, omax);
-    let (_, f1, _) = plot::nice_range(0.0, fmax);
+    let (o0, o1) = plot::fitted_range(omin, omax);
+    let (_, f1) = plot::fitted_range(0.0, fmax);
     // Colours and dashes: marginal black solid, spinodal blue dashed,
     // 2-D binodal green solid (thick), MD binodal estimate purple dotted;
     // MD points vermillion (filled: separated, hollow: annular), black
@@ -414,9 +416,10 @@ pub fn phase_diagram_svg(
     let (md_line, red, grey) = (MD_LINE, PALETTE[1], GREY);
     let entries = legend_entries(rows, lines, binodal);
     let size = plot::SIZE;
-    let legend_rows = plot::legend_layout(&entries, size.0 as f64 - 80.0);
+    let legend_rows = plot::legend_layout(&entries, size.0 as f64 - 48.0);
     let legend_h = plot::legend_height(&legend_rows);
-    let title_h = 34.0;
+    let title = plot::TitleBlock::new(title, size.0 as f64);
+    let title_h = title.height();
     let mut buf = String::new();
     {
         let root = SVGBackend::with_string(&mut buf, (size.0 * plot::SCALE, size.1 * plot::SCALE))
@@ -425,21 +428,21 @@ pub fn phase_diagram_svg(
         let (top, rest) = root.split_vertically(px(title_h));
         let (chart_area, legend_area) =
             rest.split_vertically(px(size.1 as f64 - title_h - legend_h));
-        plot::draw_title(&top, title, plot::title_size(title, size.0 as f64), title_h)
-            .map_err(|e| perr(&e))?;
-        let mut chart = plot::chart_builder(&chart_area)
+        plot::draw_title(&top, &title).map_err(|e| perr(&e))?;
+        let mut chart = plot::chart_builder(&chart_area, plot::tick_chars(0.0, f1, false))
             .build_cartesian_2d(o0..o1, 0.0..f1)
             .map_err(|e| perr(&e))?;
-        let fmt = |v: &f64| plot::tick_label(*v);
+        let fx = |v: &f64| plot::axis_tick_label(*v, o1 - o0);
+        let fy = |v: &f64| plot::axis_tick_label(*v, f1);
         plot::grid_style(&mut chart.configure_mesh())
-            .x_desc("Ω")
-            .y_desc("f")
-            .x_label_formatter(&fmt)
-            .y_label_formatter(&fmt)
+            .x_desc("Ω = R_ext/R_int [1]")
+            .y_desc("area fraction f [1]")
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
             .draw()
             .map_err(|e| perr(&e))?;
         let opad = 0.01 * (o1 - o0);
-        let mut draw_run = |run: Vec<(f64, f64)>, colour: RGBColor, dash: Dash, width: f64| {
+        let draw_run = |run: Vec<(f64, f64)>, colour: RGBColor, dash: Dash, width: f64| {
             let style = colour.stroke_width(px(width) as u32);
             let run = if run.len() == 1 {
                 let (o, f) = run[0];
@@ -447,13 +450,8 @@ pub fn phase_diagram_svg(
             } else {
                 run
             };
-            match plot::dash_lengths(dash) {
-                None => chart.draw_series(LineSeries::new(run, style)).map(|_| ()),
-                Some((on, off)) => chart
-                    .draw_series(DashedLineSeries::new(run, on, off, style))
-                    .map(|_| ()),
-            }
-            .map_err(|e| perr(&e))
+            let pts: Vec<(i32, i32)> = run.iter().map(|p| chart.backend_coord(p)).collect();
+            plot::draw_line(&root, &pts, dash, style).map_err(|e| perr(&e))
         };
         for l in lines {
             let (colour, dash, width) = line_look(l.kind);
@@ -472,7 +470,7 @@ pub fn phase_diagram_svg(
                 draw_run(pts, md_line.0, md_line.1, md_line.2)?;
             }
         }
-        let r = px(5.0);
+        let r = px(plot::MARKER_R);
         for row in rows {
             let c = chart.backend_coord(&(row.omega, row.f));
             let (mk, style) = match row.class {
@@ -734,5 +732,30 @@ mod tests {
             assert!(svg.contains(label), "{label} missing");
         }
         assert_eq!(svg, phase_diagram_svg("t", &rows, &lines, &b).unwrap());
+        // Issue 26: text ≥ 7 pt at one column's width.
+        let min = crate::plot::pt_px(crate::plot::MIN_TEXT_PT, crate::plot::SIZE.0 as f64);
+        for f in crate::plot::tests::font_sizes(&svg) {
+            assert!(f >= min, "{f} px < {min} px");
+        }
+    }
+
+    /// Issue 26: the Ω axis is fitted to where there is something to
+    /// draw: a line undefined at Ω = 1 (no instability there) does not
+    /// start the axis at 1 when the data start at 3.
+    #[test]
+    fn omega_axis_starts_where_the_data_do() {
+        let rows = vec![row(3.0, 0.05, Class::Annular), row(5.0, 0.1, Class::Annular)];
+        let line = HydroLine::marginal(&[
+            MarginalInterval {
+                omega: 1.0,
+                interval: None,
+            },
+            MarginalInterval {
+                omega: 4.0,
+                interval: Some((0.06, 0.1)),
+            },
+        ]);
+        let (omin, omax, _) = data_range(&rows, &[line]);
+        assert_eq!((omin, omax), (3.0, 5.0));
     }
 }
