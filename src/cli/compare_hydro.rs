@@ -55,7 +55,10 @@
 //! `DIR/compare-<model>.csv` with columns
 //! `r,n_md,n_md_err,n_hydro,t_md,t_md_err,t_hydro,p_md,p_md_err`, and
 //! `DIR/transport-edges.csv`, `DIR/transport-bins.csv` with the heat flux,
-//! κ and loss measured in the run ([`crate::compare::transport`]).
+//! κ and loss measured in the run ([`crate::compare::transport`]), and the
+//! profiles as pictures `DIR/compare_density.svg`,
+//! `DIR/compare_temperature.svg` (MD against every model,
+//! [`crate::compare::plots`]; not with `--csv -`).
 //! Exit codes: 0 ok; 2 bad input (one line naming the flag and range); 1
 //! engine or solver failure.
 use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArgs, plan_spec};
@@ -321,6 +324,22 @@ fn write_csvs(
     }
     if let Some(t) = &c.transport {
         write_transport_csvs(dir, t)?;
+    }
+    // The same profiles as pictures (not into a stdout stream).
+    if !crate::io::is_stdout(dir) {
+        for p in crate::compare::plots::profile_plots(c, rows, dens, temp) {
+            let name = format!("{}.svg", p.name);
+            let svg = crate::plot::render_svg(&p).map_err(|e| Error::Io {
+                path: dir.join(&name).display().to_string(),
+                source: std::io::Error::other(e),
+            })?;
+            crate::io::write_in_folder(dir, &name, svg.as_bytes()).map_err(|source| {
+                Error::Io {
+                    path: dir.join(&name).display().to_string(),
+                    source,
+                }
+            })?;
+        }
     }
     Ok(())
 }

@@ -18,6 +18,7 @@ use crate::units::{CentreMapping, centre_accessible};
 use std::time::Instant;
 
 pub mod binwise;
+pub mod plots;
 pub mod start;
 pub mod transport;
 

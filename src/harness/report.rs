@@ -575,7 +575,7 @@ pub fn write_plots(r: &Report, dir: &Path) -> Result<Vec<PathBuf>, HarnessError>
             name: format!("work_{}", f.label()),
             title: format!("error against run time: {}", f.label()),
             x_label: "run time [s]".into(),
-            y_label: "error".into(),
+            y_label: "error (as the scene defines it) [1]".into(),
             log_x: true,
             log_y: true,
             series,

@@ -125,8 +125,8 @@ fn branch_plot(name: &str, title: String, series: Vec<Series>) -> Plot {
     Plot {
         name: name.into(),
         title,
-        x_label: "f".into(),
-        y_label: "A1²/a0²".into(),
+        x_label: "area fraction f [1]".into(),
+        y_label: "A1²/a0² [1]".into(),
         log_x: false,
         log_y: false,
         series,
@@ -709,8 +709,8 @@ fn phase_plot(
             lg.0,
             lg.1
         ),
-        x_label: "Ω".into(),
-        y_label: "f".into(),
+        x_label: "Ω = R_ext/R_int [1]".into(),
+        y_label: "area fraction f [1]".into(),
         log_x: false,
         log_y: false,
         series: vec![

@@ -144,8 +144,8 @@ impl Scene for Fig1 {
                 out.plots.push(Plot {
                     name: "density".into(),
                     title: "annular state n/n_c = 1/z(r), Fig. 1 parameters".into(),
-                    x_label: "r / R_int".into(),
-                    y_label: "n / n_c".into(),
+                    x_label: "r / R_int [1]".into(),
+                    y_label: "n / n_c [1]".into(),
                     log_x: false,
                     log_y: false,
                     series: vec![Series {

@@ -326,8 +326,8 @@ impl Scene for KmaxScaling {
                 out.plots.push(Plot {
                     name: "kmax".into(),
                     title: "k_max against √Λ (Ω = 1.5)".into(),
-                    x_label: "√Λ".into(),
-                    y_label: "k_max".into(),
+                    x_label: "√Λ [1]".into(),
+                    y_label: "k_max [1]".into(),
                     log_x: false,
                     log_y: false,
                     series: vec![

@@ -274,7 +274,7 @@ fn dispersions(out: &mut SceneOutput, ctx: &SceneContext) {
                 out.plots.push(Plot {
                     name: gname.into(),
                     title: format!("γ₀(k), {label} (MD units)"),
-                    x_label: "k".into(),
+                    x_label: "azimuthal wavenumber k [1]".into(),
                     y_label: "γ₀ [(T₀/m)^½/d]".into(),
                     log_x: false,
                     log_y: false,
@@ -472,8 +472,8 @@ fn gamma_of_f(out: &mut SceneOutput, ctx: &SceneContext) {
     out.plots.push(Plot {
         name: "gamma_of_f".into(),
         title: "γ₀(f), k = 1, Λ = 81.09, R_int = 22 (MD units)".into(),
-        x_label: "f".into(),
-        y_label: "γ₀".into(),
+        x_label: "area fraction f [1]".into(),
+        y_label: "γ₀ [(T₀/m)^½/d]".into(),
         log_x: false,
         log_y: false,
         series,

@@ -389,6 +389,9 @@ fn velocity_checks(
             },
         )),
     }
+    if let Some(p) = velocity_plot(&comps) {
+        out.plots.push(p);
+    }
     let ep = |s: &crate::md::observables::Scalar| Value::from(s);
     out.checks.push(
         Check::compare(
@@ -416,6 +419,64 @@ fn velocity_checks(
             .timed(secs),
         );
     }
+}
+
+/// The velocity components' histogram against the Maxwellian at T_0 = 1
+/// (m = 1): 40 bins over ±4 (T_0/m)^½, density per unit v with its
+/// Poisson standard error, on a log axis so the tails show; `None` for
+/// fewer than 100 samples. Empty bins are left out (log axis).
+fn velocity_plot(comps: &[f64]) -> Option<Plot> {
+    if comps.len() < 100 {
+        return None;
+    }
+    let (bins, lim) = (40usize, 4.0);
+    let w = 2.0 * lim / bins as f64;
+    let mut counts = vec![0usize; bins];
+    for &v in comps {
+        let k = ((v + lim) / w).floor();
+        if (0.0..bins as f64).contains(&k) {
+            counts[k as usize] += 1;
+        }
+    }
+    let norm = comps.len() as f64 * w;
+    let centre = |k: usize| -lim + (k as f64 + 0.5) * w;
+    let (mut x, mut y, mut e) = (Vec::new(), Vec::new(), Vec::new());
+    for (k, &c) in counts.iter().enumerate() {
+        if c > 0 {
+            x.push(centre(k));
+            y.push(c as f64 / norm);
+            e.push((c as f64).sqrt() / norm);
+        }
+    }
+    let gauss = |v: f64| (-0.5 * v * v).exp() / (2.0 * std::f64::consts::PI).sqrt();
+    let fine: Vec<f64> = (0..=160).map(|i| -lim + 2.0 * lim * i as f64 / 160.0).collect();
+    Some(Plot {
+        name: "velocity_distribution".into(),
+        title: format!(
+            "velocity components v_x, v_y against the Maxwellian at T_0 ({} samples)",
+            comps.len()
+        ),
+        x_label: "v_x, v_y [(T_0/m)^½]".into(),
+        y_label: "probability density [(m/T_0)^½]".into(),
+        log_x: false,
+        log_y: true,
+        series: vec![
+            Series {
+                label: "MD (±1 Poisson standard error)".into(),
+                x,
+                y,
+                err: Some(e),
+                points: true,
+            },
+            Series {
+                label: "Maxwellian exp(−v²/2)/√(2π)".into(),
+                y: fine.iter().map(|&v| gauss(v)).collect(),
+                x: fine,
+                err: None,
+                points: false,
+            },
+        ],
+    })
 }
 
 /// Bulk pressure: local P/(nT) against the accurate hard-disk EOS at the
@@ -509,9 +570,34 @@ fn golden_and_plot(
         name: "profiles".into(),
         title: "equilibrium profiles (density scaled, temperature)".into(),
         x_label: "r [d]".into(),
-        y_label: "value".into(),
+        y_label: "n(r)/n_c and T(r)/T_0 [1]".into(),
         log_x: false,
         log_y: false,
         series,
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The velocity histogram is a probability density: Σ y Δv = 1 for
+    /// samples inside ±4, each bar its Poisson error; the Maxwellian line
+    /// peaks at 1/√(2π).
+    #[test]
+    fn velocity_plot_is_a_normalised_density_beside_the_maxwellian() {
+        let comps: Vec<f64> = (0..1000).map(|i| -3.0 + 6.0 * (i as f64 + 0.5) / 1000.0).collect();
+        let p = velocity_plot(&comps).unwrap();
+        let (md, mx) = (&p.series[0], &p.series[1]);
+        let total: f64 = md.y.iter().map(|y| y * 0.2).sum();
+        assert!((total - 1.0).abs() < 1e-12, "{total}");
+        let e = md.err.as_ref().unwrap();
+        for (y, e) in md.y.iter().zip(e) {
+            assert!((e / y - 1.0 / (y * 1000.0 * 0.2).sqrt()).abs() < 1e-12);
+        }
+        let peak = mx.y.iter().cloned().fold(0.0, f64::max);
+        assert!((peak - 1.0 / (2.0 * std::f64::consts::PI).sqrt()).abs() < 1e-12);
+        assert!(p.log_y && p.y_label.contains('['));
+        assert!(velocity_plot(&comps[..50]).is_none());
+    }
 }

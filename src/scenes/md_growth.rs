@@ -410,7 +410,7 @@ fn slowing_down_plot(
         title: format!(
             "Critical slowing down, Ω = {OMEGA}, R_int = {R_INT}, μ = {MU}: decay time of a₁"
         ),
-        x_label: "f' (centre-accessible)".into(),
+        x_label: "f' (centre-accessible) [1]".into(),
         y_label: "τ [d (m/T₀)^½]".into(),
         log_x: false,
         log_y: true,
@@ -525,7 +525,7 @@ fn growth_checks(out: &mut SceneOutput, f: f64, g: f64, runs: &[Vec<f64>]) {
             "⟨A₁²⟩/a₀² from a random start, Ω = {OMEGA}, N = {GROW_N}, {GROW_SEEDS} seeds"
         ),
         x_label: "t [d (m/T₀)^½]".into(),
-        y_label: "⟨A₁²⟩/a₀²".into(),
+        y_label: "⟨A₁²⟩/a₀² [1]".into(),
         log_x: false,
         log_y: true,
         series: vec![

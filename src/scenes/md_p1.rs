@@ -224,7 +224,7 @@ impl P1Case {
             name: "profile".into(),
             title: "radial density n(r)/n_c".into(),
             x_label: "r [d]".into(),
-            y_label: "n / n_c".into(),
+            y_label: "n / n_c [1]".into(),
             log_x: false,
             log_y: false,
             series: vec![Series {
@@ -265,8 +265,8 @@ impl P1Case {
         out.plots.push(Plot {
             name: "p1".into(),
             title: format!("P_1(A_1²/a_0²), N = {}", self.n),
-            x_label: "A_1²/a_0²".into(),
-            y_label: "P_1".into(),
+            x_label: "A_1²/a_0² [1]".into(),
+            y_label: "P_1 (density in A_1²/a_0²) [1]".into(),
             log_x: false,
             log_y: false,
             series: vec![Series {

@@ -321,8 +321,8 @@ fn golden_and_plots(out: &mut SceneOutput, md_pts: &(Vec<f64>, Vec<f64>, Vec<f64
     out.plots.push(Plot {
         name: "z".into(),
         title: "hard-disk Z = βP/n: MD (box) against references".into(),
-        x_label: "ν".into(),
-        y_label: "Z".into(),
+        x_label: "area fraction ν [1]".into(),
+        y_label: "Z = p/(nT) [1]".into(),
         log_x: false,
         log_y: true,
         series: vec![
@@ -341,8 +341,8 @@ fn golden_and_plots(out: &mut SceneOutput, md_pts: &(Vec<f64>, Vec<f64>, Vec<f64
     out.plots.push(Plot {
         name: "z_rel".into(),
         title: "MD Z relative to the references".into(),
-        x_label: "ν".into(),
-        y_label: "(Z_MD − Z_ref)/Z_ref".into(),
+        x_label: "area fraction ν [1]".into(),
+        y_label: "(Z_MD − Z_ref)/Z_ref [1]".into(),
         log_x: false,
         log_y: false,
         series: vec![

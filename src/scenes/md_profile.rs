@@ -371,8 +371,8 @@ impl Profile {
                 self.omega,
                 self.n
             ),
-            x_label: "r / R_int".into(), // as hydro_annular_fig1 (issue 15)
-            y_label: "n / n_c".into(),
+            x_label: "r / R_int [1]".into(), // as hydro_annular_fig1 (issue 15)
+            y_label: "n / n_c [1]".into(),
             log_x: false,
             log_y: false,
             series: vec![

@@ -202,8 +202,8 @@ impl Scene for Quench {
             title: format!(
                 "Growth rate γ(k) after the quench, Ω = {OMEGA}, f = {F}, Λ' = 10⁴: MD (seed-mean fit, jackknife errors; points with σ > γ_max left out) vs linearised hydrodynamics"
             ),
-            x_label: "k".into(),
-            y_label: "γ/γ_max (γ_max: hydro, ideal wall, same R_int)".into(),
+            x_label: "azimuthal wavenumber k [1]".into(),
+            y_label: "γ/γ_max [1] (γ_max: hydro, ideal wall, same R_int)".into(),
             log_x: false,
             log_y: false,
             series: dispersion_series,
@@ -604,7 +604,7 @@ fn growth_plot(out: &mut SceneOutput, c: &Case, m: &Measured) {
             4.0 / c.n as f64
         ),
         x_label: "t after the warm-up [d (m/T_w)^½]".into(),
-        y_label: "⟨A_k²⟩/a₀²".into(),
+        y_label: "⟨A_k²⟩/a₀² [1]".into(),
         log_x: false,
         log_y: true,
         series,
@@ -727,8 +727,8 @@ fn late_stage(out: &mut SceneOutput, c: &Case, perturbation: Perturbation) -> Re
             "Clusters past the linear stage: dominant k of the angular spectrum, R_int = {}, seed {}",
             c.r_int, c.seed0
         ),
-        x_label: "γ_max t (hydro γ_max, ideal wall)".into(),
-        y_label: "dominant k (argmax A_k²)".into(),
+        x_label: "γ_max t [1] (hydro γ_max, ideal wall)".into(),
+        y_label: "dominant k (argmax A_k²) [1]".into(),
         log_x: false,
         log_y: false,
         series: vec![Series {

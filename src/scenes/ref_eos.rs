@@ -202,8 +202,8 @@ fn plots(out: &mut SceneOutput) {
     out.plots.push(Plot {
         name: "z".into(),
         title: "hard-disk compressibility factor Z(ν)".into(),
-        x_label: "ν".into(),
-        y_label: "Z = p/(nT)".into(),
+        x_label: "area fraction ν [1]".into(),
+        y_label: "Z = p/(nT) [1]".into(),
         log_x: false,
         log_y: true,
         series: vec![
@@ -215,8 +215,8 @@ fn plots(out: &mut SceneOutput) {
     out.plots.push(Plot {
         name: "henderson_dev".into(),
         title: "Henderson relative to Padé [4/5]".into(),
-        x_label: "ν".into(),
-        y_label: "(Z_H − Z_Padé)/Z_Padé".into(),
+        x_label: "area fraction ν [1]".into(),
+        y_label: "(Z_H − Z_Padé)/Z_Padé [1]".into(),
         log_x: false,
         log_y: false,
         series: vec![line("Henderson − Padé", xd, yd)],

@@ -93,8 +93,8 @@ pub fn p1_plot(name: &str, title: &str, runs: &[&CaseRun]) -> Plot {
     Plot {
         name: name.into(),
         title: title.into(),
-        x_label: "A_1²/a_0²".into(),
-        y_label: "P_1(A_1²/a_0²)".into(),
+        x_label: "A_1²/a_0² [1]".into(),
+        y_label: "P_1(A_1²/a_0²) [1]".into(),
         log_x: false,
         log_y: false,
         series: runs.iter().map(|r| p1_series(r)).collect(),

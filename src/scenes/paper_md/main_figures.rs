@@ -253,8 +253,8 @@ fn fig6<'a>(out: &mut SceneOutput, get: &Get<'a>, len: &Lengths) {
     out.plots.push(Plot {
         name: "fig6_a1".into(),
         title: "Fig. 6 (right column): A_1²/a_0² every 150 collisions per particle".into(),
-        x_label: "collisions per particle after the warm-up".into(),
-        y_label: "A_1²/a_0²".into(),
+        x_label: "collisions per particle after the warm-up [1]".into(),
+        y_label: "A_1²/a_0² [1]".into(),
         log_x: false,
         log_y: false,
         series: a1,
@@ -404,8 +404,8 @@ fn table_i<'a>(out: &mut SceneOutput, get: &Get<'a>) {
     out.plots.push(Plot {
         name: "table_i".into(),
         title: "Table I: ⟨A_k²⟩/a_0², MD against the paper".into(),
-        x_label: "k".into(),
-        y_label: "⟨A_k²⟩/a_0²".into(),
+        x_label: "azimuthal wavenumber k [1]".into(),
+        y_label: "⟨A_k²⟩/a_0² [1]".into(),
         log_x: false,
         log_y: false,
         series,

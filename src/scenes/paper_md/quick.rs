@@ -116,8 +116,8 @@ impl Scene for Quick {
         out.plots.push(Plot {
             name: "a1".into(),
             title: "A_1²/a_0² every 150 cpp (quick)".into(),
-            x_label: "collisions per particle after the warm-up".into(),
-            y_label: "A_1²/a_0²".into(),
+            x_label: "collisions per particle after the warm-up [1]".into(),
+            y_label: "A_1²/a_0² [1]".into(),
             log_x: false,
             log_y: false,
             series: a1,
