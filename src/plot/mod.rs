@@ -1,7 +1,7 @@
 //! Plotting: the report's curve plots (SVG via plotters) and their CSV.
 //!
 //! One look for every figure:
-//! * 720 × 600 px, drawn at [`SCALE`]× that resolution inside a
+//! * 720 px wide, axes 440 px high plus the title and legend bands, drawn at [`SCALE`]× that resolution inside a
 //!   `viewBox`, so curves are smooth and markers sit at quarter-pixel
 //!   positions (plotters' SVG backend rounds to whole backend pixels);
 //! * text sized for print at one journal column ([`PRINT_WIDTH_CM`] =
@@ -33,8 +33,19 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
-/// Nominal size of a figure in px.
-pub const SIZE: (u32, u32) = (720, 600);
+/// Nominal width of a figure in px, and its height with a one-line title
+/// and a one-row legend; a figure grows below [`CHART_H`] with its title
+/// and legend (the axes keep their size).
+pub const SIZE: (u32, u32) = (720, 520);
+
+/// Height of the axes band (tick labels and axis labels included), px.
+pub const CHART_H: f64 = 440.0;
+
+/// The height of a figure whose title and legend bands take `title_h`
+/// and `legend_h` px: the axes band [`CHART_H`] between them.
+pub fn figure_height(title_h: f64, legend_h: f64) -> u32 {
+    (title_h + CHART_H + legend_h).ceil() as u32
+}
 
 /// Print width the figures are laid out for: one journal column, cm.
 pub const PRINT_WIDTH_CM: f64 = 8.5;
@@ -242,6 +253,20 @@ pub fn fitted_range(lo: f64, hi: f64) -> (f64, f64) {
     } else {
         hi + 0.03 * span
     };
+    (a, b)
+}
+
+/// [`fitted_range`] for a plot with markers: an end that would sit
+/// within 2 % of the span of a data point (a marker cut by the axis)
+/// gets the 3 % margin instead.
+pub fn marker_range(lo: f64, hi: f64) -> (f64, f64) {
+    let (a, b) = fitted_range(lo, hi);
+    if hi <= lo {
+        return (a, b);
+    }
+    let span = hi - lo;
+    let a = if lo - a < 0.02 * span { lo - 0.03 * span } else { a };
+    let b = if b - hi < 0.02 * span { hi + 0.03 * span } else { b };
     (a, b)
 }
 
@@ -547,20 +572,24 @@ pub fn render_svg(plot: &Plot) -> Result<String, String> {
     if !x0.is_finite() {
         (x0, x1, y0, y1) = (1.0, 10.0, 1.0, 10.0);
     }
+    let lay = layout(plot, &data);
+    let size = (SIZE.0, figure_height(lay.title.height(), lay.legend_h));
     let mut svg = String::new();
     {
         let root =
-            SVGBackend::with_string(&mut svg, (SIZE.0 * SCALE, SIZE.1 * SCALE)).into_drawing_area();
+            SVGBackend::with_string(&mut svg, (size.0 * SCALE, size.1 * SCALE)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let markers = plot.series.iter().any(|s| s.points);
+        let lin = if markers { marker_range } else { fitted_range };
         let (xa, xb) = if plot.log_x {
             fitted_log_range(x0, x1)
         } else {
-            fitted_range(x0, x1)
+            lin(x0, x1)
         };
         let (ya, yb) = if plot.log_y {
             fitted_log_range(y0, y1)
         } else {
-            fitted_range(y0, y1)
+            lin(y0, y1)
         };
         let span = |a: f64, b: f64, log: bool| if log { (b / a).log10() } else { b - a };
         let ax = AxisInfo {
@@ -575,9 +604,9 @@ pub fn render_svg(plot: &Plot) -> Result<String, String> {
             y_chars: tick_chars(ya, yb, plot.log_y),
         };
         match (plot.log_x, plot.log_y) {
-            (false, false) => draw(&root, plot, &data, xa..xb, ya..yb, &ax)?,
-            (false, true) => draw(&root, plot, &data, xa..xb, (ya..yb).log_scale(), &ax)?,
-            (true, false) => draw(&root, plot, &data, (xa..xb).log_scale(), ya..yb, &ax)?,
+            (false, false) => draw(&root, plot, &data, xa..xb, ya..yb, &ax, &lay)?,
+            (false, true) => draw(&root, plot, &data, xa..xb, (ya..yb).log_scale(), &ax, &lay)?,
+            (true, false) => draw(&root, plot, &data, (xa..xb).log_scale(), ya..yb, &ax, &lay)?,
             (true, true) => draw(
                 &root,
                 plot,
@@ -585,13 +614,14 @@ pub fn render_svg(plot: &Plot) -> Result<String, String> {
                 (xa..xb).log_scale(),
                 (ya..yb).log_scale(),
                 &ax,
+                &lay,
             )?,
         }
         root.present().map_err(|e| e.to_string())?;
     }
     // The drawing is SCALE× the nominal size; the viewBox keeps it, the
-    // width and height make it SIZE on screen.
-    Ok(shown_at(svg, SIZE))
+    // width and height make it `size` on screen.
+    Ok(shown_at(svg, size))
 }
 
 /// A title set in lines at [`TITLE_PT`], wrapped at spaces to fit.
@@ -893,6 +923,34 @@ fn draw_log_axis<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The bands of a figure: title, legend rows, legend height (with the
+/// row of the short-bar note when some series has error bars).
+struct Layout {
+    title: TitleBlock,
+    rows: Vec<Vec<usize>>,
+    legend_h: f64,
+}
+
+fn layout(plot: &Plot, data: &[Vec<Point>]) -> Layout {
+    let width = SIZE.0 as f64;
+    let labels: Vec<&str> = plot.series.iter().map(|s| s.label.as_str()).collect();
+    let rows = legend_rows(&labels, width - 2.0 * LEGEND_LEFT);
+    // Whether bars fall inside their markers is known only on the final
+    // coordinates: the note's row is reserved when any point series has
+    // error bars (a note row that stays empty is harmless).
+    let has_bars = plot
+        .series
+        .iter()
+        .zip(data)
+        .any(|(s, d)| s.points && d.iter().any(|p| p.2.is_some()));
+    let note_h = if has_bars { row_h() } else { 0.0 };
+    Layout {
+        title: TitleBlock::new(&plot.title, width),
+        legend_h: legend_height(&rows) + note_h,
+        rows,
+    }
+}
+
 /// Whether an error bar from `ylo` to `yhi` (backend units) ends within
 /// 2 px of the marker of radius `r`: then it is left out (a bar inside
 /// its marker reads as a glyph, not as an error).
@@ -907,6 +965,7 @@ fn draw<XS, YS>(
     xs: XS,
     ys: YS,
     ax: &AxisInfo,
+    lay: &Layout,
 ) -> Result<(), String>
 where
     XS: AsRangedCoord<Value = f64>,
@@ -915,24 +974,11 @@ where
     YS::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let err = |e: &dyn std::fmt::Display| e.to_string();
-    let width = SIZE.0 as f64;
-    let title = TitleBlock::new(&plot.title, width);
-    let title_h = title.height();
-    let labels: Vec<&str> = plot.series.iter().map(|s| s.label.as_str()).collect();
-    let rows = legend_rows(&labels, width - 2.0 * LEGEND_LEFT);
+    let (title, rows) = (&lay.title, &lay.rows);
     let r = px(MARKER_R);
-    // Do some bars fall inside their marker? Decided on the final
-    // coordinates below; the note's row is reserved when any series
-    // with errors has points (a note row that stays empty is harmless).
-    let has_bars = plot.series.iter().zip(data).any(|(s, d)| {
-        s.points && d.iter().any(|p| p.2.is_some())
-    });
-    let note_h = if has_bars { row_h() } else { 0.0 };
-    let legend_h = legend_height(&rows) + note_h;
-    let (top, rest) = root.split_vertically(px(title_h));
-    let chart_h = SIZE.1 as f64 - title_h - legend_h;
-    let (chart_area, legend_area) = rest.split_vertically(px(chart_h));
-    draw_title(&top, &title)?;
+    let (top, rest) = root.split_vertically(px(title.height()));
+    let (chart_area, legend_area) = rest.split_vertically(px(CHART_H));
+    draw_title(&top, title)?;
     let mut chart = chart_builder(&chart_area, ax.y_chars)
         .build_cartesian_2d(xs, ys)
         .map_err(|e| err(&e))?;
@@ -1037,9 +1083,9 @@ where
             }
         })
         .collect();
-    draw_legend(&legend_area, &entries, &rows)?;
+    draw_legend(&legend_area, &entries, rows)?;
     if short_bars > 0 {
-        let y = px(legend_height(&rows) + 0.5 * row_h());
+        let y = px(legend_height(rows) + 0.5 * row_h());
         left_text(&legend_area, SMALL_BARS_NOTE, (px(LEGEND_LEFT), y))?;
     }
     Ok(())
@@ -1098,10 +1144,18 @@ pub(crate) mod tests {
     }
 
     #[test]
-    fn svg_is_720_by_600_drawn_at_the_scale_and_deterministic() {
+    fn svg_is_720_wide_drawn_at_the_scale_and_deterministic() {
         let s = render_svg(&plot(false)).unwrap();
+        let p = plot(false);
+        let h = figure_height(
+            TitleBlock::new(&p.title, 720.0).height(),
+            layout(&p, &points(&p)).legend_h,
+        );
         assert!(
-            s.contains("width=\"720\" height=\"600\" viewBox=\"0 0 2880 2400\""),
+            s.contains(&format!(
+                "width=\"720\" height=\"{h}\" viewBox=\"0 0 2880 {}\"",
+                4 * h
+            )),
             "{}",
             &s[..200]
         );
@@ -1197,6 +1251,9 @@ pub(crate) mod tests {
         assert_eq!(fitted_range(0.0, 0.98), (0.0, 1.0));
         // Ω from 3 to 5: the axis starts at 3, not at 1.
         assert_eq!(fitted_range(3.0, 5.0), (3.0, 5.0));
+        // With markers, not on the data: a margin instead.
+        let (a, b) = marker_range(3.0, 5.0);
+        assert!((a - 2.94).abs() < 1e-12 && (b - 5.06).abs() < 1e-12, "{a} {b}");
         // Log: P from 3e-3 to 0.062 → within 0.15 decades of the data.
         let (a, b) = fitted_log_range(3e-3, 0.062);
         assert!(a <= 3e-3 && a >= 3e-3 / 10f64.powf(0.15), "{a}");

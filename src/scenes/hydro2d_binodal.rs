@@ -704,7 +704,7 @@ fn phase_plot(
     out.plots.push(Plot {
         name: format!("phase_diagram{suffix}"),
         title: format!(
-            "Extended phase diagram, Λ = {lambda} ({} setting): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, {}×{})",
+            "Extended phase diagram, Λ = {lambda:.2} ({} setting): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, {}×{})",
             setting.name(),
             lg.0,
             lg.1

@@ -391,7 +391,7 @@ fn diagram(grid: &[Vec<Option<Borders>>], onsets: &[Option<(f64, f64)>]) -> Plot
         name: "omega_f".into(),
         title: "k = 1 instability with an inelastic outer wall (Λ = 81.09, R_int = 22)".into(),
         x_label: "Ω = R_ext/R_int [1]".into(),
-        y_label: "f (area fraction over close packing) [1]".into(),
+        y_label: "area fraction f [1]".into(),
         log_x: false,
         log_y: false,
         series,

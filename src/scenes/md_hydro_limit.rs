@@ -439,7 +439,7 @@ impl HydroLimit {
             name: "deviations".into(),
             title: "MD − hydrostatics deviations against 1/R_int at fixed Λ = 81.09".into(),
             x_label: "1/R_int [1/d]".into(),
-            y_label: "deviation [1] (relative; T differences in units of T_0)".into(),
+            y_label: "deviation [1; T rows in T_0]".into(),
             log_x: false,
             log_y: false,
             series: plot_series,

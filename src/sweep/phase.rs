@@ -407,7 +407,9 @@ pub fn phase_diagram_svg(
     };
     let (omin, omax, fmax) = data_range(rows, lines);
     use crate::plot::{self, Dash, Marker, PALETTE, px};
-    let (o0, o1) = plot::fitted_range(omin, omax);
+    // A 4 % margin on Ω: the sweep's points sit on its first and last Ω.
+    let pad = 0.04 * (omax - omin).max(1e-9);
+    let (o0, o1) = (omin - pad, omax + pad);
     let (_, f1) = plot::fitted_range(0.0, fmax);
     // Colours and dashes: marginal black solid, spinodal blue dashed,
     // 2-D binodal green solid (thick), MD binodal estimate purple dotted;
@@ -415,19 +417,19 @@ pub fn phase_diagram_svg(
     // crosses (uncertain), grey triangles (failed).
     let (md_line, red, grey) = (MD_LINE, PALETTE[1], GREY);
     let entries = legend_entries(rows, lines, binodal);
-    let size = plot::SIZE;
-    let legend_rows = plot::legend_layout(&entries, size.0 as f64 - 48.0);
+    let width = plot::SIZE.0;
+    let legend_rows = plot::legend_layout(&entries, width as f64 - 48.0);
     let legend_h = plot::legend_height(&legend_rows);
-    let title = plot::TitleBlock::new(title, size.0 as f64);
+    let title = plot::TitleBlock::new(title, width as f64);
     let title_h = title.height();
+    let size = (width, plot::figure_height(title_h, legend_h));
     let mut buf = String::new();
     {
         let root = SVGBackend::with_string(&mut buf, (size.0 * plot::SCALE, size.1 * plot::SCALE))
             .into_drawing_area();
         root.fill(&WHITE).map_err(|e| perr(&e))?;
         let (top, rest) = root.split_vertically(px(title_h));
-        let (chart_area, legend_area) =
-            rest.split_vertically(px(size.1 as f64 - title_h - legend_h));
+        let (chart_area, legend_area) = rest.split_vertically(px(plot::CHART_H));
         plot::draw_title(&top, &title).map_err(|e| perr(&e))?;
         let mut chart = plot::chart_builder(&chart_area, plot::tick_chars(0.0, f1, false))
             .build_cartesian_2d(o0..o1, 0.0..f1)
