@@ -333,11 +333,9 @@ fn write_csvs(
                 path: dir.join(&name).display().to_string(),
                 source: std::io::Error::other(e),
             })?;
-            crate::io::write_in_folder(dir, &name, svg.as_bytes()).map_err(|source| {
-                Error::Io {
-                    path: dir.join(&name).display().to_string(),
-                    source,
-                }
+            crate::io::write_in_folder(dir, &name, svg.as_bytes()).map_err(|source| Error::Io {
+                path: dir.join(&name).display().to_string(),
+                source,
             })?;
         }
     }

@@ -288,8 +288,12 @@ fn eos_box(golden: &Path) -> Result<Figure, Error> {
     // Henderson as a curve (100 steps over the MD range), not joined dots.
     let (lo, hi) = nu
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-    let fine: Vec<f64> = (0..=100).map(|i| lo + (hi - lo) * i as f64 / 100.0).collect();
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let fine: Vec<f64> = (0..=100)
+        .map(|i| lo + (hi - lo) * i as f64 / 100.0)
+        .collect();
     let henderson: Vec<f64> = fine
         .iter()
         .map(|&v| crate::reference::eos::henderson(v))

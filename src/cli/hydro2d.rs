@@ -351,7 +351,8 @@ pub fn run_field(a: &FieldArgs) -> Result<u8, Error> {
             cells.push((r0, r1, t0, t1, 1.0 / z[i * w + j]));
         }
     }
-    let svg = crate::plot::field::annulus_field_svg(&title, "n/n_c = 1/Z [1]", p.omega(), &cells).map_err(draw_err)?;
+    let svg = crate::plot::field::annulus_field_svg(&title, "n/n_c = 1/Z [1]", p.omega(), &cells)
+        .map_err(draw_err)?;
     crate::io::write_atomic(&a.svg, svg.as_bytes()).map_err(|e| draw_err(e.to_string()))?;
     super::hydro::wrote_line(
         &a.svg,

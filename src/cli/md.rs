@@ -388,6 +388,32 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
                 })
                 .map_err(Into::into),
         );
+        // The pictures beside them (not into a stdout stream).
+        if !crate::io::is_stdout(dir) {
+            let pr = &result.parameters;
+            let head = format!("N = {}, ν = {:.4}", pr.n, pr.nu);
+            for p in super::md_plots::plots(result, &head) {
+                let name = format!("{}.svg", p.name);
+                let io = |source: std::io::Error| -> Error {
+                    RunError::Io {
+                        path: dir.join(&name).display().to_string(),
+                        source,
+                    }
+                    .into()
+                };
+                keep(
+                    crate::plot::render_svg(&p)
+                        .map_err(|e| io(std::io::Error::other(e)))
+                        .and_then(|svg| {
+                            crate::io::write_in_folder(dir, &name, svg.as_bytes())
+                                .map(|f| {
+                                    crate::detail!(a.verbosity, "md run: wrote {}", f.display())
+                                })
+                                .map_err(io)
+                        }),
+                );
+            }
+        }
     }
     if let Some(path) = &a.checkpoint {
         keep(

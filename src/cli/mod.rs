@@ -17,6 +17,7 @@ pub mod hydro;
 pub mod hydro2d;
 pub mod md;
 pub mod md_csv;
+pub mod md_plots;
 pub mod report;
 pub mod signals;
 pub mod sweep;

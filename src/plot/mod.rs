@@ -265,8 +265,16 @@ pub fn marker_range(lo: f64, hi: f64) -> (f64, f64) {
         return (a, b);
     }
     let span = hi - lo;
-    let a = if lo - a < 0.02 * span { lo - 0.03 * span } else { a };
-    let b = if b - hi < 0.02 * span { hi + 0.03 * span } else { b };
+    let a = if lo - a < 0.02 * span {
+        lo - 0.03 * span
+    } else {
+        a
+    };
+    let b = if b - hi < 0.02 * span {
+        hi + 0.03 * span
+    } else {
+        b
+    };
     (a, b)
 }
 
@@ -285,8 +293,16 @@ pub fn fitted_log_range(lo: f64, hi: f64) -> (f64, f64) {
     let pad = 0.03 * (h - l);
     let snap_lo = (l + 1e-9).floor();
     let snap_hi = (h - 1e-9).ceil();
-    let mut a = if l - snap_lo <= 0.15 { snap_lo } else { l - pad };
-    let mut b = if snap_hi - h <= 0.15 { snap_hi } else { h + pad };
+    let mut a = if l - snap_lo <= 0.15 {
+        snap_lo
+    } else {
+        l - pad
+    };
+    let mut b = if snap_hi - h <= 0.15 {
+        snap_hi
+    } else {
+        h + pad
+    };
     // At least one decade inside: else the labels would be the ends only.
     if a.ceil() > b.floor() {
         if a.ceil() - b < a - a.floor() {
@@ -431,7 +447,10 @@ pub fn marker<DB: DrawingBackend>(
         }
         Marker::Cross | Marker::Plus => {
             let (a, b) = if kind == Marker::Cross {
-                ([(x - r, y - r), (x + r, y + r)], [(x - r, y + r), (x + r, y - r)])
+                (
+                    [(x - r, y - r), (x + r, y + r)],
+                    [(x - r, y + r), (x + r, y - r)],
+                )
             } else {
                 let q = (r as f64 * 1.25).round() as i32;
                 ([(x - q, y), (x + q, y)], [(x, y - q), (x, y + q)])
@@ -712,13 +731,12 @@ pub fn draw_title<DB: DrawingBackend>(
         area.draw(&Text::new(
             line.clone(),
             (w as i32 / 2, px(6.0 + 1.25 * t.size * (i as f64 + 0.5))),
-            ("sans-serif", font(t.size))
-                .into_font()
-                .color(&BLACK)
-                .pos(plotters::style::text_anchor::Pos::new(
+            ("sans-serif", font(t.size)).into_font().color(&BLACK).pos(
+                plotters::style::text_anchor::Pos::new(
                     plotters::style::text_anchor::HPos::Center,
                     plotters::style::text_anchor::VPos::Center,
-                )),
+                ),
+            ),
         ))
         .map_err(|e| e.to_string())?;
     }
@@ -910,15 +928,20 @@ fn draw_log_axis<DB: DrawingBackend>(
             )
         };
         if labelled {
-            root.draw(&PathElement::new(line.to_vec(), grid)).map_err(e)?;
+            root.draw(&PathElement::new(line.to_vec(), grid))
+                .map_err(e)?;
             root.draw(&Text::new(
                 tick_label(v),
                 at,
-                ("sans-serif", font(tick_px())).into_font().color(&BLACK).pos(pos),
+                ("sans-serif", font(tick_px()))
+                    .into_font()
+                    .color(&BLACK)
+                    .pos(pos),
             ))
             .map_err(e)?;
         }
-        root.draw(&PathElement::new(tick.to_vec(), axis)).map_err(e)?;
+        root.draw(&PathElement::new(tick.to_vec(), axis))
+            .map_err(e)?;
     }
     Ok(())
 }
@@ -1235,7 +1258,11 @@ pub(crate) mod tests {
         assert_eq!(axis_tick_label(1e-12, 1e-3), "0");
         assert_eq!(axis_tick_label(-0.1, 0.6), "-0.1");
         assert_eq!(axis_tick_label(2e-7, 1e-6), "2e-7");
-        assert_ne!(tick_label(-1.1102230246251565e-16), "0", "the raw label does not snap");
+        assert_ne!(
+            tick_label(-1.1102230246251565e-16),
+            "0",
+            "the raw label does not snap"
+        );
     }
 
     /// Issue 26: axis ranges fit the data: a histogram whose bars dip
@@ -1253,7 +1280,10 @@ pub(crate) mod tests {
         assert_eq!(fitted_range(3.0, 5.0), (3.0, 5.0));
         // With markers, not on the data: a margin instead.
         let (a, b) = marker_range(3.0, 5.0);
-        assert!((a - 2.94).abs() < 1e-12 && (b - 5.06).abs() < 1e-12, "{a} {b}");
+        assert!(
+            (a - 2.94).abs() < 1e-12 && (b - 5.06).abs() < 1e-12,
+            "{a} {b}"
+        );
         // Log: P from 3e-3 to 0.062 → within 0.15 decades of the data.
         let (a, b) = fitted_log_range(3e-3, 0.062);
         assert!(a <= 3e-3 && a >= 3e-3 / 10f64.powf(0.15), "{a}");
@@ -1270,7 +1300,10 @@ pub(crate) mod tests {
         p.series[0].err = Some(vec![0.3, 0.4, 0.3]);
         let s = render_svg(&p).unwrap();
         let texts: Vec<&str> = s.lines().map(str::trim).collect();
-        assert!(!texts.contains(&"-10") && !texts.contains(&"-5"), "fitted y axis");
+        assert!(
+            !texts.contains(&"-10") && !texts.contains(&"-5"),
+            "fitted y axis"
+        );
     }
 
     /// Issue 26: bars shorter than the marker are not drawn as a glyph
@@ -1302,8 +1335,9 @@ pub(crate) mod tests {
         let marks: std::collections::HashSet<String> =
             (0..10).map(|k| format!("{:?}", look(k).1)).collect();
         assert_eq!(marks.len(), 10);
-        let dashes: std::collections::HashSet<String> =
-            (0..7).map(|k| format!("{:?}", dash_lengths(look(k).2))).collect();
+        let dashes: std::collections::HashSet<String> = (0..7)
+            .map(|k| format!("{:?}", dash_lengths(look(k).2)))
+            .collect();
         assert_eq!(dashes.len(), 7);
         let colours: std::collections::HashSet<(u8, u8, u8)> =
             (0..9).map(|k| look(k).0.rgb()).collect();

@@ -449,7 +449,9 @@ fn velocity_plot(comps: &[f64]) -> Option<Plot> {
         }
     }
     let gauss = |v: f64| (-0.5 * v * v).exp() / (2.0 * std::f64::consts::PI).sqrt();
-    let fine: Vec<f64> = (0..=160).map(|i| -lim + 2.0 * lim * i as f64 / 160.0).collect();
+    let fine: Vec<f64> = (0..=160)
+        .map(|i| -lim + 2.0 * lim * i as f64 / 160.0)
+        .collect();
     Some(Plot {
         name: "velocity_distribution".into(),
         title: format!(
@@ -586,7 +588,9 @@ mod tests {
     /// peaks at 1/√(2π).
     #[test]
     fn velocity_plot_is_a_normalised_density_beside_the_maxwellian() {
-        let comps: Vec<f64> = (0..1000).map(|i| -3.0 + 6.0 * (i as f64 + 0.5) / 1000.0).collect();
+        let comps: Vec<f64> = (0..1000)
+            .map(|i| -3.0 + 6.0 * (i as f64 + 0.5) / 1000.0)
+            .collect();
         let p = velocity_plot(&comps).unwrap();
         let (md, mx) = (&p.series[0], &p.series[1]);
         let total: f64 = md.y.iter().map(|y| y * 0.2).sum();

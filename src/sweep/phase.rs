@@ -746,7 +746,10 @@ mod tests {
     /// start the axis at 1 when the data start at 3.
     #[test]
     fn omega_axis_starts_where_the_data_do() {
-        let rows = vec![row(3.0, 0.05, Class::Annular), row(5.0, 0.1, Class::Annular)];
+        let rows = vec![
+            row(3.0, 0.05, Class::Annular),
+            row(5.0, 0.1, Class::Annular),
+        ];
         let line = HydroLine::marginal(&[
             MarginalInterval {
                 omega: 1.0,

@@ -15,6 +15,7 @@ mod inelastic_wall;
 mod issue13;
 mod issue13_props;
 mod issue25;
+mod issue26;
 mod md_cli;
 mod md_engine;
 mod md_observables;

@@ -1,0 +1,193 @@
+//! Issue 26, item 3 (figures a referee accepts): the pictures the
+//! commands write beside their numbers, read back as SVG text.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_validate");
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ga-issue26-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn validate(args: &[&str]) -> std::process::Output {
+    Command::new(BIN)
+        .args(args)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap()
+}
+
+/// Every `font-size` of an SVG in nominal px (drawn at 4× inside its
+/// viewBox), and its nominal width.
+fn fonts_and_width(svg: &str) -> (Vec<f64>, f64) {
+    let sizes = svg
+        .split("font-size=\"")
+        .skip(1)
+        .map(|t| t[..t.find('"').unwrap()].parse::<f64>().unwrap() / 4.0)
+        .collect();
+    let w = svg.split("width=\"").nth(1).unwrap();
+    (sizes, w[..w.find('"').unwrap()].parse().unwrap())
+}
+
+/// No text under 7 pt when the picture is printed 8.5 cm wide.
+fn readable(path: &Path) {
+    let svg = std::fs::read_to_string(path).unwrap();
+    let (sizes, width) = fonts_and_width(&svg);
+    let min = 7.0 * 2.54 / 72.0 / 8.5 * width;
+    assert!(!sizes.is_empty(), "{}", path.display());
+    for s in sizes {
+        assert!(s >= min, "{}: {s} px < {min} px", path.display());
+    }
+}
+
+/// `md run --csv DIR` draws its time series, histogram and spectrum
+/// beside the CSVs, readable at one column's width, with units.
+#[test]
+fn md_run_csv_writes_readable_pictures_beside_the_tables() {
+    let d = scratch("md-run");
+    let dir = d.join("out");
+    let o = validate(&[
+        "md",
+        "run",
+        "-q",
+        "--r-int",
+        "4",
+        "--omega",
+        "2.5",
+        "--n",
+        "40",
+        "--seed",
+        "3",
+        "--warmup-cpp",
+        "5",
+        "--cpp",
+        "20",
+        "--sample-every-cpp",
+        "2",
+        "--observe",
+        "energy,spectrum,p1",
+        "--csv",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for name in ["energy_series", "p1_series", "p1_histogram", "spectrum"] {
+        let svg = dir.join(format!("{name}.svg"));
+        assert!(dir.join(format!("{name}.csv")).is_file(), "{name}.csv");
+        readable(&svg);
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(
+            text.contains("[1]") || text.contains("[T_0]"),
+            "{name}: a unit"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// `validate figures` draws every figure readable at one column's width.
+#[test]
+fn reference_figures_are_readable_at_one_column() {
+    let d = scratch("figures");
+    let o = validate(&["figures", "-q", "--out", d.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let mut n = 0;
+    for e in std::fs::read_dir(&d).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "svg") {
+            readable(&p);
+            n += 1;
+        }
+    }
+    assert!(n >= 9, "{n} figures");
+    // Figs. 3 and 9 have no segment that is not data: the spinodal of the
+    // inset is one line that turns at the critical point, not two
+    // branches joined at Λ = 1e5.
+    let inset = std::fs::read_to_string(d.join("fig3_inset.csv")).unwrap();
+    let spin: Vec<(f64, f64)> = inset
+        .lines()
+        .filter(|l| !l.starts_with('#') && l.contains("spinodal"))
+        .map(|l| {
+            let c: Vec<&str> = l.rsplitn(4, ',').collect();
+            (c[2].parse().unwrap(), c[1].parse().unwrap())
+        })
+        .collect();
+    let (first, last) = (spin[0], spin[spin.len() - 1]);
+    assert!(
+        first.0 == last.0 && first.1 > last.1,
+        "ends: upper and lower branch at the same Λ"
+    );
+    for w in spin.windows(2) {
+        assert_ne!(w[0].0, w[1].0, "a vertical segment at Λ = {}", w[0].0);
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// `md compare-hydro --csv DIR` draws n(r) and T(r) of MD against every
+/// model, one line per model, readable at one column's width.
+#[test]
+fn compare_hydro_csv_draws_the_profiles_per_model() {
+    let d = scratch("compare");
+    let o = validate(&[
+        "md",
+        "compare-hydro",
+        "-q",
+        "--omega",
+        "2",
+        "--r-int",
+        "8",
+        "--n",
+        "160",
+        "--mu",
+        "0.9",
+        "--seed",
+        "3",
+        "--warmup-cpp",
+        "20",
+        "--cpp",
+        "60",
+        "--model",
+        "paper",
+        "--model",
+        "jump",
+        "--csv",
+        d.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for (name, y) in [
+        ("compare_density", "n / n_c [1]"),
+        ("compare_temperature", "T / T_w [1]"),
+    ] {
+        let p = d.join(format!("{name}.svg"));
+        readable(&p);
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert!(
+            text.contains(y) && text.contains("r [d]"),
+            "{name}: axis labels with units"
+        );
+        for m in [
+            "hydrostatics: paper",
+            "hydrostatics: jump",
+            "MD (±1 standard error)",
+        ] {
+            assert!(text.contains(m), "{name}: legend entry {m}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
