@@ -881,17 +881,22 @@ fn y_any(ax: &AxisInfo) -> f64 {
 const FEW_DECADES: f64 = 2.5;
 
 /// The marks of a log axis over `[a, b]`: every m × 10^k (m = 1 … 9)
-/// inside, with whether it is labelled (10^k always; 2 and 5 × 10^k
-/// too on an axis of fewer than [`FEW_DECADES`] decades).
+/// inside, with whether it is labelled (10^k, every second or third one
+/// beyond 7 decades; 2 and 5 × 10^k too on an axis of fewer than
+/// [`FEW_DECADES`] decades).
 pub fn log_ticks(a: f64, b: f64) -> Vec<(f64, bool)> {
-    let few = (b / a).log10() < FEW_DECADES;
+    let decades = (b / a).log10();
+    let few = decades < FEW_DECADES;
+    // Over many decades, every `step`-th one is labelled (at most ~7).
+    let step = ((decades / 7.0).ceil() as i32).max(1);
     let mut out = Vec::new();
     let (k0, k1) = (a.log10().floor() as i32, b.log10().ceil() as i32);
     for k in k0..=k1 {
         for m in 1..=9 {
             let v = f64::from(m) * 10f64.powi(k);
             if v >= a * (1.0 - 1e-9) && v <= b * (1.0 + 1e-9) {
-                out.push((v, m == 1 || (few && (m == 2 || m == 5))));
+                let decade = m == 1 && k.rem_euclid(step) == 0;
+                out.push((v, decade || (few && (m == 2 || m == 5))));
             }
         }
     }
@@ -1349,6 +1354,24 @@ pub(crate) mod tests {
                 assert_ne!(dash_lengths(*a), dash_lengths(*b));
             }
         }
+    }
+
+    #[test]
+    fn log_axes_label_few_decades_densely_and_many_sparsely() {
+        let labelled = |a: f64, b: f64| -> Vec<f64> {
+            log_ticks(a, b)
+                .into_iter()
+                .filter(|t| t.1)
+                .map(|t| t.0)
+                .collect()
+        };
+        // 1.4 decades: 0.005, 0.01, 0.02, 0.05.
+        let l = labelled(3e-3, 0.07);
+        assert_eq!(l.len(), 4, "{l:?}");
+        assert!((l[0] - 0.005).abs() < 1e-15 && (l[3] - 0.05).abs() < 1e-15);
+        // 12 decades: every second one (13 labels would overlap).
+        let l = labelled(1e-15, 1e-3);
+        assert!((4..=7).contains(&l.len()), "{l:?}");
     }
 
     #[test]
