@@ -558,14 +558,42 @@ fn legend_rows(labels: &[&str], width: f64) -> Vec<Vec<usize>> {
     let mut used = width;
     for (k, l) in labels.iter().enumerate() {
         let w = entry_width(l);
-        if used + w > width && !rows.last().is_some_and(Vec::is_empty) {
+        if used + w > width {
             rows.push(Vec::new());
             used = 0.0;
         }
         rows.last_mut().expect("a row").push(k);
         used += w;
+        if w > width {
+            // Too wide for a row: its label wraps onto the rows below,
+            // left empty for it.
+            let lines = wrap_words(l, width - entry_width(""), tick_px()).len();
+            rows.extend(std::iter::repeat_n(Vec::new(), lines.saturating_sub(1)));
+            used = width;
+        }
     }
     rows
+}
+
+/// `text` broken at spaces into lines of at most `room` px at `size` px
+/// (a single word longer than that stays whole).
+pub fn wrap_words(text: &str, room: f64, size: f64) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split(' ') {
+        match lines.last_mut() {
+            Some(l) if text_width(&format!("{l} {word}"), size) <= room => {
+                l.push(' ');
+                l.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
+}
+
+/// Width of the legend band, nominal px.
+fn legend_width() -> f64 {
+    SIZE.0 as f64 - 2.0 * LEGEND_LEFT
 }
 
 /// Render `plot` as SVG text (see the module doc).
@@ -656,17 +684,11 @@ impl TitleBlock {
     /// `title` wrapped to fit a figure `width` px wide (12 px margins).
     pub fn new(title: &str, width: f64) -> Self {
         let size = pt_px(TITLE_PT, width);
-        let room = width - 24.0;
-        let mut lines: Vec<String> = Vec::new();
-        for word in title.split(' ') {
-            match lines.last_mut() {
-                Some(l) if text_width(&format!("{l} {word}"), size) <= room => {
-                    l.push(' ');
-                    l.push_str(word);
-                }
-                _ => lines.push(word.to_string()),
-            }
-        }
+        let lines = if title.is_empty() {
+            Vec::new()
+        } else {
+            wrap_words(title, width - 24.0, size)
+        };
         TitleBlock { lines, size }
     }
 
@@ -826,7 +848,15 @@ pub fn draw_legend<DB: DrawingBackend>(
                 };
                 marker(area, mk, (x + px(SAMPLE_W / 2.0), y), px(MARKER_R), style)?;
             }
-            left_text(area, &en.label, (x + px(SAMPLE_W + 8.0), y))?;
+            if row.len() == 1 && entry_width(&en.label) > legend_width() {
+                let lines = wrap_words(&en.label, legend_width() - entry_width(""), tick_px());
+                for (i, l) in lines.iter().enumerate() {
+                    let yi = y + px(row_h() * i as f64);
+                    left_text(area, l, (x + px(SAMPLE_W + 8.0), yi))?;
+                }
+            } else {
+                left_text(area, &en.label, (x + px(SAMPLE_W + 8.0), y))?;
+            }
             x += px(entry_width(&en.label));
         }
         y += px(row_h());
@@ -962,7 +992,7 @@ struct Layout {
 fn layout(plot: &Plot, data: &[Vec<Point>]) -> Layout {
     let width = SIZE.0 as f64;
     let labels: Vec<&str> = plot.series.iter().map(|s| s.label.as_str()).collect();
-    let rows = legend_rows(&labels, width - 2.0 * LEGEND_LEFT);
+    let rows = legend_rows(&labels, legend_width());
     // Whether bars fall inside their markers is known only on the final
     // coordinates: the note's row is reserved when any point series has
     // error bars (a note row that stays empty is harmless).
@@ -1390,5 +1420,18 @@ pub(crate) mod tests {
         assert_eq!(rows, vec![vec![0, 1, 2]]);
         let rows = legend_rows(&["aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa"; 4], 600.0);
         assert!(rows.len() >= 2);
+        // A label wider than the band wraps onto empty rows below it.
+        let long =
+            "a legend label with many words that is far too long for one row of the legend band";
+        let rows = legend_rows(&["x", long, "y"], legend_width());
+        let lines = wrap_words(long, legend_width() - entry_width(""), tick_px());
+        assert!(lines.len() >= 2);
+        assert_eq!(rows[0], vec![0]);
+        assert_eq!(rows[1], vec![1]);
+        assert!(rows[2..1 + lines.len()].iter().all(Vec::is_empty));
+        assert_eq!(rows[1 + lines.len()], vec![2]);
+        for l in &lines {
+            assert!(text_width(l, tick_px()) <= legend_width() - entry_width(""));
+        }
     }
 }
