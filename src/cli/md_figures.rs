@@ -79,8 +79,8 @@ fn p1_plot(name: &str, title: &str, t: &Table, p: &Path, omega: Option<f64>) -> 
     Ok(Plot {
         name: name.into(),
         title: title.into(),
-        x_label: "A_1²/a_0²".into(),
-        y_label: "P_1(A_1²/a_0²)".into(),
+        x_label: "A_1²/a_0² [1]".into(),
+        y_label: "P_1(A_1²/a_0²) [1]".into(),
         log_x: false,
         log_y: false,
         series: run_series(
@@ -93,9 +93,10 @@ fn p1_plot(name: &str, title: &str, t: &Table, p: &Path, omega: Option<f64>) -> 
     })
 }
 
-/// The snapshot panels of a table as one SVG (disks to scale, R_int = 22,
-/// thermal inner wall red), `cols` to a row, captioned `{fig}({letter})`.
-fn snapshot_grid(t: &Table, p: &Path, fig: &str, cols: usize) -> Result<String, Error> {
+/// The snapshot panels of a table, one SVG each (disks to scale,
+/// R_int = 22, thermal inner wall red; one picture per file, so each is
+/// readable at one column's width), captioned `{fig}({letter})`.
+fn snapshot_panels(t: &Table, p: &Path, fig: &str) -> Result<Vec<(char, String)>, Error> {
     let (x, y, time) = (t.col("x [d]", p)?, t.col("y [d]", p)?, t.col("t [d/sqrt(T_0/m)]", p)?);
     let mut pictures = Vec::new();
     for (i, (k, rows)) in runs(t, p)?.into_iter().enumerate() {
@@ -111,32 +112,36 @@ fn snapshot_grid(t: &Table, p: &Path, fig: &str, cols: usize) -> Result<String, 
             &format!("{fig}({letter}): {} (t = {:.1})", label(k), time[rows[0]]),
         )
         .map_err(|e| bad(p, e))?;
-        pictures.push(svg);
+        pictures.push((letter, svg));
     }
-    Ok(crate::plot::disk_picture::panel_grid_svg(&pictures, cols))
+    Ok(pictures)
 }
 
 /// The MD figures: plots (written by the caller with their CSVs) and the
-/// snapshot grids written here (`fig5.svg`, `fig6_snapshots.svg`,
-/// `fig10_snapshots.svg`) with their index rows.
+/// snapshot panels written here (`fig5a.svg` …, `fig6a_snapshot.svg` …,
+/// `fig10a_snapshot.svg` …) with their index rows.
 ///
 /// # Errors
 /// Bad input (exit 2) when a golden table is missing or malformed; i/o.
 pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), Error> {
     let mut plots = Vec::new();
     let mut rows = Vec::new();
-    let grids = [
-        (MAIN, "fig5_snapshots", "fig5", "Fig. 5", 3, "Fig. 5 snapshots, disks to scale"),
-        (MAIN, "fig6_snapshots", "fig6_snapshots", "Fig. 6", 4, "Fig. 6 (left column) snapshots"),
-        (FIG10, "snapshots", "fig10_snapshots", "Fig. 10", 2, "Fig. 10 (μ_w = 0.99) snapshots"),
+    let panels = [
+        (MAIN, "fig5_snapshots", "fig5", "", "Fig. 5", "Fig. 5 snapshot, disks to scale"),
+        (MAIN, "fig6_snapshots", "fig6", "_snapshot", "Fig. 6", "Fig. 6 (left column) snapshot"),
+        (FIG10, "snapshots", "fig10", "_snapshot", "Fig. 10", "Fig. 10 (μ_w = 0.99) snapshot"),
     ];
-    for (scene, name, file, fig, cols, what) in grids {
+    for (scene, name, stem, suffix, fig, what) in panels {
         let (t, p) = table(golden, scene, name)?;
-        let svg = snapshot_grid(&t, &p, fig, cols)?;
-        let path = out.join(format!("{file}.svg"));
-        crate::io::write_atomic(&path, svg.as_bytes())
-            .map_err(|e| crate::harness::HarnessError::io(&path, e))?;
-        rows.push(format!("| [{file}]({file}.svg) | {what} | {} |", source(&p, &t)));
+        let mut links = Vec::new();
+        for (letter, svg) in snapshot_panels(&t, &p, fig)? {
+            let file = format!("{stem}{letter}{suffix}");
+            let path = out.join(format!("{file}.svg"));
+            crate::io::write_atomic(&path, svg.as_bytes())
+                .map_err(|e| crate::harness::HarnessError::io(&path, e))?;
+            links.push(format!("[{file}]({file}.svg)"));
+        }
+        rows.push(format!("| {} | {what}s | {} |", links.join(" "), source(&p, &t)));
     }
     let (t, p) = table(golden, MAIN, "fig6_com")?;
     plots.push((
@@ -157,8 +162,8 @@ pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), 
         Plot {
             name: "fig6_a1".into(),
             title: "Fig. 6 (right column): A_1²/a_0² every 150 collisions per particle".into(),
-            x_label: "collisions per particle after the warm-up".into(),
-            y_label: "A_1²/a_0²".into(),
+            x_label: "collisions per particle after the warm-up [1]".into(),
+            y_label: "A_1²/a_0² [1]".into(),
             log_x: false,
             log_y: false,
             series: run_series(

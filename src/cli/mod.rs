@@ -19,6 +19,7 @@ pub mod hydro2d;
 pub mod md;
 pub mod md_csv;
 pub mod md_figures;
+pub mod md_plots;
 pub mod report;
 pub mod signals;
 pub mod sweep;

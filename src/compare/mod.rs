@@ -19,6 +19,7 @@ use std::time::Instant;
 
 pub mod binwise;
 pub mod cost;
+pub mod plots;
 pub mod start;
 pub mod transport;
 

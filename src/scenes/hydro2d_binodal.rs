@@ -125,8 +125,8 @@ fn branch_plot(name: &str, title: String, series: Vec<Series>) -> Plot {
     Plot {
         name: name.into(),
         title,
-        x_label: "f".into(),
-        y_label: "A1²/a0²".into(),
+        x_label: "area fraction f [1]".into(),
+        y_label: "A1²/a0² [1]".into(),
         log_x: false,
         log_y: false,
         series,
@@ -704,13 +704,13 @@ fn phase_plot(
     out.plots.push(Plot {
         name: format!("phase_diagram{suffix}"),
         title: format!(
-            "Extended phase diagram, Λ = {lambda} ({} setting): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, {}×{})",
+            "Extended phase diagram, Λ = {lambda:.2} ({} setting): k = 1 marginal, spinodal (1-D), hydrostatic binodal (2-D, {}×{})",
             setting.name(),
             lg.0,
             lg.1
         ),
-        x_label: "Ω".into(),
-        y_label: "f".into(),
+        x_label: "Ω = R_ext/R_int [1]".into(),
+        y_label: "area fraction f [1]".into(),
         log_x: false,
         log_y: false,
         series: vec![
