@@ -13,10 +13,13 @@ use std::path::{Path, PathBuf};
 const MAIN: &str = "paper_md_main_full";
 const FIG10: &str = "paper_md_fig10_full";
 
-/// The rows of each run of a table, in order: `((Ω, N), row indices)`.
-fn runs(t: &Table, p: &Path) -> Result<Vec<((f64, usize), Vec<usize>)>, Error> {
+/// A run of a table, `(Ω, N)`, and its row indices.
+type Run = ((f64, usize), Vec<usize>);
+
+/// The rows of each run of a table, in order.
+fn runs(t: &Table, p: &Path) -> Result<Vec<Run>, Error> {
     let (om, n) = (t.col("omega [1]", p)?, t.col("n [1]", p)?);
-    let mut out: Vec<((f64, usize), Vec<usize>)> = Vec::new();
+    let mut out: Vec<Run> = Vec::new();
     for i in 0..om.len() {
         let key = (om[i], n[i] as usize);
         match out.last_mut() {

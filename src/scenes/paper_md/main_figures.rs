@@ -175,7 +175,7 @@ type Get<'a> = dyn Fn(&str) -> Option<&'a CaseRun> + 'a;
 /// `fig6_com`, `fig7_p1`, each in its figure's panel order.
 fn figure_goldens<'a>(out: &mut SceneOutput, get: &Get<'a>, len: &Lengths) {
     let runs = |keys: &mut dyn Iterator<Item = &'static str>| -> Vec<&'a CaseRun> {
-        keys.filter_map(|k| get(k)).collect()
+        keys.filter_map(get).collect()
     };
     let fig5 = runs(&mut FIG5.iter().map(|p| p.1));
     let fig6 = runs(&mut FIG6_ROWS.iter().map(|p| p.1));
