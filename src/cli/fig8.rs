@@ -140,7 +140,11 @@ fn dilute_borders(f: &ScalarFile) -> Vec<(f64, f64)> {
         .iter()
         .filter_map(|(k, v)| {
             let o: f64 = k.strip_prefix("dilute_border_omega")?.parse().ok()?;
-            let (a, b) = v.trim().strip_prefix('(')?.strip_suffix(')')?.split_once(',')?;
+            let (a, b) = v
+                .trim()
+                .strip_prefix('(')?
+                .strip_suffix(')')?
+                .split_once(',')?;
             let (a, b): (f64, f64) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
             Some((o, 0.5 * (a + b)))
         })
@@ -279,7 +283,10 @@ mod tests {
         )
         .unwrap();
         assert_eq!(rows.len(), 3);
-        assert_eq!((rows[0].omega, rows[0].n, rows[0].class), (3.0, 700, Class::Annular));
+        assert_eq!(
+            (rows[0].omega, rows[0].n, rows[0].class),
+            (3.0, 700, Class::Annular)
+        );
         assert_eq!(rows[1].class, Class::PhaseSeparated);
         assert_eq!(rows[2].class, Class::Uncertain);
         let f = crate::units::f_of_n(700, 22.0, 3.0);

@@ -110,7 +110,13 @@ impl Table {
 }
 
 /// A plot series.
-pub(super) fn series(label: &str, x: Vec<f64>, y: Vec<f64>, err: Option<Vec<f64>>, points: bool) -> Series {
+pub(super) fn series(
+    label: &str,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    err: Option<Vec<f64>>,
+    points: bool,
+) -> Series {
     Series {
         label: label.into(),
         x,

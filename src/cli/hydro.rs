@@ -372,7 +372,11 @@ fn add_wall_fields(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, s
 
 /// With `--mu-wall`: `mu_wall`, `r_int` and the loss group
 /// `wall_loss_group` (β_w) in the JSON.
-pub(super) fn add_wall_group(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, p: &HydroParams) {
+pub(super) fn add_wall_group(
+    v: &mut serde_json::Value,
+    h: &super::args::HydroStateArgs,
+    p: &HydroParams,
+) {
     if let (Some(mw), Some(o)) = (h.mu_wall, v.as_object_mut()) {
         o.insert("mu_wall".into(), mw.into());
         o.insert("r_int".into(), h.r_int.into());
@@ -565,7 +569,9 @@ fn run_borders(a: &BordersArgs) -> Result<u8, Error> {
             p.omega(),
             p.lambda(),
             wall_suffix(&a.state.hydro, &p),
-            jump.map_or(String::new(), |r| format!(", temperature-jump wall, R = {r} d")),
+            jump.map_or(String::new(), |r| format!(
+                ", temperature-jump wall, R = {r} d"
+            )),
             show(b.spinodal_f),
             a.k,
             show(b.marginal_f),

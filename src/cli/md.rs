@@ -855,7 +855,10 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
     let cost = crate::compare::cost::transport_cost(COST_REPETITIONS)?;
     print!("{}", crate::compare::cost::table(&cost));
     let mut targets = bench_targets(&rows);
-    let worst = cost.iter().map(|r| r.cost).fold(f64::NEG_INFINITY, f64::max);
+    let worst = cost
+        .iter()
+        .map(|r| r.cost)
+        .fold(f64::NEG_INFINITY, f64::max);
     targets.push(BenchTarget {
         name: "transport tallies, extra MD time (max)".into(),
         value: worst,

@@ -78,7 +78,13 @@ fn run_series(
 }
 
 /// P_1 plots of a table, one per `omegas` entry (`None`: all runs).
-fn p1_plot(name: &str, title: &str, t: &Table, p: &Path, omega: Option<f64>) -> Result<Plot, Error> {
+fn p1_plot(
+    name: &str,
+    title: &str,
+    t: &Table,
+    p: &Path,
+    omega: Option<f64>,
+) -> Result<Plot, Error> {
     Ok(Plot {
         name: name.into(),
         title: title.into(),
@@ -100,7 +106,11 @@ fn p1_plot(name: &str, title: &str, t: &Table, p: &Path, omega: Option<f64>) -> 
 /// R_int = 22, thermal inner wall red; one picture per file, so each is
 /// readable at one column's width), captioned `{fig}({letter})`.
 fn snapshot_panels(t: &Table, p: &Path, fig: &str) -> Result<Vec<(char, String)>, Error> {
-    let (x, y, time) = (t.col("x [d]", p)?, t.col("y [d]", p)?, t.col("t [d/sqrt(T_0/m)]", p)?);
+    let (x, y, time) = (
+        t.col("x [d]", p)?,
+        t.col("y [d]", p)?,
+        t.col("t [d/sqrt(T_0/m)]", p)?,
+    );
     let mut pictures = Vec::new();
     for (i, (k, rows)) in runs(t, p)?.into_iter().enumerate() {
         let letter = char::from(b'a' + i as u8);
@@ -130,9 +140,30 @@ pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), 
     let mut plots = Vec::new();
     let mut rows = Vec::new();
     let panels = [
-        (MAIN, "fig5_snapshots", "fig5", "", "Fig. 5", "Fig. 5 snapshot, disks to scale"),
-        (MAIN, "fig6_snapshots", "fig6", "_snapshot", "Fig. 6", "Fig. 6 (left column) snapshot"),
-        (FIG10, "snapshots", "fig10", "_snapshot", "Fig. 10", "Fig. 10 (μ_w = 0.99) snapshot"),
+        (
+            MAIN,
+            "fig5_snapshots",
+            "fig5",
+            "",
+            "Fig. 5",
+            "Fig. 5 snapshot, disks to scale",
+        ),
+        (
+            MAIN,
+            "fig6_snapshots",
+            "fig6",
+            "_snapshot",
+            "Fig. 6",
+            "Fig. 6 (left column) snapshot",
+        ),
+        (
+            FIG10,
+            "snapshots",
+            "fig10",
+            "_snapshot",
+            "Fig. 10",
+            "Fig. 10 (μ_w = 0.99) snapshot",
+        ),
     ];
     for (scene, name, stem, suffix, fig, what) in panels {
         let (t, p) = table(golden, scene, name)?;
@@ -144,7 +175,11 @@ pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), 
                 .map_err(|e| crate::harness::HarnessError::io(&path, e))?;
             links.push(format!("[{file}]({file}.svg)"));
         }
-        rows.push(format!("| {} | {what}s | {} |", links.join(" "), source(&p, &t)));
+        rows.push(format!(
+            "| {} | {what}s | {} |",
+            links.join(" "),
+            source(&p, &t)
+        ));
     }
     let (t, p) = table(golden, MAIN, "fig6_com")?;
     plots.push((

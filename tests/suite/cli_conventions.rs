@@ -322,7 +322,9 @@ fn figures_draw_fig8_and_table_i_from_the_goldens() {
     let n_dense = dense["texts"].as_object().unwrap().len();
     assert_eq!(points.lines().count(), 1 + n_class + n_dense, "{points}");
     let lines = std::fs::read_to_string(d.join("fig8_lines.csv")).unwrap();
-    let m3 = fig8["scalars"]["marginal_low_omega3"]["value"].as_f64().unwrap();
+    let m3 = fig8["scalars"]["marginal_low_omega3"]["value"]
+        .as_f64()
+        .unwrap();
     assert!(
         lines.lines().any(|l| l.starts_with("marginal,3,")
             && l.split(',').nth(2).unwrap().parse::<f64>().unwrap() == m3),
@@ -343,13 +345,24 @@ fn figures_draw_fig8_and_table_i_from_the_goldens() {
         .parse()
         .unwrap();
     assert_eq!(low4, mid, "{binodal}");
-    assert!(std::fs::read_to_string(d.join("fig8.svg")).unwrap().contains("<svg"));
+    assert!(
+        std::fs::read_to_string(d.join("fig8.svg"))
+            .unwrap()
+            .contains("<svg")
+    );
     let main = json("paper_md_main_full.json");
     let table = std::fs::read_to_string(d.join("table_i.csv")).unwrap();
     assert_eq!(table.lines().count(), 1 + 4 * 3, "{table}");
     let b1 = main["scalars"]["table_i_b_k1"]["value"].as_f64().unwrap();
-    let row = table.lines().find(|l| l.starts_with("b,4,5267,1,")).unwrap();
-    assert_eq!(row.split(',').nth(6).unwrap().parse::<f64>().unwrap(), b1, "{row}");
+    let row = table
+        .lines()
+        .find(|l| l.starts_with("b,4,5267,1,"))
+        .unwrap();
+    assert_eq!(
+        row.split(',').nth(6).unwrap().parse::<f64>().unwrap(),
+        b1,
+        "{row}"
+    );
     assert!(row.contains(",0.39,0.04,"), "the paper's (b) k = 1: {row}");
     for f in [
         "fig8_points.csv",

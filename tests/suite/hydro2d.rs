@@ -35,10 +35,12 @@ fn skewed(grid: &Grid, f: f64) -> Vec<f64> {
 /// difference's truncation error.
 #[test]
 fn jacobian_matches_finite_differences_of_the_residual() {
-    for (s, p) in SETTINGS
-        .into_iter()
-        .flat_map(|s| [(s, params(2.0, LAMBDA, s)), (s, lossy(params(2.0, LAMBDA, s)))])
-    {
+    for (s, p) in SETTINGS.into_iter().flat_map(|s| {
+        [
+            (s, params(2.0, LAMBDA, s)),
+            (s, lossy(params(2.0, LAMBDA, s))),
+        ]
+    }) {
         let g = Grid::new(&p, 6, 5).unwrap();
         let x = skewed(&g, 0.3);
         let mut trip = Vec::new();
@@ -248,7 +250,9 @@ fn branch_start_reproduces_the_marginal_border() {
 fn branch_start_reproduces_the_lossy_marginal_border() {
     let main = params(4.0, LAMBDA, WallSetting::Main);
     let elastic = marginal_interval(&main, 1.0, 1e-10).unwrap().unwrap();
-    let with_wall = marginal_interval(&lossy(main), 1.0, 1e-10).unwrap().unwrap();
+    let with_wall = marginal_interval(&lossy(main), 1.0, 1e-10)
+        .unwrap()
+        .unwrap();
     assert!(with_wall.0 - elastic.0 > 5e-3, "{elastic:?} {with_wall:?}");
     branch_start_at_the_marginal_border(lossy(main));
     branch_start_at_the_marginal_border(lossy(params(3.0, 1000.0, WallSetting::Swapped)));

@@ -271,8 +271,21 @@ fn two_dimensional_states_take_the_inelastic_wall() {
         v
     };
     let branch = [
-        "hydro", "branch", "--omega", "4", "--lambda", "81.09", "--border", "low", "--nr", "12",
-        "--ntheta", "8", "--max-steps", "6", "--json",
+        "hydro",
+        "branch",
+        "--omega",
+        "4",
+        "--lambda",
+        "81.09",
+        "--border",
+        "low",
+        "--nr",
+        "12",
+        "--ntheta",
+        "8",
+        "--max-steps",
+        "6",
+        "--json",
     ];
     let wall = |mw: &'static str| [&branch[..], &["--mu-wall", mw, "--r-int", "22"]].concat();
     let elastic = json_without_seconds(&branch);
@@ -281,8 +294,17 @@ fn two_dimensional_states_take_the_inelastic_wall() {
     assert_eq!(strip(elastic.clone()), strip(one));
     let lossy = json_without_seconds(&wall("0.9"));
     let borders = json_without_seconds(&[
-        "hydro", "borders", "--omega", "4", "--lambda", "81.09", "--mu-wall", "0.9", "--r-int",
-        "22", "--json",
+        "hydro",
+        "borders",
+        "--omega",
+        "4",
+        "--lambda",
+        "81.09",
+        "--mu-wall",
+        "0.9",
+        "--r-int",
+        "22",
+        "--json",
     ]);
     let f_cont = lossy["marginal_f_continuous"].as_f64().unwrap();
     let f_border = borders["marginal_f"][0].as_f64().unwrap();
@@ -292,11 +314,27 @@ fn two_dimensional_states_take_the_inelastic_wall() {
         lossy["bifurcation_f"].as_f64().unwrap(),
     );
     assert!(fl - fe > 5e-3, "elastic {fe}, lossy {fl}");
-    assert!((fl - f_cont).abs() < 2e-3, "discrete {fl} vs continuous {f_cont}");
+    assert!(
+        (fl - f_cont).abs() < 2e-3,
+        "discrete {fl} vs continuous {f_cont}"
+    );
 
     let binodal = [
-        "hydro", "binodal", "--lambda", "81.09", "--omega-from", "4", "--omega-to", "4",
-        "--points", "1", "--nr", "12", "--ntheta", "8", "--json",
+        "hydro",
+        "binodal",
+        "--lambda",
+        "81.09",
+        "--omega-from",
+        "4",
+        "--omega-to",
+        "4",
+        "--points",
+        "1",
+        "--nr",
+        "12",
+        "--ntheta",
+        "8",
+        "--json",
     ];
     let elastic = json_without_seconds(&binodal);
     let one = json_without_seconds(&[&binodal[..], &["--mu-wall", "1", "--r-int", "22"]].concat());
@@ -368,22 +406,52 @@ fn mu_wall_one_is_elastic_on_critical_curves_and_dispersion() {
             .collect()
     };
     let cases: [(&str, Vec<&str>); 3] = [
-        ("curves", vec!["hydro", "curves", "--omega", "4", "--lambda", "81.09", "--points", "12"]),
+        (
+            "curves",
+            vec![
+                "hydro", "curves", "--omega", "4", "--lambda", "81.09", "--points", "12",
+            ],
+        ),
         (
             "curves-swapped",
-            vec!["hydro", "curves", "--omega", "4", "--lambda", "300", "--points", "12", "--swapped"],
+            vec![
+                "hydro",
+                "curves",
+                "--omega",
+                "4",
+                "--lambda",
+                "300",
+                "--points",
+                "12",
+                "--swapped",
+            ],
         ),
         (
             "dispersion",
-            vec!["hydro", "dispersion", "--omega", "5", "--lambda", "81.09", "--f", "0.06", "--kmax", "3"],
+            vec![
+                "hydro",
+                "dispersion",
+                "--omega",
+                "5",
+                "--lambda",
+                "81.09",
+                "--f",
+                "0.06",
+                "--kmax",
+                "3",
+            ],
         ),
     ];
     for (name, args) in cases {
-        let (a, b) = (dir.join(format!("{name}-a.csv")), dir.join(format!("{name}-b.csv")));
+        let (a, b) = (
+            dir.join(format!("{name}-a.csv")),
+            dir.join(format!("{name}-b.csv")),
+        );
         let (sa, sb) = (a.to_str().unwrap(), b.to_str().unwrap());
         let (rc, _, err) = run(&[&args[..], &["--csv", sa]].concat());
         assert_eq!(rc, 0, "{name}: {err}");
-        let (rc, _, err) = run(&[&args[..], &["--csv", sb, "--mu-wall", "1", "--r-int", "22"]].concat());
+        let (rc, _, err) =
+            run(&[&args[..], &["--csv", sb, "--mu-wall", "1", "--r-int", "22"]].concat());
         assert_eq!(rc, 0, "{name}: {err}");
         let (da, db) = (data(&a), data(&b));
         assert!(da.len() > 2, "{name}: {da:?}");

@@ -662,11 +662,7 @@ fn manufactured_extreme_wells() {
 // ---------------------------------------------------------------------------
 
 /// The jump pressure `P(f)` of the Knudsen-layer model at R (d).
-fn jump_pressure_of_f(
-    p: &granular_annulus::hydro::HydroParams,
-    r_unit: f64,
-    f: f64,
-) -> f64 {
+fn jump_pressure_of_f(p: &granular_annulus::hydro::HydroParams, r_unit: f64, f: f64) -> f64 {
     granular_annulus::hydro::model::solve_jump_from_f(p, f, r_unit, 1e-12)
         .unwrap()
         .pressure
@@ -697,7 +693,9 @@ fn jump_spinodal_is_where_the_jump_pressure_turns() {
     for p in cases {
         let end = ThermalEnd::Jump { r_unit };
         let (f1, f2) = spinodal_with(&p, 1e-10, end).unwrap().unwrap();
-        let (i1, _) = spinodal_with(&p, 1e-10, ThermalEnd::Ideal).unwrap().unwrap();
+        let (i1, _) = spinodal_with(&p, 1e-10, ThermalEnd::Ideal)
+            .unwrap()
+            .unwrap();
         assert!((f1 - i1).abs() > 1e-3, "{p:?}: jump {f1} vs ideal {i1}");
         for (fb, is_max) in [(f1, true), (f2, false)] {
             let d = 2e-3 * fb;
@@ -714,7 +712,12 @@ fn jump_spinodal_is_where_the_jump_pressure_turns() {
                 "{p:?}: extremum of P_jump at {vertex}, spinodal border {fb}"
             );
         }
-        let (m1, m2) = marginal_interval_with(&p, 1.0, 1e-10, end).unwrap().unwrap();
-        assert!(f1 < m1 && m2 < f2, "{p:?}: spinodal ({f1}, {f2}) vs k = 1 ({m1}, {m2})");
+        let (m1, m2) = marginal_interval_with(&p, 1.0, 1e-10, end)
+            .unwrap()
+            .unwrap();
+        assert!(
+            f1 < m1 && m2 < f2,
+            "{p:?}: spinodal ({f1}, {f2}) vs k = 1 ({m1}, {m2})"
+        );
     }
 }

@@ -362,11 +362,19 @@ pub mod stored {
         for r in runs {
             for i in 0..r.p1.bins.len() {
                 rows.push(
-                    [id(r).as_slice(), &[r.p1.bins[i], r.p1.density[i], r.p1.error[i]]].concat(),
+                    [
+                        id(r).as_slice(),
+                        &[r.p1.bins[i], r.p1.density[i], r.p1.error[i]],
+                    ]
+                    .concat(),
                 );
             }
         }
-        table(name, &["omega [1]", "n [1]", "a1sq [1]", "p1 [1]", "p1_err [1]"], rows)
+        table(
+            name,
+            &["omega [1]", "n [1]", "a1sq [1]", "p1 [1]", "p1_err [1]"],
+            rows,
+        )
     }
 
     /// `{name}`: the snapshot positions, `t [d/sqrt(T_0/m)]`, `x [d]`, `y [d]`
@@ -393,7 +401,16 @@ pub mod stored {
                 rows.push([id(r).as_slice(), &[*x, *y]].concat());
             }
         }
-        table(name, &["omega [1]", "n [1]", "cpp [collisions per disk]", "a1sq [1]"], rows)
+        table(
+            name,
+            &[
+                "omega [1]",
+                "n [1]",
+                "cpp [collisions per disk]",
+                "a1sq [1]",
+            ],
+            rows,
+        )
     }
 
     /// `{name}`: the Fig. 6 centre-of-mass trajectories ([`com_series`]),
@@ -401,11 +418,17 @@ pub mod stored {
     pub fn com(name: &str, runs: &[&CaseRun], len: &Lengths) -> GoldenItem {
         let mut rows = Vec::new();
         for r in runs {
-            let Some(s) = com_series(r, len) else { continue };
+            let Some(s) = com_series(r, len) else {
+                continue;
+            };
             for (x, y) in s.x.iter().zip(&s.y) {
                 rows.push([id(r).as_slice(), &[*x, *y]].concat());
             }
         }
-        table(name, &["omega [1]", "n [1]", "x_com [d]", "y_com [d]"], rows)
+        table(
+            name,
+            &["omega [1]", "n [1]", "x_com [d]", "y_com [d]"],
+            rows,
+        )
     }
 }
