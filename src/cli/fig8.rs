@@ -14,9 +14,9 @@
 //!   separated and the first annular N).
 //!
 //! f of an MD point is the paper's f = N/(π n_c R_int²(Ω² − 1)), R_int = 22.
-use super::figures::bad;
+use super::figures::{bad, read_scalar_file, scalar_source};
 use crate::Error;
-use crate::harness::golden::{ScalarFile, read_scalars};
+use crate::harness::golden::ScalarFile;
 use crate::sweep::merge::{Class, Classified};
 use crate::sweep::phase::{self, Binodal, HydroLine, LineKind};
 use std::path::Path;
@@ -25,11 +25,6 @@ use std::path::Path;
 const FIG8: &str = "paper_fig8_phase_diagram.json";
 const DILUTE: &str = "paper_md_dilute_border_full.json";
 const DENSE: &str = "paper_md_dense_border_full.json";
-
-fn read(golden: &Path, name: &str) -> Result<ScalarFile, Error> {
-    let p = golden.join(name);
-    read_scalars(&p).map_err(|e| bad(&p, e))
-}
 
 /// An MD point of `n` disks at `omega` seen `separated` times in `seeds`.
 fn point(omega: f64, n: usize, seeds: usize, separated: usize) -> Classified {
@@ -171,9 +166,9 @@ pub struct Fig8 {
 /// # Errors
 /// Bad input (exit 2) when a golden is missing or malformed.
 pub fn load(golden: &Path) -> Result<Fig8, Error> {
-    let fig8 = read(golden, FIG8)?;
-    let dilute = read(golden, DILUTE)?;
-    let dense = read(golden, DENSE)?;
+    let fig8 = read_scalar_file(golden, FIG8)?;
+    let dilute = read_scalar_file(golden, DILUTE)?;
+    let dense = read_scalar_file(golden, DENSE)?;
     let class = fig8
         .texts
         .get("classification")
@@ -219,20 +214,14 @@ pub fn load(golden: &Path) -> Result<Fig8, Error> {
             .map(|&(_, f)| f)
             .or(b.low);
     }
-    let source = |name: &str, f: &ScalarFile| {
-        format!(
-            "`{name}` (scene: {}; commit: {}; date: {})",
-            f.provenance.scene, f.provenance.commit, f.provenance.date
-        )
-    };
     Ok(Fig8 {
         rows,
         lines,
         binodal,
         sources: vec![
-            source(FIG8, &fig8),
-            source(DILUTE, &dilute),
-            source(DENSE, &dense),
+            scalar_source(FIG8, &fig8),
+            scalar_source(DILUTE, &dilute),
+            scalar_source(DENSE, &dense),
         ],
     })
 }

@@ -56,6 +56,33 @@ pub(super) fn bad(path: &Path, why: impl std::fmt::Display) -> Error {
     .into()
 }
 
+/// Read the golden scalar file `name` of `golden` (bad input naming it).
+pub(super) fn read_scalar_file(
+    golden: &Path,
+    name: &str,
+) -> Result<crate::harness::golden::ScalarFile, Error> {
+    let p = golden.join(name);
+    crate::harness::golden::read_scalars(&p).map_err(|e| bad(&p, e))
+}
+
+/// `` `name` (scene: …; commit: …; date: …) ``: a golden scalar file's
+/// provenance for the index.
+pub(super) fn scalar_source(name: &str, f: &crate::harness::golden::ScalarFile) -> String {
+    format!(
+        "`{name}` (scene: {}; commit: {}; date: {})",
+        f.provenance.scene, f.provenance.commit, f.provenance.date
+    )
+}
+
+/// `` `file` (provenance) ``: a golden CSV's provenance for the index.
+pub(super) fn csv_source(p: &Path, t: &Table) -> String {
+    format!(
+        "`{}` ({})",
+        p.file_name().unwrap_or_default().to_string_lossy(),
+        t.provenance()
+    )
+}
+
 /// Read a golden CSV (bad input naming it when unreadable).
 pub(super) fn read_table(path: &Path) -> Result<Table, Error> {
     let text = std::fs::read_to_string(path).map_err(|e| bad(path, e))?;
@@ -251,11 +278,7 @@ fn fig1_profile(golden: &Path) -> Result<Figure, Error> {
             ],
         },
         "Fig. 1 density profile".into(),
-        format!(
-            "`{}` ({})",
-            p.file_name().unwrap().to_string_lossy(),
-            t.provenance()
-        ),
+        csv_source(&p, &t),
     ))
 }
 
@@ -286,7 +309,7 @@ fn p1_histograms(golden: &Path) -> Result<Figure, Error> {
             Some(t.col("error", &p)?),
             true,
         ));
-        p1_src.push(format!("`{file}` ({})", t.provenance()));
+        p1_src.push(csv_source(&p, &t));
     }
     Ok((
         Plot {
@@ -336,7 +359,7 @@ fn eos_box(golden: &Path) -> Result<Figure, Error> {
             ],
         },
         "box equation of state (check 2)".into(),
-        format!("`md_eos_box_full__z.csv` ({})", t.provenance()),
+        csv_source(&p, &t),
     ))
 }
 

@@ -292,11 +292,11 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
         super::hydro::add_wall_group(&mut v, &state(a.omega_from), &first);
         println!("{v}");
     } else {
+        let wall = super::hydro::wall_suffix(&state(a.omega_from), &first);
         for r in &rows {
             println!(
-                "Ω = {:.4}{}: marginal {}, spinodal {}, binodal [{:?} ({}), {:?} ({})]",
+                "Ω = {:.4}{wall}: marginal {}, spinodal {}, binodal [{:?} ({}), {:?} ({})]",
                 r.omega,
-                super::hydro::wall_suffix(&state(r.omega), &first),
                 pair(r.marginal_f),
                 pair(r.spinodal_f),
                 border(&r.low),

@@ -4,10 +4,11 @@
 //! `paper_md_fig10_full`: `p1`, `snapshots`). No MD is run. Each table's
 //! rows name their run by `omega [1]`, `n [1]`; runs keep the table's
 //! order, which is the figure's panel order.
-use super::figures::{Figure, Table, bad, read_table, series};
+use super::figures::{Figure, Table, bad, csv_source, read_table, series};
 use crate::Error;
 use crate::harness::scene::{Plot, Series};
 use crate::hydro::WallSetting;
+use crate::scenes::paper_md::figures as paper_figures;
 use std::path::{Path, PathBuf};
 
 const MAIN: &str = "paper_md_main_full";
@@ -43,14 +44,6 @@ fn table(golden: &Path, scene: &str, name: &str) -> Result<(Table, PathBuf), Err
     Ok((read_table(&p)?, p))
 }
 
-fn source(p: &Path, t: &Table) -> String {
-    format!(
-        "`{}` ({})",
-        p.file_name().unwrap_or_default().to_string_lossy(),
-        t.provenance()
-    )
-}
-
 /// One series per run of columns `x`, `y` (and `err`) of a table.
 fn run_series(
     t: &Table,
@@ -77,7 +70,8 @@ fn run_series(
         .collect())
 }
 
-/// P_1 plots of a table, one per `omegas` entry (`None`: all runs).
+/// The P_1 plot of a table's runs at `omega` (`None`: all runs), drawn as
+/// the scene draws it ([`paper_figures::p1_plot_of`]).
 fn p1_plot(
     name: &str,
     title: &str,
@@ -85,21 +79,14 @@ fn p1_plot(
     p: &Path,
     omega: Option<f64>,
 ) -> Result<Plot, Error> {
-    Ok(Plot {
-        name: name.into(),
-        title: title.into(),
-        x_label: "A_1²/a_0² [1]".into(),
-        y_label: "P_1(A_1²/a_0²) [1]".into(),
-        log_x: false,
-        log_y: false,
-        series: run_series(
-            t,
-            p,
-            ("a1sq [1]", "p1 [1]", Some("p1_err [1]")),
-            true,
-            |k| omega.is_none_or(|o| k.0 == o),
-        )?,
-    })
+    let series = run_series(
+        t,
+        p,
+        ("a1sq [1]", "p1 [1]", Some("p1_err [1]")),
+        true,
+        |k| omega.is_none_or(|o| k.0 == o),
+    )?;
+    Ok(paper_figures::p1_plot_of(name, title, series))
 }
 
 /// The snapshot panels of a table, one SVG each (disks to scale,
@@ -178,42 +165,28 @@ pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), 
         rows.push(format!(
             "| {} | {what}s | {} |",
             links.join(" "),
-            source(&p, &t)
+            csv_source(&p, &t)
         ));
     }
     let (t, p) = table(golden, MAIN, "fig6_com")?;
+    let com = run_series(&t, &p, ("x_com [d]", "y_com [d]", None), false, |_| true)?;
     plots.push((
-        Plot {
-            name: "fig6_com".into(),
-            title: "Fig. 6 (middle column): centre-of-mass trajectories, every 150 collisions per particle".into(),
-            x_label: "x_com [d]".into(),
-            y_label: "y_com [d]".into(),
-            log_x: false,
-            log_y: false,
-            series: run_series(&t, &p, ("x_com [d]", "y_com [d]", None), false, |_| true)?,
-        },
+        paper_figures::fig6_com_plot(com),
         "Fig. 6 (middle column) centre-of-mass trajectories".into(),
-        source(&p, &t),
+        csv_source(&p, &t),
     ));
     let (t, p) = table(golden, MAIN, "fig6_a1")?;
+    let a1 = run_series(
+        &t,
+        &p,
+        ("cpp [collisions per disk]", "a1sq [1]", None),
+        false,
+        |_| true,
+    )?;
     plots.push((
-        Plot {
-            name: "fig6_a1".into(),
-            title: "Fig. 6 (right column): A_1²/a_0² every 150 collisions per particle".into(),
-            x_label: "collisions per particle after the warm-up [1]".into(),
-            y_label: "A_1²/a_0² [1]".into(),
-            log_x: false,
-            log_y: false,
-            series: run_series(
-                &t,
-                &p,
-                ("cpp [collisions per disk]", "a1sq [1]", None),
-                false,
-                |_| true,
-            )?,
-        },
+        paper_figures::fig6_a1_plot(a1),
         "Fig. 6 (right column) A_1²/a_0² time series".into(),
-        source(&p, &t),
+        csv_source(&p, &t),
     ));
     let (t, p) = table(golden, MAIN, "fig7_p1")?;
     for omega in [3.0, 5.0] {
@@ -226,7 +199,7 @@ pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), 
                 Some(omega),
             )?,
             format!("Fig. 7 P_1 histograms at Ω = {omega}"),
-            source(&p, &t),
+            csv_source(&p, &t),
         ));
     }
     let (t, p) = table(golden, FIG10, "p1")?;
@@ -239,7 +212,7 @@ pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), 
             None,
         )?,
         "Fig. 10 (μ_w = 0.99) P_1 histograms".into(),
-        source(&p, &t),
+        csv_source(&p, &t),
     ));
     Ok((plots, rows))
 }

@@ -5,9 +5,9 @@
 //! 16-seed ensemble of `paper_md_table_i_long_full`
 //! (`table_i_{a,b}_long_k{k}`), each with its standard error and its
 //! deviation from the paper's in combined σ, √(σ_ours² + σ_paper²).
-use super::figures::bad;
+use super::figures::{bad, read_scalar_file, scalar_source};
 use crate::Error;
-use crate::harness::golden::{ScalarFile, read_scalars};
+use crate::harness::golden::ScalarFile;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -28,29 +28,23 @@ pub struct Row {
     /// The paper's ⟨A_k²⟩/a_0² and error.
     pub paper: (f64, f64),
     /// `paper_md_main_full`.
-    pub main: Option<(f64, f64)>,
+    pub main: (f64, f64),
     /// `paper_md_table_i_long_full` (cases a, b).
     pub long: Option<(f64, f64)>,
 }
 
-fn read(golden: &Path, name: &str) -> Result<ScalarFile, Error> {
-    let p = golden.join(name);
-    read_scalars(&p).map_err(|e| bad(&p, e))
-}
-
-/// The rows of Table I from the goldens in `golden`.
+/// The rows of Table I from the goldens `main` ([`MAIN`]) and `long`
+/// ([`LONG`]) of the folder `golden`.
 ///
 /// # Errors
-/// Bad input (exit 2) when a golden is missing, malformed, or lacks a
-/// case's main-run value.
-pub fn rows(golden: &Path) -> Result<Vec<Row>, Error> {
-    let (main, long) = (read(golden, MAIN)?, read(golden, LONG)?);
+/// Bad input (exit 2) when `main` lacks a case's value.
+pub fn rows(golden: &Path, main: &ScalarFile, long: &ScalarFile) -> Result<Vec<Row>, Error> {
     let get = |f: &ScalarFile, k: String| f.scalars.get(&k).map(|s| (s.value, s.error));
     let mut out = Vec::new();
     for (case, omega, n, paper) in crate::paper::TABLE_I {
         for (i, &p) in paper.iter().enumerate() {
             let k = i + 1;
-            let m = get(&main, format!("table_i_{case}_k{k}"))
+            let m = get(main, format!("table_i_{case}_k{k}"))
                 .ok_or_else(|| bad(&golden.join(MAIN), format!("no table_i_{case}_k{k}")))?;
             out.push(Row {
                 case,
@@ -58,8 +52,8 @@ pub fn rows(golden: &Path) -> Result<Vec<Row>, Error> {
                 n,
                 k,
                 paper: p,
-                main: Some(m),
-                long: get(&long, format!("table_i_{case}_long_k{k}")),
+                main: m,
+                long: get(long, format!("table_i_{case}_long_k{k}")),
             });
         }
     }
@@ -76,8 +70,11 @@ fn sigma(ours: (f64, f64), paper: (f64, f64)) -> f64 {
 /// # Errors
 /// Bad input as [`rows`]; i/o (exit 1).
 pub fn write(golden: &Path, out: &Path) -> Result<String, Error> {
-    let rows = rows(golden)?;
-    let (main, long) = (read(golden, MAIN)?, read(golden, LONG)?);
+    let (main, long) = (
+        read_scalar_file(golden, MAIN)?,
+        read_scalar_file(golden, LONG)?,
+    );
+    let rows = rows(golden, &main, &long)?;
     let cell = |x: Option<(f64, f64)>, p: (f64, f64)| {
         x.map_or("—".to_string(), |v| {
             format!("{:.3} ± {:.3} ({:+.1}σ)", v.0, v.1, sigma(v, p))
@@ -105,21 +102,21 @@ pub fn write(golden: &Path, out: &Path) -> Result<String, Error> {
             r.k,
             r.paper.0,
             r.paper.1,
-            cell(r.main, r.paper),
+            cell(Some(r.main), r.paper),
             cell(r.long, r.paper)
         );
         let _ = writeln!(
             csv,
-            "{},{},{},{},{:?},{:?},{},{},{},{},{},{}",
+            "{},{},{},{},{:?},{:?},{:?},{:?},{:?},{},{},{}",
             r.case,
             r.omega,
             r.n,
             r.k,
             r.paper.0,
             r.paper.1,
-            o(r.main.map(|v| v.0)),
-            o(r.main.map(|v| v.1)),
-            o(r.main.map(|v| sigma(v, r.paper))),
+            r.main.0,
+            r.main.1,
+            sigma(r.main, r.paper),
             o(r.long.map(|v| v.0)),
             o(r.long.map(|v| v.1)),
             o(r.long.map(|v| sigma(v, r.paper)))
@@ -130,15 +127,9 @@ pub fn write(golden: &Path, out: &Path) -> Result<String, Error> {
         crate::io::write_atomic(&p, text.as_bytes())
             .map_err(|e| crate::harness::HarnessError::io(&p, e))?;
     }
-    let src = |name: &str, f: &ScalarFile| {
-        format!(
-            "`{name}` (scene: {}; commit: {}; date: {})",
-            f.provenance.scene, f.provenance.commit, f.provenance.date
-        )
-    };
     Ok(format!(
         "| [table_i](table_i.md) | Table I beside the paper's values (`table_i.csv`) | {}<br>{} |",
-        src(MAIN, &main),
-        src(LONG, &long)
+        scalar_source(MAIN, &main),
+        scalar_source(LONG, &long)
     ))
 }

@@ -10,7 +10,7 @@
 //! inflate neither side. The cost is `t_with/t_without − 1`.
 use super::{CompareError, comparison_plan};
 use crate::md::observables::{ObservableKind, RunPlan, run_md};
-use crate::md::{Domain, MdConfig, WallKind};
+use crate::md::{Domain, MdConfig};
 use serde::Serialize;
 
 /// One case: both timings and the cost.
@@ -61,13 +61,7 @@ pub fn transport_cost(repetitions: usize) -> Result<Vec<CostRow>, CompareError> 
     for r_int in CASES {
         let n = crate::units::n_of_f(f, r_int, omega);
         let mu = crate::units::mu_of(crate::paper::LAMBDA, r_int);
-        let domain = Domain::Annulus {
-            r_int,
-            omega,
-            inner: WallKind::Thermal { temperature: 1.0 },
-            outer: WallKind::Elastic,
-        };
-        let cfg = MdConfig::new(domain, n, mu, 1)?;
+        let cfg = MdConfig::new(Domain::main_setting(r_int, omega, 1.0, None), n, mu, 1)?;
         let with = comparison_plan(WARMUP_CPP, MEASURED_CPP, r_int, omega);
         let mut without = with.clone();
         without.observe.remove(&ObservableKind::Transport);

@@ -13,7 +13,7 @@
 //! other processes on the machine do not inflate it. Timings are reported,
 //! never used in results.
 use crate::md::MdError;
-use crate::md::config::{self, Domain, MdConfig, WallKind};
+use crate::md::config::{self, Domain, MdConfig};
 use crate::md::engine::{Engine, SampleSchedule, Stop};
 use serde::{Deserialize, Serialize};
 
@@ -83,14 +83,9 @@ pub fn cases() -> Result<Vec<(String, MdConfig, f64)>, MdError> {
     };
     let paper = |omega: f64, n: usize| {
         MdConfig::new(
-            Domain::Annulus {
-                r_int: 22.0,
-                omega,
-                inner: WallKind::Thermal { temperature: 1.0 },
-                outer: WallKind::Elastic,
-            },
+            Domain::main_setting(crate::paper::R_INT, omega, 1.0, None),
             n,
-            0.92,
+            crate::paper::MU,
             1,
         )
     };

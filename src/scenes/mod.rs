@@ -47,7 +47,7 @@ mod md_profile;
 mod md_quench;
 mod paper_fig8;
 mod paper_hydro;
-mod paper_md;
+pub(crate) mod paper_md;
 mod ref_eos;
 
 /// Every scene, sorted by name.

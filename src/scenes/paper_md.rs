@@ -17,7 +17,7 @@
 use crate::harness::Scene;
 
 mod cases;
-mod figures;
+pub(crate) mod figures;
 mod findings;
 mod main_figures;
 mod quick;

@@ -90,6 +90,11 @@ pub fn p1_series(run: &CaseRun) -> Series {
 
 /// A P_1 plot of several runs.
 pub fn p1_plot(name: &str, title: &str, runs: &[&CaseRun]) -> Plot {
+    p1_plot_of(name, title, runs.iter().map(|r| p1_series(r)).collect())
+}
+
+/// A P_1 plot of `series` (the report's and `validate figures`' look).
+pub fn p1_plot_of(name: &str, title: &str, series: Vec<Series>) -> Plot {
     Plot {
         name: name.into(),
         title: title.into(),
@@ -97,7 +102,35 @@ pub fn p1_plot(name: &str, title: &str, runs: &[&CaseRun]) -> Plot {
         y_label: "P_1(A_1²/a_0²) [1]".into(),
         log_x: false,
         log_y: false,
-        series: runs.iter().map(|r| p1_series(r)).collect(),
+        series,
+    }
+}
+
+/// Fig. 6's middle column: centre-of-mass trajectories ([`com_series`]).
+pub fn fig6_com_plot(series: Vec<Series>) -> Plot {
+    Plot {
+        name: "fig6_com".into(),
+        title:
+            "Fig. 6 (middle column): centre-of-mass trajectories, every 150 collisions per particle"
+                .into(),
+        x_label: "x_com [d]".into(),
+        y_label: "y_com [d]".into(),
+        log_x: false,
+        log_y: false,
+        series,
+    }
+}
+
+/// Fig. 6's right column: A_1²/a_0² series ([`a1_time_series`]).
+pub fn fig6_a1_plot(series: Vec<Series>) -> Plot {
+    Plot {
+        name: "fig6_a1".into(),
+        title: "Fig. 6 (right column): A_1²/a_0² every 150 collisions per particle".into(),
+        x_label: "collisions per particle after the warm-up [1]".into(),
+        y_label: "A_1²/a_0² [1]".into(),
+        log_x: false,
+        log_y: false,
+        series,
     }
 }
 

@@ -255,26 +255,8 @@ fn fig6<'a>(out: &mut SceneOutput, get: &Get<'a>, len: &Lengths) {
             ));
         }
     }
-    out.plots.push(Plot {
-        name: "fig6_com".into(),
-        title:
-            "Fig. 6 (middle column): centre-of-mass trajectories, every 150 collisions per particle"
-                .into(),
-        x_label: "x_com [d]".into(),
-        y_label: "y_com [d]".into(),
-        log_x: false,
-        log_y: false,
-        series: com,
-    });
-    out.plots.push(Plot {
-        name: "fig6_a1".into(),
-        title: "Fig. 6 (right column): A_1²/a_0² every 150 collisions per particle".into(),
-        x_label: "collisions per particle after the warm-up [1]".into(),
-        y_label: "A_1²/a_0² [1]".into(),
-        log_x: false,
-        log_y: false,
-        series: a1,
-    });
+    out.plots.push(figures::fig6_com_plot(com));
+    out.plots.push(figures::fig6_a1_plot(a1));
     let find = |l: &str| rows.iter().find(|(x, _)| *x == l).map(|(_, r)| *r);
     let src = |s: &str| Source::Literature(format!("paper Sec. III (Fig. 6): {s}"));
     if let (Some(c), Some(d)) = (find("c"), find("d")) {
