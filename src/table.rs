@@ -1,21 +1,22 @@
-//! The one CSV dialect of every table this crate writes: report plot data,
-//! report tables, `md run --csv` and (already so) the golden CSVs.
+//! The one CSV dialect of every table this crate writes: golden tables,
+//! report plot data and tables, `validate figures`, `md run --csv`, the
+//! hydro, growth, compare-hydro and sweep CSVs.
 //!
 //! ```text
-//! # key: value            provenance, one `#` line each (pandas: comment='#')
-//! # units: ...
-//! col_a [unit],col_b [unit]   one header row, ASCII only
-//! 1.5,0.25                    numbers in Rust's shortest round-trip form
+//! NAME.csv        col_a [unit],col_b [unit],label   one header row, ASCII only
+//!                 1.5,0.25,main                      data rows, nothing else
+//! NAME.csv.json   {"dialect": …, "meta": {provenance, title, axes, rules},
+//!                  "columns": [...]}
 //! ```
+//! * `pandas.read_csv("NAME.csv")` loads it with no arguments.
 //! * Column names are ASCII ([`ascii_label`] turns the plot labels'
 //!   `A_1²/a_0²`, `Ω`, `−`, `⟨⟩` into `A_1^2/a_0^2`, `Omega`, `-`, `<>`),
 //!   so that `df["n/n_c [1]"]` can be typed on any keyboard.
-//! * Units are in the column name (`name [unit]`) or, for report plot
-//!   data whose axis label already carries its unit, in the `# x:` / `# y:`
-//!   lines.
+//! * Every number column has its unit in its name (`name [unit]`; `[1]`
+//!   for a pure number); text columns (labels, classes) have none.
+//! * Numbers in Rust's shortest round-trip form; a column whose values are
+//!   all integral is written as integers (`3`, not `3.0`).
 //! * Empty field = no value (pandas reads NaN).
-//!
-//! Read with `pandas.read_csv(path, comment="#")`.
 use std::fmt::Write as _;
 
 /// `label` with every non-ASCII character replaced by an ASCII spelling
@@ -104,33 +105,128 @@ pub fn num(x: Option<f64>) -> String {
     x.map_or(String::new(), |v| format!("{v:?}"))
 }
 
-/// A table in the dialect: `meta` as `# key: value` lines (keys and values
-/// made ASCII, one line each), then `columns`, then `rows` (each as many
-/// fields as columns; fields are quoted as needed).
+/// One table of the dialect: the CSV itself and its JSON sidecar.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TableFile {
+    /// The CSV: one header row, then the rows; nothing else.
+    pub csv: Vec<u8>,
+    /// `NAME.csv.json`: the provenance and the column names.
+    pub sidecar: Vec<u8>,
+}
+
+/// What a sidecar says it is (its `dialect` field).
+pub const DIALECT: &str = "granular-annulus table 2: the CSV beside this file has one header row (units in the column names: `name [unit]`, `[1]` for a pure number; text columns have none) and data rows only; its provenance is here";
+
+/// The sidecar's path: `NAME.csv` → `NAME.csv.json`.
+pub fn sidecar_path(csv: &std::path::Path) -> std::path::PathBuf {
+    let mut s = csv.as_os_str().to_owned();
+    s.push(".json");
+    std::path::PathBuf::from(s)
+}
+
+/// True if a column name carries a unit: a `[...]` in it (`r [d]`,
+/// `k [1]`, `gamma/gamma_max [1] (hydro)`).
+pub fn has_unit(name: &str) -> bool {
+    name.find('[').is_some_and(|i| name[i..].contains(']'))
+}
+
+/// A `meta` value as JSON: an object or array given as JSON text is
+/// embedded as such (golden parameters), anything else is a string.
+fn meta_value(v: &str) -> serde_json::Value {
+    let t = v.trim_start();
+    if t.starts_with('{') || t.starts_with('[') {
+        if let Ok(j) = serde_json::from_str(v) {
+            return j;
+        }
+    }
+    serde_json::Value::String(v.to_string())
+}
+
+/// The sidecar of a table with these `meta` pairs and ASCII column names.
+fn sidecar(meta: &[(&str, String)], columns: &[String]) -> Vec<u8> {
+    let mut m = serde_json::Map::new();
+    for (k, v) in meta {
+        m.insert((*k).to_string(), meta_value(v));
+    }
+    let j = serde_json::json!({
+        "dialect": DIALECT,
+        "meta": m,
+        "columns": columns,
+    });
+    let mut out = serde_json::to_string_pretty(&j).unwrap_or_default();
+    out.push('\n');
+    out.into_bytes()
+}
+
+/// `field` is a number with an integral value written as Rust writes
+/// floats (`3.0`, `-12.0`): the column may then be written as integers.
+fn integral_float(field: &str) -> bool {
+    field.strip_suffix(".0").is_some_and(plain_integer)
+}
+
+/// `field` is written as an integer already (`-12`).
+fn plain_integer(field: &str) -> bool {
+    let d = field.strip_prefix('-').unwrap_or(field);
+    !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit())
+}
+
+/// Columns whose every non-empty field is an integral float (`3.0`) are
+/// written as integers (`3`), so that `pandas.read_csv` gives them an
+/// integer type; the value is the same number.
+fn integers_as_integers(rows: &mut [Vec<String>], width: usize) {
+    for c in 0..width {
+        let mut any = false;
+        let all = rows.iter().all(|r| {
+            let f = r.get(c).map_or("", String::as_str);
+            any |= !f.is_empty();
+            f.is_empty() || integral_float(f) || plain_integer(f)
+        });
+        if !(all && any) {
+            continue;
+        }
+        for r in rows.iter_mut() {
+            if let Some(f) = r.get_mut(c) {
+                if let Some(i) = f.strip_suffix(".0") {
+                    *f = i.to_string();
+                }
+            }
+        }
+    }
+}
+
+/// A table in the dialect: `columns` (made ASCII) as the one header row,
+/// then `rows` (each as many fields as columns; quoted as needed;
+/// integral number columns as integers); `meta` goes to the sidecar.
 ///
 /// # Panics
 /// Never for the data; a row of the wrong width is a programming error and
 /// is refused by `debug_assert`.
-pub fn render(meta: &[(&str, String)], columns: &[String], rows: &[Vec<String>]) -> Vec<u8> {
+pub fn render(meta: &[(&str, String)], columns: &[String], rows: &[Vec<String>]) -> TableFile {
+    let head: Vec<String> = columns.iter().map(|c| ascii_label(c)).collect();
+    let mut rows = rows.to_vec();
+    integers_as_integers(&mut rows, head.len());
     let mut s = String::new();
-    for (k, v) in meta {
-        let v = ascii_label(v).replace(['\n', '\r'], " ");
-        let _ = writeln!(s, "# {}: {v}", ascii_label(k));
-    }
-    let head: Vec<String> = columns.iter().map(|c| field(&ascii_label(c))).collect();
-    s += &head.join(",");
+    let quoted: Vec<String> = head.iter().map(|c| field(c)).collect();
+    s += &quoted.join(",");
     s.push('\n');
-    for r in rows {
+    for r in &rows {
         debug_assert_eq!(r.len(), columns.len(), "row width");
         let fields: Vec<String> = r.iter().map(|f| field(f)).collect();
         s += &fields.join(",");
         s.push('\n');
     }
-    s.into_bytes()
+    let meta: Vec<(&str, String)> = meta
+        .iter()
+        .map(|(k, v)| (*k, ascii_label(v).replace(['\n', '\r'], " ")))
+        .collect();
+    TableFile {
+        csv: s.into_bytes(),
+        sidecar: sidecar(&meta, &head),
+    }
 }
 
 /// A table given by columns of equal length (missing entries: empty).
-pub fn render_columns(meta: &[(&str, String)], columns: &[(String, Vec<String>)]) -> Vec<u8> {
+pub fn render_columns(meta: &[(&str, String)], columns: &[(String, Vec<String>)]) -> TableFile {
     let n = columns.iter().map(|c| c.1.len()).max().unwrap_or(0);
     let names: Vec<String> = columns.iter().map(|c| c.0.clone()).collect();
     let rows: Vec<Vec<String>> = (0..n)
@@ -144,30 +240,68 @@ pub fn render_columns(meta: &[(&str, String)], columns: &[(String, Vec<String>)]
     render(meta, &names, &rows)
 }
 
-/// A finished text in another CSV layout brought into the dialect: the
-/// `meta` lines are put in front (after any `#` lines it already has) and
-/// its header row is made ASCII. Data rows are kept as they are.
-pub fn adopt(meta: &[(&str, String)], text: &str) -> Vec<u8> {
-    let mut s = String::new();
+/// A finished CSV text brought into the dialect: its leading `# key:
+/// value` lines join `meta` in the sidecar, its header row is made ASCII,
+/// and its rows are parsed and rewritten (integral columns as integers).
+pub fn adopt(meta: &[(&str, String)], text: &str) -> TableFile {
+    let mut own: Vec<(String, String)> = Vec::new();
     let mut lines = text.lines().peekable();
     while let Some(l) = lines.peek().filter(|l| l.starts_with('#')) {
-        s += &ascii_label(l);
-        s.push('\n');
+        let (k, v) = l[1..].split_once(':').unwrap_or(("note", &l[1..]));
+        own.push((k.trim().to_string(), v.trim().to_string()));
         lines.next();
     }
-    for (k, v) in meta {
-        let v = ascii_label(v).replace(['\n', '\r'], " ");
-        let _ = writeln!(s, "# {}: {v}", ascii_label(k));
+    let body: String = lines.map(|l| format!("{l}\n")).collect();
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .from_reader(body.as_bytes());
+    let header: Vec<String> = rdr
+        .headers()
+        .map(|h| h.iter().map(String::from).collect())
+        .unwrap_or_default();
+    let rows: Vec<Vec<String>> = rdr
+        .records()
+        .filter_map(Result::ok)
+        .map(|r| {
+            let mut v: Vec<String> = r.iter().map(|f| ascii_label(f)).collect();
+            v.resize(header.len(), String::new());
+            v
+        })
+        .collect();
+    let mut all: Vec<(&str, String)> = own.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
+    all.extend(meta.iter().cloned());
+    render(&all, &header, &rows)
+}
+
+/// Write `t` to `path` and its sidecar beside it (each atomically). To
+/// standard output (`-`) only the CSV goes.
+///
+/// # Errors
+/// The I/O error of either file.
+pub fn write(path: &std::path::Path, t: &TableFile) -> std::io::Result<()> {
+    crate::io::write_atomic(path, &t.csv)?;
+    if !crate::io::is_stdout(path) {
+        crate::io::write_atomic(&sidecar_path(path), &t.sidecar)?;
     }
-    if let Some(h) = lines.next() {
-        s += &ascii_label(h);
-        s.push('\n');
+    Ok(())
+}
+
+/// Write `t` as `name` in folder `dir` (see [`crate::io::write_in_folder`])
+/// with its sidecar `name.json`; returns the CSV's path.
+///
+/// # Errors
+/// The I/O error of either file.
+pub fn write_in_folder(
+    dir: &std::path::Path,
+    name: &str,
+    t: &TableFile,
+) -> std::io::Result<std::path::PathBuf> {
+    let p = crate::io::write_in_folder(dir, name, &t.csv)?;
+    if !crate::io::is_stdout(dir) {
+        crate::io::write_in_folder(dir, &format!("{name}.json"), &t.sidecar)?;
     }
-    for l in lines {
-        s += &ascii_label(l);
-        s.push('\n');
-    }
-    s.into_bytes()
+    Ok(p)
 }
 
 #[cfg(test)]
@@ -186,27 +320,92 @@ mod tests {
     }
 
     #[test]
-    fn render_quotes_and_comments() {
+    fn render_quotes_and_puts_meta_in_the_sidecar() {
         let t = render(
-            &[("scene", "x".into()), ("note", "a\nb".into())],
-            &["r [d]".into(), "n/n_c, per bin".into()],
+            &[
+                ("scene", "x".into()),
+                ("note", "a\nb".into()),
+                ("parameters", r#"{"n":3}"#.into()),
+            ],
+            &["r [d]".into(), "n/n_c, per bin [1]".into()],
             &[
                 vec!["1.5".into(), num(None)],
                 vec![num(Some(0.1)), "2".into()],
             ],
         );
         assert_eq!(
-            String::from_utf8(t).unwrap(),
-            "# scene: x\n# note: a b\nr [d],\"n/n_c, per bin\"\n1.5,\n0.1,2\n"
+            String::from_utf8(t.csv).unwrap(),
+            "r [d],\"n/n_c, per bin [1]\"\n1.5,\n0.1,2\n"
         );
+        let j: serde_json::Value = serde_json::from_slice(&t.sidecar).unwrap();
+        assert_eq!(j["meta"]["note"], "a b");
+        assert_eq!(j["meta"]["parameters"]["n"], 3);
+        assert_eq!(j["columns"][1], "n/n_c, per bin [1]");
+        assert_eq!(j["dialect"], DIALECT);
     }
 
     #[test]
-    fn adopt_keeps_rows_and_prefixes_meta() {
-        let t = adopt(&[("scene", "s".into())], "omega,Ω f\n1,2\n");
+    fn integral_columns_are_written_as_integers_and_keep_their_values() {
+        let rows = vec![
+            vec![num(Some(1.0)), num(Some(0.5)), num(Some(-3.0)), "a".into()],
+            vec![num(Some(12.0)), num(Some(2.0)), num(None), "b.0".into()],
+            vec![
+                num(Some(1e20)),
+                num(Some(3.0)),
+                num(Some(4.0)),
+                "7.0".into(),
+            ],
+        ];
+        let t = render(
+            &[],
+            &[
+                "k [1]".into(),
+                "x [d]".into(),
+                "m [1]".into(),
+                "label".into(),
+            ],
+            &rows,
+        );
+        let text = String::from_utf8(t.csv).unwrap();
         assert_eq!(
-            String::from_utf8(t).unwrap(),
-            "# scene: s\nomega,Omega f\n1,2\n"
+            text,
+            "k [1],x [d],m [1],label\n1.0,0.5,-3,a\n12.0,2.0,,b.0\n1e20,3.0,4,7.0\n"
+        );
+        for (line, row) in text.lines().skip(1).zip(&rows) {
+            for (a, b) in line.split(',').zip(row).take(3) {
+                assert_eq!(a.parse::<f64>().ok(), b.parse::<f64>().ok());
+            }
+        }
+    }
+
+    #[test]
+    fn units_are_recognised() {
+        assert!(has_unit("r [d]"));
+        assert!(has_unit("gamma/gamma_max [1] (hydro)"));
+        assert!(!has_unit("omega"));
+        assert!(!has_unit("a ] b ["));
+    }
+
+    #[test]
+    fn adopt_moves_comment_lines_to_the_sidecar() {
+        let t = adopt(
+            &[("scene", "s".into())],
+            "# title: T, a\nomega [1],Ω f [1]\n1.0,2\n",
+        );
+        assert_eq!(
+            String::from_utf8(t.csv).unwrap(),
+            "omega [1],Omega f [1]\n1,2\n"
+        );
+        let j: serde_json::Value = serde_json::from_slice(&t.sidecar).unwrap();
+        assert_eq!(j["meta"]["title"], "T, a");
+        assert_eq!(j["meta"]["scene"], "s");
+    }
+
+    #[test]
+    fn sidecar_is_beside_the_csv() {
+        assert_eq!(
+            sidecar_path(std::path::Path::new("a/b.csv")),
+            std::path::PathBuf::from("a/b.csv.json")
         );
     }
 }

@@ -40,10 +40,12 @@ pub struct FiguresArgs {
     pub golden_dir: Option<PathBuf>,
 }
 
-/// A golden CSV: its `#` lines (key → value) and its columns by name.
+/// A golden CSV: its provenance (key → value, from the sidecar, or the
+/// `#` lines of the first dialect) and its columns by name.
 pub(super) struct Table {
     meta: BTreeMap<String, String>,
-    cols: BTreeMap<String, Vec<f64>>,
+    names: Vec<String>,
+    cols: Vec<Vec<f64>>,
 }
 
 /// Bad input naming the golden file and what is wrong with it (exit 2).
@@ -92,6 +94,14 @@ pub(super) fn read_table(path: &Path) -> Result<Table, Error> {
             meta.insert(k.trim().to_string(), v.trim().to_string());
         }
     }
+    let side = crate::table::sidecar_path(path);
+    if let Ok(j) = std::fs::read_to_string(&side) {
+        let j: serde_json::Value = serde_json::from_str(&j).map_err(|e| bad(&side, e))?;
+        for (k, v) in j["meta"].as_object().into_iter().flatten() {
+            let v = v.as_str().map_or_else(|| v.to_string(), str::to_string);
+            meta.insert(k.clone(), v);
+        }
+    }
     let mut rd = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
@@ -101,23 +111,22 @@ pub(super) fn read_table(path: &Path) -> Result<Table, Error> {
         .iter()
         .map(str::to_string)
         .collect();
-    let mut cols: BTreeMap<String, Vec<f64>> = names.iter().map(|n| (n.clone(), vec![])).collect();
+    let mut cols = vec![Vec::new(); names.len()];
     for rec in rd.records() {
         let rec = rec.map_err(|e| bad(path, e))?;
-        for (n, v) in names.iter().zip(rec.iter()) {
-            let x = v.trim().parse::<f64>().unwrap_or(f64::NAN);
-            cols.get_mut(n).expect("named").push(x);
+        for (c, v) in cols.iter_mut().zip(rec.iter()) {
+            c.push(v.trim().parse::<f64>().unwrap_or(f64::NAN));
         }
     }
-    Ok(Table { meta, cols })
+    Ok(Table { meta, names, cols })
 }
 
 impl Table {
-    /// Column `name` (bad input naming it when absent).
+    /// Column `name`, with or without its unit (bad input naming it when
+    /// absent).
     pub(super) fn col(&self, name: &str, path: &Path) -> Result<Vec<f64>, Error> {
-        self.cols
-            .get(name)
-            .cloned()
+        crate::harness::golden::find_column(&self.names, name)
+            .map(|i| self.cols[i].clone())
             .ok_or_else(|| bad(path, format!("no column {name}")))
     }
 
@@ -373,7 +382,7 @@ fn write_figures(out: &Path, plots: &[Figure], index: &mut Vec<String>) -> Resul
             ("drawn from", src.replace("<br>", " and ").replace('`', "")),
         ];
         let csv = out.join(format!("{}.csv", pl.name));
-        crate::io::write_atomic(&csv, &crate::harness::plot::plot_csv(pl, &meta))
+        crate::table::write(&csv, &crate::harness::plot::plot_csv(pl, &meta))
             .map_err(|e| crate::harness::HarnessError::io(&csv, e))?;
         index.push(format!("| [{n}]({n}.svg) | {what} | {src} |", n = pl.name));
     }

@@ -1,7 +1,8 @@
 //! `validate md run --csv DIR`: every profile, spectrum, histogram and
 //! time series of an [`MdResult`] as its own CSV in the crate's dialect
-//! ([`crate::table`]: `#` provenance lines, ASCII column names with the
-//! unit in brackets), plus `scalars.csv` with every scalar estimate.
+//! ([`crate::table`]: ASCII column names with the unit in brackets, the
+//! provenance in the `NAME.csv.json` sidecar), plus `scalars.csv` with
+//! every scalar estimate.
 //!
 //! Units (m = 1, d = 1, T_0 = 1, k_B = 1): lengths in d, time in
 //! d (m/T_0)^(1/2), velocities in (T_0/m)^(1/2), energies and temperatures
@@ -20,7 +21,7 @@ const V: &str = "sqrt(T_0/m)";
 const P: &str = "T_0/d^2";
 
 /// One CSV file: name and bytes.
-type File = (String, Vec<u8>);
+type File = (String, crate::table::TableFile);
 
 fn col(name: &str, unit: &str, v: impl IntoIterator<Item = Option<f64>>) -> (String, Vec<String>) {
     (format!("{name} [{unit}]"), v.into_iter().map(num).collect())
@@ -331,8 +332,8 @@ pub fn write(
     meta: &[(&str, String)],
 ) -> Result<Vec<PathBuf>, crate::md::observables::RunError> {
     let mut out = Vec::new();
-    for (name, bytes) in tables(r, meta) {
-        let path = crate::io::write_in_folder(dir, &name, &bytes).map_err(|source| {
+    for (name, t) in tables(r, meta) {
+        let path = crate::table::write_in_folder(dir, &name, &t).map_err(|source| {
             crate::md::observables::RunError::Io {
                 path: dir.join(&name).display().to_string(),
                 source,

@@ -513,10 +513,12 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
             None => Ok(()),
         }
     };
-    let command = std::iter::once("validate".to_string())
-        .chain(std::env::args().skip(1))
-        .collect::<Vec<_>>()
-        .join(" ");
+    let command = crate::harness::provenance::portable_command(
+        &std::iter::once("validate".to_string())
+            .chain(std::env::args().skip(1))
+            .collect::<Vec<_>>(),
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")),
+    );
     let (commit, rustc, date) = (
         run_commit.unwrap_or(start_commit),
         crate::harness::provenance::rustc_version(),
@@ -644,6 +646,17 @@ fn bless_goldens(
                 "{}: {}: {state}{dev}",
                 run.info.name,
                 c.name.trim_start_matches("golden ")
+            );
+        }
+        for (t, same) in golden::identical_tables(gdir, &run.info.name, &run.output.golden) {
+            println!(
+                "{}: table {t}: {}",
+                run.info.name,
+                if same {
+                    "every value bitwise identical to the stored table"
+                } else {
+                    "values differ from the stored table"
+                }
             );
         }
         for f in golden::write(gdir, &prov_of(run), &run.output.golden)? {

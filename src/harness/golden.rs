@@ -5,10 +5,12 @@
 //!   {"value", "error", "rule"}}, "texts": {name: text}}` for scalars and
 //!   event hashes;
 //! * `golden/<scene>__<table>.csv` (or `golden/<scene>.csv` for a table
-//!   with an empty name) for curves and profiles: a `#`-comment header
-//!   with the provenance (one `# key: value` line each, parameters as
-//!   JSON), then a CSV header row and the rows. Floats are written in
-//!   Rust's shortest round-trip form, so reading returns the same bits.
+//!   with an empty name) for curves and profiles, in the dialect of
+//!   [`crate::table`]: a header row (`name [unit]`) and the rows, with the
+//!   provenance and each column's rule in the sidecar
+//!   `golden/<scene>__<table>.csv.json`. Floats are written in Rust's
+//!   shortest round-trip form (integral columns as integers), so reading
+//!   returns the same bits.
 use super::HarnessError;
 use super::check::{Check, Reference, Rule, Source, Value};
 use super::provenance::Provenance;
@@ -136,7 +138,9 @@ pub fn read_scalars(path: &Path) -> Result<ScalarFile, HarnessError> {
     })
 }
 
-/// Read a table (CSV with `#` header comments).
+/// Read a table: one header row and number rows (the dialect of
+/// [`crate::table`]; `#` lines in front, as the first dialect had them,
+/// are skipped).
 ///
 /// # Errors
 /// `Io` when missing or unreadable, `CorruptGolden` when unparsable.
@@ -209,6 +213,7 @@ pub fn write(
             GoldenItem::Table { name, columns } => {
                 let path = table_path(dir, scene, name);
                 write_table(&path, prov, columns)?;
+                written.push(crate::table::sidecar_path(&path));
                 written.push(path);
             }
         }
@@ -252,7 +257,9 @@ pub fn scene_files(dir: &Path, scene: &str) -> Result<Vec<PathBuf>, HarnessError
             .unwrap_or_default();
         let ours = name == format!("{scene}.json")
             || name == format!("{scene}.csv")
-            || (name.starts_with(&format!("{scene}__")) && name.ends_with(".csv"));
+            || name == format!("{scene}.csv.json")
+            || (name.starts_with(&format!("{scene}__"))
+                && (name.ends_with(".csv") || name.ends_with(".csv.json")));
         if ours {
             out.push(p);
         }
@@ -262,38 +269,89 @@ pub fn scene_files(dir: &Path, scene: &str) -> Result<Vec<PathBuf>, HarnessError
 }
 
 fn write_table(path: &Path, prov: &Provenance, columns: &[Column]) -> Result<(), HarnessError> {
-    let mut s = String::new();
-    s += &format!("# scene: {}\n", prov.scene);
-    s += &format!("# parameters: {}\n", prov.parameters);
-    s += &format!(
-        "# seed: {}\n",
-        prov.seed.map_or("none".to_string(), |x| x.to_string())
-    );
-    s += &format!("# command: {}\n", prov.command);
-    s += &format!("# commit: {}\n", prov.commit);
-    s += &format!("# rustc: {}\n", prov.rustc);
-    s += &format!("# date: {}\n", prov.date);
-    let rules: Vec<String> = columns
+    let rules: serde_json::Map<String, serde_json::Value> = columns
         .iter()
-        .map(|c| format!("{}={}", c.name, rule_label(c.rule)))
+        .map(|c| {
+            (
+                crate::table::ascii_label(&c.name),
+                rule_label(c.rule).into(),
+            )
+        })
         .collect();
-    s += &format!("# rules: {}\n", rules.join(" "));
-    let mut w = csv::Writer::from_writer(Vec::new());
+    let meta = [
+        ("scene", prov.scene.clone()),
+        ("parameters", prov.parameters.to_string()),
+        (
+            "seed",
+            prov.seed.map_or("none".to_string(), |x| x.to_string()),
+        ),
+        ("command", prov.command.clone()),
+        ("commit", prov.commit.clone()),
+        ("rustc", prov.rustc.clone()),
+        ("date", prov.date.clone()),
+        ("rules", serde_json::Value::Object(rules).to_string()),
+    ];
     let nrows = columns.first().map_or(0, |c| c.values.len());
-    let io = |e: csv::Error| HarnessError::io(path, e);
-    w.write_record(columns.iter().map(|c| c.name.as_str()))
-        .map_err(io)?;
-    for r in 0..nrows {
-        w.write_record(columns.iter().map(|c| {
-            c.values
-                .get(r)
-                .map_or("NaN".to_string(), |v| format!("{v:?}"))
-        }))
-        .map_err(io)?;
+    let names: Vec<String> = columns.iter().map(|c| c.name.clone()).collect();
+    let rows: Vec<Vec<String>> = (0..nrows)
+        .map(|r| {
+            columns
+                .iter()
+                .map(|c| {
+                    c.values
+                        .get(r)
+                        .map_or("NaN".to_string(), |v| format!("{v:?}"))
+                })
+                .collect()
+        })
+        .collect();
+    let t = crate::table::render(&meta, &names, &rows);
+    crate::table::write(path, &t).map_err(|e| HarnessError::io(path, e))
+}
+
+/// The name of a column without its unit: `gamma_md [1/(d sqrt(m/T_0))]`
+/// → `gamma_md`. Stored tables of the first dialect had no units in their
+/// names; a column is found under either.
+pub fn column_key(name: &str) -> &str {
+    name.split_once(" [").map_or(name, |(k, _)| k).trim_end()
+}
+
+/// Index of `name` in a stored header: the same name, else the same name
+/// without its unit.
+pub fn find_column(header: &[String], name: &str) -> Option<usize> {
+    header.iter().position(|h| h == name).or_else(|| {
+        let k = column_key(name);
+        header.iter().position(|h| column_key(h) == k)
+    })
+}
+
+/// For each golden table of `items` that is stored in `dir`: its name and
+/// whether every stored value is bitwise the new one (NaN equals NaN),
+/// columns matched by [`find_column`]. What a re-bless that only changes
+/// the file layout must show: all true.
+pub fn identical_tables(dir: &Path, scene: &str, items: &[GoldenItem]) -> Vec<(String, bool)> {
+    let mut out = Vec::new();
+    for item in items {
+        let GoldenItem::Table { name, columns } = item else {
+            continue;
+        };
+        let Ok(st) = read_table(&table_path(dir, scene, name)) else {
+            continue;
+        };
+        let same = st.header.len() == columns.len()
+            && columns.iter().all(|c| {
+                find_column(&st.header, &c.name).is_some_and(|i| {
+                    let old = &st.columns[i];
+                    old.len() == c.values.len()
+                        && old
+                            .iter()
+                            .zip(&c.values)
+                            .all(|(a, b)| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()))
+                })
+            });
+        out.push((name.clone(), same));
     }
-    let body = w.into_inner().map_err(|e| HarnessError::io(path, e))?;
-    s += &String::from_utf8_lossy(&body);
-    crate::io::write_atomic(path, s.as_bytes()).map_err(|e| HarnessError::io(path, e))
+    out
 }
 
 fn rule_label(r: GoldenRule) -> String {
@@ -423,7 +481,7 @@ fn compare_column(
     src: &Source,
     rule: Rule,
 ) -> Check {
-    let Some(ci) = st.header.iter().position(|h| *h == col.name) else {
+    let Some(ci) = find_column(&st.header, &col.name) else {
         return Check::error(
             cname,
             &format!("column {:?} not in golden table", col.name),
@@ -451,7 +509,7 @@ fn compare_column(
     let old_err = col
         .error_column
         .and_then(|e| all.get(e))
-        .and_then(|c| st.header.iter().position(|h| *h == c.name))
+        .and_then(|c| find_column(&st.header, &c.name))
         .map(|k| st.columns[k].clone());
     // Pick the row with the largest normalised deviation.
     let mut worst: Option<Check> = None;

@@ -6,11 +6,12 @@ pub use crate::plot::{render_svg, write_svg};
 
 /// The data of a plot as long-format CSV in the crate's dialect
 /// ([`crate::table`]), one row per point:
-/// `series,style,<x label>,<y label>,error` (ASCII labels; style `points`
-/// or `line`; error empty where a series has none), after `meta` and the plot's own `#` lines (title, the
-/// axes with their units, what the error is). Written beside every SVG so
-/// that a reader can re-plot it (`ci/plot.py`).
-pub fn plot_csv(p: &Plot, meta: &[(&str, String)]) -> Vec<u8> {
+/// `series,style,<x label>,<y label>,error [<y unit>]` (ASCII labels with
+/// their units; style `points` or `line`; error empty where a series has
+/// none); `meta` and the plot's title, axes (with "(log axis)") and what
+/// the error is go to the sidecar. Written beside every SVG so that a
+/// reader can re-plot it (`ci/plot.py`).
+pub fn plot_csv(p: &Plot, meta: &[(&str, String)]) -> crate::table::TableFile {
     use crate::table::{ascii_label, num};
     let mut m: Vec<(&str, String)> = meta.to_vec();
     m.push(("plot", p.name.clone()));
@@ -58,9 +59,19 @@ pub fn plot_csv(p: &Plot, meta: &[(&str, String)]) -> Vec<u8> {
     for r in &mut rows {
         r[0] = ascii_label(&r[0]);
     }
+    let unit = yl
+        .find('[')
+        .and_then(|i| yl[i..].find(']').map(|j| yl[i..=i + j].to_string()))
+        .unwrap_or_else(|| "[same as y]".into());
     crate::table::render(
         &m,
-        &["series".into(), "style".into(), xl, yl, "error".into()],
+        &[
+            "series".into(),
+            "style".into(),
+            xl,
+            yl,
+            format!("error {unit}"),
+        ],
         &rows,
     )
 }
@@ -73,7 +84,7 @@ mod tests {
     /// Issue 15 item 4: report plot data is in the one dialect: `#`
     /// provenance lines, then ASCII column names (no `²`, no U+2212).
     #[test]
-    fn plot_csv_is_ascii_with_comment_header_and_style_column() {
+    fn plot_csv_is_ascii_with_a_sidecar_and_style_column() {
         let p = Plot {
             name: "z_rel".into(),
             title: "(Z_MD − Z_ref)/Z_ref against ν".into(),
@@ -89,14 +100,15 @@ mod tests {
                 points: true,
             }],
         };
-        let t = String::from_utf8(plot_csv(&p, &[("scene", "s".into())])).unwrap();
+        let f = plot_csv(&p, &[("scene", "s".into())]);
+        let t = String::from_utf8(f.csv).unwrap();
         assert!(t.is_ascii(), "{t}");
         let lines: Vec<&str> = t.lines().collect();
-        assert_eq!(lines[0], "# scene: s");
-        let head = lines.iter().position(|l| !l.starts_with('#')).unwrap();
-        assert_eq!(lines[head], "series,style,nu,A_1^2/a_0^2,error");
-        assert!(t.contains("# y: A_1^2/a_0^2 (log axis)"));
-        assert_eq!(lines[head + 1], "MD +/- sigma,points,0.1,1.0,0.5");
-        assert_eq!(lines[head + 2], "MD +/- sigma,points,0.2,2.0,NaN");
+        assert_eq!(lines[0], "series,style,nu,A_1^2/a_0^2,error [same as y]");
+        assert_eq!(lines[1], "MD +/- sigma,points,0.1,1.0,0.5");
+        assert_eq!(lines[2], "MD +/- sigma,points,0.2,2.0,NaN");
+        let j: serde_json::Value = serde_json::from_slice(&f.sidecar).unwrap();
+        assert_eq!(j["meta"]["scene"], "s");
+        assert_eq!(j["meta"]["y"], "A_1^2/a_0^2 (log axis)");
     }
 }

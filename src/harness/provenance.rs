@@ -21,6 +21,36 @@ pub fn commit() -> String {
     command_line("git", &["rev-parse", "HEAD"])
 }
 
+/// The command line `args` as provenance records it, the same on every
+/// checkout: a path argument inside the repository `root` becomes relative
+/// to it (`golden`), one outside it `<outside>/NAME` (`--report
+/// /tmp/b/report.md` → `--report <outside>/report.md`); `--flag=PATH`
+/// likewise. Other arguments stay as they are.
+pub fn portable_command(args: &[String], root: &std::path::Path) -> String {
+    let path_arg = |a: &str| -> String {
+        let p = std::path::Path::new(a);
+        if !p.is_absolute() {
+            return a.to_string();
+        }
+        match p.strip_prefix(root) {
+            Ok(r) if r.as_os_str().is_empty() => ".".to_string(),
+            Ok(r) => r.display().to_string(),
+            Err(_) => format!(
+                "<outside>/{}",
+                p.file_name()
+                    .map_or(String::new(), |n| n.to_string_lossy().to_string())
+            ),
+        }
+    };
+    args.iter()
+        .map(|a| match a.split_once('=') {
+            Some((flag, v)) if flag.starts_with("--") => format!("{flag}={}", path_arg(v)),
+            _ => path_arg(a),
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// `rustc --version`, or "unknown".
 pub fn rustc_version() -> String {
     command_line("rustc", &["--version"])
@@ -122,5 +152,26 @@ mod tests {
         let d = super::utc_now();
         assert_eq!(d.len(), 20, "{d}");
         assert!(d.starts_with("20") && d.ends_with('Z'));
+    }
+
+    #[test]
+    fn command_paths_are_recorded_relative_to_the_repository() {
+        let args: Vec<String> = [
+            "validate",
+            "bless",
+            "--golden-dir",
+            "/work/repo/golden",
+            "--report=/tmp/b/report.md",
+            "md_eos_box_quick",
+            "--threads",
+            "2",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        assert_eq!(
+            super::portable_command(&args, std::path::Path::new("/work/repo")),
+            "validate bless --golden-dir golden --report=<outside>/report.md md_eos_box_quick --threads 2"
+        );
     }
 }

@@ -533,23 +533,23 @@ pub fn write_plots(r: &Report, dir: &Path) -> Result<Vec<PathBuf>, HarnessError>
             plot::write_svg(p, &path)?;
             files.push(path);
             let data = dir.join(plot_data_file(&run.info.name, &p.name));
-            crate::io::write_atomic(&data, &plot::plot_csv(p, &table_meta(r, &run.info.name)))
+            crate::table::write(&data, &plot::plot_csv(p, &table_meta(r, &run.info.name)))
                 .map_err(|e| HarnessError::io(&data, e))?;
             files.push(data);
         }
         for a in &run.output.artifacts {
             let path = dir.join(artifact_file(&run.info.name, a));
-            // Tables in the one CSV dialect (crate::table): provenance
-            // lines in front, an ASCII header row.
-            let bytes = match a.kind {
+            // Tables in the one CSV dialect (crate::table): an ASCII header
+            // row, the provenance in the sidecar.
+            match a.kind {
                 ArtifactKind::Csv => {
                     let mut m = table_meta(r, &run.info.name);
                     m.push(("table", a.title.clone()));
-                    crate::table::adopt(&m, &a.content)
+                    crate::table::write(&path, &crate::table::adopt(&m, &a.content))
                 }
-                _ => a.content.clone().into_bytes(),
-            };
-            crate::io::write_atomic(&path, &bytes).map_err(|e| HarnessError::io(&path, e))?;
+                _ => crate::io::write_atomic(&path, a.content.as_bytes()),
+            }
+            .map_err(|e| HarnessError::io(&path, e))?;
             files.push(path);
         }
     }

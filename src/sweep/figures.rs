@@ -438,7 +438,7 @@ pub fn write_plot(dir: &Path, p: &Plot) -> Result<(), SweepError> {
             message: e.to_string(),
         }
     })?;
-    super::write_file(
+    super::write_table(
         &dir.join(format!("{}.csv", p.name)),
         &crate::harness::plot::plot_csv(p, &[("written by", "validate sweep".into())]),
     )

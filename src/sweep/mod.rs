@@ -113,6 +113,17 @@ pub fn write_file(path: &Path, data: &[u8]) -> Result<(), SweepError> {
     })
 }
 
+/// Write a table of the crate's dialect and its sidecar (atomically).
+///
+/// # Errors
+/// [`SweepError::Io`] naming the file.
+pub fn write_table(path: &Path, t: &crate::table::TableFile) -> Result<(), SweepError> {
+    crate::table::write(path, t).map_err(|source| SweepError::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
 /// Write the merged outputs of a complete sweep: `out` (results.jsonl
 /// bytes), `timing.csv` and, if the spec observes `p1`,
 /// `classification.csv`, the last two beside `out`. Returns the
