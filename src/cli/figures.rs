@@ -125,7 +125,10 @@ impl Table {
     /// Column `name`, with or without its unit (bad input naming it when
     /// absent).
     pub(super) fn col(&self, name: &str, path: &Path) -> Result<Vec<f64>, Error> {
-        crate::harness::golden::find_column(&self.names, name)
+        use crate::harness::golden::column_key;
+        self.names
+            .iter()
+            .position(|h| h == name || column_key(h) == column_key(name))
             .map(|i| self.cols[i].clone())
             .ok_or_else(|| bad(path, format!("no column {name}")))
     }

@@ -109,6 +109,12 @@ pub struct BlessArgs {
     /// declarations were applied (FINDING, or REGRESSION of a moved pin).
     #[arg(long, requires = "findings")]
     pub from_report: Option<PathBuf>,
+    /// Rewrite the golden tables still in the first CSV dialect (`#`
+    /// provenance lines, names without units) in the current one, values
+    /// copied bit for bit and the original provenance kept; runs no scene
+    /// and writes nothing else.
+    #[arg(long, conflicts_with_all = ["findings", "scenes", "suite"])]
+    pub migrate_dialect: bool,
 }
 
 /// The report JSON at `path`, judged again under the declarations and pins
@@ -456,6 +462,26 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         plan.input("--from-report", r, None);
     }
     plan.check()?;
+    if a.migrate_dialect {
+        let note = format!(
+            "layout only, values copied bit for bit: validate bless --migrate-dialect at commit {} on {}",
+            crate::harness::provenance::commit(),
+            crate::harness::provenance::utc_now()
+        );
+        let done = crate::harness::migrate::migrate_dir(&gdir, &note)?;
+        for f in &done {
+            println!(
+                "migrated {} (values bitwise identical, read back)",
+                f.display()
+            );
+        }
+        println!(
+            "{} golden tables migrated in {}",
+            done.len(),
+            gdir.display()
+        );
+        return Ok(0);
+    }
     let all = crate::scenes::registry();
     let decls = findings::load(&gdir)?;
     let registered: Vec<&str> = all.iter().map(|s| s.name()).collect();

@@ -21,6 +21,19 @@ pub enum HarnessError {
         /// The underlying error's message.
         message: String,
     },
+    /// A golden table column without a unit in its name (`name [unit]`):
+    /// refused before anything is written.
+    #[error(
+        "golden table {table:?} of scene {scene}: column {column:?} has no unit; name it `{column} [unit]` (`[1]` for a pure number)"
+    )]
+    ColumnWithoutUnit {
+        /// The scene.
+        scene: String,
+        /// The table.
+        table: String,
+        /// The column.
+        column: String,
+    },
     /// A golden file exists but cannot be parsed.
     #[error("corrupt golden file {path}: {message}")]
     CorruptGolden {

@@ -190,8 +190,19 @@ pub fn write(
     prov: &Provenance,
     items: &[GoldenItem],
 ) -> Result<Vec<PathBuf>, HarnessError> {
-    std::fs::create_dir_all(dir).map_err(|e| HarnessError::io(dir, e))?;
     let scene = &prov.scene;
+    for item in items {
+        if let GoldenItem::Table { name, columns } = item {
+            if let Some(c) = columns.iter().find(|c| !crate::table::has_unit(&c.name)) {
+                return Err(HarnessError::ColumnWithoutUnit {
+                    scene: scene.clone(),
+                    table: name.clone(),
+                    column: c.name.clone(),
+                });
+            }
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|e| HarnessError::io(dir, e))?;
     let mut written = Vec::new();
     let mut scalars = BTreeMap::new();
     let mut texts = BTreeMap::new();
@@ -316,12 +327,15 @@ pub fn column_key(name: &str) -> &str {
     name.split_once(" [").map_or(name, |(k, _)| k).trim_end()
 }
 
-/// Index of `name` in a stored header: the same name, else the same name
-/// without its unit.
+/// Index of `name` in a stored header: the same name, else a stored name
+/// without a unit (first dialect) equal to `name` without its unit. A
+/// stored name with another unit does not match.
 pub fn find_column(header: &[String], name: &str) -> Option<usize> {
     header.iter().position(|h| h == name).or_else(|| {
         let k = column_key(name);
-        header.iter().position(|h| column_key(h) == k)
+        header
+            .iter()
+            .position(|h| !crate::table::has_unit(h) && h == k)
     })
 }
 

@@ -16,6 +16,7 @@ pub mod declared;
 mod error;
 pub mod findings;
 pub mod golden;
+pub mod migrate;
 pub mod plot;
 pub mod provenance;
 pub mod report;

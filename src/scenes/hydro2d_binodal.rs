@@ -728,9 +728,9 @@ fn phase_plot(
 /// Golden: the binodal line (Ω, low, high) where both sides exist.
 fn golden_line(out: &mut SceneOutput, rows: &[BinodalPoint], suffix: &str) {
     let mut table = vec![
-        ("omega", Vec::new()),
-        ("binodal_low", Vec::new()),
-        ("binodal_high", Vec::new()),
+        ("omega [1]", Vec::new()),
+        ("binodal_low [1]", Vec::new()),
+        ("binodal_high [1]", Vec::new()),
     ];
     for r in rows {
         if let (Some(a), Some(b)) = (

@@ -137,8 +137,8 @@ impl Scene for Fig1 {
                 out.golden.push(GoldenItem::Table {
                     name: "profile".into(),
                     columns: vec![
-                        Column::plain("r", r.clone(), GoldenRule::RecordOnly),
-                        Column::plain("z", z.clone(), det),
+                        Column::plain("r [R_int]", r.clone(), GoldenRule::RecordOnly),
+                        Column::plain("z [1]", z.clone(), det),
                     ],
                 });
                 out.plots.push(Plot {
@@ -285,9 +285,9 @@ impl Scene for Stiff {
         out.golden.push(GoldenItem::Table {
             name: "f".into(),
             columns: vec![
-                Column::plain("case", golden_names, GoldenRule::RecordOnly),
+                Column::plain("case [1]", golden_names, GoldenRule::RecordOnly),
                 Column::plain(
-                    "f",
+                    "f [1]",
                     golden_values,
                     GoldenRule::Deterministic { rtol: ANNULAR_RTOL },
                 ),

@@ -159,7 +159,15 @@ impl Scene for Contains {
         let det = GoldenRule::Deterministic {
             rtol: BORDER_CHECK_RTOL,
         };
-        let names = ["omega", "lambda", "swapped", "f1", "f_min", "f_max", "f2"];
+        let names = [
+            "omega [1]",
+            "lambda [1]",
+            "swapped [1]",
+            "f1 [1]",
+            "f_min [1]",
+            "f_max [1]",
+            "f2 [1]",
+        ];
         out.golden.push(GoldenItem::Table {
             name: "borders".into(),
             columns: names
@@ -241,10 +249,10 @@ impl Scene for Narrower {
         out.golden.push(GoldenItem::Table {
             name: "widths".into(),
             columns: vec![
-                Column::plain("omega", omega, GoldenRule::RecordOnly),
-                Column::plain("lambda", lambda, GoldenRule::RecordOnly),
-                Column::plain("width_main", main, det),
-                Column::plain("width_swapped", swapped, det),
+                Column::plain("omega [1]", omega, GoldenRule::RecordOnly),
+                Column::plain("lambda [1]", lambda, GoldenRule::RecordOnly),
+                Column::plain("width_main [1]", main, det),
+                Column::plain("width_swapped [1]", swapped, det),
             ],
         });
         out
@@ -316,11 +324,11 @@ impl Scene for KmaxScaling {
                     name: "kmax".into(),
                     columns: vec![
                         Column::plain(
-                            "lambda",
+                            "lambda [1]",
                             fit.points.iter().map(|p| p.0).collect(),
                             GoldenRule::RecordOnly,
                         ),
-                        Column::plain("kmax", fit.points.iter().map(|p| p.1).collect(), det),
+                        Column::plain("kmax [1]", fit.points.iter().map(|p| p.1).collect(), det),
                     ],
                 });
                 out.plots.push(Plot {
@@ -451,11 +459,11 @@ impl Scene for Critical {
         out.golden.push(GoldenItem::Table {
             name: "critical".into(),
             columns: vec![
-                Column::plain("omega", cols[0].clone(), GoldenRule::RecordOnly),
-                Column::plain("swapped", cols[1].clone(), GoldenRule::RecordOnly),
-                Column::plain("lambda_c", cols[2].clone(), det),
-                Column::plain("f_c", cols[3].clone(), sqrt_det),
-                Column::plain("p_c", cols[4].clone(), sqrt_det),
+                Column::plain("omega [1]", cols[0].clone(), GoldenRule::RecordOnly),
+                Column::plain("swapped [1]", cols[1].clone(), GoldenRule::RecordOnly),
+                Column::plain("lambda_c [1]", cols[2].clone(), det),
+                Column::plain("f_c [1]", cols[3].clone(), sqrt_det),
+                Column::plain("p_c [n_c T_w]", cols[4].clone(), sqrt_det),
             ],
         });
         out

@@ -66,13 +66,13 @@ impl Scene for Constitutive {
         out.golden.push(GoldenItem::Table {
             name: "functions".into(),
             columns: vec![
-                col("z", &|z| z, GoldenRule::RecordOnly),
-                col("g", &|z| closure.g(z), det),
-                col("f1", &|z| closure.f1(z), det),
-                col("f2", &|z| closure.f2(z), det),
-                col("f", &|z| closure.f_total(z), det),
-                col("q", &|z| closure.q(z), det),
-                col("dq_dz", &|z| closure.dq_dz(z), det),
+                col("z [1]", &|z| z, GoldenRule::RecordOnly),
+                col("g [1]", &|z| closure.g(z), det),
+                col("f1 [1]", &|z| closure.f1(z), det),
+                col("f2 [1]", &|z| closure.f2(z), det),
+                col("f [1]", &|z| closure.f_total(z), det),
+                col("q [1]", &|z| closure.q(z), det),
+                col("dq_dz [1]", &|z| closure.dq_dz(z), det),
             ],
         });
         out

@@ -74,7 +74,7 @@ fn gamma_table(name: String, x_name: &str, x: Vec<f64>, gamma: Vec<f64>) -> Gold
                 },
             ),
             Column::plain(
-                "gamma",
+                "gamma [sqrt(T_0/m)/d]",
                 gamma,
                 GoldenRule::Deterministic {
                     rtol: GOLDEN_GAMMA_RTOL,
@@ -286,7 +286,7 @@ fn dispersions(out: &mut SceneOutput, ctx: &SceneContext) {
                         points: true,
                     }],
                 });
-                out.golden.push(gamma_table(gname.into(), "k", ks, g));
+                out.golden.push(gamma_table(gname.into(), "k [1]", ks, g));
             }
             Err(e) => out.checks.push(Check::error(
                 format!("{label}: dispersion"),
@@ -386,10 +386,10 @@ fn fastest_mode(out: &mut SceneOutput, ctx: &SceneContext) {
     out.golden.push(GoldenItem::Table {
         name: "fastest_k".into(),
         columns: vec![
-            Column::plain("lambda", lam, GoldenRule::RecordOnly),
-            Column::plain("f", fs, det(GROWTH_BORDER_RTOL)),
-            Column::plain("k_fastest", ks, det(GOLDEN_X_RTOL)),
-            Column::plain("gamma_max", gs, det(GOLDEN_GAMMA_RTOL)),
+            Column::plain("lambda [1]", lam, GoldenRule::RecordOnly),
+            Column::plain("f [1]", fs, det(GROWTH_BORDER_RTOL)),
+            Column::plain("k_fastest [1]", ks, det(GOLDEN_X_RTOL)),
+            Column::plain("gamma_max [sqrt(T_0/m)/d]", gs, det(GOLDEN_GAMMA_RTOL)),
         ],
     });
     // The worked example of VALIDATION.md (check 10) and of the quench.
@@ -459,8 +459,12 @@ fn gamma_of_f(out: &mut SceneOutput, ctx: &SceneContext) {
                     err: None,
                     points: false,
                 });
-                out.golden
-                    .push(gamma_table(format!("gamma_of_f_omega{omega}"), "f", f, g));
+                out.golden.push(gamma_table(
+                    format!("gamma_of_f_omega{omega}"),
+                    "f [1]",
+                    f,
+                    g,
+                ));
             }
             Err(e) => out.checks.push(Check::error(
                 format!("Ω = {omega}: γ₀(f) scan"),

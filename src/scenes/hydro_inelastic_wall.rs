@@ -266,21 +266,28 @@ impl Scene for InelasticWall {
         self.md_placement(&mut out, ctx);
         out.golden.push(GoldenItem::Table {
             name: "borders".into(),
-            columns: ["omega", "mu_wall", "f1", "f_min", "f_max", "f2"]
-                .iter()
-                .zip(cols.clone())
-                .enumerate()
-                .map(|(i, (n, v))| Column {
-                    name: (*n).into(),
-                    values: v,
-                    rule: if i < 2 {
-                        GoldenRule::RecordOnly
-                    } else {
-                        GoldenRule::Deterministic { rtol: RTOL }
-                    },
-                    error_column: None,
-                })
-                .collect(),
+            columns: [
+                "omega [1]",
+                "mu_wall [1]",
+                "f1 [1]",
+                "f_min [1]",
+                "f_max [1]",
+                "f2 [1]",
+            ]
+            .iter()
+            .zip(cols.clone())
+            .enumerate()
+            .map(|(i, (n, v))| Column {
+                name: (*n).into(),
+                values: v,
+                rule: if i < 2 {
+                    GoldenRule::RecordOnly
+                } else {
+                    GoldenRule::Deterministic { rtol: RTOL }
+                },
+                error_column: None,
+            })
+            .collect(),
         });
         out.plots.push(diagram(&grid, &onsets));
         out

@@ -146,25 +146,25 @@ fn golden_table(rows: &[WorkPrecisionRow], ids: &[String]) -> GoldenItem {
         ids.iter().position(|u| *u == n).unwrap_or(usize::MAX) as f64
     };
     let by_row: [(&str, Pick, GoldenRule); 6] = [
-        ("rtol", |r| r.rtol, rec),
+        ("rtol [1]", |r| r.rtol, rec),
         (
-            "analytic_reference",
+            "analytic_reference [1]",
             |r| f64::from(u8::from(r.reference_kind == "analytic")),
             rec,
         ),
-        ("value", |r| r.value, rec),
+        ("value [unit of the quantity]", |r| r.value, rec),
         (
-            "reference",
+            "reference [unit of the quantity]",
             |r| r.reference,
             GoldenRule::Deterministic {
                 rtol: REFERENCE_GOLDEN_RTOL,
             },
         ),
-        ("rel_error", |r| r.rel_error, rec),
-        ("seconds", |r| r.seconds, rec),
+        ("rel_error [1]", |r| r.rel_error, rec),
+        ("seconds [s]", |r| r.seconds, rec),
     ];
     let mut columns = vec![Column::plain(
-        "quantity_id",
+        "quantity_id [1]",
         rows.iter().map(id).collect(),
         rec,
     )];

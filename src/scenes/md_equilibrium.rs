@@ -540,14 +540,19 @@ fn golden_and_plot(
         error_column,
     };
     let mut cols = vec![
-        col("r", pr.r.clone(), GoldenRule::RecordOnly, None),
-        col("density", opt(&pr.value), stat, Some(2)),
-        col("density_err", opt(&pr.error), GoldenRule::RecordOnly, None),
+        col("r [d]", pr.r.clone(), GoldenRule::RecordOnly, None),
+        col("density [n_c]", opt(&pr.value), stat, Some(2)),
+        col(
+            "density_err [n_c]",
+            opt(&pr.error),
+            GoldenRule::RecordOnly,
+            None,
+        ),
     ];
     if let Some(tp) = &temp.profile {
-        cols.push(col("temperature", opt(&tp.value), stat, Some(4)));
+        cols.push(col("temperature [T_0]", opt(&tp.value), stat, Some(4)));
         cols.push(col(
-            "temperature_err",
+            "temperature_err [T_0]",
             opt(&tp.error),
             GoldenRule::RecordOnly,
             None,

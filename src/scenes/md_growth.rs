@@ -349,9 +349,9 @@ fn relaxation_table(rows: &[RelaxRow]) -> GoldenItem {
     GoldenItem::Table {
         name: "relaxation".into(),
         columns: vec![
-            column("n", |r| r.n as f64, GoldenRule::RecordOnly, None),
+            column("n [disks]", |r| r.n as f64, GoldenRule::RecordOnly, None),
             column(
-                "f_mapped",
+                "f_mapped [1]",
                 |r| r.f,
                 GoldenRule::Deterministic {
                     rtol: GOLDEN_F_RTOL,
@@ -359,7 +359,7 @@ fn relaxation_table(rows: &[RelaxRow]) -> GoldenItem {
                 None,
             ),
             column(
-                "hydro_inv_gamma0",
+                "hydro_inv_gamma0 [d sqrt(m/T_0)]",
                 |r| r.hydro_time,
                 GoldenRule::Deterministic {
                     rtol: CONVERGED_REL,
@@ -367,15 +367,25 @@ fn relaxation_table(rows: &[RelaxRow]) -> GoldenItem {
                 None,
             ),
             column(
-                "hydro_inv_gamma0_jump",
+                "hydro_inv_gamma0_jump [d sqrt(m/T_0)]",
                 |r| r.hydro_time_jump,
                 GoldenRule::Deterministic {
                     rtol: CONVERGED_REL,
                 },
                 None,
             ),
-            column("tau_md", |r| r.tau, GoldenRule::Statistical, Some(5)),
-            column("tau_md_err", |r| r.tau_err, GoldenRule::RecordOnly, None),
+            column(
+                "tau_md [d sqrt(m/T_0)]",
+                |r| r.tau,
+                GoldenRule::Statistical,
+                Some(5),
+            ),
+            column(
+                "tau_md_err [d sqrt(m/T_0)]",
+                |r| r.tau_err,
+                GoldenRule::RecordOnly,
+                None,
+            ),
         ],
     }
 }

@@ -844,60 +844,72 @@ fn golden_table(name: &str, rows: &[(f64, usize, Comparison)]) -> GoldenItem {
         rtol: compare_hydro::RTOL,
     };
     let by_model: [(&str, &str, Pick, GoldenRule, Option<usize>); 11] = [
-        ("l2_rel_paper", "paper", |m| m.l2_rel, Stat, Some(3)),
-        ("l2_rel_paper_err", "paper", |m| m.l2_rel_error, Rec, None),
+        ("l2_rel_paper [1]", "paper", |m| m.l2_rel, Stat, Some(3)),
         (
-            "pressure_md",
+            "l2_rel_paper_err [1]",
+            "paper",
+            |m| m.l2_rel_error,
+            Rec,
+            None,
+        ),
+        (
+            "pressure_md [n_c T_w]",
             "paper",
             |m| m.pressure_md.value,
             Stat,
             Some(5),
         ),
         (
-            "pressure_md_err",
+            "pressure_md_err [n_c T_w]",
             "paper",
             |m| m.pressure_md.error,
             Rec,
             None,
         ),
         (
-            "t_gas_wall_md",
+            "t_gas_wall_md [T_w]",
             "paper",
             |m| m.t_gas_wall.value,
             Stat,
             Some(7),
         ),
         (
-            "t_gas_wall_md_err",
+            "t_gas_wall_md_err [T_w]",
             "paper",
             |m| m.t_gas_wall.error,
             Rec,
             None,
         ),
         (
-            "pressure_hydro_paper",
+            "pressure_hydro_paper [n_c T_w]",
             "paper",
             |m| m.pressure_hydro,
             det,
             None,
         ),
         (
-            "pressure_hydro_jump",
+            "pressure_hydro_jump [n_c T_w]",
             "jump",
             |m| m.pressure_hydro,
             det,
             None,
         ),
         (
-            "pressure_hydro_cooling",
+            "pressure_hydro_cooling [n_c T_w]",
             "cooling",
             |m| m.pressure_hydro,
             det,
             None,
         ),
-        ("pressure_hydro_eos", "eos", |m| m.pressure_hydro, det, None),
         (
-            "t_jump_predicted",
+            "pressure_hydro_eos [n_c T_w]",
+            "eos",
+            |m| m.pressure_hydro,
+            det,
+            None,
+        ),
+        (
+            "t_jump_predicted [T_w]",
             "jump",
             |m| m.t_jump_predicted,
             det,
@@ -905,8 +917,13 @@ fn golden_table(name: &str, rows: &[(f64, usize, Comparison)]) -> GoldenItem {
         ),
     ];
     let mut columns = vec![
-        Column::new("r_int", rows.iter().map(|r| r.0).collect(), Rec, None),
-        Column::new("n", rows.iter().map(|r| r.1 as f64).collect(), Rec, None),
+        Column::new("r_int [d]", rows.iter().map(|r| r.0).collect(), Rec, None),
+        Column::new(
+            "n [disks]",
+            rows.iter().map(|r| r.1 as f64).collect(),
+            Rec,
+            None,
+        ),
     ];
     columns.extend(by_model.into_iter().map(|(name, model, pick, rule, err)| {
         let values = rows

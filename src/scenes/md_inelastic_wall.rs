@@ -236,46 +236,56 @@ fn golden_table(rows: &[(Case, Comparison, Comparison)]) -> GoldenItem {
     GoldenItem::Table {
         name: "cases".into(),
         columns: vec![
-            Column::new("omega", pick(|r| r.0.omega), Rec, None),
-            Column::new("n", pick(|r| r.0.n as f64), Rec, None),
+            Column::new("omega [1]", pick(|r| r.0.omega), Rec, None),
+            Column::new("n [disks]", pick(|r| r.0.n as f64), Rec, None),
             Column::new(
-                "wall_share_md",
+                "wall_share_md [1]",
                 pick(|r| r.1.wall_loss_fraction_md.map_or(f64::NAN, |m| m.value)),
                 Stat,
                 Some(3),
             ),
             Column::new(
-                "wall_share_md_err",
+                "wall_share_md_err [1]",
                 pick(|r| r.1.wall_loss_fraction_md.map_or(f64::NAN, |m| m.error)),
                 Rec,
                 None,
             ),
             Column::new(
-                "wall_share_hydro",
+                "wall_share_hydro [1]",
                 pick(|r| r.1.models[0].wall_loss_fraction.unwrap_or(f64::NAN)),
                 det,
                 None,
             ),
-            Column::new("l2_rel_wall", pick(|r| r.1.models[0].l2_rel), Stat, Some(6)),
             Column::new(
-                "l2_rel_wall_err",
+                "l2_rel_wall [1]",
+                pick(|r| r.1.models[0].l2_rel),
+                Stat,
+                Some(6),
+            ),
+            Column::new(
+                "l2_rel_wall_err [1]",
                 pick(|r| r.1.models[0].l2_rel_error),
                 Rec,
                 None,
             ),
             Column::new(
-                "l2_rel_elastic",
+                "l2_rel_elastic [1]",
                 pick(|r| r.2.models[0].l2_rel),
                 Stat,
                 Some(8),
             ),
             Column::new(
-                "l2_rel_elastic_err",
+                "l2_rel_elastic_err [1]",
                 pick(|r| r.2.models[0].l2_rel_error),
                 Rec,
                 None,
             ),
-            Column::new("l2_sigma_wall", pick(|r| r.1.models[0].l2_sigma), Rec, None),
+            Column::new(
+                "l2_sigma_wall [1]",
+                pick(|r| r.1.models[0].l2_sigma),
+                Rec,
+                None,
+            ),
         ],
     }
 }

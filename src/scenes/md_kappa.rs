@@ -380,23 +380,38 @@ fn golden_table(ok: &[Measured], wide: bool) -> GoldenItem {
     GoldenItem::Table {
         name: if wide { "kappa_wide" } else { "kappa_narrow" }.into(),
         columns: vec![
-            Column::new("nu", col(&|m| m.case.nu), det, None),
-            Column::new("width", col(&|m| m.case.width), det, None),
-            Column::new("nu_bulk", col(&|m| m.nu_bulk), GoldenRule::RecordOnly, None),
+            Column::new("nu [1]", col(&|m| m.case.nu), det, None),
+            Column::new("width [d]", col(&|m| m.case.width), det, None),
             Column::new(
-                "kappa_ratio",
+                "nu_bulk [1]",
+                col(&|m| m.nu_bulk),
+                GoldenRule::RecordOnly,
+                None,
+            ),
+            Column::new(
+                "kappa_ratio [1]",
                 col(&|m| m.ratio.0),
                 GoldenRule::Statistical,
                 Some(4),
             ),
             Column::new(
-                "kappa_ratio_err",
+                "kappa_ratio_err [1]",
                 col(&|m| m.ratio.1),
                 GoldenRule::RecordOnly,
                 None,
             ),
-            Column::new("q", col(&|m| m.q.0), GoldenRule::Statistical, Some(6)),
-            Column::new("q_err", col(&|m| m.q.1), GoldenRule::RecordOnly, None),
+            Column::new(
+                "q [T_0 sqrt(T_0/m)/d]",
+                col(&|m| m.q.0),
+                GoldenRule::Statistical,
+                Some(6),
+            ),
+            Column::new(
+                "q_err [T_0 sqrt(T_0/m)/d]",
+                col(&|m| m.q.1),
+                GoldenRule::RecordOnly,
+                None,
+            ),
         ],
     }
 }

@@ -257,9 +257,9 @@ impl P1Case {
         out.golden.push(GoldenItem::Table {
             name: "p1".into(),
             columns: vec![
-                column("bin", &p1.bins),
-                column("density", &p1.density),
-                column("error", &p1.error),
+                column("bin [1]", &p1.bins),
+                column("density [1]", &p1.density),
+                column("error [1]", &p1.error),
             ],
         });
         out.plots.push(Plot {

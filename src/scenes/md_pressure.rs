@@ -286,14 +286,14 @@ fn golden_and_plots(out: &mut SceneOutput, md_pts: &(Vec<f64>, Vec<f64>, Vec<f64
     out.golden.push(GoldenItem::Table {
         name: "z".into(),
         columns: vec![
-            Column::plain("nu", md_pts.0.clone(), GoldenRule::RecordOnly),
+            Column::plain("nu [1]", md_pts.0.clone(), GoldenRule::RecordOnly),
             Column {
-                name: "z_md".into(),
+                name: "z_md [1]".into(),
                 values: md_pts.1.clone(),
                 rule: GoldenRule::Statistical,
                 error_column: Some(2),
             },
-            Column::plain("z_md_err", md_pts.2.clone(), GoldenRule::RecordOnly),
+            Column::plain("z_md_err [1]", md_pts.2.clone(), GoldenRule::RecordOnly),
         ],
     });
     let fine: Vec<f64> = (1..=68).map(|i| i as f64 * 0.01).collect();

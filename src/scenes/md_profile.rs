@@ -337,16 +337,20 @@ impl Profile {
         out.golden.push(GoldenItem::Table {
             name: "profile".into(),
             columns: vec![
-                Column::plain("r", prof.r.clone(), GoldenRule::RecordOnly),
+                Column::plain("r [d]", prof.r.clone(), GoldenRule::RecordOnly),
                 Column {
-                    name: "density_md".into(),
+                    name: "density_md [n_c]".into(),
                     values: opt(&prof.value),
                     rule: GoldenRule::Statistical,
                     error_column: Some(2),
                 },
-                Column::plain("density_md_err", opt(&prof.error), GoldenRule::RecordOnly),
+                Column::plain(
+                    "density_md_err [n_c]",
+                    opt(&prof.error),
+                    GoldenRule::RecordOnly,
+                ),
                 Column {
-                    name: "density_hydro_mapped".into(),
+                    name: "density_hydro_mapped [n_c]".into(),
                     values: hm.clone(),
                     rule: GoldenRule::Deterministic {
                         rtol: PROFILE_HYDRO_RTOL,
@@ -354,7 +358,7 @@ impl Profile {
                     error_column: None,
                 },
                 Column {
-                    name: "density_hydro_nominal".into(),
+                    name: "density_hydro_nominal [n_c]".into(),
                     values: hn.clone(),
                     rule: GoldenRule::Deterministic {
                         rtol: PROFILE_HYDRO_RTOL,

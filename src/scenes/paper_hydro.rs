@@ -65,6 +65,14 @@ impl Scene for Figures {
     }
 }
 
+/// The `[unit]` of an axis label (`Λ [1]` → `[1]`), ASCII.
+fn unit_of(label: &str) -> String {
+    let l = crate::table::ascii_label(label);
+    l.find('[')
+        .and_then(|i| l[i..].find(']').map(|j| l[i..=i + j].to_string()))
+        .unwrap_or_else(|| "[see the figure's axis]".into())
+}
+
 /// The golden table of one figure: every curve's points in order, with
 /// the curve's index; the values at the figures' solver tolerance.
 fn curves_table(plot: &Plot) -> GoldenItem {
@@ -80,9 +88,9 @@ fn curves_table(plot: &Plot) -> GoldenItem {
     GoldenItem::Table {
         name: plot.name.clone(),
         columns: vec![
-            Column::plain("curve", index, GoldenRule::RecordOnly),
-            Column::plain("x", x, det),
-            Column::plain("y", y, det),
+            Column::plain("curve [1]", index, GoldenRule::RecordOnly),
+            Column::plain(&format!("x {}", unit_of(&plot.x_label)), x, det),
+            Column::plain(&format!("y {}", unit_of(&plot.y_label)), y, det),
         ],
     }
 }

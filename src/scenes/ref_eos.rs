@@ -153,12 +153,12 @@ fn golden_table(out: &mut SceneOutput, cols: &[Vec<f64>; 6]) {
         rtol: CLOSED_FORM_RTOL,
     };
     let names = [
-        "nu",
-        "z_henderson",
-        "z_virial_b10",
-        "z_pade45",
-        "z_pade45_err",
-        "henderson_rel_dev",
+        "nu [1]",
+        "z_henderson [1]",
+        "z_virial_b10 [1]",
+        "z_pade45 [1]",
+        "z_pade45_err [1]",
+        "henderson_rel_dev [1]",
     ];
     let rules = [
         GoldenRule::RecordOnly,
