@@ -9,8 +9,8 @@
 //! dialect-2 table matches column names exactly, so a unit here that
 //! differs from the scene's shows up as an ERROR the next time the scene
 //! runs. The provenance of the original blessing (scene, parameters, seed,
-//! command, commit, date) is kept; a `migrated` entry records the
-//! migration.
+//! command with its paths made relative to the repository, commit, date)
+//! is kept; a `migrated` entry records the migration.
 use super::HarnessError;
 use super::golden::{StoredTable, column_key, read_table};
 use std::path::{Path, PathBuf};
@@ -110,6 +110,11 @@ pub fn migrate_table(path: &Path, migration: &str) -> Result<bool, HarnessError>
                     rules.insert(new, rule.into());
                 }
             }
+        } else if k == "command" {
+            // Paths relative to the repository, as new blessings record them.
+            let args: Vec<String> = v.split_whitespace().map(String::from).collect();
+            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+            meta.push((k, super::provenance::portable_command(&args, root)));
         } else {
             meta.push((k, v));
         }
