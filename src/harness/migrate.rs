@@ -137,7 +137,8 @@ pub fn migrate_table(path: &Path, migration: &str) -> Result<bool, HarnessError>
     Ok(true)
 }
 
-/// Rewrite every first-dialect golden table in `dir`; the files rewritten.
+/// Rewrite every first-dialect golden table in `dir`, and make the bless
+/// commands of its scalar files portable; the files rewritten.
 ///
 /// # Errors
 /// As [`migrate_table`]; the folder cannot be listed.
@@ -155,7 +156,67 @@ pub fn migrate_dir(dir: &Path, migration: &str) -> Result<Vec<PathBuf>, HarnessE
             done.push(p);
         }
     }
+    let mut scalars: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| HarnessError::io(dir, e))?
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| {
+            let n = p
+                .file_name()
+                .map_or(String::new(), |n| n.to_string_lossy().to_string());
+            n.ends_with(".json") && !n.ends_with(".csv.json") && !n.starts_with("findings")
+        })
+        .collect();
+    scalars.sort();
+    for p in scalars {
+        if portable_scalar_command(&p)? {
+            done.push(p);
+        }
+    }
     Ok(done)
+}
+
+/// Make the bless command in the provenance of the golden scalar file at
+/// `path` portable (paths relative to the repository); values untouched
+/// (read back and compared). Returns true if the file changed.
+///
+/// # Errors
+/// As [`migrate_table`].
+pub fn portable_scalar_command(path: &Path) -> Result<bool, HarnessError> {
+    let mut f = super::golden::read_scalars(path)?;
+    let args: Vec<String> = f
+        .provenance
+        .command
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    let cmd = super::provenance::portable_command(&args, Path::new(env!("CARGO_MANIFEST_DIR")));
+    if cmd == f.provenance.command {
+        return Ok(false);
+    }
+    let before = f.clone();
+    f.provenance.command = cmd;
+    let text = serde_json::to_string_pretty(&f).map_err(|e| HarnessError::io(path, e))? + "\n";
+    crate::io::write_atomic(path, text.as_bytes()).map_err(|e| HarnessError::io(path, e))?;
+    let back = super::golden::read_scalars(path)?;
+    let same = back.scalars.len() == before.scalars.len()
+        && back
+            .scalars
+            .iter()
+            .zip(&before.scalars)
+            .all(|((ka, a), (kb, b))| {
+                ka == kb
+                    && a.value.to_bits() == b.value.to_bits()
+                    && a.error.to_bits() == b.error.to_bits()
+            })
+        && back.texts == before.texts;
+    if !same {
+        return Err(HarnessError::CorruptGolden {
+            path: path.display().to_string(),
+            message: "the rewritten scalar file does not read back to the same values".into(),
+        });
+    }
+    Ok(true)
 }
 
 #[cfg(test)]
