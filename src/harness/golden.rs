@@ -466,10 +466,13 @@ pub fn compare(dir: &Path, scene: &str, items: &[GoldenItem]) -> Vec<Check> {
                 let stored = read_table(&tpath);
                 for col in columns {
                     let Some(r) = rule_of(col.rule) else { continue };
+                    // Check names without the unit: the same on every
+                    // dialect (findings and reports refer to them).
+                    let key = column_key(&col.name);
                     let cname = if name.is_empty() {
-                        format!("golden {}", col.name)
+                        format!("golden {key}")
                     } else {
-                        format!("golden {name}.{}", col.name)
+                        format!("golden {name}.{key}")
                     };
                     let st = match &stored {
                         Err(e) => {

@@ -105,8 +105,8 @@ mod tests {
         assert!(t.is_ascii(), "{t}");
         let lines: Vec<&str> = t.lines().collect();
         assert_eq!(lines[0], "series,style,nu,A_1^2/a_0^2,error [same as y]");
-        assert_eq!(lines[1], "MD +/- sigma,points,0.1,1.0,0.5");
-        assert_eq!(lines[2], "MD +/- sigma,points,0.2,2.0,NaN");
+        assert_eq!(lines[1], "MD +/- sigma,points,0.1,1,0.5");
+        assert_eq!(lines[2], "MD +/- sigma,points,0.2,2,NaN");
         let j: serde_json::Value = serde_json::from_slice(&f.sidecar).unwrap();
         assert_eq!(j["meta"]["scene"], "s");
         assert_eq!(j["meta"]["y"], "A_1^2/a_0^2 (log axis)");

@@ -153,25 +153,4 @@ mod tests {
         assert_eq!(d.len(), 20, "{d}");
         assert!(d.starts_with("20") && d.ends_with('Z'));
     }
-
-    #[test]
-    fn command_paths_are_recorded_relative_to_the_repository() {
-        let args: Vec<String> = [
-            "validate",
-            "bless",
-            "--golden-dir",
-            "/work/repo/golden",
-            "--report=/tmp/b/report.md",
-            "md_eos_box_quick",
-            "--threads",
-            "2",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        assert_eq!(
-            super::portable_command(&args, std::path::Path::new("/work/repo")),
-            "validate bless --golden-dir golden --report=<outside>/report.md md_eos_box_quick --threads 2"
-        );
-    }
 }

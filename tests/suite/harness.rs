@@ -238,13 +238,13 @@ fn golden_round_trip_and_regression_detection() {
                 name: "curve".into(),
                 columns: vec![
                     Column {
-                        name: "x".into(),
+                        name: "x [1]".into(),
                         values: x.to_vec(),
                         rule: GoldenRule::RecordOnly,
                         error_column: None,
                     },
                     Column {
-                        name: "y".into(),
+                        name: "y [1]".into(),
                         values: x.iter().map(|v| v * v + shift).collect(),
                         rule: GoldenRule::Deterministic { rtol: 1e-8 },
                         error_column: None,
@@ -286,6 +286,38 @@ fn golden_round_trip_and_regression_detection() {
     );
 }
 
+/// Golden tables name their units: a column without one is refused before
+/// anything is written, and a stored column under another unit is not the
+/// same column (an ERROR, not a silent match).
+#[test]
+fn golden_columns_carry_units_and_match_exactly() {
+    let dir = temp_dir("golden-units");
+    let table = |name: &str| {
+        vec![GoldenItem::Table {
+            name: "t".into(),
+            columns: vec![Column {
+                name: name.into(),
+                values: vec![1.0, 2.5],
+                rule: GoldenRule::Deterministic { rtol: 1e-8 },
+                error_column: None,
+            }],
+        }]
+    };
+    let e = golden::write(&dir, &prov("s"), &table("r")).unwrap_err();
+    assert!(e.to_string().contains("has no unit"), "{e}");
+    assert!(golden::scene_files(&dir, "s").unwrap().is_empty());
+    golden::write(&dir, &prov("s"), &table("r [d]")).unwrap();
+    let csv = std::fs::read_to_string(golden::table_path(&dir, "s", "t")).unwrap();
+    assert_eq!(csv, "r [d]\n1.0\n2.5\n");
+    let same = golden::compare(&dir, "s", &table("r [d]"));
+    assert!(same.iter().all(|c| c.outcome == Outcome::Pass), "{same:?}");
+    let other = golden::compare(&dir, "s", &table("r [R_int]"));
+    assert!(
+        other.iter().all(|c| c.outcome == Outcome::Error),
+        "{other:?}"
+    );
+}
+
 #[test]
 fn a_golden_row_without_an_estimate_then_and_now_is_the_same_outcome() {
     let dir = std::env::temp_dir().join(format!("ga-golden-nan-{}", std::process::id()));
@@ -296,13 +328,13 @@ fn a_golden_row_without_an_estimate_then_and_now_is_the_same_outcome() {
             name: "rates".into(),
             columns: vec![
                 Column {
-                    name: "y".into(),
+                    name: "y [1]".into(),
                     values: y.to_vec(),
                     rule: GoldenRule::Statistical,
                     error_column: Some(1),
                 },
                 Column {
-                    name: "y_err".into(),
+                    name: "y_err [1]".into(),
                     values: vec![0.1, f64::NAN, 0.1],
                     rule: GoldenRule::RecordOnly,
                     error_column: None,
@@ -406,4 +438,108 @@ fn rejudging_a_report_reproduces_its_verdict() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--rejudge"));
+}
+
+/// Golden provenance records the bless command the same on every checkout.
+#[test]
+fn command_paths_are_recorded_relative_to_the_repository() {
+    let args: Vec<String> = [
+        "validate",
+        "bless",
+        "--place",
+        "/work/repo/golden",
+        "--file=/tmp/b/report.md",
+        "md_eos_box_quick",
+        "--count",
+        "2",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    assert_eq!(
+        granular_annulus::harness::provenance::portable_command(
+            &args,
+            std::path::Path::new("/work/repo")
+        ),
+        "validate bless --place golden --file=<outside>/report.md md_eos_box_quick --count 2"
+    );
+}
+
+/// Every golden table is in the crate's CSV dialect: no `#` line, one
+/// header row whose number columns all name a unit, integral columns
+/// written as integers, and a sidecar that says the dialect and holds the
+/// provenance (scene, commit, rules).
+#[test]
+fn every_golden_table_loads_with_defaults_and_names_its_units() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
+    let mut seen = 0;
+    for sub in [dir.clone(), dir.join("figures")] {
+        for e in std::fs::read_dir(&sub).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_none_or(|x| x != "csv") {
+                continue;
+            }
+            seen += 1;
+            let text = std::fs::read_to_string(&p).unwrap();
+            assert!(
+                !text.lines().any(|l| l.starts_with('#')),
+                "{}: a # line",
+                p.display()
+            );
+            let mut rd = csv::Reader::from_reader(text.as_bytes());
+            let head: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
+            let rows: Vec<Vec<String>> = rd
+                .records()
+                .map(|r| r.unwrap().iter().map(String::from).collect())
+                .collect();
+            for (c, name) in head.iter().enumerate() {
+                let fields: Vec<&str> = rows
+                    .iter()
+                    .map(|r| r[c].as_str())
+                    .filter(|f| !f.is_empty())
+                    .collect();
+                let numeric = !fields.is_empty() && fields.iter().all(|f| f.parse::<f64>().is_ok());
+                if numeric {
+                    assert!(
+                        granular_annulus::table::has_unit(name),
+                        "{}: number column {name:?} names no unit",
+                        p.display()
+                    );
+                    let integral = fields.iter().all(|f| {
+                        f.parse::<f64>()
+                            .is_ok_and(|x| x.fract() == 0.0 && x.abs() < 1e15)
+                    });
+                    assert!(
+                        !integral || fields.iter().all(|f| !f.ends_with(".0")),
+                        "{}: integral column {name:?} written as floats",
+                        p.display()
+                    );
+                }
+            }
+            let side = granular_annulus::table::sidecar_path(&p);
+            let j: serde_json::Value = serde_json::from_str(
+                &std::fs::read_to_string(&side)
+                    .unwrap_or_else(|e| panic!("{}: {e}", side.display())),
+            )
+            .unwrap();
+            assert_eq!(
+                j["dialect"],
+                granular_annulus::table::DIALECT,
+                "{}",
+                side.display()
+            );
+            assert_eq!(
+                j["columns"].as_array().map(Vec::len),
+                Some(head.len()),
+                "{}",
+                side.display()
+            );
+            if sub == dir {
+                for k in ["scene", "commit", "rules"] {
+                    assert!(j["meta"].get(k).is_some(), "{}: no {k}", side.display());
+                }
+            }
+        }
+    }
+    assert!(seen >= 70, "golden tables found: {seen}");
 }
