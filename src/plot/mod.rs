@@ -23,6 +23,7 @@
 //! snapshots to scale.
 pub mod disk_picture;
 pub mod field;
+pub mod png;
 
 use crate::harness::HarnessError;
 use crate::harness::scene::Plot;
