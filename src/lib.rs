@@ -11,7 +11,7 @@
 //! | [`hydro2d`] | 2-D steady states of the density equation, branches, the hydrostatic binodal |
 //! | [`sweep`] | parameter sweeps: shards, resume, merge |
 //! | [`plot`] | SVG figures: palette, markers, dashes, log axes, legends outside the data; disk pictures; 2-D fields |
-//! | [`table`] | the one CSV dialect (ASCII names with units, `#` provenance lines) |
+//! | [`table`] | the one CSV dialect (ASCII names with units, provenance in a `NAME.csv.json` sidecar) |
 //! | [`md`] | event-driven MD of inelastic hard disks in an annulus (and a periodic box): engine, oracle, observables and the run driver |
 //! | [`units`] | units, n_c, Λ and f of an MD annulus, the centre-accessible MD → hydrostatics mapping, rates with SI prefixes |
 //! | [`paper`] | the paper's parameters μ = 0.92, R_int = 22, Λ |

@@ -395,8 +395,9 @@ pub struct OutputArgs {
     pub json: Option<PathBuf>,
     /// Also write every profile, spectrum, histogram and time series as
     /// its own CSV into this folder (created if missing; units in the
-    /// column names, `#` provenance lines: `pandas.read_csv(f, comment="#")`).
-    /// In `compare-hydro`: one profile CSV per model.
+    /// column names, provenance in a NAME.csv.json sidecar:
+    /// `pandas.read_csv(path)`). In `compare-hydro`: one profile CSV per
+    /// model and the transport tables.
     #[arg(long, value_name = "DIR")]
     pub csv: Option<PathBuf>,
 }

@@ -52,8 +52,10 @@
 //!
 //! Output: a table on stdout; `--json FILE` writes the JSON object
 //! atomically (`--json -`: stdout); `--csv DIR` writes
-//! `DIR/compare-<model>.csv` with columns
-//! `r,n_md,n_md_err,n_hydro,t_md,t_md_err,t_hydro,p_md,p_md_err`, and
+//! `DIR/compare-<model>.csv` (the crate's dialect, [`crate::table`]:
+//! provenance in `compare-<model>.csv.json`) with columns
+//! `r [d],n_md [n_c],n_md_err [n_c],n_hydro [n_c],t_md [T_w],t_md_err [T_w],
+//! t_hydro [T_w],p_md [n_c T_w],p_md_err [n_c T_w]`, and
 //! `DIR/transport-edges.csv`, `DIR/transport-bins.csv` with the heat flux,
 //! κ and loss measured in the run ([`crate::compare::transport`]), and the
 //! profiles as pictures `DIR/compare_density.svg`,
@@ -70,6 +72,7 @@ use crate::hydro::model::{HydroModel, Kappa};
 use crate::md::MdConfig;
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{MdResult, RadialProfile, RunError, RunPlan, run_md};
+use crate::table::render;
 
 /// Flags of `validate md compare-hydro`: those of `md run` that apply to
 /// a comparison in the annulus (no box, checkpoint, observables or
@@ -287,6 +290,80 @@ pub fn run(a: &CompareArgs) -> Result<u8, Error> {
     Ok(0)
 }
 
+/// Columns of `compare-MODEL.csv` (n in n_c, T in T_w, p in n_c T_w).
+const COMPARE_COLUMNS: [&str; 9] = [
+    "r [d]",
+    "n_md [n_c]",
+    "n_md_err [n_c]",
+    "n_hydro [n_c]",
+    "t_md [T_w]",
+    "t_md_err [T_w]",
+    "t_hydro [T_w]",
+    "p_md [n_c T_w]",
+    "p_md_err [n_c T_w]",
+];
+
+/// Columns of `transport-edges.csv` (MD units m = d = T_0 = 1).
+const EDGE_COLUMNS: [&str; 12] = [
+    "r [d]",
+    "nu [1]",
+    "q_balance [T_0 sqrt(T_0/m)/d^2]",
+    "q_balance_err [T_0 sqrt(T_0/m)/d^2]",
+    "q_direct [T_0 sqrt(T_0/m)/d^2]",
+    "q_direct_err [T_0 sqrt(T_0/m)/d^2]",
+    "dt_dr [T_0/d]",
+    "dt_dr_err [T_0/d]",
+    "kappa_md [sqrt(T_0/m)/d]",
+    "kappa_md_err [sqrt(T_0/m)/d]",
+    "kappa_enskog [sqrt(T_0/m)/d]",
+    "bulk [1]",
+];
+
+/// Columns of `transport-bins.csv` (loss per area and time).
+const BIN_COLUMNS: [&str; 5] = [
+    "r [d]",
+    "nu [1]",
+    "i_md [T_0 sqrt(T_0/m)/d^3]",
+    "i_md_err [T_0 sqrt(T_0/m)/d^3]",
+    "i_enskog [T_0 sqrt(T_0/m)/d^3]",
+];
+
+fn strings(v: &[&str]) -> Vec<String> {
+    v.iter().map(|c| (*c).to_string()).collect()
+}
+
+/// The sidecar entries of every `--csv` table of a comparison.
+fn csv_meta(c: &Comparison) -> Vec<(&'static str, String)> {
+    let mut m = super::hydro::csv_meta("md compare-hydro");
+    m.push((
+        "parameters",
+        serde_json::json!({
+            "setting": c.setting, "n": c.n, "mu": c.mu, "r_int": c.r_int, "omega": c.omega,
+            "t_wall": c.t_wall, "bins": c.bins, "mu_wall": c.mu_wall,
+        })
+        .to_string(),
+    ));
+    m.push((
+        "units",
+        "MD units m = d = T_0 = 1 (T_w: the thermal wall's temperature; n_c = 2/sqrt(3) close packing); errors: one standard error".into(),
+    ));
+    m
+}
+
+/// Write `t` as `name` into `dir` with its sidecar.
+fn write_in_folder(
+    dir: &std::path::Path,
+    name: &str,
+    t: &crate::table::TableFile,
+) -> Result<(), Error> {
+    crate::table::write_in_folder(dir, name, t)
+        .map(|_| ())
+        .map_err(|source| Error::Io {
+            path: dir.join(name).display().to_string(),
+            source,
+        })
+}
+
 fn write_csvs(
     dir: &std::path::Path,
     c: &Comparison,
@@ -298,32 +375,44 @@ fn write_csvs(
     let temp = obs.temperature.as_ref().and_then(|t| t.profile.as_ref());
     let pres = obs.pressure.as_ref().and_then(|p| p.profile.as_ref());
     let nc = crate::units::N_CLOSE;
+    let num = crate::table::num;
     let cell = |p: Option<&RadialProfile>, i: usize, scale: f64| -> (String, String) {
         match p.and_then(|p| bin_values(p, i)) {
-            Some((v, e)) => (format!("{:.10e}", v * scale), format!("{:.10e}", e * scale)),
+            Some((v, e)) => (num(Some(v * scale)), num(Some(e * scale))),
             None => (String::new(), String::new()),
         }
     };
+    let meta = csv_meta(c);
     for (m, r) in c.models.iter().zip(rows) {
-        let mut text =
-            String::from("r,n_md,n_md_err,n_hydro,t_md,t_md_err,t_hydro,p_md,p_md_err\n");
-        for i in 0..r.r.len() {
-            let (n, ne) = cell(dens, i, 1.0);
-            let (t, te) = cell(temp, i, 1.0 / c.t_wall);
-            let (p, pe) = cell(pres, i, 1.0 / (nc * c.t_wall));
-            text += &format!(
-                "{:.6},{n},{ne},{:.10e},{t},{te},{:.10e},{p},{pe}\n",
-                r.r[i], r.n_hydro[i], r.t_hydro[i]
-            );
-        }
+        let table: Vec<Vec<String>> = (0..r.r.len())
+            .map(|i| {
+                let (n, ne) = cell(dens, i, 1.0);
+                let (t, te) = cell(temp, i, 1.0 / c.t_wall);
+                let (p, pe) = cell(pres, i, 1.0 / (nc * c.t_wall));
+                vec![
+                    num(Some(r.r[i])),
+                    n,
+                    ne,
+                    num(Some(r.n_hydro[i])),
+                    t,
+                    te,
+                    num(Some(r.t_hydro[i])),
+                    p,
+                    pe,
+                ]
+            })
+            .collect();
+        let mut mm = meta.clone();
+        mm.push(("model", m.model.clone()));
+        mm.push((
+            "table",
+            "radial profiles per bin, MD (with one standard error) against the model: density n, temperature T, pressure p; empty: no MD value in the bin".into(),
+        ));
         let name = format!("compare-{}.csv", m.model);
-        crate::io::write_in_folder(dir, &name, text.as_bytes()).map_err(|source| Error::Io {
-            path: dir.join(&name).display().to_string(),
-            source,
-        })?;
+        write_in_folder(dir, &name, &render(&mm, &strings(&COMPARE_COLUMNS), &table))?;
     }
     if let Some(t) = &c.transport {
-        write_transport_csvs(dir, t)?;
+        write_transport_csvs(dir, t, &meta)?;
     }
     // The same profiles as pictures (not into a stdout stream).
     if !crate::io::is_stdout(dir) {
@@ -348,45 +437,57 @@ fn write_csvs(
 fn write_transport_csvs(
     dir: &std::path::Path,
     t: &transport::TransportComparison,
+    meta: &[(&'static str, String)],
 ) -> Result<(), Error> {
-    let mut e = String::from(
-        "r,nu,q_balance,q_balance_err,q_direct,q_direct_err,dt_dr,dt_dr_err,kappa_md,kappa_md_err,kappa_enskog,bulk\n",
-    );
-    for j in 0..t.edge_r.len() {
-        e += &format!(
-            "{:.6},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{:.10e},{}\n",
-            t.edge_r[j],
-            t.edge_nu[j],
-            t.q_balance[j],
-            t.q_balance_err[j],
-            t.q_direct[j],
-            t.q_direct_err[j],
-            t.dt_dr[j],
-            t.dt_dr_err[j],
-            t.kappa_md[j],
-            t.kappa_md_err[j],
-            t.kappa_enskog[j],
-            u8::from(t.bulk[j])
-        );
-    }
-    crate::io::write_in_folder(dir, "transport-edges.csv", e.as_bytes()).map_err(|source| {
-        Error::Io {
-            path: dir.join("transport-edges.csv").display().to_string(),
-            source,
-        }
-    })?;
-    let mut b = String::from("r,nu,i_md,i_md_err,i_enskog\n");
-    for k in 0..t.bin_r.len() {
-        b += &format!(
-            "{:.6},{:.10e},{:.10e},{:.10e},{:.10e}\n",
-            t.bin_r[k], t.bin_nu[k], t.i_md[k], t.i_md_err[k], t.i_enskog[k]
-        );
-    }
-    crate::io::write_in_folder(dir, "transport-bins.csv", b.as_bytes()).map_err(|source| {
-        Error::Io {
-            path: dir.join("transport-bins.csv").display().to_string(),
-            source,
-        }
-    })?;
+    let num = |x: f64| crate::table::num(Some(x));
+    let edges: Vec<Vec<String>> = (0..t.edge_r.len())
+        .map(|j| {
+            vec![
+                num(t.edge_r[j]),
+                num(t.edge_nu[j]),
+                num(t.q_balance[j]),
+                num(t.q_balance_err[j]),
+                num(t.q_direct[j]),
+                num(t.q_direct_err[j]),
+                num(t.dt_dr[j]),
+                num(t.dt_dr_err[j]),
+                num(t.kappa_md[j]),
+                num(t.kappa_md_err[j]),
+                num(t.kappa_enskog[j]),
+                u8::from(t.bulk[j]).to_string(),
+            ]
+        })
+        .collect();
+    let mut m = meta.to_vec();
+    m.push((
+        "table",
+        "per inner bin edge: local area fraction nu, heat flux q per unit length of the circle from the energy balance and directly (kinetic + collisional), dT/dr, kappa_MD = -q_balance/(dT/dr), kappa_Enskog; bulk = 1 if the edge enters the kappa summary".into(),
+    ));
+    write_in_folder(
+        dir,
+        "transport-edges.csv",
+        &render(&m, &strings(&EDGE_COLUMNS), &edges),
+    )?;
+    let bins: Vec<Vec<String>> = (0..t.bin_r.len())
+        .map(|k| {
+            vec![
+                num(t.bin_r[k]),
+                num(t.bin_nu[k]),
+                num(t.i_md[k]),
+                num(t.i_md_err[k]),
+                num(t.i_enskog[k]),
+            ]
+        })
+        .collect();
+    let mut m = meta.to_vec();
+    m.push((
+        "table",
+        "per bin: local area fraction nu, collisional energy loss I per unit area and time, MD and Enskog (exact cooling factor)".into(),
+    ));
+    write_in_folder(
+        dir,
+        "transport-bins.csv",
+        &render(&m, &strings(&BIN_COLUMNS), &bins),
+    )?;
     Ok(())
 }

@@ -227,7 +227,9 @@ pub fn load(golden: &Path) -> Result<Fig8, Error> {
 }
 
 /// Write `fig8.svg` and its tables (`fig8_points.csv`, `fig8_lines.csv`,
-/// `fig8_binodal.csv`) into `out`; the row of the index.
+/// `fig8_binodal.csv`, the crate's dialect with `.csv.json` sidecars; `python3
+/// ci/plot.py fig8_points.csv` redraws the figure) into `out`; the row of
+/// the index.
 ///
 /// # Errors
 /// Bad input as [`load`]; plot or i/o errors (exit 1).
@@ -242,18 +244,29 @@ pub fn write(golden: &Path, out: &Path) -> Result<String, Error> {
         &d.lines,
         &d.binodal,
     )?;
-    let files: [(&str, Vec<u8>); 4] = [
-        ("fig8.svg", svg.into_bytes()),
+    let p = out.join("fig8.svg");
+    crate::io::write_atomic(&p, svg.as_bytes())
+        .map_err(|e| crate::harness::HarnessError::io(&p, e))?;
+    let meta = [
+        ("written by", "validate figures".to_string()),
+        ("plot", "fig8".to_string()),
+        ("drawn from", d.sources.join(" and ").replace('`', "")),
+        (
+            "f",
+            "f = N/(pi n_c R_int^2 (Omega^2 - 1)), R_int = 22: the paper's area fraction of an MD point".to_string(),
+        ),
+    ];
+    let tables = [
         (
             "fig8_points.csv",
-            crate::sweep::merge::classification_csv(&d.rows),
+            crate::sweep::merge::classification_table(&d.rows, &meta),
         ),
-        ("fig8_lines.csv", phase::lines_csv(&d.lines)),
-        ("fig8_binodal.csv", phase::binodal_csv(&d.binodal)),
+        ("fig8_lines.csv", phase::lines_table(&d.lines, &meta)),
+        ("fig8_binodal.csv", phase::binodal_table(&d.binodal, &meta)),
     ];
-    for (name, bytes) in files {
+    for (name, t) in tables {
         let p = out.join(name);
-        crate::io::write_atomic(&p, &bytes).map_err(|e| crate::harness::HarnessError::io(&p, e))?;
+        crate::table::write(&p, &t).map_err(|e| crate::harness::HarnessError::io(&p, e))?;
     }
     Ok(format!(
         "| [fig8](fig8.svg) | Fig. 8 phase diagram: MD points by P₁ class (dense-side points of the dense-border scene included), hydrostatic k = 1 borders, spinodal, 2-D binodal, MD binodal (dilute side: the refined border's bracket midpoint; dense side: estimated from the points); tables `fig8_points.csv`, `fig8_lines.csv`, `fig8_binodal.csv` | {} |",

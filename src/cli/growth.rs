@@ -7,7 +7,12 @@
 //! | `dispersion ... (--f F \| --z-omega Z) [--kmax K] --csv FILE` | γ(k) for k = 1 … K |
 //! | `dispersion ... --f-from A --f-to B --points N [--k K] --csv FILE` | γ₀(f) of mode k |
 //!
-//! CSV columns: `f, z_omega, k, gamma, gamma_im, gamma1, gamma1_im, real, static, velocity_amplitude, grid, error_estimate, error`; a point that cannot be computed has only `f`, `k` and `error` (exit code 1).
+//! CSV columns (the crate's dialect, [`crate::table`]; provenance and units
+//! in the `FILE.json` sidecar): `f [1], z_omega [1], k [1], gamma, gamma_im,
+//! gamma1, gamma1_im (all [sqrt(T_0/m)/d]), real, static,
+//! velocity_amplitude [1/sqrt(m)], grid [1], error_estimate [sqrt(T_0/m)/d],
+//! error`; a point that cannot be computed has only `f`, `k` and `error`
+//! (exit code 1).
 //!
 //! Rates are in MD units `d (m/T₀)^½`; `--r-int` (the inner radius in `d`,
 //! default 22, the paper's MD) fixes the restitution `μ = 1 − 3Λ/(2πR²)`
@@ -121,7 +126,8 @@ pub struct DispersionArgs {
     /// Points of a γ₀(f) scan (≥ 2).
     #[arg(long, default_value_t = 100)]
     pub points: usize,
-    /// Write the CSV here.
+    /// Write the CSV here (units in the column names, provenance in the
+    /// `FILE.json` sidecar: `pandas.read_csv(path)`).
     #[arg(long)]
     pub csv: PathBuf,
 }
@@ -197,21 +203,21 @@ pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
 }
 
 fn record(f: f64, z: f64, s: &Spectrum) -> Vec<String> {
+    let num = crate::table::num;
     let e1 = s.eigenvalues.get(1).copied();
     vec![
-        format!("{f:.12e}"),
-        format!("{z:.12e}"),
+        num(Some(f)),
+        num(Some(z)),
         s.k.to_string(),
-        format!("{:.12e}", s.eigenvalues[0].re),
-        format!("{:.12e}", s.eigenvalues[0].im),
-        e1.map_or(String::new(), |e| format!("{:.12e}", e.re)),
-        e1.map_or(String::new(), |e| format!("{:.12e}", e.im)),
+        num(Some(s.eigenvalues[0].re)),
+        num(Some(s.eigenvalues[0].im)),
+        num(e1.map(|e| e.re)),
+        num(e1.map(|e| e.im)),
         s.leading_real.to_string(),
         s.is_static().to_string(),
-        format!("{:.6e}", s.velocity_amplitude),
+        num(Some(s.velocity_amplitude)),
         s.grid.to_string(),
-        s.error_estimate
-            .map_or(String::new(), |e| format!("{e:.3e}")),
+        num(s.error_estimate),
         String::new(),
     ]
 }
@@ -220,26 +226,26 @@ fn record(f: f64, z: f64, s: &Spectrum) -> Vec<String> {
 /// error text in `error`, every number empty (never a guessed value).
 fn failed_record(f: Option<f64>, z: Option<f64>, k: u32, e: &HydroError) -> Vec<String> {
     let mut r = vec![String::new(); HEADER.len()];
-    r[0] = f.map_or(String::new(), |f| format!("{f:.12e}"));
-    r[1] = z.map_or(String::new(), |z| format!("{z:.12e}"));
+    r[0] = crate::table::num(f);
+    r[1] = crate::table::num(z);
     r[2] = k.to_string();
     r[HEADER.len() - 1] = e.to_string();
     r
 }
 
 const HEADER: [&str; 13] = [
-    "f",
-    "z_omega",
-    "k",
-    "gamma",
-    "gamma_im",
-    "gamma1",
-    "gamma1_im",
+    "f [1]",
+    "z_omega [1]",
+    "k [1]",
+    "gamma [sqrt(T_0/m)/d]",
+    "gamma_im [sqrt(T_0/m)/d]",
+    "gamma1 [sqrt(T_0/m)/d]",
+    "gamma1_im [sqrt(T_0/m)/d]",
     "real",
     "static",
-    "velocity_amplitude",
-    "grid",
-    "error_estimate",
+    "velocity_amplitude [1/sqrt(m)]",
+    "grid [1]",
+    "error_estimate [sqrt(T_0/m)/d]",
     "error",
 ];
 
@@ -310,20 +316,16 @@ pub fn run_dispersion(a: &DispersionArgs) -> Result<u8, Error> {
             }
         }
     }
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let io = |e: csv::Error| Error::Io {
-        path: a.csv.display().to_string(),
-        source: std::io::Error::other(e.to_string()),
-    };
-    w.write_record(HEADER).map_err(io)?;
-    for r in &rows {
-        w.write_record(r).map_err(io)?;
+    let mut meta = super::hydro::csv_meta("hydro dispersion");
+    if let Ok(p) = a.flags.params() {
+        meta.push(super::hydro::params_meta(&p));
     }
-    let bytes = w.into_inner().map_err(|e| io(e.into_error().into()))?;
-    crate::io::write_atomic(&a.csv, &bytes).map_err(|source| Error::Io {
-        path: a.csv.display().to_string(),
-        source,
-    })?;
+    meta.push(("r_int", format!("{} d", a.flags.r_int())));
+    meta.push((
+        "units",
+        "rates (gamma, the real parts; gamma_im, the imaginary ones; error_estimate) per MD time unit d sqrt(m/T_0), i.e. in sqrt(T_0/m)/d; velocity_amplitude = max|u|/sqrt(T_0) over max|n_1|/n_0; empty numbers: the point could not be computed (see error)".into(),
+    ));
+    super::hydro::write_rows(&a.csv, &meta, &HEADER, &rows)?;
     if failed > 0 {
         eprintln!(
             "{failed} of {} points could not be computed (see the `error` column of {})",

@@ -7,8 +7,8 @@
 //! | `borders --omega W --lambda L [--swapped] [--k K]` | `spinodal_f` ([f1, f2] or []), `marginal_f` ([f_min, f_max] or []), `kmax`, `seconds` |
 //! | `borders ... --wall-bc jump --r-int R` | the same for the temperature-jump wall, + `wall_bc`, `r_int` |
 //! | `critical --omega W [--swapped]` | `lambda_c`, `f_c`, `p_c`, `seconds` |
-//! | `curves --omega W --lambda L [--swapped] --csv FILE` | CSV `z_omega,f,pressure,k` (`k` empty where the state is stable for every k) |
-//! | `work-precision --csv FILE` | CSV of [`crate::hydro::workprecision::WorkPrecisionRow`] |
+//! | `curves --omega W --lambda L [--swapped] --csv FILE` | CSV `z_omega [1],f [1],pressure [n_c T_0],k [1]` (`k` empty where the state is stable for every k) |
+//! | `work-precision --csv FILE` | CSV of [`crate::hydro::workprecision::WorkPrecisionRow`] (`quantity,rtol [1],value [1],reference [1],reference_kind,rel_error [1],seconds [s],note`) |
 //! | `branch --omega W --lambda L [--swapped] --border low\|high [--csv FILE]` | see [`crate::cli::hydro2d`] |
 //! | `field <branch flags> --svg FILE` | SVG of the branch's most asymmetric state ([`crate::cli::hydro2d::run_field`]) |
 //! | `growth ...`, `dispersion ...` | see [`super::growth`] |
@@ -97,7 +97,8 @@ pub struct AnnularArgs {
     /// Area fraction over close packing, f = N/(π n_c R_int²(Ω²−1)).
     #[arg(long, allow_negative_numbers = true)]
     pub f: Option<f64>,
-    /// Write the profile `r,z,dz_dr,density` (density = n/n_c = 1/z) here.
+    /// Write the profile `r [R_int],z [1],dz_dr [1/R_int],density [n_c]`
+    /// (density = n/n_c = 1/z) here (provenance in the `FILE.json` sidecar).
     #[arg(long)]
     pub profile_csv: Option<PathBuf>,
     /// Number of profile points.
@@ -157,7 +158,8 @@ pub struct CurvesArgs {
     #[command(flatten)]
     #[allow(missing_docs)]
     pub state: StateFlags,
-    /// Output CSV file.
+    /// Output CSV file (`z_omega [1],f [1],pressure [n_c T_0],k [1]`;
+    /// provenance in the `FILE.json` sidecar).
     #[arg(long)]
     pub csv: PathBuf,
     /// Number of states (uniform in ln(z_Ω − Z*)).
@@ -168,7 +170,7 @@ pub struct CurvesArgs {
 /// `validate hydro work-precision`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct WorkPrecisionArgs {
-    /// Output CSV file.
+    /// Output CSV file (provenance in the `FILE.json` sidecar).
     #[arg(long)]
     pub csv: PathBuf,
     /// Tightest tolerance measured (decades from 1e-3 down to this).
@@ -208,25 +210,63 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     }
 }
 
-fn csv_err(path: &Path, e: csv::Error) -> Error {
-    Error::Io {
-        path: path.display().to_string(),
-        source: std::io::Error::other(e.to_string()),
-    }
+/// The sidecar entries of a CSV a `validate` command writes: which
+/// command (`written by`), its command line and the commit.
+pub(crate) fn csv_meta(written_by: &str) -> Vec<(&'static str, String)> {
+    vec![
+        ("written by", format!("validate {written_by}")),
+        ("command", std::env::args().collect::<Vec<_>>().join(" ")),
+        ("commit", crate::harness::provenance::commit()),
+    ]
 }
 
-/// Build a CSV in memory and write it with [`crate::io::write_atomic`]
-/// (an interrupted run never destroys an existing file).
-fn write_csv(
+/// The `parameters` sidecar entry of a hydrostatic state: Ω, Λ, setting.
+pub(crate) fn params_meta(p: &HydroParams) -> (&'static str, String) {
+    (
+        "parameters",
+        serde_json::json!({
+            "omega": p.omega(), "lambda": p.lambda(), "setting": p.setting().name(),
+        })
+        .to_string(),
+    )
+}
+
+/// Units of the hydrostatic CSVs (the paper's scaling).
+pub(crate) const HYDRO_UNITS: &str = "hydrostatic scaling: r in R_int (1 <= r <= Omega), z = n_c/n, density n/n_c, pressure p/(n_c T_0), f = area fraction over close packing";
+
+/// Where the sidecar of a CSV written to `path` goes: none for standard
+/// output (`-`) or a device or FIFO (nothing is created beside a device).
+pub(crate) fn sidecar_of(path: &Path) -> Option<PathBuf> {
+    if crate::io::is_stdout(path) {
+        return None;
+    }
+    let target = crate::io::resolve(path).unwrap_or_else(|_| path.to_path_buf());
+    if crate::io::target_kind(&target) == crate::io::TargetKind::Special {
+        return None;
+    }
+    Some(crate::table::sidecar_path(path))
+}
+
+/// Write a table of the crate's dialect ([`crate::table`]) to `path` and
+/// its sidecar beside it, each atomically (an interrupted run never
+/// destroys an existing file); to standard output or a device only the CSV.
+pub(crate) fn write_table(path: &Path, t: &crate::table::TableFile) -> Result<(), Error> {
+    let written = match sidecar_of(path) {
+        Some(_) => crate::table::write(path, t),
+        None => crate::io::write_atomic(path, &t.csv),
+    };
+    written.map_err(io_err(path))
+}
+
+/// [`write_table`] of `columns` and `rows` with `meta` in the sidecar.
+pub(crate) fn write_rows(
     path: &Path,
-    fill: impl FnOnce(&mut csv::Writer<Vec<u8>>) -> csv::Result<()>,
+    meta: &[(&str, String)],
+    columns: &[&str],
+    rows: &[Vec<String>],
 ) -> Result<(), Error> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    fill(&mut w).map_err(|e| csv_err(path, e))?;
-    let bytes = w
-        .into_inner()
-        .map_err(|e| csv_err(path, e.into_error().into()))?;
-    crate::io::write_atomic(path, &bytes).map_err(io_err(path))
+    let cols: Vec<String> = columns.iter().map(|c| (*c).to_string()).collect();
+    write_table(path, &crate::table::render(meta, &cols, rows))
 }
 
 /// Largest `--profile-points` (about 80 MB of CSV).
@@ -260,6 +300,9 @@ pub(crate) fn check_outputs(
     for (flag, path) in files {
         if let Some(p) = path {
             plan.file(*flag, p);
+            if let Some(side) = sidecar_of(p) {
+                plan.file(*flag, &side);
+            }
         }
     }
     Ok(plan.check()?)
@@ -316,16 +359,28 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
     // The file first, the result on standard output even if it failed.
     let written = match &a.profile_csv {
         None => Ok(()),
-        Some(path) => write_csv(path, |w| {
-            w.write_record(["r", "z", "dz_dr", "density"])?;
+        Some(path) => {
             let om = s.params().omega();
-            for i in 0..a.profile_points {
-                let r = 1.0 + (om - 1.0) * i as f64 / (a.profile_points - 1) as f64;
-                let z = s.z(r);
-                w.write_record([r, z, s.dz(r), 1.0 / z].map(|x| format!("{x:.15e}")))?;
-            }
-            Ok(())
-        }),
+            let rows: Vec<Vec<String>> = (0..a.profile_points)
+                .map(|i| {
+                    let r = 1.0 + (om - 1.0) * i as f64 / (a.profile_points - 1) as f64;
+                    let z = s.z(r);
+                    [r, z, s.dz(r), 1.0 / z]
+                        .map(|x| crate::table::num(Some(x)))
+                        .to_vec()
+                })
+                .collect();
+            let mut meta = csv_meta("hydro annular --profile-csv");
+            meta.push(params_meta(s.params()));
+            meta.push(("f", crate::table::num(Some(s.f()))));
+            meta.push(("units", HYDRO_UNITS.into()));
+            write_rows(
+                path,
+                &meta,
+                &["r [R_int]", "z [1]", "dz_dr [1/R_int]", "density [n_c]"],
+                &rows,
+            )
+        }
     };
     if a.state.json {
         let mut v = serde_json::json!({
@@ -652,19 +707,32 @@ fn run_curves(a: &CurvesArgs) -> Result<u8, Error> {
     }
     let seconds = t.elapsed().as_secs_f64();
     let path = &a.csv;
-    write_csv(path, |w| {
-        w.write_record(["z_omega", "f", "pressure", "k"])?;
-        for (c, k) in curve.iter().zip(&ks) {
-            let k = k.map(|k| format!("{k:.15e}")).unwrap_or_default();
-            w.write_record([
-                format!("{:.15e}", c.z_elastic),
-                format!("{:.15e}", c.f),
-                format!("{:.15e}", c.pressure),
-                k,
-            ])?;
-        }
-        Ok(())
-    })?;
+    let num = crate::table::num;
+    let rows: Vec<Vec<String>> = curve
+        .iter()
+        .zip(&ks)
+        .map(|(c, k)| {
+            vec![
+                num(Some(c.z_elastic)),
+                num(Some(c.f)),
+                num(Some(c.pressure)),
+                num(*k),
+            ]
+        })
+        .collect();
+    let mut meta = csv_meta("hydro curves");
+    meta.push(params_meta(&p));
+    meta.push((
+        "table",
+        "pressure curve P(f) of the annular states and their marginal k (empty: stable for every k)".into(),
+    ));
+    meta.push(("units", HYDRO_UNITS.into()));
+    write_rows(
+        path,
+        &meta,
+        &["z_omega [1]", "f [1]", "pressure [n_c T_0]", "k [1]"],
+        &rows,
+    )?;
     if a.state.json {
         print_json({
             let mut v = serde_json::json!({"csv": path.display().to_string(), "points": curve.len(), "seconds": seconds});
@@ -704,12 +772,42 @@ fn run_work_precision(a: &WorkPrecisionArgs) -> Result<u8, Error> {
     let rows = table(&opts)?;
     let path = &a.csv;
     // The file first, the table on standard output even if it failed.
-    let written = write_csv(path, |w| {
-        for r in &rows {
-            w.serialize(r)?;
-        }
-        Ok(())
-    });
+    let num = |x: f64| crate::table::num(Some(x));
+    let table: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.quantity.clone(),
+                num(r.rtol),
+                num(r.value),
+                num(r.reference),
+                r.reference_kind.clone(),
+                num(r.rel_error),
+                num(r.seconds),
+                r.note.clone(),
+            ]
+        })
+        .collect();
+    let mut meta = csv_meta("hydro work-precision");
+    meta.push((
+        "units",
+        "value and reference are hydrostatic quantities in the paper's scaling (f, k, Lambda, pressure p/(n_c T_0)): pure numbers".into(),
+    ));
+    let written = write_rows(
+        path,
+        &meta,
+        &[
+            "quantity",
+            "rtol [1]",
+            "value [1]",
+            "reference [1]",
+            "reference_kind",
+            "rel_error [1]",
+            "seconds [s]",
+            "note",
+        ],
+        &table,
+    );
     println!(
         "{:<26} {:>8} {:>22} {:>10} {:>10} note",
         "quantity", "rtol", "value", "rel_error", "seconds"

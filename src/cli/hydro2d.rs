@@ -54,7 +54,8 @@ pub struct BranchArgs {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Write the branch `f,a1sq,z_thermal,z_min,s` here.
+    /// Write the branch `f [1],a1sq [1],z_thermal [1],z_min [1],s [1]` here
+    /// (the crate's CSV dialect; provenance in the `FILE.json` sidecar).
     #[arg(long)]
     pub csv: Option<PathBuf>,
 }
@@ -117,18 +118,37 @@ pub fn run_branch(a: &BranchArgs) -> Result<u8, Error> {
     // The file first, the result on standard output even if it failed.
     let mut written = Ok(());
     if let Some(path) = &a.csv {
-        let io = |e: std::io::Error| Error::Io {
-            path: path.display().to_string(),
-            source: e,
-        };
-        let mut text = String::from("f,a1sq,z_thermal,z_min,s\n");
-        for q in &b.points {
-            text.push_str(&format!(
-                "{:.15e},{:.15e},{:.15e},{:.15e},{:.15e}\n",
-                q.f, q.a1sq, q.z_thermal, q.z_min, q.s
-            ));
-        }
-        written = crate::io::write_atomic(path, text.as_bytes()).map_err(io);
+        let num = |x: f64| crate::table::num(Some(x));
+        let rows: Vec<Vec<String>> = b
+            .points
+            .iter()
+            .map(|q| {
+                vec![
+                    num(q.f),
+                    num(q.a1sq),
+                    num(q.z_thermal),
+                    num(q.z_min),
+                    num(q.s),
+                ]
+            })
+            .collect();
+        let mut meta = super::hydro::csv_meta("hydro branch");
+        meta.push(super::hydro::params_meta(&p));
+        meta.push((
+            "table",
+            format!(
+                "2-D hydrostatic branch from the k = 1 bifurcation ({} border, {} x {} grid): a1sq = A_1^2/a_0^2, z = n_c/n, s = pseudo-arclength",
+                b.bifurcation.border.name(),
+                opt.nr(),
+                opt.nt()
+            ),
+        ));
+        written = super::hydro::write_rows(
+            path,
+            &meta,
+            &["f [1]", "a1sq [1]", "z_thermal [1]", "z_min [1]", "s [1]"],
+            &rows,
+        );
     }
     if a.json {
         let mut v = branch_json(&p, &b, &opt);
@@ -197,7 +217,10 @@ pub struct BinodalArgs {
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Write `omega,marginal_low,marginal_high,spinodal_low,spinodal_high,binodal_low,binodal_high,criticality_low,criticality_high` here.
+    /// Write `omega [1],marginal_low [1],marginal_high [1],spinodal_low [1],
+    /// spinodal_high [1],binodal_low [1],binodal_high [1],criticality_low,
+    /// criticality_high` here (the crate's CSV dialect; provenance in the
+    /// `FILE.json` sidecar).
     #[arg(long)]
     pub csv: Option<PathBuf>,
 }
@@ -255,28 +278,47 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
     // The file first, the result on standard output even if it failed.
     let mut written = Ok(());
     if let Some(path) = &a.csv {
-        let mut text = String::from(
-            "omega,marginal_low,marginal_high,spinodal_low,spinodal_high,binodal_low,binodal_high,criticality_low,criticality_high\n",
+        let o = crate::table::num;
+        let table: Vec<Vec<String>> = rows
+            .iter()
+            .map(|r| {
+                vec![
+                    o(Some(r.omega)),
+                    o(r.marginal_f.map(|m| m.0)),
+                    o(r.marginal_f.map(|m| m.1)),
+                    o(r.spinodal_f.map(|m| m.0)),
+                    o(r.spinodal_f.map(|m| m.1)),
+                    o(border(&r.low)),
+                    o(border(&r.high)),
+                    crit(&r.low).to_string(),
+                    crit(&r.high).to_string(),
+                ]
+            })
+            .collect();
+        let mut meta = super::hydro::csv_meta("hydro binodal");
+        meta.push((
+            "table",
+            format!(
+                "per Omega: k = 1 marginal, spinodal and 2-D hydrostatic binodal borders (f; empty: none), {} x {} grid",
+                a.nr, a.ntheta
+            ),
+        ));
+        written = super::hydro::write_rows(
+            path,
+            &meta,
+            &[
+                "omega [1]",
+                "marginal_low [1]",
+                "marginal_high [1]",
+                "spinodal_low [1]",
+                "spinodal_high [1]",
+                "binodal_low [1]",
+                "binodal_high [1]",
+                "criticality_low",
+                "criticality_high",
+            ],
+            &table,
         );
-        let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.12e}"));
-        for r in &rows {
-            text.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{}\n",
-                r.omega,
-                o(r.marginal_f.map(|m| m.0)),
-                o(r.marginal_f.map(|m| m.1)),
-                o(r.spinodal_f.map(|m| m.0)),
-                o(r.spinodal_f.map(|m| m.1)),
-                o(border(&r.low)),
-                o(border(&r.high)),
-                crit(&r.low),
-                crit(&r.high)
-            ));
-        }
-        written = crate::io::write_atomic(path, text.as_bytes()).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            source: e,
-        });
     }
     if a.json {
         let list: Vec<_> = rows

@@ -328,12 +328,13 @@ pub fn run_merge(a: MergeArgs) -> Result<u8, Error> {
 }
 
 /// The output plan of `validate merge`: `--out`, the `timing.csv` and
-/// `classification.csv` beside it (not for standard output or a device),
+/// `classification.csv` beside it (and their `.csv.json` sidecars) (not for standard output or a device),
 /// `--phase-diagram`; no output may be a shard folder or lie inside one.
 fn merge_plan(a: &MergeArgs) -> crate::io::OutputPlan {
     let mut plan = crate::io::OutputPlan::new();
     plan.file("--out", &a.out);
     for side in sweep::merged_side_files(&a.out) {
+        plan.file("--out", &crate::table::sidecar_path(&side));
         plan.file("--out", &side);
     }
     if let Some(pd) = &a.phase_diagram {

@@ -88,10 +88,8 @@ pub fn write(golden: &Path, out: &Path) -> Result<String, Error> {
          deviation from the paper's in combined σ. μ = 0.92, R_int = 22.\n\n\
          | case | Ω | N | k | paper | ours, one run | ours, 16 seeds |\n|---|---|---|---|---|---|---|\n",
     );
-    let mut csv = String::from(
-        "case,omega,n,k,paper,paper_err,main,main_err,main_sigma,long,long_err,long_sigma\n",
-    );
-    let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:?}"));
+    let o = crate::table::num;
+    let mut csv: Vec<Vec<String>> = Vec::new();
     for r in &rows {
         let _ = writeln!(
             md,
@@ -105,28 +103,54 @@ pub fn write(golden: &Path, out: &Path) -> Result<String, Error> {
             cell(Some(r.main), r.paper),
             cell(r.long, r.paper)
         );
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{:?},{:?},{:?},{:?},{:?},{},{},{}",
-            r.case,
-            r.omega,
-            r.n,
-            r.k,
-            r.paper.0,
-            r.paper.1,
-            r.main.0,
-            r.main.1,
-            sigma(r.main, r.paper),
+        csv.push(vec![
+            r.case.to_string(),
+            o(Some(r.omega)),
+            r.n.to_string(),
+            r.k.to_string(),
+            o(Some(r.paper.0)),
+            o(Some(r.paper.1)),
+            o(Some(r.main.0)),
+            o(Some(r.main.1)),
+            o(Some(sigma(r.main, r.paper))),
             o(r.long.map(|v| v.0)),
             o(r.long.map(|v| v.1)),
-            o(r.long.map(|v| sigma(v, r.paper)))
-        );
+            o(r.long.map(|v| sigma(v, r.paper))),
+        ]);
     }
-    for (name, text) in [("table_i.md", md), ("table_i.csv", csv)] {
-        let p = out.join(name);
-        crate::io::write_atomic(&p, text.as_bytes())
-            .map_err(|e| crate::harness::HarnessError::io(&p, e))?;
-    }
+    let p = out.join("table_i.md");
+    crate::io::write_atomic(&p, md.as_bytes())
+        .map_err(|e| crate::harness::HarnessError::io(&p, e))?;
+    let meta = [
+        ("written by", "validate figures".to_string()),
+        (
+            "table",
+            "Table I: <A_k^2>/a_0^2, the paper against this code: paper (its value, its error), main (one run), long (16 seeds), each +/- one standard error; *_sigma = (ours - paper)/sqrt(err^2 + paper_err^2); empty: not run".to_string(),
+        ),
+        (
+            "drawn from",
+            format!("{} and {}", scalar_source(MAIN, &main), scalar_source(LONG, &long)).replace('`', ""),
+        ),
+    ];
+    let columns: Vec<String> = [
+        "case",
+        "omega [1]",
+        "n [disks]",
+        "k [1]",
+        "paper [1]",
+        "paper_err [1]",
+        "main [1]",
+        "main_err [1]",
+        "main_sigma [1]",
+        "long [1]",
+        "long_err [1]",
+        "long_sigma [1]",
+    ]
+    .map(String::from)
+    .to_vec();
+    let p = out.join("table_i.csv");
+    crate::table::write(&p, &crate::table::render(&meta, &columns, &csv))
+        .map_err(|e| crate::harness::HarnessError::io(&p, e))?;
     Ok(format!(
         "| [table_i](table_i.md) | Table I beside the paper's values (`table_i.csv`) | {}<br>{} |",
         scalar_source(MAIN, &main),

@@ -8,7 +8,6 @@
 //! merge(shards) and the single run agree byte for byte.
 use super::SweepError;
 use super::run::{DirHeader, PointFile, PointRecord, read_header};
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// Every point of a sweep gathered from one or more directories.
@@ -144,18 +143,57 @@ impl Merged {
         s.into_bytes()
     }
 
-    /// The bytes of `timing.csv`: `index,omega,n,seed,status,seconds`.
-    pub fn timing_csv(&self) -> Vec<u8> {
-        let mut s = String::from("index,omega,n,seed,status,seconds\n");
-        for p in &self.points {
-            let r = &p.record;
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{:.3}",
-                r.index, r.omega, r.n, r.seed, r.status, p.seconds
-            );
-        }
-        s.into_bytes()
+    /// `timing.csv` in the crate's dialect ([`crate::table`]):
+    /// `index [1],omega [1],n [disks],seed [1],status,seconds [s]`, the
+    /// spec's name, SHA-256 and `meta` in the sidecar.
+    pub fn timing_table(&self, meta: &[(&str, String)]) -> crate::table::TableFile {
+        use crate::table::num;
+        let rows: Vec<Vec<String>> = self
+            .points
+            .iter()
+            .map(|p| {
+                let r = &p.record;
+                vec![
+                    r.index.to_string(),
+                    num(Some(r.omega)),
+                    r.n.to_string(),
+                    r.seed.to_string(),
+                    r.status.clone(),
+                    format!("{:.3}", p.seconds),
+                ]
+            })
+            .collect();
+        let mut m: Vec<(&str, String)> = self.meta();
+        m.push((
+            "table",
+            "wall-clock seconds of every point (not byte-reproducible)".into(),
+        ));
+        m.extend(meta.iter().cloned());
+        crate::table::render(
+            &m,
+            &[
+                "index [1]".into(),
+                "omega [1]".into(),
+                "n [disks]".into(),
+                "seed [1]".into(),
+                "status".into(),
+                "seconds [s]".into(),
+            ],
+            &rows,
+        )
+    }
+
+    /// The sidecar entries every merged table carries: the sweep's name,
+    /// the SHA-256 of its canonical spec and the spec itself.
+    pub fn meta(&self) -> Vec<(&'static str, String)> {
+        vec![
+            ("sweep", self.header.spec.name.clone()),
+            ("spec_sha256", self.header.spec_sha256.clone()),
+            (
+                "spec",
+                serde_json::to_string(&self.header.spec).unwrap_or_default(),
+            ),
+        ]
     }
 
     /// The records, by index.
@@ -291,28 +329,63 @@ pub fn classify(records: &[&PointRecord]) -> Vec<Classified> {
     out
 }
 
-/// The classification as CSV bytes.
+/// The column names of the classification table (`classification.csv`,
+/// `fig8_points.csv`).
+pub const CLASSIFICATION_COLUMNS: [&str; 12] = [
+    "omega [1]",
+    "n [disks]",
+    "f [1]",
+    "seeds [1]",
+    "annular [1]",
+    "phase_separated [1]",
+    "failed [1]",
+    "classification",
+    "p1_max_location [1]",
+    "p1_width_half_max [1]",
+    "a1sq_mean [1]",
+    "bin_width_resolves_annular",
+];
+
+/// The classification in the crate's dialect ([`crate::table`]; columns
+/// [`CLASSIFICATION_COLUMNS`], `meta` in the sidecar).
+pub fn classification_table(
+    rows: &[Classified],
+    meta: &[(&str, String)],
+) -> crate::table::TableFile {
+    use crate::table::num;
+    let rows: Vec<Vec<String>> = rows
+        .iter()
+        .map(|c| {
+            vec![
+                num(Some(c.omega)),
+                c.n.to_string(),
+                num(Some(c.f)),
+                c.seeds.to_string(),
+                c.annular.to_string(),
+                c.phase_separated.to_string(),
+                c.failed.to_string(),
+                c.class.name().to_string(),
+                num(Some(c.max_location)),
+                num(Some(c.width_half_max)),
+                num(Some(c.a1_mean)),
+                c.resolved.to_string(),
+            ]
+        })
+        .collect();
+    let columns: Vec<String> = CLASSIFICATION_COLUMNS
+        .iter()
+        .map(|c| c.to_string())
+        .collect();
+    let mut m: Vec<(&str, String)> = vec![(
+        "table",
+        "P_1 classification of every grid point (Omega, N) over its seeds: annular = maximum of P_1 at zero; p1_* and a1sq_mean are means over the seeds with a P_1 (NaN: none)".into(),
+    )];
+    m.extend(meta.iter().cloned());
+    crate::table::render(&m, &columns, &rows)
+}
+
+/// The classification as CSV bytes (the CSV of [`classification_table`]
+/// without provenance).
 pub fn classification_csv(rows: &[Classified]) -> Vec<u8> {
-    let mut s = String::from(
-        "omega,n,f,seeds,annular,phase_separated,failed,classification,p1_max_location,p1_width_half_max,a1sq_mean,bin_width_resolves_annular\n",
-    );
-    for c in rows {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
-            c.omega,
-            c.n,
-            c.f,
-            c.seeds,
-            c.annular,
-            c.phase_separated,
-            c.failed,
-            c.class.name(),
-            c.max_location,
-            c.width_half_max,
-            c.a1_mean,
-            c.resolved
-        );
-    }
-    s.into_bytes()
+    classification_table(rows, &[]).csv
 }

@@ -142,11 +142,14 @@ pub fn write_merged(m: &Merged, out: &Path) -> Result<Vec<Classified>, SweepErro
     // Every file is attempted; the first failure is returned.
     let mut result = write_file(out, &m.results_jsonl());
     if let [timing, classification] = side.as_slice() {
-        result = result.and(write_file(timing, &m.timing_csv()));
+        let meta = [("commit", crate::harness::provenance::commit())];
+        result = result.and(write_table(timing, &m.timing_table(&meta)));
         if has_p1 {
-            result = result.and(write_file(
+            let mut cm = m.meta();
+            cm.extend(meta.iter().cloned());
+            result = result.and(write_table(
                 classification,
-                &merge::classification_csv(&rows),
+                &merge::classification_table(&rows, &cm),
             ));
         }
     }
@@ -154,7 +157,8 @@ pub fn write_merged(m: &Merged, out: &Path) -> Result<Vec<Classified>, SweepErro
 }
 
 /// The files written beside a merged `out`: `timing.csv` and
-/// `classification.csv` in its folder; none when `out` is standard output
+/// `classification.csv` in its folder (each with its `NAME.csv.json`
+/// sidecar, [`crate::table::sidecar_path`]); none when `out` is standard output
 /// (`-`) or a device or FIFO (no file is created beside a device).
 pub fn merged_side_files(out: &Path) -> Vec<PathBuf> {
     if crate::io::is_stdout(out) {

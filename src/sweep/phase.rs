@@ -17,6 +17,7 @@ use super::SweepError;
 use super::merge::{Class, Classified};
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro::stability;
+use crate::table::{TableFile, num, render};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -127,30 +128,55 @@ pub fn interval_at(borders: &[MarginalInterval], omega: f64) -> Option<(f64, f64
     Some((a0 + t * (b0 - a0), a1 + t * (b1 - a1)))
 }
 
-/// CSV of the borders: `omega,f_min,f_max` (empty cells where stable).
-pub fn borders_csv(borders: &[MarginalInterval]) -> Vec<u8> {
-    let mut s = String::from("omega,f_min,f_max\n");
-    for b in borders {
-        match b.interval {
-            Some((lo, hi)) => {
-                let _ = writeln!(s, "{},{lo},{hi}", b.omega);
-            }
-            None => {
-                let _ = writeln!(s, "{},,", b.omega);
-            }
-        }
-    }
-    s.into_bytes()
+/// The borders in the crate's dialect ([`crate::table`]):
+/// `omega [1],f_min [1],f_max [1]` (empty cells where stable), `meta` in
+/// the sidecar.
+pub fn borders_table(borders: &[MarginalInterval], meta: &[(&str, String)]) -> TableFile {
+    let rows: Vec<Vec<String>> = borders
+        .iter()
+        .map(|b| {
+            vec![
+                num(Some(b.omega)),
+                num(b.interval.map(|i| i.0)),
+                num(b.interval.map(|i| i.1)),
+            ]
+        })
+        .collect();
+    let mut m: Vec<(&str, String)> = vec![(
+        "table",
+        "hydrostatic k = 1 instability interval f_min(Omega) < f < f_max(Omega) (empty: stable for every f)".into(),
+    )];
+    m.extend(meta.iter().cloned());
+    render(&m, &cols(&["omega [1]", "f_min [1]", "f_max [1]"]), &rows)
 }
 
-/// CSV of the binodal estimate: `omega,f_low,f_high`.
+/// CSV of the borders (the CSV of [`borders_table`], no provenance).
+pub fn borders_csv(borders: &[MarginalInterval]) -> Vec<u8> {
+    borders_table(borders, &[]).csv
+}
+
+/// The binodal estimate in the crate's dialect:
+/// `omega [1],f_low [1],f_high [1]`, `meta` in the sidecar.
+pub fn binodal_table(b: &[Binodal], meta: &[(&str, String)]) -> TableFile {
+    let rows: Vec<Vec<String>> = b
+        .iter()
+        .map(|x| vec![num(Some(x.omega)), num(x.low), num(x.high)])
+        .collect();
+    let mut m: Vec<(&str, String)> = vec![(
+        "table",
+        "binodal estimated from the MD points: f of the midpoint between the outermost phase-separated (or uncertain) point and its annular neighbour, dilute (f_low) and dense (f_high) side".into(),
+    )];
+    m.extend(meta.iter().cloned());
+    render(&m, &cols(&["omega [1]", "f_low [1]", "f_high [1]"]), &rows)
+}
+
+/// CSV of the binodal estimate (the CSV of [`binodal_table`]).
 pub fn binodal_csv(b: &[Binodal]) -> Vec<u8> {
-    let mut s = String::from("omega,f_low,f_high\n");
-    let o = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
-    for x in b {
-        let _ = writeln!(s, "{},{},{}", x.omega, o(x.low), o(x.high));
-    }
-    s.into_bytes()
+    binodal_table(b, &[]).csv
+}
+
+fn cols(names: &[&str]) -> Vec<String> {
+    names.iter().map(|c| (*c).to_string()).collect()
 }
 
 /// Which hydrostatic border a [`HydroLine`] is (decides its style).
@@ -211,17 +237,44 @@ impl HydroLine {
     }
 }
 
-/// CSV of hydrostatic lines, long format: `line,omega,f_low,f_high`
-/// (empty cells where a border does not exist).
-pub fn lines_csv(lines: &[HydroLine]) -> Vec<u8> {
-    let mut s = String::from("line,omega,f_low,f_high\n");
-    let o = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+/// Hydrostatic lines in the crate's dialect, long format:
+/// `line,omega [1],f_low [1],f_high [1]` (empty cells where a border does
+/// not exist), each line's legend label and `meta` in the sidecar.
+pub fn lines_table(lines: &[HydroLine], meta: &[(&str, String)]) -> TableFile {
+    let mut rows = Vec::new();
     for l in lines {
         for &(omega, lo, hi) in &l.points {
-            let _ = writeln!(s, "{},{omega},{},{}", l.kind.name(), o(lo), o(hi));
+            rows.push(vec![
+                l.kind.name().to_string(),
+                num(Some(omega)),
+                num(lo),
+                num(hi),
+            ]);
         }
     }
-    s.into_bytes()
+    let labels: Vec<String> = lines
+        .iter()
+        .map(|l| format!("{}: {}", l.kind.name(), l.label.replace('∂', "d")))
+        .collect();
+    let mut m: Vec<(&str, String)> = vec![
+        (
+            "table",
+            "hydrostatic border lines f_low(Omega), f_high(Omega), long format (column line)"
+                .into(),
+        ),
+        ("lines", labels.join("; ")),
+    ];
+    m.extend(meta.iter().cloned());
+    render(
+        &m,
+        &cols(&["line", "omega [1]", "f_low [1]", "f_high [1]"]),
+        &rows,
+    )
+}
+
+/// CSV of hydrostatic lines (the CSV of [`lines_table`], no provenance).
+pub fn lines_csv(lines: &[HydroLine]) -> Vec<u8> {
+    lines_table(lines, &[]).csv
 }
 
 /// Draw the phase diagram SVG at `path` (the k = 1 marginal borders, the
@@ -509,13 +562,19 @@ pub fn write_phase_diagram(
     })?;
     let borders = instability_borders(omegas, lambda, setting)?;
     let binodal = estimate_binodal(rows);
-    super::write_file(
+    let meta = [
+        ("written by", "validate merge (phase diagram)".to_string()),
+        ("lambda", format!("{lambda}")),
+        ("setting", setting.name().to_string()),
+        ("commit", crate::harness::provenance::commit()),
+    ];
+    super::write_table(
         &dir.join("phase_diagram_borders.csv"),
-        &borders_csv(&borders),
+        &borders_table(&borders, &meta),
     )?;
-    super::write_file(
+    super::write_table(
         &dir.join("phase_diagram_binodal.csv"),
-        &binodal_csv(&binodal),
+        &binodal_table(&binodal, &meta),
     )?;
     draw_phase_diagram(
         &dir.join("phase_diagram.svg"),
@@ -676,7 +735,7 @@ mod tests {
         let csv = String::from_utf8(lines_csv(std::slice::from_ref(&line))).unwrap();
         assert_eq!(
             csv,
-            "line,omega,f_low,f_high\nbinodal,2,,\nbinodal,3,0.1,0.11\nbinodal,4,0.05,\nbinodal,5,0.04,0.12\n"
+            "line,omega [1],f_low [1],f_high [1]\nbinodal,2,,\nbinodal,3,0.1,0.11\nbinodal,4,0.05,\nbinodal,5,0.04,0.12\n"
         );
         let m = HydroLine::marginal(&[
             MarginalInterval {

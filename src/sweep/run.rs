@@ -5,9 +5,12 @@
 //! DIR/spec.json              canonical spec (defaults filled in) + its SHA-256 + point count
 //! DIR/points/p000042.json    one file per finished point, written atomically (temp + rename)
 //! DIR/results.jsonl          when DIR holds every point: the merged results (see merge)
-//! DIR/timing.csv             index,seconds of every point (wall clock; not byte-reproducible)
+//! DIR/timing.csv             index [1],omega [1],n [disks],seed [1],status,seconds [s] of every point
+//!                            (wall clock; not byte-reproducible)
 //! DIR/classification.csv     when the spec observes p1: one row per (Ω, N) over its seeds
 //! ```
+//! The two CSVs are in the crate's dialect ([`crate::table`]), each with
+//! its `NAME.csv.json` sidecar (the spec, its digest, the commit).
 //! A point file is `{"record": {...}, "seconds": s}`: the deterministic
 //! `record` (index, Ω, N, f, seed, status, the typed error if it failed,
 //! and the MD result without its two wall-clock fields) and the run time.
