@@ -326,8 +326,12 @@ fn figures_draw_fig8_and_table_i_from_the_goldens() {
         .as_f64()
         .unwrap();
     assert!(
-        lines.lines().any(|l| l.starts_with("marginal,3,")
-            && l.split(',').nth(2).unwrap().parse::<f64>().unwrap() == m3),
+        lines.lines().any(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            f[0] == "marginal"
+                && f[1].parse::<f64>().ok() == Some(3.0)
+                && f[2].parse::<f64>().ok() == Some(m3)
+        }),
         "{lines}"
     );
     let bracket = dilute["texts"]["dilute_border_omega4"].as_str().unwrap();
@@ -339,7 +343,7 @@ fn figures_draw_fig8_and_table_i_from_the_goldens() {
     let binodal = std::fs::read_to_string(d.join("fig8_binodal.csv")).unwrap();
     let low4: f64 = binodal
         .lines()
-        .find(|l| l.starts_with("4,"))
+        .find(|l| l.split(',').next().and_then(|o| o.parse::<f64>().ok()) == Some(4.0))
         .and_then(|l| l.split(',').nth(1))
         .unwrap()
         .parse()
@@ -356,7 +360,10 @@ fn figures_draw_fig8_and_table_i_from_the_goldens() {
     let b1 = main["scalars"]["table_i_b_k1"]["value"].as_f64().unwrap();
     let row = table
         .lines()
-        .find(|l| l.starts_with("b,4,5267,1,"))
+        .find(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            f[0] == "b" && f[1].parse::<f64>().ok() == Some(4.0) && f[2..4] == ["5267", "1"]
+        })
         .unwrap();
     assert_eq!(
         row.split(',').nth(6).unwrap().parse::<f64>().unwrap(),
@@ -369,6 +376,10 @@ fn figures_draw_fig8_and_table_i_from_the_goldens() {
         "fig8_lines.csv",
         "fig8_binodal.csv",
         "table_i.csv",
+        "fig8_points.csv.json",
+        "fig8_lines.csv.json",
+        "fig8_binodal.csv.json",
+        "table_i.csv.json",
         "table_i.md",
         "INDEX.md",
     ] {

@@ -95,7 +95,8 @@ fn dispersion_csv_has_one_row_per_k() {
     let text = std::fs::read_to_string(&csv).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 4, "{text}");
-    assert!(lines[0].starts_with("f,z_omega,k,gamma"));
+    assert!(lines[0].starts_with("f [1],z_omega [1],k [1],gamma ["));
+    crate::issue26::assert_csv_dialect(&csv);
     // k = 1, 2 grow at Ω = 5 near k_max's f (k(f) = 2.377), k = 3 decays.
     let g: Vec<f64> = lines[1..]
         .iter()

@@ -42,6 +42,20 @@ fn gate_reports_regression_and_exits_1_on_perturbed_constitutive_g() {
         "clean gate must pass on committed golden data:\n{text}"
     );
     assert!(!text.contains("TEST PERTURBATION ACTIVE"));
+    // Issue 26 item 2: the report's plot data is in the one CSV dialect.
+    let mut plots = 0;
+    for e in std::fs::read_dir(dir.join("r_plots")).unwrap() {
+        let p = e.unwrap().path();
+        let is_plot_data = p.extension().is_some_and(|x| x == "csv")
+            && std::fs::read_to_string(&p)
+                .unwrap()
+                .starts_with("series,style,");
+        if is_plot_data {
+            crate::issue26::assert_csv_dialect(&p);
+            plots += 1;
+        }
+    }
+    assert!(plots >= 1, "no plot data in r_plots");
     let bad = run("constitutive-g");
     let text = std::fs::read_to_string(&out).unwrap();
     assert_eq!(bad.status.code(), Some(1), "{text}");

@@ -281,7 +281,10 @@ fn compare_hydro_writes_every_field_and_refuses_bad_input_with_exit_2() {
     assert_eq!(models[0]["pressure_md"], models[1]["pressure_md"]);
     assert_eq!(models[0]["l2_rel"], models[1]["l2_rel"]);
     let csv = std::fs::read_to_string(dir.join("compare-jump.csv")).unwrap();
-    assert!(csv.starts_with("r,n_md,n_md_err,n_hydro,t_md,t_md_err,t_hydro,p_md,p_md_err\n"));
+    assert!(csv.starts_with(
+        "r [d],n_md [n_c],n_md_err [n_c],n_hydro [n_c],t_md [T_w],t_md_err [T_w],t_hydro [T_w],p_md [n_c T_w],p_md_err [n_c T_w]\n"
+    ));
+    assert!(crate::issue26::assert_csv_folder(&dir) >= 2);
     assert_eq!(
         csv.lines().count(),
         1 + v["bins"].as_u64().unwrap() as usize

@@ -453,6 +453,8 @@ fn mu_wall_one_is_elastic_on_critical_curves_and_dispersion() {
         let (rc, _, err) =
             run(&[&args[..], &["--csv", sb, "--mu-wall", "1", "--r-int", "22"]].concat());
         assert_eq!(rc, 0, "{name}: {err}");
+        crate::issue26::assert_csv_dialect(&a);
+        crate::issue26::assert_csv_dialect(&b);
         let (da, db) = (data(&a), data(&b));
         assert!(da.len() > 2, "{name}: {da:?}");
         assert_eq!(da, db, "{name}");

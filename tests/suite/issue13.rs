@@ -409,7 +409,11 @@ fn issue13_item7_profile_csv_and_report_are_replaced_atomically() {
     let o = hydro(&["--z-omega", "2.351"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = std::fs::read_to_string(&csv).unwrap();
-    assert!(text.starts_with("r,z,dz_dr,density\n") && text.lines().count() == 12);
+    assert!(
+        text.starts_with("r [R_int],z [1],dz_dr [1/R_int],density [n_c]\n")
+            && text.lines().count() == 12
+    );
+    crate::issue26::assert_csv_dialect(&csv);
     assert_ne!(
         inode(&csv),
         before,

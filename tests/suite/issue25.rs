@@ -1181,7 +1181,10 @@ fn item3_hydro_outputs_on_the_result_stream_are_refused_before_the_work() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", err(&o));
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(out.starts_with("z_omega,f,pressure,k\n"), "{out}");
+    assert!(
+        out.starts_with("z_omega [1],f [1],pressure [n_c T_0],k [1]\n"),
+        "{out}"
+    );
     assert_eq!(out.lines().count(), 4, "the CSV alone on stdout: {out}");
     // bench: its JSON files are part of the plan, checked before it runs.
     std::fs::create_dir_all(d.join("b/bench-hydro.json")).unwrap();

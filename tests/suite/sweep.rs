@@ -332,9 +332,15 @@ fn merge_writes_the_phase_diagram_svg_and_csv_files() {
     // Borders at the spec's Ω and their midpoint; Λ = 5.2 is far below the
     // k = 1 onset at these Ω, so every interval is empty.
     let borders = std::fs::read_to_string(pd.join("phase_diagram_borders.csv")).unwrap();
-    assert_eq!(borders, "omega,f_min,f_max\n2,,\n2.25,,\n2.5,,\n");
+    assert_eq!(
+        borders,
+        "omega [1],f_min [1],f_max [1]\n2.0,,\n2.25,,\n2.5,,\n"
+    );
     let binodal = std::fs::read_to_string(pd.join("phase_diagram_binodal.csv")).unwrap();
-    assert!(binodal.starts_with("omega,f_low,f_high\n"));
+    assert!(binodal.starts_with("omega [1],f_low [1],f_high [1]\n"));
+    // timing.csv, classification.csv and the phase diagram's two tables.
+    assert_eq!(crate::issue26::assert_csv_folder(&d.join("m")), 2);
+    assert_eq!(crate::issue26::assert_csv_folder(&pd), 2);
     let _ = std::fs::remove_dir_all(&d);
 }
 
