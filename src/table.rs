@@ -134,10 +134,10 @@ pub fn has_unit(name: &str) -> bool {
 /// embedded as such (golden parameters), anything else is a string.
 fn meta_value(v: &str) -> serde_json::Value {
     let t = v.trim_start();
-    if t.starts_with('{') || t.starts_with('[') {
-        if let Ok(j) = serde_json::from_str(v) {
-            return j;
-        }
+    if (t.starts_with('{') || t.starts_with('['))
+        && let Ok(j) = serde_json::from_str(v)
+    {
+        return j;
     }
     serde_json::Value::String(v.to_string())
 }
@@ -185,10 +185,10 @@ fn integers_as_integers(rows: &mut [Vec<String>], width: usize) {
             continue;
         }
         for r in rows.iter_mut() {
-            if let Some(f) = r.get_mut(c) {
-                if let Some(i) = f.strip_suffix(".0") {
-                    *f = i.to_string();
-                }
+            if let Some(f) = r.get_mut(c)
+                && let Some(i) = f.strip_suffix(".0")
+            {
+                *f = i.to_string();
             }
         }
     }
@@ -264,7 +264,7 @@ pub fn adopt(meta: &[(&str, String)], text: &str) -> TableFile {
         .records()
         .filter_map(Result::ok)
         .map(|r| {
-            let mut v: Vec<String> = r.iter().map(|f| ascii_label(f)).collect();
+            let mut v: Vec<String> = r.iter().map(ascii_label).collect();
             v.resize(header.len(), String::new());
             v
         })

@@ -223,6 +223,8 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
             return Ok(1);
         }
     }
+    let pictures = write_pngs(&out)?;
+    link_pictures(&mut index, &pictures);
     index.push(String::new());
     index.push(
         "Every figure of the paper (Figs. 1–10) and Table I is here. The full report \
@@ -373,6 +375,68 @@ fn eos_box(golden: &Path) -> Result<Figure, Error> {
         "box equation of state (check 2)".into(),
         csv_source(&p, &t),
     ))
+}
+
+/// Every SVG in `out` (sorted by name) rendered beside it as `NAME.png`
+/// ([`crate::plot::png`]); the names rendered.
+fn write_pngs(out: &Path) -> Result<Vec<String>, Error> {
+    let mut names: Vec<String> = std::fs::read_dir(out)
+        .map_err(|e| crate::harness::HarnessError::io(out, e))?
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+        .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().to_string()))
+        .collect();
+    names.sort();
+    for n in &names {
+        let svg_path = out.join(format!("{n}.svg"));
+        let svg = std::fs::read_to_string(&svg_path)
+            .map_err(|e| crate::harness::HarnessError::io(&svg_path, e))?;
+        let png =
+            crate::plot::png::svg_to_png(&svg, crate::plot::png::PNG_WIDTH_PX).map_err(|e| {
+                crate::harness::HarnessError::Plot {
+                    path: svg_path.display().to_string(),
+                    message: e,
+                }
+            })?;
+        let p = out.join(format!("{n}.png"));
+        crate::io::write_atomic(&p, &png).map_err(|e| crate::harness::HarnessError::io(&p, e))?;
+    }
+    Ok(names)
+}
+
+/// Each `[NAME](NAME.svg)` link of the index table gains its picture
+/// (`[png](NAME.png)`), and a gallery after the table shows every picture
+/// under its figure's caption.
+fn link_pictures(index: &mut Vec<String>, pictures: &[String]) {
+    let mut gallery = vec![String::new(), "## Pictures".to_string(), String::new()];
+    gallery.push(format!(
+        "PNG renderings of the SVGs ({} px wide: 8.5 cm at 300 dpi; text in the system's \
+         sans-serif font, so their bytes depend on the machine that drew them — the SVG is the \
+         figure of record).",
+        crate::plot::png::PNG_WIDTH_PX
+    ));
+    for row in index.iter_mut().filter(|r| r.starts_with("| [")) {
+        let cells: Vec<&str> = row.split(" | ").collect();
+        let caption = cells.get(1).copied().unwrap_or("").to_string();
+        let mut first = cells[0].to_string();
+        for n in pictures {
+            let link = format!("[{n}]({n}.svg)");
+            if first.contains(&link) {
+                first = first.replace(&link, &format!("{link} ([png]({n}.png))"));
+                gallery.push(String::new());
+                gallery.push(format!("**{n}**: {caption}"));
+                gallery.push(String::new());
+                gallery.push(format!("![{n}]({n}.png)"));
+            }
+        }
+        let rest: Vec<&str> = cells[1..].to_vec();
+        *row = std::iter::once(first.as_str())
+            .chain(rest)
+            .collect::<Vec<_>>()
+            .join(" | ");
+    }
+    index.extend(gallery);
 }
 
 /// Write each figure as SVG + CSV into `out`; its row of the index.

@@ -192,14 +192,14 @@ pub fn write(
 ) -> Result<Vec<PathBuf>, HarnessError> {
     let scene = &prov.scene;
     for item in items {
-        if let GoldenItem::Table { name, columns } = item {
-            if let Some(c) = columns.iter().find(|c| !crate::table::has_unit(&c.name)) {
-                return Err(HarnessError::ColumnWithoutUnit {
-                    scene: scene.clone(),
-                    table: name.clone(),
-                    column: c.name.clone(),
-                });
-            }
+        if let GoldenItem::Table { name, columns } = item
+            && let Some(c) = columns.iter().find(|c| !crate::table::has_unit(&c.name))
+        {
+            return Err(HarnessError::ColumnWithoutUnit {
+                scene: scene.clone(),
+                table: name.clone(),
+                column: c.name.clone(),
+            });
         }
     }
     std::fs::create_dir_all(dir).map_err(|e| HarnessError::io(dir, e))?;
