@@ -426,7 +426,8 @@ fn legend_entries(
             Class::Failed,
         ),
     ] {
-        if class != Class::Failed || rows.iter().any(|r| r.class == Class::Failed) {
+        // Only classes that occur get an entry (a legend names what is drawn).
+        if rows.iter().any(|r| r.class == class) {
             entries.push(LegendEntry {
                 label: label.into(),
                 colour,

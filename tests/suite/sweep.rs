@@ -328,7 +328,16 @@ fn merge_writes_the_phase_diagram_svg_and_csv_files() {
     assert!(stdout.is_empty(), "{stdout}");
     let svg = std::fs::read_to_string(pd.join("phase_diagram.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-    assert!(svg.contains("MD annular") && svg.contains("MD phase separated"));
+    // The legend names the classes drawn, and only those.
+    for (count, label) in [
+        ("phase separated", "MD phase separated"),
+        ("annular", "MD annular"),
+        ("uncertain", "MD uncertain"),
+        ("failed", "MD failed"),
+    ] {
+        let drawn = !stderr.contains(&format!(" 0 {count}"));
+        assert_eq!(svg.contains(label), drawn, "{label}: {stderr}");
+    }
     // Borders at the spec's Ω and their midpoint; Λ = 5.2 is far below the
     // k = 1 onset at these Ω, so every interval is empty.
     let borders = std::fs::read_to_string(pd.join("phase_diagram_borders.csv")).unwrap();
