@@ -479,81 +479,25 @@ fn command_paths_are_recorded_relative_to_the_repository() {
     );
 }
 
-/// Every golden table is in the crate's CSV dialect: no `#` line, one
-/// header row whose number columns all name a unit, integral columns
-/// written as integers, and a sidecar that says the dialect and holds the
+/// Every golden table is in the crate's CSV dialect (no `#` line, units on
+/// number columns, integers as integers, a sidecar: the checks of
+/// `issue26::assert_csv_dialect`), and a golden table's sidecar holds its
 /// provenance (scene, commit, rules).
 #[test]
 fn every_golden_table_loads_with_defaults_and_names_its_units() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
-    let mut seen = 0;
-    for sub in [dir.clone(), dir.join("figures")] {
-        for e in std::fs::read_dir(&sub).unwrap() {
-            let p = e.unwrap().path();
-            if p.extension().is_none_or(|x| x != "csv") {
-                continue;
-            }
-            seen += 1;
-            let text = std::fs::read_to_string(&p).unwrap();
-            assert!(
-                !text.lines().any(|l| l.starts_with('#')),
-                "{}: a # line",
-                p.display()
-            );
-            let mut rd = csv::Reader::from_reader(text.as_bytes());
-            let head: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
-            let rows: Vec<Vec<String>> = rd
-                .records()
-                .map(|r| r.unwrap().iter().map(String::from).collect())
-                .collect();
-            for (c, name) in head.iter().enumerate() {
-                let fields: Vec<&str> = rows
-                    .iter()
-                    .map(|r| r[c].as_str())
-                    .filter(|f| !f.is_empty())
-                    .collect();
-                let numeric = !fields.is_empty() && fields.iter().all(|f| f.parse::<f64>().is_ok());
-                if numeric {
-                    assert!(
-                        granular_annulus::table::has_unit(name),
-                        "{}: number column {name:?} names no unit",
-                        p.display()
-                    );
-                    let integral = fields.iter().all(|f| {
-                        f.parse::<f64>()
-                            .is_ok_and(|x| x.fract() == 0.0 && x.abs() < 1e15)
-                    });
-                    assert!(
-                        !integral || fields.iter().all(|f| !f.ends_with(".0")),
-                        "{}: integral column {name:?} written as floats",
-                        p.display()
-                    );
-                }
-            }
+    let seen = crate::issue26::assert_csv_folder(&dir)
+        + crate::issue26::assert_csv_folder(&dir.join("figures"));
+    assert!(seen >= 70, "golden tables found: {seen}");
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "csv") {
             let side = granular_annulus::table::sidecar_path(&p);
-            let j: serde_json::Value = serde_json::from_str(
-                &std::fs::read_to_string(&side)
-                    .unwrap_or_else(|e| panic!("{}: {e}", side.display())),
-            )
-            .unwrap();
-            assert_eq!(
-                j["dialect"],
-                granular_annulus::table::DIALECT,
-                "{}",
-                side.display()
-            );
-            assert_eq!(
-                j["columns"].as_array().map(Vec::len),
-                Some(head.len()),
-                "{}",
-                side.display()
-            );
-            if sub == dir {
-                for k in ["scene", "commit", "rules"] {
-                    assert!(j["meta"].get(k).is_some(), "{}: no {k}", side.display());
-                }
+            let j: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(&side).unwrap()).unwrap();
+            for k in ["scene", "commit", "rules"] {
+                assert!(j["meta"].get(k).is_some(), "{}: no {k}", side.display());
             }
         }
     }
-    assert!(seen >= 70, "golden tables found: {seen}");
 }
