@@ -130,6 +130,15 @@ pub fn has_unit(name: &str) -> bool {
     name.find('[').is_some_and(|i| name[i..].contains(']'))
 }
 
+/// The `[unit]` part of a label, ASCII (`Λ [1]` → `[1]`, `γ/γ_max [1]
+/// (hydro)` → `[1]`); `None` if it names none.
+pub fn unit_of(label: &str) -> Option<String> {
+    let l = ascii_label(label);
+    let i = l.find('[')?;
+    let j = l[i..].find(']')?;
+    Some(l[i..=i + j].to_string())
+}
+
 /// A `meta` value as JSON: an object or array given as JSON text is
 /// embedded as such (golden parameters), anything else is a string.
 fn meta_value(v: &str) -> serde_json::Value {

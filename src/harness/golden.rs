@@ -339,6 +339,14 @@ pub fn find_column(header: &[String], name: &str) -> Option<usize> {
     })
 }
 
+/// True if `a` and `b` hold the same values bit for bit (NaN equals NaN).
+pub fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(p, q)| p.to_bits() == q.to_bits() || (p.is_nan() && q.is_nan()))
+}
+
 /// For each golden table of `items` that is stored in `dir`: its name and
 /// whether every stored value is bitwise the new one (NaN equals NaN),
 /// columns matched by [`find_column`]. What a re-bless that only changes
@@ -354,14 +362,8 @@ pub fn identical_tables(dir: &Path, scene: &str, items: &[GoldenItem]) -> Vec<(S
         };
         let same = st.header.len() == columns.len()
             && columns.iter().all(|c| {
-                find_column(&st.header, &c.name).is_some_and(|i| {
-                    let old = &st.columns[i];
-                    old.len() == c.values.len()
-                        && old
-                            .iter()
-                            .zip(&c.values)
-                            .all(|(a, b)| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()))
-                })
+                find_column(&st.header, &c.name)
+                    .is_some_and(|i| same_bits(&st.columns[i], &c.values))
             });
         out.push((name.clone(), same));
     }

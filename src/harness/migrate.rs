@@ -12,7 +12,7 @@
 //! command with its paths made relative to the repository, commit, date)
 //! is kept; a `migrated` entry records the migration.
 use super::HarnessError;
-use super::golden::{StoredTable, column_key, read_table};
+use super::golden::{StoredTable, column_key, read_table, same_bits};
 use std::path::{Path, PathBuf};
 
 /// The unit of column `name` of golden table file `file` (e.g.
@@ -61,12 +61,10 @@ fn legacy_meta(text: &str) -> Vec<(String, String)> {
 /// column by column.
 fn same_values(a: &StoredTable, b: &StoredTable) -> bool {
     a.columns.len() == b.columns.len()
-        && a.columns.iter().zip(&b.columns).all(|(x, y)| {
-            x.len() == y.len()
-                && x.iter()
-                    .zip(y)
-                    .all(|(p, q)| p.to_bits() == q.to_bits() || (p.is_nan() && q.is_nan()))
-        })
+        && a.columns
+            .iter()
+            .zip(&b.columns)
+            .all(|(x, y)| same_bits(x, y))
 }
 
 /// Rewrite one first-dialect golden table at `path` in place (CSV and

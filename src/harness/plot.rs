@@ -59,10 +59,7 @@ pub fn plot_csv(p: &Plot, meta: &[(&str, String)]) -> crate::table::TableFile {
     for r in &mut rows {
         r[0] = ascii_label(&r[0]);
     }
-    let unit = yl
-        .find('[')
-        .and_then(|i| yl[i..].find(']').map(|j| yl[i..=i + j].to_string()))
-        .unwrap_or_else(|| "[same as y]".into());
+    let unit = crate::table::unit_of(&yl).unwrap_or_else(|| "[same as y]".into());
     crate::table::render(
         &m,
         &[

@@ -65,12 +65,9 @@ impl Scene for Figures {
     }
 }
 
-/// The `[unit]` of an axis label (`Λ [1]` → `[1]`), ASCII.
+/// The `[unit]` of an axis label ([`crate::table::unit_of`]).
 fn unit_of(label: &str) -> String {
-    let l = crate::table::ascii_label(label);
-    l.find('[')
-        .and_then(|i| l[i..].find(']').map(|j| l[i..=i + j].to_string()))
-        .unwrap_or_else(|| "[see the figure's axis]".into())
+    crate::table::unit_of(label).unwrap_or_else(|| "[see the figure's axis]".into())
 }
 
 /// The golden table of one figure: every curve's points in order, with

@@ -32,7 +32,7 @@ fn err(o: &Output) -> String {
 }
 
 /// A tiny, fast annulus run (N = 40, R_int = 4, Ω = 2.5, 5 + 20 cpp).
-const TINY: &[&str] = &[
+pub(crate) const TINY: &[&str] = &[
     "md",
     "run",
     "-q",

@@ -159,29 +159,14 @@ fn readable(path: &Path) {
 fn md_run_csv_writes_readable_pictures_beside_the_tables() {
     let d = scratch("md-run");
     let dir = d.join("out");
-    let o = validate(&[
-        "md",
-        "run",
-        "-q",
-        "--r-int",
-        "4",
-        "--omega",
-        "2.5",
-        "--n",
-        "40",
-        "--seed",
-        "3",
-        "--warmup-cpp",
-        "5",
-        "--cpp",
-        "20",
-        "--sample-every-cpp",
-        "2",
+    let mut args = crate::issue25::TINY.to_vec();
+    args.extend([
         "--observe",
         "energy,spectrum,p1",
         "--csv",
         dir.to_str().unwrap(),
     ]);
+    let o = validate(&args);
     assert_eq!(
         o.status.code(),
         Some(0),
