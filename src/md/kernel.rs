@@ -22,8 +22,8 @@ use crate::md::disk::Disk;
 /// Contact times (absolute) of disk `p` with `q0` and with `q1`; `side` is
 /// the periodic box side for the minimum image, or +∞ for no wrap. With
 /// `WRAP = false` the minimum-image step is left out: the caller knows it
-/// is a no-op (no partner across a periodic edge, |Δ| < L/2).
-#[cfg(target_arch = "x86_64")]
+/// is a no-op (no partner across a periodic edge, |Δ| < L/2). Off x86-64
+/// it is the scalar kernel twice.
 #[inline(always)]
 pub(crate) fn pair_times_x2<const WRAP: bool>(
     p: &Disk,
@@ -31,10 +31,13 @@ pub(crate) fn pair_times_x2<const WRAP: bool>(
     q1: &Disk,
     side: f64,
 ) -> (f64, f64) {
-    use std::arch::x86_64::*;
+    #[cfg(not(target_arch = "x86_64"))]
+    return (pair_time(p, q0, side), pair_time(p, q1, side));
     // SAFETY: the intrinsics below only need SSE2, which every x86-64 CPU
     // has (it is part of the target's baseline); none touches memory.
-    unsafe {
+    #[cfg(target_arch = "x86_64")]
+    return unsafe {
+        use std::arch::x86_64::*;
         // lane 0: q0, lane 1: q1 (`_mm_set_pd` takes the high lane first)
         let lanes = |a: f64, b: f64| _mm_set_pd(b, a);
         let qt = lanes(q0.t, q1.t);
@@ -75,19 +78,7 @@ pub(crate) fn pair_times_x2<const WRAP: bool>(
         let t = select(_mm_cmpge_pd(b, zero), inf, t);
         let t = _mm_add_pd(tr, t);
         (_mm_cvtsd_f64(t), _mm_cvtsd_f64(_mm_unpackhi_pd(t, t)))
-    }
-}
-
-/// Scalar fallback of [`pair_times_x2`] on targets without SSE2.
-#[cfg(not(target_arch = "x86_64"))]
-#[inline(always)]
-pub(crate) fn pair_times_x2<const WRAP: bool>(
-    p: &Disk,
-    q0: &Disk,
-    q1: &Disk,
-    side: f64,
-) -> (f64, f64) {
-    (pair_time(p, q0, side), pair_time(p, q1, side))
+    };
 }
 
 /// The scalar kernel: contact time (absolute) of disks p and q, both

@@ -5,7 +5,7 @@
 //! circles, and a colour bar that says what the shades mean.
 use super::{
     PALETTE, SCALE, TICK_PT, TitleBlock, axis_tick_label, draw_title, font, nice_step, pt_px, px,
-    shown_at, text_width,
+    shown_at,
 };
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -164,16 +164,7 @@ fn colour_bar<DB: DrawingBackend>(
     }
     // The label above the bar, wrapped at spaces into the band.
     let room = BAR_BAND - 12.0;
-    let mut lines: Vec<String> = Vec::new();
-    for w in label.split(' ') {
-        match lines.last_mut() {
-            Some(l) if text_width(&format!("{l} {w}"), size) <= room => {
-                l.push(' ');
-                l.push_str(w);
-            }
-            _ => lines.push(w.to_string()),
-        }
-    }
+    let lines = super::wrap_words(label, room, size);
     let y0 = y_top - 10.0 - 1.3 * size * (lines.len() as f64 - 0.5);
     for (i, l) in lines.iter().enumerate() {
         text(l.clone(), (6.0, y0 + 1.3 * size * i as f64), HPos::Left)?;

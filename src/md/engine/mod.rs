@@ -135,21 +135,14 @@ impl SampleSchedule {
             )
             .into());
         }
-        if let Some(e) = self.every_cpp {
-            crate::InvalidParameter::check_gt(
-                crate::Param::SampleEveryCpp,
-                e,
-                0.0,
-                "> 0 (finite)",
-            )?;
-        }
-        if let Some(e) = self.every_time {
-            crate::InvalidParameter::check_gt(
-                crate::Param::SampleEveryTime,
-                e,
-                0.0,
-                "> 0 (finite)",
-            )?;
+        let intervals = [
+            (crate::Param::SampleEveryCpp, self.every_cpp),
+            (crate::Param::SampleEveryTime, self.every_time),
+        ];
+        for (param, every) in intervals {
+            if let Some(e) = every {
+                crate::InvalidParameter::check_gt(param, e, 0.0, "> 0 (finite)")?;
+            }
         }
         Ok(())
     }

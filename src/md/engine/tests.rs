@@ -75,17 +75,23 @@ fn every_cell_record_width_finds_every_contact() {
         );
         // the branch-free gather returns exactly the members of the
         // 3 × 3 block, then the padding disk
-        let mut buf = vec![0u32; e.gather_buf.len()];
-        for i in 0..n {
-            let cells = e.block(e.sc[i].cx, e.sc[i].cy);
-            let len = e.gather(&cells, &mut buf, i);
-            let mut got = buf[..len].to_vec();
-            let mut want: Vec<u32> = cells.iter().flat_map(|&c| e.members(c).to_vec()).collect();
-            got.sort_unstable();
-            want.sort_unstable();
-            assert_eq!(got, want, "side {side}, disk {i}");
-            assert_eq!(buf[len] as usize, i);
-        }
+        assert_gather_finds_the_block(&e, &format!("side {side}"));
+    }
+}
+
+/// The branch-free gather returns exactly the members of each disk's
+/// 3 × 3 block, then the padding disk (the disk itself).
+fn assert_gather_finds_the_block(e: &Engine, case: &str) {
+    let mut buf = vec![0u32; e.gather_buf.len()];
+    for i in 0..e.st.n {
+        let cells = e.block(e.sc[i].cx, e.sc[i].cy);
+        let len = e.gather(&cells, &mut buf, i);
+        let mut got = buf[..len].to_vec();
+        let mut want: Vec<u32> = cells.iter().flat_map(|&c| e.members(c).to_vec()).collect();
+        got.sort_unstable();
+        want.sort_unstable();
+        assert_eq!(got, want, "{case}, disk {i}");
+        assert_eq!(buf[len] as usize, i, "{case}, disk {i}");
     }
 }
 
@@ -115,16 +121,7 @@ fn wide_records_grow_and_regrids_keep_the_event_sequence() {
     for i in 0..b.st.n {
         b.link_growing(i);
     }
-    let mut buf = vec![0u32; b.gather_buf.len()];
-    for i in 0..b.st.n {
-        let cells = b.block(b.sc[i].cx, b.sc[i].cy);
-        let len = b.gather(&cells, &mut buf, i);
-        let mut got = buf[..len].to_vec();
-        let mut want: Vec<u32> = cells.iter().flat_map(|&c| b.members(c).to_vec()).collect();
-        got.sort_unstable();
-        want.sort_unstable();
-        assert_eq!(got, want, "disk {i}");
-    }
+    assert_gather_finds_the_block(&b, "grown records");
     let ra = a
         .run(Stop::Events(200_000), SampleSchedule::none(), &mut [])
         .expect("audit clean");

@@ -383,6 +383,21 @@ pub(crate) struct Previous {
     pub acc: crate::md::sample::Accumulators,
 }
 
+impl Previous {
+    /// Store sample `v` in `slot` and return the sample it replaces with
+    /// the interval Δt = t − t_prev > 0 between them; `None` on the first
+    /// sample, and for two samples at one instant (no interval).
+    pub(crate) fn step(slot: &mut Option<Previous>, v: &SampleView<'_>) -> Option<(Previous, f64)> {
+        let now = Previous {
+            time: v.time,
+            acc: v.acc.clone(),
+        };
+        let prev = slot.replace(now)?;
+        let dt = v.time - prev.time;
+        (dt > 0.0).then_some((prev, dt))
+    }
+}
+
 /// The results of the requested observables (absent ones are omitted).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Observables {
@@ -543,37 +558,33 @@ impl ObserverSet {
     }
 }
 
+impl ObserverSet {
+    /// The live observers, in [`ObservableKind::ALL`] order.
+    fn live(&mut self) -> impl Iterator<Item = &mut dyn Observer> {
+        fn dynamic<O: Observer>(o: &mut Option<O>) -> Option<&mut dyn Observer> {
+            o.as_mut().map(|o| o as &mut dyn Observer)
+        }
+        [
+            dynamic(&mut self.energy),
+            dynamic(&mut self.profile),
+            dynamic(&mut self.temperature),
+            dynamic(&mut self.pressure),
+            dynamic(&mut self.transport),
+            dynamic(&mut self.spectrum),
+            dynamic(&mut self.p1),
+            dynamic(&mut self.com),
+            dynamic(&mut self.mode),
+            dynamic(&mut self.snapshots),
+        ]
+        .into_iter()
+        .flatten()
+    }
+}
+
 impl Observer for ObserverSet {
     fn on_sample(&mut self, view: &SampleView<'_>) {
         self.samples += 1;
-        if let Some(o) = &mut self.energy {
-            o.on_sample(view);
-        }
-        if let Some(o) = &mut self.profile {
-            o.on_sample(view);
-        }
-        if let Some(o) = &mut self.temperature {
-            o.on_sample(view);
-        }
-        if let Some(o) = &mut self.pressure {
-            o.on_sample(view);
-        }
-        if let Some(o) = &mut self.transport {
-            o.on_sample(view);
-        }
-        if let Some(o) = &mut self.spectrum {
-            o.on_sample(view);
-        }
-        if let Some(o) = &mut self.p1 {
-            o.on_sample(view);
-        }
-        if let Some(o) = &mut self.com {
-            o.on_sample(view);
-        }
-        if let Some(o) = &mut self.mode {
-            o.on_sample(view);
-        }
-        if let Some(o) = &mut self.snapshots {
+        for o in self.live() {
             o.on_sample(view);
         }
     }

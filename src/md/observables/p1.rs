@@ -174,16 +174,26 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn uniform_angles_are_annular_and_normalised() {
-        let mut rng = stream(4, Purpose::Other(904));
+    /// P_1 of `samples` frames of 400 disks at angles uniform in a sector
+    /// of `spread` turns, binned at `width`.
+    fn observe_rings(
+        mut rng: rand_chacha::ChaCha20Rng,
+        spread: f64,
+        width: f64,
+        samples: usize,
+    ) -> P1Result {
         let acc = Accumulators::default();
         let vel = vec![[0.0; 2]; 400];
-        let mut o = P1Observer::new(0.02);
-        for s in 0..500 {
-            o.on_sample(&view(s as f64, &ring(&mut rng, 400, 1.0), &vel, &acc));
+        let mut o = P1Observer::new(width);
+        for s in 0..samples {
+            o.on_sample(&view(s as f64, &ring(&mut rng, 400, spread), &vel, &acc));
         }
-        let r = o.finish().unwrap();
+        o.finish().unwrap()
+    }
+
+    #[test]
+    fn uniform_angles_are_annular_and_normalised() {
+        let r = observe_rings(stream(4, Purpose::Other(904)), 1.0, 0.02, 500);
         let total: f64 = r.density.iter().sum::<f64>() * r.bin_width;
         assert!((total - 1.0).abs() < 1e-12);
         assert!(r.max_at_zero && r.classification == "annular");
@@ -201,14 +211,7 @@ mod tests {
     fn a_cluster_is_phase_separated() {
         // Angles uniform in a 90° sector: |⟨e^{iθ}⟩| = sin(π/4)/(π/4) = 0.9003,
         // so A_1²/a_0² ≈ 4 · 0.8106 = 3.24.
-        let mut rng = stream(5, Purpose::Other(905));
-        let acc = Accumulators::default();
-        let vel = vec![[0.0; 2]; 400];
-        let mut o = P1Observer::new(0.05);
-        for s in 0..300 {
-            o.on_sample(&view(s as f64, &ring(&mut rng, 400, 0.25), &vel, &acc));
-        }
-        let r = o.finish().unwrap();
+        let r = observe_rings(stream(5, Purpose::Other(905)), 0.25, 0.05, 300);
         assert!(!r.max_at_zero && r.classification == "phase_separated");
         let expected = 4.0
             * (crate::md::fmath::sin(std::f64::consts::FRAC_PI_4) / std::f64::consts::FRAC_PI_4)

@@ -185,18 +185,9 @@ impl PressureObserver {
 impl Observer for PressureObserver {
     fn on_sample(&mut self, v: &SampleView<'_>) {
         self.n = v.n;
-        let now = Previous {
-            time: v.time,
-            acc: v.acc.clone(),
-        };
-        let Some(prev) = self.prev.replace(now) else {
+        let Some((prev, dt)) = Previous::step(&mut self.prev, v) else {
             return;
         };
-        let dt = v.time - prev.time;
-        if dt.is_nan() || dt <= 0.0 {
-            // Two samples at one instant carry no interval; skip it.
-            return;
-        }
         self.dt.push(dt);
         self.impulse_inner
             .push(v.acc.wall_impulse_inner - prev.acc.wall_impulse_inner);

@@ -204,17 +204,9 @@ impl TransportObserver {
 
 impl Observer for TransportObserver {
     fn on_sample(&mut self, v: &SampleView<'_>) {
-        let now = Previous {
-            time: v.time,
-            acc: v.acc.clone(),
-        };
-        let Some(prev) = self.prev.replace(now) else {
+        let Some((prev, dt)) = Previous::step(&mut self.prev, v) else {
             return;
         };
-        let dt = v.time - prev.time;
-        if dt.is_nan() || dt <= 0.0 {
-            return;
-        }
         let nb = self.bins.len();
         for acc in [v.acc, &prev.acc] {
             if acc.loss_by_bin.len() != nb || acc.transfer_by_edge.len() != nb + 1 {
