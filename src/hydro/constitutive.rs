@@ -258,21 +258,6 @@ pub fn g_tilde(nu: f64) -> f64 {
     Henderson::PAPER.g_tilde(nu)
 }
 
-/// `G(Z)` of [`Henderson::PAPER`].
-pub fn g(z: f64) -> f64 {
-    Henderson::PAPER.g(z)
-}
-
-/// `F1(Z)` of [`Henderson::PAPER`].
-pub fn f1(z: f64) -> f64 {
-    Henderson::PAPER.f1(z)
-}
-
-/// `F2(Z)` of [`Henderson::PAPER`].
-pub fn f2(z: f64) -> f64 {
-    Henderson::PAPER.f2(z)
-}
-
 /// `F(Z)` of [`Henderson::PAPER`].
 pub fn f_total(z: f64) -> f64 {
     Henderson::PAPER.f_total(z)
@@ -283,33 +268,14 @@ pub fn q(z: f64) -> f64 {
     Henderson::PAPER.q(z)
 }
 
-/// `dQ/dZ` of [`Henderson::PAPER`].
-pub fn dq_dz(z: f64) -> f64 {
-    Henderson::PAPER.dq_dz(z)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::tol::{ROUNDOFF_REL, close_rel};
     use crate::units::N_CLOSE;
 
-    // The paper closure's methods under the names the checks below use.
-    fn df_dz(z: f64) -> f64 {
-        Henderson::PAPER.df_dz(z)
-    }
-    fn f_jet(z: f64) -> (f64, f64, f64) {
-        Henderson::PAPER.f_jet(z)
-    }
-    fn q_jet(z: f64) -> (f64, f64, f64) {
-        Henderson::PAPER.q_jet(z)
-    }
-    fn pressure_scaled(z: f64, t: f64) -> f64 {
-        Henderson::PAPER.pressure_scaled(z, t)
-    }
-    fn pressure(n: f64, t: f64) -> f64 {
-        Henderson::PAPER.pressure(n, t)
-    }
+    /// The paper closure, whose methods the checks below call.
+    const P: Henderson = Henderson::PAPER;
     fn conductivity(n: f64, t: f64) -> f64 {
         Henderson::PAPER.conductivity(n, t)
     }
@@ -336,15 +302,15 @@ mod tests {
                 Henderson::of(&p).g_tilde(nu),
                 Henderson::of(&pp).g_tilde(nu),
             );
-            assert_eq!(g0.to_bits(), g_tilde(nu).to_bits());
+            assert_eq!(g0.to_bits(), P.g_tilde(nu).to_bits());
             assert!(
                 close_rel((g1 - ideal) / (g0 - ideal), 1.0 + 1e-3, 1e-12),
                 "ν = {nu}"
             );
             // and in the Z form the solvers use
             let z = Z_STAR / nu;
-            assert_eq!(Henderson::of(&p).g(z).to_bits(), g(z).to_bits());
-            assert!(Henderson::of(&pp).g(z) < g(z));
+            assert_eq!(Henderson::of(&p).g(z).to_bits(), P.g(z).to_bits());
+            assert!(Henderson::of(&pp).g(z) < P.g(z));
         }
     }
 
@@ -364,7 +330,7 @@ mod tests {
     fn one_plus_two_g_is_henderson_to_roundoff() {
         for i in 1..200 {
             let nu = 0.99 * i as f64 / 200.0;
-            let lhs = 1.0 + 2.0 * g_tilde(nu);
+            let lhs = 1.0 + 2.0 * P.g_tilde(nu);
             assert!(
                 close_rel(lhs, henderson_z(nu), ROUNDOFF_REL),
                 "ν={nu}: {lhs} vs {}",
@@ -373,7 +339,7 @@ mod tests {
             // The Z form agrees with the ν form.
             let z = Z_STAR / nu;
             assert!(
-                close_rel(1.0 + 2.0 * g(z), henderson_z(nu), ROUNDOFF_REL),
+                close_rel(1.0 + 2.0 * P.g(z), henderson_z(nu), ROUNDOFF_REL),
                 "Z={z}"
             );
         }
@@ -385,11 +351,11 @@ mod tests {
         for i in 0..100 {
             let z = Z_STAR * (1.0 + 1e-3) * 1.1f64.powi(i);
             let paper =
-                1.0 + 2.0 * g(z) + PI / s3 * z * (z + PI / (16.0 * s3)) / (z - Z_STAR).powi(3);
+                1.0 + 2.0 * P.g(z) + PI / s3 * z * (z + PI / (16.0 * s3)) / (z - Z_STAR).powi(3);
             assert!(
-                close_rel(f2(z), paper, 1e-13),
+                close_rel(P.f2(z), paper, 1e-13),
                 "Z={z}: {} vs {paper}",
-                f2(z)
+                P.f2(z)
             );
         }
     }
@@ -409,13 +375,16 @@ mod tests {
             let z = Z_STAR * (1.0 + 0.02) * 1.2f64.powi(i);
             let h = 1e-3 * (z - Z_STAR);
             let fd = fd8(q, z, h);
-            let an = dq_dz(z);
+            let an = P.dq_dz(z);
             assert!(
-                (an - fd).abs() <= 1e-9 * an.abs().max(q(z) / z),
+                (an - fd).abs() <= 1e-9 * an.abs().max(P.q(z) / z),
                 "Z={z}: {an} vs {fd}"
             );
             // the dual-number derivative agrees with the hand formula
-            assert!(close_rel(q_jet(z).1, an, 1e-12) || (q_jet(z).1 - an).abs() < 1e-14 * q(z) / z);
+            assert!(
+                close_rel(P.q_jet(z).1, an, 1e-12)
+                    || (P.q_jet(z).1 - an).abs() < 1e-14 * P.q(z) / z
+            );
         }
     }
 
@@ -424,19 +393,19 @@ mod tests {
         for i in 0..40 {
             let z = Z_STAR * 1.05 * 1.3f64.powi(i);
             let h = 1e-3 * (z - Z_STAR);
-            let (f, fp, fpp) = f_jet(z);
-            assert!(close_rel(f, f_total(z), 1e-15));
+            let (f, fp, fpp) = P.f_jet(z);
+            assert!(close_rel(f, P.f_total(z), 1e-15));
             assert!(
                 (fp - fd8(f_total, z, h)).abs() <= 1e-8 * fp.abs().max(f / z),
                 "F' at {z}"
             );
             assert!(
-                (fpp - fd8(df_dz, z, h)).abs() <= 1e-7 * fpp.abs().max(f / (z * z)),
+                (fpp - fd8(|z| P.df_dz(z), z, h)).abs() <= 1e-7 * fpp.abs().max(f / (z * z)),
                 "F'' at {z}"
             );
-            let (_, _, qpp) = q_jet(z);
+            let (_, _, qpp) = P.q_jet(z);
             assert!(
-                (qpp - fd8(dq_dz, z, h)).abs() <= 1e-7 * qpp.abs().max(q(z) / (z * z)),
+                (qpp - fd8(|z| P.dq_dz(z), z, h)).abs() <= 1e-7 * qpp.abs().max(P.q(z) / (z * z)),
                 "Q'' at {z}"
             );
         }
@@ -449,28 +418,34 @@ mod tests {
         for e in [1e-3, 1e-5, 1e-7] {
             let z = Z_STAR * (1.0 + e);
             let h = 0.1 * (z - Z_STAR);
-            let (f, fp, fpp) = f_jet(z);
-            assert!(close_rel(f, f1(z) * f2(z), 1e-6), "F at δ = {e}");
+            let (f, fp, fpp) = P.f_jet(z);
+            assert!(close_rel(f, P.f1(z) * P.f2(z), 1e-6), "F at δ = {e}");
             assert!(
                 (fp - fd8(f_total, z, h)).abs() < 1e-6 * f,
                 "F' at δ = {e}: {fp}"
             );
             assert!(
-                (fpp - fd8(df_dz, z, h)).abs() < 1e-5 * f,
+                (fpp - fd8(|z| P.df_dz(z), z, h)).abs() < 1e-5 * f,
                 "F'' at δ = {e}: {fpp}"
             );
-            let (_, qp, qpp) = q_jet(z);
-            assert!((qp - dq_dz(z)).abs() < 1e-12 * qp.abs(), "Q' at δ = {e}");
+            let (_, qp, qpp) = P.q_jet(z);
+            assert!((qp - P.dq_dz(z)).abs() < 1e-12 * qp.abs(), "Q' at δ = {e}");
             assert!(
-                (qpp - fd8(dq_dz, z, h)).abs() < 1e-5 * qp.abs(),
+                (qpp - fd8(|z| P.dq_dz(z), z, h)).abs() < 1e-5 * qp.abs(),
                 "Q'' at δ = {e}"
             );
         }
         // Closer in, differences are round-off limited; F, F', F'', Q' are
         // smooth, so they barely change between δ = 1e-10 and 1e-8.
-        let (a, b) = (f_jet(Z_STAR * (1.0 + 1e-10)), f_jet(Z_STAR * (1.0 + 1e-8)));
+        let (a, b) = (
+            P.f_jet(Z_STAR * (1.0 + 1e-10)),
+            P.f_jet(Z_STAR * (1.0 + 1e-8)),
+        );
         assert!((a.0 - b.0).abs() < 1e-6 && (a.1 - b.1).abs() < 1e-6 && (a.2 - b.2).abs() < 1e-5);
-        let (a, b) = (q_jet(Z_STAR * (1.0 + 1e-10)), q_jet(Z_STAR * (1.0 + 1e-8)));
+        let (a, b) = (
+            P.q_jet(Z_STAR * (1.0 + 1e-10)),
+            P.q_jet(Z_STAR * (1.0 + 1e-8)),
+        );
         assert!((a.1 - b.1).abs() < 1e-6 && (a.2 - b.2).abs() < 1e-5);
     }
 
@@ -478,12 +453,12 @@ mod tests {
     fn dilute_limits() {
         // Z → ∞ : G → Z*/Z, F2 → 1, F1 → (π/4)/(G Z^½) → (π/4) Z^½/Z*, Q → (6/π) Z* Z^{-1/2}.
         let z = 1e8;
-        assert!(close_rel(g(z), Z_STAR / z, 2e-8));
-        assert!(close_rel(f2(z), 1.0, 1e-7));
-        assert!(close_rel(f1(z), PI / 4.0 * z.sqrt() / Z_STAR, 1e-7));
-        assert!(close_rel(q(z), 6.0 / PI * Z_STAR / z.sqrt(), 1e-7));
+        assert!(close_rel(P.g(z), Z_STAR / z, 2e-8));
+        assert!(close_rel(P.f2(z), 1.0, 1e-7));
+        assert!(close_rel(P.f1(z), PI / 4.0 * z.sqrt() / Z_STAR, 1e-7));
+        assert!(close_rel(P.q(z), 6.0 / PI * Z_STAR / z.sqrt(), 1e-7));
         // Q has a single maximum: Q' > 0 near Z*, Q' < 0 dilute.
-        assert!(dq_dz(Z_STAR * 1.01) > 0.0 && dq_dz(100.0) < 0.0);
+        assert!(P.dq_dz(Z_STAR * 1.01) > 0.0 && P.dq_dz(100.0) < 0.0);
     }
 
     #[test]
@@ -492,8 +467,8 @@ mod tests {
         let e = 1e-6;
         let z = Z_STAR * (1.0 + e);
         let z2 = Z_STAR * (1.0 + e / 2.0);
-        assert!(close_rel(f_total(z), f_total(z2), 1e-5));
-        assert!(close_rel(q(z) / q(z2), 2.0, 1e-5));
+        assert!(close_rel(P.f_total(z), P.f_total(z2), 1e-5));
+        assert!(close_rel(P.q(z) / P.q(z2), 2.0, 1e-5));
     }
 
     /// The reduction of (JR), (CS) to (funct): at constant pressure P (scaled),
@@ -508,18 +483,18 @@ mod tests {
             // amplifies a 1-ulp difference between π n_c/4 and Z* by
             // 2ν/(1 − ν) ≈ 180, which this algebraic check is not about.
             let n = 4.0 * (Z_STAR / z) / PI;
-            let t = p * z / (1.0 + 2.0 * g(z));
-            assert!(close_rel(pressure(n, t) / N_CLOSE, p, 1e-14));
-            assert!(close_rel(pressure_scaled(z, t), p, 1e-14));
-            let dt_dz = p * f2(z) / (1.0 + 2.0 * g(z)).powi(2);
+            let t = p * z / (1.0 + 2.0 * P.g(z));
+            assert!(close_rel(P.pressure(n, t) / N_CLOSE, p, 1e-14));
+            assert!(close_rel(P.pressure_scaled(z, t), p, 1e-14));
+            let dt_dz = p * P.f2(z) / (1.0 + 2.0 * P.g(z)).powi(2);
             let scale = 2.0 * N_CLOSE * p.powf(1.5) / PI.sqrt();
             assert!(
-                close_rel(conductivity(n, t) * dt_dz / scale, f_total(z), 1e-13),
+                close_rel(conductivity(n, t) * dt_dz / scale, P.f_total(z), 1e-13),
                 "κ at Z={z}"
             );
             let iscale = 8.0 * (1.0 - mu) * N_CLOSE * p.powf(1.5) / PI.sqrt() * PI / 6.0;
             assert!(
-                close_rel(loss_rate(n, t, mu) / iscale, q(z), 1e-13),
+                close_rel(loss_rate(n, t, mu) / iscale, P.q(z), 1e-13),
                 "I at Z={z}"
             );
         }

@@ -381,20 +381,9 @@ impl Engine {
         if self.periodic
             && let Geom::Box { side } = self.st.geom
         {
-            if self.sc[i].cx >= self.m {
-                self.sc[i].cx -= self.m;
-                self.st.d[i].x -= side;
-            } else if self.sc[i].cx < 0 {
-                self.sc[i].cx += self.m;
-                self.st.d[i].x += side;
-            }
-            if self.sc[i].cy >= self.m {
-                self.sc[i].cy -= self.m;
-                self.st.d[i].y -= side;
-            } else if self.sc[i].cy < 0 {
-                self.sc[i].cy += self.m;
-                self.st.d[i].y += side;
-            }
+            let (m, cell, disk) = (self.m, &mut self.sc[i], &mut self.st.d[i]);
+            wrap_axis(&mut cell.cx, &mut disk.x, m, side);
+            wrap_axis(&mut cell.cy, &mut disk.y, m, side);
         }
         self.link_growing(i);
         if self.is_stale(i) {
@@ -745,6 +734,20 @@ impl Engine {
 }
 
 /// Where a run to `stop` is, in the unit of [`start_progress`].
+/// A cell index `c` that left the periodic box of `m` cells and side `L`
+/// by one cell comes back by one period, and the stored coordinate `x`
+/// with it (`c ≥ m`: c − m, x − L; `c < 0`: c + m, x + L).
+#[inline(always)]
+fn wrap_axis(c: &mut i32, x: &mut f64, m: i32, side: f64) {
+    if *c >= m {
+        *c -= m;
+        *x -= side;
+    } else if *c < 0 {
+        *c += m;
+        *x += side;
+    }
+}
+
 fn progress_position(stop: Stop, e: &Engine) -> u64 {
     match stop {
         Stop::CollisionsPerParticle(_) => e.st.collisions,
