@@ -529,9 +529,8 @@ fn issue13_item8_outputs_are_checked_before_the_run() {
 
 // ------------------------------------------------------------- 9–10
 
-#[test]
-fn issue13_item9_checkpoint_digest_covers_observers_and_plan() {
-    let d = scratch("item9");
+/// The small run with a checkpoint `ck.json` in `d`; its path.
+fn checkpointed_small_run(d: &Path) -> PathBuf {
     let ck = d.join("ck.json");
     let (o, _) = run(
         &args_of(&small(&[
@@ -543,6 +542,13 @@ fn issue13_item9_checkpoint_digest_covers_observers_and_plan() {
         20,
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    ck
+}
+
+#[test]
+fn issue13_item9_checkpoint_digest_covers_observers_and_plan() {
+    let d = scratch("item9");
+    let ck = checkpointed_small_run(&d);
     let text = std::fs::read_to_string(&ck).unwrap();
     // unmodified: resumes
     let (o, _) = run(
@@ -669,17 +675,7 @@ fn issue13_item12_advice_is_satisfiable() {
 #[test]
 fn issue13_item13_resume_mismatch_is_named() {
     let d = scratch("item13");
-    let ck = d.join("ck.json");
-    let (o, _) = run(
-        &args_of(&small(&[
-            "--checkpoint",
-            ck.to_str().unwrap(),
-            "--json",
-            "/dev/null",
-        ])),
-        20,
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let ck = checkpointed_small_run(&d);
     // the same flags but N, without repeating the sampling flags
     let (o, _) = run(
         &[

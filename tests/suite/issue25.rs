@@ -477,28 +477,28 @@ fn item2_shard_point_and_thread_counts_are_bounded() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// A 2-D branch on a 2048 × 2048 grid: beyond the memory bound.
+const HUGE_2D_GRID: [&str; 14] = [
+    "hydro",
+    "branch",
+    "--omega",
+    "4",
+    "--lambda",
+    "81.09",
+    "--border",
+    "high",
+    "--nr",
+    "2048",
+    "--ntheta",
+    "2048",
+    "--max-steps",
+    "1",
+];
+
 #[test]
 fn item2_grid_sizes_are_bounded_by_memory() {
     let d = scratch("grid");
-    let o = validate_in(
-        &d,
-        &[
-            "hydro",
-            "branch",
-            "--omega",
-            "4",
-            "--lambda",
-            "81.09",
-            "--border",
-            "high",
-            "--nr",
-            "2048",
-            "--ntheta",
-            "2048",
-            "--max-steps",
-            "1",
-        ],
-    );
+    let o = validate_in(&d, &HUGE_2D_GRID);
     refused(&o, "--nr/--ntheta");
     assert!(!err(&o).contains("OutOfMemory"), "{}", err(&o));
     let _ = std::fs::remove_dir_all(&d);
@@ -1074,25 +1074,7 @@ fn item8_the_stated_omega_range_is_the_one_accepted() {
 #[test]
 fn item8_a_huge_2d_grid_is_refused_with_its_range_and_no_rtol_0() {
     let d = scratch("grid8");
-    let o = validate_in(
-        &d,
-        &[
-            "hydro",
-            "branch",
-            "--omega",
-            "4",
-            "--lambda",
-            "81.09",
-            "--border",
-            "high",
-            "--nr",
-            "2048",
-            "--ntheta",
-            "2048",
-            "--max-steps",
-            "1",
-        ],
-    );
+    let o = validate_in(&d, &HUGE_2D_GRID);
     refused(&o, "--nr/--ntheta");
     let e = err(&o);
     assert!(
