@@ -83,6 +83,14 @@ impl HydroStateArgs {
 /// `sweep`): far above any core count, far below what a system grants.
 pub const MAX_THREADS: usize = 1024;
 
+/// The worker pool size: `--threads` (`report`, `bless`, `sweep`).
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct ThreadsArgs {
+    /// Worker threads (default: every core). Results do not depend on it.
+    #[arg(long = "threads", id = "threads", value_name = "THREADS")]
+    pub count: Option<usize>,
+}
+
 /// Default of `--omega`.
 pub const DEFAULT_OMEGA: f64 = 4.0;
 /// Default of `--t-wall`.
@@ -352,6 +360,48 @@ impl BinningArgs {
     pub fn any_given(&self) -> bool {
         self.bins.is_some() || self.kmax.is_some() || self.p1_bin_width.is_some()
     }
+}
+
+/// The sampling interval: `--sample-every-cpp`, `--sample-every-time`.
+/// The default interval is the command's: its help is `md run`'s, and
+/// `md compare-hydro` states its own.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SamplingArgs {
+    /// Sampling interval in collisions per particle (paper: 150) [default: 150].
+    #[arg(long = "sample-every-cpp", conflicts_with = "sample_every_time")]
+    pub sample_every_cpp: Option<f64>,
+    /// Sample at fixed time intervals instead (no collision-count bias in
+    /// the measured temperature).
+    #[arg(long = "sample-every-time")]
+    pub sample_every_time: Option<f64>,
+}
+
+impl SamplingArgs {
+    /// The interval, every `default_cpp` collisions per particle unless
+    /// given.
+    pub fn every(&self, default_cpp: f64) -> SampleEvery {
+        SampleEvery {
+            cpp: self.sample_every_cpp.unwrap_or(default_cpp),
+            time: self.sample_every_time,
+        }
+    }
+
+    /// True when any of these flags is given.
+    pub fn any_given(&self) -> bool {
+        self.sample_every_cpp.is_some() || self.sample_every_time.is_some()
+    }
+}
+
+/// Audit mode of an MD run: `--audit`.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct AuditArgs {
+    /// Audit mode (slow): after every collision and wall hit the disks
+    /// involved are checked for overlap with their neighbours and the walls;
+    /// every max(N, 1000) such events and at the end, all disks and the
+    /// energy ledger. The summary (events audited, worst overlap, ledger
+    /// residual) goes to the JSON's `audit` and to stderr.
+    #[arg(long = "audit", id = "audit")]
+    pub on: bool,
 }
 
 /// How often to sample: every `cpp` collisions per particle, or every

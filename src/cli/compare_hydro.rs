@@ -63,7 +63,9 @@
 //! [`crate::compare::plots`]; not with `--csv -`).
 //! Exit codes: 0 ok; 2 bad input (one line naming the flag and range); 1
 //! engine or solver failure.
-use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArgs, plan_spec};
+use super::args::{
+    AuditArgs, BinningArgs, OutputArgs, RunLengthArgs, SamplingArgs, SystemArgs, plan_spec,
+};
 use crate::Error;
 use crate::InvalidParameter;
 pub use crate::compare::*;
@@ -78,7 +80,7 @@ use crate::table::render;
 /// a comparison in the annulus (no box, checkpoint, observables or
 /// snapshots).
 #[derive(Debug, Clone, clap::Args)]
-#[command(allow_negative_numbers = true)]
+#[command(allow_negative_numbers = true, mut_args(with_own_sampling_default))]
 pub struct CompareArgs {
     /// What goes to stderr (from the global `-q` / `-v`).
     #[arg(skip)]
@@ -89,13 +91,9 @@ pub struct CompareArgs {
     /// Warm-up and measured length.
     #[command(flatten)]
     pub length: RunLengthArgs,
-    /// Sampling interval in collisions per particle [default: 10].
-    #[arg(long = "sample-every-cpp", conflicts_with = "sample_every_time")]
-    pub sample_every_cpp: Option<f64>,
-    /// Sample at fixed time intervals instead (no collision-count bias in
-    /// the measured temperature).
-    #[arg(long = "sample-every-time")]
-    pub sample_every_time: Option<f64>,
+    /// `--sample-every-cpp` [default here: 10], `--sample-every-time`.
+    #[command(flatten)]
+    pub sampling: SamplingArgs,
     /// TC-model duration t_c (0 switches it off) [default: 1e-5].
     #[arg(long)]
     pub tc: Option<f64>,
@@ -106,13 +104,9 @@ pub struct CompareArgs {
     /// `--bins` [default here: one diameter wide], `--kmax`, `--p1-bin-width`.
     #[command(flatten)]
     pub binning: BinningArgs,
-    /// Audit mode (slow): after every collision and wall hit the disks
-    /// involved are checked for overlap with their neighbours and the walls;
-    /// every max(N, 1000) such events and at the end, all disks and the
-    /// energy ledger. The summary (events audited, worst overlap, ledger
-    /// residual) goes to the JSON's `audit` and to stderr.
-    #[arg(long)]
-    pub audit: bool,
+    /// `--audit`.
+    #[command(flatten)]
+    pub audit: AuditArgs,
     /// Hydrostatic model(s): paper, jump, cooling, eos, kappa-md, all, or a
     /// '+'-joined combination (repeatable) [default: paper]. kappa-md
     /// multiplies κ by c(ν) = c₀ + c₁ν fitted to this run's κ_MD/κ_Enskog
@@ -123,6 +117,18 @@ pub struct CompareArgs {
     /// the correction fitted in the run (needs a kappa-md `--model`).
     #[arg(long = "kappa", value_name = "C0,C1")]
     pub kappa: Option<String>,
+}
+
+/// `--sample-every-cpp` with the default of this command
+/// ([`DEFAULT_SAMPLE_EVERY_CPP`]) in its help; every other flag as it is.
+fn with_own_sampling_default(a: clap::Arg) -> clap::Arg {
+    if a.get_id() == "sample_every_cpp" {
+        a.help(format!(
+            "Sampling interval in collisions per particle [default: {DEFAULT_SAMPLE_EVERY_CPP}]"
+        ))
+    } else {
+        a
+    }
 }
 
 /// Validated MD configuration and plan of compare-hydro, the models and
@@ -161,7 +167,7 @@ pub fn settings(a: &CompareArgs) -> Result<Settings, Error> {
     let spec = plan(a)?;
     let cfg = a
         .system
-        .run_config(false, a.tc, a.audit)?
+        .run_config(false, a.tc, a.audit.on)?
         .with_progress(a.verbosity.status()); // -q: no progress
     let plan = RunPlan::new(spec, &cfg)?;
     Ok(Settings {
@@ -192,10 +198,7 @@ fn plan(a: &CompareArgs) -> Result<crate::md::observables::PlanSpec, Error> {
             InvalidParameter::new("--bins", b, "≥ 3 (two contact bins are excluded)").into(),
         );
     }
-    let every = SampleEvery {
-        cpp: a.sample_every_cpp.unwrap_or(DEFAULT_SAMPLE_EVERY_CPP),
-        time: a.sample_every_time,
-    };
+    let every = a.sampling.every(DEFAULT_SAMPLE_EVERY_CPP);
     Ok(plan_spec(
         &a.length,
         every,
@@ -458,15 +461,16 @@ fn write_transport_csvs(
             ]
         })
         .collect();
-    let mut m = meta.to_vec();
-    m.push((
-        "table",
-        "per inner bin edge: local area fraction nu, heat flux q per unit length of the circle from the energy balance and directly (kinetic + collisional), dT/dr, kappa_MD = -q_balance/(dT/dr), kappa_Enskog; bulk = 1 if the edge enters the kappa summary".into(),
-    ));
-    write_in_folder(
-        dir,
+    let write = |name: &str, description: &str, columns: &[&str], rows: &[Vec<String>]| {
+        let mut m = meta.to_vec();
+        m.push(("table", description.into()));
+        write_in_folder(dir, name, &render(&m, &strings(columns), rows))
+    };
+    write(
         "transport-edges.csv",
-        &render(&m, &strings(&EDGE_COLUMNS), &edges),
+        "per inner bin edge: local area fraction nu, heat flux q per unit length of the circle from the energy balance and directly (kinetic + collisional), dT/dr, kappa_MD = -q_balance/(dT/dr), kappa_Enskog; bulk = 1 if the edge enters the kappa summary",
+        &EDGE_COLUMNS,
+        &edges,
     )?;
     let bins: Vec<Vec<String>> = (0..t.bin_r.len())
         .map(|k| {
@@ -479,15 +483,10 @@ fn write_transport_csvs(
             ]
         })
         .collect();
-    let mut m = meta.to_vec();
-    m.push((
-        "table",
-        "per bin: local area fraction nu, collisional energy loss I per unit area and time, MD and Enskog (exact cooling factor)".into(),
-    ));
-    write_in_folder(
-        dir,
+    write(
         "transport-bins.csv",
-        &render(&m, &strings(&BIN_COLUMNS), &bins),
-    )?;
-    Ok(())
+        "per bin: local area fraction nu, collisional energy loss I per unit area and time, MD and Enskog (exact cooling factor)",
+        &BIN_COLUMNS,
+        &bins,
+    )
 }

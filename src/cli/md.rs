@@ -30,7 +30,9 @@
 //!
 //! Exit codes: 0 ok; 2 bad input (one line naming the flag and range);
 //! 1 anything else (engine failure, too few samples, i/o).
-use super::args::{BinningArgs, OutputArgs, RunLengthArgs, SampleEvery, SystemArgs, plan_spec};
+use super::args::{
+    AuditArgs, BinningArgs, OutputArgs, RunLengthArgs, SamplingArgs, SystemArgs, plan_spec,
+};
 use crate::Error;
 use crate::InvalidParameter;
 use crate::md::MdConfig;
@@ -77,13 +79,9 @@ pub struct RunArgs {
     /// Warm-up and measured length.
     #[command(flatten)]
     pub length: RunLengthArgs,
-    /// Sampling interval in collisions per particle (paper: 150) [default: 150].
-    #[arg(long = "sample-every-cpp", conflicts_with = "sample_every_time")]
-    pub sample_every_cpp: Option<f64>,
-    /// Sample at fixed time intervals instead (no collision-count bias in
-    /// the measured temperature).
-    #[arg(long = "sample-every-time")]
-    pub sample_every_time: Option<f64>,
+    /// `--sample-every-cpp`, `--sample-every-time`.
+    #[command(flatten)]
+    pub sampling: SamplingArgs,
     /// Comma-separated observables: energy, profile, temperature, pressure,
     /// spectrum, p1, com, mode, snapshots [default: energy].
     #[arg(long)]
@@ -130,13 +128,9 @@ pub struct RunArgs {
     /// `--bins`, `--kmax`, `--p1-bin-width`.
     #[command(flatten)]
     pub binning: BinningArgs,
-    /// Audit mode (slow): after every collision and wall hit the disks
-    /// involved are checked for overlap with their neighbours and the walls;
-    /// every max(N, 1000) such events and at the end, all disks and the
-    /// energy ledger. The summary (events audited, worst overlap, ledger
-    /// residual) goes to the JSON's `audit` and to stderr.
-    #[arg(long)]
-    pub audit: bool,
+    /// `--audit`.
+    #[command(flatten)]
+    pub audit: AuditArgs,
 }
 
 /// `--start`: which initial state.
@@ -297,21 +291,8 @@ fn wall_event_warning(cfg: &MdConfig, plan: &RunPlan) {
             if e.lower_bound { "more than " } else { "" },
             e.events_per_collision,
             e.events,
-            human_duration(e.seconds)
+            crate::md::engine::progress::estimated_duration(e.seconds)
         );
-    }
-}
-
-/// Seconds as `42 s`, `3.1 min`, `5.0 h`, `12 d`.
-fn human_duration(s: f64) -> String {
-    if s < 120.0 {
-        format!("{s:.0} s")
-    } else if s < 7200.0 {
-        format!("{:.1} min", s / 60.0)
-    } else if s < 172_800.0 {
-        format!("{:.1} h", s / 3600.0)
-    } else {
-        format!("{:.3e} d", s / 86400.0)
     }
 }
 
@@ -587,8 +568,7 @@ fn names_configuration(a: &RunArgs) -> bool {
     a.system.any_given()
         || a.periodic_box
         || a.length.warmup_cpp.is_some()
-        || a.sample_every_cpp.is_some()
-        || a.sample_every_time.is_some()
+        || a.sampling.any_given()
         || a.observe.is_some()
         || a.start.is_some()
         || a.tc.is_some()
@@ -602,7 +582,7 @@ fn names_configuration(a: &RunArgs) -> bool {
 /// # Errors
 /// [`Error::Invalid`] from the plan's validation.
 fn resumed_settings(a: &RunArgs, state: &RunState) -> Result<(MdConfig, RunPlan), Error> {
-    let cfg = state.config.clone().with_audit(a.audit);
+    let cfg = state.config.clone().with_audit(a.audit.on);
     let mut spec = state.plan.clone().into_spec();
     if let Some(cpp) = a.length.cpp {
         spec.cpp = cpp;
@@ -649,7 +629,7 @@ fn observables(a: &RunArgs) -> Result<std::collections::BTreeSet<ObservableKind>
 /// # Errors
 /// [`Error::Invalid`] / [`Error::Md`] naming the flag and range.
 fn config_from(a: &RunArgs) -> Result<MdConfig, Error> {
-    let cfg = a.system.run_config(a.periodic_box, a.tc, a.audit)?;
+    let cfg = a.system.run_config(a.periodic_box, a.tc, a.audit.on)?;
     if a.start != Some(StartKind::Annular) {
         return Ok(cfg);
     }
@@ -674,10 +654,7 @@ fn config_from(a: &RunArgs) -> Result<MdConfig, Error> {
 /// # Errors
 /// [`Error::Invalid`] naming the flag and range.
 fn plan_from(a: &RunArgs, cfg: &MdConfig) -> Result<RunPlan, Error> {
-    let every = SampleEvery {
-        cpp: a.sample_every_cpp.unwrap_or(DEFAULT_SAMPLE_EVERY_CPP),
-        time: a.sample_every_time,
-    };
+    let every = a.sampling.every(DEFAULT_SAMPLE_EVERY_CPP);
     let mut plan = plan_spec(&a.length, every, observables(a)?, &a.binning);
     plan.snapshots = a.snapshots.clone();
     plan.snapshot_every = a.snapshot_every.unwrap_or(1);

@@ -50,9 +50,9 @@ pub struct ReportArgs {
     /// else golden/ of the build tree; the first that exists].
     #[arg(long)]
     pub golden_dir: Option<PathBuf>,
-    /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long)]
-    pub threads: Option<usize>,
+    /// `--threads`.
+    #[command(flatten)]
+    pub threads: super::args::ThreadsArgs,
     /// Test only: deliberately perturb one physics rule to prove the gate.
     #[arg(long, value_enum, hide = true, default_value = "none")]
     pub test_perturb: crate::perturb::Perturbation,
@@ -90,9 +90,9 @@ pub struct BlessArgs {
     /// golden/ of the build tree].
     #[arg(long)]
     pub golden_dir: Option<PathBuf>,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
+    /// `--threads`.
+    #[command(flatten)]
+    pub threads: super::args::ThreadsArgs,
     /// Also write the markdown report of the blessing run (physics checks
     /// only: there is nothing to compare with) to this file.
     #[arg(long)]
@@ -347,7 +347,7 @@ pub fn run_report(a: ReportArgs) -> Result<u8, Error> {
             a.suite,
             &a.scene,
             &gdir,
-            a.threads,
+            a.threads.count,
             a.test_perturb,
             a.verbosity.status(),
         )?,
@@ -517,7 +517,7 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
             (runs, Some(commit))
         }
         None => (
-            with_pool(a.threads, || {
+            with_pool(a.threads.count, || {
                 runner::run_all(&selected, &ctx, None, &none, a.verbosity.status())
             })?,
             None,

@@ -54,9 +54,9 @@ pub struct SweepArgs {
     /// Output directory (default `sweep-<name>`); reused to resume.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: every core). Results do not depend on it.
-    #[arg(long)]
-    pub threads: Option<usize>,
+    /// `--threads`.
+    #[command(flatten)]
+    pub threads: super::args::ThreadsArgs,
     /// Recompute points whose recorded result is an error.
     #[arg(long)]
     pub retry_failed: bool,
@@ -127,7 +127,7 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
     plan.folder("--out", &dir, crate::io::Shape::Folder)
         .input("SPEC", spec_path, None);
     plan.check()?;
-    let pool = thread_pool(a.threads)?;
+    let pool = thread_pool(a.threads.count)?;
     let progress = |pf: &sweep::PointFile, k: usize, todo: usize| {
         let r = &pf.record;
         let what = match &r.error {

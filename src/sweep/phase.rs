@@ -142,12 +142,12 @@ pub fn borders_table(borders: &[MarginalInterval], meta: &[(&str, String)]) -> T
             ]
         })
         .collect();
-    let mut m: Vec<(&str, String)> = vec![(
-        "table",
-        "hydrostatic k = 1 instability interval f_min(Omega) < f < f_max(Omega) (empty: stable for every f)".into(),
-    )];
-    m.extend(meta.iter().cloned());
-    render(&m, &cols(&["omega [1]", "f_min [1]", "f_max [1]"]), &rows)
+    described(
+        "hydrostatic k = 1 instability interval f_min(Omega) < f < f_max(Omega) (empty: stable for every f)",
+        meta,
+        &["omega [1]", "f_min [1]", "f_max [1]"],
+        &rows,
+    )
 }
 
 /// CSV of the borders (the CSV of [`borders_table`], no provenance).
@@ -162,12 +162,12 @@ pub fn binodal_table(b: &[Binodal], meta: &[(&str, String)]) -> TableFile {
         .iter()
         .map(|x| vec![num(Some(x.omega)), num(x.low), num(x.high)])
         .collect();
-    let mut m: Vec<(&str, String)> = vec![(
-        "table",
-        "binodal estimated from the MD points: f of the midpoint between the outermost phase-separated (or uncertain) point and its annular neighbour, dilute (f_low) and dense (f_high) side".into(),
-    )];
-    m.extend(meta.iter().cloned());
-    render(&m, &cols(&["omega [1]", "f_low [1]", "f_high [1]"]), &rows)
+    described(
+        "binodal estimated from the MD points: f of the midpoint between the outermost phase-separated (or uncertain) point and its annular neighbour, dilute (f_low) and dense (f_high) side",
+        meta,
+        &["omega [1]", "f_low [1]", "f_high [1]"],
+        &rows,
+    )
 }
 
 /// CSV of the binodal estimate (the CSV of [`binodal_table`]).
@@ -175,8 +175,18 @@ pub fn binodal_csv(b: &[Binodal]) -> Vec<u8> {
     binodal_table(b, &[]).csv
 }
 
-fn cols(names: &[&str]) -> Vec<String> {
-    names.iter().map(|c| (*c).to_string()).collect()
+/// A table of the crate's dialect whose sidecar says what it is
+/// (`table`: `description`) before `meta`.
+fn described(
+    description: &str,
+    meta: &[(&str, String)],
+    columns: &[&str],
+    rows: &[Vec<String>],
+) -> TableFile {
+    let mut m: Vec<(&str, String)> = vec![("table", description.into())];
+    m.extend(meta.iter().cloned());
+    let columns: Vec<String> = columns.iter().map(|c| (*c).to_string()).collect();
+    render(&m, &columns, rows)
 }
 
 /// Which hydrostatic border a [`HydroLine`] is (decides its style).
@@ -256,18 +266,12 @@ pub fn lines_table(lines: &[HydroLine], meta: &[(&str, String)]) -> TableFile {
         .iter()
         .map(|l| format!("{}: {}", l.kind.name(), l.label.replace('∂', "d")))
         .collect();
-    let mut m: Vec<(&str, String)> = vec![
-        (
-            "table",
-            "hydrostatic border lines f_low(Omega), f_high(Omega), long format (column line)"
-                .into(),
-        ),
-        ("lines", labels.join("; ")),
-    ];
+    let mut m: Vec<(&str, String)> = vec![("lines", labels.join("; "))];
     m.extend(meta.iter().cloned());
-    render(
+    described(
+        "hydrostatic border lines f_low(Omega), f_high(Omega), long format (column line)",
         &m,
-        &cols(&["line", "omega [1]", "f_low [1]", "f_high [1]"]),
+        &["line", "omega [1]", "f_low [1]", "f_high [1]"],
         &rows,
     )
 }

@@ -92,14 +92,25 @@ pub fn line(phase: &str, done: u64, total: u64, unit: &str, per_second: f64) -> 
 
 /// Seconds as `42 s`, `3.1 min`, `5.0 h`, `2.5 d`.
 pub fn duration(s: f64) -> String {
+    under_two_days(s).unwrap_or_else(|| format!("{:.1} d", s / 86400.0))
+}
+
+/// As [`duration`], with the days in scientific notation (`1.234e5 d`):
+/// for estimates that may be very large.
+pub fn estimated_duration(s: f64) -> String {
+    under_two_days(s).unwrap_or_else(|| format!("{:.3e} d", s / 86400.0))
+}
+
+/// Seconds as `42 s`, `3.1 min`, `5.0 h`; `None` from two days on.
+fn under_two_days(s: f64) -> Option<String> {
     if s < 120.0 {
-        format!("{s:.0} s")
+        Some(format!("{s:.0} s"))
     } else if s < 7200.0 {
-        format!("{:.1} min", s / 60.0)
+        Some(format!("{:.1} min", s / 60.0))
     } else if s < 172_800.0 {
-        format!("{:.1} h", s / 3600.0)
+        Some(format!("{:.1} h", s / 3600.0))
     } else {
-        format!("{:.1} d", s / 86400.0)
+        None
     }
 }
 
@@ -306,5 +317,7 @@ mod tests {
         assert!(line("measuring", 5, 10, "coll", 0.0).ends_with("ETA unknown"));
         assert_eq!(duration(5400.0), "90.0 min");
         assert_eq!(duration(3.0 * 86400.0), "3.0 d");
+        assert_eq!(estimated_duration(5400.0), "90.0 min");
+        assert_eq!(estimated_duration(3.0 * 86400.0), "3.000e0 d");
     }
 }
