@@ -414,10 +414,8 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
 /// (β_w) and `wall_loss_fraction` (the share of the injected energy the
 /// wall absorbs, [`crate::hydro::wall::loss_fraction`]) in the JSON.
 fn add_wall_fields(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, s: &AnnularState) {
-    if let (Some(mw), Some(o)) = (h.mu_wall, v.as_object_mut()) {
-        o.insert("mu_wall".into(), mw.into());
-        o.insert("r_int".into(), h.r_int.into());
-        o.insert("wall_loss_group".into(), s.params().wall_loss().into());
+    add_wall_group(v, h, s.params());
+    if let (Some(_), Some(o)) = (h.mu_wall, v.as_object_mut()) {
         o.insert(
             "wall_loss_fraction".into(),
             crate::hydro::wall::loss_fraction(s).into(),
@@ -640,14 +638,14 @@ fn run_borders(a: &BordersArgs) -> Result<u8, Error> {
 
 fn run_critical(a: &CriticalArgs) -> Result<u8, Error> {
     // Λ = 1 stands for the family: critical_point_of varies it.
-    let template = super::args::HydroStateArgs {
+    let state = super::args::HydroStateArgs {
         omega: a.omega,
         lambda: 1.0,
         swapped: a.swapped,
         mu_wall: a.mu_wall,
         r_int: a.r_int,
-    }
-    .params(false)?;
+    };
+    let template = state.params(false)?;
     let t = Instant::now();
     let c = critical_point_of(&template, a.rtol)?;
     let seconds = t.elapsed().as_secs_f64();
@@ -656,22 +654,14 @@ fn run_critical(a: &CriticalArgs) -> Result<u8, Error> {
             "omega": c.omega, "setting": setting(a.swapped).name(), "lambda_c": c.lambda_c, "f_c": c.f_c,
             "p_c": c.p_c, "z_omega_c": c.z_elastic_c, "rtol": a.rtol, "seconds": seconds,
         });
-        if let (Some(mw), Some(o)) = (a.mu_wall, v.as_object_mut()) {
-            o.insert("mu_wall".into(), mw.into());
-            o.insert("r_int".into(), a.r_int.into());
-            o.insert("wall_loss_group".into(), template.wall_loss().into());
-        }
+        add_wall_group(&mut v, &state, &template);
         print_json(v);
     } else {
         println!(
             "critical point ({} setting, Ω = {}{}): Λ_c = {:.10}, f_c = {:.10}, P_c = {:.10e}, z_Ω,c = {:.8} ({:.1} ms)",
             setting(a.swapped).name(),
             c.omega,
-            a.mu_wall.map_or(String::new(), |mw| format!(
-                ", μ_w = {mw}, R = {} d, β_w = {:.6e}",
-                a.r_int.unwrap_or(f64::NAN),
-                template.wall_loss()
-            )),
+            wall_suffix(&state, &template),
             c.lambda_c,
             c.f_c,
             c.p_c,
