@@ -400,6 +400,19 @@ fn missing(name: &str, scene: &str, e: &HarnessError, rule: Rule) -> Check {
     )
 }
 
+/// The error check of golden scalar or text `name` (`what`: "value",
+/// "text") that the scene's golden file `file` does not hold.
+fn absent(what: &str, name: &str, file: &Path, scene: &str, rule: Rule) -> Check {
+    Check::error(
+        format!("golden {name}"),
+        &format!(
+            "no golden {what} {name:?} in {}; run `validate bless {scene}`",
+            file.display()
+        ),
+        rule,
+    )
+}
+
 /// Compare a scene's golden items with the stored golden data in `dir`:
 /// one check per scalar, text and compared table column. Missing or
 /// corrupt golden data is an `Error` check (never a silent pass).
@@ -422,14 +435,7 @@ pub fn compare(dir: &Path, scene: &str, items: &[GoldenItem]) -> Vec<Check> {
                 match scalars.as_ref().expect("loaded when needed") {
                     Err(e) => checks.push(missing(name, scene, e, r)),
                     Ok(file) => match file.scalars.get(name) {
-                        None => checks.push(Check::error(
-                            format!("golden {name}"),
-                            &format!(
-                                "no golden value {name:?} in {}; run `validate bless {scene}`",
-                                spath.display()
-                            ),
-                            r,
-                        )),
+                        None => checks.push(absent("value", name, &spath, scene, r)),
                         Some(g) => checks.push(Check::golden(
                             format!("golden {name}"),
                             *value,
@@ -446,14 +452,7 @@ pub fn compare(dir: &Path, scene: &str, items: &[GoldenItem]) -> Vec<Check> {
             {
                 Err(e) => checks.push(missing(name, scene, e, Rule::Exact)),
                 Ok(file) => match file.texts.get(name) {
-                    None => checks.push(Check::error(
-                        format!("golden {name}"),
-                        &format!(
-                            "no golden text {name:?} in {}; run `validate bless {scene}`",
-                            spath.display()
-                        ),
-                        Rule::Exact,
-                    )),
+                    None => checks.push(absent("text", name, &spath, scene, Rule::Exact)),
                     Some(g) => checks.push(Check::golden_text(
                         format!("golden {name}"),
                         value,

@@ -3,7 +3,8 @@
 use crate::harness::{Check, Reference, Rule, Source, Value, WorkPoint};
 use crate::hydro::WallSetting;
 use crate::md::observables::{Observables, PlanSpec, RadialProfile, RunPlan};
-use crate::md::{Domain, MdConfig};
+use crate::md::sample::Observer;
+use crate::md::{Domain, Engine, MdConfig, SampleSchedule, Stop};
 use statrs::distribution::{ChiSquared, ContinuousCDF, Normal};
 
 /// The annulus of wall setting `setting` (the thermal wall at T_w = 1),
@@ -74,6 +75,37 @@ pub fn run(cfg: &MdConfig, spec: &PlanSpec) -> Result<MdRun, String> {
         tc_elastic: r.tc_elastic_collisions,
         seconds: r.seconds,
     })
+}
+
+/// Run one seed on the engine's own clock: a warm-up of `warmup_cpp`
+/// collisions per particle, then `observers` sampled every `dt` for
+/// `length` time units. The engine is returned for the caller's last look.
+///
+/// # Errors
+/// The engine's typed error, as text for the report.
+pub fn run_timed(
+    cfg: &MdConfig,
+    warmup_cpp: f64,
+    dt: f64,
+    length: f64,
+    observers: &mut [&mut dyn Observer],
+) -> Result<Engine, String> {
+    let mut eng = Engine::new(cfg).map_err(|e| e.to_string())?;
+    let sched = SampleSchedule {
+        warmup_cpp,
+        every_cpp: None,
+        every_time: Some(dt),
+    };
+    eng.run(
+        Stop::CollisionsPerParticle(warmup_cpp),
+        sched.clone(),
+        observers,
+    )
+    .map_err(|e| e.to_string())?;
+    let t_end = eng.time() + length;
+    eng.run(Stop::Time(t_end), sched, observers)
+        .map_err(|e| e.to_string())?;
+    Ok(eng)
 }
 
 /// χ² goodness of fit of `samples` (already divided by √T) to the standard

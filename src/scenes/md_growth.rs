@@ -11,6 +11,7 @@
 //! MD → hydrodynamics by the centre-accessible mapping of
 //! [`crate::units::centre_accessible`] (R' = R_int + ½, Ω', Λ', f'),
 //! with R' as the length unit of the rates.
+use super::md_common;
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule, Scene, SceneContext,
     SceneMeta, SceneOutput, Series, Source, Suite, Value,
@@ -20,7 +21,7 @@ use crate::hydro::growth::CONVERGED_REL;
 use crate::hydro::growth::scan;
 use crate::hydro::model::WallBc;
 use crate::md::observables::mode::{ModeObserver, jackknife_decay_time};
-use crate::md::{Domain, Engine, MdConfig, SampleSchedule, Stop};
+use crate::md::{Domain, MdConfig};
 use crate::units::centre_accessible;
 
 use crate::paper::{MU, R_INT};
@@ -106,23 +107,9 @@ fn run_series(
     let cfg = MdConfig::new(domain, n, MU, seed)
         .map_err(|e| e.to_string())?
         .with_perturbation(perturbation);
-    let mut eng = Engine::new(&cfg).map_err(|e| e.to_string())?;
     let mut obs = ModeObserver::default();
-    let sched = SampleSchedule {
-        warmup_cpp: warmup,
-        every_cpp: None,
-        every_time: Some(dt),
-    };
     // Warm-up by collisions, then sample for t_total time units.
-    eng.run(
-        Stop::CollisionsPerParticle(warmup),
-        sched.clone(),
-        &mut [&mut obs],
-    )
-    .map_err(|e| e.to_string())?;
-    let t_end = eng.time() + t_total;
-    eng.run(Stop::Time(t_end), sched, &mut [&mut obs])
-        .map_err(|e| e.to_string())?;
+    md_common::run_timed(&cfg, warmup, dt, t_total, &mut [&mut obs])?;
     Ok(obs)
 }
 
@@ -223,46 +210,41 @@ impl Relaxation {
         let max_lag = (MAX_LAG_TAUS / SAMPLE_TAUS) as usize;
         match jackknife_decay_time(obs.mode(1), dt, max_lag, BLOCKS) {
             Some((m, e, _)) => {
-                out.checks.push(
+                // MD τ ± error against the hydro 1/|γ₀| of one wall model.
+                let tau_check = |name: String, hydro_time: f64, source: String| {
                     Check::compare(
-                        format!("{label} (f' = {f:.5}): MD τ of a₁ vs hydro 1/|γ₀|"),
+                        name,
                         Value::new(m, e),
                         Reference {
-                            value: Value::exact(th),
-                            source: Source::Engine(format!(
-                                "linearised hydrodynamics (γ₀ = {g:.4e}, {})",
-                                if real { "real" } else { "complex pair" }
-                            )),
+                            value: Value::exact(hydro_time),
+                            source: Source::Engine(source),
                         },
                         Rule::Sigma {
                             k: crate::tol::SIGMA_PASS,
                         },
                     )
-                    .timed(secs),
-                );
+                    .timed(secs)
+                };
+                let kind = |real: bool| if real { "real" } else { "complex pair" };
+                out.checks.push(tau_check(
+                    format!("{label} (f' = {f:.5}): MD τ of a₁ vs hydro 1/|γ₀|"),
+                    th,
+                    format!("linearised hydrodynamics (γ₀ = {g:.4e}, {})", kind(real)),
+                ));
                 // The same comparison with the jump model's rates (its
                 // colder wall and linearised jump and slip): the ratio MD
                 // τ / hydro 1/|γ₀| for both wall models.
                 let tj = match hydro_gamma_with(n, ctx.perturbation, WallBc::Jump) {
                     Ok((_, gj, realj)) if gj < 0.0 => {
                         let tj = 1.0 / gj.abs();
-                        out.checks.push(
-                            Check::compare(
-                                format!("{label} (f' = {f:.5}): MD τ of a₁ vs hydro 1/|γ₀| with the temperature jump"),
-                                Value::new(m, e),
-                                Reference {
-                                    value: Value::exact(tj),
-                                    source: Source::Engine(format!(
-                                        "linearised hydrodynamics, jump thermal wall (γ₀ = {gj:.4e}, {})",
-                                        if realj { "real" } else { "complex pair" }
-                                    )),
-                                },
-                                Rule::Sigma {
-                                    k: crate::tol::SIGMA_PASS,
-                                },
-                            )
-                            .timed(secs),
-                        );
+                        out.checks.push(tau_check(
+                            format!("{label} (f' = {f:.5}): MD τ of a₁ vs hydro 1/|γ₀| with the temperature jump"),
+                            tj,
+                            format!(
+                                "linearised hydrodynamics, jump thermal wall (γ₀ = {gj:.4e}, {})",
+                                kind(realj)
+                            ),
+                        ));
                         tj
                     }
                     Ok((_, gj, _)) => {

@@ -8,6 +8,7 @@
 //!
 //! Each case first confirms from hydrostatics that it lies where claimed.
 use super::md_common;
+use super::paper_md::cases::Case;
 use crate::harness::scene::{OrCheck, SceneError, SceneResult};
 use crate::harness::{
     Check, Column, Family, GoldenItem, GoldenRule, Plot, Rule, Scene, SceneContext, SceneMeta,
@@ -28,36 +29,21 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
         Box::new(P1Case {
             name: "md_p1_swapped_inside_full",
             desc: "Swapped setting in MD (μ = 0.8, R_int = 30, Ω = 3, N = 1254, f = 0.048 inside the swapped k = 1 instability (0.0428, 0.0539)): P_1 maximum away from zero (phase separated), dense at the inner elastic wall (VALIDATION.md check 5)",
-            setting: WallSetting::Swapped,
-            mu: 0.8,
-            r_int: 30.0,
-            omega: 3.0,
-            n: 1254,
-            mu_wall: None,
+            case: Case::SWAPPED_CHECK5,
             separated: true,
             seed: 501,
         }),
         Box::new(P1Case {
             name: "md_p1_inelastic_wall_inside_full",
             desc: "Inelastic outer wall μ_w = 0.99, main setting (μ = 0.92, R_int = 22, Ω = 3, N = 1500, f = 0.107 inside the k = 1 instability (0.0993, 0.1145)): P_1 maximum away from zero, phase separated (VALIDATION.md check 6)",
-            setting: WallSetting::Main,
-            mu: 0.92,
-            r_int: 22.0,
-            omega: 3.0,
-            n: 1500,
-            mu_wall: Some(0.99),
+            case: Case::paper("o3_n1500", 3.0, 1500).with_mu_wall(0.99),
             separated: true,
             seed: 601,
         }),
         Box::new(P1Case {
             name: "md_p1_inelastic_wall_outside_full",
             desc: "Inelastic outer wall μ_w = 0.99, main setting (μ = 0.92, R_int = 22, Ω = 3, N = 421, f = 0.030, well below the k = 1 instability and the spinodal (0.0738, 0.1330)): P_1 maximum at zero, annular (VALIDATION.md check 6)",
-            setting: WallSetting::Main,
-            mu: 0.92,
-            r_int: 22.0,
-            omega: 3.0,
-            n: 421,
-            mu_wall: Some(0.99),
+            case: Case::paper("o3_n421", 3.0, 421).with_mu_wall(0.99),
             separated: false,
             seed: 602,
         }),
@@ -67,12 +53,8 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
 struct P1Case {
     name: &'static str,
     desc: &'static str,
-    setting: WallSetting,
-    mu: f64,
-    r_int: f64,
-    omega: f64,
-    n: usize,
-    mu_wall: Option<f64>,
+    /// Setting, μ, R_int, Ω, N and wall restitution (its key is unused).
+    case: Case,
     separated: bool,
     seed: u64,
 }
@@ -88,11 +70,11 @@ impl Scene for P1Case {
             self.desc,
             &[Suite::Full],
             Family::Md,
-            self.n as f64 * (WARMUP_CPP + CPP) / 3e5,
+            self.case.n as f64 * (WARMUP_CPP + CPP) / 3e5,
         )
         .seeded(self.seed)
-        .with_parameters(serde_json::json!({ "setting": self.setting.name(), "mu": self.mu, "mu_wall": self.mu_wall, "r_int": self.r_int, "omega": self.omega,
-                    "n": self.n, "lambda": self.lambda(), "warmup_cpp": WARMUP_CPP, "cpp": CPP, "sample_every_cpp": SAMPLE_EVERY_CPP,
+        .with_parameters(serde_json::json!({ "setting": self.case.setting.name(), "mu": self.case.mu, "mu_wall": self.case.mu_wall, "r_int": self.case.r_int, "omega": self.case.omega,
+                    "n": self.case.n, "lambda": self.case.lambda(), "warmup_cpp": WARMUP_CPP, "cpp": CPP, "sample_every_cpp": SAMPLE_EVERY_CPP,
                     "expect_phase_separated": self.separated }))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
@@ -119,15 +101,11 @@ impl Scene for P1Case {
 }
 
 impl P1Case {
-    fn lambda(&self) -> f64 {
-        crate::units::lambda_of(self.mu, self.r_int)
-    }
-
     /// Where the case lies according to hydrostatics (elastic-wall theory):
     /// inside or outside the k = 1 marginal interval, as claimed.
     fn hydro_check(&self, out: &mut SceneOutput, ctx: &SceneContext) {
-        let f = crate::units::f_of_n(self.n, self.r_int, self.omega);
-        let hydro = HydroParams::new(self.omega, self.lambda(), self.setting)
+        let f = self.case.f();
+        let hydro = HydroParams::new(self.case.omega, self.case.lambda(), self.case.setting)
             .map(|p| p.with_perturbation(ctx.perturbation))
             .and_then(|p| crate::hydro::stability::marginal_interval(&p, 1.0, MARGINAL_RTOL));
         let hsrc = Source::Engine("hydrostatics: k = 1 marginal interval".into());
@@ -153,11 +131,18 @@ impl P1Case {
 
     /// The MD run: P_1 and the radial profile.
     fn md_run(&self, ctx: &SceneContext) -> SceneResult<md_common::MdRun> {
-        let domain = md_common::annulus(self.setting, self.r_int, self.omega, self.mu_wall);
-        let cfg = MdConfig::new(domain, self.n, self.mu, self.seed)
+        let domain = md_common::annulus(
+            self.case.setting,
+            self.case.r_int,
+            self.case.omega,
+            self.case.mu_wall,
+        );
+        let cfg = MdConfig::new(domain, self.case.n, self.case.mu, self.seed)
             .or_check("MD run", Rule::Exact)?
             .with_perturbation(ctx.perturbation);
-        let bins = ((self.omega - 1.0) * self.r_int / 2.0).floor().max(2.0) as usize;
+        let bins = ((self.case.omega - 1.0) * self.case.r_int / 2.0)
+            .floor()
+            .max(2.0) as usize;
         let plan = PlanSpec {
             warmup_cpp: WARMUP_CPP,
             cpp: CPP,
@@ -210,7 +195,7 @@ impl P1Case {
             .map(|x| x.unwrap_or(f64::NAN))
             .collect();
         let (first, last) = (v[0], v[v.len() - 1]);
-        let dense_at_elastic = match self.setting {
+        let dense_at_elastic = match self.case.setting {
             WallSetting::Main => last > first,
             WallSetting::Swapped => first > last,
         };
@@ -264,7 +249,7 @@ impl P1Case {
         });
         out.plots.push(Plot {
             name: "p1".into(),
-            title: format!("P_1(A_1²/a_0²), N = {}", self.n),
+            title: format!("P_1(A_1²/a_0²), N = {}", self.case.n),
             x_label: "A_1²/a_0² [1]".into(),
             y_label: "P_1 (density in A_1²/a_0²) [1]".into(),
             log_x: false,

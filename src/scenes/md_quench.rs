@@ -19,6 +19,7 @@
 //! (Kn falls as 1/R_int at fixed Λ). One longer run of the largest case
 //! follows the clusters past the linear stage: the dominant k against time,
 //! snapshots at six times.
+use super::md_common;
 use crate::compare::start::annular_start;
 use crate::harness::{
     Artifact, ArtifactKind, Check, Column, Family, GoldenItem, GoldenRule, Plot, Reference, Rule,
@@ -30,7 +31,7 @@ use crate::hydro::growth::{CONVERGED_REL, GrowthProblem};
 use crate::hydro::model::{self, HydroModel, WallBc};
 use crate::md::observables::mode::ModeObserver;
 use crate::md::sample::{Observer, SampleView};
-use crate::md::{Domain, Engine, MdConfig, SampleSchedule, Start, Stop};
+use crate::md::{Domain, MdConfig, Start};
 use crate::perturb::Perturbation;
 use crate::stats::growth::fit;
 use crate::units::{centre_accessible, mu_of};
@@ -345,32 +346,6 @@ fn quench_config(c: &Case, seed: u64, perturbation: Perturbation) -> Result<MdCo
     cfg.with_start(c.start.clone()).map_err(|e| e.to_string())
 }
 
-/// Run one seed: warm-up, then `observers` sampled every `dt` for `length`
-/// time units. The engine is returned for the caller's last look.
-fn run_seed(
-    cfg: &MdConfig,
-    dt: f64,
-    length: f64,
-    observers: &mut [&mut dyn Observer],
-) -> Result<Engine, String> {
-    let mut eng = Engine::new(cfg).map_err(|e| e.to_string())?;
-    let sched = SampleSchedule {
-        warmup_cpp: WARMUP_CPP,
-        every_cpp: None,
-        every_time: Some(dt),
-    };
-    eng.run(
-        Stop::CollisionsPerParticle(WARMUP_CPP),
-        sched.clone(),
-        observers,
-    )
-    .map_err(|e| e.to_string())?;
-    let t_end = eng.time() + length;
-    eng.run(Stop::Time(t_end), sched, observers)
-        .map_err(|e| e.to_string())?;
-    Ok(eng)
-}
-
 /// The seeds' A_k²/a₀² series, their mean, and the fitted rates with
 /// jackknife errors over seeds.
 fn measure(c: &Case, perturbation: Perturbation) -> Result<Measured, String> {
@@ -386,7 +361,7 @@ fn measure(c: &Case, perturbation: Perturbation) -> Result<Measured, String> {
         .map(|i| {
             let cfg = quench_config(c, c.seed0 + i, perturbation)?;
             let mut obs = ModeObserver::new(KMAX);
-            run_seed(&cfg, dt, RUN_RATES / g, &mut [&mut obs])?;
+            md_common::run_timed(&cfg, WARMUP_CPP, dt, RUN_RATES / g, &mut [&mut obs])?;
             Ok(obs)
         })
         .collect();
@@ -705,8 +680,9 @@ fn late_stage(out: &mut SceneOutput, c: &Case, perturbation: Perturbation) -> Re
         first: None,
         frames: Vec::new(),
     };
-    run_seed(
+    md_common::run_timed(
         &cfg,
+        WARMUP_CPP,
         dt,
         LATE_RATES / g + 0.5 * dt,
         &mut [&mut modes, &mut frames],

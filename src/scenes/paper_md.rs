@@ -16,7 +16,7 @@
 //! second in release on this machine.
 use crate::harness::Scene;
 
-mod cases;
+pub(super) mod cases;
 pub(crate) mod figures;
 mod findings;
 mod main_figures;

@@ -6,6 +6,7 @@
 //!
 //! Cases of one scene run in parallel (rayon); each run is a pure function
 //! of its case and seed, so the results do not depend on the thread count.
+use crate::harness::{Check, Rule, SceneOutput};
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::md::MdConfig;
 use crate::md::observables::com::ComResult;
@@ -54,6 +55,26 @@ impl Case {
             n,
             mu_wall: None,
         }
+    }
+
+    /// The swapped-setting case of VALIDATION.md check 5: μ = 0.8,
+    /// R_int = 30, Ω = 3, N = 1254 (f = 0.048, inside the swapped k = 1
+    /// instability (0.0428, 0.0539)); `md_p1_swapped_inside_full` and
+    /// `paper_md_swapped_full` run it.
+    pub const SWAPPED_CHECK5: Case = Case {
+        key: "swapped_o3_n1254",
+        setting: WallSetting::Swapped,
+        mu: 0.8,
+        r_int: 30.0,
+        omega: 3.0,
+        n: 1254,
+        mu_wall: None,
+    };
+
+    /// The same case with restitution `mu_wall` at the elastic wall.
+    pub const fn with_mu_wall(mut self, mu_wall: f64) -> Self {
+        self.mu_wall = Some(mu_wall);
+        self
     }
 
     /// Λ = (2π/3)(1 − μ)(R_int/d)².
@@ -144,6 +165,19 @@ impl Lengths {
         serde_json::json!({ "warmup_cpp": self.warmup_cpp, "cpp": self.cpp,
             "sample_every_cpp": self.sample_every_cpp, "p1_bin_width": self.p1_bin_width })
     }
+
+    /// Expected CPU seconds of one run of each case at these lengths: the
+    /// sum of [`Case::expected_seconds`] over warm-up + measured cpp.
+    pub fn expected_seconds(&self, cases: &[(Case, Wants)]) -> f64 {
+        let cpp = self.warmup_cpp + self.cpp;
+        cases.iter().map(|(c, _)| c.expected_seconds(cpp)).sum()
+    }
+
+    /// The provenance parameters of a scene that runs each of `cases` once
+    /// at these lengths: `{"lengths": …, "cases": […]}`.
+    pub fn scene_parameters(&self, cases: &[(Case, Wants)]) -> serde_json::Value {
+        serde_json::json!({ "lengths": self.json(), "cases": cases.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() })
+    }
 }
 
 /// What a case's run records beyond P_1.
@@ -170,6 +204,13 @@ impl Wants {
         com: false,
         snapshot: false,
     };
+    /// P_1, the centre of mass and a snapshot (Figs. 6 and 10, the quick
+    /// scene, the swapped case).
+    pub const COM_AND_SNAPSHOT: Wants = Wants {
+        spectrum: false,
+        com: true,
+        snapshot: true,
+    };
 }
 
 /// A finished run of a case.
@@ -195,6 +236,19 @@ pub struct CaseRun {
     pub collisions: u64,
     /// TC-model elastic collisions.
     pub tc_elastic: u64,
+}
+
+/// The runs that finished, in case order; an "MD run" error check in
+/// `out` for each that did not.
+pub fn finished_runs(out: &mut SceneOutput, results: Vec<Result<CaseRun, String>>) -> Vec<CaseRun> {
+    let mut runs = Vec::new();
+    for r in results {
+        match r {
+            Ok(run) => runs.push(run),
+            Err(e) => out.checks.push(Check::error("MD run", &e, Rule::Exact)),
+        }
+    }
+    runs
 }
 
 /// Run every case (in parallel), case i with seed `seed + i`. A failed run

@@ -15,11 +15,11 @@
 //!   ([`SPRT_MARGIN`]) or [`BORDER_SEED_BUDGET`] seeds have run; a point
 //!   undecided at the budget stops the bisection: the border is there
 //!   within the run length.
-use super::cases::{Case, CaseRun, Lengths, PAPER_R_INT, Wants, run_cases};
+use super::cases::{Case, CaseRun, Lengths, PAPER_R_INT, Wants, finished_runs, run_cases};
 use super::figures::{self, State};
 use crate::harness::{
-    Artifact, ArtifactKind, Check, Family, GoldenItem, Rule, Scene, SceneContext, SceneMeta,
-    SceneOutput, Source, Suite,
+    Artifact, ArtifactKind, Check, Family, GoldenItem, Scene, SceneContext, SceneMeta, SceneOutput,
+    Source, Suite,
 };
 use crate::perturb::Perturbation;
 use rayon::prelude::*;
@@ -99,15 +99,10 @@ impl Scene for DenseBorder {
             "Fig. 7(h) and the dense MD border at Λ = 81.09: Ω = 5 (N = 9500, 11 500, 13 500) and Ω = 6 (N = 9000, 12 000, 15 000), 2000 + 6000 cpp; P_1 maximum and ⟨A_1²/a_0²⟩ against 4/N",
             &[Suite::Full],
             Family::Md,
-            {
-                DENSE
-                    .iter()
-                    .map(|(c, _)| c.expected_seconds(DENSE_LEN.warmup_cpp + DENSE_LEN.cpp))
-                    .sum()
-            },
+            DENSE_LEN.expected_seconds(&DENSE),
         )
         .seeded(self.seed)
-        .with_parameters(serde_json::json!({ "lengths": DENSE_LEN.json(), "cases": DENSE.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() }))
+        .with_parameters(DENSE_LEN.scene_parameters(&DENSE))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
@@ -170,13 +165,7 @@ impl Scene for DiluteBorder {
 
 /// Fig. 7(h): the large-N runs, the border bracket at each Ω.
 fn dense_border(out: &mut SceneOutput, results: Vec<Result<CaseRun, String>>) {
-    let mut runs = Vec::new();
-    for r in results {
-        match r {
-            Ok(run) => runs.push(run),
-            Err(e) => out.checks.push(Check::error("MD run", &e, Rule::Exact)),
-        }
-    }
+    let runs = finished_runs(out, results);
     let mut csv =
         String::from("omega,n,f,max_location,mean_a1_sq,mean_a1_sq_error,uniform_4_over_n,state\n");
     for omega in [5.0, 6.0] {

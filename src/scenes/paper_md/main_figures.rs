@@ -25,7 +25,7 @@
 //! the spinodal 0.074 and the marginal border 0.099); Fig. 7 at Ω = 3 and
 //! 5 from dilute annular through separated to dense annular within the
 //! paper's 527 ≤ N ≤ 7800. Fig. 1 (MD side) is `md_profile_fig1_full`.
-use super::cases::{Case, CaseRun, Lengths, Wants, run_cases};
+use super::cases::{Case, CaseRun, Lengths, Wants, finished_runs, run_cases};
 use super::figures::{self, State};
 use crate::harness::scene::OrCheck;
 use crate::harness::{
@@ -38,11 +38,7 @@ const SNAP: Wants = Wants {
     com: false,
     snapshot: true,
 };
-const FIG6: Wants = Wants {
-    spectrum: false,
-    com: true,
-    snapshot: true,
-};
+const FIG6: Wants = Wants::COM_AND_SNAPSHOT;
 const TABLE: Wants = Wants::TABLE;
 const NONE: Wants = Wants::P1_ONLY;
 const BOTH: Wants = Wants {
@@ -114,13 +110,6 @@ pub struct MainFigures {
     pub seed: u64,
 }
 
-impl MainFigures {
-    fn expected(&self) -> f64 {
-        let cpp = self.len.warmup_cpp + self.len.cpp;
-        CASES.iter().map(|(c, _)| c.expected_seconds(cpp)).sum()
-    }
-}
-
 impl Scene for MainFigures {
     fn meta(&self) -> SceneMeta {
         SceneMeta::new(
@@ -128,23 +117,19 @@ impl Scene for MainFigures {
             "Paper Figs. 5, 6, 7 and Table I (MD, Λ = 81.09: μ = 0.92, R_int = 22, main setting): twelve runs; snapshots to scale + XYZ, COM and A_1²/a_0² series, P_1 classification and widths at Ω = 3 and 5, ⟨A_k²⟩/a_0² against the paper's table in σ",
             &[Suite::Full],
             Family::Md,
-            self.expected(),
+            self.len.expected_seconds(&CASES),
         )
         .seeded(self.seed)
-        .with_parameters(serde_json::json!({ "lengths": self.len.json(),
-                    "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>(),
-                    "rule_table_i": "|ours − paper| ≤ 3σ combined (tol::SIGMA_PASS)" }))
+        .with_parameters({
+            let mut p = self.len.scene_parameters(&CASES);
+            p["rule_table_i"] = "|ours − paper| ≤ 3σ combined (tol::SIGMA_PASS)".into();
+            p
+        })
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let results = run_cases(self.name(), self.seed, &CASES, &self.len, ctx.perturbation);
-        let mut runs: Vec<CaseRun> = Vec::new();
-        for r in results {
-            match r {
-                Ok(run) => runs.push(run),
-                Err(e) => out.checks.push(Check::error("MD run", &e, Rule::Exact)),
-            }
-        }
+        let runs = finished_runs(&mut out, results);
         let get = |key: &str| runs.iter().find(|r| r.case.key == key);
         fig5(&mut out, &get);
         fig6(&mut out, &get, &self.len);

@@ -3,22 +3,16 @@
 //! (P_1 classification, snapshot picture + XYZ, COM and A_1²/a_0² series):
 //! N = 527 (f = 0.0125, far below the k = 1 instability (0.041, 0.098):
 //! annular) and N = 3000 (f = 0.071, deep inside it: phase separated).
-use super::cases::{Case, CaseRun, Lengths, Wants, run_cases};
+use super::cases::{Case, CaseRun, Lengths, Wants, finished_runs, run_cases};
 use super::figures::{self, State};
 use crate::harness::{
     Check, Family, Plot, Reference, Rule, Scene, SceneContext, SceneMeta, SceneOutput, Source,
     Suite, Value,
 };
 
-const WANTS: Wants = Wants {
-    spectrum: false,
-    com: true,
-    snapshot: true,
-};
-
 const CASES: [(Case, Wants); 2] = [
-    (Case::paper("o5_n527", 5.0, 527), WANTS),
-    (Case::paper("o5_n3000", 5.0, 3000), WANTS),
+    (Case::paper("o5_n527", 5.0, 527), Wants::COM_AND_SNAPSHOT),
+    (Case::paper("o5_n3000", 5.0, 3000), Wants::COM_AND_SNAPSHOT),
 ];
 
 const LEN: Lengths = Lengths {
@@ -38,25 +32,17 @@ impl Scene for Quick {
             "Paper MD figure pipeline, cheap: Ω = 5, N = 527 (annular) and N = 3000 (phase separated) at Λ = 81.09, 1000 cpp: P_1 maximum classification, snapshot picture + XYZ, COM and A_1²/a_0² series",
             &[Suite::Quick],
             Family::Md,
-            {
-                CASES
-                    .iter()
-                    .map(|(c, _)| c.expected_seconds(LEN.warmup_cpp + LEN.cpp))
-                    .sum()
-            },
+            LEN.expected_seconds(&CASES),
         )
         .seeded(5300)
-        .with_parameters(serde_json::json!({ "lengths": LEN.json(), "cases": CASES.iter().map(|(c, _)| c.json()).collect::<Vec<_>>() }))
+        .with_parameters(LEN.scene_parameters(&CASES))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
-        let mut runs: Vec<CaseRun> = Vec::new();
-        for r in run_cases(self.name(), 5300, &CASES, &LEN, ctx.perturbation) {
-            match r {
-                Ok(run) => runs.push(run),
-                Err(e) => out.checks.push(Check::error("MD run", &e, Rule::Exact)),
-            }
-        }
+        let runs = finished_runs(
+            &mut out,
+            run_cases(self.name(), 5300, &CASES, &LEN, ctx.perturbation),
+        );
         let src =
             "paper Sec. III: annular far below the instability, phase separated deep inside it";
         let mut com = Vec::new();

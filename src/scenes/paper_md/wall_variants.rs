@@ -21,13 +21,8 @@ use crate::harness::{
     Check, Family, Reference, Rule, Scene, SceneContext, SceneMeta, SceneOutput, Source, Suite,
     Value,
 };
-use crate::hydro::annular::WallSetting;
 
-const WANTS: Wants = Wants {
-    spectrum: false,
-    com: true,
-    snapshot: true,
-};
+const WANTS: Wants = Wants::COM_AND_SNAPSHOT;
 
 /// Which variant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,26 +51,15 @@ impl WallVariant {
                 ("o5_n3000", 3000, State::Separated),
             ]
             .into_iter()
-            .map(|(key, n, s)| {
-                let mut c = Case::paper(key, 5.0, n);
-                c.mu_wall = Some(0.99);
-                (c, WANTS, s)
-            })
+            .map(|(key, n, s)| (Case::paper(key, 5.0, n).with_mu_wall(0.99), WANTS, s))
             .collect(),
-            Variant::Swapped => vec![(
-                Case {
-                    key: "swapped_o3_n1254",
-                    setting: WallSetting::Swapped,
-                    mu: 0.8,
-                    r_int: 30.0,
-                    omega: 3.0,
-                    n: 1254,
-                    mu_wall: None,
-                },
-                WANTS,
-                State::Separated,
-            )],
+            Variant::Swapped => vec![(Case::SWAPPED_CHECK5, WANTS, State::Separated)],
         }
+    }
+
+    /// The cases with what their runs record (for [`run_cases`]).
+    fn specs(&self) -> Vec<(Case, Wants)> {
+        self.cases().into_iter().map(|(c, w, _)| (c, w)).collect()
     }
 }
 
@@ -100,23 +84,21 @@ impl Scene for WallVariant {
             },
             &[Suite::Full],
             Family::Md,
-            {
-                let cpp = self.len.warmup_cpp + self.len.cpp;
-                self.cases()
-                    .iter()
-                    .map(|(c, _, _)| c.expected_seconds(cpp))
-                    .sum()
-            },
+            self.len.expected_seconds(&self.specs()),
         )
         .seeded(self.seed)
-        .with_parameters(serde_json::json!({ "lengths": self.len.json(),
-                    "cases": self.cases().iter().map(|(c, _, _)| c.json()).collect::<Vec<_>>() }))
+        .with_parameters(self.len.scene_parameters(&self.specs()))
     }
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let cases = self.cases();
-        let specs: Vec<(Case, Wants)> = cases.iter().map(|(c, w, _)| (c.clone(), *w)).collect();
-        let results = run_cases(self.name(), self.seed, &specs, &self.len, ctx.perturbation);
+        let results = run_cases(
+            self.name(),
+            self.seed,
+            &self.specs(),
+            &self.len,
+            ctx.perturbation,
+        );
         let mut runs: Vec<(&CaseRun, State)> = Vec::new();
         let owned: Vec<Result<CaseRun, String>> = results;
         for (r, (_, _, state)) in owned.iter().zip(&cases) {
