@@ -287,6 +287,37 @@ impl Column {
     pub fn plain(name: &str, values: Vec<f64>, rule: GoldenRule) -> Self {
         Self::new(name, values, rule, None)
     }
+
+    /// Append to `columns` the statistical column `name` ("key [unit]")
+    /// and right after it its standard errors `errors`, the record-only
+    /// column "key_err [unit]" that the first names as its error column.
+    pub fn push_with_errors(
+        columns: &mut Vec<Column>,
+        name: &str,
+        values: Vec<f64>,
+        errors: Vec<f64>,
+    ) {
+        let error_column = columns.len() + 1;
+        columns.push(Self::new(
+            name,
+            values,
+            GoldenRule::Statistical,
+            Some(error_column),
+        ));
+        columns.push(Self::plain(
+            &Self::error_name(name),
+            errors,
+            GoldenRule::RecordOnly,
+        ));
+    }
+
+    /// The name of the error column of `name`: "key [unit]" → "key_err [unit]".
+    fn error_name(name: &str) -> String {
+        match name.split_once(" [") {
+            Some((key, unit)) => format!("{key}_err [{unit}"),
+            None => format!("{name}_err"),
+        }
+    }
 }
 
 /// A quantity a scene produces and golden data pins.
@@ -399,4 +430,34 @@ pub struct Artifact {
     pub kind: ArtifactKind,
     /// The file's text.
     pub content: String,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A value column and its error column: the error column follows,
+    /// named "key_err [unit]", record-only, and the first points at it.
+    #[test]
+    fn push_with_errors_appends_the_error_column_after_its_values() {
+        let mut columns = vec![Column::plain("r [d]", vec![1.0], GoldenRule::RecordOnly)];
+        Column::push_with_errors(&mut columns, "q [T_0 sqrt(T_0/m)/d]", vec![2.0], vec![0.5]);
+        Column::push_with_errors(&mut columns, "tau", vec![3.0], vec![0.1]);
+        let names: Vec<&str> = columns.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "r [d]",
+                "q [T_0 sqrt(T_0/m)/d]",
+                "q_err [T_0 sqrt(T_0/m)/d]",
+                "tau",
+                "tau_err"
+            ]
+        );
+        assert_eq!(columns[1].error_column, Some(2));
+        assert_eq!(columns[3].error_column, Some(4));
+        assert_eq!(columns[1].rule, GoldenRule::Statistical);
+        assert_eq!(columns[2].rule, GoldenRule::RecordOnly);
+        assert_eq!((columns[2].values[0], columns[2].error_column), (0.5, None));
+    }
 }

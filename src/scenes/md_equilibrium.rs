@@ -533,30 +533,15 @@ fn golden_and_plot(
         value: Value::from(&temp.mean_vx2),
         rule: stat,
     });
-    let col = |name: &str, v: Vec<f64>, rule, error_column| Column {
-        name: name.into(),
-        values: v,
-        rule,
-        error_column,
-    };
-    let mut cols = vec![
-        col("r [d]", pr.r.clone(), GoldenRule::RecordOnly, None),
-        col("density [n_c]", opt(&pr.value), stat, Some(2)),
-        col(
-            "density_err [n_c]",
-            opt(&pr.error),
-            GoldenRule::RecordOnly,
-            None,
-        ),
-    ];
+    let mut cols = vec![Column::plain("r [d]", pr.r.clone(), GoldenRule::RecordOnly)];
+    Column::push_with_errors(&mut cols, "density [n_c]", opt(&pr.value), opt(&pr.error));
     if let Some(tp) = &temp.profile {
-        cols.push(col("temperature [T_0]", opt(&tp.value), stat, Some(4)));
-        cols.push(col(
-            "temperature_err [T_0]",
+        Column::push_with_errors(
+            &mut cols,
+            "temperature [T_0]",
+            opt(&tp.value),
             opt(&tp.error),
-            GoldenRule::RecordOnly,
-            None,
-        ));
+        );
     }
     out.golden.push(GoldenItem::Table {
         name: "profiles".into(),

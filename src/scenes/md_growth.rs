@@ -322,53 +322,39 @@ impl Relaxation {
 /// The golden table of the relaxation cases: N, f', hydro 1/|γ₀| (at the
 /// growth solver's convergence tolerance) and the MD τ with its error.
 fn relaxation_table(rows: &[RelaxRow]) -> GoldenItem {
-    let column = |name: &str, pick: fn(&RelaxRow) -> f64, rule, error_column| Column {
-        name: name.into(),
-        values: rows.iter().map(pick).collect(),
-        rule,
-        error_column,
+    let values = |pick: fn(&RelaxRow) -> f64| rows.iter().map(pick).collect();
+    let hydro = GoldenRule::Deterministic {
+        rtol: CONVERGED_REL,
     };
+    let mut columns = vec![
+        Column::plain("n [disks]", values(|r| r.n as f64), GoldenRule::RecordOnly),
+        Column::plain(
+            "f_mapped [1]",
+            values(|r| r.f),
+            GoldenRule::Deterministic {
+                rtol: GOLDEN_F_RTOL,
+            },
+        ),
+        Column::plain(
+            "hydro_inv_gamma0 [d sqrt(m/T_0)]",
+            values(|r| r.hydro_time),
+            hydro,
+        ),
+        Column::plain(
+            "hydro_inv_gamma0_jump [d sqrt(m/T_0)]",
+            values(|r| r.hydro_time_jump),
+            hydro,
+        ),
+    ];
+    Column::push_with_errors(
+        &mut columns,
+        "tau_md [d sqrt(m/T_0)]",
+        values(|r| r.tau),
+        values(|r| r.tau_err),
+    );
     GoldenItem::Table {
         name: "relaxation".into(),
-        columns: vec![
-            column("n [disks]", |r| r.n as f64, GoldenRule::RecordOnly, None),
-            column(
-                "f_mapped [1]",
-                |r| r.f,
-                GoldenRule::Deterministic {
-                    rtol: GOLDEN_F_RTOL,
-                },
-                None,
-            ),
-            column(
-                "hydro_inv_gamma0 [d sqrt(m/T_0)]",
-                |r| r.hydro_time,
-                GoldenRule::Deterministic {
-                    rtol: CONVERGED_REL,
-                },
-                None,
-            ),
-            column(
-                "hydro_inv_gamma0_jump [d sqrt(m/T_0)]",
-                |r| r.hydro_time_jump,
-                GoldenRule::Deterministic {
-                    rtol: CONVERGED_REL,
-                },
-                None,
-            ),
-            column(
-                "tau_md [d sqrt(m/T_0)]",
-                |r| r.tau,
-                GoldenRule::Statistical,
-                Some(5),
-            ),
-            column(
-                "tau_md_err [d sqrt(m/T_0)]",
-                |r| r.tau_err,
-                GoldenRule::RecordOnly,
-                None,
-            ),
-        ],
+        columns,
     }
 }
 

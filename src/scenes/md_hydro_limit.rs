@@ -839,104 +839,84 @@ fn table_note(label: &str, rows: &[Comparison]) -> String {
 /// at [`compare_hydro::RTOL`]) or only recorded.
 fn golden_table(name: &str, rows: &[(f64, usize, Comparison)]) -> GoldenItem {
     type Pick = fn(&compare_hydro::ModelComparison) -> f64;
-    use GoldenRule::{RecordOnly as Rec, Statistical as Stat};
     let det = GoldenRule::Deterministic {
         rtol: compare_hydro::RTOL,
     };
-    let by_model: [(&str, &str, Pick, GoldenRule, Option<usize>); 11] = [
-        ("l2_rel_paper [1]", "paper", |m| m.l2_rel, Stat, Some(3)),
+    // (column, model, value, its standard error: gated statistically
+    // with one, deterministically without)
+    let by_model: [(&str, &str, Pick, Option<Pick>); 8] = [
         (
-            "l2_rel_paper_err [1]",
+            "l2_rel_paper [1]",
             "paper",
-            |m| m.l2_rel_error,
-            Rec,
-            None,
+            |m| m.l2_rel,
+            Some(|m| m.l2_rel_error),
         ),
         (
             "pressure_md [n_c T_w]",
             "paper",
             |m| m.pressure_md.value,
-            Stat,
-            Some(5),
-        ),
-        (
-            "pressure_md_err [n_c T_w]",
-            "paper",
-            |m| m.pressure_md.error,
-            Rec,
-            None,
+            Some(|m| m.pressure_md.error),
         ),
         (
             "t_gas_wall_md [T_w]",
             "paper",
             |m| m.t_gas_wall.value,
-            Stat,
-            Some(7),
-        ),
-        (
-            "t_gas_wall_md_err [T_w]",
-            "paper",
-            |m| m.t_gas_wall.error,
-            Rec,
-            None,
+            Some(|m| m.t_gas_wall.error),
         ),
         (
             "pressure_hydro_paper [n_c T_w]",
             "paper",
             |m| m.pressure_hydro,
-            det,
             None,
         ),
         (
             "pressure_hydro_jump [n_c T_w]",
             "jump",
             |m| m.pressure_hydro,
-            det,
             None,
         ),
         (
             "pressure_hydro_cooling [n_c T_w]",
             "cooling",
             |m| m.pressure_hydro,
-            det,
             None,
         ),
         (
             "pressure_hydro_eos [n_c T_w]",
             "eos",
             |m| m.pressure_hydro,
-            det,
             None,
         ),
         (
             "t_jump_predicted [T_w]",
             "jump",
             |m| m.t_jump_predicted,
-            det,
             None,
         ),
     ];
+    let rec = GoldenRule::RecordOnly;
     let mut columns = vec![
-        Column::new("r_int [d]", rows.iter().map(|r| r.0).collect(), Rec, None),
-        Column::new(
-            "n [disks]",
-            rows.iter().map(|r| r.1 as f64).collect(),
-            Rec,
-            None,
-        ),
+        Column::plain("r_int [d]", rows.iter().map(|r| r.0).collect(), rec),
+        Column::plain("n [disks]", rows.iter().map(|r| r.1 as f64).collect(), rec),
     ];
-    columns.extend(by_model.into_iter().map(|(name, model, pick, rule, err)| {
-        let values = rows
-            .iter()
-            .map(|(_, _, c)| {
-                c.models
-                    .iter()
-                    .find(|m| m.model == model)
-                    .map_or(f64::NAN, pick)
-            })
-            .collect();
-        Column::new(name, values, rule, err)
-    }));
+    for (column, model, value, error) in by_model {
+        let of_model = |pick: Pick| -> Vec<f64> {
+            rows.iter()
+                .map(|(_, _, c)| {
+                    c.models
+                        .iter()
+                        .find(|m| m.model == model)
+                        .map_or(f64::NAN, pick)
+                })
+                .collect()
+        };
+        match error {
+            Some(error) => {
+                Column::push_with_errors(&mut columns, column, of_model(value), of_model(error));
+            }
+            None => columns.push(Column::plain(column, of_model(value), det)),
+        }
+    }
     GoldenItem::Table {
         name: name.into(),
         columns,

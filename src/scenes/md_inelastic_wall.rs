@@ -229,63 +229,44 @@ impl WallCompare {
 
 fn golden_table(rows: &[(Case, Comparison, Comparison)]) -> GoldenItem {
     let pick = |f: fn(&(Case, Comparison, Comparison)) -> f64| rows.iter().map(f).collect();
-    use GoldenRule::{RecordOnly as Rec, Statistical as Stat};
+    use GoldenRule::RecordOnly as Rec;
     let det = GoldenRule::Deterministic {
         rtol: compare_hydro::RTOL,
     };
+    let mut columns = vec![
+        Column::plain("omega [1]", pick(|r| r.0.omega), Rec),
+        Column::plain("n [disks]", pick(|r| r.0.n as f64), Rec),
+    ];
+    Column::push_with_errors(
+        &mut columns,
+        "wall_share_md [1]",
+        pick(|r| r.1.wall_loss_fraction_md.map_or(f64::NAN, |m| m.value)),
+        pick(|r| r.1.wall_loss_fraction_md.map_or(f64::NAN, |m| m.error)),
+    );
+    columns.push(Column::plain(
+        "wall_share_hydro [1]",
+        pick(|r| r.1.models[0].wall_loss_fraction.unwrap_or(f64::NAN)),
+        det,
+    ));
+    Column::push_with_errors(
+        &mut columns,
+        "l2_rel_wall [1]",
+        pick(|r| r.1.models[0].l2_rel),
+        pick(|r| r.1.models[0].l2_rel_error),
+    );
+    Column::push_with_errors(
+        &mut columns,
+        "l2_rel_elastic [1]",
+        pick(|r| r.2.models[0].l2_rel),
+        pick(|r| r.2.models[0].l2_rel_error),
+    );
+    columns.push(Column::plain(
+        "l2_sigma_wall [1]",
+        pick(|r| r.1.models[0].l2_sigma),
+        Rec,
+    ));
     GoldenItem::Table {
         name: "cases".into(),
-        columns: vec![
-            Column::new("omega [1]", pick(|r| r.0.omega), Rec, None),
-            Column::new("n [disks]", pick(|r| r.0.n as f64), Rec, None),
-            Column::new(
-                "wall_share_md [1]",
-                pick(|r| r.1.wall_loss_fraction_md.map_or(f64::NAN, |m| m.value)),
-                Stat,
-                Some(3),
-            ),
-            Column::new(
-                "wall_share_md_err [1]",
-                pick(|r| r.1.wall_loss_fraction_md.map_or(f64::NAN, |m| m.error)),
-                Rec,
-                None,
-            ),
-            Column::new(
-                "wall_share_hydro [1]",
-                pick(|r| r.1.models[0].wall_loss_fraction.unwrap_or(f64::NAN)),
-                det,
-                None,
-            ),
-            Column::new(
-                "l2_rel_wall [1]",
-                pick(|r| r.1.models[0].l2_rel),
-                Stat,
-                Some(6),
-            ),
-            Column::new(
-                "l2_rel_wall_err [1]",
-                pick(|r| r.1.models[0].l2_rel_error),
-                Rec,
-                None,
-            ),
-            Column::new(
-                "l2_rel_elastic [1]",
-                pick(|r| r.2.models[0].l2_rel),
-                Stat,
-                Some(8),
-            ),
-            Column::new(
-                "l2_rel_elastic_err [1]",
-                pick(|r| r.2.models[0].l2_rel_error),
-                Rec,
-                None,
-            ),
-            Column::new(
-                "l2_sigma_wall [1]",
-                pick(|r| r.1.models[0].l2_sigma),
-                Rec,
-                None,
-            ),
-        ],
+        columns,
     }
 }

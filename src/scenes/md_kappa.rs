@@ -377,42 +377,31 @@ fn golden_table(ok: &[Measured], wide: bool) -> GoldenItem {
     let rows: Vec<&Measured> = ok.iter().filter(|m| m.case.wide == wide).collect();
     let col = |f: &dyn Fn(&Measured) -> f64| rows.iter().map(|m| f(m)).collect::<Vec<f64>>();
     let det = GoldenRule::Deterministic { rtol: 1e-12 };
+    let mut columns = vec![
+        Column::new("nu [1]", col(&|m| m.case.nu), det, None),
+        Column::new("width [d]", col(&|m| m.case.width), det, None),
+        Column::new(
+            "nu_bulk [1]",
+            col(&|m| m.nu_bulk),
+            GoldenRule::RecordOnly,
+            None,
+        ),
+    ];
+    Column::push_with_errors(
+        &mut columns,
+        "kappa_ratio [1]",
+        col(&|m| m.ratio.0),
+        col(&|m| m.ratio.1),
+    );
+    Column::push_with_errors(
+        &mut columns,
+        "q [T_0 sqrt(T_0/m)/d]",
+        col(&|m| m.q.0),
+        col(&|m| m.q.1),
+    );
     GoldenItem::Table {
         name: if wide { "kappa_wide" } else { "kappa_narrow" }.into(),
-        columns: vec![
-            Column::new("nu [1]", col(&|m| m.case.nu), det, None),
-            Column::new("width [d]", col(&|m| m.case.width), det, None),
-            Column::new(
-                "nu_bulk [1]",
-                col(&|m| m.nu_bulk),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            Column::new(
-                "kappa_ratio [1]",
-                col(&|m| m.ratio.0),
-                GoldenRule::Statistical,
-                Some(4),
-            ),
-            Column::new(
-                "kappa_ratio_err [1]",
-                col(&|m| m.ratio.1),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-            Column::new(
-                "q [T_0 sqrt(T_0/m)/d]",
-                col(&|m| m.q.0),
-                GoldenRule::Statistical,
-                Some(6),
-            ),
-            Column::new(
-                "q_err [T_0 sqrt(T_0/m)/d]",
-                col(&|m| m.q.1),
-                GoldenRule::RecordOnly,
-                None,
-            ),
-        ],
+        columns,
     }
 }
 

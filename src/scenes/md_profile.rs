@@ -334,38 +334,27 @@ impl Profile {
         };
         let hm: Vec<f64> = (0..nb).map(h_mapped).collect();
         let hn: Vec<f64> = (0..nb).map(h_nominal).collect();
+        let hydro = GoldenRule::Deterministic {
+            rtol: PROFILE_HYDRO_RTOL,
+        };
+        let mut columns = vec![Column::plain(
+            "r [d]",
+            prof.r.clone(),
+            GoldenRule::RecordOnly,
+        )];
+        Column::push_with_errors(
+            &mut columns,
+            "density_md [n_c]",
+            opt(&prof.value),
+            opt(&prof.error),
+        );
+        columns.extend([
+            Column::plain("density_hydro_mapped [n_c]", hm.clone(), hydro),
+            Column::plain("density_hydro_nominal [n_c]", hn.clone(), hydro),
+        ]);
         out.golden.push(GoldenItem::Table {
             name: "profile".into(),
-            columns: vec![
-                Column::plain("r [d]", prof.r.clone(), GoldenRule::RecordOnly),
-                Column {
-                    name: "density_md [n_c]".into(),
-                    values: opt(&prof.value),
-                    rule: GoldenRule::Statistical,
-                    error_column: Some(2),
-                },
-                Column::plain(
-                    "density_md_err [n_c]",
-                    opt(&prof.error),
-                    GoldenRule::RecordOnly,
-                ),
-                Column {
-                    name: "density_hydro_mapped [n_c]".into(),
-                    values: hm.clone(),
-                    rule: GoldenRule::Deterministic {
-                        rtol: PROFILE_HYDRO_RTOL,
-                    },
-                    error_column: None,
-                },
-                Column {
-                    name: "density_hydro_nominal [n_c]".into(),
-                    values: hn.clone(),
-                    rule: GoldenRule::Deterministic {
-                        rtol: PROFILE_HYDRO_RTOL,
-                    },
-                    error_column: None,
-                },
-            ],
+            columns,
         });
         out.plots.push(Plot {
             name: "profile".into(),

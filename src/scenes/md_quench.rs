@@ -534,46 +534,44 @@ fn dispersion_table(c: &Case, m: &Measured) -> GoldenItem {
             .map(|w| w.as_ref().map_or(f64::NAN, f))
             .collect()
     };
+    let mut columns = vec![
+        Column::plain(
+            "k [1]",
+            (1..=KMAX).map(|k| k as f64).collect(),
+            GoldenRule::RecordOnly,
+        ),
+        Column::plain(
+            "gamma_hydro_ideal [sqrt(T_0/m)/d]",
+            c.gamma_ideal.clone(),
+            det,
+        ),
+        Column::plain(
+            "gamma_hydro_jump [sqrt(T_0/m)/d]",
+            c.gamma_jump.clone(),
+            det,
+        ),
+    ];
+    Column::push_with_errors(
+        &mut columns,
+        "gamma_md [sqrt(T_0/m)/d]",
+        pick(|g| g.0),
+        pick(|g| g.1),
+    );
+    columns.extend([
+        Column::plain(
+            "window_from [d sqrt(m/T_0)]",
+            win(|w| w.0),
+            GoldenRule::RecordOnly,
+        ),
+        Column::plain(
+            "window_to [d sqrt(m/T_0)]",
+            win(|w| w.1),
+            GoldenRule::RecordOnly,
+        ),
+    ]);
     GoldenItem::Table {
         name: format!("dispersion_r{}", c.r_int),
-        columns: vec![
-            Column::plain(
-                "k [1]",
-                (1..=KMAX).map(|k| k as f64).collect(),
-                GoldenRule::RecordOnly,
-            ),
-            Column::plain(
-                "gamma_hydro_ideal [sqrt(T_0/m)/d]",
-                c.gamma_ideal.clone(),
-                det,
-            ),
-            Column::plain(
-                "gamma_hydro_jump [sqrt(T_0/m)/d]",
-                c.gamma_jump.clone(),
-                det,
-            ),
-            Column {
-                name: "gamma_md [sqrt(T_0/m)/d]".into(),
-                values: pick(|g| g.0),
-                rule: GoldenRule::Statistical,
-                error_column: Some(4),
-            },
-            Column::plain(
-                "gamma_md_err [sqrt(T_0/m)/d]",
-                pick(|g| g.1),
-                GoldenRule::RecordOnly,
-            ),
-            Column::plain(
-                "window_from [d sqrt(m/T_0)]",
-                win(|w| w.0),
-                GoldenRule::RecordOnly,
-            ),
-            Column::plain(
-                "window_to [d sqrt(m/T_0)]",
-                win(|w| w.1),
-                GoldenRule::RecordOnly,
-            ),
-        ],
+        columns,
     }
 }
 
