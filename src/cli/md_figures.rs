@@ -133,7 +133,7 @@ pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), 
             "fig5",
             "",
             "Fig. 5",
-            "Fig. 5 snapshot, disks to scale",
+            "Fig. 5 snapshots, disks to scale",
         ),
         (
             MAIN,
@@ -141,7 +141,7 @@ pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), 
             "fig6",
             "_snapshot",
             "Fig. 6",
-            "Fig. 6 (left column) snapshot",
+            "Fig. 6 (left column) snapshots",
         ),
         (
             FIG10,
@@ -149,7 +149,7 @@ pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), 
             "fig10",
             "_snapshot",
             "Fig. 10",
-            "Fig. 10 (μ_w = 0.99) snapshot",
+            "Fig. 10 (μ_w = 0.99) snapshots",
         ),
     ];
     for (scene, name, stem, suffix, fig, what) in panels {
@@ -163,7 +163,7 @@ pub fn figures(golden: &Path, out: &Path) -> Result<(Vec<Figure>, Vec<String>), 
             links.push(format!("[{file}]({file}.svg)"));
         }
         rows.push(format!(
-            "| {} | {what}s | {} |",
+            "| {} | {what} | {} |",
             links.join(" "),
             csv_source(&p, &t)
         ));
