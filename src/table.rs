@@ -210,8 +210,12 @@ fn integers_as_integers(rows: &mut [Vec<String>], width: usize) {
 /// # Panics
 /// Never for the data; a row of the wrong width is a programming error and
 /// is refused by `debug_assert`.
-pub fn render(meta: &[(&str, String)], columns: &[String], rows: &[Vec<String>]) -> TableFile {
-    let head: Vec<String> = columns.iter().map(|c| ascii_label(c)).collect();
+pub fn render<S: AsRef<str>>(
+    meta: &[(&str, String)],
+    columns: &[S],
+    rows: &[Vec<String>],
+) -> TableFile {
+    let head: Vec<String> = columns.iter().map(|c| ascii_label(c.as_ref())).collect();
     let mut rows = rows.to_vec();
     integers_as_integers(&mut rows, head.len());
     let mut s = String::new();
@@ -232,6 +236,19 @@ pub fn render(meta: &[(&str, String)], columns: &[String], rows: &[Vec<String>])
         csv: s.into_bytes(),
         sidecar: sidecar(&meta, &head),
     }
+}
+
+/// [`render`] with `description` as the sidecar's `table` entry, beside
+/// `meta`.
+pub fn described<S: AsRef<str>>(
+    description: &str,
+    meta: &[(&str, String)],
+    columns: &[S],
+    rows: &[Vec<String>],
+) -> TableFile {
+    let mut m = meta.to_vec();
+    m.push(("table", description.to_string()));
+    render(&m, columns, rows)
 }
 
 /// A table given by columns of equal length (missing entries: empty).
@@ -336,7 +353,7 @@ mod tests {
                 ("note", "a\nb".into()),
                 ("parameters", r#"{"n":3}"#.into()),
             ],
-            &["r [d]".into(), "n/n_c, per bin [1]".into()],
+            &["r [d]", "n/n_c, per bin [1]"],
             &[
                 vec!["1.5".into(), num(None)],
                 vec![num(Some(0.1)), "2".into()],
@@ -365,16 +382,7 @@ mod tests {
                 "7.0".into(),
             ],
         ];
-        let t = render(
-            &[],
-            &[
-                "k [1]".into(),
-                "x [d]".into(),
-                "m [1]".into(),
-                "label".into(),
-            ],
-            &rows,
-        );
+        let t = render(&[], &["k [1]", "x [d]", "m [1]", "label"], &rows);
         let text = String::from_utf8(t.csv).unwrap();
         assert_eq!(
             text,

@@ -74,7 +74,7 @@ use crate::hydro::model::{HydroModel, Kappa};
 use crate::md::MdConfig;
 use crate::md::observables::snapshots::write_atomic;
 use crate::md::observables::{MdResult, RadialProfile, RunError, RunPlan, run_md};
-use crate::table::render;
+use crate::table::described;
 
 /// Flags of `validate md compare-hydro`: those of `md run` that apply to
 /// a comparison in the annulus (no box, checkpoint, observables or
@@ -331,10 +331,6 @@ const BIN_COLUMNS: [&str; 5] = [
     "i_enskog [T_0 sqrt(T_0/m)/d^3]",
 ];
 
-fn strings(v: &[&str]) -> Vec<String> {
-    v.iter().map(|c| (*c).to_string()).collect()
-}
-
 /// The sidecar entries of every `--csv` table of a comparison.
 fn csv_meta(c: &Comparison) -> Vec<(&'static str, String)> {
     let mut m = super::hydro::csv_meta("md compare-hydro");
@@ -407,12 +403,14 @@ fn write_csvs(
             .collect();
         let mut mm = meta.clone();
         mm.push(("model", m.model.clone()));
-        mm.push((
-            "table",
-            "radial profiles per bin, MD (with one standard error) against the model: density n, temperature T, pressure p; empty: no MD value in the bin".into(),
-        ));
         let name = format!("compare-{}.csv", m.model);
-        write_in_folder(dir, &name, &render(&mm, &strings(&COMPARE_COLUMNS), &table))?;
+        let t = described(
+            "radial profiles per bin, MD (with one standard error) against the model: density n, temperature T, pressure p; empty: no MD value in the bin",
+            &mm,
+            &COMPARE_COLUMNS,
+            &table,
+        );
+        write_in_folder(dir, &name, &t)?;
     }
     if let Some(t) = &c.transport {
         write_transport_csvs(dir, t, &meta)?;
@@ -462,9 +460,7 @@ fn write_transport_csvs(
         })
         .collect();
     let write = |name: &str, description: &str, columns: &[&str], rows: &[Vec<String>]| {
-        let mut m = meta.to_vec();
-        m.push(("table", description.into()));
-        write_in_folder(dir, name, &render(&m, &strings(columns), rows))
+        write_in_folder(dir, name, &described(description, meta, columns, rows))
     };
     write(
         "transport-edges.csv",

@@ -265,8 +265,7 @@ pub(crate) fn write_rows(
     columns: &[&str],
     rows: &[Vec<String>],
 ) -> Result<(), Error> {
-    let cols: Vec<String> = columns.iter().map(|c| (*c).to_string()).collect();
-    write_table(path, &crate::table::render(meta, &cols, rows))
+    write_table(path, &crate::table::render(meta, columns, rows))
 }
 
 /// Largest `--profile-points` (about 80 MB of CSV).

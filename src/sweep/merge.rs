@@ -164,20 +164,17 @@ impl Merged {
             })
             .collect();
         let mut m: Vec<(&str, String)> = self.meta();
-        m.push((
-            "table",
-            "wall-clock seconds of every point (not byte-reproducible)".into(),
-        ));
         m.extend(meta.iter().cloned());
-        crate::table::render(
+        crate::table::described(
+            "wall-clock seconds of every point (not byte-reproducible)",
             &m,
             &[
-                "index [1]".into(),
-                "omega [1]".into(),
-                "n [disks]".into(),
-                "seed [1]".into(),
-                "status".into(),
-                "seconds [s]".into(),
+                "index [1]",
+                "omega [1]",
+                "n [disks]",
+                "seed [1]",
+                "status",
+                "seconds [s]",
             ],
             &rows,
         )
@@ -372,16 +369,12 @@ pub fn classification_table(
             ]
         })
         .collect();
-    let columns: Vec<String> = CLASSIFICATION_COLUMNS
-        .iter()
-        .map(|c| c.to_string())
-        .collect();
-    let mut m: Vec<(&str, String)> = vec![(
-        "table",
-        "P_1 classification of every grid point (Omega, N) over its seeds: annular = maximum of P_1 at zero; p1_* and a1sq_mean are means over the seeds with a P_1 (NaN: none)".into(),
-    )];
-    m.extend(meta.iter().cloned());
-    crate::table::render(&m, &columns, &rows)
+    crate::table::described(
+        "P_1 classification of every grid point (Omega, N) over its seeds: annular = maximum of P_1 at zero; p1_* and a1sq_mean are means over the seeds with a P_1 (NaN: none)",
+        meta,
+        &CLASSIFICATION_COLUMNS,
+        &rows,
+    )
 }
 
 /// The classification as CSV bytes (the CSV of [`classification_table`]

@@ -17,7 +17,7 @@ use super::SweepError;
 use super::merge::{Class, Classified};
 use crate::hydro::annular::{HydroParams, WallSetting};
 use crate::hydro::stability;
-use crate::table::{TableFile, num, render};
+use crate::table::{TableFile, num};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -142,7 +142,7 @@ pub fn borders_table(borders: &[MarginalInterval], meta: &[(&str, String)]) -> T
             ]
         })
         .collect();
-    described(
+    crate::table::described(
         "hydrostatic k = 1 instability interval f_min(Omega) < f < f_max(Omega) (empty: stable for every f)",
         meta,
         &["omega [1]", "f_min [1]", "f_max [1]"],
@@ -162,7 +162,7 @@ pub fn binodal_table(b: &[Binodal], meta: &[(&str, String)]) -> TableFile {
         .iter()
         .map(|x| vec![num(Some(x.omega)), num(x.low), num(x.high)])
         .collect();
-    described(
+    crate::table::described(
         "binodal estimated from the MD points: f of the midpoint between the outermost phase-separated (or uncertain) point and its annular neighbour, dilute (f_low) and dense (f_high) side",
         meta,
         &["omega [1]", "f_low [1]", "f_high [1]"],
@@ -173,20 +173,6 @@ pub fn binodal_table(b: &[Binodal], meta: &[(&str, String)]) -> TableFile {
 /// CSV of the binodal estimate (the CSV of [`binodal_table`]).
 pub fn binodal_csv(b: &[Binodal]) -> Vec<u8> {
     binodal_table(b, &[]).csv
-}
-
-/// A table of the crate's dialect whose sidecar says what it is
-/// (`table`: `description`) before `meta`.
-fn described(
-    description: &str,
-    meta: &[(&str, String)],
-    columns: &[&str],
-    rows: &[Vec<String>],
-) -> TableFile {
-    let mut m: Vec<(&str, String)> = vec![("table", description.into())];
-    m.extend(meta.iter().cloned());
-    let columns: Vec<String> = columns.iter().map(|c| (*c).to_string()).collect();
-    render(&m, &columns, rows)
 }
 
 /// Which hydrostatic border a [`HydroLine`] is (decides its style).
@@ -268,7 +254,7 @@ pub fn lines_table(lines: &[HydroLine], meta: &[(&str, String)]) -> TableFile {
         .collect();
     let mut m: Vec<(&str, String)> = vec![("lines", labels.join("; "))];
     m.extend(meta.iter().cloned());
-    described(
+    crate::table::described(
         "hydrostatic border lines f_low(Omega), f_high(Omega), long format (column line)",
         &m,
         &["line", "omega [1]", "f_low [1]", "f_high [1]"],
