@@ -1,8 +1,11 @@
-//! `md_quench_full` (issue 23): the dispersion relation of the instability
-//! measured in MD after a quench, against the linearised hydrodynamics.
+//! `md_quench_full`, `md_quench_long`, `md_quench_hydrodynamic_long`
+//! (issue 23): the dispersion relation of the instability measured in MD
+//! after a quench, against the linearised hydrodynamics.
 //!
-//! The state: Ω = 1.5, f = 0.045, Λ' = 10⁴ (μ from Λ' at each R_int), where
-//! the growth operator puts the fastest mode at k ≥ 2 and k = 8 stable. Each
+//! The states: Ω = 1.5, f = 0.045, Λ' = 10⁴ (μ from Λ' at each R_int;
+//! full and long), and Ω = 1.25, f = 0.0391, Λ' = 3 × 10⁴ at R_int = 1040,
+//! the cheapest state with a hydrodynamic bulk (long), where the growth
+//! operator puts the fastest mode at k ≥ 2 and k = 8 stable. Each
 //! run starts from the prepared annular state ([`crate::compare::start`],
 //! jump model): disks drawn from n(r), velocities at the local T(r), a
 //! short warm-up, then A_k²(t)/a₀² for k = 1 … 8 at fixed time steps
@@ -36,10 +39,34 @@ use crate::perturb::Perturbation;
 use crate::stats::growth::fit;
 use crate::units::{centre_accessible, mu_of};
 
-/// Aspect ratio, the MD f and the mapped Λ' of every case.
-const OMEGA: f64 = 1.5;
-const F: f64 = 0.045;
-const LAMBDA: f64 = 1e4;
+/// The state family of a quench scene: aspect ratio, the MD f and the
+/// mapped Λ' shared by its cases (μ follows from Λ' at each R_int).
+#[derive(Debug, Clone, Copy)]
+struct StateFamily {
+    omega: f64,
+    f: f64,
+    lambda: f64,
+    /// Λ' as the titles print it.
+    lambda_text: &'static str,
+}
+
+/// The issue's candidate family (full and long suites): Ω = 1.5,
+/// f = 0.045, Λ' = 10⁴.
+const CANDIDATE: StateFamily = StateFamily {
+    omega: 1.5,
+    f: 0.045,
+    lambda: 1e4,
+    lambda_text: "10⁴",
+};
+/// The cheapest state whose bulk is hydrodynamic (Kn ≤ 0.1 beyond one
+/// wall mean free path) with its fastest mode clear of k = 1
+/// (γ₃/γ₁ = 1.44): the hydrostatics-only search of VALIDATION.md check 11.
+const HYDRODYNAMIC: StateFamily = StateFamily {
+    omega: 1.25,
+    f: 0.0391,
+    lambda: 3e4,
+    lambda_text: "3 × 10⁴",
+};
 /// Modes measured and compared.
 const KMAX: usize = 8;
 /// The cases (R_int in d, seeds, first seed) of the full suite and of
@@ -47,13 +74,21 @@ const KMAX: usize = 8;
 /// Knudsen number ∝ 1/R'.
 const FULL_CASES: &[(f64, u64, u64)] = &[(172.0, 48, 2301), (244.0, 48, 2401)];
 const LONG_CASES: &[(f64, u64, u64)] = &[(345.0, 48, 2501)];
+/// The hydrodynamic state's one size (N ≈ 86 000), 16 seeds (issue 23's
+/// least).
+const HYDRODYNAMIC_CASES: &[(f64, u64, u64)] = &[(1040.0, 16, 2601)];
 /// Warm-up after the prepared start, collisions per disk (≈ 0.05/γ_max:
 /// the contact-scale structure of the random placement relaxes in a few
 /// collisions, far faster than any growth).
 const WARMUP_CPP: f64 = 10.0;
 /// Run length, sample spacing and fit-window start in units of 1/γ_max
-/// (γ_max the largest hydro rate, ideal wall).
+/// (γ_max the largest hydro rate, ideal wall). The hydrodynamic state
+/// runs [`RUN_RATES_HYDRODYNAMIC`]: at N ≈ 86 000 the modes start from
+/// A_k²/a₀² ≈ 1/N and stay linear for ≈ 4/γ_max, so its window is the
+/// whole run from 0.5/γ_max, and a seed costs ≈ 5.6 × 10⁷ collisions per
+/// 1/γ_max.
 const RUN_RATES: f64 = 3.0;
+const RUN_RATES_HYDRODYNAMIC: f64 = 2.0;
 const SAMPLE_RATES: f64 = 0.04;
 const WINDOW_START_RATES: f64 = 0.5;
 /// End of the linear window: ⟨A_k²⟩/a₀² = δ² for a density modulation
@@ -88,31 +123,52 @@ pub(super) fn scenes() -> Vec<Box<dyn Scene>> {
             name: "md_quench_full",
             description: "Beyond the paper: the dispersion relation γ(k), k = 1 … 8, of the instability measured in MD after a quench from the prepared annular state (Ω = 1.5, f = 0.045, Λ' = 10⁴; R_int = 172 and 244, 48 seeds each) against the linearised hydrodynamics with the ideal and the jump thermal wall; the clusters past the linear stage",
             suites: &[Suite::Full],
+            family: CANDIDATE,
             cases: FULL_CASES,
+            run_rates: RUN_RATES,
+            late_stage: true,
             expected_seconds: 900.0,
         }),
         Box::new(Quench {
             name: "md_quench_long",
             description: "The quench of md_quench_full at R_int = 345 (N ≈ 24 300, 48 seeds): the trend of γ_MD/γ_hydro towards the hydrodynamic limit at fixed Λ'; the clusters past the linear stage",
             suites: &[Suite::Long],
+            family: CANDIDATE,
             cases: LONG_CASES,
+            run_rates: RUN_RATES,
+            late_stage: true,
             expected_seconds: 2400.0,
+        }),
+        Box::new(Quench {
+            name: "md_quench_hydrodynamic_long",
+            description: "The quench at a state whose bulk is hydrodynamic (Ω = 1.25, f = 0.0391, Λ' = 3 × 10⁴, R_int = 1040, N ≈ 86 000, 16 seeds, 2/γ_max each): γ_MD(k), k = 1 … 8, against the linearised hydrodynamics with the ideal and the jump thermal wall, at Kn ≤ 0.1 outside the wall layer",
+            suites: &[Suite::Long],
+            family: HYDRODYNAMIC,
+            cases: HYDRODYNAMIC_CASES,
+            run_rates: RUN_RATES_HYDRODYNAMIC,
+            late_stage: false,
+            expected_seconds: 6000.0,
         }),
     ]
 }
 
-/// The quench at the R_int of `cases`; the largest also runs past the
-/// linear stage.
+/// The quench of `family` at the R_int of `cases`; with `late_stage`
+/// the largest also runs past the linear stage.
 struct Quench {
     name: &'static str,
     description: &'static str,
     suites: &'static [Suite],
+    family: StateFamily,
     cases: &'static [(f64, u64, u64)],
+    /// Run length of each seed, in 1/γ_max.
+    run_rates: f64,
+    late_stage: bool,
     expected_seconds: f64,
 }
 
 /// One case: the mapped state, the hydro rates and the MD series.
 struct Case {
+    omega: f64,
     r_int: f64,
     mu: f64,
     n: usize,
@@ -158,9 +214,9 @@ impl Scene for Quench {
             self.expected_seconds,
         )
         .seeded(self.cases[0].2)
-        .with_parameters(serde_json::json!({ "omega": OMEGA, "f": F, "lambda_mapped": LAMBDA, "kmax": KMAX,
+        .with_parameters(serde_json::json!({ "omega": self.family.omega, "f": self.family.f, "lambda_mapped": self.family.lambda, "kmax": KMAX,
             "cases_r_int_seeds_seed0": self.cases, "start": "annular (jump model)", "warmup_cpp": WARMUP_CPP,
-            "run_rates": RUN_RATES, "sample_rates": SAMPLE_RATES, "window_start_rates": WINDOW_START_RATES,
+            "run_rates": self.run_rates, "sample_rates": SAMPLE_RATES, "window_start_rates": WINDOW_START_RATES,
             "a_nonlinear": A_NONLINEAR, "window_min": WINDOW_MIN, "late_rates": LATE_RATES, "snapshot_rates": SNAPSHOT_RATES,
             "kn_bulk_max": KN_BULK_MAX, "wall_layer_paths": WALL_LAYER_PATHS, "rate_systematic": RATE_SYSTEMATIC,
             "mapping": "centre-accessible R' = R_int + 1/2, Omega' = (R_ext - 1/2)/R', mu = 1 - 3 Lambda'/(2 pi R'^2)" }))
@@ -171,7 +227,7 @@ impl Scene for Quench {
         let mut dispersion_series = Vec::new();
         let mut last = None;
         for &(r_int, seeds, seed0) in self.cases {
-            let case = match hydro_case(r_int, seeds, seed0, ctx.perturbation) {
+            let case = match hydro_case(self.family, r_int, seeds, seed0, ctx.perturbation) {
                 Ok(c) => c,
                 Err(e) => {
                     out.checks.push(Check::error(
@@ -183,7 +239,7 @@ impl Scene for Quench {
                 }
             };
             kn_check(&mut out, &case);
-            match measure(&case, ctx.perturbation) {
+            match measure(&case, self.run_rates, ctx.perturbation) {
                 Ok(m) => {
                     rate_checks(&mut out, &case, &m);
                     out.golden.push(dispersion_table(&case, &m));
@@ -201,7 +257,8 @@ impl Scene for Quench {
         out.plots.push(Plot {
             name: "dispersion".into(),
             title: format!(
-                "Growth rate γ(k) after the quench, Ω = {OMEGA}, f = {F}, Λ' = 10⁴: MD (seed-mean fit, jackknife errors; points with σ > γ_max left out) vs linearised hydrodynamics"
+                "Growth rate γ(k) after the quench, Ω = {}, f = {}, Λ' = {}: MD (seed-mean fit, jackknife errors; points with σ > γ_max left out) vs linearised hydrodynamics",
+                self.family.omega, self.family.f, self.family.lambda_text
             ),
             x_label: "azimuthal wavenumber k [1]".into(),
             y_label: "γ/γ_max [1] (γ_max: hydro, ideal wall, same R_int)".into(),
@@ -209,7 +266,7 @@ impl Scene for Quench {
             log_y: false,
             series: dispersion_series,
         });
-        if let Some(case) = last
+        if let Some(case) = last.filter(|_| self.late_stage)
             && let Err(e) = late_stage(&mut out, &case, ctx.perturbation)
         {
             out.checks.push(Check::error(
@@ -225,14 +282,18 @@ impl Scene for Quench {
 /// The mapped state of a case, its hydro rates for both wall models and
 /// its Knudsen numbers.
 fn hydro_case(
+    family: StateFamily,
     r_int: f64,
     seeds: u64,
     seed0: u64,
     perturbation: Perturbation,
 ) -> Result<Case, String> {
-    let mu = mu_of(LAMBDA, r_int + 0.5);
-    let n = crate::md::config::n_from_f(F, r_int, OMEGA).map_err(|e| e.to_string())?;
-    let map = centre_accessible(r_int, OMEGA, mu, n);
+    let StateFamily {
+        omega, f, lambda, ..
+    } = family;
+    let mu = mu_of(lambda, r_int + 0.5);
+    let n = crate::md::config::n_from_f(f, r_int, omega).map_err(|e| e.to_string())?;
+    let map = centre_accessible(r_int, omega, mu, n);
     let p = HydroParams::new(map.omega, map.lambda, WallSetting::Main)
         .map_err(|e| e.to_string())?
         .with_perturbation(perturbation);
@@ -247,7 +308,7 @@ fn hydro_case(
             .map(|s| s.gamma())
             .collect())
     };
-    let cfg = MdConfig::new(Domain::main_setting(r_int, OMEGA, 1.0, None), n, mu, seed0)
+    let cfg = MdConfig::new(Domain::main_setting(r_int, omega, 1.0, None), n, mu, seed0)
         .map_err(|e| e.to_string())?
         .with_perturbation(perturbation);
     let jump = HydroModel {
@@ -256,6 +317,7 @@ fn hydro_case(
     };
     let start = Start::Radial(annular_start(&cfg, jump).map_err(|e| e.to_string())?);
     Ok(Case {
+        omega,
         r_int,
         mu,
         n,
@@ -336,7 +398,7 @@ fn gamma_max(c: &Case) -> f64 {
 /// The engine configuration of one seed of a case, from the prepared start.
 fn quench_config(c: &Case, seed: u64, perturbation: Perturbation) -> Result<MdConfig, String> {
     let cfg = MdConfig::new(
-        Domain::main_setting(c.r_int, OMEGA, 1.0, None),
+        Domain::main_setting(c.r_int, c.omega, 1.0, None),
         c.n,
         c.mu,
         seed,
@@ -348,7 +410,7 @@ fn quench_config(c: &Case, seed: u64, perturbation: Perturbation) -> Result<MdCo
 
 /// The seeds' A_k²/a₀² series, their mean, and the fitted rates with
 /// jackknife errors over seeds.
-fn measure(c: &Case, perturbation: Perturbation) -> Result<Measured, String> {
+fn measure(c: &Case, run_rates: f64, perturbation: Perturbation) -> Result<Measured, String> {
     use rayon::prelude::*;
     let g = gamma_max(c);
     if g <= 0.0 {
@@ -361,7 +423,7 @@ fn measure(c: &Case, perturbation: Perturbation) -> Result<Measured, String> {
         .map(|i| {
             let cfg = quench_config(c, c.seed0 + i, perturbation)?;
             let mut obs = ModeObserver::new(KMAX);
-            md_common::run_timed(&cfg, WARMUP_CPP, dt, RUN_RATES / g, &mut [&mut obs])?;
+            md_common::run_timed(&cfg, WARMUP_CPP, dt, run_rates / g, &mut [&mut obs])?;
             Ok(obs)
         })
         .collect();
@@ -733,7 +795,7 @@ fn late_stage(out: &mut SceneOutput, c: &Case, perturbation: Perturbation) -> Re
             points: true,
         }],
     });
-    let r_ext = c.r_int * OMEGA;
+    let r_ext = c.r_int * c.omega;
     let panels: Result<Vec<String>, String> = frames
         .frames
         .iter()
