@@ -199,9 +199,15 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     );
     // A snapshot file that failed does not cost the other outputs: they
     // are written, then its error is reported.
-    let (result, state, snapshot_error) =
-        run_md_keeping_outputs(&cfg, &plan, resume, a.checkpoint_every, &mut periodic)?;
-    let written = write_outputs(a, &result, &state);
+    let (result, state, snapshot_error) = run_md_keeping_outputs(
+        &cfg,
+        &plan,
+        resume,
+        a.checkpoint_every,
+        &mut periodic,
+        a.checkpoint.is_some(),
+    )?;
+    let written = write_outputs(a, &result, state.as_ref());
     print_summary(a, &result);
     match snapshot_error {
         Some(e) => Err(e.into()),
@@ -318,7 +324,7 @@ fn start(a: &RunArgs) -> Result<(MdConfig, RunPlan, Option<RunState>), Error> {
 /// Write the JSON (or print it), the CSVs and the checkpoint: every output
 /// that can be written, then the first failure (a bad checkpoint path
 /// does not cost the JSON); `Ok(0)` when all were written.
-fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8, Error> {
+fn write_outputs(a: &RunArgs, result: &MdResult, state: Option<&RunState>) -> Result<u8, Error> {
     let mut first_error: Option<Error> = None;
     let mut keep = |r: Result<(), Error>| {
         if let Err(e) = r {
@@ -398,8 +404,14 @@ fn write_outputs(a: &RunArgs, result: &MdResult, state: &RunState) -> Result<u8,
     }
     if let Some(path) = &a.checkpoint {
         keep(
-            serde_json::to_vec(state)
-                .map_err(|e| RunError::Contract(format!("checkpoint not serialisable: {e}")).into())
+            state
+                .ok_or_else(|| RunError::Contract("no final state to write".into()))
+                .and_then(|st| {
+                    serde_json::to_vec(st).map_err(|e| {
+                        RunError::Contract(format!("checkpoint not serialisable: {e}"))
+                    })
+                })
+                .map_err(Into::into)
                 .and_then(|text| Ok(write_atomic(path, &text)?)),
         );
     }

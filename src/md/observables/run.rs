@@ -453,7 +453,14 @@ impl RunState {
 /// failure; [`RunError::Statistics`] when the run leaves too few samples
 /// (fewer than 2; 3 for pressure); [`RunError::Io`] from snapshots.
 pub fn run_md(cfg: &MdConfig, plan: &RunPlan) -> Result<MdResult, RunError> {
-    run_md_resumable(cfg, plan, None).map(|(r, _)| r)
+    // No final state: sealing it (JSON and SHA-256 of the whole engine)
+    // costs ≈ 26 k instructions per disk, wasted when nobody continues it.
+    let (result, _, snapshot_error) =
+        run_md_keeping_outputs(cfg, plan, None, None, &mut |_| {}, false)?;
+    match snapshot_error {
+        Some(e) => Err(e),
+        None => Ok(result),
+    }
 }
 
 /// [`run_md`], optionally continuing `resume` (to the absolute length
@@ -493,17 +500,20 @@ pub fn run_md_checkpointed(
     on_checkpoint: &mut dyn FnMut(&RunState),
 ) -> Result<(MdResult, RunState), RunError> {
     let (result, state, snapshot_error) =
-        run_md_keeping_outputs(cfg, plan, resume, every_cpp, on_checkpoint)?;
-    match snapshot_error {
-        Some(e) => Err(e),
-        None => Ok((result, state)),
+        run_md_keeping_outputs(cfg, plan, resume, every_cpp, on_checkpoint, true)?;
+    match (snapshot_error, state) {
+        (Some(e), _) => Err(e),
+        (None, Some(state)) => Ok((result, state)),
+        (None, None) => Err(RunError::Contract("the final state was not kept".into())),
     }
 }
 
 /// [`run_md_checkpointed`], but a snapshot file that could not be written
 /// does not cost the result: it is returned with the result and the final
 /// state (whose `observables.snapshots` is then `None`), so that a caller
-/// still writes its other outputs before reporting it.
+/// still writes its other outputs before reporting it. The final state is
+/// built and sealed only if `keep_state` (sealing hashes the JSON of the
+/// whole engine, ≈ 26 k instructions per disk).
 ///
 /// # Errors
 /// As [`run_md_checkpointed`], except the snapshot writer's.
@@ -513,7 +523,8 @@ pub fn run_md_keeping_outputs(
     resume: Option<RunState>,
     every_cpp: Option<f64>,
     on_checkpoint: &mut dyn FnMut(&RunState),
-) -> Result<(MdResult, RunState, Option<RunError>), RunError> {
+    keep_state: bool,
+) -> Result<(MdResult, Option<RunState>, Option<RunError>), RunError> {
     use crate::md::engine::{SampleSchedule, Stop};
     let target = plan.warmup_cpp + plan.cpp;
     check_checkpoint_every(every_cpp, target)?;
@@ -588,7 +599,7 @@ pub fn run_md_keeping_outputs(
     } else {
         0.0
     };
-    let state = sealed_state(&ecfg, plan, &engine, &observers);
+    let state = keep_state.then(|| sealed_state(&ecfg, plan, &engine, &observers));
     let mut snapshots = observers.snapshots.take();
     let snapshot_result = snapshots.as_mut().map(|o| o.finish()).transpose();
     let mut observables = observers.finish()?;
