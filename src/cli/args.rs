@@ -91,6 +91,39 @@ pub struct ThreadsArgs {
     pub count: Option<usize>,
 }
 
+impl ThreadsArgs {
+    /// Run `f` on a pool of `--threads` workers, or on the global pool
+    /// (every core) when it is not given.
+    ///
+    /// # Errors
+    /// `--threads` outside 1 ≤ threads ≤ [`MAX_THREADS`], or a count the
+    /// system does not grant.
+    pub fn install<T: Send>(&self, f: impl FnOnce() -> T + Send) -> Result<T, Error> {
+        let Some(n) = self.count else {
+            return Ok(f());
+        };
+        if !(1..=MAX_THREADS).contains(&n) {
+            return Err(InvalidParameter::new(
+                "--threads",
+                n,
+                format!("1 ≤ threads ≤ {MAX_THREADS}"),
+            )
+            .into());
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| {
+                InvalidParameter::new(
+                    "--threads",
+                    n,
+                    format!("a thread count the system grants ({e})"),
+                )
+            })?;
+        Ok(pool.install(f))
+    }
+}
+
 /// Default of `--omega`.
 pub const DEFAULT_OMEGA: f64 = 4.0;
 /// Default of `--t-wall`.

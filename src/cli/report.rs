@@ -97,6 +97,12 @@ pub struct BlessArgs {
     /// only: there is nothing to compare with) to this file.
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Also write the blessing run's results as JSON, as `report --json`
+    /// does (its commit: the one the run started at). A later `bless
+    /// --findings --from-report FILE` pins its findings without running
+    /// the scenes again.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
     /// Pin the declared findings (golden/findings.toml) of the scenes
     /// (default: every scene with a declaration) in
     /// golden/findings_pins.json; no other golden file is written.
@@ -181,31 +187,6 @@ fn undeclare(runs: &mut [runner::SceneRun]) {
 /// CHANGED), else 0.
 pub fn gate_exit_code(summary: &Summary, gate: bool) -> u8 {
     u8::from(gate && !summary.gate_passes())
-}
-
-fn with_pool<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T, Error> {
-    match threads {
-        None => Ok(f()),
-        Some(n) => {
-            let max = super::args::MAX_THREADS;
-            if !(1..=max).contains(&n) {
-                return Err(crate::InvalidParameter::new(
-                    "--threads",
-                    n,
-                    format!("1 ≤ threads ≤ {max}"),
-                )
-                .into());
-            }
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .map_err(|e| HarnessError::Io {
-                    path: "thread pool".into(),
-                    message: e.to_string(),
-                })?;
-            Ok(pool.install(f))
-        }
-    }
 }
 
 /// Write an output file with [`crate::io::write_atomic`] (missing folders
@@ -296,9 +277,8 @@ fn run_suite(
     decls.check_scenes(&registered)?;
     let ctx = SceneContext { perturbation };
     let t0 = Instant::now();
-    let runs = with_pool(threads, || {
-        runner::run_all(&selected, &ctx, Some(golden_dir), &decls, progress)
-    })?;
+    let runs = super::args::ThreadsArgs { count: threads }
+        .install(|| runner::run_all(&selected, &ctx, Some(golden_dir), &decls, progress))?;
     let total = t0.elapsed().as_secs_f64();
     let mut r = Report::new(
         if names.is_empty() { Some(suite) } else { None },
@@ -458,6 +438,9 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
     if let Some(path) = &a.report {
         plan_markdown(&mut plan, crate::Param::Report, path, "bless");
     }
+    if let Some(j) = &a.json {
+        plan.file("--json", j);
+    }
     if let Some(r) = &a.from_report {
         plan.input("--from-report", r, None);
     }
@@ -517,27 +500,34 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
             (runs, Some(commit))
         }
         None => (
-            with_pool(a.threads.count, || {
-                runner::run_all(&selected, &ctx, None, &none, a.verbosity.status())
-            })?,
+            a.threads
+                .install(|| runner::run_all(&selected, &ctx, None, &none, a.verbosity.status()))?,
             None,
         ),
     };
     // The report of the blessing run is written after the golden data
     // (a report that cannot be written never costs them).
     let write_report = || -> Result<(), Error> {
-        match &a.report {
-            Some(path) => {
-                let r = Report::new(
-                    a.suite,
-                    crate::perturb::Perturbation::None,
-                    runs.clone(),
-                    t0.elapsed().as_secs_f64(),
-                );
-                write_markdown(&r, path, "bless")
-            }
-            None => Ok(()),
+        if a.report.is_none() && a.json.is_none() {
+            return Ok(());
         }
+        let mut r = Report::new(
+            a.suite,
+            crate::perturb::Perturbation::None,
+            runs.clone(),
+            t0.elapsed().as_secs_f64(),
+        );
+        r.environment.commit = run_commit.clone().unwrap_or_else(|| start_commit.clone());
+        let json = a.json.as_ref().map(|j| {
+            serde_json::to_string_pretty(&r)
+                .map_err(|e| HarnessError::io(j, e).into())
+                .and_then(|text| write_file(j, &(text + "\n")))
+        });
+        let markdown = a
+            .report
+            .as_ref()
+            .map(|path| write_markdown(&r, path, "bless"));
+        json.unwrap_or(Ok(())).and(markdown.unwrap_or(Ok(())))
     };
     let command = crate::harness::provenance::portable_command(
         &std::iter::once("validate".to_string())
@@ -546,7 +536,7 @@ pub fn run_bless(a: BlessArgs) -> Result<u8, Error> {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")),
     );
     let (commit, rustc, date) = (
-        run_commit.unwrap_or(start_commit),
+        run_commit.clone().unwrap_or_else(|| start_commit.clone()),
         crate::harness::provenance::rustc_version(),
         crate::harness::provenance::utc_now(),
     );

@@ -127,7 +127,6 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
     plan.folder("--out", &dir, crate::io::Shape::Folder)
         .input("SPEC", spec_path, None);
     plan.check()?;
-    let pool = thread_pool(a.threads.count)?;
     let progress = |pf: &sweep::PointFile, k: usize, todo: usize| {
         let r = &pf.record;
         let what = match &r.error {
@@ -146,8 +145,9 @@ pub fn run_sweep(a: SweepArgs) -> Result<u8, Error> {
             pf.seconds
         );
     };
-    let summary = match pool
-        .install(|| sweep::run_points(&spec, shard, a.point, &dir, a.retry_failed, &progress))
+    let summary = match a
+        .threads
+        .install(|| sweep::run_points(&spec, shard, a.point, &dir, a.retry_failed, &progress))?
     {
         Ok(s) => s,
         Err(e) => return finish(e),
@@ -231,33 +231,6 @@ fn check_point(spec: &SweepSpec, i: usize) -> Result<(), Error> {
         .into());
     }
     Ok(())
-}
-
-/// The worker pool of `--threads` (default: every core).
-fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Error> {
-    let threads = match threads {
-        Some(t) if !(1..=super::args::MAX_THREADS).contains(&t) => {
-            return Err(crate::InvalidParameter::new(
-                "--threads",
-                t,
-                format!("1 ≤ T ≤ {}", super::args::MAX_THREADS),
-            )
-            .into());
-        }
-        Some(t) => t,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| {
-            crate::InvalidParameter::new(
-                "--threads",
-                threads,
-                format!("a thread count the system grants ({e})"),
-            )
-            .into()
-        })
 }
 
 /// Merge a complete output directory into its `results.jsonl`.
