@@ -9,7 +9,9 @@
 //!   lines say which run): Fig. 1 (density profile, MD against
 //!   hydrostatics), the P_1 histograms of the inelastic-wall and swapped
 //!   variants, and the box equation of state against the hard-disk
-//!   references. Nothing is re-simulated.
+//!   references. Nothing is re-simulated. The quench's dispersion
+//!   relation (check 11) comes from the golden tables of its full and
+//!   long scenes.
 //! * Figs. 5, 6, 7 and 10 (snapshots to scale, centre-of-mass and
 //!   A_1²/a_0² series, P_1 histograms) from the record-only golden tables
 //!   of the paper's MD scenes ([`super::md_figures`]).
@@ -179,7 +181,7 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
         "# Reference figures".to_string(),
         String::new(),
         "Written by `validate figures` (src/cli/figures.rs). MD figures are drawn from the stored \
-         full-suite golden CSVs named below (no MD is re-run; the provenance of each source says \
+         full-suite golden CSVs named below (the quench's dispersion also from the long suite's) (no MD is re-run; the provenance of each source says \
          which blessed run it holds); the hydrostatic Figs. 2, 3, 4, 9 are recomputed. Each SVG \
          has its data beside it as CSV (`python3 ci/plot.py FILE.csv` redraws it)."
             .to_string(),
@@ -191,6 +193,7 @@ pub fn run(a: FiguresArgs) -> Result<u8, Error> {
         fig1_profile(&golden)?,
         p1_histograms(&golden)?,
         eos_box(&golden)?,
+        quench_dispersion(&golden)?,
     ];
     write_figures(&out, &plots, &mut index)?;
     let (md_plots, md_rows) = super::md_figures::figures(&golden, &out)?;
@@ -374,6 +377,81 @@ fn eos_box(golden: &Path) -> Result<Figure, Error> {
         },
         "box equation of state (check 2)".into(),
         csv_source(&p, &t),
+    ))
+}
+
+/// The golden dispersion tables of the quench scenes (check 11, issue 23):
+/// file, and the state it holds for the legend.
+const QUENCH_TABLES: [(&str, &str); 4] = [
+    (
+        "md_quench_full__dispersion_r172.csv",
+        "Ω = 1.5, Λ' = 10⁴, R_int = 172",
+    ),
+    (
+        "md_quench_full__dispersion_r244.csv",
+        "Ω = 1.5, Λ' = 10⁴, R_int = 244",
+    ),
+    (
+        "md_quench_long__dispersion_r345.csv",
+        "Ω = 1.5, Λ' = 10⁴, R_int = 345",
+    ),
+    (
+        "md_quench_hydrodynamic_long__dispersion_r1040.csv",
+        "Ω = 1.25, Λ' = 3 × 10⁴, R_int = 1040 (bulk Kn ≤ 0.1)",
+    ),
+];
+
+/// The dispersion relation after the quench: γ_MD(k) (seed-mean fit,
+/// jackknife error) and the ideal-wall γ_hydro(k) of each stored size, in
+/// units of that size's largest hydro rate γ_max so the sizes compare.
+/// MD points whose error exceeds γ_max are left out, as in the scene's
+/// own figure (they are in the tables).
+fn quench_dispersion(golden: &Path) -> Result<Figure, Error> {
+    let mut lines = Vec::new();
+    let mut points = Vec::new();
+    let mut sources = Vec::new();
+    for (file, state) in QUENCH_TABLES {
+        let p = golden.join(file);
+        let t = read_table(&p)?;
+        let k = t.col("k", &p)?;
+        let ideal = t.col("gamma_hydro_ideal", &p)?;
+        let g_max = ideal.iter().copied().fold(0.0, f64::max);
+        if g_max <= 0.0 {
+            return Err(bad(&p, "no growing hydro mode"));
+        }
+        let (md, md_err) = (t.col("gamma_md", &p)?, t.col("gamma_md_err", &p)?);
+        let shown: Vec<usize> = (0..k.len())
+            .filter(|&i| md[i].is_finite() && md_err[i] < g_max)
+            .collect();
+        points.push(series(
+            &format!("MD, {state}"),
+            shown.iter().map(|&i| k[i]).collect(),
+            shown.iter().map(|&i| md[i] / g_max).collect(),
+            Some(shown.iter().map(|&i| md_err[i] / g_max).collect()),
+            true,
+        ));
+        lines.push(series(
+            &format!("hydro ideal wall, {state}"),
+            k,
+            ideal.iter().map(|g| g / g_max).collect(),
+            None,
+            false,
+        ));
+        sources.push(csv_source(&p, &t));
+    }
+    points.extend(lines);
+    Ok((
+        Plot {
+            name: "quench_dispersion".into(),
+            title: "Growth rate γ(k) after the quench (check 11), over γ_max (hydro, ideal wall, same state): MD (seed-mean fit, jackknife errors; points with σ > γ_max left out) against the linearised hydrodynamics, ideal thermal wall".into(),
+            x_label: "azimuthal wavenumber k [1]".into(),
+            y_label: "γ/γ_max [1]".into(),
+            log_x: false,
+            log_y: false,
+            series: points,
+        },
+        "dispersion relation after the quench (check 11): all stored sizes".into(),
+        sources.join("<br>"),
     ))
 }
 
