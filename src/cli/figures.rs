@@ -419,17 +419,15 @@ fn quench_dispersion(golden: &Path) -> Result<Figure, Error> {
         if g_max <= 0.0 {
             return Err(bad(&p, "no growing hydro mode"));
         }
-        let (md, md_err) = (t.col("gamma_md", &p)?, t.col("gamma_md_err", &p)?);
-        let shown: Vec<usize> = (0..k.len())
-            .filter(|&i| md[i].is_finite() && md_err[i] < g_max)
+        // a mode without a rate is NaN in the table
+        let rates: Vec<Option<(f64, f64)>> = t
+            .col("gamma_md", &p)?
+            .into_iter()
+            .zip(t.col("gamma_md_err", &p)?)
+            .map(|(v, e)| v.is_finite().then_some((v, e)))
             .collect();
-        points.push(series(
-            &format!("MD, {state}"),
-            shown.iter().map(|&i| k[i]).collect(),
-            shown.iter().map(|&i| md[i] / g_max).collect(),
-            Some(shown.iter().map(|&i| md_err[i] / g_max).collect()),
-            true,
-        ));
+        let (x, y, e) = crate::scenes::md_quench::dispersion_points(&k, &rates, g_max);
+        points.push(series(&format!("MD, {state}"), x, y, Some(e), true));
         lines.push(series(
             &format!("hydro ideal wall, {state}"),
             k,

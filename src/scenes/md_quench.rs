@@ -672,16 +672,7 @@ fn growth_plot(out: &mut SceneOutput, c: &Case, m: &Measured) {
 fn dispersion_plot_series(c: &Case, m: &Measured) -> Vec<Series> {
     let g = gamma_max(c);
     let ks: Vec<f64> = (1..=KMAX).map(|k| k as f64).collect();
-    let (mut x, mut y, mut e) = (Vec::new(), Vec::new(), Vec::new());
-    for (k, rate) in m.gamma.iter().enumerate() {
-        if let Some((v, s)) = rate
-            && *s < g
-        {
-            x.push((k + 1) as f64);
-            y.push(v / g);
-            e.push(s / g);
-        }
-    }
+    let (x, y, e) = dispersion_points(&ks, &m.gamma, g);
     let scaled = |v: &[f64]| v.iter().map(|x| x / g).collect();
     vec![
         Series {
@@ -706,6 +697,28 @@ fn dispersion_plot_series(c: &Case, m: &Measured) -> Vec<Series> {
             points: false,
         },
     ]
+}
+
+/// The MD points of a dispersion figure in units of γ_max = `g`: k, γ/g
+/// and σ/g of each mode `ks[i]` whose rate `rates[i]` (γ, σ) exists with
+/// σ < g (a larger error bar would dwarf the figure; every rate is in the
+/// golden table). Shared by the scene's figure and `validate figures`.
+pub(crate) fn dispersion_points(
+    ks: &[f64],
+    rates: &[Option<(f64, f64)>],
+    g: f64,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (mut x, mut y, mut e) = (Vec::new(), Vec::new(), Vec::new());
+    for (&k, rate) in ks.iter().zip(rates) {
+        if let Some((v, s)) = rate
+            && *s < g
+        {
+            x.push(k);
+            y.push(v / g);
+            e.push(s / g);
+        }
+    }
+    (x, y, e)
 }
 
 /// Copies the positions at the first sample at or after each target time

@@ -44,7 +44,7 @@ mod md_kappa;
 mod md_p1;
 mod md_pressure;
 mod md_profile;
-mod md_quench;
+pub(crate) mod md_quench;
 mod paper_fig8;
 mod paper_hydro;
 pub(crate) mod paper_md;
