@@ -20,14 +20,24 @@ pub struct HydroStateArgs {
     /// Swapped setting: thermal wall at r = Ω, elastic wall at r = 1.
     #[arg(long)]
     pub swapped: bool,
+    /// The inelastic non-thermal wall, if any.
+    #[command(flatten)]
+    pub wall: WallLossArgs,
+}
+
+/// The non-thermal wall's restitution and the length unit its loss group
+/// needs: `--mu-wall`, `--r-int`. Flattened into [`HydroStateArgs`] and
+/// the hydrostatic commands without a Λ of their own.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct WallLossArgs {
     /// Restitution μ_w in (0, 1] of the non-thermal wall (outer; inner
     /// with --swapped); omitted: elastic. Needs --r-int: the wall's loss
     /// group is β_w = (1 − μ_w²) R/(2√2).
     #[arg(long = "mu-wall", allow_negative_numbers = true)]
     pub mu_wall: Option<f64>,
     /// Hydrostatic unit of length R (the R_int of Λ) in disk diameters:
-    /// needed by --mu-wall and --wall-bc jump; the growth rates' R
-    /// [default there: 22].
+    /// needed by --mu-wall and, where the command has them, by --wall-bc
+    /// jump and the growth rates [default there: 22].
     #[arg(long = "r-int", allow_negative_numbers = true)]
     pub r_int: Option<f64>,
 }
@@ -59,7 +69,7 @@ impl HydroStateArgs {
     /// [`HydroError::Invalid`] naming the flag and its range.
     pub fn params(&self, r_int_elsewhere: bool) -> Result<HydroParams, HydroError> {
         let p = HydroParams::new(self.omega, self.lambda, self.setting())?;
-        match (self.mu_wall, self.r_int) {
+        match (self.wall.mu_wall, self.wall.r_int) {
             (None, None) => Ok(p),
             (None, Some(_)) if r_int_elsewhere => Ok(p),
             (None, Some(r)) => Err(InvalidParameter::new(

@@ -61,7 +61,7 @@ impl GrowthFlags {
     /// length, `--r-int`, default 22); with Λ it fixes μ = 1 − 3Λ/(2πR²)
     /// and the time unit.
     fn r_int(&self) -> f64 {
-        self.hydro.r_int.unwrap_or(DEFAULT_R_INT)
+        self.hydro.wall.r_int.unwrap_or(DEFAULT_R_INT)
     }
 
     fn wall_bc(&self) -> Result<WallBc, HydroError> {
@@ -159,7 +159,7 @@ pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
                 "k": s.k, "gamma": s.gamma(), "eigenvalues": pairs(&s), "real": s.leading_real,
                 "static": s.is_static(), "velocity_amplitude": s.velocity_amplitude, "grid": s.grid,
                 "error_estimate": s.error_estimate, "wall_bc": a.flags.wall_bc, "pressure": prob.pressure(),
-                "t_gas_wall": prob.t_gas_wall(), "mu_wall": a.flags.hydro.mu_wall, "seconds": seconds,
+                "t_gas_wall": prob.t_gas_wall(), "mu_wall": a.flags.hydro.wall.mu_wall, "seconds": seconds,
             })
         );
     } else {
@@ -186,7 +186,7 @@ pub fn run_growth(a: &GrowthArgs) -> Result<u8, Error> {
             state.f(),
             prob.mu(),
             s.grid,
-            match (bc, a.flags.hydro.mu_wall) {
+            match (bc, a.flags.hydro.wall.mu_wall) {
                 (WallBc::Ideal, None) => String::new(),
                 (bc, mw) => format!(
                     "; {} thermal wall, P = {:.6e}, T_gas(wall) = {:.5} T_w{}",

@@ -136,14 +136,10 @@ pub struct CriticalArgs {
     /// Swapped setting.
     #[arg(long)]
     pub swapped: bool,
-    /// Restitution μ_w in (0, 1] of the non-thermal wall; omitted:
-    /// elastic. Needs --r-int; the critical point is then that of fixed R
-    /// and μ_w (β_w fixed, μ varying with Λ).
-    #[arg(long = "mu-wall", allow_negative_numbers = true)]
-    pub mu_wall: Option<f64>,
-    /// Hydrostatic unit of length R in disk diameters (with --mu-wall).
-    #[arg(long = "r-int", allow_negative_numbers = true)]
-    pub r_int: Option<f64>,
+    /// The inelastic non-thermal wall, if any: the critical point is then
+    /// that of fixed R and μ_w (β_w fixed, μ varying with Λ).
+    #[command(flatten)]
+    pub wall: super::args::WallLossArgs,
     /// Relative tolerance (1e-14 … 1e-2).
     #[arg(long, default_value = "1e-9")]
     pub rtol: f64,
@@ -414,7 +410,7 @@ fn run_annular(a: &AnnularArgs) -> Result<u8, Error> {
 /// wall absorbs, [`crate::hydro::wall::loss_fraction`]) in the JSON.
 fn add_wall_fields(v: &mut serde_json::Value, h: &super::args::HydroStateArgs, s: &AnnularState) {
     add_wall_group(v, h, s.params());
-    if let (Some(_), Some(o)) = (h.mu_wall, v.as_object_mut()) {
+    if let (Some(_), Some(o)) = (h.wall.mu_wall, v.as_object_mut()) {
         o.insert(
             "wall_loss_fraction".into(),
             crate::hydro::wall::loss_fraction(s).into(),
@@ -429,19 +425,19 @@ pub(super) fn add_wall_group(
     h: &super::args::HydroStateArgs,
     p: &HydroParams,
 ) {
-    if let (Some(mw), Some(o)) = (h.mu_wall, v.as_object_mut()) {
+    if let (Some(mw), Some(o)) = (h.wall.mu_wall, v.as_object_mut()) {
         o.insert("mu_wall".into(), mw.into());
-        o.insert("r_int".into(), h.r_int.into());
+        o.insert("r_int".into(), h.wall.r_int.into());
         o.insert("wall_loss_group".into(), p.wall_loss().into());
     }
 }
 
 /// `, μ_w = …, R = … d, β_w = …` for a human-readable line, or nothing.
 pub(super) fn wall_suffix(h: &super::args::HydroStateArgs, p: &HydroParams) -> String {
-    h.mu_wall.map_or(String::new(), |mw| {
+    h.wall.mu_wall.map_or(String::new(), |mw| {
         format!(
             ", μ_w = {mw}, R = {} d, β_w = {:.6e}",
-            h.r_int.unwrap_or(f64::NAN),
+            h.wall.r_int.unwrap_or(f64::NAN),
             p.wall_loss()
         )
     })
@@ -449,10 +445,10 @@ pub(super) fn wall_suffix(h: &super::args::HydroStateArgs, p: &HydroParams) -> S
 
 /// The human-readable line of the inelastic wall, if there is one.
 fn wall_line(h: &super::args::HydroStateArgs, s: &AnnularState) -> Option<String> {
-    let mw = h.mu_wall?;
+    let mw = h.wall.mu_wall?;
     Some(format!(
         "inelastic wall μ_w = {mw}, R = {} d: β_w = {:.6e}, the wall absorbs {:.4} % of the energy injected at the thermal wall",
-        h.r_int.unwrap_or(f64::NAN),
+        h.wall.r_int.unwrap_or(f64::NAN),
         s.params().wall_loss(),
         100.0 * crate::hydro::wall::loss_fraction(s)
     ))
@@ -577,7 +573,7 @@ fn thermal_end(
 
 /// `--r-int` of `--wall-bc jump`: required, finite and positive.
 fn jump_r_unit(h: &super::args::HydroStateArgs) -> Result<f64, Error> {
-    let Some(r_unit) = h.r_int else {
+    let Some(r_unit) = h.wall.r_int else {
         return Err(InvalidParameter::new(
             "--r-int",
             "missing",
@@ -641,8 +637,7 @@ fn run_critical(a: &CriticalArgs) -> Result<u8, Error> {
         omega: a.omega,
         lambda: 1.0,
         swapped: a.swapped,
-        mu_wall: a.mu_wall,
-        r_int: a.r_int,
+        wall: a.wall,
     };
     let template = state.params(false)?;
     let t = Instant::now();

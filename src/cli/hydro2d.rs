@@ -201,13 +201,9 @@ pub struct BinodalArgs {
     /// Swapped setting.
     #[arg(long)]
     pub swapped: bool,
-    /// Restitution μ_w in (0, 1] of the non-thermal wall; omitted:
-    /// elastic. Needs --r-int (β_w = (1 − μ_w²) R/(2√2), the same at every Ω).
-    #[arg(long = "mu-wall", allow_negative_numbers = true)]
-    pub mu_wall: Option<f64>,
-    /// Hydrostatic unit of length R in disk diameters (with --mu-wall).
-    #[arg(long = "r-int", allow_negative_numbers = true)]
-    pub r_int: Option<f64>,
+    /// The inelastic non-thermal wall, if any (β_w the same at every Ω).
+    #[command(flatten)]
+    pub wall: super::args::WallLossArgs,
     /// Radial intervals.
     #[arg(long, default_value_t = 40)]
     pub nr: usize,
@@ -238,8 +234,7 @@ pub fn run_binodal(a: &BinodalArgs) -> Result<u8, Error> {
         omega,
         lambda: a.lambda,
         swapped: a.swapped,
-        mu_wall: a.mu_wall,
-        r_int: a.r_int,
+        wall: a.wall,
     };
     let first = state(a.omega_from).params(false)?;
     InvalidParameter::check_in(
