@@ -308,9 +308,7 @@ fn hydro_case(
             .map(|s| s.gamma())
             .collect())
     };
-    let cfg = MdConfig::new(Domain::main_setting(r_int, omega, 1.0, None), n, mu, seed0)
-        .map_err(|e| e.to_string())?
-        .with_perturbation(perturbation);
+    let cfg = main_setting_config(r_int, omega, n, mu, seed0, perturbation)?;
     let jump = HydroModel {
         wall_bc: WallBc::Jump,
         ..HydroModel::PAPER
@@ -395,17 +393,29 @@ fn gamma_max(c: &Case) -> f64 {
     c.gamma_ideal.iter().copied().fold(0.0, f64::max)
 }
 
+/// The engine configuration of the quench annulus (main setting, T_w = 1,
+/// elastic outer wall) before its start is set: the one the start is
+/// prepared for and every seed runs in.
+fn main_setting_config(
+    r_int: f64,
+    omega: f64,
+    n: usize,
+    mu: f64,
+    seed: u64,
+    perturbation: Perturbation,
+) -> Result<MdConfig, String> {
+    Ok(
+        MdConfig::new(Domain::main_setting(r_int, omega, 1.0, None), n, mu, seed)
+            .map_err(|e| e.to_string())?
+            .with_perturbation(perturbation),
+    )
+}
+
 /// The engine configuration of one seed of a case, from the prepared start.
 fn quench_config(c: &Case, seed: u64, perturbation: Perturbation) -> Result<MdConfig, String> {
-    let cfg = MdConfig::new(
-        Domain::main_setting(c.r_int, c.omega, 1.0, None),
-        c.n,
-        c.mu,
-        seed,
-    )
-    .map_err(|e| e.to_string())?
-    .with_perturbation(perturbation);
-    cfg.with_start(c.start.clone()).map_err(|e| e.to_string())
+    main_setting_config(c.r_int, c.omega, c.n, c.mu, seed, perturbation)?
+        .with_start(c.start.clone())
+        .map_err(|e| e.to_string())
 }
 
 /// The seeds' A_k²/a₀² series, their mean, and the fitted rates with
