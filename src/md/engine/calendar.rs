@@ -6,7 +6,8 @@ use super::*;
 /// Per-disk scheduling state in one 48-byte record (one or two cache
 /// lines instead of eight scattered arrays): the cell, the earliest
 /// disk/wall event with the partner's counter, the next crossing, and the
-/// disk's slot in its cell record.
+/// disk's slot in its cell record (not kept up to date in a large
+/// system, which finds a disk in its record by a scan).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[repr(C, align(16))]
 pub(crate) struct Sched {
@@ -24,7 +25,7 @@ pub(crate) struct Sched {
     pub cx: i32,
     /// Cell row.
     pub cy: i32,
-    /// Position in the cell record.
+    /// Position in the cell record (small systems only).
     pub slot: u8,
 }
 
@@ -79,7 +80,78 @@ pub(super) fn decode_key(key: u128) -> (f64, u64, usize, usize, usize) {
     (t, kind, a, b, owner)
 }
 
+/// Ask the CPU to bring the cache line holding `p` into L1 (a hint: it
+/// never faults and changes no result). Used where the engine knows the
+/// addresses of an event's data well before it reads them, so that the
+/// cache misses of a large system (N ≳ 20 000: the arrays outgrow the
+/// L2 cache) overlap instead of following one another.
+#[inline(always)]
+pub(super) fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unused_unsafe)]
+    // SAFETY: a prefetch instruction never faults, whatever the address,
+    // and changes no architectural state.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p.cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
+
+/// Calendar nodes below this index are not prefetched (the top of the
+/// tree, 16 KiB, stays in the L1/L2 cache).
+const PREFETCH_NODES_FROM: usize = 1024;
+
+/// Systems from this size on prefetch (their calendar paths, the likely
+/// next event's data ([`Engine::runner_up`]), a crossing's records) and
+/// find a disk in its cell record by a scan: below it the arrays stay in
+/// the L2 cache, and the prefetches and the scan would only add
+/// instructions (2–5 % slower on the paper's annulus cases, measured).
+pub(super) const LOOKAHEAD_MIN_DISKS: usize = 16_384;
+
 impl Engine {
+    /// External id owning the probable next event once disk i's (the
+    /// top of the calendar) is processed: the least key among the
+    /// siblings of i's path to the root in the cached top of the tree
+    /// (nodes below [`PREFETCH_NODES_FROM`]). It is the true runner-up
+    /// unless that one sits next to i's leaf (probability ≈ 1024/N) or
+    /// the event processed now makes an earlier one; a wrong guess only
+    /// costs a useless prefetch.
+    #[inline(always)]
+    pub(super) fn runner_up(&self, i: usize) -> usize {
+        let mut p = self.leaf_base + i;
+        while p >= PREFETCH_NODES_FROM {
+            p >>= 1;
+        }
+        let mut best = u128::MAX;
+        while p > 1 {
+            best = best.min(self.nodes[p ^ 1]);
+            p >>= 1;
+        }
+        decode_key(best).4
+    }
+
+    /// Prefetch disk j's records (schedule, dynamics) and its calendar
+    /// path: the head of the chain of misses of j's next event.
+    #[inline(always)]
+    pub(super) fn prefetch_disk(&self, j: usize) {
+        prefetch(self.sc.as_ptr().wrapping_add(j));
+        prefetch(self.st.d.as_ptr().wrapping_add(j));
+        self.prefetch_path(j);
+    }
+
+    /// Prefetch the calendar nodes on the path from disk i's leaf up to
+    /// [`PREFETCH_NODES_FROM`], which [`Self::update_tree`] reads and
+    /// writes at the end of the event.
+    #[inline(always)]
+    pub(super) fn prefetch_path(&self, i: usize) {
+        let mut p = self.leaf_base + i;
+        while p >= PREFETCH_NODES_FROM {
+            prefetch(self.nodes.as_ptr().wrapping_add(p));
+            p >>= 1;
+        }
+    }
+
     /// Store disk i's best disk/wall event (time, tie key, partner counter),
     /// predict its next cell crossing, and update its calendar key.
     #[inline]

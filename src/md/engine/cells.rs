@@ -211,7 +211,12 @@ impl Engine {
         Ok(())
     }
 
-    /// Remove disk i from its cell record (the last member takes its slot).
+    /// Remove disk i from its cell record (the last member takes its
+    /// place). A small system reads disk i's place from its stored slot
+    /// and rewrites the moved disk's; a large one (`lookahead`) finds it by
+    /// scanning the record, which the removal reads anyway, instead of
+    /// rewriting the slot in the moved disk's schedule record (a cache line
+    /// of its own: a miss per crossing when the arrays outgrow the cache).
     #[inline]
     pub(super) fn unlink(&mut self, i: usize) {
         let c = self
@@ -219,10 +224,19 @@ impl Engine {
             .expect("disk inside the grid");
         let base = c * self.stride;
         let last = self.cells[base] as usize - 1;
-        let moved = self.cells[base + 1 + last];
-        let k = self.sc[i].slot as usize;
-        self.cells[base + 1 + k] = moved;
-        self.sc[moved as usize].slot = k as u8;
+        if self.lookahead {
+            let rec = &mut self.cells[base + 1..base + 2 + last];
+            let k = rec
+                .iter()
+                .position(|&x| x == i as u32)
+                .expect("disk linked in its cell");
+            rec[k] = rec[last];
+        } else {
+            let moved = self.cells[base + 1 + last];
+            let k = self.sc[i].slot as usize;
+            self.cells[base + 1 + k] = moved;
+            self.sc[moved as usize].slot = k as u8;
+        }
         self.cells[base] = last as u32;
     }
 

@@ -46,6 +46,17 @@
 //!   every 32 N events); every tie word, the hash, the sample view, the
 //!   checkpoint and every sum use the external id (the index in the
 //!   initial state), so no result depends on the storage order.
+//! * **Prefetching** (speed only, results unchanged). A large system's
+//!   arrays do not fit the L2 cache, and an event is then a chain of
+//!   cache misses (calendar → schedule and disk records → cell records →
+//!   candidates → calendar path). From N = 16 384 on, each event
+//!   prefetches its calendar path (below the top 1024 nodes) as soon as
+//!   its disk is known, and the schedule and disk records and the
+//!   calendar path of the likely next event (the runner-up in the cached
+//!   top of the tree); a crossing in the annulus prefetches the records
+//!   it is about to read, and finds the disk in the record it leaves by
+//!   a scan (the stored slot would be rewritten in the moved disk's
+//!   schedule record, a miss of its own). Smaller systems run as before.
 //! * **Lazy updates.** Disks are moved only when their velocity changes
 //!   (and, in the periodic box, when they cross a cell edge, where they are
 //!   also wrapped into [0, L)).
@@ -202,6 +213,12 @@ pub struct Engine {
     leaf_base: usize,
     /// Event count at which the storage order is next refreshed.
     reorder_at: u64,
+    /// Large system (N ≥ [`calendar::LOOKAHEAD_MIN_DISKS`]; speed only):
+    /// each event prefetches its calendar path and the data of the likely
+    /// next event, a crossing the records it will read, and a disk leaving
+    /// a cell record is found by a scan of the record instead of its
+    /// stored slot.
+    lookahead: bool,
     nodes: Vec<u128>,
     pub(crate) sched: Option<SampleState>,
     pub(crate) ke0: f64,
@@ -280,6 +297,7 @@ impl Engine {
             leaf_base,
             nodes: vec![u128::MAX; 2 * leaf_base],
             reorder_at: 0,
+            lookahead: n >= calendar::LOOKAHEAD_MIN_DISKS,
             sched: None,
             ke0: 0.0,
             stale_events: 0,
@@ -368,6 +386,9 @@ impl Engine {
     }
 
     fn process_cross(&mut self, i: usize, dir: usize, now: f64) {
+        if self.lookahead && !self.periodic {
+            self.prefetch_cross(i, dir);
+        }
         self.unlink(i);
         if self.periodic {
             self.st.advance(i, now);
@@ -408,6 +429,31 @@ impl Engine {
         self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 
+    /// Prefetch what a crossing of disk i in direction `dir` reads after
+    /// leaving its cell record (annulus): the record it enters, the three
+    /// records that become adjacent, and the disk record of its pair
+    /// event's partner (the staleness test).
+    #[inline(always)]
+    fn prefetch_cross(&self, i: usize, dir: usize) {
+        const STEP: [(i32, i32); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
+        let (sx, sy) = STEP[dir];
+        let (cx, cy) = (self.sc[i].cx + sx, self.sc[i].cy + sy);
+        let rec = |c: usize| self.cells.as_ptr().wrapping_add(c * self.stride);
+        calendar::prefetch(rec(self.neighbour_cell(cx, cy)));
+        for k in -1..=1 {
+            let (px, py) = (sy.abs() * k, sx.abs() * k);
+            calendar::prefetch(rec(self.neighbour_cell(cx + sx + px, cy + sy + py)));
+        }
+        let tie_word = self.sc[i].ev_tie;
+        if state::tie_kind(tie_word) == KIND_PAIR && tie_word != u64::MAX {
+            let (a, b) = state::tie_ids(tie_word);
+            let partner = a ^ b ^ self.st.d[i].id as usize;
+            if let Some(&j) = self.st.inv.get(partner) {
+                calendar::prefetch(self.st.d.as_ptr().wrapping_add(j as usize));
+            }
+        }
+    }
+
     /// Process the next calendar entry that is due before `t_limit`
     /// (exclusive of samples). Returns the kind processed, `None` if the top
     /// event is later than `t_limit` or there is none.
@@ -429,36 +475,54 @@ impl Engine {
             return None;
         }
         let w = self.st.inv[owner] as usize;
+        let ahead = if self.lookahead {
+            self.prefetch_path(w);
+            let o = self.runner_up(w);
+            calendar::prefetch(self.st.inv.as_ptr().wrapping_add(o));
+            o
+        } else {
+            usize::MAX
+        };
         let now = te.max(self.st.time);
         self.st.time = now;
-        match kind {
+        let done = match kind {
             KIND_PAIR => {
                 if self.is_stale(w) {
                     self.stale_events += 1;
                     self.predict_full(w);
-                    return Some((u64::MAX, w, w));
+                    (u64::MAX, w, w)
+                } else {
+                    let (a, b) = (self.st.inv[a] as usize, self.st.inv[b] as usize);
+                    if self.lookahead {
+                        self.prefetch_path(a ^ b ^ w);
+                    }
+                    self.st.collide_pair(a, b, now);
+                    self.predict_full_leaf(a);
+                    self.predict_full_leaf(b);
+                    self.update_tree(a);
+                    self.update_tree(b);
+                    self.st.events += 1;
+                    (kind, a, b)
                 }
-                let (a, b) = (self.st.inv[a] as usize, self.st.inv[b] as usize);
-                self.st.collide_pair(a, b, now);
-                self.predict_full_leaf(a);
-                self.predict_full_leaf(b);
-                self.update_tree(a);
-                self.update_tree(b);
-                self.st.events += 1;
-                Some((kind, a, b))
             }
             KIND_INNER | KIND_OUTER => {
                 self.st.collide_wall(w, kind, now);
                 self.predict_full(w);
                 self.st.events += 1;
-                Some((kind, w, w))
+                (kind, w, w)
             }
             _ => {
                 self.process_cross(w, b, now);
                 self.st.events += 1;
-                Some((kind, w, w))
+                (kind, w, w)
             }
+        };
+        if self.lookahead
+            && let Some(&j) = self.st.inv.get(ahead)
+        {
+            self.prefetch_disk(j as usize);
         }
+        Some(done)
     }
 
     // ------------------------------------------------------------ sampling
