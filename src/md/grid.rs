@@ -20,7 +20,9 @@
 //! prediction, gather) to that of one scanned candidate enters; 8 was
 //! chosen by `validate bench md` over 5, 8, 10, 20 and 40 on the paper's
 //! annulus cases (thread CPU time; 5–10 within the noise, 20 and 40 up to
-//! 1.6× slower on the mixed dense/dilute states). Candidates are
+//! 1.6× slower on the mixed dense/dilute states); in an annulus of more
+//! than 8 192 disks it grows with N (`event_over_pair`: there an event's
+//! scattered reads miss the caches). Candidates are
 //! the integer grids m = ⌊W/s⌋ for s from the smallest admissible side up
 //! to [`MAX_CELL_SIDE`]; in the periodic box at least 5 cells a side (the
 //! minimum image of a neighbour is then unambiguous).
@@ -48,8 +50,37 @@ pub(crate) const MAX_CELL_SIDE: f64 = 12.0;
 /// Side of the blocks on which the local density is estimated, diameters.
 const DENSITY_BLOCK: f64 = 4.0;
 
-/// Cost of one calendar event relative to one candidate of a scan.
+/// Cost of one calendar event relative to one candidate of a scan, up to
+/// [`LARGE_ANNULUS_DISKS`] disks.
 const EVENT_OVER_PAIR: f64 = 8.0;
+
+/// Annulus size from which an event costs more relative to a candidate:
+/// the engine's arrays (≈ 200 B per disk with the grid) outgrow the L2
+/// cache, and an event's scattered reads (calendar path, schedule and
+/// disk records, cell records) miss while the candidates of a scan sit
+/// in consecutive disk records. The ratio grows as N / this size, up to
+/// [`EVENT_OVER_PAIR_MAX`]. Measured on the large dilute quench
+/// (Ω = 1.25, R_int = 1040, f = 0.0391, N = 86 295; VALIDATION.md):
+/// the best ratio is 16 at N = 5 393, 32 at N = 21 574 and 64–128 at
+/// N = 86 295 (R_int = 260, 520, 1040). Below this size nothing changes,
+/// so the paper's annulus cases (N ≤ 5 267) keep their grids.
+const LARGE_ANNULUS_DISKS: f64 = 8192.0;
+
+/// Largest event/candidate cost ratio of the model (cells wider than
+/// ≈ 7 diameters were slower on the quench).
+const EVENT_OVER_PAIR_MAX: f64 = 64.0;
+
+/// The event/candidate cost ratio of the model for `n` disks in `geom`:
+/// [`EVENT_OVER_PAIR`], scaled up in large annuli (the periodic box keeps
+/// the grid it is built with, and its disks are advanced at crossings, so
+/// there the ratio stays fixed).
+fn event_over_pair(geom: &Geom, n: usize) -> f64 {
+    match geom {
+        Geom::Annulus { .. } => (EVENT_OVER_PAIR * n as f64 / LARGE_ANNULUS_DISKS)
+            .clamp(EVENT_OVER_PAIR, EVENT_OVER_PAIR_MAX),
+        Geom::Box { .. } => EVENT_OVER_PAIR,
+    }
+}
 
 /// A regrid of the annulus is taken only if it lowers the modelled cost by
 /// this factor (hysteresis against flipping between two near-equal grids).
@@ -146,9 +177,9 @@ fn disk_rates(geom: &Geom, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> Vec<(f64, f64,
 
 /// Modelled cost per unit time of the grid with `m` cells a side, in units
 /// of one scanned candidate.
-fn cost(w: f64, m: i32, rates: &[(f64, f64, f64)]) -> f64 {
-    let s = w / f64::from(m);
-    let eop = EVENT_OVER_PAIR;
+fn cost(geom: &Geom, m: i32, rates: &[(f64, f64, f64)]) -> f64 {
+    let s = grid_width(geom) / f64::from(m);
+    let eop = event_over_pair(geom, rates.len());
     rates
         .iter()
         .map(|&(n, omega, cross)| {
@@ -175,7 +206,7 @@ impl<'g> CostModel<'g> {
 
     /// Modelled cost of the grid with `m` cells a side.
     pub(crate) fn cost(&self, m: i32) -> f64 {
-        cost(grid_width(self.geom), m, &self.rates)
+        cost(self.geom, m, &self.rates)
     }
 
     /// The grid of least modelled cost, and its cost; ties go to the finer
