@@ -4,7 +4,9 @@
 //! Cases (issue 3): the periodic box at N = 4096, ν = 0.45 (elastic hard
 //! disks); the paper's annulus N = 5267, Ω = 4, R_int = 22, μ = 0.92
 //! (thermal inner, elastic outer); the periodic box at ν = 0.45 with
-//! N = 500, 5 000 and 50 000. Each case is initialised, warmed up for
+//! N = 500, 5 000 and 50 000; the large dilute annulus of check 11's
+//! quench, N = 86 295 ([`QUENCH_CASE`], issue 27), timed for
+//! [`QUENCH_TIMED_CPP`] only. Each case is initialised, warmed up for
 //! `warmup_cpp` collisions per particle (not timed), then timed over
 //! `timed_cpp`, twice in a row (the machine may be shared: both
 //! repetitions are reported, the faster one is the row's rate). Time is
@@ -71,12 +73,27 @@ pub const PAPER_CASES: [(f64, usize); 5] = [
     (4.0, 5267),
 ];
 
+/// The large dilute annulus of check 11's hydrodynamic quench
+/// (`md_quench_hydrodynamic_long`: Ω = 1.25, R_int = 1040, f = 0.0391,
+/// μ = 0.986769, N = 86 295), from the uniform start: the one case past
+/// the caches (issue 27). Timed for [`QUENCH_TIMED_CPP`] only.
+pub const QUENCH_CASE: (f64, f64, usize, f64) = (1.25, 1040.0, 86_295, 0.986769);
+
+/// Timed collisions per particle of the quench row, per repetition
+/// (≈ 1.7 × 10⁵ collisions, a few seconds; the other rows use the
+/// command's `timed_cpp`).
+pub const QUENCH_TIMED_CPP: f64 = 2.0;
+
+/// One benchmark case: name, configuration, warm-up cpp, own timed cpp.
+pub type BenchCase = (String, MdConfig, f64, Option<f64>);
+
 /// The benchmark configurations: name, configuration, warm-up in
-/// collisions per particle (at least the run's own warm-up).
+/// collisions per particle (at least the run's own warm-up), and the
+/// row's own timed cpp where it is not the command's.
 ///
 /// # Errors
 /// Never for the built-in cases (they are valid).
-pub fn cases() -> Result<Vec<(String, MdConfig, f64)>, MdError> {
+pub fn cases() -> Result<Vec<BenchCase>, MdError> {
     let boxed = |n: usize, nu: f64| -> Result<MdConfig, MdError> {
         let side = config::box_side_for_nu(n, nu)?;
         MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 1)
@@ -89,18 +106,36 @@ pub fn cases() -> Result<Vec<(String, MdConfig, f64)>, MdError> {
             1,
         )
     };
-    let mut out = vec![("box N=4096 nu=0.45".to_string(), boxed(4096, 0.45)?, 0.0)];
+    let mut out = vec![(
+        "box N=4096 nu=0.45".to_string(),
+        boxed(4096, 0.45)?,
+        0.0,
+        None,
+    )];
     for (omega, n) in PAPER_CASES {
         out.push((
             format!("paper annulus N={n} Omega={omega} R_int=22 mu=0.92"),
             paper(omega, n)?,
             PAPER_WARMUP_CPP,
+            None,
         ));
     }
-    out.push(("box N=4096 nu=0.034".into(), boxed(4096, 0.034)?, 0.0));
-    out.push(("box N=500 nu=0.45".into(), boxed(500, 0.45)?, 0.0));
-    out.push(("box N=5000 nu=0.45".into(), boxed(5000, 0.45)?, 0.0));
-    out.push(("box N=50000 nu=0.45".into(), boxed(50_000, 0.45)?, 0.0));
+    out.push(("box N=4096 nu=0.034".into(), boxed(4096, 0.034)?, 0.0, None));
+    out.push(("box N=500 nu=0.45".into(), boxed(500, 0.45)?, 0.0, None));
+    out.push(("box N=5000 nu=0.45".into(), boxed(5000, 0.45)?, 0.0, None));
+    out.push((
+        "box N=50000 nu=0.45".into(),
+        boxed(50_000, 0.45)?,
+        0.0,
+        None,
+    ));
+    let (omega, r_int, n, mu) = QUENCH_CASE;
+    out.push((
+        format!("quench annulus N={n} Omega={omega} R_int={r_int}"),
+        MdConfig::new(Domain::main_setting(r_int, omega, 1.0, None), n, mu, 1)?,
+        0.0,
+        Some(QUENCH_TIMED_CPP),
+    ));
     Ok(out)
 }
 
@@ -133,8 +168,9 @@ pub fn run_bench(warmup_cpp: f64, timed_cpp: f64) -> Result<Vec<BenchRow>, MdErr
     crate::InvalidParameter::check_gt("timed_cpp", timed_cpp, 0.0, "> 0 (finite)")?;
     crate::InvalidParameter::check_in("warmup_cpp", warmup_cpp, 0.0, f64::MAX, "≥ 0 (finite)")?;
     let mut rows = Vec::new();
-    for (name, cfg, case_warmup) in cases()? {
+    for (name, cfg, case_warmup, case_timed) in cases()? {
         let warmup_cpp = warmup_cpp.max(case_warmup);
+        let timed_cpp = case_timed.unwrap_or(timed_cpp);
         let mut e = Engine::new(&cfg)?;
         let warm = e.run(
             Stop::CollisionsPerParticle(warmup_cpp),
