@@ -393,12 +393,9 @@ impl Engine {
         if self.periodic {
             self.st.advance(i, now);
         }
-        match dir {
-            0 => self.sc[i].cx += 1,
-            1 => self.sc[i].cx -= 1,
-            2 => self.sc[i].cy += 1,
-            _ => self.sc[i].cy -= 1,
-        }
+        let (sx, sy) = CROSS_STEP[dir];
+        self.sc[i].cx += sx;
+        self.sc[i].cy += sy;
         if self.periodic
             && let Geom::Box { side } = self.st.geom
         {
@@ -415,16 +412,7 @@ impl Engine {
         let mut pc = self.sc[i].ev_pc;
         let di = self.st.d[i];
         let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
-        let mut cells = [0usize; 3];
-        for (q, k) in (-1..=1).enumerate() {
-            let (ncx, ncy) = match dir {
-                0 => (cx + 1, cy + k),
-                1 => (cx - 1, cy + k),
-                2 => (cx + k, cy + 1),
-                _ => (cx + k, cy - 1),
-            };
-            cells[q] = self.neighbour_cell(ncx, ncy);
-        }
+        let cells = newly_adjacent(cx, cy, dir).map(|(ncx, ncy)| self.neighbour_cell(ncx, ncy));
         self.best_in(i, &di, &cells, &mut best, &mut pc);
         self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
@@ -435,14 +423,12 @@ impl Engine {
     /// event's partner (the staleness test).
     #[inline(always)]
     fn prefetch_cross(&self, i: usize, dir: usize) {
-        const STEP: [(i32, i32); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
-        let (sx, sy) = STEP[dir];
+        let (sx, sy) = CROSS_STEP[dir];
         let (cx, cy) = (self.sc[i].cx + sx, self.sc[i].cy + sy);
         let rec = |c: usize| self.cells.as_ptr().wrapping_add(c * self.stride);
         calendar::prefetch(rec(self.neighbour_cell(cx, cy)));
-        for k in -1..=1 {
-            let (px, py) = (sy.abs() * k, sx.abs() * k);
-            calendar::prefetch(rec(self.neighbour_cell(cx + sx + px, cy + sy + py)));
+        for (ncx, ncy) in newly_adjacent(cx, cy, dir) {
+            calendar::prefetch(rec(self.neighbour_cell(ncx, ncy)));
         }
         let tie_word = self.sc[i].ev_tie;
         if state::tie_kind(tie_word) == KIND_PAIR && tie_word != u64::MAX {
@@ -797,7 +783,22 @@ impl Engine {
     }
 }
 
-/// Where a run to `stop` is, in the unit of [`start_progress`].
+/// Cell step of a crossing in direction `dir` (0: +x, 1: −x, 2: +y, 3: −y).
+const CROSS_STEP: [(i32, i32); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
+
+/// The three cells that become adjacent when a disk enters cell
+/// (cx, cy) by a crossing in direction `dir`: the row beyond it, in the
+/// order k = −1, 0, 1 across the step.
+#[inline(always)]
+fn newly_adjacent(cx: i32, cy: i32, dir: usize) -> [(i32, i32); 3] {
+    [-1, 0, 1].map(|k| match dir {
+        0 => (cx + 1, cy + k),
+        1 => (cx - 1, cy + k),
+        2 => (cx + k, cy + 1),
+        _ => (cx + k, cy - 1),
+    })
+}
+
 /// A cell index `c` that left the periodic box of `m` cells and side `L`
 /// by one cell comes back by one period, and the stored coordinate `x`
 /// with it (`c ≥ m`: c − m, x − L; `c < 0`: c + m, x + L).
@@ -812,6 +813,7 @@ fn wrap_axis(c: &mut i32, x: &mut f64, m: i32, side: f64) {
     }
 }
 
+/// Where a run to `stop` is, in the unit of [`start_progress`].
 fn progress_position(stop: Stop, e: &Engine) -> u64 {
     match stop {
         Stop::CollisionsPerParticle(_) => e.st.collisions,
