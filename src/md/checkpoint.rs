@@ -167,13 +167,13 @@ impl Checkpoint {
             t: by_id(&|k| st.d[k].t.to_bits()),
             count: ext.iter().map(|&k| st.d[k].count).collect(),
             t_last: by_id(&|k| st.d[k].t_last.to_bits()),
-            cx: ext.iter().map(|&k| e.sc[k].cx).collect(),
-            cy: ext.iter().map(|&k| e.sc[k].cy).collect(),
+            cx: ext.iter().map(|&k| st.d[k].cx).collect(),
+            cy: ext.iter().map(|&k| st.d[k].cy).collect(),
             ev_t: by_id(&|k| e.sc[k].ev_t.to_bits()),
             ev_tie: by_id(&|k| e.sc[k].ev_tie),
             ev_pc: ext.iter().map(|&k| e.sc[k].ev_pc).collect(),
             cr_t: by_id(&|k| e.sc[k].cr_t.to_bits()),
-            cr_tie: by_id(&|k| e.sc[k].cr_tie),
+            cr_tie: by_id(&|k| e.sc[k].cr_tie(st.d[k].id as usize)),
             grid_cells: e.grid_cells(),
             next_regrid: e.next_regrid,
             time: st.time.to_bits(),
@@ -279,6 +279,8 @@ impl Checkpoint {
                 t_last: f64::from_bits(s.t_last[i]),
                 count: s.count[i],
                 id: i as u32,
+                cx: s.cx[i],
+                cy: s.cy[i],
             };
         }
         st.time = f64::from_bits(s.time);
@@ -337,13 +339,20 @@ impl Checkpoint {
             return bad("event refers to a disk that does not exist");
         }
         for (i, sc) in e.sc.iter_mut().enumerate() {
-            sc.cx = s.cx[i];
-            sc.cy = s.cy[i];
             sc.ev_t = f64::from_bits(s.ev_t[i]);
             sc.ev_tie = s.ev_tie[i];
             sc.ev_pc = s.ev_pc[i];
             sc.cr_t = f64::from_bits(s.cr_t[i]);
-            sc.cr_tie = s.cr_tie[i];
+            // the engine keeps a crossing's direction only (its tie word
+            // follows from the id); "none" is (+∞, u64::MAX)
+            let k = s.cr_tie[i];
+            let (a, dir) = crate::md::state::tie_ids(k);
+            let none = k == u64::MAX;
+            let cross = crate::md::state::tie_kind(k) == crate::md::state::KIND_CROSS;
+            if none != (sc.cr_t == f64::INFINITY) || (!none && (!cross || a != i || dir > 3)) {
+                return bad("cell crossing inconsistent with its disk");
+            }
+            sc.cr_dir = if none { 0 } else { dir as u8 };
         }
         e.ke0 = f64::from_bits(s.ke0);
         e.sched = s.sched.map(|b| SampleState {

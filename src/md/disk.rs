@@ -4,7 +4,8 @@
 
 /// One disk's dynamical record: everything the pair-time kernel and the
 /// collision rule read, in one 64-byte cache line (array of structs, so a
-/// neighbour costs one line, not six).
+/// neighbour costs one line, not six), and in the line's last 8 bytes the
+/// engine's cell of the disk.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[repr(C, align(64))]
 pub(crate) struct Disk {
@@ -27,4 +28,9 @@ pub(crate) struct Disk {
     /// stores disks in a spatial order of its own; every event order and
     /// every sum uses this id, so results do not depend on that order.
     pub id: u32,
+    /// Column of the cell the fast engine tracks the disk in (its own
+    /// bookkeeping in the record's spare bytes; unused by the oracle).
+    pub cx: i32,
+    /// Row of that cell.
+    pub cy: i32,
 }

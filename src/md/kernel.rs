@@ -111,6 +111,8 @@ mod tests {
 
     fn disk(x: f64, y: f64, vx: f64, vy: f64, t: f64) -> Disk {
         Disk {
+            cx: 0,
+            cy: 0,
             x,
             y,
             vx,

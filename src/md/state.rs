@@ -172,6 +172,8 @@ impl State {
                     t_last: f64::NEG_INFINITY,
                     count: 0,
                     id: e as u32,
+                    cx: 0,
+                    cy: 0,
                 })
                 .collect(),
             time: 0.0,

@@ -39,7 +39,7 @@ impl Engine {
                 });
             }
         }
-        let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
+        let (cx, cy) = (self.st.d[i].cx, self.st.d[i].cy);
         for dy in -1..=1 {
             for dx in -1..=1 {
                 if let Some(c) = self.cell_index(cx + dx, cy + dy) {

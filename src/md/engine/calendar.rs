@@ -3,30 +3,27 @@
 //! nodes over the disks (O(log N) per update with early exit).
 use super::*;
 
-/// Per-disk scheduling state in one 48-byte record (one or two cache
-/// lines instead of eight scattered arrays): the cell, the earliest
-/// disk/wall event with the partner's counter, the next crossing, and the
-/// disk's slot in its cell record (not kept up to date in a large
-/// system, which finds a disk in its record by a scan).
+/// Per-disk scheduling state in one 32-byte record (two per cache line):
+/// the earliest disk/wall event with the partner's counter, the next
+/// crossing, and the disk's slot in its cell record (not kept up to date
+/// in a large system, which finds a disk in its record by a scan; the
+/// cell itself is in the disk's dynamical record, [`Disk::cx`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(16))]
+#[repr(C, align(32))]
 pub(crate) struct Sched {
     /// Time of the earliest disk/wall event.
     pub ev_t: f64,
     /// Its tie word (u64::MAX: none).
     pub ev_tie: u64,
-    /// Time of the next cell crossing.
+    /// Time of the next cell crossing (+∞: none).
     pub cr_t: f64,
-    /// Its tie word (u64::MAX: none).
-    pub cr_tie: u64,
     /// Partner's event counter when the pair event was predicted.
     pub ev_pc: u32,
-    /// Cell column.
-    pub cx: i32,
-    /// Cell row.
-    pub cy: i32,
     /// Position in the cell record (small systems only).
     pub slot: u8,
+    /// Direction of the next crossing (0: +x, 1: −x, 2: +y, 3: −y); its tie
+    /// word is [`Sched::cr_tie`].
+    pub cr_dir: u8,
 }
 
 impl Sched {
@@ -34,12 +31,22 @@ impl Sched {
         ev_t: f64::INFINITY,
         ev_tie: u64::MAX,
         cr_t: f64::INFINITY,
-        cr_tie: u64::MAX,
         ev_pc: 0,
-        cx: 0,
-        cy: 0,
         slot: 0,
+        cr_dir: 0,
     };
+
+    /// Tie word of the next crossing of disk `id` (u64::MAX: none, i.e.
+    /// `cr_t` = +∞; a finite crossing time is always finite, t + Δt with
+    /// both finite).
+    #[inline(always)]
+    pub(crate) fn cr_tie(&self, id: usize) -> u64 {
+        std::hint::select_unpredictable(
+            self.cr_t == f64::INFINITY,
+            u64::MAX,
+            state::tie(KIND_CROSS, id, self.cr_dir as usize),
+        )
+    }
 }
 
 /// Calendar key of a disk's earliest event: one `u128` whose integer order
@@ -153,14 +160,8 @@ impl Engine {
     }
 
     /// Store disk i's best disk/wall event (time, tie key, partner counter),
-    /// predict its next cell crossing, and update its calendar key.
-    #[inline]
-    pub(super) fn store_prediction(&mut self, i: usize, t: f64, tie_key: u64, partner_count: u32) {
-        self.store_leaf(i, t, tie_key, partner_count);
-        self.update_tree(i);
-    }
-
-    /// [`Self::store_prediction`] without replaying the tree above the leaf.
+    /// predict its next cell crossing, and update its leaf (not the tree
+    /// above it).
     #[inline]
     pub(super) fn store_leaf(&mut self, i: usize, t: f64, tie_key: u64, partner_count: u32) {
         self.sc[i].ev_t = t;
@@ -190,7 +191,7 @@ impl Engine {
         // the key order is the event order (time, tie word), so the earlier
         // event is the smaller key; no branch on which one it is
         let id = self.st.d[i].id as usize;
-        let cross = calendar_key(self.sc[i].cr_t, self.sc[i].cr_tie, id);
+        let cross = calendar_key(self.sc[i].cr_t, self.sc[i].cr_tie(id), id);
         let event = calendar_key(self.sc[i].ev_t, self.sc[i].ev_tie, id);
         std::hint::select_unpredictable(cross < event, cross, event)
     }
@@ -227,8 +228,32 @@ impl Engine {
         }
     }
 
+    /// [`Self::update_tree`] for the leaf that held the calendar's top
+    /// (the event being processed): every node on its path held that key,
+    /// which no leaf holds any more (keys are unique: the owner bit tells
+    /// the two leaves of a pair apart), so every node changes and the walk
+    /// goes to the root without testing for an early exit.
+    #[inline]
+    pub(super) fn update_tree_from_top(&mut self, i: usize) {
+        assert!(i < self.leaf_base && self.nodes.len() == 2 * self.leaf_base);
+        let mut p = (self.leaf_base + i) >> 1;
+        while p >= 1 {
+            // SAFETY: as in `update_tree`, 1 ≤ p < leaf_base.
+            unsafe {
+                let w =
+                    (*self.nodes.get_unchecked(2 * p)).min(*self.nodes.get_unchecked(2 * p + 1));
+                *self.nodes.get_unchecked_mut(p) = w;
+            }
+            p >>= 1;
+        }
+    }
+
     /// Time of the next calendar entry (∞ if none).
     pub fn next_event_time(&self) -> f64 {
         decode_key(self.nodes[1]).0
     }
 }
+
+// The per-disk records keep their sizes (memory per disk, issue 27).
+const _: () = assert!(std::mem::size_of::<Sched>() == 32);
+const _: () = assert!(std::mem::size_of::<Disk>() == 64);

@@ -9,6 +9,16 @@ use super::*;
 /// moves about a diameter in that time at ν ≈ 0.45).
 pub(super) const REORDER_EVENTS_PER_DISK: u64 = 32;
 
+/// A grid with more than this many cells per disk keeps a pool of N + 1
+/// records (only occupied cells hold one, through a 4-byte map per cell)
+/// instead of one record per cell: e.g. the annulus at Ω = 5, N = 3000
+/// with cells one diameter wide over its bounding square (16 cells per
+/// disk, 20-byte records: 246 → 83 bytes per disk). Denser grids keep one
+/// record per cell (no indirection in the scans of the dense box). The
+/// layout never changes a result (the scans' result does not depend on
+/// where a record lives or on slot order).
+pub(crate) const POOL_CELLS_PER_DISK: usize = 4;
+
 /// Events per disk between two evaluations of the annulus grid's cost
 /// model ([`grid::CostModel`]); at absolute event counts, checkpointed, so
 /// a resumed run regrids at the same events as the uninterrupted one.
@@ -50,9 +60,9 @@ impl Engine {
             oler
         } else {
             let mut occ = vec![0u32; cells];
-            for sc in &self.sc {
+            for d in &self.st.d {
                 let c = self
-                    .cell_index(sc.cx, sc.cy)
+                    .cell_index(d.cx, d.cy)
                     .ok_or("disk outside the cell grid")?;
                 occ[c] += 1;
             }
@@ -73,14 +83,47 @@ impl Engine {
         grid::cell_capacity(self.s).div_ceil(4) * 4
     }
 
-    /// Records of `cap` member slots, all empty (one extra record at the
-    /// end: the always-empty neighbour of edge cells in the annulus).
+    /// Records of `cap` member slots, all empty. One per cell, plus one at
+    /// the end (the always-empty neighbour of edge cells in the annulus);
+    /// or, on a grid of more than [`POOL_CELLS_PER_DISK`] cells per disk, a
+    /// pool: record 0 always empty (every empty cell and the outside map
+    /// to it), records 1..=N free, linked through their first member slot.
     pub(super) fn resize_records(&mut self, cap: usize) {
         let cells = (self.m as usize) * (self.m as usize) + 1;
+        let n = self.st.n;
         self.stride = cap + 1;
         self.cells.clear();
-        self.cells.resize(cells * self.stride, 0);
+        self.rec_of.clear();
+        self.free_rec = 0;
+        if cells - 1 > POOL_CELLS_PER_DISK * n {
+            self.cells.resize((n + 1) * self.stride, 0);
+            self.rec_of.resize(cells, 0);
+            for r in (1..=n).rev() {
+                self.cells[r * self.stride + 1] = self.free_rec;
+                self.free_rec = r as u32;
+            }
+        } else {
+            self.cells.resize(cells * self.stride, 0);
+        }
         self.gather_buf.resize(9 * cap + 2, 0);
+    }
+
+    /// Whether the records are a pool (see [`Self::resize_records`]).
+    #[inline(always)]
+    pub(super) fn pooled(&self) -> bool {
+        !self.rec_of.is_empty()
+    }
+
+    /// Record of cell index `c` (as [`Self::neighbour_cell`] gives it):
+    /// itself, or its pooled record (0 if the cell is empty). The test is
+    /// the same for the whole grid, so it is always predicted.
+    #[inline(always)]
+    pub(super) fn record(&self, c: usize) -> usize {
+        if self.pooled() {
+            self.rec_of[c] as usize
+        } else {
+            c
+        }
     }
 
     /// A cell is full: widen every record by half (up to the Oler bound)
@@ -101,8 +144,18 @@ impl Engine {
     }
 
     /// Link disk i, widening the records if its cell is full.
+    #[cfg(test)]
     pub(super) fn link_growing(&mut self, i: usize) {
-        if self.link(i).is_err() {
+        let c = self
+            .cell_index(self.st.d[i].cx, self.st.d[i].cy)
+            .expect("disk inside the grid");
+        self.link_growing_at(i, c);
+    }
+
+    /// [`Self::link_growing`] into record `c` (disk i's tracked cell).
+    #[inline(always)]
+    pub(super) fn link_growing_at(&mut self, i: usize, c: usize) {
+        if self.link_at(i, c).is_err() {
             self.grow_records()
                 .expect("non-overlapping disks fit their cells (Oler bound)");
         }
@@ -142,8 +195,8 @@ impl Engine {
         for i in 0..self.st.n {
             let p = self.st.position_at(i, now);
             let (cx, cy) = self.cell_of(p[0], p[1]);
-            self.sc[i].cx = cx;
-            self.sc[i].cy = cy;
+            self.st.d[i].cx = cx;
+            self.st.d[i].cy = cy;
         }
         self.reorder()
             .expect("non-overlapping disks fit their cells (Oler bound)");
@@ -186,7 +239,7 @@ impl Engine {
     /// Members of cell `c`.
     #[inline(always)]
     pub(super) fn members(&self, c: usize) -> &[u32] {
-        let base = c * self.stride;
+        let base = self.record(c) * self.stride;
         let count = self.cells[base] as usize;
         &self.cells[base + 1..base + 1 + count]
     }
@@ -198,9 +251,31 @@ impl Engine {
     #[inline]
     pub(super) fn link(&mut self, i: usize) -> Result<(), &'static str> {
         let c = self
-            .cell_index(self.sc[i].cx, self.sc[i].cy)
+            .cell_index(self.st.d[i].cx, self.st.d[i].cy)
             .ok_or("disk outside the cell grid")?;
-        let base = c * self.stride;
+        self.link_at(i, c)
+    }
+
+    /// [`Self::link`] into record `c` (the index of disk i's tracked cell).
+    #[inline(always)]
+    pub(super) fn link_at(&mut self, i: usize, c: usize) -> Result<(), &'static str> {
+        let r = if self.pooled() {
+            match self.rec_of[c] {
+                0 => {
+                    // an empty cell takes the first free record (there are
+                    // N: at most N cells are occupied)
+                    let r = self.free_rec;
+                    assert!(r != 0, "a free record for every occupied cell");
+                    self.free_rec = self.cells[r as usize * self.stride + 1];
+                    self.rec_of[c] = r;
+                    r as usize
+                }
+                r => r as usize,
+            }
+        } else {
+            c
+        };
+        let base = r * self.stride;
         let count = self.cells[base] as usize;
         if count + 1 >= self.stride {
             return Err("more disks in one cell than can fit without overlap");
@@ -211,18 +286,17 @@ impl Engine {
         Ok(())
     }
 
-    /// Remove disk i from its cell record (the last member takes its
-    /// place). A small system reads disk i's place from its stored slot
-    /// and rewrites the moved disk's; a large one (`lookahead`) finds it by
-    /// scanning the record, which the removal reads anyway, instead of
-    /// rewriting the slot in the moved disk's schedule record (a cache line
-    /// of its own: a miss per crossing when the arrays outgrow the cache).
-    #[inline]
-    pub(super) fn unlink(&mut self, i: usize) {
-        let c = self
-            .cell_index(self.sc[i].cx, self.sc[i].cy)
-            .expect("disk inside the grid");
-        let base = c * self.stride;
+    /// Remove disk i from its cell record `c` (the index of its tracked
+    /// cell; the last member takes its place). A small system reads disk
+    /// i's place from its stored slot and rewrites the moved disk's; a
+    /// large one (`lookahead`) finds it by scanning the record, which the
+    /// removal reads anyway, instead of rewriting the slot in the moved
+    /// disk's schedule record (a cache line of its own: a miss per
+    /// crossing when the arrays outgrow the cache).
+    #[inline(always)]
+    pub(super) fn unlink_at(&mut self, i: usize, c: usize) {
+        let r = self.record(c);
+        let base = r * self.stride;
         let last = self.cells[base] as usize - 1;
         if self.lookahead {
             let rec = &mut self.cells[base + 1..base + 2 + last];
@@ -238,6 +312,12 @@ impl Engine {
             self.sc[moved as usize].slot = k as u8;
         }
         self.cells[base] = last as u32;
+        if last == 0 && self.pooled() {
+            // the emptied cell gives its record back
+            self.cells[base + 1] = self.free_rec;
+            self.free_rec = r as u32;
+            self.rec_of[c] = 0;
+        }
     }
 
     // ---------------------------------------------------------- prediction
@@ -321,11 +401,15 @@ impl Engine {
     pub(super) fn gather(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
         // the padded capacity is 4 for cell sides below ≈ 1.19, 8 or 12
         // below 2 (a fixed width unrolls the copy), else fitted to the
-        // occupancy
-        match self.stride - 1 {
-            4 => self.gather_cap::<4>(cells, buf, pad),
-            8 => self.gather_cap::<8>(cells, buf, pad),
-            12 => self.gather_cap::<12>(cells, buf, pad),
+        // occupancy; the one-record-per-cell layout and the pool of a
+        // sparse grid of 4-slot records (cells one diameter wide over a
+        // large annulus) each get their own copy loop, so the dense box
+        // pays nothing for the pool
+        match (self.stride - 1, self.pooled()) {
+            (4, false) => self.gather_cap::<4, false>(cells, buf, pad),
+            (8, false) => self.gather_cap::<8, false>(cells, buf, pad),
+            (12, false) => self.gather_cap::<12, false>(cells, buf, pad),
+            (4, true) => self.gather_cap::<4, true>(cells, buf, pad),
             _ => self.gather_any(cells, buf, pad),
         }
     }
@@ -342,7 +426,7 @@ impl Engine {
         assert!(cells.len() <= 9 && 9 * cap < buf.len() && cap.is_multiple_of(4));
         let mut len = 0usize;
         for &c in cells {
-            let base = c * self.stride;
+            let base = self.record(c) * self.stride;
             let count = (self.cells[base] as usize).min(cap);
             let rec = &self.cells[base + 1..base + 1 + cap];
             for k in 0..count.div_ceil(4) {
@@ -355,9 +439,10 @@ impl Engine {
         len
     }
 
-    /// [`Self::gather`] for records of `CAP` member slots.
+    /// [`Self::gather`] for records of `CAP` member slots, pooled
+    /// (`POOL`, see [`Self::resize_records`]) or one per cell.
     #[inline(always)]
-    pub(super) fn gather_cap<const CAP: usize>(
+    pub(super) fn gather_cap<const CAP: usize, const POOL: bool>(
         &self,
         cells: &[usize],
         buf: &mut [u32],
@@ -366,7 +451,8 @@ impl Engine {
         assert!(cells.len() <= 9 && 9 * CAP < buf.len() && self.stride == CAP + 1);
         let mut len = 0usize;
         for &c in cells {
-            let rec = &self.cells[c * (CAP + 1)..(c + 1) * (CAP + 1)];
+            let r = if POOL { self.rec_of[c] as usize } else { c };
+            let rec = &self.cells[r * (CAP + 1)..(r + 1) * (CAP + 1)];
             // SAFETY: `rec` has 1 + CAP slots and len ≤ 8 CAP before the
             // last record (each step adds at most CAP), so the copy reads
             // inside `rec` and writes below 9 CAP < buf.len().
@@ -398,7 +484,7 @@ impl Engine {
         order.sort_unstable_by_key(|&k| {
             let k = k as usize;
             (
-                self.sc[k].cy as i64 * m + self.sc[k].cx as i64,
+                self.st.d[k].cy as i64 * m + self.st.d[k].cx as i64,
                 self.st.d[k].id,
             )
         });
@@ -410,8 +496,8 @@ impl Engine {
         for (k, d) in self.st.d.iter().enumerate() {
             self.st.inv[d.id as usize] = k as u32;
         }
+        // (fitting the records empties them)
         self.fit_records()?;
-        self.cells.fill(0);
         for i in 0..n {
             self.link(i)?;
         }

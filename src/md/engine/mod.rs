@@ -15,7 +15,10 @@
 //!   cannot overflow for disks that do not overlap; one cache line), for
 //!   wider cells the largest occupancy plus headroom, grown on demand. A
 //!   scan reads contiguous ids, and a crossing moves a disk with two O(1)
-//!   slot writes instead of linked-list pointer chasing.
+//!   slot writes instead of linked-list pointer chasing. On a sparse grid
+//!   (more than 4 cells per disk, e.g. a large half-empty annulus on cells
+//!   one diameter wide) the records are a pool of N + 1 that only occupied
+//!   cells hold, through a 4-byte map per cell.
 //! * **Per-disk next event.** Each disk keeps its earliest predicted
 //!   collision-like event (partner disk or wall), the partner's event
 //!   counter at prediction time (a stale event — the partner changed
@@ -41,7 +44,8 @@
 //!   wall < outer wall < crossing; samples are handled outside), then ids.
 //! * **Data layout.** One 64-byte record per disk with what the pair
 //!   kernel and the collision rule read (x, y, vx, vy, t, t_last, counter,
-//!   external id) and one 48-byte schedule record (cell, events, slot).
+//!   external id) and, in its spare bytes, the disk's cell; one 32-byte
+//!   schedule record (events, crossing direction, slot).
 //!   Disks are stored in cell order (rebuilt at the start, on restart and
 //!   every 32 N events); every tie word, the hash, the sample view, the
 //!   checkpoint and every sum use the external id (the index in the
@@ -200,8 +204,16 @@ pub struct Engine {
     periodic: bool,
     /// Slots per cell record: `[count, member₀, …, member_{cap−1}]`.
     stride: usize,
-    /// Cell records, `stride` u32 each (one cache line for s < 2).
+    /// Cell records, `stride` u32 each (one cache line for s < 2): one per
+    /// cell, or on a sparse grid a pool of N + 1 records of which only the
+    /// occupied cells hold one ([`cells::POOL_CELLS_PER_DISK`]).
     cells: Vec<u32>,
+    /// Pooled records: record of each cell (0, the always-empty record,
+    /// for an empty cell); empty for one record per cell.
+    rec_of: Vec<u32>,
+    /// Pooled records: first free record (0: none); a free record's first
+    /// member slot links to the next.
+    free_rec: u32,
     /// Event count at which the annulus grid's cost model is next
     /// evaluated ([`REGRID_EVENTS_PER_DISK`]; checkpointed).
     pub(crate) next_regrid: u64,
@@ -259,8 +271,8 @@ impl Engine {
         let mut e = Self::skeleton(cfg.clone(), st, m);
         for i in 0..e.st.n {
             let (cx, cy) = e.cell_of(e.st.d[i].x, e.st.d[i].y);
-            e.sc[i].cx = cx;
-            e.sc[i].cy = cy;
+            e.st.d[i].cx = cx;
+            e.st.d[i].cy = cy;
         }
         e.reorder()
             .expect("non-overlapping disks fit their cells (Oler bound)");
@@ -292,6 +304,8 @@ impl Engine {
             periodic,
             stride: 0,
             cells: Vec::new(),
+            rec_of: Vec::new(),
+            free_rec: 0,
             next_regrid: u64::MAX,
             sc: vec![Sched::EMPTY; n],
             leaf_base,
@@ -385,36 +399,56 @@ impl Engine {
         }
     }
 
+    /// Disk i (the top of the calendar) crosses into the next cell in
+    /// direction `dir`: move its cell record slot, then scan only the three
+    /// newly adjacent cells against its kept best event.
     fn process_cross(&mut self, i: usize, dir: usize, now: f64) {
         if self.lookahead && !self.periodic {
             self.prefetch_cross(i, dir);
         }
-        self.unlink(i);
+        // a tracked cell lies inside the grid, so its record index is
+        // row-major without a check
+        let m = self.m;
+        let old = (self.st.d[i].cy * m + self.st.d[i].cx) as usize;
+        self.unlink_at(i, old);
         if self.periodic {
             self.st.advance(i, now);
         }
         let (sx, sy) = CROSS_STEP[dir];
-        self.sc[i].cx += sx;
-        self.sc[i].cy += sy;
+        self.st.d[i].cx += sx;
+        self.st.d[i].cy += sy;
         if self.periodic
             && let Geom::Box { side } = self.st.geom
         {
-            let (m, cell, disk) = (self.m, &mut self.sc[i], &mut self.st.d[i]);
-            wrap_axis(&mut cell.cx, &mut disk.x, m, side);
-            wrap_axis(&mut cell.cy, &mut disk.y, m, side);
+            let d = &mut self.st.d[i];
+            wrap_axis(&mut d.cx, &mut d.x, m, side);
+            wrap_axis(&mut d.cy, &mut d.y, m, side);
         }
-        self.link_growing(i);
+        let (cx, cy) = (self.st.d[i].cx, self.st.d[i].cy);
+        let c = (cy * m + cx) as usize;
+        self.link_growing_at(i, c);
         if self.is_stale(i) {
-            self.predict_full(i);
+            self.predict_full_leaf(i);
+            self.update_tree_from_top(i);
             return;
         }
         let mut best = ((self.sc[i].ev_t.to_bits() as u128) << 64) | self.sc[i].ev_tie as u128;
         let mut pc = self.sc[i].ev_pc;
         let di = self.st.d[i];
-        let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
-        let cells = newly_adjacent(cx, cy, dir).map(|(ncx, ncy)| self.neighbour_cell(ncx, ncy));
+        let cells = if self.interior(cx, cy) {
+            // the cell ahead and its two neighbours across the direction
+            // of motion, by fixed offsets (the cells of `newly_adjacent`)
+            let mi = m as isize;
+            let ahead = [1, -1, mi, -mi][dir];
+            let across = [mi, mi, 1, 1][dir];
+            let a = c as isize + ahead;
+            [(a - across) as usize, a as usize, (a + across) as usize]
+        } else {
+            newly_adjacent(cx, cy, dir).map(|(ncx, ncy)| self.neighbour_cell(ncx, ncy))
+        };
         self.best_in(i, &di, &cells, &mut best, &mut pc);
-        self.store_prediction(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
+        self.store_leaf(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
+        self.update_tree_from_top(i);
     }
 
     /// Prefetch what a crossing of disk i in direction `dir` reads after
@@ -424,8 +458,12 @@ impl Engine {
     #[inline(always)]
     fn prefetch_cross(&self, i: usize, dir: usize) {
         let (sx, sy) = CROSS_STEP[dir];
-        let (cx, cy) = (self.sc[i].cx + sx, self.sc[i].cy + sy);
-        let rec = |c: usize| self.cells.as_ptr().wrapping_add(c * self.stride);
+        let (cx, cy) = (self.st.d[i].cx + sx, self.st.d[i].cy + sy);
+        let rec = |c: usize| {
+            self.cells
+                .as_ptr()
+                .wrapping_add(self.record(c) * self.stride)
+        };
         calendar::prefetch(rec(self.neighbour_cell(cx, cy)));
         for (ncx, ncy) in newly_adjacent(cx, cy, dir) {
             calendar::prefetch(rec(self.neighbour_cell(ncx, ncy)));
@@ -475,25 +513,29 @@ impl Engine {
             KIND_PAIR => {
                 if self.is_stale(w) {
                     self.stale_events += 1;
-                    self.predict_full(w);
+                    self.predict_full_leaf(w);
+                    self.update_tree_from_top(w);
                     (u64::MAX, w, w)
                 } else {
                     let (a, b) = (self.st.inv[a] as usize, self.st.inv[b] as usize);
+                    let other = a ^ b ^ w;
                     if self.lookahead {
-                        self.prefetch_path(a ^ b ^ w);
+                        self.prefetch_path(other);
                     }
                     self.st.collide_pair(a, b, now);
                     self.predict_full_leaf(a);
                     self.predict_full_leaf(b);
-                    self.update_tree(a);
-                    self.update_tree(b);
+                    // the owner's leaf was the top: its path changes to the root
+                    self.update_tree_from_top(w);
+                    self.update_tree(other);
                     self.st.events += 1;
                     (kind, a, b)
                 }
             }
             KIND_INNER | KIND_OUTER => {
                 self.st.collide_wall(w, kind, now);
-                self.predict_full(w);
+                self.predict_full_leaf(w);
+                self.update_tree_from_top(w);
                 self.st.events += 1;
                 (kind, w, w)
             }
@@ -769,16 +811,17 @@ impl Engine {
     }
 
     /// Bytes held per disk by the engine (state, events, calendar, cell
-    /// links, sample buffers), and bytes of the cell grid.
+    /// links, sample buffers), and bytes of the cell grid (records, and
+    /// the cell → record map of a pooled grid).
     pub fn memory_bytes(&self) -> (f64, usize) {
-        let per_disk = std::mem::size_of::<state::Disk>() // x y vx vy t t_last count
-            + std::mem::size_of::<Sched>() // cell, events, slot
+        let per_disk = std::mem::size_of::<state::Disk>() // x y vx vy t t_last count id cell
+            + std::mem::size_of::<Sched>() // events, slot
             + 4 // inv
             + 16 * 2; // view buffers
         let tree = 2 * self.leaf_base * std::mem::size_of::<u128>();
         (
             (per_disk * self.st.n + tree) as f64 / self.st.n as f64,
-            self.cells.len() * 4,
+            (self.cells.len() + self.rec_of.len()) * 4,
         )
     }
 }

@@ -18,7 +18,7 @@ impl Engine {
     ) {
         let mut buf = std::mem::take(&mut self.gather_buf);
         let len = self.gather(cells, &mut buf, i);
-        if self.needs_wrap(self.sc[i].cx, self.sc[i].cy) {
+        if self.needs_wrap(di.cx, di.cy) {
             self.scan::<true>(i, di, &buf, len, best, pc);
         } else {
             self.scan::<false>(i, di, &buf, len, best, pc);
@@ -67,8 +67,8 @@ impl Engine {
     /// Next cell crossing of disk i from its stored state.
     pub(super) fn predict_cross(&mut self, i: usize) {
         use std::hint::select_unpredictable as pick;
-        let (cx, cy) = (self.sc[i].cx, self.sc[i].cy);
         let d = &self.st.d[i];
+        let (cx, cy) = (d.cx, d.cy);
         let lox = self.origin + cx as f64 * self.s;
         let loy = self.origin + cy as f64 * self.s;
         // conditional moves only: the direction of a disk is a coin flip
@@ -77,12 +77,11 @@ impl Engine {
         let x_first = tx <= ty;
         let dt = pick(x_first, tx, ty);
         let dir = pick(x_first, pick(upx, 0usize, 1), pick(upy, 2usize, 3));
-        const STEP: [(i32, i32); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
-        let (nx, ny) = (cx + STEP[dir].0, cy + STEP[dir].1);
+        let (nx, ny) = (cx + CROSS_STEP[dir].0, cy + CROSS_STEP[dir].1);
         let none = self.cell_index(nx, ny).is_none() || !dt.is_finite();
-        let (t, id) = (d.t, d.id as usize);
+        let t = d.t;
         self.sc[i].cr_t = pick(none, f64::INFINITY, t + dt);
-        self.sc[i].cr_tie = pick(none, u64::MAX, tie(KIND_CROSS, id, dir));
+        self.sc[i].cr_dir = dir as u8;
     }
 
     /// Full re-prediction of disk i: walls, all pairs in the 3×3 cells,
@@ -101,7 +100,7 @@ impl Engine {
         let mut best = ((bt.to_bits() as u128) << 64) | bk as u128;
         let mut pc = 0u32;
         let di = self.st.d[i];
-        let cells = self.block(self.sc[i].cx, self.sc[i].cy);
+        let cells = self.block(di.cx, di.cy);
         self.best_in(i, &di, &cells, &mut best, &mut pc);
         self.store_leaf(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }

@@ -84,7 +84,7 @@ fn every_cell_record_width_finds_every_contact() {
 fn assert_gather_finds_the_block(e: &Engine, case: &str) {
     let mut buf = vec![0u32; e.gather_buf.len()];
     for i in 0..e.st.n {
-        let cells = e.block(e.sc[i].cx, e.sc[i].cy);
+        let cells = e.block(e.st.d[i].cx, e.st.d[i].cy);
         let len = e.gather(&cells, &mut buf, i);
         let mut got = buf[..len].to_vec();
         let mut want: Vec<u32> = cells.iter().flat_map(|&c| e.members(c).to_vec()).collect();
@@ -135,6 +135,21 @@ fn wide_records_grow_and_regrids_keep_the_event_sequence() {
     let mut c = Engine::new(&cfg).expect("valid case");
     c.regrid(grid::finest_cells(&c.st.geom));
     c.next_regrid = u64::MAX;
+    // (6 241 cells for 60 disks: the records are a pool, and the gather
+    // still returns exactly each block's members)
+    assert!(c.pooled());
+    let mut buf = vec![0u32; c.gather_buf.len()];
+    for i in 0..c.st.n {
+        let cells = c.block(c.st.d[i].cx, c.st.d[i].cy);
+        let len = c.gather(&cells, &mut buf, i);
+        let mut got = buf[..len].to_vec();
+        let mut want: Vec<u32> = cells.iter().flat_map(|&k| c.members(k).to_vec()).collect();
+        got.sort_unstable();
+        want.sort_unstable();
+        assert_eq!(got, want, "pooled records, disk {i}");
+        let own = c.cell_index(c.st.d[i].cx, c.st.d[i].cy).expect("inside");
+        assert!(c.members(own).contains(&(i as u32)));
+    }
     // the same number of physical events (crossings differ with the grid)
     c.run_physical_events(a.physical_events());
     assert_eq!(
