@@ -845,3 +845,77 @@ fn late_stage(out: &mut SceneOutput, c: &Case, perturbation: Perturbation) -> Re
     });
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small quench annulus of the candidate family (R_int = 100,
+    /// N ≈ 2000, μ ≈ 0.53): cheap enough for a unit test, same code path
+    /// (μ > 0 needs R_int ≳ 69 at Λ' = 10⁴).
+    fn small_case(seeds: u64) -> Case {
+        hydro_case(CANDIDATE, 100.0, seeds, 7, Perturbation::None).expect("hydro case")
+    }
+
+    #[test]
+    fn hydro_case_maps_the_state_and_has_a_growing_mode() {
+        let c = small_case(2);
+        // μ from Λ' at the centre-accessible radius, N from f
+        assert_eq!(c.mu, mu_of(CANDIDATE.lambda, 100.5));
+        assert_eq!(
+            c.n,
+            crate::md::config::n_from_f(CANDIDATE.f, 100.0, CANDIDATE.omega).unwrap()
+        );
+        assert!(c.f_mapped > 0.0 && c.f_mapped < 1.0, "f' = {}", c.f_mapped);
+        assert_eq!(c.gamma_ideal.len(), KMAX);
+        assert_eq!(c.gamma_jump.len(), KMAX);
+        assert!(
+            gamma_max(&c) > 0.0,
+            "the scene's premise: a growing mode ({:?})",
+            c.gamma_ideal
+        );
+        assert!(c.kn.wall.is_finite() && c.kn.wall > 0.0);
+        assert!(c.kn.bulk_max.is_finite() && c.kn.bulk_max > 0.0);
+        assert!((0.0..=1.0).contains(&c.kn.hydrodynamic_share));
+        // the prepared start places the case's N disks in its annulus
+        let cfg = quench_config(&c, 7, Perturbation::None).expect("config");
+        assert_eq!(cfg.n(), c.n);
+        assert!(matches!(c.start, Start::Radial(_)));
+    }
+
+    #[test]
+    fn measure_gives_windows_rates_and_jackknife_errors() {
+        let c = small_case(3);
+        let g = gamma_max(&c);
+        let m = measure(&c, RUN_RATES, Perturbation::None).expect("runs");
+        assert_eq!(m.gamma.len(), KMAX);
+        assert_eq!(m.window.len(), KMAX);
+        assert_eq!(m.mean.len(), KMAX);
+        assert!(m.mean.iter().all(|s| s.len() == m.times.len()));
+        // samples every SAMPLE_RATES/γ_max from 0 to about RUN_RATES/γ_max
+        let dt = SAMPLE_RATES / g;
+        assert!(m.times.iter().enumerate().all(|(s, &t)| t == s as f64 * dt));
+        assert!(*m.times.last().unwrap() >= 0.9 * RUN_RATES / g);
+        // seed-mean mode powers are positive and finite
+        assert!(m.mean.iter().flatten().all(|&a| a.is_finite() && a > 0.0));
+        let fitted: Vec<_> = m.gamma.iter().flatten().collect();
+        assert!(!fitted.is_empty(), "no mode was fitted: {:?}", m.gamma);
+        for (k, (gamma, window)) in m.gamma.iter().zip(&m.window).enumerate() {
+            let Some((rate, err)) = gamma else { continue };
+            let (t0, t1) = window.expect("a fitted mode has a window");
+            assert!(
+                rate.is_finite() && err.is_finite() && *err >= 0.0,
+                "k = {}",
+                k + 1
+            );
+            // the window starts once the start's decaying modes are gone
+            // and holds at least WINDOW_MIN samples
+            let start = (WINDOW_START_RATES / SAMPLE_RATES).round() * dt;
+            assert_eq!(t0, start, "k = {}", k + 1);
+            assert!(t1 - t0 >= (WINDOW_MIN - 1) as f64 * dt * (1.0 - 1e-12));
+        }
+        // one seed fewer changes the jackknife: the runs differ by seed
+        let m2 = measure(&small_case(2), RUN_RATES, Perturbation::None).expect("runs");
+        assert_ne!(m.mean, m2.mean);
+    }
+}
