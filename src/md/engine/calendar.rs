@@ -1,6 +1,7 @@
 //! The event calendar: per-disk schedule records, the u128 event key whose
-//! integer order is the total event order, and the tournament tree of 2N
-//! nodes over the disks (O(log N) per update with early exit).
+//! integer order is the total event order, and the 4-ary tournament tree
+//! over the disks (≈ 4N/3 nodes, O(log₄ N) cache lines per update with
+//! early exit).
 use super::*;
 
 /// Per-disk scheduling state in one 32-byte record (two per cache line):
@@ -109,6 +110,35 @@ pub(super) fn prefetch<T>(p: *const T) {
 /// tree, 16 KiB, stays in the L1/L2 cache).
 const PREFETCH_NODES_FROM: usize = 1024;
 
+/// Four sibling nodes of the calendar tree: one 64-byte cache line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+pub(super) struct Group(pub(super) [u128; 4]);
+
+/// Node index of the root of the calendar tree (slot 3 of group 0; slots
+/// 0–2 are padding).
+pub(super) const ROOT: usize = 3;
+
+/// Parent of node `s` > [`ROOT`] in the 4-ary calendar tree: node s is
+/// slot s & 3 of group s >> 2, and the children of internal node s fill
+/// group s − 2 (node indices 4s − 8 … 4s − 5), so a node is the min of
+/// one cache line.
+#[inline(always)]
+pub(super) const fn parent(s: usize) -> usize {
+    (s >> 2) + 2
+}
+
+/// Layout of the calendar tree over `n` disks: (index of leaf 0, number
+/// of groups). Every internal node has four children, so the L leaves
+/// number 3I + 1 for I internal nodes: L is n rounded up to 1 mod 3 (at
+/// most 2 padding leaves, `u128::MAX`), the I internal nodes are 3 …
+/// I + 2, the leaves I + 3 … 4I + 3, in I + 1 groups (64 (I + 1) ≈ 21 n
+/// bytes; the binary tree of 2n u128 nodes held 32 n).
+pub(super) const fn tree_layout(n: usize) -> (usize, usize) {
+    let internal = n.saturating_sub(1).div_ceil(3);
+    (internal + ROOT, internal + 1)
+}
+
 /// Systems from this size on prefetch (their calendar paths, the likely
 /// next event's data ([`Engine::runner_up`]), a crossing's records) and
 /// find a disk in its cell record by a scan: below it the arrays stay in
@@ -121,19 +151,25 @@ impl Engine {
     /// top of the calendar) is processed: the least key among the
     /// siblings of i's path to the root in the cached top of the tree
     /// (nodes below [`PREFETCH_NODES_FROM`]). It is the true runner-up
-    /// unless that one sits next to i's leaf (probability ≈ 1024/N) or
+    /// unless that one sits near i's leaf (probability ≈ 1000/N) or
     /// the event processed now makes an earlier one; a wrong guess only
     /// costs a useless prefetch.
     #[inline(always)]
     pub(super) fn runner_up(&self, i: usize) -> usize {
         let mut p = self.leaf_base + i;
         while p >= PREFETCH_NODES_FROM {
-            p >>= 1;
+            p = parent(p);
         }
         let mut best = u128::MAX;
-        while p > 1 {
-            best = best.min(self.nodes[p ^ 1]);
-            p >>= 1;
+        while p > ROOT {
+            // the siblings of p: its group but p itself (which holds the
+            // key of disk i, the top)
+            let g = &self.nodes[p >> 2].0;
+            for (k, &key) in g.iter().enumerate() {
+                let other = std::hint::select_unpredictable(k == p & 3, u128::MAX, key);
+                best = best.min(other);
+            }
+            p = parent(p);
         }
         decode_key(best).4
     }
@@ -154,8 +190,9 @@ impl Engine {
     pub(super) fn prefetch_path(&self, i: usize) {
         let mut p = self.leaf_base + i;
         while p >= PREFETCH_NODES_FROM {
-            prefetch(self.nodes.as_ptr().wrapping_add(p));
-            p >>= 1;
+            // the group of p: the children its parent's update reads
+            prefetch(self.nodes.as_ptr().wrapping_add(p >> 2));
+            p = parent(p);
         }
     }
 
@@ -168,7 +205,7 @@ impl Engine {
         self.sc[i].ev_tie = tie_key;
         self.sc[i].ev_pc = partner_count;
         self.predict_cross(i);
-        self.nodes[self.leaf_base + i] = self.leaf_key(i);
+        self.set_leaf(i, self.leaf_key(i));
     }
 
     /// Disk i's disk/wall event is a pair event whose partner changed
@@ -198,33 +235,63 @@ impl Engine {
 
     // ------------------------------------------------------------- calendar
 
+    /// The calendar's top: the least key (the next event).
+    #[inline(always)]
+    pub(super) fn top(&self) -> u128 {
+        self.nodes[0].0[ROOT]
+    }
+
+    /// Set disk i's leaf (not the tree above it).
+    #[inline(always)]
+    pub(super) fn set_leaf(&mut self, i: usize, key: u128) {
+        let s = self.leaf_base + i;
+        self.nodes[s >> 2].0[s & 3] = key;
+    }
+
+    /// Least key of group g (the children of node g + 2): one cache line,
+    /// three u128 compares in two independent pairs.
+    #[inline(always)]
+    fn group_min(g: &Group) -> u128 {
+        let [a, b, c, d] = g.0;
+        a.min(b).min(c.min(d))
+    }
+
+    /// Every internal node from its children (leaves set), bottom up: the
+    /// children of s lie above s.
     pub(crate) fn build_tree(&mut self) {
-        for p in (1..self.leaf_base).rev() {
-            self.nodes[p] = self.nodes[2 * p].min(self.nodes[2 * p + 1]);
+        for s in (ROOT..self.leaf_base).rev() {
+            let w = Self::group_min(&self.nodes[s - 2]);
+            self.nodes[s >> 2].0[s & 3] = w;
         }
     }
 
     /// Replay the matches above leaf i. Branch-light: a node is the `min`
-    /// of its two children (one u128 compare, a conditional move); the
-    /// walk stops once a node is unchanged (its ancestors then are too).
+    /// of its four children (one cache line, three u128 compares with
+    /// conditional moves); the walk stops once a node is unchanged (its
+    /// ancestors then are too).
     #[inline]
     pub(super) fn update_tree(&mut self, i: usize) {
-        assert!(i < self.leaf_base && self.nodes.len() == 2 * self.leaf_base);
-        let mut p = (self.leaf_base + i) >> 1;
-        while p >= 1 {
-            // SAFETY: 1 ≤ p < leaf_base (p starts at (leaf_base + i)/2 with
-            // i < leaf_base and only halves), so 2p + 1 < 2 leaf_base =
-            // nodes.len().
+        assert!(
+            self.leaf_base + i < 4 * self.nodes.len() && self.leaf_base == self.nodes.len() + 2
+        );
+        let mut s = self.leaf_base + i;
+        while s > ROOT {
+            s = parent(s);
+            // SAFETY: s is the parent of a node below 4 nodes.len(), so
+            // ROOT ≤ s ≤ nodes.len() + 1 and the groups s >> 2 ≤ s − 2 <
+            // nodes.len() exist.
             unsafe {
-                let w =
-                    (*self.nodes.get_unchecked(2 * p)).min(*self.nodes.get_unchecked(2 * p + 1));
-                let node = self.nodes.get_unchecked_mut(p);
+                let w = Self::group_min(self.nodes.get_unchecked(s - 2));
+                let node = self
+                    .nodes
+                    .get_unchecked_mut(s >> 2)
+                    .0
+                    .get_unchecked_mut(s & 3);
                 if *node == w {
                     break;
                 }
                 *node = w;
             }
-            p >>= 1;
         }
     }
 
@@ -235,25 +302,31 @@ impl Engine {
     /// goes to the root without testing for an early exit.
     #[inline]
     pub(super) fn update_tree_from_top(&mut self, i: usize) {
-        assert!(i < self.leaf_base && self.nodes.len() == 2 * self.leaf_base);
-        let mut p = (self.leaf_base + i) >> 1;
-        while p >= 1 {
-            // SAFETY: as in `update_tree`, 1 ≤ p < leaf_base.
+        assert!(
+            self.leaf_base + i < 4 * self.nodes.len() && self.leaf_base == self.nodes.len() + 2
+        );
+        let mut s = self.leaf_base + i;
+        while s > ROOT {
+            s = parent(s);
+            // SAFETY: as in `update_tree`.
             unsafe {
-                let w =
-                    (*self.nodes.get_unchecked(2 * p)).min(*self.nodes.get_unchecked(2 * p + 1));
-                *self.nodes.get_unchecked_mut(p) = w;
+                let w = Self::group_min(self.nodes.get_unchecked(s - 2));
+                *self
+                    .nodes
+                    .get_unchecked_mut(s >> 2)
+                    .0
+                    .get_unchecked_mut(s & 3) = w;
             }
-            p >>= 1;
         }
     }
 
     /// Time of the next calendar entry (∞ if none).
     pub fn next_event_time(&self) -> f64 {
-        decode_key(self.nodes[1]).0
+        decode_key(self.top()).0
     }
 }
 
 // The per-disk records keep their sizes (memory per disk, issue 27).
 const _: () = assert!(std::mem::size_of::<Sched>() == 32);
 const _: () = assert!(std::mem::size_of::<Disk>() == 64);
+const _: () = assert!(std::mem::size_of::<Group>() == 64);

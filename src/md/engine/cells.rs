@@ -502,7 +502,7 @@ impl Engine {
             self.link(i)?;
         }
         for i in 0..n {
-            self.nodes[self.leaf_base + i] = self.leaf_key(i);
+            self.set_leaf(i, self.leaf_key(i));
         }
         self.build_tree();
         self.reorder_at = self.st.events + REORDER_EVENTS_PER_DISK * n as u64;

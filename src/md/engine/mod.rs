@@ -220,8 +220,9 @@ pub struct Engine {
     /// Per-disk schedule record (cell, predicted events, slot in the cell
     /// record), storage order.
     pub(crate) sc: Vec<Sched>,
-    // calendar: tournament tree of calendar keys over 2n nodes, leaves at
-    // leaf_base + i with leaf_base = n (node p = min of 2p and 2p + 1)
+    // calendar: 4-ary tournament tree of calendar keys in 64-byte groups
+    // (node s = min of group s − 2; leaves at leaf_base + i; see
+    // `calendar::tree_layout`)
     leaf_base: usize,
     /// Event count at which the storage order is next refreshed.
     reorder_at: u64,
@@ -231,7 +232,7 @@ pub struct Engine {
     /// a cell record is found by a scan of the record instead of its
     /// stored slot.
     lookahead: bool,
-    nodes: Vec<u128>,
+    nodes: Vec<calendar::Group>,
     pub(crate) sched: Option<SampleState>,
     pub(crate) ke0: f64,
     /// Stale calendar entries discarded (diagnostic for the benchmark; not
@@ -290,7 +291,7 @@ impl Engine {
     /// and no events.
     pub(crate) fn skeleton(cfg: MdConfig, st: State, m: i32) -> Engine {
         let n = st.n;
-        let leaf_base = n.max(1);
+        let (leaf_base, groups) = calendar::tree_layout(n);
         let (origin, periodic) = match st.geom {
             Geom::Annulus { r_ext, .. } => (-r_ext, false),
             Geom::Box { .. } => (0.0, true),
@@ -309,7 +310,7 @@ impl Engine {
             next_regrid: u64::MAX,
             sc: vec![Sched::EMPTY; n],
             leaf_base,
-            nodes: vec![u128::MAX; 2 * leaf_base],
+            nodes: vec![calendar::Group([u128::MAX; 4]); groups],
             reorder_at: 0,
             lookahead: n >= calendar::LOOKAHEAD_MIN_DISKS,
             sched: None,
@@ -494,7 +495,7 @@ impl Engine {
             self.reorder()
                 .expect("re-linking the disks of a consistent state cannot fail");
         }
-        let (te, kind, a, b, owner) = decode_key(self.nodes[1]);
+        let (te, kind, a, b, owner) = decode_key(self.top());
         if !(te <= t_limit) || te == f64::INFINITY {
             return None;
         }
@@ -768,7 +769,7 @@ impl Engine {
     /// lower external id, higher external id). `None` if no event is left.
     pub fn step_physical(&mut self) -> Option<(f64, u64, usize, usize)> {
         loop {
-            let (_, _, a, b, _) = decode_key(self.nodes[1]);
+            let (_, _, a, b, _) = decode_key(self.top());
             let (kind, _, _) = self.step(f64::INFINITY)?;
             if kind == KIND_PAIR {
                 return Some((self.st.time, kind, a, b));
@@ -818,7 +819,7 @@ impl Engine {
             + std::mem::size_of::<Sched>() // events, slot
             + 4 // inv
             + 16 * 2; // view buffers
-        let tree = 2 * self.leaf_base * std::mem::size_of::<u128>();
+        let tree = std::mem::size_of_val(self.nodes.as_slice());
         (
             (per_disk * self.st.n + tree) as f64 / self.st.n as f64,
             (self.cells.len() + self.rec_of.len()) * 4,
