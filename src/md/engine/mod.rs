@@ -36,9 +36,11 @@
 //!   word). Crossing prediction and calendar keys use conditional moves:
 //!   a disk's direction and whether a neighbour approaches are coin flips
 //!   that a branch predictor cannot learn.
-//! * **Calendar.** A tournament tree of 2N nodes over the disks (leaf = the
-//!   disk's earliest event; node p = min of 2p and 2p + 1; O(log N) per
-//!   update with early exit, no allocation after construction). Each node
+//! * **Calendar.** A 4-ary tournament tree of ≈ 4N/3 nodes over the disks
+//!   (leaf = the disk's earliest event; node s = min of its four children,
+//!   which fill one 64-byte group, so an update reads one cache line per
+//!   level, log₄ N levels, with early exit; no allocation after
+//!   construction; `calendar::tree_layout`). Each node
 //!   is one u128 key (16 bytes; time bits, kind, ids, owner bit) whose
 //!   integer order is the total event order: time, then kind (pair < inner
 //!   wall < outer wall < crossing; samples are handled outside), then ids.
