@@ -159,3 +159,49 @@ fn wide_records_grow_and_regrids_keep_the_event_sequence() {
     );
     c.audit_full().expect("audit clean");
 }
+
+#[test]
+fn calendar_layout_gives_every_internal_node_four_children() {
+    use calendar::{ROOT, parent, tree_layout};
+    for n in 0..200 {
+        let (leaf_base, groups) = tree_layout(n);
+        let slots = 4 * groups;
+        // n leaves fit, with at most 2 padding leaves
+        assert!(
+            leaf_base + n.max(1) <= slots && slots - (leaf_base + n) <= 3,
+            "n = {n}"
+        );
+        // the children groups of the internal nodes are groups 1 … groups − 1,
+        // each once; every leaf's path ends at the root
+        let children: Vec<usize> = (ROOT..leaf_base).map(|s| s - 2).collect();
+        assert_eq!(children, (1..groups).collect::<Vec<_>>(), "n = {n}");
+        for s in 4..slots {
+            assert_eq!(parent(s) - 2, s >> 2, "n = {n}, s = {s}");
+        }
+    }
+}
+
+#[test]
+fn calendar_nodes_are_the_min_of_their_groups() {
+    let side = box_side_for_nu(301, 0.45).expect("valid density");
+    let cfg = MdConfig::new(Domain::PeriodicBox { side }, 301, 1.0, 5).expect("valid config");
+    let mut e = Engine::new(&cfg).expect("valid case");
+    for _ in 0..5000 {
+        e.step(f64::INFINITY).expect("an event is due");
+    }
+    let mut least = u128::MAX;
+    for i in 0..e.st.n {
+        let s = e.leaf_base + i;
+        assert_eq!(e.nodes[s >> 2].0[s & 3], e.leaf_key(i), "leaf {i}");
+        least = least.min(e.leaf_key(i));
+    }
+    for s in calendar::ROOT..e.leaf_base {
+        let g = e.nodes[s - 2].0;
+        assert_eq!(
+            e.nodes[s >> 2].0[s & 3],
+            g.into_iter().min().unwrap(),
+            "node {s}"
+        );
+    }
+    assert_eq!(e.top(), least);
+}
