@@ -271,6 +271,13 @@ impl Engine {
     /// ancestors then are too).
     #[inline]
     pub(super) fn update_tree(&mut self, i: usize) {
+        self.replay::<true>(i);
+    }
+
+    /// The walk of [`Self::update_tree`] (`EARLY_EXIT`) and of
+    /// [`Self::update_tree_from_top`] (to the root).
+    #[inline(always)]
+    fn replay<const EARLY_EXIT: bool>(&mut self, i: usize) {
         assert!(
             self.leaf_base + i < 4 * self.nodes.len() && self.leaf_base == self.nodes.len() + 2
         );
@@ -287,7 +294,7 @@ impl Engine {
                     .get_unchecked_mut(s >> 2)
                     .0
                     .get_unchecked_mut(s & 3);
-                if *node == w {
+                if EARLY_EXIT && *node == w {
                     break;
                 }
                 *node = w;
@@ -302,22 +309,7 @@ impl Engine {
     /// goes to the root without testing for an early exit.
     #[inline]
     pub(super) fn update_tree_from_top(&mut self, i: usize) {
-        assert!(
-            self.leaf_base + i < 4 * self.nodes.len() && self.leaf_base == self.nodes.len() + 2
-        );
-        let mut s = self.leaf_base + i;
-        while s > ROOT {
-            s = parent(s);
-            // SAFETY: as in `update_tree`.
-            unsafe {
-                let w = Self::group_min(self.nodes.get_unchecked(s - 2));
-                *self
-                    .nodes
-                    .get_unchecked_mut(s >> 2)
-                    .0
-                    .get_unchecked_mut(s & 3) = w;
-            }
-        }
+        self.replay::<false>(i);
     }
 
     /// Time of the next calendar entry (∞ if none).

@@ -138,15 +138,8 @@ fn wide_records_grow_and_regrids_keep_the_event_sequence() {
     // (6 241 cells for 60 disks: the records are a pool, and the gather
     // still returns exactly each block's members)
     assert!(c.pooled());
-    let mut buf = vec![0u32; c.gather_buf.len()];
+    assert_gather_finds_the_block(&c, "pooled records");
     for i in 0..c.st.n {
-        let cells = c.block(c.st.d[i].cx, c.st.d[i].cy);
-        let len = c.gather(&cells, &mut buf, i);
-        let mut got = buf[..len].to_vec();
-        let mut want: Vec<u32> = cells.iter().flat_map(|&k| c.members(k).to_vec()).collect();
-        got.sort_unstable();
-        want.sort_unstable();
-        assert_eq!(got, want, "pooled records, disk {i}");
         let own = c.cell_index(c.st.d[i].cx, c.st.d[i].cy).expect("inside");
         assert!(c.members(own).contains(&(i as u32)));
     }
