@@ -860,8 +860,10 @@ mod tests {
     #[test]
     fn hydro_case_maps_the_state_and_has_a_growing_mode() {
         let c = small_case(2);
-        // μ from Λ' at the centre-accessible radius, N from f
-        assert_eq!(c.mu, mu_of(CANDIDATE.lambda, 100.5));
+        // μ = 1 − 3Λ'/(2π R'²) at the centre-accessible radius
+        // R' = R_int + 1/2, Λ' = 10⁴; N from f
+        let r = 100.5f64;
+        assert_eq!(c.mu, 1.0 - 3.0 * 1e4 / (2.0 * std::f64::consts::PI * r * r));
         assert_eq!(
             c.n,
             crate::md::config::n_from_f(CANDIDATE.f, 100.0, CANDIDATE.omega).unwrap()

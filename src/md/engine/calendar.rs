@@ -238,14 +238,25 @@ impl Engine {
     /// The calendar's top: the least key (the next event).
     #[inline(always)]
     pub(super) fn top(&self) -> u128 {
-        self.nodes[0].0[ROOT]
+        self.node(ROOT)
+    }
+
+    /// Node s of the calendar tree: slot s & 3 of group s >> 2.
+    #[inline(always)]
+    pub(super) fn node(&self, s: usize) -> u128 {
+        self.nodes[s >> 2].0[s & 3]
+    }
+
+    /// [`Self::node`], to write.
+    #[inline(always)]
+    fn node_mut(&mut self, s: usize) -> &mut u128 {
+        &mut self.nodes[s >> 2].0[s & 3]
     }
 
     /// Set disk i's leaf (not the tree above it).
     #[inline(always)]
     pub(super) fn set_leaf(&mut self, i: usize, key: u128) {
-        let s = self.leaf_base + i;
-        self.nodes[s >> 2].0[s & 3] = key;
+        *self.node_mut(self.leaf_base + i) = key;
     }
 
     /// Least key of group g (the children of node g + 2): one cache line,
@@ -260,8 +271,7 @@ impl Engine {
     /// children of s lie above s.
     pub(crate) fn build_tree(&mut self) {
         for s in (ROOT..self.leaf_base).rev() {
-            let w = Self::group_min(&self.nodes[s - 2]);
-            self.nodes[s >> 2].0[s & 3] = w;
+            *self.node_mut(s) = Self::group_min(&self.nodes[s - 2]);
         }
     }
 

@@ -12,8 +12,9 @@ pub(super) const REORDER_EVENTS_PER_DISK: u64 = 32;
 /// A grid with more than this many cells per disk keeps a pool of N + 1
 /// records (only occupied cells hold one, through a 4-byte map per cell)
 /// instead of one record per cell: e.g. the annulus at Ω = 5, N = 3000
-/// with cells one diameter wide over its bounding square (16 cells per
-/// disk, 20-byte records: 246 → 83 bytes per disk). Denser grids keep one
+/// on cells 1.15 diameters wide over its bounding square (12 cells per
+/// disk, 20-byte records: grid 246 → 69 bytes per disk, `validate bench
+/// md`). Denser grids keep one
 /// record per cell (no indirection in the scans of the dense box). The
 /// layout never changes a result (the scans' result does not depend on
 /// where a record lives or on slot order).

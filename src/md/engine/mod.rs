@@ -219,8 +219,8 @@ pub struct Engine {
     /// Event count at which the annulus grid's cost model is next
     /// evaluated ([`REGRID_EVENTS_PER_DISK`]; checkpointed).
     pub(crate) next_regrid: u64,
-    /// Per-disk schedule record (cell, predicted events, slot in the cell
-    /// record), storage order.
+    /// Per-disk schedule record (predicted events, crossing direction,
+    /// slot in the cell record), storage order.
     pub(crate) sc: Vec<Sched>,
     // calendar: 4-ary tournament tree of calendar keys in 64-byte groups
     // (node s = min of group s − 2; leaves at leaf_base + i; see

@@ -184,17 +184,12 @@ fn calendar_nodes_are_the_min_of_their_groups() {
     }
     let mut least = u128::MAX;
     for i in 0..e.st.n {
-        let s = e.leaf_base + i;
-        assert_eq!(e.nodes[s >> 2].0[s & 3], e.leaf_key(i), "leaf {i}");
+        assert_eq!(e.node(e.leaf_base + i), e.leaf_key(i), "leaf {i}");
         least = least.min(e.leaf_key(i));
     }
     for s in calendar::ROOT..e.leaf_base {
         let g = e.nodes[s - 2].0;
-        assert_eq!(
-            e.nodes[s >> 2].0[s & 3],
-            g.into_iter().min().unwrap(),
-            "node {s}"
-        );
+        assert_eq!(e.node(s), g.into_iter().min().unwrap(), "node {s}");
     }
     assert_eq!(e.top(), least);
 }
