@@ -719,17 +719,14 @@ fn read_checkpoint(path: &Path) -> Result<RunState, Error> {
 pub const BENCH_WARMUP_CPP: f64 = 20.0;
 /// Timed length of each benchmark case, collisions per particle.
 pub const BENCH_TIMED_CPP: f64 = 300.0;
-/// Target: collisions per second in the periodic box N = 4096, ν = 0.45.
-pub const TARGET_BOX_RATE: f64 = 3.0e6;
-/// Target: cost per collision at N = 50 000 over that at N = 500 (issue
-/// 11; the 1.5 of issue 3 is memory-bound on this hardware).
-pub const TARGET_COST_RATIO: f64 = 2.5;
-/// Target: engine bytes per disk, cell grid included.
+/// Target: cost per collision at N = 50 176 over that at N = 4096, dense
+/// box (issue 27).
+pub const TARGET_COST_RATIO: f64 = 2.0;
+/// Target: engine bytes per disk, cell grid included (issue 27).
 pub const TARGET_BYTES_PER_DISK: f64 = 250.0;
-/// Target: calendar events per collision on every paper case.
-pub const TARGET_PAPER_EVENTS: f64 = 3.0;
-/// Target: collisions per second of every paper case over the dense box.
-pub const TARGET_PAPER_RATE_RATIO: f64 = 0.6;
+/// Target: collisions per second of every paper case over the dense box
+/// N = 4096 (issue 27).
+pub const TARGET_PAPER_RATE_RATIO: f64 = 0.5;
 
 /// A benchmark target and whether it was met.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -746,17 +743,17 @@ pub struct BenchTarget {
     pub met: bool,
 }
 
-/// The targets of issues 3 and 11 from the benchmark rows (matched by N
-/// and geometry: the 4096-disk dense box, the 500- and 50 000-disk boxes,
-/// each paper annulus row, all rows for memory). A missing row gives an
-/// unmet target with value 0.
+/// The in-run targets of issue 27 from the benchmark rows (matched by N
+/// and geometry: the 4096- and 50 176-disk dense boxes, each paper
+/// annulus row, all rows for memory). A missing row gives an unmet target
+/// with value 0. The speed-ups over older builds are the targets of
+/// `--against` ([`super::bench_ab`]).
 pub fn bench_targets(rows: &[crate::md::bench::BenchRow]) -> Vec<BenchTarget> {
     let boxed = |n: usize| {
         rows.iter()
             .find(|r| r.n == n && r.case.starts_with("box") && r.nu > 0.4)
     };
-    let rate = boxed(4096).map_or(0.0, |r| r.collisions_per_second);
-    let ratio = match (boxed(500), boxed(50_000)) {
+    let ratio = match (boxed(4096), boxed(50_176)) {
         (Some(a), Some(b)) if a.ns_per_collision > 0.0 => b.ns_per_collision / a.ns_per_collision,
         _ => f64::INFINITY,
     };
@@ -765,14 +762,7 @@ pub fn bench_targets(rows: &[crate::md::bench::BenchRow]) -> Vec<BenchTarget> {
     let bytes = rows.iter().map(with_grid).fold(0.0, f64::max);
     let mut out = vec![
         BenchTarget {
-            name: "collisions/s, box N=4096 nu=0.45".into(),
-            value: rate,
-            relation: "≥".into(),
-            target: TARGET_BOX_RATE,
-            met: rate >= TARGET_BOX_RATE,
-        },
-        BenchTarget {
-            name: "cost per collision N=50000 / N=500".into(),
+            name: "cost per collision N=50176 / N=4096".into(),
             value: if ratio.is_finite() { ratio } else { 0.0 },
             relation: "≤".into(),
             target: TARGET_COST_RATIO,
@@ -781,24 +771,16 @@ pub fn bench_targets(rows: &[crate::md::bench::BenchRow]) -> Vec<BenchTarget> {
         BenchTarget {
             name: "bytes per disk incl. grid (max over cases)".into(),
             value: bytes,
-            relation: "<".into(),
+            relation: "≤".into(),
             target: TARGET_BYTES_PER_DISK,
-            met: bytes > 0.0 && bytes < TARGET_BYTES_PER_DISK,
+            met: bytes > 0.0 && bytes <= TARGET_BYTES_PER_DISK,
         },
     ];
     for (omega, n) in crate::md::bench::PAPER_CASES {
         let row = rows.iter().find(|r| {
             r.n == n && r.case.starts_with("paper") && r.case.contains(&format!("Omega={omega} "))
         });
-        let ev = row.map_or(f64::INFINITY, |r| r.events_per_collision);
         let rr = row.map_or(0.0, |r| r.rate_over_dense_box);
-        out.push(BenchTarget {
-            name: format!("events/collision, paper N={n} Omega={omega}"),
-            value: if ev.is_finite() { ev } else { 0.0 },
-            relation: "≤".into(),
-            target: TARGET_PAPER_EVENTS,
-            met: ev <= TARGET_PAPER_EVENTS,
-        });
         out.push(BenchTarget {
             name: format!("rate / dense box, paper N={n} Omega={omega}"),
             value: rr,
@@ -808,6 +790,21 @@ pub fn bench_targets(rows: &[crate::md::bench::BenchRow]) -> Vec<BenchTarget> {
         });
     }
     out
+}
+
+/// The speed-up targets of the `--against` rows, one per case and build.
+pub fn ab_targets(rows: &[super::bench_ab::AbRow]) -> Vec<BenchTarget> {
+    rows.iter()
+        .flat_map(|r| {
+            r.against.iter().map(|o| BenchTarget {
+                name: format!("speed-up over {}, {}", o.binary, r.case),
+                value: o.speedup,
+                relation: "≥".into(),
+                target: o.target,
+                met: o.error.is_none() && o.speedup >= o.target,
+            })
+        })
+        .collect()
 }
 
 /// Issue 21: the transport tallies may cost the hydro-limit comparison
@@ -820,16 +817,31 @@ pub const COST_REPETITIONS: usize = 3;
 /// The file `validate bench md` writes into `--out-dir`.
 pub const BENCH_MD_JSON: &str = "bench-md.json";
 
+/// What `validate bench md --against` adds: the other builds, the
+/// alternated rounds per case, whether to show progress.
+#[derive(Debug, Clone, Copy)]
+pub struct AbPlan<'a> {
+    /// Other `validate` binaries (none: no A/B part).
+    pub against: &'a [PathBuf],
+    /// Alternated rounds per case.
+    pub repetitions: usize,
+    /// Progress lines on stderr.
+    pub progress: bool,
+}
+
 /// `validate bench md`: [`crate::md::bench::run_bench`] (warm-up
 /// [`BENCH_WARMUP_CPP`], timed [`BENCH_TIMED_CPP`] collisions per particle,
-/// one core) as a table with the targets of issue 3; writes
-/// `bench-md.json` (rows, targets, build profile) into `out_dir` if given,
-/// atomically. A benchmark, not a test: exit code 0 whether or not the
-/// targets are met (the table and JSON say which).
+/// one core) as a table, then, with `--against`, the A/B cases of
+/// [`super::bench_ab`] against the other builds, and the targets of issue
+/// 27; writes `bench-md.json` (rows, A/B rows, targets, build profile)
+/// into `out_dir` if given, atomically. A benchmark, not a test: exit
+/// code 0 whether or not the targets are met (the table and JSON say
+/// which).
 ///
 /// # Errors
-/// Engine errors; [`Error::Io`] writing the JSON.
-pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
+/// Engine errors; [`Error::Io`] writing the JSON or if another build's
+/// run fails.
+pub fn bench(out_dir: Option<&Path>, ab: &AbPlan<'_>) -> Result<u8, Error> {
     let rows = crate::md::bench::run_bench(BENCH_WARMUP_CPP, BENCH_TIMED_CPP)?;
     let release = !cfg!(debug_assertions);
     println!(
@@ -855,13 +867,29 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
         target: TARGET_TRANSPORT_COST,
         met: worst < TARGET_TRANSPORT_COST,
     });
+    let ab_rows = if ab.against.is_empty() {
+        Vec::new()
+    } else {
+        let me = std::env::current_exe().map_err(|source| Error::Io {
+            path: "the running validate binary".into(),
+            source,
+        })?;
+        let rows = super::bench_ab::run_ab(&me, ab.against, ab.repetitions, ab.progress)?;
+        println!(
+            "bench md --against ({} alternated rounds per case; whole `md run` child, CPU time, the fastest round; speedup = other / this)",
+            ab.repetitions
+        );
+        print!("{}", super::bench_ab::table(&rows));
+        targets.extend(ab_targets(&rows));
+        rows
+    };
     println!(
-        "{:<48} {:>12} {:>12} {:>5}",
+        "{:<64} {:>12} {:>12} {:>5}",
         "target", "measured", "target", "met"
     );
     for t in &targets {
         println!(
-            "{:<48} {:>12.4e} {:>2}{:>10.4e} {:>5}",
+            "{:<64} {:>12.4e} {:>2}{:>10.4e} {:>5}",
             t.name,
             t.value,
             t.relation,
@@ -881,6 +909,7 @@ pub fn bench(out_dir: Option<&Path>) -> Result<u8, Error> {
             "timed_cpp": BENCH_TIMED_CPP,
             "rows": rows,
             "transport_cost": cost,
+            "against": ab_rows,
             "targets": targets,
         });
         let text =

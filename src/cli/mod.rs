@@ -7,6 +7,7 @@
 use clap::{Parser, Subcommand, ValueEnum};
 
 pub mod args;
+pub mod bench_ab;
 pub mod compare_hydro;
 pub mod completions;
 pub mod error;
@@ -87,6 +88,15 @@ pub struct BenchArgs {
     /// (`bench-hydro.json`, `bench-md.json`).
     #[arg(long)]
     pub out_dir: Option<std::path::PathBuf>,
+    /// MD only: also time the cases of issue 27 with this other build of
+    /// `validate` (e.g. one built at another commit), alternated with this
+    /// one in the same run, and print the speed-ups (repeatable).
+    #[arg(long, value_name = "BIN")]
+    pub against: Vec<std::path::PathBuf>,
+    /// Alternated rounds per case of `--against` (each build's fastest
+    /// counts).
+    #[arg(long, default_value_t = bench_ab::AB_REPETITIONS)]
+    pub repetitions: usize,
 }
 
 /// Benchmark targets.
@@ -186,10 +196,29 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
                 }
             }
             plan.check()?;
+            if !a.against.is_empty() && !md_on {
+                return Err(crate::InvalidParameter::new(
+                    "--against",
+                    a.against[0].display(),
+                    "only with `bench md` or `bench all` (it times MD runs)",
+                )
+                .into());
+            }
+            if md_on {
+                bench_ab::check_binaries(&a.against)?;
+                if a.repetitions == 0 {
+                    return Err(crate::InvalidParameter::new("--repetitions", 0, "≥ 1").into());
+                }
+            }
             // Both run even if the first fails to write its file.
             let dir = a.out_dir.as_deref();
             let hydro = hydro_on.then(|| hydro::bench(dir));
-            let md = md_on.then(|| md::bench(dir));
+            let ab = md::AbPlan {
+                against: &a.against,
+                repetitions: a.repetitions,
+                progress: v.status(),
+            };
+            let md = md_on.then(|| md::bench(dir, &ab));
             let mut code = 0;
             for r in [hydro, md].into_iter().flatten() {
                 code = code.max(r?);

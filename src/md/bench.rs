@@ -4,7 +4,7 @@
 //! Cases (issue 3): the periodic box at N = 4096, ν = 0.45 (elastic hard
 //! disks); the paper's annulus N = 5267, Ω = 4, R_int = 22, μ = 0.92
 //! (thermal inner, elastic outer); the periodic box at ν = 0.45 with
-//! N = 500, 5 000 and 50 000; the large dilute annulus of check 11's
+//! N = 529, 5 041 and 50 176 ([`BOX_SIZES`]); the large dilute annulus of check 11's
 //! quench, N = 86 295 ([`QUENCH_CASE`], issue 27), timed for
 //! [`QUENCH_TIMED_CPP`] only. Each case is initialised, warmed up for
 //! `warmup_cpp` collisions per particle (not timed), then timed over
@@ -73,6 +73,11 @@ pub const PAPER_CASES: [(f64, usize); 5] = [
     (4.0, 5267),
 ];
 
+/// The dense boxes (ν = 0.45) of the cost-versus-N rows besides N = 4096:
+/// issue 27's sizes (23², 71², 224², the square-lattice boxes of the
+/// side-by-side runs with the peer code).
+pub const BOX_SIZES: [usize; 3] = [529, 5041, 50_176];
+
 /// The large dilute annulus of check 11's hydrodynamic quench
 /// (`md_quench_hydrodynamic_long`: Ω = 1.25, R_int = 1040, f = 0.0391,
 /// μ = 0.986769, N = 86 295), from the uniform start: the one case past
@@ -121,14 +126,9 @@ pub fn cases() -> Result<Vec<BenchCase>, MdError> {
         ));
     }
     out.push(("box N=4096 nu=0.034".into(), boxed(4096, 0.034)?, 0.0, None));
-    out.push(("box N=500 nu=0.45".into(), boxed(500, 0.45)?, 0.0, None));
-    out.push(("box N=5000 nu=0.45".into(), boxed(5000, 0.45)?, 0.0, None));
-    out.push((
-        "box N=50000 nu=0.45".into(),
-        boxed(50_000, 0.45)?,
-        0.0,
-        None,
-    ));
+    for n in BOX_SIZES {
+        out.push((format!("box N={n} nu=0.45"), boxed(n, 0.45)?, 0.0, None));
+    }
     let (omega, r_int, n, mu) = QUENCH_CASE;
     out.push((
         format!("quench annulus N={n} Omega={omega} R_int={r_int}"),
