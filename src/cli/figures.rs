@@ -164,6 +164,7 @@ pub(super) fn series(
         y,
         err,
         points,
+        colour: None,
     }
 }
 
@@ -427,14 +428,22 @@ fn quench_dispersion(golden: &Path) -> Result<Figure, Error> {
             .map(|(v, e)| v.is_finite().then_some((v, e)))
             .collect();
         let (x, y, e) = crate::scenes::md_quench::dispersion_points(&k, &rates, g_max);
-        points.push(series(&format!("MD, {state}"), x, y, Some(e), true));
-        lines.push(series(
-            &format!("hydro ideal wall, {state}"),
-            k,
-            ideal.iter().map(|g| g / g_max).collect(),
-            None,
-            false,
-        ));
+        // the MD points and the hydro curve of one state share a colour
+        let colour = Some(points.len());
+        points.push(Series {
+            colour,
+            ..series(&format!("MD, {state}"), x, y, Some(e), true)
+        });
+        lines.push(Series {
+            colour,
+            ..series(
+                &format!("hydro ideal wall, {state}"),
+                k,
+                ideal.iter().map(|g| g / g_max).collect(),
+                None,
+                false,
+            )
+        });
         sources.push(csv_source(&p, &t));
     }
     points.extend(lines);

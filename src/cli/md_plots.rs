@@ -24,6 +24,7 @@ fn line(label: &str, x: Vec<f64>, y: Vec<f64>) -> Series {
         y,
         err: None,
         points: false,
+        colour: None,
     }
 }
 
@@ -69,6 +70,7 @@ pub fn plots(r: &MdResult, head: &str) -> Vec<Plot> {
                 y: p.density.clone(),
                 err: Some(p.error.clone()),
                 points: true,
+                colour: None,
             },
         ));
     }
@@ -86,6 +88,7 @@ pub fn plots(r: &MdResult, head: &str) -> Vec<Plot> {
                 y: s.value.clone(),
                 err: Some(s.error.clone()),
                 points: true,
+                colour: None,
             },
         );
         p.series.push(line(

@@ -23,6 +23,7 @@ fn md_points(label: &str, r: &[f64], p: &RadialProfile, scale: f64) -> Series {
         y,
         err: Some(e),
         points: true,
+        colour: None,
     }
 }
 
@@ -52,6 +53,7 @@ pub fn profile_plots(
                 y: pick(row).clone(),
                 err: None,
                 points: false,
+                colour: None,
             })
             .collect()
     };

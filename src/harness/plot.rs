@@ -95,6 +95,7 @@ mod tests {
                 y: vec![1.0, 2.0],
                 err: Some(vec![0.5, f64::NAN]),
                 points: true,
+                colour: None,
             }],
         };
         let f = plot_csv(&p, &[("scene", "s".into())]);

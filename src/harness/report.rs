@@ -568,6 +568,7 @@ pub fn write_plots(r: &Report, dir: &Path) -> Result<Vec<PathBuf>, HarnessError>
                     y: pts.iter().map(|w| w.error).collect(),
                     err: None,
                     points: true,
+                    colour: None,
                 });
             }
         }

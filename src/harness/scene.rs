@@ -210,6 +210,12 @@ pub struct Series {
     pub err: Option<Vec<f64>>,
     /// Draw as points (true) or a line (false).
     pub points: bool,
+    /// Palette index of the colour ([`crate::plot::PALETTE`], modulo its
+    /// length), so that series of one state share it (MD points and the
+    /// model's curve); `None`: by position among the series, like the
+    /// marker and the dash, which always go by position.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub colour: Option<usize>,
 }
 
 /// A plot of a scene, written as SVG beside the report.

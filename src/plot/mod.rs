@@ -181,6 +181,17 @@ pub fn look(k: usize) -> (RGBColor, (Marker, bool), Dash) {
     )
 }
 
+/// The look of series `s` at position `k`: [`look`]`(k)`, with the
+/// colour of its palette index where it names one ([`Series::colour`]).
+fn series_look(k: usize, s: &crate::harness::scene::Series) -> (RGBColor, (Marker, bool), Dash) {
+    let (colour, mk, dash) = look(k);
+    (
+        s.colour.map_or(colour, |c| PALETTE[c % PALETTE.len()]),
+        mk,
+        dash,
+    )
+}
+
 /// Nominal px → drawing units.
 pub fn px(v: f64) -> i32 {
     (v * SCALE as f64).round() as i32
@@ -1089,7 +1100,7 @@ where
     let cap = px(MARKER_R + 1.0);
     let mut short_bars = 0usize;
     for (k, (s, d)) in plot.series.iter().zip(data).enumerate() {
-        let (colour, (mk, filled), dash) = look(k);
+        let (colour, (mk, filled), dash) = series_look(k, s);
         if s.points {
             for &(x, y, _) in d {
                 let c = chart.backend_coord(&(x, y));
@@ -1132,7 +1143,7 @@ where
         .iter()
         .enumerate()
         .map(|(k, s)| {
-            let (colour, mk, dash) = look(k);
+            let (colour, mk, dash) = series_look(k, s);
             LegendEntry {
                 label: s.label.clone(),
                 colour,
@@ -1182,21 +1193,21 @@ pub(crate) mod tests {
                     x: vec![1.0, 2.0, 3.0],
                     y: vec![0.1, 0.2, 0.35],
                     err: Some(vec![0.01, 0.001, 0.02]),
-                    points: true,
+                    points: true, colour: None,
                 },
                 Series {
                     label: "hydro".into(),
                     x: vec![1.0, 1.5, 2.0, 2.5, 3.0],
                     y: vec![0.1, 0.15, 0.2, 0.27, 0.33],
                     err: None,
-                    points: false,
+                    points: false, colour: None,
                 },
                 Series {
                     label: "other".into(),
                     x: vec![1.0, 3.0],
                     y: vec![0.12, 0.3],
                     err: None,
-                    points: false,
+                    points: false, colour: None,
                 },
             ],
         }
@@ -1361,6 +1372,27 @@ pub(crate) mod tests {
             .filter(|l| l.contains("#0072B2") && l.contains("polyline"))
             .count();
         assert_eq!(paths, 9);
+    }
+
+    /// A series may name its palette colour, so that the MD points and the
+    /// model curve of one state pair up; marker and dash still go by
+    /// position. Without it, colours go by position.
+    #[test]
+    fn a_series_can_share_the_colour_of_another() {
+        let count = |s: &str, hex: &str| s.lines().filter(|l| l.contains(hex)).count();
+        let mut p = plot(false);
+        p.series.truncate(2);
+        let hex = |c: RGBColor| format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2);
+        let (first, second) = (hex(PALETTE[0]), hex(PALETTE[1]));
+        let s = render_svg(&p).unwrap();
+        assert!(count(&s, &second) > 0, "by position the line has colour 1");
+        p.series[1].colour = Some(0);
+        let s = render_svg(&p).unwrap();
+        assert_eq!(count(&s, &second), 0, "the line takes colour 0");
+        assert!(count(&s, &first) > 2);
+        // an index past the palette wraps around
+        p.series[1].colour = Some(PALETTE.len() + 1);
+        assert!(count(&render_svg(&p).unwrap(), &second) > 0);
     }
 
     /// Issue 26: series differ without colour: ten point series by

@@ -599,6 +599,7 @@ fn branch_series(label: &str, b: &Branch) -> Vec<Series> {
         y: b.points.iter().map(|q| q.a1sq).collect(),
         err: None,
         points: false,
+        colour: None,
     }];
     if let Some(f) = b.folds.first() {
         v.push(Series {
@@ -607,6 +608,7 @@ fn branch_series(label: &str, b: &Branch) -> Vec<Series> {
             y: vec![f.a1sq],
             err: None,
             points: true,
+            colour: None,
         });
     }
     v
@@ -695,6 +697,7 @@ fn phase_plot(
         y: pts.iter().map(|p| p.1).collect(),
         err: None,
         points,
+        colour: None,
     };
     let bin = |border| -> Vec<(f64, f64)> {
         rows.iter()

@@ -154,6 +154,7 @@ impl Scene for Fig1 {
                         y: z.iter().map(|v| 1.0 / v).collect(),
                         err: None,
                         points: false,
+                        colour: None,
                     }],
                 });
             }

@@ -345,6 +345,7 @@ impl Scene for KmaxScaling {
                             y: fit.points.iter().map(|p| p.1).collect(),
                             err: None,
                             points: true,
+                            colour: None,
                         },
                         Series {
                             label: "a + b√Λ".into(),
@@ -356,6 +357,7 @@ impl Scene for KmaxScaling {
                                 .collect(),
                             err: None,
                             points: false,
+                            colour: None,
                         },
                     ],
                 });

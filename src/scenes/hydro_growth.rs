@@ -284,6 +284,7 @@ fn dispersions(out: &mut SceneOutput, ctx: &SceneContext) {
                         y: g.clone(),
                         err: None,
                         points: true,
+                        colour: None,
                     }],
                 });
                 out.golden.push(gamma_table(gname.into(), "k [1]", ks, g));
@@ -380,6 +381,7 @@ fn fastest_mode(out: &mut SceneOutput, ctx: &SceneContext) {
             y: ks.clone(),
             err: None,
             points: true,
+            colour: None,
         }],
     });
     let det = |rtol| GoldenRule::Deterministic { rtol };
@@ -458,6 +460,7 @@ fn gamma_of_f(out: &mut SceneOutput, ctx: &SceneContext) {
                     y: g.clone(),
                     err: None,
                     points: false,
+                    colour: None,
                 });
                 out.golden.push(gamma_table(
                     format!("gamma_of_f_omega{omega}"),

@@ -370,6 +370,7 @@ fn diagram(grid: &[Vec<Option<Borders>>], onsets: &[Option<(f64, f64)>]) -> Plot
             y,
             err: None,
             points: false,
+            colour: None,
         });
     }
     for (label, sep) in [
@@ -392,6 +393,7 @@ fn diagram(grid: &[Vec<Option<Borders>>], onsets: &[Option<(f64, f64)>]) -> Plot
             y,
             err: None,
             points: true,
+            colour: None,
         });
     }
     Plot {

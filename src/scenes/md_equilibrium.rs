@@ -469,6 +469,7 @@ fn velocity_plot(comps: &[f64]) -> Option<Plot> {
                 y,
                 err: Some(e),
                 points: true,
+                colour: None,
             },
             Series {
                 label: "Maxwellian exp(−v²/2)/√(2π)".into(),
@@ -476,6 +477,7 @@ fn velocity_plot(comps: &[f64]) -> Option<Plot> {
                 x: fine,
                 err: None,
                 points: false,
+                colour: None,
             },
         ],
     })
@@ -553,6 +555,7 @@ fn golden_and_plot(
         y: opt(&p.value),
         err: Some(opt(&p.error)),
         points: true,
+        colour: None,
     };
     let mut series = vec![pts("n(r)/n_c", pr)];
     if let Some(tp) = &temp.profile {

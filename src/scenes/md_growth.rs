@@ -399,6 +399,7 @@ fn slowing_down_plot(
                 y: th,
                 err: None,
                 points: false,
+                colour: None,
             },
             Series {
                 label: "hydro 1/|γ₀(k=1)|, temperature jump".into(),
@@ -406,6 +407,7 @@ fn slowing_down_plot(
                 y: tj,
                 err: None,
                 points: false,
+                colour: None,
             },
             Series {
                 label: "MD τ (10 blocks)".into(),
@@ -413,6 +415,7 @@ fn slowing_down_plot(
                 y: tau_md,
                 err: Some(tau_err),
                 points: true,
+                colour: None,
             },
         ],
     });
@@ -513,6 +516,7 @@ fn growth_checks(out: &mut SceneOutput, f: f64, g: f64, runs: &[Vec<f64>]) {
                 y: m,
                 err: None,
                 points: true,
+                colour: None,
             },
             Series {
                 label: "(8/N) e^{2γ₀(t − t_a)} (hydro)".into(),
@@ -520,6 +524,7 @@ fn growth_checks(out: &mut SceneOutput, f: f64, g: f64, runs: &[Vec<f64>]) {
                 y: pred,
                 err: None,
                 points: false,
+                colour: None,
             },
         ],
     });

@@ -540,6 +540,7 @@ impl HydroLimit {
                 y: d.y.clone(),
                 err: Some(d.e.clone()),
                 points: true,
+                colour: None,
             });
             let Some((fitted, p_lin)) = fit(&x, &d) else {
                 fit_lines.push(format!("  {}: no fit (non-positive error)", d.label));
@@ -760,6 +761,7 @@ fn binwise_limits(
                         y: l.profile.iter().map(|p| p.1).collect(),
                         err: Some(l.profile.iter().map(|p| p.2).collect()),
                         points: true,
+                        colour: None,
                     });
                 }
             }

@@ -414,6 +414,7 @@ fn ratio_plot(ok: &[Measured]) -> Plot {
             y: rows.iter().map(|m| m.ratio.0).collect(),
             err: Some(rows.iter().map(|m| m.ratio.1).collect()),
             points: true,
+            colour: None,
         }
     };
     Plot {
@@ -432,6 +433,7 @@ fn ratio_plot(ok: &[Measured]) -> Plot {
                 y: vec![1.0, 1.0],
                 err: None,
                 points: false,
+                colour: None,
             },
         ],
     }

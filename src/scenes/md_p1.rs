@@ -224,6 +224,7 @@ impl P1Case {
                         .collect(),
                 ),
                 points: true,
+                colour: None,
             }],
         });
     }
@@ -260,6 +261,7 @@ impl P1Case {
                 y: p1.density.clone(),
                 err: Some(p1.error.clone()),
                 points: true,
+                colour: None,
             }],
         });
     }

@@ -306,6 +306,7 @@ fn golden_and_plots(out: &mut SceneOutput, md_pts: &(Vec<f64>, Vec<f64>, Vec<f64
             y,
             err: None,
             points: false,
+            colour: None,
         }
     };
     let dev = |f: &dyn Fn(f64) -> Option<f64>| -> Vec<f64> {
@@ -334,6 +335,7 @@ fn golden_and_plots(out: &mut SceneOutput, md_pts: &(Vec<f64>, Vec<f64>, Vec<f64
                 y: md_pts.1.clone(),
                 err: Some(md_pts.2.clone()),
                 points: true,
+                colour: None,
             },
         ],
     });
@@ -352,6 +354,7 @@ fn golden_and_plots(out: &mut SceneOutput, md_pts: &(Vec<f64>, Vec<f64>, Vec<f64
                 y: dev(&pade),
                 err: Some(rel_err.clone()),
                 points: true,
+                colour: None,
             },
             Series {
                 label: "MD vs Henderson".into(),
@@ -359,6 +362,7 @@ fn golden_and_plots(out: &mut SceneOutput, md_pts: &(Vec<f64>, Vec<f64>, Vec<f64
                 y: dev(&hend),
                 err: Some(rel_err),
                 points: true,
+                colour: None,
             },
         ],
     });

@@ -375,6 +375,7 @@ impl Profile {
                     y: opt(&prof.value),
                     err: Some(opt(&prof.error)),
                     points: true,
+                    colour: None,
                 },
                 Series {
                     label: "hydrostatics, centre-accessible mapping".into(),
@@ -382,6 +383,7 @@ impl Profile {
                     y: hm,
                     err: None,
                     points: false,
+                    colour: None,
                 },
                 Series {
                     label: "hydrostatics, nominal wall-to-wall".into(),
@@ -389,6 +391,7 @@ impl Profile {
                     y: hn,
                     err: None,
                     points: false,
+                    colour: None,
                 },
             ],
         });

@@ -244,7 +244,8 @@ impl Scene for Quench {
                     rate_checks(&mut out, &case, &m);
                     out.golden.push(dispersion_table(&case, &m));
                     growth_plot(&mut out, &case, &m);
-                    dispersion_series.extend(dispersion_plot_series(&case, &m));
+                    let colour = dispersion_series.len() / 3;
+                    dispersion_series.extend(dispersion_plot_series(&case, &m, colour));
                     last = Some(case);
                 }
                 Err(e) => out.checks.push(Check::error(
@@ -657,6 +658,7 @@ fn growth_plot(out: &mut SceneOutput, c: &Case, m: &Measured) {
             y: m.mean[k - 1].clone(),
             err: None,
             points: false,
+            colour: None,
         });
     }
     out.plots.push(Plot {
@@ -678,8 +680,9 @@ fn growth_plot(out: &mut SceneOutput, c: &Case, m: &Measured) {
 
 /// The dispersion plot's series of a case, in units of its γ_max (hydro,
 /// ideal wall) so that the sizes compare: MD points (those with an error
-/// below γ_max; all are in the golden table), both hydro curves.
-fn dispersion_plot_series(c: &Case, m: &Measured) -> Vec<Series> {
+/// below γ_max; all are in the golden table), both hydro curves, all three
+/// in palette colour `colour` (one per case).
+fn dispersion_plot_series(c: &Case, m: &Measured, colour: usize) -> Vec<Series> {
     let g = gamma_max(c);
     let ks: Vec<f64> = (1..=KMAX).map(|k| k as f64).collect();
     let (x, y, e) = dispersion_points(&ks, &m.gamma, g);
@@ -691,6 +694,7 @@ fn dispersion_plot_series(c: &Case, m: &Measured) -> Vec<Series> {
             y,
             err: Some(e),
             points: true,
+            colour: Some(colour),
         },
         Series {
             label: format!("hydro ideal wall, R_int = {}", c.r_int),
@@ -698,6 +702,7 @@ fn dispersion_plot_series(c: &Case, m: &Measured) -> Vec<Series> {
             y: scaled(&c.gamma_ideal),
             err: None,
             points: false,
+            colour: Some(colour),
         },
         Series {
             label: format!("hydro jump, R_int = {}", c.r_int),
@@ -705,6 +710,7 @@ fn dispersion_plot_series(c: &Case, m: &Measured) -> Vec<Series> {
             y: scaled(&c.gamma_jump),
             err: None,
             points: false,
+            colour: Some(colour),
         },
     ]
 }
@@ -815,7 +821,7 @@ fn late_stage(out: &mut SceneOutput, c: &Case, perturbation: Perturbation) -> Re
             x: times.iter().map(|t| t * g).collect(),
             y: dominant,
             err: None,
-            points: true,
+            points: true, colour: None,
         }],
     });
     let r_ext = c.r_int * c.omega;

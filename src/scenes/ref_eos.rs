@@ -198,6 +198,7 @@ fn plots(out: &mut SceneOutput) {
         y,
         err: None,
         points: false,
+        colour: None,
     };
     out.plots.push(Plot {
         name: "z".into(),

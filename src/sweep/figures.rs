@@ -42,6 +42,7 @@ fn series(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, points: bool) -> S
         y,
         err: None,
         points,
+        colour: None,
     }
 }
 

@@ -85,6 +85,7 @@ pub fn p1_series(run: &CaseRun) -> Series {
         y: run.p1.density.clone(),
         err: Some(run.p1.error.clone()),
         points: true,
+        colour: None,
     }
 }
 
@@ -211,6 +212,7 @@ pub fn a1_time_series(run: &CaseRun, len: &Lengths) -> Series {
         y,
         err: None,
         points: false,
+        colour: None,
     }
 }
 
@@ -230,6 +232,7 @@ pub fn com_series(run: &CaseRun, len: &Lengths) -> Option<Series> {
         y: com.y.iter().copied().step_by(stride).collect(),
         err: None,
         points: false,
+        colour: None,
     })
 }
 

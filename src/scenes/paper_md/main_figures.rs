@@ -357,6 +357,7 @@ fn table_i<'a>(out: &mut SceneOutput, get: &Get<'a>) {
             y: sp.value[..3].to_vec(),
             err: Some(sp.error[..3].to_vec()),
             points: true,
+            colour: None,
         });
         series.push(Series {
             label: format!("({letter}) paper"),
@@ -364,6 +365,7 @@ fn table_i<'a>(out: &mut SceneOutput, get: &Get<'a>) {
             y: paper.iter().map(|p| p.0).collect(),
             err: Some(paper.iter().map(|p| p.1).collect()),
             points: true,
+            colour: None,
         });
         figures::table_i_entries(
             out,
