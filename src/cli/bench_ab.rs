@@ -24,9 +24,9 @@ use crate::InvalidParameter;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-/// One A/B case: name, the `md run` arguments, the issue-27 speed-up
-/// target over an older build.
-pub type AbCase = (&'static str, &'static [&'static str], f64);
+/// One A/B case: name, the `md run` arguments (split at spaces), the
+/// issue-27 speed-up target over an older build.
+pub type AbCase = (&'static str, &'static str, f64);
 
 /// The A/B cases of issue 27, each about one second of this build's CPU
 /// time on the developer machine (warm-up included: the children run the
@@ -35,129 +35,42 @@ pub type AbCase = (&'static str, &'static [&'static str], f64);
 pub const AB_CASES: [AbCase; 8] = [
     (
         "box N=529 nu=0.45",
-        &[
-            "--box",
-            "--n",
-            "529",
-            "--nu",
-            "0.45",
-            "--mu",
-            "1",
-            "--warmup-cpp",
-            "0",
-            "--cpp",
-            "4000",
-            "--sample-every-cpp",
-            "4000",
-        ],
+        "--box --n 529 --nu 0.45 --mu 1 --warmup-cpp 0 --cpp 4000 --sample-every-cpp 4000",
         1.2,
     ),
     (
         "box N=4096 nu=0.45",
-        &[
-            "--box",
-            "--n",
-            "4096",
-            "--nu",
-            "0.45",
-            "--mu",
-            "1",
-            "--warmup-cpp",
-            "0",
-            "--cpp",
-            "600",
-            "--sample-every-cpp",
-            "600",
-        ],
+        "--box --n 4096 --nu 0.45 --mu 1 --warmup-cpp 0 --cpp 600 --sample-every-cpp 600",
         1.2,
     ),
     (
         "box N=50176 nu=0.45",
-        &[
-            "--box",
-            "--n",
-            "50176",
-            "--nu",
-            "0.45",
-            "--mu",
-            "1",
-            "--warmup-cpp",
-            "0",
-            "--cpp",
-            "30",
-            "--sample-every-cpp",
-            "30",
-        ],
+        "--box --n 50176 --nu 0.45 --mu 1 --warmup-cpp 0 --cpp 30 --sample-every-cpp 30",
         1.6,
     ),
     (
         "paper N=527 Omega=5",
-        &[
-            "--omega",
-            "5",
-            "--n",
-            "527",
-            "--warmup-cpp",
-            "300",
-            "--cpp",
-            "600",
-        ],
+        "--omega 5 --n 527 --warmup-cpp 300 --cpp 600",
         1.3,
     ),
     (
         "paper N=1250 Omega=6",
-        &[
-            "--omega",
-            "6",
-            "--n",
-            "1250",
-            "--warmup-cpp",
-            "300",
-            "--cpp",
-            "300",
-        ],
+        "--omega 6 --n 1250 --warmup-cpp 300 --cpp 300",
         1.3,
     ),
     (
         "paper N=562 Omega=3",
-        &[
-            "--omega",
-            "3",
-            "--n",
-            "562",
-            "--warmup-cpp",
-            "300",
-            "--cpp",
-            "900",
-        ],
+        "--omega 3 --n 562 --warmup-cpp 300 --cpp 900",
         1.3,
     ),
     (
         "paper N=3000 Omega=5",
-        &[
-            "--omega",
-            "5",
-            "--n",
-            "3000",
-            "--warmup-cpp",
-            "300",
-            "--cpp",
-            "300",
-        ],
+        "--omega 5 --n 3000 --warmup-cpp 300 --cpp 300",
         1.3,
     ),
     (
         "paper N=5267 Omega=4",
-        &[
-            "--omega",
-            "4",
-            "--n",
-            "5267",
-            "--warmup-cpp",
-            "300",
-            "--cpp",
-            "300",
-        ],
+        "--omega 4 --n 5267 --warmup-cpp 300 --cpp 300",
         1.3,
     ),
 ];
@@ -300,6 +213,7 @@ pub fn run_ab(
     }
     let mut rows = Vec::new();
     for (name, args, target) in AB_CASES {
+        let args: Vec<&str> = args.split_whitespace().collect();
         let bins: Vec<&Path> = std::iter::once(me)
             .chain(others.iter().map(PathBuf::as_path))
             .collect();
@@ -315,7 +229,7 @@ pub fn run_ab(
                 if errors[k].is_some() {
                     continue;
                 }
-                match run_child(bin, args) {
+                match run_child(bin, &args) {
                     Ok((v, secs, cpu)) => {
                         cpu_time &= cpu;
                         times[k].push(secs);
@@ -402,7 +316,7 @@ mod tests {
         use clap::Parser;
         for (name, args, target) in AB_CASES {
             let mut line = vec!["validate", "md", "run"];
-            line.extend_from_slice(args);
+            line.extend(args.split_whitespace());
             assert!(
                 crate::cli::Cli::try_parse_from(line).is_ok(),
                 "{name}: {args:?}"
