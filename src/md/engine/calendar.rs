@@ -198,8 +198,9 @@ impl Engine {
 
     /// Store disk i's best disk/wall event (time, tie key, partner counter),
     /// predict its next cell crossing, and update its leaf (not the tree
-    /// above it).
-    #[inline]
+    /// above it). Inlined into its two callers (a crossing, a full
+    /// prediction): the call would cost more than the body saves.
+    #[inline(always)]
     pub(super) fn store_leaf(&mut self, i: usize, t: f64, tie_key: u64, partner_count: u32) {
         self.sc[i].ev_t = t;
         self.sc[i].ev_tie = tie_key;
@@ -285,25 +286,40 @@ impl Engine {
     }
 
     /// The walk of [`Self::update_tree`] (`EARLY_EXIT`) and of
-    /// [`Self::update_tree_from_top`] (to the root).
+    /// [`Self::update_tree_from_top`] (to the root). Node s is slot s & 3
+    /// of group s >> 2, i.e. element s of the groups read as one array of
+    /// u128 (a group is exactly four u128, no padding), at byte 16 s: the
+    /// walk keeps that byte offset, so a node's address is no group and
+    /// slot arithmetic, and the children of s's parent are the group at
+    /// the offset rounded down to 64 bytes.
     #[inline(always)]
     fn replay<const EARLY_EXIT: bool>(&mut self, i: usize) {
-        assert!(
-            self.leaf_base + i < 4 * self.nodes.len() && self.leaf_base == self.nodes.len() + 2
-        );
-        let mut s = self.leaf_base + i;
-        while s > ROOT {
-            s = parent(s);
-            // SAFETY: s is the parent of a node below 4 nodes.len(), so
-            // ROOT ≤ s ≤ nodes.len() + 1 and the groups s >> 2 ≤ s − 2 <
-            // nodes.len() exist.
+        let len = 4 * self.nodes.len();
+        let leaf = self.leaf_base + i;
+        assert!(leaf < len);
+        let base: *mut u8 = self.nodes.as_mut_ptr().cast();
+        // byte offset of node s: 16 s (the walk keeps it in bytes: the
+        // children of s's parent are the group at o & !63, the parent
+        // (s >> 2) + 2 is at 16 (s >> 2) + 32 = (o >> 2 & !15) + 32)
+        let mut o = 16 * leaf;
+        while o > 16 * ROOT {
+            let g = o & !63;
+            o = ((o >> 2) & !15) + 32;
+            // SAFETY: `Group` is `repr(C)` over `[u128; 4]` with size 64
+            // (asserted at the end of this file), so the `nodes.len()`
+            // groups are `len` contiguous, aligned u128 and `base` may
+            // address them all (one exclusive borrow of `self.nodes` for
+            // the whole walk; the buffer is 64-aligned, g a multiple of 64
+            // and o of 16, so both reads are aligned). The first child s
+            // satisfies s < len
+            // (asserted above), so each later one does too (a parent is
+            // smaller than its child); the group g / 64 = s >> 2 <
+            // len / 4 = nodes.len() exists, and the parent (s >> 2) + 2 ≤
+            // len / 4 + 1 < len (len ≥ 4: at least one group).
             unsafe {
-                let w = Self::group_min(self.nodes.get_unchecked(s - 2));
-                let node = self
-                    .nodes
-                    .get_unchecked_mut(s >> 2)
-                    .0
-                    .get_unchecked_mut(s & 3);
+                let [a, b, c, d] = (*base.add(g).cast::<Group>()).0;
+                let w = a.min(b).min(c.min(d));
+                let node = &mut *base.add(o).cast::<u128>();
                 if EARLY_EXIT && *node == w {
                     break;
                 }

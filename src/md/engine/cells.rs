@@ -394,76 +394,15 @@ impl Engine {
         (self.m as usize) * (self.m as usize)
     }
 
-    /// Copy the members of `cells` into `buf` (each record's full capacity
-    /// is copied and the write position advances by its count, so there is
-    /// no branch on the occupancy), append disk `pad` once (so the list
-    /// splits into pairs) and return how many members were gathered.
-    #[inline(always)]
+    /// [`Records::gather`] over this engine's records.
+    #[cfg(test)]
     pub(super) fn gather(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
-        // the padded capacity is 4 for cell sides below ≈ 1.19, 8 or 12
-        // below 2 (a fixed width unrolls the copy), else fitted to the
-        // occupancy; the one-record-per-cell layout and the pool of a
-        // sparse grid of 4-slot records (cells one diameter wide over a
-        // large annulus) each get their own copy loop, so the dense box
-        // pays nothing for the pool
-        match (self.stride - 1, self.pooled()) {
-            (4, false) => self.gather_cap::<4, false>(cells, buf, pad),
-            (8, false) => self.gather_cap::<8, false>(cells, buf, pad),
-            (12, false) => self.gather_cap::<12, false>(cells, buf, pad),
-            (4, true) => self.gather_cap::<4, true>(cells, buf, pad),
-            _ => self.gather_any(cells, buf, pad),
-        }
-    }
-
-    /// [`Self::gather`] for wide records (cells of side ≥ 2, capacity
-    /// fitted to the occupancy, a multiple of 4): copies each record's
-    /// members in 4-slot chunks (no call to `memcpy` per record; the
-    /// chunks past the count are overwritten by the next record). Not
-    /// inlined: it keeps the dense path's code compact (the wide cells it
-    /// serves spend ~100 ns per event elsewhere).
-    #[inline(never)]
-    pub(super) fn gather_any(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
-        let cap = self.stride - 1;
-        assert!(cells.len() <= 9 && 9 * cap < buf.len() && cap.is_multiple_of(4));
-        let mut len = 0usize;
-        for &c in cells {
-            let base = self.record(c) * self.stride;
-            let count = (self.cells[base] as usize).min(cap);
-            let rec = &self.cells[base + 1..base + 1 + cap];
-            for k in 0..count.div_ceil(4) {
-                let (src, dst) = (&rec[4 * k..4 * k + 4], len + 4 * k);
-                buf[dst..dst + 4].copy_from_slice(src);
-            }
-            len += count;
-        }
-        buf[len] = pad as u32;
-        len
-    }
-
-    /// [`Self::gather`] for records of `CAP` member slots, pooled
-    /// (`POOL`, see [`Self::resize_records`]) or one per cell.
-    #[inline(always)]
-    pub(super) fn gather_cap<const CAP: usize, const POOL: bool>(
-        &self,
-        cells: &[usize],
-        buf: &mut [u32],
-        pad: usize,
-    ) -> usize {
-        assert!(cells.len() <= 9 && 9 * CAP < buf.len() && self.stride == CAP + 1);
-        let mut len = 0usize;
-        for &c in cells {
-            let r = if POOL { self.rec_of[c] as usize } else { c };
-            let rec = &self.cells[r * (CAP + 1)..(r + 1) * (CAP + 1)];
-            // SAFETY: `rec` has 1 + CAP slots and len ≤ 8 CAP before the
-            // last record (each step adds at most CAP), so the copy reads
-            // inside `rec` and writes below 9 CAP < buf.len().
-            unsafe {
-                std::ptr::copy_nonoverlapping(rec.as_ptr().add(1), buf.as_mut_ptr().add(len), CAP);
-            }
-            len += (rec[0] as usize).min(CAP);
-        }
-        buf[len] = pad as u32;
-        len
+        let records = Records {
+            cells: &self.cells,
+            rec_of: &self.rec_of,
+            stride: self.stride,
+        };
+        records.gather(cells, buf, pad)
     }
 
     // ------------------------------------------------------------ processing
@@ -508,5 +447,100 @@ impl Engine {
         self.build_tree();
         self.reorder_at = self.st.events + REORDER_EVENTS_PER_DISK * n as u64;
         Ok(())
+    }
+}
+
+/// The cell records of an engine, borrowed apart from its other fields
+/// (so that a scan gathers into [`Engine::gather_buf`] without moving the
+/// list out of the engine and back): the record slots, the cell → record
+/// map of a pooled grid (empty: one record per cell), and the stride.
+#[derive(Clone, Copy)]
+pub(super) struct Records<'a> {
+    pub(super) cells: &'a [u32],
+    pub(super) rec_of: &'a [u32],
+    pub(super) stride: usize,
+}
+
+impl Records<'_> {
+    /// Record of cell index `c` (as [`Engine::record`]).
+    #[inline(always)]
+    fn record(&self, c: usize) -> usize {
+        if self.rec_of.is_empty() {
+            c
+        } else {
+            self.rec_of[c] as usize
+        }
+    }
+
+    /// Copy the members of `cells` into `buf` (each record's full capacity
+    /// is copied and the write position advances by its count, so there is
+    /// no branch on the occupancy), append disk `pad` once (so the list
+    /// splits into pairs) and return how many members were gathered.
+    #[inline(always)]
+    pub(super) fn gather(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
+        // the padded capacity is 4 for cell sides below ≈ 1.19, 8 or 12
+        // below 2 (a fixed width unrolls the copy), else fitted to the
+        // occupancy; the one-record-per-cell layout and the pool of a
+        // sparse grid of 4-slot records (cells one diameter wide over a
+        // large annulus) each get their own copy loop, so the dense box
+        // pays nothing for the pool
+        match (self.stride - 1, !self.rec_of.is_empty()) {
+            (4, false) => self.gather_cap::<4, false>(cells, buf, pad),
+            (8, false) => self.gather_cap::<8, false>(cells, buf, pad),
+            (12, false) => self.gather_cap::<12, false>(cells, buf, pad),
+            (4, true) => self.gather_cap::<4, true>(cells, buf, pad),
+            _ => self.gather_any(cells, buf, pad),
+        }
+    }
+
+    /// [`Self::gather`] for wide records (cells of side ≥ 2, capacity
+    /// fitted to the occupancy, a multiple of 4): copies each record's
+    /// members in 4-slot chunks (no call to `memcpy` per record; the
+    /// chunks past the count are overwritten by the next record). Not
+    /// inlined: it keeps the dense path's code compact (the wide cells it
+    /// serves spend ~100 ns per event elsewhere).
+    #[inline(never)]
+    pub(super) fn gather_any(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
+        let cap = self.stride - 1;
+        assert!(cells.len() <= 9 && 9 * cap < buf.len() && cap.is_multiple_of(4));
+        let mut len = 0usize;
+        for &c in cells {
+            let base = self.record(c) * self.stride;
+            let count = (self.cells[base] as usize).min(cap);
+            let rec = &self.cells[base + 1..base + 1 + cap];
+            for k in 0..count.div_ceil(4) {
+                let (src, dst) = (&rec[4 * k..4 * k + 4], len + 4 * k);
+                buf[dst..dst + 4].copy_from_slice(src);
+            }
+            len += count;
+        }
+        buf[len] = pad as u32;
+        len
+    }
+
+    /// [`Self::gather`] for records of `CAP` member slots, pooled
+    /// (`POOL`, see [`Engine::resize_records`]) or one per cell.
+    #[inline(always)]
+    pub(super) fn gather_cap<const CAP: usize, const POOL: bool>(
+        &self,
+        cells: &[usize],
+        buf: &mut [u32],
+        pad: usize,
+    ) -> usize {
+        assert!(cells.len() <= 9 && 9 * CAP < buf.len() && self.stride == CAP + 1);
+        let mut len = 0usize;
+        for &c in cells {
+            let r = if POOL { self.rec_of[c] as usize } else { c };
+            let rec = &self.cells[r * (CAP + 1)..(r + 1) * (CAP + 1)];
+            // SAFETY: `rec` has 1 + CAP slots and len ≤ 8 CAP before the
+            // last record (each step adds at most CAP), so the copy reads
+            // inside `rec` and writes below 9 CAP < buf.len().
+            unsafe {
+                std::ptr::copy_nonoverlapping(rec.as_ptr().add(1), buf.as_mut_ptr().add(len), CAP);
+            }
+            len += (rec[0] as usize).min(CAP);
+        }
+        buf[len] = pad as u32;
+        len
     }
 }

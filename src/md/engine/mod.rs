@@ -412,22 +412,24 @@ impl Engine {
         // a tracked cell lies inside the grid, so its record index is
         // row-major without a check
         let m = self.m;
-        let old = (self.st.d[i].cy * m + self.st.d[i].cx) as usize;
+        // (the new cell in locals, written once: stores through the disk
+        // record would make every later read of `self.st.d` reload it)
+        let (sx, sy) = CROSS_STEP[dir];
+        let (mut cx, mut cy) = (self.st.d[i].cx, self.st.d[i].cy);
+        let old = (cy * m + cx) as usize;
         self.unlink_at(i, old);
+        cx += sx;
+        cy += sy;
         if self.periodic {
             self.st.advance(i, now);
+            if let Geom::Box { side } = self.st.geom {
+                let d = &mut self.st.d[i];
+                wrap_axis(&mut cx, &mut d.x, m, side);
+                wrap_axis(&mut cy, &mut d.y, m, side);
+            }
         }
-        let (sx, sy) = CROSS_STEP[dir];
-        self.st.d[i].cx += sx;
-        self.st.d[i].cy += sy;
-        if self.periodic
-            && let Geom::Box { side } = self.st.geom
-        {
-            let d = &mut self.st.d[i];
-            wrap_axis(&mut d.cx, &mut d.x, m, side);
-            wrap_axis(&mut d.cy, &mut d.y, m, side);
-        }
-        let (cx, cy) = (self.st.d[i].cx, self.st.d[i].cy);
+        let d = &mut self.st.d[i];
+        (d.cx, d.cy) = (cx, cy);
         let c = (cy * m + cx) as usize;
         self.link_growing_at(i, c);
         if self.is_stale(i) {
@@ -440,11 +442,13 @@ impl Engine {
         let di = self.st.d[i];
         let cells = if self.interior(cx, cy) {
             // the cell ahead and its two neighbours across the direction
-            // of motion, by fixed offsets (the cells of `newly_adjacent`)
+            // of motion, by fixed offsets (the cells of `newly_adjacent`):
+            // one step (sx, sy) ahead, ±1 row (x step) or ±1 column (y step)
+            // across
             let mi = m as isize;
-            let ahead = [1, -1, mi, -mi][dir];
-            let across = [mi, mi, 1, 1][dir];
-            let a = c as isize + ahead;
+            let (sx, sy) = (sx as isize, sy as isize);
+            let a = c as isize + sx + sy * mi;
+            let across = sx.abs() * mi + sy.abs();
             [(a - across) as usize, a as usize, (a + across) as usize]
         } else {
             newly_adjacent(cx, cy, dir).map(|(ncx, ncy)| self.neighbour_cell(ncx, ncy))

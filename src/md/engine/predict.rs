@@ -5,8 +5,9 @@ use super::*;
 
 impl Engine {
     /// Best partner of disk i among the members of `cells`, against the
-    /// running best: [`Self::gather`], then [`Self::scan`] with the minimum
-    /// image only where [`Self::needs_wrap`].
+    /// running best: [`cells::Records::gather`] into the engine's scratch
+    /// list, then [`Self::scan`] with the minimum image only where
+    /// [`Self::needs_wrap`].
     #[inline(always)]
     pub(super) fn best_in(
         &mut self,
@@ -16,14 +17,20 @@ impl Engine {
         best: &mut u128,
         pc: &mut u32,
     ) {
-        let mut buf = std::mem::take(&mut self.gather_buf);
-        let len = self.gather(cells, &mut buf, i);
+        // (the records and the scratch list are disjoint fields: no move
+        // of the list out of the engine and back)
+        let records = cells::Records {
+            cells: &self.cells,
+            rec_of: &self.rec_of,
+            stride: self.stride,
+        };
+        let len = records.gather(cells, &mut self.gather_buf, i);
+        let buf = &self.gather_buf;
         if self.needs_wrap(di.cx, di.cy) {
-            self.scan::<true>(i, di, &buf, len, best, pc);
+            self.scan::<true>(i, di, buf, len, best, pc);
         } else {
-            self.scan::<false>(i, di, &buf, len, best, pc);
+            self.scan::<false>(i, di, buf, len, best, pc);
         }
-        self.gather_buf = buf;
     }
 
     /// Best partner of disk i among the gathered disks (`cand[..len]`,
@@ -78,7 +85,12 @@ impl Engine {
         let dt = pick(x_first, tx, ty);
         let dir = pick(x_first, pick(upx, 0usize, 1), pick(upy, 2usize, 3));
         let (nx, ny) = (cx + CROSS_STEP[dir].0, cy + CROSS_STEP[dir].1);
-        let none = self.cell_index(nx, ny).is_none() || !dt.is_finite();
+        // no crossing: the next cell lies outside the annulus' grid (the
+        // periodic box wraps), or the disk is at rest on that axis pair
+        // (dt ∈ [0, ∞]: `cell_exit` is never negative or NaN)
+        let (mu, outside_x, outside_y) = (self.m as u32, nx as u32, ny as u32);
+        let outside = !self.periodic && (outside_x >= mu || outside_y >= mu);
+        let none = outside || dt == f64::INFINITY;
         let t = d.t;
         self.sc[i].cr_t = pick(none, f64::INFINITY, t + dt);
         self.sc[i].cr_dir = dir as u8;
