@@ -1,4 +1,5 @@
-//! The neighbour-scan kernel: two disk–disk contact times at once.
+//! The neighbour-scan kernel: two disk–disk contact times at once; and a
+//! disk's two cell-exit times at once.
 //!
 //! [`pair_times_x2`] is [`crate::md::state::State::pair_time`] for two
 //! partners q₀, q₁ of one disk p, evaluated in the two lanes of one SSE2
@@ -17,6 +18,10 @@
 //! t = t_r + { ∞ if b ≥ 0;  0 if c ≤ 0;  ∞ if D ≤ 0;  c / (−b + √max(D, 0)) }
 //! ```
 //! Other targets use the scalar kernel.
+//!
+//! [`cell_exits_x2`] is the crossing prediction's
+//! [`crate::md::geometry::cell_exit`] on both axes of one disk, in the
+//! two lanes the same way (one division for both axes).
 use crate::md::disk::Disk;
 
 /// Contact times (absolute) of disk `p` with `q0` and with `q1`; `side` is
@@ -78,6 +83,58 @@ pub(crate) fn pair_times_x2<const WRAP: bool>(
         let t = select(_mm_cmpge_pd(b, zero), inf, t);
         let t = _mm_add_pd(tr, t);
         (_mm_cvtsd_f64(t), _mm_cvtsd_f64(_mm_unpackhi_pd(t, t)))
+    };
+}
+
+/// [`crate::md::geometry::cell_exit`] on both axes of disk `p` in its
+/// tracked cell (cx, cy) of a grid of cells of side `s` from `origin` (on
+/// both axes), in the two lanes of one SSE2 register (lane 0: x, lane 1:
+/// y): the same IEEE operations in the same order (lower edge lo =
+/// origin + c s, upper edge lo + s, t = max((edge − x)/v, 0), +∞ for v =
+/// 0), so each lane is the scalar time, except that a zero time may carry
+/// either sign (as the scalar `f64::max` may: the crossing time t_p + Δt
+/// and the axis compare are the same for both). Returns (Δt_x, Δt_y) and
+/// whether each axis leaves by its upper edge. Conditional moves only,
+/// no branch: a disk's direction is a coin flip. Off x86-64 it is the
+/// scalar function twice.
+#[inline(always)]
+pub(crate) fn cell_exits_x2(p: &Disk, origin: f64, s: f64) -> (f64, f64, bool, bool) {
+    #[cfg(not(target_arch = "x86_64"))]
+    return {
+        let lox = origin + p.cx as f64 * s;
+        let loy = origin + p.cy as f64 * s;
+        let (tx, upx) = crate::md::geometry::cell_exit(p.x, p.vx, lox, lox + s);
+        let (ty, upy) = crate::md::geometry::cell_exit(p.y, p.vy, loy, loy + s);
+        (tx, ty, upx, upy)
+    };
+    // SAFETY: the intrinsics below only need SSE2, which every x86-64 CPU
+    // has (it is part of the target's baseline); none touches memory.
+    #[cfg(target_arch = "x86_64")]
+    return unsafe {
+        use std::arch::x86_64::*;
+        // (`_mm_set_pd` takes the high lane first; i32 → f64 is exact)
+        let c = _mm_cvtepi32_pd(_mm_set_epi32(0, 0, p.cy, p.cx));
+        let sv = _mm_set1_pd(s);
+        let lo = _mm_add_pd(_mm_set1_pd(origin), _mm_mul_pd(c, sv));
+        let hi = _mm_add_pd(lo, sv);
+        let v = _mm_set_pd(p.vy, p.vx);
+        let zero = _mm_setzero_pd();
+        let up = _mm_cmpgt_pd(v, zero);
+        let select = |mask: __m128d, yes: __m128d, no: __m128d| {
+            _mm_or_pd(_mm_and_pd(mask, yes), _mm_andnot_pd(mask, no))
+        };
+        let edge = select(up, hi, lo);
+        // max(q, 0) is q if q > 0, else 0 (also for a NaN q, as the
+        // scalar `max`)
+        let t = _mm_max_pd(_mm_div_pd(_mm_sub_pd(edge, _mm_set_pd(p.y, p.x)), v), zero);
+        let t = select(_mm_cmpeq_pd(v, zero), _mm_set1_pd(f64::INFINITY), t);
+        let bits = _mm_movemask_pd(up);
+        (
+            _mm_cvtsd_f64(t),
+            _mm_cvtsd_f64(_mm_unpackhi_pd(t, t)),
+            bits & 1 != 0,
+            bits & 2 != 0,
+        )
     };
 }
 
@@ -162,6 +219,33 @@ mod tests {
         ] {
             let (t, _) = pair_times_x2::<true>(&p, &q, &q, 9.7);
             assert_eq!(t.to_bits(), pair_time(&p, &q, 9.7).to_bits());
+        }
+    }
+
+    #[test]
+    fn cell_exits_are_the_scalar_cell_exit_on_each_axis() {
+        let mut u = crate::md::geometry::uniforms(0x9e37_79b9_7f4a_7c15);
+        let scalar = |x: f64, v: f64, c: i32, origin: f64, s: f64| {
+            let lo = origin + c as f64 * s;
+            crate::md::geometry::cell_exit(x, v, lo, lo + s)
+        };
+        // equal bits, but a zero time of either sign (see the doc)
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a == 0.0 && b == 0.0);
+        for k in 0..200_000 {
+            let (origin, s) = (-20.0 * u(), 0.5 + 12.0 * u());
+            let (cx, cy) = ((u() * 40.0) as i32, (u() * 40.0) as i32);
+            // inside the cell, on an edge, or past it by round-off; at
+            // rest, slow, or fast on each axis
+            let pos = |c: i32, w: f64| origin + (c as f64 + w) * s;
+            let w = |r: f64| [r, 0.0, 1.0, -1e-15, 1.0 + 1e-15][k % 5];
+            let vel = |r: f64| [4.0 * r - 2.0, 0.0, -0.0, 1e-300, -1e-300][(k / 5) % 5];
+            let mut p = disk(pos(cx, w(u())), pos(cy, w(u())), vel(u()), vel(u()), 0.0);
+            (p.cx, p.cy) = (cx, cy);
+            let (tx, ty, upx, upy) = cell_exits_x2(&p, origin, s);
+            let (sx, sux) = scalar(p.x, p.vx, cx, origin, s);
+            let (sy, suy) = scalar(p.y, p.vy, cy, origin, s);
+            assert!(same(tx, sx) && upx == sux, "{p:?} {origin} {s}: {tx} {sx}");
+            assert!(same(ty, sy) && upy == suy, "{p:?} {origin} {s}: {ty} {sy}");
         }
     }
 }

@@ -485,10 +485,10 @@ impl Records<'_> {
         // large annulus) each get their own copy loop, so the dense box
         // pays nothing for the pool
         match (self.stride - 1, !self.rec_of.is_empty()) {
-            (4, false) => self.gather_cap::<4, false>(cells, buf, pad),
-            (8, false) => self.gather_cap::<8, false>(cells, buf, pad),
-            (12, false) => self.gather_cap::<12, false>(cells, buf, pad),
-            (4, true) => self.gather_cap::<4, true>(cells, buf, pad),
+            (4, false) => self.gather_cap::<4, 5, false>(cells, buf, pad),
+            (8, false) => self.gather_cap::<8, 9, false>(cells, buf, pad),
+            (12, false) => self.gather_cap::<12, 13, false>(cells, buf, pad),
+            (4, true) => self.gather_cap::<4, 5, true>(cells, buf, pad),
             _ => self.gather_any(cells, buf, pad),
         }
     }
@@ -518,20 +518,24 @@ impl Records<'_> {
         len
     }
 
-    /// [`Self::gather`] for records of `CAP` member slots, pooled
+    /// [`Self::gather`] for records of `CAP` member slots (`STRIDE` =
+    /// CAP + 1 slots with the count), pooled
     /// (`POOL`, see [`Engine::resize_records`]) or one per cell.
     #[inline(always)]
-    pub(super) fn gather_cap<const CAP: usize, const POOL: bool>(
+    pub(super) fn gather_cap<const CAP: usize, const STRIDE: usize, const POOL: bool>(
         &self,
         cells: &[usize],
         buf: &mut [u32],
         pad: usize,
     ) -> usize {
-        assert!(cells.len() <= 9 && 9 * CAP < buf.len() && self.stride == CAP + 1);
+        const { assert!(STRIDE == CAP + 1) };
+        assert!(cells.len() <= 9 && 9 * CAP < buf.len() && self.stride == STRIDE);
+        // the records as fixed arrays: one bounds check per record
+        let (records, _) = self.cells.as_chunks::<STRIDE>();
         let mut len = 0usize;
         for &c in cells {
             let r = if POOL { self.rec_of[c] as usize } else { c };
-            let rec = &self.cells[r * (CAP + 1)..(r + 1) * (CAP + 1)];
+            let rec = &records[r];
             // SAFETY: `rec` has 1 + CAP slots and len ≤ 8 CAP before the
             // last record (each step adds at most CAP), so the copy reads
             // inside `rec` and writes below 9 CAP < buf.len().

@@ -90,7 +90,7 @@ use crate::md::sample::{Observer, SampleView};
 use crate::md::state::{
     self, Disk, Geom, KIND_CROSS, KIND_INNER, KIND_OUTER, KIND_PAIR, State, tie,
 };
-use crate::md::{MdError, geometry, grid, kernel};
+use crate::md::{MdError, grid, kernel};
 use serde::{Deserialize, Serialize};
 
 mod audit;

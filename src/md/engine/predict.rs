@@ -76,18 +76,16 @@ impl Engine {
         use std::hint::select_unpredictable as pick;
         let d = &self.st.d[i];
         let (cx, cy) = (d.cx, d.cy);
-        let lox = self.origin + cx as f64 * self.s;
-        let loy = self.origin + cy as f64 * self.s;
-        // conditional moves only: the direction of a disk is a coin flip
-        let (tx, upx) = geometry::cell_exit(d.x, d.vx, lox, lox + self.s);
-        let (ty, upy) = geometry::cell_exit(d.y, d.vy, loy, loy + self.s);
+        // both axes' `geometry::cell_exit` at once; conditional moves only:
+        // the direction of a disk is a coin flip
+        let (tx, ty, upx, upy) = kernel::cell_exits_x2(d, self.origin, self.s);
         let x_first = tx <= ty;
         let dt = pick(x_first, tx, ty);
         let dir = pick(x_first, pick(upx, 0usize, 1), pick(upy, 2usize, 3));
         let (nx, ny) = (cx + CROSS_STEP[dir].0, cy + CROSS_STEP[dir].1);
         // no crossing: the next cell lies outside the annulus' grid (the
         // periodic box wraps), or the disk is at rest on that axis pair
-        // (dt ∈ [0, ∞]: `cell_exit` is never negative or NaN)
+        // (dt ∈ [0, ∞]: an exit time is never negative or NaN)
         let (mu, outside_x, outside_y) = (self.m as u32, nx as u32, ny as u32);
         let outside = !self.periodic && (outside_x >= mu || outside_y >= mu);
         let none = outside || dt == f64::INFINITY;
