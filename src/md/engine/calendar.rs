@@ -67,11 +67,11 @@ impl Sched {
 #[inline(always)]
 pub(super) fn calendar_key(t: f64, tie_word: u64, owner: usize) -> u128 {
     let kind = state::tie_kind(tie_word);
-    let (a, b) = state::tie_ids(tie_word);
-    let low = (kind << 62)
-        | ((a as u64) << 32)
-        | ((b as u64) << 2)
-        | u64::from(kind == KIND_PAIR && owner == b);
+    let (_, b) = state::tie_ids(tie_word);
+    // the tie word is kind << 60 | a << 30 | b (30-bit fields), so shifted
+    // by 2 it is bits 63..2 above: kind << 62 | a << 32 | b << 2 (for any
+    // word: the shift drops the same kind bits the layout has no room for)
+    let low = (tie_word << 2) | u64::from(kind == KIND_PAIR && owner == b);
     let low = std::hint::select_unpredictable(tie_word == u64::MAX, u64::MAX, low);
     ((t.to_bits() as u128) << 64) | low as u128
 }
