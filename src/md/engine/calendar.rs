@@ -48,6 +48,17 @@ impl Sched {
             state::tie(KIND_CROSS, id, self.cr_dir as usize),
         )
     }
+
+    /// Calendar key of disk `id` with this record: the earlier of its
+    /// crossing and its disk/wall event.
+    #[inline(always)]
+    pub(super) fn key(&self, id: usize) -> u128 {
+        // the key order is the event order (time, tie word), so the earlier
+        // event is the smaller key; no branch on which one it is
+        let cross = calendar_key(self.cr_t, self.cr_tie(id), id);
+        let event = calendar_key(self.ev_t, self.ev_tie, id);
+        std::hint::select_unpredictable(cross < event, cross, event)
+    }
 }
 
 /// Calendar key of a disk's earliest event: one `u128` whose integer order
@@ -202,11 +213,14 @@ impl Engine {
     /// prediction): the call would cost more than the body saves.
     #[inline(always)]
     pub(super) fn store_leaf(&mut self, i: usize, t: f64, tie_key: u64, partner_count: u32) {
-        self.sc[i].ev_t = t;
-        self.sc[i].ev_tie = tie_key;
-        self.sc[i].ev_pc = partner_count;
-        self.predict_cross(i);
-        self.set_leaf(i, self.leaf_key(i));
+        let (cr_t, cr_dir) = self.next_cross(i);
+        let id = self.st.d[i].id as usize;
+        // the key from the values just written (no reload of the record)
+        let s = &mut self.sc[i];
+        (s.ev_t, s.ev_tie, s.ev_pc) = (t, tie_key, partner_count);
+        (s.cr_t, s.cr_dir) = (cr_t, cr_dir);
+        let key = s.key(id);
+        self.set_leaf(i, key);
     }
 
     /// Disk i's disk/wall event is a pair event whose partner changed
@@ -223,15 +237,10 @@ impl Engine {
     }
 
     /// Calendar key of disk i: the earlier of its crossing and its
-    /// disk/wall event.
+    /// disk/wall event ([`Sched::key`]).
     #[inline]
     pub(super) fn leaf_key(&self, i: usize) -> u128 {
-        // the key order is the event order (time, tie word), so the earlier
-        // event is the smaller key; no branch on which one it is
-        let id = self.st.d[i].id as usize;
-        let cross = calendar_key(self.sc[i].cr_t, self.sc[i].cr_tie(id), id);
-        let event = calendar_key(self.sc[i].ev_t, self.sc[i].ev_tie, id);
-        std::hint::select_unpredictable(cross < event, cross, event)
+        self.sc[i].key(self.st.d[i].id as usize)
     }
 
     // ------------------------------------------------------------- calendar

@@ -71,8 +71,10 @@ impl Engine {
         }
     }
 
-    /// Next cell crossing of disk i from its stored state.
-    pub(super) fn predict_cross(&mut self, i: usize) {
+    /// Next cell crossing of disk i from its stored state: (time, +∞ for
+    /// none; direction), as [`Sched::cr_t`] and [`Sched::cr_dir`] hold it.
+    #[inline(always)]
+    pub(super) fn next_cross(&self, i: usize) -> (f64, u8) {
         use std::hint::select_unpredictable as pick;
         let d = &self.st.d[i];
         let (cx, cy) = (d.cx, d.cy);
@@ -89,9 +91,7 @@ impl Engine {
         let (mu, outside_x, outside_y) = (self.m as u32, nx as u32, ny as u32);
         let outside = !self.periodic && (outside_x >= mu || outside_y >= mu);
         let none = outside || dt == f64::INFINITY;
-        let t = d.t;
-        self.sc[i].cr_t = pick(none, f64::INFINITY, t + dt);
-        self.sc[i].cr_dir = dir as u8;
+        (pick(none, f64::INFINITY, d.t + dt), dir as u8)
     }
 
     /// Full re-prediction of disk i: walls, all pairs in the 3×3 cells,
