@@ -48,6 +48,17 @@ impl Sched {
             state::tie(KIND_CROSS, id, self.cr_dir as usize),
         )
     }
+
+    /// Calendar key of disk `id` with this record: the earlier of its
+    /// crossing and its disk/wall event.
+    #[inline(always)]
+    pub(super) fn key(&self, id: usize) -> u128 {
+        // the key order is the event order (time, tie word), so the earlier
+        // event is the smaller key; no branch on which one it is
+        let cross = calendar_key(self.cr_t, self.cr_tie(id), id);
+        let event = calendar_key(self.ev_t, self.ev_tie, id);
+        std::hint::select_unpredictable(cross < event, cross, event)
+    }
 }
 
 /// Calendar key of a disk's earliest event: one `u128` whose integer order
@@ -67,11 +78,11 @@ impl Sched {
 #[inline(always)]
 pub(super) fn calendar_key(t: f64, tie_word: u64, owner: usize) -> u128 {
     let kind = state::tie_kind(tie_word);
-    let (a, b) = state::tie_ids(tie_word);
-    let low = (kind << 62)
-        | ((a as u64) << 32)
-        | ((b as u64) << 2)
-        | u64::from(kind == KIND_PAIR && owner == b);
+    let (_, b) = state::tie_ids(tie_word);
+    // the tie word is kind << 60 | a << 30 | b (30-bit fields), so shifted
+    // by 2 it is bits 63..2 above: kind << 62 | a << 32 | b << 2 (for any
+    // word: the shift drops the same kind bits the layout has no room for)
+    let low = (tie_word << 2) | u64::from(kind == KIND_PAIR && owner == b);
     let low = std::hint::select_unpredictable(tie_word == u64::MAX, u64::MAX, low);
     ((t.to_bits() as u128) << 64) | low as u128
 }
@@ -198,14 +209,18 @@ impl Engine {
 
     /// Store disk i's best disk/wall event (time, tie key, partner counter),
     /// predict its next cell crossing, and update its leaf (not the tree
-    /// above it).
-    #[inline]
+    /// above it). Inlined into its two callers (a crossing, a full
+    /// prediction): the call would cost more than the body saves.
+    #[inline(always)]
     pub(super) fn store_leaf(&mut self, i: usize, t: f64, tie_key: u64, partner_count: u32) {
-        self.sc[i].ev_t = t;
-        self.sc[i].ev_tie = tie_key;
-        self.sc[i].ev_pc = partner_count;
-        self.predict_cross(i);
-        self.set_leaf(i, self.leaf_key(i));
+        let (cr_t, cr_dir) = self.next_cross(i);
+        let id = self.st.d[i].id as usize;
+        // the key from the values just written (no reload of the record)
+        let s = &mut self.sc[i];
+        (s.ev_t, s.ev_tie, s.ev_pc) = (t, tie_key, partner_count);
+        (s.cr_t, s.cr_dir) = (cr_t, cr_dir);
+        let key = s.key(id);
+        self.set_leaf(i, key);
     }
 
     /// Disk i's disk/wall event is a pair event whose partner changed
@@ -222,15 +237,10 @@ impl Engine {
     }
 
     /// Calendar key of disk i: the earlier of its crossing and its
-    /// disk/wall event.
+    /// disk/wall event ([`Sched::key`]).
     #[inline]
     pub(super) fn leaf_key(&self, i: usize) -> u128 {
-        // the key order is the event order (time, tie word), so the earlier
-        // event is the smaller key; no branch on which one it is
-        let id = self.st.d[i].id as usize;
-        let cross = calendar_key(self.sc[i].cr_t, self.sc[i].cr_tie(id), id);
-        let event = calendar_key(self.sc[i].ev_t, self.sc[i].ev_tie, id);
-        std::hint::select_unpredictable(cross < event, cross, event)
+        self.sc[i].key(self.st.d[i].id as usize)
     }
 
     // ------------------------------------------------------------- calendar
@@ -285,25 +295,40 @@ impl Engine {
     }
 
     /// The walk of [`Self::update_tree`] (`EARLY_EXIT`) and of
-    /// [`Self::update_tree_from_top`] (to the root).
+    /// [`Self::update_tree_from_top`] (to the root). Node s is slot s & 3
+    /// of group s >> 2, i.e. element s of the groups read as one array of
+    /// u128 (a group is exactly four u128, no padding), at byte 16 s: the
+    /// walk keeps that byte offset, so a node's address is no group and
+    /// slot arithmetic, and the children of s's parent are the group at
+    /// the offset rounded down to 64 bytes.
     #[inline(always)]
     fn replay<const EARLY_EXIT: bool>(&mut self, i: usize) {
-        assert!(
-            self.leaf_base + i < 4 * self.nodes.len() && self.leaf_base == self.nodes.len() + 2
-        );
-        let mut s = self.leaf_base + i;
-        while s > ROOT {
-            s = parent(s);
-            // SAFETY: s is the parent of a node below 4 nodes.len(), so
-            // ROOT ≤ s ≤ nodes.len() + 1 and the groups s >> 2 ≤ s − 2 <
-            // nodes.len() exist.
+        let len = 4 * self.nodes.len();
+        let leaf = self.leaf_base + i;
+        assert!(leaf < len);
+        let base: *mut u8 = self.nodes.as_mut_ptr().cast();
+        // byte offset of node s: 16 s (the walk keeps it in bytes: the
+        // children of s's parent are the group at o & !63, the parent
+        // (s >> 2) + 2 is at 16 (s >> 2) + 32 = (o >> 2 & !15) + 32)
+        let mut o = 16 * leaf;
+        while o > 16 * ROOT {
+            let g = o & !63;
+            o = ((o >> 2) & !15) + 32;
+            // SAFETY: `Group` is `repr(C)` over `[u128; 4]` with size 64
+            // (asserted at the end of this file), so the `nodes.len()`
+            // groups are `len` contiguous, aligned u128 and `base` may
+            // address them all (one exclusive borrow of `self.nodes` for
+            // the whole walk; the buffer is 64-aligned, g a multiple of 64
+            // and o of 16, so both reads are aligned). The first child s
+            // satisfies s < len
+            // (asserted above), so each later one does too (a parent is
+            // smaller than its child); the group g / 64 = s >> 2 <
+            // len / 4 = nodes.len() exists, and the parent (s >> 2) + 2 ≤
+            // len / 4 + 1 < len (len ≥ 4: at least one group).
             unsafe {
-                let w = Self::group_min(self.nodes.get_unchecked(s - 2));
-                let node = self
-                    .nodes
-                    .get_unchecked_mut(s >> 2)
-                    .0
-                    .get_unchecked_mut(s & 3);
+                let [a, b, c, d] = (*base.add(g).cast::<Group>()).0;
+                let w = a.min(b).min(c.min(d));
+                let node = &mut *base.add(o).cast::<u128>();
                 if EARLY_EXIT && *node == w {
                     break;
                 }

@@ -5,8 +5,9 @@ use super::*;
 
 impl Engine {
     /// Best partner of disk i among the members of `cells`, against the
-    /// running best: [`Self::gather`], then [`Self::scan`] with the minimum
-    /// image only where [`Self::needs_wrap`].
+    /// running best: [`cells::Records::gather`] into the engine's scratch
+    /// list, then [`Self::scan`] with the minimum image only where
+    /// [`Self::needs_wrap`].
     #[inline(always)]
     pub(super) fn best_in(
         &mut self,
@@ -16,14 +17,20 @@ impl Engine {
         best: &mut u128,
         pc: &mut u32,
     ) {
-        let mut buf = std::mem::take(&mut self.gather_buf);
-        let len = self.gather(cells, &mut buf, i);
+        // (the records and the scratch list are disjoint fields: no move
+        // of the list out of the engine and back)
+        let records = cells::Records {
+            cells: &self.cells,
+            rec_of: &self.rec_of,
+            stride: self.stride,
+        };
+        let len = records.gather(cells, &mut self.gather_buf, i);
+        let buf = &self.gather_buf;
         if self.needs_wrap(di.cx, di.cy) {
-            self.scan::<true>(i, di, &buf, len, best, pc);
+            self.scan::<true>(i, di, buf, len, best, pc);
         } else {
-            self.scan::<false>(i, di, &buf, len, best, pc);
+            self.scan::<false>(i, di, buf, len, best, pc);
         }
-        self.gather_buf = buf;
     }
 
     /// Best partner of disk i among the gathered disks (`cand[..len]`,
@@ -64,24 +71,27 @@ impl Engine {
         }
     }
 
-    /// Next cell crossing of disk i from its stored state.
-    pub(super) fn predict_cross(&mut self, i: usize) {
+    /// Next cell crossing of disk i from its stored state: (time, +∞ for
+    /// none; direction), as [`Sched::cr_t`] and [`Sched::cr_dir`] hold it.
+    #[inline(always)]
+    pub(super) fn next_cross(&self, i: usize) -> (f64, u8) {
         use std::hint::select_unpredictable as pick;
         let d = &self.st.d[i];
         let (cx, cy) = (d.cx, d.cy);
-        let lox = self.origin + cx as f64 * self.s;
-        let loy = self.origin + cy as f64 * self.s;
-        // conditional moves only: the direction of a disk is a coin flip
-        let (tx, upx) = geometry::cell_exit(d.x, d.vx, lox, lox + self.s);
-        let (ty, upy) = geometry::cell_exit(d.y, d.vy, loy, loy + self.s);
+        // both axes' `geometry::cell_exit` at once; conditional moves only:
+        // the direction of a disk is a coin flip
+        let (tx, ty, upx, upy) = kernel::cell_exits_x2(d, self.origin, self.s);
         let x_first = tx <= ty;
         let dt = pick(x_first, tx, ty);
         let dir = pick(x_first, pick(upx, 0usize, 1), pick(upy, 2usize, 3));
         let (nx, ny) = (cx + CROSS_STEP[dir].0, cy + CROSS_STEP[dir].1);
-        let none = self.cell_index(nx, ny).is_none() || !dt.is_finite();
-        let t = d.t;
-        self.sc[i].cr_t = pick(none, f64::INFINITY, t + dt);
-        self.sc[i].cr_dir = dir as u8;
+        // no crossing: the next cell lies outside the annulus' grid (the
+        // periodic box wraps), or the disk is at rest on that axis pair
+        // (dt ∈ [0, ∞]: an exit time is never negative or NaN)
+        let (mu, outside_x, outside_y) = (self.m as u32, nx as u32, ny as u32);
+        let outside = !self.periodic && (outside_x >= mu || outside_y >= mu);
+        let none = outside || dt == f64::INFINITY;
+        (pick(none, f64::INFINITY, d.t + dt), dir as u8)
     }
 
     /// Full re-prediction of disk i: walls, all pairs in the 3×3 cells,
