@@ -197,6 +197,17 @@ pub fn check_binaries(bins: &[PathBuf]) -> Result<(), Error> {
     Ok(())
 }
 
+/// `--repetitions` must be at least 1 (each build needs one timed round).
+///
+/// # Errors
+/// [`InvalidParameter`] naming `--repetitions`.
+pub fn check_repetitions(reps: usize) -> Result<(), InvalidParameter> {
+    if reps == 0 {
+        return Err(InvalidParameter::new("--repetitions", reps, "≥ 1"));
+    }
+    Ok(())
+}
+
 /// Run the A/B cases: this binary (`me`) and `others`, `reps` alternated
 /// rounds each; progress on stderr.
 ///
@@ -208,15 +219,13 @@ pub fn run_ab(
     reps: usize,
     progress: bool,
 ) -> Result<Vec<AbRow>, Error> {
-    if reps == 0 {
-        return Err(InvalidParameter::new("--repetitions", reps, "≥ 1").into());
-    }
+    check_repetitions(reps)?;
+    let bins: Vec<&Path> = std::iter::once(me)
+        .chain(others.iter().map(PathBuf::as_path))
+        .collect();
     let mut rows = Vec::new();
     for (name, args, target) in AB_CASES {
         let args: Vec<&str> = args.split_whitespace().collect();
-        let bins: Vec<&Path> = std::iter::once(me)
-            .chain(others.iter().map(PathBuf::as_path))
-            .collect();
         let mut times = vec![Vec::new(); bins.len()];
         let mut results = vec![serde_json::Value::Null; bins.len()];
         let mut errors: Vec<Option<String>> = vec![None; bins.len()];

@@ -206,9 +206,7 @@ pub fn run(cli: Cli) -> Result<u8, crate::Error> {
             }
             if md_on {
                 bench_ab::check_binaries(&a.against)?;
-                if a.repetitions == 0 {
-                    return Err(crate::InvalidParameter::new("--repetitions", 0, "≥ 1").into());
-                }
+                bench_ab::check_repetitions(a.repetitions)?;
             }
             // Both run even if the first fails to write its file.
             let dir = a.out_dir.as_deref();

@@ -225,6 +225,8 @@ impl Scene for Quench {
     fn run(&self, ctx: &SceneContext) -> SceneOutput {
         let mut out = SceneOutput::default();
         let mut dispersion_series = Vec::new();
+        // cases in the dispersion figure so far (each gets its own colour)
+        let mut drawn = 0;
         let mut last = None;
         for &(r_int, seeds, seed0) in self.cases {
             let case = match hydro_case(self.family, r_int, seeds, seed0, ctx.perturbation) {
@@ -244,8 +246,8 @@ impl Scene for Quench {
                     rate_checks(&mut out, &case, &m);
                     out.golden.push(dispersion_table(&case, &m));
                     growth_plot(&mut out, &case, &m);
-                    let colour = dispersion_series.len() / 3;
-                    dispersion_series.extend(dispersion_plot_series(&case, &m, colour));
+                    dispersion_series.extend(dispersion_plot_series(&case, &m, drawn));
+                    drawn += 1;
                     last = Some(case);
                 }
                 Err(e) => out.checks.push(Check::error(
@@ -821,7 +823,8 @@ fn late_stage(out: &mut SceneOutput, c: &Case, perturbation: Perturbation) -> Re
             x: times.iter().map(|t| t * g).collect(),
             y: dominant,
             err: None,
-            points: true, colour: None,
+            points: true,
+            colour: None,
         }],
     });
     let r_ext = c.r_int * c.omega;
