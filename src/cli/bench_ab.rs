@@ -12,10 +12,12 @@
 //! USER_HZ = 1/100 s, which Linux fixes for user space; the wall clock
 //! where that file is unreadable, flagged in the row); a build's time is
 //! its fastest repetition. The ratio is the other build's time over this
-//! one's, so > 1 means this build is faster. Every child does the same
-//! work: the same state, the same events, the same JSON (both builds'
-//! physics columns — collisions, events, simulated time, observables —
-//! are compared and the row says whether they agree).
+//! one's, so > 1 means this build is faster. Every case stops at a fixed
+//! number of collisions per particle, so both builds do the same number of
+//! collisions of the same state; the row says whether they also follow the
+//! same trajectory ([`AbPhysics`]: a build before ee392f0, which moved the
+//! transcendental functions to libm, follows another trajectory of the
+//! same state, and its speed-up is then per collision of that trajectory).
 //!
 //! Targets (issue 27), for each `--against` build: dense boxes ≥ 1.2×,
 //! the N = 50 176 box ≥ 1.6×, each paper case ≥ 1.3×.
@@ -111,8 +113,8 @@ pub struct AbOther {
     pub speedup: f64,
     /// The issue-27 target of the speed-up.
     pub target: f64,
-    /// Collisions, events, simulated time and observables equal this build's.
-    pub same_physics: bool,
+    /// How its physics compares with this build's.
+    pub physics: AbPhysics,
     /// Why the build could not run the case (then no time and no speed-up).
     pub error: Option<String>,
 }
@@ -129,9 +131,44 @@ fn children_cpu_seconds() -> Option<f64> {
     Some(ticks as f64 / 100.0)
 }
 
-/// The physics of an `md run` JSON: collisions, events, time, observables.
-fn physics(v: &serde_json::Value) -> serde_json::Value {
-    serde_json::json!([v["collisions"], v["events"], v["time"], v["observables"]])
+/// How another build's `md run` of a case compares with this build's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AbPhysics {
+    /// Collisions, events, simulated time and observables all equal.
+    Same,
+    /// The same number of collisions, on another trajectory of the same
+    /// state (events, time or observables differ, e.g. other libm calls):
+    /// the speed-up compares equal work.
+    OtherTrajectory,
+    /// Another number of collisions (or no result): the times are not
+    /// comparable, and the target is not judged.
+    Differs,
+}
+
+impl AbPhysics {
+    /// Compare two `md run` JSON results.
+    fn of(other: &serde_json::Value, mine: &serde_json::Value) -> Self {
+        let physics = |v: &serde_json::Value| {
+            serde_json::json!([v["collisions"], v["events"], v["time"], v["observables"]])
+        };
+        if other["collisions"].is_null() || other["collisions"] != mine["collisions"] {
+            Self::Differs
+        } else if physics(other) == physics(mine) {
+            Self::Same
+        } else {
+            Self::OtherTrajectory
+        }
+    }
+
+    /// The table's word for it.
+    fn label(self) -> &'static str {
+        match self {
+            Self::Same => "same",
+            Self::OtherTrajectory => "traject.",
+            Self::Differs => "DIFFERS",
+        }
+    }
 }
 
 /// Run `bin md run ARGS` (stderr captured and dropped: older builds have
@@ -265,7 +302,7 @@ pub fn run_ab(
                     seconds_runs: times[k + 1].clone(),
                     speedup: theirs / mine,
                     target,
-                    same_physics: !failed && physics(&results[k + 1]) == physics(&results[0]),
+                    physics: AbPhysics::of(&results[k + 1], &results[0]),
                     error: errors[k + 1].clone(),
                 }
             })
@@ -289,8 +326,10 @@ pub fn table(rows: &[AbRow]) -> String {
         "{:<22} {:>10} {:>9} {:>9} {:>8} {:>7} {:>4} {:>8}  {}\n",
         "case", "coll", "this s", "other s", "speedup", "target", "met", "physics", "other build"
     );
+    let mut legend = false;
     for r in rows {
         for o in &r.against {
+            legend |= o.physics != AbPhysics::Same;
             if let Some(e) = &o.error {
                 out += &format!(
                     "{:<22} {:>10} {:>9.3} {:>9} {:>8} {:>6.2}× {:>4} {:>8}  {}: {}\n",
@@ -298,6 +337,11 @@ pub fn table(rows: &[AbRow]) -> String {
                 );
                 continue;
             }
+            let met = match o.physics {
+                AbPhysics::Differs => "-",
+                _ if o.speedup >= o.target => "yes",
+                _ => "NO",
+            };
             out += &format!(
                 "{:<22} {:>10} {:>9.3} {:>9.3} {:>8.3} {:>6.2}× {:>4} {:>8}  {}{}\n",
                 r.case,
@@ -306,12 +350,18 @@ pub fn table(rows: &[AbRow]) -> String {
                 o.seconds,
                 o.speedup,
                 o.target,
-                if o.speedup >= o.target { "yes" } else { "NO" },
-                if o.same_physics { "same" } else { "DIFFERS" },
+                met,
+                o.physics.label(),
                 o.binary,
                 if r.cpu_time { "" } else { " (wall clock)" }
             );
         }
+    }
+    if legend {
+        out += "physics: same = equal collisions, events, time and observables; traject. = the same \
+                collisions on another trajectory of the same state (e.g. a build before ee392f0's \
+                libm change; the speed-up compares equal work); DIFFERS = another collision count, \
+                times not comparable, target not judged\n";
     }
     out
 }
@@ -378,6 +428,26 @@ mod tests {
     }
 
     #[test]
+    fn physics_is_same_other_trajectory_or_different_work() {
+        let run = |coll: u64, time: f64| {
+            serde_json::json!({"collisions": coll, "events": 7, "time": time,
+                "observables": {"energy": [1.0]}, "seconds": 0.5})
+        };
+        let mine = run(100, 3.0);
+        assert_eq!(AbPhysics::of(&run(100, 3.0), &mine), AbPhysics::Same);
+        assert_eq!(
+            AbPhysics::of(&run(100, 3.1), &mine),
+            AbPhysics::OtherTrajectory
+        );
+        assert_eq!(AbPhysics::of(&run(99, 3.0), &mine), AbPhysics::Differs);
+        // a build that produced no result
+        assert_eq!(
+            AbPhysics::of(&serde_json::Value::Null, &mine),
+            AbPhysics::Differs
+        );
+    }
+
+    #[test]
     fn no_repetitions_is_bad_input() {
         let e = run_ab(Path::new("/bin/true"), &[], 0, false).unwrap_err();
         assert_eq!(e.exit_code(), 2);
@@ -397,13 +467,25 @@ mod tests {
                 seconds_runs: vec![1.1],
                 speedup: 1.1,
                 target: 1.2,
-                same_physics: false,
+                physics: AbPhysics::OtherTrajectory,
                 error: None,
             }],
             cpu_time: true,
         };
         let t = table(std::slice::from_ref(&row));
-        assert!(t.contains(" NO ") && t.contains("DIFFERS"), "{t}");
+        assert!(t.contains(" NO ") && t.contains("traject."), "{t}");
+        assert!(t.contains("another trajectory"), "the legend: {t}");
+        // another collision count: not comparable, the target not judged
+        let mut other_work = row.clone();
+        other_work.against[0].physics = AbPhysics::Differs;
+        other_work.against[0].speedup = 2.0;
+        let t = table(std::slice::from_ref(&other_work));
+        assert!(t.contains("DIFFERS") && !t.contains(" yes "), "{t}");
+        assert!(!crate::cli::md::ab_targets(&[other_work])[0].met);
+        // all the same: no legend
+        let mut same = row.clone();
+        same.against[0].physics = AbPhysics::Same;
+        assert!(!table(&[same]).contains("physics:"));
         let mut failed = row;
         failed.against[0].error = Some("unexpected argument".into());
         let t = table(&[failed]);

@@ -801,7 +801,9 @@ pub fn ab_targets(rows: &[super::bench_ab::AbRow]) -> Vec<BenchTarget> {
                 value: o.speedup,
                 relation: "≥".into(),
                 target: o.target,
-                met: o.error.is_none() && o.speedup >= o.target,
+                met: o.error.is_none()
+                    && o.physics != super::bench_ab::AbPhysics::Differs
+                    && o.speedup >= o.target,
             })
         })
         .collect()
