@@ -22,6 +22,10 @@
 //! [`cell_exits_x2`] is the crossing prediction's
 //! [`crate::md::geometry::cell_exit`] on both axes of one disk, in the
 //! two lanes the same way (one division for both axes).
+//!
+//! [`min_key`] and [`key_unless`] are the scan's running minimum of u128
+//! event keys as conditional moves that the compiler cannot turn back
+//! into jumps (whether a candidate wins is a coin flip).
 use crate::md::disk::Disk;
 
 /// Contact times (absolute) of disk `p` with `q0` and with `q1`; `side` is
@@ -138,6 +142,71 @@ pub(crate) fn cell_exits_x2(p: &Disk, origin: f64, s: f64) -> (f64, f64, bool, b
     };
 }
 
+/// The lesser of two u128 event keys, as `a.min(b)`, with no branch. LLVM
+/// turns the `min` of the scan's loop-carried running best into a jump
+/// (its x86 cmov-to-branch pass judges the conditional moves to lie on
+/// the loop's critical path, and `select_unpredictable` does not survive
+/// the split of a u128 into two registers), and that jump mispredicts on
+/// about one candidate in four: measured, the dense box and the dense
+/// paper annuli ran 13–14 % faster without it (VALIDATION.md). On x86-64
+/// one compare with borrow across both halves and two conditional moves;
+/// elsewhere `min`.
+#[inline(always)]
+pub(crate) fn min_key(a: u128, b: u128) -> u128 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let (mut lo, mut hi) = (a as u64, (a >> 64) as u64);
+        let (b_lo, b_hi) = (b as u64, (b >> 64) as u64);
+        // SAFETY: register-only arithmetic and moves: no memory, no
+        // stack, no other state than the flags (which asm may clobber).
+        unsafe {
+            std::arch::asm!(
+                // borrow of b − a over both halves: CF = 1 iff b < a
+                "cmp {b_lo}, {lo}",
+                "sbb {t}, {hi}",
+                "cmovb {lo}, {b_lo}",
+                "cmovb {hi}, {b_hi}",
+                lo = inout(reg) lo,
+                hi = inout(reg) hi,
+                b_lo = in(reg) b_lo,
+                b_hi = in(reg) b_hi,
+                t = inout(reg) b_hi => _,
+                options(pure, nomem, nostack),
+            );
+        }
+        (u128::from(hi) << 64) | u128::from(lo)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    a.min(b)
+}
+
+/// `key`, or `u128::MAX` (a key that never wins) if `skip`, with no branch
+/// (as [`min_key`]: the scan's padding test is a coin flip on short
+/// lists). On x86-64 two conditional moves; elsewhere a select.
+#[inline(always)]
+pub(crate) fn key_unless(skip: bool, key: u128) -> u128 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let (mut lo, mut hi) = (key as u64, (key >> 64) as u64);
+        // SAFETY: as in `min_key`.
+        unsafe {
+            std::arch::asm!(
+                "test {skip}, {skip}",
+                "cmovnz {lo}, {max}",
+                "cmovnz {hi}, {max}",
+                lo = inout(reg) lo,
+                hi = inout(reg) hi,
+                skip = in(reg) u64::from(skip),
+                max = in(reg) u64::MAX,
+                options(pure, nomem, nostack),
+            );
+        }
+        (u128::from(hi) << 64) | u128::from(lo)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    if skip { u128::MAX } else { key }
+}
+
 /// The scalar kernel: contact time (absolute) of disks p and q, both
 /// advanced to t_r = max(t_p, t_q), with the minimum image by `side` (+∞
 /// for none). The reference of [`pair_times_x2`]'s bitwise test, the
@@ -219,6 +288,24 @@ mod tests {
         ] {
             let (t, _) = pair_times_x2::<true>(&p, &q, &q, 9.7);
             assert_eq!(t.to_bits(), pair_time(&p, &q, 9.7).to_bits());
+        }
+    }
+
+    #[test]
+    fn the_branchless_key_minimum_and_skip_are_min_and_select() {
+        let mut u = crate::md::geometry::uniforms(0x1234_5678_9abc_def1);
+        let mut key = || {
+            // equal high halves often (equal times), and the extremes
+            let hi = [0, 1, u64::MAX, (u() * 4.0) as u64][(u() * 4.0) as usize];
+            let lo = [0, 1, u64::MAX, (u() * 1e18) as u64][(u() * 4.0) as usize];
+            (u128::from(hi) << 64) | u128::from(lo)
+        };
+        for _ in 0..100_000 {
+            let (a, b) = (key(), key());
+            assert_eq!(min_key(a, b), a.min(b), "{a:#x} {b:#x}");
+            assert_eq!(min_key(a, a), a);
+            assert_eq!(key_unless(false, a), a);
+            assert_eq!(key_unless(true, a), u128::MAX);
         }
     }
 

@@ -26,19 +26,29 @@ impl Engine {
         };
         let len = records.gather(cells, &mut self.gather_buf, i);
         let buf = &self.gather_buf;
+        let before = *best;
         if self.needs_wrap(di.cx, di.cy) {
-            self.scan::<true>(i, di, buf, len, best, pc);
+            self.scan::<true>(i, di, buf, len, best);
         } else {
-            self.scan::<false>(i, di, buf, len, best, pc);
+            self.scan::<false>(i, di, buf, len, best);
+        }
+        if *best != before {
+            // a candidate won: its counter, read once here rather than
+            // selected per candidate
+            let (a, b) = state::tie_ids(*best as u64);
+            let partner = a ^ b ^ di.id as usize;
+            *pc = self.st.d[self.st.inv[partner] as usize].count;
         }
     }
 
     /// Best partner of disk i among the gathered disks (`cand[..len]`,
-    /// with `cand[len]` = i as padding), against the running best (key,
-    /// partner counter). The result is the minimum in the total order (t,
-    /// tie word), kept as one u128 key (t ≥ 0, so its bits order like the
-    /// value), so it does not depend on the order of the candidates; the
-    /// kernel has no data-dependent branches ([`kernel::pair_times_x2`]).
+    /// with `cand[len]` = i as padding), against the running best key
+    /// (the caller reads the winner's counter). The result is the minimum
+    /// in the total order (t, tie word), kept as one u128 key (t ≥ 0, so
+    /// its bits order like the value), so it does not depend on the order
+    /// of the candidates; neither the kernel ([`kernel::pair_times_x2`])
+    /// nor the running minimum ([`kernel::min_key`]) has a data-dependent
+    /// branch.
     #[inline(always)]
     pub(super) fn scan<const WRAP: bool>(
         &self,
@@ -47,7 +57,6 @@ impl Engine {
         cand: &[u32],
         len: usize,
         best: &mut u128,
-        pc: &mut u32,
     ) {
         let side = self.st.wrap_side();
         let mut consider = |j: usize, t: f64| {
@@ -56,10 +65,11 @@ impl Engine {
             let hi = di.id.max(dj.id);
             let key =
                 ((t.to_bits() as u128) << 64) | tie(KIND_PAIR, lo as usize, hi as usize) as u128;
-            let key = if j == i { u128::MAX } else { key };
-            let better = key < *best;
-            *best = if better { key } else { *best };
-            *pc = if better { dj.count } else { *pc };
+            // conditional moves, no branch: whether the candidate is the
+            // padding (odd lists; most scans of a dilute region are short)
+            // and whether it beats the running best are coin flips, and
+            // LLVM makes both jumps unless kept from it (`kernel::min_key`)
+            *best = kernel::min_key(*best, kernel::key_unless(j == i, key));
         };
         // one bounds check for the whole list (`len` + the padding), then
         // none per pair
