@@ -753,8 +753,11 @@ pub fn bench_targets(rows: &[crate::md::bench::BenchRow]) -> Vec<BenchTarget> {
         rows.iter()
             .find(|r| r.n == n && r.case.starts_with("box") && r.nu > 0.4)
     };
+    // the dense box N = 4096 is the rows' reference: the cost ratio is the
+    // inverse of the large box's rate over it (median over rounds of the
+    // ratio within a round)
     let ratio = match (boxed(4096), boxed(50_176)) {
-        (Some(a), Some(b)) if a.ns_per_collision > 0.0 => b.ns_per_collision / a.ns_per_collision,
+        (Some(_), Some(b)) if b.rate_over_dense_box > 0.0 => 1.0 / b.rate_over_dense_box,
         _ => f64::INFINITY,
     };
     let with_grid =
@@ -844,15 +847,16 @@ pub struct AbPlan<'a> {
 /// Engine errors; [`Error::Io`] writing the JSON or if another build's
 /// run fails.
 pub fn bench(out_dir: Option<&Path>, ab: &AbPlan<'_>) -> Result<u8, Error> {
-    let rows = crate::md::bench::run_bench(BENCH_WARMUP_CPP, BENCH_TIMED_CPP)?;
+    let rows = crate::md::bench::run_bench(BENCH_WARMUP_CPP, BENCH_TIMED_CPP, ab.repetitions)?;
     let release = !cfg!(debug_assertions);
     println!(
-        "bench md ({} build; warm-up {BENCH_WARMUP_CPP} cpp, timed {BENCH_TIMED_CPP} cpp, one core; thread CPU time, two repetitions, ns/coll of the faster)",
+        "bench md ({} build; warm-up {BENCH_WARMUP_CPP} cpp, timed {BENCH_TIMED_CPP} cpp, one core; thread CPU time, {} alternated rounds, ns/coll of the fastest, /box the median of the ratios within a round)",
         if release {
             "release"
         } else {
             "debug (use --release for real numbers)"
-        }
+        },
+        ab.repetitions
     );
     print!("{}", crate::md::bench::table(&rows));
     let cost = crate::compare::cost::transport_cost(COST_REPETITIONS)?;

@@ -79,7 +79,7 @@ fn bench_targets_are_issue_27s_in_run_ratios() {
             1000.0,
             0.4,
         ),
-        row("box N=50176 nu=0.45", 50_176, 0.45, 900.0, 0.44),
+        row("box N=50176 nu=0.45", 50_176, 0.45, 900.0, 400.0 / 900.0),
     ];
     let t = bench_targets(&rows);
     let get = |name: &str| t.iter().find(|t| t.name.starts_with(name)).unwrap();

@@ -93,7 +93,9 @@ pub struct BenchArgs {
     /// one in the same run, and print the speed-ups (repeatable).
     #[arg(long, value_name = "BIN")]
     pub against: Vec<std::path::PathBuf>,
-    /// Alternated rounds per case of `--against` (each build's fastest
+    /// Alternated rounds: of the benchmark rows (every case timed once a
+    /// round; a row's fastest round counts, its ratio to the dense box is
+    /// the median within rounds) and of `--against` (each build's fastest
     /// counts).
     #[arg(long, default_value_t = bench_ab::AB_REPETITIONS)]
     pub repetitions: usize,

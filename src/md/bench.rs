@@ -6,10 +6,14 @@
 //! (thermal inner, elastic outer); the periodic box at ν = 0.45 with
 //! N = 529, 5 041 and 50 176 ([`BOX_SIZES`]); the large dilute annulus of check 11's
 //! quench, N = 86 295 ([`QUENCH_CASE`], issue 27), timed for
-//! [`QUENCH_TIMED_CPP`] only. Each case is initialised, warmed up for
-//! `warmup_cpp` collisions per particle (not timed), then timed over
-//! `timed_cpp`, twice in a row (the machine may be shared: both
-//! repetitions are reported, the faster one is the row's rate). Time is
+//! [`QUENCH_TIMED_CPP`] only. Every case is initialised and warmed up for
+//! `warmup_cpp` collisions per particle (not timed) first; then each
+//! round times every case once over `timed_cpp`, one case after the other,
+//! for `rounds` rounds. A row's rate is its fastest round; its rate over
+//! the dense box is the median over rounds of the two rates measured in
+//! the same round (the machine may be shared, and a slow spell lasts
+//! longer than a case: rounds meet it alike, where two repetitions of one
+//! case in a row put the whole case inside or outside it). Time is
 //! the CPU time of the running thread (`/proc/thread-self/schedstat`, ns;
 //! wall clock only where that file is unreadable, flagged in the row), so
 //! other processes on the machine do not inflate it. Timings are reported,
@@ -52,7 +56,8 @@ pub struct BenchRow {
     /// Cell side of the grid at the end of the run, diameters.
     pub cell_side: f64,
     /// Collisions per second over that of the dense box (the first row,
-    /// N = 4096, ν = 0.45) of the same benchmark run.
+    /// N = 4096, ν = 0.45): the median over rounds of the ratio within
+    /// one round.
     pub rate_over_dense_box: f64,
     /// TC-model firings during the timed part.
     pub tc_elastic_collisions: u64,
@@ -159,94 +164,141 @@ pub fn timed<T>(f: impl FnOnce() -> T) -> (T, f64, bool) {
     }
 }
 
-/// Run every case: warm-up `warmup_cpp`, then `timed_cpp` collisions per
-/// particle timed, twice.
+/// One case while the rounds run: its engine and what it started from.
+struct Running {
+    name: String,
+    cfg: MdConfig,
+    e: Engine,
+    warmup_cpp: f64,
+    timed_cpp: f64,
+    warm: crate::md::engine::RunSummary,
+    stale0: u64,
+    last: Option<crate::md::engine::RunSummary>,
+    runs: Vec<(u64, f64)>,
+    cpu_time: bool,
+}
+
+/// Median of a non-empty list (the mean of the middle two for an even
+/// length); 0 for an empty one.
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    let k = v.len() / 2;
+    if v.len() % 2 == 1 {
+        v[k]
+    } else {
+        0.5 * (v[k - 1] + v[k])
+    }
+}
+
+/// Run every case: warm-up `warmup_cpp` for all, then `rounds` rounds that
+/// each time every case once over `timed_cpp` collisions per particle.
 ///
 /// # Errors
-/// [`MdError::Invalid`] if `timed_cpp` is not > 0 or `warmup_cpp` < 0.
-pub fn run_bench(warmup_cpp: f64, timed_cpp: f64) -> Result<Vec<BenchRow>, MdError> {
+/// [`MdError::Invalid`] if `timed_cpp` is not > 0, `warmup_cpp` < 0 or
+/// `rounds` = 0.
+pub fn run_bench(warmup_cpp: f64, timed_cpp: f64, rounds: usize) -> Result<Vec<BenchRow>, MdError> {
     crate::InvalidParameter::check_gt("timed_cpp", timed_cpp, 0.0, "> 0 (finite)")?;
     crate::InvalidParameter::check_in("warmup_cpp", warmup_cpp, 0.0, f64::MAX, "≥ 0 (finite)")?;
-    let mut rows = Vec::new();
+    if rounds == 0 {
+        return Err(crate::InvalidParameter::new("rounds", rounds, "≥ 1").into());
+    }
+    let mut running = Vec::new();
     for (name, cfg, case_warmup, case_timed) in cases()? {
         let warmup_cpp = warmup_cpp.max(case_warmup);
-        let timed_cpp = case_timed.unwrap_or(timed_cpp);
         let mut e = Engine::new(&cfg)?;
         let warm = e.run(
             Stop::CollisionsPerParticle(warmup_cpp),
             SampleSchedule::none(),
             &mut [],
         )?;
-        let (c0, ev0, st0, tc0) = (
-            warm.collisions,
-            warm.events,
-            e.stale_events,
-            warm.tc_elastic_collisions,
-        );
-        let mut runs = Vec::new();
-        let mut cpu_time = true;
-        let mut last = warm;
-        for rep in 1..=2 {
-            let target = warmup_cpp + rep as f64 * timed_cpp;
+        running.push(Running {
+            name,
+            cfg,
+            stale0: e.stale_events,
+            e,
+            warmup_cpp,
+            timed_cpp: case_timed.unwrap_or(timed_cpp),
+            warm,
+            last: None,
+            runs: Vec::new(),
+            cpu_time: true,
+        });
+    }
+    for round in 1..=rounds {
+        for c in &mut running {
+            let target = c.warmup_cpp + round as f64 * c.timed_cpp;
             let (s, secs, cpu) = timed(|| {
-                e.run(
+                c.e.run(
                     Stop::CollisionsPerParticle(target),
                     SampleSchedule::none(),
                     &mut [],
                 )
             });
             let s = s?;
-            cpu_time &= cpu;
-            runs.push((s.collisions_this_run, secs));
-            last = s;
+            c.cpu_time &= cpu;
+            c.runs.push((s.collisions_this_run, secs));
+            c.last = Some(s);
         }
-        let (best_c, best_s) = runs
-            .iter()
-            .copied()
-            .max_by(|a, b| (a.0 as f64 / a.1).total_cmp(&(b.0 as f64 / b.1)))
-            .unwrap_or((0, 0.0));
-        let dc = (last.collisions - c0).max(1) as f64;
-        let (bpd, grid) = e.memory_bytes();
-        rows.push(BenchRow {
-            case: name,
-            n: cfg.n(),
-            nu: cfg.nu(),
-            collisions: best_c,
-            seconds: best_s,
-            collisions_per_second: best_c as f64 / best_s,
-            collisions_per_second_runs: runs.iter().map(|r| r.0 as f64 / r.1).collect(),
-            cpu_time,
-            events_per_collision: ((last.events - ev0) + (e.stale_events - st0)) as f64 / dc,
-            stale_per_collision: (e.stale_events - st0) as f64 / dc,
-            ns_per_collision: 1e9 * best_s / best_c.max(1) as f64,
-            bytes_per_disk: bpd,
-            grid_bytes: grid,
-            cell_side: e.cell_side(),
-            rate_over_dense_box: 0.0,
-            tc_elastic_collisions: last.tc_elastic_collisions - tc0,
-        });
     }
-    let dense = rows.first().map_or(0.0, |r| r.collisions_per_second);
-    for r in &mut rows {
-        r.rate_over_dense_box = if dense > 0.0 {
-            r.collisions_per_second / dense
-        } else {
-            0.0
-        };
-    }
-    Ok(rows)
+    let rate = |r: &(u64, f64)| r.0 as f64 / r.1;
+    let dense: Vec<f64> = running
+        .first()
+        .map_or(Vec::new(), |c| c.runs.iter().map(rate).collect());
+    Ok(running
+        .into_iter()
+        .map(|c| {
+            let (best_c, best_s) = c
+                .runs
+                .iter()
+                .copied()
+                .max_by(|a, b| rate(a).total_cmp(&rate(b)))
+                .unwrap_or((0, 0.0));
+            let last = c.last.as_ref().unwrap_or(&c.warm);
+            let dc = (last.collisions - c.warm.collisions).max(1) as f64;
+            let stale = c.e.stale_events - c.stale0;
+            let (bpd, grid) = c.e.memory_bytes();
+            let ratios = c
+                .runs
+                .iter()
+                .zip(&dense)
+                .filter(|&(_, &d)| d > 0.0)
+                .map(|(r, d)| rate(r) / d)
+                .collect();
+            BenchRow {
+                case: c.name,
+                n: c.cfg.n(),
+                nu: c.cfg.nu(),
+                collisions: best_c,
+                seconds: best_s,
+                collisions_per_second: best_c as f64 / best_s,
+                collisions_per_second_runs: c.runs.iter().map(rate).collect(),
+                cpu_time: c.cpu_time,
+                events_per_collision: ((last.events - c.warm.events) + stale) as f64 / dc,
+                stale_per_collision: stale as f64 / dc,
+                ns_per_collision: 1e9 * best_s / best_c.max(1) as f64,
+                bytes_per_disk: bpd,
+                grid_bytes: grid,
+                cell_side: c.e.cell_side(),
+                rate_over_dense_box: median(ratios),
+                tc_elastic_collisions: last.tc_elastic_collisions - c.warm.tc_elastic_collisions,
+            }
+        })
+        .collect())
 }
 
-/// The rows as a fixed-width table: both repetitions, events and stale
-/// entries per collision, memory.
+/// The rows as a fixed-width table: the fastest and the slowest round,
+/// events and stale entries per collision, memory.
 pub fn table(rows: &[BenchRow]) -> String {
     let mut out = format!(
         "{:<46} {:>6} {:>5} {:>10} {:>10} {:>8} {:>7} {:>7} {:>6} {:>7} {:>9} {:>7}\n",
         "case",
         "N",
         "nu",
-        "coll/s #1",
-        "coll/s #2",
+        "coll/s max",
+        "coll/s min",
         "ns/coll",
         "ev/coll",
         "stale",
@@ -256,14 +308,17 @@ pub fn table(rows: &[BenchRow]) -> String {
         "cell s"
     );
     for r in rows {
-        let rate = |k: usize| r.collisions_per_second_runs.get(k).copied().unwrap_or(0.0);
+        let runs = &r.collisions_per_second_runs;
+        let fastest = runs.iter().copied().fold(0.0, f64::max);
+        let slowest = runs.iter().copied().fold(f64::INFINITY, f64::min);
+        let slowest = if slowest.is_finite() { slowest } else { 0.0 };
         out += &format!(
             "{:<46} {:>6} {:>5.3} {:>10.3e} {:>10.3e} {:>8.1} {:>7.3} {:>7.3} {:>6.2} {:>7.1} {:>9} {:>7.3}\n",
             r.case,
             r.n,
             r.nu,
-            rate(0),
-            rate(1),
+            fastest,
+            slowest,
             r.ns_per_collision,
             r.events_per_collision,
             r.stale_per_collision,
@@ -274,4 +329,24 @@ pub fn table(rows: &[BenchRow]) -> String {
         );
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_median_of_odd_and_even_lists() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 3.0, 2.0]), 2.5);
+        assert_eq!(median(vec![0.7]), 0.7);
+        assert_eq!(median(Vec::new()), 0.0);
+    }
+
+    #[test]
+    fn no_rounds_is_bad_input_before_anything_runs() {
+        let e = run_bench(0.0, 1.0, 0).unwrap_err();
+        assert!(e.to_string().contains("rounds"), "{e}");
+        assert!(run_bench(0.0, 0.0, 2).is_err());
+    }
 }
