@@ -33,9 +33,12 @@
 //!   bitwise equal to the scalar `State::pair_time`). The minimum image
 //!   is skipped where it is a no-op (annulus, and box blocks away from the
 //!   periodic edge). The running best is one u128 key (time bits, tie
-//!   word). Crossing prediction and calendar keys use conditional moves:
-//!   a disk's direction and whether a neighbour approaches are coin flips
-//!   that a branch predictor cannot learn.
+//!   word), kept by conditional moves that the compiler cannot turn into
+//!   jumps (`kernel::min_key`; the partner's counter is read once, after
+//!   the scan). Crossing prediction and calendar keys use conditional
+//!   moves too: a disk's direction, whether a neighbour approaches and
+//!   whether it beats the best are coin flips that a branch predictor
+//!   cannot learn.
 //! * **Calendar.** A 4-ary tournament tree of ≈ 4N/3 nodes over the disks
 //!   (leaf = the disk's earliest event; node s = min of its four children,
 //!   which fill one 64-byte group, so an update reads one cache line per
