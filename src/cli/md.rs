@@ -1,9 +1,9 @@
 //! `validate md run` and `validate bench md`.
 //!
 //! Raw flags become a validated [`MdConfig`] + [`RunPlan`], then the library
-//! call [`run_md_resumable`]; the JSON result goes to `--json FILE` (written
-//! atomically: temp file + rename, so an existing output is never lost or
-//! half-written) or to stdout.
+//! call [`crate::md::observables::run_md_resumable`]; the JSON result goes
+//! to `--json FILE` (written atomically: temp file + rename, so an existing
+//! output is never lost or half-written) or to stdout.
 //!
 //! Geometry and walls:
 //! * main setting (default): thermal inner wall at T_w, outer wall elastic,
@@ -215,15 +215,15 @@ fn run_one(a: &RunArgs) -> Result<u8, Error> {
     }
 }
 
-/// Events of the probe of [`wall_event_warning`].
+/// Events of the probe of the slow-run warning (`wall_event_warning`).
 pub const PROBE_EVENTS: u64 = 200_000;
 
 /// Runs estimated to take longer than this (seconds) get a warning.
 pub const SLOW_RUN_SECONDS: f64 = 600.0;
 
-/// The estimate of [`wall_event_warning`]: events per collision (a lower
-/// bound when the probe saw no collision), the events the run needs and
-/// the seconds that takes at the probe's rate.
+/// The estimate of the slow-run warning (`wall_event_warning`): events
+/// per collision (a lower bound when the probe saw no collision), the
+/// events the run needs and the seconds that takes at the probe's rate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EventEstimate {
     /// Events per disk–disk collision.

@@ -33,8 +33,9 @@ pub struct Row {
     pub long: Option<(f64, f64)>,
 }
 
-/// The rows of Table I from the goldens `main` ([`MAIN`]) and `long`
-/// ([`LONG`]) of the folder `golden`.
+/// The rows of Table I from the goldens `main`
+/// (`paper_md_main_full.json`) and `long`
+/// (`paper_md_table_i_long_full.json`) of the folder `golden`.
 ///
 /// # Errors
 /// Bad input (exit 2) when `main` lacks a case's value.

@@ -171,7 +171,7 @@ const PANEL_PX: f64 = 400.0;
 
 /// SVG pictures (each one from [`disk_picture_svg`]) as panels of one
 /// figure, `cols` to a row, in order; each panel keeps its own viewBox
-/// (so its scale), [`PANEL_PX`] wide. A picture without a viewBox is left
+/// (so its scale), `PANEL_PX` wide. A picture without a viewBox is left
 /// out (none of [`disk_picture_svg`]'s).
 pub fn panel_grid_svg(pictures: &[String], cols: usize) -> String {
     let cols = cols.max(1);

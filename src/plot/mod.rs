@@ -807,7 +807,7 @@ pub fn legend_height(rows: &[Vec<usize>]) -> f64 {
     }
 }
 
-/// Legend rows for `entries` within `width` px ([`legend_rows`]).
+/// Legend rows for `entries` within `width` px (`legend_rows`).
 pub fn legend_layout(entries: &[LegendEntry], width: f64) -> Vec<Vec<usize>> {
     let labels: Vec<&str> = entries.iter().map(|e| e.label.as_str()).collect();
     legend_rows(&labels, width)
@@ -925,7 +925,7 @@ const FEW_DECADES: f64 = 2.5;
 /// The marks of a log axis over `[a, b]`: every m × 10^k (m = 1 … 9)
 /// inside, with whether it is labelled (10^k, every second or third one
 /// beyond 7 decades; 2 and 5 × 10^k too on an axis of fewer than
-/// [`FEW_DECADES`] decades).
+/// `FEW_DECADES` decades).
 pub fn log_ticks(a: f64, b: f64) -> Vec<(f64, bool)> {
     let decades = (b / a).log10();
     let few = decades < FEW_DECADES;

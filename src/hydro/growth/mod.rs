@@ -14,7 +14,7 @@
 //!
 //! The energy equation is the 2-D one (kinetic energy per disk `T`), so that
 //! its steady, flow-free form is the paper's `∇·(κ∇T) = I`. The operator is
-//! written out in [`operator`]; it is discretised by Chebyshev collocation
+//! written out in `operator`; it is discretised by Chebyshev collocation
 //! in r ([`cheb`]) and the generalised problem `A x = γ B x` (`B` diagonal:
 //! `1, n₀, n₀, n₀` on the equation rows, zero on the boundary rows) is
 //! reduced to a standard one by eliminating the six boundary unknowns and

@@ -13,7 +13,7 @@
 //! G̃ = ν χ(ν) = ν (1 − 7ν/16)/(1 − ν)²,   ν = π n/4
 //! ```
 //!
-//! `G̃(n)` is [`crate::hydro::constitutive::g_d`] at `Z = n_c/n` (the same
+//! `G̃(n)` is `crate::hydro::constitutive::g_d` at `Z = n_c/n` (the same
 //! function the hydrostatics uses, so the perturbation hook acts alike).
 //!
 //! # Where η and ζ come from

@@ -41,7 +41,7 @@ impl Engine {
     }
 
     /// Side of the current grid's cells, diameters (chosen by the cost
-    /// model of [`grid`]).
+    /// model of `grid`).
     pub fn cell_side(&self) -> f64 {
         self.s
     }

@@ -3,7 +3,7 @@
 //! * **Cells.** A square grid of side s ≥ 1 (+10⁻⁶ margin for round-off in
 //!   the integer-tracked cell membership), so two disks that can touch are
 //!   always in the same or adjacent cells. The side comes from the cost
-//!   model of [`grid`]: one diameter in a dense gas, several where the
+//!   model of `grid`: one diameter in a dense gas, several where the
 //!   mean free path is long (a dilute gas otherwise spends its events on
 //!   cell crossings). The annulus uses the bounding square [−R_ext, R_ext]²
 //!   (cells outside the annulus stay empty) and is re-evaluated every

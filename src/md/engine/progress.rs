@@ -6,8 +6,8 @@
 //! [`LINE_MAX_GAP_SECONDS`] without one, whichever comes first, but never
 //! within [`LINE_MIN_GAP_SECONDS`] of the previous line ([`LineSchedule`]).
 //! It says the phase, done/total, the rate and the expected time left
-//! ([`line`]). A run made of several engine calls (periodic checkpoints)
-//! keeps one schedule across them ([`Carry`]) and shows the whole run's
+//! ([`line()`]). A run made of several engine calls (periodic checkpoints)
+//! keeps one schedule across them (`Carry`) and shows the whole run's
 //! total. Progress is output only: no result depends on it.
 use std::time::Instant;
 

@@ -18,7 +18,7 @@
 //! resumable and checkpointed runs). This file holds the observables' shared
 //! types ([`ObservableKind`], [`Scalar`], [`RadialBins`], [`ObserverSet`]).
 //!
-//! A run computes only the observables it is asked for ([`RunPlan::observe`]).
+//! A run computes only the observables it is asked for (`RunPlan::observe`).
 //! Every averaged number is a [`Scalar`] (mean, standard error, effective
 //! sample count, integrated autocorrelation time, reliability flag) from
 //! [`crate::stats`]. A run that leaves fewer than 2 samples is an error,

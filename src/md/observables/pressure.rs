@@ -85,7 +85,7 @@ pub struct PressureResult {
 
 impl PressureObserver {
     /// Observer for `region`; `bins` (annulus) must equal the engine's
-    /// virial grid (see [`super::RunPlan::engine_config`]).
+    /// virial grid (see `super::RunPlan::engine_config`).
     pub fn new(region: Region, bins: Option<RadialBins>) -> Self {
         let k = bins.as_ref().map_or(0, |b| b.len());
         Self {
