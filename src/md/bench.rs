@@ -173,7 +173,9 @@ struct Running {
     timed_cpp: f64,
     warm: crate::md::engine::RunSummary,
     stale0: u64,
-    last: Option<crate::md::engine::RunSummary>,
+    /// The summary after the latest timed run (the warm-up's before the
+    /// first round).
+    last: crate::md::engine::RunSummary,
     runs: Vec<(u64, f64)>,
     cpu_time: bool,
 }
@@ -221,8 +223,8 @@ pub fn run_bench(warmup_cpp: f64, timed_cpp: f64, rounds: usize) -> Result<Vec<B
             e,
             warmup_cpp,
             timed_cpp: case_timed.unwrap_or(timed_cpp),
+            last: warm.clone(),
             warm,
-            last: None,
             runs: Vec::new(),
             cpu_time: true,
         });
@@ -240,7 +242,7 @@ pub fn run_bench(warmup_cpp: f64, timed_cpp: f64, rounds: usize) -> Result<Vec<B
             let s = s?;
             c.cpu_time &= cpu;
             c.runs.push((s.collisions_this_run, secs));
-            c.last = Some(s);
+            c.last = s;
         }
     }
     let rate = |r: &(u64, f64)| r.0 as f64 / r.1;
@@ -256,7 +258,7 @@ pub fn run_bench(warmup_cpp: f64, timed_cpp: f64, rounds: usize) -> Result<Vec<B
                 .copied()
                 .max_by(|a, b| rate(a).total_cmp(&rate(b)))
                 .unwrap_or((0, 0.0));
-            let last = c.last.as_ref().unwrap_or(&c.warm);
+            let last = &c.last;
             let dc = (last.collisions - c.warm.collisions).max(1) as f64;
             let stale = c.e.stale_events - c.stale0;
             let (bpd, grid) = c.e.memory_bytes();

@@ -47,6 +47,13 @@ pub(crate) fn tie_ids(t: u64) -> (usize, usize) {
     )
 }
 
+/// The other id of a pair tie word `t` that holds `id` (either of its two).
+#[inline]
+pub(crate) fn tie_partner(t: u64, id: usize) -> usize {
+    let (a, b) = tie_ids(t);
+    a ^ b ^ id
+}
+
 /// `(t1, k1) < (t2, k2)` in the total event order.
 #[inline]
 pub(crate) fn before(t1: f64, k1: u64, t2: f64, k2: u64) -> bool {

@@ -231,8 +231,7 @@ impl Engine {
         if state::tie_kind(k) != KIND_PAIR || k == u64::MAX {
             return false;
         }
-        let (a, b) = state::tie_ids(k);
-        let partner = if a == self.st.d[i].id as usize { b } else { a };
+        let partner = state::tie_partner(k, self.st.d[i].id as usize);
         self.st.d[self.st.inv[partner] as usize].count != self.sc[i].ev_pc
     }
 

@@ -480,8 +480,7 @@ impl Engine {
         }
         let tie_word = self.sc[i].ev_tie;
         if state::tie_kind(tie_word) == KIND_PAIR && tie_word != u64::MAX {
-            let (a, b) = state::tie_ids(tie_word);
-            let partner = a ^ b ^ self.st.d[i].id as usize;
+            let partner = state::tie_partner(tie_word, self.st.d[i].id as usize);
             if let Some(&j) = self.st.inv.get(partner) {
                 calendar::prefetch(self.st.d.as_ptr().wrapping_add(j as usize));
             }

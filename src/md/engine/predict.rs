@@ -35,8 +35,7 @@ impl Engine {
         if *best != before {
             // a candidate won: its counter, read once here rather than
             // selected per candidate
-            let (a, b) = state::tie_ids(*best as u64);
-            let partner = a ^ b ^ di.id as usize;
+            let partner = state::tie_partner(*best as u64, di.id as usize);
             *pc = self.st.d[self.st.inv[partner] as usize].count;
         }
     }
