@@ -115,12 +115,23 @@ impl Engine {
     /// upper part of their paths (the second stops where the first already
     /// left a node that is the min of its children).
     pub(super) fn predict_full_leaf(&mut self, i: usize) {
-        let (bt, bk) = self.st.wall_event(i);
-        let mut best = ((bt.to_bits() as u128) << 64) | bk as u128;
-        let mut pc = 0u32;
         let di = self.st.d[i];
         let cells = self.block(di.cx, di.cy);
+        // (t = ∞, no event): the greatest key of any event
+        let mut best = (f64::INFINITY.to_bits() as u128) << 64 | u64::MAX as u128;
+        let mut pc = 0u32;
         self.best_in(i, &di, &cells, &mut best, &mut pc);
+        if !self.periodic {
+            // the wall event after the pairs: the minimum does not depend
+            // on the order, and so the scan's running minimum does not
+            // wait for the wall's square roots and division (the dense
+            // paper annuli 4–8 % faster, VALIDATION.md)
+            let (bt, bk) = self.st.wall_event(i);
+            let wall = ((bt.to_bits() as u128) << 64) | bk as u128;
+            let wall_wins = wall < best;
+            best = kernel::min_key(best, wall);
+            pc = std::hint::select_unpredictable(wall_wins, 0, pc);
+        }
         self.store_leaf(i, f64::from_bits((best >> 64) as u64), best as u64, pc);
     }
 }
