@@ -8,9 +8,10 @@
 //! process, and the round is repeated `--repetitions` times, so that the
 //! builds alternate and a slow spell of a shared machine hits them alike.
 //! A run's time is the CPU time of the whole child (user + system, from
-//! the `cutime`/`cstime` fields of `/proc/self/stat`, in units of
-//! USER_HZ = 1/100 s, which Linux fixes for user space; the wall clock
-//! where that file is unreadable, flagged in the row); a build's time is
+//! `getrusage(RUSAGE_CHILDREN)`, in microseconds; until session 21 the
+//! `cutime`/`cstime` fields of `/proc/self/stat`, whose unit USER_HZ =
+//! 1/100 s was 2–3 % of the shortest runs; the wall clock where it fails,
+//! flagged in the row); a build's time is
 //! its fastest repetition. The ratio is the other build's time over this
 //! one's, so > 1 means this build is faster. Every case stops at a fixed
 //! number of collisions per particle, so both builds do the same number of
@@ -120,15 +121,22 @@ pub struct AbOther {
 }
 
 /// Children's CPU time so far (user + system of the waited-for children,
-/// seconds), from `/proc/self/stat`; `None` where unreadable.
+/// seconds), from `getrusage(RUSAGE_CHILDREN)` (POSIX; microseconds);
+/// `None` where it fails or off Unix.
 fn children_cpu_seconds() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/self/stat").ok()?;
-    // the command name (field 2) may hold spaces: count from after its ')'
-    let rest = &text[text.rfind(')')? + 1..];
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    // fields 16 and 17 of proc(5), i.e. 13 and 14 after the name
-    let ticks: u64 = f.get(13)?.parse::<u64>().ok()? + f.get(14)?.parse::<u64>().ok()?;
-    Some(ticks as f64 / 100.0)
+    #[cfg(unix)]
+    {
+        // SAFETY: getrusage only writes the struct it is given, which is
+        // plain data (all-zero is a valid value).
+        let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+        if unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut ru) } != 0 {
+            return None;
+        }
+        let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+        Some(seconds(ru.ru_utime) + seconds(ru.ru_stime))
+    }
+    #[cfg(not(unix))]
+    None
 }
 
 /// How another build's `md run` of a case compares with this build's.
@@ -386,10 +394,16 @@ mod tests {
 
     #[test]
     fn children_cpu_time_is_read_and_never_decreases() {
-        let a = children_cpu_seconds().expect("/proc/self/stat on Linux");
+        let a = children_cpu_seconds().expect("getrusage on Unix");
         let _ = Command::new("true").status();
-        let b = children_cpu_seconds().expect("/proc/self/stat on Linux");
+        let b = children_cpu_seconds().expect("getrusage on Unix");
         assert!(a >= 0.0 && b >= a, "{a} then {b}");
+        // a child that spins for a while is counted
+        let _ = Command::new("sh")
+            .args(["-c", "i=0; while [ $i -lt 200000 ]; do i=$((i+1)); done"])
+            .status();
+        let c = children_cpu_seconds().expect("getrusage on Unix");
+        assert!(c > b, "{b} then {c}");
     }
 
     #[test]
