@@ -223,18 +223,27 @@ impl<'g> CostModel<'g> {
     }
 }
 
-/// Upper bound on the number of disk centres in one cell of side `s`:
-/// Oler's inequality for points at mutual distance ≥ 1 in a convex region
-/// K, n ≤ (2/√3) A(K) + P(K)/2 + 1, applied to the cell widened by a
-/// round-off margin (centres may sit 1e-9 outside their tracked cell and
-/// touching disks 1e-9 closer than 1).
+/// Upper bound on the number of disk centres in one cell of side `s`,
+/// applied to the cell widened by a round-off margin (centres may sit
+/// 1e-9 outside their tracked cell and touching disks 1e-9 closer than 1)
+/// to side w: the lesser of
+/// * Oler's inequality for points at mutual distance ≥ 1 in a convex
+///   region K, n ≤ (2/√3) A(K) + P(K)/2 + 1;
+/// * k², k = ⌊w√2⌋ + 1 (pigeonhole: the k × k sub-squares of side w/k
+///   have diagonals w√2/k < 1, so each holds at most one centre). It is
+///   the tighter one for 1.17 ≲ w < √2, where it gives 4 and Oler 5 or 6
+///   (a record of 4 member slots instead of 8: e.g. the Ω = 4, N = 5267
+///   annulus on cells 1.31 wide, 3.4 cells per disk, 68 instead of 123
+///   grid bytes per disk).
 ///
 /// # References
 /// N. Oler, "An inequality in the geometry of numbers", Acta Math. 105,
 /// 19 (1961).
 pub(crate) fn cell_capacity(s: f64) -> usize {
     let w = (s + CELL_MARGIN) / (1.0 - CELL_MARGIN);
-    ((2.0 / 3f64.sqrt()) * w * w + 2.0 * w + 1.0).floor() as usize
+    let oler = ((2.0 / 3f64.sqrt()) * w * w + 2.0 * w + 1.0).floor() as usize;
+    let k = (w * std::f64::consts::SQRT_2).floor() as usize + 1;
+    oler.min(k * k)
 }
 
 #[cfg(test)]
@@ -301,5 +310,11 @@ mod tests {
         // hexagonal rows at s = 1.999: 2 + 2 (offset row at height √3/2)
         // + 2 (third row at √3 ≈ 1.732) = 6 points ≤ capacity
         assert!(cell_capacity(1.999) >= 6);
+        // below √2 at most the 4 corners (pigeonhole over the quarters,
+        // where Oler allows 5); from √2 on the 5th point at the centre
+        for s in [1.2, 1.313, 1.414] {
+            assert_eq!(cell_capacity(s), 4, "s = {s}");
+        }
+        assert!(cell_capacity(std::f64::consts::SQRT_2 + 1e-6) >= 5);
     }
 }

@@ -20,6 +20,16 @@ pub(super) const REORDER_EVENTS_PER_DISK: u64 = 32;
 /// where a record lives or on slot order).
 pub(crate) const POOL_CELLS_PER_DISK: usize = 4;
 
+/// A grid whose one record per cell would hold more than this many bytes
+/// per disk is pooled too, where the pool is smaller: the share of issue
+/// 27's budget of 250 bytes per disk left beside the 153 of the per-disk
+/// records and the calendar. Between 2.7 and 4 cells per disk one record
+/// per cell costs more: e.g. the Ω = 4, N = 5267 annulus once its grid
+/// coarsens to cells 1.31 wide (3.4 cells per disk, 36-byte records: 123
+/// bytes per disk, 276 in all, found by a one-round `validate bench md`;
+/// pooled 50).
+pub(crate) const GRID_BYTES_PER_DISK: usize = 96;
+
 /// Events per disk between two evaluations of the annulus grid's cost
 /// model ([`grid::CostModel`]); at absolute event counts, checkpointed, so
 /// a resumed run regrids at the same events as the uninterrupted one.
@@ -86,9 +96,11 @@ impl Engine {
 
     /// Records of `cap` member slots, all empty. One per cell, plus one at
     /// the end (the always-empty neighbour of edge cells in the annulus);
-    /// or, on a grid of more than [`POOL_CELLS_PER_DISK`] cells per disk, a
-    /// pool: record 0 always empty (every empty cell and the outside map
-    /// to it), records 1..=N free, linked through their first member slot.
+    /// or, on a grid of more than [`POOL_CELLS_PER_DISK`] cells per disk
+    /// or one whose records would exceed [`GRID_BYTES_PER_DISK`] (if the
+    /// pool is smaller), a pool: record 0 always empty (every empty cell
+    /// and the outside map to it), records 1..=N free, linked through
+    /// their first member slot.
     pub(super) fn resize_records(&mut self, cap: usize) {
         let cells = (self.m as usize) * (self.m as usize) + 1;
         let n = self.st.n;
@@ -96,7 +108,11 @@ impl Engine {
         self.cells.clear();
         self.rec_of.clear();
         self.free_rec = 0;
-        if cells - 1 > POOL_CELLS_PER_DISK * n {
+        // bytes of one record per cell, and of the pool with its map
+        let per_cell = 4 * cells * self.stride;
+        let pool = 4 * ((n + 1) * self.stride + cells);
+        let heavy = per_cell > GRID_BYTES_PER_DISK * n && pool < per_cell;
+        if cells - 1 > POOL_CELLS_PER_DISK * n || heavy {
             self.cells.resize((n + 1) * self.stride, 0);
             self.rec_of.resize(cells, 0);
             for r in (1..=n).rev() {

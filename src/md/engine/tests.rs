@@ -57,13 +57,16 @@ fn storage_order_never_changes_results() {
 
 #[test]
 fn every_cell_record_width_finds_every_contact() {
-    // box sides giving 4- and 8-slot cell records (side 6: 5 cells of
-    // 1.2 a side hold up to 5 centres); a candidate lost by the gather
-    // shows up as an overlap in the audit after a few collisions
-    for (side, n, width) in [(6.0, 30, 8), (12.0, 80, 4)] {
+    // box sides giving 4- and 8-slot cell records (side 7.5 on 5 cells of
+    // 1.5 a side, which hold up to 6 centres); a candidate lost by the
+    // gather shows up as an overlap in the audit after a few collisions
+    for (side, n, cells, width) in [(7.5, 30, Some(5), 8), (12.0, 80, None, 4)] {
         let mut cfg = MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 9).expect("valid config");
         cfg = cfg.with_audit(true);
         let mut e = Engine::new(&cfg).expect("valid case");
+        if let Some(m) = cells {
+            e.regrid(m);
+        }
         assert_eq!(e.stride - 1, width, "side {side}");
         let run = e
             .run(Stop::Events(100_000), SampleSchedule::none(), &mut [])
@@ -192,4 +195,43 @@ fn calendar_nodes_are_the_min_of_their_groups() {
         assert_eq!(e.node(s), g.into_iter().min().unwrap(), "node {s}");
     }
     assert_eq!(e.top(), least);
+}
+
+#[test]
+fn grids_between_the_pool_thresholds_stay_within_the_memory_budget() {
+    let total = |e: &Engine| {
+        let (per_disk, grid) = e.memory_bytes();
+        per_disk + grid as f64 / e.st.n as f64
+    };
+    // the Ω = 4, N = 5267 paper state on cells ≈ 1.31 wide (3.4 cells per
+    // disk, too few for a pool by the cells-per-disk rule): records of 4
+    // member slots (no 5 centres fit below √2), 68 grid bytes per disk
+    let cfg = MdConfig::new(Domain::main_setting(22.0, 4.0, 1.0, None), 5267, 0.92, 3)
+        .expect("valid config");
+    let mut e = Engine::new(&cfg).expect("valid case");
+    let m = (grid::grid_width(&e.st.geom) / 1.313) as i32;
+    assert!(grid::admissible(&e.st.geom, m));
+    e.regrid(m);
+    assert!((m * m) as usize <= cells::POOL_CELLS_PER_DISK * e.st.n);
+    assert_eq!((e.stride, e.pooled()), (5, false));
+    assert!(total(&e) <= 250.0, "{} bytes per disk", total(&e));
+    assert_gather_finds_the_block(&e, "4-slot records");
+    e.audit_full().expect("audit clean");
+    // a uniform gas at ν = 0.1 on cells 1.5 wide (3.4 cells per disk, 8
+    // slots): one record per cell would be 124 bytes per disk, so the
+    // records are pooled by the bytes rule
+    let side = box_side_for_nu(2000, 0.1).expect("valid density");
+    let cfg = MdConfig::new(Domain::PeriodicBox { side }, 2000, 1.0, 5)
+        .expect("valid config")
+        .with_audit(true);
+    let mut e = Engine::new(&cfg).expect("valid case");
+    let m = (side / 1.5) as i32;
+    assert!(grid::admissible(&e.st.geom, m));
+    e.regrid(m);
+    assert!((m * m) as usize <= cells::POOL_CELLS_PER_DISK * e.st.n);
+    assert!(e.pooled(), "stride {}", e.stride);
+    assert!(total(&e) <= 250.0, "{} bytes per disk", total(&e));
+    assert_gather_finds_the_block(&e, "pooled by bytes");
+    e.run(Stop::Events(50_000), SampleSchedule::none(), &mut [])
+        .expect("audit clean");
 }
