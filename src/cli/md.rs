@@ -772,7 +772,7 @@ pub fn bench_targets(rows: &[crate::md::bench::BenchRow]) -> Vec<BenchTarget> {
             met: ratio <= TARGET_COST_RATIO,
         },
         BenchTarget {
-            name: "bytes per disk incl. grid (max over cases)".into(),
+            name: "bytes per disk incl. grid at its largest (max over cases)".into(),
             value: bytes,
             relation: "≤".into(),
             target: TARGET_BYTES_PER_DISK,

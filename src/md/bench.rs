@@ -51,7 +51,9 @@ pub struct BenchRow {
     pub ns_per_collision: f64,
     /// Engine bytes per disk (excluding the cell grid).
     pub bytes_per_disk: f64,
-    /// Bytes of the cell grid.
+    /// Bytes of the cell grid at their most over the case (warm-up and
+    /// rounds: the cost model regrids as a state evolves, so the grid at
+    /// the end depends on how long the case ran).
     pub grid_bytes: usize,
     /// Cell side of the grid at the end of the run, diameters.
     pub cell_side: f64,
@@ -261,7 +263,9 @@ pub fn run_bench(warmup_cpp: f64, timed_cpp: f64, rounds: usize) -> Result<Vec<B
             let last = &c.last;
             let dc = (last.collisions - c.warm.collisions).max(1) as f64;
             let stale = c.e.stale_events - c.stale0;
-            let (bpd, grid) = c.e.memory_bytes();
+            let (bpd, _) = c.e.memory_bytes();
+            // the grid at its largest over the case, not where it ended
+            let grid = c.e.peak_grid_bytes();
             let ratios = c
                 .runs
                 .iter()
@@ -295,7 +299,7 @@ pub fn run_bench(warmup_cpp: f64, timed_cpp: f64, rounds: usize) -> Result<Vec<B
 /// events and stale entries per collision, memory.
 pub fn table(rows: &[BenchRow]) -> String {
     let mut out = format!(
-        "{:<46} {:>6} {:>5} {:>10} {:>10} {:>8} {:>7} {:>7} {:>6} {:>7} {:>9} {:>7}\n",
+        "{:<46} {:>6} {:>5} {:>10} {:>10} {:>8} {:>7} {:>7} {:>6} {:>7} {:>10} {:>7}\n",
         "case",
         "N",
         "nu",
@@ -306,7 +310,7 @@ pub fn table(rows: &[BenchRow]) -> String {
         "stale",
         "/box",
         "B/disk",
-        "grid B",
+        "grid B max",
         "cell s"
     );
     for r in rows {
@@ -315,7 +319,7 @@ pub fn table(rows: &[BenchRow]) -> String {
         let slowest = runs.iter().copied().fold(f64::INFINITY, f64::min);
         let slowest = if slowest.is_finite() { slowest } else { 0.0 };
         out += &format!(
-            "{:<46} {:>6} {:>5.3} {:>10.3e} {:>10.3e} {:>8.1} {:>7.3} {:>7.3} {:>6.2} {:>7.1} {:>9} {:>7.3}\n",
+            "{:<46} {:>6} {:>5.3} {:>10.3e} {:>10.3e} {:>8.1} {:>7.3} {:>7.3} {:>6.2} {:>7.1} {:>10} {:>7.3}\n",
             r.case,
             r.n,
             r.nu,

@@ -122,6 +122,7 @@ impl Engine {
         } else {
             self.cells.resize(cells * self.stride, 0);
         }
+        self.peak_grid_bytes = self.peak_grid_bytes();
         self.gather_buf.resize(9 * cap + 2, 0);
     }
 

@@ -243,6 +243,10 @@ pub struct Engine {
     /// Stale calendar entries discarded (diagnostic for the benchmark; not
     /// checkpointed, never part of a result).
     pub(crate) stale_events: u64,
+    /// Most bytes the cell grid held since construction (records and
+    /// map; every regrid and record growth counts; diagnostic for the
+    /// benchmark's memory row, not checkpointed, never part of a result).
+    peak_grid_bytes: usize,
     pos_buf: Vec<[f64; 2]>,
     vel_buf: Vec<[f64; 2]>,
     /// Scratch of the neighbour scans (9 records' capacity + 2 ids; not state).
@@ -321,6 +325,7 @@ impl Engine {
             sched: None,
             ke0: 0.0,
             stale_events: 0,
+            peak_grid_bytes: 0,
             pos_buf: vec![[0.0; 2]; n],
             vel_buf: vec![[0.0; 2]; n],
             gather_buf: Vec::new(),
@@ -830,8 +835,20 @@ impl Engine {
         let tree = std::mem::size_of_val(self.nodes.as_slice());
         (
             (per_disk * self.st.n + tree) as f64 / self.st.n as f64,
-            (self.cells.len() + self.rec_of.len()) * 4,
+            self.grid_bytes(),
         )
+    }
+
+    /// Bytes of the cell grid now: records and the cell → record map.
+    fn grid_bytes(&self) -> usize {
+        (self.cells.len() + self.rec_of.len()) * 4
+    }
+
+    /// The most bytes the cell grid has held since the engine was built
+    /// (the grid changes as a state evolves: the regrids of the cost model,
+    /// record growth), as [`Self::memory_bytes`] counts them now.
+    pub fn peak_grid_bytes(&self) -> usize {
+        self.peak_grid_bytes.max(self.grid_bytes())
     }
 }
 

@@ -217,6 +217,21 @@ fn grids_between_the_pool_thresholds_stay_within_the_memory_budget() {
     assert!(total(&e) <= 250.0, "{} bytes per disk", total(&e));
     assert_gather_finds_the_block(&e, "4-slot records");
     e.audit_full().expect("audit clean");
+    // the benchmark's memory row counts the grid at its largest: back on
+    // the finest (pooled) grid the engine holds less, its peak stays
+    let coarse = e.memory_bytes().1;
+    e.regrid(grid::finest_cells(&e.st.geom));
+    assert!(e.pooled());
+    assert!(
+        e.memory_bytes().1 < coarse,
+        "{} {coarse}",
+        e.memory_bytes().1
+    );
+    assert!(
+        e.peak_grid_bytes() >= coarse,
+        "{} {coarse}",
+        e.peak_grid_bytes()
+    );
     // a uniform gas at ν = 0.1 on cells 1.5 wide (3.4 cells per disk, 8
     // slots): one record per cell would be 124 bytes per disk, so the
     // records are pooled by the bytes rule
