@@ -495,17 +495,21 @@ impl Records<'_> {
     /// splits into pairs) and return how many members were gathered.
     #[inline(always)]
     pub(super) fn gather(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
-        // the padded capacity is 4 for cell sides below ≈ 1.19, 8 or 12
+        // the padded capacity is 4 for cell sides below √2, 8 or 12
         // below 2 (a fixed width unrolls the copy), else fitted to the
-        // occupancy; the one-record-per-cell layout and the pool of a
-        // sparse grid of 4-slot records (cells one diameter wide over a
-        // large annulus) each get their own copy loop, so the dense box
-        // pays nothing for the pool
+        // occupancy; each of these three widths gets its own copy loop
+        // for the one-record-per-cell layout and for the pool (a sparse
+        // grid, or one pooled by bytes: the Ω = 5, N = 3000 paper state
+        // passes through pools of 12 and 8 slots as its cluster forms;
+        // the generic loop there cost it 9 %), so the dense box pays
+        // nothing for the pool
         match (self.stride - 1, !self.rec_of.is_empty()) {
             (4, false) => self.gather_cap::<4, 5, false>(cells, buf, pad),
             (8, false) => self.gather_cap::<8, 9, false>(cells, buf, pad),
             (12, false) => self.gather_cap::<12, 13, false>(cells, buf, pad),
             (4, true) => self.gather_cap::<4, 5, true>(cells, buf, pad),
+            (8, true) => self.gather_cap::<8, 9, true>(cells, buf, pad),
+            (12, true) => self.gather_cap::<12, 13, true>(cells, buf, pad),
             _ => self.gather_any(cells, buf, pad),
         }
     }

@@ -234,19 +234,24 @@ fn grids_between_the_pool_thresholds_stay_within_the_memory_budget() {
     );
     // a uniform gas at ν = 0.1 on cells 1.5 wide (3.4 cells per disk, 8
     // slots): one record per cell would be 124 bytes per disk, so the
-    // records are pooled by the bytes rule
+    // records are pooled by the bytes rule; on cells 1.95 wide (2.1 cells
+    // per disk, 12 slots) 106 bytes per disk, pooled too (each pooled
+    // width has its own gather, checked here)
     let side = box_side_for_nu(2000, 0.1).expect("valid density");
     let cfg = MdConfig::new(Domain::PeriodicBox { side }, 2000, 1.0, 5)
         .expect("valid config")
         .with_audit(true);
-    let mut e = Engine::new(&cfg).expect("valid case");
-    let m = (side / 1.5) as i32;
-    assert!(grid::admissible(&e.st.geom, m));
-    e.regrid(m);
-    assert!((m * m) as usize <= cells::POOL_CELLS_PER_DISK * e.st.n);
-    assert!(e.pooled(), "stride {}", e.stride);
-    assert!(total(&e) <= 250.0, "{} bytes per disk", total(&e));
-    assert_gather_finds_the_block(&e, "pooled by bytes");
-    e.run(Stop::Events(50_000), SampleSchedule::none(), &mut [])
-        .expect("audit clean");
+    for (s, stride) in [(1.5, 9), (1.95, 13)] {
+        let mut e = Engine::new(&cfg).expect("valid case");
+        let m = (side / s) as i32;
+        assert!(grid::admissible(&e.st.geom, m));
+        e.regrid(m);
+        assert!((m * m) as usize <= cells::POOL_CELLS_PER_DISK * e.st.n);
+        assert_eq!((e.stride, e.pooled()), (stride, true), "cells {s} wide");
+        assert!(total(&e) <= 250.0, "{} bytes per disk", total(&e));
+        assert_gather_finds_the_block(&e, &format!("pooled by bytes, cells {s} wide"));
+        e.run(Stop::Events(50_000), SampleSchedule::none(), &mut [])
+            .expect("audit clean");
+        assert_gather_finds_the_block(&e, &format!("pooled, cells {s} wide, after a run"));
+    }
 }
