@@ -502,7 +502,9 @@ impl Records<'_> {
         // grid, or one pooled by bytes: the Ω = 5, N = 3000 paper state
         // passes through pools of 12 and 8 slots as its cluster forms;
         // the generic loop there cost it 9 %), so the dense box pays
-        // nothing for the pool
+        // nothing for the pool; and the 16 slots of the large dilute
+        // quench annuli (cells ≈ 8 wide at R_int = 1040: 10 % of their
+        // time in the generic loop)
         match (self.stride - 1, !self.rec_of.is_empty()) {
             (4, false) => self.gather_cap::<4, 5, false>(cells, buf, pad),
             (8, false) => self.gather_cap::<8, 9, false>(cells, buf, pad),
@@ -510,6 +512,7 @@ impl Records<'_> {
             (4, true) => self.gather_cap::<4, 5, true>(cells, buf, pad),
             (8, true) => self.gather_cap::<8, 9, true>(cells, buf, pad),
             (12, true) => self.gather_cap::<12, 13, true>(cells, buf, pad),
+            (16, false) => self.gather_cap::<16, 17, false>(cells, buf, pad),
             _ => self.gather_any(cells, buf, pad),
         }
     }

@@ -57,10 +57,15 @@ fn storage_order_never_changes_results() {
 
 #[test]
 fn every_cell_record_width_finds_every_contact() {
-    // box sides giving 4- and 8-slot cell records (side 7.5 on 5 cells of
-    // 1.5 a side, which hold up to 6 centres); a candidate lost by the
+    // box sides giving 4-, 8- and 16-slot cell records (side 7.5 on 5
+    // cells of 1.5 a side, which hold up to 6 centres; side 25 on 5 cells
+    // of 5, records fitted to the occupancy); a candidate lost by the
     // gather shows up as an overlap in the audit after a few collisions
-    for (side, n, cells, width) in [(7.5, 30, Some(5), 8), (12.0, 80, None, 4)] {
+    for (side, n, cells, width) in [
+        (7.5, 30, Some(5), 8),
+        (12.0, 80, None, 4),
+        (25.0, 200, Some(5), 16),
+    ] {
         let mut cfg = MdConfig::new(Domain::PeriodicBox { side }, n, 1.0, 9).expect("valid config");
         cfg = cfg.with_audit(true);
         let mut e = Engine::new(&cfg).expect("valid case");
