@@ -84,7 +84,15 @@ fn event_over_pair(geom: &Geom, n: usize) -> f64 {
 
 /// A regrid of the annulus is taken only if it lowers the modelled cost by
 /// this factor (hysteresis against flipping between two near-equal grids).
-pub(crate) const REGRID_GAIN: f64 = 0.85;
+/// 0.95 since session 22 (0.85 before): a forming cluster lowers the
+/// modelled cost of finer grids gradually, and at 0.85 the Ω = 4,
+/// N = 5267 paper state stayed on cells 1.31 wide for its whole 600 cpp
+/// while the model put the finest grid 11–14 % cheaper; at 0.95 it moves
+/// (8 % fewer instructions; Ω = 5, N = 3000 4 %; the dilute annuli
+/// unchanged; VALIDATION.md). A regrid costs about one full prediction
+/// per disk against the 32 N events between evaluations, so even a grid
+/// taken and left at every evaluation would cost a few per cent.
+pub(crate) const REGRID_GAIN: f64 = 0.95;
 
 /// Width of the gridded square: 2 R_ext (annulus) or L (box).
 pub(crate) fn grid_width(geom: &Geom) -> f64 {
