@@ -847,7 +847,12 @@ pub struct AbPlan<'a> {
 /// Engine errors; [`Error::Io`] writing the JSON or if another build's
 /// run fails.
 pub fn bench(out_dir: Option<&Path>, ab: &AbPlan<'_>) -> Result<u8, Error> {
-    let rows = crate::md::bench::run_bench(BENCH_WARMUP_CPP, BENCH_TIMED_CPP, ab.repetitions)?;
+    let rows = crate::md::bench::run_bench(
+        BENCH_WARMUP_CPP,
+        BENCH_TIMED_CPP,
+        ab.repetitions,
+        ab.progress,
+    )?;
     let release = !cfg!(debug_assertions);
     println!(
         "bench md ({} build; warm-up {BENCH_WARMUP_CPP} cpp, timed {BENCH_TIMED_CPP} cpp, one core; thread CPU time, {} alternated rounds, ns/coll of the fastest, /box the median of the ratios within a round)",

@@ -198,20 +198,35 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// Run every case: warm-up `warmup_cpp` for all, then `rounds` rounds that
-/// each time every case once over `timed_cpp` collisions per particle.
+/// each time every case once over `timed_cpp` collisions per particle;
+/// with `progress`, a line on stderr per warm-up and per round (the
+/// whole takes minutes).
 ///
 /// # Errors
 /// [`MdError::Invalid`] if `timed_cpp` is not > 0, `warmup_cpp` < 0 or
 /// `rounds` = 0.
-pub fn run_bench(warmup_cpp: f64, timed_cpp: f64, rounds: usize) -> Result<Vec<BenchRow>, MdError> {
+pub fn run_bench(
+    warmup_cpp: f64,
+    timed_cpp: f64,
+    rounds: usize,
+    progress: bool,
+) -> Result<Vec<BenchRow>, MdError> {
     crate::InvalidParameter::check_gt("timed_cpp", timed_cpp, 0.0, "> 0 (finite)")?;
     crate::InvalidParameter::check_in("warmup_cpp", warmup_cpp, 0.0, f64::MAX, "≥ 0 (finite)")?;
     if rounds == 0 {
         return Err(crate::InvalidParameter::new("rounds", rounds, "≥ 1").into());
     }
     let mut running = Vec::new();
-    for (name, cfg, case_warmup, case_timed) in cases()? {
+    let all = cases()?;
+    let count = all.len();
+    for (k, (name, cfg, case_warmup, case_timed)) in all.into_iter().enumerate() {
         let warmup_cpp = warmup_cpp.max(case_warmup);
+        if progress {
+            eprintln!(
+                "bench md: warm-up {}/{count}, {name} ({warmup_cpp} cpp)",
+                k + 1
+            );
+        }
         let mut e = Engine::new(&cfg)?;
         let warm = e.run(
             Stop::CollisionsPerParticle(warmup_cpp),
@@ -232,6 +247,9 @@ pub fn run_bench(warmup_cpp: f64, timed_cpp: f64, rounds: usize) -> Result<Vec<B
         });
     }
     for round in 1..=rounds {
+        if progress {
+            eprintln!("bench md: round {round}/{rounds} ({count} cases)");
+        }
         for c in &mut running {
             let target = c.warmup_cpp + round as f64 * c.timed_cpp;
             let (s, secs, cpu) = timed(|| {
@@ -351,8 +369,8 @@ mod tests {
 
     #[test]
     fn no_rounds_is_bad_input_before_anything_runs() {
-        let e = run_bench(0.0, 1.0, 0).unwrap_err();
+        let e = run_bench(0.0, 1.0, 0, false).unwrap_err();
         assert!(e.to_string().contains("rounds"), "{e}");
-        assert!(run_bench(0.0, 0.0, 2).is_err());
+        assert!(run_bench(0.0, 0.0, 2, false).is_err());
     }
 }
