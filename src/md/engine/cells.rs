@@ -496,15 +496,13 @@ impl Records<'_> {
     #[inline(always)]
     pub(super) fn gather(&self, cells: &[usize], buf: &mut [u32], pad: usize) -> usize {
         // the padded capacity is 4 for cell sides below √2, 8 or 12
-        // below 2 (a fixed width unrolls the copy), else fitted to the
-        // occupancy; each of these three widths gets its own copy loop
-        // for the one-record-per-cell layout and for the pool (a sparse
-        // grid, or one pooled by bytes: the Ω = 5, N = 3000 paper state
-        // passes through pools of 12 and 8 slots as its cluster forms;
-        // the generic loop there cost it 9 %), so the dense box pays
-        // nothing for the pool; and the 16 slots of the large dilute
-        // quench annuli (cells ≈ 8 wide at R_int = 1040: 10 % of their
-        // time in the generic loop)
+        // below 2, else fitted to the occupancy. Each width a state
+        // spends its time on has its own fixed-width copy loop (one
+        // record per cell or pooled), so the dense box pays nothing for
+        // the pool: 4, 8 and 12 in both layouts (the Ω = 5, N = 3000
+        // paper state passes through pools of 12 and 8 slots as its
+        // cluster forms), and 16 one per cell (the large dilute quench
+        // annuli, cells ≈ 8 wide). The generic loop cost those 9–10 %.
         match (self.stride - 1, !self.rec_of.is_empty()) {
             (4, false) => self.gather_cap::<4, 5, false>(cells, buf, pad),
             (8, false) => self.gather_cap::<8, 9, false>(cells, buf, pad),
